@@ -1,0 +1,124 @@
+# rbsreport — plain, variable-driven Makefile.
+#   make            build build/rbsreport and build/librbs.a
+#   make test       build and run every test (cmocka unit tests + end-to-end CLI tests)
+#   make report     build and run the main job on the shipped default variant
+#   make bench      performance figures (never asserted in unit tests)
+#   make SANITIZE=address,undefined test    sanitizer build (objects go to build/san/)
+#   make WERROR=1   warnings are errors (CI)
+# Missing Debian packages are installed with apt-get when run as root (see build/config.mk).
+
+CC       ?= cc
+PREFIX   ?= /usr/local
+DESTDIR  ?=
+OPT      ?= -O2
+CFLAGS   ?= $(OPT) -g
+CPPFLAGS ?=
+LDFLAGS  ?=
+WARN     := -Wall -Wextra -Wshadow -Wconversion -Wstrict-prototypes -Wmissing-prototypes \
+            -Wno-sign-conversion -Wno-format-truncation
+ifeq ($(WERROR),1)
+WARN     += -Werror
+endif
+
+BUILD    := build
+ifneq ($(SANITIZE),)
+BUILD    := build/san
+CFLAGS   += -fsanitize=$(SANITIZE) -fno-omit-frame-pointer -fno-sanitize-recover=all
+LDFLAGS  += -fsanitize=$(SANITIZE)
+endif
+ifneq ($(NAIVE),)
+BUILD    := build/naive
+OPT      := -O0
+endif
+
+# Third-party libraries (pkg-config names) and the Debian packages that provide them.
+PKGS     := inih jansson lapacke fftw3 cairo pangocairo cmocka libcrypto
+DEB_PKGS := pkg-config libinih-dev libjansson-dev liblapacke-dev liblapack-dev libopenblas-dev \
+            libfftw3-dev libcairo2-dev libpango1.0-dev libhpdf-dev libcmocka-dev libssl-dev \
+            fonts-dejavu-core
+DEB_TEST := poppler-utils qpdf librsvg2-bin
+
+# build/config.mk is generated (after installing what is missing); GNU make re-reads it.
+ifeq ($(filter clean distclean,$(MAKECMDGOALS)),)
+-include build/config.mk
+endif
+
+ALL_CPPFLAGS := -Iinclude $(PKG_CFLAGS) -DRBS_DATADIR='"$(PREFIX)/share/rbsreport"' $(CPPFLAGS)
+ALL_CFLAGS   := -std=c11 -D_DEFAULT_SOURCE -fopenmp $(WARN) $(CFLAGS) -MMD -MP
+LDLIBS       := $(PKG_LIBS) -lhpdf -fopenmp -lm
+
+CORE_SRC := $(wildcard src/core/*.c)
+IO_SRC   := $(wildcard src/io/*.c)
+REND_SRC := $(wildcard src/render/*.c)
+CLI_SRC  := $(wildcard src/cli/*.c)
+LIB_SRC  := $(CORE_SRC) $(IO_SRC) $(REND_SRC) $(filter-out src/cli/main.c,$(CLI_SRC))
+LIB_OBJ  := $(LIB_SRC:%.c=$(BUILD)/%.o)
+MAIN_OBJ := $(BUILD)/src/cli/main.o
+TEST_SRC := $(wildcard tests/test_*.c)
+TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
+BENCH_SRC:= $(wildcard tests/bench_*.c)
+BENCH_BIN:= $(BENCH_SRC:tests/%.c=$(BUILD)/tests/%)
+
+.PHONY: all test unit e2e report bench clean deps install
+all: $(BUILD)/rbsreport $(BUILD)/librbs.a
+
+deps: build/config.mk
+
+build/config.mk:
+	@mkdir -p build
+	@if ! command -v pkg-config >/dev/null 2>&1 || ! pkg-config --exists $(PKGS) || [ ! -f /usr/include/hpdf.h ]; then \
+	  if [ "$$(id -u)" = 0 ]; then \
+	    echo "installing missing build dependencies: $(DEB_PKGS)"; \
+	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(DEB_PKGS) || exit 1; \
+	  else echo "missing dependencies; run: sudo apt-get install -y $(DEB_PKGS)"; exit 1; fi; fi
+	@echo "PKG_CFLAGS := $$(pkg-config --cflags $(PKGS))" > $@.tmp
+	@echo "PKG_LIBS := $$(pkg-config --libs $(PKGS))" >> $@.tmp
+	@mv $@.tmp $@
+
+$(BUILD)/%.o: %.c | build/config.mk
+	@mkdir -p $(dir $@)
+	$(CC) $(ALL_CPPFLAGS) $(ALL_CFLAGS) -c $< -o $@
+
+$(BUILD)/librbs.a: $(LIB_OBJ)
+	@mkdir -p $(dir $@)
+	$(AR) rcs $@ $^
+
+$(BUILD)/rbsreport: $(MAIN_OBJ) $(BUILD)/librbs.a
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+$(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/librbs.a
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+# Test tools (poppler, qpdf, rsvg) are only needed by the tests.
+build/test-tools.stamp: | build/config.mk
+	@if ! command -v pdftotext >/dev/null 2>&1 || ! command -v qpdf >/dev/null 2>&1 || ! command -v rsvg-convert >/dev/null 2>&1; then \
+	  if [ "$$(id -u)" = 0 ]; then DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(DEB_TEST) || \
+	    { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(DEB_TEST); } || exit 1; \
+	  else echo "missing test tools; run: sudo apt-get install -y $(DEB_TEST)"; exit 1; fi; fi
+	@touch $@
+
+test: unit e2e
+
+unit: $(TEST_BIN)
+	@fail=0; for t in $(TEST_BIN); do echo "== $$t"; $$t || fail=1; done; \
+	 if [ $$fail -ne 0 ]; then echo "unit tests FAILED"; exit 1; fi
+
+e2e: $(BUILD)/rbsreport build/test-tools.stamp
+	@RBS=$(BUILD)/rbsreport bash tests/e2e.sh
+
+report: $(BUILD)/rbsreport
+	$(BUILD)/rbsreport run templates/variants/pump-default.ini
+
+bench: $(BENCH_BIN) $(BUILD)/rbsreport
+	@for b in $(BENCH_BIN); do $$b; done
+
+install: $(BUILD)/rbsreport
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/rbsreport/variants $(DESTDIR)$(PREFIX)/share/man/man1
+	install -m 755 $(BUILD)/rbsreport $(DESTDIR)$(PREFIX)/bin/rbsreport
+	install -m 644 templates/variants/* $(DESTDIR)$(PREFIX)/share/rbsreport/variants/
+	for f in templates/*.tmpl; do [ -f "$$f" ] && install -m 644 "$$f" $(DESTDIR)$(PREFIX)/share/rbsreport/; done; true
+
+clean:
+	rm -rf build
+
+-include $(shell find build -name '*.d' 2>/dev/null)

@@ -1,0 +1,26 @@
+/* rbs/bearing.h — Capone's nonlinear short-bearing oil-film force (SPEC §3.5). */
+#ifndef RBS_BEARING_H
+#define RBS_BEARING_H
+
+typedef struct rbs_bearing_params {
+    double radius;     /* Rb [m], journal radius */
+    double length;     /* lb [m], bearing length */
+    double clearance;  /* c [m], radial clearance */
+    double viscosity;  /* μ [Pa s], dynamic viscosity of the oil */
+} rbs_bearing_params;
+
+/* Dimensionless Capone force f = (fx, fy) at x = X/c, y = Y/c, xp = Ẋ/(cΩ), yp = Ẏ/(cΩ).
+ * Returns 0, or 1 (and f = 0) when ρ = √(x²+y²) >= 1 (contact: outside the film's range).
+ * α is taken from atan2 (robust when y + 2x' = 0); the trigonometric values are formed directly from
+ * the atan2 arguments, so the only transcendental calls are one atan and two square roots. */
+int rbs_bearing_force_dimless(double x, double y, double xp, double yp, double *fx, double *fy);
+
+/* Force scale sP = μ Ω Rb lb (Rb/c)² (lb/(2Rb))² [N], so F = sP·f. */
+double rbs_bearing_scale(const rbs_bearing_params *b, double omega);
+
+/* Dimensional force [N] on the journal at X, Y [m], Xd, Yd [m/s], speed omega [rad/s] > 0.
+ * Returns 0, or 1 at contact (ρ >= 1). */
+int rbs_bearing_force(const rbs_bearing_params *b, double omega, double X, double Y, double Xd, double Yd,
+                      double *Fx, double *Fy);
+
+#endif

@@ -1,0 +1,36 @@
+/* rbs/cli.h — the command-line commands (src/cli/cmd_*.c). Each returns a process exit code:
+ * 0 ok, 1 runtime failure, 2 usage or input error, 3 regression found (compare). Messages go to stderr
+ * and start with "rbsreport:". */
+#ifndef RBS_CLI_H
+#define RBS_CLI_H
+
+#include "rbs/error.h"
+
+enum { RBS_EXIT_OK = 0, RBS_EXIT_RUNTIME = 1, RBS_EXIT_USAGE = 2, RBS_EXIT_REGRESSION = 3 };
+
+#define RBS_VERSION "0.1.0"
+
+int rbs_cmd_coeffs(int argc, char **argv);
+int rbs_cmd_simulate(int argc, char **argv);
+int rbs_cmd_sweep(int argc, char **argv);
+int rbs_cmd_render(int argc, char **argv);
+int rbs_cmd_run(int argc, char **argv);
+int rbs_cmd_figures(int argc, char **argv);
+int rbs_cmd_compare(int argc, char **argv);
+
+/* Map a library status to an exit code (input errors -> 2, others -> 1). */
+int rbs_cli_exit_code(int status);
+
+/* Print "rbsreport: <msg>" to stderr. */
+void rbs_cli_error(const rbs_error *err);
+void rbs_cli_errorf(const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 1, 2)))
+#endif
+    ;
+
+/* Parse a finite double / positive whole number from an option argument; prints the error itself. */
+int rbs_cli_double(const char *opt, const char *s, double *out);
+int rbs_cli_uint(const char *opt, const char *s, unsigned *out);
+
+#endif

@@ -1,0 +1,71 @@
+/* rbs/model.h — the physical model of one pump variant: rotor, bearings, seal, the traditional seal
+ * constants and the VP response surfaces (SPEC §3). Immutable once built; shared read-only by threads. */
+#ifndef RBS_MODEL_H
+#define RBS_MODEL_H
+
+#include <stddef.h>
+#include "rbs/bearing.h"
+#include "rbs/error.h"
+#include "rbs/rbf.h"
+#include "rbs/seal.h"
+
+enum { RBS_METHOD_TRAD = 0, RBS_METHOD_VP = 1, RBS_NMETHODS = 2 };
+
+typedef struct rbs_rotor_params {
+    double m1, m2, m3;   /* [kg] disk (impeller, without the seal's added mass), journals 2 and 3 */
+    double k1, k2;       /* [N/m] shaft stiffness disk–journal 2, disk–journal 3 */
+    double d1, d2, d3;   /* [N s/m] structural damping */
+    double e1;           /* [m] disk mass eccentricity (unbalance) */
+    double g;            /* [m/s²] gravity, along −Y */
+} rbs_rotor_params;
+
+/* CFD (or stand-in) samples of the seal flow: one row per (eps, rpm). */
+typedef struct rbs_samples {
+    size_t n;
+    double *eps, *rpm, *v_z, *z, *tau;   /* each of length n */
+    int stand_in;                        /* 1 when the file says it is a stand-in, not CFD */
+    char note[512];                      /* first comment line of the file (provenance) */
+} rbs_samples;
+
+typedef struct rbs_model {
+    rbs_rotor_params rotor;
+    rbs_bearing_params bearing;
+    rbs_seal_params seal;
+    rbs_seal_trad trad;
+    double reference_rpm;        /* Ω_ref in rpm: ω = Ω/Ω_ref is the surfaces' speed coordinate */
+    rbs_rbf_kernel kernel;
+    rbs_rbf *vp[3];              /* v_z, z, τ over (ε, ω); owned; NULL before rbs_model_fit_surfaces */
+    double loo_rms[3], loo_max[3];
+} rbs_model;
+
+enum { RBS_VP_VZ = 0, RBS_VP_Z = 1, RBS_VP_TAU = 2 };
+
+/* Defaults of SPEC (pump-default values for the rotor/bearing, paper seal, cubic kernel). */
+void rbs_model_default(rbs_model *m);
+
+/* Fit the three VP surfaces to the samples (ω_i = rpm_i / reference_rpm) and compute their LOO errors.
+ * Replaces surfaces fitted before. */
+int rbs_model_fit_surfaces(rbs_model *m, const rbs_samples *s, rbs_error *err);
+
+/* Free the surfaces (the struct itself is caller-owned). Accepts NULL. */
+void rbs_model_release(rbs_model *m);
+
+/* Ω_ref [rad/s]. */
+double rbs_model_omega_ref(const rbs_model *m);
+
+/* VP inputs v_z, z, τ at (eps, omega [rad/s]), clamped into the sample box; *clamped set to 1 if so. */
+void rbs_model_vp_inputs(const rbs_model *m, double eps, double omega, double out[3], int *clamped);
+
+/* Seal coefficients of method at speed omega and eccentricity eps (< 1), evaluated directly (no tables).
+ * inputs (may be NULL) receives (v_z, z, τ) used; base (may be NULL) Childs' intermediates. */
+int rbs_model_coeffs(const rbs_model *m, int method, double omega, double eps, rbs_seal_coeffs *out,
+                     rbs_seal_base *base, double inputs[3], int *clamped, rbs_error *err);
+
+/* Sample table helpers (the table is filled by the CSV reader in src/io). */
+int rbs_samples_alloc(rbs_samples *s, size_t n, rbs_error *err);
+void rbs_samples_release(rbs_samples *s);
+
+const char *rbs_method_name(int method);   /* "traditional", "vp" */
+int rbs_method_parse(const char *name);    /* -1 when unknown */
+
+#endif

@@ -1,0 +1,59 @@
+/* rbs/rotor.h — the 3-mass rotor-bearing-seal model at one speed (SPEC §3, paper Eq. 9): the 12-state
+ * right-hand side, static equilibrium and Jacobian. */
+#ifndef RBS_ROTOR_H
+#define RBS_ROTOR_H
+
+#include "rbs/error.h"
+#include "rbs/model.h"
+
+#define RBS_NSTATE 12
+/* State layout: X1 Y1 X2 Y2 X3 Y3 [m], then their time derivatives [m/s]. Index 1 = disk, 2/3 = journals. */
+
+typedef struct rbs_rotor rbs_rotor;
+
+/* Per-thread evaluation context for one model and method. The model must outlive the context. */
+int rbs_rotor_new(rbs_rotor **out, const rbs_model *m, int method, rbs_error *err);
+void rbs_rotor_free(rbs_rotor *r);
+
+/* Prepare speed omega [rad/s] > 0: Childs' ε-independent numbers once per speed; for VP the surfaces are
+ * reduced to a 1-D table in ε of (K0, D0, Mf, τ) at this ω, refined until it matches the direct RBF
+ * evaluation to 1e-10 (relative) at test points between nodes. fast = 0 keeps direct evaluation
+ * (RBF + Childs' formulas at every RHS call: the reference path). */
+int rbs_rotor_set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err);
+
+/* Right-hand side dy/dt at time t [s] (ODE callback: ctx is the rbs_rotor). Returns 0, or 1 when the state
+ * is outside the model's range (a journal at ρ >= 1 or the disk at ε >= 1: contact). Never allocates. */
+int rbs_rotor_rhs(double t, const double *y, double *dydt, void *ctx);
+
+/* Seal coefficients the RHS uses at disk eccentricity eps (table path when fast). */
+int rbs_rotor_seal_at(const rbs_rotor *r, double eps, rbs_seal_coeffs *c);
+
+/* 1 when the VP inputs at state y lie outside the sample box (ε or ω clamped); 0 for traditional. */
+int rbs_rotor_clamped(const rbs_rotor *r, const double *y);
+
+/* Static equilibrium at the current speed (no unbalance, zero velocities): Newton with a backtracking
+ * line search on the scaled static balance, journals kept inside the clearance. y receives the full state
+ * (velocities 0); *residual the final max |force| / total weight. */
+int rbs_rotor_equilibrium(const rbs_rotor *r, double *y, double *residual, rbs_error *err);
+
+/* Static force balance residual [N] (6 values) at positions q (6 values). */
+void rbs_rotor_static_residual(const rbs_rotor *r, const double *q, double *res);
+
+/* Jacobian ∂f/∂y (12×12, row-major) of the autonomous part of the RHS at y by central differences with
+ * steps h_i = 6e-6 × (clearance or clearance·Ω) — about ∛(machine ε), balancing truncation and round-off. */
+int rbs_rotor_jacobian(const rbs_rotor *r, const double *y, double *J, rbs_error *err);
+
+/* Accessors. */
+double rbs_rotor_speed(const rbs_rotor *r);
+int rbs_rotor_method(const rbs_rotor *r);
+const rbs_model *rbs_rotor_model(const rbs_rotor *r);
+size_t rbs_rotor_table_size(const rbs_rotor *r);   /* VP table nodes at this speed (0 when direct) */
+double rbs_rotor_table_error(const rbs_rotor *r);  /* measured max relative table error */
+
+/* Scales that make the state dimensionless (SPEC §2): C, C, c, c, c, c, then the same × Ω. */
+void rbs_rotor_scales(const rbs_rotor *r, double *scale);
+
+/* Unbalance on/off (default on); the linear-stability analysis and tests switch it off. */
+void rbs_rotor_set_unbalance(rbs_rotor *r, int on);
+
+#endif

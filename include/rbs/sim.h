@@ -1,0 +1,62 @@
+/* rbs/sim.h — one-speed simulation: integrate `revolutions` revolutions from a given state, drop the
+ * transient, collect Poincaré points, amplitudes, uniform samples for spectra and (optionally) the time
+ * history of the kept window (SPEC §4–5). Dimensionless outputs as in SPEC §2. */
+#ifndef RBS_SIM_H
+#define RBS_SIM_H
+
+#include <stddef.h>
+#include "rbs/error.h"
+#include "rbs/integrator.h"
+#include "rbs/rotor.h"
+
+enum { RBS_OUTCOME_OK = 0, RBS_OUTCOME_CONTACT = 1, RBS_OUTCOME_DIVERGED = 2 };
+
+#define RBS_NPC 8  /* values per Poincaré point / history sample: x1 y1 x2 y2 x1' y1' x2' y2' */
+
+typedef struct rbs_sim_opts {
+    unsigned revolutions;   /* total revolutions (default 450) */
+    unsigned transient;     /* discarded revolutions (default 300), < revolutions */
+    double tolerance;       /* integrator relative tolerance (default 1e-8) */
+    int early_exit;         /* end the transient once 3 successive Poincaré points agree to 1e-9 */
+    unsigned spectrum_spr;  /* uniform samples per revolution of Y1, Y2 for spectra (>= 32; default 64) */
+    unsigned amp_spr;       /* dense-output points per revolution for the extremes (default 1024) */
+    unsigned history_spr;   /* time-history samples per revolution (divides amp_spr); 0 = no history */
+    unsigned history_revs;  /* keep the last history_revs revolutions of the kept window */
+    int fast;               /* VP 1-D tables (1, default) or direct RBF evaluation (0) */
+} rbs_sim_opts;
+
+typedef struct rbs_sim_result {
+    double speed;
+    int method;
+    int outcome;               /* RBS_OUTCOME_* */
+    unsigned outcome_rev;      /* revolution of contact / divergence (1-based), 0 when ok */
+    double amplitude[4];       /* half peak-to-peak of x1, y1, x2, y2 over the kept window */
+    double mean[4];            /* mean of x1, y1, x2, y2 over the kept window */
+    size_t n_poincare;         /* kept Poincaré points, RBS_NPC values each */
+    double *poincare;
+    size_t n_spec;             /* uniform samples over the kept window (spectrum_spr per revolution) */
+    double *spec_y1, *spec_y2;
+    size_t n_hist;             /* history samples (RBS_NPC values each), history_spr per revolution */
+    double *hist;
+    unsigned kept_revs;        /* revolutions in the kept window (= revolutions − transient) */
+    unsigned transient_used;   /* revolutions actually discarded (< transient when ended early) */
+    double clamped_share;      /* VP: share of integration time with clamped surface inputs */
+    rbs_integrator_stats stats;
+    double start_state[RBS_NSTATE], final_state[RBS_NSTATE]; /* SI */
+    /* capacities (from the options the result was made for) */
+    size_t cap_poincare, cap_spec, cap_hist;
+} rbs_sim_result;
+
+void rbs_sim_opts_default(rbs_sim_opts *o);
+int rbs_sim_opts_check(const rbs_sim_opts *o, rbs_error *err);
+
+/* Allocate a result able to hold a run with options o (buffers reused by every run). */
+int rbs_sim_result_new(rbs_sim_result **out, const rbs_sim_opts *o, rbs_error *err);
+void rbs_sim_result_free(rbs_sim_result *r);
+
+/* Run at the rotor's current speed from y0 (SI state). Contact and divergence are outcomes (RBS_OK is
+ * returned); other failures are errors. it must have been made for RBS_NSTATE components. */
+int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o, const double *y0,
+                rbs_sim_result *res, rbs_error *err);
+
+#endif

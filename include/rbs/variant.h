@@ -1,0 +1,50 @@
+/* rbs/variant.h — the pump-variant INI file (SPEC §8): parsed with inih, every key validated against its
+ * documented unit and range; errors name file:line, the key and the allowed range. */
+#ifndef RBS_VARIANT_H
+#define RBS_VARIANT_H
+
+#include <stddef.h>
+#include "rbs/error.h"
+#include "rbs/model.h"
+
+enum { RBS_MODE_CONTINUATION = 0, RBS_MODE_INDEPENDENT = 1, RBS_MODE_COASTDOWN = 2 };
+
+#define RBS_MAX_REPORT_SPEEDS 32
+#define RBS_PATH_LEN 4096
+
+typedef struct rbs_sweep_settings {
+    double start, stop, step;   /* [rad/s] */
+    unsigned revolutions, transient;
+    double tolerance;           /* integrator relative tolerance */
+    int mode;                   /* RBS_MODE_* */
+} rbs_sweep_settings;
+
+typedef struct rbs_variant {
+    char name[128];
+    char description[512];
+    char path[RBS_PATH_LEN];          /* the INI file as given */
+    char samples_path[RBS_PATH_LEN];  /* resolved relative to the INI's folder */
+    rbs_model model;                  /* surfaces fitted by rbs_variant_load */
+    rbs_samples samples;
+    rbs_sweep_settings sweep;
+    char template_name[64];
+    size_t n_report_speeds;
+    double report_speeds[RBS_MAX_REPORT_SPEEDS];
+} rbs_variant;
+
+/* Load, validate and prepare (read samples, fit VP surfaces). On failure v holds nothing to release. */
+int rbs_variant_load(rbs_variant *v, const char *path, rbs_error *err);
+
+/* Parse only (no samples read): for fuzzing and tests. buf need not be NUL-terminated. */
+int rbs_variant_parse(rbs_variant *v, const char *buf, size_t len, const char *name, rbs_error *err);
+
+void rbs_variant_release(rbs_variant *v);
+
+const char *rbs_mode_name(int mode);   /* "continuation", "independent", "coastdown" */
+int rbs_mode_parse(const char *s);     /* -1 when unknown */
+
+/* Print the key reference (section, key, unit, default, range, meaning) as Markdown rows to a buffer;
+ * used for --help-format and the README. Returns the number of bytes needed. */
+size_t rbs_variant_key_reference(char *buf, size_t len);
+
+#endif

@@ -1,0 +1,172 @@
+/* cmd_simulate.c — `rbsreport simulate VARIANT.ini --speed OMEGA --method vp|traditional [...]`: one speed
+ * from the static equilibrium; prints amplitudes, the equilibrium and the kept Poincaré points
+ * (dimensionless, SPEC §2), or with --csv the kept time history. */
+#include <getopt.h>
+#include <jansson.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rbs/cli.h"
+#include "rbs/integrator.h"
+#include "rbs/rotor.h"
+#include "rbs/sim.h"
+#include "rbs/variant.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: rbsreport simulate VARIANT.ini --speed OMEGA --method vp|traditional\n"
+               "                         [--revolutions N] [--transient N] [--tolerance TOL] [--json | --csv]\n"
+               "  defaults for N, N, TOL come from the variant's [sweep] section\n"
+               "  --no-early-exit  always discard the whole transient\n");
+}
+
+int rbs_cmd_simulate(int argc, char **argv)
+{
+    static const struct option lo[] = {
+        {"speed", required_argument, 0, 's'},     {"method", required_argument, 0, 'm'},
+        {"revolutions", required_argument, 0, 'r'}, {"transient", required_argument, 0, 't'},
+        {"tolerance", required_argument, 0, 'o'}, {"json", no_argument, 0, 'j'},
+        {"csv", no_argument, 0, 'c'},             {"no-early-exit", no_argument, 0, 'E'},
+        {"help", no_argument, 0, 'h'},            {0, 0, 0, 0}};
+    double speed = NAN, tol = NAN;
+    unsigned revs = 0, trans = 0;
+    int have_revs = 0, have_trans = 0, json = 0, csv = 0, method = -1, early = 1, c;
+    optind = 1;
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":h", lo, NULL)) != -1) {
+        switch (c) {
+        case 's': if (!rbs_cli_double("--speed", optarg, &speed)) return RBS_EXIT_USAGE; break;
+        case 'o': if (!rbs_cli_double("--tolerance", optarg, &tol)) return RBS_EXIT_USAGE; break;
+        case 'r': if (!rbs_cli_uint("--revolutions", optarg, &revs)) return RBS_EXIT_USAGE; have_revs = 1; break;
+        case 't': if (!rbs_cli_uint("--transient", optarg, &trans)) return RBS_EXIT_USAGE; have_trans = 1; break;
+        case 'm':
+            method = rbs_method_parse(optarg);
+            if (method < 0) {
+                rbs_cli_errorf("simulate: --method \"%s\": allowed vp, traditional", optarg);
+                return RBS_EXIT_USAGE;
+            }
+            break;
+        case 'j': json = 1; break;
+        case 'c': csv = 1; break;
+        case 'E': early = 0; break;
+        case 'h': usage(stdout); return RBS_EXIT_OK;
+        case ':': rbs_cli_errorf("simulate: option %s needs a value", argv[optind - 1]); return RBS_EXIT_USAGE;
+        default: rbs_cli_errorf("simulate: unknown option %s", argv[optind - 1]); usage(stderr); return RBS_EXIT_USAGE;
+        }
+    }
+    if (optind != argc - 1) {
+        rbs_cli_errorf("simulate: exactly one VARIANT.ini expected");
+        usage(stderr);
+        return RBS_EXIT_USAGE;
+    }
+    if (isnan(speed) || !(speed > 0.0 && speed <= 1e5)) {
+        rbs_cli_errorf("simulate: --speed is required, allowed 0 < OMEGA <= 1e5 rad/s");
+        return RBS_EXIT_USAGE;
+    }
+    if (method < 0) {
+        rbs_cli_errorf("simulate: --method is required (vp or traditional)");
+        return RBS_EXIT_USAGE;
+    }
+    if (json && csv) {
+        rbs_cli_errorf("simulate: --json and --csv exclude each other");
+        return RBS_EXIT_USAGE;
+    }
+    rbs_error err;
+    rbs_error_clear(&err);
+    rbs_variant v;
+    int st = rbs_variant_load(&v, argv[optind], &err);
+    if (st != RBS_OK) {
+        rbs_cli_error(&err);
+        return rbs_cli_exit_code(st);
+    }
+    rbs_sim_opts o;
+    rbs_sim_opts_default(&o);
+    o.revolutions = have_revs ? revs : v.sweep.revolutions;
+    o.transient = have_trans ? trans : v.sweep.transient;
+    o.tolerance = isnan(tol) ? v.sweep.tolerance : tol;
+    o.early_exit = early;
+    if (csv) {
+        o.history_spr = 64;
+        o.history_revs = 0;
+    }
+    rbs_rotor *rot = NULL;
+    rbs_integrator *it = NULL;
+    rbs_sim_result *res = NULL;
+    double y0[RBS_NSTATE], resid = 0.0;
+    st = rbs_sim_opts_check(&o, &err);
+    if (st == RBS_OK) st = rbs_rotor_new(&rot, &v.model, method, &err);
+    if (st == RBS_OK) st = rbs_rotor_set_speed(rot, speed, 1, &err);
+    if (st == RBS_OK) st = rbs_integrator_new(&it, RBS_NSTATE, &err);
+    if (st == RBS_OK) st = rbs_sim_result_new(&res, &o, &err);
+    if (st == RBS_OK) st = rbs_rotor_equilibrium(rot, y0, &resid, &err);
+    if (st == RBS_OK) st = rbs_sim_run(rot, it, &o, y0, res, &err);
+    if (st != RBS_OK) {
+        rbs_cli_error(&err);
+        goto done;
+    }
+    double sc[RBS_NSTATE];
+    rbs_rotor_scales(rot, sc);
+    const char *outcome = res->outcome == RBS_OUTCOME_OK ? "ok" : res->outcome == RBS_OUTCOME_CONTACT ? "contact" : "diverged";
+    if (csv) {
+        printf("revolution,x1,y1,x2,y2,x1_dot,y1_dot,x2_dot,y2_dot\n");
+        for (size_t i = 0; i < res->n_hist; i++) {
+            const double *h = res->hist + RBS_NPC * i;
+            printf("%.6f", (double)res->transient_used + (double)i / (double)o.history_spr);
+            for (int q = 0; q < RBS_NPC; q++)
+                printf(",%.10g", h[q]);
+            printf("\n");
+        }
+    } else if (json) {
+        json_t *root = json_object();
+        json_object_set_new(root, "speed", json_real(speed));
+        json_object_set_new(root, "method", json_string(rbs_method_name(method)));
+        json_object_set_new(root, "outcome", json_string(outcome));
+        if (res->outcome != RBS_OUTCOME_OK)
+            json_object_set_new(root, "outcome_revolution", json_integer(res->outcome_rev));
+        static const char *nm[4] = {"x1", "y1", "x2", "y2"};
+        json_t *a = json_object(), *e = json_object();
+        for (int q = 0; q < 4; q++) {
+            json_object_set_new(a, nm[q], json_real(res->amplitude[q]));
+            json_object_set_new(e, nm[q], json_real(y0[q] / sc[q]));
+        }
+        json_object_set_new(root, "amplitude", a);
+        json_object_set_new(root, "equilibrium", e);
+        json_object_set_new(root, "equilibrium_residual", json_real(resid));
+        json_t *p = json_array();
+        for (size_t i = 0; i < res->n_poincare; i++) {
+            json_t *pt = json_array();
+            for (int q = 0; q < 4; q++)
+                json_array_append_new(pt, json_real(res->poincare[RBS_NPC * i + (size_t)q]));
+            json_array_append_new(p, pt);
+        }
+        json_object_set_new(root, "poincare", p);
+        json_object_set_new(root, "transient_used", json_integer(res->transient_used));
+        json_object_set_new(root, "clamped_share", json_real(res->clamped_share));
+        json_object_set_new(root, "rhs_evaluations", json_integer((json_int_t)res->stats.nfev));
+        json_object_set_new(root, "steps", json_integer((json_int_t)res->stats.naccept));
+        char *s = json_dumps(root, JSON_INDENT(1) | JSON_REAL_PRECISION(12));
+        if (s)
+            puts(s);
+        free(s);
+        json_decref(root);
+    } else {
+        printf("%s, %s method, speed %g rad/s: outcome %s", v.name, rbs_method_name(method), speed, outcome);
+        if (res->outcome != RBS_OUTCOME_OK)
+            printf(" at revolution %u", res->outcome_rev);
+        printf("\nequilibrium x1 %.6f y1 %.6f x2 %.6f y2 %.6f (residual %.2g of weight)\n", y0[0] / sc[0], y0[1] / sc[1],
+               y0[2] / sc[2], y0[3] / sc[3], resid);
+        printf("amplitude   x1 %.6f y1 %.6f x2 %.6f y2 %.6f (half peak-to-peak, clearance units)\n", res->amplitude[0],
+               res->amplitude[1], res->amplitude[2], res->amplitude[3]);
+        double revs_run = (double)(res->transient_used + res->kept_revs);
+        printf("transient %u revolutions, kept %zu Poincare points, %lu steps, %.0f RHS evaluations per revolution\n",
+               res->transient_used, res->n_poincare, res->stats.naccept, (double)res->stats.nfev / revs_run);
+    }
+done:
+    rbs_sim_result_free(res);
+    rbs_integrator_free(it);
+    rbs_rotor_free(rot);
+    rbs_variant_release(&v);
+    return rbs_cli_exit_code(st);
+}

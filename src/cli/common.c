@@ -1,0 +1,60 @@
+/* common.c — small helpers shared by the command files: error printing and option-value parsing. */
+#include "rbs/cli.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+int rbs_cli_exit_code(int status)
+{
+    switch (status) {
+    case RBS_OK: return RBS_EXIT_OK;
+    case RBS_EINVAL:
+    case RBS_EPARSE: return RBS_EXIT_USAGE;
+    case RBS_EIO: return RBS_EXIT_USAGE; /* a missing/unreadable input file is an input error */
+    default: return RBS_EXIT_RUNTIME;
+    }
+}
+
+void rbs_cli_error(const rbs_error *err)
+{
+    fprintf(stderr, "rbsreport: %s\n", err && err->msg[0] ? err->msg : "unknown error");
+}
+
+void rbs_cli_errorf(const char *fmt, ...)
+{
+    va_list ap;
+    va_start(ap, fmt);
+    fputs("rbsreport: ", stderr);
+    vfprintf(stderr, fmt, ap);
+    fputc('\n', stderr);
+    va_end(ap);
+}
+
+int rbs_cli_double(const char *opt, const char *s, double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    double v = strtod(s, &end);
+    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v)) {
+        rbs_cli_errorf("option %s: \"%s\" is not a finite number", opt, s);
+        return 0;
+    }
+    *out = v;
+    return 1;
+}
+
+int rbs_cli_uint(const char *opt, const char *s, unsigned *out)
+{
+    char *end = NULL;
+    errno = 0;
+    long v = strtol(s, &end, 10);
+    if (end == s || *end != '\0' || errno == ERANGE || v < 0 || v > 10000000) {
+        rbs_cli_errorf("option %s: \"%s\" is not a whole number in 0 .. 10000000", opt, s);
+        return 0;
+    }
+    *out = (unsigned)v;
+    return 1;
+}

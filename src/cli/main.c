@@ -1,0 +1,48 @@
+/* main.c — rbsreport entry point: picks the command and returns its exit code. */
+#include <stdio.h>
+#include <string.h>
+
+#include "rbs/cli.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: rbsreport COMMAND [ARGS]\n"
+            "commands:\n"
+            "  run VARIANT.ini...        sweep both methods and write the PDF report per variant\n"
+            "  sweep VARIANT.ini         speed sweeps only: results.json and CSV per method\n"
+            "  render RESULTS.json       re-render the report from results\n"
+            "  figures RESULTS.json      export every figure (pdf, svg or png)\n"
+            "  compare CUR.json BASE.json  events now vs baseline (exit 3 on a regression)\n"
+            "  coeffs VARIANT.ini        seal coefficients at (speed, eccentricity), both methods\n"
+            "  simulate VARIANT.ini      one speed: amplitudes, equilibrium, Poincare points\n"
+            "  --version, --help         (COMMAND --help for a command's options)\n");
+}
+
+int main(int argc, char **argv)
+{
+    if (argc < 2) {
+        usage(stderr);
+        return RBS_EXIT_USAGE;
+    }
+    const char *c = argv[1];
+    if (!strcmp(c, "--help") || !strcmp(c, "-h") || !strcmp(c, "help")) {
+        usage(stdout);
+        return RBS_EXIT_OK;
+    }
+    if (!strcmp(c, "--version")) {
+        printf("rbsreport %s\n", RBS_VERSION);
+        return RBS_EXIT_OK;
+    }
+    static const struct { const char *name; int (*fn)(int, char **); } cmds[] = {
+        {"coeffs", rbs_cmd_coeffs},   {"simulate", rbs_cmd_simulate}, {"sweep", rbs_cmd_sweep},
+        {"render", rbs_cmd_render},   {"run", rbs_cmd_run},           {"figures", rbs_cmd_figures},
+        {"compare", rbs_cmd_compare},
+    };
+    for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
+        if (!strcmp(c, cmds[i].name))
+            return cmds[i].fn(argc - 1, argv + 1);
+    fprintf(stderr, "rbsreport: unknown command \"%s\"\n", c);
+    usage(stderr);
+    return RBS_EXIT_USAGE;
+}

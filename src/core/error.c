@@ -1,0 +1,56 @@
+/* error.c — the caller-owned error context of librbs (see rbs/error.h).
+ * Formatting only: no I/O, no global state. */
+#include "rbs/error.h"
+
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+
+void rbs_error_clear(rbs_error *err)
+{
+    if (!err)
+        return;
+    err->status = RBS_OK;
+    err->msg[0] = '\0';
+}
+
+int rbs_error_set(rbs_error *err, int status, const char *fmt, ...)
+{
+    if (!err)
+        return status;
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(err->msg, sizeof err->msg, fmt, ap);
+    va_end(ap);
+    err->status = status;
+    return status;
+}
+
+int rbs_error_prefix(rbs_error *err, const char *fmt, ...)
+{
+    if (!err)
+        return RBS_EINVAL;
+    char pre[RBS_ERRMSG_LEN], old[RBS_ERRMSG_LEN];
+    va_list ap;
+    va_start(ap, fmt);
+    vsnprintf(pre, sizeof pre, fmt, ap);
+    va_end(ap);
+    memcpy(old, err->msg, sizeof old);
+    snprintf(err->msg, sizeof err->msg, "%s: %s", pre, old);
+    return err->status;
+}
+
+const char *rbs_status_name(int status)
+{
+    switch (status) {
+    case RBS_OK: return "ok";
+    case RBS_EINVAL: return "invalid input";
+    case RBS_ENOMEM: return "out of memory";
+    case RBS_EIO: return "I/O error";
+    case RBS_EPARSE: return "parse error";
+    case RBS_ENUMERIC: return "numerical failure";
+    case RBS_ELIB: return "library error";
+    case RBS_EINTR: return "interrupted";
+    default: return "unknown error";
+    }
+}

@@ -1,0 +1,244 @@
+/* integrator.c — explicit Runge–Kutta of Dormand & Prince, order 5(4) with FSAL, PI step-size control and
+ * the continuous extension of Hairer, Nørsett & Wanner (Solving ODEs I, §II.5–6, code DOPRI5). Dense output
+ * lets Poincaré samples fall exactly on t = 2πk/Ω and spectra get uniform samples (SPEC §4).
+ * All work arrays are allocated in rbs_integrator_new; stepping never allocates. */
+#include "rbs/integrator.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct rbs_integrator {
+    size_t n;
+    rbs_ode_rhs f;
+    void *ctx;
+    rbs_ode_opts o;
+    double t, tprev, h, facold;
+    double *blk; /* one allocation for all arrays (y/ynew and k1/k7 swap) */
+    double *y, *ynew, *k1, *k2, *k3, *k4, *k5, *k6, *k7, *ys, *atol, *rc; /* rc: 5 × n dense coefficients */
+    rbs_integrator_stats st;
+};
+
+/* Dormand–Prince coefficients */
+static const double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
+static const double a21 = 1.0 / 5;
+static const double a31 = 3.0 / 40, a32 = 9.0 / 40;
+static const double a41 = 44.0 / 45, a42 = -56.0 / 15, a43 = 32.0 / 9;
+static const double a51 = 19372.0 / 6561, a52 = -25360.0 / 2187, a53 = 64448.0 / 6561, a54 = -212.0 / 729;
+static const double a61 = 9017.0 / 3168, a62 = -355.0 / 33, a63 = 46732.0 / 5247, a64 = 49.0 / 176,
+                    a65 = -5103.0 / 18656;
+static const double a71 = 35.0 / 384, a73 = 500.0 / 1113, a74 = 125.0 / 192, a75 = -2187.0 / 6784,
+                    a76 = 11.0 / 84;
+static const double e1 = 71.0 / 57600, e3 = -71.0 / 16695, e4 = 71.0 / 1920, e5 = -17253.0 / 339200,
+                    e6 = 22.0 / 525, e7 = -1.0 / 40;
+static const double d1 = -12715105075.0 / 11282082432, d3 = 87487479700.0 / 32700410799,
+                    d4 = -10690763975.0 / 1880347072, d5 = 701980252875.0 / 199316789632,
+                    d6 = -1453857185.0 / 822651844, d7 = 69997945.0 / 29380423;
+
+int rbs_integrator_new(rbs_integrator **out, size_t n, rbs_error *err)
+{
+    *out = NULL;
+    if (n == 0)
+        return rbs_error_set(err, RBS_EINVAL, "integrator: dimension 0");
+    rbs_integrator *it = calloc(1, sizeof *it);
+    double *blk = calloc(16 * n, sizeof *blk);
+    if (!it || !blk) {
+        free(it);
+        free(blk);
+        return rbs_error_set(err, RBS_ENOMEM, "integrator: out of memory");
+    }
+    it->n = n;
+    it->blk = blk;
+    double *p = blk;
+    it->y = p; p += n;
+    it->ynew = p; p += n;
+    it->k1 = p; p += n;
+    it->k2 = p; p += n;
+    it->k3 = p; p += n;
+    it->k4 = p; p += n;
+    it->k5 = p; p += n;
+    it->k6 = p; p += n;
+    it->k7 = p; p += n;
+    it->ys = p; p += n;
+    it->atol = p; p += n;
+    it->rc = p; /* 5n */
+    *out = it;
+    return RBS_OK;
+}
+
+void rbs_integrator_free(rbs_integrator *it)
+{
+    if (!it)
+        return;
+    free(it->blk);
+    free(it);
+}
+
+int rbs_integrator_reset(rbs_integrator *it, rbs_ode_rhs f, void *ctx, const rbs_ode_opts *o, double t0,
+                         const double *y0, rbs_error *err)
+{
+    if (!(o->fixed_h > 0.0) && !(o->rtol > 0.0))
+        return rbs_error_set(err, RBS_EINVAL, "integrator: tolerance %g must be > 0", o->rtol);
+    if (!(o->h_init > 0.0) && !(o->fixed_h > 0.0))
+        return rbs_error_set(err, RBS_EINVAL, "integrator: initial step must be > 0");
+    it->f = f;
+    it->ctx = ctx;
+    it->o = *o;
+    for (size_t i = 0; i < it->n; i++)
+        it->atol[i] = o->atol ? o->atol[i] : o->rtol;
+    it->o.atol = it->atol;
+    it->t = it->tprev = t0;
+    it->h = o->fixed_h > 0.0 ? o->fixed_h : o->h_init;
+    it->facold = 1e-4;
+    memset(&it->st, 0, sizeof it->st);
+    memcpy(it->y, y0, it->n * sizeof *y0);
+    if (f(t0, it->y, it->k1, ctx))
+        return rbs_error_set(err, RBS_INTEG_DOMAIN, "integrator: initial state outside the model's range");
+    it->st.nfev = 1;
+    /* dense output of a "zero-length step" at t0 */
+    for (size_t i = 0; i < it->n; i++) {
+        it->rc[i] = it->y[i];
+        it->rc[it->n + i] = it->rc[2 * it->n + i] = it->rc[3 * it->n + i] = it->rc[4 * it->n + i] = 0.0;
+    }
+    return RBS_OK;
+}
+
+/* Stages 2..7 from y, k1 with step h; returns non-zero if the RHS refused a stage. */
+static int stages(rbs_integrator *it, double h)
+{
+    const size_t n = it->n;
+    const double t = it->t;
+    double *y = it->y, *ys = it->ys;
+    double *k1 = it->k1, *k2 = it->k2, *k3 = it->k3, *k4 = it->k4, *k5 = it->k5, *k6 = it->k6, *k7 = it->k7;
+    void *ctx = it->ctx;
+    for (size_t i = 0; i < n; i++)
+        ys[i] = y[i] + h * a21 * k1[i];
+    if (it->f(t + c2 * h, ys, k2, ctx)) return 1;
+    for (size_t i = 0; i < n; i++)
+        ys[i] = y[i] + h * (a31 * k1[i] + a32 * k2[i]);
+    if (it->f(t + c3 * h, ys, k3, ctx)) return 1;
+    for (size_t i = 0; i < n; i++)
+        ys[i] = y[i] + h * (a41 * k1[i] + a42 * k2[i] + a43 * k3[i]);
+    if (it->f(t + c4 * h, ys, k4, ctx)) return 1;
+    for (size_t i = 0; i < n; i++)
+        ys[i] = y[i] + h * (a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]);
+    if (it->f(t + c5 * h, ys, k5, ctx)) return 1;
+    for (size_t i = 0; i < n; i++)
+        ys[i] = y[i] + h * (a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] + a65 * k5[i]);
+    if (it->f(t + h, ys, k6, ctx)) return 1;
+    for (size_t i = 0; i < n; i++)
+        it->ynew[i] = y[i] + h * (a71 * k1[i] + a73 * k3[i] + a74 * k4[i] + a75 * k5[i] + a76 * k6[i]);
+    if (it->f(t + h, it->ynew, k7, ctx)) return 1;
+    return 0;
+}
+
+static double error_norm(const rbs_integrator *it, double h)
+{
+    const size_t n = it->n;
+    double s = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        const double e = h * (e1 * it->k1[i] + e3 * it->k3[i] + e4 * it->k4[i] + e5 * it->k5[i] +
+                              e6 * it->k6[i] + e7 * it->k7[i]);
+        const double sc = it->atol[i] + it->o.rtol * fmax(fabs(it->y[i]), fabs(it->ynew[i]));
+        s += (e / sc) * (e / sc);
+    }
+    return sqrt(s / (double)n);
+}
+
+static void accept(rbs_integrator *it, double h)
+{
+    const size_t n = it->n;
+    double *rc = it->rc;
+    for (size_t i = 0; i < n; i++) {
+        const double dy = it->ynew[i] - it->y[i], bspl = h * it->k1[i] - dy;
+        rc[i] = it->y[i];
+        rc[n + i] = dy;
+        rc[2 * n + i] = bspl;
+        rc[3 * n + i] = dy - h * it->k7[i] - bspl;
+        rc[4 * n + i] = h * (d1 * it->k1[i] + d3 * it->k3[i] + d4 * it->k4[i] + d5 * it->k5[i] +
+                             d6 * it->k6[i] + d7 * it->k7[i]);
+    }
+    it->tprev = it->t;
+    it->t += h;
+    /* FSAL: k7 of this step is k1 of the next */
+    double *tmp = it->k1;
+    it->k1 = it->k7;
+    it->k7 = tmp;
+    tmp = it->y;
+    it->y = it->ynew;
+    it->ynew = tmp;
+    it->st.naccept++;
+}
+
+int rbs_integrator_step(rbs_integrator *it, double t_limit, rbs_error *err)
+{
+    int domain_fail = 0, nan_fail = 0;
+    for (;;) {
+        double h = it->h;
+        if (it->o.h_max > 0.0 && h > it->o.h_max)
+            h = it->o.h_max;
+        int last = 0;
+        if (it->t + h >= t_limit) {
+            h = t_limit - it->t;
+            last = 1;
+        }
+        if (!(h > 0.0) || h < 1e-15 * fmax(fabs(it->t), 1e-300))
+            return rbs_error_set(err, RBS_ENUMERIC, "integrator: step size underflow at t = %.6g s", it->t);
+        int bad = stages(it, h);
+        it->st.nfev += 6;
+        if (bad) {
+            it->st.nreject++;
+            if (++domain_fail >= 30)
+                return rbs_error_set(err, RBS_INTEG_DOMAIN, "integrator: state left the model's range at t = %.6g s",
+                                     it->t);
+            it->h = 0.25 * h;
+            continue;
+        }
+        if (it->o.fixed_h > 0.0) {
+            accept(it, h);
+            return RBS_OK;
+        }
+        double en = error_norm(it, h);
+        if (!isfinite(en)) {
+            it->st.nreject++;
+            if (++nan_fail >= 30)
+                return rbs_error_set(err, RBS_ENUMERIC, "integrator: non-finite solution at t = %.6g s", it->t);
+            it->h = 0.1 * h;
+            continue;
+        }
+        /* PI controller (Hairer's DOPRI5: beta = 0.04, safety 0.9, factor bounds 0.2 .. 10) */
+        const double fac11 = pow(en, 0.17);
+        double fac = fac11 / pow(it->facold, 0.04);
+        fac = fmax(0.1, fmin(5.0, fac / 0.9));
+        if (en <= 1.0) {
+            it->facold = fmax(en, 1e-4);
+            accept(it, h);
+            double hn = h / fac;
+            /* a step shortened to hit t_limit should not shrink the next proposal */
+            if (last && hn < it->h)
+                hn = it->h;
+            it->h = hn;
+            return RBS_OK;
+        }
+        it->st.nreject++;
+        it->h = h / fmin(5.0, fac11 / 0.9);
+    }
+}
+
+void rbs_integrator_dense(const rbs_integrator *it, double t, size_t i0, size_t count, double *out)
+{
+    const size_t n = it->n;
+    const double h = it->t - it->tprev;
+    const double th = h > 0.0 ? (t - it->tprev) / h : 0.0, th1 = 1.0 - th;
+    const double *rc = it->rc;
+    for (size_t k = 0; k < count; k++) {
+        const size_t i = i0 + k;
+        out[k] = rc[i] + th * (rc[n + i] + th1 * (rc[2 * n + i] + th * (rc[3 * n + i] + th1 * rc[4 * n + i])));
+    }
+}
+
+double rbs_integrator_t(const rbs_integrator *it) { return it->t; }
+double rbs_integrator_t_prev(const rbs_integrator *it) { return it->tprev; }
+const double *rbs_integrator_y(const rbs_integrator *it) { return it->y; }
+double rbs_integrator_h(const rbs_integrator *it) { return it->h; }
+rbs_integrator_stats rbs_integrator_get_stats(const rbs_integrator *it) { return it->st; }

@@ -1,0 +1,131 @@
+/* model.c — the variant's physical model and the VP response surfaces (paper §3–4, SPEC §3.3–3.4).
+ * The surfaces interpolate the sampled v_z, z and τ over (ε, ω = Ω/Ω_ref) with rbs_rbf; outside the
+ * sampled box the arguments are clamped. No I/O. */
+#include "rbs/model.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void rbs_model_default(rbs_model *m)
+{
+    memset(m, 0, sizeof *m);
+    m->rotor = (rbs_rotor_params){.m1 = 23, .m2 = 8, .m3 = 8, .k1 = 0.45e6, .k2 = 0.45e6, .d1 = 50,
+                                  .d2 = 100, .d3 = 100, .e1 = 2.0e-5, .g = 9.81};
+    m->bearing = (rbs_bearing_params){.radius = 0.025, .length = 0.020, .clearance = 0.8e-4,
+                                      .viscosity = 0.018};
+    rbs_seal_params_default(&m->seal);
+    m->trad = (rbs_seal_trad){.v_z = 5.0, .z = -0.15, .tau0 = 0.35, .b = 0.12};
+    m->reference_rpm = 14500.0;
+    m->kernel = RBS_RBF_CUBIC;
+}
+
+double rbs_model_omega_ref(const rbs_model *m) { return m->reference_rpm * 2.0 * M_PI / 60.0; }
+
+void rbs_model_release(rbs_model *m)
+{
+    if (!m)
+        return;
+    for (int i = 0; i < 3; i++) {
+        rbs_rbf_free(m->vp[i]);
+        m->vp[i] = NULL;
+    }
+}
+
+int rbs_model_fit_surfaces(rbs_model *m, const rbs_samples *s, rbs_error *err)
+{
+    static const char *names[3] = {"v_z", "z", "tau"};
+    rbs_model_release(m);
+    double *w = malloc(s->n * sizeof *w);
+    if (!w)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    for (size_t i = 0; i < s->n; i++)
+        w[i] = s->rpm[i] / m->reference_rpm;
+    const double *h[3] = {s->v_z, s->z, s->tau};
+    int st = RBS_OK;
+    for (int q = 0; q < 3 && st == RBS_OK; q++) {
+        st = rbs_rbf_new(&m->vp[q], m->kernel, s->n, s->eps, w, h[q], err);
+        if (st == RBS_OK)
+            st = rbs_rbf_loo(m->vp[q], &m->loo_rms[q], &m->loo_max[q], err);
+        if (st != RBS_OK)
+            rbs_error_prefix(err, "VP surface %s", names[q]);
+    }
+    free(w);
+    if (st != RBS_OK)
+        rbs_model_release(m);
+    return st;
+}
+
+void rbs_model_vp_inputs(const rbs_model *m, double eps, double omega, double out[3], int *clamped)
+{
+    double x = eps, y = omega / rbs_model_omega_ref(m);
+    int c = rbs_rbf_clamp(m->vp[0], &x, &y);
+    for (int q = 0; q < 3; q++)
+        out[q] = rbs_rbf_eval(m->vp[q], x, y);
+    if (clamped)
+        *clamped = c;
+}
+
+int rbs_model_coeffs(const rbs_model *m, int method, double omega, double eps, rbs_seal_coeffs *out,
+                     rbs_seal_base *base, double inputs[3], int *clamped, rbs_error *err)
+{
+    if (!(eps >= 0.0 && eps < 1.0))
+        return rbs_error_set(err, RBS_EINVAL, "eccentricity %g outside [0, 1)", eps);
+    double in[3];
+    int c = 0;
+    if (method == RBS_METHOD_VP) {
+        if (!m->vp[0])
+            return rbs_error_set(err, RBS_EINVAL, "VP surfaces not fitted");
+        rbs_model_vp_inputs(m, eps, omega, in, &c);
+    } else {
+        in[0] = m->trad.v_z;
+        in[1] = m->trad.z;
+        in[2] = rbs_seal_tau_trad(&m->trad, eps);
+    }
+    rbs_seal_base b;
+    int st = rbs_seal_base_compute(&m->seal, omega, in[0], in[1], &b, err);
+    if (st != RBS_OK)
+        return rbs_error_prefix(err, "%s seal at speed %g rad/s, eps %g", rbs_method_name(method), omega, eps);
+    rbs_seal_coeffs_eval(&m->seal, &b, eps, in[2], out);
+    if (base)
+        *base = b;
+    if (inputs)
+        memcpy(inputs, in, sizeof in);
+    if (clamped)
+        *clamped = c;
+    return RBS_OK;
+}
+
+int rbs_samples_alloc(rbs_samples *s, size_t n, rbs_error *err)
+{
+    memset(s, 0, sizeof *s);
+    double *blk = calloc(5 * (n ? n : 1), sizeof *blk);
+    if (!blk)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory for %zu samples", n);
+    s->n = n;
+    s->eps = blk;
+    s->rpm = blk + n;
+    s->v_z = blk + 2 * n;
+    s->z = blk + 3 * n;
+    s->tau = blk + 4 * n;
+    return RBS_OK;
+}
+
+void rbs_samples_release(rbs_samples *s)
+{
+    if (!s)
+        return;
+    free(s->eps);
+    memset(s, 0, sizeof *s);
+}
+
+const char *rbs_method_name(int method) { return method == RBS_METHOD_VP ? "vp" : "traditional"; }
+
+int rbs_method_parse(const char *name)
+{
+    if (!strcmp(name, "vp"))
+        return RBS_METHOD_VP;
+    if (!strcmp(name, "traditional"))
+        return RBS_METHOD_TRAD;
+    return -1;
+}

@@ -1,0 +1,256 @@
+/* rbf.c — polyharmonic / thin-plate RBF interpolation with a polynomial tail (paper Eqs. 7–8, §4).
+ *
+ * r^k with odd k is only conditionally positive definite, so the interpolant carries a polynomial tail
+ * (linear for k = 1, 3 and thin plate; quadratic for k = 5) with the side conditions Σ λ_i p(p_i) = 0.
+ * The saddle-point system is solved once with LAPACKE_dgesv; evaluation is a sum over the samples.
+ * Leave-one-out error is computed by refitting n times (n is ~30: cheap and independent of any shortcut
+ * formula). No I/O. */
+#include "rbs/rbf.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+struct rbs_rbf {
+    rbs_rbf_kernel kernel;
+    size_t n, m;           /* samples, tail terms */
+    double *px, *py, *h;   /* copies of the samples */
+    double *lam;           /* n weights followed by m tail coefficients */
+    double xmin, xmax, ymin, ymax;
+};
+
+static double phi(rbs_rbf_kernel k, double r)
+{
+    switch (k) {
+    case RBS_RBF_LINEAR: return r;
+    case RBS_RBF_CUBIC: return r * r * r;
+    case RBS_RBF_QUINTIC: return r * r * r * r * r;
+    case RBS_RBF_TPS: return r > 0.0 ? r * r * log(r) : 0.0;
+    }
+    return 0.0;
+}
+
+static size_t tail_terms(rbs_rbf_kernel k) { return k == RBS_RBF_QUINTIC ? 6 : 3; }
+
+static void tail_row(size_t m, double x, double y, double *row)
+{
+    row[0] = 1.0;
+    row[1] = x;
+    row[2] = y;
+    if (m == 6) {
+        row[3] = x * x;
+        row[4] = x * y;
+        row[5] = y * y;
+    }
+}
+
+/* Solve for weights of the points listed in idx (nn of them); lam gets nn + m values. */
+static int solve(rbs_rbf_kernel k, size_t m, size_t nn, const size_t *idx, const double *px,
+                 const double *py, const double *h, double *lam, rbs_error *err)
+{
+    const size_t N = nn + m;
+    double *A = calloc(N * N, sizeof *A);
+    lapack_int *piv = malloc(N * sizeof *piv);
+    if (!A || !piv) {
+        free(A);
+        free(piv);
+        return rbs_error_set(err, RBS_ENOMEM, "rbf: out of memory (%zu x %zu system)", N, N);
+    }
+    for (size_t a = 0; a < nn; a++) {
+        const size_t i = idx ? idx[a] : a;
+        for (size_t b = 0; b < nn; b++) {
+            const size_t j = idx ? idx[b] : b;
+            A[a * N + b] = phi(k, hypot(px[i] - px[j], py[i] - py[j]));
+        }
+        double row[6];
+        tail_row(m, px[i], py[i], row);
+        for (size_t c = 0; c < m; c++) {
+            A[a * N + nn + c] = row[c];
+            A[(nn + c) * N + a] = row[c];
+        }
+        lam[a] = h[i];
+    }
+    for (size_t c = 0; c < m; c++)
+        lam[nn + c] = 0.0;
+    lapack_int info = LAPACKE_dgesv(LAPACK_ROW_MAJOR, (lapack_int)N, 1, A, (lapack_int)N, piv, lam, 1);
+    free(A);
+    free(piv);
+    if (info < 0)
+        return rbs_error_set(err, RBS_ELIB, "rbf: LAPACKE_dgesv argument %d invalid", (int)-info);
+    if (info > 0)
+        return rbs_error_set(err, RBS_ENUMERIC,
+                             "rbf: singular interpolation system (samples on a line, or too few for the "
+                             "%s tail)", m == 6 ? "quadratic" : "linear");
+    return RBS_OK;
+}
+
+static double eval_with(rbs_rbf_kernel k, size_t m, size_t nn, const size_t *idx, const double *px,
+                        const double *py, const double *lam, double x, double y)
+{
+    double s = 0.0;
+    for (size_t a = 0; a < nn; a++) {
+        const size_t i = idx ? idx[a] : a;
+        const double dx = x - px[i], dy = y - py[i];
+        s += lam[a] * phi(k, sqrt(dx * dx + dy * dy));
+    }
+    double row[6];
+    tail_row(m, x, y, row);
+    for (size_t c = 0; c < m; c++)
+        s += lam[nn + c] * row[c];
+    return s;
+}
+
+void rbs_rbf_free(rbs_rbf *f)
+{
+    if (!f)
+        return;
+    free(f->px);
+    free(f->py);
+    free(f->h);
+    free(f->lam);
+    free(f);
+}
+
+int rbs_rbf_new(rbs_rbf **out, rbs_rbf_kernel kernel, size_t n, const double *px, const double *py,
+                const double *h, rbs_error *err)
+{
+    *out = NULL;
+    if (kernel != RBS_RBF_LINEAR && kernel != RBS_RBF_CUBIC && kernel != RBS_RBF_QUINTIC &&
+        kernel != RBS_RBF_TPS)
+        return rbs_error_set(err, RBS_EINVAL, "rbf: unknown kernel %d", (int)kernel);
+    if (n < RBS_RBF_MIN_POINTS)
+        return rbs_error_set(err, RBS_EINVAL, "rbf: %zu sample points, at least %d distinct are needed", n,
+                             RBS_RBF_MIN_POINTS);
+    double span = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        if (!isfinite(px[i]) || !isfinite(py[i]) || !isfinite(h[i]))
+            return rbs_error_set(err, RBS_EINVAL, "rbf: sample %zu is not a finite number", i + 1);
+        span = fmax(span, fmax(fabs(px[i]), fabs(py[i])));
+    }
+    const double tol = 1e-12 * fmax(span, 1.0);
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = i + 1; j < n; j++)
+            if (hypot(px[i] - px[j], py[i] - py[j]) <= tol)
+                return rbs_error_set(err, RBS_EINVAL, "rbf: samples %zu and %zu are the same point (%g, %g)",
+                                     i + 1, j + 1, px[i], py[i]);
+    rbs_rbf *f = calloc(1, sizeof *f);
+    if (!f)
+        return rbs_error_set(err, RBS_ENOMEM, "rbf: out of memory");
+    f->kernel = kernel;
+    f->n = n;
+    f->m = tail_terms(kernel);
+    f->px = malloc(n * sizeof(double));
+    f->py = malloc(n * sizeof(double));
+    f->h = malloc(n * sizeof(double));
+    f->lam = malloc((n + f->m) * sizeof(double));
+    if (!f->px || !f->py || !f->h || !f->lam) {
+        rbs_rbf_free(f);
+        return rbs_error_set(err, RBS_ENOMEM, "rbf: out of memory");
+    }
+    memcpy(f->px, px, n * sizeof(double));
+    memcpy(f->py, py, n * sizeof(double));
+    memcpy(f->h, h, n * sizeof(double));
+    f->xmin = f->xmax = px[0];
+    f->ymin = f->ymax = py[0];
+    for (size_t i = 1; i < n; i++) {
+        f->xmin = fmin(f->xmin, px[i]);
+        f->xmax = fmax(f->xmax, px[i]);
+        f->ymin = fmin(f->ymin, py[i]);
+        f->ymax = fmax(f->ymax, py[i]);
+    }
+    int st = solve(kernel, f->m, n, NULL, f->px, f->py, f->h, f->lam, err);
+    if (st != RBS_OK) {
+        rbs_rbf_free(f);
+        return st;
+    }
+    *out = f;
+    return RBS_OK;
+}
+
+double rbs_rbf_eval(const rbs_rbf *f, double x, double y)
+{
+    return eval_with(f->kernel, f->m, f->n, NULL, f->px, f->py, f->lam, x, y);
+}
+
+int rbs_rbf_clamp(const rbs_rbf *f, double *x, double *y)
+{
+    int c = 0;
+    if (*x < f->xmin) { *x = f->xmin; c = 1; }
+    if (*x > f->xmax) { *x = f->xmax; c = 1; }
+    if (*y < f->ymin) { *y = f->ymin; c = 1; }
+    if (*y > f->ymax) { *y = f->ymax; c = 1; }
+    return c;
+}
+
+double rbs_rbf_eval_clamped(const rbs_rbf *f, double x, double y, unsigned long *clamp_count)
+{
+    if (rbs_rbf_clamp(f, &x, &y) && clamp_count)
+        (*clamp_count)++;
+    return rbs_rbf_eval(f, x, y);
+}
+
+int rbs_rbf_loo(const rbs_rbf *f, double *rms, double *max_abs, rbs_error *err)
+{
+    const size_t n = f->n;
+    size_t *idx = malloc(n * sizeof *idx);
+    double *lam = malloc((n + f->m) * sizeof *lam);
+    if (!idx || !lam) {
+        free(idx);
+        free(lam);
+        return rbs_error_set(err, RBS_ENOMEM, "rbf: out of memory");
+    }
+    double s2 = 0.0, mx = 0.0;
+    int st = RBS_OK;
+    for (size_t out = 0; out < n && st == RBS_OK; out++) {
+        size_t nn = 0;
+        for (size_t i = 0; i < n; i++)
+            if (i != out)
+                idx[nn++] = i;
+        st = solve(f->kernel, f->m, nn, idx, f->px, f->py, f->h, lam, err);
+        if (st != RBS_OK)
+            break;
+        const double e = eval_with(f->kernel, f->m, nn, idx, f->px, f->py, lam, f->px[out], f->py[out]) -
+                         f->h[out];
+        s2 += e * e;
+        mx = fmax(mx, fabs(e));
+    }
+    free(idx);
+    free(lam);
+    if (st != RBS_OK)
+        return rbs_error_prefix(err, "leave-one-out");
+    *rms = sqrt(s2 / (double)n);
+    *max_abs = mx;
+    return RBS_OK;
+}
+
+void rbs_rbf_bounds(const rbs_rbf *f, double *xmin, double *xmax, double *ymin, double *ymax)
+{
+    *xmin = f->xmin;
+    *xmax = f->xmax;
+    *ymin = f->ymin;
+    *ymax = f->ymax;
+}
+
+size_t rbs_rbf_size(const rbs_rbf *f) { return f->n; }
+rbs_rbf_kernel rbs_rbf_kernel_of(const rbs_rbf *f) { return f->kernel; }
+
+rbs_rbf_kernel rbs_rbf_kernel_parse(const char *name)
+{
+    if (!strcmp(name, "linear")) return RBS_RBF_LINEAR;
+    if (!strcmp(name, "cubic")) return RBS_RBF_CUBIC;
+    if (!strcmp(name, "quintic")) return RBS_RBF_QUINTIC;
+    if (!strcmp(name, "thin-plate")) return RBS_RBF_TPS;
+    return (rbs_rbf_kernel)0;
+}
+
+const char *rbs_rbf_kernel_name(rbs_rbf_kernel k)
+{
+    switch (k) {
+    case RBS_RBF_LINEAR: return "linear";
+    case RBS_RBF_CUBIC: return "cubic";
+    case RBS_RBF_QUINTIC: return "quintic";
+    case RBS_RBF_TPS: return "thin-plate";
+    }
+    return "?";
+}

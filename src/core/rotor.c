@@ -1,0 +1,410 @@
+/* rotor.c — right-hand side of the 3-mass rotor-bearing-seal model (paper Eq. 9, SPEC §3 dimensional
+ * form), its static equilibrium and Jacobian.
+ *
+ * Disk:     m1 Ẍ1 = M1 E1 Ω² cos Ωt − D1 Ẋ1 − K1(X1−X2) − K2(X1−X3) + Fseal_x,   m1 = M1 + Mf
+ *           m1 Ÿ1 = M1 E1 Ω² sin Ωt − M1 g − D1 Ẏ1 − K1(Y1−Y2) − K2(Y1−Y3) + Fseal_y
+ * Journals: M2 Ẍ2 = −D2 Ẋ2 − K1(X2−X1) + FX(2),  M2 Ÿ2 = −D2 Ẏ2 − K1(Y2−Y1) + FY(2) − M2 g  (same for 3)
+ * Fseal is Eq. (1) without its inertia term (seal.c); F(2), F(3) Capone's film (bearing.c).
+ *
+ * Speed-up for VP (SPEC §3.4): Ω is fixed during a run, so v_z(ε), z(ε), τ(ε) at this ω and the Childs
+ * coefficients built from them are tabulated once per speed on a uniform ε grid and read with 4-point
+ * Lagrange interpolation; the table is refined until it agrees with the direct evaluation to 1e-10. */
+#include "rbs/rotor.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define TABLE_MIN 256
+#define TABLE_MAX 65536
+#define TABLE_TOL 1e-10
+
+struct rbs_rotor {
+    const rbs_model *m;
+    int method, fast, unbalance;
+    double omega;
+    rbs_seal_base base;      /* traditional: the constant part at this speed */
+    /* VP: box and table */
+    double elo, ehi, wlo, whi, wclamped; /* wclamped: ω used (inside the box) */
+    int speed_clamped;
+    size_t nt;               /* intervals; nodes = nt + 1 */
+    double h, inv_h;
+    double *tab;             /* (nt+1) × 4: K0, D0, Mf, tau */
+    size_t cap;
+    double tab_err;
+};
+
+int rbs_rotor_new(rbs_rotor **out, const rbs_model *m, int method, rbs_error *err)
+{
+    *out = NULL;
+    if (method == RBS_METHOD_VP && !m->vp[0])
+        return rbs_error_set(err, RBS_EINVAL, "VP method needs fitted response surfaces");
+    rbs_rotor *r = calloc(1, sizeof *r);
+    if (!r)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    r->m = m;
+    r->method = method;
+    r->unbalance = 1;
+    if (method == RBS_METHOD_VP)
+        rbs_rbf_bounds(m->vp[0], &r->elo, &r->ehi, &r->wlo, &r->whi);
+    *out = r;
+    return RBS_OK;
+}
+
+void rbs_rotor_free(rbs_rotor *r)
+{
+    if (!r)
+        return;
+    free(r->tab);
+    free(r);
+}
+
+/* Direct VP coefficients at eps (clamped into the box) for the current speed. */
+static int vp_direct(const rbs_rotor *r, double eps, double out[4], rbs_error *err)
+{
+    const rbs_model *m = r->m;
+    double x = eps, y = r->wclamped, in[3];
+    rbs_rbf_clamp(m->vp[0], &x, &y);
+    for (int q = 0; q < 3; q++)
+        in[q] = rbs_rbf_eval(m->vp[q], x, y);
+    rbs_seal_base b;
+    int st = rbs_seal_base_compute(&m->seal, r->omega, in[0], in[1], &b, err);
+    if (st != RBS_OK)
+        return rbs_error_prefix(err, "VP seal coefficients at eps %.4g, speed %g rad/s", x, r->omega);
+    out[0] = b.K0;
+    out[1] = b.D0;
+    out[2] = b.Mf;
+    out[3] = in[2];
+    return RBS_OK;
+}
+
+static inline void table_lookup(const rbs_rotor *r, double eps, double out[4])
+{
+    double s = (eps - r->elo) * r->inv_h;
+    long i = (long)floor(s);
+    if (i < 1)
+        i = 1;
+    if (i > (long)r->nt - 2)
+        i = (long)r->nt - 2;
+    const double t = s - (double)i;
+    const double tm = t - 1.0, tp = t + 1.0, t2 = t - 2.0;
+    const double w0 = -t * tm * t2 / 6.0, w1 = tp * tm * t2 / 2.0, w2 = -tp * t * t2 / 2.0,
+                 w3 = tp * t * tm / 6.0;
+    const double *a = r->tab + 4 * (size_t)(i - 1);
+    for (int q = 0; q < 4; q++)
+        out[q] = w0 * a[q] + w1 * a[4 + q] + w2 * a[8 + q] + w3 * a[12 + q];
+}
+
+static int build_table(rbs_rotor *r, rbs_error *err)
+{
+    for (size_t nt = TABLE_MIN; nt <= TABLE_MAX; nt *= 2) {
+        if (nt + 1 > r->cap) {
+            double *t = realloc(r->tab, 4 * (nt + 1) * sizeof *t);
+            if (!t)
+                return rbs_error_set(err, RBS_ENOMEM, "out of memory for the VP table");
+            r->tab = t;
+            r->cap = nt + 1;
+        }
+        r->nt = nt;
+        r->h = (r->ehi - r->elo) / (double)nt;
+        r->inv_h = 1.0 / r->h;
+        for (size_t i = 0; i <= nt; i++) {
+            int st = vp_direct(r, r->elo + (double)i * r->h, r->tab + 4 * i, err);
+            if (st != RBS_OK)
+                return st;
+        }
+        /* scale of each column for the relative check */
+        double sc[4] = {0, 0, 0, 0};
+        for (size_t i = 0; i <= nt; i++)
+            for (int q = 0; q < 4; q++)
+                sc[q] = fmax(sc[q], fabs(r->tab[4 * i + q]));
+        /* check between nodes: 97 points at irrational offsets across the range */
+        double worst = 0.0;
+        for (int k = 0; k < 97; k++) {
+            double e = r->elo + (r->ehi - r->elo) * fmod(0.5 + (double)k * 0.6180339887498949, 1.0);
+            double d[4], t[4];
+            int st = vp_direct(r, e, d, err);
+            if (st != RBS_OK)
+                return st;
+            table_lookup(r, e, t);
+            for (int q = 0; q < 4; q++)
+                if (sc[q] > 0)
+                    worst = fmax(worst, fabs(t[q] - d[q]) / sc[q]);
+        }
+        r->tab_err = worst;
+        if (worst < TABLE_TOL)
+            return RBS_OK;
+    }
+    return rbs_error_set(err, RBS_ENUMERIC,
+                         "VP table at speed %g rad/s did not reach %g relative error with %d nodes (%.3g)",
+                         r->omega, TABLE_TOL, TABLE_MAX, r->tab_err);
+}
+
+int rbs_rotor_set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err)
+{
+    if (!(omega > 0.0) || !isfinite(omega))
+        return rbs_error_set(err, RBS_EINVAL, "speed %g rad/s must be > 0", omega);
+    r->omega = omega;
+    r->fast = fast;
+    if (r->method == RBS_METHOD_TRAD) {
+        int st = rbs_seal_base_compute(&r->m->seal, omega, r->m->trad.v_z, r->m->trad.z, &r->base, err);
+        if (st != RBS_OK)
+            return rbs_error_prefix(err, "traditional seal at speed %g rad/s", omega);
+        r->nt = 0;
+        return RBS_OK;
+    }
+    double w = omega / rbs_model_omega_ref(r->m);
+    r->speed_clamped = (w < r->wlo || w > r->whi);
+    r->wclamped = fmin(fmax(w, r->wlo), r->whi);
+    if (!fast) {
+        r->nt = 0;
+        double tmp[4];
+        return vp_direct(r, 0.5 * (r->elo + r->ehi), tmp, err); /* validates the formula's range */
+    }
+    return build_table(r, err);
+}
+
+int rbs_rotor_seal_at(const rbs_rotor *r, double eps, rbs_seal_coeffs *c)
+{
+    const rbs_seal_params *sp = &r->m->seal;
+    if (r->method == RBS_METHOD_TRAD) {
+        c->K = r->base.K0 * rbs_seal_ecc_factor(eps, sp->n1);
+        c->D = r->base.D0 * rbs_seal_ecc_factor(eps, sp->n2);
+        c->Mf = r->base.Mf;
+        c->tau = rbs_seal_tau_trad(&r->m->trad, eps);
+        return 0;
+    }
+    double v[4];
+    const double ec = fmin(fmax(eps, r->elo), r->ehi);
+    if (r->fast) {
+        table_lookup(r, ec, v);
+    } else if (vp_direct(r, ec, v, NULL) != RBS_OK) {
+        return 1;
+    }
+    c->K = v[0] * rbs_seal_ecc_factor(eps, sp->n1);
+    c->D = v[1] * rbs_seal_ecc_factor(eps, sp->n2);
+    c->Mf = v[2];
+    c->tau = v[3];
+    return 0;
+}
+
+int rbs_rotor_clamped(const rbs_rotor *r, const double *y)
+{
+    if (r->method != RBS_METHOD_VP)
+        return 0;
+    if (r->speed_clamped)
+        return 1;
+    const double eps = sqrt(y[0] * y[0] + y[1] * y[1]) / r->m->seal.clearance;
+    return eps < r->elo || eps > r->ehi;
+}
+
+int rbs_rotor_rhs(double t, const double *y, double *f, void *ctx)
+{
+    const rbs_rotor *r = ctx;
+    const rbs_model *m = r->m;
+    const rbs_rotor_params *p = &m->rotor;
+    const double W = r->omega;
+    const double X1 = y[0], Y1 = y[1], X2 = y[2], Y2 = y[3], X3 = y[4], Y3 = y[5];
+    const double U1 = y[6], V1 = y[7], U2 = y[8], V2 = y[9], U3 = y[10], V3 = y[11];
+    const double eps = sqrt(X1 * X1 + Y1 * Y1) / m->seal.clearance;
+    if (!(eps < 1.0))
+        return 1;
+    rbs_seal_coeffs c;
+    if (rbs_rotor_seal_at(r, eps, &c))
+        return 1;
+    double Fsx, Fsy, F2x, F2y, F3x, F3y;
+    rbs_seal_force(&c, W, X1, Y1, U1, V1, &Fsx, &Fsy);
+    if (rbs_bearing_force(&m->bearing, W, X2, Y2, U2, V2, &F2x, &F2y))
+        return 1;
+    if (rbs_bearing_force(&m->bearing, W, X3, Y3, U3, V3, &F3x, &F3y))
+        return 1;
+    double ux = 0.0, uy = 0.0;
+    if (r->unbalance) {
+        const double a = p->m1 * p->e1 * W * W;
+        ux = a * cos(W * t);
+        uy = a * sin(W * t);
+    }
+    const double m1 = p->m1 + c.Mf;
+    f[0] = U1;
+    f[1] = V1;
+    f[2] = U2;
+    f[3] = V2;
+    f[4] = U3;
+    f[5] = V3;
+    f[6] = (ux - p->d1 * U1 - p->k1 * (X1 - X2) - p->k2 * (X1 - X3) + Fsx) / m1;
+    f[7] = (uy - p->m1 * p->g - p->d1 * V1 - p->k1 * (Y1 - Y2) - p->k2 * (Y1 - Y3) + Fsy) / m1;
+    f[8] = (-p->d2 * U2 - p->k1 * (X2 - X1) + F2x) / p->m2;
+    f[9] = (-p->d2 * V2 - p->k1 * (Y2 - Y1) + F2y - p->m2 * p->g) / p->m2;
+    f[10] = (-p->d3 * U3 - p->k2 * (X3 - X1) + F3x) / p->m3;
+    f[11] = (-p->d3 * V3 - p->k2 * (Y3 - Y1) + F3y - p->m3 * p->g) / p->m3;
+    return 0;
+}
+
+void rbs_rotor_static_residual(const rbs_rotor *r, const double *q, double *res)
+{
+    double y[RBS_NSTATE] = {0}, f[RBS_NSTATE];
+    memcpy(y, q, 6 * sizeof(double));
+    const rbs_rotor_params *p = &r->m->rotor;
+    rbs_rotor still = *r; /* shallow copy: same tables, unbalance off */
+    still.unbalance = 0;
+    if (rbs_rotor_rhs(0.0, y, f, &still)) {
+        for (int i = 0; i < 6; i++)
+            res[i] = NAN;
+        return;
+    }
+    /* forces = mass × acceleration (velocities are zero, no unbalance) */
+    rbs_seal_coeffs c;
+    const double eps = sqrt(q[0] * q[0] + q[1] * q[1]) / r->m->seal.clearance;
+    rbs_rotor_seal_at(r, eps, &c);
+    const double m1 = p->m1 + c.Mf;
+    res[0] = m1 * f[6];
+    res[1] = m1 * f[7];
+    res[2] = p->m2 * f[8];
+    res[3] = p->m2 * f[9];
+    res[4] = p->m3 * f[10];
+    res[5] = p->m3 * f[11];
+}
+
+void rbs_rotor_scales(const rbs_rotor *r, double *s)
+{
+    const double C = r->m->seal.clearance, c = r->m->bearing.clearance;
+    s[0] = s[1] = C;
+    s[2] = s[3] = s[4] = s[5] = c;
+    for (int i = 0; i < 6; i++)
+        s[6 + i] = s[i] * r->omega;
+}
+
+/* Ocvirk short-bearing static solution: eccentricity ratio for load W [N] at force scale sP. */
+static double ocvirk_eps(double load)
+{
+    double lo = 0.0, hi = 1.0 - 1e-12;
+    for (int it = 0; it < 200; it++) {
+        double e = 0.5 * (lo + hi), u = 1.0 - e * e;
+        double f = e / (u * u) * sqrt(16.0 * e * e + M_PI * M_PI * u);
+        if (f < load)
+            lo = e;
+        else
+            hi = e;
+    }
+    return 0.5 * (lo + hi);
+}
+
+static double max_norm(const double *v, int n)
+{
+    double m = 0.0;
+    for (int i = 0; i < n; i++)
+        m = fmax(m, fabs(v[i]));
+    return isfinite(m) ? m : INFINITY;
+}
+
+int rbs_rotor_equilibrium(const rbs_rotor *r, double *y, double *residual, rbs_error *err)
+{
+    const rbs_rotor_params *p = &r->m->rotor;
+    const double Wt = (p->m1 + p->m2 + p->m3) * p->g;
+    double sc[RBS_NSTATE];
+    rbs_rotor_scales(r, sc);
+    /* initial guess: each journal carries its share of the weight on an Ocvirk film */
+    const double sP = rbs_bearing_scale(&r->m->bearing, r->omega), ks = p->k1 + p->k2;
+    const double Wj[2] = {p->m2 * p->g + p->m1 * p->g * p->k1 / ks, p->m3 * p->g + p->m1 * p->g * p->k2 / ks};
+    double q[6];
+    for (int j = 0; j < 2; j++) {
+        double e = ocvirk_eps(Wj[j] / sP), u = 1.0 - e * e;
+        double Fr = 4.0 * e * e / (u * u), Ft = M_PI * e / pow(u, 1.5);
+        double phi = atan2(-Fr, Ft);
+        q[2 + 2 * j] = e * cos(phi) * sc[2];
+        q[3 + 2 * j] = e * sin(phi) * sc[2];
+    }
+    q[0] = (p->k1 * q[2] + p->k2 * q[4]) / ks;
+    q[1] = (p->k1 * q[3] + p->k2 * q[5]) / ks - p->m1 * p->g / ks;
+    {   /* keep the disk guess inside the seal clearance */
+        double e = hypot(q[0], q[1]) / sc[0];
+        if (e > 0.5) {
+            q[0] *= 0.5 / e;
+            q[1] *= 0.5 / e;
+        }
+    }
+    double res[6], rn;
+    rbs_rotor_static_residual(r, q, res);
+    rn = max_norm(res, 6) / Wt;
+    int st = RBS_OK;
+    for (int it = 0; it < 100 && rn > 1e-13; it++) {
+        double J[36], dq[6];
+        for (int k = 0; k < 6; k++) {
+            double qp[6], qm[6], rp[6], rm[6], hk = 1e-7 * sc[k];
+            memcpy(qp, q, sizeof q);
+            memcpy(qm, q, sizeof q);
+            qp[k] += hk;
+            qm[k] -= hk;
+            rbs_rotor_static_residual(r, qp, rp);
+            rbs_rotor_static_residual(r, qm, rm);
+            for (int i = 0; i < 6; i++)
+                J[i * 6 + k] = (rp[i] - rm[i]) / (2.0 * hk);
+        }
+        for (int i = 0; i < 6; i++)
+            dq[i] = -res[i];
+        lapack_int piv[6];
+        lapack_int info = LAPACKE_dgesv(LAPACK_ROW_MAJOR, 6, 1, J, 6, piv, dq, 1);
+        if (info != 0) {
+            st = rbs_error_set(err, RBS_ENUMERIC, "equilibrium at %g rad/s: singular Jacobian", r->omega);
+            break;
+        }
+        double a = 1.0, qn[6], rnew[6], rnn = INFINITY;
+        for (int ls = 0; ls < 40; ls++, a *= 0.5) {
+            for (int i = 0; i < 6; i++)
+                qn[i] = q[i] + a * dq[i];
+            rbs_rotor_static_residual(r, qn, rnew);
+            rnn = max_norm(rnew, 6) / Wt;
+            if (rnn < (1.0 - 1e-4 * a) * rn)
+                break;
+        }
+        if (!(rnn < rn)) {
+            break; /* no further decrease possible: converged to round-off or stuck */
+        }
+        memcpy(q, qn, sizeof q);
+        memcpy(res, rnew, sizeof res);
+        rn = rnn;
+    }
+    if (st != RBS_OK)
+        return st;
+    if (!(rn < 1e-9))
+        return rbs_error_set(err, RBS_ENUMERIC, "equilibrium at %g rad/s did not converge (residual %.3g of weight)",
+                             r->omega, rn);
+    memset(y, 0, RBS_NSTATE * sizeof *y);
+    memcpy(y, q, sizeof q);
+    if (residual)
+        *residual = rn;
+    return RBS_OK;
+}
+
+int rbs_rotor_jacobian(const rbs_rotor *rc, const double *y, double *J, rbs_error *err)
+{
+    rbs_rotor still = *rc; /* shallow copy: same tables, unbalance off (autonomous part) */
+    still.unbalance = 0;
+    const rbs_rotor *r = &still;
+    double sc[RBS_NSTATE];
+    rbs_rotor_scales(r, sc);
+    int st = RBS_OK;
+    for (int k = 0; k < RBS_NSTATE && st == RBS_OK; k++) {
+        double yp[RBS_NSTATE], ym[RBS_NSTATE], fp[RBS_NSTATE], fm[RBS_NSTATE];
+        const double hk = 6e-6 * sc[k];
+        memcpy(yp, y, sizeof yp);
+        memcpy(ym, y, sizeof ym);
+        yp[k] += hk;
+        ym[k] -= hk;
+        if (rbs_rotor_rhs(0.0, yp, fp, &still) || rbs_rotor_rhs(0.0, ym, fm, &still)) {
+            st = rbs_error_set(err, RBS_ENUMERIC, "Jacobian at %g rad/s: state outside the model range", r->omega);
+            break;
+        }
+        for (int i = 0; i < RBS_NSTATE; i++)
+            J[i * RBS_NSTATE + k] = (fp[i] - fm[i]) / (2.0 * hk);
+    }
+    return st;
+}
+
+double rbs_rotor_speed(const rbs_rotor *r) { return r->omega; }
+int rbs_rotor_method(const rbs_rotor *r) { return r->method; }
+const rbs_model *rbs_rotor_model(const rbs_rotor *r) { return r->m; }
+size_t rbs_rotor_table_size(const rbs_rotor *r) { return r->nt ? r->nt + 1 : 0; }
+double rbs_rotor_table_error(const rbs_rotor *r) { return r->tab_err; }
+void rbs_rotor_set_unbalance(rbs_rotor *r, int on) { r->unbalance = on; }

@@ -1,0 +1,98 @@
+/* seal.c — Muszynska's nonlinear seal force (paper Eq. 1) with the circumferential-flow model of Eq. 2
+ * and Childs' short-seal coefficients (Eq. 3; Childs 1983, from Hirs' turbulent lubrication equations).
+ *
+ * Resolved typos (SPEC §3.1): E uses Bσ (Childs) unless e_formula = paper (2σ, as printed); the exponents
+ * enter as (1-ε²)^-n with n1 = 3, n2 = 2 by default so stiffness and damping grow with ε (Muszynska).
+ * Only numbers here: no I/O. */
+#include "rbs/seal.h"
+
+#include <math.h>
+
+void rbs_seal_params_default(rbs_seal_params *p)
+{
+    p->radius = 0.100;
+    p->length = 0.5e-3;
+    p->clearance = 0.4e-3;
+    p->pressure_drop = 5.0e5;
+    p->density = 997.0;
+    p->kin_viscosity = 1.0e-6;
+    p->n0 = 0.079;
+    p->m0 = -0.25;
+    p->n1 = 3.0;
+    p->n2 = 2.0;
+    p->e_formula = RBS_E_CHILDS;
+}
+
+int rbs_seal_base_compute(const rbs_seal_params *p, double omega, double v_z, double z,
+                          rbs_seal_base *o, rbs_error *err)
+{
+    if (!(v_z > 0.0))
+        return rbs_error_set(err, RBS_EINVAL, "seal axial velocity v_z = %g m/s must be > 0", v_z);
+    if (!(1.0 + z > 0.0))
+        return rbs_error_set(err, RBS_EINVAL, "seal inlet loss z = %g: 1 + z must be > 0", z);
+    const double nu = p->kin_viscosity, C = p->clearance, m0 = p->m0;
+    o->Ra = 2.0 * v_z * C / nu;
+    o->Rv = p->radius * fabs(omega) * C / nu;
+    const double q = (o->Rv / o->Ra) * (o->Rv / o->Ra);
+    o->lambda = p->n0 * pow(o->Ra, m0) * pow(1.0 + q, 0.5 * (1.0 + m0));
+    o->sigma = o->lambda * p->length / C;
+    o->T = p->length / v_z;
+    o->B = 2.0 - (q - m0) / (q + 1.0);
+    const double s = o->sigma, den = 1.0 + z + 2.0 * s;
+    if (!(den > 0.0))
+        return rbs_error_set(err, RBS_EINVAL, "seal: 1 + z + 2 sigma = %g must be > 0 (z = %g, sigma = %g)",
+                             den, z, s);
+    const double eden = (p->e_formula == RBS_E_PAPER) ? (1.0 + z + 2.0 * s) : (1.0 + z + o->B * s);
+    if (!(eden > 0.0))
+        return rbs_error_set(err, RBS_EINVAL, "seal: denominator of E (1 + z + %s sigma) = %g must be > 0",
+                             p->e_formula == RBS_E_PAPER ? "2" : "B", eden);
+    o->E = (1.0 + z) / (2.0 * eden);
+    o->mu0 = 2.0 * s * s * o->E * (1.0 - m0) / den;
+    o->mu1 = 2.0 * s * s * (o->E / s + o->B * (1.0 / 6.0 + o->E) / 2.0) / den;
+    o->mu2 = s * (1.0 / 6.0 + o->E) / den;
+    o->mu3 = M_PI * p->radius * p->pressure_drop / o->lambda;
+    o->K0 = o->mu0 * o->mu3;
+    o->D0 = o->mu1 * o->mu3 * o->T;
+    o->Mf = o->mu2 * o->mu3 * o->T * o->T;
+    return RBS_OK;
+}
+
+double rbs_seal_ecc_factor(double eps, double n)
+{
+    const double u = 1.0 - eps * eps;
+    /* Integer exponents (the defaults 3, 2 and the shipped 4) avoid pow() in the hot loop. */
+    if (n == 0.0)
+        return 1.0;
+    if (n == floor(n) && fabs(n) <= 8.0) {
+        int k = (int)fabs(n);
+        double r = 1.0;
+        for (int i = 0; i < k; i++)
+            r *= u;
+        return n > 0 ? 1.0 / r : r;
+    }
+    return pow(u, -n);
+}
+
+void rbs_seal_coeffs_eval(const rbs_seal_params *p, const rbs_seal_base *b, double eps, double tau,
+                          rbs_seal_coeffs *o)
+{
+    o->K = b->K0 * rbs_seal_ecc_factor(eps, p->n1);
+    o->D = b->D0 * rbs_seal_ecc_factor(eps, p->n2);
+    o->Mf = b->Mf;
+    o->tau = tau;
+}
+
+double rbs_seal_tau_trad(const rbs_seal_trad *t, double eps)
+{
+    return t->tau0 * pow(1.0 - eps, t->b);
+}
+
+void rbs_seal_force(const rbs_seal_coeffs *c, double omega, double X, double Y, double Xd, double Yd,
+                    double *Fx, double *Fy)
+{
+    const double kd = c->K - c->Mf * omega * omega * c->tau * c->tau; /* direct stiffness */
+    const double kc = omega * c->D * c->tau;                          /* cross-coupled stiffness */
+    const double cc = 2.0 * c->Mf * omega * c->tau;                   /* cross-coupled damping */
+    *Fx = -(kd * X + kc * Y) - (c->D * Xd + cc * Yd);
+    *Fy = -(-kc * X + kd * Y) - (-cc * Xd + c->D * Yd);
+}

@@ -1,0 +1,290 @@
+/* sim.c — one-speed simulation (SPEC §4–5).
+ *
+ * Time t = 0 at the start of the run; revolution k ends at t = 2πk/Ω. The Poincaré section is sampled at
+ * t_k = 2πk/Ω from the integrator's dense output (no step is forced onto t_k). Over the kept window a
+ * uniform grid of amp_spr points per revolution is read from dense output: its extremes (refined with a
+ * parabola through the three samples around each extreme, error ~1e-11 of the amplitude for a sine) give
+ * the half peak-to-peak amplitudes to better than 1e-5 relative; every (amp_spr/spectrum_spr)-th point
+ * feeds the spectra, every (amp_spr/history_spr)-th the history.
+ * The transient may end early once three successive Poincaré points agree to 1e-9 (of clearance, in each
+ * displacement; velocities carry integration noise of ~1e-8 at the default tolerance): the attractor is then a period-1 orbit and the kept window is the same orbit. */
+#include "rbs/sim.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+void rbs_sim_opts_default(rbs_sim_opts *o)
+{
+    o->revolutions = 450;
+    o->transient = 300;
+    o->tolerance = 1e-8;
+    o->early_exit = 1;
+    o->spectrum_spr = 64;
+    o->amp_spr = 1024;
+    o->history_spr = 0;
+    o->history_revs = 0;
+    o->fast = 1;
+}
+
+int rbs_sim_opts_check(const rbs_sim_opts *o, rbs_error *err)
+{
+    if (o->revolutions < 2 || o->revolutions > 100000)
+        return rbs_error_set(err, RBS_EINVAL, "revolutions = %u, allowed 2 .. 100000", o->revolutions);
+    if (o->transient >= o->revolutions)
+        return rbs_error_set(err, RBS_EINVAL, "transient = %u must be < revolutions = %u", o->transient,
+                             o->revolutions);
+    if (!(o->tolerance > 0.0 && o->tolerance <= 1e-3))
+        return rbs_error_set(err, RBS_EINVAL, "tolerance = %g, allowed 0 < tolerance <= 1e-3", o->tolerance);
+    if (o->spectrum_spr < 32 || o->amp_spr % o->spectrum_spr)
+        return rbs_error_set(err, RBS_EINVAL, "spectrum samples per revolution %u: >= 32 and dividing %u",
+                             o->spectrum_spr, o->amp_spr);
+    if (o->history_spr && (o->amp_spr % o->history_spr))
+        return rbs_error_set(err, RBS_EINVAL, "history samples per revolution %u must divide %u", o->history_spr,
+                             o->amp_spr);
+    return RBS_OK;
+}
+
+int rbs_sim_result_new(rbs_sim_result **out, const rbs_sim_opts *o, rbs_error *err)
+{
+    *out = NULL;
+    int st = rbs_sim_opts_check(o, err);
+    if (st != RBS_OK)
+        return st;
+    rbs_sim_result *r = calloc(1, sizeof *r);
+    if (!r)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    /* the kept window never exceeds revolutions − 1 (early exit needs >= 1 transient revolution) */
+    const size_t kept_max = o->revolutions;
+    r->cap_poincare = kept_max + 1;
+    r->cap_spec = kept_max * o->spectrum_spr;
+    r->cap_hist = o->history_spr ? (size_t)(o->history_revs ? o->history_revs : o->revolutions) * o->history_spr
+                                 : 0;
+    r->poincare = malloc(r->cap_poincare * RBS_NPC * sizeof(double));
+    r->spec_y1 = malloc(r->cap_spec * sizeof(double));
+    r->spec_y2 = malloc(r->cap_spec * sizeof(double));
+    r->hist = r->cap_hist ? malloc(r->cap_hist * RBS_NPC * sizeof(double)) : NULL;
+    if (!r->poincare || !r->spec_y1 || !r->spec_y2 || (r->cap_hist && !r->hist)) {
+        rbs_sim_result_free(r);
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory for a %u-revolution run", o->revolutions);
+    }
+    *out = r;
+    return RBS_OK;
+}
+
+void rbs_sim_result_free(rbs_sim_result *r)
+{
+    if (!r)
+        return;
+    free(r->poincare);
+    free(r->spec_y1);
+    free(r->spec_y2);
+    free(r->hist);
+    free(r);
+}
+
+/* Running extreme of one coordinate on a uniform grid, with the neighbours for parabolic refinement. */
+typedef struct {
+    double p2, p1;        /* two previous samples */
+    long n;               /* samples seen */
+    double raw_max, raw_min;
+    double tmax[3], tmin[3];
+    int has_max, has_min;
+} extreme;
+
+static void ext_push(extreme *e, double s)
+{
+    if (e->n == 0) {
+        e->raw_max = e->raw_min = s;
+    } else {
+        e->raw_max = fmax(e->raw_max, s);
+        e->raw_min = fmin(e->raw_min, s);
+    }
+    if (e->n >= 2) {
+        if (e->p1 >= e->p2 && e->p1 > s && (!e->has_max || e->p1 > e->tmax[1])) {
+            e->tmax[0] = e->p2, e->tmax[1] = e->p1, e->tmax[2] = s;
+            e->has_max = 1;
+        }
+        if (e->p1 <= e->p2 && e->p1 < s && (!e->has_min || e->p1 < e->tmin[1])) {
+            e->tmin[0] = e->p2, e->tmin[1] = e->p1, e->tmin[2] = s;
+            e->has_min = 1;
+        }
+    }
+    e->p2 = e->p1;
+    e->p1 = s;
+    e->n++;
+}
+
+static double vertex(const double *t)
+{
+    const double den = t[0] - 2.0 * t[1] + t[2];
+    if (den == 0.0)
+        return t[1];
+    return t[1] - (t[0] - t[2]) * (t[0] - t[2]) / (8.0 * den);
+}
+
+static double ext_amplitude(const extreme *e)
+{
+    double mx = e->raw_max, mn = e->raw_min;
+    if (e->has_max)
+        mx = fmax(mx, vertex(e->tmax));
+    if (e->has_min)
+        mn = fmin(mn, vertex(e->tmin));
+    return 0.5 * (mx - mn);
+}
+
+int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o, const double *y0,
+                rbs_sim_result *res, rbs_error *err)
+{
+    int st = rbs_sim_opts_check(o, err);
+    if (st != RBS_OK)
+        return st;
+    const double W = rbs_rotor_speed(rot), T = 2.0 * M_PI / W;
+    double sc[RBS_NSTATE], atol[RBS_NSTATE], inv[RBS_NSTATE];
+    rbs_rotor_scales(rot, sc);
+    for (int i = 0; i < RBS_NSTATE; i++) {
+        atol[i] = o->tolerance * sc[i];
+        inv[i] = 1.0 / sc[i];
+    }
+    res->speed = W;
+    res->method = rbs_rotor_method(rot);
+    res->outcome = RBS_OUTCOME_OK;
+    res->outcome_rev = 0;
+    res->n_poincare = res->n_spec = res->n_hist = 0;
+    res->clamped_share = 0.0;
+    memcpy(res->start_state, y0, sizeof res->start_state);
+    memset(res->amplitude, 0, sizeof res->amplitude);
+    memset(res->mean, 0, sizeof res->mean);
+
+    rbs_ode_opts oo = {.rtol = o->tolerance, .atol = atol, .h_init = T / 200.0, .h_max = T / 8.0};
+    st = rbs_integrator_reset(it, rbs_rotor_rhs, (void *)rot, &oo, 0.0, y0, err);
+    if (st == RBS_INTEG_DOMAIN) {
+        rbs_error_clear(err);
+        res->outcome = RBS_OUTCOME_CONTACT;
+        res->outcome_rev = 1;
+        memcpy(res->final_state, y0, sizeof res->final_state);
+        res->stats = rbs_integrator_get_stats(it);
+        return RBS_OK;
+    }
+    if (st != RBS_OK)
+        return st;
+
+    const unsigned kept = o->revolutions - o->transient;
+    unsigned kept_start = o->transient;          /* first revolution index of the kept window */
+    unsigned long k_next = 1;                    /* next Poincaré index: t = k T */
+    unsigned long j_next = 0;                    /* next fine-grid index inside the kept window */
+    const unsigned spec_div = o->amp_spr / o->spectrum_spr;
+    const unsigned hist_div = o->history_spr ? o->amp_spr / o->history_spr : 0;
+    const unsigned long nfine = (unsigned long)kept * o->amp_spr;
+    const unsigned long hist_from = o->history_spr
+        ? (unsigned long)(kept - (o->history_revs && o->history_revs < kept ? o->history_revs : kept)) * o->amp_spr
+        : 0;
+    double prevP[RBS_NPC] = {0};
+    int have_prev = 0, agree = 0;
+    extreme ex[4];
+    memset(ex, 0, sizeof ex);
+    double sum[4] = {0, 0, 0, 0};
+    double clamped_time = 0.0;
+    const double dt_fine = T / (double)o->amp_spr;
+    double t_end = (double)(kept_start + kept) * T;
+
+    for (;;) {
+        if (rbs_integrator_t(it) >= t_end)
+            break;
+        st = rbs_integrator_step(it, t_end, err);
+        if (st == RBS_INTEG_DOMAIN) {
+            rbs_error_clear(err);
+            res->outcome = RBS_OUTCOME_CONTACT;
+            break;
+        }
+        if (st == RBS_ENUMERIC) {
+            rbs_error_clear(err);
+            res->outcome = RBS_OUTCOME_DIVERGED;
+            break;
+        }
+        if (st != RBS_OK)
+            return st;
+        const double t0 = rbs_integrator_t_prev(it), t1 = rbs_integrator_t(it);
+        const double *y = rbs_integrator_y(it);
+        if (rbs_rotor_clamped(rot, y))
+            clamped_time += t1 - t0;
+        /* contact on the accepted state (the RHS refuses stages outside, so this is a safety net) */
+        {
+            const double C = sc[0], c = sc[2];
+            if (hypot(y[0], y[1]) >= C || hypot(y[2], y[3]) >= c || hypot(y[4], y[5]) >= c) {
+                res->outcome = RBS_OUTCOME_CONTACT;
+                break;
+            }
+        }
+        /* Poincaré points in (t0, t1] */
+        while ((double)k_next * T <= t1) {
+            double s[RBS_NSTATE], P[RBS_NPC];
+            rbs_integrator_dense(it, (double)k_next * T, 0, RBS_NSTATE, s);
+            P[0] = s[0] * inv[0], P[1] = s[1] * inv[1], P[2] = s[2] * inv[2], P[3] = s[3] * inv[3];
+            P[4] = s[6] * inv[6], P[5] = s[7] * inv[7], P[6] = s[8] * inv[8], P[7] = s[9] * inv[9];
+            if (k_next > kept_start) {
+                /* points at t_k, k = kept_start+1 .. kept_start+kept: one per kept revolution */
+                if (res->n_poincare < res->cap_poincare)
+                    memcpy(res->poincare + RBS_NPC * res->n_poincare++, P, sizeof P);
+            } else if (o->early_exit) {
+                if (have_prev) {
+                    double d = 0.0;
+                    for (int q = 0; q < 4; q++) /* displacements, clearance units */
+                        d = fmax(d, fabs(P[q] - prevP[q]));
+                    agree = (d < 1e-9) ? agree + 1 : 0;
+                    if (agree >= 3 && k_next < kept_start) {
+                        kept_start = (unsigned)k_next;
+                        t_end = (double)(kept_start + kept) * T;
+                    }
+                }
+                memcpy(prevP, P, sizeof P);
+                have_prev = 1;
+            }
+            k_next++;
+        }
+        /* fine grid of the kept window in (t0, t1] */
+        const double tw = (double)kept_start * T;
+        while (j_next < nfine) {
+            const double tj = tw + (double)j_next * dt_fine;
+            if (tj > t1)
+                break;
+            if (tj >= t0) {
+                double s[4];
+                rbs_integrator_dense(it, tj, 0, 4, s);
+                for (int q = 0; q < 4; q++) {
+                    const double v = s[q] * inv[q];
+                    ext_push(&ex[q], v);
+                    sum[q] += v;
+                }
+                if (j_next % spec_div == 0 && res->n_spec < res->cap_spec) {
+                    res->spec_y1[res->n_spec] = s[1] * inv[1];
+                    res->spec_y2[res->n_spec] = s[3] * inv[3];
+                    res->n_spec++;
+                }
+                if (hist_div && j_next >= hist_from && j_next % hist_div == 0 && res->n_hist < res->cap_hist) {
+                    double v[RBS_NSTATE];
+                    rbs_integrator_dense(it, tj, 0, RBS_NSTATE, v);
+                    double *hh = res->hist + RBS_NPC * res->n_hist++;
+                    hh[0] = v[0] * inv[0], hh[1] = v[1] * inv[1], hh[2] = v[2] * inv[2], hh[3] = v[3] * inv[3];
+                    hh[4] = v[6] * inv[6], hh[5] = v[7] * inv[7], hh[6] = v[8] * inv[8], hh[7] = v[9] * inv[9];
+                }
+            }
+            j_next++;
+        }
+    }
+    const double tnow = rbs_integrator_t(it);
+    memcpy(res->final_state, rbs_integrator_y(it), sizeof res->final_state);
+    res->stats = rbs_integrator_get_stats(it);
+    res->kept_revs = kept;
+    res->transient_used = kept_start;
+    res->clamped_share = tnow > 0 ? clamped_time / tnow : 0.0;
+    if (res->outcome != RBS_OUTCOME_OK) {
+        res->outcome_rev = (unsigned)floor(tnow / T) + 1;
+        return RBS_OK;
+    }
+    for (int q = 0; q < 4; q++) {
+        res->amplitude[q] = ext_amplitude(&ex[q]);
+        res->mean[q] = ex[q].n ? sum[q] / (double)ex[q].n : 0.0;
+    }
+    return RBS_OK;
+}

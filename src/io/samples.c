@@ -1,0 +1,214 @@
+/* samples.c — the VP samples table reader (SPEC §3.3, §8). A small hand-written CSV reader: the format is
+ * five numeric columns with one header line and '#' comments, so a CSV library would add nothing. Every
+ * error names file:line and what is allowed. */
+#include "rbs/samples.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static const char *COLS[5] = {"eps", "rpm", "v_z", "z", "tau"};
+
+static char *trim(char *s)
+{
+    while (*s && isspace((unsigned char)*s))
+        s++;
+    char *e = s + strlen(s);
+    while (e > s && isspace((unsigned char)e[-1]))
+        *--e = '\0';
+    return s;
+}
+
+static int check_range(int col, double v, const char *name, long line, rbs_error *err)
+{
+    const char *rule = NULL;
+    switch (col) {
+    case 0: if (!(v >= 0.0 && v < 1.0)) rule = "0 <= eps < 1"; break;
+    case 1: if (!(v > 0.0 && v <= 1e6)) rule = "0 < rpm <= 1e6"; break;
+    case 2: if (!(v > 0.0 && v <= 1e3)) rule = "0 < v_z <= 1000 m/s"; break;
+    case 3: if (!(v > -1.0 && v <= 100.0)) rule = "-1 < z <= 100 (1 + z > 0)"; break;
+    case 4: if (!(v >= 0.0 && v <= 2.0)) rule = "0 <= tau <= 2"; break;
+    }
+    if (rule)
+        return rbs_error_set(err, RBS_EINVAL, "%s:%ld: column %s = %g out of range (allowed %s)", name, line,
+                             COLS[col], v, rule);
+    return RBS_OK;
+}
+
+int rbs_samples_parse(rbs_samples *s, const char *buf, size_t len, const char *name, rbs_error *err)
+{
+    memset(s, 0, sizeof *s);
+    if (len == 0)
+        return rbs_error_set(err, RBS_EPARSE, "%s: empty samples file (expected header eps,rpm,v_z,z,tau)", name);
+    for (size_t i = 0; i < len; i++) {
+        unsigned char c = (unsigned char)buf[i];
+        if (c == 0 || (c < 32 && c != '\n' && c != '\r' && c != '\t'))
+            return rbs_error_set(err, RBS_EPARSE, "%s: binary content (byte 0x%02x at offset %zu); expected a CSV text table",
+                                 name, c, i);
+    }
+    size_t cap = 64, n = 0;
+    double *rows = malloc(cap * 5 * sizeof *rows);
+    long *lines = malloc(cap * sizeof *lines);
+    char *copy = malloc(len + 1);
+    if (!rows || !lines || !copy) {
+        free(rows), free(lines), free(copy);
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    }
+    memcpy(copy, buf, len);
+    copy[len] = '\0';
+    int st = RBS_OK, have_header = 0, stand_in = 0;
+    char note[512] = "";
+    long line = 0;
+    char *save = NULL;
+    /* strtok_r would merge empty lines; walk lines by hand to keep the numbering exact */
+    char *p = copy;
+    (void)save;
+    while (p && *p && st == RBS_OK) {
+        char *nl = strchr(p, '\n');
+        if (nl)
+            *nl = '\0';
+        line++;
+        char *l = trim(p);
+        p = nl ? nl + 1 : NULL;
+        if (*l == '\0')
+            continue;
+        if (*l == '#') {
+            const char *c = trim(l + 1);
+            if (!note[0])
+                snprintf(note, sizeof note, "%s", c);
+            char up[512];
+            size_t k = 0;
+            for (; c[k] && k < sizeof up - 1; k++)
+                up[k] = (char)toupper((unsigned char)c[k]);
+            up[k] = '\0';
+            if (strstr(up, "STAND-IN") || strstr(up, "NOT CFD"))
+                stand_in = 1;
+            continue;
+        }
+        if (!have_header) {
+            char hdr[256];
+            size_t k = 0;
+            for (const char *c = l; *c && k < sizeof hdr - 1; c++)
+                if (!isspace((unsigned char)*c))
+                    hdr[k++] = *c;
+            hdr[k] = '\0';
+            if (strcmp(hdr, "eps,rpm,v_z,z,tau") != 0) {
+                st = rbs_error_set(err, RBS_EPARSE, "%s:%ld: header is \"%.60s\"; expected eps,rpm,v_z,z,tau", name,
+                                   line, l);
+                break;
+            }
+            have_header = 1;
+            continue;
+        }
+        if (n == cap) {
+            cap *= 2;
+            double *r2 = realloc(rows, cap * 5 * sizeof *rows);
+            long *l2 = r2 ? realloc(lines, cap * sizeof *lines) : NULL;
+            if (!r2 || !l2) {
+                if (r2) rows = r2;
+                st = rbs_error_set(err, RBS_ENOMEM, "out of memory");
+                break;
+            }
+            rows = r2;
+            lines = l2;
+        }
+        char *q = l;
+        for (int col = 0; col < 5 && st == RBS_OK; col++) {
+            char *comma = strchr(q, ',');
+            if (col < 4 && !comma) {
+                st = rbs_error_set(err, RBS_EPARSE, "%s:%ld: %d column(s), expected 5 (eps,rpm,v_z,z,tau)", name,
+                                   line, col + 1);
+                break;
+            }
+            if (col == 4 && comma) {
+                st = rbs_error_set(err, RBS_EPARSE, "%s:%ld: more than 5 columns (eps,rpm,v_z,z,tau)", name, line);
+                break;
+            }
+            if (comma)
+                *comma = '\0';
+            char *f = trim(q), *end = NULL;
+            errno = 0;
+            double v = strtod(f, &end);
+            if (*f == '\0' || *end != '\0' || errno == ERANGE || !isfinite(v)) {
+                st = rbs_error_set(err, RBS_EPARSE, "%s:%ld: column %s: \"%.40s\" is not a finite number", name, line,
+                                   COLS[col], f);
+                break;
+            }
+            st = check_range(col, v, name, line, err);
+            rows[5 * n + (size_t)col] = v;
+            q = comma ? comma + 1 : q;
+        }
+        if (st != RBS_OK)
+            break;
+        for (size_t i = 0; i < n; i++)
+            if (rows[5 * i] == rows[5 * n] && rows[5 * i + 1] == rows[5 * n + 1]) {
+                st = rbs_error_set(err, RBS_EINVAL, "%s:%ld: duplicate sample point (eps %g, rpm %g) first given on line %ld",
+                                   name, line, rows[5 * n], rows[5 * n + 1], lines[i]);
+                break;
+            }
+        lines[n] = line;
+        n++;
+    }
+    if (st == RBS_OK && !have_header)
+        st = rbs_error_set(err, RBS_EPARSE, "%s: no header line eps,rpm,v_z,z,tau", name);
+    if (st == RBS_OK && n < RBS_RBF_MIN_POINTS)
+        st = rbs_error_set(err, RBS_EINVAL, "%s: %zu sample rows, at least %d are needed", name, n, RBS_RBF_MIN_POINTS);
+    if (st == RBS_OK)
+        st = rbs_samples_alloc(s, n, err);
+    if (st == RBS_OK) {
+        for (size_t i = 0; i < n; i++) {
+            s->eps[i] = rows[5 * i];
+            s->rpm[i] = rows[5 * i + 1];
+            s->v_z[i] = rows[5 * i + 2];
+            s->z[i] = rows[5 * i + 3];
+            s->tau[i] = rows[5 * i + 4];
+        }
+        s->stand_in = stand_in;
+        snprintf(s->note, sizeof s->note, "%s", note);
+    }
+    free(rows);
+    free(lines);
+    free(copy);
+    return st;
+}
+
+int rbs_samples_read(rbs_samples *s, const char *path, rbs_error *err)
+{
+    memset(s, 0, sizeof *s);
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return rbs_error_set(err, RBS_EIO, "%s: cannot open samples file: %s", path, strerror(errno));
+    size_t cap = 4096, len = 0;
+    char *buf = malloc(cap);
+    int st = buf ? RBS_OK : rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    while (st == RBS_OK) {
+        if (len == cap) {
+            if (cap > (64u << 20)) {
+                st = rbs_error_set(err, RBS_EINVAL, "%s: samples file larger than 64 MiB", path);
+                break;
+            }
+            char *b2 = realloc(buf, cap * 2);
+            if (!b2) {
+                st = rbs_error_set(err, RBS_ENOMEM, "out of memory");
+                break;
+            }
+            buf = b2;
+            cap *= 2;
+        }
+        size_t got = fread(buf + len, 1, cap - len, f);
+        len += got;
+        if (got == 0) {
+            if (ferror(f))
+                st = rbs_error_set(err, RBS_EIO, "%s: read error", path);
+            break;
+        }
+    }
+    fclose(f);
+    if (st == RBS_OK)
+        st = rbs_samples_parse(s, buf, len, path, err);
+    free(buf);
+    return st;
+}

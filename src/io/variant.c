@@ -1,0 +1,451 @@
+/* variant.c — the pump-variant INI reader (SPEC §8) on top of inih (ini_parse_stream with a line-counting
+ * reader, so every message can name file:line). One table below defines each key: section, name, type,
+ * unit, default, allowed range and meaning; it drives parsing, validation and the key reference in the
+ * README (`rbsreport help format`). */
+#include "rbs/variant.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <ini.h>
+#include <limits.h>
+#include <math.h>
+#include <stddef.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rbs/samples.h"
+
+enum { T_DOUBLE, T_UINT, T_NAME, T_TEXT, T_PATH, T_EFORM, T_KERNEL, T_MODE, T_SPEEDS, T_TEMPLATE };
+
+typedef struct keydef {
+    const char *section, *key;
+    int type;
+    size_t off;
+    double min, max;
+    int min_open, max_open; /* 1: bound excluded */
+    const char *unit, *def, *help;
+} keydef;
+
+#define V(f) offsetof(rbs_variant, f)
+static const keydef KEYS[] = {
+    {"variant", "name", T_NAME, V(name), 0, 0, 0, 0, "", "file name", "variant name: letters, digits, . _ - (output folder out/<name>/)"},
+    {"variant", "description", T_TEXT, V(description), 0, 0, 0, 0, "", "\"\"", "one-line description for the report"},
+    {"rotor", "m1", T_DOUBLE, V(model.rotor.m1), 0, 1e5, 1, 0, "kg", "23", "disk (impeller) mass M1"},
+    {"rotor", "m2", T_DOUBLE, V(model.rotor.m2), 0, 1e5, 1, 0, "kg", "8", "journal 2 mass M2"},
+    {"rotor", "m3", T_DOUBLE, V(model.rotor.m3), 0, 1e5, 1, 0, "kg", "8", "journal 3 mass M3"},
+    {"rotor", "k1", T_DOUBLE, V(model.rotor.k1), 0, 1e12, 1, 0, "N/m", "0.45e6", "shaft stiffness disk-journal 2"},
+    {"rotor", "k2", T_DOUBLE, V(model.rotor.k2), 0, 1e12, 1, 0, "N/m", "0.45e6", "shaft stiffness disk-journal 3"},
+    {"rotor", "d1", T_DOUBLE, V(model.rotor.d1), 0, 1e9, 0, 0, "N s/m", "50", "disk structural damping"},
+    {"rotor", "d2", T_DOUBLE, V(model.rotor.d2), 0, 1e9, 0, 0, "N s/m", "100", "journal 2 damping"},
+    {"rotor", "d3", T_DOUBLE, V(model.rotor.d3), 0, 1e9, 0, 0, "N s/m", "100", "journal 3 damping"},
+    {"rotor", "e1", T_DOUBLE, V(model.rotor.e1), 0, 1e-2, 0, 0, "m", "2.0e-5", "disk mass eccentricity (unbalance)"},
+    {"rotor", "g", T_DOUBLE, V(model.rotor.g), 0, 100, 0, 0, "m/s^2", "9.81", "gravity along -Y"},
+    {"bearing", "radius", T_DOUBLE, V(model.bearing.radius), 0, 10, 1, 0, "m", "0.025", "journal radius Rb"},
+    {"bearing", "length", T_DOUBLE, V(model.bearing.length), 0, 10, 1, 0, "m", "0.020", "bearing length lb"},
+    {"bearing", "clearance", T_DOUBLE, V(model.bearing.clearance), 0, 1e-2, 1, 0, "m", "0.8e-4", "radial clearance c"},
+    {"bearing", "viscosity", T_DOUBLE, V(model.bearing.viscosity), 0, 10, 1, 0, "Pa s", "0.018", "oil dynamic viscosity"},
+    {"seal", "radius", T_DOUBLE, V(model.seal.radius), 0, 10, 1, 0, "m", "0.100", "seal (impeller ring) radius R"},
+    {"seal", "length", T_DOUBLE, V(model.seal.length), 0, 1, 1, 0, "m", "0.5e-3", "seal length or tooth width L"},
+    {"seal", "clearance", T_DOUBLE, V(model.seal.clearance), 0, 1e-2, 1, 0, "m", "0.4e-3", "seal radial clearance C"},
+    {"seal", "pressure_drop", T_DOUBLE, V(model.seal.pressure_drop), 0, 1e9, 1, 0, "Pa", "5.0e5", "pressure drop across the seal"},
+    {"seal", "density", T_DOUBLE, V(model.seal.density), 0, 1e5, 1, 0, "kg/m^3", "997", "fluid density (reported; Childs' formulas use dP)"},
+    {"seal", "kinematic_viscosity", T_DOUBLE, V(model.seal.kin_viscosity), 0, 1, 1, 0, "m^2/s", "1.0e-6", "fluid kinematic viscosity"},
+    {"seal", "n0", T_DOUBLE, V(model.seal.n0), 0, 10, 1, 0, "-", "0.079", "Hirs friction coefficient n0"},
+    {"seal", "m0", T_DOUBLE, V(model.seal.m0), -1, 0, 0, 0, "-", "-0.25", "Hirs friction exponent m0"},
+    {"seal", "n1", T_DOUBLE, V(model.seal.n1), -10, 10, 0, 0, "-", "3", "K = K0 (1-eps^2)^-n1"},
+    {"seal", "n2", T_DOUBLE, V(model.seal.n2), -10, 10, 0, 0, "-", "2", "D = D0 (1-eps^2)^-n2"},
+    {"seal", "e_formula", T_EFORM, V(model.seal.e_formula), 0, 0, 0, 0, "", "childs", "childs (E with B sigma) or paper (2 sigma, as printed)"},
+    {"traditional", "v_z", T_DOUBLE, V(model.trad.v_z), 0, 1e3, 1, 0, "m/s", "5", "constant axial velocity"},
+    {"traditional", "z", T_DOUBLE, V(model.trad.z), -1, 100, 1, 0, "-", "-0.15", "constant inlet loss coefficient (1 + z > 0)"},
+    {"traditional", "tau0", T_DOUBLE, V(model.trad.tau0), 0, 1, 0, 0, "-", "0.35", "circumferential velocity ratio at eps = 0"},
+    {"traditional", "b", T_DOUBLE, V(model.trad.b), -5, 5, 0, 0, "-", "0.12", "tau = tau0 (1-eps)^b"},
+    {"vp", "samples", T_PATH, V(samples_path), 0, 0, 0, 0, "", "<name>-samples.csv", "samples table, relative to the INI file"},
+    {"vp", "kernel", T_KERNEL, V(model.kernel), 0, 0, 0, 0, "", "cubic", "RBF kernel: linear, cubic, quintic, thin-plate"},
+    {"vp", "reference_rpm", T_DOUBLE, V(model.reference_rpm), 0, 1e6, 1, 0, "rpm", "14500", "speed that makes omega = 1"},
+    {"sweep", "start", T_DOUBLE, V(sweep.start), 0, 1e5, 1, 0, "rad/s", "90", "first speed"},
+    {"sweep", "stop", T_DOUBLE, V(sweep.stop), 0, 1e5, 1, 0, "rad/s", "1500", "last speed (>= start)"},
+    {"sweep", "step", T_DOUBLE, V(sweep.step), 0, 1e5, 1, 0, "rad/s", "10", "speed step"},
+    {"sweep", "revolutions", T_UINT, V(sweep.revolutions), 2, 100000, 0, 0, "-", "450", "revolutions per speed"},
+    {"sweep", "transient", T_UINT, V(sweep.transient), 0, 99999, 0, 0, "-", "300", "revolutions discarded (< revolutions)"},
+    {"sweep", "tolerance", T_DOUBLE, V(sweep.tolerance), 0, 1e-3, 1, 0, "-", "1e-8", "integrator relative tolerance"},
+    {"sweep", "mode", T_MODE, V(sweep.mode), 0, 0, 0, 0, "", "continuation", "continuation (run-up), independent or coastdown"},
+    {"report", "template", T_TEMPLATE, V(template_name), 0, 0, 0, 0, "", "design-review", "design-review, nightly or paper"},
+    {"report", "speeds", T_SPEEDS, 0, 0, 1e5, 1, 0, "rad/s", "300, 880, 1250, 1330, 1400", "characteristic speeds (inside the sweep)"},
+};
+#undef V
+#define NKEYS (sizeof KEYS / sizeof KEYS[0])
+
+typedef struct parse_state {
+    rbs_variant *v;
+    const char *name;
+    rbs_error *err;
+    int st;
+    long line;
+    long key_line[NKEYS];
+    const char *buf;
+    size_t len, pos;
+} parse_state;
+
+static char *reader(char *str, int num, void *stream)
+{
+    parse_state *ps = stream;
+    if (ps->pos >= ps->len || num <= 1)
+        return NULL;
+    size_t k = 0;
+    while (ps->pos < ps->len && k < (size_t)num - 1) {
+        char c = ps->buf[ps->pos++];
+        str[k++] = c;
+        if (c == '\n')
+            break;
+    }
+    str[k] = '\0';
+    ps->line++;
+    return str;
+}
+
+static const char *range_text(const keydef *k, char *buf, size_t n)
+{
+    char lo[32], hi[32];
+    snprintf(lo, sizeof lo, "%g", k->min);
+    snprintf(hi, sizeof hi, "%g", k->max);
+    snprintf(buf, n, "%s %s x %s %s", lo, k->min_open ? "<" : "<=", k->max_open ? "<" : "<=", hi);
+    return buf;
+}
+
+static int fail(parse_state *ps, int status, const char *fmt, const char *a, const char *b, const char *c)
+{
+    if (ps->st == RBS_OK) {
+        char m[RBS_ERRMSG_LEN];
+        snprintf(m, sizeof m, fmt, a, b, c);
+        ps->st = rbs_error_set(ps->err, status, "%s:%ld: %s", ps->name, ps->line, m);
+    }
+    return 0;
+}
+
+static int parse_double(const char *s, double *out)
+{
+    char *end = NULL;
+    errno = 0;
+    while (isspace((unsigned char)*s))
+        s++;
+    double v = strtod(s, &end);
+    if (end == s)
+        return 0;
+    while (isspace((unsigned char)*end))
+        end++;
+    if (*end != '\0' || errno == ERANGE || !isfinite(v))
+        return 0;
+    *out = v;
+    return 1;
+}
+
+static int in_range(const keydef *k, double v)
+{
+    if (k->min_open ? !(v > k->min) : !(v >= k->min))
+        return 0;
+    if (k->max_open ? !(v < k->max) : !(v <= k->max))
+        return 0;
+    return 1;
+}
+
+static int handler(void *user, const char *section, const char *name, const char *value)
+{
+    parse_state *ps = user;
+    if (ps->st != RBS_OK)
+        return 0;
+    size_t i = 0;
+    int section_known = 0;
+    for (; i < NKEYS; i++) {
+        if (!strcmp(KEYS[i].section, section)) {
+            section_known = 1;
+            if (!strcmp(KEYS[i].key, name))
+                break;
+        }
+    }
+    if (i == NKEYS) {
+        if (!section_known)
+            return fail(ps, RBS_EINVAL,
+                        "unknown section [%s] (key %s); allowed sections: variant rotor bearing seal traditional vp sweep report%s",
+                        section, name, "");
+        char allowed[512] = "";
+        for (size_t j = 0; j < NKEYS; j++)
+            if (!strcmp(KEYS[j].section, section)) {
+                strncat(allowed, " ", sizeof allowed - strlen(allowed) - 1);
+                strncat(allowed, KEYS[j].key, sizeof allowed - strlen(allowed) - 1);
+            }
+        return fail(ps, RBS_EINVAL, "unknown key %s in [%s]; allowed:%s", name, section, allowed);
+    }
+    const keydef *k = &KEYS[i];
+    if (ps->key_line[i]) {
+        char l[32];
+        snprintf(l, sizeof l, "%ld", ps->key_line[i]);
+        return fail(ps, RBS_EINVAL, "key %s.%s given twice (first on line %s)", section, name, l);
+    }
+    ps->key_line[i] = ps->line;
+    char *base = (char *)ps->v;
+    char rng[128], full[160];
+    snprintf(full, sizeof full, "%s.%s", section, name);
+    switch (k->type) {
+    case T_DOUBLE: {
+        double d;
+        if (!parse_double(value, &d))
+            return fail(ps, RBS_EINVAL, "%s = \"%.60s\" is not a finite number (allowed %s)", full, value,
+                        range_text(k, rng, sizeof rng));
+        if (!in_range(k, d))
+            return fail(ps, RBS_EINVAL, "%s = %s out of range (allowed %s)", full, value, range_text(k, rng, sizeof rng));
+        *(double *)(base + k->off) = d;
+        break;
+    }
+    case T_UINT: {
+        double d;
+        if (!parse_double(value, &d) || d != floor(d))
+            return fail(ps, RBS_EINVAL, "%s = \"%.60s\" is not a whole number (allowed %s)", full, value,
+                        range_text(k, rng, sizeof rng));
+        if (!in_range(k, d))
+            return fail(ps, RBS_EINVAL, "%s = %s out of range (allowed %s)", full, value, range_text(k, rng, sizeof rng));
+        *(unsigned *)(base + k->off) = (unsigned)d;
+        break;
+    }
+    case T_NAME: {
+        size_t n = strlen(value);
+        if (n == 0 || n >= 128)
+            return fail(ps, RBS_EINVAL, "%s = \"%.60s\": 1 to 127 characters required%s", full, value, "");
+        for (size_t j = 0; j < n; j++) {
+            unsigned char c = (unsigned char)value[j];
+            if (!(isalnum(c) || c == '-' || c == '_' || c == '.') || (j == 0 && c == '.'))
+                return fail(ps, RBS_EINVAL, "%s = \"%.60s\": only letters, digits, '.', '_' and '-' allowed (not first '.')%s",
+                            full, value, "");
+        }
+        memcpy(base + k->off, value, n + 1);
+        break;
+    }
+    case T_TEXT:
+        snprintf(base + k->off, sizeof ps->v->description, "%s", value);
+        break;
+    case T_PATH:
+        if (!*value || strlen(value) >= RBS_PATH_LEN / 2)
+            return fail(ps, RBS_EINVAL, "%s: a file name is required%s%s", full, "", "");
+        snprintf(base + k->off, RBS_PATH_LEN, "%s", value);
+        break;
+    case T_TEMPLATE:
+        if (strcmp(value, "design-review") && strcmp(value, "nightly") && strcmp(value, "paper"))
+            return fail(ps, RBS_EINVAL, "%s = \"%.60s\": allowed design-review, nightly, paper%s", full, value, "");
+        snprintf(base + k->off, 64, "%s", value);
+        break;
+    case T_EFORM:
+        if (!strcmp(value, "childs"))
+            ps->v->model.seal.e_formula = RBS_E_CHILDS;
+        else if (!strcmp(value, "paper"))
+            ps->v->model.seal.e_formula = RBS_E_PAPER;
+        else
+            return fail(ps, RBS_EINVAL, "%s = \"%.60s\": allowed childs, paper%s", full, value, "");
+        break;
+    case T_KERNEL: {
+        rbs_rbf_kernel kk = rbs_rbf_kernel_parse(value);
+        if (!kk)
+            return fail(ps, RBS_EINVAL, "%s = \"%.60s\": allowed linear, cubic, quintic, thin-plate%s", full, value, "");
+        ps->v->model.kernel = kk;
+        break;
+    }
+    case T_MODE: {
+        int m = rbs_mode_parse(value);
+        if (m < 0)
+            return fail(ps, RBS_EINVAL, "%s = \"%.60s\": allowed continuation, independent, coastdown%s", full, value, "");
+        ps->v->sweep.mode = m;
+        break;
+    }
+    case T_SPEEDS: {
+        size_t n = 0;
+        char tmp[1024];
+        snprintf(tmp, sizeof tmp, "%s", value);
+        char *save = NULL;
+        for (char *tok = strtok_r(tmp, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+            double d;
+            if (n >= RBS_MAX_REPORT_SPEEDS)
+                return fail(ps, RBS_EINVAL, "%s: more than 32 speeds%s%s", full, "", "");
+            if (!parse_double(tok, &d) || !in_range(k, d))
+                return fail(ps, RBS_EINVAL, "%s: \"%.40s\" is not a speed (allowed %s)", full, tok,
+                            range_text(k, rng, sizeof rng));
+            ps->v->report_speeds[n++] = d;
+        }
+        ps->v->n_report_speeds = n;
+        break;
+    }
+    }
+    return 1;
+}
+
+static long key_line(const parse_state *ps, const char *section, const char *key)
+{
+    for (size_t i = 0; i < NKEYS; i++)
+        if (!strcmp(KEYS[i].section, section) && !strcmp(KEYS[i].key, key))
+            return ps->key_line[i];
+    return 0;
+}
+
+static void set_defaults(rbs_variant *v, const char *name)
+{
+    memset(v, 0, sizeof *v);
+    rbs_model_default(&v->model);
+    v->sweep = (rbs_sweep_settings){.start = 90, .stop = 1500, .step = 10, .revolutions = 450, .transient = 300,
+                                    .tolerance = 1e-8, .mode = RBS_MODE_CONTINUATION};
+    snprintf(v->template_name, sizeof v->template_name, "design-review");
+    const double sp[5] = {300, 880, 1250, 1330, 1400};
+    memcpy(v->report_speeds, sp, sizeof sp);
+    v->n_report_speeds = 5;
+    /* default name: file name without folder and .ini */
+    const char *b = strrchr(name, '/');
+    b = b ? b + 1 : name;
+    snprintf(v->name, sizeof v->name, "%s", b);
+    char *dot = strrchr(v->name, '.');
+    if (dot && !strcmp(dot, ".ini"))
+        *dot = '\0';
+    for (char *c = v->name; *c; c++)
+        if (!(isalnum((unsigned char)*c) || *c == '-' || *c == '_' || *c == '.'))
+            *c = '_';
+    snprintf(v->samples_path, sizeof v->samples_path, "%s-samples.csv", v->name);
+}
+
+int rbs_variant_parse(rbs_variant *v, const char *buf, size_t len, const char *name, rbs_error *err)
+{
+    set_defaults(v, name);
+    snprintf(v->path, sizeof v->path, "%s", name);
+    parse_state ps = {.v = v, .name = name, .err = err, .st = RBS_OK, .buf = buf, .len = len};
+    for (size_t i = 0; i < len; i++)
+        if (buf[i] == '\0')
+            return rbs_error_set(err, RBS_EPARSE, "%s: binary content (NUL byte at offset %zu); expected an INI text file",
+                                 name, i);
+    int r = ini_parse_stream(reader, &ps, handler, &ps);
+    if (ps.st != RBS_OK)
+        return ps.st;
+    if (r > 0)
+        return rbs_error_set(err, RBS_EPARSE, "%s:%d: syntax error (expected [section] or key = value)", name, r);
+    if (r < 0)
+        return rbs_error_set(err, RBS_EIO, "%s: cannot parse (inih error %d)", name, r);
+    /* cross-key rules */
+    const rbs_sweep_settings *s = &v->sweep;
+    if (s->stop < s->start)
+        return rbs_error_set(err, RBS_EINVAL, "%s:%ld: sweep.stop = %g must be >= sweep.start = %g", name,
+                             key_line(&ps, "sweep", "stop"), s->stop, s->start);
+    if (s->transient >= s->revolutions)
+        return rbs_error_set(err, RBS_EINVAL, "%s:%ld: sweep.transient = %u must be < sweep.revolutions = %u", name,
+                             key_line(&ps, "sweep", "transient") ? key_line(&ps, "sweep", "transient")
+                                                                 : key_line(&ps, "sweep", "revolutions"),
+                             s->transient, s->revolutions);
+    if ((s->stop - s->start) / s->step > 100000)
+        return rbs_error_set(err, RBS_EINVAL, "%s:%ld: sweep.step = %g gives more than 100000 speeds", name,
+                             key_line(&ps, "sweep", "step"), s->step);
+    for (size_t i = 0; i < v->n_report_speeds; i++)
+        if (v->report_speeds[i] < s->start - 1e-9 || v->report_speeds[i] > s->stop + 1e-9)
+            return rbs_error_set(err, RBS_EINVAL, "%s:%ld: report.speeds: %g rad/s is outside the sweep %g .. %g rad/s",
+                                 name, key_line(&ps, "report", "speeds"), v->report_speeds[i], s->start, s->stop);
+    /* the traditional seal must be inside Childs' range over the whole sweep */
+    const double ends[2] = {s->start, s->stop};
+    for (int e = 0; e < 2; e++) {
+        rbs_seal_base b;
+        rbs_error tmp;
+        rbs_error_clear(&tmp);
+        if (rbs_seal_base_compute(&v->model.seal, ends[e], v->model.trad.v_z, v->model.trad.z, &b, &tmp) != RBS_OK)
+            return rbs_error_set(err, RBS_EINVAL, "%s:%ld: [traditional] at %g rad/s: %s", name,
+                                 key_line(&ps, "traditional", "z"), ends[e], tmp.msg);
+    }
+    return RBS_OK;
+}
+
+int rbs_variant_load(rbs_variant *v, const char *path, rbs_error *err)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f) {
+        set_defaults(v, path);
+        return rbs_error_set(err, RBS_EIO, "%s: cannot open variant file: %s", path, strerror(errno));
+    }
+    char *buf = NULL;
+    size_t len = 0, cap = 0;
+    int st = RBS_OK;
+    for (;;) {
+        if (len + 4096 > cap) {
+            cap = cap ? 2 * cap : 8192;
+            if (cap > (16u << 20)) {
+                st = rbs_error_set(err, RBS_EINVAL, "%s: variant file larger than 16 MiB", path);
+                break;
+            }
+            char *b2 = realloc(buf, cap);
+            if (!b2) {
+                st = rbs_error_set(err, RBS_ENOMEM, "out of memory");
+                break;
+            }
+            buf = b2;
+        }
+        size_t got = fread(buf + len, 1, cap - len, f);
+        len += got;
+        if (got == 0)
+            break;
+    }
+    fclose(f);
+    if (st == RBS_OK)
+        st = rbs_variant_parse(v, buf ? buf : "", len, path, err);
+    free(buf);
+    if (st != RBS_OK)
+        return st;
+    /* samples path relative to the INI file's folder */
+    if (v->samples_path[0] != '/') {
+        char tmp[RBS_PATH_LEN];
+        const char *slash = strrchr(path, '/');
+        if (slash) {
+            int dl = (int)(slash - path);
+            snprintf(tmp, sizeof tmp, "%.*s/%s", dl, path, v->samples_path);
+            snprintf(v->samples_path, sizeof v->samples_path, "%s", tmp);
+        }
+    }
+    st = rbs_samples_read(&v->samples, v->samples_path, err);
+    if (st != RBS_OK)
+        return rbs_error_prefix(err, "%s: [vp] samples", path);
+    st = rbs_model_fit_surfaces(&v->model, &v->samples, err);
+    if (st != RBS_OK) {
+        rbs_error_prefix(err, "%s", v->samples_path);
+        rbs_variant_release(v);
+        return st;
+    }
+    return RBS_OK;
+}
+
+void rbs_variant_release(rbs_variant *v)
+{
+    if (!v)
+        return;
+    rbs_model_release(&v->model);
+    rbs_samples_release(&v->samples);
+}
+
+const char *rbs_mode_name(int mode)
+{
+    switch (mode) {
+    case RBS_MODE_INDEPENDENT: return "independent";
+    case RBS_MODE_COASTDOWN: return "coastdown";
+    default: return "continuation";
+    }
+}
+
+int rbs_mode_parse(const char *s)
+{
+    if (!strcmp(s, "continuation")) return RBS_MODE_CONTINUATION;
+    if (!strcmp(s, "independent")) return RBS_MODE_INDEPENDENT;
+    if (!strcmp(s, "coastdown")) return RBS_MODE_COASTDOWN;
+    return -1;
+}
+
+size_t rbs_variant_key_reference(char *buf, size_t len)
+{
+    size_t used = 0;
+    char rng[128];
+    used += (size_t)snprintf(buf, len, "| section | key | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n");
+    for (size_t i = 0; i < NKEYS; i++) {
+        const keydef *k = &KEYS[i];
+        const char *r = (k->type == T_DOUBLE || k->type == T_UINT || k->type == T_SPEEDS) ? range_text(k, rng, sizeof rng) : "see meaning";
+        int n = snprintf(used < len ? buf + used : NULL, used < len ? len - used : 0, "| [%s] | %s | %s | %s | %s | %s |\n",
+                         k->section, k->key, k->unit, k->def, r, k->help);
+        used += (size_t)n;
+    }
+    return used;
+}
