@@ -120,8 +120,25 @@ int rbs_results_write(const rbs_results *r, const char *path, int mask_timings, 
 int rbs_results_read(rbs_results **out, const char *path, rbs_error *err);
 int rbs_results_parse(rbs_results **out, const char *buf, size_t len, const char *name, rbs_error *err);
 
+/* Serialise to a malloc'ed NUL-terminated buffer (the exact bytes rbs_results_write puts in the file). */
+int rbs_results_dumps(const rbs_results *r, int mask_timings, char **out, size_t *len, rbs_error *err);
+
+/* Write len bytes to path atomically: temporary DIR/.NAME.XXXXXX (mkstemp, same folder), fsync, rename;
+ * on failure the temporary file is removed and path is untouched. Used for every output file. */
+int rbs_results_write_atomic(const char *path, const void *data, size_t len, rbs_error *err);
+
+/* Allocate n_hist zeroed histories of one method (frees earlier ones). Each hist[i].data must then be
+ * malloc'ed (n × 8 doubles); rbs_results_free frees it. */
+int rbs_results_alloc_hist(rbs_results *r, int method, size_t n_hist, rbs_error *err);
+
+/* Ownership: every pointer inside rbs_results (samples, speeds[i].poincare / spectrum_y1 / spectrum_y2,
+ * modes, hist, hist[i].data) is malloc'ed and freed by rbs_results_free. rbs_results_alloc_method
+ * allocates speeds and modes (n_speeds each; speed and max_re set to NAN) and sets present = 1. */
+
 const char *rbs_motion_name(int motion);   /* "period-1", "period-n", "quasi-periodic", "chaotic", "contact", "diverged" */
 int rbs_motion_parse(const char *s);
 const char *rbs_event_key(int ev);         /* "critical_speed", "bifurcation_speed", "oil_whirl_speed", "stability_threshold" */
+const char *rbs_outcome_name(int outcome); /* "ok", "contact", "diverged" (RBS_OUTCOME_* of sim.h) */
+int rbs_outcome_parse(const char *s);      /* -1 when unknown */
 
 #endif

@@ -1,0 +1,1236 @@
+/* results.c — results.json, the hand-over between the sweep stage and the rendering stage (SPEC §8,
+ * issue 3): the in-memory rbs_results (rbs/results.h), its jansson writer and its strict reader.
+ *
+ * Method
+ *   Writer: builds one jansson tree with keys inserted in a fixed order and dumps it with
+ *   JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(17) | JSON_INDENT(1), so the same results give the same
+ *   bytes and every double round-trips exactly (17 significant digits, strtod on the way back).
+ *   Non-finite numbers are never written as numbers: they become null (events also carry a
+ *   "<key>_reason" string beside the null). The file is written atomically: a temporary
+ *   DIR/.NAME.XXXXXX from mkstemp in the destination folder, write, fsync, rename; on any failure the
+ *   temporary file is unlinked and nothing is left behind.
+ *   Reader: json_loadb, then a walk that keeps the JSON path of the value being read, so every
+ *   missing or mistyped field is an error naming it, e.g.
+ *   "results.json: methods.vp.speeds[3].amplitude.x1: expected a number, found string".
+ *   Keys the reader does not know are ignored (newer writers may add fields).
+ *   write -> read -> write is byte-identical (tests/test_results.c).
+ *
+ * References: jansson 2.14 API (json_dumps flags, json_loadb, json_error_t); POSIX mkstemp/fsync/rename. */
+#include "rbs/results.h"
+
+#include <errno.h>
+#include <fcntl.h>
+#include <jansson.h>
+#include <limits.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "rbs/model.h"
+#include "rbs/sim.h"
+
+/* ------------------------------------------------------------------------------------------------ */
+/* names                                                                                            */
+
+static const char *const MOTION_NAMES[] = {"period-1", "period-n", "quasi-periodic", "chaotic", "contact", "diverged"};
+static const char *const EVENT_KEYS[] = {"critical_speed", "bifurcation_speed", "oil_whirl_speed", "stability_threshold"};
+static const char *const OUTCOME_NAMES[] = {"ok", "contact", "diverged"};
+static const char *const AMP_KEYS[] = {"x1", "y1", "x2", "y2"};
+static const char *const VP_KEYS[] = {"v_z", "z", "tau"};
+/* order of the methods in the file */
+static const int METHOD_ORDER[RBS_NMETHODS] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
+
+const char *rbs_motion_name(int motion)
+{
+    if (motion < 0 || motion > RBS_MOTION_DIVERGED)
+        return "unknown";
+    return MOTION_NAMES[motion];
+}
+
+int rbs_motion_parse(const char *s)
+{
+    if (!s)
+        return -1;
+    for (int i = 0; i <= RBS_MOTION_DIVERGED; i++)
+        if (!strcmp(s, MOTION_NAMES[i]))
+            return i;
+    return -1;
+}
+
+const char *rbs_event_key(int ev)
+{
+    if (ev < 0 || ev >= RBS_NEVENTS)
+        return "unknown";
+    return EVENT_KEYS[ev];
+}
+
+const char *rbs_outcome_name(int outcome)
+{
+    if (outcome < 0 || outcome > RBS_OUTCOME_DIVERGED)
+        return "unknown";
+    return OUTCOME_NAMES[outcome];
+}
+
+int rbs_outcome_parse(const char *s)
+{
+    if (!s)
+        return -1;
+    for (int i = 0; i <= RBS_OUTCOME_DIVERGED; i++)
+        if (!strcmp(s, OUTCOME_NAMES[i]))
+            return i;
+    return -1;
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* object lifetime                                                                                  */
+
+static void method_release(rbs_method_result *m)
+{
+    if (m->speeds) {
+        for (size_t i = 0; i < m->n_speeds; i++) {
+            free(m->speeds[i].poincare);
+            free(m->speeds[i].spectrum_y1);
+            free(m->speeds[i].spectrum_y2);
+        }
+    }
+    free(m->speeds);
+    free(m->modes);
+    if (m->hist)
+        for (size_t i = 0; i < m->n_hist; i++)
+            free(m->hist[i].data);
+    free(m->hist);
+    m->speeds = NULL;
+    m->modes = NULL;
+    m->hist = NULL;
+    m->n_speeds = 0;
+    m->n_hist = 0;
+}
+
+static void method_init(rbs_method_result *m, int method)
+{
+    memset(m, 0, sizeof *m);
+    m->method = method;
+    for (int e = 0; e < RBS_NEVENTS; e++)
+        m->events[e].value = NAN;
+    m->linear_critical = NAN;
+}
+
+int rbs_results_new(rbs_results **out, rbs_error *err)
+{
+    if (!out)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_results_new: out is NULL");
+    *out = NULL;
+    rbs_results *r = calloc(1, sizeof *r);
+    if (!r)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory allocating results");
+    r->seal_shaft_ratio = NAN;
+    for (int k = 0; k < 3; k++)
+        r->loo_rms[k] = r->loo_max[k] = NAN;
+    method_init(&r->methods[RBS_METHOD_TRAD], RBS_METHOD_TRAD);
+    method_init(&r->methods[RBS_METHOD_VP], RBS_METHOD_VP);
+    *out = r;
+    return RBS_OK;
+}
+
+void rbs_results_free(rbs_results *r)
+{
+    if (!r)
+        return;
+    for (int m = 0; m < RBS_NMETHODS; m++)
+        method_release(&r->methods[m]);
+    free(r->samples);
+    free(r);
+}
+
+int rbs_results_alloc_method(rbs_results *r, int method, size_t n_speeds, rbs_error *err)
+{
+    if (!r || method < 0 || method >= RBS_NMETHODS)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_results_alloc_method: bad argument");
+    if (n_speeds > SIZE_MAX / sizeof(rbs_speed_result) / 2)
+        return rbs_error_set(err, RBS_ENOMEM, "too many speeds (%zu)", n_speeds);
+    rbs_method_result *m = &r->methods[method];
+    method_release(m);
+    rbs_speed_result *sp = calloc(n_speeds ? n_speeds : 1, sizeof *sp);
+    rbs_modes *md = calloc(n_speeds ? n_speeds : 1, sizeof *md);
+    if (!sp || !md) {
+        free(sp);
+        free(md);
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory allocating %zu speeds", n_speeds);
+    }
+    for (size_t i = 0; i < n_speeds; i++) {
+        md[i].max_re = NAN;
+        md[i].speed = NAN;
+        sp[i].speed = NAN;
+    }
+    m->speeds = sp;
+    m->modes = md;
+    m->n_speeds = n_speeds;
+    m->present = 1;
+    return RBS_OK;
+}
+
+int rbs_results_alloc_hist(rbs_results *r, int method, size_t n_hist, rbs_error *err)
+{
+    if (!r || method < 0 || method >= RBS_NMETHODS)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_results_alloc_hist: bad argument");
+    rbs_method_result *m = &r->methods[method];
+    if (m->hist)
+        for (size_t i = 0; i < m->n_hist; i++)
+            free(m->hist[i].data);
+    free(m->hist);
+    m->hist = NULL;
+    m->n_hist = 0;
+    if (n_hist == 0)
+        return RBS_OK;
+    m->hist = calloc(n_hist, sizeof *m->hist);
+    if (!m->hist)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory allocating %zu histories", n_hist);
+    m->n_hist = n_hist;
+    return RBS_OK;
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* writer                                                                                           */
+
+/* Building the tree: any allocation failure marks the builder failed; checked once at the end. */
+typedef struct builder {
+    int failed;
+} builder;
+
+static json_t *chk(builder *b, json_t *v)
+{
+    if (!v)
+        b->failed = 1;
+    return v;
+}
+
+static void put(builder *b, json_t *obj, const char *key, json_t *v)
+{
+    if (!obj || !v) {
+        b->failed = 1;
+        if (v)
+            json_decref(v);
+        return;
+    }
+    if (json_object_set_new(obj, key, v) != 0)
+        b->failed = 1;
+}
+
+static void push(builder *b, json_t *arr, json_t *v)
+{
+    if (!arr || !v) {
+        b->failed = 1;
+        if (v)
+            json_decref(v);
+        return;
+    }
+    if (json_array_append_new(arr, v) != 0)
+        b->failed = 1;
+}
+
+/* number, or null when not finite */
+static json_t *num(builder *b, double v)
+{
+    return chk(b, isfinite(v) ? json_real(v) : json_null());
+}
+
+static json_t *uint_(builder *b, unsigned long long v)
+{
+    return chk(b, json_integer((json_int_t)v));
+}
+
+static json_t *str(builder *b, const char *s)
+{
+    /* json_string rejects invalid UTF-8: fall back to a marker rather than losing the whole file */
+    json_t *v = json_string(s ? s : "");
+    if (!v)
+        v = json_string("(invalid UTF-8)");
+    return chk(b, v);
+}
+
+static json_t *num_array(builder *b, const double *v, size_t n)
+{
+    json_t *a = chk(b, json_array());
+    for (size_t i = 0; i < n && a; i++)
+        push(b, a, num(b, v[i]));
+    return a;
+}
+
+static json_t *rows_array(builder *b, const double *v, size_t rows, size_t cols)
+{
+    json_t *a = chk(b, json_array());
+    for (size_t i = 0; i < rows && a; i++)
+        push(b, a, num_array(b, v + i * cols, cols));
+    return a;
+}
+
+static json_t *build_variant(builder *b, const rbs_results *r)
+{
+    json_t *v = chk(b, json_object());
+    put(b, v, "name", str(b, r->variant_name));
+    put(b, v, "description", str(b, r->variant_description));
+    put(b, v, "path", str(b, r->variant_path));
+    put(b, v, "samples_path", str(b, r->samples_path));
+    put(b, v, "ini_sha256", str(b, r->ini_sha256));
+    put(b, v, "samples_sha256", str(b, r->samples_sha256));
+    json_t *params = chk(b, json_array());
+    for (size_t i = 0; i < r->n_params && params; i++) {
+        json_t *p = chk(b, json_object());
+        put(b, p, "section", str(b, r->params[i].section));
+        put(b, p, "key", str(b, r->params[i].key));
+        put(b, p, "unit", str(b, r->params[i].unit));
+        if (r->params[i].text[0])
+            put(b, p, "text", str(b, r->params[i].text));
+        else
+            put(b, p, "value", num(b, r->params[i].value));
+        push(b, params, p);
+    }
+    put(b, v, "parameters", params);
+    json_t *s = chk(b, json_object());
+    put(b, s, "stand_in", chk(b, json_boolean(r->samples_stand_in)));
+    put(b, s, "note", str(b, r->samples_note));
+    put(b, s, "kernel", str(b, r->kernel));
+    put(b, s, "rows", rows_array(b, r->samples, r->samples ? r->n_samples : 0, 5));
+    json_t *rms = chk(b, json_object()), *mx = chk(b, json_object());
+    for (int k = 0; k < 3; k++) {
+        put(b, rms, VP_KEYS[k], num(b, r->loo_rms[k]));
+        put(b, mx, VP_KEYS[k], num(b, r->loo_max[k]));
+    }
+    put(b, s, "loo_rms", rms);
+    put(b, s, "loo_max", mx);
+    put(b, v, "samples", s);
+    put(b, v, "seal_shaft_ratio", num(b, r->seal_shaft_ratio));
+    put(b, v, "e_formula", str(b, r->e_formula_paper ? "paper" : "childs"));
+    return v;
+}
+
+static json_t *build_sweep(builder *b, const rbs_results *r)
+{
+    json_t *s = chk(b, json_object());
+    put(b, s, "start", num(b, r->start));
+    put(b, s, "stop", num(b, r->stop));
+    put(b, s, "step", num(b, r->step));
+    put(b, s, "revolutions", uint_(b, r->revolutions));
+    put(b, s, "transient", uint_(b, r->transient));
+    put(b, s, "tolerance", num(b, r->tolerance));
+    put(b, s, "mode", str(b, r->mode));
+    put(b, s, "spectrum_samples_per_rev", uint_(b, r->spectrum_spr));
+    put(b, s, "spectrum_order_step", num(b, r->spectrum_order_step));
+    put(b, s, "early_exit", chk(b, json_boolean(r->early_exit)));
+    return s;
+}
+
+static json_t *build_timings(builder *b, const rbs_results *r, int mask)
+{
+    json_t *t = chk(b, json_object());
+    put(b, t, "wall_seconds", num(b, mask ? 0.0 : r->wall_seconds));
+    put(b, t, "threads", uint_(b, mask ? 0u : r->threads));
+    put(b, t, "ranks", uint_(b, mask ? 0u : r->ranks));
+    for (int k = 0; k < RBS_NMETHODS; k++) {
+        const rbs_method_result *m = &r->methods[METHOD_ORDER[k]];
+        if (!m->present)
+            continue;
+        json_t *o = chk(b, json_object());
+        put(b, o, "wall_seconds", num(b, mask ? 0.0 : m->wall_seconds));
+        put(b, o, "cpu_seconds", num(b, mask ? 0.0 : m->cpu_seconds));
+        put(b, o, "rhs_evals", uint_(b, m->rhs_evals));
+        put(b, t, rbs_method_name(METHOD_ORDER[k]), o);
+    }
+    return t;
+}
+
+static json_t *build_speed(builder *b, const rbs_speed_result *s)
+{
+    json_t *o = chk(b, json_object());
+    put(b, o, "speed", num(b, s->speed));
+    put(b, o, "motion", str(b, rbs_motion_name(s->motion)));
+    put(b, o, "period", chk(b, json_integer(s->period)));
+    put(b, o, "outcome", str(b, rbs_outcome_name(s->outcome)));
+    put(b, o, "outcome_revolution", uint_(b, s->outcome_rev));
+    json_t *a = chk(b, json_object());
+    for (int k = 0; k < 4; k++)
+        put(b, a, AMP_KEYS[k], num(b, s->amplitude[k]));
+    put(b, o, "amplitude", a);
+    json_t *c1 = chk(b, json_object());
+    put(b, c1, "y1", num(b, s->comp1x[0]));
+    put(b, c1, "y2", num(b, s->comp1x[1]));
+    put(b, o, "component_1x", c1);
+    json_t *ch = chk(b, json_object());
+    put(b, ch, "y1", num(b, s->comp_half[0]));
+    put(b, ch, "y2", num(b, s->comp_half[1]));
+    put(b, ch, "order_y1", num(b, s->half_order[0]));
+    put(b, ch, "order_y2", num(b, s->half_order[1]));
+    put(b, o, "component_half", ch);
+    put(b, o, "clamped_share", num(b, s->clamped_share));
+    put(b, o, "transient_used", uint_(b, s->transient_used));
+    put(b, o, "rhs_per_rev", num(b, s->rhs_per_rev));
+    put(b, o, "start_state", num_array(b, s->start_state, 12));
+    put(b, o, "poincare", rows_array(b, s->poincare, s->poincare ? s->n_poincare : 0, RBS_NPC));
+    put(b, o, "spectrum_y1", num_array(b, s->spectrum_y1, s->spectrum_y1 ? s->n_spectrum : 0));
+    put(b, o, "spectrum_y2", num_array(b, s->spectrum_y2, s->spectrum_y2 ? s->n_spectrum : 0));
+    return o;
+}
+
+static json_t *build_method(builder *b, const rbs_method_result *m)
+{
+    json_t *o = chk(b, json_object());
+    json_t *ev = chk(b, json_object());
+    char key[64];
+    for (int e = 0; e < RBS_NEVENTS; e++) {
+        const rbs_event *E = &m->events[e];
+        put(b, ev, EVENT_KEYS[e], num(b, E->value));
+        if (!isfinite(E->value)) {
+            snprintf(key, sizeof key, "%s_reason", EVENT_KEYS[e]);
+            put(b, ev, key, str(b, E->reason[0] ? E->reason : "not found in the speed range"));
+        }
+        snprintf(key, sizeof key, "%s_rule", EVENT_KEYS[e]);
+        put(b, ev, key, str(b, E->rule));
+        snprintf(key, sizeof key, "%s_evidence", EVENT_KEYS[e]);
+        put(b, ev, key, str(b, E->evidence));
+    }
+    put(b, o, "events", ev);
+    put(b, o, "linear_critical_speed", num(b, m->linear_critical));
+    json_t *sp = chk(b, json_array());
+    for (size_t i = 0; i < m->n_speeds && m->speeds && sp; i++)
+        push(b, sp, build_speed(b, &m->speeds[i]));
+    put(b, o, "speeds", sp);
+    json_t *md = chk(b, json_array());
+    for (size_t i = 0; i < m->n_speeds && m->modes && md; i++) {
+        const rbs_modes *M = &m->modes[i];
+        size_t n = M->n > 6 ? 6 : M->n;
+        json_t *x = chk(b, json_object());
+        put(b, x, "speed", num(b, M->speed));
+        put(b, x, "wd", num_array(b, M->wd, n));
+        put(b, x, "logdec", num_array(b, M->logdec, n));
+        put(b, x, "max_re", num(b, M->max_re));
+        push(b, md, x);
+    }
+    put(b, o, "modes", md);
+    json_t *hs = chk(b, json_array());
+    for (size_t i = 0; i < m->n_hist && m->hist && hs; i++) {
+        const rbs_history *H = &m->hist[i];
+        json_t *x = chk(b, json_object());
+        put(b, x, "speed", num(b, H->speed));
+        put(b, x, "samples_per_rev", uint_(b, H->spr));
+        put(b, x, "rev0", uint_(b, H->rev0));
+        put(b, x, "data", rows_array(b, H->data, H->data ? H->n : 0, RBS_NPC));
+        push(b, hs, x);
+    }
+    put(b, o, "histories", hs);
+    return o;
+}
+
+static json_t *build_root(builder *b, const rbs_results *r, int mask)
+{
+    json_t *root = chk(b, json_object());
+    put(b, root, "tool_version", str(b, r->tool_version));
+    put(b, root, "variant", build_variant(b, r));
+    put(b, root, "sweep", build_sweep(b, r));
+    json_t *rep = chk(b, json_object());
+    put(b, rep, "template", str(b, r->template_name));
+    size_t nrs = r->n_report_speeds > 32 ? 32 : r->n_report_speeds;
+    put(b, rep, "speeds", num_array(b, r->report_speeds, nrs));
+    put(b, root, "report", rep);
+    put(b, root, "timings", build_timings(b, r, mask));
+    json_t *ms = chk(b, json_object());
+    for (int k = 0; k < RBS_NMETHODS; k++) {
+        const rbs_method_result *m = &r->methods[METHOD_ORDER[k]];
+        if (m->present)
+            put(b, ms, rbs_method_name(METHOD_ORDER[k]), build_method(b, m));
+    }
+    put(b, root, "methods", ms);
+    return root;
+}
+
+int rbs_results_dumps(const rbs_results *r, int mask_timings, char **out, size_t *len, rbs_error *err)
+{
+    if (!r || !out)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_results_dumps: bad argument");
+    *out = NULL;
+    builder b = {0};
+    json_t *root = build_root(&b, r, mask_timings);
+    if (b.failed || !root) {
+        json_decref(root);
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory building results.json");
+    }
+    char *s = json_dumps(root, JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(17) | JSON_INDENT(1) | JSON_ENSURE_ASCII);
+    json_decref(root);
+    if (!s)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory serialising results.json");
+    /* json_dumps has no trailing newline; add one (text-file convention). */
+    size_t n = strlen(s);
+    char *t = realloc(s, n + 2);
+    if (!t) {
+        free(s);
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory serialising results.json");
+    }
+    t[n] = '\n';
+    t[n + 1] = '\0';
+    *out = t;
+    if (len)
+        *len = n + 1;
+    return RBS_OK;
+}
+
+int rbs_results_write_atomic(const char *path, const void *data, size_t len, rbs_error *err)
+{
+    if (!path || !*path)
+        return rbs_error_set(err, RBS_EINVAL, "atomic write: empty path");
+    size_t pl = strlen(path);
+    const char *slash = strrchr(path, '/');
+    size_t dl = slash ? (size_t)(slash - path) + 1 : 0;
+    const char *base = slash ? slash + 1 : path;
+    if (!*base)
+        return rbs_error_set(err, RBS_EINVAL, "%s: is a directory name, not a file", path);
+    char *tmp = malloc(pl + 16);
+    if (!tmp)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    memcpy(tmp, path, dl);
+    snprintf(tmp + dl, pl + 16 - dl, ".%s.XXXXXX", base);
+    int fd = mkstemp(tmp);
+    if (fd < 0) {
+        int e = errno;
+        free(tmp);
+        return rbs_error_set(err, RBS_EIO, "%s: cannot create a temporary file in its folder: %s", path, strerror(e));
+    }
+    const char *p = data;
+    size_t left = len;
+    int e = 0;
+    while (left > 0) {
+        ssize_t w = write(fd, p, left);
+        if (w < 0) {
+            if (errno == EINTR)
+                continue;
+            e = errno;
+            break;
+        }
+        p += w;
+        left -= (size_t)w;
+    }
+    if (!e && fchmod(fd, 0644) != 0)
+        e = errno;
+    if (!e && fsync(fd) != 0)
+        e = errno;
+    if (close(fd) != 0 && !e)
+        e = errno;
+    if (!e && rename(tmp, path) != 0)
+        e = errno;
+    if (e) {
+        unlink(tmp);
+        free(tmp);
+        return rbs_error_set(err, RBS_EIO, "%s: write failed: %s", path, strerror(e));
+    }
+    free(tmp);
+    /* make the rename durable (best effort: some file systems refuse fsync on a directory) */
+    char dir[4096];
+    if (dl == 0)
+        snprintf(dir, sizeof dir, ".");
+    else
+        snprintf(dir, sizeof dir, "%.*s", (int)dl, path);
+    int dfd = open(dir, O_RDONLY | O_DIRECTORY);
+    if (dfd >= 0) {
+        (void)fsync(dfd);
+        close(dfd);
+    }
+    return RBS_OK;
+}
+
+int rbs_results_write(const rbs_results *r, const char *path, int mask_timings, rbs_error *err)
+{
+    char *s = NULL;
+    size_t n = 0;
+    int st = rbs_results_dumps(r, mask_timings, &s, &n, err);
+    if (st != RBS_OK)
+        return st;
+    st = rbs_results_write_atomic(path, s, n, err);
+    free(s);
+    return st;
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* reader                                                                                           */
+
+typedef struct rd {
+    const char *name;
+    rbs_error *err;
+    int st;
+    char path[512];
+    size_t plen;
+} rd;
+
+/* path stack: enter a key or an index, leave restores the previous length */
+static size_t enter_key(rd *c, const char *key)
+{
+    size_t old = c->plen;
+    int n = snprintf(c->path + old, sizeof c->path - old, "%s%s", old ? "." : "", key);
+    if (n > 0)
+        c->plen = strlen(c->path);
+    return old;
+}
+
+static size_t enter_index(rd *c, size_t i)
+{
+    size_t old = c->plen;
+    int n = snprintf(c->path + old, sizeof c->path - old, "[%zu]", i);
+    if (n > 0)
+        c->plen = strlen(c->path);
+    return old;
+}
+
+static void leave(rd *c, size_t old)
+{
+    c->plen = old;
+    c->path[old] = '\0';
+}
+
+static const char *type_name(const json_t *v)
+{
+    switch (json_typeof(v)) {
+    case JSON_OBJECT: return "object";
+    case JSON_ARRAY: return "array";
+    case JSON_STRING: return "string";
+    case JSON_INTEGER:
+    case JSON_REAL: return "number";
+    case JSON_TRUE:
+    case JSON_FALSE: return "boolean";
+    case JSON_NULL: return "null";
+    }
+    return "?";
+}
+
+static int failv(rd *c, const char *what, const json_t *v)
+{
+    if (c->st == RBS_OK) {
+        if (v)
+            c->st = rbs_error_set(c->err, RBS_EPARSE, "%s: %s: expected %s, found %s", c->name,
+                                  c->plen ? c->path : "(top level)", what, type_name(v));
+        else
+            c->st = rbs_error_set(c->err, RBS_EPARSE, "%s: %s: missing (expected %s)", c->name,
+                                  c->plen ? c->path : "(top level)", what);
+    }
+    return 0;
+}
+
+static int failm(rd *c, const char *msg)
+{
+    if (c->st == RBS_OK)
+        c->st = rbs_error_set(c->err, RBS_EPARSE, "%s: %s: %s", c->name, c->plen ? c->path : "(top level)", msg);
+    return 0;
+}
+
+/* The value under key, entering the path; on NULL the caller reports with failv. */
+static json_t *field(rd *c, const json_t *obj, const char *key, size_t *old)
+{
+    *old = enter_key(c, key);
+    return json_object_get(obj, key);
+}
+
+static int as_num(rd *c, const json_t *v, double *out, int nullable)
+{
+    if (v && json_is_number(v)) {
+        *out = json_number_value(v);
+        return 1;
+    }
+    if (v && nullable && json_is_null(v)) {
+        *out = NAN;
+        return 1;
+    }
+    return failv(c, nullable ? "a number or null" : "a number", v);
+}
+
+static int get_num(rd *c, const json_t *obj, const char *key, double *out, int nullable)
+{
+    size_t old;
+    json_t *v = field(c, obj, key, &old);
+    int ok = as_num(c, v, out, nullable);
+    if (ok)
+        leave(c, old);
+    return ok;
+}
+
+static int get_uint(rd *c, const json_t *obj, const char *key, unsigned long long max, unsigned long long *out)
+{
+    size_t old;
+    json_t *v = field(c, obj, key, &old);
+    if (!v || !json_is_integer(v))
+        return failv(c, "a whole number", v);
+    json_int_t i = json_integer_value(v);
+    if (i < 0 || (unsigned long long)i > max) {
+        char m[96];
+        snprintf(m, sizeof m, "%lld out of range 0 .. %llu", (long long)i, max);
+        return failm(c, m);
+    }
+    *out = (unsigned long long)i;
+    leave(c, old);
+    return 1;
+}
+
+static int get_unsigned(rd *c, const json_t *obj, const char *key, unsigned *out)
+{
+    unsigned long long v;
+    if (!get_uint(c, obj, key, UINT_MAX, &v))
+        return 0;
+    *out = (unsigned)v;
+    return 1;
+}
+
+static int get_bool(rd *c, const json_t *obj, const char *key, int *out)
+{
+    size_t old;
+    json_t *v = field(c, obj, key, &old);
+    if (!v || !json_is_boolean(v))
+        return failv(c, "true or false", v);
+    *out = json_is_true(v) ? 1 : 0;
+    leave(c, old);
+    return 1;
+}
+
+static int get_str(rd *c, const json_t *obj, const char *key, char *buf, size_t cap)
+{
+    size_t old;
+    json_t *v = field(c, obj, key, &old);
+    if (!v || !json_is_string(v))
+        return failv(c, "a string", v);
+    size_t n = json_string_length(v);
+    if (n >= cap) {
+        char m[96];
+        snprintf(m, sizeof m, "string too long (%zu bytes, at most %zu)", n, cap - 1);
+        return failm(c, m);
+    }
+    if (memchr(json_string_value(v), '\0', n))
+        return failm(c, "string contains a NUL character");
+    memcpy(buf, json_string_value(v), n + 1);
+    leave(c, old);
+    return 1;
+}
+
+static json_t *get_obj(rd *c, const json_t *obj, const char *key, size_t *old)
+{
+    json_t *v = field(c, obj, key, old);
+    if (!v || !json_is_object(v)) {
+        failv(c, "an object", v);
+        return NULL;
+    }
+    return v;
+}
+
+static json_t *get_arr(rd *c, const json_t *obj, const char *key, size_t *old)
+{
+    json_t *v = field(c, obj, key, old);
+    if (!v || !json_is_array(v)) {
+        failv(c, "an array", v);
+        return NULL;
+    }
+    return v;
+}
+
+/* Fixed-length numeric array already entered (path points at it). */
+static int read_fixed(rd *c, const json_t *a, double *out, size_t n, int nullable)
+{
+    if (!a || !json_is_array(a))
+        return failv(c, "an array", a);
+    if (json_array_size(a) != n) {
+        char m[96];
+        snprintf(m, sizeof m, "expected %zu numbers, found %zu", n, json_array_size(a));
+        return failm(c, m);
+    }
+    for (size_t i = 0; i < n; i++) {
+        size_t o = enter_index(c, i);
+        if (!as_num(c, json_array_get(a, i), &out[i], nullable))
+            return 0;
+        leave(c, o);
+    }
+    return 1;
+}
+
+/* Variable-length numeric array under key -> malloc'ed buffer (NULL when empty). */
+static int get_vec(rd *c, const json_t *obj, const char *key, double **out, size_t *n, int nullable)
+{
+    size_t old;
+    json_t *a = get_arr(c, obj, key, &old);
+    if (!a)
+        return 0;
+    size_t k = json_array_size(a);
+    double *v = NULL;
+    if (k) {
+        v = malloc(k * sizeof *v);
+        if (!v)
+            return failm(c, "out of memory");
+        if (!read_fixed(c, a, v, k, nullable)) {
+            free(v);
+            return 0;
+        }
+    }
+    *out = v;
+    *n = k;
+    leave(c, old);
+    return 1;
+}
+
+/* Array of rows of `cols` numbers under key -> malloc'ed rows×cols buffer. */
+static int get_rows(rd *c, const json_t *obj, const char *key, size_t cols, double **out, size_t *rows,
+                    int nullable)
+{
+    size_t old;
+    json_t *a = get_arr(c, obj, key, &old);
+    if (!a)
+        return 0;
+    size_t k = json_array_size(a);
+    double *v = NULL;
+    if (k) {
+        if (k > SIZE_MAX / (cols * sizeof *v))
+            return failm(c, "too many rows");
+        v = malloc(k * cols * sizeof *v);
+        if (!v)
+            return failm(c, "out of memory");
+        for (size_t i = 0; i < k; i++) {
+            size_t o = enter_index(c, i);
+            if (!read_fixed(c, json_array_get(a, i), v + i * cols, cols, nullable)) {
+                free(v);
+                return 0;
+            }
+            leave(c, o);
+        }
+    }
+    *out = v;
+    *rows = k;
+    leave(c, old);
+    return 1;
+}
+
+static int read_variant(rd *c, const json_t *root, rbs_results *r)
+{
+    size_t o0;
+    json_t *v = get_obj(c, root, "variant", &o0);
+    if (!v)
+        return 0;
+    if (!get_str(c, v, "name", r->variant_name, sizeof r->variant_name) ||
+        !get_str(c, v, "description", r->variant_description, sizeof r->variant_description) ||
+        !get_str(c, v, "path", r->variant_path, sizeof r->variant_path) ||
+        !get_str(c, v, "samples_path", r->samples_path, sizeof r->samples_path) ||
+        !get_str(c, v, "ini_sha256", r->ini_sha256, sizeof r->ini_sha256) ||
+        !get_str(c, v, "samples_sha256", r->samples_sha256, sizeof r->samples_sha256))
+        return 0;
+    size_t o1;
+    json_t *ps = get_arr(c, v, "parameters", &o1);
+    if (!ps)
+        return 0;
+    size_t np = json_array_size(ps);
+    if (np > sizeof r->params / sizeof r->params[0])
+        return failm(c, "too many parameters (at most 64)");
+    for (size_t i = 0; i < np; i++) {
+        size_t o2 = enter_index(c, i);
+        json_t *p = json_array_get(ps, i);
+        if (!json_is_object(p))
+            return failv(c, "an object", p);
+        if (!get_str(c, p, "section", r->params[i].section, sizeof r->params[i].section) ||
+            !get_str(c, p, "key", r->params[i].key, sizeof r->params[i].key) ||
+            !get_str(c, p, "unit", r->params[i].unit, sizeof r->params[i].unit))
+            return 0;
+        r->params[i].text[0] = '\0';
+        r->params[i].value = NAN;
+        if (json_object_get(p, "text")) {
+            if (!get_str(c, p, "text", r->params[i].text, sizeof r->params[i].text))
+                return 0;
+            if (!r->params[i].text[0]) {
+                enter_key(c, "text");
+                return failm(c, "empty text (use \"value\" for a number)");
+            }
+        } else if (!get_num(c, p, "value", &r->params[i].value, 1))
+            return 0;
+        leave(c, o2);
+    }
+    r->n_params = np;
+    leave(c, o1);
+
+    json_t *s = get_obj(c, v, "samples", &o1);
+    if (!s || !get_bool(c, s, "stand_in", &r->samples_stand_in) ||
+        !get_str(c, s, "note", r->samples_note, sizeof r->samples_note) ||
+        !get_str(c, s, "kernel", r->kernel, sizeof r->kernel) ||
+        !get_rows(c, s, "rows", 5, &r->samples, &r->n_samples, 0))
+        return 0;
+    size_t o2;
+    json_t *rms = get_obj(c, s, "loo_rms", &o2);
+    if (!rms)
+        return 0;
+    for (int k = 0; k < 3; k++)
+        if (!get_num(c, rms, VP_KEYS[k], &r->loo_rms[k], 1))
+            return 0;
+    leave(c, o2);
+    json_t *mx = get_obj(c, s, "loo_max", &o2);
+    if (!mx)
+        return 0;
+    for (int k = 0; k < 3; k++)
+        if (!get_num(c, mx, VP_KEYS[k], &r->loo_max[k], 1))
+            return 0;
+    leave(c, o2);
+    leave(c, o1);
+    if (!get_num(c, v, "seal_shaft_ratio", &r->seal_shaft_ratio, 1))
+        return 0;
+    char ef[16];
+    if (!get_str(c, v, "e_formula", ef, sizeof ef))
+        return 0;
+    if (!strcmp(ef, "paper"))
+        r->e_formula_paper = 1;
+    else if (!strcmp(ef, "childs"))
+        r->e_formula_paper = 0;
+    else {
+        enter_key(c, "e_formula");
+        return failm(c, "expected \"childs\" or \"paper\"");
+    }
+    leave(c, o0);
+    return 1;
+}
+
+static int read_sweep(rd *c, const json_t *root, rbs_results *r)
+{
+    size_t o0;
+    json_t *s = get_obj(c, root, "sweep", &o0);
+    if (!s || !get_num(c, s, "start", &r->start, 0) || !get_num(c, s, "stop", &r->stop, 0) ||
+        !get_num(c, s, "step", &r->step, 0) || !get_unsigned(c, s, "revolutions", &r->revolutions) ||
+        !get_unsigned(c, s, "transient", &r->transient) || !get_num(c, s, "tolerance", &r->tolerance, 0) ||
+        !get_str(c, s, "mode", r->mode, sizeof r->mode) ||
+        !get_unsigned(c, s, "spectrum_samples_per_rev", &r->spectrum_spr) ||
+        !get_num(c, s, "spectrum_order_step", &r->spectrum_order_step, 0) ||
+        !get_bool(c, s, "early_exit", &r->early_exit))
+        return 0;
+    leave(c, o0);
+
+    json_t *rep = get_obj(c, root, "report", &o0);
+    if (!rep || !get_str(c, rep, "template", r->template_name, sizeof r->template_name))
+        return 0;
+    size_t o1;
+    json_t *sp = get_arr(c, rep, "speeds", &o1);
+    if (!sp)
+        return 0;
+    size_t n = json_array_size(sp);
+    if (n > sizeof r->report_speeds / sizeof r->report_speeds[0])
+        return failm(c, "too many report speeds (at most 32)");
+    if (!read_fixed(c, sp, r->report_speeds, n, 0))
+        return 0;
+    r->n_report_speeds = n;
+    leave(c, o1);
+    leave(c, o0);
+    return 1;
+}
+
+static int read_timings(rd *c, const json_t *root, rbs_results *r)
+{
+    size_t o0;
+    json_t *t = get_obj(c, root, "timings", &o0);
+    if (!t || !get_num(c, t, "wall_seconds", &r->wall_seconds, 1) || !get_unsigned(c, t, "threads", &r->threads) ||
+        !get_unsigned(c, t, "ranks", &r->ranks))
+        return 0;
+    for (int k = 0; k < RBS_NMETHODS; k++) {
+        rbs_method_result *m = &r->methods[METHOD_ORDER[k]];
+        if (!m->present)
+            continue;
+        size_t o1;
+        json_t *x = get_obj(c, t, rbs_method_name(METHOD_ORDER[k]), &o1);
+        unsigned long long ev;
+        if (!x || !get_num(c, x, "wall_seconds", &m->wall_seconds, 1) ||
+            !get_num(c, x, "cpu_seconds", &m->cpu_seconds, 1) || !get_uint(c, x, "rhs_evals", ULONG_MAX, &ev))
+            return 0;
+        m->rhs_evals = (unsigned long)ev;
+        leave(c, o1);
+    }
+    leave(c, o0);
+    return 1;
+}
+
+static int read_speed(rd *c, const json_t *o, rbs_speed_result *s)
+{
+    if (!json_is_object(o))
+        return failv(c, "an object", o);
+    if (!get_num(c, o, "speed", &s->speed, 0))
+        return 0;
+    char name[32];
+    if (!get_str(c, o, "motion", name, sizeof name))
+        return 0;
+    if ((s->motion = rbs_motion_parse(name)) < 0) {
+        enter_key(c, "motion");
+        return failm(c, "expected one of period-1, period-n, quasi-periodic, chaotic, contact, diverged");
+    }
+    size_t old;
+    json_t *pv = field(c, o, "period", &old);
+    if (!pv || !json_is_integer(pv))
+        return failv(c, "a whole number", pv);
+    json_int_t per = json_integer_value(pv);
+    if (per < 0 || per > 1000000)
+        return failm(c, "out of range 0 .. 1000000");
+    s->period = (int)per;
+    leave(c, old);
+    if (!get_str(c, o, "outcome", name, sizeof name))
+        return 0;
+    if ((s->outcome = rbs_outcome_parse(name)) < 0) {
+        enter_key(c, "outcome");
+        return failm(c, "expected one of ok, contact, diverged");
+    }
+    if (!get_unsigned(c, o, "outcome_revolution", &s->outcome_rev))
+        return 0;
+    json_t *a = get_obj(c, o, "amplitude", &old);
+    if (!a)
+        return 0;
+    for (int k = 0; k < 4; k++)
+        if (!get_num(c, a, AMP_KEYS[k], &s->amplitude[k], 1))
+            return 0;
+    leave(c, old);
+    a = get_obj(c, o, "component_1x", &old);
+    if (!a || !get_num(c, a, "y1", &s->comp1x[0], 1) || !get_num(c, a, "y2", &s->comp1x[1], 1))
+        return 0;
+    leave(c, old);
+    a = get_obj(c, o, "component_half", &old);
+    if (!a || !get_num(c, a, "y1", &s->comp_half[0], 1) || !get_num(c, a, "y2", &s->comp_half[1], 1) ||
+        !get_num(c, a, "order_y1", &s->half_order[0], 1) || !get_num(c, a, "order_y2", &s->half_order[1], 1))
+        return 0;
+    leave(c, old);
+    if (!get_num(c, o, "clamped_share", &s->clamped_share, 1) ||
+        !get_unsigned(c, o, "transient_used", &s->transient_used) ||
+        !get_num(c, o, "rhs_per_rev", &s->rhs_per_rev, 1))
+        return 0;
+    json_t *ss = field(c, o, "start_state", &old);
+    if (!read_fixed(c, ss, s->start_state, 12, 1))
+        return 0;
+    leave(c, old);
+    if (!get_rows(c, o, "poincare", RBS_NPC, &s->poincare, &s->n_poincare, 1))
+        return 0;
+    size_t n1 = 0, n2 = 0;
+    if (!get_vec(c, o, "spectrum_y1", &s->spectrum_y1, &n1, 1) ||
+        !get_vec(c, o, "spectrum_y2", &s->spectrum_y2, &n2, 1))
+        return 0;
+    if (n1 != n2) {
+        enter_key(c, "spectrum_y2");
+        char m[96];
+        snprintf(m, sizeof m, "%zu bins, but spectrum_y1 has %zu", n2, n1);
+        return failm(c, m);
+    }
+    s->n_spectrum = n1;
+    return 1;
+}
+
+static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
+{
+    rbs_method_result *m = &r->methods[method];
+    if (!json_is_object(o))
+        return failv(c, "an object", o);
+    size_t old;
+    json_t *ev = get_obj(c, o, "events", &old);
+    if (!ev)
+        return 0;
+    char key[64];
+    for (int e = 0; e < RBS_NEVENTS; e++) {
+        rbs_event *E = &m->events[e];
+        if (!get_num(c, ev, EVENT_KEYS[e], &E->value, 1))
+            return 0;
+        E->reason[0] = '\0';
+        if (!isfinite(E->value)) {
+            snprintf(key, sizeof key, "%s_reason", EVENT_KEYS[e]);
+            if (!get_str(c, ev, key, E->reason, sizeof E->reason))
+                return 0;
+        }
+        snprintf(key, sizeof key, "%s_rule", EVENT_KEYS[e]);
+        if (!get_str(c, ev, key, E->rule, sizeof E->rule))
+            return 0;
+        snprintf(key, sizeof key, "%s_evidence", EVENT_KEYS[e]);
+        if (!get_str(c, ev, key, E->evidence, sizeof E->evidence))
+            return 0;
+    }
+    leave(c, old);
+    if (!get_num(c, o, "linear_critical_speed", &m->linear_critical, 1))
+        return 0;
+
+    json_t *sp = get_arr(c, o, "speeds", &old);
+    if (!sp)
+        return 0;
+    size_t n = json_array_size(sp);
+    rbs_error e2;
+    if (rbs_results_alloc_method(r, method, n, &e2) != RBS_OK)
+        return failm(c, e2.msg);
+    for (size_t i = 0; i < n; i++) {
+        size_t oi = enter_index(c, i);
+        if (!read_speed(c, json_array_get(sp, i), &m->speeds[i]))
+            return 0;
+        leave(c, oi);
+    }
+    leave(c, old);
+
+    json_t *md = get_arr(c, o, "modes", &old);
+    if (!md)
+        return 0;
+    size_t nm = json_array_size(md);
+    if (nm == 0) {
+        free(m->modes);
+        m->modes = NULL;
+    } else if (nm != n) {
+        char msg[128];
+        snprintf(msg, sizeof msg, "%zu entries, expected one per speed (%zu) or none", nm, n);
+        return failm(c, msg);
+    }
+    for (size_t i = 0; i < nm; i++) {
+        size_t oi = enter_index(c, i);
+        json_t *x = json_array_get(md, i);
+        rbs_modes *M = &m->modes[i];
+        if (!json_is_object(x))
+            return failv(c, "an object", x);
+        if (!get_num(c, x, "speed", &M->speed, 1) || !get_num(c, x, "max_re", &M->max_re, 1))
+            return 0;
+        size_t o2;
+        json_t *wd = get_arr(c, x, "wd", &o2);
+        if (!wd)
+            return 0;
+        size_t k = json_array_size(wd);
+        if (k > 6)
+            return failm(c, "more than 6 modes");
+        if (!read_fixed(c, wd, M->wd, k, 1))
+            return 0;
+        leave(c, o2);
+        json_t *ld = get_arr(c, x, "logdec", &o2);
+        if (!ld)
+            return 0;
+        if (json_array_size(ld) != k) {
+            char msg[96];
+            snprintf(msg, sizeof msg, "%zu values, but wd has %zu", json_array_size(ld), k);
+            return failm(c, msg);
+        }
+        if (!read_fixed(c, ld, M->logdec, k, 1))
+            return 0;
+        leave(c, o2);
+        M->n = k;
+        leave(c, oi);
+    }
+    leave(c, old);
+
+    json_t *hs = get_arr(c, o, "histories", &old);
+    if (!hs)
+        return 0;
+    size_t nh = json_array_size(hs);
+    if (rbs_results_alloc_hist(r, method, nh, &e2) != RBS_OK)
+        return failm(c, e2.msg);
+    for (size_t i = 0; i < nh; i++) {
+        size_t oi = enter_index(c, i);
+        json_t *x = json_array_get(hs, i);
+        rbs_history *H = &m->hist[i];
+        if (!json_is_object(x))
+            return failv(c, "an object", x);
+        if (!get_num(c, x, "speed", &H->speed, 0) || !get_unsigned(c, x, "samples_per_rev", &H->spr) ||
+            !get_unsigned(c, x, "rev0", &H->rev0) || !get_rows(c, x, "data", RBS_NPC, &H->data, &H->n, 1))
+            return 0;
+        if (H->spr == 0 && H->n > 0) {
+            enter_key(c, "samples_per_rev");
+            return failm(c, "must be positive when data is present");
+        }
+        leave(c, oi);
+    }
+    leave(c, old);
+    return 1;
+}
+
+static int read_root(rd *c, const json_t *root, rbs_results *r)
+{
+    if (!json_is_object(root))
+        return failv(c, "an object", root);
+    if (!get_str(c, root, "tool_version", r->tool_version, sizeof r->tool_version) || !read_variant(c, root, r) ||
+        !read_sweep(c, root, r))
+        return 0;
+    size_t old;
+    json_t *ms = get_obj(c, root, "methods", &old);
+    if (!ms)
+        return 0;
+    int any = 0;
+    for (int k = 0; k < RBS_NMETHODS; k++) {
+        const char *nm = rbs_method_name(METHOD_ORDER[k]);
+        json_t *x = json_object_get(ms, nm);
+        if (!x)
+            continue;
+        size_t o1 = enter_key(c, nm);
+        if (!read_method(c, x, r, METHOD_ORDER[k]))
+            return 0;
+        leave(c, o1);
+        any = 1;
+    }
+    if (!any)
+        return failm(c, "neither \"vp\" nor \"traditional\" present");
+    leave(c, old);
+    /* timings last: it has one entry per method present */
+    return read_timings(c, root, r);
+}
+
+int rbs_results_parse(rbs_results **out, const char *buf, size_t len, const char *name, rbs_error *err)
+{
+    if (!out || (!buf && len))
+        return rbs_error_set(err, RBS_EINVAL, "rbs_results_parse: bad argument");
+    *out = NULL;
+    if (!name)
+        name = "results.json";
+    json_error_t je;
+    json_t *root = json_loadb(buf ? buf : "", len, JSON_REJECT_DUPLICATES, &je);
+    if (!root)
+        return rbs_error_set(err, RBS_EPARSE, "%s:%d:%d: malformed JSON: %s", name, je.line, je.column, je.text);
+    rbs_results *r = NULL;
+    int st = rbs_results_new(&r, err);
+    if (st != RBS_OK) {
+        json_decref(root);
+        return st;
+    }
+    rd c = {.name = name, .err = err, .st = RBS_OK};
+    c.path[0] = '\0';
+    if (!read_root(&c, root, r) && c.st == RBS_OK)
+        c.st = rbs_error_set(err, RBS_EPARSE, "%s: invalid results", name);
+    json_decref(root);
+    if (c.st != RBS_OK) {
+        rbs_results_free(r);
+        return c.st;
+    }
+    *out = r;
+    return RBS_OK;
+}
+
+int rbs_results_read(rbs_results **out, const char *path, rbs_error *err)
+{
+    if (!out || !path)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_results_read: bad argument");
+    *out = NULL;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return rbs_error_set(err, RBS_EIO, "%s: cannot open: %s", path, strerror(errno));
+    size_t cap = 1 << 16, n = 0;
+    char *buf = malloc(cap);
+    if (!buf) {
+        fclose(f);
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory reading %s", path);
+    }
+    for (;;) {
+        if (n == cap) {
+            if (cap > ((size_t)1 << 34)) {
+                free(buf);
+                fclose(f);
+                return rbs_error_set(err, RBS_EIO, "%s: file too large", path);
+            }
+            char *nb = realloc(buf, cap * 2);
+            if (!nb) {
+                free(buf);
+                fclose(f);
+                return rbs_error_set(err, RBS_ENOMEM, "out of memory reading %s", path);
+            }
+            buf = nb;
+            cap *= 2;
+        }
+        size_t got = fread(buf + n, 1, cap - n, f);
+        n += got;
+        if (got == 0)
+            break;
+    }
+    int bad = ferror(f);
+    fclose(f);
+    if (bad) {
+        free(buf);
+        return rbs_error_set(err, RBS_EIO, "%s: read error", path);
+    }
+    int st = rbs_results_parse(out, buf, n, path, err);
+    free(buf);
+    return st;
+}

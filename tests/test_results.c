@@ -1,0 +1,339 @@
+/* test_results.c — results.json writer and reader (src/io/results.c): write -> read -> write is
+ * byte-identical, NaN never becomes a number, masked timings, atomic write leaves nothing on failure,
+ * and malformed or mistyped input gives an error that names the JSON path. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <cmocka.h>
+
+#include <dirent.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include "rbs/model.h"
+#include "rbs/results.h"
+#include "rbs/sim.h"
+
+static rbs_results *make_results(void)
+{
+    rbs_results *r = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_results_new(&r, &err), RBS_OK);
+    snprintf(r->tool_version, sizeof r->tool_version, "0.1.0");
+    snprintf(r->variant_name, sizeof r->variant_name, "unit-variant");
+    snprintf(r->variant_description, sizeof r->variant_description, "Test rotor, \"quoted\", Ω ε τ");
+    snprintf(r->variant_path, sizeof r->variant_path, "templates/variants/unit.ini");
+    snprintf(r->samples_path, sizeof r->samples_path, "templates/variants/unit-samples.csv");
+    memset(r->ini_sha256, 'a', 64);
+    memset(r->samples_sha256, 'b', 64);
+    snprintf(r->template_name, sizeof r->template_name, "design-review");
+    r->samples_stand_in = 1;
+    snprintf(r->samples_note, sizeof r->samples_note, "STAND-IN, NOT CFD");
+    r->n_report_speeds = 2;
+    r->report_speeds[0] = 300;
+    r->report_speeds[1] = 880.5;
+    r->n_params = 2;
+    snprintf(r->params[0].section, sizeof r->params[0].section, "rotor");
+    snprintf(r->params[0].key, sizeof r->params[0].key, "m1");
+    snprintf(r->params[0].unit, sizeof r->params[0].unit, "kg");
+    r->params[0].value = 23.0;
+    snprintf(r->params[1].section, sizeof r->params[1].section, "seal");
+    snprintf(r->params[1].key, sizeof r->params[1].key, "e_formula");
+    snprintf(r->params[1].text, sizeof r->params[1].text, "childs");
+    r->n_samples = 6;
+    r->samples = malloc(6 * 5 * sizeof(double));
+    for (int i = 0; i < 30; i++)
+        r->samples[i] = 0.1 * i + 1.0 / 3.0;
+    snprintf(r->kernel, sizeof r->kernel, "cubic");
+    for (int k = 0; k < 3; k++) {
+        r->loo_rms[k] = 1e-3 * (k + 1) / 7.0;
+        r->loo_max[k] = 2e-3 * (k + 1) / 7.0;
+    }
+    r->seal_shaft_ratio = 0.123456789012345678;
+    r->start = 90;
+    r->stop = 160;
+    r->step = 70;
+    r->tolerance = 1e-8;
+    r->revolutions = 20;
+    r->transient = 10;
+    snprintf(r->mode, sizeof r->mode, "continuation");
+    r->spectrum_spr = 32;
+    r->spectrum_order_step = 0.1;
+    r->early_exit = 1;
+    r->threads = 2;
+    r->ranks = 1;
+    r->wall_seconds = 1.25;
+    for (int m = 0; m < RBS_NMETHODS; m++) {
+        assert_int_equal(rbs_results_alloc_method(r, m, 2, &err), RBS_OK);
+        rbs_method_result *M = &r->methods[m];
+        M->wall_seconds = 0.5 + m;
+        M->cpu_seconds = 0.7 + m;
+        M->rhs_evals = 123456789UL + (unsigned long)m;
+        M->linear_critical = m ? NAN : 301.25;
+        M->events[RBS_EV_CRITICAL].value = 300.0 + m;
+        snprintf(M->events[RBS_EV_CRITICAL].rule, 256, "largest 1x");
+        snprintf(M->events[RBS_EV_CRITICAL].evidence, 512, "peak 0.5 at 300");
+        snprintf(M->events[RBS_EV_BIFURCATION].reason, 256, "period-1 over the whole range");
+        for (size_t i = 0; i < 2; i++) {
+            rbs_speed_result *s = &M->speeds[i];
+            s->speed = 90 + 70.0 * (double)i;
+            s->motion = i ? RBS_MOTION_PERIODN : RBS_MOTION_PERIOD1;
+            s->period = i ? 3 : 1;
+            s->outcome = RBS_OUTCOME_OK;
+            for (int k = 0; k < 4; k++)
+                s->amplitude[k] = 0.1 / (k + 3);
+            s->amplitude[3] = i ? NAN : 0.25;
+            s->comp1x[0] = 0.01;
+            s->comp1x[1] = 0.02;
+            s->comp_half[0] = 1e-7;
+            s->comp_half[1] = 2e-7;
+            s->half_order[0] = 0.45;
+            s->half_order[1] = 0.5;
+            s->clamped_share = 0;
+            s->transient_used = 9;
+            s->rhs_per_rev = 210.5;
+            for (int k = 0; k < 12; k++)
+                s->start_state[k] = 1e-6 * k - 3.3e-5;
+            s->n_poincare = 3;
+            s->poincare = malloc(3 * RBS_NPC * sizeof(double));
+            for (int k = 0; k < 3 * RBS_NPC; k++)
+                s->poincare[k] = sin(k * 0.77) / 3.0;
+            s->n_spectrum = 5;
+            s->spectrum_y1 = malloc(5 * sizeof(double));
+            s->spectrum_y2 = malloc(5 * sizeof(double));
+            for (int k = 0; k < 5; k++) {
+                s->spectrum_y1[k] = exp(-k) / 9.0;
+                s->spectrum_y2[k] = k == 2 ? INFINITY : exp(-k) / 11.0;
+            }
+            rbs_modes *md = &M->modes[i];
+            md->speed = s->speed;
+            md->n = 2;
+            md->wd[0] = 280.1;
+            md->wd[1] = 610.7;
+            md->logdec[0] = 0.3;
+            md->logdec[1] = -0.01;
+            md->max_re = 0.5;
+        }
+        assert_int_equal(rbs_results_alloc_hist(r, m, 1, &err), RBS_OK);
+        rbs_history *h = &M->hist[0];
+        h->speed = 90;
+        h->spr = 4;
+        h->rev0 = 10;
+        h->n = 8;
+        h->data = malloc(8 * RBS_NPC * sizeof(double));
+        for (int k = 0; k < 8 * RBS_NPC; k++)
+            h->data[k] = cos(k * 0.3) * 0.1;
+    }
+    return r;
+}
+
+static char *dump(const rbs_results *r, int mask)
+{
+    char *s = NULL;
+    size_t n = 0;
+    rbs_error err;
+    assert_int_equal(rbs_results_dumps(r, mask, &s, &n, &err), RBS_OK);
+    assert_int_equal(strlen(s), n);
+    return s;
+}
+
+static char *slurp(const char *path, size_t *n)
+{
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    fseek(f, 0, SEEK_END);
+    long L = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *b = malloc((size_t)L + 1);
+    assert_int_equal(fread(b, 1, (size_t)L, f), (size_t)L);
+    b[L] = '\0';
+    fclose(f);
+    *n = (size_t)L;
+    return b;
+}
+
+static void test_roundtrip_bytes(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/rbs_test_results.XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char p1[256], p2[256];
+    snprintf(p1, sizeof p1, "%s/a.json", dir);
+    snprintf(p2, sizeof p2, "%s/b.json", dir);
+    rbs_results *r = make_results();
+    rbs_error err;
+    assert_int_equal(rbs_results_write(r, p1, 0, &err), RBS_OK);
+    rbs_results *q = NULL;
+    int st = rbs_results_read(&q, p1, &err);
+    if (st != RBS_OK)
+        fail_msg("%s", err.msg);
+    assert_int_equal(rbs_results_write(q, p2, 0, &err), RBS_OK);
+    size_t n1, n2;
+    char *a = slurp(p1, &n1), *b = slurp(p2, &n2);
+    assert_int_equal(n1, n2);
+    assert_memory_equal(a, b, n1);
+    /* values survive exactly */
+    assert_true(q->seal_shaft_ratio == r->seal_shaft_ratio);
+    assert_true(q->methods[1].speeds[1].poincare[5] == r->methods[1].speeds[1].poincare[5]);
+    assert_true(isnan(q->methods[1].speeds[1].amplitude[3]));
+    assert_true(isnan(q->methods[RBS_METHOD_TRAD].events[RBS_EV_BIFURCATION].value));
+    assert_string_equal(q->methods[0].events[RBS_EV_BIFURCATION].reason, "period-1 over the whole range");
+    assert_int_equal(q->methods[0].speeds[1].period, 3);
+    assert_int_equal(q->methods[0].speeds[1].motion, RBS_MOTION_PERIODN);
+    assert_int_equal(q->methods[0].n_hist, 1);
+    assert_int_equal(q->methods[0].hist[0].n, 8);
+    assert_string_equal(q->params[1].text, "childs");
+    assert_true(q->params[0].value == 23.0);
+    assert_string_equal(q->variant_description, r->variant_description);
+    assert_int_equal(q->methods[1].rhs_evals, 123456790UL);
+    /* no NaN / Infinity tokens */
+    assert_null(strstr(a, "nan"));
+    assert_null(strstr(a, "NaN"));
+    assert_null(strstr(a, "inf"));
+    assert_non_null(strstr(a, "\"bifurcation_speed\": null"));
+    assert_non_null(strstr(a, "\"bifurcation_speed_reason\""));
+    /* vp before traditional */
+    assert_true(strstr(a, "\"vp\": {") < strstr(a, "\"traditional\": {"));
+    free(a);
+    free(b);
+    rbs_results_free(q);
+    rbs_results_free(r);
+    unlink(p1);
+    unlink(p2);
+    /* the folder holds no temporary files */
+    DIR *d = opendir(dir);
+    struct dirent *e;
+    int count = 0;
+    while ((e = readdir(d)))
+        if (e->d_name[0] != '.' || (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")))
+            count++;
+    closedir(d);
+    assert_int_equal(count, 0);
+    rmdir(dir);
+}
+
+static void test_mask_timings(void **state)
+{
+    (void)state;
+    rbs_results *r = make_results();
+    char *a = dump(r, 1);
+    r->wall_seconds = 99;
+    r->threads = 7;
+    r->methods[0].wall_seconds = 3;
+    r->methods[1].cpu_seconds = 4;
+    char *b = dump(r, 1);
+    assert_string_equal(a, b);
+    assert_non_null(strstr(a, "\"threads\": 0"));
+    char *c = dump(r, 0);
+    assert_non_null(strstr(c, "\"threads\": 7"));
+    free(a);
+    free(b);
+    free(c);
+    rbs_results_free(r);
+}
+
+/* Parse text made from the valid dump with one substitution; expect failure naming `expect`. */
+static void expect_error(const char *from, const char *to, const char *expect)
+{
+    rbs_results *r = make_results();
+    char *s = dump(r, 0);
+    rbs_results_free(r);
+    char *at = strstr(s, from);
+    if (!at)
+        fail_msg("pattern not in dump: %s", from);
+    size_t nf = strlen(from), nt = strlen(to), n = strlen(s);
+    char *t = malloc(n - nf + nt + 1);
+    memcpy(t, s, (size_t)(at - s));
+    memcpy(t + (at - s), to, nt);
+    memcpy(t + (at - s) + nt, at + nf, n - (size_t)(at - s) - nf + 1);
+    rbs_results *q = NULL;
+    rbs_error err;
+    rbs_error_clear(&err);
+    int st = rbs_results_parse(&q, t, strlen(t), "results.json", &err);
+    assert_int_not_equal(st, RBS_OK);
+    assert_null(q);
+    if (!strstr(err.msg, expect))
+        fail_msg("message \"%s\" does not contain \"%s\"", err.msg, expect);
+    free(s);
+    free(t);
+}
+
+static void test_errors(void **state)
+{
+    (void)state;
+    expect_error("\"x1\": 0.033333333333333333", "\"x1\": \"big\"",
+                 "results.json: methods.vp.speeds[0].amplitude.x1: expected a number or null, found string");
+    expect_error("\"tool_version\": \"0.1.0\",", "", "results.json: tool_version: missing (expected a string)");
+    expect_error("\"motion\": \"period-n\"", "\"motion\": \"wobbly\"", "methods.vp.speeds[1].motion: expected one of");
+    expect_error("\"revolutions\": 20", "\"revolutions\": 20.5", "sweep.revolutions: expected a whole number");
+    expect_error("\"revolutions\": 20", "\"revolutions\": -1", "sweep.revolutions: -1 out of range");
+    expect_error("\"start\": 90.0", "\"start\": null", "sweep.start: expected a number, found null");
+    expect_error("\"stand_in\": true", "\"stand_in\": 1", "variant.samples.stand_in: expected true or false");
+    expect_error("\"e_formula\": \"childs\"", "\"e_formula\": \"other\"", "variant.e_formula: expected \"childs\"");
+    expect_error("\"bifurcation_speed_reason\"", "\"bifurcation_speed_reasons\"",
+                 "methods.vp.events.bifurcation_speed_reason: missing");
+    expect_error("\"start_state\": [", "\"start_state\": [1, ", "methods.vp.speeds[0].start_state: expected 12 numbers, found 13");
+    expect_error("\"tool_version\"", "\"tool_version\" 3", "results.json:2:17: malformed JSON");
+    expect_error("{", "[", "results.json:");
+    expect_error("\"kernel\": \"cubic\"", "\"kernel\": \"a-kernel-name-that-is-far-too-long\"",
+                 "variant.samples.kernel: string too long");
+    expect_error("\"data\": [\n      [", "\"data\": [\n      [1, ", "histories[0].data[0]: expected 8 numbers, found 9");
+    expect_error("\"methods\": {", "\"methods\": {\"zz\": 1}, \"methods_old\": {", "methods: neither");
+}
+
+static void test_bad_inputs(void **state)
+{
+    (void)state;
+    rbs_results *q = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_results_parse(&q, "", 0, "empty.json", &err), RBS_EPARSE);
+    assert_non_null(strstr(err.msg, "empty.json"));
+    assert_int_equal(rbs_results_parse(&q, "{}", 2, "e.json", &err), RBS_EPARSE);
+    assert_non_null(strstr(err.msg, "tool_version: missing"));
+    assert_int_equal(rbs_results_read(&q, "/nonexistent/results.json", &err), RBS_EIO);
+    assert_non_null(strstr(err.msg, "/nonexistent/results.json"));
+    /* cannot write into a missing folder; nothing left behind */
+    rbs_results *r = make_results();
+    assert_int_equal(rbs_results_write(r, "/nonexistent-dir/results.json", 0, &err), RBS_EIO);
+    rbs_results_free(r);
+    rbs_results_free(NULL);
+    assert_string_equal(rbs_motion_name(RBS_MOTION_QUASI), "quasi-periodic");
+    assert_int_equal(rbs_motion_parse("chaotic"), RBS_MOTION_CHAOTIC);
+    assert_int_equal(rbs_motion_parse("x"), -1);
+    assert_string_equal(rbs_event_key(RBS_EV_OIL_WHIRL), "oil_whirl_speed");
+}
+
+static void test_one_method(void **state)
+{
+    (void)state;
+    rbs_results *r = make_results();
+    /* drop traditional: only vp written and read back */
+    r->methods[RBS_METHOD_TRAD].present = 0;
+    char *a = dump(r, 0);
+    assert_null(strstr(a, "\"traditional\""));
+    rbs_results *q = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_results_parse(&q, a, strlen(a), "x.json", &err), RBS_OK);
+    assert_int_equal(q->methods[RBS_METHOD_TRAD].present, 0);
+    assert_int_equal(q->methods[RBS_METHOD_VP].present, 1);
+    char *b = dump(q, 0);
+    assert_string_equal(a, b);
+    free(a);
+    free(b);
+    rbs_results_free(q);
+    rbs_results_free(r);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_roundtrip_bytes), cmocka_unit_test(test_mask_timings),
+        cmocka_unit_test(test_errors),          cmocka_unit_test(test_bad_inputs),
+        cmocka_unit_test(test_one_method),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
