@@ -8,7 +8,7 @@
 
 enum { RBS_EXIT_OK = 0, RBS_EXIT_RUNTIME = 1, RBS_EXIT_USAGE = 2, RBS_EXIT_REGRESSION = 3 };
 
-#define RBS_VERSION "0.1.0"
+#include "rbs/version.h"
 
 int rbs_cmd_coeffs(int argc, char **argv);
 int rbs_cmd_simulate(int argc, char **argv);

@@ -6,6 +6,7 @@
 #include <stddef.h>
 #include "rbs/error.h"
 #include "rbs/model.h"
+#include "rbs/results.h"
 
 enum { RBS_MODE_CONTINUATION = 0, RBS_MODE_INDEPENDENT = 1, RBS_MODE_COASTDOWN = 2 };
 
@@ -42,6 +43,11 @@ void rbs_variant_release(rbs_variant *v);
 
 const char *rbs_mode_name(int mode);   /* "continuation", "independent", "coastdown" */
 int rbs_mode_parse(const char *s);     /* -1 when unknown */
+
+/* Record the variant in results: name, description, paths, SHA-256 of the INI and samples files, every
+ * parameter with its unit, the samples table, the RBF kernel and LOO errors, the seal-to-shaft stiffness
+ * ratio (traditional K0 at ε = 0, mid-sweep speed, over k1 + k2), the report template and speeds. */
+int rbs_variant_describe(const rbs_variant *v, rbs_results *r, rbs_error *err);
 
 /* Print the key reference (section, key, unit, default, range, meaning) as Markdown rows to a buffer;
  * used for --help-format and the README. Returns the number of bytes needed. */

@@ -14,7 +14,9 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "rbs/hash.h"
 #include "rbs/samples.h"
+#include "rbs/version.h"
 
 enum { T_DOUBLE, T_UINT, T_NAME, T_TEXT, T_PATH, T_EFORM, T_KERNEL, T_MODE, T_SPEEDS, T_TEMPLATE };
 
@@ -448,4 +450,71 @@ size_t rbs_variant_key_reference(char *buf, size_t len)
         used += (size_t)n;
     }
     return used;
+}
+
+int rbs_variant_describe(const rbs_variant *v, rbs_results *r, rbs_error *err)
+{
+    snprintf(r->tool_version, sizeof r->tool_version, "%s", RBS_VERSION);
+    snprintf(r->variant_name, sizeof r->variant_name, "%s", v->name);
+    snprintf(r->variant_description, sizeof r->variant_description, "%s", v->description);
+    snprintf(r->variant_path, sizeof r->variant_path, "%s", v->path);
+    snprintf(r->samples_path, sizeof r->samples_path, "%s", v->samples_path);
+    int st = rbs_hash_file(v->path, r->ini_sha256, err);
+    if (st == RBS_OK)
+        st = rbs_hash_file(v->samples_path, r->samples_sha256, err);
+    if (st != RBS_OK)
+        return st;
+    snprintf(r->template_name, sizeof r->template_name, "%s", v->template_name);
+    r->n_report_speeds = v->n_report_speeds;
+    memcpy(r->report_speeds, v->report_speeds, v->n_report_speeds * sizeof(double));
+    r->n_params = 0;
+    const char *base = (const char *)v;
+    for (size_t i = 0; i < NKEYS && r->n_params < sizeof r->params / sizeof r->params[0]; i++) {
+        const keydef *k = &KEYS[i];
+        if (!strcmp(k->section, "variant") || !strcmp(k->section, "report"))
+            continue;
+        __typeof__(r->params[0]) *p = &r->params[r->n_params++];
+        memset(p, 0, sizeof *p);
+        snprintf(p->section, sizeof p->section, "%s", k->section);
+        snprintf(p->key, sizeof p->key, "%s", k->key);
+        snprintf(p->unit, sizeof p->unit, "%s", k->unit);
+        p->value = NAN;
+        switch (k->type) {
+        case T_DOUBLE: p->value = *(const double *)(base + k->off); break;
+        case T_UINT: p->value = (double)*(const unsigned *)(base + k->off); break;
+        case T_EFORM: snprintf(p->text, sizeof p->text, "%s", v->model.seal.e_formula == RBS_E_PAPER ? "paper" : "childs"); break;
+        case T_KERNEL: snprintf(p->text, sizeof p->text, "%s", rbs_rbf_kernel_name(v->model.kernel)); break;
+        case T_MODE: snprintf(p->text, sizeof p->text, "%s", rbs_mode_name(v->sweep.mode)); break;
+        case T_PATH: {
+            const char *b = strrchr(v->samples_path, '/');
+            snprintf(p->text, sizeof p->text, "%s", b ? b + 1 : v->samples_path);
+            break;
+        }
+        default: break;
+        }
+    }
+    free(r->samples);
+    r->n_samples = v->samples.n;
+    r->samples = malloc(5 * (v->samples.n ? v->samples.n : 1) * sizeof(double));
+    if (!r->samples)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    for (size_t i = 0; i < v->samples.n; i++) {
+        r->samples[5 * i] = v->samples.eps[i];
+        r->samples[5 * i + 1] = v->samples.rpm[i];
+        r->samples[5 * i + 2] = v->samples.v_z[i];
+        r->samples[5 * i + 3] = v->samples.z[i];
+        r->samples[5 * i + 4] = v->samples.tau[i];
+    }
+    r->samples_stand_in = v->samples.stand_in;
+    snprintf(r->samples_note, sizeof r->samples_note, "%s", v->samples.note);
+    snprintf(r->kernel, sizeof r->kernel, "%s", rbs_rbf_kernel_name(v->model.kernel));
+    memcpy(r->loo_rms, v->model.loo_rms, sizeof r->loo_rms);
+    memcpy(r->loo_max, v->model.loo_max, sizeof r->loo_max);
+    r->e_formula_paper = v->model.seal.e_formula == RBS_E_PAPER;
+    rbs_seal_base b;
+    const double mid = 0.5 * (v->sweep.start + v->sweep.stop);
+    r->seal_shaft_ratio = NAN;
+    if (rbs_seal_base_compute(&v->model.seal, mid, v->model.trad.v_z, v->model.trad.z, &b, NULL) == RBS_OK)
+        r->seal_shaft_ratio = b.K0 / (v->model.rotor.k1 + v->model.rotor.k2);
+    return RBS_OK;
 }

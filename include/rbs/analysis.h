@@ -1,0 +1,40 @@
+/* rbs/analysis.h — motion classification, spectral components and the events of SPEC §5. Operates on the
+ * data model of rbs/results.h (types only). */
+#ifndef RBS_ANALYSIS_H
+#define RBS_ANALYSIS_H
+
+#include <stddef.h>
+#include "rbs/results.h"
+
+#define RBS_BIF_SPREAD 1e-3     /* clearance units: kept Poincaré spread that ends period-1 */
+#define RBS_PERIOD_TOL 1e-3     /* clearance units: |P(k+n) − P(k)| below this = period n */
+#define RBS_PERIOD_MAX 8
+#define RBS_CHAOS_DIVERGENCE 0.25 /* mean log neighbour divergence per revolution above this = chaotic */
+#define RBS_WHIRL_BAND_LO 0.40
+#define RBS_WHIRL_BAND_HI 0.60
+#define RBS_WHIRL_RATIO 5.0     /* journal sub-synchronous component / 1× component */
+#define RBS_WHIRL_AMP 0.5       /* journal half peak-to-peak of Y2 [c] */
+
+/* Classify n Poincaré points (stride doubles apart; the first 4 values are x1 y1 x2 y2, the next 4 their
+ * velocities). Returns RBS_MOTION_PERIOD1/PERIODN/QUASI/CHAOTIC; *period gets n (1 for period-1, 0 for
+ * quasi/chaos); *spread the largest range of the four displacements; *divergence the mean log growth of
+ * nearest-neighbour distances over one revolution (0 when not computed). */
+int rbs_analysis_motion(const double *P, size_t n, size_t stride, int *period, double *spread, double *divergence);
+
+/* Range (max − min) of coordinate q over the points. */
+double rbs_analysis_spread(const double *P, size_t n, size_t stride, int q);
+
+/* From an amplitude spectrum over `revs` revolutions (bin k = order k/revs): the 1× amplitude and the
+ * largest component in [0.40, 0.60]× with its order. */
+void rbs_analysis_components(const double *amp, size_t nbins, unsigned revs, double *c1x, double *chalf,
+                             double *half_order);
+
+/* Vertex abscissa of the parabola through (x[i], y[i]), i = 0..2 (x[1] when degenerate). */
+double rbs_analysis_parabola_vertex(const double *x, const double *y);
+
+/* Events of one method from its per-speed results (sorted by speed) and modes (may be NULL):
+ * critical speed, bifurcation point, oil-film instability and linear stability threshold, each with its
+ * rule, evidence, or the reason it is absent. Also the linearised critical speed estimate. */
+void rbs_analysis_events(rbs_method_result *mr);
+
+#endif

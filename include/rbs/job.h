@@ -1,0 +1,43 @@
+/* rbs/job.h — the sweep job shared by the `sweep` and `run` commands (src/cli/job.c): load a variant,
+ * apply command-line overrides, run both sweeps with a progress bar, write DIR/results.json and the
+ * per-method CSV files atomically, print the event table. */
+#ifndef RBS_JOB_H
+#define RBS_JOB_H
+
+#include <signal.h>
+#include <stdio.h>
+#include "rbs/error.h"
+#include "rbs/results.h"
+#include "rbs/sweep.h"
+#include "rbs/variant.h"
+
+typedef struct rbs_job_args {
+    const char *outdir;         /* NULL: out/<variant-name>/ (for run: <root>/<name>/) */
+    const char *outroot;        /* root for the default folder ("out") */
+    int method;                 /* -1 both, else RBS_METHOD_* */
+    int mode;                   /* -1 variant's */
+    double start, stop, step, tolerance; /* NAN = variant's */
+    int revolutions, transient; /* -1 = variant's */
+    unsigned threads;
+    int quiet, fast, early_exit;
+    volatile sig_atomic_t *cancel;
+} rbs_job_args;
+
+void rbs_job_args_default(rbs_job_args *a);
+
+/* Install SIGINT/SIGTERM handlers that set *flag (for prompt, clean interruption). */
+void rbs_job_install_signals(volatile sig_atomic_t *flag);
+
+/* Sweep one variant; on success *out holds the results (caller frees) and outdir the folder used. */
+int rbs_job_sweep(const char *ini, const rbs_job_args *a, rbs_results **out, char *outdir, size_t outdir_len,
+                  rbs_error *err);
+
+/* Print the events table of results to f. */
+void rbs_job_print_events(const rbs_results *r, FILE *f);
+
+/* Parse the common sweep options (--method --mode --start --stop --step --revolutions --transient
+ * --tolerance --threads --quiet --no-fast-path --no-early-exit -o). Returns 1 when the option was
+ * consumed, 0 when it is not a sweep option, -1 on a bad value (message printed). */
+int rbs_job_parse_option(rbs_job_args *a, const char *name, const char *value);
+
+#endif

@@ -1,0 +1,59 @@
+/* rbs/sweep.h — speed sweeps of both seal methods (SPEC §4–5): per speed a one-speed simulation, motion
+ * type, spectra, linear modes; per method the events; time histories at the characteristic speeds.
+ * Parallel with OpenMP over methods and (independent mode) speeds; results do not depend on the thread
+ * count, since every work item is computed the same way whichever thread runs it. */
+#ifndef RBS_SWEEP_H
+#define RBS_SWEEP_H
+
+#include <stddef.h>
+#include "rbs/error.h"
+#include "rbs/model.h"
+#include "rbs/results.h"
+#include "rbs/variant.h"
+
+/* Progress callback: called after each finished speed (from worker threads: must be thread-safe). */
+typedef void (*rbs_progress_fn)(void *ud, int method, double speed, size_t done, size_t total);
+
+typedef struct rbs_sweep_opts {
+    rbs_sweep_settings s;      /* speeds, revolutions, transient, tolerance, mode */
+    int run_method[RBS_NMETHODS]; /* 1 = run this method */
+    unsigned threads;          /* 0 = OpenMP default */
+    int fast;                  /* VP tables (1) or direct RBF evaluation in the RHS (0: reference path) */
+    int early_exit;            /* transient may end early once period-1 is reached */
+    int linear;                /* run the linear stability analysis per speed */
+    unsigned spectrum_spr;     /* samples per revolution for spectra (64) */
+    double max_order;          /* spectra stored up to this order (3) */
+    unsigned history_revs, history_spr; /* time histories at characteristic speeds (50 revs at 64/rev) */
+    rbs_progress_fn progress;
+    void *progress_ud;
+    volatile const int *cancel; /* when it becomes non-zero the sweep stops with RBS_EINTR */
+} rbs_sweep_opts;
+
+void rbs_sweep_opts_default(rbs_sweep_opts *o, const rbs_sweep_settings *s);
+
+/* Number of speeds start, start+step, ..., <= stop (1 when start == stop). */
+size_t rbs_sweep_count(const rbs_sweep_settings *s);
+
+/* Run the sweep of model m and fill r->methods[] (per-speed arrays are malloc'ed and released by
+ * rbs_results_free) and the sweep fields of r. char_speeds: the report's characteristic speeds (histories
+ * are kept there and at each event, snapped to the nearest swept speed). */
+int rbs_sweep_run(const rbs_model *m, const rbs_sweep_opts *o, const double *char_speeds, size_t n_char,
+                  rbs_results *r, rbs_error *err);
+
+/* Work items of a sweep, in a fixed order (for distributing over processes): a continuation/coastdown
+ * sweep has one item per method (a whole speed chain), an independent sweep one per (method, speed). */
+typedef struct rbs_sweep_item {
+    int method;
+    size_t first, count;  /* speed indices [first, first+count) in ascending order */
+} rbs_sweep_item;
+size_t rbs_sweep_items(const rbs_sweep_opts *o, rbs_sweep_item *items, size_t cap);
+
+/* Low-level parts used by rbs_sweep_run (and by the MPI driver, which runs items on several ranks):
+ * run one item into r (methods must be allocated with rbs_sweep_prepare), then finish (events, histories). */
+int rbs_sweep_prepare(const rbs_model *m, const rbs_sweep_opts *o, rbs_results *r, rbs_error *err);
+int rbs_sweep_run_items(const rbs_model *m, const rbs_sweep_opts *o, const rbs_sweep_item *items, size_t n_items,
+                        rbs_results *r, rbs_error *err);
+int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *char_speeds, size_t n_char,
+                     rbs_results *r, rbs_error *err);
+
+#endif

@@ -1,0 +1,78 @@
+/* cmd_sweep.c — `rbsreport sweep VARIANT.ini [-o DIR] [options]`: both sweeps, results.json and CSV. */
+#include <getopt.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "rbs/cli.h"
+#include "rbs/job.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: rbsreport sweep VARIANT.ini [-o DIR] [--method vp|traditional|both]\n"
+               "         [--mode continuation|independent|coastdown] [--start W] [--stop W] [--step W]\n"
+               "         [--revolutions N] [--transient N] [--tolerance TOL] [--threads N] [--quiet]\n"
+               "         [--no-fast-path] [--no-early-exit]\n"
+               "  writes DIR/results.json, DIR/sweep-vp.csv, DIR/sweep-traditional.csv (default DIR out/<name>/)\n");
+}
+
+int rbs_cmd_sweep(int argc, char **argv)
+{
+    static const struct option lo[] = {
+        {"method", required_argument, 0, 1},  {"mode", required_argument, 0, 1},
+        {"start", required_argument, 0, 1},   {"stop", required_argument, 0, 1},
+        {"step", required_argument, 0, 1},    {"revolutions", required_argument, 0, 1},
+        {"transient", required_argument, 0, 1}, {"tolerance", required_argument, 0, 1},
+        {"threads", required_argument, 0, 1}, {"quiet", no_argument, 0, 1},
+        {"no-fast-path", no_argument, 0, 1},  {"no-early-exit", no_argument, 0, 1},
+        {"help", no_argument, 0, 'h'},        {0, 0, 0, 0}};
+    rbs_job_args a;
+    rbs_job_args_default(&a);
+    int c, idx;
+    optind = 1;
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":ho:q", lo, &idx)) != -1) {
+        if (c == 1) {
+            if (rbs_job_parse_option(&a, lo[idx].name, optarg ? optarg : "") < 0)
+                return RBS_EXIT_USAGE;
+        } else if (c == 'o') {
+            a.outdir = optarg;
+        } else if (c == 'q') {
+            a.quiet = 1;
+        } else if (c == 'h') {
+            usage(stdout);
+            return RBS_EXIT_OK;
+        } else if (c == ':') {
+            rbs_cli_errorf("sweep: option %s needs a value", argv[optind - 1]);
+            return RBS_EXIT_USAGE;
+        } else {
+            rbs_cli_errorf("sweep: unknown option %s", argv[optind - 1]);
+            usage(stderr);
+            return RBS_EXIT_USAGE;
+        }
+    }
+    if (optind != argc - 1) {
+        rbs_cli_errorf("sweep: exactly one VARIANT.ini expected");
+        usage(stderr);
+        return RBS_EXIT_USAGE;
+    }
+    volatile sig_atomic_t stop = 0;
+    a.cancel = &stop;
+    rbs_job_install_signals(&stop);
+    rbs_error err;
+    rbs_error_clear(&err);
+    rbs_results *r = NULL;
+    char dir[4096];
+    int st = rbs_job_sweep(argv[optind], &a, &r, dir, sizeof dir, &err);
+    if (st != RBS_OK) {
+        if (st == RBS_EINTR)
+            rbs_cli_errorf("sweep: interrupted; no results written");
+        else
+            rbs_cli_error(&err);
+        return st == RBS_EINTR ? 130 : rbs_cli_exit_code(st);
+    }
+    rbs_job_print_events(r, stdout);
+    printf("wrote %s/results.json (sweeps %.1f s wall, %u threads)\n", dir, r->wall_seconds, r->threads);
+    rbs_results_free(r);
+    return RBS_EXIT_OK;
+}

@@ -1,0 +1,266 @@
+/* job.c — the sweep job of `sweep` and `run`: variant -> sweeps -> results.json + CSV (issue 3). */
+#include "rbs/job.h"
+
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "rbs/atomic.h"
+#include "rbs/cli.h"
+#include "rbs/sim.h"
+
+void rbs_job_args_default(rbs_job_args *a)
+{
+    memset(a, 0, sizeof *a);
+    a->outroot = "out";
+    a->method = -1;
+    a->mode = -1;
+    a->start = a->stop = a->step = a->tolerance = NAN;
+    a->revolutions = a->transient = -1;
+    a->fast = 1;
+    a->early_exit = 1;
+}
+
+static volatile sig_atomic_t *g_flag_for_signal; /* the one process-wide hook a signal handler needs */
+
+static void on_signal(int sig)
+{
+    (void)sig;
+    if (g_flag_for_signal)
+        *g_flag_for_signal = 1;
+}
+
+void rbs_job_install_signals(volatile sig_atomic_t *flag)
+{
+    g_flag_for_signal = flag;
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, NULL);
+    sigaction(SIGTERM, &sa, NULL);
+}
+
+int rbs_job_parse_option(rbs_job_args *a, const char *name, const char *value)
+{
+    double d;
+    unsigned u;
+    if (!strcmp(name, "method")) {
+        if (!strcmp(value, "both"))
+            a->method = -1;
+        else if ((a->method = rbs_method_parse(value)) < 0) {
+            rbs_cli_errorf("--method \"%s\": allowed vp, traditional, both", value);
+            return -1;
+        }
+        return 1;
+    }
+    if (!strcmp(name, "mode")) {
+        if ((a->mode = rbs_mode_parse(value)) < 0) {
+            rbs_cli_errorf("--mode \"%s\": allowed continuation, independent, coastdown", value);
+            return -1;
+        }
+        return 1;
+    }
+    static const char *dn[] = {"start", "stop", "step", "tolerance"};
+    double *dp[] = {&a->start, &a->stop, &a->step, &a->tolerance};
+    for (int i = 0; i < 4; i++)
+        if (!strcmp(name, dn[i])) {
+            char opt[32];
+            snprintf(opt, sizeof opt, "--%s", dn[i]);
+            if (!rbs_cli_double(opt, value, &d))
+                return -1;
+            *dp[i] = d;
+            return 1;
+        }
+    if (!strcmp(name, "revolutions") || !strcmp(name, "transient") || !strcmp(name, "threads")) {
+        char opt[32];
+        snprintf(opt, sizeof opt, "--%s", name);
+        if (!rbs_cli_uint(opt, value, &u))
+            return -1;
+        if (!strcmp(name, "threads")) {
+            if (u < 1 || u > 256) {
+                rbs_cli_errorf("--threads %u: allowed 1 .. 256", u);
+                return -1;
+            }
+            a->threads = u;
+        } else if (!strcmp(name, "revolutions"))
+            a->revolutions = (int)u;
+        else
+            a->transient = (int)u;
+        return 1;
+    }
+    if (!strcmp(name, "quiet")) { a->quiet = 1; return 1; }
+    if (!strcmp(name, "no-fast-path")) { a->fast = 0; return 1; }
+    if (!strcmp(name, "no-early-exit")) { a->early_exit = 0; return 1; }
+    return 0;
+}
+
+typedef struct progress {
+    double t0;
+    int tty;
+    double last;
+} progress;
+
+static double wall(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static void on_progress(void *ud, int method, double speed, size_t done, size_t total)
+{
+    progress *p = ud;
+#pragma omp critical(rbs_progress)
+    {
+        const double t = wall() - p->t0;
+        if (t - p->last > 0.1 || done == total) {
+            p->last = t;
+            const double frac = (double)done / (double)total, eta = done ? t * (1.0 - frac) / frac : 0.0;
+            char bar[31];
+            int k = (int)(frac * 30.0);
+            for (int i = 0; i < 30; i++)
+                bar[i] = i < k ? '#' : '.';
+            bar[30] = '\0';
+            fprintf(stderr, "\r[%s] %3.0f%% %-11s %6.0f rad/s  ETA %4.0f s ", bar, 100.0 * frac, rbs_method_name(method),
+                    speed, eta);
+            if (done == total)
+                fputc('\n', stderr);
+            fflush(stderr);
+        }
+    }
+}
+
+static int write_csv(const rbs_method_result *mr, const char *path, rbs_error *err)
+{
+    rbs_atomic a;
+    int st = rbs_atomic_open(&a, path, err);
+    if (st != RBS_OK)
+        return st;
+    fprintf(a.f, "speed,motion,period,outcome,x1,y1,x2,y2,y1_1x,y2_1x,y1_half,y2_half,y1_half_order,y2_half_order,"
+                 "clamped_share,transient_used\n");
+    for (size_t i = 0; i < mr->n_speeds; i++) {
+        const rbs_speed_result *s = &mr->speeds[i];
+        fprintf(a.f, "%.10g,%s,%d,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.4f,%.4f,%.6g,%u\n", s->speed,
+                rbs_motion_name(s->motion), s->period,
+                s->outcome == RBS_OUTCOME_OK ? "ok" : s->outcome == RBS_OUTCOME_CONTACT ? "contact" : "diverged",
+                s->amplitude[0], s->amplitude[1], s->amplitude[2], s->amplitude[3], s->comp1x[0], s->comp1x[1],
+                s->comp_half[0], s->comp_half[1], s->half_order[0], s->half_order[1], s->clamped_share,
+                s->transient_used);
+    }
+    st = rbs_atomic_commit(&a, err);
+    if (st != RBS_OK)
+        rbs_atomic_abort(&a);
+    return st;
+}
+
+static void fmt_event(const rbs_event *e, char *buf, size_t n)
+{
+    if (isnan(e->value))
+        snprintf(buf, n, "%s", "none");
+    else
+        snprintf(buf, n, "%.1f", e->value);
+}
+
+void rbs_job_print_events(const rbs_results *r, FILE *f)
+{
+    static const char *lab[RBS_NEVENTS] = {"first critical speed", "bifurcation point", "oil-film instability",
+                                           "linear stability threshold"};
+    fprintf(f, "%s: events [rad/s]\n%-28s %12s %12s %10s\n", r->variant_name, "", "vp", "traditional", "vp-trad");
+    for (int e = 0; e < RBS_NEVENTS; e++) {
+        char a[32] = "-", b[32] = "-", d[32] = "";
+        const rbs_method_result *V = &r->methods[RBS_METHOD_VP], *T = &r->methods[RBS_METHOD_TRAD];
+        if (V->present)
+            fmt_event(&V->events[e], a, sizeof a);
+        if (T->present)
+            fmt_event(&T->events[e], b, sizeof b);
+        if (V->present && T->present && !isnan(V->events[e].value) && !isnan(T->events[e].value))
+            snprintf(d, sizeof d, "%+.1f", V->events[e].value - T->events[e].value);
+        fprintf(f, "%-28s %12s %12s %10s\n", lab[e], a, b, d);
+    }
+    for (int m = 0; m < RBS_NMETHODS; m++) {
+        const rbs_method_result *M = &r->methods[m];
+        if (!M->present)
+            continue;
+        for (int e = 0; e < RBS_NEVENTS; e++)
+            if (isnan(M->events[e].value))
+                fprintf(f, "  %s %s: none (%s)\n", rbs_method_name(m), rbs_event_key(e), M->events[e].reason);
+    }
+}
+
+int rbs_job_sweep(const char *ini, const rbs_job_args *a, rbs_results **out, char *outdir, size_t outdir_len,
+                  rbs_error *err)
+{
+    *out = NULL;
+    rbs_variant v;
+    int st = rbs_variant_load(&v, ini, err);
+    if (st != RBS_OK)
+        return st;
+    rbs_sweep_settings s = v.sweep;
+    if (!isnan(a->start)) s.start = a->start;
+    if (!isnan(a->stop)) s.stop = a->stop;
+    if (!isnan(a->step)) s.step = a->step;
+    if (!isnan(a->tolerance)) s.tolerance = a->tolerance;
+    if (a->revolutions >= 0) s.revolutions = (unsigned)a->revolutions;
+    if (a->transient >= 0) s.transient = (unsigned)a->transient;
+    if (a->mode >= 0) s.mode = a->mode;
+    if (!(s.start > 0 && s.start <= 1e5) || !(s.stop >= s.start && s.stop <= 1e5) || !(s.step > 0)) {
+        rbs_variant_release(&v);
+        return rbs_error_set(err, RBS_EINVAL, "sweep speeds %g:%g:%g: need 0 < start <= stop <= 1e5 and step > 0", s.start,
+                             s.step, s.stop);
+    }
+    if (!(s.tolerance > 0 && s.tolerance <= 1e-3) || s.revolutions < 2 || s.transient >= s.revolutions) {
+        rbs_variant_release(&v);
+        return rbs_error_set(err, RBS_EINVAL,
+                             "sweep settings: need 0 < tolerance <= 1e-3 (got %g) and transient < revolutions (got %u, %u)",
+                             s.tolerance, s.transient, s.revolutions);
+    }
+    rbs_sweep_opts o;
+    rbs_sweep_opts_default(&o, &s);
+    if (a->method >= 0) {
+        o.run_method[RBS_METHOD_TRAD] = a->method == RBS_METHOD_TRAD;
+        o.run_method[RBS_METHOD_VP] = a->method == RBS_METHOD_VP;
+    }
+    o.threads = a->threads;
+    o.fast = a->fast;
+    o.early_exit = a->early_exit;
+    o.cancel = (volatile const int *)a->cancel;
+    progress p = {.t0 = wall(), .tty = isatty(2), .last = -1.0};
+    if (!a->quiet && p.tty) {
+        o.progress = on_progress;
+        o.progress_ud = &p;
+    }
+    if (a->outdir)
+        snprintf(outdir, outdir_len, "%s", a->outdir);
+    else
+        snprintf(outdir, outdir_len, "%s/%s", a->outroot ? a->outroot : "out", v.name);
+    rbs_results *r = NULL;
+    st = rbs_results_new(&r, err);
+    if (st == RBS_OK)
+        st = rbs_variant_describe(&v, r, err);
+    if (st == RBS_OK)
+        st = rbs_sweep_run(&v.model, &o, v.report_speeds, v.n_report_speeds, r, err);
+    if (st == RBS_OK)
+        st = rbs_mkdir_p(outdir, err);
+    if (st == RBS_OK) {
+        char path[4200];
+        snprintf(path, sizeof path, "%s/results.json", outdir);
+        st = rbs_results_write(r, path, 0, err);
+        for (int m = 0; m < RBS_NMETHODS && st == RBS_OK; m++)
+            if (r->methods[m].present) {
+                snprintf(path, sizeof path, "%s/sweep-%s.csv", outdir, rbs_method_name(m));
+                st = write_csv(&r->methods[m], path, err);
+            }
+    }
+    rbs_variant_release(&v);
+    if (st != RBS_OK) {
+        rbs_results_free(r);
+        return st;
+    }
+    *out = r;
+    return RBS_OK;
+}

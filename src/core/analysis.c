@@ -1,0 +1,265 @@
+/* analysis.c — what the report and the nightly comparison read off a sweep (SPEC §5).
+ *
+ * Motion type from the kept Poincaré points: period-1 when every displacement's spread is <= 1e-3 of
+ * clearance; period-n for the smallest n <= 8 with |P(k+n) − P(k)| < 1e-3; otherwise quasi-periodic or
+ * chaotic, told apart by the mean logarithmic growth, over one revolution, of the distance between each
+ * point and its nearest neighbour in the 8-dimensional section (a Wolf-style largest-Lyapunov estimate:
+ * ~0 on an invariant circle, where the section map is a smooth rotation; > 0 on a strange attractor).
+ * Events exactly as SPEC §5 defines them; each carries its rule and the numbers compared. */
+#include "rbs/analysis.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "rbs/sim.h"
+
+double rbs_analysis_spread(const double *P, size_t n, size_t stride, int q)
+{
+    if (n == 0)
+        return 0.0;
+    double lo = P[q], hi = P[q];
+    for (size_t i = 1; i < n; i++) {
+        const double v = P[i * stride + (size_t)q];
+        lo = fmin(lo, v);
+        hi = fmax(hi, v);
+    }
+    return hi - lo;
+}
+
+static double dist(const double *a, const double *b, int dim)
+{
+    double s = 0.0;
+    for (int q = 0; q < dim; q++)
+        s += (a[q] - b[q]) * (a[q] - b[q]);
+    return sqrt(s);
+}
+
+int rbs_analysis_motion(const double *P, size_t n, size_t stride, int *period, double *spread, double *divergence)
+{
+    double sp = 0.0;
+    for (int q = 0; q < 4; q++)
+        sp = fmax(sp, rbs_analysis_spread(P, n, stride, q));
+    *spread = sp;
+    *divergence = 0.0;
+    if (sp <= RBS_BIF_SPREAD) {
+        *period = 1;
+        return RBS_MOTION_PERIOD1;
+    }
+    for (int m = 2; m <= RBS_PERIOD_MAX; m++) {
+        if (n < (size_t)(2 * m))
+            break;
+        double worst = 0.0;
+        for (size_t k = 0; k + (size_t)m < n; k++)
+            for (int q = 0; q < 4; q++)
+                worst = fmax(worst, fabs(P[(k + (size_t)m) * stride + (size_t)q] - P[k * stride + (size_t)q]));
+        if (worst < RBS_PERIOD_TOL) {
+            *period = m;
+            return RBS_MOTION_PERIODN;
+        }
+    }
+    *period = 0;
+    /* nearest-neighbour divergence over one revolution */
+    double s = 0.0;
+    size_t cnt = 0;
+    for (size_t i = 0; i + 1 < n; i++) {
+        double best = INFINITY;
+        size_t bj = 0;
+        for (size_t j = 0; j + 1 < n; j++) {
+            if (j == i || j + 1 == i || i + 1 == j)
+                continue;
+            const double d = dist(P + i * stride, P + j * stride, 8);
+            if (d < best && d > 0.0) {
+                best = d;
+                bj = j;
+            }
+        }
+        if (!isfinite(best))
+            continue;
+        const double d1 = dist(P + (i + 1) * stride, P + (bj + 1) * stride, 8);
+        if (d1 > 0.0) {
+            s += log(d1 / best);
+            cnt++;
+        }
+    }
+    *divergence = cnt ? s / (double)cnt : 0.0;
+    return *divergence > RBS_CHAOS_DIVERGENCE ? RBS_MOTION_CHAOTIC : RBS_MOTION_QUASI;
+}
+
+void rbs_analysis_components(const double *amp, size_t nbins, unsigned revs, double *c1x, double *chalf,
+                             double *half_order)
+{
+    *c1x = revs < nbins ? amp[revs] : 0.0;
+    size_t lo = (size_t)ceil(RBS_WHIRL_BAND_LO * revs - 1e-9), hi = (size_t)floor(RBS_WHIRL_BAND_HI * revs + 1e-9);
+    double best = 0.0;
+    size_t bk = lo;
+    for (size_t k = lo; k <= hi && k < nbins; k++)
+        if (amp[k] > best) {
+            best = amp[k];
+            bk = k;
+        }
+    *chalf = best;
+    *half_order = revs ? (double)bk / (double)revs : 0.0;
+}
+
+double rbs_analysis_parabola_vertex(const double *x, const double *y)
+{
+    const double d1 = (y[1] - y[0]) / (x[1] - x[0]), d2 = (y[2] - y[1]) / (x[2] - x[1]);
+    const double a = (d2 - d1) / (x[2] - x[0]);
+    if (!(a < 0.0))
+        return x[1];
+    /* y = y1 + d1 (x − x1)... vertex of the interpolating parabola */
+    const double b = d1 - a * (x[0] + x[1]);
+    const double v = -b / (2.0 * a);
+    return (v >= x[0] && v <= x[2]) ? v : x[1];
+}
+
+static void set_event(rbs_event *e, double v, const char *rule)
+{
+    e->value = v;
+    snprintf(e->rule, sizeof e->rule, "%s", rule);
+    e->evidence[0] = e->reason[0] = '\0';
+}
+
+static const char *RULE_CRIT = "speed of the largest 1x disk amplitude (Y1) among period-1 speeds, refined by a "
+                               "parabola through the three speeds around the peak";
+static const char *RULE_BIF = "first speed where the disk's kept Poincare points (x1, y1) spread more than 1e-3 C "
+                              "(loss of period-1)";
+static const char *RULE_WHIRL = "first speed above the bifurcation point where the journal's (Y2) largest "
+                                "component in 0.40-0.60x is at least 5x its 1x component and the journal's half "
+                                "peak-to-peak Y2 exceeds 0.5 c";
+static const char *RULE_STAB = "lowest speed where the largest real part of the eigenvalues of the model "
+                               "linearised at the static equilibrium crosses zero (linear interpolation)";
+
+void rbs_analysis_events(rbs_method_result *mr)
+{
+    const size_t n = mr->n_speeds;
+    rbs_speed_result *S = mr->speeds;
+    rbs_event *ev = mr->events;
+    set_event(&ev[RBS_EV_CRITICAL], NAN, RULE_CRIT);
+    set_event(&ev[RBS_EV_BIFURCATION], NAN, RULE_BIF);
+    set_event(&ev[RBS_EV_OIL_WHIRL], NAN, RULE_WHIRL);
+    set_event(&ev[RBS_EV_STABILITY], NAN, RULE_STAB);
+    mr->linear_critical = NAN;
+
+    /* bifurcation: disk spread */
+    size_t ib = n;
+    for (size_t i = 0; i < n; i++) {
+        if (S[i].outcome != RBS_OUTCOME_OK)
+            continue;
+        const double sp = fmax(rbs_analysis_spread(S[i].poincare, S[i].n_poincare, RBS_NPC, 0),
+                               rbs_analysis_spread(S[i].poincare, S[i].n_poincare, RBS_NPC, 1));
+        if (sp > RBS_BIF_SPREAD) {
+            ib = i;
+            ev[RBS_EV_BIFURCATION].value = S[i].speed;
+            snprintf(ev[RBS_EV_BIFURCATION].evidence, sizeof ev[0].evidence,
+                     "disk Poincare spread %.3g C at %g rad/s%s", sp, S[i].speed, "");
+            if (i > 0) {
+                const double sp0 = fmax(rbs_analysis_spread(S[i - 1].poincare, S[i - 1].n_poincare, RBS_NPC, 0),
+                                        rbs_analysis_spread(S[i - 1].poincare, S[i - 1].n_poincare, RBS_NPC, 1));
+                size_t L = strlen(ev[RBS_EV_BIFURCATION].evidence);
+                snprintf(ev[RBS_EV_BIFURCATION].evidence + L, sizeof ev[0].evidence - L,
+                         "; %.3g C at %g rad/s", sp0, S[i - 1].speed);
+            }
+            break;
+        }
+    }
+    if (ib == n)
+        snprintf(ev[RBS_EV_BIFURCATION].reason, sizeof ev[0].reason,
+                 "the disk stays period-1 (Poincare spread <= 1e-3 C) at every speed without contact in %g..%g rad/s",
+                 n ? S[0].speed : 0.0, n ? S[n - 1].speed : 0.0);
+
+    /* critical speed: largest 1x disk amplitude among period-1 speeds */
+    size_t ic = n;
+    double best = -1.0;
+    for (size_t i = 0; i < n; i++)
+        if (S[i].outcome == RBS_OUTCOME_OK && S[i].motion == RBS_MOTION_PERIOD1 && S[i].comp1x[0] > best) {
+            best = S[i].comp1x[0];
+            ic = i;
+        }
+    if (ic == n) {
+        snprintf(ev[RBS_EV_CRITICAL].reason, sizeof ev[0].reason, "no period-1 speed in the sweep");
+    } else if (ic == 0 || ic == n - 1 || S[ic - 1].motion != RBS_MOTION_PERIOD1 ||
+               S[ic + 1].motion != RBS_MOTION_PERIOD1) {
+        /* peak at the end of the period-1 range: no interior maximum */
+        snprintf(ev[RBS_EV_CRITICAL].reason, sizeof ev[0].reason,
+                 "the largest 1x disk amplitude (%.4g C) is at the edge of the period-1 range (%g rad/s): no "
+                 "interior peak", best, S[ic].speed);
+    } else {
+        const double x[3] = {S[ic - 1].speed, S[ic].speed, S[ic + 1].speed};
+        const double y[3] = {S[ic - 1].comp1x[0], S[ic].comp1x[0], S[ic + 1].comp1x[0]};
+        ev[RBS_EV_CRITICAL].value = rbs_analysis_parabola_vertex(x, y);
+        snprintf(ev[RBS_EV_CRITICAL].evidence, sizeof ev[0].evidence,
+                 "1x Y1 amplitude %.5g / %.5g / %.5g C at %g / %g / %g rad/s", y[0], y[1], y[2], x[0], x[1], x[2]);
+    }
+
+    /* oil whirl above the bifurcation */
+    if (ib == n) {
+        snprintf(ev[RBS_EV_OIL_WHIRL].reason, sizeof ev[0].reason, "no bifurcation point, so no oil whirl above it");
+    } else {
+        size_t iw = n;
+        double maxratio = 0.0, maxratio_speed = 0.0, amp_at = 0.0;
+        for (size_t i = ib; i < n; i++) {
+            if (S[i].outcome != RBS_OUTCOME_OK)
+                continue;
+            const double ratio = S[i].comp1x[1] > 0 ? S[i].comp_half[1] / S[i].comp1x[1] : INFINITY;
+            if (ratio > maxratio) {
+                maxratio = ratio;
+                maxratio_speed = S[i].speed;
+                amp_at = S[i].amplitude[3];
+            }
+            if (ratio >= RBS_WHIRL_RATIO && S[i].amplitude[3] > RBS_WHIRL_AMP) {
+                iw = i;
+                break;
+            }
+        }
+        if (iw < n) {
+            ev[RBS_EV_OIL_WHIRL].value = S[iw].speed;
+            snprintf(ev[RBS_EV_OIL_WHIRL].evidence, sizeof ev[0].evidence,
+                     "journal Y2: %.4g C at %.3fx vs 1x %.4g C (ratio %.3g >= 5); half peak-to-peak %.3g c > 0.5",
+                     S[iw].comp_half[1], S[iw].half_order[1], S[iw].comp1x[1],
+                     S[iw].comp1x[1] > 0 ? S[iw].comp_half[1] / S[iw].comp1x[1] : INFINITY, S[iw].amplitude[3]);
+        } else {
+            snprintf(ev[RBS_EV_OIL_WHIRL].reason, sizeof ev[0].reason,
+                     "above the bifurcation no speed has both a 0.40-0.60x journal component >= 5x its 1x and Y2 > 0.5 c "
+                     "(largest ratio %.3g at %g rad/s, Y2 %.3g c there)", maxratio, maxratio_speed, amp_at);
+        }
+    }
+
+    /* linear stability threshold and linearised critical speed */
+    if (mr->modes) {
+        size_t is = n;
+        for (size_t i = 1; i < n; i++)
+            if (mr->modes[i - 1].max_re < 0.0 && mr->modes[i].max_re >= 0.0) {
+                is = i;
+                break;
+            }
+        if (n && mr->modes[0].max_re >= 0.0) {
+            ev[RBS_EV_STABILITY].value = S[0].speed;
+            snprintf(ev[RBS_EV_STABILITY].evidence, sizeof ev[0].evidence,
+                     "already unstable at the first speed: max Re(lambda) = %.4g 1/s", mr->modes[0].max_re);
+        } else if (is < n) {
+            const double a = mr->modes[is - 1].max_re, b = mr->modes[is].max_re;
+            const double w0 = mr->modes[is - 1].speed, w1 = mr->modes[is].speed;
+            ev[RBS_EV_STABILITY].value = w0 + (w1 - w0) * (-a) / (b - a);
+            snprintf(ev[RBS_EV_STABILITY].evidence, sizeof ev[0].evidence,
+                     "max Re(lambda) = %.4g 1/s at %g rad/s, %.4g 1/s at %g rad/s", a, w0, b, w1);
+        } else {
+            snprintf(ev[RBS_EV_STABILITY].reason, sizeof ev[0].reason,
+                     "every eigenvalue keeps a negative real part over the sweep (largest %.4g 1/s)",
+                     n ? mr->modes[n - 1].max_re : 0.0);
+        }
+        for (size_t i = 1; i < n && isnan(mr->linear_critical); i++) {
+            const rbs_modes *A = &mr->modes[i - 1], *B = &mr->modes[i];
+            for (size_t k = 0; k < A->n && k < B->n; k++) {
+                const double ga = A->wd[k] - A->speed, gb = B->wd[k] - B->speed;
+                if (ga > 0.0 && gb <= 0.0) {
+                    mr->linear_critical = A->speed + (B->speed - A->speed) * ga / (ga - gb);
+                    break;
+                }
+            }
+        }
+    } else {
+        snprintf(ev[RBS_EV_STABILITY].reason, sizeof ev[0].reason, "linear analysis not run");
+    }
+}

@@ -1,0 +1,55 @@
+/* stability.c — linearised rotor-bearing-seal model at the static equilibrium: J = ∂f/∂y by central
+ * differences (rotor.c), eigenvalues by LAPACKE_dgeev. A mode with λ = re ± i·im has damped natural
+ * frequency |im| [rad/s] and log decrement δ = −2π·re/|im|; the system is linearly unstable when any
+ * re > 0 (the oil-whirl / seal-whirl threshold of the linear theory). */
+#include "rbs/stability.h"
+
+#include <lapacke.h>
+#include <math.h>
+#include <string.h>
+
+int rbs_stability_eigen(const double *A, int n, double *re, double *im, rbs_error *err)
+{
+    double M[RBS_NSTATE * RBS_NSTATE];
+    if (n > RBS_NSTATE)
+        return rbs_error_set(err, RBS_EINVAL, "eigen: n = %d too large", n);
+    memcpy(M, A, (size_t)(n * n) * sizeof *M);
+    lapack_int info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', n, M, n, re, im, NULL, 1, NULL, 1);
+    if (info != 0)
+        return rbs_error_set(err, RBS_ENUMERIC, "LAPACKE_dgeev failed (info %d)", (int)info);
+    return RBS_OK;
+}
+
+int rbs_stability_modes(const rbs_rotor *r, rbs_modes *out, double *eq, rbs_error *err)
+{
+    double y[RBS_NSTATE], J[RBS_NSTATE * RBS_NSTATE], re[RBS_NSTATE], im[RBS_NSTATE];
+    memset(out, 0, sizeof *out);
+    out->speed = rbs_rotor_speed(r);
+    int st = rbs_rotor_equilibrium(r, y, NULL, err);
+    if (st == RBS_OK)
+        st = rbs_rotor_jacobian(r, y, J, err);
+    if (st == RBS_OK)
+        st = rbs_stability_eigen(J, RBS_NSTATE, re, im, err);
+    if (st != RBS_OK)
+        return st;
+    if (eq)
+        memcpy(eq, y, sizeof y);
+    out->max_re = -INFINITY;
+    for (int i = 0; i < RBS_NSTATE; i++)
+        out->max_re = fmax(out->max_re, re[i]);
+    /* oscillatory modes: one of each conjugate pair, sorted by frequency (insertion sort, n <= 6) */
+    for (int i = 0; i < RBS_NSTATE; i++) {
+        if (!(im[i] > 0.0) || out->n >= 6)
+            continue;
+        size_t k = out->n++;
+        const double wd = im[i], ld = -2.0 * M_PI * re[i] / im[i];
+        while (k > 0 && out->wd[k - 1] > wd) {
+            out->wd[k] = out->wd[k - 1];
+            out->logdec[k] = out->logdec[k - 1];
+            k--;
+        }
+        out->wd[k] = wd;
+        out->logdec[k] = ld;
+    }
+    return RBS_OK;
+}

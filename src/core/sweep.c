@@ -1,0 +1,482 @@
+/* sweep.c — speed sweeps (SPEC §4–5, issue 3).
+ *
+ * Modes: continuation (run-up; each speed starts from the previous speed's final state, the first from
+ * the static equilibrium), independent (each speed from its own equilibrium), coastdown (top speed down).
+ * After a contact or divergence a chain restarts the next speed from its equilibrium.
+ * Work items (one chain per method, or one (method, speed) in independent mode) run under OpenMP with a
+ * dynamic schedule; every item writes only its own slots of the results, and each is computed the same way
+ * on any thread, so results do not depend on the thread count. Per-thread workspaces (rotor contexts,
+ * integrator, simulation buffers, FFTW plan) are made once; no allocation happens inside a run except the
+ * per-speed result arrays, which are the output.
+ * Characteristic speeds (report speeds and events) are re-run from their stored start states with the
+ * time history kept: the trajectory is the same, since history capture does not change the stepping. */
+#include "rbs/sweep.h"
+
+#include <math.h>
+#include <omp.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "rbs/analysis.h"
+#include "rbs/integrator.h"
+#include "rbs/rotor.h"
+#include "rbs/sim.h"
+#include "rbs/spectrum.h"
+#include "rbs/stability.h"
+
+void rbs_sweep_opts_default(rbs_sweep_opts *o, const rbs_sweep_settings *s)
+{
+    memset(o, 0, sizeof *o);
+    o->s = *s;
+    o->run_method[RBS_METHOD_TRAD] = o->run_method[RBS_METHOD_VP] = 1;
+    o->fast = 1;
+    o->early_exit = 1;
+    o->linear = 1;
+    o->spectrum_spr = 64;
+    o->max_order = 3.0;
+    o->history_revs = 40;
+    o->history_spr = 32;
+}
+
+size_t rbs_sweep_count(const rbs_sweep_settings *s)
+{
+    if (!(s->step > 0.0) || s->stop < s->start)
+        return s->stop == s->start ? 1 : 0;
+    return (size_t)floor((s->stop - s->start) / s->step + 1e-9) + 1;
+}
+
+static double speed_at(const rbs_sweep_settings *s, size_t i) { return s->start + (double)i * s->step; }
+
+size_t rbs_sweep_items(const rbs_sweep_opts *o, rbs_sweep_item *items, size_t cap)
+{
+    const size_t n = rbs_sweep_count(&o->s);
+    size_t k = 0;
+    for (int m = 0; m < RBS_NMETHODS; m++) {
+        if (!o->run_method[m])
+            continue;
+        if (o->s.mode == RBS_MODE_INDEPENDENT) {
+            for (size_t i = 0; i < n; i++, k++)
+                if (k < cap)
+                    items[k] = (rbs_sweep_item){.method = m, .first = i, .count = 1};
+        } else {
+            if (k < cap)
+                items[k] = (rbs_sweep_item){.method = m, .first = 0, .count = n};
+            k++;
+        }
+    }
+    return k;
+}
+
+typedef struct workspace {
+    rbs_rotor *rot[RBS_NMETHODS];
+    rbs_integrator *it;
+    rbs_sim_result *res, *hres;
+    rbs_spectrum *spec;
+    double *amp;
+} workspace;
+
+static void ws_free(workspace *w)
+{
+    for (int m = 0; m < RBS_NMETHODS; m++)
+        rbs_rotor_free(w->rot[m]);
+    rbs_integrator_free(w->it);
+    rbs_sim_result_free(w->res);
+    rbs_sim_result_free(w->hres);
+    rbs_spectrum_free(w->spec);
+    free(w->amp);
+    memset(w, 0, sizeof *w);
+}
+
+static void sim_opts_from(const rbs_sweep_opts *o, rbs_sim_opts *so, int history)
+{
+    rbs_sim_opts_default(so);
+    so->revolutions = o->s.revolutions;
+    so->transient = o->s.transient;
+    so->tolerance = o->s.tolerance;
+    so->early_exit = o->early_exit;
+    so->spectrum_spr = o->spectrum_spr;
+    so->fast = o->fast;
+    if (history) {
+        so->history_spr = o->history_spr;
+        so->history_revs = o->history_revs;
+    }
+}
+
+static int ws_new(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, rbs_error *err)
+{
+    memset(w, 0, sizeof *w);
+    rbs_sim_opts so, sh;
+    sim_opts_from(o, &so, 0);
+    sim_opts_from(o, &sh, 1);
+    int st = RBS_OK;
+    for (int k = 0; k < RBS_NMETHODS && st == RBS_OK; k++)
+        if (o->run_method[k])
+            st = rbs_rotor_new(&w->rot[k], m, k, err);
+    if (st == RBS_OK) st = rbs_integrator_new(&w->it, RBS_NSTATE, err);
+    if (st == RBS_OK) st = rbs_sim_result_new(&w->res, &so, err);
+    if (st == RBS_OK && o->history_spr) st = rbs_sim_result_new(&w->hres, &sh, err);
+    const size_t nspec = (size_t)(o->s.revolutions - o->s.transient) * o->spectrum_spr;
+    if (st == RBS_OK) st = rbs_spectrum_new(&w->spec, nspec, err);
+    if (st == RBS_OK) {
+        w->amp = malloc(rbs_spectrum_bins(w->spec) * sizeof *w->amp);
+        if (!w->amp)
+            st = rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    }
+    if (st != RBS_OK)
+        ws_free(w);
+    return st;
+}
+
+static double now_wall(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static double now_cpu(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+int rbs_sweep_prepare(const rbs_model *m, const rbs_sweep_opts *o, rbs_results *r, rbs_error *err)
+{
+    (void)m;
+    if (o->s.transient >= o->s.revolutions)
+        return rbs_error_set(err, RBS_EINVAL, "transient %u must be < revolutions %u", o->s.transient, o->s.revolutions);
+    const size_t n = rbs_sweep_count(&o->s);
+    if (n == 0)
+        return rbs_error_set(err, RBS_EINVAL, "sweep %g:%g:%g has no speeds", o->s.start, o->s.step, o->s.stop);
+    r->start = o->s.start;
+    r->stop = o->s.stop;
+    r->step = o->s.step;
+    r->tolerance = o->s.tolerance;
+    r->revolutions = o->s.revolutions;
+    r->transient = o->s.transient;
+    snprintf(r->mode, sizeof r->mode, "%s", rbs_mode_name(o->s.mode));
+    r->spectrum_spr = o->spectrum_spr;
+    r->spectrum_order_step = 1.0 / (double)(o->s.revolutions - o->s.transient);
+    r->early_exit = o->early_exit;
+    for (int k = 0; k < RBS_NMETHODS; k++) {
+        rbs_method_result *mr = &r->methods[k];
+        mr->method = k;
+        mr->present = o->run_method[k];
+        if (!mr->present)
+            continue;
+        mr->n_speeds = n;
+        mr->speeds = calloc(n, sizeof *mr->speeds);
+        mr->modes = calloc(n, sizeof *mr->modes);
+        if (!mr->speeds || !mr->modes)
+            return rbs_error_set(err, RBS_ENOMEM, "out of memory for %zu speeds", n);
+        for (size_t i = 0; i < n; i++) {
+            mr->speeds[i].speed = speed_at(&o->s, i);
+            mr->modes[i].speed = mr->speeds[i].speed;
+        }
+        for (int e = 0; e < RBS_NEVENTS; e++)
+            mr->events[e].value = NAN;
+        mr->linear_critical = NAN;
+    }
+    return RBS_OK;
+}
+
+/* Store one finished simulation into its slot. */
+static int store_speed(workspace *w, const rbs_sweep_opts *o, const rbs_sim_result *res, rbs_speed_result *sr,
+                       rbs_error *err)
+{
+    sr->outcome = res->outcome;
+    sr->outcome_rev = res->outcome_rev;
+    memcpy(sr->amplitude, res->amplitude, sizeof sr->amplitude);
+    memcpy(sr->start_state, res->start_state, sizeof sr->start_state);
+    sr->clamped_share = res->clamped_share;
+    sr->transient_used = res->transient_used;
+    const double revs = (double)res->transient_used + (double)res->kept_revs;
+    sr->rhs_per_rev = (double)res->stats.nfev / (res->outcome == RBS_OUTCOME_OK ? revs : fmax(1.0, (double)res->outcome_rev));
+    free(sr->poincare);
+    free(sr->spectrum_y1);
+    free(sr->spectrum_y2);
+    sr->poincare = NULL;
+    sr->spectrum_y1 = sr->spectrum_y2 = NULL;
+    sr->n_poincare = sr->n_spectrum = 0;
+    if (res->outcome != RBS_OUTCOME_OK) {
+        sr->motion = res->outcome == RBS_OUTCOME_CONTACT ? RBS_MOTION_CONTACT : RBS_MOTION_DIVERGED;
+        sr->period = 0;
+        return RBS_OK;
+    }
+    sr->poincare = malloc(res->n_poincare * RBS_NPC * sizeof(double));
+    const size_t kept = res->kept_revs;
+    size_t nb = (size_t)floor(o->max_order * (double)kept) + 1;
+    if (nb > rbs_spectrum_bins(w->spec))
+        nb = rbs_spectrum_bins(w->spec);
+    sr->spectrum_y1 = malloc(nb * sizeof(double));
+    sr->spectrum_y2 = malloc(nb * sizeof(double));
+    if (!sr->poincare || !sr->spectrum_y1 || !sr->spectrum_y2)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    memcpy(sr->poincare, res->poincare, res->n_poincare * RBS_NPC * sizeof(double));
+    sr->n_poincare = res->n_poincare;
+    double spread, div;
+    sr->motion = rbs_analysis_motion(sr->poincare, sr->n_poincare, RBS_NPC, &sr->period, &spread, &div);
+    sr->n_spectrum = nb;
+    const double *sig[2] = {res->spec_y1, res->spec_y2};
+    for (int c = 0; c < 2; c++) {
+        if (res->n_spec != rbs_spectrum_length(w->spec))
+            return rbs_error_set(err, RBS_ENUMERIC, "spectrum: %zu samples, expected %zu", res->n_spec,
+                                 rbs_spectrum_length(w->spec));
+        rbs_spectrum_amplitude(w->spec, sig[c], w->amp);
+        memcpy(c == 0 ? sr->spectrum_y1 : sr->spectrum_y2, w->amp, nb * sizeof(double));
+        rbs_analysis_components(w->amp, rbs_spectrum_bins(w->spec), (unsigned)kept, &sr->comp1x[c], &sr->comp_half[c],
+                                &sr->half_order[c]);
+    }
+    return RBS_OK;
+}
+
+static int run_item(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, const rbs_sweep_item *it,
+                    rbs_results *r, size_t *done, size_t total, rbs_error *err)
+{
+    (void)m;
+    rbs_method_result *mr = &r->methods[it->method];
+    rbs_rotor *rot = w->rot[it->method];
+    rbs_sim_opts so;
+    sim_opts_from(o, &so, 0);
+    double y[RBS_NSTATE];
+    int have_prev = 0;
+    const int down = (o->s.mode == RBS_MODE_COASTDOWN);
+    const double c0 = now_cpu(), w0 = now_wall();
+    unsigned long nfev = 0;
+    int st = RBS_OK;
+    for (size_t k = 0; k < it->count && st == RBS_OK; k++) {
+        if (o->cancel && *o->cancel) {
+            st = rbs_error_set(err, RBS_EINTR, "interrupted");
+            break;
+        }
+        const size_t i = down ? it->first + it->count - 1 - k : it->first + k;
+        rbs_speed_result *sr = &mr->speeds[i];
+        st = rbs_rotor_set_speed(rot, sr->speed, o->fast, err);
+        if (st != RBS_OK)
+            break;
+        if (o->linear) {
+            rbs_error e2;
+            rbs_error_clear(&e2);
+            if (rbs_stability_modes(rot, &mr->modes[i], NULL, &e2) != RBS_OK) {
+                mr->modes[i].n = 0;
+                mr->modes[i].max_re = NAN;
+            }
+        }
+        const int continue_chain = have_prev && o->s.mode != RBS_MODE_INDEPENDENT;
+        if (!continue_chain) {
+            st = rbs_rotor_equilibrium(rot, y, NULL, err);
+            if (st != RBS_OK)
+                break;
+        }
+        st = rbs_sim_run(rot, w->it, &so, y, w->res, err);
+        if (st != RBS_OK)
+            break;
+        nfev += w->res->stats.nfev;
+        st = store_speed(w, o, w->res, sr, err);
+        if (w->res->outcome == RBS_OUTCOME_OK) {
+            memcpy(y, w->res->final_state, sizeof y);
+            have_prev = 1;
+        } else {
+            have_prev = 0;
+        }
+        size_t d;
+#pragma omp atomic capture
+        d = ++*done;
+        if (o->progress)
+            o->progress(o->progress_ud, it->method, sr->speed, d, total);
+    }
+    const double dc = now_cpu() - c0, dw = now_wall() - w0;
+#pragma omp critical(rbs_sweep_timing)
+    {
+        mr->cpu_seconds += dc;
+        mr->wall_seconds += dw;
+        mr->rhs_evals += nfev;
+    }
+    return st;
+}
+
+static unsigned thread_count(const rbs_sweep_opts *o)
+{
+    return o->threads ? o->threads : (unsigned)omp_get_max_threads();
+}
+
+int rbs_sweep_run_items(const rbs_model *m, const rbs_sweep_opts *o, const rbs_sweep_item *items, size_t n_items,
+                        rbs_results *r, rbs_error *err)
+{
+    const unsigned nt = thread_count(o);
+    workspace *W = calloc(nt, sizeof *W);
+    if (!W)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    int st = RBS_OK;
+    for (unsigned t = 0; t < nt && st == RBS_OK; t++)
+        st = ws_new(&W[t], m, o, err);
+    size_t total = 0, done = 0;
+    for (size_t i = 0; i < n_items; i++)
+        total += items[i].count;
+    int fail = 0;
+    size_t fail_idx = n_items;
+    rbs_error first;
+    rbs_error_clear(&first);
+    if (st == RBS_OK) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+        for (size_t i = 0; i < n_items; i++) {
+            int f;
+#pragma omp atomic read
+            f = fail;
+            if (f)
+                continue;
+            rbs_error e;
+            rbs_error_clear(&e);
+            int s = run_item(&W[omp_get_thread_num()], m, o, &items[i], r, &done, total, &e);
+            if (s != RBS_OK) {
+#pragma omp critical(rbs_sweep_fail)
+                {
+                    /* keep the failure of the lowest item index: the same message whatever the threads */
+                    if (i < fail_idx) {
+                        fail_idx = i;
+                        first = e;
+                        first.status = s;
+                    }
+                    fail = 1;
+                }
+            }
+        }
+        if (fail) {
+            st = first.status;
+            if (err)
+                *err = first;
+        }
+    }
+    for (unsigned t = 0; t < nt; t++)
+        ws_free(&W[t]);
+    free(W);
+    return st;
+}
+
+/* Speed index nearest to v. */
+static size_t nearest(const rbs_method_result *mr, double v)
+{
+    size_t b = 0;
+    for (size_t i = 1; i < mr->n_speeds; i++)
+        if (fabs(mr->speeds[i].speed - v) < fabs(mr->speeds[b].speed - v))
+            b = i;
+    return b;
+}
+
+int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *char_speeds, size_t n_char,
+                     rbs_results *r, rbs_error *err)
+{
+    for (int k = 0; k < RBS_NMETHODS; k++)
+        if (r->methods[k].present)
+            rbs_analysis_events(&r->methods[k]);
+    if (!o->history_spr)
+        return RBS_OK;
+    /* characteristic speeds per method: report speeds + events, snapped to the grid, unique, ascending */
+    typedef struct { int method; size_t idx; } hitem;
+    hitem items[2 * (RBS_MAX_REPORT_SPEEDS + RBS_NEVENTS)];
+    size_t ni = 0;
+    for (int k = 0; k < RBS_NMETHODS; k++) {
+        rbs_method_result *mr = &r->methods[k];
+        if (!mr->present || !mr->n_speeds)
+            continue;
+        unsigned char *mark = calloc(mr->n_speeds, 1);
+        if (!mark)
+            return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+        for (size_t i = 0; i < n_char; i++)
+            if (char_speeds[i] >= r->start - 0.5 * r->step && char_speeds[i] <= r->stop + 0.5 * r->step)
+                mark[nearest(mr, char_speeds[i])] = 1;
+        for (int e = 0; e < RBS_EV_STABILITY; e++)
+            if (!isnan(mr->events[e].value))
+                mark[nearest(mr, mr->events[e].value)] = 1;
+        size_t cnt = 0;
+        for (size_t i = 0; i < mr->n_speeds; i++)
+            if (mark[i] && mr->speeds[i].outcome == RBS_OUTCOME_OK && ni < sizeof items / sizeof items[0]) {
+                items[ni++] = (hitem){k, i};
+                cnt++;
+            }
+        free(mark);
+        mr->hist = calloc(cnt ? cnt : 1, sizeof *mr->hist);
+        if (!mr->hist)
+            return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+        mr->n_hist = 0;
+    }
+    const unsigned nt = thread_count(o);
+    workspace *W = calloc(nt, sizeof *W);
+    if (!W)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    int st = RBS_OK;
+    for (unsigned t = 0; t < nt && st == RBS_OK; t++)
+        st = ws_new(&W[t], m, o, err);
+    /* slot of each item inside its method's history array (in item order = ascending speed) */
+    size_t slot[sizeof items / sizeof items[0]];
+    {
+        size_t cnt[RBS_NMETHODS] = {0, 0};
+        for (size_t i = 0; i < ni; i++)
+            slot[i] = cnt[items[i].method]++;
+        for (int k = 0; k < RBS_NMETHODS; k++)
+            r->methods[k].n_hist = cnt[k];
+    }
+    int fail = 0;
+    if (st == RBS_OK) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+        for (size_t i = 0; i < ni; i++) {
+            workspace *w = &W[omp_get_thread_num()];
+            rbs_method_result *mr = &r->methods[items[i].method];
+            rbs_speed_result *sr = &mr->speeds[items[i].idx];
+            rbs_history *h = &mr->hist[slot[i]];
+            rbs_sim_opts sh;
+            sim_opts_from(o, &sh, 1);
+            rbs_error e;
+            rbs_error_clear(&e);
+            int s = rbs_rotor_set_speed(w->rot[items[i].method], sr->speed, o->fast, &e);
+            if (s == RBS_OK)
+                s = rbs_sim_run(w->rot[items[i].method], w->it, &sh, sr->start_state, w->hres, &e);
+            h->speed = sr->speed;
+            h->spr = o->history_spr;
+            if (s == RBS_OK && w->hres->n_hist) {
+                h->n = w->hres->n_hist;
+                h->rev0 = w->hres->transient_used + w->hres->kept_revs - (unsigned)(h->n / h->spr);
+                h->data = malloc(h->n * RBS_NPC * sizeof(double));
+                if (h->data)
+                    memcpy(h->data, w->hres->hist, h->n * RBS_NPC * sizeof(double));
+                else
+                    s = RBS_ENOMEM;
+            }
+            if (s != RBS_OK) {
+#pragma omp atomic write
+                fail = s;
+            }
+        }
+    }
+    for (unsigned t = 0; t < nt; t++)
+        ws_free(&W[t]);
+    free(W);
+    if (st == RBS_OK && fail)
+        st = rbs_error_set(err, fail, "re-running a characteristic speed with its time history failed");
+    return st;
+}
+
+int rbs_sweep_run(const rbs_model *m, const rbs_sweep_opts *o, const double *char_speeds, size_t n_char,
+                  rbs_results *r, rbs_error *err)
+{
+    const double t0 = now_wall();
+    int st = rbs_sweep_prepare(m, o, r, err);
+    if (st != RBS_OK)
+        return st;
+    const size_t cap = rbs_sweep_items(o, NULL, 0);
+    rbs_sweep_item *items = malloc((cap ? cap : 1) * sizeof *items);
+    if (!items)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    rbs_sweep_items(o, items, cap);
+    st = rbs_sweep_run_items(m, o, items, cap, r, err);
+    free(items);
+    if (st == RBS_OK)
+        st = rbs_sweep_finish(m, o, char_speeds, n_char, r, err);
+    r->threads = thread_count(o);
+    r->ranks = 1;
+    r->wall_seconds = now_wall() - t0;
+    return st;
+}
