@@ -117,6 +117,10 @@ static rbs_results *make_results(void)
             md->logdec[0] = 0.3;
             md->logdec[1] = -0.01;
             md->max_re = 0.5;
+            md->equilibrium[0] = 0.01;
+            md->equilibrium[1] = -0.2;
+            md->equilibrium[2] = 0.3;
+            md->equilibrium[3] = -0.5;
         }
         assert_int_equal(rbs_results_alloc_hist(r, m, 1, &err), RBS_OK);
         rbs_history *h = &M->hist[0];

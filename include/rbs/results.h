@@ -36,6 +36,8 @@ typedef struct rbs_modes {
     double wd[6];          /* damped natural frequency [rad/s] */
     double logdec[6];      /* log decrement [-] */
     double max_re;         /* largest real part of all eigenvalues [1/s] */
+    double equilibrium[4]; /* static equilibrium x1 y1 x2 y2 at this speed (dimensionless; NAN if unknown):
+                            * the report marks it on the orbits */
 } rbs_modes;
 
 typedef struct rbs_speed_result {

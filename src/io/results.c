@@ -164,6 +164,8 @@ int rbs_results_alloc_method(rbs_results *r, int method, size_t n_speeds, rbs_er
     for (size_t i = 0; i < n_speeds; i++) {
         md[i].max_re = NAN;
         md[i].speed = NAN;
+        for (int k = 0; k < 4; k++)
+            md[i].equilibrium[k] = NAN;
         sp[i].speed = NAN;
     }
     m->speeds = sp;
@@ -407,6 +409,7 @@ static json_t *build_method(builder *b, const rbs_method_result *m)
         put(b, x, "wd", num_array(b, M->wd, n));
         put(b, x, "logdec", num_array(b, M->logdec, n));
         put(b, x, "max_re", num(b, M->max_re));
+        put(b, x, "equilibrium", num_array(b, M->equilibrium, 4));
         push(b, md, x);
     }
     put(b, o, "modes", md);
@@ -1100,6 +1103,10 @@ static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
             return 0;
         leave(c, o2);
         M->n = k;
+        json_t *eq = field(c, x, "equilibrium", &o2);
+        if (!read_fixed(c, eq, M->equilibrium, 4, 1))
+            return 0;
+        leave(c, o2);
         leave(c, oi);
     }
     leave(c, old);
