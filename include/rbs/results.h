@@ -38,6 +38,8 @@ typedef struct rbs_modes {
     double max_re;         /* largest real part of all eigenvalues [1/s] */
     double equilibrium[4]; /* static equilibrium x1 y1 x2 y2 at this speed (dimensionless; NAN if unknown):
                             * the report marks it on the orbits */
+    double unbalance_y1;   /* linear steady unbalance response of the disk, |Y1|/C (not serialised:
+                              the linearised critical speed derived from it is) */
 } rbs_modes;
 
 typedef struct rbs_speed_result {
@@ -66,7 +68,8 @@ typedef struct rbs_method_result {
     size_t n_speeds;
     rbs_speed_result *speeds;
     rbs_event events[RBS_NEVENTS];
-    double linear_critical;     /* linearised estimate of the first critical speed [rad/s] (NAN if none) */
+    double linear_critical;     /* linearised estimate of the first critical speed [rad/s] (NAN if none):
+                                   peak of the linear unbalance response of the disk (Y1) */
     rbs_modes *modes;           /* n_speeds entries */
     size_t n_hist;
     rbs_history *hist;

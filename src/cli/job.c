@@ -182,6 +182,13 @@ void rbs_job_print_events(const rbs_results *r, FILE *f)
             snprintf(d, sizeof d, "%+.1f", V->events[e].value - T->events[e].value);
         fprintf(f, "%-28s %12s %12s %10s\n", lab[e], a, b, d);
     }
+    {
+        char a[32] = "-", b[32] = "-";
+        const rbs_method_result *V = &r->methods[RBS_METHOD_VP], *T = &r->methods[RBS_METHOD_TRAD];
+        if (V->present && !isnan(V->linear_critical)) snprintf(a, sizeof a, "%.1f", V->linear_critical);
+        if (T->present && !isnan(T->linear_critical)) snprintf(b, sizeof b, "%.1f", T->linear_critical);
+        fprintf(f, "%-28s %12s %12s\n", "(linearised critical speed)", a, b);
+    }
     for (int m = 0; m < RBS_NMETHODS; m++) {
         const rbs_method_result *M = &r->methods[m];
         if (!M->present)

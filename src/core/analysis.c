@@ -249,15 +249,18 @@ void rbs_analysis_events(rbs_method_result *mr)
                      "every eigenvalue keeps a negative real part over the sweep (largest %.4g 1/s)",
                      n ? mr->modes[n - 1].max_re : 0.0);
         }
-        for (size_t i = 1; i < n && isnan(mr->linear_critical); i++) {
-            const rbs_modes *A = &mr->modes[i - 1], *B = &mr->modes[i];
-            for (size_t k = 0; k < A->n && k < B->n; k++) {
-                const double ga = A->wd[k] - A->speed, gb = B->wd[k] - B->speed;
-                if (ga > 0.0 && gb <= 0.0) {
-                    mr->linear_critical = A->speed + (B->speed - A->speed) * ga / (ga - gb);
-                    break;
-                }
+        /* linearised critical speed: interior peak of the linear unbalance response, parabola-refined */
+        size_t ip = n;
+        double best_u = -1.0;
+        for (size_t i = 0; i < n; i++)
+            if (isfinite(mr->modes[i].unbalance_y1) && mr->modes[i].unbalance_y1 > best_u) {
+                best_u = mr->modes[i].unbalance_y1;
+                ip = i;
             }
+        if (ip > 0 && ip + 1 < n && isfinite(mr->modes[ip - 1].unbalance_y1) && isfinite(mr->modes[ip + 1].unbalance_y1)) {
+            const double x[3] = {mr->modes[ip - 1].speed, mr->modes[ip].speed, mr->modes[ip + 1].speed};
+            const double y[3] = {mr->modes[ip - 1].unbalance_y1, mr->modes[ip].unbalance_y1, mr->modes[ip + 1].unbalance_y1};
+            mr->linear_critical = rbs_analysis_parabola_vertex(x, y);
         }
     } else {
         snprintf(ev[RBS_EV_STABILITY].reason, sizeof ev[0].reason, "linear analysis not run");

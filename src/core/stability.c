@@ -1,9 +1,13 @@
 /* stability.c — linearised rotor-bearing-seal model at the static equilibrium: J = ∂f/∂y by central
  * differences (rotor.c), eigenvalues by LAPACKE_dgeev. A mode with λ = re ± i·im has damped natural
  * frequency |im| [rad/s] and log decrement δ = −2π·re/|im|; the system is linearly unstable when any
- * re > 0 (the oil-whirl / seal-whirl threshold of the linear theory). */
+ * re > 0 (the oil-whirl / seal-whirl threshold of the linear theory).
+ * The linear unbalance response solves (iΩ I − J) Z = F for the unbalance forcing of the disk,
+ * F = (M1 E1 Ω²/m1)·(1, −i) in the disk's acceleration rows (cos Ωt, sin Ωt = Re e^{iΩt}(1, −i)), with
+ * m1 = M1 + Mf at the equilibrium; its peak over speed is the linearised first critical speed. */
 #include "rbs/stability.h"
 
+#include <complex.h>
 #include <lapacke.h>
 #include <math.h>
 #include <string.h>
@@ -34,6 +38,31 @@ int rbs_stability_modes(const rbs_rotor *r, rbs_modes *out, double *eq, rbs_erro
         return st;
     if (eq)
         memcpy(eq, y, sizeof y);
+    {
+        double sc[RBS_NSTATE];
+        rbs_rotor_scales(r, sc);
+        for (int q = 0; q < 4; q++)
+            out->equilibrium[q] = y[q] / sc[q];
+    }
+    {
+        const rbs_model *m = rbs_rotor_model(r);
+        const double W = out->speed, C = m->seal.clearance;
+        rbs_seal_coeffs c;
+        rbs_rotor_seal_at(r, sqrt(y[0] * y[0] + y[1] * y[1]) / C, &c);
+        const double a = m->rotor.m1 * m->rotor.e1 * W * W / (m->rotor.m1 + c.Mf);
+        lapack_complex_double A[RBS_NSTATE * RBS_NSTATE], Z[RBS_NSTATE];
+        lapack_int piv[RBS_NSTATE];
+        for (int i = 0; i < RBS_NSTATE; i++) {
+            for (int k = 0; k < RBS_NSTATE; k++)
+                A[i * RBS_NSTATE + k] = -J[i * RBS_NSTATE + k] + (i == k ? I * W : 0.0);
+            Z[i] = 0.0;
+        }
+        Z[6] = a;
+        Z[7] = -I * a;
+        out->unbalance_y1 = NAN;
+        if (LAPACKE_zgesv(LAPACK_ROW_MAJOR, RBS_NSTATE, 1, A, RBS_NSTATE, piv, Z, 1) == 0)
+            out->unbalance_y1 = cabs(Z[1]) / C;
+    }
     out->max_re = -INFINITY;
     for (int i = 0; i < RBS_NSTATE; i++)
         out->max_re = fmax(out->max_re, re[i]);

@@ -263,6 +263,9 @@ static int run_item(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, c
             if (rbs_stability_modes(rot, &mr->modes[i], NULL, &e2) != RBS_OK) {
                 mr->modes[i].n = 0;
                 mr->modes[i].max_re = NAN;
+                mr->modes[i].unbalance_y1 = NAN;
+                for (int q = 0; q < 4; q++)
+                    mr->modes[i].equilibrium[q] = NAN;
             }
         }
         const int continue_chain = have_prev && o->s.mode != RBS_MODE_INDEPENDENT;
