@@ -121,4 +121,12 @@ install: $(BUILD)/rbsreport
 clean:
 	rm -rf build
 
+# --- fuzzing (issue 5): targets below this line are owned by the fuzzing work ---
+
+# --- end fuzzing ---
+
+# --- MPI (issue 6): targets below this line are owned by the MPI work ---
+
+# --- end MPI ---
+
 -include $(shell find build -name '*.d' 2>/dev/null)
