@@ -3,6 +3,7 @@
 #include <string.h>
 
 #include "rbs/cli.h"
+#include "rbs/variant.h"
 
 static void usage(FILE *f)
 {
@@ -16,7 +17,8 @@ static void usage(FILE *f)
             "  compare CUR.json BASE.json  events now vs baseline (exit 3 on a regression)\n"
             "  coeffs VARIANT.ini        seal coefficients at (speed, eccentricity), both methods\n"
             "  simulate VARIANT.ini      one speed: amplitudes, equilibrium, Poincare points\n"
-            "  --version, --help         (COMMAND --help for a command's options)\n");
+            "  --version, --help         (COMMAND --help for a command's options)\n"
+            "  --help-format             the variant INI keys: unit, default, allowed range\n");
 }
 
 int main(int argc, char **argv)
@@ -28,6 +30,12 @@ int main(int argc, char **argv)
     const char *c = argv[1];
     if (!strcmp(c, "--help") || !strcmp(c, "-h") || !strcmp(c, "help")) {
         usage(stdout);
+        return RBS_EXIT_OK;
+    }
+    if (!strcmp(c, "--help-format")) {
+        char buf[16384];
+        size_t n = rbs_variant_key_reference(buf, sizeof buf);
+        fwrite(buf, 1, n < sizeof buf ? n : sizeof buf - 1, stdout);
         return RBS_EXIT_OK;
     }
     if (!strcmp(c, "--version")) {
