@@ -20,6 +20,8 @@ typedef struct rbs_job_args {
     int revolutions, transient; /* -1 = variant's */
     unsigned threads;
     int quiet, fast, early_exit;
+    int use_cache;              /* run: reuse DIR/results.json when its inputs and settings match */
+    int force;                  /* with use_cache: sweep anyway */
     volatile sig_atomic_t *cancel;
 } rbs_job_args;
 
@@ -28,9 +30,16 @@ void rbs_job_args_default(rbs_job_args *a);
 /* Install SIGINT/SIGTERM handlers that set *flag (for prompt, clean interruption). */
 void rbs_job_install_signals(volatile sig_atomic_t *flag);
 
-/* Sweep one variant; on success *out holds the results (caller frees) and outdir the folder used. */
+/* Sweep one variant; on success *out holds the results (caller frees) and outdir the folder used.
+ * With a->use_cache (and not a->force), an existing DIR/results.json whose tool version, SHA-256 of the INI
+ * and samples files, sweep settings and methods equal the current ones is read instead of sweeping;
+ * *cached (may be NULL) says which happened. */
 int rbs_job_sweep(const char *ini, const rbs_job_args *a, rbs_results **out, char *outdir, size_t outdir_len,
-                  rbs_error *err);
+                  int *cached, rbs_error *err);
+
+/* Name the variant in ini would get (its [variant] name, or the file name) without sweeping: for rows of
+ * variants that fail. Falls back to the file name. */
+void rbs_job_variant_name(const char *ini, char *name, size_t len);
 
 /* Print the events table of results to f. */
 void rbs_job_print_events(const rbs_results *r, FILE *f);

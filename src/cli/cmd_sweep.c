@@ -63,7 +63,7 @@ int rbs_cmd_sweep(int argc, char **argv)
     rbs_error_clear(&err);
     rbs_results *r = NULL;
     char dir[4096];
-    int st = rbs_job_sweep(argv[optind], &a, &r, dir, sizeof dir, &err);
+    int st = rbs_job_sweep(argv[optind], &a, &r, dir, sizeof dir, NULL, &err);
     if (st != RBS_OK) {
         if (st == RBS_EINTR)
             rbs_cli_errorf("sweep: interrupted; no results written");

@@ -199,10 +199,46 @@ void rbs_job_print_events(const rbs_results *r, FILE *f)
     }
 }
 
+/* Does the results file in dir hold a sweep of exactly these inputs and settings? */
+static int cache_matches(const rbs_results *now, const rbs_results *old, const rbs_sweep_opts *o)
+{
+    if (strcmp(now->tool_version, old->tool_version) || strcmp(now->ini_sha256, old->ini_sha256) ||
+        strcmp(now->samples_sha256, old->samples_sha256))
+        return 0;
+    const rbs_sweep_settings *s = &o->s;
+    if (old->start != s->start || old->stop != s->stop || old->step != s->step || old->tolerance != s->tolerance ||
+        old->revolutions != s->revolutions || old->transient != s->transient ||
+        strcmp(old->mode, rbs_mode_name(s->mode)) || old->early_exit != o->early_exit)
+        return 0;
+    for (int m = 0; m < RBS_NMETHODS; m++)
+        if (!!old->methods[m].present != !!o->run_method[m])
+            return 0;
+    return 1;
+}
+
+void rbs_job_variant_name(const char *ini, char *name, size_t len)
+{
+    rbs_variant v;
+    rbs_error e;
+    FILE *f = fopen(ini, "rb");
+    char buf[65536];
+    size_t n = f ? fread(buf, 1, sizeof buf, f) : 0;
+    if (f)
+        fclose(f);
+    if (rbs_variant_parse(&v, buf, n, ini, &e) == RBS_OK || v.name[0]) {
+        snprintf(name, len, "%s", v.name);
+        return;
+    }
+    const char *b = strrchr(ini, '/');
+    snprintf(name, len, "%s", b ? b + 1 : ini);
+}
+
 int rbs_job_sweep(const char *ini, const rbs_job_args *a, rbs_results **out, char *outdir, size_t outdir_len,
-                  rbs_error *err)
+                  int *cached, rbs_error *err)
 {
     *out = NULL;
+    if (cached)
+        *cached = 0;
     rbs_variant v;
     int st = rbs_variant_load(&v, ini, err);
     if (st != RBS_OK)
@@ -249,6 +285,22 @@ int rbs_job_sweep(const char *ini, const rbs_job_args *a, rbs_results **out, cha
     st = rbs_results_new(&r, err);
     if (st == RBS_OK)
         st = rbs_variant_describe(&v, r, err);
+    if (st == RBS_OK && a->use_cache && !a->force) {
+        char path[4200];
+        snprintf(path, sizeof path, "%s/results.json", outdir);
+        rbs_results *old = NULL;
+        rbs_error e2;
+        rbs_error_clear(&e2);
+        if (access(path, R_OK) == 0 && rbs_results_read(&old, path, &e2) == RBS_OK && cache_matches(r, old, &o)) {
+            rbs_results_free(r);
+            rbs_variant_release(&v);
+            if (cached)
+                *cached = 1;
+            *out = old;
+            return RBS_OK;
+        }
+        rbs_results_free(old);
+    }
     if (st == RBS_OK)
         st = rbs_sweep_run(&v.model, &o, v.report_speeds, v.n_report_speeds, r, err);
     if (st == RBS_OK)
