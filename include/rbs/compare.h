@@ -1,0 +1,92 @@
+/* rbs/compare.h — results now vs a baseline (src/io/compare.c): every event of every method with its
+ * change, regressions flagged, changed input hashes and settings. Used by `rbsreport compare`,
+ * `rbsreport run --baseline DIR` and the nightly report.
+ *
+ * Rules (issue 5):
+ *   - an event present in both whose value moved by more than max_shift rad/s is a regression;
+ *   - an event that appears or disappears is a regression (it counts as a change beyond max_shift);
+ *   - a method present in the baseline but missing from the current results is a regression (each of its
+ *     events is flagged RBS_CMP_METHOD_GONE); a method only in the current results is shown, not flagged;
+ *   - a change of motion type (RBS_MOTION_*) at a speed present in both results of a method is a regression
+ *     (one rbs_compare_motion entry per speed);
+ *   - changed input hashes (variant.ini_sha256, samples_sha256), tool version and sweep settings are shown,
+ *     they are not regressions by themselves.
+ * Identical inputs always compare clean. */
+#ifndef RBS_COMPARE_H
+#define RBS_COMPARE_H
+
+#include <stddef.h>
+#include "rbs/error.h"
+#include "rbs/results.h"
+#include "rbs/model.h"
+
+#define RBS_COMPARE_DEFAULT_SHIFT 10.0 /* rad/s */
+
+enum {
+    RBS_CMP_SAME = 0,        /* present in both, |change| <= max_shift (may be 0) */
+    RBS_CMP_SHIFTED = 1,     /* present in both, |change| > max_shift: regression */
+    RBS_CMP_APPEARED = 2,    /* absent in the baseline, present now: regression */
+    RBS_CMP_DISAPPEARED = 3, /* present in the baseline, absent now: regression */
+    RBS_CMP_ABSENT = 4,      /* absent in both */
+    RBS_CMP_METHOD_GONE = 5, /* the method is in the baseline but was not run now: regression */
+    RBS_CMP_METHOD_NEW = 6   /* the method was run now but is not in the baseline: no reference */
+};
+
+typedef struct rbs_compare_event {
+    int method;         /* RBS_METHOD_* */
+    int event;          /* RBS_EV_* */
+    double current;     /* [rad/s], NAN when absent (or the method was not run) */
+    double baseline;    /* [rad/s], NAN when absent */
+    double change;      /* current - baseline, NAN unless both present */
+    int status;         /* RBS_CMP_* */
+    int regression;     /* 1 for SHIFTED, APPEARED, DISAPPEARED, METHOD_GONE */
+} rbs_compare_event;
+
+/* A speed of one method where the motion type differs (always a regression). */
+typedef struct rbs_compare_motion {
+    int method;
+    double speed;       /* [rad/s] */
+    int current, baseline; /* RBS_MOTION_* */
+} rbs_compare_motion;
+
+typedef struct rbs_compare {
+    double max_shift;                     /* [rad/s] */
+    /* rows in canonical order: methods vp, traditional; events as RBS_EV_* (rbs_event_key) */
+    size_t n_rows;
+    rbs_compare_event rows[RBS_NMETHODS * RBS_NEVENTS];
+    size_t n_motion;
+    rbs_compare_motion *motion;           /* malloc'ed, ascending method then speed */
+    size_t n_common_speeds[RBS_NMETHODS]; /* speeds present in both (motion compared there) */
+    int in_current[RBS_NMETHODS], in_baseline[RBS_NMETHODS];
+    size_t n_regressions;                 /* flagged rows + motion changes */
+    /* what else differs (shown, not a regression) */
+    char cur_variant[128], base_variant[128];
+    char cur_version[32], base_version[32];
+    char cur_ini_sha256[65], base_ini_sha256[65], cur_samples_sha256[65], base_samples_sha256[65];
+    int ini_changed, samples_changed, version_changed, variant_changed;
+    int settings_changed;                 /* sweep start/stop/step/revolutions/transient/tolerance/mode */
+    char settings_note[512];              /* "step 10 -> 20; revolutions 450 -> 200" when settings_changed */
+} rbs_compare;
+
+/* Compare cur against base. max_shift must be finite and >= 0. On success c owns its memory (release
+ * with rbs_compare_release); on failure c holds nothing to release. */
+int rbs_compare_results(const rbs_results *cur, const rbs_results *base, double max_shift, rbs_compare *c,
+                        rbs_error *err);
+
+/* Read both results.json files (rbs_results_read) and compare them. Errors name the file. */
+int rbs_compare_files(const char *cur_path, const char *base_path, double max_shift, rbs_compare *c,
+                      rbs_error *err);
+
+void rbs_compare_release(rbs_compare *c);
+
+/* The comparison as plain text (what `rbsreport compare` prints): a header with the inputs and any changed
+ * hash or setting, then a table of regressions first (events, then motion changes), then every other
+ * event. *out is malloc'ed and NUL-terminated (caller frees). */
+int rbs_compare_format(const rbs_compare *c, const char *cur_name, const char *base_name, char **out,
+                       rbs_error *err);
+
+/* Short name of an RBS_CMP_* status: "same", "shifted", "appeared", "disappeared", "absent",
+ * "method not run", "no baseline". */
+const char *rbs_compare_status_name(int status);
+
+#endif

@@ -1,0 +1,88 @@
+/* cmd_compare.c — `rbsreport compare CURRENT/results.json BASELINE/results.json [--max-shift W]`: every event
+ * per method now vs baseline with the change (rbs/compare.h); exit 3 when there is a regression. */
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "rbs/cli.h"
+#include "rbs/compare.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f,
+            "usage: rbsreport compare CURRENT/results.json BASELINE/results.json [--max-shift W] [--quiet]\n"
+            "  prints every event (critical_speed, bifurcation_speed, oil_whirl_speed, stability_threshold)\n"
+            "  of each method now vs the baseline with the change, regressions first, and any changed\n"
+            "  input hash (variant.ini_sha256, samples_sha256), tool version or sweep setting.\n"
+            "  A regression is an event moved by more than W rad/s, an event that appeared or disappeared,\n"
+            "  a method of the baseline that was not run now, or a change of motion type at a speed both\n"
+            "  results have.\n"
+            "  --max-shift W  tolerated event shift [rad/s] (default 10, >= 0)\n"
+            "  --quiet, -q    print nothing; the exit code says it\n"
+            "exit status: 0 clean, 3 regression, 2 bad usage or unreadable/malformed results, 1 other failure\n");
+}
+
+int rbs_cmd_compare(int argc, char **argv)
+{
+    static const struct option lo[] = {
+        {"max-shift", required_argument, 0, 's'}, {"quiet", no_argument, 0, 'q'}, {"help", no_argument, 0, 'h'},
+        {0, 0, 0, 0}};
+    double max_shift = RBS_COMPARE_DEFAULT_SHIFT;
+    int quiet = 0, c;
+    optind = 1;
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":hq", lo, NULL)) != -1) {
+        if (c == 's') {
+            if (!rbs_cli_double("--max-shift", optarg, &max_shift))
+                return RBS_EXIT_USAGE;
+            if (max_shift < 0) {
+                rbs_cli_errorf("option --max-shift: %s: allowed a number >= 0 (rad/s)", optarg);
+                return RBS_EXIT_USAGE;
+            }
+        } else if (c == 'q') {
+            quiet = 1;
+        } else if (c == 'h') {
+            usage(stdout);
+            return RBS_EXIT_OK;
+        } else if (c == ':') {
+            rbs_cli_errorf("compare: option %s needs a value", argv[optind - 1]);
+            return RBS_EXIT_USAGE;
+        } else {
+            rbs_cli_errorf("compare: unknown option %s", argv[optind - 1]);
+            usage(stderr);
+            return RBS_EXIT_USAGE;
+        }
+    }
+    if (argc - optind != 2) {
+        rbs_cli_errorf("compare: two results files expected (CURRENT/results.json BASELINE/results.json)");
+        usage(stderr);
+        return RBS_EXIT_USAGE;
+    }
+    const char *cur = argv[optind], *base = argv[optind + 1];
+    rbs_error err;
+    rbs_error_clear(&err);
+    rbs_compare cmp;
+    int st = rbs_compare_files(cur, base, max_shift, &cmp, &err);
+    if (st != RBS_OK) {
+        rbs_cli_error(&err);
+        return rbs_cli_exit_code(st);
+    }
+    if (!quiet) {
+        char *text = NULL;
+        st = rbs_compare_format(&cmp, cur, base, &text, &err);
+        if (st != RBS_OK) {
+            rbs_compare_release(&cmp);
+            rbs_cli_error(&err);
+            return RBS_EXIT_RUNTIME;
+        }
+        fputs(text, stdout);
+        free(text);
+    }
+    const size_t nreg = cmp.n_regressions;
+    rbs_compare_release(&cmp);
+    if (nreg) {
+        rbs_cli_errorf("compare: %zu regression%s against %s", nreg, nreg == 1 ? "" : "s", base);
+        return RBS_EXIT_REGRESSION;
+    }
+    return RBS_EXIT_OK;
+}

@@ -1,0 +1,368 @@
+/* compare.c — results now vs a baseline (rbs/compare.h, issue 5): one row per method and event with the
+ * change, regressions flagged (an event moved beyond max_shift, appeared or disappeared; a method no longer
+ * run; a change of motion type at a speed both results have), and what else differs (input hashes, tool
+ * version, sweep settings). Also the plain-text table printed by `rbsreport compare`.
+ *
+ * Method: events are compared value by value (NAN = absent). Motion types are compared on the speeds the
+ * two results share: both speed lists are copied with their motion, sorted by speed and merged; speeds
+ * match when they differ by at most 1e-9 relative (the sweep computes them as start + i·step, so equal
+ * settings give equal speeds). Cost O(n log n) per method. */
+#include "rbs/compare.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* order of the methods in the table (as in results.json) */
+static const int METHOD_ORDER[RBS_NMETHODS] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
+
+typedef struct speed_motion {
+    double speed;
+    int motion;
+} speed_motion;
+
+static int cmp_speed(const void *a, const void *b)
+{
+    const double x = ((const speed_motion *)a)->speed, y = ((const speed_motion *)b)->speed;
+    return (x > y) - (x < y);
+}
+
+static int same_speed(double a, double b)
+{
+    const double m = fmax(1.0, fmax(fabs(a), fabs(b)));
+    return fabs(a - b) <= 1e-9 * m;
+}
+
+static speed_motion *speed_list(const rbs_method_result *m)
+{
+    speed_motion *l = malloc((m->n_speeds ? m->n_speeds : 1) * sizeof *l);
+    if (!l)
+        return NULL;
+    for (size_t i = 0; i < m->n_speeds; i++) {
+        l[i].speed = m->speeds[i].speed;
+        l[i].motion = m->speeds[i].motion;
+    }
+    qsort(l, m->n_speeds, sizeof *l, cmp_speed);
+    return l;
+}
+
+/* Append the motion changes of one method to c->motion (capacity *cap). */
+static int compare_motion(rbs_compare *c, size_t *cap, int method, const rbs_method_result *cur,
+                          const rbs_method_result *base, rbs_error *err)
+{
+    speed_motion *a = speed_list(cur), *b = speed_list(base);
+    int st = RBS_OK;
+    if (!a || !b) {
+        st = rbs_error_set(err, RBS_ENOMEM, "out of memory comparing motion types");
+        goto out;
+    }
+    size_t i = 0, j = 0, common = 0;
+    while (i < cur->n_speeds && j < base->n_speeds) {
+        if (same_speed(a[i].speed, b[j].speed)) {
+            common++;
+            if (a[i].motion != b[j].motion) {
+                if (c->n_motion == *cap) {
+                    size_t nc = *cap ? 2 * *cap : 16;
+                    rbs_compare_motion *m2 = realloc(c->motion, nc * sizeof *m2);
+                    if (!m2) {
+                        st = rbs_error_set(err, RBS_ENOMEM, "out of memory comparing motion types");
+                        goto out;
+                    }
+                    c->motion = m2;
+                    *cap = nc;
+                }
+                c->motion[c->n_motion++] =
+                    (rbs_compare_motion){.method = method, .speed = a[i].speed, .current = a[i].motion,
+                                         .baseline = b[j].motion};
+            }
+            i++, j++;
+        } else if (a[i].speed < b[j].speed)
+            i++;
+        else
+            j++;
+    }
+    c->n_common_speeds[method] = common;
+out:
+    free(a);
+    free(b);
+    return st;
+}
+
+static void compare_settings(rbs_compare *c, const rbs_results *cur, const rbs_results *base)
+{
+    char *p = c->settings_note;
+    size_t left = sizeof c->settings_note;
+#define NOTE(...)                                                                                                \
+    do {                                                                                                     \
+        int n_ = snprintf(p, left, "%s", p == c->settings_note ? "" : "; ");                                 \
+        if (n_ > 0 && (size_t)n_ < left) p += n_, left -= (size_t)n_;                                        \
+        n_ = snprintf(p, left, __VA_ARGS__);                                                                 \
+        if (n_ > 0 && (size_t)n_ < left) p += n_, left -= (size_t)n_;                                        \
+        c->settings_changed = 1;                                                                             \
+    } while (0)
+    if (base->start != cur->start) NOTE("start %g -> %g rad/s", base->start, cur->start);
+    if (base->stop != cur->stop) NOTE("stop %g -> %g rad/s", base->stop, cur->stop);
+    if (base->step != cur->step) NOTE("step %g -> %g rad/s", base->step, cur->step);
+    if (base->revolutions != cur->revolutions) NOTE("revolutions %u -> %u", base->revolutions, cur->revolutions);
+    if (base->transient != cur->transient) NOTE("transient %u -> %u", base->transient, cur->transient);
+    if (base->tolerance != cur->tolerance) NOTE("tolerance %g -> %g", base->tolerance, cur->tolerance);
+    if (strcmp(base->mode, cur->mode)) NOTE("mode %s -> %s", base->mode, cur->mode);
+#undef NOTE
+}
+
+int rbs_compare_results(const rbs_results *cur, const rbs_results *base, double max_shift, rbs_compare *c,
+                        rbs_error *err)
+{
+    if (!c)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_compare_results: no output");
+    memset(c, 0, sizeof *c);
+    if (!cur || !base)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_compare_results: missing results");
+    if (!isfinite(max_shift) || max_shift < 0)
+        return rbs_error_set(err, RBS_EINVAL, "max shift %g rad/s: allowed a finite number >= 0", max_shift);
+    c->max_shift = max_shift;
+    snprintf(c->cur_variant, sizeof c->cur_variant, "%s", cur->variant_name);
+    snprintf(c->base_variant, sizeof c->base_variant, "%s", base->variant_name);
+    snprintf(c->cur_version, sizeof c->cur_version, "%s", cur->tool_version);
+    snprintf(c->base_version, sizeof c->base_version, "%s", base->tool_version);
+    snprintf(c->cur_ini_sha256, sizeof c->cur_ini_sha256, "%s", cur->ini_sha256);
+    snprintf(c->base_ini_sha256, sizeof c->base_ini_sha256, "%s", base->ini_sha256);
+    snprintf(c->cur_samples_sha256, sizeof c->cur_samples_sha256, "%s", cur->samples_sha256);
+    snprintf(c->base_samples_sha256, sizeof c->base_samples_sha256, "%s", base->samples_sha256);
+    c->variant_changed = strcmp(cur->variant_name, base->variant_name) != 0;
+    c->version_changed = strcmp(cur->tool_version, base->tool_version) != 0;
+    c->ini_changed = strcmp(cur->ini_sha256, base->ini_sha256) != 0;
+    c->samples_changed = strcmp(cur->samples_sha256, base->samples_sha256) != 0;
+    compare_settings(c, cur, base);
+
+    size_t cap = 0;
+    for (int k = 0; k < RBS_NMETHODS; k++) {
+        const int m = METHOD_ORDER[k];
+        const rbs_method_result *C = &cur->methods[m], *B = &base->methods[m];
+        c->in_current[m] = C->present;
+        c->in_baseline[m] = B->present;
+        if (!C->present && !B->present)
+            continue;
+        for (int e = 0; e < RBS_NEVENTS; e++) {
+            rbs_compare_event *r = &c->rows[c->n_rows++];
+            r->method = m;
+            r->event = e;
+            r->current = C->present ? C->events[e].value : NAN;
+            r->baseline = B->present ? B->events[e].value : NAN;
+            r->change = NAN;
+            const int hc = !isnan(r->current), hb = !isnan(r->baseline);
+            if (!C->present)
+                r->status = RBS_CMP_METHOD_GONE;
+            else if (!B->present)
+                r->status = RBS_CMP_METHOD_NEW;
+            else if (hc && hb) {
+                r->change = r->current - r->baseline;
+                r->status = fabs(r->change) > max_shift ? RBS_CMP_SHIFTED : RBS_CMP_SAME;
+            } else if (hc)
+                r->status = RBS_CMP_APPEARED;
+            else if (hb)
+                r->status = RBS_CMP_DISAPPEARED;
+            else
+                r->status = RBS_CMP_ABSENT;
+            r->regression = r->status == RBS_CMP_SHIFTED || r->status == RBS_CMP_APPEARED ||
+                            r->status == RBS_CMP_DISAPPEARED || r->status == RBS_CMP_METHOD_GONE;
+            c->n_regressions += (size_t)r->regression;
+        }
+        if (C->present && B->present) {
+            int st = compare_motion(c, &cap, m, C, B, err);
+            if (st != RBS_OK) {
+                rbs_compare_release(c);
+                return st;
+            }
+        }
+    }
+    c->n_regressions += c->n_motion;
+    return RBS_OK;
+}
+
+int rbs_compare_files(const char *cur_path, const char *base_path, double max_shift, rbs_compare *c,
+                      rbs_error *err)
+{
+    if (c)
+        memset(c, 0, sizeof *c);
+    rbs_results *cur = NULL, *base = NULL;
+    int st = rbs_results_read(&cur, cur_path, err);
+    if (st == RBS_OK)
+        st = rbs_results_read(&base, base_path, err);
+    if (st == RBS_OK)
+        st = rbs_compare_results(cur, base, max_shift, c, err);
+    rbs_results_free(cur);
+    rbs_results_free(base);
+    return st;
+}
+
+void rbs_compare_release(rbs_compare *c)
+{
+    if (!c)
+        return;
+    free(c->motion);
+    c->motion = NULL;
+    c->n_motion = 0;
+}
+
+const char *rbs_compare_status_name(int status)
+{
+    switch (status) {
+    case RBS_CMP_SAME: return "same";
+    case RBS_CMP_SHIFTED: return "shifted";
+    case RBS_CMP_APPEARED: return "appeared";
+    case RBS_CMP_DISAPPEARED: return "disappeared";
+    case RBS_CMP_ABSENT: return "absent";
+    case RBS_CMP_METHOD_GONE: return "method not run";
+    case RBS_CMP_METHOD_NEW: return "no baseline";
+    }
+    return "unknown";
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* text                                                                                             */
+
+typedef struct sbuf {
+    char *s;
+    size_t len, cap;
+    int oom;
+} sbuf;
+
+#if defined(__GNUC__)
+__attribute__((format(printf, 2, 3)))
+#endif
+static void sb_printf(sbuf *b, const char *fmt, ...)
+{
+    if (b->oom)
+        return;
+    for (;;) {
+        va_list ap;
+        va_start(ap, fmt);
+        int n = vsnprintf(b->s ? b->s + b->len : NULL, b->s ? b->cap - b->len : 0, fmt, ap);
+        va_end(ap);
+        if (n < 0) {
+            b->oom = 1;
+            return;
+        }
+        if (b->s && b->len + (size_t)n < b->cap) {
+            b->len += (size_t)n;
+            return;
+        }
+        size_t nc = b->cap ? b->cap : 4096;
+        while (nc <= b->len + (size_t)n)
+            nc *= 2;
+        char *s2 = realloc(b->s, nc);
+        if (!s2) {
+            b->oom = 1;
+            return;
+        }
+        b->s = s2;
+        b->cap = nc;
+    }
+}
+
+static void fmt_value(double v, int present, char *buf, size_t n)
+{
+    if (!present)
+        snprintf(buf, n, "-");
+    else if (isnan(v))
+        snprintf(buf, n, "none");
+    else
+        snprintf(buf, n, "%.1f", v);
+}
+
+static void row_text(sbuf *b, const rbs_compare *c, const rbs_compare_event *r)
+{
+    char cu[32], ba[32], ch[32], what[96];
+    fmt_value(r->current, c->in_current[r->method], cu, sizeof cu);
+    fmt_value(r->baseline, c->in_baseline[r->method], ba, sizeof ba);
+    if (isnan(r->change))
+        snprintf(ch, sizeof ch, "-");
+    else
+        snprintf(ch, sizeof ch, "%+.1f", r->change);
+    switch (r->status) {
+    case RBS_CMP_SHIFTED: snprintf(what, sizeof what, "moved more than %g rad/s", c->max_shift); break;
+    case RBS_CMP_APPEARED: snprintf(what, sizeof what, "appeared (none in the baseline)"); break;
+    case RBS_CMP_DISAPPEARED: snprintf(what, sizeof what, "disappeared (none now)"); break;
+    case RBS_CMP_METHOD_GONE: snprintf(what, sizeof what, "method not run now"); break;
+    case RBS_CMP_METHOD_NEW: snprintf(what, sizeof what, "no baseline for this method"); break;
+    case RBS_CMP_ABSENT: snprintf(what, sizeof what, "none in both"); break;
+    default: snprintf(what, sizeof what, "%s", r->change == 0.0 ? "same" : "within max shift"); break;
+    }
+    sb_printf(b, "%-12s %-20s %12s %12s %10s  %s%s\n", rbs_method_name(r->method), rbs_event_key(r->event), cu, ba,
+              ch, r->regression ? "REGRESSION: " : "", what);
+}
+
+static void hash_text(sbuf *b, const char *key, int changed, const char *cur, const char *base)
+{
+    if (changed)
+        sb_printf(b, "  %-27s CHANGED: baseline %s\n  %-27s          now      %s\n", key, base[0] ? base : "(none)", "",
+                  cur[0] ? cur : "(none)");
+    else
+        sb_printf(b, "  %-27s unchanged (%.12s)\n", key, cur);
+}
+
+int rbs_compare_format(const rbs_compare *c, const char *cur_name, const char *base_name, char **out,
+                       rbs_error *err)
+{
+    if (!c || !out)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_compare_format: bad argument");
+    *out = NULL;
+    sbuf b = {0};
+    sb_printf(&b, "current:  %s (variant %s, rbsreport %s)\n", cur_name ? cur_name : "current", c->cur_variant,
+              c->cur_version);
+    sb_printf(&b, "baseline: %s (variant %s, rbsreport %s)\n", base_name ? base_name : "baseline", c->base_variant,
+              c->base_version);
+    sb_printf(&b, "max shift %g rad/s\n", c->max_shift);
+    sb_printf(&b, "inputs:\n");
+    if (c->variant_changed)
+        sb_printf(&b, "  %-27s CHANGED: %s -> %s\n", "variant name", c->base_variant, c->cur_variant);
+    hash_text(&b, "variant.ini_sha256", c->ini_changed, c->cur_ini_sha256, c->base_ini_sha256);
+    hash_text(&b, "variant.samples_sha256", c->samples_changed, c->cur_samples_sha256, c->base_samples_sha256);
+    if (c->version_changed)
+        sb_printf(&b, "  %-27s CHANGED: %s -> %s\n", "tool version", c->base_version, c->cur_version);
+    if (c->settings_changed)
+        sb_printf(&b, "  %-27s CHANGED: %s\n", "sweep settings", c->settings_note);
+    for (int k = 0; k < RBS_NMETHODS; k++) {
+        const int m = METHOD_ORDER[k];
+        if (c->in_current[m] && c->in_baseline[m])
+            sb_printf(&b, "  %-27s %zu speeds in both\n", rbs_method_name(m), c->n_common_speeds[m]);
+    }
+    if (c->n_regressions)
+        sb_printf(&b, "result: %zu regression%s\n", c->n_regressions, c->n_regressions == 1 ? "" : "s");
+    else
+        sb_printf(&b, "result: clean (no regression)\n");
+    const char *hdr = "%-12s %-20s %12s %12s %10s  %s\n";
+    if (c->n_regressions) {
+        sb_printf(&b, "\nregressions [rad/s]\n");
+        sb_printf(&b, hdr, "method", "event", "now", "baseline", "change", "status");
+        for (size_t i = 0; i < c->n_rows; i++)
+            if (c->rows[i].regression)
+                row_text(&b, c, &c->rows[i]);
+        for (size_t i = 0; i < c->n_motion; i++) {
+            const rbs_compare_motion *m = &c->motion[i];
+            char ev[40];
+            snprintf(ev, sizeof ev, "motion at %.1f", m->speed);
+            sb_printf(&b, "%-12s %-20s %12s %12s %10s  REGRESSION: motion type changed\n", rbs_method_name(m->method),
+                      ev, rbs_motion_name(m->current), rbs_motion_name(m->baseline), "-");
+        }
+    }
+    size_t others = 0;
+    for (size_t i = 0; i < c->n_rows; i++)
+        others += !c->rows[i].regression;
+    if (others) {
+        sb_printf(&b, "\n%s [rad/s]\n", c->n_regressions ? "other events" : "events");
+        sb_printf(&b, hdr, "method", "event", "now", "baseline", "change", "status");
+        for (size_t i = 0; i < c->n_rows; i++)
+            if (!c->rows[i].regression)
+                row_text(&b, c, &c->rows[i]);
+    }
+    if (b.oom || !b.s) {
+        free(b.s);
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory formatting the comparison");
+    }
+    *out = b.s;
+    return RBS_OK;
+}

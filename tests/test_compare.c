@@ -1,0 +1,293 @@
+/* test_compare.c — results now vs baseline (src/io/compare.c): identical results compare clean; a shift
+ * up to max_shift is not a regression, beyond it is; an event appearing or disappearing, a method no
+ * longer run and a motion-type change at a common speed are regressions; changed hashes and settings are
+ * reported but not flagged; the text lists regressions first; files are read with their names in errors. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "rbs/compare.h"
+#include "rbs/results.h"
+
+/* A small results object: both methods, n speeds from 100 step 10 (reversed order for coastdown),
+ * critical speed and bifurcation present, oil whirl and stability absent. */
+static rbs_results *make(size_t n, int reversed)
+{
+    rbs_results *r = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_results_new(&r, &err), RBS_OK);
+    snprintf(r->tool_version, sizeof r->tool_version, "0.1.0");
+    snprintf(r->variant_name, sizeof r->variant_name, "unit");
+    memset(r->ini_sha256, 'a', 64);
+    memset(r->samples_sha256, 'b', 64);
+    snprintf(r->mode, sizeof r->mode, "continuation");
+    snprintf(r->kernel, sizeof r->kernel, "cubic");
+    snprintf(r->template_name, sizeof r->template_name, "nightly");
+    r->start = 100;
+    r->stop = 100 + 10.0 * (double)(n - 1);
+    r->step = 10;
+    r->revolutions = 40;
+    r->transient = 20;
+    r->tolerance = 1e-8;
+    for (int m = 0; m < RBS_NMETHODS; m++) {
+        assert_int_equal(rbs_results_alloc_method(r, m, n, &err), RBS_OK);
+        rbs_method_result *M = &r->methods[m];
+        M->events[RBS_EV_CRITICAL].value = 330.0 + m;
+        M->events[RBS_EV_BIFURCATION].value = 750.0 - 20 * m;
+        for (size_t i = 0; i < n; i++) {
+            const size_t k = reversed ? n - 1 - i : i;
+            M->speeds[i].speed = 100 + 10.0 * (double)k;
+            M->speeds[i].motion = k < n / 2 ? RBS_MOTION_PERIOD1 : RBS_MOTION_QUASI;
+            M->speeds[i].period = k < n / 2;
+        }
+    }
+    return r;
+}
+
+static void test_identical_is_clean(void **state)
+{
+    (void)state;
+    rbs_results *a = make(12, 0), *b = make(12, 0);
+    rbs_compare c;
+    rbs_error err;
+    assert_int_equal(rbs_compare_results(a, b, 10, &c, &err), RBS_OK);
+    assert_int_equal(c.n_regressions, 0);
+    assert_int_equal(c.n_rows, RBS_NMETHODS * RBS_NEVENTS);
+    assert_int_equal(c.n_motion, 0);
+    assert_int_equal(c.n_common_speeds[RBS_METHOD_VP], 12);
+    assert_false(c.ini_changed || c.samples_changed || c.settings_changed || c.version_changed);
+    /* canonical order: vp first, then traditional, events in RBS_EV_* order */
+    assert_int_equal(c.rows[0].method, RBS_METHOD_VP);
+    assert_int_equal(c.rows[RBS_NEVENTS].method, RBS_METHOD_TRAD);
+    for (size_t i = 0; i < c.n_rows; i++) {
+        assert_int_equal(c.rows[i].event, (int)(i % RBS_NEVENTS));
+        const int ev = c.rows[i].event;
+        if (ev == RBS_EV_CRITICAL || ev == RBS_EV_BIFURCATION) {
+            assert_int_equal(c.rows[i].status, RBS_CMP_SAME);
+            assert_true(c.rows[i].change == 0.0);
+        } else {
+            assert_int_equal(c.rows[i].status, RBS_CMP_ABSENT);
+            assert_true(isnan(c.rows[i].change));
+        }
+    }
+    char *text = NULL;
+    assert_int_equal(rbs_compare_format(&c, "cur.json", "base.json", &text, &err), RBS_OK);
+    assert_non_null(strstr(text, "result: clean"));
+    assert_null(strstr(text, "REGRESSION"));
+    assert_null(strstr(text, "CHANGED"));
+    free(text);
+    rbs_compare_release(&c);
+    rbs_results_free(a);
+    rbs_results_free(b);
+}
+
+static void test_shift_threshold(void **state)
+{
+    (void)state;
+    rbs_results *a = make(12, 0), *b = make(12, 0);
+    rbs_compare c;
+    rbs_error err;
+    a->methods[RBS_METHOD_VP].events[RBS_EV_CRITICAL].value += 10.0; /* exactly max_shift: tolerated */
+    a->methods[RBS_METHOD_TRAD].events[RBS_EV_BIFURCATION].value -= 10.5; /* beyond */
+    assert_int_equal(rbs_compare_results(a, b, 10, &c, &err), RBS_OK);
+    assert_int_equal(c.n_regressions, 1);
+    const rbs_compare_event *vc = &c.rows[RBS_EV_CRITICAL], *tb = &c.rows[RBS_NEVENTS + RBS_EV_BIFURCATION];
+    assert_int_equal(vc->status, RBS_CMP_SAME);
+    assert_false(vc->regression);
+    assert_true(fabs(vc->change - 10.0) < 1e-12);
+    assert_int_equal(tb->status, RBS_CMP_SHIFTED);
+    assert_true(tb->regression);
+    assert_true(fabs(tb->change + 10.5) < 1e-12);
+    rbs_compare_release(&c);
+    /* max shift 0: any change is a regression */
+    assert_int_equal(rbs_compare_results(a, b, 0, &c, &err), RBS_OK);
+    assert_int_equal(c.n_regressions, 2);
+    rbs_compare_release(&c);
+    /* bad max shift */
+    assert_int_equal(rbs_compare_results(a, b, -1, &c, &err), RBS_EINVAL);
+    assert_int_equal(rbs_compare_results(a, b, NAN, &c, &err), RBS_EINVAL);
+    rbs_results_free(a);
+    rbs_results_free(b);
+}
+
+static void test_appear_disappear(void **state)
+{
+    (void)state;
+    rbs_results *a = make(12, 0), *b = make(12, 0);
+    rbs_compare c;
+    rbs_error err;
+    a->methods[RBS_METHOD_VP].events[RBS_EV_OIL_WHIRL].value = 1370; /* appeared */
+    a->methods[RBS_METHOD_TRAD].events[RBS_EV_CRITICAL].value = NAN; /* disappeared */
+    assert_int_equal(rbs_compare_results(a, b, 1e6, &c, &err), RBS_OK);
+    assert_int_equal(c.n_regressions, 2);
+    assert_int_equal(c.rows[RBS_EV_OIL_WHIRL].status, RBS_CMP_APPEARED);
+    assert_int_equal(c.rows[RBS_NEVENTS + RBS_EV_CRITICAL].status, RBS_CMP_DISAPPEARED);
+    assert_true(c.rows[RBS_EV_OIL_WHIRL].regression && c.rows[RBS_NEVENTS + RBS_EV_CRITICAL].regression);
+    rbs_compare_release(&c);
+    rbs_results_free(a);
+    rbs_results_free(b);
+}
+
+static void test_motion_change_at_common_speed(void **state)
+{
+    (void)state;
+    /* current is a coastdown (speeds descending) over a longer range; baseline ascending */
+    rbs_results *a = make(16, 1), *b = make(12, 0);
+    rbs_compare c;
+    rbs_error err;
+    /* the ranges differ, so the motion split point differs: recompute baseline so speeds < 180 are
+     * period-1 in both, then flip one common speed (150 rad/s) and one speed only the current has */
+    for (int m = 0; m < RBS_NMETHODS; m++) {
+        rbs_method_result *A = &a->methods[m], *B = &b->methods[m];
+        for (size_t i = 0; i < A->n_speeds; i++)
+            A->speeds[i].motion = A->speeds[i].speed < 180 ? RBS_MOTION_PERIOD1 : RBS_MOTION_QUASI;
+        for (size_t i = 0; i < B->n_speeds; i++)
+            B->speeds[i].motion = B->speeds[i].speed < 180 ? RBS_MOTION_PERIOD1 : RBS_MOTION_QUASI;
+    }
+    rbs_method_result *A = &a->methods[RBS_METHOD_TRAD];
+    for (size_t i = 0; i < A->n_speeds; i++) {
+        if (A->speeds[i].speed == 150)
+            A->speeds[i].motion = RBS_MOTION_CHAOTIC;
+        if (A->speeds[i].speed == 240) /* not in the baseline (100..210) */
+            A->speeds[i].motion = RBS_MOTION_CONTACT;
+    }
+    assert_int_equal(rbs_compare_results(a, b, 10, &c, &err), RBS_OK);
+    assert_int_equal(c.n_common_speeds[RBS_METHOD_TRAD], 12);
+    assert_int_equal(c.n_motion, 1);
+    assert_int_equal(c.n_regressions, 1);
+    assert_int_equal(c.motion[0].method, RBS_METHOD_TRAD);
+    assert_true(c.motion[0].speed == 150);
+    assert_int_equal(c.motion[0].current, RBS_MOTION_CHAOTIC);
+    assert_int_equal(c.motion[0].baseline, RBS_MOTION_PERIOD1);
+    assert_true(c.settings_changed);
+    assert_non_null(strstr(c.settings_note, "stop 210 -> 250"));
+    char *text = NULL;
+    assert_int_equal(rbs_compare_format(&c, "cur", "base", &text, &err), RBS_OK);
+    assert_non_null(strstr(text, "motion at 150.0"));
+    assert_non_null(strstr(text, "chaotic"));
+    assert_non_null(strstr(text, "motion type changed"));
+    free(text);
+    rbs_compare_release(&c);
+    rbs_results_free(a);
+    rbs_results_free(b);
+}
+
+static void test_method_gone_and_new(void **state)
+{
+    (void)state;
+    rbs_results *a = make(12, 0), *b = make(12, 0);
+    rbs_compare c;
+    rbs_error err;
+    /* current lacks vp; baseline lacks traditional */
+    rbs_results *a2 = NULL;
+    assert_int_equal(rbs_results_new(&a2, &err), RBS_OK);
+    memcpy(a2->ini_sha256, a->ini_sha256, sizeof a2->ini_sha256);
+    memcpy(a2->samples_sha256, a->samples_sha256, sizeof a2->samples_sha256);
+    assert_int_equal(rbs_results_alloc_method(a2, RBS_METHOD_TRAD, 1, &err), RBS_OK);
+    a2->methods[RBS_METHOD_TRAD].speeds[0].speed = 100;
+    rbs_results *b2 = NULL;
+    assert_int_equal(rbs_results_new(&b2, &err), RBS_OK);
+    assert_int_equal(rbs_results_alloc_method(b2, RBS_METHOD_VP, 1, &err), RBS_OK);
+    b2->methods[RBS_METHOD_VP].events[RBS_EV_CRITICAL].value = 330;
+    b2->methods[RBS_METHOD_VP].speeds[0].speed = 100;
+    assert_int_equal(rbs_compare_results(a2, b2, 10, &c, &err), RBS_OK);
+    assert_int_equal(c.n_rows, 2 * RBS_NEVENTS);
+    for (int e = 0; e < RBS_NEVENTS; e++) {
+        assert_int_equal(c.rows[e].status, RBS_CMP_METHOD_GONE);
+        assert_true(c.rows[e].regression);
+        assert_int_equal(c.rows[RBS_NEVENTS + e].status, RBS_CMP_METHOD_NEW);
+        assert_false(c.rows[RBS_NEVENTS + e].regression);
+    }
+    assert_int_equal(c.n_regressions, RBS_NEVENTS);
+    char *text = NULL;
+    assert_int_equal(rbs_compare_format(&c, "cur", "base", &text, &err), RBS_OK);
+    assert_non_null(strstr(text, "method not run now"));
+    assert_non_null(strstr(text, "no baseline for this method"));
+    free(text);
+    rbs_compare_release(&c);
+    rbs_results_free(a2);
+    rbs_results_free(b2);
+    rbs_results_free(a);
+    rbs_results_free(b);
+}
+
+static void test_hash_change_shown_not_flagged(void **state)
+{
+    (void)state;
+    rbs_results *a = make(12, 0), *b = make(12, 0);
+    rbs_compare c;
+    rbs_error err;
+    memset(a->samples_sha256, 'c', 64);
+    a->methods[RBS_METHOD_VP].events[RBS_EV_STABILITY].value = 700; /* appeared: a regression */
+    assert_int_equal(rbs_compare_results(a, b, 10, &c, &err), RBS_OK);
+    assert_true(c.samples_changed);
+    assert_false(c.ini_changed);
+    assert_int_equal(c.n_regressions, 1);
+    char *text = NULL;
+    assert_int_equal(rbs_compare_format(&c, "cur", "base", &text, &err), RBS_OK);
+    char cc[65], bb[65];
+    memset(cc, 'c', 64), cc[64] = '\0';
+    memset(bb, 'b', 64), bb[64] = '\0';
+    assert_non_null(strstr(text, "samples_sha256      CHANGED"));
+    assert_non_null(strstr(text, cc));
+    assert_non_null(strstr(text, bb));
+    /* regressions first: the flagged row comes before every unflagged one */
+    const char *reg = strstr(text, "REGRESSION: appeared"), *other = strstr(text, "other events");
+    assert_non_null(reg);
+    assert_non_null(other);
+    assert_true(reg < other);
+    assert_true(strstr(text, "vp           critical_speed") > other);
+    free(text);
+    rbs_compare_release(&c);
+    rbs_results_free(a);
+    rbs_results_free(b);
+}
+
+static void test_files(void **state)
+{
+    (void)state;
+    char dir[] = "/tmp/rbs-test-compare-XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char pa[256], pb[256];
+    snprintf(pa, sizeof pa, "%s/a.json", dir);
+    snprintf(pb, sizeof pb, "%s/missing.json", dir);
+    rbs_results *a = make(6, 0);
+    rbs_error err;
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_results_write(a, pa, 1, &err), RBS_OK);
+    rbs_compare c;
+    assert_int_equal(rbs_compare_files(pa, pa, 10, &c, &err), RBS_OK);
+    assert_int_equal(c.n_regressions, 0);
+    rbs_compare_release(&c);
+    assert_int_equal(rbs_compare_files(pa, pb, 10, &c, &err), RBS_EIO);
+    assert_non_null(strstr(err.msg, "missing.json"));
+    rbs_compare_release(&c); /* safe after a failure */
+    FILE *f = fopen(pb, "w");
+    fputs("{\"tool_version\": 1}", f);
+    fclose(f);
+    assert_int_equal(rbs_compare_files(pa, pb, 10, &c, &err), RBS_EPARSE);
+    assert_non_null(strstr(err.msg, "missing.json"));
+    assert_non_null(strstr(err.msg, "tool_version"));
+    unlink(pa);
+    unlink(pb);
+    rmdir(dir);
+    rbs_results_free(a);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_identical_is_clean),   cmocka_unit_test(test_shift_threshold),
+        cmocka_unit_test(test_appear_disappear),     cmocka_unit_test(test_motion_change_at_common_speed),
+        cmocka_unit_test(test_method_gone_and_new),  cmocka_unit_test(test_hash_change_shown_not_flagged),
+        cmocka_unit_test(test_files),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
