@@ -10,6 +10,7 @@
 #define RBS_PERIOD_TOL 1e-3     /* clearance units: |P(k+n) − P(k)| below this = period n */
 #define RBS_PERIOD_MAX 8
 #define RBS_CHAOS_DIVERGENCE 0.25 /* mean log neighbour divergence per revolution above this = chaotic */
+#define RBS_CHAOS_STEPS 4       /* revolutions the neighbour pairs are followed for that estimate */
 #define RBS_WHIRL_BAND_LO 0.40
 #define RBS_WHIRL_BAND_HI 0.60
 #define RBS_WHIRL_RATIO 5.0     /* journal sub-synchronous component / 1× component */
@@ -17,8 +18,9 @@
 
 /* Classify n Poincaré points (stride doubles apart; the first 4 values are x1 y1 x2 y2, the next 4 their
  * velocities). Returns RBS_MOTION_PERIOD1/PERIODN/QUASI/CHAOTIC; *period gets n (1 for period-1, 0 for
- * quasi/chaos); *spread the largest range of the four displacements; *divergence the mean log growth of
- * nearest-neighbour distances over one revolution (0 when not computed). */
+ * quasi/chaos); *spread the largest range of the four displacements; *divergence the mean log growth per
+ * revolution of nearest-neighbour distances, as the slope over RBS_CHAOS_STEPS revolutions (0 when not
+ * computed). */
 int rbs_analysis_motion(const double *P, size_t n, size_t stride, int *period, double *spread, double *divergence);
 
 /* Range (max − min) of coordinate q over the points. */

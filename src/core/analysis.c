@@ -2,9 +2,10 @@
  *
  * Motion type from the kept Poincaré points: period-1 when every displacement's spread is <= 1e-3 of
  * clearance; period-n for the smallest n <= 8 with |P(k+n) − P(k)| < 1e-3; otherwise quasi-periodic or
- * chaotic, told apart by the mean logarithmic growth, over one revolution, of the distance between each
- * point and its nearest neighbour in the 8-dimensional section (a Wolf-style largest-Lyapunov estimate:
- * ~0 on an invariant circle, where the section map is a smooth rotation; > 0 on a strange attractor).
+ * chaotic, told apart by the mean logarithmic growth per revolution of the distance between each point's
+ * trajectory and its nearest neighbour's in the 8-dimensional section, as the slope over 4 revolutions
+ * (a Rosenstein-style largest-Lyapunov estimate: ~0 on an invariant circle, where the section map is a
+ * smooth rotation; > 0 on a strange attractor).
  * Events exactly as SPEC §5 defines them; each carries its rule and the numbers compared. */
 #include "rbs/analysis.h"
 
@@ -59,13 +60,21 @@ int rbs_analysis_motion(const double *P, size_t n, size_t stride, int *period, d
         }
     }
     *period = 0;
-    /* nearest-neighbour divergence over one revolution */
-    double s = 0.0;
+    /* nearest-neighbour divergence: slope over k = 0..K revolutions of the mean log distance between each
+     * point's trajectory and its nearest neighbour's (Rosenstein et al. 1993). A one-step ratio alone is
+     * biased low on a strange attractor: the part of the initial separation along contracting directions
+     * collapses in the first step (on the Henon map, lambda = 0.42, it read 0.19-0.38 from 150 points, so
+     * the 0.25 threshold was a coin toss); following the pair for K steps lets the separation align with
+     * the unstable direction. On an invariant circle every distance is preserved on average: slope ~0. */
+    const size_t K = n > RBS_CHAOS_STEPS + 3 ? RBS_CHAOS_STEPS : (n > 4 ? n - 4 : 0);
+    if (K == 0)
+        return RBS_MOTION_QUASI;
+    double S[RBS_CHAOS_STEPS + 1] = {0};
     size_t cnt = 0;
-    for (size_t i = 0; i + 1 < n; i++) {
+    for (size_t i = 0; i + K < n; i++) {
         double best = INFINITY;
         size_t bj = 0;
-        for (size_t j = 0; j + 1 < n; j++) {
+        for (size_t j = 0; j + K < n; j++) {
             if (j == i || j + 1 == i || i + 1 == j)
                 continue;
             const double d = dist(P + i * stride, P + j * stride, 8);
@@ -76,13 +85,29 @@ int rbs_analysis_motion(const double *P, size_t n, size_t stride, int *period, d
         }
         if (!isfinite(best))
             continue;
-        const double d1 = dist(P + (i + 1) * stride, P + (bj + 1) * stride, 8);
-        if (d1 > 0.0) {
-            s += log(d1 / best);
-            cnt++;
+        double L[RBS_CHAOS_STEPS + 1];
+        int ok = 1;
+        for (size_t k = 0; k <= K && ok; k++) {
+            const double dk = dist(P + (i + k) * stride, P + (bj + k) * stride, 8);
+            ok = dk > 0.0;
+            L[k] = ok ? log(dk) : 0.0;
         }
+        if (!ok)
+            continue;
+        for (size_t k = 0; k <= K; k++)
+            S[k] += L[k];
+        cnt++;
     }
-    *divergence = cnt ? s / (double)cnt : 0.0;
+    if (cnt) {
+        /* least-squares slope of the mean log distance against k */
+        const double km = 0.5 * (double)K;
+        double num = 0.0, den = 0.0;
+        for (size_t k = 0; k <= K; k++) {
+            num += ((double)k - km) * S[k] / (double)cnt;
+            den += ((double)k - km) * ((double)k - km);
+        }
+        *divergence = num / den;
+    }
     return *divergence > RBS_CHAOS_DIVERGENCE ? RBS_MOTION_CHAOTIC : RBS_MOTION_QUASI;
 }
 
