@@ -3,4 +3,3 @@
 static int pending(const char *n) { rbs_cli_errorf("%s: not implemented yet", n); return RBS_EXIT_RUNTIME; }
 int rbs_cmd_render(int argc, char **argv) { (void)argc; (void)argv; return pending("render"); }
 int rbs_cmd_run(int argc, char **argv) { (void)argc; (void)argv; return pending("run"); }
-int rbs_cmd_figures(int argc, char **argv) { (void)argc; (void)argv; return pending("figures"); }

@@ -1,0 +1,180 @@
+/* rbs/plot.h — a small plotting layer over cairo with pango text (src/render/plot.c): axes with
+ * round-number ticks laid out so labels never overlap or leave the region, lines, scatter clouds, heat
+ * maps with contour lines, colour bars, legends and an oblique waterfall with hidden-line removal.
+ *
+ * Units: user space of the cairo_t in points (1/72 in). The caller scales the context for raster output.
+ * Text is pango markup ("x<sub>1</sub> = X<sub>1</sub>/C", "Ω [rad/s]"). All calls draw into a rectangle
+ * given by the caller; nothing is drawn outside it. Errors: cairo's sticky status is checked and mapped
+ * to RBS_ELIB with a message. */
+#ifndef RBS_PLOT_H
+#define RBS_PLOT_H
+
+#include <cairo.h>
+#include <stddef.h>
+
+#include "rbs/error.h"
+
+#define RBS_PLOT_FONT "DejaVu Sans"
+#define RBS_PLOT_MAX_TICKS 24
+
+typedef struct rbs_rgb {
+    double r, g, b;
+} rbs_rgb;
+
+enum { RBS_MARK_NONE = 0, RBS_MARK_CIRCLE = 1, RBS_MARK_SQUARE = 2, RBS_MARK_TRIANGLE = 3, RBS_MARK_DOT = 4 };
+
+/* How a data series looks. The two methods have fixed styles (rbs_plot_method_style). */
+typedef struct rbs_series_style {
+    rbs_rgb color;
+    double line_width;   /* [pt]; 0 = no line */
+    int dashed;          /* 1: dashed line */
+    int marker;          /* RBS_MARK_* */
+    int filled;          /* filled (1) or open (0) markers */
+    double marker_size;  /* [pt] diameter */
+    double alpha;        /* 0..1 */
+} rbs_series_style;
+
+/* VP: solid dark blue, filled markers; traditional: dashed orange, open markers. method = RBS_METHOD_*. */
+rbs_series_style rbs_plot_method_style(int method);
+rbs_rgb rbs_plot_method_color(int method);
+
+/* Style constants used by every figure. */
+#define RBS_PLOT_TICK_PT 7.0     /* tick label size */
+#define RBS_PLOT_LABEL_PT 8.0    /* axis label size */
+#define RBS_PLOT_TITLE_PT 8.5    /* panel title size */
+#define RBS_PLOT_AXIS_LW 0.6     /* frame line width */
+
+typedef struct rbs_box {
+    double x, y, w, h;
+} rbs_box;
+
+/* One axis: range, scale, chosen ticks and their label boxes (after layout). */
+typedef struct rbs_axis {
+    double min, max;
+    int log;                         /* log10 scale (min > 0) */
+    int hidden;                      /* no ticks or labels (e.g. the depth of a waterfall) */
+    char label[160];                 /* pango markup */
+    size_t nticks;
+    double ticks[RBS_PLOT_MAX_TICKS];
+    char tick_text[RBS_PLOT_MAX_TICKS][48];
+    rbs_box tick_box[RBS_PLOT_MAX_TICKS];
+    int exp10;                       /* labels are value / 10^exp10, the label says "×10^exp10" */
+} rbs_axis;
+
+typedef struct rbs_axes {
+    cairo_t *cr;
+    rbs_box outer;                   /* region given by the caller */
+    rbs_box plot;                    /* data area after layout */
+    rbs_axis x, y;
+    char title[200];                 /* markup, above the plot */
+    int equal_aspect;                /* 1: one data unit is the same length on both axes */
+    int grid;                        /* 1: light grid lines at ticks */
+    int laid_out;
+    size_t nplaced;                  /* labels placed inside the plot (vline labels avoid each other) */
+    rbs_box placed[24];
+} rbs_axes;
+
+/* Text: draw markup at (x, y) with the anchor (ax, ay) in 0..1 of the text box (0,0 = top left), rotated
+ * by angle (radians, counter-clockwise on the page). size in pt. The box drawn is returned in *box (may
+ * be NULL). Returns RBS_OK or RBS_ELIB (bad markup or cairo error). */
+int rbs_plot_text(cairo_t *cr, double x, double y, const char *markup, double size, double ax, double ay,
+                  double angle, rbs_rgb color, rbs_box *box, rbs_error *err);
+
+/* Size of markup at size pt (unrotated). */
+int rbs_plot_text_size(cairo_t *cr, const char *markup, double size, double *w, double *h, rbs_error *err);
+
+/* Text wrapped to width w (pt), top-left at (x, y). Height used in *h. */
+int rbs_plot_text_wrapped(cairo_t *cr, double x, double y, double w, const char *markup, double size,
+                          rbs_rgb color, double *h, rbs_error *err);
+
+/* Round-number ticks for [min, max] with at most max_ticks ticks: steps 1, 2, 2.5, 5 × 10^k. Writes the
+ * tick values inside [min, max] (up to RBS_PLOT_MAX_TICKS) and returns the step. */
+double rbs_plot_nice_ticks(double min, double max, size_t max_ticks, double *ticks, size_t *n);
+
+/* Extend [*min, *max] outwards to round numbers (for data ranges), keeping a zero-width range valid. */
+void rbs_plot_nice_range(double *min, double *max);
+
+/* Axes in region (x, y, w, h). Set ranges and labels, then rbs_plot_axes_layout, then draw data, then
+ * rbs_plot_axes_frame (frame drawn last so it stays on top of the data). */
+void rbs_plot_axes_init(rbs_axes *ax, cairo_t *cr, double x, double y, double w, double h);
+void rbs_plot_axes_range(rbs_axes *ax, double xmin, double xmax, double ymin, double ymax);
+void rbs_plot_axes_labels(rbs_axes *ax, const char *xlabel, const char *ylabel, const char *title);
+/* Choose ticks (thinned until labels do not overlap) and the plot area (labels inside the region). */
+int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err);
+int rbs_plot_axes_frame(rbs_axes *ax, rbs_error *err);
+/* Light grid lines at the ticks (after layout, before data). */
+void rbs_plot_axes_grid(rbs_axes *ax);
+
+/* Data -> user coordinates (after layout). */
+double rbs_plot_px(const rbs_axes *ax, double x);
+double rbs_plot_py(const rbs_axes *ax, double y);
+
+/* Clip subsequent drawing to the plot area (rbs_plot_unclip restores). */
+void rbs_plot_clip(rbs_axes *ax);
+void rbs_plot_unclip(rbs_axes *ax);
+
+/* Polyline through (x[i*stride], y[i*stride]); non-finite points break the line. */
+void rbs_plot_line(rbs_axes *ax, const double *x, const double *y, size_t n, size_t stride,
+                   const rbs_series_style *st);
+/* Markers (or, for RBS_MARK_DOT, small round dots drawn with alpha so dense clouds show density). */
+void rbs_plot_scatter(rbs_axes *ax, const double *x, const double *y, size_t n, size_t stride,
+                      const rbs_series_style *st);
+void rbs_plot_marker(cairo_t *cr, double x, double y, const rbs_series_style *st);
+
+/* Thin vertical line at data x over the plot height with a label (rotated, inside the plot, at the top,
+ * moved down below labels placed before it where they would collide; label_frac in 0..1 is the preferred
+ * start as a share of the free height). */
+int rbs_plot_vline(rbs_axes *ax, double x, const char *label, rbs_rgb color, int dashed, double label_frac,
+                   rbs_error *err);
+/* Line y = a x through the plot (order lines in speed/frequency plots). */
+void rbs_plot_ray(rbs_axes *ax, double slope, rbs_rgb color, double lw, int dashed);
+
+/* Colour maps: viridis (sequential, colour-blind safe). t in 0..1 (clamped). */
+rbs_rgb rbs_plot_viridis(double t);
+
+/* Heat map of a grid z[j*nx + i] at cell centres spanning [x0, x1] × [y0, y1], colour = viridis over
+ * [zmin, zmax] (log10 when log; values <= 0 get the lowest colour), non-finite cells left blank.
+ * smooth: bilinear interpolation (surfaces) instead of nearest cells (spectra). */
+int rbs_plot_heatmap(rbs_axes *ax, const double *z, size_t nx, size_t ny, double x0, double x1, double y0,
+                     double y1, double zmin, double zmax, int log, int smooth, rbs_error *err);
+/* Contour lines (marching squares) of the same grid at the given levels. */
+void rbs_plot_contours(rbs_axes *ax, const double *z, size_t nx, size_t ny, double x0, double x1, double y0,
+                       double y1, const double *levels, size_t nlev, rbs_rgb color, double lw);
+/* Vertical colour bar in region (x, y, w, h) with its own ticks and label. */
+int rbs_plot_colorbar(cairo_t *cr, double x, double y, double w, double h, double zmin, double zmax, int log,
+                      const char *label, rbs_error *err);
+
+/* Legend in the plot's corner (corner 0 = top right, 1 = top left, 2 = bottom right, 3 = bottom left). */
+int rbs_plot_legend(rbs_axes *ax, const char *const *labels, const rbs_series_style *styles, size_t n,
+                    int corner, rbs_error *err);
+
+/* Legend as one row (wrapping to more rows when needed) in the strip (x, y, w); height used in *h. */
+int rbs_plot_legend_row(cairo_t *cr, double x, double y, double w, const char *const *labels,
+                        const rbs_series_style *styles, size_t n, double *h, rbs_error *err);
+
+/* Oblique waterfall (cascade): n traces, trace k at depth d[k] (ascending), values v[k*nb + b] at
+ * abscissa x0 + b*dx. Drawn back to front with the area under each trace filled with the background
+ * (hidden-line removal). Order lines: vertical lines at abscissae order_x[] on the floor, hidden like the
+ * traces. Axes: abscissa along the front edge, depth along the right edge, height bar at the left. */
+typedef struct rbs_waterfall {
+    size_t n, nb;
+    const double *d, *v;
+    double x0, dx, xmax;            /* abscissa of bin 0, spacing, right end of the axis */
+    double vmax;                    /* height scale (<= 0: from data) */
+    const char *xlabel, *dlabel, *vlabel;
+    const double *order_x;
+    const char *const *order_label;
+    size_t n_orders;
+    rbs_rgb color;
+    double depth_dx, depth_dy;      /* oblique offset of the back trace as share of the width/height */
+} rbs_waterfall;
+int rbs_plot_waterfall(cairo_t *cr, double x, double y, double w, double h, const rbs_waterfall *wf,
+                       rbs_error *err);
+
+/* Check the context's sticky status; on error record "what: cairo message" as RBS_ELIB. */
+int rbs_plot_check(cairo_t *cr, const char *what, rbs_error *err);
+
+/* Format a number for a label with a real minus sign (U+2212): "%.*f", or "%.*g" when decimals < 0. */
+void rbs_plot_format(char *buf, size_t len, double v, int decimals);
+
+#endif

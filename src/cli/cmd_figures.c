@@ -1,0 +1,144 @@
+/* cmd_figures.c — `rbsreport figures DIR/results.json --format pdf|svg|png [--dpi N] [--width MM] [-o DIR]
+ * [--only NAME] [--list]`: every figure of the results as its own file (vector for pdf/svg), sized for a
+ * journal column (85 mm) or the page width (170 mm). Default output folder: DIR/figures/. */
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rbs/atomic.h"
+#include "rbs/cli.h"
+#include "rbs/figures.h"
+#include "rbs/results.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: rbsreport figures DIR/results.json --format pdf|svg|png [--dpi N] [--width 85|170]\n"
+               "         [-o OUTDIR] [--only NAME] [--list]\n"
+               "  writes OUTDIR/<figure>.<format> for every figure (default OUTDIR: DIR/figures/)\n"
+               "  --width   figure width in mm (85: journal column, 170: page width; default 170)\n"
+               "  --dpi     PNG resolution (default 300; pdf/svg are vector)\n"
+               "  --only    one figure or group (%s)\n"
+               "  --list    print the figure ids and titles, write nothing\n",
+            rbs_figures_allowed());
+}
+
+#define MAX_FIGS 256
+
+int rbs_cmd_figures(int argc, char **argv)
+{
+    static const struct option lo[] = {{"format", required_argument, 0, 'f'}, {"dpi", required_argument, 0, 'd'},
+                                       {"width", required_argument, 0, 'w'},  {"only", required_argument, 0, 'n'},
+                                       {"list", no_argument, 0, 'l'},          {"help", no_argument, 0, 'h'},
+                                       {0, 0, 0, 0}};
+    const char *format = NULL, *outdir = NULL, *only = NULL;
+    double dpi = 300, width = 170;
+    int list = 0, c, idx;
+    optind = 1;
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":ho:", lo, &idx)) != -1) {
+        switch (c) {
+        case 'f': format = optarg; break;
+        case 'd':
+            if (!rbs_cli_double("--dpi", optarg, &dpi))
+                return RBS_EXIT_USAGE;
+            break;
+        case 'w':
+            if (!rbs_cli_double("--width", optarg, &width))
+                return RBS_EXIT_USAGE;
+            break;
+        case 'n': only = optarg; break;
+        case 'l': list = 1; break;
+        case 'o': outdir = optarg; break;
+        case 'h': usage(stdout); return RBS_EXIT_OK;
+        case ':': rbs_cli_errorf("figures: option %s needs a value", argv[optind - 1]); return RBS_EXIT_USAGE;
+        default:
+            rbs_cli_errorf("figures: unknown option %s", argv[optind - 1]);
+            usage(stderr);
+            return RBS_EXIT_USAGE;
+        }
+    }
+    if (optind != argc - 1) {
+        rbs_cli_errorf("figures: exactly one results.json expected");
+        usage(stderr);
+        return RBS_EXIT_USAGE;
+    }
+    int fmt = RBS_EXPORT_PDF;
+    if (!list) {
+        if (!format) {
+            rbs_cli_errorf("figures: --format pdf|svg|png is required");
+            return RBS_EXIT_USAGE;
+        }
+        if ((fmt = rbs_export_format_parse(format)) < 0) {
+            rbs_cli_errorf("figures: --format \"%s\": expected pdf, svg or png", format);
+            return RBS_EXIT_USAGE;
+        }
+    }
+    if (!(width >= 20 && width <= 1000)) {
+        rbs_cli_errorf("figures: --width %g mm: expected 20 .. 1000 (85 = journal column, 170 = page width)", width);
+        return RBS_EXIT_USAGE;
+    }
+    if (!(dpi >= 30 && dpi <= 2400)) {
+        rbs_cli_errorf("figures: --dpi %g: expected 30 .. 2400", dpi);
+        return RBS_EXIT_USAGE;
+    }
+    const char *in = argv[optind];
+    rbs_error err;
+    rbs_error_clear(&err);
+    rbs_results *r = NULL;
+    int st = rbs_results_read(&r, in, &err);
+    if (st != RBS_OK) {
+        rbs_cli_error(&err);
+        return rbs_cli_exit_code(st);
+    }
+    rbs_figure *figs = calloc(MAX_FIGS, sizeof *figs);
+    if (!figs) {
+        rbs_results_free(r);
+        rbs_cli_errorf("figures: out of memory");
+        return RBS_EXIT_RUNTIME;
+    }
+    size_t n = 0;
+    if (only)
+        st = rbs_figures_expand(r, only, figs, MAX_FIGS, &n, &err);
+    else
+        st = rbs_figures_all(r, figs, MAX_FIGS, &n, &err);
+    if (st != RBS_OK) {
+        rbs_cli_error(&err);
+        free(figs);
+        rbs_results_free(r);
+        return RBS_EXIT_USAGE;
+    }
+    if (list) {
+        for (size_t i = 0; i < n; i++)
+            printf("%s\t%s\n", figs[i].id, figs[i].title);
+        free(figs);
+        rbs_results_free(r);
+        return RBS_EXIT_OK;
+    }
+    char dir[4096];
+    if (outdir)
+        snprintf(dir, sizeof dir, "%s", outdir);
+    else {
+        const char *slash = strrchr(in, '/');
+        if (slash)
+            snprintf(dir, sizeof dir, "%.*s/figures", (int)(slash - in), in);
+        else
+            snprintf(dir, sizeof dir, "figures");
+    }
+    st = rbs_mkdir_p(dir, &err);
+    for (size_t i = 0; i < n && st == RBS_OK; i++) {
+        char path[4400];
+        snprintf(path, sizeof path, "%s/%s.%s", dir, figs[i].id, rbs_export_format_ext(fmt));
+        st = rbs_export_figure(r, &figs[i], fmt, width, dpi, path, &err);
+        if (st != RBS_OK)
+            rbs_error_prefix(&err, "figure %s", figs[i].id);
+    }
+    free(figs);
+    rbs_results_free(r);
+    if (st != RBS_OK) {
+        rbs_cli_error(&err);
+        return rbs_cli_exit_code(st) == RBS_EXIT_USAGE && st != RBS_EIO ? RBS_EXIT_USAGE : RBS_EXIT_RUNTIME;
+    }
+    printf("wrote %zu figures to %s/\n", n, dir);
+    return RBS_EXIT_OK;
+}

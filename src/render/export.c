@@ -1,0 +1,176 @@
+/* export.c — one figure alone as PDF, SVG or PNG (`rbsreport figures`), and as an RGB raster for the
+ * PDF report (rbs/figures.h).
+ *
+ * Method: vector formats draw on a cairo PDF/SVG surface of width_mm × the figure's own height, written
+ * through a stream callback into memory; PNG draws on an ARGB image surface of round(width_mm/25.4·dpi)
+ * pixels, scaled by dpi/72 so the figure code always works in points (same layout in every format).
+ * The bytes are then written atomically (temporary file + rename), so a failed export leaves nothing.
+ * cairo's sticky error status is checked on the context and the surface after drawing and after
+ * finishing, and mapped to RBS_ELIB.
+ *
+ * References: cairo 1.16 (cairo_pdf_surface_create_for_stream, cairo_svg_surface_create_for_stream,
+ * cairo_surface_write_to_png_stream). */
+#include <cairo-pdf.h>
+#include <cairo-svg.h>
+#include <cairo.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rbs/figures.h"
+#include "rbs/plot.h"
+#include "rbs/results.h"
+
+int rbs_export_format_parse(const char *s)
+{
+    if (!s)
+        return -1;
+    if (!strcmp(s, "pdf"))
+        return RBS_EXPORT_PDF;
+    if (!strcmp(s, "svg"))
+        return RBS_EXPORT_SVG;
+    if (!strcmp(s, "png"))
+        return RBS_EXPORT_PNG;
+    return -1;
+}
+
+const char *rbs_export_format_ext(int fmt)
+{
+    return fmt == RBS_EXPORT_PDF ? "pdf" : fmt == RBS_EXPORT_SVG ? "svg" : "png";
+}
+
+typedef struct membuf {
+    unsigned char *p;
+    size_t n, cap;
+    int oom;
+} membuf;
+
+static cairo_status_t mem_write(void *closure, const unsigned char *data, unsigned int length)
+{
+    membuf *b = closure;
+    if (b->n + length > b->cap) {
+        size_t nc = b->cap ? b->cap : 65536;
+        while (nc < b->n + length)
+            nc *= 2;
+        unsigned char *q = realloc(b->p, nc);
+        if (!q) {
+            b->oom = 1;
+            return CAIRO_STATUS_NO_MEMORY;
+        }
+        b->p = q;
+        b->cap = nc;
+    }
+    memcpy(b->p + b->n, data, length);
+    b->n += length;
+    return CAIRO_STATUS_SUCCESS;
+}
+
+static int surface_status(cairo_surface_t *s, const char *what, rbs_error *err)
+{
+    cairo_status_t st = cairo_surface_status(s);
+    if (st != CAIRO_STATUS_SUCCESS)
+        return rbs_error_set(err, RBS_ELIB, "%s: cairo: %s", what, cairo_status_to_string(st));
+    return RBS_OK;
+}
+
+int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double width_mm, double dpi,
+                      const char *path, rbs_error *err)
+{
+    if (!r || !f || !path)
+        return rbs_error_set(err, RBS_EINVAL, "export: bad argument");
+    if (!(width_mm >= 20 && width_mm <= 1000))
+        return rbs_error_set(err, RBS_EINVAL, "export: width %g mm outside 20 .. 1000", width_mm);
+    if (fmt == RBS_EXPORT_PNG && !(dpi >= 30 && dpi <= 2400))
+        return rbs_error_set(err, RBS_EINVAL, "export: %g dpi outside 30 .. 2400", dpi);
+    double wpt = width_mm / 25.4 * 72.0;
+    double hpt = rbs_figure_height(r, f, wpt);
+    membuf mb = {0};
+    cairo_surface_t *s = NULL;
+    double scale = 1.0;
+    if (fmt == RBS_EXPORT_PDF) {
+        s = cairo_pdf_surface_create_for_stream(mem_write, &mb, wpt, hpt);
+    } else if (fmt == RBS_EXPORT_SVG) {
+        s = cairo_svg_surface_create_for_stream(mem_write, &mb, wpt, hpt);
+        if (cairo_surface_status(s) == CAIRO_STATUS_SUCCESS)
+            cairo_svg_surface_restrict_to_version(s, CAIRO_SVG_VERSION_1_1);
+    } else {
+        scale = dpi / 72.0;
+        long pw = lround(width_mm / 25.4 * dpi), ph = lround(hpt * scale);
+        if (pw < 1 || ph < 1 || pw > 30000 || ph > 30000)
+            return rbs_error_set(err, RBS_EINVAL, "export: %ld x %ld pixels out of range", pw, ph);
+        s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, (int)pw, (int)ph);
+    }
+    int st = surface_status(s, f->id, err);
+    cairo_t *cr = NULL;
+    if (st == RBS_OK) {
+        cr = cairo_create(s);
+        cairo_scale(cr, scale, scale);
+        st = rbs_figure_draw(cr, 0, 0, wpt, hpt, r, f, err);
+        if (st == RBS_OK)
+            st = rbs_plot_check(cr, f->id, err);
+        cairo_destroy(cr);
+    }
+    if (st == RBS_OK && fmt == RBS_EXPORT_PNG) {
+        cairo_status_t cs = cairo_surface_write_to_png_stream(s, mem_write, &mb);
+        if (cs != CAIRO_STATUS_SUCCESS)
+            st = rbs_error_set(err, RBS_ELIB, "%s: PNG encoding: %s", f->id, cairo_status_to_string(cs));
+    }
+    cairo_surface_finish(s);
+    if (st == RBS_OK)
+        st = surface_status(s, f->id, err);
+    cairo_surface_destroy(s);
+    if (st == RBS_OK && mb.oom)
+        st = rbs_error_set(err, RBS_ENOMEM, "%s: out of memory", f->id);
+    if (st == RBS_OK)
+        st = rbs_results_write_atomic(path, mb.p, mb.n, err);
+    free(mb.p);
+    return st;
+}
+
+int rbs_export_raster(const rbs_results *r, const rbs_figure *f, double width_pt, double height_pt, double dpi,
+                      unsigned char **px, int *pw, int *ph, rbs_error *err)
+{
+    *px = NULL;
+    double scale = dpi / 72.0;
+    long W = lround(width_pt * scale), H = lround(height_pt * scale);
+    if (W < 1 || H < 1 || W > 30000 || H > 30000)
+        return rbs_error_set(err, RBS_EINVAL, "raster %ld x %ld out of range", W, H);
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, (int)W, (int)H);
+    int st = surface_status(s, f->id, err);
+    if (st == RBS_OK) {
+        cairo_t *cr = cairo_create(s);
+        cairo_set_source_rgb(cr, 1, 1, 1);
+        cairo_paint(cr);
+        cairo_scale(cr, scale, scale);
+        st = rbs_figure_draw(cr, 0, 0, width_pt, height_pt, r, f, err);
+        if (st == RBS_OK)
+            st = rbs_plot_check(cr, f->id, err);
+        cairo_destroy(cr);
+    }
+    if (st == RBS_OK) {
+        cairo_surface_flush(s);
+        unsigned char *out = malloc((size_t)W * (size_t)H * 3);
+        if (!out)
+            st = rbs_error_set(err, RBS_ENOMEM, "out of memory for a %ld x %ld raster", W, H);
+        else {
+            const unsigned char *d = cairo_image_surface_get_data(s);
+            int stride = cairo_image_surface_get_stride(s);
+            for (long j = 0; j < H; j++) {
+                const uint32_t *row = (const uint32_t *)(d + (size_t)stride * (size_t)j);
+                unsigned char *o = out + (size_t)j * (size_t)W * 3;
+                for (long i = 0; i < W; i++) {
+                    uint32_t v = row[i];
+                    o[3 * i] = (unsigned char)((v >> 16) & 0xff);
+                    o[3 * i + 1] = (unsigned char)((v >> 8) & 0xff);
+                    o[3 * i + 2] = (unsigned char)(v & 0xff);
+                }
+            }
+            *px = out;
+            *pw = (int)W;
+            *ph = (int)H;
+        }
+    }
+    cairo_surface_destroy(s);
+    return st;
+}

@@ -1,0 +1,1316 @@
+/* plot.c — the plotting layer of rbsreport over cairo and pango (rbs/plot.h).
+ *
+ * Purpose: every figure of the report is built from these primitives, so all share one look: fonts,
+ * line weights, the two method styles (VP solid dark blue with filled markers, traditional dashed orange
+ * with open markers: distinguishable in colour-blind vision and in grey-scale print), viridis colour maps.
+ *
+ * Method
+ *   - Text is pango markup laid out with hinting off (hint metrics off, absolute font sizes in user
+ *     units), so a figure measures and looks the same on image, PDF and SVG surfaces.
+ *   - Ticks: round steps 1, 2, 2.5, 5 × 10^k (Heckbert's "nice numbers"). Layout measures every tick
+ *     label with pango, places the plot area so no label leaves the region, and thins the ticks (fewer,
+ *     rounder steps) until neighbouring labels keep a gap; it iterates because the plot area and the
+ *     labels depend on each other. Very small/large ranges get a common ×10^k factor in the axis label.
+ *   - Dense scatter: each dot filled separately with alpha, so overlapping points darken (density stays
+ *     readable where thousands of Poincaré points fall on a ring).
+ *   - Heat maps: an ARGB image of the grid drawn through a scaled surface pattern (nearest for spectra
+ *     cells, bilinear for smooth surfaces); contour lines by marching squares with the saddle cells
+ *     resolved by the cell-centre average.
+ *   - Waterfall: traces drawn from the back (highest depth) to the front, each trace's area under the
+ *     curve filled with the background before it is stroked, so nearer traces hide what is behind them
+ *     (painter's algorithm hidden-line removal). Order lines are drawn on the floor one depth slab at a
+ *     time, just before the trace in front of that slab, so they are hidden the same way.
+ *   - cairo's sticky error status is checked by rbs_plot_check and mapped to RBS_ELIB.
+ *
+ * References: P. Heckbert, "Nice numbers for graph labels", Graphics Gems (1990); matplotlib's viridis
+ * (van der Walt & Smith, 2015); W. Lorensen, H. Cline, marching cubes (1987) in its 2-D form. */
+#include "rbs/plot.h"
+
+#include <math.h>
+#include <pango/pangocairo.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rbs/model.h"
+
+static const rbs_rgb INK = {0.13, 0.13, 0.13};
+static const rbs_rgb GRID = {0.88, 0.88, 0.88};
+
+rbs_rgb rbs_plot_method_color(int method)
+{
+    if (method == RBS_METHOD_VP)
+        return (rbs_rgb){0x1f / 255.0, 0x4e / 255.0, 0x9c / 255.0};
+    return (rbs_rgb){0xe0 / 255.0, 0x82 / 255.0, 0x14 / 255.0};
+}
+
+rbs_series_style rbs_plot_method_style(int method)
+{
+    rbs_series_style s;
+    s.color = rbs_plot_method_color(method);
+    s.line_width = 1.0;
+    s.dashed = method != RBS_METHOD_VP;
+    s.marker = method == RBS_METHOD_VP ? RBS_MARK_CIRCLE : RBS_MARK_SQUARE;
+    s.filled = method == RBS_METHOD_VP;
+    s.marker_size = 3.2;
+    s.alpha = 1.0;
+    return s;
+}
+
+int rbs_plot_check(cairo_t *cr, const char *what, rbs_error *err)
+{
+    cairo_status_t s = cairo_status(cr);
+    if (s == CAIRO_STATUS_SUCCESS)
+        s = cairo_surface_status(cairo_get_target(cr));
+    if (s != CAIRO_STATUS_SUCCESS)
+        return rbs_error_set(err, RBS_ELIB, "%s: cairo: %s", what, cairo_status_to_string(s));
+    return RBS_OK;
+}
+
+static void set_rgb(cairo_t *cr, rbs_rgb c, double alpha)
+{
+    if (alpha >= 1.0)
+        cairo_set_source_rgb(cr, c.r, c.g, c.b);
+    else
+        cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* text                                                                                             */
+
+static PangoLayout *make_layout(cairo_t *cr, const char *markup, double size, int *bad)
+{
+    PangoContext *ctx = pango_cairo_create_context(cr);
+    cairo_font_options_t *fo = cairo_font_options_create();
+    cairo_font_options_set_hint_metrics(fo, CAIRO_HINT_METRICS_OFF);
+    cairo_font_options_set_hint_style(fo, CAIRO_HINT_STYLE_NONE);
+    cairo_font_options_set_antialias(fo, CAIRO_ANTIALIAS_GRAY);
+    pango_cairo_context_set_font_options(ctx, fo);
+    cairo_font_options_destroy(fo);
+    PangoLayout *lay = pango_layout_new(ctx);
+    g_object_unref(ctx);
+    PangoFontDescription *fd = pango_font_description_from_string(RBS_PLOT_FONT);
+    pango_font_description_set_absolute_size(fd, size * PANGO_SCALE);
+    pango_layout_set_font_description(lay, fd);
+    pango_font_description_free(fd);
+    PangoAttrList *attrs = NULL;
+    char *text = NULL;
+    GError *ge = NULL;
+    if (!pango_parse_markup(markup, -1, 0, &attrs, &text, NULL, &ge)) {
+        if (ge)
+            g_error_free(ge);
+        *bad = 1;
+        pango_layout_set_text(lay, markup, -1);
+    } else {
+        pango_layout_set_text(lay, text, -1);
+        pango_layout_set_attributes(lay, attrs);
+        pango_attr_list_unref(attrs);
+        g_free(text);
+    }
+    return lay;
+}
+
+static void layout_size(PangoLayout *lay, double *w, double *h)
+{
+    PangoRectangle ink, log;
+    pango_layout_get_extents(lay, &ink, &log);
+    *w = (double)log.width / PANGO_SCALE;
+    *h = (double)log.height / PANGO_SCALE;
+}
+
+int rbs_plot_text_size(cairo_t *cr, const char *markup, double size, double *w, double *h, rbs_error *err)
+{
+    int bad = 0;
+    PangoLayout *lay = make_layout(cr, markup ? markup : "", size, &bad);
+    layout_size(lay, w, h);
+    g_object_unref(lay);
+    if (bad)
+        return rbs_error_set(err, RBS_ELIB, "pango: invalid markup \"%.80s\"", markup);
+    return RBS_OK;
+}
+
+int rbs_plot_text(cairo_t *cr, double x, double y, const char *markup, double size, double ax, double ay,
+                  double angle, rbs_rgb color, rbs_box *box, rbs_error *err)
+{
+    if (!markup || !*markup) {
+        if (box)
+            *box = (rbs_box){x, y, 0, 0};
+        return RBS_OK;
+    }
+    int bad = 0;
+    cairo_save(cr);
+    cairo_translate(cr, x, y);
+    cairo_rotate(cr, -angle);
+    PangoLayout *lay = make_layout(cr, markup, size, &bad);
+    double w, h;
+    layout_size(lay, &w, &h);
+    double ox = -ax * w, oy = -ay * h;
+    cairo_move_to(cr, ox, oy);
+    set_rgb(cr, color, 1.0);
+    pango_cairo_show_layout(cr, lay);
+    g_object_unref(lay);
+    cairo_restore(cr);
+    if (box) {
+        /* axis-aligned bounding box of the rotated rectangle */
+        double c = cos(angle), s = sin(angle);
+        double xs[4] = {ox, ox + w, ox + w, ox}, ys[4] = {oy, oy, oy + h, oy + h};
+        double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+        for (int k = 0; k < 4; k++) {
+            double X = x + c * xs[k] + s * ys[k];
+            double Y = y - s * xs[k] + c * ys[k];
+            x0 = fmin(x0, X);
+            x1 = fmax(x1, X);
+            y0 = fmin(y0, Y);
+            y1 = fmax(y1, Y);
+        }
+        *box = (rbs_box){x0, y0, x1 - x0, y1 - y0};
+    }
+    if (bad)
+        return rbs_error_set(err, RBS_ELIB, "pango: invalid markup \"%.80s\"", markup);
+    return rbs_plot_check(cr, "text", err);
+}
+
+int rbs_plot_text_wrapped(cairo_t *cr, double x, double y, double w, const char *markup, double size,
+                          rbs_rgb color, double *h, rbs_error *err)
+{
+    int bad = 0;
+    PangoLayout *lay = make_layout(cr, markup ? markup : "", size, &bad);
+    pango_layout_set_width(lay, (int)(w * PANGO_SCALE));
+    pango_layout_set_wrap(lay, PANGO_WRAP_WORD_CHAR);
+    double lw, lh;
+    layout_size(lay, &lw, &lh);
+    cairo_save(cr);
+    cairo_move_to(cr, x, y);
+    set_rgb(cr, color, 1.0);
+    pango_cairo_show_layout(cr, lay);
+    cairo_restore(cr);
+    g_object_unref(lay);
+    if (h)
+        *h = lh;
+    if (bad)
+        return rbs_error_set(err, RBS_ELIB, "pango: invalid markup \"%.80s\"", markup);
+    return rbs_plot_check(cr, "text", err);
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* numbers and ticks                                                                                */
+
+void rbs_plot_format(char *buf, size_t len, double v, int decimals)
+{
+    char tmp[64];
+    if (decimals >= 0)
+        snprintf(tmp, sizeof tmp, "%.*f", decimals, v);
+    else
+        snprintf(tmp, sizeof tmp, "%.3g", v);
+    /* "-0" -> "0" */
+    const char *p = tmp;
+    int neg = tmp[0] == '-';
+    if (neg) {
+        int allzero = 1;
+        for (const char *q = tmp + 1; *q; q++)
+            if (*q >= '1' && *q <= '9')
+                allzero = 0;
+        if (allzero)
+            neg = 0;
+        p = tmp + 1;
+    }
+    snprintf(buf, len, "%s%s", neg ? "\xe2\x88\x92" : "", p);
+}
+
+static int decimals_for(double step)
+{
+    for (int d = 0; d <= 8; d++) {
+        double s = step * pow(10.0, d);
+        if (fabs(s - round(s)) < 1e-6 * fmax(1.0, s))
+            return d;
+    }
+    return 8;
+}
+
+double rbs_plot_nice_ticks(double min, double max, size_t max_ticks, double *ticks, size_t *n)
+{
+    *n = 0;
+    if (!(max > min) || !isfinite(min) || !isfinite(max)) {
+        if (isfinite(min)) {
+            ticks[0] = min;
+            *n = 1;
+        }
+        return 1.0;
+    }
+    if (max_ticks < 2)
+        max_ticks = 2;
+    double span = max - min;
+    double e = floor(log10(span / (double)max_ticks));
+    static const double M[] = {1, 2, 2.5, 5, 10};
+    double step = 0;
+    for (int k = 0; k < 40; k++) {
+        double base = pow(10.0, e + (double)(k / 5));
+        step = M[k % 5] * base;
+        double first = ceil(min / step - 1e-9) * step;
+        size_t cnt = (size_t)floor((max - first) / step + 1e-9) + 1;
+        if (cnt <= max_ticks)
+            break;
+    }
+    double first = ceil(min / step - 1e-9) * step;
+    for (size_t i = 0; i < RBS_PLOT_MAX_TICKS; i++) {
+        double t = first + (double)i * step;
+        if (t > max + 1e-9 * step)
+            break;
+        if (fabs(t) < 1e-12 * step)
+            t = 0.0;
+        ticks[(*n)++] = t;
+    }
+    return step;
+}
+
+void rbs_plot_nice_range(double *min, double *max)
+{
+    double a = *min, b = *max;
+    if (!isfinite(a) || !isfinite(b)) {
+        *min = 0;
+        *max = 1;
+        return;
+    }
+    if (b < a) {
+        double t = a;
+        a = b;
+        b = t;
+    }
+    if (b - a < 1e-12 * fmax(1.0, fabs(a))) {
+        double d = fabs(a) > 0 ? 0.1 * fabs(a) : 1.0;
+        a -= d;
+        b += d;
+    }
+    double t[RBS_PLOT_MAX_TICKS];
+    size_t n;
+    double step = rbs_plot_nice_ticks(a, b, 6, t, &n);
+    *min = floor(a / step + 1e-9) * step;
+    *max = ceil(b / step - 1e-9) * step;
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* axes                                                                                             */
+
+void rbs_plot_axes_init(rbs_axes *ax, cairo_t *cr, double x, double y, double w, double h)
+{
+    memset(ax, 0, sizeof *ax);
+    ax->cr = cr;
+    ax->outer = (rbs_box){x, y, w, h};
+    ax->plot = ax->outer;
+    ax->x.min = ax->y.min = 0;
+    ax->x.max = ax->y.max = 1;
+    ax->grid = 1;
+}
+
+void rbs_plot_axes_range(rbs_axes *ax, double xmin, double xmax, double ymin, double ymax)
+{
+    ax->x.min = xmin;
+    ax->x.max = xmax;
+    ax->y.min = ymin;
+    ax->y.max = ymax;
+}
+
+void rbs_plot_axes_labels(rbs_axes *ax, const char *xlabel, const char *ylabel, const char *title)
+{
+    snprintf(ax->x.label, sizeof ax->x.label, "%s", xlabel ? xlabel : "");
+    snprintf(ax->y.label, sizeof ax->y.label, "%s", ylabel ? ylabel : "");
+    snprintf(ax->title, sizeof ax->title, "%s", title ? title : "");
+}
+
+static double axis_frac(const rbs_axis *a, double v)
+{
+    if (a->log) {
+        double lo = log10(a->min), hi = log10(a->max);
+        return v > 0 ? (log10(v) - lo) / (hi - lo) : -1e9;
+    }
+    return (v - a->min) / (a->max - a->min);
+}
+
+double rbs_plot_px(const rbs_axes *ax, double x)
+{
+    return ax->plot.x + axis_frac(&ax->x, x) * ax->plot.w;
+}
+
+double rbs_plot_py(const rbs_axes *ax, double y)
+{
+    return ax->plot.y + ax->plot.h - axis_frac(&ax->y, y) * ax->plot.h;
+}
+
+/* Fill the ticks of axis a for at most max_ticks ticks; texts formatted; returns step. */
+static void axis_ticks(rbs_axis *a, size_t max_ticks)
+{
+    a->nticks = 0;
+    a->exp10 = 0;
+    if (a->hidden)
+        return;
+    if (a->log) {
+        double lo = ceil(log10(a->min) - 1e-9), hi = floor(log10(a->max) + 1e-9);
+        double every = 1;
+        while ((hi - lo) / every + 1 > (double)max_ticks && every < 100)
+            every += 1;
+        for (double e = lo; e <= hi + 1e-9 && a->nticks < RBS_PLOT_MAX_TICKS; e += every) {
+            a->ticks[a->nticks] = pow(10.0, e);
+            char num[32];
+            rbs_plot_format(num, sizeof num, e, 0);
+            if (e == 0)
+                snprintf(a->tick_text[a->nticks], sizeof a->tick_text[0], "1");
+            else
+                snprintf(a->tick_text[a->nticks], sizeof a->tick_text[0], "10<sup>%s</sup>", num);
+            a->nticks++;
+        }
+        return;
+    }
+    double step = rbs_plot_nice_ticks(a->min, a->max, max_ticks, a->ticks, &a->nticks);
+    double big = fmax(fabs(a->min), fabs(a->max));
+    if (big > 0 && (big < 1e-2 || big >= 1e5))
+        a->exp10 = (int)floor(log10(big));
+    double scale = pow(10.0, -a->exp10);
+    int dec = decimals_for(step * scale);
+    for (size_t i = 0; i < a->nticks; i++)
+        rbs_plot_format(a->tick_text[i], sizeof a->tick_text[0], a->ticks[i] * scale, dec);
+}
+
+static void axis_label_text(const rbs_axis *a, char *buf, size_t len)
+{
+    if (a->exp10) {
+        char e[16];
+        rbs_plot_format(e, sizeof e, a->exp10, 0);
+        snprintf(buf, len, "%s  (×10<sup>%s</sup>)", a->label, e);
+    } else
+        snprintf(buf, len, "%s", a->label);
+}
+
+#define TICK_LEN 3.0
+#define PAD 2.0
+#define GAP_X 5.0  /* minimal horizontal gap between x tick labels */
+#define GAP_Y 2.0  /* minimal vertical gap between y tick labels */
+
+int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
+{
+    cairo_t *cr = ax->cr;
+    int st;
+    double th = 0, tw = 0, xlh = 0, ylh = 0, w, h;
+    char lab[256];
+    if (ax->title[0] && (st = rbs_plot_text_size(cr, ax->title, RBS_PLOT_TITLE_PT, &tw, &th, err)))
+        return st;
+    axis_label_text(&ax->x, lab, sizeof lab);
+    if (lab[0] && !ax->x.hidden && (st = rbs_plot_text_size(cr, lab, RBS_PLOT_LABEL_PT, &w, &xlh, err)))
+        return st;
+    double digit_h;
+    if ((st = rbs_plot_text_size(cr, "0123456789", RBS_PLOT_TICK_PT, &w, &digit_h, err)))
+        return st;
+
+    rbs_box o = ax->outer;
+    /* margins, refined iteratively */
+    double left = PAD + digit_h * 2, right = PAD + 8, top = PAD + (th > 0 ? th + PAD : digit_h * 0.5),
+           bottom = PAD + (ax->x.hidden ? 0 : digit_h + TICK_LEN + PAD) + (xlh > 0 ? xlh + PAD : 0);
+    for (int iter = 0; iter < 6; iter++) {
+        rbs_box p = {o.x + left, o.y + top, o.w - left - right, o.h - top - bottom};
+        if (p.w < 10 || p.h < 10)
+            return rbs_error_set(err, RBS_EINVAL, "plot region %.0f x %.0f pt too small for its labels", o.w, o.h);
+        if (ax->equal_aspect) {
+            double sx = p.w / (ax->x.max - ax->x.min), sy = p.h / (ax->y.max - ax->y.min);
+            double s = fmin(sx, sy);
+            double nw = s * (ax->x.max - ax->x.min), nh = s * (ax->y.max - ax->y.min);
+            p.x += (p.w - nw) / 2;
+            p.y += (p.h - nh) / 2;
+            p.w = nw;
+            p.h = nh;
+        }
+        ax->plot = p;
+        /* y ticks: thin until labels keep a vertical gap */
+        size_t my = (size_t)fmax(2.0, floor(p.h / (digit_h * 2.2)) + 1);
+        double ytw = 0;
+        for (;;) {
+            axis_ticks(&ax->y, my);
+            int overlap = 0;
+            ytw = 0;
+            for (size_t i = 0; i < ax->y.nticks; i++) {
+                if ((st = rbs_plot_text_size(cr, ax->y.tick_text[i], RBS_PLOT_TICK_PT, &w, &h, err)))
+                    return st;
+                ytw = fmax(ytw, w);
+                double yc = rbs_plot_py(ax, ax->y.ticks[i]);
+                ax->y.tick_box[i] = (rbs_box){p.x - TICK_LEN - PAD - w, yc - h / 2, w, h};
+                if (i > 0) {
+                    const rbs_box *a = &ax->y.tick_box[i - 1], *b = &ax->y.tick_box[i];
+                    if (a->y < b->y + b->h + GAP_Y)
+                        overlap = 1;
+                }
+            }
+            if (!overlap || my <= 2)
+                break;
+            my--;
+        }
+        /* x ticks */
+        size_t mx = (size_t)fmax(2.0, floor(p.w / 36.0) + 1);
+        for (;;) {
+            axis_ticks(&ax->x, mx);
+            int overlap = 0;
+            for (size_t i = 0; i < ax->x.nticks; i++) {
+                if ((st = rbs_plot_text_size(cr, ax->x.tick_text[i], RBS_PLOT_TICK_PT, &w, &h, err)))
+                    return st;
+                double xc = rbs_plot_px(ax, ax->x.ticks[i]);
+                ax->x.tick_box[i] = (rbs_box){xc - w / 2, p.y + p.h + TICK_LEN + PAD * 0.5, w, h};
+                if (i > 0) {
+                    const rbs_box *a = &ax->x.tick_box[i - 1], *b = &ax->x.tick_box[i];
+                    if (a->x + a->w + GAP_X > b->x)
+                        overlap = 1;
+                }
+            }
+            if (!overlap || mx <= 2)
+                break;
+            mx--;
+        }
+        /* new margins from what was measured */
+        axis_label_text(&ax->y, lab, sizeof lab);
+        ylh = 0;
+        if (lab[0] && !ax->y.hidden && (st = rbs_plot_text_size(cr, lab, RBS_PLOT_LABEL_PT, &w, &ylh, err)))
+            return st;
+        double nleft = PAD + (ylh > 0 ? ylh + PAD : 0) + (ax->y.hidden ? 0 : ytw + TICK_LEN + PAD);
+        double nright = PAD, ntop = PAD + (th > 0 ? th + PAD : 0), nbottom = bottom;
+        /* x labels must stay inside the region */
+        if (ax->x.nticks) {
+            const rbs_box *l = &ax->x.tick_box[0], *r = &ax->x.tick_box[ax->x.nticks - 1];
+            double over_l = (o.x + PAD) - l->x, over_r = (r->x + r->w) - (o.x + o.w - PAD);
+            if (over_l > 0)
+                nleft = fmax(nleft, left + over_l);
+            nright = fmax(nright, right + (over_r > 0 ? over_r : 0) - (over_r < 0 ? fmin(-over_r, right - PAD) : 0));
+        }
+        /* y labels at the top / bottom must stay inside */
+        if (ax->y.nticks) {
+            const rbs_box *b = &ax->y.tick_box[0], *t = &ax->y.tick_box[ax->y.nticks - 1];
+            double over_t = (o.y + PAD) - t->y;
+            if (over_t > 0)
+                ntop = fmax(ntop, top + over_t);
+            double over_b = (b->y + b->h) - (o.y + o.h - PAD);
+            if (over_b > 0)
+                nbottom = fmax(nbottom, bottom + over_b);
+        }
+        int same = fabs(nleft - left) < 0.01 && fabs(nright - right) < 0.01 && fabs(ntop - top) < 0.01 &&
+                   fabs(nbottom - bottom) < 0.01;
+        left = nleft;
+        right = nright;
+        top = ntop;
+        bottom = nbottom;
+        if (same && iter > 0)
+            break;
+    }
+    ax->laid_out = 1;
+    return RBS_OK;
+}
+
+void rbs_plot_clip(rbs_axes *ax)
+{
+    cairo_save(ax->cr);
+    cairo_rectangle(ax->cr, ax->plot.x, ax->plot.y, ax->plot.w, ax->plot.h);
+    cairo_clip(ax->cr);
+}
+
+void rbs_plot_unclip(rbs_axes *ax)
+{
+    cairo_restore(ax->cr);
+}
+
+static void draw_grid(rbs_axes *ax)
+{
+    cairo_t *cr = ax->cr;
+    cairo_save(cr);
+    cairo_set_line_width(cr, 0.3);
+    set_rgb(cr, GRID, 1.0);
+    for (size_t i = 0; i < ax->x.nticks; i++) {
+        double X = rbs_plot_px(ax, ax->x.ticks[i]);
+        cairo_move_to(cr, X, ax->plot.y);
+        cairo_line_to(cr, X, ax->plot.y + ax->plot.h);
+    }
+    for (size_t i = 0; i < ax->y.nticks; i++) {
+        double Y = rbs_plot_py(ax, ax->y.ticks[i]);
+        cairo_move_to(cr, ax->plot.x, Y);
+        cairo_line_to(cr, ax->plot.x + ax->plot.w, Y);
+    }
+    cairo_stroke(cr);
+    cairo_restore(cr);
+}
+
+int rbs_plot_axes_frame(rbs_axes *ax, rbs_error *err)
+{
+    cairo_t *cr = ax->cr;
+    int st;
+    if (!ax->laid_out && (st = rbs_plot_axes_layout(ax, err)))
+        return st;
+    cairo_save(cr);
+    cairo_set_line_width(cr, RBS_PLOT_AXIS_LW);
+    set_rgb(cr, INK, 1.0);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_SQUARE);
+    cairo_rectangle(cr, ax->plot.x, ax->plot.y, ax->plot.w, ax->plot.h);
+    cairo_stroke(cr);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+    for (size_t i = 0; i < ax->x.nticks; i++) {
+        double X = rbs_plot_px(ax, ax->x.ticks[i]);
+        cairo_move_to(cr, X, ax->plot.y + ax->plot.h);
+        cairo_line_to(cr, X, ax->plot.y + ax->plot.h + TICK_LEN);
+    }
+    for (size_t i = 0; i < ax->y.nticks; i++) {
+        double Y = rbs_plot_py(ax, ax->y.ticks[i]);
+        cairo_move_to(cr, ax->plot.x, Y);
+        cairo_line_to(cr, ax->plot.x - TICK_LEN, Y);
+    }
+    cairo_stroke(cr);
+    cairo_restore(cr);
+    for (size_t i = 0; i < ax->x.nticks; i++) {
+        const rbs_box *b = &ax->x.tick_box[i];
+        if ((st = rbs_plot_text(cr, b->x, b->y, ax->x.tick_text[i], RBS_PLOT_TICK_PT, 0, 0, 0, INK, NULL, err)))
+            return st;
+    }
+    for (size_t i = 0; i < ax->y.nticks; i++) {
+        const rbs_box *b = &ax->y.tick_box[i];
+        if ((st = rbs_plot_text(cr, b->x + b->w, b->y, ax->y.tick_text[i], RBS_PLOT_TICK_PT, 1, 0, 0, INK, NULL, err)))
+            return st;
+    }
+    char lab[256];
+    axis_label_text(&ax->x, lab, sizeof lab);
+    if (lab[0] && !ax->x.hidden) {
+        double ty = ax->plot.y + ax->plot.h + TICK_LEN + PAD;
+        double w, h;
+        rbs_plot_text_size(cr, "0", RBS_PLOT_TICK_PT, &w, &h, NULL);
+        ty += h + PAD * 0.5;
+        if ((st = rbs_plot_text(cr, ax->plot.x + ax->plot.w / 2, ty, lab, RBS_PLOT_LABEL_PT, 0.5, 0, 0, INK, NULL, err)))
+            return st;
+    }
+    axis_label_text(&ax->y, lab, sizeof lab);
+    if (lab[0] && !ax->y.hidden) {
+        double lx = ax->outer.x + PAD;
+        if ((st = rbs_plot_text(cr, lx, ax->plot.y + ax->plot.h / 2, lab, RBS_PLOT_LABEL_PT, 0.5, 0, M_PI / 2, INK,
+                                NULL, err)))
+            return st;
+    }
+    if (ax->title[0]) {
+        if ((st = rbs_plot_text(cr, ax->plot.x, ax->outer.y + PAD, ax->title, RBS_PLOT_TITLE_PT, 0, 0, 0, INK, NULL,
+                                err)))
+            return st;
+    }
+    return rbs_plot_check(cr, "axes", err);
+}
+
+void rbs_plot_axes_grid(rbs_axes *ax)
+{
+    if (ax->grid)
+        draw_grid(ax);
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* series                                                                                           */
+
+static void apply_line_style(cairo_t *cr, const rbs_series_style *st)
+{
+    cairo_set_line_width(cr, st->line_width);
+    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
+    cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+    if (st->dashed) {
+        double d[2] = {3.2 * st->line_width + 1.5, 1.8 * st->line_width + 1.0};
+        cairo_set_dash(cr, d, 2, 0);
+    } else
+        cairo_set_dash(cr, NULL, 0, 0);
+    set_rgb(cr, st->color, st->alpha);
+}
+
+void rbs_plot_line(rbs_axes *ax, const double *x, const double *y, size_t n, size_t stride,
+                   const rbs_series_style *st)
+{
+    if (st->line_width <= 0 || n == 0)
+        return;
+    cairo_t *cr = ax->cr;
+    cairo_save(cr);
+    apply_line_style(cr, st);
+    int pen = 0;
+    for (size_t i = 0; i < n; i++) {
+        double X = x[i * stride], Y = y[i * stride];
+        if (!isfinite(X) || !isfinite(Y) || (ax->x.log && X <= 0) || (ax->y.log && Y <= 0)) {
+            pen = 0;
+            continue;
+        }
+        double px = rbs_plot_px(ax, X), py = rbs_plot_py(ax, Y);
+        if (pen)
+            cairo_line_to(cr, px, py);
+        else
+            cairo_move_to(cr, px, py);
+        pen = 1;
+    }
+    cairo_stroke(cr);
+    cairo_restore(cr);
+}
+
+void rbs_plot_marker(cairo_t *cr, double x, double y, const rbs_series_style *st)
+{
+    double r = st->marker_size / 2;
+    cairo_new_sub_path(cr);
+    switch (st->marker) {
+    case RBS_MARK_SQUARE: cairo_rectangle(cr, x - r * 0.9, y - r * 0.9, 1.8 * r, 1.8 * r); break;
+    case RBS_MARK_TRIANGLE:
+        cairo_move_to(cr, x, y - r * 1.1);
+        cairo_line_to(cr, x + r, y + r * 0.75);
+        cairo_line_to(cr, x - r, y + r * 0.75);
+        cairo_close_path(cr);
+        break;
+    case RBS_MARK_NONE: return;
+    default: cairo_arc(cr, x, y, r, 0, 2 * M_PI); break;
+    }
+    if (st->marker == RBS_MARK_DOT || st->filled) {
+        set_rgb(cr, st->color, st->alpha);
+        cairo_fill(cr);
+    } else {
+        cairo_set_source_rgb(cr, 1, 1, 1);
+        cairo_fill_preserve(cr);
+        cairo_set_dash(cr, NULL, 0, 0);
+        cairo_set_line_width(cr, 0.7);
+        set_rgb(cr, st->color, st->alpha);
+        cairo_stroke(cr);
+    }
+}
+
+void rbs_plot_scatter(rbs_axes *ax, const double *x, const double *y, size_t n, size_t stride,
+                      const rbs_series_style *st)
+{
+    cairo_t *cr = ax->cr;
+    cairo_save(cr);
+    for (size_t i = 0; i < n; i++) {
+        double X = x[i * stride], Y = y[i * stride];
+        if (!isfinite(X) || !isfinite(Y) || (ax->x.log && X <= 0) || (ax->y.log && Y <= 0))
+            continue;
+        rbs_plot_marker(cr, rbs_plot_px(ax, X), rbs_plot_py(ax, Y), st);
+    }
+    cairo_restore(cr);
+}
+
+int rbs_plot_vline(rbs_axes *ax, double x, const char *label, rbs_rgb color, int dashed, double label_frac,
+                   rbs_error *err)
+{
+    if (!isfinite(x) || x < fmin(ax->x.min, ax->x.max) || x > fmax(ax->x.min, ax->x.max))
+        return RBS_OK;
+    cairo_t *cr = ax->cr;
+    double X = rbs_plot_px(ax, x);
+    cairo_save(cr);
+    cairo_set_line_width(cr, 0.55);
+    if (dashed) {
+        double d[2] = {2.5, 1.5};
+        cairo_set_dash(cr, d, 2, 0);
+    }
+    set_rgb(cr, color, 1.0);
+    cairo_move_to(cr, X, ax->plot.y);
+    cairo_line_to(cr, X, ax->plot.y + ax->plot.h);
+    cairo_stroke(cr);
+    cairo_restore(cr);
+    if (label && *label) {
+        /* rotated label along the line, inside the plot; white halo keeps it readable over data */
+        double w, h;
+        int st = rbs_plot_text_size(cr, label, RBS_PLOT_TICK_PT, &w, &h, err);
+        if (st)
+            return st;
+        double free_h = fmax(0.0, ax->plot.h - w - 4);
+        double ytop = ax->plot.y + 2 + fmin(fmax(label_frac, 0.0), 1.0) * free_h;
+        double xl = X + 1.0;
+        if (xl + h > ax->plot.x + ax->plot.w)
+            xl = X - 1.0 - h;
+        /* avoid labels placed before: try below each colliding one, then on the other side of the line */
+        for (int side = 0; side < 2; side++) {
+            int moved = 1;
+            for (int guard = 0; moved && guard < 32; guard++) {
+                moved = 0;
+                for (size_t i = 0; i < ax->nplaced; i++) {
+                    const rbs_box *b = &ax->placed[i];
+                    int xo = xl < b->x + b->w + 0.5 && b->x < xl + h + 0.5;
+                    int yo = ytop < b->y + b->h + 2 && b->y < ytop + w + 2;
+                    if (xo && yo) {
+                        ytop = b->y + b->h + 3;
+                        moved = 1;
+                    }
+                }
+            }
+            if (ytop + w <= ax->plot.y + ax->plot.h - 1)
+                break;
+            /* no room below: restart at the top on the other side of the line */
+            ytop = ax->plot.y + 2;
+            xl = (xl > X) ? X - 1.0 - h : X + 1.0;
+        }
+        if (ytop + w > ax->plot.y + ax->plot.h - 1)
+            ytop = fmax(ax->plot.y + 1, ax->plot.y + ax->plot.h - 1 - w);
+        if (ax->nplaced < sizeof ax->placed / sizeof ax->placed[0])
+            ax->placed[ax->nplaced++] = (rbs_box){xl, ytop, h, w};
+        cairo_save(cr);
+        cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
+        cairo_rectangle(cr, xl, ytop, h, w);
+        cairo_fill(cr);
+        cairo_restore(cr);
+        /* angle π/2: text runs upwards; anchor (1, 0) puts the end of the text at the top */
+        st = rbs_plot_text(cr, xl, ytop, label, RBS_PLOT_TICK_PT, 1, 0, M_PI / 2, color, NULL, err);
+        if (st)
+            return st;
+    }
+    return rbs_plot_check(cr, "vline", err);
+}
+
+void rbs_plot_ray(rbs_axes *ax, double slope, rbs_rgb color, double lw, int dashed)
+{
+    cairo_t *cr = ax->cr;
+    rbs_plot_clip(ax);
+    cairo_set_line_width(cr, lw);
+    if (dashed) {
+        double d[2] = {3, 2};
+        cairo_set_dash(cr, d, 2, 0);
+    }
+    set_rgb(cr, color, 1.0);
+    double x0 = ax->x.min, x1 = ax->x.max;
+    cairo_move_to(cr, rbs_plot_px(ax, x0), rbs_plot_py(ax, slope * x0));
+    cairo_line_to(cr, rbs_plot_px(ax, x1), rbs_plot_py(ax, slope * x1));
+    cairo_stroke(cr);
+    rbs_plot_unclip(ax);
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* colour                                                                                           */
+
+rbs_rgb rbs_plot_viridis(double t)
+{
+    static const unsigned char V[11][3] = {{0x44, 0x01, 0x54}, {0x48, 0x24, 0x75}, {0x41, 0x44, 0x87},
+                                           {0x35, 0x5f, 0x8d}, {0x2a, 0x78, 0x8e}, {0x21, 0x91, 0x8c},
+                                           {0x22, 0xa8, 0x84}, {0x44, 0xbf, 0x70}, {0x7a, 0xd1, 0x51},
+                                           {0xbd, 0xdf, 0x26}, {0xfd, 0xe7, 0x25}};
+    if (!(t > 0))
+        t = 0;
+    if (t > 1)
+        t = 1;
+    double p = t * 10;
+    int i = (int)floor(p);
+    if (i >= 10)
+        i = 9;
+    double f = p - i;
+    rbs_rgb c;
+    c.r = ((1 - f) * V[i][0] + f * V[i + 1][0]) / 255.0;
+    c.g = ((1 - f) * V[i][1] + f * V[i + 1][1]) / 255.0;
+    c.b = ((1 - f) * V[i][2] + f * V[i + 1][2]) / 255.0;
+    return c;
+}
+
+static double map_t(double v, double zmin, double zmax, int log)
+{
+    if (log) {
+        if (!(v > 0))
+            return 0;
+        return (log10(v) - log10(zmin)) / (log10(zmax) - log10(zmin));
+    }
+    return (v - zmin) / (zmax - zmin);
+}
+
+int rbs_plot_heatmap(rbs_axes *ax, const double *z, size_t nx, size_t ny, double x0, double x1, double y0,
+                     double y1, double zmin, double zmax, int log, int smooth, rbs_error *err)
+{
+    if (nx == 0 || ny == 0)
+        return RBS_OK;
+    if (nx > 32767 || ny > 32767)
+        return rbs_error_set(err, RBS_EINVAL, "heat map grid %zu x %zu too large", nx, ny);
+    cairo_surface_t *img = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, (int)nx, (int)ny);
+    if (cairo_surface_status(img) != CAIRO_STATUS_SUCCESS) {
+        cairo_surface_destroy(img);
+        return rbs_error_set(err, RBS_ELIB, "heat map: cairo: %s", cairo_status_to_string(cairo_surface_status(img)));
+    }
+    cairo_surface_flush(img);
+    unsigned char *px = cairo_image_surface_get_data(img);
+    int stride = cairo_image_surface_get_stride(img);
+    for (size_t j = 0; j < ny; j++) {
+        uint32_t *row = (uint32_t *)(px + (size_t)stride * (ny - 1 - j));
+        for (size_t i = 0; i < nx; i++) {
+            double v = z[j * nx + i];
+            if (!isfinite(v)) {
+                row[i] = 0;
+                continue;
+            }
+            rbs_rgb c = rbs_plot_viridis(map_t(v, zmin, zmax, log));
+            uint32_t R = (uint32_t)lround(c.r * 255), G = (uint32_t)lround(c.g * 255), B = (uint32_t)lround(c.b * 255);
+            row[i] = 0xff000000u | (R << 16) | (G << 8) | B;
+        }
+    }
+    cairo_surface_mark_dirty(img);
+    cairo_t *cr = ax->cr;
+    double dx = nx > 1 ? (x1 - x0) / (double)(nx - 1) : 1.0, dy = ny > 1 ? (y1 - y0) / (double)(ny - 1) : 1.0;
+    /* image pixel i covers data [x0 + (i - 0.5) dx, x0 + (i + 0.5) dx]; row 0 is the top (y1) */
+    double ux0 = rbs_plot_px(ax, x0 - dx / 2), ux1 = rbs_plot_px(ax, x1 + dx / 2);
+    double uy0 = rbs_plot_py(ax, y1 + dy / 2), uy1 = rbs_plot_py(ax, y0 - dy / 2);
+    rbs_plot_clip(ax);
+    cairo_translate(cr, ux0, uy0);
+    cairo_scale(cr, (ux1 - ux0) / (double)nx, (uy1 - uy0) / (double)ny);
+    cairo_set_source_surface(cr, img, 0, 0);
+    cairo_pattern_set_filter(cairo_get_source(cr), smooth ? CAIRO_FILTER_GOOD : CAIRO_FILTER_NEAREST);
+    cairo_pattern_set_extend(cairo_get_source(cr), CAIRO_EXTEND_PAD);
+    cairo_rectangle(cr, 0, 0, (double)nx, (double)ny);
+    cairo_fill(cr);
+    rbs_plot_unclip(ax);
+    cairo_surface_destroy(img);
+    return rbs_plot_check(cr, "heat map", err);
+}
+
+void rbs_plot_contours(rbs_axes *ax, const double *z, size_t nx, size_t ny, double x0, double x1, double y0,
+                       double y1, const double *levels, size_t nlev, rbs_rgb color, double lw)
+{
+    if (nx < 2 || ny < 2)
+        return;
+    cairo_t *cr = ax->cr;
+    double dx = (x1 - x0) / (double)(nx - 1), dy = (y1 - y0) / (double)(ny - 1);
+    rbs_plot_clip(ax);
+    cairo_set_line_width(cr, lw);
+    set_rgb(cr, color, 0.85);
+    for (size_t L = 0; L < nlev; L++) {
+        double c = levels[L];
+        for (size_t j = 0; j + 1 < ny; j++)
+            for (size_t i = 0; i + 1 < nx; i++) {
+                double v[4] = {z[j * nx + i], z[j * nx + i + 1], z[(j + 1) * nx + i + 1], z[(j + 1) * nx + i]};
+                if (!isfinite(v[0]) || !isfinite(v[1]) || !isfinite(v[2]) || !isfinite(v[3]))
+                    continue;
+                /* corners 0 (i,j) 1 (i+1,j) 2 (i+1,j+1) 3 (i,j+1); edges e_k between corner k and k+1 */
+                double cx[4] = {x0 + dx * (double)i, x0 + dx * (double)(i + 1), x0 + dx * (double)(i + 1), x0 + dx * (double)i};
+                double cy[4] = {y0 + dy * (double)j, y0 + dy * (double)j, y0 + dy * (double)(j + 1), y0 + dy * (double)(j + 1)};
+                int code = 0;
+                for (int k = 0; k < 4; k++)
+                    if (v[k] >= c)
+                        code |= 1 << k;
+                if (code == 0 || code == 15)
+                    continue;
+                double ex[4], ey[4];
+                int has[4] = {0, 0, 0, 0};
+                for (int k = 0; k < 4; k++) {
+                    int a = k, b = (k + 1) & 3;
+                    if (((code >> a) & 1) != ((code >> b) & 1)) {
+                        double t = (c - v[a]) / (v[b] - v[a]);
+                        ex[k] = cx[a] + t * (cx[b] - cx[a]);
+                        ey[k] = cy[a] + t * (cy[b] - cy[a]);
+                        has[k] = 1;
+                    }
+                }
+                int e[4], ne = 0;
+                for (int k = 0; k < 4; k++)
+                    if (has[k])
+                        e[ne++] = k;
+                if (ne == 2) {
+                    cairo_move_to(cr, rbs_plot_px(ax, ex[e[0]]), rbs_plot_py(ax, ey[e[0]]));
+                    cairo_line_to(cr, rbs_plot_px(ax, ex[e[1]]), rbs_plot_py(ax, ey[e[1]]));
+                } else if (ne == 4) {
+                    /* saddle: decide with the centre value */
+                    double mid = 0.25 * (v[0] + v[1] + v[2] + v[3]);
+                    int pair = ((mid >= c) == ((code & 1) != 0)) ? 1 : 0;
+                    int a1 = pair ? 0 : 0, b1 = pair ? 1 : 3, a2 = pair ? 2 : 1, b2 = pair ? 3 : 2;
+                    cairo_move_to(cr, rbs_plot_px(ax, ex[a1]), rbs_plot_py(ax, ey[a1]));
+                    cairo_line_to(cr, rbs_plot_px(ax, ex[b1]), rbs_plot_py(ax, ey[b1]));
+                    cairo_move_to(cr, rbs_plot_px(ax, ex[a2]), rbs_plot_py(ax, ey[a2]));
+                    cairo_line_to(cr, rbs_plot_px(ax, ex[b2]), rbs_plot_py(ax, ey[b2]));
+                }
+            }
+        cairo_stroke(cr);
+    }
+    rbs_plot_unclip(ax);
+}
+
+int rbs_plot_colorbar(cairo_t *cr, double x, double y, double w, double h, double zmin, double zmax, int log,
+                      const char *label, rbs_error *err)
+{
+    int st;
+    double lw = 0, lh = 0, dh = 0, dw;
+    if (label && *label && (st = rbs_plot_text_size(cr, label, RBS_PLOT_LABEL_PT, &lw, &lh, err)))
+        return st;
+    if ((st = rbs_plot_text_size(cr, "0", RBS_PLOT_TICK_PT, &dw, &dh, err)))
+        return st;
+    double barw = fmin(8.0, w * 0.3);
+    double by = y + dh / 2 + PAD, bh = h - dh - 2 * PAD;
+    if (bh < 10)
+        return RBS_OK;
+    cairo_pattern_t *g = cairo_pattern_create_linear(0, by + bh, 0, by);
+    for (int k = 0; k <= 20; k++) {
+        rbs_rgb c = rbs_plot_viridis(k / 20.0);
+        cairo_pattern_add_color_stop_rgb(g, k / 20.0, c.r, c.g, c.b);
+    }
+    cairo_save(cr);
+    cairo_rectangle(cr, x, by, barw, bh);
+    cairo_set_source(cr, g);
+    cairo_fill(cr);
+    cairo_pattern_destroy(g);
+    cairo_set_line_width(cr, RBS_PLOT_AXIS_LW);
+    set_rgb(cr, INK, 1.0);
+    cairo_rectangle(cr, x, by, barw, bh);
+    cairo_stroke(cr);
+    cairo_restore(cr);
+    /* ticks via an axis object for the numbers */
+    rbs_axis a;
+    memset(&a, 0, sizeof a);
+    a.min = zmin;
+    a.max = zmax;
+    a.log = log;
+    size_t maxt = (size_t)fmax(2.0, floor(bh / (dh * 2.0)));
+    double tw = 0;
+    for (;;) {
+        axis_ticks(&a, maxt);
+        int overlap = 0;
+        double prev = INFINITY;
+        for (size_t i = 0; i < a.nticks; i++) {
+            double Y = by + bh - axis_frac(&a, a.ticks[i]) * bh;
+            if (prev - Y < dh + GAP_Y)
+                overlap = 1;
+            prev = Y;
+        }
+        if (!overlap || maxt <= 2)
+            break;
+        maxt--;
+    }
+    cairo_save(cr);
+    cairo_set_line_width(cr, RBS_PLOT_AXIS_LW);
+    set_rgb(cr, INK, 1.0);
+    for (size_t i = 0; i < a.nticks; i++) {
+        double Y = by + bh - axis_frac(&a, a.ticks[i]) * bh;
+        cairo_move_to(cr, x + barw, Y);
+        cairo_line_to(cr, x + barw + 2, Y);
+    }
+    cairo_stroke(cr);
+    cairo_restore(cr);
+    for (size_t i = 0; i < a.nticks; i++) {
+        double Y = by + bh - axis_frac(&a, a.ticks[i]) * bh;
+        rbs_box b;
+        if ((st = rbs_plot_text(cr, x + barw + 3, Y, a.tick_text[i], RBS_PLOT_TICK_PT, 0, 0.5, 0, INK, &b, err)))
+            return st;
+        tw = fmax(tw, b.w);
+    }
+    char lab[256];
+    axis_label_text(&a, lab, sizeof lab);
+    if (label && *label) {
+        char full[320];
+        snprintf(full, sizeof full, "%s%s", label, lab);
+        if ((st = rbs_plot_text(cr, x + barw + 3 + tw + PAD, by + bh / 2, full, RBS_PLOT_LABEL_PT, 0.5, 0,
+                                M_PI / 2, INK, NULL, err)))
+            return st;
+    }
+    return rbs_plot_check(cr, "colour bar", err);
+}
+
+int rbs_plot_legend(rbs_axes *ax, const char *const *labels, const rbs_series_style *styles, size_t n, int corner,
+                    rbs_error *err)
+{
+    cairo_t *cr = ax->cr;
+    int st;
+    double maxw = 0, lh = 0;
+    for (size_t i = 0; i < n; i++) {
+        double w, h;
+        if ((st = rbs_plot_text_size(cr, labels[i], RBS_PLOT_TICK_PT, &w, &h, err)))
+            return st;
+        maxw = fmax(maxw, w);
+        lh = fmax(lh, h);
+    }
+    double sample = 16, pad = 3;
+    double bw = pad * 3 + sample + maxw, bh = pad * 2 + lh * (double)n;
+    double bx = (corner == 1 || corner == 3) ? ax->plot.x + 4 : ax->plot.x + ax->plot.w - bw - 4;
+    double by = (corner >= 2) ? ax->plot.y + ax->plot.h - bh - 4 : ax->plot.y + 4;
+    cairo_save(cr);
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.88);
+    cairo_rectangle(cr, bx, by, bw, bh);
+    cairo_fill_preserve(cr);
+    cairo_set_line_width(cr, 0.4);
+    set_rgb(cr, (rbs_rgb){0.6, 0.6, 0.6}, 1.0);
+    cairo_stroke(cr);
+    cairo_restore(cr);
+    for (size_t i = 0; i < n; i++) {
+        double yc = by + pad + lh * ((double)i + 0.5);
+        cairo_save(cr);
+        if (styles[i].line_width > 0) {
+            apply_line_style(cr, &styles[i]);
+            cairo_set_source_rgb(cr, styles[i].color.r, styles[i].color.g, styles[i].color.b);
+            cairo_move_to(cr, bx + pad, yc);
+            cairo_line_to(cr, bx + pad + sample, yc);
+            cairo_stroke(cr);
+        }
+        if (styles[i].marker != RBS_MARK_NONE) {
+            rbs_series_style m = styles[i];
+            m.alpha = 1.0;
+            if (m.marker == RBS_MARK_DOT)
+                m.marker_size = fmax(m.marker_size, 2.5);
+            rbs_plot_marker(cr, bx + pad + sample / 2, yc, &m);
+        }
+        cairo_restore(cr);
+        if ((st = rbs_plot_text(cr, bx + pad * 2 + sample, yc, labels[i], RBS_PLOT_TICK_PT, 0, 0.5, 0, INK, NULL, err)))
+            return st;
+    }
+    return rbs_plot_check(cr, "legend", err);
+}
+
+int rbs_plot_legend_row(cairo_t *cr, double x, double y, double w, const char *const *labels,
+                        const rbs_series_style *styles, size_t n, double *h, rbs_error *err)
+{
+    int st;
+    double sample = 16, gap = 12, cx = x, lh = 0;
+    for (size_t i = 0; i < n; i++) {
+        double tw, th;
+        if ((st = rbs_plot_text_size(cr, labels[i], RBS_PLOT_TICK_PT, &tw, &th, err)))
+            return st;
+        lh = fmax(lh, th);
+    }
+    double cy = y + lh / 2;
+    for (size_t i = 0; i < n; i++) {
+        double tw, th;
+        rbs_plot_text_size(cr, labels[i], RBS_PLOT_TICK_PT, &tw, &th, NULL);
+        double ew = sample + 3 + tw;
+        if (cx > x && cx + ew > x + w) {
+            cx = x;
+            cy += lh + 1;
+        }
+        cairo_save(cr);
+        if (styles[i].line_width > 0) {
+            apply_line_style(cr, &styles[i]);
+            cairo_set_source_rgb(cr, styles[i].color.r, styles[i].color.g, styles[i].color.b);
+            cairo_move_to(cr, cx, cy);
+            cairo_line_to(cr, cx + sample, cy);
+            cairo_stroke(cr);
+        }
+        if (styles[i].marker != RBS_MARK_NONE) {
+            rbs_series_style m = styles[i];
+            m.alpha = 1.0;
+            if (m.marker == RBS_MARK_DOT)
+                m.marker_size = fmax(m.marker_size, 2.5);
+            rbs_plot_marker(cr, cx + sample / 2, cy, &m);
+        }
+        cairo_restore(cr);
+        if ((st = rbs_plot_text(cr, cx + sample + 3, cy, labels[i], RBS_PLOT_TICK_PT, 0, 0.5, 0, INK, NULL, err)))
+            return st;
+        cx += ew + gap;
+    }
+    if (h)
+        *h = cy + lh / 2 - y;
+    return rbs_plot_check(cr, "legend", err);
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* waterfall                                                                                        */
+
+int rbs_plot_waterfall(cairo_t *cr, double x, double y, double w, double h, const rbs_waterfall *wf,
+                       rbs_error *err)
+{
+    int st;
+    if (wf->n == 0 || wf->nb < 2)
+        return rbs_error_set(err, RBS_EINVAL, "waterfall: no data");
+    double dw, dh;
+    if ((st = rbs_plot_text_size(cr, "0", RBS_PLOT_TICK_PT, &dw, &dh, err)))
+        return st;
+    double lab_w, lab_h;
+    if ((st = rbs_plot_text_size(cr, wf->vlabel ? wf->vlabel : "", RBS_PLOT_LABEL_PT, &lab_w, &lab_h, err)))
+        return st;
+    /* height scale */
+    double vmax = wf->vmax;
+    if (!(vmax > 0)) {
+        vmax = 0;
+        for (size_t i = 0; i < wf->n * wf->nb; i++)
+            if (isfinite(wf->v[i]))
+                vmax = fmax(vmax, wf->v[i]);
+        if (!(vmax > 0))
+            vmax = 1;
+    }
+    rbs_axis va;
+    memset(&va, 0, sizeof va);
+    va.min = 0;
+    va.max = vmax;
+    /* margins: left for the height bar labels, right for the depth labels, bottom for the abscissa */
+    double dlw = 0, dlh = 0;
+    double dmin = wf->d[0], dmax = wf->d[wf->n - 1];
+    rbs_axis da;
+    memset(&da, 0, sizeof da);
+    da.min = dmin;
+    da.max = dmax > dmin ? dmax : dmin + 1;
+    axis_ticks(&da, 6);
+    double dtw = 0;
+    for (size_t i = 0; i < da.nticks; i++) {
+        double tw, th;
+        if ((st = rbs_plot_text_size(cr, da.tick_text[i], RBS_PLOT_TICK_PT, &tw, &th, err)))
+            return st;
+        dtw = fmax(dtw, tw);
+    }
+    if (wf->dlabel && (st = rbs_plot_text_size(cr, wf->dlabel, RBS_PLOT_LABEL_PT, &dlw, &dlh, err)))
+        return st;
+    axis_ticks(&va, 4);
+    double vtw = 0;
+    for (size_t i = 0; i < va.nticks; i++) {
+        double tw, th;
+        if ((st = rbs_plot_text_size(cr, va.tick_text[i], RBS_PLOT_TICK_PT, &tw, &th, err)))
+            return st;
+        vtw = fmax(vtw, tw);
+    }
+    double left = PAD + lab_h + PAD + vtw + TICK_LEN + PAD;
+    double right = PAD + dtw + TICK_LEN + PAD + dlh + PAD;
+    double bottom = PAD + dh + TICK_LEN + PAD + lab_h + PAD;
+    double top = PAD + dh;
+    double aw = w - left - right, ah = h - top - bottom;
+    if (aw < 40 || ah < 40)
+        return rbs_error_set(err, RBS_EINVAL, "waterfall region too small");
+    double ox = wf->depth_dx > 0 ? wf->depth_dx * aw : 0.22 * aw;
+    double oy = wf->depth_dy > 0 ? wf->depth_dy * ah : 0.62 * ah;
+    double W = aw - ox, H = ah - oy;
+    double X0 = x + left, Y0 = y + top + ah; /* front-left floor corner */
+    double xspan = wf->xmax - wf->x0;
+    if (!(xspan > 0))
+        return rbs_error_set(err, RBS_EINVAL, "waterfall: empty abscissa range");
+    size_t nb_draw = wf->nb;
+    while (nb_draw > 1 && wf->x0 + wf->dx * (double)(nb_draw - 1) > wf->xmax + 1e-9)
+        nb_draw--;
+#define DEPTH_T(k) (wf->n > 1 && dmax > dmin ? (wf->d[k] - dmin) / (dmax - dmin) : 0.0)
+    cairo_save(cr);
+    cairo_rectangle(cr, x, y, w, h);
+    cairo_clip(cr);
+    /* floor outline (back and right edges) in light grey */
+    cairo_set_line_width(cr, 0.4);
+    set_rgb(cr, (rbs_rgb){0.7, 0.7, 0.7}, 1.0);
+    cairo_move_to(cr, X0, Y0);
+    cairo_line_to(cr, X0 + ox, Y0 - oy);
+    cairo_line_to(cr, X0 + ox + W, Y0 - oy);
+    cairo_stroke(cr);
+    double lw = wf->n > 80 ? 0.35 : wf->n > 40 ? 0.5 : 0.7;
+    for (size_t kk = wf->n; kk-- > 0;) {
+        double t = DEPTH_T(kk);
+        double bx = X0 + t * ox, by = Y0 - t * oy;
+        /* order lines on the floor between this trace and the one behind */
+        if (kk + 1 < wf->n) {
+            double t2 = DEPTH_T(kk + 1);
+            cairo_set_line_width(cr, 0.5);
+            double dsh[2] = {2, 1.5};
+            cairo_set_dash(cr, dsh, 2, 0);
+            set_rgb(cr, (rbs_rgb){0.45, 0.45, 0.45}, 1.0);
+            for (size_t o = 0; o < wf->n_orders; o++) {
+                double fx = (wf->order_x[o] - wf->x0) / xspan * W;
+                if (fx < 0 || fx > W)
+                    continue;
+                cairo_move_to(cr, X0 + t2 * ox + fx, Y0 - t2 * oy);
+                cairo_line_to(cr, bx + fx, by);
+            }
+            cairo_stroke(cr);
+            cairo_set_dash(cr, NULL, 0, 0);
+        }
+        const double *v = wf->v + kk * wf->nb;
+        /* area under the trace: background */
+        cairo_move_to(cr, bx, by);
+        for (size_t b = 0; b < nb_draw; b++) {
+            double val = isfinite(v[b]) ? fmin(fmax(v[b], 0.0), vmax) : 0.0;
+            cairo_line_to(cr, bx + (wf->dx * (double)b) / xspan * W, by - val / vmax * H);
+        }
+        cairo_line_to(cr, bx + (wf->dx * (double)(nb_draw - 1)) / xspan * W, by);
+        cairo_close_path(cr);
+        cairo_set_source_rgb(cr, 1, 1, 1);
+        cairo_fill(cr);
+        /* the trace */
+        for (size_t b = 0; b < nb_draw; b++) {
+            double val = isfinite(v[b]) ? fmin(fmax(v[b], 0.0), vmax) : 0.0;
+            double px = bx + (wf->dx * (double)b) / xspan * W, py = by - val / vmax * H;
+            if (b == 0)
+                cairo_move_to(cr, px, py);
+            else
+                cairo_line_to(cr, px, py);
+        }
+        cairo_set_line_width(cr, lw);
+        set_rgb(cr, wf->color, 1.0);
+        cairo_stroke(cr);
+    }
+    cairo_restore(cr);
+    /* front axis: abscissa */
+    cairo_save(cr);
+    cairo_set_line_width(cr, RBS_PLOT_AXIS_LW);
+    set_rgb(cr, INK, 1.0);
+    cairo_move_to(cr, X0, Y0);
+    cairo_line_to(cr, X0 + W, Y0);
+    cairo_line_to(cr, X0 + W + ox, Y0 - oy);
+    cairo_move_to(cr, X0, Y0);
+    cairo_line_to(cr, X0, Y0 - H);
+    cairo_stroke(cr);
+    cairo_restore(cr);
+    rbs_axis xa;
+    memset(&xa, 0, sizeof xa);
+    xa.min = wf->x0;
+    xa.max = wf->xmax;
+    size_t mx = (size_t)fmax(2.0, floor(W / 36.0) + 1);
+    for (;;) {
+        axis_ticks(&xa, mx);
+        int overlap = 0;
+        double prev_r = -INFINITY;
+        for (size_t i = 0; i < xa.nticks; i++) {
+            double tw, th;
+            rbs_plot_text_size(cr, xa.tick_text[i], RBS_PLOT_TICK_PT, &tw, &th, NULL);
+            double xc = X0 + (xa.ticks[i] - wf->x0) / xspan * W;
+            if (xc - tw / 2 < prev_r + GAP_X)
+                overlap = 1;
+            prev_r = xc + tw / 2;
+        }
+        if (!overlap || mx <= 2)
+            break;
+        mx--;
+    }
+    cairo_save(cr);
+    cairo_set_line_width(cr, RBS_PLOT_AXIS_LW);
+    set_rgb(cr, INK, 1.0);
+    for (size_t i = 0; i < xa.nticks; i++) {
+        double xc = X0 + (xa.ticks[i] - wf->x0) / xspan * W;
+        cairo_move_to(cr, xc, Y0);
+        cairo_line_to(cr, xc, Y0 + TICK_LEN);
+    }
+    for (size_t i = 0; i < da.nticks; i++) {
+        double t = (da.ticks[i] - dmin) / (da.max - da.min);
+        double xr = X0 + W + t * ox, yr = Y0 - t * oy;
+        cairo_move_to(cr, xr, yr);
+        cairo_line_to(cr, xr + TICK_LEN, yr);
+    }
+    for (size_t i = 0; i < va.nticks; i++) {
+        double yv = Y0 - va.ticks[i] / vmax * H;
+        cairo_move_to(cr, X0, yv);
+        cairo_line_to(cr, X0 - TICK_LEN, yv);
+    }
+    cairo_stroke(cr);
+    cairo_restore(cr);
+    for (size_t i = 0; i < xa.nticks; i++) {
+        double xc = X0 + (xa.ticks[i] - wf->x0) / xspan * W;
+        if ((st = rbs_plot_text(cr, xc, Y0 + TICK_LEN + PAD * 0.5, xa.tick_text[i], RBS_PLOT_TICK_PT, 0.5, 0, 0, INK,
+                                NULL, err)))
+            return st;
+    }
+    if (wf->xlabel && (st = rbs_plot_text(cr, X0 + W / 2, Y0 + TICK_LEN + PAD + dh + PAD * 0.5, wf->xlabel,
+                                          RBS_PLOT_LABEL_PT, 0.5, 0, 0, INK, NULL, err)))
+        return st;
+    /* depth labels: skip ticks whose labels would collide along the oblique edge */
+    double last_y = INFINITY;
+    for (size_t i = 0; i < da.nticks; i++) {
+        double t = (da.ticks[i] - dmin) / (da.max - da.min);
+        double xr = X0 + W + t * ox, yr = Y0 - t * oy;
+        if (last_y - yr < dh + GAP_Y)
+            continue;
+        last_y = yr;
+        if ((st = rbs_plot_text(cr, xr + TICK_LEN + 1, yr, da.tick_text[i], RBS_PLOT_TICK_PT, 0, 0.5, 0, INK, NULL, err)))
+            return st;
+    }
+    if (wf->dlabel) {
+        double t = 0.5;
+        double xr = X0 + W + t * ox + TICK_LEN + 1 + dtw + PAD, yr = Y0 - t * oy;
+        double ang = atan2(oy, ox);
+        (void)ang;
+        if ((st = rbs_plot_text(cr, xr, yr, wf->dlabel, RBS_PLOT_LABEL_PT, 0.5, 0, M_PI / 2, INK, NULL, err)))
+            return st;
+    }
+    for (size_t i = 0; i < va.nticks; i++) {
+        double yv = Y0 - va.ticks[i] / vmax * H;
+        if ((st = rbs_plot_text(cr, X0 - TICK_LEN - 1, yv, va.tick_text[i], RBS_PLOT_TICK_PT, 1, 0.5, 0, INK, NULL, err)))
+            return st;
+    }
+    if (wf->vlabel) {
+        char lab[256];
+        axis_label_text(&va, lab, sizeof lab);
+        char full[320];
+        snprintf(full, sizeof full, "%s%s", wf->vlabel, lab + strlen(va.label));
+        if ((st = rbs_plot_text(cr, x + PAD, Y0 - H / 2, full, RBS_PLOT_LABEL_PT, 0.5, 0, M_PI / 2, INK, NULL, err)))
+            return st;
+    }
+    /* order labels at the back end of each order line */
+    for (size_t o = 0; o < wf->n_orders; o++) {
+        double fx = (wf->order_x[o] - wf->x0) / xspan * W;
+        if (fx < 0 || fx > W || !wf->order_label)
+            continue;
+        if ((st = rbs_plot_text(cr, X0 + ox + fx, Y0 - oy - 1, wf->order_label[o], RBS_PLOT_TICK_PT, 0.5, 1, 0,
+                                (rbs_rgb){0.35, 0.35, 0.35}, NULL, err)))
+            return st;
+    }
+#undef DEPTH_T
+    return rbs_plot_check(cr, "waterfall", err);
+}
