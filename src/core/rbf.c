@@ -45,11 +45,42 @@ static void tail_row(size_t m, double x, double y, double *row)
     }
 }
 
+/* The points must determine the polynomial tail (unisolvent): the nn × m matrix of tail terms, in
+ * coordinates scaled to the points' box, needs full column rank. Collinear points (or, for the quadratic
+ * tail, points on one conic) make the saddle-point system singular, but rounding usually hides that from
+ * dgesv's exact-zero pivot test, so the rank is checked from the singular values. Returns 1 when full. */
+static int tail_unisolvent(size_t m, size_t nn, const size_t *idx, const double *px, const double *py)
+{
+    double x0 = INFINITY, x1 = -INFINITY, y0 = INFINITY, y1 = -INFINITY;
+    for (size_t a = 0; a < nn; a++) {
+        const size_t i = idx ? idx[a] : a;
+        x0 = fmin(x0, px[i]), x1 = fmax(x1, px[i]);
+        y0 = fmin(y0, py[i]), y1 = fmax(y1, py[i]);
+    }
+    const double cx = 0.5 * (x0 + x1), cy = 0.5 * (y0 + y1);
+    const double sx = x1 > x0 ? 0.5 * (x1 - x0) : 1.0, sy = y1 > y0 ? 0.5 * (y1 - y0) : 1.0;
+    double *P = malloc(nn * m * sizeof *P), sv[6], sup[6];
+    if (!P)
+        return 0;
+    for (size_t a = 0; a < nn; a++) {
+        const size_t i = idx ? idx[a] : a;
+        tail_row(m, (px[i] - cx) / sx, (py[i] - cy) / sy, P + a * m);
+    }
+    lapack_int info = LAPACKE_dgesvd(LAPACK_ROW_MAJOR, 'N', 'N', (lapack_int)nn, (lapack_int)m, P, (lapack_int)m,
+                                     sv, NULL, 1, NULL, 1, sup);
+    free(P);
+    return info == 0 && sv[m - 1] > 1e-10 * sv[0];
+}
+
 /* Solve for weights of the points listed in idx (nn of them); lam gets nn + m values. */
 static int solve(rbs_rbf_kernel k, size_t m, size_t nn, const size_t *idx, const double *px,
                  const double *py, const double *h, double *lam, rbs_error *err)
 {
     const size_t N = nn + m;
+    if (!tail_unisolvent(m, nn, idx, px, py))
+        return rbs_error_set(err, RBS_ENUMERIC,
+                             "rbf: singular interpolation system (samples on a line, or too few for the "
+                             "%s tail)", m == 6 ? "quadratic" : "linear");
     double *A = calloc(N * N, sizeof *A);
     lapack_int *piv = malloc(N * sizeof *piv);
     if (!A || !piv) {

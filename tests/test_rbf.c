@@ -1,0 +1,314 @@
+/* test_rbf.c — properties of the RBF interpolant (paper §4, SPEC §3.4) for every kernel:
+ * interpolation of the samples, exact reproduction of the polynomial tail's space (linear; quadratic for
+ * the quintic), leave-one-out error (checked against refits done here, and falling as samples are added),
+ * clamping, and the rejections (duplicates, too few points, collinear points). */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "rbs/rbf.h"
+
+static uint64_t rng_state = 0x2385u;
+static double urand(void)
+{
+    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    return (double)(z >> 11) * 0x1.0p-53;
+}
+static double urange(double a, double b) { return a + (b - a) * urand(); }
+
+static const rbs_rbf_kernel KERNELS[4] = {RBS_RBF_LINEAR, RBS_RBF_CUBIC, RBS_RBF_QUINTIC, RBS_RBF_TPS};
+
+static double smooth(double x, double y) { return sin(2.385 * x + 0.3) * cos(1.713 * y) + 0.37 * x * y; }
+static double linear_fn(double x, double y) { return 1.7371 - 0.2385 * x + 3.1419 * y; }
+static double quad_fn(double x, double y)
+{
+    return linear_fn(x, y) + 0.913 * x * x - 1.37 * x * y + 0.4417 * y * y;
+}
+
+/* the paper's grid in (eps, omega = rpm/14500) */
+static size_t paper_grid(double *x, double *y)
+{
+    static const double e[6] = {0, 0.1, 0.3, 0.5, 0.7, 0.9};
+    static const double r[5] = {900, 4300, 7700, 11100, 14500};
+    size_t n = 0;
+    for (int i = 0; i < 6; i++)
+        for (int j = 0; j < 5; j++) {
+            x[n] = e[i];
+            y[n] = r[j] / 14500.0;
+            n++;
+        }
+    return n;
+}
+
+static size_t scattered(double *x, double *y, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        x[i] = urange(0.0, 0.9);
+        y[i] = urange(0.062, 1.0);
+    }
+    return n;
+}
+
+/* 1. Every kernel reproduces every sample (paper grid and a scattered set). */
+static void test_interpolates_samples(void **st)
+{
+    (void)st;
+    double x[64], y[64], h[64];
+    for (int set = 0; set < 2; set++) {
+        size_t n = set == 0 ? paper_grid(x, y) : scattered(x, y, 41);
+        for (size_t i = 0; i < n; i++)
+            h[i] = smooth(x[i], y[i]);
+        for (int k = 0; k < 4; k++) {
+            rbs_rbf *f = NULL;
+            rbs_error err;
+            rbs_error_clear(&err);
+            if (rbs_rbf_new(&f, KERNELS[k], n, x, y, h, &err) != RBS_OK)
+                fail_msg("%s fit failed: %s", rbs_rbf_kernel_name(KERNELS[k]), err.msg);
+            assert_int_equal(rbs_rbf_size(f), n);
+            assert_int_equal(rbs_rbf_kernel_of(f), KERNELS[k]);
+            double worst = 0;
+            for (size_t i = 0; i < n; i++)
+                worst = fmax(worst, fabs(rbs_rbf_eval(f, x[i], y[i]) - h[i]));
+            if (!(worst < 1e-10))
+                fail_msg("%s (set %d): sample error %.3g", rbs_rbf_kernel_name(KERNELS[k]), set, worst);
+            rbs_rbf_free(f);
+        }
+    }
+}
+
+/* 2. Linear functions are reproduced exactly at off-sample points (quadratics too for the quintic). */
+static void test_polynomial_reproduction(void **st)
+{
+    (void)st;
+    double x[64], y[64], hl[64], hq[64];
+    for (int set = 0; set < 2; set++) {
+        size_t n = set == 0 ? paper_grid(x, y) : scattered(x, y, 37);
+        for (size_t i = 0; i < n; i++) {
+            hl[i] = linear_fn(x[i], y[i]);
+            hq[i] = quad_fn(x[i], y[i]);
+        }
+        for (int k = 0; k < 4; k++) {
+            rbs_rbf *fl = NULL, *fq = NULL;
+            assert_int_equal(rbs_rbf_new(&fl, KERNELS[k], n, x, y, hl, NULL), RBS_OK);
+            assert_int_equal(rbs_rbf_new(&fq, KERNELS[k], n, x, y, hq, NULL), RBS_OK);
+            double wl = 0, wq = 0;
+            for (int t = 0; t < 200; t++) {
+                const double px = urange(-0.05, 0.95), py = urange(0.03, 1.04);
+                wl = fmax(wl, fabs(rbs_rbf_eval(fl, px, py) - linear_fn(px, py)));
+                wq = fmax(wq, fabs(rbs_rbf_eval(fq, px, py) - quad_fn(px, py)));
+            }
+            if (!(wl < 1e-10))
+                fail_msg("%s (set %d): linear function error %.3g", rbs_rbf_kernel_name(KERNELS[k]), set, wl);
+            if (KERNELS[k] == RBS_RBF_QUINTIC && !(wq < 1e-10))
+                fail_msg("quintic (set %d): quadratic function error %.3g", set, wq);
+            if (KERNELS[k] != RBS_RBF_QUINTIC && !(wq > 1e-6)) /* a linear tail cannot be exact for it */
+                fail_msg("%s reproduces a quadratic exactly (%.3g): tail not linear?", rbs_rbf_kernel_name(KERNELS[k]),
+                         wq);
+            rbs_rbf_free(fl);
+            rbs_rbf_free(fq);
+        }
+    }
+}
+
+/* 3. LOO: equals refits done here; finite; falls as the sample grid is refined. */
+static void test_loo(void **st)
+{
+    (void)st;
+    double x[64], y[64], h[64];
+    size_t n = scattered(x, y, 24);
+    for (size_t i = 0; i < n; i++)
+        h[i] = smooth(x[i], y[i]);
+    for (int k = 0; k < 4; k++) {
+        rbs_rbf *f = NULL;
+        assert_int_equal(rbs_rbf_new(&f, KERNELS[k], n, x, y, h, NULL), RBS_OK);
+        double rms = -1, mx = -1;
+        assert_int_equal(rbs_rbf_loo(f, &rms, &mx, NULL), RBS_OK);
+        /* independent LOO: fit n − 1 points with the public API and evaluate at the left-out one */
+        double s2 = 0, m2 = 0;
+        for (size_t o = 0; o < n; o++) {
+            double xx[64], yy[64], hh[64];
+            size_t nn = 0;
+            for (size_t i = 0; i < n; i++)
+                if (i != o)
+                    xx[nn] = x[i], yy[nn] = y[i], hh[nn] = h[i], nn++;
+            rbs_rbf *g = NULL;
+            assert_int_equal(rbs_rbf_new(&g, KERNELS[k], nn, xx, yy, hh, NULL), RBS_OK);
+            const double e = rbs_rbf_eval(g, x[o], y[o]) - h[o];
+            s2 += e * e;
+            m2 = fmax(m2, fabs(e));
+            rbs_rbf_free(g);
+        }
+        const double rms2 = sqrt(s2 / (double)n);
+        if (!(isfinite(rms) && isfinite(mx) && fabs(rms - rms2) <= 1e-9 * rms2 && fabs(mx - m2) <= 1e-9 * m2))
+            fail_msg("%s LOO rms %.12g max %.12g, refits give %.12g %.12g", rbs_rbf_kernel_name(KERNELS[k]), rms, mx,
+                     rms2, m2);
+        assert_true(mx >= rms && rms > 0);
+        rbs_rbf_free(f);
+    }
+    /* refinement: uniform m × m grids of a smooth function on [0, 0.9] × [0.062, 1] */
+    for (int k = 0; k < 4; k++) {
+        double prev = INFINITY;
+        const int ms[4] = {4, 5, 6, 8};
+        printf("rbf %-10s LOO rms:", rbs_rbf_kernel_name(KERNELS[k]));
+        for (int g = 0; g < 4; g++) {
+            const int m = ms[g];
+            size_t nn = 0;
+            for (int i = 0; i < m; i++)
+                for (int j = 0; j < m; j++) {
+                    x[nn] = 0.9 * i / (m - 1);
+                    y[nn] = 0.062 + 0.938 * j / (m - 1);
+                    h[nn] = smooth(x[nn], y[nn]);
+                    nn++;
+                }
+            rbs_rbf *f = NULL;
+            assert_int_equal(rbs_rbf_new(&f, KERNELS[k], nn, x, y, h, NULL), RBS_OK);
+            double rms, mx;
+            assert_int_equal(rbs_rbf_loo(f, &rms, &mx, NULL), RBS_OK);
+            printf(" %dx%d %.3g", m, m, rms);
+            if (!(isfinite(rms) && rms < prev))
+                fail_msg("%s: LOO rms %.3g with %dx%d samples, not below %.3g", rbs_rbf_kernel_name(KERNELS[k]), rms, m,
+                         m, prev);
+            prev = rms;
+            rbs_rbf_free(f);
+        }
+        printf("\n");
+    }
+}
+
+/* 4. Clamping: 1 and counter incremented outside the box, 0 inside; value = value at the clamped point. */
+static void test_clamping(void **st)
+{
+    (void)st;
+    double x[64], y[64], h[64];
+    size_t n = paper_grid(x, y);
+    for (size_t i = 0; i < n; i++)
+        h[i] = smooth(x[i], y[i]);
+    rbs_rbf *f = NULL;
+    assert_int_equal(rbs_rbf_new(&f, RBS_RBF_CUBIC, n, x, y, h, NULL), RBS_OK);
+    double x0, x1, y0, y1;
+    rbs_rbf_bounds(f, &x0, &x1, &y0, &y1);
+    assert_true(x0 == 0.0 && x1 == 0.9 && y0 == 900.0 / 14500.0 && y1 == 1.0);
+    const double inside[][2] = {{0.2385, 0.5}, {0.0, 0.062068965517241378}, {0.9, 1.0}, {0.45, 0.7713}};
+    const double outside[][3] = {{0.95, 0.5, 0}, {-0.01, 0.3, 0}, {0.3, 0.03, 0}, {0.3, 1.2385, 0}, {1.3, -0.2, 0}};
+    unsigned long cnt = 0;
+    for (size_t i = 0; i < 4; i++) {
+        double px = inside[i][0], py = inside[i][1];
+        const double v = rbs_rbf_eval(f, px, py);
+        assert_int_equal(rbs_rbf_clamp(f, &px, &py), 0);
+        assert_true(px == inside[i][0] && py == inside[i][1]);
+        assert_true(rbs_rbf_eval_clamped(f, inside[i][0], inside[i][1], &cnt) == v);
+        assert_int_equal(cnt, 0);
+    }
+    for (size_t i = 0; i < 5; i++) {
+        double px = outside[i][0], py = outside[i][1];
+        assert_int_equal(rbs_rbf_clamp(f, &px, &py), 1);
+        assert_true(px >= x0 && px <= x1 && py >= y0 && py <= y1);
+        const double want_x = fmin(fmax(outside[i][0], x0), x1), want_y = fmin(fmax(outside[i][1], y0), y1);
+        assert_true(px == want_x && py == want_y);
+        const double v = rbs_rbf_eval_clamped(f, outside[i][0], outside[i][1], &cnt);
+        assert_int_equal(cnt, i + 1);
+        assert_true(v == rbs_rbf_eval(f, want_x, want_y));
+    }
+    (void)rbs_rbf_eval_clamped(f, 2.0, 2.0, NULL); /* NULL counter allowed */
+    rbs_rbf_free(f);
+}
+
+/* 5. Rejections. */
+static void test_rejections(void **st)
+{
+    (void)st;
+    double x[64], y[64], h[64];
+    size_t n = scattered(x, y, 12);
+    for (size_t i = 0; i < n; i++)
+        h[i] = smooth(x[i], y[i]);
+    rbs_rbf *f = (rbs_rbf *)&f;
+    rbs_error err;
+    for (int k = 0; k < 4; k++) {
+        /* duplicate: sample 8 (index 7) repeats sample 3 (index 2) */
+        double xd[64], yd[64];
+        memcpy(xd, x, sizeof x);
+        memcpy(yd, y, sizeof y);
+        xd[7] = xd[2];
+        yd[7] = yd[2];
+        rbs_error_clear(&err);
+        assert_int_equal(rbs_rbf_new(&f, KERNELS[k], n, xd, yd, h, &err), RBS_EINVAL);
+        assert_null(f);
+        if (!strstr(err.msg, "3 and 8"))
+            fail_msg("duplicate message does not name samples 3 and 8: %s", err.msg);
+        /* fewer than 6 points */
+        rbs_error_clear(&err);
+        assert_int_equal(rbs_rbf_new(&f, KERNELS[k], 5, x, y, h, &err), RBS_EINVAL);
+        assert_non_null(strstr(err.msg, "6"));
+        assert_int_equal(rbs_rbf_new(&f, KERNELS[k], 0, x, y, h, NULL), RBS_EINVAL);
+        /* collinear points (a line with irrational slope: not exactly collinear in binary) */
+        double xc[16], yc[16], hc[16];
+        for (int i = 0; i < 9; i++) {
+            xc[i] = 0.137 + 0.0913 * i + 0.0071 * i * i;
+            yc[i] = 0.4 - 0.7319 * xc[i];
+            hc[i] = smooth(xc[i], yc[i]);
+        }
+        rbs_error_clear(&err);
+        int s = rbs_rbf_new(&f, KERNELS[k], 9, xc, yc, hc, &err);
+        if (s != RBS_ENUMERIC)
+            fail_msg("%s: collinear points gave status %d (%s), expected RBS_ENUMERIC (singular)",
+                     rbs_rbf_kernel_name(KERNELS[k]), s, err.msg);
+        assert_null(f);
+        /* collinear along an axis (exactly representable) */
+        for (int i = 0; i < 9; i++) {
+            xc[i] = 0.5;
+            yc[i] = 0.1 + 0.1 * i;
+        }
+        rbs_error_clear(&err);
+        assert_int_equal(rbs_rbf_new(&f, KERNELS[k], 9, xc, yc, hc, &err), RBS_ENUMERIC);
+        assert_non_null(strstr(err.msg, "singular"));
+        /* non-finite sample */
+        double hn[64];
+        memcpy(hn, h, sizeof h);
+        hn[4] = NAN;
+        assert_int_equal(rbs_rbf_new(&f, KERNELS[k], n, x, y, hn, NULL), RBS_EINVAL);
+    }
+    /* quintic: 6 points on a conic cannot carry the quadratic tail */
+    {
+        double xq[8], yq[8], hq[8];
+        for (int i = 0; i < 8; i++) {
+            const double t = 0.3719 + 0.7853 * i;
+            xq[i] = 0.45 + 0.4 * cos(t);
+            yq[i] = 0.5 + 0.4 * sin(t);
+            hq[i] = smooth(xq[i], yq[i]);
+        }
+        rbs_error_clear(&err);
+        int s = rbs_rbf_new(&f, RBS_RBF_QUINTIC, 6, xq, yq, hq, &err);
+        if (s != RBS_ENUMERIC)
+            fail_msg("quintic with 6 points on a circle gave status %d (%s), expected singular", s, err.msg);
+    }
+    assert_int_equal(rbs_rbf_new(&f, (rbs_rbf_kernel)4, n, x, y, h, NULL), RBS_EINVAL);
+}
+
+static void test_kernel_names(void **st)
+{
+    (void)st;
+    for (int k = 0; k < 4; k++)
+        assert_int_equal(rbs_rbf_kernel_parse(rbs_rbf_kernel_name(KERNELS[k])), KERNELS[k]);
+    assert_int_equal(rbs_rbf_kernel_parse("gaussian"), 0);
+    assert_int_equal(rbs_rbf_kernel_parse("Cubic"), 0);
+    assert_string_equal(rbs_rbf_kernel_name(RBS_RBF_TPS), "thin-plate");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_interpolates_samples), cmocka_unit_test(test_polynomial_reproduction),
+        cmocka_unit_test(test_loo),                  cmocka_unit_test(test_clamping),
+        cmocka_unit_test(test_rejections),           cmocka_unit_test(test_kernel_names),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
