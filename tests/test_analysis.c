@@ -1,0 +1,659 @@
+/* test_analysis.c — motion classification, spectral components and events (src/core/analysis.c) on
+ * synthetic data whose answers are known by construction:
+ *  - components: time signals of a pure 1× response and of a 1× + 0.47× mix over R revolutions at 64
+ *    samples per revolution, through rbs_spectrum_amplitude: the 1× line exactly, the half-band line at
+ *    0.47× within one bin and within the Hann scalloping bounds [8/(3π), 1] of its amplitude; the band
+ *    limits 0.40 / 0.60 inclusive, found from on-bin tones whose Hann taps are exactly known;
+ *  - motion: a period-1 set with noise < 1e-4, period-n sets (n = 2..8, period 3 in particular), a torus
+ *    section (ellipse with an irrational rotation number, also a non-uniform circle map), chaotic sets
+ *    (Hénon map, λ = 0.42; logistic map, λ = ln 2);
+ *  - parabola vertex: exact for parabolas;
+ *  - events on a hand-built rbs_method_result: parabola-refined critical speed, bifurcation = first disk
+ *    spread > 1e-3, oil whirl needs both conditions and must lie at or above the bifurcation, stability
+ *    threshold = zero crossing of max_re, absent events carry reasons. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rbs/analysis.h"
+#include "rbs/results.h"
+#include "rbs/sim.h"
+#include "rbs/spectrum.h"
+
+#define assert_double_equal(a, b, tol)                                                                      \
+    do {                                                                                                   \
+        const double a_ = (a), b_ = (b), t_ = (tol);                                                       \
+        if (!(fabs(a_ - b_) <= t_))                                                                        \
+            fail_msg("%s = %.17g, expected %s = %.17g (tolerance %.3g, off by %.3g)", #a, a_, #b, b_, t_,  \
+                     fabs(a_ - b_));                                                                        \
+    } while (0)
+
+static uint64_t rng_state = 0xa11a1b5e5ull;
+static double urand(void)
+{
+    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    return (double)(z >> 11) * 0x1.0p-53;
+}
+static double usym(void) { return 2.0 * urand() - 1.0; }
+
+#define SPR 64
+#define HANN_SCALLOP (8.0 / (3.0 * M_PI)) /* 0.84883: Hann amplitude half-way between bins */
+
+/* Spectrum of y(θ) = mean + Σ A_i cos(o_i θ + φ_i) sampled at 64 per revolution over R revolutions. */
+static double *tone_spectrum(unsigned R, double mean, size_t nt, const double *A, const double *order,
+                             const double *phase, size_t *nbins)
+{
+    const size_t n = (size_t)R * SPR;
+    rbs_spectrum *s = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_spectrum_new(&s, n, &err), RBS_OK);
+    double *x = malloc(n * sizeof *x), *amp = malloc(rbs_spectrum_bins(s) * sizeof *amp);
+    assert_non_null(x);
+    assert_non_null(amp);
+    for (size_t j = 0; j < n; j++) {
+        const double th = 2.0 * M_PI * (double)j / SPR; /* rotor angle Ωt */
+        x[j] = mean;
+        for (size_t i = 0; i < nt; i++)
+            x[j] += A[i] * cos(order[i] * th + phase[i]);
+    }
+    rbs_spectrum_amplitude(s, x, amp);
+    *nbins = rbs_spectrum_bins(s);
+    rbs_spectrum_free(s);
+    free(x);
+    return amp;
+}
+
+static void test_components_pure_1x(void **state)
+{
+    (void)state;
+    const unsigned Rs[] = {60, 150, 97};
+    for (size_t r = 0; r < 3; r++) {
+        const unsigned R = Rs[r];
+        const double A = 0.1 + 0.4 * urand(), o = 1.0, ph = 6.283 * urand();
+        size_t nb;
+        double *amp = tone_spectrum(R, -0.283 + 0.1 * usym(), 1, &A, &o, &ph, &nb);
+        double c1, ch, ho;
+        rbs_analysis_components(amp, nb, R, &c1, &ch, &ho);
+        assert_double_equal(c1, A, 1e-12);
+        assert_true(ch < 1e-12 * A); /* nothing in 0.40–0.60× */
+        assert_true(ho >= 0.40 - 1e-12 && ho <= 0.60 + 1e-12);
+        free(amp);
+    }
+}
+
+/* 1× + 0.47×: the 1× is read exactly up to the (tiny) leakage of the off-bin 0.47× line, the half-band
+ * component is found at 0.47× within one bin (in fact the nearest bin), with an amplitude inside the Hann
+ * scalloping bounds. R = 150 puts 0.47× exactly half-way between bins (the worst case), R = 60 at +0.2. */
+static void test_components_1x_plus_047(void **state)
+{
+    (void)state;
+    const unsigned Rs[] = {60, 150, 113, 200};
+    for (size_t r = 0; r < sizeof Rs / sizeof Rs[0]; r++) {
+        const unsigned R = Rs[r];
+        for (int trial = 0; trial < 3; trial++) {
+            const double A[2] = {0.05 + 0.3 * urand(), 0.02 + 0.5 * urand()};
+            const double o[2] = {1.0, 0.47}, ph[2] = {6.283 * urand(), 6.283 * urand()};
+            size_t nb;
+            double *amp = tone_spectrum(R, 0.31 * usym(), 2, A, o, ph, &nb);
+            double c1, ch, ho;
+            rbs_analysis_components(amp, nb, R, &c1, &ch, &ho);
+            /* Hann sidelobes fall as 1/δ³: a line ≥ 0.4 R bins away leaks < 1e-4 of itself */
+            assert_double_equal(c1, A[0], 1e-4 * A[1] + 1e-12);
+            if (!(fabs(ho - 0.47) <= 0.5 / R + 1e-12))
+                fail_msg("R = %u: half-band line at %.5fx, expected 0.47x within half a bin (%.5f)", R, ho, 0.5 / R);
+            if (!(ch <= A[1] * (1.0 + 1e-4) && ch >= A[1] * HANN_SCALLOP * (1.0 - 1e-3)))
+                fail_msg("R = %u: half-band amplitude %.6g outside [%.6g, %.6g]", R, ch, A[1] * HANN_SCALLOP, A[1]);
+            /* exact expectation when 0.47 R is a whole bin (R = 100: bin 47) is covered below */
+            free(amp);
+        }
+    }
+    /* on-bin sub-synchronous line: exact */
+    {
+        const unsigned R = 100;
+        const double A[2] = {0.2718, 0.0917}, o[2] = {1.0, 0.47}, ph[2] = {0.3, 1.9};
+        size_t nb;
+        double *amp = tone_spectrum(R, 0.0, 2, A, o, ph, &nb);
+        double c1, ch, ho;
+        rbs_analysis_components(amp, nb, R, &c1, &ch, &ho);
+        assert_double_equal(c1, A[0], 1e-12);
+        assert_double_equal(ch, A[1], 1e-12);
+        assert_double_equal(ho, 0.47, 1e-15);
+        free(amp);
+    }
+}
+
+/* Band limits: on-bin tones have exactly three Hann taps (A, A/2, A/2), so what the band sees is known.
+ * R = 60: the band is bins 24..36 (0.40×..0.60×) inclusive. */
+static void test_components_band_limits(void **state)
+{
+    (void)state;
+    const unsigned R = 60;
+    struct { double bin, expect_amp, expect_order; } cases[] = {
+        {24, 1.0, 0.40},        /* on the lower edge: inside */
+        {36, 1.0, 0.60},        /* on the upper edge: inside */
+        {37, 0.5, 0.60},        /* just above: only its A/2 tap at bin 36 is seen */
+        {23, 0.5, 0.40},        /* just below: its A/2 tap at bin 24 */
+        {22, 0.0, -1.0},        /* two bins below: nothing */
+        {39, 0.0, -1.0},        /* 0.65×: nothing */
+        {30.5, HANN_SCALLOP, -1.0}, /* half-way: scalloped, at bin 30 or 31 */
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        const double A[2] = {0.417, 0.0731}, o[2] = {1.0, cases[c].bin / R}, ph[2] = {1.0, 2.0};
+        size_t nb;
+        double *amp = tone_spectrum(R, 0.0, 2, A, o, ph, &nb);
+        double c1, ch, ho;
+        rbs_analysis_components(amp, nb, R, &c1, &ch, &ho);
+        /* on-bin lines do not leak at all; the half-bin one leaks ~1.2e-5 of itself 29.5 bins away */
+        const int on_bin = cases[c].bin == floor(cases[c].bin);
+        assert_double_equal(c1, A[0], on_bin ? 1e-12 : 2e-5 * A[1]);
+        if (cases[c].expect_amp == HANN_SCALLOP)
+            assert_double_equal(ch, A[1] * HANN_SCALLOP, 2e-3 * A[1]);
+        else
+            assert_double_equal(ch, A[1] * cases[c].expect_amp, 1e-12);
+        if (cases[c].expect_order > 0)
+            assert_double_equal(ho, cases[c].expect_order, 1e-12);
+        else if (cases[c].expect_amp > 0)
+            assert_true(fabs(ho * R - cases[c].bin) <= 0.5 + 1e-9);
+        free(amp);
+    }
+}
+
+/* ---- Poincaré sets ---- */
+
+static double own_spread(const double *P, size_t n)
+{
+    double s = 0.0;
+    for (int q = 0; q < 4; q++) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (size_t i = 0; i < n; i++) {
+            lo = fmin(lo, P[i * RBS_NPC + q]);
+            hi = fmax(hi, P[i * RBS_NPC + q]);
+        }
+        s = fmax(s, hi - lo);
+    }
+    return s;
+}
+
+static void test_motion_period1(void **state)
+{
+    (void)state;
+    const size_t sizes[] = {150, 60, 7};
+    for (size_t si = 0; si < 3; si++) {
+        const size_t n = sizes[si];
+        double *P = malloc(n * RBS_NPC * sizeof *P), c[RBS_NPC];
+        assert_non_null(P);
+        for (int q = 0; q < RBS_NPC; q++)
+            c[q] = 0.4 * usym();
+        for (size_t i = 0; i < n; i++)
+            for (int q = 0; q < RBS_NPC; q++)
+                P[i * RBS_NPC + q] = c[q] + 4.9e-5 * usym(); /* |noise| < 1e-4 */
+        int period = -1;
+        double spread = -1, div = -1;
+        assert_int_equal(rbs_analysis_motion(P, n, RBS_NPC, &period, &spread, &div), RBS_MOTION_PERIOD1);
+        assert_int_equal(period, 1);
+        assert_double_equal(spread, own_spread(P, n), 0.0);
+        assert_true(spread < 1e-4);
+        assert_true(div == 0.0);
+        /* rbs_analysis_spread per coordinate */
+        for (int q = 0; q < 4; q++) {
+            double lo = INFINITY, hi = -INFINITY;
+            for (size_t i = 0; i < n; i++) {
+                lo = fmin(lo, P[i * RBS_NPC + q]);
+                hi = fmax(hi, P[i * RBS_NPC + q]);
+            }
+            assert_double_equal(rbs_analysis_spread(P, n, RBS_NPC, q), hi - lo, 0.0);
+        }
+        /* a journal coordinate spreading 1.2e-3 ends period-1 (the four displacements count) */
+        for (size_t i = 0; i < n; i++)
+            P[i * RBS_NPC + 3] = c[3] + 6e-4 * (i % 2 ? 1.0 : -1.0) * (0.999 + 0.001 * urand());
+        if (n >= 4)
+            assert_int_not_equal(rbs_analysis_motion(P, n, RBS_NPC, &period, &spread, &div), RBS_MOTION_PERIOD1);
+        free(P);
+    }
+}
+
+/* n distinct clusters visited in turn (noise 3e-5): period-n with the smallest n, for n = 2..8. A
+ * period-3 set is also period-6: 3 must be reported. */
+static void test_motion_period_n(void **state)
+{
+    (void)state;
+    for (int m = 2; m <= 9; m++) {
+        const size_t n = 150;
+        double *P = malloc(n * RBS_NPC * sizeof *P), c[9][RBS_NPC];
+        assert_non_null(P);
+        for (int k = 0; k < m; k++)
+            for (int q = 0; q < RBS_NPC; q++)
+                c[k][q] = 0.5 * usym();
+        for (size_t i = 0; i < n; i++)
+            for (int q = 0; q < RBS_NPC; q++)
+                P[i * RBS_NPC + q] = c[i % (size_t)m][q] + 3e-5 * usym();
+        int period = -1;
+        double spread, div;
+        const int mo = rbs_analysis_motion(P, n, RBS_NPC, &period, &spread, &div);
+        if (m <= RBS_PERIOD_MAX) {
+            assert_int_equal(mo, RBS_MOTION_PERIODN);
+            assert_int_equal(period, m);
+        } else {
+            /* more than 8 clusters is not "period-n" */
+            assert_int_equal(period, 0);
+            assert_true(mo == RBS_MOTION_QUASI || mo == RBS_MOTION_CHAOTIC);
+        }
+        assert_double_equal(spread, own_spread(P, n), 0.0);
+        free(P);
+    }
+    /* period 3 with larger (but < 1e-3 / 2) cluster noise; and a set whose clusters drift by 2e-3 per
+     * visit is not period-3 */
+    {
+        const size_t n = 60;
+        double *P = malloc(n * RBS_NPC * sizeof *P);
+        assert_non_null(P);
+        const double c[3][2] = {{0.312, -0.207}, {-0.118, 0.395}, {0.071, 0.033}};
+        for (size_t i = 0; i < n; i++)
+            for (int q = 0; q < RBS_NPC; q++)
+                P[i * RBS_NPC + q] = c[i % 3][q % 2] * (1.0 + 0.1 * q) + 4.5e-4 * usym();
+        int period;
+        double spread, div;
+        assert_int_equal(rbs_analysis_motion(P, n, RBS_NPC, &period, &spread, &div), RBS_MOTION_PERIODN);
+        assert_int_equal(period, 3);
+        for (size_t i = 0; i < n; i++)
+            P[i * RBS_NPC + 1] += 2e-3 * (double)(i / 3);
+        rbs_analysis_motion(P, n, RBS_NPC, &period, &spread, &div);
+        assert_int_not_equal(period, 3);
+        free(P);
+    }
+}
+
+/* Section of a quasi-periodic torus: points θ_k = θ0 + 2πρk on an ellipse, all 8 coordinates smooth
+ * functions of θ (velocities as derivatives along the closed curve), ρ irrational. */
+static void fill_torus(double *P, size_t n, double rho, double eps_circle)
+{
+    const double a = 0.2 + 0.3 * urand(), b = 0.1 + 0.3 * urand(), x0 = 0.2 * usym(), y0 = -0.3 + 0.1 * usym();
+    const double g = 0.3 + 0.5 * urand(), phi = 6.283 * urand();
+    double th = 6.283 * urand();
+    for (size_t k = 0; k < n; k++) {
+        double *p = P + k * RBS_NPC;
+        p[0] = x0 + a * cos(th);
+        p[1] = y0 + b * sin(th);
+        p[2] = 0.5 * x0 + g * a * cos(th + phi);
+        p[3] = 0.5 * y0 + g * b * sin(th + phi);
+        p[4] = -a * sin(th);
+        p[5] = b * cos(th);
+        p[6] = -g * a * sin(th + phi);
+        p[7] = g * b * cos(th + phi);
+        /* circle map θ → θ + 2πρ + ε sin θ: for small ε and golden ρ a smooth conjugate of a rotation */
+        th = fmod(th + 2.0 * M_PI * rho + eps_circle * sin(th), 2.0 * M_PI);
+    }
+}
+
+static void test_motion_quasi_periodic(void **state)
+{
+    (void)state;
+    const double golden = (sqrt(5.0) - 1.0) / 2.0;
+    const struct { size_t n; double rho, eps; } cases[] = {
+        {150, golden, 0.0}, {60, golden, 0.0}, {150, sqrt(2.0) - 1.0, 0.0}, {400, 0.4187 + golden / 1000, 0.0},
+        {150, golden, 0.08}, {300, 1.0 / M_PI, 0.0},
+    };
+    for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
+        double *P = malloc(cases[c].n * RBS_NPC * sizeof *P);
+        assert_non_null(P);
+        fill_torus(P, cases[c].n, cases[c].rho, cases[c].eps);
+        int period = -1;
+        double spread, div;
+        const int mo = rbs_analysis_motion(P, cases[c].n, RBS_NPC, &period, &spread, &div);
+        if (mo != RBS_MOTION_QUASI)
+            fail_msg("torus case %zu (n %zu, rho %.6f): motion %s, divergence %.4f", c, cases[c].n, cases[c].rho,
+                     rbs_motion_name(mo), div);
+        assert_int_equal(period, 0);
+        assert_true(fabs(div) < 0.05);
+        assert_double_equal(spread, own_spread(P, cases[c].n), 0.0);
+        free(P);
+    }
+}
+
+/* Hénon attractor (a = 1.4, b = 0.3: largest Lyapunov exponent 0.42 per iteration), embedded linearly in
+ * the 8 coordinates (velocities = the next iterate's increments); logistic map r = 4 (λ = ln 2). */
+static void fill_henon(double *P, size_t n, unsigned seed)
+{
+    double x = 0.1 + 0.013 * seed, y = 0.05;
+    for (int i = 0; i < 1000 + 37 * (int)seed; i++) {
+        const double xn = 1.0 - 1.4 * x * x + y;
+        y = 0.3 * x;
+        x = xn;
+    }
+    for (size_t k = 0; k < n; k++) {
+        const double xn = 1.0 - 1.4 * x * x + y, yn = 0.3 * x;
+        double *p = P + k * RBS_NPC;
+        p[0] = 0.2 * x + 0.05;
+        p[1] = 0.2 * y - 0.3;
+        p[2] = 0.1 * x - 0.05 * y;
+        p[3] = 0.07 * x + 0.1 * y;
+        p[4] = 0.2 * (xn - x);
+        p[5] = 0.2 * (yn - y);
+        p[6] = 0.1 * (xn - x);
+        p[7] = 0.1 * (yn - y);
+        x = xn;
+        y = yn;
+    }
+}
+
+static void test_motion_chaotic(void **state)
+{
+    (void)state;
+    const size_t sizes[] = {150, 100, 300};
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t si = 0; si < 3; si++)
+        for (unsigned seed = 0; seed < 12; seed++) {
+            const size_t n = sizes[si];
+            double *P = malloc(n * RBS_NPC * sizeof *P);
+            assert_non_null(P);
+            fill_henon(P, n, seed);
+            int period = -1;
+            double spread, div;
+            const int mo = rbs_analysis_motion(P, n, RBS_NPC, &period, &spread, &div);
+            if (mo != RBS_MOTION_CHAOTIC)
+                fail_msg("Henon n = %zu seed %u: motion %s, divergence %.4f", n, seed, rbs_motion_name(mo), div);
+            assert_int_equal(period, 0);
+            assert_true(div < 0.6); /* an estimate of 0.42, not an arbitrary number */
+            lo = fmin(lo, div);
+            hi = fmax(hi, div);
+            free(P);
+        }
+    print_message("Henon (lambda = 0.42): divergence estimates %.3f .. %.3f\n", lo, hi);
+    /* logistic map r = 4 driving all eight coordinates */
+    {
+        const size_t n = 150;
+        double *P = malloc(n * RBS_NPC * sizeof *P), u = 0.3141;
+        assert_non_null(P);
+        for (int i = 0; i < 500; i++)
+            u = 4.0 * u * (1.0 - u);
+        for (size_t k = 0; k < n; k++) {
+            const double un = 4.0 * u * (1.0 - u);
+            const double w[RBS_NPC] = {0.3, -0.2, 0.1, 0.15, 0.5, -0.4, 0.05, 0.02};
+            for (int q = 0; q < RBS_NPC; q++)
+                P[k * RBS_NPC + q] = w[q] * (q < 4 ? u : un - u);
+            u = un;
+        }
+        int period;
+        double spread, div;
+        assert_int_equal(rbs_analysis_motion(P, n, RBS_NPC, &period, &spread, &div), RBS_MOTION_CHAOTIC);
+        assert_true(div > 0.3 && div < 0.9);
+        print_message("logistic r = 4 (lambda = ln 2 = 0.693): divergence %.3f\n", div);
+        free(P);
+    }
+}
+
+static void test_parabola_vertex(void **state)
+{
+    (void)state;
+    for (int t = 0; t < 200; t++) {
+        const double v = 100.0 + 1400.0 * urand(), a = -(1e-7 + 1e-3 * urand()), c = urand();
+        const double h0 = 1.0 + 60.0 * urand(), h1 = 1.0 + 60.0 * urand();
+        const double off = (usym() * 0.9) * fmin(h0, h1); /* vertex between x0 and x2 */
+        const double x[3] = {v + off - h0, v + off, v + off + h1};
+        double y[3];
+        for (int i = 0; i < 3; i++)
+            y[i] = a * (x[i] - v) * (x[i] - v) + c;
+        const double got = rbs_analysis_parabola_vertex(x, y);
+        assert_double_equal(got, v, 1e-7 * (h0 + h1));
+    }
+    /* degenerate: straight line, convex, vertex outside the bracket -> the middle abscissa */
+    const double x[3] = {290.0, 340.0, 390.0};
+    const double line[3] = {0.1, 0.2, 0.3}, convex[3] = {0.3, 0.1, 0.3};
+    assert_true(rbs_analysis_parabola_vertex(x, line) == 340.0);
+    assert_true(rbs_analysis_parabola_vertex(x, convex) == 340.0);
+    double out[3];
+    for (int i = 0; i < 3; i++)
+        out[i] = -(x[i] - 500.0) * (x[i] - 500.0); /* concave, vertex at 500 > 390 */
+    assert_true(rbs_analysis_parabola_vertex(x, out) == 340.0);
+}
+
+/* ---- events on a hand-built method result ---- */
+
+typedef struct synth {
+    rbs_method_result mr;
+} synth;
+
+static void set_points(rbs_speed_result *s, size_t np, const double *center, const double *spread)
+{
+    free(s->poincare);
+    s->n_poincare = np;
+    s->poincare = calloc(np * RBS_NPC, sizeof(double));
+    assert_non_null(s->poincare);
+    for (size_t k = 0; k < np; k++)
+        for (int q = 0; q < RBS_NPC; q++) {
+            /* alternate between ±spread/2 so the range is exactly spread[q] */
+            const double sgn = (k % 2) ? 0.5 : -0.5;
+            s->poincare[k * RBS_NPC + q] = center[q] + (q < 4 ? sgn * spread[q] : 0.0);
+        }
+}
+
+static void synth_free(rbs_method_result *mr)
+{
+    for (size_t i = 0; i < mr->n_speeds; i++)
+        free(mr->speeds[i].poincare);
+    free(mr->speeds);
+    free(mr->modes);
+    memset(mr, 0, sizeof *mr);
+}
+
+/* n speeds w_i = w0 + i·h; disk 1× amplitude on a concave parabola with vertex vc (exact refinement);
+ * the disk's Poincaré spread per speed from sp_disk[i] (x1 or y1), journals from sp_jour[i]. */
+static void synth_make(rbs_method_result *mr, size_t n, double w0, double h)
+{
+    memset(mr, 0, sizeof *mr);
+    mr->method = RBS_METHOD_VP;
+    mr->present = 1;
+    mr->n_speeds = n;
+    mr->speeds = calloc(n, sizeof *mr->speeds);
+    assert_non_null(mr->speeds);
+    for (size_t i = 0; i < n; i++) {
+        rbs_speed_result *s = &mr->speeds[i];
+        s->speed = w0 + (double)i * h;
+        s->outcome = RBS_OUTCOME_OK;
+        const double c[RBS_NPC] = {0.1, -0.28, 0.4, -0.24, 0.01, 0.02, 0.03, 0.04}, z[RBS_NPC] = {0};
+        set_points(s, 40, c, z);
+        s->motion = RBS_MOTION_PERIOD1;
+        s->period = 1;
+        s->amplitude[3] = 0.05;
+        s->comp1x[1] = 0.05;
+        s->comp_half[1] = 1e-6;
+        s->half_order[1] = 0.47;
+    }
+}
+
+/* Reclassify every speed from its points, as the sweep does. */
+static void synth_classify(rbs_method_result *mr)
+{
+    for (size_t i = 0; i < mr->n_speeds; i++) {
+        rbs_speed_result *s = &mr->speeds[i];
+        if (s->outcome != RBS_OUTCOME_OK)
+            continue;
+        double sp, dv;
+        s->motion = rbs_analysis_motion(s->poincare, s->n_poincare, RBS_NPC, &s->period, &sp, &dv);
+    }
+}
+
+static void test_events_hand_built(void **state)
+{
+    (void)state;
+    rbs_method_result mr;
+    const size_t n = 16;
+    const double w0 = 103.7, h = 41.3;
+    synth_make(&mr, n, w0, h);
+    /* critical: 1× disk amplitude = parabola with vertex vc between grid speeds 5 and 6 */
+    const double vc = w0 + 5.37 * h;
+    for (size_t i = 0; i < n; i++) {
+        const double d = mr.speeds[i].speed - vc;
+        mr.speeds[i].comp1x[0] = fmax(0.01, 0.2461 - 1.9e-6 * d * d);
+    }
+    /* bifurcation: speed 9 spreads 0.95e-3 in x1 (below) and 2e-3 in x2 (a journal: does not count for
+     * the bifurcation), speed 10 spreads 1.07e-3 in y1 -> the bifurcation point is speed 10 */
+    const double c[RBS_NPC] = {0.1, -0.28, 0.4, -0.24, 0.01, 0.02, 0.03, 0.04};
+    {
+        const double sp9[4] = {0.95e-3, 0.0, 2e-3, 0.0}, sp10[4] = {0.0, 1.07e-3, 0.0, 0.0};
+        set_points(&mr.speeds[9], 40, c, sp9);
+        set_points(&mr.speeds[10], 40, c, sp10);
+        const double big[4] = {0.3, 0.41, 0.2, 0.2};
+        for (size_t i = 11; i < n; i++)
+            set_points(&mr.speeds[i], 40, c, big);
+    }
+    /* oil whirl candidates (journal Y2: comp_half / comp1x ratio, half peak-to-peak amplitude[3]):
+     *   4 (below the bifurcation): ratio 8,  Y2 0.71  -> must not count
+     *  11: ratio 6.3, Y2 0.47 (ratio ok, orbit too small)
+     *  12: ratio 4.9, Y2 0.83 (orbit ok, ratio too small)
+     *  13: contact (garbage values must be ignored)
+     *  14: ratio 5.3, Y2 0.61 -> oil whirl
+     *  15: ratio 9,   Y2 0.9  (later: must not replace 14) */
+    struct { size_t i; double c1, ratio, y2; } W[] = {
+        {4, 0.02, 8.0, 0.71}, {11, 0.0311, 6.3, 0.47}, {12, 0.047, 4.9, 0.83}, {14, 0.0123, 5.3, 0.61},
+        {15, 0.008, 9.0, 0.9}};
+    for (size_t k = 0; k < sizeof W / sizeof W[0]; k++) {
+        rbs_speed_result *s = &mr.speeds[W[k].i];
+        s->comp1x[1] = W[k].c1;
+        s->comp_half[1] = W[k].c1 * W[k].ratio;
+        s->half_order[1] = 0.43;
+        s->amplitude[3] = W[k].y2;
+    }
+    {
+        rbs_speed_result *s = &mr.speeds[13];
+        free(s->poincare);
+        s->poincare = NULL;
+        s->n_poincare = 0;
+        s->outcome = RBS_OUTCOME_CONTACT;
+        s->motion = RBS_MOTION_CONTACT;
+        s->comp1x[0] = 5.0; /* would be the "critical" peak if contact speeds were not excluded */
+        s->comp1x[1] = 0.001;
+        s->comp_half[1] = 1.0;
+        s->amplitude[3] = 0.99;
+    }
+    synth_classify(&mr);
+    assert_int_equal(mr.speeds[9].motion == RBS_MOTION_PERIOD1, 0); /* journal spread: not period-1 */
+    /* stability: max_re linear in speed, zero at ws exactly (between grid speeds 7 and 8) */
+    mr.modes = calloc(n, sizeof *mr.modes);
+    assert_non_null(mr.modes);
+    const double ws = w0 + 7.61 * h, vl = w0 + 5.83 * h;
+    for (size_t i = 0; i < n; i++) {
+        mr.modes[i].speed = mr.speeds[i].speed;
+        mr.modes[i].max_re = 0.0731 * (mr.modes[i].speed - ws);
+        const double d = mr.modes[i].speed - vl;
+        mr.modes[i].unbalance_y1 = fmax(0.02, 0.3 - 2.2e-6 * d * d); /* parabola near its vertex vl */
+    }
+    rbs_analysis_events(&mr);
+    const rbs_event *E = mr.events;
+    /* the speed 9 spread in x2 makes it non-period-1, and the parabola's three points 4, 5, 6 are
+     * period-1: the refinement is exact */
+    assert_double_equal(E[RBS_EV_CRITICAL].value, vc, 1e-9 * h);
+    assert_true(strlen(E[RBS_EV_CRITICAL].rule) > 20);
+    assert_true(strlen(E[RBS_EV_CRITICAL].evidence) > 0);
+    assert_true(E[RBS_EV_BIFURCATION].value == mr.speeds[10].speed);
+    assert_non_null(strstr(E[RBS_EV_BIFURCATION].evidence, "0.00107"));
+    assert_true(E[RBS_EV_OIL_WHIRL].value == mr.speeds[14].speed);
+    assert_non_null(strstr(E[RBS_EV_OIL_WHIRL].evidence, "0.61"));
+    assert_double_equal(E[RBS_EV_STABILITY].value, ws, 1e-9 * h);
+    assert_double_equal(mr.linear_critical, vl, 1e-9 * h);
+    for (int e = 0; e < RBS_NEVENTS; e++) {
+        assert_true(strlen(E[e].rule) > 20);
+        assert_true(E[e].reason[0] == '\0');
+    }
+
+    /* the orbit condition alone: with speed 14 at exactly 0.5 c (not "exceeds") and 15 removed, no whirl */
+    mr.speeds[14].amplitude[3] = 0.5;
+    mr.speeds[15].comp_half[1] = 4.99 * mr.speeds[15].comp1x[1];
+    rbs_analysis_events(&mr);
+    assert_true(isnan(E[RBS_EV_OIL_WHIRL].value));
+    assert_true(strlen(E[RBS_EV_OIL_WHIRL].reason) > 10);
+    assert_true(E[RBS_EV_BIFURCATION].value == mr.speeds[10].speed);
+
+    /* move the bifurcation above every whirl-like speed: the one at speed 4 (ratio 8, 0.71 c) lies below it
+     * and must not be reported */
+    mr.speeds[14].amplitude[3] = 0.61;
+    mr.speeds[15].comp_half[1] = 9.0 * mr.speeds[15].comp1x[1];
+    {
+        const double z[4] = {0, 0, 0, 0}, sp15[4] = {0.0, 1.2e-3, 0.0, 0.0};
+        for (size_t i = 10; i < 15; i++)
+            if (mr.speeds[i].outcome == RBS_OUTCOME_OK)
+                set_points(&mr.speeds[i], 40, c, z);
+        set_points(&mr.speeds[15], 40, c, sp15);
+        mr.speeds[15].comp_half[1] = 4.0 * mr.speeds[15].comp1x[1];
+    }
+    synth_classify(&mr);
+    rbs_analysis_events(&mr);
+    assert_true(E[RBS_EV_BIFURCATION].value == mr.speeds[15].speed);
+    assert_true(isnan(E[RBS_EV_OIL_WHIRL].value));
+    assert_true(strlen(E[RBS_EV_OIL_WHIRL].reason) > 10);
+    synth_free(&mr);
+}
+
+/* Everything absent: every event NAN with a reason (not a number, not an empty string). */
+static void test_events_absent(void **state)
+{
+    (void)state;
+    rbs_method_result mr;
+    const size_t n = 9;
+    synth_make(&mr, n, 90.0, 10.0);
+    for (size_t i = 0; i < n; i++)
+        mr.speeds[i].comp1x[0] = 0.01 + 0.003 * (double)i; /* rising: peak at the end of the range */
+    synth_classify(&mr);
+    rbs_analysis_events(&mr); /* no modes: linear analysis not run */
+    for (int e = 0; e < RBS_NEVENTS; e++) {
+        if (!isnan(mr.events[e].value))
+            fail_msg("event %s = %g, expected absent", rbs_event_key(e), mr.events[e].value);
+        assert_true(strlen(mr.events[e].reason) > 10);
+        assert_true(strlen(mr.events[e].rule) > 20);
+    }
+    assert_true(isnan(mr.linear_critical));
+    assert_non_null(strstr(mr.events[RBS_EV_CRITICAL].reason, "edge"));
+    /* modes that stay stable, then modes unstable from the first speed */
+    mr.modes = calloc(n, sizeof *mr.modes);
+    assert_non_null(mr.modes);
+    for (size_t i = 0; i < n; i++) {
+        mr.modes[i].speed = mr.speeds[i].speed;
+        mr.modes[i].max_re = -50.0 + 3.0 * (double)i;
+        mr.modes[i].unbalance_y1 = 0.1 * (double)i; /* monotonic: no interior peak */
+    }
+    rbs_analysis_events(&mr);
+    assert_true(isnan(mr.events[RBS_EV_STABILITY].value));
+    assert_true(strlen(mr.events[RBS_EV_STABILITY].reason) > 10);
+    assert_true(isnan(mr.linear_critical));
+    for (size_t i = 0; i < n; i++)
+        mr.modes[i].max_re = 2.5 - 0.1 * (double)i;
+    rbs_analysis_events(&mr);
+    assert_true(mr.events[RBS_EV_STABILITY].value == mr.speeds[0].speed);
+    /* no period-1 speed at all */
+    for (size_t i = 0; i < n; i++) {
+        mr.speeds[i].outcome = RBS_OUTCOME_CONTACT;
+        mr.speeds[i].motion = RBS_MOTION_CONTACT;
+    }
+    rbs_analysis_events(&mr);
+    assert_true(isnan(mr.events[RBS_EV_CRITICAL].value));
+    assert_true(isnan(mr.events[RBS_EV_BIFURCATION].value));
+    assert_true(strlen(mr.events[RBS_EV_CRITICAL].reason) > 10);
+    synth_free(&mr);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_components_pure_1x),
+        cmocka_unit_test(test_components_1x_plus_047),
+        cmocka_unit_test(test_components_band_limits),
+        cmocka_unit_test(test_motion_period1),
+        cmocka_unit_test(test_motion_period_n),
+        cmocka_unit_test(test_motion_quasi_periodic),
+        cmocka_unit_test(test_motion_chaotic),
+        cmocka_unit_test(test_parabola_vertex),
+        cmocka_unit_test(test_events_hand_built),
+        cmocka_unit_test(test_events_absent),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
