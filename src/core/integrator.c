@@ -178,12 +178,18 @@ int rbs_integrator_step(rbs_integrator *it, double t_limit, rbs_error *err)
         if (it->o.h_max > 0.0 && h > it->o.h_max)
             h = it->o.h_max;
         int last = 0;
-        if (it->t + h >= t_limit) {
+        /* stretch a step that would end within 1 % of t_limit (Hairer's DOPRI5): otherwise rounding leaves
+         * a sliver of ~1e-16 t that fails the underflow test below */
+        if (it->t + 1.01 * h >= t_limit) {
             h = t_limit - it->t;
             last = 1;
         }
-        if (!(h > 0.0) || h < 1e-15 * fmax(fabs(it->t), 1e-300))
+        if (!(h > 0.0) || h < 1e-15 * fmax(fabs(it->t), 1e-300)) {
+            if (domain_fail) /* shrunk by the RHS's refusals: the state is at the domain's edge */
+                return rbs_error_set(err, RBS_INTEG_DOMAIN,
+                                     "integrator: state left the model's range at t = %.6g s", it->t);
             return rbs_error_set(err, RBS_ENUMERIC, "integrator: step size underflow at t = %.6g s", it->t);
+        }
         int bad = stages(it, h);
         it->st.nfev += 6;
         if (bad) {
@@ -196,6 +202,9 @@ int rbs_integrator_step(rbs_integrator *it, double t_limit, rbs_error *err)
         }
         if (it->o.fixed_h > 0.0) {
             accept(it, h);
+            if (last)
+                it->t = t_limit; /* t + (t_limit − t) may differ from t_limit in the last bit */
+            it->h = it->o.fixed_h; /* back to the fixed size after refusals shortened this one */
             return RBS_OK;
         }
         double en = error_norm(it, h);
@@ -213,6 +222,8 @@ int rbs_integrator_step(rbs_integrator *it, double t_limit, rbs_error *err)
         if (en <= 1.0) {
             it->facold = fmax(en, 1e-4);
             accept(it, h);
+            if (last)
+                it->t = t_limit;
             double hn = h / fac;
             /* a step shortened to hit t_limit should not shrink the next proposal */
             if (last && hn < it->h)

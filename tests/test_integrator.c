@@ -1,0 +1,370 @@
+/* test_integrator.c — the Dormand–Prince 5(4) integrator against the closed-form solution of a damped,
+ * harmonically forced oscillator  x'' + 2ζω0 x' + ω0² x = F cos ωt  (ω0 2.385, ζ 0.1371, F 1.713, ω 1.618):
+ * observed order with fixed steps, error vs tolerance with error control, dense output inside steps,
+ * domain refusal, non-finite solutions, step limits and the evaluation count. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "rbs/integrator.h"
+
+static const double W0 = 2.385, ZETA = 0.1371, FF = 1.713, WF = 1.618, X0 = 0.4137, V0 = -0.2719;
+static const double TEND = 7.31;
+
+static int osc_rhs(double t, const double *y, double *f, void *ctx)
+{
+    (void)ctx;
+    f[0] = y[1];
+    f[1] = FF * cos(WF * t) - 2.0 * ZETA * W0 * y[1] - W0 * W0 * y[0];
+    return 0;
+}
+
+static void osc_exact(double t, double *x, double *v)
+{
+    const double d = (W0 * W0 - WF * WF) * (W0 * W0 - WF * WF) + (2 * ZETA * W0 * WF) * (2 * ZETA * W0 * WF);
+    const double a = FF * (W0 * W0 - WF * WF) / d, b = FF * 2 * ZETA * W0 * WF / d;
+    const double wd = W0 * sqrt(1 - ZETA * ZETA), s = ZETA * W0;
+    const double c1 = X0 - a, c2 = (V0 - b * WF + s * c1) / wd;
+    const double e = exp(-s * t), cw = cos(wd * t), sw = sin(wd * t);
+    *x = a * cos(WF * t) + b * sin(WF * t) + e * (c1 * cw + c2 * sw);
+    *v = -a * WF * sin(WF * t) + b * WF * cos(WF * t) + e * (-s * (c1 * cw + c2 * sw) + wd * (-c1 * sw + c2 * cw));
+}
+
+static double err_at(const double *y, double t)
+{
+    double x, v;
+    osc_exact(t, &x, &v);
+    return fmax(fabs(y[0] - x), fabs(y[1] - v));
+}
+
+/* integrate to TEND; returns status; *nsteps accepted steps */
+static int run_to(rbs_integrator *it, const rbs_ode_opts *o, double tend, unsigned long *nsteps)
+{
+    const double y0[2] = {X0, V0};
+    int s = rbs_integrator_reset(it, osc_rhs, NULL, o, 0.0, y0, NULL);
+    if (s != RBS_OK)
+        return s;
+    unsigned long n = 0;
+    while (rbs_integrator_t(it) < tend) {
+        rbs_error err;
+        rbs_error_clear(&err);
+        s = rbs_integrator_step(it, tend, &err);
+        if (s != RBS_OK) {
+            printf("integrator: step failed at t = %.17g: %s\n", rbs_integrator_t(it), err.msg);
+            return s;
+        }
+        n++;
+    }
+    if (nsteps)
+        *nsteps = n;
+    return RBS_OK;
+}
+
+/* 0. The closed form is right: it satisfies the ODE (central differences) and the initial values. */
+static void test_exact_solution(void **st)
+{
+    (void)st;
+    double x, v;
+    osc_exact(0, &x, &v);
+    assert_true(fabs(x - X0) < 1e-15 && fabs(v - V0) < 1e-15);
+    for (double t = 0.3; t < 7; t += 1.37) {
+        const double h = 1e-4;
+        double xm, vm, xp, vp, x0, v0;
+        osc_exact(t - h, &xm, &vm);
+        osc_exact(t + h, &xp, &vp);
+        osc_exact(t, &x0, &v0);
+        const double acc = (xp - 2 * x0 + xm) / (h * h), vel = (xp - xm) / (2 * h);
+        assert_true(fabs(vel - v0) < 1e-7);
+        assert_true(fabs(acc + 2 * ZETA * W0 * v0 + W0 * W0 * x0 - FF * cos(WF * t)) < 1e-6);
+    }
+}
+
+/* 1. Observed order with fixed steps (expect ~5, require >= 4). */
+static void test_fixed_step_order(void **st)
+{
+    (void)st;
+    rbs_integrator *it = NULL;
+    assert_int_equal(rbs_integrator_new(&it, 2, NULL), RBS_OK);
+    const int Ns[] = {23, 46, 92, 184, 368};
+    double e[5];
+    for (int k = 0; k < 5; k++) {
+        rbs_ode_opts o = {.rtol = 0, .atol = NULL, .h_init = 0, .h_max = 0, .fixed_h = TEND / Ns[k]};
+        unsigned long n = 0;
+        assert_int_equal(run_to(it, &o, TEND, &n), RBS_OK);
+        assert_true(rbs_integrator_t(it) == TEND);
+        if (n < (unsigned long)Ns[k] || n > (unsigned long)Ns[k] + 1)
+            fail_msg("fixed step h = T/%d took %lu steps", Ns[k], n);
+        e[k] = err_at(rbs_integrator_y(it), TEND);
+    }
+    printf("integrator: fixed-step errors");
+    for (int k = 0; k < 5; k++)
+        printf(" N=%d %.3g", Ns[k], e[k]);
+    printf("\nintegrator: observed order");
+    double min_order = 99;
+    for (int k = 0; k + 1 < 5; k++) {
+        if (e[k + 1] < 1e-13)
+            break;
+        const double p = log2(e[k] / e[k + 1]);
+        printf(" %.3f", p);
+        min_order = fmin(min_order, p);
+    }
+    printf("\n");
+    if (!(min_order >= 4.0 && min_order < 6.5))
+        fail_msg("observed order %.3f, expected ~5", min_order);
+    rbs_integrator_free(it);
+}
+
+/* 2. Error control: the global error falls as rtol tightens and stays near the tolerance. */
+static void test_tolerance(void **st)
+{
+    (void)st;
+    rbs_integrator *it = NULL;
+    assert_int_equal(rbs_integrator_new(&it, 2, NULL), RBS_OK);
+    const double tols[] = {1e-4, 1e-6, 1e-8, 1e-10, 1e-12};
+    double prev = INFINITY;
+    unsigned long prevn = 0;
+    printf("integrator: adaptive global error");
+    for (int k = 0; k < 5; k++) {
+        const double atol[2] = {tols[k], tols[k]};
+        rbs_ode_opts o = {.rtol = tols[k], .atol = atol, .h_init = 0.01, .h_max = 0, .fixed_h = 0};
+        unsigned long n = 0;
+        assert_int_equal(run_to(it, &o, TEND, &n), RBS_OK);
+        assert_true(rbs_integrator_t(it) == TEND);
+        const double e = err_at(rbs_integrator_y(it), TEND);
+        printf(" rtol %.0e: %.3g (%lu steps)", tols[k], e, n);
+        if (!(e < prev) || !(e < 200.0 * tols[k]))
+            fail_msg("rtol %g: global error %.3g (previous %.3g)", tols[k], e, prev);
+        assert_true(n > prevn);
+        prev = e;
+        prevn = n;
+        /* evaluation count: 1 at reset + 6 per attempted step (FSAL) */
+        rbs_integrator_stats s = rbs_integrator_get_stats(it);
+        assert_int_equal(s.naccept, n);
+        assert_int_equal(s.nfev, 1 + 6 * (s.naccept + s.nreject));
+    }
+    printf("\n");
+    rbs_integrator_free(it);
+}
+
+/* 3. Dense output inside steps, fixed and adaptive steps. */
+static void test_dense_output(void **st)
+{
+    (void)st;
+    rbs_integrator *it = NULL;
+    assert_int_equal(rbs_integrator_new(&it, 2, NULL), RBS_OK);
+    const double thetas[] = {0.1713, 0.5, 0.7385};
+    double dense_prev = 0;
+    for (int pass = 0; pass < 3; pass++) {
+        const int N = 40 << pass;
+        rbs_ode_opts o = {.fixed_h = TEND / N};
+        const double y0[2] = {X0, V0};
+        assert_int_equal(rbs_integrator_reset(it, osc_rhs, NULL, &o, 0.0, y0, NULL), RBS_OK);
+        double end_err = 0, dense_err = 0;
+        while (rbs_integrator_t(it) < TEND) {
+            assert_int_equal(rbs_integrator_step(it, TEND, NULL), RBS_OK);
+            const double t0 = rbs_integrator_t_prev(it), t1 = rbs_integrator_t(it);
+            end_err = fmax(end_err, err_at(rbs_integrator_y(it), t1));
+            for (int k = 0; k < 3; k++) {
+                double d[2];
+                const double t = t0 + thetas[k] * (t1 - t0);
+                rbs_integrator_dense(it, t, 0, 2, d);
+                dense_err = fmax(dense_err, err_at(d, t));
+            }
+            /* the ends of the interpolant are the step's states */
+            double a[2], b[1];
+            rbs_integrator_dense(it, t1, 0, 2, a);
+            rbs_integrator_dense(it, t1, 1, 1, b);
+            assert_true(fabs(a[0] - rbs_integrator_y(it)[0]) < 1e-14 && fabs(a[1] - rbs_integrator_y(it)[1]) < 1e-14);
+            assert_true(b[0] == a[1]);
+        }
+        printf("integrator: fixed h = T/%d: max step-end error %.3g, max mid-step dense error %.3g\n", N, end_err,
+               dense_err);
+        if (!(dense_err < 10.0 * end_err + 1e-14))
+            fail_msg("dense output error %.3g not comparable to the step error %.3g", dense_err, end_err);
+        if (pass > 0 && !(dense_err < dense_prev / 12.0)) /* 4th-order interpolant: ~1/16 per halving */
+            fail_msg("dense error %.3g did not fall like h^4 (previous %.3g)", dense_err, dense_prev);
+        dense_prev = dense_err;
+    }
+    /* adaptive */
+    const double atol[2] = {1e-9, 1e-9};
+    rbs_ode_opts o = {.rtol = 1e-9, .atol = atol, .h_init = 1e-3};
+    const double y0[2] = {X0, V0};
+    assert_int_equal(rbs_integrator_reset(it, osc_rhs, NULL, &o, 0.0, y0, NULL), RBS_OK);
+    double end_err = 0, dense_err = 0;
+    while (rbs_integrator_t(it) < TEND) {
+        assert_int_equal(rbs_integrator_step(it, TEND, NULL), RBS_OK);
+        const double t0 = rbs_integrator_t_prev(it), t1 = rbs_integrator_t(it);
+        end_err = fmax(end_err, err_at(rbs_integrator_y(it), t1));
+        for (int k = 0; k < 3; k++) {
+            double d[2];
+            const double t = t0 + thetas[k] * (t1 - t0);
+            rbs_integrator_dense(it, t, 0, 2, d);
+            dense_err = fmax(dense_err, err_at(d, t));
+        }
+    }
+    printf("integrator: adaptive rtol 1e-9: max step-end error %.3g, max mid-step dense error %.3g\n", end_err,
+           dense_err);
+    if (!(dense_err < 10.0 * end_err + 1e-13))
+        fail_msg("adaptive dense error %.3g vs step error %.3g", dense_err, end_err);
+    rbs_integrator_free(it);
+}
+
+/* 4. Domain refusal: the RHS refuses y > 1.2385 for y' = 1 (and x > 0.5 for the oscillator). */
+typedef struct { double limit; int calls; } dom_ctx;
+static int ramp_rhs(double t, const double *y, double *f, void *ctx)
+{
+    (void)t;
+    dom_ctx *c = ctx;
+    c->calls++;
+    if (y[0] > c->limit)
+        return 1;
+    f[0] = 1.0;
+    return 0;
+}
+static int osc_limited(double t, const double *y, double *f, void *ctx)
+{
+    if (y[0] > *(const double *)ctx)
+        return 1;
+    return osc_rhs(t, y, f, NULL);
+}
+
+static void test_domain(void **st)
+{
+    (void)st;
+    rbs_integrator *it = NULL;
+    assert_int_equal(rbs_integrator_new(&it, 1, NULL), RBS_OK);
+    for (int fixed = 0; fixed < 2; fixed++) {
+        dom_ctx c = {1.2385, 0};
+        const double atol[1] = {1e-8};
+        rbs_ode_opts o = {.rtol = 1e-8, .atol = atol, .h_init = 0.01, .fixed_h = fixed ? 0.0137 : 0};
+        const double y0[1] = {0.0};
+        assert_int_equal(rbs_integrator_reset(it, ramp_rhs, &c, &o, 0.0, y0, NULL), RBS_OK);
+        int s = RBS_OK;
+        rbs_error err;
+        rbs_error_clear(&err);
+        for (int k = 0; k < 100000 && s == RBS_OK && rbs_integrator_t(it) < 10.0; k++)
+            s = rbs_integrator_step(it, 10.0, &err);
+        if (s != RBS_INTEG_DOMAIN)
+            fail_msg("%s steps: refusing RHS gave status %d (%s) at t = %.17g, expected RBS_INTEG_DOMAIN",
+                     fixed ? "fixed" : "adaptive", s, err.msg, rbs_integrator_t(it));
+        assert_int_equal(err.status, RBS_INTEG_DOMAIN);
+        assert_true(rbs_integrator_y(it)[0] <= 1.2385 && rbs_integrator_t(it) <= 1.2385 + 1e-12);
+        assert_true(rbs_integrator_t(it) > 1.2385 - 0.02);
+    }
+    /* an initial state outside the domain is refused at reset */
+    {
+        dom_ctx c = {1.2385, 0};
+        rbs_ode_opts o = {.rtol = 1e-8, .h_init = 0.01};
+        const double y0[1] = {1.5};
+        rbs_error err;
+        rbs_error_clear(&err);
+        assert_int_equal(rbs_integrator_reset(it, ramp_rhs, &c, &o, 0.0, y0, &err), RBS_INTEG_DOMAIN);
+    }
+    rbs_integrator_free(it);
+    /* oscillator whose orbit crosses the refused region x > 0.5 */
+    assert_int_equal(rbs_integrator_new(&it, 2, NULL), RBS_OK);
+    double lim = 0.5;
+    const double atol[2] = {1e-9, 1e-9};
+    rbs_ode_opts o = {.rtol = 1e-9, .atol = atol, .h_init = 0.01};
+    const double y0[2] = {X0, V0 + 1.0};
+    assert_int_equal(rbs_integrator_reset(it, osc_limited, &lim, &o, 0.0, y0, NULL), RBS_OK);
+    int s = RBS_OK;
+    while (s == RBS_OK && rbs_integrator_t(it) < TEND)
+        s = rbs_integrator_step(it, TEND, NULL);
+    assert_int_equal(s, RBS_INTEG_DOMAIN);
+    assert_true(rbs_integrator_y(it)[0] <= 0.5);
+    rbs_integrator_free(it);
+}
+
+/* 5. Blow-up (y' = y², singular at t = 1/2.385) ends with RBS_ENUMERIC, not a hang. */
+static int blow_rhs(double t, const double *y, double *f, void *ctx)
+{
+    (void)t, (void)ctx;
+    f[0] = y[0] * y[0];
+    return 0;
+}
+static void test_blowup(void **st)
+{
+    (void)st;
+    rbs_integrator *it = NULL;
+    assert_int_equal(rbs_integrator_new(&it, 1, NULL), RBS_OK);
+    rbs_ode_opts o = {.rtol = 1e-8, .h_init = 0.01};
+    const double y0[1] = {2.385};
+    assert_int_equal(rbs_integrator_reset(it, blow_rhs, NULL, &o, 0.0, y0, NULL), RBS_OK);
+    int s = RBS_OK;
+    for (int k = 0; k < 1000000 && s == RBS_OK && rbs_integrator_t(it) < 1.0; k++)
+        s = rbs_integrator_step(it, 1.0, NULL);
+    assert_int_equal(s, RBS_ENUMERIC);
+    assert_true(rbs_integrator_t(it) < 1.0 / 2.385 + 1e-6); /* stops at the pole (to the tolerance) */
+    rbs_integrator_free(it);
+}
+
+/* 6. Steps never exceed h_max nor pass t_limit; bad options are refused. */
+static void test_limits(void **st)
+{
+    (void)st;
+    rbs_integrator *it = NULL;
+    assert_int_equal(rbs_integrator_new(&it, 2, NULL), RBS_OK);
+    rbs_ode_opts o = {.rtol = 1e-6, .h_init = 0.5, .h_max = 0.0713};
+    const double y0[2] = {X0, V0};
+    assert_int_equal(rbs_integrator_reset(it, osc_rhs, NULL, &o, 0.0, y0, NULL), RBS_OK);
+    const double lims[] = {0.2385, 1.0, 3.3, TEND};
+    for (int k = 0; k < 4; k++) {
+        while (rbs_integrator_t(it) < lims[k]) {
+            assert_int_equal(rbs_integrator_step(it, lims[k], NULL), RBS_OK);
+            assert_true(rbs_integrator_t(it) - rbs_integrator_t_prev(it) <= 0.0713 * (1 + 1e-12));
+            assert_true(rbs_integrator_t(it) <= lims[k]);
+        }
+        assert_true(rbs_integrator_t(it) == lims[k]);
+    }
+    assert_true(err_at(rbs_integrator_y(it), TEND) < 1e-4);
+    rbs_ode_opts bad = {.rtol = 0, .h_init = 0.1};
+    rbs_error err;
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_integrator_reset(it, osc_rhs, NULL, &bad, 0.0, y0, &err), RBS_EINVAL);
+    bad = (rbs_ode_opts){.rtol = 1e-6, .h_init = 0};
+    assert_int_equal(rbs_integrator_reset(it, osc_rhs, NULL, &bad, 0.0, y0, NULL), RBS_EINVAL);
+    rbs_integrator_free(it);
+    assert_int_equal(rbs_integrator_new(&it, 0, NULL), RBS_EINVAL);
+    assert_null(it);
+}
+
+/* 7. Fixed steps that do not divide the interval exactly end at t_limit without a spurious failure. */
+static void test_fixed_step_end(void **st)
+{
+    (void)st;
+    rbs_integrator *it = NULL;
+    assert_int_equal(rbs_integrator_new(&it, 2, NULL), RBS_OK);
+    int failures = 0;
+    for (int N = 7; N < 400; N += 3) {
+        for (int r = 0; r < 3; r++) {
+            const double tend = (r == 0) ? TEND : (r == 1) ? 2.0 * M_PI / 1.2385 * 3 : 0.1 * N;
+            rbs_ode_opts o = {.fixed_h = tend / N};
+            unsigned long n = 0;
+            if (run_to(it, &o, tend, &n) != RBS_OK) {
+                failures++;
+                continue;
+            }
+            assert_true(rbs_integrator_t(it) == tend);
+        }
+    }
+    if (failures)
+        fail_msg("%d fixed-step runs failed before reaching t_limit", failures);
+    rbs_integrator_free(it);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_exact_solution), cmocka_unit_test(test_fixed_step_order),
+        cmocka_unit_test(test_tolerance),      cmocka_unit_test(test_dense_output),
+        cmocka_unit_test(test_domain),         cmocka_unit_test(test_blowup),
+        cmocka_unit_test(test_limits),         cmocka_unit_test(test_fixed_step_end),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
