@@ -1,0 +1,426 @@
+/* test_stability.c — linear stability (src/core/stability.c) and the Jacobian it uses (rotor.c).
+ *
+ * References, none of them the code under test:
+ *  - eigenvalues of block-diagonal damped oscillators [[0, 1], [−ω², −2ζω]] (λ = −ζω ± iω√(1−ζ²), or two
+ *    real roots when overdamped), hidden by an orthogonal similarity (Householder reflections);
+ *  - the Jacobian against (a) the entries SPEC §3 fixes exactly (kinematic rows, shaft stiffness coupling,
+ *    the disk's velocity terms (D1 + D), ±2 Mf Ω τ over m1 = M1 + Mf) and (b) Richardson-extrapolated
+ *    one-sided differences with a different step;
+ *  - the modes against eigenvalues recomputed here from that Jacobian; the static equilibrium against the
+ *    force balance;
+ *  - the linear unbalance response (modes.unbalance_y1) against a time-domain simulation of the full
+ *    nonlinear model with the unbalance scaled down 100× (linear regime), and its peak against the
+ *    Campbell diagram: it lies at or above the synchronous crossing of the least-damped mode and below the
+ *    single-mode unbalance-resonance bound Ω_x / (√(1−ζ²) √(1−2ζ²)) with 10 % allowance for the
+ *    speed-dependence of the bearing coefficients and the neighbouring heavily damped modes. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rbs/integrator.h"
+#include "rbs/rotor.h"
+#include "rbs/sim.h"
+#include "rbs/stability.h"
+#include "rbs/variant.h"
+
+#define assert_double_equal(a, b, tol)                                                                      \
+    do {                                                                                                   \
+        const double a_ = (a), b_ = (b), t_ = (tol);                                                       \
+        if (!(fabs(a_ - b_) <= t_))                                                                        \
+            fail_msg("%s = %.17g, expected %s = %.17g (tolerance %.3g, off by %.3g)", #a, a_, #b, b_, t_,  \
+                     fabs(a_ - b_));                                                                        \
+    } while (0)
+
+static uint64_t rng_state = 0x57ab1e7e57ull;
+static double urand(void)
+{
+    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
+    z ^= z >> 31;
+    return (double)(z >> 11) * 0x1.0p-53;
+}
+
+static const char *variant_path(void)
+{
+    static const char *cand[] = {"templates/variants/pump-default.ini", "../templates/variants/pump-default.ini"};
+    for (int i = 0; i < 2; i++) {
+        FILE *f = fopen(cand[i], "r");
+        if (f) {
+            fclose(f);
+            return cand[i];
+        }
+    }
+    return cand[0];
+}
+
+static int setup_variant(void **state)
+{
+    rbs_variant *v = calloc(1, sizeof *v);
+    rbs_error err;
+    if (!v || rbs_variant_load(v, variant_path(), &err) != RBS_OK) {
+        fprintf(stderr, "cannot load %s: %s\n", variant_path(), v ? err.msg : "out of memory");
+        free(v);
+        return -1;
+    }
+    *state = v;
+    return 0;
+}
+
+static int teardown_variant(void **state)
+{
+    rbs_variant *v = *state;
+    rbs_variant_release(v);
+    free(v);
+    return 0;
+}
+
+/* sort complex numbers by (im, re) */
+static int cmp_pair(const void *a, const void *b)
+{
+    const double *x = a, *y = b;
+    if (x[1] != y[1])
+        return x[1] < y[1] ? -1 : 1;
+    return (x[0] > y[0]) - (x[0] < y[0]);
+}
+
+/* y = H x H for H = I − 2 v vᵀ / vᵀv (orthogonal, symmetric: a similarity transform) */
+static void householder_similarity(double *A, int n, const double *v)
+{
+    double vv = 0.0, T[144];
+    for (int i = 0; i < n; i++)
+        vv += v[i] * v[i];
+    double H[144];
+    for (int i = 0; i < n; i++)
+        for (int k = 0; k < n; k++)
+            H[i * n + k] = (i == k ? 1.0 : 0.0) - 2.0 * v[i] * v[k] / vv;
+    for (int i = 0; i < n; i++)
+        for (int k = 0; k < n; k++) {
+            double s = 0.0;
+            for (int j = 0; j < n; j++)
+                s += H[i * n + j] * A[j * n + k];
+            T[i * n + k] = s;
+        }
+    for (int i = 0; i < n; i++)
+        for (int k = 0; k < n; k++) {
+            double s = 0.0;
+            for (int j = 0; j < n; j++)
+                s += T[i * n + j] * H[j * n + k];
+            A[i * n + k] = s;
+        }
+}
+
+static void test_eigen_damped_oscillators(void **state)
+{
+    (void)state;
+    for (int trial = 0; trial < 20; trial++) {
+        const int nb = 1 + trial % 6, n = 2 * nb;
+        double A[144] = {0}, expect[12][2];
+        for (int b = 0; b < nb; b++) {
+            const double w = 10.0 + 2000.0 * urand();
+            const double z = (b == 2) ? 1.3 + urand() : 0.01 + 0.6 * urand(); /* block 2 overdamped */
+            A[(2 * b) * n + 2 * b + 1] = 1.0;
+            A[(2 * b + 1) * n + 2 * b] = -w * w;
+            A[(2 * b + 1) * n + 2 * b + 1] = -2.0 * z * w;
+            if (z < 1.0) {
+                expect[2 * b][0] = expect[2 * b + 1][0] = -z * w;
+                expect[2 * b][1] = w * sqrt(1.0 - z * z);
+                expect[2 * b + 1][1] = -w * sqrt(1.0 - z * z);
+            } else {
+                const double r = w * sqrt(z * z - 1.0);
+                expect[2 * b][0] = -z * w + r;
+                expect[2 * b + 1][0] = -z * w - r;
+                expect[2 * b][1] = expect[2 * b + 1][1] = 0.0;
+            }
+        }
+        for (int h = 0; h < 3; h++) {
+            double v[12];
+            for (int i = 0; i < n; i++)
+                v[i] = urand() - 0.5;
+            householder_similarity(A, n, v);
+        }
+        double re[12], im[12], got[12][2];
+        rbs_error err;
+        assert_int_equal(rbs_stability_eigen(A, n, re, im, &err), RBS_OK);
+        for (int i = 0; i < n; i++) {
+            got[i][0] = re[i];
+            got[i][1] = im[i];
+        }
+        qsort(got, (size_t)n, sizeof got[0], cmp_pair);
+        qsort(expect, (size_t)n, sizeof expect[0], cmp_pair);
+        double scale = 0.0;
+        for (int i = 0; i < n; i++)
+            scale = fmax(scale, hypot(expect[i][0], expect[i][1]));
+        for (int i = 0; i < n; i++) {
+            if (fabs(got[i][1]) < 1e-9 * scale)
+                got[i][1] = 0.0; /* real roots: LAPACK returns im = 0 exactly, keep the sort robust */
+            assert_double_equal(got[i][0], expect[i][0], 1e-9 * scale);
+            assert_double_equal(got[i][1], expect[i][1], 1e-9 * scale);
+        }
+    }
+    /* input is copied, not overwritten; too large a matrix is refused */
+    double A[4] = {0.0, 1.0, -4.0, -0.4}, A0[4], re[2], im[2];
+    memcpy(A0, A, sizeof A);
+    assert_int_equal(rbs_stability_eigen(A, 2, re, im, NULL), RBS_OK);
+    assert_memory_equal(A, A0, sizeof A);
+    assert_double_equal(fmax(re[0], re[1]), -0.2, 1e-14);
+    assert_double_equal(fabs(im[0]), sqrt(4.0 - 0.04), 1e-14);
+    double big[13 * 13] = {0}, r13[13], i13[13];
+    rbs_error err;
+    assert_int_equal(rbs_stability_eigen(big, 13, r13, i13, &err), RBS_EINVAL);
+}
+
+/* Jacobian at the equilibrium against SPEC §3's exact entries and against one-sided differences. */
+static void test_jacobian(void **state)
+{
+    rbs_variant *v = *state;
+    const rbs_model *m = &v->model;
+    const double speeds[] = {137.0, 455.5, 1210.0};
+    double worst = 0.0;
+    for (int meth = 0; meth < RBS_NMETHODS; meth++) {
+        rbs_rotor *r = NULL;
+        rbs_error err;
+        assert_int_equal(rbs_rotor_new(&r, m, meth, &err), RBS_OK);
+        for (size_t si = 0; si < 3; si++) {
+            const double W = speeds[si];
+            assert_int_equal(rbs_rotor_set_speed(r, W, 1, &err), RBS_OK);
+            double y[RBS_NSTATE], J[144], res;
+            assert_int_equal(rbs_rotor_equilibrium(r, y, &res, &err), RBS_OK);
+            /* equilibrium: static force balance vanishes (relative to the weight) */
+            {
+                double f[6];
+                rbs_rotor_static_residual(r, y, f);
+                const double Wt = (m->rotor.m1 + m->rotor.m2 + m->rotor.m3) * m->rotor.g;
+                for (int i = 0; i < 6; i++)
+                    assert_true(fabs(f[i]) < 1e-8 * Wt);
+            }
+            /* a point off the equilibrium too, with velocities (the Jacobian is of the full RHS) */
+            double y2[RBS_NSTATE], sc[RBS_NSTATE];
+            rbs_rotor_scales(r, sc);
+            for (int i = 0; i < RBS_NSTATE; i++)
+                y2[i] = y[i] + 0.05 * (urand() - 0.5) * sc[i];
+            const double *pts[2] = {y, y2};
+            for (int p = 0; p < 2; p++) {
+                const double *yy = pts[p];
+                assert_int_equal(rbs_rotor_jacobian(r, yy, J, &err), RBS_OK);
+                /* exact entries (SPEC §3) */
+                rbs_seal_coeffs c;
+                const double eps = hypot(yy[0], yy[1]) / m->seal.clearance;
+                assert_int_equal(rbs_rotor_seal_at(r, eps, &c), 0);
+                const double m1 = m->rotor.m1 + c.Mf;
+                for (int i = 0; i < 6; i++)
+                    for (int k = 0; k < RBS_NSTATE; k++)
+                        assert_double_equal(J[i * 12 + k], k == 6 + i ? 1.0 : 0.0, 1e-9);
+                assert_double_equal(J[6 * 12 + 2], m->rotor.k1 / m1, 1e-7 * m->rotor.k1 / m1);
+                assert_double_equal(J[6 * 12 + 4], m->rotor.k2 / m1, 1e-7 * m->rotor.k2 / m1);
+                assert_double_equal(J[7 * 12 + 3], m->rotor.k1 / m1, 1e-7 * m->rotor.k1 / m1);
+                assert_double_equal(J[8 * 12 + 0], m->rotor.k1 / m->rotor.m2, 1e-7 * m->rotor.k1 / m->rotor.m2);
+                assert_double_equal(J[9 * 12 + 1], m->rotor.k1 / m->rotor.m2, 1e-7 * m->rotor.k1 / m->rotor.m2);
+                assert_double_equal(J[10 * 12 + 0], m->rotor.k2 / m->rotor.m3, 1e-7 * m->rotor.k2 / m->rotor.m3);
+                assert_double_equal(J[11 * 12 + 1], m->rotor.k2 / m->rotor.m3, 1e-7 * m->rotor.k2 / m->rotor.m3);
+                assert_double_equal(J[8 * 12 + 4], 0.0, 1e-9); /* journals are coupled only through the disk */
+                assert_double_equal(J[10 * 12 + 2], 0.0, 1e-9);
+                const double dd = (m->rotor.d1 + c.D) / m1, cc = 2.0 * c.Mf * W * c.tau / m1;
+                assert_double_equal(J[6 * 12 + 6], -dd, 1e-7 * dd);
+                assert_double_equal(J[7 * 12 + 7], -dd, 1e-7 * dd);
+                assert_double_equal(J[6 * 12 + 7], -cc, 1e-7 * fabs(cc) + 1e-9);
+                assert_double_equal(J[7 * 12 + 6], cc, 1e-7 * fabs(cc) + 1e-9);
+                /* Richardson-extrapolated forward differences, step 2e-5 of the scale (not the 6e-6
+                 * central step of rotor.c): error O(h²) */
+                rbs_rotor *still = NULL;
+                assert_int_equal(rbs_rotor_new(&still, m, meth, &err), RBS_OK);
+                assert_int_equal(rbs_rotor_set_speed(still, W, 1, &err), RBS_OK);
+                rbs_rotor_set_unbalance(still, 0);
+                double f0[RBS_NSTATE];
+                assert_int_equal(rbs_rotor_rhs(0.0, yy, f0, still), 0);
+                double R[144];
+                for (int k = 0; k < RBS_NSTATE; k++) {
+                    const double h = 2e-5 * sc[k];
+                    double yp[RBS_NSTATE], fh[RBS_NSTATE], fh2[RBS_NSTATE];
+                    memcpy(yp, yy, sizeof yp);
+                    yp[k] = yy[k] + h;
+                    assert_int_equal(rbs_rotor_rhs(0.0, yp, fh, still), 0);
+                    yp[k] = yy[k] + 0.5 * h;
+                    assert_int_equal(rbs_rotor_rhs(0.0, yp, fh2, still), 0);
+                    for (int i = 0; i < RBS_NSTATE; i++)
+                        R[i * 12 + k] = 2.0 * (fh2[i] - f0[i]) / (0.5 * h) - (fh[i] - f0[i]) / h;
+                }
+                rbs_rotor_free(still);
+                /* compare in scaled units: ∂f_i/∂y_k · sc_k against the row's largest such entry */
+                for (int i = 6; i < RBS_NSTATE; i++) {
+                    double rowmax = 0.0;
+                    for (int k = 0; k < RBS_NSTATE; k++)
+                        rowmax = fmax(rowmax, fabs(R[i * 12 + k]) * sc[k]);
+                    for (int k = 0; k < RBS_NSTATE; k++) {
+                        const double e = fabs(J[i * 12 + k] - R[i * 12 + k]) * sc[k] / rowmax;
+                        worst = fmax(worst, e);
+                        if (e > 1e-5)
+                            fail_msg("%s %g rad/s point %d: J[%d][%d] = %.10g vs one-sided %.10g (%.3g of the row)",
+                                     rbs_method_name(meth), W, p, i, k, J[i * 12 + k], R[i * 12 + k], e);
+                    }
+                }
+            }
+        }
+        rbs_rotor_free(r);
+    }
+    print_message("Jacobian vs Richardson one-sided differences: worst %.3g of the row scale\n", worst);
+}
+
+/* Modes at several speeds: positive sorted frequencies, log decrements and max_re consistent with the
+ * eigenvalues of the Jacobian at the reported equilibrium. */
+static void test_modes_consistent(void **state)
+{
+    rbs_variant *v = *state;
+    const double speeds[] = {90.0, 241.3, 333.3, 612.0, 888.8, 1499.0};
+    for (int meth = 0; meth < RBS_NMETHODS; meth++) {
+        rbs_rotor *r = NULL;
+        rbs_error err;
+        assert_int_equal(rbs_rotor_new(&r, &v->model, meth, &err), RBS_OK);
+        for (size_t si = 0; si < sizeof speeds / sizeof speeds[0]; si++) {
+            assert_int_equal(rbs_rotor_set_speed(r, speeds[si], 1, &err), RBS_OK);
+            rbs_modes md;
+            double eq[RBS_NSTATE], J[144], re[12], im[12], sc[RBS_NSTATE];
+            assert_int_equal(rbs_stability_modes(r, &md, eq, &err), RBS_OK);
+            rbs_rotor_scales(r, sc);
+            assert_true(md.speed == speeds[si]);
+            assert_true(md.n >= 1 && md.n <= 6);
+            for (int q = 0; q < 4; q++)
+                assert_double_equal(md.equilibrium[q], eq[q] / sc[q], 1e-15);
+            for (int q = 6; q < 12; q++)
+                assert_true(eq[q] == 0.0);
+            assert_int_equal(rbs_rotor_jacobian(r, eq, J, &err), RBS_OK);
+            assert_int_equal(rbs_stability_eigen(J, 12, re, im, &err), RBS_OK);
+            double mre = -INFINITY;
+            size_t np = 0;
+            for (int i = 0; i < 12; i++) {
+                mre = fmax(mre, re[i]);
+                if (im[i] > 0)
+                    np++;
+            }
+            assert_double_equal(md.max_re, mre, 1e-12 * fabs(mre));
+            assert_int_equal(md.n, np < 6 ? np : 6);
+            for (size_t k = 0; k < md.n; k++) {
+                assert_true(md.wd[k] > 0.0);
+                if (k > 0)
+                    assert_true(md.wd[k] >= md.wd[k - 1]);
+                /* the frequency is one of the eigenvalues', and its log decrement matches that eigenvalue */
+                int found = 0;
+                for (int i = 0; i < 12; i++)
+                    if (im[i] > 0 && fabs(im[i] - md.wd[k]) <= 1e-12 * im[i]) {
+                        found = 1;
+                        assert_double_equal(md.logdec[k], -2.0 * M_PI * re[i] / im[i], 1e-10 * (1.0 + fabs(md.logdec[k])));
+                    }
+                assert_true(found);
+            }
+            assert_true(isfinite(md.unbalance_y1) && md.unbalance_y1 > 0.0);
+        }
+        rbs_rotor_free(r);
+    }
+}
+
+/* The linear unbalance response equals the time-domain response of the nonlinear model in its linear
+ * regime (unbalance / 100): half peak-to-peak of Y1 over a converged window, to 1e-4. */
+static void test_unbalance_response_vs_simulation(void **state)
+{
+    rbs_variant *v = *state;
+    rbs_model m = v->model; /* shallow copy: shares the fitted surfaces (read-only) */
+    m.rotor.e1 = v->model.rotor.e1 / 100.0;
+    const double speeds[] = {213.0, 331.0, 517.0};
+    rbs_integrator *it = NULL;
+    rbs_sim_result *res = NULL;
+    rbs_sim_opts so;
+    rbs_error err;
+    rbs_sim_opts_default(&so);
+    so.revolutions = 160;
+    so.transient = 120;
+    assert_int_equal(rbs_integrator_new(&it, RBS_NSTATE, &err), RBS_OK);
+    assert_int_equal(rbs_sim_result_new(&res, &so, &err), RBS_OK);
+    for (int meth = 0; meth < RBS_NMETHODS; meth++) {
+        rbs_rotor *r = NULL;
+        assert_int_equal(rbs_rotor_new(&r, &m, meth, &err), RBS_OK);
+        for (size_t si = 0; si < 3; si++) {
+            assert_int_equal(rbs_rotor_set_speed(r, speeds[si], 1, &err), RBS_OK);
+            rbs_modes md;
+            double eq[RBS_NSTATE];
+            assert_int_equal(rbs_stability_modes(r, &md, eq, &err), RBS_OK);
+            assert_int_equal(rbs_sim_run(r, it, &so, eq, res, &err), RBS_OK);
+            assert_int_equal(res->outcome, RBS_OUTCOME_OK);
+            const double rel = fabs(res->amplitude[1] - md.unbalance_y1) / md.unbalance_y1;
+            print_message("%-11s %5.0f rad/s: linear |Y1| %.6e C, simulated %.6e C (rel. %.2e)\n", rbs_method_name(meth),
+                          speeds[si], md.unbalance_y1, res->amplitude[1], rel);
+            if (rel > 1e-4) /* measured ~7e-6: the orbit's nonlinearity at 1e-3 C */
+                fail_msg("linear unbalance response %.6g vs simulated %.6g at %g rad/s", md.unbalance_y1,
+                         res->amplitude[1], speeds[si]);
+        }
+        rbs_rotor_free(r);
+    }
+    rbs_sim_result_free(res);
+    rbs_integrator_free(it);
+}
+
+/* Campbell diagram and the peak of the linear unbalance response. */
+static void test_unbalance_peak_near_crossing(void **state)
+{
+    rbs_variant *v = *state;
+    const double w0 = 150.0, h = 5.0;
+    const size_t n = 91; /* 150 .. 600 rad/s */
+    rbs_modes *md = calloc(n, sizeof *md);
+    assert_non_null(md);
+    for (int meth = 0; meth < RBS_NMETHODS; meth++) {
+        rbs_rotor *r = NULL;
+        rbs_error err;
+        assert_int_equal(rbs_rotor_new(&r, &v->model, meth, &err), RBS_OK);
+        size_t ip = 0;
+        for (size_t i = 0; i < n; i++) {
+            assert_int_equal(rbs_rotor_set_speed(r, w0 + (double)i * h, 1, &err), RBS_OK);
+            assert_int_equal(rbs_stability_modes(r, &md[i], NULL, &err), RBS_OK);
+            if (md[i].unbalance_y1 > md[ip].unbalance_y1)
+                ip = i;
+        }
+        assert_true(ip > 0 && ip + 1 < n); /* an interior peak */
+        const double wp = md[ip].speed;
+        /* synchronous crossings wd_k(Ω) = Ω (from above), with the damping ratio there */
+        double best_ld = INFINITY, wx = NAN, zeta = NAN;
+        for (size_t i = 1; i < n; i++)
+            for (size_t k = 0; k < md[i].n && k < md[i - 1].n; k++) {
+                const double a = md[i - 1].wd[k] - md[i - 1].speed, b = md[i].wd[k] - md[i].speed;
+                if (a > 0 && b <= 0) {
+                    const double t = a / (a - b), ws = md[i - 1].speed + t * h;
+                    const double ld = md[i - 1].logdec[k] + t * (md[i].logdec[k] - md[i - 1].logdec[k]);
+                    if (ld < best_ld) {
+                        best_ld = ld;
+                        wx = ws;
+                        zeta = ld / sqrt(4.0 * M_PI * M_PI + ld * ld);
+                    }
+                }
+            }
+        assert_true(isfinite(wx));
+        const double bound = wx / (sqrt(1.0 - zeta * zeta) * sqrt(1.0 - 2.0 * zeta * zeta));
+        print_message("%-11s: unbalance response peak %.1f rad/s; least-damped synchronous crossing %.1f rad/s "
+                      "(zeta %.3f, single-mode peak bound %.1f)\n",
+                      rbs_method_name(meth), wp, wx, zeta, bound);
+        assert_true(wp >= wx - h);
+        assert_true(wp <= 1.1 * bound);
+        rbs_rotor_free(r);
+    }
+    free(md);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_eigen_damped_oscillators),
+        cmocka_unit_test_setup_teardown(test_jacobian, setup_variant, teardown_variant),
+        cmocka_unit_test_setup_teardown(test_modes_consistent, setup_variant, teardown_variant),
+        cmocka_unit_test_setup_teardown(test_unbalance_response_vs_simulation, setup_variant, teardown_variant),
+        cmocka_unit_test_setup_teardown(test_unbalance_peak_near_crossing, setup_variant, teardown_variant),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
