@@ -119,10 +119,13 @@ static int build_table(rbs_rotor *r, rbs_error *err)
         for (size_t i = 0; i <= nt; i++)
             for (int q = 0; q < 4; q++)
                 sc[q] = fmax(sc[q], fabs(r->tab[4 * i + q]));
-        /* check between nodes: 97 points at irrational offsets across the range */
+        /* check between nodes: the middle of every interval (the cubic RBF's third derivative jumps at the
+         * samples' ε, so the error is not smooth across the range and a sparse check can miss it), plus 97
+         * points at irrational offsets */
         double worst = 0.0;
-        for (int k = 0; k < 97; k++) {
-            double e = r->elo + (r->ehi - r->elo) * fmod(0.5 + (double)k * 0.6180339887498949, 1.0);
+        for (size_t k = 0; k < nt + 97; k++) {
+            double e = k < nt ? r->elo + ((double)k + 0.5) * r->h
+                              : r->elo + (r->ehi - r->elo) * fmod(0.5 + (double)(k - nt) * 0.6180339887498949, 1.0);
             double d[4], t[4];
             int st = vp_direct(r, e, d, err);
             if (st != RBS_OK)
