@@ -30,6 +30,13 @@ ifneq ($(NAIVE),)
 BUILD    := build/naive
 OPT      := -O0
 endif
+# MPI=1 (issue 6): the same program compiled with mpicc and -DRBS_HAVE_MPI, objects in $(BUILD)/mpi/;
+# `make MPI=1` then copies the binary to build/rbsreport (see the MPI section at the end).
+ifeq ($(MPI),1)
+CC       := mpicc
+BUILD    := $(BUILD)/mpi
+override CPPFLAGS += -DRBS_HAVE_MPI
+endif
 
 # Third-party libraries (pkg-config names) and the Debian packages that provide them.
 PKGS     := inih jansson lapacke fftw3 cairo pangocairo cmocka libcrypto
@@ -126,6 +133,51 @@ clean:
 # --- end fuzzing ---
 
 # --- MPI (issue 6): targets below this line are owned by the MPI work ---
+#   make MPI=1       build/rbsreport compiled with mpicc (OpenMPI, installed when missing); its objects and a
+#                    copy of the binary live in build/mpi/. Run it with `mpirun -n N build/rbsreport sweep ...`;
+#                    without mpirun it is the plain program. A later plain `make` relinks build/rbsreport.
+#   make mpi-bin     only build/mpi/rbsreport (build/rbsreport untouched: the tests and benchmarks use this)
+#   make bench-mpi   the default job on N = 1 and 2 ranks (both modes) and the projection to 8/64/512 ranks
+MPI_DEB  := libopenmpi-dev openmpi-bin
+MPI_BIN  := $(if $(filter 1,$(MPI)),$(BUILD),$(BUILD)/mpi)/rbsreport
+MPIRUN   ?= mpirun --oversubscribe $(if $(filter 0,$(shell id -u)),--allow-run-as-root,)
+export MPIRUN
+.PHONY: mpi-bin bench-mpi mpi-force
+
+# mpicc and mpirun (Debian's OpenMPI), installed when missing (as root), like the other dependencies
+build/mpi-tools.stamp: | build/config.mk
+	@if ! command -v mpicc >/dev/null 2>&1 || ! command -v mpirun >/dev/null 2>&1; then \
+	  if [ "$$(id -u)" = 0 ]; then echo "installing MPI: $(MPI_DEB)"; \
+	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(MPI_DEB) || \
+	    { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(MPI_DEB); } || exit 1; \
+	  else echo "missing MPI; run: sudo apt-get install -y $(MPI_DEB)"; exit 1; fi; fi
+	@touch $@
+
+ifeq ($(MPI),1)
+$(LIB_OBJ) $(MAIN_OBJ) $(TEST_BIN:%=%.o) $(BENCH_BIN:%=%.o): | build/mpi-tools.stamp
+mpi-bin: $(BUILD)/rbsreport
+ifeq ($(BUILD),build/mpi)
+# the issue's build/rbsreport: a copy of the MPI binary (refreshed on every `make MPI=1`)
+all: build/rbsreport
+build/rbsreport: $(BUILD)/rbsreport mpi-force
+	@cmp -s $< $@ || { cp $< $@.tmp && mv $@.tmp $@ && echo "build/rbsreport: MPI build (copy of $<)"; }
+	@rm -f build/serial.stamp
+endif
+else
+mpi-bin:
+	@$(MAKE) --no-print-directory MPI=1 mpi-bin
+ifeq ($(BUILD),build)
+# after `make MPI=1` put its copy there, a plain build relinks build/rbsreport from its own objects
+build/rbsreport: build/serial.stamp
+build/serial.stamp:
+	@mkdir -p build && touch $@
+endif
+endif
+mpi-force:
+
+# N = 1 and 2 ranks on the default job, both modes, then the projection from the measured per-item costs
+bench-mpi: mpi-bin $(BUILD)/tests/mpi_projection
+	@RBS_MPI=$(MPI_BIN) PROJ=$(BUILD)/tests/mpi_projection bash tests/bench_mpi.sh
 
 # --- end MPI ---
 

@@ -106,6 +106,12 @@ typedef struct rbs_results {
     int early_exit;
     unsigned threads, ranks;
     double wall_seconds;
+    /* MPI (issue 6; timings, masked): per rank, the seconds spent computing work items (wall, and the CPU
+     * of its threads), n_rank_busy entries (0 when not recorded); rank 0's rbs_sweep_finish seconds.
+     * rank_busy and rank_cpu are malloc'ed and freed by rbs_results_free. */
+    size_t n_rank_busy;
+    double *rank_busy, *rank_cpu;
+    double finish_seconds;
     rbs_method_result methods[2]; /* index RBS_METHOD_TRAD, RBS_METHOD_VP */
 } rbs_results;
 

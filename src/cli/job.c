@@ -12,6 +12,9 @@
 #include "rbs/atomic.h"
 #include "rbs/cli.h"
 #include "rbs/sim.h"
+#ifdef RBS_HAVE_MPI /* issue 6 */
+#include "rbs/mpi_sweep.h"
+#endif
 
 void rbs_job_args_default(rbs_job_args *a)
 {
@@ -301,8 +304,13 @@ int rbs_job_sweep(const char *ini, const rbs_job_args *a, rbs_results **out, cha
         }
         rbs_results_free(old);
     }
+#ifdef RBS_HAVE_MPI /* issue 6: under mpirun the items are spread over the ranks (src/cli/mpi_sweep.c) */
+    if (st == RBS_OK)
+        st = rbs_mpi_sweep_run(ini, &v.model, &o, v.report_speeds, v.n_report_speeds, r, err);
+#else
     if (st == RBS_OK)
         st = rbs_sweep_run(&v.model, &o, v.report_speeds, v.n_report_speeds, r, err);
+#endif
     if (st == RBS_OK)
         st = rbs_mkdir_p(outdir, err);
     if (st == RBS_OK) {

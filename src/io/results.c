@@ -143,6 +143,8 @@ void rbs_results_free(rbs_results *r)
     for (int m = 0; m < RBS_NMETHODS; m++)
         method_release(&r->methods[m]);
     free(r->samples);
+    free(r->rank_busy); /* issue 6 (MPI) */
+    free(r->rank_cpu);
     free(r);
 }
 
@@ -332,6 +334,11 @@ static json_t *build_timings(builder *b, const rbs_results *r, int mask)
     put(b, t, "wall_seconds", num(b, mask ? 0.0 : r->wall_seconds));
     put(b, t, "threads", uint_(b, mask ? 0u : r->threads));
     put(b, t, "ranks", uint_(b, mask ? 0u : r->ranks));
+    /* issue 6 (MPI): per-rank busy seconds; masked, the arrays are empty (their length is the rank count) */
+    const size_t nrb = mask || !r->rank_busy || !r->rank_cpu ? 0 : r->n_rank_busy;
+    put(b, t, "finish_seconds", num(b, mask ? 0.0 : r->finish_seconds));
+    put(b, t, "rank_busy_seconds", num_array(b, r->rank_busy, nrb));
+    put(b, t, "rank_cpu_seconds", num_array(b, r->rank_cpu, nrb));
     for (int k = 0; k < RBS_NMETHODS; k++) {
         const rbs_method_result *m = &r->methods[METHOD_ORDER[k]];
         if (!m->present)
@@ -928,6 +935,17 @@ static int read_timings(rd *c, const json_t *root, rbs_results *r)
     if (!t || !get_num(c, t, "wall_seconds", &r->wall_seconds, 1) || !get_unsigned(c, t, "threads", &r->threads) ||
         !get_unsigned(c, t, "ranks", &r->ranks))
         return 0;
+    /* issue 6 (MPI): optional (files written before it have none) */
+    if (json_object_get(t, "rank_busy_seconds")) {
+        size_t n1 = 0, n2 = 0;
+        if (!get_num(c, t, "finish_seconds", &r->finish_seconds, 1) ||
+            !get_vec(c, t, "rank_busy_seconds", &r->rank_busy, &n1, 0) ||
+            !get_vec(c, t, "rank_cpu_seconds", &r->rank_cpu, &n2, 0))
+            return 0;
+        if (n1 != n2)
+            return failm(c, "rank_busy_seconds and rank_cpu_seconds differ in length");
+        r->n_rank_busy = n1;
+    }
     for (int k = 0; k < RBS_NMETHODS; k++) {
         rbs_method_result *m = &r->methods[METHOD_ORDER[k]];
         if (!m->present)

@@ -1,0 +1,762 @@
+/* mpi_sweep.c — sweeps over MPI ranks (OpenMPI), identical to one process (issue 6, SPEC §9).
+ * Compiled to nothing unless RBS_HAVE_MPI (`make MPI=1`).
+ *
+ * Roles. Started by an MPI launcher (mpirun sets OMPI_COMM_WORLD_SIZE; PMIx/PMI launchers PMIX_RANK or
+ * PMI_RANK), the program calls MPI_Init_thread(FUNNELED) before main() (a constructor below). Rank 0
+ * returns to main() and runs the command line exactly as a single process: it parses, loads, validates,
+ * prints, and is the only rank that writes files. Every other rank never enters main(): it serves sweep
+ * jobs until rank 0 exits (an atexit handler sends the shutdown), so an input error found by rank 0 is
+ * printed once, and workers print nothing. Not started by a launcher, the MPI build is the plain program
+ * (no MPI_Init: it costs half a second and nothing is gained).
+ *
+ * A job (rbs_mpi_sweep_run, called by src/cli/job.c where the single-process build calls
+ * rbs_sweep_run): rank 0 sends the sweep settings and the variant's absolute path and SHA-256s; each
+ * worker loads the same variant itself (a shared file system, or the same files at the same path on
+ * every host; other bytes are refused), prepares its own results object and reports ready with its
+ * thread count. The work items are rbs_sweep_items() in its fixed order (one (method, speed) in
+ * independent mode, one whole speed chain per method in continuation/coastdown mode: a chain is never
+ * cut).
+ *
+ * Dealing: dynamic, rank 0 is the dispenser. Speeds near an instability cost several times more than
+ * settled ones (no early end of the transient), and no estimate is needed if the work is handed out as
+ * ranks become free. A rank is given a batch of as many items as it has OpenMP threads (so
+ * rbs_sweep_run_items keeps its threads busy), but never more than its fair share of what is left
+ * (so the two chains of a continuation sweep go to two ranks). Each worker is kept two batches ahead
+ * (prefetch) so it never waits for rank 0 between batches. Rank 0 computes batches too and serves
+ * requests between them and after each of its own speeds (from the sweep's progress hook, on the main
+ * thread only: MPI_THREAD_FUNNELED). Workers send each batch's slots (rbs_speed_result and rbs_modes,
+ * fixed fields and arrays, src/cli/mpi_pack.c) with MPI_Isend and go on with the next batch.
+ *
+ * Identical results: each item writes only its own slots and is computed the same way on any rank or
+ * thread (the engine's guarantee for threads); slots travel bit for bit; the only reduction is an
+ * integer sum (RHS evaluations) and timings. rbs_sweep_finish (events, characteristic speeds re-run with
+ * time histories) then runs on rank 0 on the complete results, as in one process.
+ *
+ * Failure: a worker that cannot load the variant or fails an item sends its error to rank 0 instead of
+ * results. Rank 0 stops dealing, tells every worker to abort its current batch (checked after each
+ * speed), waits for every outstanding batch, ends the job on every rank, and rbs_mpi_sweep_run returns
+ * the error (the lowest failed item's, as one process would report), prefixed with the rank and host:
+ * job.c then writes nothing and the command prints one message and exits non-zero. Workers go back to
+ * waiting and exit 0 at shutdown. MPI errors themselves stay fatal (MPI_ERRORS_ARE_FATAL: the launcher
+ * ends the job) as a last resort. RBS_MPI_FAULT=load:R or item:R injects a failure on rank R (tests). */
+#ifdef RBS_HAVE_MPI
+#define _GNU_SOURCE /* RTLD_DEFAULT */
+
+#include "rbs/mpi_sweep.h"
+
+#include <dlfcn.h>
+#include <limits.h>
+#include <math.h>
+#include <mpi.h>
+#include <omp.h>
+#include <pthread.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "rbs/hash.h"
+#include "rbs/variant.h"
+
+enum { TAG_JOB = 11, TAG_READY = 12, TAG_WORK = 13, TAG_RESULT = 14, TAG_ABORT = 15, TAG_SHUTDOWN = 16 };
+enum { PREFETCH = 2 };
+
+static int g_size = 1, g_rank = 0, g_inited = 0;
+static pthread_t g_main;
+static char g_host[MPI_MAX_PROCESSOR_NAME + 1] = "?";
+
+int rbs_mpi_size(void) { return g_size; }
+int rbs_mpi_rank(void) { return g_rank; }
+
+static double wall(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_MONOTONIC, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static int on_main_thread(void) { return pthread_equal(pthread_self(), g_main); }
+
+static unsigned threads_of(const rbs_sweep_opts *o)
+{
+    return o->threads ? o->threads : (unsigned)omp_get_max_threads();
+}
+
+/* RBS_MPI_FAULT=load:R | item:R — inject a failure on rank R (for the tests of the failure path). */
+static int fault_here(const char *kind)
+{
+    const char *f = getenv("RBS_MPI_FAULT");
+    const size_t n = strlen(kind);
+    return f && !strncmp(f, kind, n) && f[n] == ':' && atoi(f + n + 1) == g_rank;
+}
+
+static int send_bytes(const rbs_buf *b, int dest, int tag)
+{
+    if (b->len > (size_t)INT_MAX)
+        return RBS_ENOMEM;
+    MPI_Send(b->data, (int)b->len, MPI_BYTE, dest, tag, MPI_COMM_WORLD);
+    return RBS_OK;
+}
+
+/* Receive the probed message into *buf (grown as needed); returns its length. */
+static size_t recv_bytes(MPI_Status *st, unsigned char **buf, size_t *cap)
+{
+    int n = 0;
+    MPI_Get_count(st, MPI_BYTE, &n);
+    if ((size_t)n > *cap) {
+        unsigned char *b = realloc(*buf, (size_t)n);
+        if (!b) {
+            fprintf(stderr, "rbsreport: rank %d: out of memory receiving %d bytes\n", g_rank, n);
+            MPI_Abort(MPI_COMM_WORLD, 1); /* last resort: the message cannot be consumed otherwise */
+        }
+        *buf = b;
+        *cap = (size_t)n;
+    }
+    MPI_Recv(*buf, n, MPI_BYTE, st->MPI_SOURCE, st->MPI_TAG, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    return (size_t)n;
+}
+
+/* ================================================================================================ */
+/* worker ranks                                                                                     */
+
+typedef struct wctx {
+    volatile int cancel;
+} wctx;
+
+/* Progress hook of a worker's sweep: after each speed, the main thread checks for an abort. */
+static void worker_hook(void *ud, int method, double speed, size_t done, size_t total)
+{
+    (void)method, (void)speed, (void)done, (void)total;
+    wctx *c = ud;
+    if (!on_main_thread() || c->cancel)
+        return;
+    int flag = 0;
+    MPI_Iprobe(0, TAG_ABORT, MPI_COMM_WORLD, &flag, MPI_STATUS_IGNORE);
+    if (flag)
+        c->cancel = 1; /* the message itself is received when the job ends */
+}
+
+typedef struct wbatch {
+    uint32_t n;
+    uint32_t *idx;
+} wbatch;
+
+/* Prefix a worker's message with its rank and host, so rank 0 prints where it happened. */
+static void worker_msg(char *dst, size_t n, const char *msg)
+{
+    snprintf(dst, n, "rank %d (%s): %s", g_rank, g_host, msg);
+}
+
+static void worker_job(const unsigned char *msg, size_t len)
+{
+    rbs_error err;
+    rbs_error_clear(&err);
+    rbs_mpi_job j;
+    rbs_variant v;
+    int have_v = 0;
+    rbs_results *r = NULL;
+    rbs_sweep_item *items = NULL;
+    size_t n_items = 0;
+    int st = rbs_mpi_unpack_job(msg, len, &j, &err);
+    if (st == RBS_OK && fault_here("load"))
+        st = rbs_error_set(&err, RBS_EINVAL, "%s: injected fault (RBS_MPI_FAULT=load)", j.ini);
+    if (st == RBS_OK && (st = rbs_variant_load(&v, j.ini, &err)) == RBS_OK)
+        have_v = 1;
+    if (st == RBS_OK) {
+        char h[65];
+        if ((st = rbs_hash_file(v.path, h, &err)) == RBS_OK && strcmp(h, j.ini_sha256))
+            st = rbs_error_set(&err, RBS_EINVAL, "%s differs from rank 0's file (SHA-256 %.12s..., rank 0 %.12s...)",
+                               v.path, h, j.ini_sha256);
+        if (st == RBS_OK && (st = rbs_hash_file(v.samples_path, h, &err)) == RBS_OK && strcmp(h, j.samples_sha256))
+            st = rbs_error_set(&err, RBS_EINVAL, "%s differs from rank 0's file (SHA-256 %.12s..., rank 0 %.12s...)",
+                               v.samples_path, h, j.samples_sha256);
+        if (st == RBS_OK && (st = rbs_mpi_model_fingerprint(&v.model, &j.opts, h, &err)) == RBS_OK &&
+            strcmp(h, j.model_fingerprint))
+            st = rbs_error_set(&err, RBS_ENUMERIC,
+                               "the VP surfaces fitted here differ from rank 0's in the last bits (another CPU "
+                               "kernel of BLAS/LAPACK?): results would not be identical; run every rank on the "
+                               "same CPU type or pin the kernel (e.g. OPENBLAS_CORETYPE) on every host");
+    }
+    if (st == RBS_OK)
+        st = rbs_results_new(&r, &err);
+    if (st == RBS_OK)
+        st = rbs_sweep_prepare(&v.model, &j.opts, r, &err);
+    if (st == RBS_OK) {
+        n_items = rbs_sweep_items(&j.opts, NULL, 0);
+        items = malloc((n_items ? n_items : 1) * sizeof *items);
+        if (!items)
+            st = rbs_error_set(&err, RBS_ENOMEM, "out of memory");
+        else
+            rbs_sweep_items(&j.opts, items, n_items);
+    }
+    wctx c = {0};
+    j.opts.progress = worker_hook;
+    j.opts.progress_ud = &c;
+    j.opts.cancel = &c.cancel;
+    /* ready (or not): status, threads, message */
+    {
+        rbs_mpi_batch_info ready;
+        memset(&ready, 0, sizeof ready);
+        ready.status = st;
+        ready.fail_item = -1;
+        ready.threads = threads_of(&j.opts);
+        if (st != RBS_OK)
+            worker_msg(ready.msg, sizeof ready.msg, err.msg);
+        rbs_buf b = {0};
+        rbs_mpi_pack_batch(&b, &ready, NULL, NULL, 0, NULL, 0);
+        if (b.failed || send_bytes(&b, 0, TAG_READY) != RBS_OK) {
+            fprintf(stderr, "rbsreport: rank %d: out of memory\n", g_rank);
+            MPI_Abort(MPI_COMM_WORLD, 1);
+        }
+        rbs_buf_free(&b);
+    }
+    /* work loop: queue of dealt batches; results go with MPI_Isend while the next batch runs */
+    enum { QCAP = PREFETCH + 2 };
+    wbatch q[QCAP];
+    size_t qh = 0, qn = 0;
+    int ended = 0;
+    unsigned char *in = NULL;
+    size_t in_cap = 0;
+    rbs_buf out = {0};
+    MPI_Request req = MPI_REQUEST_NULL;
+    int failed_here = st != RBS_OK, first_batch = 1;
+    while (!ended || qn) {
+        while (!ended) { /* take every WORK message already here; block only when the queue is empty */
+            MPI_Status ms;
+            int flag = 1;
+            if (qn)
+                MPI_Iprobe(0, TAG_WORK, MPI_COMM_WORLD, &flag, &ms);
+            else
+                MPI_Probe(0, TAG_WORK, MPI_COMM_WORLD, &ms);
+            if (!flag)
+                break;
+            const size_t n = recv_bytes(&ms, &in, &in_cap);
+            uint32_t k = 0;
+            if (n >= 8)
+                memcpy(&k, in, 4);
+            if (n < 8 || n != 8 + 4 * (size_t)k || (k && (k > n_items || qn >= QCAP))) {
+                fprintf(stderr, "rbsreport: rank %d: malformed work message\n", g_rank);
+                MPI_Abort(MPI_COMM_WORLD, 1);
+            }
+            if (k == 0) { /* end of job; in[4..8) says whether an abort was sent to us before it */
+                uint32_t ab;
+                memcpy(&ab, in + 4, 4);
+                if (ab) {
+                    MPI_Recv(NULL, 0, MPI_BYTE, 0, TAG_ABORT, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+                    c.cancel = 1;
+                }
+                ended = 1;
+                break;
+            }
+            wbatch *wb = &q[(qh + qn) % QCAP];
+            wb->n = k;
+            wb->idx = malloc(k * sizeof *wb->idx);
+            if (!wb->idx) {
+                fprintf(stderr, "rbsreport: rank %d: out of memory\n", g_rank);
+                MPI_Abort(MPI_COMM_WORLD, 1);
+            }
+            memcpy(wb->idx, in + 8, 4 * (size_t)k);
+            for (uint32_t i = 0; i < k; i++)
+                if (wb->idx[i] >= n_items) {
+                    fprintf(stderr, "rbsreport: rank %d: work item %u out of range\n", g_rank, (unsigned)wb->idx[i]);
+                    MPI_Abort(MPI_COMM_WORLD, 1);
+                }
+            qn++;
+        }
+        if (!qn)
+            continue;
+        wbatch wb = q[qh];
+        qh = (qh + 1) % QCAP;
+        qn--;
+        rbs_mpi_batch_info info;
+        memset(&info, 0, sizeof info);
+        info.fail_item = -1;
+        rbs_error e;
+        rbs_error_clear(&e);
+        int s;
+        if (failed_here || c.cancel) {
+            s = rbs_error_set(&e, RBS_EINTR, "aborted");
+        } else if (first_batch && fault_here("item")) {
+            const rbs_sweep_item *it = &items[wb.idx[0]];
+            s = rbs_error_set(&e, RBS_ENUMERIC, "%s speed %g rad/s: injected fault (RBS_MPI_FAULT=item)",
+                              rbs_method_name(it->method), r->methods[it->method].speeds[it->first].speed);
+        } else {
+            rbs_sweep_item *bi = malloc(wb.n * sizeof *bi);
+            double w0[RBS_NMETHODS], c0[RBS_NMETHODS];
+            unsigned long h0[RBS_NMETHODS];
+            for (int m = 0; m < RBS_NMETHODS; m++) {
+                w0[m] = r->methods[m].wall_seconds;
+                c0[m] = r->methods[m].cpu_seconds;
+                h0[m] = r->methods[m].rhs_evals;
+            }
+            const double t0 = wall();
+            if (!bi)
+                s = rbs_error_set(&e, RBS_ENOMEM, "out of memory");
+            else {
+                for (uint32_t k = 0; k < wb.n; k++)
+                    bi[k] = items[wb.idx[k]];
+                s = rbs_sweep_run_items(&v.model, &j.opts, bi, wb.n, r, &e);
+            }
+            free(bi);
+            info.busy_wall = wall() - t0;
+            for (int m = 0; m < RBS_NMETHODS; m++) {
+                info.m_wall[m] = r->methods[m].wall_seconds - w0[m];
+                info.m_cpu[m] = r->methods[m].cpu_seconds - c0[m];
+                info.m_rhs[m] = r->methods[m].rhs_evals - h0[m];
+                info.busy_cpu += info.m_cpu[m];
+            }
+        }
+        first_batch = 0;
+        info.status = s;
+        if (s != RBS_OK) {
+            info.fail_item = (long)wb.idx[0];
+            worker_msg(info.msg, sizeof info.msg, e.msg);
+            failed_here = 1;
+        }
+        MPI_Wait(&req, MPI_STATUS_IGNORE); /* the previous result has gone: its buffer may be reused */
+        out.len = 0;
+        out.failed = 0;
+        if (rbs_mpi_pack_batch(&out, &info, r, items, n_items, wb.idx, wb.n) != RBS_OK || out.len > (size_t)INT_MAX) {
+            out.len = 0;
+            out.failed = 0;
+            info.status = RBS_ENOMEM;
+            worker_msg(info.msg, sizeof info.msg, "out of memory packing results");
+            rbs_mpi_pack_batch(&out, &info, r, items, n_items, wb.idx, 0);
+            failed_here = 1;
+            if (out.failed) {
+                fprintf(stderr, "rbsreport: rank %d: out of memory\n", g_rank);
+                MPI_Abort(MPI_COMM_WORLD, 1);
+            }
+        }
+        if (r)
+            for (uint32_t k = 0; k < wb.n; k++)
+                rbs_mpi_release_item(r, &items[wb.idx[k]]);
+        free(wb.idx);
+        MPI_Isend(out.data, (int)out.len, MPI_BYTE, 0, TAG_RESULT, MPI_COMM_WORLD, &req);
+    }
+    MPI_Wait(&req, MPI_STATUS_IGNORE);
+    rbs_buf_free(&out);
+    free(in);
+    free(items);
+    rbs_results_free(r);
+    if (have_v)
+        rbs_variant_release(&v);
+}
+
+static void worker_main(void)
+{
+    unsigned char *buf = NULL;
+    size_t cap = 0;
+    for (;;) {
+        MPI_Status st;
+        MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+        const size_t n = recv_bytes(&st, &buf, &cap);
+        if (st.MPI_TAG == TAG_SHUTDOWN)
+            break;
+        if (st.MPI_TAG == TAG_JOB)
+            worker_job(buf, n);
+        else {
+            fprintf(stderr, "rbsreport: rank %d: unexpected message (tag %d) between jobs\n", g_rank, st.MPI_TAG);
+            MPI_Abort(MPI_COMM_WORLD, 1);
+        }
+    }
+    free(buf);
+    MPI_Finalize();
+    exit(0);
+}
+
+/* ================================================================================================ */
+/* start and end                                                                                    */
+
+static void root_exit(void)
+{
+    for (int w = 1; w < g_size; w++)
+        MPI_Send(NULL, 0, MPI_BYTE, w, TAG_SHUTDOWN, MPI_COMM_WORLD);
+    MPI_Finalize();
+}
+
+static int launched_by_mpi(void)
+{
+    static const char *vars[] = {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_RANK", "PMI_SIZE"};
+    for (size_t i = 0; i < sizeof vars / sizeof vars[0]; i++)
+        if (getenv(vars[i]))
+            return 1;
+    return 0;
+}
+
+/* OpenBLAS picks its thread count from the cores it may use, and its multi-threaded LU (the RBF fit of
+ * the VP surfaces) rounds differently from the single-threaded one: the fitted surfaces, hence every
+ * result, would depend on how mpirun binds the ranks (one core each for N <= 2, none when
+ * oversubscribed). One BLAS thread everywhere in the MPI build makes every rank, and the same binary run
+ * without mpirun, fit bit-identical surfaces (the matrices are small; the sweep's parallelism is
+ * OpenMP and MPI). Looked up at run time so another BLAS works too. */
+static void pin_blas_threads(void)
+{
+    void (*set)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
+    if (set)
+        set(1);
+}
+
+__attribute__((constructor)) static void rbs_mpi_boot(void)
+{
+    pin_blas_threads();
+    if (!launched_by_mpi())
+        return;
+    int provided = 0;
+    if (MPI_Init_thread(NULL, NULL, MPI_THREAD_FUNNELED, &provided) != MPI_SUCCESS) {
+        fprintf(stderr, "rbsreport: MPI_Init_thread failed\n");
+        exit(1);
+    }
+    g_inited = 1;
+    g_main = pthread_self();
+    MPI_Comm_rank(MPI_COMM_WORLD, &g_rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &g_size);
+    int hl = 0;
+    MPI_Get_processor_name(g_host, &hl);
+    if (provided < MPI_THREAD_FUNNELED && g_rank == 0)
+        fprintf(stderr, "rbsreport: warning: MPI gives thread level %d < FUNNELED\n", provided);
+    if (g_rank == 0) {
+        atexit(root_exit);
+        return;
+    }
+    worker_main(); /* never returns */
+}
+
+/* ================================================================================================ */
+/* rank 0                                                                                           */
+
+typedef struct wstate {
+    int ready, stopped, aborted;
+    unsigned threads;
+    int outstanding;
+} wstate;
+
+typedef struct rctx {
+    const rbs_sweep_opts *o;   /* the caller's options (progress, cancel) */
+    rbs_results *r;
+    const rbs_sweep_item *items;
+    size_t n_items, next;      /* items [next, n_items) are still to deal */
+    size_t total_speeds, done; /* for the progress bar */
+    wstate *w;
+    double *busy, *cpu;        /* per rank */
+    double serve_seconds;      /* rank 0's time in serve() during its own batches */
+    double m_wall[RBS_NMETHODS], m_cpu[RBS_NMETHODS];
+    unsigned long m_rhs[RBS_NMETHODS];
+    int failed;
+    long fail_item;            /* -1: a failure before any item (loading) */
+    rbs_error first;
+    volatile int cancel;       /* stops rank 0's own batch */
+    unsigned char *in;
+    size_t in_cap;
+    uint32_t *scratch, *got;
+} rctx;
+
+/* Record a failure. The kept message is the one of the lowest failed item (setup failures first), as
+ * one process keeps the lowest item's; an EINTR (our own stop, or an interrupt) never replaces another. */
+static void fail(rctx *c, int status, long item, const char *msg)
+{
+    int replace = !c->failed;
+    if (c->failed && status != RBS_EINTR)
+        replace = c->first.status == RBS_EINTR || item < c->fail_item;
+    if (replace) {
+        rbs_error_set(&c->first, status, "%s", msg);
+        c->fail_item = item;
+    }
+    c->failed = 1;
+    c->cancel = 1;
+    for (int w = 1; w < g_size; w++) /* abort the current batch of every worker still in the job */
+        if (!c->w[w].aborted && !c->w[w].stopped) {
+            MPI_Send(NULL, 0, MPI_BYTE, w, TAG_ABORT, MPI_COMM_WORLD);
+            c->w[w].aborted = 1;
+        }
+}
+
+/* Next batch for a rank with t threads: up to t items, at most its fair share of what is left. */
+static size_t take(rctx *c, unsigned t, uint32_t *idx)
+{
+    if (c->failed || c->next >= c->n_items)
+        return 0;
+    const size_t left = c->n_items - c->next;
+    const size_t share = (left + (size_t)g_size - 1) / (size_t)g_size;
+    size_t n = t < share ? t : share;
+    if (n < 1)
+        n = 1;
+    for (size_t k = 0; k < n; k++)
+        idx[k] = (uint32_t)(c->next + k);
+    c->next += n;
+    return n;
+}
+
+/* Keep worker w PREFETCH batches ahead; when nothing is left, end its job. */
+static void send_work(rctx *c, int w)
+{
+    wstate *s = &c->w[w];
+    while (s->ready && !s->stopped && s->outstanding < PREFETCH) {
+        const size_t n = take(c, s->threads, c->scratch + 2);
+        if (n == 0) {
+            uint32_t m[2] = {0, (uint32_t)s->aborted};
+            MPI_Send(m, 8, MPI_BYTE, w, TAG_WORK, MPI_COMM_WORLD);
+            s->stopped = 1;
+            break;
+        }
+        c->scratch[0] = (uint32_t)n;
+        c->scratch[1] = 0;
+        MPI_Send(c->scratch, (int)(8 + 4 * n), MPI_BYTE, w, TAG_WORK, MPI_COMM_WORLD);
+        s->outstanding++;
+    }
+}
+
+/* Handle every message that has arrived (block: wait for at least one). Main thread only. */
+static void serve(rctx *c, int block)
+{
+    for (;;) {
+        MPI_Status st;
+        int flag = 1;
+        if (block)
+            MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+        else
+            MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+        if (!flag)
+            return;
+        block = 0;
+        const int w = st.MPI_SOURCE;
+        const size_t n = recv_bytes(&st, &c->in, &c->in_cap);
+        if (w <= 0 || w >= g_size || (st.MPI_TAG != TAG_READY && st.MPI_TAG != TAG_RESULT)) {
+            fprintf(stderr, "rbsreport: unexpected message from rank %d (tag %d)\n", w, st.MPI_TAG);
+            MPI_Abort(MPI_COMM_WORLD, 1);
+        }
+        rbs_mpi_batch_info info;
+        rbs_error e;
+        rbs_error_clear(&e);
+        size_t nb = 0;
+        const int s = rbs_mpi_unpack_batch(c->in, n, &info, c->r, c->items, c->n_items, c->got, &nb, &e);
+        char m2[RBS_ERRMSG_LEN + 32];
+        if (s != RBS_OK)
+            snprintf(m2, sizeof m2, "rank %d: %s", w, e.msg);
+        if (st.MPI_TAG == TAG_READY) {
+            c->w[w].ready = 1;
+            c->w[w].threads = info.threads >= 1 && info.threads <= 4096 ? info.threads : 1u;
+            if (s != RBS_OK)
+                fail(c, s, -1, m2);
+            else if (info.status != RBS_OK)
+                fail(c, info.status, -1, info.msg);
+        } else {
+            c->w[w].outstanding--;
+            if (s != RBS_OK)
+                fail(c, s, -1, m2);
+            else if (info.status != RBS_OK)
+                fail(c, info.status, info.fail_item, info.msg);
+            c->busy[w] += info.busy_wall;
+            c->cpu[w] += info.busy_cpu;
+            for (int m = 0; m < RBS_NMETHODS; m++) {
+                c->m_wall[m] += info.m_wall[m];
+                c->m_cpu[m] += info.m_cpu[m];
+                c->m_rhs[m] += info.m_rhs[m];
+            }
+            for (size_t k = 0; s == RBS_OK && k < nb; k++) {
+                const rbs_sweep_item *it = &c->items[c->got[k]];
+                size_t d;
+#pragma omp atomic capture
+                d = c->done += it->count;
+                if (c->o->progress)
+                    c->o->progress(c->o->progress_ud, it->method,
+                                   c->r->methods[it->method].speeds[it->first + it->count - 1].speed, d,
+                                   c->total_speeds);
+            }
+        }
+        send_work(c, w);
+    }
+}
+
+/* Progress hook of rank 0's own batches: count, serve the workers (main thread only), pass on. */
+static void root_hook(void *ud, int method, double speed, size_t done, size_t total)
+{
+    (void)done, (void)total;
+    rctx *c = ud;
+    size_t d;
+#pragma omp atomic capture
+    d = ++c->done;
+    if (c->o->cancel && *c->o->cancel)
+        c->cancel = 1;
+    if (on_main_thread()) {
+        const double t0 = wall();
+        serve(c, 0);
+        c->serve_seconds += wall() - t0;
+    }
+    if (c->o->progress)
+        c->o->progress(c->o->progress_ud, method, speed, d, c->total_speeds);
+}
+
+static int run_single(const rbs_sweep_opts *o, const rbs_model *m, const double *char_speeds, size_t n_char,
+                      rbs_results *r, rbs_error *err)
+{
+    /* the same calls as rbs_sweep_run, timed for the per-rank busy figure */
+    const double t0 = wall();
+    int st = rbs_sweep_prepare(m, o, r, err);
+    rbs_sweep_item *items = NULL;
+    size_t n = 0;
+    if (st == RBS_OK) {
+        n = rbs_sweep_items(o, NULL, 0);
+        items = malloc((n ? n : 1) * sizeof *items);
+        if (!items)
+            st = rbs_error_set(err, RBS_ENOMEM, "out of memory");
+        else
+            rbs_sweep_items(o, items, n);
+    }
+    double c0 = 0;
+    for (int k = 0; k < RBS_NMETHODS; k++)
+        c0 += r->methods[k].cpu_seconds;
+    const double t1 = wall();
+    if (st == RBS_OK)
+        st = rbs_sweep_run_items(m, o, items, n, r, err);
+    const double t2 = wall();
+    free(items);
+    if (st == RBS_OK)
+        st = rbs_sweep_finish(m, o, char_speeds, n_char, r, err);
+    r->finish_seconds = wall() - t2;
+    r->threads = threads_of(o);
+    r->ranks = 1;
+    free(r->rank_busy);
+    free(r->rank_cpu);
+    r->rank_busy = malloc(sizeof(double));
+    r->rank_cpu = malloc(sizeof(double));
+    r->n_rank_busy = r->rank_busy && r->rank_cpu ? 1 : 0;
+    if (r->n_rank_busy) {
+        r->rank_busy[0] = t2 - t1;
+        double c1 = 0;
+        for (int k = 0; k < RBS_NMETHODS; k++)
+            c1 += r->methods[k].cpu_seconds;
+        r->rank_cpu[0] = c1 - c0;
+    }
+    r->wall_seconds = wall() - t0;
+    return st;
+}
+
+int rbs_mpi_sweep_run(const char *ini, const rbs_model *m, const rbs_sweep_opts *o, const double *char_speeds,
+                      size_t n_char, rbs_results *r, rbs_error *err)
+{
+    if (!g_inited || g_size <= 1)
+        return run_single(o, m, char_speeds, n_char, r, err);
+    const double t0 = wall();
+    int st = rbs_sweep_prepare(m, o, r, err);
+    if (st != RBS_OK)
+        return st; /* before any message: the workers were not involved */
+    rctx c;
+    memset(&c, 0, sizeof c);
+    c.o = o;
+    c.r = r;
+    c.fail_item = -1;
+    rbs_error_clear(&c.first);
+    const unsigned t_root = threads_of(o);
+    c.n_items = rbs_sweep_items(o, NULL, 0);
+    rbs_sweep_item *items = malloc((c.n_items ? c.n_items : 1) * sizeof *items);
+    rbs_sweep_item *bi = malloc((t_root + 1) * sizeof *bi);
+    uint32_t *own = malloc((t_root + 1) * sizeof *own);
+    c.w = calloc((size_t)g_size, sizeof *c.w);
+    c.busy = calloc((size_t)g_size, sizeof *c.busy);
+    c.cpu = calloc((size_t)g_size, sizeof *c.cpu);
+    c.scratch = malloc((c.n_items + 2) * sizeof *c.scratch);
+    c.got = malloc((c.n_items + 1) * sizeof *c.got);
+    rbs_mpi_job j;
+    memset(&j, 0, sizeof j);
+    j.opts = *o;
+    if (!realpath(ini, j.ini))
+        snprintf(j.ini, sizeof j.ini, "%s", ini);
+    snprintf(j.ini_sha256, sizeof j.ini_sha256, "%s", r->ini_sha256);
+    snprintf(j.samples_sha256, sizeof j.samples_sha256, "%s", r->samples_sha256);
+    rbs_buf jb = {0};
+    st = rbs_mpi_model_fingerprint(m, o, j.model_fingerprint, err);
+    if (st != RBS_OK) {
+        free(items), free(bi), free(own), free(c.w), free(c.busy), free(c.cpu), free(c.scratch), free(c.got);
+        return st;
+    }
+    if (!items || !bi || !own || !c.w || !c.busy || !c.cpu || !c.scratch || !c.got ||
+        rbs_mpi_pack_job(&jb, &j) != RBS_OK || jb.len > (size_t)INT_MAX) {
+        rbs_buf_free(&jb);
+        free(items), free(bi), free(own), free(c.w), free(c.busy), free(c.cpu), free(c.scratch), free(c.got);
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    }
+    rbs_sweep_items(o, items, c.n_items);
+    c.items = items;
+    for (size_t i = 0; i < c.n_items; i++)
+        c.total_speeds += items[i].count;
+    for (int w = 1; w < g_size; w++) /* the job, to every worker */
+        send_bytes(&jb, w, TAG_JOB);
+    rbs_buf_free(&jb);
+
+    /* rank 0's own batches, serving the workers between them and after each of its speeds */
+    rbs_sweep_opts o0 = *o;
+    o0.progress = root_hook;
+    o0.progress_ud = &c;
+    o0.cancel = &c.cancel;
+    for (;;) {
+        serve(&c, 0);
+        if (o->cancel && *o->cancel)
+            fail(&c, RBS_EINTR, -1, "interrupted");
+        const size_t n = take(&c, t_root, own);
+        if (n == 0)
+            break;
+        for (size_t k = 0; k < n; k++)
+            bi[k] = items[own[k]];
+        double c0 = 0.0;
+        for (int k = 0; k < RBS_NMETHODS; k++)
+            c0 += r->methods[k].cpu_seconds;
+        const double b0 = wall(), s0 = c.serve_seconds;
+        rbs_error e;
+        rbs_error_clear(&e);
+        const int s = rbs_sweep_run_items(m, &o0, bi, n, r, &e);
+        c.busy[0] += (wall() - b0) - (c.serve_seconds - s0);
+        for (int k = 0; k < RBS_NMETHODS; k++)
+            c.cpu[0] += r->methods[k].cpu_seconds;
+        c.cpu[0] -= c0;
+        if (s != RBS_OK)
+            fail(&c, s, s == RBS_EINTR ? -1 : (long)own[0], s == RBS_EINTR ? "interrupted" : e.msg);
+    }
+    free(own);
+    free(bi);
+    /* nothing left to take (or a failure): end the job on every worker once its batches are back */
+    for (;;) {
+        int waiting = 0;
+        for (int w = 1; w < g_size; w++) {
+            send_work(&c, w);
+            if (!c.w[w].ready || !c.w[w].stopped || c.w[w].outstanding > 0)
+                waiting = 1;
+        }
+        if (!waiting)
+            break;
+        serve(&c, 1);
+    }
+    /* the workers' timing and RHS counts (an integer sum: the same whatever the deal) */
+    for (int k = 0; k < RBS_NMETHODS; k++) {
+        r->methods[k].wall_seconds += c.m_wall[k];
+        r->methods[k].cpu_seconds += c.m_cpu[k];
+        r->methods[k].rhs_evals += c.m_rhs[k];
+    }
+    free(items);
+    free(c.w);
+    free(c.scratch);
+    free(c.got);
+    free(c.in);
+    free(r->rank_busy);
+    free(r->rank_cpu);
+    r->rank_busy = c.busy;
+    r->rank_cpu = c.cpu;
+    r->n_rank_busy = (size_t)g_size;
+    r->ranks = (unsigned)g_size;
+    r->threads = t_root;
+    if (c.failed) {
+        if (err)
+            *err = c.first;
+        st = c.first.status ? c.first.status : RBS_ELIB;
+    } else {
+        const double f0 = wall();
+        st = rbs_sweep_finish(m, o, char_speeds, n_char, r, err);
+        r->finish_seconds = wall() - f0;
+    }
+    r->wall_seconds = wall() - t0;
+    return st;
+}
+
+#else
+typedef int rbs_mpi_sweep_empty; /* ISO C wants at least one declaration in a translation unit */
+#endif
