@@ -87,10 +87,13 @@ static PangoLayout *make_layout(cairo_t *cr, const char *markup, double size, in
     cairo_font_options_set_antialias(fo, CAIRO_ANTIALIAS_GRAY);
     pango_cairo_context_set_font_options(ctx, fo);
     cairo_font_options_destroy(fo);
+    /* 72 dpi: one point is one user unit, and relative sizes (<sub>, <small>) scale from points, so text
+     * looks the same whatever the device scale of the context */
+    pango_cairo_context_set_resolution(ctx, 72.0);
     PangoLayout *lay = pango_layout_new(ctx);
     g_object_unref(ctx);
     PangoFontDescription *fd = pango_font_description_from_string(RBS_PLOT_FONT);
-    pango_font_description_set_absolute_size(fd, size * PANGO_SCALE);
+    pango_font_description_set_size(fd, (gint)lround(size * PANGO_SCALE));
     pango_layout_set_font_description(lay, fd);
     pango_font_description_free(fd);
     PangoAttrList *attrs = NULL;

@@ -1,0 +1,46 @@
+/* rbs/report.h — the PDF report (SPEC §7, issue 4; src/render/report.c): A4, libharu, figures rendered
+ * with cairo at 200 dpi and embedded Flate-compressed, text as real text in embedded DejaVu Sans (UTF-8),
+ * outline for every section and figure, page numbers, document info. Reproducible: with
+ * SOURCE_DATE_EPOCH set, the same results and template give the same bytes. */
+#ifndef RBS_REPORT_H
+#define RBS_REPORT_H
+
+#include <stddef.h>
+#include "rbs/compare.h"
+#include "rbs/error.h"
+#include "rbs/results.h"
+#include "rbs/template.h"
+
+/* Optional input of the report (hook for the nightly job): a comparison against a baseline. With it the
+ * "regressions" section lists the regressions first, then the other events with their change; without it
+ * that section says that no baseline was supplied. */
+typedef struct rbs_report_extra {
+    const rbs_compare *compare;   /* NULL: no comparison */
+    const char *baseline_label;   /* how to name the baseline (e.g. its folder); may be NULL */
+} rbs_report_extra;
+
+#define RBS_REPORT_MAX_OUTLINE 256
+
+/* What a render produced (for `render --list`, tests and the run summary). */
+typedef struct rbs_report_info {
+    size_t pages;
+    size_t n_figures;
+    size_t n_outline;
+    struct {
+        char title[200];
+        size_t page;   /* 1-based */
+        int level;     /* 0 top level, 1 under "Figures" */
+    } outline[RBS_REPORT_MAX_OUTLINE];
+} rbs_report_info;
+
+/* Render the report of r with the template (name or path; NULL or "" = r->template_name, else
+ * "design-review") to out_pdf atomically (temporary file + rename; nothing left on failure). extra may be
+ * NULL. */
+int rbs_report_render(const rbs_results *r, const char *template_name, const char *out_pdf,
+                      const rbs_report_extra *extra, rbs_error *err);
+
+/* The same into memory: *pdf (malloc'ed, *len bytes); info (may be NULL) receives pages and outline. */
+int rbs_report_build(const rbs_results *r, const rbs_template *t, const rbs_report_extra *extra,
+                     unsigned char **pdf, size_t *len, rbs_report_info *info, rbs_error *err);
+
+#endif

@@ -1,0 +1,115 @@
+/* cmd_render.c — `rbsreport render DIR/results.json [--template NAME] [-o FILE] [--list]`: re-render the
+ * PDF report from results.json alone (no sweep). Default output DIR/report.pdf, written atomically.
+ * --list prints the pages and the outline (page of every section and figure) and writes nothing. */
+#include <getopt.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <time.h>
+
+#include "rbs/cli.h"
+#include "rbs/report.h"
+#include "rbs/results.h"
+#include "rbs/template.h"
+
+static void usage(FILE *f)
+{
+    fprintf(f, "usage: rbsreport render DIR/results.json [--template NAME|FILE.tmpl] [-o FILE.pdf] [--list]\n"
+               "  re-renders the report from results.json (default DIR/report.pdf)\n"
+               "  --template  design-review, nightly, paper or a .tmpl file (default: the one in results.json)\n"
+               "  --list      print pages and outline entries, write nothing\n"
+               "  SOURCE_DATE_EPOCH set: the date printed and stored (same results give the same bytes)\n");
+}
+
+int rbs_cmd_render(int argc, char **argv)
+{
+    static const struct option lo[] = {{"template", required_argument, 0, 't'}, {"list", no_argument, 0, 'l'},
+                                       {"help", no_argument, 0, 'h'},           {0, 0, 0, 0}};
+    const char *tmpl = NULL, *out = NULL;
+    int list = 0, c, idx;
+    optind = 1;
+    opterr = 0;
+    while ((c = getopt_long(argc, argv, ":ho:t:", lo, &idx)) != -1) {
+        switch (c) {
+        case 't': tmpl = optarg; break;
+        case 'o': out = optarg; break;
+        case 'l': list = 1; break;
+        case 'h': usage(stdout); return RBS_EXIT_OK;
+        case ':': rbs_cli_errorf("render: option %s needs a value", argv[optind - 1]); return RBS_EXIT_USAGE;
+        default:
+            rbs_cli_errorf("render: unknown option %s", argv[optind - 1]);
+            usage(stderr);
+            return RBS_EXIT_USAGE;
+        }
+    }
+    if (optind != argc - 1) {
+        rbs_cli_errorf("render: exactly one results.json expected");
+        usage(stderr);
+        return RBS_EXIT_USAGE;
+    }
+    const char *in = argv[optind];
+    rbs_error err;
+    rbs_error_clear(&err);
+    rbs_results *r = NULL;
+    int st = rbs_results_read(&r, in, &err);
+    if (st != RBS_OK) {
+        rbs_cli_error(&err);
+        return rbs_cli_exit_code(st);
+    }
+    const char *name = tmpl ? tmpl : r->template_name[0] ? r->template_name : "design-review";
+    rbs_template *t = malloc(sizeof *t);
+    rbs_report_info *info = malloc(sizeof *info);
+    if (!t || !info) {
+        free(t);
+        free(info);
+        rbs_results_free(r);
+        rbs_cli_errorf("render: out of memory");
+        return RBS_EXIT_RUNTIME;
+    }
+    st = rbs_template_load(t, name, &err);
+    if (st != RBS_OK) {
+        rbs_cli_error(&err);
+        free(t);
+        free(info);
+        rbs_results_free(r);
+        return RBS_EXIT_USAGE;
+    }
+    char path[4200];
+    if (out)
+        snprintf(path, sizeof path, "%s", out);
+    else {
+        const char *slash = strrchr(in, '/');
+        if (slash)
+            snprintf(path, sizeof path, "%.*s/report.pdf", (int)(slash - in), in);
+        else
+            snprintf(path, sizeof path, "report.pdf");
+    }
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    unsigned char *pdf = NULL;
+    size_t len = 0;
+    st = rbs_report_build(r, t, NULL, &pdf, &len, info, &err);
+    if (st == RBS_OK && !list)
+        st = rbs_results_write_atomic(path, pdf, len, &err);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    free(pdf);
+    rbs_results_free(r);
+    if (st != RBS_OK) {
+        rbs_cli_error(&err);
+        free(t);
+        free(info);
+        return st == RBS_EINVAL || st == RBS_EPARSE ? RBS_EXIT_USAGE : RBS_EXIT_RUNTIME;
+    }
+    double secs = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    if (list) {
+        printf("pages\t%zu\nfigures\t%zu\n", info->pages, info->n_figures);
+        for (size_t i = 0; i < info->n_outline; i++)
+            printf("outline\t%zu\t%d\t%s\n", info->outline[i].page, info->outline[i].level, info->outline[i].title);
+    } else
+        printf("wrote %s (%zu pages, %zu figures, %.1f MB, template %s, %.1f s)\n", path, info->pages,
+               info->n_figures, (double)len / 1e6, t->name, secs);
+    free(t);
+    free(info);
+    return RBS_EXIT_OK;
+}

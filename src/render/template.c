@@ -1,0 +1,211 @@
+/* template.c — report templates (rbs/template.h): lookup of a template name in $RBS_TEMPLATE_DIR,
+ * ./templates and the installed share folder, and a line parser for the declarative format
+ * (`section NAME`, `figure NAME`, `title TEXT`, `option figures-per-page N`, `#` comments).
+ *
+ * Method: the file is read whole (at most 64 KiB), split into lines; each line is trimmed, comments
+ * removed, and the first word selects the directive. Section names are checked against the fixed list
+ * below, figure names against rbs_figures_known() (figures.c), so an unknown name is an error naming
+ * file:line and listing what is allowed. Nothing is resolved against results here: groups are expanded by
+ * the report when it knows the data.
+ *
+ * References: SPEC §7, issue 4 (templates design-review, nightly, paper). */
+#include "rbs/template.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "rbs/figures.h"
+
+#ifndef RBS_DATADIR
+#define RBS_DATADIR "/usr/local/share/rbsreport"
+#endif
+
+static const char *const SECTIONS[RBS_NSECTIONS] = {"title", "summary", "events", "regressions",
+                                                    "model", "samples", "methods", "warnings"};
+
+const char *rbs_template_sections(void)
+{
+    return "title summary events regressions model samples methods warnings";
+}
+
+const char *rbs_template_section_name(int sec)
+{
+    return sec >= 0 && sec < RBS_NSECTIONS ? SECTIONS[sec] : "unknown";
+}
+
+int rbs_template_section_parse(const char *s)
+{
+    for (int i = 0; i < RBS_NSECTIONS; i++)
+        if (!strcmp(s, SECTIONS[i]))
+            return i;
+    return -1;
+}
+
+static int is_file(const char *p)
+{
+    struct stat st;
+    return stat(p, &st) == 0 && S_ISREG(st.st_mode);
+}
+
+static int ends_with(const char *s, const char *suf)
+{
+    size_t a = strlen(s), b = strlen(suf);
+    return a >= b && !strcmp(s + a - b, suf);
+}
+
+int rbs_template_resolve(const char *name, char *path, size_t len, rbs_error *err)
+{
+    if (!name || !*name)
+        return rbs_error_set(err, RBS_EINVAL, "template: empty name");
+    if (ends_with(name, ".tmpl")) {
+        if (!is_file(name))
+            return rbs_error_set(err, RBS_EIO, "template %s: no such file", name);
+        snprintf(path, len, "%s", name);
+        return RBS_OK;
+    }
+    for (const char *p = name; *p; p++)
+        if (!(isalnum((unsigned char)*p) || *p == '-' || *p == '_' || *p == '.'))
+            return rbs_error_set(err, RBS_EINVAL,
+                                 "template \"%s\": a name (letters, digits, - _ .) or a path ending in .tmpl expected",
+                                 name);
+    char tried[3][4200];
+    int nt = 0;
+    const char *env = getenv("RBS_TEMPLATE_DIR");
+    if (env && *env)
+        snprintf(tried[nt++], sizeof tried[0], "%s/%s.tmpl", env, name);
+    snprintf(tried[nt++], sizeof tried[0], "templates/%s.tmpl", name);
+    snprintf(tried[nt++], sizeof tried[0], "%s/%s.tmpl", RBS_DATADIR, name);
+    for (int i = 0; i < nt; i++)
+        if (is_file(tried[i])) {
+            snprintf(path, len, "%s", tried[i]);
+            return RBS_OK;
+        }
+    return rbs_error_set(err, RBS_EINVAL, "template \"%s\" not found (tried %s%s%s%s%s); shipped: design-review, nightly, paper",
+                         name, tried[0], nt > 1 ? ", " : "", nt > 1 ? tried[1] : "", nt > 2 ? ", " : "",
+                         nt > 2 ? tried[2] : "");
+}
+
+static char *trim(char *s)
+{
+    while (isspace((unsigned char)*s))
+        s++;
+    size_t n = strlen(s);
+    while (n > 0 && isspace((unsigned char)s[n - 1]))
+        s[--n] = '\0';
+    return s;
+}
+
+int rbs_template_parse(rbs_template *t, const char *buf, size_t len, const char *file, rbs_error *err)
+{
+    memset(t, 0, sizeof *t);
+    if (!file)
+        file = "template";
+    snprintf(t->path, sizeof t->path, "%s", file);
+    const char *base = strrchr(file, '/');
+    base = base ? base + 1 : file;
+    snprintf(t->name, sizeof t->name, "%s", base);
+    char *dot = strstr(t->name, ".tmpl");
+    if (dot)
+        *dot = '\0';
+    size_t pos = 0;
+    int line = 0;
+    while (pos < len) {
+        line++;
+        size_t e = pos;
+        while (e < len && buf[e] != '\n')
+            e++;
+        char ln[512];
+        size_t L = e - pos;
+        if (L >= sizeof ln)
+            return rbs_error_set(err, RBS_EPARSE, "%s:%d: line too long (at most %zu characters)", file, line,
+                                 sizeof ln - 1);
+        memcpy(ln, buf + pos, L);
+        ln[L] = '\0';
+        pos = e + 1;
+        if (memchr(ln, '\0', L))
+            return rbs_error_set(err, RBS_EPARSE, "%s:%d: binary content", file, line);
+        char *hash = strchr(ln, '#');
+        if (hash)
+            *hash = '\0';
+        char *s = trim(ln);
+        if (!*s)
+            continue;
+        char *sp = s;
+        while (*sp && !isspace((unsigned char)*sp))
+            sp++;
+        char *arg = *sp ? trim(sp + 1) : sp;
+        *sp = '\0';
+        if (!strcmp(s, "title")) {
+            snprintf(t->title, sizeof t->title, "%s", arg);
+            continue;
+        }
+        if (!strcmp(s, "option")) {
+            char key[64] = "", val[64] = "";
+            if (sscanf(arg, "%63s %63s", key, val) != 2 || strcmp(key, "figures-per-page") ||
+                (strcmp(val, "0") && strcmp(val, "1")))
+                return rbs_error_set(err, RBS_EPARSE, "%s:%d: unknown option \"%s\"; allowed: figures-per-page 0|1",
+                                     file, line, arg);
+            t->figures_per_page = atoi(val);
+            continue;
+        }
+        int type;
+        if (!strcmp(s, "section"))
+            type = RBS_TMPL_SECTION;
+        else if (!strcmp(s, "figure"))
+            type = RBS_TMPL_FIGURE;
+        else
+            return rbs_error_set(err, RBS_EPARSE, "%s:%d: unknown directive \"%s\"; allowed: section, figure, title, option",
+                                 file, line, s);
+        if (!*arg || strchr(arg, ' ') || strchr(arg, '\t'))
+            return rbs_error_set(err, RBS_EPARSE, "%s:%d: %s needs exactly one name", file, line, s);
+        if (strlen(arg) >= sizeof t->items[0].name)
+            return rbs_error_set(err, RBS_EPARSE, "%s:%d: name too long", file, line);
+        int sec = -1;
+        if (type == RBS_TMPL_SECTION && (sec = rbs_template_section_parse(arg)) < 0)
+            return rbs_error_set(err, RBS_EPARSE, "%s:%d: unknown section \"%s\"; allowed: %s", file, line, arg,
+                                 rbs_template_sections());
+        if (type == RBS_TMPL_FIGURE && !rbs_figures_known(arg))
+            return rbs_error_set(err, RBS_EPARSE, "%s:%d: unknown figure \"%s\"; allowed: %s (or speed-<method>-<speed>)",
+                                 file, line, arg, rbs_figures_allowed());
+        if (t->n >= RBS_TMPL_MAX_ITEMS)
+            return rbs_error_set(err, RBS_EPARSE, "%s:%d: too many items (at most %d)", file, line, RBS_TMPL_MAX_ITEMS);
+        rbs_template_item *it = &t->items[t->n++];
+        it->type = type;
+        it->section = sec;
+        it->line = line;
+        snprintf(it->name, sizeof it->name, "%s", arg);
+    }
+    if (t->n == 0)
+        return rbs_error_set(err, RBS_EPARSE, "%s: no sections or figures", file);
+    return RBS_OK;
+}
+
+int rbs_template_load(rbs_template *t, const char *name, rbs_error *err)
+{
+    char path[4096];
+    int st = rbs_template_resolve(name, path, sizeof path, err);
+    if (st != RBS_OK)
+        return st;
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return rbs_error_set(err, RBS_EIO, "%s: cannot open: %s", path, strerror(errno));
+    char *buf = malloc(65537);
+    if (!buf) {
+        fclose(f);
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    }
+    size_t n = fread(buf, 1, 65537, f);
+    int bad = ferror(f);
+    fclose(f);
+    if (bad || n > 65536) {
+        free(buf);
+        return rbs_error_set(err, bad ? RBS_EIO : RBS_EPARSE, "%s: %s", path, bad ? "read error" : "larger than 64 KiB");
+    }
+    st = rbs_template_parse(t, buf, n, path, err);
+    free(buf);
+    return st;
+}
