@@ -1,0 +1,416 @@
+/* test_sim.c — one-speed simulation (SPEC §4–5):
+ *  - linear Jeffcott limit of the real model: rbs_rotor with g = 0, a negligible oil film, constant seal
+ *    coefficients (n1 = n2 = 0, b = 0) is a linear isotropic 3-mass system whose unbalance response has a
+ *    closed form (complex amplitudes, solved here); rbs_sim_run's Poincaré points and amplitudes must match
+ *    it. This checks the RHS (seal cross-coupling signs, Mf in the disk mass, shaft coupling, unbalance
+ *    phase), the integrator and the amplitude/Poincaré extraction together;
+ *  - convergence on every shipped variant at 90, 250, 600, 1000 rad/s, both methods, from the equilibrium:
+ *    tolerance 1e-8 → 1e-9 changes the kept Poincaré points by < 1e-6 (clearance units) wherever the motion
+ *    is periodic; RHS evaluations per revolution are printed;
+ *  - amplitude resolution: amp_spr 1024 vs 4096 agree to 1e-5 relative;
+ *  - contact is an outcome, and option checks. */
+#include <complex.h>
+#include <glob.h>
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <cmocka.h>
+
+#include "rbs/integrator.h"
+#include "rbs/rotor.h"
+#include "rbs/sim.h"
+#include "rbs/variant.h"
+
+static glob_t variants;
+static int setup_variants(void **st)
+{
+    (void)st;
+    const char *cands[] = {getenv("RBS_VARIANTS"), "templates/variants", "../templates/variants",
+                           "../../templates/variants"};
+    for (size_t i = 0; i < 4; i++) {
+        if (!cands[i])
+            continue;
+        char pat[4096];
+        snprintf(pat, sizeof pat, "%s/*.ini", cands[i]);
+        if (glob(pat, 0, NULL, &variants) == 0 && variants.gl_pathc > 0)
+            return 0;
+        globfree(&variants);
+    }
+    fprintf(stderr, "no templates/variants/*.ini found (run from the repository root or set RBS_VARIANTS)\n");
+    return -1;
+}
+static int teardown_variants(void **st)
+{
+    (void)st;
+    globfree(&variants);
+    return 0;
+}
+
+/* ---------------- linear Jeffcott limit ---------------- */
+static void jeffcott_model(rbs_model *m)
+{
+    rbs_model_default(m);
+    m->rotor = (rbs_rotor_params){.m1 = 23.71, .m2 = 7.13, .m3 = 8.39, .k1 = 0.4137e6, .k2 = 0.5319e6, .d1 = 53.7,
+                                  .d2 = 1371.0, .d3 = 1189.0, .e1 = 2.385e-5, .g = 0.0};
+    /* an oil film of ~1e-13 N: negligible against shaft forces of ~10 N */
+    m->bearing = (rbs_bearing_params){.radius = 0.025, .length = 0.020, .clearance = 1.0e-2, .viscosity = 1e-9};
+    m->seal.length = 7.31e-3;
+    m->seal.n1 = 0.0; /* constant K, D */
+    m->seal.n2 = 0.0;
+    m->trad = (rbs_seal_trad){.v_z = 4.137, .z = 0.0834, .tau0 = 0.4127, .b = 0.0}; /* constant τ */
+}
+
+/* closed-form steady state: complex amplitudes Z1, Z2, Z3 of z = X + iY = Z e^{iΩt} */
+static void jeffcott_exact(const rbs_model *m, double W, double complex Z[3])
+{
+    rbs_seal_coeffs c;
+    assert_int_equal(rbs_model_coeffs(m, RBS_METHOD_TRAD, W, 0.0, &c, NULL, NULL, NULL, NULL), RBS_OK);
+    const rbs_rotor_params *p = &m->rotor;
+    const double K = c.K, D = c.D, Mf = c.Mf, tau = c.tau, m1 = p->m1 + Mf;
+    /* m1 z̈ + (d1 + D − 2iMfΩτ) ż + (K − MfΩ²τ² − iΩDτ + k1 + k2) z − k1 z2 − k2 z3 = M1 E1 Ω² e^{iΩt} */
+    const double complex A11 = -m1 * W * W + I * W * (p->d1 + D) + 2.0 * Mf * W * W * tau + K - Mf * W * W * tau * tau -
+                               I * W * D * tau + p->k1 + p->k2;
+    const double complex A22 = -p->m2 * W * W + I * W * p->d2 + p->k1;
+    const double complex A33 = -p->m3 * W * W + I * W * p->d3 + p->k2;
+    Z[0] = p->m1 * p->e1 * W * W / (A11 - p->k1 * p->k1 / A22 - p->k2 * p->k2 / A33);
+    Z[1] = p->k1 * Z[0] / A22;
+    Z[2] = p->k2 * Z[0] / A33;
+}
+
+static void exact_state(const double complex Z[3], double W, double t, double *y)
+{
+    const double complex e = cexp(I * W * t);
+    for (int j = 0; j < 3; j++) {
+        const double complex z = Z[j] * e, v = I * W * z;
+        y[2 * j] = creal(z);
+        y[2 * j + 1] = cimag(z);
+        y[6 + 2 * j] = creal(v);
+        y[7 + 2 * j] = cimag(v);
+    }
+}
+
+static void test_jeffcott(void **st)
+{
+    (void)st;
+    rbs_model m;
+    jeffcott_model(&m);
+    rbs_rotor *r = NULL;
+    rbs_integrator *it = NULL;
+    rbs_sim_result *res = NULL;
+    rbs_sim_opts o;
+    rbs_sim_opts_default(&o);
+    o.revolutions = 120;
+    o.transient = 80;
+    o.early_exit = 0;
+    o.tolerance = 1e-9;
+    assert_int_equal(rbs_rotor_new(&r, &m, RBS_METHOD_TRAD, NULL), RBS_OK);
+    assert_int_equal(rbs_integrator_new(&it, RBS_NSTATE, NULL), RBS_OK);
+    assert_int_equal(rbs_sim_result_new(&res, &o, NULL), RBS_OK);
+    const double speeds[] = {173.9, 241.3, 317.3, 613.7};
+    for (int k = 0; k < 4; k++) {
+        const double W = speeds[k], C = m.seal.clearance, c = m.bearing.clearance;
+        assert_int_equal(rbs_rotor_set_speed(r, W, 1, NULL), RBS_OK);
+        double complex Z[3];
+        jeffcott_exact(&m, W, Z);
+        for (int start = 0; start < 2; start++) {
+            double y0[RBS_NSTATE] = {0};
+            if (start == 0)
+                exact_state(Z, W, 0.0, y0); /* on the periodic orbit */
+            /* else: from rest at the centre, the transient must die out */
+            rbs_error err;
+            rbs_error_clear(&err);
+            if (start == 1)
+                o.revolutions = 400, o.transient = 360;
+            if (rbs_sim_run(r, it, &o, y0, res, &err) != RBS_OK)
+                fail_msg("jeffcott %g: %s", W, err.msg);
+            assert_int_equal(res->outcome, RBS_OUTCOME_OK);
+            const double want[4] = {cabs(Z[0]) / C, cabs(Z[0]) / C, cabs(Z[1]) / c, cabs(Z[1]) / c};
+            double worst_a = 0, worst_p = 0;
+            for (int q = 0; q < 4; q++)
+                worst_a = fmax(worst_a, fabs(res->amplitude[q] - want[q]) / want[q]);
+            assert_true(res->n_poincare == o.revolutions - o.transient);
+            const double Pw[4] = {creal(Z[0]) / C, cimag(Z[0]) / C, creal(Z[1]) / c, cimag(Z[1]) / c};
+            for (size_t i = 0; i < res->n_poincare; i++)
+                for (int q = 0; q < 4; q++)
+                    worst_p = fmax(worst_p, fabs(res->poincare[RBS_NPC * i + (size_t)q] - Pw[q]) / want[q]);
+            printf("sim: Jeffcott limit %g rad/s (%s): |Z1|/C %.6g, |Z2|/c %.4g; amplitude rel err %.2g, Poincare rel "
+                   "err %.2g\n", W, start ? "from rest" : "on the orbit", want[0], want[2], worst_a, worst_p);
+            if (!(worst_a < 1e-6) || !(worst_p < 1e-6))
+                fail_msg("Jeffcott %g rad/s: amplitudes (%.9g %.9g %.9g %.9g) vs closed form (%.9g %.9g %.9g %.9g), "
+                         "Poincare rel error %.3g", W, res->amplitude[0], res->amplitude[1], res->amplitude[2],
+                         res->amplitude[3], want[0], want[1], want[2], want[3], worst_p);
+            /* mean of the orbit is the centre (no gravity) */
+            assert_true(fabs(res->mean[0]) < 1e-6 * want[0] + 1e-12 && fabs(res->mean[1]) < 1e-6 * want[0] + 1e-12);
+            if (start == 1)
+                o.revolutions = 120, o.transient = 80;
+        }
+    }
+    rbs_sim_result_free(res);
+    rbs_integrator_free(it);
+    rbs_rotor_free(r);
+}
+
+/* ---------------- convergence on the shipped variants ---------------- */
+/* smallest n <= 8 with |P[k+n] − P[k]| small over the last points; returns the spread for that n */
+static int period_of(const rbs_sim_result *r, double *spread)
+{
+    int best_n = 0;
+    double best = INFINITY;
+    /* the smallest n whose return spread is < 1e-5 (a period-1 orbit still settling has a smaller spread
+     * at some n > 1 by chance; it is still period 1) */
+    const size_t np = r->n_poincare;
+    for (int n = 1; n <= 8; n++) {
+        if ((size_t)n + 1 >= np)
+            break;
+        double s = 0;
+        for (size_t k = (np > 60 ? np - 60 : 0); k + (size_t)n < np; k++)
+            for (int q = 0; q < 4; q++)
+                s = fmax(s, fabs(r->poincare[RBS_NPC * (k + (size_t)n) + (size_t)q] - r->poincare[RBS_NPC * k + (size_t)q]));
+        if (s < best) {
+            best = s;
+            best_n = n;
+        }
+        if (s < 1e-5)
+            break;
+    }
+    *spread = best;
+    return best_n;
+}
+
+static void test_convergence(void **st)
+{
+    (void)st;
+    const double speeds[] = {90, 250, 600, 1000};
+    int checked = 0;
+    for (size_t v = 0; v < variants.gl_pathc; v++) {
+        rbs_variant var;
+        rbs_error err;
+        rbs_error_clear(&err);
+        if (rbs_variant_load(&var, variants.gl_pathv[v], &err) != RBS_OK)
+            fail_msg("%s: %s", variants.gl_pathv[v], err.msg);
+        rbs_sim_opts o;
+        rbs_sim_opts_default(&o);
+        o.revolutions = 300;
+        o.transient = 200;
+        rbs_integrator *it = NULL;
+        rbs_sim_result *a = NULL, *b = NULL;
+        assert_int_equal(rbs_integrator_new(&it, RBS_NSTATE, NULL), RBS_OK);
+        assert_int_equal(rbs_sim_result_new(&a, &o, NULL), RBS_OK);
+        assert_int_equal(rbs_sim_result_new(&b, &o, NULL), RBS_OK);
+        for (int method = 0; method < 2; method++) {
+            rbs_rotor *r = NULL;
+            assert_int_equal(rbs_rotor_new(&r, &var.model, method, NULL), RBS_OK);
+            for (int k = 0; k < 4; k++) {
+                double y0[RBS_NSTATE];
+                assert_int_equal(rbs_rotor_set_speed(r, speeds[k], 1, NULL), RBS_OK);
+                assert_int_equal(rbs_rotor_equilibrium(r, y0, NULL, NULL), RBS_OK);
+                o.tolerance = 1e-8;
+                if (rbs_sim_run(r, it, &o, y0, a, &err) != RBS_OK)
+                    fail_msg("%s %s %g: %s", var.name, rbs_method_name(method), speeds[k], err.msg);
+                o.tolerance = 1e-9;
+                if (rbs_sim_run(r, it, &o, y0, b, &err) != RBS_OK)
+                    fail_msg("%s %s %g: %s", var.name, rbs_method_name(method), speeds[k], err.msg);
+                const double rev_a = (double)(a->transient_used + a->kept_revs);
+                const double rev_b = (double)(b->transient_used + b->kept_revs);
+                if (a->outcome != RBS_OUTCOME_OK || b->outcome != RBS_OUTCOME_OK) {
+                    printf("sim: %-18s %-11s %5.0f rad/s: outcome %d / %d (not ok): skipped\n", var.name,
+                           rbs_method_name(method), speeds[k], a->outcome, b->outcome);
+                    continue;
+                }
+                double sa, sb;
+                const int na = period_of(a, &sa), nb = period_of(b, &sb);
+                const int periodic = sa < 1e-5 && sb < 1e-5 && na == nb;
+                double d = 0;
+                if (periodic) {
+                    /* align the windows (early exit may end the transients at different revolutions);
+                     * compare the last points, phase-matched modulo the period */
+                    const size_t m = a->n_poincare < b->n_poincare ? a->n_poincare : b->n_poincare;
+                    const unsigned ta = a->transient_used, tb = b->transient_used;
+                    for (size_t i = 0; i < m; i++) {
+                        /* absolute revolution of point i of b; the point of a at the same revolution modulo n */
+                        const long rb = (long)(tb + b->n_poincare - m + i);
+                        long ia = rb - (long)ta;
+                        while (ia >= (long)a->n_poincare)
+                            ia -= na;
+                        while (ia < 0)
+                            ia += na;
+                        for (int q = 0; q < 4; q++)
+                            d = fmax(d, fabs(a->poincare[RBS_NPC * (size_t)ia + (size_t)q] -
+                                             b->poincare[RBS_NPC * (b->n_poincare - m + i) + (size_t)q]));
+                    }
+                }
+                printf("sim: %-18s %-11s %5.0f rad/s: RHS/rev %6.0f (tol 1e-8) %6.0f (tol 1e-9); transient %u/%u; "
+                       "period %d spread %.2g; ", var.name, rbs_method_name(method), speeds[k],
+                       (double)a->stats.nfev / rev_a, (double)b->stats.nfev / rev_b, a->transient_used,
+                       b->transient_used, na, fmax(sa, sb));
+                if (periodic)
+                    printf("max Poincare change %.2g\n", d);
+                else
+                    printf("not periodic: skipped\n");
+                if (periodic) {
+                    checked++;
+                    if (!(d < 1e-6))
+                        fail_msg("%s %s %g rad/s: tolerance 1e-8 -> 1e-9 moved the Poincare points by %.3g (>= 1e-6)",
+                                 var.name, rbs_method_name(method), speeds[k], d);
+                }
+            }
+            rbs_rotor_free(r);
+        }
+        rbs_sim_result_free(a);
+        rbs_sim_result_free(b);
+        rbs_integrator_free(it);
+        rbs_variant_release(&var);
+    }
+    assert_true(checked >= 12); /* most of the 24 cases are periodic */
+}
+
+/* ---------------- amplitude resolution ---------------- */
+static void test_amplitude_resolution(void **st)
+{
+    (void)st;
+    const double speeds[] = {157.3, 613.7, 1000};
+    for (size_t v = 0; v < variants.gl_pathc; v++) {
+        rbs_variant var;
+        assert_int_equal(rbs_variant_load(&var, variants.gl_pathv[v], NULL), RBS_OK);
+        rbs_sim_opts o1, o2;
+        rbs_sim_opts_default(&o1);
+        o1.revolutions = 160;
+        o1.transient = 120;
+        o1.early_exit = 0;
+        o2 = o1;
+        o2.amp_spr = 4096;
+        rbs_integrator *it = NULL;
+        rbs_sim_result *a = NULL, *b = NULL;
+        assert_int_equal(rbs_integrator_new(&it, RBS_NSTATE, NULL), RBS_OK);
+        assert_int_equal(rbs_sim_result_new(&a, &o1, NULL), RBS_OK);
+        assert_int_equal(rbs_sim_result_new(&b, &o2, NULL), RBS_OK);
+        double worst = 0;
+        for (int method = 0; method < 2; method++) {
+            rbs_rotor *r = NULL;
+            assert_int_equal(rbs_rotor_new(&r, &var.model, method, NULL), RBS_OK);
+            for (int k = 0; k < 3; k++) {
+                double y0[RBS_NSTATE];
+                assert_int_equal(rbs_rotor_set_speed(r, speeds[k], 1, NULL), RBS_OK);
+                assert_int_equal(rbs_rotor_equilibrium(r, y0, NULL, NULL), RBS_OK);
+                assert_int_equal(rbs_sim_run(r, it, &o1, y0, a, NULL), RBS_OK);
+                assert_int_equal(rbs_sim_run(r, it, &o2, y0, b, NULL), RBS_OK);
+                if (a->outcome != RBS_OUTCOME_OK)
+                    continue;
+                /* the integration is identical (the fine grid only reads dense output) */
+                assert_int_equal(a->stats.nfev, b->stats.nfev);
+                for (int q = 0; q < 4; q++) {
+                    const double e = fabs(a->amplitude[q] - b->amplitude[q]) / b->amplitude[q];
+                    worst = fmax(worst, e);
+                    if (!(e < 1e-5))
+                        fail_msg("%s %s %g rad/s coordinate %d: amplitude %.10g (1024/rev) vs %.10g (4096/rev)", var.name,
+                                 rbs_method_name(method), speeds[k], q, a->amplitude[q], b->amplitude[q]);
+                }
+                /* the amplitude bounds every Poincaré point's deviation from the mean */
+                for (size_t i = 0; i < a->n_poincare; i++)
+                    for (int q = 0; q < 4; q++) {
+                        const double p = a->poincare[RBS_NPC * i + (size_t)q];
+                        assert_true(fabs(p - a->mean[q]) <= 2.0 * a->amplitude[q] * (1 + 1e-9) + 1e-12);
+                    }
+            }
+            rbs_rotor_free(r);
+        }
+        printf("sim: %s amplitude 1024 vs 4096 points/rev: max rel difference %.2g\n", var.name, worst);
+        rbs_sim_result_free(a);
+        rbs_sim_result_free(b);
+        rbs_integrator_free(it);
+        rbs_variant_release(&var);
+    }
+}
+
+/* ---------------- contact and options ---------------- */
+static void test_contact_outcome(void **st)
+{
+    (void)st;
+    rbs_variant var;
+    assert_int_equal(rbs_variant_load(&var, variants.gl_pathv[0], NULL), RBS_OK);
+    /* a huge unbalance with the paper's literal exponents n1 = −3, n2 = −2 (seal stiffness falling with ε)
+     * throws the disk into the seal wall (with n1 > 0 the (1−ε²)^−n1 stiffness keeps it off) */
+    var.model.rotor.e1 = 2.385e-3;
+    var.model.seal.n1 = -3;
+    var.model.seal.n2 = -2;
+    rbs_sim_opts o;
+    rbs_sim_opts_default(&o);
+    o.revolutions = 50;
+    o.transient = 20;
+    rbs_rotor *r = NULL;
+    rbs_integrator *it = NULL;
+    rbs_sim_result *res = NULL;
+    assert_int_equal(rbs_rotor_new(&r, &var.model, RBS_METHOD_TRAD, NULL), RBS_OK);
+    assert_int_equal(rbs_integrator_new(&it, RBS_NSTATE, NULL), RBS_OK);
+    assert_int_equal(rbs_sim_result_new(&res, &o, NULL), RBS_OK);
+    assert_int_equal(rbs_rotor_set_speed(r, 613.7, 1, NULL), RBS_OK);
+    double y0[RBS_NSTATE];
+    assert_int_equal(rbs_rotor_equilibrium(r, y0, NULL, NULL), RBS_OK);
+    rbs_error err;
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_sim_run(r, it, &o, y0, res, &err), RBS_OK);
+    if (res->outcome != RBS_OUTCOME_CONTACT)
+        fail_msg("huge unbalance: outcome %d at revolution %u (amplitudes %g %g %g %g), expected contact (%d)",
+                 res->outcome, res->outcome_rev, res->amplitude[0], res->amplitude[1], res->amplitude[2],
+                 res->amplitude[3], RBS_OUTCOME_CONTACT);
+    assert_true(res->outcome_rev >= 1 && res->outcome_rev <= 50);
+    /* the final state is inside (the RHS refuses stages outside) */
+    const double C = var.model.seal.clearance, c = var.model.bearing.clearance;
+    assert_true(hypot(res->final_state[0], res->final_state[1]) <= C);
+    assert_true(hypot(res->final_state[2], res->final_state[3]) <= c && hypot(res->final_state[4], res->final_state[5]) <= c);
+    /* starting in contact */
+    y0[2] = 1.2 * c;
+    assert_int_equal(rbs_sim_run(r, it, &o, y0, res, &err), RBS_OK);
+    assert_int_equal(res->outcome, RBS_OUTCOME_CONTACT);
+    assert_int_equal(res->outcome_rev, 1);
+    rbs_sim_result_free(res);
+    rbs_integrator_free(it);
+    rbs_rotor_free(r);
+    rbs_variant_release(&var);
+}
+
+static void test_options(void **st)
+{
+    (void)st;
+    rbs_sim_opts o;
+    rbs_error err;
+    rbs_sim_opts_default(&o);
+    assert_int_equal(rbs_sim_opts_check(&o, NULL), RBS_OK);
+    assert_true(o.revolutions == 450 && o.transient == 300 && o.tolerance == 1e-8 && o.amp_spr >= 1024);
+    rbs_sim_opts b = o;
+    b.transient = b.revolutions;
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_sim_opts_check(&b, &err), RBS_EINVAL);
+    assert_non_null(strstr(err.msg, "transient"));
+    b = o, b.tolerance = 0;
+    assert_int_equal(rbs_sim_opts_check(&b, NULL), RBS_EINVAL);
+    b = o, b.tolerance = 2.385e-3;
+    assert_int_equal(rbs_sim_opts_check(&b, NULL), RBS_EINVAL);
+    b = o, b.tolerance = NAN;
+    assert_int_equal(rbs_sim_opts_check(&b, NULL), RBS_EINVAL);
+    b = o, b.spectrum_spr = 16;
+    assert_int_equal(rbs_sim_opts_check(&b, NULL), RBS_EINVAL);
+    b = o, b.spectrum_spr = 96; /* does not divide 1024 */
+    assert_int_equal(rbs_sim_opts_check(&b, NULL), RBS_EINVAL);
+    b = o, b.revolutions = 1, b.transient = 0;
+    assert_int_equal(rbs_sim_opts_check(&b, NULL), RBS_EINVAL);
+    rbs_sim_result *res = NULL;
+    b = o, b.transient = 500;
+    assert_int_equal(rbs_sim_result_new(&res, &b, NULL), RBS_EINVAL);
+    assert_null(res);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_jeffcott),        cmocka_unit_test(test_convergence),
+        cmocka_unit_test(test_amplitude_resolution), cmocka_unit_test(test_contact_outcome),
+        cmocka_unit_test(test_options),
+    };
+    return cmocka_run_group_tests(tests, setup_variants, teardown_variants);
+}
