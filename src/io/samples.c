@@ -202,7 +202,7 @@ int rbs_samples_read(rbs_samples *s, const char *path, rbs_error *err)
         len += got;
         if (got == 0) {
             if (ferror(f))
-                st = rbs_error_set(err, RBS_EIO, "%s: read error", path);
+                st = rbs_error_set(err, RBS_EIO, "%s: cannot read samples file: %s", path, strerror(errno));
             break;
         }
     }

@@ -103,6 +103,17 @@ static char *reader(char *str, int num, void *stream)
     }
     str[k] = '\0';
     ps->line++;
+    /* inih would parse the rest of a line longer than its buffer as a line of its own: refuse it */
+    if (k == (size_t)num - 1 && str[k - 1] != '\n' && ps->pos < ps->len) {
+        if (ps->buf[ps->pos] == '\n')
+            ps->pos++; /* the buffer ended exactly at the newline */
+        else {
+            if (ps->st == RBS_OK)
+                ps->st = rbs_error_set(ps->err, RBS_EINVAL, "%s:%ld: line too long (allowed at most %d characters per line)",
+                                       ps->name, ps->line, num - 1);
+            return NULL;
+        }
+    }
     return str;
 }
 
@@ -286,6 +297,23 @@ static long key_line(const parse_state *ps, const char *section, const char *key
     return 0;
 }
 
+/* Line of the first of up to three "section.key" names that the file gives (0 when none is given). */
+static long given_line(const parse_state *ps, const char *a, const char *b, const char *c)
+{
+    const char *keys[3] = {a, b, c};
+    for (int j = 0; j < 3; j++) {
+        if (!keys[j])
+            continue;
+        const char *dot = strchr(keys[j], '.');
+        char sec[32];
+        snprintf(sec, sizeof sec, "%.*s", (int)(dot - keys[j]), keys[j]);
+        long l = key_line(ps, sec, dot + 1);
+        if (l)
+            return l;
+    }
+    return 0;
+}
+
 static void set_defaults(rbs_variant *v, const char *name)
 {
     memset(v, 0, sizeof *v);
@@ -327,21 +355,25 @@ int rbs_variant_parse(rbs_variant *v, const char *buf, size_t len, const char *n
         return rbs_error_set(err, RBS_EIO, "%s: cannot parse (inih error %d)", name, r);
     /* cross-key rules */
     const rbs_sweep_settings *s = &v->sweep;
+    /* a rule between keys names the line of a key the file gives (a default has no line) */
     if (s->stop < s->start)
         return rbs_error_set(err, RBS_EINVAL, "%s:%ld: sweep.stop = %g must be >= sweep.start = %g", name,
-                             key_line(&ps, "sweep", "stop"), s->stop, s->start);
+                             given_line(&ps, "sweep.stop", "sweep.start", NULL), s->stop, s->start);
     if (s->transient >= s->revolutions)
         return rbs_error_set(err, RBS_EINVAL, "%s:%ld: sweep.transient = %u must be < sweep.revolutions = %u", name,
-                             key_line(&ps, "sweep", "transient") ? key_line(&ps, "sweep", "transient")
-                                                                 : key_line(&ps, "sweep", "revolutions"),
-                             s->transient, s->revolutions);
+                             given_line(&ps, "sweep.transient", "sweep.revolutions", NULL), s->transient,
+                             s->revolutions);
     if ((s->stop - s->start) / s->step > 100000)
         return rbs_error_set(err, RBS_EINVAL, "%s:%ld: sweep.step = %g gives more than 100000 speeds", name,
-                             key_line(&ps, "sweep", "step"), s->step);
+                             given_line(&ps, "sweep.step", "sweep.stop", "sweep.start"), s->step);
     for (size_t i = 0; i < v->n_report_speeds; i++)
         if (v->report_speeds[i] < s->start - 1e-9 || v->report_speeds[i] > s->stop + 1e-9)
-            return rbs_error_set(err, RBS_EINVAL, "%s:%ld: report.speeds: %g rad/s is outside the sweep %g .. %g rad/s",
-                                 name, key_line(&ps, "report", "speeds"), v->report_speeds[i], s->start, s->stop);
+            return rbs_error_set(err, RBS_EINVAL,
+                                 "%s:%ld: report.speeds: %g rad/s%s is outside the sweep %g .. %g rad/s "
+                                 "(allowed sweep.start <= speed <= sweep.stop)",
+                                 name, given_line(&ps, "report.speeds", "sweep.start", "sweep.stop"),
+                                 v->report_speeds[i], key_line(&ps, "report", "speeds") ? "" : " (default)", s->start,
+                                 s->stop);
     /* the traditional seal must be inside Childs' range over the whole sweep */
     const double ends[2] = {s->start, s->stop};
     for (int e = 0; e < 2; e++) {
@@ -350,7 +382,7 @@ int rbs_variant_parse(rbs_variant *v, const char *buf, size_t len, const char *n
         rbs_error_clear(&tmp);
         if (rbs_seal_base_compute(&v->model.seal, ends[e], v->model.trad.v_z, v->model.trad.z, &b, &tmp) != RBS_OK)
             return rbs_error_set(err, RBS_EINVAL, "%s:%ld: [traditional] at %g rad/s: %s", name,
-                                 key_line(&ps, "traditional", "z"), ends[e], tmp.msg);
+                                 given_line(&ps, "traditional.z", "traditional.v_z", "seal.pressure_drop"), ends[e], tmp.msg);
     }
     return RBS_OK;
 }
@@ -381,8 +413,11 @@ int rbs_variant_load(rbs_variant *v, const char *path, rbs_error *err)
         }
         size_t got = fread(buf + len, 1, cap - len, f);
         len += got;
-        if (got == 0)
+        if (got == 0) {
+            if (ferror(f)) /* e.g. a folder */
+                st = rbs_error_set(err, RBS_EIO, "%s: cannot read variant file: %s", path, strerror(errno));
             break;
+        }
     }
     fclose(f);
     if (st == RBS_OK)
