@@ -25,8 +25,10 @@ typedef struct speed_motion {
 
 static int cmp_speed(const void *a, const void *b)
 {
-    const double x = ((const speed_motion *)a)->speed, y = ((const speed_motion *)b)->speed;
-    return (x > y) - (x < y);
+    const speed_motion *x = a, *y = b; /* by speed, then motion: deterministic for duplicate speeds */
+    if (x->speed != y->speed)
+        return (x->speed > y->speed) - (x->speed < y->speed);
+    return (x->motion > y->motion) - (x->motion < y->motion);
 }
 
 static int same_speed(double a, double b)

@@ -1,0 +1,131 @@
+/* test_fuzz_regressions.c — replays every kept fuzzing input through the very harness code `make fuzz` runs
+ * (tests/fuzz/fuzz_*.c, included here with the entry point renamed): each crash once found is kept in
+ * tests/fuzz/regressions/<harness>/ and each seed in tests/fuzz/corpus/<harness>/. A harness aborts on a
+ * broken contract, and the sanitizer build (make SANITIZE=address,undefined unit) reports memory errors, so
+ * a fix that regresses fails here without clang or libFuzzer. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <cmocka.h>
+
+#include <dirent.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define RBS_FUZZ_ENTRY fuzz_variant_one
+#include "fuzz/fuzz_variant.c"
+#undef RBS_FUZZ_ENTRY
+#define RBS_FUZZ_ENTRY fuzz_samples_one
+#include "fuzz/fuzz_samples.c"
+#undef RBS_FUZZ_ENTRY
+#define RBS_FUZZ_ENTRY fuzz_results_one
+#include "fuzz/fuzz_results.c"
+#undef RBS_FUZZ_ENTRY
+
+/* tests/ folder: this file's, as compiled from the top of the checkout */
+static void tests_dir(char *buf, size_t n)
+{
+    const char *f = __FILE__, *slash = strrchr(f, '/');
+    if (slash)
+        snprintf(buf, n, "%.*s", (int)(slash - f), f);
+    else
+        snprintf(buf, n, ".");
+}
+
+static uint8_t *slurp(const char *path, size_t *len)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        return NULL;
+    size_t cap = 4096, n = 0;
+    uint8_t *b = malloc(cap);
+    while (b) {
+        if (n == cap) {
+            uint8_t *b2 = realloc(b, cap * 2);
+            if (!b2) {
+                free(b);
+                b = NULL;
+                break;
+            }
+            b = b2;
+            cap *= 2;
+        }
+        size_t got = fread(b + n, 1, cap - n, f);
+        n += got;
+        if (got == 0)
+            break;
+    }
+    fclose(f);
+    *len = n;
+    return b;
+}
+
+/* Run every regular file of tests/<sub>/<harness>/ through fn; returns how many. */
+static size_t replay(const char *sub, const char *harness, int (*fn)(const uint8_t *, size_t))
+{
+    char dir[1024], path[2048];
+    tests_dir(dir, sizeof dir);
+    char folder[1536];
+    snprintf(folder, sizeof folder, "%s/%s/%s", dir, sub, harness);
+    DIR *d = opendir(folder);
+    if (!d)
+        return 0;
+    size_t count = 0;
+    struct dirent *e;
+    while ((e = readdir(d)) != NULL) {
+        if (e->d_name[0] == '.')
+            continue;
+        snprintf(path, sizeof path, "%s/%s", folder, e->d_name);
+        size_t len = 0;
+        uint8_t *data = slurp(path, &len);
+        if (!data)
+            continue;
+        fn(data, len); /* aborts (test failure) on a broken contract */
+        free(data);
+        count++;
+    }
+    closedir(d);
+    return count;
+}
+
+static void run_harness(const char *harness, int (*fn)(const uint8_t *, size_t), size_t min_seeds)
+{
+    size_t seeds = replay("fuzz/corpus", harness, fn);
+    size_t crashes = replay("fuzz/regressions", harness, fn);
+    printf("%s: %zu seed inputs, %zu kept crash inputs replayed\n", harness, seeds, crashes);
+    assert_true(seeds >= min_seeds); /* the corpus is found (run from the top of the checkout) */
+    /* the empty input and a few fixed edge cases, whatever the folders hold */
+    static const char *edge[] = {"", "\n", "[", "=", "\xef\xbb\xbf", "{", "null", "eps,rpm,v_z,z,tau\n"};
+    for (size_t i = 0; i < sizeof edge / sizeof edge[0]; i++)
+        fn((const uint8_t *)edge[i], strlen(edge[i]));
+}
+
+static void test_variant(void **state)
+{
+    (void)state;
+    run_harness("fuzz_variant", fuzz_variant_one, 3);
+}
+
+static void test_samples(void **state)
+{
+    (void)state;
+    run_harness("fuzz_samples", fuzz_samples_one, 3);
+}
+
+static void test_results(void **state)
+{
+    (void)state;
+    run_harness("fuzz_results", fuzz_results_one, 1);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_variant),
+        cmocka_unit_test(test_samples),
+        cmocka_unit_test(test_results),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
