@@ -119,17 +119,91 @@ report: $(BUILD)/rbsreport
 bench: $(BENCH_BIN) $(BUILD)/rbsreport
 	@for b in $(BENCH_BIN); do $$b; done
 
-install: $(BUILD)/rbsreport
+# Install (Debian-like layout; DESTDIR for staged installs, PREFIX is where it runs from):
+#   PREFIX/bin/rbsreport, PREFIX/share/rbsreport/*.tmpl (templates), PREFIX/share/rbsreport/variants/
+#   (shipped variants and their samples), PREFIX/share/man/man1/rbsreport.1 (from man/rbsreport.1.in).
+# The binary looks for templates in PREFIX/share/rbsreport (RBS_DATADIR), so the objects that use it are
+# rebuilt when PREFIX changes ($(BUILD)/datadir.stamp holds the PREFIX they were built for).
+TEMPLATES   := $(wildcard templates/*.tmpl)
+VARIANTS    := $(wildcard templates/variants/*.ini templates/variants/*.csv)
+DATADIR_OBJ := $(patsubst %.c,$(BUILD)/%.o,$(shell grep -l RBS_DATADIR $(LIB_SRC) src/cli/main.c 2>/dev/null))
+$(DATADIR_OBJ) $(BUILD)/rbsreport.1: $(BUILD)/datadir.stamp
+$(BUILD)/datadir.stamp: FORCE
+	@mkdir -p $(dir $@)
+	@[ "$$(cat $@ 2>/dev/null)" = "$(PREFIX)" ] || echo "$(PREFIX)" > $@
+FORCE:
+.PHONY: FORCE man uninstall
+
+man: $(BUILD)/rbsreport.1
+$(BUILD)/rbsreport.1: man/rbsreport.1.in man/mkman.sh $(BUILD)/rbsreport
+	sh man/mkman.sh $(BUILD)/rbsreport man/rbsreport.1.in $(PREFIX)/share/rbsreport > $@.tmp && mv $@.tmp $@
+
+install: $(BUILD)/rbsreport $(BUILD)/rbsreport.1
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/share/rbsreport/variants $(DESTDIR)$(PREFIX)/share/man/man1
 	install -m 755 $(BUILD)/rbsreport $(DESTDIR)$(PREFIX)/bin/rbsreport
-	install -m 644 templates/variants/* $(DESTDIR)$(PREFIX)/share/rbsreport/variants/
-	for f in templates/*.tmpl; do [ -f "$$f" ] && install -m 644 "$$f" $(DESTDIR)$(PREFIX)/share/rbsreport/; done; true
+	$(if $(TEMPLATES),install -m 644 $(TEMPLATES) $(DESTDIR)$(PREFIX)/share/rbsreport/)
+	$(if $(VARIANTS),install -m 644 $(VARIANTS) $(DESTDIR)$(PREFIX)/share/rbsreport/variants/)
+	install -m 644 $(BUILD)/rbsreport.1 $(DESTDIR)$(PREFIX)/share/man/man1/rbsreport.1
+
+uninstall:
+	rm -f $(DESTDIR)$(PREFIX)/bin/rbsreport $(DESTDIR)$(PREFIX)/share/man/man1/rbsreport.1
+	rm -rf $(DESTDIR)$(PREFIX)/share/rbsreport
 
 clean:
 	rm -rf build
 
 # --- fuzzing (issue 5): targets below this line are owned by the fuzzing work ---
+#   make fuzz [FUZZ_SECONDS=60]  build the libFuzzer harnesses tests/fuzz/fuzz_*.c (clang, ASan + UBSan) into
+#                                build/fuzz/ and run each for FUZZ_SECONDS from its seed corpus
+#                                tests/fuzz/corpus/<harness>/; new corpus entries go to build/fuzz/corpus/<harness>/
+#                                and crash inputs to build/fuzz/crashes/<harness>/ (never into the repo). Keep a
+#                                crash as tests/fuzz/regressions/<harness>/NAME: `make unit` replays it.
+#                                tests/fuzz/<harness>.dict (keys, section names, JSON fields) is used when present.
+#   make fuzz-build              build only
+FUZZ_CC      ?= clang
+FUZZ_SECONDS ?= 60
+FUZZ_DIR     := build/fuzz
+FUZZ_NAMES   := fuzz_variant fuzz_samples fuzz_results
+FUZZ_BIN     := $(FUZZ_NAMES:%=$(FUZZ_DIR)/%)
+FUZZ_OBJ     := $(CORE_SRC:%.c=$(FUZZ_DIR)/obj/%.o) $(IO_SRC:%.c=$(FUZZ_DIR)/obj/%.o)
+FUZZ_CFLAGS  := -std=c11 -D_DEFAULT_SOURCE -fopenmp -g -O1 -fno-omit-frame-pointer \
+                -fsanitize=address,undefined -fno-sanitize-recover=undefined -Iinclude $(PKG_CFLAGS)
+FUZZ_DEB     := clang libclang-rt-dev libomp-dev
 
+.PHONY: fuzz fuzz-build
+# clang with the libFuzzer runtime and OpenMP; installed when missing (as root)
+build/fuzz-tools.stamp: | build/config.mk
+	@probe='int LLVMFuzzerTestOneInput(const unsigned char *d, unsigned long n); int LLVMFuzzerTestOneInput(const unsigned char *d, unsigned long n) { (void)d; (void)n; return 0; }'; \
+	 if ! echo "$$probe" | $(FUZZ_CC) -x c -fsanitize=fuzzer,address,undefined -fopenmp -o build/fuzz-probe - >/dev/null 2>&1; then \
+	  if [ "$$(id -u)" = 0 ]; then echo "installing fuzzing tools: $(FUZZ_DEB)"; \
+	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(FUZZ_DEB) || \
+	    { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(FUZZ_DEB); } || exit 1; \
+	  else echo "missing fuzzing tools; run: sudo apt-get install -y $(FUZZ_DEB)"; exit 1; fi; fi
+	@rm -f build/fuzz-probe
+	@touch $@
+
+$(FUZZ_DIR)/obj/%.o: %.c | build/fuzz-tools.stamp
+	@mkdir -p $(dir $@)
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
+
+$(FUZZ_DIR)/librbs-fuzz.a: $(FUZZ_OBJ)
+	$(AR) rcs $@ $^
+
+$(FUZZ_BIN): $(FUZZ_DIR)/%: tests/fuzz/%.c $(FUZZ_DIR)/librbs-fuzz.a | build/fuzz-tools.stamp
+	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer -o $@ $< $(FUZZ_DIR)/librbs-fuzz.a $(PKG_LIBS) -lm
+
+fuzz-build: $(FUZZ_BIN)
+
+fuzz: $(FUZZ_BIN)
+	@for f in $(FUZZ_NAMES); do \
+	  mkdir -p $(FUZZ_DIR)/corpus/$$f $(FUZZ_DIR)/crashes/$$f; \
+	  echo "== $$f: $(FUZZ_SECONDS) s from tests/fuzz/corpus/$$f"; \
+	  dict=; [ -f tests/fuzz/$$f.dict ] && dict=-dict=tests/fuzz/$$f.dict; \
+	  $(FUZZ_DIR)/$$f -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 $$dict \
+	    -artifact_prefix=$(FUZZ_DIR)/crashes/$$f/ $(FUZZ_DIR)/corpus/$$f tests/fuzz/corpus/$$f || \
+	    { echo "$$f: crash input in $(FUZZ_DIR)/crashes/$$f/"; exit 1; }; \
+	  echo "$$f: corpus $$(ls $(FUZZ_DIR)/corpus/$$f | wc -l) new + $$(ls tests/fuzz/corpus/$$f | wc -l) seed inputs"; \
+	done
 # --- end fuzzing ---
 
 # --- MPI (issue 6): targets below this line are owned by the MPI work ---
