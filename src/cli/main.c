@@ -5,6 +5,12 @@
 #include "rbs/cli.h"
 #include "rbs/variant.h"
 
+#ifdef RBS_DATADIR
+#define RBS_DATADIR_TEXT RBS_DATADIR
+#else
+#define RBS_DATADIR_TEXT "/usr/local/share/rbsreport"
+#endif
+
 static void usage(FILE *f)
 {
     fprintf(f,
@@ -17,8 +23,11 @@ static void usage(FILE *f)
             "  compare CUR.json BASE.json  events now vs baseline (exit 3 on a regression)\n"
             "  coeffs VARIANT.ini        seal coefficients at (speed, eccentricity), both methods\n"
             "  simulate VARIANT.ini      one speed: amplitudes, equilibrium, Poincare points\n"
-            "  --version, --help         (COMMAND --help for a command's options)\n"
-            "  --help-format             the variant INI keys: unit, default, allowed range\n");
+            "  --version, --help         (COMMAND --help or help COMMAND for a command's options)\n"
+            "  --help-format             the variant INI keys: unit, default, allowed range\n"
+            "exit status: 0 ok, 1 runtime failure, 2 usage or input error, 3 regression (compare)\n"
+            "templates and shipped variants: " RBS_DATADIR_TEXT " (also ./templates, $RBS_TEMPLATE_DIR)\n"
+            "see rbsreport(1)\n");
 }
 
 int main(int argc, char **argv)
@@ -28,7 +37,13 @@ int main(int argc, char **argv)
         return RBS_EXIT_USAGE;
     }
     const char *c = argv[1];
-    if (!strcmp(c, "--help") || !strcmp(c, "-h") || !strcmp(c, "help")) {
+    int help_of = 0; /* help COMMAND = COMMAND --help; help format = --help-format */
+    if (!strcmp(c, "help") && argc > 2 && strcmp(argv[2], "format")) {
+        c = argv[2];
+        help_of = 1;
+    } else if (!strcmp(c, "help") && argc > 2) {
+        c = "--help-format";
+    } else if (!strcmp(c, "--help") || !strcmp(c, "-h") || !strcmp(c, "help")) {
         usage(stdout);
         return RBS_EXIT_OK;
     }
@@ -48,8 +63,14 @@ int main(int argc, char **argv)
         {"compare", rbs_cmd_compare},
     };
     for (size_t i = 0; i < sizeof cmds / sizeof cmds[0]; i++)
-        if (!strcmp(c, cmds[i].name))
+        if (!strcmp(c, cmds[i].name)) {
+            if (help_of) {
+                static char help_opt[] = "--help";
+                char *hv[3] = {argv[2], help_opt, NULL};
+                return cmds[i].fn(2, hv);
+            }
             return cmds[i].fn(argc - 1, argv + 1);
+        }
     fprintf(stderr, "rbsreport: unknown command \"%s\"\n", c);
     usage(stderr);
     return RBS_EXIT_USAGE;
