@@ -133,6 +133,29 @@ static double ext_amplitude(const extreme *e)
     return 0.5 * (mx - mn);
 }
 
+static int all_finite(const double *v, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        if (!isfinite(v[i]))
+            return 0;
+    return 1;
+}
+
+/* The integrator reports "outside the domain" whenever the RHS refuses a stage state. A NaN or inf in the
+ * RHS output (a NaN-producing parameter, an overflow) reaches the next stage's state, where ε = NaN is
+ * refused too: that is divergence, not contact. Tell them apart at the last accepted state: contact when
+ * the RHS there is finite (the trajectory ran into the wall), divergence when the RHS itself is not. */
+static int domain_outcome(const rbs_rotor *rot, const rbs_integrator *it)
+{
+    double f[RBS_NSTATE];
+    const double *y = rbs_integrator_y(it);
+    if (!all_finite(y, RBS_NSTATE))
+        return RBS_OUTCOME_DIVERGED;
+    if (rbs_rotor_rhs(rbs_integrator_t(it), y, f, (void *)rot) != 0)
+        return RBS_OUTCOME_CONTACT;
+    return all_finite(f, RBS_NSTATE) ? RBS_OUTCOME_CONTACT : RBS_OUTCOME_DIVERGED;
+}
+
 int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o, const double *y0,
                 rbs_sim_result *res, rbs_error *err)
 {
@@ -160,7 +183,7 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
     st = rbs_integrator_reset(it, rbs_rotor_rhs, (void *)rot, &oo, 0.0, y0, err);
     if (st == RBS_INTEG_DOMAIN) {
         rbs_error_clear(err);
-        res->outcome = RBS_OUTCOME_CONTACT;
+        res->outcome = all_finite(y0, RBS_NSTATE) ? RBS_OUTCOME_CONTACT : RBS_OUTCOME_DIVERGED;
         res->outcome_rev = 1;
         memcpy(res->final_state, y0, sizeof res->final_state);
         res->stats = rbs_integrator_get_stats(it);
@@ -194,7 +217,7 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
         st = rbs_integrator_step(it, t_end, err);
         if (st == RBS_INTEG_DOMAIN) {
             rbs_error_clear(err);
-            res->outcome = RBS_OUTCOME_CONTACT;
+            res->outcome = domain_outcome(rot, it);
             break;
         }
         if (st == RBS_ENUMERIC) {
