@@ -109,11 +109,15 @@ static int group_teardown(void **state)
     return 0;
 }
 
+/* Independent sweeps stop at 790 rad/s (past the bifurcation at ~740): the speeds above, with no early end
+ * of the transient, are the slow ones, and the parallel-over-speeds path is exercised just the same. */
+#define IND_STOP 790.0
+
 static rbs_results *get(fixture *fx, rbs_results **slot, int mode, unsigned threads)
 {
     if (!*slot) {
         rbs_sweep_opts o;
-        opts_for(fx, &o, mode, threads, 0);
+        opts_for(fx, &o, mode, threads, mode == RBS_MODE_INDEPENDENT ? IND_STOP : 0);
         *slot = run_sweep(&fx->v, &fx->v.model, &o);
     }
     return *slot;
@@ -219,12 +223,12 @@ static void test_continuation_vs_independent(void **state)
     rbs_results *in = get(fx, &fx->ind2, RBS_MODE_INDEPENDENT, 2);
     for (int k = 0; k < RBS_NMETHODS; k++) {
         const rbs_method_result *A = &c->methods[k], *B = &in->methods[k];
-        assert_int_equal(A->n_speeds, B->n_speeds);
+        assert_int_equal(B->n_speeds, 15); /* 90 .. 790: the same grid as the continuation's first 15 */
         const double wb = fmin(A->events[RBS_EV_BIFURCATION].value, B->events[RBS_EV_BIFURCATION].value);
         assert_true(isfinite(wb));
         double worst_amp = 0.0, worst_pc = 0.0;
         size_t compared = 0, first_unconverged = A->n_speeds;
-        for (size_t i = 0; i < A->n_speeds && A->speeds[i].speed < wb; i++) {
+        for (size_t i = 0; i < B->n_speeds && A->speeds[i].speed < wb; i++) {
             const rbs_speed_result *a = &A->speeds[i], *b = &B->speeds[i];
             assert_true(a->speed == b->speed);
             /* independent: every speed starts from its own equilibrium; continuation only the first */
@@ -252,14 +256,12 @@ static void test_continuation_vs_independent(void **state)
             compared++;
         }
         print_message("%-11s: %zu period-1 speeds below the bifurcation (%.0f) compared: amplitudes agree to "
-                      "%.2e relative, Poincare points to %.2e C%s\n",
-                      rbs_method_name(k), compared, wb, worst_amp, worst_pc,
-                      first_unconverged < A->n_speeds ? " (from the first speed whose transient did not end early on)"
-                                                      : "");
+                      "%.2e relative, Poincare points to %.2e C\n",
+                      rbs_method_name(k), compared, wb, worst_amp, worst_pc);
         if (first_unconverged < A->n_speeds)
-            print_message("             transient of %u revolutions not converged from %.0f rad/s (slowly "
-                          "decaying mode near the threshold): not compared\n",
-                          TRANS, A->speeds[first_unconverged].speed);
+            print_message("             from %.0f rad/s the %u-revolution transient did not converge (slowly decaying "
+                          "mode near the threshold): not compared\n",
+                          A->speeds[first_unconverged].speed, TRANS);
         assert_true(compared >= 8); /* 90 .. 440 at least */
     }
 }
@@ -485,7 +487,7 @@ static void test_diverged_speed_in_sweep(void **state)
     rbs_model bad = fx->v.model;
     bad.rotor.e1 = NAN;
     rbs_sweep_opts o;
-    opts_for(fx, &o, RBS_MODE_INDEPENDENT, 2, 0);
+    opts_for(fx, &o, RBS_MODE_INDEPENDENT, 2, IND_STOP);
     o.run_method[RBS_METHOD_VP] = 0;
     rbs_results *r = NULL;
     rbs_error err;
@@ -496,7 +498,7 @@ static void test_diverged_speed_in_sweep(void **state)
     rbs_sweep_item *items = calloc(cap, sizeof *items);
     assert_non_null(items);
     assert_int_equal(rbs_sweep_items(&o, items, cap), cap);
-    const size_t kbad = 20; /* 1090 rad/s: far from the critical speed and the bifurcation */
+    const size_t kbad = 10; /* 590 rad/s: away from the critical speed, below the bifurcation */
     assert_true(kbad < cap);
     assert_int_equal(items[kbad].count, 1);
     assert_int_equal(items[kbad].first, kbad);
