@@ -83,7 +83,7 @@ typedef struct parse_state {
     const char *name;
     rbs_error *err;
     int st;
-    long line;
+    long line, err_line;   /* err_line: line of the error in st */
     long key_line[NKEYS];
     const char *buf;
     size_t len, pos;
@@ -108,9 +108,11 @@ static char *reader(char *str, int num, void *stream)
         if (ps->buf[ps->pos] == '\n')
             ps->pos++; /* the buffer ended exactly at the newline */
         else {
-            if (ps->st == RBS_OK)
+            if (ps->st == RBS_OK) {
                 ps->st = rbs_error_set(ps->err, RBS_EINVAL, "%s:%ld: line too long (allowed at most %d characters per line)",
                                        ps->name, ps->line, num - 1);
+                ps->err_line = ps->line;
+            }
             return NULL;
         }
     }
@@ -132,6 +134,7 @@ static int fail(parse_state *ps, int status, const char *fmt, const char *a, con
         char m[RBS_ERRMSG_LEN];
         snprintf(m, sizeof m, fmt, a, b, c);
         ps->st = rbs_error_set(ps->err, status, "%s:%ld: %s", ps->name, ps->line, m);
+        ps->err_line = ps->line;
     }
     return 0;
 }
@@ -347,12 +350,18 @@ int rbs_variant_parse(rbs_variant *v, const char *buf, size_t len, const char *n
             return rbs_error_set(err, RBS_EPARSE, "%s: binary content (NUL byte at offset %zu); expected an INI text file",
                                  name, i);
     int r = ini_parse_stream(reader, &ps, handler, &ps);
+    /* inih goes on after a syntax error, so a value error on a later line (e.g. a key of the section whose
+     * header was malformed) must not hide it: report the first error of the file */
+    if (r > 0 && (ps.st == RBS_OK || r < ps.err_line))
+        return rbs_error_set(err, RBS_EPARSE, "%s:%d: syntax error (expected [section] or key = value)", name, r);
     if (ps.st != RBS_OK)
         return ps.st;
-    if (r > 0)
-        return rbs_error_set(err, RBS_EPARSE, "%s:%d: syntax error (expected [section] or key = value)", name, r);
     if (r < 0)
         return rbs_error_set(err, RBS_EIO, "%s: cannot parse (inih error %d)", name, r);
+    /* the default samples table follows the variant's name (as documented: <name>-samples.csv), which the
+     * file may have set */
+    if (!key_line(&ps, "vp", "samples"))
+        snprintf(v->samples_path, sizeof v->samples_path, "%s-samples.csv", v->name);
     /* cross-key rules */
     const rbs_sweep_settings *s = &v->sweep;
     /* a rule between keys names the line of a key the file gives (a default has no line) */

@@ -1,0 +1,212 @@
+/* test_samples.c — the VP samples CSV reader (SPEC §3.3): every error path names file:line and what is
+ * allowed; good tables give the values written, the stand-in flag and the provenance note. */
+#include <math.h>
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <fcntl.h>
+#include <unistd.h>
+#include <cmocka.h>
+
+#include "rbs/samples.h"
+
+#define HDR "eps,rpm,v_z,z,tau\n"
+/* six distinct rows, high-entropy values */
+#define ROWS6                                                                                                   \
+    "0,900,5.4315,0.0783,0.4238\n0.1,900,5.4326,0.0778,0.4185\n0.3,900,5.4412,0.0738,0.4061\n"                  \
+    "0,4300,5.2385,0.0612,0.4317\n0.1,4300,5.2419,0.0607,0.4271\n0.3,4300,5.2531,0.0588,0.4119\n"
+
+typedef struct {
+    const char *what, *text;
+    int status;
+    long line;            /* 0: no line in the message */
+    const char *frag[3];
+} bad_case;
+
+static const bad_case BAD[] = {
+    {"only comments", "# nothing here\n\n   \n# still nothing\n", RBS_EPARSE, 0, {"header", "eps,rpm,v_z,z,tau", NULL}},
+    {"wrong header", "# c\neps,rpm,vz,z,tau\n" ROWS6, RBS_EPARSE, 2, {"header", "eps,rpm,v_z,z,tau", NULL}},
+    {"header with a column missing", "eps,rpm,v_z,z\n" ROWS6, RBS_EPARSE, 1, {"header", NULL, NULL}},
+    {"too few columns", HDR ROWS6 "0.5,900,5.1,0.07\n", RBS_EPARSE, 8, {"column", "5", NULL}},
+    {"too many columns", HDR "0.5,900,5.1,0.07,0.4,1\n" ROWS6, RBS_EPARSE, 2, {"more than 5", NULL, NULL}},
+    {"empty field", HDR ROWS6 "0.5,900,,0.07,0.4\n", RBS_EPARSE, 8, {"v_z", "finite", NULL}},
+    {"non-number", HDR "0.5,fast,5.1,0.07,0.4\n" ROWS6, RBS_EPARSE, 2, {"rpm", "fast", NULL}},
+    {"NaN", HDR ROWS6 "0.5,900,nan,0.07,0.4\n", RBS_EPARSE, 8, {"v_z", "finite", NULL}},
+    {"inf", HDR ROWS6 "0.5,900,5.1,inf,0.4\n", RBS_EPARSE, 8, {"column z", "finite", NULL}},
+    {"overflow", HDR ROWS6 "0.5,900,5.1,0.07,1e999\n", RBS_EPARSE, 8, {"tau", "finite", NULL}},
+    {"eps >= 1", HDR ROWS6 "1,900,5.1,0.07,0.4\n", RBS_EINVAL, 8, {"eps", "0 <= eps < 1", NULL}},
+    {"eps > 1", HDR "1.2385,900,5.1,0.07,0.4\n" ROWS6, RBS_EINVAL, 2, {"eps", "0 <= eps < 1", NULL}},
+    {"eps < 0", HDR ROWS6 "-0.1,900,5.1,0.07,0.4\n", RBS_EINVAL, 8, {"eps", "0 <= eps < 1", NULL}},
+    {"rpm = 0", HDR ROWS6 "0.5,0,5.1,0.07,0.4\n", RBS_EINVAL, 8, {"rpm", "0 < rpm", NULL}},
+    {"v_z <= 0", HDR ROWS6 "0.5,900,-2.385,0.07,0.4\n", RBS_EINVAL, 8, {"v_z", "0 < v_z", NULL}},
+    {"1 + z = 0", HDR ROWS6 "0.5,900,5.1,-1,0.4\n", RBS_EINVAL, 8, {"column z", "1 + z > 0", NULL}},
+    {"1 + z < 0", HDR ROWS6 "0.5,900,5.1,-1.2385,0.4\n", RBS_EINVAL, 8, {"column z", "1 + z > 0", NULL}},
+    {"tau > 2", HDR ROWS6 "0.5,900,5.1,0.07,2.385\n", RBS_EINVAL, 8, {"tau", "0 <= tau <= 2", NULL}},
+    {"duplicate point", "# c\n" HDR ROWS6 "\n0.1,4300,5.3,0.06,0.43\n", RBS_EINVAL, 10, {"duplicate", "line 7", "4300"}},
+    {"duplicate point, written differently", HDR ROWS6 "0.10,4.3e3,5.3,0.06,0.43\n", RBS_EINVAL, 8,
+     {"duplicate", "line 6", NULL}},
+    {"too few rows", HDR "0,900,5.4,0.07,0.42\n0.1,900,5.4,0.07,0.41\n0.3,900,5.4,0.07,0.40\n"
+                         "0,4300,5.2,0.06,0.43\n0.1,4300,5.2,0.06,0.42\n", RBS_EINVAL, 0, {"5 sample rows", "at least 6", NULL}},
+    {"header only", "# STAND-IN\n" HDR, RBS_EINVAL, 0, {"0 sample rows", "at least 6", NULL}},
+    {"line numbers with CRLF and blank lines", "# c\r\n\r\n" HDR "\r\n" ROWS6 "0.5,900,5.1,0.07,-0.1\r\n", RBS_EINVAL, 11,
+     {"tau", NULL, NULL}},
+};
+
+static int starts_with_line(const char *msg, const char *name, long line)
+{
+    char want[300];
+    snprintf(want, sizeof want, "%s:%ld:", name, line);
+    return strncmp(msg, want, strlen(want)) == 0;
+}
+
+static void test_errors(void **st)
+{
+    (void)st;
+    for (size_t i = 0; i < sizeof BAD / sizeof BAD[0]; i++) {
+        const bad_case *c = &BAD[i];
+        rbs_samples s;
+        rbs_error err;
+        rbs_error_clear(&err);
+        const int r = rbs_samples_parse(&s, c->text, strlen(c->text), "cfd/run-2385.csv", &err);
+        if (r != c->status)
+            fail_msg("%s: status %d (%s), expected %d", c->what, r, err.msg, c->status);
+        assert_true(s.n == 0 && s.eps == NULL); /* nothing to release after a failure */
+        if (c->line && !starts_with_line(err.msg, "cfd/run-2385.csv", c->line))
+            fail_msg("%s: message does not start with cfd/run-2385.csv:%ld: — \"%s\"", c->what, c->line, err.msg);
+        if (!c->line && strncmp(err.msg, "cfd/run-2385.csv", 16) != 0)
+            fail_msg("%s: message does not name the file: \"%s\"", c->what, err.msg);
+        for (int f = 0; f < 3; f++)
+            if (c->frag[f] && !strstr(err.msg, c->frag[f]))
+                fail_msg("%s: message lacks \"%s\": \"%s\"", c->what, c->frag[f], err.msg);
+    }
+}
+
+static void test_empty_and_binary(void **st)
+{
+    (void)st;
+    rbs_samples s;
+    rbs_error err;
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_samples_parse(&s, "", 0, "e.csv", &err), RBS_EPARSE);
+    assert_non_null(strstr(err.msg, "e.csv"));
+    assert_non_null(strstr(err.msg, "empty"));
+    const char nul[] = HDR "0,900,5.4\0,0.07,0.42\n" ROWS6;
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_samples_parse(&s, nul, sizeof nul - 1, "n.csv", &err), RBS_EPARSE);
+    assert_non_null(strstr(err.msg, "n.csv"));
+    assert_non_null(strstr(err.msg, "binary"));
+    const char ctl[] = HDR ROWS6 "\x01\x02\x03\x7f";
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_samples_parse(&s, ctl, sizeof ctl - 1, "c.csv", &err), RBS_EPARSE);
+    assert_non_null(strstr(err.msg, "binary"));
+    /* a PNG signature */
+    const char png[] = "\x89PNG\r\n\x1a\n\0\0\0\rIHDR";
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_samples_parse(&s, png, sizeof png - 1, "p.csv", &err), RBS_EPARSE);
+}
+
+static void test_good(void **st)
+{
+    (void)st;
+    const char *text = "# STAND-IN, NOT CFD: made by a bulk-flow estimate\r\n"
+                       "# second comment\n\n"
+                       " eps , rpm , v_z , z , tau \n"
+                       "0,900,5.4315,0.0783,0.4238\n"
+                       "# a comment between rows\n"
+                       "  0.1 , 900 , 5.4326 , 0.0778 , 0.4185  \r\n"
+                       "0.3,900,5.4412,-0.0738,0.4061\n"
+                       "0,4300,5.2385,0.0612,0\n"
+                       "0.1,4300,5.2419,0.0607,2\n"
+                       "0.9,14500,1.7e1,99.5,0.4119\n"
+                       "0.3,4300,5.2531,-0.9999,0.4119"; /* no final newline */
+    rbs_samples s;
+    rbs_error err;
+    rbs_error_clear(&err);
+    if (rbs_samples_parse(&s, text, strlen(text), "g.csv", &err) != RBS_OK)
+        fail_msg("good table refused: %s", err.msg);
+    assert_int_equal(s.n, 7);
+    assert_true(s.eps[1] == 0.1 && s.rpm[1] == 900 && s.v_z[1] == 5.4326 && s.z[1] == 0.0778 && s.tau[1] == 0.4185);
+    assert_true(s.z[2] == -0.0738 && s.tau[3] == 0 && s.tau[4] == 2);
+    assert_true(s.eps[5] == 0.9 && s.rpm[5] == 14500 && s.v_z[5] == 17.0 && s.z[5] == 99.5);
+    assert_true(s.z[6] == -0.9999 && s.tau[6] == 0.4119);
+    assert_int_equal(s.stand_in, 1);
+    assert_string_equal(s.note, "STAND-IN, NOT CFD: made by a bulk-flow estimate");
+    rbs_samples_release(&s);
+    assert_true(s.n == 0 && s.eps == NULL);
+    rbs_samples_release(&s); /* twice is harmless */
+    /* CFD data: no stand-in marker */
+    const char *cfd = "# ANSYS CFX run 2385, k-omega SST\n" HDR ROWS6;
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_samples_parse(&s, cfd, strlen(cfd), "cfd.csv", &err), RBS_OK);
+    assert_int_equal(s.stand_in, 0);
+    assert_string_equal(s.note, "ANSYS CFX run 2385, k-omega SST");
+    rbs_samples_release(&s);
+    /* stand-in marker in lower case, in a later comment line */
+    const char *low = "# bulk flow\n# this is a stand-in\n" HDR ROWS6;
+    assert_int_equal(rbs_samples_parse(&s, low, strlen(low), "l.csv", NULL), RBS_OK);
+    assert_int_equal(s.stand_in, 1);
+    assert_string_equal(s.note, "bulk flow");
+    rbs_samples_release(&s);
+}
+
+static void test_read_files(void **st)
+{
+    (void)st;
+    rbs_samples s;
+    rbs_error err;
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_samples_read(&s, "/nonexistent-2385/samples.csv", &err), RBS_EIO);
+    assert_non_null(strstr(err.msg, "/nonexistent-2385/samples.csv"));
+    assert_non_null(strstr(err.msg, "No such file"));
+    char path[] = "/tmp/rbs-test-samples-XXXXXX";
+    int fd = mkstemp(path);
+    assert_true(fd >= 0);
+    const char *text = "# STAND-IN\n" HDR ROWS6;
+    assert_int_equal(write(fd, text, strlen(text)), (ssize_t)strlen(text));
+    close(fd);
+    rbs_error_clear(&err);
+    if (rbs_samples_read(&s, path, &err) != RBS_OK)
+        fail_msg("%s: %s", path, err.msg);
+    assert_int_equal(s.n, 6);
+    assert_true(s.rpm[3] == 4300 && s.v_z[3] == 5.2385);
+    rbs_samples_release(&s);
+    /* an empty file */
+    fd = open(path, O_WRONLY | O_TRUNC);
+    close(fd);
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_samples_read(&s, path, &err), RBS_EPARSE);
+    assert_non_null(strstr(err.msg, path));
+    unlink(path);
+    /* a folder */
+    rbs_error_clear(&err);
+    assert_true(rbs_samples_read(&s, "/tmp", &err) != RBS_OK);
+    assert_non_null(strstr(err.msg, "/tmp"));
+    /* the shipped tables: 30 rows on the paper's grid, marked as stand-ins */
+    const char *c[] = {"templates/variants/pump-default-samples.csv", "../templates/variants/pump-default-samples.csv"};
+    for (int i = 0; i < 2; i++) {
+        if (access(c[i], R_OK) != 0)
+            continue;
+        rbs_error_clear(&err);
+        assert_int_equal(rbs_samples_read(&s, c[i], &err), RBS_OK);
+        assert_int_equal(s.n, 30);
+        assert_int_equal(s.stand_in, 1);
+        rbs_samples_release(&s);
+        return;
+    }
+    fail_msg("shipped samples table not found");
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_errors),
+        cmocka_unit_test(test_empty_and_binary),
+        cmocka_unit_test(test_good),
+        cmocka_unit_test(test_read_files),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
