@@ -446,7 +446,8 @@ int rbs_figures_spectrum_map(cairo_t *cr, double x, double y, double w, double h
     double zmin = zmax * 1e-5;
     double cbw = 48;
     int nm = (meth(r, RBS_METHOD_VP) != NULL) + (meth(r, RBS_METHOD_TRAD) != NULL);
-    double pw = (w - cbw) / (nm > 0 ? nm : 1);
+    int stack = w < 380;
+    double pw = stack ? w - cbw : (w - cbw) / (nm > 0 ? nm : 1), ph = stack ? h / (nm > 0 ? nm : 1) : h;
     int slot = 0;
     static const int ORDER2[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
     for (int k = 0; k < 2; k++) {
@@ -463,7 +464,7 @@ int rbs_figures_spectrum_map(cairo_t *cr, double x, double y, double w, double h
         while (nbd > 1 && r->spectrum_order_step * (double)(nbd - 1) > top + 1e-9)
             nbd--;
         rbs_axes ax;
-        rbs_plot_axes_init(&ax, cr, x + slot * pw, y, pw, h);
+        rbs_plot_axes_init(&ax, cr, stack ? x : x + slot * pw, stack ? y + slot * ph : y, pw, ph);
         slot++;
         double slo = r->start, shi = r->stop;
         if (ns > 1) {
@@ -541,7 +542,8 @@ int rbs_figures_spectrum_map(cairo_t *cr, double x, double y, double w, double h
         }
         TRY(rbs_plot_axes_frame(&ax, err));
         if (slot == nm) {
-            TRY(rbs_plot_colorbar(cr, x + w - cbw + 6, ax.plot.y, cbw - 6, ax.plot.h, zmin, zmax, 1,
+            double cby = stack ? y + h * 0.25 : ax.plot.y, cbh = stack ? h * 0.5 : ax.plot.h;
+            TRY(rbs_plot_colorbar(cr, x + w - cbw + 6, cby, cbw - 6, cbh, zmin, zmax, 1,
                                   coord ? "amplitude Y<sub>2</sub>/c" : "amplitude Y<sub>1</sub>/C", err));
         }
     }
@@ -1012,7 +1014,8 @@ int rbs_figures_surfaces(cairo_t *cr, double x, double y, double w, double h, co
                                    "(c) circumferential ratio τ [−]"};
     static const char *CB[3] = {"v<sub>z</sub> [m/s]", "z", "τ"};
     int st = RBS_OK;
-    double pw = w / 3;
+    int stack = w < 380; /* narrow (journal column): panels one below the other */
+    double pw = stack ? w : w / 3, ph = stack ? h / 3 : h;
     for (int q = 0; q < 3 && st == RBS_OK; q++) {
         for (size_t i = 0; i < n; i++)
             hv[i] = r->samples[i * 5 + 2 + (size_t)q];
@@ -1048,7 +1051,8 @@ int rbs_figures_surfaces(cairo_t *cr, double x, double y, double w, double h, co
         }
         double cbw = 50;
         rbs_axes ax;
-        rbs_plot_axes_init(&ax, cr, x + q * pw, y, pw - cbw, h);
+        double px0 = stack ? x : x + q * pw, py0 = stack ? y + q * ph : y;
+        rbs_plot_axes_init(&ax, cr, px0, py0, pw - cbw, ph);
         rbs_plot_axes_range(&ax, ex0, ex1, wy0, wy1);
         rbs_plot_axes_labels(&ax, "ε", "ω = Ω/Ω<sub>ref</sub>", NAMES[q]);
         ax.grid = 0;
@@ -1068,7 +1072,7 @@ int rbs_figures_surfaces(cairo_t *cr, double x, double y, double w, double h, co
             st = rbs_plot_axes_frame(&ax, err);
         }
         if (st == RBS_OK)
-            st = rbs_plot_colorbar(cr, x + (q + 1) * pw - cbw + 4, ax.plot.y, cbw - 4, ax.plot.h, zmin, zmax, 0, CB[q], err);
+            st = rbs_plot_colorbar(cr, px0 + pw - cbw + 4, ax.plot.y, cbw - 4, ax.plot.h, zmin, zmax, 0, CB[q], err);
         free(z);
     }
     free(px);
@@ -1488,9 +1492,9 @@ double rbs_figure_height(const rbs_results *r, const rbs_figure *f, double w)
     case RBS_FIG_BIFURCATION: return w * 0.78;
     case RBS_FIG_AMPLITUDE: return w * 0.80;
     case RBS_FIG_CASCADE: return w * 0.72;
-    case RBS_FIG_SPECTRUM_MAP: return w * 0.46;
+    case RBS_FIG_SPECTRUM_MAP: return w < 380 ? w * 1.3 : w * 0.46;
     case RBS_FIG_SPEED: return speed_height(w);
-    case RBS_FIG_SURFACES: return w * 0.40;
+    case RBS_FIG_SURFACES: return w < 380 ? w * 1.8 : w * 0.40;
     case RBS_FIG_CAMPBELL: return w * 0.95;
     case RBS_FIG_EVENTS: return 8 + 18 * (RBS_NEVENTS + 1) + 4;
     default: return w * 0.6;

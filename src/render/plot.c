@@ -78,6 +78,64 @@ static void set_rgb(cairo_t *cr, rbs_rgb c, double alpha)
 /* ------------------------------------------------------------------------------------------------ */
 /* text                                                                                             */
 
+/* <sub> / <sup> as explicit spans with absolute size and rise (pango's own <sub> scales from the
+ * context's default font, not the layout's, which gives oversized subscripts on scaled contexts). */
+static char *expand_subsup(const char *m, double size)
+{
+    char sub_open[96], sup_open[96];
+    snprintf(sub_open, sizeof sub_open, "<span size=\"%ld\" rise=\"%ld\">", lround(size * 0.72 * PANGO_SCALE),
+             lround(-size * 0.18 * PANGO_SCALE));
+    snprintf(sup_open, sizeof sup_open, "<span size=\"%ld\" rise=\"%ld\">", lround(size * 0.72 * PANGO_SCALE),
+             lround(size * 0.38 * PANGO_SCALE));
+    size_t n = strlen(m), cap = n * 4 + 64;
+    char *o = malloc(cap);
+    if (!o)
+        return NULL;
+    size_t k = 0;
+    for (size_t i = 0; i < n;) {
+        const char *rep = NULL;
+        size_t skip = 0;
+        if (!strncmp(m + i, "<sub>", 5)) {
+            rep = sub_open;
+            skip = 5;
+        } else if (!strncmp(m + i, "<sup>", 5)) {
+            rep = sup_open;
+            skip = 5;
+        } else if (!strncmp(m + i, "</sub>", 6) || !strncmp(m + i, "</sup>", 6)) {
+            rep = "</span>";
+            skip = 6;
+        }
+        if (rep) {
+            size_t L = strlen(rep);
+            if (k + L + 1 >= cap) {
+                cap = (k + L + 1) * 2;
+                char *q = realloc(o, cap);
+                if (!q) {
+                    free(o);
+                    return NULL;
+                }
+                o = q;
+            }
+            memcpy(o + k, rep, L);
+            k += L;
+            i += skip;
+        } else {
+            if (k + 2 >= cap) {
+                cap *= 2;
+                char *q = realloc(o, cap);
+                if (!q) {
+                    free(o);
+                    return NULL;
+                }
+                o = q;
+            }
+            o[k++] = m[i++];
+        }
+    }
+    o[k] = '\0';
+    return o;
+}
+
 static PangoLayout *make_layout(cairo_t *cr, const char *markup, double size, int *bad)
 {
     PangoContext *ctx = pango_cairo_create_context(cr);
@@ -99,7 +157,10 @@ static PangoLayout *make_layout(cairo_t *cr, const char *markup, double size, in
     PangoAttrList *attrs = NULL;
     char *text = NULL;
     GError *ge = NULL;
-    if (!pango_parse_markup(markup, -1, 0, &attrs, &text, NULL, &ge)) {
+    char *mk = expand_subsup(markup, size);
+    int ok = mk && pango_parse_markup(mk, -1, 0, &attrs, &text, NULL, &ge);
+    free(mk);
+    if (!ok) {
         if (ge)
             g_error_free(ge);
         *bad = 1;

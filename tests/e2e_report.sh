@@ -1,0 +1,148 @@
+#!/usr/bin/env bash
+# End-to-end tests of `render` and `figures` on the committed fixture tests/data/results-small.json (a coarse
+# real sweep of pump-default), checked with poppler-utils, qpdf and rsvg-convert:
+# page count, outline targets, embedded fonts, event numbers in the text, ink on figure pages, qpdf --check,
+# SVG/PDF/PNG exports, reproducibility under SOURCE_DATE_EPOCH, error exits.
+. "$(dirname "$0")/e2e_lib.sh"
+cd "$TOP" || exit 1
+FX=tests/data/results-small.json
+export SOURCE_DATE_EPOCH=1700000000
+
+# --- design-review report --------------------------------------------------------------------------------
+expect_exit 0 "render design-review" "$RBS" render "$FX" -o "$T/r.pdf"
+expect_out "wrote .*r.pdf \([0-9]+ pages, [0-9]+ figures" "render prints pages and figures"
+"$RBS" render "$FX" --list >"$T/list.txt" 2>&1
+want=$(awk -F'\t' '$1=="pages"{print $2}' "$T/list.txt")
+got=$(pdfinfo "$T/r.pdf" 2>/dev/null | awk '/^Pages:/{print $2}')
+[ -n "$want" ] && [ "$want" = "$got" ] && ok "page count $got matches the layout of the template" || nok "pages: pdfinfo $got, layout $want"
+
+if qpdf --check "$T/r.pdf" >"$T/qpdf.txt" 2>&1; then ok "qpdf --check passes"; else nok "qpdf --check: $(tail -3 "$T/qpdf.txt")"; fi
+
+# fonts: every font embedded
+pdffonts "$T/r.pdf" 2>/dev/null | tail -n +3 >"$T/fonts.txt"
+nf=$(wc -l <"$T/fonts.txt")
+nemb=$(awk '{ if ($(NF-4) == "yes") c++ } END { print c + 0 }' "$T/fonts.txt")
+[ "$nf" -ge 1 ] && [ "$nf" = "$nemb" ] && ok "all $nf fonts embedded" || nok "fonts: $nemb of $nf embedded"
+
+# outline: every entry has a target page inside the document, and as many entries as the layout says
+qpdf --json --json-key=outlines "$T/r.pdf" >"$T/outl.json" 2>/dev/null
+nout=$(grep -c '"destpageposfrom1"' "$T/outl.json")
+nnull=$(grep -c '"destpageposfrom1": null' "$T/outl.json")
+maxp=$(grep -o '"destpageposfrom1": [0-9]*' "$T/outl.json" | awk '{ if ($2 > m) m = $2 } END { print m + 0 }')
+wantout=$(grep -c '^outline' "$T/list.txt")
+[ "$nout" -gt 10 ] && [ "$nnull" = 0 ] && [ "$maxp" -le "$got" ] && [ "$nout" = "$wantout" ] &&
+    ok "outline: $nout entries, each pointing at a page (<= $got)" || nok "outline: $nout entries ($wantout expected), $nnull without page, max page $maxp"
+grep -q '"title": "Summary"' "$T/outl.json" && grep -q '"title": "Warnings"' "$T/outl.json" && grep -q '"title": "Figure 1: ' "$T/outl.json" &&
+    ok "outline names sections and figures" || nok "outline lacks Summary/Warnings/Figure 1"
+
+# document info
+pdfinfo "$T/r.pdf" 2>/dev/null >"$T/info.txt"
+grep -q '^Creator: *rbsreport ' "$T/info.txt" && grep -q '^Title: *pump-default' "$T/info.txt" && grep -q '^Keywords: ' "$T/info.txt" &&
+    grep -q '^Subject: ' "$T/info.txt" && ok "document info: title, subject, keywords, creator" || nok "document info: $(head -5 "$T/info.txt")"
+grep -q 'CreationDate: *Tue Nov 14 22:13:20 2023' "$T/info.txt" && ok "creation date from SOURCE_DATE_EPOCH" || nok "creation date: $(grep Creation "$T/info.txt")"
+
+# the event numbers of both methods appear in the text (values from the fixture, one decimal)
+pdftotext -layout "$T/r.pdf" "$T/r.txt" 2>/dev/null
+missing=""
+for key in critical_speed bifurcation_speed oil_whirl_speed stability_threshold; do
+    for v in $(grep -o "\"$key\": [-0-9.e+]*" "$FX" | awk '{print $2}'); do
+        s=$(printf '%.1f' "$v")
+        grep -q -- "$s" "$T/r.txt" || missing="$missing $key=$s"
+    done
+done
+[ -z "$missing" ] && ok "every event value is in the PDF text" || nok "event values missing from the text:$missing"
+grep -q "Ω" "$T/r.txt" && grep -q "ε" "$T/r.txt" && grep -q "τ" "$T/r.txt" && ok "Greek letters extract as text (Ω ε τ)" || nok "Greek letters not in the text"
+grep -q "STAND-IN, NOT CFD" "$T/r.txt" && ok "stand-in notice printed" || nok "stand-in notice missing"
+grep -q "engineering choices" "$T/r.txt" && ok "engineering-choices note printed" || nok "engineering-choices note missing"
+grep -q "1970\|2023-11-14" "$T/r.txt" && ok "title page date from SOURCE_DATE_EPOCH" || nok "date not on the title page"
+grep -q "Dormand–Prince 5(4)" "$T/r.txt" && ok "methods page names the integrator" || nok "integrator not named"
+grep -Eq "Warnings" "$T/r.txt" && ok "warnings section present" || nok "warnings section missing"
+
+# each figure page has ink in its plot area (upper part of the page below the margin)
+inkfail=""
+for p in $(awk -F'\t' '$1=="outline" && $3=="1" {print $2}' "$T/list.txt" | sort -un); do
+    # 30 dpi grey: page 248 x 351 px; the figure area starts 20 mm (24 px) from the top, 170 mm wide
+    pdftoppm -gray -r 30 -f "$p" -l "$p" -x 24 -y 26 -W 200 -H 110 "$T/r.pdf" "$T/ink" 2>/dev/null
+    f=$(ls "$T"/ink*.pgm 2>/dev/null | head -1)
+    if [ -z "$f" ]; then inkfail="$inkfail $p(no-image)"; continue; fi
+    # non-white pixels (grey < 235) of the 200 x 110 crop; a blank page has none, a figure well over 1 %
+    n=$(tail -c 22000 "$f" | od -An -tu1 -v | tr -s ' ' '\n' | awk '$1 != "" && $1 < 235 {c++} END {print c + 0}')
+    rm -f "$T"/ink*.pgm
+    [ "$n" -gt 300 ] || inkfail="$inkfail $p($n)"
+done
+[ -z "$inkfail" ] && ok "every figure page has ink in its plot area" || nok "figure pages without ink:$inkfail"
+
+# reproducible: a second render with the same SOURCE_DATE_EPOCH is byte-identical
+"$RBS" render "$FX" -o "$T/r2.pdf" >/dev/null 2>&1
+cmp -s "$T/r.pdf" "$T/r2.pdf" && ok "two renders with the same SOURCE_DATE_EPOCH are byte-identical" || nok "renders differ"
+SOURCE_DATE_EPOCH=1800000000 "$RBS" render "$FX" -o "$T/r3.pdf" >/dev/null 2>&1
+cmp -s "$T/r.pdf" "$T/r3.pdf" && nok "a different SOURCE_DATE_EPOCH gives the same bytes" || ok "the date is part of the bytes"
+
+# default output next to results.json
+mkdir -p "$T/d" && cp "$FX" "$T/d/results.json"
+expect_exit 0 "render default output DIR/report.pdf" "$RBS" render "$T/d/results.json"
+[ -s "$T/d/report.pdf" ] && ok "DIR/report.pdf written" || nok "DIR/report.pdf missing"
+ls -a "$T/d" | grep -q '^\.report\.pdf\.' && nok "temporary file left behind" || ok "no temporary file left"
+
+# --- other templates ---------------------------------------------------------------------------------------
+expect_exit 0 "render nightly" "$RBS" render "$FX" --template nightly -o "$T/n.pdf"
+np=$(pdfinfo "$T/n.pdf" 2>/dev/null | awk '/^Pages:/{print $2}')
+[ -n "$np" ] && [ "$np" -lt "$got" ] && ok "nightly is shorter ($np pages < $got)" || nok "nightly pages $np"
+pdftotext "$T/n.pdf" - 2>/dev/null | grep -q "No baseline comparison was supplied" && ok "nightly regressions section says no baseline" || nok "nightly regressions text"
+"$RBS" render "$FX" --template paper --list >"$T/plist.txt" 2>&1
+expect_exit 0 "render paper" "$RBS" render "$FX" --template paper -o "$T/p.pdf"
+pp=$(pdfinfo "$T/p.pdf" 2>/dev/null | awk '/^Pages:/{print $2}')
+pf=$(awk -F'\t' '$1=="figures"{print $2}' "$T/plist.txt")
+[ -n "$pp" ] && [ "$pp" = "$pf" ] && ok "paper: one figure per page ($pp pages, $pf figures)" || nok "paper: $pp pages for $pf figures"
+RBS_TEMPLATE_DIR=$T/tmpl; mkdir -p "$RBS_TEMPLATE_DIR"; printf 'section summary\nfigure amplitude\n' >"$RBS_TEMPLATE_DIR/mine.tmpl"
+RBS_TEMPLATE_DIR=$RBS_TEMPLATE_DIR expect_exit 0 "template found through RBS_TEMPLATE_DIR" "$RBS" render "$FX" --template mine -o "$T/m.pdf"
+
+# --- errors ------------------------------------------------------------------------------------------------
+printf '# test\nsection summary\nsection sumary\n' >"$T/bad.tmpl"
+expect_exit 2 "unknown section in a template" "$RBS" render "$FX" --template "$T/bad.tmpl" -o "$T/x.pdf"
+expect_err "^rbsreport: .*bad.tmpl:3: unknown section \"sumary\"; allowed: title summary" "message names file:line and the allowed names"
+printf 'figure bifurcashun\n' >"$T/bad2.tmpl"
+expect_exit 2 "unknown figure in a template" "$RBS" render "$FX" --template "$T/bad2.tmpl" -o "$T/x.pdf"
+expect_err "bad2.tmpl:1: unknown figure \"bifurcashun\"; allowed: bifurcation" "figure message names file:line"
+expect_exit 2 "unknown template name" "$RBS" render "$FX" --template nosuch -o "$T/x.pdf"
+expect_err "^rbsreport: template \"nosuch\" not found" "unknown template message"
+[ -e "$T/x.pdf" ] && nok "output written on error" || ok "nothing written on error"
+printf '{"tool_version": 3}' >"$T/bad.json"
+expect_exit 2 "malformed results" "$RBS" render "$T/bad.json" -o "$T/x.pdf"
+expect_err "^rbsreport: .*bad.json: tool_version: expected a string" "results error names the JSON path"
+expect_exit 2 "missing results file" "$RBS" render "$T/none.json"
+expect_exit 1 "unwritable output folder" "$RBS" render "$FX" -o "$T/no/such/dir/r.pdf"
+expect_exit 2 "render without arguments" "$RBS" render
+
+# --- figures -----------------------------------------------------------------------------------------------
+expect_exit 0 "figures --format svg" "$RBS" figures "$FX" --format svg -o "$T/svg"
+nsvg=$(ls "$T"/svg/*.svg 2>/dev/null | wc -l)
+"$RBS" figures "$FX" --list >"$T/flist.txt" 2>/dev/null
+nfig=$(wc -l <"$T/flist.txt")
+[ "$nsvg" -gt 10 ] && [ "$nsvg" = "$nfig" ] && ok "one SVG per figure ($nsvg)" || nok "SVG count $nsvg, figures $nfig"
+bad=""
+for f in "$T"/svg/*.svg; do rsvg-convert "$f" -o "$T/svg.png" 2>/dev/null || bad="$bad $(basename "$f")"; done
+[ -z "$bad" ] && ok "every SVG parses (rsvg-convert)" || nok "SVG not parsed:$bad"
+expect_exit 0 "figures --format pdf" "$RBS" figures "$FX" --format pdf --width 85 -o "$T/pdf"
+bad=""
+for f in "$T"/pdf/*.pdf; do pdfinfo "$f" >/dev/null 2>&1 || bad="$bad $(basename "$f")"; done
+[ -z "$bad" ] && [ "$(ls "$T"/pdf/*.pdf | wc -l)" = "$nfig" ] && ok "every PDF figure parses (pdfinfo)" || nok "PDF figures not parsed:$bad"
+w=$(pdfinfo "$T/pdf/amplitude.pdf" 2>/dev/null | awk '/^Page size:/{print $3}')
+awk -v w="$w" 'BEGIN { exit !(w > 240.5 && w < 241.5) }' && ok "85 mm PDF figure is 241 pt wide" || nok "PDF width $w pt"
+pdffonts "$T/pdf/amplitude.pdf" 2>/dev/null | tail -n +3 | awk '{ if ($(NF-4) != "yes") bad = 1 } END { exit bad }' && ok "PDF figure fonts embedded" || nok "PDF figure font not embedded"
+expect_exit 0 "figures --format png --dpi 150 --width 85" "$RBS" figures "$FX" --format png --dpi 150 --width 85 --only amplitude -o "$T/png"
+png_w() { od -An -tu1 -j16 -N4 "$1" | awk '{ print $1 * 16777216 + $2 * 65536 + $3 * 256 + $4 }'; }
+pw=$(png_w "$T/png/amplitude.png")
+[ "$pw" = 502 ] && ok "PNG is 502 px wide (85 mm at 150 dpi)" || nok "PNG width $pw, expected 502"
+expect_exit 0 "figures png at 300 dpi, 170 mm" "$RBS" figures "$FX" --format png --dpi 300 --width 170 --only bifurcation-vp -o "$T/png"
+pw=$(png_w "$T/png/bifurcation-vp.png")
+[ "$pw" = 2008 ] && ok "PNG is 2008 px wide (170 mm at 300 dpi)" || nok "PNG width $pw, expected 2008"
+mkdir -p "$T/fd" && cp "$FX" "$T/fd/results.json"
+expect_exit 0 "figures default folder DIR/figures" "$RBS" figures "$T/fd/results.json" --format png --dpi 60 --only campbell
+[ -s "$T/fd/figures/campbell.png" ] && ok "DIR/figures/campbell.png written" || nok "default figures folder"
+expect_exit 2 "figures: bad format" "$RBS" figures "$FX" --format jpg
+expect_err "^rbsreport: figures: --format \"jpg\"" "bad format message"
+expect_exit 2 "figures: bad width" "$RBS" figures "$FX" --format png --width 5
+expect_exit 2 "figures: unknown figure" "$RBS" figures "$FX" --format png --only nope
+expect_err "unknown figure \"nope\"" "unknown figure message"
+expect_exit 2 "figures: missing --format" "$RBS" figures "$FX"
