@@ -187,6 +187,7 @@ $(FUZZ_DIR)/obj/%.o: %.c | build/fuzz-tools.stamp
 	$(FUZZ_CC) $(FUZZ_CFLAGS) -fsanitize=fuzzer-no-link -MMD -MP -c $< -o $@
 
 $(FUZZ_DIR)/librbs-fuzz.a: $(FUZZ_OBJ)
+	@rm -f $@
 	$(AR) rcs $@ $^
 
 $(FUZZ_BIN): $(FUZZ_DIR)/%: tests/fuzz/%.c $(FUZZ_DIR)/librbs-fuzz.a | build/fuzz-tools.stamp

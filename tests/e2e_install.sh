@@ -4,12 +4,11 @@
 # removes it all.
 . "$(dirname "$0")/e2e_lib.sh"
 
-# install the binary under test: its build folder relative to the checkout (build/, build/san/, ...)
-bdir=${RBS%/rbsreport}
-bdir=${bdir#"$TOP"/}
+# `make install` as a user runs it; called from `make e2e` the command-line variables of that make
+# (SANITIZE=..., WERROR=1) reach this one through MAKEFLAGS, so it installs the build under test
 root=$T/root
 prefix=/usr/local
-if make -s -C "$TOP" BUILD="$bdir" DESTDIR="$root" install >"$T/install.out" 2>&1; then
+if make -s -C "$TOP" DESTDIR="$root" install >"$T/install.out" 2>&1; then
     ok "make install DESTDIR=... PREFIX=$prefix"
 else
     nok "make install failed: $(tail -c 400 "$T/install.out")"
@@ -51,11 +50,12 @@ fi
 grep -aq "$prefix/share/rbsreport" "$bin" && ok "binary knows its data folder $prefix/share/rbsreport" \
     || nok "binary does not name $prefix/share/rbsreport"
 # a different PREFIX rebuilds what has the data folder compiled in (never installs a stale path)
-make -n -C "$TOP" BUILD="$bdir" PREFIX=/opt/rbs-e2e DESTDIR="$T/other" install >"$T/n.out" 2>&1
+stamps() { find "$TOP/build" -name datadir.stamp -printf '%p %T@\n' 2>/dev/null | sort; }
+before=$(stamps)
+make -n -C "$TOP" PREFIX=/opt/rbs-e2e DESTDIR="$T/other" install >"$T/n.out" 2>&1
 grep -q 'src/cli/main.c' "$T/n.out" && ok "PREFIX change rebuilds the objects with RBS_DATADIR" \
     || nok "make install PREFIX=/opt/... would not rebuild main.o"
-[ "$(cat "$TOP/$bdir/datadir.stamp" 2>/dev/null)" = "$prefix" ] && ok "dry run left the PREFIX stamp alone" \
-    || nok "datadir stamp changed by make -n"
+[ "$(stamps)" = "$before" ] && ok "dry run left the PREFIX stamp alone" || nok "datadir stamp changed by make -n"
 
 # run the installed binary from somewhere else
 mkdir -p "$T/elsewhere"
@@ -91,6 +91,6 @@ expect_exit 0 "installed sweep writes under the current folder" "$bin" sweep "$i
 cd "$TOP" || exit 1
 
 # uninstall
-make -s -C "$TOP" BUILD="$bdir" DESTDIR="$root" uninstall >"$T/un.out" 2>&1 || nok "make uninstall failed"
+make -s -C "$TOP" DESTDIR="$root" uninstall >"$T/un.out" 2>&1 || nok "make uninstall failed"
 left=$(find "$root" -type f 2>/dev/null)
 [ -z "$left" ] && ok "make uninstall removes every installed file" || nok "left after uninstall: $left"
