@@ -1,0 +1,48 @@
+#!/usr/bin/env bash
+# make bench-mpi (issue 6): the default job (pump-default, 142 speeds x 450 revolutions, both methods) with
+# N = 1 and N = 2 ranks of the MPI build, one OpenMP thread per rank, in independent and continuation mode:
+# wall time, speed-up, per-rank busy time, and a check that both give the same results.json (timings
+# masked). Then the projection to 8, 64 and 512 ranks (tests/mpi_projection.c) from the per-item costs of
+# the N = 1 independent run. Results stay in build/bench-mpi/ for a look afterwards.
+set -eu
+RBS_MPI=${RBS_MPI:-build/mpi/rbsreport}
+PROJ=${PROJ:-build/tests/mpi_projection}
+RUN=${MPIRUN:-mpirun --oversubscribe}
+[ "$(id -u)" = 0 ] && case "$RUN" in *allow-run-as-root*) ;; *) RUN="$RUN --allow-run-as-root" ;; esac
+V=templates/variants/pump-default.ini
+D=build/bench-mpi
+rm -rf "$D"
+mkdir -p "$D"
+now() { date +%s.%N; }
+field() { # FILE KEY: a number of the top-level "timings" object
+    awk -v k="\"$2\":" '/^ "timings"/{t=1} t&&index($0,k){sub(/^[^:]*: */,""); sub(/,$/,""); print; exit}' "$1"
+}
+array() { # FILE KEY: the values of a timings array, space separated, 2 decimals
+    awk -v k="\"$2\": \\[" '$0 ~ k {s=1; next} s&&/\]/{exit} s{gsub(/[ ,]/,""); printf "%.2f ", $0}' "$1"
+}
+echo "bench-mpi: $RBS_MPI sweep $V --threads 1 --quiet, on $(nproc) cores; load average now: $(cut -d' ' -f1-3 /proc/loadavg)"
+printf '%-13s %5s %9s %9s %9s  %-22s %-22s %s\n' mode ranks wall[s] sweep[s] speed-up "busy per rank [s]" "cpu per rank [s]" "finish[s]"
+for mode in independent continuation; do
+    w1=
+    for n in 1 2; do
+        out=$D/$mode-n$n
+        t0=$(now)
+        $RUN -q -n $n "$RBS_MPI" sweep $V --mode $mode --threads 1 --quiet -o "$out" >"$out.log" 2>&1 ||
+            { echo "bench-mpi: $mode N=$n failed:"; cat "$out.log"; exit 1; }
+        t1=$(now)
+        w=$(echo "$t1 - $t0" | bc -l)
+        [ -z "$w1" ] && w1=$w
+        printf '%-13s %5d %9.2f %9.2f %9.2f  %-22s %-22s %.2f\n' $mode $n "$w" "$(field "$out/results.json" wall_seconds)" \
+            "$(echo "$w1 / $w" | bc -l)" "$(array "$out/results.json" rank_busy_seconds)" \
+            "$(array "$out/results.json" rank_cpu_seconds)" "$(field "$out/results.json" finish_seconds)"
+    done
+    if cmp -s <(awk -f tests/mpi_mask.awk "$D/$mode-n1/results.json") <(awk -f tests/mpi_mask.awk "$D/$mode-n2/results.json"); then
+        echo "  $mode: N = 2 results.json identical to N = 1 (timings masked)"
+    else
+        echo "  $mode: N = 2 results.json DIFFERS from N = 1"; exit 1
+    fi
+done
+echo "wall = the whole mpirun command (0.5 s of it is MPI start-up); sweep = timings.wall_seconds (sweep + finish);"
+echo "busy = seconds each rank spent computing items; finish = rank 0's events and history re-runs, serial"
+echo
+"$PROJ" "$D/independent-n1/results.json" "$D/independent-n2/results.json" --variants 50 --step 1 --ranks 8,64,512
