@@ -74,3 +74,18 @@ fails_cleanly "variant unreadable on rank 2 of 3 (late input error)" 2 load:2 3 
 # an input error found by rank 0 before any work: printed once
 expect_exit 2 "mpirun -n 3 with a missing variant" mpi 3 "$M" sweep "$T/missing.ini" $A -o "$T/missing"
 if [ "$(grep -c . "$LAST_ERR")" = 1 ]; then ok "missing variant: one message"; else nok "missing variant: $(grep -c . "$LAST_ERR") stderr lines"; fi
+
+# run (several variants, each sweep spread over the ranks, reports by rank 0 only)
+VS="$V/pump-default.ini $V/pump-short-bearing.ini"
+expect_exit 0 "run of two variants, one process" "$M" run $VS $A --mode independent -o "$T/run1"
+expect_exit 0 "mpirun -n 3 run of two variants" mpi 3 "$M" run $VS $A --mode independent -o "$T/run3"
+for v in pump-default pump-short-bearing; do
+    same_results "mpirun -n 3 run vs one process ($v)" "$T/run1/$v" "$T/run3/$v"
+    if [ -s "$T/run3/$v/report.pdf" ]; then ok "mpirun -n 3 run: $v/report.pdf written"; else nok "mpirun -n 3 run: no $v/report.pdf"; fi
+done
+if [ -s "$T/run3/index.pdf" ]; then ok "mpirun -n 3 run: index.pdf written"; else nok "mpirun -n 3 run: no index.pdf"; fi
+# a worker failing in every job: each variant fails with one message, the workers serve the next job, nothing is written
+RBS_MPI_FAULT=item:1 expect_exit 1 "mpirun -n 2 run with a failing rank" mpi 2 -x RBS_MPI_FAULT "$M" run $VS $A --mode independent -o "$T/runf"
+if [ "$(grep -c 'injected fault' "$LAST_ERR")" = 2 ] && [ "$(grep -c . "$LAST_ERR")" = 2 ]; then ok "run with a failing rank: one message per variant"
+else nok "run with a failing rank: stderr: $(head -c 500 "$LAST_ERR")"; fi
+if [ -z "$(ls -A "$T/runf" 2>/dev/null)" ]; then ok "run with a failing rank: no output left"; else nok "run with a failing rank: left $(ls -A "$T/runf" | tr '\n' ' ')"; fi
