@@ -280,9 +280,12 @@ static int handler(void *user, const char *section, const char *name, const char
             double d;
             if (n >= RBS_MAX_REPORT_SPEEDS)
                 return fail(ps, RBS_EINVAL, "%s: more than 32 speeds%s%s", full, "", "");
-            if (!parse_double(tok, &d) || !in_range(k, d))
+            if (!parse_double(tok, &d) || !in_range(k, d)) {
+                while (isspace((unsigned char)*tok))
+                    tok++;
                 return fail(ps, RBS_EINVAL, "%s: \"%.40s\" is not a speed (allowed %s)", full, tok,
                             range_text(k, rng, sizeof rng));
+            }
             ps->v->report_speeds[n++] = d;
         }
         ps->v->n_report_speeds = n;
@@ -449,7 +452,15 @@ int rbs_variant_load(rbs_variant *v, const char *path, rbs_error *err)
         return rbs_error_prefix(err, "%s: [vp] samples", path);
     st = rbs_model_fit_surfaces(&v->model, &v->samples, err);
     if (st != RBS_OK) {
-        rbs_error_prefix(err, "%s", v->samples_path);
+        /* samples the surfaces cannot interpolate (all on one line, ...) are an input error of the table */
+        if (st == RBS_ENUMERIC || st == RBS_EINVAL) {
+            char m[RBS_ERRMSG_LEN];
+            snprintf(m, sizeof m, "%s", err ? err->msg : "");
+            st = rbs_error_set(err, RBS_EINVAL,
+                               "%s: [vp] samples: %s: %s; the (eps, rpm) points must not all lie on one line", path,
+                               v->samples_path, m);
+        } else
+            rbs_error_prefix(err, "%s: [vp] samples: %s", path, v->samples_path);
         rbs_variant_release(v);
         return st;
     }
