@@ -243,7 +243,8 @@ mpi-bin:
 	@$(MAKE) --no-print-directory MPI=1 mpi-bin
 ifeq ($(BUILD),build)
 # after `make MPI=1` put its copy there, a plain build relinks build/rbsreport from its own objects
-build/rbsreport: build/serial.stamp
+# (main.o is recompiled: the stamp must not reach the link line through $$^)
+$(MAIN_OBJ): build/serial.stamp
 build/serial.stamp:
 	@mkdir -p build && touch $@
 endif
