@@ -10,9 +10,9 @@
  *    force balance;
  *  - the linear unbalance response (modes.unbalance_y1) against a time-domain simulation of the full
  *    nonlinear model with the unbalance scaled down 100× (linear regime), and its peak against the
- *    Campbell diagram: it lies at or above the synchronous crossing of the least-damped mode and below the
- *    single-mode unbalance-resonance bound Ω_x / (√(1−ζ²) √(1−2ζ²)) with 10 % allowance for the
- *    speed-dependence of the bearing coefficients and the neighbouring heavily damped modes. */
+ *    Campbell diagram: it lies at or above the first synchronous crossing and that of the least-damped
+ *    mode, and below each one's single-mode unbalance-resonance bound Ω_x / (√(1−ζ²) √(1−2ζ²)) with 10 %
+ *    allowance for the speed-dependence of the bearing coefficients and the neighbouring modes. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -386,28 +386,40 @@ static void test_unbalance_peak_near_crossing(void **state)
         }
         assert_true(ip > 0 && ip + 1 < n); /* an interior peak */
         const double wp = md[ip].speed;
-        /* synchronous crossings wd_k(Ω) = Ω (from above), with the damping ratio there */
-        double best_ld = INFINITY, wx = NAN, zeta = NAN;
+        /* synchronous crossings wd_k(Ω) = Ω (from above), with the damping ratio there: the first one
+         * (lowest speed) and the least-damped one */
+        double best_ld = INFINITY, wx = NAN, zeta = NAN, w1 = INFINITY, zeta1 = NAN;
         for (size_t i = 1; i < n; i++)
             for (size_t k = 0; k < md[i].n && k < md[i - 1].n; k++) {
                 const double a = md[i - 1].wd[k] - md[i - 1].speed, b = md[i].wd[k] - md[i].speed;
                 if (a > 0 && b <= 0) {
                     const double t = a / (a - b), ws = md[i - 1].speed + t * h;
                     const double ld = md[i - 1].logdec[k] + t * (md[i].logdec[k] - md[i - 1].logdec[k]);
+                    const double z = ld / sqrt(4.0 * M_PI * M_PI + ld * ld);
                     if (ld < best_ld) {
                         best_ld = ld;
                         wx = ws;
-                        zeta = ld / sqrt(4.0 * M_PI * M_PI + ld * ld);
+                        zeta = z;
+                    }
+                    if (ws < w1) {
+                        w1 = ws;
+                        zeta1 = z;
                     }
                 }
             }
-        assert_true(isfinite(wx));
-        const double bound = wx / (sqrt(1.0 - zeta * zeta) * sqrt(1.0 - 2.0 * zeta * zeta));
-        print_message("%-11s: unbalance response peak %.1f rad/s; least-damped synchronous crossing %.1f rad/s "
-                      "(zeta %.3f, single-mode peak bound %.1f)\n",
-                      rbs_method_name(meth), wp, wx, zeta, bound);
-        assert_true(wp >= wx - h);
-        assert_true(wp <= 1.1 * bound);
+        assert_true(isfinite(wx) && isfinite(w1));
+        /* single-mode unbalance resonance: |Z| ∝ Ω² / |λ − iΩ||λ̄ − iΩ| peaks at ω_n / √(1 − 2ζ²), ω_n = ω_d / √(1 − ζ²) */
+        /* (no interior peak, bound infinite, when ζ >= 1/√2) */
+        const double bound = 2.0 * zeta * zeta < 1.0 ? wx / (sqrt(1.0 - zeta * zeta) * sqrt(1.0 - 2.0 * zeta * zeta))
+                                                     : INFINITY;
+        const double bound1 = 2.0 * zeta1 * zeta1 < 1.0
+                                  ? w1 / (sqrt(1.0 - zeta1 * zeta1) * sqrt(1.0 - 2.0 * zeta1 * zeta1))
+                                  : INFINITY;
+        print_message("%-11s: unbalance response peak %.1f rad/s; first synchronous crossing %.1f rad/s (zeta %.3f, "
+                      "single-mode peak bound %.1f); least-damped crossing %.1f rad/s (zeta %.3f, bound %.1f)\n",
+                      rbs_method_name(meth), wp, w1, zeta1, bound1, wx, zeta, bound);
+        assert_true(wp >= w1 - h && wp <= 1.1 * bound1);
+        assert_true(wp >= wx - h && wp <= 1.1 * bound);
         rbs_rotor_free(r);
     }
     free(md);
