@@ -10,6 +10,15 @@
 #include "rbs/compare.h"
 #include "rbs/results.h"
 
+/* a broken contract: say which and stop (libFuzzer keeps the input; test_fuzz_regressions fails) */
+#define REQUIRE(cond, what)                                                                                  \
+    do {                                                                                                     \
+        if (!(cond)) {                                                                                       \
+            fprintf(stderr, "%s: contract broken: %s (error: \"%s\")\n", __FILE__, what, err.msg);             \
+            abort();                                                                                         \
+        }                                                                                                    \
+    } while (0)
+
 /* tests/test_fuzz_regressions.c includes this file with RBS_FUZZ_ENTRY renamed to replay inputs */
 #ifndef RBS_FUZZ_ENTRY
 #define RBS_FUZZ_ENTRY LLVMFuzzerTestOneInput
@@ -23,27 +32,23 @@ int RBS_FUZZ_ENTRY(const uint8_t *data, size_t size)
     rbs_error_clear(&err);
     int st = rbs_results_parse(&r, (const char *)data, size, "fuzz.json", &err);
     if (st != RBS_OK) {
-        if (r || err.status != st || strncmp(err.msg, "fuzz.json", 9) != 0)
-            abort();
+        REQUIRE(r == NULL && err.status == st, "a failed parse returns nothing and records its status");
+        REQUIRE(!strncmp(err.msg, "fuzz.json", 9), "the message names the file");
         return 0;
     }
     char *a = NULL, *b = NULL;
     size_t la = 0, lb = 0;
-    if (rbs_results_dumps(r, 0, &a, &la, &err) != RBS_OK)
-        abort(); /* an accepted file must be writable */
+    REQUIRE(rbs_results_dumps(r, 0, &a, &la, &err) == RBS_OK, "an accepted file can be written");
     rbs_results *r2 = NULL;
-    if (rbs_results_parse(&r2, a, la, "fuzz-rewritten.json", &err) != RBS_OK) {
-        fprintf(stderr, "re-parse failed: %s\n", err.msg);
-        abort(); /* what the writer writes, the reader reads */
-    }
-    if (rbs_results_dumps(r2, 0, &b, &lb, &err) != RBS_OK || la != lb || memcmp(a, b, la) != 0)
-        abort(); /* byte-stable round trip */
+    REQUIRE(rbs_results_parse(&r2, a, la, "fuzz-rewritten.json", &err) == RBS_OK,
+            "what the writer writes, the reader reads");
+    REQUIRE(rbs_results_dumps(r2, 0, &b, &lb, &err) == RBS_OK && la == lb && !memcmp(a, b, la),
+            "write -> read -> write is byte-identical");
     rbs_compare c;
-    if (rbs_compare_results(r, r2, 10.0, &c, &err) != RBS_OK || c.n_regressions != 0)
-        abort();
+    REQUIRE(rbs_compare_results(r, r2, 10.0, &c, &err) == RBS_OK, "results compare with themselves");
+    REQUIRE(c.n_regressions == 0, "results compare clean with themselves");
     char *text = NULL;
-    if (rbs_compare_format(&c, "a", "b", &text, &err) != RBS_OK)
-        abort();
+    REQUIRE(rbs_compare_format(&c, "a", "b", &text, &err) == RBS_OK, "the comparison formats");
     free(text);
     rbs_compare_release(&c);
     free(a);

@@ -4,12 +4,22 @@
  * fail with a message, never crash. A failed parse must set a status and a message naming the file. */
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "rbs/model.h"
 #include "rbs/rbf.h"
 #include "rbs/samples.h"
+
+/* a broken contract: say which and stop (libFuzzer keeps the input; test_fuzz_regressions fails) */
+#define REQUIRE(cond, what)                                                                                  \
+    do {                                                                                                     \
+        if (!(cond)) {                                                                                       \
+            fprintf(stderr, "%s: contract broken: %s (error: \"%s\")\n", __FILE__, what, err.msg);             \
+            abort();                                                                                         \
+        }                                                                                                    \
+    } while (0)
 
 /* tests/test_fuzz_regressions.c includes this file with RBS_FUZZ_ENTRY renamed to replay inputs */
 #ifndef RBS_FUZZ_ENTRY
@@ -24,27 +34,26 @@ int RBS_FUZZ_ENTRY(const uint8_t *data, size_t size)
     rbs_error_clear(&err);
     int st = rbs_samples_parse(&s, (const char *)data, size, "fuzz.csv", &err);
     if (st != RBS_OK) {
-        if (err.status != st || strncmp(err.msg, "fuzz.csv", 8) != 0)
-            abort();
+        REQUIRE(err.status == st, "the error records its status");
+        REQUIRE(!strncmp(err.msg, "fuzz.csv", 8), "the message names the file");
+        REQUIRE(strncmp(err.msg, "fuzz.csv:0:", 11) != 0, "a line number is a line of the file");
         return 0;
     }
-    if (s.n < RBS_RBF_MIN_POINTS)
-        abort();
+    REQUIRE(s.n >= RBS_RBF_MIN_POINTS, "an accepted table has enough rows");
     for (size_t i = 0; i < s.n; i++) {
-        if (!(s.eps[i] >= 0 && s.eps[i] < 1 && s.rpm[i] > 0 && s.v_z[i] > 0 && 1.0 + s.z[i] > 0 && s.tau[i] >= 0 &&
-              s.tau[i] <= 2))
-            abort();
+        REQUIRE(s.eps[i] >= 0 && s.eps[i] < 1, "accepted 0 <= eps < 1");
+        REQUIRE(s.rpm[i] > 0 && s.v_z[i] > 0, "accepted rpm > 0 and v_z > 0");
+        REQUIRE(1.0 + s.z[i] > 0, "accepted 1 + z > 0");
+        REQUIRE(s.tau[i] >= 0 && s.tau[i] <= 2, "accepted 0 <= tau <= 2");
         for (size_t j = 0; j < i; j++)
-            if (s.eps[i] == s.eps[j] && s.rpm[i] == s.rpm[j])
-                abort();
+            REQUIRE(s.eps[i] != s.eps[j] || s.rpm[i] != s.rpm[j], "no duplicate (eps, rpm) accepted");
     }
-    if (s.n <= 48) {
+    if (s.n <= 48) { /* the fit is O(n^3) per left-out point: keep the fuzzer fast */
         rbs_model m;
         rbs_model_default(&m);
-        rbs_error e2;
-        rbs_error_clear(&e2);
-        if (rbs_model_fit_surfaces(&m, &s, &e2) != RBS_OK && !e2.msg[0])
-            abort();
+        rbs_error_clear(&err);
+        if (rbs_model_fit_surfaces(&m, &s, &err) != RBS_OK)
+            REQUIRE(err.msg[0] != '\0', "a table the fit rejects gets a message");
         rbs_model_release(&m);
     }
     rbs_samples_release(&s);
