@@ -80,6 +80,10 @@ typedef struct rbs_axes {
 int rbs_plot_text(cairo_t *cr, double x, double y, const char *markup, double size, double ax, double ay,
                   double angle, rbs_rgb color, rbs_box *box, rbs_error *err);
 
+/* Unrotated text at (x, y) (anchor ax, ay) shortened with an ellipsis to at most maxw pt. */
+int rbs_plot_text_fit(cairo_t *cr, double x, double y, const char *markup, double size, double maxw, double ax,
+                      double ay, rbs_rgb color, rbs_error *err);
+
 /* Size of markup at size pt (unrotated). */
 int rbs_plot_text_size(cairo_t *cr, const char *markup, double size, double *w, double *h, rbs_error *err);
 

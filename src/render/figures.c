@@ -270,8 +270,8 @@ int rbs_figures_amplitude(cairo_t *cr, double x, double y, double w, double h, c
         lo = 0;
         rbs_plot_axes_range(&ax, slo, shi, lo, hi);
         rbs_plot_axes_labels(&ax, "Ω [rad/s]", part ? "Y<sub>2</sub>/c" : "Y<sub>1</sub>/C",
-                             part ? "(b) journal: vertical amplitude (half peak-to-peak) and 1× component"
-                                  : "(a) disk: vertical amplitude (half peak-to-peak) and 1× component");
+                             part ? (w < 380 ? "(b) journal" : "(b) journal: vertical amplitude (half peak-to-peak) and 1× component")
+                                  : (w < 380 ? "(a) disk" : "(a) disk: vertical amplitude (half peak-to-peak) and 1× component"));
         TRY(rbs_plot_axes_layout(&ax, err));
         rbs_plot_axes_grid(&ax);
         for (int k = 1; k >= 0; k--) {
@@ -415,7 +415,7 @@ int rbs_figures_cascade(cairo_t *cr, double x, double y, double w, double h, con
     double tw, th;
     int st = rbs_plot_text_size(cr, title, RBS_PLOT_TITLE_PT, &tw, &th, err);
     if (st == RBS_OK)
-        st = rbs_plot_text(cr, x + 2, y + 2, title, RBS_PLOT_TITLE_PT, 0, 0, 0, INK, NULL, err);
+        st = rbs_plot_text_fit(cr, x + 2, y + 2, title, RBS_PLOT_TITLE_PT, w - 4, 0, 0, INK, err);
     if (st == RBS_OK)
         st = rbs_plot_waterfall(cr, x, y + th + 4, w, h - th - 4, &wf, err);
     free(d);

@@ -234,6 +234,32 @@ int rbs_plot_text(cairo_t *cr, double x, double y, const char *markup, double si
     return rbs_plot_check(cr, "text", err);
 }
 
+int rbs_plot_text_fit(cairo_t *cr, double x, double y, const char *markup, double size, double maxw, double ax,
+                      double ay, rbs_rgb color, rbs_error *err)
+{
+    if (!markup || !*markup)
+        return RBS_OK;
+    int bad = 0;
+    PangoLayout *lay = make_layout(cr, markup, size, &bad);
+    double w, h;
+    layout_size(lay, &w, &h);
+    if (w > maxw && maxw > 0) {
+        pango_layout_set_width(lay, (int)(maxw * PANGO_SCALE));
+        pango_layout_set_ellipsize(lay, PANGO_ELLIPSIZE_END);
+        layout_size(lay, &w, &h);
+        w = fmin(w, maxw);
+    }
+    cairo_save(cr);
+    cairo_move_to(cr, x - ax * w, y - ay * h);
+    set_rgb(cr, color, 1.0);
+    pango_cairo_show_layout(cr, lay);
+    cairo_restore(cr);
+    g_object_unref(lay);
+    if (bad)
+        return rbs_error_set(err, RBS_ELIB, "pango: invalid markup \"%.80s\"", markup);
+    return rbs_plot_check(cr, "text", err);
+}
+
 int rbs_plot_text_wrapped(cairo_t *cr, double x, double y, double w, const char *markup, double size,
                           rbs_rgb color, double *h, rbs_error *err)
 {
@@ -468,7 +494,7 @@ int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
     /* margins, refined iteratively */
     double left = PAD + digit_h * 2, right = PAD + 8, top = PAD + (th > 0 ? th + PAD : digit_h * 0.5),
            bottom = PAD + (ax->x.hidden ? 0 : digit_h + TICK_LEN + PAD) + (xlh > 0 ? xlh + PAD : 0);
-    for (int iter = 0; iter < 6; iter++) {
+    for (int iter = 0; iter < 8; iter++) {
         rbs_box p = {o.x + left, o.y + top, o.w - left - right, o.h - top - bottom};
         if (p.w < 10 || p.h < 10)
             return rbs_error_set(err, RBS_EINVAL, "plot region %.0f x %.0f pt too small for its labels", o.w, o.h);
@@ -530,34 +556,53 @@ int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
         ylh = 0;
         if (lab[0] && !ax->y.hidden && (st = rbs_plot_text_size(cr, lab, RBS_PLOT_LABEL_PT, &w, &ylh, err)))
             return st;
-        double nleft = PAD + (ylh > 0 ? ylh + PAD : 0) + (ax->y.hidden ? 0 : ytw + TICK_LEN + PAD);
-        double nright = PAD, ntop = PAD + (th > 0 ? th + PAD : 0), nbottom = bottom;
+        /* margins only grow (monotone, so the iteration settles) */
+        double nleft = fmax(left, PAD + (ylh > 0 ? ylh + PAD : 0) + (ax->y.hidden ? 0 : ytw + TICK_LEN + PAD));
+        double nright = right, ntop = top, nbottom = bottom;
         /* x labels must stay inside the region */
         if (ax->x.nticks) {
             const rbs_box *l = &ax->x.tick_box[0], *r = &ax->x.tick_box[ax->x.nticks - 1];
             double over_l = (o.x + PAD) - l->x, over_r = (r->x + r->w) - (o.x + o.w - PAD);
             if (over_l > 0)
                 nleft = fmax(nleft, left + over_l);
-            nright = fmax(nright, right + (over_r > 0 ? over_r : 0) - (over_r < 0 ? fmin(-over_r, right - PAD) : 0));
+            if (over_r > 0)
+                nright = right + over_r;
         }
         /* y labels at the top / bottom must stay inside */
         if (ax->y.nticks) {
             const rbs_box *b = &ax->y.tick_box[0], *t = &ax->y.tick_box[ax->y.nticks - 1];
             double over_t = (o.y + PAD) - t->y;
             if (over_t > 0)
-                ntop = fmax(ntop, top + over_t);
+                ntop = top + over_t;
             double over_b = (b->y + b->h) - (o.y + o.h - PAD);
             if (over_b > 0)
-                nbottom = fmax(nbottom, bottom + over_b);
+                nbottom = bottom + over_b;
         }
         int same = fabs(nleft - left) < 0.01 && fabs(nright - right) < 0.01 && fabs(ntop - top) < 0.01 &&
                    fabs(nbottom - bottom) < 0.01;
+        if (same || iter == 7)
+            break; /* boxes were computed with these margins */
         left = nleft;
         right = nright;
         top = ntop;
         bottom = nbottom;
-        if (same && iter > 0)
-            break;
+    }
+    /* safety net: a label that would still leave the region is dropped rather than clipped */
+    for (int which = 0; which < 2; which++) {
+        rbs_axis *A = which ? &ax->y : &ax->x;
+        size_t k = 0;
+        for (size_t i = 0; i < A->nticks; i++) {
+            const rbs_box *b = &A->tick_box[i];
+            if (b->x < o.x - 0.01 || b->y < o.y - 0.01 || b->x + b->w > o.x + o.w + 0.01 || b->y + b->h > o.y + o.h + 0.01)
+                continue;
+            if (k != i) {
+                A->ticks[k] = A->ticks[i];
+                A->tick_box[k] = A->tick_box[i];
+                memcpy(A->tick_text[k], A->tick_text[i], sizeof A->tick_text[0]);
+            }
+            k++;
+        }
+        A->nticks = k;
     }
     ax->laid_out = 1;
     return RBS_OK;
@@ -648,8 +693,9 @@ int rbs_plot_axes_frame(rbs_axes *ax, rbs_error *err)
             return st;
     }
     if (ax->title[0]) {
-        if ((st = rbs_plot_text(cr, ax->plot.x, ax->outer.y + PAD, ax->title, RBS_PLOT_TITLE_PT, 0, 0, 0, INK, NULL,
-                                err)))
+        double maxw = ax->outer.x + ax->outer.w - PAD - ax->plot.x;
+        if ((st = rbs_plot_text_fit(cr, ax->plot.x, ax->outer.y + PAD, ax->title, RBS_PLOT_TITLE_PT, maxw, 0, 0, INK,
+                                    err)))
             return st;
     }
     return rbs_plot_check(cr, "axes", err);
@@ -1135,7 +1181,8 @@ int rbs_plot_legend_row(cairo_t *cr, double x, double y, double w, const char *c
             rbs_plot_marker(cr, cx + sample / 2, cy, &m);
         }
         cairo_restore(cr);
-        if ((st = rbs_plot_text(cr, cx + sample + 3, cy, labels[i], RBS_PLOT_TICK_PT, 0, 0.5, 0, INK, NULL, err)))
+        if ((st = rbs_plot_text_fit(cr, cx + sample + 3, cy, labels[i], RBS_PLOT_TICK_PT, x + w - (cx + sample + 3), 0,
+                                    0.5, INK, err)))
             return st;
         cx += ew + gap;
     }

@@ -1,0 +1,421 @@
+/* test_plot.c — the plotting layer and the figures off-screen, the way cairo's own test suite works:
+ * known data -> ARGB image surface -> properties of the pixels: axis extents map where they should, a
+ * point lands on the expected pixel, nothing is drawn outside the figure's region (so no clipped text),
+ * tick labels never overlap, the waterfall hides what is behind a front trace, heat-map colours, cairo
+ * errors mapped to RBS_ELIB. Figures are drawn from the committed fixture tests/data/results-small.json. */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <cmocka.h>
+
+#include <cairo.h>
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "rbs/figures.h"
+#include "rbs/model.h"
+#include "rbs/plot.h"
+#include "rbs/results.h"
+
+#define FIXTURE "tests/data/results-small.json"
+
+static uint32_t pixel(cairo_surface_t *s, int x, int y)
+{
+    cairo_surface_flush(s);
+    const unsigned char *d = cairo_image_surface_get_data(s);
+    int stride = cairo_image_surface_get_stride(s);
+    return ((const uint32_t *)(d + (size_t)stride * (size_t)y))[x];
+}
+
+static void test_nice_ticks(void **state)
+{
+    (void)state;
+    static const double R[][2] = {{0, 1500}, {90, 1500}, {-0.83, 0.61}, {0.013, 0.087}, {1e-5, 3e-5}, {-1, 1}, {2, 2.0001}};
+    for (size_t k = 0; k < sizeof R / sizeof R[0]; k++)
+        for (size_t maxt = 2; maxt <= 12; maxt++) {
+            double t[RBS_PLOT_MAX_TICKS];
+            size_t n;
+            double step = rbs_plot_nice_ticks(R[k][0], R[k][1], maxt, t, &n);
+            assert_true(n >= 1 || R[k][1] - R[k][0] < step);
+            assert_true(n <= maxt);
+            /* step = {1, 2, 2.5, 5} x 10^k */
+            double e = floor(log10(step)), m = step / pow(10, e);
+            assert_true(fabs(m - 1) < 1e-9 || fabs(m - 2) < 1e-9 || fabs(m - 2.5) < 1e-9 || fabs(m - 5) < 1e-9);
+            for (size_t i = 0; i < n; i++) {
+                assert_true(t[i] >= R[k][0] - 1e-9 * step && t[i] <= R[k][1] + 1e-9 * step);
+                assert_true(fabs(t[i] / step - round(t[i] / step)) < 1e-6);
+            }
+        }
+    double lo = 0.0123, hi = 0.771;
+    rbs_plot_nice_range(&lo, &hi);
+    assert_true(lo <= 0.0123 && hi >= 0.771 && lo >= 0 && hi <= 1.0);
+    char b[32];
+    rbs_plot_format(b, sizeof b, -0.5, 1);
+    assert_string_equal(b, "\xe2\x88\x92" "0.5");
+    rbs_plot_format(b, sizeof b, -0.0001, 1);
+    assert_string_equal(b, "0.0");
+}
+
+static void test_axes_mapping_and_point(void **state)
+{
+    (void)state;
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 400, 300);
+    cairo_t *cr = cairo_create(s);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    rbs_axes ax;
+    rbs_error err;
+    rbs_plot_axes_init(&ax, cr, 20, 10, 360, 280);
+    rbs_plot_axes_range(&ax, 0, 100, -1, 1);
+    rbs_plot_axes_labels(&ax, "Ω [rad/s]", "x<sub>1</sub> = X<sub>1</sub>/C", "title");
+    assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_OK);
+    /* the range maps onto the plot area */
+    assert_true(fabs(rbs_plot_px(&ax, 0) - ax.plot.x) < 1e-9);
+    assert_true(fabs(rbs_plot_px(&ax, 100) - (ax.plot.x + ax.plot.w)) < 1e-9);
+    assert_true(fabs(rbs_plot_py(&ax, -1) - (ax.plot.y + ax.plot.h)) < 1e-9);
+    assert_true(fabs(rbs_plot_py(&ax, 1) - ax.plot.y) < 1e-9);
+    /* plot area inside the region, with room for the labels */
+    assert_true(ax.plot.x > ax.outer.x + 10 && ax.plot.y >= ax.outer.y && ax.plot.x + ax.plot.w <= 380 &&
+                ax.plot.y + ax.plot.h < 290 - 10);
+    /* a point drawn at (25, 0.5) lands on its pixel */
+    rbs_series_style st = {{1, 0, 0}, 0, 0, RBS_MARK_CIRCLE, 1, 8, 1};
+    double x = 25, y = 0.5;
+    rbs_plot_scatter(&ax, &x, &y, 1, 1, &st);
+    assert_int_equal(rbs_plot_axes_frame(&ax, &err), RBS_OK);
+    int px = (int)floor(rbs_plot_px(&ax, 25)), py = (int)floor(rbs_plot_py(&ax, 0.5));
+    uint32_t v = pixel(s, px, py);
+    assert_int_equal((v >> 16) & 0xff, 0xff);
+    assert_true(((v >> 8) & 0xff) < 0x20 && (v & 0xff) < 0x20);
+    /* and not somewhere else */
+    v = pixel(s, (int)rbs_plot_px(&ax, 75), (int)rbs_plot_py(&ax, -0.5));
+    assert_true(((v >> 8) & 0xff) > 0x80);
+    cairo_destroy(cr);
+    cairo_surface_destroy(s);
+}
+
+static int overlap(const rbs_box *a, const rbs_box *b)
+{
+    return a->x < b->x + b->w && b->x < a->x + a->w && a->y < b->y + b->h && b->y < a->y + a->h;
+}
+
+static void test_tick_labels_never_overlap(void **state)
+{
+    (void)state;
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 10, 10);
+    cairo_t *cr = cairo_create(s);
+    static const double W[] = {90, 140, 240, 480};
+    static const double H[] = {60, 110, 300};
+    static const double R[][2] = {{90, 1500}, {0, 123456}, {-0.0033, 0.0071}, {-1.1, 1.1}, {1e-6, 2e-6}, {-750, 12}};
+    for (size_t a = 0; a < 4; a++)
+        for (size_t b = 0; b < 3; b++)
+            for (size_t k = 0; k < sizeof R / sizeof R[0]; k++) {
+                rbs_axes ax;
+                rbs_error err;
+                rbs_plot_axes_init(&ax, cr, 0, 0, W[a], H[b]);
+                rbs_plot_axes_range(&ax, R[k][0], R[k][1], R[(k + 1) % 6][0], R[(k + 1) % 6][1]);
+                rbs_plot_axes_labels(&ax, "Ω [rad/s]", "y<sub>2</sub>", NULL);
+                if (rbs_plot_axes_layout(&ax, &err) != RBS_OK)
+                    continue; /* a region too small for labels is refused, never drawn badly */
+                for (int which = 0; which < 2; which++) {
+                    const rbs_axis *A = which ? &ax.y : &ax.x;
+                    for (size_t i = 0; i < A->nticks; i++) {
+                        const rbs_box *bx = &A->tick_box[i];
+                        /* inside the region (no clipped labels) */
+                        if (!(bx->x >= -0.5 && bx->y >= -0.5 && bx->x + bx->w <= W[a] + 0.5 &&
+                                    bx->y + bx->h <= H[b] + 0.5))
+                            fail_msg("region %.0f x %.0f, range %zu, %s tick %zu \"%s\" box %.1f %.1f %.1f %.1f", W[a],
+                                     H[b], k, which ? "y" : "x", i, A->tick_text[i], bx->x, bx->y, bx->w, bx->h);
+                        for (size_t j = i + 1; j < A->nticks; j++)
+                            assert_false(overlap(bx, &A->tick_box[j]));
+                    }
+                }
+            }
+    cairo_destroy(cr);
+    cairo_surface_destroy(s);
+}
+
+/* Draw a figure inside a transparent margin; every pixel outside the figure's region must stay empty. */
+static void check_inside(const rbs_results *r, const rbs_figure *f, double w)
+{
+    const int M = 30;
+    double h = rbs_figure_height(r, f, w);
+    int W = (int)ceil(w) + 2 * M, H = (int)ceil(h) + 2 * M;
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
+    cairo_t *cr = cairo_create(s);
+    rbs_error err;
+    rbs_error_clear(&err);
+    int st = rbs_figure_draw(cr, M, M, w, h, r, f, &err);
+    if (st != RBS_OK)
+        fail_msg("figure %s at %.0f pt: %s", f->id, w, err.msg);
+    cairo_surface_flush(s);
+    long outside = 0, ink = 0;
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W; x++) {
+            uint32_t v = pixel(s, x, y);
+            int in = x >= M - 1 && x <= M + (int)ceil(w) && y >= M - 1 && y <= M + (int)ceil(h);
+            if (!in && (v >> 24) != 0)
+                outside++;
+            if (in && (v >> 24) != 0 && (v & 0xffffff) != 0xffffff)
+                ink++;
+        }
+    if (outside)
+        fail_msg("figure %s at %.0f pt: %ld pixels drawn outside its region", f->id, w, outside);
+    if (ink < 500)
+        fail_msg("figure %s at %.0f pt: only %ld pixels of ink", f->id, w, ink);
+    cairo_destroy(cr);
+    cairo_surface_destroy(s);
+}
+
+static void test_figures_stay_inside(void **state)
+{
+    (void)state;
+    rbs_results *r = NULL;
+    rbs_error err;
+    if (rbs_results_read(&r, FIXTURE, &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    rbs_figure figs[128];
+    size_t n = 0;
+    assert_int_equal(rbs_figures_all(r, figs, 128, &n, &err), RBS_OK);
+    assert_true(n > 12);
+    int kinds[RBS_NFIGKINDS] = {0};
+    for (size_t i = 0; i < n; i++) {
+        kinds[figs[i].kind] = 1;
+        /* one of each kind at both widths; speed panels only the first few */
+        if (figs[i].kind == RBS_FIG_SPEED && figs[i].hist > 1)
+            continue;
+        check_inside(r, &figs[i], 481.9);
+        check_inside(r, &figs[i], 241.0);
+    }
+    for (int k = 0; k < RBS_NFIGKINDS; k++)
+        assert_true(kinds[k]);
+    rbs_results_free(r);
+}
+
+static void test_expand_names(void **state)
+{
+    (void)state;
+    rbs_results *r = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_results_read(&r, FIXTURE, &err), RBS_OK);
+    rbs_figure f[64];
+    size_t n = 0;
+    assert_int_equal(rbs_figures_expand(r, "bifurcation", f, 64, &n, &err), RBS_OK);
+    assert_int_equal(n, 2);
+    assert_string_equal(f[0].id, "bifurcation-vp");
+    assert_string_equal(f[1].id, "bifurcation-traditional");
+    n = 0;
+    assert_int_equal(rbs_figures_expand(r, "cascade-y2", f, 64, &n, &err), RBS_OK);
+    assert_int_equal(n, 2);
+    assert_string_equal(f[0].id, "cascade-y2-vp");
+    n = 0;
+    assert_int_equal(rbs_figures_expand(r, "cascade-traditional", f, 64, &n, &err), RBS_OK);
+    assert_int_equal(n, 2);
+    assert_string_equal(f[1].id, "cascade-y2-traditional");
+    n = 0;
+    assert_int_equal(rbs_figures_expand(r, "speed-panels-vp", f, 64, &n, &err), RBS_OK);
+    assert_int_equal(n, r->methods[RBS_METHOD_VP].n_hist);
+    for (size_t i = 1; i < n; i++)
+        assert_true(r->methods[1].hist[f[i].hist].speed > r->methods[1].hist[f[i - 1].hist].speed);
+    char id[64];
+    snprintf(id, sizeof id, "%s", f[0].id);
+    n = 0;
+    assert_int_equal(rbs_figures_expand(r, id, f, 64, &n, &err), RBS_OK);
+    assert_int_equal(n, 1);
+    /* the same name twice gives one figure */
+    assert_int_equal(rbs_figures_expand(r, id, f, 64, &n, &err), RBS_OK);
+    assert_int_equal(n, 1);
+    n = 0;
+    assert_int_equal(rbs_figures_expand(r, "bifurcashun", f, 64, &n, &err), RBS_EINVAL);
+    assert_non_null(strstr(err.msg, "unknown figure \"bifurcashun\"; allowed: bifurcation"));
+    assert_false(rbs_figures_known("nope"));
+    assert_true(rbs_figures_known("spectrum-map-y1"));
+    /* a method that was not run has no figures */
+    r->methods[RBS_METHOD_TRAD].present = 0;
+    n = 0;
+    assert_int_equal(rbs_figures_expand(r, "bifurcation", f, 64, &n, &err), RBS_OK);
+    assert_int_equal(n, 1);
+    char cap[4096];
+    rbs_figure_caption(r, &f[0], cap, sizeof cap);
+    assert_non_null(strstr(cap, "VP method"));
+    assert_non_null(strstr(cap, "run-up"));
+    assert_non_null(strstr(cap, "tolerance"));
+    assert_non_null(strstr(cap, "transient"));
+    r->methods[RBS_METHOD_TRAD].present = 1;
+    rbs_results_free(r);
+}
+
+static void test_heatmap_colours(void **state)
+{
+    (void)state;
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 300, 300);
+    cairo_t *cr = cairo_create(s);
+    rbs_axes ax;
+    rbs_error err;
+    rbs_plot_axes_init(&ax, cr, 0, 0, 300, 300);
+    rbs_plot_axes_range(&ax, -0.5, 1.5, -0.5, 1.5);
+    assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_OK);
+    const double z[4] = {0, 1, 2, 3}; /* (i, j): (0,0)=0 (1,0)=1 (0,1)=2 (1,1)=3 */
+    assert_int_equal(rbs_plot_heatmap(&ax, z, 2, 2, 0, 1, 0, 1, 0, 3, 0, 0, &err), RBS_OK);
+    rbs_rgb top = rbs_plot_viridis(1.0), bot = rbs_plot_viridis(0.0);
+    uint32_t v = pixel(s, (int)rbs_plot_px(&ax, 1), (int)rbs_plot_py(&ax, 1));
+    assert_true(abs((int)((v >> 16) & 0xff) - (int)lround(top.r * 255)) <= 2);
+    assert_true(abs((int)((v >> 8) & 0xff) - (int)lround(top.g * 255)) <= 2);
+    v = pixel(s, (int)rbs_plot_px(&ax, 0), (int)rbs_plot_py(&ax, 0));
+    assert_true(abs((int)(v & 0xff) - (int)lround(bot.b * 255)) <= 2);
+    cairo_destroy(cr);
+    cairo_surface_destroy(s);
+}
+
+static cairo_surface_t *waterfall(size_t n, const double *v, size_t nb)
+{
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 400, 300);
+    cairo_t *cr = cairo_create(s);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    double d[2] = {0, 1};
+    rbs_waterfall wf = {.n = n, .nb = nb, .d = d, .v = v, .x0 = 0, .dx = 3.0 / (double)(nb - 1), .xmax = 3,
+                        .vmax = 1, .xlabel = "f", .dlabel = "Ω", .vlabel = "a", .color = {0, 0, 0},
+                        .depth_dx = 0.1, .depth_dy = 0.15};
+    rbs_error err;
+    assert_int_equal(rbs_plot_waterfall(cr, 0, 0, 400, 300, &wf, &err), RBS_OK);
+    cairo_destroy(cr);
+    return s;
+}
+
+static void test_waterfall_hidden_lines(void **state)
+{
+    (void)state;
+    enum { NB = 61 };
+    double v[2 * NB];
+    for (size_t b = 0; b < NB; b++) {
+        v[b] = 1.0;                                   /* front trace: a plateau at full height */
+        v[NB + b] = 0.5 + 0.5 * sin((double)b * 0.7); /* back trace: wiggles behind it */
+    }
+    cairo_surface_t *both = waterfall(2, v, NB), *front = waterfall(1, v, NB);
+    /* find the plateau line of the front trace: the first row with a long dark run */
+    int ytop = -1, xl = 0, xr = 0;
+    for (int y = 0; y < 300 && ytop < 0; y++) {
+        int run = 0, best = 0, end = 0;
+        for (int x = 0; x < 400; x++) {
+            uint32_t p = pixel(front, x, y);
+            if ((p & 0xff) < 100) {
+                run++;
+                if (run > best) {
+                    best = run;
+                    end = x;
+                }
+            } else
+                run = 0;
+        }
+        if (best > 150) {
+            ytop = y;
+            xr = end;
+            xl = end - best + 1;
+        }
+    }
+    assert_true(ytop > 0);
+    /* the front axis below: the lowest row with a long dark run */
+    int ybot = -1;
+    for (int y = 299; y > ytop && ybot < 0; y--) {
+        int run = 0;
+        for (int x = xl; x <= xr; x++)
+            run += (pixel(front, x, y) & 0xff) < 200;
+        if (run > (xr - xl) / 2)
+            ybot = y;
+    }
+    assert_true(ybot > ytop + 20);
+    long inside_diff = 0, outside_diff = 0;
+    for (int y = 0; y < 300; y++)
+        for (int x = 0; x < 400; x++) {
+            int differ = pixel(both, x, y) != pixel(front, x, y);
+            int in = x > xl + 2 && x < xr - 2 && y > ytop + 2 && y < ybot - 2;
+            if (differ && in)
+                inside_diff++;
+            else if (differ)
+                outside_diff++;
+        }
+    assert_int_equal(inside_diff, 0); /* hidden behind the front trace */
+    assert_true(outside_diff > 50);   /* but visible above it */
+    cairo_surface_destroy(both);
+    cairo_surface_destroy(front);
+}
+
+static void test_errors_mapped(void **state)
+{
+    (void)state;
+    rbs_error err;
+    cairo_t *bad = cairo_create(NULL);
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_plot_check(bad, "probe", &err), RBS_ELIB);
+    assert_non_null(strstr(err.msg, "probe: cairo: "));
+    cairo_destroy(bad);
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 50, 50);
+    cairo_t *cr = cairo_create(s);
+    assert_int_equal(rbs_plot_text(cr, 1, 1, "<b>unclosed", 8, 0, 0, 0, (rbs_rgb){0, 0, 0}, NULL, &err), RBS_ELIB);
+    assert_non_null(strstr(err.msg, "invalid markup"));
+    rbs_axes ax;
+    rbs_plot_axes_init(&ax, cr, 0, 0, 12, 12);
+    assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_EINVAL);
+    assert_non_null(strstr(err.msg, "too small"));
+    cairo_destroy(cr);
+    cairo_surface_destroy(s);
+}
+
+static void test_export(void **state)
+{
+    (void)state;
+    rbs_results *r = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_results_read(&r, FIXTURE, &err), RBS_OK);
+    rbs_figure f[4];
+    size_t n = 0;
+    assert_int_equal(rbs_figures_expand(r, "amplitude", f, 4, &n, &err), RBS_OK);
+    char dir[] = "/tmp/rbs_test_plot.XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char path[256];
+    snprintf(path, sizeof path, "%s/a.png", dir);
+    assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_PNG, 85, 200, path, &err), RBS_OK);
+    cairo_surface_t *s = cairo_image_surface_create_from_png(path);
+    assert_int_equal(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);
+    assert_int_equal(cairo_image_surface_get_width(s), (int)lround(85 / 25.4 * 200));
+    cairo_surface_destroy(s);
+    unlink(path);
+    snprintf(path, sizeof path, "%s/a.svg", dir);
+    assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_SVG, 170, 0, path, &err), RBS_OK);
+    FILE *fp = fopen(path, "r");
+    char head[64] = "";
+    assert_non_null(fp);
+    assert_true(fread(head, 1, 63, fp) > 10);
+    fclose(fp);
+    assert_non_null(strstr(head, "<?xml"));
+    unlink(path);
+    snprintf(path, sizeof path, "%s/no/such/a.pdf", dir);
+    assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_PDF, 170, 0, path, &err), RBS_EIO);
+    assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_PNG, 5, 200, path, &err), RBS_EINVAL);
+    unsigned char *px = NULL;
+    int pw = 0, ph = 0;
+    assert_int_equal(rbs_export_raster(r, &f[0], 300, 240, 144, &px, &pw, &ph, &err), RBS_OK);
+    assert_int_equal(pw, 600);
+    assert_int_equal(ph, 480);
+    free(px);
+    rmdir(dir);
+    assert_int_equal(rbs_export_format_parse("svg"), RBS_EXPORT_SVG);
+    assert_int_equal(rbs_export_format_parse("jpg"), -1);
+    rbs_results_free(r);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_nice_ticks),           cmocka_unit_test(test_axes_mapping_and_point),
+        cmocka_unit_test(test_tick_labels_never_overlap), cmocka_unit_test(test_figures_stay_inside),
+        cmocka_unit_test(test_expand_names),         cmocka_unit_test(test_heatmap_colours),
+        cmocka_unit_test(test_waterfall_hidden_lines), cmocka_unit_test(test_errors_mapped),
+        cmocka_unit_test(test_export),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
