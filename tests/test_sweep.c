@@ -575,6 +575,29 @@ static void test_all_diverged(void **state)
     rbs_results_free(r);
 }
 
+/* Extra (RBS_SLOW_TESTS set): the variant's own settings (step 10, 450 revolutions, 300 transient), where
+ * "within one step" is 10 rad/s. */
+static void test_slow_default_grid(void **state)
+{
+    fixture *fx = *state;
+    if (!getenv("RBS_SLOW_TESTS")) {
+        print_message("RBS_SLOW_TESTS not set: default-grid sweep skipped (extra case)\n");
+        return;
+    }
+    rbs_sweep_opts o;
+    rbs_sweep_opts_default(&o, &fx->v.sweep);
+    o.threads = 2;
+    rbs_results *r = run_sweep(&fx->v, &fx->v.model, &o);
+    for (int k = 0; k < RBS_NMETHODS; k++) {
+        const rbs_method_result *mr = &r->methods[k];
+        const double wc = mr->events[RBS_EV_CRITICAL].value, wl = mr->linear_critical;
+        print_message("%-11s (step %.0f): critical %.2f, linearised %.2f rad/s\n", rbs_method_name(k), fx->v.sweep.step,
+                      wc, wl);
+        assert_true(fabs(wc - wl) <= fx->v.sweep.step);
+    }
+    rbs_results_free(r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -587,6 +610,7 @@ int main(void)
         cmocka_unit_test(test_diverged_run),
         cmocka_unit_test(test_diverged_speed_in_sweep),
         cmocka_unit_test(test_all_diverged),
+        cmocka_unit_test(test_slow_default_grid),
     };
     return cmocka_run_group_tests(tests, group_setup, group_teardown);
 }
