@@ -272,6 +272,14 @@ static void test_report_render_atomic(void **state)
     rbs_results_free(r);
 }
 
+/* Under AddressSanitizer: fontconfig (behind pango's default font map) keeps process-wide caches that
+ * are never freed; they are not leaks of rbsreport. */
+const char *__lsan_default_suppressions(void);
+const char *__lsan_default_suppressions(void)
+{
+    return "leak:libfontconfig.so\nleak:libpangoft2\n";
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
