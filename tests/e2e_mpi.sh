@@ -54,6 +54,9 @@ for mode in independent continuation; do
         else nok "mpirun -n $n: stdout has $(grep -c '^wrote ' "$LAST_OUT") 'wrote' lines; stderr: $(head -c 200 "$LAST_ERR")"; fi
     done
 done
+expect_exit 0 "mpirun -n 9 sweep (rank 0 only deals)" mpi 9 "$M" sweep "$VI" $A --mode independent -o "$T/n9"
+same_results "mpirun -n 9 vs one process (independent)" "$T/s-independent" "$T/n9"
+ranks_recorded "$T/n9" 9
 expect_exit 0 "mpirun -n 2 with 2 OpenMP threads per rank" mpi 2 "$M" sweep "$VI" ${A/--threads 1/--threads 2} --mode independent -o "$T/t2"
 same_results "mpirun -n 2 --threads 2 vs one process" "$T/s-independent" "$T/t2"
 

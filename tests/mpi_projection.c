@@ -15,9 +15,11 @@
  * the finer grid and stretched along the speed axis by a factor in [0.85, 1.15] (deterministic), since
  * instabilities set in at other speeds on other pumps.
  *
- * Dealing simulated exactly as src/cli/mpi_sweep.c does it with one thread per rank: one item at a
- * time, in the fixed item order; rank 0 takes an item whenever it is free; every worker is kept
- * PREFETCH = 2 items ahead (so the tail can leave items queued on a busy rank). Policies:
+ * Dealing simulated as src/cli/mpi_sweep.c does it with one thread per rank: one item at a time, in the
+ * fixed item order; up to 8 ranks rank 0 computes too and takes an item whenever it is free, beyond it
+ * only deals; every worker is kept PREFETCH = 2 items ahead (so the tail can leave items queued on a busy
+ * rank); rank 0 serves the results one at a time, each costing the pack + unpack time measured here on
+ * the real slots plus 10 us of transfer. Policies:
  *   per-variant  what `sweep`/`run` do now: one job per variant, one after the other; rank 0 runs each
  *                job's finish while the workers wait;
  *   pooled       one queue over the whole batch, each variant's finish a task queued when its last item
@@ -31,10 +33,12 @@
 #include <string.h>
 #include <time.h>
 
+#include "rbs/mpi_sweep.h"
 #include "rbs/results.h"
+#include "rbs/sweep.h"
 #include "rbs/variant.h"
 
-enum { PREFETCH = 2 };
+enum { PREFETCH = 2, ROOT_COMPUTES_MAX_RANKS = 8 };
 
 typedef struct profile {
     size_t n;
@@ -103,8 +107,12 @@ typedef struct task {
 
 /* Deal the tasks of one job [t0 ...] over N ranks; rank 0 free from t0, workers from t0 + load.
  * Returns the time the last item ends. Plain O(tasks × N) scan: fine for N <= 512. */
-static double deal(int N, const task *tasks, size_t nt, double t0, double load, double latency)
+static double deal(int N, const task *tasks, size_t nt, double t0, double load, double service)
 {
+    /* src/cli/mpi_sweep.c: rank 0 computes only up to ROOT_COMPUTES_MAX_RANKS ranks; it serves one
+     * result (receive + unpack, then the next assignment) in `service` seconds, one at a time */
+    const int root_computes = N <= ROOT_COMPUTES_MAX_RANKS;
+    double r0_free = t0; /* rank 0's dispatching is busy until then */
     double *busy_until = malloc((size_t)N * sizeof(double)); /* when each rank's queue drains */
     double *next_slot = malloc((size_t)N * sizeof(double));  /* when a worker can take one more item */
     double **ring = malloc((size_t)N * sizeof(double *));
@@ -118,14 +126,18 @@ static double deal(int N, const task *tasks, size_t nt, double t0, double load, 
     double end = t0;
     for (size_t i = 0; i < nt; i++) {
         /* the rank that asks first: rank 0 when it is free, a worker when a prefetch slot frees */
-        int best = 0;
-        double bt = busy_until[0];
+        int best = root_computes ? 0 : -1;
+        double bt = root_computes ? busy_until[0] : INFINITY;
         for (int r = 1; r < N; r++)
             if (next_slot[r] < bt) {
                 bt = next_slot[r];
                 best = r;
             }
-        const double start = fmax(busy_until[best], bt + (best ? latency : 0.0));
+        double start = busy_until[best];
+        if (best) { /* the assignment leaves rank 0 once it has served the request */
+            r0_free = fmax(r0_free, bt) + service;
+            start = fmax(start, r0_free);
+        }
         const double fin = start + tasks[i].cost;
         busy_until[best] = fin;
         if (fin > end)
@@ -145,8 +157,9 @@ static double deal(int N, const task *tasks, size_t nt, double t0, double load, 
 }
 
 /* Pooled: one queue; a variant's finish is queued when its last item ends (placed before later items). */
-static double deal_pooled(int N, const task *items, size_t ni, int jobs, double finish)
+static double deal_pooled(int N, const task *items, size_t ni, int jobs, double finish, double service)
 {
+    const int first = N <= ROOT_COMPUTES_MAX_RANKS ? 0 : 1; /* the ranks that compute: [first, N) */
     /* simplified: every rank takes the next task when free (prefetch hides latency); the finish task of
      * job v becomes available when the items of v are done and goes first in the queue */
     double *fr = calloc((size_t)N, sizeof(double));
@@ -159,8 +172,8 @@ static double deal_pooled(int N, const task *items, size_t ni, int jobs, double 
     size_t next = 0;
     double end = 0;
     while (next < ni || np > 0) {
-        int r = 0;
-        for (int k = 1; k < N; k++)
+        int r = first;
+        for (int k = first + 1; k < N; k++)
             if (fr[k] < fr[r])
                 r = k;
         const double t = fr[r];
@@ -194,7 +207,7 @@ static double deal_pooled(int N, const task *items, size_t ni, int jobs, double 
     free(job_done);
     free(left);
     free(pend);
-    return end;
+    return N > 1 ? fmax(end, (double)ni * service) : end; /* rank 0 serves every result, one at a time */
 }
 
 static void parse_ranks(const char *s, int *out, int *n)
@@ -213,7 +226,7 @@ int main(int argc, char **argv)
 {
     const char *path = NULL, *path2 = NULL;
     int V = 50, ranks[16] = {8, 64, 512}, nr = 3;
-    double step = 1.0, start = 90.0, stop = 1500.0, latency = 50e-6;
+    double step = 1.0, start = 90.0, stop = 1500.0;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--variants") && i + 1 < argc)
             V = atoi(argv[++i]);
@@ -254,6 +267,38 @@ int main(int argc, char **argv)
             rbs_variant_release(&v);
         }
     }
+    /* rank 0's cost to serve one result: pack + unpack of one item's slots, measured here on the real slots,
+     * plus 10 us for the MPI transfer and the next assignment (shared memory or a fast network) */
+    double service = 10e-6;
+    {
+        rbs_results *dst = NULL;
+        rbs_sweep_opts so;
+        rbs_sweep_settings ss = {r->start, r->stop, r->step, r->revolutions, r->transient, r->tolerance,
+                                 rbs_mode_parse(r->mode)};
+        rbs_sweep_opts_default(&so, &ss);
+        const size_t nit = rbs_sweep_items(&so, NULL, 0);
+        rbs_sweep_item *its = malloc((nit ? nit : 1) * sizeof *its);
+        rbs_sweep_items(&so, its, nit);
+        if (its && rbs_results_new(&dst, &err) == RBS_OK && rbs_sweep_prepare(NULL, &so, dst, &err) == RBS_OK) {
+            rbs_mpi_batch_info info, back;
+            memset(&info, 0, sizeof info);
+            rbs_buf b = {0};
+            size_t nb, done = 0;
+            const double t0 = wallclock();
+            for (int rep = 0; rep < 3; rep++)
+                for (uint32_t k = 0; k < nit; k++) {
+                    b.len = 0;
+                    if (rbs_mpi_pack_batch(&b, &info, r, its, nit, &k, 1) == RBS_OK &&
+                        rbs_mpi_unpack_batch(b.data, b.len, &back, dst, its, nit, NULL, &nb, &err) == RBS_OK)
+                        done++;
+                }
+            if (done)
+                service += (wallclock() - t0) / (double)done;
+            rbs_buf_free(&b);
+        }
+        rbs_results_free(dst);
+        free(its);
+    }
     const double finish = r->finish_seconds;
     double tot_meas = 0, maxc = 0;
     for (int m = 0; m < 2; m++)
@@ -263,8 +308,9 @@ int main(int argc, char **argv)
         }
     printf("per-item costs from %s: %zu speeds x 2 methods, %u revolutions, %s mode, threads %u\n", path, p.n,
            r->revolutions, r->mode, r->threads);
-    printf("  item cost: mean %.4f s, max %.4f s (max/mean %.1f); finish (rank 0, serial) %.3f s; variant load %.4f s\n",
-           tot_meas / (2.0 * (double)p.n), maxc, maxc / (tot_meas / (2.0 * (double)p.n)), finish, load);
+    printf("  item cost: mean %.4f s, max %.4f s (max/mean %.1f); finish (rank 0, serial) %.3f s; variant load %.4f s;\n"
+           "  rank 0 serves a result in %.1f us (pack + unpack measured + 10 us transfer)\n",
+           tot_meas / (2.0 * (double)p.n), maxc, maxc / (tot_meas / (2.0 * (double)p.n)), finish, load, 1e6 * service);
 
     /* check against the measured job */
     {
@@ -273,7 +319,7 @@ int main(int argc, char **argv)
         for (int m = 0; m < 2; m++) /* item order of rbs_sweep_items: traditional speeds, then vp */
             for (size_t i = 0; i < p.n; i++)
                 t[k++] = (task){p.cost[m][i], 0, 0};
-        const double s1 = deal(1, t, k, 0, load, latency) + finish, s2 = deal(2, t, k, 0, load, latency) + finish;
+        const double s1 = deal(1, t, k, 0, load, service) + finish, s2 = deal(2, t, k, 0, load, service) + finish;
         printf("  measured job simulated: 1 rank %.2f s, 2 ranks %.2f s (speed-up %.2f)", s1, s2, s1 / s2);
         rbs_results *r2 = NULL;
         if (path2 && rbs_results_read(&r2, path2, &err) == RBS_OK) {
@@ -321,10 +367,10 @@ int main(int argc, char **argv)
         const int N = all[a];
         double t = 0;
         for (int v = 0; v < V; v++) {
-            t = deal(N, items + (size_t)v * 2 * ns, 2 * ns, t, N > 1 ? load : 0.0, latency);
+            t = deal(N, items + (size_t)v * 2 * ns, 2 * ns, t, N > 1 ? load : 0.0, service);
             t += finish;
         }
-        const double pooled = deal_pooled(N, items, ni, V, finish);
+        const double pooled = deal_pooled(N, items, ni, V, finish, service);
         const double bound = fmax((total + V * finish) / N, longest);
         const double one = total + V * finish;
         printf("%8d %14.1f %14.1f %14.1f %11.0f%% %11.0f%%\n", N, t, pooled, bound, 100.0 * one / (N * t),

@@ -22,9 +22,11 @@
  * ranks become free. A rank is given a batch of as many items as it has OpenMP threads (so
  * rbs_sweep_run_items keeps its threads busy), but never more than its fair share of what is left
  * (so the two chains of a continuation sweep go to two ranks). Each worker is kept two batches ahead
- * (prefetch) so it never waits for rank 0 between batches. Rank 0 computes batches too and serves
- * requests between them and after each of its own speeds (from the sweep's progress hook, on the main
- * thread only: MPI_THREAD_FUNNELED). Workers send each batch's slots (rbs_speed_result and rbs_modes,
+ * (prefetch) so it never waits for rank 0 between batches. Up to ROOT_COMPUTES_MAX_RANKS ranks, rank 0
+ * computes batches too and serves requests between them and after each of its own speeds (from the
+ * sweep's progress hook, on the main thread only: MPI_THREAD_FUNNELED): with 2 ranks on a 2-core machine
+ * a pure dispenser would leave half of it idle. With more ranks it only deals (blocking in MPI_Probe,
+ * so every request is served at once): one worker fewer matters less than a prompt dispenser. Workers send each batch's slots (rbs_speed_result and rbs_modes,
  * fixed fields and arrays, src/cli/mpi_pack.c) with MPI_Isend and go on with the next batch.
  *
  * Identical results: each item writes only its own slots and is computed the same way on any rank or
@@ -60,6 +62,9 @@
 
 enum { TAG_JOB = 11, TAG_READY = 12, TAG_WORK = 13, TAG_RESULT = 14, TAG_ABORT = 15, TAG_SHUTDOWN = 16 };
 enum { PREFETCH = 2 };
+/* Rank 0 computes items itself only up to this many ranks: on a small machine a pure dispenser would leave
+ * a core idle; beyond it, serving promptly matters more than one more worker (see tests/mpi_projection.c). */
+enum { ROOT_COMPUTES_MAX_RANKS = 8 };
 
 static int g_size = 1, g_rank = 0, g_inited = 0;
 static pthread_t g_main;
@@ -693,7 +698,7 @@ int rbs_mpi_sweep_run(const char *ini, const rbs_model *m, const rbs_sweep_opts 
         serve(&c, 0);
         if (o->cancel && *o->cancel)
             fail(&c, RBS_EINTR, -1, "interrupted");
-        const size_t n = take(&c, t_root, own);
+        const size_t n = g_size <= ROOT_COMPUTES_MAX_RANKS ? take(&c, t_root, own) : 0;
         if (n == 0)
             break;
         for (size_t k = 0; k < n; k++)
@@ -714,8 +719,11 @@ int rbs_mpi_sweep_run(const char *ini, const rbs_model *m, const rbs_sweep_opts 
     }
     free(own);
     free(bi);
-    /* nothing left to take (or a failure): end the job on every worker once its batches are back */
+    /* nothing left to take (or a failure, or rank 0 only deals): end the job on every worker once its
+     * batches are back */
     for (;;) {
+        if (o->cancel && *o->cancel && !c.failed)
+            fail(&c, RBS_EINTR, -1, "interrupted");
         int waiting = 0;
         for (int w = 1; w < g_size; w++) {
             send_work(&c, w);
