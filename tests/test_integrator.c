@@ -317,12 +317,26 @@ static void test_limits(void **st)
     for (int k = 0; k < 4; k++) {
         while (rbs_integrator_t(it) < lims[k]) {
             assert_int_equal(rbs_integrator_step(it, lims[k], NULL), RBS_OK);
-            assert_true(rbs_integrator_t(it) - rbs_integrator_t_prev(it) <= 0.0713 * (1 + 1e-12));
+            assert_true(rbs_integrator_t(it) - rbs_integrator_t_prev(it) <= 0.0713 * (1 + 1e-6));
             assert_true(rbs_integrator_t(it) <= lims[k]);
         }
         assert_true(rbs_integrator_t(it) == lims[k]);
     }
     assert_true(err_at(rbs_integrator_y(it), TEND) < 1e-4);
+    /* fixed-size steps of h_max with limits a hair above, a little above and exactly at multiples of it */
+    for (int k = 0; k < 3; k++) {
+        rbs_ode_opts oh = {.rtol = 1e-3, .h_init = 1.0, .h_max = 0.0713};
+        assert_int_equal(rbs_integrator_reset(it, osc_rhs, NULL, &oh, 0.0, y0, NULL), RBS_OK);
+        const double lim = 37 * 0.0713 * (k == 0 ? 1.0 : k == 1 ? 1.0 + 1e-14 : 1.0 + 3e-4);
+        rbs_error e2;
+        rbs_error_clear(&e2);
+        while (rbs_integrator_t(it) < lim) {
+            if (rbs_integrator_step(it, lim, &e2) != RBS_OK)
+                fail_msg("h_max steps to %.17g: %s", lim, e2.msg);
+            assert_true(rbs_integrator_t(it) - rbs_integrator_t_prev(it) <= 0.0713 * (1 + 1e-6));
+        }
+        assert_true(rbs_integrator_t(it) == lim);
+    }
     rbs_ode_opts bad = {.rtol = 0, .h_init = 0.1};
     rbs_error err;
     rbs_error_clear(&err);

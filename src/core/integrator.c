@@ -179,10 +179,14 @@ int rbs_integrator_step(rbs_integrator *it, double t_limit, rbs_error *err)
             h = it->o.h_max;
         int last = 0;
         /* stretch a step that would end within 1 % of t_limit (Hairer's DOPRI5): otherwise rounding leaves
-         * a sliver of ~1e-16 t that fails the underflow test below */
+         * a sliver of ~1e-16 t that fails the underflow test below. h_max is kept (to 1e-6 relative, so that
+         * what remains after an h_max step is never a rounding sliver either). */
         if (it->t + 1.01 * h >= t_limit) {
-            h = t_limit - it->t;
-            last = 1;
+            const double rest = t_limit - it->t;
+            if (!(it->o.h_max > 0.0) || rest <= it->o.h_max * (1.0 + 1e-6)) {
+                h = rest;
+                last = 1;
+            }
         }
         if (!(h > 0.0) || h < 1e-15 * fmax(fabs(it->t), 1e-300)) {
             if (domain_fail) /* shrunk by the RHS's refusals: the state is at the domain's edge */
