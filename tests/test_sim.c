@@ -258,6 +258,25 @@ static void test_convergence(void **st)
                         fail_msg("%s %s %g rad/s: tolerance 1e-8 -> 1e-9 moved the Poincare points by %.3g (>= 1e-6)",
                                  var.name, rbs_method_name(method), speeds[k], d);
                 }
+                /* an early end of the transient must not change the result: rerun the whole transient */
+                if (periodic && na == 1 && a->transient_used < o.transient) {
+                    o.tolerance = 1e-8;
+                    o.early_exit = 0;
+                    assert_int_equal(rbs_sim_run(r, it, &o, y0, b, NULL), RBS_OK);
+                    o.early_exit = 1;
+                    double de = 0;
+                    for (size_t i = 0; i < b->n_poincare; i++)
+                        for (int q = 0; q < 4; q++)
+                            de = fmax(de, fabs(b->poincare[RBS_NPC * i + (size_t)q] - a->poincare[(size_t)q]));
+                    for (int q = 0; q < 4; q++)
+                        de = fmax(de, fabs(b->amplitude[q] - a->amplitude[q]));
+                    printf("sim: %-18s %-11s %5.0f rad/s: early exit after %u revolutions vs the full %u: max "
+                           "difference %.2g\n", var.name, rbs_method_name(method), speeds[k], a->transient_used,
+                           o.transient, de);
+                    if (!(de < 1e-6))
+                        fail_msg("%s %s %g rad/s: early exit changed the Poincare points/amplitudes by %.3g", var.name,
+                                 rbs_method_name(method), speeds[k], de);
+                }
             }
             rbs_rotor_free(r);
         }
