@@ -29,7 +29,7 @@ typedef struct rbs_series_style {
     double line_width;   /* [pt]; 0 = no line */
     int dashed;          /* 1: dashed line */
     int marker;          /* RBS_MARK_* */
-    int filled;          /* filled (1) or open (0) markers */
+    int filled;          /* filled (1), open with a white inside (0), or a ring over what is below (-1) */
     double marker_size;  /* [pt] diameter */
     double alpha;        /* 0..1 */
 } rbs_series_style;

@@ -274,12 +274,15 @@ int rbs_figures_amplitude(cairo_t *cr, double x, double y, double w, double h, c
                                   : (w < 380 ? "(a) disk" : "(a) disk: vertical amplitude (half peak-to-peak) and 1× component"));
         TRY(rbs_plot_axes_layout(&ax, err));
         rbs_plot_axes_grid(&ax);
-        for (int k = 1; k >= 0; k--) {
+        for (int k = 0; k < 2; k++) { /* traditional first, VP on top */
             int method = DRAW_ORDER[k];
             const rbs_method_result *m = meth(r, method);
             if (!m)
                 continue;
             size_t n = m->n_speeds;
+            /* dense sweeps: a marker every `every` speeds, the two methods offset so they do not stack */
+            size_t every = n > 36 ? (n + 35) / 36 : 1;
+            size_t phase = method == RBS_METHOD_VP ? 0 : every / 2;
             double *sx = malloc((n ? n : 1) * sizeof *sx), *a = malloc((n ? n : 1) * sizeof *a),
                    *c = malloc((n ? n : 1) * sizeof *c);
             if (!sx || !a || !c) {
@@ -300,9 +303,11 @@ int rbs_figures_amplitude(cairo_t *cr, double x, double y, double w, double h, c
             s1.marker_size = 2.8;
             rbs_plot_clip(&ax);
             rbs_plot_line(&ax, sx, c, n, 1, &s1);
-            rbs_plot_scatter(&ax, sx, c, n, 1, &s1);
             rbs_plot_line(&ax, sx, a, n, 1, &st);
-            rbs_plot_scatter(&ax, sx, a, n, 1, &st);
+            for (size_t i = phase; i < n; i += every) {
+                rbs_plot_scatter(&ax, sx + i, c + i, 1, 1, &s1);
+                rbs_plot_scatter(&ax, sx + i, a + i, 1, 1, &st);
+            }
             rbs_plot_unclip(&ax);
             free(sx);
             free(a);
@@ -1153,7 +1158,7 @@ int rbs_figures_campbell(cairo_t *cr, double x, double y, double w, double h, co
                 }
                 rbs_plot_scatter(&ax, &sp, &wd, 1, 1, &s);
                 if (ld < 0) { /* unstable mode: a red ring */
-                    rbs_series_style u = {{0.8, 0.0, 0.0}, 0, 0, RBS_MARK_CIRCLE, 0, 6.0, 1.0};
+                    rbs_series_style u = {{0.8, 0.0, 0.0}, 0, 0, RBS_MARK_CIRCLE, -1, 5.2, 0.9};
                     rbs_plot_scatter(&ax, &sp, &wd, 1, 1, &u);
                 }
             }
@@ -1189,7 +1194,7 @@ int rbs_figures_campbell(cairo_t *cr, double x, double y, double w, double h, co
         ls[1] = rbs_plot_method_style(RBS_METHOD_TRAD);
         ls[1].line_width = 0;
         ls[1].color = INK;
-        ls[2] = (rbs_series_style){{0.8, 0, 0}, 0, 0, RBS_MARK_CIRCLE, 0, 5.0, 1.0};
+        ls[2] = (rbs_series_style){{0.8, 0, 0}, 0, 0, RBS_MARK_CIRCLE, -1, 5.2, 1.0};
         TRY(rbs_plot_legend(&ax, labels, ls, 3, 1, err));
     }
     TRY(rbs_plot_axes_frame(&ax, err));

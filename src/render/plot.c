@@ -764,14 +764,19 @@ void rbs_plot_marker(cairo_t *cr, double x, double y, const rbs_series_style *st
     case RBS_MARK_NONE: return;
     default: cairo_arc(cr, x, y, r, 0, 2 * M_PI); break;
     }
-    if (st->marker == RBS_MARK_DOT || st->filled) {
+    if (st->marker == RBS_MARK_DOT || st->filled > 0) {
         set_rgb(cr, st->color, st->alpha);
         cairo_fill(cr);
+    } else if (st->filled < 0) { /* ring: outline only, what is below stays visible */
+        cairo_set_dash(cr, NULL, 0, 0);
+        cairo_set_line_width(cr, 0.5);
+        set_rgb(cr, st->color, st->alpha);
+        cairo_stroke(cr);
     } else {
         cairo_set_source_rgb(cr, 1, 1, 1);
         cairo_fill_preserve(cr);
         cairo_set_dash(cr, NULL, 0, 0);
-        cairo_set_line_width(cr, 0.7);
+        cairo_set_line_width(cr, st->marker_size > 4.5 ? 0.5 : 0.7);
         set_rgb(cr, st->color, st->alpha);
         cairo_stroke(cr);
     }
