@@ -5,8 +5,8 @@
 #    byte-identical CSVs;
 #  - continuation and independent agree (1e-6 relative) at period-1 speeds whose transients converged;
 #  - coastdown runs and stores its speeds ascending;
-#  - a variant that reaches contact at some speeds (linear seal, e1 = 0.3 C) still sweeps to the end: the
-#    contact rows say "contact", later rows have results;
+#  - a variant that reaches contact at some speeds (linear seal, coastdown from above the threshold) still
+#    sweeps to the end: the contact rows say "contact", the speeds run after them have results;
 #  - --method vp writes only the VP results; usage and input errors exit 2 and write nothing.
 . "$(dirname "$0")/e2e_lib.sh"
 
@@ -94,23 +94,27 @@ nok_rows=$(awk -F, 'NR > 1 && $4 != "ok"' "$T/cd/sweep-traditional.csv" | wc -l)
 [ "$nok_rows" -eq 0 ] && ok "coastdown below the bifurcation: every speed ok" || nok "coastdown: $nok_rows speeds not ok"
 
 # ---- contact does not stop the sweep ----
+# Linear seal (n1 = n2 = 0: no stiffening towards the wall): above the stability threshold the whirl grows
+# into contact, below it the orbit stays small. A coastdown 1090 -> 590 meets contact first and must still
+# produce every lower speed.
 mkdir -p "$T/ct"
 cp "$V/pump-default-samples.csv" "$T/ct/"
-sed -e 's/^e1 = .*/e1 = 1.2e-4/' -e 's/^n1 = .*/n1 = 0/' -e 's/^n2 = .*/n2 = 0/' -e 's/^name = .*/name = contact-probe/' \
+sed -e 's/^n1 = .*/n1 = 0/' -e 's/^n2 = .*/n2 = 0/' -e 's/^name = .*/name = contact-probe/' \
     "$V/pump-default.ini" >"$T/ct/contact.ini"
-grep -q '^n1 = 0$' "$T/ct/contact.ini" && grep -q '^e1 = 1.2e-4$' "$T/ct/contact.ini" && ok "contact variant written" \
+grep -q '^n1 = 0$' "$T/ct/contact.ini" && grep -q '^n2 = 0$' "$T/ct/contact.ini" && ok "contact variant written" \
     || nok "sed did not produce the contact variant"
-expect_exit 0 "sweep of a variant with contact runs to the end" \
-    "$RBS" sweep "$T/ct/contact.ini" -o "$T/ct/out" $COARSE --stop 690 --method traditional --threads 2
+expect_exit 0 "coastdown of a variant with contact runs to the end" \
+    "$RBS" sweep "$T/ct/contact.ini" -o "$T/ct/out" $COARSE --start 590 --stop 1090 --mode coastdown \
+    --method traditional --threads 2
 csv=$T/ct/out/sweep-traditional.csv
 rows=$(($(wc -l <"$csv") - 1))
-[ "$rows" -eq 13 ] && ok "all 13 speeds reported" || nok "$rows speeds reported, expected 13"
+[ "$rows" -eq 11 ] && ok "all 11 speeds reported" || nok "$rows speeds reported, expected 11"
 nc=$(awk -F, 'NR > 1 && $2 == "contact" && $4 == "contact"' "$csv" | wc -l)
 [ "$nc" -ge 1 ] && ok "$nc speeds marked contact (motion and outcome)" || nok "no contact speed: the variant needs retuning"
-last=$(awk -F, 'NR > 1 && $4 == "contact" { l = NR } END { print l + 0 }' "$csv")
-after=$(awk -F, -v l="$last" 'NR > l && $4 == "ok" && $2 == "period-1" && $6 + 0 > 0' "$csv" | wc -l)
-[ "$last" -gt 0 ] && [ "$after" -ge 1 ] && ok "$after speeds after the last contact have results" \
-    || nok "no results after the last contact (row $last)"
+low=$(awk -F, 'NR > 1 && $4 == "contact" && (low == "" || $1 + 0 < low) { low = $1 + 0 } END { print low + 0 }' "$csv")
+after=$(awk -F, -v l="$low" 'NR > 1 && $1 + 0 < l && $4 == "ok" && $6 + 0 > 0' "$csv" | wc -l)
+[ "$low" -gt 0 ] && [ "$after" -ge 3 ] && ok "$after speeds run after the contact ones (below $low rad/s) have results" \
+    || nok "only $after speeds with results below the lowest contact speed $low"
 grep -q '"motion": "contact"' "$T/ct/out/results.json" && ok "results.json says motion \"contact\"" || nok "no contact motion in results.json"
 grep -q '"outcome": "contact"' "$T/ct/out/results.json" && ok "results.json says outcome \"contact\"" || nok "no contact outcome in results.json"
 

@@ -366,22 +366,24 @@ static void test_coastdown(void **state)
 
 /* ---- contact ---- */
 
-/* Linear seal (n1 = n2 = 0: no stiffening towards the wall) and a large unbalance e1 = 0.3 C: around the
- * critical speed the magnified orbit reaches the clearance (contact), far above it the response tends to
- * ~e1 and fits again. */
+/* Linear seal (n1 = n2 = 0: no stiffening towards the wall): above the linear stability threshold the
+ * seal-driven whirl grows until the disk or a journal reaches its clearance (contact), below it the orbit
+ * is the small unbalance response. A coastdown 1090 -> 590 rad/s therefore meets contact first and must
+ * still produce every lower speed (robust: the same split for e1 from 1.5e-5 to 5e-5 m, both methods). */
 static void test_contact_does_not_stop(void **state)
 {
     fixture *fx = *state;
     rbs_model m = fx->v.model; /* shallow copy, surfaces shared read-only */
     m.seal.n1 = 0.0;
     m.seal.n2 = 0.0;
-    m.rotor.e1 = 0.3 * m.seal.clearance;
     rbs_sweep_opts o;
-    opts_for(fx, &o, RBS_MODE_CONTINUATION, 2, 690.0);
+    opts_for(fx, &o, RBS_MODE_COASTDOWN, 2, 1090.0);
+    o.s.start = 590.0;
     o.run_method[RBS_METHOD_VP] = 0;
     rbs_results *r = run_sweep(&fx->v, &m, &o);
     const rbs_method_result *mr = &r->methods[RBS_METHOD_TRAD];
-    size_t first_contact = mr->n_speeds, last_contact = 0, ok_after = 0;
+    assert_int_equal(mr->n_speeds, 11);
+    size_t lowest_contact = mr->n_speeds, ncontact = 0, ok_after = 0;
     char line[1024] = "";
     for (size_t i = 0; i < mr->n_speeds; i++) {
         const rbs_speed_result *s = &mr->speeds[i];
@@ -392,15 +394,17 @@ static void test_contact_does_not_stop(void **state)
             assert_true(s->outcome_rev >= 1 && s->outcome_rev <= REVS);
             assert_int_equal(s->n_poincare, 0);
             assert_int_equal(s->n_spectrum, 0);
-            if (first_contact == mr->n_speeds)
-                first_contact = i;
-            last_contact = i;
+            if (lowest_contact == mr->n_speeds)
+                lowest_contact = i;
+            ncontact++;
         }
     }
-    print_message("contact variant (linear seal, e1 = 0.3 C):%s\n", line);
-    if (first_contact == mr->n_speeds)
+    print_message("contact variant (linear seal), coastdown:%s\n", line);
+    if (ncontact == 0)
         fail_msg("the constructed variant no longer reaches contact at any speed: retune it");
-    for (size_t i = last_contact + 1; i < mr->n_speeds; i++) {
+    assert_true(lowest_contact > 0);
+    /* the speeds run after the contact ones (lower, in a coastdown) have full results */
+    for (size_t i = 0; i < lowest_contact; i++) {
         const rbs_speed_result *s = &mr->speeds[i];
         if (s->outcome != RBS_OUTCOME_OK)
             continue;
@@ -410,13 +414,13 @@ static void test_contact_does_not_stop(void **state)
         for (int q = 0; q < 4; q++)
             assert_true(isfinite(s->amplitude[q]) && s->amplitude[q] > 0.0 && s->amplitude[q] < 1.0);
     }
-    assert_true(ok_after >= 1);
+    assert_true(ok_after >= 3);
     /* the speed after a contact restarts from its own static equilibrium (nothing carried over) */
-    assert_int_equal(mr->speeds[last_contact + 1].outcome, RBS_OUTCOME_OK);
-    expect_equilibrium_start(mr, last_contact + 1, &m);
-    /* contact speeds do not count as period-1 (critical) nor as loss of period-1 (bifurcation) */
+    assert_int_equal(mr->speeds[lowest_contact - 1].outcome, RBS_OUTCOME_OK);
+    expect_equilibrium_start(mr, lowest_contact - 1, &m);
+    /* contact speeds are not loss of period-1 */
     const double wb = mr->events[RBS_EV_BIFURCATION].value;
-    assert_true(isnan(wb) || wb != mr->speeds[first_contact].speed);
+    assert_true(isnan(wb) || wb < mr->speeds[lowest_contact].speed);
     /* and the written file says "contact" */
     char *js = NULL;
     size_t jl;
