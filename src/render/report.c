@@ -456,7 +456,7 @@ static void event_table(rep *c)
         t.head[k] = H6[k];
         t.right[k] = k > 0;
     }
-    t.w[0] = paper ? 190 : 250;
+    t.w[0] = paper ? 150 : 250;
     for (int k = 1; k < t.ncol; k++)
         t.w[k] = (TEXT_W - t.w[0]) / (t.ncol - 1);
     table_begin(c, &t,
@@ -500,14 +500,20 @@ static void moved_sentence(rep *c, int e, char *out, size_t len)
     }
     if (isfinite(v) && isfinite(t)) {
         double d = v - t, rel = t != 0 ? 100.0 * d / t : NAN;
-        if (fabs(d) <= c->r->step + 1e-9)
-            snprintf(out, len, "%s: VP %s rad/s, traditional %s rad/s — the methods agree within one speed step "
-                               "(%g rad/s).",
+        char rs[32];
+        fsigned(rs, sizeof rs, rel, 1);
+        if (fabs(d) < 0.5 * c->r->step)
+            snprintf(out, len, "%s: VP %s rad/s, traditional %s rad/s — the methods agree to within half a speed "
+                               "step (%g rad/s).",
+                     EVENT_NAME[e], a, b, c->r->step);
+        else if (fabs(d) <= c->r->step + 1e-9 && e != RBS_EV_CRITICAL && e != RBS_EV_STABILITY)
+            snprintf(out, len, "%s: VP %s rad/s, traditional %s rad/s — one speed step apart (%g rad/s), the "
+                               "resolution of this sweep: a finer step is needed to tell whether it moved.",
                      EVENT_NAME[e], a, b, c->r->step);
         else
             snprintf(out, len, "%s: VP %s rad/s, traditional %s rad/s — the VP model moves it %s by %.0f rad/s "
-                               "(%+.1f %%).",
-                     EVENT_NAME[e], a, b, d > 0 ? "up" : "down", fabs(d), rel);
+                               "(%s %%).",
+                     EVENT_NAME[e], a, b, d > 0 ? "up" : "down", fabs(d), rs);
     } else if (isfinite(v))
         snprintf(out, len, "%s: VP %s rad/s; the traditional model shows none in the swept range.", EVENT_NAME[e], a);
     else if (isfinite(t))
@@ -551,6 +557,34 @@ static void sec_summary(rep *c)
                  "whirl-free range by %.0f rad/s (%.1f %%).",
                  wt, wv, wv > wt ? "understates" : "overstates", fabs(wv - wt), 100.0 * fabs(wv - wt) / wt);
         para(c, b, 9.5);
+    }
+    for (int e = RBS_EV_BIFURCATION; e <= RBS_EV_OIL_WHIRL; e++) {
+        double v = ev(c, RBS_METHOD_VP, e), t = ev(c, RBS_METHOD_TRAD, e);
+        if (!M(c, RBS_METHOD_VP) || !M(c, RBS_METHOD_TRAD) || isfinite(v) == isfinite(t))
+            continue;
+        snprintf(b, sizeof b,
+                 isfinite(v) ? "The VP model finds the %s at %.0f rad/s where the traditional model finds none in the "
+                               "swept range: a design checked with the constant-coefficient model alone would miss it."
+                             : "The traditional model finds the %s at %.0f rad/s where the VP model finds none in the "
+                               "swept range: the constant-coefficient model is conservative here.",
+                 EVENT_LOWER[e], isfinite(v) ? v : t);
+        para(c, b, 9.5);
+    }
+    {
+        int moved = 0;
+        for (int e = 0; e < RBS_NEVENTS; e++) {
+            double v = ev(c, RBS_METHOD_VP, e), t = ev(c, RBS_METHOD_TRAD, e);
+            if (isfinite(v) != isfinite(t) || (isfinite(v) && fabs(v - t) >= 0.5 * r->step))
+                moved = 1;
+        }
+        if (!moved && M(c, RBS_METHOD_VP) && M(c, RBS_METHOD_TRAD)) {
+            snprintf(b, sizeof b,
+                     "Here the two seal models agree on every event to within half a speed step (%g rad/s)%s.", r->step,
+                     isfinite(r->seal_shaft_ratio) && r->seal_shaft_ratio < 0.05
+                         ? ": the seal is too weak against the shaft for its model to matter (see the stiffness ratio below)"
+                         : "");
+            para(c, b, 9.5);
+        }
     }
     double lv = ev(c, RBS_METHOD_VP, RBS_EV_STABILITY), lt = ev(c, RBS_METHOD_TRAD, RBS_EV_STABILITY);
     if (isfinite(lv) || isfinite(lt)) {
@@ -724,36 +758,68 @@ static void sec_regressions(rep *c)
     hcheck(c, "the regressions section");
 }
 
+/* "2×10⁻⁵" with Unicode superscripts (DejaVu has them). */
+static void sci_text(char *b, size_t n, double v)
+{
+    static const char *SUP[10] = {"⁰", "¹", "²", "³", "⁴", "⁵", "⁶", "⁷", "⁸", "⁹"};
+    int e = (int)floor(log10(fabs(v)));
+    double m = v / pow(10.0, e);
+    if (fabs(m) >= 9.99995) { /* rounding of the mantissa */
+        m /= 10;
+        e++;
+    }
+    char mm[32], t[64] = "";
+    snprintf(mm, sizeof mm, "%.4g", fabs(m));
+    if (v < 0)
+        strncat(t, "−", sizeof t - strlen(t) - 1);
+    if (strcmp(mm, "1"))
+        snprintf(t + strlen(t), sizeof t - strlen(t), "%s×", mm);
+    strncat(t, "10", sizeof t - strlen(t) - 1);
+    if (e < 0)
+        strncat(t, "⁻", sizeof t - strlen(t) - 1);
+    char digits[16];
+    snprintf(digits, sizeof digits, "%d", abs(e));
+    for (const char *p = digits; *p; p++)
+        strncat(t, SUP[*p - '0'], sizeof t - strlen(t) - 1);
+    snprintf(b, n, "%s", t);
+}
+
 static void fmt_param(char *b, size_t n, double v)
 {
     if (!isfinite(v))
         snprintf(b, n, "—");
-    else if (v != 0 && (fabs(v) < 1e-3 || fabs(v) >= 1e6)) {
-        int e = (int)floor(log10(fabs(v)));
-        double m = v / pow(10.0, e);
-        char mm[32], ee[16];
-        snprintf(mm, sizeof mm, "%.4g", m);
-        snprintf(ee, sizeof ee, "%d", e);
-        snprintf(b, n, "%s×10^%s", mm, ee);
-        /* real minus signs */
-        char t[64];
-        size_t k = 0;
-        for (const char *p = b; *p && k + 4 < sizeof t; p++) {
-            if (*p == '-') {
-                memcpy(t + k, "−", 3);
-                k += 3;
-            } else
-                t[k++] = *p;
-        }
-        t[k] = '\0';
-        snprintf(b, n, "%s", t);
-    } else {
+    else if (v != 0 && (fabs(v) < 1e-3 || fabs(v) >= 1e6))
+        sci_text(b, n, v);
+    else {
         char t[48];
         snprintf(t, sizeof t, "%.6g", v);
         if (t[0] == '-')
             snprintf(b, n, "−%s", t + 1);
         else
             snprintf(b, n, "%s", t);
+    }
+}
+
+/* Units as printed: "m/s^2" -> "m/s²", "kg/m^3" -> "kg/m³", "-" -> "–" (dimensionless). */
+static void fmt_unit(char *b, size_t n, const char *u)
+{
+    if (!strcmp(u, "-")) {
+        snprintf(b, n, "–");
+        return;
+    }
+    b[0] = '\0';
+    for (const char *p = u; *p; p++) {
+        const char *add = NULL;
+        char one[2] = {*p, 0};
+        if (p[0] == '^' && p[1] == '2') {
+            add = "²";
+            p++;
+        } else if (p[0] == '^' && p[1] == '3') {
+            add = "³";
+            p++;
+        } else
+            add = one;
+        strncat(b, add, n - strlen(b) - 1);
     }
 }
 
@@ -794,7 +860,9 @@ static void sec_model(rep *c)
             snprintf(v, sizeof v, "%s", r->params[i].text);
         else
             fmt_param(v, sizeof v, r->params[i].value);
-        const char *cells[4] = {r->params[i].section, r->params[i].key, v, r->params[i].unit};
+        char u[48];
+        fmt_unit(u, sizeof u, r->params[i].unit);
+        const char *cells[4] = {r->params[i].section, r->params[i].key, v, u};
         table_row(c, &t, cells);
     }
     if (r->n_params == 0) {
