@@ -72,6 +72,18 @@ for p in $(awk -F'\t' '$1=="outline" && $3=="1" {print $2}' "$T/list.txt" | sort
 done
 [ -z "$inkfail" ] && ok "every figure page has ink in its plot area" || nok "figure pages without ink:$inkfail"
 
+# figures embedded as images of >= 200 dpi, Flate-compressed, one per figure
+pdfimages -list "$T/r.pdf" 2>/dev/null | tail -n +3 >"$T/img.txt"
+nimg=$(wc -l <"$T/img.txt")
+nfigs=$(awk -F'\t' '$1=="figures"{print $2}' "$T/list.txt")
+lowdpi=$(awk '$13 < 199.5 || $14 < 199.5 {c++} END {print c + 0}' "$T/img.txt")
+[ "$nimg" = "$nfigs" ] && [ "$lowdpi" = 0 ] && ok "$nimg figure images, all >= 200 dpi" || nok "images: $nimg for $nfigs figures, $lowdpi below 200 dpi"
+noflate=""
+for id in $(awk '{print $11}' "$T/img.txt"); do
+    qpdf --show-object="$id" "$T/r.pdf" 2>/dev/null | grep -q FlateDecode || noflate="$noflate $id"
+done
+[ -z "$noflate" ] && ok "every figure image is FlateDecode" || nok "images without FlateDecode:$noflate"
+
 # reproducible: a second render with the same SOURCE_DATE_EPOCH is byte-identical
 "$RBS" render "$FX" -o "$T/r2.pdf" >/dev/null 2>&1
 cmp -s "$T/r.pdf" "$T/r2.pdf" && ok "two renders with the same SOURCE_DATE_EPOCH are byte-identical" || nok "renders differ"
