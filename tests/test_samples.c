@@ -153,6 +153,26 @@ static void test_good(void **st)
     rbs_samples_release(&s);
 }
 
+/* SPEC §3.3: the header may carry units; a spreadsheet's UTF-8 byte-order mark is not content */
+static void test_units_and_bom(void **st)
+{
+    (void)st;
+    const char *text = "\xEF\xBB\xBF# exported\neps [-], rpm [1/min], v_z (m/s), z [-], tau [-]\n" ROWS6;
+    rbs_samples s;
+    rbs_error err;
+    rbs_error_clear(&err);
+    if (rbs_samples_parse(&s, text, strlen(text), "u.csv", &err) != RBS_OK)
+        fail_msg("header with units refused: %s", err.msg);
+    assert_int_equal(s.n, 6);
+    assert_true(s.v_z[3] == 5.2385 && s.rpm[5] == 4300);
+    assert_string_equal(s.note, "exported");
+    rbs_samples_release(&s);
+    /* units do not excuse a wrong name */
+    const char *bad = "eps [-],rpm,v [m/s],z,tau\n" ROWS6;
+    assert_int_equal(rbs_samples_parse(&s, bad, strlen(bad), "w.csv", &err), RBS_EPARSE);
+    assert_non_null(strstr(err.msg, "w.csv:1:"));
+}
+
 static void test_read_files(void **st)
 {
     (void)st;
@@ -207,6 +227,7 @@ int main(void)
         cmocka_unit_test(test_empty_and_binary),
         cmocka_unit_test(test_good),
         cmocka_unit_test(test_read_files),
+        cmocka_unit_test(test_units_and_bom),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -270,9 +270,23 @@ static int run_item(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, c
         }
         const int continue_chain = have_prev && o->s.mode != RBS_MODE_INDEPENDENT;
         if (!continue_chain) {
-            st = rbs_rotor_equilibrium(rot, y, NULL, err);
-            if (st != RBS_OK)
-                break;
+            rbs_error e2;
+            rbs_error_clear(&e2);
+            if (rbs_rotor_equilibrium(rot, y, NULL, &e2) != RBS_OK) {
+                /* no static equilibrium at this speed: a result of that speed (reported as diverged, with
+                 * nothing simulated), not the end of the sweep; the chain restarts at the next speed */
+                memset(sr->start_state, 0, sizeof sr->start_state);
+                sr->outcome = RBS_OUTCOME_DIVERGED;
+                sr->outcome_rev = 0;
+                sr->motion = RBS_MOTION_DIVERGED;
+                have_prev = 0;
+                size_t d0;
+#pragma omp atomic capture
+                d0 = ++*done;
+                if (o->progress)
+                    o->progress(o->progress_ud, it->method, sr->speed, d0, total);
+                continue;
+            }
         }
         st = rbs_sim_run(rot, w->it, &so, y, w->res, err);
         if (st != RBS_OK)

@@ -59,6 +59,9 @@ int rbs_samples_parse(rbs_samples *s, const char *buf, size_t len, const char *n
     }
     memcpy(copy, buf, len);
     copy[len] = '\0';
+    /* a UTF-8 byte-order mark (spreadsheet exports) is not content */
+    if (len >= 3 && (unsigned char)copy[0] == 0xEF && (unsigned char)copy[1] == 0xBB && (unsigned char)copy[2] == 0xBF)
+        memmove(copy, copy + 3, len - 2);
     int st = RBS_OK, have_header = 0, stand_in = 0;
     char note[512] = "";
     long line = 0;
@@ -91,9 +94,16 @@ int rbs_samples_parse(rbs_samples *s, const char *buf, size_t len, const char *n
         if (!have_header) {
             char hdr[256];
             size_t k = 0;
-            for (const char *c = l; *c && k < sizeof hdr - 1; c++)
-                if (!isspace((unsigned char)*c))
+            /* units may follow each name in brackets or parentheses: "v_z [m/s]" */
+            int depth = 0;
+            for (const char *c = l; *c && k < sizeof hdr - 1; c++) {
+                if (*c == '[' || *c == '(')
+                    depth++;
+                else if ((*c == ']' || *c == ')') && depth > 0)
+                    depth--;
+                else if (!depth && !isspace((unsigned char)*c))
                     hdr[k++] = *c;
+            }
             hdr[k] = '\0';
             if (strcmp(hdr, "eps,rpm,v_z,z,tau") != 0) {
                 st = rbs_error_set(err, RBS_EPARSE, "%s:%ld: header is \"%.60s\"; expected eps,rpm,v_z,z,tau", name,

@@ -145,6 +145,10 @@ static int parse_double(const char *s, double *out)
     errno = 0;
     while (isspace((unsigned char)*s))
         s++;
+    /* decimal numbers only: strtod would also take hexadecimal ("0x1p3") and "infinity" */
+    for (const char *c = s; *c && !isspace((unsigned char)*c); c++)
+        if (!(isdigit((unsigned char)*c) || *c == '.' || *c == 'e' || *c == 'E' || *c == '+' || *c == '-'))
+            return 0;
     double v = strtod(s, &end);
     if (end == s)
         return 0;
@@ -275,8 +279,16 @@ static int handler(void *user, const char *section, const char *name, const char
         size_t n = 0;
         char tmp[1024];
         snprintf(tmp, sizeof tmp, "%s", value);
-        char *save = NULL;
-        for (char *tok = strtok_r(tmp, ",", &save); tok; tok = strtok_r(NULL, ",", &save)) {
+        /* walk the commas by hand: strtok would silently merge "300,,400"; an empty value = no speeds */
+        char *tok = tmp;
+        while (isspace((unsigned char)*tok))
+            tok++;
+        if (!*tok)
+            tok = NULL;
+        for (char *next; tok; tok = next) {
+            next = strchr(tok, ',');
+            if (next)
+                *next++ = '\0';
             double d;
             if (n >= RBS_MAX_REPORT_SPEEDS)
                 return fail(ps, RBS_EINVAL, "%s: more than 32 speeds%s%s", full, "", "");
