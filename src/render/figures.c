@@ -610,9 +610,10 @@ static double speed_height(double w)
     return 2 * 0.45 * w + 4 * cell * 0.95;
 }
 
-/* equal-aspect range around the orbit; the clearance circle is shown when the orbit is not tiny */
-static void orbit_range(const double *xs, const double *ys, size_t n, size_t stride, double *xlo, double *xhi,
-                        double *ylo, double *yhi, int *full)
+/* Equal-aspect range: the whole clearance circle when the orbit is large enough to read at that scale,
+ * else a window around the orbit and the static equilibrium (the circle then shows where it crosses). */
+static void orbit_range(const double *xs, const double *ys, size_t n, size_t stride, const double *eq, double *xlo,
+                        double *xhi, double *ylo, double *yhi, int *full)
 {
     double a = INFINITY, b = -INFINITY, c = INFINITY, d = -INFINITY;
     for (size_t i = 0; i < n; i++) {
@@ -624,17 +625,23 @@ static void orbit_range(const double *xs, const double *ys, size_t n, size_t str
         c = fmin(c, Y);
         d = fmax(d, Y);
     }
-    double ext = fmax(fmax(fabs(a), fabs(b)), fmax(fabs(c), fabs(d)));
-    if (!isfinite(ext) || ext > 0.25) {
+    double span = fmax(b - a, d - c);
+    if (!isfinite(span) || span > 0.5) {
         *full = 1;
         *xlo = *ylo = -1.1;
         *xhi = *yhi = 1.1;
         return;
     }
     *full = 0;
-    double cx = 0.5 * (a + b), cy = 0.5 * (c + d), half = 0.5 * fmax(b - a, d - c) * 1.25;
-    if (!(half > 0))
-        half = 0.01;
+    if (eq && isfinite(eq[0]) && isfinite(eq[1])) {
+        a = fmin(a, eq[0]);
+        b = fmax(b, eq[0]);
+        c = fmin(c, eq[1]);
+        d = fmax(d, eq[1]);
+    }
+    double cx = 0.5 * (a + b), cy = 0.5 * (c + d), half = 0.5 * fmax(b - a, d - c) * 1.3;
+    if (!(half > 0.005))
+        half = 0.005;
     *xlo = cx - half;
     *xhi = cx + half;
     *ylo = cy - half;
@@ -645,9 +652,25 @@ static int orbit_panel(cairo_t *cr, rbs_box bx, const rbs_results *r, const rbs_
                        const rbs_history *H, int journal, const char *title, rbs_error *err)
 {
     const double *xs = H->data + (journal ? 2 : 0), *ys = H->data + (journal ? 3 : 1);
-    double xlo, xhi, ylo, yhi;
+    double xlo, xhi, ylo, yhi, eq[2] = {NAN, NAN};
     int full;
-    orbit_range(xs, ys, H->n, RBS_NPC, &xlo, &xhi, &ylo, &yhi, &full);
+    size_t ks = nearest_speed(m, H->speed);
+    if (m->modes && m->n_speeds) {
+        eq[0] = m->modes[ks].equilibrium[journal ? 2 : 0];
+        eq[1] = m->modes[ks].equilibrium[journal ? 3 : 1];
+    }
+    orbit_range(xs, ys, H->n, RBS_NPC, eq, &xlo, &xhi, &ylo, &yhi, &full);
+    /* direction of precession: signed area about the mean; forward = the sense of rotation (+X to +Y) */
+    double area = 0, mx = 0, my = 0;
+    for (size_t i = 0; i < H->n; i++) {
+        mx += xs[i * RBS_NPC];
+        my += ys[i * RBS_NPC];
+    }
+    mx /= (double)(H->n ? H->n : 1);
+    my /= (double)(H->n ? H->n : 1);
+    for (size_t i = 0; i + 1 < H->n; i++)
+        area += (xs[i * RBS_NPC] - mx) * (ys[(i + 1) * RBS_NPC] - my) -
+                (xs[(i + 1) * RBS_NPC] - mx) * (ys[i * RBS_NPC] - my);
     rbs_axes ax;
     rbs_plot_axes_init(&ax, cr, bx.x, bx.y, bx.w, bx.h);
     ax.equal_aspect = 1;
@@ -691,45 +714,42 @@ static int orbit_panel(cairo_t *cr, rbs_box bx, const rbs_results *r, const rbs_
             cairo_restore(cr);
         }
     }
-    /* direction of precession: arrow on the orbit at the last quarter of the record */
+    /* direction of precession: arrow on the orbit a quarter of the record before its end */
     if (H->n > 8) {
-        double area = 0, mx = 0, my = 0;
-        for (size_t i = 0; i < H->n; i++) {
-            mx += xs[i * RBS_NPC];
-            my += ys[i * RBS_NPC];
-        }
-        mx /= (double)H->n;
-        my /= (double)H->n;
-        for (size_t i = 0; i + 1 < H->n; i++)
-            area += (xs[i * RBS_NPC] - mx) * (ys[(i + 1) * RBS_NPC] - my) -
-                    (xs[(i + 1) * RBS_NPC] - mx) * (ys[i * RBS_NPC] - my);
-        size_t i0 = H->n - H->n / 4, i1 = i0 + 1;
+        size_t back = H->n / 4 + H->spr / 3;
+        if (back + 2 > H->n)
+            back = H->n / 4;
+        size_t i0 = H->n - back - 1, i1 = i0 + 1;
         double p0x = rbs_plot_px(&ax, xs[i0 * RBS_NPC]), p0y = rbs_plot_py(&ax, ys[i0 * RBS_NPC]);
         double p1x = rbs_plot_px(&ax, xs[i1 * RBS_NPC]), p1y = rbs_plot_py(&ax, ys[i1 * RBS_NPC]);
         double dx = p1x - p0x, dy = p1y - p0y, L = hypot(dx, dy);
         if (L > 1e-9) {
             dx /= L;
             dy /= L;
-            double s = 4.5;
+            double sz = 4.0;
             cairo_save(cr);
             rbs_rgb c = rbs_plot_method_color(method);
             cairo_set_source_rgb(cr, c.r, c.g, c.b);
-            cairo_move_to(cr, p1x + dx * s, p1y + dy * s);
-            cairo_line_to(cr, p1x - dx * s * 0.6 - dy * s * 0.6, p1y - dy * s * 0.6 + dx * s * 0.6);
-            cairo_line_to(cr, p1x - dx * s * 0.6 + dy * s * 0.6, p1y - dy * s * 0.6 - dx * s * 0.6);
+            cairo_move_to(cr, p1x + dx * sz, p1y + dy * sz);
+            cairo_line_to(cr, p1x - dx * sz * 0.6 - dy * sz * 0.6, p1y - dy * sz * 0.6 + dx * sz * 0.6);
+            cairo_line_to(cr, p1x - dx * sz * 0.6 + dy * sz * 0.6, p1y - dy * sz * 0.6 - dx * sz * 0.6);
             cairo_close_path(cr);
             cairo_fill(cr);
             cairo_restore(cr);
         }
-        /* forward = same sense as the rotation (+X towards +Y, counter-clockwise) */
-        const char *dir = area > 0 ? "forward" : "backward";
-        char note[64];
-        snprintf(note, sizeof note, "%s%s", dir, full ? "" : "; zoom: clearance circle off-scale");
-        rbs_plot_unclip(&ax);
-        TRY(rbs_plot_text(cr, ax.plot.x + 2, ax.plot.y + ax.plot.h - 1, note, RBS_PLOT_TICK_PT - 0.5, 0, 1, 0, MUTED,
-                          NULL, err));
-    } else
-        rbs_plot_unclip(&ax);
+    }
+    rbs_plot_unclip(&ax);
+    /* precession and scale note in the top-left corner (outside the clearance circle in the full view) */
+    char note[64];
+    snprintf(note, sizeof note, "%s%s", area > 0 ? "forward" : "backward", full ? "" : ", zoom");
+    double nw, nh;
+    TRY(rbs_plot_text_size(cr, note, RBS_PLOT_TICK_PT - 1, &nw, &nh, err));
+    cairo_save(cr);
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+    cairo_rectangle(cr, ax.plot.x + 1, ax.plot.y + 1, fmin(nw + 2, ax.plot.w - 2), nh);
+    cairo_fill(cr);
+    cairo_restore(cr);
+    TRY(rbs_plot_text_fit(cr, ax.plot.x + 2, ax.plot.y + 1, note, RBS_PLOT_TICK_PT - 1, ax.plot.w - 4, 0, 0, MUTED, err));
     (void)r;
     return rbs_plot_axes_frame(&ax, err);
 }
