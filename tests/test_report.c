@@ -78,7 +78,7 @@ static void test_template_lookup(void **state)
     char path[4096];
     rbs_error err;
     /* the shipped templates parse */
-    static const char *SHIPPED[] = {"design-review", "nightly", "paper"};
+    static const char *const SHIPPED[] = {"design-review", "nightly", "paper"};
     for (int i = 0; i < 3; i++) {
         rbs_template t;
         if (rbs_template_load(&t, SHIPPED[i], &err) != RBS_OK)
@@ -218,7 +218,13 @@ static void test_report_variants(void **state)
         free(r->methods[m].modes);
         r->methods[m].modes = NULL;
     }
+    /* and no spectra, no samples: the figures that need them are left out, the report still builds */
+    for (int m = 0; m < 2; m++)
+        for (size_t i = 0; i < r->methods[m].n_speeds; i++)
+            r->methods[m].speeds[i].n_spectrum = 0;
+    r->n_samples = 0;
     build(r, "nightly", NULL, &p, &n, info);
+    assert_int_equal(info->n_figures, 2); /* the two bifurcation maps */
     free(p);
     free(info);
     rbs_results_free(r);

@@ -113,7 +113,7 @@ static void white(cairo_t *cr, double x, double y, double w, double h)
     cairo_restore(cr);
 }
 
-static const char *EVENT_SHORT[RBS_NEVENTS] = {"critical", "bifurcation", "oil whirl", "linear threshold"};
+static const char *const EVENT_SHORT[RBS_NEVENTS] = {"critical", "bifurcation", "oil whirl", "linear threshold"};
 
 /* Event lines of one method on a speed axis; labels staggered so the two methods do not collide. */
 static int event_lines(rbs_axes *ax, const rbs_method_result *m, int method, int with_threshold, rbs_error *err)
@@ -150,7 +150,7 @@ static void speed_range(const rbs_results *r, double *lo, double *hi)
         *lo = 0;
 }
 
-static const char *COORD_MARKUP[4] = {"x<sub>1</sub> = X<sub>1</sub>/C", "y<sub>1</sub> = Y<sub>1</sub>/C",
+static const char *const COORD_MARKUP[4] = {"x<sub>1</sub> = X<sub>1</sub>/C", "y<sub>1</sub> = Y<sub>1</sub>/C",
                                       "x<sub>2</sub> = X<sub>2</sub>/c", "y<sub>2</sub> = Y<sub>2</sub>/c"};
 
 /* ------------------------------------------------------------------------------------------------ */
@@ -163,7 +163,7 @@ int rbs_figures_bifurcation(cairo_t *cr, double x, double y, double w, double h,
     if (!m)
         return rbs_error_set(err, RBS_EINVAL, "bifurcation map: method %s not in the results", rbs_method_name(method));
     white(cr, x, y, w, h);
-    static const char *TITLES[4] = {"(a) disk, horizontal", "(b) disk, vertical", "(c) journal, horizontal",
+    static const char *const TITLES[4] = {"(a) disk, horizontal", "(b) disk, vertical", "(c) journal, horizontal",
                                     "(d) journal, vertical"};
     rbs_series_style st = rbs_plot_method_style(method);
     st.marker = RBS_MARK_DOT;
@@ -392,7 +392,7 @@ int rbs_figures_cascade(cairo_t *cr, double x, double y, double w, double h, con
     }
     free(idx);
     static const double ORD[3] = {0.5, 1.0, 2.0};
-    static const char *OL[3] = {"0.5×", "1×", "2×"};
+    static const char *const OL[3] = {"0.5×", "1×", "2×"};
     char vlabel[64];
     snprintf(vlabel, sizeof vlabel, "%s", coord ? "Y<sub>2</sub>/c" : "Y<sub>1</sub>/C");
     rbs_waterfall wf = {
@@ -540,7 +540,7 @@ int rbs_figures_spectrum_map(cairo_t *cr, double x, double y, double w, double h
         }
         rbs_plot_unclip(&ax);
         for (int o = 0; o < 3; o++) {
-            static const char *OL[3] = {"0.5×", "1×", "2×"};
+            static const char *const OL[3] = {"0.5×", "1×", "2×"};
             double Y = rbs_plot_py(&ax, ORD[o]);
             if (Y > ax.plot.y + 4)
                 TRY(rbs_plot_text(cr, ax.plot.x + 2, Y - 1, OL[o], RBS_PLOT_TICK_PT, 0, 1, 0, (rbs_rgb){1, 1, 1}, NULL, err));
@@ -584,7 +584,7 @@ void rbs_figures_history_role(const rbs_results *r, int method, size_t hist, cha
             continue;
         size_t k = nearest_speed(m, v);
         if (fabs(m->speeds[k].speed - s) < 1e-9) {
-            static const char *NAMES[RBS_NEVENTS] = {"first critical speed", "bifurcation point",
+            static const char *const NAMES[RBS_NEVENTS] = {"first critical speed", "bifurcation point",
                                                      "oil-film instability", "linear stability threshold"};
             char sp[32], add[128];
             fmt_speed(sp, sizeof sp, v);
@@ -995,7 +995,7 @@ int rbs_figures_speed_panels(cairo_t *cr, double x, double y, double w, double h
             int idx = part * 4 + p;
             int col = idx % cols, row = idx / cols;
             b = (rbs_box){x + col * cell, y0 + row * ch, cell, ch};
-            static const char *KIND[4] = {"orbit", "phase", "Poincaré", "spectrum"};
+            static const char *const KIND[4] = {"orbit", "phase", "Poincaré", "spectrum"};
             snprintf(t, sizeof t, "(%c) %s %s", LETTERS[idx], who, KIND[p]);
             switch (p) {
             case 0: TRY(orbit_panel(cr, b, r, m, method, H, part, t, err)); break;
@@ -1035,9 +1035,9 @@ int rbs_figures_surfaces(cairo_t *cr, double x, double y, double w, double h, co
         px[i] = r->samples[i * 5 + 0];
         py[i] = r->samples[i * 5 + 1] / ref;
     }
-    static const char *NAMES[3] = {"(a) axial velocity v<sub>z</sub> [m/s]", "(b) inlet loss z [−]",
+    static const char *const NAMES[3] = {"(a) axial velocity v<sub>z</sub> [m/s]", "(b) inlet loss z [−]",
                                    "(c) circumferential ratio τ [−]"};
-    static const char *CB[3] = {"v<sub>z</sub> [m/s]", "z", "τ"};
+    static const char *const CB[3] = {"v<sub>z</sub> [m/s]", "z", "τ"};
     int st = RBS_OK;
     int stack = w < 380; /* narrow (journal column): panels one below the other */
     double pw = stack ? w : w / 3, ph = stack ? h / 3 : h;
@@ -1294,7 +1294,7 @@ int rbs_figures_events(cairo_t *cr, double x, double y, double w, double h, cons
 {
     white(cr, x, y, w, h);
     int paper = paper_variant(r);
-    static const char *ROWS[RBS_NEVENTS] = {"first critical speed", "bifurcation point", "oil-film instability",
+    static const char *const ROWS[RBS_NEVENTS] = {"first critical speed", "bifurcation point", "oil-film instability",
                                             "linear stability threshold"};
     const char *head[6] = {"event [rad/s]", "VP", "traditional", "VP − trad.", "paper VP", "paper trad."};
     int ncol = paper ? 6 : 4;
@@ -1382,6 +1382,17 @@ int rbs_figures_known(const char *name)
     return 0;
 }
 
+static int has_spectra(const rbs_results *r, int method)
+{
+    const rbs_method_result *m = meth(r, method);
+    if (!m)
+        return 0;
+    for (size_t i = 0; i < m->n_speeds; i++)
+        if (m->speeds[i].n_spectrum >= 2)
+            return 1;
+    return 0;
+}
+
 static int add(rbs_figure *out, size_t cap, size_t *n, int kind, int method, int coord, size_t hist, const char *id,
                const char *title, rbs_error *err)
 {
@@ -1411,7 +1422,7 @@ int rbs_figures_expand(const rbs_results *r, const char *name, rbs_figure *out, 
     if (!strncmp(name, "bifurcation", 11)) {
         for (int k = 0; k < 2; k++) {
             const char *mn = rbs_method_name(MO[k]);
-            if (!meth(r, MO[k]) || (name[11] == '-' && strcmp(name + 12, mn)))
+            if (!meth(r, MO[k]) || !r->methods[MO[k]].n_speeds || (name[11] == '-' && strcmp(name + 12, mn)))
                 continue;
             snprintf(id, sizeof id, "bifurcation-%s", mn);
             snprintf(title, sizeof title, "Bifurcation maps, %s method", rbs_figures_method_label(MO[k]));
@@ -1423,7 +1434,7 @@ int rbs_figures_expand(const rbs_results *r, const char *name, rbs_figure *out, 
         for (int c = 0; c < 2; c++)
             for (int k = 0; k < 2; k++) {
                 const char *mn = rbs_method_name(MO[k]);
-                if (!meth(r, MO[k]))
+                if (!has_spectra(r, MO[k]))
                     continue;
                 snprintf(id, sizeof id, "cascade-y%d-%s", c + 1, mn);
                 const char *rest = name + 7;
@@ -1438,7 +1449,7 @@ int rbs_figures_expand(const rbs_results *r, const char *name, rbs_figure *out, 
             }
     } else if (!strncmp(name, "spectrum-map", 12)) {
         for (int c = 0; c < 2; c++) {
-            if (name[12] && (name[14] - '1') != c)
+            if ((name[12] && (name[14] - '1') != c) || (!has_spectra(r, RBS_METHOD_VP) && !has_spectra(r, RBS_METHOD_TRAD)))
                 continue;
             snprintf(id, sizeof id, "spectrum-map-y%d", c + 1);
             snprintf(title, sizeof title, "Spectrum map of Y%d (%s), both methods", c + 1, c ? "journal" : "disk");
@@ -1475,7 +1486,7 @@ int rbs_figures_expand(const rbs_results *r, const char *name, rbs_figure *out, 
                 }
             for (size_t i = 0; i < no; i++) {
                 const rbs_history *H = &m->hist[ord[i]];
-                if (isfinite(want) && fabs(H->speed - want) > 0.05)
+                if ((isfinite(want) && fabs(H->speed - want) > 0.05) || H->n < 2 || !H->data || !m->n_speeds)
                     continue;
                 char sp[32], role[256];
                 fmt_speed(sp, sizeof sp, H->speed);
@@ -1486,7 +1497,8 @@ int rbs_figures_expand(const rbs_results *r, const char *name, rbs_figure *out, 
             }
         }
     } else if (!strcmp(name, "surfaces")) {
-        TRY(add(out, cap, n, RBS_FIG_SURFACES, -1, 0, 0, "surfaces", "RBF response surfaces of the VP inputs", err));
+        if (r->n_samples >= RBS_RBF_MIN_POINTS && r->samples)
+            TRY(add(out, cap, n, RBS_FIG_SURFACES, -1, 0, 0, "surfaces", "RBF response surfaces of the VP inputs", err));
     } else if (!strcmp(name, "campbell")) {
         int has = 0;
         for (int k = 0; k < 2; k++)
@@ -1502,7 +1514,7 @@ int rbs_figures_expand(const rbs_results *r, const char *name, rbs_figure *out, 
 
 int rbs_figures_all(const rbs_results *r, rbs_figure *out, size_t cap, size_t *n, rbs_error *err)
 {
-    static const char *ALL[] = {"events",  "bifurcation", "amplitude", "cascade", "spectrum-map",
+    static const char *const ALL[] = {"events",  "bifurcation", "amplitude", "cascade", "spectrum-map",
                                 "speed-panels", "surfaces", "campbell"};
     *n = 0;
     for (size_t i = 0; i < sizeof ALL / sizeof ALL[0]; i++)

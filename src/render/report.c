@@ -31,6 +31,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <time.h>
 
 #include "rbs/figures.h"
@@ -380,10 +381,23 @@ static double ev(const rep *c, int method, int e)
     return m ? m->events[e].value : NAN;
 }
 
-static const char *EVENT_NAME[RBS_NEVENTS] = {"First critical speed", "Bifurcation point (loss of period-1)",
+static const char *const EVENT_NAME[RBS_NEVENTS] = {"First critical speed", "Bifurcation point (loss of period-1)",
                                               "Oil-film instability (oil whirl)", "Linear stability threshold"};
-static const char *EVENT_LOWER[RBS_NEVENTS] = {"first critical speed", "bifurcation point", "oil-film instability",
+static const char *const EVENT_LOWER[RBS_NEVENTS] = {"first critical speed", "bifurcation point", "oil-film instability",
                                                "linear stability threshold"};
+
+/* The samples' provenance note without a leading "STAND-IN, NOT CFD." (the report prints that itself). */
+static const char *note_tail(const rbs_results *r)
+{
+    const char *p = r->samples_note;
+    static const char PFX[] = "stand-in, not cfd";
+    if (!strncasecmp(p, PFX, sizeof PFX - 1)) {
+        p += sizeof PFX - 1;
+        while (*p == '.' || *p == ' ' || *p == ':' || *p == ';')
+            p++;
+    }
+    return p;
+}
 
 static int is_paper(const rep *c)
 {
@@ -435,8 +449,8 @@ static void sec_title(rep *c)
     para_lead(c, "Sweep:", b, 9.5, 0);
     gap(c, 14);
     if (r->samples_stand_in) {
-        snprintf(b, sizeof b, "the VP seal samples used here are a STAND-IN, NOT CFD results: %s",
-                 r->samples_note[0] ? r->samples_note : "(no provenance note in the samples file)");
+        snprintf(b, sizeof b, "the VP seal samples used here are a STAND-IN, NOT CFD results. %s",
+                 note_tail(r)[0] ? note_tail(r) : "(no provenance note in the samples file)");
         para_lead(c, "Notice:", b, 9.5, 0);
         gap(c, 4);
     }
@@ -451,7 +465,7 @@ static void event_table(rep *c)
 {
     int paper = is_paper(c);
     table t = {.ncol = paper ? 6 : 4, .size = 9};
-    static const char *H6[6] = {"event [rad/s]", "VP", "traditional", "VP − trad.", "paper VP", "paper trad."};
+    static const char *const H6[6] = {"event [rad/s]", "VP", "traditional", "VP − trad.", "paper VP", "paper trad."};
     for (int k = 0; k < t.ncol; k++) {
         t.head[k] = H6[k];
         t.right[k] = k > 0;
@@ -639,11 +653,11 @@ static void sec_summary(rep *c)
     }
     if (r->samples_stand_in) {
         gap(c, 4);
-        snprintf(b, sizeof b,
-                 "The VP results rest on a stand-in samples table, not on CFD (%s). Replace it with CFD results in "
-                 "the same columns before drawing design conclusions from the VP column.",
-                 r->samples_note[0] ? r->samples_note : "no provenance note");
-        para_lead(c, "Stand-in samples:", b, 9.5, 0);
+        para_lead(c, "Stand-in samples:",
+                  "the VP results rest on a stand-in samples table, not on CFD (its provenance is on the title page "
+                  "and in the samples section). Replace it with CFD results in the same columns before drawing "
+                  "design conclusions from the VP column.",
+                  9.5, 0);
     }
     if (is_paper(c)) {
         gap(c, 4);
@@ -718,7 +732,7 @@ static void sec_regressions(rep *c)
     para_lead(c, "Result:", b, 9.5, 0);
     gap(c, 4);
     table t = {.ncol = 6, .size = 8.5};
-    static const char *H[6] = {"method / event", "now", "baseline", "change", "status", ""};
+    static const char *const H[6] = {"method / event", "now", "baseline", "change", "status", ""};
     for (int k = 0; k < 6; k++) {
         t.head[k] = H[k];
         t.right[k] = k >= 1 && k <= 3;
@@ -761,7 +775,7 @@ static void sec_regressions(rep *c)
 /* "2×10⁻⁵" with Unicode superscripts (DejaVu has them). */
 static void sci_text(char *b, size_t n, double v)
 {
-    static const char *SUP[10] = {"⁰", "¹", "²", "³", "⁴", "⁵", "⁶", "⁷", "⁸", "⁹"};
+    static const char *const SUP[10] = {"⁰", "¹", "²", "³", "⁴", "⁵", "⁶", "⁷", "⁸", "⁹"};
     int e = (int)floor(log10(fabs(v)));
     double m = v / pow(10.0, e);
     if (fabs(m) >= 9.99995) { /* rounding of the mantissa */
@@ -844,7 +858,7 @@ static void sec_model(rep *c)
               9.5, 0);
     gap(c, 4);
     table t = {.ncol = 4, .size = 8.5};
-    static const char *H[4] = {"section", "key", "value", "unit"};
+    static const char *const H[4] = {"section", "key", "value", "unit"};
     for (int k = 0; k < 4; k++) {
         t.head[k] = H[k];
         t.right[k] = k == 2;
@@ -879,8 +893,8 @@ static void sec_samples(rep *c)
     heading(c, "VP samples and response surfaces", 1);
     char b[1024];
     if (r->samples_stand_in) {
-        snprintf(b, sizeof b, "these samples are a STAND-IN, NOT CFD: %s",
-                 r->samples_note[0] ? r->samples_note : "(no provenance note)");
+        snprintf(b, sizeof b, "these samples are a STAND-IN, NOT CFD. %s",
+                 note_tail(r)[0] ? note_tail(r) : "(no provenance note)");
         para_lead(c, "Notice:", b, 9.5, 0);
     } else if (r->samples_note[0])
         para_lead(c, "Provenance:", r->samples_note, 9.5, 0);
@@ -894,7 +908,7 @@ static void sec_samples(rep *c)
     para(c, b, 9.5);
     gap(c, 4);
     table t = {.ncol = 5, .size = 8.5};
-    static const char *H[5] = {"ε [−]", "speed [rpm]", "v_z [m/s]", "z [−]", "τ [−]"};
+    static const char *const H[5] = {"ε [−]", "speed [rpm]", "v_z [m/s]", "z [−]", "τ [−]"};
     for (int k = 0; k < 5; k++) {
         t.head[k] = H[k];
         t.right[k] = 1;
