@@ -25,7 +25,7 @@
  * (prefetch) so it never waits for rank 0 between batches. Up to ROOT_COMPUTES_MAX_RANKS ranks, rank 0
  * computes batches too and serves requests between them and after each of its own speeds (from the
  * sweep's progress hook, on the main thread only: MPI_THREAD_FUNNELED): with 2 ranks on a 2-core machine
- * a pure dispenser would leave half of it idle. With more ranks it only deals (blocking in MPI_Probe,
+ * a pure dispenser would leave half of it idle. With more ranks it only deals (waiting for requests,
  * so every request is served at once): one worker fewer matters less than a prompt dispenser. Workers send each batch's slots (rbs_speed_result and rbs_modes,
  * fixed fields and arrays, src/cli/mpi_pack.c) with MPI_Isend and go on with the next batch.
  *
@@ -52,6 +52,7 @@
 #include <mpi.h>
 #include <omp.h>
 #include <pthread.h>
+#include <sched.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -67,6 +68,9 @@ enum { PREFETCH = 2 };
 enum { ROOT_COMPUTES_MAX_RANKS = 8 };
 
 static int g_size = 1, g_rank = 0, g_inited = 0;
+static int g_node_size = 1;       /* ranks on rank 0's node (the ranks idle while rank 0 runs the finish) */
+static cpu_set_t g_node_cpus;     /* the cores those ranks may run on (union of their affinity masks) */
+static int g_node_cpus_ok = 0;
 static pthread_t g_main;
 static char g_host[MPI_MAX_PROCESSOR_NAME + 1] = "?";
 
@@ -81,6 +85,42 @@ static double wall(void)
 }
 
 static int on_main_thread(void) { return pthread_equal(pthread_self(), g_main); }
+
+/* Waiting without spinning. OpenMPI's blocking calls poll on a core; an idle rank (a worker with no
+ * item left, rank 0 waiting for results, every worker while rank 0 runs the finish or renders a report)
+ * would take a core from the ranks that compute when they share a node. So waits poll with a sleep in
+ * between, 20 us growing to 2 ms: small beside an item (tens of ms), and prefetch hides it anyway. */
+static void nap(long *ns)
+{
+    struct timespec t = {0, *ns};
+    nanosleep(&t, NULL);
+    if (*ns < 2000000)
+        *ns *= 2;
+}
+
+static void probe_wait(int src, int tag, MPI_Status *st)
+{
+    long ns = 20000;
+    for (;;) {
+        int flag = 0;
+        MPI_Iprobe(src, tag, MPI_COMM_WORLD, &flag, st);
+        if (flag)
+            return;
+        nap(&ns);
+    }
+}
+
+static void request_wait(MPI_Request *req)
+{
+    long ns = 20000;
+    for (;;) {
+        int flag = 0;
+        MPI_Test(req, &flag, MPI_STATUS_IGNORE);
+        if (flag)
+            return;
+        nap(&ns);
+    }
+}
 
 static unsigned threads_of(const rbs_sweep_opts *o)
 {
@@ -232,7 +272,7 @@ static void worker_job(const unsigned char *msg, size_t len)
             if (qn)
                 MPI_Iprobe(0, TAG_WORK, MPI_COMM_WORLD, &flag, &ms);
             else
-                MPI_Probe(0, TAG_WORK, MPI_COMM_WORLD, &ms);
+                probe_wait(0, TAG_WORK, &ms);
             if (!flag)
                 break;
             const size_t n = recv_bytes(&ms, &in, &in_cap);
@@ -318,7 +358,7 @@ static void worker_job(const unsigned char *msg, size_t len)
             worker_msg(info.msg, sizeof info.msg, e.msg);
             failed_here = 1;
         }
-        MPI_Wait(&req, MPI_STATUS_IGNORE); /* the previous result has gone: its buffer may be reused */
+        request_wait(&req); /* the previous result has gone: its buffer may be reused */
         out.len = 0;
         out.failed = 0;
         if (rbs_mpi_pack_batch(&out, &info, r, items, n_items, wb.idx, wb.n) != RBS_OK || out.len > (size_t)INT_MAX) {
@@ -339,7 +379,7 @@ static void worker_job(const unsigned char *msg, size_t len)
         free(wb.idx);
         MPI_Isend(out.data, (int)out.len, MPI_BYTE, 0, TAG_RESULT, MPI_COMM_WORLD, &req);
     }
-    MPI_Wait(&req, MPI_STATUS_IGNORE);
+    request_wait(&req);
     rbs_buf_free(&out);
     free(in);
     free(items);
@@ -354,7 +394,7 @@ static void worker_main(void)
     size_t cap = 0;
     for (;;) {
         MPI_Status st;
-        MPI_Probe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+        probe_wait(0, MPI_ANY_TAG, &st);
         const size_t n = recv_bytes(&st, &buf, &cap);
         if (st.MPI_TAG == TAG_SHUTDOWN)
             break;
@@ -418,6 +458,23 @@ __attribute__((constructor)) static void rbs_mpi_boot(void)
     MPI_Comm_size(MPI_COMM_WORLD, &g_size);
     int hl = 0;
     MPI_Get_processor_name(g_host, &hl);
+    { /* ranks sharing a node with rank 0, and the union of their cores (for rank 0's finish) */
+        MPI_Comm node;
+        MPI_Comm_split_type(MPI_COMM_WORLD, MPI_COMM_TYPE_SHARED, 0, MPI_INFO_NULL, &node);
+        int nr = 0, zero_here = g_rank == 0, any_zero = 0;
+        MPI_Comm_size(node, &nr);
+        MPI_Allreduce(&zero_here, &any_zero, 1, MPI_INT, MPI_MAX, node);
+        CPU_ZERO(&g_node_cpus);
+        int ok = sched_getaffinity(0, sizeof g_node_cpus, &g_node_cpus) == 0, all_ok = 0;
+        MPI_Allreduce(MPI_IN_PLACE, &g_node_cpus, (int)(sizeof g_node_cpus / sizeof(unsigned long)), MPI_UNSIGNED_LONG,
+                      MPI_BOR, node);
+        MPI_Allreduce(&ok, &all_ok, 1, MPI_INT, MPI_MIN, node);
+        if (any_zero) {
+            g_node_size = nr;
+            g_node_cpus_ok = all_ok;
+        }
+        MPI_Comm_free(&node);
+    }
     if (provided < MPI_THREAD_FUNNELED && g_rank == 0)
         fprintf(stderr, "rbsreport: warning: MPI gives thread level %d < FUNNELED\n", provided);
     if (g_rank == 0) {
@@ -518,7 +575,7 @@ static void serve(rctx *c, int block)
         MPI_Status st;
         int flag = 1;
         if (block)
-            MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
+            probe_wait(MPI_ANY_SOURCE, MPI_ANY_TAG, &st);
         else
             MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
         if (!flag)
@@ -757,9 +814,22 @@ int rbs_mpi_sweep_run(const char *ini, const rbs_model *m, const rbs_sweep_opts 
             *err = c.first;
         st = c.first.status ? c.first.status : RBS_ELIB;
     } else {
+        /* the finish (events, characteristic speeds re-run with histories) is serial work on rank 0 while
+         * every worker waits (sleeping): run it with the threads of all ranks on rank 0's node, on their
+         * cores (mpirun may have bound rank 0 to one). Results do not depend on the thread count. */
+        rbs_sweep_opts of = *o;
+        const unsigned tf = t_root * (unsigned)g_node_size;
+        cpu_set_t mine;
+        int widened = 0;
+        if (g_node_cpus_ok && g_node_size > 1 && sched_getaffinity(0, sizeof mine, &mine) == 0 &&
+            sched_setaffinity(0, sizeof g_node_cpus, &g_node_cpus) == 0)
+            widened = 1;
+        of.threads = !widened ? t_root : tf > 256 ? 256 : tf;
         const double f0 = wall();
-        st = rbs_sweep_finish(m, o, char_speeds, n_char, r, err);
+        st = rbs_sweep_finish(m, &of, char_speeds, n_char, r, err);
         r->finish_seconds = wall() - f0;
+        if (widened)
+            sched_setaffinity(0, sizeof mine, &mine);
     }
     r->wall_seconds = wall() - t0;
     return st;
