@@ -43,4 +43,9 @@ int rbs_report_render(const rbs_results *r, const char *template_name, const cha
 int rbs_report_build(const rbs_results *r, const rbs_template *t, const rbs_report_extra *extra,
                      unsigned char **pdf, size_t *len, rbs_report_info *info, rbs_error *err);
 
+/* The warnings of the report (stand-in samples, clamping, contact, divergence, period-1 speeds whose
+ * Poincaré points have not settled), one per line ('\n'-separated) in buf; returns their number (0: the
+ * report says "No warnings."). Lines that do not fit in len are counted but left out. */
+size_t rbs_report_warnings(const rbs_results *r, char *buf, size_t len);
+
 #endif

@@ -1003,24 +1003,35 @@ static void speed_list(char *b, size_t n, const double *v, size_t k)
     strncat(b, " rad/s", n - strlen(b) - 1);
 }
 
-static void sec_warnings(rep *c)
+/* Append one warning line to buf (lines separated by '\n'). */
+static void add_line(char *buf, size_t len, size_t *count, const char *line)
 {
-    const rbs_results *r = c->r;
-    heading(c, "Warnings", 1);
-    int count = 0;
+    size_t used = strlen(buf);
+    if (used + strlen(line) + 2 < len) {
+        memcpy(buf + used, line, strlen(line));
+        buf[used + strlen(line)] = '\n';
+        buf[used + strlen(line) + 1] = '\0';
+    }
+    (*count)++;
+}
+
+size_t rbs_report_warnings(const rbs_results *r, char *buf, size_t len)
+{
+    size_t count = 0;
+    if (!buf || len == 0)
+        return 0;
+    buf[0] = '\0';
     char b[2048], lst[1200];
     double *sp = malloc(sizeof(double) * 4096);
     if (!sp) {
-        fail(c, RBS_ENOMEM, "out of memory");
-        return;
+        add_line(buf, len, &count, "out of memory while collecting the warnings");
+        return count;
     }
-    if (r->samples_stand_in) {
-        para_lead(c, "•", "VP samples are a stand-in, not CFD: the VP results show the method, not the pump.", 9.5, 0);
-        count++;
-    }
+    if (r->samples_stand_in)
+        add_line(buf, len, &count, "VP samples are a stand-in, not CFD: the VP results show the method, not the pump.");
     for (int m = 0; m < 2; m++) {
         int method = m ? RBS_METHOD_TRAD : RBS_METHOD_VP;
-        const rbs_method_result *mr = M(c, method);
+        const rbs_method_result *mr = r->methods[method].present ? &r->methods[method] : NULL;
         if (!mr)
             continue;
         const char *ml = rbs_figures_method_label(method);
@@ -1042,8 +1053,7 @@ static void sec_warnings(rep *c)
                      "%s: the surface inputs left the sampled box and were clamped at %zu speed%s (largest share of "
                      "integration time %.1f %% at %g rad/s): %s.",
                      ml, k, k == 1 ? "" : "s", 100 * mx, at, lst);
-            para_lead(c, "•", b, 9.5, 0);
-            count++;
+            add_line(buf, len, &count, b);
         }
         /* contact, divergence */
         for (int o = RBS_OUTCOME_CONTACT; o <= RBS_OUTCOME_DIVERGED; o++) {
@@ -1060,8 +1070,7 @@ static void sec_warnings(rep *c)
                              : "%s: the integration diverged (non-finite state) at %zu speed%s: %s; those speeds carry no "
                                "amplitudes.",
                          ml, k, k == 1 ? "" : "s", lst);
-                para_lead(c, "•", b, 9.5, 0);
-                count++;
+                add_line(buf, len, &count, b);
             }
         }
         /* period-1 speeds whose Poincaré points have not settled */
@@ -1069,7 +1078,7 @@ static void sec_warnings(rep *c)
         double worst = 0;
         for (size_t i = 0; i < mr->n_speeds; i++) {
             const rbs_speed_result *s = &mr->speeds[i];
-            if (s->motion != RBS_MOTION_PERIOD1 || s->n_poincare < 2)
+            if (s->motion != RBS_MOTION_PERIOD1 || s->n_poincare < 2 || !s->poincare)
                 continue;
             double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
             for (size_t p = 0; p < s->n_poincare; p++)
@@ -1090,13 +1099,35 @@ static void sec_warnings(rep *c)
                      "%s: %zu period-1 speed%s whose kept Poincaré points still spread by up to %.2g C (more than "
                      "1e-6 C): the transient may not have fully decayed (raise the transient revolutions): %s.",
                      ml, k, k == 1 ? "" : "s", worst, lst);
-            para_lead(c, "•", b, 9.5, 0);
-            count++;
+            add_line(buf, len, &count, b);
         }
     }
     free(sp);
-    if (count == 0)
+    return count;
+}
+
+static void sec_warnings(rep *c)
+{
+    heading(c, "Warnings", 1);
+    size_t cap = 1 << 16;
+    char *buf = malloc(cap);
+    if (!buf) {
+        fail(c, RBS_ENOMEM, "out of memory");
+        return;
+    }
+    size_t n = rbs_report_warnings(c->r, buf, cap);
+    if (n == 0)
         para(c, "No warnings.", 9.5);
+    for (char *p = buf; *p && !c->st;) {
+        char *e = strchr(p, '\n');
+        if (e)
+            *e = '\0';
+        para_lead(c, "•", p, 9.5, 0);
+        if (!e)
+            break;
+        p = e + 1;
+    }
+    free(buf);
     hcheck(c, "the warnings section");
 }
 
