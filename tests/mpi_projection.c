@@ -8,7 +8,8 @@
  * measured CPU time and keep the measured profile (settled speeds end their transient early; speeds
  * near and past the instability run it in full and cost several times more). rank 0's serial part per
  * sweep is the measured timings.finish_seconds (events, and the characteristic speeds re-run with time
- * histories), and each worker starts a job after loading the variant (timed here with rbs_variant_load).
+ * histories, run with one thread), and each worker starts a job after loading the variant (timed here
+ * with rbs_variant_load).
  *
  * The nightly batch: V variants × 2 methods × the speeds start:step:stop (1411 at 1 rad/s over
  * 90..1500), independent mode. Variant v's cost profile is the measured one, linearly interpolated onto
@@ -21,7 +22,8 @@
  * rank); rank 0 serves the results one at a time, each costing the pack + unpack time measured here on
  * the real slots plus 10 us of transfer. Policies:
  *   per-variant  what `sweep`/`run` do now: one job per variant, one after the other; rank 0 runs each
- *                job's finish while the workers wait;
+ *                job's finish while the workers wait, with the threads of the ranks on its node
+ *                (--node-ranks, 32), the history re-runs spread evenly over them;
  *   pooled       one queue over the whole batch, each variant's finish a task queued when its last item
  *                is done (what a batch-level driver would give; not implemented);
  *   bound        max(total work / N, longest task).
@@ -225,13 +227,15 @@ static void parse_ranks(const char *s, int *out, int *n)
 int main(int argc, char **argv)
 {
     const char *path = NULL, *path2 = NULL;
-    int V = 50, ranks[16] = {8, 64, 512}, nr = 3;
+    int V = 50, ranks[16] = {8, 64, 512}, nr = 3, node_ranks = 32;
     double step = 1.0, start = 90.0, stop = 1500.0;
     for (int i = 1; i < argc; i++) {
         if (!strcmp(argv[i], "--variants") && i + 1 < argc)
             V = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--step") && i + 1 < argc)
             step = atof(argv[++i]);
+        else if (!strcmp(argv[i], "--node-ranks") && i + 1 < argc)
+            node_ranks = atoi(argv[++i]);
         else if (!strcmp(argv[i], "--ranks") && i + 1 < argc)
             parse_ranks(argv[++i], ranks, &nr);
         else if (!path)
@@ -299,7 +303,12 @@ int main(int argc, char **argv)
         rbs_results_free(dst);
         free(its);
     }
-    const double finish = r->finish_seconds;
+    const double finish = r->finish_seconds; /* measured with r->threads threads (1 in bench-mpi) */
+    size_t nh = 0;
+    for (int m = 0; m < 2; m++)
+        nh += r->methods[m].n_hist;
+    if (!nh)
+        nh = 1;
     double tot_meas = 0, maxc = 0;
     for (int m = 0; m < 2; m++)
         for (size_t i = 0; i < p.n; i++) {
@@ -308,9 +317,9 @@ int main(int argc, char **argv)
         }
     printf("per-item costs from %s: %zu speeds x 2 methods, %u revolutions, %s mode, threads %u\n", path, p.n,
            r->revolutions, r->mode, r->threads);
-    printf("  item cost: mean %.4f s, max %.4f s (max/mean %.1f); finish (rank 0, serial) %.3f s; variant load %.4f s;\n"
+    printf("  item cost: mean %.4f s, max %.4f s (max/mean %.1f); finish (rank 0) %.3f s for %zu history re-runs; variant load %.4f s;\n"
            "  rank 0 serves a result in %.1f us (pack + unpack measured + 10 us transfer)\n",
-           tot_meas / (2.0 * (double)p.n), maxc, maxc / (tot_meas / (2.0 * (double)p.n)), finish, load, 1e6 * service);
+           tot_meas / (2.0 * (double)p.n), maxc, maxc / (tot_meas / (2.0 * (double)p.n)), finish, nh, load, 1e6 * service);
 
     /* check against the measured job */
     {
@@ -319,7 +328,8 @@ int main(int argc, char **argv)
         for (int m = 0; m < 2; m++) /* item order of rbs_sweep_items: traditional speeds, then vp */
             for (size_t i = 0; i < p.n; i++)
                 t[k++] = (task){p.cost[m][i], 0, 0};
-        const double s1 = deal(1, t, k, 0, load, service) + finish, s2 = deal(2, t, k, 0, load, service) + finish;
+        const double s1 = deal(1, t, k, 0, load, service) + finish,
+                     s2 = deal(2, t, k, 0, load, service) + finish * (double)((nh + 1) / 2) / (double)nh;
         printf("  measured job simulated: 1 rank %.2f s, 2 ranks %.2f s (speed-up %.2f)", s1, s2, s1 / s2);
         rbs_results *r2 = NULL;
         if (path2 && rbs_results_read(&r2, path2, &err) == RBS_OK) {
@@ -353,9 +363,12 @@ int main(int argc, char **argv)
                 longest = fmax(longest, c);
             }
     }
+    /* rank 0 runs the finish with the threads of all ranks on its node (their cores are idle then): the
+     * nh history re-runs spread over k threads */
+#define FINISH_ON(N, K) (finish * (double)((nh + (size_t)(K) - 1) / (size_t)(K)) / (double)nh)
     printf("nightly batch: %d variants x 2 methods x %zu speeds (%g:%g:%g rad/s), independent mode = %zu items, "
-           "%.0f s of work (%.1f h on one rank) + %d x %.2f s finish\n",
-           V, ns, start, step, stop, ni, total, (total + V * finish) / 3600.0, V, finish);
+           "%.0f s of work (%.1f h on one rank) + %d x %.2f s finish; %d ranks per node\n",
+           V, ns, start, step, stop, ni, total, (total + V * finish) / 3600.0, V, finish, node_ranks);
     printf("%8s %14s %14s %14s %12s %12s\n", "ranks", "per-variant[s]", "pooled[s]", "bound[s]", "eff.per-var", "eff.pooled");
     int all[20];
     int na = 0;
@@ -366,9 +379,10 @@ int main(int argc, char **argv)
     for (int a = 0; a < na; a++) {
         const int N = all[a];
         double t = 0;
+        const int k = N < node_ranks ? N : node_ranks;
         for (int v = 0; v < V; v++) {
             t = deal(N, items + (size_t)v * 2 * ns, 2 * ns, t, N > 1 ? load : 0.0, service);
-            t += finish;
+            t += FINISH_ON(N, k);
         }
         const double pooled = deal_pooled(N, items, ni, V, finish, service);
         const double bound = fmax((total + V * finish) / N, longest);
