@@ -1035,8 +1035,8 @@ int rbs_figures_surfaces(cairo_t *cr, double x, double y, double w, double h, co
         px[i] = r->samples[i * 5 + 0];
         py[i] = r->samples[i * 5 + 1] / ref;
     }
-    static const char *const NAMES[3] = {"(a) axial velocity v<sub>z</sub> [m/s]", "(b) inlet loss z [−]",
-                                   "(c) circumferential ratio τ [−]"};
+    static const char *const NAMES[3] = {"(a) axial velocity v<sub>z</sub>", "(b) inlet loss z",
+                                         "(c) swirl ratio τ"};
     static const char *const CB[3] = {"v<sub>z</sub> [m/s]", "z", "τ"};
     int st = RBS_OK;
     int stack = w < 380; /* narrow (journal column): panels one below the other */
@@ -1531,7 +1531,7 @@ double rbs_figure_height(const rbs_results *r, const rbs_figure *f, double w)
     case RBS_FIG_CASCADE: return w * 0.72;
     case RBS_FIG_SPECTRUM_MAP: return w < 380 ? w * 1.3 : w * 0.46;
     case RBS_FIG_SPEED: return speed_height(w);
-    case RBS_FIG_SURFACES: return w < 380 ? w * 1.8 : w * 0.40;
+    case RBS_FIG_SURFACES: return w < 380 ? w * 1.8 : w * 0.42;
     case RBS_FIG_CAMPBELL: return w * 0.95;
     case RBS_FIG_EVENTS: return 8 + 18 * (RBS_NEVENTS + 1) + 4;
     default: return w * 0.6;

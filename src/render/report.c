@@ -27,6 +27,7 @@
 #include "rbs/report.h"
 
 #include <hpdf.h>
+#include <limits.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -956,6 +957,25 @@ static void sec_methods(rep *c)
                              "results.json records where)"
                            : " (no early exit)");
     para_lead(c, "Transient:", b, 9.5, 0);
+    for (int m = 0; m < 2; m++) {
+        int method = m ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+        const rbs_method_result *mr = M(c, method);
+        if (!mr || !mr->n_speeds)
+            continue;
+        size_t early = 0;
+        unsigned lo = UINT_MAX, hi = 0;
+        for (size_t i = 0; i < mr->n_speeds; i++) {
+            unsigned u = mr->speeds[i].transient_used;
+            early += u < r->transient;
+            lo = u < lo ? u : lo;
+            hi = u > hi ? u : hi;
+        }
+        snprintf(b, sizeof b, "the transient ended early at %zu of %zu speeds (%u to %u revolutions discarded).", early,
+                 mr->n_speeds, lo, hi);
+        char lead[48];
+        snprintf(lead, sizeof lead, "%s:", rbs_figures_method_label(method));
+        para_lead(c, lead, b, 9.5, 10);
+    }
     snprintf(b, sizeof b,
              "amplitude = half peak-to-peak over the kept window from dense output; Poincaré section stroboscopic "
              "at t = 2πk/Ω; spectra of Y1 and Y2 over the kept window, mean removed, Hann window, FFTW real-to-complex "
