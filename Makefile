@@ -88,6 +88,7 @@ $(BUILD)/%.o: %.c | build/config.mk
 
 $(BUILD)/librbs.a: $(LIB_OBJ)
 	@mkdir -p $(dir $@)
+	@rm -f $@   # ar would keep members of deleted sources
 	$(AR) rcs $@ $^
 
 $(BUILD)/rbsreport: $(MAIN_OBJ) $(BUILD)/librbs.a

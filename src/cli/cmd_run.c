@@ -7,6 +7,7 @@
  * Exit code: 2 when a variant had an input error, 1 when one failed otherwise, else 3 when an event moved
  * beyond --max-shift against the baseline (or a motion type changed), else 0. */
 #include <getopt.h>
+#include <signal.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -161,7 +162,7 @@ int rbs_cmd_run(int argc, char **argv)
     if (interrupted) {
         free(rows);
         rbs_cli_errorf("run: interrupted; finished reports were kept, no partial file was left");
-        return 130;
+        return 128 + (stop ? (int)stop : SIGINT);
     }
     /* the index is written when at least one variant produced a report: a run whose every input is
      * invalid writes nothing at all */

@@ -1,5 +1,6 @@
 /* cmd_sweep.c — `rbsreport sweep VARIANT.ini [-o DIR] [options]`: both sweeps, results.json and CSV. */
 #include <getopt.h>
+#include <signal.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -13,7 +14,18 @@ static void usage(FILE *f)
                "         [--mode continuation|independent|coastdown] [--start W] [--stop W] [--step W]\n"
                "         [--revolutions N] [--transient N] [--tolerance TOL] [--threads N] [--quiet]\n"
                "         [--no-fast-path] [--no-early-exit]\n"
-               "  writes DIR/results.json, DIR/sweep-vp.csv, DIR/sweep-traditional.csv (default DIR out/<name>/)\n");
+               "  writes DIR/results.json, DIR/sweep-vp.csv, DIR/sweep-traditional.csv (default DIR out/<name>/)\n"
+               "  -o DIR              output folder\n"
+               "  --method M          vp, traditional or both (default both)\n"
+               "  --mode M            continuation (run-up, default), independent (each speed from its equilibrium,\n"
+               "                      parallel over speeds) or coastdown (top speed down)\n"
+               "  --start/--stop/--step W   speeds [rad/s] (default: the variant's [sweep])\n"
+               "  --revolutions N, --transient N   revolutions per speed and how many are discarded\n"
+               "  --tolerance TOL     integrator relative tolerance, 0 < TOL <= 1e-3\n"
+               "  --threads N         OpenMP threads (results do not depend on N)\n"
+               "  --quiet             no progress bar (it is shown only on a terminal anyway)\n"
+               "  --no-fast-path      VP surfaces evaluated directly at every RHS call (reference, slower)\n"
+               "  --no-early-exit     always discard the whole transient\n");
 }
 
 int rbs_cmd_sweep(int argc, char **argv)
@@ -69,7 +81,7 @@ int rbs_cmd_sweep(int argc, char **argv)
             rbs_cli_errorf("sweep: interrupted; no results written");
         else
             rbs_cli_error(&err);
-        return st == RBS_EINTR ? 130 : rbs_cli_exit_code(st);
+        return st == RBS_EINTR ? 128 + (stop ? (int)stop : SIGINT) : rbs_cli_exit_code(st);
     }
     rbs_job_print_events(r, stdout);
     printf("wrote %s/results.json (sweeps %.1f s wall, %u threads)\n", dir, r->wall_seconds, r->threads);

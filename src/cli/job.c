@@ -32,9 +32,8 @@ static volatile sig_atomic_t *g_flag_for_signal; /* the one process-wide hook a 
 
 static void on_signal(int sig)
 {
-    (void)sig;
     if (g_flag_for_signal)
-        *g_flag_for_signal = 1;
+        *g_flag_for_signal = sig; /* non-zero: the sweep stops; the value gives the exit code 128 + sig */
 }
 
 void rbs_job_install_signals(volatile sig_atomic_t *flag)
