@@ -129,6 +129,28 @@ static int ws_new(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, rbs
     return st;
 }
 
+/* One workspace per thread; on failure the ones made are kept for ws_array_free (which the callers
+ * always call). */
+static int ws_array_new(workspace **out, unsigned nt, const rbs_model *m, const rbs_sweep_opts *o, rbs_error *err)
+{
+    *out = calloc(nt, sizeof **out);
+    if (!*out)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    int st = RBS_OK;
+    for (unsigned t = 0; t < nt && st == RBS_OK; t++)
+        st = ws_new(&(*out)[t], m, o, err);
+    return st;
+}
+
+static void ws_array_free(workspace *W, unsigned nt)
+{
+    if (!W)
+        return;
+    for (unsigned t = 0; t < nt; t++)
+        ws_free(&W[t]);
+    free(W);
+}
+
 static double now_wall(void)
 {
     struct timespec t;
@@ -324,12 +346,8 @@ int rbs_sweep_run_items(const rbs_model *m, const rbs_sweep_opts *o, const rbs_s
                         rbs_results *r, rbs_error *err)
 {
     const unsigned nt = thread_count(o);
-    workspace *W = calloc(nt, sizeof *W);
-    if (!W)
-        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
-    int st = RBS_OK;
-    for (unsigned t = 0; t < nt && st == RBS_OK; t++)
-        st = ws_new(&W[t], m, o, err);
+    workspace *W = NULL;
+    int st = ws_array_new(&W, nt, m, o, err);
     size_t total = 0, done = 0;
     for (size_t i = 0; i < n_items; i++)
         total += items[i].count;
@@ -367,9 +385,7 @@ int rbs_sweep_run_items(const rbs_model *m, const rbs_sweep_opts *o, const rbs_s
                 *err = first;
         }
     }
-    for (unsigned t = 0; t < nt; t++)
-        ws_free(&W[t]);
-    free(W);
+    ws_array_free(W, nt);
     return st;
 }
 
@@ -421,12 +437,8 @@ int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *
         mr->n_hist = 0;
     }
     const unsigned nt = thread_count(o);
-    workspace *W = calloc(nt, sizeof *W);
-    if (!W)
-        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
-    int st = RBS_OK;
-    for (unsigned t = 0; t < nt && st == RBS_OK; t++)
-        st = ws_new(&W[t], m, o, err);
+    workspace *W = NULL;
+    int st = ws_array_new(&W, nt, m, o, err);
     /* slot of each item inside its method's history array (in item order = ascending speed) */
     size_t slot[sizeof items / sizeof items[0]];
     {
@@ -468,9 +480,7 @@ int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *
             }
         }
     }
-    for (unsigned t = 0; t < nt; t++)
-        ws_free(&W[t]);
-    free(W);
+    ws_array_free(W, nt);
     if (st == RBS_OK && fail)
         st = rbs_error_set(err, fail, "re-running a characteristic speed with its time history failed");
     return st;
