@@ -16,6 +16,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 #include <sys/stat.h>
 
 #include "rbs/figures.h"
@@ -72,13 +73,26 @@ int rbs_template_resolve(const char *name, char *path, size_t len, rbs_error *er
             return rbs_error_set(err, RBS_EINVAL,
                                  "template \"%s\": a name (letters, digits, - _ .) or a path ending in .tmpl expected",
                                  name);
-    char tried[3][4200];
+    char tried[5][4200];
     int nt = 0;
     const char *env = getenv("RBS_TEMPLATE_DIR");
     if (env && *env)
         snprintf(tried[nt++], sizeof tried[0], "%s/%s.tmpl", env, name);
     snprintf(tried[nt++], sizeof tried[0], "templates/%s.tmpl", name);
     snprintf(tried[nt++], sizeof tried[0], "%s/%s.tmpl", RBS_DATADIR, name);
+    {   /* a checkout's binary (build/rbsreport, build/san/rbsreport) run from another folder */
+        char exe[4000];
+        ssize_t k = readlink("/proc/self/exe", exe, sizeof exe - 1);
+        if (k > 0) {
+            exe[k] = '\0';
+            char *slash = strrchr(exe, '/');
+            if (slash) {
+                *slash = '\0';
+                snprintf(tried[nt++], sizeof tried[0], "%s/../templates/%s.tmpl", exe, name);
+                snprintf(tried[nt++], sizeof tried[0], "%s/../../templates/%s.tmpl", exe, name);
+            }
+        }
+    }
     for (int i = 0; i < nt; i++)
         if (is_file(tried[i])) {
             snprintf(path, len, "%s", tried[i]);
@@ -87,6 +101,7 @@ int rbs_template_resolve(const char *name, char *path, size_t len, rbs_error *er
     return rbs_error_set(err, RBS_EINVAL, "template \"%s\" not found (tried %s%s%s%s%s); shipped: design-review, nightly, paper",
                          name, tried[0], nt > 1 ? ", " : "", nt > 1 ? tried[1] : "", nt > 2 ? ", " : "",
                          nt > 2 ? tried[2] : "");
+    /* (the checkout-relative candidates are not listed: they are a convenience, not a documented place) */
 }
 
 static char *trim(char *s)
