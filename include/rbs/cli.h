@@ -29,6 +29,9 @@ void rbs_cli_errorf(const char *fmt, ...)
 #endif
     ;
 
+/* One BLAS thread for the whole process (results must not depend on the core count). Call first in main. */
+void rbs_cli_pin_blas_threads(void);
+
 /* Parse a finite double / positive whole number from an option argument; prints the error itself. */
 int rbs_cli_double(const char *opt, const char *s, double *out);
 int rbs_cli_uint(const char *opt, const char *s, unsigned *out);

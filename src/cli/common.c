@@ -1,6 +1,8 @@
 /* common.c — small helpers shared by the command files: error printing and option-value parsing. */
 #include "rbs/cli.h"
 
+#include <dlfcn.h>
+
 #include <errno.h>
 #include <math.h>
 #include <stdarg.h>
@@ -57,4 +59,16 @@ int rbs_cli_uint(const char *opt, const char *s, unsigned *out)
     }
     *out = (unsigned)v;
     return 1;
+}
+
+void rbs_cli_pin_blas_threads(void)
+{
+    /* OpenBLAS splits even the small LU of the RBF fit over the cores it sees, and its rounding then
+     * depends on that count: the same input gave critical speeds differing in the 13th digit on 1 and
+     * 2 cores. One BLAS thread makes results the same bytes whatever machine size or MPI binding; the
+     * sweep's parallelism is OpenMP (and MPI) over work items. Looked up at run time so that any BLAS
+     * (reference LAPACK has no threads) works. */
+    void (*set)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
+    if (set)
+        set(1);
 }

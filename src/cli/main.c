@@ -32,6 +32,7 @@ static void usage(FILE *f)
 
 int main(int argc, char **argv)
 {
+    rbs_cli_pin_blas_threads();
     if (argc < 2) {
         usage(stderr);
         return RBS_EXIT_USAGE;
