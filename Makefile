@@ -40,7 +40,7 @@ endif
 
 # Third-party libraries (pkg-config names) and the Debian packages that provide them.
 PKGS     := inih jansson lapacke fftw3 cairo pangocairo cmocka libcrypto
-DEB_PKGS := pkg-config libinih-dev libjansson-dev liblapacke-dev liblapack-dev libopenblas-dev \
+DEB_PKGS := pkg-config libinih-dev libjansson-dev liblapacke-dev liblapack-dev \
             libfftw3-dev libcairo2-dev libpango1.0-dev libhpdf-dev libcmocka-dev libssl-dev \
             fonts-dejavu-core
 DEB_TEST := poppler-utils qpdf librsvg2-bin
@@ -73,7 +73,8 @@ deps: build/config.mk
 
 build/config.mk:
 	@mkdir -p build
-	@if ! command -v pkg-config >/dev/null 2>&1 || ! pkg-config --exists $(PKGS) || [ ! -f /usr/include/hpdf.h ]; then \
+	@if ! command -v pkg-config >/dev/null 2>&1 || ! pkg-config --exists $(PKGS) || [ ! -f /usr/include/hpdf.h ] || \
+	    [ ! -f /usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf ]; then \
 	  if [ "$$(id -u)" = 0 ]; then \
 	    echo "installing missing build dependencies: $(DEB_PKGS)"; \
 	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(DEB_PKGS) || exit 1; \
