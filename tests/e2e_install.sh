@@ -86,6 +86,13 @@ head -c 1 "$LAST_OUT" | grep -q '{' && ok "simulate --json is JSON" || nok "simu
 expect_exit 0 "installed sweep writes under the current folder" "$bin" sweep "$iv" --start 90 --stop 400 --step 100 \
     --revolutions 40 --transient 20 --quiet
 [ -f "$T/elsewhere/out/pump-default/results.json" ] && ok "results in ./out/pump-default/" || nok "no ./out/pump-default/results.json"
+# the main job from the installed files: a staged (DESTDIR) install is not at its PREFIX, so point the
+# template lookup at the staged share folder the way a packager's test would
+RBS_TEMPLATE_DIR=$share expect_exit 0 "installed run of the installed default variant writes its report" "$bin" run "$iv" \
+    --start 90 --stop 1490 --step 350 --revolutions 60 --transient 40 --quiet -o "$T/elsewhere/runout"
+[ -s "$T/elsewhere/runout/pump-default/report.pdf" ] && pdfinfo "$T/elsewhere/runout/pump-default/report.pdf" >/dev/null 2>&1 \
+    && ok "installed run: report.pdf parses" || nok "installed run: no valid report.pdf"
+[ -s "$T/elsewhere/runout/index.pdf" ] && ok "installed run: index.pdf" || nok "installed run: no index.pdf"
 [ -z "$(find "$share" -newer "$T/installed.ref" 2>/dev/null)" ] && ok "nothing written into the installed share folder" \
     || nok "files written under $share"
 cd "$TOP" || exit 1
