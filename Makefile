@@ -43,7 +43,7 @@ PKGS     := inih jansson lapacke fftw3 cairo pangocairo cmocka libcrypto
 DEB_PKGS := pkg-config libinih-dev libjansson-dev liblapacke-dev liblapack-dev \
             libfftw3-dev libcairo2-dev libpango1.0-dev libhpdf-dev libcmocka-dev libssl-dev \
             fonts-dejavu-core
-DEB_TEST := poppler-utils qpdf librsvg2-bin
+DEB_TEST := poppler-utils qpdf librsvg2-bin python3
 
 # build/config.mk is generated (after installing what is missing); GNU make re-reads it.
 ifeq ($(filter clean distclean,$(MAKECMDGOALS)),)
@@ -100,7 +100,8 @@ $(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/librbs.a
 
 # Test tools (poppler, qpdf, rsvg) are only needed by the tests.
 build/test-tools.stamp: | build/config.mk
-	@if ! command -v pdftotext >/dev/null 2>&1 || ! command -v qpdf >/dev/null 2>&1 || ! command -v rsvg-convert >/dev/null 2>&1; then \
+	@if ! command -v pdftotext >/dev/null 2>&1 || ! command -v qpdf >/dev/null 2>&1 || ! command -v rsvg-convert >/dev/null 2>&1 || \
+	    ! command -v python3 >/dev/null 2>&1; then \
 	  if [ "$$(id -u)" = 0 ]; then DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(DEB_TEST) || \
 	    { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(DEB_TEST); } || exit 1; \
 	  else echo "missing test tools; run: sudo apt-get install -y $(DEB_TEST)"; exit 1; fi; fi
