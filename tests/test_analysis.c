@@ -17,6 +17,8 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "testutil.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -27,23 +29,9 @@
 #include "rbs/sim.h"
 #include "rbs/spectrum.h"
 
-#define assert_double_equal(a, b, tol)                                                                      \
-    do {                                                                                                   \
-        const double a_ = (a), b_ = (b), t_ = (tol);                                                       \
-        if (!(fabs(a_ - b_) <= t_))                                                                        \
-            fail_msg("%s = %.17g, expected %s = %.17g (tolerance %.3g, off by %.3g)", #a, a_, #b, b_, t_,  \
-                     fabs(a_ - b_));                                                                        \
-    } while (0)
 
 static uint64_t rng_state = 0xa11a1b5e5ull;
-static double urand(void)
-{
-    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    return (double)(z >> 11) * 0x1.0p-53;
-}
+static double urand(void) { return test_uniform(&rng_state); }
 static double usym(void) { return 2.0 * urand() - 1.0; }
 
 #define SPR 64

@@ -27,18 +27,13 @@
 #include <stdio.h>
 #include <cmocka.h>
 
+#include "testutil.h"
+
 #include "rbs/bearing.h"
 
 /* ---- small deterministic RNG (splitmix64) ---- */
 static uint64_t rng_state = 0x9e3779b97f4a7c15ull ^ 2385u;
-static double urand(void)
-{
-    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    return (double)(z >> 11) * 0x1.0p-53;
-}
+static double urand(void) { return test_uniform(&rng_state); }
 static double urange(double a, double b) { return a + (b - a) * urand(); }
 
 /* ---- Gauss–Legendre nodes/weights on [−1, 1] ---- */

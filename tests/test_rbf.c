@@ -12,17 +12,12 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "testutil.h"
+
 #include "rbs/rbf.h"
 
 static uint64_t rng_state = 0x2385u;
-static double urand(void)
-{
-    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    return (double)(z >> 11) * 0x1.0p-53;
-}
+static double urand(void) { return test_uniform(&rng_state); }
 static double urange(double a, double b) { return a + (b - a) * urand(); }
 
 static const rbs_rbf_kernel KERNELS[4] = {RBS_RBF_LINEAR, RBS_RBF_CUBIC, RBS_RBF_QUINTIC, RBS_RBF_TPS};

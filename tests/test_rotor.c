@@ -14,6 +14,8 @@
 #include <unistd.h>
 #include <cmocka.h>
 
+#include "testutil.h"
+
 #include "rbs/bearing.h"
 #include "rbs/model.h"
 #include "rbs/rotor.h"
@@ -21,14 +23,7 @@
 #include "rbs/variant.h"
 
 static uint64_t rng_state = 0x6131u;
-static double urand(void)
-{
-    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    return (double)(z >> 11) * 0x1.0p-53;
-}
+static double urand(void) { return test_uniform(&rng_state); }
 static double urange(double a, double b) { return a + (b - a) * urand(); }
 
 /* ---- the shipped variants ---- */
@@ -36,19 +31,7 @@ static glob_t variants;
 static int setup_variants(void **st)
 {
     (void)st;
-    const char *cands[] = {getenv("RBS_VARIANTS"), "templates/variants", "../templates/variants",
-                           "../../templates/variants"};
-    for (size_t i = 0; i < 4; i++) {
-        if (!cands[i])
-            continue;
-        char pat[4096];
-        snprintf(pat, sizeof pat, "%s/*.ini", cands[i]);
-        if (glob(pat, 0, NULL, &variants) == 0 && variants.gl_pathc > 0)
-            return 0;
-        globfree(&variants);
-    }
-    fprintf(stderr, "no templates/variants/*.ini found (run from the repository root or set RBS_VARIANTS)\n");
-    return -1;
+    return test_glob_variants(&variants);
 }
 static int teardown_variants(void **st)
 {

@@ -21,6 +21,8 @@
 #include <string.h>
 #include <cmocka.h>
 
+#include "testutil.h"
+
 #include "rbs/integrator.h"
 #include "rbs/rotor.h"
 #include "rbs/sim.h"
@@ -30,19 +32,7 @@ static glob_t variants;
 static int setup_variants(void **st)
 {
     (void)st;
-    const char *cands[] = {getenv("RBS_VARIANTS"), "templates/variants", "../templates/variants",
-                           "../../templates/variants"};
-    for (size_t i = 0; i < 4; i++) {
-        if (!cands[i])
-            continue;
-        char pat[4096];
-        snprintf(pat, sizeof pat, "%s/*.ini", cands[i]);
-        if (glob(pat, 0, NULL, &variants) == 0 && variants.gl_pathc > 0)
-            return 0;
-        globfree(&variants);
-    }
-    fprintf(stderr, "no templates/variants/*.ini found (run from the repository root or set RBS_VARIANTS)\n");
-    return -1;
+    return test_glob_variants(&variants);
 }
 static int teardown_variants(void **st)
 {

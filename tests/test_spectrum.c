@@ -16,6 +16,8 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "testutil.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -24,24 +26,10 @@
 #include "rbs/spectrum.h"
 
 /* |a − b| <= tol in double precision (cmocka's float assertion would round to float) */
-#define assert_double_equal(a, b, tol)                                                                      \
-    do {                                                                                                   \
-        const double a_ = (a), b_ = (b), t_ = (tol);                                                       \
-        if (!(fabs(a_ - b_) <= t_))                                                                        \
-            fail_msg("%s = %.17g, expected %s = %.17g (tolerance %.3g, off by %.3g)", #a, a_, #b, b_, t_,  \
-                     fabs(a_ - b_));                                                                        \
-    } while (0)
 
 /* ---- deterministic RNG (splitmix64) ---- */
 static uint64_t rng_state = 0x5eed5bec7a11ull;
-static double urand(void)
-{
-    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    return (double)(z >> 11) * 0x1.0p-53;
-}
+static double urand(void) { return test_uniform(&rng_state); }
 
 /* Naive DFT amplitude spectrum with the documented scaling (independent of FFTW). */
 static void naive_amplitude(const double *x, size_t n, double *amp)

@@ -19,6 +19,8 @@
 #include <stdint.h>
 #include <cmocka.h>
 
+#include "testutil.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -30,23 +32,9 @@
 #include "rbs/stability.h"
 #include "rbs/variant.h"
 
-#define assert_double_equal(a, b, tol)                                                                      \
-    do {                                                                                                   \
-        const double a_ = (a), b_ = (b), t_ = (tol);                                                       \
-        if (!(fabs(a_ - b_) <= t_))                                                                        \
-            fail_msg("%s = %.17g, expected %s = %.17g (tolerance %.3g, off by %.3g)", #a, a_, #b, b_, t_,  \
-                     fabs(a_ - b_));                                                                        \
-    } while (0)
 
 static uint64_t rng_state = 0x57ab1e7e57ull;
-static double urand(void)
-{
-    uint64_t z = (rng_state += 0x9e3779b97f4a7c15ull);
-    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ull;
-    z = (z ^ (z >> 27)) * 0x94d049bb133111ebull;
-    z ^= z >> 31;
-    return (double)(z >> 11) * 0x1.0p-53;
-}
+static double urand(void) { return test_uniform(&rng_state); }
 
 static const char *variant_path(void)
 {
