@@ -44,6 +44,16 @@ void rbs_job_variant_name(const char *ini, char *name, size_t len);
 /* Print the events table of results to f. */
 void rbs_job_print_events(const rbs_results *r, FILE *f);
 
+/* The common sweep options as getopt_long entries (value 1: pass name and argument to
+ * rbs_job_parse_option); put them first in a command's option table. */
+#define RBS_JOB_LONG_OPTIONS                                                                                \
+    {"method", required_argument, 0, 1}, {"mode", required_argument, 0, 1},                                 \
+        {"start", required_argument, 0, 1}, {"stop", required_argument, 0, 1},                              \
+        {"step", required_argument, 0, 1}, {"revolutions", required_argument, 0, 1},                        \
+        {"transient", required_argument, 0, 1}, {"tolerance", required_argument, 0, 1},                     \
+        {"threads", required_argument, 0, 1}, {"quiet", no_argument, 0, 1},                                 \
+        {"no-fast-path", no_argument, 0, 1}, {"no-early-exit", no_argument, 0, 1}
+
 /* Parse the common sweep options (--method --mode --start --stop --step --revolutions --transient
  * --tolerance --threads --quiet --no-fast-path --no-early-exit -o). Returns 1 when the option was
  * consumed, 0 when it is not a sweep option, -1 on a bad value (message printed). */

@@ -36,12 +36,7 @@ static void usage(FILE *f)
 int rbs_cmd_run(int argc, char **argv)
 {
     static const struct option lo[] = {
-        {"method", required_argument, 0, 1},   {"mode", required_argument, 0, 1},
-        {"start", required_argument, 0, 1},    {"stop", required_argument, 0, 1},
-        {"step", required_argument, 0, 1},     {"revolutions", required_argument, 0, 1},
-        {"transient", required_argument, 0, 1}, {"tolerance", required_argument, 0, 1},
-        {"threads", required_argument, 0, 1},  {"quiet", no_argument, 0, 1},
-        {"no-fast-path", no_argument, 0, 1},   {"no-early-exit", no_argument, 0, 1},
+        RBS_JOB_LONG_OPTIONS,
         {"template", required_argument, 0, 't'}, {"baseline", required_argument, 0, 'b'},
         {"max-shift", required_argument, 0, 'm'}, {"force", no_argument, 0, 'f'},
         {"help", no_argument, 0, 'h'},         {0, 0, 0, 0}};

@@ -30,14 +30,7 @@ static void usage(FILE *f)
 
 int rbs_cmd_sweep(int argc, char **argv)
 {
-    static const struct option lo[] = {
-        {"method", required_argument, 0, 1},  {"mode", required_argument, 0, 1},
-        {"start", required_argument, 0, 1},   {"stop", required_argument, 0, 1},
-        {"step", required_argument, 0, 1},    {"revolutions", required_argument, 0, 1},
-        {"transient", required_argument, 0, 1}, {"tolerance", required_argument, 0, 1},
-        {"threads", required_argument, 0, 1}, {"quiet", no_argument, 0, 1},
-        {"no-fast-path", no_argument, 0, 1},  {"no-early-exit", no_argument, 0, 1},
-        {"help", no_argument, 0, 'h'},        {0, 0, 0, 0}};
+    static const struct option lo[] = {RBS_JOB_LONG_OPTIONS, {"help", no_argument, 0, 'h'}, {0, 0, 0, 0}};
     rbs_job_args a;
     rbs_job_args_default(&a);
     int c, idx;
