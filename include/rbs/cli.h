@@ -4,6 +4,8 @@
 #ifndef RBS_CLI_H
 #define RBS_CLI_H
 
+#include <stddef.h>
+
 #include "rbs/error.h"
 
 enum { RBS_EXIT_OK = 0, RBS_EXIT_RUNTIME = 1, RBS_EXIT_USAGE = 2, RBS_EXIT_REGRESSION = 3 };
@@ -31,6 +33,9 @@ void rbs_cli_errorf(const char *fmt, ...)
 
 /* One BLAS thread for the whole process (results must not depend on the core count). Call first in main. */
 void rbs_cli_pin_blas_threads(void);
+
+/* out = the path of `name` in the folder of `file` ("DIR/results.json", "report.pdf" -> "DIR/report.pdf"). */
+void rbs_cli_sibling(const char *file, const char *name, char *out, size_t len);
 
 /* Parse a finite double / positive whole number from an option argument; prints the error itself. */
 int rbs_cli_double(const char *opt, const char *s, double *out);

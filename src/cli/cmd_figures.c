@@ -118,13 +118,8 @@ int rbs_cmd_figures(int argc, char **argv)
     char dir[4096];
     if (outdir)
         snprintf(dir, sizeof dir, "%s", outdir);
-    else {
-        const char *slash = strrchr(in, '/');
-        if (slash)
-            snprintf(dir, sizeof dir, "%.*s/figures", (int)(slash - in), in);
-        else
-            snprintf(dir, sizeof dir, "figures");
-    }
+    else
+        rbs_cli_sibling(in, "figures", dir, sizeof dir);
     st = rbs_mkdir_p(dir, &err);
     for (size_t i = 0; i < n && st == RBS_OK; i++) {
         char path[4400];

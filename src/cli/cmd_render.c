@@ -86,13 +86,8 @@ int rbs_cmd_render(int argc, char **argv)
     char path[4200];
     if (out)
         snprintf(path, sizeof path, "%s", out);
-    else {
-        const char *slash = strrchr(in, '/');
-        if (slash)
-            snprintf(path, sizeof path, "%.*s/report.pdf", (int)(slash - in), in);
-        else
-            snprintf(path, sizeof path, "report.pdf");
-    }
+    else
+        rbs_cli_sibling(in, "report.pdf", path, sizeof path);
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     unsigned char *pdf = NULL;

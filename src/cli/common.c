@@ -8,6 +8,7 @@
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 int rbs_cli_exit_code(int status)
 {
@@ -71,4 +72,13 @@ void rbs_cli_pin_blas_threads(void)
     void (*set)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
     if (set)
         set(1);
+}
+
+void rbs_cli_sibling(const char *file, const char *name, char *out, size_t len)
+{
+    const char *slash = strrchr(file, '/');
+    if (slash)
+        snprintf(out, len, "%.*s/%s", (int)(slash - file), file, name);
+    else
+        snprintf(out, len, "%s", name);
 }
