@@ -52,3 +52,10 @@ expect_exit 2 "run of an invalid variant exits 2" "$RBS" run "$T/v/broken.ini" -
 [ -z "$(ls -A "$T/clean")" ] && ok "output folder untouched on invalid input" || nok "files written: $(ls -A "$T/clean")"
 expect_exit 2 "run without a variant exits 2" "$RBS" run
 expect_exit 2 "run with a bad option exits 2" "$RBS" run "$T/v/pump-default.ini" --max-shift -3
+
+# reproducible batch output: same inputs and SOURCE_DATE_EPOCH give the same index.pdf and report.pdf bytes
+SOURCE_DATE_EPOCH=1765600000 "$RBS" run "$T/v/pump-default.ini" -o "$T/r1" $FAST >/dev/null 2>&1
+SOURCE_DATE_EPOCH=1765600000 "$RBS" run "$T/v/pump-default.ini" -o "$T/r2" $FAST >/dev/null 2>&1
+cmp -s "$T/r1/index.pdf" "$T/r2/index.pdf" && ok "index.pdf byte-identical with SOURCE_DATE_EPOCH" || nok "index.pdf differs"
+cmp -s "$T/r1/pump-default/report.pdf" "$T/r2/pump-default/report.pdf" && ok "report.pdf byte-identical with SOURCE_DATE_EPOCH" \
+    || nok "report.pdf differs between two runs"
