@@ -162,9 +162,11 @@ clean:
 #                                and crash inputs to build/fuzz/crashes/<harness>/ (never into the repo). Keep a
 #                                crash as tests/fuzz/regressions/<harness>/NAME: `make unit` replays it.
 #                                tests/fuzz/<harness>.dict (keys, section names, JSON fields) is used when present.
+#   make fuzz FUZZ_FLAGS='-seed=N -runs=N'  extra libFuzzer flags (CI: a fixed seed, so a run repeats)
 #   make fuzz-build              build only
 FUZZ_CC      ?= clang
 FUZZ_SECONDS ?= 60
+FUZZ_FLAGS   ?=
 FUZZ_DIR     := build/fuzz
 FUZZ_NAMES   := fuzz_variant fuzz_samples fuzz_results
 FUZZ_BIN     := $(FUZZ_NAMES:%=$(FUZZ_DIR)/%)
@@ -203,7 +205,7 @@ fuzz: $(FUZZ_BIN)
 	  mkdir -p $(FUZZ_DIR)/corpus/$$f $(FUZZ_DIR)/crashes/$$f; \
 	  echo "== $$f: $(FUZZ_SECONDS) s from tests/fuzz/corpus/$$f"; \
 	  dict=; [ -f tests/fuzz/$$f.dict ] && dict=-dict=tests/fuzz/$$f.dict; \
-	  $(FUZZ_DIR)/$$f -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 $$dict \
+	  $(FUZZ_DIR)/$$f -max_total_time=$(FUZZ_SECONDS) -timeout=10 -rss_limit_mb=2048 -print_final_stats=1 $(FUZZ_FLAGS) $$dict \
 	    -artifact_prefix=$(FUZZ_DIR)/crashes/$$f/ $(FUZZ_DIR)/corpus/$$f tests/fuzz/corpus/$$f || \
 	    { echo "$$f: crash input in $(FUZZ_DIR)/crashes/$$f/"; exit 1; }; \
 	  echo "$$f: corpus $$(ls $(FUZZ_DIR)/corpus/$$f | wc -l) new + $$(ls tests/fuzz/corpus/$$f | wc -l) seed inputs"; \
