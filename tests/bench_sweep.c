@@ -11,6 +11,7 @@
 #include <sys/resource.h>
 #include <time.h>
 
+#include "rbs/cli.h"
 #include "rbs/results.h"
 #include "rbs/rotor.h"
 #include "rbs/sweep.h"
@@ -99,6 +100,7 @@ static void rhs_cost(const rbs_variant *v, int method, int fast)
 
 int main(int argc, char **argv)
 {
+    rbs_cli_pin_blas_threads(); /* as the command line does: one BLAS thread */
     const char *ini = argc > 1 ? argv[1] : "templates/variants/pump-default.ini";
     rbs_variant v;
     rbs_error err;
