@@ -44,46 +44,27 @@ static const char *const VP_KEYS[] = {"v_z", "z", "tau"};
 /* order of the methods in the file */
 static const int METHOD_ORDER[RBS_NMETHODS] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
 
-const char *rbs_motion_name(int motion)
+/* Name table lookups shared by the motion, event and outcome helpers. */
+static const char *name_of(const char *const *names, int n, int i)
 {
-    if (motion < 0 || motion > RBS_MOTION_DIVERGED)
-        return "unknown";
-    return MOTION_NAMES[motion];
+    return (i < 0 || i >= n) ? "unknown" : names[i];
 }
 
-int rbs_motion_parse(const char *s)
+static int parse_name(const char *const *names, int n, const char *s)
 {
     if (!s)
         return -1;
-    for (int i = 0; i <= RBS_MOTION_DIVERGED; i++)
-        if (!strcmp(s, MOTION_NAMES[i]))
+    for (int i = 0; i < n; i++)
+        if (!strcmp(s, names[i]))
             return i;
     return -1;
 }
 
-const char *rbs_event_key(int ev)
-{
-    if (ev < 0 || ev >= RBS_NEVENTS)
-        return "unknown";
-    return EVENT_KEYS[ev];
-}
-
-const char *rbs_outcome_name(int outcome)
-{
-    if (outcome < 0 || outcome > RBS_OUTCOME_DIVERGED)
-        return "unknown";
-    return OUTCOME_NAMES[outcome];
-}
-
-int rbs_outcome_parse(const char *s)
-{
-    if (!s)
-        return -1;
-    for (int i = 0; i <= RBS_OUTCOME_DIVERGED; i++)
-        if (!strcmp(s, OUTCOME_NAMES[i]))
-            return i;
-    return -1;
-}
+const char *rbs_motion_name(int motion) { return name_of(MOTION_NAMES, RBS_MOTION_DIVERGED + 1, motion); }
+int rbs_motion_parse(const char *s) { return parse_name(MOTION_NAMES, RBS_MOTION_DIVERGED + 1, s); }
+const char *rbs_event_key(int ev) { return name_of(EVENT_KEYS, RBS_NEVENTS, ev); }
+const char *rbs_outcome_name(int outcome) { return name_of(OUTCOME_NAMES, RBS_OUTCOME_DIVERGED + 1, outcome); }
+int rbs_outcome_parse(const char *s) { return parse_name(OUTCOME_NAMES, RBS_OUTCOME_DIVERGED + 1, s); }
 
 /* ------------------------------------------------------------------------------------------------ */
 /* object lifetime                                                                                  */

@@ -9,14 +9,7 @@
 
 #include "rbs/variant.h"
 
-/* a broken contract: say which and stop (libFuzzer keeps the input; test_fuzz_regressions fails) */
-#define REQUIRE(cond, what)                                                                                  \
-    do {                                                                                                     \
-        if (!(cond)) {                                                                                       \
-            fprintf(stderr, "%s: contract broken: %s (error: \"%s\")\n", __FILE__, what, err.msg);             \
-            abort();                                                                                         \
-        }                                                                                                    \
-    } while (0)
+#include "fuzz_common.h"
 
 /* tests/test_fuzz_regressions.c includes this file with RBS_FUZZ_ENTRY renamed to replay inputs */
 #ifndef RBS_FUZZ_ENTRY
