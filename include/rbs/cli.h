@@ -5,6 +5,7 @@
 #define RBS_CLI_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "rbs/error.h"
 
@@ -36,6 +37,10 @@ void rbs_cli_pin_blas_threads(void);
 
 /* out = the path of `name` in the folder of `file` ("DIR/results.json", "report.pdf" -> "DIR/report.pdf"). */
 void rbs_cli_sibling(const char *file, const char *name, char *out, size_t len);
+
+/* The message of a getopt failure (c == ':' a missing value, else an unknown option; opt = argv[optind - 1];
+ * usage is printed for an unknown option) and RBS_EXIT_USAGE. */
+int rbs_cli_option_error(const char *cmd, int c, const char *opt, void (*usage)(FILE *));
 
 /* Parse a finite double / positive whole number from an option argument; prints the error itself. */
 int rbs_cli_double(const char *opt, const char *s, double *out);

@@ -32,8 +32,7 @@ int rbs_cmd_coeffs(int argc, char **argv)
         case 'e': if (!rbs_cli_double("--ecc", optarg, &ecc)) return RBS_EXIT_USAGE; break;
         case 'j': json = 1; break;
         case 'h': usage(stdout); return RBS_EXIT_OK;
-        case ':': rbs_cli_errorf("coeffs: option %s needs a value", argv[optind - 1]); return RBS_EXIT_USAGE;
-        default: rbs_cli_errorf("coeffs: unknown option %s", argv[optind - 1]); usage(stderr); return RBS_EXIT_USAGE;
+        default: return rbs_cli_option_error("coeffs", c, argv[optind - 1], usage);
         }
     }
     if (optind != argc - 1) {

@@ -44,13 +44,8 @@ int rbs_cmd_compare(int argc, char **argv)
         } else if (c == 'h') {
             usage(stdout);
             return RBS_EXIT_OK;
-        } else if (c == ':') {
-            rbs_cli_errorf("compare: option %s needs a value", argv[optind - 1]);
-            return RBS_EXIT_USAGE;
         } else {
-            rbs_cli_errorf("compare: unknown option %s", argv[optind - 1]);
-            usage(stderr);
-            return RBS_EXIT_USAGE;
+            return rbs_cli_option_error("compare", c, argv[optind - 1], usage);
         }
     }
     if (argc - optind != 2) {

@@ -51,11 +51,7 @@ int rbs_cmd_figures(int argc, char **argv)
         case 'l': list = 1; break;
         case 'o': outdir = optarg; break;
         case 'h': usage(stdout); return RBS_EXIT_OK;
-        case ':': rbs_cli_errorf("figures: option %s needs a value", argv[optind - 1]); return RBS_EXIT_USAGE;
-        default:
-            rbs_cli_errorf("figures: unknown option %s", argv[optind - 1]);
-            usage(stderr);
-            return RBS_EXIT_USAGE;
+        default: return rbs_cli_option_error("figures", c, argv[optind - 1], usage);
         }
     }
     if (optind != argc - 1) {

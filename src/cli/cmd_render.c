@@ -44,11 +44,7 @@ int rbs_cmd_render(int argc, char **argv)
         case 'o': out = optarg; break;
         case 'l': list = 1; break;
         case 'h': usage(stdout); return RBS_EXIT_OK;
-        case ':': rbs_cli_errorf("render: option %s needs a value", argv[optind - 1]); return RBS_EXIT_USAGE;
-        default:
-            rbs_cli_errorf("render: unknown option %s", argv[optind - 1]);
-            usage(stderr);
-            return RBS_EXIT_USAGE;
+        default: return rbs_cli_option_error("render", c, argv[optind - 1], usage);
         }
     }
     if (optind != argc - 1) {

@@ -68,8 +68,7 @@ int rbs_cmd_run(int argc, char **argv)
             }
             break;
         case 'h': usage(stdout); return RBS_EXIT_OK;
-        case ':': rbs_cli_errorf("run: option %s needs a value", argv[optind - 1]); return RBS_EXIT_USAGE;
-        default: rbs_cli_errorf("run: unknown option %s", argv[optind - 1]); usage(stderr); return RBS_EXIT_USAGE;
+        default: return rbs_cli_option_error("run", c, argv[optind - 1], usage);
         }
     }
     if (optind >= argc) {

@@ -52,8 +52,7 @@ int rbs_cmd_simulate(int argc, char **argv)
         case 'c': csv = 1; break;
         case 'E': early = 0; break;
         case 'h': usage(stdout); return RBS_EXIT_OK;
-        case ':': rbs_cli_errorf("simulate: option %s needs a value", argv[optind - 1]); return RBS_EXIT_USAGE;
-        default: rbs_cli_errorf("simulate: unknown option %s", argv[optind - 1]); usage(stderr); return RBS_EXIT_USAGE;
+        default: return rbs_cli_option_error("simulate", c, argv[optind - 1], usage);
         }
     }
     if (optind != argc - 1) {

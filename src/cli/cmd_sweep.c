@@ -47,13 +47,8 @@ int rbs_cmd_sweep(int argc, char **argv)
         } else if (c == 'h') {
             usage(stdout);
             return RBS_EXIT_OK;
-        } else if (c == ':') {
-            rbs_cli_errorf("sweep: option %s needs a value", argv[optind - 1]);
-            return RBS_EXIT_USAGE;
         } else {
-            rbs_cli_errorf("sweep: unknown option %s", argv[optind - 1]);
-            usage(stderr);
-            return RBS_EXIT_USAGE;
+            return rbs_cli_option_error("sweep", c, argv[optind - 1], usage);
         }
     }
     if (optind != argc - 1) {

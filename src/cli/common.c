@@ -82,3 +82,14 @@ void rbs_cli_sibling(const char *file, const char *name, char *out, size_t len)
     else
         snprintf(out, len, "%s", name);
 }
+
+int rbs_cli_option_error(const char *cmd, int c, const char *opt, void (*usage)(FILE *))
+{
+    if (c == ':') {
+        rbs_cli_errorf("%s: option %s needs a value", cmd, opt);
+    } else {
+        rbs_cli_errorf("%s: unknown option %s", cmd, opt);
+        usage(stderr);
+    }
+    return RBS_EXIT_USAGE;
+}
