@@ -1,12 +1,22 @@
 # rbsreport — plain, variable-driven Makefile.
-#   make            build build/rbsreport and build/librbs.a
+#   make            build build/rbsreport and build/librbs.a (needs no test library)
 #   make test       build and run every test (cmocka unit tests + end-to-end CLI tests)
+#   make unit / e2e the unit tests alone / the end-to-end tests alone
 #   make report     build and run the main job on the shipped default variant
 #   make bench      performance figures (never asserted in unit tests)
-#   make SANITIZE=address,undefined test    sanitizer build (objects go to build/san/)
-#   make WERROR=1   warnings are errors (CI)
-# Missing Debian packages are installed with apt-get when run as root (see build/config.mk).
+#   make install / uninstall / man   see "Install" below; make fuzz, make MPI=1: their sections at the end
+#   make clean      remove build/;  make distclean  also the outputs in out/ (out/.gitkeep stays)
+# Variables:
+#   CC CFLAGS CPPFLAGS LDFLAGS LDLIBS PREFIX DESTDIR   as usual (CFLAGS defaults to $(OPT) -g, OPT to -O2)
+#   WERROR=1                    warnings are errors (CI)
+#   SANITIZE=address,undefined  sanitizer build, objects and binaries in build/san/
+#   NAIVE=1                     unoptimised build (-O0 -g) in build/naive/, for a debugger; not used by
+#                               the tests (an explicit CFLAGS overrides its -O0)
+#   MPI=1                       the MPI build in build/mpi/ (see the MPI section)
+# Missing Debian packages are installed with apt-get when run as root, otherwise the command to run is
+# printed: one rule, build/<set>-tools.stamp, for every set below (the libraries: build/config.mk).
 
+.DEFAULT_GOAL := all
 CC       ?= cc
 PREFIX   ?= /usr/local
 DESTDIR  ?=
@@ -14,6 +24,7 @@ OPT      ?= -O2
 CFLAGS   ?= $(OPT) -g
 CPPFLAGS ?=
 LDFLAGS  ?=
+LDLIBS   ?=
 WARN     := -Wall -Wextra -Wshadow -Wconversion -Wstrict-prototypes -Wmissing-prototypes \
             -Wno-sign-conversion -Wno-format-truncation
 ifeq ($(WERROR),1)
@@ -30,29 +41,63 @@ ifneq ($(NAIVE),)
 BUILD    := build/naive
 OPT      := -O0
 endif
-# MPI=1 (issue 6): the same program compiled with mpicc and -DRBS_HAVE_MPI, objects in $(BUILD)/mpi/;
-# `make MPI=1` then copies the binary to build/rbsreport (see the MPI section at the end).
+# MPI=1: the same program compiled with mpicc and -DRBS_HAVE_MPI, objects and binary in $(BUILD)/mpi/
 ifeq ($(MPI),1)
 CC       := mpicc
 BUILD    := $(BUILD)/mpi
 override CPPFLAGS += -DRBS_HAVE_MPI
 endif
 
-# Third-party libraries (pkg-config names) and the Debian packages that provide them.
-PKGS     := inih jansson lapacke fftw3 cairo pangocairo cmocka libcrypto
-DEB_PKGS := pkg-config libinih-dev libjansson-dev liblapacke-dev liblapack-dev \
-            libfftw3-dev libcairo2-dev libpango1.0-dev libhpdf-dev libcmocka-dev libssl-dev \
-            fonts-dejavu-core
-DEB_TEST := poppler-utils qpdf librsvg2-bin python3
+# --- dependencies -------------------------------------------------------------------------------------
+# Libraries of the program (pkg-config names) and the Debian packages that provide them; cmocka is only
+# for the unit tests (build/unit-tools.stamp), so a plain `make` neither needs nor links it.
+PKGS      := inih jansson lapacke fftw3 cairo pangocairo libcrypto
+DEB_PKGS  := pkg-config libinih-dev libjansson-dev liblapacke-dev liblapack-dev \
+             libfftw3-dev libcairo2-dev libpango1.0-dev libhpdf-dev libssl-dev fonts-dejavu-core
+LIB_CHECK := command -v pkg-config && pkg-config --exists $(PKGS) && [ -f /usr/include/hpdf.h ] && \
+             [ -f /usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf ]
 
-# build/config.mk is generated (after installing what is missing); GNU make re-reads it.
+# Tool sets: CHECK_<set> is a shell test that succeeds when the set is present, DEB_<set> its packages.
+CHECK_unit     := pkg-config --exists cmocka
+DEB_unit       := libcmocka-dev
+CHECK_test     := command -v pdftotext && command -v qpdf && command -v rsvg-convert && command -v python3
+DEB_test       := poppler-utils qpdf librsvg2-bin python3
+CHECK_valgrind := command -v valgrind
+DEB_valgrind   := valgrind
+# (CHECK_fuzz and CHECK_mpi are defined in their sections below)
+
+# $(call apt_need,WHAT,CHECK,PACKAGES): the one place that installs packages. When CHECK fails: as root
+# apt-get install PACKAGES (after apt-get update if the first try fails), else print the command to run.
+apt_need = if ! { $(2); } >/dev/null 2>&1; then \
+	  if [ "$$(id -u)" = 0 ]; then echo "installing $(1): $(3)"; \
+	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(3) >/dev/null || \
+	    { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(3) >/dev/null; } || exit 1; \
+	  else echo "missing $(1); run: sudo apt-get install -y $(3)"; exit 1; fi; fi
+
+# build/config.mk holds the libraries' flags (after installing what is missing); GNU make re-reads it, and
+# remakes it when this Makefile changes.
 ifeq ($(filter clean distclean,$(MAKECMDGOALS)),)
 -include build/config.mk
 endif
 
+build/config.mk: Makefile
+	@mkdir -p build
+	@$(call apt_need,build dependencies,$(LIB_CHECK),$(DEB_PKGS))
+	@echo "PKG_CFLAGS := $$(pkg-config --cflags $(PKGS))" > $@.tmp
+	@echo "PKG_LIBS := $$(pkg-config --libs $(PKGS))" >> $@.tmp
+	@mv $@.tmp $@
+
+build/%-tools.stamp: | build/config.mk
+	@$(call apt_need,$* tools,$(CHECK_$*),$(DEB_$*))
+	@touch $@
+
+# cmocka's flags, read when a test is compiled or linked (after build/unit-tools.stamp installed it)
+CMOCKA_CFLAGS = $(shell pkg-config --cflags cmocka)
+CMOCKA_LIBS   = $(shell pkg-config --libs cmocka)
+
 ALL_CPPFLAGS := -Iinclude $(PKG_CFLAGS) -DRBS_DATADIR='"$(PREFIX)/share/rbsreport"' $(CPPFLAGS)
 ALL_CFLAGS   := -std=c11 -D_DEFAULT_SOURCE -fopenmp $(WARN) $(CFLAGS) -MMD -MP
-LDLIBS       := $(PKG_LIBS) -lhpdf -fopenmp -lm
+ALL_LDLIBS   := $(PKG_LIBS) -lhpdf -fopenmp -lm $(LDLIBS)
 
 CORE_SRC := $(wildcard src/core/*.c)
 IO_SRC   := $(wildcard src/io/*.c)
@@ -66,26 +111,14 @@ TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCH_SRC:= $(wildcard tests/bench_*.c)
 BENCH_BIN:= $(BENCH_SRC:tests/%.c=$(BUILD)/tests/%)
 
-.PHONY: all test unit e2e report bench clean deps install
+.PHONY: all test unit e2e report bench clean distclean deps install
 all: $(BUILD)/rbsreport $(BUILD)/librbs.a
 
 deps: build/config.mk
 
-build/config.mk:
-	@mkdir -p build
-	@if ! command -v pkg-config >/dev/null 2>&1 || ! pkg-config --exists $(PKGS) || [ ! -f /usr/include/hpdf.h ] || \
-	    [ ! -f /usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf ]; then \
-	  if [ "$$(id -u)" = 0 ]; then \
-	    echo "installing missing build dependencies: $(DEB_PKGS)"; \
-	    apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(DEB_PKGS) || exit 1; \
-	  else echo "missing dependencies; run: sudo apt-get install -y $(DEB_PKGS)"; exit 1; fi; fi
-	@echo "PKG_CFLAGS := $$(pkg-config --cflags $(PKGS))" > $@.tmp
-	@echo "PKG_LIBS := $$(pkg-config --libs $(PKGS))" >> $@.tmp
-	@mv $@.tmp $@
-
 $(BUILD)/%.o: %.c | build/config.mk
 	@mkdir -p $(dir $@)
-	$(CC) $(ALL_CPPFLAGS) $(ALL_CFLAGS) -c $< -o $@
+	$(CC) $(ALL_CPPFLAGS) $(TEST_CPPFLAGS) $(ALL_CFLAGS) -c $< -o $@
 
 $(BUILD)/librbs.a: $(LIB_OBJ)
 	@mkdir -p $(dir $@)
@@ -93,19 +126,17 @@ $(BUILD)/librbs.a: $(LIB_OBJ)
 	$(AR) rcs $@ $^
 
 $(BUILD)/rbsreport: $(MAIN_OBJ) $(BUILD)/librbs.a
-	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $^ $(ALL_LDLIBS)
 
+# helper programs in tests/ (bench_*.c, mpi_projection.c): the library only
 $(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/librbs.a
-	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $^ $(ALL_LDLIBS)
 
-# Test tools (poppler, qpdf, rsvg) are only needed by the tests.
-build/test-tools.stamp: | build/config.mk
-	@if ! command -v pdftotext >/dev/null 2>&1 || ! command -v qpdf >/dev/null 2>&1 || ! command -v rsvg-convert >/dev/null 2>&1 || \
-	    ! command -v python3 >/dev/null 2>&1; then \
-	  if [ "$$(id -u)" = 0 ]; then DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(DEB_TEST) || \
-	    { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(DEB_TEST); } || exit 1; \
-	  else echo "missing test tools; run: sudo apt-get install -y $(DEB_TEST)"; exit 1; fi; fi
-	@touch $@
+# the unit tests (tests/test_*.c) also link cmocka
+$(TEST_BIN:%=%.o): | build/unit-tools.stamp
+$(TEST_BIN:%=%.o): private TEST_CPPFLAGS = $(CMOCKA_CFLAGS)
+$(TEST_BIN): $(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/librbs.a | build/unit-tools.stamp
+	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $^ $(ALL_LDLIBS) $(CMOCKA_LIBS)
 
 test: unit e2e
 
@@ -155,7 +186,11 @@ uninstall:
 clean:
 	rm -rf build
 
-# --- fuzzing (issue 5): targets below this line are owned by the fuzzing work ---
+# clean, and the outputs of `make report` and other runs in out/
+distclean: clean
+	find out -mindepth 1 -maxdepth 1 ! -name .gitkeep -exec rm -rf {} +
+
+# --- fuzzing ---
 #   make fuzz [FUZZ_SECONDS=60]  build the libFuzzer harnesses tests/fuzz/fuzz_*.c (clang, ASan + UBSan) into
 #                                build/fuzz/ and run each for FUZZ_SECONDS from its seed corpus
 #                                tests/fuzz/corpus/<harness>/; new corpus entries go to build/fuzz/corpus/<harness>/
@@ -176,16 +211,12 @@ FUZZ_CFLAGS  := -std=c11 -D_DEFAULT_SOURCE -fopenmp -g -O1 -fno-omit-frame-point
 FUZZ_DEB     := clang libclang-rt-dev libomp-dev
 
 .PHONY: fuzz fuzz-build
-# clang with the libFuzzer runtime and OpenMP; installed when missing (as root)
-build/fuzz-tools.stamp: | build/config.mk
-	@probe='int LLVMFuzzerTestOneInput(const unsigned char *d, unsigned long n); int LLVMFuzzerTestOneInput(const unsigned char *d, unsigned long n) { (void)d; (void)n; return 0; }'; \
-	 if ! echo "$$probe" | $(FUZZ_CC) -x c -fsanitize=fuzzer,address,undefined -fopenmp -o build/fuzz-probe - >/dev/null 2>&1; then \
-	  if [ "$$(id -u)" = 0 ]; then echo "installing fuzzing tools: $(FUZZ_DEB)"; \
-	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(FUZZ_DEB) || \
-	    { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(FUZZ_DEB); } || exit 1; \
-	  else echo "missing fuzzing tools; run: sudo apt-get install -y $(FUZZ_DEB)"; exit 1; fi; fi
-	@rm -f build/fuzz-probe
-	@touch $@
+# clang with the libFuzzer runtime and OpenMP (build/fuzz-tools.stamp, installed when missing)
+FUZZ_PROBE   := int LLVMFuzzerTestOneInput(const unsigned char *d, unsigned long n); \
+                int LLVMFuzzerTestOneInput(const unsigned char *d, unsigned long n) { (void)d; (void)n; return 0; }
+CHECK_fuzz   := echo '$(FUZZ_PROBE)' | $(FUZZ_CC) -x c -fsanitize=fuzzer,address,undefined -fopenmp -o build/fuzz-probe - && \
+                rm -f build/fuzz-probe
+DEB_fuzz     := $(FUZZ_DEB)
 
 $(FUZZ_DIR)/obj/%.o: %.c | build/fuzz-tools.stamp
 	@mkdir -p $(dir $@)
@@ -212,49 +243,28 @@ fuzz: $(FUZZ_BIN)
 	done
 # --- end fuzzing ---
 
-# --- MPI (issue 6): targets below this line are owned by the MPI work ---
-#   make MPI=1       build/rbsreport compiled with mpicc (OpenMPI, installed when missing); its objects and a
-#                    copy of the binary live in build/mpi/. Run it with `mpirun -n N build/rbsreport sweep ...`;
-#                    without mpirun it is the plain program. A later plain `make` relinks build/rbsreport.
-#   make mpi-bin     only build/mpi/rbsreport (build/rbsreport untouched: the tests and benchmarks use this)
+# --- MPI ---
+#   make MPI=1       build $(BUILD)/mpi/rbsreport (normally build/mpi/rbsreport) with mpicc (Debian's OpenMPI,
+#                    installed when missing); build/rbsreport, which the tests and benchmarks use, is left
+#                    alone. Run it with `mpirun -n N build/mpi/rbsreport sweep ...`; without mpirun it is the
+#                    plain program. `make MPI=1 install` installs the MPI binary as PREFIX/bin/rbsreport.
+#   make mpi-bin     the same as `make MPI=1` (callable from a plain make)
 #   make bench-mpi   the default job on N = 1 and 2 ranks (both modes) and the projection to 8/64/512 ranks
-MPI_DEB  := libopenmpi-dev openmpi-bin
-MPI_BIN  := $(if $(filter 1,$(MPI)),$(BUILD),$(BUILD)/mpi)/rbsreport
-MPIRUN   ?= mpirun --oversubscribe $(if $(filter 0,$(shell id -u)),--allow-run-as-root,)
+MPI_DEB   := libopenmpi-dev openmpi-bin
+CHECK_mpi := command -v mpicc && command -v mpirun
+DEB_mpi   := $(MPI_DEB)
+MPI_BIN   := $(if $(filter 1,$(MPI)),$(BUILD),$(BUILD)/mpi)/rbsreport
+MPIRUN    ?= mpirun --oversubscribe $(if $(filter 0,$(shell id -u)),--allow-run-as-root,)
 export MPIRUN
-.PHONY: mpi-bin bench-mpi mpi-force
-
-# mpicc and mpirun (Debian's OpenMPI), installed when missing (as root), like the other dependencies
-build/mpi-tools.stamp: | build/config.mk
-	@if ! command -v mpicc >/dev/null 2>&1 || ! command -v mpirun >/dev/null 2>&1; then \
-	  if [ "$$(id -u)" = 0 ]; then echo "installing MPI: $(MPI_DEB)"; \
-	    DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(MPI_DEB) || \
-	    { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $(MPI_DEB); } || exit 1; \
-	  else echo "missing MPI; run: sudo apt-get install -y $(MPI_DEB)"; exit 1; fi; fi
-	@touch $@
+.PHONY: mpi-bin bench-mpi
 
 ifeq ($(MPI),1)
 $(LIB_OBJ) $(MAIN_OBJ) $(TEST_BIN:%=%.o) $(BENCH_BIN:%=%.o): | build/mpi-tools.stamp
 mpi-bin: $(BUILD)/rbsreport
-ifeq ($(BUILD),build/mpi)
-# the issue's build/rbsreport: a copy of the MPI binary (refreshed on every `make MPI=1`)
-all: build/rbsreport
-build/rbsreport: $(BUILD)/rbsreport mpi-force
-	@cmp -s $< $@ || { cp $< $@.tmp && mv $@.tmp $@ && echo "build/rbsreport: MPI build (copy of $<)"; }
-	@rm -f build/serial.stamp
-endif
 else
 mpi-bin:
 	@$(MAKE) --no-print-directory MPI=1 mpi-bin
-ifeq ($(BUILD),build)
-# after `make MPI=1` put its copy there, a plain build relinks build/rbsreport from its own objects
-# (main.o is recompiled: the stamp must not reach the link line through $$^)
-$(MAIN_OBJ): build/serial.stamp
-build/serial.stamp:
-	@mkdir -p build && touch $@
 endif
-endif
-mpi-force:
 
 # N = 1 and 2 ranks on the default job, both modes, then the projection from the measured per-item costs
 bench-mpi: mpi-bin $(BUILD)/tests/mpi_projection
