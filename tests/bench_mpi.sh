@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# make bench-mpi (issue 6): the default job (pump-default, 142 speeds x 450 revolutions, both methods) with
+# make bench-mpi: the default job (pump-default, 142 speeds x 450 revolutions, both methods) with
 # N = 1 and N = 2 ranks of the MPI build, one OpenMP thread per rank, in independent and continuation mode:
 # wall time, speed-up, per-rank busy time, and a check that both give the same results.json (timings
 # masked). Then the projection to 8, 64 and 512 ranks (tests/mpi_projection.c) from the per-item costs of

@@ -1,4 +1,4 @@
-/* bench_sweep.c — `make bench`: the performance figures of issue 3, measured on the default job
+/* bench_sweep.c — `make bench`: the performance figures of the README, measured on the default job
  * (pump-default, both methods, 142 speeds × 450 revolutions, tolerance 1e-8, continuation).
  * Prints wall and CPU time per method, RHS evaluations per revolution and per second, ns per RHS
  * evaluation (whole-solver and isolated RHS calls), peak memory (getrusage), the speed-up from 1 to 2

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# MPI sweeps (issue 6): builds the MPI binary with `make MPI=1 mpi-bin` into build/mpi/rbsreport (so
+# MPI sweeps: builds the MPI binary with `make MPI=1 mpi-bin` into build/mpi/rbsreport (so
 # build/rbsreport, which the other parts test, is left alone), then runs a coarse sweep with mpirun -n 2 and
 # -n 3 in independent and continuation mode and compares results.json byte for byte (timing fields
 # masked by tests/mpi_mask.awk) and the CSV files with the single-process run; a failing rank must end the

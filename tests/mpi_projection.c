@@ -1,4 +1,4 @@
-/* mpi_projection.c — makespan projection of the MPI sweep (issue 6), run by `make bench-mpi`.
+/* mpi_projection.c — makespan projection of the MPI sweep, run by `make bench-mpi`.
  *
  *   mpi_projection RESULTS.json [RESULTS_N2.json] [--variants 50] [--step 1] [--ranks 8,64,512]
  *

@@ -45,9 +45,7 @@ static double *tone_spectrum(unsigned R, double mean, size_t nt, const double *A
     rbs_spectrum *s = NULL;
     rbs_error err;
     assert_int_equal(rbs_spectrum_new(&s, n, &err), RBS_OK);
-    double *x = malloc(n * sizeof *x), *amp = malloc(rbs_spectrum_bins(s) * sizeof *amp);
-    assert_non_null(x);
-    assert_non_null(amp);
+    double *x = test_doubles(n), *amp = test_doubles(rbs_spectrum_bins(s));
     for (size_t j = 0; j < n; j++) {
         const double th = 2.0 * M_PI * (double)j / SPR; /* rotor angle Ωt */
         x[j] = mean;
@@ -178,8 +176,7 @@ static void test_motion_period1(void **state)
     const size_t sizes[] = {150, 60, 7};
     for (size_t si = 0; si < 3; si++) {
         const size_t n = sizes[si];
-        double *P = malloc(n * RBS_NPC * sizeof *P), c[RBS_NPC];
-        assert_non_null(P);
+        double *P = test_doubles(n * RBS_NPC), c[RBS_NPC];
         for (int q = 0; q < RBS_NPC; q++)
             c[q] = 0.4 * usym();
         for (size_t i = 0; i < n; i++)
@@ -217,8 +214,7 @@ static void test_motion_period_n(void **state)
     (void)state;
     for (int m = 2; m <= 9; m++) {
         const size_t n = 150;
-        double *P = malloc(n * RBS_NPC * sizeof *P), c[9][RBS_NPC];
-        assert_non_null(P);
+        double *P = test_doubles(n * RBS_NPC), c[9][RBS_NPC];
         for (int k = 0; k < m; k++)
             for (int q = 0; q < RBS_NPC; q++)
                 c[k][q] = 0.5 * usym();
@@ -243,8 +239,7 @@ static void test_motion_period_n(void **state)
      * visit is not period-3 */
     {
         const size_t n = 60;
-        double *P = malloc(n * RBS_NPC * sizeof *P);
-        assert_non_null(P);
+        double *P = test_doubles(n * RBS_NPC);
         const double c[3][2] = {{0.312, -0.207}, {-0.118, 0.395}, {0.071, 0.033}};
         for (size_t i = 0; i < n; i++)
             for (int q = 0; q < RBS_NPC; q++)
@@ -292,8 +287,7 @@ static void test_motion_quasi_periodic(void **state)
         {150, golden, 0.08}, {300, 1.0 / M_PI, 0.0},
     };
     for (size_t c = 0; c < sizeof cases / sizeof cases[0]; c++) {
-        double *P = malloc(cases[c].n * RBS_NPC * sizeof *P);
-        assert_non_null(P);
+        double *P = test_doubles(cases[c].n * RBS_NPC);
         fill_torus(P, cases[c].n, cases[c].rho, cases[c].eps);
         int period = -1;
         double spread, div;
@@ -342,8 +336,7 @@ static void test_motion_chaotic(void **state)
     for (size_t si = 0; si < 3; si++)
         for (unsigned seed = 0; seed < 12; seed++) {
             const size_t n = sizes[si];
-            double *P = malloc(n * RBS_NPC * sizeof *P);
-            assert_non_null(P);
+            double *P = test_doubles(n * RBS_NPC);
             fill_henon(P, n, seed);
             int period = -1;
             double spread, div;
@@ -360,8 +353,7 @@ static void test_motion_chaotic(void **state)
     /* logistic map r = 4 driving all eight coordinates */
     {
         const size_t n = 150;
-        double *P = malloc(n * RBS_NPC * sizeof *P), u = 0.3141;
-        assert_non_null(P);
+        double *P = test_doubles(n * RBS_NPC), u = 0.3141;
         for (int i = 0; i < 500; i++)
             u = 4.0 * u * (1.0 - u);
         for (size_t k = 0; k < n; k++) {

@@ -327,13 +327,6 @@ static void test_dimensional(void **st)
     assert_int_equal(rbs_bearing_force(&b, W, 0.873e-4 * 1.0001, 0.0, 0.0, 0.0, &Fx, &Fy), 1);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_reference_static), cmocka_unit_test(test_static_limits),
-        cmocka_unit_test(test_vs_quadrature),    cmocka_unit_test(test_alpha_edges),
-        cmocka_unit_test(test_rotation),         cmocka_unit_test(test_contact),
-        cmocka_unit_test(test_dimensional),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_reference_static), cmocka_unit_test(test_static_limits),
+          cmocka_unit_test(test_vs_quadrature), cmocka_unit_test(test_alpha_edges), cmocka_unit_test(test_rotation),
+          cmocka_unit_test(test_contact), cmocka_unit_test(test_dimensional))

@@ -13,6 +13,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 
 #define RBS_FUZZ_ENTRY fuzz_variant_one
 #include "fuzz/fuzz_variant.c"
@@ -34,32 +35,24 @@ static void tests_dir(char *buf, size_t n)
         snprintf(buf, n, ".");
 }
 
+/* The whole regular file at path, *len its size; NULL when it is not a regular file or cannot be read. */
 static uint8_t *slurp(const char *path, size_t *len)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
+    struct stat st;
+    if (stat(path, &st) != 0 || !S_ISREG(st.st_mode))
         return NULL;
-    size_t cap = 4096, n = 0;
-    uint8_t *b = malloc(cap);
-    while (b) {
-        if (n == cap) {
-            uint8_t *b2 = realloc(b, cap * 2);
-            if (!b2) {
-                free(b);
-                b = NULL;
-                break;
-            }
-            b = b2;
-            cap *= 2;
-        }
-        size_t got = fread(b + n, 1, cap - n, f);
-        n += got;
-        if (got == 0)
-            break;
+    const size_t n = (size_t)st.st_size;
+    uint8_t *data = malloc(n ? n : 1);
+    FILE *f = fopen(path, "rb");
+    const int whole = data && f && fread(data, 1, n, f) == n;
+    if (f)
+        fclose(f);
+    if (!whole) {
+        free(data);
+        return NULL;
     }
-    fclose(f);
     *len = n;
-    return b;
+    return data;
 }
 
 /* Run every regular file of tests/<sub>/<harness>/ through fn; returns how many. */

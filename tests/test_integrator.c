@@ -152,36 +152,45 @@ static void test_tolerance(void **st)
 }
 
 /* 3. Dense output inside steps, fixed and adaptive steps. */
+/* Integrate the oscillator from t = 0 to TEND with the options o; the largest error against the closed form
+ * at the step ends (*end_err) and at three interior points of every step (*dense_err, dense output). Also
+ * checks that the interpolant ends at each step's state. */
+static void dense_errors(rbs_integrator *it, const rbs_ode_opts *o, double *end_err, double *dense_err)
+{
+    static const double thetas[] = {0.1713, 0.5, 0.7385};
+    const double y0[2] = {X0, V0};
+    assert_int_equal(rbs_integrator_reset(it, osc_rhs, NULL, o, 0.0, y0, NULL), RBS_OK);
+    *end_err = *dense_err = 0;
+    while (rbs_integrator_t(it) < TEND) {
+        assert_int_equal(rbs_integrator_step(it, TEND, NULL), RBS_OK);
+        const double t0 = rbs_integrator_t_prev(it), t1 = rbs_integrator_t(it);
+        *end_err = fmax(*end_err, err_at(rbs_integrator_y(it), t1));
+        for (int k = 0; k < 3; k++) {
+            double d[2];
+            const double t = t0 + thetas[k] * (t1 - t0);
+            rbs_integrator_dense(it, t, 0, 2, d);
+            *dense_err = fmax(*dense_err, err_at(d, t));
+        }
+        /* the ends of the interpolant are the step's states */
+        double a[2], b[1];
+        rbs_integrator_dense(it, t1, 0, 2, a);
+        rbs_integrator_dense(it, t1, 1, 1, b);
+        assert_true(fabs(a[0] - rbs_integrator_y(it)[0]) < 1e-14 && fabs(a[1] - rbs_integrator_y(it)[1]) < 1e-14);
+        assert_true(b[0] == a[1]);
+    }
+}
+
 static void test_dense_output(void **st)
 {
     (void)st;
     rbs_integrator *it = NULL;
     assert_int_equal(rbs_integrator_new(&it, 2, NULL), RBS_OK);
-    const double thetas[] = {0.1713, 0.5, 0.7385};
     double dense_prev = 0;
     for (int pass = 0; pass < 3; pass++) {
         const int N = 40 << pass;
         rbs_ode_opts o = {.fixed_h = TEND / N};
-        const double y0[2] = {X0, V0};
-        assert_int_equal(rbs_integrator_reset(it, osc_rhs, NULL, &o, 0.0, y0, NULL), RBS_OK);
-        double end_err = 0, dense_err = 0;
-        while (rbs_integrator_t(it) < TEND) {
-            assert_int_equal(rbs_integrator_step(it, TEND, NULL), RBS_OK);
-            const double t0 = rbs_integrator_t_prev(it), t1 = rbs_integrator_t(it);
-            end_err = fmax(end_err, err_at(rbs_integrator_y(it), t1));
-            for (int k = 0; k < 3; k++) {
-                double d[2];
-                const double t = t0 + thetas[k] * (t1 - t0);
-                rbs_integrator_dense(it, t, 0, 2, d);
-                dense_err = fmax(dense_err, err_at(d, t));
-            }
-            /* the ends of the interpolant are the step's states */
-            double a[2], b[1];
-            rbs_integrator_dense(it, t1, 0, 2, a);
-            rbs_integrator_dense(it, t1, 1, 1, b);
-            assert_true(fabs(a[0] - rbs_integrator_y(it)[0]) < 1e-14 && fabs(a[1] - rbs_integrator_y(it)[1]) < 1e-14);
-            assert_true(b[0] == a[1]);
-        }
+        double end_err, dense_err;
+        dense_errors(it, &o, &end_err, &dense_err);
         printf("integrator: fixed h = T/%d: max step-end error %.3g, max mid-step dense error %.3g\n", N, end_err,
                dense_err);
         if (!(dense_err < 10.0 * end_err + 1e-14))
@@ -193,20 +202,8 @@ static void test_dense_output(void **st)
     /* adaptive */
     const double atol[2] = {1e-9, 1e-9};
     rbs_ode_opts o = {.rtol = 1e-9, .atol = atol, .h_init = 1e-3};
-    const double y0[2] = {X0, V0};
-    assert_int_equal(rbs_integrator_reset(it, osc_rhs, NULL, &o, 0.0, y0, NULL), RBS_OK);
-    double end_err = 0, dense_err = 0;
-    while (rbs_integrator_t(it) < TEND) {
-        assert_int_equal(rbs_integrator_step(it, TEND, NULL), RBS_OK);
-        const double t0 = rbs_integrator_t_prev(it), t1 = rbs_integrator_t(it);
-        end_err = fmax(end_err, err_at(rbs_integrator_y(it), t1));
-        for (int k = 0; k < 3; k++) {
-            double d[2];
-            const double t = t0 + thetas[k] * (t1 - t0);
-            rbs_integrator_dense(it, t, 0, 2, d);
-            dense_err = fmax(dense_err, err_at(d, t));
-        }
-    }
+    double end_err, dense_err;
+    dense_errors(it, &o, &end_err, &dense_err);
     printf("integrator: adaptive rtol 1e-9: max step-end error %.3g, max mid-step dense error %.3g\n", end_err,
            dense_err);
     if (!(dense_err < 10.0 * end_err + 1e-13))

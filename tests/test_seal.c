@@ -20,6 +20,8 @@
 #include "rbs/model.h"
 #include "rbs/seal.h"
 
+#include "testutil.h"
+
 #define CHECK_REL(got, want, tol, what)                                                                     \
     do {                                                                                                    \
         const double g_ = (got), w_ = (want);                                                               \
@@ -74,18 +76,10 @@ static hand hand_calc(const rbs_seal_params *p, double W, double vz, double z, i
 
 static void check_base(const rbs_seal_base *b, const hand *h, double tol)
 {
-    CHECK_REL(b->lambda, h->lambda, tol, "lambda");
-    CHECK_REL(b->sigma, h->sigma, tol, "sigma");
-    CHECK_REL(b->T, h->T, tol, "T");
-    CHECK_REL(b->B, h->B, tol, "B");
-    CHECK_REL(b->E, h->E, tol, "E");
-    CHECK_REL(b->mu0, h->mu0, tol, "mu0");
-    CHECK_REL(b->mu1, h->mu1, tol, "mu1");
-    CHECK_REL(b->mu2, h->mu2, tol, "mu2");
-    CHECK_REL(b->mu3, h->mu3, tol, "mu3");
-    CHECK_REL(b->K0, h->K0, tol, "K0");
-    CHECK_REL(b->D0, h->D0, tol, "D0");
-    CHECK_REL(b->Mf, h->Mf, tol, "Mf");
+#define CHECK_FIELD(f) CHECK_REL(b->f, h->f, tol, #f);
+    CHECK_FIELD(lambda) CHECK_FIELD(sigma) CHECK_FIELD(T) CHECK_FIELD(B) CHECK_FIELD(E) CHECK_FIELD(mu0)
+    CHECK_FIELD(mu1) CHECK_FIELD(mu2) CHECK_FIELD(mu3) CHECK_FIELD(K0) CHECK_FIELD(D0) CHECK_FIELD(Mf)
+#undef CHECK_FIELD
 }
 
 /* 1. Hand calculation, both E formulas, at several high-entropy states (z of both signs). */
@@ -302,13 +296,7 @@ static void test_traditional(void **st)
     assert_int_equal(rbs_model_coeffs(&m, RBS_METHOD_TRAD, 529.1, -0.1, &c, NULL, NULL, NULL, NULL), RBS_EINVAL);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_hand_calculation), cmocka_unit_test(test_mpmath_literals),
-        cmocka_unit_test(test_childs_centred),   cmocka_unit_test(test_force_general),
-        cmocka_unit_test(test_e_formula_switch), cmocka_unit_test(test_rejections),
-        cmocka_unit_test(test_ecc_factor),       cmocka_unit_test(test_traditional),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_hand_calculation), cmocka_unit_test(test_mpmath_literals),
+          cmocka_unit_test(test_childs_centred), cmocka_unit_test(test_force_general),
+          cmocka_unit_test(test_e_formula_switch), cmocka_unit_test(test_rejections),
+          cmocka_unit_test(test_ecc_factor), cmocka_unit_test(test_traditional))

@@ -25,8 +25,6 @@
 
 #include "rbs/spectrum.h"
 
-/* |a − b| <= tol in double precision (cmocka's float assertion would round to float) */
-
 /* ---- deterministic RNG (splitmix64) ---- */
 static uint64_t rng_state = 0x5eed5bec7a11ull;
 static double urand(void) { return test_uniform(&rng_state); }
@@ -66,6 +64,30 @@ static void naive_amplitude(const double *x, size_t n, double *amp)
     free(sn);
 }
 
+/* One spectrum object of length n with a signal buffer x[n] and an amplitude buffer a[bins]. */
+typedef struct spec_fx {
+    rbs_spectrum *s;
+    size_t n, nb;
+    double *x, *a;
+} spec_fx;
+
+static spec_fx spec_open(size_t n)
+{
+    spec_fx f = {.n = n};
+    assert_int_equal(rbs_spectrum_new(&f.s, n, NULL), RBS_OK);
+    f.nb = rbs_spectrum_bins(f.s);
+    f.x = test_doubles(n);
+    f.a = test_doubles(f.nb);
+    return f;
+}
+
+static void spec_close(spec_fx *f)
+{
+    free(f->x);
+    free(f->a);
+    rbs_spectrum_free(f->s);
+}
+
 static double max_abs(const double *a, size_t n)
 {
     double m = 0.0;
@@ -89,10 +111,7 @@ static void test_against_naive_dft(void **state)
         assert_int_equal(rbs_spectrum_length(s), n);
         const size_t nb = rbs_spectrum_bins(s);
         assert_int_equal(nb, n / 2 + 1);
-        double *x = malloc(n * sizeof *x), *a = malloc(nb * sizeof *a), *r = malloc(nb * sizeof *r);
-        assert_non_null(x);
-        assert_non_null(a);
-        assert_non_null(r);
+        double *x = test_doubles(n), *a = test_doubles(nb), *r = test_doubles(nb);
         for (int trial = 0; trial < 3; trial++) {
             const double f1 = 0.5 + urand() * (double)(n / 2 - 1), f2 = urand() * (double)(n / 2);
             const double A1 = 0.3 + 2.0 * urand(), A2 = 0.05 + urand(), ph1 = 6.283 * urand(), ph2 = 6.283 * urand();
@@ -126,20 +145,16 @@ static void test_against_naive_dft(void **state)
 static void test_pure_sine_on_bin(void **state)
 {
     (void)state;
-    const size_t n = 150 * 64;
-    rbs_spectrum *s = NULL;
-    assert_int_equal(rbs_spectrum_new(&s, n, NULL), RBS_OK);
-    const size_t nb = rbs_spectrum_bins(s);
-    double *x = malloc(n * sizeof *x), *a = malloc(nb * sizeof *a);
-    assert_non_null(x);
-    assert_non_null(a);
+    spec_fx f = spec_open(150 * 64);
+    const size_t n = f.n, nb = f.nb;
+    double *x = f.x, *a = f.a;
     const size_t bins[] = {2, 3, 150, 71, 1237, nb - 3};
     for (size_t bi = 0; bi < sizeof bins / sizeof bins[0]; bi++) {
         const size_t k = bins[bi];
         const double A = 2.385, ph = 6.283185307179586 * urand();
         for (size_t j = 0; j < n; j++)
             x[j] = A * sin(2.0 * M_PI * (double)(k * j % n) / (double)n + ph);
-        rbs_spectrum_amplitude(s, x, a);
+        rbs_spectrum_amplitude(f.s, x, a);
         assert_double_equal(a[k], A, 1e-12);
         assert_double_equal(a[k - 1], A / 2.0, 1e-12);
         assert_double_equal(a[k + 1], A / 2.0, 1e-12);
@@ -147,15 +162,9 @@ static void test_pure_sine_on_bin(void **state)
             if (q + 1 < k || q > k + 1)
                 assert_true(a[q] < 1e-12);
         /* the spectral peak is at bin k (frequency accuracy: k / (n dt)) */
-        size_t pk = 0;
-        for (size_t q = 1; q < nb; q++)
-            if (a[q] > a[pk])
-                pk = q;
-        assert_int_equal(pk, k);
+        assert_int_equal(test_argmax(a, 0, nb), k);
     }
-    free(x);
-    free(a);
-    rbs_spectrum_free(s);
+    spec_close(&f);
 }
 
 /* Off-bin tones: the peak is at the nearest bin, and a tone exactly half-way between bins reads
@@ -164,22 +173,15 @@ static void test_pure_sine_on_bin(void **state)
 static void test_off_bin_frequency_and_scalloping(void **state)
 {
     (void)state;
-    const size_t n = 4096;
-    rbs_spectrum *s = NULL;
-    assert_int_equal(rbs_spectrum_new(&s, n, NULL), RBS_OK);
-    const size_t nb = rbs_spectrum_bins(s);
-    double *x = malloc(n * sizeof *x), *a = malloc(nb * sizeof *a);
-    assert_non_null(x);
-    assert_non_null(a);
+    spec_fx sf = spec_open(4096);
+    const size_t n = sf.n, nb = sf.nb;
+    double *x = sf.x, *a = sf.a;
     for (int trial = 0; trial < 20; trial++) {
         const double f = 20.0 + urand() * 1500.0, A = 0.2 + urand() * 3.0, ph = 6.283 * urand();
         for (size_t j = 0; j < n; j++)
             x[j] = A * cos(2.0 * M_PI * f * (double)j / (double)n + ph);
-        rbs_spectrum_amplitude(s, x, a);
-        size_t pk = 1;
-        for (size_t q = 1; q < nb; q++)
-            if (a[q] > a[pk])
-                pk = q;
+        rbs_spectrum_amplitude(sf.s, x, a);
+        const size_t pk = test_argmax(a, 1, nb);
         assert_true(fabs((double)pk - f) <= 0.5 + 1e-9);
         /* the peak reads between the scalloping bound (δ = 1/2) and A */
         assert_true(a[pk] <= A * (1.0 + 1e-9));
@@ -189,14 +191,12 @@ static void test_off_bin_frequency_and_scalloping(void **state)
     const double A = 1.7391, f = 333.5;
     for (size_t j = 0; j < n; j++)
         x[j] = A * cos(2.0 * M_PI * f * (double)j / (double)n + 0.4);
-    rbs_spectrum_amplitude(s, x, a);
+    rbs_spectrum_amplitude(sf.s, x, a);
     const double sc = 8.0 / (3.0 * M_PI);
     assert_double_equal(a[333] / A, sc, 2e-3);
     assert_double_equal(a[334] / A, sc, 2e-3);
     print_message("half-bin scalloping: %.6f, %.6f (8/(3 pi) = %.6f)\n", a[333] / A, a[334] / A, sc);
-    free(x);
-    free(a);
-    rbs_spectrum_free(s);
+    spec_close(&sf);
 }
 
 /* Mean removal: a large offset changes nothing beyond round-off; DC bin reads ~0. Linearity: amp(c·x) =
@@ -204,16 +204,10 @@ static void test_off_bin_frequency_and_scalloping(void **state)
 static void test_mean_removal_and_linearity(void **state)
 {
     (void)state;
-    const size_t n = 3000;
-    rbs_spectrum *s = NULL;
-    assert_int_equal(rbs_spectrum_new(&s, n, NULL), RBS_OK);
-    const size_t nb = rbs_spectrum_bins(s);
-    double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y), *a = malloc(nb * sizeof *a),
-           *b = malloc(nb * sizeof *b);
-    assert_non_null(x);
-    assert_non_null(y);
-    assert_non_null(a);
-    assert_non_null(b);
+    spec_fx f = spec_open(3000);
+    const size_t n = f.n, nb = f.nb;
+    rbs_spectrum *s = f.s;
+    double *x = f.x, *a = f.a, *y = test_doubles(n), *b = test_doubles(nb);
     for (size_t j = 0; j < n; j++)
         x[j] = 0.713 * sin(2.0 * M_PI * 47.0 * (double)j / (double)n + 1.1) + 0.2 * (urand() - 0.5);
     rbs_spectrum_amplitude(s, x, a);
@@ -235,11 +229,9 @@ static void test_mean_removal_and_linearity(void **state)
     rbs_spectrum_amplitude(s, y, b);
     for (size_t k = 0; k < nb; k++)
         assert_true(fabs(b[k] - fabs(c) * a[k]) < 1e-12 * (1.0 + fabs(c) * a[k]));
-    free(x);
     free(y);
-    free(a);
     free(b);
-    rbs_spectrum_free(s);
+    spec_close(&f);
 }
 
 /* Two on-bin tones more than two bins apart are read exactly; with a 1x at bin R and 0.5x at R/2 (the
@@ -248,13 +240,10 @@ static void test_two_tones(void **state)
 {
     (void)state;
     const unsigned R = 150;
-    const size_t n = (size_t)R * 64;
-    rbs_spectrum *s = NULL;
-    assert_int_equal(rbs_spectrum_new(&s, n, NULL), RBS_OK);
-    const size_t nb = rbs_spectrum_bins(s);
-    double *x = malloc(n * sizeof *x), *a = malloc(nb * sizeof *a);
-    assert_non_null(x);
-    assert_non_null(a);
+    spec_fx f = spec_open((size_t)R * 64);
+    const size_t n = f.n, nb = f.nb;
+    rbs_spectrum *s = f.s;
+    double *x = f.x, *a = f.a;
     const double A1 = 0.61937, A2 = 0.0483, p1 = 0.377, p2 = 2.9;
     for (size_t j = 0; j < n; j++) {
         const double th = 2.0 * M_PI * (double)j / 64.0; /* rotor angle: 64 samples per revolution */
@@ -275,9 +264,7 @@ static void test_two_tones(void **state)
      * ordinary bins: 2 · (A n/4) / (n/2) = A */
     assert_double_equal(a[nb - 2], 0.25, 1e-12);
     assert_true(a[nb - 3] < 1e-12);
-    free(x);
-    free(a);
-    rbs_spectrum_free(s);
+    spec_close(&f);
 }
 
 /* One plan, many executions: identical results every time, interleaved with other signals; two objects
@@ -290,13 +277,8 @@ static void test_plan_reuse(void **state)
     assert_int_equal(rbs_spectrum_new(&s, n, NULL), RBS_OK);
     assert_int_equal(rbs_spectrum_new(&t, n, NULL), RBS_OK);
     const size_t nb = rbs_spectrum_bins(s);
-    double *x = malloc(n * sizeof *x), *z = malloc(n * sizeof *z), *a0 = malloc(nb * sizeof *a0),
-           *a = malloc(nb * sizeof *a), *b = malloc(nb * sizeof *b);
-    assert_non_null(x);
-    assert_non_null(z);
-    assert_non_null(a0);
-    assert_non_null(a);
-    assert_non_null(b);
+    double *x = test_doubles(n), *z = test_doubles(n), *a0 = test_doubles(nb), *a = test_doubles(nb),
+           *b = test_doubles(nb);
     for (size_t j = 0; j < n; j++) {
         x[j] = urand() - 0.5 + 0.3 * cos(0.0123 * (double)j);
         z[j] = 5.0 * urand();
@@ -342,16 +324,6 @@ static void test_bad_length(void **state)
     rbs_spectrum_free(NULL);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_against_naive_dft),
-        cmocka_unit_test(test_pure_sine_on_bin),
-        cmocka_unit_test(test_off_bin_frequency_and_scalloping),
-        cmocka_unit_test(test_mean_removal_and_linearity),
-        cmocka_unit_test(test_two_tones),
-        cmocka_unit_test(test_plan_reuse),
-        cmocka_unit_test(test_bad_length),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_against_naive_dft), cmocka_unit_test(test_pure_sine_on_bin),
+          cmocka_unit_test(test_off_bin_frequency_and_scalloping), cmocka_unit_test(test_mean_removal_and_linearity),
+          cmocka_unit_test(test_two_tones), cmocka_unit_test(test_plan_reuse), cmocka_unit_test(test_bad_length))

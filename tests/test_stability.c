@@ -36,25 +36,13 @@
 static uint64_t rng_state = 0x57ab1e7e57ull;
 static double urand(void) { return test_uniform(&rng_state); }
 
-static const char *variant_path(void)
-{
-    static const char *cand[] = {"templates/variants/pump-default.ini", "../templates/variants/pump-default.ini"};
-    for (int i = 0; i < 2; i++) {
-        FILE *f = fopen(cand[i], "r");
-        if (f) {
-            fclose(f);
-            return cand[i];
-        }
-    }
-    return cand[0];
-}
-
 static int setup_variant(void **state)
 {
     rbs_variant *v = calloc(1, sizeof *v);
     rbs_error err;
-    if (!v || rbs_variant_load(v, variant_path(), &err) != RBS_OK) {
-        fprintf(stderr, "cannot load %s: %s\n", variant_path(), v ? err.msg : "out of memory");
+    const char *path = test_variant_file("pump-default.ini");
+    if (!v || rbs_variant_load(v, path, &err) != RBS_OK) {
+        fprintf(stderr, "cannot load %s: %s\n", path, v ? err.msg : "out of memory");
         free(v);
         return -1;
     }
@@ -79,6 +67,18 @@ static int cmp_pair(const void *a, const void *b)
     return (x[0] > y[0]) - (x[0] < y[0]);
 }
 
+/* C = A B for n × n row-major matrices (C distinct from A and B) */
+static void matmul(int n, const double *A, const double *B, double *C)
+{
+    for (int i = 0; i < n; i++)
+        for (int k = 0; k < n; k++) {
+            double s = 0.0;
+            for (int j = 0; j < n; j++)
+                s += A[i * n + j] * B[j * n + k];
+            C[i * n + k] = s;
+        }
+}
+
 /* y = H x H for H = I − 2 v vᵀ / vᵀv (orthogonal, symmetric: a similarity transform) */
 static void householder_similarity(double *A, int n, const double *v)
 {
@@ -89,20 +89,8 @@ static void householder_similarity(double *A, int n, const double *v)
     for (int i = 0; i < n; i++)
         for (int k = 0; k < n; k++)
             H[i * n + k] = (i == k ? 1.0 : 0.0) - 2.0 * v[i] * v[k] / vv;
-    for (int i = 0; i < n; i++)
-        for (int k = 0; k < n; k++) {
-            double s = 0.0;
-            for (int j = 0; j < n; j++)
-                s += H[i * n + j] * A[j * n + k];
-            T[i * n + k] = s;
-        }
-    for (int i = 0; i < n; i++)
-        for (int k = 0; k < n; k++) {
-            double s = 0.0;
-            for (int j = 0; j < n; j++)
-                s += T[i * n + j] * H[j * n + k];
-            A[i * n + k] = s;
-        }
+    matmul(n, H, A, T);
+    matmul(n, T, H, A);
 }
 
 static void test_eigen_damped_oscillators(void **state)
@@ -413,14 +401,7 @@ static void test_unbalance_peak_near_crossing(void **state)
     free(md);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_eigen_damped_oscillators),
-        cmocka_unit_test_setup_teardown(test_jacobian, setup_variant, teardown_variant),
-        cmocka_unit_test_setup_teardown(test_modes_consistent, setup_variant, teardown_variant),
-        cmocka_unit_test_setup_teardown(test_unbalance_response_vs_simulation, setup_variant, teardown_variant),
-        cmocka_unit_test_setup_teardown(test_unbalance_peak_near_crossing, setup_variant, teardown_variant),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+#define WITH_VARIANT(t) cmocka_unit_test_setup_teardown(t, setup_variant, teardown_variant)
+TEST_MAIN(cmocka_unit_test(test_eigen_damped_oscillators), WITH_VARIANT(test_jacobian),
+          WITH_VARIANT(test_modes_consistent), WITH_VARIANT(test_unbalance_response_vs_simulation),
+          WITH_VARIANT(test_unbalance_peak_near_crossing))

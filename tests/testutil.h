@@ -1,6 +1,7 @@
 /* testutil.h — small helpers shared by the unit tests (header only; include after <cmocka.h>):
  * a seeded splitmix64 uniform generator (each test file keeps its own seed, so its draws do not depend on
- * the other files), a tolerance assertion that prints both values in full, and the shipped variants' paths. */
+ * the other files), a tolerance assertion that prints both values in full, checked allocation, the index
+ * of a maximum, the shipped variants' paths, and TEST_MAIN (the cmocka group runner of a file). */
 #ifndef RBS_TESTUTIL_H
 #define RBS_TESTUTIL_H
 
@@ -9,6 +10,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <unistd.h>
 
 /* Uniform double in [0, 1) from the splitmix64 sequence whose state is *s (Steele, Lea & Flood 2014). */
 static inline double test_uniform(uint64_t *s)
@@ -27,6 +29,49 @@ static inline double test_uniform(uint64_t *s)
             fail_msg("%s = %.17g, expected %s = %.17g (tolerance %.3g, off by %.3g)", #a, a_, #b, b_, t_,  \
                      fabs(a_ - b_));                                                                        \
     } while (0)
+
+/* n doubles set to zero; the test fails when they cannot be allocated. Release with free(). */
+static inline double *test_doubles(size_t n)
+{
+    double *p = calloc(n ? n : 1, sizeof *p);
+    assert_non_null(p);
+    return p;
+}
+
+/* Index of the largest of a[from..n-1] (the first one on a tie); from < n. */
+static inline size_t test_argmax(const double *a, size_t from, size_t n)
+{
+    size_t k = from;
+    for (size_t q = from + 1; q < n; q++)
+        if (a[q] > a[k])
+            k = q;
+    return k;
+}
+
+/* A shipped variant by file name (e.g. "pump-default.ini"), found from the repository root or a build
+ * folder; the first candidate when none exists (the caller's load then reports the missing file). */
+static inline const char *test_variant_file(const char *name)
+{
+    static char path[4096];
+    const char *dirs[] = {"templates/variants", "../templates/variants", "../../templates/variants"};
+    for (size_t i = 0; i < sizeof dirs / sizeof dirs[0]; i++) {
+        snprintf(path, sizeof path, "%s/%s", dirs[i], name);
+        if (access(path, R_OK) == 0)
+            return path;
+    }
+    snprintf(path, sizeof path, "%s/%s", dirs[0], name);
+    return path;
+}
+
+/* main() of a test file: TEST_MAIN(cmocka_unit_test(a), cmocka_unit_test(b), ...) runs them as one group;
+ * TEST_MAIN_SETUP(setup, teardown, tests...) with group set-up and tear-down functions. */
+#define TEST_MAIN_SETUP(setup, teardown, ...)                                                              \
+    int main(void)                                                                                         \
+    {                                                                                                      \
+        const struct CMUnitTest tests_[] = {__VA_ARGS__};                                                  \
+        return cmocka_run_group_tests(tests_, setup, teardown);                                            \
+    }
+#define TEST_MAIN(...) TEST_MAIN_SETUP(NULL, NULL, __VA_ARGS__)
 
 /* The shipped variants (templates/variants/ *.ini), found from the repository root or a build folder (or
  * $RBS_VARIANTS). Returns 0, or -1 with a message when there are none. */

@@ -1,20 +1,14 @@
 #!/usr/bin/env bash
 # valgrind (memcheck, --leak-check=full) over end-to-end runs of the command line: one simulate at 300 rad/s
-# (the CI check of issue 5), a small single-thread sweep, compare, coeffs, and input-error paths (a bad file must
+# (the CI check), a small single-thread sweep, compare, coeffs, and input-error paths (a bad file must
 # be a message with no leak). Each run must finish with valgrind reporting no error and no definite/possible
 # leak. Usage: bash tests/valgrind.sh [path/to/rbsreport]   (default build/rbsreport, built when missing).
 # Prints "ok - ..." / "not ok - ..." and the closing line "valgrind: N passed, N failed"; exit 1 on a failure.
 set -u
 cd "$(dirname "$0")/.."
 RBS=${1:-${RBS:-build/rbsreport}}
-if ! command -v valgrind >/dev/null 2>&1; then
-    if [ "$(id -u)" = 0 ]; then
-        { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq valgrind; } >/dev/null ||
-            { echo "valgrind: cannot install valgrind"; exit 1; }
-    else
-        echo "valgrind: not installed; run: sudo apt-get install -y valgrind"; exit 1
-    fi
-fi
+# valgrind is installed by the Makefile's dependency rule when missing (as root; else it prints the command)
+make -s build/valgrind-tools.stamp || exit 1
 [ -x "$RBS" ] || make -s "$RBS" || exit 1
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
