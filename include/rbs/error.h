@@ -37,14 +37,15 @@ int rbs_error_set(rbs_error *err, int status, const char *fmt, ...)
 #endif
     ;
 
-/* Prefix the current message with "prefix: " (e.g. a file name). Returns err->status. */
+/* Prefix the current message with "prefix: " (e.g. a file name). Returns err->status (RBS_EINVAL when err
+ * is NULL). */
 int rbs_error_prefix(rbs_error *err, const char *fmt, ...)
 #if defined(__GNUC__)
     __attribute__((format(printf, 2, 3)))
 #endif
     ;
 
-/* Short name of a status code ("input error", ...). */
+/* Short name of a status code ("invalid input", "parse error", ...; "unknown error" for other values). */
 const char *rbs_status_name(int status);
 
 #endif

@@ -1,5 +1,5 @@
 /* rbs/seal.h — Muszynska nonlinear seal force with Childs' short-seal coefficients (paper Eqs. 1–3,
- * SPEC §3.1–3.3). SI units throughout. */
+ * doc/method.md §3.1–3.3). SI units throughout. */
 #ifndef RBS_SEAL_H
 #define RBS_SEAL_H
 
@@ -19,7 +19,7 @@ typedef struct rbs_seal_params {
     int e_formula;          /* RBS_E_CHILDS: E = (1+z)/(2(1+z+Bσ)); RBS_E_PAPER: 2σ as printed */
 } rbs_seal_params;
 
-/* Traditional constants (SPEC §3.2). */
+/* Traditional constants (doc/method.md §3.2). */
 typedef struct rbs_seal_trad {
     double v_z;   /* [m/s] axial velocity */
     double z;     /* inlet loss coefficient [-] */
@@ -40,7 +40,8 @@ typedef struct rbs_seal_coeffs {
     double K, D, Mf, tau;
 } rbs_seal_coeffs;
 
-/* Set p to the SPEC defaults (paper seal, water). */
+/* Set p to the defaults: the paper's seal (R 0.1 m, L 0.5 mm, C 0.4 mm, ΔP 0.5 MPa), water, Hirs' n0 and m0,
+ * n1 = 3, n2 = 2 and Childs' E (doc/method.md §3.1). */
 void rbs_seal_params_default(rbs_seal_params *p);
 
 /* Childs' K0, D0, Mf at speed omega [rad/s] with axial velocity v_z [m/s] and inlet loss z.

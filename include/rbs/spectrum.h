@@ -1,4 +1,4 @@
-/* rbs/spectrum.h — amplitude spectra of uniformly sampled signals with FFTW3 (SPEC §5): mean removed,
+/* rbs/spectrum.h — amplitude spectra of uniformly sampled signals with FFTW3 (doc/method.md §5): mean removed,
  * Hann window, real-to-complex transform, scaled so that a pure sine of amplitude A on a bin reads A.
  * Plan once per length (rbs_spectrum_new), execute many times (rbs_spectrum_amplitude). */
 #ifndef RBS_SPECTRUM_H

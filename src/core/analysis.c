@@ -1,4 +1,4 @@
-/* analysis.c — what the report and the nightly comparison read off a sweep (SPEC §5).
+/* analysis.c — what the report and the nightly comparison read off a sweep (doc/method.md §5).
  *
  * Motion type from the kept Poincaré points: period-1 when every displacement's spread is <= 1e-3 of
  * clearance; period-n for the smallest n <= 8 with |P(k+n) − P(k)| < 1e-3; otherwise quasi-periodic or
@@ -6,7 +6,8 @@
  * trajectory and its nearest neighbour's in the 8-dimensional section, as the slope over 4 revolutions
  * (a Rosenstein-style largest-Lyapunov estimate: ~0 on an invariant circle, where the section map is a
  * smooth rotation; > 0 on a strange attractor).
- * Events exactly as SPEC §5 defines them; each carries its rule and the numbers compared. */
+ * Events exactly as doc/method.md §5 defines them; each carries its rule and the numbers compared, or the
+ * reason it is absent. */
 #include "rbs/analysis.h"
 
 #include <math.h>

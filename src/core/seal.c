@@ -1,7 +1,7 @@
 /* seal.c — Muszynska's nonlinear seal force (paper Eq. 1) with the circumferential-flow model of Eq. 2
  * and Childs' short-seal coefficients (Eq. 3; Childs 1983, from Hirs' turbulent lubrication equations).
  *
- * Resolved typos (SPEC §3.1): E uses Bσ (Childs) unless e_formula = paper (2σ, as printed); the exponents
+ * Resolved typos (doc/method.md §3.1): E uses Bσ (Childs) unless e_formula = paper (2σ, as printed); the exponents
  * enter as (1-ε²)^-n with n1 = 3, n2 = 2 by default so stiffness and damping grow with ε (Muszynska).
  * Only numbers here: no I/O. */
 #include "rbs/seal.h"

@@ -1,6 +1,7 @@
-/* spectrum.c — windowed amplitude spectra with FFTW3 (fftw_plan_dft_r2c_1d, FFTW_ESTIMATE so plans are
- * deterministic and cheap). Hann window w_j = sin²(πj/n); a sine of amplitude A exactly on bin k gives
- * |X_k| = A·Σw/2, so amplitudes are 2|X_k|/Σw (DC: |X_0|/Σw). The plan is made once per length; the
+/* spectrum.c — windowed amplitude spectra with FFTW3 (doc/method.md §5; fftw_plan_dft_r2c_1d, FFTW_ESTIMATE
+ * so plans are deterministic and cheap). The mean is removed, then the periodic Hann window
+ * w_j = sin²(πj/n) applied; a sine of amplitude A exactly on bin k gives |X_k| = A·Σw/2, so amplitudes are
+ * 2|X_k|/Σw (DC and, for even n, Nyquist: |X_k|/Σw). The plan is made once per length; the
  * window, input and output buffers belong to the object, so execution never allocates. */
 #include "rbs/spectrum.h"
 
