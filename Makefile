@@ -13,6 +13,7 @@
 #   NAIVE=1                     unoptimised build (-O0 -g) in build/naive/, for a debugger; not used by
 #                               the tests (an explicit CFLAGS overrides its -O0)
 #   MPI=1                       the MPI build in build/mpi/ (see the MPI section)
+#   (combined, the folders nest: SANITIZE=address NAIVE=1 MPI=1 builds in build/san/naive/mpi/)
 # Missing Debian packages are installed with apt-get when run as root, otherwise the command to run is
 # printed: one rule, build/<set>-tools.stamp, for every set below (the libraries: build/config.mk).
 
@@ -38,7 +39,7 @@ CFLAGS   += -fsanitize=$(SANITIZE) -fno-omit-frame-pointer -fno-sanitize-recover
 LDFLAGS  += -fsanitize=$(SANITIZE)
 endif
 ifneq ($(NAIVE),)
-BUILD    := build/naive
+BUILD    := $(BUILD)/naive
 OPT      := -O0
 endif
 # MPI=1: the same program compiled with mpicc and -DRBS_HAVE_MPI, objects and binary in $(BUILD)/mpi/

@@ -1,4 +1,4 @@
-/* test_bearing.c — independent verification of Capone's closed-form short-bearing force (SPEC §3.5).
+/* test_bearing.c — independent verification of Capone's closed-form short-bearing force (doc/method.md §3.5).
  *
  * Reference: the short-bearing (Ocvirk) Reynolds equation with squeeze, half (Gümbel) film, integrated
  * numerically here. Derivation (θ from +X towards +Y, journal at X = c x, Y = c y, speed Ω, τ = Ωt):
@@ -10,13 +10,13 @@
  *   ∫ (z² − lb²/4) dz over [−lb/2, lb/2] = −lb³/6  ⇒  ∫ p dz = μ Ω lb³ g / (2 c² H³)
  * Half film: p kept only where p > 0, i.e. g > 0. Force on the journal F = −∫∫ p (cos θ, sin θ) Rb dθ dz
  *   = −(μ Ω Rb lb³ / (2 c²)) ∫_{g>0} g/H³ (cos θ, sin θ) dθ.
- * SPEC's scale sP = μ Ω Rb lb (Rb/c)² (lb/(2Rb))² = μ Ω Rb lb³ / (4 c²), so
+ * doc/method.md §3.5's scale sP = μ Ω Rb lb (Rb/c)² (lb/(2Rb))² = μ Ω Rb lb³ / (4 c²), so
  *   f = F/sP = −2 ∫_{g>0} g/H³ (cos θ, sin θ) dθ.
  * Static check of the constant 2 (x = ε, y = 0, x' = y' = 0 ⇒ g = −ε sin θ > 0 on (π, 2π)):
  *   fx = 2ε ∫_π^{2π} sin θ cos θ /(1 − ε cos θ)³ dθ = −2ε ∫_{−1}^{1} u/(1 − εu)³ du = −4ε²/(1−ε²)²,
  *   fy = 2ε ∫_π^{2π} sin² θ/(1 − ε cos θ)³ dθ = 2ε · π/(2(1−ε²)^{3/2}) = πε/(1−ε²)^{3/2},
  * using ∫_{−1}^{1} u/(1−εu)³ du = 2ε/(1−ε²)² and ∫_0^π sin²θ/(1−ε cos θ)³ dθ = π/(2(1−ε²)^{3/2}): exactly
- * the SPEC's values, so the constant is derived, not fitted.
+ * the values of doc/method.md §3.5, so the constant is derived, not fitted.
  * The positive-pressure arc is found by root bracketing of g on a fine grid (bisection to round-off), then
  * integrated with adaptive 32-point Gauss–Legendre (nodes computed here by Newton on P_32). */
 #include <math.h>

@@ -1,7 +1,7 @@
-/* test_seal.c — independent checks of the Muszynska/Childs seal model (paper Eqs. 1–3, SPEC §3.1).
+/* test_seal.c — independent checks of the Muszynska/Childs seal model (paper Eqs. 1–3, doc/method.md §3.1).
  *
  * References used:
- *  - a hand calculation in this file of Childs' formulas (SPEC §3.1), written out separately from
+ *  - a hand calculation in this file of Childs' formulas (doc/method.md §3.1), written out separately from
  *    src/core/seal.c (powers through exp/log, different grouping);
  *  - literal values for one state computed with Python mpmath at 40 digits from the same formulas
  *    (R 0.0937, L 7.31e-3, C 0.347e-3, ΔP 4.23e5, ν 1.13e-6, n0 0.0817, m0 −0.2385, Ω 613.7, v_z 4.137,
@@ -50,7 +50,7 @@ static rbs_seal_params test_params(int eform)
 
 typedef struct { double lambda, sigma, T, B, E, mu0, mu1, mu2, mu3, K0, D0, Mf; } hand;
 
-/* Childs' short-seal coefficients written out from SPEC §3.1. */
+/* Childs' short-seal coefficients written out from doc/method.md §3.1. */
 static hand hand_calc(const rbs_seal_params *p, double W, double vz, double z, int paper_E)
 {
     hand h;

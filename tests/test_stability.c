@@ -3,7 +3,7 @@
  * References, none of them the code under test:
  *  - eigenvalues of block-diagonal damped oscillators [[0, 1], [−ω², −2ζω]] (λ = −ζω ± iω√(1−ζ²), or two
  *    real roots when overdamped), hidden by an orthogonal similarity (Householder reflections);
- *  - the Jacobian against (a) the entries SPEC §3 fixes exactly (kinematic rows, shaft stiffness coupling,
+ *  - the Jacobian against (a) the entries doc/method.md §3 fixes exactly (kinematic rows, shaft stiffness coupling,
  *    the disk's velocity terms (D1 + D), ±2 Mf Ω τ over m1 = M1 + Mf) and (b) Richardson-extrapolated
  *    one-sided differences with a different step;
  *  - the modes against eigenvalues recomputed here from that Jacobian; the static equilibrium against the
@@ -153,7 +153,7 @@ static void test_eigen_damped_oscillators(void **state)
     assert_int_equal(rbs_stability_eigen(big, 13, r13, i13, &err), RBS_EINVAL);
 }
 
-/* Jacobian at the equilibrium against SPEC §3's exact entries and against one-sided differences. */
+/* Jacobian at the equilibrium against doc/method.md §3's exact entries and against one-sided differences. */
 static void test_jacobian(void **state)
 {
     rbs_variant *v = *state;
@@ -186,7 +186,7 @@ static void test_jacobian(void **state)
             for (int p = 0; p < 2; p++) {
                 const double *yy = pts[p];
                 assert_int_equal(rbs_rotor_jacobian(r, yy, J, &err), RBS_OK);
-                /* exact entries (SPEC §3) */
+                /* exact entries (doc/method.md §3) */
                 rbs_seal_coeffs c;
                 const double eps = hypot(yy[0], yy[1]) / m->seal.clearance;
                 assert_int_equal(rbs_rotor_seal_at(r, eps, &c), 0);
