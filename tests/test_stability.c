@@ -3,7 +3,7 @@
  * References, none of them the code under test:
  *  - eigenvalues of block-diagonal damped oscillators [[0, 1], [−ω², −2ζω]] (λ = −ζω ± iω√(1−ζ²), or two
  *    real roots when overdamped), hidden by an orthogonal similarity (Householder reflections);
- *  - the Jacobian against (a) the entries SPEC §3 fixes exactly (kinematic rows, shaft stiffness coupling,
+ *  - the Jacobian against (a) the entries doc/method.md §3 fixes exactly (kinematic rows, shaft stiffness coupling,
  *    the disk's velocity terms (D1 + D), ±2 Mf Ω τ over m1 = M1 + Mf) and (b) Richardson-extrapolated
  *    one-sided differences with a different step;
  *  - the modes against eigenvalues recomputed here from that Jacobian; the static equilibrium against the
@@ -36,25 +36,13 @@
 static uint64_t rng_state = 0x57ab1e7e57ull;
 static double urand(void) { return test_uniform(&rng_state); }
 
-static const char *variant_path(void)
-{
-    static const char *cand[] = {"templates/variants/pump-default.ini", "../templates/variants/pump-default.ini"};
-    for (int i = 0; i < 2; i++) {
-        FILE *f = fopen(cand[i], "r");
-        if (f) {
-            fclose(f);
-            return cand[i];
-        }
-    }
-    return cand[0];
-}
-
 static int setup_variant(void **state)
 {
     rbs_variant *v = calloc(1, sizeof *v);
     rbs_error err;
-    if (!v || rbs_variant_load(v, variant_path(), &err) != RBS_OK) {
-        fprintf(stderr, "cannot load %s: %s\n", variant_path(), v ? err.msg : "out of memory");
+    const char *path = test_variant_file("pump-default.ini");
+    if (!v || rbs_variant_load(v, path, &err) != RBS_OK) {
+        fprintf(stderr, "cannot load %s: %s\n", path, v ? err.msg : "out of memory");
         free(v);
         return -1;
     }
@@ -79,6 +67,18 @@ static int cmp_pair(const void *a, const void *b)
     return (x[0] > y[0]) - (x[0] < y[0]);
 }
 
+/* C = A B for n × n row-major matrices (C distinct from A and B) */
+static void matmul(int n, const double *A, const double *B, double *C)
+{
+    for (int i = 0; i < n; i++)
+        for (int k = 0; k < n; k++) {
+            double s = 0.0;
+            for (int j = 0; j < n; j++)
+                s += A[i * n + j] * B[j * n + k];
+            C[i * n + k] = s;
+        }
+}
+
 /* y = H x H for H = I − 2 v vᵀ / vᵀv (orthogonal, symmetric: a similarity transform) */
 static void householder_similarity(double *A, int n, const double *v)
 {
@@ -89,20 +89,8 @@ static void householder_similarity(double *A, int n, const double *v)
     for (int i = 0; i < n; i++)
         for (int k = 0; k < n; k++)
             H[i * n + k] = (i == k ? 1.0 : 0.0) - 2.0 * v[i] * v[k] / vv;
-    for (int i = 0; i < n; i++)
-        for (int k = 0; k < n; k++) {
-            double s = 0.0;
-            for (int j = 0; j < n; j++)
-                s += H[i * n + j] * A[j * n + k];
-            T[i * n + k] = s;
-        }
-    for (int i = 0; i < n; i++)
-        for (int k = 0; k < n; k++) {
-            double s = 0.0;
-            for (int j = 0; j < n; j++)
-                s += T[i * n + j] * H[j * n + k];
-            A[i * n + k] = s;
-        }
+    matmul(n, H, A, T);
+    matmul(n, T, H, A);
 }
 
 static void test_eigen_damped_oscillators(void **state)
@@ -165,7 +153,7 @@ static void test_eigen_damped_oscillators(void **state)
     assert_int_equal(rbs_stability_eigen(big, 13, r13, i13, &err), RBS_EINVAL);
 }
 
-/* Jacobian at the equilibrium against SPEC §3's exact entries and against one-sided differences. */
+/* Jacobian at the equilibrium against doc/method.md §3's exact entries and against one-sided differences. */
 static void test_jacobian(void **state)
 {
     rbs_variant *v = *state;
@@ -198,7 +186,7 @@ static void test_jacobian(void **state)
             for (int p = 0; p < 2; p++) {
                 const double *yy = pts[p];
                 assert_int_equal(rbs_rotor_jacobian(r, yy, J, &err), RBS_OK);
-                /* exact entries (SPEC §3) */
+                /* exact entries (doc/method.md §3) */
                 rbs_seal_coeffs c;
                 const double eps = hypot(yy[0], yy[1]) / m->seal.clearance;
                 assert_int_equal(rbs_rotor_seal_at(r, eps, &c), 0);
@@ -413,14 +401,7 @@ static void test_unbalance_peak_near_crossing(void **state)
     free(md);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_eigen_damped_oscillators),
-        cmocka_unit_test_setup_teardown(test_jacobian, setup_variant, teardown_variant),
-        cmocka_unit_test_setup_teardown(test_modes_consistent, setup_variant, teardown_variant),
-        cmocka_unit_test_setup_teardown(test_unbalance_response_vs_simulation, setup_variant, teardown_variant),
-        cmocka_unit_test_setup_teardown(test_unbalance_peak_near_crossing, setup_variant, teardown_variant),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+#define WITH_VARIANT(t) cmocka_unit_test_setup_teardown(t, setup_variant, teardown_variant)
+TEST_MAIN(cmocka_unit_test(test_eigen_damped_oscillators), WITH_VARIANT(test_jacobian),
+          WITH_VARIANT(test_modes_consistent), WITH_VARIANT(test_unbalance_response_vs_simulation),
+          WITH_VARIANT(test_unbalance_peak_near_crossing))
