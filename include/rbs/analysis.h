@@ -4,7 +4,7 @@
 #define RBS_ANALYSIS_H
 
 #include <stddef.h>
-#include "rbs/results.h"
+#include "rbs/result.h"
 
 #define RBS_BIF_SPREAD 1e-3     /* clearance units: kept Poincaré spread that ends period-1 */
 #define RBS_PERIOD_TOL 1e-3     /* clearance units: |P(k+n) − P(k)| below this = period n */

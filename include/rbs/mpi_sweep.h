@@ -1,10 +1,11 @@
-/* rbs/mpi_sweep.h — sweeps spread over MPI ranks (OpenMPI), identical to one process (issue 6, SPEC §9).
+/* rbs/mpi_sweep.h — sweeps spread over MPI ranks (OpenMPI), identical to one process (SPEC §9).
  *
  * Two parts:
  *  - the wire format (src/cli/mpi_pack.c, always compiled, no MPI needed, unit-tested): a sweep job
  *    (settings, the variant's path and SHA-256s) and the results of a batch of work items (the
- *    rbs_speed_result and rbs_modes slots of each item, every double copied bit for bit), packed into a
- *    byte buffer with explicit little fixed-size fields, read back with bounds checks;
+ *    rbs_speed_result slots, their fixed fields by walking RBS_SPEED_FIELDS, and the rbs_modes slots of
+ *    each item, every double copied bit for bit), packed into a byte buffer with explicit fixed-size
+ *    fields, read back with bounds checks;
  *  - the driver (src/cli/mpi_sweep.c, compiled only with -DRBS_HAVE_MPI, i.e. `make MPI=1`): rank 0 runs
  *    the command line as a single process does and deals the work items of each sweep to the other ranks
  *    (which serve as workers from before main() until rank 0 exits), computing items itself between
@@ -16,7 +17,7 @@
 #include <stdint.h>
 #include "rbs/error.h"
 #include "rbs/model.h"
-#include "rbs/results.h"
+#include "rbs/result.h"
 #include "rbs/sweep.h"
 
 /* ---- growable byte buffer ---------------------------------------------------------------------- */

@@ -1,126 +1,13 @@
-/* rbs/results.h — the in-memory form of results.json (the only input of the rendering stage), with its
- * jansson writer and reader (src/io/results.c). Dimensionless displacements as SPEC §2. */
+/* rbs/results.h — results.json (the only input of the rendering stage) and the per-method CSV files:
+ * the jansson writer and strict reader of the results data model of rbs/result.h (src/io/results.c).
+ * The per-speed fields are driven by RBS_SPEED_FIELDS (rbs/result_fields.h). */
 #ifndef RBS_RESULTS_H
 #define RBS_RESULTS_H
 
 #include <stddef.h>
+#include <stdio.h>
 #include "rbs/error.h"
-
-enum { RBS_MOTION_PERIOD1 = 0, RBS_MOTION_PERIODN = 1, RBS_MOTION_QUASI = 2, RBS_MOTION_CHAOTIC = 3,
-       RBS_MOTION_CONTACT = 4, RBS_MOTION_DIVERGED = 5 };
-
-/* One detected event; value is NAN when it does not occur in the range (reason says why). */
-typedef struct rbs_event {
-    double value;          /* [rad/s] */
-    char rule[256];        /* the rule that produced it (printed in the report) */
-    char evidence[512];    /* the numbers compared */
-    char reason[256];      /* why absent, when value is NAN */
-} rbs_event;
-
-enum { RBS_EV_CRITICAL = 0, RBS_EV_BIFURCATION = 1, RBS_EV_OIL_WHIRL = 2, RBS_EV_STABILITY = 3, RBS_NEVENTS = 4 };
-
-/* Time history kept for a characteristic speed: n samples of x1 y1 x2 y2 x1' y1' x2' y2' (dimensionless,
- * velocities as d/d(Ωt)), spr samples per revolution, starting at revolution rev0 of the run. */
-typedef struct rbs_history {
-    double speed;
-    size_t n;
-    unsigned spr, rev0;
-    double *data;          /* n × 8 */
-} rbs_history;
-
-/* Linearised analysis at one speed: eigenvalues λ = re ± i im [1/s] of the 12-state Jacobian at the
- * static equilibrium, sorted by damped natural frequency; log decrement δ = −2π re/|im|. */
-typedef struct rbs_modes {
-    double speed;
-    size_t n;              /* oscillatory modes (im > 0) stored */
-    double wd[6];          /* damped natural frequency [rad/s] */
-    double logdec[6];      /* log decrement [-] */
-    double max_re;         /* largest real part of all eigenvalues [1/s] */
-    double equilibrium[4]; /* static equilibrium x1 y1 x2 y2 at this speed (dimensionless; NAN if unknown):
-                            * the report marks it on the orbits */
-    double unbalance_y1;   /* linear steady unbalance response of the disk, |Y1|/C (not serialised:
-                              the linearised critical speed derived from it is) */
-} rbs_modes;
-
-typedef struct rbs_speed_result {
-    double speed;          /* [rad/s] */
-    int outcome;           /* RBS_OUTCOME_* (sim.h) */
-    unsigned outcome_rev;
-    int motion;            /* RBS_MOTION_* */
-    int period;            /* n for period-n, 1 for period-1, 0 otherwise */
-    double amplitude[4];   /* half peak-to-peak x1 y1 x2 y2 */
-    double comp1x[2];      /* 1× component of Y1, Y2 (clearance units) */
-    double comp_half[2];   /* largest component in 0.40–0.60× of Y1, Y2 */
-    double half_order[2];  /* its order */
-    double clamped_share;  /* VP: share of time with clamped surface inputs */
-    unsigned transient_used;
-    double rhs_per_rev;
-    size_t n_poincare;
-    double *poincare;      /* n_poincare × 8 */
-    size_t n_spectrum;     /* bins 0 .. n_spectrum-1 at order k·spectrum_order_step */
-    double *spectrum_y1, *spectrum_y2;
-    double start_state[12];/* SI state this speed started from (lets any speed be re-run exactly) */
-} rbs_speed_result;
-
-typedef struct rbs_method_result {
-    int method;                 /* RBS_METHOD_* */
-    int present;                /* 0 when the method was not run */
-    size_t n_speeds;
-    rbs_speed_result *speeds;
-    rbs_event events[RBS_NEVENTS];
-    double linear_critical;     /* linearised estimate of the first critical speed [rad/s] (NAN if none):
-                                   peak of the linear unbalance response of the disk (Y1) */
-    rbs_modes *modes;           /* n_speeds entries */
-    size_t n_hist;
-    rbs_history *hist;
-    double wall_seconds, cpu_seconds;
-    unsigned long rhs_evals;
-} rbs_method_result;
-
-typedef struct rbs_results {
-    char tool_version[32];
-    char variant_name[128], variant_description[512];
-    char variant_path[4096], samples_path[4096];
-    char ini_sha256[65], samples_sha256[65];
-    char template_name[64];
-    int samples_stand_in;
-    char samples_note[512];
-    double report_speeds[32];
-    size_t n_report_speeds;
-    /* parameters (SI) for the report's tables, as name/value/unit triples */
-    size_t n_params;
-    struct { char section[24], key[32], unit[16]; double value; char text[64]; } params[64];
-    /* samples table and RBF quality */
-    size_t n_samples;
-    double *samples;            /* n_samples × 5: eps rpm v_z z tau */
-    char kernel[16];
-    double loo_rms[3], loo_max[3];
-    double seal_shaft_ratio;    /* K0 at mid-sweep (traditional, ε = 0) / (k1 + k2) */
-    int e_formula_paper;
-    /* sweep settings */
-    double start, stop, step, tolerance;
-    unsigned revolutions, transient;
-    char mode[16];
-    unsigned spectrum_spr;
-    double spectrum_order_step; /* order spacing of spectrum bins (1 / kept revolutions) */
-    int early_exit;
-    unsigned threads, ranks;
-    double wall_seconds;
-    /* MPI (issue 6; timings, masked): per rank, the seconds spent computing work items (wall, and the CPU
-     * of its threads), n_rank_busy entries (0 when not recorded); rank 0's rbs_sweep_finish seconds.
-     * rank_busy and rank_cpu are malloc'ed and freed by rbs_results_free. */
-    size_t n_rank_busy;
-    double *rank_busy, *rank_cpu;
-    double finish_seconds;
-    rbs_method_result methods[2]; /* index RBS_METHOD_TRAD, RBS_METHOD_VP */
-} rbs_results;
-
-/* Allocate an empty results object (zeroed, events NAN). */
-int rbs_results_new(rbs_results **out, rbs_error *err);
-void rbs_results_free(rbs_results *r);
-
-/* Allocate per-speed storage of one method. */
-int rbs_results_alloc_method(rbs_results *r, int method, size_t n_speeds, rbs_error *err);
+#include "rbs/result.h"
 
 /* Write results.json to path atomically (temporary file in the same folder + rename). With
  * mask_timings the timing and rank/thread fields are written as 0 (for byte comparisons). */
@@ -138,18 +25,8 @@ int rbs_results_dumps(const rbs_results *r, int mask_timings, char **out, size_t
  * on failure the temporary file is removed and path is untouched. Used for every output file. */
 int rbs_results_write_atomic(const char *path, const void *data, size_t len, rbs_error *err);
 
-/* Allocate n_hist zeroed histories of one method (frees earlier ones). Each hist[i].data must then be
- * malloc'ed (n × 8 doubles); rbs_results_free frees it. */
-int rbs_results_alloc_hist(rbs_results *r, int method, size_t n_hist, rbs_error *err);
-
-/* Ownership: every pointer inside rbs_results (samples, speeds[i].poincare / spectrum_y1 / spectrum_y2,
- * modes, hist, hist[i].data) is malloc'ed and freed by rbs_results_free. rbs_results_alloc_method
- * allocates speeds and modes (n_speeds each; speed and max_re set to NAN) and sets present = 1. */
-
-const char *rbs_motion_name(int motion);   /* "period-1", "period-n", "quasi-periodic", "chaotic", "contact", "diverged" */
-int rbs_motion_parse(const char *s);
-const char *rbs_event_key(int ev);         /* "critical_speed", "bifurcation_speed", "oil_whirl_speed", "stability_threshold" */
-const char *rbs_outcome_name(int outcome); /* "ok", "contact", "diverged" (RBS_OUTCOME_* of sim.h) */
-int rbs_outcome_parse(const char *s);      /* -1 when unknown */
+/* The table of one method's speeds as CSV (sweep-<method>.csv): a header line of the CSV columns of
+ * RBS_SPEED_FIELDS, then one line per speed. Returns RBS_OK, or RBS_EIO when a write to f failed. */
+int rbs_results_write_csv(FILE *f, const rbs_method_result *mr, rbs_error *err);
 
 #endif

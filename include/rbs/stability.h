@@ -4,7 +4,7 @@
 #define RBS_STABILITY_H
 
 #include "rbs/error.h"
-#include "rbs/results.h"
+#include "rbs/result.h"
 #include "rbs/rotor.h"
 
 /* Modes of the rotor at its current speed. eq (may be NULL) receives the equilibrium state used.

@@ -8,8 +8,15 @@
 #include <stddef.h>
 #include "rbs/error.h"
 #include "rbs/model.h"
-#include "rbs/results.h"
-#include "rbs/variant.h"
+#include "rbs/result.h"
+
+/* The speeds and integration settings of a sweep (the [sweep] section of a variant). */
+typedef struct rbs_sweep_settings {
+    double start, stop, step;   /* [rad/s] */
+    unsigned revolutions, transient;
+    double tolerance;           /* integrator relative tolerance */
+    int mode;                   /* RBS_MODE_* (rbs/result.h) */
+} rbs_sweep_settings;
 
 /* Progress callback: called after each finished speed (from worker threads: must be thread-safe). */
 typedef void (*rbs_progress_fn)(void *ud, int method, double speed, size_t done, size_t total);
@@ -21,9 +28,10 @@ typedef struct rbs_sweep_opts {
     int fast;                  /* VP tables (1) or direct RBF evaluation in the RHS (0: reference path) */
     int early_exit;            /* transient may end early once period-1 is reached */
     int linear;                /* run the linear stability analysis per speed */
-    unsigned spectrum_spr;     /* samples per revolution for spectra (64) */
-    double max_order;          /* spectra stored up to this order (3) */
-    unsigned history_revs, history_spr; /* time histories at characteristic speeds (50 revs at 64/rev) */
+    unsigned spectrum_spr;     /* samples per revolution for spectra (default 64) */
+    double max_order;          /* spectra stored up to this order (default 3) */
+    unsigned history_revs, history_spr; /* time histories at characteristic speeds: the last history_revs
+                                            revolutions at history_spr samples/rev (defaults 40, 32) */
     rbs_progress_fn progress;
     void *progress_ud;
     volatile const int *cancel; /* when it becomes non-zero the sweep stops with RBS_EINTR */

@@ -7,18 +7,9 @@
 #include "rbs/error.h"
 #include "rbs/model.h"
 #include "rbs/results.h"
+#include "rbs/sweep.h"
 
-enum { RBS_MODE_CONTINUATION = 0, RBS_MODE_INDEPENDENT = 1, RBS_MODE_COASTDOWN = 2 };
-
-#define RBS_MAX_REPORT_SPEEDS 32
 #define RBS_PATH_LEN 4096
-
-typedef struct rbs_sweep_settings {
-    double start, stop, step;   /* [rad/s] */
-    unsigned revolutions, transient;
-    double tolerance;           /* integrator relative tolerance */
-    int mode;                   /* RBS_MODE_* */
-} rbs_sweep_settings;
 
 typedef struct rbs_variant {
     char name[128];
@@ -40,9 +31,6 @@ int rbs_variant_load(rbs_variant *v, const char *path, rbs_error *err);
 int rbs_variant_parse(rbs_variant *v, const char *buf, size_t len, const char *name, rbs_error *err);
 
 void rbs_variant_release(rbs_variant *v);
-
-const char *rbs_mode_name(int mode);   /* "continuation", "independent", "coastdown" */
-int rbs_mode_parse(const char *s);     /* -1 when unknown */
 
 /* Record the variant in results: name, description, paths, SHA-256 of the INI and samples files, every
  * parameter with its unit, the samples table, the RBF kernel and LOO errors, the seal-to-shaft stiffness

@@ -143,16 +143,10 @@ static int write_csv(const rbs_method_result *mr, const char *path, rbs_error *e
     int st = rbs_atomic_open(&a, path, err);
     if (st != RBS_OK)
         return st;
-    fprintf(a.f, "speed,motion,period,outcome,x1,y1,x2,y2,y1_1x,y2_1x,y1_half,y2_half,y1_half_order,y2_half_order,"
-                 "clamped_share,transient_used\n");
-    for (size_t i = 0; i < mr->n_speeds; i++) {
-        const rbs_speed_result *s = &mr->speeds[i];
-        fprintf(a.f, "%.10g,%s,%d,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.4f,%.4f,%.6g,%u\n", s->speed,
-                rbs_motion_name(s->motion), s->period,
-                s->outcome == RBS_OUTCOME_OK ? "ok" : s->outcome == RBS_OUTCOME_CONTACT ? "contact" : "diverged",
-                s->amplitude[0], s->amplitude[1], s->amplitude[2], s->amplitude[3], s->comp1x[0], s->comp1x[1],
-                s->comp_half[0], s->comp_half[1], s->half_order[0], s->half_order[1], s->clamped_share,
-                s->transient_used);
+    st = rbs_results_write_csv(a.f, mr, err);
+    if (st != RBS_OK) {
+        rbs_atomic_abort(&a);
+        return st;
     }
     st = rbs_atomic_commit(&a, err);
     if (st != RBS_OK)

@@ -1,4 +1,4 @@
-/* mpi_pack.c — wire format of the MPI sweep driver (issue 6): a sweep job and the results of a batch of
+/* mpi_pack.c — wire format of the MPI sweep driver: a sweep job and the results of a batch of
  * work items as byte buffers. Needs no MPI (compiled in every build, tested by tests/test_mpi_pack.c).
  *
  * Format: a 4-byte magic per message kind (host order, so a rank of other byte order is refused rather
@@ -6,7 +6,9 @@
  * u32 / i32 / u64 / f64, each memcpy'd in host order. Doubles are copied bit for bit, so a slot unpacked
  * on rank 0 holds exactly what the worker computed (NaN payloads included) and results.json has the same
  * bytes as a single-process run. Arrays are a presence flag, a u64 count and the values. The reader checks
- * every length against the remaining bytes and every count and index against the job it belongs to. */
+ * every length against the remaining bytes and every count and index against the job it belongs to.
+ * A speed's fixed fields are packed by walking RBS_SPEED_FIELDS (rbs/result_fields.h), so a new field
+ * travels without an edit here. */
 #include "rbs/mpi_sweep.h"
 
 #include <math.h>
@@ -14,8 +16,8 @@
 #include <string.h>
 
 #include "rbs/hash.h"
+#include "rbs/result_fields.h"
 #include "rbs/sim.h"
-#include "rbs/variant.h"
 
 enum { MAGIC_JOB = 0x52425331u /* "RBS1" */, MAGIC_BATCH = 0x52425342u /* "RBSB" */ };
 
@@ -211,25 +213,46 @@ int rbs_mpi_model_fingerprint(const rbs_model *m, const rbs_sweep_opts *o, char 
 
 /* ---- batch -------------------------------------------------------------------------------------- */
 
+/* The fixed fields of a speed, in the order of RBS_SPEED_FIELDS (rbs/result_fields.h): doubles as f64,
+ * unsigned as u32, int (counts, enum values) as i32. */
+static void put_fields(rbs_buf *b, const void *rec, const rbs_field *fs, size_t nf)
+{
+    for (size_t i = 0; i < nf; i++) {
+        const unsigned char *p = (const unsigned char *)rec + fs[i].offset;
+        for (size_t k = 0; k < fs[i].n; k++)
+            switch (fs[i].type) {
+            case RBS_FT_REAL:
+            case RBS_FT_REAL_REQ: {
+                double v;
+                memcpy(&v, p + k * sizeof v, sizeof v);
+                put_f64(b, v);
+                break;
+            }
+            case RBS_FT_UINT: {
+                unsigned v;
+                memcpy(&v, p + k * sizeof v, sizeof v);
+                put_u32(b, v);
+                break;
+            }
+            default: {
+                int v;
+                memcpy(&v, p + k * sizeof v, sizeof v);
+                put_i32(b, v);
+                break;
+            }
+            }
+    }
+}
+
 static void put_speed(rbs_buf *b, const rbs_speed_result *s)
 {
-    put_f64(b, s->speed);
-    put_i32(b, s->outcome);
-    put_u32(b, s->outcome_rev);
-    put_i32(b, s->motion);
-    put_i32(b, s->period);
-    put_f64s(b, s->amplitude, 4);
-    put_f64s(b, s->comp1x, 2);
-    put_f64s(b, s->comp_half, 2);
-    put_f64s(b, s->half_order, 2);
-    put_f64(b, s->clamped_share);
-    put_u32(b, s->transient_used);
-    put_f64(b, s->rhs_per_rev);
+    size_t nf;
+    const rbs_field *fs = rbs_speed_fields(&nf);
+    put_fields(b, s, fs, nf);
     put_arr(b, s->poincare, s->n_poincare * RBS_NPC);
     put_u64(b, s->n_spectrum);
     put_arr(b, s->spectrum_y1, s->spectrum_y1 ? s->n_spectrum : 0);
     put_arr(b, s->spectrum_y2, s->spectrum_y2 ? s->n_spectrum : 0);
-    put_f64s(b, s->start_state, 12);
 }
 
 static void put_modes(rbs_buf *b, const rbs_modes *m)
@@ -301,22 +324,39 @@ static size_t max_values(const rbs_results *r)
     return ((size_t)r->revolutions + 1) * (size_t)(r->spectrum_spr ? r->spectrum_spr : 64) * RBS_NPC + 64;
 }
 
+static void get_fields(rd *d, void *rec, const rbs_field *fs, size_t nf)
+{
+    for (size_t i = 0; i < nf; i++) {
+        unsigned char *p = (unsigned char *)rec + fs[i].offset;
+        for (size_t k = 0; k < fs[i].n; k++)
+            switch (fs[i].type) {
+            case RBS_FT_REAL:
+            case RBS_FT_REAL_REQ: {
+                const double v = get_f64(d);
+                memcpy(p + k * sizeof v, &v, sizeof v);
+                break;
+            }
+            case RBS_FT_UINT: {
+                const unsigned v = get_u32(d);
+                memcpy(p + k * sizeof v, &v, sizeof v);
+                break;
+            }
+            default: {
+                const int v = get_i32(d);
+                memcpy(p + k * sizeof v, &v, sizeof v);
+                break;
+            }
+            }
+    }
+}
+
 static int get_speed(rd *d, rbs_speed_result *s, size_t maxv)
 {
     rbs_speed_result t;
     memset(&t, 0, sizeof t);
-    t.speed = get_f64(d);
-    t.outcome = get_i32(d);
-    t.outcome_rev = get_u32(d);
-    t.motion = get_i32(d);
-    t.period = get_i32(d);
-    get_f64s(d, t.amplitude, 4);
-    get_f64s(d, t.comp1x, 2);
-    get_f64s(d, t.comp_half, 2);
-    get_f64s(d, t.half_order, 2);
-    t.clamped_share = get_f64(d);
-    t.transient_used = get_u32(d);
-    t.rhs_per_rev = get_f64(d);
+    size_t nf;
+    const rbs_field *fs = rbs_speed_fields(&nf);
+    get_fields(d, &t, fs, nf);
     size_t n;
     t.poincare = get_arr(d, &n, maxv);
     if (n % RBS_NPC)
@@ -329,7 +369,6 @@ static int get_speed(rd *d, rbs_speed_result *s, size_t maxv)
     if (ns > maxv || (t.spectrum_y1 && n1 != ns) || (t.spectrum_y2 && n2 != ns))
         d->bad = d->bad ? d->bad : 1;
     t.n_spectrum = (size_t)ns;
-    get_f64s(d, t.start_state, 12);
     if (d->bad) {
         free_slot_arrays(&t);
         return 0;

@@ -1,4 +1,4 @@
-/* mpi_sweep.c — sweeps over MPI ranks (OpenMPI), identical to one process (issue 6, SPEC §9).
+/* mpi_sweep.c — sweeps over MPI ranks (OpenMPI), identical to one process (SPEC §9).
  * Compiled to nothing unless RBS_HAVE_MPI (`make MPI=1`).
  *
  * Roles. Started by an MPI launcher (mpirun sets OMPI_COMM_WORLD_SIZE; PMIx/PMI launchers PMIX_RANK or
@@ -42,11 +42,10 @@
  * waiting and exit 0 at shutdown. MPI errors themselves stay fatal (MPI_ERRORS_ARE_FATAL: the launcher
  * ends the job) as a last resort. RBS_MPI_FAULT=load:R or item:R injects a failure on rank R (tests). */
 #ifdef RBS_HAVE_MPI
-#define _GNU_SOURCE /* RTLD_DEFAULT */
+#define _GNU_SOURCE /* cpu_set_t, sched_getaffinity */
 
 #include "rbs/mpi_sweep.h"
 
-#include <dlfcn.h>
 #include <limits.h>
 #include <math.h>
 #include <mpi.h>
@@ -58,6 +57,7 @@
 #include <string.h>
 #include <time.h>
 
+#include "rbs/cli.h"
 #include "rbs/hash.h"
 #include "rbs/variant.h"
 
@@ -429,22 +429,12 @@ static int launched_by_mpi(void)
     return 0;
 }
 
-/* OpenBLAS picks its thread count from the cores it may use, and its multi-threaded LU (the RBF fit of
- * the VP surfaces) rounds differently from the single-threaded one: the fitted surfaces, hence every
- * result, would depend on how mpirun binds the ranks (one core each for N <= 2, none when
- * oversubscribed). One BLAS thread everywhere in the MPI build makes every rank, and the same binary run
- * without mpirun, fit bit-identical surfaces (the matrices are small; the sweep's parallelism is
- * OpenMP and MPI). Looked up at run time so another BLAS works too. */
-static void pin_blas_threads(void)
-{
-    void (*set)(int) = (void (*)(int))dlsym(RTLD_DEFAULT, "openblas_set_num_threads");
-    if (set)
-        set(1);
-}
-
+/* One BLAS thread on every rank, set before MPI starts (rbs_cli_pin_blas_threads, src/cli/common.c):
+ * each rank, and the same binary run without mpirun, then fits bit-identical VP surfaces whatever the
+ * binding mpirun chose. */
 __attribute__((constructor)) static void rbs_mpi_boot(void)
 {
-    pin_blas_threads();
+    rbs_cli_pin_blas_threads();
     if (!launched_by_mpi())
         return;
     int provided = 0;

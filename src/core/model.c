@@ -119,13 +119,4 @@ void rbs_samples_release(rbs_samples *s)
     memset(s, 0, sizeof *s);
 }
 
-const char *rbs_method_name(int method) { return method == RBS_METHOD_VP ? "vp" : "traditional"; }
-
-int rbs_method_parse(const char *name)
-{
-    if (!strcmp(name, "vp"))
-        return RBS_METHOD_VP;
-    if (!strcmp(name, "traditional"))
-        return RBS_METHOD_TRAD;
-    return -1;
-}
+/* rbs_method_name / rbs_method_parse: with the other name tables in result.c */

@@ -1,4 +1,4 @@
-/* sweep.c — speed sweeps (SPEC §4–5, issue 3).
+/* sweep.c — speed sweeps (SPEC §4–5).
  *
  * Modes: continuation (run-up; each speed starts from the previous speed's final state, the first from
  * the static equilibrium), independent (each speed from its own equilibrium), coastdown (top speed down).
@@ -185,15 +185,12 @@ int rbs_sweep_prepare(const rbs_model *m, const rbs_sweep_opts *o, rbs_results *
     r->early_exit = o->early_exit;
     for (int k = 0; k < RBS_NMETHODS; k++) {
         rbs_method_result *mr = &r->methods[k];
-        mr->method = k;
-        mr->present = o->run_method[k];
-        if (!mr->present)
+        mr->present = 0;
+        if (!o->run_method[k])
             continue;
-        mr->n_speeds = n;
-        mr->speeds = calloc(n, sizeof *mr->speeds);
-        mr->modes = calloc(n, sizeof *mr->modes);
-        if (!mr->speeds || !mr->modes)
-            return rbs_error_set(err, RBS_ENOMEM, "out of memory for %zu speeds", n);
+        const int st = rbs_results_alloc_method(r, k, n, err);
+        if (st != RBS_OK)
+            return st;
         for (size_t i = 0; i < n; i++) {
             mr->speeds[i].speed = speed_at(&o->s, i);
             mr->modes[i].speed = mr->speeds[i].speed;
@@ -431,10 +428,9 @@ int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *
                 cnt++;
             }
         free(mark);
-        mr->hist = calloc(cnt ? cnt : 1, sizeof *mr->hist);
-        if (!mr->hist)
-            return rbs_error_set(err, RBS_ENOMEM, "out of memory");
-        mr->n_hist = 0;
+        const int st = rbs_results_alloc_hist(r, k, cnt, err);
+        if (st != RBS_OK)
+            return st;
     }
     const unsigned nt = thread_count(o);
     workspace *W = NULL;
@@ -445,8 +441,6 @@ int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *
         size_t cnt[RBS_NMETHODS] = {0, 0};
         for (size_t i = 0; i < ni; i++)
             slot[i] = cnt[items[i].method]++;
-        for (int k = 0; k < RBS_NMETHODS; k++)
-            r->methods[k].n_hist = cnt[k];
     }
     int fail = 0;
     if (st == RBS_OK) {

@@ -14,6 +14,8 @@
  *   "results.json: methods.vp.speeds[3].amplitude.x1: expected a number, found string".
  *   Keys the reader does not know are ignored (newer writers may add fields).
  *   write -> read -> write is byte-identical (tests/test_results.c).
+ *   The fixed fields of a speed are not named here: the writer, the reader and the CSV walk the rows of
+ *   RBS_SPEED_FIELDS (rbs/result_fields.h, as data from rbs_speed_fields()).
  *
  * References: jansson 2.14 API (json_dumps flags, json_loadb, json_error_t); POSIX mkstemp/fsync/rename. */
 #include "rbs/results.h"
@@ -31,151 +33,43 @@
 #include <unistd.h>
 
 #include "rbs/model.h"
+#include "rbs/result_fields.h"
 #include "rbs/sim.h"
 
-/* ------------------------------------------------------------------------------------------------ */
-/* names                                                                                            */
-
-static const char *const MOTION_NAMES[] = {"period-1", "period-n", "quasi-periodic", "chaotic", "contact", "diverged"};
-static const char *const EVENT_KEYS[] = {"critical_speed", "bifurcation_speed", "oil_whirl_speed", "stability_threshold"};
-static const char *const OUTCOME_NAMES[] = {"ok", "contact", "diverged"};
-static const char *const AMP_KEYS[] = {"x1", "y1", "x2", "y2"};
 static const char *const VP_KEYS[] = {"v_z", "z", "tau"};
 /* order of the methods in the file */
 static const int METHOD_ORDER[RBS_NMETHODS] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
 
-/* Name table lookups shared by the motion, event and outcome helpers. */
-static const char *name_of(const char *const *names, int n, int i)
+/* name table of a field type with names (motion, outcome), else -1 */
+static int names_of(int type)
 {
-    return (i < 0 || i >= n) ? "unknown" : names[i];
+    return type == RBS_FT_MOTION ? RBS_NAMES_MOTION : type == RBS_FT_OUTCOME ? RBS_NAMES_OUTCOME : -1;
 }
 
-static int parse_name(const char *const *names, int n, const char *s)
+static double field_real(const void *rec, const rbs_field *f, size_t k)
 {
-    if (!s)
-        return -1;
-    for (int i = 0; i < n; i++)
-        if (!strcmp(s, names[i]))
-            return i;
-    return -1;
+    double v;
+    memcpy(&v, (const char *)rec + f->offset + k * sizeof v, sizeof v);
+    return v;
 }
 
-const char *rbs_motion_name(int motion) { return name_of(MOTION_NAMES, RBS_MOTION_DIVERGED + 1, motion); }
-int rbs_motion_parse(const char *s) { return parse_name(MOTION_NAMES, RBS_MOTION_DIVERGED + 1, s); }
-const char *rbs_event_key(int ev) { return name_of(EVENT_KEYS, RBS_NEVENTS, ev); }
-const char *rbs_outcome_name(int outcome) { return name_of(OUTCOME_NAMES, RBS_OUTCOME_DIVERGED + 1, outcome); }
-int rbs_outcome_parse(const char *s) { return parse_name(OUTCOME_NAMES, RBS_OUTCOME_DIVERGED + 1, s); }
-
-/* ------------------------------------------------------------------------------------------------ */
-/* object lifetime                                                                                  */
-
-static void method_release(rbs_method_result *m)
+static unsigned field_uint(const void *rec, const rbs_field *f, size_t k)
 {
-    if (m->speeds) {
-        for (size_t i = 0; i < m->n_speeds; i++) {
-            free(m->speeds[i].poincare);
-            free(m->speeds[i].spectrum_y1);
-            free(m->speeds[i].spectrum_y2);
-        }
-    }
-    free(m->speeds);
-    free(m->modes);
-    if (m->hist)
-        for (size_t i = 0; i < m->n_hist; i++)
-            free(m->hist[i].data);
-    free(m->hist);
-    m->speeds = NULL;
-    m->modes = NULL;
-    m->hist = NULL;
-    m->n_speeds = 0;
-    m->n_hist = 0;
+    unsigned v;
+    memcpy(&v, (const char *)rec + f->offset + k * sizeof v, sizeof v);
+    return v;
 }
 
-static void method_init(rbs_method_result *m, int method)
+static int field_int(const void *rec, const rbs_field *f, size_t k)
 {
-    memset(m, 0, sizeof *m);
-    m->method = method;
-    for (int e = 0; e < RBS_NEVENTS; e++)
-        m->events[e].value = NAN;
-    m->linear_critical = NAN;
+    int v;
+    memcpy(&v, (const char *)rec + f->offset + k * sizeof v, sizeof v);
+    return v;
 }
 
-int rbs_results_new(rbs_results **out, rbs_error *err)
+static void *field_at(void *rec, const rbs_field *f, size_t k, size_t size)
 {
-    if (!out)
-        return rbs_error_set(err, RBS_EINVAL, "rbs_results_new: out is NULL");
-    *out = NULL;
-    rbs_results *r = calloc(1, sizeof *r);
-    if (!r)
-        return rbs_error_set(err, RBS_ENOMEM, "out of memory allocating results");
-    r->seal_shaft_ratio = NAN;
-    for (int k = 0; k < 3; k++)
-        r->loo_rms[k] = r->loo_max[k] = NAN;
-    method_init(&r->methods[RBS_METHOD_TRAD], RBS_METHOD_TRAD);
-    method_init(&r->methods[RBS_METHOD_VP], RBS_METHOD_VP);
-    *out = r;
-    return RBS_OK;
-}
-
-void rbs_results_free(rbs_results *r)
-{
-    if (!r)
-        return;
-    for (int m = 0; m < RBS_NMETHODS; m++)
-        method_release(&r->methods[m]);
-    free(r->samples);
-    free(r->rank_busy); /* issue 6 (MPI) */
-    free(r->rank_cpu);
-    free(r);
-}
-
-int rbs_results_alloc_method(rbs_results *r, int method, size_t n_speeds, rbs_error *err)
-{
-    if (!r || method < 0 || method >= RBS_NMETHODS)
-        return rbs_error_set(err, RBS_EINVAL, "rbs_results_alloc_method: bad argument");
-    if (n_speeds > SIZE_MAX / sizeof(rbs_speed_result) / 2)
-        return rbs_error_set(err, RBS_ENOMEM, "too many speeds (%zu)", n_speeds);
-    rbs_method_result *m = &r->methods[method];
-    method_release(m);
-    rbs_speed_result *sp = calloc(n_speeds ? n_speeds : 1, sizeof *sp);
-    rbs_modes *md = calloc(n_speeds ? n_speeds : 1, sizeof *md);
-    if (!sp || !md) {
-        free(sp);
-        free(md);
-        return rbs_error_set(err, RBS_ENOMEM, "out of memory allocating %zu speeds", n_speeds);
-    }
-    for (size_t i = 0; i < n_speeds; i++) {
-        md[i].max_re = NAN;
-        md[i].speed = NAN;
-        for (int k = 0; k < 4; k++)
-            md[i].equilibrium[k] = NAN;
-        sp[i].speed = NAN;
-    }
-    m->speeds = sp;
-    m->modes = md;
-    m->n_speeds = n_speeds;
-    m->present = 1;
-    return RBS_OK;
-}
-
-int rbs_results_alloc_hist(rbs_results *r, int method, size_t n_hist, rbs_error *err)
-{
-    if (!r || method < 0 || method >= RBS_NMETHODS)
-        return rbs_error_set(err, RBS_EINVAL, "rbs_results_alloc_hist: bad argument");
-    rbs_method_result *m = &r->methods[method];
-    if (m->hist)
-        for (size_t i = 0; i < m->n_hist; i++)
-            free(m->hist[i].data);
-    free(m->hist);
-    m->hist = NULL;
-    m->n_hist = 0;
-    if (n_hist == 0)
-        return RBS_OK;
-    m->hist = calloc(n_hist, sizeof *m->hist);
-    if (!m->hist)
-        return rbs_error_set(err, RBS_ENOMEM, "out of memory allocating %zu histories", n_hist);
-    m->n_hist = n_hist;
-    return RBS_OK;
+    return (char *)rec + f->offset + k * size;
 }
 
 /* ------------------------------------------------------------------------------------------------ */
@@ -333,32 +227,55 @@ static json_t *build_timings(builder *b, const rbs_results *r, int mask)
     return t;
 }
 
+/* one element of a field as JSON */
+static json_t *field_json(builder *b, const void *rec, const rbs_field *f, size_t k)
+{
+    switch (f->type) {
+    case RBS_FT_REAL:
+    case RBS_FT_REAL_REQ: return num(b, field_real(rec, f, k));
+    case RBS_FT_UINT: return uint_(b, field_uint(rec, f, k));
+    case RBS_FT_COUNT: return chk(b, json_integer(field_int(rec, f, k)));
+    default: return str(b, rbs_names_name(names_of(f->type), field_int(rec, f, k)));
+    }
+}
+
+/* The rows of a field table into obj, in table order: a scalar under its key, an A row as an array or
+ * as an object of its element keys (consecutive rows with the same key share the object). */
+static void put_fields(builder *b, json_t *obj, const void *rec, const rbs_field *fs, size_t nf)
+{
+    json_t *group = NULL;
+    const char *gname = NULL;
+    for (size_t i = 0; i < nf; i++) {
+        const rbs_field *f = &fs[i];
+        if (!f->json)
+            continue;
+        if (!f->keys) {
+            put(b, obj, f->json, field_json(b, rec, f, 0));
+        } else if (!f->keys[0]) {
+            json_t *a = chk(b, json_array());
+            for (size_t k = 0; k < f->n && a; k++)
+                push(b, a, field_json(b, rec, f, k));
+            put(b, obj, f->json, a);
+        } else {
+            if (!group || strcmp(gname, f->json)) {
+                group = chk(b, json_object());
+                gname = f->json;
+                put(b, obj, f->json, group);
+            }
+            for (size_t k = 0; k < f->n && group; k++)
+                put(b, group, f->keys[k], field_json(b, rec, f, k));
+            continue;
+        }
+        group = NULL;
+    }
+}
+
 static json_t *build_speed(builder *b, const rbs_speed_result *s)
 {
     json_t *o = chk(b, json_object());
-    put(b, o, "speed", num(b, s->speed));
-    put(b, o, "motion", str(b, rbs_motion_name(s->motion)));
-    put(b, o, "period", chk(b, json_integer(s->period)));
-    put(b, o, "outcome", str(b, rbs_outcome_name(s->outcome)));
-    put(b, o, "outcome_revolution", uint_(b, s->outcome_rev));
-    json_t *a = chk(b, json_object());
-    for (int k = 0; k < 4; k++)
-        put(b, a, AMP_KEYS[k], num(b, s->amplitude[k]));
-    put(b, o, "amplitude", a);
-    json_t *c1 = chk(b, json_object());
-    put(b, c1, "y1", num(b, s->comp1x[0]));
-    put(b, c1, "y2", num(b, s->comp1x[1]));
-    put(b, o, "component_1x", c1);
-    json_t *ch = chk(b, json_object());
-    put(b, ch, "y1", num(b, s->comp_half[0]));
-    put(b, ch, "y2", num(b, s->comp_half[1]));
-    put(b, ch, "order_y1", num(b, s->half_order[0]));
-    put(b, ch, "order_y2", num(b, s->half_order[1]));
-    put(b, o, "component_half", ch);
-    put(b, o, "clamped_share", num(b, s->clamped_share));
-    put(b, o, "transient_used", uint_(b, s->transient_used));
-    put(b, o, "rhs_per_rev", num(b, s->rhs_per_rev));
-    put(b, o, "start_state", num_array(b, s->start_state, 12));
+    size_t nf;
+    const rbs_field *fs = rbs_speed_fields(&nf);
+    put_fields(b, o, s, fs, nf);
     put(b, o, "poincare", rows_array(b, s->poincare, s->poincare ? s->n_poincare : 0, RBS_NPC));
     put(b, o, "spectrum_y1", num_array(b, s->spectrum_y1, s->spectrum_y1 ? s->n_spectrum : 0));
     put(b, o, "spectrum_y2", num_array(b, s->spectrum_y2, s->spectrum_y2 ? s->n_spectrum : 0));
@@ -372,14 +289,14 @@ static json_t *build_method(builder *b, const rbs_method_result *m)
     char key[64];
     for (int e = 0; e < RBS_NEVENTS; e++) {
         const rbs_event *E = &m->events[e];
-        put(b, ev, EVENT_KEYS[e], num(b, E->value));
+        put(b, ev, rbs_event_key(e), num(b, E->value));
         if (!isfinite(E->value)) {
-            snprintf(key, sizeof key, "%s_reason", EVENT_KEYS[e]);
+            snprintf(key, sizeof key, "%s_reason", rbs_event_key(e));
             put(b, ev, key, str(b, E->reason[0] ? E->reason : "not found in the speed range"));
         }
-        snprintf(key, sizeof key, "%s_rule", EVENT_KEYS[e]);
+        snprintf(key, sizeof key, "%s_rule", rbs_event_key(e));
         put(b, ev, key, str(b, E->rule));
-        snprintf(key, sizeof key, "%s_evidence", EVENT_KEYS[e]);
+        snprintf(key, sizeof key, "%s_evidence", rbs_event_key(e));
         put(b, ev, key, str(b, E->evidence));
     }
     put(b, o, "events", ev);
@@ -543,6 +460,44 @@ int rbs_results_write(const rbs_results *r, const char *path, int mask_timings, 
 }
 
 /* ------------------------------------------------------------------------------------------------ */
+/* CSV                                                                                              */
+
+int rbs_results_write_csv(FILE *f, const rbs_method_result *mr, rbs_error *err)
+{
+    if (!f || !mr)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_results_write_csv: bad argument");
+    size_t nf;
+    const rbs_field *fs = rbs_speed_fields(&nf);
+    int first = 1;
+    for (size_t i = 0; i < nf; i++)
+        for (size_t k = 0; k < fs[i].n && fs[i].csv[0]; k++, first = 0)
+            fprintf(f, "%s%s", first ? "" : ",", fs[i].csv[k]);
+    fputc('\n', f);
+    for (size_t j = 0; j < mr->n_speeds; j++) {
+        const rbs_speed_result *s = &mr->speeds[j];
+        first = 1;
+        for (size_t i = 0; i < nf; i++) {
+            const rbs_field *F = &fs[i];
+            for (size_t k = 0; k < F->n && F->csv[0]; k++, first = 0) {
+                if (!first)
+                    fputc(',', f);
+                switch (F->type) {
+                case RBS_FT_REAL:
+                case RBS_FT_REAL_REQ: fprintf(f, F->fmt, field_real(s, F, k)); break;
+                case RBS_FT_UINT: fprintf(f, F->fmt, field_uint(s, F, k)); break;
+                case RBS_FT_COUNT: fprintf(f, F->fmt, field_int(s, F, k)); break;
+                default: fprintf(f, F->fmt, rbs_names_name(names_of(F->type), field_int(s, F, k))); break;
+                }
+            }
+        }
+        fputc('\n', f);
+    }
+    if (ferror(f))
+        return rbs_error_set(err, RBS_EIO, "writing the CSV table failed");
+    return RBS_OK;
+}
+
+/* ------------------------------------------------------------------------------------------------ */
 /* reader                                                                                           */
 
 typedef struct rd {
@@ -643,10 +598,9 @@ static int get_num(rd *c, const json_t *obj, const char *key, double *out, int n
     return ok;
 }
 
-static int get_uint(rd *c, const json_t *obj, const char *key, unsigned long long max, unsigned long long *out)
+/* whole number 0 .. max from v (path entered) */
+static int as_uint(rd *c, const json_t *v, unsigned long long max, unsigned long long *out)
 {
-    size_t old;
-    json_t *v = field(c, obj, key, &old);
     if (!v || !json_is_integer(v))
         return failv(c, "a whole number", v);
     json_int_t i = json_integer_value(v);
@@ -656,6 +610,15 @@ static int get_uint(rd *c, const json_t *obj, const char *key, unsigned long lon
         return failm(c, m);
     }
     *out = (unsigned long long)i;
+    return 1;
+}
+
+static int get_uint(rd *c, const json_t *obj, const char *key, unsigned long long max, unsigned long long *out)
+{
+    size_t old;
+    json_t *v = field(c, obj, key, &old);
+    if (!as_uint(c, v, max, out))
+        return 0;
     leave(c, old);
     return 1;
 }
@@ -680,10 +643,9 @@ static int get_bool(rd *c, const json_t *obj, const char *key, int *out)
     return 1;
 }
 
-static int get_str(rd *c, const json_t *obj, const char *key, char *buf, size_t cap)
+/* string of at most cap - 1 bytes from v (path entered) */
+static int as_str(rd *c, const json_t *v, char *buf, size_t cap)
 {
-    size_t old;
-    json_t *v = field(c, obj, key, &old);
     if (!v || !json_is_string(v))
         return failv(c, "a string", v);
     size_t n = json_string_length(v);
@@ -695,6 +657,15 @@ static int get_str(rd *c, const json_t *obj, const char *key, char *buf, size_t 
     if (memchr(json_string_value(v), '\0', n))
         return failm(c, "string contains a NUL character");
     memcpy(buf, json_string_value(v), n + 1);
+    return 1;
+}
+
+static int get_str(rd *c, const json_t *obj, const char *key, char *buf, size_t cap)
+{
+    size_t old;
+    json_t *v = field(c, obj, key, &old);
+    if (!as_str(c, v, buf, cap))
+        return 0;
     leave(c, old);
     return 1;
 }
@@ -944,60 +915,94 @@ static int read_timings(rd *c, const json_t *root, rbs_results *r)
     return 1;
 }
 
+/* One element of a field from v (its path entered); on failure the path stays for the message. */
+static int read_value(rd *c, const json_t *v, void *rec, const rbs_field *f, size_t k)
+{
+    switch (f->type) {
+    case RBS_FT_REAL:
+    case RBS_FT_REAL_REQ:
+        return as_num(c, v, field_at(rec, f, k, sizeof(double)), f->type == RBS_FT_REAL);
+    case RBS_FT_UINT:
+    case RBS_FT_COUNT: {
+        unsigned long long u;
+        if (!as_uint(c, v, f->type == RBS_FT_UINT ? UINT_MAX : 1000000u, &u))
+            return 0;
+        if (f->type == RBS_FT_UINT) {
+            const unsigned x = (unsigned)u;
+            memcpy(field_at(rec, f, k, sizeof x), &x, sizeof x);
+        } else {
+            const int x = (int)u;
+            memcpy(field_at(rec, f, k, sizeof x), &x, sizeof x);
+        }
+        return 1;
+    }
+    default: {
+        char name[32], allowed[160];
+        if (!as_str(c, v, name, sizeof name))
+            return 0;
+        const int x = rbs_names_parse(names_of(f->type), name);
+        if (x < 0) {
+            char m[200];
+            snprintf(m, sizeof m, "expected one of %s", rbs_names_join(names_of(f->type), allowed, sizeof allowed));
+            return failm(c, m);
+        }
+        memcpy(field_at(rec, f, k, sizeof x), &x, sizeof x);
+        return 1;
+    }
+    }
+}
+
+/* The rows of a field table from obj (the inverse of put_fields); rows without a JSON key are left. */
+static int read_fields(rd *c, const json_t *obj, void *rec, const rbs_field *fs, size_t nf)
+{
+    for (size_t i = 0; i < nf; i++) {
+        const rbs_field *f = &fs[i];
+        if (!f->json)
+            continue;
+        size_t old;
+        if (!f->keys) {
+            const json_t *v = field(c, obj, f->json, &old);
+            if (!read_value(c, v, rec, f, 0))
+                return 0;
+        } else if (!f->keys[0]) {
+            const json_t *a = field(c, obj, f->json, &old);
+            if (!a || !json_is_array(a))
+                return failv(c, "an array", a);
+            if (json_array_size(a) != f->n) {
+                char m[96];
+                snprintf(m, sizeof m, "expected %zu numbers, found %zu", f->n, json_array_size(a));
+                return failm(c, m);
+            }
+            for (size_t k = 0; k < f->n; k++) {
+                size_t o = enter_index(c, k);
+                if (!read_value(c, json_array_get(a, k), rec, f, k))
+                    return 0;
+                leave(c, o);
+            }
+        } else {
+            const json_t *g = get_obj(c, obj, f->json, &old);
+            if (!g)
+                return 0;
+            for (size_t k = 0; k < f->n; k++) {
+                size_t o;
+                if (!read_value(c, field(c, g, f->keys[k], &o), rec, f, k))
+                    return 0;
+                leave(c, o);
+            }
+        }
+        leave(c, old);
+    }
+    return 1;
+}
+
 static int read_speed(rd *c, const json_t *o, rbs_speed_result *s)
 {
     if (!json_is_object(o))
         return failv(c, "an object", o);
-    if (!get_num(c, o, "speed", &s->speed, 0))
+    size_t nf;
+    const rbs_field *fs = rbs_speed_fields(&nf);
+    if (!read_fields(c, o, s, fs, nf))
         return 0;
-    char name[32];
-    if (!get_str(c, o, "motion", name, sizeof name))
-        return 0;
-    if ((s->motion = rbs_motion_parse(name)) < 0) {
-        enter_key(c, "motion");
-        return failm(c, "expected one of period-1, period-n, quasi-periodic, chaotic, contact, diverged");
-    }
-    size_t old;
-    json_t *pv = field(c, o, "period", &old);
-    if (!pv || !json_is_integer(pv))
-        return failv(c, "a whole number", pv);
-    json_int_t per = json_integer_value(pv);
-    if (per < 0 || per > 1000000)
-        return failm(c, "out of range 0 .. 1000000");
-    s->period = (int)per;
-    leave(c, old);
-    if (!get_str(c, o, "outcome", name, sizeof name))
-        return 0;
-    if ((s->outcome = rbs_outcome_parse(name)) < 0) {
-        enter_key(c, "outcome");
-        return failm(c, "expected one of ok, contact, diverged");
-    }
-    if (!get_unsigned(c, o, "outcome_revolution", &s->outcome_rev))
-        return 0;
-    json_t *a = get_obj(c, o, "amplitude", &old);
-    if (!a)
-        return 0;
-    for (int k = 0; k < 4; k++)
-        if (!get_num(c, a, AMP_KEYS[k], &s->amplitude[k], 1))
-            return 0;
-    leave(c, old);
-    a = get_obj(c, o, "component_1x", &old);
-    if (!a || !get_num(c, a, "y1", &s->comp1x[0], 1) || !get_num(c, a, "y2", &s->comp1x[1], 1))
-        return 0;
-    leave(c, old);
-    a = get_obj(c, o, "component_half", &old);
-    if (!a || !get_num(c, a, "y1", &s->comp_half[0], 1) || !get_num(c, a, "y2", &s->comp_half[1], 1) ||
-        !get_num(c, a, "order_y1", &s->half_order[0], 1) || !get_num(c, a, "order_y2", &s->half_order[1], 1))
-        return 0;
-    leave(c, old);
-    if (!get_num(c, o, "clamped_share", &s->clamped_share, 1) ||
-        !get_unsigned(c, o, "transient_used", &s->transient_used) ||
-        !get_num(c, o, "rhs_per_rev", &s->rhs_per_rev, 1))
-        return 0;
-    json_t *ss = field(c, o, "start_state", &old);
-    if (!read_fixed(c, ss, s->start_state, 12, 1))
-        return 0;
-    leave(c, old);
     if (!get_rows(c, o, "poincare", RBS_NPC, &s->poincare, &s->n_poincare, 1))
         return 0;
     size_t n1 = 0, n2 = 0;
@@ -1026,18 +1031,18 @@ static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
     char key[64];
     for (int e = 0; e < RBS_NEVENTS; e++) {
         rbs_event *E = &m->events[e];
-        if (!get_num(c, ev, EVENT_KEYS[e], &E->value, 1))
+        if (!get_num(c, ev, rbs_event_key(e), &E->value, 1))
             return 0;
         E->reason[0] = '\0';
         if (!isfinite(E->value)) {
-            snprintf(key, sizeof key, "%s_reason", EVENT_KEYS[e]);
+            snprintf(key, sizeof key, "%s_reason", rbs_event_key(e));
             if (!get_str(c, ev, key, E->reason, sizeof E->reason))
                 return 0;
         }
-        snprintf(key, sizeof key, "%s_rule", EVENT_KEYS[e]);
+        snprintf(key, sizeof key, "%s_rule", rbs_event_key(e));
         if (!get_str(c, ev, key, E->rule, sizeof E->rule))
             return 0;
-        snprintf(key, sizeof key, "%s_evidence", EVENT_KEYS[e]);
+        snprintf(key, sizeof key, "%s_evidence", rbs_event_key(e));
         if (!get_str(c, ev, key, E->evidence, sizeof E->evidence))
             return 0;
     }

@@ -270,8 +270,10 @@ static int handler(void *user, const char *section, const char *name, const char
     }
     case T_MODE: {
         int m = rbs_mode_parse(value);
+        char allowed[64];
         if (m < 0)
-            return fail(ps, RBS_EINVAL, "%s = \"%.60s\": allowed continuation, independent, coastdown%s", full, value, "");
+            return fail(ps, RBS_EINVAL, "%s = \"%.60s\": allowed %s", full, value,
+                        rbs_names_join(RBS_NAMES_MODE, allowed, sizeof allowed));
         ps->v->sweep.mode = m;
         break;
     }
@@ -485,23 +487,6 @@ void rbs_variant_release(rbs_variant *v)
         return;
     rbs_model_release(&v->model);
     rbs_samples_release(&v->samples);
-}
-
-const char *rbs_mode_name(int mode)
-{
-    switch (mode) {
-    case RBS_MODE_INDEPENDENT: return "independent";
-    case RBS_MODE_COASTDOWN: return "coastdown";
-    default: return "continuation";
-    }
-}
-
-int rbs_mode_parse(const char *s)
-{
-    if (!strcmp(s, "continuation")) return RBS_MODE_CONTINUATION;
-    if (!strcmp(s, "independent")) return RBS_MODE_INDEPENDENT;
-    if (!strcmp(s, "coastdown")) return RBS_MODE_COASTDOWN;
-    return -1;
 }
 
 size_t rbs_variant_key_reference(char *buf, size_t len)

@@ -1,0 +1,79 @@
+/* rbs/result_fields.h — the fields of one speed's result, described once (X-macro table).
+ *
+ * RBS_SPEED_FIELDS(S, A) lists every fixed-size field of rbs_speed_result in the order of results.json:
+ *   S(type, member, json, csv, fmt)            one value
+ *   A(type, member, n, json, keys, csvs, fmt)  n values (member[n])
+ * where
+ *   type   real      double; NaN/inf written as null, null read back as NaN
+ *          real_req  double that must be a number in the file (null refused on reading)
+ *          uint      unsigned; a whole number 0 .. UINT_MAX
+ *          count     int; a whole number 0 .. 1000000
+ *          motion    int RBS_MOTION_*, written as its name (rbs_motion_name)
+ *          outcome   int RBS_OUTCOME_*, written as its name (rbs_outcome_name)
+ *   json   key in the speed's JSON object (NULL: not written to results.json, only carried by MPI);
+ *          for A rows the key of an object holding `keys` (consecutive A rows with the same json key
+ *          share one object), or of an array when keys is (NULL)
+ *   keys   (k1, k2, ...) the JSON keys of the n elements, or (NULL) for a JSON array
+ *   csv    column of sweep-<method>.csv (NULL: not in the CSV); csvs: (c1, c2, ...) or (NULL)
+ *   fmt    printf conversion of the CSV column ("%s" for motion/outcome)
+ *
+ * This one table declares the members of rbs_speed_result (rbs/result.h), and drives the JSON writer
+ * and reader (src/io/results.c, reader errors name the JSON path "methods.vp.speeds[3].<json>"), the
+ * MPI packing of a speed's slot (src/cli/mpi_pack.c, every field copied bit for bit) and the CSV
+ * columns (rbs_results_write_csv). The variable-length arrays (Poincaré points, spectra) are written
+ * after these by hand.
+ *
+ * How to add a field: add ONE row here, e.g.
+ *       S(real, floquet_max, "floquet_max", "floquet_max", "%.10g")      largest |Floquet multiplier|
+ *   and compute it where the speed is stored (store_speed in src/core/sweep.c). It is then a member
+ *   s->floquet_max, written to results.json after the row before it, read back (missing or mistyped:
+ *   an error naming its path), carried by MPI and given a CSV column. Readers of older files then
+ *   refuse them (the field is required): keep new fields at the end if that matters. */
+#ifndef RBS_RESULT_FIELDS_H
+#define RBS_RESULT_FIELDS_H
+
+#define RBS_SPEED_FIELDS(S, A)                                                                                     \
+    S(real_req, speed, "speed", "speed", "%.10g")                  /* [rad/s] */                                   \
+    S(motion, motion, "motion", "motion", "%s")                    /* RBS_MOTION_* */                              \
+    S(count, period, "period", "period", "%d")                     /* n for period-n, 1 for period-1, else 0 */    \
+    S(outcome, outcome, "outcome", "outcome", "%s")                /* RBS_OUTCOME_* (sim.h) */                     \
+    S(uint, outcome_rev, "outcome_revolution", NULL, NULL)         /* revolution of contact/divergence */          \
+    A(real, amplitude, 4, "amplitude", ("x1", "y1", "x2", "y2"), ("x1", "y1", "x2", "y2"), "%.10g")               \
+                                                                   /* half peak-to-peak x1 y1 x2 y2 */             \
+    A(real, comp1x, 2, "component_1x", ("y1", "y2"), ("y1_1x", "y2_1x"), "%.10g")                                  \
+                                                                   /* 1x component of Y1, Y2 (clearances) */       \
+    A(real, comp_half, 2, "component_half", ("y1", "y2"), ("y1_half", "y2_half"), "%.10g")                         \
+                                                                   /* largest component in 0.40-0.60x */           \
+    A(real, half_order, 2, "component_half", ("order_y1", "order_y2"), ("y1_half_order", "y2_half_order"), "%.4f") \
+                                                                   /* its order */                                 \
+    S(real, clamped_share, "clamped_share", "clamped_share", "%.6g") /* VP: share of time clamped */               \
+    S(uint, transient_used, "transient_used", "transient_used", "%u") /* revolutions of transient run */           \
+    S(real, rhs_per_rev, "rhs_per_rev", NULL, NULL)                /* RHS evaluations per revolution */            \
+    A(real, start_state, 12, "start_state", (NULL), (NULL), NULL)  /* SI state the speed started from */
+
+/* C type of each field type */
+#define RBS_RF_CTYPE_real double
+#define RBS_RF_CTYPE_real_req double
+#define RBS_RF_CTYPE_uint unsigned
+#define RBS_RF_CTYPE_count int
+#define RBS_RF_CTYPE_motion int
+#define RBS_RF_CTYPE_outcome int
+
+/* member declarations (used inside struct rbs_speed_result) */
+#define RBS_RF_DECL_S(type, member, json, csv, fmt) RBS_RF_CTYPE_##type member;
+#define RBS_RF_DECL_A(type, member, n, json, keys, csvs, fmt) RBS_RF_CTYPE_##type member[n];
+
+/* Run-time description of one row (the table is rbs_speed_fields(), src/core/result.c). */
+enum { RBS_FT_REAL, RBS_FT_REAL_REQ, RBS_FT_UINT, RBS_FT_COUNT, RBS_FT_MOTION, RBS_FT_OUTCOME };
+
+typedef struct rbs_field {
+    int type;                 /* RBS_FT_* */
+    const char *member;       /* C member name (for messages and tests) */
+    size_t offset, n;         /* offsetof in the record; element count (1 for S rows) */
+    const char *json;         /* JSON key (NULL: not in results.json) */
+    const char *const *keys;  /* S rows: NULL; A rows: n element keys, or {NULL} for a JSON array */
+    const char *const *csv;   /* CSV columns (1 for S rows, n for A rows), or {NULL}: not in the CSV */
+    const char *fmt;          /* CSV printf conversion */
+} rbs_field;
+
+#endif

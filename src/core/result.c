@@ -1,0 +1,233 @@
+/* result.c — the results data model (rbs/result.h): allocation and release of rbs_results, the name
+ * tables of motions, outcomes, events, sweep modes and methods (each name spelled here only), and the
+ * run-time table of a speed's fields generated from RBS_SPEED_FIELDS (rbs/result_fields.h), which the
+ * JSON, CSV and MPI code walk instead of naming each field.
+ *
+ * Method: plain calloc/free; a constructor that fails frees what it made. The field table holds
+ * offsetof() of each member, so generic code reads and writes a field through (char *)rec + offset
+ * with the C type of its field type. No references (bookkeeping only). */
+#include "rbs/result.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rbs/model.h"
+#include "rbs/sim.h"
+
+/* ------------------------------------------------------------------------------------------------ */
+/* names                                                                                            */
+
+static const char *const MOTION_NAMES[] = {"period-1", "period-n", "quasi-periodic", "chaotic", "contact", "diverged"};
+static const char *const OUTCOME_NAMES[] = {"ok", "contact", "diverged"};
+static const char *const EVENT_KEYS[] = {"critical_speed", "bifurcation_speed", "oil_whirl_speed", "stability_threshold"};
+static const char *const MODE_NAMES[] = {"continuation", "independent", "coastdown"};
+static const char *const METHOD_NAMES[] = {"traditional", "vp"}; /* index RBS_METHOD_TRAD, RBS_METHOD_VP */
+
+typedef struct name_table {
+    const char *const *names;
+    int n;
+} name_table;
+
+#define NT(a) {a, (int)(sizeof a / sizeof a[0])}
+static const name_table TABLES[] = {
+    [RBS_NAMES_MOTION] = NT(MOTION_NAMES), [RBS_NAMES_OUTCOME] = NT(OUTCOME_NAMES),
+    [RBS_NAMES_EVENT] = NT(EVENT_KEYS),     [RBS_NAMES_MODE] = NT(MODE_NAMES),
+    [RBS_NAMES_METHOD] = NT(METHOD_NAMES),
+};
+#undef NT
+_Static_assert(sizeof MOTION_NAMES / sizeof MOTION_NAMES[0] == RBS_MOTION_DIVERGED + 1, "one name per motion");
+_Static_assert(sizeof OUTCOME_NAMES / sizeof OUTCOME_NAMES[0] == RBS_OUTCOME_DIVERGED + 1, "one name per outcome");
+_Static_assert(sizeof EVENT_KEYS / sizeof EVENT_KEYS[0] == RBS_NEVENTS, "one key per event");
+_Static_assert(sizeof MODE_NAMES / sizeof MODE_NAMES[0] == RBS_MODE_COASTDOWN + 1, "one name per mode");
+_Static_assert(sizeof METHOD_NAMES / sizeof METHOD_NAMES[0] == RBS_NMETHODS, "one name per method");
+
+static const name_table *table_of(int kind)
+{
+    return kind >= 0 && kind < (int)(sizeof TABLES / sizeof TABLES[0]) ? &TABLES[kind] : NULL;
+}
+
+const char *rbs_names_name(int kind, int i)
+{
+    const name_table *t = table_of(kind);
+    return (!t || i < 0 || i >= t->n) ? "unknown" : t->names[i];
+}
+
+int rbs_names_parse(int kind, const char *s)
+{
+    const name_table *t = table_of(kind);
+    if (!t || !s)
+        return -1;
+    for (int i = 0; i < t->n; i++)
+        if (!strcmp(s, t->names[i]))
+            return i;
+    return -1;
+}
+
+char *rbs_names_join(int kind, char *buf, size_t len)
+{
+    const name_table *t = table_of(kind);
+    size_t k = 0;
+    if (len)
+        buf[0] = '\0';
+    for (int i = 0; t && i < t->n && k < len; i++) {
+        int w = snprintf(buf + k, len - k, "%s%s", i ? ", " : "", t->names[i]);
+        if (w < 0)
+            break;
+        k += (size_t)w;
+    }
+    return buf;
+}
+
+const char *rbs_motion_name(int motion) { return rbs_names_name(RBS_NAMES_MOTION, motion); }
+int rbs_motion_parse(const char *s) { return rbs_names_parse(RBS_NAMES_MOTION, s); }
+const char *rbs_event_key(int ev) { return rbs_names_name(RBS_NAMES_EVENT, ev); }
+const char *rbs_outcome_name(int outcome) { return rbs_names_name(RBS_NAMES_OUTCOME, outcome); }
+int rbs_outcome_parse(const char *s) { return rbs_names_parse(RBS_NAMES_OUTCOME, s); }
+const char *rbs_mode_name(int mode) { return rbs_names_name(RBS_NAMES_MODE, mode); }
+int rbs_mode_parse(const char *s) { return rbs_names_parse(RBS_NAMES_MODE, s); }
+const char *rbs_method_name(int method) { return rbs_names_name(RBS_NAMES_METHOD, method); }
+int rbs_method_parse(const char *name) { return rbs_names_parse(RBS_NAMES_METHOD, name); }
+
+/* ------------------------------------------------------------------------------------------------ */
+/* the speed's fields as data                                                                       */
+
+#define FT_real RBS_FT_REAL
+#define FT_real_req RBS_FT_REAL_REQ
+#define FT_uint RBS_FT_UINT
+#define FT_count RBS_FT_COUNT
+#define FT_motion RBS_FT_MOTION
+#define FT_outcome RBS_FT_OUTCOME
+#define LIST(...) {__VA_ARGS__}
+#define ROW_S(type, member, json, csv, fmt)                                                                        \
+    {FT_##type, #member, offsetof(rbs_speed_result, member), 1, json, NULL, (const char *const[]){csv}, fmt},
+#define ROW_A(type, member, n, json, keys, csvs, fmt)                                                              \
+    {FT_##type, #member, offsetof(rbs_speed_result, member), n, json, (const char *const[])LIST keys,             \
+     (const char *const[])LIST csvs, fmt},
+
+static const rbs_field SPEED_FIELDS[] = {RBS_SPEED_FIELDS(ROW_S, ROW_A)};
+
+#undef ROW_S
+#undef ROW_A
+#undef LIST
+
+const rbs_field *rbs_speed_fields(size_t *n)
+{
+    if (n)
+        *n = sizeof SPEED_FIELDS / sizeof SPEED_FIELDS[0];
+    return SPEED_FIELDS;
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* object lifetime                                                                                  */
+
+static void free_hist(rbs_method_result *m)
+{
+    if (m->hist)
+        for (size_t i = 0; i < m->n_hist; i++)
+            free(m->hist[i].data);
+    free(m->hist);
+    m->hist = NULL;
+    m->n_hist = 0;
+}
+
+static void method_release(rbs_method_result *m)
+{
+    if (m->speeds) {
+        for (size_t i = 0; i < m->n_speeds; i++) {
+            free(m->speeds[i].poincare);
+            free(m->speeds[i].spectrum_y1);
+            free(m->speeds[i].spectrum_y2);
+        }
+    }
+    free(m->speeds);
+    free(m->modes);
+    free_hist(m);
+    m->speeds = NULL;
+    m->modes = NULL;
+    m->n_speeds = 0;
+}
+
+static void method_init(rbs_method_result *m, int method)
+{
+    memset(m, 0, sizeof *m);
+    m->method = method;
+    for (int e = 0; e < RBS_NEVENTS; e++)
+        m->events[e].value = NAN;
+    m->linear_critical = NAN;
+}
+
+int rbs_results_new(rbs_results **out, rbs_error *err)
+{
+    if (!out)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_results_new: out is NULL");
+    *out = NULL;
+    rbs_results *r = calloc(1, sizeof *r);
+    if (!r)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory allocating results");
+    r->seal_shaft_ratio = NAN;
+    for (int k = 0; k < 3; k++)
+        r->loo_rms[k] = r->loo_max[k] = NAN;
+    method_init(&r->methods[RBS_METHOD_TRAD], RBS_METHOD_TRAD);
+    method_init(&r->methods[RBS_METHOD_VP], RBS_METHOD_VP);
+    *out = r;
+    return RBS_OK;
+}
+
+void rbs_results_free(rbs_results *r)
+{
+    if (!r)
+        return;
+    for (int m = 0; m < RBS_NMETHODS; m++)
+        method_release(&r->methods[m]);
+    free(r->samples);
+    free(r->rank_busy);
+    free(r->rank_cpu);
+    free(r);
+}
+
+int rbs_results_alloc_method(rbs_results *r, int method, size_t n_speeds, rbs_error *err)
+{
+    if (!r || method < 0 || method >= RBS_NMETHODS)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_results_alloc_method: bad argument");
+    if (n_speeds > SIZE_MAX / sizeof(rbs_speed_result) / 2)
+        return rbs_error_set(err, RBS_ENOMEM, "too many speeds (%zu)", n_speeds);
+    rbs_method_result *m = &r->methods[method];
+    method_release(m);
+    rbs_speed_result *sp = calloc(n_speeds ? n_speeds : 1, sizeof *sp);
+    rbs_modes *md = calloc(n_speeds ? n_speeds : 1, sizeof *md);
+    if (!sp || !md) {
+        free(sp);
+        free(md);
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory allocating %zu speeds", n_speeds);
+    }
+    for (size_t i = 0; i < n_speeds; i++) {
+        md[i].max_re = NAN;
+        md[i].speed = NAN;
+        for (int k = 0; k < 4; k++)
+            md[i].equilibrium[k] = NAN;
+        sp[i].speed = NAN;
+    }
+    m->speeds = sp;
+    m->modes = md;
+    m->n_speeds = n_speeds;
+    m->present = 1;
+    return RBS_OK;
+}
+
+int rbs_results_alloc_hist(rbs_results *r, int method, size_t n_hist, rbs_error *err)
+{
+    if (!r || method < 0 || method >= RBS_NMETHODS)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_results_alloc_hist: bad argument");
+    rbs_method_result *m = &r->methods[method];
+    free_hist(m);
+    if (n_hist == 0)
+        return RBS_OK;
+    m->hist = calloc(n_hist, sizeof *m->hist);
+    if (!m->hist)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory allocating %zu histories", n_hist);
+    m->n_hist = n_hist;
+    return RBS_OK;
+}
