@@ -66,7 +66,7 @@ TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCH_SRC:= $(wildcard tests/bench_*.c)
 BENCH_BIN:= $(BENCH_SRC:tests/%.c=$(BUILD)/tests/%)
 
-.PHONY: all test unit e2e report bench clean deps install
+.PHONY: all test unit e2e report bench clean deps install layers
 all: $(BUILD)/rbsreport $(BUILD)/librbs.a
 
 deps: build/config.mk
@@ -107,7 +107,11 @@ build/test-tools.stamp: | build/config.mk
 	  else echo "missing test tools; run: sudo apt-get install -y $(DEB_TEST)"; exit 1; fi; fi
 	@touch $@
 
-test: unit e2e
+test: layers unit e2e
+
+# the one-way layers (core < io < render < cli) over the #include lines, with proof that the check fails
+layers:
+	@bash tests/layers.sh --self-test
 
 unit: $(TEST_BIN)
 	@fail=0; for t in $(TEST_BIN); do echo "== $$t"; $$t || fail=1; done; \
