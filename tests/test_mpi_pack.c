@@ -1,4 +1,4 @@
-/* test_mpi_pack.c — the wire format of the MPI sweep (src/cli/mpi_pack.c, issue 6), without MPI: the
+/* test_mpi_pack.c — the wire format of the MPI sweep (src/cli/mpi_pack.c), without MPI: the
  * slots of a real coarse sweep packed item by item and unpacked into a fresh results object give
  * byte-identical results.json; a job round-trips; truncated, mistyped or out-of-range messages are
  * errors (never a crash or a write outside the job's slots). */
@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "rbs/mpi_sweep.h"
+#include "rbs/result_fields.h"
 #include "rbs/results.h"
 #include "rbs/sweep.h"
 #include "rbs/variant.h"
@@ -100,6 +101,14 @@ static void roundtrip(int mode)
     for (int m = 0; m < RBS_NMETHODS; m++)
         for (size_t i = 0; i < fx.ref->methods[m].n_speeds; i++) {
             const rbs_speed_result *a = &fx.ref->methods[m].speeds[i], *c = &got->methods[m].speeds[i];
+            size_t nf;
+            const rbs_field *fs = rbs_speed_fields(&nf); /* every row of RBS_SPEED_FIELDS */
+            for (size_t q = 0; q < nf; q++) {
+                const size_t sz = fs[q].type == RBS_FT_REAL || fs[q].type == RBS_FT_REAL_REQ ? sizeof(double)
+                                  : fs[q].type == RBS_FT_UINT                             ? sizeof(unsigned)
+                                                                                          : sizeof(int);
+                assert_memory_equal((const char *)a + fs[q].offset, (const char *)c + fs[q].offset, fs[q].n * sz);
+            }
             assert_memory_equal(a->amplitude, c->amplitude, sizeof a->amplitude);
             assert_memory_equal(a->start_state, c->start_state, sizeof a->start_state);
             assert_int_equal(a->n_poincare, c->n_poincare);

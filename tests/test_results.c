@@ -1,6 +1,8 @@
 /* test_results.c — results.json writer and reader (src/io/results.c): write -> read -> write is
  * byte-identical, NaN never becomes a number, masked timings, atomic write leaves nothing on failure,
- * and malformed or mistyped input gives an error that names the JSON path. */
+ * and malformed or mistyped input gives an error that names the JSON path; every row of
+ * RBS_SPEED_FIELDS is required by the reader and named in its messages; the CSV table has the columns
+ * and number formats it had when it was written by hand. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -14,7 +16,10 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <jansson.h>
+
 #include "rbs/model.h"
+#include "rbs/result_fields.h"
 #include "rbs/results.h"
 #include "rbs/sim.h"
 
@@ -332,12 +337,140 @@ static void test_one_method(void **state)
     rbs_results_free(r);
 }
 
+/* The CSV table, against the header and row format of the hand-written writer it replaced. */
+static void test_csv(void **state)
+{
+    (void)state;
+    rbs_results *r = make_results();
+    rbs_method_result *M = &r->methods[RBS_METHOD_VP];
+    M->speeds[1].outcome = RBS_OUTCOME_CONTACT;
+    M->speeds[1].clamped_share = 0.0123456789;
+    M->speeds[1].half_order[1] = 0.48766;
+    char *buf = NULL;
+    size_t len = 0;
+    FILE *f = open_memstream(&buf, &len);
+    assert_non_null(f);
+    rbs_error err;
+    assert_int_equal(rbs_results_write_csv(f, M, &err), RBS_OK);
+    fclose(f);
+    char want[4096];
+    int k = snprintf(want, sizeof want, "%s",
+                     "speed,motion,period,outcome,x1,y1,x2,y2,y1_1x,y2_1x,y1_half,y2_half,y1_half_order,y2_half_order,"
+                     "clamped_share,transient_used\n");
+    static const char *const outcome[] = {"ok", "contact", "diverged"};
+    for (size_t i = 0; i < M->n_speeds; i++) {
+        const rbs_speed_result *s = &M->speeds[i];
+        k += snprintf(want + k, sizeof want - (size_t)k,
+                      "%.10g,%s,%d,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.4f,%.4f,%.6g,%u\n", s->speed,
+                      i ? "period-n" : "period-1", s->period, outcome[s->outcome], s->amplitude[0], s->amplitude[1],
+                      s->amplitude[2], s->amplitude[3], s->comp1x[0], s->comp1x[1], s->comp_half[0], s->comp_half[1],
+                      s->half_order[0], s->half_order[1], s->clamped_share, s->transient_used);
+    }
+    assert_string_equal(buf, want);
+    assert_non_null(strstr(buf, ",contact,"));
+    assert_non_null(strstr(buf, ",0.4877,0.0123457,9\n")); /* %.4f and %.6g survive */
+    free(buf);
+    assert_int_equal(rbs_results_write_csv(NULL, M, &err), RBS_EINVAL);
+    rbs_results_free(r);
+}
+
+/* Parse the dump with the value at speeds[1].<path> of vp replaced by v (NULL: removed); return the
+ * reader's status and message. */
+static int parse_with(const rbs_field *f, size_t k, json_t *v, rbs_error *err)
+{
+    rbs_results *r = make_results();
+    char *s = dump(r, 0);
+    rbs_results_free(r);
+    json_error_t je;
+    json_t *root = json_loads(s, 0, &je);
+    assert_non_null(root);
+    free(s);
+    json_t *sp = json_array_get(json_object_get(json_object_get(json_object_get(root, "methods"), "vp"), "speeds"), 1);
+    assert_non_null(sp);
+    json_t *parent = sp;
+    const char *key = f->json;
+    if (f->keys && f->keys[0]) {
+        parent = json_object_get(sp, f->json);
+        key = f->keys[k];
+    }
+    assert_non_null(json_object_get(parent, key));
+    if (f->keys && !f->keys[0] && v) {
+        assert_int_equal(json_array_set_new(json_object_get(sp, f->json), k, v), 0);
+    } else if (v) {
+        assert_int_equal(json_object_set_new(parent, key, v), 0);
+    } else {
+        assert_int_equal(json_object_del(parent, key), 0);
+    }
+    char *t = json_dumps(root, JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(17));
+    json_decref(root);
+    rbs_results *q = NULL;
+    rbs_error_clear(err);
+    int st = rbs_results_parse(&q, t, strlen(t), "r.json", err);
+    free(t);
+    rbs_results_free(q);
+    return st;
+}
+
+/* Every row of the field table: removing it, or giving it the wrong type, is an error naming its path. */
+static void test_every_field_required(void **state)
+{
+    (void)state;
+    size_t nf;
+    const rbs_field *fs = rbs_speed_fields(&nf);
+    size_t checked = 0;
+    for (size_t i = 0; i < nf; i++) {
+        const rbs_field *f = &fs[i];
+        if (!f->json)
+            continue;
+        for (size_t k = 0; k < f->n; k++) {
+            char path[128], want[192];
+            if (f->keys && f->keys[0])
+                snprintf(path, sizeof path, "r.json: methods.vp.speeds[1].%s.%s: ", f->json, f->keys[k]);
+            else if (f->keys)
+                snprintf(path, sizeof path, "r.json: methods.vp.speeds[1].%s[%zu]: ", f->json, k);
+            else
+                snprintf(path, sizeof path, "r.json: methods.vp.speeds[1].%s: ", f->json);
+            rbs_error err;
+            if (!(f->keys && !f->keys[0])) { /* an element of a JSON array cannot go missing alone */
+                assert_int_equal(parse_with(f, k, NULL, &err), RBS_EPARSE);
+                snprintf(want, sizeof want, "%smissing", path);
+                if (!strstr(err.msg, want))
+                    fail_msg("row %s: message \"%s\" does not contain \"%s\"", f->member, err.msg, want);
+            }
+            const int named = f->type == RBS_FT_MOTION || f->type == RBS_FT_OUTCOME;
+            assert_int_equal(parse_with(f, k, named ? json_integer(2) : json_string("2.385"), &err), RBS_EPARSE);
+            snprintf(want, sizeof want, "%sexpected %s", path, named ? "a string" : "");
+            if (!strstr(err.msg, want))
+                fail_msg("row %s: message \"%s\" does not contain \"%s\"", f->member, err.msg, want);
+            checked++;
+        }
+    }
+    assert_true(checked >= 28); /* 5 scalars + 4 + 2 + 2 + 2 elements + 3 scalars + 12 state values */
+    /* range of a count, and of an enum name */
+    rbs_error err;
+    for (size_t i = 0; i < nf; i++) {
+        if (fs[i].type == RBS_FT_COUNT) {
+            assert_int_equal(parse_with(&fs[i], 0, json_integer(1000001), &err), RBS_EPARSE);
+            assert_non_null(strstr(err.msg, "1000001 out of range 0 .. 1000000"));
+        }
+        if (fs[i].type == RBS_FT_OUTCOME) {
+            assert_int_equal(parse_with(&fs[i], 0, json_string("exploded"), &err), RBS_EPARSE);
+            assert_non_null(strstr(err.msg, "outcome: expected one of ok, contact, diverged"));
+        }
+        if (fs[i].type == RBS_FT_REAL_REQ) {
+            assert_int_equal(parse_with(&fs[i], 0, json_null(), &err), RBS_EPARSE);
+            assert_non_null(strstr(err.msg, "expected a number, found null"));
+        }
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_roundtrip_bytes), cmocka_unit_test(test_mask_timings),
         cmocka_unit_test(test_errors),          cmocka_unit_test(test_bad_inputs),
-        cmocka_unit_test(test_one_method),
+        cmocka_unit_test(test_one_method),      cmocka_unit_test(test_csv),
+        cmocka_unit_test(test_every_field_required),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

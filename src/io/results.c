@@ -1,5 +1,6 @@
-/* results.c — results.json, the hand-over between the sweep stage and the rendering stage (SPEC §8,
- * issue 3): the in-memory rbs_results (rbs/results.h), its jansson writer and its strict reader.
+/* results.c — results.json, the hand-over between the sweep stage and the rendering stage (SPEC §8):
+ * the jansson writer and strict reader of the results data model (rbs/result.h), and the per-method
+ * CSV tables.
  *
  * Method
  *   Writer: builds one jansson tree with keys inserted in a fixed order and dumps it with
@@ -209,7 +210,7 @@ static json_t *build_timings(builder *b, const rbs_results *r, int mask)
     put(b, t, "wall_seconds", num(b, mask ? 0.0 : r->wall_seconds));
     put(b, t, "threads", uint_(b, mask ? 0u : r->threads));
     put(b, t, "ranks", uint_(b, mask ? 0u : r->ranks));
-    /* issue 6 (MPI): per-rank busy seconds; masked, the arrays are empty (their length is the rank count) */
+    /* MPI: per-rank busy seconds; masked, the arrays are empty (their length is the rank count) */
     const size_t nrb = mask || !r->rank_busy || !r->rank_cpu ? 0 : r->n_rank_busy;
     put(b, t, "finish_seconds", num(b, mask ? 0.0 : r->finish_seconds));
     put(b, t, "rank_busy_seconds", num_array(b, r->rank_busy, nrb));
@@ -887,7 +888,7 @@ static int read_timings(rd *c, const json_t *root, rbs_results *r)
     if (!t || !get_num(c, t, "wall_seconds", &r->wall_seconds, 1) || !get_unsigned(c, t, "threads", &r->threads) ||
         !get_unsigned(c, t, "ranks", &r->ranks))
         return 0;
-    /* issue 6 (MPI): optional (files written before it have none) */
+    /* MPI: optional (files written before the MPI driver have none) */
     if (json_object_get(t, "rank_busy_seconds")) {
         size_t n1 = 0, n2 = 0;
         if (!get_num(c, t, "finish_seconds", &r->finish_seconds, 1) ||

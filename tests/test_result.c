@@ -1,0 +1,177 @@
+/* test_result.c — the core results data model (src/core/result.c): allocation and release (NaN
+ * markers, re-allocation frees the earlier storage, free accepts NULL), the name tables (every name
+ * parses back to its value, out-of-range values and unknown names are refused), and the field table
+ * generated from RBS_SPEED_FIELDS (rows tile the fixed part of rbs_speed_result without overlap, each
+ * row's offset is its member's). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <cmocka.h>
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rbs/model.h"
+#include "rbs/result.h"
+#include "rbs/sim.h"
+
+static void test_alloc(void **state)
+{
+    (void)state;
+    rbs_results *r = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_results_new(NULL, &err), RBS_EINVAL);
+    assert_int_equal(rbs_results_new(&r, &err), RBS_OK);
+    for (int m = 0; m < RBS_NMETHODS; m++) {
+        assert_int_equal(r->methods[m].method, m);
+        assert_int_equal(r->methods[m].present, 0);
+        for (int e = 0; e < RBS_NEVENTS; e++)
+            assert_true(isnan(r->methods[m].events[e].value));
+        assert_true(isnan(r->methods[m].linear_critical));
+    }
+    assert_true(isnan(r->seal_shaft_ratio));
+    assert_int_equal(rbs_results_alloc_method(r, 2, 3, &err), RBS_EINVAL);
+    assert_int_equal(rbs_results_alloc_method(NULL, 0, 3, &err), RBS_EINVAL);
+    assert_int_equal(rbs_results_alloc_method(r, RBS_METHOD_VP, (size_t)-1, &err), RBS_ENOMEM);
+    assert_int_equal(rbs_results_alloc_method(r, RBS_METHOD_VP, 7, &err), RBS_OK);
+    rbs_method_result *M = &r->methods[RBS_METHOD_VP];
+    assert_int_equal(M->present, 1);
+    assert_int_equal(M->n_speeds, 7);
+    for (size_t i = 0; i < 7; i++) {
+        assert_true(isnan(M->speeds[i].speed));
+        assert_true(isnan(M->modes[i].speed) && isnan(M->modes[i].max_re) && isnan(M->modes[i].equilibrium[3]));
+        assert_null(M->speeds[i].poincare);
+    }
+    /* arrays owned by the results: re-allocating frees them (valgrind/ASan would see a leak otherwise) */
+    M->speeds[2].poincare = malloc(3 * sizeof(double));
+    M->speeds[2].spectrum_y1 = malloc(5 * sizeof(double));
+    assert_int_equal(rbs_results_alloc_hist(r, RBS_METHOD_VP, 2, &err), RBS_OK);
+    assert_int_equal(M->n_hist, 2);
+    M->hist[1].data = malloc(8 * sizeof(double));
+    assert_int_equal(rbs_results_alloc_hist(r, RBS_METHOD_VP, 0, &err), RBS_OK);
+    assert_null(M->hist);
+    assert_int_equal(M->n_hist, 0);
+    assert_int_equal(rbs_results_alloc_hist(r, 5, 1, &err), RBS_EINVAL);
+    assert_int_equal(rbs_results_alloc_hist(r, RBS_METHOD_VP, 1, &err), RBS_OK);
+    M->hist[0].data = malloc(8 * sizeof(double));
+    assert_int_equal(rbs_results_alloc_method(r, RBS_METHOD_VP, 2, &err), RBS_OK);
+    assert_int_equal(M->n_speeds, 2);
+    assert_int_equal(M->n_hist, 0);
+    r->rank_busy = malloc(sizeof(double));
+    rbs_results_free(r);
+    rbs_results_free(NULL);
+}
+
+static void check_names(int kind, int n, const char *const *want)
+{
+    for (int i = 0; i < n; i++) {
+        assert_string_equal(rbs_names_name(kind, i), want[i]);
+        assert_int_equal(rbs_names_parse(kind, want[i]), i);
+    }
+    assert_string_equal(rbs_names_name(kind, n), "unknown");
+    assert_string_equal(rbs_names_name(kind, -1), "unknown");
+    assert_int_equal(rbs_names_parse(kind, "Period-1"), -1);
+    assert_int_equal(rbs_names_parse(kind, NULL), -1);
+}
+
+static void test_names(void **state)
+{
+    (void)state;
+    static const char *const motion[] = {"period-1", "period-n", "quasi-periodic", "chaotic", "contact", "diverged"};
+    static const char *const outcome[] = {"ok", "contact", "diverged"};
+    static const char *const event[] = {"critical_speed", "bifurcation_speed", "oil_whirl_speed", "stability_threshold"};
+    static const char *const mode[] = {"continuation", "independent", "coastdown"};
+    static const char *const method[] = {"traditional", "vp"};
+    check_names(RBS_NAMES_MOTION, RBS_MOTION_DIVERGED + 1, motion);
+    check_names(RBS_NAMES_OUTCOME, RBS_OUTCOME_DIVERGED + 1, outcome);
+    check_names(RBS_NAMES_EVENT, RBS_NEVENTS, event);
+    check_names(RBS_NAMES_MODE, 3, mode);
+    check_names(RBS_NAMES_METHOD, RBS_NMETHODS, method);
+    /* the public helpers are the same tables */
+    assert_string_equal(rbs_motion_name(RBS_MOTION_CHAOTIC), "chaotic");
+    assert_int_equal(rbs_outcome_parse("contact"), RBS_OUTCOME_CONTACT);
+    assert_string_equal(rbs_event_key(RBS_EV_STABILITY), "stability_threshold");
+    assert_string_equal(rbs_mode_name(RBS_MODE_COASTDOWN), "coastdown");
+    assert_int_equal(rbs_mode_parse("independent"), RBS_MODE_INDEPENDENT);
+    assert_string_equal(rbs_method_name(RBS_METHOD_VP), "vp");
+    assert_int_equal(rbs_method_parse("traditional"), RBS_METHOD_TRAD);
+    assert_int_equal(rbs_method_parse("both"), -1);
+    assert_string_equal(rbs_names_name(99, 0), "unknown");
+    char buf[64];
+    assert_string_equal(rbs_names_join(RBS_NAMES_MODE, buf, sizeof buf), "continuation, independent, coastdown");
+    assert_string_equal(rbs_names_join(RBS_NAMES_OUTCOME, buf, 8), "ok, con"); /* truncated, terminated */
+    assert_string_equal(rbs_names_join(99, buf, sizeof buf), "");
+}
+
+static size_t type_size(int t)
+{
+    return t == RBS_FT_REAL || t == RBS_FT_REAL_REQ ? sizeof(double) : t == RBS_FT_UINT ? sizeof(unsigned) : sizeof(int);
+}
+
+static void test_field_table(void **state)
+{
+    (void)state;
+    size_t nf;
+    const rbs_field *fs = rbs_speed_fields(&nf);
+    assert_true(nf >= 13);
+    /* rows in table order tile [0, offsetof(n_poincare)) apart from alignment padding, without overlap */
+    size_t end = 0, bytes = 0;
+    for (size_t i = 0; i < nf; i++) {
+        const size_t sz = type_size(fs[i].type);
+        assert_true(fs[i].offset >= end);
+        assert_int_equal(fs[i].offset % sz, 0);
+        assert_true(fs[i].n >= 1);
+        end = fs[i].offset + fs[i].n * sz;
+        bytes += fs[i].n * sz;
+        if (fs[i].keys && fs[i].keys[0])
+            for (size_t k = 0; k < fs[i].n; k++)
+                assert_non_null(fs[i].keys[k]);
+        if (fs[i].csv[0]) {
+            assert_non_null(fs[i].fmt);
+            for (size_t k = 0; k < fs[i].n; k++)
+                assert_non_null(fs[i].csv[k]);
+        }
+    }
+    assert_true(end <= offsetof(rbs_speed_result, n_poincare));
+    assert_true(offsetof(rbs_speed_result, n_poincare) - bytes < sizeof(double)); /* at most padding */
+    /* a few rows against their members (the offsets come from the same X-macro that declares them) */
+    int seen = 0;
+    for (size_t i = 0; i < nf; i++) {
+        if (!strcmp(fs[i].member, "speed")) {
+            assert_int_equal(fs[i].offset, offsetof(rbs_speed_result, speed));
+            assert_int_equal(fs[i].type, RBS_FT_REAL_REQ);
+            seen++;
+        } else if (!strcmp(fs[i].member, "half_order")) {
+            assert_int_equal(fs[i].offset, offsetof(rbs_speed_result, half_order));
+            assert_string_equal(fs[i].json, "component_half");
+            assert_string_equal(fs[i].keys[1], "order_y2");
+            assert_string_equal(fs[i].csv[0], "y1_half_order");
+            seen++;
+        } else if (!strcmp(fs[i].member, "start_state")) {
+            assert_int_equal(fs[i].n, 12);
+            assert_null(fs[i].keys[0]);
+            assert_null(fs[i].csv[0]);
+            seen++;
+        } else if (!strcmp(fs[i].member, "outcome_rev")) {
+            assert_string_equal(fs[i].json, "outcome_revolution");
+            assert_null(fs[i].csv[0]);
+            seen++;
+        }
+    }
+    assert_int_equal(seen, 4);
+    size_t n2;
+    assert_ptr_equal(rbs_speed_fields(&n2), fs);
+    assert_int_equal(n2, nf);
+    assert_ptr_equal(rbs_speed_fields(NULL), fs);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_alloc),
+        cmocka_unit_test(test_names),
+        cmocka_unit_test(test_field_table),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
