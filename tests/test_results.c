@@ -337,7 +337,23 @@ static void test_one_method(void **state)
     rbs_results_free(r);
 }
 
-/* The CSV table, against the header and row format of the hand-written writer it replaced. */
+/* Split a CSV line (without its newline) into at most cap cells, in place; returns the count. */
+static size_t split_csv(char *line, char **cells, size_t cap)
+{
+    size_t n = 0;
+    for (char *p = line; n < cap;) {
+        cells[n++] = p;
+        char *c = strchr(p, ',');
+        if (!c)
+            break;
+        *c = '\0';
+        p = c + 1;
+    }
+    return n;
+}
+
+/* The CSV table, against the header and row format of the hand-written writer it replaced: those 16
+ * columns keep their names, relative order and number formats (a column added later may sit anywhere). */
 static void test_csv(void **state)
 {
     (void)state;
@@ -353,22 +369,47 @@ static void test_csv(void **state)
     rbs_error err;
     assert_int_equal(rbs_results_write_csv(f, M, &err), RBS_OK);
     fclose(f);
-    char want[4096];
-    int k = snprintf(want, sizeof want, "%s",
-                     "speed,motion,period,outcome,x1,y1,x2,y2,y1_1x,y2_1x,y1_half,y2_half,y1_half_order,y2_half_order,"
-                     "clamped_share,transient_used\n");
+    char old_head[] = "speed,motion,period,outcome,x1,y1,x2,y2,y1_1x,y2_1x,y1_half,y2_half,y1_half_order,"
+                      "y2_half_order,clamped_share,transient_used";
+    char *oh[32], *nh[64], *line[64], *cell[64], *ocell[32];
+    const size_t n_old = split_csv(old_head, oh, 32);
+    assert_int_equal(n_old, 16);
+    char *save = NULL, *ln = strtok_r(buf, "\n", &save);
+    size_t n_lines = 0;
+    while (ln && n_lines < 64) {
+        line[n_lines++] = ln;
+        ln = strtok_r(NULL, "\n", &save);
+    }
+    assert_int_equal(n_lines, 1 + M->n_speeds);
+    const size_t n_new = split_csv(line[0], nh, 64);
+    size_t col[32], last = 0;
+    for (size_t j = 0; j < n_old; j++) {
+        col[j] = n_new;
+        for (size_t q = 0; q < n_new; q++)
+            if (!strcmp(nh[q], oh[j]))
+                col[j] = q;
+        if (col[j] == n_new)
+            fail_msg("CSV column %s missing", oh[j]);
+        assert_true(j == 0 || col[j] > last);
+        last = col[j];
+    }
     static const char *const outcome[] = {"ok", "contact", "diverged"};
     for (size_t i = 0; i < M->n_speeds; i++) {
-        const rbs_speed_result *s = &M->speeds[i];
-        k += snprintf(want + k, sizeof want - (size_t)k,
-                      "%.10g,%s,%d,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.4f,%.4f,%.6g,%u\n", s->speed,
-                      i ? "period-n" : "period-1", s->period, outcome[s->outcome], s->amplitude[0], s->amplitude[1],
-                      s->amplitude[2], s->amplitude[3], s->comp1x[0], s->comp1x[1], s->comp_half[0], s->comp_half[1],
-                      s->half_order[0], s->half_order[1], s->clamped_share, s->transient_used);
+        const rbs_speed_result *sp = &M->speeds[i];
+        char want[1024];
+        snprintf(want, sizeof want, "%.10g,%s,%d,%s,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.10g,%.4f,%.4f,%.6g,%u",
+                 sp->speed, i ? "period-n" : "period-1", sp->period, outcome[sp->outcome], sp->amplitude[0],
+                 sp->amplitude[1], sp->amplitude[2], sp->amplitude[3], sp->comp1x[0], sp->comp1x[1], sp->comp_half[0],
+                 sp->comp_half[1], sp->half_order[0], sp->half_order[1], sp->clamped_share, sp->transient_used);
+        assert_int_equal(split_csv(want, ocell, 32), n_old);
+        assert_int_equal(split_csv(line[1 + i], cell, 64), n_new);
+        for (size_t j = 0; j < n_old; j++)
+            if (strcmp(cell[col[j]], ocell[j]))
+                fail_msg("speed %zu, column %s: \"%s\", expected \"%s\"", i, oh[j], cell[col[j]], ocell[j]);
     }
-    assert_string_equal(buf, want);
-    assert_non_null(strstr(buf, ",contact,"));
-    assert_non_null(strstr(buf, ",0.4877,0.0123457,9\n")); /* %.4f and %.6g survive */
+    assert_string_equal(cell[col[3]], "contact");
+    assert_string_equal(cell[col[13]], "0.4877"); /* %.4f */
+    assert_string_equal(cell[col[14]], "0.0123457"); /* %.6g */
     free(buf);
     assert_int_equal(rbs_results_write_csv(NULL, M, &err), RBS_EINVAL);
     rbs_results_free(r);
