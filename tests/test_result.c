@@ -160,6 +160,12 @@ static void test_field_table(void **state)
         }
     }
     assert_int_equal(seen, 4);
+    size_t nm;
+    const rbs_field *mf = rbs_method_fields(&nm);
+    assert_true(nm >= 1);
+    assert_string_equal(mf[0].member, "linear_critical");
+    assert_int_equal(mf[0].offset, offsetof(rbs_method_result, linear_critical));
+    assert_string_equal(mf[0].json, "linear_critical_speed");
     size_t n2;
     assert_ptr_equal(rbs_speed_fields(&n2), fs);
     assert_int_equal(n2, nf);

@@ -292,6 +292,10 @@ static void test_errors(void **state)
                  "variant.samples.kernel: string too long");
     expect_error("\"data\": [\n      [", "\"data\": [\n      [1, ", "histories[0].data[0]: expected 8 numbers, found 9");
     expect_error("\"methods\": {", "\"methods\": {\"zz\": 1}, \"methods_old\": {", "methods: neither");
+    expect_error("\"linear_critical_speed\": null", "\"linear_critical_speeds\": null",
+                 "results.json: methods.vp.linear_critical_speed: missing (expected a number or null)");
+    expect_error("\"linear_critical_speed\": 301.25", "\"linear_critical_speed\": true",
+                 "results.json: methods.traditional.linear_critical_speed: expected a number or null, found boolean");
 }
 
 static void test_bad_inputs(void **state)

@@ -61,23 +61,26 @@ typedef struct rbs_speed_result {
     double *spectrum_y1, *spectrum_y2;
 } rbs_speed_result;
 
-/* The rows of RBS_SPEED_FIELDS as data (offsets into rbs_speed_result), *n set to their count. */
-const rbs_field *rbs_speed_fields(size_t *n);
-
 typedef struct rbs_method_result {
     int method;                 /* RBS_METHOD_* */
     int present;                /* 0 when the method was not run */
     size_t n_speeds;
     rbs_speed_result *speeds;
     rbs_event events[RBS_NEVENTS];
-    double linear_critical;     /* linearised estimate of the first critical speed [rad/s] (NAN if none):
-                                   peak of the linear unbalance response of the disk (Y1) */
+    /* RBS_METHOD_FIELDS (rbs/result_fields.h): linear_critical, the linearised estimate of the first
+     * critical speed [rad/s] (NAN if none): peak of the linear unbalance response of the disk (Y1) */
+    RBS_METHOD_FIELDS(RBS_RF_DECL_S, RBS_RF_DECL_A)
     rbs_modes *modes;           /* n_speeds entries */
     size_t n_hist;
     rbs_history *hist;
     double wall_seconds, cpu_seconds;
     unsigned long rhs_evals;
 } rbs_method_result;
+
+/* The rows of RBS_SPEED_FIELDS / RBS_METHOD_FIELDS as data (offsets into rbs_speed_result /
+ * rbs_method_result), *n (may be NULL) set to their count. */
+const rbs_field *rbs_speed_fields(size_t *n);
+const rbs_field *rbs_method_fields(size_t *n);
 
 typedef struct rbs_results {
     char tool_version[32];

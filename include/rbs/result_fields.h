@@ -23,7 +23,7 @@
  * columns (rbs_results_write_csv). The variable-length arrays (Poincaré points, spectra) are written
  * after these by hand.
  *
- * How to add a field: add ONE row here, e.g.
+ * How to add a field of a speed: add ONE row to RBS_SPEED_FIELDS, e.g.
  *       S(real, floquet_max, "floquet_max", "floquet_max", "%.10g")      largest |Floquet multiplier|
  *   and compute it where the speed is stored (store_speed in src/core/sweep.c). It is then a member
  *   s->floquet_max, written to results.json after the row before it, read back (missing or mistyped:
@@ -50,6 +50,13 @@
     S(uint, transient_used, "transient_used", "transient_used", "%u") /* revolutions of transient run */           \
     S(real, rhs_per_rev, "rhs_per_rev", NULL, NULL)                /* RHS evaluations per revolution */            \
     A(real, start_state, 12, "start_state", (NULL), (NULL), NULL)  /* SI state the speed started from */
+
+/* RBS_METHOD_FIELDS(S, A): the scalar fields of one method's results (rbs_method_result), written to
+ * results.json after its "events" object (csv and fmt unused: a method has no CSV row; not carried by
+ * MPI: rank 0 computes them in rbs_sweep_finish). Same row syntax and one-edit rule as above; the value
+ * is computed in rbs_sweep_finish (e.g. in rbs_analysis_events). */
+#define RBS_METHOD_FIELDS(S, A)                                                                                    \
+    S(real, linear_critical, "linear_critical_speed", NULL, NULL) /* linearised first critical speed [rad/s] */
 
 /* C type of each field type */
 #define RBS_RF_CTYPE_real double

@@ -1,7 +1,8 @@
 /* result.c — the results data model (rbs/result.h): allocation and release of rbs_results, the name
  * tables of motions, outcomes, events, sweep modes and methods (each name spelled here only), and the
- * run-time table of a speed's fields generated from RBS_SPEED_FIELDS (rbs/result_fields.h), which the
- * JSON, CSV and MPI code walk instead of naming each field.
+ * run-time tables of a speed's and a method's fields generated from RBS_SPEED_FIELDS and
+ * RBS_METHOD_FIELDS (rbs/result_fields.h), which the JSON, CSV and MPI code walk instead of naming
+ * each field.
  *
  * Method: plain calloc/free; a constructor that fails frees what it made. The field table holds
  * offsetof() of each member, so generic code reads and writes a field through (char *)rec + offset
@@ -102,12 +103,17 @@ int rbs_method_parse(const char *name) { return rbs_names_parse(RBS_NAMES_METHOD
 #define FT_outcome RBS_FT_OUTCOME
 #define LIST(...) {__VA_ARGS__}
 #define ROW_S(type, member, json, csv, fmt)                                                                        \
-    {FT_##type, #member, offsetof(rbs_speed_result, member), 1, json, NULL, (const char *const[]){csv}, fmt},
+    {FT_##type, #member, offsetof(REC, member), 1, json, NULL, (const char *const[]){csv}, fmt},
 #define ROW_A(type, member, n, json, keys, csvs, fmt)                                                              \
-    {FT_##type, #member, offsetof(rbs_speed_result, member), n, json, (const char *const[])LIST keys,             \
+    {FT_##type, #member, offsetof(REC, member), n, json, (const char *const[])LIST keys,                          \
      (const char *const[])LIST csvs, fmt},
 
+#define REC rbs_speed_result
 static const rbs_field SPEED_FIELDS[] = {RBS_SPEED_FIELDS(ROW_S, ROW_A)};
+#undef REC
+#define REC rbs_method_result
+static const rbs_field METHOD_FIELDS[] = {RBS_METHOD_FIELDS(ROW_S, ROW_A)};
+#undef REC
 
 #undef ROW_S
 #undef ROW_A
@@ -118,6 +124,13 @@ const rbs_field *rbs_speed_fields(size_t *n)
     if (n)
         *n = sizeof SPEED_FIELDS / sizeof SPEED_FIELDS[0];
     return SPEED_FIELDS;
+}
+
+const rbs_field *rbs_method_fields(size_t *n)
+{
+    if (n)
+        *n = sizeof METHOD_FIELDS / sizeof METHOD_FIELDS[0];
+    return METHOD_FIELDS;
 }
 
 /* ------------------------------------------------------------------------------------------------ */

@@ -15,8 +15,9 @@
  *   "results.json: methods.vp.speeds[3].amplitude.x1: expected a number, found string".
  *   Keys the reader does not know are ignored (newer writers may add fields).
  *   write -> read -> write is byte-identical (tests/test_results.c).
- *   The fixed fields of a speed are not named here: the writer, the reader and the CSV walk the rows of
- *   RBS_SPEED_FIELDS (rbs/result_fields.h, as data from rbs_speed_fields()).
+ *   The fixed fields of a speed and a method are not named here: the writer, the reader and the CSV
+ *   walk the rows of RBS_SPEED_FIELDS and RBS_METHOD_FIELDS (rbs/result_fields.h, as data from
+ *   rbs_speed_fields() and rbs_method_fields()).
  *
  * References: jansson 2.14 API (json_dumps flags, json_loadb, json_error_t); POSIX mkstemp/fsync/rename. */
 #include "rbs/results.h"
@@ -301,7 +302,9 @@ static json_t *build_method(builder *b, const rbs_method_result *m)
         put(b, ev, key, str(b, E->evidence));
     }
     put(b, o, "events", ev);
-    put(b, o, "linear_critical_speed", num(b, m->linear_critical));
+    size_t nf;
+    const rbs_field *fs = rbs_method_fields(&nf);
+    put_fields(b, o, m, fs, nf);
     json_t *sp = chk(b, json_array());
     for (size_t i = 0; i < m->n_speeds && m->speeds && sp; i++)
         push(b, sp, build_speed(b, &m->speeds[i]));
@@ -1048,7 +1051,9 @@ static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
             return 0;
     }
     leave(c, old);
-    if (!get_num(c, o, "linear_critical_speed", &m->linear_critical, 1))
+    size_t nf;
+    const rbs_field *fs = rbs_method_fields(&nf);
+    if (!read_fields(c, o, m, fs, nf))
         return 0;
 
     json_t *sp = get_arr(c, o, "speeds", &old);
