@@ -150,6 +150,12 @@ static void test_job_roundtrip(void **st)
     j.opts.threads = 3;
     j.opts.run_method[0] = 0;
     j.opts.max_order = 2.5;
+    j.opts.fast = 0;
+    j.opts.early_exit = 0;
+    j.opts.linear = 0;
+    j.opts.spectrum_spr = 48;
+    j.opts.history_revs = 17;
+    j.opts.history_spr = 8;
     snprintf(j.ini, sizeof j.ini, "/data/variants/pump é.ini");
     memset(j.ini_sha256, 'a', 64);
     memset(j.samples_sha256, 'b', 64);
@@ -163,7 +169,13 @@ static void test_job_roundtrip(void **st)
     assert_int_equal(k.opts.run_method[0], 0);
     assert_int_equal(k.opts.run_method[1], 1);
     assert_true(k.opts.max_order == 2.5);
-    assert_int_equal(k.opts.history_spr, j.opts.history_spr);
+    assert_int_equal(k.opts.history_spr, 8);
+    assert_int_equal(k.opts.history_revs, 17);
+    assert_int_equal(k.opts.spectrum_spr, 48);
+    assert_int_equal(k.opts.fast, 0);
+    assert_int_equal(k.opts.early_exit, 0);
+    assert_int_equal(k.opts.linear, 0);
+    assert_int_equal(k.opts.s.mode, RBS_MODE_COASTDOWN);
     assert_null(k.opts.progress);
     assert_null(k.opts.cancel);
     assert_string_equal(k.ini, j.ini);

@@ -12,6 +12,7 @@
 #include "rbs/mpi_sweep.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -128,27 +129,32 @@ static double *get_arr(rd *r, size_t *n, size_t max)
 
 /* ---- job ---------------------------------------------------------------------------------------- */
 
+/* The fields of rbs_sweep_opts a job carries, in wire order (progress, progress_ud and cancel stay
+ * behind): a new sweep option is one row here. */
+enum { J_F64, J_U32, J_I32 };
+static const struct {
+    int type;
+    size_t offset;
+} JOB_FIELDS[] = {
+    {J_F64, offsetof(rbs_sweep_opts, s.start)},         {J_F64, offsetof(rbs_sweep_opts, s.stop)},
+    {J_F64, offsetof(rbs_sweep_opts, s.step)},          {J_U32, offsetof(rbs_sweep_opts, s.revolutions)},
+    {J_U32, offsetof(rbs_sweep_opts, s.transient)},     {J_F64, offsetof(rbs_sweep_opts, s.tolerance)},
+    {J_I32, offsetof(rbs_sweep_opts, s.mode)},          {J_I32, offsetof(rbs_sweep_opts, run_method[RBS_METHOD_TRAD])},
+    {J_I32, offsetof(rbs_sweep_opts, run_method[RBS_METHOD_VP])},
+    {J_U32, offsetof(rbs_sweep_opts, threads)},         {J_I32, offsetof(rbs_sweep_opts, fast)},
+    {J_I32, offsetof(rbs_sweep_opts, early_exit)},      {J_I32, offsetof(rbs_sweep_opts, linear)},
+    {J_U32, offsetof(rbs_sweep_opts, spectrum_spr)},    {J_F64, offsetof(rbs_sweep_opts, max_order)},
+    {J_U32, offsetof(rbs_sweep_opts, history_revs)},    {J_U32, offsetof(rbs_sweep_opts, history_spr)},
+};
+_Static_assert(RBS_NMETHODS == 2, "JOB_FIELDS lists run_method of both methods");
+_Static_assert(sizeof(int) == 4 && sizeof(unsigned) == 4, "J_U32 / J_I32 fields are 4 bytes");
+
 int rbs_mpi_pack_job(rbs_buf *b, const rbs_mpi_job *j)
 {
-    const rbs_sweep_opts *o = &j->opts;
+    const unsigned char *o = (const unsigned char *)&j->opts;
     put_u32(b, MAGIC_JOB);
-    put_f64(b, o->s.start);
-    put_f64(b, o->s.stop);
-    put_f64(b, o->s.step);
-    put_u32(b, o->s.revolutions);
-    put_u32(b, o->s.transient);
-    put_f64(b, o->s.tolerance);
-    put_i32(b, o->s.mode);
-    for (int m = 0; m < RBS_NMETHODS; m++)
-        put_i32(b, o->run_method[m]);
-    put_u32(b, o->threads);
-    put_i32(b, o->fast);
-    put_i32(b, o->early_exit);
-    put_i32(b, o->linear);
-    put_u32(b, o->spectrum_spr);
-    put_f64(b, o->max_order);
-    put_u32(b, o->history_revs);
-    put_u32(b, o->history_spr);
+    for (size_t i = 0; i < sizeof JOB_FIELDS / sizeof JOB_FIELDS[0]; i++)
+        put(b, o + JOB_FIELDS[i].offset, JOB_FIELDS[i].type == J_F64 ? sizeof(double) : sizeof(uint32_t));
     put_str(b, j->ini);
     put_str(b, j->ini_sha256);
     put_str(b, j->samples_sha256);
@@ -160,26 +166,11 @@ int rbs_mpi_unpack_job(const void *buf, size_t len, rbs_mpi_job *j, rbs_error *e
 {
     rd r = {buf, len, 0, 0};
     memset(j, 0, sizeof *j);
-    rbs_sweep_opts *o = &j->opts;
+    unsigned char *o = (unsigned char *)&j->opts;
     if (get_u32(&r) != MAGIC_JOB)
         return rbs_error_set(err, RBS_EPARSE, "MPI job message: bad magic (ranks of different builds or byte order?)");
-    o->s.start = get_f64(&r);
-    o->s.stop = get_f64(&r);
-    o->s.step = get_f64(&r);
-    o->s.revolutions = get_u32(&r);
-    o->s.transient = get_u32(&r);
-    o->s.tolerance = get_f64(&r);
-    o->s.mode = get_i32(&r);
-    for (int m = 0; m < RBS_NMETHODS; m++)
-        o->run_method[m] = get_i32(&r);
-    o->threads = get_u32(&r);
-    o->fast = get_i32(&r);
-    o->early_exit = get_i32(&r);
-    o->linear = get_i32(&r);
-    o->spectrum_spr = get_u32(&r);
-    o->max_order = get_f64(&r);
-    o->history_revs = get_u32(&r);
-    o->history_spr = get_u32(&r);
+    for (size_t i = 0; i < sizeof JOB_FIELDS / sizeof JOB_FIELDS[0]; i++)
+        get(&r, o + JOB_FIELDS[i].offset, JOB_FIELDS[i].type == J_F64 ? sizeof(double) : sizeof(uint32_t));
     get_str(&r, j->ini, sizeof j->ini);
     get_str(&r, j->ini_sha256, sizeof j->ini_sha256);
     get_str(&r, j->samples_sha256, sizeof j->samples_sha256);
