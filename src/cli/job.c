@@ -62,7 +62,8 @@ int rbs_job_parse_option(rbs_job_args *a, const char *name, const char *value)
     }
     if (!strcmp(name, "mode")) {
         if ((a->mode = rbs_mode_parse(value)) < 0) {
-            rbs_cli_errorf("--mode \"%s\": allowed continuation, independent, coastdown", value);
+            char allowed[64];
+            rbs_cli_errorf("--mode \"%s\": allowed %s", value, rbs_names_join(RBS_NAMES_MODE, allowed, sizeof allowed));
             return -1;
         }
         return 1;
