@@ -66,7 +66,7 @@ TEST_BIN := $(TEST_SRC:tests/%.c=$(BUILD)/tests/%)
 BENCH_SRC:= $(wildcard tests/bench_*.c)
 BENCH_BIN:= $(BENCH_SRC:tests/%.c=$(BUILD)/tests/%)
 
-.PHONY: all test unit e2e report bench clean deps install layers
+.PHONY: all test unit e2e report bench clean deps install
 all: $(BUILD)/rbsreport $(BUILD)/librbs.a
 
 deps: build/config.mk
@@ -110,6 +110,7 @@ build/test-tools.stamp: | build/config.mk
 test: layers unit e2e
 
 # the one-way layers (core < io < render < cli) over the #include lines, with proof that the check fails
+.PHONY: layers
 layers:
 	@bash tests/layers.sh --self-test
 
