@@ -139,7 +139,12 @@ $(TEST_BIN:%=%.o): private TEST_CPPFLAGS = $(CMOCKA_CFLAGS)
 $(TEST_BIN): $(BUILD)/tests/%: $(BUILD)/tests/%.o $(BUILD)/librbs.a | build/unit-tools.stamp
 	$(CC) $(ALL_CFLAGS) $(LDFLAGS) -o $@ $^ $(ALL_LDLIBS) $(CMOCKA_LIBS)
 
-test: unit e2e
+test: layers unit e2e
+
+# the one-way layers (core < io < render < cli) over the #include lines, with proof that the check fails
+.PHONY: layers
+layers:
+	@bash tests/layers.sh --self-test
 
 unit: $(TEST_BIN)
 	@fail=0; for t in $(TEST_BIN); do echo "== $$t"; $$t || fail=1; done; \

@@ -1,4 +1,4 @@
-/* test_mpi_pack.c — the wire format of the MPI sweep (src/cli/mpi_pack.c, issue 6), without MPI: the
+/* test_mpi_pack.c — the wire format of the MPI sweep (src/cli/mpi_pack.c), without MPI: the
  * slots of a real coarse sweep packed item by item and unpacked into a fresh results object give
  * byte-identical results.json; a job round-trips; truncated, mistyped or out-of-range messages are
  * errors (never a crash or a write outside the job's slots). */
@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "rbs/mpi_sweep.h"
+#include "rbs/result_fields.h"
 #include "rbs/results.h"
 #include "rbs/sweep.h"
 #include "rbs/variant.h"
@@ -100,6 +101,14 @@ static void roundtrip(int mode)
     for (int m = 0; m < RBS_NMETHODS; m++)
         for (size_t i = 0; i < fx.ref->methods[m].n_speeds; i++) {
             const rbs_speed_result *a = &fx.ref->methods[m].speeds[i], *c = &got->methods[m].speeds[i];
+            size_t nf;
+            const rbs_field *fs = rbs_speed_fields(&nf); /* every row of RBS_SPEED_FIELDS */
+            for (size_t q = 0; q < nf; q++) {
+                const size_t sz = fs[q].type == RBS_FT_REAL || fs[q].type == RBS_FT_REAL_REQ ? sizeof(double)
+                                  : fs[q].type == RBS_FT_UINT                             ? sizeof(unsigned)
+                                                                                          : sizeof(int);
+                assert_memory_equal((const char *)a + fs[q].offset, (const char *)c + fs[q].offset, fs[q].n * sz);
+            }
             assert_memory_equal(a->amplitude, c->amplitude, sizeof a->amplitude);
             assert_memory_equal(a->start_state, c->start_state, sizeof a->start_state);
             assert_int_equal(a->n_poincare, c->n_poincare);
@@ -141,6 +150,12 @@ static void test_job_roundtrip(void **st)
     j.opts.threads = 3;
     j.opts.run_method[0] = 0;
     j.opts.max_order = 2.5;
+    j.opts.fast = 0;
+    j.opts.early_exit = 0;
+    j.opts.linear = 0;
+    j.opts.spectrum_spr = 48;
+    j.opts.history_revs = 17;
+    j.opts.history_spr = 8;
     snprintf(j.ini, sizeof j.ini, "/data/variants/pump é.ini");
     memset(j.ini_sha256, 'a', 64);
     memset(j.samples_sha256, 'b', 64);
@@ -154,7 +169,13 @@ static void test_job_roundtrip(void **st)
     assert_int_equal(k.opts.run_method[0], 0);
     assert_int_equal(k.opts.run_method[1], 1);
     assert_true(k.opts.max_order == 2.5);
-    assert_int_equal(k.opts.history_spr, j.opts.history_spr);
+    assert_int_equal(k.opts.history_spr, 8);
+    assert_int_equal(k.opts.history_revs, 17);
+    assert_int_equal(k.opts.spectrum_spr, 48);
+    assert_int_equal(k.opts.fast, 0);
+    assert_int_equal(k.opts.early_exit, 0);
+    assert_int_equal(k.opts.linear, 0);
+    assert_int_equal(k.opts.s.mode, RBS_MODE_COASTDOWN);
     assert_null(k.opts.progress);
     assert_null(k.opts.cancel);
     assert_string_equal(k.ini, j.ini);
