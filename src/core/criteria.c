@@ -1,0 +1,646 @@
+/* criteria.c — the design-review criteria of a pump rotor against its operating range.
+ *
+ * Method (API 684 Level I practice, API 610 Annex I for the amplitude):
+ *  - Critical speeds are the prominent peaks of a 1× response curve. A peak is refined by the parabola
+ *    through its three samples fitted to g = 1/amp²: a single-mode resonance has
+ *    1/|H|² = (1 − r²)² + (2ζr)² ≈ 4(1 − r)² + 4ζ² near r = 1, a parabola in Ω, so the fit is exact for the
+ *    Lorentzian and stays accurate on a grid as coarse as the half-power band; a parabola on amp (or on
+ *    log amp) is only right at the very top and biases coarse-grid peaks. The half-power points are where
+ *    the curve falls to amp_peak/√2 (the "0.707 of the peak" of API 684), found by the same quadratic in g
+ *    through the crossing interval and its neighbour towards the peak; AF = Nc/(N2 − N1). A half-power
+ *    point that the curve does not reach (the curve ends, or it rises into a neighbouring peak first) is
+ *    flagged and its last speed kept as a bound, so AF is then an upper bound — never a made-up number.
+ *  - Separation margins: AF < af_critically_damped needs none; otherwise below the operating range
+ *    SM = min(16, 17(1 − 1/(AF − 1.5))) %, above it min(26, 10 + 17(1 − 1/(AF − 1.5))) %; the actual margin
+ *    is (N_min − Nc)/Nc or (Nc − N_max)/N_max; a critical inside the range fails unless critically damped.
+ *  - Stability: the smallest log decrement of the linearised model over [min, trip] against
+ *    min_log_decrement; modes are followed between speeds by nearest damped frequency, and every δ = 0
+ *    crossing of every mode is listed.
+ *  - Nonlinear margins: the loss of synchronous stability and the oil-whirl onset relative to trip speed.
+ *  - Amplitude: peak-to-peak over diametral clearance = (2a·C)/(2C) = a for a half peak-to-peak a in
+ *    clearance units (SPEC §2), at the seal (disk, C) and the bearings (journals, c).
+ *  - Linearised coefficients at the static equilibrium: Muszynska's K − Mf τ²Ω², DτΩ, D, 2MfτΩ, Mf (paper
+ *    Eq. 1) at the equilibrium eccentricity, and the full 2×2 matrices of the seal and Capone bearing forces
+ *    by central differences. */
+#include "rbs/criteria.h"
+
+#include <math.h>
+#include <string.h>
+
+#include "rbs/bearing.h"
+#include "rbs/seal.h"
+
+void rbs_criteria_default(rbs_criteria_settings *c)
+{
+    c->min_log_decrement = 0.1;
+    c->af_critically_damped = 2.5;
+    c->sm_mode = RBS_SM_API684;
+    c->sm_fixed = 0.15;
+    c->max_amplitude_ratio = 0.35;
+    c->nonlinear_margin = 0.0;
+}
+
+/* ---- peaks ---- */
+
+static int valid(const double *x, const double *a, size_t i) { return isfinite(x[i]) && isfinite(a[i]); }
+
+/* Extremum of the parabola through three points (x ascending): 1 when it lies inside [x0, x2]. */
+static int parabola_extremum(const double *x, const double *y, double *xv, double *yv)
+{
+    const double d1 = (y[1] - y[0]) / (x[1] - x[0]), d2 = (y[2] - y[1]) / (x[2] - x[1]);
+    const double A = (d2 - d1) / (x[2] - x[0]);
+    if (!(A != 0.0) || !isfinite(A))
+        return 0;
+    const double v = 0.5 * (x[0] + x[1]) - d1 / (2.0 * A);
+    if (!(v >= x[0] && v <= x[2]))
+        return 0;
+    *xv = v;
+    *yv = y[0] + d1 * (v - x[0]) + A * (v - x[0]) * (v - x[1]);
+    return 1;
+}
+
+/* Refined peak from samples i-1, i, i+1 (amp[i] the largest). */
+static void refine_peak(const double *x, const double *a, size_t i, double *xs, double *as)
+{
+    *xs = x[i];
+    *as = a[i];
+    const double xx[3] = {x[i - 1], x[i], x[i + 1]};
+    if (a[i - 1] > 0.0 && a[i + 1] > 0.0) {
+        const double g[3] = {1.0 / (a[i - 1] * a[i - 1]), 1.0 / (a[i] * a[i]), 1.0 / (a[i + 1] * a[i + 1])};
+        double xv, gv;
+        if (parabola_extremum(xx, g, &xv, &gv) && gv > 0.0 && gv <= g[1]) {
+            *xs = xv;
+            *as = 1.0 / sqrt(gv);
+            return;
+        }
+    }
+    /* a peak too sharp for the grid (the 1/amp² parabola dips below zero): the parabola on amp */
+    const double yy[3] = {a[i - 1], a[i], a[i + 1]};
+    double xv, yv;
+    if (parabola_extremum(xx, yy, &xv, &yv) && yv >= a[i]) {
+        *xs = xv;
+        *as = yv;
+    }
+}
+
+/* Speed in [x[p], x[q]] where the curve falls to level L (a[p] > L >= a[q]); r is the neighbour of p on the
+ * peak's side (or p itself when there is none): quadratic in g = 1/amp² through r, p, q, else linear. */
+static double crossing(const double *x, const double *a, size_t r, size_t p, size_t q, double L)
+{
+    const double lin = x[p] + (x[q] - x[p]) * (a[p] - L) / (a[p] - a[q]);
+    if (r == p || !(a[q] > 0.0) || !(a[r] > 0.0))
+        return lin;
+    const double G = 1.0 / (L * L);
+    /* Newton form through (x_r, g_r), (x_p, g_p), (x_q, g_q) */
+    const double xr = x[r], xp = x[p], xq = x[q];
+    const double gr = 1.0 / (a[r] * a[r]), gp = 1.0 / (a[p] * a[p]), gq = 1.0 / (a[q] * a[q]);
+    const double d1 = (gp - gr) / (xp - xr), d2 = (gq - gp) / (xq - xp);
+    const double A = (d2 - d1) / (xq - xr);
+    /* g(x) = gp + d2 (x − xp) + A (x − xp)(x − xq): solve for t = x − xp in [0, xq − xp] (either order) */
+    const double h = xq - xp;
+    /* A t² + (d2 − A h) t + (gp − G) = 0 */
+    const double bb = d2 - A * h, cc = gp - G;
+    if (fabs(A) < 1e-300)
+        return fabs(bb) > 0.0 ? xp - cc / bb : lin;
+    const double disc = bb * bb - 4.0 * A * cc;
+    if (disc < 0.0)
+        return lin;
+    const double sq = sqrt(disc);
+    const double t1 = (-bb + sq) / (2.0 * A), t2 = (-bb - sq) / (2.0 * A);
+    const double lo = fmin(0.0, h), hi = fmax(0.0, h);
+    const int ok1 = t1 >= lo && t1 <= hi, ok2 = t2 >= lo && t2 <= hi;
+    if (ok1 && !ok2)
+        return xp + t1;
+    if (ok2 && !ok1)
+        return xp + t2;
+    if (ok1 && ok2) /* both inside: the one nearer the linear estimate */
+        return fabs(xp + t1 - lin) < fabs(xp + t2 - lin) ? xp + t1 : xp + t2;
+    return lin;
+}
+
+/* Half-power point on one side (dir = +1 upwards from index j, −1 downwards from index k) of a peak of
+ * amplitude ap in the valid segment [sa, sb]. */
+static double half_power(const double *x, const double *a, size_t from, int dir, size_t sa, size_t sb, double ap,
+                         int *flag)
+{
+    const double L = ap * M_SQRT1_2;
+    if ((dir > 0 && from == sb) || (dir < 0 && from == sa)) {
+        *flag = RBS_HP_NONE;
+        return NAN;
+    }
+    double vmin = a[from];
+    size_t vidx = from, prev = from;
+    for (size_t m = dir > 0 ? from + 1 : from - 1;; m = dir > 0 ? m + 1 : m - 1) {
+        if (a[m] <= L) {
+            const size_t r = dir > 0 ? (prev > sa ? prev - 1 : prev) : (prev < sb ? prev + 1 : prev);
+            *flag = RBS_HP_FOUND;
+            return crossing(x, a, r, prev, m, L);
+        }
+        if (a[m] < vmin) {
+            vmin = a[m];
+            vidx = m;
+        }
+        if (a[m] - vmin > RBS_CRITERIA_PROMINENCE * ap) {
+            *flag = RBS_HP_MERGED;
+            return x[vidx];
+        }
+        prev = m;
+        if ((dir > 0 && m == sb) || (dir < 0 && m == sa))
+            break;
+    }
+    *flag = RBS_HP_OUTSIDE;
+    return x[dir > 0 ? sb : sa];
+}
+
+size_t rbs_criteria_peaks(const double *speed, const double *amp, size_t n, double limit, rbs_critical *out,
+                          size_t max_out)
+{
+    size_t count = 0;
+    size_t i = 0;
+    while (i < n) {
+        while (i < n && !valid(speed, amp, i))
+            i++;
+        if (i >= n)
+            break;
+        const size_t sa = i;
+        while (i < n && valid(speed, amp, i))
+            i++;
+        const size_t sb = i - 1;
+        if (sb == sa)
+            continue;
+        for (size_t k = sa; k <= sb; k++) {
+            if (k > sa && !(amp[k] > amp[k - 1]))
+                continue;
+            size_t j = k; /* end of a plateau */
+            while (j < sb && amp[j + 1] == amp[k])
+                j++;
+            if (!(j == sb || amp[j + 1] < amp[k]))
+                continue;
+            if (k == sa && j == sb)
+                break; /* a flat segment */
+            /* prominence: height above the higher of the two valleys before a higher point */
+            double lmin = amp[k], rmin = amp[k];
+            for (size_t m = k; m-- > sa;) {
+                if (amp[m] > amp[k])
+                    break;
+                lmin = fmin(lmin, amp[m]);
+            }
+            for (size_t m = j + 1; m <= sb; m++) {
+                if (amp[m] > amp[k])
+                    break;
+                rmin = fmin(rmin, amp[m]);
+            }
+            const int edge = k == sa ? -1 : (j == sb ? 1 : 0);
+            const double col = edge < 0 ? rmin : (edge > 0 ? lmin : fmax(lmin, rmin));
+            if (!(amp[k] - col >= RBS_CRITERIA_PROMINENCE * amp[k]))
+                continue;
+            rbs_critical c;
+            memset(&c, 0, sizeof c);
+            c.edge = edge;
+            if (edge == 0 && j == k)
+                refine_peak(speed, amp, k, &c.speed, &c.amp);
+            else {
+                c.speed = edge < 0 ? speed[k] : (edge > 0 ? speed[j] : 0.5 * (speed[k] + speed[j]));
+                c.amp = amp[k];
+            }
+            if (!(c.speed <= limit))
+                continue;
+            c.n1 = half_power(speed, amp, k, -1, sa, sb, c.amp, &c.n1_flag);
+            c.n2 = half_power(speed, amp, j, +1, sa, sb, c.amp, &c.n2_flag);
+            if (edge != 0 || !(c.n2 > c.n1)) {
+                c.af = NAN;
+            } else {
+                c.af = c.speed / (c.n2 - c.n1);
+                c.af_bound = c.n1_flag != RBS_HP_FOUND || c.n2_flag != RBS_HP_FOUND;
+            }
+            if (count < max_out)
+                out[count] = c;
+            count++;
+        }
+    }
+    return count;
+}
+
+/* ---- separation margins ---- */
+
+double rbs_criteria_sm_required(double af, int above, const rbs_criteria_settings *c)
+{
+    if (isfinite(af) && af < c->af_critically_damped)
+        return 0.0;
+    if (c->sm_mode == RBS_SM_FIXED)
+        return c->sm_fixed;
+    if (!isfinite(af))
+        return above ? 0.26 : 0.16;
+    if (af <= 1.5) /* only with af_critically_damped <= 1.5, which the variant reader refuses */
+        return 0.0;
+    const double t = 17.0 * (1.0 - 1.0 / (af - 1.5));
+    const double pct = above ? fmin(26.0, 10.0 + t) : fmin(16.0, t);
+    return fmax(0.0, pct) / 100.0;
+}
+
+void rbs_criteria_margin(const rbs_critical *cr, const rbs_operating_range *op, const rbs_criteria_settings *c,
+                         rbs_margin *out)
+{
+    const double Nc = cr->speed;
+    memset(out, 0, sizeof *out);
+    out->critically_damped = isfinite(cr->af) && cr->af < c->af_critically_damped;
+    if (Nc < op->min) {
+        out->position = RBS_POS_BELOW;
+        out->required = rbs_criteria_sm_required(cr->af, 0, c);
+        out->actual = (op->min - Nc) / Nc;
+        out->pass = out->critically_damped || out->actual >= out->required;
+    } else if (Nc > op->max) {
+        out->position = RBS_POS_ABOVE;
+        out->required = rbs_criteria_sm_required(cr->af, 1, c);
+        out->actual = (Nc - op->max) / op->max;
+        out->pass = out->critically_damped || out->actual >= out->required;
+    } else {
+        out->position = RBS_POS_INSIDE;
+        const double dlo = (Nc - op->min) / Nc, dhi = (op->max - Nc) / op->max;
+        out->required = rbs_criteria_sm_required(cr->af, dhi < dlo, c);
+        out->actual = -fmin(dlo, dhi);
+        out->pass = out->critically_damped;
+    }
+}
+
+/* ---- curves over the operating range ---- */
+
+/* A curve given by a getter: value(ctx, i) at x[i], NAN = missing. */
+typedef double (*curve_get)(const void *ctx, size_t i);
+typedef struct array_curve { const double *y; } array_curve;
+static double array_get(const void *ctx, size_t i) { return ((const array_curve *)ctx)->y[i]; }
+
+/* Value of the curve at speed s by linear interpolation between the nearest valid samples around it; NAN
+ * when s is not bracketed. */
+static double curve_at(const double *x, curve_get get, const void *ctx, size_t n, double s)
+{
+    size_t lo = n, hi = n;
+    for (size_t i = 0; i < n; i++) {
+        if (!isfinite(x[i]) || !isfinite(get(ctx, i)))
+            continue;
+        if (x[i] <= s)
+            lo = i;
+        if (x[i] >= s) {
+            hi = i;
+            break;
+        }
+    }
+    if (lo == n || hi == n)
+        return NAN;
+    const double ylo = get(ctx, lo), yhi = get(ctx, hi);
+    if (x[hi] == x[lo])
+        return ylo;
+    return ylo + (yhi - ylo) * (s - x[lo]) / (x[hi] - x[lo]);
+}
+
+/* Largest (sign = +1) or smallest (sign = −1) value of the curve over [a, b]: grid points inside and the two
+ * ends (interpolated). *missing (may be NULL) counts grid points inside without a value. */
+static double range_extreme(const double *x, curve_get get, const void *ctx, size_t n, double a, double b, int sign,
+                            double *at, size_t *missing)
+{
+    double best = NAN;
+    *at = NAN;
+    if (missing)
+        *missing = 0;
+    const double ends[2] = {a, b};
+    for (int e = 0; e < 2; e++) {
+        if (!isfinite(ends[e]))
+            continue;
+        const double v = curve_at(x, get, ctx, n, ends[e]);
+        if (isfinite(v) && (!isfinite(best) || sign * (v - best) > 0.0)) {
+            best = v;
+            *at = ends[e];
+        }
+    }
+    for (size_t i = 0; i < n; i++) {
+        if (!(x[i] >= a && x[i] <= b))
+            continue;
+        const double v = get(ctx, i);
+        if (!isfinite(v)) {
+            if (missing)
+                (*missing)++;
+            continue;
+        }
+        if (!isfinite(best) || sign * (v - best) > 0.0) {
+            best = v;
+            *at = x[i];
+        }
+    }
+    return best;
+}
+
+/* ---- stability ---- */
+
+typedef struct modes_curve {
+    const size_t *n_modes;
+    const double *logdec;
+    size_t stride;
+} modes_curve;
+
+/* smallest log decrement of the modes at speed i (NAN when none) */
+static double modes_min(const void *ctx, size_t i)
+{
+    const modes_curve *mc = ctx;
+    const size_t nm = mc->n_modes[i] < RBS_CRITERIA_MAX_MODES ? mc->n_modes[i] : RBS_CRITERIA_MAX_MODES;
+    double d = NAN;
+    for (size_t k = 0; k < nm; k++) {
+        const double v = mc->logdec[i * mc->stride + k];
+        if (isfinite(v))
+            d = isfinite(d) ? fmin(d, v) : v;
+    }
+    return d;
+}
+
+void rbs_criteria_stability(const double *speed, const size_t *n_modes, const double *wd, const double *logdec,
+                            size_t stride, size_t n, const rbs_operating_range *op, const rbs_criteria_settings *c,
+                            rbs_stability_check *out)
+{
+    memset(out, 0, sizeof *out);
+    out->min_log_decrement = out->at_speed = out->criterion_speed = NAN;
+    const modes_curve mc = {n_modes, logdec, stride};
+    size_t prev = n;
+    double dprev = NAN;
+    for (size_t i = 0; i < n; i++) {
+        const double d = modes_min(&mc, i);
+        if (!isfinite(d) || !isfinite(speed[i]))
+            continue;
+        const size_t nm = n_modes[i] < RBS_CRITERIA_MAX_MODES ? n_modes[i] : RBS_CRITERIA_MAX_MODES;
+        /* criterion speed: the first fall below the required δ */
+        if (!isfinite(out->criterion_speed) && d < c->min_log_decrement) {
+            if (prev == n)
+                out->criterion_speed = speed[i];
+            else
+                out->criterion_speed =
+                    speed[prev] + (speed[i] - speed[prev]) * (dprev - c->min_log_decrement) / (dprev - d);
+        }
+        /* δ = 0 crossings: match the modes of speed i to those of speed prev by nearest frequency (greedy on
+         * the relative frequency difference; pairs further apart than 50 % are not the same mode) */
+        if (prev != n) {
+            const size_t np = n_modes[prev] < RBS_CRITERIA_MAX_MODES ? n_modes[prev] : RBS_CRITERIA_MAX_MODES;
+            int used_p[RBS_CRITERIA_MAX_MODES] = {0}, used_i[RBS_CRITERIA_MAX_MODES] = {0};
+            for (size_t round = 0; round < nm && round < np; round++) {
+                double best = INFINITY;
+                size_t bp = 0, bi = 0;
+                for (size_t p = 0; p < np; p++)
+                    for (size_t k = 0; k < nm; k++) {
+                        if (used_p[p] || used_i[k])
+                            continue;
+                        const double a = wd[prev * stride + p], b = wd[i * stride + k];
+                        const double dist = fabs(a - b) / fmax(fmax(fabs(a), fabs(b)), 1e-300);
+                        if (dist < best) {
+                            best = dist;
+                            bp = p;
+                            bi = k;
+                        }
+                    }
+                if (!(best < 0.5))
+                    break;
+                used_p[bp] = used_i[bi] = 1;
+                const double d0 = logdec[prev * stride + bp], d1 = logdec[i * stride + bi];
+                const int dir = (d0 >= 0.0 && d1 < 0.0) ? 1 : ((d0 < 0.0 && d1 >= 0.0) ? -1 : 0);
+                if (dir && isfinite(d0) && isfinite(d1)) {
+                    const double f = d0 / (d0 - d1);
+                    if (out->n_crossings < RBS_CRITERIA_MAX_CROSSINGS) {
+                        rbs_crossing *x = &out->crossings[out->n_crossings];
+                        x->speed = speed[prev] + (speed[i] - speed[prev]) * f;
+                        x->frequency = wd[prev * stride + bp] + (wd[i * stride + bi] - wd[prev * stride + bp]) * f;
+                        x->direction = dir;
+                    }
+                    out->n_crossings++;
+                }
+            }
+        }
+        prev = i;
+        dprev = d;
+    }
+    /* smallest δ over [min, trip] (the whole curve without an operating range) */
+    const int given = op && op->given;
+    out->min_log_decrement = range_extreme(speed, modes_min, &mc, n, given ? op->min : -INFINITY,
+                                           given ? op->trip : INFINITY, -1, &out->at_speed, NULL);
+    out->pass = given ? isfinite(out->min_log_decrement) && out->min_log_decrement >= c->min_log_decrement : 1;
+}
+
+/* ---- nonlinear margins ---- */
+
+void rbs_criteria_nonlinear(double bifurcation, double oil_whirl, double sweep_stop, const rbs_operating_range *op,
+                            const rbs_criteria_settings *c, rbs_nonlinear_check *out)
+{
+    memset(out, 0, sizeof *out);
+    const double trip = op->trip;
+    out->required = c->nonlinear_margin;
+    out->bifurcation_bound = !isfinite(bifurcation);
+    out->bifurcation_margin = ((out->bifurcation_bound ? sweep_stop : bifurcation) - trip) / trip;
+    out->oil_whirl_bound = !isfinite(oil_whirl);
+    out->oil_whirl_margin = ((out->oil_whirl_bound ? sweep_stop : oil_whirl) - trip) / trip;
+    /* an event found must lie strictly above trip × (1 + margin); none up to the sweep's end passes when the
+     * sweep reaches that speed (the event, if any, lies above the end) */
+    const int pb = out->bifurcation_bound ? out->bifurcation_margin >= out->required
+                                          : out->bifurcation_margin > out->required;
+    const int pw = out->oil_whirl_bound ? out->oil_whirl_margin >= out->required : out->oil_whirl_margin > out->required;
+    out->pass = pb && pw;
+}
+
+/* ---- amplitude ---- */
+
+void rbs_criteria_amplitude(const double *speed, const double *seal_half, const double *bearing_half, size_t n,
+                            double seal_c, double bearing_c, const rbs_operating_range *op,
+                            const rbs_criteria_settings *c, rbs_amplitude_check *out)
+{
+    memset(out, 0, sizeof *out);
+    size_t m1 = 0, m2 = 0;
+    const array_curve sc = {seal_half}, bc = {bearing_half};
+    out->seal_ratio = range_extreme(speed, array_get, &sc, n, op->min, op->trip, 1, &out->seal_at, &m1);
+    out->bearing_ratio = range_extreme(speed, array_get, &bc, n, op->min, op->trip, 1, &out->bearing_at, &m2);
+    out->n_missing = m1 > m2 ? m1 : m2;
+    out->seal_um = 2.0 * out->seal_ratio * seal_c * 1e6;
+    out->bearing_um = 2.0 * out->bearing_ratio * bearing_c * 1e6;
+    /* a speed of the range without a value (contact, divergence) cannot be shown to be acceptable */
+    out->pass = out->n_missing == 0 && out->seal_ratio <= c->max_amplitude_ratio &&
+                out->bearing_ratio <= c->max_amplitude_ratio;
+}
+
+/* ---- verdict ---- */
+
+const char *rbs_criteria_name(int criterion)
+{
+    switch (criterion) {
+    case RBS_CRIT_SEPARATION: return "separation_margin";
+    case RBS_CRIT_STABILITY: return "stability";
+    case RBS_CRIT_NONLINEAR: return "nonlinear";
+    case RBS_CRIT_SEAL_AMPLITUDE: return "seal_amplitude";
+    case RBS_CRIT_BEARING_AMPLITUDE: return "bearing_amplitude";
+    default: return "unknown";
+    }
+}
+
+int rbs_criteria_evaluate(const rbs_criteria_input *in, rbs_criteria_result *out, rbs_error *err)
+{
+    memset(out, 0, sizeof *out);
+    const rbs_operating_range *op = &in->op;
+    out->given = op->given;
+    if (op->given && !(op->min <= op->rated && op->rated <= op->max && op->max <= op->trip && op->min > 0.0))
+        return rbs_error_set(err, RBS_EINVAL,
+                             "operating range out of order: min %g, rated %g, max %g, trip %g rad/s (allowed "
+                             "0 < min <= rated <= max <= trip)", op->min, op->rated, op->max, op->trip);
+    if ((in->n_lin && (!in->lin_speed)) || (in->n_nl && !in->nl_speed))
+        return rbs_error_set(err, RBS_EINVAL, "criteria: a curve has a length but no speeds");
+    const double limit = op->given ? 1.25 * op->trip : INFINITY;
+    /* criticals: linear response, then the nonlinear 1× component */
+    const double *cs[2] = {in->lin_amp, in->nl_amp1x}, *cx[2] = {in->lin_speed, in->nl_speed};
+    const size_t cn[2] = {in->n_lin, in->n_nl};
+    for (int s = 0; s < 2; s++) {
+        if (!cs[s] || !cn[s])
+            continue;
+        rbs_critical tmp[RBS_CRITERIA_MAX_PEAKS];
+        size_t k = rbs_criteria_peaks(cx[s], cs[s], cn[s], limit, tmp, RBS_CRITERIA_MAX_PEAKS);
+        if (k > RBS_CRITERIA_MAX_PEAKS)
+            k = RBS_CRITERIA_MAX_PEAKS;
+        for (size_t j = 0; j < k; j++) {
+            out->criticals[out->n_criticals] = tmp[j];
+            out->source[out->n_criticals] = s == 0 ? RBS_SOURCE_LINEAR : RBS_SOURCE_NONLINEAR;
+            out->n_criticals++;
+        }
+    }
+    if (in->n_lin && in->lin_n_modes && in->lin_wd && in->lin_logdec) {
+        rbs_criteria_stability(in->lin_speed, in->lin_n_modes, in->lin_wd, in->lin_logdec, RBS_CRITERIA_MAX_MODES,
+                               in->n_lin, op, &in->set, &out->stability);
+        out->evaluated[RBS_CRIT_STABILITY] = 1;
+    } else {
+        out->stability.min_log_decrement = out->stability.at_speed = out->stability.criterion_speed = NAN;
+    }
+    if (!op->given) {
+        out->evaluated[RBS_CRIT_STABILITY] = 0;
+        out->pass = 0;
+        return RBS_OK;
+    }
+    /* separation margins */
+    int sep_ok = 1;
+    for (size_t j = 0; j < out->n_criticals; j++) {
+        rbs_criteria_margin(&out->criticals[j], op, &in->set, &out->margins[j]);
+        sep_ok &= out->margins[j].pass;
+    }
+    out->evaluated[RBS_CRIT_SEPARATION] = (in->lin_amp && in->n_lin) || (in->nl_amp1x && in->n_nl);
+    if (in->n_nl) {
+        rbs_criteria_nonlinear(in->bifurcation, in->oil_whirl, in->sweep_stop, op, &in->set, &out->nonlinear);
+        out->evaluated[RBS_CRIT_NONLINEAR] = 1;
+    }
+    if (in->n_nl && in->nl_seal_half && in->nl_bearing_half) {
+        rbs_criteria_amplitude(in->nl_speed, in->nl_seal_half, in->nl_bearing_half, in->n_nl, in->seal_clearance,
+                               in->bearing_clearance, op, &in->set, &out->amplitude);
+        out->evaluated[RBS_CRIT_SEAL_AMPLITUDE] = out->evaluated[RBS_CRIT_BEARING_AMPLITUDE] = 1;
+    }
+    const int passed[RBS_NCRIT] = {
+        sep_ok, out->stability.pass, out->nonlinear.pass,
+        out->amplitude.n_missing == 0 && out->amplitude.seal_ratio <= in->set.max_amplitude_ratio,
+        out->amplitude.n_missing == 0 && out->amplitude.bearing_ratio <= in->set.max_amplitude_ratio};
+    for (int k = 0; k < RBS_NCRIT; k++) {
+        out->failed[k] = !out->evaluated[k] || !passed[k];
+        out->n_failed += (size_t)out->failed[k];
+    }
+    out->pass = out->n_failed == 0;
+    return RBS_OK;
+}
+
+int rbs_criteria_compare(const rbs_criteria_result *a, const rbs_criteria_result *b)
+{
+    if (a->pass != b->pass)
+        return 1;
+    for (int k = 0; k < RBS_NCRIT; k++)
+        if (a->failed[k] != b->failed[k])
+            return 2;
+    return 0;
+}
+
+/* ---- linearised coefficients ---- */
+
+int rbs_criteria_bearing_coeffs(const rbs_bearing_params *b, double omega, double X, double Y, double K[4],
+                                double C[4])
+{
+    /* central differences; steps ~ cube root of machine epsilon of the clearance (and of c·Ω) */
+    const double hq = 6e-6 * b->clearance, hv = hq * omega;
+    const double q0[4] = {X, Y, 0.0, 0.0};
+    for (int j = 0; j < 4; j++) {
+        double qp[4], qm[4], fp[2], fm[2];
+        memcpy(qp, q0, sizeof qp);
+        memcpy(qm, q0, sizeof qm);
+        const double h = j < 2 ? hq : hv;
+        qp[j] += h;
+        qm[j] -= h;
+        if (rbs_bearing_force(b, omega, qp[0], qp[1], qp[2], qp[3], &fp[0], &fp[1]) ||
+            rbs_bearing_force(b, omega, qm[0], qm[1], qm[2], qm[3], &fm[0], &fm[1]))
+            return RBS_EINVAL;
+        for (int i = 0; i < 2; i++) {
+            const double d = -(fp[i] - fm[i]) / (2.0 * h);
+            if (j < 2)
+                K[2 * i + j] = d;
+            else
+                C[2 * i + (j - 2)] = d;
+        }
+    }
+    return RBS_OK;
+}
+
+/* Seal force at disk position (X, Y) and velocity (U, V), coefficients read at the position's ε. */
+static int seal_force_at(const rbs_rotor *r, double X, double Y, double U, double V, double *F)
+{
+    const rbs_model *m = rbs_rotor_model(r);
+    rbs_seal_coeffs c;
+    if (rbs_rotor_seal_at(r, hypot(X, Y) / m->seal.clearance, &c))
+        return 1;
+    rbs_seal_force(&c, rbs_rotor_speed(r), X, Y, U, V, &F[0], &F[1]);
+    return 0;
+}
+
+int rbs_criteria_linear_coeffs(const rbs_rotor *r, rbs_linear_coeffs *out, rbs_error *err)
+{
+    memset(out, 0, sizeof *out);
+    double y[RBS_NSTATE];
+    int st = rbs_rotor_equilibrium(r, y, NULL, err);
+    if (st != RBS_OK)
+        return st;
+    const rbs_model *m = rbs_rotor_model(r);
+    const double W = rbs_rotor_speed(r), Cs = m->seal.clearance;
+    out->speed = W;
+    out->seal_ecc = hypot(y[0], y[1]) / Cs;
+    rbs_seal_coeffs c;
+    if (rbs_rotor_seal_at(r, out->seal_ecc, &c))
+        return rbs_error_set(err, RBS_ENUMERIC, "linear coefficients: seal coefficients unavailable at eps = %g",
+                             out->seal_ecc);
+    out->seal_K = c.K - c.Mf * c.tau * c.tau * W * W;
+    out->seal_k = c.D * c.tau * W;
+    out->seal_C = c.D;
+    out->seal_c = 2.0 * c.Mf * c.tau * W;
+    out->seal_M = c.Mf;
+    out->seal_wfr = out->seal_C > 0.0 ? out->seal_k / (out->seal_C * W) : NAN;
+    const double hq = 6e-6 * Cs, hv = hq * W;
+    const double q0[4] = {y[0], y[1], 0.0, 0.0};
+    for (int j = 0; j < 4; j++) {
+        double qp[4], qm[4], fp[2], fm[2];
+        memcpy(qp, q0, sizeof qp);
+        memcpy(qm, q0, sizeof qm);
+        const double h = j < 2 ? hq : hv;
+        qp[j] += h;
+        qm[j] -= h;
+        if (seal_force_at(r, qp[0], qp[1], qp[2], qp[3], fp) || seal_force_at(r, qm[0], qm[1], qm[2], qm[3], fm))
+            return rbs_error_set(err, RBS_ENUMERIC, "linear coefficients: seal force unavailable near eps = %g",
+                                 out->seal_ecc);
+        for (int i = 0; i < 2; i++) {
+            const double d = -(fp[i] - fm[i]) / (2.0 * h);
+            if (j < 2)
+                out->seal_Kxy[2 * i + j] = d;
+            else
+                out->seal_Cxy[2 * i + (j - 2)] = d;
+        }
+    }
+    for (int b = 0; b < 2; b++) {
+        const double X = y[2 + 2 * b], Y = y[3 + 2 * b];
+        double Fx, Fy;
+        out->brg_ecc[b] = hypot(X, Y) / m->bearing.clearance;
+        if (rbs_bearing_force(&m->bearing, W, X, Y, 0.0, 0.0, &Fx, &Fy) ||
+            rbs_criteria_bearing_coeffs(&m->bearing, W, X, Y, out->brg_K[b], out->brg_C[b]) != RBS_OK)
+            return rbs_error_set(err, RBS_ENUMERIC, "linear coefficients: journal %d at eccentricity %g is outside "
+                                 "the film", 2 + b, out->brg_ecc[b]);
+        out->brg_load[b] = hypot(Fx, Fy);
+    }
+    return RBS_OK;
+}
