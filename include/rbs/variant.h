@@ -4,6 +4,7 @@
 #define RBS_VARIANT_H
 
 #include <stddef.h>
+#include "rbs/criteria.h"
 #include "rbs/error.h"
 #include "rbs/model.h"
 #include "rbs/results.h"
@@ -31,7 +32,26 @@ typedef struct rbs_variant {
     char template_name[64];
     size_t n_report_speeds;
     double report_speeds[RBS_MAX_REPORT_SPEEDS];
+    rbs_operating_range operating;    /* [operating] in rad/s; given = 0 when the file has none */
+    rbs_criteria_settings criteria;   /* [criteria], defaults of rbs_criteria_default */
 } rbs_variant;
+
+/* Longest INI line accepted [characters, line end excluded]. */
+#define RBS_VARIANT_MAX_LINE 4096
+
+/* Shortest kept window (revolutions − transient) that the analysis can use: (1) the spectrum over N kept
+ * revolutions has bins 1/N apart in order; a Hann-windowed line is 2 bins wide, so telling a 0.4× line from
+ * 0.5× (the oil-whirl band starts at 0.40×) needs 0.1 N >= 2, N >= 20; (2) the motion classifier looks for
+ * period-n up to n = 8 (RBS_PERIOD_MAX), which needs 2n = 16 Poincaré points, one per kept revolution. */
+#define RBS_MIN_KEPT_REVOLUTIONS 20
+
+/* The kept-window rule above for settings given elsewhere (command line): RBS_EINVAL with a message naming
+ * both numbers, the minimum and why. what names the source (e.g. "--revolutions/--transient"). */
+int rbs_variant_check_window(unsigned revolutions, unsigned transient, const char *what, rbs_error *err);
+
+/* Speed [rad/s] of "<number> [rad/s|rpm]" (bare number: rad/s). Returns 1, 0 when there is no number,
+ * -1 for an unknown unit. For command-line options that take a speed. */
+int rbs_variant_parse_speed(const char *text, double *omega);
 
 /* Load, validate and prepare (read samples, fit VP surfaces). On failure v holds nothing to release. */
 int rbs_variant_load(rbs_variant *v, const char *path, rbs_error *err);

@@ -1,7 +1,13 @@
 /* variant.c — the pump-variant INI reader (SPEC §8) on top of inih (ini_parse_stream with a line-counting
  * reader, so every message can name file:line). One table below defines each key: section, name, type,
  * unit, default, allowed range and meaning; it drives parsing, validation and the key reference in the
- * README (`rbsreport help format`). */
+ * README (`rbsreport help format`).
+ * Long lines: Debian's libinih is built with a 200-byte line buffer, so the reader hands inih at most 199
+ * characters per line. A longer line (up to RBS_VARIANT_MAX_LINE) is reduced first with inih's own rules:
+ * a comment or blank line becomes an empty line; a key line loses its inline comment (";" after white
+ * space) and, when the value still does not fit, inih gets "key =" while the value is kept aside and the
+ * handler takes it from there for that line. Line numbers stay those of the file.
+ * Speed-valued keys take an optional unit, "rad/s" (the default) or "rpm". */
 #include "rbs/variant.h"
 
 #include <ctype.h>
@@ -13,12 +19,14 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
+#include "rbs/analysis.h"
 #include "rbs/hash.h"
 #include "rbs/samples.h"
 #include "rbs/version.h"
 
-enum { T_DOUBLE, T_UINT, T_NAME, T_TEXT, T_PATH, T_EFORM, T_KERNEL, T_MODE, T_SPEEDS, T_TEMPLATE };
+enum { T_DOUBLE, T_UINT, T_NAME, T_TEXT, T_PATH, T_EFORM, T_KERNEL, T_MODE, T_SPEEDS, T_TEMPLATE, T_SPEED, T_SEPMARGIN };
 
 typedef struct keydef {
     const char *section, *key;
@@ -65,15 +73,24 @@ static const keydef KEYS[] = {
     {"vp", "samples", T_PATH, V(samples_path), 0, 0, 0, 0, "", "<name>-samples.csv", "samples table, relative to the INI file"},
     {"vp", "kernel", T_KERNEL, V(model.kernel), 0, 0, 0, 0, "", "cubic", "RBF kernel: linear, cubic, quintic, thin-plate"},
     {"vp", "reference_rpm", T_DOUBLE, V(model.reference_rpm), 0, 1e6, 1, 0, "rpm", "14500", "speed that makes omega = 1"},
-    {"sweep", "start", T_DOUBLE, V(sweep.start), 0, 1e5, 1, 0, "rad/s", "90", "first speed"},
-    {"sweep", "stop", T_DOUBLE, V(sweep.stop), 0, 1e5, 1, 0, "rad/s", "1500", "last speed (>= start)"},
-    {"sweep", "step", T_DOUBLE, V(sweep.step), 0, 1e5, 1, 0, "rad/s", "10", "speed step"},
-    {"sweep", "revolutions", T_UINT, V(sweep.revolutions), 2, 100000, 0, 0, "-", "450", "revolutions per speed"},
-    {"sweep", "transient", T_UINT, V(sweep.transient), 0, 99999, 0, 0, "-", "300", "revolutions discarded (< revolutions)"},
+    {"sweep", "start", T_SPEED, V(sweep.start), 0, 1e5, 1, 0, "rad/s or rpm", "90", "first speed"},
+    {"sweep", "stop", T_SPEED, V(sweep.stop), 0, 1e5, 1, 0, "rad/s or rpm", "1500", "last speed (>= start)"},
+    {"sweep", "step", T_SPEED, V(sweep.step), 0, 1e5, 1, 0, "rad/s or rpm", "10", "speed step"},
+    {"sweep", "revolutions", T_UINT, V(sweep.revolutions), 20, 100000, 0, 0, "-", "450", "revolutions per speed (revolutions - transient >= 20 kept)"},
+    {"sweep", "transient", T_UINT, V(sweep.transient), 0, 99980, 0, 0, "-", "300", "revolutions discarded (< revolutions)"},
     {"sweep", "tolerance", T_DOUBLE, V(sweep.tolerance), 0, 1e-3, 1, 0, "-", "1e-8", "integrator relative tolerance"},
     {"sweep", "mode", T_MODE, V(sweep.mode), 0, 0, 0, 0, "", "continuation", "continuation (run-up), independent or coastdown"},
     {"report", "template", T_TEMPLATE, V(template_name), 0, 0, 0, 0, "", "design-review", "design-review, nightly or paper"},
-    {"report", "speeds", T_SPEEDS, 0, 0, 1e5, 1, 0, "rad/s", "300, 880, 1250, 1330, 1400", "characteristic speeds (inside the sweep)"},
+    {"report", "speeds", T_SPEEDS, 0, 0, 1e5, 1, 0, "rad/s or rpm", "300, 880, 1250, 1330, 1400", "characteristic speeds (inside the sweep), each with an optional unit"},
+    {"operating", "rated_speed", T_SPEED, V(operating.rated), 0, 1e5, 1, 0, "rad/s or rpm", "none", "rated speed (without [operating] no verdict is given)"},
+    {"operating", "min_speed", T_SPEED, V(operating.min), 0, 1e5, 1, 0, "rad/s or rpm", "none", "minimum continuous speed (<= rated_speed)"},
+    {"operating", "max_speed", T_SPEED, V(operating.max), 0, 1e5, 1, 0, "rad/s or rpm", "none", "maximum continuous speed (>= rated_speed)"},
+    {"operating", "trip_speed", T_SPEED, V(operating.trip), 0, 1e5, 1, 0, "rad/s or rpm", "max_speed", "trip speed (>= max_speed); all four inside the sweep"},
+    {"criteria", "min_log_decrement", T_DOUBLE, V(criteria.min_log_decrement), 0, 10, 0, 0, "-", "0.1", "smallest log decrement of any mode over [min_speed, trip_speed] (API 617 / API 684 Level I)"},
+    {"criteria", "af_critically_damped", T_DOUBLE, V(criteria.af_critically_damped), 1.5, 100, 1, 0, "-", "2.5", "a peak with amplification factor below this needs no separation margin (API 684)"},
+    {"criteria", "separation_margin", T_SEPMARGIN, 0, 0, 100, 0, 0, "", "api684", "api684 (16 % below / 26 % above at most, from AF) or a fixed percentage such as 15 %"},
+    {"criteria", "max_amplitude_ratio", T_DOUBLE, V(criteria.max_amplitude_ratio), 0, 1, 1, 0, "-", "0.35", "largest peak-to-peak displacement over the diametral clearance, seal and bearings, over [min_speed, trip_speed] (API 610 Annex I)"},
+    {"criteria", "nonlinear_margin", T_DOUBLE, V(criteria.nonlinear_margin), 0, 10, 0, 0, "-", "0", "loss of synchronous stability and oil-whirl onset must lie above trip_speed x (1 + margin)"},
 };
 #undef V
 #define NKEYS (sizeof KEYS / sizeof KEYS[0])
@@ -87,36 +104,150 @@ typedef struct parse_state {
     long key_line[NKEYS];
     const char *buf;
     size_t len, pos;
+    long stash_line;                      /* line whose value inih did not get (too long): see reader */
+    char stash[RBS_VARIANT_MAX_LINE + 1];
+    char scratch[RBS_VARIANT_MAX_LINE + 1];
 } parse_state;
+
+/* inih's tokenizer rules (ini.c): white space, and a ';' after white space starts an inline comment */
+static char *rstrip(char *t)
+{
+    char *e = t + strlen(t);
+    while (e > t && isspace((unsigned char)e[-1]))
+        *--e = '\0';
+    return t;
+}
+static char *lskip(char *t)
+{
+    while (*t && isspace((unsigned char)*t))
+        t++;
+    return t;
+}
+static char *find_chars_or_comment(char *t, const char *chars)
+{
+    int was_space = 0;
+    while (*t && (!chars || !strchr(chars, *t)) && !(was_space && *t == ';')) {
+        was_space = isspace((unsigned char)*t);
+        t++;
+    }
+    return t;
+}
 
 static char *reader(char *str, int num, void *stream)
 {
     parse_state *ps = stream;
-    if (ps->pos >= ps->len || num <= 1)
+    if (ps->pos >= ps->len || num <= 2)
         return NULL;
-    size_t k = 0;
-    while (ps->pos < ps->len && k < (size_t)num - 1) {
-        char c = ps->buf[ps->pos++];
-        str[k++] = c;
-        if (c == '\n')
-            break;
-    }
-    str[k] = '\0';
+    const size_t start = ps->pos;
+    size_t end = start;
+    while (end < ps->len && ps->buf[end] != '\n')
+        end++;
+    ps->pos = end < ps->len ? end + 1 : end;
     ps->line++;
-    /* inih would parse the rest of a line longer than its buffer as a line of its own: refuse it */
-    if (k == (size_t)num - 1 && str[k - 1] != '\n' && ps->pos < ps->len) {
-        if (ps->buf[ps->pos] == '\n')
-            ps->pos++; /* the buffer ended exactly at the newline */
-        else {
-            if (ps->st == RBS_OK) {
-                ps->st = rbs_error_set(ps->err, RBS_EINVAL, "%s:%ld: line too long (allowed at most %d characters per line)",
-                                       ps->name, ps->line, num - 1);
-                ps->err_line = ps->line;
-            }
-            return NULL;
+    size_t L = end - start; /* characters without the line end */
+    if (L > 0 && ps->buf[start + L - 1] == '\r')
+        L--;
+    if (L > RBS_VARIANT_MAX_LINE) {
+        if (ps->st == RBS_OK) {
+            ps->st = rbs_error_set(ps->err, RBS_EINVAL,
+                                   "%s:%ld: line too long (%zu characters; allowed at most %d per line)", ps->name,
+                                   ps->line, L, RBS_VARIANT_MAX_LINE);
+            ps->err_line = ps->line;
         }
+        return NULL;
     }
+    const size_t cap = (size_t)num - 2; /* characters inih's buffer takes besides the newline */
+    if (L <= cap) {
+        memcpy(str, ps->buf + start, L);
+        str[L] = '\n';
+        str[L + 1] = '\0';
+        return str;
+    }
+    /* a long line: reduce it as inih would read it */
+    memcpy(ps->scratch, ps->buf + start, L);
+    ps->scratch[L] = '\0';
+    char *p = ps->scratch;
+    if (ps->line == 1 && (unsigned char)p[0] == 0xEF && (unsigned char)p[1] == 0xBB && (unsigned char)p[2] == 0xBF)
+        p += 3;
+    rstrip(p);
+    char *t = lskip(p);
+    const char *indent = t > p ? " " : ""; /* inih reads an indented line as a continuation: keep that */
+    if (!*t || *t == ';' || *t == '#') {
+        snprintf(str, (size_t)num, "\n");
+        return str;
+    }
+    char *e = *t == '[' ? NULL : find_chars_or_comment(t, "=:");
+    if (!e || (*e != '=' && *e != ':')) {
+        /* a section header or a line without '=': too long to be valid, inih reports what remains */
+        snprintf(str, (size_t)num, "%s%.*s\n", indent, (int)(cap - 1), t);
+        return str;
+    }
+    *e = '\0';
+    char *key = rstrip(t), *value = e + 1;
+    *find_chars_or_comment(value, NULL) = '\0';
+    value = rstrip(lskip(value));
+    const size_t nk = strlen(key), nv = strlen(value);
+    if (strlen(indent) + nk + 3 + nv <= cap) {
+        snprintf(str, (size_t)num, "%s%s = %s\n", indent, key, value);
+        return str;
+    }
+    snprintf(ps->stash, sizeof ps->stash, "%s", value);
+    ps->stash_line = ps->line;
+    snprintf(str, (size_t)num, "%s%.*s =\n", indent, (int)(cap - 3 - strlen(indent)), key);
     return str;
+}
+
+/* "<number> [unit]": unit rad/s (default) or rpm, case-insensitive. 1 ok, 0 no number, -1 unknown unit (the
+ * unit, at most ulen - 1 characters, goes to unit). */
+static int parse_double(const char *s, double *out);
+static int speed_with_unit(const char *s, double *out, char *unit, size_t ulen)
+{
+    while (isspace((unsigned char)*s))
+        s++;
+    const char *e = s;
+    while (*e && (isdigit((unsigned char)*e) || *e == '.' || *e == 'e' || *e == 'E' || *e == '+' || *e == '-'))
+        e++;
+    char num[64];
+    if (e == s || (size_t)(e - s) >= sizeof num)
+        return 0;
+    snprintf(num, sizeof num, "%.*s", (int)(e - s), s);
+    double v;
+    if (!parse_double(num, &v))
+        return 0;
+    while (isspace((unsigned char)*e))
+        e++;
+    char u[64];
+    snprintf(u, sizeof u, "%s", e);
+    rstrip(u);
+    if (!*u || !strcasecmp(u, "rad/s")) {
+        *out = v;
+        return 1;
+    }
+    if (!strcasecmp(u, "rpm")) {
+        *out = v * 2.0 * M_PI / 60.0;
+        return 1;
+    }
+    if (unit && ulen)
+        snprintf(unit, ulen, "%s", u);
+    return -1;
+}
+
+int rbs_variant_parse_speed(const char *text, double *omega)
+{
+    return speed_with_unit(text, omega, NULL, 0);
+}
+
+int rbs_variant_check_window(unsigned revolutions, unsigned transient, const char *what, rbs_error *err)
+{
+    if (transient < revolutions && revolutions - transient >= RBS_MIN_KEPT_REVOLUTIONS)
+        return RBS_OK;
+    return rbs_error_set(err, RBS_EINVAL,
+                         "%s: revolutions = %u, transient = %u keeps %d revolutions; at least %d are needed "
+                         "(allowed revolutions - transient >= %d): the spectrum's order resolution 1/kept must "
+                         "separate a 0.4x line from 0.5x (a Hann-windowed line is 2 bins wide: 0.1 x kept >= 2) "
+                         "and the motion classifier needs %d Poincare points to tell period-%d motion",
+                         what, revolutions, transient, (int)revolutions - (int)transient, RBS_MIN_KEPT_REVOLUTIONS,
+                         RBS_MIN_KEPT_REVOLUTIONS, 2 * RBS_PERIOD_MAX, RBS_PERIOD_MAX);
 }
 
 static const char *range_text(const keydef *k, char *buf, size_t n)
@@ -169,11 +300,25 @@ static int in_range(const keydef *k, double v)
     return 1;
 }
 
+_Static_assert(RBS_MIN_KEPT_REVOLUTIONS >= 2 * RBS_PERIOD_MAX, "the kept window must hold 2 x RBS_PERIOD_MAX points");
+
+static void section_list(char *out, size_t n)
+{
+    out[0] = '\0';
+    for (size_t i = 0; i < NKEYS; i++)
+        if (i == 0 || strcmp(KEYS[i].section, KEYS[i - 1].section)) {
+            strncat(out, " ", n - strlen(out) - 1);
+            strncat(out, KEYS[i].section, n - strlen(out) - 1);
+        }
+}
+
 static int handler(void *user, const char *section, const char *name, const char *value)
 {
     parse_state *ps = user;
     if (ps->st != RBS_OK)
         return 0;
+    if (ps->stash_line && ps->stash_line == ps->line)
+        value = ps->stash; /* the value of a long line (see reader) */
     size_t i = 0;
     int section_known = 0;
     for (; i < NKEYS; i++) {
@@ -184,10 +329,11 @@ static int handler(void *user, const char *section, const char *name, const char
         }
     }
     if (i == NKEYS) {
-        if (!section_known)
-            return fail(ps, RBS_EINVAL,
-                        "unknown section [%s] (key %s); allowed sections: variant rotor bearing seal traditional vp sweep report%s",
-                        section, name, "");
+        if (!section_known) {
+            char secs[256];
+            section_list(secs, sizeof secs);
+            return fail(ps, RBS_EINVAL, "unknown section [%s] (key %s); allowed sections:%s", section, name, secs);
+        }
         char allowed[512] = "";
         for (size_t j = 0; j < NKEYS; j++)
             if (!strcmp(KEYS[j].section, section)) {
@@ -241,8 +387,50 @@ static int handler(void *user, const char *section, const char *name, const char
         break;
     }
     case T_TEXT:
+        if (strlen(value) >= sizeof ps->v->description) {
+            char nc[32];
+            snprintf(nc, sizeof nc, "%zu", strlen(value));
+            return fail(ps, RBS_EINVAL, "%s: %s characters (allowed at most 511)%s", full, nc, "");
+        }
         snprintf(base + k->off, sizeof ps->v->description, "%s", value);
         break;
+    case T_SPEED: {
+        double d;
+        char unit[64] = "";
+        const int r = speed_with_unit(value, &d, unit, sizeof unit);
+        if (r < 0)
+            return fail(ps, RBS_EINVAL, "%s = \"%.60s\": unknown unit \"%s\" (allowed units: rad/s, rpm; a bare number is rad/s)",
+                        full, value, unit);
+        if (r == 0)
+            return fail(ps, RBS_EINVAL, "%s = \"%.60s\" is not a finite number with an optional unit rad/s or rpm (allowed %s rad/s)",
+                        full, value, range_text(k, rng, sizeof rng));
+        if (!in_range(k, d)) {
+            char conv[160];
+            snprintf(conv, sizeof conv, "%.60s (%.6g rad/s)", value, d);
+            return fail(ps, RBS_EINVAL, "%s = %s out of range (allowed %s rad/s)", full, conv,
+                        range_text(k, rng, sizeof rng));
+        }
+        *(double *)(base + k->off) = d;
+        break;
+    }
+    case T_SEPMARGIN: {
+        if (!strcasecmp(value, "api684")) {
+            ps->v->criteria.sm_mode = RBS_SM_API684;
+            break;
+        }
+        char num[64];
+        const char *pc = strchr(value, '%');
+        double d;
+        if (!pc || pc[1] != '\0' || (size_t)(pc - value) >= sizeof num ||
+            (snprintf(num, sizeof num, "%.*s", (int)(pc - value), value), !parse_double(num, &d)))
+            return fail(ps, RBS_EINVAL, "%s = \"%.60s\": allowed api684 or a percentage 0 %% <= x <= 100 %% such as \"15 %%\"%s",
+                        full, value, "");
+        if (!(d >= 0.0 && d <= 100.0))
+            return fail(ps, RBS_EINVAL, "%s = %s out of range (allowed api684 or 0 %% <= x <= 100 %%)%s", full, value, "");
+        ps->v->criteria.sm_mode = RBS_SM_FIXED;
+        ps->v->criteria.sm_fixed = d / 100.0;
+        break;
+    }
     case T_PATH:
         if (!*value || strlen(value) >= RBS_PATH_LEN / 2)
             return fail(ps, RBS_EINVAL, "%s: a file name is required%s%s", full, "", "");
@@ -277,7 +465,7 @@ static int handler(void *user, const char *section, const char *name, const char
     }
     case T_SPEEDS: {
         size_t n = 0;
-        char tmp[1024];
+        char tmp[RBS_VARIANT_MAX_LINE + 1];
         snprintf(tmp, sizeof tmp, "%s", value);
         /* walk the commas by hand: strtok would silently merge "300,,400"; an empty value = no speeds */
         char *tok = tmp;
@@ -290,14 +478,18 @@ static int handler(void *user, const char *section, const char *name, const char
             if (next)
                 *next++ = '\0';
             double d;
+            char unit[64] = "";
             if (n >= RBS_MAX_REPORT_SPEEDS)
                 return fail(ps, RBS_EINVAL, "%s: more than 32 speeds%s%s", full, "", "");
-            if (!parse_double(tok, &d) || !in_range(k, d)) {
-                while (isspace((unsigned char)*tok))
-                    tok++;
-                return fail(ps, RBS_EINVAL, "%s: \"%.40s\" is not a speed (allowed %s)", full, tok,
+            while (isspace((unsigned char)*tok))
+                tok++;
+            const int r = speed_with_unit(tok, &d, unit, sizeof unit);
+            if (r < 0)
+                return fail(ps, RBS_EINVAL, "%s: \"%.40s\": unknown unit \"%s\" (allowed units: rad/s, rpm; a bare number is rad/s)",
+                            full, tok, unit);
+            if (r == 0 || !in_range(k, d))
+                return fail(ps, RBS_EINVAL, "%s: \"%.40s\" is not a speed (allowed %s rad/s; a unit rad/s or rpm may follow the number)", full, tok,
                             range_text(k, rng, sizeof rng));
-            }
             ps->v->report_speeds[n++] = d;
         }
         ps->v->n_report_speeds = n;
@@ -342,6 +534,8 @@ static void set_defaults(rbs_variant *v, const char *name)
     const double sp[5] = {300, 880, 1250, 1330, 1400};
     memcpy(v->report_speeds, sp, sizeof sp);
     v->n_report_speeds = 5;
+    rbs_criteria_default(&v->criteria);
+    v->operating = (rbs_operating_range){.given = 0, .rated = NAN, .min = NAN, .max = NAN, .trip = NAN};
     /* default name: file name without folder and .ini */
     const char *b = strrchr(name, '/');
     b = b ? b + 1 : name;
@@ -355,6 +549,53 @@ static void set_defaults(rbs_variant *v, const char *name)
     snprintf(v->samples_path, sizeof v->samples_path, "%s-samples.csv", v->name);
 }
 
+/* [operating]: rated, min and max are required once the section is given; trip defaults to max;
+ * min <= rated <= max <= trip, all inside the sweep. */
+static int check_operating(const parse_state *ps, rbs_variant *v)
+{
+    static const char *keys[4] = {"min_speed", "rated_speed", "max_speed", "trip_speed"};
+    rbs_operating_range *op = &v->operating;
+    double *val[4] = {&op->min, &op->rated, &op->max, &op->trip};
+    long line[4], first = 0;
+    for (int i = 0; i < 4; i++) {
+        line[i] = key_line(ps, "operating", keys[i]);
+        if (line[i] && (!first || line[i] < first))
+            first = line[i];
+    }
+    if (!first) {
+        op->given = 0;
+        return RBS_OK;
+    }
+    for (int i = 0; i < 3; i++)
+        if (!line[i])
+            return rbs_error_set(ps->err, RBS_EINVAL,
+                                 "%s:%ld: [operating] needs rated_speed, min_speed and max_speed (operating.%s is "
+                                 "missing; trip_speed defaults to max_speed)", ps->name, first, keys[i]);
+    if (!line[3])
+        op->trip = op->max;
+    op->given = 1;
+    for (int i = 0; i + 1 < 4; i++)
+        if (!(*val[i] <= *val[i + 1])) {
+            const int j = line[i + 1] ? i + 1 : i; /* the later key of the pair that the file gives */
+            const long l = line[j] > line[i] || !line[i] ? line[j] : line[i];
+            return rbs_error_set(ps->err, RBS_EINVAL,
+                                 "%s:%ld: operating.%s = %.6g rad/s (%.6g rpm) must be <= operating.%s = %.6g rad/s "
+                                 "(%.6g rpm)%s (allowed min_speed <= rated_speed <= max_speed <= trip_speed)",
+                                 ps->name, l, keys[i], *val[i], *val[i] * 60.0 / (2.0 * M_PI), keys[i + 1],
+                                 *val[i + 1], *val[i + 1] * 60.0 / (2.0 * M_PI),
+                                 i + 1 == 3 && !line[3] ? " (trip_speed defaults to max_speed)" : "");
+        }
+    const rbs_sweep_settings *s = &v->sweep;
+    for (int i = 0; i < 4; i++)
+        if (*val[i] < s->start - 1e-9 || *val[i] > s->stop + 1e-9)
+            return rbs_error_set(ps->err, RBS_EINVAL,
+                                 "%s:%ld: operating.%s = %.6g rad/s (%.6g rpm) is outside the sweep %g .. %g rad/s "
+                                 "(allowed sweep.start <= speed <= sweep.stop)",
+                                 ps->name, line[i] ? line[i] : line[2], keys[i], *val[i],
+                                 *val[i] * 60.0 / (2.0 * M_PI), s->start, s->stop);
+    return RBS_OK;
+}
+
 int rbs_variant_parse(rbs_variant *v, const char *buf, size_t len, const char *name, rbs_error *err)
 {
     set_defaults(v, name);
@@ -364,7 +605,7 @@ int rbs_variant_parse(rbs_variant *v, const char *buf, size_t len, const char *n
         if (buf[i] == '\0')
             return rbs_error_set(err, RBS_EPARSE, "%s: binary content (NUL byte at offset %zu); expected an INI text file",
                                  name, i);
-    int r = ini_parse_stream(reader, &ps, handler, &ps);
+    int r = ini_parse_stream(reader, &ps, handler, &ps), st;
     /* inih goes on after a syntax error, so a value error on a later line (e.g. a key of the section whose
      * header was malformed) must not hide it: report the first error of the file */
     if (r > 0 && (ps.st == RBS_OK || r < ps.err_line))
@@ -387,6 +628,13 @@ int rbs_variant_parse(rbs_variant *v, const char *buf, size_t len, const char *n
         return rbs_error_set(err, RBS_EINVAL, "%s:%ld: sweep.transient = %u must be < sweep.revolutions = %u", name,
                              given_line(&ps, "sweep.transient", "sweep.revolutions", NULL), s->transient,
                              s->revolutions);
+    {
+        rbs_error we;
+        rbs_error_clear(&we);
+        if (rbs_variant_check_window(s->revolutions, s->transient, "sweep", &we) != RBS_OK)
+            return rbs_error_set(err, RBS_EINVAL, "%s:%ld: sweep.revolutions - sweep.transient: %s", name,
+                                 given_line(&ps, "sweep.transient", "sweep.revolutions", NULL), we.msg + strlen("sweep: "));
+    }
     if ((s->stop - s->start) / s->step > 100000)
         return rbs_error_set(err, RBS_EINVAL, "%s:%ld: sweep.step = %g gives more than 100000 speeds", name,
                              given_line(&ps, "sweep.step", "sweep.stop", "sweep.start"), s->step);
@@ -398,6 +646,9 @@ int rbs_variant_parse(rbs_variant *v, const char *buf, size_t len, const char *n
                                  name, given_line(&ps, "report.speeds", "sweep.start", "sweep.stop"),
                                  v->report_speeds[i], key_line(&ps, "report", "speeds") ? "" : " (default)", s->start,
                                  s->stop);
+    st = check_operating(&ps, v);
+    if (st != RBS_OK)
+        return st;
     /* the traditional seal must be inside Childs' range over the whole sweep */
     const double ends[2] = {s->start, s->stop};
     for (int e = 0; e < 2; e++) {
@@ -511,7 +762,8 @@ size_t rbs_variant_key_reference(char *buf, size_t len)
     used += (size_t)snprintf(buf, len, "| section | key | unit | default | allowed | meaning |\n|---|---|---|---|---|---|\n");
     for (size_t i = 0; i < NKEYS; i++) {
         const keydef *k = &KEYS[i];
-        const char *r = (k->type == T_DOUBLE || k->type == T_UINT || k->type == T_SPEEDS) ? range_text(k, rng, sizeof rng) : "see meaning";
+        const char *r = (k->type == T_DOUBLE || k->type == T_UINT || k->type == T_SPEEDS || k->type == T_SPEED)
+                            ? range_text(k, rng, sizeof rng) : "see meaning";
         int n = snprintf(used < len ? buf + used : NULL, used < len ? len - used : 0, "| [%s] | %s | %s | %s | %s | %s |\n",
                          k->section, k->key, k->unit, k->def, r, k->help);
         used += (size_t)n;
@@ -538,7 +790,9 @@ int rbs_variant_describe(const rbs_variant *v, rbs_results *r, rbs_error *err)
     const char *base = (const char *)v;
     for (size_t i = 0; i < NKEYS && r->n_params < sizeof r->params / sizeof r->params[0]; i++) {
         const keydef *k = &KEYS[i];
-        if (!strcmp(k->section, "variant") || !strcmp(k->section, "report"))
+        /* [operating] and [criteria] are recorded with the verdict (methods.<m>.criteria), not here */
+        if (!strcmp(k->section, "variant") || !strcmp(k->section, "report") || !strcmp(k->section, "operating") ||
+            !strcmp(k->section, "criteria"))
             continue;
         __typeof__(r->params[0]) *p = &r->params[r->n_params++];
         memset(p, 0, sizeof *p);
@@ -547,7 +801,8 @@ int rbs_variant_describe(const rbs_variant *v, rbs_results *r, rbs_error *err)
         snprintf(p->unit, sizeof p->unit, "%s", k->unit);
         p->value = NAN;
         switch (k->type) {
-        case T_DOUBLE: p->value = *(const double *)(base + k->off); break;
+        case T_DOUBLE:
+        case T_SPEED: p->value = *(const double *)(base + k->off); break;
         case T_UINT: p->value = (double)*(const unsigned *)(base + k->off); break;
         case T_EFORM: snprintf(p->text, sizeof p->text, "%s", v->model.seal.e_formula == RBS_E_PAPER ? "paper" : "childs"); break;
         case T_KERNEL: snprintf(p->text, sizeof p->text, "%s", rbs_rbf_kernel_name(v->model.kernel)); break;
