@@ -47,9 +47,47 @@ static const bad_case BAD[] = {
     {"traditional v_z = 0", "[traditional]\nv_z = 0\n", RBS_EINVAL, 2, {"traditional.v_z", "0 < x", NULL}},
     {"above (gravity)", "[rotor]\ng = 238.5\n", RBS_EINVAL, 2, {"rotor.g", "0 <= x <= 100", NULL}},
     {"tolerance above 1e-3", "[sweep]\ntolerance = 0.002385\n", RBS_EINVAL, 2, {"sweep.tolerance", "0 < x <= 0.001", NULL}},
-    {"revolutions not whole", "[sweep]\nrevolutions = 300.5\n", RBS_EINVAL, 2, {"sweep.revolutions", "whole", "2 <= x <= 100000"}},
-    {"revolutions too many", "[sweep]\nrevolutions = 238500\n", RBS_EINVAL, 2, {"sweep.revolutions", "2 <= x <= 100000", NULL}},
-    {"revolutions negative", "[sweep]\nrevolutions = -450\n", RBS_EINVAL, 2, {"sweep.revolutions", "2 <= x", NULL}},
+    {"revolutions not whole", "[sweep]\nrevolutions = 300.5\n", RBS_EINVAL, 2, {"sweep.revolutions", "whole", "20 <= x <= 100000"}},
+    {"revolutions too many", "[sweep]\nrevolutions = 238500\n", RBS_EINVAL, 2, {"sweep.revolutions", "20 <= x <= 100000", NULL}},
+    {"revolutions negative", "[sweep]\nrevolutions = -450\n", RBS_EINVAL, 2, {"sweep.revolutions", "20 <= x", NULL}},
+    {"revolutions = 2 (below the kept-window minimum)", "[sweep]\nrevolutions = 2\ntransient = 1\n", RBS_EINVAL, 2,
+     {"sweep.revolutions", "20 <= x", NULL}},
+    {"kept window 19 < 20", "[sweep]\nrevolutions = 20\ntransient = 1\n", RBS_EINVAL, 3,
+     {"keeps 19 revolutions", "at least 20", "0.4x"}},
+    {"kept window 15: the reason names the classifier", "[sweep]\ntransient = 15\nrevolutions = 30\n", RBS_EINVAL, 2,
+     {"revolutions - transient >= 20", "16 Poincare points", "period-8"}},
+    {"unknown speed unit", "[sweep]\nstart = 100\nstop = 6000 rps\n", RBS_EINVAL, 3, {"sweep.stop", "rps", "rad/s, rpm"}},
+    {"unknown unit on a step", "[sweep]\nstep = 10 Hz\n", RBS_EINVAL, 2, {"sweep.step", "\"Hz\"", "allowed units"}},
+    {"speed unit without a number", "[sweep]\nstart = rpm\n", RBS_EINVAL, 2, {"sweep.start", "not a finite number", NULL}},
+    {"speed in rpm out of range", "[sweep]\nstop = 2e6 rpm\n", RBS_EINVAL, 2, {"sweep.stop", "209440 rad/s", "0 < x <= 100000"}},
+    {"report speed with an unknown unit", "[report]\nspeeds = 300, 3000 rps\n", RBS_EINVAL, 2, {"report.speeds", "rps", "rad/s, rpm"}},
+    {"report speed in rpm outside the sweep", "[sweep]\nstop = 1000\n[report]\nspeeds = 12000 rpm\n", RBS_EINVAL, 4,
+     {"report.speeds", "1256.6", "outside"}},
+    {"operating: min above rated", "[operating]\nrated_speed = 5800 rpm\nmin_speed = 5900 rpm\nmax_speed = 6000 rpm\n", RBS_EINVAL, 3,
+     {"operating.min_speed", "must be <= operating.rated_speed", "allowed min_speed <= rated_speed <= max_speed <= trip_speed"}},
+    {"operating: rated above max", "[operating]\nmin_speed = 400\nrated_speed = 700\nmax_speed = 650\n", RBS_EINVAL, 4,
+     {"operating.rated_speed = 700 rad/s", "operating.max_speed = 650", "allowed"}},
+    {"operating: trip below max", "[operating]\nmin_speed = 400\nrated_speed = 500\nmax_speed = 650\ntrip_speed = 640\n", RBS_EINVAL, 5,
+     {"operating.max_speed", "operating.trip_speed = 640", "allowed"}},
+    {"operating: trip above the sweep", "[sweep]\nstop = 650\n[report]\nspeeds = 300\n[operating]\nmin_speed = 400\nrated_speed = 500\nmax_speed = 600\n"
+     "trip_speed = 6300 rpm\n", RBS_EINVAL, 9, {"operating.trip_speed", "659.734", "outside the sweep 90 .. 650 rad/s"}},
+    {"operating: min below the sweep", "[sweep]\nstart = 100\n[operating]\nmin_speed = 900 rpm\nrated_speed = 500\nmax_speed = 600\n",
+     RBS_EINVAL, 4, {"operating.min_speed", "94.2478", "sweep.start <= speed <= sweep.stop"}},
+    {"operating: max_speed missing", "[operating]\nrated_speed = 500\nmin_speed = 400\n", RBS_EINVAL, 2,
+     {"operating.max_speed is missing", "trip_speed defaults to max_speed", NULL}},
+    {"operating: unknown key", "[operating]\nrated = 500\n", RBS_EINVAL, 2, {"rated", "rated_speed", "trip_speed"}},
+    {"operating: zero speed", "[operating]\nmin_speed = 0 rpm\n", RBS_EINVAL, 2, {"operating.min_speed", "0 < x", NULL}},
+    {"criteria: bare number as a margin", "[criteria]\nseparation_margin = 15\n", RBS_EINVAL, 2,
+     {"criteria.separation_margin", "api684", "15 %"}},
+    {"criteria: margin above 100 %", "[criteria]\nseparation_margin = 150 %\n", RBS_EINVAL, 2,
+     {"criteria.separation_margin", "0 % <= x <= 100 %", NULL}},
+    {"criteria: af_critically_damped at 1.5", "[criteria]\naf_critically_damped = 1.5\n", RBS_EINVAL, 2,
+     {"criteria.af_critically_damped", "1.5 < x <= 100", NULL}},
+    {"criteria: amplitude ratio above 1", "[criteria]\nmax_amplitude_ratio = 1.25\n", RBS_EINVAL, 2,
+     {"criteria.max_amplitude_ratio", "0 < x <= 1", NULL}},
+    {"criteria: negative log decrement", "[criteria]\nmin_log_decrement = -0.05\n", RBS_EINVAL, 2,
+     {"criteria.min_log_decrement", "0 <= x <= 10", NULL}},
+    {"unknown section lists the new ones", "[operation]\nrated_speed = 5\n", RBS_EINVAL, 2, {"operating", "criteria", "report"}},
     {"transient >= revolutions", "[sweep]\nrevolutions = 120\ntransient = 120\n", RBS_EINVAL, 3,
      {"sweep.transient", "sweep.revolutions", "120"}},
     {"transient > revolutions (transient default)", "[sweep]\nrevolutions = 250\n", RBS_EINVAL, 2,
@@ -118,18 +156,179 @@ static void test_binary_and_long_lines(void **st)
     assert_int_equal(rbs_variant_parse(&v, bin, sizeof bin - 1, "b.ini", &err), RBS_EPARSE);
     assert_non_null(strstr(err.msg, "b.ini"));
     assert_non_null(strstr(err.msg, "binary"));
-    /* a line longer than the parser's buffer: an error at that line, never a silent split into two lines */
+    /* a 1200-character line whose inline comment holds text that looks like a key: the comment is dropped,
+     * never split off and parsed as a line of its own */
     char buf[2048];
     char tail[1200];
     memset(tail, ' ', sizeof tail);
     snprintf(tail + 1000, 200, "m2 = 7");
     snprintf(buf, sizeof buf, "[rotor]\nm1 = 23 ;%s\n", tail);
     rbs_error_clear(&err);
-    int s = rbs_variant_parse(&v, buf, strlen(buf), "long.ini", &err);
-    if (s == RBS_OK && v.model.rotor.m2 == 7.0)
-        fail_msg("an over-long line was split and its tail parsed as a key");
-    if (s != RBS_OK && !has_line(err.msg, "long.ini", 2))
-        fail_msg("over-long line: error does not name line 2: %s", err.msg);
+    if (rbs_variant_parse(&v, buf, strlen(buf), "long.ini", &err) != RBS_OK)
+        fail_msg("a 1200-character line with an inline comment was refused: %s", err.msg);
+    assert_true(v.model.rotor.m1 == 23.0 && v.model.rotor.m2 == 8.0);
+}
+
+/* 2b. Lines up to RBS_VARIANT_MAX_LINE characters: comments, values and inline comments; longer lines are an
+ * error at their line. Line numbers stay those of the file. */
+static void test_long_lines(void **st)
+{
+    (void)st;
+    rbs_variant v;
+    rbs_error err;
+    const size_t big = 20000;
+    char *buf = malloc(big), *pad = malloc(big);
+    assert_non_null(buf);
+    assert_non_null(pad);
+    /* a 4000-character comment line, then an error on line 4: the line is counted once */
+    memset(pad, 'c', 3999);
+    pad[3999] = '\0';
+    snprintf(buf, big, "[rotor]\n;%s\nm1 = 23.85\nm2 = -7\n", pad);
+    assert_int_equal(strlen(buf), 8 + 4001 + 11 + 8);
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_variant_parse(&v, buf, strlen(buf), "c.ini", &err), RBS_EINVAL);
+    if (!has_line(err.msg, "c.ini", 4) || !strstr(err.msg, "rotor.m2"))
+        fail_msg("after a 4000-character comment: %s", err.msg);
+    /* the same comment with '#', indented, and CRLF: accepted */
+    snprintf(buf, big, "[rotor]\r\n   #%s\r\nm1 = 23.85\r\n", pad);
+    rbs_error_clear(&err);
+    if (rbs_variant_parse(&v, buf, strlen(buf), "c.ini", &err) != RBS_OK)
+        fail_msg("indented 4000-character # comment refused: %s", err.msg);
+    assert_true(v.model.rotor.m1 == 23.85);
+    /* a value of 3500 characters: 30 report speeds padded with spaces (the value is kept aside for inih) */
+    {
+        size_t o = (size_t)snprintf(buf, big, "[report]\nspeeds = ");
+        for (int i = 0; i < 30; i++)
+            o += (size_t)snprintf(buf + o, big - o, "%s%*s%.1f rpm", i ? "," : "", 110, "", 1000.0 + 371.0 * i);
+        o += (size_t)snprintf(buf + o, big - o, " ; and a comment\n[rotor]\nm1 = 31.7\n");
+        assert_true(o > 3400 && o < 4096 + 30);
+        rbs_error_clear(&err);
+        if (rbs_variant_parse(&v, buf, strlen(buf), "s.ini", &err) != RBS_OK)
+            fail_msg("a 3500-character report.speeds line refused: %s", err.msg);
+        assert_int_equal(v.n_report_speeds, 30);
+        for (int i = 0; i < 30; i++)
+            assert_true(v.report_speeds[i] == (1000.0 + 371.0 * i) * 2.0 * M_PI / 60.0);
+        assert_true(v.model.rotor.m1 == 31.7);
+    }
+    /* a long value that is wrong names its line and key */
+    memset(pad, ' ', 3000);
+    pad[3000] = '\0';
+    snprintf(buf, big, "[rotor]\nm1 = 23\nk1 = %sstiff ; %s\n", pad, pad);
+    assert_true(strlen(buf) > 4096); /* the line with its comment: 6042 characters... */
+    rbs_error_clear(&err);
+    {
+        const int s = rbs_variant_parse(&v, buf, strlen(buf), "k.ini", &err);
+        assert_int_equal(s, RBS_EINVAL);
+        if (!has_line(err.msg, "k.ini", 3))
+            fail_msg("over-long line 3: %s", err.msg);
+        assert_non_null(strstr(err.msg, "too long"));
+    }
+    snprintf(buf, big, "[rotor]\nm1 = 23\nk1 = %sstiff\n", pad);
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_variant_parse(&v, buf, strlen(buf), "k.ini", &err), RBS_EINVAL);
+    if (!has_line(err.msg, "k.ini", 3) || !strstr(err.msg, "rotor.k1") || !strstr(err.msg, "stiff"))
+        fail_msg("long bad value: %s", err.msg);
+    /* a long inline comment after a value: the value counts */
+    snprintf(buf, big, "[rotor]\nk2 = 0.6137e6 ;%s\n", pad);
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_variant_parse(&v, buf, strlen(buf), "k.ini", &err), RBS_OK);
+    assert_true(v.model.rotor.k2 == 0.6137e6);
+    /* a 5000-character line: an error naming the line, its length and the limit */
+    memset(pad, ';', 5000);
+    pad[5000] = '\0';
+    snprintf(buf, big, "[rotor]\nm1 = 23\n%s\nm2 = 7\n", pad);
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_variant_parse(&v, buf, strlen(buf), "l.ini", &err), RBS_EINVAL);
+    if (!has_line(err.msg, "l.ini", 3) || !strstr(err.msg, "5000 characters") || !strstr(err.msg, "4096"))
+        fail_msg("5000-character line: %s", err.msg);
+    /* exactly 4096 characters is allowed, 4097 is not */
+    memset(pad, '#', 4096);
+    pad[4096] = '\0';
+    snprintf(buf, big, "%s\n", pad);
+    rbs_error_clear(&err);
+    if (rbs_variant_parse(&v, buf, strlen(buf), "e.ini", &err) != RBS_OK)
+        fail_msg("a 4096-character comment refused: %s", err.msg);
+    snprintf(buf, big, "#%s\n", pad);
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_variant_parse(&v, buf, strlen(buf), "e.ini", &err), RBS_EINVAL);
+    assert_non_null(strstr(err.msg, "4097 characters"));
+    /* a description longer than the 511 characters it can hold is an error, not cut silently */
+    memset(pad, 'd', 600);
+    pad[600] = '\0';
+    snprintf(buf, big, "[variant]\ndescription = %s\n", pad);
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_variant_parse(&v, buf, strlen(buf), "d.ini", &err), RBS_EINVAL);
+    assert_true(has_line(err.msg, "d.ini", 2) && strstr(err.msg, "variant.description") && strstr(err.msg, "511"));
+    free(buf);
+    free(pad);
+}
+
+/* 2c. Speed units, [operating] and [criteria]. */
+static void test_units_operating_criteria(void **st)
+{
+    (void)st;
+    rbs_variant v;
+    rbs_error err;
+    const char *text = "[sweep]\nstart = 900 rpm\nstop = 1500 RAD/S\nstep = 95.493 rpm\n"
+                       "[report]\nspeeds = 6000 rpm, 628.3 rad/s,700\n"
+                       "[operating]\nrated_speed = 5800 rpm\nmin_speed = 4500 rpm\nmax_speed = 6000 rpm\n";
+    rbs_error_clear(&err);
+    if (rbs_variant_parse(&v, text, strlen(text), "u.ini", &err) != RBS_OK)
+        fail_msg("units refused: %s", err.msg);
+    /* 6000 rpm = 6000 · 2π / 60 rad/s, to the last bit of that expression */
+    assert_true(v.report_speeds[0] == 6000.0 * 2.0 * M_PI / 60.0);
+    assert_true(fabs(v.report_speeds[0] - 628.3185307179587) < 1e-12);
+    assert_true(v.report_speeds[1] == 628.3 && v.report_speeds[2] == 700.0);
+    assert_true(v.sweep.start == 900.0 * 2.0 * M_PI / 60.0 && v.sweep.stop == 1500.0);
+    assert_true(v.sweep.step == 95.493 * 2.0 * M_PI / 60.0);
+    assert_int_equal(v.operating.given, 1);
+    assert_true(v.operating.rated == 5800.0 * 2.0 * M_PI / 60.0 && v.operating.min == 4500.0 * 2.0 * M_PI / 60.0);
+    assert_true(v.operating.max == 6000.0 * 2.0 * M_PI / 60.0);
+    assert_true(v.operating.trip == v.operating.max); /* trip defaults to max */
+    /* criteria defaults */
+    assert_true(v.criteria.min_log_decrement == 0.1 && v.criteria.af_critically_damped == 2.5);
+    assert_int_equal(v.criteria.sm_mode, RBS_SM_API684);
+    assert_true(v.criteria.max_amplitude_ratio == 0.35 && v.criteria.nonlinear_margin == 0.0);
+    /* no [operating]: valid, recorded as "no operating range" */
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_variant_parse(&v, "[rotor]\nm1 = 23\n", 16, "n.ini", &err), RBS_OK);
+    assert_int_equal(v.operating.given, 0);
+    assert_true(isnan(v.operating.rated) && isnan(v.operating.trip));
+    /* criteria given: a fixed margin with and without a space, api684 in capitals */
+    const char *c1 = "[criteria]\nmin_log_decrement = 0.237\naf_critically_damped = 3.15\nseparation_margin = 17.5 %\n"
+                     "max_amplitude_ratio = 0.285\nnonlinear_margin = 0.0625\n";
+    rbs_error_clear(&err);
+    if (rbs_variant_parse(&v, c1, strlen(c1), "c.ini", &err) != RBS_OK)
+        fail_msg("criteria refused: %s", err.msg);
+    assert_true(v.criteria.min_log_decrement == 0.237 && v.criteria.af_critically_damped == 3.15);
+    assert_int_equal(v.criteria.sm_mode, RBS_SM_FIXED);
+    assert_true(fabs(v.criteria.sm_fixed - 0.175) < 1e-15);
+    assert_true(v.criteria.max_amplitude_ratio == 0.285 && v.criteria.nonlinear_margin == 0.0625);
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_variant_parse(&v, "[criteria]\nseparation_margin = 12%\n", 34, "c.ini", &err), RBS_OK);
+    assert_true(v.criteria.sm_mode == RBS_SM_FIXED && fabs(v.criteria.sm_fixed - 0.12) < 1e-15);
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_variant_parse(&v, "[criteria]\nseparation_margin = API684\n", 37, "c.ini", &err), RBS_OK);
+    assert_int_equal(v.criteria.sm_mode, RBS_SM_API684);
+    /* a fixed-speed machine: all four equal */
+    const char *fx = "[operating]\nrated_speed = 2980 rpm\nmin_speed = 2980 rpm\nmax_speed = 2980 rpm\ntrip_speed = 2980 rpm\n";
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_variant_parse(&v, fx, strlen(fx), "f.ini", &err), RBS_OK);
+    assert_true(v.operating.min == v.operating.trip && v.operating.rated == 2980.0 * 2.0 * M_PI / 60.0);
+    /* the speed parser for command-line options */
+    double w = 0;
+    assert_int_equal(rbs_variant_parse_speed(" 6000 rpm ", &w), 1);
+    assert_true(w == 6000.0 * 2.0 * M_PI / 60.0);
+    assert_int_equal(rbs_variant_parse_speed("317.3", &w), 1);
+    assert_true(w == 317.3);
+    assert_int_equal(rbs_variant_parse_speed("6000 rps", &w), -1);
+    assert_int_equal(rbs_variant_parse_speed("fast", &w), 0);
+    /* the window check for settings from the command line */
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_variant_check_window(40, 20, "--revolutions/--transient", &err), RBS_OK);
+    assert_int_equal(rbs_variant_check_window(2, 1, "--revolutions/--transient", &err), RBS_EINVAL);
+    assert_true(strstr(err.msg, "--revolutions/--transient") && strstr(err.msg, "keeps 1 revolutions"));
+    assert_int_equal(rbs_variant_check_window(10, 10, "x", &err), RBS_EINVAL);
 }
 
 /* 3. A good file: values as written, the rest defaults; names and defaults. */
@@ -185,7 +384,7 @@ static void test_parse_good(void **st)
     assert_int_equal(v.n_report_speeds, 5);
     /* boundary values that are allowed */
     const char *edge = "[rotor]\nd1 = 0\ng = 0\n[bearing]\nclearance = 0.01\n[seal]\nm0 = -1\nn1 = -10\n"
-                       "[traditional]\nz = -0.999\n[sweep]\nrevolutions = 2\ntransient = 1\nstart = 300\nstop = 300\n"
+                       "[traditional]\nz = -0.999\n[sweep]\nrevolutions = 21\ntransient = 1\nstart = 300\nstop = 300\n"
                        "[report]\nspeeds = 300\n";
     rbs_error_clear(&err);
     if (rbs_variant_parse(&v, edge, strlen(edge), "edge.ini", &err) != RBS_OK)
@@ -207,7 +406,9 @@ static void test_key_reference(void **st)
     assert_int_equal(rbs_variant_key_reference(buf, n + 1), n);
     assert_int_equal(strlen(buf), n);
     const char *keys[] = {"| [rotor] | m1 | kg |", "| [seal] | e_formula |", "| [vp] | kernel |", "| [sweep] | tolerance |",
-                          "| [report] | speeds |", "0 < x <= 100000", "| [traditional] | z |"};
+                          "| [report] | speeds |", "0 < x <= 100000", "| [traditional] | z |",
+                          "| [operating] | trip_speed | rad/s or rpm | max_speed |", "| [criteria] | separation_margin |  | api684 |",
+                          "| [criteria] | min_log_decrement | - | 0.1 |", "| [sweep] | start | rad/s or rpm |"};
     for (size_t i = 0; i < sizeof keys / sizeof keys[0]; i++)
         if (!strstr(buf, keys[i]))
             fail_msg("key reference lacks \"%s\"", keys[i]);
@@ -269,6 +470,11 @@ static void test_load(void **st)
     for (int i = 0; i < 3; i++)
         assert_true(isfinite(v.model.loo_rms[i]) && v.model.loo_max[i] >= v.model.loo_rms[i]);
     assert_non_null(strstr(v.samples_path, "templates/variants/pump-default-samples.csv"));
+    /* its operating range: 4500 / 5800 / 6000 / 6300 rpm, inside the sweep 90 .. 1500 rad/s */
+    assert_int_equal(v.operating.given, 1);
+    assert_true(v.operating.min == 4500.0 * 2.0 * M_PI / 60.0 && v.operating.rated == 5800.0 * 2.0 * M_PI / 60.0);
+    assert_true(v.operating.max == 6000.0 * 2.0 * M_PI / 60.0 && v.operating.trip == 6300.0 * 2.0 * M_PI / 60.0);
+    assert_true(fabs(v.operating.trip - 659.734) < 1e-3 && v.operating.trip <= v.sweep.stop);
     rbs_variant_release(&v);
 
     /* samples relative to the INI's folder */
@@ -346,6 +552,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_parse_errors), cmocka_unit_test(test_binary_and_long_lines),
+        cmocka_unit_test(test_long_lines),   cmocka_unit_test(test_units_operating_criteria),
         cmocka_unit_test(test_parse_good),   cmocka_unit_test(test_key_reference),
         cmocka_unit_test(test_load),
     };
