@@ -5,7 +5,7 @@
 
 cp "$V/pump-default-samples.csv" "$T/good.csv"
 n=0
-SIM="--speed 300 --method vp --revolutions 20 --transient 10"
+SIM="--speed 300 --method vp --revolutions 40 --transient 20"
 
 # check_both DESC FILE REGEX...: both commands exit 2, stderr starts with rbsreport: and matches every REGEX
 check_both() {
@@ -117,6 +117,58 @@ bad_variant "syntax error" 3 'syntax' <<'EOF'
 [rotor
 m1 = 23
 EOF
+
+bad_variant "unknown speed unit" 4 'sweep\.stop' 'rps' 'allowed units: rad/s, rpm' <<'EOF'
+[sweep]
+stop = 6000 rps
+EOF
+bad_variant "operating range out of order" 6 'operating\.rated_speed' 'operating\.max_speed' 'allowed min_speed <= rated_speed <= max_speed <= trip_speed' <<'EOF'
+[operating]
+min_speed = 4500 rpm
+rated_speed = 6100 rpm
+max_speed = 6000 rpm
+EOF
+bad_variant "operating range outside the sweep" 11 'operating\.trip_speed' 'outside the sweep' <<'EOF'
+[sweep]
+stop = 650
+[report]
+speeds = 300
+[operating]
+rated_speed = 5800 rpm
+min_speed = 4500 rpm
+max_speed = 6000 rpm
+trip_speed = 6300 rpm
+EOF
+bad_variant "kept window too short (revolutions 2, transient 1)" 4 'sweep\.revolutions' '20 <= x' <<'EOF'
+[sweep]
+revolutions = 2
+transient = 1
+EOF
+bad_variant "kept window too short (30 - 15)" 5 'keeps 15 revolutions' 'at least 20' '0\.4x' <<'EOF'
+[sweep]
+revolutions = 30
+transient = 15
+EOF
+bad_variant "fixed separation margin without %" 4 'criteria\.separation_margin' '15 %' <<'EOF'
+[criteria]
+separation_margin = 15
+EOF
+# long lines: a 4000-character comment is accepted; a 5000-character line is an error at its line
+n=$((n + 1)); f=$T/var$n.ini
+{ printf '[vp]\nsamples = good.csv\n;'; head -c 3999 /dev/zero | tr '\0' c; printf '\n[operating]\nrated_speed = 5800 rpm\nmin_speed = 4500 rpm\nmax_speed = 6000 rpm\n'; } >"$f"
+[ "$(sed -n 3p "$f" | wc -c)" -eq 4001 ] && ok "a 4000-character comment line was written" || nok "comment line length $(sed -n 3p "$f" | wc -c)"
+expect_exit 0 "coeffs: a 4000-character comment line is accepted (with rpm speeds)" "$RBS" coeffs "$f" --speed 300 --ecc 0.2
+n=$((n + 1)); f=$T/var$n.ini
+{ printf '[vp]\nsamples = good.csv\n[rotor]\nm1 = 23 ;'; head -c 5000 /dev/zero | tr '\0' ' '; printf 'x\n'; } >"$f"
+check_both "a 5000-character line" "$f" "var$n\\.ini:4: " 'line too long' '4096'
+# a directory given as the variant: the file is named once
+mkdir -p "$T/adir.ini"
+case $RBS in /*) rbs_abs=$RBS ;; *) rbs_abs=$PWD/$RBS ;; esac
+(cd "$T" && "$rbs_abs" run adir.ini -o "$T/adir-out" >"$LAST_OUT" 2>"$LAST_ERR"); rc=$?
+[ $rc -eq 2 ] && ok "run with a directory as the variant exits 2" || nok "run adir.ini: exit $rc"
+expect_err '^rbsreport: adir\.ini: cannot read' "run adir.ini: message names the file"
+grep -q 'adir\.ini: adir\.ini' "$LAST_ERR" && nok "run adir.ini prints the file twice: $(cat "$LAST_ERR")" || ok "run adir.ini names the file once"
+check_both "a directory as the variant" "$T/adir.ini" 'adir\.ini: cannot read variant file' 'directory'
 
 # samples errors (reported against the samples file and its line)
 bad_samples "wrong header" 2 'header' 'eps,rpm,v_z,z,tau' <<EOF

@@ -144,7 +144,12 @@ int rbs_cmd_run(int argc, char **argv)
                 interrupted = 1;
                 snprintf(err.msg, sizeof err.msg, "interrupted");
             }
-            rbs_cli_errorf("%s: %s", ini, err.msg);
+            /* a variant error already starts with the file's name: do not print it twice */
+            const size_t il = strlen(ini);
+            if (!strncmp(err.msg, ini, il) && err.msg[il] == ':')
+                rbs_cli_errorf("%s", err.msg);
+            else
+                rbs_cli_errorf("%s: %s", ini, err.msg);
             snprintf(row->error, sizeof row->error, "%s", err.msg);
             if (rbs_cli_exit_code(st) == RBS_EXIT_USAGE)
                 worst_input = 1;
