@@ -82,3 +82,42 @@ int rbs_stability_modes(const rbs_rotor *r, rbs_modes *out, double *eq, rbs_erro
     }
     return RBS_OK;
 }
+
+/* ---- linear unbalance response with phase (Bode plot) ----
+ * The same linear system as the unbalance response in rbs_stability_modes, (iΩ I − J) Z = F with
+ * F = (M1 E1 Ω²/m1)·(1, −i) in the disk's acceleration rows, returning the complex displacements of the disk
+ * and both journals instead of |Y1|/C. */
+int rbs_stability_unbalance_response(const rbs_rotor *r, double zre[6], double zim[6], double *eq, rbs_error *err)
+{
+    double y[RBS_NSTATE], J[RBS_NSTATE * RBS_NSTATE];
+    int st = rbs_rotor_equilibrium(r, y, NULL, err);
+    if (st == RBS_OK)
+        st = rbs_rotor_jacobian(r, y, J, err);
+    if (st != RBS_OK)
+        return st;
+    if (eq)
+        memcpy(eq, y, sizeof y);
+    const rbs_model *m = rbs_rotor_model(r);
+    const double W = rbs_rotor_speed(r), C = m->seal.clearance;
+    rbs_seal_coeffs c;
+    rbs_rotor_seal_at(r, sqrt(y[0] * y[0] + y[1] * y[1]) / C, &c);
+    const double a = m->rotor.m1 * m->rotor.e1 * W * W / (m->rotor.m1 + c.Mf);
+    lapack_complex_double A[RBS_NSTATE * RBS_NSTATE], Z[RBS_NSTATE];
+    lapack_int piv[RBS_NSTATE];
+    for (int i = 0; i < RBS_NSTATE; i++) {
+        for (int k = 0; k < RBS_NSTATE; k++)
+            A[i * RBS_NSTATE + k] = -J[i * RBS_NSTATE + k] + (i == k ? I * W : 0.0);
+        Z[i] = 0.0;
+    }
+    Z[6] = a;
+    Z[7] = -I * a;
+    const lapack_int info = LAPACKE_zgesv(LAPACK_ROW_MAJOR, RBS_NSTATE, 1, A, RBS_NSTATE, piv, Z, 1);
+    if (info != 0)
+        return rbs_error_set(err, RBS_ENUMERIC, "linear unbalance response at %g rad/s: singular system (zgesv info %d)",
+                             W, (int)info);
+    for (int j = 0; j < 6; j++) {
+        zre[j] = creal(Z[j]);
+        zim[j] = cimag(Z[j]);
+    }
+    return RBS_OK;
+}
