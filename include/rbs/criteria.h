@@ -58,7 +58,8 @@ typedef struct rbs_critical {
     int af_bound;
 } rbs_critical;
 
-/* Every peak of the curve amp(speed) (n points, ascending speeds; NAN entries split the curve) whose
+/* Every peak of the curve amp(speed) (n points, ascending speeds; NAN entries split the curve; a largest
+ * value next to a gap is not taken for a peak, one at an end of the whole curve is an edge peak) whose
  * refined speed is <= limit (1.25 × trip speed in API practice; INFINITY for all). The peak is refined by the
  * parabola through the three samples around it fitted to 1/amp² (for a resonance 1/|H|² is a quadratic in Ω
  * near the peak, so this is exact for the single-mode Lorentzian and far better than a parabola on amp or

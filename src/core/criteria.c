@@ -190,6 +190,10 @@ size_t rbs_criteria_peaks(const double *speed, const double *amp, size_t n, doub
                     break;
                 rmin = fmin(rmin, amp[m]);
             }
+            /* a largest value at the end of the whole curve is an edge peak (a bound); at a gap (missing
+             * values) it is not taken for a critical: the curve's peak, if any, lies in the gap */
+            if ((k == sa && sa > 0) || (j == sb && sb + 1 < n))
+                continue;
             const int edge = k == sa ? -1 : (j == sb ? 1 : 0);
             const double col = edge < 0 ? rmin : (edge > 0 ? lmin : fmax(lmin, rmin));
             if (!(amp[k] - col >= RBS_CRITERIA_PROMINENCE * amp[k]))
