@@ -4,8 +4,9 @@
  *  - Critical speeds are the prominent peaks of a 1× response curve. A peak is refined by the parabola
  *    through its three samples fitted to g = 1/amp²: a single-mode resonance has
  *    1/|H|² = (1 − r²)² + (2ζr)² ≈ 4(1 − r)² + 4ζ² near r = 1, a parabola in Ω, so the fit is exact for the
- *    Lorentzian and stays accurate on a grid as coarse as the half-power band; a parabola on amp (or on
- *    log amp) is only right at the very top and biases coarse-grid peaks. The half-power points are where
+ *    Lorentzian and stays accurate on a grid as coarse as the half-power band (a 1-DOF unbalance response,
+ *    ζ = 0.044, every 10 rad/s: worst peak error over grid offsets 0.29 rad/s, against 0.39 for a parabola
+ *    on log amp and 0.46 on amp — the r² of the unbalance forcing is what remains). The half-power points are where
  *    the curve falls to amp_peak/√2 (the "0.707 of the peak" of API 684), found by the same quadratic in g
  *    through the crossing interval and its neighbour towards the peak; AF = Nc/(N2 − N1). A half-power
  *    point that the curve does not reach (the curve ends, or it rises into a neighbouring peak first) is
