@@ -118,8 +118,8 @@ typedef struct rbs_stability_check {
 
 /* Modes per speed: n_modes[i] (<= RBS_CRITERIA_MAX_MODES) oscillatory modes at speed[i] with damped natural
  * frequency wd[i*stride + k] [rad/s] and log decrement logdec[i*stride + k]; a speed with n_modes[i] = 0 is
- * skipped. Modes are followed from speed to speed by nearest frequency (not by sort order, so a crossing of
- * two frequencies does not swap them). The range [min, trip] is evaluated at the grid speeds inside it and
+ * skipped. Modes are followed from speed to speed by the nearest eigenvalue −δωd/(2π) + iωd (not by sort
+ * order, so a crossing of two frequencies does not swap them); crossings are listed by ascending speed. The range [min, trip] is evaluated at the grid speeds inside it and
  * at its ends (linear interpolation of the smallest δ). op may have given = 0 (then pass = 1 and only the
  * curve-wide numbers are filled). */
 void rbs_criteria_stability(const double *speed, const size_t *n_modes, const double *wd, const double *logdec,

@@ -379,7 +379,7 @@ void rbs_criteria_stability(const double *speed, const size_t *n_modes, const do
                     speed[prev] + (speed[i] - speed[prev]) * (dprev - c->min_log_decrement) / (dprev - d);
         }
         /* δ = 0 crossings: match the modes of speed i to those of speed prev by nearest frequency (greedy on
-         * the relative frequency difference; pairs further apart than 50 % are not the same mode) */
+         * the relative eigenvalue distance; pairs further apart than 50 % are not the same mode) */
         if (prev != n) {
             const size_t np = n_modes[prev] < RBS_CRITERIA_MAX_MODES ? n_modes[prev] : RBS_CRITERIA_MAX_MODES;
             int used_p[RBS_CRITERIA_MAX_MODES] = {0}, used_i[RBS_CRITERIA_MAX_MODES] = {0};
@@ -390,8 +390,12 @@ void rbs_criteria_stability(const double *speed, const size_t *n_modes, const do
                     for (size_t k = 0; k < nm; k++) {
                         if (used_p[p] || used_i[k])
                             continue;
+                        /* distance of the eigenvalues λ = −δ ωd/(2π) + i ωd, relative to their size: two
+                         * modes of nearly equal frequency are told apart by their damping */
                         const double a = wd[prev * stride + p], b = wd[i * stride + k];
-                        const double dist = fabs(a - b) / fmax(fmax(fabs(a), fabs(b)), 1e-300);
+                        const double ra = -logdec[prev * stride + p] * a / (2.0 * M_PI);
+                        const double rb = -logdec[i * stride + k] * b / (2.0 * M_PI);
+                        const double dist = hypot(a - b, ra - rb) / fmax(fmax(hypot(a, ra), hypot(b, rb)), 1e-300);
                         if (dist < best) {
                             best = dist;
                             bp = p;
@@ -418,6 +422,14 @@ void rbs_criteria_stability(const double *speed, const size_t *n_modes, const do
         prev = i;
         dprev = d;
     }
+    /* crossings in ascending speed (pairs of one speed interval are found in matching order) */
+    const size_t nx = out->n_crossings < RBS_CRITERIA_MAX_CROSSINGS ? out->n_crossings : RBS_CRITERIA_MAX_CROSSINGS;
+    for (size_t a = 1; a < nx; a++)
+        for (size_t b = a; b > 0 && out->crossings[b - 1].speed > out->crossings[b].speed; b--) {
+            const rbs_crossing t = out->crossings[b];
+            out->crossings[b] = out->crossings[b - 1];
+            out->crossings[b - 1] = t;
+        }
     /* smallest δ over [min, trip] (the whole curve without an operating range) */
     const int given = op && op->given;
     out->min_log_decrement = range_extreme(speed, modes_min, &mc, n, given ? op->min : -INFINITY,
