@@ -233,6 +233,16 @@ static void test_long_lines(void **st)
     rbs_error_clear(&err);
     assert_int_equal(rbs_variant_parse(&v, buf, strlen(buf), "k.ini", &err), RBS_OK);
     assert_true(v.model.rotor.k2 == 0.6137e6);
+    /* a section header with a long inline comment opens its section */
+    snprintf(buf, big, "[seal] ;%s\nlength = 7.31e-3\n", pad);
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_variant_parse(&v, buf, strlen(buf), "h.ini", &err), RBS_OK);
+    assert_true(v.model.seal.length == 7.31e-3);
+    /* an indented long line after a key is inih's continuation of that key: refused as given twice */
+    snprintf(buf, big, "[rotor]\nm1 = 23\n   m2 = 7 ;%s\n", pad);
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_variant_parse(&v, buf, strlen(buf), "i.ini", &err), RBS_EINVAL);
+    assert_true(has_line(err.msg, "i.ini", 3) && strstr(err.msg, "rotor.m1") && strstr(err.msg, "twice"));
     /* a 5000-character line: an error naming the line, its length and the limit */
     memset(pad, ';', 5000);
     pad[5000] = '\0';
@@ -476,6 +486,25 @@ static void test_load(void **st)
     assert_true(v.operating.max == 6000.0 * 2.0 * M_PI / 60.0 && v.operating.trip == 6300.0 * 2.0 * M_PI / 60.0);
     assert_true(fabs(v.operating.trip - 659.734) < 1e-3 && v.operating.trip <= v.sweep.stop);
     rbs_variant_release(&v);
+    /* the other shipped variants: pump-short-bearing 5500 / 7000 / 7200 / 7560 rpm, paper-geometry 2980 rpm */
+    {
+        static const struct { const char *name; double rpm[4]; } ship[2] = {
+            {"pump-short-bearing", {5500, 7000, 7200, 7560}}, {"paper-geometry", {2980, 2980, 2980, 2980}}};
+        for (int k = 0; k < 2; k++) {
+            char path[600];
+            snprintf(path, sizeof path, "%.*s%s.ini", (int)(strrchr(shipped, '/') + 1 - shipped), shipped, ship[k].name);
+            rbs_error_clear(&err);
+            if (rbs_variant_load(&v, path, &err) != RBS_OK)
+                fail_msg("%s: %s", path, err.msg);
+            const double got[4] = {v.operating.min, v.operating.rated, v.operating.max, v.operating.trip};
+            assert_int_equal(v.operating.given, 1);
+            for (int i = 0; i < 4; i++) {
+                assert_true(got[i] == ship[k].rpm[i] * 2.0 * M_PI / 60.0);
+                assert_true(got[i] >= v.sweep.start && 1.25 * got[i] <= v.sweep.stop);
+            }
+            rbs_variant_release(&v);
+        }
+    }
 
     /* samples relative to the INI's folder */
     snprintf(p, sizeof p, "%s/sub/a.ini", tmpdir);
