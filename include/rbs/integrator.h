@@ -16,7 +16,11 @@ typedef struct rbs_ode_opts {
     double h_init;       /* first step guess [s] (> 0) */
     double h_max;        /* largest step [s], 0 = unlimited */
     double fixed_h;      /* > 0: fixed steps of this size, no error control (tests, naive reference) */
+    volatile const int *cancel; /* NULL, or a stop flag read every RBS_INTEG_CANCEL_EVERY step attempts:
+                                 * when non-zero, rbs_integrator_step returns RBS_EINTR */
 } rbs_ode_opts;
+
+#define RBS_INTEG_CANCEL_EVERY 1024u
 
 enum { RBS_INTEG_DOMAIN = 100 };  /* status: the RHS kept reporting "outside the domain" */
 
@@ -30,8 +34,8 @@ int rbs_integrator_reset(rbs_integrator *it, rbs_ode_rhs f, void *ctx, const rbs
                          const double *y0, rbs_error *err);
 
 /* Take one accepted step, never past t_limit. Returns RBS_OK, RBS_INTEG_DOMAIN (the RHS reported
- * "outside" through 30 successive step reductions), or RBS_ENUMERIC (non-finite error estimate or the
- * step underflowed). */
+ * "outside" through 30 successive step reductions), RBS_ENUMERIC (non-finite error estimate or the
+ * step underflowed), or RBS_EINTR (the options' cancel flag was set; the state is the last accepted one). */
 int rbs_integrator_step(rbs_integrator *it, double t_limit, rbs_error *err);
 
 /* Dense output of components [i0, i0+count) at t in [t_prev, t] of the last step (4th order). */

@@ -9,7 +9,16 @@
 #include "rbs/integrator.h"
 #include "rbs/rotor.h"
 
-enum { RBS_OUTCOME_OK = 0, RBS_OUTCOME_CONTACT = 1, RBS_OUTCOME_DIVERGED = 2 };
+/* Outcomes of one speed. STIFF: one revolution needed more than max_rhs_per_rev right-hand-side
+ * evaluations (the oil film drove the explicit integrator's step to a tiny fraction of a revolution);
+ * the run is stopped there and recorded, not waited for. */
+enum { RBS_OUTCOME_OK = 0, RBS_OUTCOME_CONTACT = 1, RBS_OUTCOME_DIVERGED = 2, RBS_OUTCOME_STIFF = 3 };
+
+/* Default work cap [RHS evaluations per revolution]. Measured normal values: 200-350 above 600 rad/s and
+ * about 2000 at 90 rad/s on pump-default, up to 13 000 on paper-geometry (journals at 0.96 c); the stiff
+ * inputs of a 1e-6 m bearing clearance need 2.7e7. 200 000 is 15x the largest normal value and 135x below
+ * the stiff one; a capped revolution costs about 200 000 x 180 ns = 36 ms. */
+#define RBS_SIM_MAX_RHS_PER_REV 200000.0
 
 #define RBS_NPC 8  /* values per Poincaré point / history sample: x1 y1 x2 y2 x1' y1' x2' y2' */
 
@@ -23,13 +32,18 @@ typedef struct rbs_sim_opts {
     unsigned history_spr;   /* time-history samples per revolution (divides amp_spr); 0 = no history */
     unsigned history_revs;  /* keep the last history_revs revolutions of the kept window */
     int fast;               /* VP 1-D tables (1, default) or direct RBF evaluation (0) */
+    double max_rhs_per_rev; /* work cap per revolution (default RBS_SIM_MAX_RHS_PER_REV); 0 = none */
+    volatile const int *cancel; /* NULL, or a flag (set by a signal handler): when non-zero, rbs_sim_run
+                                 * returns RBS_EINTR within about 1000 integrator steps (~1 ms) */
 } rbs_sim_opts;
 
 typedef struct rbs_sim_result {
     double speed;
     int method;
     int outcome;               /* RBS_OUTCOME_* */
-    unsigned outcome_rev;      /* revolution of contact / divergence (1-based), 0 when ok */
+    unsigned outcome_rev;      /* revolution of contact / divergence / stiff (1-based), 0 when ok */
+    double step_reached;       /* stiff: the integrator's step size when the cap was hit [s]; else 0 */
+    double rhs_in_rev;         /* stiff: RHS evaluations spent in that revolution; else 0 */
     double amplitude[4];       /* half peak-to-peak of x1, y1, x2, y2 over the kept window */
     double mean[4];            /* mean of x1, y1, x2, y2 over the kept window */
     size_t n_poincare;         /* kept Poincaré points, RBS_NPC values each */
@@ -54,8 +68,9 @@ int rbs_sim_opts_check(const rbs_sim_opts *o, rbs_error *err);
 int rbs_sim_result_new(rbs_sim_result **out, const rbs_sim_opts *o, rbs_error *err);
 void rbs_sim_result_free(rbs_sim_result *r);
 
-/* Run at the rotor's current speed from y0 (SI state). Contact and divergence are outcomes (RBS_OK is
- * returned); other failures are errors. it must have been made for RBS_NSTATE components. */
+/* Run at the rotor's current speed from y0 (SI state). Contact, divergence and stiff are outcomes (RBS_OK
+ * is returned); RBS_EINTR when o->cancel became non-zero; other failures are errors. it must have been
+ * made for RBS_NSTATE components. */
 int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o, const double *y0,
                 rbs_sim_result *res, rbs_error *err);
 

@@ -1,15 +1,19 @@
 /* cmd_simulate.c — `rbsreport simulate VARIANT.ini --speed OMEGA --method vp|traditional [...]`: one speed
  * from the static equilibrium; prints amplitudes, the equilibrium and the kept Poincaré points
- * (dimensionless, SPEC §2), or with --csv the kept time history. */
+ * (dimensionless, SPEC §2), or with --csv the kept time history. SIGINT/SIGTERM stop the integration
+ * within about a millisecond (exit 128 + signal); a revolution over the work cap ends with outcome "stiff". */
 #include <getopt.h>
 #include <jansson.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "rbs/cli.h"
 #include "rbs/integrator.h"
+#include "rbs/job.h"
+#include "rbs/results.h"
 #include "rbs/rotor.h"
 #include "rbs/sim.h"
 #include "rbs/variant.h"
@@ -60,8 +64,20 @@ int rbs_cmd_simulate(int argc, char **argv)
         usage(stderr);
         return RBS_EXIT_USAGE;
     }
-    if (isnan(speed) || !(speed > 0.0 && speed <= 1e5)) {
+    if (isnan(speed)) {
         rbs_cli_errorf("simulate: --speed is required, allowed 0 < OMEGA <= 1e5 rad/s");
+        return RBS_EXIT_USAGE;
+    }
+    if (!(speed > 0.0 && speed <= 1e5)) {
+        rbs_cli_errorf("simulate: --speed %g out of range, allowed 0 < OMEGA <= 1e5 rad/s", speed);
+        return RBS_EXIT_USAGE;
+    }
+    if (!isnan(tol) && !(tol > 0.0 && tol <= 1e-3)) {
+        rbs_cli_errorf("simulate: --tolerance %g out of range, allowed 0 < TOL <= 1e-3", tol);
+        return RBS_EXIT_USAGE;
+    }
+    if (have_revs && (revs < 2 || revs > 100000)) {
+        rbs_cli_errorf("simulate: --revolutions %u out of range, allowed 2 .. 100000", revs);
         return RBS_EXIT_USAGE;
     }
     if (method < 0) {
@@ -90,6 +106,9 @@ int rbs_cmd_simulate(int argc, char **argv)
         o.history_spr = 64;
         o.history_revs = 0;
     }
+    volatile sig_atomic_t stop = 0;
+    o.cancel = (volatile const int *)&stop;
+    rbs_job_install_signals(&stop);
     rbs_rotor *rot = NULL;
     rbs_integrator *it = NULL;
     rbs_sim_result *res = NULL;
@@ -102,12 +121,16 @@ int rbs_cmd_simulate(int argc, char **argv)
     if (st == RBS_OK) st = rbs_rotor_equilibrium(rot, y0, &resid, &err);
     if (st == RBS_OK) st = rbs_sim_run(rot, it, &o, y0, res, &err);
     if (st != RBS_OK) {
-        rbs_cli_error(&err);
+        if (st == RBS_EINTR)
+            rbs_cli_errorf("simulate: interrupted at %g rad/s; nothing printed", speed);
+        else
+            rbs_cli_error(&err);
         goto done;
     }
     double sc[RBS_NSTATE];
     rbs_rotor_scales(rot, sc);
-    const char *outcome = res->outcome == RBS_OUTCOME_OK ? "ok" : res->outcome == RBS_OUTCOME_CONTACT ? "contact" : "diverged";
+    const char *outcome = rbs_outcome_name(res->outcome);
+    const double T = 2.0 * M_PI / speed;
     if (csv) {
         printf("revolution,x1,y1,x2,y2,x1_dot,y1_dot,x2_dot,y2_dot\n");
         for (size_t i = 0; i < res->n_hist; i++) {
@@ -124,6 +147,11 @@ int rbs_cmd_simulate(int argc, char **argv)
         json_object_set_new(root, "outcome", json_string(outcome));
         if (res->outcome != RBS_OUTCOME_OK)
             json_object_set_new(root, "outcome_revolution", json_integer(res->outcome_rev));
+        if (res->outcome == RBS_OUTCOME_STIFF) {
+            json_object_set_new(root, "step_reached", json_real(res->step_reached));
+            json_object_set_new(root, "step_reached_per_revolution", json_real(res->step_reached / T));
+            json_object_set_new(root, "rhs_evaluations_in_revolution", json_real(res->rhs_in_rev));
+        }
         static const char *nm[4] = {"x1", "y1", "x2", "y2"};
         json_t *a = json_object(), *e = json_object();
         for (int q = 0; q < 4; q++) {
@@ -154,11 +182,16 @@ int rbs_cmd_simulate(int argc, char **argv)
         printf("%s, %s method, speed %g rad/s: outcome %s", v.name, rbs_method_name(method), speed, outcome);
         if (res->outcome != RBS_OUTCOME_OK)
             printf(" at revolution %u", res->outcome_rev);
+        if (res->outcome == RBS_OUTCOME_STIFF)
+            printf(" (step %.3g s = %.3g of a revolution after %.0f RHS evaluations in that revolution; the cap "
+                   "is %.0f)",
+                   res->step_reached, res->step_reached / T, res->rhs_in_rev, o.max_rhs_per_rev);
         printf("\nequilibrium x1 %.6f y1 %.6f x2 %.6f y2 %.6f (residual %.2g of weight)\n", y0[0] / sc[0], y0[1] / sc[1],
                y0[2] / sc[2], y0[3] / sc[3], resid);
         printf("amplitude   x1 %.6f y1 %.6f x2 %.6f y2 %.6f (half peak-to-peak, clearance units)\n", res->amplitude[0],
                res->amplitude[1], res->amplitude[2], res->amplitude[3]);
-        double revs_run = (double)(res->transient_used + res->kept_revs);
+        double revs_run = res->outcome == RBS_OUTCOME_OK ? (double)(res->transient_used + res->kept_revs)
+                                                         : fmax(1.0, (double)res->outcome_rev);
         printf("transient %u revolutions, kept %zu Poincare points, %lu steps, %.0f RHS evaluations per revolution\n",
                res->transient_used, res->n_poincare, res->stats.naccept, (double)res->stats.nfev / revs_run);
     }
@@ -167,5 +200,7 @@ done:
     rbs_integrator_free(it);
     rbs_rotor_free(rot);
     rbs_variant_release(&v);
+    if (st == RBS_EINTR)
+        return 128 + (stop ? (int)stop : SIGINT);
     return rbs_cli_exit_code(st);
 }

@@ -1,7 +1,9 @@
 /* integrator.c — explicit Runge–Kutta of Dormand & Prince, order 5(4) with FSAL, PI step-size control and
  * the continuous extension of Hairer, Nørsett & Wanner (Solving ODEs I, §II.5–6, code DOPRI5). Dense output
  * lets Poincaré samples fall exactly on t = 2πk/Ω and spectra get uniform samples (SPEC §4).
- * All work arrays are allocated in rbs_integrator_new; stepping never allocates. */
+ * All work arrays are allocated in rbs_integrator_new; stepping never allocates. An optional stop flag
+ * (rbs_ode_opts.cancel) is read every RBS_INTEG_CANCEL_EVERY step attempts, so a run whose steps have
+ * become tiny still stops promptly. */
 #include "rbs/integrator.h"
 
 #include <math.h>
@@ -174,6 +176,10 @@ int rbs_integrator_step(rbs_integrator *it, double t_limit, rbs_error *err)
 {
     int domain_fail = 0, nan_fail = 0;
     for (;;) {
+        /* the stop flag, every RBS_INTEG_CANCEL_EVERY attempts (each attempt adds one to naccept or
+         * nreject, so no run of attempts escapes it; ~1 ms apart on the rotor model) */
+        if (it->o.cancel && (it->st.naccept + it->st.nreject) % RBS_INTEG_CANCEL_EVERY == 0 && *it->o.cancel)
+            return rbs_error_set(err, RBS_EINTR, "interrupted at t = %.6g s", it->t);
         double h = it->h;
         if (it->o.h_max > 0.0 && h > it->o.h_max)
             h = it->o.h_max;

@@ -7,7 +7,9 @@
  * the half peak-to-peak amplitudes to better than 1e-5 relative; every (amp_spr/spectrum_spr)-th point
  * feeds the spectra, every (amp_spr/history_spr)-th the history.
  * The transient may end early once three successive Poincaré points agree to 1e-9 (of clearance, in each
- * displacement; velocities carry integration noise of ~1e-8 at the default tolerance): the attractor is then a period-1 orbit and the kept window is the same orbit. */
+ * displacement; velocities carry integration noise of ~1e-8 at the default tolerance): the attractor is then a period-1 orbit and the kept window is the same orbit.
+ * Work that always ends: a revolution that needs more than max_rhs_per_rev RHS evaluations ends the run
+ * with the outcome "stiff" (step size and work recorded), and the stop flag is passed to the integrator. */
 #include "rbs/sim.h"
 
 #include <math.h>
@@ -25,6 +27,8 @@ void rbs_sim_opts_default(rbs_sim_opts *o)
     o->history_spr = 0;
     o->history_revs = 0;
     o->fast = 1;
+    o->max_rhs_per_rev = RBS_SIM_MAX_RHS_PER_REV;
+    o->cancel = NULL;
 }
 
 int rbs_sim_opts_check(const rbs_sim_opts *o, rbs_error *err)
@@ -39,6 +43,9 @@ int rbs_sim_opts_check(const rbs_sim_opts *o, rbs_error *err)
     if (o->spectrum_spr < 32 || o->amp_spr % o->spectrum_spr)
         return rbs_error_set(err, RBS_EINVAL, "spectrum samples per revolution %u: >= 32 and dividing %u",
                              o->spectrum_spr, o->amp_spr);
+    if (!(o->max_rhs_per_rev >= 0.0))
+        return rbs_error_set(err, RBS_EINVAL, "work cap %g RHS evaluations per revolution must be >= 0 (0: none)",
+                             o->max_rhs_per_rev);
     if (o->history_spr && (o->amp_spr % o->history_spr))
         return rbs_error_set(err, RBS_EINVAL, "history samples per revolution %u must divide %u", o->history_spr,
                              o->amp_spr);
@@ -173,13 +180,15 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
     res->method = rbs_rotor_method(rot);
     res->outcome = RBS_OUTCOME_OK;
     res->outcome_rev = 0;
+    res->step_reached = res->rhs_in_rev = 0.0;
     res->n_poincare = res->n_spec = res->n_hist = 0;
     res->clamped_share = 0.0;
     memcpy(res->start_state, y0, sizeof res->start_state);
     memset(res->amplitude, 0, sizeof res->amplitude);
     memset(res->mean, 0, sizeof res->mean);
 
-    rbs_ode_opts oo = {.rtol = o->tolerance, .atol = atol, .h_init = T / 200.0, .h_max = T / 8.0};
+    rbs_ode_opts oo = {.rtol = o->tolerance, .atol = atol, .h_init = T / 200.0, .h_max = T / 8.0,
+                       .cancel = o->cancel};
     st = rbs_integrator_reset(it, rbs_rotor_rhs, (void *)rot, &oo, 0.0, y0, err);
     if (st == RBS_INTEG_DOMAIN) {
         rbs_error_clear(err);
@@ -210,6 +219,7 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
     double clamped_time = 0.0;
     const double dt_fine = T / (double)o->amp_spr;
     double t_end = (double)(kept_start + kept) * T;
+    unsigned long rev_cur = 0, rev_nfev0 = rbs_integrator_get_stats(it).nfev; /* work cap bookkeeping */
 
     for (;;) {
         if (rbs_integrator_t(it) >= t_end)
@@ -226,8 +236,21 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
             break;
         }
         if (st != RBS_OK)
-            return st;
+            return st; /* RBS_EINTR included: the caller stops */
         const double t0 = rbs_integrator_t_prev(it), t1 = rbs_integrator_t(it);
+        /* work cap: RHS evaluations since the current revolution began */
+        if (o->max_rhs_per_rev > 0.0) {
+            const unsigned long nfev = rbs_integrator_get_stats(it).nfev, rev = (unsigned long)floor(t0 / T);
+            if (rev != rev_cur) {
+                rev_cur = rev;
+                rev_nfev0 = nfev;
+            } else if ((double)(nfev - rev_nfev0) > o->max_rhs_per_rev) {
+                res->outcome = RBS_OUTCOME_STIFF;
+                res->step_reached = t1 - t0;
+                res->rhs_in_rev = (double)(nfev - rev_nfev0);
+                break;
+            }
+        }
         const double *y = rbs_integrator_y(it);
         if (rbs_rotor_clamped(rot, y))
             clamped_time += t1 - t0;

@@ -38,7 +38,7 @@
 
 static const char *const MOTION_NAMES[] = {"period-1", "period-n", "quasi-periodic", "chaotic", "contact", "diverged"};
 static const char *const EVENT_KEYS[] = {"critical_speed", "bifurcation_speed", "oil_whirl_speed", "stability_threshold"};
-static const char *const OUTCOME_NAMES[] = {"ok", "contact", "diverged"};
+static const char *const OUTCOME_NAMES[] = {"ok", "contact", "diverged", "stiff"};
 static const char *const AMP_KEYS[] = {"x1", "y1", "x2", "y2"};
 static const char *const VP_KEYS[] = {"v_z", "z", "tau"};
 /* order of the methods in the file */
@@ -63,8 +63,8 @@ static int parse_name(const char *const *names, int n, const char *s)
 const char *rbs_motion_name(int motion) { return name_of(MOTION_NAMES, RBS_MOTION_DIVERGED + 1, motion); }
 int rbs_motion_parse(const char *s) { return parse_name(MOTION_NAMES, RBS_MOTION_DIVERGED + 1, s); }
 const char *rbs_event_key(int ev) { return name_of(EVENT_KEYS, RBS_NEVENTS, ev); }
-const char *rbs_outcome_name(int outcome) { return name_of(OUTCOME_NAMES, RBS_OUTCOME_DIVERGED + 1, outcome); }
-int rbs_outcome_parse(const char *s) { return parse_name(OUTCOME_NAMES, RBS_OUTCOME_DIVERGED + 1, s); }
+const char *rbs_outcome_name(int outcome) { return name_of(OUTCOME_NAMES, RBS_OUTCOME_STIFF + 1, outcome); }
+int rbs_outcome_parse(const char *s) { return parse_name(OUTCOME_NAMES, RBS_OUTCOME_STIFF + 1, s); }
 
 /* ------------------------------------------------------------------------------------------------ */
 /* object lifetime                                                                                  */
