@@ -372,6 +372,57 @@ static void test_fixed_step_end(void **st)
     rbs_integrator_free(it);
 }
 
+/* The stop flag: an RHS that raises it after 5000 evaluations (a signal arriving mid-run) ends the
+ * stepping with RBS_EINTR within RBS_INTEG_CANCEL_EVERY attempts (6 evaluations each), and the state kept
+ * is the last accepted one (t advanced, finite). Without the flag the same run reaches its end. */
+typedef struct { volatile int flag; unsigned long calls, raise_at; } cancel_ctx;
+static int cancel_rhs(double t, const double *y, double *f, void *ctx)
+{
+    cancel_ctx *c = ctx;
+    if (++c->calls == c->raise_at)
+        c->flag = 15;
+    return osc_rhs(t, y, f, NULL);
+}
+
+static void test_cancel_flag(void **st)
+{
+    (void)st;
+    rbs_integrator *it = NULL;
+    assert_int_equal(rbs_integrator_new(&it, 2, NULL), RBS_OK);
+    const double y0[2] = {X0, V0};
+    for (int with_flag = 0; with_flag < 2; with_flag++) {
+        cancel_ctx c = {.flag = 0, .calls = 0, .raise_at = 5000};
+        /* fixed tiny steps: 1e6 steps to the end, so the flag is raised long before it */
+        rbs_ode_opts o = {.fixed_h = TEND / 1e6, .cancel = with_flag ? (volatile const int *)&c.flag : NULL};
+        rbs_error err;
+        rbs_error_clear(&err);
+        assert_int_equal(rbs_integrator_reset(it, cancel_rhs, &c, &o, 0.0, y0, &err), RBS_OK);
+        int s = RBS_OK;
+        unsigned long steps = 0;
+        while (s == RBS_OK && rbs_integrator_t(it) < TEND && steps < 2000000) {
+            s = rbs_integrator_step(it, TEND, &err);
+            steps++;
+        }
+        if (!with_flag) {
+            assert_int_equal(s, RBS_OK);
+            assert_true(rbs_integrator_t(it) == TEND);
+            continue;
+        }
+        assert_int_equal(s, RBS_EINTR);
+        assert_int_equal(err.status, RBS_EINTR);
+        assert_non_null(strstr(err.msg, "interrupted"));
+        const unsigned long after = c.calls - c.raise_at;
+        assert_true(after <= 6ul * RBS_INTEG_CANCEL_EVERY);
+        assert_true(rbs_integrator_t(it) > 0.0 && rbs_integrator_t(it) < TEND);
+        assert_true(isfinite(rbs_integrator_y(it)[0]) && isfinite(rbs_integrator_y(it)[1]));
+        /* stopping again: every further call returns at once while the flag stays up */
+        const unsigned long n0 = rbs_integrator_get_stats(it).nfev;
+        assert_int_equal(rbs_integrator_step(it, TEND, &err), RBS_EINTR);
+        assert_true(rbs_integrator_get_stats(it).nfev == n0);
+    }
+    rbs_integrator_free(it);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -379,6 +430,7 @@ int main(void)
         cmocka_unit_test(test_tolerance),      cmocka_unit_test(test_dense_output),
         cmocka_unit_test(test_domain),         cmocka_unit_test(test_blowup),
         cmocka_unit_test(test_limits),         cmocka_unit_test(test_fixed_step_end),
+        cmocka_unit_test(test_cancel_flag),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -8,7 +8,9 @@
  *    tolerance 1e-8 → 1e-9 changes the kept Poincaré points by < 1e-6 (clearance units) wherever the motion
  *    is periodic; RHS evaluations per revolution are printed;
  *  - amplitude resolution: amp_spr 1024 vs 4096 agree to 1e-5 relative;
- *  - contact is an outcome, and option checks. */
+ *  - contact is an outcome, and option checks;
+ *  - work that always ends: a stiff input (1e-6 m bearing clearance) is the outcome "stiff" in its first
+ *    revolution with the step reached recorded; a raised stop flag ends a run with RBS_EINTR. */
 #include <complex.h>
 #include <glob.h>
 #include <math.h>
@@ -414,12 +416,120 @@ static void test_options(void **st)
     assert_null(res);
 }
 
+/* ---------------- work that always ends ---------------- */
+/* A 1e-6 m bearing clearance (80x below pump-default's) makes the film so stiff that the explicit step
+ * falls to ~1e-9 s: one revolution at 613.7 rad/s would need ~1e7 RHS evaluations. With the default cap
+ * the run ends in its first revolution as "stiff", with the step size reached recorded. The same variant
+ * at the shipped clearance stays far below the cap (normal work is 200-13 000 per revolution). */
+static void test_stiff_outcome(void **st)
+{
+    (void)st;
+    rbs_variant var;
+    assert_int_equal(rbs_variant_load(&var, variants.gl_pathv[0], NULL), RBS_OK);
+    rbs_sim_opts o;
+    rbs_sim_opts_default(&o);
+    o.revolutions = 12;
+    o.transient = 6;
+    assert_true(o.max_rhs_per_rev == RBS_SIM_MAX_RHS_PER_REV);
+    rbs_rotor *r = NULL;
+    rbs_integrator *it = NULL;
+    rbs_sim_result *res = NULL;
+    assert_int_equal(rbs_integrator_new(&it, RBS_NSTATE, NULL), RBS_OK);
+    assert_int_equal(rbs_sim_result_new(&res, &o, NULL), RBS_OK);
+    const double W = 613.7, T = 2.0 * M_PI / W;
+    double y0[RBS_NSTATE];
+    rbs_error err;
+    /* shipped clearance: ok, with work per revolution far below the cap */
+    assert_int_equal(rbs_rotor_new(&r, &var.model, RBS_METHOD_TRAD, NULL), RBS_OK);
+    assert_int_equal(rbs_rotor_set_speed(r, W, 1, NULL), RBS_OK);
+    assert_int_equal(rbs_rotor_equilibrium(r, y0, NULL, NULL), RBS_OK);
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_sim_run(r, it, &o, y0, res, &err), RBS_OK);
+    assert_int_equal(res->outcome, RBS_OUTCOME_OK);
+    assert_true(res->step_reached == 0.0);
+    const double per_rev = (double)res->stats.nfev / (double)(res->transient_used + res->kept_revs);
+    printf("sim: shipped clearance %.0f RHS/rev, cap %.0f\n", per_rev, o.max_rhs_per_rev);
+    assert_true(per_rev < 0.1 * o.max_rhs_per_rev);
+    rbs_rotor_free(r);
+    /* 1e-6 m clearance: stiff in revolution 1 */
+    var.model.bearing.clearance = 1.0e-6;
+    assert_int_equal(rbs_rotor_new(&r, &var.model, RBS_METHOD_TRAD, NULL), RBS_OK);
+    assert_int_equal(rbs_rotor_set_speed(r, W, 1, NULL), RBS_OK);
+    assert_int_equal(rbs_rotor_equilibrium(r, y0, NULL, NULL), RBS_OK);
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_sim_run(r, it, &o, y0, res, &err), RBS_OK);
+    if (res->outcome != RBS_OUTCOME_STIFF)
+        fail_msg("1e-6 m clearance: outcome %d, expected stiff (%d)", res->outcome, RBS_OUTCOME_STIFF);
+    assert_int_equal(res->outcome_rev, 1);
+    assert_true(res->rhs_in_rev > o.max_rhs_per_rev && res->rhs_in_rev <= o.max_rhs_per_rev + 7.0);
+    assert_true(res->step_reached > 0.0 && res->step_reached < 1e-4 * T);
+    /* the work spent is the cap plus at most one step: the run did stop there */
+    assert_true((double)res->stats.nfev <= o.max_rhs_per_rev + 13.0);
+    printf("sim: 1e-6 m clearance: stiff at revolution %u, step %.3g s = %.3g of a revolution\n", res->outcome_rev,
+           res->step_reached, res->step_reached / T);
+    /* a larger cap lets the same run go further into the revolution (the cap, not something else, ended it) */
+    rbs_sim_opts o2 = o;
+    o2.max_rhs_per_rev = 2.0 * o.max_rhs_per_rev;
+    assert_int_equal(rbs_sim_run(r, it, &o2, y0, res, &err), RBS_OK);
+    assert_int_equal(res->outcome, RBS_OUTCOME_STIFF);
+    assert_true(res->rhs_in_rev > o2.max_rhs_per_rev);
+    /* a negative cap is an option error */
+    o2.max_rhs_per_rev = -2.385;
+    assert_int_equal(rbs_sim_opts_check(&o2, NULL), RBS_EINVAL);
+    rbs_rotor_free(r);
+    rbs_sim_result_free(res);
+    rbs_integrator_free(it);
+    rbs_variant_release(&var);
+}
+
+/* The stop flag is read inside the integration: with the cap off, the stiff run would take minutes;
+ * a raised flag makes rbs_sim_run return RBS_EINTR before doing any real work. */
+static void test_cancel_inside_run(void **st)
+{
+    (void)st;
+    rbs_variant var;
+    assert_int_equal(rbs_variant_load(&var, variants.gl_pathv[0], NULL), RBS_OK);
+    var.model.bearing.clearance = 1.0e-6;
+    rbs_sim_opts o;
+    rbs_sim_opts_default(&o);
+    o.revolutions = 20;
+    o.transient = 10;
+    o.max_rhs_per_rev = 0.0; /* no cap */
+    volatile int flag = 2;
+    o.cancel = (volatile const int *)&flag;
+    rbs_rotor *r = NULL;
+    rbs_integrator *it = NULL;
+    rbs_sim_result *res = NULL;
+    assert_int_equal(rbs_rotor_new(&r, &var.model, RBS_METHOD_VP, NULL), RBS_OK);
+    assert_int_equal(rbs_integrator_new(&it, RBS_NSTATE, NULL), RBS_OK);
+    assert_int_equal(rbs_sim_result_new(&res, &o, NULL), RBS_OK);
+    assert_int_equal(rbs_rotor_set_speed(r, 241.3, 1, NULL), RBS_OK);
+    double y0[RBS_NSTATE];
+    assert_int_equal(rbs_rotor_equilibrium(r, y0, NULL, NULL), RBS_OK);
+    rbs_error err;
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_sim_run(r, it, &o, y0, res, &err), RBS_EINTR);
+    assert_non_null(strstr(err.msg, "interrupted"));
+    assert_true(rbs_integrator_get_stats(it).nfev <= 6u * RBS_INTEG_CANCEL_EVERY + 1u);
+    /* flag down: the same options run (a short cap keeps this test quick) */
+    flag = 0;
+    o.max_rhs_per_rev = 5000.0;
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_sim_run(r, it, &o, y0, res, &err), RBS_OK);
+    assert_int_equal(res->outcome, RBS_OUTCOME_STIFF);
+    rbs_sim_result_free(res);
+    rbs_integrator_free(it);
+    rbs_rotor_free(r);
+    rbs_variant_release(&var);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_jeffcott),        cmocka_unit_test(test_convergence),
         cmocka_unit_test(test_amplitude_resolution), cmocka_unit_test(test_contact_outcome),
-        cmocka_unit_test(test_options),
+        cmocka_unit_test(test_options),         cmocka_unit_test(test_stiff_outcome),
+        cmocka_unit_test(test_cancel_inside_run),
     };
     return cmocka_run_group_tests(tests, setup_variants, teardown_variants);
 }
