@@ -1,7 +1,9 @@
 /* test_rotor.c — the 12-state model (SPEC §3): the RHS against a transcription of SPEC §3's equations done
  * here, static equilibrium on every shipped variant (residual recomputed here from the force balance), the
  * Ocvirk attitude/load relation of the journals with a negligible seal, and the VP 1-D table vs direct
- * RBF evaluation. */
+ * RBF evaluation; a vertical rotor (g = 0): equilibrium at the centre, the Jacobian there against the
+ * small-eccentricity limit of the short-bearing film (derived below), linear in a small load; Capone's
+ * closed form at ρ -> 0 against that limit. */
 #include <glob.h>
 #include <math.h>
 #include <setjmp.h>
@@ -20,6 +22,7 @@
 #include "rbs/model.h"
 #include "rbs/rotor.h"
 #include "rbs/seal.h"
+#include "rbs/stability.h"
 #include "rbs/variant.h"
 
 static uint64_t rng_state = 0x6131u;
@@ -164,7 +167,9 @@ static double own_residual(const rbs_model *m, int method, double W, const doubl
     double mx = 0;
     for (int i = 0; i < 6; i++)
         mx = fmax(mx, fabs(r[i]));
-    return mx / ((p->m1 + p->m2 + p->m3) * p->g);
+    const double wt = (p->m1 + p->m2 + p->m3) * p->g;
+    /* a vertical rotor (g = 0) has no weight: measure against the film's force scale instead */
+    return mx / (wt > 0.0 ? wt : rbs_bearing_scale(&m->bearing, W));
 }
 
 /* 2. Equilibrium on every shipped variant, several speeds, both methods. */
@@ -389,12 +394,134 @@ static void test_jacobian_and_scales(void **st)
     rbs_variant_release(&var);
 }
 
+/* Short-bearing film near the centre. From the Ocvirk pressure (see test_bearing.c): f = −2 ∫_{g>0} g/H³
+ * (cos θ, sin θ) dθ with g = A cos θ − B sin θ, A = y + 2x', B = x − 2y', H = 1 − x cos θ − y sin θ. With
+ * g = R cos(θ + φ), R cos φ = A, R sin φ = B, and H = 1 + O(ρ): over the half period where g > 0,
+ * ∫ g cos θ dθ = (π/2) A and ∫ g sin θ dθ = −(π/2) B, so f = (−π A, π B) + O(ρ R). */
+static void centre_limit(double x, double y, double xp, double yp, double *fx, double *fy)
+{
+    *fx = -M_PI * (y + 2.0 * xp);
+    *fy = M_PI * (x - 2.0 * yp);
+}
+
+static void test_capone_small_rho(void **st)
+{
+    (void)st;
+    double worst_ratio = 0.0;
+    for (int k = 0; k < 200; k++) {
+        const double a = urange(-M_PI, M_PI), b = urange(-M_PI, M_PI), q = urange(0.2, 1.7);
+        double e_prev = -1.0;
+        for (int level = 0; level < 3; level++) {
+            const double rho = 1e-3 * pow(0.1, level);
+            const double x = rho * cos(a), y = rho * sin(a), xp = q * rho * cos(b), yp = q * rho * sin(b);
+            double fx, fy, lx, ly;
+            assert_int_equal(rbs_bearing_force_dimless(x, y, xp, yp, &fx, &fy), 0);
+            centre_limit(x, y, xp, yp, &lx, &ly);
+            const double e = hypot(fx - lx, fy - ly), n = hypot(lx, ly);
+            assert_true(isfinite(fx) && isfinite(fy));
+            /* the limit's error is O(ρ) relative: at most a few ρ, and falls 10x with ρ */
+            if (n > 0 && !(e <= 8.0 * rho * n))
+                fail_msg("rho %g: |f - limit| %.3g of |limit| %.3g", rho, e / n, n);
+            if (e_prev > 0 && n > 1e-3 * rho)
+                worst_ratio = fmax(worst_ratio, e / e_prev);
+            e_prev = e;
+        }
+    }
+    /* second order in ρ overall (the force itself is O(ρ)): 100x smaller per decade */
+    printf("rotor: Capone vs centre limit, error ratio per decade of rho <= %.3g\n", worst_ratio);
+    assert_true(worst_ratio < 0.0125);
+    /* at the centre itself, with the journal moving: the limit is exact (no 0/0) */
+    for (int k = 0; k < 20; k++) {
+        const double xp = urange(-0.9, 0.9), yp = urange(-0.9, 0.9);
+        double fx, fy, lx, ly;
+        assert_int_equal(rbs_bearing_force_dimless(0.0, 0.0, xp, yp, &fx, &fy), 0);
+        centre_limit(0.0, 0.0, xp, yp, &lx, &ly);
+        assert_true(fabs(fx - lx) <= 1e-14 * hypot(lx, ly) && fabs(fy - ly) <= 1e-14 * hypot(lx, ly));
+    }
+    /* at rest at the centre, and where squeeze and wedge cancel (A = B = 0): no force */
+    double fx = 1, fy = 1;
+    assert_int_equal(rbs_bearing_force_dimless(0.0, 0.0, 0.0, 0.0, &fx, &fy), 0);
+    assert_true(fx == 0.0 && fy == 0.0);
+    assert_int_equal(rbs_bearing_force_dimless(0.2385, -0.1371, 0.06855, 0.11925, &fx, &fy), 0);
+    assert_true(fabs(fx) < 1e-15 && fabs(fy) < 1e-15);
+}
+
+/* A vertical rotor (g = 0): the static equilibrium is the centre of seal and bearings for both methods at
+ * every speed, the Jacobian there carries the centre limit of the film (no direct film stiffness,
+ * cross-coupled ±π sP/c, direct damping 2π sP/(cΩ)), the linear modes are finite, and a small transverse
+ * load moves the journals linearly in it (continuity with g > 0). */
+static void test_vertical_equilibrium(void **st)
+{
+    (void)st;
+    rbs_variant var;
+    load_variant(&var, variants.gl_pathv[0]);
+    var.model.rotor.g = 0.0;
+    const double C = var.model.seal.clearance, c = var.model.bearing.clearance;
+    const rbs_rotor_params *p = &var.model.rotor;
+    for (int method = 0; method < 2; method++) {
+        rbs_rotor *r = NULL;
+        assert_int_equal(rbs_rotor_new(&r, &var.model, method, NULL), RBS_OK);
+        const double speeds[] = {90.0, 241.3, 613.7, 1500.0};
+        for (int k = 0; k < 4; k++) {
+            const double W = speeds[k];
+            rbs_error err;
+            rbs_error_clear(&err);
+            assert_int_equal(rbs_rotor_set_speed(r, W, 1, NULL), RBS_OK);
+            double y[RBS_NSTATE], res = -1.0;
+            if (rbs_rotor_equilibrium(r, y, &res, &err) != RBS_OK)
+                fail_msg("g = 0, %s at %g rad/s: %s", rbs_method_name(method), W, err.msg);
+            assert_true(isfinite(res) && res < 1e-10);
+            assert_true(hypot(y[0], y[1]) <= 1e-12 * C);
+            for (int j = 1; j < 3; j++)
+                assert_true(hypot(y[2 * j], y[2 * j + 1]) <= 1e-12 * c);
+            assert_true(own_residual(&var.model, method, W, y) < 1e-10);
+            double J[RBS_NSTATE * RBS_NSTATE];
+            assert_int_equal(rbs_rotor_jacobian(r, y, J, NULL), RBS_OK);
+            const double sP = rbs_bearing_scale(&var.model.bearing, W);
+            const double kxy = M_PI * sP / c, dxx = 2.0 * M_PI * sP / (c * W);
+#define JJ(i, q) J[(i) * RBS_NSTATE + (q)]
+            /* journal 2: rows 8 (x2'') and 9 (y2''); columns 2, 3 (x2, y2) and 8, 9 (x2', y2') */
+            /* shaft only, no direct film stiffness: the film's radial force is −4ρ², whose central difference
+             * with the Jacobian's step 6e-6 c leaves 4 · 6e-6 = 2.4e-5 (7.6e-6 of π) */
+            assert_true(fabs(JJ(8, 2) + p->k1 / p->m2) < 1e-5 * kxy / p->m2);
+            assert_true(fabs(JJ(8, 3) + kxy / p->m2) < 1e-5 * kxy / p->m2);
+            assert_true(fabs(JJ(9, 2) - kxy / p->m2) < 1e-5 * kxy / p->m2);
+            assert_true(fabs(JJ(8, 8) + (p->d2 + dxx) / p->m2) < 1e-5 * (p->d2 + dxx) / p->m2);
+            assert_true(fabs(JJ(11, 11) + (p->d3 + dxx) / p->m3) < 1e-5 * (p->d3 + dxx) / p->m3);
+#undef JJ
+            rbs_modes md;
+            rbs_error_clear(&err);
+            if (rbs_stability_modes(r, &md, NULL, &err) != RBS_OK)
+                fail_msg("g = 0 modes at %g: %s", W, err.msg);
+            assert_true(isfinite(md.max_re) && md.n > 0);
+            for (int q = 0; q < 4; q++)
+                assert_true(md.equilibrium[q] == md.equilibrium[q] && fabs(md.equilibrium[q]) < 1e-12);
+        }
+        /* a small transverse load: journal displacement linear in it (to 1e-3), and tending to the centre */
+        double d[2];
+        for (int s2 = 0; s2 < 2; s2++) {
+            var.model.rotor.g = 2.385e-4 * (s2 + 1);
+            assert_int_equal(rbs_rotor_set_speed(r, 613.7, 1, NULL), RBS_OK);
+            double y[RBS_NSTATE];
+            assert_int_equal(rbs_rotor_equilibrium(r, y, NULL, NULL), RBS_OK);
+            d[s2] = hypot(y[2], y[3]);
+        }
+        var.model.rotor.g = 0.0;
+        assert_true(d[0] > 0 && d[0] < 1e-3 * c);
+        if (!(fabs(d[1] / d[0] - 2.0) < 2e-3))
+            fail_msg("small load: displacement ratio %.6g for a load ratio 2", d[1] / d[0]);
+        rbs_rotor_free(r);
+    }
+    rbs_variant_release(&var);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_rhs_vs_spec),     cmocka_unit_test(test_equilibrium_variants),
         cmocka_unit_test(test_ocvirk_attitude), cmocka_unit_test(test_vp_table),
-        cmocka_unit_test(test_jacobian_and_scales),
+        cmocka_unit_test(test_jacobian_and_scales), cmocka_unit_test(test_capone_small_rho),
+        cmocka_unit_test(test_vertical_equilibrium),
     };
     return cmocka_run_group_tests(tests, setup_variants, teardown_variants);
 }

@@ -301,14 +301,22 @@ static double max_norm(const double *v, int n)
     return isfinite(m) ? m : INFINITY;
 }
 
+/* Force that measures the static residual: the weight, or for a vertical rotor (g = 0: no static load,
+ * the equilibrium is the bearing centre) the film's force scale sP at this speed, so that the relative
+ * residual stays defined. Below 1e-9 sP a weight is taken as no load. */
+static double residual_scale(double weight, double sP)
+{
+    return weight > 1e-9 * sP ? weight : sP;
+}
+
 int rbs_rotor_equilibrium(const rbs_rotor *r, double *y, double *residual, rbs_error *err)
 {
     const rbs_rotor_params *p = &r->m->rotor;
-    const double Wt = (p->m1 + p->m2 + p->m3) * p->g;
     double sc[RBS_NSTATE];
     rbs_rotor_scales(r, sc);
     /* initial guess: each journal carries its share of the weight on an Ocvirk film */
     const double sP = rbs_bearing_scale(&r->m->bearing, r->omega), ks = p->k1 + p->k2;
+    const double Wt = residual_scale((p->m1 + p->m2 + p->m3) * p->g, sP);
     const double Wj[2] = {p->m2 * p->g + p->m1 * p->g * p->k1 / ks, p->m3 * p->g + p->m1 * p->g * p->k2 / ks};
     double q[6];
     for (int j = 0; j < 2; j++) {
@@ -371,7 +379,7 @@ int rbs_rotor_equilibrium(const rbs_rotor *r, double *y, double *residual, rbs_e
     if (st != RBS_OK)
         return st;
     if (!(rn < 1e-9))
-        return rbs_error_set(err, RBS_ENUMERIC, "equilibrium at %g rad/s did not converge (residual %.3g of weight)",
+        return rbs_error_set(err, RBS_ENUMERIC, "equilibrium at %g rad/s did not converge (residual %.3g of the weight, or of the film force scale when g = 0)",
                              r->omega, rn);
     memset(y, 0, RBS_NSTATE * sizeof *y);
     memcpy(y, q, sizeof q);
