@@ -1,7 +1,8 @@
 /* test_rbf.c — properties of the RBF interpolant (paper §4, SPEC §3.4) for every kernel:
  * interpolation of the samples, exact reproduction of the polynomial tail's space (linear; quadratic for
  * the quintic), leave-one-out error (checked against refits done here, and falling as samples are added),
- * clamping, and the rejections (duplicates, too few points, collinear points). */
+ * clamping, and the rejections (duplicates, too few points, collinear points, samples too close: an
+ * ill-conditioned system; leave-one-out naming the sample it cannot do without). */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
@@ -298,12 +299,119 @@ static void test_kernel_names(void **st)
     assert_string_equal(rbs_rbf_kernel_name(RBS_RBF_TPS), "thin-plate");
 }
 
+/* 6. Ill-conditioning: two samples closer than RBS_RBF_MIN_SEPARATION of the box diagonal (box-scaled) are
+ *    refused naming both; just above the limit they are accepted and the surface stays bounded. The measure
+ *    itself is checked on configurations with a known answer. */
+static void test_ill_conditioned(void **st)
+{
+    (void)st;
+    size_t i = 9, j = 9;
+    /* unit square corners and centre plus a point 3e-4 (in x) from the centre: 3e-4 / sqrt(2) of the diagonal */
+    const double ux[6] = {0, 1, 0, 1, 0.5, 0.5003}, uy[6] = {0, 0, 1, 1, 0.5, 0.5};
+    assert_true(fabs(rbs_rbf_min_separation(6, ux, uy, &i, &j) - 3e-4 / sqrt(2.0)) < 1e-12);
+    assert_true(i == 4 && j == 5);
+    /* anisotropic box: x spans 2.385, y spans 0.1371; the closest pair in scaled coordinates is the one
+     * 0.01 apart in x (0.01/2.385 = 4.2e-3 of the x extent), not the one 0.005 apart in y (3.6e-2 of y) */
+    const double ax[5] = {0, 2.385, 1.0, 1.01, 2.0}, ay[5] = {0, 0.1371, 0.05, 0.05, 0.1};
+    const double ay2[5] = {0, 0.1371, 0.05, 0.12, 0.125};
+    const double ax2[5] = {0, 2.385, 1.0, 1.6, 1.6};
+    assert_true(fabs(rbs_rbf_min_separation(5, ax, ay, &i, &j) - (0.01 / 2.385) / sqrt(2.0)) < 1e-12);
+    assert_true(i == 2 && j == 3);
+    assert_true(fabs(rbs_rbf_min_separation(5, ax2, ay2, &i, &j) - (0.005 / 0.1371) / sqrt(2.0)) < 1e-12);
+    assert_true(i == 3 && j == 4);
+    /* all on one horizontal line: only x is scaled, the diagonal is the x extent */
+    const double lx[3] = {0.2, 0.7, 0.2385}, ly[3] = {0.3, 0.3, 0.3};
+    assert_true(fabs(rbs_rbf_min_separation(3, lx, ly, &i, &j) - 0.0385 / 0.5) < 1e-12);
+    assert_true(isinf(rbs_rbf_min_separation(1, lx, ly, &i, &j)));
+
+    /* the paper grid plus a sample beside (0.3, 900 rpm), with a value 0.1 % off the smooth function */
+    double x[40], y[40], h[40];
+    const size_t n0 = paper_grid(x, y);
+    const double ex = 0.9, ey = 1.0 - 900.0 / 14500.0; /* box extents */
+    const double fr[4] = {1e-8 / M_SQRT2, 5e-4, 2.2e-3, 2e-2};   /* separations, fraction of the diagonal */
+    for (int k = 0; k < 4; k++) {
+        const size_t n = n0 + 1;
+        for (size_t q = 0; q < n0; q++)
+            h[q] = smooth(x[q], y[q]);
+        /* a displacement along the diagonal direction of the scaled box: fraction fr of the diagonal */
+        x[n0] = 0.3 + fr[k] * ex;
+        y[n0] = 900.0 / 14500.0 + fr[k] * ey;
+        h[n0] = smooth(x[n0], y[n0]) * 1.001;
+        for (int kk = 0; kk < 4; kk++) {
+            rbs_rbf *f = NULL;
+            rbs_error err;
+            rbs_error_clear(&err);
+            const int s2 = rbs_rbf_new(&f, KERNELS[kk], n, x, y, h, &err);
+            if (fr[k] < RBS_RBF_MIN_SEPARATION) {
+                if (s2 != RBS_EINVAL)
+                    fail_msg("%s: separation %g accepted (status %d)", rbs_rbf_kernel_name(KERNELS[kk]), fr[k], s2);
+                assert_null(f);
+                /* the paper grid's (0.3, 900) is sample 11 (eps-major order); the added one is 31 */
+                if (!strstr(err.msg, "samples 11 and 31") || !strstr(err.msg, "ill-conditioned"))
+                    fail_msg("message does not name samples 11 and 31 as ill-conditioned: %s", err.msg);
+                continue;
+            }
+            if (s2 != RBS_OK)
+                fail_msg("%s: separation %g refused: %s", rbs_rbf_kernel_name(KERNELS[kk]), fr[k], err.msg);
+            /* accepted: the surface stays within a few percent of the data's range (here ~[-1, 1]) */
+            double worst = 0.0;
+            for (int a = 0; a <= 60; a++)
+                for (int b = 0; b <= 60; b++) {
+                    const double xx = ex * a / 60.0, yy = 900.0 / 14500.0 + ey * b / 60.0;
+                    worst = fmax(worst, fabs(rbs_rbf_eval(f, xx, yy) - smooth(xx, yy)));
+                }
+            if (!(worst < 0.2))
+                fail_msg("%s: separation %g: surface error %.3g", rbs_rbf_kernel_name(KERNELS[kk]), fr[k], worst);
+            rbs_rbf_free(f);
+        }
+    }
+}
+
+/* 7. Leave-one-out names the sample it could not do without: six collinear samples plus one off the line
+ *    fit, but leaving out the seventh leaves a line. */
+static void test_loo_failure_index(void **st)
+{
+    (void)st;
+    double x[7], y[7], h[7];
+    for (int i = 0; i < 6; i++) {
+        x[i] = 0.1371 * i;
+        y[i] = 0.0621;
+        h[i] = smooth(x[i], y[i]);
+    }
+    x[6] = 0.5;
+    y[6] = 0.2966;
+    h[6] = smooth(x[6], y[6]);
+    /* put the off-line sample in the middle of the list: index 3 */
+    double t;
+    t = x[3], x[3] = x[6], x[6] = t;
+    t = y[3], y[3] = y[6], y[6] = t;
+    t = h[3], h[3] = h[6], h[6] = t;
+    for (int k = 0; k < 4; k++) {
+        if (KERNELS[k] == RBS_RBF_QUINTIC)
+            continue; /* 7 points cannot carry a quadratic tail through 6 collinear ones anyway */
+        rbs_rbf *f = NULL;
+        rbs_error err;
+        rbs_error_clear(&err);
+        if (rbs_rbf_new(&f, KERNELS[k], 7, x, y, h, &err) != RBS_OK)
+            fail_msg("%s: 6 collinear + 1 refused at the fit: %s", rbs_rbf_kernel_name(KERNELS[k]), err.msg);
+        double rms = -1, mx = -1;
+        size_t bad = 99;
+        rbs_error_clear(&err);
+        assert_int_equal(rbs_rbf_loo_ex(f, &rms, &mx, &bad, &err), RBS_ENUMERIC);
+        assert_int_equal(bad, 3);
+        if (!strstr(err.msg, "without sample 4") || !strstr(err.msg, "leave-one-out"))
+            fail_msg("LOO message: %s", err.msg);
+        rbs_rbf_free(f);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_interpolates_samples), cmocka_unit_test(test_polynomial_reproduction),
         cmocka_unit_test(test_loo),                  cmocka_unit_test(test_clamping),
         cmocka_unit_test(test_rejections),           cmocka_unit_test(test_kernel_names),
+        cmocka_unit_test(test_ill_conditioned),      cmocka_unit_test(test_loo_failure_index),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -37,7 +37,11 @@ static const bad_case BAD[] = {
     {"non-number", HDR "0.5,fast,5.1,0.07,0.4\n" ROWS6, RBS_EPARSE, 2, {"rpm", "fast", NULL}},
     {"NaN", HDR ROWS6 "0.5,900,nan,0.07,0.4\n", RBS_EPARSE, 8, {"v_z", "finite", NULL}},
     {"inf", HDR ROWS6 "0.5,900,5.1,inf,0.4\n", RBS_EPARSE, 8, {"column z", "finite", NULL}},
-    {"overflow", HDR ROWS6 "0.5,900,5.1,0.07,1e999\n", RBS_EPARSE, 8, {"tau", "finite", NULL}},
+    {"overflow", HDR ROWS6 "0.5,900,5.1,0.07,1e999\n", RBS_EPARSE, 8, {"tau", "overflows", "0 <= tau <= 2"}},
+    /* 1e-320 is a finite subnormal (not "not a finite number"); 1e-400 underflows to 0 */
+    {"subnormal", HDR ROWS6 "0.5,900,5.1,1e-320,0.4\n", RBS_EPARSE, 8, {"column z", "subnormal", "2.225e-308"}},
+    {"negative subnormal", HDR "0.5,900,5.1,-4.9e-324,0.4\n" ROWS6, RBS_EPARSE, 2, {"column z", "subnormal", "-1 < z"}},
+    {"underflow", HDR ROWS6 "1e-400,900,5.1,0.07,0.4\n", RBS_EPARSE, 8, {"column eps", "underflows", "0 <= eps < 1"}},
     {"eps >= 1", HDR ROWS6 "1,900,5.1,0.07,0.4\n", RBS_EINVAL, 8, {"eps", "0 <= eps < 1", NULL}},
     {"eps > 1", HDR "1.2385,900,5.1,0.07,0.4\n" ROWS6, RBS_EINVAL, 2, {"eps", "0 <= eps < 1", NULL}},
     {"eps < 0", HDR ROWS6 "-0.1,900,5.1,0.07,0.4\n", RBS_EINVAL, 8, {"eps", "0 <= eps < 1", NULL}},
@@ -133,11 +137,21 @@ static void test_good(void **st)
     assert_true(s.z[2] == -0.0738 && s.tau[3] == 0 && s.tau[4] == 2);
     assert_true(s.eps[5] == 0.9 && s.rpm[5] == 14500 && s.v_z[5] == 17.0 && s.z[5] == 99.5);
     assert_true(s.z[6] == -0.9999 && s.tau[6] == 0.4119);
+    /* each row keeps its file line (comments, blank lines and CRLF counted): messages name them */
+    assert_non_null(s.line);
+    assert_true(s.line[0] == 5 && s.line[1] == 7 && s.line[2] == 8 && s.line[6] == 12);
     assert_int_equal(s.stand_in, 1);
     assert_string_equal(s.note, "STAND-IN, NOT CFD: made by a bulk-flow estimate");
     rbs_samples_release(&s);
     assert_true(s.n == 0 && s.eps == NULL);
     rbs_samples_release(&s); /* twice is harmless */
+    /* the smallest normal double is a number like any other (only subnormals and underflow are refused) */
+    const char *tiny = HDR ROWS6 "2.2250738585072014e-308,900,5.1,-2.3e-308,2.3e-308\n";
+    rbs_error_clear(&err);
+    if (rbs_samples_parse(&s, tiny, strlen(tiny), "t.csv", &err) != RBS_OK)
+        fail_msg("smallest normal values refused: %s", err.msg);
+    assert_true(s.eps[6] == 2.2250738585072014e-308 && s.z[6] == -2.3e-308);
+    rbs_samples_release(&s);
     /* CFD data: no stand-in marker */
     const char *cfd = "# ANSYS CFX run 2385, k-omega SST\n" HDR ROWS6;
     rbs_error_clear(&err);

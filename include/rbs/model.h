@@ -23,6 +23,7 @@ typedef struct rbs_rotor_params {
 typedef struct rbs_samples {
     size_t n;
     double *eps, *rpm, *v_z, *z, *tau;   /* each of length n */
+    long *line;                          /* line of each row in its file (n entries; 0 = unknown) */
     int stand_in;                        /* 1 when the file says it is a stand-in, not CFD */
     char note[512];                      /* first comment line of the file (provenance) */
 } rbs_samples;
@@ -44,7 +45,9 @@ enum { RBS_VP_VZ = 0, RBS_VP_Z = 1, RBS_VP_TAU = 2 };
 void rbs_model_default(rbs_model *m);
 
 /* Fit the three VP surfaces to the samples (ω_i = rpm_i / reference_rpm) and compute their LOO errors.
- * Replaces surfaces fitted before. */
+ * Replaces surfaces fitted before. Two samples closer than RBS_RBF_MIN_SEPARATION of the box diagonal, a
+ * singular system, or a sample without which the others cannot be interpolated (leave-one-out) are
+ * RBS_EINVAL with a message naming the rows (by their file lines when s->line is known). */
 int rbs_model_fit_surfaces(rbs_model *m, const rbs_samples *s, rbs_error *err);
 
 /* Free the surfaces (the struct itself is caller-owned). Accepts NULL. */

@@ -14,11 +14,24 @@ typedef enum {
 
 #define RBS_RBF_MIN_POINTS 6
 
+/* Smallest allowed distance between two samples, as a fraction of the samples' box diagonal in
+ * coordinates scaled so the box is the unit square. Two samples closer than this make the interpolation
+ * system ill-conditioned: the interpolant has to bend through both values within that distance, and a
+ * disagreement of 0.1 % between them (CFD noise) already gives errors of ~0.04/s x 0.1 % of the value
+ * elsewhere in the box (cubic kernel, paper grid, measured: s = 1e-3: 3.8 %; 1e-5: 380 %; 1e-8: 600 x). */
+#define RBS_RBF_MIN_SEPARATION 1e-3
+
+/* Smallest distance between two of the n points, as a fraction of their box diagonal in box-scaled
+ * coordinates (an axis of zero extent is not scaled); *i < *j receive that pair (0-based). Returns
+ * INFINITY when n < 2. */
+double rbs_rbf_min_separation(size_t n, const double *px, const double *py, size_t *i, size_t *j);
+
 typedef struct rbs_rbf rbs_rbf;
 
 /* Fit f(p) = Σ λ_i φ(‖p − p_i‖) + polynomial tail through (px[i], py[i]) -> h[i], i < n, solving the
- * (n+m)×(n+m) saddle-point system once with LAPACK (dgesv). Rejects n < 6, duplicate points (naming
- * both indices) and a singular system. The object copies what it needs; free with rbs_rbf_free. */
+ * (n+m)×(n+m) saddle-point system once with LAPACK (dgesv). Rejects n < 6, duplicate points and points
+ * closer than RBS_RBF_MIN_SEPARATION (naming both 1-based indices, RBS_EINVAL) and a singular system
+ * (RBS_ENUMERIC). The object copies what it needs; free with rbs_rbf_free. */
 int rbs_rbf_new(rbs_rbf **out, rbs_rbf_kernel kernel, size_t n, const double *px, const double *py,
                 const double *h, rbs_error *err);
 void rbs_rbf_free(rbs_rbf *f);
@@ -35,6 +48,9 @@ double rbs_rbf_eval_clamped(const rbs_rbf *f, double x, double y, unsigned long 
 /* Leave-one-out cross validation: refit without sample i, error at p_i, for every i.
  * rms and max absolute errors (units of h). */
 int rbs_rbf_loo(const rbs_rbf *f, double *rms, double *max_abs, rbs_error *err);
+/* The same; on failure *failed (may be NULL) receives the 0-based index of the sample whose leave-one-out
+ * refit failed (the others cannot carry the interpolant without it, e.g. they all lie on one line). */
+int rbs_rbf_loo_ex(const rbs_rbf *f, double *rms, double *max_abs, size_t *failed, rbs_error *err);
 
 /* Bounding box of the samples. */
 void rbs_rbf_bounds(const rbs_rbf *f, double *xmin, double *xmax, double *ymin, double *ymax);

@@ -40,12 +40,20 @@ int rbs_cmd_coeffs(int argc, char **argv)
         usage(stderr);
         return RBS_EXIT_USAGE;
     }
-    if (isnan(speed) || !(speed > 0.0 && speed <= 1e5)) {
+    if (isnan(speed)) {
         rbs_cli_errorf("coeffs: --speed is required, allowed 0 < OMEGA <= 1e5 rad/s");
         return RBS_EXIT_USAGE;
     }
-    if (isnan(ecc) || !(ecc >= 0.0 && ecc < 1.0)) {
+    if (!(speed > 0.0 && speed <= 1e5)) {
+        rbs_cli_errorf("coeffs: --speed %g out of range, allowed 0 < OMEGA <= 1e5 rad/s", speed);
+        return RBS_EXIT_USAGE;
+    }
+    if (isnan(ecc)) {
         rbs_cli_errorf("coeffs: --ecc is required, allowed 0 <= EPS < 1");
+        return RBS_EXIT_USAGE;
+    }
+    if (!(ecc >= 0.0 && ecc < 1.0)) {
+        rbs_cli_errorf("coeffs: --ecc %g out of range, allowed 0 <= EPS < 1", ecc);
         return RBS_EXIT_USAGE;
     }
     rbs_error err;

@@ -41,7 +41,13 @@ int rbs_cli_double(const char *opt, const char *s, double *out)
     char *end = NULL;
     errno = 0;
     double v = strtod(s, &end);
-    if (end == s || *end != '\0' || errno == ERANGE || !isfinite(v)) {
+    if (end != s && *end == '\0' && errno == ERANGE) { /* a number, but not representable as a normal double */
+        rbs_cli_errorf("option %s: \"%s\" %s", opt, s,
+                       isinf(v) ? "overflows (larger than the largest double, 1.8e308)"
+                                : "underflows (nonzero but below the smallest normal double, 2.2e-308)");
+        return 0;
+    }
+    if (end == s || *end != '\0' || !isfinite(v)) {
         rbs_cli_errorf("option %s: \"%s\" is not a finite number", opt, s);
         return 0;
     }

@@ -4,6 +4,7 @@
 #include "rbs/model.h"
 
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -32,23 +33,62 @@ void rbs_model_release(rbs_model *m)
     }
 }
 
+/* "line 7" when the row's file line is known, else "row 7" (1-based). */
+static void row_name(const rbs_samples *s, size_t i, char *buf, size_t len)
+{
+    if (s->line && s->line[i] > 0)
+        snprintf(buf, len, "line %ld", s->line[i]);
+    else
+        snprintf(buf, len, "row %zu", i + 1);
+}
+
 int rbs_model_fit_surfaces(rbs_model *m, const rbs_samples *s, rbs_error *err)
 {
     static const char *names[3] = {"v_z", "z", "tau"};
     rbs_model_release(m);
-    double *w = malloc(s->n * sizeof *w);
+    double *w = malloc((s->n ? s->n : 1) * sizeof *w);
     if (!w)
         return rbs_error_set(err, RBS_ENOMEM, "out of memory");
     for (size_t i = 0; i < s->n; i++)
         w[i] = s->rpm[i] / m->reference_rpm;
     const double *h[3] = {s->v_z, s->z, s->tau};
     int st = RBS_OK;
+    {   /* samples so close that the system is ill-conditioned: name both rows */
+        size_t a = 0, b = 0;
+        const double sep = rbs_rbf_min_separation(s->n, s->eps, w, &a, &b);
+        if (sep < RBS_RBF_MIN_SEPARATION) {
+            char ra[32], rb[32];
+            row_name(s, a, ra, sizeof ra);
+            row_name(s, b, rb, sizeof rb);
+            st = rbs_error_set(err, RBS_EINVAL,
+                               "the samples on %s (eps %.10g, rpm %.10g) and %s (eps %.10g, rpm %.10g) are %.3g of the "
+                               "sample box's diagonal apart, closer than the %g allowed: the RBF system would be "
+                               "ill-conditioned and the surfaces would swing far outside the sampled values; merge "
+                               "or remove one of them",
+                               ra, s->eps[a], s->rpm[a], rb, s->eps[b], s->rpm[b], sep, RBS_RBF_MIN_SEPARATION);
+        }
+    }
     for (int q = 0; q < 3 && st == RBS_OK; q++) {
         st = rbs_rbf_new(&m->vp[q], m->kernel, s->n, s->eps, w, h[q], err);
-        if (st == RBS_OK)
-            st = rbs_rbf_loo(m->vp[q], &m->loo_rms[q], &m->loo_max[q], err);
         if (st != RBS_OK)
             rbs_error_prefix(err, "VP surface %s", names[q]);
+        if (st != RBS_OK)
+            break;
+        size_t bad = 0;
+        st = rbs_rbf_loo_ex(m->vp[q], &m->loo_rms[q], &m->loo_max[q], &bad, err);
+        if (st == RBS_ENUMERIC) {
+            char rb[32];
+            row_name(s, bad, rb, sizeof rb);
+            st = rbs_error_set(err, RBS_EINVAL,
+                               "VP surface %s: the leave-one-out check failed: without the sample on %s (eps %g, "
+                               "rpm %g) the other %zu samples give a singular interpolation system (they lie on one "
+                               "line, or are too few for the %s tail); every sample must be dispensable: add samples "
+                               "off the line the others lie on",
+                               names[q], rb, s->eps[bad], s->rpm[bad], s->n - 1,
+                               m->kernel == RBS_RBF_QUINTIC ? "quadratic" : "linear");
+        } else if (st != RBS_OK) {
+            rbs_error_prefix(err, "VP surface %s", names[q]);
+        }
     }
     free(w);
     if (st != RBS_OK)
@@ -100,8 +140,13 @@ int rbs_samples_alloc(rbs_samples *s, size_t n, rbs_error *err)
 {
     memset(s, 0, sizeof *s);
     double *blk = calloc(5 * (n ? n : 1), sizeof *blk);
-    if (!blk)
+    long *line = calloc(n ? n : 1, sizeof *line);
+    if (!blk || !line) {
+        free(blk);
+        free(line);
         return rbs_error_set(err, RBS_ENOMEM, "out of memory for %zu samples", n);
+    }
+    s->line = line;
     s->n = n;
     s->eps = blk;
     s->rpm = blk + n;
@@ -116,6 +161,7 @@ void rbs_samples_release(rbs_samples *s)
     if (!s)
         return;
     free(s->eps);
+    free(s->line);
     memset(s, 0, sizeof *s);
 }
 

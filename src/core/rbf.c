@@ -4,7 +4,8 @@
  * (linear for k = 1, 3 and thin plate; quadratic for k = 5) with the side conditions Σ λ_i p(p_i) = 0.
  * The saddle-point system is solved once with LAPACKE_dgesv; evaluation is a sum over the samples.
  * Leave-one-out error is computed by refitting n times (n is ~30: cheap and independent of any shortcut
- * formula). No I/O. */
+ * formula). Samples closer than RBS_RBF_MIN_SEPARATION of the box diagonal (box-scaled coordinates) are
+ * refused before solving: the system would be ill-conditioned. No I/O. */
 #include "rbs/rbf.h"
 
 #include <lapacke.h>
@@ -153,18 +154,24 @@ int rbs_rbf_new(rbs_rbf **out, rbs_rbf_kernel kernel, size_t n, const double *px
     if (n < RBS_RBF_MIN_POINTS)
         return rbs_error_set(err, RBS_EINVAL, "rbf: %zu sample points, at least %d distinct are needed", n,
                              RBS_RBF_MIN_POINTS);
-    double span = 0.0;
     for (size_t i = 0; i < n; i++) {
         if (!isfinite(px[i]) || !isfinite(py[i]) || !isfinite(h[i]))
             return rbs_error_set(err, RBS_EINVAL, "rbf: sample %zu is not a finite number", i + 1);
-        span = fmax(span, fmax(fabs(px[i]), fabs(py[i])));
     }
-    const double tol = 1e-12 * fmax(span, 1.0);
-    for (size_t i = 0; i < n; i++)
-        for (size_t j = i + 1; j < n; j++)
-            if (hypot(px[i] - px[j], py[i] - py[j]) <= tol)
-                return rbs_error_set(err, RBS_EINVAL, "rbf: samples %zu and %zu are the same point (%g, %g)",
-                                     i + 1, j + 1, px[i], py[i]);
+    {
+        size_t a = 0, b = 0;
+        const double sep = rbs_rbf_min_separation(n, px, py, &a, &b);
+        if (px[a] == px[b] && py[a] == py[b])
+            return rbs_error_set(err, RBS_EINVAL, "rbf: samples %zu and %zu are the same point (%g, %g)", a + 1,
+                                 b + 1, px[a], py[a]);
+        if (sep < RBS_RBF_MIN_SEPARATION)
+            return rbs_error_set(err, RBS_EINVAL,
+                                 "rbf: samples %zu and %zu, (%.10g, %.10g) and (%.10g, %.10g), are %.3g of the "
+                                 "sample box's diagonal apart (at least %g is needed): the interpolation system is "
+                                 "ill-conditioned and the surface would swing far outside the sampled values; "
+                                 "merge or remove one of them",
+                                 a + 1, b + 1, px[a], py[a], px[b], py[b], sep, RBS_RBF_MIN_SEPARATION);
+    }
     rbs_rbf *f = calloc(1, sizeof *f);
     if (!f)
         return rbs_error_set(err, RBS_ENOMEM, "rbf: out of memory");
@@ -221,7 +228,38 @@ double rbs_rbf_eval_clamped(const rbs_rbf *f, double x, double y, unsigned long 
     return rbs_rbf_eval(f, x, y);
 }
 
+double rbs_rbf_min_separation(size_t n, const double *px, const double *py, size_t *i, size_t *j)
+{
+    *i = 0;
+    *j = n > 1 ? 1 : 0;
+    if (n < 2)
+        return INFINITY;
+    double x0 = px[0], x1 = px[0], y0 = py[0], y1 = py[0];
+    for (size_t k = 1; k < n; k++) {
+        x0 = fmin(x0, px[k]), x1 = fmax(x1, px[k]);
+        y0 = fmin(y0, py[k]), y1 = fmax(y1, py[k]);
+    }
+    const double sx = x1 > x0 ? x1 - x0 : 1.0, sy = y1 > y0 ? y1 - y0 : 1.0;
+    const double diag = hypot(x1 > x0 ? 1.0 : 0.0, y1 > y0 ? 1.0 : 0.0);
+    double best = INFINITY;
+    for (size_t a = 0; a < n; a++)
+        for (size_t b = a + 1; b < n; b++) {
+            const double d = hypot((px[a] - px[b]) / sx, (py[a] - py[b]) / sy);
+            if (d < best) {
+                best = d;
+                *i = a;
+                *j = b;
+            }
+        }
+    return diag > 0.0 ? best / diag : best;
+}
+
 int rbs_rbf_loo(const rbs_rbf *f, double *rms, double *max_abs, rbs_error *err)
+{
+    return rbs_rbf_loo_ex(f, rms, max_abs, NULL, err);
+}
+
+int rbs_rbf_loo_ex(const rbs_rbf *f, double *rms, double *max_abs, size_t *failed, rbs_error *err)
 {
     const size_t n = f->n;
     size_t *idx = malloc(n * sizeof *idx);
@@ -239,8 +277,12 @@ int rbs_rbf_loo(const rbs_rbf *f, double *rms, double *max_abs, rbs_error *err)
             if (i != out)
                 idx[nn++] = i;
         st = solve(f->kernel, f->m, nn, idx, f->px, f->py, f->h, lam, err);
-        if (st != RBS_OK)
+        if (st != RBS_OK) {
+            if (failed)
+                *failed = out;
+            rbs_error_prefix(err, "without sample %zu", out + 1);
             break;
+        }
         const double e = eval_with(f->kernel, f->m, nn, idx, f->px, f->py, lam, f->px[out], f->py[out]) -
                          f->h[out];
         s2 += e * e;

@@ -5,6 +5,7 @@
 
 #include <ctype.h>
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -22,15 +23,18 @@ static char *trim(char *s)
     return s;
 }
 
+static const char *RULES[5] = {"0 <= eps < 1", "0 < rpm <= 1e6", "0 < v_z <= 1000 m/s", "-1 < z <= 100 (1 + z > 0)",
+                                "0 <= tau <= 2"};
+
 static int check_range(int col, double v, const char *name, long line, rbs_error *err)
 {
     const char *rule = NULL;
     switch (col) {
-    case 0: if (!(v >= 0.0 && v < 1.0)) rule = "0 <= eps < 1"; break;
-    case 1: if (!(v > 0.0 && v <= 1e6)) rule = "0 < rpm <= 1e6"; break;
-    case 2: if (!(v > 0.0 && v <= 1e3)) rule = "0 < v_z <= 1000 m/s"; break;
-    case 3: if (!(v > -1.0 && v <= 100.0)) rule = "-1 < z <= 100 (1 + z > 0)"; break;
-    case 4: if (!(v >= 0.0 && v <= 2.0)) rule = "0 <= tau <= 2"; break;
+    case 0: if (!(v >= 0.0 && v < 1.0)) rule = RULES[0]; break;
+    case 1: if (!(v > 0.0 && v <= 1e6)) rule = RULES[1]; break;
+    case 2: if (!(v > 0.0 && v <= 1e3)) rule = RULES[2]; break;
+    case 3: if (!(v > -1.0 && v <= 100.0)) rule = RULES[3]; break;
+    case 4: if (!(v >= 0.0 && v <= 2.0)) rule = RULES[4]; break;
     }
     if (rule)
         return rbs_error_set(err, RBS_EINVAL, "%s:%ld: column %s = %g out of range (allowed %s)", name, line,
@@ -142,9 +146,29 @@ int rbs_samples_parse(rbs_samples *s, const char *buf, size_t len, const char *n
             char *f = trim(q), *end = NULL;
             errno = 0;
             double v = strtod(f, &end);
-            if (*f == '\0' || *end != '\0' || errno == ERANGE || !isfinite(v)) {
+            if (*f != '\0' && *end == '\0' && errno == ERANGE && isinf(v)) {
+                st = rbs_error_set(err, RBS_EPARSE,
+                                   "%s:%ld: column %s: \"%.40s\" overflows (larger than the largest double, %.4g); "
+                                   "allowed %s",
+                                   name, line, COLS[col], f, DBL_MAX, RULES[col]);
+                break;
+            }
+            if (*f == '\0' || *end != '\0' || !isfinite(v)) {
                 st = rbs_error_set(err, RBS_EPARSE, "%s:%ld: column %s: \"%.40s\" is not a finite number", name, line,
                                    COLS[col], f);
+                break;
+            }
+            /* strtod sets ERANGE for overflow (then ±HUGE_VAL, caught above as not finite) and for underflow:
+             * a number below the smallest double (1e-400 gives 0) or in the subnormal range (1e-320 is kept
+             * with reduced precision). Neither is a meaningful sample value: say which it is. */
+            if (errno == ERANGE || (v != 0.0 && fpclassify(v) == FP_SUBNORMAL)) {
+                st = rbs_error_set(err, RBS_EPARSE,
+                                   "%s:%ld: column %s: \"%.40s\" %s; allowed %s, with a nonzero magnitude of at "
+                                   "least %.4g (the smallest normal double; write 0 for zero)",
+                                   name, line, COLS[col], f,
+                                   v == 0.0 ? "underflows (smaller than the smallest double, it would read as 0)"
+                                            : "is a subnormal number (below the normal range, reduced precision)",
+                                   RULES[col], DBL_MIN);
                 break;
             }
             st = check_range(col, v, name, line, err);
@@ -175,6 +199,7 @@ int rbs_samples_parse(rbs_samples *s, const char *buf, size_t len, const char *n
             s->v_z[i] = rows[5 * i + 2];
             s->z[i] = rows[5 * i + 3];
             s->tau[i] = rows[5 * i + 4];
+            s->line[i] = lines[i];
         }
         s->stand_in = stand_in;
         snprintf(s->note, sizeof s->note, "%s", note);

@@ -469,7 +469,7 @@ int rbs_variant_load(rbs_variant *v, const char *path, rbs_error *err)
             char m[RBS_ERRMSG_LEN];
             snprintf(m, sizeof m, "%s", err ? err->msg : "");
             st = rbs_error_set(err, RBS_EINVAL,
-                               "%s: [vp] samples: %s: %s; the (eps, rpm) points must not all lie on one line", path,
+                               "%s: [vp] samples: %s: %s", path,
                                v->samples_path, m);
         } else
             rbs_error_prefix(err, "%s: [vp] samples: %s", path, v->samples_path);
