@@ -44,7 +44,8 @@ int rbs_cli_double(const char *opt, const char *s, double *out)
     if (end != s && *end == '\0' && errno == ERANGE) { /* a number, but not representable as a normal double */
         rbs_cli_errorf("option %s: \"%s\" %s", opt, s,
                        isinf(v) ? "overflows (larger than the largest double, 1.8e308)"
-                                : "underflows (nonzero but below the smallest normal double, 2.2e-308)");
+                       : v == 0.0 ? "underflows (nonzero but smaller than the smallest double: it would read as 0)"
+                                  : "is subnormal (below the smallest normal double, 2.2e-308)");
         return 0;
     }
     if (end == s || *end != '\0' || !isfinite(v)) {
