@@ -122,6 +122,12 @@ report: $(BUILD)/rbsreport
 bench: $(BENCH_BIN) $(BUILD)/rbsreport
 	@for b in $(BENCH_BIN); do $$b; done
 
+# whole-program stress test: random variants inside the allowed ranges, each run under a time limit
+#   make stress [STRESS_FLAGS='-n 36 -s SEED -t 60 -j 2']   (the seed is printed; CI: -n 12 -s 2385)
+.PHONY: stress
+stress: $(BUILD)/rbsreport
+	@RBS=$(BUILD)/rbsreport bash tests/stress.sh $(STRESS_FLAGS)
+
 # Install (Debian-like layout; DESTDIR for staged installs, PREFIX is where it runs from):
 #   PREFIX/bin/rbsreport, PREFIX/share/rbsreport/*.tmpl (templates), PREFIX/share/rbsreport/variants/
 #   (shipped variants and their samples), PREFIX/share/man/man1/rbsreport.1 (from man/rbsreport.1.in).
