@@ -4,7 +4,10 @@
  *
  * With r = √((x−2y')² + (y+2x')²): cos α = −(x−2y')/r, sin α = −(y+2x')/r, so no sin/cos is called.
  * Checks (tests/test_bearing.c): quadrature of the Ocvirk pressure, static limits
- * fx = −4ε²/(1−ε²)², fy = πε/(1−ε²)^{3/2} at (x, y) = (ε, 0). */
+ * fx = −4ε²/(1−ε²)², fy = πε/(1−ε²)^{3/2} at (x, y) = (ε, 0).
+ * Centre (ρ → 0, a vertical rotor's equilibrium): w and v are bounded by ρ, so G, V, S stay finite and the
+ * only 0/0 is r = 0 (squeeze and wedge cancel), whose limit is f = 0; near the centre
+ * f = (−π(y + 2x'), π(x − 2y')) + O(ρ r) (checked in tests/test_rotor.c). */
 #include "rbs/bearing.h"
 
 #include <math.h>
