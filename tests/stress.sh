@@ -15,7 +15,7 @@
 # outcome counts (exit codes, per-speed outcomes).
 set -u
 here=$(cd "$(dirname "$0")" && pwd)
-TOP=$(cd "$here/.." && pwd)
+TOP=${TOP:-$(cd "$here/.." && pwd)}
 RBS=${RBS:-$TOP/build/rbsreport}
 RBS=$(cd "$(dirname "$RBS")" && pwd)/$(basename "$RBS")
 N=${STRESS_N:-36}
@@ -32,7 +32,7 @@ while getopts "n:s:t:j:" o; do
 done
 W=$(mktemp -d)
 [ -n "${STRESS_KEEP:-}" ] || trap 'rm -rf "$W"' EXIT
-echo "stress: seed $SEED, $N variants, time limit $LIMIT s per run, $JOBS at a time, $REVS revolutions ($TRANS transient)"
+echo "stress: seed $SEED, $N variants, time limit $LIMIT CPU s per run (one thread), $JOBS at a time, $REVS revolutions ($TRANS transient)"
 echo "stress: rerun with: tests/stress.sh -n $N -s $SEED -t $LIMIT"
 
 "$RBS" --help-format > "$W/keys.md" || { echo "not ok - rbsreport --help-format failed"; echo "stress: 0 passed, 1 failed"; exit 1; }
@@ -120,17 +120,24 @@ one() {
     if [ $((i % 6)) -eq 5 ]; then cmd=run; else cmd=sweep; fi
     local t0 t1 rc
     t0=$(date +%s%N)
+    # the limit is on CPU time (one thread: the same on a busy machine); a wall-clock guard of 5x kills a
+    # run that is stuck without using the CPU
+    local TIMEFORMAT='%U %S'
     if [ $cmd = run ]; then
-        timeout -s KILL "$LIMIT" "$RBS" run "$ini" -o "$out" --template nightly >"$W/e$i.out" 2>"$W/e$i.err"; rc=$?
+        { time timeout -s KILL $((5 * LIMIT)) bash -c 'ulimit -t "$1"; shift; exec "$@"' _ "$LIMIT" "$RBS" run "$ini" \
+            -o "$out" --template nightly --threads 1 --quiet >"$W/e$i.out" 2>"$W/e$i.err"; } 2>"$W/t$i"; rc=$?
     else
-        timeout -s KILL "$LIMIT" "$RBS" sweep "$ini" -o "$out" --threads 1 --quiet >"$W/e$i.out" 2>"$W/e$i.err"; rc=$?
+        { time timeout -s KILL $((5 * LIMIT)) bash -c 'ulimit -t "$1"; shift; exec "$@"' _ "$LIMIT" "$RBS" sweep "$ini" \
+            -o "$out" --threads 1 --quiet >"$W/e$i.out" 2>"$W/e$i.err"; } 2>"$W/t$i"; rc=$?
     fi
     t1=$(date +%s%N)
-    local ms=$(( (t1 - t0) / 1000000 ))
+    local ms=$(( (t1 - t0) / 1000000 )) cpu
+    cpu=$(awk '{ printf "%.1f", $1 + $2 }' "$W/t$i" 2>/dev/null)
     {
         local tag="variant $i ($cmd)"
-        if [ "$rc" -eq 137 ]; then echo "not ok - $tag: did not end within $LIMIT s (killed)";
-        else echo "ok - $tag: ended in $ms ms"; fi
+        # ulimit -t ends a run over the limit with SIGKILL (137) or SIGXCPU (152)
+        if [ "$rc" -eq 137 ] || [ "$rc" -eq 152 ]; then echo "not ok - $tag: did not end within $LIMIT CPU s (killed after $ms ms wall)"; rc=137;
+        else echo "ok - $tag: ended in ${cpu} CPU s ($ms ms wall)"; fi
         case $rc in
         0|1|2) echo "ok - $tag: exit $rc is a documented code" ;;
         137) : ;;
