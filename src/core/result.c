@@ -22,7 +22,7 @@
 /* names                                                                                            */
 
 static const char *const MOTION_NAMES[] = {"period-1", "period-n", "quasi-periodic", "chaotic", "contact", "diverged"};
-static const char *const OUTCOME_NAMES[] = {"ok", "contact", "diverged"};
+static const char *const OUTCOME_NAMES[] = {"ok", "contact", "diverged", "stiff"};
 static const char *const EVENT_KEYS[] = {"critical_speed", "bifurcation_speed", "oil_whirl_speed", "stability_threshold"};
 static const char *const MODE_NAMES[] = {"continuation", "independent", "coastdown"};
 static const char *const METHOD_NAMES[] = {"traditional", "vp"}; /* index RBS_METHOD_TRAD, RBS_METHOD_VP */
@@ -40,7 +40,7 @@ static const name_table TABLES[] = {
 };
 #undef NT
 _Static_assert(sizeof MOTION_NAMES / sizeof MOTION_NAMES[0] == RBS_MOTION_DIVERGED + 1, "one name per motion");
-_Static_assert(sizeof OUTCOME_NAMES / sizeof OUTCOME_NAMES[0] == RBS_OUTCOME_DIVERGED + 1, "one name per outcome");
+_Static_assert(sizeof OUTCOME_NAMES / sizeof OUTCOME_NAMES[0] == RBS_OUTCOME_STIFF + 1, "one name per outcome");
 _Static_assert(sizeof EVENT_KEYS / sizeof EVENT_KEYS[0] == RBS_NEVENTS, "one key per event");
 _Static_assert(sizeof MODE_NAMES / sizeof MODE_NAMES[0] == RBS_MODE_COASTDOWN + 1, "one name per mode");
 _Static_assert(sizeof METHOD_NAMES / sizeof METHOD_NAMES[0] == RBS_NMETHODS, "one name per method");

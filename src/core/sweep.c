@@ -98,6 +98,7 @@ static void sim_opts_from(const rbs_sweep_opts *o, rbs_sim_opts *so, int history
     so->early_exit = o->early_exit;
     so->spectrum_spr = o->spectrum_spr;
     so->fast = o->fast;
+    so->cancel = o->cancel;  /* a stop request is seen inside a speed, not only between speeds */
     if (history) {
         so->history_spr = o->history_spr;
         so->history_revs = o->history_revs;
