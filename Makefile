@@ -146,7 +146,7 @@ test: layers unit e2e
 layers:
 	@bash tests/layers.sh --self-test
 
-unit: $(TEST_BIN)
+unit: $(TEST_BIN) build/test-tools.stamp
 	@fail=0; for t in $(TEST_BIN); do echo "== $$t"; $$t || fail=1; done; \
 	 if [ $$fail -ne 0 ]; then echo "unit tests FAILED"; exit 1; fi
 

@@ -271,9 +271,23 @@ void rbs_analysis_events(rbs_method_result *mr)
             snprintf(ev[RBS_EV_STABILITY].evidence, sizeof ev[0].evidence,
                      "max Re(lambda) = %.4g 1/s at %g rad/s, %.4g 1/s at %g rad/s", a, w0, b, w1);
         } else {
-            snprintf(ev[RBS_EV_STABILITY].reason, sizeof ev[0].reason,
-                     "every eigenvalue keeps a negative real part over the sweep (largest %.4g 1/s)",
-                     n ? mr->modes[n - 1].max_re : 0.0);
+            /* the largest real part over the speeds that had a linear analysis (a speed without a static
+             * equilibrium has max_re = NAN and says nothing about stability) */
+            double largest = -INFINITY;
+            size_t analysed = 0;
+            for (size_t i = 0; i < n; i++)
+                if (isfinite(mr->modes[i].max_re)) {
+                    analysed++;
+                    if (mr->modes[i].max_re > largest)
+                        largest = mr->modes[i].max_re;
+                }
+            if (analysed)
+                snprintf(ev[RBS_EV_STABILITY].reason, sizeof ev[0].reason,
+                         "every eigenvalue keeps a negative real part over the %zu analysed speeds (largest %.4g 1/s)",
+                         analysed, largest);
+            else
+                snprintf(ev[RBS_EV_STABILITY].reason, sizeof ev[0].reason,
+                         "no linear analysis was possible: no speed of the sweep has a static equilibrium");
         }
         /* linearised critical speed: interior peak of the linear unbalance response, parabola-refined */
         size_t ip = n;
