@@ -7,8 +7,8 @@
  * Paths are recorded in page coordinates (so they survive transform changes and fill_preserve can replay
  * them) and written at paint time after the changed state parameters. Arcs become cubic Bézier segments of
  * at most 90° (control distance 4/3·tan(θ/4)·r). Line widths and dashes are scaled by √|det M| at stroke
- * time as cairo does for uniform scales; dashes (integers in libharu 2.3's HPDF_Page_SetDash) are written
- * in a ×100 scaled coordinate system so they keep 0.01 pt resolution. Alpha: one ExtGState per (stroke,
+ * time as cairo does for uniform scales; dashes (integers 1..100 in libharu 2.3's HPDF_Page_SetDash) are
+ * written in a scaled coordinate system where the longest dash is 100 units. Alpha: one ExtGState per (stroke,
  * fill) alpha pair, cached per document. Gradients: a 256 x 1 RGB image strip clipped to the path. Image
  * layers: cairo ARGB32 un-premultiplied to RGB (+ a DeviceGray soft mask unless opaque). Text: laid out by
  * pango as in the cairo back-end; each pango run becomes a PDF text run (BT, Tf, Tm, Tc, Tj, ET) at its
@@ -630,8 +630,15 @@ static void do_stroke(rbs_canvas *c, int preserve)
         const pstate *s = S(c);
         HPDF_Page p = c->page;
         double k = mscale(&s->m);
-        /* scaled coordinates (x100) when dashed: libharu's dash lengths are integers */
-        double f = s->ndash > 0 ? 100.0 : 1.0;
+        /* dashed: libharu 2.3's dash lengths are integers in 1..100, so the stroke is written in a scaled
+         * coordinate system where the longest dash is 100 units (resolution: 1 % of the longest dash) */
+        double f = 1.0;
+        if (s->ndash > 0) {
+            double mx = 0;
+            for (int i = 0; i < s->ndash; i++)
+                mx = fmax(mx, s->dash[i] * k);
+            f = mx > 0 ? 100.0 / mx : 1.0;
+        }
         hcheck(c, HPDF_Page_GSave(p), "GSave");
         emit_colour(c, 1, 0);
         hcheck(c, HPDF_Page_SetLineCap(p, s->cap == RBS_CANVAS_CAP_ROUND    ? HPDF_ROUND_END
@@ -643,12 +650,12 @@ static void do_stroke(rbs_canvas *c, int preserve)
                                                                               : HPDF_MITER_JOIN),
                "SetLineJoin");
         if (s->ndash > 0) {
-            hcheck(c, HPDF_Page_Concat(p, 0.01f, 0, 0, 0.01f, 0, 0), "Concat");
+            hcheck(c, HPDF_Page_Concat(p, (HPDF_REAL)(1 / f), 0, 0, (HPDF_REAL)(1 / f), 0, 0), "Concat");
             HPDF_UINT16 d[8];
             double tot = 0;
             for (int i = 0; i < s->ndash; i++) {
                 double v = round(s->dash[i] * k * f);
-                d[i] = (HPDF_UINT16)fmin(fmax(v, 1), 65535);
+                d[i] = (HPDF_UINT16)fmin(fmax(v, 1), 100);
                 tot += d[i];
             }
             double ph = fmod(s->doff * k * f, tot);
@@ -898,16 +905,14 @@ static void font_options(PangoContext *ctx)
     pango_cairo_context_set_font_options(ctx, fo);
     cairo_font_options_destroy(fo);
     pango_cairo_context_set_resolution(ctx, 72.0);
+    pango_context_set_round_glyph_positions(ctx, FALSE);
 }
 
 PangoLayout *rbs_canvas_layout(rbs_canvas *c, const char *font_desc, double size, const char *markup)
 {
-    PangoContext *ctx;
-    if (c->kind == BK_CAIRO) {
-        ctx = pango_cairo_create_context(c->cr);
-    } else {
-        ctx = pango_font_map_create_context(pango_cairo_font_map_get_default());
-    }
+    /* the same context in both back-ends, independent of any device transform: positions not rounded to
+     * device pixels (pango rounds by default, which at 72 dpi would quantise letter spacing to 1 pt) */
+    PangoContext *ctx = pango_font_map_create_context(pango_cairo_font_map_get_default());
     if (!ctx) {
         fail(c, RBS_ENOMEM, "out of memory (pango context)");
         return NULL;
