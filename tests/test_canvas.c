@@ -158,6 +158,19 @@ static void scene(rbs_canvas *c)
     text(c, 60, 215, "Ω ε δ μ", 14);
     rbs_canvas_set_rgb(c, 0, 0, 0);
     text(c, 150, 215, "1× ω<span size=\"10322\" rise=\"-2580\">n</span>", 14);
+    /* a title cut to 60 pt with an ellipsis (plot.c's text_fit) and a two-line wrapped caption */
+    PangoLayout *l = rbs_canvas_layout(c, "DejaVu Sans", 8, "Truncated title elidedtail");
+    pango_layout_set_width(l, 60 * PANGO_SCALE);
+    pango_layout_set_ellipsize(l, PANGO_ELLIPSIZE_END);
+    rbs_canvas_move_to(c, 150, 240);
+    rbs_canvas_show_layout(c, l);
+    g_object_unref(l);
+    l = rbs_canvas_layout(c, "DejaVu Sans", 8, "wrapped caption secondline");
+    pango_layout_set_width(l, 70 * PANGO_SCALE);
+    pango_layout_set_wrap(l, PANGO_WRAP_WORD_CHAR);
+    rbs_canvas_move_to(c, 150, 252);
+    rbs_canvas_show_layout(c, l);
+    g_object_unref(l);
 }
 
 /* ------------------------------------------------------------------------------------------------ */
@@ -472,19 +485,24 @@ static void test_pdf_tools(void **state)
     for (size_t i = 0; i < sizeof words / sizeof words[0]; i++)
         if (!strstr(o, words[i]))
             fail_msg("pdftotext misses \"%s\" in:\n%s", words[i], o);
+    /* the ellipsized title shows "…", not the elided words; the wrapped caption keeps both lines */
+    assert_non_null(strstr(o, "…"));
+    assert_null(strstr(o, "elidedtail"));
+    const char *w1 = strstr(o, "wrapped caption"), *w2 = strstr(o, "secondline");
+    assert_true(w1 && w2 && w2 > w1 && memchr(w1, '\n', (size_t)(w2 - w1)));
     /* sub/superscripts are their own text runs at the smaller size (pdftotext joins adjacent runs into one
      * word, so look at the uncompressed content stream) */
     char qdf[128];
     snprintf(qdf, sizeof qdf, "%s/tools-qdf.pdf", tmpdir);
     snprintf(cmd, sizeof cmd, "qpdf --qdf --object-streams=disable %s %s", pdf, qdf);
     run(cmd);
-    snprintf(cmd, sizeof cmd, "grep -a ' Tf$' %s | awk '$2 < 12 { s++ } $2 >= 12 { b++ } END { print s + 0, b + 0 }'",
+    snprintf(cmd, sizeof cmd, "grep -a ' Tf$' %s | awk '$2 > 9 && $2 < 12 { s++ } $2 >= 12 { b++ } END { print s + 0, b + 0 }'",
              qdf);
     o = run(cmd);
     int nsmall = 0, nbig = 0;
     assert_int_equal(sscanf(o, "%d %d", &nsmall, &nbig), 2);
     assert_int_equal(nsmall, 3); /* mm, oo, n */
-    assert_true(nbig >= 5);      /* Rotated label, Vk, A, the Greek line, 1× (pango may split by script) */
+    assert_true(nbig >= 5); /* Rotated label, Vk, A, the Greek line, 1× (pango may split by script) */
     /* raster content: the image layer (8x6 RGB), its soft mask, the gradient strip; nothing else */
     snprintf(cmd, sizeof cmd, "pdfimages -list %s | tail -n +3 | awk '{print $3, $4, $5, $6}' | sort", pdf);
     o = run(cmd);

@@ -118,9 +118,10 @@ void rbs_canvas_fill_linear(rbs_canvas *c, double x0, double y0, double x1, doub
                             const double *rgb, int n);
 
 /* Draws an image layer: data is cairo ARGB32 (premultiplied, native-endian uint32 per pixel), iw x ih
- * pixels, stride bytes per row, row 0 on top, mapped onto the user rectangle (x, y, w, h). smooth: bilinear
- * (cairo) / PDF default otherwise nearest (cairo FILTER_NEAREST). libharu: an RGB image, plus a soft mask
- * when some pixel is not opaque. */
+ * pixels, stride bytes per row, row 0 on top, mapped onto the user rectangle (x, y, w, h). cairo: filter
+ * GOOD when smooth, else NEAREST, extend PAD (as plot.c's heat map). libharu: an RGB image, plus a DeviceGray
+ * soft mask when some pixel is not opaque; libharu 2.3 cannot set /Interpolate, so viewers show the pixels
+ * (nearest) — pass an image at the resolution wanted on paper when smooth matters. */
 void rbs_canvas_image(rbs_canvas *c, const unsigned char *data, int iw, int ih, int stride, double x, double y,
                       double w, double h, int smooth);
 
@@ -134,8 +135,10 @@ PangoLayout *rbs_canvas_layout(rbs_canvas *c, const char *font_desc, double size
 
 /* Shows layout with its top-left corner at the current point, in the current colour (cairo:
  * pango_cairo_show_layout). libharu: one PDF text run per pango run (font, size and baseline rise of the
- * run, so <sub>/<sup> are separate runs), character spacing set so that each run spans pango's width.
- * Clears the path. */
+ * run, so <sub>/<sup> are separate runs), character spacing set so that each run spans pango's width;
+ * wrapped lines, alignment and ellipsis ("…") as pango laid them out. Colour: the canvas's current colour
+ * for the whole layout (markup colour attributes such as foreground= are not carried into the PDF; the
+ * plot layer uses none). Clears the path. */
 void rbs_canvas_show_layout(rbs_canvas *c, PangoLayout *layout);
 
 #endif

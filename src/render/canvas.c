@@ -845,7 +845,8 @@ void rbs_canvas_image(rbs_canvas *c, const unsigned char *data, int iw, int ih, 
         cairo_translate(c->cr, x, y);
         cairo_scale(c->cr, w / iw, h / ih);
         cairo_set_source_surface(c->cr, img, 0, 0);
-        cairo_pattern_set_filter(cairo_get_source(c->cr), smooth ? CAIRO_FILTER_BILINEAR : CAIRO_FILTER_NEAREST);
+        cairo_pattern_set_filter(cairo_get_source(c->cr), smooth ? CAIRO_FILTER_GOOD : CAIRO_FILTER_NEAREST);
+        cairo_pattern_set_extend(cairo_get_source(c->cr), CAIRO_EXTEND_PAD);
         cairo_paint(c->cr);
         cairo_restore(c->cr);
         cairo_surface_destroy(img);
@@ -1000,10 +1001,29 @@ void rbs_canvas_show_layout(rbs_canvas *c, PangoLayout *layout)
         pango_layout_iter_get_run_extents(it, NULL, &log);
         double bx = ox + (double)log.x / PANGO_SCALE;
         double by = oy + (double)(pango_layout_iter_get_baseline(it) - run->y_offset) / PANGO_SCALE;
-        double pw = (double)pango_glyph_string_get_width(gs) / PANGO_SCALE;
         double size = font_size_of(item->analysis.font);
         const char *t = text + item->offset;
         int len = item->length;
+        /* an ellipsized run keeps the elided text's range but shows one "…" */
+        if (item->analysis.flags & PANGO_ANALYSIS_FLAG_IS_ELLIPSIS) {
+            t = "\xe2\x80\xa6";
+            len = 3;
+        }
+        /* trailing white space is not written: pango gives it no width at a line break, and a reader
+         * separates words by position anyway; the run's target width is that of the glyphs before it */
+        int pw_units = 0;
+        if (!(item->analysis.flags & PANGO_ANALYSIS_FLAG_IS_ELLIPSIS)) {
+            while (len > 0 && (t[len - 1] == ' ' || t[len - 1] == '\t' || t[len - 1] == '\n'))
+                len--;
+            for (int i = 0; i < gs->num_glyphs; i++)
+                if (gs->log_clusters[i] < len)
+                    pw_units += gs->glyphs[i].geometry.width;
+        } else {
+            pw_units = pango_glyph_string_get_width(gs);
+        }
+        if (len == 0)
+            continue;
+        double pw = (double)pw_units / PANGO_SCALE;
         HPDF_Font font;
         rbs_error e;
         if (rbs_canvas_fonts_get(c->fonts, face_of(item->analysis.font), &font, &e) != RBS_OK) {
