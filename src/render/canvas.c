@@ -626,7 +626,7 @@ static void do_stroke(rbs_canvas *c, int preserve)
             cairo_stroke(c->cr);
         return;
     }
-    if (c->np > 0 && c->st == RBS_OK) {
+    if (c->np > 0 && c->st == RBS_OK && S(c)->lw > 0) { /* PDF's width 0 is a hairline, cairo's nothing */
         const pstate *s = S(c);
         HPDF_Page p = c->page;
         double k = mscale(&s->m);
@@ -978,6 +978,7 @@ void rbs_canvas_show_layout(rbs_canvas *c, PangoLayout *layout)
         return;
     if (c->kind == BK_CAIRO) {
         pango_cairo_show_layout(c->cr, layout);
+        cairo_new_path(c->cr); /* the same path state as the libharu back-end leaves */
         return;
     }
     if (c->st != RBS_OK)
