@@ -128,9 +128,11 @@ void rbs_canvas_image(rbs_canvas *c, const unsigned char *data, int iw, int ih, 
 /* --- text ---------------------------------------------------------------------------------------------- */
 
 /* A pango layout for this canvas (caller unrefs with g_object_unref): font "family size" from font_desc
- * (e.g. "DejaVu Sans") at size [pt]; markup is pango markup (NULL: plain text in `markup`'s place is not
- * parsed). 72 dpi, hint metrics off in both back-ends, so both measure text identically. Invalid markup is
- * shown as plain text and makes the canvas status RBS_ELIB. Returns NULL only when out of memory. */
+ * (e.g. "DejaVu Sans"; NULL: DejaVu Sans) at size [pt]; markup is pango markup (NULL: an empty layout).
+ * One context set-up in both back-ends — the default pango-cairo font map, 72 dpi, hint metrics and hint
+ * style off, glyph positions not rounded to device pixels — so both measure text identically whatever the
+ * device transform. Invalid markup is shown as plain text and makes the canvas status RBS_ELIB. Returns
+ * NULL only when out of memory. */
 PangoLayout *rbs_canvas_layout(rbs_canvas *c, const char *font_desc, double size, const char *markup);
 
 /* Shows layout with its top-left corner at the current point, in the current colour (cairo:
