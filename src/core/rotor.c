@@ -165,7 +165,18 @@ int rbs_rotor_set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err)
         double tmp[4];
         return vp_direct(r, 0.5 * (r->elo + r->ehi), tmp, err); /* validates the formula's range */
     }
-    return build_table(r, err);
+    int st = build_table(r, err);
+    if (st == RBS_ENUMERIC) {
+        /* A surface too rough for the 1-D table at the tolerance (seen with some fitted surfaces whose
+         * kernel has a jumping derivative at many sample eccentricities): this speed evaluates the RBF
+         * directly at every RHS call instead — slower, exactly the reference path, never a failed sweep. */
+        rbs_error_clear(err);
+        r->fast = 0;
+        r->nt = 0;
+        double tmp[4];
+        return vp_direct(r, 0.5 * (r->elo + r->ehi), tmp, err);
+    }
+    return st;
 }
 
 int rbs_rotor_seal_at(const rbs_rotor *r, double eps, rbs_seal_coeffs *c)
