@@ -16,6 +16,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "rbs/captions.h"
+#include "rbs/export.h"
 #include "rbs/figures.h"
 #include "rbs/model.h"
 #include "rbs/plot.h"
@@ -239,7 +241,7 @@ static void test_expand_names(void **state)
     assert_int_equal(rbs_figures_expand(r, "bifurcation", f, 64, &n, &err), RBS_OK);
     assert_int_equal(n, 1);
     char cap[4096];
-    rbs_figure_caption(r, &f[0], cap, sizeof cap);
+    rbs_captions_figure(r, &f[0], cap, sizeof cap);
     assert_non_null(strstr(cap, "VP method"));
     assert_non_null(strstr(cap, "run-up"));
     assert_non_null(strstr(cap, "tolerance"));

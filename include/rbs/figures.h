@@ -1,6 +1,6 @@
-/* rbs/figures.h — the figures of the report (SPEC §6, PLOTS.md), each drawn from an rbs_results onto a
- * region of a cairo context (src/render/figures.c), and exported alone as PDF, SVG or PNG
- * (src/render/export.c).
+/* rbs/figures.h — the figure registry (src/render/figures.c): the figures of the report (PLOTS.md), each
+ * drawn from an rbs_results onto a region of a cairo context by its family (src/render/fig_*.c), and
+ * exported alone as PDF, SVG or PNG (src/render/export.c). Captions: rbs/captions.h.
  *
  * A figure instance is one kind plus its parameters (method, coordinate, time history); its id is the
  * file name of the export and can be named in a template. Template names may also name groups:
@@ -14,7 +14,10 @@
  *   surfaces             surfaces (RBF response surfaces, Fig 8)
  *   campbell             campbell (linear stability, both methods)
  *   events               events (event comparison table)
- * Instances of a method that was not run are left out. */
+ * Instances of a method that was not run are left out.
+ *
+ * Adding a figure family: one file src/render/fig_<family>.c with its header (an rbs_figure_kind per
+ * kind it draws), one line in RBS_FIGURE_KINDS below, and its caption in src/render/captions.c. */
 #ifndef RBS_FIGURES_H
 #define RBS_FIGURES_H
 
@@ -24,17 +27,24 @@
 #include "rbs/error.h"
 #include "rbs/results.h"
 
-enum {
-    RBS_FIG_BIFURCATION = 0,
-    RBS_FIG_AMPLITUDE,
-    RBS_FIG_CASCADE,
-    RBS_FIG_SPECTRUM_MAP,
-    RBS_FIG_SPEED,
-    RBS_FIG_SURFACES,
-    RBS_FIG_CAMPBELL,
-    RBS_FIG_EVENTS,
-    RBS_NFIGKINDS
-};
+/* The registry: X(KIND, object, report rank, template names). KIND gives RBS_FIG_<KIND>; object is the
+ * family's `const rbs_figure_kind rbs_fig_<object>`; the report rank orders rbs_figures_all; the names
+ * (space-separated) are those a template may use for this kind. */
+#define RBS_FIGURE_KINDS(X)                                                                                        \
+    X(BIFURCATION, bifurcation_map, 1, "bifurcation bifurcation-vp bifurcation-traditional")                      \
+    X(AMPLITUDE, bifurcation_amplitude, 2, "amplitude")                                                           \
+    X(CASCADE, spectra_cascade, 3,                                                                                \
+      "cascade cascade-y1 cascade-y2 cascade-vp cascade-traditional cascade-y1-vp cascade-y2-vp "                  \
+      "cascade-y1-traditional cascade-y2-traditional")                                                             \
+    X(SPECTRUM_MAP, spectra_map, 4, "spectrum-map spectrum-map-y1 spectrum-map-y2")                               \
+    X(SPEED, speed_panels, 5, "speed-panels speed-panels-vp speed-panels-traditional")                            \
+    X(SURFACES, surfaces, 6, "surfaces")                                                                          \
+    X(CAMPBELL, stability_campbell, 7, "campbell")                                                                \
+    X(EVENTS, events_table, 0, "events")
+
+#define RBS_FIGURES_ENUM_(kind, obj, rank, names) RBS_FIG_##kind,
+enum { RBS_FIGURE_KINDS(RBS_FIGURES_ENUM_) RBS_NFIGKINDS };
+#undef RBS_FIGURES_ENUM_
 
 typedef struct rbs_figure {
     char id[64];         /* e.g. "bifurcation-vp", "speed-traditional-880" */
@@ -44,6 +54,19 @@ typedef struct rbs_figure {
     size_t hist;         /* history index (speed panels) */
     char title[200];     /* short title (outline entry; UTF-8, no markup) */
 } rbs_figure;
+
+/* What a family provides for one kind. */
+typedef struct rbs_figure_kind {
+    /* Names beyond the registry's list that this kind accepts (e.g. speed-vp-880); NULL: none. */
+    int (*known)(const char *name);
+    /* Append the instances that name (one of this kind's names) stands for in these results. */
+    int (*expand)(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n, rbs_error *err);
+    /* Height [pt] the figure wants at width w [pt]. */
+    double (*height)(const rbs_results *r, const rbs_figure *f, double w);
+    /* Draw into (x, y, w, h) [pt] of cr, white background included. */
+    int (*draw)(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f,
+                rbs_error *err);
+} rbs_figure_kind;
 
 /* Names a template may use (groups and exact ids that do not depend on the data), space-separated. */
 const char *rbs_figures_allowed(void);
@@ -66,48 +89,5 @@ double rbs_figure_height(const rbs_results *r, const rbs_figure *f, double w);
 /* Draw the figure into (x, y, w, h) [pt] of cr (white background included). */
 int rbs_figure_draw(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r,
                     const rbs_figure *f, rbs_error *err);
-
-/* Caption (plain UTF-8): what is shown and what was simulated (method, variant, sweep mode, transient and
- * sampled revolutions, tolerance). */
-void rbs_figure_caption(const rbs_results *r, const rbs_figure *f, char *buf, size_t len);
-
-/* One function per figure kind (what rbs_figure_draw dispatches to). */
-int rbs_figures_bifurcation(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, int method,
-                            rbs_error *err);
-int rbs_figures_amplitude(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, rbs_error *err);
-int rbs_figures_cascade(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, int method,
-                        int coord, rbs_error *err);
-int rbs_figures_spectrum_map(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, int coord,
-                             rbs_error *err);
-int rbs_figures_speed_panels(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, int method,
-                             size_t hist, rbs_error *err);
-int rbs_figures_surfaces(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, rbs_error *err);
-int rbs_figures_campbell(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, rbs_error *err);
-int rbs_figures_events(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, rbs_error *err);
-
-/* Helpers shared with the report. */
-const char *rbs_figures_method_label(int method);        /* "VP", "traditional" */
-const char *rbs_figures_mode_text(const char *mode);     /* "run-up (continuation)", ... */
-/* The role of a time history: "report speed", "near the critical speed", ... (buf, UTF-8). */
-void rbs_figures_history_role(const rbs_results *r, int method, size_t hist, char *buf, size_t len);
-/* Parameter value by section/key (NAN when absent or textual). */
-double rbs_figures_param(const rbs_results *r, const char *section, const char *key);
-/* Paper's Table 2 (rad/s) for an event and method (NAN when the paper gives none). */
-double rbs_figures_paper_value(int event, int method);
-
-/* Export formats. */
-enum { RBS_EXPORT_PDF = 0, RBS_EXPORT_SVG = 1, RBS_EXPORT_PNG = 2 };
-int rbs_export_format_parse(const char *s); /* -1 when unknown */
-const char *rbs_export_format_ext(int fmt);
-
-/* Render one figure at width_mm to path (atomic: temporary file + rename). PNG at dpi; vector formats
- * ignore dpi. */
-int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double width_mm, double dpi,
-                      const char *path, rbs_error *err);
-
-/* Render one figure to an opaque RGB raster (3 bytes per pixel, rows top to bottom) at width_pt × height_pt
- * and dpi; *px is malloc'ed. Used to embed figures in the PDF report. */
-int rbs_export_raster(const rbs_results *r, const rbs_figure *f, double width_pt, double height_pt, double dpi,
-                      unsigned char **px, int *pw, int *ph, rbs_error *err);
 
 #endif

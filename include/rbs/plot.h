@@ -23,7 +23,7 @@ typedef struct rbs_rgb {
 
 enum { RBS_MARK_NONE = 0, RBS_MARK_CIRCLE = 1, RBS_MARK_SQUARE = 2, RBS_MARK_TRIANGLE = 3, RBS_MARK_DOT = 4 };
 
-/* How a data series looks. The two methods have fixed styles (rbs_plot_method_style). */
+/* How a data series looks (the two methods' fixed styles: rbs_figkit_method_style in rbs/figkit.h). */
 typedef struct rbs_series_style {
     rbs_rgb color;
     double line_width;   /* [pt]; 0 = no line */
@@ -33,10 +33,6 @@ typedef struct rbs_series_style {
     double marker_size;  /* [pt] diameter */
     double alpha;        /* 0..1 */
 } rbs_series_style;
-
-/* VP: solid dark blue, filled markers; traditional: dashed orange, open markers. method = RBS_METHOD_*. */
-rbs_series_style rbs_plot_method_style(int method);
-rbs_rgb rbs_plot_method_color(int method);
 
 /* Style constants used by every figure. */
 #define RBS_PLOT_TICK_PT 7.0     /* tick label size */

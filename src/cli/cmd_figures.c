@@ -8,7 +8,7 @@
 
 #include "rbs/atomic.h"
 #include "rbs/cli.h"
-#include "rbs/figures.h"
+#include "rbs/export.h"
 #include "rbs/results.h"
 
 static void usage(FILE *f)

@@ -1,5 +1,5 @@
 /* export.c — one figure alone as PDF, SVG or PNG (`rbsreport figures`), and as an RGB raster for the
- * PDF report (rbs/figures.h).
+ * PDF report (rbs/export.h).
  *
  * Method: vector formats draw on a cairo PDF/SVG surface of width_mm × the figure's own height, written
  * through a stream callback into memory; PNG draws on an ARGB image surface of round(width_mm/25.4·dpi)
@@ -18,7 +18,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "rbs/figures.h"
+#include "rbs/export.h"
 #include "rbs/plot.h"
 #include "rbs/results.h"
 

@@ -32,30 +32,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "rbs/model.h"
-
 static const rbs_rgb INK = {0.13, 0.13, 0.13};
 static const rbs_rgb GRID = {0.88, 0.88, 0.88};
-
-rbs_rgb rbs_plot_method_color(int method)
-{
-    if (method == RBS_METHOD_VP)
-        return (rbs_rgb){0x1f / 255.0, 0x4e / 255.0, 0x9c / 255.0};
-    return (rbs_rgb){0xe0 / 255.0, 0x82 / 255.0, 0x14 / 255.0};
-}
-
-rbs_series_style rbs_plot_method_style(int method)
-{
-    rbs_series_style s;
-    s.color = rbs_plot_method_color(method);
-    s.line_width = 1.0;
-    s.dashed = method != RBS_METHOD_VP;
-    s.marker = method == RBS_METHOD_VP ? RBS_MARK_CIRCLE : RBS_MARK_SQUARE;
-    s.filled = method == RBS_METHOD_VP;
-    s.marker_size = 3.2;
-    s.alpha = 1.0;
-    return s;
-}
 
 int rbs_plot_check(cairo_t *cr, const char *what, rbs_error *err)
 {

@@ -35,6 +35,10 @@
 #include <strings.h>
 #include <time.h>
 
+#include "rbs/captions.h"
+#include "rbs/export.h"
+#include "rbs/fig_events.h"
+#include "rbs/figkit.h"
 #include "rbs/figures.h"
 #include "rbs/model.h"
 #include "rbs/sim.h"
@@ -446,7 +450,7 @@ static void sec_title(rep *c)
     c->y += 18;
     snprintf(b, sizeof b, "%g–%g rad/s in steps of %g rad/s, %s; %u revolutions per speed, %u discarded as transient; "
                           "relative tolerance %.0e.",
-             r->start, r->stop, r->step, rbs_figures_mode_text(r->mode), r->revolutions, r->transient, r->tolerance);
+             r->start, r->stop, r->step, rbs_figkit_mode_text(r->mode), r->revolutions, r->transient, r->tolerance);
     para_lead(c, "Sweep:", b, 9.5, 0);
     gap(c, 14);
     if (r->samples_stand_in) {
@@ -484,8 +488,8 @@ static void event_table(rep *c)
         fnum(a, sizeof a, v, 1);
         fnum(b, sizeof b, tr, 1);
         fsigned(d, sizeof d, v - tr, 1);
-        fnum(p1, sizeof p1, rbs_figures_paper_value(e, RBS_METHOD_VP), 0);
-        fnum(p2, sizeof p2, rbs_figures_paper_value(e, RBS_METHOD_TRAD), 0);
+        fnum(p1, sizeof p1, rbs_fig_events_paper_value(e, RBS_METHOD_VP), 0);
+        fnum(p2, sizeof p2, rbs_fig_events_paper_value(e, RBS_METHOD_TRAD), 0);
         const char *cells[6] = {EVENT_LOWER[e], a, b, d, p1, p2};
         table_row(c, &t, cells);
     }
@@ -641,7 +645,7 @@ static void sec_summary(rep *c)
                     subheading(c, "Absent events");
                 }
                 any = 1;
-                snprintf(b, sizeof b, "%s, %s method: %s.", EVENT_NAME[e], rbs_figures_method_label(method),
+                snprintf(b, sizeof b, "%s, %s method: %s.", EVENT_NAME[e], rbs_figkit_method_label(method),
                          mr->events[e].reason[0] ? mr->events[e].reason : "not found in the swept range");
                 para_lead(c, "•", b, 9.5, 0);
             }
@@ -698,7 +702,7 @@ static void sec_events(rep *c)
                 snprintf(b, sizeof b, "absent: %s. %s", mr->events[e].reason[0] ? mr->events[e].reason : "not found",
                          mr->events[e].evidence);
             char lead[32];
-            snprintf(lead, sizeof lead, "%s:", rbs_figures_method_label(method));
+            snprintf(lead, sizeof lead, "%s:", rbs_figkit_method_label(method));
             para_lead(c, lead, b, 9, 10);
         }
         gap(c, 3);
@@ -749,7 +753,7 @@ static void sec_regressions(rep *c)
             if ((pass == 0) != (e->regression != 0))
                 continue;
             char name[96], a[32], bb[32], d[32];
-            snprintf(name, sizeof name, "%s: %s", rbs_figures_method_label(e->method), EVENT_LOWER[e->event]);
+            snprintf(name, sizeof name, "%s: %s", rbs_figkit_method_label(e->method), EVENT_LOWER[e->event]);
             fnum(a, sizeof a, e->current, 1);
             fnum(bb, sizeof bb, e->baseline, 1);
             fsigned(d, sizeof d, e->change, 1);
@@ -761,7 +765,7 @@ static void sec_regressions(rep *c)
         subheading(c, "Motion type changes (regressions)");
         for (size_t i = 0; i < cmp->n_motion && i < 60; i++) {
             const rbs_compare_motion *mo = &cmp->motion[i];
-            snprintf(b, sizeof b, "%s at %.0f rad/s: %s (baseline %s)", rbs_figures_method_label(mo->method), mo->speed,
+            snprintf(b, sizeof b, "%s at %.0f rad/s: %s (baseline %s)", rbs_figkit_method_label(mo->method), mo->speed,
                      rbs_motion_name(mo->current), rbs_motion_name(mo->baseline));
             para_lead(c, "•", b, 9, 0);
         }
@@ -946,7 +950,7 @@ static void sec_methods(rep *c)
     snprintf(b, sizeof b,
              "%g to %g rad/s in steps of %g rad/s, %s. The first speed starts from the static equilibrium (Newton "
              "solve of the static balance).",
-             r->start, r->stop, r->step, rbs_figures_mode_text(r->mode));
+             r->start, r->stop, r->step, rbs_figkit_mode_text(r->mode));
     para_lead(c, "Sweep:", b, 9.5, 0);
     snprintf(b, sizeof b,
              "%u revolutions per speed, of which the first %u are discarded as transient%s; the remaining "
@@ -973,7 +977,7 @@ static void sec_methods(rep *c)
         snprintf(b, sizeof b, "the transient ended early at %zu of %zu speeds (%u to %u revolutions discarded).", early,
                  mr->n_speeds, lo, hi);
         char lead[48];
-        snprintf(lead, sizeof lead, "%s:", rbs_figures_method_label(method));
+        snprintf(lead, sizeof lead, "%s:", rbs_figkit_method_label(method));
         para_lead(c, lead, b, 9.5, 10);
     }
     snprintf(b, sizeof b,
@@ -1054,7 +1058,7 @@ size_t rbs_report_warnings(const rbs_results *r, char *buf, size_t len)
         const rbs_method_result *mr = r->methods[method].present ? &r->methods[method] : NULL;
         if (!mr)
             continue;
-        const char *ml = rbs_figures_method_label(method);
+        const char *ml = rbs_figkit_method_label(method);
         /* clamping */
         size_t k = 0;
         double mx = 0, at = NAN;
@@ -1160,7 +1164,7 @@ static void place_figure(rep *c, const rbs_figure *f)
         return;
     double w = TEXT_W, h = rbs_figure_height(c->r, f, w);
     char cap[4096], lead[32];
-    rbs_figure_caption(c->r, f, cap, sizeof cap);
+    rbs_captions_figure(c->r, f, cap, sizeof cap);
     snprintf(lead, sizeof lead, "Figure %d.", c->fig_no + 1);
     /* estimate caption height: characters per line at 8.5 pt */
     double cap_lines = ceil((double)strlen(cap) * 4.6 / TEXT_W) + 1;

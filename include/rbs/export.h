@@ -1,0 +1,27 @@
+/* rbs/export.h — one figure exported alone as PDF, SVG or PNG, or rendered to a raster for the report
+ * (src/render/export.c). */
+#ifndef RBS_EXPORT_H
+#define RBS_EXPORT_H
+
+#include <stddef.h>
+
+#include "rbs/error.h"
+#include "rbs/figures.h"
+#include "rbs/results.h"
+
+/* Formats. */
+enum { RBS_EXPORT_PDF = 0, RBS_EXPORT_SVG = 1, RBS_EXPORT_PNG = 2 };
+int rbs_export_format_parse(const char *s); /* -1 when unknown */
+const char *rbs_export_format_ext(int fmt);
+
+/* Render one figure at width_mm to path (atomic: temporary file + rename). PNG at dpi; vector formats
+ * ignore dpi. */
+int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double width_mm, double dpi,
+                      const char *path, rbs_error *err);
+
+/* Render one figure to an opaque RGB raster (3 bytes per pixel, rows top to bottom) at width_pt × height_pt
+ * and dpi; *px is malloc'ed. Used to embed figures in the PDF report. */
+int rbs_export_raster(const rbs_results *r, const rbs_figure *f, double width_pt, double height_pt, double dpi,
+                      unsigned char **px, int *pw, int *ph, rbs_error *err);
+
+#endif

@@ -1,0 +1,56 @@
+/* rbs/figkit.h — what every figure family shares (src/render/figkit.c): the two method styles, the
+ * method lookup, the padded speed axis, event lines, number formats of speeds, and the helper that
+ * appends a figure instance to an expansion. Used by src/render/fig_*.c and the report's texts. */
+#ifndef RBS_FIGKIT_H
+#define RBS_FIGKIT_H
+
+#include <cairo.h>
+#include <stddef.h>
+
+#include "rbs/figures.h"
+#include "rbs/plot.h"
+#include "rbs/results.h"
+
+/* Text and muted grey of every figure. */
+static const rbs_rgb RBS_FIGKIT_INK = {0.13, 0.13, 0.13};
+static const rbs_rgb RBS_FIGKIT_MUTED = {0.45, 0.45, 0.45};
+
+/* The two methods in drawing order: traditional first so VP (the subject) is on top. */
+extern const int RBS_FIGKIT_DRAW_ORDER[2];
+
+#define RBS_FIGKIT_TRY(x)                                                                                          \
+    do {                                                                                                          \
+        int st_ = (x);                                                                                            \
+        if (st_ != RBS_OK)                                                                                        \
+            return st_;                                                                                           \
+    } while (0)
+
+/* VP: solid dark blue, filled markers; traditional: dashed orange, open markers. method = RBS_METHOD_*. */
+rbs_rgb rbs_figkit_method_color(int method);
+rbs_series_style rbs_figkit_method_style(int method);
+
+const char *rbs_figkit_method_label(int method);        /* "VP", "traditional" */
+const char *rbs_figkit_mode_text(const char *mode);     /* "run-up (continuation)", ... */
+/* Parameter value by section/key (NAN when absent or textual). */
+double rbs_figkit_param(const rbs_results *r, const char *section, const char *key);
+
+/* The method's results, NULL when that method was not run (or method is out of range). */
+const rbs_method_result *rbs_figkit_method(const rbs_results *r, int method);
+/* 1 when the method has at least one speed with a spectrum of 2 bins or more. */
+int rbs_figkit_has_spectra(const rbs_results *r, int method);
+/* Index of the swept speed nearest to speed [rad/s] (0 when there are none). */
+size_t rbs_figkit_nearest_speed(const rbs_method_result *m, double speed);
+/* "880", "882.5" or "—" (not finite). */
+void rbs_figkit_fmt_speed(char *buf, size_t len, double v);
+/* White background of a region [pt]. */
+void rbs_figkit_white(cairo_t *cr, double x, double y, double w, double h);
+/* The speed axis of the sweep, padded and rounded outwards to 50 or 10 rad/s. */
+void rbs_figkit_speed_range(const rbs_results *r, double *lo, double *hi);
+/* Event lines of one method on a speed axis; labels staggered so the two methods do not collide. */
+int rbs_figkit_event_lines(rbs_axes *ax, const rbs_method_result *m, int method, int with_threshold, rbs_error *err);
+
+/* Append an instance to out[*n] (at most cap); a name already there is not added twice. */
+int rbs_figkit_add(rbs_figure *out, size_t cap, size_t *n, int kind, int method, int coord, size_t hist,
+                   const char *id, const char *title, rbs_error *err);
+
+#endif

@@ -1,0 +1,141 @@
+/* captions.c — the figure captions of the report and of `rbsreport figures --list` (rbs/captions.h):
+ * what each figure shows and, for the simulated ones, what was simulated (variant, sweep, revolutions,
+ * integrator tolerance). Texts only; the figures themselves are drawn by src/render/fig_*.c.
+ * References: the paper's figure numbers (Figs 8, 10-16). */
+#include "rbs/captions.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "rbs/fig_events.h"
+#include "rbs/fig_speed.h"
+#include "rbs/figkit.h"
+#include "rbs/model.h"
+#include "rbs/sim.h"
+
+static void sim_text(const rbs_results *r, char *buf, size_t len)
+{
+    unsigned kept = r->revolutions > r->transient ? r->revolutions - r->transient : 0;
+    char tol[32];
+    snprintf(tol, sizeof tol, "%.0e", r->tolerance);
+    snprintf(buf, len,
+             "Variant %s; sweep %g–%g rad/s in steps of %g rad/s, %s; %u revolutions per speed, the first %u "
+             "discarded as transient%s, %u sampled; Dormand–Prince 5(4), relative tolerance %s.",
+             r->variant_name, r->start, r->stop, r->step, rbs_figkit_mode_text(r->mode), r->revolutions, r->transient,
+             r->early_exit ? " (or fewer: the transient ends early once successive Poincaré points agree to 1e-9)"
+                           : "",
+             kept, tol);
+}
+
+void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, size_t len)
+{
+    char sim[600], what[1400];
+    sim_text(r, sim, sizeof sim);
+    const char *ml = f->method >= 0 ? rbs_figkit_method_label(f->method) : "VP and traditional";
+    switch (f->kind) {
+    case RBS_FIG_BIFURCATION: {
+        const rbs_method_result *m = rbs_figkit_method(r, f->method);
+        char ev[400] = "";
+        if (m) {
+            char a[32], b[32], c[32];
+            rbs_figkit_fmt_speed(a, sizeof a, m->events[RBS_EV_CRITICAL].value);
+            rbs_figkit_fmt_speed(b, sizeof b, m->events[RBS_EV_BIFURCATION].value);
+            rbs_figkit_fmt_speed(c, sizeof c, m->events[RBS_EV_OIL_WHIRL].value);
+            snprintf(ev, sizeof ev, " Vertical lines: critical speed %s, bifurcation point %s, oil whirl %s rad/s.", a,
+                     b, c);
+        }
+        snprintf(what, sizeof what,
+                 "Bifurcation maps, %s method: Poincaré-sampled (once per revolution, t = 2πk/Ω) displacements "
+                 "x1 = X1/C, y1 = Y1/C of the disk and x2 = X2/c, y2 = Y2/c of the journal against speed; one dot "
+                 "per kept revolution (cf. paper Fig. %s).%s",
+                 ml, f->method == RBS_METHOD_VP ? "10" : "11", ev);
+        break;
+    }
+    case RBS_FIG_AMPLITUDE:
+        snprintf(what, sizeof what,
+                 "Vertical amplitude (half peak-to-peak over the kept window, clearance units) of the disk (Y1/C) "
+                 "and journal (Y2/c) against speed, with the synchronous 1× component as a second curve "
+                 "(triangles); VP solid blue with filled markers, traditional dashed orange with open markers; "
+                 "first critical speeds marked.");
+        break;
+    case RBS_FIG_CASCADE:
+        snprintf(what, sizeof what,
+                 "Cascade (waterfall) of the %s vertical displacement %s, %s method: amplitude spectrum (Hann "
+                 "window, mean removed, FFT of the kept window at %u samples per revolution) against frequency "
+                 "as order f/f_rot, one trace per speed, hidden lines removed; dashed lines at 0.5×, 1× and 2× "
+                 "(cf. paper Fig. %s).",
+                 f->coord ? "journal" : "disk", f->coord ? "Y2/c" : "Y1/C", ml, r->spectrum_spr,
+                 f->method == RBS_METHOD_VP ? "12" : "13");
+        break;
+    case RBS_FIG_SPECTRUM_MAP:
+        snprintf(what, sizeof what,
+                 "Spectrum map of %s (%s): speed × order, colour = amplitude on a log scale (five decades), both "
+                 "methods on the same colour scale; dashed white lines at 0.5×, 1×, 2×; the solid white curve is "
+                 "the lowest damped natural frequency of the linearised model as an order (ω_d/Ω), so a whirl "
+                 "locking onto it shows as a band following that curve.",
+                 f->coord ? "Y2/c" : "Y1/C", f->coord ? "journal" : "disk");
+        break;
+    case RBS_FIG_SPEED: {
+        const rbs_method_result *m = rbs_figkit_method(r, f->method);
+        const rbs_history *H = m && f->hist < m->n_hist ? &m->hist[f->hist] : NULL;
+        char role[256] = "", sp[32] = "";
+        rbs_fig_speed_history_role(r, f->method, f->hist, role, sizeof role);
+        if (H)
+            rbs_figkit_fmt_speed(sp, sizeof sp, H->speed);
+        const char *motion = "";
+        int period = 0;
+        if (m && H) {
+            const rbs_speed_result *s = &m->speeds[rbs_figkit_nearest_speed(m, H->speed)];
+            motion = rbs_motion_name(s->motion);
+            period = s->motion == RBS_MOTION_PERIODN ? s->period : 0;
+        }
+        char mot[64];
+        if (period)
+            snprintf(mot, sizeof mot, "period-%d", period);
+        else
+            snprintf(mot, sizeof mot, "%s", motion);
+        snprintf(what, sizeof what,
+                 "Ω = %s rad/s (%.0f rpm; %s), %s method, motion classified %s: (a, b) time histories of y1, y2 "
+                 "over the last %zu stored revolutions (from revolution %u) with once-per-revolution marks; "
+                 "(c, g) orbits with the clearance circle (r = 1), keyphasor dots, static equilibrium (red +) and "
+                 "the direction of precession; (d, h) phase portraits y–ẏ (ẏ = dy/d(Ωt)); (e, i) Poincaré maps; "
+                 "(f, j) amplitude spectra (cf. paper Figs 14–16).",
+                 sp, H ? H->speed * 30.0 / M_PI : 0.0, role, ml, mot,
+                 H && H->spr ? H->n / H->spr : (size_t)0, H ? H->rev0 : 0u);
+        break;
+    }
+    case RBS_FIG_SURFACES: {
+        char tr[200] = "";
+        double vz = rbs_figkit_param(r, "traditional", "v_z"), z = rbs_figkit_param(r, "traditional", "z"),
+               t0 = rbs_figkit_param(r, "traditional", "tau0"), b = rbs_figkit_param(r, "traditional", "b");
+        snprintf(tr, sizeof tr, "The traditional method uses the constants v_z = %g m/s, z = %g and τ = %g (1 − ε)^%g.",
+                 vz, z, t0, b);
+        snprintf(what, sizeof what,
+                 "RBF response surfaces (kernel %s) of (a) the axial velocity v_z, (b) the inlet loss z and (c) the "
+                 "circumferential velocity ratio τ over eccentricity ε and speed ω = Ω/Ω_ref, rebuilt from the %zu "
+                 "samples (circles)%s; white contour lines. Leave-one-out error (rms / max): v_z %.3g / %.3g m/s, "
+                 "z %.3g / %.3g, τ %.3g / %.3g. %s (cf. paper Fig. 8).",
+                 r->kernel, r->n_samples, r->samples_stand_in ? " — a stand-in, not CFD" : "", r->loo_rms[0],
+                 r->loo_max[0], r->loo_rms[1], r->loo_max[1], r->loo_rms[2], r->loo_max[2], tr);
+        break;
+    }
+    case RBS_FIG_CAMPBELL:
+        snprintf(what, sizeof what,
+                 "Linear stability of the model linearised at the static equilibrium at each speed: (a) damped "
+                 "natural frequencies ω_d against speed coloured by log decrement δ (VP filled circles, "
+                 "traditional open squares, unstable modes ringed), with the 1× and 0.5× lines; (b) log "
+                 "decrement of each mode with the zero line; dashed vertical lines: the threshold speed where the "
+                 "least stable mode crosses δ = 0.");
+        break;
+    case RBS_FIG_EVENTS:
+        snprintf(what, sizeof what, "Events of both methods [rad/s]%s.",
+                 rbs_fig_events_paper_variant(r) ? " with the paper's Table 2 as a reference" : "");
+        break;
+    default: snprintf(what, sizeof what, "%s", f->title);
+    }
+    if (f->kind == RBS_FIG_SURFACES || f->kind == RBS_FIG_EVENTS)
+        snprintf(buf, len, "%s", what);
+    else
+        snprintf(buf, len, "%s %s", what, sim);
+}

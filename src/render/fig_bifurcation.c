@@ -1,0 +1,239 @@
+/* fig_bifurcation.c — bifurcation maps (paper Figs 10-11) and amplitude against speed (rbs/fig_bifurcation.h).
+ *
+ * Method: four panels (disk and journal, horizontal and vertical) of the kept Poincaré points against
+ * speed, one translucent dot per point so dense rings darken; speeds that ended in contact or divergence
+ * get an open triangle at the top of the panel. The amplitude figure draws the half peak-to-peak and the
+ * 1× component of Y1 and Y2 for both methods, traditional first so VP is on top, markers thinned on
+ * dense sweeps. References: the paper (Machines 2022, 10, 1238) Figs 10-11; PLOTS.md. */
+#include "rbs/fig_bifurcation.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rbs/figkit.h"
+#include "rbs/model.h"
+#include "rbs/sim.h"
+#include "rbs/plot.h"
+
+static const char *const COORD_MARKUP[4] = {"x<sub>1</sub> = X<sub>1</sub>/C", "y<sub>1</sub> = Y<sub>1</sub>/C",
+                                      "x<sub>2</sub> = X<sub>2</sub>/c", "y<sub>2</sub> = Y<sub>2</sub>/c"};
+
+/* 1. bifurcation maps                                                                              */
+
+static int draw_map(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
+{
+    int method = f->method;
+    const rbs_method_result *m = rbs_figkit_method(r, method);
+    if (!m)
+        return rbs_error_set(err, RBS_EINVAL, "bifurcation map: method %s not in the results", rbs_method_name(method));
+    rbs_figkit_white(cr, x, y, w, h);
+    static const char *const TITLES[4] = {"(a) disk, horizontal", "(b) disk, vertical", "(c) journal, horizontal",
+                                    "(d) journal, vertical"};
+    rbs_series_style st = rbs_figkit_method_style(method);
+    st.marker = RBS_MARK_DOT;
+    st.marker_size = 1.1;
+    st.alpha = 0.45;
+    double slo, shi;
+    rbs_figkit_speed_range(r, &slo, &shi);
+    for (int k = 0; k < 4; k++) {
+        int col = k % 2, row = k / 2;
+        rbs_axes ax;
+        rbs_plot_axes_init(&ax, cr, x + col * w / 2, y + row * h / 2, w / 2, h / 2);
+        double lo = INFINITY, hi = -INFINITY;
+        for (size_t i = 0; i < m->n_speeds; i++)
+            for (size_t p = 0; p < m->speeds[i].n_poincare; p++) {
+                double v = m->speeds[i].poincare[p * RBS_NPC + (size_t)k];
+                if (isfinite(v)) {
+                    lo = fmin(lo, v);
+                    hi = fmax(hi, v);
+                }
+            }
+        if (!(hi >= lo)) {
+            lo = -1;
+            hi = 1;
+        }
+        double span = hi - lo;
+        lo -= 0.05 * span + 1e-3;
+        hi += 0.05 * span + 1e-3;
+        rbs_plot_nice_range(&lo, &hi);
+        rbs_plot_axes_range(&ax, slo, shi, lo, hi);
+        rbs_plot_axes_labels(&ax, "Ω [rad/s]", COORD_MARKUP[k], TITLES[k]);
+        RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
+        rbs_plot_axes_grid(&ax);
+        rbs_plot_clip(&ax);
+        for (size_t i = 0; i < m->n_speeds; i++) {
+            const rbs_speed_result *s = &m->speeds[i];
+            for (size_t p = 0; p < s->n_poincare; p++) {
+                double sp = s->speed, v = s->poincare[p * RBS_NPC + (size_t)k];
+                rbs_plot_scatter(&ax, &sp, &v, 1, 1, &st);
+            }
+            if (s->outcome != RBS_OUTCOME_OK) {
+                /* contact / divergence: a cross at the top of the panel */
+                rbs_series_style c = rbs_figkit_method_style(method);
+                c.marker = RBS_MARK_TRIANGLE;
+                c.filled = 0;
+                double sp = s->speed, v = hi - 0.04 * (hi - lo);
+                rbs_plot_scatter(&ax, &sp, &v, 1, 1, &c);
+            }
+        }
+        rbs_plot_unclip(&ax);
+        RBS_FIGKIT_TRY(rbs_figkit_event_lines(&ax, m, method, 0, err));
+        RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
+    }
+    return rbs_plot_check(cr, "bifurcation map", err);
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* 2. amplitude against speed                                                                       */
+
+static int draw_amplitude(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
+{
+    (void)f;
+    rbs_figkit_white(cr, x, y, w, h);
+    double slo, shi;
+    rbs_figkit_speed_range(r, &slo, &shi);
+    /* one legend for both panels, above them */
+    const char *labels[4];
+    rbs_series_style styles[4];
+    size_t nl = 0;
+    for (int k = 1; k >= 0; k--) {
+        int method = RBS_FIGKIT_DRAW_ORDER[k];
+        if (!rbs_figkit_method(r, method))
+            continue;
+        rbs_series_style st = rbs_figkit_method_style(method);
+        rbs_series_style s1 = st;
+        s1.line_width = 0.6;
+        s1.marker = RBS_MARK_TRIANGLE;
+        s1.marker_size = 2.8;
+        labels[nl] = method == RBS_METHOD_VP ? "VP, half peak-to-peak" : "traditional, half peak-to-peak";
+        styles[nl++] = st;
+        labels[nl] = method == RBS_METHOD_VP ? "VP, 1× component" : "traditional, 1× component";
+        styles[nl++] = s1;
+    }
+    double legh = 0;
+    RBS_FIGKIT_TRY(rbs_plot_legend_row(cr, x + 40, y + 2, w - 44, labels, styles, nl, &legh, err));
+    y += legh + 4;
+    h -= legh + 4;
+    for (int part = 0; part < 2; part++) { /* 0 disk, 1 journal */
+        rbs_axes ax;
+        double lh = h * 0.5;
+        rbs_plot_axes_init(&ax, cr, x, y + part * lh, w, lh);
+        double hi = 0;
+        for (int k = 0; k < 2; k++) {
+            const rbs_method_result *m = rbs_figkit_method(r, RBS_FIGKIT_DRAW_ORDER[k]);
+            if (!m)
+                continue;
+            for (size_t i = 0; i < m->n_speeds; i++) {
+                double a = m->speeds[i].amplitude[part ? 3 : 1];
+                if (isfinite(a))
+                    hi = fmax(hi, a);
+            }
+        }
+        double lo = 0;
+        hi *= 1.08;
+        rbs_plot_nice_range(&lo, &hi);
+        lo = 0;
+        rbs_plot_axes_range(&ax, slo, shi, lo, hi);
+        rbs_plot_axes_labels(&ax, "Ω [rad/s]", part ? "Y<sub>2</sub>/c" : "Y<sub>1</sub>/C",
+                             part ? (w < 380 ? "(b) journal" : "(b) journal: vertical amplitude (half peak-to-peak) and 1× component")
+                                  : (w < 380 ? "(a) disk" : "(a) disk: vertical amplitude (half peak-to-peak) and 1× component"));
+        RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
+        rbs_plot_axes_grid(&ax);
+        for (int k = 0; k < 2; k++) { /* traditional first, VP on top */
+            int method = RBS_FIGKIT_DRAW_ORDER[k];
+            const rbs_method_result *m = rbs_figkit_method(r, method);
+            if (!m)
+                continue;
+            size_t n = m->n_speeds;
+            /* dense sweeps: a marker every `every` speeds, the two methods offset so they do not stack */
+            size_t every = n > 36 ? (n + 35) / 36 : 1;
+            size_t phase = method == RBS_METHOD_VP ? 0 : every / 2;
+            double *sx = malloc((n ? n : 1) * sizeof *sx), *a = malloc((n ? n : 1) * sizeof *a),
+                   *c = malloc((n ? n : 1) * sizeof *c);
+            if (!sx || !a || !c) {
+                free(sx);
+                free(a);
+                free(c);
+                return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+            }
+            for (size_t i = 0; i < n; i++) {
+                sx[i] = m->speeds[i].speed;
+                a[i] = m->speeds[i].amplitude[part ? 3 : 1];
+                c[i] = m->speeds[i].comp1x[part];
+            }
+            rbs_series_style st = rbs_figkit_method_style(method);
+            rbs_series_style s1 = st;
+            s1.line_width = 0.6;
+            s1.marker = RBS_MARK_TRIANGLE;
+            s1.marker_size = 2.8;
+            rbs_plot_clip(&ax);
+            rbs_plot_line(&ax, sx, c, n, 1, &s1);
+            rbs_plot_line(&ax, sx, a, n, 1, &st);
+            for (size_t i = phase; i < n; i += every) {
+                rbs_plot_scatter(&ax, sx + i, c + i, 1, 1, &s1);
+                rbs_plot_scatter(&ax, sx + i, a + i, 1, 1, &st);
+            }
+            rbs_plot_unclip(&ax);
+            free(sx);
+            free(a);
+            free(c);
+        }
+        for (int k = 0; k < 2; k++) {
+            const rbs_method_result *m = rbs_figkit_method(r, RBS_FIGKIT_DRAW_ORDER[k]);
+            if (!m)
+                continue;
+            double v = m->events[RBS_EV_CRITICAL].value;
+            if (isfinite(v)) {
+                char lab[64], sp[32];
+                rbs_figkit_fmt_speed(sp, sizeof sp, v);
+                snprintf(lab, sizeof lab, "critical %s rad/s", sp);
+                RBS_FIGKIT_TRY(rbs_plot_vline(&ax, v, lab, rbs_figkit_method_color(RBS_FIGKIT_DRAW_ORDER[k]), 0,
+                                   RBS_FIGKIT_DRAW_ORDER[k] == RBS_METHOD_VP ? 0.0 : 0.5, err));
+            }
+        }
+        RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
+    }
+    return rbs_plot_check(cr, "amplitude", err);
+}
+
+static int expand_map(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n, rbs_error *err)
+{
+    static const int MO[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
+    char id[64], title[200];
+    for (int k = 0; k < 2; k++) {
+        const char *mn = rbs_method_name(MO[k]);
+        if (!rbs_figkit_method(r, MO[k]) || !r->methods[MO[k]].n_speeds || (name[11] == '-' && strcmp(name + 12, mn)))
+            continue;
+        snprintf(id, sizeof id, "bifurcation-%s", mn);
+        snprintf(title, sizeof title, "Bifurcation maps, %s method", rbs_figkit_method_label(MO[k]));
+        RBS_FIGKIT_TRY(rbs_figkit_add(out, cap, n, RBS_FIG_BIFURCATION, MO[k], 0, 0, id, title, err));
+    }
+    return RBS_OK;
+}
+
+static int expand_amplitude(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n,
+                            rbs_error *err)
+{
+    (void)r;
+    (void)name;
+    return rbs_figkit_add(out, cap, n, RBS_FIG_AMPLITUDE, -1, 0, 0, "amplitude", "Amplitude against speed", err);
+}
+
+static double height_map(const rbs_results *r, const rbs_figure *f, double w)
+{
+    (void)r;
+    (void)f;
+    return w * 0.78;
+}
+
+static double height_amplitude(const rbs_results *r, const rbs_figure *f, double w)
+{
+    (void)r;
+    (void)f;
+    return w * 0.80;
+}
+
+const rbs_figure_kind rbs_fig_bifurcation_map = {NULL, expand_map, height_map, draw_map};
+const rbs_figure_kind rbs_fig_bifurcation_amplitude = {NULL, expand_amplitude, height_amplitude, draw_amplitude};

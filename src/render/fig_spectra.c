@@ -1,0 +1,298 @@
+/* fig_spectra.c — FFT cascades (paper Figs 12-13) and spectrum heat maps (rbs/fig_spectra.h).
+ *
+ * Method: the cascade is a hidden-line waterfall (rbs_plot_waterfall) of the stored amplitude spectra,
+ * one trace per speed in ascending speed order, orders up to 3× with dashed 0.5×, 1×, 2× lines. The
+ * spectrum map puts speed × order on a log colour scale (five decades below the largest component of
+ * both methods) with the first damped natural frequency of the linearised model as an order.
+ * References: the paper Figs 12-13; Bently Nevada cascade conventions as summarised in PLOTS.md. */
+#include "rbs/fig_spectra.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rbs/figkit.h"
+#include "rbs/model.h"
+#include "rbs/sim.h"
+#include "rbs/plot.h"
+
+/* 3. cascades and spectrum maps                                                                    */
+
+static double spectrum_max_order(const rbs_results *r, const rbs_method_result *m)
+{
+    size_t nb = 0;
+    for (size_t i = 0; i < m->n_speeds; i++)
+        if (m->speeds[i].n_spectrum > nb)
+            nb = m->speeds[i].n_spectrum;
+    double top = nb > 0 ? r->spectrum_order_step * (double)(nb - 1) : 3.0;
+    return top > 0 ? top : 3.0;
+}
+
+static int draw_cascade(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
+{
+    int method = f->method, coord = f->coord;
+    const rbs_method_result *m = rbs_figkit_method(r, method);
+    if (!m)
+        return rbs_error_set(err, RBS_EINVAL, "cascade: method %s not in the results", rbs_method_name(method));
+    rbs_figkit_white(cr, x, y, w, h);
+    size_t nb = 0, n = 0;
+    for (size_t i = 0; i < m->n_speeds; i++) {
+        const rbs_speed_result *s = &m->speeds[i];
+        if (s->n_spectrum > nb)
+            nb = s->n_spectrum;
+    }
+    if (nb < 2 || m->n_speeds == 0)
+        return rbs_error_set(err, RBS_EINVAL, "cascade: no spectra in the results");
+    double *d = malloc(m->n_speeds * sizeof *d), *v = calloc(m->n_speeds * nb, sizeof *v);
+    if (!d || !v) {
+        free(d);
+        free(v);
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    }
+    /* speeds ascending (coast-down results are stored in sweep order) */
+    size_t *idx = malloc(m->n_speeds * sizeof *idx);
+    if (!idx) {
+        free(d);
+        free(v);
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    }
+    for (size_t i = 0; i < m->n_speeds; i++)
+        idx[i] = i;
+    for (size_t i = 1; i < m->n_speeds; i++)
+        for (size_t j = i; j > 0 && m->speeds[idx[j - 1]].speed > m->speeds[idx[j]].speed; j--) {
+            size_t t = idx[j];
+            idx[j] = idx[j - 1];
+            idx[j - 1] = t;
+        }
+    for (size_t k = 0; k < m->n_speeds; k++) {
+        const rbs_speed_result *s = &m->speeds[idx[k]];
+        if (!isfinite(s->speed))
+            continue;
+        const double *sp = coord ? s->spectrum_y2 : s->spectrum_y1;
+        d[n] = s->speed;
+        for (size_t b = 0; b < nb; b++)
+            v[n * nb + b] = (sp && b < s->n_spectrum) ? sp[b] : NAN;
+        n++;
+    }
+    free(idx);
+    static const double ORD[3] = {0.5, 1.0, 2.0};
+    static const char *const OL[3] = {"0.5×", "1×", "2×"};
+    char vlabel[64];
+    snprintf(vlabel, sizeof vlabel, "%s", coord ? "Y<sub>2</sub>/c" : "Y<sub>1</sub>/C");
+    rbs_waterfall wf = {
+        .n = n,
+        .nb = nb,
+        .d = d,
+        .v = v,
+        .x0 = 0,
+        .dx = r->spectrum_order_step > 0 ? r->spectrum_order_step : 1.0 / (double)nb,
+        .xmax = fmin(spectrum_max_order(r, m), 3.0),
+        .vmax = 0,
+        .xlabel = "f / f<sub>rot</sub>  (order)",
+        .dlabel = "Ω [rad/s]",
+        .vlabel = vlabel,
+        .order_x = ORD,
+        .order_label = OL,
+        .n_orders = 3,
+        .color = rbs_figkit_method_color(method),
+        .depth_dx = 0.22,
+        .depth_dy = 0.6,
+    };
+    char title[160];
+    snprintf(title, sizeof title, "%s method: cascade of %s", rbs_figkit_method_label(method),
+             coord ? "Y<sub>2</sub> (journal)" : "Y<sub>1</sub> (disk)");
+    double tw, th;
+    int st = rbs_plot_text_size(cr, title, RBS_PLOT_TITLE_PT, &tw, &th, err);
+    if (st == RBS_OK)
+        st = rbs_plot_text_fit(cr, x + 2, y + 2, title, RBS_PLOT_TITLE_PT, w - 4, 0, 0, RBS_FIGKIT_INK, err);
+    if (st == RBS_OK)
+        st = rbs_plot_waterfall(cr, x, y + th + 4, w, h - th - 4, &wf, err);
+    free(d);
+    free(v);
+    return st ? st : rbs_plot_check(cr, "cascade", err);
+}
+
+static int draw_map(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
+{
+    int coord = f->coord;
+    rbs_figkit_white(cr, x, y, w, h);
+    /* common colour range over both methods: decades below the largest component */
+    double zmax = 0;
+    for (int k = 0; k < 2; k++) {
+        const rbs_method_result *m = rbs_figkit_method(r, k);
+        if (!m)
+            continue;
+        for (size_t i = 0; i < m->n_speeds; i++) {
+            const double *sp = coord ? m->speeds[i].spectrum_y2 : m->speeds[i].spectrum_y1;
+            for (size_t b = 0; sp && b < m->speeds[i].n_spectrum; b++)
+                if (isfinite(sp[b]))
+                    zmax = fmax(zmax, sp[b]);
+        }
+    }
+    if (!(zmax > 0))
+        zmax = 1;
+    zmax = pow(10.0, ceil(log10(zmax)));
+    double zmin = zmax * 1e-5;
+    double cbw = 48;
+    int nm = (rbs_figkit_method(r, RBS_METHOD_VP) != NULL) + (rbs_figkit_method(r, RBS_METHOD_TRAD) != NULL);
+    int stack = w < 380;
+    double pw = stack ? w - cbw : (w - cbw) / (nm > 0 ? nm : 1), ph = stack ? h / (nm > 0 ? nm : 1) : h;
+    int slot = 0;
+    static const int ORDER2[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
+    for (int k = 0; k < 2; k++) {
+        int method = ORDER2[k];
+        const rbs_method_result *m = rbs_figkit_method(r, method);
+        if (!m)
+            continue;
+        size_t ns = m->n_speeds, nb = 0;
+        for (size_t i = 0; i < ns; i++)
+            if (m->speeds[i].n_spectrum > nb)
+                nb = m->speeds[i].n_spectrum;
+        double top = fmin(spectrum_max_order(r, m), 3.0);
+        size_t nbd = nb;
+        while (nbd > 1 && r->spectrum_order_step * (double)(nbd - 1) > top + 1e-9)
+            nbd--;
+        rbs_axes ax;
+        rbs_plot_axes_init(&ax, cr, stack ? x : x + slot * pw, stack ? y + slot * ph : y, pw, ph);
+        slot++;
+        double slo = r->start, shi = r->stop;
+        if (ns > 1) {
+            slo -= r->step / 2;
+            shi += r->step / 2;
+        } else {
+            slo -= 5;
+            shi += 5;
+        }
+        rbs_plot_axes_range(&ax, slo, shi, 0, top);
+        char title[120];
+        snprintf(title, sizeof title, "%s: %s", rbs_figkit_method_label(method),
+                 coord ? "Y<sub>2</sub> spectrum (journal)" : "Y<sub>1</sub> spectrum (disk)");
+        rbs_plot_axes_labels(&ax, "Ω [rad/s]", "f / f<sub>rot</sub>", title);
+        ax.grid = 0;
+        RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
+        if (ns > 0 && nbd > 0) {
+            /* grid: x = speed (sweep order sorted by the stored speeds; uniform step assumed), y = order */
+            double *z = malloc(ns * nbd * sizeof *z);
+            if (!z)
+                return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+            double s0 = INFINITY, s1 = -INFINITY;
+            for (size_t i = 0; i < ns; i++) {
+                s0 = fmin(s0, m->speeds[i].speed);
+                s1 = fmax(s1, m->speeds[i].speed);
+            }
+            for (size_t i = 0; i < ns * nbd; i++)
+                z[i] = NAN;
+            for (size_t i = 0; i < ns; i++) {
+                const rbs_speed_result *s = &m->speeds[i];
+                size_t col = ns > 1 && s1 > s0 ? (size_t)lround((s->speed - s0) / (s1 - s0) * (double)(ns - 1)) : 0;
+                const double *sp = coord ? s->spectrum_y2 : s->spectrum_y1;
+                for (size_t b = 0; sp && b < nbd && b < s->n_spectrum; b++)
+                    z[b * ns + col] = sp[b];
+            }
+            int st = rbs_plot_heatmap(&ax, z, ns, nbd, s0, s1, 0, r->spectrum_order_step * (double)(nbd - 1), zmin,
+                                      zmax, 1, 0, err);
+            free(z);
+            if (st)
+                return st;
+        }
+        /* order lines and the first natural frequency as an order */
+        rbs_plot_clip(&ax);
+        cairo_save(cr);
+        cairo_set_line_width(cr, 0.5);
+        double dash[2] = {2, 2};
+        cairo_set_dash(cr, dash, 2, 0);
+        cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
+        static const double ORD[3] = {0.5, 1, 2};
+        for (int o = 0; o < 3; o++) {
+            cairo_move_to(cr, ax.plot.x, rbs_plot_py(&ax, ORD[o]));
+            cairo_line_to(cr, ax.plot.x + ax.plot.w, rbs_plot_py(&ax, ORD[o]));
+        }
+        cairo_stroke(cr);
+        cairo_restore(cr);
+        if (m->modes) {
+            double *sx = malloc(ns * sizeof *sx), *oy = malloc(ns * sizeof *oy);
+            if (sx && oy) {
+                for (size_t i = 0; i < ns; i++) {
+                    sx[i] = m->speeds[i].speed;
+                    oy[i] = (m->modes[i].n > 0 && sx[i] > 0) ? m->modes[i].wd[0] / sx[i] : NAN;
+                }
+                rbs_series_style ls = {{1, 1, 1}, 0.7, 0, RBS_MARK_NONE, 0, 0, 0.9};
+                rbs_plot_line(&ax, sx, oy, ns, 1, &ls);
+            }
+            free(sx);
+            free(oy);
+        }
+        rbs_plot_unclip(&ax);
+        for (int o = 0; o < 3; o++) {
+            static const char *const OL[3] = {"0.5×", "1×", "2×"};
+            double Y = rbs_plot_py(&ax, ORD[o]);
+            if (Y > ax.plot.y + 4)
+                RBS_FIGKIT_TRY(rbs_plot_text(cr, ax.plot.x + 2, Y - 1, OL[o], RBS_PLOT_TICK_PT, 0, 1, 0, (rbs_rgb){1, 1, 1}, NULL, err));
+        }
+        RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
+        if (slot == nm) {
+            double cby = stack ? y + h * 0.25 : ax.plot.y, cbh = stack ? h * 0.5 : ax.plot.h;
+            RBS_FIGKIT_TRY(rbs_plot_colorbar(cr, x + w - cbw + 6, cby, cbw - 6, cbh, zmin, zmax, 1,
+                                  coord ? "amplitude Y<sub>2</sub>/c" : "amplitude Y<sub>1</sub>/C", err));
+        }
+    }
+    return rbs_plot_check(cr, "spectrum map", err);
+}
+
+
+
+static int expand_cascade(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n,
+                          rbs_error *err)
+{
+    static const int MO[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
+    char id[64], title[200];
+    for (int c = 0; c < 2; c++)
+        for (int k = 0; k < 2; k++) {
+            const char *mn = rbs_method_name(MO[k]);
+            if (!rbs_figkit_has_spectra(r, MO[k]))
+                continue;
+            snprintf(id, sizeof id, "cascade-y%d-%s", c + 1, mn);
+            const char *rest = name + 7;
+            int ok = !*rest || (!strncmp(rest, "-y1", 3) && c == 0 && (!rest[3] || !strcmp(rest + 4, mn))) ||
+                     (!strncmp(rest, "-y2", 3) && c == 1 && (!rest[3] || !strcmp(rest + 4, mn))) ||
+                     (rest[0] == '-' && !strcmp(rest + 1, mn));
+            if (!ok)
+                continue;
+            snprintf(title, sizeof title, "Cascade of Y%d (%s), %s method", c + 1, c ? "journal" : "disk",
+                     rbs_figkit_method_label(MO[k]));
+            RBS_FIGKIT_TRY(rbs_figkit_add(out, cap, n, RBS_FIG_CASCADE, MO[k], c, 0, id, title, err));
+        }
+    return RBS_OK;
+}
+
+static int expand_map(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n, rbs_error *err)
+{
+    char id[64], title[200];
+    for (int c = 0; c < 2; c++) {
+        if ((name[12] && (name[14] - '1') != c) ||
+            (!rbs_figkit_has_spectra(r, RBS_METHOD_VP) && !rbs_figkit_has_spectra(r, RBS_METHOD_TRAD)))
+            continue;
+        snprintf(id, sizeof id, "spectrum-map-y%d", c + 1);
+        snprintf(title, sizeof title, "Spectrum map of Y%d (%s), both methods", c + 1, c ? "journal" : "disk");
+        RBS_FIGKIT_TRY(rbs_figkit_add(out, cap, n, RBS_FIG_SPECTRUM_MAP, -1, c, 0, id, title, err));
+    }
+    return RBS_OK;
+}
+
+static double height_cascade(const rbs_results *r, const rbs_figure *f, double w)
+{
+    (void)r;
+    (void)f;
+    return w * 0.72;
+}
+
+static double height_map(const rbs_results *r, const rbs_figure *f, double w)
+{
+    (void)r;
+    (void)f;
+    return w < 380 ? w * 1.3 : w * 0.46;
+}
+
+const rbs_figure_kind rbs_fig_spectra_cascade = {NULL, expand_cascade, height_cascade, draw_cascade};
+const rbs_figure_kind rbs_fig_spectra_map = {NULL, expand_map, height_map, draw_map};

@@ -1,0 +1,535 @@
+/* fig_speed.c — the characteristic-speed panels (paper Figs 14-16; rbs/fig_speed.h): time histories of
+ * y1 and y2, and for disk and journal the orbit, phase portrait, Poincaré map and amplitude spectrum.
+ *
+ * Method: orbits use equal axes, the whole clearance circle when the orbit is large enough to read at
+ * that scale, else a zoomed window around orbit and static equilibrium; the direction of precession is
+ * the sign of the orbit's area about its mean (forward = the sense of rotation, +X to +Y). Four columns
+ * at page width, two in a journal column. References: the paper Figs 14-16; PLOTS.md (orbit conventions). */
+#include "rbs/fig_speed.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rbs/figkit.h"
+#include "rbs/model.h"
+#include "rbs/sim.h"
+#include "rbs/plot.h"
+
+/* 4. characteristic-speed panels                                                                   */
+
+void rbs_fig_speed_history_role(const rbs_results *r, int method, size_t hist, char *buf, size_t len)
+{
+    const rbs_method_result *m = rbs_figkit_method(r, method);
+    buf[0] = '\0';
+    if (!m || hist >= m->n_hist)
+        return;
+    double s = m->hist[hist].speed;
+    char out[256] = "";
+    for (size_t i = 0; i < r->n_report_speeds; i++) {
+        size_t k = rbs_figkit_nearest_speed(m, r->report_speeds[i]);
+        if (m->n_speeds && fabs(m->speeds[k].speed - s) < 1e-9) {
+            char sp[32];
+            rbs_figkit_fmt_speed(sp, sizeof sp, r->report_speeds[i]);
+            if (fabs(r->report_speeds[i] - s) < 1e-9)
+                snprintf(out, sizeof out, "report speed");
+            else
+                snprintf(out, sizeof out, "report speed %s (nearest swept)", sp);
+            break;
+        }
+    }
+    for (int e = 0; e < RBS_NEVENTS; e++) {
+        double v = m->events[e].value;
+        if (!isfinite(v) || !m->n_speeds)
+            continue;
+        size_t k = rbs_figkit_nearest_speed(m, v);
+        if (fabs(m->speeds[k].speed - s) < 1e-9) {
+            static const char *const NAMES[RBS_NEVENTS] = {"first critical speed", "bifurcation point",
+                                                     "oil-film instability", "linear stability threshold"};
+            char sp[32], add[128];
+            rbs_figkit_fmt_speed(sp, sizeof sp, v);
+            snprintf(add, sizeof add, "%s%s at %s rad/s", out[0] ? "; " : "", NAMES[e], sp);
+            strncat(out, add, sizeof out - strlen(out) - 1);
+        }
+    }
+    snprintf(buf, len, "%s", out[0] ? out : "stored history");
+}
+
+/* panel layout of the speed figure: columns at width w */
+static int speed_cols(double w)
+{
+    return w >= 380 ? 4 : 2;
+}
+
+static double speed_height(double w)
+{
+    int cols = speed_cols(w);
+    double cell = w / cols;
+    if (cols == 4)
+        return 0.30 * w + 2 * cell * 0.95;
+    return 2 * 0.45 * w + 4 * cell * 0.95;
+}
+
+/* Equal-aspect range: the whole clearance circle when the orbit is large enough to read at that scale,
+ * else a window around the orbit and the static equilibrium (the circle then shows where it crosses). */
+static void orbit_range(const double *xs, const double *ys, size_t n, size_t stride, const double *eq, double *xlo,
+                        double *xhi, double *ylo, double *yhi, int *full)
+{
+    double a = INFINITY, b = -INFINITY, c = INFINITY, d = -INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        double X = xs[i * stride], Y = ys[i * stride];
+        if (!isfinite(X) || !isfinite(Y))
+            continue;
+        a = fmin(a, X);
+        b = fmax(b, X);
+        c = fmin(c, Y);
+        d = fmax(d, Y);
+    }
+    double span = fmax(b - a, d - c);
+    if (!isfinite(span) || span > 0.5) {
+        *full = 1;
+        *xlo = *ylo = -1.1;
+        *xhi = *yhi = 1.1;
+        return;
+    }
+    *full = 0;
+    if (eq && isfinite(eq[0]) && isfinite(eq[1])) {
+        a = fmin(a, eq[0]);
+        b = fmax(b, eq[0]);
+        c = fmin(c, eq[1]);
+        d = fmax(d, eq[1]);
+    }
+    double cx = 0.5 * (a + b), cy = 0.5 * (c + d), half = 0.5 * fmax(b - a, d - c) * 1.3;
+    if (!(half > 0.005))
+        half = 0.005;
+    *xlo = cx - half;
+    *xhi = cx + half;
+    *ylo = cy - half;
+    *yhi = cy + half;
+}
+
+static int orbit_panel(cairo_t *cr, rbs_box bx, const rbs_results *r, const rbs_method_result *m, int method,
+                       const rbs_history *H, int journal, const char *title, rbs_error *err)
+{
+    const double *xs = H->data + (journal ? 2 : 0), *ys = H->data + (journal ? 3 : 1);
+    double xlo, xhi, ylo, yhi, eq[2] = {NAN, NAN};
+    int full;
+    size_t ks = rbs_figkit_nearest_speed(m, H->speed);
+    if (m->modes && m->n_speeds) {
+        eq[0] = m->modes[ks].equilibrium[journal ? 2 : 0];
+        eq[1] = m->modes[ks].equilibrium[journal ? 3 : 1];
+    }
+    orbit_range(xs, ys, H->n, RBS_NPC, eq, &xlo, &xhi, &ylo, &yhi, &full);
+    /* direction of precession: signed area about the mean; forward = the sense of rotation (+X to +Y) */
+    double area = 0, mx = 0, my = 0;
+    for (size_t i = 0; i < H->n; i++) {
+        mx += xs[i * RBS_NPC];
+        my += ys[i * RBS_NPC];
+    }
+    mx /= (double)(H->n ? H->n : 1);
+    my /= (double)(H->n ? H->n : 1);
+    for (size_t i = 0; i + 1 < H->n; i++)
+        area += (xs[i * RBS_NPC] - mx) * (ys[(i + 1) * RBS_NPC] - my) -
+                (xs[(i + 1) * RBS_NPC] - mx) * (ys[i * RBS_NPC] - my);
+    rbs_axes ax;
+    rbs_plot_axes_init(&ax, cr, bx.x, bx.y, bx.w, bx.h);
+    ax.equal_aspect = 1;
+    rbs_plot_axes_range(&ax, xlo, xhi, ylo, yhi);
+    rbs_plot_axes_labels(&ax, journal ? "x<sub>2</sub> = X<sub>2</sub>/c" : "x<sub>1</sub> = X<sub>1</sub>/C",
+                         journal ? "y<sub>2</sub>" : "y<sub>1</sub>", title);
+    RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
+    rbs_plot_axes_grid(&ax);
+    rbs_plot_clip(&ax);
+    /* clearance circle */
+    cairo_save(cr);
+    cairo_set_line_width(cr, 0.8);
+    cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+    double cxp = rbs_plot_px(&ax, 0), cyp = rbs_plot_py(&ax, 0), rad = rbs_plot_px(&ax, 1) - cxp;
+    cairo_arc(cr, cxp, cyp, rad, 0, 2 * M_PI);
+    cairo_stroke(cr);
+    cairo_restore(cr);
+    rbs_series_style st = rbs_figkit_method_style(method);
+    st.dashed = 0; /* orbits: a single method per panel; solid keeps the path readable */
+    st.line_width = 0.6;
+    rbs_plot_line(&ax, xs, ys, H->n, RBS_NPC, &st);
+    /* once-per-revolution marks */
+    rbs_series_style kp = {RBS_FIGKIT_INK, 0, 0, RBS_MARK_DOT, 1, 2.0, 0.9};
+    if (H->spr > 0)
+        for (size_t i = 0; i < H->n; i += H->spr)
+            rbs_plot_scatter(&ax, xs + i * RBS_NPC, ys + i * RBS_NPC, 1, 1, &kp);
+    /* static equilibrium */
+    size_t k = rbs_figkit_nearest_speed(m, H->speed);
+    if (m->modes && m->n_speeds) {
+        double ex = m->modes[k].equilibrium[journal ? 2 : 0], ey = m->modes[k].equilibrium[journal ? 3 : 1];
+        if (isfinite(ex) && isfinite(ey)) {
+            double px = rbs_plot_px(&ax, ex), py = rbs_plot_py(&ax, ey);
+            cairo_save(cr);
+            cairo_set_line_width(cr, 0.9);
+            cairo_set_source_rgb(cr, 0.75, 0.1, 0.1);
+            cairo_move_to(cr, px - 3, py);
+            cairo_line_to(cr, px + 3, py);
+            cairo_move_to(cr, px, py - 3);
+            cairo_line_to(cr, px, py + 3);
+            cairo_stroke(cr);
+            cairo_restore(cr);
+        }
+    }
+    /* direction of precession: arrow on the orbit a quarter of the record before its end */
+    if (H->n > 8) {
+        size_t back = H->n / 4 + H->spr / 3;
+        if (back + 2 > H->n)
+            back = H->n / 4;
+        size_t i0 = H->n - back - 1, i1 = i0 + 1;
+        double p0x = rbs_plot_px(&ax, xs[i0 * RBS_NPC]), p0y = rbs_plot_py(&ax, ys[i0 * RBS_NPC]);
+        double p1x = rbs_plot_px(&ax, xs[i1 * RBS_NPC]), p1y = rbs_plot_py(&ax, ys[i1 * RBS_NPC]);
+        double dx = p1x - p0x, dy = p1y - p0y, L = hypot(dx, dy);
+        if (L > 1e-9) {
+            dx /= L;
+            dy /= L;
+            double sz = 4.0;
+            cairo_save(cr);
+            rbs_rgb c = rbs_figkit_method_color(method);
+            cairo_set_source_rgb(cr, c.r, c.g, c.b);
+            cairo_move_to(cr, p1x + dx * sz, p1y + dy * sz);
+            cairo_line_to(cr, p1x - dx * sz * 0.6 - dy * sz * 0.6, p1y - dy * sz * 0.6 + dx * sz * 0.6);
+            cairo_line_to(cr, p1x - dx * sz * 0.6 + dy * sz * 0.6, p1y - dy * sz * 0.6 - dx * sz * 0.6);
+            cairo_close_path(cr);
+            cairo_fill(cr);
+            cairo_restore(cr);
+        }
+    }
+    rbs_plot_unclip(&ax);
+    /* precession and scale note in the top-left corner (outside the clearance circle in the full view) */
+    char note[64];
+    snprintf(note, sizeof note, "%s%s", area > 0 ? "forward" : "backward", full ? "" : ", zoom");
+    double nw, nh;
+    RBS_FIGKIT_TRY(rbs_plot_text_size(cr, note, RBS_PLOT_TICK_PT - 1, &nw, &nh, err));
+    cairo_save(cr);
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
+    cairo_rectangle(cr, ax.plot.x + 1, ax.plot.y + 1, fmin(nw + 2, ax.plot.w - 2), nh);
+    cairo_fill(cr);
+    cairo_restore(cr);
+    RBS_FIGKIT_TRY(rbs_plot_text_fit(cr, ax.plot.x + 2, ax.plot.y + 1, note, RBS_PLOT_TICK_PT - 1, ax.plot.w - 4, 0, 0, RBS_FIGKIT_MUTED, err));
+    (void)r;
+    return rbs_plot_axes_frame(&ax, err);
+}
+
+static int phase_panel(cairo_t *cr, rbs_box bx, int method, const rbs_history *H, int journal, const char *title,
+                       rbs_error *err)
+{
+    const double *ys = H->data + (journal ? 3 : 1), *vs = H->data + (journal ? 7 : 5);
+    double a = INFINITY, b = -INFINITY, c = INFINITY, d = -INFINITY;
+    for (size_t i = 0; i < H->n; i++) {
+        a = fmin(a, ys[i * RBS_NPC]);
+        b = fmax(b, ys[i * RBS_NPC]);
+        c = fmin(c, vs[i * RBS_NPC]);
+        d = fmax(d, vs[i * RBS_NPC]);
+    }
+    if (!(b > a)) {
+        a -= 0.01;
+        b += 0.01;
+    }
+    if (!(d > c)) {
+        c -= 0.01;
+        d += 0.01;
+    }
+    double pa = 0.06 * (b - a), pc = 0.06 * (d - c);
+    a -= pa;
+    b += pa;
+    c -= pc;
+    d += pc;
+    rbs_axes ax;
+    rbs_plot_axes_init(&ax, cr, bx.x, bx.y, bx.w, bx.h);
+    rbs_plot_axes_range(&ax, a, b, c, d);
+    rbs_plot_axes_labels(&ax, journal ? "y<sub>2</sub>" : "y<sub>1</sub>",
+                         journal ? "ẏ<sub>2</sub> = dy<sub>2</sub>/d(Ωt)" : "ẏ<sub>1</sub> = dy<sub>1</sub>/d(Ωt)", title);
+    RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
+    rbs_plot_axes_grid(&ax);
+    rbs_plot_clip(&ax);
+    rbs_series_style st = rbs_figkit_method_style(method);
+    st.dashed = 0;
+    st.line_width = 0.5;
+    rbs_plot_line(&ax, ys, vs, H->n, RBS_NPC, &st);
+    rbs_plot_unclip(&ax);
+    return rbs_plot_axes_frame(&ax, err);
+}
+
+static int poincare_panel(cairo_t *cr, rbs_box bx, int method, const rbs_speed_result *s, int journal,
+                          const char *title, rbs_error *err)
+{
+    int iy = journal ? 3 : 1, iv = journal ? 7 : 5;
+    double a = INFINITY, b = -INFINITY, c = INFINITY, d = -INFINITY;
+    for (size_t i = 0; i < s->n_poincare; i++) {
+        double Y = s->poincare[i * RBS_NPC + iy], V = s->poincare[i * RBS_NPC + iv];
+        if (!isfinite(Y) || !isfinite(V))
+            continue;
+        a = fmin(a, Y);
+        b = fmax(b, Y);
+        c = fmin(c, V);
+        d = fmax(d, V);
+    }
+    if (!(a <= b)) {
+        a = -1;
+        b = 1;
+        c = -1;
+        d = 1;
+    }
+    /* a period-1 point needs a visible window: at least 2 % of the clearance */
+    double mw = 0.02;
+    if (b - a < mw) {
+        double m = 0.5 * (a + b);
+        a = m - mw / 2;
+        b = m + mw / 2;
+    }
+    if (d - c < mw) {
+        double m = 0.5 * (c + d);
+        c = m - mw / 2;
+        d = m + mw / 2;
+    }
+    double pa = 0.1 * (b - a), pc = 0.1 * (d - c);
+    rbs_axes ax;
+    rbs_plot_axes_init(&ax, cr, bx.x, bx.y, bx.w, bx.h);
+    rbs_plot_axes_range(&ax, a - pa, b + pa, c - pc, d + pc);
+    rbs_plot_axes_labels(&ax, journal ? "y<sub>2</sub>" : "y<sub>1</sub>",
+                         journal ? "ẏ<sub>2</sub>" : "ẏ<sub>1</sub>", title);
+    RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
+    rbs_plot_axes_grid(&ax);
+    rbs_plot_clip(&ax);
+    rbs_series_style st = rbs_figkit_method_style(method);
+    st.marker = RBS_MARK_DOT;
+    st.marker_size = 2.0;
+    st.alpha = 0.8;
+    rbs_plot_scatter(&ax, s->poincare + iy, s->poincare + iv, s->n_poincare, RBS_NPC, &st);
+    rbs_plot_unclip(&ax);
+    char cls[96];
+    if (s->motion == RBS_MOTION_PERIODN)
+        snprintf(cls, sizeof cls, "period-%d (%zu points)", s->period, s->n_poincare);
+    else
+        snprintf(cls, sizeof cls, "%s (%zu points)", rbs_motion_name(s->motion), s->n_poincare);
+    RBS_FIGKIT_TRY(rbs_plot_text(cr, ax.plot.x + 2, ax.plot.y + ax.plot.h - 1, cls, RBS_PLOT_TICK_PT - 0.5, 0, 1, 0, RBS_FIGKIT_INK, NULL,
+                      err));
+    return rbs_plot_axes_frame(&ax, err);
+}
+
+static int spectrum_panel(cairo_t *cr, rbs_box bx, const rbs_results *r, int method, const rbs_speed_result *s,
+                          int journal, const char *title, rbs_error *err)
+{
+    const double *sp = journal ? s->spectrum_y2 : s->spectrum_y1;
+    size_t n = s->n_spectrum;
+    double top = fmin(r->spectrum_order_step * (double)(n ? n - 1 : 0), 3.0);
+    if (!(top > 0))
+        top = 3;
+    double hi = 0;
+    for (size_t b = 0; sp && b < n; b++)
+        if (isfinite(sp[b]) && r->spectrum_order_step * (double)b <= top)
+            hi = fmax(hi, sp[b]);
+    double lo = 0;
+    hi = hi > 0 ? hi * 1.1 : 1;
+    rbs_plot_nice_range(&lo, &hi);
+    lo = 0;
+    rbs_axes ax;
+    rbs_plot_axes_init(&ax, cr, bx.x, bx.y, bx.w, bx.h);
+    rbs_plot_axes_range(&ax, 0, top, lo, hi);
+    rbs_plot_axes_labels(&ax, "f / f<sub>rot</sub>", journal ? "Y<sub>2</sub>/c" : "Y<sub>1</sub>/C", title);
+    RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
+    rbs_plot_axes_grid(&ax);
+    static const double ORD[3] = {0.5, 1, 2};
+    for (int o = 0; o < 3; o++)
+        RBS_FIGKIT_TRY(rbs_plot_vline(&ax, ORD[o], NULL, RBS_FIGKIT_MUTED, 1, 0, err));
+    if (sp && n) {
+        double *fx = malloc(n * sizeof *fx);
+        if (!fx)
+            return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+        for (size_t b = 0; b < n; b++)
+            fx[b] = r->spectrum_order_step * (double)b;
+        rbs_series_style st = rbs_figkit_method_style(method);
+        st.dashed = 0;
+        st.line_width = 0.7;
+        rbs_plot_clip(&ax);
+        rbs_plot_line(&ax, fx, sp, n, 1, &st);
+        rbs_plot_unclip(&ax);
+        free(fx);
+    }
+    return rbs_plot_axes_frame(&ax, err);
+}
+
+static int history_panel(cairo_t *cr, rbs_box bx, int method, const rbs_history *H, int journal, const char *title,
+                         rbs_error *err)
+{
+    size_t n = H->n;
+    double *t = malloc((n ? n : 1) * sizeof *t);
+    if (!t)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        t[i] = (double)H->rev0 + (double)i / (double)(H->spr ? H->spr : 1);
+        double v = H->data[i * RBS_NPC + (journal ? 3 : 1)];
+        if (isfinite(v)) {
+            lo = fmin(lo, v);
+            hi = fmax(hi, v);
+        }
+    }
+    if (!(hi > lo)) {
+        lo -= 0.01;
+        hi += 0.01;
+    }
+    double pad = 0.08 * (hi - lo);
+    lo -= pad;
+    hi += pad;
+    rbs_axes ax;
+    rbs_plot_axes_init(&ax, cr, bx.x, bx.y, bx.w, bx.h);
+    double t0 = n ? t[0] : 0, t1 = n ? t[n - 1] : 1;
+    if (!(t1 > t0))
+        t1 = t0 + 1;
+    rbs_plot_axes_range(&ax, t0, t1, lo, hi);
+    rbs_plot_axes_labels(&ax, "t Ω / 2π  (revolutions)", journal ? "y<sub>2</sub> = Y<sub>2</sub>/c" : "y<sub>1</sub> = Y<sub>1</sub>/C",
+                         title);
+    int st = rbs_plot_axes_layout(&ax, err);
+    if (st == RBS_OK) {
+        rbs_plot_axes_grid(&ax);
+        rbs_series_style s = rbs_figkit_method_style(method);
+        s.dashed = 0;
+        s.line_width = 0.5;
+        rbs_plot_clip(&ax);
+        double *yv = malloc((n ? n : 1) * sizeof *yv);
+        if (yv) {
+            for (size_t i = 0; i < n; i++)
+                yv[i] = H->data[i * RBS_NPC + (journal ? 3 : 1)];
+            rbs_plot_line(&ax, t, yv, n, 1, &s);
+            /* once-per-revolution marks */
+            rbs_series_style kp = {RBS_FIGKIT_INK, 0, 0, RBS_MARK_DOT, 1, 1.6, 0.9};
+            if (H->spr > 0)
+                for (size_t i = 0; i < n; i += H->spr)
+                    rbs_plot_scatter(&ax, t + i, yv + i, 1, 1, &kp);
+            free(yv);
+        } else
+            st = rbs_error_set(err, RBS_ENOMEM, "out of memory");
+        rbs_plot_unclip(&ax);
+        if (st == RBS_OK)
+            st = rbs_plot_axes_frame(&ax, err);
+    }
+    free(t);
+    return st;
+}
+
+static int draw_panels(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
+{
+    int method = f->method;
+    size_t hist = f->hist;
+    const rbs_method_result *m = rbs_figkit_method(r, method);
+    if (!m || hist >= m->n_hist)
+        return rbs_error_set(err, RBS_EINVAL, "speed panels: no such time history");
+    const rbs_history *H = &m->hist[hist];
+    if (H->n < 2 || !H->data)
+        return rbs_error_set(err, RBS_EINVAL, "speed panels: empty time history at %.0f rad/s", H->speed);
+    rbs_figkit_white(cr, x, y, w, h);
+    const rbs_speed_result *s = &m->speeds[rbs_figkit_nearest_speed(m, H->speed)];
+    int cols = speed_cols(w);
+    double cell = w / cols;
+    double total = speed_height(w);
+    double scale = h / total;
+    double th = (cols == 4 ? 0.30 * w : 0.45 * w) * scale;
+    double ch = cell * 0.95 * scale;
+    rbs_box b;
+    char t[128], sp[32];
+    rbs_figkit_fmt_speed(sp, sizeof sp, H->speed);
+    if (cols == 4) {
+        b = (rbs_box){x, y, w / 2, th};
+        snprintf(t, sizeof t, "(a) disk Y<sub>1</sub>, Ω = %s rad/s", sp);
+        RBS_FIGKIT_TRY(history_panel(cr, b, method, H, 0, t, err));
+        b = (rbs_box){x + w / 2, y, w / 2, th};
+        snprintf(t, sizeof t, "(b) journal Y<sub>2</sub>, Ω = %s rad/s", sp);
+        RBS_FIGKIT_TRY(history_panel(cr, b, method, H, 1, t, err));
+    } else {
+        b = (rbs_box){x, y, w, th};
+        snprintf(t, sizeof t, "(a) disk Y<sub>1</sub>, Ω = %s rad/s", sp);
+        RBS_FIGKIT_TRY(history_panel(cr, b, method, H, 0, t, err));
+        b = (rbs_box){x, y + th, w, th};
+        snprintf(t, sizeof t, "(b) journal Y<sub>2</sub>, Ω = %s rad/s", sp);
+        RBS_FIGKIT_TRY(history_panel(cr, b, method, H, 1, t, err));
+    }
+    double y0 = y + (cols == 4 ? th : 2 * th);
+    static const char *LETTERS = "cdefghij";
+    for (int part = 0; part < 2; part++) {
+        const char *who = part ? "journal" : "disk";
+        for (int p = 0; p < 4; p++) {
+            int idx = part * 4 + p;
+            int col = idx % cols, row = idx / cols;
+            b = (rbs_box){x + col * cell, y0 + row * ch, cell, ch};
+            static const char *const KIND[4] = {"orbit", "phase", "Poincaré", "spectrum"};
+            snprintf(t, sizeof t, "(%c) %s %s", LETTERS[idx], who, KIND[p]);
+            switch (p) {
+            case 0: RBS_FIGKIT_TRY(orbit_panel(cr, b, r, m, method, H, part, t, err)); break;
+            case 1: RBS_FIGKIT_TRY(phase_panel(cr, b, method, H, part, t, err)); break;
+            case 2: RBS_FIGKIT_TRY(poincare_panel(cr, b, method, s, part, t, err)); break;
+            default: RBS_FIGKIT_TRY(spectrum_panel(cr, b, r, method, s, part, t, err)); break;
+            }
+        }
+    }
+    return rbs_plot_check(cr, "speed panels", err);
+}
+
+
+
+static int known_speed(const char *name)
+{
+    return !strncmp(name, "speed-vp-", 9) || !strncmp(name, "speed-traditional-", 18);
+}
+
+static int expand_panels(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n,
+                         rbs_error *err)
+{
+    static const int MO[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
+    char id[64], title[200];
+    int only = -1;
+    double want = NAN;
+    if (!strcmp(name, "speed-panels-vp"))
+        only = RBS_METHOD_VP;
+    else if (!strcmp(name, "speed-panels-traditional"))
+        only = RBS_METHOD_TRAD;
+    else if (strcmp(name, "speed-panels")) {
+        only = !strncmp(name, "speed-vp-", 9) ? RBS_METHOD_VP : RBS_METHOD_TRAD;
+        const char *num = name + (only == RBS_METHOD_VP ? 9 : 18);
+        char *end = NULL;
+        want = strtod(num, &end);
+        if (end == num || *end)
+            return rbs_error_set(err, RBS_EINVAL, "figure \"%s\": expected speed-<method>-<speed>", name);
+    }
+    for (int k = 0; k < 2; k++) {
+        const rbs_method_result *m = rbs_figkit_method(r, MO[k]);
+        if (!m || (only >= 0 && only != MO[k]))
+            continue;
+        /* histories in ascending speed order */
+        size_t ord[64], no = 0;
+        for (size_t i = 0; i < m->n_hist && no < 64; i++)
+            ord[no++] = i;
+        for (size_t i = 1; i < no; i++)
+            for (size_t j = i; j > 0 && m->hist[ord[j - 1]].speed > m->hist[ord[j]].speed; j--) {
+                size_t tt = ord[j];
+                ord[j] = ord[j - 1];
+                ord[j - 1] = tt;
+            }
+        for (size_t i = 0; i < no; i++) {
+            const rbs_history *H = &m->hist[ord[i]];
+            if ((isfinite(want) && fabs(H->speed - want) > 0.05) || H->n < 2 || !H->data || !m->n_speeds)
+                continue;
+            char sp[32], role[256];
+            rbs_figkit_fmt_speed(sp, sizeof sp, H->speed);
+            snprintf(id, sizeof id, "speed-%s-%s", rbs_method_name(MO[k]), sp);
+            rbs_fig_speed_history_role(r, MO[k], ord[i], role, sizeof role);
+            snprintf(title, sizeof title, "Ω = %s rad/s, %s method (%s)", sp, rbs_figkit_method_label(MO[k]), role);
+            RBS_FIGKIT_TRY(rbs_figkit_add(out, cap, n, RBS_FIG_SPEED, MO[k], 0, ord[i], id, title, err));
+        }
+    }
+    return RBS_OK;
+}
+
+static double height_panels(const rbs_results *r, const rbs_figure *f, double w)
+{
+    (void)r;
+    (void)f;
+    return speed_height(w);
+}
+
+const rbs_figure_kind rbs_fig_speed_panels = {known_speed, expand_panels, height_panels, draw_panels};

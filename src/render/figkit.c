@@ -1,0 +1,167 @@
+/* figkit.c — helpers every figure family shares (rbs/figkit.h): method styles and labels, the method
+ * lookup, the padded speed axis, event lines and the figure-instance appender.
+ *
+ * Method: the speed axis is padded by half a step (at least 2 % of the span) and rounded outwards to a
+ * multiple of 50 rad/s (10 rad/s for spans up to 400 rad/s); event lines carry "critical", "bifurcation",
+ * "oil whirl" labels in the method's colour. References: PLOTS.md (method styles). */
+#include "rbs/figkit.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "rbs/model.h"
+
+const int RBS_FIGKIT_DRAW_ORDER[2] = {RBS_METHOD_TRAD, RBS_METHOD_VP};
+
+rbs_rgb rbs_figkit_method_color(int method)
+{
+    if (method == RBS_METHOD_VP)
+        return (rbs_rgb){0x1f / 255.0, 0x4e / 255.0, 0x9c / 255.0};
+    return (rbs_rgb){0xe0 / 255.0, 0x82 / 255.0, 0x14 / 255.0};
+}
+
+rbs_series_style rbs_figkit_method_style(int method)
+{
+    rbs_series_style s;
+    s.color = rbs_figkit_method_color(method);
+    s.line_width = 1.0;
+    s.dashed = method != RBS_METHOD_VP;
+    s.marker = method == RBS_METHOD_VP ? RBS_MARK_CIRCLE : RBS_MARK_SQUARE;
+    s.filled = method == RBS_METHOD_VP;
+    s.marker_size = 3.2;
+    s.alpha = 1.0;
+    return s;
+}
+
+
+const char *rbs_figkit_method_label(int method)
+{
+    return method == RBS_METHOD_VP ? "VP" : "traditional";
+}
+
+const char *rbs_figkit_mode_text(const char *mode)
+{
+    if (!strcmp(mode, "continuation"))
+        return "run-up (continuation: each speed starts from the previous speed's last state)";
+    if (!strcmp(mode, "coastdown"))
+        return "coast-down (from the top speed down, each speed from the previous one's last state)";
+    if (!strcmp(mode, "independent"))
+        return "independent (each speed from its own static equilibrium)";
+    return mode;
+}
+
+double rbs_figkit_param(const rbs_results *r, const char *section, const char *key)
+{
+    for (size_t i = 0; i < r->n_params; i++)
+        if (!strcmp(r->params[i].section, section) && !strcmp(r->params[i].key, key) && !r->params[i].text[0])
+            return r->params[i].value;
+    return NAN;
+}
+
+const rbs_method_result *rbs_figkit_method(const rbs_results *r, int method)
+{
+    if (method < 0 || method >= RBS_NMETHODS || !r->methods[method].present)
+        return NULL;
+    return &r->methods[method];
+}
+
+size_t rbs_figkit_nearest_speed(const rbs_method_result *m, double speed)
+{
+    size_t best = 0;
+    double bd = INFINITY;
+    for (size_t i = 0; i < m->n_speeds; i++) {
+        double d = fabs(m->speeds[i].speed - speed);
+        if (d < bd) {
+            bd = d;
+            best = i;
+        }
+    }
+    return best;
+}
+
+void rbs_figkit_fmt_speed(char *buf, size_t len, double v)
+{
+    if (!isfinite(v))
+        snprintf(buf, len, "—");
+    else if (fabs(v - round(v)) < 0.05)
+        snprintf(buf, len, "%.0f", v);
+    else
+        snprintf(buf, len, "%.1f", v);
+}
+
+void rbs_figkit_white(cairo_t *cr, double x, double y, double w, double h)
+{
+    cairo_save(cr);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_rectangle(cr, x, y, w, h);
+    cairo_fill(cr);
+    cairo_restore(cr);
+}
+
+static const char *const EVENT_SHORT[RBS_NEVENTS] = {"critical", "bifurcation", "oil whirl", "linear threshold"};
+
+int rbs_figkit_event_lines(rbs_axes *ax, const rbs_method_result *m, int method, int with_threshold, rbs_error *err)
+{
+    for (int e = 0; e < RBS_NEVENTS; e++) {
+        if (e == RBS_EV_STABILITY && !with_threshold)
+            continue;
+        double v = m->events[e].value;
+        if (!isfinite(v))
+            continue;
+        char lab[96], sp[32];
+        rbs_figkit_fmt_speed(sp, sizeof sp, v);
+        snprintf(lab, sizeof lab, "%s %s", EVENT_SHORT[e], sp);
+        double frac = method == RBS_METHOD_VP ? 0.0 : 0.45;
+        RBS_FIGKIT_TRY(rbs_plot_vline(ax, v, lab, rbs_figkit_method_color(method), e == RBS_EV_STABILITY, frac, err));
+    }
+    return RBS_OK;
+}
+
+void rbs_figkit_speed_range(const rbs_results *r, double *lo, double *hi)
+{
+    *lo = r->start;
+    *hi = r->stop;
+    double pad = fmax(r->step * 0.5, (r->stop - r->start) * 0.02);
+    if (!(pad > 0))
+        pad = 1;
+    *lo -= pad;
+    *hi += pad;
+    /* round outwards to a multiple of 50 or 10 rad/s */
+    double q = (*hi - *lo) > 400 ? 50 : 10;
+    *lo = floor(*lo / q) * q;
+    *hi = ceil(*hi / q) * q;
+    if (*lo < 0)
+        *lo = 0;
+}
+
+int rbs_figkit_has_spectra(const rbs_results *r, int method)
+{
+    const rbs_method_result *m = rbs_figkit_method(r, method);
+    if (!m)
+        return 0;
+    for (size_t i = 0; i < m->n_speeds; i++)
+        if (m->speeds[i].n_spectrum >= 2)
+            return 1;
+    return 0;
+}
+
+int rbs_figkit_add(rbs_figure *out, size_t cap, size_t *n, int kind, int method, int coord, size_t hist,
+                   const char *id, const char *title, rbs_error *err)
+{
+    if (*n >= cap)
+        return rbs_error_set(err, RBS_EINVAL, "too many figures (at most %zu)", cap);
+    /* no duplicates: a template naming a figure twice gets it once */
+    for (size_t i = 0; i < *n; i++)
+        if (!strcmp(out[i].id, id))
+            return RBS_OK;
+    rbs_figure *f = &out[(*n)++];
+    memset(f, 0, sizeof *f);
+    f->kind = kind;
+    f->method = method;
+    f->coord = coord;
+    f->hist = hist;
+    snprintf(f->id, sizeof f->id, "%s", id);
+    snprintf(f->title, sizeof f->title, "%s", title);
+    return RBS_OK;
+}
