@@ -254,38 +254,6 @@ static void test_report_regressions(void **state)
     rbs_results_free(base);
 }
 
-static void test_warnings(void **state)
-{
-    (void)state;
-    rbs_results *r = fixture();
-    char buf[8192];
-    size_t n = rbs_report_warnings(r, buf, sizeof buf);
-    assert_true(n >= 1);
-    assert_non_null(strstr(buf, "stand-in, not CFD"));
-    /* a clean run: no stand-in, no clamping, settled period-1 speeds, no contact */
-    r->samples_stand_in = 0;
-    for (int m = 0; m < 2; m++)
-        for (size_t i = 0; i < r->methods[m].n_speeds; i++) {
-            rbs_speed_result *s = &r->methods[m].speeds[i];
-            s->clamped_share = 0;
-            s->outcome = RBS_OUTCOME_OK;
-            for (size_t p = 1; p < s->n_poincare; p++)
-                memcpy(s->poincare + p * 8, s->poincare, 8 * sizeof(double));
-        }
-    n = rbs_report_warnings(r, buf, sizeof buf);
-    assert_int_equal(n, 0);
-    assert_string_equal(buf, "");
-    r->methods[RBS_METHOD_TRAD].speeds[2].outcome = RBS_OUTCOME_CONTACT;
-    r->methods[RBS_METHOD_VP].speeds[1].outcome = RBS_OUTCOME_DIVERGED;
-    r->methods[RBS_METHOD_VP].speeds[0].clamped_share = 0.5;
-    n = rbs_report_warnings(r, buf, sizeof buf);
-    assert_int_equal(n, 3);
-    assert_non_null(strstr(buf, "traditional: contact"));
-    assert_non_null(strstr(buf, "VP: the integration diverged"));
-    assert_non_null(strstr(buf, "clamped at 1 speed (largest share of integration time 50.0 %"));
-    rbs_results_free(r);
-}
-
 static void test_report_render_atomic(void **state)
 {
     (void)state;
@@ -324,7 +292,6 @@ int main(void)
         cmocka_unit_test(test_template_parse),      cmocka_unit_test(test_template_lookup),
         cmocka_unit_test(test_report_design_review), cmocka_unit_test(test_report_variants),
         cmocka_unit_test(test_report_regressions),  cmocka_unit_test(test_report_render_atomic),
-        cmocka_unit_test(test_warnings),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

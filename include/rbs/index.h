@@ -1,4 +1,4 @@
-/* rbs/index.h — the batch summary out/index.pdf of `rbsreport run a.ini b.ini ...` (issue 5): one row per
+/* rbs/index.h — the batch summary out/index.pdf of `rbsreport run a.ini b.ini ...`: one row per
  * variant with its events per method, its status and a link to its report. libharu, like the report. */
 #ifndef RBS_INDEX_H
 #define RBS_INDEX_H

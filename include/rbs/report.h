@@ -1,7 +1,8 @@
-/* rbs/report.h — the PDF report (SPEC §7, issue 4; src/render/report.c): A4, libharu, figures rendered
+/* rbs/report.h — the PDF report (src/render/report.c): A4, libharu, figures rendered
  * with cairo at 200 dpi and embedded Flate-compressed, text as real text in embedded DejaVu Sans (UTF-8),
  * outline for every section and figure, page numbers, document info. Reproducible: with
- * SOURCE_DATE_EPOCH set, the same results and template give the same bytes. */
+ * SOURCE_DATE_EPOCH set, the same results and template give the same bytes. The warnings it prints are
+ * core's (rbs/warnings.h). */
 #ifndef RBS_REPORT_H
 #define RBS_REPORT_H
 
@@ -42,10 +43,5 @@ int rbs_report_render(const rbs_results *r, const char *template_name, const cha
 /* The same into memory: *pdf (malloc'ed, *len bytes); info (may be NULL) receives pages and outline. */
 int rbs_report_build(const rbs_results *r, const rbs_template *t, const rbs_report_extra *extra,
                      unsigned char **pdf, size_t *len, rbs_report_info *info, rbs_error *err);
-
-/* The warnings of the report (stand-in samples, clamping, contact, divergence, period-1 speeds whose
- * Poincaré points have not settled), one per line ('\n'-separated) in buf; returns their number (0: the
- * report says "No warnings."). Lines that do not fit in len are counted but left out. */
-size_t rbs_report_warnings(const rbs_results *r, char *buf, size_t len);
 
 #endif

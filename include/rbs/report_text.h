@@ -1,0 +1,35 @@
+/* rbs/report_text.h — the sections of the PDF report written at the cursor of the document layer
+ * (src/render/report_text.c), and the context the report's layout shares with them. */
+#ifndef RBS_REPORT_TEXT_H
+#define RBS_REPORT_TEXT_H
+
+#include "rbs/pdfdoc.h"
+#include "rbs/report.h"
+
+/* A4 portrait, margins 20 mm left and top, 170 mm of text width [pt]. */
+#define RBS_REPORT_PAGE_W 595.276
+#define RBS_REPORT_PAGE_H 841.890
+#define RBS_REPORT_MARGIN_L 56.693
+#define RBS_REPORT_MARGIN_T 56.693
+#define RBS_REPORT_MARGIN_B 62.0
+#define RBS_REPORT_TEXT_W 481.890
+
+typedef struct rbs_report_ctx {
+    rbs_pdfdoc doc;
+    const rbs_results *r;
+    const rbs_report_extra *x;     /* may be NULL */
+    const rbs_template *t;
+    int fig_no, tab_no;            /* figures and tables numbered so far */
+    HPDF_Outline fig_parent;       /* the "Figures" outline entry, NULL before the first figure */
+    rbs_report_info *info;         /* may be NULL */
+    char date[64];                 /* the document date as printed */
+} rbs_report_ctx;
+
+/* An outline entry at the cursor, recorded in c->info (level 0 top, 1 under "Figures"); *made (may be
+ * NULL) receives it. */
+void rbs_report_text_outline(rbs_report_ctx *c, HPDF_Outline parent, const char *title, int level, HPDF_Outline *made);
+
+/* Write one section (RBS_SEC_*) at the cursor. */
+void rbs_report_text_section(rbs_report_ctx *c, int section);
+
+#endif

@@ -1,0 +1,352 @@
+/* pdfdoc.c — the libharu document layer of the report and the batch index (rbs/pdfdoc.h).
+ *
+ * Method
+ *   - Errors: HPDF_New gets one handler that records the first libharu error (code, detail) in the
+ *     document; rbs_pdfdoc_check, called after each block of calls, turns it into RBS_ELIB with a message
+ *     naming what was being written, so no libharu error is ignored.
+ *   - Text: DejaVu Sans / Bold / Mono from Debian, embedded TrueType with UTF-8 encoding, so Ω, ε, τ print
+ *     and the text is searchable; HPDF_COMP_ALL Flate-compresses text, fonts and images.
+ *   - Layout: a cursor runs down the page; paragraphs are wrapped by measuring words with
+ *     HPDF_Font_TextWidth; tables repeat their header after a page break.
+ *   - Reproducibility: the dates come from SOURCE_DATE_EPOCH when it is set (else now); no encryption,
+ *     so libharu writes no time-based /ID.
+ *
+ * References: libharu 2.3 API; reproducible-builds.org SOURCE_DATE_EPOCH specification. */
+#include "rbs/pdfdoc.h"
+
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+static void on_error(HPDF_STATUS code, HPDF_STATUS detail, void *ud)
+{
+    rbs_pdfdoc *d = ud;
+    if (!d->failed) {
+        d->code = code;
+        d->detail = detail;
+    }
+    d->failed = 1;
+}
+
+int rbs_pdfdoc_open(rbs_pdfdoc *d, int with_mono, rbs_error *err)
+{
+    memset(d, 0, sizeof *d);
+    d->err = err;
+    d->pdf = HPDF_New(on_error, d);
+    if (!d->pdf)
+        return rbs_error_set(err, RBS_ELIB, "libharu: cannot create a document");
+    HPDF_SetCompressionMode(d->pdf, HPDF_COMP_ALL);
+    HPDF_UseUTFEncodings(d->pdf);
+    HPDF_SetCurrentEncoder(d->pdf, "UTF-8");
+    d->enc = HPDF_GetEncoder(d->pdf, "UTF-8");
+    const char *fr = HPDF_LoadTTFontFromFile(d->pdf, RBS_PDFDOC_FONT_REGULAR, HPDF_TRUE);
+    const char *fb = HPDF_LoadTTFontFromFile(d->pdf, RBS_PDFDOC_FONT_BOLD, HPDF_TRUE);
+    const char *fm = with_mono ? HPDF_LoadTTFontFromFile(d->pdf, RBS_PDFDOC_FONT_MONO, HPDF_TRUE) : NULL;
+    if (!fr || !fb || (with_mono && !fm) || d->failed) {
+        HPDF_STATUS code = d->code;
+        rbs_pdfdoc_close(d);
+        return rbs_error_set(err, RBS_ELIB,
+                             "libharu: cannot load the DejaVu fonts (%s; Debian package fonts-dejavu-core): error 0x%04X",
+                             RBS_PDFDOC_FONT_REGULAR, (unsigned)code);
+    }
+    d->font = HPDF_GetFont(d->pdf, fr, "UTF-8");
+    d->bold = HPDF_GetFont(d->pdf, fb, "UTF-8");
+    if (with_mono)
+        d->mono = HPDF_GetFont(d->pdf, fm, "UTF-8");
+    return RBS_OK;
+}
+
+void rbs_pdfdoc_close(rbs_pdfdoc *d)
+{
+    if (!d)
+        return;
+    if (d->pdf)
+        HPDF_Free(d->pdf);
+    d->pdf = NULL;
+    free(d->pages);
+    d->pages = NULL;
+    d->npages = d->cap = 0;
+}
+
+int rbs_pdfdoc_check(rbs_pdfdoc *d, const char *what)
+{
+    if (d->st == RBS_OK && d->failed)
+        d->st = rbs_error_set(d->err, RBS_ELIB, "libharu error 0x%04X (detail %u) while writing %s", (unsigned)d->code,
+                              (unsigned)d->detail, what);
+    return d->st;
+}
+
+int rbs_pdfdoc_fail(rbs_pdfdoc *d, int status, const char *msg)
+{
+    if (d->st == RBS_OK)
+        d->st = rbs_error_set(d->err, status, "%s", msg);
+    return d->st;
+}
+
+time_t rbs_pdfdoc_epoch(void)
+{
+    time_t t = time(NULL);
+    const char *sde = getenv("SOURCE_DATE_EPOCH");
+    if (sde && *sde) {
+        char *end = NULL;
+        long long v = strtoll(sde, &end, 10);
+        if (end != sde && *end == '\0' && v >= 0)
+            t = (time_t)v;
+    }
+    return t;
+}
+
+void rbs_pdfdoc_dates(rbs_pdfdoc *d, char *date, size_t len)
+{
+    time_t t = rbs_pdfdoc_epoch();
+    struct tm tm;
+    gmtime_r(&t, &tm);
+    if (date && len)
+        strftime(date, len, "%Y-%m-%d %H:%M UTC", &tm);
+    HPDF_Date hd = {tm.tm_year + 1900, tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec, 'Z', 0, 0};
+    HPDF_SetInfoDateAttr(d->pdf, HPDF_INFO_CREATION_DATE, hd);
+    HPDF_SetInfoDateAttr(d->pdf, HPDF_INFO_MOD_DATE, hd);
+}
+
+/* ---- pages and the cursor ---- */
+
+void rbs_pdfdoc_new_page(rbs_pdfdoc *d)
+{
+    if (d->st)
+        return;
+    HPDF_Page p = HPDF_AddPage(d->pdf);
+    if (!p) {
+        rbs_pdfdoc_check(d, "a new page");
+        return;
+    }
+    HPDF_Page_SetWidth(p, (HPDF_REAL)d->page_w);
+    HPDF_Page_SetHeight(p, (HPDF_REAL)d->page_h);
+    if (d->npages == d->cap) {
+        size_t nc = d->cap ? d->cap * 2 : 32;
+        HPDF_Page *np = realloc(d->pages, nc * sizeof *np);
+        if (!np) {
+            rbs_pdfdoc_fail(d, RBS_ENOMEM, "out of memory");
+            return;
+        }
+        d->pages = np;
+        d->cap = nc;
+    }
+    d->pages[d->npages++] = p;
+    d->page = p;
+    d->y = d->margin_t;
+}
+
+void rbs_pdfdoc_ensure(rbs_pdfdoc *d, double h)
+{
+    if (!d->page || d->y + h > d->bottom)
+        rbs_pdfdoc_new_page(d);
+}
+
+void rbs_pdfdoc_gap(rbs_pdfdoc *d, double h)
+{
+    d->y += h;
+}
+
+HPDF_Outline rbs_pdfdoc_outline(rbs_pdfdoc *d, HPDF_Outline parent, const char *title)
+{
+    HPDF_Outline o = HPDF_CreateOutline(d->pdf, parent, title, d->enc);
+    if (o) {
+        HPDF_Destination dst = HPDF_Page_CreateDestination(d->page);
+        if (dst) {
+            HPDF_Destination_SetXYZ(dst, 0, (HPDF_REAL)(d->page_h - d->y + 12), 1);
+            HPDF_Outline_SetDestination(o, dst);
+        }
+    }
+    rbs_pdfdoc_check(d, "the outline");
+    return d->st ? NULL : o;
+}
+
+/* ---- text ---- */
+
+double rbs_pdfdoc_text_width(HPDF_Font f, double size, const char *s, size_t len)
+{
+    if (len == 0)
+        return 0;
+    HPDF_TextWidth tw = HPDF_Font_TextWidth(f, (const HPDF_BYTE *)s, (HPDF_UINT)len);
+    return (double)tw.width * size / 1000.0;
+}
+
+void rbs_pdfdoc_text_out(rbs_pdfdoc *d, HPDF_Font f, double size, double x, double y_base, const char *s)
+{
+    HPDF_Page_BeginText(d->page);
+    HPDF_Page_SetFontAndSize(d->page, f, (HPDF_REAL)size);
+    HPDF_Page_TextOut(d->page, (HPDF_REAL)x, (HPDF_REAL)y_base, s);
+    HPDF_Page_EndText(d->page);
+}
+
+void rbs_pdfdoc_text(rbs_pdfdoc *d, HPDF_Font f, double size, double x, double ytop, const char *s)
+{
+    if (d->st || !s || !*s)
+        return;
+    rbs_pdfdoc_text_out(d, f, size, x, d->page_h - ytop - size * 0.8, s);
+}
+
+void rbs_pdfdoc_text_right(rbs_pdfdoc *d, HPDF_Font f, double size, double xr, double ytop, const char *s)
+{
+    rbs_pdfdoc_text(d, f, size, xr - rbs_pdfdoc_text_width(f, size, s, strlen(s)), ytop, s);
+}
+
+void rbs_pdfdoc_rgb(rbs_pdfdoc *d, double r, double g, double b)
+{
+    HPDF_Page_SetRGBFill(d->page, (HPDF_REAL)r, (HPDF_REAL)g, (HPDF_REAL)b);
+}
+
+void rbs_pdfdoc_hline(rbs_pdfdoc *d, double x0, double x1, double y, double lw)
+{
+    if (d->st)
+        return;
+    HPDF_Page_SetLineWidth(d->page, (HPDF_REAL)lw);
+    HPDF_Page_MoveTo(d->page, (HPDF_REAL)x0, (HPDF_REAL)(d->page_h - y));
+    HPDF_Page_LineTo(d->page, (HPDF_REAL)x1, (HPDF_REAL)(d->page_h - y));
+    HPDF_Page_Stroke(d->page);
+}
+
+/* End of the longest prefix of whole words of p that fits in avail (a single word longer than the line
+ * is broken anyway). */
+static const char *fit_words(const rbs_pdfdoc *d, const char *p, double size, double avail)
+{
+    const char *q = p, *last_fit = NULL;
+    while (*q) {
+        const char *e = q;
+        while (*e && *e != ' ')
+            e++;
+        if (rbs_pdfdoc_text_width(d->font, size, p, (size_t)(e - p)) > avail && last_fit)
+            break;
+        last_fit = e;
+        if (rbs_pdfdoc_text_width(d->font, size, p, (size_t)(e - p)) > avail)
+            break;
+        q = *e ? e + 1 : e;
+    }
+    return last_fit ? last_fit : q;
+}
+
+void rbs_pdfdoc_para_lead(rbs_pdfdoc *d, const char *lead, const char *s, double size, double indent)
+{
+    if (d->st)
+        return;
+    double lead_h = size * 1.32;
+    double x0 = d->margin_l + indent, w = d->text_w - indent;
+    double lw = lead && *lead ? rbs_pdfdoc_text_width(d->bold, size, lead, strlen(lead)) + size * 0.3 : 0;
+    const char *p = s ? s : "";
+    int first = 1;
+    while (first || *p) {
+        const char *last_fit = fit_words(d, p, size, w - (first ? lw : 0));
+        rbs_pdfdoc_ensure(d, lead_h);
+        if (first && lw > 0)
+            rbs_pdfdoc_text(d, d->bold, size, x0, d->y, lead);
+        size_t n = (size_t)(last_fit - p);
+        char line[2048];
+        if (n >= sizeof line)
+            n = sizeof line - 1;
+        memcpy(line, p, n);
+        line[n] = '\0';
+        rbs_pdfdoc_text(d, d->font, size, x0 + (first ? lw : 0), d->y, line);
+        d->y += lead_h;
+        p = last_fit;
+        while (*p == ' ')
+            p++;
+        first = 0;
+    }
+}
+
+void rbs_pdfdoc_para(rbs_pdfdoc *d, const char *s, double size)
+{
+    rbs_pdfdoc_para_lead(d, NULL, s, size, 0);
+}
+
+/* ---- tables ---- */
+
+static void cell(rbs_pdfdoc *d, HPDF_Font f, const rbs_pdfdoc_table *t, int k, double x, const char *s)
+{
+    if (t->right[k])
+        rbs_pdfdoc_text_right(d, f, t->size, x + t->w[k] - 3, d->y, s);
+    else
+        rbs_pdfdoc_text(d, f, t->size, x + 3, d->y, s);
+}
+
+static void table_head(rbs_pdfdoc *d, const rbs_pdfdoc_table *t)
+{
+    double x = d->margin_l;
+    rbs_pdfdoc_hline(d, d->margin_l, d->margin_l + d->text_w, d->y, 0.8);
+    d->y += 3;
+    for (int k = 0; k < t->ncol; k++) {
+        cell(d, d->bold, t, k, x, t->head[k]);
+        x += t->w[k];
+    }
+    d->y += t->size * 1.35 + 1;
+    rbs_pdfdoc_hline(d, d->margin_l, d->margin_l + d->text_w, d->y, 0.4);
+    d->y += 3;
+}
+
+void rbs_pdfdoc_table_begin(rbs_pdfdoc *d, const rbs_pdfdoc_table *t, const char *lead, const char *caption)
+{
+    rbs_pdfdoc_ensure(d, 60);
+    if (caption) {
+        rbs_pdfdoc_para_lead(d, lead, caption, 9, 0);
+        rbs_pdfdoc_gap(d, 2);
+    }
+    table_head(d, t);
+}
+
+void rbs_pdfdoc_table_row(rbs_pdfdoc *d, const rbs_pdfdoc_table *t, const char *const *cells)
+{
+    double rh = t->size * 1.35;
+    if (d->y + rh > d->bottom) {
+        rbs_pdfdoc_hline(d, d->margin_l, d->margin_l + d->text_w, d->y, 0.4);
+        rbs_pdfdoc_new_page(d);
+        table_head(d, t);
+    }
+    double x = d->margin_l;
+    for (int k = 0; k < t->ncol; k++) {
+        cell(d, d->font, t, k, x, cells[k] ? cells[k] : "");
+        x += t->w[k];
+    }
+    d->y += rh;
+}
+
+void rbs_pdfdoc_table_end(rbs_pdfdoc *d)
+{
+    rbs_pdfdoc_hline(d, d->margin_l, d->margin_l + d->text_w, d->y + 1, 0.8);
+    d->y += 10;
+}
+
+/* ---- output ---- */
+
+int rbs_pdfdoc_save(rbs_pdfdoc *d, unsigned char **out, size_t *len)
+{
+    *out = NULL;
+    *len = 0;
+    if (d->st)
+        return d->st;
+    if (HPDF_SaveToStream(d->pdf) != HPDF_OK)
+        return rbs_pdfdoc_check(d, "the PDF stream");
+    HPDF_UINT32 size = HPDF_GetStreamSize(d->pdf);
+    unsigned char *buf = malloc(size ? size : 1);
+    if (!buf)
+        return rbs_pdfdoc_fail(d, RBS_ENOMEM, "out of memory for the PDF");
+    HPDF_ResetStream(d->pdf);
+    HPDF_UINT32 got = 0;
+    while (got < size && d->st == RBS_OK) {
+        HPDF_UINT32 n = size - got;
+        HPDF_STATUS s = HPDF_ReadFromStream(d->pdf, buf + got, &n);
+        got += n;
+        if (s != HPDF_OK && s != HPDF_STREAM_EOF)
+            rbs_pdfdoc_check(d, "the PDF stream");
+        if (s == HPDF_STREAM_EOF || n == 0)
+            break;
+    }
+    if (d->st == RBS_OK && got != size)
+        rbs_pdfdoc_fail(d, RBS_ELIB, "libharu: short read of the PDF stream");
+    if (d->st != RBS_OK) {
+        free(buf);
+        return d->st;
+    }
+    *out = buf;
+    *len = size;
+    return RBS_OK;
+}

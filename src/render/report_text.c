@@ -1,0 +1,762 @@
+/* report_text.c — the sections of the PDF report (rbs/report_text.h): title page, summary with the
+ * generated "what moved / why it matters" text, events with their rules and evidence, regressions
+ * against a baseline, model and parameter tables, samples and RBF quality, methods, warnings.
+ *
+ * Method: each section writes at the cursor of the shared document layer (rbs/pdfdoc.h); numbers are
+ * printed with a real minus sign, "—" for absent values and Unicode superscripts for powers of ten.
+ * The warnings are core's (rbs/warnings.h). References: the paper (Machines 2022, 10, 1238) Table 2;
+ * rbs/analysis.h for the event rules printed. */
+#include "rbs/report_text.h"
+
+#include <limits.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "rbs/fig_events.h"
+#include "rbs/figkit.h"
+#include "rbs/model.h"
+#include "rbs/sim.h"
+#include "rbs/version.h"
+#include "rbs/warnings.h"
+
+void rbs_report_text_outline(rbs_report_ctx *c, HPDF_Outline parent, const char *title, int level, HPDF_Outline *made)
+{
+    if (c->doc.st)
+        return;
+    HPDF_Outline o = rbs_pdfdoc_outline(&c->doc, parent, title);
+    if (made)
+        *made = o;
+    if (c->doc.st)
+        return;
+    if (c->info && c->info->n_outline < RBS_REPORT_MAX_OUTLINE) {
+        size_t k = c->info->n_outline++;
+        snprintf(c->info->outline[k].title, sizeof c->info->outline[k].title, "%s", title);
+        c->info->outline[k].page = c->doc.npages;
+        c->info->outline[k].level = level;
+    }
+}
+
+static void heading(rbs_report_ctx *c, const char *title, int outline)
+{
+    rbs_pdfdoc_ensure(&c->doc, 70);
+    if (c->doc.y > RBS_REPORT_MARGIN_T + 1)
+        rbs_pdfdoc_gap(&c->doc, 10);
+    if (outline)
+        rbs_report_text_outline(c, NULL, title, 0, NULL);
+    rbs_pdfdoc_text(&c->doc, c->doc.bold, 14, RBS_REPORT_MARGIN_L, c->doc.y, title);
+    c->doc.y += 20;
+}
+
+static void subheading(rbs_report_ctx *c, const char *title)
+{
+    rbs_pdfdoc_ensure(&c->doc, 50);
+    rbs_pdfdoc_gap(&c->doc, 4);
+    rbs_pdfdoc_text(&c->doc, c->doc.bold, 10.5, RBS_REPORT_MARGIN_L, c->doc.y, title);
+    c->doc.y += 15;
+}
+
+/* A numbered table ("Table n." before its caption). */
+static void table_begin(rbs_report_ctx *c, const rbs_pdfdoc_table *t, const char *caption)
+{
+    char lead[32] = "";
+    if (caption)
+        snprintf(lead, sizeof lead, "Table %d.", ++c->tab_no);
+    rbs_pdfdoc_table_begin(&c->doc, t, lead, caption);
+}
+
+static void fnum(char *b, size_t n, double v, int dec)
+{
+    if (!isfinite(v))
+        snprintf(b, n, "—");
+    else {
+        snprintf(b, n, "%.*f", dec, v);
+        if (!strncmp(b, "-", 1)) {
+            char t[64];
+            snprintf(t, sizeof t, "−%s", b + 1);
+            snprintf(b, n, "%s", t);
+        }
+    }
+}
+
+static void fsigned(char *b, size_t n, double v, int dec)
+{
+    if (!isfinite(v))
+        snprintf(b, n, "—");
+    else if (v > 0) {
+        char t[64];
+        snprintf(t, sizeof t, "%.*f", dec, v);
+        snprintf(b, n, "+%s", t);
+    } else
+        fnum(b, n, v, dec);
+}
+
+static const rbs_method_result *M(const rbs_report_ctx *c, int method)
+{
+    return c->r->methods[method].present ? &c->r->methods[method] : NULL;
+}
+
+static double ev(const rbs_report_ctx *c, int method, int e)
+{
+    const rbs_method_result *m = M(c, method);
+    return m ? m->events[e].value : NAN;
+}
+
+static const char *const EVENT_NAME[RBS_NEVENTS] = {"First critical speed", "Bifurcation point (loss of period-1)",
+                                              "Oil-film instability (oil whirl)", "Linear stability threshold"};
+static const char *const EVENT_LOWER[RBS_NEVENTS] = {"first critical speed", "bifurcation point", "oil-film instability",
+                                               "linear stability threshold"};
+
+/* The samples' provenance note without a leading "STAND-IN, NOT CFD." (the report prints that itself). */
+static const char *note_tail(const rbs_results *r)
+{
+    const char *p = r->samples_note;
+    static const char PFX[] = "stand-in, not cfd";
+    if (!strncasecmp(p, PFX, sizeof PFX - 1)) {
+        p += sizeof PFX - 1;
+        while (*p == '.' || *p == ' ' || *p == ':' || *p == ';')
+            p++;
+    }
+    return p;
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* sections                                                                                         */
+
+static void sec_title(rbs_report_ctx *c)
+{
+    const rbs_results *r = c->r;
+    rbs_pdfdoc_new_page(&c->doc);
+    rbs_report_text_outline(c, NULL, "Title page", 0, NULL);
+    c->doc.y = 150;
+    const char *kind = c->t->title[0] ? c->t->title : "Rotor–bearing–seal report";
+    rbs_pdfdoc_text(&c->doc, c->doc.font, 13, RBS_REPORT_MARGIN_L, c->doc.y, kind);
+    c->doc.y += 26;
+    rbs_pdfdoc_text(&c->doc, c->doc.bold, 26, RBS_REPORT_MARGIN_L, c->doc.y, r->variant_name);
+    c->doc.y += 40;
+    rbs_pdfdoc_para(&c->doc, r->variant_description[0] ? r->variant_description : "(no description)", 12);
+    rbs_pdfdoc_gap(&c->doc, 16);
+    rbs_pdfdoc_hline(&c->doc, RBS_REPORT_MARGIN_L, RBS_REPORT_MARGIN_L + RBS_REPORT_TEXT_W, c->doc.y, 0.6);
+    rbs_pdfdoc_gap(&c->doc, 10);
+    char b[1024];
+    snprintf(b, sizeof b, "Comparison of the varying-parameter (VP) seal model with the traditional "
+                          "constant-coefficient model: first critical speed, bifurcation point, oil-film instability "
+                          "and linear stability threshold (after Machines 2022, 10(12), 1238).");
+    rbs_pdfdoc_para(&c->doc, b, 10);
+    rbs_pdfdoc_gap(&c->doc, 10);
+    snprintf(b, sizeof b, "%s", c->date);
+    rbs_pdfdoc_para_lead(&c->doc, "Date:", b, 10, 0);
+    snprintf(b, sizeof b, "rbsreport %s (results written by rbsreport %s)", RBS_VERSION, r->tool_version);
+    rbs_pdfdoc_para_lead(&c->doc, "Tool:", b, 10, 0);
+    snprintf(b, sizeof b, "%s (%s)", c->t->name, c->t->path);
+    rbs_pdfdoc_para_lead(&c->doc, "Template:", b, 10, 0);
+    rbs_pdfdoc_gap(&c->doc, 8);
+    rbs_pdfdoc_text(&c->doc, c->doc.bold, 10, RBS_REPORT_MARGIN_L, c->doc.y, "Inputs (SHA-256)");
+    c->doc.y += 15;
+    rbs_pdfdoc_para_lead(&c->doc, "Variant:", r->variant_path, 9.5, 0);
+    rbs_pdfdoc_text(&c->doc, c->doc.mono, 8.5, RBS_REPORT_MARGIN_L + 12, c->doc.y, r->ini_sha256[0] ? r->ini_sha256 : "(not recorded)");
+    c->doc.y += 14;
+    rbs_pdfdoc_para_lead(&c->doc, "Samples:", r->samples_path, 9.5, 0);
+    rbs_pdfdoc_text(&c->doc, c->doc.mono, 8.5, RBS_REPORT_MARGIN_L + 12, c->doc.y, r->samples_sha256[0] ? r->samples_sha256 : "(not recorded)");
+    c->doc.y += 18;
+    snprintf(b, sizeof b, "%g–%g rad/s in steps of %g rad/s, %s; %u revolutions per speed, %u discarded as transient; "
+                          "relative tolerance %.0e.",
+             r->start, r->stop, r->step, rbs_figkit_mode_text(r->mode), r->revolutions, r->transient, r->tolerance);
+    rbs_pdfdoc_para_lead(&c->doc, "Sweep:", b, 9.5, 0);
+    rbs_pdfdoc_gap(&c->doc, 14);
+    if (r->samples_stand_in) {
+        snprintf(b, sizeof b, "the VP seal samples used here are a STAND-IN, NOT CFD results. %s",
+                 note_tail(r)[0] ? note_tail(r) : "(no provenance note in the samples file)");
+        rbs_pdfdoc_para_lead(&c->doc, "Notice:", b, 9.5, 0);
+        rbs_pdfdoc_gap(&c->doc, 4);
+    }
+    rbs_pdfdoc_para_lead(&c->doc, "Note:",
+              "the rotor and bearing values of the shipped variants are engineering choices for a 37–39 kg pump "
+              "rotor on plain short journal bearings; the paper publishes none (SPEC §10).",
+              9.5, 0);
+    rbs_pdfdoc_check(&c->doc, "the title page");
+}
+
+static void event_table(rbs_report_ctx *c)
+{
+    int paper = rbs_fig_events_paper_variant(c->r);
+    rbs_pdfdoc_table t = {.ncol = paper ? 6 : 4, .size = 9};
+    static const char *const H6[6] = {"event [rad/s]", "VP", "traditional", "VP − trad.", "paper VP", "paper trad."};
+    for (int k = 0; k < t.ncol; k++) {
+        t.head[k] = H6[k];
+        t.right[k] = k > 0;
+    }
+    t.w[0] = paper ? 150 : 250;
+    for (int k = 1; k < t.ncol; k++)
+        t.w[k] = (RBS_REPORT_TEXT_W - t.w[0]) / (t.ncol - 1);
+    table_begin(c, &t,
+                paper ? "Events of both methods; the last two columns are the paper's Table 2 (its CFD-based VP "
+                        "and constant-coefficient results)."
+                      : "Events of both methods ( — : not in the swept range; the reason is given below).");
+    for (int e = 0; e < RBS_NEVENTS; e++) {
+        char a[32], b[32], d[32], p1[32], p2[32];
+        double v = ev(c, RBS_METHOD_VP, e), tr = ev(c, RBS_METHOD_TRAD, e);
+        fnum(a, sizeof a, v, 1);
+        fnum(b, sizeof b, tr, 1);
+        fsigned(d, sizeof d, v - tr, 1);
+        fnum(p1, sizeof p1, rbs_fig_events_paper_value(e, RBS_METHOD_VP), 0);
+        fnum(p2, sizeof p2, rbs_fig_events_paper_value(e, RBS_METHOD_TRAD), 0);
+        const char *cells[6] = {EVENT_LOWER[e], a, b, d, p1, p2};
+        rbs_pdfdoc_table_row(&c->doc, &t, cells);
+    }
+    {
+        char a[32], b[32], d[32];
+        double v = M(c, RBS_METHOD_VP) ? M(c, RBS_METHOD_VP)->linear_critical : NAN;
+        double tr = M(c, RBS_METHOD_TRAD) ? M(c, RBS_METHOD_TRAD)->linear_critical : NAN;
+        fnum(a, sizeof a, v, 1);
+        fnum(b, sizeof b, tr, 1);
+        fsigned(d, sizeof d, v - tr, 1);
+        const char *cells[6] = {"(linearised critical speed)", a, b, d, "—", "—"};
+        rbs_pdfdoc_table_row(&c->doc, &t, cells);
+    }
+    rbs_pdfdoc_table_end(&c->doc);
+}
+
+static void moved_sentence(rbs_report_ctx *c, int e, char *out, size_t len)
+{
+    double v = ev(c, RBS_METHOD_VP, e), t = ev(c, RBS_METHOD_TRAD, e);
+    char a[32], b[32];
+    fnum(a, sizeof a, v, 0);
+    fnum(b, sizeof b, t, 0);
+    if (!M(c, RBS_METHOD_VP) || !M(c, RBS_METHOD_TRAD)) {
+        snprintf(out, len, "%s: %s rad/s (one method only).", EVENT_NAME[e],
+                 M(c, RBS_METHOD_VP) ? a : b);
+        return;
+    }
+    if (isfinite(v) && isfinite(t)) {
+        double d = v - t, rel = t != 0 ? 100.0 * d / t : NAN;
+        char rs[32];
+        fsigned(rs, sizeof rs, rel, 1);
+        if (fabs(d) < 0.5 * c->r->step)
+            snprintf(out, len, "%s: VP %s rad/s, traditional %s rad/s — the methods agree to within half a speed "
+                               "step (%g rad/s).",
+                     EVENT_NAME[e], a, b, c->r->step);
+        else if (fabs(d) <= c->r->step + 1e-9 && e != RBS_EV_CRITICAL && e != RBS_EV_STABILITY)
+            snprintf(out, len, "%s: VP %s rad/s, traditional %s rad/s — one speed step apart (%g rad/s), the "
+                               "resolution of this sweep: a finer step is needed to tell whether it moved.",
+                     EVENT_NAME[e], a, b, c->r->step);
+        else
+            snprintf(out, len, "%s: VP %s rad/s, traditional %s rad/s — the VP model moves it %s by %.0f rad/s "
+                               "(%s %%).",
+                     EVENT_NAME[e], a, b, d > 0 ? "up" : "down", fabs(d), rs);
+    } else if (isfinite(v))
+        snprintf(out, len, "%s: VP %s rad/s; the traditional model shows none in the swept range.", EVENT_NAME[e], a);
+    else if (isfinite(t))
+        snprintf(out, len, "%s: traditional %s rad/s; the VP model shows none in the swept range.", EVENT_NAME[e], b);
+    else
+        snprintf(out, len, "%s: neither model shows one in the swept range.", EVENT_NAME[e]);
+}
+
+static void sec_summary(rbs_report_ctx *c)
+{
+    const rbs_results *r = c->r;
+    heading(c, "Summary", 1);
+    event_table(c);
+    char b[2048];
+    /* what moved */
+    subheading(c, "What moved");
+    for (int e = 0; e < RBS_NEVENTS; e++) {
+        moved_sentence(c, e, b, sizeof b);
+        rbs_pdfdoc_para_lead(&c->doc, "•", b, 9.5, 0);
+    }
+    rbs_pdfdoc_gap(&c->doc, 4);
+    subheading(c, "Why it matters");
+    double bv = ev(c, RBS_METHOD_VP, RBS_EV_BIFURCATION), bt = ev(c, RBS_METHOD_TRAD, RBS_EV_BIFURCATION);
+    double wv = ev(c, RBS_METHOD_VP, RBS_EV_OIL_WHIRL), wt = ev(c, RBS_METHOD_TRAD, RBS_EV_OIL_WHIRL);
+    rbs_pdfdoc_para(&c->doc, "The bifurcation point ends the speed range with a synchronous, period-1 orbit: above it the rotor "
+         "whirls sub-synchronously. The oil-film instability marks the onset of a large half-frequency journal "
+         "whirl that limits continuous operation. The seal model decides where both lie, because the seal's "
+         "stiffness, damping and swirl (τ) feed the rotor's first mode.",
+         9.5);
+    if (isfinite(bv) && isfinite(bt) && fabs(bv - bt) > r->step + 1e-9) {
+        snprintf(b, sizeof b,
+                 "Designed with the constant-coefficient model, the period-1 range would be taken to end at %.0f "
+                 "rad/s instead of %.0f rad/s: the traditional model %s the margin to the bifurcation by %.0f rad/s.",
+                 bt, bv, bv > bt ? "understates (is conservative about)" : "overstates", fabs(bv - bt));
+        rbs_pdfdoc_para(&c->doc, b, 9.5);
+    }
+    if (isfinite(wv) && isfinite(wt) && fabs(wv - wt) > r->step + 1e-9) {
+        snprintf(b, sizeof b,
+                 "For oil whirl the traditional model predicts %.0f rad/s against %.0f rad/s with VP: it %s the "
+                 "whirl-free range by %.0f rad/s (%.1f %%).",
+                 wt, wv, wv > wt ? "understates" : "overstates", fabs(wv - wt), 100.0 * fabs(wv - wt) / wt);
+        rbs_pdfdoc_para(&c->doc, b, 9.5);
+    }
+    for (int e = RBS_EV_BIFURCATION; e <= RBS_EV_OIL_WHIRL; e++) {
+        double v = ev(c, RBS_METHOD_VP, e), t = ev(c, RBS_METHOD_TRAD, e);
+        if (!M(c, RBS_METHOD_VP) || !M(c, RBS_METHOD_TRAD) || isfinite(v) == isfinite(t))
+            continue;
+        snprintf(b, sizeof b,
+                 isfinite(v) ? "The VP model finds the %s at %.0f rad/s where the traditional model finds none in the "
+                               "swept range: a design checked with the constant-coefficient model alone would miss it."
+                             : "The traditional model finds the %s at %.0f rad/s where the VP model finds none in the "
+                               "swept range: the constant-coefficient model is conservative here.",
+                 EVENT_LOWER[e], isfinite(v) ? v : t);
+        rbs_pdfdoc_para(&c->doc, b, 9.5);
+    }
+    {
+        int moved = 0;
+        for (int e = 0; e < RBS_NEVENTS; e++) {
+            double v = ev(c, RBS_METHOD_VP, e), t = ev(c, RBS_METHOD_TRAD, e);
+            if (isfinite(v) != isfinite(t) || (isfinite(v) && fabs(v - t) >= 0.5 * r->step))
+                moved = 1;
+        }
+        if (!moved && M(c, RBS_METHOD_VP) && M(c, RBS_METHOD_TRAD)) {
+            snprintf(b, sizeof b,
+                     "Here the two seal models agree on every event to within half a speed step (%g rad/s)%s.", r->step,
+                     isfinite(r->seal_shaft_ratio) && r->seal_shaft_ratio < 0.05
+                         ? ": the seal is too weak against the shaft for its model to matter (see the stiffness ratio below)"
+                         : "");
+            rbs_pdfdoc_para(&c->doc, b, 9.5);
+        }
+    }
+    double lv = ev(c, RBS_METHOD_VP, RBS_EV_STABILITY), lt = ev(c, RBS_METHOD_TRAD, RBS_EV_STABILITY);
+    if (isfinite(lv) || isfinite(lt)) {
+        char a1[32], a2[32];
+        fnum(a1, sizeof a1, lv, 0);
+        fnum(a2, sizeof a2, lt, 0);
+        snprintf(b, sizeof b,
+                 "The linearised models lose stability at %s rad/s (VP) and %s rad/s (traditional); a time-domain "
+                 "bifurcation near that speed is the expected Hopf bifurcation of the static equilibrium, one far "
+                 "from it points at a nonlinear (amplitude-dependent) mechanism.",
+                 a1, a2);
+        rbs_pdfdoc_para(&c->doc, b, 9.5);
+    }
+    rbs_pdfdoc_gap(&c->doc, 4);
+    subheading(c, "Seal-to-shaft stiffness ratio");
+    double q = r->seal_shaft_ratio;
+    if (isfinite(q)) {
+        const char *verdict = q < 0.05 ? "the seal force is only a small part of the shaft's restoring force, so the VP "
+                                         "and traditional models are expected to nearly coincide"
+                              : q < 0.2 ? "the seal is a noticeable, second-order part of the dynamics"
+                                        : "the seal is a first-order part of the dynamics, so the choice of seal model "
+                                          "matters";
+        snprintf(b, sizeof b,
+                 "K0 (traditional, ε = 0, mid-sweep speed) / (k1 + k2) = %.3g (%.1f %%): %s.", q, 100 * q, verdict);
+    } else
+        snprintf(b, sizeof b, "not recorded in the results.");
+    rbs_pdfdoc_para(&c->doc, b, 9.5);
+    /* absent events */
+    int any = 0;
+    for (int m = 0; m < 2; m++) {
+        int method = m ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+        const rbs_method_result *mr = M(c, method);
+        if (!mr)
+            continue;
+        for (int e = 0; e < RBS_NEVENTS; e++)
+            if (!isfinite(mr->events[e].value)) {
+                if (!any) {
+                    rbs_pdfdoc_gap(&c->doc, 4);
+                    subheading(c, "Absent events");
+                }
+                any = 1;
+                snprintf(b, sizeof b, "%s, %s method: %s.", EVENT_NAME[e], rbs_figkit_method_label(method),
+                         mr->events[e].reason[0] ? mr->events[e].reason : "not found in the swept range");
+                rbs_pdfdoc_para_lead(&c->doc, "•", b, 9.5, 0);
+            }
+    }
+    if (!M(c, RBS_METHOD_VP) || !M(c, RBS_METHOD_TRAD)) {
+        rbs_pdfdoc_gap(&c->doc, 4);
+        rbs_pdfdoc_para(&c->doc, M(c, RBS_METHOD_VP) ? "Only the VP method was run; the comparison columns are empty."
+                                    : "Only the traditional method was run; the comparison columns are empty.",
+             9.5);
+    }
+    if (r->samples_stand_in) {
+        rbs_pdfdoc_gap(&c->doc, 4);
+        rbs_pdfdoc_para_lead(&c->doc, "Stand-in samples:",
+                  "the VP results rest on a stand-in samples table, not on CFD (its provenance is on the title page "
+                  "and in the samples section). Replace it with CFD results in the same columns before drawing "
+                  "design conclusions from the VP column.",
+                  9.5, 0);
+    }
+    if (rbs_fig_events_paper_variant(c->r)) {
+        rbs_pdfdoc_gap(&c->doc, 4);
+        rbs_pdfdoc_para_lead(&c->doc, "Paper reference:",
+                  "the paper's Table 2 gives VP 300 / 880 / 1400 rad/s and traditional 300 / 710 / 1360 rad/s for the "
+                  "critical speed, bifurcation point and oil-film instability. Its rotor and bearing data are not "
+                  "published, so the numbers here come from engineering choices and are not expected to match.",
+                  9.5, 0);
+    }
+    rbs_pdfdoc_check(&c->doc, "the summary");
+}
+
+static void sec_events(rbs_report_ctx *c)
+{
+    heading(c, "Events: rules and evidence", 1);
+    char b[1200];
+    for (int e = 0; e < RBS_NEVENTS; e++) {
+        subheading(c, EVENT_NAME[e]);
+        const rbs_method_result *v = M(c, RBS_METHOD_VP), *t = M(c, RBS_METHOD_TRAD);
+        const char *rv = v ? v->events[e].rule : "", *rt = t ? t->events[e].rule : "";
+        if (v && t && strcmp(rv, rt)) {
+            rbs_pdfdoc_para_lead(&c->doc, "Rule (VP):", rv[0] ? rv : "(not recorded)", 9, 0);
+            rbs_pdfdoc_para_lead(&c->doc, "Rule (traditional):", rt[0] ? rt : "(not recorded)", 9, 0);
+        } else
+            rbs_pdfdoc_para_lead(&c->doc, "Rule:", (v ? rv : rt)[0] ? (v ? rv : rt) : "(not recorded)", 9, 0);
+        for (int m = 0; m < 2; m++) {
+            int method = m ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+            const rbs_method_result *mr = M(c, method);
+            if (!mr)
+                continue;
+            char val[32];
+            fnum(val, sizeof val, mr->events[e].value, 1);
+            if (isfinite(mr->events[e].value))
+                snprintf(b, sizeof b, "%s rad/s. Evidence: %s", val,
+                         mr->events[e].evidence[0] ? mr->events[e].evidence : "(not recorded)");
+            else
+                snprintf(b, sizeof b, "absent: %s. %s", mr->events[e].reason[0] ? mr->events[e].reason : "not found",
+                         mr->events[e].evidence);
+            char lead[32];
+            snprintf(lead, sizeof lead, "%s:", rbs_figkit_method_label(method));
+            rbs_pdfdoc_para_lead(&c->doc, lead, b, 9, 10);
+        }
+        rbs_pdfdoc_gap(&c->doc, 3);
+    }
+    rbs_pdfdoc_check(&c->doc, "the events section");
+}
+
+static void sec_regressions(rbs_report_ctx *c)
+{
+    heading(c, "Regressions against the baseline", 1);
+    const rbs_compare *cmp = c->x ? c->x->compare : NULL;
+    char b[1024];
+    if (!cmp) {
+        rbs_pdfdoc_para(&c->doc, "No baseline comparison was supplied, so nothing is flagged here (compare a run against a baseline "
+             "with rbsreport run --baseline DIR or rbsreport compare CUR.json BASE.json).",
+             9.5);
+        rbs_pdfdoc_check(&c->doc, "the regressions section");
+        return;
+    }
+    snprintf(b, sizeof b, "%s; an event counts as moved when it shifts by more than %g rad/s, appears or disappears.",
+             c->x->baseline_label ? c->x->baseline_label : "baseline results", cmp->max_shift);
+    rbs_pdfdoc_para_lead(&c->doc, "Baseline:", b, 9.5, 0);
+    if (cmp->ini_changed || cmp->samples_changed || cmp->version_changed || cmp->settings_changed) {
+        snprintf(b, sizeof b, "%s%s%s%s%s", cmp->ini_changed ? "variant file changed; " : "",
+                 cmp->samples_changed ? "samples file changed; " : "",
+                 cmp->version_changed ? "tool version changed; " : "",
+                 cmp->settings_changed ? "sweep settings changed: " : "", cmp->settings_changed ? cmp->settings_note : "");
+        rbs_pdfdoc_para_lead(&c->doc, "Inputs:", b, 9.5, 0);
+    }
+    snprintf(b, sizeof b, "%zu regression%s.", cmp->n_regressions, cmp->n_regressions == 1 ? "" : "s");
+    rbs_pdfdoc_para_lead(&c->doc, "Result:", b, 9.5, 0);
+    rbs_pdfdoc_gap(&c->doc, 4);
+    rbs_pdfdoc_table t = {.ncol = 6, .size = 8.5};
+    static const char *const H[6] = {"method / event", "now", "baseline", "change", "status", ""};
+    for (int k = 0; k < 6; k++) {
+        t.head[k] = H[k];
+        t.right[k] = k >= 1 && k <= 3;
+    }
+    t.w[0] = 180;
+    t.w[1] = t.w[2] = t.w[3] = 62;
+    t.w[4] = 115;
+    t.w[5] = RBS_REPORT_TEXT_W - 180 - 3 * 62 - 115;
+    table_begin(c, &t, "Events now and in the baseline [rad/s]; regressions first.");
+    for (int pass = 0; pass < 2; pass++)
+        for (size_t i = 0; i < cmp->n_rows; i++) {
+            const rbs_compare_event *e = &cmp->rows[i];
+            if ((pass == 0) != (e->regression != 0))
+                continue;
+            char name[96], a[32], bb[32], d[32];
+            snprintf(name, sizeof name, "%s: %s", rbs_figkit_method_label(e->method), EVENT_LOWER[e->event]);
+            fnum(a, sizeof a, e->current, 1);
+            fnum(bb, sizeof bb, e->baseline, 1);
+            fsigned(d, sizeof d, e->change, 1);
+            const char *cells[6] = {name, a, bb, d, rbs_compare_status_name(e->status), e->regression ? "REGRESSION" : ""};
+            rbs_pdfdoc_table_row(&c->doc, &t, cells);
+        }
+    rbs_pdfdoc_table_end(&c->doc);
+    if (cmp->n_motion) {
+        subheading(c, "Motion type changes (regressions)");
+        for (size_t i = 0; i < cmp->n_motion && i < 60; i++) {
+            const rbs_compare_motion *mo = &cmp->motion[i];
+            snprintf(b, sizeof b, "%s at %.0f rad/s: %s (baseline %s)", rbs_figkit_method_label(mo->method), mo->speed,
+                     rbs_motion_name(mo->current), rbs_motion_name(mo->baseline));
+            rbs_pdfdoc_para_lead(&c->doc, "•", b, 9, 0);
+        }
+        if (cmp->n_motion > 60) {
+            snprintf(b, sizeof b, "… and %zu more.", cmp->n_motion - 60);
+            rbs_pdfdoc_para(&c->doc, b, 9);
+        }
+    }
+    rbs_pdfdoc_check(&c->doc, "the regressions section");
+}
+
+/* "2×10⁻⁵" with Unicode superscripts (DejaVu has them). */
+static void sci_text(char *b, size_t n, double v)
+{
+    static const char *const SUP[10] = {"⁰", "¹", "²", "³", "⁴", "⁵", "⁶", "⁷", "⁸", "⁹"};
+    int e = (int)floor(log10(fabs(v)));
+    double m = v / pow(10.0, e);
+    if (fabs(m) >= 9.99995) { /* rounding of the mantissa */
+        m /= 10;
+        e++;
+    }
+    char mm[32], t[64] = "";
+    snprintf(mm, sizeof mm, "%.4g", fabs(m));
+    if (v < 0)
+        strncat(t, "−", sizeof t - strlen(t) - 1);
+    if (strcmp(mm, "1"))
+        snprintf(t + strlen(t), sizeof t - strlen(t), "%s×", mm);
+    strncat(t, "10", sizeof t - strlen(t) - 1);
+    if (e < 0)
+        strncat(t, "⁻", sizeof t - strlen(t) - 1);
+    char digits[16];
+    snprintf(digits, sizeof digits, "%d", abs(e));
+    for (const char *p = digits; *p; p++)
+        strncat(t, SUP[*p - '0'], sizeof t - strlen(t) - 1);
+    snprintf(b, n, "%s", t);
+}
+
+static void fmt_param(char *b, size_t n, double v)
+{
+    if (!isfinite(v))
+        snprintf(b, n, "—");
+    else if (v != 0 && (fabs(v) < 1e-3 || fabs(v) >= 1e6))
+        sci_text(b, n, v);
+    else {
+        char t[48];
+        snprintf(t, sizeof t, "%.6g", v);
+        if (t[0] == '-')
+            snprintf(b, n, "−%s", t + 1);
+        else
+            snprintf(b, n, "%s", t);
+    }
+}
+
+/* Units as printed: "m/s^2" -> "m/s²", "kg/m^3" -> "kg/m³", "-" -> "–" (dimensionless). */
+static void fmt_unit(char *b, size_t n, const char *u)
+{
+    if (!strcmp(u, "-")) {
+        snprintf(b, n, "–");
+        return;
+    }
+    b[0] = '\0';
+    for (const char *p = u; *p; p++) {
+        const char *add = NULL;
+        char one[2] = {*p, 0};
+        if (p[0] == '^' && p[1] == '2') {
+            add = "²";
+            p++;
+        } else if (p[0] == '^' && p[1] == '3') {
+            add = "³";
+            p++;
+        } else
+            add = one;
+        strncat(b, add, n - strlen(b) - 1);
+    }
+}
+
+static void sec_model(rbs_report_ctx *c)
+{
+    const rbs_results *r = c->r;
+    heading(c, "Model and parameters", 1);
+    rbs_pdfdoc_para(&c->doc, "Three concentrated masses (disk with the seal, two journals) on a massless shaft of stiffness k1, k2, "
+         "plain short journal bearings (Capone's closed-form force) and the seal force of Childs' short-seal "
+         "solution of Hirs' equations (SPEC §3). The traditional method keeps v_z and z constant and "
+         "τ = τ0 (1 − ε)^b; the VP method reads v_z, z and τ at every step from RBF surfaces over (ε, ω).",
+         9.5);
+    char b[512];
+    snprintf(b, sizeof b, "E = (1 + z) / (2 (1 + z + %s)) — %s.", r->e_formula_paper ? "2σ" : "Bσ",
+             r->e_formula_paper ? "as printed in the paper (seal.e_formula = paper)"
+                                : "Childs' form (the paper prints 2σ; seal.e_formula = childs)");
+    rbs_pdfdoc_para_lead(&c->doc, "Seal E factor:", b, 9.5, 0);
+    rbs_pdfdoc_para_lead(&c->doc, "Engineering choices:",
+              "the paper publishes no rotor or bearing values; those below are engineering choices for a 37–39 kg "
+              "pump rotor on plain short journal bearings (SPEC §10), not data from the paper.",
+              9.5, 0);
+    rbs_pdfdoc_gap(&c->doc, 4);
+    rbs_pdfdoc_table t = {.ncol = 4, .size = 8.5};
+    static const char *const H[4] = {"section", "key", "value", "unit"};
+    for (int k = 0; k < 4; k++) {
+        t.head[k] = H[k];
+        t.right[k] = k == 2;
+    }
+    t.w[0] = 110;
+    t.w[1] = 150;
+    t.w[2] = 130;
+    t.w[3] = RBS_REPORT_TEXT_W - 390;
+    table_begin(c, &t, "Parameters of the variant as used by the sweeps (SI units).");
+    for (size_t i = 0; i < r->n_params; i++) {
+        char v[96];
+        if (r->params[i].text[0])
+            snprintf(v, sizeof v, "%s", r->params[i].text);
+        else
+            fmt_param(v, sizeof v, r->params[i].value);
+        char u[48];
+        fmt_unit(u, sizeof u, r->params[i].unit);
+        const char *cells[4] = {r->params[i].section, r->params[i].key, v, u};
+        rbs_pdfdoc_table_row(&c->doc, &t, cells);
+    }
+    if (r->n_params == 0) {
+        const char *cells[4] = {"(none recorded)", "", "", ""};
+        rbs_pdfdoc_table_row(&c->doc, &t, cells);
+    }
+    rbs_pdfdoc_table_end(&c->doc);
+    rbs_pdfdoc_check(&c->doc, "the model section");
+}
+
+static void sec_samples(rbs_report_ctx *c)
+{
+    const rbs_results *r = c->r;
+    heading(c, "VP samples and response surfaces", 1);
+    char b[1024];
+    if (r->samples_stand_in) {
+        snprintf(b, sizeof b, "these samples are a STAND-IN, NOT CFD. %s",
+                 note_tail(r)[0] ? note_tail(r) : "(no provenance note)");
+        rbs_pdfdoc_para_lead(&c->doc, "Notice:", b, 9.5, 0);
+    } else if (r->samples_note[0])
+        rbs_pdfdoc_para_lead(&c->doc, "Provenance:", r->samples_note, 9.5, 0);
+    snprintf(b, sizeof b,
+             "%zu samples from %s, interpolated with a %s radial-basis-function kernel and a polynomial tail over "
+             "(ε, ω = Ω/Ω_ref). Leave-one-out cross-validation (each sample predicted by the fit without it): "
+             "v_z rms %.3g, max %.3g m/s; z rms %.3g, max %.3g; τ rms %.3g, max %.3g. Outside the sampled box the "
+             "inputs are clamped (see Warnings).",
+             r->n_samples, r->samples_path, r->kernel, r->loo_rms[0], r->loo_max[0], r->loo_rms[1], r->loo_max[1],
+             r->loo_rms[2], r->loo_max[2]);
+    rbs_pdfdoc_para(&c->doc, b, 9.5);
+    rbs_pdfdoc_gap(&c->doc, 4);
+    rbs_pdfdoc_table t = {.ncol = 5, .size = 8.5};
+    static const char *const H[5] = {"ε [−]", "speed [rpm]", "v_z [m/s]", "z [−]", "τ [−]"};
+    for (int k = 0; k < 5; k++) {
+        t.head[k] = H[k];
+        t.right[k] = 1;
+        t.w[k] = RBS_REPORT_TEXT_W / 5;
+    }
+    table_begin(c, &t, r->samples_stand_in ? "VP samples (stand-in, not CFD)." : "VP samples.");
+    for (size_t i = 0; i < r->n_samples; i++) {
+        char v[5][32];
+        const double *s = r->samples + i * 5;
+        fnum(v[0], sizeof v[0], s[0], 2);
+        fnum(v[1], sizeof v[1], s[1], 0);
+        fnum(v[2], sizeof v[2], s[2], 4);
+        fnum(v[3], sizeof v[3], s[3], 4);
+        fnum(v[4], sizeof v[4], s[4], 4);
+        const char *cells[5] = {v[0], v[1], v[2], v[3], v[4]};
+        rbs_pdfdoc_table_row(&c->doc, &t, cells);
+    }
+    rbs_pdfdoc_table_end(&c->doc);
+    rbs_pdfdoc_check(&c->doc, "the samples section");
+}
+
+static void sec_methods(rbs_report_ctx *c)
+{
+    const rbs_results *r = c->r;
+    heading(c, "Methods", 1);
+    char b[2048];
+    snprintf(b, sizeof b,
+             "the dimensional equations of motion (SPEC §3) are integrated with the embedded Dormand–Prince 5(4) "
+             "Runge–Kutta pair with error control (relative tolerance %.0e) and dense output, so the Poincaré "
+             "samples fall exactly on t = 2πk/Ω and the spectra get uniform samples; the step follows the stiff oil "
+             "film rather than a fixed number of steps per revolution.",
+             r->tolerance);
+    rbs_pdfdoc_para_lead(&c->doc, "Integration:", b, 9.5, 0);
+    snprintf(b, sizeof b,
+             "%g to %g rad/s in steps of %g rad/s, %s. The first speed starts from the static equilibrium (Newton "
+             "solve of the static balance).",
+             r->start, r->stop, r->step, rbs_figkit_mode_text(r->mode));
+    rbs_pdfdoc_para_lead(&c->doc, "Sweep:", b, 9.5, 0);
+    snprintf(b, sizeof b,
+             "%u revolutions per speed, of which the first %u are discarded as transient%s; the remaining "
+             "revolutions are sampled.",
+             r->revolutions, r->transient,
+             r->early_exit ? " — the transient ends early once successive Poincaré points agree to 1e-9 of the "
+                             "clearance (the kept window is then the same periodic orbit; transient_used in "
+                             "results.json records where)"
+                           : " (no early exit)");
+    rbs_pdfdoc_para_lead(&c->doc, "Transient:", b, 9.5, 0);
+    for (int m = 0; m < 2; m++) {
+        int method = m ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+        const rbs_method_result *mr = M(c, method);
+        if (!mr || !mr->n_speeds)
+            continue;
+        size_t early = 0;
+        unsigned lo = UINT_MAX, hi = 0;
+        for (size_t i = 0; i < mr->n_speeds; i++) {
+            unsigned u = mr->speeds[i].transient_used;
+            early += u < r->transient;
+            lo = u < lo ? u : lo;
+            hi = u > hi ? u : hi;
+        }
+        snprintf(b, sizeof b, "the transient ended early at %zu of %zu speeds (%u to %u revolutions discarded).", early,
+                 mr->n_speeds, lo, hi);
+        char lead[48];
+        snprintf(lead, sizeof lead, "%s:", rbs_figkit_method_label(method));
+        rbs_pdfdoc_para_lead(&c->doc, lead, b, 9.5, 10);
+    }
+    snprintf(b, sizeof b,
+             "amplitude = half peak-to-peak over the kept window from dense output; Poincaré section stroboscopic "
+             "at t = 2πk/Ω; spectra of Y1 and Y2 over the kept window, mean removed, Hann window, FFTW real-to-complex "
+             "at %u samples per revolution, amplitude in clearance units, bins every %.4g order; motion classified "
+             "from the Poincaré points (period-1, period-n for n ≤ 8 clusters, quasi-periodic, chaotic, contact).",
+             r->spectrum_spr, r->spectrum_order_step);
+    rbs_pdfdoc_para_lead(&c->doc, "Analysis:", b, 9.5, 0);
+    rbs_pdfdoc_para_lead(&c->doc, "Linear stability:",
+              "Jacobian of the model at the static equilibrium per speed, eigenvalues with LAPACK: damped natural "
+              "frequencies, log decrements δ = −2π Re λ / |Im λ|, and the threshold speed where the largest real "
+              "part crosses zero.",
+              9.5, 0);
+    rbs_pdfdoc_gap(&c->doc, 4);
+    subheading(c, "Event rules (as applied by the sweep)");
+    for (int e = 0; e < RBS_NEVENTS; e++) {
+        const rbs_method_result *v = M(c, RBS_METHOD_VP), *t = M(c, RBS_METHOD_TRAD);
+        const char *rule = v ? v->events[e].rule : t ? t->events[e].rule : "";
+        char lead[64];
+        snprintf(lead, sizeof lead, "%s:", EVENT_NAME[e]);
+        rbs_pdfdoc_para_lead(&c->doc, lead, rule[0] ? rule : "(not recorded in the results)", 9.5, 0);
+    }
+    rbs_pdfdoc_gap(&c->doc, 4);
+    unsigned long rv = M(c, RBS_METHOD_VP) ? M(c, RBS_METHOD_VP)->rhs_evals : 0,
+                  rt = M(c, RBS_METHOD_TRAD) ? M(c, RBS_METHOD_TRAD)->rhs_evals : 0;
+    snprintf(b, sizeof b, "right-hand-side evaluations: VP %lu, traditional %lu; sweeps %.2f s wall on %u thread(s)%s.",
+             rv, rt, r->wall_seconds, r->threads, r->threads == 0 ? " (timings masked)" : "");
+    rbs_pdfdoc_para_lead(&c->doc, "Cost:", b, 9.5, 0);
+    rbs_pdfdoc_check(&c->doc, "the methods section");
+}
+
+
+static void sec_warnings(rbs_report_ctx *c)
+{
+    heading(c, "Warnings", 1);
+    size_t cap = 1 << 16;
+    char *buf = malloc(cap);
+    if (!buf) {
+        rbs_pdfdoc_fail(&c->doc, RBS_ENOMEM, "out of memory");
+        return;
+    }
+    size_t n = rbs_warnings_list(c->r, buf, cap);
+    if (n == 0)
+        rbs_pdfdoc_para(&c->doc, "No warnings.", 9.5);
+    for (char *p = buf; *p && !c->doc.st;) {
+        char *e = strchr(p, '\n');
+        if (e)
+            *e = '\0';
+        rbs_pdfdoc_para_lead(&c->doc, "•", p, 9.5, 0);
+        if (!e)
+            break;
+        p = e + 1;
+    }
+    free(buf);
+    rbs_pdfdoc_check(&c->doc, "the warnings section");
+}
+
+void rbs_report_text_section(rbs_report_ctx *c, int section)
+{
+    switch (section) {
+    case RBS_SEC_TITLE: sec_title(c); break;
+    case RBS_SEC_SUMMARY: sec_summary(c); break;
+    case RBS_SEC_EVENTS: sec_events(c); break;
+    case RBS_SEC_REGRESSIONS: sec_regressions(c); break;
+    case RBS_SEC_MODEL: sec_model(c); break;
+    case RBS_SEC_SAMPLES: sec_samples(c); break;
+    case RBS_SEC_METHODS: sec_methods(c); break;
+    case RBS_SEC_WARNINGS: sec_warnings(c); break;
+    default: break;
+    }
+}
