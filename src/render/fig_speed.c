@@ -71,21 +71,31 @@ static double speed_height(double w)
     return 2 * 0.45 * w + 4 * cell * 0.95;
 }
 
+/* Range [a, b] × [c, d] of the points (xs[i·stride], ys[i·stride]) with both coordinates finite (a > b
+ * when there are none). */
+static void finite_box(const double *xs, const double *ys, size_t n, size_t stride, double *a, double *b, double *c,
+                       double *d)
+{
+    *a = *c = INFINITY;
+    *b = *d = -INFINITY;
+    for (size_t i = 0; i < n; i++) {
+        double X = xs[i * stride], Y = ys[i * stride];
+        if (!isfinite(X) || !isfinite(Y))
+            continue;
+        *a = fmin(*a, X);
+        *b = fmax(*b, X);
+        *c = fmin(*c, Y);
+        *d = fmax(*d, Y);
+    }
+}
+
 /* Equal-aspect range: the whole clearance circle when the orbit is large enough to read at that scale,
  * else a window around the orbit and the static equilibrium (the circle then shows where it crosses). */
 static void orbit_range(const double *xs, const double *ys, size_t n, size_t stride, const double *eq, double *xlo,
                         double *xhi, double *ylo, double *yhi, int *full)
 {
-    double a = INFINITY, b = -INFINITY, c = INFINITY, d = -INFINITY;
-    for (size_t i = 0; i < n; i++) {
-        double X = xs[i * stride], Y = ys[i * stride];
-        if (!isfinite(X) || !isfinite(Y))
-            continue;
-        a = fmin(a, X);
-        b = fmax(b, X);
-        c = fmin(c, Y);
-        d = fmax(d, Y);
-    }
+    double a, b, c, d;
+    finite_box(xs, ys, n, stride, &a, &b, &c, &d);
     double span = fmax(b - a, d - c);
     if (!isfinite(span) || span > 0.5) {
         *full = 1;
@@ -259,16 +269,8 @@ static int poincare_panel(cairo_t *cr, rbs_box bx, int method, const rbs_speed_r
                           const char *title, rbs_error *err)
 {
     int iy = journal ? 3 : 1, iv = journal ? 7 : 5;
-    double a = INFINITY, b = -INFINITY, c = INFINITY, d = -INFINITY;
-    for (size_t i = 0; i < s->n_poincare; i++) {
-        double Y = s->poincare[i * RBS_NPC + iy], V = s->poincare[i * RBS_NPC + iv];
-        if (!isfinite(Y) || !isfinite(V))
-            continue;
-        a = fmin(a, Y);
-        b = fmax(b, Y);
-        c = fmin(c, V);
-        d = fmax(d, V);
-    }
+    double a, b, c, d;
+    finite_box(s->poincare + iy, s->poincare + iv, s->n_poincare, RBS_NPC, &a, &b, &c, &d);
     if (!(a <= b)) {
         a = -1;
         b = 1;

@@ -453,11 +453,93 @@ static void axis_label_text(const rbs_axis *a, char *buf, size_t len)
 #define GAP_X 5.0  /* minimal horizontal gap between x tick labels */
 #define GAP_Y 2.0  /* minimal vertical gap between y tick labels */
 
+/* y ticks for plot area p: thinned (fewer, rounder steps) until the labels keep a vertical gap; *ytw_out
+ * gets the widest label. */
+static int layout_yticks(rbs_axes *ax, rbs_box p, double digit_h, double *ytw_out, rbs_error *err)
+{
+    cairo_t *cr = ax->cr;
+    int st;
+    double w, h;
+    size_t my = (size_t)fmax(2.0, floor(p.h / (digit_h * 2.2)) + 1);
+    double ytw = 0;
+    for (;;) {
+        axis_ticks(&ax->y, my);
+        int overlap = 0;
+        ytw = 0;
+        for (size_t i = 0; i < ax->y.nticks; i++) {
+            if ((st = rbs_plot_text_size(cr, ax->y.tick_text[i], RBS_PLOT_TICK_PT, &w, &h, err)))
+                return st;
+            ytw = fmax(ytw, w);
+            double yc = rbs_plot_py(ax, ax->y.ticks[i]);
+            ax->y.tick_box[i] = (rbs_box){p.x - TICK_LEN - PAD - w, yc - h / 2, w, h};
+            if (i > 0) {
+                const rbs_box *a = &ax->y.tick_box[i - 1], *b = &ax->y.tick_box[i];
+                if (a->y < b->y + b->h + GAP_Y)
+                    overlap = 1;
+            }
+        }
+        if (!overlap || my <= 2)
+            break;
+        my--;
+    }
+    *ytw_out = ytw;
+    return RBS_OK;
+}
+
+/* x ticks for plot area p: thinned until neighbouring labels keep a horizontal gap. */
+static int layout_xticks(rbs_axes *ax, rbs_box p, rbs_error *err)
+{
+    cairo_t *cr = ax->cr;
+    int st;
+    double w, h;
+    size_t mx = (size_t)fmax(2.0, floor(p.w / 36.0) + 1);
+    for (;;) {
+        axis_ticks(&ax->x, mx);
+        int overlap = 0;
+        for (size_t i = 0; i < ax->x.nticks; i++) {
+            if ((st = rbs_plot_text_size(cr, ax->x.tick_text[i], RBS_PLOT_TICK_PT, &w, &h, err)))
+                return st;
+            double xc = rbs_plot_px(ax, ax->x.ticks[i]);
+            ax->x.tick_box[i] = (rbs_box){xc - w / 2, p.y + p.h + TICK_LEN + PAD * 0.5, w, h};
+            if (i > 0) {
+                const rbs_box *a = &ax->x.tick_box[i - 1], *b = &ax->x.tick_box[i];
+                if (a->x + a->w + GAP_X > b->x)
+                    overlap = 1;
+            }
+        }
+        if (!overlap || mx <= 2)
+            break;
+        mx--;
+    }
+    return RBS_OK;
+}
+
+/* Safety net: a tick label that would still leave the region o is dropped rather than clipped. */
+static void drop_outside(rbs_axes *ax, rbs_box o)
+{
+    for (int which = 0; which < 2; which++) {
+        rbs_axis *A = which ? &ax->y : &ax->x;
+        size_t k = 0;
+        for (size_t i = 0; i < A->nticks; i++) {
+            const rbs_box *b = &A->tick_box[i];
+            if (b->x < o.x - 0.01 || b->y < o.y - 0.01 || b->x + b->w > o.x + o.w + 0.01 || b->y + b->h > o.y + o.h + 0.01)
+                continue;
+            if (k != i) {
+                A->ticks[k] = A->ticks[i];
+                A->tick_box[k] = A->tick_box[i];
+                memcpy(A->tick_text[k], A->tick_text[i], sizeof A->tick_text[0]);
+            }
+            k++;
+        }
+        A->nticks = k;
+    }
+}
+
 int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
 {
     cairo_t *cr = ax->cr;
     int st;
-    double th = 0, tw = 0, xlh = 0, ylh = 0, w, h;
+    double th = 0, tw = 0, xlh = 0, ylh = 0, w;
     char lab[256];
     if (ax->title[0] && (st = rbs_plot_text_size(cr, ax->title, RBS_PLOT_TITLE_PT, &tw, &th, err)))
         return st;
@@ -486,49 +568,9 @@ int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
             p.h = nh;
         }
         ax->plot = p;
-        /* y ticks: thin until labels keep a vertical gap */
-        size_t my = (size_t)fmax(2.0, floor(p.h / (digit_h * 2.2)) + 1);
         double ytw = 0;
-        for (;;) {
-            axis_ticks(&ax->y, my);
-            int overlap = 0;
-            ytw = 0;
-            for (size_t i = 0; i < ax->y.nticks; i++) {
-                if ((st = rbs_plot_text_size(cr, ax->y.tick_text[i], RBS_PLOT_TICK_PT, &w, &h, err)))
-                    return st;
-                ytw = fmax(ytw, w);
-                double yc = rbs_plot_py(ax, ax->y.ticks[i]);
-                ax->y.tick_box[i] = (rbs_box){p.x - TICK_LEN - PAD - w, yc - h / 2, w, h};
-                if (i > 0) {
-                    const rbs_box *a = &ax->y.tick_box[i - 1], *b = &ax->y.tick_box[i];
-                    if (a->y < b->y + b->h + GAP_Y)
-                        overlap = 1;
-                }
-            }
-            if (!overlap || my <= 2)
-                break;
-            my--;
-        }
-        /* x ticks */
-        size_t mx = (size_t)fmax(2.0, floor(p.w / 36.0) + 1);
-        for (;;) {
-            axis_ticks(&ax->x, mx);
-            int overlap = 0;
-            for (size_t i = 0; i < ax->x.nticks; i++) {
-                if ((st = rbs_plot_text_size(cr, ax->x.tick_text[i], RBS_PLOT_TICK_PT, &w, &h, err)))
-                    return st;
-                double xc = rbs_plot_px(ax, ax->x.ticks[i]);
-                ax->x.tick_box[i] = (rbs_box){xc - w / 2, p.y + p.h + TICK_LEN + PAD * 0.5, w, h};
-                if (i > 0) {
-                    const rbs_box *a = &ax->x.tick_box[i - 1], *b = &ax->x.tick_box[i];
-                    if (a->x + a->w + GAP_X > b->x)
-                        overlap = 1;
-                }
-            }
-            if (!overlap || mx <= 2)
-                break;
-            mx--;
-        }
+        if ((st = layout_yticks(ax, p, digit_h, &ytw, err)) || (st = layout_xticks(ax, p, err)))
+            return st;
         /* new margins from what was measured */
         axis_label_text(&ax->y, lab, sizeof lab);
         ylh = 0;
@@ -565,23 +607,7 @@ int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
         top = ntop;
         bottom = nbottom;
     }
-    /* safety net: a label that would still leave the region is dropped rather than clipped */
-    for (int which = 0; which < 2; which++) {
-        rbs_axis *A = which ? &ax->y : &ax->x;
-        size_t k = 0;
-        for (size_t i = 0; i < A->nticks; i++) {
-            const rbs_box *b = &A->tick_box[i];
-            if (b->x < o.x - 0.01 || b->y < o.y - 0.01 || b->x + b->w > o.x + o.w + 0.01 || b->y + b->h > o.y + o.h + 0.01)
-                continue;
-            if (k != i) {
-                A->ticks[k] = A->ticks[i];
-                A->tick_box[k] = A->tick_box[i];
-                memcpy(A->tick_text[k], A->tick_text[i], sizeof A->tick_text[0]);
-            }
-            k++;
-        }
-        A->nticks = k;
-    }
+    drop_outside(ax, o);
     ax->laid_out = 1;
     return RBS_OK;
 }
@@ -1000,6 +1026,34 @@ void rbs_plot_contours(rbs_axes *ax, const double *z, size_t nx, size_t ny, doub
     rbs_plot_unclip(ax);
 }
 
+/* Ticks of a, at most maxt and fewer until they fit: consecutive labels, centred at p0 + frac · scale
+ * along a line, keep gap between them; a label's extent along the line is `extent` when > 0, else its
+ * measured width. */
+static void thin_ticks(cairo_t *cr, rbs_axis *a, size_t maxt, double p0, double scale, double extent, double gap)
+{
+    for (;;) {
+        axis_ticks(a, maxt);
+        int overlap = 0;
+        double prev = 0, prev_half = 0;
+        for (size_t i = 0; i < a->nticks; i++) {
+            double half = extent / 2;
+            if (!(extent > 0)) {
+                double tw, th;
+                rbs_plot_text_size(cr, a->tick_text[i], RBS_PLOT_TICK_PT, &tw, &th, NULL);
+                half = tw / 2;
+            }
+            double c = p0 + axis_frac(a, a->ticks[i]) * scale;
+            if (i > 0 && fabs(c - prev) < prev_half + half + gap)
+                overlap = 1;
+            prev = c;
+            prev_half = half;
+        }
+        if (!overlap || maxt <= 2)
+            break;
+        maxt--;
+    }
+}
+
 int rbs_plot_colorbar(cairo_t *cr, double x, double y, double w, double h, double zmin, double zmax, int log,
                       const char *label, rbs_error *err)
 {
@@ -1036,20 +1090,7 @@ int rbs_plot_colorbar(cairo_t *cr, double x, double y, double w, double h, doubl
     a.log = log;
     size_t maxt = (size_t)fmax(2.0, floor(bh / (dh * 2.0)));
     double tw = 0;
-    for (;;) {
-        axis_ticks(&a, maxt);
-        int overlap = 0;
-        double prev = INFINITY;
-        for (size_t i = 0; i < a.nticks; i++) {
-            double Y = by + bh - axis_frac(&a, a.ticks[i]) * bh;
-            if (prev - Y < dh + GAP_Y)
-                overlap = 1;
-            prev = Y;
-        }
-        if (!overlap || maxt <= 2)
-            break;
-        maxt--;
-    }
+    thin_ticks(cr, &a, maxt, by + bh, -bh, dh, GAP_Y);
     cairo_save(cr);
     cairo_set_line_width(cr, RBS_PLOT_AXIS_LW);
     set_rgb(cr, INK, 1.0);
@@ -1177,10 +1218,27 @@ int rbs_plot_legend_row(cairo_t *cr, double x, double y, double w, const char *c
 /* ------------------------------------------------------------------------------------------------ */
 /* waterfall                                                                                        */
 
-int rbs_plot_waterfall(cairo_t *cr, double x, double y, double w, double h, const rbs_waterfall *wf,
-                       rbs_error *err)
+/* Geometry of a waterfall: the oblique box (front floor corner X0, Y0; plot width W and height H of one
+ * trace; depth offset ox, oy), the scales and the axes with their ticks. */
+typedef struct wf_geom {
+    double left, ox, oy, W, H, X0, Y0, xspan, vmax, dmin, dmax;
+    double dh, dtw;     /* tick label height, widest depth tick label */
+    size_t nb_draw;     /* bins up to xmax */
+    rbs_axis va, da;    /* height and depth axes */
+} wf_geom;
+
+/* Position of trace k along the depth axis, 0 (front) to 1 (back). */
+static double depth_t(const rbs_waterfall *wf, const wf_geom *g, size_t k)
+{
+    return wf->n > 1 && g->dmax > g->dmin ? (wf->d[k] - g->dmin) / (g->dmax - g->dmin) : 0.0;
+}
+
+/* Margins from the measured tick labels and axis labels, then the oblique box inside them. */
+static int wf_layout(cairo_t *cr, double x, double y, double w, double h, const rbs_waterfall *wf, wf_geom *g,
+                     rbs_error *err)
 {
     int st;
+    memset(g, 0, sizeof *g);
     if (wf->n == 0 || wf->nb < 2)
         return rbs_error_set(err, RBS_EINVAL, "waterfall: no data");
     double dw, dh;
@@ -1245,7 +1303,31 @@ int rbs_plot_waterfall(cairo_t *cr, double x, double y, double w, double h, cons
     size_t nb_draw = wf->nb;
     while (nb_draw > 1 && wf->x0 + wf->dx * (double)(nb_draw - 1) > wf->xmax + 1e-9)
         nb_draw--;
-#define DEPTH_T(k) (wf->n > 1 && dmax > dmin ? (wf->d[k] - dmin) / (dmax - dmin) : 0.0)
+    g->left = left;
+    g->ox = ox;
+    g->oy = oy;
+    g->W = W;
+    g->H = H;
+    g->X0 = X0;
+    g->Y0 = Y0;
+    g->xspan = xspan;
+    g->vmax = vmax;
+    g->dmin = dmin;
+    g->dmax = dmax;
+    g->dh = dh;
+    g->dtw = dtw;
+    g->nb_draw = nb_draw;
+    g->va = va;
+    g->da = da;
+    return RBS_OK;
+}
+
+/* Floor outline, order lines on the floor and the traces from the back to the front, each trace's area
+ * filled with the background first so nearer traces hide what is behind them. */
+static void wf_traces(cairo_t *cr, double x, double y, double w, double h, const rbs_waterfall *wf, const wf_geom *g)
+{
+    const double ox = g->ox, oy = g->oy, W = g->W, H = g->H, X0 = g->X0, Y0 = g->Y0, xspan = g->xspan,
+                 vmax = g->vmax;
     cairo_save(cr);
     cairo_rectangle(cr, x, y, w, h);
     cairo_clip(cr);
@@ -1258,11 +1340,11 @@ int rbs_plot_waterfall(cairo_t *cr, double x, double y, double w, double h, cons
     cairo_stroke(cr);
     double lw = wf->n > 80 ? 0.35 : wf->n > 40 ? 0.5 : 0.7;
     for (size_t kk = wf->n; kk-- > 0;) {
-        double t = DEPTH_T(kk);
+        double t = depth_t(wf, g, kk);
         double bx = X0 + t * ox, by = Y0 - t * oy;
         /* order lines on the floor between this trace and the one behind */
         if (kk + 1 < wf->n) {
-            double t2 = DEPTH_T(kk + 1);
+            double t2 = depth_t(wf, g, kk + 1);
             cairo_set_line_width(cr, 0.5);
             double dsh[2] = {2, 1.5};
             cairo_set_dash(cr, dsh, 2, 0);
@@ -1280,16 +1362,16 @@ int rbs_plot_waterfall(cairo_t *cr, double x, double y, double w, double h, cons
         const double *v = wf->v + kk * wf->nb;
         /* area under the trace: background */
         cairo_move_to(cr, bx, by);
-        for (size_t b = 0; b < nb_draw; b++) {
+        for (size_t b = 0; b < g->nb_draw; b++) {
             double val = isfinite(v[b]) ? fmin(fmax(v[b], 0.0), vmax) : 0.0;
             cairo_line_to(cr, bx + (wf->dx * (double)b) / xspan * W, by - val / vmax * H);
         }
-        cairo_line_to(cr, bx + (wf->dx * (double)(nb_draw - 1)) / xspan * W, by);
+        cairo_line_to(cr, bx + (wf->dx * (double)(g->nb_draw - 1)) / xspan * W, by);
         cairo_close_path(cr);
         cairo_set_source_rgb(cr, 1, 1, 1);
         cairo_fill(cr);
         /* the trace */
-        for (size_t b = 0; b < nb_draw; b++) {
+        for (size_t b = 0; b < g->nb_draw; b++) {
             double val = isfinite(v[b]) ? fmin(fmax(v[b], 0.0), vmax) : 0.0;
             double px = bx + (wf->dx * (double)b) / xspan * W, py = by - val / vmax * H;
             if (b == 0)
@@ -1302,6 +1384,15 @@ int rbs_plot_waterfall(cairo_t *cr, double x, double y, double w, double h, cons
         cairo_stroke(cr);
     }
     cairo_restore(cr);
+}
+
+/* Front axes, tick marks (abscissa thinned until its labels keep a gap), tick labels, axis labels and the
+ * order labels at the back end of each order line. */
+static int wf_axes(cairo_t *cr, double x, const rbs_waterfall *wf, const wf_geom *g, rbs_error *err)
+{
+    int st;
+    const double ox = g->ox, oy = g->oy, W = g->W, H = g->H, X0 = g->X0, Y0 = g->Y0, xspan = g->xspan,
+                 vmax = g->vmax, dmin = g->dmin;
     /* front axis: abscissa */
     cairo_save(cr);
     cairo_set_line_width(cr, RBS_PLOT_AXIS_LW);
@@ -1318,22 +1409,7 @@ int rbs_plot_waterfall(cairo_t *cr, double x, double y, double w, double h, cons
     xa.min = wf->x0;
     xa.max = wf->xmax;
     size_t mx = (size_t)fmax(2.0, floor(W / 36.0) + 1);
-    for (;;) {
-        axis_ticks(&xa, mx);
-        int overlap = 0;
-        double prev_r = -INFINITY;
-        for (size_t i = 0; i < xa.nticks; i++) {
-            double tw, th;
-            rbs_plot_text_size(cr, xa.tick_text[i], RBS_PLOT_TICK_PT, &tw, &th, NULL);
-            double xc = X0 + (xa.ticks[i] - wf->x0) / xspan * W;
-            if (xc - tw / 2 < prev_r + GAP_X)
-                overlap = 1;
-            prev_r = xc + tw / 2;
-        }
-        if (!overlap || mx <= 2)
-            break;
-        mx--;
-    }
+    thin_ticks(cr, &xa, mx, X0, W, 0, GAP_X);
     cairo_save(cr);
     cairo_set_line_width(cr, RBS_PLOT_AXIS_LW);
     set_rgb(cr, INK, 1.0);
@@ -1342,14 +1418,14 @@ int rbs_plot_waterfall(cairo_t *cr, double x, double y, double w, double h, cons
         cairo_move_to(cr, xc, Y0);
         cairo_line_to(cr, xc, Y0 + TICK_LEN);
     }
-    for (size_t i = 0; i < da.nticks; i++) {
-        double t = (da.ticks[i] - dmin) / (da.max - da.min);
+    for (size_t i = 0; i < g->da.nticks; i++) {
+        double t = (g->da.ticks[i] - dmin) / (g->da.max - g->da.min);
         double xr = X0 + W + t * ox, yr = Y0 - t * oy;
         cairo_move_to(cr, xr, yr);
         cairo_line_to(cr, xr + TICK_LEN, yr);
     }
-    for (size_t i = 0; i < va.nticks; i++) {
-        double yv = Y0 - va.ticks[i] / vmax * H;
+    for (size_t i = 0; i < g->va.nticks; i++) {
+        double yv = Y0 - g->va.ticks[i] / vmax * H;
         cairo_move_to(cr, X0, yv);
         cairo_line_to(cr, X0 - TICK_LEN, yv);
     }
@@ -1361,38 +1437,36 @@ int rbs_plot_waterfall(cairo_t *cr, double x, double y, double w, double h, cons
                                 NULL, err)))
             return st;
     }
-    if (wf->xlabel && (st = rbs_plot_text(cr, X0 + W / 2, Y0 + TICK_LEN + PAD + dh + PAD * 0.5, wf->xlabel,
+    if (wf->xlabel && (st = rbs_plot_text(cr, X0 + W / 2, Y0 + TICK_LEN + PAD + g->dh + PAD * 0.5, wf->xlabel,
                                           RBS_PLOT_LABEL_PT, 0.5, 0, 0, INK, NULL, err)))
         return st;
     /* depth labels: skip ticks whose labels would collide along the oblique edge */
     double last_y = INFINITY;
-    for (size_t i = 0; i < da.nticks; i++) {
-        double t = (da.ticks[i] - dmin) / (da.max - da.min);
+    for (size_t i = 0; i < g->da.nticks; i++) {
+        double t = (g->da.ticks[i] - dmin) / (g->da.max - g->da.min);
         double xr = X0 + W + t * ox, yr = Y0 - t * oy;
-        if (last_y - yr < dh + GAP_Y)
+        if (last_y - yr < g->dh + GAP_Y)
             continue;
         last_y = yr;
-        if ((st = rbs_plot_text(cr, xr + TICK_LEN + 1, yr, da.tick_text[i], RBS_PLOT_TICK_PT, 0, 0.5, 0, INK, NULL, err)))
+        if ((st = rbs_plot_text(cr, xr + TICK_LEN + 1, yr, g->da.tick_text[i], RBS_PLOT_TICK_PT, 0, 0.5, 0, INK, NULL, err)))
             return st;
     }
     if (wf->dlabel) {
         double t = 0.5;
-        double xr = X0 + W + t * ox + TICK_LEN + 1 + dtw + PAD, yr = Y0 - t * oy;
-        double ang = atan2(oy, ox);
-        (void)ang;
+        double xr = X0 + W + t * ox + TICK_LEN + 1 + g->dtw + PAD, yr = Y0 - t * oy;
         if ((st = rbs_plot_text(cr, xr, yr, wf->dlabel, RBS_PLOT_LABEL_PT, 0.5, 0, M_PI / 2, INK, NULL, err)))
             return st;
     }
-    for (size_t i = 0; i < va.nticks; i++) {
-        double yv = Y0 - va.ticks[i] / vmax * H;
-        if ((st = rbs_plot_text(cr, X0 - TICK_LEN - 1, yv, va.tick_text[i], RBS_PLOT_TICK_PT, 1, 0.5, 0, INK, NULL, err)))
+    for (size_t i = 0; i < g->va.nticks; i++) {
+        double yv = Y0 - g->va.ticks[i] / vmax * H;
+        if ((st = rbs_plot_text(cr, X0 - TICK_LEN - 1, yv, g->va.tick_text[i], RBS_PLOT_TICK_PT, 1, 0.5, 0, INK, NULL, err)))
             return st;
     }
     if (wf->vlabel) {
         char lab[256];
-        axis_label_text(&va, lab, sizeof lab);
+        axis_label_text(&g->va, lab, sizeof lab);
         char full[320];
-        snprintf(full, sizeof full, "%s%s", wf->vlabel, lab + strlen(va.label));
+        snprintf(full, sizeof full, "%s%s", wf->vlabel, lab + strlen(g->va.label));
         if ((st = rbs_plot_text(cr, x + PAD, Y0 - H / 2, full, RBS_PLOT_LABEL_PT, 0.5, 0, M_PI / 2, INK, NULL, err)))
             return st;
     }
@@ -1405,6 +1479,20 @@ int rbs_plot_waterfall(cairo_t *cr, double x, double y, double w, double h, cons
                                 (rbs_rgb){0.35, 0.35, 0.35}, NULL, err)))
             return st;
     }
-#undef DEPTH_T
+    return RBS_OK;
+}
+
+int rbs_plot_waterfall(cairo_t *cr, double x, double y, double w, double h, const rbs_waterfall *wf,
+                       rbs_error *err)
+{
+    if (wf->n == 0 || wf->nb < 2)
+        return rbs_error_set(err, RBS_EINVAL, "waterfall: no data");
+    wf_geom g;
+    int st = wf_layout(cr, x, y, w, h, wf, &g, err);
+    if (st != RBS_OK)
+        return st;
+    wf_traces(cr, x, y, w, h, wf, &g);
+    if ((st = wf_axes(cr, x, wf, &g, err)))
+        return st;
     return rbs_plot_check(cr, "waterfall", err);
 }

@@ -254,19 +254,12 @@ static void moved_sentence(rbs_report_ctx *c, int e, char *out, size_t len)
         snprintf(out, len, "%s: neither model shows one in the swept range.", EVENT_NAME[e]);
 }
 
-static void sec_summary(rbs_report_ctx *c)
+/* "Why it matters": what the moved bifurcation and oil whirl mean for a design, events only one model
+ * finds, agreement, and the linear threshold against the time-domain bifurcation. */
+static void summary_why(rbs_report_ctx *c)
 {
     const rbs_results *r = c->r;
-    heading(c, "Summary", 1);
-    event_table(c);
     char b[2048];
-    /* what moved */
-    subheading(c, "What moved");
-    for (int e = 0; e < RBS_NEVENTS; e++) {
-        moved_sentence(c, e, b, sizeof b);
-        rbs_pdfdoc_para_lead(&c->doc, "•", b, 9.5, 0);
-    }
-    rbs_pdfdoc_gap(&c->doc, 4);
     subheading(c, "Why it matters");
     double bv = ev(c, RBS_METHOD_VP, RBS_EV_BIFURCATION), bt = ev(c, RBS_METHOD_TRAD, RBS_EV_BIFURCATION);
     double wv = ev(c, RBS_METHOD_VP, RBS_EV_OIL_WHIRL), wt = ev(c, RBS_METHOD_TRAD, RBS_EV_OIL_WHIRL);
@@ -329,6 +322,13 @@ static void sec_summary(rbs_report_ctx *c)
                  a1, a2);
         rbs_pdfdoc_para(&c->doc, b, 9.5);
     }
+}
+
+/* The seal-to-shaft stiffness ratio with its reading. */
+static void summary_stiffness(rbs_report_ctx *c)
+{
+    const rbs_results *r = c->r;
+    char b[2048];
     rbs_pdfdoc_gap(&c->doc, 4);
     subheading(c, "Seal-to-shaft stiffness ratio");
     double q = r->seal_shaft_ratio;
@@ -343,6 +343,13 @@ static void sec_summary(rbs_report_ctx *c)
     } else
         snprintf(b, sizeof b, "not recorded in the results.");
     rbs_pdfdoc_para(&c->doc, b, 9.5);
+}
+
+/* Absent events with their reasons, a single method, stand-in samples, the paper reference. */
+static void summary_notes(rbs_report_ctx *c)
+{
+    const rbs_results *r = c->r;
+    char b[2048];
     /* absent events */
     int any = 0;
     for (int m = 0; m < 2; m++) {
@@ -384,6 +391,23 @@ static void sec_summary(rbs_report_ctx *c)
                   "published, so the numbers here come from engineering choices and are not expected to match.",
                   9.5, 0);
     }
+}
+
+static void sec_summary(rbs_report_ctx *c)
+{
+    heading(c, "Summary", 1);
+    event_table(c);
+    char b[2048];
+    /* what moved */
+    subheading(c, "What moved");
+    for (int e = 0; e < RBS_NEVENTS; e++) {
+        moved_sentence(c, e, b, sizeof b);
+        rbs_pdfdoc_para_lead(&c->doc, "•", b, 9.5, 0);
+    }
+    rbs_pdfdoc_gap(&c->doc, 4);
+    summary_why(c);
+    summary_stiffness(c);
+    summary_notes(c);
     rbs_pdfdoc_check(&c->doc, "the summary");
 }
 
