@@ -20,8 +20,6 @@
 static const char *const COORD_MARKUP[4] = {"x<sub>1</sub> = X<sub>1</sub>/C", "y<sub>1</sub> = Y<sub>1</sub>/C",
                                       "x<sub>2</sub> = X<sub>2</sub>/c", "y<sub>2</sub> = Y<sub>2</sub>/c"};
 
-/* 1. bifurcation maps                                                                              */
-
 static int draw_map(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
 {
     int method = f->method;
@@ -84,9 +82,6 @@ static int draw_map(cairo_t *cr, double x, double y, double w, double h, const r
     }
     return rbs_plot_check(cr, "bifurcation map", err);
 }
-
-/* ------------------------------------------------------------------------------------------------ */
-/* 2. amplitude against speed                                                                       */
 
 static int draw_amplitude(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
 {

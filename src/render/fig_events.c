@@ -89,8 +89,6 @@ static int draw_table(cairo_t *cr, double x, double y, double w, double h, const
     return rbs_plot_check(cr, "event table", err);
 }
 
-
-
 static int expand_table(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n, rbs_error *err)
 {
     (void)r;

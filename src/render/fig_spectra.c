@@ -17,8 +17,6 @@
 #include "rbs/sim.h"
 #include "rbs/plot.h"
 
-/* 3. cascades and spectrum maps                                                                    */
-
 static double spectrum_max_order(const rbs_results *r, const rbs_method_result *m)
 {
     size_t nb = 0;
@@ -113,6 +111,71 @@ static int draw_cascade(cairo_t *cr, double x, double y, double w, double h, con
     return st ? st : rbs_plot_check(cr, "cascade", err);
 }
 
+/* The spectra of method m as a heat map on ax (x = speed, y = order, nbd bins), colour range zmin..zmax. */
+static int map_heat(rbs_axes *ax, const rbs_results *r, const rbs_method_result *m, int coord, size_t nbd,
+                    double zmin, double zmax, rbs_error *err)
+{
+    size_t ns = m->n_speeds;
+    if (ns > 0 && nbd > 0) {
+        /* grid: x = speed (sweep order sorted by the stored speeds; uniform step assumed), y = order */
+        double *z = malloc(ns * nbd * sizeof *z);
+        if (!z)
+            return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+        double s0 = INFINITY, s1 = -INFINITY;
+        for (size_t i = 0; i < ns; i++) {
+            s0 = fmin(s0, m->speeds[i].speed);
+            s1 = fmax(s1, m->speeds[i].speed);
+        }
+        for (size_t i = 0; i < ns * nbd; i++)
+            z[i] = NAN;
+        for (size_t i = 0; i < ns; i++) {
+            const rbs_speed_result *s = &m->speeds[i];
+            size_t col = ns > 1 && s1 > s0 ? (size_t)lround((s->speed - s0) / (s1 - s0) * (double)(ns - 1)) : 0;
+            const double *sp = coord ? s->spectrum_y2 : s->spectrum_y1;
+            for (size_t b = 0; sp && b < nbd && b < s->n_spectrum; b++)
+                z[b * ns + col] = sp[b];
+        }
+        int st = rbs_plot_heatmap(ax, z, ns, nbd, s0, s1, 0, r->spectrum_order_step * (double)(nbd - 1), zmin,
+                                  zmax, 1, 0, err);
+        free(z);
+        if (st)
+            return st;
+    }
+    return RBS_OK;
+}
+
+/* Dashed order lines at 0.5×, 1×, 2× and the first damped natural frequency as an order (ω_d/Ω); the
+ * caller clips to the plot area. */
+static void map_overlays(cairo_t *cr, rbs_axes *ax, const rbs_method_result *m)
+{
+    size_t ns = m->n_speeds;
+    cairo_save(cr);
+    cairo_set_line_width(cr, 0.5);
+    double dash[2] = {2, 2};
+    cairo_set_dash(cr, dash, 2, 0);
+    cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
+    static const double ORD[3] = {0.5, 1, 2};
+    for (int o = 0; o < 3; o++) {
+        cairo_move_to(cr, ax->plot.x, rbs_plot_py(ax, ORD[o]));
+        cairo_line_to(cr, ax->plot.x + ax->plot.w, rbs_plot_py(ax, ORD[o]));
+    }
+    cairo_stroke(cr);
+    cairo_restore(cr);
+    if (m->modes) {
+        double *sx = malloc(ns * sizeof *sx), *oy = malloc(ns * sizeof *oy);
+        if (sx && oy) {
+            for (size_t i = 0; i < ns; i++) {
+                sx[i] = m->speeds[i].speed;
+                oy[i] = (m->modes[i].n > 0 && sx[i] > 0) ? m->modes[i].wd[0] / sx[i] : NAN;
+            }
+            rbs_series_style ls = {{1, 1, 1}, 0.7, 0, RBS_MARK_NONE, 0, 0, 0.9};
+            rbs_plot_line(ax, sx, oy, ns, 1, &ls);
+        }
+        free(sx);
+        free(oy);
+    }
+}
+
 static int draw_map(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
 {
     int coord = f->coord;
@@ -171,59 +234,11 @@ static int draw_map(cairo_t *cr, double x, double y, double w, double h, const r
         rbs_plot_axes_labels(&ax, "Ω [rad/s]", "f / f<sub>rot</sub>", title);
         ax.grid = 0;
         RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
-        if (ns > 0 && nbd > 0) {
-            /* grid: x = speed (sweep order sorted by the stored speeds; uniform step assumed), y = order */
-            double *z = malloc(ns * nbd * sizeof *z);
-            if (!z)
-                return rbs_error_set(err, RBS_ENOMEM, "out of memory");
-            double s0 = INFINITY, s1 = -INFINITY;
-            for (size_t i = 0; i < ns; i++) {
-                s0 = fmin(s0, m->speeds[i].speed);
-                s1 = fmax(s1, m->speeds[i].speed);
-            }
-            for (size_t i = 0; i < ns * nbd; i++)
-                z[i] = NAN;
-            for (size_t i = 0; i < ns; i++) {
-                const rbs_speed_result *s = &m->speeds[i];
-                size_t col = ns > 1 && s1 > s0 ? (size_t)lround((s->speed - s0) / (s1 - s0) * (double)(ns - 1)) : 0;
-                const double *sp = coord ? s->spectrum_y2 : s->spectrum_y1;
-                for (size_t b = 0; sp && b < nbd && b < s->n_spectrum; b++)
-                    z[b * ns + col] = sp[b];
-            }
-            int st = rbs_plot_heatmap(&ax, z, ns, nbd, s0, s1, 0, r->spectrum_order_step * (double)(nbd - 1), zmin,
-                                      zmax, 1, 0, err);
-            free(z);
-            if (st)
-                return st;
-        }
-        /* order lines and the first natural frequency as an order */
+        RBS_FIGKIT_TRY(map_heat(&ax, r, m, coord, nbd, zmin, zmax, err));
         rbs_plot_clip(&ax);
-        cairo_save(cr);
-        cairo_set_line_width(cr, 0.5);
-        double dash[2] = {2, 2};
-        cairo_set_dash(cr, dash, 2, 0);
-        cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
-        static const double ORD[3] = {0.5, 1, 2};
-        for (int o = 0; o < 3; o++) {
-            cairo_move_to(cr, ax.plot.x, rbs_plot_py(&ax, ORD[o]));
-            cairo_line_to(cr, ax.plot.x + ax.plot.w, rbs_plot_py(&ax, ORD[o]));
-        }
-        cairo_stroke(cr);
-        cairo_restore(cr);
-        if (m->modes) {
-            double *sx = malloc(ns * sizeof *sx), *oy = malloc(ns * sizeof *oy);
-            if (sx && oy) {
-                for (size_t i = 0; i < ns; i++) {
-                    sx[i] = m->speeds[i].speed;
-                    oy[i] = (m->modes[i].n > 0 && sx[i] > 0) ? m->modes[i].wd[0] / sx[i] : NAN;
-                }
-                rbs_series_style ls = {{1, 1, 1}, 0.7, 0, RBS_MARK_NONE, 0, 0, 0.9};
-                rbs_plot_line(&ax, sx, oy, ns, 1, &ls);
-            }
-            free(sx);
-            free(oy);
-        }
+        map_overlays(cr, &ax, m);
         rbs_plot_unclip(&ax);
+        static const double ORD[3] = {0.5, 1, 2};
         for (int o = 0; o < 3; o++) {
             static const char *const OL[3] = {"0.5×", "1×", "2×"};
             double Y = rbs_plot_py(&ax, ORD[o]);
@@ -239,8 +254,6 @@ static int draw_map(cairo_t *cr, double x, double y, double w, double h, const r
     }
     return rbs_plot_check(cr, "spectrum map", err);
 }
-
-
 
 static int expand_cascade(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n,
                           rbs_error *err)

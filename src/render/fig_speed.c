@@ -17,8 +17,6 @@
 #include "rbs/sim.h"
 #include "rbs/plot.h"
 
-/* 4. characteristic-speed panels                                                                   */
-
 void rbs_fig_speed_history_role(const rbs_results *r, int method, size_t hist, char *buf, size_t len)
 {
     const rbs_method_result *m = rbs_figkit_method(r, method);
@@ -471,8 +469,6 @@ static int draw_panels(cairo_t *cr, double x, double y, double w, double h, cons
     }
     return rbs_plot_check(cr, "speed panels", err);
 }
-
-
 
 static int known_speed(const char *name)
 {

@@ -34,7 +34,6 @@ rbs_series_style rbs_figkit_method_style(int method)
     return s;
 }
 
-
 const char *rbs_figkit_method_label(int method)
 {
     return method == RBS_METHOD_VP ? "VP" : "traditional";

@@ -108,8 +108,6 @@ void rbs_pdfdoc_dates(rbs_pdfdoc *d, char *date, size_t len)
     HPDF_SetInfoDateAttr(d->pdf, HPDF_INFO_MOD_DATE, hd);
 }
 
-/* ---- pages and the cursor ---- */
-
 void rbs_pdfdoc_new_page(rbs_pdfdoc *d)
 {
     if (d->st)
@@ -160,8 +158,6 @@ HPDF_Outline rbs_pdfdoc_outline(rbs_pdfdoc *d, HPDF_Outline parent, const char *
     rbs_pdfdoc_check(d, "the outline");
     return d->st ? NULL : o;
 }
-
-/* ---- text ---- */
 
 double rbs_pdfdoc_text_width(HPDF_Font f, double size, const char *s, size_t len)
 {
@@ -259,8 +255,6 @@ void rbs_pdfdoc_para(rbs_pdfdoc *d, const char *s, double size)
     rbs_pdfdoc_para_lead(d, NULL, s, size, 0);
 }
 
-/* ---- tables ---- */
-
 static void cell(rbs_pdfdoc *d, HPDF_Font f, const rbs_pdfdoc_table *t, int k, double x, const char *s)
 {
     if (t->right[k])
@@ -314,8 +308,6 @@ void rbs_pdfdoc_table_end(rbs_pdfdoc *d)
     rbs_pdfdoc_hline(d, d->margin_l, d->margin_l + d->text_w, d->y + 1, 0.8);
     d->y += 10;
 }
-
-/* ---- output ---- */
 
 int rbs_pdfdoc_save(rbs_pdfdoc *d, unsigned char **out, size_t *len)
 {

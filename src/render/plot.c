@@ -1,8 +1,9 @@
 /* plot.c — the plotting layer of rbsreport over cairo and pango (rbs/plot.h).
  *
  * Purpose: every figure of the report is built from these primitives, so all share one look: fonts,
- * line weights, the two method styles (VP solid dark blue with filled markers, traditional dashed orange
- * with open markers: distinguishable in colour-blind vision and in grey-scale print), viridis colour maps.
+ * line weights, viridis colour maps. The two method styles the figures use (VP solid dark blue with
+ * filled markers, traditional dashed orange with open markers: distinguishable in colour-blind vision and
+ * in grey-scale print) are built from these styles in figkit.c.
  *
  * Method
  *   - Text is pango markup laid out with hinting off (hint metrics off, absolute font sizes in user
@@ -53,8 +54,7 @@ static void set_rgb(cairo_t *cr, rbs_rgb c, double alpha)
         cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
 }
 
-/* ------------------------------------------------------------------------------------------------ */
-/* text                                                                                             */
+/* text */
 
 /* <sub> / <sup> as explicit spans with absolute size and rise (pango's own <sub> scales from the
  * context's default font, not the layout's, which gives oversized subscripts on scaled contexts). */
@@ -260,8 +260,7 @@ int rbs_plot_text_wrapped(cairo_t *cr, double x, double y, double w, const char 
     return rbs_plot_check(cr, "text", err);
 }
 
-/* ------------------------------------------------------------------------------------------------ */
-/* numbers and ticks                                                                                */
+/* numbers and ticks */
 
 void rbs_plot_format(char *buf, size_t len, double v, int decimals)
 {
@@ -356,8 +355,7 @@ void rbs_plot_nice_range(double *min, double *max)
     *max = ceil(b / step - 1e-9) * step;
 }
 
-/* ------------------------------------------------------------------------------------------------ */
-/* axes                                                                                             */
+/* axes */
 
 void rbs_plot_axes_init(rbs_axes *ax, cairo_t *cr, double x, double y, double w, double h)
 {
@@ -711,8 +709,7 @@ void rbs_plot_axes_grid(rbs_axes *ax)
         draw_grid(ax);
 }
 
-/* ------------------------------------------------------------------------------------------------ */
-/* series                                                                                           */
+/* series */
 
 static void apply_line_style(cairo_t *cr, const rbs_series_style *st)
 {
@@ -884,8 +881,7 @@ void rbs_plot_ray(rbs_axes *ax, double slope, rbs_rgb color, double lw, int dash
     rbs_plot_unclip(ax);
 }
 
-/* ------------------------------------------------------------------------------------------------ */
-/* colour                                                                                           */
+/* colour */
 
 rbs_rgb rbs_plot_viridis(double t)
 {
@@ -1215,8 +1211,7 @@ int rbs_plot_legend_row(cairo_t *cr, double x, double y, double w, const char *c
     return rbs_plot_check(cr, "legend", err);
 }
 
-/* ------------------------------------------------------------------------------------------------ */
-/* waterfall                                                                                        */
+/* waterfall */
 
 /* Geometry of a waterfall: the oblique box (front floor corner X0, Y0; plot width W and height H of one
  * trace; depth offset ox, oy), the scales and the axes with their ticks. */

@@ -122,8 +122,7 @@ static const char *note_tail(const rbs_results *r)
     return p;
 }
 
-/* ------------------------------------------------------------------------------------------------ */
-/* sections                                                                                         */
+/* sections */
 
 static void sec_title(rbs_report_ctx *c)
 {
@@ -743,7 +742,6 @@ static void sec_methods(rbs_report_ctx *c)
     rbs_pdfdoc_para_lead(&c->doc, "Cost:", b, 9.5, 0);
     rbs_pdfdoc_check(&c->doc, "the methods section");
 }
-
 
 static void sec_warnings(rbs_report_ctx *c)
 {

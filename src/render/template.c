@@ -4,11 +4,11 @@
  *
  * Method: the file is read whole (at most 64 KiB), split into lines; each line is trimmed, comments
  * removed, and the first word selects the directive. Section names are checked against the fixed list
- * below, figure names against rbs_figures_known() (figures.c), so an unknown name is an error naming
+ * below, figure names against rbs_figures_known() (the registry, figures.c), so an unknown name is an error naming
  * file:line and listing what is allowed. Nothing is resolved against results here: groups are expanded by
  * the report when it knows the data.
  *
- * References: SPEC §7, issue 4 (templates design-review, nightly, paper). */
+ * References: templates/design-review.tmpl, nightly.tmpl, paper.tmpl (the shipped templates). */
 #include "rbs/template.h"
 
 #include <ctype.h>
