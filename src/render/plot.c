@@ -1116,6 +1116,27 @@ int rbs_plot_colorbar(cairo_t *cr, double x, double y, double w, double h, doubl
     return rbs_plot_check(cr, "colour bar", err);
 }
 
+/* A legend entry's sample at (x0, yc): the line over [x0, x0 + sample] and the marker in its middle. */
+static void legend_sample(cairo_t *cr, const rbs_series_style *style, double x0, double yc, double sample)
+{
+    cairo_save(cr);
+    if (style->line_width > 0) {
+        apply_line_style(cr, style);
+        cairo_set_source_rgb(cr, style->color.r, style->color.g, style->color.b);
+        cairo_move_to(cr, x0, yc);
+        cairo_line_to(cr, x0 + sample, yc);
+        cairo_stroke(cr);
+    }
+    if (style->marker != RBS_MARK_NONE) {
+        rbs_series_style m = *style;
+        m.alpha = 1.0;
+        if (m.marker == RBS_MARK_DOT)
+            m.marker_size = fmax(m.marker_size, 2.5);
+        rbs_plot_marker(cr, x0 + sample / 2, yc, &m);
+    }
+    cairo_restore(cr);
+}
+
 int rbs_plot_legend(rbs_axes *ax, const char *const *labels, const rbs_series_style *styles, size_t n, int corner,
                     rbs_error *err)
 {
@@ -1143,22 +1164,7 @@ int rbs_plot_legend(rbs_axes *ax, const char *const *labels, const rbs_series_st
     cairo_restore(cr);
     for (size_t i = 0; i < n; i++) {
         double yc = by + pad + lh * ((double)i + 0.5);
-        cairo_save(cr);
-        if (styles[i].line_width > 0) {
-            apply_line_style(cr, &styles[i]);
-            cairo_set_source_rgb(cr, styles[i].color.r, styles[i].color.g, styles[i].color.b);
-            cairo_move_to(cr, bx + pad, yc);
-            cairo_line_to(cr, bx + pad + sample, yc);
-            cairo_stroke(cr);
-        }
-        if (styles[i].marker != RBS_MARK_NONE) {
-            rbs_series_style m = styles[i];
-            m.alpha = 1.0;
-            if (m.marker == RBS_MARK_DOT)
-                m.marker_size = fmax(m.marker_size, 2.5);
-            rbs_plot_marker(cr, bx + pad + sample / 2, yc, &m);
-        }
-        cairo_restore(cr);
+        legend_sample(cr, &styles[i], bx + pad, yc, sample);
         if ((st = rbs_plot_text(cr, bx + pad * 2 + sample, yc, labels[i], RBS_PLOT_TICK_PT, 0, 0.5, 0, INK, NULL, err)))
             return st;
     }
@@ -1185,22 +1191,7 @@ int rbs_plot_legend_row(cairo_t *cr, double x, double y, double w, const char *c
             cx = x;
             cy += lh + 1;
         }
-        cairo_save(cr);
-        if (styles[i].line_width > 0) {
-            apply_line_style(cr, &styles[i]);
-            cairo_set_source_rgb(cr, styles[i].color.r, styles[i].color.g, styles[i].color.b);
-            cairo_move_to(cr, cx, cy);
-            cairo_line_to(cr, cx + sample, cy);
-            cairo_stroke(cr);
-        }
-        if (styles[i].marker != RBS_MARK_NONE) {
-            rbs_series_style m = styles[i];
-            m.alpha = 1.0;
-            if (m.marker == RBS_MARK_DOT)
-                m.marker_size = fmax(m.marker_size, 2.5);
-            rbs_plot_marker(cr, cx + sample / 2, cy, &m);
-        }
-        cairo_restore(cr);
+        legend_sample(cr, &styles[i], cx, cy, sample);
         if ((st = rbs_plot_text_fit(cr, cx + sample + 3, cy, labels[i], RBS_PLOT_TICK_PT, x + w - (cx + sample + 3), 0,
                                     0.5, INK, err)))
             return st;
