@@ -235,6 +235,25 @@ static void test_expand_names(void **state)
     assert_non_null(strstr(err.msg, "unknown figure \"bifurcashun\"; allowed: bifurcation"));
     assert_false(rbs_figures_known("nope"));
     assert_true(rbs_figures_known("spectrum-map-y1"));
+    assert_true(rbs_figures_known("speed-traditional-880"));
+    assert_false(rbs_figures_known("speed-"));
+    /* the registry's names: single spaces, no leading or trailing one, each known and each a kind's */
+    const char *allowed = rbs_figures_allowed();
+    assert_true(allowed[0] != ' ' && allowed[strlen(allowed) - 1] != ' ');
+    assert_null(strstr(allowed, "  "));
+    size_t words = 0;
+    for (const char *p = allowed; *p;) {
+        char w[64];
+        size_t k = strcspn(p, " ");
+        assert_true(k > 0 && k < sizeof w);
+        memcpy(w, p, k);
+        w[k] = '\0';
+        assert_true(rbs_figures_known(w));
+        words++;
+        p += k + (p[k] == ' ');
+    }
+    assert_int_equal(words, 22);
+    assert_int_equal(RBS_NFIGKINDS, 8);
     /* a method that was not run has no figures */
     r->methods[RBS_METHOD_TRAD].present = 0;
     n = 0;
