@@ -61,8 +61,9 @@ typedef struct rbs_figure_kind {
     int (*known)(const char *name);
     /* Append the instances that name (one of this kind's names) stands for in these results. */
     int (*expand)(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n, rbs_error *err);
-    /* Height [pt] the figure wants at width w [pt]. */
+    /* Height [pt] the figure wants at width w [pt]; NULL: aspect · w. */
     double (*height)(const rbs_results *r, const rbs_figure *f, double w);
+    double aspect;
     /* Draw into (x, y, w, h) [pt] of cr, white background included. */
     int (*draw)(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f,
                 rbs_error *err);

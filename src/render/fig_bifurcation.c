@@ -216,19 +216,5 @@ static int expand_amplitude(const rbs_results *r, const char *name, rbs_figure *
     return rbs_figkit_add(out, cap, n, RBS_FIG_AMPLITUDE, -1, 0, 0, "amplitude", "Amplitude against speed", err);
 }
 
-static double height_map(const rbs_results *r, const rbs_figure *f, double w)
-{
-    (void)r;
-    (void)f;
-    return w * 0.78;
-}
-
-static double height_amplitude(const rbs_results *r, const rbs_figure *f, double w)
-{
-    (void)r;
-    (void)f;
-    return w * 0.80;
-}
-
-const rbs_figure_kind rbs_fig_bifurcation_map = {NULL, expand_map, height_map, draw_map};
-const rbs_figure_kind rbs_fig_bifurcation_amplitude = {NULL, expand_amplitude, height_amplitude, draw_amplitude};
+const rbs_figure_kind rbs_fig_bifurcation_map = {NULL, expand_map, NULL, 0.78, draw_map};
+const rbs_figure_kind rbs_fig_bifurcation_amplitude = {NULL, expand_amplitude, NULL, 0.80, draw_amplitude};

@@ -293,13 +293,6 @@ static int expand_map(const rbs_results *r, const char *name, rbs_figure *out, s
     return RBS_OK;
 }
 
-static double height_cascade(const rbs_results *r, const rbs_figure *f, double w)
-{
-    (void)r;
-    (void)f;
-    return w * 0.72;
-}
-
 static double height_map(const rbs_results *r, const rbs_figure *f, double w)
 {
     (void)r;
@@ -307,5 +300,5 @@ static double height_map(const rbs_results *r, const rbs_figure *f, double w)
     return w < 380 ? w * 1.3 : w * 0.46;
 }
 
-const rbs_figure_kind rbs_fig_spectra_cascade = {NULL, expand_cascade, height_cascade, draw_cascade};
-const rbs_figure_kind rbs_fig_spectra_map = {NULL, expand_map, height_map, draw_map};
+const rbs_figure_kind rbs_fig_spectra_cascade = {NULL, expand_cascade, NULL, 0.72, draw_cascade};
+const rbs_figure_kind rbs_fig_spectra_map = {NULL, expand_map, height_map, 0, draw_map};

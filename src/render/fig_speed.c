@@ -530,4 +530,4 @@ static double height_panels(const rbs_results *r, const rbs_figure *f, double w)
     return speed_height(w);
 }
 
-const rbs_figure_kind rbs_fig_speed_panels = {known_speed, expand_panels, height_panels, draw_panels};
+const rbs_figure_kind rbs_fig_speed_panels = {known_speed, expand_panels, height_panels, 0, draw_panels};

@@ -231,11 +231,4 @@ static int expand_campbell(const rbs_results *r, const char *name, rbs_figure *o
     return RBS_OK;
 }
 
-static double height_campbell(const rbs_results *r, const rbs_figure *f, double w)
-{
-    (void)r;
-    (void)f;
-    return w * 0.95;
-}
-
-const rbs_figure_kind rbs_fig_stability_campbell = {NULL, expand_campbell, height_campbell, draw_campbell};
+const rbs_figure_kind rbs_fig_stability_campbell = {NULL, expand_campbell, NULL, 0.95, draw_campbell};

@@ -152,4 +152,4 @@ static double height_surfaces(const rbs_results *r, const rbs_figure *f, double 
     return w < 380 ? w * 1.8 : w * 0.42;
 }
 
-const rbs_figure_kind rbs_fig_surfaces = {NULL, expand_surfaces, height_surfaces, draw_surfaces};
+const rbs_figure_kind rbs_fig_surfaces = {NULL, expand_surfaces, height_surfaces, 0, draw_surfaces};

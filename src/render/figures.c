@@ -98,7 +98,8 @@ double rbs_figure_height(const rbs_results *r, const rbs_figure *f, double w)
 {
     if (f->kind < 0 || f->kind >= RBS_NFIGKINDS)
         return w * 0.6;
-    return KINDS[f->kind].kind->height(r, f, w);
+    const rbs_figure_kind *k = KINDS[f->kind].kind;
+    return k->height ? k->height(r, f, w) : k->aspect * w;
 }
 
 int rbs_figure_draw(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f,

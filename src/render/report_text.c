@@ -394,7 +394,6 @@ static void summary_notes(rbs_report_ctx *c)
 
 static void sec_summary(rbs_report_ctx *c)
 {
-    heading(c, "Summary", 1);
     event_table(c);
     char b[2048];
     /* what moved */
@@ -407,12 +406,10 @@ static void sec_summary(rbs_report_ctx *c)
     summary_why(c);
     summary_stiffness(c);
     summary_notes(c);
-    rbs_pdfdoc_check(&c->doc, "the summary");
 }
 
 static void sec_events(rbs_report_ctx *c)
 {
-    heading(c, "Events: rules and evidence", 1);
     char b[1200];
     for (int e = 0; e < RBS_NEVENTS; e++) {
         subheading(c, EVENT_NAME[e]);
@@ -442,12 +439,10 @@ static void sec_events(rbs_report_ctx *c)
         }
         rbs_pdfdoc_gap(&c->doc, 3);
     }
-    rbs_pdfdoc_check(&c->doc, "the events section");
 }
 
 static void sec_regressions(rbs_report_ctx *c)
 {
-    heading(c, "Regressions against the baseline", 1);
     const rbs_compare *cmp = c->x ? c->x->compare : NULL;
     char b[1024];
     if (!cmp) {
@@ -508,7 +503,6 @@ static void sec_regressions(rbs_report_ctx *c)
             rbs_pdfdoc_para(&c->doc, b, 9);
         }
     }
-    rbs_pdfdoc_check(&c->doc, "the regressions section");
 }
 
 /* "2×10⁻⁵" with Unicode superscripts (DejaVu has them). */
@@ -579,7 +573,6 @@ static void fmt_unit(char *b, size_t n, const char *u)
 static void sec_model(rbs_report_ctx *c)
 {
     const rbs_results *r = c->r;
-    heading(c, "Model and parameters", 1);
     rbs_pdfdoc_para(&c->doc, "Three concentrated masses (disk with the seal, two journals) on a massless shaft of stiffness k1, k2, "
          "plain short journal bearings (Capone's closed-form force) and the seal force of Childs' short-seal "
          "solution of Hirs' equations (SPEC §3). The traditional method keeps v_z and z constant and "
@@ -622,13 +615,11 @@ static void sec_model(rbs_report_ctx *c)
         rbs_pdfdoc_table_row(&c->doc, &t, cells);
     }
     rbs_pdfdoc_table_end(&c->doc);
-    rbs_pdfdoc_check(&c->doc, "the model section");
 }
 
 static void sec_samples(rbs_report_ctx *c)
 {
     const rbs_results *r = c->r;
-    heading(c, "VP samples and response surfaces", 1);
     char b[1024];
     if (r->samples_stand_in) {
         snprintf(b, sizeof b, "these samples are a STAND-IN, NOT CFD. %s",
@@ -665,13 +656,11 @@ static void sec_samples(rbs_report_ctx *c)
         rbs_pdfdoc_table_row(&c->doc, &t, cells);
     }
     rbs_pdfdoc_table_end(&c->doc);
-    rbs_pdfdoc_check(&c->doc, "the samples section");
 }
 
 static void sec_methods(rbs_report_ctx *c)
 {
     const rbs_results *r = c->r;
-    heading(c, "Methods", 1);
     char b[2048];
     snprintf(b, sizeof b,
              "the dimensional equations of motion (SPEC §3) are integrated with the embedded Dormand–Prince 5(4) "
@@ -740,12 +729,10 @@ static void sec_methods(rbs_report_ctx *c)
     snprintf(b, sizeof b, "right-hand-side evaluations: VP %lu, traditional %lu; sweeps %.2f s wall on %u thread(s)%s.",
              rv, rt, r->wall_seconds, r->threads, r->threads == 0 ? " (timings masked)" : "");
     rbs_pdfdoc_para_lead(&c->doc, "Cost:", b, 9.5, 0);
-    rbs_pdfdoc_check(&c->doc, "the methods section");
 }
 
 static void sec_warnings(rbs_report_ctx *c)
 {
-    heading(c, "Warnings", 1);
     size_t cap = 1 << 16;
     char *buf = malloc(cap);
     if (!buf) {
@@ -765,20 +752,34 @@ static void sec_warnings(rbs_report_ctx *c)
         p = e + 1;
     }
     free(buf);
-    rbs_pdfdoc_check(&c->doc, "the warnings section");
 }
+
+/* The sections after the title page: heading (with its outline entry), content, then the check of the
+ * libharu calls naming the section. */
+static const struct section {
+    int id;
+    const char *heading, *what;
+    void (*write)(rbs_report_ctx *c);
+} SECTIONS[] = {
+    {RBS_SEC_SUMMARY, "Summary", "the summary", sec_summary},
+    {RBS_SEC_EVENTS, "Events: rules and evidence", "the events section", sec_events},
+    {RBS_SEC_REGRESSIONS, "Regressions against the baseline", "the regressions section", sec_regressions},
+    {RBS_SEC_MODEL, "Model and parameters", "the model section", sec_model},
+    {RBS_SEC_SAMPLES, "VP samples and response surfaces", "the samples section", sec_samples},
+    {RBS_SEC_METHODS, "Methods", "the methods section", sec_methods},
+    {RBS_SEC_WARNINGS, "Warnings", "the warnings section", sec_warnings},
+};
 
 void rbs_report_text_section(rbs_report_ctx *c, int section)
 {
-    switch (section) {
-    case RBS_SEC_TITLE: sec_title(c); break;
-    case RBS_SEC_SUMMARY: sec_summary(c); break;
-    case RBS_SEC_EVENTS: sec_events(c); break;
-    case RBS_SEC_REGRESSIONS: sec_regressions(c); break;
-    case RBS_SEC_MODEL: sec_model(c); break;
-    case RBS_SEC_SAMPLES: sec_samples(c); break;
-    case RBS_SEC_METHODS: sec_methods(c); break;
-    case RBS_SEC_WARNINGS: sec_warnings(c); break;
-    default: break;
+    if (section == RBS_SEC_TITLE) {
+        sec_title(c);
+        return;
     }
+    for (size_t i = 0; i < sizeof SECTIONS / sizeof SECTIONS[0]; i++)
+        if (SECTIONS[i].id == section) {
+            heading(c, SECTIONS[i].heading, 1);
+            SECTIONS[i].write(c);
+            rbs_pdfdoc_check(&c->doc, SECTIONS[i].what);
+        }
 }
