@@ -5,7 +5,7 @@
 #define RBS_WARNINGS_H
 
 #include <stddef.h>
-#include "rbs/results.h"
+#include "rbs/result.h"
 
 /* The warnings of r, one per line ('\n'-separated) in buf; returns their number (0: none). Lines that do
  * not fit in len are counted but left out. */
