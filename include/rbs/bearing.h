@@ -23,4 +23,14 @@ double rbs_bearing_scale(const rbs_bearing_params *b, double omega);
 int rbs_bearing_force(const rbs_bearing_params *b, double omega, double X, double Y, double Xd, double Yd,
                       double *Fx, double *Fy);
 
+/* Force and its partial derivatives: dfx[k], dfy[k] = ∂/∂(x, y, x', y')[k] of the dimensionless force
+ * (exact derivatives of the expression rbs_bearing_force_dimless evaluates). Same return values; at
+ * r = 0 (no film pressure, a non-differentiable point) force and derivatives are 0. */
+int rbs_bearing_force_dimless_jac(double x, double y, double xp, double yp, double *fx, double *fy,
+                                  double dfx[4], double dfy[4]);
+
+/* Dimensional force [N] and its derivatives with respect to (X, Y [m], Xd, Yd [m/s]) [N/m, N s/m]. */
+int rbs_bearing_force_jac(const rbs_bearing_params *b, double omega, double X, double Y, double Xd, double Yd,
+                          double *Fx, double *Fy, double dFx[4], double dFy[4]);
+
 #endif

@@ -56,4 +56,11 @@ void rbs_rotor_scales(const rbs_rotor *r, double *scale);
 /* Unbalance on/off (default on); the linear-stability analysis and tests switch it off. */
 void rbs_rotor_set_unbalance(rbs_rotor *r, int on);
 
+/* Analytic Jacobian ∂f/∂y (12×12, row-major) of the full right-hand side at (t [s], y) — with the
+ * unbalance when it is on (the disk rows depend on t through it, since m1 = M1 + Mf(ε) divides the
+ * forcing). Exact derivative of what rbs_rotor_rhs evaluates (for VP with tables: of the table's
+ * interpolant); ctx is the rbs_rotor, so it serves as a variational-equation callback. Returns 0, or 1
+ * when y is outside the model's range (as the RHS). Never allocates. */
+int rbs_rotor_jacobian_analytic(double t, const double *y, double *J, void *ctx);
+
 #endif

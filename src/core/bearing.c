@@ -54,3 +54,107 @@ int rbs_bearing_force(const rbs_bearing_params *b, double omega, double X, doubl
     *Fy = s * fy;
     return contact;
 }
+
+/* Derivatives of the dimensionless Capone force: forward-mode differentiation of the same expression
+ * sequence as rbs_bearing_force_dimless (each intermediate carries its gradient in (x, y, x', y')). */
+typedef struct { double v, d[4]; } bdual;
+
+static bdual bd_var(double v, int k)
+{
+    bdual r = {v, {0, 0, 0, 0}};
+    r.d[k] = 1.0;
+    return r;
+}
+static bdual bd_lin(double a, bdual p, double b, bdual q) /* a p + b q */
+{
+    bdual r = {a * p.v + b * q.v, {0}};
+    for (int k = 0; k < 4; k++)
+        r.d[k] = a * p.d[k] + b * q.d[k];
+    return r;
+}
+static bdual bd_mul(bdual p, bdual q)
+{
+    bdual r = {p.v * q.v, {0}};
+    for (int k = 0; k < 4; k++)
+        r.d[k] = p.d[k] * q.v + p.v * q.d[k];
+    return r;
+}
+static bdual bd_div(bdual p, bdual q)
+{
+    bdual r = {p.v / q.v, {0}};
+    for (int k = 0; k < 4; k++)
+        r.d[k] = (p.d[k] - r.v * q.d[k]) / q.v;
+    return r;
+}
+static bdual bd_fun(bdual p, double f, double fp) /* g(p) with g = f, g' = fp at p.v */
+{
+    bdual r = {f, {0}};
+    for (int k = 0; k < 4; k++)
+        r.d[k] = fp * p.d[k];
+    return r;
+}
+static bdual bd_const(double v)
+{
+    bdual r = {v, {0, 0, 0, 0}};
+    return r;
+}
+
+int rbs_bearing_force_dimless_jac(double x, double y, double xp, double yp, double *fx, double *fy,
+                                  double dfx[4], double dfy[4])
+{
+    for (int k = 0; k < 4; k++)
+        dfx[k] = dfy[k] = 0.0;
+    const double rho2 = x * x + y * y;
+    if (!(rho2 < 1.0)) {
+        *fx = *fy = 0.0;
+        return 1;
+    }
+    const bdual X = bd_var(x, 0), Y = bd_var(y, 1), XP = bd_var(xp, 2), YP = bd_var(yp, 3);
+    const bdual ax = bd_lin(1.0, X, -2.0, YP), ay = bd_lin(1.0, Y, 2.0, XP);
+    const double rv = sqrt(ax.v * ax.v + ay.v * ay.v);
+    if (rv == 0.0) {
+        *fx = *fy = 0.0;
+        return 0;
+    }
+    const bdual r2 = bd_lin(1.0, bd_mul(ax, ax), 1.0, bd_mul(ay, ay));
+    const bdual r = bd_fun(r2, rv, 0.5 / rv);
+    const bdual ca = bd_lin(-1.0, bd_div(ax, r), 0.0, r), sa = bd_lin(-1.0, bd_div(ay, r), 0.0, r);
+    const bdual u = bd_lin(1.0, bd_const(1.0), -1.0, bd_lin(1.0, bd_mul(X, X), 1.0, bd_mul(Y, Y)));
+    const double suv = sqrt(u.v);
+    const bdual su = bd_fun(u, suv, 0.5 / suv);
+    const bdual w = bd_lin(1.0, bd_mul(Y, ca), -1.0, bd_mul(X, sa));
+    const bdual v = bd_lin(1.0, bd_mul(X, ca), 1.0, bd_mul(Y, sa));
+    const bdual q = bd_div(w, su);
+    const bdual at = bd_fun(q, M_PI_2 + atan(q.v), 1.0 / (1.0 + q.v * q.v));
+    const bdual G = bd_div(bd_lin(2.0, at, 0.0, at), su);
+    const bdual V = bd_div(bd_lin(1.0, bd_const(2.0), 1.0, bd_mul(w, G)), u);
+    const bdual S = bd_div(v, bd_lin(1.0, bd_const(1.0), -1.0, bd_mul(v, v)));
+    const bdual pre = bd_lin(-1.0, bd_div(r, u), 0.0, r);
+    const bdual bx = bd_lin(1.0, bd_lin(3.0, bd_mul(X, V), -1.0, bd_mul(sa, G)), -2.0, bd_mul(ca, S));
+    const bdual by = bd_lin(1.0, bd_lin(3.0, bd_mul(Y, V), 1.0, bd_mul(ca, G)), -2.0, bd_mul(sa, S));
+    const bdual Fx = bd_mul(pre, bx), Fy = bd_mul(pre, by);
+    *fx = Fx.v;
+    *fy = Fy.v;
+    for (int k = 0; k < 4; k++) {
+        dfx[k] = Fx.d[k];
+        dfy[k] = Fy.d[k];
+    }
+    return 0;
+}
+
+int rbs_bearing_force_jac(const rbs_bearing_params *b, double omega, double X, double Y, double Xd, double Yd,
+                          double *Fx, double *Fy, double dFx[4], double dFy[4])
+{
+    const double c = b->clearance, cw = c * omega;
+    double fx, fy, gx[4], gy[4];
+    int contact = rbs_bearing_force_dimless_jac(X / c, Y / c, Xd / cw, Yd / cw, &fx, &fy, gx, gy);
+    const double s = rbs_bearing_scale(b, omega);
+    const double ch[4] = {s / c, s / c, s / cw, s / cw};
+    *Fx = s * fx;
+    *Fy = s * fy;
+    for (int k = 0; k < 4; k++) {
+        dFx[k] = ch[k] * gx[k];
+        dFy[k] = ch[k] * gy[k];
+    }
+    return contact;
+}

@@ -411,3 +411,154 @@ const rbs_model *rbs_rotor_model(const rbs_rotor *r) { return r->m; }
 size_t rbs_rotor_table_size(const rbs_rotor *r) { return r->nt ? r->nt + 1 : 0; }
 double rbs_rotor_table_error(const rbs_rotor *r) { return r->tab_err; }
 void rbs_rotor_set_unbalance(rbs_rotor *r, int on) { r->unbalance = on; }
+
+/* ---- Analytic Jacobian ∂f/∂y of the full right-hand side (with the unbalance when it is on). ----
+ * Chain rule through the seal coefficients' eccentricity dependence (ε = √(X1²+Y1²)/C):
+ * traditional K0(1−ε²)^−n1, D0(1−ε²)^−n2, τ0(1−ε)^b; VP the same factors times the 1-D table's
+ * interpolant, whose slope is the derivative of its 4-point Lagrange polynomial (so the Jacobian is the
+ * exact derivative of what the RHS evaluates; outside the sample box the clamped inputs have slope 0).
+ * The direct VP path (fast = 0) takes the inputs' slope by a central difference in ε (step 1e-6).
+ * m1 = M1 + Mf(ε) divides the disk rows, so its slope enters them too. Bearings: Capone's derivatives. */
+static inline void table_lookup_d(const rbs_rotor *r, double eps, double out[4], double dout[4])
+{
+    double s = (eps - r->elo) * r->inv_h;
+    long i = (long)floor(s);
+    if (i < 1)
+        i = 1;
+    if (i > (long)r->nt - 2)
+        i = (long)r->nt - 2;
+    const double t = s - (double)i;
+    const double tm = t - 1.0, tp = t + 1.0, t2 = t - 2.0;
+    const double w0 = -t * tm * t2 / 6.0, w1 = tp * tm * t2 / 2.0, w2 = -tp * t * t2 / 2.0,
+                 w3 = tp * t * tm / 6.0;
+    const double tt = t * t, ih = r->inv_h;
+    const double d0 = -(3.0 * tt - 6.0 * t + 2.0) / 6.0 * ih, d1 = (3.0 * tt - 4.0 * t - 1.0) / 2.0 * ih,
+                 d2 = -(3.0 * tt - 2.0 * t - 2.0) / 2.0 * ih, d3 = (3.0 * tt - 1.0) / 6.0 * ih;
+    const double *a = r->tab + 4 * (size_t)(i - 1);
+    for (int q = 0; q < 4; q++) {
+        out[q] = w0 * a[q] + w1 * a[4 + q] + w2 * a[8 + q] + w3 * a[12 + q];
+        dout[q] = d0 * a[q] + d1 * a[4 + q] + d2 * a[8 + q] + d3 * a[12 + q];
+    }
+}
+
+/* Seal coefficients at eps and their derivatives d/dε (K, D, Mf, τ). Returns non-zero when out of range. */
+static int seal_at_d(const rbs_rotor *r, double eps, rbs_seal_coeffs *c, rbs_seal_coeffs *dc)
+{
+    const rbs_seal_params *sp = &r->m->seal;
+    const double u = 1.0 - eps * eps;
+    const double f1 = rbs_seal_ecc_factor(eps, sp->n1), f2 = rbs_seal_ecc_factor(eps, sp->n2);
+    const double df1 = 2.0 * sp->n1 * eps * f1 / u, df2 = 2.0 * sp->n2 * eps * f2 / u;
+    if (r->method == RBS_METHOD_TRAD) {
+        c->K = r->base.K0 * f1;
+        c->D = r->base.D0 * f2;
+        c->Mf = r->base.Mf;
+        c->tau = rbs_seal_tau_trad(&r->m->trad, eps);
+        dc->K = r->base.K0 * df1;
+        dc->D = r->base.D0 * df2;
+        dc->Mf = 0.0;
+        dc->tau = -r->m->trad.b * c->tau / (1.0 - eps);
+        return 0;
+    }
+    double v[4], dv[4] = {0, 0, 0, 0};
+    const int inside = eps >= r->elo && eps <= r->ehi;
+    const double ec = fmin(fmax(eps, r->elo), r->ehi);
+    if (r->fast) {
+        table_lookup_d(r, ec, v, dv);
+        if (!inside)
+            dv[0] = dv[1] = dv[2] = dv[3] = 0.0;
+    } else {
+        if (vp_direct(r, ec, v, NULL) != RBS_OK)
+            return 1;
+        if (inside) {
+            const double h = 1e-6;
+            const double ep = fmin(ec + h, r->ehi), em = fmax(ec - h, r->elo);
+            double vp[4], vm[4];
+            if (ep > em && vp_direct(r, ep, vp, NULL) == RBS_OK && vp_direct(r, em, vm, NULL) == RBS_OK)
+                for (int q = 0; q < 4; q++)
+                    dv[q] = (vp[q] - vm[q]) / (ep - em);
+        }
+    }
+    c->K = v[0] * f1;
+    c->D = v[1] * f2;
+    c->Mf = v[2];
+    c->tau = v[3];
+    dc->K = dv[0] * f1 + v[0] * df1;
+    dc->D = dv[1] * f2 + v[1] * df2;
+    dc->Mf = dv[2];
+    dc->tau = dv[3];
+    return 0;
+}
+
+int rbs_rotor_jacobian_analytic(double t, const double *y, double *J, void *ctx)
+{
+    const rbs_rotor *r = ctx;
+    const rbs_model *m = r->m;
+    const rbs_rotor_params *p = &m->rotor;
+    const double W = r->omega, C = m->seal.clearance;
+    const double X1 = y[0], Y1 = y[1], U1 = y[6], V1 = y[7];
+    const double rad = sqrt(X1 * X1 + Y1 * Y1), eps = rad / C;
+    if (!(eps < 1.0))
+        return 1;
+    rbs_seal_coeffs c, dc;
+    if (seal_at_d(r, eps, &c, &dc))
+        return 1;
+    double F2x, F2y, F3x, F3y, d2x[4], d2y[4], d3x[4], d3y[4];
+    if (rbs_bearing_force_jac(&m->bearing, W, y[2], y[3], y[8], y[9], &F2x, &F2y, d2x, d2y))
+        return 1;
+    if (rbs_bearing_force_jac(&m->bearing, W, y[4], y[5], y[10], y[11], &F3x, &F3y, d3x, d3y))
+        return 1;
+    const int n = RBS_NSTATE;
+    memset(J, 0, (size_t)(n * n) * sizeof *J);
+    for (int i = 0; i < 6; i++)
+        J[i * n + 6 + i] = 1.0;
+    /* seal: F = −[kd kc; −kc kd](X, Y) − [D cc; −cc D](U, V) */
+    const double kd = c.K - c.Mf * W * W * c.tau * c.tau, kc = W * c.D * c.tau, cc = 2.0 * c.Mf * W * c.tau;
+    const double dkd = dc.K - W * W * (dc.Mf * c.tau * c.tau + 2.0 * c.Mf * c.tau * dc.tau);
+    const double dkc = W * (dc.D * c.tau + c.D * dc.tau), dcc = 2.0 * W * (dc.Mf * c.tau + c.Mf * dc.tau);
+    const double ex = rad > 0.0 ? X1 / (rad * C) : 0.0, ey = rad > 0.0 ? Y1 / (rad * C) : 0.0; /* ∂ε/∂X1, ∂ε/∂Y1 */
+    const double Fsx = -(kd * X1 + kc * Y1) - (c.D * U1 + cc * V1);
+    const double Fsy = -(-kc * X1 + kd * Y1) - (-cc * U1 + c.D * V1);
+    const double gx = -(dkd * X1 + dkc * Y1) - (dc.D * U1 + dcc * V1);   /* ∂Fsx/∂ε */
+    const double gy = -(-dkc * X1 + dkd * Y1) - (-dcc * U1 + dc.D * V1); /* ∂Fsy/∂ε */
+    double ux = 0.0, uy = 0.0;
+    if (r->unbalance) {
+        const double a = p->m1 * p->e1 * W * W;
+        ux = a * cos(W * t);
+        uy = a * sin(W * t);
+    }
+    const double m1 = p->m1 + c.Mf;
+    const double N6 = ux - p->d1 * U1 - p->k1 * (X1 - y[2]) - p->k2 * (X1 - y[4]) + Fsx;
+    const double N7 = uy - p->m1 * p->g - p->d1 * V1 - p->k1 * (Y1 - y[3]) - p->k2 * (Y1 - y[5]) + Fsy;
+    double *r6 = J + 6 * n, *r7 = J + 7 * n;
+    r6[0] = (-p->k1 - p->k2 - kd + gx * ex - N6 / m1 * dc.Mf * ex) / m1;
+    r6[1] = (-kc + gx * ey - N6 / m1 * dc.Mf * ey) / m1;
+    r6[2] = p->k1 / m1;
+    r6[4] = p->k2 / m1;
+    r6[6] = (-p->d1 - c.D) / m1;
+    r6[7] = -cc / m1;
+    r7[0] = (kc + gy * ex - N7 / m1 * dc.Mf * ex) / m1;
+    r7[1] = (-p->k1 - p->k2 - kd + gy * ey - N7 / m1 * dc.Mf * ey) / m1;
+    r7[3] = p->k1 / m1;
+    r7[5] = p->k2 / m1;
+    r7[6] = cc / m1;
+    r7[7] = (-p->d1 - c.D) / m1;
+    /* journals: rows 8, 9 (journal 2, states 2, 3, 8, 9) and 10, 11 (journal 3, states 4, 5, 10, 11) */
+    const double kj[2] = {p->k1, p->k2}, dj[2] = {p->d2, p->d3}, mj[2] = {p->m2, p->m3};
+    const double *dx[2] = {d2x, d3x}, *dy[2] = {d2y, d3y};
+    for (int j = 0; j < 2; j++) {
+        double *rx = J + (8 + 2 * j) * n, *ry = J + (9 + 2 * j) * n;
+        const int ix = 2 + 2 * j, iu = 8 + 2 * j;
+        const int col[4] = {ix, ix + 1, iu, iu + 1};
+        for (int k = 0; k < 4; k++) {
+            rx[col[k]] = dx[j][k] / mj[j];
+            ry[col[k]] = dy[j][k] / mj[j];
+        }
+        rx[ix] -= kj[j] / mj[j];
+        ry[ix + 1] -= kj[j] / mj[j];
+        rx[0] += kj[j] / mj[j];
+        ry[1] += kj[j] / mj[j];
+        rx[iu] -= dj[j] / mj[j];
+        ry[iu + 1] -= dj[j] / mj[j];
+    }
+    return 0;
+}

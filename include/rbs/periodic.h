@@ -1,0 +1,147 @@
+/* rbs/periodic.h — periodic orbits of a T-periodically forced ODE by shooting: the stroboscopic map
+ * P(x0) = x(nT; x0) and its monodromy M = ∂Pⁿ/∂x0 from the variational equations Φ' = J Φ integrated with
+ * the state; Newton on Pⁿ(x0) − x0 = 0; Floquet multipliers (eigenvalues of M); the parameter where the
+ * orbit loses stability (max |μ| = 1) and the type of that bifurcation; super- vs subcritical from sweep
+ * amplitudes. Generic (callbacks for f, ∂f/∂y and the parameter); the rotor is one client. */
+#ifndef RBS_PERIODIC_H
+#define RBS_PERIODIC_H
+
+#include <stddef.h>
+#include "rbs/error.h"
+#include "rbs/integrator.h"
+#include "rbs/rotor.h"
+
+#define RBS_PERIODIC_NMAX 12  /* largest state dimension */
+#define RBS_PERIODIC_MAXN 4   /* largest n of a period-n orbit */
+
+/* ∂f/∂y at (t, y), n×n row-major into J. Return 0, or non-zero when y is outside the domain. */
+typedef int (*rbs_periodic_jac)(double t, const double *y, double *J, void *ctx);
+/* Move the problem to parameter p: fill *period (the forcing period T [s]) and scale[0..n) (positive
+ * magnitudes that make the state dimensionless: residuals, tolerances and Newton work on x/scale). */
+typedef int (*rbs_periodic_setp)(void *ctx, double p, double *period, double *scale, rbs_error *err);
+
+typedef struct rbs_periodic_problem {
+    size_t n;                   /* state dimension, 1 .. RBS_PERIODIC_NMAX */
+    rbs_ode_rhs rhs;            /* f(t, y); T-periodic in t */
+    rbs_periodic_jac jac;       /* ∂f/∂y */
+    rbs_periodic_setp set_param;
+    void *ctx;                  /* passed to all three; must outlive the rbs_periodic object */
+} rbs_periodic_problem;
+
+typedef struct rbs_periodic_opts {
+    double tolerance;       /* integrator relative tolerance (default 1e-8); atol = tolerance × scale */
+    double newton_tol;      /* converged when max_i |Pⁿ(x0) − x0|_i / scale_i <= newton_tol (default 1e-10) */
+    unsigned max_iter;      /* Newton iterations (default 40) */
+    unsigned period_n;      /* n of Pⁿ, 1 .. RBS_PERIODIC_MAXN (default 1) */
+} rbs_periodic_opts;
+
+void rbs_periodic_opts_default(rbs_periodic_opts *o);
+
+typedef struct rbs_periodic_orbit {
+    double param;                 /* parameter (the rotor: speed Ω [rad/s]) */
+    double period;                /* forcing period T [s]; the orbit's period is period_n × T */
+    unsigned period_n;
+    double x0[RBS_PERIODIC_NMAX]; /* the orbit's point on the section t = 0 (units of the state) */
+    double M[RBS_PERIODIC_NMAX * RBS_PERIODIC_NMAX]; /* monodromy ∂Pⁿ/∂x0 at x0, row-major */
+    double mu_re[RBS_PERIODIC_NMAX], mu_im[RBS_PERIODIC_NMAX]; /* multipliers, by decreasing modulus */
+    double max_abs;               /* max |μ| */
+    double crit_arg;              /* |arg μ| of the largest multiplier, in [0, π] */
+    unsigned iterations;          /* Newton iterations taken (0: the start was already converged) */
+    double residual;              /* final scaled residual (see newton_tol) */
+    unsigned long nfev;           /* evaluations of the augmented RHS (each one f, one ∂f/∂y and n³
+                                     multiply-adds) spent in this solve, line-search trials included */
+} rbs_periodic_orbit;
+
+typedef struct rbs_periodic rbs_periodic;
+
+/* Workspace for one problem (integrator of dimension n + n², Newton and eigen buffers), allocated once;
+ * map, solve and locate never allocate. The problem struct is copied. */
+int rbs_periodic_new(rbs_periodic **out, const rbs_periodic_problem *prob, rbs_error *err);
+/* The rotor as a client: parameter = speed Ω [rad/s] (rbs_rotor_set_speed with `fast`), T = 2π/Ω, scales
+ * rbs_rotor_scales, J = rbs_rotor_jacobian_analytic. The rotor is modified (speed) by set_param. */
+int rbs_periodic_new_rotor(rbs_periodic **out, rbs_rotor *rot, int fast, rbs_error *err);
+void rbs_periodic_free(rbs_periodic *p);
+
+/* Set the parameter (calls the problem's set_param). */
+int rbs_periodic_set_param(rbs_periodic *p, double param, rbs_error *err);
+double rbs_periodic_param(const rbs_periodic *p);
+double rbs_periodic_period(const rbs_periodic *p);
+const double *rbs_periodic_scale(const rbs_periodic *p);
+
+/* One shot at the current parameter: xT = Pⁿ(x0) (n = o->period_n) and, when M is not NULL, the monodromy
+ * (n×n row-major). With trJ not NULL, ∫ tr J dt over the shot (Liouville: det M = exp of it). Returns RBS_OK,
+ * RBS_INTEG_DOMAIN (the trajectory left the domain) or another integrator status. *nfev (may be NULL) is
+ * increased by the augmented RHS evaluations. */
+int rbs_periodic_map(rbs_periodic *p, const rbs_periodic_opts *o, const double *x0, double *xT, double *M,
+                     double *trJ, unsigned long *nfev, rbs_error *err);
+
+/* Newton (with backtracking) on Pⁿ(x0) − x0 = 0 from x_start at the current parameter; fills orb with the
+ * orbit, its monodromy and multipliers. Returns RBS_ENUMERIC when it does not converge (orb holds the last
+ * iterate and its residual). */
+int rbs_periodic_solve(rbs_periodic *p, const rbs_periodic_opts *o, const double *x_start,
+                       rbs_periodic_orbit *orb, rbs_error *err);
+
+/* Multipliers of a monodromy matrix (dgeev), sorted by decreasing modulus; *max_abs, *crit_arg as in the
+ * orbit. n <= RBS_PERIODIC_NMAX. */
+int rbs_periodic_multipliers(const double *M, size_t n, double *re, double *im, double *max_abs,
+                             double *crit_arg, rbs_error *err);
+
+enum {
+    RBS_BIF_NONE = 0,
+    RBS_BIF_NEIMARK_SACKER = 1, /* complex pair leaves the unit circle: secondary Hopf, a torus emerges */
+    RBS_BIF_PERIOD_DOUBLING = 2,/* μ = −1 */
+    RBS_BIF_FOLD = 3            /* μ = +1: saddle-node of the orbit (a jump) */
+};
+const char *rbs_bif_name(int type); /* "neimark-sacker", "period-doubling", "fold", "none" */
+
+/* Type of the crossing from the critical (largest) multiplier: complex (|arg μ| in (arg_tol, π − arg_tol))
+ * → Neimark–Sacker, real negative → period doubling, real positive → fold. */
+int rbs_periodic_classify(double mu_re, double mu_im, double arg_tol);
+
+typedef struct rbs_periodic_crossing {
+    double param;              /* located parameter: midpoint of the final bracket */
+    double bracket;            /* width of the final bracket (<= the requested tolerance) */
+    int type;                  /* RBS_BIF_* from the multiplier on the unstable side of the final bracket */
+    double mu_re, mu_im;       /* that critical multiplier (imaginary part >= 0) */
+    double mu_abs, ratio;      /* its modulus and arg μ / 2π in [0, 0.5] (see the note below) */
+    rbs_periodic_orbit stable, unstable; /* orbits at the final bracket's ends */
+    unsigned solves;           /* Newton solves inside locate */
+    unsigned long nfev;        /* augmented RHS evaluations inside locate */
+} rbs_periodic_crossing;
+
+/* Solve max |μ|(p) = 1 between pa (orbit xa, max |μ| < 1) and pb (orbit xb, max |μ| > 1) — both points of
+ * the same continued branch — by the Illinois variant of regula falsi, safeguarded by bisection, until the
+ * bracket is <= ptol wide. Every Newton solve starts from the orbit at the nearer end of the current bracket.
+ * Fails with RBS_EINVAL when the ends do not bracket, RBS_ENUMERIC when a solve fails.
+ *
+ * Frequency ratio: a multiplier μ = e^{(σ + iω_s)nT} only gives ω_s modulo the forcing frequency; the motion
+ * near the orbit is Re[e^{(σ+iω_s)t} p(t)] with p periodic, so a spectrum shows lines at |ratio + k|/n orders
+ * of the running speed (k integer). Which one dominates depends on the Floquet vector p(t): when J varies
+ * little over a revolution (the forced orbit is small), it is the order of the underlying mode ω_d/Ω:
+ * ratio itself when ω_d/Ω < 1/2, 1 − ratio when 1/2 < ω_d/Ω < 1 (tests/test_periodic.c shows both). */
+int rbs_periodic_locate(rbs_periodic *p, const rbs_periodic_opts *o, double pa, const double *xa, double pb,
+                        const double *xb, double ptol, rbs_periodic_crossing *out, rbs_error *err);
+
+enum { RBS_CRIT_UNDETERMINED = 0, RBS_CRIT_SUPERCRITICAL = 1, RBS_CRIT_SUBCRITICAL = 2 };
+const char *rbs_crit_name(int kind); /* "supercritical", "subcritical", "undetermined" */
+
+typedef struct rbs_periodic_criticality {
+    int kind;                  /* RBS_CRIT_* */
+    double jump;               /* extrapolated amplitude at pc over the amplitude at the first point above */
+    double slope;              /* d(a²)/dp of the fit (> 0 for a growing branch) */
+    double hysteresis;         /* pc − p_return (0 when no return speed was given or it is >= pc) */
+    size_t used;               /* points used in the fit */
+} rbs_periodic_criticality;
+
+/* Super- or subcritical from numbers: amplitudes amp[i] >= 0 of the new (sub-synchronous) motion at
+ * parameters p[i] > pc just above the crossing pc (ascending, n >= 0; amplitudes below noise_amp count as
+ * zero). A supercritical branch grows from zero like √(p − pc), so a² is linear in p − pc through 0: fit
+ * a² = α + β (p − pc) on the first min(n, 3) points with a > noise_amp; jump = √max(α, 0) / a_first.
+ * Subcritical when jump > 0.5 (the amplitude does not extrapolate to 0: a jump) or when a coast-down return
+ * p_return (NAN if unknown) lies below pc by more than hyst_tol (hysteresis); supercritical when jump <= 0.5
+ * and β > 0 with two or more points and no hysteresis; otherwise undetermined. */
+int rbs_periodic_criticality_of(double pc, const double *p, const double *amp, size_t n, double noise_amp,
+                                double p_return, double hyst_tol, rbs_periodic_criticality *out,
+                                rbs_error *err);
+
+#endif
