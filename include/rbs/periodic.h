@@ -127,7 +127,7 @@ const char *rbs_crit_name(int kind); /* "supercritical", "subcritical", "undeter
 
 typedef struct rbs_periodic_criticality {
     int kind;                  /* RBS_CRIT_* */
-    double jump;               /* extrapolated amplitude at pc over the amplitude at the first point above */
+    double jump;               /* extrapolated a² at pc over a² at the first point above (0: grows from 0) */
     double slope;              /* d(a²)/dp of the fit (> 0 for a growing branch) */
     double hysteresis;         /* pc − p_return (0 when no return speed was given or it is >= pc) */
     size_t used;               /* points used in the fit */
@@ -136,7 +136,9 @@ typedef struct rbs_periodic_criticality {
 /* Super- or subcritical from numbers: amplitudes amp[i] >= 0 of the new (sub-synchronous) motion at
  * parameters p[i] > pc just above the crossing pc (ascending, n >= 0; amplitudes below noise_amp count as
  * zero). A supercritical branch grows from zero like √(p − pc), so a² is linear in p − pc through 0: fit
- * a² = α + β (p − pc) on the first min(n, 3) points with a > noise_amp; jump = √max(α, 0) / a_first.
+ * a² = α + β (p − pc) on the first min(n, 3) points with a > noise_amp; jump = max(α, 0) / a_first² (the share of
+ * the first a² that growth from zero does not explain: ≈ 0 for a √ law, ≈ 1 for a jump; curvature of the
+ * branch over the fitted points adds a little, e.g. 0.12 for r² = (b + √(b² + 4δ))/2 at δ/b² ≈ 0.04 .. 0.16).
  * Subcritical when jump > 0.5 (the amplitude does not extrapolate to 0: a jump) or when a coast-down return
  * p_return (NAN if unknown) lies below pc by more than hyst_tol (hysteresis); supercritical when jump <= 0.5
  * and β > 0 with two or more points and no hysteresis; otherwise undetermined. */

@@ -475,7 +475,7 @@ int rbs_periodic_criticality_of(double pc, const double *pv, const double *amp, 
         const double beta = den != 0.0 ? ((double)m * sxy - sx * sy) / den : NAN;
         const double alpha = (sy - beta * sx) / (double)m;
         out->slope = beta;
-        out->jump = sqrt(fmax(alpha, 0.0)) / a_first;
+        out->jump = fmax(alpha, 0.0) / (a_first * a_first);
     } else if (m == 1) {
         out->jump = NAN; /* one point cannot tell a √ law from a jump */
     }

@@ -1,0 +1,970 @@
+/* test_periodic.c — analytic Jacobians (rotor.c, bearing.c) and the shooting / Floquet module (periodic.c).
+ *
+ * References, none of them the code under test:
+ *  - Jacobians against central differences of the right-hand sides they differentiate, at random states;
+ *  - a linear forced damped oscillator pair: the periodic solution in closed form (complex amplitude
+ *    F/(ω² − Ω² + 2iζωΩ)) and the multipliers exp(λ_i T), λ = −ζω ± iω√(1−ζ²), also for Pⁿ (exp(nλT));
+ *  - Liouville's formula det M = exp(∫₀ᵀ tr J dt) on the rotor (det by LU, the integral by quadrature);
+ *  - the monodromy against central differences of the stroboscopic map computed by a separate plain
+ *    integration of the state (no variational equations);
+ *  - a forced system with a known Neimark–Sacker point: a linear oscillator whose damping c0 − c1Ω crosses
+ *    zero at Ω* = c0/c1, driven one-way into a forced oscillator (block-triangular Jacobian on the orbit, so
+ *    the multipliers are exp(λ T) of the oscillator: |μ| = 1 exactly at Ω*, arg μ = 2π ω0/Ω* mod 2π);
+ *    a scalar one whose multiplier crosses +1 (fold type);
+ *  - a Hopf normal form with quintic saturation, z' = (c1(Ω − Ω*) + iω0) z + (b|z|² − |z|⁴) z, driven
+ *    one-way into a forced oscillator: b < 0 is supercritical (cycle r² = (b + √(b² + 4δ))/2 from zero),
+ *    b > 0 subcritical with the large cycle down to δ = −b²/4, i.e. an analytic hysteresis width
+ *    b²/(4 c1); time-domain run-up / coast-down sweeps here measure the amplitudes;
+ *  - pump-default: the located loss of synchronous stability converged in the integrator tolerance
+ *    (1e-8 against 1e-10) and below the time-domain grid events (which are biased upward). */
+#include <setjmp.h>
+#include <stdarg.h>
+#include <stddef.h>
+#include <stdint.h>
+#include <cmocka.h>
+
+#include "testutil.h"
+
+#include <complex.h>
+#include <lapacke.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rbs/bearing.h"
+#include "rbs/integrator.h"
+#include "rbs/periodic.h"
+#include "rbs/rotor.h"
+#include "rbs/stability.h"
+#include "rbs/variant.h"
+
+static uint64_t rng_state = 0x9e710d1cull;
+static double urand(void) { return test_uniform(&rng_state); }
+static double urange(double a, double b) { return a + (b - a) * urand(); }
+
+static const char *variant_path(void)
+{
+    static const char *cand[] = {"templates/variants/pump-default.ini", "../templates/variants/pump-default.ini"};
+    for (int i = 0; i < 2; i++) {
+        FILE *f = fopen(cand[i], "r");
+        if (f) {
+            fclose(f);
+            return cand[i];
+        }
+    }
+    return cand[0];
+}
+
+static int setup_variant(void **state)
+{
+    rbs_variant *v = calloc(1, sizeof *v);
+    rbs_error err;
+    if (!v || rbs_variant_load(v, variant_path(), &err) != RBS_OK) {
+        fprintf(stderr, "cannot load %s: %s\n", variant_path(), v ? err.msg : "out of memory");
+        free(v);
+        return -1;
+    }
+    *state = v;
+    return 0;
+}
+
+static int teardown_variant(void **state)
+{
+    rbs_variant *v = *state;
+    rbs_variant_release(v);
+    free(v);
+    return 0;
+}
+
+/* ---------------------------------------------------------------------------------------------------- */
+/* Jacobians */
+
+static void test_bearing_jacobian(void **state)
+{
+    (void)state;
+    double worst = 0.0;
+    for (int trial = 0; trial < 400; trial++) {
+        const double rho = 0.93 * sqrt(urand()), th = urange(-M_PI, M_PI);
+        const double q[4] = {rho * cos(th), rho * sin(th), urange(-0.8, 0.8), urange(-0.8, 0.8)};
+        double fx, fy, dfx[4], dfy[4], gx, gy;
+        assert_int_equal(rbs_bearing_force_dimless_jac(q[0], q[1], q[2], q[3], &fx, &fy, dfx, dfy), 0);
+        assert_int_equal(rbs_bearing_force_dimless(q[0], q[1], q[2], q[3], &gx, &gy), 0);
+        assert_double_equal(fx, gx, 1e-13 * fmax(fabs(gx), fabs(gy))); /* the force function's value */
+        assert_double_equal(fy, gy, 1e-13 * fmax(fabs(gx), fabs(gy)));
+        double fmag = fmax(fabs(fx), fabs(fy));
+        for (int k = 0; k < 4; k++) {
+            double qp[4], qm[4], pxp, pyp, pxm, pym;
+            memcpy(qp, q, sizeof q);
+            memcpy(qm, q, sizeof q);
+            const double h = 1e-6 * (k < 2 ? 1.0 - rho : 1.0);
+            qp[k] += h;
+            qm[k] -= h;
+            rbs_bearing_force_dimless(qp[0], qp[1], qp[2], qp[3], &pxp, &pyp);
+            rbs_bearing_force_dimless(qm[0], qm[1], qm[2], qm[3], &pxm, &pym);
+            const double ex = (pxp - pxm) / (2 * h), ey = (pyp - pym) / (2 * h);
+            const double sc = fmax(fmax(fabs(ex), fabs(ey)), fmag);
+            worst = fmax(worst, fmax(fabs(ex - dfx[k]), fabs(ey - dfy[k])) / sc);
+        }
+    }
+    print_message("bearing Jacobian vs central differences: worst relative %.3g\n", worst);
+    assert_true(worst < 1e-6);
+    /* contact and the r = 0 point */
+    double fx, fy, d1[4], d2[4];
+    assert_int_equal(rbs_bearing_force_dimless_jac(0.8, 0.6, 0.1, 0.2, &fx, &fy, d1, d2), 1);
+    assert_true(fx == 0.0 && d1[0] == 0.0 && d2[3] == 0.0);
+    assert_int_equal(rbs_bearing_force_dimless_jac(0.2, 0.3, -0.15, 0.1, &fx, &fy, d1, d2), 0);
+    assert_true(fx == 0.0 && fy == 0.0);
+    /* dimensional form: chain rule with the scales */
+    rbs_bearing_params b = {0.025, 0.02, 8e-5, 0.018};
+    double Fx, Fy, dX[4], dY[4], gx2, gy2, dgx[4], dgy[4];
+    const double W = 523.7, c = b.clearance;
+    assert_int_equal(rbs_bearing_force_jac(&b, W, 0.31 * c, -0.42 * c, 0.05 * c * W, 0.11 * c * W, &Fx, &Fy, dX, dY), 0);
+    rbs_bearing_force_dimless_jac(0.31, -0.42, 0.05, 0.11, &gx2, &gy2, dgx, dgy);
+    const double s = rbs_bearing_scale(&b, W);
+    assert_double_equal(Fx, s * gx2, 1e-12 * fabs(Fx));
+    assert_double_equal(dX[0], s / c * dgx[0], 1e-12 * fabs(dX[0]));
+    assert_double_equal(dY[3], s / (c * W) * dgy[3], 1e-12 * fabs(dY[3]));
+}
+
+/* analytic rotor Jacobian vs central differences of rbs_rotor_rhs at (t, y), rows compared in scaled
+ * units (entry error over the row's largest entry of S⁻¹ J S) */
+static double rotor_jac_check(rbs_rotor *r, int trials, double step)
+{
+    double sc[RBS_NSTATE], worst = 0.0;
+    rbs_rotor_scales(r, sc);
+    const double W = rbs_rotor_speed(r);
+    for (int trial = 0; trial < trials; trial++) {
+        double y[RBS_NSTATE], J[144];
+        for (int b = 0; b < 3; b++) {
+            const double rr = (b == 0 ? 0.85 : 0.8) * sqrt(urand()), th = urange(-M_PI, M_PI);
+            y[2 * b] = rr * cos(th) * sc[2 * b];
+            y[2 * b + 1] = rr * sin(th) * sc[2 * b + 1];
+        }
+        for (int i = 6; i < 12; i++)
+            y[i] = urange(-0.6, 0.6) * sc[i];
+        const double t = urange(0.0, 2 * M_PI / W);
+        assert_int_equal(rbs_rotor_jacobian_analytic(t, y, J, r), 0);
+        for (int k = 0; k < RBS_NSTATE; k++) {
+            double yp[RBS_NSTATE], ym[RBS_NSTATE], fp[RBS_NSTATE], fm[RBS_NSTATE];
+            memcpy(yp, y, sizeof y);
+            memcpy(ym, y, sizeof y);
+            const double h = step * sc[k];
+            yp[k] += h;
+            ym[k] -= h;
+            assert_int_equal(rbs_rotor_rhs(t, yp, fp, r), 0);
+            assert_int_equal(rbs_rotor_rhs(t, ym, fm, r), 0);
+            for (int i = 0; i < RBS_NSTATE; i++)
+                J[i * RBS_NSTATE + k] -= (fp[i] - fm[i]) / (2 * h); /* J now holds analytic − FD */
+        }
+        /* row scale from the analytic matrix recomputed */
+        double Ja[144];
+        rbs_rotor_jacobian_analytic(t, y, Ja, r);
+        for (int i = 0; i < RBS_NSTATE; i++) {
+            double rs = 0.0, re = 0.0;
+            for (int k = 0; k < RBS_NSTATE; k++) {
+                rs = fmax(rs, fabs(Ja[i * RBS_NSTATE + k]) * sc[k] / sc[i]);
+                re = fmax(re, fabs(J[i * RBS_NSTATE + k]) * sc[k] / sc[i]);
+            }
+            worst = fmax(worst, re / rs);
+        }
+    }
+    return worst;
+}
+
+static void test_rotor_jacobian(void **state)
+{
+    rbs_variant *v = *state;
+    rbs_error err;
+    const double speeds[] = {143.7, 387.3, 726.9, 1187.4};
+    for (int method = 0; method < 2; method++) {
+        rbs_rotor *r = NULL;
+        assert_int_equal(rbs_rotor_new(&r, &v->model, method, &err), RBS_OK);
+        for (int fast = 1; fast >= 0; fast--) {
+            if (!fast && method == RBS_METHOD_TRAD)
+                continue;
+            for (size_t s = 0; s < 4; s++) {
+                if (!fast && s % 2) /* the direct path is slow: two speeds */
+                    continue;
+                assert_int_equal(rbs_rotor_set_speed(r, speeds[s], fast, &err), RBS_OK);
+                const double w = rotor_jac_check(r, fast ? 40 : 8, 1e-6);
+                print_message("rotor Jacobian %s%s at %g rad/s: worst scaled relative error %.3g\n",
+                              rbs_method_name(method), fast ? "" : " (direct)", speeds[s], w);
+                assert_true(w < (fast ? 1e-6 : 1e-5));
+                /* the autonomous part agrees with the finite-difference rbs_rotor_jacobian */
+                double y[RBS_NSTATE], Jfd[144], Ja[144];
+                assert_int_equal(rbs_rotor_equilibrium(r, y, NULL, &err), RBS_OK);
+                assert_int_equal(rbs_rotor_jacobian(r, y, Jfd, &err), RBS_OK);
+                rbs_rotor_set_unbalance(r, 0);
+                assert_int_equal(rbs_rotor_jacobian_analytic(0.37, y, Ja, r), 0);
+                rbs_rotor_set_unbalance(r, 1);
+                double sc[RBS_NSTATE], d = 0.0, mx = 0.0;
+                rbs_rotor_scales(r, sc);
+                for (int i = 0; i < 144; i++) {
+                    const double f = sc[i % 12] / sc[i / 12];
+                    d = fmax(d, fabs(Ja[i] - Jfd[i]) * f);
+                    mx = fmax(mx, fabs(Ja[i]) * f);
+                }
+                assert_true(d < 1e-6 * mx);
+            }
+        }
+        /* outside the range */
+        double y[RBS_NSTATE] = {0}, J[144];
+        y[0] = 1.01 * v->model.seal.clearance;
+        assert_int_equal(rbs_rotor_jacobian_analytic(0.0, y, J, r), 1);
+        y[0] = 0.0;
+        y[2] = 1.01 * v->model.bearing.clearance;
+        assert_int_equal(rbs_rotor_jacobian_analytic(0.0, y, J, r), 1);
+        rbs_rotor_free(r);
+    }
+}
+
+/* ---------------------------------------------------------------------------------------------------- */
+/* Generic test systems */
+
+/* Two linear damped oscillators, the first forced: x'' + 2ζ1ω1 x' + ω1² x = F cos Ωt, u'' + 2ζ2ω2 u' + ω2² u = 0 */
+typedef struct lin2 {
+    double w1, z1, w2, z2, F, W;
+} lin2;
+
+static int lin2_rhs(double t, const double *y, double *f, void *ctx)
+{
+    const lin2 *s = ctx;
+    f[0] = y[1];
+    f[1] = s->F * cos(s->W * t) - 2 * s->z1 * s->w1 * y[1] - s->w1 * s->w1 * y[0];
+    f[2] = y[3];
+    f[3] = -2 * s->z2 * s->w2 * y[3] - s->w2 * s->w2 * y[2];
+    return 0;
+}
+
+static int lin2_jac(double t, const double *y, double *J, void *ctx)
+{
+    (void)t, (void)y;
+    const lin2 *s = ctx;
+    memset(J, 0, 16 * sizeof *J);
+    J[1] = 1;
+    J[4] = -s->w1 * s->w1;
+    J[5] = -2 * s->z1 * s->w1;
+    J[11] = 1;
+    J[14] = -s->w2 * s->w2;
+    J[15] = -2 * s->z2 * s->w2;
+    return 0;
+}
+
+static int lin2_setp(void *ctx, double p, double *period, double *scale, rbs_error *err)
+{
+    (void)err;
+    lin2 *s = ctx;
+    s->W = p;
+    *period = 2 * M_PI / p;
+    scale[0] = scale[2] = 1.0;
+    scale[1] = scale[3] = p;
+    return RBS_OK;
+}
+
+static int cmp_c(const void *a, const void *b)
+{
+    const double complex x = *(const double complex *)a, y = *(const double complex *)b;
+    if (cimag(x) != cimag(y))
+        return cimag(x) < cimag(y) ? -1 : 1;
+    return (creal(x) > creal(y)) - (creal(x) < creal(y));
+}
+
+static void test_linear_oscillator(void **state)
+{
+    (void)state;
+    lin2 s = {.w1 = 3.17, .z1 = 0.083, .w2 = 5.41, .z2 = 0.0371, .F = 2.385};
+    rbs_periodic_problem pr = {.n = 4, .rhs = lin2_rhs, .jac = lin2_jac, .set_param = lin2_setp, .ctx = &s};
+    rbs_periodic *p = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_periodic_new(&p, &pr, &err), RBS_OK);
+    rbs_periodic_opts o;
+    rbs_periodic_opts_default(&o);
+    o.tolerance = 1e-11;
+    const double W = 2.9137;
+    assert_int_equal(rbs_periodic_set_param(p, W, &err), RBS_OK);
+    const double T = 2 * M_PI / W;
+    for (unsigned nper = 1; nper <= 3; nper++) {
+        o.period_n = nper;
+        rbs_periodic_orbit orb;
+        const double x0[4] = {0.3, -0.2, 0.1, 0.05};
+        assert_int_equal(rbs_periodic_solve(p, &o, x0, &orb, &err), RBS_OK);
+        assert_true(orb.residual <= 1e-10);
+        assert_true(orb.iterations <= 2); /* a linear map: one Newton step (plus one for round-off) */
+        /* closed-form periodic solution at t = 0: x = Re(A), x' = Re(iΩA), A = F/(ω² − Ω² + 2iζωΩ) */
+        const double complex A = s.F / (s.w1 * s.w1 - W * W + 2 * I * s.z1 * s.w1 * W);
+        assert_double_equal(orb.x0[0], creal(A), 1e-8 * cabs(A));
+        assert_double_equal(orb.x0[1], creal(I * W * A), 1e-8 * W * cabs(A));
+        assert_double_equal(orb.x0[2], 0.0, 1e-12);
+        /* multipliers exp(nλT) */
+        double complex ex[4], got[4];
+        const double wz[2][2] = {{s.w1, s.z1}, {s.w2, s.z2}};
+        for (int b = 0; b < 2; b++) {
+            const double complex lam = -wz[b][1] * wz[b][0] + I * wz[b][0] * sqrt(1 - wz[b][1] * wz[b][1]);
+            ex[2 * b] = cexp(lam * (double)nper * T);
+            ex[2 * b + 1] = conj(ex[2 * b]);
+        }
+        for (int i = 0; i < 4; i++)
+            got[i] = orb.mu_re[i] + I * orb.mu_im[i];
+        qsort(ex, 4, sizeof ex[0], cmp_c);
+        qsort(got, 4, sizeof got[0], cmp_c);
+        double worst = 0.0;
+        for (int i = 0; i < 4; i++)
+            worst = fmax(worst, cabs(got[i] - ex[i]));
+        print_message("linear oscillators, P^%u: multipliers off exp(n lambda T) by %.3g\n", nper, worst);
+        assert_true(worst < 1e-9);
+        /* sorted by decreasing modulus; max_abs and crit_arg consistent */
+        for (int i = 1; i < 4; i++)
+            assert_true(hypot(orb.mu_re[i], orb.mu_im[i]) <= hypot(orb.mu_re[i - 1], orb.mu_im[i - 1]) * (1 + 1e-15));
+        assert_double_equal(orb.max_abs, hypot(orb.mu_re[0], orb.mu_im[0]), 0.0);
+        const double lead = exp(-s.z2 * s.w2 * (double)nper * T); /* oscillator 2 is the least damped */
+        assert_double_equal(orb.max_abs, lead, 1e-9);
+        double ea = fmod(s.w2 * sqrt(1 - s.z2 * s.z2) * (double)nper * T, 2 * M_PI);
+        if (ea > M_PI)
+            ea = 2 * M_PI - ea;
+        assert_double_equal(orb.crit_arg, ea, 1e-8);
+    }
+    /* Liouville on this system: ∫ tr J = −(2ζ1ω1 + 2ζ2ω2) T */
+    o.period_n = 1;
+    double x0[4] = {0.1, 0.2, 0.3, 0.4}, xT[4], M[16], trJ = 0;
+    assert_int_equal(rbs_periodic_map(p, &o, x0, xT, M, &trJ, NULL, &err), RBS_OK);
+    assert_double_equal(trJ, -2 * (s.z1 * s.w1 + s.z2 * s.w2) * T, 1e-10);
+    rbs_periodic_free(p);
+}
+
+/* ---------------------------------------------------------------------------------------------------- */
+/* Rotor: Liouville and the monodromy against differences of the map */
+
+static double log_abs_det(const double *A, int n)
+{
+    double B[144];
+    lapack_int piv[12];
+    memcpy(B, A, (size_t)(n * n) * sizeof *B);
+    if (LAPACKE_dgetrf(LAPACK_ROW_MAJOR, n, n, B, n, piv) != 0)
+        return NAN;
+    double s = 0.0;
+    for (int i = 0; i < n; i++)
+        s += log(fabs(B[i * n + i]));
+    return s;
+}
+
+/* Pⁿ by a plain state integration (no variational equations) */
+static int plain_map(const rbs_rotor *r, rbs_integrator *it, double tol, const double *x0, double *xT)
+{
+    double sc[RBS_NSTATE], atol[RBS_NSTATE];
+    rbs_rotor_scales(r, sc);
+    for (int i = 0; i < RBS_NSTATE; i++)
+        atol[i] = tol * sc[i];
+    const double T = 2 * M_PI / rbs_rotor_speed(r);
+    rbs_ode_opts oo = {.rtol = tol, .atol = atol, .h_init = T / 200, .h_max = T / 8};
+    rbs_error err;
+    int st = rbs_integrator_reset(it, rbs_rotor_rhs, (void *)r, &oo, 0.0, x0, &err);
+    while (st == RBS_OK && rbs_integrator_t(it) < T)
+        st = rbs_integrator_step(it, T, &err);
+    memcpy(xT, rbs_integrator_y(it), RBS_NSTATE * sizeof *xT);
+    return st;
+}
+
+static void test_rotor_liouville_and_fd(void **state)
+{
+    rbs_variant *v = *state;
+    rbs_error err;
+    rbs_integrator *it = NULL;
+    assert_int_equal(rbs_integrator_new(&it, RBS_NSTATE, &err), RBS_OK);
+    const double speeds[] = {412.9, 738.3, 1003.7, 1377.1};
+    for (int method = 0; method < 2; method++) {
+        rbs_rotor *r = NULL;
+        rbs_periodic *p = NULL;
+        assert_int_equal(rbs_rotor_new(&r, &v->model, method, &err), RBS_OK);
+        assert_int_equal(rbs_periodic_new_rotor(&p, r, 1, &err), RBS_OK);
+        rbs_periodic_opts o;
+        rbs_periodic_opts_default(&o);
+        o.tolerance = 1e-11;
+        double y[RBS_NSTATE];
+        assert_int_equal(rbs_periodic_set_param(p, speeds[0], &err), RBS_OK);
+        assert_int_equal(rbs_rotor_equilibrium(r, y, NULL, &err), RBS_OK);
+        int checked = 0;
+        for (size_t k = 0; k < 4; k++) {
+            assert_int_equal(rbs_periodic_set_param(p, speeds[k], &err), RBS_OK);
+            rbs_periodic_orbit orb;
+            int st = rbs_periodic_solve(p, &o, y, &orb, &err);
+            if (st != RBS_OK)
+                fail_msg("%s", err.msg);
+            memcpy(y, orb.x0, sizeof y);
+            double xT[RBS_NSTATE], M[144], trJ = 0.0;
+            assert_int_equal(rbs_periodic_map(p, &o, orb.x0, xT, M, &trJ, NULL, &err), RBS_OK);
+            /* Liouville. The multipliers span many decades (the oil film damps fast), and the smallest are
+             * resolved only to the absolute tolerance, so compare log|det| with a tolerance set by the
+             * smallest multiplier it would take to move it: a relative error e of μ_min moves it by e. */
+            const double ld = log_abs_det(M, RBS_NSTATE);
+            const double mu_min = hypot(orb.mu_re[11], orb.mu_im[11]);
+            print_message("%s %g rad/s: log|det M| = %.9g, int tr J = %.9g, |mu| %.6g .. %.3g, Newton %u its, "
+                          "residual %.2g\n", rbs_method_name(method), speeds[k], ld, trJ, orb.max_abs, mu_min,
+                          orb.iterations, orb.residual);
+            assert_true(orb.residual <= 1e-10);
+            checked += mu_min > 1e-10;
+            if (mu_min > 1e-10)
+                assert_true(fabs(ld - trJ) < 1e-7 * fabs(trJ));
+            else /* multipliers below the absolute tolerance are not resolved: no claim on det M */
+                print_message("  (smallest multiplier below the tolerance: Liouville not checked here)\n");
+            /* monodromy against central differences of a plain-integration map, scaled units */
+            const double *sc = rbs_periodic_scale(p);
+            double worst = 0.0, mx = 0.0;
+            for (int j = 0; j < RBS_NSTATE; j++) {
+                double xp[RBS_NSTATE], xm[RBS_NSTATE], fp[RBS_NSTATE], fm[RBS_NSTATE];
+                memcpy(xp, orb.x0, sizeof xp);
+                memcpy(xm, orb.x0, sizeof xm);
+                const double h = 1e-4 * sc[j];
+                xp[j] += h;
+                xm[j] -= h;
+                assert_int_equal(plain_map(r, it, 1e-13, xp, fp), RBS_OK);
+                assert_int_equal(plain_map(r, it, 1e-13, xm, fm), RBS_OK);
+                for (int i = 0; i < RBS_NSTATE; i++) {
+                    const double fd = (fp[i] - fm[i]) / (2 * h) * sc[j] / sc[i];
+                    const double va = M[i * RBS_NSTATE + j] * sc[j] / sc[i];
+                    worst = fmax(worst, fabs(fd - va));
+                    mx = fmax(mx, fabs(va));
+                }
+            }
+            print_message("  monodromy vs differences of the map: %.3g of max |entry| %.3g\n", worst / mx, mx);
+            assert_true(worst <= 1e-6 * mx);
+        }
+        assert_true(checked >= 2);
+        rbs_periodic_free(p);
+        rbs_rotor_free(r);
+    }
+    rbs_integrator_free(it);
+}
+
+/* ---------------------------------------------------------------------------------------------------- */
+/* Known Neimark–Sacker point: z'' + (c0 − c1Ω) z' + ω0² z = 0 driving w'' + 2ζ w' + w = cos Ωt + γ z² */
+typedef struct ns4 {
+    double c0, c1, w0, zeta, gam, W;
+} ns4;
+
+static int ns4_rhs(double t, const double *y, double *f, void *ctx)
+{
+    const ns4 *s = ctx;
+    f[0] = y[1];
+    f[1] = -(s->c0 - s->c1 * s->W) * y[1] - s->w0 * s->w0 * y[0];
+    f[2] = y[3];
+    f[3] = cos(s->W * t) + s->gam * y[0] * y[0] - 2 * s->zeta * y[3] - y[2] - 0.3 * y[2] * y[2] * y[2];
+    return 0;
+}
+
+static int ns4_jac(double t, const double *y, double *J, void *ctx)
+{
+    (void)t;
+    const ns4 *s = ctx;
+    memset(J, 0, 16 * sizeof *J);
+    J[1] = 1;
+    J[4] = -s->w0 * s->w0;
+    J[5] = -(s->c0 - s->c1 * s->W);
+    J[11] = 1;
+    J[12] = 2 * s->gam * y[0];
+    J[14] = -1 - 0.9 * y[2] * y[2];
+    J[15] = -2 * s->zeta;
+    return 0;
+}
+
+static int ns4_setp(void *ctx, double p, double *period, double *scale, rbs_error *err)
+{
+    (void)err;
+    ns4 *s = ctx;
+    s->W = p;
+    *period = 2 * M_PI / p;
+    for (int i = 0; i < 4; i++)
+        scale[i] = 1.0;
+    return RBS_OK;
+}
+
+static void test_known_neimark_sacker(void **state)
+{
+    (void)state;
+    /* ω0/Ω* = 0.58 and 0.42: the ratio is frac(ω0/Ω*) folded into [0, 1/2], so 0.42 both times */
+    const double ratios[2] = {0.58, 0.42};
+    for (int c = 0; c < 2; c++) {
+        ns4 s = {.c0 = 0.1731, .c1 = 0.0957, .zeta = 0.21, .gam = 0.37};
+        const double Wstar = s.c0 / s.c1;
+        s.w0 = ratios[c] * Wstar;
+        rbs_periodic_problem pr = {.n = 4, .rhs = ns4_rhs, .jac = ns4_jac, .set_param = ns4_setp, .ctx = &s};
+        rbs_periodic *p = NULL;
+        rbs_error err;
+        assert_int_equal(rbs_periodic_new(&p, &pr, &err), RBS_OK);
+        rbs_periodic_opts o;
+        rbs_periodic_opts_default(&o);
+        o.tolerance = 1e-11;
+        /* continued branch from a stable point below to one above */
+        const double pa = 0.93 * Wstar, pb = 1.08 * Wstar;
+        double x[4] = {0.01, 0.0, 0.2, 0.1};
+        rbs_periodic_orbit oa, ob;
+        assert_int_equal(rbs_periodic_set_param(p, pa, &err), RBS_OK);
+        assert_int_equal(rbs_periodic_solve(p, &o, x, &oa, &err), RBS_OK);
+        assert_true(oa.max_abs < 1.0);
+        assert_double_equal(oa.x0[0], 0.0, 1e-10); /* the orbit has z = 0 */
+        for (double q = pa + 0.01 * Wstar; q <= pb + 1e-9; q += 0.01 * Wstar) {
+            assert_int_equal(rbs_periodic_set_param(p, q, &err), RBS_OK);
+            assert_int_equal(rbs_periodic_solve(p, &o, q == pa + 0.01 * Wstar ? oa.x0 : ob.x0, &ob, &err), RBS_OK);
+        }
+        assert_true(ob.max_abs > 1.0);
+        rbs_periodic_crossing cr;
+        int st = rbs_periodic_locate(p, &o, pa, oa.x0, ob.param, ob.x0, 1e-7 * Wstar, &cr, &err);
+        if (st != RBS_OK)
+            fail_msg("%s", err.msg);
+        print_message("known NS at %.10g: located %.10g (%.2g relative), ratio %.6f, %u solves, %lu evaluations\n",
+                      Wstar, cr.param, fabs(cr.param / Wstar - 1), cr.ratio, cr.solves, cr.nfev);
+        assert_true(fabs(cr.param / Wstar - 1) < 1e-6);
+        assert_true(cr.bracket <= 1e-7 * Wstar);
+        assert_int_equal(cr.type, RBS_BIF_NEIMARK_SACKER);
+        assert_string_equal(rbs_bif_name(cr.type), "neimark-sacker");
+        assert_double_equal(cr.ratio, 0.42, 1e-6);
+        assert_double_equal(cr.mu_abs, 1.0, 1e-6);
+        assert_true(cr.stable.max_abs < 1.0 && cr.unstable.max_abs > 1.0);
+        rbs_periodic_free(p);
+    }
+}
+
+/* Fold type: x' = a(Ω) x + sin Ωt with a = κ(Ω − Ω*): μ = exp(a T) crosses +1 at Ω* */
+typedef struct fold1 {
+    double kappa, Wstar, W;
+} fold1;
+static int fold1_rhs(double t, const double *y, double *f, void *ctx)
+{
+    const fold1 *s = ctx;
+    f[0] = s->kappa * (s->W - s->Wstar) * y[0] + sin(s->W * t);
+    return 0;
+}
+static int fold1_jac(double t, const double *y, double *J, void *ctx)
+{
+    (void)t, (void)y;
+    const fold1 *s = ctx;
+    J[0] = s->kappa * (s->W - s->Wstar);
+    return 0;
+}
+static int fold1_setp(void *ctx, double p, double *period, double *scale, rbs_error *err)
+{
+    (void)err;
+    fold1 *s = ctx;
+    s->W = p;
+    *period = 2 * M_PI / p;
+    scale[0] = 1.0;
+    return RBS_OK;
+}
+
+static void test_fold_and_classify(void **state)
+{
+    (void)state;
+    fold1 s = {.kappa = 0.731, .Wstar = 3.385};
+    rbs_periodic_problem pr = {.n = 1, .rhs = fold1_rhs, .jac = fold1_jac, .set_param = fold1_setp, .ctx = &s};
+    rbs_periodic *p = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_periodic_new(&p, &pr, &err), RBS_OK);
+    rbs_periodic_opts o;
+    rbs_periodic_opts_default(&o);
+    o.tolerance = 1e-11;
+    const double xa = 0.1, xb = 0.1;
+    rbs_periodic_crossing cr;
+    assert_int_equal(rbs_periodic_locate(p, &o, 3.1, &xa, 3.6, &xb, 1e-8, &cr, &err), RBS_OK);
+    assert_double_equal(cr.param, s.Wstar, 1e-8);
+    assert_int_equal(cr.type, RBS_BIF_FOLD);
+    assert_double_equal(cr.ratio, 0.0, 0.0);
+    /* ends that do not bracket */
+    assert_int_equal(rbs_periodic_locate(p, &o, 3.1, &xa, 3.2, &xb, 1e-8, &cr, &err), RBS_EINVAL);
+    assert_int_equal(rbs_periodic_locate(p, &o, 3.1, &xa, 3.6, &xb, 0.0, &cr, &err), RBS_EINVAL);
+    rbs_periodic_free(p);
+    /* the type from the critical multiplier */
+    assert_int_equal(rbs_periodic_classify(-1.0003, 0.0, 1e-6), RBS_BIF_PERIOD_DOUBLING);
+    assert_int_equal(rbs_periodic_classify(1.0002, 0.0, 1e-6), RBS_BIF_FOLD);
+    assert_int_equal(rbs_periodic_classify(cos(2.1), sin(2.1), 1e-6), RBS_BIF_NEIMARK_SACKER);
+    assert_int_equal(rbs_periodic_classify(-cos(1e-7), sin(1e-7), 1e-6), RBS_BIF_PERIOD_DOUBLING);
+    assert_string_equal(rbs_bif_name(RBS_BIF_PERIOD_DOUBLING), "period-doubling");
+    assert_string_equal(rbs_bif_name(RBS_BIF_FOLD), "fold");
+    assert_string_equal(rbs_bif_name(RBS_BIF_NONE), "none");
+}
+
+/* ---------------------------------------------------------------------------------------------------- */
+/* Hopf normal form with quintic saturation, one-way into a forced oscillator (see the file comment) */
+typedef struct hopf {
+    double c1, Wstar, w0, b, W;
+} hopf;
+
+static int hopf_rhs(double t, const double *y, double *f, void *ctx)
+{
+    const hopf *s = ctx;
+    const double r2 = y[0] * y[0] + y[1] * y[1];
+    const double g = s->c1 * (s->W - s->Wstar) + s->b * r2 - r2 * r2;
+    f[0] = g * y[0] - s->w0 * y[1];
+    f[1] = g * y[1] + s->w0 * y[0];
+    f[2] = y[3];
+    f[3] = 900.0 * cos(s->W * t) + 50.0 * r2 - 6.0 * y[3] - 900.0 * y[2];
+    return 0;
+}
+
+static int hopf_jac(double t, const double *y, double *J, void *ctx)
+{
+    (void)t;
+    const hopf *s = ctx;
+    const double r2 = y[0] * y[0] + y[1] * y[1];
+    const double g = s->c1 * (s->W - s->Wstar) + s->b * r2 - r2 * r2;
+    const double gr = s->b - 2 * r2; /* ∂g/∂(r²) */
+    memset(J, 0, 16 * sizeof *J);
+    J[0] = g + 2 * gr * y[0] * y[0];
+    J[1] = 2 * gr * y[0] * y[1] - s->w0;
+    J[4] = 2 * gr * y[0] * y[1] + s->w0;
+    J[5] = g + 2 * gr * y[1] * y[1];
+    J[11] = 1;
+    J[12] = 100.0 * y[0];
+    J[13] = 100.0 * y[1];
+    J[14] = -900.0;
+    J[15] = -6.0;
+    return 0;
+}
+
+static int hopf_setp(void *ctx, double p, double *period, double *scale, rbs_error *err)
+{
+    (void)err;
+    hopf *s = ctx;
+    s->W = p;
+    *period = 2 * M_PI / p;
+    scale[0] = scale[1] = scale[2] = 1.0;
+    scale[3] = p;
+    return RBS_OK;
+}
+
+/* time-domain sweep: each speed `revs` periods from the previous state; amplitude = max |z| over the last
+ * `kept` periods (sampled at 64 points a period) */
+static void hopf_sweep(hopf *s, rbs_integrator *it, const double *grid, size_t ng, double *y, double *amp)
+{
+    rbs_error err;
+    for (size_t g = 0; g < ng; g++) {
+        s->W = grid[g];
+        const double T = 2 * M_PI / s->W;
+        const unsigned revs = 400, kept = 40;
+        double atol[4] = {1e-9, 1e-9, 1e-9, 1e-9 * s->W};
+        rbs_ode_opts oo = {.rtol = 1e-9, .atol = atol, .h_init = T / 100, .h_max = T / 16};
+        y[1] += 1e-4; /* a small kick, as noise would give: lets an unstable orbit leave */
+        assert_int_equal(rbs_integrator_reset(it, hopf_rhs, s, &oo, 0.0, y, &err), RBS_OK);
+        double a = 0.0;
+        unsigned long j = 0;
+        const double tk = (revs - kept) * T, tend = revs * T, dt = T / 64;
+        while (rbs_integrator_t(it) < tend) {
+            assert_int_equal(rbs_integrator_step(it, tend, &err), RBS_OK);
+            for (;;) {
+                const double tj = tk + (double)j * dt;
+                if (tj > rbs_integrator_t(it) || tj > tend)
+                    break;
+                if (tj >= rbs_integrator_t_prev(it)) {
+                    double z[2];
+                    rbs_integrator_dense(it, tj, 0, 2, z);
+                    a = fmax(a, hypot(z[0], z[1]));
+                }
+                j++;
+            }
+        }
+        amp[g] = a;
+        memcpy(y, rbs_integrator_y(it), 4 * sizeof *y);
+    }
+}
+
+static void test_criticality_hysteresis(void **state)
+{
+    (void)state;
+    rbs_integrator *it = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_integrator_new(&it, 4, &err), RBS_OK);
+    const double bs[2] = {-4.0, 4.0}; /* supercritical, subcritical */
+    for (int c = 0; c < 2; c++) {
+        hopf s = {.c1 = 1.0, .Wstar = 100.37, .w0 = 41.3, .b = bs[c]};
+        rbs_periodic_problem pr = {.n = 4, .rhs = hopf_rhs, .jac = hopf_jac, .set_param = hopf_setp, .ctx = &s};
+        rbs_periodic *p = NULL;
+        assert_int_equal(rbs_periodic_new(&p, &pr, &err), RBS_OK);
+        rbs_periodic_opts o;
+        rbs_periodic_opts_default(&o);
+        o.tolerance = 1e-10;
+        /* Floquet location on the synchronous branch (z = 0) */
+        const double x0[4] = {0.0, 0.0, 0.1, 0.0};
+        rbs_periodic_crossing cr;
+        int st = rbs_periodic_locate(p, &o, 99.0, x0, 102.0, x0, 1e-6, &cr, &err);
+        if (st != RBS_OK)
+            fail_msg("%s", err.msg);
+        assert_double_equal(cr.param, s.Wstar, 1e-6);
+        assert_int_equal(cr.type, RBS_BIF_NEIMARK_SACKER);
+        /* run-up 95 .. 106, then coast-down 106 .. 92 (grid step 1) */
+        double up[12], aup[12], down[15], adown[15], y[4];
+        for (int g = 0; g < 12; g++)
+            up[g] = 95.0 + g;
+        for (int g = 0; g < 15; g++)
+            down[g] = 106.0 - g;
+        memcpy(y, cr.stable.x0, sizeof y);
+        hopf_sweep(&s, it, up, 12, y, aup);
+        hopf_sweep(&s, it, down, 15, y, adown);
+        /* points above the crossing */
+        double pv[12], av[12];
+        size_t n = 0;
+        for (int g = 0; g < 12; g++)
+            if (up[g] > cr.param) {
+                pv[n] = up[g];
+                av[n++] = aup[g];
+            }
+        /* return: the highest coast-down speed whose amplitude is back at the noise level */
+        double p_ret = NAN;
+        for (int g = 0; g < 15; g++)
+            if (adown[g] < 1e-3) {
+                p_ret = down[g];
+                break;
+            }
+        rbs_periodic_criticality crit;
+        assert_int_equal(rbs_periodic_criticality_of(cr.param, pv, av, n, 1e-3, p_ret, 0.5, &crit, &err), RBS_OK);
+        print_message("b = %g: located %.7f; amplitudes above %.3g %.3g %.3g; coast-down return %g; %s, "
+                      "jump %.3g, slope %.3g, hysteresis %.3g (analytic %.3g)\n", s.b, cr.param, av[0], av[1],
+                      av[2], p_ret, rbs_crit_name(crit.kind), crit.jump, crit.slope, crit.hysteresis,
+                      s.b > 0 ? s.b * s.b / (4 * s.c1) : 0.0);
+        if (s.b < 0) {
+            assert_int_equal(crit.kind, RBS_CRIT_SUPERCRITICAL);
+            assert_true(crit.hysteresis < 0.5);
+            /* and the amplitudes follow the analytic cycle r² = (b + √(b² + 4δ))/2 */
+            for (size_t i = 0; i < n; i++) {
+                const double d = s.c1 * (pv[i] - s.Wstar), r = sqrt(0.5 * (s.b + sqrt(s.b * s.b + 4 * d)));
+                assert_double_equal(av[i], r, 1e-3 * r);
+            }
+        } else {
+            assert_int_equal(crit.kind, RBS_CRIT_SUBCRITICAL);
+            const double w = s.b * s.b / (4 * s.c1); /* the big cycle exists down to Ω* − w */
+            assert_true(crit.hysteresis >= w && crit.hysteresis < w + 1.0); /* grid step 1 */
+            assert_true(crit.jump > 0.5);
+        }
+        rbs_periodic_free(p);
+    }
+    rbs_integrator_free(it);
+}
+
+static void test_criticality_numbers(void **state)
+{
+    (void)state;
+    rbs_periodic_criticality c;
+    rbs_error err;
+    const double pc = 717.38;
+    double p[4], a[4];
+    for (int i = 0; i < 4; i++) {
+        p[i] = 720.0 + 10.0 * i;
+        a[i] = 0.0123 * sqrt(p[i] - pc);  /* √ law */
+    }
+    assert_int_equal(rbs_periodic_criticality_of(pc, p, a, 4, 1e-6, NAN, 1.0, &c, &err), RBS_OK);
+    assert_int_equal(c.kind, RBS_CRIT_SUPERCRITICAL);
+    assert_true(c.jump < 1e-6);
+    assert_double_equal(c.slope, 0.0123 * 0.0123, 1e-12);
+    assert_int_equal(c.used, 3);
+    for (int i = 0; i < 4; i++)
+        a[i] = 0.31 + 0.002 * (p[i] - pc); /* a jump to a finite amplitude */
+    assert_int_equal(rbs_periodic_criticality_of(pc, p, a, 4, 1e-6, NAN, 1.0, &c, &err), RBS_OK);
+    assert_int_equal(c.kind, RBS_CRIT_SUBCRITICAL);
+    assert_true(c.jump > 0.9);
+    /* √ law but a coast-down return 23 below: hysteresis decides */
+    for (int i = 0; i < 4; i++)
+        a[i] = 0.0123 * sqrt(p[i] - pc);
+    assert_int_equal(rbs_periodic_criticality_of(pc, p, a, 4, 1e-6, pc - 23.0, 1.0, &c, &err), RBS_OK);
+    assert_int_equal(c.kind, RBS_CRIT_SUBCRITICAL);
+    assert_double_equal(c.hysteresis, 23.0, 1e-9);
+    /* one point: undetermined; none: undetermined */
+    assert_int_equal(rbs_periodic_criticality_of(pc, p, a, 1, 1e-6, NAN, 1.0, &c, &err), RBS_OK);
+    assert_int_equal(c.kind, RBS_CRIT_UNDETERMINED);
+    assert_int_equal(rbs_periodic_criticality_of(pc, p, a, 0, 1e-6, NAN, 1.0, &c, &err), RBS_OK);
+    assert_int_equal(c.kind, RBS_CRIT_UNDETERMINED);
+    assert_string_equal(rbs_crit_name(RBS_CRIT_SUBCRITICAL), "subcritical");
+    assert_string_equal(rbs_crit_name(RBS_CRIT_SUPERCRITICAL), "supercritical");
+    assert_string_equal(rbs_crit_name(RBS_CRIT_UNDETERMINED), "undetermined");
+    /* errors */
+    assert_int_equal(rbs_periodic_criticality_of(730.0, p, a, 4, 1e-6, NAN, 1.0, &c, &err), RBS_EINVAL);
+    assert_non_null(strstr(err.msg, "p > pc"));
+    double pd[2] = {740.0, 730.0}, ad[2] = {0.1, 0.2};
+    assert_int_equal(rbs_periodic_criticality_of(pc, pd, ad, 2, 1e-6, NAN, 1.0, &c, &err), RBS_EINVAL);
+    ad[0] = NAN;
+    pd[0] = 725.0;
+    assert_int_equal(rbs_periodic_criticality_of(pc, pd, ad, 2, 1e-6, NAN, 1.0, &c, &err), RBS_EINVAL);
+    assert_int_equal(rbs_periodic_criticality_of(NAN, p, a, 4, 1e-6, NAN, 1.0, &c, &err), RBS_EINVAL);
+    assert_int_equal(rbs_periodic_criticality_of(pc, p, a, 4, -1.0, NAN, 1.0, &c, &err), RBS_EINVAL);
+}
+
+/* ---------------------------------------------------------------------------------------------------- */
+/* pump-default: the located loss of synchronous stability, converged in the integrator tolerance */
+
+static void locate_pump(const rbs_variant *v, int method, double tol, rbs_periodic_crossing *cr,
+                        unsigned long *chain_nfev)
+{
+    rbs_error err;
+    rbs_rotor *r = NULL;
+    rbs_periodic *p = NULL;
+    assert_int_equal(rbs_rotor_new(&r, &v->model, method, &err), RBS_OK);
+    assert_int_equal(rbs_periodic_new_rotor(&p, r, 1, &err), RBS_OK);
+    rbs_periodic_opts o;
+    rbs_periodic_opts_default(&o);
+    o.tolerance = tol;
+    double y[RBS_NSTATE];
+    assert_int_equal(rbs_periodic_set_param(p, 680.0, &err), RBS_OK);
+    assert_int_equal(rbs_rotor_equilibrium(r, y, NULL, &err), RBS_OK);
+    rbs_periodic_orbit prev, orb;
+    int have = 0, found = 0;
+    *chain_nfev = 0;
+    for (double W = 680.0; W <= 800.0 && !found; W += 10.0) {
+        assert_int_equal(rbs_periodic_set_param(p, W, &err), RBS_OK);
+        int st = rbs_periodic_solve(p, &o, have ? prev.x0 : y, &orb, &err);
+        if (st != RBS_OK)
+            fail_msg("%s", err.msg);
+        *chain_nfev += orb.nfev;
+        if (have && prev.max_abs < 1.0 && orb.max_abs > 1.0) {
+            st = rbs_periodic_locate(p, &o, prev.param, prev.x0, W, orb.x0, 1e-4, cr, &err);
+            if (st != RBS_OK)
+                fail_msg("%s", err.msg);
+            found = 1;
+        }
+        prev = orb;
+        have = 1;
+    }
+    assert_true(found);
+    rbs_periodic_free(p);
+    rbs_rotor_free(r);
+}
+
+static void test_pump_default_convergence(void **state)
+{
+    rbs_variant *v = *state;
+    const double grid_event[2] = {720.0, 750.0}; /* time-domain bifurcation events on the 10 rad/s grid */
+    for (int method = 0; method < 2; method++) {
+        rbs_periodic_crossing c8, c10;
+        unsigned long n8, n10;
+        locate_pump(v, method, 1e-8, &c8, &n8);
+        locate_pump(v, method, 1e-10, &c10, &n10);
+        print_message("%s: loss of synchronous stability at %.6f rad/s (tol 1e-8) / %.6f (1e-10), %s, mu = "
+                      "%.6f%+.6fi, |mu| %.8f, ratio arg/2pi %.5f; Newton %u its, residual %.2g; locate %u solves "
+                      "%lu evaluations (1e-8), %lu (1e-10)\n", rbs_method_name(method), c8.param, c10.param,
+                      rbs_bif_name(c8.type), c8.mu_re, c8.mu_im, c8.mu_abs, c8.ratio, c8.unstable.iterations,
+                      c8.unstable.residual, c8.solves, c8.nfev, c10.nfev);
+        assert_true(fabs(c8.param - c10.param) < 0.01);
+        assert_int_equal(c8.type, RBS_BIF_NEIMARK_SACKER);
+        assert_int_equal(c10.type, RBS_BIF_NEIMARK_SACKER);
+        /* the grid event is the first grid speed past the loss, and it cannot come earlier than it */
+        assert_true(c10.param < grid_event[method] && c10.param > grid_event[method] - 10.0);
+        assert_true(c8.unstable.residual <= 1e-10 && c8.stable.residual <= 1e-10);
+        /* the torus ratio against the order of the mode that goes unstable at the static equilibrium
+         * (its frequency barely changes with the small forced orbit): the ratio itself, not 1 − ratio */
+        rbs_rotor *r = NULL;
+        rbs_error err;
+        rbs_modes md;
+        assert_int_equal(rbs_rotor_new(&r, &v->model, method, &err), RBS_OK);
+        assert_int_equal(rbs_rotor_set_speed(r, c10.param, 1, &err), RBS_OK);
+        assert_int_equal(rbs_stability_modes(r, &md, NULL, &err), RBS_OK);
+        double order = NAN, ld = INFINITY;
+        for (size_t i = 0; i < md.n; i++)
+            if (md.logdec[i] < ld) {
+                ld = md.logdec[i];
+                order = md.wd[i] / c10.param;
+            }
+        print_message("  least-damped mode at the static equilibrium: %.4f x (log dec %.4f)\n", order, ld);
+        assert_true(fabs(order - c10.ratio) < 0.05 && fabs(order - (1 - c10.ratio)) > 0.1);
+        rbs_rotor_free(r);
+    }
+}
+
+/* ---------------------------------------------------------------------------------------------------- */
+/* error paths */
+
+static int bad_setp(void *ctx, double p, double *period, double *scale, rbs_error *err)
+{
+    (void)ctx, (void)err;
+    *period = p > 0 ? 1.0 : -1.0;
+    scale[0] = p > 1 ? 1.0 : 0.0;
+    return RBS_OK;
+}
+static int wall_rhs(double t, const double *y, double *f, void *ctx)
+{
+    (void)t, (void)ctx;
+    f[0] = 1.0;
+    return y[0] > 0.5;
+}
+static int wall_jac(double t, const double *y, double *J, void *ctx)
+{
+    (void)t, (void)ctx;
+    J[0] = 0.0;
+    return y[0] > 0.5;
+}
+
+static void test_errors(void **state)
+{
+    (void)state;
+    rbs_error err;
+    rbs_periodic *p = (rbs_periodic *)&err;
+    rbs_periodic_problem pr = {.n = 0, .rhs = fold1_rhs, .jac = fold1_jac, .set_param = bad_setp, .ctx = NULL};
+    assert_int_equal(rbs_periodic_new(&p, &pr, &err), RBS_EINVAL);
+    assert_null(p);
+    pr.n = 13;
+    assert_int_equal(rbs_periodic_new(&p, &pr, &err), RBS_EINVAL);
+    pr.n = 1;
+    pr.jac = NULL;
+    assert_int_equal(rbs_periodic_new(&p, &pr, &err), RBS_EINVAL);
+    assert_int_equal(rbs_periodic_new(&p, NULL, &err), RBS_EINVAL);
+    pr.jac = wall_jac;
+    pr.rhs = wall_rhs;
+    assert_int_equal(rbs_periodic_new(&p, &pr, &err), RBS_OK);
+    rbs_periodic_opts o;
+    rbs_periodic_opts_default(&o);
+    double x = 0.0, xT, M;
+    rbs_periodic_orbit orb;
+    assert_int_equal(rbs_periodic_map(p, &o, &x, &xT, &M, NULL, NULL, &err), RBS_EINVAL); /* no parameter */
+    assert_non_null(strstr(err.msg, "no parameter"));
+    assert_int_equal(rbs_periodic_set_param(p, NAN, &err), RBS_EINVAL);
+    assert_int_equal(rbs_periodic_set_param(p, -2.0, &err), RBS_EINVAL);   /* period < 0 */
+    assert_int_equal(rbs_periodic_set_param(p, 0.5, &err), RBS_EINVAL);    /* scale 0 */
+    assert_non_null(strstr(err.msg, "scale[0]"));
+    assert_int_equal(rbs_periodic_set_param(p, 2.0, &err), RBS_OK);
+    o.period_n = 5;
+    assert_int_equal(rbs_periodic_solve(p, &o, &x, &orb, &err), RBS_EINVAL);
+    assert_non_null(strstr(err.msg, "period_n"));
+    o.period_n = 1;
+    o.tolerance = 0.0;
+    assert_int_equal(rbs_periodic_map(p, &o, &x, &xT, NULL, NULL, NULL, &err), RBS_EINVAL);
+    o.tolerance = 1e-8;
+    o.newton_tol = 0.0;
+    assert_int_equal(rbs_periodic_solve(p, &o, &x, &orb, &err), RBS_EINVAL);
+    o.newton_tol = 1e-10;
+    /* x' = 1 runs into the wall at x = 0.5 within the period (1 s) */
+    assert_int_equal(rbs_periodic_map(p, &o, &x, &xT, NULL, NULL, NULL, &err), RBS_INTEG_DOMAIN);
+    assert_int_not_equal(rbs_periodic_solve(p, &o, &x, &orb, &err), RBS_OK);
+    rbs_periodic_free(p);
+    rbs_periodic_free(NULL);
+    /* multipliers */
+    double A[4] = {1, 2, NAN, 4}, re[2], im[2], ma, ca;
+    assert_int_equal(rbs_periodic_multipliers(A, 2, re, im, &ma, &ca, &err), RBS_ENUMERIC);
+    assert_int_equal(rbs_periodic_multipliers(A, 0, re, im, &ma, &ca, &err), RBS_EINVAL);
+    assert_int_equal(rbs_periodic_multipliers(A, 13, re, im, &ma, &ca, &err), RBS_EINVAL);
+    /* a Newton that cannot converge: x' = 1 has no periodic orbit (P(x) = x + T); singular Newton matrix */
+    pr.rhs = fold1_rhs;
+    pr.jac = fold1_jac;
+    fold1 s = {.kappa = 0.0, .Wstar = 0.0};
+    pr.ctx = &s;
+    pr.set_param = fold1_setp;
+    assert_int_equal(rbs_periodic_new(&p, &pr, &err), RBS_OK);
+    assert_int_equal(rbs_periodic_set_param(p, 2.0, &err), RBS_OK);
+    s.kappa = 0.0; /* J = 0: μ = 1 exactly, M − I singular */
+    x = 0.2;
+    int st = rbs_periodic_solve(p, &o, &x, &orb, &err);
+    /* sin forcing over a whole period returns to the start: already converged, or singular */
+    assert_true(st == RBS_OK || st == RBS_ENUMERIC);
+    rbs_periodic_free(p);
+}
+
+int main(void)
+{
+    const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_bearing_jacobian),
+        cmocka_unit_test_setup_teardown(test_rotor_jacobian, setup_variant, teardown_variant),
+        cmocka_unit_test(test_linear_oscillator),
+        cmocka_unit_test_setup_teardown(test_rotor_liouville_and_fd, setup_variant, teardown_variant),
+        cmocka_unit_test(test_known_neimark_sacker),
+        cmocka_unit_test(test_fold_and_classify),
+        cmocka_unit_test(test_criticality_numbers),
+        cmocka_unit_test(test_criticality_hysteresis),
+        cmocka_unit_test_setup_teardown(test_pump_default_convergence, setup_variant, teardown_variant),
+        cmocka_unit_test(test_errors),
+    };
+    return cmocka_run_group_tests(tests, NULL, NULL);
+}
