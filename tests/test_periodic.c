@@ -36,6 +36,8 @@
 #include "rbs/integrator.h"
 #include "rbs/periodic.h"
 #include "rbs/rotor.h"
+#include "rbs/sim.h"
+#include "rbs/spectrum.h"
 #include "rbs/stability.h"
 #include "rbs/variant.h"
 
@@ -839,6 +841,7 @@ static void test_pump_default_convergence(void **state)
                       "%lu evaluations (1e-8), %lu (1e-10)\n", rbs_method_name(method), c8.param, c10.param,
                       rbs_bif_name(c8.type), c8.mu_re, c8.mu_im, c8.mu_abs, c8.ratio, c8.unstable.iterations,
                       c8.unstable.residual, c8.solves, c8.nfev, c10.nfev);
+        print_message("  change 1e-8 -> 1e-10: %.3g rad/s\n", fabs(c8.param - c10.param));
         assert_true(fabs(c8.param - c10.param) < 0.01);
         assert_int_equal(c8.type, RBS_BIF_NEIMARK_SACKER);
         assert_int_equal(c10.type, RBS_BIF_NEIMARK_SACKER);
@@ -861,6 +864,56 @@ static void test_pump_default_convergence(void **state)
             }
         print_message("  least-damped mode at the static equilibrium: %.4f x (log dec %.4f)\n", order, ld);
         assert_true(fabs(order - c10.ratio) < 0.05 && fabs(order - (1 - c10.ratio)) > 0.1);
+        /* the line a time-domain spectrum sees 30 rad/s above: start on the (unstable) orbit with a kick,
+         * 400 revolutions, the last 100 kept; the largest sub-synchronous line of Y1 against the ratio of
+         * the orbit's critical multiplier at that speed (the torus is born at that frequency; its amplitude
+         * bends it a little) */
+        {
+            rbs_periodic *p = NULL;
+            rbs_periodic_opts o;
+            rbs_periodic_opts_default(&o);
+            rbs_periodic_orbit orb;
+            const double W = c10.param + 30.0;
+            assert_int_equal(rbs_periodic_new_rotor(&p, r, 1, &err), RBS_OK);
+            assert_int_equal(rbs_periodic_set_param(p, W, &err), RBS_OK);
+            assert_int_equal(rbs_periodic_solve(p, &o, c10.unstable.x0, &orb, &err), RBS_OK);
+            assert_true(orb.max_abs > 1.0);
+            rbs_sim_opts so;
+            rbs_sim_opts_default(&so);
+            so.revolutions = 400;
+            so.transient = 300;
+            so.early_exit = 0;
+            rbs_sim_result *res = NULL;
+            rbs_integrator *it = NULL;
+            assert_int_equal(rbs_sim_result_new(&res, &so, &err), RBS_OK);
+            assert_int_equal(rbs_integrator_new(&it, RBS_NSTATE, &err), RBS_OK);
+            double y0[RBS_NSTATE];
+            memcpy(y0, orb.x0, sizeof y0);
+            y0[1] += 1e-3 * v->model.seal.clearance;
+            assert_int_equal(rbs_sim_run(r, it, &so, y0, res, &err), RBS_OK);
+            assert_int_equal(res->outcome, RBS_OUTCOME_OK);
+            rbs_spectrum *sp = NULL;
+            assert_int_equal(rbs_spectrum_new(&sp, res->n_spec, &err), RBS_OK);
+            double *amp = malloc(rbs_spectrum_bins(sp) * sizeof *amp);
+            assert_non_null(amp);
+            rbs_spectrum_amplitude(sp, res->spec_y1, amp);
+            size_t best = 0;
+            const double kept = (double)res->kept_revs;
+            for (size_t k = 1; k < rbs_spectrum_bins(sp); k++) {
+                const double ord = (double)k / kept;
+                if (ord > 0.05 && ord < 0.95 && (best == 0 || amp[k] > amp[best]))
+                    best = k;
+            }
+            const double seen = (double)best / kept, ratio = orb.crit_arg / (2 * M_PI);
+            print_message("  at %.2f rad/s: spectrum line %.3f x (amplitude %.3g C), arg/2pi %.4f, 1 - arg/2pi %.4f\n",
+                          W, seen, amp[best], ratio, 1 - ratio);
+            assert_true(fabs(seen - ratio) < 0.03);
+            free(amp);
+            rbs_spectrum_free(sp);
+            rbs_integrator_free(it);
+            rbs_sim_result_free(res);
+            rbs_periodic_free(p);
+        }
         rbs_rotor_free(r);
     }
 }
