@@ -326,6 +326,30 @@ static void test_linear_oscillator(void **state)
             ea = 2 * M_PI - ea;
         assert_double_equal(orb.crit_arg, ea, 1e-8);
     }
+    /* the line the critical mode (oscillator 2, seen in component 2) shows: ω_d/Ω, whatever the folding of
+     * arg μ — 1.857 (arg/2π = 0.143), 0.58 (arg/2π = 0.42: the 1 − arg/2π line) and 0.42 */
+    {
+        const double wd = s.w2 * sqrt(1 - s.z2 * s.z2), want[3] = {wd / W, 0.58, 0.42};
+        for (int c = 0; c < 3; c++) {
+            assert_int_equal(rbs_periodic_set_param(p, wd / want[c], &err), RBS_OK);
+            rbs_periodic_orbit orb;
+            const double x0[4] = {0.3, -0.2, 0.1, 0.05};
+            double order = 0.0, share = 0.0;
+            o.period_n = 1;
+            assert_int_equal(rbs_periodic_solve(p, &o, x0, &orb, &err), RBS_OK);
+            assert_int_equal(rbs_periodic_line_order(p, &o, &orb, 2, &order, &share, &err), RBS_OK);
+            print_message("linear oscillators: line order %.6f (share %.3f), arg/2pi %.4f, expected %.6f\n", order,
+                          share, orb.crit_arg / (2 * M_PI), want[c]);
+            assert_double_equal(order, want[c], 1e-9);
+            assert_true(share > 0.99);
+        }
+        assert_int_equal(rbs_periodic_set_param(p, W, &err), RBS_OK);
+        double order;
+        rbs_periodic_orbit orb;
+        const double x0[4] = {0.3, -0.2, 0.1, 0.05};
+        assert_int_equal(rbs_periodic_solve(p, &o, x0, &orb, &err), RBS_OK);
+        assert_int_equal(rbs_periodic_line_order(p, &o, &orb, 4, &order, NULL, &err), RBS_EINVAL);
+    }
     /* Liouville on this system: ∫ tr J = −(2ζ1ω1 + 2ζ2ω2) T */
     o.period_n = 1;
     double x0[4] = {0.1, 0.2, 0.3, 0.4}, xT[4], M[16], trJ = 0;
@@ -905,9 +929,16 @@ static void test_pump_default_convergence(void **state)
                     best = k;
             }
             const double seen = (double)best / kept, ratio = orb.crit_arg / (2 * M_PI);
-            print_message("  at %.2f rad/s: spectrum line %.3f x (amplitude %.3g C), arg/2pi %.4f, 1 - arg/2pi %.4f\n",
-                          W, seen, amp[best], ratio, 1 - ratio);
+            double line = 0.0, share = 0.0, line_c = 0.0;
+            assert_int_equal(rbs_periodic_line_order(p, &o, &orb, 1, &line, &share, &err), RBS_OK);
+            assert_int_equal(rbs_periodic_set_param(p, c10.unstable.param, &err), RBS_OK);
+            assert_int_equal(rbs_periodic_line_order(p, &o, &c10.unstable, 1, &line_c, NULL, &err), RBS_OK);
+            print_message("  at %.2f rad/s: spectrum line %.3f x (amplitude %.3g C), arg/2pi %.4f, 1 - arg/2pi %.4f, "
+                          "Floquet-vector line %.4f (share %.2f); at the crossing: line %.4f, arg/2pi %.4f\n",
+                          W, seen, amp[best], ratio, 1 - ratio, line, share, line_c, c10.ratio);
             assert_true(fabs(seen - ratio) < 0.03);
+            assert_double_equal(line, ratio, 1e-9);
+            assert_double_equal(line_c, c10.ratio, 1e-9);
             free(amp);
             rbs_spectrum_free(sp);
             rbs_integrator_free(it);

@@ -116,9 +116,11 @@ typedef struct rbs_periodic_crossing {
  *
  * Frequency ratio: a multiplier μ = e^{(σ + iω_s)nT} only gives ω_s modulo the forcing frequency; the motion
  * near the orbit is Re[e^{(σ+iω_s)t} p(t)] with p periodic, so a spectrum shows lines at |ratio + k|/n orders
- * of the running speed (k integer). Which one dominates depends on the Floquet vector p(t): when J varies
- * little over a revolution (the forced orbit is small), it is the order of the underlying mode ω_d/Ω:
- * ratio itself when ω_d/Ω < 1/2, 1 − ratio when 1/2 < ω_d/Ω < 1 (tests/test_periodic.c shows both). */
+ * of the running speed (k integer). Which one dominates depends on the Floquet vector p(t):
+ * rbs_periodic_line_order computes it. When J varies little over a revolution it is the order of the
+ * underlying mode ω_d/Ω: ratio itself when ω_d/Ω < 1/2, 1 − ratio when 1/2 < ω_d/Ω < 1. On pump-default
+ * (both methods) the line is the ratio itself (0.425× traditional, 0.408× VP at the crossing), and a
+ * time-domain spectrum 30 rad/s above shows it there (tests/test_periodic.c). */
 int rbs_periodic_locate(rbs_periodic *p, const rbs_periodic_opts *o, double pa, const double *xa, double pb,
                         const double *xb, double ptol, rbs_periodic_crossing *out, rbs_error *err);
 
@@ -145,5 +147,14 @@ typedef struct rbs_periodic_criticality {
 int rbs_periodic_criticality_of(double pc, const double *p, const double *amp, size_t n, double noise_amp,
                                 double p_return, double hyst_tol, rbs_periodic_criticality *out,
                                 rbs_error *err);
+
+/* The order (multiple of the running speed 2π/T) of the spectral line that the motion near the orbit
+ * shows for its critical multiplier μ (the largest; for a complex pair the member with arg μ > 0), from
+ * the Floquet vector: δx(t) = Φ(t) v = e^{λt} p(t), λ = (ln|μ| + i arg μ)/(nT), p nT-periodic, so the
+ * component `comp` of the motion has lines at |arg μ/2π + k| / n orders with weights |p̂_k|; *order is the
+ * line of the largest weight, *share its weight over the sum of all (k in −32n .. 32n). One more shot over
+ * nT (64n dense samples of row comp of Φ). n = orb->period_n. */
+int rbs_periodic_line_order(rbs_periodic *p, const rbs_periodic_opts *o, const rbs_periodic_orbit *orb,
+                            size_t comp, double *order, double *share, rbs_error *err);
 
 #endif

@@ -24,6 +24,7 @@
 #include <string.h>
 
 #define NM RBS_PERIODIC_NMAX
+#define LINE_SPR 64 /* samples per forcing period for the line order */
 
 struct rbs_periodic {
     rbs_periodic_problem prob;
@@ -34,6 +35,7 @@ struct rbs_periodic {
     double scale[NM];
     double *z0, *atol;          /* augmented start and tolerances (na each) */
     double J[NM * NM];          /* RHS scratch */
+    double rows[LINE_SPR * RBS_PERIODIC_MAXN * NM]; /* line order: samples of one row of Φ */
     /* rotor client */
     rbs_rotor *rot;
     int fast;
@@ -483,5 +485,104 @@ int rbs_periodic_criticality_of(double pc, const double *pv, const double *amp, 
         out->kind = RBS_CRIT_SUBCRITICAL;
     else if (m >= 2 && isfinite(out->jump) && out->slope > 0.0)
         out->kind = RBS_CRIT_SUPERCRITICAL;
+    return RBS_OK;
+}
+
+int rbs_periodic_line_order(rbs_periodic *p, const rbs_periodic_opts *o, const rbs_periodic_orbit *orb,
+                            size_t comp, double *order, double *share, rbs_error *err)
+{
+    int st = check_opts(p, o, err);
+    if (st != RBS_OK)
+        return st;
+    const size_t n = p->n, na = p->na;
+    if (comp >= n)
+        return rbs_error_set(err, RBS_EINVAL, "line order: component %zu, allowed 0 .. %zu", comp, n - 1);
+    if (orb->period_n < 1 || orb->period_n > RBS_PERIODIC_MAXN)
+        return rbs_error_set(err, RBS_EINVAL, "line order: period_n = %u", orb->period_n);
+    /* right eigenvectors of M; the critical eigenvalue: largest modulus, imaginary part >= 0 */
+    double A[NM * NM], wr[NM], wi[NM], vr[NM * NM];
+    memcpy(A, orb->M, n * n * sizeof *A);
+    lapack_int info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'V', (lapack_int)n, A, (lapack_int)n, wr, wi, NULL, 1,
+                                    vr, (lapack_int)n);
+    if (info != 0)
+        return rbs_error_set(err, RBS_ENUMERIC, "line order: LAPACKE_dgeev failed (info %d)", (int)info);
+    size_t c = 0;
+    for (size_t i = 1; i < n; i++) {
+        const double ai = hypot(wr[i], wi[i]), ac = hypot(wr[c], wi[c]);
+        if (ai > ac * (1.0 + 1e-12) || (fabs(ai - ac) <= 1e-12 * ac && wi[i] > wi[c]))
+            c = i;
+    }
+    /* eigenvector: column c (real) or columns c, c+1 = re, im (LAPACK stores the +im member first) */
+    double vre[NM], vim[NM];
+    for (size_t k = 0; k < n; k++) {
+        vre[k] = vr[k * n + c];
+        vim[k] = 0.0;
+    }
+    if (wi[c] != 0.0) {
+        const int first = c + 1 < n && wi[c] > 0.0; /* (c, c+1) pair with +im first */
+        const size_t c0 = first ? c : c - 1;
+        for (size_t k = 0; k < n; k++) {
+            vre[k] = vr[k * n + c0];
+            vim[k] = vr[k * n + c0 + 1] * (first ? 1.0 : -1.0);
+        }
+    }
+    const unsigned nper = orb->period_n;
+    const size_t N = (size_t)LINE_SPR * nper;
+    const double tend = (double)nper * p->period, dt = tend / (double)N;
+    /* one shot from the orbit, sampling row comp of Φ at t_j = j dt, j = 0 .. N−1 */
+    memset(p->z0, 0, na * sizeof *p->z0);
+    memcpy(p->z0, orb->x0, n * sizeof *p->z0);
+    for (size_t i = 0; i < n; i++) {
+        p->z0[n + i * n + i] = 1.0;
+        p->atol[i] = o->tolerance * p->scale[i];
+        for (size_t j = 0; j < n; j++)
+            p->atol[n + i * n + j] = o->tolerance * p->scale[i] / p->scale[j];
+    }
+    p->atol[na - 1] = o->tolerance;
+    rbs_ode_opts oo = {.rtol = o->tolerance, .atol = p->atol, .h_init = p->period / 200.0, .h_max = p->period / 8.0};
+    st = rbs_integrator_reset(p->it, aug_rhs, p, &oo, 0.0, p->z0, err);
+    size_t j = 0;
+    while (st == RBS_OK) {
+        while (j < N && (double)j * dt <= rbs_integrator_t(p->it)) {
+            rbs_integrator_dense(p->it, (double)j * dt, n + comp * n, n, p->rows + j * n);
+            j++;
+        }
+        if (j >= N || rbs_integrator_t(p->it) >= tend)
+            break;
+        st = rbs_integrator_step(p->it, tend, err);
+    }
+    if (st != RBS_OK)
+        return st;
+    /* p(t) = e^{−λt} Φ_comp(t) v; Fourier weights over k */
+    const double mu_abs = hypot(wr[c], wi[c]), arg = atan2(wi[c], wr[c]);
+    const double sig = log(mu_abs) / tend, om = arg / tend;
+    const long K = (long)N / 2;
+    double best = -1.0, total = 0.0, best_order = 0.0;
+    for (long k = -K; k < K; k++) {
+        double sr = 0.0, si = 0.0;
+        for (size_t q = 0; q < N; q++) {
+            const double t = (double)q * dt;
+            const double *row = p->rows + q * n;
+            double dr = 0.0, di = 0.0;
+            for (size_t m = 0; m < n; m++) {
+                dr += row[m] * vre[m];
+                di += row[m] * vim[m];
+            }
+            /* multiply by e^{−σt} e^{−i(ω + 2πk/(nT)) t} */
+            const double ph = -(om + 2.0 * M_PI * (double)k / tend) * t, e = exp(-sig * t);
+            const double cr = cos(ph) * e, ci = sin(ph) * e;
+            sr += dr * cr - di * ci;
+            si += dr * ci + di * cr;
+        }
+        const double wgt = hypot(sr, si);
+        total += wgt;
+        if (wgt > best) {
+            best = wgt;
+            best_order = fabs(arg / (2.0 * M_PI) + (double)k) / (double)nper;
+        }
+    }
+    *order = best_order;
+    if (share)
+        *share = total > 0.0 ? best / total : 0.0;
     return RBS_OK;
 }
