@@ -142,7 +142,8 @@ typedef struct rbs_periodic_criticality {
  * the first a² that growth from zero does not explain: ≈ 0 for a √ law, ≈ 1 for a jump; curvature of the
  * branch over the fitted points adds a little, e.g. 0.12 for r² = (b + √(b² + 4δ))/2 at δ/b² ≈ 0.04 .. 0.16).
  * Subcritical when jump > 0.5 (the amplitude does not extrapolate to 0: a jump) or when a coast-down return
- * p_return (NAN if unknown) lies below pc by more than hyst_tol (hysteresis); supercritical when jump <= 0.5
+ * p_return (NAN if unknown) lies below pc by more than hyst_tol (hysteresis; a coast-down on a grid knows
+ * its return only to a grid step, so hyst_tol must be at least that step); supercritical when jump <= 0.5
  * and β > 0 with two or more points and no hysteresis; otherwise undetermined. */
 int rbs_periodic_criticality_of(double pc, const double *p, const double *amp, size_t n, double noise_amp,
                                 double p_return, double hyst_tol, rbs_periodic_criticality *out,
