@@ -50,7 +50,7 @@ for line in open(W + "/keys.md"):
         continue
     sec, key, unit, dflt, allowed = c[0][1:-1], c[1], c[2], c[3], c[4]
     m = re.match(r"^(-?[0-9.e+]+) (<=|<) x (<=|<) (-?[0-9.e+]+)$", allowed)
-    if not m or sec in ("sweep", "report"):
+    if not m or sec in ("sweep", "report", "operating"):  # operating: no default, tied to the sweep
         continue
     keys.append((sec, key, float(dflt.split(",")[0]), float(m.group(1)), m.group(2) == "<=", float(m.group(4)),
                  m.group(3) == "<="))
