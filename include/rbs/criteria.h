@@ -242,4 +242,18 @@ int rbs_criteria_linear_coeffs(const rbs_rotor *r, rbs_linear_coeffs *out, rbs_e
 int rbs_criteria_bearing_coeffs(const rbs_bearing_params *b, double omega, double X, double Y, double K[4],
                                 double C[4]);
 
+/* ---- the verdict of a finished sweep (the results data model, rbs/result.h) ---- */
+
+struct rbs_results;
+
+/* Judge every method of a finished sweep (events already found, rbs_analysis_events) against
+ * r->operating and r->criteria and store methods[k].criteria; m gives the clearances. Without an operating
+ * range, or with one outside the swept speeds (a narrower command-line sweep), no verdict is given:
+ * criteria.given = 0 for every method and r->verdict_reason says why. Curves fed to the criteria: linear
+ * 1x response |Y1|/C (speeds[i].lin_amp[1]) and the modes (modes[i]); nonlinear 1x component of Y1
+ * (comp1x[0], NAN where the motion is not period-1), half peak-to-peak of the disk max(x1, y1) and of the
+ * journal max(x2, y2) (NAN where the run ended in contact or divergence); the bifurcation and oil-whirl
+ * events. Returns RBS_ENOMEM or RBS_EINVAL (inconsistent operating range). */
+int rbs_criteria_results(const rbs_model *m, struct rbs_results *r, rbs_error *err);
+
 #endif

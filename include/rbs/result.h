@@ -6,6 +6,7 @@
 #define RBS_RESULT_H
 
 #include <stddef.h>
+#include "rbs/criteria.h"
 #include "rbs/error.h"
 #include "rbs/result_fields.h"
 
@@ -75,6 +76,9 @@ typedef struct rbs_method_result {
     rbs_history *hist;
     double wall_seconds, cpu_seconds;
     unsigned long rhs_evals;
+    /* design-review verdict of this method (rbs_criteria_results, in rbs_sweep_finish): criteria.given = 0
+     * when no verdict can be given (results.json "criteria": null; the reason is rbs_results.verdict_reason) */
+    rbs_criteria_result criteria;
 } rbs_method_result;
 
 /* The rows of RBS_SPEED_FIELDS / RBS_METHOD_FIELDS as data (offsets into rbs_speed_result /
@@ -118,6 +122,11 @@ typedef struct rbs_results {
     double *rank_busy, *rank_cpu;
     double finish_seconds;
     rbs_method_result methods[2]; /* index RBS_METHOD_TRAD, RBS_METHOD_VP */
+    /* design-review inputs ([operating] in rad/s, given = 0 without it; [criteria]) copied from the variant
+     * by rbs_variant_describe, and why no verdict could be given ("" when one was) */
+    rbs_operating_range operating;
+    rbs_criteria_settings criteria;
+    char verdict_reason[256];
 } rbs_results;
 
 /* Allocate an empty results object (zeroed, events NAN). */

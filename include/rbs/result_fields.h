@@ -49,7 +49,25 @@
     S(real, clamped_share, "clamped_share", "clamped_share", "%.6g") /* VP: share of time clamped */               \
     S(uint, transient_used, "transient_used", "transient_used", "%u") /* revolutions of transient run */           \
     S(real, rhs_per_rev, "rhs_per_rev", NULL, NULL)                /* RHS evaluations per revolution */            \
-    A(real, start_state, 12, "start_state", (NULL), (NULL), NULL)  /* SI state the speed started from */
+    A(real, start_state, 12, "start_state", (NULL), (NULL), NULL)  /* SI state the speed started from */        \
+    /* linearised model at the static equilibrium (NAN when not computed): complex 1x unbalance response */       \
+    /* X1 Y1 (disk, over the seal clearance C) X2 Y2 X3 Y3 (journals, over the bearing clearance c): */            \
+    /* amplitude |Z| in clearance units and phase lag behind the unbalance force [rad] (rbs/stability.h) */       \
+    A(real, lin_amp, 6, "linear_response", ("x1", "y1", "x2", "y2", "x3", "y3"), (NULL), NULL)                   \
+    A(real, lin_phase, 6, "linear_response", ("phase_x1", "phase_y1", "phase_x2", "phase_y2", "phase_x3",         \
+      "phase_y3"), (NULL), NULL)                                                                                   \
+    /* seal: Muszynska K k C c M [N/m, N/m, N s/m, N s/m, kg], whirl-frequency ratio k/(C Omega) */                \
+    A(real, lin_seal, 6, "linear_coefficients", ("seal_K", "seal_k", "seal_C", "seal_c", "seal_M",               \
+      "seal_whirl_ratio"), (NULL), NULL)                                                                           \
+    /* bearings 2 and 3: film stiffness [N/m] and damping [N s/m] matrices, F = -K q - C qdot */                   \
+    A(real, lin_brg2_k, 4, "linear_coefficients", ("bearing2_kxx", "bearing2_kxy", "bearing2_kyx",               \
+      "bearing2_kyy"), (NULL), NULL)                                                                               \
+    A(real, lin_brg2_c, 4, "linear_coefficients", ("bearing2_cxx", "bearing2_cxy", "bearing2_cyx",               \
+      "bearing2_cyy"), (NULL), NULL)                                                                               \
+    A(real, lin_brg3_k, 4, "linear_coefficients", ("bearing3_kxx", "bearing3_kxy", "bearing3_kyx",               \
+      "bearing3_kyy"), (NULL), NULL)                                                                               \
+    A(real, lin_brg3_c, 4, "linear_coefficients", ("bearing3_cxx", "bearing3_cxy", "bearing3_cyx",               \
+      "bearing3_cyy"), (NULL), NULL)
 
 /* RBS_METHOD_FIELDS(S, A): the scalar fields of one method's results (rbs_method_result), written to
  * results.json after its "events" object (csv and fmt unused: a method has no CSV row; not carried by

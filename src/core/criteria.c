@@ -26,10 +26,14 @@
 #include "rbs/criteria.h"
 
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "rbs/bearing.h"
+#include "rbs/result.h"
 #include "rbs/seal.h"
+#include "rbs/sim.h"
 
 void rbs_criteria_default(rbs_criteria_settings *c)
 {
@@ -658,6 +662,111 @@ int rbs_criteria_linear_coeffs(const rbs_rotor *r, rbs_linear_coeffs *out, rbs_e
             return rbs_error_set(err, RBS_ENUMERIC, "linear coefficients: journal %d at eccentricity %g is outside "
                                  "the film", 2 + b, out->brg_ecc[b]);
         out->brg_load[b] = hypot(Fx, Fy);
+    }
+    return RBS_OK;
+}
+
+/* ---- the verdict of a finished sweep ---- */
+
+/* The speed [rad/s] where the synchronous (period-1) orbit loses stability, for the nonlinear margin.
+ * Today the sweep's bifurcation event (the first speed whose motion is no longer period-1). The Floquet
+ * analysis of the periodic orbit, once it exists, locates this speed more precisely: plug it in HERE. */
+static double loss_of_synchronous_stability(const rbs_method_result *mr)
+{
+    return mr->events[RBS_EV_BIFURCATION].value;
+}
+
+static int judge_method(const rbs_model *m, const rbs_results *r, rbs_method_result *mr, rbs_error *err)
+{
+    const size_t n = mr->n_speeds;
+    double *buf = malloc((6 * n + 2 * n * RBS_CRITERIA_MAX_MODES + 1) * sizeof *buf);
+    size_t *nm = malloc((n ? n : 1) * sizeof *nm);
+    if (!buf || !nm) {
+        free(buf);
+        free(nm);
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory judging the design-review criteria");
+    }
+    double *speed = buf, *lamp = buf + n, *a1x = buf + 2 * n, *seal = buf + 3 * n, *brg = buf + 4 * n,
+           *lspeed = buf + 5 * n, *wd = buf + 6 * n, *ld = wd + n * RBS_CRITERIA_MAX_MODES;
+    int have_lin = 0, have_modes = 0;
+    for (size_t i = 0; i < n; i++) {
+        const rbs_speed_result *s = &mr->speeds[i];
+        const int ok = s->outcome == RBS_OUTCOME_OK;
+        speed[i] = s->speed;
+        lspeed[i] = s->speed;
+        lamp[i] = s->lin_amp[1];
+        have_lin |= isfinite(lamp[i]);
+        a1x[i] = ok && s->motion == RBS_MOTION_PERIOD1 ? s->comp1x[0] : NAN;
+        seal[i] = ok ? fmax(s->amplitude[0], s->amplitude[1]) : NAN;
+        brg[i] = ok ? fmax(s->amplitude[2], s->amplitude[3]) : NAN;
+        nm[i] = 0;
+        if (mr->modes) {
+            const rbs_modes *md = &mr->modes[i];
+            nm[i] = md->n > RBS_CRITERIA_MAX_MODES ? RBS_CRITERIA_MAX_MODES : md->n;
+            for (size_t k = 0; k < nm[i]; k++) {
+                wd[i * RBS_CRITERIA_MAX_MODES + k] = md->wd[k];
+                ld[i * RBS_CRITERIA_MAX_MODES + k] = md->logdec[k];
+            }
+            have_modes |= nm[i] > 0;
+        }
+    }
+    rbs_criteria_input in;
+    memset(&in, 0, sizeof in);
+    in.op = r->operating;
+    in.set = r->criteria;
+    in.sweep_start = r->start;
+    in.sweep_stop = r->stop;
+    if (have_lin || have_modes) {
+        in.n_lin = n;
+        in.lin_speed = lspeed;
+        in.lin_amp = have_lin ? lamp : NULL;
+        in.lin_n_modes = have_modes ? nm : NULL;
+        in.lin_wd = have_modes ? wd : NULL;
+        in.lin_logdec = have_modes ? ld : NULL;
+    }
+    in.n_nl = n;
+    in.nl_speed = speed;
+    in.nl_amp1x = a1x;
+    in.nl_seal_half = seal;
+    in.nl_bearing_half = brg;
+    in.seal_clearance = m->seal.clearance;
+    in.bearing_clearance = m->bearing.clearance;
+    in.bifurcation = loss_of_synchronous_stability(mr);
+    in.oil_whirl = mr->events[RBS_EV_OIL_WHIRL].value;
+    const int st = rbs_criteria_evaluate(&in, &mr->criteria, err);
+    free(buf);
+    free(nm);
+    return st;
+}
+
+int rbs_criteria_results(const rbs_model *m, rbs_results *r, rbs_error *err)
+{
+    if (!m || !r)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_criteria_results: bad argument");
+    r->verdict_reason[0] = '\0';
+    for (int k = 0; k < RBS_NMETHODS; k++) {
+        memset(&r->methods[k].criteria, 0, sizeof r->methods[k].criteria);
+        r->methods[k].criteria.given = 0;
+    }
+    const rbs_operating_range *op = &r->operating;
+    if (!op->given) {
+        snprintf(r->verdict_reason, sizeof r->verdict_reason,
+                 "no operating range given (the variant has no [operating] section)");
+        return RBS_OK;
+    }
+    const double tol = 1e-9 * fmax(1.0, fabs(r->stop));
+    if (op->min < r->start - tol || op->trip > r->stop + tol) {
+        snprintf(r->verdict_reason, sizeof r->verdict_reason,
+                 "the operating range %.6g .. %.6g rad/s (min .. trip) is not inside the sweep %.6g .. %.6g rad/s",
+                 op->min, op->trip, r->start, r->stop);
+        return RBS_OK;
+    }
+    for (int k = 0; k < RBS_NMETHODS; k++) {
+        if (!r->methods[k].present || !r->methods[k].n_speeds)
+            continue;
+        const int st = judge_method(m, r, &r->methods[k], err);
+        if (st != RBS_OK)
+            return st;
     }
     return RBS_OK;
 }

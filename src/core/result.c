@@ -185,6 +185,8 @@ int rbs_results_new(rbs_results **out, rbs_error *err)
         r->loo_rms[k] = r->loo_max[k] = NAN;
     method_init(&r->methods[RBS_METHOD_TRAD], RBS_METHOD_TRAD);
     method_init(&r->methods[RBS_METHOD_VP], RBS_METHOD_VP);
+    r->operating = (rbs_operating_range){.given = 0, .rated = NAN, .min = NAN, .max = NAN, .trip = NAN};
+    rbs_criteria_default(&r->criteria);
     *out = r;
     return RBS_OK;
 }

@@ -20,6 +20,7 @@
 #include <time.h>
 
 #include "rbs/analysis.h"
+#include "rbs/criteria.h"
 #include "rbs/integrator.h"
 #include "rbs/rotor.h"
 #include "rbs/sim.h"
@@ -252,6 +253,44 @@ static int store_speed(workspace *w, const rbs_sweep_opts *o, const rbs_sim_resu
     return RBS_OK;
 }
 
+/* Linearised extras of one speed at the rotor's current speed (the static equilibrium): the complex 1x
+ * unbalance response (amplitude in clearance units, phase lag behind the force in [-pi/2, 3pi/2)) and the seal
+ * and bearing coefficients (rbs/criteria.h). NAN where unavailable or when the linear analysis is off. */
+static void store_linear(const rbs_rotor *rot, int linear, rbs_speed_result *sr)
+{
+    for (int j = 0; j < 6; j++)
+        sr->lin_amp[j] = sr->lin_phase[j] = sr->lin_seal[j] = NAN;
+    for (int j = 0; j < 4; j++)
+        sr->lin_brg2_k[j] = sr->lin_brg2_c[j] = sr->lin_brg3_k[j] = sr->lin_brg3_c[j] = NAN;
+    if (!linear)
+        return;
+    const rbs_model *m = rbs_rotor_model(rot);
+    rbs_error e;
+    rbs_error_clear(&e);
+    double zre[6], zim[6];
+    if (rbs_stability_unbalance_response(rot, zre, zim, NULL, &e) == RBS_OK)
+        for (int j = 0; j < 6; j++) {
+            const double cl = j < 2 ? m->seal.clearance : m->bearing.clearance;
+            double lag = -atan2(zim[j], zre[j]) - (j % 2 ? 0.5 * M_PI : 0.0);
+            while (lag < -0.5 * M_PI)
+                lag += 2.0 * M_PI;
+            while (lag >= 1.5 * M_PI)
+                lag -= 2.0 * M_PI;
+            sr->lin_amp[j] = hypot(zre[j], zim[j]) / cl;
+            sr->lin_phase[j] = lag;
+        }
+    rbs_linear_coeffs lc;
+    rbs_error_clear(&e);
+    if (rbs_criteria_linear_coeffs(rot, &lc, &e) == RBS_OK) {
+        const double sc[6] = {lc.seal_K, lc.seal_k, lc.seal_C, lc.seal_c, lc.seal_M, lc.seal_wfr};
+        memcpy(sr->lin_seal, sc, sizeof sc);
+        memcpy(sr->lin_brg2_k, lc.brg_K[0], sizeof sr->lin_brg2_k);
+        memcpy(sr->lin_brg2_c, lc.brg_C[0], sizeof sr->lin_brg2_c);
+        memcpy(sr->lin_brg3_k, lc.brg_K[1], sizeof sr->lin_brg3_k);
+        memcpy(sr->lin_brg3_c, lc.brg_C[1], sizeof sr->lin_brg3_c);
+    }
+}
+
 static int run_item(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, const rbs_sweep_item *it,
                     rbs_results *r, size_t *done, size_t total, rbs_error *err)
 {
@@ -287,6 +326,7 @@ static int run_item(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, c
                     mr->modes[i].equilibrium[q] = NAN;
             }
         }
+        store_linear(rot, o->linear, sr);
         const int continue_chain = have_prev && o->s.mode != RBS_MODE_INDEPENDENT;
         if (!continue_chain) {
             rbs_error e2;
@@ -402,6 +442,9 @@ int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *
     for (int k = 0; k < RBS_NMETHODS; k++)
         if (r->methods[k].present)
             rbs_analysis_events(&r->methods[k]);
+    int cst = rbs_criteria_results(m, r, err);
+    if (cst != RBS_OK)
+        return cst;
     if (!o->history_spr)
         return RBS_OK;
     /* characteristic speeds per method: report speeds + events, snapped to the grid, unique, ascending */

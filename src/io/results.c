@@ -336,6 +336,8 @@ static json_t *build_method(builder *b, const rbs_method_result *m)
     return o;
 }
 
+static void build_verdict(builder *b, json_t *root, json_t *ms, const rbs_results *r);
+
 static json_t *build_root(builder *b, const rbs_results *r, int mask)
 {
     json_t *root = chk(b, json_object());
@@ -355,6 +357,7 @@ static json_t *build_root(builder *b, const rbs_results *r, int mask)
             put(b, ms, rbs_method_name(METHOD_ORDER[k]), build_method(b, m));
     }
     put(b, root, "methods", ms);
+    build_verdict(b, root, ms, r);
     return root;
 }
 
@@ -1146,6 +1149,8 @@ static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
     return 1;
 }
 
+static int read_verdict(rd *c, const json_t *root, rbs_results *r);
+
 static int read_root(rd *c, const json_t *root, rbs_results *r)
 {
     if (!json_is_object(root))
@@ -1172,6 +1177,8 @@ static int read_root(rd *c, const json_t *root, rbs_results *r)
     if (!any)
         return failm(c, "neither \"vp\" nor \"traditional\" present");
     leave(c, old);
+    if (!read_verdict(c, root, r))
+        return 0;
     /* timings last: it has one entry per method present */
     return read_timings(c, root, r);
 }
@@ -1250,4 +1257,493 @@ int rbs_results_read(rbs_results **out, const char *path, rbs_error *err)
     int st = rbs_results_parse(out, buf, n, path, err);
     free(buf);
     return st;
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* design-review verdict: methods.<m>.criteria, top-level "operating", "criteria" and "verdict"      */
+
+static const char *const HP_FLAG_NAMES[] = {"found", "outside_sweep", "merged", "none"}; /* RBS_HP_* */
+static const char *const POSITION_NAMES[] = {"below", "inside", "above"};               /* RBS_POS_* + 1 */
+static const char *const SOURCE_NAMES[] = {"linear", "nonlinear"};                       /* RBS_SOURCE_* */
+
+static json_t *bool_(builder *b, int v) { return chk(b, json_boolean(v)); }
+
+static json_t *build_operating(builder *b, const rbs_operating_range *op)
+{
+    json_t *o = chk(b, json_object());
+    put(b, o, "rated_speed", num(b, op->rated));
+    put(b, o, "min_speed", num(b, op->min));
+    put(b, o, "max_speed", num(b, op->max));
+    put(b, o, "trip_speed", num(b, op->trip));
+    return o;
+}
+
+static json_t *build_settings(builder *b, const rbs_criteria_settings *s)
+{
+    json_t *o = chk(b, json_object());
+    put(b, o, "min_log_decrement", num(b, s->min_log_decrement));
+    put(b, o, "af_critically_damped", num(b, s->af_critically_damped));
+    put(b, o, "separation_margin", str(b, s->sm_mode == RBS_SM_FIXED ? "fixed" : "api684"));
+    put(b, o, "separation_margin_fixed", s->sm_mode == RBS_SM_FIXED ? num(b, s->sm_fixed) : chk(b, json_null()));
+    put(b, o, "max_amplitude_ratio", num(b, s->max_amplitude_ratio));
+    put(b, o, "nonlinear_margin", num(b, s->nonlinear_margin));
+    return o;
+}
+
+static json_t *names_of_flags(builder *b, const int *flags, int want)
+{
+    json_t *a = chk(b, json_array());
+    for (int k = 0; k < RBS_NCRIT && a; k++)
+        if (!!flags[k] == want)
+            push(b, a, str(b, rbs_criteria_name(k)));
+    return a;
+}
+
+static json_t *build_criteria(builder *b, const rbs_results *r, const rbs_criteria_result *cr)
+{
+    if (!cr->given)
+        return chk(b, json_null());
+    json_t *o = chk(b, json_object());
+    put(b, o, "operating", build_operating(b, &r->operating));
+    json_t *cs = chk(b, json_array());
+    for (size_t j = 0; j < cr->n_criticals && cs; j++) {
+        const rbs_critical *k = &cr->criticals[j];
+        const rbs_margin *g = &cr->margins[j];
+        json_t *x = chk(b, json_object());
+        put(b, x, "speed", num(b, k->speed));
+        put(b, x, "source", str(b, SOURCE_NAMES[cr->source[j] == RBS_SOURCE_NONLINEAR]));
+        put(b, x, "amplitude", num(b, k->amp));
+        put(b, x, "edge", k->edge ? str(b, k->edge < 0 ? "lower" : "upper") : chk(b, json_null()));
+        put(b, x, "af", num(b, k->af));
+        put(b, x, "af_bound", k->af_bound ? str(b, "upper") : chk(b, json_null()));
+        const double hp[2] = {k->n1, k->n2};
+        put(b, x, "half_power", num_array(b, hp, 2));
+        json_t *hf = chk(b, json_array());
+        push(b, hf, str(b, HP_FLAG_NAMES[k->n1_flag & 3]));
+        push(b, hf, str(b, HP_FLAG_NAMES[k->n2_flag & 3]));
+        put(b, x, "half_power_bound", hf);
+        put(b, x, "position", str(b, POSITION_NAMES[(g->position + 1) % 3]));
+        put(b, x, "critically_damped", bool_(b, g->critically_damped));
+        put(b, x, "sm_required", num(b, g->required));
+        put(b, x, "sm_actual", num(b, g->actual));
+        put(b, x, "pass", bool_(b, g->pass));
+        push(b, cs, x);
+    }
+    put(b, o, "criticals", cs);
+    if (cr->evaluated[RBS_CRIT_STABILITY]) {
+        const rbs_stability_check *s = &cr->stability;
+        json_t *x = chk(b, json_object());
+        put(b, x, "min_log_decrement", num(b, s->min_log_decrement));
+        put(b, x, "at_speed", num(b, s->at_speed));
+        put(b, x, "criterion_speed", num(b, s->criterion_speed));
+        put(b, x, "required", num(b, r->criteria.min_log_decrement));
+        json_t *zc = chk(b, json_array());
+        const size_t nz = s->n_crossings < RBS_CRITERIA_MAX_CROSSINGS ? s->n_crossings : RBS_CRITERIA_MAX_CROSSINGS;
+        for (size_t j = 0; j < nz && zc; j++) {
+            json_t *z = chk(b, json_object());
+            put(b, z, "speed", num(b, s->crossings[j].speed));
+            put(b, z, "frequency", num(b, s->crossings[j].frequency));
+            put(b, z, "direction", str(b, s->crossings[j].direction > 0 ? "unstable" : "stable"));
+            push(b, zc, z);
+        }
+        put(b, x, "zero_crossings", zc);
+        put(b, x, "zero_crossings_total", uint_(b, s->n_crossings));
+        put(b, x, "pass", bool_(b, s->pass));
+        put(b, o, "stability", x);
+    } else {
+        put(b, o, "stability", chk(b, json_null()));
+    }
+    if (cr->evaluated[RBS_CRIT_NONLINEAR]) {
+        const rbs_nonlinear_check *n = &cr->nonlinear;
+        json_t *x = chk(b, json_object());
+        put(b, x, "bifurcation_margin", num(b, n->bifurcation_margin));
+        put(b, x, "bifurcation_bound", n->bifurcation_bound ? str(b, "lower") : chk(b, json_null()));
+        put(b, x, "bifurcation_source", str(b, "sweep"));
+        put(b, x, "oil_whirl_margin", num(b, n->oil_whirl_margin));
+        put(b, x, "oil_whirl_bound", n->oil_whirl_bound ? str(b, "lower") : chk(b, json_null()));
+        put(b, x, "required", num(b, n->required));
+        put(b, x, "pass", bool_(b, n->pass));
+        put(b, o, "nonlinear", x);
+    } else {
+        put(b, o, "nonlinear", chk(b, json_null()));
+    }
+    if (cr->evaluated[RBS_CRIT_SEAL_AMPLITUDE]) {
+        const rbs_amplitude_check *a = &cr->amplitude;
+        json_t *x = chk(b, json_object());
+        put(b, x, "seal_ratio", num(b, a->seal_ratio));
+        put(b, x, "bearing_ratio", num(b, a->bearing_ratio));
+        put(b, x, "seal_at", num(b, a->seal_at));
+        put(b, x, "bearing_at", num(b, a->bearing_at));
+        put(b, x, "seal_um", num(b, a->seal_um));
+        put(b, x, "bearing_um", num(b, a->bearing_um));
+        put(b, x, "missing", uint_(b, a->n_missing));
+        put(b, x, "required", num(b, r->criteria.max_amplitude_ratio));
+        put(b, x, "seal_pass", bool_(b, !cr->failed[RBS_CRIT_SEAL_AMPLITUDE]));
+        put(b, x, "bearing_pass", bool_(b, !cr->failed[RBS_CRIT_BEARING_AMPLITUDE]));
+        put(b, x, "pass", bool_(b, a->pass));
+        put(b, o, "amplitude", x);
+    } else {
+        put(b, o, "amplitude", chk(b, json_null()));
+    }
+    put(b, o, "verdict", str(b, cr->pass ? "pass" : "fail"));
+    put(b, o, "failed", names_of_flags(b, cr->failed, 1));
+    put(b, o, "not_evaluated", names_of_flags(b, cr->evaluated, 0));
+    return o;
+}
+
+/* methods.<m>.criteria (appended to each method object already in ms) and the top-level keys */
+static void build_verdict(builder *b, json_t *root, json_t *ms, const rbs_results *r)
+{
+    const rbs_criteria_result *cv = NULL, *ct = NULL;
+    for (int k = 0; k < RBS_NMETHODS; k++) {
+        const rbs_method_result *m = &r->methods[METHOD_ORDER[k]];
+        json_t *mo = m->present ? json_object_get(ms, rbs_method_name(METHOD_ORDER[k])) : NULL;
+        if (!mo)
+            continue;
+        put(b, mo, "criteria", build_criteria(b, r, &m->criteria));
+        if (m->criteria.given)
+            *(METHOD_ORDER[k] == RBS_METHOD_VP ? &cv : &ct) = &m->criteria;
+    }
+    put(b, root, "operating", r->operating.given ? build_operating(b, &r->operating) : chk(b, json_null()));
+    put(b, root, "criteria", build_settings(b, &r->criteria));
+    json_t *v = chk(b, json_object());
+    put(b, v, "vp", cv ? str(b, cv->pass ? "pass" : "fail") : chk(b, json_null()));
+    put(b, v, "traditional", ct ? str(b, ct->pass ? "pass" : "fail") : chk(b, json_null()));
+    /* agree: same pass/fail and the same failed criteria (rbs_criteria_compare); null without two verdicts */
+    put(b, v, "agree", cv && ct ? bool_(b, rbs_criteria_compare(cv, ct) == 0) : chk(b, json_null()));
+    put(b, v, "reason", r->verdict_reason[0] ? str(b, r->verdict_reason) : chk(b, json_null()));
+    put(b, root, "verdict", v);
+}
+
+static int name_index(rd *c, const json_t *v, const char *const *names, int n, int *out)
+{
+    if (!v || !json_is_string(v))
+        return failv(c, "a string", v);
+    for (int i = 0; i < n; i++)
+        if (!strcmp(json_string_value(v), names[i])) {
+            *out = i;
+            return 1;
+        }
+    char m[160];
+    size_t k = (size_t)snprintf(m, sizeof m, "unknown value \"%.40s\" (allowed:", json_string_value(v));
+    for (int i = 0; i < n && k < sizeof m; i++)
+        k += (size_t)snprintf(m + k, sizeof m - k, " %s", names[i]);
+    if (k < sizeof m)
+        snprintf(m + k, sizeof m - k, ")");
+    return failm(c, m);
+}
+
+static int get_name(rd *c, const json_t *obj, const char *key, const char *const *names, int n, int *out)
+{
+    size_t old;
+    json_t *v = field(c, obj, key, &old);
+    if (!name_index(c, v, names, n, out))
+        return 0;
+    leave(c, old);
+    return 1;
+}
+
+/* null -> 0, or the one allowed string -> 1 */
+static int get_flag(rd *c, const json_t *obj, const char *key, const char *word, int *out)
+{
+    size_t old;
+    json_t *v = field(c, obj, key, &old);
+    if (v && json_is_null(v)) {
+        *out = 0;
+    } else {
+        int i;
+        const char *const names[1] = {word};
+        if (!name_index(c, v, names, 1, &i))
+            return 0;
+        *out = 1;
+    }
+    leave(c, old);
+    return 1;
+}
+
+static int read_operating(rd *c, const json_t *o, rbs_operating_range *op)
+{
+    if (!json_is_object(o))
+        return failv(c, "an object", o);
+    op->given = 1;
+    return get_num(c, o, "rated_speed", &op->rated, 0) && get_num(c, o, "min_speed", &op->min, 0) &&
+           get_num(c, o, "max_speed", &op->max, 0) && get_num(c, o, "trip_speed", &op->trip, 0);
+}
+
+static int read_crit_names(rd *c, const json_t *o, const char *key, int *flags)
+{
+    size_t old;
+    json_t *a = get_arr(c, o, key, &old);
+    if (!a)
+        return 0;
+    const char *names[RBS_NCRIT];
+    for (int k = 0; k < RBS_NCRIT; k++)
+        names[k] = rbs_criteria_name(k);
+    for (int k = 0; k < RBS_NCRIT; k++)
+        flags[k] = 0;
+    for (size_t i = 0; i < json_array_size(a); i++) {
+        size_t oi = enter_index(c, i);
+        int k;
+        if (!name_index(c, json_array_get(a, i), names, RBS_NCRIT, &k))
+            return 0;
+        flags[k] = 1;
+        leave(c, oi);
+    }
+    leave(c, old);
+    return 1;
+}
+
+static int read_criteria(rd *c, const json_t *o, rbs_results *r, rbs_criteria_result *cr)
+{
+    memset(cr, 0, sizeof *cr);
+    if (o && json_is_null(o))
+        return 1;
+    if (!o || !json_is_object(o))
+        return failv(c, "an object or null", o);
+    cr->given = 1;
+    size_t old, o2;
+    json_t *x = field(c, o, "operating", &old);
+    if (!read_operating(c, x, &r->operating))
+        return 0;
+    leave(c, old);
+    json_t *cs = get_arr(c, o, "criticals", &old);
+    if (!cs)
+        return 0;
+    if (json_array_size(cs) > 2 * RBS_CRITERIA_MAX_PEAKS)
+        return failm(c, "too many critical speeds");
+    cr->n_criticals = json_array_size(cs);
+    for (size_t j = 0; j < cr->n_criticals; j++) {
+        size_t oi = enter_index(c, j);
+        json_t *y = json_array_get(cs, j);
+        rbs_critical *k = &cr->criticals[j];
+        rbs_margin *g = &cr->margins[j];
+        if (!json_is_object(y))
+            return failv(c, "an object", y);
+        int edge_lower = 0, edge_upper = 0, pos = 1;
+        json_t *ev = json_object_get(y, "edge");
+        if (ev && json_is_string(ev) && !strcmp(json_string_value(ev), "upper")) {
+            if (!get_flag(c, y, "edge", "upper", &edge_upper))
+                return 0;
+        } else if (!get_flag(c, y, "edge", "lower", &edge_lower))
+            return 0;
+        k->edge = edge_upper ? 1 : edge_lower ? -1 : 0;
+        double hp[2];
+        json_t *hf;
+        if (!get_num(c, y, "speed", &k->speed, 0) || !get_name(c, y, "source", SOURCE_NAMES, 2, &cr->source[j]) ||
+            !get_num(c, y, "amplitude", &k->amp, 1) || !get_num(c, y, "af", &k->af, 1) ||
+            !get_flag(c, y, "af_bound", "upper", &k->af_bound))
+            return 0;
+        hf = field(c, y, "half_power", &o2);
+        if (!read_fixed(c, hf, hp, 2, 1))
+            return 0;
+        leave(c, o2);
+        k->n1 = hp[0];
+        k->n2 = hp[1];
+        hf = get_arr(c, y, "half_power_bound", &o2);
+        if (!hf)
+            return 0;
+        if (json_array_size(hf) != 2)
+            return failm(c, "expected 2 names");
+        int fl[2];
+        for (size_t q = 0; q < 2; q++) {
+            size_t oq = enter_index(c, q);
+            if (!name_index(c, json_array_get(hf, q), HP_FLAG_NAMES, 4, &fl[q]))
+                return 0;
+            leave(c, oq);
+        }
+        leave(c, o2);
+        k->n1_flag = fl[0];
+        k->n2_flag = fl[1];
+        if (!get_name(c, y, "position", POSITION_NAMES, 3, &pos) ||
+            !get_bool(c, y, "critically_damped", &g->critically_damped) ||
+            !get_num(c, y, "sm_required", &g->required, 1) || !get_num(c, y, "sm_actual", &g->actual, 1) ||
+            !get_bool(c, y, "pass", &g->pass))
+            return 0;
+        g->position = pos - 1;
+        leave(c, oi);
+    }
+    leave(c, old);
+    int ev[RBS_NCRIT];
+    if (!read_crit_names(c, o, "not_evaluated", ev) || !read_crit_names(c, o, "failed", cr->failed))
+        return 0;
+    for (int k = 0; k < RBS_NCRIT; k++) {
+        cr->evaluated[k] = !ev[k];
+        cr->n_failed += (size_t)cr->failed[k];
+    }
+    /* stability */
+    x = field(c, o, "stability", &old);
+    if (cr->evaluated[RBS_CRIT_STABILITY]) {
+        rbs_stability_check *s = &cr->stability;
+        if (!x || !json_is_object(x))
+            return failv(c, "an object (stability is evaluated)", x);
+        double req;
+        unsigned long long tot;
+        if (!get_num(c, x, "min_log_decrement", &s->min_log_decrement, 1) ||
+            !get_num(c, x, "at_speed", &s->at_speed, 1) || !get_num(c, x, "criterion_speed", &s->criterion_speed, 1) ||
+            !get_num(c, x, "required", &req, 0) || !get_uint(c, x, "zero_crossings_total", 1000000, &tot) ||
+            !get_bool(c, x, "pass", &s->pass))
+            return 0;
+        s->n_crossings = (size_t)tot;
+        json_t *zc = get_arr(c, x, "zero_crossings", &o2);
+        if (!zc)
+            return 0;
+        const size_t nz = json_array_size(zc);
+        if (nz != (tot < RBS_CRITERIA_MAX_CROSSINGS ? tot : RBS_CRITERIA_MAX_CROSSINGS))
+            return failm(c, "length does not match zero_crossings_total");
+        static const char *const DIR[2] = {"stable", "unstable"};
+        for (size_t j = 0; j < nz; j++) {
+            size_t oj = enter_index(c, j);
+            json_t *z = json_array_get(zc, j);
+            int d;
+            if (!json_is_object(z))
+                return failv(c, "an object", z);
+            if (!get_num(c, z, "speed", &s->crossings[j].speed, 0) ||
+                !get_num(c, z, "frequency", &s->crossings[j].frequency, 1) || !get_name(c, z, "direction", DIR, 2, &d))
+                return 0;
+            s->crossings[j].direction = d ? 1 : -1;
+            leave(c, oj);
+        }
+        leave(c, o2);
+    } else {
+        if (!x || !json_is_null(x))
+            return failv(c, "null (stability is not evaluated)", x);
+        cr->stability.min_log_decrement = cr->stability.at_speed = cr->stability.criterion_speed = NAN;
+    }
+    leave(c, old);
+    /* nonlinear */
+    x = field(c, o, "nonlinear", &old);
+    if (cr->evaluated[RBS_CRIT_NONLINEAR]) {
+        rbs_nonlinear_check *n = &cr->nonlinear;
+        char src[32];
+        if (!x || !json_is_object(x))
+            return failv(c, "an object (nonlinear is evaluated)", x);
+        if (!get_num(c, x, "bifurcation_margin", &n->bifurcation_margin, 1) ||
+            !get_flag(c, x, "bifurcation_bound", "lower", &n->bifurcation_bound) ||
+            !get_str(c, x, "bifurcation_source", src, sizeof src) ||
+            !get_num(c, x, "oil_whirl_margin", &n->oil_whirl_margin, 1) ||
+            !get_flag(c, x, "oil_whirl_bound", "lower", &n->oil_whirl_bound) ||
+            !get_num(c, x, "required", &n->required, 0) || !get_bool(c, x, "pass", &n->pass))
+            return 0;
+    } else if (!x || !json_is_null(x))
+        return failv(c, "null (nonlinear is not evaluated)", x);
+    leave(c, old);
+    /* amplitude */
+    x = field(c, o, "amplitude", &old);
+    if (cr->evaluated[RBS_CRIT_SEAL_AMPLITUDE]) {
+        rbs_amplitude_check *a = &cr->amplitude;
+        double req;
+        int sp, bp;
+        unsigned long long miss;
+        if (!x || !json_is_object(x))
+            return failv(c, "an object (amplitude is evaluated)", x);
+        if (!get_num(c, x, "seal_ratio", &a->seal_ratio, 1) || !get_num(c, x, "bearing_ratio", &a->bearing_ratio, 1) ||
+            !get_num(c, x, "seal_at", &a->seal_at, 1) || !get_num(c, x, "bearing_at", &a->bearing_at, 1) ||
+            !get_num(c, x, "seal_um", &a->seal_um, 1) || !get_num(c, x, "bearing_um", &a->bearing_um, 1) ||
+            !get_uint(c, x, "missing", 100000000, &miss) || !get_num(c, x, "required", &req, 0) ||
+            !get_bool(c, x, "seal_pass", &sp) || !get_bool(c, x, "bearing_pass", &bp) || !get_bool(c, x, "pass", &a->pass))
+            return 0;
+        a->n_missing = (size_t)miss;
+    } else if (!x || !json_is_null(x))
+        return failv(c, "null (amplitude is not evaluated)", x);
+    leave(c, old);
+    char vd[8];
+    if (!get_str(c, o, "verdict", vd, sizeof vd))
+        return 0;
+    if (strcmp(vd, "pass") && strcmp(vd, "fail")) {
+        enter_key(c, "verdict");
+        return failm(c, "expected \"pass\" or \"fail\"");
+    }
+    cr->pass = !strcmp(vd, "pass");
+    if (cr->pass != (cr->n_failed == 0)) {
+        enter_key(c, "verdict");
+        return failm(c, "contradicts the list \"failed\"");
+    }
+    return 1;
+}
+
+static int read_settings(rd *c, const json_t *o, rbs_criteria_settings *s)
+{
+    if (!o || !json_is_object(o))
+        return failv(c, "an object", o);
+    static const char *const SM[2] = {"api684", "fixed"};
+    int mode;
+    if (!get_num(c, o, "min_log_decrement", &s->min_log_decrement, 0) ||
+        !get_num(c, o, "af_critically_damped", &s->af_critically_damped, 0) ||
+        !get_name(c, o, "separation_margin", SM, 2, &mode) ||
+        !get_num(c, o, "separation_margin_fixed", &s->sm_fixed, mode == 0) ||
+        !get_num(c, o, "max_amplitude_ratio", &s->max_amplitude_ratio, 0) ||
+        !get_num(c, o, "nonlinear_margin", &s->nonlinear_margin, 0))
+        return 0;
+    s->sm_mode = mode == 1 ? RBS_SM_FIXED : RBS_SM_API684;
+    if (mode == 0)
+        s->sm_fixed = 0.15;
+    return 1;
+}
+
+/* methods.<m>.criteria of every method read, then the top-level operating, criteria and verdict */
+static int read_verdict(rd *c, const json_t *root, rbs_results *r)
+{
+    size_t old, o1, o2;
+    json_t *ms = get_obj(c, root, "methods", &old);
+    if (!ms)
+        return 0;
+    for (int k = 0; k < RBS_NMETHODS; k++) {
+        rbs_method_result *m = &r->methods[METHOD_ORDER[k]];
+        const char *nm = rbs_method_name(METHOD_ORDER[k]);
+        json_t *mo = json_object_get(ms, nm);
+        memset(&m->criteria, 0, sizeof m->criteria);
+        if (!mo || !m->present)
+            continue;
+        o1 = enter_key(c, nm);
+        json_t *x = field(c, mo, "criteria", &o2);
+        if (!read_criteria(c, x, r, &m->criteria))
+            return 0;
+        leave(c, o2);
+        leave(c, o1);
+    }
+    leave(c, old);
+    json_t *x = field(c, root, "operating", &old);
+    if (x && json_is_null(x))
+        r->operating = (rbs_operating_range){.given = 0, .rated = NAN, .min = NAN, .max = NAN, .trip = NAN};
+    else if (!read_operating(c, x, &r->operating))
+        return 0;
+    leave(c, old);
+    x = field(c, root, "criteria", &old);
+    if (!read_settings(c, x, &r->criteria))
+        return 0;
+    leave(c, old);
+    json_t *v = get_obj(c, root, "verdict", &old);
+    if (!v)
+        return 0;
+    x = field(c, v, "reason", &o1);
+    r->verdict_reason[0] = '\0';
+    if (!x || !json_is_null(x)) {
+        if (!as_str(c, x, r->verdict_reason, sizeof r->verdict_reason))
+            return 0;
+    }
+    leave(c, o1);
+    static const char *const PF[2] = {"fail", "pass"};
+    const int idx[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
+    const char *keys[2] = {"vp", "traditional"};
+    for (int k = 0; k < 2; k++) {
+        const rbs_criteria_result *cr = &r->methods[idx[k]].criteria;
+        x = field(c, v, keys[k], &o1);
+        if (x && json_is_null(x)) {
+            if (cr->given)
+                return failm(c, "null, but the method has criteria");
+        } else {
+            int p;
+            if (!name_index(c, x, PF, 2, &p))
+                return 0;
+            if (!cr->given || p != cr->pass)
+                return failm(c, "does not match the method's criteria");
+        }
+        leave(c, o1);
+    }
+    x = field(c, v, "agree", &o1);
+    if (!x || !(json_is_null(x) || json_is_boolean(x)))
+        return failv(c, "true, false or null", x);
+    leave(c, o1);
+    leave(c, old);
+    return 1;
 }

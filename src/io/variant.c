@@ -771,6 +771,8 @@ int rbs_variant_describe(const rbs_variant *v, rbs_results *r, rbs_error *err)
     snprintf(r->template_name, sizeof r->template_name, "%s", v->template_name);
     r->n_report_speeds = v->n_report_speeds;
     memcpy(r->report_speeds, v->report_speeds, v->n_report_speeds * sizeof(double));
+    r->operating = v->operating;
+    r->criteria = v->criteria;
     r->n_params = 0;
     const char *base = (const char *)v;
     for (size_t i = 0; i < NKEYS && r->n_params < sizeof r->params / sizeof r->params[0]; i++) {
