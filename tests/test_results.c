@@ -18,6 +18,7 @@
 
 #include <jansson.h>
 
+#include "rbs/criteria.h"
 #include "rbs/model.h"
 #include "rbs/result_fields.h"
 #include "rbs/results.h"
@@ -509,6 +510,195 @@ static void test_every_field_required(void **state)
     }
 }
 
+/* ---- design-review verdict: methods.<m>.criteria and the top-level keys ---- */
+
+/* Criteria of a synthetic method over 100..400 rad/s: a 1-DOF resonance (ζ = 0.0613) at 383.5 rad/s whose
+ * upper half-power point lies beyond the sweep (a bound), a mode whose log decrement falls linearly,
+ * the given half peak-to-peak amplitudes (seal_half for the disk). */
+static void synth_criteria(rbs_results *r, int method, double seal_half)
+{
+    enum { N = 31 };
+    double sp[N], amp[N], nl[N], seal[N], brg[N], wd[N * RBS_CRITERIA_MAX_MODES], ld[N * RBS_CRITERIA_MAX_MODES];
+    size_t nm[N];
+    const double wn = 383.5, z = 0.0613;
+    for (int i = 0; i < N; i++) {
+        sp[i] = 100.0 + 10.0 * i;
+        const double q = sp[i] / wn;
+        amp[i] = q * q / sqrt((1 - q * q) * (1 - q * q) + (2 * z * q) * (2 * z * q)) * 0.0123;
+        nl[i] = 0.917 * amp[i];
+        seal[i] = seal_half;
+        brg[i] = 0.0587;
+        nm[i] = 1;
+        wd[i * RBS_CRITERIA_MAX_MODES] = 301.7;
+        ld[i * RBS_CRITERIA_MAX_MODES] = 0.3485 - 0.00097 * (sp[i] - 100.0);
+    }
+    rbs_criteria_input in;
+    memset(&in, 0, sizeof in);
+    in.op = r->operating;
+    in.set = r->criteria;
+    in.sweep_start = 100;
+    in.sweep_stop = 400;
+    in.n_lin = in.n_nl = N;
+    in.lin_speed = in.nl_speed = sp;
+    in.lin_amp = amp;
+    in.lin_n_modes = nm;
+    in.lin_wd = wd;
+    in.lin_logdec = ld;
+    in.nl_amp1x = nl;
+    in.nl_seal_half = seal;
+    in.nl_bearing_half = brg;
+    in.seal_clearance = 0.4e-3;
+    in.bearing_clearance = 0.8e-4;
+    in.bifurcation = NAN;
+    in.oil_whirl = 391.25;
+    rbs_error err;
+    assert_int_equal(rbs_criteria_evaluate(&in, &r->methods[method].criteria, &err), RBS_OK);
+}
+
+static rbs_results *make_verdict_results(void)
+{
+    rbs_results *r = make_results();
+    r->operating = (rbs_operating_range){.given = 1, .rated = 251.3, .min = 205.7, .max = 262.9, .trip = 320.5};
+    r->criteria.max_amplitude_ratio = 0.2875;
+    synth_criteria(r, RBS_METHOD_VP, 0.1137);
+    synth_criteria(r, RBS_METHOD_TRAD, 0.3121); /* above 0.2875: fails seal_amplitude */
+    return r;
+}
+
+static void test_criteria_roundtrip(void **state)
+{
+    (void)state;
+    rbs_results *r = make_verdict_results();
+    const rbs_criteria_result *cv = &r->methods[RBS_METHOD_VP].criteria;
+    /* the synthetic case has what it is meant to have */
+    assert_true(cv->n_criticals == 2);
+    assert_int_equal(cv->criticals[0].n2_flag, RBS_HP_OUTSIDE);
+    assert_int_equal(cv->nonlinear.bifurcation_bound, 1);
+    assert_true(cv->pass);
+    assert_false(r->methods[RBS_METHOD_TRAD].criteria.pass);
+    char *a = dump(r, 0);
+    rbs_results *q = NULL;
+    rbs_error err;
+    int st = rbs_results_parse(&q, a, strlen(a), "x.json", &err);
+    if (st != RBS_OK)
+        fail_msg("%s", err.msg);
+    char *b = dump(q, 0);
+    assert_string_equal(a, b);
+    /* the JSON says what the numbers are: bounds named, never a made-up number */
+    assert_non_null(strstr(a, "\"outside_sweep\""));
+    assert_non_null(strstr(a, "\"half_power\": [\n       363."));
+    assert_non_null(strstr(a, "\"bifurcation_bound\": \"lower\""));
+    assert_non_null(strstr(a, "\"af_bound\": \"upper\""));
+    assert_non_null(strstr(a, "\"failed\": [\n     \"seal_amplitude\"\n    ]"));
+    assert_non_null(strstr(a, "\"verdict\": {\n  \"vp\": \"pass\",\n  \"traditional\": \"fail\",\n  \"agree\": false,\n  \"reason\": null\n }"));
+    for (int m = 0; m < RBS_NMETHODS; m++) {
+        const rbs_criteria_result *x = &r->methods[m].criteria, *y = &q->methods[m].criteria;
+        assert_int_equal(y->given, 1);
+        assert_int_equal(y->n_criticals, x->n_criticals);
+        for (size_t j = 0; j < x->n_criticals; j++) {
+            assert_true(y->criticals[j].speed == x->criticals[j].speed);
+            assert_true(y->criticals[j].n1 == x->criticals[j].n1);
+            assert_true(y->criticals[j].n2 == x->criticals[j].n2);
+            assert_int_equal(y->criticals[j].n1_flag, x->criticals[j].n1_flag);
+            assert_int_equal(y->criticals[j].n2_flag, x->criticals[j].n2_flag);
+            assert_int_equal(y->criticals[j].af_bound, x->criticals[j].af_bound);
+            assert_int_equal(y->source[j], x->source[j]);
+            assert_int_equal(y->margins[j].position, x->margins[j].position);
+            assert_true(y->margins[j].required == x->margins[j].required);
+            assert_true(y->margins[j].actual == x->margins[j].actual);
+            assert_int_equal(y->margins[j].pass, x->margins[j].pass);
+        }
+        assert_true(y->stability.min_log_decrement == x->stability.min_log_decrement);
+        assert_true(y->stability.criterion_speed == x->stability.criterion_speed);
+        assert_int_equal(y->stability.n_crossings, x->stability.n_crossings);
+        assert_true(y->nonlinear.oil_whirl_margin == x->nonlinear.oil_whirl_margin);
+        assert_true(y->amplitude.seal_um == x->amplitude.seal_um);
+        for (int k = 0; k < RBS_NCRIT; k++) {
+            assert_int_equal(y->failed[k], x->failed[k]);
+            assert_int_equal(y->evaluated[k], x->evaluated[k]);
+        }
+        assert_int_equal(y->pass, x->pass);
+        assert_int_equal(rbs_criteria_compare(x, y), 0);
+    }
+    assert_true(q->operating.trip == 320.5);
+    assert_true(q->criteria.max_amplitude_ratio == 0.2875);
+    free(a);
+    free(b);
+    rbs_results_free(q);
+    rbs_results_free(r);
+}
+
+static void expect_verdict_error(const char *from, const char *to, const char *expect)
+{
+    rbs_results *r = make_verdict_results();
+    char *s = dump(r, 0);
+    rbs_results_free(r);
+    char *at = strstr(s, from);
+    if (!at)
+        fail_msg("pattern not in dump: %s", from);
+    size_t nf = strlen(from), nt = strlen(to), n = strlen(s);
+    char *t = malloc(n - nf + nt + 1);
+    memcpy(t, s, (size_t)(at - s));
+    memcpy(t + (at - s), to, nt);
+    memcpy(t + (at - s) + nt, at + nf, n - (size_t)(at - s) - nf + 1);
+    rbs_results *q = NULL;
+    rbs_error err;
+    rbs_error_clear(&err);
+    assert_int_not_equal(rbs_results_parse(&q, t, strlen(t), "results.json", &err), RBS_OK);
+    assert_null(q);
+    if (!strstr(err.msg, expect))
+        fail_msg("message \"%s\" does not contain \"%s\"", err.msg, expect);
+    free(s);
+    free(t);
+}
+
+static void test_criteria_errors(void **state)
+{
+    (void)state;
+    expect_verdict_error("\"source\": \"linear\"", "\"source\": \"guess\"",
+                         "results.json: methods.vp.criteria.criticals[0].source: unknown value \"guess\" (allowed: linear nonlinear)");
+    expect_verdict_error("\"outside_sweep\"", "\"beyond\"", "methods.vp.criteria.criticals[0].half_power_bound[1]: unknown value");
+    expect_verdict_error("\"bifurcation_bound\": \"lower\"", "\"bifurcation_bound\": \"upper\"",
+                         "methods.vp.criteria.nonlinear.bifurcation_bound: unknown value \"upper\"");
+    expect_verdict_error("\"af_critically_damped\": 2.5", "\"af_critically_damped\": \"x\"",
+                         "results.json: criteria.af_critically_damped: expected a number");
+    expect_verdict_error("\"verdict\": \"pass\"", "\"verdict\": \"fail\"", "methods.vp.criteria.verdict: contradicts");
+    expect_verdict_error("\"failed\": [\n     \"seal_amplitude\"", "\"failed\": [\n     \"leaks\"",
+                         "methods.traditional.criteria.failed[0]: unknown value \"leaks\"");
+    expect_verdict_error("\"vp\": \"pass\"", "\"vp\": \"fail\"", "verdict.vp: does not match the method's criteria");
+    expect_verdict_error("\"trip_speed\": 320.5", "\"trip\": 1",
+                         "methods.vp.criteria.operating.trip_speed: missing");
+    expect_verdict_error("\"seal_pass\": true", "\"seal_pass\": 1", "methods.vp.criteria.amplitude.seal_pass: expected true or false");
+}
+
+/* Without an operating range the criteria are null and the top-level verdict gives the reason. */
+static void test_criteria_none(void **state)
+{
+    (void)state;
+    rbs_results *r = make_results();
+    rbs_model m;
+    rbs_model_default(&m);
+    rbs_error err;
+    assert_int_equal(rbs_criteria_results(&m, r, &err), RBS_OK);
+    char *a = dump(r, 0);
+    assert_non_null(strstr(a, "\"criteria\": null"));
+    assert_non_null(strstr(a, "\"operating\": null"));
+    assert_non_null(strstr(a, "\"reason\": \"no operating range given"));
+    rbs_results *q = NULL;
+    assert_int_equal(rbs_results_parse(&q, a, strlen(a), "x.json", &err), RBS_OK);
+    assert_int_equal(q->methods[RBS_METHOD_VP].criteria.given, 0);
+    assert_int_equal(q->operating.given, 0);
+    assert_non_null(strstr(q->verdict_reason, "no operating range given"));
+    /* an operating range outside the swept speeds (90 .. 160 rad/s): no verdict either, reason stated */
+    r->operating = (rbs_operating_range){.given = 1, .rated = 300, .min = 250, .max = 320, .trip = 330};
+    assert_int_equal(rbs_criteria_results(&m, r, &err), RBS_OK);
+    assert_int_equal(r->methods[RBS_METHOD_VP].criteria.given, 0);
+    assert_non_null(strstr(r->verdict_reason, "is not inside the sweep 90 .. 160 rad/s"));
+    free(a);
+    rbs_results_free(q);
+    rbs_results_free(r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -516,6 +706,8 @@ int main(void)
         cmocka_unit_test(test_errors),          cmocka_unit_test(test_bad_inputs),
         cmocka_unit_test(test_one_method),      cmocka_unit_test(test_csv),
         cmocka_unit_test(test_every_field_required),
+        cmocka_unit_test(test_criteria_roundtrip), cmocka_unit_test(test_criteria_errors),
+        cmocka_unit_test(test_criteria_none),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

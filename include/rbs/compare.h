@@ -66,6 +66,11 @@ typedef struct rbs_compare {
     int ini_changed, samples_changed, version_changed, variant_changed;
     int settings_changed;                 /* sweep start/stop/step/revolutions/transient/tolerance/mode */
     char settings_note[512];              /* "step 10 -> 20; revolutions 450 -> 200" when settings_changed */
+    /* design-review verdict (methods.<m>.criteria): a verdict that turns from pass to fail, a criterion that
+     * passed and now fails (its margin fell below its requirement) or a verdict that is no longer given is a
+     * regression; one note each (counted in n_regressions) */
+    size_t n_verdict;
+    char verdict_note[RBS_NMETHODS * 8][200];
 } rbs_compare;
 
 /* Compare cur against base. max_shift must be finite and >= 0. On success c owns its memory (release

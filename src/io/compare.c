@@ -114,6 +114,8 @@ static void compare_settings(rbs_compare *c, const rbs_results *cur, const rbs_r
 #undef NOTE
 }
 
+static void compare_verdict(rbs_compare *c, const rbs_results *cur, const rbs_results *base);
+
 int rbs_compare_results(const rbs_results *cur, const rbs_results *base, double max_shift, rbs_compare *c,
                         rbs_error *err)
 {
@@ -181,6 +183,7 @@ int rbs_compare_results(const rbs_results *cur, const rbs_results *base, double 
         }
     }
     c->n_regressions += c->n_motion;
+    compare_verdict(c, cur, base);
     return RBS_OK;
 }
 
@@ -306,6 +309,8 @@ static void hash_text(sbuf *b, const char *key, int changed, const char *cur, co
         sb_printf(b, "  %-27s unchanged (%.12s)\n", key, cur);
 }
 
+static void verdict_text(sbuf *b, const rbs_compare *c);
+
 int rbs_compare_format(const rbs_compare *c, const char *cur_name, const char *base_name, char **out,
                        rbs_error *err)
 {
@@ -336,6 +341,7 @@ int rbs_compare_format(const rbs_compare *c, const char *cur_name, const char *b
         sb_printf(&b, "result: %zu regression%s\n", c->n_regressions, c->n_regressions == 1 ? "" : "s");
     else
         sb_printf(&b, "result: clean (no regression)\n");
+    verdict_text(&b, c);
     const char *hdr = "%-12s %-20s %12s %12s %10s  %s\n";
     if (c->n_regressions) {
         sb_printf(&b, "\nregressions [rad/s]\n");
@@ -367,4 +373,88 @@ int rbs_compare_format(const rbs_compare *c, const char *cur_name, const char *b
     }
     *out = b.s;
     return RBS_OK;
+}
+
+/* ---- design-review verdict regressions ---- */
+
+/* The criterion's value against its requirement, as text: "min log decrement 0.08 < 0.1" */
+static void criterion_value(const rbs_criteria_result *r, int k, char *buf, size_t n)
+{
+    buf[0] = '\0';
+    if (!r->evaluated[k]) {
+        snprintf(buf, n, "not evaluated");
+        return;
+    }
+    switch (k) {
+    case RBS_CRIT_SEPARATION:
+        for (size_t j = 0; j < r->n_criticals; j++)
+            if (!r->margins[j].pass) {
+                snprintf(buf, n, "critical %.4g rad/s: margin %.3g %% < required %.3g %%", r->criticals[j].speed,
+                         100.0 * r->margins[j].actual, 100.0 * r->margins[j].required);
+                return;
+            }
+        break;
+    case RBS_CRIT_STABILITY:
+        snprintf(buf, n, "min log decrement %.4g at %.4g rad/s", r->stability.min_log_decrement, r->stability.at_speed);
+        break;
+    case RBS_CRIT_NONLINEAR:
+        snprintf(buf, n, "bifurcation margin %.3g %%, oil-whirl margin %.3g %%, required %.3g %%",
+                 100.0 * r->nonlinear.bifurcation_margin, 100.0 * r->nonlinear.oil_whirl_margin,
+                 100.0 * r->nonlinear.required);
+        break;
+    case RBS_CRIT_SEAL_AMPLITUDE:
+        snprintf(buf, n, "seal amplitude ratio %.4g (%zu speeds missing)", r->amplitude.seal_ratio, r->amplitude.n_missing);
+        break;
+    case RBS_CRIT_BEARING_AMPLITUDE:
+        snprintf(buf, n, "bearing amplitude ratio %.4g (%zu speeds missing)", r->amplitude.bearing_ratio,
+                 r->amplitude.n_missing);
+        break;
+    default: break;
+    }
+}
+
+static void verdict_note(rbs_compare *c, const char *fmt, const char *a, const char *b2, const char *d)
+{
+    const size_t cap = sizeof c->verdict_note / sizeof c->verdict_note[0];
+    if (c->n_verdict < cap)
+        snprintf(c->verdict_note[c->n_verdict], sizeof c->verdict_note[0], fmt, a, b2, d);
+    c->n_verdict++;
+    c->n_regressions++;
+}
+
+/* Rule: per method in both results, a verdict given in the baseline and now not given, a verdict pass in the
+ * baseline and fail now, and every criterion that passed in the baseline and fails now are regressions. A
+ * verdict that appears, or a criterion that now passes, is not. */
+static void compare_verdict(rbs_compare *c, const rbs_results *cur, const rbs_results *base)
+{
+    c->n_verdict = 0;
+    for (int q = 0; q < RBS_NMETHODS; q++) {
+        const int m = METHOD_ORDER[q];
+        const rbs_method_result *C = &cur->methods[m], *B = &base->methods[m];
+        if (!C->present || !B->present || !B->criteria.given)
+            continue;
+        const char *nm = rbs_method_name(m);
+        if (!C->criteria.given) {
+            verdict_note(c, "%s: verdict no longer given (%s%s)", nm, cur->verdict_reason[0] ? cur->verdict_reason : "no reason recorded", "");
+            continue;
+        }
+        if (B->criteria.pass && !C->criteria.pass)
+            verdict_note(c, "%s: verdict pass -> fail%s%s", nm, "", "");
+        for (int k = 0; k < RBS_NCRIT; k++)
+            if (!B->criteria.failed[k] && C->criteria.failed[k]) {
+                char v[160];
+                criterion_value(&C->criteria, k, v, sizeof v);
+                verdict_note(c, "%s: %s passed, now fails: %s", nm, rbs_criteria_name(k), v);
+            }
+    }
+}
+
+static void verdict_text(sbuf *b, const rbs_compare *c)
+{
+    if (!c->n_verdict)
+        return;
+    const size_t cap = sizeof c->verdict_note / sizeof c->verdict_note[0];
+    sb_printf(b, "\ndesign-review verdict regressions\n");
+    for (size_t i = 0; i < c->n_verdict && i < cap; i++)
+        sb_printf(b, "  REGRESSION: %s\n", c->verdict_note[i]);
 }

@@ -1407,8 +1407,11 @@ static void build_verdict(builder *b, json_t *root, json_t *ms, const rbs_result
     put(b, root, "operating", r->operating.given ? build_operating(b, &r->operating) : chk(b, json_null()));
     put(b, root, "criteria", build_settings(b, &r->criteria));
     json_t *v = chk(b, json_object());
-    put(b, v, "vp", cv ? str(b, cv->pass ? "pass" : "fail") : chk(b, json_null()));
-    put(b, v, "traditional", ct ? str(b, ct->pass ? "pass" : "fail") : chk(b, json_null()));
+    /* a key per method run: "pass", "fail" or null (no verdict) */
+    if (r->methods[RBS_METHOD_VP].present)
+        put(b, v, "vp", cv ? str(b, cv->pass ? "pass" : "fail") : chk(b, json_null()));
+    if (r->methods[RBS_METHOD_TRAD].present)
+        put(b, v, "traditional", ct ? str(b, ct->pass ? "pass" : "fail") : chk(b, json_null()));
     /* agree: same pass/fail and the same failed criteria (rbs_criteria_compare); null without two verdicts */
     put(b, v, "agree", cv && ct ? bool_(b, rbs_criteria_compare(cv, ct) == 0) : chk(b, json_null()));
     put(b, v, "reason", r->verdict_reason[0] ? str(b, r->verdict_reason) : chk(b, json_null()));
@@ -1727,7 +1730,11 @@ static int read_verdict(rd *c, const json_t *root, rbs_results *r)
     const char *keys[2] = {"vp", "traditional"};
     for (int k = 0; k < 2; k++) {
         const rbs_criteria_result *cr = &r->methods[idx[k]].criteria;
+        if (!r->methods[idx[k]].present)
+            continue;
         x = field(c, v, keys[k], &o1);
+        if (!x)
+            return failv(c, "\"pass\", \"fail\" or null", x);
         if (x && json_is_null(x)) {
             if (cr->given)
                 return failm(c, "null, but the method has criteria");
