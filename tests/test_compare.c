@@ -281,6 +281,103 @@ static void test_files(void **state)
     rbs_results_free(a);
 }
 
+/* ---- design-review verdict regressions ---- */
+
+/* A judged method: every criterion evaluated, passing, one critical with the given margin. */
+static void judged(rbs_results *r, int m, double sm_actual)
+{
+    rbs_criteria_result *c = &r->methods[m].criteria;
+    memset(c, 0, sizeof *c);
+    c->given = 1;
+    for (int k = 0; k < RBS_NCRIT; k++)
+        c->evaluated[k] = 1;
+    c->n_criticals = 1;
+    c->criticals[0].speed = 312.35;
+    c->margins[0].required = 0.1587;
+    c->margins[0].actual = sm_actual;
+    c->margins[0].pass = sm_actual >= c->margins[0].required;
+    c->stability.min_log_decrement = 0.1834;
+    c->stability.pass = 1;
+    c->failed[RBS_CRIT_SEPARATION] = !c->margins[0].pass;
+    c->n_failed = (size_t)c->failed[RBS_CRIT_SEPARATION];
+    c->pass = c->n_failed == 0;
+}
+
+static void fail_stability(rbs_results *r, int m, double logdec)
+{
+    rbs_criteria_result *c = &r->methods[m].criteria;
+    c->stability.min_log_decrement = logdec;
+    c->stability.at_speed = 659.73;
+    c->stability.pass = 0;
+    c->failed[RBS_CRIT_STABILITY] = 1;
+    c->n_failed++;
+    c->pass = 0;
+}
+
+static int has_note(const rbs_compare *c, const char *text)
+{
+    for (size_t i = 0; i < c->n_verdict; i++)
+        if (strstr(c->verdict_note[i], text))
+            return 1;
+    return 0;
+}
+
+static void test_verdict_regressions(void **state)
+{
+    (void)state;
+    rbs_results *a = make(12, 0), *b = make(12, 0);
+    rbs_compare c;
+    rbs_error err;
+    for (int m = 0; m < RBS_NMETHODS; m++) {
+        judged(a, m, 0.4265);
+        judged(b, m, 0.4265);
+    }
+    /* same verdicts: clean */
+    assert_int_equal(rbs_compare_results(a, b, 10, &c, &err), RBS_OK);
+    assert_int_equal(c.n_regressions, 0);
+    assert_int_equal(c.n_verdict, 0);
+    rbs_compare_release(&c);
+    /* vp turns from pass to fail on stability: the flip and the criterion, 2 regressions */
+    fail_stability(a, RBS_METHOD_VP, 0.0834);
+    assert_int_equal(rbs_compare_results(a, b, 10, &c, &err), RBS_OK);
+    assert_int_equal(c.n_regressions, 2);
+    assert_int_equal(c.n_verdict, 2);
+    assert_true(has_note(&c, "vp: verdict pass -> fail"));
+    assert_true(has_note(&c, "vp: stability passed, now fails: min log decrement 0.0834 at 659.7 rad/s"));
+    assert_false(has_note(&c, "traditional"));
+    char *txt = NULL;
+    assert_int_equal(rbs_compare_format(&c, "now", "base", &txt, &err), RBS_OK);
+    assert_non_null(strstr(txt, "design-review verdict regressions"));
+    assert_non_null(strstr(txt, "REGRESSION: vp: verdict pass -> fail"));
+    assert_non_null(strstr(txt, "result: 2 regressions"));
+    free(txt);
+    rbs_compare_release(&c);
+    /* the other way round (fail -> pass) is an improvement, not a regression */
+    assert_int_equal(rbs_compare_results(b, a, 10, &c, &err), RBS_OK);
+    assert_int_equal(c.n_regressions, 0);
+    rbs_compare_release(&c);
+    /* both fail on stability, and now the separation margin falls below its requirement too: 1 regression */
+    fail_stability(b, RBS_METHOD_VP, 0.0912);
+    judged(a, RBS_METHOD_VP, 0.0321);
+    fail_stability(a, RBS_METHOD_VP, 0.0834);
+    assert_int_equal(rbs_compare_results(a, b, 10, &c, &err), RBS_OK);
+    assert_int_equal(c.n_regressions, 1);
+    assert_true(has_note(&c, "vp: separation_margin passed, now fails: critical 312.4 rad/s: margin 3.21 % < required 15.9 %"));
+    rbs_compare_release(&c);
+    /* a verdict no longer given (operating range dropped) is a regression; one that appears is not */
+    memset(&a->methods[RBS_METHOD_TRAD].criteria, 0, sizeof a->methods[RBS_METHOD_TRAD].criteria);
+    snprintf(a->verdict_reason, sizeof a->verdict_reason, "no operating range given");
+    assert_int_equal(rbs_compare_results(a, b, 10, &c, &err), RBS_OK);
+    assert_int_equal(c.n_regressions, 2);
+    assert_true(has_note(&c, "traditional: verdict no longer given (no operating range given)"));
+    rbs_compare_release(&c);
+    assert_int_equal(rbs_compare_results(b, a, 10, &c, &err), RBS_OK);
+    assert_false(has_note(&c, "traditional"));
+    rbs_compare_release(&c);
+    rbs_results_free(a);
+    rbs_results_free(b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -288,6 +385,7 @@ int main(void)
         cmocka_unit_test(test_appear_disappear),     cmocka_unit_test(test_motion_change_at_common_speed),
         cmocka_unit_test(test_method_gone_and_new),  cmocka_unit_test(test_hash_change_shown_not_flagged),
         cmocka_unit_test(test_files),
+        cmocka_unit_test(test_verdict_regressions),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
