@@ -29,6 +29,8 @@
 
 #include "rbs/criteria.h"
 #include "rbs/integrator.h"
+#include "rbs/result.h"
+#include "rbs/sim.h"
 #include "rbs/rotor.h"
 #include "rbs/stability.h"
 #include "rbs/variant.h"
@@ -599,6 +601,87 @@ static void test_unbalance_phase(void **st)
     free(v);
 }
 
+/* rbs_criteria_results on a results object: the curves it takes from the data model. A 1-DOF resonance at
+ * 353.3 rad/s in the nonlinear 1x component and (10 % higher) in the linear response; a quasi-periodic speed
+ * with a huge 1x value that must be ignored; a contact speed inside the operating range (its amplitude is
+ * missing: the amplitude criteria fail for that method only); the bifurcation event gives the margin. */
+static void test_results_judge(void **st)
+{
+    (void)st;
+    rbs_results *r = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_results_new(&r, &err), RBS_OK);
+    enum { N = 41 };
+    r->start = 100;
+    r->stop = 900;
+    r->step = 20;
+    r->operating = (rbs_operating_range){.given = 1, .rated = 560.5, .min = 520.25, .max = 600.75, .trip = 640.5};
+    const double wn = 353.3, z = 0.071;
+    for (int m = 0; m < RBS_NMETHODS; m++) {
+        assert_int_equal(rbs_results_alloc_method(r, m, N, &err), RBS_OK);
+        rbs_method_result *M = &r->methods[m];
+        M->events[RBS_EV_BIFURCATION].value = 731.4;
+        M->events[RBS_EV_OIL_WHIRL].value = NAN;
+        for (int i = 0; i < N; i++) {
+            rbs_speed_result *s = &M->speeds[i];
+            s->speed = 100.0 + 20.0 * i;
+            const double q = s->speed / wn;
+            const double a = 0.0213 * q * q / sqrt((1 - q * q) * (1 - q * q) + (2 * z * q) * (2 * z * q));
+            s->outcome = RBS_OUTCOME_OK;
+            s->motion = s->speed < 731.4 ? RBS_MOTION_PERIOD1 : RBS_MOTION_QUASI;
+            s->comp1x[0] = s->motion == RBS_MOTION_PERIOD1 ? a : 10.0; /* 10: ignored (not period-1) */
+            s->lin_amp[1] = 1.1 * a;
+            s->amplitude[0] = 0.9 * a;
+            s->amplitude[1] = a;
+            s->amplitude[2] = s->amplitude[3] = 0.37 * a;
+            M->modes[i].n = 1;
+            M->modes[i].wd[0] = 297.1;
+            M->modes[i].logdec[0] = 0.4125 - 0.0005 * s->speed;
+        }
+        if (m == RBS_METHOD_TRAD)
+            M->speeds[23].outcome = RBS_OUTCOME_CONTACT; /* 560 rad/s, inside [min, trip] */
+    }
+    rbs_model mdl;
+    rbs_model_default(&mdl);
+    assert_int_equal(rbs_criteria_results(&mdl, r, &err), RBS_OK);
+    assert_string_equal(r->verdict_reason, "");
+    for (int m = 0; m < RBS_NMETHODS; m++) {
+        const rbs_criteria_result *c = &r->methods[m].criteria;
+        assert_int_equal(c->given, 1);
+        assert_int_equal(c->n_criticals, 2);
+        assert_int_equal(c->source[0], RBS_SOURCE_LINEAR);
+        assert_int_equal(c->source[1], RBS_SOURCE_NONLINEAR);
+        for (int j = 0; j < 2; j++) /* the resonance (peak of q²|H| slightly above wn), not the ignored 10.0 */
+            assert_true(fabs(c->criticals[j].speed - wn / sqrt(1 - 2 * z * z)) < 3.0);
+        assert_true(c->nonlinear.bifurcation_margin == (731.4 - 640.5) / 640.5);
+        assert_int_equal(c->nonlinear.bifurcation_bound, 0);
+        assert_int_equal(c->nonlinear.oil_whirl_bound, 1);
+        assert_true(c->nonlinear.oil_whirl_margin == (900.0 - 640.5) / 640.5);
+        /* smallest log decrement over [min, trip] is at trip: 0.4125 − 0.0005·640.5 */
+        assert_true(fabs(c->stability.min_log_decrement - (0.4125 - 0.0005 * 640.5)) < 1e-12);
+        assert_true(fabs(c->stability.criterion_speed - (0.4125 - 0.1) / 0.0005) < 1e-9);
+        assert_int_equal(c->stability.pass, 0);
+        assert_true(c->failed[RBS_CRIT_STABILITY]);
+    }
+    const rbs_criteria_result *cv = &r->methods[RBS_METHOD_VP].criteria, *ct = &r->methods[RBS_METHOD_TRAD].criteria;
+    assert_int_equal(cv->amplitude.n_missing, 0);
+    assert_false(cv->failed[RBS_CRIT_SEAL_AMPLITUDE]);
+    assert_int_equal(ct->amplitude.n_missing, 1);
+    assert_true(ct->failed[RBS_CRIT_SEAL_AMPLITUDE] && ct->failed[RBS_CRIT_BEARING_AMPLITUDE]);
+    assert_int_equal(rbs_criteria_compare(cv, ct), 2); /* both fail, on different criteria */
+    /* no operating range: nothing judged, the reason stated */
+    r->operating.given = 0;
+    assert_int_equal(rbs_criteria_results(&mdl, r, &err), RBS_OK);
+    assert_int_equal(r->methods[RBS_METHOD_VP].criteria.given, 0);
+    assert_non_null(strstr(r->verdict_reason, "no operating range given"));
+    /* a range out of order is an input error */
+    r->operating = (rbs_operating_range){.given = 1, .rated = 500, .min = 520.25, .max = 600.75, .trip = 640.5};
+    assert_int_equal(rbs_criteria_results(&mdl, r, &err), RBS_EINVAL);
+    assert_non_null(strstr(err.msg, "operating range out of order"));
+    assert_int_equal(rbs_criteria_results(NULL, r, &err), RBS_EINVAL);
+    rbs_results_free(r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -607,6 +690,7 @@ int main(void)
         cmocka_unit_test(test_nonlinear_amplitude), cmocka_unit_test(test_verdict),
         cmocka_unit_test(test_bearing_coeffs),   cmocka_unit_test(test_linear_coeffs),
         cmocka_unit_test(test_unbalance_phase),
+        cmocka_unit_test(test_results_judge),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
