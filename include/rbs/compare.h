@@ -85,6 +85,19 @@ void rbs_compare_release(rbs_compare *c);
 int rbs_compare_format(const rbs_compare *c, const char *cur_name, const char *base_name, char **out,
                        rbs_error *err);
 
+/* The words of a row's status, the same in `compare`, `run --baseline` and the reports: "moved more than
+ * 10 rad/s", "within max shift", "same", "appeared (none in the baseline)", "disappeared (none now)",
+ * "method not run now", "no baseline for this method", "none in both". Writes buf (n bytes), returns it. */
+const char *rbs_compare_row_words(const rbs_compare *c, const rbs_compare_event *r, char *buf, size_t n);
+/* The words of a motion-type change: "motion type changed". */
+const char *rbs_compare_motion_words(void);
+
+/* Every regression of c, one line each (what `run --baseline` prints):
+ *   LABEL: METHOD EVENT: OLD -> NEW rad/s (CHANGE): WORDS
+ *   LABEL: METHOD motion at SPEED rad/s: OLD_TYPE -> NEW_TYPE: motion type changed
+ * LABEL defaults to the current variant's name. *out is malloc'ed ("" when clean; caller frees). */
+int rbs_compare_regressions_text(const rbs_compare *c, const char *label, char **out, rbs_error *err);
+
 /* Short name of an RBS_CMP_* status: "same", "shifted", "appeared", "disappeared", "absent",
  * "method not run", "no baseline". */
 const char *rbs_compare_status_name(int status);

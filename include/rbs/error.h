@@ -16,7 +16,9 @@ enum {
     RBS_EPARSE = 4,   /* malformed input file */
     RBS_ENUMERIC = 5, /* a numerical method failed (singular system, no convergence) */
     RBS_ELIB = 6,     /* a third-party library reported an error */
-    RBS_EINTR = 7     /* interrupted by a signal */
+    RBS_EINTR = 7,    /* interrupted by a signal */
+    RBS_EWRITE = 8,   /* an output could not be written (disk full, I/O error): exit 1 */
+    RBS_EBUSY = 9     /* an output folder is locked by another run */
 };
 
 #define RBS_ERRMSG_LEN 1024

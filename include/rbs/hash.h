@@ -5,7 +5,8 @@
 #include <stddef.h>
 #include "rbs/error.h"
 
-/* Hex SHA-256 (64 characters + NUL) of a file's bytes. */
+/* Hex SHA-256 (64 characters + NUL) of a file's bytes (at most RBS_FILE_INPUT_MAX; a folder or an unreadable
+ * file is RBS_EIO naming the path). */
 int rbs_hash_file(const char *path, char hex[65], rbs_error *err);
 
 /* Hex SHA-256 of a memory buffer. */

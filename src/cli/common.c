@@ -17,6 +17,8 @@ int rbs_cli_exit_code(int status)
     case RBS_EINVAL:
     case RBS_EPARSE: return RBS_EXIT_USAGE;
     case RBS_EIO: return RBS_EXIT_USAGE; /* a missing/unreadable input file is an input error */
+    case RBS_EWRITE: return RBS_EXIT_RUNTIME; /* an output could not be written (disk full, I/O error) */
+    case RBS_EBUSY: return RBS_EXIT_RUNTIME;  /* the output folder is locked by another run */
     default: return RBS_EXIT_RUNTIME;
     }
 }

@@ -51,6 +51,8 @@ const char *rbs_status_name(int status)
     case RBS_ENUMERIC: return "numerical failure";
     case RBS_ELIB: return "library error";
     case RBS_EINTR: return "interrupted";
+    case RBS_EWRITE: return "write error";
+    case RBS_EBUSY: return "busy";
     default: return "unknown error";
     }
 }

@@ -9,8 +9,9 @@
  * settings give equal speeds). Cost O(n log n) per method. */
 #include "rbs/compare.h"
 
+#include "rbs/file.h"
+
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -226,45 +227,6 @@ const char *rbs_compare_status_name(int status)
 /* ------------------------------------------------------------------------------------------------ */
 /* text                                                                                             */
 
-typedef struct sbuf {
-    char *s;
-    size_t len, cap;
-    int oom;
-} sbuf;
-
-#if defined(__GNUC__)
-__attribute__((format(printf, 2, 3)))
-#endif
-static void sb_printf(sbuf *b, const char *fmt, ...)
-{
-    if (b->oom)
-        return;
-    for (;;) {
-        va_list ap;
-        va_start(ap, fmt);
-        int n = vsnprintf(b->s ? b->s + b->len : NULL, b->s ? b->cap - b->len : 0, fmt, ap);
-        va_end(ap);
-        if (n < 0) {
-            b->oom = 1;
-            return;
-        }
-        if (b->s && b->len + (size_t)n < b->cap) {
-            b->len += (size_t)n;
-            return;
-        }
-        size_t nc = b->cap ? b->cap : 4096;
-        while (nc <= b->len + (size_t)n)
-            nc *= 2;
-        char *s2 = realloc(b->s, nc);
-        if (!s2) {
-            b->oom = 1;
-            return;
-        }
-        b->s = s2;
-        b->cap = nc;
-    }
-}
-
 static void fmt_value(double v, int present, char *buf, size_t n)
 {
     if (!present)
@@ -275,7 +237,23 @@ static void fmt_value(double v, int present, char *buf, size_t n)
         snprintf(buf, n, "%.1f", v);
 }
 
-static void row_text(sbuf *b, const rbs_compare *c, const rbs_compare_event *r)
+const char *rbs_compare_row_words(const rbs_compare *c, const rbs_compare_event *r, char *buf, size_t n)
+{
+    switch (r->status) {
+    case RBS_CMP_SHIFTED: snprintf(buf, n, "moved more than %g rad/s", c->max_shift); break;
+    case RBS_CMP_APPEARED: snprintf(buf, n, "appeared (none in the baseline)"); break;
+    case RBS_CMP_DISAPPEARED: snprintf(buf, n, "disappeared (none now)"); break;
+    case RBS_CMP_METHOD_GONE: snprintf(buf, n, "method not run now"); break;
+    case RBS_CMP_METHOD_NEW: snprintf(buf, n, "no baseline for this method"); break;
+    case RBS_CMP_ABSENT: snprintf(buf, n, "none in both"); break;
+    default: snprintf(buf, n, "%s", r->change == 0.0 ? "same" : "within max shift"); break;
+    }
+    return buf;
+}
+
+const char *rbs_compare_motion_words(void) { return "motion type changed"; }
+
+static void row_text(rbs_buf *b, const rbs_compare *c, const rbs_compare_event *r)
 {
     char cu[32], ba[32], ch[32], what[96];
     fmt_value(r->current, c->in_current[r->method], cu, sizeof cu);
@@ -284,26 +262,18 @@ static void row_text(sbuf *b, const rbs_compare *c, const rbs_compare_event *r)
         snprintf(ch, sizeof ch, "-");
     else
         snprintf(ch, sizeof ch, "%+.1f", r->change);
-    switch (r->status) {
-    case RBS_CMP_SHIFTED: snprintf(what, sizeof what, "moved more than %g rad/s", c->max_shift); break;
-    case RBS_CMP_APPEARED: snprintf(what, sizeof what, "appeared (none in the baseline)"); break;
-    case RBS_CMP_DISAPPEARED: snprintf(what, sizeof what, "disappeared (none now)"); break;
-    case RBS_CMP_METHOD_GONE: snprintf(what, sizeof what, "method not run now"); break;
-    case RBS_CMP_METHOD_NEW: snprintf(what, sizeof what, "no baseline for this method"); break;
-    case RBS_CMP_ABSENT: snprintf(what, sizeof what, "none in both"); break;
-    default: snprintf(what, sizeof what, "%s", r->change == 0.0 ? "same" : "within max shift"); break;
-    }
-    sb_printf(b, "%-12s %-20s %12s %12s %10s  %s%s\n", rbs_method_name(r->method), rbs_event_key(r->event), cu, ba,
-              ch, r->regression ? "REGRESSION: " : "", what);
+    rbs_compare_row_words(c, r, what, sizeof what);
+    rbs_buf_printf(b, "%-12s %-20s %12s %12s %10s  %s%s\n", rbs_method_name(r->method), rbs_event_key(r->event), cu,
+                   ba, ch, r->regression ? "REGRESSION: " : "", what);
 }
 
-static void hash_text(sbuf *b, const char *key, int changed, const char *cur, const char *base)
+static void hash_text(rbs_buf *b, const char *key, int changed, const char *cur, const char *base)
 {
     if (changed)
-        sb_printf(b, "  %-27s CHANGED: baseline %s\n  %-27s          now      %s\n", key, base[0] ? base : "(none)", "",
+        rbs_buf_printf(b, "  %-27s CHANGED: baseline %s\n  %-27s          now      %s\n", key, base[0] ? base : "(none)", "",
                   cur[0] ? cur : "(none)");
     else
-        sb_printf(b, "  %-27s unchanged (%.12s)\n", key, cur);
+        rbs_buf_printf(b, "  %-27s unchanged (%.12s)\n", key, cur);
 }
 
 int rbs_compare_format(const rbs_compare *c, const char *cur_name, const char *base_name, char **out,
@@ -312,34 +282,34 @@ int rbs_compare_format(const rbs_compare *c, const char *cur_name, const char *b
     if (!c || !out)
         return rbs_error_set(err, RBS_EINVAL, "rbs_compare_format: bad argument");
     *out = NULL;
-    sbuf b = {0};
-    sb_printf(&b, "current:  %s (variant %s, rbsreport %s)\n", cur_name ? cur_name : "current", c->cur_variant,
+    rbs_buf b = {0};
+    rbs_buf_printf(&b, "current:  %s (variant %s, rbsreport %s)\n", cur_name ? cur_name : "current", c->cur_variant,
               c->cur_version);
-    sb_printf(&b, "baseline: %s (variant %s, rbsreport %s)\n", base_name ? base_name : "baseline", c->base_variant,
+    rbs_buf_printf(&b, "baseline: %s (variant %s, rbsreport %s)\n", base_name ? base_name : "baseline", c->base_variant,
               c->base_version);
-    sb_printf(&b, "max shift %g rad/s\n", c->max_shift);
-    sb_printf(&b, "inputs:\n");
+    rbs_buf_printf(&b, "max shift %g rad/s\n", c->max_shift);
+    rbs_buf_printf(&b, "inputs:\n");
     if (c->variant_changed)
-        sb_printf(&b, "  %-27s CHANGED: %s -> %s\n", "variant name", c->base_variant, c->cur_variant);
+        rbs_buf_printf(&b, "  %-27s CHANGED: %s -> %s\n", "variant name", c->base_variant, c->cur_variant);
     hash_text(&b, "variant.ini_sha256", c->ini_changed, c->cur_ini_sha256, c->base_ini_sha256);
     hash_text(&b, "variant.samples_sha256", c->samples_changed, c->cur_samples_sha256, c->base_samples_sha256);
     if (c->version_changed)
-        sb_printf(&b, "  %-27s CHANGED: %s -> %s\n", "tool version", c->base_version, c->cur_version);
+        rbs_buf_printf(&b, "  %-27s CHANGED: %s -> %s\n", "tool version", c->base_version, c->cur_version);
     if (c->settings_changed)
-        sb_printf(&b, "  %-27s CHANGED: %s\n", "sweep settings", c->settings_note);
+        rbs_buf_printf(&b, "  %-27s CHANGED: %s\n", "sweep settings", c->settings_note);
     for (int k = 0; k < RBS_NMETHODS; k++) {
         const int m = METHOD_ORDER[k];
         if (c->in_current[m] && c->in_baseline[m])
-            sb_printf(&b, "  %-27s %zu speeds in both\n", rbs_method_name(m), c->n_common_speeds[m]);
+            rbs_buf_printf(&b, "  %-27s %zu speeds in both\n", rbs_method_name(m), c->n_common_speeds[m]);
     }
     if (c->n_regressions)
-        sb_printf(&b, "result: %zu regression%s\n", c->n_regressions, c->n_regressions == 1 ? "" : "s");
+        rbs_buf_printf(&b, "result: %zu regression%s\n", c->n_regressions, c->n_regressions == 1 ? "" : "s");
     else
-        sb_printf(&b, "result: clean (no regression)\n");
+        rbs_buf_printf(&b, "result: clean (no regression)\n");
     const char *hdr = "%-12s %-20s %12s %12s %10s  %s\n";
     if (c->n_regressions) {
-        sb_printf(&b, "\nregressions [rad/s]\n");
-        sb_printf(&b, hdr, "method", "event", "now", "baseline", "change", "status");
+        rbs_buf_printf(&b, "\nregressions [rad/s]\n");
+        rbs_buf_printf(&b, hdr, "method", "event", "now", "baseline", "change", "status");
         for (size_t i = 0; i < c->n_rows; i++)
             if (c->rows[i].regression)
                 row_text(&b, c, &c->rows[i]);
@@ -347,24 +317,55 @@ int rbs_compare_format(const rbs_compare *c, const char *cur_name, const char *b
             const rbs_compare_motion *m = &c->motion[i];
             char ev[40];
             snprintf(ev, sizeof ev, "motion at %.1f", m->speed);
-            sb_printf(&b, "%-12s %-20s %12s %12s %10s  REGRESSION: motion type changed\n", rbs_method_name(m->method),
-                      ev, rbs_motion_name(m->current), rbs_motion_name(m->baseline), "-");
+            rbs_buf_printf(&b, "%-12s %-20s %12s %12s %10s  REGRESSION: %s\n", rbs_method_name(m->method),
+                      ev, rbs_motion_name(m->current), rbs_motion_name(m->baseline), "-", rbs_compare_motion_words());
         }
     }
     size_t others = 0;
     for (size_t i = 0; i < c->n_rows; i++)
         others += !c->rows[i].regression;
     if (others) {
-        sb_printf(&b, "\n%s [rad/s]\n", c->n_regressions ? "other events" : "events");
-        sb_printf(&b, hdr, "method", "event", "now", "baseline", "change", "status");
+        rbs_buf_printf(&b, "\n%s [rad/s]\n", c->n_regressions ? "other events" : "events");
+        rbs_buf_printf(&b, hdr, "method", "event", "now", "baseline", "change", "status");
         for (size_t i = 0; i < c->n_rows; i++)
             if (!c->rows[i].regression)
                 row_text(&b, c, &c->rows[i]);
     }
-    if (b.oom || !b.s) {
-        free(b.s);
+    *out = rbs_buf_take(&b, NULL);
+    if (!*out)
         return rbs_error_set(err, RBS_ENOMEM, "out of memory formatting the comparison");
+    return RBS_OK;
+}
+
+int rbs_compare_regressions_text(const rbs_compare *c, const char *label, char **out, rbs_error *err)
+{
+    if (!c || !out)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_compare_regressions_text: bad argument");
+    *out = NULL;
+    rbs_buf b = {0};
+    rbs_buf_append(&b, "", 0);
+    const char *lab = label ? label : c->cur_variant;
+    for (size_t i = 0; i < c->n_rows; i++) {
+        const rbs_compare_event *r = &c->rows[i];
+        if (!r->regression)
+            continue;
+        char cu[32], ba[32], what[96];
+        fmt_value(r->current, c->in_current[r->method], cu, sizeof cu);
+        fmt_value(r->baseline, c->in_baseline[r->method], ba, sizeof ba);
+        rbs_compare_row_words(c, r, what, sizeof what);
+        rbs_buf_printf(&b, "%s: %s %s: %s -> %s rad/s", lab, rbs_method_name(r->method), rbs_event_key(r->event), ba,
+                       cu);
+        if (!isnan(r->change))
+            rbs_buf_printf(&b, " (%+.1f)", r->change);
+        rbs_buf_printf(&b, ": %s\n", what);
     }
-    *out = b.s;
+    for (size_t i = 0; i < c->n_motion; i++) {
+        const rbs_compare_motion *m = &c->motion[i];
+        rbs_buf_printf(&b, "%s: %s motion at %.1f rad/s: %s -> %s: %s\n", lab, rbs_method_name(m->method), m->speed,
+                       rbs_motion_name(m->baseline), rbs_motion_name(m->current), rbs_compare_motion_words());
+    }
+    *out = rbs_buf_take(&b, NULL);
+    if (!*out)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory listing the regressions");
     return RBS_OK;
 }

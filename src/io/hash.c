@@ -1,10 +1,11 @@
-/* hash.c — SHA-256 with OpenSSL's EVP interface (no home-made digest). */
+/* hash.c — SHA-256 with OpenSSL's EVP interface (no home-made digest); files are read whole with
+ * rbs_file_read (size limit RBS_FILE_INPUT_MAX, clear errors for folders and read failures). */
 #include "rbs/hash.h"
 
-#include <errno.h>
 #include <openssl/evp.h>
-#include <stdio.h>
-#include <string.h>
+#include <stdlib.h>
+
+#include "rbs/file.h"
 
 static void to_hex(const unsigned char *d, unsigned n, char hex[65])
 {
@@ -28,31 +29,11 @@ int rbs_hash_buffer(const void *buf, size_t len, char hex[65], rbs_error *err)
 
 int rbs_hash_file(const char *path, char hex[65], rbs_error *err)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return rbs_error_set(err, RBS_EIO, "%s: cannot open: %s", path, strerror(errno));
-    EVP_MD_CTX *c = EVP_MD_CTX_new();
-    int st = RBS_OK;
-    if (!c || !EVP_DigestInit_ex(c, EVP_sha256(), NULL))
-        st = rbs_error_set(err, RBS_ELIB, "SHA-256 init failed (OpenSSL)");
-    unsigned char buf[65536];
-    while (st == RBS_OK) {
-        size_t got = fread(buf, 1, sizeof buf, f);
-        if (got && !EVP_DigestUpdate(c, buf, got))
-            st = rbs_error_set(err, RBS_ELIB, "SHA-256 update failed (OpenSSL)");
-        if (got < sizeof buf) {
-            if (ferror(f))
-                st = rbs_error_set(err, RBS_EIO, "%s: read error", path);
-            break;
-        }
-    }
-    unsigned char d[EVP_MAX_MD_SIZE];
-    unsigned n = 0;
-    if (st == RBS_OK && !EVP_DigestFinal_ex(c, d, &n))
-        st = rbs_error_set(err, RBS_ELIB, "SHA-256 final failed (OpenSSL)");
-    EVP_MD_CTX_free(c);
-    fclose(f);
+    char *data = NULL;
+    size_t len = 0;
+    int st = rbs_file_read(path, RBS_FILE_INPUT_MAX, &data, &len, err);
     if (st == RBS_OK)
-        to_hex(d, n, hex);
+        st = rbs_hash_buffer(data, len, hex, err);
+    free(data);
     return st;
 }

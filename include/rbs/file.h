@@ -1,0 +1,101 @@
+/* rbs/file.h — the one way files are read and written (src/io/file.c):
+ *   - rbs_file_read: a whole file into memory with a size limit (clear errors naming the path);
+ *   - rbs_file_write / rbs_file_open + rbs_file_commit: outputs that appear only complete — a temporary
+ *     file beside the target (mkstemp), fsync of the file, rename into place, fsync of the folder;
+ *   - rbs_file_check_output: what may be replaced (a missing path or a regular file; a symlink is followed
+ *     and its target replaced beside the target, never the link; devices, FIFOs, sockets and folders are
+ *     refused with RBS_EINVAL); "-" means standard output for the outputs that are one file;
+ *   - rbs_file_set_*: a results folder (results.json, CSVs, report.pdf) built as a whole in a temporary
+ *     folder beside it and swapped into place, under an advisory lock;
+ *   - rbs_buf: a growable byte buffer.
+ * Status: RBS_EINVAL for a path that may not be written (empty, not a regular file, a dangling link),
+ * RBS_EIO for an input that cannot be read, RBS_EWRITE for an output that could not be written (the
+ * command exits 1), RBS_ENOMEM.
+ *
+ * Tests only: RBS_TEST_FAULT=write:NAME makes every write of a file whose last path component is NAME
+ * fail as a full disk would (ENOSPC), after its temporary file was created; RBS_TEST_FAULT=swap:NAME makes
+ * the swap of the results folder NAME fail. */
+#ifndef RBS_FILE_H
+#define RBS_FILE_H
+
+#include <stddef.h>
+#include <stdio.h>
+#include "rbs/error.h"
+
+#define RBS_FILE_PATH_MAX 4096
+#define RBS_FILE_INPUT_MAX ((size_t)256 << 20) /* default size limit of an input file [bytes] */
+
+/* Read the whole file at path (at most max bytes; larger is RBS_EINVAL "larger than the limit"). On
+ * success *data is malloc'ed (caller frees) with a NUL after the *len bytes. A folder is RBS_EIO
+ * "is a directory"; open/read errors are RBS_EIO with strerror. */
+int rbs_file_read(const char *path, size_t max, char **data, size_t *len, rbs_error *err);
+
+/* May path be written as an output? Fills real (length RBS_FILE_PATH_MAX) with the path to replace: path
+ * itself, or a symlink's final target. "" is refused; "-" is allowed only with allow_stdout (real = "-"). */
+int rbs_file_check_output(const char *path, int allow_stdout, char *real, rbs_error *err);
+
+/* Write len bytes to path atomically ("-": standard output). */
+int rbs_file_write(const char *path, const void *data, size_t len, rbs_error *err);
+
+/* A stream written atomically: open, fprintf to f, commit (or abort, which removes the temporary file;
+ * abort after commit does nothing). path "-" writes to standard output directly. */
+typedef struct rbs_file_out {
+    FILE *f;
+    char path[RBS_FILE_PATH_MAX];  /* the file replaced (a symlink's target) */
+    char tmp[RBS_FILE_PATH_MAX + 64];
+    int is_stdout;
+} rbs_file_out;
+int rbs_file_open(rbs_file_out *o, const char *path, rbs_error *err);
+int rbs_file_commit(rbs_file_out *o, rbs_error *err);
+void rbs_file_abort(rbs_file_out *o);
+
+/* mkdir -p (mode 0755). A component that exists and is not a folder is RBS_EINVAL. */
+int rbs_file_mkdir_p(const char *dir, rbs_error *err);
+
+/* Advisory lock (flock, exclusive, not waiting) on the lock file `.NAME.lock` beside the folder dir
+ * (created if needed; the folder itself may be swapped, the lock file stays). *fd receives the open
+ * descriptor (release with rbs_file_unlock). Held by another process: RBS_EBUSY, message naming the
+ * folder. The parent folder is created when missing. */
+int rbs_file_lock(const char *dir, int *fd, rbs_error *err);
+void rbs_file_unlock(int fd);
+
+/* A results folder built as a whole. begin: creates DIR's parent, a temporary folder `.NAME.new-XXXXXX`
+ * beside DIR (leftovers of killed runs are removed first; call it holding the lock of DIR). Files of the
+ * set are written into s->tmp (rbs_file_set_path). commit: entries of the old DIR that are not part of
+ * the set (names[], e.g. results.json, the CSVs, report.pdf) are moved into the new folder, then the two
+ * folders are exchanged in one step (renameat2 RENAME_EXCHANGE; on a file system without it: DIR ->
+ * .NAME.old-*, new -> DIR) and the old set is removed. On any failure the old DIR is left as it was and
+ * the temporary folder removed (abort). An existing DIR that is not empty and holds no results.json is
+ * not a results folder: RBS_EINVAL at begin (so `-o /tmp` or `-o .` of a project never swaps it). */
+typedef struct rbs_file_set {
+    char dir[RBS_FILE_PATH_MAX];   /* absolute target folder */
+    char tmp[RBS_FILE_PATH_MAX + 64];
+    int open;
+} rbs_file_set;
+int rbs_file_set_begin(rbs_file_set *s, const char *dir, rbs_error *err);
+/* out = s->tmp + "/" + name */
+void rbs_file_set_path(const rbs_file_set *s, const char *name, char *out, size_t len);
+int rbs_file_set_commit(rbs_file_set *s, const char *const *names, size_t n_names, rbs_error *err);
+void rbs_file_set_abort(rbs_file_set *s);
+
+/* Remove a folder tree (nftw, no symlink followed). */
+int rbs_file_remove_tree(const char *dir, rbs_error *err);
+
+/* Growable byte buffer (always NUL-terminated once anything was added). An allocation failure sets
+ * failed and makes later appends no-ops. */
+typedef struct rbs_buf {
+    char *data;
+    size_t len, cap;
+    int failed;
+} rbs_buf;
+void rbs_buf_append(rbs_buf *b, const void *p, size_t n);
+void rbs_buf_printf(rbs_buf *b, const char *fmt, ...)
+#if defined(__GNUC__)
+    __attribute__((format(printf, 2, 3)))
+#endif
+    ;
+/* Take the bytes (caller frees; NULL after a failure, with nothing to free) and reset b. */
+char *rbs_buf_take(rbs_buf *b, size_t *len);
+void rbs_buf_release(rbs_buf *b);
+
+#endif

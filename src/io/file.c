@@ -1,0 +1,671 @@
+/* file.c — the one file helper of the project (rbs/file.h): bounded whole-file reads, atomic writes,
+ * output-path checks, results folders replaced as a whole under a lock, a growable buffer.
+ *
+ * Method. An output appears only complete: the bytes go to a temporary file `.NAME.XXXXXX` (mkstemp)
+ * in the folder of the file being replaced, which is fsync'ed, renamed over the target, and the folder is
+ * fsync'ed so the rename survives a crash. Before anything is written the target is checked with lstat:
+ * a missing path or a regular file is replaced; a symlink is resolved (realpath) and its target replaced
+ * beside the target, so the link stays a link; a device, FIFO, socket or folder is refused. A results
+ * folder is a set: it is built in a temporary folder beside it and exchanged with the old one by
+ * renameat2(RENAME_EXCHANGE) (Linux >= 3.15), or, where the file system lacks it, by two renames
+ * (old -> .NAME.old-XXXXXX, new -> NAME; the second failing puts the old one back). Runs are serialised
+ * by flock on `.NAME.lock` beside the folder (the folder's own inode changes at every swap).
+ * References: POSIX mkstemp, fsync, rename, nftw, flock(2), renameat2(2). */
+#define _GNU_SOURCE
+#include "rbs/file.h"
+
+#include <dirent.h>
+#include <errno.h>
+#include <fcntl.h>
+#include <ftw.h>
+#include <limits.h>
+#include <stdarg.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+/* ------------------------------------------------------------------------------------------------ */
+/* test-only fault injection                                                                        */
+
+static const char *base_name(const char *p)
+{
+    const char *s = strrchr(p, '/');
+    return s ? s + 1 : p;
+}
+
+/* RBS_TEST_FAULT=kind:NAME (see rbs/file.h): does it name this path? */
+static int fault(const char *kind, const char *path)
+{
+    const char *f = getenv("RBS_TEST_FAULT");
+    size_t n = strlen(kind);
+    return f && !strncmp(f, kind, n) && f[n] == ':' && !strcmp(f + n + 1, base_name(path));
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* reading                                                                                          */
+
+int rbs_file_read(const char *path, size_t max, char **data, size_t *len, rbs_error *err)
+{
+    *data = NULL;
+    *len = 0;
+    if (!path || !path[0])
+        return rbs_error_set(err, RBS_EINVAL, "empty file name");
+    int fd = open(path, O_RDONLY | O_CLOEXEC);
+    if (fd < 0)
+        return rbs_error_set(err, RBS_EIO, "%s: cannot open: %s", path, strerror(errno));
+    struct stat st;
+    if (fstat(fd, &st) != 0) {
+        int e = errno;
+        close(fd);
+        return rbs_error_set(err, RBS_EIO, "%s: cannot stat: %s", path, strerror(e));
+    }
+    if (S_ISDIR(st.st_mode)) {
+        close(fd);
+        return rbs_error_set(err, RBS_EIO, "%s: is a directory, not a file", path);
+    }
+    if (S_ISREG(st.st_mode) && (uintmax_t)st.st_size > (uintmax_t)max) {
+        close(fd);
+        return rbs_error_set(err, RBS_EINVAL, "%s: %jd bytes, larger than the limit of %zu bytes", path,
+                             (intmax_t)st.st_size, max);
+    }
+    size_t cap = S_ISREG(st.st_mode) ? (size_t)st.st_size + 1 : 65536, n = 0;
+    char *buf = malloc(cap);
+    if (!buf) {
+        close(fd);
+        return rbs_error_set(err, RBS_ENOMEM, "%s: out of memory reading %zu bytes", path, cap);
+    }
+    for (;;) {
+        if (n + 1 >= cap) {
+            if (cap > max) {
+                free(buf);
+                close(fd);
+                return rbs_error_set(err, RBS_EINVAL, "%s: larger than the limit of %zu bytes", path, max);
+            }
+            size_t nc = cap * 2;
+            char *b2 = realloc(buf, nc);
+            if (!b2) {
+                free(buf);
+                close(fd);
+                return rbs_error_set(err, RBS_ENOMEM, "%s: out of memory reading", path);
+            }
+            buf = b2;
+            cap = nc;
+        }
+        ssize_t r = read(fd, buf + n, cap - 1 - n);
+        if (r < 0) {
+            if (errno == EINTR)
+                continue;
+            int e = errno;
+            free(buf);
+            close(fd);
+            return rbs_error_set(err, RBS_EIO, "%s: read error: %s", path, strerror(e));
+        }
+        if (r == 0)
+            break;
+        n += (size_t)r;
+        if (n > max) {
+            free(buf);
+            close(fd);
+            return rbs_error_set(err, RBS_EINVAL, "%s: larger than the limit of %zu bytes", path, max);
+        }
+    }
+    close(fd);
+    buf[n] = '\0';
+    *data = buf;
+    *len = n;
+    return RBS_OK;
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* output paths                                                                                     */
+
+static const char *kind_name(mode_t m)
+{
+    if (S_ISDIR(m)) return "a directory";
+    if (S_ISCHR(m)) return "a character device";
+    if (S_ISBLK(m)) return "a block device";
+    if (S_ISFIFO(m)) return "a FIFO";
+    if (S_ISSOCK(m)) return "a socket";
+    return "not a regular file";
+}
+
+int rbs_file_check_output(const char *path, int allow_stdout, char *real, rbs_error *err)
+{
+    real[0] = '\0';
+    if (!path || !path[0])
+        return rbs_error_set(err, RBS_EINVAL, "output path is empty");
+    if (!strcmp(path, "-")) {
+        if (!allow_stdout)
+            return rbs_error_set(err, RBS_EINVAL, "output \"-\" (standard output) is not possible here: give a path");
+        snprintf(real, RBS_FILE_PATH_MAX, "-");
+        return RBS_OK;
+    }
+    if (strlen(path) >= RBS_FILE_PATH_MAX)
+        return rbs_error_set(err, RBS_EINVAL, "output path too long: %.200s...", path);
+    struct stat st;
+    if (lstat(path, &st) != 0) {
+        if (errno == ENOENT) {
+            snprintf(real, RBS_FILE_PATH_MAX, "%s", path);
+            return RBS_OK;
+        }
+        return rbs_error_set(err, RBS_EINVAL, "%s: cannot check the output path: %s", path, strerror(errno));
+    }
+    if (S_ISLNK(st.st_mode)) {
+        char *r = realpath(path, NULL);
+        if (!r)
+            return rbs_error_set(err, RBS_EINVAL,
+                                 "%s: is a symbolic link whose target cannot be resolved (%s); refusing to replace "
+                                 "the link",
+                                 path, strerror(errno));
+        int toolong = strlen(r) >= RBS_FILE_PATH_MAX;
+        if (!toolong)
+            snprintf(real, RBS_FILE_PATH_MAX, "%s", r);
+        free(r);
+        if (toolong)
+            return rbs_error_set(err, RBS_EINVAL, "%s: link target path too long", path);
+        if (stat(real, &st) != 0)
+            return rbs_error_set(err, RBS_EINVAL, "%s: cannot check the link target %s: %s", path, real,
+                                 strerror(errno));
+        if (!S_ISREG(st.st_mode))
+            return rbs_error_set(err, RBS_EINVAL, "%s: links to %s, which is %s; refusing to replace it", path, real,
+                                 kind_name(st.st_mode));
+        return RBS_OK;
+    }
+    if (!S_ISREG(st.st_mode))
+        return rbs_error_set(err, RBS_EINVAL, "%s: exists and is %s; refusing to replace it (give a file name)",
+                             path, kind_name(st.st_mode));
+    snprintf(real, RBS_FILE_PATH_MAX, "%s", path);
+    return RBS_OK;
+}
+
+static void dir_of(const char *path, char *dir, size_t n)
+{
+    const char *s = strrchr(path, '/');
+    if (!s)
+        snprintf(dir, n, ".");
+    else if (s == path)
+        snprintf(dir, n, "/");
+    else
+        snprintf(dir, n, "%.*s", (int)(s - path), path);
+}
+
+/* fsync a folder so a rename in it is durable. Some file systems refuse fsync on a folder (EINVAL):
+ * nothing more can be done there, that is not a failure. */
+static int sync_dir(const char *dir)
+{
+    int fd = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (fd < 0)
+        return errno;
+    int e = fsync(fd) != 0 ? errno : 0;
+    close(fd);
+    return e == EINVAL || e == ENOTSUP ? 0 : e;
+}
+
+int rbs_file_open(rbs_file_out *o, const char *path, rbs_error *err)
+{
+    memset(o, 0, sizeof *o);
+    int st = rbs_file_check_output(path, 1, o->path, err);
+    if (st != RBS_OK)
+        return st;
+    if (!strcmp(o->path, "-")) {
+        o->is_stdout = 1;
+        o->f = stdout;
+        return RBS_OK;
+    }
+    const char *b = base_name(o->path);
+    if (b == o->path)
+        snprintf(o->tmp, sizeof o->tmp, ".%s.XXXXXX", b);
+    else
+        snprintf(o->tmp, sizeof o->tmp, "%.*s.%s.XXXXXX", (int)(b - o->path), o->path, b);
+    int fd = mkstemp(o->tmp);
+    if (fd < 0) {
+        int e = errno;
+        o->tmp[0] = '\0';
+        return rbs_error_set(err, RBS_EWRITE, "%s: cannot create a temporary file beside it: %s", o->path,
+                             strerror(e));
+    }
+    /* a replaced file keeps its permission bits; a new one gets 0644 */
+    struct stat sb;
+    mode_t mode = stat(o->path, &sb) == 0 ? (sb.st_mode & 07777) : 0644;
+    if (fchmod(fd, mode) != 0) {
+        int e = errno;
+        close(fd);
+        unlink(o->tmp);
+        o->tmp[0] = '\0';
+        return rbs_error_set(err, RBS_EWRITE, "%s: chmod of the temporary file: %s", o->path, strerror(e));
+    }
+    o->f = fdopen(fd, "wb");
+    if (!o->f) {
+        int e = errno;
+        close(fd);
+        unlink(o->tmp);
+        o->tmp[0] = '\0';
+        return rbs_error_set(err, RBS_EWRITE, "%s: fdopen: %s", o->path, strerror(e));
+    }
+    return RBS_OK;
+}
+
+int rbs_file_commit(rbs_file_out *o, rbs_error *err)
+{
+    if (!o->f)
+        return rbs_error_set(err, RBS_EWRITE, "%s: not open for writing", o->path);
+    if (o->is_stdout) {
+        int bad = fflush(stdout) != 0 || ferror(stdout);
+        int e = errno;
+        o->f = NULL;
+        return bad ? rbs_error_set(err, RBS_EWRITE, "standard output: write failed: %s", strerror(e)) : RBS_OK;
+    }
+    int e = 0;
+    if (fflush(o->f) != 0 || ferror(o->f))
+        e = errno ? errno : EIO;
+    if (!e && fault("write", o->path))
+        e = ENOSPC;
+    if (!e && fsync(fileno(o->f)) != 0)
+        e = errno;
+    if (fclose(o->f) != 0 && !e)
+        e = errno;
+    o->f = NULL;
+    if (!e && rename(o->tmp, o->path) != 0)
+        e = errno;
+    if (e) {
+        unlink(o->tmp);
+        o->tmp[0] = '\0';
+        return rbs_error_set(err, RBS_EWRITE, "%s: write failed: %s", o->path, strerror(e));
+    }
+    o->tmp[0] = '\0';
+    char dir[RBS_FILE_PATH_MAX];
+    dir_of(o->path, dir, sizeof dir);
+    if ((e = sync_dir(dir)) != 0)
+        return rbs_error_set(err, RBS_EWRITE, "%s: fsync of the folder %s failed: %s", o->path, dir, strerror(e));
+    return RBS_OK;
+}
+
+void rbs_file_abort(rbs_file_out *o)
+{
+    if (o->is_stdout) {
+        o->f = NULL;
+        return;
+    }
+    if (o->f) {
+        fclose(o->f);
+        o->f = NULL;
+    }
+    if (o->tmp[0]) {
+        unlink(o->tmp);
+        o->tmp[0] = '\0';
+    }
+}
+
+int rbs_file_write(const char *path, const void *data, size_t len, rbs_error *err)
+{
+    rbs_file_out o;
+    int st = rbs_file_open(&o, path, err);
+    if (st != RBS_OK)
+        return st;
+    if (len && fwrite(data, 1, len, o.f) != len) {
+        int e = errno;
+        rbs_file_abort(&o);
+        return rbs_error_set(err, RBS_EWRITE, "%s: write failed: %s", o.is_stdout ? "standard output" : o.path,
+                             strerror(e));
+    }
+    st = rbs_file_commit(&o, err);
+    if (st != RBS_OK)
+        rbs_file_abort(&o);
+    return st;
+}
+
+int rbs_file_mkdir_p(const char *dir, rbs_error *err)
+{
+    char buf[RBS_FILE_PATH_MAX];
+    if (!dir || !dir[0])
+        return rbs_error_set(err, RBS_EINVAL, "output folder path is empty");
+    if (strlen(dir) >= sizeof buf)
+        return rbs_error_set(err, RBS_EINVAL, "folder path too long: %.200s...", dir);
+    snprintf(buf, sizeof buf, "%s", dir);
+    for (char *p = buf + 1;; p++) {
+        const int last = *p == '\0';
+        if (!last && *p != '/')
+            continue;
+        *p = '\0';
+        if (mkdir(buf, 0755) != 0) {
+            int e = errno;
+            struct stat st;
+            if (e != EEXIST)
+                return rbs_error_set(err, e == ENOTDIR ? RBS_EINVAL : RBS_EWRITE, "%s: cannot create folder: %s",
+                                     buf, strerror(e));
+            if (stat(buf, &st) != 0 || !S_ISDIR(st.st_mode))
+                return rbs_error_set(err, RBS_EINVAL, "%s: exists and is not a folder", buf);
+        }
+        if (last)
+            break;
+        *p = '/';
+    }
+    return RBS_OK;
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* results folders                                                                                  */
+
+/* dir without trailing slashes -> parent folder and last component */
+static int split_dir(const char *dir, char *parent, size_t np, char *name, size_t nn, rbs_error *err)
+{
+    char d[RBS_FILE_PATH_MAX];
+    if (!dir || !dir[0])
+        return rbs_error_set(err, RBS_EINVAL, "output folder path is empty");
+    if (strlen(dir) >= sizeof d)
+        return rbs_error_set(err, RBS_EINVAL, "folder path too long: %.200s...", dir);
+    snprintf(d, sizeof d, "%s", dir);
+    size_t n = strlen(d);
+    while (n > 1 && d[n - 1] == '/')
+        d[--n] = '\0';
+    const char *b = base_name(d);
+    if (!strcmp(b, ".") || !strcmp(b, "..") || !strcmp(d, "/"))
+        return rbs_error_set(err, RBS_EINVAL, "%s: give the results folder by its name (not \".\", \"..\" or \"/\")",
+                             dir);
+    snprintf(name, nn, "%s", b);
+    dir_of(d, parent, np);
+    return RBS_OK;
+}
+
+int rbs_file_lock(const char *dir, int *fd, rbs_error *err)
+{
+    *fd = -1;
+    char parent[RBS_FILE_PATH_MAX], name[256], lock[RBS_FILE_PATH_MAX + 300];
+    int st = split_dir(dir, parent, sizeof parent, name, sizeof name, err);
+    if (st == RBS_OK)
+        st = rbs_file_mkdir_p(parent, err);
+    if (st != RBS_OK)
+        return st;
+    snprintf(lock, sizeof lock, "%s/.%s.lock", parent, name);
+    int f = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (f < 0)
+        return rbs_error_set(err, RBS_EINVAL, "%s: cannot write in the output folder %s: %s", dir, parent,
+                             strerror(errno));
+    if (flock(f, LOCK_EX | LOCK_NB) != 0) {
+        int e = errno;
+        close(f);
+        if (e == EWOULDBLOCK)
+            return rbs_error_set(err, RBS_EBUSY,
+                                 "%s: another rbsreport is writing this folder (lock %s held); run again when it "
+                                 "has finished",
+                                 dir, lock);
+        return rbs_error_set(err, RBS_EWRITE, "%s: cannot lock %s: %s", dir, lock, strerror(e));
+    }
+    *fd = f;
+    return RBS_OK;
+}
+
+void rbs_file_unlock(int fd)
+{
+    if (fd >= 0)
+        close(fd); /* closing the last descriptor releases the flock */
+}
+
+static int rm_entry(const char *p, const struct stat *sb, int flag, struct FTW *ftw)
+{
+    (void)sb;
+    (void)ftw;
+    return (flag == FTW_DP ? rmdir(p) : unlink(p)) != 0 && errno != ENOENT ? -1 : 0;
+}
+
+int rbs_file_remove_tree(const char *dir, rbs_error *err)
+{
+    if (nftw(dir, rm_entry, 16, FTW_DEPTH | FTW_PHYS) != 0 && errno != ENOENT)
+        return rbs_error_set(err, RBS_EWRITE, "%s: cannot remove: %s", dir, strerror(errno));
+    return RBS_OK;
+}
+
+static int has_prefix(const char *s, const char *p) { return !strncmp(s, p, strlen(p)); }
+
+int rbs_file_set_begin(rbs_file_set *s, const char *dir, rbs_error *err)
+{
+    memset(s, 0, sizeof *s);
+    char parent[RBS_FILE_PATH_MAX], name[256];
+    int st = split_dir(dir, parent, sizeof parent, name, sizeof name, err);
+    if (st == RBS_OK)
+        st = rbs_file_mkdir_p(parent, err);
+    if (st != RBS_OK)
+        return st;
+    char *rp = realpath(parent, NULL);
+    if (!rp)
+        return rbs_error_set(err, RBS_EINVAL, "%s: cannot resolve the folder %s: %s", dir, parent, strerror(errno));
+    snprintf(s->dir, sizeof s->dir, "%s%s%s", rp, strcmp(rp, "/") ? "/" : "", name);
+    free(rp);
+    struct stat sb;
+    if (lstat(s->dir, &sb) == 0) {
+        if (S_ISLNK(sb.st_mode)) { /* a linked results folder: swap its target, keep the link */
+            char *t = realpath(s->dir, NULL);
+            if (!t || stat(t, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+                free(t);
+                return rbs_error_set(err, RBS_EINVAL, "%s: is a symbolic link that does not lead to a folder", dir);
+            }
+            snprintf(s->dir, sizeof s->dir, "%s", t);
+            free(t);
+            split_dir(s->dir, parent, sizeof parent, name, sizeof name, err);
+        } else if (!S_ISDIR(sb.st_mode))
+            return rbs_error_set(err, RBS_EINVAL, "%s: exists and is %s, not a results folder", dir,
+                                 kind_name(sb.st_mode));
+        DIR *d = opendir(s->dir);
+        if (!d)
+            return rbs_error_set(err, RBS_EINVAL, "%s: cannot read the folder: %s", dir, strerror(errno));
+        int entries = 0, results = 0;
+        for (struct dirent *e; (e = readdir(d));) {
+            if (!strcmp(e->d_name, ".") || !strcmp(e->d_name, ".."))
+                continue;
+            entries++;
+            results |= !strcmp(e->d_name, "results.json");
+        }
+        closedir(d);
+        if (entries && !results)
+            return rbs_error_set(err, RBS_EINVAL,
+                                 "%s: exists, is not empty and holds no results.json: not a results folder (it "
+                                 "would be replaced as a whole); choose a new or empty folder",
+                                 dir);
+    }
+    /* leftovers of a killed run (the caller holds the lock, so no live run owns them) */
+    char pr[RBS_FILE_PATH_MAX];
+    dir_of(s->dir, pr, sizeof pr);
+    char pre_new[300], pre_old[300];
+    snprintf(pre_new, sizeof pre_new, ".%s.new-", name);
+    snprintf(pre_old, sizeof pre_old, ".%s.old-", name);
+    DIR *d = opendir(pr);
+    if (d) {
+        for (struct dirent *e; (e = readdir(d));)
+            if (has_prefix(e->d_name, pre_new) || has_prefix(e->d_name, pre_old)) {
+                char p[RBS_FILE_PATH_MAX + 300];
+                snprintf(p, sizeof p, "%s/%s", pr, e->d_name);
+                rbs_file_remove_tree(p, NULL);
+            }
+        closedir(d);
+    }
+    snprintf(s->tmp, sizeof s->tmp, "%s/.%s.new-XXXXXX", pr, name);
+    if (!mkdtemp(s->tmp)) {
+        int e = errno;
+        s->tmp[0] = '\0';
+        return rbs_error_set(err, e == ENOENT || e == ENOTDIR ? RBS_EINVAL : RBS_EWRITE,
+                             "%s: cannot create a temporary folder beside it: %s", dir, strerror(e));
+    }
+    chmod(s->tmp, 0755);
+    s->open = 1;
+    return RBS_OK;
+}
+
+void rbs_file_set_path(const rbs_file_set *s, const char *name, char *out, size_t len)
+{
+    snprintf(out, len, "%s/%s", s->tmp, name);
+}
+
+void rbs_file_set_abort(rbs_file_set *s)
+{
+    if (s->open && s->tmp[0])
+        rbs_file_remove_tree(s->tmp, NULL);
+    s->open = 0;
+    s->tmp[0] = '\0';
+}
+
+static int in_names(const char *n, const char *const *names, size_t k)
+{
+    for (size_t i = 0; i < k; i++)
+        if (!strcmp(n, names[i]))
+            return 1;
+    return 0;
+}
+
+/* Move the entries of from that are not part of the set into to (or back). */
+static int carry_over(const char *from, const char *to, const char *const *names, size_t k, int back)
+{
+    DIR *d = opendir(from);
+    if (!d)
+        return errno == ENOENT ? 0 : errno;
+    int e = 0;
+    for (struct dirent *de; (de = readdir(d)) && !e;) {
+        if (!strcmp(de->d_name, ".") || !strcmp(de->d_name, ".."))
+            continue;
+        if (!back && in_names(de->d_name, names, k))
+            continue;
+        char a[RBS_FILE_PATH_MAX + 300], b[RBS_FILE_PATH_MAX + 300];
+        snprintf(a, sizeof a, "%s/%s", from, de->d_name);
+        snprintf(b, sizeof b, "%s/%s", to, de->d_name);
+        if (back && in_names(de->d_name, names, k))
+            continue;
+        if (rename(a, b) != 0)
+            e = errno;
+    }
+    closedir(d);
+    return e;
+}
+
+int rbs_file_set_commit(rbs_file_set *s, const char *const *names, size_t n_names, rbs_error *err)
+{
+    if (!s->open)
+        return rbs_error_set(err, RBS_EWRITE, "%s: no results folder being built", s->dir);
+    int e = sync_dir(s->tmp);
+    struct stat sb;
+    const int exists = lstat(s->dir, &sb) == 0;
+    if (!e && exists)
+        e = carry_over(s->dir, s->tmp, names, n_names, 0);
+    if (!e && fault("swap", s->dir))
+        e = ENOSPC;
+    char old[RBS_FILE_PATH_MAX + 64] = "";
+    if (!e && exists) {
+        if (renameat2(AT_FDCWD, s->tmp, AT_FDCWD, s->dir, RENAME_EXCHANGE) == 0) {
+            snprintf(old, sizeof old, "%s", s->tmp); /* the old set now has the temporary name */
+        } else if (errno == EINVAL || errno == ENOSYS || errno == ENOTSUP) {
+            char pr[RBS_FILE_PATH_MAX];
+            dir_of(s->dir, pr, sizeof pr);
+            snprintf(old, sizeof old, "%s/.%s.old-XXXXXX", pr, base_name(s->dir));
+            if (!mkdtemp(old) || rename(s->dir, old) != 0) { /* rename over the empty placeholder */
+                e = errno;
+                if (old[0])
+                    rmdir(old);
+                old[0] = '\0';
+            } else if (rename(s->tmp, s->dir) != 0) {
+                e = errno;
+                rename(old, s->dir);
+                old[0] = '\0';
+            }
+        } else
+            e = errno;
+    } else if (!e && rename(s->tmp, s->dir) != 0)
+        e = errno;
+    if (e) {
+        if (exists)
+            carry_over(s->tmp, s->dir, names, n_names, 1); /* put the foreign entries back */
+        rbs_file_set_abort(s);
+        return rbs_error_set(err, RBS_EWRITE, "%s: could not replace the results folder: %s (the previous one is "
+                                              "unchanged)",
+                             s->dir, strerror(e));
+    }
+    s->open = 0;
+    s->tmp[0] = '\0';
+    if (old[0])
+        rbs_file_remove_tree(old, NULL);
+    char pr[RBS_FILE_PATH_MAX];
+    dir_of(s->dir, pr, sizeof pr);
+    if ((e = sync_dir(pr)) != 0)
+        return rbs_error_set(err, RBS_EWRITE, "%s: fsync of the folder %s failed: %s", s->dir, pr, strerror(e));
+    return RBS_OK;
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* growable buffer                                                                                  */
+
+static int buf_reserve(rbs_buf *b, size_t extra)
+{
+    if (b->failed)
+        return 0;
+    if (b->len + extra + 1 <= b->cap)
+        return 1;
+    size_t nc = b->cap ? b->cap : 256;
+    while (nc < b->len + extra + 1) {
+        if (nc > SIZE_MAX / 2) {
+            b->failed = 1;
+            return 0;
+        }
+        nc *= 2;
+    }
+    char *d = realloc(b->data, nc);
+    if (!d) {
+        b->failed = 1;
+        return 0;
+    }
+    b->data = d;
+    b->cap = nc;
+    return 1;
+}
+
+void rbs_buf_append(rbs_buf *b, const void *p, size_t n)
+{
+    if (!buf_reserve(b, n))
+        return;
+    if (n)
+        memcpy(b->data + b->len, p, n);
+    b->len += n;
+    b->data[b->len] = '\0';
+}
+
+void rbs_buf_printf(rbs_buf *b, const char *fmt, ...)
+{
+    if (b->failed)
+        return;
+    va_list ap;
+    va_start(ap, fmt);
+    int n = vsnprintf(NULL, 0, fmt, ap);
+    va_end(ap);
+    if (n < 0) {
+        b->failed = 1;
+        return;
+    }
+    if (!buf_reserve(b, (size_t)n))
+        return;
+    va_start(ap, fmt);
+    vsnprintf(b->data + b->len, (size_t)n + 1, fmt, ap);
+    va_end(ap);
+    b->len += (size_t)n;
+}
+
+char *rbs_buf_take(rbs_buf *b, size_t *len)
+{
+    char *d = NULL;
+    if (!b->failed && buf_reserve(b, 0)) {
+        b->data[b->len] = '\0';
+        d = b->data;
+        if (len)
+            *len = b->len;
+    } else {
+        free(b->data);
+        if (len)
+            *len = 0;
+    }
+    memset(b, 0, sizeof *b);
+    return d;
+}
+
+void rbs_buf_release(rbs_buf *b)
+{
+    free(b->data);
+    memset(b, 0, sizeof *b);
+}
