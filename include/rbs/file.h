@@ -58,6 +58,9 @@ int rbs_file_mkdir_p(const char *dir, rbs_error *err);
  * folder. The parent folder is created when missing. */
 int rbs_file_lock(const char *dir, int *fd, rbs_error *err);
 void rbs_file_unlock(int fd);
+/* The same lock on a folder that is never swapped (the root of a `run`): flock on the folder itself, which
+ * must exist. */
+int rbs_file_lock_folder(const char *dir, int *fd, rbs_error *err);
 
 /* A results folder built as a whole. begin: creates DIR's parent, a temporary folder `.NAME.new-XXXXXX`
  * beside DIR (leftovers of killed runs are removed first; call it holding the lock of DIR). Files of the

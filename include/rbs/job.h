@@ -1,12 +1,14 @@
 /* rbs/job.h — the sweep job shared by the `sweep` and `run` commands (src/cli/job.c): load a variant,
- * apply command-line overrides, run both sweeps with a progress bar, write DIR/results.json and the
- * per-method CSV files atomically, print the event table. */
+ * apply command-line overrides, check the size of the sweep, run both sweeps with a progress bar, write
+ * the results set (DIR/results.json, the per-method CSV files, DIR/.cache-key) as a whole (rbs/file.h
+ * rbs_file_set_*), print the event table. */
 #ifndef RBS_JOB_H
 #define RBS_JOB_H
 
 #include <signal.h>
 #include <stdio.h>
 #include "rbs/error.h"
+#include "rbs/file.h"
 #include "rbs/results.h"
 #include "rbs/sweep.h"
 #include "rbs/variant.h"
@@ -23,7 +25,33 @@ typedef struct rbs_job_args {
     int use_cache;              /* run: reuse DIR/results.json when its inputs and settings match */
     int force;                  /* with use_cache: sweep anyway */
     volatile sig_atomic_t *cancel;
+    rbs_file_set *set;          /* non-NULL: write the set into this folder being built (the caller commits
+                                   it); NULL: rbs_job_sweep builds and swaps DIR itself */
 } rbs_job_args;
+
+/* Work limit of one variant's sweeps (speeds x methods x revolutions): about 3.3 h on one core at the
+ * ~17 000 revolutions per second of the default job. */
+#define RBS_JOB_MAX_REVOLUTIONS 2e8
+
+/* What a variant's job will do, known before any work. */
+typedef struct rbs_job_plan {
+    char name[128];            /* [variant] name */
+    char template_name[64];    /* [report] template */
+    char outdir[4096];         /* its results folder */
+    rbs_sweep_settings s;      /* after the overrides */
+    size_t n_speeds;
+    int n_methods;
+    double revolutions_total;  /* speeds x methods x revolutions */
+    double bytes, max_bytes;   /* estimated peak memory of the results and the limit (half the RAM) [bytes] */
+} rbs_job_plan;
+
+/* Every check that can be made before sweeping: the variant, the overrides, the output path (empty or "-"
+ * refused) and the sweep's work and memory (RBS_EINVAL above the limits, naming the estimate and the keys
+ * to change). */
+int rbs_job_check(const char *ini, const rbs_job_args *a, rbs_job_plan *p, rbs_error *err);
+
+/* The file names that make a results set (for rbs_file_set_commit); returns their number. */
+size_t rbs_job_set_names(const char *const **names);
 
 void rbs_job_args_default(rbs_job_args *a);
 
@@ -31,9 +59,10 @@ void rbs_job_args_default(rbs_job_args *a);
 void rbs_job_install_signals(volatile sig_atomic_t *flag);
 
 /* Sweep one variant; on success *out holds the results (caller frees) and outdir the folder used.
- * With a->use_cache (and not a->force), an existing DIR/results.json whose tool version, SHA-256 of the INI
- * and samples files, sweep settings and methods equal the current ones is read instead of sweeping;
- * *cached (may be NULL) says which happened. */
+ * With a->use_cache (and not a->force), an existing DIR/results.json whose DIR/.cache-key equals the
+ * current key (tool version, SHA-256 of the INI and samples files, sweep settings, methods, fast path,
+ * early exit) is read instead of sweeping and nothing is written; *cached (may be NULL) says which
+ * happened. Write failures are RBS_EWRITE. The caller holds the lock of DIR (rbs_file_lock). */
 int rbs_job_sweep(const char *ini, const rbs_job_args *a, rbs_results **out, char *outdir, size_t outdir_len,
                   int *cached, rbs_error *err);
 

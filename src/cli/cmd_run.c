@@ -1,36 +1,242 @@
 /* cmd_run.c — `rbsreport run VARIANT.ini... [-o DIR] [--template NAME] [--baseline DIR] [--force]`: the main
- * job. For each variant: sweep both methods (or reuse DIR/<name>/results.json when its tool version, input
- * SHA-256 and settings match — the cache), compare with the baseline when one is given, render
- * DIR/<name>/report.pdf; then DIR/index.pdf with one row per variant. A variant that fails is a row with
- * its error and the others still run; the index is written when at least one variant succeeded, so a run
- * whose inputs are all invalid leaves the output folder untouched.
- * Exit code: 2 when a variant had an input error, 1 when one failed otherwise, else 3 when an event moved
- * beyond --max-shift against the baseline (or a motion type changed), else 0. */
+ * job. First every check that needs no sweep: the options (-o not empty, --baseline an existing folder
+ * other than -o), the template, every variant and the size of its sweep, no two variants with the same
+ * [variant] name, the output folders (their locks: a second run into DIR fails at once). Then for each
+ * variant: sweep both methods (or reuse DIR/<name>/ when its .cache-key matches — the cache), compare with
+ * the baseline when one is given, render the report; results.json, CSVs and report.pdf are built in a
+ * temporary folder beside DIR/<name>/ and swapped into place as a whole. Then DIR/index.pdf with one row
+ * per variant. A variant that fails is a row with its error and the others still run; the index is
+ * written when at least one variant succeeded, so a run whose inputs are all invalid leaves the output
+ * folder untouched. A variant without a baseline is a warning ("new variant, no baseline").
+ * Exit code, the first that applies: 128+N interrupted by signal N; 2 a variant had an input error; 1 a
+ * variant failed otherwise (runtime or write failure, folder locked); 3 a regression against the
+ * baseline; 0. */
 #include <getopt.h>
 #include <signal.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
-#include "rbs/atomic.h"
 #include "rbs/cli.h"
 #include "rbs/compare.h"
+#include "rbs/file.h"
 #include "rbs/index.h"
 #include "rbs/job.h"
 #include "rbs/report.h"
+#include "rbs/template.h"
 
 static void usage(FILE *f)
 {
     fprintf(f, "usage: rbsreport run VARIANT.ini... [-o DIR] [--template NAME] [--baseline DIR] [--max-shift W]\n"
                "         [--force] [sweep options: --method --mode --start --stop --step --revolutions --transient\n"
                "          --tolerance --threads --quiet --no-fast-path --no-early-exit]\n"
-               "  writes DIR/<variant>/results.json, sweep-*.csv, report.pdf and DIR/index.pdf (default DIR: out)\n"
+               "  writes DIR/<variant>/results.json, sweep-*.csv, report.pdf and DIR/index.pdf (default DIR: out);\n"
+               "  each DIR/<variant>/ is replaced as a whole; a second run into DIR while one runs fails at once\n"
                "  --template NAME  design-review, nightly, paper or a .tmpl path (default: the variant's [report])\n"
-               "  --baseline DIR   compare with DIR/<variant>/results.json; exit 3 on a regression\n"
+               "  --baseline DIR   compare with DIR/<variant>/results.json and list each regression; exit 3 on\n"
+               "                   one; a variant missing there is a warning (new variant, no baseline)\n"
                "  --max-shift W    event change that counts as a regression [rad/s] (default 10)\n"
-               "  --force          sweep even when the cached results match\n");
+               "  --force          sweep even when the cached results match\n"
+               "exit status, the first that applies: 128+N interrupted by signal N; 2 a variant had an input\n"
+               "  error; 1 a variant failed otherwise (runtime or write failure, output folder locked);\n"
+               "  3 a regression against --baseline; 0 ok\n");
+}
+
+/* Line of `name =` in the [variant] section of ini (0 when the name is the file name's default). */
+static int name_line(const char *ini)
+{
+    char *buf = NULL;
+    size_t len = 0;
+    if (rbs_file_read(ini, RBS_FILE_INPUT_MAX, &buf, &len, NULL) != RBS_OK)
+        return 0;
+    int line = 0, found = 0, in_variant = 0;
+    for (char *p = buf; p && *p && !found;) {
+        line++;
+        char *nl = strchr(p, '\n');
+        if (nl)
+            *nl = '\0';
+        while (*p == ' ' || *p == '\t')
+            p++;
+        if (*p == '[')
+            in_variant = !strncmp(p, "[variant]", 9);
+        else if (in_variant && !strncmp(p, "name", 4)) {
+            const char *q = p + 4;
+            while (*q == ' ' || *q == '\t')
+                q++;
+            found = *q == '=';
+        }
+        p = nl ? nl + 1 : NULL;
+    }
+    free(buf);
+    return found ? line : 0;
+}
+
+static int same_folder(const char *a, const char *b)
+{
+    char *ra = realpath(a, NULL), *rb = realpath(b, NULL);
+    int same = ra && rb ? !strcmp(ra, rb) : !strcmp(a, b);
+    free(ra);
+    free(rb);
+    return same;
+}
+
+/* Checks of the options before any work; 0 when fine, else the exit code (message printed). */
+static int check_options(const char *root, const char *baseline, const char *tmpl)
+{
+    if (!root[0]) {
+        rbs_cli_errorf("run: -o: the output folder path is empty");
+        return RBS_EXIT_USAGE;
+    }
+    if (!strcmp(root, "-")) {
+        rbs_cli_errorf("run: -o -: a results folder cannot be standard output; give a folder");
+        return RBS_EXIT_USAGE;
+    }
+    if (baseline) {
+        struct stat sb;
+        if (!baseline[0] || stat(baseline, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
+            rbs_cli_errorf("run: --baseline \"%s\": no such folder (give the -o folder of an earlier run)", baseline);
+            return RBS_EXIT_USAGE;
+        }
+        if (same_folder(baseline, root)) {
+            rbs_cli_errorf("run: --baseline %s is the output folder -o %s: the run would compare with itself; give "
+                           "the folder of an earlier run",
+                           baseline, root);
+            return RBS_EXIT_USAGE;
+        }
+    }
+    if (tmpl) {
+        rbs_template *t = malloc(sizeof *t);
+        rbs_error err;
+        rbs_error_clear(&err);
+        int st = t ? rbs_template_load(t, tmpl, &err) : rbs_error_set(&err, RBS_ENOMEM, "out of memory");
+        free(t);
+        if (st != RBS_OK) {
+            rbs_cli_errorf("run: --template: %s", err.msg);
+            return rbs_cli_exit_code(st);
+        }
+    }
+    return 0;
+}
+
+/* Render the report of r into the folder being built. */
+static int render_report(const rbs_results *r, const char *tmpl, const rbs_file_set *set, const rbs_report_extra *ex,
+                         rbs_error *err)
+{
+    const char *name = tmpl ? tmpl : r->template_name[0] ? r->template_name : "design-review";
+    rbs_template *t = malloc(sizeof *t);
+    if (!t)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    int st = rbs_template_load(t, name, err);
+    unsigned char *pdf = NULL;
+    size_t len = 0;
+    if (st == RBS_OK)
+        st = rbs_report_build(r, t, ex, &pdf, &len, NULL, err);
+    free(t);
+    if (st == RBS_OK) {
+        char path[RBS_FILE_PATH_MAX + 64];
+        rbs_file_set_path(set, "report.pdf", path, sizeof path);
+        st = rbs_file_write(path, pdf, len, err);
+    }
+    free(pdf);
+    return st;
+}
+
+typedef struct run_state {
+    const char *root, *tmpl, *baseline;
+    double max_shift;
+    rbs_buf warnings, regressions;
+    int worst_input, worst_runtime, n_regressed, interrupted;
+} run_state;
+
+/* One variant: sweep (or cache), compare, report, swap the set. Returns a library status. */
+static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_args, rbs_index_row *row,
+                       rbs_error *err)
+{
+    rbs_job_args a = *base_args;
+    rbs_file_set set;
+    char dir[4096];
+    snprintf(dir, sizeof dir, "%s/%s", rs->root, row->name);
+    int st = rbs_file_set_begin(&set, dir, err);
+    if (st != RBS_OK)
+        return st;
+    a.set = &set;
+    rbs_results *r = NULL;
+    int cached = 0;
+    st = rbs_job_sweep(ini, &a, &r, dir, sizeof dir, &cached, err);
+    rbs_compare cmp;
+    int have_cmp = 0;
+    if (st == RBS_OK) {
+        snprintf(row->name, sizeof row->name, "%s", r->variant_name);
+        row->cached = cached;
+        if (!a.quiet)
+            fprintf(stderr, "rbsreport: %s: %s\n", r->variant_name, cached ? "inputs unchanged, cached sweeps reused"
+                                                                          : "swept");
+        if (rs->baseline) {
+            char bp[4300];
+            snprintf(bp, sizeof bp, "%s/%s/results.json", rs->baseline, r->variant_name);
+            if (access(bp, F_OK) != 0) {
+                rbs_buf_printf(&rs->warnings, "rbsreport: warning: %s: new variant, no baseline (%s does not exist)\n",
+                               r->variant_name, bp);
+                fprintf(stderr, "rbsreport: warning: %s: new variant, no baseline (%s does not exist)\n",
+                        r->variant_name, bp);
+            } else {
+                rbs_results *old = NULL;
+                st = rbs_results_read(&old, bp, err);
+                if (st == RBS_OK)
+                    st = rbs_compare_results(r, old, rs->max_shift, &cmp, err);
+                rbs_results_free(old);
+                if (st == RBS_OK) {
+                    have_cmp = 1;
+                    row->regression = cmp.n_regressions > 0;
+                    rs->n_regressed += row->regression;
+                    char *text = NULL;
+                    if (rbs_compare_regressions_text(&cmp, r->variant_name, &text, NULL) == RBS_OK) {
+                        rbs_buf_printf(&rs->regressions, "%s", text);
+                        free(text);
+                    }
+                }
+            }
+        }
+    }
+    if (st == RBS_OK) {
+        rbs_report_extra ex = {.compare = have_cmp ? &cmp : NULL, .baseline_label = rs->baseline};
+        st = render_report(r, rs->tmpl, &set, &ex, err);
+    }
+    if (have_cmp)
+        rbs_compare_release(&cmp);
+    if (st == RBS_OK) {
+        /* a cached set keeps its results and CSVs (carried over); a new one replaces them all */
+        const char *const *names;
+        static const char *const report_only[] = {"report.pdf"};
+        size_t nn = rbs_job_set_names(&names);
+        st = cached ? rbs_file_set_commit(&set, report_only, 1, err) : rbs_file_set_commit(&set, names, nn, err);
+    } else
+        rbs_file_set_abort(&set);
+    if (st == RBS_OK) {
+        snprintf(row->report, sizeof row->report, "%s/report.pdf", r->variant_name);
+        printf("%s/report.pdf\n", dir);
+        row->ok = 1;
+        for (int m = 0; m < 2; m++)
+            for (int e = 0; e < 4; e++)
+                row->events[m][e] = r->methods[m].present ? r->methods[m].events[e].value : NAN;
+        if (!a.quiet)
+            rbs_job_print_events(r, stdout);
+    }
+    rbs_results_free(r);
+    return st;
+}
+
+static void fail_row(run_state *rs, rbs_index_row *row, const char *ini, int st, const char *msg)
+{
+    rbs_cli_errorf("%s: %s", ini, msg);
+    snprintf(row->error, sizeof row->error, "%s", msg);
+    if (rbs_cli_exit_code(st) == RBS_EXIT_USAGE)
+        rs->worst_input = 1;
+    else
+        rs->worst_runtime = 1;
 }
 
 int rbs_cmd_run(int argc, char **argv)
@@ -43,8 +249,7 @@ int rbs_cmd_run(int argc, char **argv)
     rbs_job_args a;
     rbs_job_args_default(&a);
     a.use_cache = 1;
-    const char *root = "out", *tmpl = NULL, *baseline = NULL;
-    double max_shift = RBS_COMPARE_DEFAULT_SHIFT;
+    run_state rs = {.root = "out", .max_shift = RBS_COMPARE_DEFAULT_SHIFT};
     int c, idx;
     optind = 1;
     opterr = 0;
@@ -54,16 +259,16 @@ int rbs_cmd_run(int argc, char **argv)
             if (rbs_job_parse_option(&a, lo[idx].name, optarg ? optarg : "") < 0)
                 return RBS_EXIT_USAGE;
             break;
-        case 'o': root = optarg; break;
+        case 'o': rs.root = optarg; break;
         case 'q': a.quiet = 1; break;
-        case 't': tmpl = optarg; break;
-        case 'b': baseline = optarg; break;
+        case 't': rs.tmpl = optarg; break;
+        case 'b': rs.baseline = optarg; break;
         case 'f': a.force = 1; break;
         case 'm':
-            if (!rbs_cli_double("--max-shift", optarg, &max_shift))
+            if (!rbs_cli_double("--max-shift", optarg, &rs.max_shift))
                 return RBS_EXIT_USAGE;
-            if (!(max_shift >= 0.0)) {
-                rbs_cli_errorf("run: --max-shift %g: allowed >= 0 rad/s", max_shift);
+            if (!(rs.max_shift >= 0.0)) {
+                rbs_cli_errorf("run: --max-shift %g: allowed >= 0 rad/s", rs.max_shift);
                 return RBS_EXIT_USAGE;
             }
             break;
@@ -76,116 +281,149 @@ int rbs_cmd_run(int argc, char **argv)
         usage(stderr);
         return RBS_EXIT_USAGE;
     }
+    int code = check_options(rs.root, rs.baseline, rs.tmpl);
+    if (code)
+        return code;
     const size_t nv = (size_t)(argc - optind);
     rbs_index_row *rows = calloc(nv, sizeof *rows);
-    if (!rows) {
+    rbs_job_plan *plans = calloc(nv, sizeof *plans);
+    int *locks = malloc(nv * sizeof *locks);
+    int *planned = calloc(nv, sizeof *planned);
+    if (!rows || !plans || !locks || !planned) {
+        free(rows), free(plans), free(locks), free(planned);
         rbs_cli_errorf("run: out of memory");
         return RBS_EXIT_RUNTIME;
     }
-    volatile sig_atomic_t stop = 0;
-    a.cancel = &stop;
-    a.outroot = root;
-    rbs_job_install_signals(&stop);
-    int worst_input = 0, worst_runtime = 0, regressions = 0, interrupted = 0;
-    for (size_t i = 0; i < nv && !interrupted; i++) {
+    a.outroot = rs.root;
+    /* every variant checked before any sweep */
+    size_t n_planned = 0;
+    for (size_t i = 0; i < nv; i++) {
         const char *ini = argv[optind + (int)i];
         rbs_index_row *row = &rows[i];
+        locks[i] = -1;
         rbs_job_variant_name(ini, row->name, sizeof row->name);
         for (int m = 0; m < 2; m++)
             for (int e = 0; e < 4; e++)
                 row->events[m][e] = NAN;
         rbs_error err;
         rbs_error_clear(&err);
-        rbs_results *r = NULL;
-        char dir[4096];
-        int cached = 0;
-        int st = rbs_job_sweep(ini, &a, &r, dir, sizeof dir, &cached, &err);
-        rbs_compare cmp;
-        int have_cmp = 0;
-        if (st == RBS_OK) {
-            snprintf(row->name, sizeof row->name, "%s", r->variant_name);
-            row->cached = cached;
-            if (!a.quiet)
-                fprintf(stderr, "rbsreport: %s: %s\n", r->variant_name, cached ? "inputs unchanged, cached sweeps reused"
-                                                                              : "swept");
-            if (baseline) {
-                char bp[4300], cp[4300];
-                snprintf(bp, sizeof bp, "%s/%s/results.json", baseline, r->variant_name);
-                snprintf(cp, sizeof cp, "%s/results.json", dir);
-                st = rbs_compare_files(cp, bp, max_shift, &cmp, &err);
-                if (st == RBS_OK) {
-                    have_cmp = 1;
-                    row->regression = cmp.n_regressions > 0;
-                    regressions += row->regression;
-                }
-            }
+        int st = rbs_job_check(ini, &a, &plans[i], &err);
+        if (st == RBS_OK && !rs.tmpl && plans[i].template_name[0]) {
+            rbs_template *t = malloc(sizeof *t);
+            st = t ? rbs_template_load(t, plans[i].template_name, &err) : rbs_error_set(&err, RBS_ENOMEM, "out of memory");
+            free(t);
         }
-        if (st == RBS_OK) {
-            char pdf[4300];
-            snprintf(pdf, sizeof pdf, "%s/report.pdf", dir);
-            rbs_report_extra ex = {.compare = have_cmp ? &cmp : NULL, .baseline_label = baseline};
-            st = rbs_report_render(r, tmpl, pdf, &ex, &err);
-            if (st == RBS_OK) {
-                snprintf(row->report, sizeof row->report, "%s/report.pdf", r->variant_name);
-                printf("%s/report.pdf\n", dir);
-            }
+        if (st != RBS_OK) {
+            fail_row(&rs, row, ini, st, err.msg);
+            continue;
         }
-        if (have_cmp)
-            rbs_compare_release(&cmp);
-        if (st == RBS_OK) {
-            row->ok = 1;
-            for (int m = 0; m < 2; m++)
-                for (int e = 0; e < 4; e++)
-                    row->events[m][e] = r->methods[m].present ? r->methods[m].events[e].value : NAN;
-            if (!a.quiet)
-                rbs_job_print_events(r, stdout);
-        } else {
-            if (st == RBS_EINTR) {
-                interrupted = 1;
-                snprintf(err.msg, sizeof err.msg, "interrupted");
-            }
-            rbs_cli_errorf("%s: %s", ini, err.msg);
-            snprintf(row->error, sizeof row->error, "%s", err.msg);
-            if (rbs_cli_exit_code(st) == RBS_EXIT_USAGE)
-                worst_input = 1;
-            else
-                worst_runtime = 1;
-        }
-        rbs_results_free(r);
+        snprintf(row->name, sizeof row->name, "%s", plans[i].name);
+        planned[i] = 1;
+        n_planned++;
     }
-    if (interrupted) {
-        free(rows);
-        rbs_cli_errorf("run: interrupted; finished reports were kept, no partial file was left");
-        return 128 + (stop ? (int)stop : SIGINT);
-    }
-    /* the index is written when at least one variant produced a report: a run whose every input is
-     * invalid writes nothing at all */
-    size_t n_ok = 0;
     for (size_t i = 0; i < nv; i++)
-        n_ok += (size_t)rows[i].ok;
-    if (n_ok > 0) {
+        for (size_t j = i + 1; j < nv; j++)
+            if (planned[i] && planned[j] && !strcmp(plans[i].name, plans[j].name)) {
+                const char *fi = argv[optind + (int)i], *fj = argv[optind + (int)j];
+                const int li = name_line(fi), lj = name_line(fj);
+                char a_at[64] = "", b_at[64] = "";
+                if (li) snprintf(a_at, sizeof a_at, ":%d", li);
+                if (lj) snprintf(b_at, sizeof b_at, ":%d", lj);
+                rbs_cli_errorf("run: %s%s and %s%s have the same [variant] name \"%s\" (both would write %s/%s/): "
+                               "give each variant its own name; nothing was run",
+                               fi, a_at, fj, b_at, plans[i].name, rs.root, plans[i].name);
+                free(rows), free(plans), free(locks), free(planned);
+                return RBS_EXIT_USAGE;
+            }
+    int root_lock = -1;
+    if (n_planned) {
+        /* the output folders: they can be written and no other run holds them */
         rbs_error err;
         rbs_error_clear(&err);
         char ip[4200];
-        snprintf(ip, sizeof ip, "%s/index.pdf", root);
-        int st = rbs_mkdir_p(root, &err);
+        snprintf(ip, sizeof ip, "%s/index.pdf", rs.root);
+        char real[RBS_FILE_PATH_MAX];
+        int st = rbs_file_mkdir_p(rs.root, &err);
         if (st == RBS_OK)
-            st = rbs_index_render(rows, nv, ip, &err);
+            st = rbs_file_check_output(ip, 0, real, &err);
+        if (st == RBS_OK)
+            st = rbs_file_lock_folder(rs.root, &root_lock, &err);
+        for (size_t i = 0; i < nv && st == RBS_OK; i++)
+            if (planned[i])
+                st = rbs_file_lock(plans[i].outdir, &locks[i], &err);
         if (st != RBS_OK) {
-            rbs_cli_error(&err);
-            worst_runtime = 1;
-        } else {
-            printf("%s\n", ip);
+            rbs_cli_errorf("run: %s", err.msg);
+            for (size_t i = 0; i < nv; i++)
+                if (planned[i])
+                    rbs_file_unlock(locks[i]);
+            rbs_file_unlock(root_lock);
+            free(rows), free(plans), free(locks), free(planned);
+            return rbs_cli_exit_code(st);
         }
     }
-    free(rows);
-    if (worst_input)
-        return RBS_EXIT_USAGE;
-    if (worst_runtime)
-        return RBS_EXIT_RUNTIME;
-    if (regressions) {
-        rbs_cli_errorf("run: %d variant(s) regressed against the baseline %s", regressions, baseline);
-        return RBS_EXIT_REGRESSION;
+    volatile sig_atomic_t stop = 0;
+    a.cancel = &stop;
+    rbs_job_install_signals(&stop);
+    for (size_t i = 0; i < nv && !rs.interrupted; i++) {
+        if (!planned[i])
+            continue;
+        const char *ini = argv[optind + (int)i];
+        rbs_error err;
+        rbs_error_clear(&err);
+        int st = run_variant(&rs, ini, &a, &rows[i], &err);
+        if (st != RBS_OK) {
+            if (st == RBS_EINTR) {
+                rs.interrupted = 1;
+                snprintf(err.msg, sizeof err.msg, "interrupted");
+            }
+            fail_row(&rs, &rows[i], ini, st, err.msg);
+        }
     }
-    return RBS_EXIT_OK;
+    if (rs.interrupted) {
+        rbs_cli_errorf("run: interrupted; finished reports were kept, no partial file was left");
+        code = 128 + (stop ? (int)stop : SIGINT);
+    } else {
+        /* the index is written when at least one variant produced a report: a run whose every input is
+         * invalid writes nothing at all */
+        size_t n_ok = 0;
+        for (size_t i = 0; i < nv; i++)
+            n_ok += (size_t)rows[i].ok;
+        if (n_ok > 0) {
+            rbs_error err;
+            rbs_error_clear(&err);
+            char ip[4200];
+            snprintf(ip, sizeof ip, "%s/index.pdf", rs.root);
+            int st = rbs_index_render(rows, nv, ip, &err);
+            if (st != RBS_OK) {
+                rbs_cli_error(&err);
+                rs.worst_runtime = 1;
+            } else {
+                printf("%s\n", ip);
+            }
+        }
+        char *w = rbs_buf_take(&rs.warnings, NULL), *g = rbs_buf_take(&rs.regressions, NULL);
+        if (w && w[0] && nv > 1)
+            fputs(w, stderr); /* repeated at the end of a batch, where it is read */
+        if (g && g[0]) {
+            fprintf(stderr, "rbsreport: regressions against the baseline %s (max shift %g rad/s):\n", rs.baseline,
+                    rs.max_shift);
+            fputs(g, stderr);
+        }
+        free(w);
+        free(g);
+        code = rs.worst_input ? RBS_EXIT_USAGE : rs.worst_runtime ? RBS_EXIT_RUNTIME : RBS_EXIT_OK;
+        if (rs.n_regressed) {
+            rbs_cli_errorf("run: %d variant(s) regressed against the baseline %s", rs.n_regressed, rs.baseline);
+            if (code == RBS_EXIT_OK)
+                code = RBS_EXIT_REGRESSION;
+        }
+    }
+    rbs_buf_release(&rs.warnings);
+    rbs_buf_release(&rs.regressions);
+    for (size_t i = 0; i < nv; i++)
+        if (planned[i])
+            rbs_file_unlock(locks[i]);
+    rbs_file_unlock(root_lock);
+    free(rows), free(plans), free(locks), free(planned);
+    return code;
 }

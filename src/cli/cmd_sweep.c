@@ -1,11 +1,15 @@
-/* cmd_sweep.c — `rbsreport sweep VARIANT.ini [-o DIR] [options]`: both sweeps, results.json and CSV. */
+/* cmd_sweep.c — `rbsreport sweep VARIANT.ini [-o DIR] [options]`: both sweeps, results.json and CSV.
+ * Before any work: the variant, the overrides, the sweep's size (rbs_job_check) and the output folder
+ * (its lock, which also shows it can be written). The set replaces DIR as a whole (rbs_file_set_*). */
 #include <getopt.h>
 #include <signal.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "rbs/cli.h"
+#include "rbs/file.h"
 #include "rbs/job.h"
 
 static void usage(FILE *f)
@@ -25,7 +29,11 @@ static void usage(FILE *f)
                "  --threads N         OpenMP threads (results do not depend on N)\n"
                "  --quiet             no progress bar (it is shown only on a terminal anyway)\n"
                "  --no-fast-path      VP surfaces evaluated directly at every RHS call (reference, slower)\n"
-               "  --no-early-exit     always discard the whole transient\n");
+               "  --no-early-exit     always discard the whole transient\n"
+               "  DIR is replaced as a whole (built beside it, then swapped); a second run into DIR while one is\n"
+               "  writing it fails at once (lock .NAME.lock beside DIR)\n"
+               "exit status: 0 ok, 1 runtime or write failure (or DIR locked by another run), 2 usage or input\n"
+               "  error (also a sweep too large for the work or memory limit), 128+N on signal N\n");
 }
 
 int rbs_cmd_sweep(int argc, char **argv)
@@ -61,9 +69,24 @@ int rbs_cmd_sweep(int argc, char **argv)
     rbs_job_install_signals(&stop);
     rbs_error err;
     rbs_error_clear(&err);
+    rbs_job_plan *plan = malloc(sizeof *plan);
+    if (!plan) {
+        rbs_cli_errorf("sweep: out of memory");
+        return RBS_EXIT_RUNTIME;
+    }
+    int lock = -1;
+    int st = rbs_job_check(argv[optind], &a, plan, &err);
+    if (st == RBS_OK)
+        st = rbs_file_lock(plan->outdir, &lock, &err);
+    free(plan);
+    if (st != RBS_OK) {
+        rbs_cli_error(&err);
+        return rbs_cli_exit_code(st);
+    }
     rbs_results *r = NULL;
     char dir[4096];
-    int st = rbs_job_sweep(argv[optind], &a, &r, dir, sizeof dir, NULL, &err);
+    st = rbs_job_sweep(argv[optind], &a, &r, dir, sizeof dir, NULL, &err);
+    rbs_file_unlock(lock);
     if (st != RBS_OK) {
         if (st == RBS_EINTR)
             rbs_cli_errorf("sweep: interrupted; no results written");

@@ -1,6 +1,18 @@
-/* job.c — the sweep job of `sweep` and `run`: variant -> sweeps -> results.json + CSV (issue 3). */
+/* job.c — the sweep job of `sweep` and `run`: variant -> checks -> sweeps -> a results set (results.json,
+ * sweep-<method>.csv, .cache-key) built in a temporary folder and swapped into place as a whole
+ * (rbs_file_set_*), so a failure part-way never leaves new results beside stale CSVs.
+ *
+ * Checks before any work (rbs_job_check): the variant and the overrides, and the size of the sweep —
+ * work = speeds x methods x revolutions, memory = speeds x methods x (per-speed structs + the stored
+ * Poincare points and spectra, counted with their JSON tree and text at writing): refused above
+ * RBS_JOB_MAX_REVOLUTIONS or half the physical memory, naming the estimate and the keys to change.
+ *
+ * Cache key: every option that changes results (tool version, SHA-256 of the INI and samples files,
+ * speeds, revolutions, transient, tolerance, mode, methods, fast path, early exit) is written as text to
+ * DIR/.cache-key inside the set; a run reuses the set only when the key is the same text. */
 #include "rbs/job.h"
 
+#include <errno.h>
 #include <math.h>
 #include <omp.h>
 #include <stdio.h>
@@ -9,8 +21,8 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "rbs/atomic.h"
 #include "rbs/cli.h"
+#include "rbs/file.h"
 #include "rbs/sim.h"
 #ifdef RBS_HAVE_MPI /* issue 6 */
 #include "rbs/mpi_sweep.h"
@@ -139,8 +151,8 @@ static void on_progress(void *ud, int method, double speed, size_t done, size_t 
 
 static int write_csv(const rbs_method_result *mr, const char *path, rbs_error *err)
 {
-    rbs_atomic a;
-    int st = rbs_atomic_open(&a, path, err);
+    rbs_file_out a;
+    int st = rbs_file_open(&a, path, err);
     if (st != RBS_OK)
         return st;
     fprintf(a.f, "speed,motion,period,outcome,x1,y1,x2,y2,y1_1x,y2_1x,y1_half,y2_half,y1_half_order,y2_half_order,"
@@ -154,9 +166,9 @@ static int write_csv(const rbs_method_result *mr, const char *path, rbs_error *e
                 s->comp_half[0], s->comp_half[1], s->half_order[0], s->half_order[1], s->clamped_share,
                 s->transient_used);
     }
-    st = rbs_atomic_commit(&a, err);
+    st = rbs_file_commit(&a, err);
     if (st != RBS_OK)
-        rbs_atomic_abort(&a);
+        rbs_file_abort(&a);
     return st;
 }
 
@@ -201,38 +213,166 @@ void rbs_job_print_events(const rbs_results *r, FILE *f)
     }
 }
 
-/* Does the results file in dir hold a sweep of exactly these inputs and settings? */
-static int cache_matches(const rbs_results *now, const rbs_results *old, const rbs_sweep_opts *o)
+/* The cache key: every input and option that changes the results, as text. */
+static void cache_key(const rbs_results *now, const rbs_sweep_opts *o, char *buf, size_t n)
 {
-    if (strcmp(now->tool_version, old->tool_version) || strcmp(now->ini_sha256, old->ini_sha256) ||
-        strcmp(now->samples_sha256, old->samples_sha256))
-        return 0;
     const rbs_sweep_settings *s = &o->s;
-    if (old->start != s->start || old->stop != s->stop || old->step != s->step || old->tolerance != s->tolerance ||
-        old->revolutions != s->revolutions || old->transient != s->transient ||
-        strcmp(old->mode, rbs_mode_name(s->mode)) || old->early_exit != o->early_exit)
-        return 0;
-    for (int m = 0; m < RBS_NMETHODS; m++)
-        if (!!old->methods[m].present != !!o->run_method[m])
-            return 0;
-    return 1;
+    snprintf(buf, n,
+             "rbsreport cache key 1\ntool_version %s\nini_sha256 %s\nsamples_sha256 %s\n"
+             "start %.17g\nstop %.17g\nstep %.17g\nrevolutions %u\ntransient %u\ntolerance %.17g\nmode %s\n"
+             "vp %d\ntraditional %d\nfast_path %d\nearly_exit %d\n",
+             now->tool_version, now->ini_sha256, now->samples_sha256, s->start, s->stop, s->step, s->revolutions,
+             s->transient, s->tolerance, rbs_mode_name(s->mode), !!o->run_method[RBS_METHOD_VP],
+             !!o->run_method[RBS_METHOD_TRAD], !!o->fast, !!o->early_exit);
+}
+
+size_t rbs_job_set_names(const char *const **names)
+{
+    static const char *const n[] = {"results.json", "sweep-vp.csv", "sweep-traditional.csv", "report.pdf",
+                                    ".cache-key"};
+    *names = n;
+    return sizeof n / sizeof n[0];
 }
 
 void rbs_job_variant_name(const char *ini, char *name, size_t len)
 {
     rbs_variant v;
     rbs_error e;
-    FILE *f = fopen(ini, "rb");
-    char buf[65536];
-    size_t n = f ? fread(buf, 1, sizeof buf, f) : 0;
-    if (f)
-        fclose(f);
-    if (rbs_variant_parse(&v, buf, n, ini, &e) == RBS_OK || v.name[0]) {
+    char *buf = NULL;
+    size_t n = 0;
+    memset(&v, 0, sizeof v);
+    if (rbs_file_read(ini, RBS_FILE_INPUT_MAX, &buf, &n, &e) == RBS_OK &&
+        (rbs_variant_parse(&v, buf, n, ini, &e) == RBS_OK || v.name[0])) {
+        free(buf);
         snprintf(name, len, "%s", v.name);
         return;
     }
+    free(buf);
     const char *b = strrchr(ini, '/');
     snprintf(name, len, "%s", b ? b + 1 : ini);
+}
+
+/* Load the variant and apply the command-line overrides (settings checked). */
+static int prepare(const char *ini, const rbs_job_args *a, rbs_variant *v, rbs_sweep_opts *o, rbs_error *err)
+{
+    int st = rbs_variant_load(v, ini, err);
+    if (st != RBS_OK)
+        return st;
+    rbs_sweep_settings s = v->sweep;
+    if (!isnan(a->start)) s.start = a->start;
+    if (!isnan(a->stop)) s.stop = a->stop;
+    if (!isnan(a->step)) s.step = a->step;
+    if (!isnan(a->tolerance)) s.tolerance = a->tolerance;
+    if (a->revolutions >= 0) s.revolutions = (unsigned)a->revolutions;
+    if (a->transient >= 0) s.transient = (unsigned)a->transient;
+    if (a->mode >= 0) s.mode = a->mode;
+    if (!(s.start > 0 && s.start <= 1e5) || !(s.stop >= s.start && s.stop <= 1e5) || !(s.step > 0)) {
+        rbs_variant_release(v);
+        return rbs_error_set(err, RBS_EINVAL, "sweep speeds %g:%g:%g: need 0 < start <= stop <= 1e5 and step > 0", s.start,
+                             s.step, s.stop);
+    }
+    if (!(s.tolerance > 0 && s.tolerance <= 1e-3) || s.revolutions < 2 || s.transient >= s.revolutions) {
+        rbs_variant_release(v);
+        return rbs_error_set(err, RBS_EINVAL,
+                             "sweep settings: need 0 < tolerance <= 1e-3 (got %g) and transient < revolutions (got %u, %u)",
+                             s.tolerance, s.transient, s.revolutions);
+    }
+    rbs_sweep_opts_default(o, &s);
+    if (a->method >= 0) {
+        o->run_method[RBS_METHOD_TRAD] = a->method == RBS_METHOD_TRAD;
+        o->run_method[RBS_METHOD_VP] = a->method == RBS_METHOD_VP;
+    }
+    o->threads = a->threads;
+    o->fast = a->fast;
+    o->early_exit = a->early_exit;
+    o->cancel = (volatile const int *)a->cancel;
+    return RBS_OK;
+}
+
+static int outdir_of(const rbs_job_args *a, const char *name, char *outdir, size_t len, rbs_error *err)
+{
+    if (a->outdir && !a->outdir[0])
+        return rbs_error_set(err, RBS_EINVAL, "-o: the output folder path is empty");
+    if (a->outdir && !strcmp(a->outdir, "-"))
+        return rbs_error_set(err, RBS_EINVAL, "-o -: a results folder cannot be standard output; give a folder");
+    if (!a->outdir && a->outroot && !a->outroot[0])
+        return rbs_error_set(err, RBS_EINVAL, "-o: the output folder path is empty");
+    if (!a->outdir && a->outroot && !strcmp(a->outroot, "-"))
+        return rbs_error_set(err, RBS_EINVAL, "-o -: a results folder cannot be standard output; give a folder");
+    if (a->outdir)
+        snprintf(outdir, len, "%s", a->outdir);
+    else
+        snprintf(outdir, len, "%s/%s", a->outroot ? a->outroot : "out", name);
+    return RBS_OK;
+}
+
+/* Peak memory of the results: per speed and method the structs, plus the stored doubles (Poincare points
+ * 8 per kept revolution, spectra of Y1 and Y2 up to order max_order at 1/kept resolution) at 8 bytes in
+ * memory and about 72 more in jansson's tree and the text while results.json is written. */
+static void estimate(const rbs_sweep_opts *o, rbs_job_plan *p)
+{
+    p->n_speeds = rbs_sweep_count(&o->s);
+    p->n_methods = !!o->run_method[RBS_METHOD_VP] + !!o->run_method[RBS_METHOD_TRAD];
+    const double kept = (double)(o->s.revolutions - o->s.transient);
+    const double doubles = 8.0 * kept + 2.0 * (floor(o->max_order * kept) + 1.0);
+    const double per = (double)(sizeof(rbs_speed_result) + sizeof(rbs_modes)) + doubles * (8.0 + 72.0);
+    p->revolutions_total = (double)p->n_speeds * p->n_methods * (double)o->s.revolutions;
+    p->bytes = (double)p->n_speeds * p->n_methods * per;
+    const long pages = sysconf(_SC_PHYS_PAGES), psize = sysconf(_SC_PAGESIZE);
+    p->max_bytes = pages > 0 && psize > 0 ? 0.5 * (double)pages * (double)psize : 8e9;
+}
+
+int rbs_job_check(const char *ini, const rbs_job_args *a, rbs_job_plan *p, rbs_error *err)
+{
+    memset(p, 0, sizeof *p);
+    rbs_variant v;
+    rbs_sweep_opts o;
+    int st = prepare(ini, a, &v, &o, err);
+    if (st != RBS_OK)
+        return st;
+    snprintf(p->name, sizeof p->name, "%s", v.name);
+    snprintf(p->template_name, sizeof p->template_name, "%s", v.template_name);
+    p->s = o.s;
+    st = outdir_of(a, v.name, p->outdir, sizeof p->outdir, err);
+    rbs_variant_release(&v);
+    if (st != RBS_OK)
+        return st;
+    estimate(&o, p);
+    if (p->revolutions_total > RBS_JOB_MAX_REVOLUTIONS || p->bytes > p->max_bytes)
+        return rbs_error_set(err, RBS_EINVAL,
+                             "%s: sweep too large: %zu speeds x %d method%s x %u revolutions = %.3g revolutions "
+                             "(limit %.3g) and about %.3g GB of results (limit %.3g GB, half the memory): raise "
+                             "[sweep] step (--step, now %g rad/s), narrow [sweep] start/stop (--start/--stop) or "
+                             "lower [sweep] revolutions (--revolutions, now %u)",
+                             ini, p->n_speeds, p->n_methods, p->n_methods == 1 ? "" : "s", p->s.revolutions,
+                             p->revolutions_total, RBS_JOB_MAX_REVOLUTIONS, p->bytes / 1e9, p->max_bytes / 1e9,
+                             p->s.step, p->s.revolutions);
+    return RBS_OK;
+}
+
+/* Write results.json, the CSVs and the cache key into the folder being built. Failures are write errors
+ * (exit 1) unless out of memory. */
+static int write_set(const rbs_file_set *set, const rbs_results *r, const char *key, rbs_error *err)
+{
+    char path[RBS_FILE_PATH_MAX + 128];
+    rbs_file_set_path(set, "results.json", path, sizeof path);
+    int st = rbs_results_write(r, path, 0, err);
+    if (st == RBS_OK && getenv("RBS_TEST_FAULT") && !strcmp(getenv("RBS_TEST_FAULT"), "write:results.json"))
+        st = rbs_error_set(err, RBS_EWRITE, "%s: write failed: %s", path, strerror(ENOSPC));
+    for (int m = 0; m < RBS_NMETHODS && st == RBS_OK; m++)
+        if (r->methods[m].present) {
+            char name[64];
+            snprintf(name, sizeof name, "sweep-%s.csv", rbs_method_name(m));
+            rbs_file_set_path(set, name, path, sizeof path);
+            st = write_csv(&r->methods[m], path, err);
+        }
+    if (st == RBS_OK) {
+        rbs_file_set_path(set, ".cache-key", path, sizeof path);
+        st = rbs_file_write(path, key, strlen(key), err);
+    }
+    if (st != RBS_OK && st != RBS_ENOMEM)
+        err->status = st = RBS_EWRITE;
+    return st;
 }
 
 int rbs_job_sweep(const char *ini, const rbs_job_args *a, rbs_results **out, char *outdir, size_t outdir_len,
@@ -242,87 +382,71 @@ int rbs_job_sweep(const char *ini, const rbs_job_args *a, rbs_results **out, cha
     if (cached)
         *cached = 0;
     rbs_variant v;
-    int st = rbs_variant_load(&v, ini, err);
+    rbs_sweep_opts o;
+    int st = prepare(ini, a, &v, &o, err);
     if (st != RBS_OK)
         return st;
-    rbs_sweep_settings s = v.sweep;
-    if (!isnan(a->start)) s.start = a->start;
-    if (!isnan(a->stop)) s.stop = a->stop;
-    if (!isnan(a->step)) s.step = a->step;
-    if (!isnan(a->tolerance)) s.tolerance = a->tolerance;
-    if (a->revolutions >= 0) s.revolutions = (unsigned)a->revolutions;
-    if (a->transient >= 0) s.transient = (unsigned)a->transient;
-    if (a->mode >= 0) s.mode = a->mode;
-    if (!(s.start > 0 && s.start <= 1e5) || !(s.stop >= s.start && s.stop <= 1e5) || !(s.step > 0)) {
-        rbs_variant_release(&v);
-        return rbs_error_set(err, RBS_EINVAL, "sweep speeds %g:%g:%g: need 0 < start <= stop <= 1e5 and step > 0", s.start,
-                             s.step, s.stop);
-    }
-    if (!(s.tolerance > 0 && s.tolerance <= 1e-3) || s.revolutions < 2 || s.transient >= s.revolutions) {
-        rbs_variant_release(&v);
-        return rbs_error_set(err, RBS_EINVAL,
-                             "sweep settings: need 0 < tolerance <= 1e-3 (got %g) and transient < revolutions (got %u, %u)",
-                             s.tolerance, s.transient, s.revolutions);
-    }
-    rbs_sweep_opts o;
-    rbs_sweep_opts_default(&o, &s);
-    if (a->method >= 0) {
-        o.run_method[RBS_METHOD_TRAD] = a->method == RBS_METHOD_TRAD;
-        o.run_method[RBS_METHOD_VP] = a->method == RBS_METHOD_VP;
-    }
-    o.threads = a->threads;
-    o.fast = a->fast;
-    o.early_exit = a->early_exit;
-    o.cancel = (volatile const int *)a->cancel;
     progress p = {.t0 = wall(), .tty = isatty(2), .last = -1.0};
     if (!a->quiet && p.tty) {
         o.progress = on_progress;
         o.progress_ud = &p;
     }
-    if (a->outdir)
-        snprintf(outdir, outdir_len, "%s", a->outdir);
-    else
-        snprintf(outdir, outdir_len, "%s/%s", a->outroot ? a->outroot : "out", v.name);
+    st = outdir_of(a, v.name, outdir, outdir_len, err);
     rbs_results *r = NULL;
-    st = rbs_results_new(&r, err);
+    if (st == RBS_OK)
+        st = rbs_results_new(&r, err);
     if (st == RBS_OK)
         st = rbs_variant_describe(&v, r, err);
+    char key[1024] = "";
+    if (st == RBS_OK)
+        cache_key(r, &o, key, sizeof key);
     if (st == RBS_OK && a->use_cache && !a->force) {
-        char path[4200];
-        snprintf(path, sizeof path, "%s/results.json", outdir);
+        char path[4200], *old_key = NULL;
+        size_t klen = 0;
+        snprintf(path, sizeof path, "%s/.cache-key", outdir);
         rbs_results *old = NULL;
         rbs_error e2;
         rbs_error_clear(&e2);
-        if (access(path, R_OK) == 0 && rbs_results_read(&old, path, &e2) == RBS_OK && cache_matches(r, old, &o)) {
-            rbs_results_free(r);
-            rbs_variant_release(&v);
-            if (cached)
-                *cached = 1;
-            *out = old;
-            return RBS_OK;
+        if (access(path, R_OK) == 0 && rbs_file_read(path, 65536, &old_key, &klen, &e2) == RBS_OK &&
+            !strcmp(old_key, key)) {
+            snprintf(path, sizeof path, "%s/results.json", outdir);
+            if (rbs_results_read(&old, path, &e2) == RBS_OK) {
+                free(old_key);
+                rbs_results_free(r);
+                rbs_variant_release(&v);
+                if (cached)
+                    *cached = 1;
+                *out = old;
+                return RBS_OK;
+            }
         }
+        free(old_key);
         rbs_results_free(old);
     }
-#ifdef RBS_HAVE_MPI /* issue 6: under mpirun the items are spread over the ranks (src/cli/mpi_sweep.c) */
+#ifdef RBS_HAVE_MPI /* under mpirun the items are spread over the ranks (src/cli/mpi_sweep.c) */
     if (st == RBS_OK)
         st = rbs_mpi_sweep_run(ini, &v.model, &o, v.report_speeds, v.n_report_speeds, r, err);
 #else
     if (st == RBS_OK)
         st = rbs_sweep_run(&v.model, &o, v.report_speeds, v.n_report_speeds, r, err);
 #endif
-    if (st == RBS_OK)
-        st = rbs_mkdir_p(outdir, err);
-    if (st == RBS_OK) {
-        char path[4200];
-        snprintf(path, sizeof path, "%s/results.json", outdir);
-        st = rbs_results_write(r, path, 0, err);
-        for (int m = 0; m < RBS_NMETHODS && st == RBS_OK; m++)
-            if (r->methods[m].present) {
-                snprintf(path, sizeof path, "%s/sweep-%s.csv", outdir, rbs_method_name(m));
-                st = write_csv(&r->methods[m], path, err);
-            }
-    }
     rbs_variant_release(&v);
+    if (st == RBS_OK) {
+        if (a->set) {
+            st = write_set(a->set, r, key, err);
+        } else {
+            rbs_file_set set;
+            st = rbs_file_set_begin(&set, outdir, err);
+            if (st == RBS_OK)
+                st = write_set(&set, r, key, err);
+            if (st == RBS_OK) {
+                const char *const *names;
+                size_t nn = rbs_job_set_names(&names);
+                st = rbs_file_set_commit(&set, names, nn, err);
+            } else
+                rbs_file_set_abort(&set);
+        }
+    }
     if (st != RBS_OK) {
         rbs_results_free(r);
         return st;

@@ -398,6 +398,26 @@ int rbs_file_lock(const char *dir, int *fd, rbs_error *err)
     return RBS_OK;
 }
 
+int rbs_file_lock_folder(const char *dir, int *fd, rbs_error *err)
+{
+    *fd = -1;
+    int f = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+    if (f < 0)
+        return rbs_error_set(err, RBS_EINVAL, "%s: cannot open the output folder: %s", dir, strerror(errno));
+    if (flock(f, LOCK_EX | LOCK_NB) != 0) {
+        int e = errno;
+        close(f);
+        if (e == EWOULDBLOCK)
+            return rbs_error_set(err, RBS_EBUSY,
+                                 "%s: another rbsreport is writing this folder (lock held); run again when it has "
+                                 "finished",
+                                 dir);
+        return rbs_error_set(err, RBS_EWRITE, "%s: cannot lock the folder: %s", dir, strerror(e));
+    }
+    *fd = f;
+    return RBS_OK;
+}
+
 void rbs_file_unlock(int fd)
 {
     if (fd >= 0)
