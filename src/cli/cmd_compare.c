@@ -1,16 +1,19 @@
-/* cmd_compare.c — `rbsreport compare CURRENT/results.json BASELINE/results.json [--max-shift W]`: every event
- * per method now vs baseline with the change (rbs/compare.h); exit 3 when there is a regression. */
+/* cmd_compare.c — `rbsreport compare CURRENT/results.json BASELINE/results.json [--max-shift W] [-o FILE]`:
+ * every event per method now vs baseline with the change (rbs/compare.h); exit 3 when there is a
+ * regression. The table goes to standard output, or atomically to FILE (-o - is standard output). */
 #include <getopt.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "rbs/cli.h"
 #include "rbs/compare.h"
+#include "rbs/file.h"
 
 static void usage(FILE *f)
 {
     fprintf(f,
-            "usage: rbsreport compare CURRENT/results.json BASELINE/results.json [--max-shift W] [--quiet]\n"
+            "usage: rbsreport compare CURRENT/results.json BASELINE/results.json [--max-shift W] [-o FILE] [--quiet]\n"
             "  prints every event (critical_speed, bifurcation_speed, oil_whirl_speed, stability_threshold)\n"
             "  of each method now vs the baseline with the change, regressions first, and any changed\n"
             "  input hash (variant.ini_sha256, samples_sha256), tool version or sweep setting.\n"
@@ -18,20 +21,23 @@ static void usage(FILE *f)
             "  a method of the baseline that was not run now, or a change of motion type at a speed both\n"
             "  results have.\n"
             "  --max-shift W  tolerated event shift [rad/s] (default 10, >= 0)\n"
+            "  -o FILE        write the table to FILE (atomically; default and - : standard output)\n"
             "  --quiet, -q    print nothing; the exit code says it\n"
-            "exit status: 0 clean, 3 regression, 2 bad usage or unreadable/malformed results, 1 other failure\n");
+            "exit status, the first that applies: 2 bad usage, unreadable/malformed results or an output path\n"
+            "  that may not be replaced; 1 other failure (a write failure); 3 regression; 0 clean\n");
 }
 
 int rbs_cmd_compare(int argc, char **argv)
 {
     static const struct option lo[] = {
-        {"max-shift", required_argument, 0, 's'}, {"quiet", no_argument, 0, 'q'}, {"help", no_argument, 0, 'h'},
+        {"max-shift", required_argument, 0, 's'}, {"output", required_argument, 0, 'o'}, {"quiet", no_argument, 0, 'q'}, {"help", no_argument, 0, 'h'},
         {0, 0, 0, 0}};
     double max_shift = RBS_COMPARE_DEFAULT_SHIFT;
     int quiet = 0, c;
+    const char *out = "-";
     optind = 1;
     opterr = 0;
-    while ((c = getopt_long(argc, argv, ":hq", lo, NULL)) != -1) {
+    while ((c = getopt_long(argc, argv, ":hqo:", lo, NULL)) != -1) {
         if (c == 's') {
             if (!rbs_cli_double("--max-shift", optarg, &max_shift))
                 return RBS_EXIT_USAGE;
@@ -39,6 +45,8 @@ int rbs_cmd_compare(int argc, char **argv)
                 rbs_cli_errorf("option --max-shift: %s: allowed a number >= 0 (rad/s)", optarg);
                 return RBS_EXIT_USAGE;
             }
+        } else if (c == 'o') {
+            out = optarg;
         } else if (c == 'q') {
             quiet = 1;
         } else if (c == 'h') {
@@ -56,6 +64,11 @@ int rbs_cmd_compare(int argc, char **argv)
     const char *cur = argv[optind], *base = argv[optind + 1];
     rbs_error err;
     rbs_error_clear(&err);
+    char real[RBS_FILE_PATH_MAX];
+    if (!quiet && rbs_file_check_output(out, 1, real, &err) != RBS_OK) {
+        rbs_cli_error(&err);
+        return RBS_EXIT_USAGE;
+    }
     rbs_compare cmp;
     int st = rbs_compare_files(cur, base, max_shift, &cmp, &err);
     if (st != RBS_OK) {
@@ -70,8 +83,13 @@ int rbs_cmd_compare(int argc, char **argv)
             rbs_cli_error(&err);
             return RBS_EXIT_RUNTIME;
         }
-        fputs(text, stdout);
+        st = rbs_file_write(out, text, strlen(text), &err);
         free(text);
+        if (st != RBS_OK) {
+            rbs_compare_release(&cmp);
+            rbs_cli_error(&err);
+            return rbs_cli_exit_code(st);
+        }
     }
     const size_t nreg = cmp.n_regressions;
     rbs_compare_release(&cmp);

@@ -6,7 +6,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "rbs/atomic.h"
+#include "rbs/file.h"
 #include "rbs/cli.h"
 #include "rbs/figures.h"
 #include "rbs/results.h"
@@ -116,11 +116,14 @@ int rbs_cmd_figures(int argc, char **argv)
         snprintf(dir, sizeof dir, "%s", outdir);
     else
         rbs_cli_sibling(in, "figures", dir, sizeof dir);
-    st = rbs_mkdir_p(dir, &err);
+    st = rbs_file_mkdir_p(dir, &err);
     for (size_t i = 0; i < n && st == RBS_OK; i++) {
         char path[4400];
         snprintf(path, sizeof path, "%s/%s.%s", dir, figs[i].id, rbs_export_format_ext(fmt));
-        st = rbs_export_figure(r, &figs[i], fmt, width, dpi, path, &err);
+        char real[RBS_FILE_PATH_MAX];
+        st = rbs_file_check_output(path, 0, real, &err);
+        if (st == RBS_OK)
+            st = rbs_export_figure(r, &figs[i], fmt, width, dpi, path, &err);
         if (st != RBS_OK)
             rbs_error_prefix(&err, "figure %s", figs[i].id);
     }

@@ -1,5 +1,6 @@
 /* cmd_render.c — `rbsreport render DIR/results.json [--template NAME] [-o FILE] [--list]`: re-render the
- * PDF report from results.json alone (no sweep). Default output DIR/report.pdf, written atomically.
+ * PDF report from results.json alone (no sweep). Default output DIR/report.pdf, written atomically
+ * (rbs_file_write; "-o -" writes the PDF to standard output). The output path is checked before any work.
  * --list prints the pages and the outline (page of every section and figure) and writes nothing. */
 #include <getopt.h>
 #include <stdio.h>
@@ -9,6 +10,7 @@
 #include <time.h>
 
 #include "rbs/cli.h"
+#include "rbs/file.h"
 #include "rbs/report.h"
 #include "rbs/results.h"
 #include "rbs/template.h"
@@ -24,10 +26,13 @@ const char *__lsan_default_suppressions(void)
 static void usage(FILE *f)
 {
     fprintf(f, "usage: rbsreport render DIR/results.json [--template NAME|FILE.tmpl] [-o FILE.pdf] [--list]\n"
-               "  re-renders the report from results.json (default DIR/report.pdf)\n"
+               "  re-renders the report from results.json (default DIR/report.pdf; -o - standard output)\n"
+               "  an existing FILE.pdf must be a regular file (or a link to one: its target is replaced)\n"
                "  --template  design-review, nightly, paper or a .tmpl file (default: the one in results.json)\n"
                "  --list      print pages and outline entries, write nothing\n"
-               "  SOURCE_DATE_EPOCH set: the date printed and stored (same results give the same bytes)\n");
+               "  SOURCE_DATE_EPOCH set: the date printed and stored (same results give the same bytes)\n"
+               "exit status: 0 ok, 1 runtime or write failure, 2 usage or input error (also an output path that\n"
+               "  is empty, a folder, a device, a FIFO or a socket)\n");
 }
 
 int rbs_cmd_render(int argc, char **argv)
@@ -55,6 +60,16 @@ int rbs_cmd_render(int argc, char **argv)
     const char *in = argv[optind];
     rbs_error err;
     rbs_error_clear(&err);
+    char path[RBS_FILE_PATH_MAX];
+    if (out)
+        snprintf(path, sizeof path, "%s", out);
+    else
+        rbs_cli_sibling(in, "report.pdf", path, sizeof path);
+    char real[RBS_FILE_PATH_MAX];
+    if (!list && rbs_file_check_output(path, 1, real, &err) != RBS_OK) {
+        rbs_cli_error(&err);
+        return RBS_EXIT_USAGE;
+    }
     rbs_results *r = NULL;
     int st = rbs_results_read(&r, in, &err);
     if (st != RBS_OK) {
@@ -79,18 +94,13 @@ int rbs_cmd_render(int argc, char **argv)
         rbs_results_free(r);
         return RBS_EXIT_USAGE;
     }
-    char path[4200];
-    if (out)
-        snprintf(path, sizeof path, "%s", out);
-    else
-        rbs_cli_sibling(in, "report.pdf", path, sizeof path);
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     unsigned char *pdf = NULL;
     size_t len = 0;
     st = rbs_report_build(r, t, NULL, &pdf, &len, info, &err);
     if (st == RBS_OK && !list)
-        st = rbs_results_write_atomic(path, pdf, len, &err);
+        st = rbs_file_write(path, pdf, len, &err);
     clock_gettime(CLOCK_MONOTONIC, &t1);
     free(pdf);
     rbs_results_free(r);
@@ -98,7 +108,7 @@ int rbs_cmd_render(int argc, char **argv)
         rbs_cli_error(&err);
         free(t);
         free(info);
-        return st == RBS_EINVAL || st == RBS_EPARSE ? RBS_EXIT_USAGE : RBS_EXIT_RUNTIME;
+        return st == RBS_EINVAL || st == RBS_EPARSE ? RBS_EXIT_USAGE : RBS_EXIT_RUNTIME; /* write failures: 1 */
     }
     double secs = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
     if (list) {
@@ -106,7 +116,7 @@ int rbs_cmd_render(int argc, char **argv)
         for (size_t i = 0; i < info->n_outline; i++)
             printf("outline\t%zu\t%d\t%s\n", info->outline[i].page, info->outline[i].level, info->outline[i].title);
     } else
-        printf("wrote %s (%zu pages, %zu figures, %.1f MB, template %s, %.1f s)\n", path, info->pages,
+        fprintf(strcmp(path, "-") ? stdout : stderr, "wrote %s (%zu pages, %zu figures, %.1f MB, template %s, %.1f s)\n", path, info->pages,
                info->n_figures, (double)len / 1e6, t->name, secs);
     free(t);
     free(info);
