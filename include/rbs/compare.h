@@ -93,7 +93,7 @@ const char *rbs_compare_row_words(const rbs_compare *c, const rbs_compare_event 
 const char *rbs_compare_motion_words(void);
 
 /* Every regression of c, one line each (what `run --baseline` prints):
- *   LABEL: METHOD EVENT: OLD -> NEW rad/s (CHANGE): WORDS
+ *   LABEL: METHOD EVENT [rad/s]: OLD -> NEW (CHANGE): WORDS     (OLD, NEW: a value, "none" or "-")
  *   LABEL: METHOD motion at SPEED rad/s: OLD_TYPE -> NEW_TYPE: motion type changed
  * LABEL defaults to the current variant's name. *out is malloc'ed ("" when clean; caller frees). */
 int rbs_compare_regressions_text(const rbs_compare *c, const char *label, char **out, rbs_error *err);

@@ -353,8 +353,8 @@ int rbs_compare_regressions_text(const rbs_compare *c, const char *label, char *
         fmt_value(r->current, c->in_current[r->method], cu, sizeof cu);
         fmt_value(r->baseline, c->in_baseline[r->method], ba, sizeof ba);
         rbs_compare_row_words(c, r, what, sizeof what);
-        rbs_buf_printf(&b, "%s: %s %s: %s -> %s rad/s", lab, rbs_method_name(r->method), rbs_event_key(r->event), ba,
-                       cu);
+        rbs_buf_printf(&b, "%s: %s %s [rad/s]: %s -> %s", lab, rbs_method_name(r->method), rbs_event_key(r->event),
+                       ba, cu);
         if (!isnan(r->change))
             rbs_buf_printf(&b, " (%+.1f)", r->change);
         rbs_buf_printf(&b, ": %s\n", what);
