@@ -71,7 +71,7 @@ int rbs_file_read(const char *path, size_t max, char **data, size_t *len, rbs_er
         return rbs_error_set(err, RBS_EINVAL, "%s: %jd bytes, larger than the limit of %zu bytes", path,
                              (intmax_t)st.st_size, max);
     }
-    size_t cap = S_ISREG(st.st_mode) ? (size_t)st.st_size + 1 : 65536, n = 0;
+    size_t cap = S_ISREG(st.st_mode) ? (size_t)st.st_size + 1 : (max < 65536 ? max + 1 : 65536), n = 0;
     char *buf = malloc(cap);
     if (!buf) {
         close(fd);
@@ -79,12 +79,18 @@ int rbs_file_read(const char *path, size_t max, char **data, size_t *len, rbs_er
     }
     for (;;) {
         if (n + 1 >= cap) {
-            if (cap > max) {
+            if (n >= max) { /* full at the limit: one more byte would be too many */
+                char c;
+                ssize_t r;
+                while ((r = read(fd, &c, 1)) < 0 && errno == EINTR)
+                    ;
+                if (r == 0)
+                    break;
                 free(buf);
                 close(fd);
                 return rbs_error_set(err, RBS_EINVAL, "%s: larger than the limit of %zu bytes", path, max);
             }
-            size_t nc = cap * 2;
+            size_t nc = cap * 2 > max + 1 ? max + 1 : cap * 2;
             char *b2 = realloc(buf, nc);
             if (!b2) {
                 free(buf);
@@ -106,11 +112,6 @@ int rbs_file_read(const char *path, size_t max, char **data, size_t *len, rbs_er
         if (r == 0)
             break;
         n += (size_t)r;
-        if (n > max) {
-            free(buf);
-            close(fd);
-            return rbs_error_set(err, RBS_EINVAL, "%s: larger than the limit of %zu bytes", path, max);
-        }
     }
     close(fd);
     buf[n] = '\0';
