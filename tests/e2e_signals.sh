@@ -1,5 +1,6 @@
 # e2e: SIGINT/SIGTERM during `rbsreport sweep` exits promptly (non-zero, with a message) and leaves no
-# results.json, CSV or temporary .NAME.XXXXXX file; an earlier results.json in the folder stays as it was.
+# results.json, CSV, temporary .NAME.XXXXXX file or folder being built (.DIR.new-XXXXXX beside DIR); an
+# earlier results.json in the folder stays as it was.
 . "$(dirname "$0")/e2e_lib.sh"
 
 # interrupt SIGNAL OUTDIR: start a long sweep, send SIGNAL after ~1 s; sets rc, secs (signal -> exit)
@@ -33,6 +34,8 @@ for sig in INT TERM; do
         || nok "SIG$sig: no interruption message: $(head -c 200 "$T/sig.err")"
     left=$(leftovers "$out")
     [ -z "$left" ] && ok "SIG$sig: no results.json or temporary file left" || nok "SIG$sig: left behind: $left"
+    stage=$(find "$T" -maxdepth 1 -name ".out-$sig.new-*")
+    [ -z "$stage" ] && ok "SIG$sig: the folder being built beside the output is removed" || nok "SIG$sig: left: $stage"
 done
 
 # a folder that already holds results from an earlier run keeps them unchanged

@@ -281,13 +281,55 @@ static void test_files(void **state)
     rbs_results_free(a);
 }
 
+/* The regressions as `run --baseline` lists them: one line per regression with the variant, what changed,
+ * old -> new and the words of `compare` (rbs_compare_row_words), motion flips shown with both types. */
+static void test_regression_lines(void **state)
+{
+    (void)state;
+    rbs_results *a = make(12, 0), *b = make(12, 0);
+    const double bif = b->methods[RBS_METHOD_VP].events[RBS_EV_BIFURCATION].value;
+    a->methods[RBS_METHOD_VP].events[RBS_EV_BIFURCATION].value = bif + 23.85; /* beyond 10 rad/s */
+    a->methods[RBS_METHOD_VP].events[RBS_EV_CRITICAL].value += 4.15;          /* within */
+    a->methods[RBS_METHOD_TRAD].speeds[3].motion = RBS_MOTION_CHAOTIC;         /* 130 rad/s, was period-1 */
+    rbs_compare c;
+    rbs_error err;
+    assert_int_equal(rbs_compare_results(a, b, 10, &c, &err), RBS_OK);
+    assert_int_equal(c.n_regressions, 2);
+    char *text = NULL;
+    assert_int_equal(rbs_compare_regressions_text(&c, "pump-x", &text, &err), RBS_OK);
+    char expect[400];
+    snprintf(expect, sizeof expect,
+             "pump-x: vp bifurcation_speed [rad/s]: %.1f -> %.1f (+23.9): moved more than 10 rad/s\n"
+             "pump-x: traditional motion at 130.0 rad/s: period-1 -> chaotic: motion type changed\n",
+             bif, bif + 23.85);
+    assert_string_equal(text, expect);
+    free(text);
+    /* the same words in compare's table */
+    char *table = NULL, words[96];
+    assert_int_equal(rbs_compare_format(&c, "cur", "base", &table, &err), RBS_OK);
+    assert_non_null(strstr(table, rbs_compare_row_words(&c, &c.rows[RBS_EV_BIFURCATION], words, sizeof words)));
+    assert_string_equal(words, "moved more than 10 rad/s");
+    assert_string_equal(rbs_compare_row_words(&c, &c.rows[RBS_EV_CRITICAL], words, sizeof words), "within max shift");
+    assert_non_null(strstr(table, "within max shift"));
+    free(table);
+    rbs_compare_release(&c);
+    /* clean: an empty list */
+    assert_int_equal(rbs_compare_results(b, b, 10, &c, &err), RBS_OK);
+    assert_int_equal(rbs_compare_regressions_text(&c, NULL, &text, &err), RBS_OK);
+    assert_string_equal(text, "");
+    free(text);
+    rbs_compare_release(&c);
+    rbs_results_free(a);
+    rbs_results_free(b);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_identical_is_clean),   cmocka_unit_test(test_shift_threshold),
         cmocka_unit_test(test_appear_disappear),     cmocka_unit_test(test_motion_change_at_common_speed),
         cmocka_unit_test(test_method_gone_and_new),  cmocka_unit_test(test_hash_change_shown_not_flagged),
-        cmocka_unit_test(test_files),
+        cmocka_unit_test(test_files),                cmocka_unit_test(test_regression_lines),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
