@@ -194,3 +194,11 @@ grep -q "swept" "$T/nf.err" && ! grep -q cached "$T/nf.err" && ok "--no-fast-pat
 "$RBS" run "$T/v/pump-default.ini" -o "$T/cache" --start 90 --stop 1490 --step 350 --revolutions 60 --transient 40 \
     --no-fast-path >/dev/null 2>"$T/nf2.err"
 grep -q "cached" "$T/nf2.err" && ok "the same --no-fast-path run is then cached" || nok "no cache hit: $(cat "$T/nf2.err")"
+
+# --- an interrupted run leaves neither a folder being built nor a changed set --------------------------
+"$RBS" run "$T/v/pump-default.ini" -o "$T/intr" --step 5 --quiet >/dev/null 2>"$T/intr.err" & pid=$!
+for _ in $(seq 1 100); do [ -n "$(find "$T/intr" -maxdepth 1 -name '.pump-default.new-*' 2>/dev/null)" ] && break; sleep 0.1; done
+kill -INT "$pid"; wait "$pid"; rc=$?
+[ $rc -eq 130 ] && ok "interrupted run exits 130" || nok "interrupted run: exit $rc"
+[ -z "$(find "$T/intr" -maxdepth 1 -name '.pump-default.*-*')" ] && [ ! -e "$T/intr/pump-default" ] \
+    && ok "the interrupted run leaves no folder being built and no set" || nok "left: $(ls -A "$T/intr")"

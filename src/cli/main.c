@@ -25,7 +25,9 @@ static void usage(FILE *f)
             "  simulate VARIANT.ini      one speed: amplitudes, equilibrium, Poincare points\n"
             "  --version, --help         (COMMAND --help or help COMMAND for a command's options)\n"
             "  --help-format             the variant INI keys: unit, default, allowed range\n"
-            "exit status: 0 ok, 1 runtime failure, 2 usage or input error, 3 regression (compare)\n"
+            "exit status: 0 ok, 1 runtime or write failure (or output folder locked), 2 usage or input error,\n"
+            "  3 regression (compare, run --baseline), 128+N interrupted by signal N; for several variants the\n"
+            "  first that applies of 128+N, 2, 1, 3, 0\n"
             "templates and shipped variants: " RBS_DATADIR_TEXT " (also ./templates, $RBS_TEMPLATE_DIR)\n"
             "see rbsreport(1)\n");
 }
