@@ -13,6 +13,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -303,12 +305,31 @@ static void test_lock(void **state)
     assert_int_equal(rbs_file_lock(dir, &b, &e), RBS_EBUSY);
     assert_int_equal(b, -1);
     assert_non_null(strstr(e.msg, "another rbsreport is writing this folder"));
-    rbs_file_unlock(a);
+    char lock[600];
+    path_in(lock, sizeof lock, "locked/.pump.lock");
+    assert_int_equal(access(lock, F_OK), 0);
+    /* a descriptor on the lock file opened before the holder lets go (a process about to lock) */
+    int early = open(lock, O_RDWR);
+    assert_true(early >= 0);
+    rbs_file_unlock(dir, a);
+    assert_int_equal(access(lock, F_OK), -1); /* nothing left behind */
     assert_int_equal(rbs_file_lock(dir, &b, &e), RBS_OK);
-    rbs_file_unlock(b);
+    /* the removed file can still be flock'ed, but it is no longer the lock: the live one is held */
+    assert_int_equal(flock(early, LOCK_EX | LOCK_NB), 0);
+    int c = -1;
+    assert_int_equal(rbs_file_lock(dir, &c, &e), RBS_EBUSY);
+    close(early);
+    rbs_file_unlock(dir, b);
     assert_int_equal(rbs_file_lock_folder(g_dir, &a, &e), RBS_OK);
     assert_int_equal(rbs_file_lock_folder(g_dir, &b, &e), RBS_EBUSY);
-    rbs_file_unlock(a);
+    rbs_file_unlock(NULL, a);
+    assert_int_equal(access(g_dir, F_OK), 0);
+    /* below a regular file: an input error */
+    char below[700];
+    path_in(lock, sizeof lock, "plain");
+    put(lock, "x");
+    snprintf(below, sizeof below, "%s/sub/pump", lock);
+    assert_int_equal(rbs_file_lock(below, &a, &e), RBS_EINVAL);
 }
 
 static void test_buf(void **state)

@@ -53,13 +53,15 @@ void rbs_file_abort(rbs_file_out *o);
 int rbs_file_mkdir_p(const char *dir, rbs_error *err);
 
 /* Advisory lock (flock, exclusive, not waiting) on the lock file `.NAME.lock` beside the folder dir
- * (created if needed; the folder itself may be swapped, the lock file stays). *fd receives the open
- * descriptor (release with rbs_file_unlock). Held by another process: RBS_EBUSY, message naming the
- * folder. The parent folder is created when missing. */
+ * (the folder itself may be swapped, so its own inode cannot carry the lock). *fd receives the open
+ * descriptor. Held by another process: RBS_EBUSY, message naming the folder. The parent folder is created
+ * when missing (a path below a regular file is RBS_EINVAL). rbs_file_unlock(dir, fd) removes the lock file
+ * while still holding it, then releases it (a lock won on a removed file is detected and retried, so
+ * nothing is left behind); fd < 0 does nothing. */
 int rbs_file_lock(const char *dir, int *fd, rbs_error *err);
-void rbs_file_unlock(int fd);
+void rbs_file_unlock(const char *dir, int fd);
 /* The same lock on a folder that is never swapped (the root of a `run`): flock on the folder itself, which
- * must exist. */
+ * must exist. Release with rbs_file_unlock(NULL, fd). */
 int rbs_file_lock_folder(const char *dir, int *fd, rbs_error *err);
 
 /* A results folder built as a whole. begin: creates DIR's parent, a temporary folder `.NAME.new-XXXXXX`
@@ -85,11 +87,11 @@ void rbs_file_set_abort(rbs_file_set *s);
 int rbs_file_remove_tree(const char *dir, rbs_error *err);
 
 /* Growable byte buffer (always NUL-terminated once anything was added). An allocation failure sets
- * failed and makes later appends no-ops. */
+ * failed and makes later appends no-ops. (Also the MPI packing buffer of rbs/mpi_sweep.h.) */
 typedef struct rbs_buf {
-    char *data;
+    unsigned char *data;
     size_t len, cap;
-    int failed;
+    int failed;          /* an allocation failed: the buffer content is incomplete */
 } rbs_buf;
 void rbs_buf_append(rbs_buf *b, const void *p, size_t n);
 void rbs_buf_printf(rbs_buf *b, const char *fmt, ...)

@@ -1,6 +1,6 @@
 /* rbs/job.h — the sweep job shared by the `sweep` and `run` commands (src/cli/job.c): load a variant,
  * apply command-line overrides, check the size of the sweep, run both sweeps with a progress bar, write
- * the results set (DIR/results.json, the per-method CSV files, DIR/.cache-key) as a whole (rbs/file.h
+ * the results set (DIR/results.json, the per-method CSV files, DIR/cache-key.txt) as a whole (rbs/file.h
  * rbs_file_set_*), print the event table. */
 #ifndef RBS_JOB_H
 #define RBS_JOB_H
@@ -59,7 +59,7 @@ void rbs_job_args_default(rbs_job_args *a);
 void rbs_job_install_signals(volatile sig_atomic_t *flag);
 
 /* Sweep one variant; on success *out holds the results (caller frees) and outdir the folder used.
- * With a->use_cache (and not a->force), an existing DIR/results.json whose DIR/.cache-key equals the
+ * With a->use_cache (and not a->force), an existing DIR/results.json whose DIR/cache-key.txt equals the
  * current key (tool version, SHA-256 of the INI and samples files, sweep settings, methods, fast path,
  * early exit) is read instead of sweeping and nothing is written; *cached (may be NULL) says which
  * happened. Write failures are RBS_EWRITE. The caller holds the lock of DIR (rbs_file_lock). */

@@ -20,11 +20,7 @@
 #include "rbs/sweep.h"
 
 /* ---- growable byte buffer ---------------------------------------------------------------------- */
-typedef struct rbs_buf {
-    unsigned char *data;
-    size_t len, cap;
-    int failed;          /* an allocation failed: the buffer content is incomplete */
-} rbs_buf;
+#include "rbs/file.h" /* rbs_buf */
 void rbs_buf_free(rbs_buf *b);
 
 /* ---- a sweep job, sent by rank 0 to every worker --------------------------------------------------- */

@@ -2,8 +2,8 @@
  * job. First every check that needs no sweep: the options (-o not empty, --baseline an existing folder
  * other than -o), the template, every variant and the size of its sweep, no two variants with the same
  * [variant] name, the output folders (their locks: a second run into DIR fails at once). Then for each
- * variant: sweep both methods (or reuse DIR/<name>/ when its .cache-key matches — the cache), compare with
- * the baseline when one is given, render the report; results.json, CSVs and report.pdf are built in a
+ * variant: sweep both methods (or reuse DIR/<name>/ when its cache-key.txt matches — the cache), compare
+ * with the baseline when one is given, render the report; results.json, CSVs and report.pdf are built in a
  * temporary folder beside DIR/<name>/ and swapped into place as a whole. Then DIR/index.pdf with one row
  * per variant. A variant that fails is a row with its error and the others still run; the index is
  * written when at least one variant succeeded, so a run whose inputs are all invalid leaves the output
@@ -355,8 +355,8 @@ int rbs_cmd_run(int argc, char **argv)
             rbs_cli_errorf("run: %s", err.msg);
             for (size_t i = 0; i < nv; i++)
                 if (planned[i])
-                    rbs_file_unlock(locks[i]);
-            rbs_file_unlock(root_lock);
+                    rbs_file_unlock(plans[i].outdir, locks[i]);
+            rbs_file_unlock(NULL, root_lock);
             free(rows), free(plans), free(locks), free(planned);
             return rbs_cli_exit_code(st);
         }
@@ -422,8 +422,8 @@ int rbs_cmd_run(int argc, char **argv)
     rbs_buf_release(&rs.regressions);
     for (size_t i = 0; i < nv; i++)
         if (planned[i])
-            rbs_file_unlock(locks[i]);
-    rbs_file_unlock(root_lock);
+            rbs_file_unlock(plans[i].outdir, locks[i]);
+    rbs_file_unlock(NULL, root_lock);
     free(rows), free(plans), free(locks), free(planned);
     return code;
 }

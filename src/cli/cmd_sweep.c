@@ -78,15 +78,16 @@ int rbs_cmd_sweep(int argc, char **argv)
     int st = rbs_job_check(argv[optind], &a, plan, &err);
     if (st == RBS_OK)
         st = rbs_file_lock(plan->outdir, &lock, &err);
-    free(plan);
     if (st != RBS_OK) {
+        free(plan);
         rbs_cli_error(&err);
         return rbs_cli_exit_code(st);
     }
     rbs_results *r = NULL;
     char dir[4096];
     st = rbs_job_sweep(argv[optind], &a, &r, dir, sizeof dir, NULL, &err);
-    rbs_file_unlock(lock);
+    rbs_file_unlock(plan->outdir, lock);
+    free(plan);
     if (st != RBS_OK) {
         if (st == RBS_EINTR)
             rbs_cli_errorf("sweep: interrupted; no results written");

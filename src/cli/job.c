@@ -1,5 +1,5 @@
 /* job.c — the sweep job of `sweep` and `run`: variant -> checks -> sweeps -> a results set (results.json,
- * sweep-<method>.csv, .cache-key) built in a temporary folder and swapped into place as a whole
+ * sweep-<method>.csv, cache-key.txt) built in a temporary folder and swapped into place as a whole
  * (rbs_file_set_*), so a failure part-way never leaves new results beside stale CSVs.
  *
  * Checks before any work (rbs_job_check): the variant and the overrides, and the size of the sweep —
@@ -9,7 +9,7 @@
  *
  * Cache key: every option that changes results (tool version, SHA-256 of the INI and samples files,
  * speeds, revolutions, transient, tolerance, mode, methods, fast path, early exit) is written as text to
- * DIR/.cache-key inside the set; a run reuses the set only when the key is the same text. */
+ * DIR/cache-key.txt inside the set; a run reuses the set only when the key is the same text. */
 #include "rbs/job.h"
 
 #include <errno.h>
@@ -229,7 +229,7 @@ static void cache_key(const rbs_results *now, const rbs_sweep_opts *o, char *buf
 size_t rbs_job_set_names(const char *const **names)
 {
     static const char *const n[] = {"results.json", "sweep-vp.csv", "sweep-traditional.csv", "report.pdf",
-                                    ".cache-key"};
+                                    "cache-key.txt"};
     *names = n;
     return sizeof n / sizeof n[0];
 }
@@ -367,7 +367,7 @@ static int write_set(const rbs_file_set *set, const rbs_results *r, const char *
             st = write_csv(&r->methods[m], path, err);
         }
     if (st == RBS_OK) {
-        rbs_file_set_path(set, ".cache-key", path, sizeof path);
+        rbs_file_set_path(set, "cache-key.txt", path, sizeof path);
         st = rbs_file_write(path, key, strlen(key), err);
     }
     if (st != RBS_OK && st != RBS_ENOMEM)
@@ -403,7 +403,7 @@ int rbs_job_sweep(const char *ini, const rbs_job_args *a, rbs_results **out, cha
     if (st == RBS_OK && a->use_cache && !a->force) {
         char path[4200], *old_key = NULL;
         size_t klen = 0;
-        snprintf(path, sizeof path, "%s/.cache-key", outdir);
+        snprintf(path, sizeof path, "%s/cache-key.txt", outdir);
         rbs_results *old = NULL;
         rbs_error e2;
         rbs_error_clear(&e2);

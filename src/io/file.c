@@ -371,32 +371,59 @@ static int split_dir(const char *dir, char *parent, size_t np, char *name, size_
     return RBS_OK;
 }
 
-int rbs_file_lock(const char *dir, int *fd, rbs_error *err)
+static int lock_path(const char *dir, char *lock, size_t n, rbs_error *err)
 {
-    *fd = -1;
-    char parent[RBS_FILE_PATH_MAX], name[256], lock[RBS_FILE_PATH_MAX + 300];
+    char parent[RBS_FILE_PATH_MAX], name[256];
     int st = split_dir(dir, parent, sizeof parent, name, sizeof name, err);
     if (st == RBS_OK)
         st = rbs_file_mkdir_p(parent, err);
+    if (st == RBS_OK)
+        snprintf(lock, n, "%s/.%s.lock", parent, name);
+    return st;
+}
+
+int rbs_file_lock(const char *dir, int *fd, rbs_error *err)
+{
+    *fd = -1;
+    char lock[RBS_FILE_PATH_MAX + 300];
+    int st = lock_path(dir, lock, sizeof lock, err);
     if (st != RBS_OK)
         return st;
-    snprintf(lock, sizeof lock, "%s/.%s.lock", parent, name);
-    int f = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (f < 0)
-        return rbs_error_set(err, RBS_EINVAL, "%s: cannot write in the output folder %s: %s", dir, parent,
-                             strerror(errno));
-    if (flock(f, LOCK_EX | LOCK_NB) != 0) {
-        int e = errno;
+    /* the holder removes the lock file when it is done: a lock won on a file that is no longer the one
+     * at the path is no lock, so check and try again */
+    for (int attempt = 0; attempt < 100; attempt++) {
+        int f = open(lock, O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+        if (f < 0)
+            return rbs_error_set(err, RBS_EINVAL, "%s: cannot write in the folder of %s: %s", dir, lock,
+                                 strerror(errno));
+        if (flock(f, LOCK_EX | LOCK_NB) != 0) {
+            int e = errno;
+            close(f);
+            if (e == EWOULDBLOCK)
+                return rbs_error_set(err, RBS_EBUSY,
+                                     "%s: another rbsreport is writing this folder (lock %s held); run again when "
+                                     "it has finished",
+                                     dir, lock);
+            return rbs_error_set(err, RBS_EWRITE, "%s: cannot lock %s: %s", dir, lock, strerror(e));
+        }
+        struct stat a, b;
+        if (fstat(f, &a) == 0 && stat(lock, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino) {
+            *fd = f;
+            return RBS_OK;
+        }
         close(f);
-        if (e == EWOULDBLOCK)
-            return rbs_error_set(err, RBS_EBUSY,
-                                 "%s: another rbsreport is writing this folder (lock %s held); run again when it "
-                                 "has finished",
-                                 dir, lock);
-        return rbs_error_set(err, RBS_EWRITE, "%s: cannot lock %s: %s", dir, lock, strerror(e));
     }
-    *fd = f;
-    return RBS_OK;
+    return rbs_error_set(err, RBS_EBUSY, "%s: the lock %s keeps changing; run again", dir, lock);
+}
+
+void rbs_file_unlock(const char *dir, int fd)
+{
+    if (fd < 0)
+        return;
+    char lock[RBS_FILE_PATH_MAX + 300];
+    if (dir && lock_path(dir, lock, sizeof lock, NULL) == RBS_OK)
+        unlink(lock); /* still holding it: nobody else can be inside */
+    close(fd);        /* closing the last descriptor releases the flock */
 }
 
 int rbs_file_lock_folder(const char *dir, int *fd, rbs_error *err)
@@ -419,11 +446,6 @@ int rbs_file_lock_folder(const char *dir, int *fd, rbs_error *err)
     return RBS_OK;
 }
 
-void rbs_file_unlock(int fd)
-{
-    if (fd >= 0)
-        close(fd); /* closing the last descriptor releases the flock */
-}
 
 static int rm_entry(const char *p, const struct stat *sb, int flag, struct FTW *ftw)
 {
@@ -628,7 +650,7 @@ static int buf_reserve(rbs_buf *b, size_t extra)
         }
         nc *= 2;
     }
-    char *d = realloc(b->data, nc);
+    unsigned char *d = realloc(b->data, nc);
     if (!d) {
         b->failed = 1;
         return 0;
@@ -663,7 +685,7 @@ void rbs_buf_printf(rbs_buf *b, const char *fmt, ...)
     if (!buf_reserve(b, (size_t)n))
         return;
     va_start(ap, fmt);
-    vsnprintf(b->data + b->len, (size_t)n + 1, fmt, ap);
+    vsnprintf((char *)b->data + b->len, (size_t)n + 1, fmt, ap);
     va_end(ap);
     b->len += (size_t)n;
 }
@@ -673,7 +695,7 @@ char *rbs_buf_take(rbs_buf *b, size_t *len)
     char *d = NULL;
     if (!b->failed && buf_reserve(b, 0)) {
         b->data[b->len] = '\0';
-        d = b->data;
+        d = (char *)b->data;
         if (len)
             *len = b->len;
     } else {
