@@ -78,6 +78,11 @@ expect_exit 2 "sweep into a non-empty folder that is not a results folder is ref
     "$RBS" sweep "$T/v/pump-default.ini" -o "$T/busy" $FAST
 expect_err "not a results folder" "the message says why"
 [ "$(cat "$T/busy/notes.txt")" = keep ] && ok "the foreign folder is untouched" || nok "notes.txt changed"
+mkdir -p "$T/busyroot/pump-default" && echo keep > "$T/busyroot/pump-default/notes.txt"
+expect_exit 2 "run into a variant folder that is not a results folder is refused" \
+    "$RBS" run "$T/v/pump-default.ini" -o "$T/busyroot" $FAST
+grep -q swept "$LAST_ERR" && nok "refused only after sweeping" || ok "refused before sweeping"
+[ -z "$(find "$T/busyroot" -maxdepth 1 -name '.*')" ] && ok "no lock or temporary file left" || nok "left: $(ls -A "$T/busyroot")"
 
 # --- checks before the sweep ------------------------------------------------------------------------
 expect_exit 2 "run --template nosuch fails" "$RBS" run "$T/v/pump-default.ini" -o "$T/pre" --template nosuch $FAST

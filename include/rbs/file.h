@@ -78,6 +78,8 @@ typedef struct rbs_file_set {
     int open;
 } rbs_file_set;
 int rbs_file_set_begin(rbs_file_set *s, const char *dir, rbs_error *err);
+/* The checks of begin alone (before any work): dir is new, empty or a results folder (creates its parent). */
+int rbs_file_set_check(const char *dir, rbs_error *err);
 /* out = s->tmp + "/" + name */
 void rbs_file_set_path(const rbs_file_set *s, const char *name, char *out, size_t len);
 int rbs_file_set_commit(rbs_file_set *s, const char *const *names, size_t n_names, rbs_error *err);

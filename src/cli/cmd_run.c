@@ -349,8 +349,11 @@ int rbs_cmd_run(int argc, char **argv)
         if (st == RBS_OK)
             st = rbs_file_lock_folder(rs.root, &root_lock, &err);
         for (size_t i = 0; i < nv && st == RBS_OK; i++)
-            if (planned[i])
+            if (planned[i]) {
                 st = rbs_file_lock(plans[i].outdir, &locks[i], &err);
+                if (st == RBS_OK)
+                    st = rbs_file_set_check(plans[i].outdir, &err);
+            }
         if (st != RBS_OK) {
             rbs_cli_errorf("run: %s", err.msg);
             for (size_t i = 0; i < nv; i++)

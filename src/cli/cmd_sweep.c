@@ -78,7 +78,10 @@ int rbs_cmd_sweep(int argc, char **argv)
     int st = rbs_job_check(argv[optind], &a, plan, &err);
     if (st == RBS_OK)
         st = rbs_file_lock(plan->outdir, &lock, &err);
+    if (st == RBS_OK)
+        st = rbs_file_set_check(plan->outdir, &err);
     if (st != RBS_OK) {
+        rbs_file_unlock(plan->outdir, lock);
         free(plan);
         rbs_cli_error(&err);
         return rbs_cli_exit_code(st);

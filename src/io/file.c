@@ -463,11 +463,12 @@ int rbs_file_remove_tree(const char *dir, rbs_error *err)
 
 static int has_prefix(const char *s, const char *p) { return !strncmp(s, p, strlen(p)); }
 
-int rbs_file_set_begin(rbs_file_set *s, const char *dir, rbs_error *err)
+/* Resolve dir (parent made absolute, a link to a folder followed) into real and check that it is new, empty
+ * or a results folder. */
+static int set_resolve(const char *dir, char *real, size_t nreal, char *name, size_t nname, rbs_error *err)
 {
-    memset(s, 0, sizeof *s);
-    char parent[RBS_FILE_PATH_MAX], name[256];
-    int st = split_dir(dir, parent, sizeof parent, name, sizeof name, err);
+    char parent[RBS_FILE_PATH_MAX];
+    int st = split_dir(dir, parent, sizeof parent, name, nname, err);
     if (st == RBS_OK)
         st = rbs_file_mkdir_p(parent, err);
     if (st != RBS_OK)
@@ -475,23 +476,23 @@ int rbs_file_set_begin(rbs_file_set *s, const char *dir, rbs_error *err)
     char *rp = realpath(parent, NULL);
     if (!rp)
         return rbs_error_set(err, RBS_EINVAL, "%s: cannot resolve the folder %s: %s", dir, parent, strerror(errno));
-    snprintf(s->dir, sizeof s->dir, "%s%s%s", rp, strcmp(rp, "/") ? "/" : "", name);
+    snprintf(real, nreal, "%s%s%s", rp, strcmp(rp, "/") ? "/" : "", name);
     free(rp);
     struct stat sb;
-    if (lstat(s->dir, &sb) == 0) {
+    if (lstat(real, &sb) == 0) {
         if (S_ISLNK(sb.st_mode)) { /* a linked results folder: swap its target, keep the link */
-            char *t = realpath(s->dir, NULL);
+            char *t = realpath(real, NULL);
             if (!t || stat(t, &sb) != 0 || !S_ISDIR(sb.st_mode)) {
                 free(t);
                 return rbs_error_set(err, RBS_EINVAL, "%s: is a symbolic link that does not lead to a folder", dir);
             }
-            snprintf(s->dir, sizeof s->dir, "%s", t);
+            snprintf(real, nreal, "%s", t);
             free(t);
-            split_dir(s->dir, parent, sizeof parent, name, sizeof name, err);
+            split_dir(real, parent, sizeof parent, name, nname, err);
         } else if (!S_ISDIR(sb.st_mode))
             return rbs_error_set(err, RBS_EINVAL, "%s: exists and is %s, not a results folder", dir,
                                  kind_name(sb.st_mode));
-        DIR *d = opendir(s->dir);
+        DIR *d = opendir(real);
         if (!d)
             return rbs_error_set(err, RBS_EINVAL, "%s: cannot read the folder: %s", dir, strerror(errno));
         int entries = 0, results = 0;
@@ -508,6 +509,22 @@ int rbs_file_set_begin(rbs_file_set *s, const char *dir, rbs_error *err)
                                  "would be replaced as a whole); choose a new or empty folder",
                                  dir);
     }
+    return RBS_OK;
+}
+
+int rbs_file_set_check(const char *dir, rbs_error *err)
+{
+    char real[RBS_FILE_PATH_MAX], name[256];
+    return set_resolve(dir, real, sizeof real, name, sizeof name, err);
+}
+
+int rbs_file_set_begin(rbs_file_set *s, const char *dir, rbs_error *err)
+{
+    memset(s, 0, sizeof *s);
+    char name[256];
+    int st = set_resolve(dir, s->dir, sizeof s->dir, name, sizeof name, err);
+    if (st != RBS_OK)
+        return st;
     /* leftovers of a killed run (the caller holds the lock, so no live run owns them) */
     char pr[RBS_FILE_PATH_MAX];
     dir_of(s->dir, pr, sizeof pr);
