@@ -231,7 +231,12 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
 
 static void fail_row(run_state *rs, rbs_index_row *row, const char *ini, int st, const char *msg)
 {
-    rbs_cli_errorf("%s: %s", ini, msg);
+    /* a variant error already starts with the file's name: do not print it twice */
+    const size_t il = strlen(ini);
+    if (!strncmp(msg, ini, il) && msg[il] == ':')
+        rbs_cli_errorf("%s", msg);
+    else
+        rbs_cli_errorf("%s: %s", ini, msg);
     snprintf(row->error, sizeof row->error, "%s", msg);
     if (rbs_cli_exit_code(st) == RBS_EXIT_USAGE)
         rs->worst_input = 1;
