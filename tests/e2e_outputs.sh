@@ -60,6 +60,8 @@ grep -q "result: clean" "$T/cmp.txt" && ok "compare's table is in FILE" || nok "
 expect_exit 0 "compare -o - prints the table" "$RBS" compare "$R" "$R" -o -
 expect_out "result: clean" "compare -o - output on stdout"
 expect_exit 2 "compare -o FIFO refused" timeout 20 "$RBS" compare "$R" "$R" -o "$T/fifo"
+expect_exit 2 "figures -o - refused (a folder of files)" "$RBS" figures "$R" --format svg -o -
+[ ! -e ./- ] && ok "no folder named '-' created" || nok "a folder named '-' exists"
 
 # --- empty and impossible output folders, before any work -------------------------------------------
 before_root=$(ls -A / | tr '\n' ' ')

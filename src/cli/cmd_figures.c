@@ -111,6 +111,12 @@ int rbs_cmd_figures(int argc, char **argv)
         rbs_results_free(r);
         return RBS_EXIT_OK;
     }
+    if (outdir && !strcmp(outdir, "-")) {
+        rbs_cli_errorf("figures: -o -: figures are written as files into a folder, not to standard output");
+        free(figs);
+        rbs_results_free(r);
+        return RBS_EXIT_USAGE;
+    }
     char dir[4096];
     if (outdir)
         snprintf(dir, sizeof dir, "%s", outdir);
