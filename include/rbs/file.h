@@ -29,6 +29,8 @@
  * success *data is malloc'ed (caller frees) with a NUL after the *len bytes. A folder is RBS_EIO
  * "is a directory"; open/read errors are RBS_EIO with strerror. */
 int rbs_file_read(const char *path, size_t max, char **data, size_t *len, rbs_error *err);
+/* rbs_file_read, with the message saying what the file was for: "PATH: cannot read WHAT: reason". */
+int rbs_file_read_named(const char *path, size_t max, const char *what, char **data, size_t *len, rbs_error *err);
 
 /* May path be written as an output? Fills real (length RBS_FILE_PATH_MAX) with the path to replace: path
  * itself, or a symlink's final target. "" is refused; "-" is allowed only with allow_stdout (real = "-"). */

@@ -47,6 +47,21 @@ static int fault(const char *kind, const char *path)
 /* ------------------------------------------------------------------------------------------------ */
 /* reading                                                                                          */
 
+int rbs_file_read_named(const char *path, size_t max, const char *what, char **data, size_t *len, rbs_error *err)
+{
+    int st = rbs_file_read(path, max, data, len, err);
+    if (st == RBS_OK || !err || !what || !path)
+        return st;
+    /* "PATH: reason" becomes "PATH: cannot read WHAT: reason" (the path once, then what it was for) */
+    const size_t pl = strlen(path);
+    if (!strncmp(err->msg, path, pl) && err->msg[pl] == ':' && err->msg[pl + 1] == ' ') {
+        char reason[sizeof err->msg];
+        snprintf(reason, sizeof reason, "%s", err->msg + pl + 2);
+        rbs_error_set(err, st, "%s: cannot read %s: %s", path, what, reason);
+    }
+    return st;
+}
+
 int rbs_file_read(const char *path, size_t max, char **data, size_t *len, rbs_error *err)
 {
     *data = NULL;

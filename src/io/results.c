@@ -34,6 +34,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "rbs/file.h"
 #include "rbs/model.h"
 #include "rbs/result_fields.h"
 #include "rbs/sim.h"
@@ -393,65 +394,7 @@ int rbs_results_dumps(const rbs_results *r, int mask_timings, char **out, size_t
 
 int rbs_results_write_atomic(const char *path, const void *data, size_t len, rbs_error *err)
 {
-    if (!path || !*path)
-        return rbs_error_set(err, RBS_EINVAL, "atomic write: empty path");
-    size_t pl = strlen(path);
-    const char *slash = strrchr(path, '/');
-    size_t dl = slash ? (size_t)(slash - path) + 1 : 0;
-    const char *base = slash ? slash + 1 : path;
-    if (!*base)
-        return rbs_error_set(err, RBS_EINVAL, "%s: is a directory name, not a file", path);
-    char *tmp = malloc(pl + 16);
-    if (!tmp)
-        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
-    memcpy(tmp, path, dl);
-    snprintf(tmp + dl, pl + 16 - dl, ".%s.XXXXXX", base);
-    int fd = mkstemp(tmp);
-    if (fd < 0) {
-        int e = errno;
-        free(tmp);
-        return rbs_error_set(err, RBS_EIO, "%s: cannot create a temporary file in its folder: %s", path, strerror(e));
-    }
-    const char *p = data;
-    size_t left = len;
-    int e = 0;
-    while (left > 0) {
-        ssize_t w = write(fd, p, left);
-        if (w < 0) {
-            if (errno == EINTR)
-                continue;
-            e = errno;
-            break;
-        }
-        p += w;
-        left -= (size_t)w;
-    }
-    if (!e && fchmod(fd, 0644) != 0)
-        e = errno;
-    if (!e && fsync(fd) != 0)
-        e = errno;
-    if (close(fd) != 0 && !e)
-        e = errno;
-    if (!e && rename(tmp, path) != 0)
-        e = errno;
-    if (e) {
-        unlink(tmp);
-        free(tmp);
-        return rbs_error_set(err, RBS_EIO, "%s: write failed: %s", path, strerror(e));
-    }
-    free(tmp);
-    /* make the rename durable (best effort: some file systems refuse fsync on a directory) */
-    char dir[4096];
-    if (dl == 0)
-        snprintf(dir, sizeof dir, ".");
-    else
-        snprintf(dir, sizeof dir, "%.*s", (int)dl, path);
-    int dfd = open(dir, O_RDONLY | O_DIRECTORY);
-    if (dfd >= 0) {
-        (void)fsync(dfd);
-        close(dfd);
-    }
-    return RBS_OK;
+    return rbs_file_write(path, data, len, err); /* the one atomic writer (output-path checks, fsyncs) */
 }
 
 int rbs_results_write(const rbs_results *r, const char *path, int mask_timings, rbs_error *err)
@@ -1218,43 +1161,14 @@ int rbs_results_read(rbs_results **out, const char *path, rbs_error *err)
     if (!out || !path)
         return rbs_error_set(err, RBS_EINVAL, "rbs_results_read: bad argument");
     *out = NULL;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return rbs_error_set(err, RBS_EIO, "%s: cannot open: %s", path, strerror(errno));
-    size_t cap = 1 << 16, n = 0;
-    char *buf = malloc(cap);
-    if (!buf) {
-        fclose(f);
-        return rbs_error_set(err, RBS_ENOMEM, "out of memory reading %s", path);
-    }
-    for (;;) {
-        if (n == cap) {
-            if (cap > ((size_t)1 << 34)) {
-                free(buf);
-                fclose(f);
-                return rbs_error_set(err, RBS_EIO, "%s: file too large", path);
-            }
-            char *nb = realloc(buf, cap * 2);
-            if (!nb) {
-                free(buf);
-                fclose(f);
-                return rbs_error_set(err, RBS_ENOMEM, "out of memory reading %s", path);
-            }
-            buf = nb;
-            cap *= 2;
-        }
-        size_t got = fread(buf + n, 1, cap - n, f);
-        n += got;
-        if (got == 0)
-            break;
-    }
-    int bad = ferror(f);
-    fclose(f);
-    if (bad) {
-        free(buf);
-        return rbs_error_set(err, RBS_EIO, "%s: read error", path);
-    }
-    int st = rbs_results_parse(out, buf, n, path, err);
+    char *buf = NULL;
+    size_t n = 0;
+    /* results of very long sweeps are large: up to 4 GiB (the io helper names the path and the cause:
+     * a folder, a size over the limit, a read error) */
+    int st = rbs_file_read(path, (size_t)1 << 32, &buf, &n, err);
+    if (st != RBS_OK)
+        return st;
+    st = rbs_results_parse(out, buf, n, path, err);
     free(buf);
     return st;
 }

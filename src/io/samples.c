@@ -11,6 +11,8 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "rbs/file.h"
+
 static const char *COLS[5] = {"eps", "rpm", "v_z", "z", "tau"};
 
 static char *trim(char *s)
@@ -213,35 +215,9 @@ int rbs_samples_parse(rbs_samples *s, const char *buf, size_t len, const char *n
 int rbs_samples_read(rbs_samples *s, const char *path, rbs_error *err)
 {
     memset(s, 0, sizeof *s);
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return rbs_error_set(err, RBS_EIO, "%s: cannot open samples file: %s", path, strerror(errno));
-    size_t cap = 4096, len = 0;
-    char *buf = malloc(cap);
-    int st = buf ? RBS_OK : rbs_error_set(err, RBS_ENOMEM, "out of memory");
-    while (st == RBS_OK) {
-        if (len == cap) {
-            if (cap > (64u << 20)) {
-                st = rbs_error_set(err, RBS_EINVAL, "%s: samples file larger than 64 MiB", path);
-                break;
-            }
-            char *b2 = realloc(buf, cap * 2);
-            if (!b2) {
-                st = rbs_error_set(err, RBS_ENOMEM, "out of memory");
-                break;
-            }
-            buf = b2;
-            cap *= 2;
-        }
-        size_t got = fread(buf + len, 1, cap - len, f);
-        len += got;
-        if (got == 0) {
-            if (ferror(f))
-                st = rbs_error_set(err, RBS_EIO, "%s: cannot read samples file: %s", path, strerror(errno));
-            break;
-        }
-    }
-    fclose(f);
+    char *buf = NULL;
+    size_t len = 0;
+    int st = rbs_file_read_named(path, (size_t)64 << 20, "samples file", &buf, &len, err);
     if (st == RBS_OK)
         st = rbs_samples_parse(s, buf, len, path, err);
     free(buf);

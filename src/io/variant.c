@@ -22,6 +22,7 @@
 #include <strings.h>
 
 #include "rbs/analysis.h"
+#include "rbs/file.h"
 #include "rbs/hash.h"
 #include "rbs/samples.h"
 #include "rbs/version.h"
@@ -666,37 +667,13 @@ int rbs_variant_parse(rbs_variant *v, const char *buf, size_t len, const char *n
 
 int rbs_variant_load(rbs_variant *v, const char *path, rbs_error *err)
 {
-    FILE *f = fopen(path, "rb");
-    if (!f) {
-        set_defaults(v, path);
-        return rbs_error_set(err, RBS_EIO, "%s: cannot open variant file: %s", path, strerror(errno));
-    }
     char *buf = NULL;
-    size_t len = 0, cap = 0;
-    int st = RBS_OK;
-    for (;;) {
-        if (len + 4096 > cap) {
-            cap = cap ? 2 * cap : 8192;
-            if (cap > (16u << 20)) {
-                st = rbs_error_set(err, RBS_EINVAL, "%s: variant file larger than 16 MiB", path);
-                break;
-            }
-            char *b2 = realloc(buf, cap);
-            if (!b2) {
-                st = rbs_error_set(err, RBS_ENOMEM, "out of memory");
-                break;
-            }
-            buf = b2;
-        }
-        size_t got = fread(buf + len, 1, cap - len, f);
-        len += got;
-        if (got == 0) {
-            if (ferror(f)) /* e.g. a folder */
-                st = rbs_error_set(err, RBS_EIO, "%s: cannot read variant file: %s", path, strerror(errno));
-            break;
-        }
+    size_t len = 0;
+    int st = rbs_file_read_named(path, (size_t)16 << 20, "variant file", &buf, &len, err);
+    if (st != RBS_OK) {
+        set_defaults(v, path);
+        return st;
     }
-    fclose(f);
     if (st == RBS_OK)
         st = rbs_variant_parse(v, buf ? buf : "", len, path, err);
     free(buf);

@@ -20,6 +20,7 @@
 #include <sys/stat.h>
 
 #include "rbs/figures.h"
+#include "rbs/file.h"
 
 #ifndef RBS_DATADIR
 #define RBS_DATADIR "/usr/local/share/rbsreport"
@@ -205,21 +206,11 @@ int rbs_template_load(rbs_template *t, const char *name, rbs_error *err)
     int st = rbs_template_resolve(name, path, sizeof path, err);
     if (st != RBS_OK)
         return st;
-    FILE *f = fopen(path, "rb");
-    if (!f)
-        return rbs_error_set(err, RBS_EIO, "%s: cannot open: %s", path, strerror(errno));
-    char *buf = malloc(65537);
-    if (!buf) {
-        fclose(f);
-        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
-    }
-    size_t n = fread(buf, 1, 65537, f);
-    int bad = ferror(f);
-    fclose(f);
-    if (bad || n > 65536) {
-        free(buf);
-        return rbs_error_set(err, bad ? RBS_EIO : RBS_EPARSE, "%s: %s", path, bad ? "read error" : "larger than 64 KiB");
-    }
+    char *buf = NULL;
+    size_t n = 0;
+    st = rbs_file_read_named(path, 65536, "template", &buf, &n, err);
+    if (st != RBS_OK)
+        return st;
     st = rbs_template_parse(t, buf, n, path, err);
     free(buf);
     return st;
