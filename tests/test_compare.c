@@ -373,6 +373,11 @@ static void test_verdict_regressions(void **state)
     rbs_compare_release(&c);
     assert_int_equal(rbs_compare_results(b, a, 10, &c, &err), RBS_OK);
     assert_false(has_note(&c, "traditional"));
+    rbs_compare_release(&c);
+    rbs_results_free(a);
+    rbs_results_free(b);
+}
+
 /* The regressions as `run --baseline` lists them: one line per regression with the variant, what changed,
  * old -> new and the words of `compare` (rbs_compare_row_words), motion flips shown with both types. */
 static void test_regression_lines(void **state)
@@ -421,8 +426,8 @@ int main(void)
         cmocka_unit_test(test_identical_is_clean),   cmocka_unit_test(test_shift_threshold),
         cmocka_unit_test(test_appear_disappear),     cmocka_unit_test(test_motion_change_at_common_speed),
         cmocka_unit_test(test_method_gone_and_new),  cmocka_unit_test(test_hash_change_shown_not_flagged),
-        cmocka_unit_test(test_files),                cmocka_unit_test(test_regression_lines),
-        cmocka_unit_test(test_verdict_regressions),
+        cmocka_unit_test(test_files),
+        cmocka_unit_test(test_verdict_regressions),   cmocka_unit_test(test_regression_lines),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
