@@ -104,7 +104,7 @@ static void roundtrip(int mode)
             size_t nf;
             const rbs_field *fs = rbs_speed_fields(&nf); /* every row of RBS_SPEED_FIELDS */
             for (size_t q = 0; q < nf; q++) {
-                const size_t sz = fs[q].type == RBS_FT_REAL || fs[q].type == RBS_FT_REAL_REQ ? sizeof(double)
+                const size_t sz = fs[q].type == RBS_FT_REAL || fs[q].type == RBS_FT_REAL_REQ || fs[q].type == RBS_FT_REAL_OPT ? sizeof(double)
                                   : fs[q].type == RBS_FT_UINT                             ? sizeof(unsigned)
                                                                                           : sizeof(int);
                 assert_memory_equal((const char *)a + fs[q].offset, (const char *)c + fs[q].offset, fs[q].n * sz);

@@ -106,7 +106,7 @@ static void test_names(void **state)
 
 static size_t type_size(int t)
 {
-    return t == RBS_FT_REAL || t == RBS_FT_REAL_REQ ? sizeof(double) : t == RBS_FT_UINT ? sizeof(unsigned) : sizeof(int);
+    return t == RBS_FT_REAL || t == RBS_FT_REAL_REQ || t == RBS_FT_REAL_OPT ? sizeof(double) : t == RBS_FT_UINT ? sizeof(unsigned) : sizeof(int);
 }
 
 static void test_field_table(void **state)

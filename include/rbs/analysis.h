@@ -39,4 +39,16 @@ double rbs_analysis_parabola_vertex(const double *x, const double *y);
  * rule, evidence, or the reason it is absent. Also the linearised critical speed estimate. */
 void rbs_analysis_events(rbs_method_result *mr);
 
+/* Coast-down return of period-1. S: the coast-down's n speeds in run order (descending speed). Returns the
+ * index of the first speed going down whose disk Poincaré spread (x1, y1) is <= RBS_BIF_SPREAD (the
+ * threshold of the run-up's bifurcation rule) after at least one speed with a larger spread; speeds that
+ * ended in contact or divergence are skipped (as the bifurcation rule skips them). n when none. */
+size_t rbs_analysis_coastdown_return(const rbs_speed_result *S, size_t n);
+
+/* The coast-down's method fields from mr->coast (all NAN without one): coastdown_return (the speed of
+ * rbs_analysis_coastdown_return), hysteresis_width = bifurcation_speed − coastdown_return (both grid
+ * speeds; NAN when either is absent), coastdown_lowest (the last speed the coast-down ran). Call after
+ * rbs_analysis_events. */
+void rbs_analysis_coastdown(rbs_method_result *mr);
+
 #endif

@@ -20,6 +20,7 @@ typedef struct rbs_job_args {
     int revolutions, transient; /* -1 = variant's */
     unsigned threads;
     int quiet, fast, early_exit;
+    int no_coastdown;           /* --no-coastdown: a continuation sweep without its coast-downs */
     int use_cache;              /* run: reuse DIR/results.json when its inputs and settings match */
     int force;                  /* with use_cache: sweep anyway */
     volatile sig_atomic_t *cancel;
@@ -52,7 +53,8 @@ void rbs_job_print_events(const rbs_results *r, FILE *f);
         {"step", required_argument, 0, 1}, {"revolutions", required_argument, 0, 1},                        \
         {"transient", required_argument, 0, 1}, {"tolerance", required_argument, 0, 1},                     \
         {"threads", required_argument, 0, 1}, {"quiet", no_argument, 0, 1},                                 \
-        {"no-fast-path", no_argument, 0, 1}, {"no-early-exit", no_argument, 0, 1}
+        {"no-fast-path", no_argument, 0, 1}, {"no-early-exit", no_argument, 0, 1},                         \
+        {"no-coastdown", no_argument, 0, 1}
 
 /* Parse the common sweep options (--method --mode --start --stop --step --revolutions --transient
  * --tolerance --threads --quiet --no-fast-path --no-early-exit -o). Returns 1 when the option was

@@ -66,9 +66,17 @@ typedef struct rbs_method_result {
     int present;                /* 0 when the method was not run */
     size_t n_speeds;
     rbs_speed_result *speeds;
+    /* The coast-down branch (continuation sweeps with coast-down on): the same per-speed records, in run
+     * order, i.e. descending from the top speed (coast[0].speed = speeds[n_speeds-1].speed, started from
+     * the run-up's final state there), n_coast of them actually run (the chain may stop early, see
+     * rbs_sweep_run); cap_coast slots allocated (n_speeds, or 0 when there is no coast-down). */
+    size_t n_coast, cap_coast;
+    rbs_speed_result *coast;
     rbs_event events[RBS_NEVENTS];
     /* RBS_METHOD_FIELDS (rbs/result_fields.h): linear_critical, the linearised estimate of the first
-     * critical speed [rad/s] (NAN if none): peak of the linear unbalance response of the disk (Y1) */
+     * critical speed [rad/s] (NAN if none): peak of the linear unbalance response of the disk (Y1);
+     * coastdown_return, hysteresis_width, coastdown_lowest (rbs_analysis_coastdown; NAN without a
+     * coast-down) */
     RBS_METHOD_FIELDS(RBS_RF_DECL_S, RBS_RF_DECL_A)
     rbs_modes *modes;           /* n_speeds entries */
     size_t n_hist;
@@ -109,6 +117,7 @@ typedef struct rbs_results {
     unsigned spectrum_spr;
     double spectrum_order_step; /* order spacing of spectrum bins (1 / kept revolutions) */
     int early_exit;
+    int coastdown;              /* 1: the continuation sweep also ran coast-downs (methods[].coast) */
     unsigned threads, ranks;
     double wall_seconds;
     /* MPI timings (masked in comparisons): per rank, the seconds spent computing work items (wall, and
@@ -128,12 +137,16 @@ void rbs_results_free(rbs_results *r);
  * zeroed with speed, max_re and equilibrium set to NAN; sets present = 1. */
 int rbs_results_alloc_method(rbs_results *r, int method, size_t n_speeds, rbs_error *err);
 
+/* Allocate n zeroed coast-down slots of one method (frees earlier ones; n_coast = 0, cap_coast = n, speeds
+ * NAN). n = 0 releases the branch. */
+int rbs_results_alloc_coast(rbs_results *r, int method, size_t n, rbs_error *err);
+
 /* Allocate n_hist zeroed histories of one method (frees earlier ones). Each hist[i].data must then be
  * malloc'ed (n × 8 doubles); rbs_results_free frees it. */
 int rbs_results_alloc_hist(rbs_results *r, int method, size_t n_hist, rbs_error *err);
 
 /* Ownership: every pointer inside rbs_results (samples, speeds[i].poincare / spectrum_y1 / spectrum_y2,
- * modes, hist, hist[i].data, rank_busy, rank_cpu) is malloc'ed and freed by rbs_results_free. */
+ * coast and its slots' arrays, modes, hist, hist[i].data, rank_busy, rank_cpu) is malloc'ed and freed by rbs_results_free. */
 
 /* Names (the spelling used in results.json, the CSV files and on the command line). The *_name
  * functions return "unknown" for an out-of-range value; the *_parse functions -1 for an unknown name. */

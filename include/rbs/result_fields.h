@@ -6,6 +6,8 @@
  * where
  *   type   real      double; NaN/inf written as null, null read back as NaN
  *          real_req  double that must be a number in the file (null refused on reading)
+ *          real_opt  like real, but a missing key reads as NaN (a field added after files were written:
+ *                    older results.json files stay readable)
  *          uint      unsigned; a whole number 0 .. UINT_MAX
  *          count     int; a whole number 0 .. 1000000
  *          motion    int RBS_MOTION_*, written as its name (rbs_motion_name)
@@ -54,13 +56,18 @@
 /* RBS_METHOD_FIELDS(S, A): the scalar fields of one method's results (rbs_method_result), written to
  * results.json after its "events" object (csv and fmt unused: a method has no CSV row; not carried by
  * MPI: rank 0 computes them in rbs_sweep_finish). Same row syntax and one-edit rule as above; the value
- * is computed in rbs_sweep_finish (e.g. in rbs_analysis_events). */
+ * is computed in rbs_sweep_finish (e.g. in rbs_analysis_events, rbs_analysis_coastdown). A row added
+ * later uses real_opt, so that files written before it still read (the value is then NaN). */
 #define RBS_METHOD_FIELDS(S, A)                                                                                    \
-    S(real, linear_critical, "linear_critical_speed", NULL, NULL) /* linearised first critical speed [rad/s] */
+    S(real, linear_critical, "linear_critical_speed", NULL, NULL) /* linearised first critical speed [rad/s] */   \
+    S(real_opt, coastdown_return, "coastdown_return_speed", NULL, NULL) /* coast-down: period-1 returns [rad/s] */ \
+    S(real_opt, hysteresis_width, "hysteresis_width", NULL, NULL) /* bifurcation − coastdown_return [rad/s] */    \
+    S(real_opt, coastdown_lowest, "coastdown_lowest_speed", NULL, NULL) /* lowest coast-down speed run [rad/s] */
 
 /* C type of each field type */
 #define RBS_RF_CTYPE_real double
 #define RBS_RF_CTYPE_real_req double
+#define RBS_RF_CTYPE_real_opt double
 #define RBS_RF_CTYPE_uint unsigned
 #define RBS_RF_CTYPE_count int
 #define RBS_RF_CTYPE_motion int
@@ -71,7 +78,7 @@
 #define RBS_RF_DECL_A(type, member, n, json, keys, csvs, fmt) RBS_RF_CTYPE_##type member[n];
 
 /* Run-time description of one row (the table is rbs_speed_fields(), src/core/result.c). */
-enum { RBS_FT_REAL, RBS_FT_REAL_REQ, RBS_FT_UINT, RBS_FT_COUNT, RBS_FT_MOTION, RBS_FT_OUTCOME };
+enum { RBS_FT_REAL, RBS_FT_REAL_REQ, RBS_FT_REAL_OPT, RBS_FT_UINT, RBS_FT_COUNT, RBS_FT_MOTION, RBS_FT_OUTCOME };
 
 typedef struct rbs_field {
     int type;                 /* RBS_FT_* */

@@ -28,6 +28,8 @@ typedef struct rbs_sweep_opts {
     int fast;                  /* VP tables (1) or direct RBF evaluation in the RHS (0: reference path) */
     int early_exit;            /* transient may end early once period-1 is reached */
     int linear;                /* run the linear stability analysis per speed */
+    int coastdown;             /* continuation mode: after each run-up, a coast-down from its final state at
+                                  the top speed down the grid (default 1; ignored in the other modes) */
     unsigned spectrum_spr;     /* samples per revolution for spectra (default 64) */
     double max_order;          /* spectra stored up to this order (default 3) */
     unsigned history_revs, history_spr; /* time histories at characteristic speeds: the last history_revs
@@ -39,6 +41,13 @@ typedef struct rbs_sweep_opts {
 
 void rbs_sweep_opts_default(rbs_sweep_opts *o, const rbs_sweep_settings *s);
 
+/* Does this sweep run coast-downs (continuation mode with o->coastdown)? */
+int rbs_sweep_coastdown_on(const rbs_sweep_opts *o);
+
+/* The coast-down may stop once it has run this many grid steps below the speed where period-1 returns
+ * (rbs_analysis_coastdown_return); otherwise it runs down to the first speed. */
+#define RBS_COAST_BELOW 5
+
 /* Number of speeds start, start+step, ..., <= stop (1 when start == stop). */
 size_t rbs_sweep_count(const rbs_sweep_settings *s);
 
@@ -49,10 +58,14 @@ int rbs_sweep_run(const rbs_model *m, const rbs_sweep_opts *o, const double *cha
                   rbs_results *r, rbs_error *err);
 
 /* Work items of a sweep, in a fixed order (for distributing over processes): a continuation/coastdown
- * sweep has one item per method (a whole speed chain), an independent sweep one per (method, speed). */
+ * sweep has one item per method (a whole speed chain), an independent sweep one per (method, speed).
+ * With coast-down on, a continuation item is the run-up followed by its coast-down (which starts from the
+ * run-up's final state, so the two never part: the dependency is inside the item), filling
+ * methods[method].coast. */
 typedef struct rbs_sweep_item {
     int method;
     size_t first, count;  /* speed indices [first, first+count) in ascending order */
+    int coastdown;        /* 1: the coast-down follows the run-up */
 } rbs_sweep_item;
 size_t rbs_sweep_items(const rbs_sweep_opts *o, rbs_sweep_item *items, size_t cap);
 

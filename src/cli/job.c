@@ -99,6 +99,7 @@ int rbs_job_parse_option(rbs_job_args *a, const char *name, const char *value)
     if (!strcmp(name, "quiet")) { a->quiet = 1; return 1; }
     if (!strcmp(name, "no-fast-path")) { a->fast = 0; return 1; }
     if (!strcmp(name, "no-early-exit")) { a->early_exit = 0; return 1; }
+    if (!strcmp(name, "no-coastdown")) { a->no_coastdown = 1; return 1; }
     return 0;
 }
 
@@ -205,7 +206,8 @@ static int cache_matches(const rbs_results *now, const rbs_results *old, const r
     const rbs_sweep_settings *s = &o->s;
     if (old->start != s->start || old->stop != s->stop || old->step != s->step || old->tolerance != s->tolerance ||
         old->revolutions != s->revolutions || old->transient != s->transient ||
-        strcmp(old->mode, rbs_mode_name(s->mode)) || old->early_exit != o->early_exit)
+        strcmp(old->mode, rbs_mode_name(s->mode)) || old->early_exit != o->early_exit ||
+        old->coastdown != rbs_sweep_coastdown_on(o))
         return 0;
     for (int m = 0; m < RBS_NMETHODS; m++)
         if (!!old->methods[m].present != !!o->run_method[m])
@@ -268,6 +270,7 @@ int rbs_job_sweep(const char *ini, const rbs_job_args *a, rbs_results **out, cha
     o.threads = a->threads;
     o.fast = a->fast;
     o.early_exit = a->early_exit;
+    o.coastdown = !a->no_coastdown;
     o.cancel = (volatile const int *)a->cancel;
     progress p = {.t0 = wall(), .tty = isatty(2), .last = -1.0};
     if (!a->quiet && p.tty) {

@@ -8,7 +8,8 @@
  * bytes as a single-process run. Arrays are a presence flag, a u64 count and the values. The reader checks
  * every length against the remaining bytes and every count and index against the job it belongs to.
  * A speed's fixed fields are packed by walking RBS_SPEED_FIELDS (rbs/result_fields.h), so a new field
- * travels without an edit here. */
+ * travels without an edit here. An item with a coast-down (rbs_sweep_item.coastdown) carries after its
+ * run-up slots the number of coast-down speeds run (u64) and their slots (no modes). */
 #include "rbs/mpi_sweep.h"
 
 #include <math.h>
@@ -145,6 +146,7 @@ static const struct {
     {J_I32, offsetof(rbs_sweep_opts, early_exit)},      {J_I32, offsetof(rbs_sweep_opts, linear)},
     {J_U32, offsetof(rbs_sweep_opts, spectrum_spr)},    {J_F64, offsetof(rbs_sweep_opts, max_order)},
     {J_U32, offsetof(rbs_sweep_opts, history_revs)},    {J_U32, offsetof(rbs_sweep_opts, history_spr)},
+    {J_I32, offsetof(rbs_sweep_opts, coastdown)},
 };
 _Static_assert(RBS_NMETHODS == 2, "JOB_FIELDS lists run_method of both methods");
 _Static_assert(sizeof(int) == 4 && sizeof(unsigned) == 4, "J_U32 / J_I32 fields are 4 bytes");
@@ -213,6 +215,7 @@ static void put_fields(rbs_buf *b, const void *rec, const rbs_field *fs, size_t 
         for (size_t k = 0; k < fs[i].n; k++)
             switch (fs[i].type) {
             case RBS_FT_REAL:
+            case RBS_FT_REAL_OPT:
             case RBS_FT_REAL_REQ: {
                 double v;
                 memcpy(&v, p + k * sizeof v, sizeof v);
@@ -286,6 +289,13 @@ int rbs_mpi_pack_batch(rbs_buf *b, const rbs_mpi_batch_info *info, const rbs_res
             put_speed(b, &mr->speeds[i]);
             put_modes(b, &mr->modes[i]);
         }
+        if (it->coastdown) {
+            /* the item's coast-down: the number of speeds it ran, then their slots */
+            const size_t nc = mr->coast ? mr->n_coast : 0;
+            put_u64(b, nc);
+            for (size_t i = 0; i < nc; i++)
+                put_speed(b, &mr->coast[i]);
+        }
     }
     return b->failed ? RBS_ENOMEM : RBS_OK;
 }
@@ -306,6 +316,9 @@ void rbs_mpi_release_item(rbs_results *r, const rbs_sweep_item *it)
         return;
     for (size_t i = it->first; i < it->first + it->count && i < mr->n_speeds; i++)
         free_slot_arrays(&mr->speeds[i]);
+    if (it->coastdown && mr->coast)
+        for (size_t i = 0; i < mr->cap_coast; i++)
+            free_slot_arrays(&mr->coast[i]);
 }
 
 /* the largest array a slot can hold: the job's revolutions bound both the Poincare points (one per kept
@@ -322,6 +335,7 @@ static void get_fields(rd *d, void *rec, const rbs_field *fs, size_t nf)
         for (size_t k = 0; k < fs[i].n; k++)
             switch (fs[i].type) {
             case RBS_FT_REAL:
+            case RBS_FT_REAL_OPT:
             case RBS_FT_REAL_REQ: {
                 const double v = get_f64(d);
                 memcpy(p + k * sizeof v, &v, sizeof v);
@@ -433,6 +447,19 @@ int rbs_mpi_unpack_batch(const void *buf, size_t len, rbs_mpi_batch_info *info, 
                                                   "MPI batch message: malformed slot of speed %g (item %u)%s",
                                                   mr->speeds[i].speed, (unsigned)idx,
                                                   d.bad == 3 ? ": another speed grid (ranks disagree on the job)" : "");
+        if (it->coastdown) {
+            const uint64_t nc = get_u64(&d);
+            if (d.bad || !mr->coast || nc > mr->cap_coast)
+                return rbs_error_set(err, RBS_EPARSE, "MPI batch message: item %u: bad coast-down count", (unsigned)idx);
+            for (size_t i = 0; i < (size_t)nc; i++)
+                if (!get_speed(&d, &mr->coast[i], maxv))
+                    return d.bad == 2 ? rbs_error_set(err, RBS_ENOMEM, "out of memory unpacking MPI results")
+                                      : rbs_error_set(err, RBS_EPARSE,
+                                                      "MPI batch message: malformed coast-down slot of speed %g (item %u)%s",
+                                                      mr->coast[i].speed, (unsigned)idx,
+                                                      d.bad == 3 ? ": another speed grid (ranks disagree on the job)" : "");
+            mr->n_coast = (size_t)nc;
+        }
         if (batch_out)
             batch_out[k] = idx;
         (*n_batch_out)++;

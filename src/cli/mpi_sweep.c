@@ -15,7 +15,8 @@
  * every host; other bytes are refused), prepares its own results object and reports ready with its
  * thread count. The work items are rbs_sweep_items() in its fixed order (one (method, speed) in
  * independent mode, one whole speed chain per method in continuation/coastdown mode: a chain is never
- * cut).
+ * cut; with coast-down on, a continuation item is the run-up and its coast-down, which starts from the
+ * run-up's final state, so the dependency never crosses ranks).
  *
  * Dealing: dynamic, rank 0 is the dispenser. Speeds near an instability cost several times more than
  * settled ones (no early end of the transient), and no estimate is needed if the work is handed out as
@@ -609,7 +610,7 @@ static void serve(rctx *c, int block)
                 const rbs_sweep_item *it = &c->items[c->got[k]];
                 size_t d;
 #pragma omp atomic capture
-                d = c->done += it->count;
+                d = c->done += it->count * (it->coastdown ? 2 : 1);
                 if (c->o->progress)
                     c->o->progress(c->o->progress_ud, it->method,
                                    c->r->methods[it->method].speeds[it->first + it->count - 1].speed, d,
@@ -731,7 +732,7 @@ int rbs_mpi_sweep_run(const char *ini, const rbs_model *m, const rbs_sweep_opts 
     rbs_sweep_items(o, items, c.n_items);
     c.items = items;
     for (size_t i = 0; i < c.n_items; i++)
-        c.total_speeds += items[i].count;
+        c.total_speeds += items[i].count * (items[i].coastdown ? 2 : 1); /* a coast-down counts its whole grid */
     for (int w = 1; w < g_size; w++) /* the job, to every worker */
         send_bytes(&jb, w, TAG_JOB);
     rbs_buf_free(&jb);

@@ -7,7 +7,10 @@
  * (a Rosenstein-style largest-Lyapunov estimate: ~0 on an invariant circle, where the section map is a
  * smooth rotation; > 0 on a strange attractor).
  * Events exactly as doc/method.md §5 defines them; each carries its rule and the numbers compared, or the
- * reason it is absent. */
+ * reason it is absent.
+ * Coast-down: period-1 returns at the first speed going down whose disk spread is back within the
+ * bifurcation rule's 1e-3 C after a stretch above it; the hysteresis width is the run-up's bifurcation
+ * speed minus that speed (grid speeds). */
 #include "rbs/analysis.h"
 
 #include <math.h>
@@ -291,4 +294,38 @@ void rbs_analysis_events(rbs_method_result *mr)
     } else {
         snprintf(ev[RBS_EV_STABILITY].reason, sizeof ev[0].reason, "linear analysis not run");
     }
+}
+
+/* disk spread of one speed (x1, y1), as the bifurcation rule measures it */
+static double disk_spread(const rbs_speed_result *s)
+{
+    return fmax(rbs_analysis_spread(s->poincare, s->n_poincare, RBS_NPC, 0),
+                rbs_analysis_spread(s->poincare, s->n_poincare, RBS_NPC, 1));
+}
+
+size_t rbs_analysis_coastdown_return(const rbs_speed_result *S, size_t n)
+{
+    int left = 0;
+    for (size_t k = 0; k < n; k++) {
+        if (S[k].outcome != RBS_OUTCOME_OK)
+            continue;
+        if (disk_spread(&S[k]) > RBS_BIF_SPREAD)
+            left = 1;
+        else if (left)
+            return k;
+    }
+    return n;
+}
+
+void rbs_analysis_coastdown(rbs_method_result *mr)
+{
+    mr->coastdown_return = mr->hysteresis_width = mr->coastdown_lowest = NAN;
+    if (!mr->coast || !mr->n_coast)
+        return;
+    mr->coastdown_lowest = mr->coast[mr->n_coast - 1].speed;
+    const size_t k = rbs_analysis_coastdown_return(mr->coast, mr->n_coast);
+    if (k == mr->n_coast)
+        return;
+    mr->coastdown_return = mr->coast[k].speed;
+    mr->hysteresis_width = mr->events[RBS_EV_BIFURCATION].value - mr->coastdown_return; /* NAN if no bifurcation */
 }

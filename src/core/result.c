@@ -97,6 +97,7 @@ int rbs_method_parse(const char *name) { return rbs_names_parse(RBS_NAMES_METHOD
 
 #define FT_real RBS_FT_REAL
 #define FT_real_req RBS_FT_REAL_REQ
+#define FT_real_opt RBS_FT_REAL_OPT
 #define FT_uint RBS_FT_UINT
 #define FT_count RBS_FT_COUNT
 #define FT_motion RBS_FT_MOTION
@@ -146,8 +147,26 @@ static void free_hist(rbs_method_result *m)
     m->n_hist = 0;
 }
 
+static void slots_release(rbs_speed_result *s, size_t n)
+{
+    for (size_t i = 0; s && i < n; i++) {
+        free(s[i].poincare);
+        free(s[i].spectrum_y1);
+        free(s[i].spectrum_y2);
+    }
+    free(s);
+}
+
+static void coast_release(rbs_method_result *m)
+{
+    slots_release(m->coast, m->cap_coast);
+    m->coast = NULL;
+    m->n_coast = m->cap_coast = 0;
+}
+
 static void method_release(rbs_method_result *m)
 {
+    coast_release(m);
     if (m->speeds) {
         for (size_t i = 0; i < m->n_speeds; i++) {
             free(m->speeds[i].poincare);
@@ -170,6 +189,7 @@ static void method_init(rbs_method_result *m, int method)
     for (int e = 0; e < RBS_NEVENTS; e++)
         m->events[e].value = NAN;
     m->linear_critical = NAN;
+    m->coastdown_return = m->hysteresis_width = m->coastdown_lowest = NAN;
 }
 
 int rbs_results_new(rbs_results **out, rbs_error *err)
@@ -227,6 +247,25 @@ int rbs_results_alloc_method(rbs_results *r, int method, size_t n_speeds, rbs_er
     m->modes = md;
     m->n_speeds = n_speeds;
     m->present = 1;
+    return RBS_OK;
+}
+
+int rbs_results_alloc_coast(rbs_results *r, int method, size_t n, rbs_error *err)
+{
+    if (!r || method < 0 || method >= RBS_NMETHODS)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_results_alloc_coast: bad argument");
+    if (n > SIZE_MAX / sizeof(rbs_speed_result) / 2)
+        return rbs_error_set(err, RBS_ENOMEM, "too many speeds (%zu)", n);
+    rbs_method_result *m = &r->methods[method];
+    coast_release(m);
+    if (n == 0)
+        return RBS_OK;
+    m->coast = calloc(n, sizeof *m->coast);
+    if (!m->coast)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory allocating %zu coast-down speeds", n);
+    for (size_t i = 0; i < n; i++)
+        m->coast[i].speed = NAN;
+    m->cap_coast = n;
     return RBS_OK;
 }
 

@@ -3,8 +3,17 @@
  * Modes: continuation (run-up; each speed starts from the previous speed's final state, the first from
  * the static equilibrium), independent (each speed from its own equilibrium), coastdown (top speed down).
  * After a contact or divergence a chain restarts the next speed from its equilibrium.
- * Work items (one chain per method, or one (method, speed) in independent mode) run under OpenMP with a
- * dynamic schedule; every item writes only its own slots of the results, and each is computed the same way
+ * Coast-down beside the run-up (continuation mode, on by default): after a method's run-up, the same
+ * chain continues downward from the run-up's final state at the top speed (the top speed is run again
+ * from the attractor the run-up ended on), storing the same per-speed records in methods[].coast. It
+ * stops once it has run RBS_COAST_BELOW grid steps below the speed where period-1 returns
+ * (rbs_analysis_coastdown_return), else at the first speed. No linear modes (the run-up's are the same
+ * speeds) and no histories are computed on the coast-down.
+ * Work items (one chain per method, run-up + coast-down, or one (method, speed) in independent mode) run
+ * under OpenMP with a dynamic schedule. The coast-down depends on its run-up's final state, so a method's
+ * up and down stay in one item on one thread: on 2 threads one thread runs VP up then down, the other
+ * traditional up then down, which is the best that dependency allows (the sweep's wall time is the
+ * longer of the two chains); every item writes only its own slots of the results, and each is computed the same way
  * on any thread, so results do not depend on the thread count. Per-thread workspaces (rotor contexts,
  * integrator, simulation buffers, FFTW plan) are made once; no allocation happens inside a run except the
  * per-speed result arrays, which are the output.
@@ -34,10 +43,16 @@ void rbs_sweep_opts_default(rbs_sweep_opts *o, const rbs_sweep_settings *s)
     o->fast = 1;
     o->early_exit = 1;
     o->linear = 1;
+    o->coastdown = 1;
     o->spectrum_spr = 64;
     o->max_order = 3.0;
     o->history_revs = 40;
     o->history_spr = 32;
+}
+
+int rbs_sweep_coastdown_on(const rbs_sweep_opts *o)
+{
+    return o->coastdown && o->s.mode == RBS_MODE_CONTINUATION;
 }
 
 size_t rbs_sweep_count(const rbs_sweep_settings *s)
@@ -62,7 +77,7 @@ size_t rbs_sweep_items(const rbs_sweep_opts *o, rbs_sweep_item *items, size_t ca
                     items[k] = (rbs_sweep_item){.method = m, .first = i, .count = 1};
         } else {
             if (k < cap)
-                items[k] = (rbs_sweep_item){.method = m, .first = 0, .count = n};
+                items[k] = (rbs_sweep_item){.method = m, .first = 0, .count = n, .coastdown = rbs_sweep_coastdown_on(o)};
             k++;
         }
     }
@@ -183,6 +198,7 @@ int rbs_sweep_prepare(const rbs_model *m, const rbs_sweep_opts *o, rbs_results *
     r->spectrum_spr = o->spectrum_spr;
     r->spectrum_order_step = 1.0 / (double)(o->s.revolutions - o->s.transient);
     r->early_exit = o->early_exit;
+    r->coastdown = rbs_sweep_coastdown_on(o);
     for (int k = 0; k < RBS_NMETHODS; k++) {
         rbs_method_result *mr = &r->methods[k];
         mr->present = 0;
@@ -195,9 +211,17 @@ int rbs_sweep_prepare(const rbs_model *m, const rbs_sweep_opts *o, rbs_results *
             mr->speeds[i].speed = speed_at(&o->s, i);
             mr->modes[i].speed = mr->speeds[i].speed;
         }
+        if (r->coastdown) {
+            const int s2 = rbs_results_alloc_coast(r, k, n, err);
+            if (s2 != RBS_OK)
+                return s2;
+            for (size_t i = 0; i < n; i++)
+                mr->coast[i].speed = speed_at(&o->s, n - 1 - i);
+        }
         for (int e = 0; e < RBS_NEVENTS; e++)
             mr->events[e].value = NAN;
         mr->linear_critical = NAN;
+        mr->coastdown_return = mr->hysteresis_width = mr->coastdown_lowest = NAN;
     }
     return RBS_OK;
 }
@@ -252,42 +276,52 @@ static int store_speed(workspace *w, const rbs_sweep_opts *o, const rbs_sim_resu
     return RBS_OK;
 }
 
-static int run_item(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, const rbs_sweep_item *it,
-                    rbs_results *r, size_t *done, size_t total, rbs_error *err)
+/* Count one finished speed for the progress callback. */
+static void tick(const rbs_sweep_opts *o, int method, double speed, size_t *done, size_t total, size_t by)
 {
-    (void)m;
-    rbs_method_result *mr = &r->methods[it->method];
-    rbs_rotor *rot = w->rot[it->method];
+    size_t d;
+#pragma omp atomic capture
+    d = *done += by;
+    if (o->progress)
+        o->progress(o->progress_ud, method, speed, d, total);
+}
+
+/* One chain of speeds: slots S[i0 + dir·k], k = 0..count-1, in run order (dir = +1 or -1); M: the modes of
+ * the same slots to compute (NULL: none). y / *have_prev: the state carried along the chain (in: where the
+ * first speed starts when *have_prev; out: the final state of the last speed run). coast (with dir = +1,
+ * i0 = 0): stop by the coast-down rule; *ran gets the number of slots run. */
+static int run_chain(workspace *w, const rbs_sweep_opts *o, int method, rbs_speed_result *S, rbs_modes *M, size_t i0,
+                     size_t count, int dir, int coast, double *y, int *have_prev, size_t *ran, unsigned long *nfev,
+                     size_t *done, size_t total, rbs_error *err)
+{
+    rbs_rotor *rot = w->rot[method];
     rbs_sim_opts so;
     sim_opts_from(o, &so, 0);
-    double y[RBS_NSTATE];
-    int have_prev = 0;
-    const int down = (o->s.mode == RBS_MODE_COASTDOWN);
-    const double c0 = now_cpu(), w0 = now_wall();
-    unsigned long nfev = 0;
     int st = RBS_OK;
-    for (size_t k = 0; k < it->count && st == RBS_OK; k++) {
+    size_t k = 0;
+    for (; k < count && st == RBS_OK; k++) {
         if (o->cancel && *o->cancel) {
             st = rbs_error_set(err, RBS_EINTR, "interrupted");
             break;
         }
-        const size_t i = down ? it->first + it->count - 1 - k : it->first + k;
-        rbs_speed_result *sr = &mr->speeds[i];
+        const size_t i = dir > 0 ? i0 + k : i0 - k;
+        rbs_speed_result *sr = &S[i];
         st = rbs_rotor_set_speed(rot, sr->speed, o->fast, err);
         if (st != RBS_OK)
             break;
-        if (o->linear) {
+        if (M) {
+            rbs_modes *md = &M[i];
             rbs_error e2;
             rbs_error_clear(&e2);
-            if (rbs_stability_modes(rot, &mr->modes[i], NULL, &e2) != RBS_OK) {
-                mr->modes[i].n = 0;
-                mr->modes[i].max_re = NAN;
-                mr->modes[i].unbalance_y1 = NAN;
+            if (rbs_stability_modes(rot, md, NULL, &e2) != RBS_OK) {
+                md->n = 0;
+                md->max_re = NAN;
+                md->unbalance_y1 = NAN;
                 for (int q = 0; q < 4; q++)
-                    mr->modes[i].equilibrium[q] = NAN;
+                    md->equilibrium[q] = NAN;
             }
         }
-        const int continue_chain = have_prev && o->s.mode != RBS_MODE_INDEPENDENT;
+        const int continue_chain = *have_prev && o->s.mode != RBS_MODE_INDEPENDENT;
         if (!continue_chain) {
             rbs_error e2;
             rbs_error_clear(&e2);
@@ -298,31 +332,57 @@ static int run_item(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, c
                 sr->outcome = RBS_OUTCOME_DIVERGED;
                 sr->outcome_rev = 0;
                 sr->motion = RBS_MOTION_DIVERGED;
-                have_prev = 0;
-                size_t d0;
-#pragma omp atomic capture
-                d0 = ++*done;
-                if (o->progress)
-                    o->progress(o->progress_ud, it->method, sr->speed, d0, total);
+                *have_prev = 0;
+                tick(o, method, sr->speed, done, total, 1);
                 continue;
             }
         }
         st = rbs_sim_run(rot, w->it, &so, y, w->res, err);
         if (st != RBS_OK)
             break;
-        nfev += w->res->stats.nfev;
+        *nfev += w->res->stats.nfev;
         st = store_speed(w, o, w->res, sr, err);
         if (w->res->outcome == RBS_OUTCOME_OK) {
-            memcpy(y, w->res->final_state, sizeof y);
-            have_prev = 1;
+            memcpy(y, w->res->final_state, RBS_NSTATE * sizeof *y);
+            *have_prev = 1;
         } else {
-            have_prev = 0;
+            *have_prev = 0;
         }
-        size_t d;
-#pragma omp atomic capture
-        d = ++*done;
-        if (o->progress)
-            o->progress(o->progress_ud, it->method, sr->speed, d, total);
+        tick(o, method, sr->speed, done, total, 1);
+        if (coast && st == RBS_OK) {
+            /* the coast-down rule: RBS_COAST_BELOW grid steps below the return of period-1 */
+            const size_t ret = rbs_analysis_coastdown_return(S, k + 1);
+            if (ret <= k && k - ret >= RBS_COAST_BELOW) {
+                k++;
+                break;
+            }
+        }
+    }
+    *ran = k;
+    if (coast && st == RBS_OK && k < count)
+        tick(o, method, S[k - 1].speed, done, total, count - k); /* the speeds it did not need */
+    return st;
+}
+
+static int run_item(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, const rbs_sweep_item *it,
+                    rbs_results *r, size_t *done, size_t total, rbs_error *err)
+{
+    (void)m;
+    rbs_method_result *mr = &r->methods[it->method];
+    double y[RBS_NSTATE];
+    int have_prev = 0;
+    const int down = (o->s.mode == RBS_MODE_COASTDOWN);
+    const double c0 = now_cpu(), w0 = now_wall();
+    unsigned long nfev = 0;
+    size_t ran = 0;
+    int st = run_chain(w, o, it->method, mr->speeds, o->linear ? mr->modes : NULL,
+                       down ? it->first + it->count - 1 : it->first, it->count, down ? -1 : 1, 0, y, &have_prev, &ran,
+                       &nfev, done, total, err);
+    if (st == RBS_OK && it->coastdown && mr->coast) {
+        /* coast-down: from the run-up's final state at the top speed (have_prev and y carry it) */
+        st = run_chain(w, o, it->method, mr->coast, NULL, 0, mr->cap_coast, 1, 1, y, &have_prev, &ran, &nfev, done,
+                       total, err);
+        mr->n_coast = ran;
     }
     const double dc = now_cpu() - c0, dw = now_wall() - w0;
 #pragma omp critical(rbs_sweep_timing)
@@ -347,7 +407,7 @@ int rbs_sweep_run_items(const rbs_model *m, const rbs_sweep_opts *o, const rbs_s
     int st = ws_array_new(&W, nt, m, o, err);
     size_t total = 0, done = 0;
     for (size_t i = 0; i < n_items; i++)
-        total += items[i].count;
+        total += items[i].count * (items[i].coastdown ? 2 : 1);
     int fail = 0;
     size_t fail_idx = n_items;
     rbs_error first;
@@ -400,8 +460,10 @@ int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *
                      rbs_results *r, rbs_error *err)
 {
     for (int k = 0; k < RBS_NMETHODS; k++)
-        if (r->methods[k].present)
+        if (r->methods[k].present) {
             rbs_analysis_events(&r->methods[k]);
+            rbs_analysis_coastdown(&r->methods[k]);
+        }
     if (!o->history_spr)
         return RBS_OK;
     /* characteristic speeds per method: report speeds + events, snapped to the grid, unique, ascending */

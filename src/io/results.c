@@ -202,6 +202,7 @@ static json_t *build_sweep(builder *b, const rbs_results *r)
     put(b, s, "spectrum_samples_per_rev", uint_(b, r->spectrum_spr));
     put(b, s, "spectrum_order_step", num(b, r->spectrum_order_step));
     put(b, s, "early_exit", chk(b, json_boolean(r->early_exit)));
+    put(b, s, "coastdown", chk(b, json_boolean(r->coastdown)));
     return s;
 }
 
@@ -234,6 +235,7 @@ static json_t *field_json(builder *b, const void *rec, const rbs_field *f, size_
 {
     switch (f->type) {
     case RBS_FT_REAL:
+    case RBS_FT_REAL_OPT:
     case RBS_FT_REAL_REQ: return num(b, field_real(rec, f, k));
     case RBS_FT_UINT: return uint_(b, field_uint(rec, f, k));
     case RBS_FT_COUNT: return chk(b, json_integer(field_int(rec, f, k)));
@@ -333,6 +335,15 @@ static json_t *build_method(builder *b, const rbs_method_result *m)
         push(b, hs, x);
     }
     put(b, o, "histories", hs);
+    if (m->coast) {
+        /* the coast-down branch: speeds in run order (descending), the same records as "speeds" */
+        json_t *cd = chk(b, json_object());
+        json_t *cs = chk(b, json_array());
+        for (size_t i = 0; i < m->n_coast && cs; i++)
+            push(b, cs, build_speed(b, &m->coast[i]));
+        put(b, cd, "speeds", cs);
+        put(b, o, "coastdown", cd);
+    }
     return o;
 }
 
@@ -487,6 +498,7 @@ int rbs_results_write_csv(FILE *f, const rbs_method_result *mr, rbs_error *err)
                     fputc(',', f);
                 switch (F->type) {
                 case RBS_FT_REAL:
+                case RBS_FT_REAL_OPT:
                 case RBS_FT_REAL_REQ: fprintf(f, F->fmt, field_real(s, F, k)); break;
                 case RBS_FT_UINT: fprintf(f, F->fmt, field_uint(s, F, k)); break;
                 case RBS_FT_COUNT: fprintf(f, F->fmt, field_int(s, F, k)); break;
@@ -864,6 +876,9 @@ static int read_sweep(rd *c, const json_t *root, rbs_results *r)
         !get_num(c, s, "spectrum_order_step", &r->spectrum_order_step, 0) ||
         !get_bool(c, s, "early_exit", &r->early_exit))
         return 0;
+    r->coastdown = 0; /* absent in files written before coast-downs existed */
+    if (json_object_get(s, "coastdown") && !get_bool(c, s, "coastdown", &r->coastdown))
+        return 0;
     leave(c, o0);
 
     json_t *rep = get_obj(c, root, "report", &o0);
@@ -924,8 +939,9 @@ static int read_value(rd *c, const json_t *v, void *rec, const rbs_field *f, siz
 {
     switch (f->type) {
     case RBS_FT_REAL:
+    case RBS_FT_REAL_OPT:
     case RBS_FT_REAL_REQ:
-        return as_num(c, v, field_at(rec, f, k, sizeof(double)), f->type == RBS_FT_REAL);
+        return as_num(c, v, field_at(rec, f, k, sizeof(double)), f->type != RBS_FT_REAL_REQ);
     case RBS_FT_UINT:
     case RBS_FT_COUNT: {
         unsigned long long u;
@@ -964,6 +980,14 @@ static int read_fields(rd *c, const json_t *obj, void *rec, const rbs_field *fs,
         if (!f->json)
             continue;
         size_t old;
+        if (f->type == RBS_FT_REAL_OPT && !json_object_get(obj, f->json)) {
+            /* a field newer than the file: NaN for every element */
+            for (size_t k = 0; k < f->n; k++) {
+                const double nan = NAN;
+                memcpy(field_at(rec, f, k, sizeof nan), &nan, sizeof nan);
+            }
+            continue;
+        }
         if (!f->keys) {
             const json_t *v = field(c, obj, f->json, &old);
             if (!read_value(c, v, rec, f, 0))
@@ -1143,6 +1167,34 @@ static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
         leave(c, oi);
     }
     leave(c, old);
+
+    /* the coast-down branch (optional: files without coast-down, or older files, have none) */
+    if (json_object_get(o, "coastdown")) {
+        json_t *cd = get_obj(c, o, "coastdown", &old);
+        if (!cd)
+            return 0;
+        size_t o2;
+        json_t *cs = get_arr(c, cd, "speeds", &o2);
+        if (!cs)
+            return 0;
+        const size_t nc = json_array_size(cs);
+        if (nc > n) {
+            char msg[128];
+            snprintf(msg, sizeof msg, "%zu speeds, more than the run-up's %zu", nc, n);
+            return failm(c, msg);
+        }
+        if (rbs_results_alloc_coast(r, method, n, &e2) != RBS_OK)
+            return failm(c, e2.msg);
+        for (size_t i = 0; i < nc; i++) {
+            size_t oi = enter_index(c, i);
+            if (!read_speed(c, json_array_get(cs, i), &m->coast[i]))
+                return 0;
+            leave(c, oi);
+        }
+        m->n_coast = nc;
+        leave(c, o2);
+        leave(c, old);
+    }
     return 1;
 }
 
