@@ -5,6 +5,9 @@
 #    byte-identical CSVs;
 #  - continuation and independent agree (1e-6 relative) at period-1 speeds whose transients converged;
 #  - coastdown runs and stores its speeds ascending;
+#  - a continuation sweep carries a coast-down branch per method (methods.<m>.coastdown.speeds, descending
+#    from the top speed, with coastdown_return_speed / hysteresis_width / coastdown_lowest_speed beside the
+#    events); --no-coastdown and independent mode have none;
 #  - a variant that reaches contact at some speeds (linear seal, coastdown from above the threshold) still
 #    sweeps to the end: the contact rows say "contact", the speeds run after them have results;
 #  - --method vp writes only the VP results; usage and input errors exit 2 and write nothing.
@@ -67,9 +70,34 @@ for m in vp traditional; do
         || nok "sweep-$m.csv differs between thread counts"
 done
 
+# ---- the coast-down branch of the continuation sweep ----
+python3 - "$T/c2/results.json" >"$T/cd2.txt" 2>&1 <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["sweep"]["coastdown"] is True, "sweep.coastdown not true"
+for m in ("vp", "traditional"):
+    M = r["methods"][m]
+    up = [s["speed"] for s in M["speeds"]]
+    cd = [s["speed"] for s in M["coastdown"]["speeds"]]
+    assert cd == up[::-1][:len(cd)], m + ": coast-down speeds are not the grid descending from the top"
+    assert len(cd) >= 6, m + ": fewer than 6 coast-down speeds"
+    bif, ret, w, low = (M["events"]["bifurcation_speed"], M["coastdown_return_speed"], M["hysteresis_width"],
+                        M["coastdown_lowest_speed"])
+    assert low == cd[-1], m + ": coastdown_lowest_speed is not the last coast-down speed"
+    assert ret is not None and abs(w - (bif - ret)) < 1e-9, m + ": width is not bifurcation - return"
+    assert cd.index(ret) + 5 == len(cd) - 1, m + ": did not stop 5 steps below the return"
+    assert all(s["spectrum_y1"] == [] for s in M["coastdown"]["speeds"]), m + ": coast-down spectra stored"
+    print("%s: bifurcation %g, return %g, width %g, stopped at %g" % (m, bif, ret, w, low))
+PY
+if [ $? -eq 0 ]; then ok "coast-down branch: $(tr '\n' ';' <"$T/cd2.txt")"; else nok "coast-down branch: $(tail -n 2 "$T/cd2.txt")"; fi
+if sweep "$T/nc" --threads 2 --stop 290 --no-coastdown; then ok "--no-coastdown sweep exits 0"; else nok "--no-coastdown failed: $(head -c 300 "$T/nc.err")"; fi
+grep -q '"coastdown": false' "$T/nc/results.json" && ! grep -q '"coastdown": {' "$T/nc/results.json" \
+    && ok "--no-coastdown: no coast-down branch, sweep.coastdown false" || nok "--no-coastdown still wrote a coast-down"
+
 # ---- continuation vs independent (independent up to 790, past the bifurcation: the same first 15 rows) ----
 if sweep "$T/i2" --threads 2 --mode independent --stop 790; then ok "independent sweep exits 0"; else nok "independent sweep failed: $(head -c 300 "$T/i2.err")"; fi
 grep -q '"mode": "independent"' "$T/i2/results.json" && ok "results.json records mode independent" || nok "mode not recorded"
+grep -q '"coastdown": {' "$T/i2/results.json" && nok "independent sweep wrote a coast-down" || ok "independent sweep: no coast-down"
 for m in vp traditional; do
     # columns: speed,motion,period,outcome,x1,y1,x2,y2,...,transient_used (16)
     res=$(paste -d, "$T/c2/sweep-$m.csv" "$T/i2/sweep-$m.csv" | awk -F, '

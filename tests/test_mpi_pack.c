@@ -120,6 +120,28 @@ static void roundtrip(int mode)
                 assert_memory_equal(a->spectrum_y1, c->spectrum_y1, a->n_spectrum * sizeof(double));
             assert_memory_equal(&fx.ref->methods[m].modes[i], &got->methods[m].modes[i], sizeof(rbs_modes));
         }
+    /* the coast-down branch of each continuation item travels with it, slot for slot */
+    for (int m = 0; m < RBS_NMETHODS; m++) {
+        const rbs_method_result *a = &fx.ref->methods[m], *c = &got->methods[m];
+        if (mode != RBS_MODE_CONTINUATION) {
+            assert_null(a->coast);
+            continue;
+        }
+        assert_true(a->n_coast >= 1);
+        assert_int_equal(c->n_coast, a->n_coast);
+        for (size_t i = 0; i < a->n_coast; i++) {
+            const rbs_speed_result *x = &a->coast[i], *y = &c->coast[i];
+            assert_true(x->speed == a->speeds[a->n_speeds - 1 - i].speed); /* descending */
+            assert_memory_equal(x->start_state, y->start_state, sizeof x->start_state);
+            assert_memory_equal(x->amplitude, y->amplitude, sizeof x->amplitude);
+            assert_int_equal(x->n_poincare, y->n_poincare);
+            if (x->n_poincare)
+                assert_memory_equal(x->poincare, y->poincare, x->n_poincare * 8 * sizeof(double));
+            assert_int_equal(x->n_spectrum, y->n_spectrum);
+            if (x->spectrum_y2)
+                assert_memory_equal(x->spectrum_y2, y->spectrum_y2, x->n_spectrum * sizeof(double));
+        }
+    }
     for (int m = 0; m < RBS_NMETHODS; m++) /* the RHS count travels in the batch info; the driver sums it */
         got->methods[m].rhs_evals = fx.ref->methods[m].rhs_evals;
     assert_int_equal(rbs_sweep_finish(&fx.v.model, &fx.o, fx.v.report_speeds, fx.v.n_report_speeds, fx.ref, &err), RBS_OK);
@@ -156,6 +178,7 @@ static void test_job_roundtrip(void **st)
     j.opts.spectrum_spr = 48;
     j.opts.history_revs = 17;
     j.opts.history_spr = 8;
+    j.opts.coastdown = 0;
     snprintf(j.ini, sizeof j.ini, "/data/variants/pump é.ini");
     memset(j.ini_sha256, 'a', 64);
     memset(j.samples_sha256, 'b', 64);
@@ -175,6 +198,7 @@ static void test_job_roundtrip(void **st)
     assert_int_equal(k.opts.fast, 0);
     assert_int_equal(k.opts.early_exit, 0);
     assert_int_equal(k.opts.linear, 0);
+    assert_int_equal(k.opts.coastdown, 0);
     assert_int_equal(k.opts.s.mode, RBS_MODE_COASTDOWN);
     assert_null(k.opts.progress);
     assert_null(k.opts.cancel);
@@ -246,6 +270,63 @@ static void test_batch_malformed(void **st)
     free_fixture(&fx);
 }
 
+/* A continuation item's coast-down count is checked against the job: more speeds than the branch holds,
+ * or a coast-down sent to a sweep without one, is an error. */
+static void test_batch_coast_malformed(void **st)
+{
+    (void)st;
+    fixture fx;
+    run_fixture(&fx, RBS_MODE_CONTINUATION);
+    rbs_error err;
+    rbs_mpi_batch_info info, back;
+    memset(&info, 0, sizeof info);
+    info.fail_item = -1;
+    uint32_t idx = 1;
+    size_t nb;
+    const rbs_method_result *mr = &fx.ref->methods[fx.items[1].method];
+    assert_true(fx.items[1].coastdown);
+    rbs_buf b = {0};
+    assert_int_equal(rbs_mpi_pack_batch(&b, &info, fx.ref, fx.items, fx.n_items, &idx, 1), RBS_OK);
+    /* the receiver's job has no coast-down: the item description disagrees, the bytes are left over */
+    rbs_results *other = NULL;
+    rbs_sweep_opts o2 = fx.o;
+    o2.coastdown = 0;
+    assert_int_equal(rbs_results_new(&other, &err), RBS_OK);
+    assert_int_equal(rbs_sweep_prepare(&fx.v.model, &o2, other, &err), RBS_OK);
+    assert_null(other->methods[0].coast);
+    rbs_sweep_item it2[2];
+    assert_int_equal(rbs_sweep_items(&o2, it2, 2), 2);
+    assert_false(it2[1].coastdown);
+    assert_int_equal(rbs_mpi_unpack_batch(b.data, b.len, &back, other, it2, 2, NULL, &nb, &err), RBS_EPARSE);
+    /* a receiver that expects a coast-down but whose results hold no branch */
+    assert_int_equal(rbs_mpi_unpack_batch(b.data, b.len, &back, other, fx.items, fx.n_items, NULL, &nb, &err), RBS_EPARSE);
+    assert_non_null(strstr(err.msg, "coast-down"));
+    rbs_results_free(other);
+    /* a count beyond the branch: find the count (u64 after the run-up slots) by packing with n_coast + 1000 */
+    rbs_results *got = NULL;
+    assert_int_equal(rbs_results_new(&got, &err), RBS_OK);
+    assert_int_equal(rbs_sweep_prepare(&fx.v.model, &fx.o, got, &err), RBS_OK);
+    rbs_method_result *mw = &fx.ref->methods[fx.items[1].method];
+    const size_t keep = mw->n_coast;
+    mw->n_coast = 0;
+    rbs_buf b0 = {0};
+    assert_int_equal(rbs_mpi_pack_batch(&b0, &info, fx.ref, fx.items, fx.n_items, &idx, 1), RBS_OK);
+    mw->n_coast = keep;
+    uint64_t huge = (uint64_t)mr->cap_coast + 1;
+    memcpy(b0.data + b0.len - sizeof huge, &huge, sizeof huge);
+    assert_int_equal(rbs_mpi_unpack_batch(b0.data, b0.len, &back, got, fx.items, fx.n_items, NULL, &nb, &err), RBS_EPARSE);
+    assert_non_null(strstr(err.msg, "coast-down count"));
+    /* every truncation of the real message is an error */
+    for (size_t n = 0; n < b.len; n += b.len / 200 + 1)
+        assert_int_not_equal(rbs_mpi_unpack_batch(b.data, n, &back, got, fx.items, fx.n_items, NULL, &nb, &err), RBS_OK);
+    assert_int_equal(rbs_mpi_unpack_batch(b.data, b.len, &back, got, fx.items, fx.n_items, NULL, &nb, &err), RBS_OK);
+    assert_int_equal(got->methods[fx.items[1].method].n_coast, keep);
+    rbs_buf_free(&b);
+    rbs_buf_free(&b0);
+    rbs_results_free(got);
+    free_fixture(&fx);
+}
+
 /* The model fingerprint: the same for the same fit, another for another variant. */
 static void test_fingerprint(void **st)
 {
@@ -274,7 +355,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_roundtrip_independent), cmocka_unit_test(test_roundtrip_continuation),
         cmocka_unit_test(test_job_roundtrip),         cmocka_unit_test(test_batch_malformed),
-        cmocka_unit_test(test_fingerprint),
+        cmocka_unit_test(test_fingerprint),           cmocka_unit_test(test_batch_coast_malformed),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -137,6 +137,32 @@ static rbs_results *make_results(void)
         for (int k = 0; k < 8 * RBS_NPC; k++)
             h->data[k] = cos(k * 0.3) * 0.1;
     }
+    /* a coast-down branch on the traditional method: 2 slots, 1 run (descending from the top speed) */
+    r->coastdown = 1;
+    rbs_method_result *T = &r->methods[RBS_METHOD_TRAD];
+    assert_int_equal(rbs_results_alloc_coast(r, RBS_METHOD_TRAD, 2, &err), RBS_OK);
+    assert_int_equal(T->cap_coast, 2);
+    rbs_speed_result *c = &T->coast[0];
+    *c = T->speeds[1];
+    c->motion = RBS_MOTION_QUASI;
+    c->period = 0;
+    c->transient_used = 10;
+    c->amplitude[3] = 0.3187;
+    c->poincare = malloc(4 * RBS_NPC * sizeof(double));
+    c->n_poincare = 4;
+    for (int k = 0; k < 4 * RBS_NPC; k++)
+        c->poincare[k] = cos(k * 1.37) / 7.0;
+    c->spectrum_y1 = malloc(5 * sizeof(double));
+    c->spectrum_y2 = malloc(5 * sizeof(double));
+    for (int k = 0; k < 5; k++) {
+        c->spectrum_y1[k] = exp(-0.5 * k) / 13.0;
+        c->spectrum_y2[k] = exp(-0.25 * k) / 17.0;
+    }
+    T->coast[1].speed = 90.0;
+    T->n_coast = 1;
+    T->coastdown_return = 123.375;
+    T->hysteresis_width = 36.625;
+    T->coastdown_lowest = 160.0;
     return r;
 }
 
@@ -199,6 +225,22 @@ static void test_roundtrip_bytes(void **state)
     assert_true(q->params[0].value == 23.0);
     assert_string_equal(q->variant_description, r->variant_description);
     assert_int_equal(q->methods[1].rhs_evals, 123456790UL);
+    /* the coast-down branch */
+    const rbs_method_result *qt = &q->methods[RBS_METHOD_TRAD], *qv = &q->methods[RBS_METHOD_VP];
+    assert_int_equal(q->coastdown, 1);
+    assert_int_equal(qt->n_coast, 1);
+    assert_true(qt->cap_coast >= 1);
+    assert_true(qt->coast[0].speed == 160.0);
+    assert_int_equal(qt->coast[0].motion, RBS_MOTION_QUASI);
+    assert_int_equal(qt->coast[0].n_poincare, 4);
+    assert_true(qt->coast[0].poincare[9] == cos(9 * 1.37) / 7.0);
+    assert_true(qt->coast[0].spectrum_y2[3] == exp(-0.75) / 17.0);
+    assert_true(qt->coastdown_return == 123.375 && qt->hysteresis_width == 36.625 && qt->coastdown_lowest == 160.0);
+    assert_null(qv->coast);
+    assert_int_equal(qv->n_coast, 0);
+    assert_true(isnan(qv->coastdown_return) && isnan(qv->hysteresis_width) && isnan(qv->coastdown_lowest));
+    assert_non_null(strstr(a, "\"coastdown\": {\n"));
+    assert_non_null(strstr(a, "\"hysteresis_width\": 36.625"));
     /* no NaN / Infinity tokens */
     assert_null(strstr(a, "nan"));
     assert_null(strstr(a, "NaN"));
@@ -223,6 +265,55 @@ static void test_roundtrip_bytes(void **state)
     closedir(d);
     assert_int_equal(count, 0);
     rmdir(dir);
+}
+
+static void expect_error(const char *from, const char *to, const char *expect);
+
+/* A file written before coast-downs existed (no sweep.coastdown, no methods.*.coastdown, none of the
+ * coast-down method fields) still reads: no branch, the fields NaN. The branch's own errors name it. */
+static void test_coastdown_optional(void **state)
+{
+    (void)state;
+    rbs_results *r = make_results();
+    char *s = dump(r, 0);
+    rbs_results_free(r);
+    json_error_t je;
+    json_t *root = json_loads(s, 0, &je);
+    assert_non_null(root);
+    assert_int_equal(json_object_del(json_object_get(root, "sweep"), "coastdown"), 0);
+    json_t *ms = json_object_get(root, "methods");
+    const char *keys[] = {"vp", "traditional"};
+    for (int k = 0; k < 2; k++) {
+        json_t *m = json_object_get(ms, keys[k]);
+        assert_int_equal(json_object_del(m, "coastdown_return_speed"), 0);
+        assert_int_equal(json_object_del(m, "hysteresis_width"), 0);
+        assert_int_equal(json_object_del(m, "coastdown_lowest_speed"), 0);
+        json_object_del(m, "coastdown");
+    }
+    char *old = json_dumps(root, JSON_PRESERVE_ORDER);
+    json_decref(root);
+    rbs_results *q = NULL;
+    rbs_error err;
+    rbs_error_clear(&err);
+    if (rbs_results_parse(&q, old, strlen(old), "old.json", &err) != RBS_OK)
+        fail_msg("older file refused: %s", err.msg);
+    assert_int_equal(q->coastdown, 0);
+    for (int m = 0; m < RBS_NMETHODS; m++) {
+        assert_null(q->methods[m].coast);
+        assert_int_equal(q->methods[m].n_coast, 0);
+        assert_true(isnan(q->methods[m].coastdown_return));
+        assert_true(isnan(q->methods[m].hysteresis_width));
+        assert_true(isnan(q->methods[m].coastdown_lowest));
+    }
+    assert_int_equal(q->methods[RBS_METHOD_TRAD].n_speeds, 2);
+    rbs_results_free(q);
+    free(old);
+    free(s);
+    expect_error("\"coastdown\": {\n", "\"coastdown\": 7, \"x\": {\n",
+                 "results.json: methods.traditional.coastdown: expected an object");
+    expect_error("\"coastdown\": true", "\"coastdown\": 1", "results.json: sweep.coastdown: expected true or false");
+    expect_error("\"hysteresis_width\": 36.625", "\"hysteresis_width\": \"wide\"",
+                 "results.json: methods.traditional.hysteresis_width: expected a number or null, found string");
 }
 
 static void test_mask_timings(void **state)
@@ -515,7 +606,7 @@ int main(void)
         cmocka_unit_test(test_roundtrip_bytes), cmocka_unit_test(test_mask_timings),
         cmocka_unit_test(test_errors),          cmocka_unit_test(test_bad_inputs),
         cmocka_unit_test(test_one_method),      cmocka_unit_test(test_csv),
-        cmocka_unit_test(test_every_field_required),
+        cmocka_unit_test(test_every_field_required), cmocka_unit_test(test_coastdown_optional),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -10,7 +10,12 @@
  *  - chaining: each continuation speed starts from the previous speed's final state (re-run here), a
  *    coastdown from the next higher speed's, speeds stored ascending either way;
  *  - thread count does not change one byte of results.json (timings masked), in continuation (parallel
- *    over methods) and independent (parallel over speeds) mode;
+ *    over methods, each with its coast-down) and independent (parallel over speeds) mode;
+ *  - the coast-down branch of a continuation sweep: its first speed is the top speed started from the
+ *    run-up's final state there (re-run), each next one from the previous one's end, descending; it stops
+ *    exactly RBS_COAST_BELOW steps below the return of period-1 (found here from the spreads directly),
+ *    or at the first speed; its fields (return speed, hysteresis width, lowest speed) follow; with
+ *    coast-down off (or in independent mode) there is no branch and the run-up is bit-identical;
  *  - contact at some speeds does not stop the sweep: later speeds have results and the chain restarts from
  *    the static equilibrium;
  *  - a diverging (NaN) run is an outcome ("diverged"), reported without poisoning anything else: the other
@@ -38,6 +43,7 @@
 #define STEP 50.0
 #define REVS 200u
 #define TRANS 140u
+#define REVS_LONG 600u /* a coast-down speed continued (test_coastdown_branch) */
 
 /* State shared by the tests of this file (test code only; the library keeps no globals). */
 typedef struct fixture {
@@ -201,6 +207,8 @@ static void test_threads_byte_identical(void **state)
     rbs_results *c1 = get(fx, &fx->cont1, RBS_MODE_CONTINUATION, 1);
     assert_int_equal(c2->threads, 2);
     assert_int_equal(c1->threads, 1);
+    for (int k = 0; k < RBS_NMETHODS; k++) /* the comparison covers the coast-downs */
+        assert_true(c1->methods[k].n_coast >= 1 && c2->methods[k].n_coast == c1->methods[k].n_coast);
     compare_masked(c1, c2, "continuation");
     rbs_results *i2 = get(fx, &fx->ind2, RBS_MODE_INDEPENDENT, 2);
     rbs_results *i1 = get(fx, &fx->ind1, RBS_MODE_INDEPENDENT, 1);
@@ -362,6 +370,162 @@ static void test_coastdown(void **state)
     }
     assert_true(compared >= 5);
     rbs_results_free(r);
+}
+
+/* ---- the coast-down branch of a continuation sweep ---- */
+
+/* disk spread (x1, y1) of a speed, computed here from its Poincare points */
+static double disk_spread_of(const rbs_speed_result *s)
+{
+    double w = 0.0;
+    for (int q = 0; q < 2; q++) {
+        double lo = INFINITY, hi = -INFINITY;
+        for (size_t i = 0; i < s->n_poincare; i++) {
+            lo = fmin(lo, s->poincare[i * RBS_NPC + (size_t)q]);
+            hi = fmax(hi, s->poincare[i * RBS_NPC + (size_t)q]);
+        }
+        w = fmax(w, hi - lo);
+    }
+    return w;
+}
+
+static void test_coastdown_branch(void **state)
+{
+    fixture *fx = *state;
+    rbs_results *r = get(fx, &fx->cont2, RBS_MODE_CONTINUATION, 2);
+    rbs_sweep_opts o;
+    opts_for(fx, &o, RBS_MODE_CONTINUATION, 2, 0);
+    assert_int_equal(r->coastdown, 1);
+    for (int k = 0; k < RBS_NMETHODS; k++) {
+        const rbs_method_result *mr = &r->methods[k];
+        const size_t n = mr->n_speeds, nc = mr->n_coast;
+        assert_non_null(mr->coast);
+        assert_int_equal(mr->cap_coast, n);
+        assert_true(nc >= 2 && nc <= n);
+        for (size_t j = 0; j < nc; j++) {
+            assert_true(mr->coast[j].speed == mr->speeds[n - 1 - j].speed); /* descending from the top */
+            assert_int_equal(mr->coast[j].outcome, RBS_OUTCOME_OK);
+            assert_true(mr->coast[j].n_poincare > 0);
+            assert_int_equal(mr->coast[j].n_spectrum, 0); /* spectra only on the run-up */
+            assert_null(mr->coast[j].spectrum_y1);
+            assert_true(isfinite(mr->coast[j].comp1x[1]) && mr->coast[j].comp1x[1] > 0.0);
+        }
+        /* the first coast-down speed starts where the run-up's top speed ended; then the chain goes on */
+        double fin[RBS_NSTATE];
+        rerun_final(&fx->v.model, k, &o, &mr->speeds[n - 1], fin);
+        assert_memory_equal(mr->coast[0].start_state, fin, sizeof fin);
+        for (size_t j = 1; j < nc && j < 3; j++) {
+            rerun_final(&fx->v.model, k, &o, &mr->coast[j - 1], fin);
+            assert_memory_equal(mr->coast[j].start_state, fin, sizeof fin);
+        }
+        /* the return of period-1, found here from the spreads: first <= 1e-3 C after one above */
+        size_t ret = nc;
+        int left = 0;
+        for (size_t j = 0; j < nc && ret == nc; j++) {
+            const double w = disk_spread_of(&mr->coast[j]);
+            if (w > 1e-3)
+                left = 1;
+            else if (left)
+                ret = j;
+        }
+        assert_int_equal(rbs_analysis_coastdown_return(mr->coast, nc), ret);
+        if (ret < nc) {
+            assert_int_equal(nc - 1, ret + RBS_COAST_BELOW); /* stopped 5 steps below the return */
+            assert_true(mr->coastdown_return == mr->coast[ret].speed);
+            assert_true(mr->hysteresis_width == mr->events[RBS_EV_BIFURCATION].value - mr->coastdown_return);
+        } else {
+            assert_int_equal(nc, n);
+            assert_true(isnan(mr->coastdown_return) && isnan(mr->hysteresis_width));
+        }
+        assert_true(mr->coastdown_lowest == mr->coast[nc - 1].speed);
+        /* pump-default on this coarse grid (measured, printed): VP returns one grid step below the run-up's
+         * loss (740 -> 690), traditional two (740 -> 640). Hysteresis or slow transients? Every coast-down
+         * speed above the return whose run-up is period-1 is continued here for REVS_LONG revolutions from
+         * the coast-down's start: it must settle on the run-up's period-1 orbit (then the extra width is the
+         * finite window, not a coexisting attractor). */
+        print_message("%-11s coarse grid: bifurcation %.0f, coast-down return %.0f, width %.0f rad/s, stopped at %.0f "
+                      "(%zu of %zu speeds)\n",
+                      rbs_method_name(k), mr->events[RBS_EV_BIFURCATION].value, mr->coastdown_return,
+                      mr->hysteresis_width, mr->coastdown_lowest, nc, n);
+        assert_true(ret < nc);
+        assert_true(mr->hysteresis_width >= 0.0); /* run-up bias upward, coast-down bias downward */
+        for (size_t j = 0; j < ret; j++) {
+            const rbs_speed_result *up = &mr->speeds[n - 1 - j], *dn = &mr->coast[j];
+            if (disk_spread_of(up) > 1e-3)
+                continue;
+            rbs_sim_opts so;
+            sim_opts_like_sweep(&o, &so);
+            so.revolutions = REVS_LONG;
+            so.transient = REVS_LONG - (REVS - TRANS);
+            so.early_exit = 0;
+            rbs_rotor *rot = NULL;
+            rbs_integrator *it = NULL;
+            rbs_sim_result *res = NULL;
+            rbs_error err;
+            assert_int_equal(rbs_rotor_new(&rot, &fx->v.model, k, &err), RBS_OK);
+            assert_int_equal(rbs_rotor_set_speed(rot, dn->speed, o.fast, &err), RBS_OK);
+            assert_int_equal(rbs_integrator_new(&it, RBS_NSTATE, &err), RBS_OK);
+            assert_int_equal(rbs_sim_result_new(&res, &so, &err), RBS_OK);
+            assert_int_equal(rbs_sim_run(rot, it, &so, dn->start_state, res, &err), RBS_OK);
+            rbs_speed_result tmp = {.n_poincare = res->n_poincare, .poincare = res->poincare};
+            const double w_long = disk_spread_of(&tmp);
+            double dmax = 0.0;
+            for (int q = 0; q < 4; q++)
+                dmax = fmax(dmax, fabs(res->poincare[(res->n_poincare - 1) * RBS_NPC + (size_t)q] -
+                                       up->poincare[(up->n_poincare - 1) * RBS_NPC + (size_t)q]));
+            print_message("            %.0f rad/s: coast-down spread %.3g C in its window, %.3g C after %u revolutions; "
+                          "%.3g C from the run-up's orbit\n",
+                          dn->speed, disk_spread_of(dn), w_long, REVS_LONG, dmax);
+            assert_true(disk_spread_of(dn) > 1e-3);
+            assert_true(w_long <= 1e-3);
+            assert_true(dmax <= 1e-3);
+            rbs_sim_result_free(res);
+            rbs_integrator_free(it);
+            rbs_rotor_free(rot);
+        }
+    }
+    /* independent mode has no coast-down */
+    rbs_results *i2 = get(fx, &fx->ind2, RBS_MODE_INDEPENDENT, 2);
+    assert_int_equal(i2->coastdown, 0);
+    for (int k = 0; k < RBS_NMETHODS; k++) {
+        assert_null(i2->methods[k].coast);
+        assert_true(isnan(i2->methods[k].coastdown_return));
+    }
+}
+
+/* Coast-down off: no branch, the run-up bit-identical to the one with coast-down. On 90..290 rad/s
+ * (period-1 throughout) the coast-down never leaves period-1, so it has no return and runs to the bottom. */
+static void test_coastdown_off(void **state)
+{
+    fixture *fx = *state;
+    rbs_sweep_opts o;
+    opts_for(fx, &o, RBS_MODE_CONTINUATION, 2, 290.0);
+    rbs_results *on = run_sweep(&fx->v, &fx->v.model, &o);
+    o.coastdown = 0;
+    rbs_results *off = run_sweep(&fx->v, &fx->v.model, &o);
+    assert_int_equal(on->coastdown, 1);
+    assert_int_equal(off->coastdown, 0);
+    for (int k = 0; k < RBS_NMETHODS; k++) {
+        const rbs_method_result *a = &on->methods[k], *b = &off->methods[k];
+        assert_int_equal(a->n_speeds, 5);
+        assert_int_equal(a->n_coast, 5);
+        assert_true(a->coast[4].speed == 90.0 && a->coastdown_lowest == 90.0);
+        assert_true(isnan(a->coastdown_return) && isnan(a->hysteresis_width));
+        assert_null(b->coast);
+        assert_int_equal(b->n_coast, 0);
+        assert_true(isnan(b->coastdown_lowest));
+        for (size_t i = 0; i < a->n_speeds; i++) {
+            assert_memory_equal(a->speeds[i].start_state, b->speeds[i].start_state, sizeof a->speeds[i].start_state);
+            assert_memory_equal(a->speeds[i].amplitude, b->speeds[i].amplitude, sizeof a->speeds[i].amplitude);
+            assert_int_equal(a->speeds[i].n_spectrum, b->speeds[i].n_spectrum);
+            assert_memory_equal(a->speeds[i].spectrum_y2, b->speeds[i].spectrum_y2,
+                                a->speeds[i].n_spectrum * sizeof(double));
+        }
+        /* more work with the coast-down, counted */
+        assert_true(a->rhs_evals > b->rhs_evals);
+    }
+    rbs_results_free(on);
+    rbs_results_free(off);
 }
 
 /* ---- contact ---- */
@@ -610,6 +774,8 @@ int main(void)
         cmocka_unit_test(test_continuation_vs_independent),
         cmocka_unit_test(test_chaining_continuation),
         cmocka_unit_test(test_coastdown),
+        cmocka_unit_test(test_coastdown_branch),
+        cmocka_unit_test(test_coastdown_off),
         cmocka_unit_test(test_contact_does_not_stop),
         cmocka_unit_test(test_diverged_run),
         cmocka_unit_test(test_diverged_speed_in_sweep),

@@ -8,7 +8,8 @@
  * from the attractor the run-up ended on), storing the same per-speed records in methods[].coast. It
  * stops once it has run RBS_COAST_BELOW grid steps below the speed where period-1 returns
  * (rbs_analysis_coastdown_return), else at the first speed. No linear modes (the run-up's are the same
- * speeds) and no histories are computed on the coast-down.
+ * speeds), no histories and no spectrum arrays are kept on the coast-down (its 1x and sub-synchronous
+ * components are; the spectra would add about 3.5 MB to results.json of pump-default for no figure).
  * Work items (one chain per method, run-up + coast-down, or one (method, speed) in independent mode) run
  * under OpenMP with a dynamic schedule. The coast-down depends on its run-up's final state, so a method's
  * up and down stay in one item on one thread: on 2 threads one thread runs VP up then down, the other
@@ -226,9 +227,10 @@ int rbs_sweep_prepare(const rbs_model *m, const rbs_sweep_opts *o, rbs_results *
     return RBS_OK;
 }
 
-/* Store one finished simulation into its slot. */
+/* Store one finished simulation into its slot; spectra: keep the spectrum arrays (the components read
+ * from them are stored either way). */
 static int store_speed(workspace *w, const rbs_sweep_opts *o, const rbs_sim_result *res, rbs_speed_result *sr,
-                       rbs_error *err)
+                       int spectra, rbs_error *err)
 {
     sr->outcome = res->outcome;
     sr->outcome_rev = res->outcome_rev;
@@ -254,22 +256,25 @@ static int store_speed(workspace *w, const rbs_sweep_opts *o, const rbs_sim_resu
     size_t nb = (size_t)floor(o->max_order * (double)kept) + 1;
     if (nb > rbs_spectrum_bins(w->spec))
         nb = rbs_spectrum_bins(w->spec);
-    sr->spectrum_y1 = malloc(nb * sizeof(double));
-    sr->spectrum_y2 = malloc(nb * sizeof(double));
-    if (!sr->poincare || !sr->spectrum_y1 || !sr->spectrum_y2)
+    if (spectra) {
+        sr->spectrum_y1 = malloc(nb * sizeof(double));
+        sr->spectrum_y2 = malloc(nb * sizeof(double));
+    }
+    if (!sr->poincare || (spectra && (!sr->spectrum_y1 || !sr->spectrum_y2)))
         return rbs_error_set(err, RBS_ENOMEM, "out of memory");
     memcpy(sr->poincare, res->poincare, res->n_poincare * RBS_NPC * sizeof(double));
     sr->n_poincare = res->n_poincare;
     double spread, div;
     sr->motion = rbs_analysis_motion(sr->poincare, sr->n_poincare, RBS_NPC, &sr->period, &spread, &div);
-    sr->n_spectrum = nb;
+    sr->n_spectrum = spectra ? nb : 0;
     const double *sig[2] = {res->spec_y1, res->spec_y2};
     for (int c = 0; c < 2; c++) {
         if (res->n_spec != rbs_spectrum_length(w->spec))
             return rbs_error_set(err, RBS_ENUMERIC, "spectrum: %zu samples, expected %zu", res->n_spec,
                                  rbs_spectrum_length(w->spec));
         rbs_spectrum_amplitude(w->spec, sig[c], w->amp);
-        memcpy(c == 0 ? sr->spectrum_y1 : sr->spectrum_y2, w->amp, nb * sizeof(double));
+        if (spectra)
+            memcpy(c == 0 ? sr->spectrum_y1 : sr->spectrum_y2, w->amp, nb * sizeof(double));
         rbs_analysis_components(w->amp, rbs_spectrum_bins(w->spec), (unsigned)kept, &sr->comp1x[c], &sr->comp_half[c],
                                 &sr->half_order[c]);
     }
@@ -341,7 +346,7 @@ static int run_chain(workspace *w, const rbs_sweep_opts *o, int method, rbs_spee
         if (st != RBS_OK)
             break;
         *nfev += w->res->stats.nfev;
-        st = store_speed(w, o, w->res, sr, err);
+        st = store_speed(w, o, w->res, sr, !coast, err);
         if (w->res->outcome == RBS_OUTCOME_OK) {
             memcpy(y, w->res->final_state, RBS_NSTATE * sizeof *y);
             *have_prev = 1;
