@@ -14,7 +14,10 @@
 int rbs_results_write(const rbs_results *r, const char *path, int mask_timings, rbs_error *err);
 
 /* Read results.json written by rbs_results_write; every missing or mistyped field is an error naming
- * the JSON path. */
+ * the JSON path. Optional (files written before they existed still read): sweep.coastdown (false when
+ * absent), methods.<m>.coastdown (the coast-down branch: {"speeds": [...]}, the same per-speed objects as
+ * methods.<m>.speeds, in run order, i.e. descending; absent: no branch) and the real_opt method fields
+ * (NaN when absent). */
 int rbs_results_read(rbs_results **out, const char *path, rbs_error *err);
 int rbs_results_parse(rbs_results **out, const char *buf, size_t len, const char *name, rbs_error *err);
 

@@ -13,7 +13,9 @@
  *   Reader: json_loadb, then a walk that keeps the JSON path of the value being read, so every
  *   missing or mistyped field is an error naming it, e.g.
  *   "results.json: methods.vp.speeds[3].amplitude.x1: expected a number, found string".
- *   Keys the reader does not know are ignored (newer writers may add fields).
+ *   Keys the reader does not know are ignored (newer writers may add fields). Keys added later are
+ *   optional on reading (sweep.coastdown, methods.<m>.coastdown, real_opt method fields), so files of
+ *   earlier versions still read; within them every field is required as usual.
  *   write -> read -> write is byte-identical (tests/test_results.c).
  *   The fixed fields of a speed and a method are not named here: the writer, the reader and the CSV
  *   walk the rows of RBS_SPEED_FIELDS and RBS_METHOD_FIELDS (rbs/result_fields.h, as data from
