@@ -29,12 +29,31 @@ static void test_alloc(void **state)
         for (int e = 0; e < RBS_NEVENTS; e++)
             assert_true(isnan(r->methods[m].events[e].value));
         assert_true(isnan(r->methods[m].linear_critical));
+        assert_true(isnan(r->methods[m].coastdown_return) && isnan(r->methods[m].hysteresis_width) &&
+                    isnan(r->methods[m].coastdown_lowest));
+        assert_null(r->methods[m].coast);
     }
     assert_true(isnan(r->seal_shaft_ratio));
     assert_int_equal(rbs_results_alloc_method(r, 2, 3, &err), RBS_EINVAL);
     assert_int_equal(rbs_results_alloc_method(NULL, 0, 3, &err), RBS_EINVAL);
     assert_int_equal(rbs_results_alloc_method(r, RBS_METHOD_VP, (size_t)-1, &err), RBS_ENOMEM);
     assert_int_equal(rbs_results_alloc_method(r, RBS_METHOD_VP, 7, &err), RBS_OK);
+    /* the coast-down branch: its own allocation, errors, release by n = 0 and by alloc_method */
+    assert_int_equal(rbs_results_alloc_coast(r, 2, 3, &err), RBS_EINVAL);
+    assert_int_equal(rbs_results_alloc_coast(NULL, 0, 3, &err), RBS_EINVAL);
+    assert_int_equal(rbs_results_alloc_coast(r, RBS_METHOD_VP, (size_t)-1, &err), RBS_ENOMEM);
+    assert_int_equal(rbs_results_alloc_coast(r, RBS_METHOD_VP, 7, &err), RBS_OK);
+    assert_int_equal(r->methods[RBS_METHOD_VP].cap_coast, 7);
+    assert_int_equal(r->methods[RBS_METHOD_VP].n_coast, 0);
+    assert_true(isnan(r->methods[RBS_METHOD_VP].coast[6].speed));
+    r->methods[RBS_METHOD_VP].coast[2].poincare = malloc(8 * sizeof(double)); /* freed by the release */
+    assert_int_equal(rbs_results_alloc_coast(r, RBS_METHOD_VP, 0, &err), RBS_OK);
+    assert_null(r->methods[RBS_METHOD_VP].coast);
+    assert_int_equal(r->methods[RBS_METHOD_VP].cap_coast, 0);
+    assert_int_equal(rbs_results_alloc_coast(r, RBS_METHOD_VP, 2, &err), RBS_OK);
+    r->methods[RBS_METHOD_VP].coast[1].spectrum_y1 = malloc(8 * sizeof(double));
+    assert_int_equal(rbs_results_alloc_method(r, RBS_METHOD_VP, 7, &err), RBS_OK); /* releases the branch */
+    assert_null(r->methods[RBS_METHOD_VP].coast);
     rbs_method_result *M = &r->methods[RBS_METHOD_VP];
     assert_int_equal(M->present, 1);
     assert_int_equal(M->n_speeds, 7);
@@ -166,6 +185,19 @@ static void test_field_table(void **state)
     assert_string_equal(mf[0].member, "linear_critical");
     assert_int_equal(mf[0].offset, offsetof(rbs_method_result, linear_critical));
     assert_string_equal(mf[0].json, "linear_critical_speed");
+    /* the coast-down's rows: optional on reading (real_opt), after linear_critical */
+    const char *cm[] = {"coastdown_return", "hysteresis_width", "coastdown_lowest"};
+    const char *cj[] = {"coastdown_return_speed", "hysteresis_width", "coastdown_lowest_speed"};
+    const size_t co[] = {offsetof(rbs_method_result, coastdown_return), offsetof(rbs_method_result, hysteresis_width),
+                         offsetof(rbs_method_result, coastdown_lowest)};
+    assert_true(nm >= 4);
+    for (int i = 0; i < 3; i++) {
+        assert_string_equal(mf[1 + i].member, cm[i]);
+        assert_string_equal(mf[1 + i].json, cj[i]);
+        assert_int_equal(mf[1 + i].offset, co[i]);
+        assert_int_equal(mf[1 + i].type, RBS_FT_REAL_OPT);
+        assert_int_equal(mf[1 + i].n, 1);
+    }
     size_t n2;
     assert_ptr_equal(rbs_speed_fields(&n2), fs);
     assert_int_equal(n2, nf);

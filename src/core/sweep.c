@@ -282,11 +282,11 @@ static int store_speed(workspace *w, const rbs_sweep_opts *o, const rbs_sim_resu
 }
 
 /* Count one finished speed for the progress callback. */
-static void tick(const rbs_sweep_opts *o, int method, double speed, size_t *done, size_t total, size_t by)
+static void tick(const rbs_sweep_opts *o, int method, double speed, size_t *done, size_t total)
 {
     size_t d;
 #pragma omp atomic capture
-    d = *done += by;
+    d = ++*done;
     if (o->progress)
         o->progress(o->progress_ud, method, speed, d, total);
 }
@@ -338,7 +338,7 @@ static int run_chain(workspace *w, const rbs_sweep_opts *o, int method, rbs_spee
                 sr->outcome_rev = 0;
                 sr->motion = RBS_MOTION_DIVERGED;
                 *have_prev = 0;
-                tick(o, method, sr->speed, done, total, 1);
+                tick(o, method, sr->speed, done, total);
                 continue;
             }
         }
@@ -353,7 +353,7 @@ static int run_chain(workspace *w, const rbs_sweep_opts *o, int method, rbs_spee
         } else {
             *have_prev = 0;
         }
-        tick(o, method, sr->speed, done, total, 1);
+        tick(o, method, sr->speed, done, total);
         if (coast && st == RBS_OK) {
             /* the coast-down rule: RBS_COAST_BELOW grid steps below the return of period-1 */
             const size_t ret = rbs_analysis_coastdown_return(S, k + 1);
@@ -364,8 +364,8 @@ static int run_chain(workspace *w, const rbs_sweep_opts *o, int method, rbs_spee
         }
     }
     *ran = k;
-    if (coast && st == RBS_OK && k < count)
-        tick(o, method, S[k - 1].speed, done, total, count - k); /* the speeds it did not need */
+    for (size_t j = k; coast && st == RBS_OK && j < count; j++)
+        tick(o, method, S[k - 1].speed, done, total); /* the speeds it did not need, one call each */
     return st;
 }
 
