@@ -133,8 +133,9 @@ typedef struct rbs_results {
 int rbs_results_new(rbs_results **out, rbs_error *err);
 void rbs_results_free(rbs_results *r);
 
-/* Allocate per-speed storage of one method (frees earlier storage): speeds and modes, n_speeds each,
- * zeroed with speed, max_re and equilibrium set to NAN; sets present = 1. */
+/* Allocate per-speed storage of one method (frees earlier storage, the coast-down branch included):
+ * speeds and modes, n_speeds each, zeroed with speed, max_re and equilibrium set to NAN; every real
+ * field of RBS_METHOD_FIELDS set to NAN; sets present = 1. */
 int rbs_results_alloc_method(rbs_results *r, int method, size_t n_speeds, rbs_error *err);
 
 /* Allocate n zeroed coast-down slots of one method (frees earlier ones; n_coast = 0, cap_coast = n, speeds

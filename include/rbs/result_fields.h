@@ -55,8 +55,9 @@
 
 /* RBS_METHOD_FIELDS(S, A): the scalar fields of one method's results (rbs_method_result), written to
  * results.json after its "events" object (csv and fmt unused: a method has no CSV row; not carried by
- * MPI: rank 0 computes them in rbs_sweep_finish). Same row syntax and one-edit rule as above; the value
- * is computed in rbs_sweep_finish (e.g. in rbs_analysis_events, rbs_analysis_coastdown). A row added
+ * MPI: rank 0 computes them in rbs_sweep_finish). Same row syntax and one-edit rule as above (real rows
+ * start as NaN: rbs_results_new and rbs_results_alloc_method walk the table); the value is computed in
+ * rbs_sweep_finish (e.g. in rbs_analysis_events, rbs_analysis_coastdown). A row added
  * later uses real_opt, so that files written before it still read (the value is then NaN). */
 #define RBS_METHOD_FIELDS(S, A)                                                                                    \
     S(real, linear_critical, "linear_critical_speed", NULL, NULL) /* linearised first critical speed [rad/s] */   \

@@ -182,14 +182,27 @@ static void method_release(rbs_method_result *m)
     m->n_speeds = 0;
 }
 
+/* Every real row of RBS_METHOD_FIELDS to NaN ("not computed"), by walking the table. */
+static void method_fields_nan(rbs_method_result *m)
+{
+    for (size_t i = 0; i < sizeof METHOD_FIELDS / sizeof METHOD_FIELDS[0]; i++) {
+        const rbs_field *f = &METHOD_FIELDS[i];
+        if (f->type != RBS_FT_REAL && f->type != RBS_FT_REAL_REQ && f->type != RBS_FT_REAL_OPT)
+            continue;
+        for (size_t k = 0; k < f->n; k++) {
+            const double nan = NAN;
+            memcpy((char *)m + f->offset + k * sizeof nan, &nan, sizeof nan);
+        }
+    }
+}
+
 static void method_init(rbs_method_result *m, int method)
 {
     memset(m, 0, sizeof *m);
     m->method = method;
     for (int e = 0; e < RBS_NEVENTS; e++)
         m->events[e].value = NAN;
-    m->linear_critical = NAN;
-    m->coastdown_return = m->hysteresis_width = m->coastdown_lowest = NAN;
+    method_fields_nan(m);
 }
 
 int rbs_results_new(rbs_results **out, rbs_error *err)
@@ -247,6 +260,7 @@ int rbs_results_alloc_method(rbs_results *r, int method, size_t n_speeds, rbs_er
     m->modes = md;
     m->n_speeds = n_speeds;
     m->present = 1;
+    method_fields_nan(m); /* new per-speed data: the method's derived fields are not computed yet */
     return RBS_OK;
 }
 

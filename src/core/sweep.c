@@ -221,8 +221,6 @@ int rbs_sweep_prepare(const rbs_model *m, const rbs_sweep_opts *o, rbs_results *
         }
         for (int e = 0; e < RBS_NEVENTS; e++)
             mr->events[e].value = NAN;
-        mr->linear_critical = NAN;
-        mr->coastdown_return = mr->hysteresis_width = mr->coastdown_lowest = NAN;
     }
     return RBS_OK;
 }

@@ -1077,10 +1077,6 @@ static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
             return 0;
     }
     leave(c, old);
-    size_t nf;
-    const rbs_field *fs = rbs_method_fields(&nf);
-    if (!read_fields(c, o, m, fs, nf))
-        return 0;
 
     json_t *sp = get_arr(c, o, "speeds", &old);
     if (!sp)
@@ -1089,6 +1085,13 @@ static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
     rbs_error e2;
     if (rbs_results_alloc_method(r, method, n, &e2) != RBS_OK)
         return failm(c, e2.msg);
+    leave(c, old);
+    /* the method's fields after the allocation (which resets them to NaN) */
+    size_t nf;
+    const rbs_field *fs = rbs_method_fields(&nf);
+    if (!read_fields(c, o, m, fs, nf))
+        return 0;
+    sp = get_arr(c, o, "speeds", &old);
     for (size_t i = 0; i < n; i++) {
         size_t oi = enter_index(c, i);
         if (!read_speed(c, json_array_get(sp, i), &m->speeds[i]))
