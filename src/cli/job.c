@@ -111,6 +111,7 @@ int rbs_job_parse_option(rbs_job_args *a, const char *name, const char *value)
     if (!strcmp(name, "quiet")) { a->quiet = 1; return 1; }
     if (!strcmp(name, "no-fast-path")) { a->fast = 0; return 1; }
     if (!strcmp(name, "no-early-exit")) { a->early_exit = 0; return 1; }
+    if (!strcmp(name, "no-coastdown")) { a->no_coastdown = 1; return 1; }
     return 0;
 }
 
@@ -215,10 +216,11 @@ static void cache_key(const rbs_results *now, const rbs_sweep_opts *o, char *buf
     snprintf(buf, n,
              "rbsreport cache key 1\ntool_version %s\nini_sha256 %s\nsamples_sha256 %s\n"
              "start %.17g\nstop %.17g\nstep %.17g\nrevolutions %u\ntransient %u\ntolerance %.17g\nmode %s\n"
-             "vp %d\ntraditional %d\nfast_path %d\nearly_exit %d\n",
+             "vp %d\ntraditional %d\nfast_path %d\nearly_exit %d\ncoastdown %d\n",
              now->tool_version, now->ini_sha256, now->samples_sha256, s->start, s->stop, s->step, s->revolutions,
              s->transient, s->tolerance, rbs_mode_name(s->mode), !!o->run_method[RBS_METHOD_VP],
-             !!o->run_method[RBS_METHOD_TRAD], !!o->fast, !!o->early_exit);
+             !!o->run_method[RBS_METHOD_TRAD], !!o->fast, !!o->early_exit,
+             rbs_sweep_coastdown_on(o));
 }
 
 size_t rbs_job_set_names(const char *const **names)
@@ -280,6 +282,7 @@ static int prepare(const char *ini, const rbs_job_args *a, rbs_variant *v, rbs_s
     o->threads = a->threads;
     o->fast = a->fast;
     o->early_exit = a->early_exit;
+    o->coastdown = !a->no_coastdown;
     o->cancel = (volatile const int *)a->cancel;
     return RBS_OK;
 }

@@ -13,7 +13,9 @@
  *   Reader: json_loadb, then a walk that keeps the JSON path of the value being read, so every
  *   missing or mistyped field is an error naming it, e.g.
  *   "results.json: methods.vp.speeds[3].amplitude.x1: expected a number, found string".
- *   Keys the reader does not know are ignored (newer writers may add fields).
+ *   Keys the reader does not know are ignored (newer writers may add fields). Keys added later are
+ *   optional on reading (sweep.coastdown, methods.<m>.coastdown, real_opt method fields), so files of
+ *   earlier versions still read; within them every field is required as usual.
  *   write -> read -> write is byte-identical (tests/test_results.c).
  *   The fixed fields of a speed and a method are not named here: the writer, the reader and the CSV
  *   walk the rows of RBS_SPEED_FIELDS and RBS_METHOD_FIELDS (rbs/result_fields.h, as data from
@@ -203,6 +205,7 @@ static json_t *build_sweep(builder *b, const rbs_results *r)
     put(b, s, "spectrum_samples_per_rev", uint_(b, r->spectrum_spr));
     put(b, s, "spectrum_order_step", num(b, r->spectrum_order_step));
     put(b, s, "early_exit", chk(b, json_boolean(r->early_exit)));
+    put(b, s, "coastdown", chk(b, json_boolean(r->coastdown)));
     return s;
 }
 
@@ -235,6 +238,7 @@ static json_t *field_json(builder *b, const void *rec, const rbs_field *f, size_
 {
     switch (f->type) {
     case RBS_FT_REAL:
+    case RBS_FT_REAL_OPT:
     case RBS_FT_REAL_REQ: return num(b, field_real(rec, f, k));
     case RBS_FT_UINT: return uint_(b, field_uint(rec, f, k));
     case RBS_FT_COUNT: return chk(b, json_integer(field_int(rec, f, k)));
@@ -334,6 +338,15 @@ static json_t *build_method(builder *b, const rbs_method_result *m)
         push(b, hs, x);
     }
     put(b, o, "histories", hs);
+    if (m->coast) {
+        /* the coast-down branch: speeds in run order (descending), the same records as "speeds" */
+        json_t *cd = chk(b, json_object());
+        json_t *cs = chk(b, json_array());
+        for (size_t i = 0; i < m->n_coast && cs; i++)
+            push(b, cs, build_speed(b, &m->coast[i]));
+        put(b, cd, "speeds", cs);
+        put(b, o, "coastdown", cd);
+    }
     return o;
 }
 
@@ -433,6 +446,7 @@ int rbs_results_write_csv(FILE *f, const rbs_method_result *mr, rbs_error *err)
                     fputc(',', f);
                 switch (F->type) {
                 case RBS_FT_REAL:
+                case RBS_FT_REAL_OPT:
                 case RBS_FT_REAL_REQ: fprintf(f, F->fmt, field_real(s, F, k)); break;
                 case RBS_FT_UINT: fprintf(f, F->fmt, field_uint(s, F, k)); break;
                 case RBS_FT_COUNT: fprintf(f, F->fmt, field_int(s, F, k)); break;
@@ -810,6 +824,9 @@ static int read_sweep(rd *c, const json_t *root, rbs_results *r)
         !get_num(c, s, "spectrum_order_step", &r->spectrum_order_step, 0) ||
         !get_bool(c, s, "early_exit", &r->early_exit))
         return 0;
+    r->coastdown = 0; /* absent in files written before coast-downs existed */
+    if (json_object_get(s, "coastdown") && !get_bool(c, s, "coastdown", &r->coastdown))
+        return 0;
     leave(c, o0);
 
     json_t *rep = get_obj(c, root, "report", &o0);
@@ -870,8 +887,9 @@ static int read_value(rd *c, const json_t *v, void *rec, const rbs_field *f, siz
 {
     switch (f->type) {
     case RBS_FT_REAL:
+    case RBS_FT_REAL_OPT:
     case RBS_FT_REAL_REQ:
-        return as_num(c, v, field_at(rec, f, k, sizeof(double)), f->type == RBS_FT_REAL);
+        return as_num(c, v, field_at(rec, f, k, sizeof(double)), f->type != RBS_FT_REAL_REQ);
     case RBS_FT_UINT:
     case RBS_FT_COUNT: {
         unsigned long long u;
@@ -910,6 +928,14 @@ static int read_fields(rd *c, const json_t *obj, void *rec, const rbs_field *fs,
         if (!f->json)
             continue;
         size_t old;
+        if (f->type == RBS_FT_REAL_OPT && !json_object_get(obj, f->json)) {
+            /* a field newer than the file: NaN for every element */
+            for (size_t k = 0; k < f->n; k++) {
+                const double nan = NAN;
+                memcpy(field_at(rec, f, k, sizeof nan), &nan, sizeof nan);
+            }
+            continue;
+        }
         if (!f->keys) {
             const json_t *v = field(c, obj, f->json, &old);
             if (!read_value(c, v, rec, f, 0))
@@ -997,10 +1023,6 @@ static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
             return 0;
     }
     leave(c, old);
-    size_t nf;
-    const rbs_field *fs = rbs_method_fields(&nf);
-    if (!read_fields(c, o, m, fs, nf))
-        return 0;
 
     json_t *sp = get_arr(c, o, "speeds", &old);
     if (!sp)
@@ -1009,6 +1031,13 @@ static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
     rbs_error e2;
     if (rbs_results_alloc_method(r, method, n, &e2) != RBS_OK)
         return failm(c, e2.msg);
+    leave(c, old);
+    /* the method's fields after the allocation (which resets them to NaN) */
+    size_t nf;
+    const rbs_field *fs = rbs_method_fields(&nf);
+    if (!read_fields(c, o, m, fs, nf))
+        return 0;
+    sp = get_arr(c, o, "speeds", &old);
     for (size_t i = 0; i < n; i++) {
         size_t oi = enter_index(c, i);
         if (!read_speed(c, json_array_get(sp, i), &m->speeds[i]))
@@ -1089,6 +1118,34 @@ static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
         leave(c, oi);
     }
     leave(c, old);
+
+    /* the coast-down branch (optional: files without coast-down, or older files, have none) */
+    if (json_object_get(o, "coastdown")) {
+        json_t *cd = get_obj(c, o, "coastdown", &old);
+        if (!cd)
+            return 0;
+        size_t o2;
+        json_t *cs = get_arr(c, cd, "speeds", &o2);
+        if (!cs)
+            return 0;
+        const size_t nc = json_array_size(cs);
+        if (nc > n) {
+            char msg[128];
+            snprintf(msg, sizeof msg, "%zu speeds, more than the run-up's %zu", nc, n);
+            return failm(c, msg);
+        }
+        if (rbs_results_alloc_coast(r, method, n, &e2) != RBS_OK)
+            return failm(c, e2.msg);
+        for (size_t i = 0; i < nc; i++) {
+            size_t oi = enter_index(c, i);
+            if (!read_speed(c, json_array_get(cs, i), &m->coast[i]))
+                return 0;
+            leave(c, oi);
+        }
+        m->n_coast = nc;
+        leave(c, o2);
+        leave(c, old);
+    }
     return 1;
 }
 
