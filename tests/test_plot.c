@@ -415,7 +415,7 @@ static void test_export(void **state)
     assert_non_null(strstr(head, "<?xml"));
     unlink(path);
     snprintf(path, sizeof path, "%s/no/such/a.pdf", dir);
-    assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_PDF, 170, 0, path, &err), RBS_EIO);
+    assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_PDF, 170, 0, path, &err), RBS_EWRITE); /* a write failure (exit 1), from the one file helper */
     assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_PNG, 5, 200, path, &err), RBS_EINVAL);
     unsigned char *px = NULL;
     int pw = 0, ph = 0;

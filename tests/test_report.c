@@ -273,7 +273,7 @@ static void test_report_render_atomic(void **state)
     assert_int_not_equal(stat(path, &st), 0);
     /* unwritable place: error, nothing left */
     snprintf(path, sizeof path, "%s/missing/r.pdf", dir);
-    assert_int_equal(rbs_report_render(r, "nightly", path, NULL, &err), RBS_EIO);
+    assert_int_equal(rbs_report_render(r, "nightly", path, NULL, &err), RBS_EWRITE);
     assert_int_equal(rmdir(dir), 0); /* empty: no temporary files */
     rbs_results_free(r);
 }

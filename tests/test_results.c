@@ -403,7 +403,7 @@ static void test_bad_inputs(void **state)
     assert_non_null(strstr(err.msg, "/nonexistent/results.json"));
     /* cannot write into a missing folder; nothing left behind */
     rbs_results *r = make_results();
-    assert_int_equal(rbs_results_write(r, "/nonexistent-dir/results.json", 0, &err), RBS_EIO);
+    assert_int_equal(rbs_results_write(r, "/nonexistent-dir/results.json", 0, &err), RBS_EWRITE);
     rbs_results_free(r);
     rbs_results_free(NULL);
     assert_string_equal(rbs_motion_name(RBS_MOTION_QUASI), "quasi-periodic");
