@@ -81,6 +81,10 @@ void rbs_canvas_free(rbs_canvas *c);
  * cairo's status / libharu's error code. */
 int rbs_canvas_status(rbs_canvas *c, rbs_error *err);
 
+/* Records a failure of the caller's drawing (e.g. no memory for an image layer) in the sticky status
+ * (ignored when an error is already recorded); what: a short description. */
+void rbs_canvas_set_error(rbs_canvas *c, int status, const char *what);
+
 /* --- state --------------------------------------------------------------------------------------------- */
 void rbs_canvas_save(rbs_canvas *c);
 void rbs_canvas_restore(rbs_canvas *c);

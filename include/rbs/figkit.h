@@ -4,7 +4,7 @@
 #ifndef RBS_FIGKIT_H
 #define RBS_FIGKIT_H
 
-#include <cairo.h>
+#include "rbs/canvas.h"
 #include <stddef.h>
 
 #include "rbs/figures.h"
@@ -43,7 +43,7 @@ size_t rbs_figkit_nearest_speed(const rbs_method_result *m, double speed);
 /* "880", "882.5" or "—" (not finite). */
 void rbs_figkit_fmt_speed(char *buf, size_t len, double v);
 /* White background of a region [pt]. */
-void rbs_figkit_white(cairo_t *cr, double x, double y, double w, double h);
+void rbs_figkit_white(rbs_canvas *cv, double x, double y, double w, double h);
 /* The speed axis of the sweep, padded and rounded outwards to 50 or 10 rad/s. */
 void rbs_figkit_speed_range(const rbs_results *r, double *lo, double *hi);
 /* Event lines of one method on a speed axis; labels staggered so the two methods do not collide. */

@@ -1,5 +1,5 @@
 /* rbs/figures.h — the figure registry (src/render/figures.c): the figures of the report (PLOTS.md), each
- * drawn from an rbs_results onto a region of a cairo context by its family (src/render/fig_*.c), and
+ * drawn from an rbs_results onto a region of a drawing canvas (rbs/canvas.h) by its family (src/render/fig_*.c), and
  * exported alone as PDF, SVG or PNG (src/render/export.c). Captions: rbs/captions.h.
  *
  * A figure instance is one kind plus its parameters (method, coordinate, time history); its id is the
@@ -21,7 +21,7 @@
 #ifndef RBS_FIGURES_H
 #define RBS_FIGURES_H
 
-#include <cairo.h>
+#include "rbs/canvas.h"
 #include <stddef.h>
 
 #include "rbs/error.h"
@@ -65,7 +65,7 @@ typedef struct rbs_figure_kind {
     double (*height)(const rbs_results *r, const rbs_figure *f, double w);
     double aspect;
     /* Draw into (x, y, w, h) [pt] of cr, white background included. */
-    int (*draw)(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f,
+    int (*draw)(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f,
                 rbs_error *err);
 } rbs_figure_kind;
 
@@ -87,8 +87,8 @@ int rbs_figures_all(const rbs_results *r, rbs_figure *out, size_t cap, size_t *n
 /* Height [pt] the figure wants at width w [pt]. */
 double rbs_figure_height(const rbs_results *r, const rbs_figure *f, double w);
 
-/* Draw the figure into (x, y, w, h) [pt] of cr (white background included). */
-int rbs_figure_draw(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r,
+/* Draw the figure into (x, y, w, h) [pt] of cv (white background included). */
+int rbs_figure_draw(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
                     const rbs_figure *f, rbs_error *err);
 
 #endif

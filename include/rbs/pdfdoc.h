@@ -11,6 +11,7 @@
 #include <stddef.h>
 #include <time.h>
 
+#include "rbs/canvas.h"
 #include "rbs/error.h"
 
 #define RBS_PDFDOC_FONT_REGULAR "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf"
@@ -21,6 +22,7 @@ typedef struct rbs_pdfdoc {
     HPDF_Doc pdf;
     HPDF_Encoder enc;             /* UTF-8 (outline titles) */
     HPDF_Font font, bold, mono;   /* DejaVu Sans, Bold, Mono (mono NULL unless asked for) */
+    rbs_canvas_fonts *fonts;      /* the document's font cache (owned), shared with vector figures */
     /* pages */
     double page_w, page_h;        /* size of new pages [pt] */
     HPDF_Page page;               /* current page, NULL before the first */

@@ -9,7 +9,7 @@
 #ifndef RBS_PLOT_H
 #define RBS_PLOT_H
 
-#include <cairo.h>
+#include "rbs/canvas.h"
 #include <stddef.h>
 
 #include "rbs/error.h"
@@ -58,7 +58,7 @@ typedef struct rbs_axis {
 } rbs_axis;
 
 typedef struct rbs_axes {
-    cairo_t *cr;
+    rbs_canvas *cv;
     rbs_box outer;                   /* region given by the caller */
     rbs_box plot;                    /* data area after layout */
     rbs_axis x, y;
@@ -73,18 +73,18 @@ typedef struct rbs_axes {
 /* Text: draw markup at (x, y) with the anchor (ax, ay) in 0..1 of the text box (0,0 = top left), rotated
  * by angle (radians, counter-clockwise on the page). size in pt. The box drawn is returned in *box (may
  * be NULL). Returns RBS_OK or RBS_ELIB (bad markup or cairo error). */
-int rbs_plot_text(cairo_t *cr, double x, double y, const char *markup, double size, double ax, double ay,
+int rbs_plot_text(rbs_canvas *cv, double x, double y, const char *markup, double size, double ax, double ay,
                   double angle, rbs_rgb color, rbs_box *box, rbs_error *err);
 
 /* Unrotated text at (x, y) (anchor ax, ay) shortened with an ellipsis to at most maxw pt. */
-int rbs_plot_text_fit(cairo_t *cr, double x, double y, const char *markup, double size, double maxw, double ax,
+int rbs_plot_text_fit(rbs_canvas *cv, double x, double y, const char *markup, double size, double maxw, double ax,
                       double ay, rbs_rgb color, rbs_error *err);
 
 /* Size of markup at size pt (unrotated). */
-int rbs_plot_text_size(cairo_t *cr, const char *markup, double size, double *w, double *h, rbs_error *err);
+int rbs_plot_text_size(rbs_canvas *cv, const char *markup, double size, double *w, double *h, rbs_error *err);
 
 /* Text wrapped to width w (pt), top-left at (x, y). Height used in *h. */
-int rbs_plot_text_wrapped(cairo_t *cr, double x, double y, double w, const char *markup, double size,
+int rbs_plot_text_wrapped(rbs_canvas *cv, double x, double y, double w, const char *markup, double size,
                           rbs_rgb color, double *h, rbs_error *err);
 
 /* Round-number ticks for [min, max] with at most max_ticks ticks: steps 1, 2, 2.5, 5 × 10^k. Writes the
@@ -96,7 +96,7 @@ void rbs_plot_nice_range(double *min, double *max);
 
 /* Axes in region (x, y, w, h). Set ranges and labels, then rbs_plot_axes_layout, then draw data, then
  * rbs_plot_axes_frame (frame drawn last so it stays on top of the data). */
-void rbs_plot_axes_init(rbs_axes *ax, cairo_t *cr, double x, double y, double w, double h);
+void rbs_plot_axes_init(rbs_axes *ax, rbs_canvas *cv, double x, double y, double w, double h);
 void rbs_plot_axes_range(rbs_axes *ax, double xmin, double xmax, double ymin, double ymax);
 void rbs_plot_axes_labels(rbs_axes *ax, const char *xlabel, const char *ylabel, const char *title);
 /* Choose ticks (thinned until labels do not overlap) and the plot area (labels inside the region). */
@@ -116,10 +116,15 @@ void rbs_plot_unclip(rbs_axes *ax);
 /* Polyline through (x[i*stride], y[i*stride]); non-finite points break the line. */
 void rbs_plot_line(rbs_axes *ax, const double *x, const double *y, size_t n, size_t stride,
                    const rbs_series_style *st);
-/* Markers (or, for RBS_MARK_DOT, small round dots drawn with alpha so dense clouds show density). */
+/* Markers (or, for RBS_MARK_DOT, small round dots drawn with alpha so dense clouds show density). Round
+ * dots (RBS_MARK_DOT, filled circles) are zero-length round-capped strokes; a cloud of at least
+ * RBS_PLOT_CLOUD_MIN dots is drawn as one image layer over the plot area at RBS_PLOT_CLOUD_PX pixels per
+ * point (smaller than vector dots in a PDF; draw it before the axes frame so axes and text stay on top). */
+#define RBS_PLOT_CLOUD_MIN 1500
+#define RBS_PLOT_CLOUD_PX 4.0
 void rbs_plot_scatter(rbs_axes *ax, const double *x, const double *y, size_t n, size_t stride,
                       const rbs_series_style *st);
-void rbs_plot_marker(cairo_t *cr, double x, double y, const rbs_series_style *st);
+void rbs_plot_marker(rbs_canvas *cv, double x, double y, const rbs_series_style *st);
 
 /* Thin vertical line at data x over the plot height with a label (rotated, inside the plot, at the top,
  * moved down below labels placed before it where they would collide; label_frac in 0..1 is the preferred
@@ -141,7 +146,7 @@ int rbs_plot_heatmap(rbs_axes *ax, const double *z, size_t nx, size_t ny, double
 void rbs_plot_contours(rbs_axes *ax, const double *z, size_t nx, size_t ny, double x0, double x1, double y0,
                        double y1, const double *levels, size_t nlev, rbs_rgb color, double lw);
 /* Vertical colour bar in region (x, y, w, h) with its own ticks and label. */
-int rbs_plot_colorbar(cairo_t *cr, double x, double y, double w, double h, double zmin, double zmax, int log,
+int rbs_plot_colorbar(rbs_canvas *cv, double x, double y, double w, double h, double zmin, double zmax, int log,
                       const char *label, rbs_error *err);
 
 /* Legend in the plot's corner (corner 0 = top right, 1 = top left, 2 = bottom right, 3 = bottom left). */
@@ -149,7 +154,7 @@ int rbs_plot_legend(rbs_axes *ax, const char *const *labels, const rbs_series_st
                     int corner, rbs_error *err);
 
 /* Legend as one row (wrapping to more rows when needed) in the strip (x, y, w); height used in *h. */
-int rbs_plot_legend_row(cairo_t *cr, double x, double y, double w, const char *const *labels,
+int rbs_plot_legend_row(rbs_canvas *cv, double x, double y, double w, const char *const *labels,
                         const rbs_series_style *styles, size_t n, double *h, rbs_error *err);
 
 /* Oblique waterfall (cascade): n traces, trace k at depth d[k] (ascending), values v[k*nb + b] at
@@ -168,11 +173,11 @@ typedef struct rbs_waterfall {
     rbs_rgb color;
     double depth_dx, depth_dy;      /* oblique offset of the back trace as share of the width/height */
 } rbs_waterfall;
-int rbs_plot_waterfall(cairo_t *cr, double x, double y, double w, double h, const rbs_waterfall *wf,
+int rbs_plot_waterfall(rbs_canvas *cv, double x, double y, double w, double h, const rbs_waterfall *wf,
                        rbs_error *err);
 
 /* Check the context's sticky status; on error record "what: cairo message" as RBS_ELIB. */
-int rbs_plot_check(cairo_t *cr, const char *what, rbs_error *err);
+int rbs_plot_check(rbs_canvas *cv, const char *what, rbs_error *err);
 
 /* Format a number for a label with a real minus sign (U+2212): "%.*f", or "%.*g" when decimals < 0. */
 void rbs_plot_format(char *buf, size_t len, double v, int decimals);

@@ -90,6 +90,12 @@ static void fail(rbs_canvas *c, int status, const char *what)
     snprintf(c->msg, sizeof c->msg, "canvas: %s", what);
 }
 
+void rbs_canvas_set_error(rbs_canvas *c, int status, const char *what)
+{
+    if (c)
+        fail(c, status, what ? what : "error");
+}
+
 static void hcheck(rbs_canvas *c, HPDF_STATUS s, const char *what)
 {
     if (s != HPDF_OK && c->st == RBS_OK) {

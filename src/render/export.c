@@ -66,6 +66,21 @@ static cairo_status_t mem_write(void *closure, const unsigned char *data, unsign
     return CAIRO_STATUS_SUCCESS;
 }
 
+/* Draw figure f on cr (its current transform in points) through a cairo canvas. */
+static int draw_on_cairo(cairo_t *cr, const rbs_results *r, const rbs_figure *f, double wpt, double hpt,
+                         rbs_error *err)
+{
+    rbs_canvas *cv = NULL;
+    int st = rbs_canvas_new_cairo(cr, &cv, err);
+    if (st != RBS_OK)
+        return st;
+    st = rbs_figure_draw(cv, 0, 0, wpt, hpt, r, f, err);
+    if (st == RBS_OK)
+        st = rbs_plot_check(cv, f->id, err);
+    rbs_canvas_free(cv);
+    return st;
+}
+
 static int surface_status(cairo_surface_t *s, const char *what, rbs_error *err)
 {
     cairo_status_t st = cairo_surface_status(s);
@@ -106,9 +121,7 @@ int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double
     if (st == RBS_OK) {
         cr = cairo_create(s);
         cairo_scale(cr, scale, scale);
-        st = rbs_figure_draw(cr, 0, 0, wpt, hpt, r, f, err);
-        if (st == RBS_OK)
-            st = rbs_plot_check(cr, f->id, err);
+        st = draw_on_cairo(cr, r, f, wpt, hpt, err);
         cairo_destroy(cr);
     }
     if (st == RBS_OK && fmt == RBS_EXPORT_PNG) {
@@ -143,9 +156,7 @@ int rbs_export_raster(const rbs_results *r, const rbs_figure *f, double width_pt
         cairo_set_source_rgb(cr, 1, 1, 1);
         cairo_paint(cr);
         cairo_scale(cr, scale, scale);
-        st = rbs_figure_draw(cr, 0, 0, width_pt, height_pt, r, f, err);
-        if (st == RBS_OK)
-            st = rbs_plot_check(cr, f->id, err);
+        st = draw_on_cairo(cr, r, f, width_pt, height_pt, err);
         cairo_destroy(cr);
     }
     if (st == RBS_OK) {

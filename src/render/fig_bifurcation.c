@@ -20,13 +20,13 @@
 static const char *const COORD_MARKUP[4] = {"x<sub>1</sub> = X<sub>1</sub>/C", "y<sub>1</sub> = Y<sub>1</sub>/C",
                                       "x<sub>2</sub> = X<sub>2</sub>/c", "y<sub>2</sub> = Y<sub>2</sub>/c"};
 
-static int draw_map(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
+static int draw_map(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
 {
     int method = f->method;
     const rbs_method_result *m = rbs_figkit_method(r, method);
     if (!m)
         return rbs_error_set(err, RBS_EINVAL, "bifurcation map: method %s not in the results", rbs_method_name(method));
-    rbs_figkit_white(cr, x, y, w, h);
+    rbs_figkit_white(cv, x, y, w, h);
     static const char *const TITLES[4] = {"(a) disk, horizontal", "(b) disk, vertical", "(c) journal, horizontal",
                                     "(d) journal, vertical"};
     rbs_series_style st = rbs_figkit_method_style(method);
@@ -38,7 +38,7 @@ static int draw_map(cairo_t *cr, double x, double y, double w, double h, const r
     for (int k = 0; k < 4; k++) {
         int col = k % 2, row = k / 2;
         rbs_axes ax;
-        rbs_plot_axes_init(&ax, cr, x + col * w / 2, y + row * h / 2, w / 2, h / 2);
+        rbs_plot_axes_init(&ax, cv, x + col * w / 2, y + row * h / 2, w / 2, h / 2);
         double lo = INFINITY, hi = -INFINITY;
         for (size_t i = 0; i < m->n_speeds; i++)
             for (size_t p = 0; p < m->speeds[i].n_poincare; p++) {
@@ -61,12 +61,23 @@ static int draw_map(cairo_t *cr, double x, double y, double w, double h, const r
         RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
         rbs_plot_axes_grid(&ax);
         rbs_plot_clip(&ax);
+        /* the whole cloud in one call (an image layer under the vector axes when dense) */
+        size_t np = 0, q = 0;
+        for (size_t i = 0; i < m->n_speeds; i++)
+            np += m->speeds[i].n_poincare;
+        double *cx = malloc((2 * np + 1) * sizeof *cx);
+        if (!cx)
+            return rbs_error_set(err, RBS_ENOMEM, "bifurcation map: out of memory for %zu points", np);
+        for (size_t i = 0; i < m->n_speeds; i++)
+            for (size_t p = 0; p < m->speeds[i].n_poincare; p++) {
+                cx[q] = m->speeds[i].speed;
+                cx[np + q] = m->speeds[i].poincare[p * RBS_NPC + (size_t)k];
+                q++;
+            }
+        rbs_plot_scatter(&ax, cx, cx + np, np, 1, &st);
+        free(cx);
         for (size_t i = 0; i < m->n_speeds; i++) {
             const rbs_speed_result *s = &m->speeds[i];
-            for (size_t p = 0; p < s->n_poincare; p++) {
-                double sp = s->speed, v = s->poincare[p * RBS_NPC + (size_t)k];
-                rbs_plot_scatter(&ax, &sp, &v, 1, 1, &st);
-            }
             if (s->outcome != RBS_OUTCOME_OK) {
                 /* contact / divergence: a cross at the top of the panel */
                 rbs_series_style c = rbs_figkit_method_style(method);
@@ -80,13 +91,13 @@ static int draw_map(cairo_t *cr, double x, double y, double w, double h, const r
         RBS_FIGKIT_TRY(rbs_figkit_event_lines(&ax, m, method, 0, err));
         RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
     }
-    return rbs_plot_check(cr, "bifurcation map", err);
+    return rbs_plot_check(cv, "bifurcation map", err);
 }
 
-static int draw_amplitude(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
+static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
 {
     (void)f;
-    rbs_figkit_white(cr, x, y, w, h);
+    rbs_figkit_white(cv, x, y, w, h);
     double slo, shi;
     rbs_figkit_speed_range(r, &slo, &shi);
     /* one legend for both panels, above them */
@@ -108,13 +119,13 @@ static int draw_amplitude(cairo_t *cr, double x, double y, double w, double h, c
         styles[nl++] = s1;
     }
     double legh = 0;
-    RBS_FIGKIT_TRY(rbs_plot_legend_row(cr, x + 40, y + 2, w - 44, labels, styles, nl, &legh, err));
+    RBS_FIGKIT_TRY(rbs_plot_legend_row(cv, x + 40, y + 2, w - 44, labels, styles, nl, &legh, err));
     y += legh + 4;
     h -= legh + 4;
     for (int part = 0; part < 2; part++) { /* 0 disk, 1 journal */
         rbs_axes ax;
         double lh = h * 0.5;
-        rbs_plot_axes_init(&ax, cr, x, y + part * lh, w, lh);
+        rbs_plot_axes_init(&ax, cv, x, y + part * lh, w, lh);
         double hi = 0;
         for (int k = 0; k < 2; k++) {
             const rbs_method_result *m = rbs_figkit_method(r, RBS_FIGKIT_DRAW_ORDER[k]);
@@ -190,7 +201,7 @@ static int draw_amplitude(cairo_t *cr, double x, double y, double w, double h, c
         }
         RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
     }
-    return rbs_plot_check(cr, "amplitude", err);
+    return rbs_plot_check(cv, "amplitude", err);
 }
 
 static int expand_map(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n, rbs_error *err)

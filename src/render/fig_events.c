@@ -26,11 +26,11 @@ int rbs_fig_events_paper_variant(const rbs_results *r)
     return !strcmp(r->variant_name, "paper-geometry");
 }
 
-static int draw_table(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f,
+static int draw_table(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f,
                       rbs_error *err)
 {
     (void)f;
-    rbs_figkit_white(cr, x, y, w, h);
+    rbs_figkit_white(cv, x, y, w, h);
     int paper = rbs_fig_events_paper_variant(r);
     static const char *const ROWS[RBS_NEVENTS] = {"first critical speed", "bifurcation point", "oil-film instability",
                                             "linear stability threshold"};
@@ -42,23 +42,23 @@ static int draw_table(cairo_t *cr, double x, double y, double w, double h, const
         colw[c] = (w - colw[0]) / (ncol - 1);
     double rh = fmin(h / (RBS_NEVENTS + 2), 18);
     double cy = y + 4;
-    cairo_save(cr);
-    cairo_set_line_width(cr, 0.6);
-    cairo_set_source_rgb(cr, 0.13, 0.13, 0.13);
-    cairo_move_to(cr, x, cy);
-    cairo_line_to(cr, x + w, cy);
-    cairo_move_to(cr, x, cy + rh);
-    cairo_line_to(cr, x + w, cy + rh);
-    cairo_move_to(cr, x, cy + rh * (RBS_NEVENTS + 1));
-    cairo_line_to(cr, x + w, cy + rh * (RBS_NEVENTS + 1));
-    cairo_stroke(cr);
-    cairo_restore(cr);
+    rbs_canvas_save(cv);
+    rbs_canvas_set_line_width(cv, 0.6);
+    rbs_canvas_set_rgb(cv, 0.13, 0.13, 0.13);
+    rbs_canvas_move_to(cv, x, cy);
+    rbs_canvas_line_to(cv, x + w, cy);
+    rbs_canvas_move_to(cv, x, cy + rh);
+    rbs_canvas_line_to(cv, x + w, cy + rh);
+    rbs_canvas_move_to(cv, x, cy + rh * (RBS_NEVENTS + 1));
+    rbs_canvas_line_to(cv, x + w, cy + rh * (RBS_NEVENTS + 1));
+    rbs_canvas_stroke(cv);
+    rbs_canvas_restore(cv);
     double cx = x;
     for (int c = 0; c < ncol; c++) {
         rbs_rgb col = c == 1 ? rbs_figkit_method_color(RBS_METHOD_VP) : c == 2 ? rbs_figkit_method_color(RBS_METHOD_TRAD) : RBS_FIGKIT_INK;
         char mk[96];
         snprintf(mk, sizeof mk, "<b>%s</b>", head[c]);
-        RBS_FIGKIT_TRY(rbs_plot_text(cr, c == 0 ? cx + 3 : cx + colw[c] - 3, cy + rh / 2, mk, RBS_PLOT_LABEL_PT, c == 0 ? 0 : 1, 0.5,
+        RBS_FIGKIT_TRY(rbs_plot_text(cv, c == 0 ? cx + 3 : cx + colw[c] - 3, cy + rh / 2, mk, RBS_PLOT_LABEL_PT, c == 0 ? 0 : 1, 0.5,
                           0, col, NULL, err));
         cx += colw[c];
     }
@@ -81,12 +81,12 @@ static int draw_table(cairo_t *cr, double x, double y, double w, double h, const
                 snprintf(txt, sizeof txt, "%s%s", vals[c] > 0 ? "+" : "", n);
             } else
                 rbs_plot_format(txt, sizeof txt, vals[c], c >= 4 ? 0 : 1);
-            RBS_FIGKIT_TRY(rbs_plot_text(cr, c == 0 ? cx + 3 : cx + colw[c] - 3, ry, txt, RBS_PLOT_LABEL_PT, c == 0 ? 0 : 1, 0.5, 0,
+            RBS_FIGKIT_TRY(rbs_plot_text(cv, c == 0 ? cx + 3 : cx + colw[c] - 3, ry, txt, RBS_PLOT_LABEL_PT, c == 0 ? 0 : 1, 0.5, 0,
                               RBS_FIGKIT_INK, NULL, err));
             cx += colw[c];
         }
     }
-    return rbs_plot_check(cr, "event table", err);
+    return rbs_plot_check(cv, "event table", err);
 }
 
 static int expand_table(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n, rbs_error *err)

@@ -27,13 +27,13 @@ static double spectrum_max_order(const rbs_results *r, const rbs_method_result *
     return top > 0 ? top : 3.0;
 }
 
-static int draw_cascade(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
+static int draw_cascade(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
 {
     int method = f->method, coord = f->coord;
     const rbs_method_result *m = rbs_figkit_method(r, method);
     if (!m)
         return rbs_error_set(err, RBS_EINVAL, "cascade: method %s not in the results", rbs_method_name(method));
-    rbs_figkit_white(cr, x, y, w, h);
+    rbs_figkit_white(cv, x, y, w, h);
     size_t nb = 0, n = 0;
     for (size_t i = 0; i < m->n_speeds; i++) {
         const rbs_speed_result *s = &m->speeds[i];
@@ -101,14 +101,14 @@ static int draw_cascade(cairo_t *cr, double x, double y, double w, double h, con
     snprintf(title, sizeof title, "%s method: cascade of %s", rbs_figkit_method_label(method),
              coord ? "Y<sub>2</sub> (journal)" : "Y<sub>1</sub> (disk)");
     double tw, th;
-    int st = rbs_plot_text_size(cr, title, RBS_PLOT_TITLE_PT, &tw, &th, err);
+    int st = rbs_plot_text_size(cv, title, RBS_PLOT_TITLE_PT, &tw, &th, err);
     if (st == RBS_OK)
-        st = rbs_plot_text_fit(cr, x + 2, y + 2, title, RBS_PLOT_TITLE_PT, w - 4, 0, 0, RBS_FIGKIT_INK, err);
+        st = rbs_plot_text_fit(cv, x + 2, y + 2, title, RBS_PLOT_TITLE_PT, w - 4, 0, 0, RBS_FIGKIT_INK, err);
     if (st == RBS_OK)
-        st = rbs_plot_waterfall(cr, x, y + th + 4, w, h - th - 4, &wf, err);
+        st = rbs_plot_waterfall(cv, x, y + th + 4, w, h - th - 4, &wf, err);
     free(d);
     free(v);
-    return st ? st : rbs_plot_check(cr, "cascade", err);
+    return st ? st : rbs_plot_check(cv, "cascade", err);
 }
 
 /* The spectra of method m as a heat map on ax (x = speed, y = order, nbd bins), colour range zmin..zmax. */
@@ -146,21 +146,21 @@ static int map_heat(rbs_axes *ax, const rbs_results *r, const rbs_method_result 
 
 /* Dashed order lines at 0.5×, 1×, 2× and the first damped natural frequency as an order (ω_d/Ω); the
  * caller clips to the plot area. */
-static void map_overlays(cairo_t *cr, rbs_axes *ax, const rbs_method_result *m)
+static void map_overlays(rbs_canvas *cv, rbs_axes *ax, const rbs_method_result *m)
 {
     size_t ns = m->n_speeds;
-    cairo_save(cr);
-    cairo_set_line_width(cr, 0.5);
+    rbs_canvas_save(cv);
+    rbs_canvas_set_line_width(cv, 0.5);
     double dash[2] = {2, 2};
-    cairo_set_dash(cr, dash, 2, 0);
-    cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
+    rbs_canvas_set_dash(cv, dash, 2, 0);
+    rbs_canvas_set_rgba(cv, 1, 1, 1, 0.8);
     static const double ORD[3] = {0.5, 1, 2};
     for (int o = 0; o < 3; o++) {
-        cairo_move_to(cr, ax->plot.x, rbs_plot_py(ax, ORD[o]));
-        cairo_line_to(cr, ax->plot.x + ax->plot.w, rbs_plot_py(ax, ORD[o]));
+        rbs_canvas_move_to(cv, ax->plot.x, rbs_plot_py(ax, ORD[o]));
+        rbs_canvas_line_to(cv, ax->plot.x + ax->plot.w, rbs_plot_py(ax, ORD[o]));
     }
-    cairo_stroke(cr);
-    cairo_restore(cr);
+    rbs_canvas_stroke(cv);
+    rbs_canvas_restore(cv);
     if (m->modes) {
         double *sx = malloc(ns * sizeof *sx), *oy = malloc(ns * sizeof *oy);
         if (sx && oy) {
@@ -176,10 +176,10 @@ static void map_overlays(cairo_t *cr, rbs_axes *ax, const rbs_method_result *m)
     }
 }
 
-static int draw_map(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
+static int draw_map(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
 {
     int coord = f->coord;
-    rbs_figkit_white(cr, x, y, w, h);
+    rbs_figkit_white(cv, x, y, w, h);
     /* common colour range over both methods: decades below the largest component */
     double zmax = 0;
     for (int k = 0; k < 2; k++) {
@@ -217,7 +217,7 @@ static int draw_map(cairo_t *cr, double x, double y, double w, double h, const r
         while (nbd > 1 && r->spectrum_order_step * (double)(nbd - 1) > top + 1e-9)
             nbd--;
         rbs_axes ax;
-        rbs_plot_axes_init(&ax, cr, stack ? x : x + slot * pw, stack ? y + slot * ph : y, pw, ph);
+        rbs_plot_axes_init(&ax, cv, stack ? x : x + slot * pw, stack ? y + slot * ph : y, pw, ph);
         slot++;
         double slo = r->start, shi = r->stop;
         if (ns > 1) {
@@ -236,23 +236,23 @@ static int draw_map(cairo_t *cr, double x, double y, double w, double h, const r
         RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
         RBS_FIGKIT_TRY(map_heat(&ax, r, m, coord, nbd, zmin, zmax, err));
         rbs_plot_clip(&ax);
-        map_overlays(cr, &ax, m);
+        map_overlays(cv, &ax, m);
         rbs_plot_unclip(&ax);
         static const double ORD[3] = {0.5, 1, 2};
         for (int o = 0; o < 3; o++) {
             static const char *const OL[3] = {"0.5×", "1×", "2×"};
             double Y = rbs_plot_py(&ax, ORD[o]);
             if (Y > ax.plot.y + 4)
-                RBS_FIGKIT_TRY(rbs_plot_text(cr, ax.plot.x + 2, Y - 1, OL[o], RBS_PLOT_TICK_PT, 0, 1, 0, (rbs_rgb){1, 1, 1}, NULL, err));
+                RBS_FIGKIT_TRY(rbs_plot_text(cv, ax.plot.x + 2, Y - 1, OL[o], RBS_PLOT_TICK_PT, 0, 1, 0, (rbs_rgb){1, 1, 1}, NULL, err));
         }
         RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
         if (slot == nm) {
             double cby = stack ? y + h * 0.25 : ax.plot.y, cbh = stack ? h * 0.5 : ax.plot.h;
-            RBS_FIGKIT_TRY(rbs_plot_colorbar(cr, x + w - cbw + 6, cby, cbw - 6, cbh, zmin, zmax, 1,
+            RBS_FIGKIT_TRY(rbs_plot_colorbar(cv, x + w - cbw + 6, cby, cbw - 6, cbh, zmin, zmax, 1,
                                   coord ? "amplitude Y<sub>2</sub>/c" : "amplitude Y<sub>1</sub>/C", err));
         }
     }
-    return rbs_plot_check(cr, "spectrum map", err);
+    return rbs_plot_check(cv, "spectrum map", err);
 }
 
 static int expand_cascade(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n,

@@ -117,7 +117,7 @@ static void orbit_range(const double *xs, const double *ys, size_t n, size_t str
     *yhi = cy + half;
 }
 
-static int orbit_panel(cairo_t *cr, rbs_box bx, const rbs_results *r, const rbs_method_result *m, int method,
+static int orbit_panel(rbs_canvas *cv, rbs_box bx, const rbs_results *r, const rbs_method_result *m, int method,
                        const rbs_history *H, int journal, const char *title, rbs_error *err)
 {
     const double *xs = H->data + (journal ? 2 : 0), *ys = H->data + (journal ? 3 : 1);
@@ -141,7 +141,7 @@ static int orbit_panel(cairo_t *cr, rbs_box bx, const rbs_results *r, const rbs_
         area += (xs[i * RBS_NPC] - mx) * (ys[(i + 1) * RBS_NPC] - my) -
                 (xs[(i + 1) * RBS_NPC] - mx) * (ys[i * RBS_NPC] - my);
     rbs_axes ax;
-    rbs_plot_axes_init(&ax, cr, bx.x, bx.y, bx.w, bx.h);
+    rbs_plot_axes_init(&ax, cv, bx.x, bx.y, bx.w, bx.h);
     ax.equal_aspect = 1;
     rbs_plot_axes_range(&ax, xlo, xhi, ylo, yhi);
     rbs_plot_axes_labels(&ax, journal ? "x<sub>2</sub> = X<sub>2</sub>/c" : "x<sub>1</sub> = X<sub>1</sub>/C",
@@ -150,13 +150,13 @@ static int orbit_panel(cairo_t *cr, rbs_box bx, const rbs_results *r, const rbs_
     rbs_plot_axes_grid(&ax);
     rbs_plot_clip(&ax);
     /* clearance circle */
-    cairo_save(cr);
-    cairo_set_line_width(cr, 0.8);
-    cairo_set_source_rgb(cr, 0.3, 0.3, 0.3);
+    rbs_canvas_save(cv);
+    rbs_canvas_set_line_width(cv, 0.8);
+    rbs_canvas_set_rgb(cv, 0.3, 0.3, 0.3);
     double cxp = rbs_plot_px(&ax, 0), cyp = rbs_plot_py(&ax, 0), rad = rbs_plot_px(&ax, 1) - cxp;
-    cairo_arc(cr, cxp, cyp, rad, 0, 2 * M_PI);
-    cairo_stroke(cr);
-    cairo_restore(cr);
+    rbs_canvas_arc(cv, cxp, cyp, rad, 0, 2 * M_PI);
+    rbs_canvas_stroke(cv);
+    rbs_canvas_restore(cv);
     rbs_series_style st = rbs_figkit_method_style(method);
     st.dashed = 0; /* orbits: a single method per panel; solid keeps the path readable */
     st.line_width = 0.6;
@@ -172,15 +172,15 @@ static int orbit_panel(cairo_t *cr, rbs_box bx, const rbs_results *r, const rbs_
         double ex = m->modes[k].equilibrium[journal ? 2 : 0], ey = m->modes[k].equilibrium[journal ? 3 : 1];
         if (isfinite(ex) && isfinite(ey)) {
             double px = rbs_plot_px(&ax, ex), py = rbs_plot_py(&ax, ey);
-            cairo_save(cr);
-            cairo_set_line_width(cr, 0.9);
-            cairo_set_source_rgb(cr, 0.75, 0.1, 0.1);
-            cairo_move_to(cr, px - 3, py);
-            cairo_line_to(cr, px + 3, py);
-            cairo_move_to(cr, px, py - 3);
-            cairo_line_to(cr, px, py + 3);
-            cairo_stroke(cr);
-            cairo_restore(cr);
+            rbs_canvas_save(cv);
+            rbs_canvas_set_line_width(cv, 0.9);
+            rbs_canvas_set_rgb(cv, 0.75, 0.1, 0.1);
+            rbs_canvas_move_to(cv, px - 3, py);
+            rbs_canvas_line_to(cv, px + 3, py);
+            rbs_canvas_move_to(cv, px, py - 3);
+            rbs_canvas_line_to(cv, px, py + 3);
+            rbs_canvas_stroke(cv);
+            rbs_canvas_restore(cv);
         }
     }
     /* direction of precession: arrow on the orbit a quarter of the record before its end */
@@ -196,15 +196,15 @@ static int orbit_panel(cairo_t *cr, rbs_box bx, const rbs_results *r, const rbs_
             dx /= L;
             dy /= L;
             double sz = 4.0;
-            cairo_save(cr);
+            rbs_canvas_save(cv);
             rbs_rgb c = rbs_figkit_method_color(method);
-            cairo_set_source_rgb(cr, c.r, c.g, c.b);
-            cairo_move_to(cr, p1x + dx * sz, p1y + dy * sz);
-            cairo_line_to(cr, p1x - dx * sz * 0.6 - dy * sz * 0.6, p1y - dy * sz * 0.6 + dx * sz * 0.6);
-            cairo_line_to(cr, p1x - dx * sz * 0.6 + dy * sz * 0.6, p1y - dy * sz * 0.6 - dx * sz * 0.6);
-            cairo_close_path(cr);
-            cairo_fill(cr);
-            cairo_restore(cr);
+            rbs_canvas_set_rgb(cv, c.r, c.g, c.b);
+            rbs_canvas_move_to(cv, p1x + dx * sz, p1y + dy * sz);
+            rbs_canvas_line_to(cv, p1x - dx * sz * 0.6 - dy * sz * 0.6, p1y - dy * sz * 0.6 + dx * sz * 0.6);
+            rbs_canvas_line_to(cv, p1x - dx * sz * 0.6 + dy * sz * 0.6, p1y - dy * sz * 0.6 - dx * sz * 0.6);
+            rbs_canvas_close_path(cv);
+            rbs_canvas_fill(cv);
+            rbs_canvas_restore(cv);
         }
     }
     rbs_plot_unclip(&ax);
@@ -212,18 +212,18 @@ static int orbit_panel(cairo_t *cr, rbs_box bx, const rbs_results *r, const rbs_
     char note[64];
     snprintf(note, sizeof note, "%s%s", area > 0 ? "forward" : "backward", full ? "" : ", zoom");
     double nw, nh;
-    RBS_FIGKIT_TRY(rbs_plot_text_size(cr, note, RBS_PLOT_TICK_PT - 1, &nw, &nh, err));
-    cairo_save(cr);
-    cairo_set_source_rgba(cr, 1, 1, 1, 0.85);
-    cairo_rectangle(cr, ax.plot.x + 1, ax.plot.y + 1, fmin(nw + 2, ax.plot.w - 2), nh);
-    cairo_fill(cr);
-    cairo_restore(cr);
-    RBS_FIGKIT_TRY(rbs_plot_text_fit(cr, ax.plot.x + 2, ax.plot.y + 1, note, RBS_PLOT_TICK_PT - 1, ax.plot.w - 4, 0, 0, RBS_FIGKIT_MUTED, err));
+    RBS_FIGKIT_TRY(rbs_plot_text_size(cv, note, RBS_PLOT_TICK_PT - 1, &nw, &nh, err));
+    rbs_canvas_save(cv);
+    rbs_canvas_set_rgba(cv, 1, 1, 1, 0.85);
+    rbs_canvas_rectangle(cv, ax.plot.x + 1, ax.plot.y + 1, fmin(nw + 2, ax.plot.w - 2), nh);
+    rbs_canvas_fill(cv);
+    rbs_canvas_restore(cv);
+    RBS_FIGKIT_TRY(rbs_plot_text_fit(cv, ax.plot.x + 2, ax.plot.y + 1, note, RBS_PLOT_TICK_PT - 1, ax.plot.w - 4, 0, 0, RBS_FIGKIT_MUTED, err));
     (void)r;
     return rbs_plot_axes_frame(&ax, err);
 }
 
-static int phase_panel(cairo_t *cr, rbs_box bx, int method, const rbs_history *H, int journal, const char *title,
+static int phase_panel(rbs_canvas *cv, rbs_box bx, int method, const rbs_history *H, int journal, const char *title,
                        rbs_error *err)
 {
     const double *ys = H->data + (journal ? 3 : 1), *vs = H->data + (journal ? 7 : 5);
@@ -248,7 +248,7 @@ static int phase_panel(cairo_t *cr, rbs_box bx, int method, const rbs_history *H
     c -= pc;
     d += pc;
     rbs_axes ax;
-    rbs_plot_axes_init(&ax, cr, bx.x, bx.y, bx.w, bx.h);
+    rbs_plot_axes_init(&ax, cv, bx.x, bx.y, bx.w, bx.h);
     rbs_plot_axes_range(&ax, a, b, c, d);
     rbs_plot_axes_labels(&ax, journal ? "y<sub>2</sub>" : "y<sub>1</sub>",
                          journal ? "ẏ<sub>2</sub> = dy<sub>2</sub>/d(Ωt)" : "ẏ<sub>1</sub> = dy<sub>1</sub>/d(Ωt)", title);
@@ -263,7 +263,7 @@ static int phase_panel(cairo_t *cr, rbs_box bx, int method, const rbs_history *H
     return rbs_plot_axes_frame(&ax, err);
 }
 
-static int poincare_panel(cairo_t *cr, rbs_box bx, int method, const rbs_speed_result *s, int journal,
+static int poincare_panel(rbs_canvas *cv, rbs_box bx, int method, const rbs_speed_result *s, int journal,
                           const char *title, rbs_error *err)
 {
     int iy = journal ? 3 : 1, iv = journal ? 7 : 5;
@@ -289,7 +289,7 @@ static int poincare_panel(cairo_t *cr, rbs_box bx, int method, const rbs_speed_r
     }
     double pa = 0.1 * (b - a), pc = 0.1 * (d - c);
     rbs_axes ax;
-    rbs_plot_axes_init(&ax, cr, bx.x, bx.y, bx.w, bx.h);
+    rbs_plot_axes_init(&ax, cv, bx.x, bx.y, bx.w, bx.h);
     rbs_plot_axes_range(&ax, a - pa, b + pa, c - pc, d + pc);
     rbs_plot_axes_labels(&ax, journal ? "y<sub>2</sub>" : "y<sub>1</sub>",
                          journal ? "ẏ<sub>2</sub>" : "ẏ<sub>1</sub>", title);
@@ -307,12 +307,12 @@ static int poincare_panel(cairo_t *cr, rbs_box bx, int method, const rbs_speed_r
         snprintf(cls, sizeof cls, "period-%d (%zu points)", s->period, s->n_poincare);
     else
         snprintf(cls, sizeof cls, "%s (%zu points)", rbs_motion_name(s->motion), s->n_poincare);
-    RBS_FIGKIT_TRY(rbs_plot_text(cr, ax.plot.x + 2, ax.plot.y + ax.plot.h - 1, cls, RBS_PLOT_TICK_PT - 0.5, 0, 1, 0, RBS_FIGKIT_INK, NULL,
+    RBS_FIGKIT_TRY(rbs_plot_text(cv, ax.plot.x + 2, ax.plot.y + ax.plot.h - 1, cls, RBS_PLOT_TICK_PT - 0.5, 0, 1, 0, RBS_FIGKIT_INK, NULL,
                       err));
     return rbs_plot_axes_frame(&ax, err);
 }
 
-static int spectrum_panel(cairo_t *cr, rbs_box bx, const rbs_results *r, int method, const rbs_speed_result *s,
+static int spectrum_panel(rbs_canvas *cv, rbs_box bx, const rbs_results *r, int method, const rbs_speed_result *s,
                           int journal, const char *title, rbs_error *err)
 {
     const double *sp = journal ? s->spectrum_y2 : s->spectrum_y1;
@@ -329,7 +329,7 @@ static int spectrum_panel(cairo_t *cr, rbs_box bx, const rbs_results *r, int met
     rbs_plot_nice_range(&lo, &hi);
     lo = 0;
     rbs_axes ax;
-    rbs_plot_axes_init(&ax, cr, bx.x, bx.y, bx.w, bx.h);
+    rbs_plot_axes_init(&ax, cv, bx.x, bx.y, bx.w, bx.h);
     rbs_plot_axes_range(&ax, 0, top, lo, hi);
     rbs_plot_axes_labels(&ax, "f / f<sub>rot</sub>", journal ? "Y<sub>2</sub>/c" : "Y<sub>1</sub>/C", title);
     RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
@@ -354,7 +354,7 @@ static int spectrum_panel(cairo_t *cr, rbs_box bx, const rbs_results *r, int met
     return rbs_plot_axes_frame(&ax, err);
 }
 
-static int history_panel(cairo_t *cr, rbs_box bx, int method, const rbs_history *H, int journal, const char *title,
+static int history_panel(rbs_canvas *cv, rbs_box bx, int method, const rbs_history *H, int journal, const char *title,
                          rbs_error *err)
 {
     size_t n = H->n;
@@ -378,7 +378,7 @@ static int history_panel(cairo_t *cr, rbs_box bx, int method, const rbs_history 
     lo -= pad;
     hi += pad;
     rbs_axes ax;
-    rbs_plot_axes_init(&ax, cr, bx.x, bx.y, bx.w, bx.h);
+    rbs_plot_axes_init(&ax, cv, bx.x, bx.y, bx.w, bx.h);
     double t0 = n ? t[0] : 0, t1 = n ? t[n - 1] : 1;
     if (!(t1 > t0))
         t1 = t0 + 1;
@@ -413,7 +413,7 @@ static int history_panel(cairo_t *cr, rbs_box bx, int method, const rbs_history 
     return st;
 }
 
-static int draw_panels(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
+static int draw_panels(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
 {
     int method = f->method;
     size_t hist = f->hist;
@@ -423,7 +423,7 @@ static int draw_panels(cairo_t *cr, double x, double y, double w, double h, cons
     const rbs_history *H = &m->hist[hist];
     if (H->n < 2 || !H->data)
         return rbs_error_set(err, RBS_EINVAL, "speed panels: empty time history at %.0f rad/s", H->speed);
-    rbs_figkit_white(cr, x, y, w, h);
+    rbs_figkit_white(cv, x, y, w, h);
     const rbs_speed_result *s = &m->speeds[rbs_figkit_nearest_speed(m, H->speed)];
     int cols = speed_cols(w);
     double cell = w / cols;
@@ -437,17 +437,17 @@ static int draw_panels(cairo_t *cr, double x, double y, double w, double h, cons
     if (cols == 4) {
         b = (rbs_box){x, y, w / 2, th};
         snprintf(t, sizeof t, "(a) disk Y<sub>1</sub>, Ω = %s rad/s", sp);
-        RBS_FIGKIT_TRY(history_panel(cr, b, method, H, 0, t, err));
+        RBS_FIGKIT_TRY(history_panel(cv, b, method, H, 0, t, err));
         b = (rbs_box){x + w / 2, y, w / 2, th};
         snprintf(t, sizeof t, "(b) journal Y<sub>2</sub>, Ω = %s rad/s", sp);
-        RBS_FIGKIT_TRY(history_panel(cr, b, method, H, 1, t, err));
+        RBS_FIGKIT_TRY(history_panel(cv, b, method, H, 1, t, err));
     } else {
         b = (rbs_box){x, y, w, th};
         snprintf(t, sizeof t, "(a) disk Y<sub>1</sub>, Ω = %s rad/s", sp);
-        RBS_FIGKIT_TRY(history_panel(cr, b, method, H, 0, t, err));
+        RBS_FIGKIT_TRY(history_panel(cv, b, method, H, 0, t, err));
         b = (rbs_box){x, y + th, w, th};
         snprintf(t, sizeof t, "(b) journal Y<sub>2</sub>, Ω = %s rad/s", sp);
-        RBS_FIGKIT_TRY(history_panel(cr, b, method, H, 1, t, err));
+        RBS_FIGKIT_TRY(history_panel(cv, b, method, H, 1, t, err));
     }
     double y0 = y + (cols == 4 ? th : 2 * th);
     static const char *LETTERS = "cdefghij";
@@ -460,14 +460,14 @@ static int draw_panels(cairo_t *cr, double x, double y, double w, double h, cons
             static const char *const KIND[4] = {"orbit", "phase", "Poincaré", "spectrum"};
             snprintf(t, sizeof t, "(%c) %s %s", LETTERS[idx], who, KIND[p]);
             switch (p) {
-            case 0: RBS_FIGKIT_TRY(orbit_panel(cr, b, r, m, method, H, part, t, err)); break;
-            case 1: RBS_FIGKIT_TRY(phase_panel(cr, b, method, H, part, t, err)); break;
-            case 2: RBS_FIGKIT_TRY(poincare_panel(cr, b, method, s, part, t, err)); break;
-            default: RBS_FIGKIT_TRY(spectrum_panel(cr, b, r, method, s, part, t, err)); break;
+            case 0: RBS_FIGKIT_TRY(orbit_panel(cv, b, r, m, method, H, part, t, err)); break;
+            case 1: RBS_FIGKIT_TRY(phase_panel(cv, b, method, H, part, t, err)); break;
+            case 2: RBS_FIGKIT_TRY(poincare_panel(cv, b, method, s, part, t, err)); break;
+            default: RBS_FIGKIT_TRY(spectrum_panel(cv, b, r, method, s, part, t, err)); break;
             }
         }
     }
-    return rbs_plot_check(cr, "speed panels", err);
+    return rbs_plot_check(cv, "speed panels", err);
 }
 
 static int known_speed(const char *name)

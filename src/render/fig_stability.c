@@ -72,12 +72,12 @@ static int threshold_lines(rbs_axes *ax, const rbs_results *r, int labelled, rbs
 }
 
 /* (a) Campbell diagram in (x, y, w − cbw, h) with its colour bar in the last cbw points. */
-static int panel_frequencies(cairo_t *cr, double x, double y, double w, double h, double cbw, const rbs_results *r,
+static int panel_frequencies(rbs_canvas *cv, double x, double y, double w, double h, double cbw, const rbs_results *r,
                              ranges g, rbs_error *err)
 {
     double slo = g.slo, shi = g.shi, wmax = g.wmax, dlo = g.dlo, dhi = g.dhi;
     rbs_axes ax;
-    rbs_plot_axes_init(&ax, cr, x, y, w - cbw, h);
+    rbs_plot_axes_init(&ax, cv, x, y, w - cbw, h);
     double w0 = 0, w1 = wmax;
     rbs_plot_nice_range(&w0, &w1);
     w0 = 0;
@@ -125,7 +125,7 @@ static int panel_frequencies(cairo_t *cr, double x, double y, double w, double h
         double sl = o ? 0.5 : 1.0, xe = fmin(shi, w1 / sl), ye = sl * xe;
         if (xe <= slo)
             continue;
-        RBS_FIGKIT_TRY(rbs_plot_text(cr, rbs_plot_px(&ax, xe) - 3, rbs_plot_py(&ax, ye) + 2, o ? "0.5×" : "1×", RBS_PLOT_TICK_PT,
+        RBS_FIGKIT_TRY(rbs_plot_text(cv, rbs_plot_px(&ax, xe) - 3, rbs_plot_py(&ax, ye) + 2, o ? "0.5×" : "1×", RBS_PLOT_TICK_PT,
                           1, 0, 0, RBS_FIGKIT_MUTED, NULL, err));
     }
     RBS_FIGKIT_TRY(threshold_lines(&ax, r, 1, err));
@@ -142,17 +142,17 @@ static int panel_frequencies(cairo_t *cr, double x, double y, double w, double h
         RBS_FIGKIT_TRY(rbs_plot_legend(&ax, labels, ls, 3, 1, err));
     }
     RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
-    RBS_FIGKIT_TRY(rbs_plot_colorbar(cr, x + w - cbw + 6, ax.plot.y, cbw - 6, ax.plot.h, cl, ch, 0, "log decrement δ", err));
+    RBS_FIGKIT_TRY(rbs_plot_colorbar(cv, x + w - cbw + 6, ax.plot.y, cbw - 6, ax.plot.h, cl, ch, 0, "log decrement δ", err));
     return RBS_OK;
 }
 
 /* (b) log decrement of each mode against speed in (x, y, w, h). */
-static int panel_logdec(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, ranges g,
+static int panel_logdec(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, ranges g,
                         rbs_error *err)
 {
     double slo = g.slo, shi = g.shi, dlo = g.dlo, dhi = g.dhi;
     rbs_axes bx;
-    rbs_plot_axes_init(&bx, cr, x, y, w, h);
+    rbs_plot_axes_init(&bx, cv, x, y, w, h);
     double l0 = fmin(dlo, 0.0), l1 = fmax(dhi, 0.1);
     l0 = fmax(l0, -3);
     l1 = fmin(l1, 8);
@@ -205,16 +205,16 @@ static int panel_logdec(cairo_t *cr, double x, double y, double w, double h, con
     return RBS_OK;
 }
 
-static int draw_campbell(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r,
+static int draw_campbell(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
                          const rbs_figure *f, rbs_error *err)
 {
     (void)f;
-    rbs_figkit_white(cr, x, y, w, h);
+    rbs_figkit_white(cv, x, y, w, h);
     ranges g = campbell_ranges(r);
     double cbw = 52, top_h = h * 0.58;
-    RBS_FIGKIT_TRY(panel_frequencies(cr, x, y, w, top_h, cbw, r, g, err));
-    RBS_FIGKIT_TRY(panel_logdec(cr, x, y + top_h, w - cbw, h - top_h, r, g, err));
-    return rbs_plot_check(cr, "campbell", err);
+    RBS_FIGKIT_TRY(panel_frequencies(cv, x, y, w, top_h, cbw, r, g, err));
+    RBS_FIGKIT_TRY(panel_logdec(cv, x, y + top_h, w - cbw, h - top_h, r, g, err));
+    return rbs_plot_check(cv, "campbell", err);
 }
 
 static int expand_campbell(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n,

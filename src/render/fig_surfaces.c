@@ -51,7 +51,7 @@ static int fit_model(const rbs_results *r, rbs_model *m, rbs_error *err)
 
 /* One panel: the surface z (NX × NY over the box) as a heat map with contours, the samples (px, py) as
  * circles and a colour bar to the right. */
-static int surface_panel(cairo_t *cr, rbs_box b, const double *z, const double box[4], const double *px,
+static int surface_panel(rbs_canvas *cv, rbs_box b, const double *z, const double box[4], const double *px,
                          const double *py, size_t n, const char *title, const char *cb, rbs_error *err)
 {
     double zmin = INFINITY, zmax = -INFINITY;
@@ -64,7 +64,7 @@ static int surface_panel(cairo_t *cr, rbs_box b, const double *z, const double b
         zmax = zmin + 1e-9;
     double cbw = 50;
     rbs_axes ax;
-    rbs_plot_axes_init(&ax, cr, b.x, b.y, b.w - cbw, b.h);
+    rbs_plot_axes_init(&ax, cv, b.x, b.y, b.w - cbw, b.h);
     rbs_plot_axes_range(&ax, box[0], box[1], box[2], box[3]);
     rbs_plot_axes_labels(&ax, "ε", "ω = Ω/Ω<sub>ref</sub>", title);
     ax.grid = 0;
@@ -80,14 +80,14 @@ static int surface_panel(cairo_t *cr, rbs_box b, const double *z, const double b
         rbs_plot_scatter(&ax, &px[i], &py[i], 1, 1, &sm);
     rbs_plot_unclip(&ax);
     RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
-    return rbs_plot_colorbar(cr, b.x + b.w - cbw + 4, ax.plot.y, cbw - 4, ax.plot.h, zmin, zmax, 0, cb, err);
+    return rbs_plot_colorbar(cv, b.x + b.w - cbw + 4, ax.plot.y, cbw - 4, ax.plot.h, zmin, zmax, 0, cb, err);
 }
 
-static int draw_surfaces(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r,
+static int draw_surfaces(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
                          const rbs_figure *f, rbs_error *err)
 {
     (void)f;
-    rbs_figkit_white(cr, x, y, w, h);
+    rbs_figkit_white(cv, x, y, w, h);
     if (r->n_samples < RBS_RBF_MIN_POINTS || !r->samples)
         return rbs_error_set(err, RBS_EINVAL, "surfaces: the results hold %zu samples (at least %d needed)",
                              r->n_samples, RBS_RBF_MIN_POINTS);
@@ -127,12 +127,12 @@ static int draw_surfaces(cairo_t *cr, double x, double y, double w, double h, co
     double pw = stack ? w : w / 3, ph = stack ? h / 3 : h;
     for (int q = 0; q < 3 && st == RBS_OK; q++) {
         rbs_box b = {stack ? x : x + q * pw, stack ? y + q * ph : y, pw, ph};
-        st = surface_panel(cr, b, z + (size_t)q * NX * NY, box, px, py, n, NAMES[q], CB[q], err);
+        st = surface_panel(cv, b, z + (size_t)q * NX * NY, box, px, py, n, NAMES[q], CB[q], err);
     }
     free(px);
     free(py);
     free(z);
-    return st ? st : rbs_plot_check(cr, "surfaces", err);
+    return st ? st : rbs_plot_check(cv, "surfaces", err);
 }
 
 static int expand_surfaces(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n,

@@ -89,13 +89,13 @@ void rbs_figkit_fmt_speed(char *buf, size_t len, double v)
         snprintf(buf, len, "%.1f", v);
 }
 
-void rbs_figkit_white(cairo_t *cr, double x, double y, double w, double h)
+void rbs_figkit_white(rbs_canvas *cv, double x, double y, double w, double h)
 {
-    cairo_save(cr);
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_rectangle(cr, x, y, w, h);
-    cairo_fill(cr);
-    cairo_restore(cr);
+    rbs_canvas_save(cv);
+    rbs_canvas_set_rgb(cv, 1, 1, 1);
+    rbs_canvas_rectangle(cv, x, y, w, h);
+    rbs_canvas_fill(cv);
+    rbs_canvas_restore(cv);
 }
 
 static const char *const EVENT_SHORT[RBS_NEVENTS] = {"critical", "bifurcation", "oil whirl", "linear threshold"};

@@ -102,10 +102,10 @@ double rbs_figure_height(const rbs_results *r, const rbs_figure *f, double w)
     return k->height ? k->height(r, f, w) : k->aspect * w;
 }
 
-int rbs_figure_draw(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f,
+int rbs_figure_draw(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f,
                     rbs_error *err)
 {
     if (f->kind < 0 || f->kind >= RBS_NFIGKINDS)
         return rbs_error_set(err, RBS_EINVAL, "unknown figure kind %d", f->kind);
-    return KINDS[f->kind].kind->draw(cr, x, y, w, h, r, f, err);
+    return KINDS[f->kind].kind->draw(cv, x, y, w, h, r, f, err);
 }

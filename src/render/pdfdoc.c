@@ -5,7 +5,8 @@
  *     document; rbs_pdfdoc_check, called after each block of calls, turns it into RBS_ELIB with a message
  *     naming what was being written, so no libharu error is ignored.
  *   - Text: DejaVu Sans / Bold / Mono from Debian, embedded TrueType with UTF-8 encoding, so Ω, ε, τ print
- *     and the text is searchable; HPDF_COMP_ALL Flate-compresses text, fonts and images.
+ *     and the text is searchable; the fonts come from the document's canvas font cache (rbs/canvas.h),
+ *     shared with the vector figures, which also repairs libharu's ToUnicode maps; HPDF_COMP_ALL Flate-compresses text, fonts and images.
  *   - Layout: a cursor runs down the page; paragraphs are wrapped by measuring words with
  *     HPDF_Font_TextWidth; tables repeat their header after a page break.
  *   - Reproducibility: the dates come from SOURCE_DATE_EPOCH when it is set (else now); no encryption,
@@ -39,20 +40,19 @@ int rbs_pdfdoc_open(rbs_pdfdoc *d, int with_mono, rbs_error *err)
     HPDF_UseUTFEncodings(d->pdf);
     HPDF_SetCurrentEncoder(d->pdf, "UTF-8");
     d->enc = HPDF_GetEncoder(d->pdf, "UTF-8");
-    const char *fr = HPDF_LoadTTFontFromFile(d->pdf, RBS_PDFDOC_FONT_REGULAR, HPDF_TRUE);
-    const char *fb = HPDF_LoadTTFontFromFile(d->pdf, RBS_PDFDOC_FONT_BOLD, HPDF_TRUE);
-    const char *fm = with_mono ? HPDF_LoadTTFontFromFile(d->pdf, RBS_PDFDOC_FONT_MONO, HPDF_TRUE) : NULL;
-    if (!fr || !fb || (with_mono && !fm) || d->failed) {
-        HPDF_STATUS code = d->code;
+    /* one font cache per document: the report's body text and its vector figures share each embedded
+     * font (and its repaired ToUnicode map) */
+    int st = rbs_canvas_fonts_new(d->pdf, &d->fonts, err);
+    if (st == RBS_OK)
+        st = rbs_canvas_fonts_get(d->fonts, RBS_CANVAS_FONT_SANS, &d->font, err);
+    if (st == RBS_OK)
+        st = rbs_canvas_fonts_get(d->fonts, RBS_CANVAS_FONT_SANS_BOLD, &d->bold, err);
+    if (st == RBS_OK && with_mono)
+        st = rbs_canvas_fonts_get(d->fonts, RBS_CANVAS_FONT_MONO, &d->mono, err);
+    if (st != RBS_OK) {
         rbs_pdfdoc_close(d);
-        return rbs_error_set(err, RBS_ELIB,
-                             "libharu: cannot load the DejaVu fonts (%s; Debian package fonts-dejavu-core): error 0x%04X",
-                             RBS_PDFDOC_FONT_REGULAR, (unsigned)code);
+        return rbs_error_prefix(err, "libharu: cannot load the DejaVu fonts (Debian package fonts-dejavu-core)");
     }
-    d->font = HPDF_GetFont(d->pdf, fr, "UTF-8");
-    d->bold = HPDF_GetFont(d->pdf, fb, "UTF-8");
-    if (with_mono)
-        d->mono = HPDF_GetFont(d->pdf, fm, "UTF-8");
     return RBS_OK;
 }
 
@@ -63,6 +63,8 @@ void rbs_pdfdoc_close(rbs_pdfdoc *d)
     if (d->pdf)
         HPDF_Free(d->pdf);
     d->pdf = NULL;
+    rbs_canvas_fonts_free(d->fonts);
+    d->fonts = NULL;
     free(d->pages);
     d->pages = NULL;
     d->npages = d->cap = 0;

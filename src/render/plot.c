@@ -29,6 +29,7 @@
 
 #include <math.h>
 #include <pango/pangocairo.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -36,22 +37,20 @@
 static const rbs_rgb INK = {0.13, 0.13, 0.13};
 static const rbs_rgb GRID = {0.88, 0.88, 0.88};
 
-int rbs_plot_check(cairo_t *cr, const char *what, rbs_error *err)
+int rbs_plot_check(rbs_canvas *cv, const char *what, rbs_error *err)
 {
-    cairo_status_t s = cairo_status(cr);
-    if (s == CAIRO_STATUS_SUCCESS)
-        s = cairo_surface_status(cairo_get_target(cr));
-    if (s != CAIRO_STATUS_SUCCESS)
-        return rbs_error_set(err, RBS_ELIB, "%s: cairo: %s", what, cairo_status_to_string(s));
+    int st = rbs_canvas_status(cv, err);
+    if (st != RBS_OK)
+        return rbs_error_prefix(err, "%s", what);
     return RBS_OK;
 }
 
-static void set_rgb(cairo_t *cr, rbs_rgb c, double alpha)
+static void set_rgb(rbs_canvas *cv, rbs_rgb c, double alpha)
 {
     if (alpha >= 1.0)
-        cairo_set_source_rgb(cr, c.r, c.g, c.b);
+        rbs_canvas_set_rgb(cv, c.r, c.g, c.b);
     else
-        cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
+        rbs_canvas_set_rgba(cv, c.r, c.g, c.b, alpha);
 }
 
 /* text */
@@ -114,41 +113,18 @@ static char *expand_subsup(const char *m, double size)
     return o;
 }
 
-static PangoLayout *make_layout(cairo_t *cr, const char *markup, double size, int *bad)
+static PangoLayout *make_layout(rbs_canvas *cv, const char *markup, double size, int *bad)
 {
-    PangoContext *ctx = pango_cairo_create_context(cr);
-    cairo_font_options_t *fo = cairo_font_options_create();
-    cairo_font_options_set_hint_metrics(fo, CAIRO_HINT_METRICS_OFF);
-    cairo_font_options_set_hint_style(fo, CAIRO_HINT_STYLE_NONE);
-    cairo_font_options_set_antialias(fo, CAIRO_ANTIALIAS_GRAY);
-    pango_cairo_context_set_font_options(ctx, fo);
-    cairo_font_options_destroy(fo);
-    /* 72 dpi: one point is one user unit, and relative sizes (<sub>, <small>) scale from points, so text
-     * looks the same whatever the device scale of the context */
-    pango_cairo_context_set_resolution(ctx, 72.0);
-    PangoLayout *lay = pango_layout_new(ctx);
-    g_object_unref(ctx);
-    PangoFontDescription *fd = pango_font_description_from_string(RBS_PLOT_FONT);
-    pango_font_description_set_size(fd, (gint)lround(size * PANGO_SCALE));
-    pango_layout_set_font_description(lay, fd);
-    pango_font_description_free(fd);
-    PangoAttrList *attrs = NULL;
-    char *text = NULL;
-    GError *ge = NULL;
     char *mk = expand_subsup(markup, size);
-    int ok = mk && pango_parse_markup(mk, -1, 0, &attrs, &text, NULL, &ge);
-    free(mk);
-    if (!ok) {
+    GError *ge = NULL;
+    if (!mk || !pango_parse_markup(mk, -1, 0, NULL, NULL, NULL, &ge)) {
         if (ge)
             g_error_free(ge);
         *bad = 1;
-        pango_layout_set_text(lay, markup, -1);
-    } else {
-        pango_layout_set_text(lay, text, -1);
-        pango_layout_set_attributes(lay, attrs);
-        pango_attr_list_unref(attrs);
-        g_free(text);
     }
+    /* the canvas shows invalid markup as plain text and records the error in its status */
+    PangoLayout *lay = rbs_canvas_layout(cv, RBS_PLOT_FONT, size, mk ? mk : markup);
+    free(mk);
     return lay;
 }
 
@@ -160,10 +136,10 @@ static void layout_size(PangoLayout *lay, double *w, double *h)
     *h = (double)log.height / PANGO_SCALE;
 }
 
-int rbs_plot_text_size(cairo_t *cr, const char *markup, double size, double *w, double *h, rbs_error *err)
+int rbs_plot_text_size(rbs_canvas *cv, const char *markup, double size, double *w, double *h, rbs_error *err)
 {
     int bad = 0;
-    PangoLayout *lay = make_layout(cr, markup ? markup : "", size, &bad);
+    PangoLayout *lay = make_layout(cv, markup ? markup : "", size, &bad);
     layout_size(lay, w, h);
     g_object_unref(lay);
     if (bad)
@@ -171,7 +147,7 @@ int rbs_plot_text_size(cairo_t *cr, const char *markup, double size, double *w, 
     return RBS_OK;
 }
 
-int rbs_plot_text(cairo_t *cr, double x, double y, const char *markup, double size, double ax, double ay,
+int rbs_plot_text(rbs_canvas *cv, double x, double y, const char *markup, double size, double ax, double ay,
                   double angle, rbs_rgb color, rbs_box *box, rbs_error *err)
 {
     if (!markup || !*markup) {
@@ -180,18 +156,18 @@ int rbs_plot_text(cairo_t *cr, double x, double y, const char *markup, double si
         return RBS_OK;
     }
     int bad = 0;
-    cairo_save(cr);
-    cairo_translate(cr, x, y);
-    cairo_rotate(cr, -angle);
-    PangoLayout *lay = make_layout(cr, markup, size, &bad);
+    rbs_canvas_save(cv);
+    rbs_canvas_translate(cv, x, y);
+    rbs_canvas_rotate(cv, -angle);
+    PangoLayout *lay = make_layout(cv, markup, size, &bad);
     double w, h;
     layout_size(lay, &w, &h);
     double ox = -ax * w, oy = -ay * h;
-    cairo_move_to(cr, ox, oy);
-    set_rgb(cr, color, 1.0);
-    pango_cairo_show_layout(cr, lay);
+    rbs_canvas_move_to(cv, ox, oy);
+    set_rgb(cv, color, 1.0);
+    rbs_canvas_show_layout(cv, lay);
     g_object_unref(lay);
-    cairo_restore(cr);
+    rbs_canvas_restore(cv);
     if (box) {
         /* axis-aligned bounding box of the rotated rectangle */
         double c = cos(angle), s = sin(angle);
@@ -209,16 +185,16 @@ int rbs_plot_text(cairo_t *cr, double x, double y, const char *markup, double si
     }
     if (bad)
         return rbs_error_set(err, RBS_ELIB, "pango: invalid markup \"%.80s\"", markup);
-    return rbs_plot_check(cr, "text", err);
+    return rbs_plot_check(cv, "text", err);
 }
 
-int rbs_plot_text_fit(cairo_t *cr, double x, double y, const char *markup, double size, double maxw, double ax,
+int rbs_plot_text_fit(rbs_canvas *cv, double x, double y, const char *markup, double size, double maxw, double ax,
                       double ay, rbs_rgb color, rbs_error *err)
 {
     if (!markup || !*markup)
         return RBS_OK;
     int bad = 0;
-    PangoLayout *lay = make_layout(cr, markup, size, &bad);
+    PangoLayout *lay = make_layout(cv, markup, size, &bad);
     double w, h;
     layout_size(lay, &w, &h);
     if (w > maxw && maxw > 0) {
@@ -227,37 +203,37 @@ int rbs_plot_text_fit(cairo_t *cr, double x, double y, const char *markup, doubl
         layout_size(lay, &w, &h);
         w = fmin(w, maxw);
     }
-    cairo_save(cr);
-    cairo_move_to(cr, x - ax * w, y - ay * h);
-    set_rgb(cr, color, 1.0);
-    pango_cairo_show_layout(cr, lay);
-    cairo_restore(cr);
+    rbs_canvas_save(cv);
+    rbs_canvas_move_to(cv, x - ax * w, y - ay * h);
+    set_rgb(cv, color, 1.0);
+    rbs_canvas_show_layout(cv, lay);
+    rbs_canvas_restore(cv);
     g_object_unref(lay);
     if (bad)
         return rbs_error_set(err, RBS_ELIB, "pango: invalid markup \"%.80s\"", markup);
-    return rbs_plot_check(cr, "text", err);
+    return rbs_plot_check(cv, "text", err);
 }
 
-int rbs_plot_text_wrapped(cairo_t *cr, double x, double y, double w, const char *markup, double size,
+int rbs_plot_text_wrapped(rbs_canvas *cv, double x, double y, double w, const char *markup, double size,
                           rbs_rgb color, double *h, rbs_error *err)
 {
     int bad = 0;
-    PangoLayout *lay = make_layout(cr, markup ? markup : "", size, &bad);
+    PangoLayout *lay = make_layout(cv, markup ? markup : "", size, &bad);
     pango_layout_set_width(lay, (int)(w * PANGO_SCALE));
     pango_layout_set_wrap(lay, PANGO_WRAP_WORD_CHAR);
     double lw, lh;
     layout_size(lay, &lw, &lh);
-    cairo_save(cr);
-    cairo_move_to(cr, x, y);
-    set_rgb(cr, color, 1.0);
-    pango_cairo_show_layout(cr, lay);
-    cairo_restore(cr);
+    rbs_canvas_save(cv);
+    rbs_canvas_move_to(cv, x, y);
+    set_rgb(cv, color, 1.0);
+    rbs_canvas_show_layout(cv, lay);
+    rbs_canvas_restore(cv);
     g_object_unref(lay);
     if (h)
         *h = lh;
     if (bad)
         return rbs_error_set(err, RBS_ELIB, "pango: invalid markup \"%.80s\"", markup);
-    return rbs_plot_check(cr, "text", err);
+    return rbs_plot_check(cv, "text", err);
 }
 
 /* numbers and ticks */
@@ -357,10 +333,10 @@ void rbs_plot_nice_range(double *min, double *max)
 
 /* axes */
 
-void rbs_plot_axes_init(rbs_axes *ax, cairo_t *cr, double x, double y, double w, double h)
+void rbs_plot_axes_init(rbs_axes *ax, rbs_canvas *cv, double x, double y, double w, double h)
 {
     memset(ax, 0, sizeof *ax);
-    ax->cr = cr;
+    ax->cv = cv;
     ax->outer = (rbs_box){x, y, w, h};
     ax->plot = ax->outer;
     ax->x.min = ax->y.min = 0;
@@ -455,7 +431,7 @@ static void axis_label_text(const rbs_axis *a, char *buf, size_t len)
  * gets the widest label. */
 static int layout_yticks(rbs_axes *ax, rbs_box p, double digit_h, double *ytw_out, rbs_error *err)
 {
-    cairo_t *cr = ax->cr;
+    rbs_canvas *cv = ax->cv;
     int st;
     double w, h;
     size_t my = (size_t)fmax(2.0, floor(p.h / (digit_h * 2.2)) + 1);
@@ -465,7 +441,7 @@ static int layout_yticks(rbs_axes *ax, rbs_box p, double digit_h, double *ytw_ou
         int overlap = 0;
         ytw = 0;
         for (size_t i = 0; i < ax->y.nticks; i++) {
-            if ((st = rbs_plot_text_size(cr, ax->y.tick_text[i], RBS_PLOT_TICK_PT, &w, &h, err)))
+            if ((st = rbs_plot_text_size(cv, ax->y.tick_text[i], RBS_PLOT_TICK_PT, &w, &h, err)))
                 return st;
             ytw = fmax(ytw, w);
             double yc = rbs_plot_py(ax, ax->y.ticks[i]);
@@ -487,7 +463,7 @@ static int layout_yticks(rbs_axes *ax, rbs_box p, double digit_h, double *ytw_ou
 /* x ticks for plot area p: thinned until neighbouring labels keep a horizontal gap. */
 static int layout_xticks(rbs_axes *ax, rbs_box p, rbs_error *err)
 {
-    cairo_t *cr = ax->cr;
+    rbs_canvas *cv = ax->cv;
     int st;
     double w, h;
     size_t mx = (size_t)fmax(2.0, floor(p.w / 36.0) + 1);
@@ -495,7 +471,7 @@ static int layout_xticks(rbs_axes *ax, rbs_box p, rbs_error *err)
         axis_ticks(&ax->x, mx);
         int overlap = 0;
         for (size_t i = 0; i < ax->x.nticks; i++) {
-            if ((st = rbs_plot_text_size(cr, ax->x.tick_text[i], RBS_PLOT_TICK_PT, &w, &h, err)))
+            if ((st = rbs_plot_text_size(cv, ax->x.tick_text[i], RBS_PLOT_TICK_PT, &w, &h, err)))
                 return st;
             double xc = rbs_plot_px(ax, ax->x.ticks[i]);
             ax->x.tick_box[i] = (rbs_box){xc - w / 2, p.y + p.h + TICK_LEN + PAD * 0.5, w, h};
@@ -535,17 +511,17 @@ static void drop_outside(rbs_axes *ax, rbs_box o)
 
 int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
 {
-    cairo_t *cr = ax->cr;
+    rbs_canvas *cv = ax->cv;
     int st;
     double th = 0, tw = 0, xlh = 0, ylh = 0, w;
     char lab[256];
-    if (ax->title[0] && (st = rbs_plot_text_size(cr, ax->title, RBS_PLOT_TITLE_PT, &tw, &th, err)))
+    if (ax->title[0] && (st = rbs_plot_text_size(cv, ax->title, RBS_PLOT_TITLE_PT, &tw, &th, err)))
         return st;
     axis_label_text(&ax->x, lab, sizeof lab);
-    if (lab[0] && !ax->x.hidden && (st = rbs_plot_text_size(cr, lab, RBS_PLOT_LABEL_PT, &w, &xlh, err)))
+    if (lab[0] && !ax->x.hidden && (st = rbs_plot_text_size(cv, lab, RBS_PLOT_LABEL_PT, &w, &xlh, err)))
         return st;
     double digit_h;
-    if ((st = rbs_plot_text_size(cr, "0123456789", RBS_PLOT_TICK_PT, &w, &digit_h, err)))
+    if ((st = rbs_plot_text_size(cv, "0123456789", RBS_PLOT_TICK_PT, &w, &digit_h, err)))
         return st;
 
     rbs_box o = ax->outer;
@@ -572,7 +548,7 @@ int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
         /* new margins from what was measured */
         axis_label_text(&ax->y, lab, sizeof lab);
         ylh = 0;
-        if (lab[0] && !ax->y.hidden && (st = rbs_plot_text_size(cr, lab, RBS_PLOT_LABEL_PT, &w, &ylh, err)))
+        if (lab[0] && !ax->y.hidden && (st = rbs_plot_text_size(cv, lab, RBS_PLOT_LABEL_PT, &w, &ylh, err)))
             return st;
         /* margins only grow (monotone, so the iteration settles) */
         double nleft = fmax(left, PAD + (ylh > 0 ? ylh + PAD : 0) + (ax->y.hidden ? 0 : ytw + TICK_LEN + PAD));
@@ -612,69 +588,69 @@ int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
 
 void rbs_plot_clip(rbs_axes *ax)
 {
-    cairo_save(ax->cr);
-    cairo_rectangle(ax->cr, ax->plot.x, ax->plot.y, ax->plot.w, ax->plot.h);
-    cairo_clip(ax->cr);
+    rbs_canvas_save(ax->cv);
+    rbs_canvas_rectangle(ax->cv, ax->plot.x, ax->plot.y, ax->plot.w, ax->plot.h);
+    rbs_canvas_clip(ax->cv);
 }
 
 void rbs_plot_unclip(rbs_axes *ax)
 {
-    cairo_restore(ax->cr);
+    rbs_canvas_restore(ax->cv);
 }
 
 static void draw_grid(rbs_axes *ax)
 {
-    cairo_t *cr = ax->cr;
-    cairo_save(cr);
-    cairo_set_line_width(cr, 0.3);
-    set_rgb(cr, GRID, 1.0);
+    rbs_canvas *cv = ax->cv;
+    rbs_canvas_save(cv);
+    rbs_canvas_set_line_width(cv, 0.3);
+    set_rgb(cv, GRID, 1.0);
     for (size_t i = 0; i < ax->x.nticks; i++) {
         double X = rbs_plot_px(ax, ax->x.ticks[i]);
-        cairo_move_to(cr, X, ax->plot.y);
-        cairo_line_to(cr, X, ax->plot.y + ax->plot.h);
+        rbs_canvas_move_to(cv, X, ax->plot.y);
+        rbs_canvas_line_to(cv, X, ax->plot.y + ax->plot.h);
     }
     for (size_t i = 0; i < ax->y.nticks; i++) {
         double Y = rbs_plot_py(ax, ax->y.ticks[i]);
-        cairo_move_to(cr, ax->plot.x, Y);
-        cairo_line_to(cr, ax->plot.x + ax->plot.w, Y);
+        rbs_canvas_move_to(cv, ax->plot.x, Y);
+        rbs_canvas_line_to(cv, ax->plot.x + ax->plot.w, Y);
     }
-    cairo_stroke(cr);
-    cairo_restore(cr);
+    rbs_canvas_stroke(cv);
+    rbs_canvas_restore(cv);
 }
 
 int rbs_plot_axes_frame(rbs_axes *ax, rbs_error *err)
 {
-    cairo_t *cr = ax->cr;
+    rbs_canvas *cv = ax->cv;
     int st;
     if (!ax->laid_out && (st = rbs_plot_axes_layout(ax, err)))
         return st;
-    cairo_save(cr);
-    cairo_set_line_width(cr, RBS_PLOT_AXIS_LW);
-    set_rgb(cr, INK, 1.0);
-    cairo_set_line_cap(cr, CAIRO_LINE_CAP_SQUARE);
-    cairo_rectangle(cr, ax->plot.x, ax->plot.y, ax->plot.w, ax->plot.h);
-    cairo_stroke(cr);
-    cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+    rbs_canvas_save(cv);
+    rbs_canvas_set_line_width(cv, RBS_PLOT_AXIS_LW);
+    set_rgb(cv, INK, 1.0);
+    rbs_canvas_set_line_cap(cv, RBS_CANVAS_CAP_SQUARE);
+    rbs_canvas_rectangle(cv, ax->plot.x, ax->plot.y, ax->plot.w, ax->plot.h);
+    rbs_canvas_stroke(cv);
+    rbs_canvas_set_line_cap(cv, RBS_CANVAS_CAP_BUTT);
     for (size_t i = 0; i < ax->x.nticks; i++) {
         double X = rbs_plot_px(ax, ax->x.ticks[i]);
-        cairo_move_to(cr, X, ax->plot.y + ax->plot.h);
-        cairo_line_to(cr, X, ax->plot.y + ax->plot.h + TICK_LEN);
+        rbs_canvas_move_to(cv, X, ax->plot.y + ax->plot.h);
+        rbs_canvas_line_to(cv, X, ax->plot.y + ax->plot.h + TICK_LEN);
     }
     for (size_t i = 0; i < ax->y.nticks; i++) {
         double Y = rbs_plot_py(ax, ax->y.ticks[i]);
-        cairo_move_to(cr, ax->plot.x, Y);
-        cairo_line_to(cr, ax->plot.x - TICK_LEN, Y);
+        rbs_canvas_move_to(cv, ax->plot.x, Y);
+        rbs_canvas_line_to(cv, ax->plot.x - TICK_LEN, Y);
     }
-    cairo_stroke(cr);
-    cairo_restore(cr);
+    rbs_canvas_stroke(cv);
+    rbs_canvas_restore(cv);
     for (size_t i = 0; i < ax->x.nticks; i++) {
         const rbs_box *b = &ax->x.tick_box[i];
-        if ((st = rbs_plot_text(cr, b->x, b->y, ax->x.tick_text[i], RBS_PLOT_TICK_PT, 0, 0, 0, INK, NULL, err)))
+        if ((st = rbs_plot_text(cv, b->x, b->y, ax->x.tick_text[i], RBS_PLOT_TICK_PT, 0, 0, 0, INK, NULL, err)))
             return st;
     }
     for (size_t i = 0; i < ax->y.nticks; i++) {
         const rbs_box *b = &ax->y.tick_box[i];
-        if ((st = rbs_plot_text(cr, b->x + b->w, b->y, ax->y.tick_text[i], RBS_PLOT_TICK_PT, 1, 0, 0, INK, NULL, err)))
+        if ((st = rbs_plot_text(cv, b->x + b->w, b->y, ax->y.tick_text[i], RBS_PLOT_TICK_PT, 1, 0, 0, INK, NULL, err)))
             return st;
     }
     char lab[256];
@@ -682,25 +658,25 @@ int rbs_plot_axes_frame(rbs_axes *ax, rbs_error *err)
     if (lab[0] && !ax->x.hidden) {
         double ty = ax->plot.y + ax->plot.h + TICK_LEN + PAD;
         double w, h;
-        rbs_plot_text_size(cr, "0", RBS_PLOT_TICK_PT, &w, &h, NULL);
+        rbs_plot_text_size(cv, "0", RBS_PLOT_TICK_PT, &w, &h, NULL);
         ty += h + PAD * 0.5;
-        if ((st = rbs_plot_text(cr, ax->plot.x + ax->plot.w / 2, ty, lab, RBS_PLOT_LABEL_PT, 0.5, 0, 0, INK, NULL, err)))
+        if ((st = rbs_plot_text(cv, ax->plot.x + ax->plot.w / 2, ty, lab, RBS_PLOT_LABEL_PT, 0.5, 0, 0, INK, NULL, err)))
             return st;
     }
     axis_label_text(&ax->y, lab, sizeof lab);
     if (lab[0] && !ax->y.hidden) {
         double lx = ax->outer.x + PAD;
-        if ((st = rbs_plot_text(cr, lx, ax->plot.y + ax->plot.h / 2, lab, RBS_PLOT_LABEL_PT, 0.5, 0, M_PI / 2, INK,
+        if ((st = rbs_plot_text(cv, lx, ax->plot.y + ax->plot.h / 2, lab, RBS_PLOT_LABEL_PT, 0.5, 0, M_PI / 2, INK,
                                 NULL, err)))
             return st;
     }
     if (ax->title[0]) {
         double maxw = ax->outer.x + ax->outer.w - PAD - ax->plot.x;
-        if ((st = rbs_plot_text_fit(cr, ax->plot.x, ax->outer.y + PAD, ax->title, RBS_PLOT_TITLE_PT, maxw, 0, 0, INK,
+        if ((st = rbs_plot_text_fit(cv, ax->plot.x, ax->outer.y + PAD, ax->title, RBS_PLOT_TITLE_PT, maxw, 0, 0, INK,
                                     err)))
             return st;
     }
-    return rbs_plot_check(cr, "axes", err);
+    return rbs_plot_check(cv, "axes", err);
 }
 
 void rbs_plot_axes_grid(rbs_axes *ax)
@@ -711,17 +687,17 @@ void rbs_plot_axes_grid(rbs_axes *ax)
 
 /* series */
 
-static void apply_line_style(cairo_t *cr, const rbs_series_style *st)
+static void apply_line_style(rbs_canvas *cv, const rbs_series_style *st)
 {
-    cairo_set_line_width(cr, st->line_width);
-    cairo_set_line_join(cr, CAIRO_LINE_JOIN_ROUND);
-    cairo_set_line_cap(cr, CAIRO_LINE_CAP_BUTT);
+    rbs_canvas_set_line_width(cv, st->line_width);
+    rbs_canvas_set_line_join(cv, RBS_CANVAS_JOIN_ROUND);
+    rbs_canvas_set_line_cap(cv, RBS_CANVAS_CAP_BUTT);
     if (st->dashed) {
         double d[2] = {3.2 * st->line_width + 1.5, 1.8 * st->line_width + 1.0};
-        cairo_set_dash(cr, d, 2, 0);
+        rbs_canvas_set_dash(cv, d, 2, 0);
     } else
-        cairo_set_dash(cr, NULL, 0, 0);
-    set_rgb(cr, st->color, st->alpha);
+        rbs_canvas_set_dash(cv, NULL, 0, 0);
+    set_rgb(cv, st->color, st->alpha);
 }
 
 void rbs_plot_line(rbs_axes *ax, const double *x, const double *y, size_t n, size_t stride,
@@ -729,9 +705,9 @@ void rbs_plot_line(rbs_axes *ax, const double *x, const double *y, size_t n, siz
 {
     if (st->line_width <= 0 || n == 0)
         return;
-    cairo_t *cr = ax->cr;
-    cairo_save(cr);
-    apply_line_style(cr, st);
+    rbs_canvas *cv = ax->cv;
+    rbs_canvas_save(cv);
+    apply_line_style(cv, st);
     int pen = 0;
     for (size_t i = 0; i < n; i++) {
         double X = x[i * stride], Y = y[i * stride];
@@ -741,60 +717,128 @@ void rbs_plot_line(rbs_axes *ax, const double *x, const double *y, size_t n, siz
         }
         double px = rbs_plot_px(ax, X), py = rbs_plot_py(ax, Y);
         if (pen)
-            cairo_line_to(cr, px, py);
+            rbs_canvas_line_to(cv, px, py);
         else
-            cairo_move_to(cr, px, py);
+            rbs_canvas_move_to(cv, px, py);
         pen = 1;
     }
-    cairo_stroke(cr);
-    cairo_restore(cr);
+    rbs_canvas_stroke(cv);
+    rbs_canvas_restore(cv);
 }
 
-void rbs_plot_marker(cairo_t *cr, double x, double y, const rbs_series_style *st)
+void rbs_plot_marker(rbs_canvas *cv, double x, double y, const rbs_series_style *st)
 {
     double r = st->marker_size / 2;
-    cairo_new_sub_path(cr);
+    rbs_canvas_new_sub_path(cv);
     switch (st->marker) {
-    case RBS_MARK_SQUARE: cairo_rectangle(cr, x - r * 0.9, y - r * 0.9, 1.8 * r, 1.8 * r); break;
+    case RBS_MARK_SQUARE: rbs_canvas_rectangle(cv, x - r * 0.9, y - r * 0.9, 1.8 * r, 1.8 * r); break;
     case RBS_MARK_TRIANGLE:
-        cairo_move_to(cr, x, y - r * 1.1);
-        cairo_line_to(cr, x + r, y + r * 0.75);
-        cairo_line_to(cr, x - r, y + r * 0.75);
-        cairo_close_path(cr);
+        rbs_canvas_move_to(cv, x, y - r * 1.1);
+        rbs_canvas_line_to(cv, x + r, y + r * 0.75);
+        rbs_canvas_line_to(cv, x - r, y + r * 0.75);
+        rbs_canvas_close_path(cv);
         break;
     case RBS_MARK_NONE: return;
-    default: cairo_arc(cr, x, y, r, 0, 2 * M_PI); break;
+    default: rbs_canvas_arc(cv, x, y, r, 0, 2 * M_PI); break;
     }
     if (st->marker == RBS_MARK_DOT || st->filled > 0) {
-        set_rgb(cr, st->color, st->alpha);
-        cairo_fill(cr);
+        set_rgb(cv, st->color, st->alpha);
+        rbs_canvas_fill(cv);
     } else if (st->filled < 0) { /* ring: outline only, what is below stays visible */
-        cairo_set_dash(cr, NULL, 0, 0);
-        cairo_set_line_width(cr, 0.5);
-        set_rgb(cr, st->color, st->alpha);
-        cairo_stroke(cr);
+        rbs_canvas_set_dash(cv, NULL, 0, 0);
+        rbs_canvas_set_line_width(cv, 0.5);
+        set_rgb(cv, st->color, st->alpha);
+        rbs_canvas_stroke(cv);
     } else {
-        cairo_set_source_rgb(cr, 1, 1, 1);
-        cairo_fill_preserve(cr);
-        cairo_set_dash(cr, NULL, 0, 0);
-        cairo_set_line_width(cr, st->marker_size > 4.5 ? 0.5 : 0.7);
-        set_rgb(cr, st->color, st->alpha);
-        cairo_stroke(cr);
+        rbs_canvas_set_rgb(cv, 1, 1, 1);
+        rbs_canvas_fill_preserve(cv);
+        rbs_canvas_set_dash(cv, NULL, 0, 0);
+        rbs_canvas_set_line_width(cv, st->marker_size > 4.5 ? 0.5 : 0.7);
+        set_rgb(cv, st->color, st->alpha);
+        rbs_canvas_stroke(cv);
     }
+}
+
+/* A dense cloud of round dots as one image layer over the plot area (RBS_PLOT_CLOUD_PX pixels per point),
+ * each dot composited on its own so that overlapping translucent dots darken as they do in vector form. */
+static void scatter_cloud(rbs_axes *ax, const double *ux, const double *uy, size_t n, const rbs_series_style *st)
+{
+    double k = RBS_PLOT_CLOUD_PX;
+    int iw = (int)ceil(ax->plot.w * k), ih = (int)ceil(ax->plot.h * k);
+    if (iw < 1 || ih < 1 || iw > 30000 || ih > 30000)
+        return;
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, iw, ih);
+    cairo_t *cr = cairo_create(s);
+    cairo_scale(cr, k, k);
+    cairo_translate(cr, -ax->plot.x, -ax->plot.y);
+    cairo_set_source_rgba(cr, st->color.r, st->color.g, st->color.b, st->alpha);
+    double r = st->marker_size / 2;
+    for (size_t i = 0; i < n; i++) {
+        cairo_new_sub_path(cr);
+        cairo_arc(cr, ux[i], uy[i], r, 0, 2 * M_PI);
+        cairo_fill(cr);
+    }
+    cairo_destroy(cr);
+    cairo_surface_flush(s);
+    if (cairo_surface_status(s) == CAIRO_STATUS_SUCCESS)
+        rbs_canvas_image(ax->cv, cairo_image_surface_get_data(s), iw, ih, cairo_image_surface_get_stride(s), ax->plot.x,
+                         ax->plot.y, iw / k, ih / k, 1);
+    else
+        rbs_canvas_set_error(ax->cv, RBS_ENOMEM, "out of memory for a point-cloud image layer");
+    cairo_surface_destroy(s);
 }
 
 void rbs_plot_scatter(rbs_axes *ax, const double *x, const double *y, size_t n, size_t stride,
                       const rbs_series_style *st)
 {
-    cairo_t *cr = ax->cr;
-    cairo_save(cr);
+    rbs_canvas *cv = ax->cv;
+    int round_dot = st->marker == RBS_MARK_DOT || (st->marker == RBS_MARK_CIRCLE && st->filled > 0);
+    if (!round_dot || n < 2) {
+        rbs_canvas_save(cv);
+        for (size_t i = 0; i < n; i++) {
+            double X = x[i * stride], Y = y[i * stride];
+            if (!isfinite(X) || !isfinite(Y) || (ax->x.log && X <= 0) || (ax->y.log && Y <= 0))
+                continue;
+            rbs_plot_marker(cv, rbs_plot_px(ax, X), rbs_plot_py(ax, Y), st);
+        }
+        rbs_canvas_restore(cv);
+        return;
+    }
+    double *u = malloc(2 * n * sizeof *u);
+    if (!u) {
+        rbs_canvas_set_error(cv, RBS_ENOMEM, "out of memory for a scatter series");
+        return;
+    }
+    size_t m = 0;
     for (size_t i = 0; i < n; i++) {
         double X = x[i * stride], Y = y[i * stride];
         if (!isfinite(X) || !isfinite(Y) || (ax->x.log && X <= 0) || (ax->y.log && Y <= 0))
             continue;
-        rbs_plot_marker(cr, rbs_plot_px(ax, X), rbs_plot_py(ax, Y), st);
+        u[m] = rbs_plot_px(ax, X);
+        u[n + m] = rbs_plot_py(ax, Y);
+        m++;
     }
-    cairo_restore(cr);
+    if (st->marker == RBS_MARK_DOT && m >= RBS_PLOT_CLOUD_MIN) {
+        scatter_cloud(ax, u, u + n, m, st);
+    } else {
+        /* round dots as zero-length round-capped strokes: one path (opaque) or one stroke per dot
+         * (translucent, so overlaps darken) */
+        rbs_canvas_save(cv);
+        rbs_canvas_set_dash(cv, NULL, 0, 0);
+        rbs_canvas_set_line_cap(cv, RBS_CANVAS_CAP_ROUND);
+        rbs_canvas_set_line_width(cv, st->marker_size);
+        set_rgb(cv, st->color, st->alpha);
+        for (size_t i = 0; i < m; i++) {
+            rbs_canvas_move_to(cv, u[i], u[n + i]);
+            rbs_canvas_line_to(cv, u[i], u[n + i]);
+            if (st->alpha < 1.0)
+                rbs_canvas_stroke(cv);
+        }
+        if (st->alpha >= 1.0)
+            rbs_canvas_stroke(cv);
+        rbs_canvas_restore(cv);
+    }
+    free(u);
 }
 
 int rbs_plot_vline(rbs_axes *ax, double x, const char *label, rbs_rgb color, int dashed, double label_frac,
@@ -802,23 +846,23 @@ int rbs_plot_vline(rbs_axes *ax, double x, const char *label, rbs_rgb color, int
 {
     if (!isfinite(x) || x < fmin(ax->x.min, ax->x.max) || x > fmax(ax->x.min, ax->x.max))
         return RBS_OK;
-    cairo_t *cr = ax->cr;
+    rbs_canvas *cv = ax->cv;
     double X = rbs_plot_px(ax, x);
-    cairo_save(cr);
-    cairo_set_line_width(cr, 0.55);
+    rbs_canvas_save(cv);
+    rbs_canvas_set_line_width(cv, 0.55);
     if (dashed) {
         double d[2] = {2.5, 1.5};
-        cairo_set_dash(cr, d, 2, 0);
+        rbs_canvas_set_dash(cv, d, 2, 0);
     }
-    set_rgb(cr, color, 1.0);
-    cairo_move_to(cr, X, ax->plot.y);
-    cairo_line_to(cr, X, ax->plot.y + ax->plot.h);
-    cairo_stroke(cr);
-    cairo_restore(cr);
+    set_rgb(cv, color, 1.0);
+    rbs_canvas_move_to(cv, X, ax->plot.y);
+    rbs_canvas_line_to(cv, X, ax->plot.y + ax->plot.h);
+    rbs_canvas_stroke(cv);
+    rbs_canvas_restore(cv);
     if (label && *label) {
         /* rotated label along the line, inside the plot; white halo keeps it readable over data */
         double w, h;
-        int st = rbs_plot_text_size(cr, label, RBS_PLOT_TICK_PT, &w, &h, err);
+        int st = rbs_plot_text_size(cv, label, RBS_PLOT_TICK_PT, &w, &h, err);
         if (st)
             return st;
         double free_h = fmax(0.0, ax->plot.h - w - 4);
@@ -851,33 +895,33 @@ int rbs_plot_vline(rbs_axes *ax, double x, const char *label, rbs_rgb color, int
             ytop = fmax(ax->plot.y + 1, ax->plot.y + ax->plot.h - 1 - w);
         if (ax->nplaced < sizeof ax->placed / sizeof ax->placed[0])
             ax->placed[ax->nplaced++] = (rbs_box){xl, ytop, h, w};
-        cairo_save(cr);
-        cairo_set_source_rgba(cr, 1, 1, 1, 0.8);
-        cairo_rectangle(cr, xl, ytop, h, w);
-        cairo_fill(cr);
-        cairo_restore(cr);
+        rbs_canvas_save(cv);
+        rbs_canvas_set_rgba(cv, 1, 1, 1, 0.8);
+        rbs_canvas_rectangle(cv, xl, ytop, h, w);
+        rbs_canvas_fill(cv);
+        rbs_canvas_restore(cv);
         /* angle π/2: text runs upwards; anchor (1, 0) puts the end of the text at the top */
-        st = rbs_plot_text(cr, xl, ytop, label, RBS_PLOT_TICK_PT, 1, 0, M_PI / 2, color, NULL, err);
+        st = rbs_plot_text(cv, xl, ytop, label, RBS_PLOT_TICK_PT, 1, 0, M_PI / 2, color, NULL, err);
         if (st)
             return st;
     }
-    return rbs_plot_check(cr, "vline", err);
+    return rbs_plot_check(cv, "vline", err);
 }
 
 void rbs_plot_ray(rbs_axes *ax, double slope, rbs_rgb color, double lw, int dashed)
 {
-    cairo_t *cr = ax->cr;
+    rbs_canvas *cv = ax->cv;
     rbs_plot_clip(ax);
-    cairo_set_line_width(cr, lw);
+    rbs_canvas_set_line_width(cv, lw);
     if (dashed) {
         double d[2] = {3, 2};
-        cairo_set_dash(cr, d, 2, 0);
+        rbs_canvas_set_dash(cv, d, 2, 0);
     }
-    set_rgb(cr, color, 1.0);
+    set_rgb(cv, color, 1.0);
     double x0 = ax->x.min, x1 = ax->x.max;
-    cairo_move_to(cr, rbs_plot_px(ax, x0), rbs_plot_py(ax, slope * x0));
-    cairo_line_to(cr, rbs_plot_px(ax, x1), rbs_plot_py(ax, slope * x1));
-    cairo_stroke(cr);
+    rbs_canvas_move_to(cv, rbs_plot_px(ax, x0), rbs_plot_py(ax, slope * x0));
+    rbs_canvas_line_to(cv, rbs_plot_px(ax, x1), rbs_plot_py(ax, slope * x1));
+    rbs_canvas_stroke(cv);
     rbs_plot_unclip(ax);
 }
 
@@ -922,16 +966,11 @@ int rbs_plot_heatmap(rbs_axes *ax, const double *z, size_t nx, size_t ny, double
         return RBS_OK;
     if (nx > 32767 || ny > 32767)
         return rbs_error_set(err, RBS_EINVAL, "heat map grid %zu x %zu too large", nx, ny);
-    cairo_surface_t *img = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, (int)nx, (int)ny);
-    if (cairo_surface_status(img) != CAIRO_STATUS_SUCCESS) {
-        cairo_surface_destroy(img);
-        return rbs_error_set(err, RBS_ELIB, "heat map: cairo: %s", cairo_status_to_string(cairo_surface_status(img)));
-    }
-    cairo_surface_flush(img);
-    unsigned char *px = cairo_image_surface_get_data(img);
-    int stride = cairo_image_surface_get_stride(img);
+    uint32_t *img = malloc(nx * ny * sizeof *img);
+    if (!img)
+        return rbs_error_set(err, RBS_ENOMEM, "heat map: out of memory for %zu x %zu cells", nx, ny);
     for (size_t j = 0; j < ny; j++) {
-        uint32_t *row = (uint32_t *)(px + (size_t)stride * (ny - 1 - j));
+        uint32_t *row = img + nx * (ny - 1 - j);
         for (size_t i = 0; i < nx; i++) {
             double v = z[j * nx + i];
             if (!isfinite(v)) {
@@ -943,23 +982,17 @@ int rbs_plot_heatmap(rbs_axes *ax, const double *z, size_t nx, size_t ny, double
             row[i] = 0xff000000u | (R << 16) | (G << 8) | B;
         }
     }
-    cairo_surface_mark_dirty(img);
-    cairo_t *cr = ax->cr;
+    rbs_canvas *cv = ax->cv;
     double dx = nx > 1 ? (x1 - x0) / (double)(nx - 1) : 1.0, dy = ny > 1 ? (y1 - y0) / (double)(ny - 1) : 1.0;
     /* image pixel i covers data [x0 + (i - 0.5) dx, x0 + (i + 0.5) dx]; row 0 is the top (y1) */
     double ux0 = rbs_plot_px(ax, x0 - dx / 2), ux1 = rbs_plot_px(ax, x1 + dx / 2);
     double uy0 = rbs_plot_py(ax, y1 + dy / 2), uy1 = rbs_plot_py(ax, y0 - dy / 2);
     rbs_plot_clip(ax);
-    cairo_translate(cr, ux0, uy0);
-    cairo_scale(cr, (ux1 - ux0) / (double)nx, (uy1 - uy0) / (double)ny);
-    cairo_set_source_surface(cr, img, 0, 0);
-    cairo_pattern_set_filter(cairo_get_source(cr), smooth ? CAIRO_FILTER_GOOD : CAIRO_FILTER_NEAREST);
-    cairo_pattern_set_extend(cairo_get_source(cr), CAIRO_EXTEND_PAD);
-    cairo_rectangle(cr, 0, 0, (double)nx, (double)ny);
-    cairo_fill(cr);
+    rbs_canvas_image(cv, (const unsigned char *)img, (int)nx, (int)ny, (int)(nx * sizeof *img), ux0, uy0, ux1 - ux0,
+                     uy1 - uy0, smooth);
     rbs_plot_unclip(ax);
-    cairo_surface_destroy(img);
-    return rbs_plot_check(cr, "heat map", err);
+    free(img);
+    return rbs_plot_check(cv, "heat map", err);
 }
 
 void rbs_plot_contours(rbs_axes *ax, const double *z, size_t nx, size_t ny, double x0, double x1, double y0,
@@ -967,11 +1000,11 @@ void rbs_plot_contours(rbs_axes *ax, const double *z, size_t nx, size_t ny, doub
 {
     if (nx < 2 || ny < 2)
         return;
-    cairo_t *cr = ax->cr;
+    rbs_canvas *cv = ax->cv;
     double dx = (x1 - x0) / (double)(nx - 1), dy = (y1 - y0) / (double)(ny - 1);
     rbs_plot_clip(ax);
-    cairo_set_line_width(cr, lw);
-    set_rgb(cr, color, 0.85);
+    rbs_canvas_set_line_width(cv, lw);
+    set_rgb(cv, color, 0.85);
     for (size_t L = 0; L < nlev; L++) {
         double c = levels[L];
         for (size_t j = 0; j + 1 < ny; j++)
@@ -1004,20 +1037,20 @@ void rbs_plot_contours(rbs_axes *ax, const double *z, size_t nx, size_t ny, doub
                     if (has[k])
                         e[ne++] = k;
                 if (ne == 2) {
-                    cairo_move_to(cr, rbs_plot_px(ax, ex[e[0]]), rbs_plot_py(ax, ey[e[0]]));
-                    cairo_line_to(cr, rbs_plot_px(ax, ex[e[1]]), rbs_plot_py(ax, ey[e[1]]));
+                    rbs_canvas_move_to(cv, rbs_plot_px(ax, ex[e[0]]), rbs_plot_py(ax, ey[e[0]]));
+                    rbs_canvas_line_to(cv, rbs_plot_px(ax, ex[e[1]]), rbs_plot_py(ax, ey[e[1]]));
                 } else if (ne == 4) {
                     /* saddle: decide with the centre value */
                     double mid = 0.25 * (v[0] + v[1] + v[2] + v[3]);
                     int pair = ((mid >= c) == ((code & 1) != 0)) ? 1 : 0;
                     int a1 = pair ? 0 : 0, b1 = pair ? 1 : 3, a2 = pair ? 2 : 1, b2 = pair ? 3 : 2;
-                    cairo_move_to(cr, rbs_plot_px(ax, ex[a1]), rbs_plot_py(ax, ey[a1]));
-                    cairo_line_to(cr, rbs_plot_px(ax, ex[b1]), rbs_plot_py(ax, ey[b1]));
-                    cairo_move_to(cr, rbs_plot_px(ax, ex[a2]), rbs_plot_py(ax, ey[a2]));
-                    cairo_line_to(cr, rbs_plot_px(ax, ex[b2]), rbs_plot_py(ax, ey[b2]));
+                    rbs_canvas_move_to(cv, rbs_plot_px(ax, ex[a1]), rbs_plot_py(ax, ey[a1]));
+                    rbs_canvas_line_to(cv, rbs_plot_px(ax, ex[b1]), rbs_plot_py(ax, ey[b1]));
+                    rbs_canvas_move_to(cv, rbs_plot_px(ax, ex[a2]), rbs_plot_py(ax, ey[a2]));
+                    rbs_canvas_line_to(cv, rbs_plot_px(ax, ex[b2]), rbs_plot_py(ax, ey[b2]));
                 }
             }
-        cairo_stroke(cr);
+        rbs_canvas_stroke(cv);
     }
     rbs_plot_unclip(ax);
 }
@@ -1025,7 +1058,7 @@ void rbs_plot_contours(rbs_axes *ax, const double *z, size_t nx, size_t ny, doub
 /* Ticks of a, at most maxt and fewer until they fit: consecutive labels, centred at p0 + frac · scale
  * along a line, keep gap between them; a label's extent along the line is `extent` when > 0, else its
  * measured width. */
-static void thin_ticks(cairo_t *cr, rbs_axis *a, size_t maxt, double p0, double scale, double extent, double gap)
+static void thin_ticks(rbs_canvas *cv, rbs_axis *a, size_t maxt, double p0, double scale, double extent, double gap)
 {
     for (;;) {
         axis_ticks(a, maxt);
@@ -1035,7 +1068,7 @@ static void thin_ticks(cairo_t *cr, rbs_axis *a, size_t maxt, double p0, double 
             double half = extent / 2;
             if (!(extent > 0)) {
                 double tw, th;
-                rbs_plot_text_size(cr, a->tick_text[i], RBS_PLOT_TICK_PT, &tw, &th, NULL);
+                rbs_plot_text_size(cv, a->tick_text[i], RBS_PLOT_TICK_PT, &tw, &th, NULL);
                 half = tw / 2;
             }
             double c = p0 + axis_frac(a, a->ticks[i]) * scale;
@@ -1050,34 +1083,35 @@ static void thin_ticks(cairo_t *cr, rbs_axis *a, size_t maxt, double p0, double 
     }
 }
 
-int rbs_plot_colorbar(cairo_t *cr, double x, double y, double w, double h, double zmin, double zmax, int log,
+int rbs_plot_colorbar(rbs_canvas *cv, double x, double y, double w, double h, double zmin, double zmax, int log,
                       const char *label, rbs_error *err)
 {
     int st;
     double lw = 0, lh = 0, dh = 0, dw;
-    if (label && *label && (st = rbs_plot_text_size(cr, label, RBS_PLOT_LABEL_PT, &lw, &lh, err)))
+    if (label && *label && (st = rbs_plot_text_size(cv, label, RBS_PLOT_LABEL_PT, &lw, &lh, err)))
         return st;
-    if ((st = rbs_plot_text_size(cr, "0", RBS_PLOT_TICK_PT, &dw, &dh, err)))
+    if ((st = rbs_plot_text_size(cv, "0", RBS_PLOT_TICK_PT, &dw, &dh, err)))
         return st;
     double barw = fmin(8.0, w * 0.3);
     double by = y + dh / 2 + PAD, bh = h - dh - 2 * PAD;
     if (bh < 10)
         return RBS_OK;
-    cairo_pattern_t *g = cairo_pattern_create_linear(0, by + bh, 0, by);
+    double off[21], rgb[63];
     for (int k = 0; k <= 20; k++) {
         rbs_rgb c = rbs_plot_viridis(k / 20.0);
-        cairo_pattern_add_color_stop_rgb(g, k / 20.0, c.r, c.g, c.b);
+        off[k] = k / 20.0;
+        rgb[3 * k] = c.r;
+        rgb[3 * k + 1] = c.g;
+        rgb[3 * k + 2] = c.b;
     }
-    cairo_save(cr);
-    cairo_rectangle(cr, x, by, barw, bh);
-    cairo_set_source(cr, g);
-    cairo_fill(cr);
-    cairo_pattern_destroy(g);
-    cairo_set_line_width(cr, RBS_PLOT_AXIS_LW);
-    set_rgb(cr, INK, 1.0);
-    cairo_rectangle(cr, x, by, barw, bh);
-    cairo_stroke(cr);
-    cairo_restore(cr);
+    rbs_canvas_save(cv);
+    rbs_canvas_rectangle(cv, x, by, barw, bh);
+    rbs_canvas_fill_linear(cv, 0, by + bh, 0, by, off, rgb, 21);
+    rbs_canvas_set_line_width(cv, RBS_PLOT_AXIS_LW);
+    set_rgb(cv, INK, 1.0);
+    rbs_canvas_rectangle(cv, x, by, barw, bh);
+    rbs_canvas_stroke(cv);
+    rbs_canvas_restore(cv);
     /* ticks via an axis object for the numbers */
     rbs_axis a;
     memset(&a, 0, sizeof a);
@@ -1086,21 +1120,21 @@ int rbs_plot_colorbar(cairo_t *cr, double x, double y, double w, double h, doubl
     a.log = log;
     size_t maxt = (size_t)fmax(2.0, floor(bh / (dh * 2.0)));
     double tw = 0;
-    thin_ticks(cr, &a, maxt, by + bh, -bh, dh, GAP_Y);
-    cairo_save(cr);
-    cairo_set_line_width(cr, RBS_PLOT_AXIS_LW);
-    set_rgb(cr, INK, 1.0);
+    thin_ticks(cv, &a, maxt, by + bh, -bh, dh, GAP_Y);
+    rbs_canvas_save(cv);
+    rbs_canvas_set_line_width(cv, RBS_PLOT_AXIS_LW);
+    set_rgb(cv, INK, 1.0);
     for (size_t i = 0; i < a.nticks; i++) {
         double Y = by + bh - axis_frac(&a, a.ticks[i]) * bh;
-        cairo_move_to(cr, x + barw, Y);
-        cairo_line_to(cr, x + barw + 2, Y);
+        rbs_canvas_move_to(cv, x + barw, Y);
+        rbs_canvas_line_to(cv, x + barw + 2, Y);
     }
-    cairo_stroke(cr);
-    cairo_restore(cr);
+    rbs_canvas_stroke(cv);
+    rbs_canvas_restore(cv);
     for (size_t i = 0; i < a.nticks; i++) {
         double Y = by + bh - axis_frac(&a, a.ticks[i]) * bh;
         rbs_box b;
-        if ((st = rbs_plot_text(cr, x + barw + 3, Y, a.tick_text[i], RBS_PLOT_TICK_PT, 0, 0.5, 0, INK, &b, err)))
+        if ((st = rbs_plot_text(cv, x + barw + 3, Y, a.tick_text[i], RBS_PLOT_TICK_PT, 0, 0.5, 0, INK, &b, err)))
             return st;
         tw = fmax(tw, b.w);
     }
@@ -1109,43 +1143,43 @@ int rbs_plot_colorbar(cairo_t *cr, double x, double y, double w, double h, doubl
     if (label && *label) {
         char full[320];
         snprintf(full, sizeof full, "%s%s", label, lab);
-        if ((st = rbs_plot_text(cr, x + barw + 3 + tw + PAD, by + bh / 2, full, RBS_PLOT_LABEL_PT, 0.5, 0,
+        if ((st = rbs_plot_text(cv, x + barw + 3 + tw + PAD, by + bh / 2, full, RBS_PLOT_LABEL_PT, 0.5, 0,
                                 M_PI / 2, INK, NULL, err)))
             return st;
     }
-    return rbs_plot_check(cr, "colour bar", err);
+    return rbs_plot_check(cv, "colour bar", err);
 }
 
 /* A legend entry's sample at (x0, yc): the line over [x0, x0 + sample] and the marker in its middle. */
-static void legend_sample(cairo_t *cr, const rbs_series_style *style, double x0, double yc, double sample)
+static void legend_sample(rbs_canvas *cv, const rbs_series_style *style, double x0, double yc, double sample)
 {
-    cairo_save(cr);
+    rbs_canvas_save(cv);
     if (style->line_width > 0) {
-        apply_line_style(cr, style);
-        cairo_set_source_rgb(cr, style->color.r, style->color.g, style->color.b);
-        cairo_move_to(cr, x0, yc);
-        cairo_line_to(cr, x0 + sample, yc);
-        cairo_stroke(cr);
+        apply_line_style(cv, style);
+        rbs_canvas_set_rgb(cv, style->color.r, style->color.g, style->color.b);
+        rbs_canvas_move_to(cv, x0, yc);
+        rbs_canvas_line_to(cv, x0 + sample, yc);
+        rbs_canvas_stroke(cv);
     }
     if (style->marker != RBS_MARK_NONE) {
         rbs_series_style m = *style;
         m.alpha = 1.0;
         if (m.marker == RBS_MARK_DOT)
             m.marker_size = fmax(m.marker_size, 2.5);
-        rbs_plot_marker(cr, x0 + sample / 2, yc, &m);
+        rbs_plot_marker(cv, x0 + sample / 2, yc, &m);
     }
-    cairo_restore(cr);
+    rbs_canvas_restore(cv);
 }
 
 int rbs_plot_legend(rbs_axes *ax, const char *const *labels, const rbs_series_style *styles, size_t n, int corner,
                     rbs_error *err)
 {
-    cairo_t *cr = ax->cr;
+    rbs_canvas *cv = ax->cv;
     int st;
     double maxw = 0, lh = 0;
     for (size_t i = 0; i < n; i++) {
         double w, h;
-        if ((st = rbs_plot_text_size(cr, labels[i], RBS_PLOT_TICK_PT, &w, &h, err)))
+        if ((st = rbs_plot_text_size(cv, labels[i], RBS_PLOT_TICK_PT, &w, &h, err)))
             return st;
         maxw = fmax(maxw, w);
         lh = fmax(lh, h);
@@ -1154,52 +1188,52 @@ int rbs_plot_legend(rbs_axes *ax, const char *const *labels, const rbs_series_st
     double bw = pad * 3 + sample + maxw, bh = pad * 2 + lh * (double)n;
     double bx = (corner == 1 || corner == 3) ? ax->plot.x + 4 : ax->plot.x + ax->plot.w - bw - 4;
     double by = (corner >= 2) ? ax->plot.y + ax->plot.h - bh - 4 : ax->plot.y + 4;
-    cairo_save(cr);
-    cairo_set_source_rgba(cr, 1, 1, 1, 0.88);
-    cairo_rectangle(cr, bx, by, bw, bh);
-    cairo_fill_preserve(cr);
-    cairo_set_line_width(cr, 0.4);
-    set_rgb(cr, (rbs_rgb){0.6, 0.6, 0.6}, 1.0);
-    cairo_stroke(cr);
-    cairo_restore(cr);
+    rbs_canvas_save(cv);
+    rbs_canvas_set_rgba(cv, 1, 1, 1, 0.88);
+    rbs_canvas_rectangle(cv, bx, by, bw, bh);
+    rbs_canvas_fill_preserve(cv);
+    rbs_canvas_set_line_width(cv, 0.4);
+    set_rgb(cv, (rbs_rgb){0.6, 0.6, 0.6}, 1.0);
+    rbs_canvas_stroke(cv);
+    rbs_canvas_restore(cv);
     for (size_t i = 0; i < n; i++) {
         double yc = by + pad + lh * ((double)i + 0.5);
-        legend_sample(cr, &styles[i], bx + pad, yc, sample);
-        if ((st = rbs_plot_text(cr, bx + pad * 2 + sample, yc, labels[i], RBS_PLOT_TICK_PT, 0, 0.5, 0, INK, NULL, err)))
+        legend_sample(cv, &styles[i], bx + pad, yc, sample);
+        if ((st = rbs_plot_text(cv, bx + pad * 2 + sample, yc, labels[i], RBS_PLOT_TICK_PT, 0, 0.5, 0, INK, NULL, err)))
             return st;
     }
-    return rbs_plot_check(cr, "legend", err);
+    return rbs_plot_check(cv, "legend", err);
 }
 
-int rbs_plot_legend_row(cairo_t *cr, double x, double y, double w, const char *const *labels,
+int rbs_plot_legend_row(rbs_canvas *cv, double x, double y, double w, const char *const *labels,
                         const rbs_series_style *styles, size_t n, double *h, rbs_error *err)
 {
     int st;
     double sample = 16, gap = 12, cx = x, lh = 0;
     for (size_t i = 0; i < n; i++) {
         double tw, th;
-        if ((st = rbs_plot_text_size(cr, labels[i], RBS_PLOT_TICK_PT, &tw, &th, err)))
+        if ((st = rbs_plot_text_size(cv, labels[i], RBS_PLOT_TICK_PT, &tw, &th, err)))
             return st;
         lh = fmax(lh, th);
     }
     double cy = y + lh / 2;
     for (size_t i = 0; i < n; i++) {
         double tw, th;
-        rbs_plot_text_size(cr, labels[i], RBS_PLOT_TICK_PT, &tw, &th, NULL);
+        rbs_plot_text_size(cv, labels[i], RBS_PLOT_TICK_PT, &tw, &th, NULL);
         double ew = sample + 3 + tw;
         if (cx > x && cx + ew > x + w) {
             cx = x;
             cy += lh + 1;
         }
-        legend_sample(cr, &styles[i], cx, cy, sample);
-        if ((st = rbs_plot_text_fit(cr, cx + sample + 3, cy, labels[i], RBS_PLOT_TICK_PT, x + w - (cx + sample + 3), 0,
+        legend_sample(cv, &styles[i], cx, cy, sample);
+        if ((st = rbs_plot_text_fit(cv, cx + sample + 3, cy, labels[i], RBS_PLOT_TICK_PT, x + w - (cx + sample + 3), 0,
                                     0.5, INK, err)))
             return st;
         cx += ew + gap;
     }
     if (h)
         *h = cy + lh / 2 - y;
-    return rbs_plot_check(cr, "legend", err);
+    return rbs_plot_check(cv, "legend", err);
 }
 
 /* waterfall */
@@ -1220,7 +1254,7 @@ static double depth_t(const rbs_waterfall *wf, const wf_geom *g, size_t k)
 }
 
 /* Margins from the measured tick labels and axis labels, then the oblique box inside them. */
-static int wf_layout(cairo_t *cr, double x, double y, double w, double h, const rbs_waterfall *wf, wf_geom *g,
+static int wf_layout(rbs_canvas *cv, double x, double y, double w, double h, const rbs_waterfall *wf, wf_geom *g,
                      rbs_error *err)
 {
     int st;
@@ -1228,10 +1262,10 @@ static int wf_layout(cairo_t *cr, double x, double y, double w, double h, const 
     if (wf->n == 0 || wf->nb < 2)
         return rbs_error_set(err, RBS_EINVAL, "waterfall: no data");
     double dw, dh;
-    if ((st = rbs_plot_text_size(cr, "0", RBS_PLOT_TICK_PT, &dw, &dh, err)))
+    if ((st = rbs_plot_text_size(cv, "0", RBS_PLOT_TICK_PT, &dw, &dh, err)))
         return st;
     double lab_w, lab_h;
-    if ((st = rbs_plot_text_size(cr, wf->vlabel ? wf->vlabel : "", RBS_PLOT_LABEL_PT, &lab_w, &lab_h, err)))
+    if ((st = rbs_plot_text_size(cv, wf->vlabel ? wf->vlabel : "", RBS_PLOT_LABEL_PT, &lab_w, &lab_h, err)))
         return st;
     /* height scale */
     double vmax = wf->vmax;
@@ -1258,17 +1292,17 @@ static int wf_layout(cairo_t *cr, double x, double y, double w, double h, const 
     double dtw = 0;
     for (size_t i = 0; i < da.nticks; i++) {
         double tw, th;
-        if ((st = rbs_plot_text_size(cr, da.tick_text[i], RBS_PLOT_TICK_PT, &tw, &th, err)))
+        if ((st = rbs_plot_text_size(cv, da.tick_text[i], RBS_PLOT_TICK_PT, &tw, &th, err)))
             return st;
         dtw = fmax(dtw, tw);
     }
-    if (wf->dlabel && (st = rbs_plot_text_size(cr, wf->dlabel, RBS_PLOT_LABEL_PT, &dlw, &dlh, err)))
+    if (wf->dlabel && (st = rbs_plot_text_size(cv, wf->dlabel, RBS_PLOT_LABEL_PT, &dlw, &dlh, err)))
         return st;
     axis_ticks(&va, 4);
     double vtw = 0;
     for (size_t i = 0; i < va.nticks; i++) {
         double tw, th;
-        if ((st = rbs_plot_text_size(cr, va.tick_text[i], RBS_PLOT_TICK_PT, &tw, &th, err)))
+        if ((st = rbs_plot_text_size(cv, va.tick_text[i], RBS_PLOT_TICK_PT, &tw, &th, err)))
             return st;
         vtw = fmax(vtw, tw);
     }
@@ -1310,20 +1344,20 @@ static int wf_layout(cairo_t *cr, double x, double y, double w, double h, const 
 
 /* Floor outline, order lines on the floor and the traces from the back to the front, each trace's area
  * filled with the background first so nearer traces hide what is behind them. */
-static void wf_traces(cairo_t *cr, double x, double y, double w, double h, const rbs_waterfall *wf, const wf_geom *g)
+static void wf_traces(rbs_canvas *cv, double x, double y, double w, double h, const rbs_waterfall *wf, const wf_geom *g)
 {
     const double ox = g->ox, oy = g->oy, W = g->W, H = g->H, X0 = g->X0, Y0 = g->Y0, xspan = g->xspan,
                  vmax = g->vmax;
-    cairo_save(cr);
-    cairo_rectangle(cr, x, y, w, h);
-    cairo_clip(cr);
+    rbs_canvas_save(cv);
+    rbs_canvas_rectangle(cv, x, y, w, h);
+    rbs_canvas_clip(cv);
     /* floor outline (back and right edges) in light grey */
-    cairo_set_line_width(cr, 0.4);
-    set_rgb(cr, (rbs_rgb){0.7, 0.7, 0.7}, 1.0);
-    cairo_move_to(cr, X0, Y0);
-    cairo_line_to(cr, X0 + ox, Y0 - oy);
-    cairo_line_to(cr, X0 + ox + W, Y0 - oy);
-    cairo_stroke(cr);
+    rbs_canvas_set_line_width(cv, 0.4);
+    set_rgb(cv, (rbs_rgb){0.7, 0.7, 0.7}, 1.0);
+    rbs_canvas_move_to(cv, X0, Y0);
+    rbs_canvas_line_to(cv, X0 + ox, Y0 - oy);
+    rbs_canvas_line_to(cv, X0 + ox + W, Y0 - oy);
+    rbs_canvas_stroke(cv);
     double lw = wf->n > 80 ? 0.35 : wf->n > 40 ? 0.5 : 0.7;
     for (size_t kk = wf->n; kk-- > 0;) {
         double t = depth_t(wf, g, kk);
@@ -1331,99 +1365,99 @@ static void wf_traces(cairo_t *cr, double x, double y, double w, double h, const
         /* order lines on the floor between this trace and the one behind */
         if (kk + 1 < wf->n) {
             double t2 = depth_t(wf, g, kk + 1);
-            cairo_set_line_width(cr, 0.5);
+            rbs_canvas_set_line_width(cv, 0.5);
             double dsh[2] = {2, 1.5};
-            cairo_set_dash(cr, dsh, 2, 0);
-            set_rgb(cr, (rbs_rgb){0.45, 0.45, 0.45}, 1.0);
+            rbs_canvas_set_dash(cv, dsh, 2, 0);
+            set_rgb(cv, (rbs_rgb){0.45, 0.45, 0.45}, 1.0);
             for (size_t o = 0; o < wf->n_orders; o++) {
                 double fx = (wf->order_x[o] - wf->x0) / xspan * W;
                 if (fx < 0 || fx > W)
                     continue;
-                cairo_move_to(cr, X0 + t2 * ox + fx, Y0 - t2 * oy);
-                cairo_line_to(cr, bx + fx, by);
+                rbs_canvas_move_to(cv, X0 + t2 * ox + fx, Y0 - t2 * oy);
+                rbs_canvas_line_to(cv, bx + fx, by);
             }
-            cairo_stroke(cr);
-            cairo_set_dash(cr, NULL, 0, 0);
+            rbs_canvas_stroke(cv);
+            rbs_canvas_set_dash(cv, NULL, 0, 0);
         }
         const double *v = wf->v + kk * wf->nb;
         /* area under the trace: background */
-        cairo_move_to(cr, bx, by);
+        rbs_canvas_move_to(cv, bx, by);
         for (size_t b = 0; b < g->nb_draw; b++) {
             double val = isfinite(v[b]) ? fmin(fmax(v[b], 0.0), vmax) : 0.0;
-            cairo_line_to(cr, bx + (wf->dx * (double)b) / xspan * W, by - val / vmax * H);
+            rbs_canvas_line_to(cv, bx + (wf->dx * (double)b) / xspan * W, by - val / vmax * H);
         }
-        cairo_line_to(cr, bx + (wf->dx * (double)(g->nb_draw - 1)) / xspan * W, by);
-        cairo_close_path(cr);
-        cairo_set_source_rgb(cr, 1, 1, 1);
-        cairo_fill(cr);
+        rbs_canvas_line_to(cv, bx + (wf->dx * (double)(g->nb_draw - 1)) / xspan * W, by);
+        rbs_canvas_close_path(cv);
+        rbs_canvas_set_rgb(cv, 1, 1, 1);
+        rbs_canvas_fill(cv);
         /* the trace */
         for (size_t b = 0; b < g->nb_draw; b++) {
             double val = isfinite(v[b]) ? fmin(fmax(v[b], 0.0), vmax) : 0.0;
             double px = bx + (wf->dx * (double)b) / xspan * W, py = by - val / vmax * H;
             if (b == 0)
-                cairo_move_to(cr, px, py);
+                rbs_canvas_move_to(cv, px, py);
             else
-                cairo_line_to(cr, px, py);
+                rbs_canvas_line_to(cv, px, py);
         }
-        cairo_set_line_width(cr, lw);
-        set_rgb(cr, wf->color, 1.0);
-        cairo_stroke(cr);
+        rbs_canvas_set_line_width(cv, lw);
+        set_rgb(cv, wf->color, 1.0);
+        rbs_canvas_stroke(cv);
     }
-    cairo_restore(cr);
+    rbs_canvas_restore(cv);
 }
 
 /* Front axes, tick marks (abscissa thinned until its labels keep a gap), tick labels, axis labels and the
  * order labels at the back end of each order line. */
-static int wf_axes(cairo_t *cr, double x, const rbs_waterfall *wf, const wf_geom *g, rbs_error *err)
+static int wf_axes(rbs_canvas *cv, double x, const rbs_waterfall *wf, const wf_geom *g, rbs_error *err)
 {
     int st;
     const double ox = g->ox, oy = g->oy, W = g->W, H = g->H, X0 = g->X0, Y0 = g->Y0, xspan = g->xspan,
                  vmax = g->vmax, dmin = g->dmin;
     /* front axis: abscissa */
-    cairo_save(cr);
-    cairo_set_line_width(cr, RBS_PLOT_AXIS_LW);
-    set_rgb(cr, INK, 1.0);
-    cairo_move_to(cr, X0, Y0);
-    cairo_line_to(cr, X0 + W, Y0);
-    cairo_line_to(cr, X0 + W + ox, Y0 - oy);
-    cairo_move_to(cr, X0, Y0);
-    cairo_line_to(cr, X0, Y0 - H);
-    cairo_stroke(cr);
-    cairo_restore(cr);
+    rbs_canvas_save(cv);
+    rbs_canvas_set_line_width(cv, RBS_PLOT_AXIS_LW);
+    set_rgb(cv, INK, 1.0);
+    rbs_canvas_move_to(cv, X0, Y0);
+    rbs_canvas_line_to(cv, X0 + W, Y0);
+    rbs_canvas_line_to(cv, X0 + W + ox, Y0 - oy);
+    rbs_canvas_move_to(cv, X0, Y0);
+    rbs_canvas_line_to(cv, X0, Y0 - H);
+    rbs_canvas_stroke(cv);
+    rbs_canvas_restore(cv);
     rbs_axis xa;
     memset(&xa, 0, sizeof xa);
     xa.min = wf->x0;
     xa.max = wf->xmax;
     size_t mx = (size_t)fmax(2.0, floor(W / 36.0) + 1);
-    thin_ticks(cr, &xa, mx, X0, W, 0, GAP_X);
-    cairo_save(cr);
-    cairo_set_line_width(cr, RBS_PLOT_AXIS_LW);
-    set_rgb(cr, INK, 1.0);
+    thin_ticks(cv, &xa, mx, X0, W, 0, GAP_X);
+    rbs_canvas_save(cv);
+    rbs_canvas_set_line_width(cv, RBS_PLOT_AXIS_LW);
+    set_rgb(cv, INK, 1.0);
     for (size_t i = 0; i < xa.nticks; i++) {
         double xc = X0 + (xa.ticks[i] - wf->x0) / xspan * W;
-        cairo_move_to(cr, xc, Y0);
-        cairo_line_to(cr, xc, Y0 + TICK_LEN);
+        rbs_canvas_move_to(cv, xc, Y0);
+        rbs_canvas_line_to(cv, xc, Y0 + TICK_LEN);
     }
     for (size_t i = 0; i < g->da.nticks; i++) {
         double t = (g->da.ticks[i] - dmin) / (g->da.max - g->da.min);
         double xr = X0 + W + t * ox, yr = Y0 - t * oy;
-        cairo_move_to(cr, xr, yr);
-        cairo_line_to(cr, xr + TICK_LEN, yr);
+        rbs_canvas_move_to(cv, xr, yr);
+        rbs_canvas_line_to(cv, xr + TICK_LEN, yr);
     }
     for (size_t i = 0; i < g->va.nticks; i++) {
         double yv = Y0 - g->va.ticks[i] / vmax * H;
-        cairo_move_to(cr, X0, yv);
-        cairo_line_to(cr, X0 - TICK_LEN, yv);
+        rbs_canvas_move_to(cv, X0, yv);
+        rbs_canvas_line_to(cv, X0 - TICK_LEN, yv);
     }
-    cairo_stroke(cr);
-    cairo_restore(cr);
+    rbs_canvas_stroke(cv);
+    rbs_canvas_restore(cv);
     for (size_t i = 0; i < xa.nticks; i++) {
         double xc = X0 + (xa.ticks[i] - wf->x0) / xspan * W;
-        if ((st = rbs_plot_text(cr, xc, Y0 + TICK_LEN + PAD * 0.5, xa.tick_text[i], RBS_PLOT_TICK_PT, 0.5, 0, 0, INK,
+        if ((st = rbs_plot_text(cv, xc, Y0 + TICK_LEN + PAD * 0.5, xa.tick_text[i], RBS_PLOT_TICK_PT, 0.5, 0, 0, INK,
                                 NULL, err)))
             return st;
     }
-    if (wf->xlabel && (st = rbs_plot_text(cr, X0 + W / 2, Y0 + TICK_LEN + PAD + g->dh + PAD * 0.5, wf->xlabel,
+    if (wf->xlabel && (st = rbs_plot_text(cv, X0 + W / 2, Y0 + TICK_LEN + PAD + g->dh + PAD * 0.5, wf->xlabel,
                                           RBS_PLOT_LABEL_PT, 0.5, 0, 0, INK, NULL, err)))
         return st;
     /* depth labels: skip ticks whose labels would collide along the oblique edge */
@@ -1434,18 +1468,18 @@ static int wf_axes(cairo_t *cr, double x, const rbs_waterfall *wf, const wf_geom
         if (last_y - yr < g->dh + GAP_Y)
             continue;
         last_y = yr;
-        if ((st = rbs_plot_text(cr, xr + TICK_LEN + 1, yr, g->da.tick_text[i], RBS_PLOT_TICK_PT, 0, 0.5, 0, INK, NULL, err)))
+        if ((st = rbs_plot_text(cv, xr + TICK_LEN + 1, yr, g->da.tick_text[i], RBS_PLOT_TICK_PT, 0, 0.5, 0, INK, NULL, err)))
             return st;
     }
     if (wf->dlabel) {
         double t = 0.5;
         double xr = X0 + W + t * ox + TICK_LEN + 1 + g->dtw + PAD, yr = Y0 - t * oy;
-        if ((st = rbs_plot_text(cr, xr, yr, wf->dlabel, RBS_PLOT_LABEL_PT, 0.5, 0, M_PI / 2, INK, NULL, err)))
+        if ((st = rbs_plot_text(cv, xr, yr, wf->dlabel, RBS_PLOT_LABEL_PT, 0.5, 0, M_PI / 2, INK, NULL, err)))
             return st;
     }
     for (size_t i = 0; i < g->va.nticks; i++) {
         double yv = Y0 - g->va.ticks[i] / vmax * H;
-        if ((st = rbs_plot_text(cr, X0 - TICK_LEN - 1, yv, g->va.tick_text[i], RBS_PLOT_TICK_PT, 1, 0.5, 0, INK, NULL, err)))
+        if ((st = rbs_plot_text(cv, X0 - TICK_LEN - 1, yv, g->va.tick_text[i], RBS_PLOT_TICK_PT, 1, 0.5, 0, INK, NULL, err)))
             return st;
     }
     if (wf->vlabel) {
@@ -1453,7 +1487,7 @@ static int wf_axes(cairo_t *cr, double x, const rbs_waterfall *wf, const wf_geom
         axis_label_text(&g->va, lab, sizeof lab);
         char full[320];
         snprintf(full, sizeof full, "%s%s", wf->vlabel, lab + strlen(g->va.label));
-        if ((st = rbs_plot_text(cr, x + PAD, Y0 - H / 2, full, RBS_PLOT_LABEL_PT, 0.5, 0, M_PI / 2, INK, NULL, err)))
+        if ((st = rbs_plot_text(cv, x + PAD, Y0 - H / 2, full, RBS_PLOT_LABEL_PT, 0.5, 0, M_PI / 2, INK, NULL, err)))
             return st;
     }
     /* order labels at the back end of each order line */
@@ -1461,24 +1495,24 @@ static int wf_axes(cairo_t *cr, double x, const rbs_waterfall *wf, const wf_geom
         double fx = (wf->order_x[o] - wf->x0) / xspan * W;
         if (fx < 0 || fx > W || !wf->order_label)
             continue;
-        if ((st = rbs_plot_text(cr, X0 + ox + fx, Y0 - oy - 1, wf->order_label[o], RBS_PLOT_TICK_PT, 0.5, 1, 0,
+        if ((st = rbs_plot_text(cv, X0 + ox + fx, Y0 - oy - 1, wf->order_label[o], RBS_PLOT_TICK_PT, 0.5, 1, 0,
                                 (rbs_rgb){0.35, 0.35, 0.35}, NULL, err)))
             return st;
     }
     return RBS_OK;
 }
 
-int rbs_plot_waterfall(cairo_t *cr, double x, double y, double w, double h, const rbs_waterfall *wf,
+int rbs_plot_waterfall(rbs_canvas *cv, double x, double y, double w, double h, const rbs_waterfall *wf,
                        rbs_error *err)
 {
     if (wf->n == 0 || wf->nb < 2)
         return rbs_error_set(err, RBS_EINVAL, "waterfall: no data");
     wf_geom g;
-    int st = wf_layout(cr, x, y, w, h, wf, &g, err);
+    int st = wf_layout(cv, x, y, w, h, wf, &g, err);
     if (st != RBS_OK)
         return st;
-    wf_traces(cr, x, y, w, h, wf, &g);
-    if ((st = wf_axes(cr, x, wf, &g, err)))
+    wf_traces(cv, x, y, w, h, wf, &g);
+    if ((st = wf_axes(cv, x, wf, &g, err)))
         return st;
-    return rbs_plot_check(cr, "waterfall", err);
+    return rbs_plot_check(cv, "waterfall", err);
 }

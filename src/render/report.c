@@ -9,9 +9,12 @@
  *     170 mm); a section that follows a figure starts on a new page; page numbers and the footer are
  *     written after the last page, when the count is known (libharu keeps every page's content stream
  *     open until saving).
- *   - Figures: rbs_export_raster draws each figure with cairo into an RGB raster at 200 dpi at its placed
- *     size (170 mm wide, smaller when figure and caption would not fit a page), embedded with
- *     HPDF_LoadRawImageFromMem (Flate-compressed); each figure gets an outline entry under "Figures".
+ *   - Figures: vector graphics. Each figure is laid out at its design size (the 170 mm text width) and
+ *     drawn by its family through a libharu canvas (rbs/canvas.h) straight into its place on the page,
+ *     with one uniform scale when it is placed smaller (figure and caption would not fit a page): paths,
+ *     real PDF text in the document's embedded DejaVu fonts (shared with the body text through one font
+ *     cache), and only heat maps and dense point clouds as image layers under the vector axes. Each
+ *     figure gets an outline entry under "Figures".
  *   - Reproducibility: the dates come from SOURCE_DATE_EPOCH when set; everything else is a function of
  *     the results and the template.
  *   - Output: the document is saved into memory, then written atomically (temporary file + fsync +
@@ -26,12 +29,11 @@
 #include <string.h>
 
 #include "rbs/captions.h"
-#include "rbs/export.h"
+#include "rbs/canvas.h"
 #include "rbs/figures.h"
 #include "rbs/report_text.h"
 #include "rbs/version.h"
 
-#define FIG_DPI 200.0
 #define MAX_FIGS 256
 
 /* Scale and place figure f at the cursor (a new page when it does not fit), with its outline entry and
@@ -69,21 +71,28 @@ static void place_figure(rbs_report_ctx *c, const rbs_figure *f)
     char ot[260];
     snprintf(ot, sizeof ot, "Figure %d: %s", c->fig_no, f->title);
     rbs_report_text_outline(c, c->fig_parent, ot, 1, NULL);
-    unsigned char *px = NULL;
-    int pw = 0, ph = 0;
+    /* the figure is designed at the text width and drawn as vector graphics with one uniform scale into
+     * its placed rectangle (smaller when figure and caption would not fit a page) */
+    double W = RBS_REPORT_TEXT_W, H = rbs_figure_height(c->r, f, W);
+    double x = RBS_REPORT_MARGIN_L + (RBS_REPORT_TEXT_W - w) / 2;
     rbs_error e2;
     rbs_error_clear(&e2);
-    int st = rbs_export_raster(c->r, f, w, h, FIG_DPI * RBS_REPORT_TEXT_W / w, &px, &pw, &ph, &e2);
+    rbs_canvas *cv = NULL;
+    int st = rbs_canvas_new_hpdf(d->pdf, d->page, d->fonts, x, d->page_h - d->y - h, w, h, &cv, &e2);
+    if (st == RBS_OK) {
+        if (fabs(w - W) > 1e-9 || fabs(h - H) > 1e-9)
+            rbs_canvas_scale(cv, w / W, h / H);
+        st = rbs_figure_draw(cv, 0, 0, W, H, c->r, f, &e2);
+        if (st == RBS_OK)
+            st = rbs_canvas_status(cv, &e2);
+        rbs_canvas_free(cv);
+    }
     if (st != RBS_OK) {
         d->st = rbs_error_set(d->err, st, "figure %s: %s", f->id, e2.msg);
         return;
     }
-    HPDF_Image img = HPDF_LoadRawImageFromMem(d->pdf, px, (HPDF_UINT)pw, (HPDF_UINT)ph, HPDF_CS_DEVICE_RGB, 8);
-    free(px);
-    if (!img || rbs_pdfdoc_check(d, "a figure image"))
+    if (rbs_pdfdoc_check(d, "a figure"))
         return;
-    double x = RBS_REPORT_MARGIN_L + (RBS_REPORT_TEXT_W - w) / 2;
-    HPDF_Page_DrawImage(d->page, img, (HPDF_REAL)x, (HPDF_REAL)(d->page_h - d->y - h), (HPDF_REAL)w, (HPDF_REAL)h);
     d->y += h + 5;
     rbs_pdfdoc_para_lead(d, lead, cap, 8.5, 0);
     if (c->info)
