@@ -129,6 +129,14 @@ void rbs_canvas_fill_linear(rbs_canvas *c, double x0, double y0, double x1, doub
 void rbs_canvas_image(rbs_canvas *c, const unsigned char *data, int iw, int ih, int stride, double x, double y,
                       double w, double h, int smooth);
 
+/* Paints the current colour through a coverage mask: alpha is 8-bit (0 transparent .. 255 the current
+ * colour's own alpha), iw x ih pixels, stride bytes per row, row 0 on top, mapped onto the user rectangle
+ * (x, y, w, h). For one-colour layers such as point clouds: the libharu back-end writes a constant RGB
+ * image (compresses to almost nothing) with the mask as its DeviceGray soft mask; cairo: cairo_mask with
+ * filter GOOD. */
+void rbs_canvas_mask(rbs_canvas *c, const unsigned char *alpha, int iw, int ih, int stride, double x, double y,
+                     double w, double h);
+
 /* --- text ---------------------------------------------------------------------------------------------- */
 
 /* A pango layout for this canvas (caller unrefs with g_object_unref): font "family size" from font_desc

@@ -121,7 +121,7 @@ void rbs_plot_line(rbs_axes *ax, const double *x, const double *y, size_t n, siz
  * RBS_PLOT_CLOUD_MIN dots is drawn as one image layer over the plot area at RBS_PLOT_CLOUD_PX pixels per
  * point (smaller than vector dots in a PDF; draw it before the axes frame so axes and text stay on top). */
 #define RBS_PLOT_CLOUD_MIN 1500
-#define RBS_PLOT_CLOUD_PX 4.0
+#define RBS_PLOT_CLOUD_PX 3.0
 void rbs_plot_scatter(rbs_axes *ax, const double *x, const double *y, size_t n, size_t stride,
                       const rbs_series_style *st);
 void rbs_plot_marker(rbs_canvas *cv, double x, double y, const rbs_series_style *st);

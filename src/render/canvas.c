@@ -900,6 +900,77 @@ void rbs_canvas_image(rbs_canvas *c, const unsigned char *data, int iw, int ih, 
     draw_unit_image(c, img, &u);
 }
 
+void rbs_canvas_mask(rbs_canvas *c, const unsigned char *alpha, int iw, int ih, int stride, double x, double y,
+                     double w, double h)
+{
+    if (iw <= 0 || ih <= 0 || stride < iw || !alpha) {
+        fail(c, RBS_ELIB, "mask layer: bad size or stride");
+        return;
+    }
+    if (c->kind == BK_CAIRO) {
+        cairo_surface_t *img = cairo_image_surface_create(CAIRO_FORMAT_A8, iw, ih);
+        if (cairo_surface_status(img) != CAIRO_STATUS_SUCCESS) {
+            cairo_surface_destroy(img);
+            fail(c, RBS_ENOMEM, "out of memory (mask layer)");
+            return;
+        }
+        cairo_surface_flush(img);
+        unsigned char *d = cairo_image_surface_get_data(img);
+        int ds = cairo_image_surface_get_stride(img);
+        for (int j = 0; j < ih; j++)
+            memcpy(d + (size_t)ds * j, alpha + (size_t)stride * j, (size_t)iw);
+        cairo_surface_mark_dirty(img);
+        cairo_pattern_t *pat = cairo_pattern_create_for_surface(img);
+        cairo_pattern_set_filter(pat, CAIRO_FILTER_GOOD);
+        cairo_pattern_set_extend(pat, CAIRO_EXTEND_PAD);
+        cairo_matrix_t pm;
+        cairo_matrix_init(&pm, iw / w, 0, 0, ih / h, -x * iw / w, -y * ih / h); /* user -> mask pixels */
+        cairo_pattern_set_matrix(pat, &pm);
+        cairo_save(c->cr);
+        cairo_rectangle(c->cr, x, y, w, h);
+        cairo_clip(c->cr);
+        cairo_mask(c->cr, pat);
+        cairo_restore(c->cr);
+        cairo_pattern_destroy(pat);
+        cairo_surface_destroy(img);
+        return;
+    }
+    if (c->st != RBS_OK)
+        return;
+    size_t npx = (size_t)iw * (size_t)ih;
+    unsigned char *rgb = malloc(3 * npx), *al = malloc(npx);
+    if (!rgb || !al) {
+        free(rgb);
+        free(al);
+        fail(c, RBS_ENOMEM, "out of memory (mask layer)");
+        return;
+    }
+    const pstate *s = S(c);
+    unsigned char col[3] = {(unsigned char)lround(s->r * 255), (unsigned char)lround(s->g * 255),
+                            (unsigned char)lround(s->b * 255)};
+    for (int j = 0; j < ih; j++)
+        for (int i = 0; i < iw; i++) {
+            size_t q = (size_t)j * iw + i;
+            memcpy(rgb + 3 * q, col, 3); /* one colour: compresses to almost nothing */
+            al[q] = (unsigned char)lround(alpha[(size_t)stride * j + i] * s->a);
+        }
+    HPDF_Image img = HPDF_LoadRawImageFromMem(c->pdf, rgb, (HPDF_UINT)iw, (HPDF_UINT)ih, HPDF_CS_DEVICE_RGB, 8);
+    if (img) {
+        HPDF_Image m = HPDF_LoadRawImageFromMem(c->pdf, al, (HPDF_UINT)iw, (HPDF_UINT)ih, HPDF_CS_DEVICE_GRAY, 8);
+        if (m)
+            hcheck(c, HPDF_Image_AddSMask(img, m), "AddSMask");
+    }
+    free(rgb);
+    free(al);
+    if (!img || HPDF_GetError(c->pdf) != HPDF_OK) {
+        hcheck(c, HPDF_GetError(c->pdf), "mask layer");
+        return;
+    }
+    cairo_matrix_t u;
+    cairo_matrix_init(&u, w, 0, 0, -h, x, y + h);
+    draw_unit_image(c, img, &u);
+}
+
 /* ------------------------------------------------------------------------------------------------ */
 /* text                                                                                             */
 

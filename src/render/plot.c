@@ -767,11 +767,11 @@ static void scatter_cloud(rbs_axes *ax, const double *ux, const double *uy, size
     int iw = (int)ceil(ax->plot.w * k), ih = (int)ceil(ax->plot.h * k);
     if (iw < 1 || ih < 1 || iw > 30000 || ih > 30000)
         return;
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, iw, ih);
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_A8, iw, ih);
     cairo_t *cr = cairo_create(s);
     cairo_scale(cr, k, k);
     cairo_translate(cr, -ax->plot.x, -ax->plot.y);
-    cairo_set_source_rgba(cr, st->color.r, st->color.g, st->color.b, st->alpha);
+    cairo_set_source_rgba(cr, 0, 0, 0, st->alpha);
     double r = st->marker_size / 2;
     for (size_t i = 0; i < n; i++) {
         cairo_new_sub_path(cr);
@@ -780,10 +780,13 @@ static void scatter_cloud(rbs_axes *ax, const double *ux, const double *uy, size
     }
     cairo_destroy(cr);
     cairo_surface_flush(s);
-    if (cairo_surface_status(s) == CAIRO_STATUS_SUCCESS)
-        rbs_canvas_image(ax->cv, cairo_image_surface_get_data(s), iw, ih, cairo_image_surface_get_stride(s), ax->plot.x,
-                         ax->plot.y, iw / k, ih / k, 1);
-    else
+    if (cairo_surface_status(s) == CAIRO_STATUS_SUCCESS) {
+        rbs_canvas_save(ax->cv);
+        rbs_canvas_set_rgb(ax->cv, st->color.r, st->color.g, st->color.b);
+        rbs_canvas_mask(ax->cv, cairo_image_surface_get_data(s), iw, ih, cairo_image_surface_get_stride(s), ax->plot.x,
+                        ax->plot.y, iw / k, ih / k);
+        rbs_canvas_restore(ax->cv);
+    } else
         rbs_canvas_set_error(ax->cv, RBS_ENOMEM, "out of memory for a point-cloud image layer");
     cairo_surface_destroy(s);
 }
