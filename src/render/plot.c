@@ -700,6 +700,65 @@ static void apply_line_style(rbs_canvas *cv, const rbs_series_style *st)
     set_rgb(cv, st->color, st->alpha);
 }
 
+/* Polyline simplification while emitting a path: a point is left out when the segment from the last
+ * emitted point to the next one passes within POLY_TOL [user units, pt] of it and of every point left out
+ * since (at most POLY_RUN in a row), so the drawn line differs from the data by less than POLY_TOL — far
+ * below a line width, invisible at any zoom, but dense series (spectra with thousands of bins, long time
+ * histories) write a fraction of the path. No allocation. */
+#define POLY_TOL 0.03
+#define POLY_RUN 64
+
+typedef struct poly {
+    rbs_canvas *cv;
+    int open;
+    double ax, ay;                      /* last emitted point */
+    size_t k;                           /* pending points (left out so far, the last is the candidate) */
+    double px[POLY_RUN], py[POLY_RUN];
+} poly;
+
+static double seg_dist2(double x, double y, double x0, double y0, double x1, double y1)
+{
+    double dx = x1 - x0, dy = y1 - y0, l2 = dx * dx + dy * dy;
+    double t = l2 > 0 ? ((x - x0) * dx + (y - y0) * dy) / l2 : 0.0;
+    t = fmin(fmax(t, 0.0), 1.0);
+    double ex = x0 + t * dx - x, ey = y0 + t * dy - y;
+    return ex * ex + ey * ey;
+}
+
+static void poly_end(poly *p)
+{
+    if (p->open && p->k > 0)
+        rbs_canvas_line_to(p->cv, p->px[p->k - 1], p->py[p->k - 1]);
+    p->open = 0;
+    p->k = 0;
+}
+
+static void poly_point(poly *p, double x, double y)
+{
+    if (!p->open) {
+        rbs_canvas_move_to(p->cv, x, y);
+        p->ax = x;
+        p->ay = y;
+        p->open = 1;
+        p->k = 0;
+        return;
+    }
+    int ok = p->k < POLY_RUN;
+    for (size_t i = 0; ok && i < p->k; i++)
+        ok = seg_dist2(p->px[i], p->py[i], p->ax, p->ay, x, y) <= POLY_TOL * POLY_TOL;
+    if (!ok) {
+        /* the pending candidate becomes a vertex; the points before it are within POLY_TOL of the
+         * segment up to it (checked when it was added) */
+        p->ax = p->px[p->k - 1];
+        p->ay = p->py[p->k - 1];
+        rbs_canvas_line_to(p->cv, p->ax, p->ay);
+        p->k = 0;
+    }
+    p->px[p->k] = x;
+    p->py[p->k] = y;
+    p->k++;
+}
+
 void rbs_plot_line(rbs_axes *ax, const double *x, const double *y, size_t n, size_t stride,
                    const rbs_series_style *st)
 {
@@ -708,20 +767,16 @@ void rbs_plot_line(rbs_axes *ax, const double *x, const double *y, size_t n, siz
     rbs_canvas *cv = ax->cv;
     rbs_canvas_save(cv);
     apply_line_style(cv, st);
-    int pen = 0;
+    poly pl = {.cv = cv};
     for (size_t i = 0; i < n; i++) {
         double X = x[i * stride], Y = y[i * stride];
         if (!isfinite(X) || !isfinite(Y) || (ax->x.log && X <= 0) || (ax->y.log && Y <= 0)) {
-            pen = 0;
+            poly_end(&pl);
             continue;
         }
-        double px = rbs_plot_px(ax, X), py = rbs_plot_py(ax, Y);
-        if (pen)
-            rbs_canvas_line_to(cv, px, py);
-        else
-            rbs_canvas_move_to(cv, px, py);
-        pen = 1;
+        poly_point(&pl, rbs_plot_px(ax, X), rbs_plot_py(ax, Y));
     }
+    poly_end(&pl);
     rbs_canvas_stroke(cv);
     rbs_canvas_restore(cv);
 }
@@ -1384,24 +1439,23 @@ static void wf_traces(rbs_canvas *cv, double x, double y, double w, double h, co
         }
         const double *v = wf->v + kk * wf->nb;
         /* area under the trace: background */
-        rbs_canvas_move_to(cv, bx, by);
+        poly pl = {.cv = cv};
+        poly_point(&pl, bx, by);
         for (size_t b = 0; b < g->nb_draw; b++) {
             double val = isfinite(v[b]) ? fmin(fmax(v[b], 0.0), vmax) : 0.0;
-            rbs_canvas_line_to(cv, bx + (wf->dx * (double)b) / xspan * W, by - val / vmax * H);
+            poly_point(&pl, bx + (wf->dx * (double)b) / xspan * W, by - val / vmax * H);
         }
-        rbs_canvas_line_to(cv, bx + (wf->dx * (double)(g->nb_draw - 1)) / xspan * W, by);
+        poly_point(&pl, bx + (wf->dx * (double)(g->nb_draw - 1)) / xspan * W, by);
+        poly_end(&pl);
         rbs_canvas_close_path(cv);
         rbs_canvas_set_rgb(cv, 1, 1, 1);
         rbs_canvas_fill(cv);
         /* the trace */
         for (size_t b = 0; b < g->nb_draw; b++) {
             double val = isfinite(v[b]) ? fmin(fmax(v[b], 0.0), vmax) : 0.0;
-            double px = bx + (wf->dx * (double)b) / xspan * W, py = by - val / vmax * H;
-            if (b == 0)
-                rbs_canvas_move_to(cv, px, py);
-            else
-                rbs_canvas_line_to(cv, px, py);
+            poly_point(&pl, bx + (wf->dx * (double)b) / xspan * W, by - val / vmax * H);
         }
+        poly_end(&pl);
         rbs_canvas_set_line_width(cv, lw);
         set_rgb(cv, wf->color, 1.0);
         rbs_canvas_stroke(cv);
