@@ -82,6 +82,11 @@ struct rbs_canvas {
 /* ------------------------------------------------------------------------------------------------ */
 /* errors                                                                                           */
 
+/* The libharu back-end writes page space in units of 1/HPDF_UNITS pt (one Concat at the start of each
+ * canvas) so that path coordinates are short integers (resolution 1/32 pt = 11 um). 32 keeps an A3 page
+ * (1191 pt) below libharu's largest real, 32767 (HPDF_LIMIT_MAX_REAL: larger values are clamped). */
+#define HPDF_UNITS 32.0
+
 static void fail(rbs_canvas *c, int status, const char *what)
 {
     if (c->st != RBS_OK)
@@ -279,7 +284,8 @@ int rbs_canvas_new_hpdf(HPDF_Doc pdf, HPDF_Page page, rbs_canvas_fonts *fonts, d
     c->page = page;
     c->fonts = fonts;
     pstate *s = &c->s[0];
-    cairo_matrix_init(&s->m, 1, 0, 0, -1, left, bottom + h); /* the one flip: y down -> y up */
+    /* the one flip (y down -> y up), into page space in units of 1/HPDF_UNITS pt (see emit_path) */
+    cairo_matrix_init(&s->m, HPDF_UNITS, 0, 0, -HPDF_UNITS, left * HPDF_UNITS, (bottom + h) * HPDF_UNITS);
     s->lw = 2.0;                                              /* cairo's defaults */
     s->cap = RBS_CANVAS_CAP_BUTT;
     s->join = RBS_CANVAS_JOIN_MITER;
@@ -288,8 +294,9 @@ int rbs_canvas_new_hpdf(HPDF_Doc pdf, HPDF_Page page, rbs_canvas_fonts *fonts, d
     hcheck(c, HPDF_Page_Rectangle(page, (HPDF_REAL)left, (HPDF_REAL)bottom, (HPDF_REAL)w, (HPDF_REAL)h), "clip");
     hcheck(c, HPDF_Page_Clip(page), "clip");
     hcheck(c, HPDF_Page_EndPath(page), "clip");
+    hcheck(c, HPDF_Page_Concat(page, (HPDF_REAL)(1.0 / HPDF_UNITS), 0, 0, (HPDF_REAL)(1.0 / HPDF_UNITS), 0, 0), "Concat");
     /* PDF defaults differ from cairo's: set width, cap, join, colours explicitly */
-    hcheck(c, HPDF_Page_SetLineWidth(page, 2.0f), "SetLineWidth");
+    hcheck(c, HPDF_Page_SetLineWidth(page, (HPDF_REAL)(2.0 * HPDF_UNITS)), "SetLineWidth");
     hcheck(c, HPDF_Page_SetLineCap(page, HPDF_BUTT_END), "SetLineCap");
     hcheck(c, HPDF_Page_SetLineJoin(page, HPDF_MITER_JOIN), "SetLineJoin");
     hcheck(c, HPDF_Page_SetRGBStroke(page, 0, 0, 0), "SetRGBStroke");
@@ -590,8 +597,10 @@ static void emit_path(rbs_canvas *c, double scale)
     for (size_t i = 0; i < c->np; i++) {
         const pseg *g = &c->path[i];
         double q[6];
+        /* whole units of 1/HPDF_UNITS pt (far below what any device resolves): short integers, exact in
+         * libharu's single-precision reals (a real such as 305.07 would print as 305.07001) */
         for (int k = 0; k < 6; k++)
-            q[k] = g->p[k] * scale;
+            q[k] = round(g->p[k] * scale);
         switch (g->op) {
         case OP_MOVE: hcheck(c, HPDF_Page_MoveTo(p, (HPDF_REAL)q[0], (HPDF_REAL)q[1]), "MoveTo"); break;
         case OP_LINE: hcheck(c, HPDF_Page_LineTo(p, (HPDF_REAL)q[0], (HPDF_REAL)q[1]), "LineTo"); break;
