@@ -33,6 +33,16 @@ static uint32_t pixel(cairo_surface_t *s, int x, int y)
     return ((const uint32_t *)(d + (size_t)stride * (size_t)y))[x];
 }
 
+/* A cairo canvas on cr (the plot layer draws on rbs_canvas). */
+static rbs_canvas *wrap(cairo_t *cr)
+{
+    rbs_canvas *cv = NULL;
+    rbs_error err;
+    if (rbs_canvas_new_cairo(cr, &cv, &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    return cv;
+}
+
 static void test_nice_ticks(void **state)
 {
     (void)state;
@@ -67,11 +77,12 @@ static void test_axes_mapping_and_point(void **state)
     (void)state;
     cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 400, 300);
     cairo_t *cr = cairo_create(s);
+    rbs_canvas *cv = wrap(cr);
     cairo_set_source_rgb(cr, 1, 1, 1);
     cairo_paint(cr);
     rbs_axes ax;
     rbs_error err;
-    rbs_plot_axes_init(&ax, cr, 20, 10, 360, 280);
+    rbs_plot_axes_init(&ax, cv, 20, 10, 360, 280);
     rbs_plot_axes_range(&ax, 0, 100, -1, 1);
     rbs_plot_axes_labels(&ax, "Ω [rad/s]", "x<sub>1</sub> = X<sub>1</sub>/C", "title");
     assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_OK);
@@ -95,8 +106,56 @@ static void test_axes_mapping_and_point(void **state)
     /* and not somewhere else */
     v = pixel(s, (int)rbs_plot_px(&ax, 75), (int)rbs_plot_py(&ax, -0.5));
     assert_true(((v >> 8) & 0xff) > 0x80);
+    rbs_canvas_free(cv);
     cairo_destroy(cr);
     cairo_surface_destroy(s);
+}
+
+/* Round dots: a dense cloud (an image layer) and a moderate series (zero-length round-capped strokes)
+ * both land where the data are, keep the series colour, and darken where translucent dots overlap. */
+static void check_dots(size_t n)
+{
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 400, 300);
+    cairo_t *cr = cairo_create(s);
+    rbs_canvas *cv = wrap(cr);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    rbs_axes ax;
+    rbs_error err;
+    rbs_plot_axes_init(&ax, cv, 20, 10, 360, 280);
+    rbs_plot_axes_range(&ax, 0, 100, -1, 1);
+    assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_OK);
+    double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
+    assert_non_null(x);
+    assert_non_null(y);
+    /* 8 dots stacked at (23.85, 0.385), one alone at (71.3, -0.415), the rest along y = -0.9 */
+    for (size_t i = 0; i < n; i++) {
+        x[i] = i < 8 ? 23.85 : i == 8 ? 71.3 : 5.0 + 90.0 * (double)(i - 9) / (double)(n - 9);
+        y[i] = i < 8 ? 0.385 : i == 8 ? -0.415 : -0.9;
+    }
+    rbs_series_style st = {{0.8, 0.1, 0.05}, 0, 0, RBS_MARK_DOT, 1, 3.0, 0.3};
+    rbs_plot_scatter(&ax, x, y, n, 1, &st);
+    assert_int_equal(rbs_plot_check(cv, "dots", &err), RBS_OK);
+    uint32_t a = pixel(s, (int)floor(rbs_plot_px(&ax, 23.85)), (int)floor(rbs_plot_py(&ax, 0.385)));
+    uint32_t b = pixel(s, (int)floor(rbs_plot_px(&ax, 71.3)), (int)floor(rbs_plot_py(&ax, -0.415)));
+    uint32_t e = pixel(s, (int)floor(rbs_plot_px(&ax, 50)), (int)floor(rbs_plot_py(&ax, 0.5)));
+    int ag = (a >> 8) & 0xff, bg = (b >> 8) & 0xff, br = (b >> 16) & 0xff;
+    assert_int_equal(e & 0xffffff, 0xffffff); /* nothing where there are no data */
+    assert_true(bg < 0xff - 40);                /* a lone dot shows */
+    assert_true(br > bg + 20);                  /* in the series colour (red) */
+    assert_true(ag < bg - 60);                  /* overlapping translucent dots darken */
+    free(x);
+    free(y);
+    rbs_canvas_free(cv);
+    cairo_destroy(cr);
+    cairo_surface_destroy(s);
+}
+
+static void test_dots_and_clouds(void **state)
+{
+    (void)state;
+    check_dots(40);
+    check_dots(RBS_PLOT_CLOUD_MIN + 37);
 }
 
 static int overlap(const rbs_box *a, const rbs_box *b)
@@ -109,6 +168,7 @@ static void test_tick_labels_never_overlap(void **state)
     (void)state;
     cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 10, 10);
     cairo_t *cr = cairo_create(s);
+    rbs_canvas *cv = wrap(cr);
     static const double W[] = {90, 140, 240, 480};
     static const double H[] = {60, 110, 300};
     static const double R[][2] = {{90, 1500}, {0, 123456}, {-0.0033, 0.0071}, {-1.1, 1.1}, {1e-6, 2e-6}, {-750, 12}};
@@ -117,7 +177,7 @@ static void test_tick_labels_never_overlap(void **state)
             for (size_t k = 0; k < sizeof R / sizeof R[0]; k++) {
                 rbs_axes ax;
                 rbs_error err;
-                rbs_plot_axes_init(&ax, cr, 0, 0, W[a], H[b]);
+                rbs_plot_axes_init(&ax, cv, 0, 0, W[a], H[b]);
                 rbs_plot_axes_range(&ax, R[k][0], R[k][1], R[(k + 1) % 6][0], R[(k + 1) % 6][1]);
                 rbs_plot_axes_labels(&ax, "Ω [rad/s]", "y<sub>2</sub>", NULL);
                 if (rbs_plot_axes_layout(&ax, &err) != RBS_OK)
@@ -136,6 +196,7 @@ static void test_tick_labels_never_overlap(void **state)
                     }
                 }
             }
+    rbs_canvas_free(cv);
     cairo_destroy(cr);
     cairo_surface_destroy(s);
 }
@@ -148,9 +209,10 @@ static void check_inside(const rbs_results *r, const rbs_figure *f, double w)
     int W = (int)ceil(w) + 2 * M, H = (int)ceil(h) + 2 * M;
     cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
     cairo_t *cr = cairo_create(s);
+    rbs_canvas *cv = wrap(cr);
     rbs_error err;
     rbs_error_clear(&err);
-    int st = rbs_figure_draw(cr, M, M, w, h, r, f, &err);
+    int st = rbs_figure_draw(cv, M, M, w, h, r, f, &err);
     if (st != RBS_OK)
         fail_msg("figure %s at %.0f pt: %s", f->id, w, err.msg);
     cairo_surface_flush(s);
@@ -168,6 +230,7 @@ static void check_inside(const rbs_results *r, const rbs_figure *f, double w)
         fail_msg("figure %s at %.0f pt: %ld pixels drawn outside its region", f->id, w, outside);
     if (ink < 500)
         fail_msg("figure %s at %.0f pt: only %ld pixels of ink", f->id, w, ink);
+    rbs_canvas_free(cv);
     cairo_destroy(cr);
     cairo_surface_destroy(s);
 }
@@ -274,9 +337,10 @@ static void test_heatmap_colours(void **state)
     (void)state;
     cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 300, 300);
     cairo_t *cr = cairo_create(s);
+    rbs_canvas *cv = wrap(cr);
     rbs_axes ax;
     rbs_error err;
-    rbs_plot_axes_init(&ax, cr, 0, 0, 300, 300);
+    rbs_plot_axes_init(&ax, cv, 0, 0, 300, 300);
     rbs_plot_axes_range(&ax, -0.5, 1.5, -0.5, 1.5);
     assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_OK);
     const double z[4] = {0, 1, 2, 3}; /* (i, j): (0,0)=0 (1,0)=1 (0,1)=2 (1,1)=3 */
@@ -287,6 +351,7 @@ static void test_heatmap_colours(void **state)
     assert_true(abs((int)((v >> 8) & 0xff) - (int)lround(top.g * 255)) <= 2);
     v = pixel(s, (int)rbs_plot_px(&ax, 0), (int)rbs_plot_py(&ax, 0));
     assert_true(abs((int)(v & 0xff) - (int)lround(bot.b * 255)) <= 2);
+    rbs_canvas_free(cv);
     cairo_destroy(cr);
     cairo_surface_destroy(s);
 }
@@ -295,6 +360,7 @@ static cairo_surface_t *waterfall(size_t n, const double *v, size_t nb)
 {
     cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 400, 300);
     cairo_t *cr = cairo_create(s);
+    rbs_canvas *cv = wrap(cr);
     cairo_set_source_rgb(cr, 1, 1, 1);
     cairo_paint(cr);
     double d[2] = {0, 1};
@@ -302,7 +368,8 @@ static cairo_surface_t *waterfall(size_t n, const double *v, size_t nb)
                         .vmax = 1, .xlabel = "f", .dlabel = "Ω", .vlabel = "a", .color = {0, 0, 0},
                         .depth_dx = 0.1, .depth_dy = 0.15};
     rbs_error err;
-    assert_int_equal(rbs_plot_waterfall(cr, 0, 0, 400, 300, &wf, &err), RBS_OK);
+    assert_int_equal(rbs_plot_waterfall(cv, 0, 0, 400, 300, &wf, &err), RBS_OK);
+    rbs_canvas_free(cv);
     cairo_destroy(cr);
     return s;
 }
@@ -370,18 +437,22 @@ static void test_errors_mapped(void **state)
     (void)state;
     rbs_error err;
     cairo_t *bad = cairo_create(NULL);
+    rbs_canvas *bcv = wrap(bad);
     rbs_error_clear(&err);
-    assert_int_equal(rbs_plot_check(bad, "probe", &err), RBS_ELIB);
-    assert_non_null(strstr(err.msg, "probe: cairo: "));
+    assert_int_equal(rbs_plot_check(bcv, "probe", &err), RBS_ELIB);
+    assert_non_null(strstr(err.msg, "probe: "));
+    rbs_canvas_free(bcv);
     cairo_destroy(bad);
     cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 50, 50);
     cairo_t *cr = cairo_create(s);
-    assert_int_equal(rbs_plot_text(cr, 1, 1, "<b>unclosed", 8, 0, 0, 0, (rbs_rgb){0, 0, 0}, NULL, &err), RBS_ELIB);
+    rbs_canvas *cv = wrap(cr);
+    assert_int_equal(rbs_plot_text(cv, 1, 1, "<b>unclosed", 8, 0, 0, 0, (rbs_rgb){0, 0, 0}, NULL, &err), RBS_ELIB);
     assert_non_null(strstr(err.msg, "invalid markup"));
     rbs_axes ax;
-    rbs_plot_axes_init(&ax, cr, 0, 0, 12, 12);
+    rbs_plot_axes_init(&ax, cv, 0, 0, 12, 12);
     assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_EINVAL);
     assert_non_null(strstr(err.msg, "too small"));
+    rbs_canvas_free(cv);
     cairo_destroy(cr);
     cairo_surface_destroy(s);
 }
@@ -417,12 +488,6 @@ static void test_export(void **state)
     snprintf(path, sizeof path, "%s/no/such/a.pdf", dir);
     assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_PDF, 170, 0, path, &err), RBS_EIO);
     assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_PNG, 5, 200, path, &err), RBS_EINVAL);
-    unsigned char *px = NULL;
-    int pw = 0, ph = 0;
-    assert_int_equal(rbs_export_raster(r, &f[0], 300, 240, 144, &px, &pw, &ph, &err), RBS_OK);
-    assert_int_equal(pw, 600);
-    assert_int_equal(ph, 480);
-    free(px);
     rmdir(dir);
     assert_int_equal(rbs_export_format_parse("svg"), RBS_EXPORT_SVG);
     assert_int_equal(rbs_export_format_parse("jpg"), -1);
@@ -441,6 +506,7 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_nice_ticks),           cmocka_unit_test(test_axes_mapping_and_point),
+        cmocka_unit_test(test_dots_and_clouds),
         cmocka_unit_test(test_tick_labels_never_overlap), cmocka_unit_test(test_figures_stay_inside),
         cmocka_unit_test(test_expand_names),         cmocka_unit_test(test_heatmap_colours),
         cmocka_unit_test(test_waterfall_hidden_lines), cmocka_unit_test(test_errors_mapped),

@@ -1,5 +1,5 @@
-/* rbs/export.h — one figure exported alone as PDF, SVG or PNG, or rendered to a raster for the report
- * (src/render/export.c). */
+/* rbs/export.h — one figure exported alone as PDF, SVG or PNG (src/render/export.c); the report draws
+ * its figures as vector graphics itself (rbs/report.h). */
 #ifndef RBS_EXPORT_H
 #define RBS_EXPORT_H
 
@@ -18,10 +18,5 @@ const char *rbs_export_format_ext(int fmt);
  * ignore dpi. */
 int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double width_mm, double dpi,
                       const char *path, rbs_error *err);
-
-/* Render one figure to an opaque RGB raster (3 bytes per pixel, rows top to bottom) at width_pt × height_pt
- * and dpi; *px is malloc'ed. Used to embed figures in the PDF report. */
-int rbs_export_raster(const rbs_results *r, const rbs_figure *f, double width_pt, double height_pt, double dpi,
-                      unsigned char **px, int *pw, int *ph, rbs_error *err);
 
 #endif

@@ -1,9 +1,9 @@
-/* export.c — one figure alone as PDF, SVG or PNG (`rbsreport figures`), and as an RGB raster for the
- * PDF report (rbs/export.h).
+/* export.c — one figure alone as PDF, SVG or PNG (`rbsreport figures`) (rbs/export.h).
  *
  * Method: vector formats draw on a cairo PDF/SVG surface of width_mm × the figure's own height, written
  * through a stream callback into memory; PNG draws on an ARGB image surface of round(width_mm/25.4·dpi)
  * pixels, scaled by dpi/72 so the figure code always works in points (same layout in every format).
+ * The figure code draws on an rbs_canvas (rbs/canvas.h) wrapped around the cairo context.
  * The bytes are then written atomically (temporary file + rename), so a failed export leaves nothing.
  * cairo's sticky error status is checked on the context and the surface after drawing and after
  * finishing, and mapped to RBS_ELIB.
@@ -14,7 +14,6 @@
 #include <cairo-svg.h>
 #include <cairo.h>
 #include <math.h>
-#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -138,50 +137,5 @@ int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double
     if (st == RBS_OK)
         st = rbs_results_write_atomic(path, mb.p, mb.n, err);
     free(mb.p);
-    return st;
-}
-
-int rbs_export_raster(const rbs_results *r, const rbs_figure *f, double width_pt, double height_pt, double dpi,
-                      unsigned char **px, int *pw, int *ph, rbs_error *err)
-{
-    *px = NULL;
-    double scale = dpi / 72.0;
-    long W = lround(width_pt * scale), H = lround(height_pt * scale);
-    if (W < 1 || H < 1 || W > 30000 || H > 30000)
-        return rbs_error_set(err, RBS_EINVAL, "raster %ld x %ld out of range", W, H);
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, (int)W, (int)H);
-    int st = surface_status(s, f->id, err);
-    if (st == RBS_OK) {
-        cairo_t *cr = cairo_create(s);
-        cairo_set_source_rgb(cr, 1, 1, 1);
-        cairo_paint(cr);
-        cairo_scale(cr, scale, scale);
-        st = draw_on_cairo(cr, r, f, width_pt, height_pt, err);
-        cairo_destroy(cr);
-    }
-    if (st == RBS_OK) {
-        cairo_surface_flush(s);
-        unsigned char *out = malloc((size_t)W * (size_t)H * 3);
-        if (!out)
-            st = rbs_error_set(err, RBS_ENOMEM, "out of memory for a %ld x %ld raster", W, H);
-        else {
-            const unsigned char *d = cairo_image_surface_get_data(s);
-            int stride = cairo_image_surface_get_stride(s);
-            for (long j = 0; j < H; j++) {
-                const uint32_t *row = (const uint32_t *)(d + (size_t)stride * (size_t)j);
-                unsigned char *o = out + (size_t)j * (size_t)W * 3;
-                for (long i = 0; i < W; i++) {
-                    uint32_t v = row[i];
-                    o[3 * i] = (unsigned char)((v >> 16) & 0xff);
-                    o[3 * i + 1] = (unsigned char)((v >> 8) & 0xff);
-                    o[3 * i + 2] = (unsigned char)(v & 0xff);
-                }
-            }
-            *px = out;
-            *pw = (int)W;
-            *ph = (int)H;
-        }
-    }
-    cairo_surface_destroy(s);
     return st;
 }
