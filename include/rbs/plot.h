@@ -142,6 +142,8 @@ rbs_rgb rbs_plot_viridis(double t);
  * smooth: bilinear interpolation (surfaces) instead of nearest cells (spectra). */
 int rbs_plot_heatmap(rbs_axes *ax, const double *z, size_t nx, size_t ny, double x0, double x1, double y0,
                      double y1, double zmin, double zmax, int log, int smooth, rbs_error *err);
+/* Smooth heat maps are interpolated to this many pixels per point before they become an image layer. */
+#define RBS_PLOT_SMOOTH_PX 2.0
 /* Contour lines (marching squares) of the same grid at the given levels. */
 void rbs_plot_contours(rbs_axes *ax, const double *z, size_t nx, size_t ny, double x0, double x1, double y0,
                        double y1, const double *levels, size_t nlev, rbs_rgb color, double lw);

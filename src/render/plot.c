@@ -1046,9 +1046,36 @@ int rbs_plot_heatmap(rbs_axes *ax, const double *z, size_t nx, size_t ny, double
     double ux0 = rbs_plot_px(ax, x0 - dx / 2), ux1 = rbs_plot_px(ax, x1 + dx / 2);
     double uy0 = rbs_plot_py(ax, y1 + dy / 2), uy1 = rbs_plot_py(ax, y0 - dy / 2);
     rbs_plot_clip(ax);
-    rbs_canvas_image(cv, (const unsigned char *)img, (int)nx, (int)ny, (int)(nx * sizeof *img), ux0, uy0, ux1 - ux0,
-                     uy1 - uy0, smooth);
+    /* smooth: interpolated by cairo (bilinear) to RBS_PLOT_SMOOTH_PX pixels per point, since a PDF image
+     * layer is shown with its own pixels (libharu 2.3 cannot ask viewers to interpolate) */
+    cairo_surface_t *up = NULL;
+    long uw = lround(fabs(ux1 - ux0) * RBS_PLOT_SMOOTH_PX), uh = lround(fabs(uy1 - uy0) * RBS_PLOT_SMOOTH_PX);
+    if (smooth && uw > (long)nx && uh > (long)ny && uw <= 4000 && uh <= 4000) {
+        cairo_surface_t *src = cairo_image_surface_create_for_data((unsigned char *)img, CAIRO_FORMAT_ARGB32, (int)nx,
+                                                                   (int)ny, (int)(nx * sizeof *img));
+        up = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, (int)uw, (int)uh);
+        cairo_t *cr = cairo_create(up);
+        cairo_scale(cr, (double)uw / (double)nx, (double)uh / (double)ny);
+        cairo_set_source_surface(cr, src, 0, 0);
+        cairo_pattern_set_filter(cairo_get_source(cr), CAIRO_FILTER_GOOD);
+        cairo_pattern_set_extend(cairo_get_source(cr), CAIRO_EXTEND_PAD);
+        cairo_paint(cr);
+        cairo_destroy(cr);
+        cairo_surface_destroy(src);
+        cairo_surface_flush(up);
+        if (cairo_surface_status(up) != CAIRO_STATUS_SUCCESS) {
+            cairo_surface_destroy(up);
+            up = NULL;
+        }
+    }
+    if (up)
+        rbs_canvas_image(cv, cairo_image_surface_get_data(up), (int)uw, (int)uh, cairo_image_surface_get_stride(up), ux0,
+                         uy0, ux1 - ux0, uy1 - uy0, 1);
+    else
+        rbs_canvas_image(cv, (const unsigned char *)img, (int)nx, (int)ny, (int)(nx * sizeof *img), ux0, uy0, ux1 - ux0,
+                         uy1 - uy0, smooth);
     rbs_plot_unclip(ax);
+    cairo_surface_destroy(up);
     free(img);
     return rbs_plot_check(cv, "heat map", err);
 }
