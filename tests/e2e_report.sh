@@ -2,6 +2,7 @@
 # End-to-end tests of `render` and `figures` on the committed fixture tests/data/results-small.json (a coarse
 # real sweep of pump-default), checked with poppler-utils, qpdf and rsvg-convert:
 # page count, outline targets, embedded fonts, event numbers in the text, ink on figure pages, qpdf --check,
+# vector figures (figure words as text, only intended image layers, poppler without complaints),
 # SVG/PDF/PNG exports, reproducibility under SOURCE_DATE_EPOCH, error exits.
 . "$(dirname "$0")/e2e_lib.sh"
 cd "$TOP" || exit 1
@@ -72,17 +73,59 @@ for p in $(awk -F'\t' '$1=="outline" && $3=="1" {print $2}' "$T/list.txt" | sort
 done
 [ -z "$inkfail" ] && ok "every figure page has ink in its plot area" || nok "figure pages without ink:$inkfail"
 
-# figures embedded as images of >= 200 dpi, Flate-compressed, one per figure
+# figures are vector graphics with real text. Every word of every figure (tick labels, axis labels, titles,
+# legends, event labels) that cairo's own PDF export of the same figure at the same 170 mm design width
+# holds as text is found by pdftotext on the figure's report page (an independent text path: cairo's PDF
+# surface vs our libharu canvas).
+"$RBS" figures "$FX" --list >"$T/flist.txt" 2>/dev/null
+"$RBS" figures "$FX" --format pdf --width 170 -o "$T/vec" >/dev/null 2>&1
+miss=""; nchk=0
+while IFS=$'\t' read -r id title; do
+    p=$(awk -F'\t' -v t="$title" '$1=="outline" && $3=="1" { sub(/^Figure [0-9]+: /, "", $4); if ($4 == t) { print $2; exit } }' "$T/list.txt")
+    [ -n "$p" ] || continue
+    nchk=$((nchk + 1))
+    pdftotext "$T/vec/$id.pdf" - 2>/dev/null | tr -s ' \t' '\n\n' | grep -v '^$' | sort -u >"$T/want.txt"
+    pdftotext -f "$p" -l "$p" "$T/r.pdf" - 2>/dev/null | tr -s ' \t' '\n\n' | grep -v '^$' | sort -u >"$T/have.txt"
+    nw=$(wc -l <"$T/want.txt")
+    lost=$(comm -23 "$T/want.txt" "$T/have.txt" | head -5 | tr '\n' ' ')
+    [ "$nw" -gt 5 ] && [ -z "$lost" ] || miss="$miss $id(p$p, $nw words, missing: $lost)"
+done <"$T/flist.txt"
+[ "$nchk" -gt 10 ] && [ -z "$miss" ] && ok "every word of $nchk figures is searchable text on its report page" || nok "figure text not found:$miss ($nchk figures checked)"
+# axis labels written by the figure code, on the pages of their figures (subscripts extract inline)
+fig_page() { awk -F'\t' -v t="$1" '$1=="outline" && $3=="1" && index($4, t) { print $2; exit }' "$T/list.txt"; }
+lab_missing=""
+check_labels() { # title-substring label...
+    local p; p=$(fig_page "$1"); shift
+    [ -n "$p" ] || { lab_missing="$lab_missing (no page)"; return; }
+    pdftotext -f "$p" -l "$p" "$T/r.pdf" "$T/pt.txt" 2>/dev/null
+    for l in "$@"; do grep -qF -- "$l" "$T/pt.txt" || lab_missing="$lab_missing p$p:'$l'"; done
+}
+check_labels "Bifurcation maps, VP" "Ω [rad/s]" "x1 = X1/C" "y1 = Y1/C" "x2 = X2/c" "y2 = Y2/c" "(a) disk, horizontal" "500" "1000"
+check_labels "Amplitude against speed" "Ω [rad/s]" "Y1/C" "Y2/c" "1000" "VP, half peak-to-peak"
+check_labels "Cascade of Y1 (disk), VP" "f / frot (order)" "Y1/C" "Ω [rad/s]" "0.5×" "1×" "2×" "1.0" "2.0" "3.0"
+check_labels "Spectrum map of Y1" "f / frot" "Ω [rad/s]" "amplitude Y1/C" "10−1" "10−2"
+check_labels "Campbell" "ωd [rad/s]" "log decrement δ" "δ [−]" "Ω [rad/s]"
+check_labels "Ω = 790 rad/s, VP" "t Ω / 2π (revolutions)" "x1 = X1/C" "(d) disk phase" "f / frot"
+check_labels "response surfaces" "ω = Ω/Ωref" "(c) swirl ratio τ"
+[ -z "$lab_missing" ] && ok "axis labels and ticks of bifurcation, amplitude, cascade, spectrum-map, Campbell, speed-panel and surface figures extract as text" || nok "labels missing:$lab_missing"
+
+# what is still raster: only the intended image layers (heat maps, one-colour point-cloud masks, the colour
+# bar's gradient strip), none of the size of a whole figure (>= 80 % of the 482 pt text width), and none on
+# the pages of line and marker figures (amplitude, cascades, Campbell, speed panels)
 pdfimages -list "$T/r.pdf" 2>/dev/null | tail -n +3 >"$T/img.txt"
-nimg=$(wc -l <"$T/img.txt")
-nfigs=$(awk -F'\t' '$1=="figures"{print $2}' "$T/list.txt")
-lowdpi=$(awk '$13 < 199.5 || $14 < 199.5 {c++} END {print c + 0}' "$T/img.txt")
-[ "$nimg" = "$nfigs" ] && [ "$lowdpi" = 0 ] && ok "$nimg figure images, all >= 200 dpi" || nok "images: $nimg for $nfigs figures, $lowdpi below 200 dpi"
-noflate=""
-for id in $(awk '{print $11}' "$T/img.txt"); do
-    qpdf --show-object="$id" "$T/r.pdf" 2>/dev/null | grep -q FlateDecode || noflate="$noflate $id"
+big=$(awk '$3 == "image" && $4 > 1 && $5 > 1 && $4 / $13 * 72 > 0.8 * 482 {c++} END {print c + 0}' "$T/img.txt")
+noflate=$(awk '$9 != "image" {c++} END {print c + 0}' "$T/img.txt")
+rpages=""
+for t in "Amplitude against speed" "Cascade of Y1 (disk), VP" "Cascade of Y2 (journal), traditional" "Ω = 290 rad/s, VP" "Ω = 1490 rad/s, traditional"; do
+    p=$(fig_page "$t")
+    [ -n "$p" ] && awk -v p="$p" '$1 == p {f = 1} END {exit !f}' "$T/img.txt" && rpages="$rpages $p"
 done
-[ -z "$noflate" ] && ok "every figure image is FlateDecode" || nok "images without FlateDecode:$noflate"
+nimg=$(awk '$3 == "image" {c++} END {print c + 0}' "$T/img.txt")
+[ "$big" = 0 ] && [ -z "$rpages" ] && ok "$nimg image layers, none of figure size, none on line/marker figure pages" || nok "images: $big of figure size; raster on pages$rpages"
+# poppler reads the document without complaint (the repaired ToUnicode CMap: no "Invalid 'begincidrange'")
+{ pdftotext "$T/r.pdf" /dev/null; pdftoppm -r 20 -png "$T/r.pdf" "$T/pp"; } >"$T/poppler.txt" 2>&1
+grep -qi "error\|invalid\|warning" "$T/poppler.txt" && nok "poppler complains: $(head -3 "$T/poppler.txt")" || ok "pdftotext and pdftoppm read the report without a syntax error or warning"
+rm -f "$T"/pp*.png
 
 # reproducible: a second render with the same SOURCE_DATE_EPOCH is byte-identical
 "$RBS" render "$FX" -o "$T/r2.pdf" >/dev/null 2>&1
