@@ -739,6 +739,68 @@ static int teardown(void **state)
     return system(cmd) == 0 ? 0 : -1;
 }
 
+/* A canvas over a whole A3 page (842 x 1191 pt): a square near the far corner lands where it should
+ * (page space is written in integer units, which must stay inside libharu's largest real), and a
+ * coverage-mask layer paints the current colour where the mask is set and nothing elsewhere. */
+static void test_large_page_and_mask(void **state)
+{
+    (void)state;
+    need_tools();
+    const double PWA = 842, PHA = 1191;
+    HPDF_Doc pdf = pdf_doc();
+    HPDF_Page page = HPDF_AddPage(pdf);
+    HPDF_Page_SetWidth(page, (HPDF_REAL)PWA);
+    HPDF_Page_SetHeight(page, (HPDF_REAL)PHA);
+    rbs_canvas_fonts *f = NULL;
+    rbs_canvas *c = NULL;
+    rbs_error e;
+    assert_int_equal(rbs_canvas_fonts_new(pdf, &f, &e), RBS_OK);
+    assert_int_equal(rbs_canvas_new_hpdf(pdf, page, f, 0, 0, 1400, PHA, &c, &e), RBS_EINVAL); /* too large */
+    assert_null(c);
+    assert_int_equal(rbs_canvas_new_hpdf(pdf, page, f, 0, 0, PWA, PHA, &c, &e), RBS_OK);
+    rbs_canvas_set_rgb(c, 0.9, 0.1, 0.1);
+    rbs_canvas_rectangle(c, 781.5, 1127.25, 40, 40); /* y down: near the bottom right corner */
+    rbs_canvas_fill(c);
+    /* mask 4 x 2: left half set, right half clear, onto (100, 100, 80, 40) */
+    unsigned char m[2][8] = {{255, 255, 0, 0, 0, 0, 0, 0}, {255, 255, 0, 0, 0, 0, 0, 0}};
+    rbs_canvas_set_rgb(c, 0.1, 0.2, 0.9);
+    rbs_canvas_mask(c, &m[0][0], 4, 2, 8, 100, 100, 80, 40);
+    rbs_canvas_mask(c, NULL, 4, 2, 8, 0, 0, 1, 1);
+    assert_int_equal(rbs_canvas_status(c, &e), RBS_ELIB); /* the bad mask is an error */
+    rbs_canvas_free(c);
+    assert_int_equal(HPDF_SaveToStream(pdf), HPDF_OK);
+    HPDF_UINT32 sz = HPDF_GetStreamSize(pdf);
+    unsigned char *buf = malloc(sz);
+    assert_non_null(buf);
+    assert_int_equal(HPDF_ReadFromStream(pdf, buf, &sz), HPDF_OK);
+    HPDF_Free(pdf);
+    rbs_canvas_fonts_free(f);
+    char path[128], cmd[512], png[128];
+    snprintf(path, sizeof path, "%s/a3.pdf", tmpdir);
+    write_file(path, buf, sz);
+    free(buf);
+    snprintf(cmd, sizeof cmd, "pdftoppm -r 36 -png -singlefile %s %s/a3", path, tmpdir);
+    const char *o = run(cmd);
+    if (*o)
+        fail_msg("pdftoppm printed: %s", o);
+    snprintf(png, sizeof png, "%s/a3.png", tmpdir);
+    cairo_surface_t *ps = cairo_image_surface_create_from_png(png);
+    assert_int_equal(cairo_surface_status(ps), CAIRO_STATUS_SUCCESS);
+    cairo_surface_flush(ps);
+    double r, g, b;
+    /* 36 dpi: half a pixel per point */
+    rgb_at(ps, (int)(801.5 / 2), (int)(1147.25 / 2), &r, &g, &b); /* inside the square */
+    assert_true(r > 0.8 && g < 0.25 && b < 0.25);
+    rgb_at(ps, (int)(770.0 / 2), (int)(1147.25 / 2), &r, &g, &b); /* left of it: white */
+    assert_true(r > 0.95 && g > 0.95 && b > 0.95);
+    rgb_at(ps, (int)(115.0 / 2), (int)(120.0 / 2), &r, &g, &b); /* mask set */
+    if (!(b > 0.8 && r < 0.25))
+        fail_msg("mask: %.2f %.2f %.2f (kept in %s)", r, g, b, path);
+    rgb_at(ps, (int)(165.0 / 2), (int)(120.0 / 2), &r, &g, &b); /* mask clear */
+    assert_true(r > 0.95 && g > 0.95 && b > 0.95);
+    cairo_surface_destroy(ps);
+}
+
 /* Under AddressSanitizer: fontconfig (behind pango's default font map) keeps process-wide caches that
  * are never freed; they are not leaks of rbsreport (as in test_plot.c). */
 const char *__lsan_default_suppressions(void);
@@ -749,4 +811,5 @@ const char *__lsan_default_suppressions(void)
 
 TEST_MAIN_SETUP(setup, teardown, cmocka_unit_test(test_cairo_identical), cmocka_unit_test(test_same_metrics),
                 cmocka_unit_test(test_errors), cmocka_unit_test(test_tounicode_bug_is_real),
-                cmocka_unit_test(test_pdf_tools), cmocka_unit_test(test_pdf_against_cairo))
+                cmocka_unit_test(test_pdf_tools), cmocka_unit_test(test_pdf_against_cairo),
+                cmocka_unit_test(test_large_page_and_mask))

@@ -70,7 +70,7 @@ int rbs_canvas_new_cairo(cairo_t *cr, rbs_canvas **out, rbs_error *err);
 /* Canvas drawing on page of pdf: user space (0,0)-(w,h) [pt], y down, is mapped onto the page rectangle
  * with lower-left corner (left, bottom) [pt, PDF page coordinates] and size w x h [pt], clipped to it.
  * fonts: the document's cache (borrowed). Wraps everything in one GSave/GRestore pair (closed by
- * rbs_canvas_free). */
+ * rbs_canvas_free). Page coordinates up to 1310 pt (A3 and smaller; RBS_EINVAL beyond). */
 int rbs_canvas_new_hpdf(HPDF_Doc pdf, HPDF_Page page, rbs_canvas_fonts *fonts, double left, double bottom,
                         double w, double h, rbs_canvas **out, rbs_error *err);
 

@@ -83,9 +83,10 @@ struct rbs_canvas {
 /* errors                                                                                           */
 
 /* The libharu back-end writes page space in units of 1/HPDF_UNITS pt (one Concat at the start of each
- * canvas) so that path coordinates are short integers (resolution 1/32 pt = 11 um). 32 keeps an A3 page
- * (1191 pt) below libharu's largest real, 32767 (HPDF_LIMIT_MAX_REAL: larger values are clamped). */
-#define HPDF_UNITS 32.0
+ * canvas) so that path coordinates are short integers (exact in libharu's single-precision reals;
+ * resolution 0.04 pt = 14 um). Page coordinates times HPDF_UNITS must stay below libharu's largest real,
+ * 32767 (HPDF_LIMIT_MAX_REAL; larger values are clamped): pages up to 1310 pt, A3 (1191 pt) included. */
+#define HPDF_UNITS 25.0
 
 static void fail(rbs_canvas *c, int status, const char *what)
 {
@@ -276,6 +277,9 @@ int rbs_canvas_new_hpdf(HPDF_Doc pdf, HPDF_Page page, rbs_canvas_fonts *fonts, d
     if (!(w > 0) || !(h > 0) || !isfinite(left) || !isfinite(bottom) || !isfinite(w) || !isfinite(h))
         return rbs_error_set(err, RBS_EINVAL, "canvas: rectangle %g x %g at (%g, %g) must have a finite positive size",
                              w, h, left, bottom);
+    if (fabs(left) + w > 32767.0 / HPDF_UNITS || fabs(bottom) + h > 32767.0 / HPDF_UNITS)
+        return rbs_error_set(err, RBS_EINVAL, "canvas: rectangle reaches beyond %.0f pt (page too large)",
+                             32767.0 / HPDF_UNITS);
     rbs_canvas *c = calloc(1, sizeof *c);
     if (!c)
         return rbs_error_set(err, RBS_ENOMEM, "canvas: out of memory");
