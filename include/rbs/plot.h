@@ -1,11 +1,12 @@
-/* rbs/plot.h — a small plotting layer over cairo with pango text (src/render/plot.c): axes with
+/* rbs/plot.h — a small plotting layer over rbs_canvas with pango text (src/render/plot.c): axes with
  * round-number ticks laid out so labels never overlap or leave the region, lines, scatter clouds, heat
  * maps with contour lines, colour bars, legends and an oblique waterfall with hidden-line removal.
  *
- * Units: user space of the cairo_t in points (1/72 in). The caller scales the context for raster output.
+ * Units: user space of the canvas in points (1/72 in). The caller scales the canvas (or the cairo
+ * context under it) for raster output.
  * Text is pango markup ("x<sub>1</sub> = X<sub>1</sub>/C", "Ω [rad/s]"). All calls draw into a rectangle
- * given by the caller; nothing is drawn outside it. Errors: cairo's sticky status is checked and mapped
- * to RBS_ELIB with a message. */
+ * given by the caller; nothing is drawn outside it. Errors: the canvas's sticky status is checked and
+ * mapped to RBS_ELIB with a message. */
 #ifndef RBS_PLOT_H
 #define RBS_PLOT_H
 
@@ -178,7 +179,7 @@ typedef struct rbs_waterfall {
 int rbs_plot_waterfall(rbs_canvas *cv, double x, double y, double w, double h, const rbs_waterfall *wf,
                        rbs_error *err);
 
-/* Check the context's sticky status; on error record "what: cairo message" as RBS_ELIB. */
+/* Check the canvas's sticky status; on error record "what: message" (RBS_ELIB, RBS_ENOMEM). */
 int rbs_plot_check(rbs_canvas *cv, const char *what, rbs_error *err);
 
 /* Format a number for a label with a real minus sign (U+2212): "%.*f", or "%.*g" when decimals < 0. */

@@ -1,5 +1,6 @@
-/* rbs/report.h — the PDF report (src/render/report.c): A4, libharu, figures rendered
- * with cairo at 200 dpi and embedded Flate-compressed, text as real text in embedded DejaVu Sans (UTF-8),
+/* rbs/report.h — the PDF report (src/render/report.c): A4, libharu, figures as vector graphics with
+ * searchable text (heat maps and dense point clouds as image layers under vector axes), text as real text
+ * in embedded DejaVu Sans (UTF-8; one embedded copy per font, shared by body text and figures),
  * outline for every section and figure, page numbers, document info. Reproducible: with
  * SOURCE_DATE_EPOCH set, the same results and template give the same bytes. The warnings it prints are
  * core's (rbs/warnings.h). */

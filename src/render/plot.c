@@ -1,4 +1,5 @@
-/* plot.c — the plotting layer of rbsreport over cairo and pango (rbs/plot.h).
+/* plot.c — the plotting layer of rbsreport over the drawing canvas (rbs/canvas.h: cairo for exports,
+ * libharu for the report's vector figures) with pango text (rbs/plot.h).
  *
  * Purpose: every figure of the report is built from these primitives, so all share one look: fonts,
  * line weights, viridis colour maps. The two method styles the figures use (VP solid dark blue with
@@ -7,21 +8,26 @@
  *
  * Method
  *   - Text is pango markup laid out with hinting off (hint metrics off, absolute font sizes in user
- *     units), so a figure measures and looks the same on image, PDF and SVG surfaces.
+ *     units), so a figure measures and looks the same on image, PDF and SVG surfaces and in the report.
  *   - Ticks: round steps 1, 2, 2.5, 5 × 10^k (Heckbert's "nice numbers"). Layout measures every tick
  *     label with pango, places the plot area so no label leaves the region, and thins the ticks (fewer,
  *     rounder steps) until neighbouring labels keep a gap; it iterates because the plot area and the
  *     labels depend on each other. Very small/large ranges get a common ×10^k factor in the axis label.
- *   - Dense scatter: each dot filled separately with alpha, so overlapping points darken (density stays
- *     readable where thousands of Poincaré points fall on a ring).
- *   - Heat maps: an ARGB image of the grid drawn through a scaled surface pattern (nearest for spectra
- *     cells, bilinear for smooth surfaces); contour lines by marching squares with the saddle cells
+ *   - Dense scatter: each dot composited separately with alpha, so overlapping points darken (density
+ *     stays readable where thousands of Poincaré points fall on a ring). Round dots are zero-length
+ *     round-capped strokes; a cloud of RBS_PLOT_CLOUD_MIN dots or more is rasterised by cairo into one
+ *     8-bit coverage mask over the plot area, painted in the series colour as one image layer under the
+ *     vector axes and text (far smaller in a PDF than thousands of vector dots).
+ *   - Lines and waterfall traces are simplified while emitted: points within 0.03 pt of the drawn
+ *     segment are left out (no visible change; dense spectra and time histories write a fraction).
+ *   - Heat maps: an ARGB image of the grid as an image layer (nearest for spectra cells; smooth surfaces
+ *     interpolated bilinearly by cairo to RBS_PLOT_SMOOTH_PX pixels per point first); contour lines by marching squares with the saddle cells
  *     resolved by the cell-centre average.
  *   - Waterfall: traces drawn from the back (highest depth) to the front, each trace's area under the
  *     curve filled with the background before it is stroked, so nearer traces hide what is behind them
  *     (painter's algorithm hidden-line removal). Order lines are drawn on the floor one depth slab at a
  *     time, just before the trace in front of that slab, so they are hidden the same way.
- *   - cairo's sticky error status is checked by rbs_plot_check and mapped to RBS_ELIB.
+ *   - The canvas's sticky error status is checked by rbs_plot_check and mapped to RBS_ELIB.
  *
  * References: P. Heckbert, "Nice numbers for graph labels", Graphics Gems (1990); matplotlib's viridis
  * (van der Walt & Smith, 2015); W. Lorensen, H. Cline, marching cubes (1987) in its 2-D form. */
