@@ -70,7 +70,7 @@ int rbs_canvas_new_cairo(cairo_t *cr, rbs_canvas **out, rbs_error *err);
 /* Canvas drawing on page of pdf: user space (0,0)-(w,h) [pt], y down, is mapped onto the page rectangle
  * with lower-left corner (left, bottom) [pt, PDF page coordinates] and size w x h [pt], clipped to it.
  * fonts: the document's cache (borrowed). Wraps everything in one GSave/GRestore pair (closed by
- * rbs_canvas_free). */
+ * rbs_canvas_free). Page coordinates up to 1310 pt (A3 and smaller; RBS_EINVAL beyond). */
 int rbs_canvas_new_hpdf(HPDF_Doc pdf, HPDF_Page page, rbs_canvas_fonts *fonts, double left, double bottom,
                         double w, double h, rbs_canvas **out, rbs_error *err);
 
@@ -80,6 +80,10 @@ void rbs_canvas_free(rbs_canvas *c);
 /* First error since creation (sticky): RBS_OK or the status, with the message in err. Also checks
  * cairo's status / libharu's error code. */
 int rbs_canvas_status(rbs_canvas *c, rbs_error *err);
+
+/* Records a failure of the caller's drawing (e.g. no memory for an image layer) in the sticky status
+ * (ignored when an error is already recorded); what: a short description. */
+void rbs_canvas_set_error(rbs_canvas *c, int status, const char *what);
 
 /* --- state --------------------------------------------------------------------------------------------- */
 void rbs_canvas_save(rbs_canvas *c);
@@ -124,6 +128,14 @@ void rbs_canvas_fill_linear(rbs_canvas *c, double x0, double y0, double x1, doub
  * (nearest) — pass an image at the resolution wanted on paper when smooth matters. */
 void rbs_canvas_image(rbs_canvas *c, const unsigned char *data, int iw, int ih, int stride, double x, double y,
                       double w, double h, int smooth);
+
+/* Paints the current colour through a coverage mask: alpha is 8-bit (0 transparent .. 255 the current
+ * colour's own alpha), iw x ih pixels, stride bytes per row, row 0 on top, mapped onto the user rectangle
+ * (x, y, w, h). For one-colour layers such as point clouds: the libharu back-end writes a constant RGB
+ * image (compresses to almost nothing) with the mask as its DeviceGray soft mask; cairo: cairo_mask with
+ * filter GOOD. */
+void rbs_canvas_mask(rbs_canvas *c, const unsigned char *alpha, int iw, int ih, int stride, double x, double y,
+                     double w, double h);
 
 /* --- text ---------------------------------------------------------------------------------------------- */
 
