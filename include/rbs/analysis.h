@@ -39,4 +39,15 @@ double rbs_analysis_parabola_vertex(const double *x, const double *y);
  * rule, evidence, or the reason it is absent. Also the linearised critical speed estimate. */
 void rbs_analysis_events(rbs_method_result *mr);
 
+/* Transients near the loss of synchronous stability: 1 when the kept Poincaré spread grows through the
+ * window — the largest displacement range over the second half of the n points exceeds the first half's
+ * by more than RBS_SPREAD_GROWTH (relative), with the second half's range above RBS_PERIOD_TOL / 10. */
+#define RBS_SPREAD_GROWTH 0.05
+int rbs_analysis_spread_growing(const double *P, size_t n, size_t stride);
+
+/* Reclassify as RBS_MOTION_TRANSIENT (period 0) every speed without contact classified period-n,
+ * quasi-periodic or chaotic whose Poincaré spread is still growing (rbs_analysis_spread_growing) while its
+ * continued period-1 orbit has |max |mu| - 1| < 1e-3 (floquet_status RBS_FLOQ_OK). Returns the count. */
+size_t rbs_analysis_transient(rbs_method_result *mr);
+
 #endif

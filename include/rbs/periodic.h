@@ -9,6 +9,7 @@
 #include <stddef.h>
 #include "rbs/error.h"
 #include "rbs/integrator.h"
+#include "rbs/result.h"
 #include "rbs/rotor.h"
 
 #define RBS_PERIODIC_NMAX 12  /* largest state dimension */
@@ -157,5 +158,25 @@ int rbs_periodic_criticality_of(double pc, const double *p, const double *amp, s
  * nT (64n dense samples of row comp of Φ). n = orb->period_n. */
 int rbs_periodic_line_order(rbs_periodic *p, const rbs_periodic_opts *o, const rbs_periodic_orbit *orb,
                             size_t comp, double *order, double *share, rbs_error *err);
+
+/* ------------------------------------------------------------------------------------------------ */
+/* Floquet analysis of a sweep (called from rbs_sweep_finish, before the events)                    */
+
+#define RBS_FLOQ_LOCATE_TOL 0.01   /* [rad/s] width of the final bracket of a located crossing */
+#define RBS_TRANSIENT_MU_TOL 1e-3  /* |max |mu| - 1| below this + a growing spread = motion "transient" */
+
+/* For each method present in r (OpenMP over the methods, at most `threads` threads, 0 = default; results
+ * do not depend on the thread count): the period-1 orbit at every speed of the continued branch, in
+ * ascending speed — the first from the sweep's own state at the first period-1 speed (its final state,
+ * i.e. the next chained speed's start state, else its start state), each next one from the previous
+ * speed's orbit, so the branch is followed past the loss of stability (unstable orbits too); where Newton
+ * fails the branch restarts at the next period-1 speed. Per speed: the speed's floquet_* fields. Every
+ * sign change of max |mu| - 1 between consecutive speeds of one branch is located to RBS_FLOQ_LOCATE_TOL
+ * and classified; the first loss becomes mr->floquet (type, critical multiplier, torus ratio, the spectral
+ * line of the critical mode vs the sweep's sub-synchronous line above, super/subcritical from the
+ * Poincaré spread of the grid speeds above it, hysteresis NAN without a coast-down branch). Then
+ * rbs_analysis_transient reclassifies speeds near the threshold. Uses its own rotor per method (model m,
+ * VP tables when fast). Returns RBS_OK unless set-up fails (a failed solve is a result, not an error). */
+int rbs_periodic_sweep(const rbs_model *m, int fast, unsigned threads, rbs_results *r, rbs_error *err);
 
 #endif

@@ -61,6 +61,51 @@ typedef struct rbs_speed_result {
     double *spectrum_y1, *spectrum_y2;
 } rbs_speed_result;
 
+/* ------------------------------------------------------------------------------------------------ */
+/* Floquet analysis of a method's continued period-1 branch (rbs_periodic_sweep, src/core/periodic.c)   */
+
+enum { RBS_FLOQ_NONE = 0, RBS_FLOQ_OK = 1, RBS_FLOQ_FAILED = 2 }; /* rbs_speed_result.floquet_status */
+enum { RBS_MOTION_TRANSIENT = 6 }; /* growing spread with max |mu| within RBS_TRANSIENT_MU_TOL of 1 */
+#define RBS_FLOQ_MAX_CROSSINGS 8
+/* key of the event in results.json and compare (rbs_event_key(RBS_EV_SYNC_LOSS)); not one of the
+ * RBS_NEVENTS events[] (it has more fields): rbs_method_result.floquet */
+#define RBS_EV_SYNC_LOSS RBS_NEVENTS
+
+/* One crossing of max |mu| = 1 between two grid speeds of the continued branch, located. */
+typedef struct rbs_floquet_crossing {
+    double speed, bracket;     /* located speed [rad/s], final bracket width [rad/s] */
+    int type;                  /* RBS_BIF_* (rbs/periodic.h; names: RBS_NAMES_BIF) */
+    int direction;             /* +1 the orbit loses stability with rising speed, -1 regains it */
+    double mu_re, mu_im;       /* critical multiplier on the unstable side (im >= 0) */
+    double ratio;              /* arg mu / 2 pi in [0, 0.5] */
+} rbs_floquet_crossing;
+
+typedef struct rbs_floquet_event {
+    int computed;              /* 0: no Floquet analysis in these results (then everything else is empty) */
+    rbs_event ev;              /* value: the first loss of stability [rad/s] (NAN + reason when none) */
+    int type;                  /* RBS_BIF_* of that crossing */
+    double bracket;            /* [rad/s] */
+    double mu_re, mu_im, mu_abs; /* critical multiplier at the unstable end of the bracket */
+    double ratio;              /* torus frequency ratio arg mu / 2 pi */
+    double line_order, line_share; /* spectral line of the critical mode in Y1 (rbs_periodic_line_order) */
+    double sweep_line_order, sweep_line_speed; /* strongest sub-synchronous Y1 line the sweep shows at the
+                                                  first non-period-1 grid speed above (NAN if none) */
+    int criticality;           /* RBS_CRIT_* (names: RBS_NAMES_CRIT) */
+    double crit_jump, crit_slope; /* rbs_periodic_criticality */
+    unsigned crit_used;        /* points used in that fit */
+    double return_speed;       /* coast-down return to period-1 [rad/s] (NAN: no coast-down branch) */
+    double hysteresis;         /* located speed - return speed [rad/s] (NAN when not computed) */
+    char hysteresis_reason[256]; /* why hysteresis is NAN */
+    unsigned orbits, failures; /* speeds with an orbit found / with a failed Newton solve */
+    unsigned max_iterations;   /* over the speeds with an orbit */
+    double max_residual;
+    unsigned long nfev;        /* augmented RHS evaluations of the whole pass (solves + locate + line) */
+    unsigned locate_solves;
+    double cpu_seconds;        /* CPU of the pass (a timing: masked like the others) */
+    size_t n_crossings;        /* all crossings in the sweep, ascending; the event is the first loss */
+    rbs_floquet_crossing crossings[RBS_FLOQ_MAX_CROSSINGS];
+} rbs_floquet_event;
+
 typedef struct rbs_method_result {
     int method;                 /* RBS_METHOD_* */
     int present;                /* 0 when the method was not run */
@@ -75,6 +120,7 @@ typedef struct rbs_method_result {
     rbs_history *hist;
     double wall_seconds, cpu_seconds;
     unsigned long rhs_evals;
+    struct rbs_floquet_event floquet; /* synchronous_stability_loss (rbs_periodic_sweep) */
 } rbs_method_result;
 
 /* The rows of RBS_SPEED_FIELDS / RBS_METHOD_FIELDS as data (offsets into rbs_speed_result /
@@ -139,15 +185,24 @@ int rbs_results_alloc_hist(rbs_results *r, int method, size_t n_hist, rbs_error 
  * functions return "unknown" for an out-of-range value; the *_parse functions -1 for an unknown name. */
 const char *rbs_motion_name(int motion);   /* "period-1", "period-n", "quasi-periodic", "chaotic", "contact", "diverged" */
 int rbs_motion_parse(const char *s);
-const char *rbs_event_key(int ev);         /* "critical_speed", "bifurcation_speed", "oil_whirl_speed", "stability_threshold" */
+const char *rbs_event_key(int ev);         /* "critical_speed", "bifurcation_speed", "oil_whirl_speed", "stability_threshold";
+                                              RBS_EV_SYNC_LOSS: "synchronous_stability_loss" */
 const char *rbs_outcome_name(int outcome); /* "ok", "contact", "diverged" (RBS_OUTCOME_* of sim.h) */
 int rbs_outcome_parse(const char *s);
 const char *rbs_mode_name(int mode);       /* "continuation", "independent", "coastdown" */
 int rbs_mode_parse(const char *s);
 /* rbs_method_name / rbs_method_parse ("traditional", "vp") are declared in rbs/model.h. */
 
+/* Floquet fields of a speed to "not computed" (NAN, status RBS_FLOQ_NONE); a Floquet event to empty
+ * (computed 0, every number NAN). rbs_results_alloc_method and rbs_results_new call them. */
+void rbs_results_floquet_clear(rbs_speed_result *s);
+void rbs_floquet_event_clear(rbs_floquet_event *f);
+
 /* The same tables by kind, for generic code (the results reader, the CSV writer, messages). */
 enum { RBS_NAMES_MOTION, RBS_NAMES_OUTCOME, RBS_NAMES_EVENT, RBS_NAMES_MODE, RBS_NAMES_METHOD };
+/* bifurcation types (index RBS_BIF_*: "none", "neimark-sacker", "period-doubling", "fold") and
+ * criticality (RBS_CRIT_*: "undetermined", "supercritical", "subcritical") of the Floquet analysis */
+enum { RBS_NAMES_BIF = RBS_NAMES_METHOD + 1, RBS_NAMES_CRIT };
 const char *rbs_names_name(int kind, int value);      /* "unknown" when out of range */
 int rbs_names_parse(int kind, const char *s);          /* -1 when unknown */
 /* Write the allowed names as "a, b, c" to buf (truncated to len); returns buf. */

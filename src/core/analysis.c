@@ -306,3 +306,38 @@ void rbs_analysis_events(rbs_method_result *mr)
         snprintf(ev[RBS_EV_STABILITY].reason, sizeof ev[0].reason, "linear analysis not run");
     }
 }
+
+/* ------------------------------------------------------------------------------------------------ */
+/* transients near the loss of synchronous stability                                                */
+
+int rbs_analysis_spread_growing(const double *P, size_t n, size_t stride)
+{
+    if (!P || n < 8)
+        return 0;
+    const size_t h = n / 2;
+    double a = 0.0, b = 0.0;
+    for (int q = 0; q < 4; q++) {
+        a = fmax(a, rbs_analysis_spread(P, h, stride, q));
+        b = fmax(b, rbs_analysis_spread(P + (n - h) * stride, h, stride, q));
+    }
+    return b > 0.1 * RBS_PERIOD_TOL && b > (1.0 + RBS_SPREAD_GROWTH) * a;
+}
+
+size_t rbs_analysis_transient(rbs_method_result *mr)
+{
+    size_t k = 0;
+    for (size_t i = 0; mr && i < mr->n_speeds; i++) {
+        rbs_speed_result *s = &mr->speeds[i];
+        if (s->outcome != RBS_OUTCOME_OK || s->floquet_status != RBS_FLOQ_OK ||
+            !(fabs(s->floquet_max_abs - 1.0) < 1e-3))
+            continue;
+        if (s->motion != RBS_MOTION_PERIODN && s->motion != RBS_MOTION_QUASI && s->motion != RBS_MOTION_CHAOTIC)
+            continue;
+        if (!rbs_analysis_spread_growing(s->poincare, s->n_poincare, RBS_NPC))
+            continue;
+        s->motion = RBS_MOTION_TRANSIENT;
+        s->period = 0;
+        k++;
+    }
+    return k;
+}

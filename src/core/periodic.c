@@ -20,8 +20,14 @@
 
 #include <lapacke.h>
 #include <math.h>
+#include <omp.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
+
+#include "rbs/analysis.h"
+#include "rbs/sim.h"
 
 #define NM RBS_PERIODIC_NMAX
 #define LINE_SPR 64 /* samples per forcing period for the line order */
@@ -334,12 +340,8 @@ int rbs_periodic_solve(rbs_periodic *p, const rbs_periodic_opts *o, const double
 
 const char *rbs_bif_name(int type)
 {
-    switch (type) {
-    case RBS_BIF_NEIMARK_SACKER: return "neimark-sacker";
-    case RBS_BIF_PERIOD_DOUBLING: return "period-doubling";
-    case RBS_BIF_FOLD: return "fold";
-    default: return "none";
-    }
+    const char *s = rbs_names_name(RBS_NAMES_BIF, type);
+    return strcmp(s, "unknown") ? s : rbs_names_name(RBS_NAMES_BIF, RBS_BIF_NONE);
 }
 
 int rbs_periodic_classify(double mu_re, double mu_im, double arg_tol)
@@ -429,11 +431,8 @@ int rbs_periodic_locate(rbs_periodic *p, const rbs_periodic_opts *o, double pa, 
 
 const char *rbs_crit_name(int kind)
 {
-    switch (kind) {
-    case RBS_CRIT_SUPERCRITICAL: return "supercritical";
-    case RBS_CRIT_SUBCRITICAL: return "subcritical";
-    default: return "undetermined";
-    }
+    const char *s = rbs_names_name(RBS_NAMES_CRIT, kind);
+    return strcmp(s, "unknown") ? s : rbs_names_name(RBS_NAMES_CRIT, RBS_CRIT_UNDETERMINED);
 }
 
 int rbs_periodic_criticality_of(double pc, const double *pv, const double *amp, size_t n, double noise_amp,
@@ -584,5 +583,263 @@ int rbs_periodic_line_order(rbs_periodic *p, const rbs_periodic_opts *o, const r
     *order = best_order;
     if (share)
         *share = total > 0.0 ? best / total : 0.0;
+    return RBS_OK;
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* Floquet analysis of a sweep: the continued period-1 branch of each method                         */
+
+static double cpu_now(void)
+{
+    struct timespec t;
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+    return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static double disk_spread(const rbs_speed_result *s)
+{
+    double sp = 0.0;
+    for (int q = 0; q < 4 && s->poincare; q++)
+        sp = fmax(sp, rbs_analysis_spread(s->poincare, s->n_poincare, RBS_NPC, q));
+    return sp;
+}
+
+static void store_orbit(rbs_speed_result *s, const rbs_periodic_orbit *o, int ok)
+{
+    s->floquet_status = ok ? RBS_FLOQ_OK : RBS_FLOQ_FAILED;
+    s->floquet_iterations = o->iterations;
+    s->floquet_residual = o->residual;
+    s->floquet_nfev = (unsigned)(o->nfev > 0xffffffffUL ? 0xffffffffUL : o->nfev);
+    s->floquet_max_abs = ok ? o->max_abs : NAN;
+    s->floquet_crit_arg = ok ? o->crit_arg : NAN;
+    for (int k = 0; k < 12; k++) {
+        s->floquet_mu_re[k] = ok ? o->mu_re[k] : NAN;
+        s->floquet_mu_im[k] = ok ? o->mu_im[k] : NAN;
+    }
+}
+
+/* The sweep's own state for a Newton start at speed i: the final state of that speed (the start state of
+ * the next speed of the chain, which a continuation or coast-down chain takes from it), else its start. */
+static const double *sweep_state(const rbs_method_result *mr, int mode, size_t i)
+{
+    if (mode == RBS_MODE_CONTINUATION && i + 1 < mr->n_speeds)
+        return mr->speeds[i + 1].start_state;
+    if (mode == RBS_MODE_COASTDOWN && i > 0)
+        return mr->speeds[i - 1].start_state;
+    return mr->speeds[i].start_state;
+}
+
+/* Strongest Y1 spectral line in 0.05 .. 0.95 orders at speed s (NAN without a spectrum). */
+static double sweep_line(const rbs_speed_result *s, double order_step)
+{
+    double best = -1.0, at = NAN;
+    for (size_t k = 0; s->spectrum_y1 && k < s->n_spectrum; k++) {
+        const double ord = (double)k * order_step;
+        if (ord >= 0.05 && ord <= 0.95 && s->spectrum_y1[k] > best) {
+            best = s->spectrum_y1[k];
+            at = ord;
+        }
+    }
+    return at;
+}
+
+/* Describe the first loss of stability (cr, located between grid indices ia < ib) in f. */
+static void describe_loss(rbs_periodic *p, const rbs_periodic_opts *o, const rbs_results *r,
+                          const rbs_method_result *mr, const rbs_periodic_crossing *cr, size_t ib,
+                          rbs_floquet_event *f)
+{
+    f->ev.value = cr->param;
+    f->type = cr->type;
+    f->bracket = cr->bracket;
+    f->mu_re = cr->mu_re;
+    f->mu_im = cr->mu_im;
+    f->mu_abs = cr->mu_abs;
+    f->ratio = cr->ratio;
+    rbs_error e;
+    rbs_error_clear(&e);
+    double line = NAN, share = NAN;
+    unsigned long nf = 0;
+    (void)nf;
+    if (rbs_periodic_set_param(p, cr->unstable.param, &e) == RBS_OK &&
+        rbs_periodic_line_order(p, o, &cr->unstable, 1 /* Y1 */, &line, &share, &e) == RBS_OK) {
+        f->line_order = line;
+        f->line_share = share;
+    }
+    /* the sweep above the crossing: Poincaré spread growth and the sub-synchronous line */
+    double pv[8], amp[8];
+    size_t n = 0;
+    for (size_t i = ib; i < mr->n_speeds && n < 8; i++) {
+        const rbs_speed_result *s = &mr->speeds[i];
+        if (s->outcome != RBS_OUTCOME_OK || !(s->speed > cr->param))
+            break;
+        pv[n] = s->speed;
+        amp[n] = disk_spread(s);
+        n++;
+        if (isnan(f->sweep_line_speed) && s->motion != RBS_MOTION_PERIOD1) {
+            f->sweep_line_speed = s->speed;
+            f->sweep_line_order = sweep_line(s, r->spectrum_order_step);
+        }
+    }
+    rbs_periodic_criticality c;
+    f->return_speed = NAN; /* no coast-down branch in the results model yet */
+    if (rbs_periodic_criticality_of(cr->param, pv, amp, n, RBS_BIF_SPREAD, f->return_speed, r->step, &c, &e) ==
+        RBS_OK) {
+        f->criticality = c.kind;
+        f->crit_jump = c.jump;
+        f->crit_slope = c.slope;
+        f->crit_used = (unsigned)c.used;
+    }
+    f->hysteresis = NAN;
+    snprintf(f->hysteresis_reason, sizeof f->hysteresis_reason,
+             "no coast-down branch in these results: the return speed to period-1 is unknown");
+    snprintf(f->ev.rule, sizeof f->ev.rule,
+             "first speed where the continued period-1 orbit's largest Floquet multiplier leaves the unit circle "
+             "(max |mu| = 1 located to %g rad/s between grid speeds; type from the critical multiplier)",
+             RBS_FLOQ_LOCATE_TOL);
+    char extra[160] = "";
+    if (n)
+        snprintf(extra, sizeof extra, "; Poincare spread above: %.3g C at %g rad/s", amp[0], pv[0]);
+    snprintf(f->ev.evidence, sizeof f->ev.evidence,
+             "max |mu| = %.6f at %.4f rad/s, %.6f at %.4f rad/s; critical mu = %.6f %+.6fi (arg/2pi %.4f); "
+             "mode line %.4fx (share %.2f), sweep line %.4fx at %g rad/s%s",
+             cr->stable.max_abs, cr->stable.param, cr->unstable.max_abs, cr->unstable.param, cr->mu_re, cr->mu_im,
+             cr->ratio, f->line_order, f->line_share, f->sweep_line_order, f->sweep_line_speed, extra);
+}
+
+static int branch_method(const rbs_model *m, int fast, rbs_results *r, int method, rbs_error *err)
+{
+    const double c0 = cpu_now();
+    rbs_method_result *mr = &r->methods[method];
+    rbs_floquet_event *f = &mr->floquet;
+    rbs_floquet_event_clear(f);
+    for (size_t i = 0; i < mr->n_speeds; i++)
+        rbs_results_floquet_clear(&mr->speeds[i]);
+    rbs_rotor *rot = NULL;
+    rbs_periodic *p = NULL;
+    int st = rbs_rotor_new(&rot, m, method, err);
+    if (st == RBS_OK)
+        st = rbs_periodic_new_rotor(&p, rot, fast, err);
+    if (st != RBS_OK) {
+        rbs_periodic_free(p);
+        rbs_rotor_free(rot);
+        return st;
+    }
+    f->computed = 1;
+    rbs_periodic_opts o;
+    rbs_periodic_opts_default(&o);
+    const int mode = rbs_mode_parse(r->mode);
+    rbs_periodic_orbit prev, cur;
+    size_t iprev = 0;
+    int have = 0, found_loss = 0, any_p1 = 0, first_unstable = 0;
+    double first_speed = NAN, first_abs = NAN;
+    for (size_t i = 0; i < mr->n_speeds; i++) {
+        rbs_speed_result *s = &mr->speeds[i];
+        const int p1 = s->outcome == RBS_OUTCOME_OK && s->motion == RBS_MOTION_PERIOD1;
+        any_p1 |= p1;
+        if (!have && !p1)
+            continue;
+        rbs_error e;
+        rbs_error_clear(&e);
+        int ok = rbs_periodic_set_param(p, s->speed, &e) == RBS_OK;
+        int solved = ok && rbs_periodic_solve(p, &o, have ? prev.x0 : sweep_state(mr, mode, i), &cur, &e) == RBS_OK;
+        f->nfev += ok ? cur.nfev : 0;
+        if (!solved && have && p1) { /* the branch was lost: restart from this speed's own state */
+            have = 0;
+            solved = ok && rbs_periodic_solve(p, &o, sweep_state(mr, mode, i), &cur, &e) == RBS_OK;
+            f->nfev += ok ? cur.nfev : 0;
+        }
+        if (!ok) {
+            have = 0;
+            continue;
+        }
+        store_orbit(s, &cur, solved);
+        if (!solved) {
+            f->failures++;
+            have = 0;
+            continue;
+        }
+        f->orbits++;
+        f->max_iterations = cur.iterations > f->max_iterations ? cur.iterations : f->max_iterations;
+        f->max_residual = isnan(f->max_residual) ? cur.residual : fmax(f->max_residual, cur.residual);
+        if (isnan(first_speed)) {
+            first_speed = s->speed;
+            first_abs = cur.max_abs;
+            first_unstable = cur.max_abs > 1.0;
+        }
+        if (have && (prev.max_abs - 1.0) * (cur.max_abs - 1.0) < 0.0 && f->n_crossings < RBS_FLOQ_MAX_CROSSINGS) {
+            const int loss = cur.max_abs > 1.0;
+            const rbs_periodic_orbit *a = loss ? &prev : &cur, *b = loss ? &cur : &prev;
+            rbs_periodic_crossing cr;
+            rbs_error_clear(&e);
+            if (rbs_periodic_locate(p, &o, a->param, a->x0, b->param, b->x0, RBS_FLOQ_LOCATE_TOL, &cr, &e) == RBS_OK) {
+                f->nfev += cr.nfev;
+                f->locate_solves += cr.solves;
+                rbs_floquet_crossing *x = &f->crossings[f->n_crossings++];
+                x->speed = cr.param;
+                x->bracket = cr.bracket;
+                x->type = cr.type;
+                x->direction = loss ? 1 : -1;
+                x->mu_re = cr.mu_re;
+                x->mu_im = cr.mu_im;
+                x->ratio = cr.ratio;
+                if (loss && !found_loss) {
+                    found_loss = 1;
+                    describe_loss(p, &o, r, mr, &cr, i, f);
+                }
+            } else {
+                f->nfev += cr.nfev;
+                f->locate_solves += cr.solves;
+            }
+        }
+        (void)iprev;
+        iprev = i;
+        prev = cur;
+        have = 1;
+    }
+    if (!found_loss) {
+        snprintf(f->ev.rule, sizeof f->ev.rule,
+                 "first speed where the continued period-1 orbit's largest Floquet multiplier leaves the unit circle "
+                 "(max |mu| = 1 located to %g rad/s between grid speeds)", RBS_FLOQ_LOCATE_TOL);
+        if (!any_p1)
+            snprintf(f->ev.reason, sizeof f->ev.reason, "no period-1 speed in the sweep: no orbit to continue");
+        else if (f->orbits == 0)
+            snprintf(f->ev.reason, sizeof f->ev.reason, "Newton found no period-1 orbit at any speed (%u failed)",
+                     f->failures);
+        else if (first_unstable && f->n_crossings == 0)
+            snprintf(f->ev.reason, sizeof f->ev.reason,
+                     "the orbit is already unstable at the first speed with an orbit (max |mu| = %.6f at %g rad/s)",
+                     first_abs, first_speed);
+        else
+            snprintf(f->ev.reason, sizeof f->ev.reason,
+                     "max |mu| stays below 1 on the continued branch (%u speeds with an orbit, %u failed solves)",
+                     f->orbits, f->failures);
+        snprintf(f->hysteresis_reason, sizeof f->hysteresis_reason, "no loss of synchronous stability");
+    }
+    rbs_analysis_transient(mr);
+    rbs_periodic_free(p);
+    rbs_rotor_free(rot);
+    f->cpu_seconds = cpu_now() - c0;
+    return RBS_OK;
+}
+
+int rbs_periodic_sweep(const rbs_model *m, int fast, unsigned threads, rbs_results *r, rbs_error *err)
+{
+    if (!m || !r)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_periodic_sweep: bad argument");
+    int st[RBS_NMETHODS] = {RBS_OK, RBS_OK};
+    rbs_error e[RBS_NMETHODS];
+    const int nt = threads ? (int)(threads < RBS_NMETHODS ? threads : RBS_NMETHODS) : RBS_NMETHODS;
+#pragma omp parallel for schedule(static, 1) num_threads(nt)
+    for (int k = 0; k < RBS_NMETHODS; k++) {
+        rbs_error_clear(&e[k]);
+        if (r->methods[k].present && r->methods[k].n_speeds)
+            st[k] = branch_method(m, fast, r, k, &e[k]);
+    }
+    for (int k = 0; k < RBS_NMETHODS; k++)
+        if (st[k] != RBS_OK) {
+            if (err)
+                *err = e[k];
+            return st[k];
+        }
     return RBS_OK;
 }

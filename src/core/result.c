@@ -21,11 +21,16 @@
 /* ------------------------------------------------------------------------------------------------ */
 /* names                                                                                            */
 
-static const char *const MOTION_NAMES[] = {"period-1", "period-n", "quasi-periodic", "chaotic", "contact", "diverged"};
+static const char *const MOTION_NAMES[] = {"period-1", "period-n", "quasi-periodic", "chaotic", "contact", "diverged",
+                                           "transient"};
 static const char *const OUTCOME_NAMES[] = {"ok", "contact", "diverged", "stiff"};
 static const char *const EVENT_KEYS[] = {"critical_speed", "bifurcation_speed", "oil_whirl_speed", "stability_threshold"};
 static const char *const MODE_NAMES[] = {"continuation", "independent", "coastdown"};
 static const char *const METHOD_NAMES[] = {"traditional", "vp"}; /* index RBS_METHOD_TRAD, RBS_METHOD_VP */
+/* Floquet analysis: bifurcation types (RBS_BIF_*, rbs/periodic.h), criticality (RBS_CRIT_*), the event */
+static const char *const BIF_NAMES[] = {"none", "neimark-sacker", "period-doubling", "fold"};
+static const char *const CRIT_NAMES[] = {"undetermined", "supercritical", "subcritical"};
+static const char SYNC_LOSS_KEY[] = "synchronous_stability_loss";
 
 typedef struct name_table {
     const char *const *names;
@@ -36,10 +41,11 @@ typedef struct name_table {
 static const name_table TABLES[] = {
     [RBS_NAMES_MOTION] = NT(MOTION_NAMES), [RBS_NAMES_OUTCOME] = NT(OUTCOME_NAMES),
     [RBS_NAMES_EVENT] = NT(EVENT_KEYS),     [RBS_NAMES_MODE] = NT(MODE_NAMES),
-    [RBS_NAMES_METHOD] = NT(METHOD_NAMES),
+    [RBS_NAMES_METHOD] = NT(METHOD_NAMES),  [RBS_NAMES_BIF] = NT(BIF_NAMES),
+    [RBS_NAMES_CRIT] = NT(CRIT_NAMES),
 };
 #undef NT
-_Static_assert(sizeof MOTION_NAMES / sizeof MOTION_NAMES[0] == RBS_MOTION_DIVERGED + 1, "one name per motion");
+_Static_assert(sizeof MOTION_NAMES / sizeof MOTION_NAMES[0] == RBS_MOTION_TRANSIENT + 1, "one name per motion");
 _Static_assert(sizeof OUTCOME_NAMES / sizeof OUTCOME_NAMES[0] == RBS_OUTCOME_STIFF + 1, "one name per outcome");
 _Static_assert(sizeof EVENT_KEYS / sizeof EVENT_KEYS[0] == RBS_NEVENTS, "one key per event");
 _Static_assert(sizeof MODE_NAMES / sizeof MODE_NAMES[0] == RBS_MODE_COASTDOWN + 1, "one name per mode");
@@ -84,7 +90,7 @@ char *rbs_names_join(int kind, char *buf, size_t len)
 
 const char *rbs_motion_name(int motion) { return rbs_names_name(RBS_NAMES_MOTION, motion); }
 int rbs_motion_parse(const char *s) { return rbs_names_parse(RBS_NAMES_MOTION, s); }
-const char *rbs_event_key(int ev) { return rbs_names_name(RBS_NAMES_EVENT, ev); }
+const char *rbs_event_key(int ev) { return ev == RBS_EV_SYNC_LOSS ? SYNC_LOSS_KEY : rbs_names_name(RBS_NAMES_EVENT, ev); }
 const char *rbs_outcome_name(int outcome) { return rbs_names_name(RBS_NAMES_OUTCOME, outcome); }
 int rbs_outcome_parse(const char *s) { return rbs_names_parse(RBS_NAMES_OUTCOME, s); }
 const char *rbs_mode_name(int mode) { return rbs_names_name(RBS_NAMES_MODE, mode); }
@@ -163,6 +169,27 @@ static void method_release(rbs_method_result *m)
     m->n_speeds = 0;
 }
 
+void rbs_results_floquet_clear(rbs_speed_result *s)
+{
+    s->floquet_status = RBS_FLOQ_NONE;
+    s->floquet_max_abs = s->floquet_crit_arg = s->floquet_residual = NAN;
+    s->floquet_iterations = 0;
+    s->floquet_nfev = 0;
+    for (int k = 0; k < 12; k++)
+        s->floquet_mu_re[k] = s->floquet_mu_im[k] = NAN;
+}
+
+void rbs_floquet_event_clear(rbs_floquet_event *f)
+{
+    memset(f, 0, sizeof *f);
+    f->ev.value = NAN;
+    f->bracket = f->mu_re = f->mu_im = f->mu_abs = f->ratio = NAN;
+    f->line_order = f->line_share = f->sweep_line_order = f->sweep_line_speed = NAN;
+    f->crit_jump = f->crit_slope = NAN;
+    f->return_speed = f->hysteresis = NAN;
+    f->max_residual = NAN;
+}
+
 static void method_init(rbs_method_result *m, int method)
 {
     memset(m, 0, sizeof *m);
@@ -170,6 +197,7 @@ static void method_init(rbs_method_result *m, int method)
     for (int e = 0; e < RBS_NEVENTS; e++)
         m->events[e].value = NAN;
     m->linear_critical = NAN;
+    rbs_floquet_event_clear(&m->floquet);
 }
 
 int rbs_results_new(rbs_results **out, rbs_error *err)
@@ -222,6 +250,7 @@ int rbs_results_alloc_method(rbs_results *r, int method, size_t n_speeds, rbs_er
         for (int k = 0; k < 4; k++)
             md[i].equilibrium[k] = NAN;
         sp[i].speed = NAN;
+        rbs_results_floquet_clear(&sp[i]);
     }
     m->speeds = sp;
     m->modes = md;

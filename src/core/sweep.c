@@ -21,6 +21,7 @@
 
 #include "rbs/analysis.h"
 #include "rbs/integrator.h"
+#include "rbs/periodic.h"
 #include "rbs/rotor.h"
 #include "rbs/sim.h"
 #include "rbs/spectrum.h"
@@ -400,6 +401,7 @@ static size_t nearest(const rbs_method_result *mr, double v)
 int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *char_speeds, size_t n_char,
                      rbs_results *r, rbs_error *err)
 {
+    if (rbs_periodic_sweep(m, o->fast, o->threads, r, err) != RBS_OK) return err ? err->status : RBS_ENUMERIC;
     for (int k = 0; k < RBS_NMETHODS; k++)
         if (r->methods[k].present)
             rbs_analysis_events(&r->methods[k]);

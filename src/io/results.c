@@ -224,6 +224,8 @@ static json_t *build_timings(builder *b, const rbs_results *r, int mask)
         put(b, o, "wall_seconds", num(b, mask ? 0.0 : m->wall_seconds));
         put(b, o, "cpu_seconds", num(b, mask ? 0.0 : m->cpu_seconds));
         put(b, o, "rhs_evals", uint_(b, m->rhs_evals));
+        if (m->floquet.computed)
+            put(b, o, "floquet_cpu_seconds", num(b, mask ? 0.0 : m->floquet.cpu_seconds));
         put(b, t, rbs_method_name(METHOD_ORDER[k]), o);
     }
     return t;
@@ -272,6 +274,81 @@ static void put_fields(builder *b, json_t *obj, const void *rec, const rbs_field
     }
 }
 
+/* Floquet analysis (rbs_periodic_sweep): a speed's "floquet" object, written only when computed */
+static const char *const FLOQ_STATUS[] = {"none", "converged", "failed"};
+
+static void put_floquet_speed(builder *b, json_t *o, const rbs_speed_result *s)
+{
+    if (s->floquet_status <= RBS_FLOQ_NONE || s->floquet_status > RBS_FLOQ_FAILED)
+        return;
+    json_t *f = chk(b, json_object());
+    put(b, f, "status", str(b, FLOQ_STATUS[s->floquet_status]));
+    put(b, f, "max_abs", num(b, s->floquet_max_abs));
+    put(b, f, "critical_arg", num(b, s->floquet_crit_arg));
+    put(b, f, "newton_iterations", uint_(b, s->floquet_iterations));
+    put(b, f, "residual", num(b, s->floquet_residual));
+    put(b, f, "evaluations", uint_(b, s->floquet_nfev));
+    put(b, f, "multipliers_re", num_array(b, s->floquet_mu_re, 12));
+    put(b, f, "multipliers_im", num_array(b, s->floquet_mu_im, 12));
+    put(b, o, "floquet", f);
+}
+
+/* methods.<m>.synchronous_stability_loss: the event (rule, evidence, reason as the other events) and the
+ * numbers of the Floquet analysis; written only when computed */
+static void put_floquet_event(builder *b, json_t *o, const rbs_method_result *m)
+{
+    const rbs_floquet_event *F = &m->floquet;
+    if (!F->computed)
+        return;
+    json_t *e = chk(b, json_object());
+    put(b, e, "speed", num(b, F->ev.value));
+    if (!isfinite(F->ev.value))
+        put(b, e, "speed_reason", str(b, F->ev.reason[0] ? F->ev.reason : "not found in the speed range"));
+    put(b, e, "rule", str(b, F->ev.rule));
+    put(b, e, "evidence", str(b, F->ev.evidence));
+    put(b, e, "type", str(b, rbs_names_name(RBS_NAMES_BIF, F->type)));
+    put(b, e, "bracket", num(b, F->bracket));
+    json_t *mu = chk(b, json_object());
+    put(b, mu, "re", num(b, F->mu_re));
+    put(b, mu, "im", num(b, F->mu_im));
+    put(b, mu, "abs", num(b, F->mu_abs));
+    put(b, e, "critical_multiplier", mu);
+    put(b, e, "torus_ratio", num(b, F->ratio));
+    put(b, e, "line_order", num(b, F->line_order));
+    put(b, e, "line_share", num(b, F->line_share));
+    put(b, e, "sweep_line_order", num(b, F->sweep_line_order));
+    put(b, e, "sweep_line_speed", num(b, F->sweep_line_speed));
+    put(b, e, "criticality", str(b, rbs_names_name(RBS_NAMES_CRIT, F->criticality)));
+    put(b, e, "criticality_jump", num(b, F->crit_jump));
+    put(b, e, "criticality_slope", num(b, F->crit_slope));
+    put(b, e, "criticality_points", uint_(b, F->crit_used));
+    put(b, e, "return_speed", num(b, F->return_speed));
+    put(b, e, "hysteresis_width", num(b, F->hysteresis));
+    if (!isfinite(F->hysteresis))
+        put(b, e, "hysteresis_reason", str(b, F->hysteresis_reason[0] ? F->hysteresis_reason : "not computed"));
+    put(b, e, "orbits", uint_(b, F->orbits));
+    put(b, e, "failed_solves", uint_(b, F->failures));
+    put(b, e, "newton_iterations_max", uint_(b, F->max_iterations));
+    put(b, e, "residual_max", num(b, F->max_residual));
+    put(b, e, "evaluations", uint_(b, F->nfev));
+    put(b, e, "locate_solves", uint_(b, F->locate_solves));
+    json_t *xs = chk(b, json_array());
+    for (size_t i = 0; i < F->n_crossings && i < RBS_FLOQ_MAX_CROSSINGS && xs; i++) {
+        const rbs_floquet_crossing *X = &F->crossings[i];
+        json_t *x = chk(b, json_object());
+        put(b, x, "speed", num(b, X->speed));
+        put(b, x, "bracket", num(b, X->bracket));
+        put(b, x, "type", str(b, rbs_names_name(RBS_NAMES_BIF, X->type)));
+        put(b, x, "direction", str(b, X->direction > 0 ? "loss" : "regain"));
+        put(b, x, "mu_re", num(b, X->mu_re));
+        put(b, x, "mu_im", num(b, X->mu_im));
+        put(b, x, "ratio", num(b, X->ratio));
+        push(b, xs, x);
+    }
+    put(b, e, "crossings", xs);
+    put(b, o, rbs_event_key(RBS_EV_SYNC_LOSS), e);
+}
+
 static json_t *build_speed(builder *b, const rbs_speed_result *s)
 {
     json_t *o = chk(b, json_object());
@@ -281,6 +358,7 @@ static json_t *build_speed(builder *b, const rbs_speed_result *s)
     put(b, o, "poincare", rows_array(b, s->poincare, s->poincare ? s->n_poincare : 0, RBS_NPC));
     put(b, o, "spectrum_y1", num_array(b, s->spectrum_y1, s->spectrum_y1 ? s->n_spectrum : 0));
     put(b, o, "spectrum_y2", num_array(b, s->spectrum_y2, s->spectrum_y2 ? s->n_spectrum : 0));
+    put_floquet_speed(b, o, s);
     return o;
 }
 
@@ -302,6 +380,7 @@ static json_t *build_method(builder *b, const rbs_method_result *m)
         put(b, ev, key, str(b, E->evidence));
     }
     put(b, o, "events", ev);
+    put_floquet_event(b, o, m);
     size_t nf;
     const rbs_field *fs = rbs_method_fields(&nf);
     put_fields(b, o, m, fs, nf);
@@ -913,6 +992,9 @@ static int read_timings(rd *c, const json_t *root, rbs_results *r)
             !get_num(c, x, "cpu_seconds", &m->cpu_seconds, 1) || !get_uint(c, x, "rhs_evals", ULONG_MAX, &ev))
             return 0;
         m->rhs_evals = (unsigned long)ev;
+        if (m->floquet.computed && json_object_get(x, "floquet_cpu_seconds") &&
+            !get_num(c, x, "floquet_cpu_seconds", &m->floquet.cpu_seconds, 1))
+            return 0;
         leave(c, o1);
     }
     leave(c, o0);
@@ -999,6 +1081,138 @@ static int read_fields(rd *c, const json_t *obj, void *rec, const rbs_field *fs,
     return 1;
 }
 
+/* a name of table kind under key (path entered on failure) */
+static int get_name(rd *c, const json_t *obj, const char *key, int kind, int *out)
+{
+    char name[64], allowed[200];
+    if (!get_str(c, obj, key, name, sizeof name))
+        return 0;
+    const int x = rbs_names_parse(kind, name);
+    if (x < 0) {
+        enter_key(c, key);
+        char m[260];
+        snprintf(m, sizeof m, "expected one of %s", rbs_names_join(kind, allowed, sizeof allowed));
+        return failm(c, m);
+    }
+    *out = x;
+    return 1;
+}
+
+/* A speed's "floquet" object (optional: files without the Floquet analysis have none). */
+static int read_floquet_speed(rd *c, const json_t *o, rbs_speed_result *s)
+{
+    rbs_results_floquet_clear(s);
+    if (!json_object_get(o, "floquet"))
+        return 1;
+    size_t old;
+    json_t *f = get_obj(c, o, "floquet", &old);
+    if (!f)
+        return 0;
+    char st[16];
+    if (!get_str(c, f, "status", st, sizeof st))
+        return 0;
+    if (!strcmp(st, FLOQ_STATUS[RBS_FLOQ_OK]))
+        s->floquet_status = RBS_FLOQ_OK;
+    else if (!strcmp(st, FLOQ_STATUS[RBS_FLOQ_FAILED]))
+        s->floquet_status = RBS_FLOQ_FAILED;
+    else {
+        enter_key(c, "status");
+        return failm(c, "expected \"converged\" or \"failed\"");
+    }
+    unsigned long long ev;
+    if (!get_num(c, f, "max_abs", &s->floquet_max_abs, 1) || !get_num(c, f, "critical_arg", &s->floquet_crit_arg, 1) ||
+        !get_unsigned(c, f, "newton_iterations", &s->floquet_iterations) ||
+        !get_num(c, f, "residual", &s->floquet_residual, 1) || !get_uint(c, f, "evaluations", UINT_MAX, &ev))
+        return 0;
+    s->floquet_nfev = (unsigned)ev;
+    size_t o2;
+    if (!read_fixed(c, field(c, f, "multipliers_re", &o2), s->floquet_mu_re, 12, 1))
+        return 0;
+    leave(c, o2);
+    if (!read_fixed(c, field(c, f, "multipliers_im", &o2), s->floquet_mu_im, 12, 1))
+        return 0;
+    leave(c, o2);
+    leave(c, old);
+    return 1;
+}
+
+/* methods.<m>.synchronous_stability_loss (optional, as above). */
+static int read_floquet_event(rd *c, const json_t *o, rbs_method_result *m)
+{
+    rbs_floquet_event *F = &m->floquet;
+    rbs_floquet_event_clear(F);
+    const char *key = rbs_event_key(RBS_EV_SYNC_LOSS);
+    if (!json_object_get(o, key))
+        return 1;
+    size_t old, o2;
+    json_t *e = get_obj(c, o, key, &old);
+    if (!e)
+        return 0;
+    F->computed = 1;
+    unsigned long long u;
+    if (!get_num(c, e, "speed", &F->ev.value, 1))
+        return 0;
+    if (!isfinite(F->ev.value) && !get_str(c, e, "speed_reason", F->ev.reason, sizeof F->ev.reason))
+        return 0;
+    if (!get_str(c, e, "rule", F->ev.rule, sizeof F->ev.rule) ||
+        !get_str(c, e, "evidence", F->ev.evidence, sizeof F->ev.evidence) ||
+        !get_name(c, e, "type", RBS_NAMES_BIF, &F->type) || !get_num(c, e, "bracket", &F->bracket, 1))
+        return 0;
+    json_t *mu = get_obj(c, e, "critical_multiplier", &o2);
+    if (!mu || !get_num(c, mu, "re", &F->mu_re, 1) || !get_num(c, mu, "im", &F->mu_im, 1) ||
+        !get_num(c, mu, "abs", &F->mu_abs, 1))
+        return 0;
+    leave(c, o2);
+    if (!get_num(c, e, "torus_ratio", &F->ratio, 1) || !get_num(c, e, "line_order", &F->line_order, 1) ||
+        !get_num(c, e, "line_share", &F->line_share, 1) ||
+        !get_num(c, e, "sweep_line_order", &F->sweep_line_order, 1) ||
+        !get_num(c, e, "sweep_line_speed", &F->sweep_line_speed, 1) ||
+        !get_name(c, e, "criticality", RBS_NAMES_CRIT, &F->criticality) ||
+        !get_num(c, e, "criticality_jump", &F->crit_jump, 1) ||
+        !get_num(c, e, "criticality_slope", &F->crit_slope, 1) ||
+        !get_unsigned(c, e, "criticality_points", &F->crit_used) ||
+        !get_num(c, e, "return_speed", &F->return_speed, 1) || !get_num(c, e, "hysteresis_width", &F->hysteresis, 1))
+        return 0;
+    if (!isfinite(F->hysteresis) &&
+        !get_str(c, e, "hysteresis_reason", F->hysteresis_reason, sizeof F->hysteresis_reason))
+        return 0;
+    if (!get_unsigned(c, e, "orbits", &F->orbits) || !get_unsigned(c, e, "failed_solves", &F->failures) ||
+        !get_unsigned(c, e, "newton_iterations_max", &F->max_iterations) ||
+        !get_num(c, e, "residual_max", &F->max_residual, 1) || !get_uint(c, e, "evaluations", ULONG_MAX, &u))
+        return 0;
+    F->nfev = (unsigned long)u;
+    if (!get_unsigned(c, e, "locate_solves", &F->locate_solves))
+        return 0;
+    json_t *xs = get_arr(c, e, "crossings", &o2);
+    if (!xs)
+        return 0;
+    if (json_array_size(xs) > RBS_FLOQ_MAX_CROSSINGS)
+        return failm(c, "too many crossings (at most 8)");
+    F->n_crossings = json_array_size(xs);
+    for (size_t i = 0; i < F->n_crossings; i++) {
+        size_t oi = enter_index(c, i);
+        json_t *x = json_array_get(xs, i);
+        rbs_floquet_crossing *X = &F->crossings[i];
+        char dir[16];
+        if (!json_is_object(x))
+            return failv(c, "an object", x);
+        if (!get_num(c, x, "speed", &X->speed, 1) || !get_num(c, x, "bracket", &X->bracket, 1) ||
+            !get_name(c, x, "type", RBS_NAMES_BIF, &X->type) || !get_str(c, x, "direction", dir, sizeof dir) ||
+            !get_num(c, x, "mu_re", &X->mu_re, 1) || !get_num(c, x, "mu_im", &X->mu_im, 1) ||
+            !get_num(c, x, "ratio", &X->ratio, 1))
+            return 0;
+        if (strcmp(dir, "loss") && strcmp(dir, "regain")) {
+            enter_key(c, "direction");
+            return failm(c, "expected \"loss\" or \"regain\"");
+        }
+        X->direction = strcmp(dir, "loss") ? -1 : 1;
+        leave(c, oi);
+    }
+    leave(c, o2);
+    leave(c, old);
+    return 1;
+}
+
 static int read_speed(rd *c, const json_t *o, rbs_speed_result *s)
 {
     if (!json_is_object(o))
@@ -1020,7 +1234,7 @@ static int read_speed(rd *c, const json_t *o, rbs_speed_result *s)
         return failm(c, m);
     }
     s->n_spectrum = n1;
-    return 1;
+    return read_floquet_speed(c, o, s);
 }
 
 static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
@@ -1051,6 +1265,8 @@ static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
             return 0;
     }
     leave(c, old);
+    if (!read_floquet_event(c, o, m))
+        return 0;
     size_t nf;
     const rbs_field *fs = rbs_method_fields(&nf);
     if (!read_fields(c, o, m, fs, nf))
