@@ -53,7 +53,7 @@ typedef struct rbs_compare {
     double max_shift;                     /* [rad/s] */
     /* rows in canonical order: methods vp, traditional; events as RBS_EV_* (rbs_event_key) */
     size_t n_rows;
-    rbs_compare_event rows[RBS_NMETHODS * RBS_NEVENTS];
+    rbs_compare_event rows[RBS_NMETHODS * (RBS_NEVENTS + 1)]; /* + RBS_EV_SYNC_LOSS (Floquet) per method */
     size_t n_motion;
     rbs_compare_motion *motion;           /* malloc'ed, ascending method then speed */
     size_t n_common_speeds[RBS_NMETHODS]; /* speeds present in both (motion compared there) */

@@ -45,6 +45,39 @@ static void add_line(char *buf, size_t len, size_t *count, const char *line)
     (*count)++;
 }
 
+/* Floquet analysis: speeds reclassified transient, and speeds where Newton found no orbit (sp: scratch
+ * of 4096 speeds). */
+static void floquet_warnings(const rbs_method_result *mr, const char *ml, char *buf, size_t len, size_t *count,
+                             double *sp)
+{
+    char b[2048], lst[1200];
+    size_t k = 0;
+    for (size_t i = 0; i < mr->n_speeds; i++)
+        if (mr->speeds[i].motion == RBS_MOTION_TRANSIENT && k < 4096)
+            sp[k++] = mr->speeds[i].speed;
+    if (k) {
+        speed_list(lst, sizeof lst, sp, k);
+        snprintf(b, sizeof b,
+                 "%s: %zu speed%s classified transient, not period-n or quasi-periodic: the kept Poincaré spread is "
+                 "still growing while the period-1 orbit's largest Floquet multiplier is within 1e-3 of the unit "
+                 "circle (the motion there has not settled in the kept window): %s.",
+                 ml, k, k == 1 ? "" : "s", lst);
+        add_line(buf, len, count, b);
+    }
+    k = 0;
+    for (size_t i = 0; i < mr->n_speeds; i++)
+        if (mr->speeds[i].floquet_status == RBS_FLOQ_FAILED && k < 4096)
+            sp[k++] = mr->speeds[i].speed;
+    if (k) {
+        speed_list(lst, sizeof lst, sp, k);
+        snprintf(b, sizeof b,
+                 "%s: Newton found no period-1 orbit at %zu speed%s (no Floquet multipliers there; the branch "
+                 "restarts at the next period-1 speed): %s.",
+                 ml, k, k == 1 ? "" : "s", lst);
+        add_line(buf, len, count, b);
+    }
+}
+
 size_t rbs_warnings_list(const rbs_results *r, char *buf, size_t len)
 {
     size_t count = 0;
@@ -125,6 +158,7 @@ size_t rbs_warnings_list(const rbs_results *r, char *buf, size_t len)
                      ml, k, k == 1 ? "" : "s", worst, lst);
             add_line(buf, len, &count, b);
         }
+        floquet_warnings(mr, ml, buf, len, &count, sp);
     }
     free(sp);
     return count;

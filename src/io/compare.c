@@ -114,6 +114,40 @@ static void compare_settings(rbs_compare *c, const rbs_results *cur, const rbs_r
 #undef NOTE
 }
 
+/* The located loss of synchronous stability (Floquet analysis) as one more row: the same shift rule. A
+ * baseline without Floquet analysis gives no reference (status "no baseline"), not a regression. */
+static void compare_floquet(rbs_compare *c, int m, const rbs_method_result *C, const rbs_method_result *B,
+                            double max_shift)
+{
+    if (!C->present && !B->present)
+        return;
+    if (!C->floquet.computed && !B->floquet.computed)
+        return;
+    rbs_compare_event *r = &c->rows[c->n_rows++];
+    r->method = m;
+    r->event = RBS_EV_SYNC_LOSS;
+    r->current = C->present && C->floquet.computed ? C->floquet.ev.value : NAN;
+    r->baseline = B->present && B->floquet.computed ? B->floquet.ev.value : NAN;
+    r->change = NAN;
+    const int hc = !isnan(r->current), hb = !isnan(r->baseline);
+    if (!C->present)
+        r->status = RBS_CMP_METHOD_GONE;
+    else if (!B->present || !B->floquet.computed)
+        r->status = RBS_CMP_METHOD_NEW;
+    else if (hc && hb) {
+        r->change = r->current - r->baseline;
+        r->status = fabs(r->change) > max_shift ? RBS_CMP_SHIFTED : RBS_CMP_SAME;
+    } else if (hc)
+        r->status = RBS_CMP_APPEARED;
+    else if (hb)
+        r->status = RBS_CMP_DISAPPEARED;
+    else
+        r->status = RBS_CMP_ABSENT;
+    r->regression = r->status == RBS_CMP_SHIFTED || r->status == RBS_CMP_APPEARED ||
+                    r->status == RBS_CMP_DISAPPEARED || r->status == RBS_CMP_METHOD_GONE;
+    c->n_regressions += (size_t)r->regression;
+}
+
 int rbs_compare_results(const rbs_results *cur, const rbs_results *base, double max_shift, rbs_compare *c,
                         rbs_error *err)
 {
@@ -172,6 +206,7 @@ int rbs_compare_results(const rbs_results *cur, const rbs_results *base, double 
                             r->status == RBS_CMP_DISAPPEARED || r->status == RBS_CMP_METHOD_GONE;
             c->n_regressions += (size_t)r->regression;
         }
+        compare_floquet(c, m, C, B, max_shift);
         if (C->present && B->present) {
             int st = compare_motion(c, &cap, m, C, B, err);
             if (st != RBS_OK) {

@@ -482,7 +482,8 @@ static void sec_regressions(rbs_report_ctx *c)
             if ((pass == 0) != (e->regression != 0))
                 continue;
             char name[96], a[32], bb[32], d[32];
-            snprintf(name, sizeof name, "%s: %s", rbs_figkit_method_label(e->method), EVENT_LOWER[e->event]);
+            snprintf(name, sizeof name, "%s: %s", rbs_figkit_method_label(e->method),
+                     e->event < RBS_NEVENTS ? EVENT_LOWER[e->event] : "synchronous stability loss (Floquet)");
             fnum(a, sizeof a, e->current, 1);
             fnum(bb, sizeof bb, e->baseline, 1);
             fsigned(d, sizeof d, e->change, 1);

@@ -1,0 +1,94 @@
+# e2e: the Floquet analysis of a sweep's continued period-1 branch, on a coarse pump-default sweep
+# (600..800 rad/s, step 20, 60 revolutions, 40 transient):
+#  - each method's results.json has the event synchronous_stability_loss, located between the last grid
+#    speed whose orbit has max |mu| < 1 and the first with max |mu| > 1 (bracket <= 0.01 rad/s), type
+#    neimark-sacker with 0.3 < torus ratio < 0.5 and the critical multiplier on the unit circle (1e-4);
+#  - every period-1 speed carries "floquet" data (converged, 12 multipliers, residual <= 1e-10, max_abs
+#    equal to the largest multiplier modulus); orbits past the loss point (unstable) are found too;
+#  - --threads 1 and 2 give identical results.json apart from timings;
+#  - compare: the located speed shifted by 4 rad/s is a regression with --max-shift 1, not with 5.
+. "$(dirname "$0")/e2e_lib.sh"
+
+ARGS="--start 600 --stop 800 --step 20 --revolutions 60 --transient 40 --quiet"
+strip_timings() { awk '/^ "timings": \{/ { skip = 1 } !skip { print } skip && /^ \},?$/ { skip = 0 }' "$1"; }
+
+if "$RBS" sweep "$V/pump-default.ini" -o "$T/f2" $ARGS --threads 2 >"$T/f2.out" 2>"$T/f2.err"; then
+    ok "coarse sweep (2 threads) exits 0"
+else
+    nok "coarse sweep failed: $(head -c 300 "$T/f2.err")"
+fi
+
+python3 - "$T/f2/results.json" <<'PY'
+import json, math, sys
+r = json.load(open(sys.argv[1]))
+def check(cond, msg):
+    print(("ok - " if cond else "not ok - ") + msg)
+for m in ("vp", "traditional"):
+    M = r["methods"][m]
+    e = M.get("synchronous_stability_loss")
+    check(e is not None, f"{m}: synchronous_stability_loss present")
+    if e is None:
+        continue
+    sp = M["speeds"]
+    fl = [(s["speed"], s["floquet"]["max_abs"]) for s in sp if s.get("floquet", {}).get("status") == "converged"]
+    below = [w for w, a in fl if a < 1]
+    above = [w for w, a in fl if a > 1]
+    v = e["speed"]
+    lo = max([w for w in below if v is not None and w < v], default=None)
+    hi = min([w for w in above if v is not None and w > v], default=None)
+    check(v is not None and lo is not None and hi is not None and hi - lo <= 20 + 1e-9,
+          f"{m}: located {v} between the grid speeds {lo} (max|mu| < 1) and {hi} (max|mu| > 1)")
+    check(e["bracket"] is not None and e["bracket"] <= 0.01, f"{m}: bracket {e['bracket']} <= 0.01 rad/s")
+    check(e["type"] == "neimark-sacker", f"{m}: type {e['type']}")
+    check(e["torus_ratio"] is not None and 0.3 < e["torus_ratio"] < 0.5, f"{m}: torus ratio {e['torus_ratio']} in (0.3, 0.5)")
+    mu = e["critical_multiplier"]
+    check(abs(math.hypot(mu["re"], mu["im"]) - 1) < 1e-4 and mu["im"] > 0,
+          f"{m}: critical multiplier {mu['re']:.6f}{mu['im']:+.6f}i on the unit circle")
+    check(abs(math.atan2(mu["im"], mu["re"]) / (2 * math.pi) - e["torus_ratio"]) < 1e-12,
+          f"{m}: torus ratio = arg mu / 2 pi")
+    check(e["criticality"] in ("supercritical", "subcritical", "undetermined"), f"{m}: criticality {e['criticality']}")
+    check(e["hysteresis_width"] is None and e.get("hysteresis_reason"), f"{m}: hysteresis not computed, with a reason")
+    p1 = [s for s in sp if s["motion"] == "period-1"]
+    good = True
+    for s in p1:
+        f = s.get("floquet")
+        if not f or f["status"] != "converged" or len(f["multipliers_re"]) != 12 or len(f["multipliers_im"]) != 12 \
+           or not (f["residual"] <= 1e-10):
+            good = False
+            continue
+        mods = [math.hypot(a, b) for a, b in zip(f["multipliers_re"], f["multipliers_im"])]
+        if abs(max(mods) - f["max_abs"]) > 1e-12 or abs(mods[0] - f["max_abs"]) > 1e-12:
+            good = False
+    check(len(p1) >= 3 and good, f"{m}: all {len(p1)} period-1 speeds carry converged floquet data (12 multipliers, residual <= 1e-10)")
+    check(len(above) >= 2, f"{m}: {len(above)} unstable orbits found past the loss point on the continued branch")
+    check(e["newton_iterations_max"] >= 1 and e["residual_max"] <= 1e-10,
+          f"{m}: Newton iterations max {e['newton_iterations_max']}, residual max {e['residual_max']:.3g}")
+    check(len(e["crossings"]) >= 1 and e["crossings"][0]["direction"] == "loss" and e["crossings"][0]["speed"] == v,
+          f"{m}: the event is the first crossing ({len(e['crossings'])} in all)")
+PY
+
+if "$RBS" sweep "$V/pump-default.ini" -o "$T/f1" $ARGS --threads 1 >"$T/f1.out" 2>"$T/f1.err"; then
+    ok "same sweep with 1 thread exits 0"
+else
+    nok "1-thread sweep failed: $(head -c 300 "$T/f1.err")"
+fi
+strip_timings "$T/f1/results.json" >"$T/f1.json"
+strip_timings "$T/f2/results.json" >"$T/f2.json"
+if grep -q '"synchronous_stability_loss"' "$T/f1.json" && cmp -s "$T/f1.json" "$T/f2.json"; then
+    ok "results.json (with the Floquet analysis) identical for 1 and 2 threads apart from timings"
+else
+    nok "results.json differs between 1 and 2 threads: $(cmp "$T/f1.json" "$T/f2.json" 2>&1 | head -c 200)"
+fi
+
+# ---- compare: a 4 rad/s shift of the located speed ----
+python3 - "$T/f2/results.json" "$T/shift.json" <<'PY'
+import json, sys
+r = json.load(open(sys.argv[1]))
+r["methods"]["vp"]["synchronous_stability_loss"]["speed"] += 4.0
+json.dump(r, open(sys.argv[2], "w"), indent=1)
+PY
+expect_exit 3 "compare: located speed moved by 4 rad/s is a regression with --max-shift 1" \
+    "$RBS" compare "$T/shift.json" "$T/f2/results.json" --max-shift 1
+expect_out "vp +synchronous_stability_loss .*REGRESSION" "compare names the shifted synchronous_stability_loss"
+expect_exit 0 "compare: the same shift is within --max-shift 5" \
+    "$RBS" compare "$T/shift.json" "$T/f2/results.json" --max-shift 5
