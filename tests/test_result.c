@@ -78,12 +78,13 @@ static void check_names(int kind, int n, const char *const *want)
 static void test_names(void **state)
 {
     (void)state;
-    static const char *const motion[] = {"period-1", "period-n", "quasi-periodic", "chaotic", "contact", "diverged"};
+    static const char *const motion[] = {"period-1", "period-n", "quasi-periodic", "chaotic", "contact", "diverged",
+                                                 "transient"};
     static const char *const outcome[] = {"ok", "contact", "diverged", "stiff"};
     static const char *const event[] = {"critical_speed", "bifurcation_speed", "oil_whirl_speed", "stability_threshold"};
     static const char *const mode[] = {"continuation", "independent", "coastdown"};
     static const char *const method[] = {"traditional", "vp"};
-    check_names(RBS_NAMES_MOTION, RBS_MOTION_DIVERGED + 1, motion);
+    check_names(RBS_NAMES_MOTION, RBS_MOTION_TRANSIENT + 1, motion);
     check_names(RBS_NAMES_OUTCOME, RBS_OUTCOME_STIFF + 1, outcome);
     check_names(RBS_NAMES_EVENT, RBS_NEVENTS, event);
     check_names(RBS_NAMES_MODE, 3, mode);

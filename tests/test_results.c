@@ -19,6 +19,7 @@
 #include <jansson.h>
 
 #include "rbs/model.h"
+#include "rbs/periodic.h"
 #include "rbs/result_fields.h"
 #include "rbs/results.h"
 #include "rbs/sim.h"
@@ -509,6 +510,181 @@ static void test_every_field_required(void **state)
     }
 }
 
+/* ------------------------------------------------------------------------------------------------ */
+/* Floquet analysis: a speed's "floquet" object and methods.<m>.synchronous_stability_loss            */
+
+static void set_floquet(rbs_results *r)
+{
+    rbs_method_result *M = &r->methods[RBS_METHOD_VP];
+    rbs_speed_result *s = &M->speeds[0];
+    s->floquet_status = RBS_FLOQ_OK;
+    s->floquet_period = 1;
+    s->floquet_max_abs = 0.9731827;
+    s->floquet_crit_arg = 2.6718;
+    s->floquet_iterations = 3;
+    s->floquet_residual = 2.385e-13;
+    s->floquet_nfev = 4417;
+    for (int k = 0; k < 12; k++) {
+        s->floquet_mu_re[k] = 0.9731827 * cos(2.6718 + 0.1 * k) / (1.0 + 0.37 * k);
+        s->floquet_mu_im[k] = k == 11 ? NAN : 0.9731827 * sin(2.6718 + 0.1 * k) / (1.0 + 0.37 * k);
+    }
+    M->speeds[1].floquet_status = RBS_FLOQ_FAILED;
+    M->speeds[1].floquet_iterations = 40;
+    M->speeds[1].floquet_residual = 3.71e-4;
+    rbs_floquet_event *F = &M->floquet;
+    F->computed = 1;
+    F->ev.value = 746.16287724;
+    snprintf(F->ev.rule, sizeof F->ev.rule, "first |mu| = 1");
+    snprintf(F->ev.evidence, sizeof F->ev.evidence, "max |mu| = 0.999996 at 746.1606");
+    F->type = RBS_BIF_NEIMARK_SACKER;
+    F->bracket = 0.0045;
+    F->mu_re = -0.8391280763528908;
+    F->mu_im = 0.5439349640806146;
+    F->mu_abs = 1.000000586836369;
+    F->ratio = 0.40846696939097965;
+    F->line_order = 0.40846696939097965;
+    F->line_share = 0.9124338895898105;
+    F->sweep_line_order = 0.4;
+    F->sweep_line_speed = 760.0;
+    F->criticality = RBS_CRIT_SUPERCRITICAL;
+    F->crit_jump = 0.0;
+    F->crit_slope = 0.00527;
+    F->crit_used = 3;
+    snprintf(F->hysteresis_reason, sizeof F->hysteresis_reason, "no coast-down branch");
+    F->orbits = 10;
+    F->failures = 1;
+    F->max_iterations = 3;
+    F->max_residual = 7.85e-12;
+    F->nfev = 14312;
+    F->locate_solves = 5;
+    F->cpu_seconds = 0.0371;
+    F->n_crossings = 2;
+    F->crossings[0] = (rbs_floquet_crossing){746.16287724, 0.0045, RBS_BIF_NEIMARK_SACKER, 1, -0.839, 0.544, 0.408};
+    F->crossings[1] = (rbs_floquet_crossing){1187.25, 0.0071, RBS_BIF_PERIOD_DOUBLING, -1, -1.0, 0.0, 0.5};
+    /* traditional: computed, no loss */
+    rbs_floquet_event *G = &r->methods[RBS_METHOD_TRAD].floquet;
+    G->computed = 1;
+    snprintf(G->ev.reason, sizeof G->ev.reason, "max |mu| stays below 1");
+    snprintf(G->hysteresis_reason, sizeof G->hysteresis_reason, "no loss of synchronous stability");
+}
+
+static void test_floquet_roundtrip(void **state)
+{
+    (void)state;
+    rbs_results *r = make_results();
+    set_floquet(r);
+    char *a = dump(r, 0);
+    rbs_results *q = NULL;
+    rbs_error err;
+    if (rbs_results_parse(&q, a, strlen(a), "f.json", &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    char *b = dump(q, 0);
+    assert_string_equal(a, b);
+    const rbs_speed_result *s = &q->methods[RBS_METHOD_VP].speeds[0], *s0 = &r->methods[RBS_METHOD_VP].speeds[0];
+    assert_int_equal(s->floquet_status, RBS_FLOQ_OK);
+    assert_int_equal(s->floquet_period, 1);
+    assert_true(s->floquet_max_abs == s0->floquet_max_abs && s->floquet_residual == s0->floquet_residual);
+    assert_true(s->floquet_crit_arg == s0->floquet_crit_arg);
+    assert_int_equal(s->floquet_iterations, 3);
+    assert_int_equal(s->floquet_nfev, 4417);
+    for (int k = 0; k < 12; k++)
+        assert_true(s->floquet_mu_re[k] == s0->floquet_mu_re[k]);
+    assert_true(isnan(s->floquet_mu_im[11]) && s->floquet_mu_im[3] == s0->floquet_mu_im[3]);
+    assert_int_equal(q->methods[RBS_METHOD_VP].speeds[1].floquet_status, RBS_FLOQ_FAILED);
+    assert_true(isnan(q->methods[RBS_METHOD_VP].speeds[1].floquet_max_abs));
+    /* a speed without Floquet data has no "floquet" object and reads back as not computed */
+    assert_int_equal(q->methods[RBS_METHOD_TRAD].speeds[0].floquet_status, RBS_FLOQ_NONE);
+    assert_true(isnan(q->methods[RBS_METHOD_TRAD].speeds[0].floquet_max_abs));
+    const rbs_floquet_event *F = &q->methods[RBS_METHOD_VP].floquet, *F0 = &r->methods[RBS_METHOD_VP].floquet;
+    assert_int_equal(F->computed, 1);
+    assert_true(F->ev.value == F0->ev.value && F->mu_re == F0->mu_re && F->ratio == F0->ratio);
+    assert_int_equal(F->type, RBS_BIF_NEIMARK_SACKER);
+    assert_int_equal(F->criticality, RBS_CRIT_SUPERCRITICAL);
+    assert_true(isnan(F->hysteresis) && isnan(F->return_speed));
+    assert_string_equal(F->hysteresis_reason, "no coast-down branch");
+    assert_int_equal(F->n_crossings, 2);
+    assert_int_equal(F->crossings[1].type, RBS_BIF_PERIOD_DOUBLING);
+    assert_int_equal(F->crossings[1].direction, -1);
+    assert_true(F->crossings[1].speed == 1187.25);
+    assert_int_equal(F->nfev, 14312UL);
+    assert_true(F->cpu_seconds == 0.0371);
+    const rbs_floquet_event *G = &q->methods[RBS_METHOD_TRAD].floquet;
+    assert_int_equal(G->computed, 1);
+    assert_true(isnan(G->ev.value));
+    assert_string_equal(G->ev.reason, "max |mu| stays below 1");
+    assert_int_equal(G->type, RBS_BIF_NONE);
+    assert_int_equal(G->criticality, RBS_CRIT_UNDETERMINED);
+    /* the JSON spelling */
+    assert_non_null(strstr(a, "\"synchronous_stability_loss\": {"));
+    assert_non_null(strstr(a, "\"type\": \"neimark-sacker\""));
+    assert_non_null(strstr(a, "\"criticality\": \"supercritical\""));
+    assert_non_null(strstr(a, "\"direction\": \"regain\""));
+    assert_non_null(strstr(a, "\"speed_reason\": \"max |mu| stays below 1\""));
+    assert_non_null(strstr(a, "\"status\": \"failed\""));
+    assert_null(strstr(a, "nan"));
+    free(b);
+    /* masked timings: the pass's CPU seconds are a timing */
+    b = dump(r, 1);
+    assert_non_null(strstr(b, "\"floquet_cpu_seconds\": 0.0"));
+    assert_null(strstr(b, "0.0371"));
+    free(b);
+    rbs_results_free(q);
+    /* results without the Floquet analysis (older files) read back as not computed */
+    rbs_results *plain = make_results();
+    char *c = dump(plain, 0);
+    assert_null(strstr(c, "floquet"));
+    assert_int_equal(rbs_results_parse(&q, c, strlen(c), "p.json", &err), RBS_OK);
+    assert_int_equal(q->methods[RBS_METHOD_VP].floquet.computed, 0);
+    assert_true(isnan(q->methods[RBS_METHOD_VP].floquet.ev.value));
+    rbs_results_free(q);
+    rbs_results_free(plain);
+    free(c);
+    free(a);
+    rbs_results_free(r);
+}
+
+/* Mistyped Floquet values are errors naming their path. */
+static void floquet_bad(const char *from, const char *to, const char *want)
+{
+    rbs_results *r = make_results();
+    set_floquet(r);
+    char *a = dump(r, 0);
+    rbs_results_free(r);
+    char *at = strstr(a, from);
+    assert_non_null(at);
+    size_t nf = strlen(from), nt = strlen(to), n = strlen(a);
+    char *t = malloc(n - nf + nt + 1);
+    memcpy(t, a, (size_t)(at - a));
+    memcpy(t + (at - a), to, nt);
+    memcpy(t + (at - a) + nt, at + nf, n - (size_t)(at - a) - nf + 1);
+    rbs_results *q = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_results_parse(&q, t, strlen(t), "f.json", &err), RBS_EPARSE);
+    if (!strstr(err.msg, want))
+        fail_msg("message \"%s\" does not contain \"%s\"", err.msg, want);
+    assert_null(q);
+    free(t);
+    free(a);
+}
+
+static void test_floquet_errors(void **state)
+{
+    (void)state;
+    floquet_bad("\"type\": \"neimark-sacker\"", "\"type\": \"hopf\"",
+                "methods.vp.synchronous_stability_loss.type: expected one of none, neimark-sacker, period-doubling, fold");
+    floquet_bad("\"criticality\": \"supercritical\"", "\"criticality\": 2",
+                "methods.vp.synchronous_stability_loss.criticality: expected a string");
+    floquet_bad("\"direction\": \"regain\"", "\"direction\": \"up\"",
+                "synchronous_stability_loss.crossings[1].direction: expected \"loss\" or \"regain\"");
+    floquet_bad("\"status\": \"failed\"", "\"status\": \"maybe\"", "methods.vp.speeds[1].floquet.status");
+    floquet_bad("\"newton_iterations\": 3,", "\"newton_iterations\": -3,",
+                "methods.vp.speeds[0].floquet.newton_iterations: -3 out of range");
+    floquet_bad("\"multipliers_re\": [", "\"multipliers_re\": [1.5, ",
+                "methods.vp.speeds[0].floquet.multipliers_re: expected 12 numbers, found 13");
+    floquet_bad("\"speed_reason\": \"max |mu| stays below 1\",", "",
+                "methods.traditional.synchronous_stability_loss.speed_reason: missing");
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -516,6 +692,7 @@ int main(void)
         cmocka_unit_test(test_errors),          cmocka_unit_test(test_bad_inputs),
         cmocka_unit_test(test_one_method),      cmocka_unit_test(test_csv),
         cmocka_unit_test(test_every_field_required),
+        cmocka_unit_test(test_floquet_roundtrip),   cmocka_unit_test(test_floquet_errors),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -54,15 +54,16 @@
 
 /* Floquet analysis of the continued period-1 branch at this speed (rbs_periodic_sweep, src/core/periodic.c).
  * Not walked by the generic JSON code (json NULL): src/io/results.c writes them as one nested object
- * "floquet" {status, max_abs, critical_arg, newton_iterations, residual, evaluations, multipliers_re[12],
+ * "floquet" {status, period, max_abs, critical_arg, newton_iterations, residual, evaluations, multipliers_re[12],
  * multipliers_im[12]} and reads it back optionally (older files have none: status 0). Carried by MPI. */
 #define RBS_SPEED_FIELDS_FLOQUET(S, A)                                                                             \
-    S(count, floquet_status, NULL, NULL, NULL)     /* RBS_FLOQ_*: 0 not computed, 1 orbit found, 2 Newton failed */\
+    S(uint, floquet_status, NULL, NULL, NULL)      /* RBS_FLOQ_*: 0 not computed, 1 orbit found, 2 Newton failed */\
+    S(uint, floquet_period, NULL, NULL, NULL)      /* n of the orbit (P^n); 1: period-1 branch */                  \
+    S(uint, floquet_iterations, NULL, NULL, NULL)  /* Newton iterations */                                         \
+    S(uint, floquet_nfev, NULL, NULL, NULL)        /* augmented RHS evaluations of this speed's solve */          \
     S(real, floquet_max_abs, NULL, NULL, NULL)     /* max |mu| */                                                  \
     S(real, floquet_crit_arg, NULL, NULL, NULL)    /* |arg mu| of the largest multiplier [rad], in [0, pi] */     \
-    S(uint, floquet_iterations, NULL, NULL, NULL)  /* Newton iterations */                                         \
     S(real, floquet_residual, NULL, NULL, NULL)    /* final scaled residual max|P(x0) - x0| / scale */            \
-    S(uint, floquet_nfev, NULL, NULL, NULL)        /* augmented RHS evaluations of this speed's solve */          \
     A(real, floquet_mu_re, 12, NULL, (NULL), (NULL), NULL) /* multipliers by decreasing modulus: real parts */    \
     A(real, floquet_mu_im, 12, NULL, (NULL), (NULL), NULL) /* imaginary parts */
 

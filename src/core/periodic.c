@@ -608,6 +608,7 @@ static void store_orbit(rbs_speed_result *s, const rbs_periodic_orbit *o, int ok
 {
     s->floquet_status = ok ? RBS_FLOQ_OK : RBS_FLOQ_FAILED;
     s->floquet_iterations = o->iterations;
+    s->floquet_period = o->period_n;
     s->floquet_residual = o->residual;
     s->floquet_nfev = (unsigned)(o->nfev > 0xffffffffUL ? 0xffffffffUL : o->nfev);
     s->floquet_max_abs = ok ? o->max_abs : NAN;

@@ -174,6 +174,7 @@ void rbs_results_floquet_clear(rbs_speed_result *s)
     s->floquet_status = RBS_FLOQ_NONE;
     s->floquet_max_abs = s->floquet_crit_arg = s->floquet_residual = NAN;
     s->floquet_iterations = 0;
+    s->floquet_period = 0;
     s->floquet_nfev = 0;
     for (int k = 0; k < 12; k++)
         s->floquet_mu_re[k] = s->floquet_mu_im[k] = NAN;

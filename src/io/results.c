@@ -279,10 +279,11 @@ static const char *const FLOQ_STATUS[] = {"none", "converged", "failed"};
 
 static void put_floquet_speed(builder *b, json_t *o, const rbs_speed_result *s)
 {
-    if (s->floquet_status <= RBS_FLOQ_NONE || s->floquet_status > RBS_FLOQ_FAILED)
+    if (s->floquet_status != RBS_FLOQ_OK && s->floquet_status != RBS_FLOQ_FAILED)
         return;
     json_t *f = chk(b, json_object());
     put(b, f, "status", str(b, FLOQ_STATUS[s->floquet_status]));
+    put(b, f, "period", uint_(b, s->floquet_period));
     put(b, f, "max_abs", num(b, s->floquet_max_abs));
     put(b, f, "critical_arg", num(b, s->floquet_crit_arg));
     put(b, f, "newton_iterations", uint_(b, s->floquet_iterations));
@@ -1120,6 +1121,8 @@ static int read_floquet_speed(rd *c, const json_t *o, rbs_speed_result *s)
         return failm(c, "expected \"converged\" or \"failed\"");
     }
     unsigned long long ev;
+    if (!get_unsigned(c, f, "period", &s->floquet_period))
+        return 0;
     if (!get_num(c, f, "max_abs", &s->floquet_max_abs, 1) || !get_num(c, f, "critical_arg", &s->floquet_crit_arg, 1) ||
         !get_unsigned(c, f, "newton_iterations", &s->floquet_iterations) ||
         !get_num(c, f, "residual", &s->floquet_residual, 1) || !get_uint(c, f, "evaluations", UINT_MAX, &ev))
