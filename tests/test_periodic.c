@@ -32,6 +32,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "rbs/analysis.h"
 #include "rbs/bearing.h"
 #include "rbs/integrator.h"
 #include "rbs/periodic.h"
@@ -40,6 +41,7 @@
 #include "rbs/spectrum.h"
 #include "rbs/stability.h"
 #include "rbs/variant.h"
+#include "rbs/warnings.h"
 
 static uint64_t rng_state = 0x9e710d1cull;
 static double urand(void) { return test_uniform(&rng_state); }
@@ -1036,6 +1038,194 @@ static void test_errors(void **state)
     rbs_periodic_free(p);
 }
 
+/* ---------------------------------------------------------------------------------------------------- */
+/* the Floquet pass of a sweep (rbs_periodic_sweep) and the transient class                              */
+
+/* A continuation sweep result of pump-default by hand: speeds w0, w0+dw, ... with the static equilibrium
+ * as every speed's start state (only the Newton starts come from it), motion period-1 below `p1_until`,
+ * quasi-periodic above. */
+static rbs_results *fake_sweep(const rbs_variant *v, double w0, double dw, size_t n, double p1_until)
+{
+    rbs_results *r = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_results_new(&r, &err), RBS_OK);
+    snprintf(r->mode, sizeof r->mode, "continuation");
+    r->start = w0;
+    r->step = dw;
+    r->stop = w0 + dw * (double)(n - 1);
+    r->spectrum_order_step = 0.01;
+    rbs_rotor *rot = NULL;
+    for (int m = 0; m < 2; m++) {
+        assert_int_equal(rbs_results_alloc_method(r, m, n, &err), RBS_OK);
+        assert_int_equal(rbs_rotor_new(&rot, &v->model, m, &err), RBS_OK);
+        for (size_t i = 0; i < n; i++) {
+            rbs_speed_result *s = &r->methods[m].speeds[i];
+            s->speed = w0 + dw * (double)i;
+            s->outcome = RBS_OUTCOME_OK;
+            s->motion = s->speed < p1_until ? RBS_MOTION_PERIOD1 : RBS_MOTION_QUASI;
+            s->period = s->motion == RBS_MOTION_PERIOD1;
+            assert_int_equal(rbs_rotor_set_speed(rot, s->speed, 1, &err), RBS_OK);
+            assert_int_equal(rbs_rotor_equilibrium(rot, s->start_state, NULL, &err), RBS_OK);
+        }
+        rbs_rotor_free(rot);
+        rot = NULL;
+    }
+    return r;
+}
+
+/* max |mu| of a fresh solve at speed w from the static equilibrium (independent of the branch) */
+static double fresh_max_abs(const rbs_variant *v, int method, double w)
+{
+    rbs_error err;
+    rbs_rotor *r = NULL;
+    rbs_periodic *p = NULL;
+    assert_int_equal(rbs_rotor_new(&r, &v->model, method, &err), RBS_OK);
+    assert_int_equal(rbs_periodic_new_rotor(&p, r, 1, &err), RBS_OK);
+    rbs_periodic_opts o;
+    rbs_periodic_opts_default(&o);
+    double y[RBS_NSTATE];
+    assert_int_equal(rbs_periodic_set_param(p, w, &err), RBS_OK);
+    assert_int_equal(rbs_rotor_equilibrium(r, y, NULL, &err), RBS_OK);
+    rbs_periodic_orbit orb;
+    if (rbs_periodic_solve(p, &o, y, &orb, &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    rbs_periodic_free(p);
+    rbs_rotor_free(r);
+    return orb.max_abs;
+}
+
+static void test_sweep_pass(void **state)
+{
+    rbs_variant *v = *state;
+    /* 680 .. 780 step 20: traditional loses stability near 715, VP near 746 (both inside) */
+    rbs_results *r1 = fake_sweep(v, 680.0, 20.0, 6, 730.0), *r2 = fake_sweep(v, 680.0, 20.0, 6, 730.0);
+    rbs_error err;
+    assert_int_equal(rbs_periodic_sweep(&v->model, 1, 1, r1, &err), RBS_OK);
+    assert_int_equal(rbs_periodic_sweep(&v->model, 1, 2, r2, &err), RBS_OK);
+    for (int m = 0; m < 2; m++) {
+        const rbs_method_result *M = &r1->methods[m], *M2 = &r2->methods[m];
+        const rbs_floquet_event *F = &M->floquet;
+        assert_int_equal(F->computed, 1);
+        assert_int_equal(F->orbits, 6); /* the branch continues past the loss point (unstable orbits) */
+        assert_int_equal(F->failures, 0);
+        for (size_t i = 0; i < M->n_speeds; i++) {
+            const rbs_speed_result *s = &M->speeds[i];
+            assert_int_equal(s->floquet_status, RBS_FLOQ_OK);
+            assert_true(s->floquet_residual <= 1e-10);
+            /* the continued orbit is the orbit a fresh Newton solve from the equilibrium finds */
+            const double fm = fresh_max_abs(v, m, s->speed);
+            if (fabs(fm - s->floquet_max_abs) > 1e-7)
+                fail_msg("method %d at %g: branch max|mu| %.10f, fresh solve %.10f", m, s->speed, s->floquet_max_abs, fm);
+            assert_true(fabs(hypot(s->floquet_mu_re[0], s->floquet_mu_im[0]) - s->floquet_max_abs) < 1e-12);
+            /* thread count does not change a bit */
+            assert_memory_equal(&s->floquet_status, &M2->speeds[i].floquet_status,
+                                offsetof(rbs_speed_result, floquet_mu_im) + sizeof s->floquet_mu_im -
+                                    offsetof(rbs_speed_result, floquet_status));
+        }
+        assert_true(F->ev.value == M2->floquet.ev.value);
+        /* the located speed: a fresh solve 0.006 rad/s below is stable, 0.006 above unstable (bracket 0.01) */
+        assert_true(isfinite(F->ev.value));
+        assert_true(F->bracket <= RBS_FLOQ_LOCATE_TOL);
+        assert_true(fresh_max_abs(v, m, F->ev.value - 0.006) < 1.0);
+        assert_true(fresh_max_abs(v, m, F->ev.value + 0.006) > 1.0);
+        assert_in_range((long)F->ev.value, m == RBS_METHOD_TRAD ? 700 : 740, m == RBS_METHOD_TRAD ? 720 : 760);
+        assert_int_equal(F->type, RBS_BIF_NEIMARK_SACKER);
+        assert_true(fabs(F->ratio - atan2(F->mu_im, F->mu_re) / (2.0 * M_PI)) < 1e-12);
+        assert_true(F->ratio > 0.3 && F->ratio < 0.5);
+        assert_true(fabs(F->line_order - F->ratio) < 1e-9); /* pump-default: the line is the ratio itself */
+        assert_int_equal(F->n_crossings, 1);
+        assert_int_equal(F->crossings[0].direction, 1);
+        /* no Poincaré points in this fake sweep: nothing to fit, so undetermined; no coast-down */
+        assert_int_equal(F->criticality, RBS_CRIT_UNDETERMINED);
+        assert_true(isnan(F->hysteresis));
+        assert_non_null(strstr(F->hysteresis_reason, "no coast-down branch"));
+        assert_true(F->max_iterations >= 1 && F->max_residual <= 1e-10);
+        assert_true(F->nfev > 1000);
+    }
+    rbs_results_free(r1);
+    rbs_results_free(r2);
+
+    /* no period-1 speed: nothing to continue, the reason says so */
+    rbs_results *r3 = fake_sweep(v, 760.0, 20.0, 2, 0.0);
+    assert_int_equal(rbs_periodic_sweep(&v->model, 1, 0, r3, &err), RBS_OK);
+    assert_true(isnan(r3->methods[0].floquet.ev.value));
+    assert_string_equal(r3->methods[0].floquet.ev.reason, "no period-1 speed in the sweep: no orbit to continue");
+    assert_int_equal(r3->methods[0].speeds[0].floquet_status, RBS_FLOQ_NONE);
+    rbs_results_free(r3);
+    /* stable everywhere: below 1 on the whole branch */
+    rbs_results *r4 = fake_sweep(v, 600.0, 30.0, 3, 1e9);
+    assert_int_equal(rbs_periodic_sweep(&v->model, 1, 0, r4, &err), RBS_OK);
+    assert_true(isnan(r4->methods[1].floquet.ev.value));
+    assert_non_null(strstr(r4->methods[1].floquet.ev.reason, "stays below 1"));
+    rbs_results_free(r4);
+    assert_int_equal(rbs_periodic_sweep(NULL, 1, 0, NULL, &err), RBS_EINVAL);
+}
+
+/* Poincaré points of a slowly growing (g > 1) or settled (g = 1) spiral: x1 y1 rotate by 2π·0.41 per
+ * revolution with radius r0 g^k; x2 y2 follow at a third of it; velocities zero. */
+static double *spiral(size_t n, double r0, double g)
+{
+    double *P = calloc(n * RBS_NPC, sizeof *P);
+    for (size_t k = 0; k < n; k++) {
+        const double rk = r0 * pow(g, (double)k), a = 2.0 * M_PI * 0.41 * (double)k;
+        P[k * RBS_NPC + 0] = rk * cos(a) + 0.1385;
+        P[k * RBS_NPC + 1] = rk * sin(a) - 0.2417;
+        P[k * RBS_NPC + 2] = rk * cos(a) / 3.0;
+        P[k * RBS_NPC + 3] = rk * sin(a) / 3.0;
+    }
+    return P;
+}
+
+static void test_transient_class(void **state)
+{
+    (void)state;
+    rbs_results *r = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_results_new(&r, &err), RBS_OK);
+    assert_int_equal(rbs_results_alloc_method(r, RBS_METHOD_VP, 6, &err), RBS_OK);
+    rbs_method_result *M = &r->methods[RBS_METHOD_VP];
+    /* speed: motion, max|mu|, spiral growth per revolution */
+    const struct { int motion; double mu, g; int want; } c[6] = {
+        {RBS_MOTION_PERIODN, 1.0004, 1.003, RBS_MOTION_TRANSIENT},  /* growing, |mu| within 1e-3: transient */
+        {RBS_MOTION_QUASI, 0.99931, 1.003, RBS_MOTION_TRANSIENT},   /* within 1e-3 below 1 too */
+        {RBS_MOTION_PERIODN, 1.0023, 1.003, RBS_MOTION_PERIODN},    /* |mu| too far from 1 */
+        {RBS_MOTION_QUASI, 1.0004, 1.0, RBS_MOTION_QUASI},          /* settled torus: not growing */
+        {RBS_MOTION_QUASI, 1.0004, 0.997, RBS_MOTION_QUASI},        /* decaying */
+        {RBS_MOTION_PERIOD1, 1.0004, 1.003, RBS_MOTION_PERIOD1},    /* period-1 stays period-1 */
+    };
+    for (int i = 0; i < 6; i++) {
+        rbs_speed_result *s = &M->speeds[i];
+        s->speed = 700.0 + 10.0 * i;
+        s->outcome = RBS_OUTCOME_OK;
+        s->motion = c[i].motion;
+        s->period = c[i].motion == RBS_MOTION_PERIODN ? 5 : 0;
+        s->floquet_status = RBS_FLOQ_OK;
+        s->floquet_max_abs = c[i].mu;
+        s->n_poincare = 150;
+        s->poincare = spiral(150, 0.0123, c[i].g);
+    }
+    assert_int_equal(rbs_analysis_transient(M), 2);
+    for (int i = 0; i < 6; i++)
+        assert_int_equal(M->speeds[i].motion, c[i].want);
+    assert_int_equal(M->speeds[0].period, 0);
+    assert_string_equal(rbs_motion_name(RBS_MOTION_TRANSIENT), "transient");
+    assert_int_equal(rbs_motion_parse("transient"), RBS_MOTION_TRANSIENT);
+    /* without converged Floquet data nothing is reclassified */
+    M->speeds[2].floquet_status = RBS_FLOQ_FAILED;
+    M->speeds[2].floquet_max_abs = 1.0;
+    assert_int_equal(rbs_analysis_transient(M), 0);
+    /* the warnings say so, and list failed solves */
+    char buf[8192];
+    rbs_warnings_list(r, buf, sizeof buf);
+    if (!strstr(buf, "VP: 2 speeds classified transient, not period-n or quasi-periodic") ||
+        !strstr(buf, "700, 710 rad/s"))
+        fail_msg("warnings: %s", buf);
+    if (!strstr(buf, "VP: Newton found no period-1 orbit at 1 speed") || !strstr(buf, ": 720 rad/s"))
+        fail_msg("warnings: %s", buf);
+    assert_int_equal(rbs_analysis_spread_growing(M->speeds[0].poincare, 7, RBS_NPC), 0); /* too few points */
+    rbs_results_free(r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1049,6 +1239,8 @@ int main(void)
         cmocka_unit_test(test_criticality_hysteresis),
         cmocka_unit_test_setup_teardown(test_pump_default_convergence, setup_variant, teardown_variant),
         cmocka_unit_test(test_errors),
+        cmocka_unit_test_setup_teardown(test_sweep_pass, setup_variant, teardown_variant),
+        cmocka_unit_test(test_transient_class),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
