@@ -16,7 +16,11 @@
  *    b > 0 subcritical with the large cycle down to δ = −b²/4, i.e. an analytic hysteresis width
  *    b²/(4 c1); time-domain run-up / coast-down sweeps here measure the amplitudes;
  *  - pump-default: the located loss of synchronous stability converged in the integrator tolerance
- *    (1e-8 against 1e-10) and below the time-domain grid events (which are biased upward). */
+ *    (1e-8 against 1e-10) and below the time-domain grid events (which are biased upward);
+ *  - the Floquet pass of a sweep (rbs_periodic_sweep) on a hand-made pump-default sweep: every orbit of the
+ *    continued branch equals a fresh Newton solve from the static equilibrium, the located speed is
+ *    bracketed by fresh solves 0.006 rad/s either side (stable below, unstable above), 1 and 2 threads
+ *    give the same bits; the transient class on synthetic growing / settled / decaying spirals. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>

@@ -7,6 +7,8 @@
  *   - an event that appears or disappears is a regression (it counts as a change beyond max_shift);
  *   - a method present in the baseline but missing from the current results is a regression (each of its
  *     events is flagged RBS_CMP_METHOD_GONE); a method only in the current results is shown, not flagged;
+ *   - the located loss of synchronous stability (Floquet, rbs_method_result.floquet) is one more row per
+ *     method (event RBS_EV_SYNC_LOSS), same shift rule; a baseline without Floquet analysis is "no baseline";
  *   - a change of motion type (RBS_MOTION_*) at a speed present in both results of a method is a regression
  *     (one rbs_compare_motion entry per speed);
  *   - changed input hashes (variant.ini_sha256, samples_sha256), tool version and sweep settings are shown,

@@ -7,7 +7,11 @@
  * (a Rosenstein-style largest-Lyapunov estimate: ~0 on an invariant circle, where the section map is a
  * smooth rotation; > 0 on a strange attractor).
  * Events exactly as doc/method.md §5 defines them; each carries its rule and the numbers compared, or the
- * reason it is absent. */
+ * reason it is absent.
+ * Transient (rbs_analysis_transient): a speed classified period-n / quasi-periodic / chaotic whose kept
+ * Poincaré spread still grows (second half's range > 1.05 × the first half's) while its continued
+ * period-1 orbit has |max |μ| − 1| < 1e-3 (rbs_periodic_sweep) is a slow transient near the loss of
+ * synchronous stability, not a settled motion. */
 #include "rbs/analysis.h"
 
 #include <math.h>

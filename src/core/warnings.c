@@ -1,6 +1,7 @@
 /* warnings.c — the warnings of a run read off its results (rbs/warnings.h): stand-in samples, VP
  * surface inputs clamped to the sampled box, contact, divergence, and period-1 speeds whose kept
- * Poincaré points have not settled (the transient may not have decayed).
+ * Poincaré points have not settled (the transient may not have decayed); speeds classified transient
+ * near the loss of synchronous stability and speeds where Newton found no period-1 orbit (Floquet).
  *
  * Method: one pass over each method's speeds; the Poincaré spread is analysis's (rbs_analysis_spread of
  * the disk's x1 and y1), flagged above 1e-6 clearance (far below RBS_BIF_SPREAD, the period-1 limit).

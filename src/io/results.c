@@ -15,6 +15,10 @@
  *   "results.json: methods.vp.speeds[3].amplitude.x1: expected a number, found string".
  *   Keys the reader does not know are ignored (newer writers may add fields).
  *   write -> read -> write is byte-identical (tests/test_results.c).
+ *   Floquet analysis (rbs_periodic_sweep): a speed's "floquet" object and a method's
+ *   "synchronous_stability_loss" object are written by hand (nested arrays, names of the bifurcation type
+ *   and criticality), only when computed, and read back optionally (files without them read as "not
+ *   computed"); mistyped values are errors naming their path like the rest.
  *   The fixed fields of a speed and a method are not named here: the writer, the reader and the CSV
  *   walk the rows of RBS_SPEED_FIELDS and RBS_METHOD_FIELDS (rbs/result_fields.h, as data from
  *   rbs_speed_fields() and rbs_method_fields()).
