@@ -625,7 +625,7 @@ static void test_floquet_roundtrip(void **state)
     free(b);
     /* masked timings: the pass's CPU seconds are a timing */
     b = dump(r, 1);
-    assert_non_null(strstr(b, "\"floquet_cpu_seconds\": 0.0"));
+    assert_non_null(strstr(b, "\"floquet\": {\n    \"cpu_seconds\": 0.0"));
     assert_null(strstr(b, "0.0371"));
     free(b);
     rbs_results_free(q);

@@ -228,8 +228,11 @@ static json_t *build_timings(builder *b, const rbs_results *r, int mask)
         put(b, o, "wall_seconds", num(b, mask ? 0.0 : m->wall_seconds));
         put(b, o, "cpu_seconds", num(b, mask ? 0.0 : m->cpu_seconds));
         put(b, o, "rhs_evals", uint_(b, m->rhs_evals));
-        if (m->floquet.computed)
-            put(b, o, "floquet_cpu_seconds", num(b, mask ? 0.0 : m->floquet.cpu_seconds));
+        if (m->floquet.computed) { /* nested, so masks of "cpu_seconds" lines (tests/mpi_mask.awk) cover it */
+            json_t *fq = chk(b, json_object());
+            put(b, fq, "cpu_seconds", num(b, mask ? 0.0 : m->floquet.cpu_seconds));
+            put(b, o, "floquet", fq);
+        }
         put(b, t, rbs_method_name(METHOD_ORDER[k]), o);
     }
     return t;
@@ -997,9 +1000,13 @@ static int read_timings(rd *c, const json_t *root, rbs_results *r)
             !get_num(c, x, "cpu_seconds", &m->cpu_seconds, 1) || !get_uint(c, x, "rhs_evals", ULONG_MAX, &ev))
             return 0;
         m->rhs_evals = (unsigned long)ev;
-        if (m->floquet.computed && json_object_get(x, "floquet_cpu_seconds") &&
-            !get_num(c, x, "floquet_cpu_seconds", &m->floquet.cpu_seconds, 1))
-            return 0;
+        if (m->floquet.computed && json_object_get(x, "floquet")) {
+            size_t o2;
+            json_t *fq = get_obj(c, x, "floquet", &o2);
+            if (!fq || !get_num(c, fq, "cpu_seconds", &m->floquet.cpu_seconds, 1))
+                return 0;
+            leave(c, o2);
+        }
         leave(c, o1);
     }
     leave(c, o0);
