@@ -666,20 +666,26 @@ static void describe_loss(rbs_periodic *p, const rbs_periodic_opts *o, const rbs
         f->line_order = line;
         f->line_share = share;
     }
-    /* the sweep above the crossing: Poincaré spread growth and the sub-synchronous line */
+    /* the sweep above the crossing: Poincaré spread growth and the sub-synchronous line. A speed whose
+     * spread still grows through the kept window shows how far a slow transient got, not the amplitude of
+     * the new motion (near the threshold the growth rate ln|mu| per revolution is tiny): left out of the fit. */
     double pv[8], amp[8];
-    size_t n = 0;
-    for (size_t i = ib; i < mr->n_speeds && n < 8; i++) {
+    size_t n = 0, skipped = 0;
+    for (size_t i = ib; i < mr->n_speeds && n < 8 && i < ib + 16; i++) {
         const rbs_speed_result *s = &mr->speeds[i];
         if (s->outcome != RBS_OUTCOME_OK || !(s->speed > cr->param))
             break;
-        pv[n] = s->speed;
-        amp[n] = disk_spread(s);
-        n++;
         if (isnan(f->sweep_line_speed) && s->motion != RBS_MOTION_PERIOD1) {
             f->sweep_line_speed = s->speed;
             f->sweep_line_order = sweep_line(s, r->spectrum_order_step);
         }
+        if (rbs_analysis_spread_growing(s->poincare, s->n_poincare, RBS_NPC)) {
+            skipped++;
+            continue;
+        }
+        pv[n] = s->speed;
+        amp[n] = disk_spread(s);
+        n++;
     }
     rbs_periodic_criticality c;
     f->return_speed = NAN; /* no coast-down branch in the results model yet */
@@ -697,9 +703,16 @@ static void describe_loss(rbs_periodic *p, const rbs_periodic_opts *o, const rbs
              "first speed where the continued period-1 orbit's largest Floquet multiplier leaves the unit circle "
              "(max |mu| = 1 located to %g rad/s between grid speeds; type from the critical multiplier)",
              RBS_FLOQ_LOCATE_TOL);
-    char extra[160] = "";
-    if (n)
-        snprintf(extra, sizeof extra, "; Poincare spread above: %.3g C at %g rad/s", amp[0], pv[0]);
+    char extra[200] = "";
+    if (n) {
+        size_t L = (size_t)snprintf(extra, sizeof extra, "; settled Poincare spread above:");
+        for (size_t k = 0; k < n && k < 3 && L < sizeof extra; k++)
+            L += (size_t)snprintf(extra + L, sizeof extra - L, " %.3g C at %g rad/s%s", amp[k], pv[k],
+                                  k + 1 < n && k < 2 ? "," : "");
+        if (L < sizeof extra)
+            snprintf(extra + L, sizeof extra - L, " (%zu still-growing speed%s left out)", skipped,
+                     skipped == 1 ? "" : "s");
+    }
     snprintf(f->ev.evidence, sizeof f->ev.evidence,
              "max |mu| = %.6f at %.4f rad/s, %.6f at %.4f rad/s; critical mu = %.6f %+.6fi (arg/2pi %.4f); "
              "mode line %.4fx (share %.2f), sweep line %.4fx at %g rad/s%s",
