@@ -1230,6 +1230,55 @@ static void test_transient_class(void **state)
     rbs_results_free(r);
 }
 
+/* Criticality from the sweep above the located crossing (traditional, Ωc ≈ 715 on 680 .. 780 step 20):
+ * settled tori with spread ∝ √(Ω − 715) → supercritical; the same size at every speed (a jump) →
+ * subcritical; growing spirals (transients) are left out, and when the settled ones (same size: a jump)
+ * start at 780 (65 rad/s > 3 steps above) → undetermined. */
+static rbs_results *crit_case(const rbs_variant *v, int kind)
+{
+    rbs_results *r = fake_sweep(v, 680.0, 20.0, 8, 715.0);
+    rbs_method_result *M = &r->methods[RBS_METHOD_TRAD];
+    r->methods[RBS_METHOD_VP].present = 0;
+    for (size_t i = 0; i < M->n_speeds; i++) {
+        rbs_speed_result *s = &M->speeds[i];
+        if (s->speed < 715.0)
+            continue;
+        const double rad = kind == 0 ? 0.0413 * sqrt(s->speed - 715.0) : 0.2385;
+        const int growing = kind == 2 && s->speed < 770.0;
+        s->n_poincare = 150;
+        s->poincare = spiral(150, growing ? 0.002 : rad, growing ? 1.01 : 1.0);
+    }
+    rbs_error err;
+    assert_int_equal(rbs_periodic_sweep(&v->model, 1, 1, r, &err), RBS_OK);
+    return r;
+}
+
+static void test_sweep_criticality(void **state)
+{
+    rbs_variant *v = *state;
+    const int want[3] = {RBS_CRIT_SUPERCRITICAL, RBS_CRIT_SUBCRITICAL, RBS_CRIT_UNDETERMINED};
+    for (int kind = 0; kind < 3; kind++) {
+        rbs_results *r = crit_case(v, kind);
+        const rbs_floquet_event *F = &r->methods[RBS_METHOD_TRAD].floquet;
+        assert_true(F->ev.value > 714.0 && F->ev.value < 716.0);
+        if (F->criticality != want[kind])
+            fail_msg("case %d: criticality %s, expected %s (jump %g, %u points; %s)", kind,
+                     rbs_crit_name(F->criticality), rbs_crit_name(want[kind]), F->crit_jump, F->crit_used,
+                     F->ev.evidence);
+        if (kind == 0)
+            assert_true(F->crit_jump < 0.1 && F->crit_used == 3);
+        if (kind == 1)
+            assert_true(F->crit_jump > 0.9);
+        if (kind == 2) {
+            assert_non_null(strstr(F->ev.evidence, "3 still-growing speeds left out"));
+            assert_true(F->crit_jump > 0.9 && F->crit_used == 3); /* the jump rule alone would say subcritical */
+            assert_non_null(strstr(F->ev.evidence, "criticality undetermined"));
+        }
+        assert_false(r->methods[RBS_METHOD_VP].floquet.computed);
+        rbs_results_free(r);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -1245,6 +1294,7 @@ int main(void)
         cmocka_unit_test(test_errors),
         cmocka_unit_test_setup_teardown(test_sweep_pass, setup_variant, teardown_variant),
         cmocka_unit_test(test_transient_class),
+        cmocka_unit_test_setup_teardown(test_sweep_criticality, setup_variant, teardown_variant),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -41,8 +41,11 @@ void rbs_analysis_events(rbs_method_result *mr);
 
 /* Transients near the loss of synchronous stability: 1 when the kept Poincaré spread grows through the
  * window — the largest displacement range over the second half of the n points exceeds the first half's
- * by more than RBS_SPREAD_GROWTH (relative), with the second half's range above RBS_PERIOD_TOL / 10. */
-#define RBS_SPREAD_GROWTH 0.05
+ * by more than RBS_SPREAD_GROWTH (relative), with the second half's range above RBS_PERIOD_TOL / 10.
+ * 1 %: a spiral growing like |mu|^k with |mu| = 1 + 4.4e-4 grows 3.4 % over half of a 150-revolution
+ * window; settled tori of the shipped variants differ by < 0.5 % between the halves. */
+#define RBS_SPREAD_GROWTH 0.01
+#define RBS_TRANSIENT_MU_TOL 1e-3  /* |max |mu| - 1| below this + a growing spread = motion "transient" */
 int rbs_analysis_spread_growing(const double *P, size_t n, size_t stride);
 
 /* Reclassify as RBS_MOTION_TRANSIENT (period 0) every speed without contact classified period-n,

@@ -163,7 +163,7 @@ int rbs_periodic_line_order(rbs_periodic *p, const rbs_periodic_opts *o, const r
 /* Floquet analysis of a sweep (called from rbs_sweep_finish, before the events)                    */
 
 #define RBS_FLOQ_LOCATE_TOL 0.01   /* [rad/s] width of the final bracket of a located crossing */
-#define RBS_TRANSIENT_MU_TOL 1e-3  /* |max |mu| - 1| below this + a growing spread = motion "transient" */
+#define RBS_FLOQ_CRIT_STEPS 3.0   /* criticality only from settled amplitudes starting within 3 grid steps */
 
 /* For each method present in r (OpenMP over the methods, at most `threads` threads, 0 = default; results
  * do not depend on the thread count): the period-1 orbit at every speed of the continued branch, in
@@ -174,7 +174,10 @@ int rbs_periodic_line_order(rbs_periodic *p, const rbs_periodic_opts *o, const r
  * sign change of max |mu| - 1 between consecutive speeds of one branch is located to RBS_FLOQ_LOCATE_TOL
  * and classified; the first loss becomes mr->floquet (type, critical multiplier, torus ratio, the spectral
  * line of the critical mode vs the sweep's sub-synchronous line above, super/subcritical from the
- * Poincaré spread of the grid speeds above it, hysteresis NAN without a coast-down branch). Then
+ * Poincaré spread of the grid speeds above it — rbs_periodic_criticality_of on the speeds whose spread
+ * has settled (rbs_analysis_spread_growing 0), undetermined when the first settled amplitude above the
+ * noise is more than RBS_FLOQ_CRIT_STEPS grid steps above the crossing —, hysteresis NAN without a
+ * coast-down branch). Then
  * rbs_analysis_transient reclassifies speeds near the threshold. Uses its own rotor per method (model m,
  * VP tables when fast). Returns RBS_OK unless set-up fails (a failed solve is a result, not an error). */
 int rbs_periodic_sweep(const rbs_model *m, int fast, unsigned threads, rbs_results *r, rbs_error *err);

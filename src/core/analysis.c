@@ -9,7 +9,7 @@
  * Events exactly as doc/method.md §5 defines them; each carries its rule and the numbers compared, or the
  * reason it is absent.
  * Transient (rbs_analysis_transient): a speed classified period-n / quasi-periodic / chaotic whose kept
- * Poincaré spread still grows (second half's range > 1.05 × the first half's) while its continued
+ * Poincaré spread still grows (second half's range > 1.01 × the first half's) while its continued
  * period-1 orbit has |max |μ| − 1| < 1e-3 (rbs_periodic_sweep) is a slow transient near the loss of
  * synchronous stability, not a settled motion. */
 #include "rbs/analysis.h"
@@ -333,7 +333,7 @@ size_t rbs_analysis_transient(rbs_method_result *mr)
     for (size_t i = 0; mr && i < mr->n_speeds; i++) {
         rbs_speed_result *s = &mr->speeds[i];
         if (s->outcome != RBS_OUTCOME_OK || s->floquet_status != RBS_FLOQ_OK ||
-            !(fabs(s->floquet_max_abs - 1.0) < 1e-3))
+            !(fabs(s->floquet_max_abs - 1.0) < RBS_TRANSIENT_MU_TOL))
             continue;
         if (s->motion != RBS_MOTION_PERIODN && s->motion != RBS_MOTION_QUASI && s->motion != RBS_MOTION_CHAOTIC)
             continue;

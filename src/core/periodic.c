@@ -696,6 +696,14 @@ static void describe_loss(rbs_periodic *p, const rbs_periodic_opts *o, const rbs
         f->crit_slope = c.slope;
         f->crit_used = (unsigned)c.used;
     }
+    /* a jump or a √ law is only told from amplitudes near the onset: when the first settled amplitude
+     * above the noise lies more than RBS_FLOQ_CRIT_STEPS grid steps above the crossing, say undetermined */
+    size_t first = 0;
+    while (first < n && !(amp[first] > RBS_BIF_SPREAD))
+        first++;
+    const int far = first == n || pv[first] - cr->param > RBS_FLOQ_CRIT_STEPS * r->step;
+    if (far && f->criticality != RBS_CRIT_UNDETERMINED)
+        f->criticality = RBS_CRIT_UNDETERMINED;
     f->hysteresis = NAN;
     snprintf(f->hysteresis_reason, sizeof f->hysteresis_reason,
              "no coast-down branch in these results: the return speed to period-1 is unknown");
@@ -703,15 +711,18 @@ static void describe_loss(rbs_periodic *p, const rbs_periodic_opts *o, const rbs
              "first speed where the continued period-1 orbit's largest Floquet multiplier leaves the unit circle "
              "(max |mu| = 1 located to %g rad/s between grid speeds; type from the critical multiplier)",
              RBS_FLOQ_LOCATE_TOL);
-    char extra[200] = "";
+    char extra[260] = "";
     if (n) {
         size_t L = (size_t)snprintf(extra, sizeof extra, "; settled Poincare spread above:");
         for (size_t k = 0; k < n && k < 3 && L < sizeof extra; k++)
             L += (size_t)snprintf(extra + L, sizeof extra - L, " %.3g C at %g rad/s%s", amp[k], pv[k],
                                   k + 1 < n && k < 2 ? "," : "");
         if (L < sizeof extra)
-            snprintf(extra + L, sizeof extra - L, " (%zu still-growing speed%s left out)", skipped,
-                     skipped == 1 ? "" : "s");
+            L += (size_t)snprintf(extra + L, sizeof extra - L, " (%zu still-growing speed%s left out)", skipped,
+                                  skipped == 1 ? "" : "s");
+        if (far && L < sizeof extra)
+            snprintf(extra + L, sizeof extra - L, "; the first settled amplitude is more than %g grid steps above: "
+                     "criticality undetermined", RBS_FLOQ_CRIT_STEPS);
     }
     snprintf(f->ev.evidence, sizeof f->ev.evidence,
              "max |mu| = %.6f at %.4f rad/s, %.6f at %.4f rad/s; critical mu = %.6f %+.6fi (arg/2pi %.4f); "
