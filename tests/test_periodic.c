@@ -1230,13 +1230,13 @@ static void test_transient_class(void **state)
     rbs_results_free(r);
 }
 
-/* Criticality from the sweep above the located crossing (traditional, Ωc ≈ 715 on 680 .. 780 step 20):
+/* Criticality from the sweep above the located crossing (traditional, Ωc ≈ 715 on 680 .. 860 step 20):
  * settled tori with spread ∝ √(Ω − 715) → supercritical; the same size at every speed (a jump) →
  * subcritical; growing spirals (transients) are left out, and when the settled ones (same size: a jump)
- * start at 780 (65 rad/s > 3 steps above) → undetermined. */
+ * start at 820 (105 rad/s > 5 steps above) → undetermined. */
 static rbs_results *crit_case(const rbs_variant *v, int kind)
 {
-    rbs_results *r = fake_sweep(v, 680.0, 20.0, 8, 715.0);
+    rbs_results *r = fake_sweep(v, 680.0, 20.0, 10, 715.0);
     rbs_method_result *M = &r->methods[RBS_METHOD_TRAD];
     r->methods[RBS_METHOD_VP].present = 0;
     for (size_t i = 0; i < M->n_speeds; i++) {
@@ -1244,7 +1244,7 @@ static rbs_results *crit_case(const rbs_variant *v, int kind)
         if (s->speed < 715.0)
             continue;
         const double rad = kind == 0 ? 0.0413 * sqrt(s->speed - 715.0) : 0.2385;
-        const int growing = kind == 2 && s->speed < 770.0;
+        const int growing = kind == 2 && s->speed < 810.0;
         s->n_poincare = 150;
         s->poincare = spiral(150, growing ? 0.002 : rad, growing ? 1.01 : 1.0);
     }
@@ -1270,7 +1270,7 @@ static void test_sweep_criticality(void **state)
         if (kind == 1)
             assert_true(F->crit_jump > 0.9);
         if (kind == 2) {
-            assert_non_null(strstr(F->ev.evidence, "3 still-growing speeds left out"));
+            assert_non_null(strstr(F->ev.evidence, "5 still-growing speeds left out"));
             assert_true(F->crit_jump > 0.9 && F->crit_used == 3); /* the jump rule alone would say subcritical */
             assert_non_null(strstr(F->ev.evidence, "criticality undetermined"));
         }

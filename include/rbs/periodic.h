@@ -163,7 +163,7 @@ int rbs_periodic_line_order(rbs_periodic *p, const rbs_periodic_opts *o, const r
 /* Floquet analysis of a sweep (called from rbs_sweep_finish, before the events)                    */
 
 #define RBS_FLOQ_LOCATE_TOL 0.01   /* [rad/s] width of the final bracket of a located crossing */
-#define RBS_FLOQ_CRIT_STEPS 3.0   /* criticality only from settled amplitudes starting within 3 grid steps */
+#define RBS_FLOQ_CRIT_STEPS 5.0   /* criticality only from settled amplitudes starting within 5 grid steps */
 
 /* For each method present in r (OpenMP over the methods, at most `threads` threads, 0 = default; results
  * do not depend on the thread count): the period-1 orbit at every speed of the continued branch, in
