@@ -10,7 +10,11 @@
  * reason it is absent.
  * Coast-down: period-1 returns at the first speed going down whose disk spread is back within the
  * bifurcation rule's 1e-3 C after a stretch above it; the hysteresis width is the run-up's bifurcation
- * speed minus that speed (grid speeds). */
+ * speed minus that speed (grid speeds).
+ * Transient (rbs_analysis_transient): a speed classified period-n / quasi-periodic / chaotic whose kept
+ * Poincaré spread still grows (second half's range > 1.01 × the first half's) while its continued
+ * period-1 orbit has |max |μ| − 1| < 1e-3 (rbs_periodic_sweep) is a slow transient near the loss of
+ * synchronous stability, not a settled motion. */
 #include "rbs/analysis.h"
 
 #include <math.h>
@@ -342,4 +346,39 @@ void rbs_analysis_coastdown(rbs_method_result *mr)
         return;
     mr->coastdown_return = mr->coast[k].speed;
     mr->hysteresis_width = mr->events[RBS_EV_BIFURCATION].value - mr->coastdown_return; /* NAN if no bifurcation */
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* transients near the loss of synchronous stability                                                */
+
+int rbs_analysis_spread_growing(const double *P, size_t n, size_t stride)
+{
+    if (!P || n < 8)
+        return 0;
+    const size_t h = n / 2;
+    double a = 0.0, b = 0.0;
+    for (int q = 0; q < 4; q++) {
+        a = fmax(a, rbs_analysis_spread(P, h, stride, q));
+        b = fmax(b, rbs_analysis_spread(P + (n - h) * stride, h, stride, q));
+    }
+    return b > 0.1 * RBS_PERIOD_TOL && b > (1.0 + RBS_SPREAD_GROWTH) * a;
+}
+
+size_t rbs_analysis_transient(rbs_method_result *mr)
+{
+    size_t k = 0;
+    for (size_t i = 0; mr && i < mr->n_speeds; i++) {
+        rbs_speed_result *s = &mr->speeds[i];
+        if (s->outcome != RBS_OUTCOME_OK || s->floquet_status != RBS_FLOQ_OK ||
+            !(fabs(s->floquet_max_abs - 1.0) < RBS_TRANSIENT_MU_TOL))
+            continue;
+        if (s->motion != RBS_MOTION_PERIODN && s->motion != RBS_MOTION_QUASI && s->motion != RBS_MOTION_CHAOTIC)
+            continue;
+        if (!rbs_analysis_spread_growing(s->poincare, s->n_poincare, RBS_NPC))
+            continue;
+        s->motion = RBS_MOTION_TRANSIENT;
+        s->period = 0;
+        k++;
+    }
+    return k;
 }

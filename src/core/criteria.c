@@ -671,8 +671,12 @@ int rbs_criteria_linear_coeffs(const rbs_rotor *r, rbs_linear_coeffs *out, rbs_e
 /* The speed [rad/s] where the synchronous (period-1) orbit loses stability, for the nonlinear margin.
  * Today the sweep's bifurcation event (the first speed whose motion is no longer period-1). The Floquet
  * analysis of the periodic orbit, once it exists, locates this speed more precisely: plug it in HERE. */
+/* The loss of synchronous stability the nonlinear margin is judged on: the Floquet-located speed when the
+ * analysis found one (exact, not biased upward by a finite window), else the sweep's bifurcation event. */
 static double loss_of_synchronous_stability(const rbs_method_result *mr)
 {
+    if (mr->floquet.computed && isfinite(mr->floquet.ev.value))
+        return mr->floquet.ev.value;
     return mr->events[RBS_EV_BIFURCATION].value;
 }
 

@@ -1,6 +1,7 @@
 /* warnings.c — the warnings of a run read off its results (rbs/warnings.h): stand-in samples, VP
  * surface inputs clamped to the sampled box, contact, divergence, and period-1 speeds whose kept
- * Poincaré points have not settled (the transient may not have decayed).
+ * Poincaré points have not settled (the transient may not have decayed); speeds classified transient
+ * near the loss of synchronous stability and speeds where Newton found no period-1 orbit (Floquet).
  *
  * Method: one pass over each method's speeds; the Poincaré spread is analysis's (rbs_analysis_spread of
  * the disk's x1 and y1), flagged above 1e-6 clearance (far below RBS_BIF_SPREAD, the period-1 limit).
@@ -43,6 +44,39 @@ static void add_line(char *buf, size_t len, size_t *count, const char *line)
         buf[used + strlen(line) + 1] = '\0';
     }
     (*count)++;
+}
+
+/* Floquet analysis: speeds reclassified transient, and speeds where Newton found no orbit (sp: scratch
+ * of 4096 speeds). */
+static void floquet_warnings(const rbs_method_result *mr, const char *ml, char *buf, size_t len, size_t *count,
+                             double *sp)
+{
+    char b[2048], lst[1200];
+    size_t k = 0;
+    for (size_t i = 0; i < mr->n_speeds; i++)
+        if (mr->speeds[i].motion == RBS_MOTION_TRANSIENT && k < 4096)
+            sp[k++] = mr->speeds[i].speed;
+    if (k) {
+        speed_list(lst, sizeof lst, sp, k);
+        snprintf(b, sizeof b,
+                 "%s: %zu speed%s classified transient, not period-n or quasi-periodic: the kept Poincaré spread is "
+                 "still growing while the period-1 orbit's largest Floquet multiplier is within 1e-3 of the unit "
+                 "circle (the motion there has not settled in the kept window): %s.",
+                 ml, k, k == 1 ? "" : "s", lst);
+        add_line(buf, len, count, b);
+    }
+    k = 0;
+    for (size_t i = 0; i < mr->n_speeds; i++)
+        if (mr->speeds[i].floquet_status == RBS_FLOQ_FAILED && k < 4096)
+            sp[k++] = mr->speeds[i].speed;
+    if (k) {
+        speed_list(lst, sizeof lst, sp, k);
+        snprintf(b, sizeof b,
+                 "%s: Newton found no period-1 orbit at %zu speed%s (no Floquet multipliers there; the branch "
+                 "restarts at the next period-1 speed): %s.",
+                 ml, k, k == 1 ? "" : "s", lst);
+        add_line(buf, len, count, b);
+    }
 }
 
 size_t rbs_warnings_list(const rbs_results *r, char *buf, size_t len)
@@ -125,6 +159,7 @@ size_t rbs_warnings_list(const rbs_results *r, char *buf, size_t len)
                      ml, k, k == 1 ? "" : "s", worst, lst);
             add_line(buf, len, &count, b);
         }
+        floquet_warnings(mr, ml, buf, len, &count, sp);
     }
     free(sp);
     return count;

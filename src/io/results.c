@@ -17,6 +17,10 @@
  *   optional on reading (sweep.coastdown, methods.<m>.coastdown, real_opt method fields), so files of
  *   earlier versions still read; within them every field is required as usual.
  *   write -> read -> write is byte-identical (tests/test_results.c).
+ *   Floquet analysis (rbs_periodic_sweep): a speed's "floquet" object and a method's
+ *   "synchronous_stability_loss" object are written by hand (nested arrays, names of the bifurcation type
+ *   and criticality), only when computed, and read back optionally (files without them read as "not
+ *   computed"); mistyped values are errors naming their path like the rest.
  *   The fixed fields of a speed and a method are not named here: the writer, the reader and the CSV
  *   walk the rows of RBS_SPEED_FIELDS and RBS_METHOD_FIELDS (rbs/result_fields.h, as data from
  *   rbs_speed_fields() and rbs_method_fields()).
@@ -228,6 +232,11 @@ static json_t *build_timings(builder *b, const rbs_results *r, int mask)
         put(b, o, "wall_seconds", num(b, mask ? 0.0 : m->wall_seconds));
         put(b, o, "cpu_seconds", num(b, mask ? 0.0 : m->cpu_seconds));
         put(b, o, "rhs_evals", uint_(b, m->rhs_evals));
+        if (m->floquet.computed) { /* nested, so masks of "cpu_seconds" lines (tests/mpi_mask.awk) cover it */
+            json_t *fq = chk(b, json_object());
+            put(b, fq, "cpu_seconds", num(b, mask ? 0.0 : m->floquet.cpu_seconds));
+            put(b, o, "floquet", fq);
+        }
         put(b, t, rbs_method_name(METHOD_ORDER[k]), o);
     }
     return t;
@@ -277,6 +286,82 @@ static void put_fields(builder *b, json_t *obj, const void *rec, const rbs_field
     }
 }
 
+/* Floquet analysis (rbs_periodic_sweep): a speed's "floquet" object, written only when computed */
+static const char *const FLOQ_STATUS[] = {"none", "converged", "failed"};
+
+static void put_floquet_speed(builder *b, json_t *o, const rbs_speed_result *s)
+{
+    if (s->floquet_status != RBS_FLOQ_OK && s->floquet_status != RBS_FLOQ_FAILED)
+        return;
+    json_t *f = chk(b, json_object());
+    put(b, f, "status", str(b, FLOQ_STATUS[s->floquet_status]));
+    put(b, f, "period", uint_(b, s->floquet_period));
+    put(b, f, "max_abs", num(b, s->floquet_max_abs));
+    put(b, f, "critical_arg", num(b, s->floquet_crit_arg));
+    put(b, f, "newton_iterations", uint_(b, s->floquet_iterations));
+    put(b, f, "residual", num(b, s->floquet_residual));
+    put(b, f, "evaluations", uint_(b, s->floquet_nfev));
+    put(b, f, "multipliers_re", num_array(b, s->floquet_mu_re, 12));
+    put(b, f, "multipliers_im", num_array(b, s->floquet_mu_im, 12));
+    put(b, o, "floquet", f);
+}
+
+/* methods.<m>.synchronous_stability_loss: the event (rule, evidence, reason as the other events) and the
+ * numbers of the Floquet analysis; written only when computed */
+static void put_floquet_event(builder *b, json_t *o, const rbs_method_result *m)
+{
+    const rbs_floquet_event *F = &m->floquet;
+    if (!F->computed)
+        return;
+    json_t *e = chk(b, json_object());
+    put(b, e, "speed", num(b, F->ev.value));
+    if (!isfinite(F->ev.value))
+        put(b, e, "speed_reason", str(b, F->ev.reason[0] ? F->ev.reason : "not found in the speed range"));
+    put(b, e, "rule", str(b, F->ev.rule));
+    put(b, e, "evidence", str(b, F->ev.evidence));
+    put(b, e, "type", str(b, rbs_names_name(RBS_NAMES_BIF, F->type)));
+    put(b, e, "bracket", num(b, F->bracket));
+    json_t *mu = chk(b, json_object());
+    put(b, mu, "re", num(b, F->mu_re));
+    put(b, mu, "im", num(b, F->mu_im));
+    put(b, mu, "abs", num(b, F->mu_abs));
+    put(b, e, "critical_multiplier", mu);
+    put(b, e, "torus_ratio", num(b, F->ratio));
+    put(b, e, "line_order", num(b, F->line_order));
+    put(b, e, "line_share", num(b, F->line_share));
+    put(b, e, "sweep_line_order", num(b, F->sweep_line_order));
+    put(b, e, "sweep_line_speed", num(b, F->sweep_line_speed));
+    put(b, e, "criticality", str(b, rbs_names_name(RBS_NAMES_CRIT, F->criticality)));
+    put(b, e, "criticality_jump", num(b, F->crit_jump));
+    put(b, e, "criticality_slope", num(b, F->crit_slope));
+    put(b, e, "criticality_points", uint_(b, F->crit_used));
+    put(b, e, "return_speed", num(b, F->return_speed));
+    put(b, e, "hysteresis_width", num(b, F->hysteresis));
+    if (!isfinite(F->hysteresis))
+        put(b, e, "hysteresis_reason", str(b, F->hysteresis_reason[0] ? F->hysteresis_reason : "not computed"));
+    put(b, e, "orbits", uint_(b, F->orbits));
+    put(b, e, "failed_solves", uint_(b, F->failures));
+    put(b, e, "newton_iterations_max", uint_(b, F->max_iterations));
+    put(b, e, "residual_max", num(b, F->max_residual));
+    put(b, e, "evaluations", uint_(b, F->nfev));
+    put(b, e, "locate_solves", uint_(b, F->locate_solves));
+    json_t *xs = chk(b, json_array());
+    for (size_t i = 0; i < F->n_crossings && i < RBS_FLOQ_MAX_CROSSINGS && xs; i++) {
+        const rbs_floquet_crossing *X = &F->crossings[i];
+        json_t *x = chk(b, json_object());
+        put(b, x, "speed", num(b, X->speed));
+        put(b, x, "bracket", num(b, X->bracket));
+        put(b, x, "type", str(b, rbs_names_name(RBS_NAMES_BIF, X->type)));
+        put(b, x, "direction", str(b, X->direction > 0 ? "loss" : "regain"));
+        put(b, x, "mu_re", num(b, X->mu_re));
+        put(b, x, "mu_im", num(b, X->mu_im));
+        put(b, x, "ratio", num(b, X->ratio));
+        push(b, xs, x);
+    }
+    put(b, e, "crossings", xs);
+    put(b, o, rbs_event_key(RBS_EV_SYNC_LOSS), e);
+}
+
 static json_t *build_speed(builder *b, const rbs_speed_result *s)
 {
     json_t *o = chk(b, json_object());
@@ -286,6 +371,7 @@ static json_t *build_speed(builder *b, const rbs_speed_result *s)
     put(b, o, "poincare", rows_array(b, s->poincare, s->poincare ? s->n_poincare : 0, RBS_NPC));
     put(b, o, "spectrum_y1", num_array(b, s->spectrum_y1, s->spectrum_y1 ? s->n_spectrum : 0));
     put(b, o, "spectrum_y2", num_array(b, s->spectrum_y2, s->spectrum_y2 ? s->n_spectrum : 0));
+    put_floquet_speed(b, o, s);
     return o;
 }
 
@@ -307,6 +393,7 @@ static json_t *build_method(builder *b, const rbs_method_result *m)
         put(b, ev, key, str(b, E->evidence));
     }
     put(b, o, "events", ev);
+    put_floquet_event(b, o, m);
     size_t nf;
     const rbs_field *fs = rbs_method_fields(&nf);
     put_fields(b, o, m, fs, nf);
@@ -876,6 +963,13 @@ static int read_timings(rd *c, const json_t *root, rbs_results *r)
             !get_num(c, x, "cpu_seconds", &m->cpu_seconds, 1) || !get_uint(c, x, "rhs_evals", ULONG_MAX, &ev))
             return 0;
         m->rhs_evals = (unsigned long)ev;
+        if (m->floquet.computed && json_object_get(x, "floquet")) {
+            size_t o2;
+            json_t *fq = get_obj(c, x, "floquet", &o2);
+            if (!fq || !get_num(c, fq, "cpu_seconds", &m->floquet.cpu_seconds, 1))
+                return 0;
+            leave(c, o2);
+        }
         leave(c, o1);
     }
     leave(c, o0);
@@ -971,6 +1065,140 @@ static int read_fields(rd *c, const json_t *obj, void *rec, const rbs_field *fs,
     return 1;
 }
 
+/* a name of table kind under key (path entered on failure) */
+static int get_name(rd *c, const json_t *obj, const char *key, int kind, int *out)
+{
+    char name[64], allowed[200];
+    if (!get_str(c, obj, key, name, sizeof name))
+        return 0;
+    const int x = rbs_names_parse(kind, name);
+    if (x < 0) {
+        enter_key(c, key);
+        char m[260];
+        snprintf(m, sizeof m, "expected one of %s", rbs_names_join(kind, allowed, sizeof allowed));
+        return failm(c, m);
+    }
+    *out = x;
+    return 1;
+}
+
+/* A speed's "floquet" object (optional: files without the Floquet analysis have none). */
+static int read_floquet_speed(rd *c, const json_t *o, rbs_speed_result *s)
+{
+    rbs_results_floquet_clear(s);
+    if (!json_object_get(o, "floquet"))
+        return 1;
+    size_t old;
+    json_t *f = get_obj(c, o, "floquet", &old);
+    if (!f)
+        return 0;
+    char st[16];
+    if (!get_str(c, f, "status", st, sizeof st))
+        return 0;
+    if (!strcmp(st, FLOQ_STATUS[RBS_FLOQ_OK]))
+        s->floquet_status = RBS_FLOQ_OK;
+    else if (!strcmp(st, FLOQ_STATUS[RBS_FLOQ_FAILED]))
+        s->floquet_status = RBS_FLOQ_FAILED;
+    else {
+        enter_key(c, "status");
+        return failm(c, "expected \"converged\" or \"failed\"");
+    }
+    unsigned long long ev;
+    if (!get_unsigned(c, f, "period", &s->floquet_period))
+        return 0;
+    if (!get_num(c, f, "max_abs", &s->floquet_max_abs, 1) || !get_num(c, f, "critical_arg", &s->floquet_crit_arg, 1) ||
+        !get_unsigned(c, f, "newton_iterations", &s->floquet_iterations) ||
+        !get_num(c, f, "residual", &s->floquet_residual, 1) || !get_uint(c, f, "evaluations", UINT_MAX, &ev))
+        return 0;
+    s->floquet_nfev = (unsigned)ev;
+    size_t o2;
+    if (!read_fixed(c, field(c, f, "multipliers_re", &o2), s->floquet_mu_re, 12, 1))
+        return 0;
+    leave(c, o2);
+    if (!read_fixed(c, field(c, f, "multipliers_im", &o2), s->floquet_mu_im, 12, 1))
+        return 0;
+    leave(c, o2);
+    leave(c, old);
+    return 1;
+}
+
+/* methods.<m>.synchronous_stability_loss (optional, as above). */
+static int read_floquet_event(rd *c, const json_t *o, rbs_method_result *m)
+{
+    rbs_floquet_event *F = &m->floquet;
+    rbs_floquet_event_clear(F);
+    const char *key = rbs_event_key(RBS_EV_SYNC_LOSS);
+    if (!json_object_get(o, key))
+        return 1;
+    size_t old, o2;
+    json_t *e = get_obj(c, o, key, &old);
+    if (!e)
+        return 0;
+    F->computed = 1;
+    unsigned long long u;
+    if (!get_num(c, e, "speed", &F->ev.value, 1))
+        return 0;
+    if (!isfinite(F->ev.value) && !get_str(c, e, "speed_reason", F->ev.reason, sizeof F->ev.reason))
+        return 0;
+    if (!get_str(c, e, "rule", F->ev.rule, sizeof F->ev.rule) ||
+        !get_str(c, e, "evidence", F->ev.evidence, sizeof F->ev.evidence) ||
+        !get_name(c, e, "type", RBS_NAMES_BIF, &F->type) || !get_num(c, e, "bracket", &F->bracket, 1))
+        return 0;
+    json_t *mu = get_obj(c, e, "critical_multiplier", &o2);
+    if (!mu || !get_num(c, mu, "re", &F->mu_re, 1) || !get_num(c, mu, "im", &F->mu_im, 1) ||
+        !get_num(c, mu, "abs", &F->mu_abs, 1))
+        return 0;
+    leave(c, o2);
+    if (!get_num(c, e, "torus_ratio", &F->ratio, 1) || !get_num(c, e, "line_order", &F->line_order, 1) ||
+        !get_num(c, e, "line_share", &F->line_share, 1) ||
+        !get_num(c, e, "sweep_line_order", &F->sweep_line_order, 1) ||
+        !get_num(c, e, "sweep_line_speed", &F->sweep_line_speed, 1) ||
+        !get_name(c, e, "criticality", RBS_NAMES_CRIT, &F->criticality) ||
+        !get_num(c, e, "criticality_jump", &F->crit_jump, 1) ||
+        !get_num(c, e, "criticality_slope", &F->crit_slope, 1) ||
+        !get_unsigned(c, e, "criticality_points", &F->crit_used) ||
+        !get_num(c, e, "return_speed", &F->return_speed, 1) || !get_num(c, e, "hysteresis_width", &F->hysteresis, 1))
+        return 0;
+    if (!isfinite(F->hysteresis) &&
+        !get_str(c, e, "hysteresis_reason", F->hysteresis_reason, sizeof F->hysteresis_reason))
+        return 0;
+    if (!get_unsigned(c, e, "orbits", &F->orbits) || !get_unsigned(c, e, "failed_solves", &F->failures) ||
+        !get_unsigned(c, e, "newton_iterations_max", &F->max_iterations) ||
+        !get_num(c, e, "residual_max", &F->max_residual, 1) || !get_uint(c, e, "evaluations", ULONG_MAX, &u))
+        return 0;
+    F->nfev = (unsigned long)u;
+    if (!get_unsigned(c, e, "locate_solves", &F->locate_solves))
+        return 0;
+    json_t *xs = get_arr(c, e, "crossings", &o2);
+    if (!xs)
+        return 0;
+    if (json_array_size(xs) > RBS_FLOQ_MAX_CROSSINGS)
+        return failm(c, "too many crossings (at most 8)");
+    F->n_crossings = json_array_size(xs);
+    for (size_t i = 0; i < F->n_crossings; i++) {
+        size_t oi = enter_index(c, i);
+        json_t *x = json_array_get(xs, i);
+        rbs_floquet_crossing *X = &F->crossings[i];
+        char dir[16];
+        if (!json_is_object(x))
+            return failv(c, "an object", x);
+        if (!get_num(c, x, "speed", &X->speed, 1) || !get_num(c, x, "bracket", &X->bracket, 1) ||
+            !get_name(c, x, "type", RBS_NAMES_BIF, &X->type) || !get_str(c, x, "direction", dir, sizeof dir) ||
+            !get_num(c, x, "mu_re", &X->mu_re, 1) || !get_num(c, x, "mu_im", &X->mu_im, 1) ||
+            !get_num(c, x, "ratio", &X->ratio, 1))
+            return 0;
+        if (strcmp(dir, "loss") && strcmp(dir, "regain")) {
+            enter_key(c, "direction");
+            return failm(c, "expected \"loss\" or \"regain\"");
+        }
+        X->direction = strcmp(dir, "loss") ? -1 : 1;
+        leave(c, oi);
+    }
+    leave(c, o2);
+    leave(c, old);
+    return 1;
+}
+
 static int read_speed(rd *c, const json_t *o, rbs_speed_result *s)
 {
     if (!json_is_object(o))
@@ -992,7 +1220,7 @@ static int read_speed(rd *c, const json_t *o, rbs_speed_result *s)
         return failm(c, m);
     }
     s->n_spectrum = n1;
-    return 1;
+    return read_floquet_speed(c, o, s);
 }
 
 static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
@@ -1023,6 +1251,8 @@ static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
             return 0;
     }
     leave(c, old);
+    if (!read_floquet_event(c, o, m))
+        return 0;
 
     json_t *sp = get_arr(c, o, "speeds", &old);
     if (!sp)
@@ -1329,7 +1559,12 @@ static json_t *build_criteria(builder *b, const rbs_results *r, const rbs_criter
         json_t *x = chk(b, json_object());
         put(b, x, "bifurcation_margin", num(b, n->bifurcation_margin));
         put(b, x, "bifurcation_bound", n->bifurcation_bound ? str(b, "lower") : chk(b, json_null()));
-        put(b, x, "bifurcation_source", str(b, "sweep"));
+        const char *src_name = "sweep"; /* the located Floquet speed when the analysis found one */
+        for (int k = 0; k < RBS_NMETHODS; k++)
+            if (&r->methods[k].criteria == cr && r->methods[k].floquet.computed &&
+                isfinite(r->methods[k].floquet.ev.value))
+                src_name = "floquet";
+        put(b, x, "bifurcation_source", str(b, src_name));
         put(b, x, "oil_whirl_margin", num(b, n->oil_whirl_margin));
         put(b, x, "oil_whirl_bound", n->oil_whirl_bound ? str(b, "lower") : chk(b, json_null()));
         put(b, x, "required", num(b, n->required));
@@ -1407,7 +1642,7 @@ static int name_index(rd *c, const json_t *v, const char *const *names, int n, i
     return failm(c, m);
 }
 
-static int get_name(rd *c, const json_t *obj, const char *key, const char *const *names, int n, int *out)
+static int get_name_in(rd *c, const json_t *obj, const char *key, const char *const *names, int n, int *out)
 {
     size_t old;
     json_t *v = field(c, obj, key, &old);
@@ -1503,7 +1738,7 @@ static int read_criteria(rd *c, const json_t *o, rbs_results *r, rbs_criteria_re
         k->edge = edge_upper ? 1 : edge_lower ? -1 : 0;
         double hp[2];
         json_t *hf;
-        if (!get_num(c, y, "speed", &k->speed, 0) || !get_name(c, y, "source", SOURCE_NAMES, 2, &cr->source[j]) ||
+        if (!get_num(c, y, "speed", &k->speed, 0) || !get_name_in(c, y, "source", SOURCE_NAMES, 2, &cr->source[j]) ||
             !get_num(c, y, "amplitude", &k->amp, 1) || !get_num(c, y, "af", &k->af, 1) ||
             !get_flag(c, y, "af_bound", "upper", &k->af_bound))
             return 0;
@@ -1528,7 +1763,7 @@ static int read_criteria(rd *c, const json_t *o, rbs_results *r, rbs_criteria_re
         leave(c, o2);
         k->n1_flag = fl[0];
         k->n2_flag = fl[1];
-        if (!get_name(c, y, "position", POSITION_NAMES, 3, &pos) ||
+        if (!get_name_in(c, y, "position", POSITION_NAMES, 3, &pos) ||
             !get_bool(c, y, "critically_damped", &g->critically_damped) ||
             !get_num(c, y, "sm_required", &g->required, 1) || !get_num(c, y, "sm_actual", &g->actual, 1) ||
             !get_bool(c, y, "pass", &g->pass))
@@ -1572,7 +1807,7 @@ static int read_criteria(rd *c, const json_t *o, rbs_results *r, rbs_criteria_re
             if (!json_is_object(z))
                 return failv(c, "an object", z);
             if (!get_num(c, z, "speed", &s->crossings[j].speed, 0) ||
-                !get_num(c, z, "frequency", &s->crossings[j].frequency, 1) || !get_name(c, z, "direction", DIR, 2, &d))
+                !get_num(c, z, "frequency", &s->crossings[j].frequency, 1) || !get_name_in(c, z, "direction", DIR, 2, &d))
                 return 0;
             s->crossings[j].direction = d ? 1 : -1;
             leave(c, oj);
@@ -1643,7 +1878,7 @@ static int read_settings(rd *c, const json_t *o, rbs_criteria_settings *s)
     int mode;
     if (!get_num(c, o, "min_log_decrement", &s->min_log_decrement, 0) ||
         !get_num(c, o, "af_critically_damped", &s->af_critically_damped, 0) ||
-        !get_name(c, o, "separation_margin", SM, 2, &mode) ||
+        !get_name_in(c, o, "separation_margin", SM, 2, &mode) ||
         !get_num(c, o, "separation_margin_fixed", &s->sm_fixed, mode == 0) ||
         !get_num(c, o, "max_amplitude_ratio", &s->max_amplitude_ratio, 0) ||
         !get_num(c, o, "nonlinear_margin", &s->nonlinear_margin, 0))
