@@ -7,7 +7,12 @@
  *  - convergence on every shipped variant at 90, 250, 600, 1000 rad/s, both methods, from the equilibrium:
  *    tolerance 1e-8 → 1e-9 changes the kept Poincaré points by < 1e-6 (clearance units) wherever the motion
  *    is periodic; RHS evaluations per revolution are printed;
- *  - amplitude resolution: amp_spr 1024 vs 4096 agree to 1e-5 relative;
+ *  - amplitudes from the extremes of the dense polynomial (default) against a brute-force sampling of the
+ *    same dense output at 65 536 points per revolution (amp_sampled), every variant, both methods, 3 speeds:
+ *    1e-5 relative (and the polynomial bound is never below the samples' by more than rounding);
+ *  - the settled-attractor end of the transient: on a quasi-periodic speed it fires after at least 2W
+ *    revolutions and the amplitudes stay within 1e-3 C of the full transient's; a tolerance no window
+ *    can meet keeps the whole transient; a period-1 speed ends early too, with the same orbit;
  *  - contact is an outcome, and option checks;
  *  - work that always ends: a stiff input (1e-6 m bearing clearance) is the outcome "stiff" in its first
  *    revolution with the step reached recorded; a raised stop flag ends a run with RBS_EINTR. */
@@ -290,17 +295,18 @@ static void test_amplitude_resolution(void **st)
         assert_int_equal(rbs_variant_load(&var, variants.gl_pathv[v], NULL), RBS_OK);
         rbs_sim_opts o1, o2;
         rbs_sim_opts_default(&o1);
-        o1.revolutions = 160;
+        o1.revolutions = 150;
         o1.transient = 120;
         o1.early_exit = 0;
         o2 = o1;
-        o2.amp_spr = 4096;
+        o2.amp_sampled = 1; /* brute force: 65 536 dense-output points per revolution */
+        o2.amp_spr = 65536;
         rbs_integrator *it = NULL;
         rbs_sim_result *a = NULL, *b = NULL;
         assert_int_equal(rbs_integrator_new(&it, RBS_NSTATE, NULL), RBS_OK);
         assert_int_equal(rbs_sim_result_new(&a, &o1, NULL), RBS_OK);
         assert_int_equal(rbs_sim_result_new(&b, &o2, NULL), RBS_OK);
-        double worst = 0;
+        double worst = 0, worst_mean = 0;
         for (int method = 0; method < 2; method++) {
             rbs_rotor *r = NULL;
             assert_int_equal(rbs_rotor_new(&r, &var.model, method, NULL), RBS_OK);
@@ -312,14 +318,26 @@ static void test_amplitude_resolution(void **st)
                 assert_int_equal(rbs_sim_run(r, it, &o2, y0, b, NULL), RBS_OK);
                 if (a->outcome != RBS_OUTCOME_OK)
                     continue;
-                /* the integration is identical (the fine grid only reads dense output) */
+                /* the integration is identical (amplitudes only read dense output) */
                 assert_int_equal(a->stats.nfev, b->stats.nfev);
+                /* and so are the uniform spectra samples */
+                assert_int_equal(a->n_spec, b->n_spec);
+                assert_memory_equal(a->spec_y1, b->spec_y1, a->n_spec * sizeof(double));
                 for (int q = 0; q < 4; q++) {
                     const double e = fabs(a->amplitude[q] - b->amplitude[q]) / b->amplitude[q];
                     worst = fmax(worst, e);
                     if (!(e < 1e-5))
-                        fail_msg("%s %s %g rad/s coordinate %d: amplitude %.10g (1024/rev) vs %.10g (4096/rev)", var.name,
-                                 rbs_method_name(method), speeds[k], q, a->amplitude[q], b->amplitude[q]);
+                        fail_msg("%s %s %g rad/s coordinate %d: amplitude %.10g (polynomial extremes) vs %.10g "
+                                 "(65536 points/rev)", var.name, rbs_method_name(method), speeds[k], q,
+                                 a->amplitude[q], b->amplitude[q]);
+                    /* the exact extremes of the interpolant bound any sampling of it (up to the sampled
+                     * method's parabolic refinement, which may overshoot by ~1e-11 of the amplitude) */
+                    assert_true(a->amplitude[q] >= b->amplitude[q] * (1.0 - 1e-9));
+                    const double em = fabs(a->mean[q] - b->mean[q]) / b->amplitude[q];
+                    worst_mean = fmax(worst_mean, em);
+                    if (!(em < 1e-6))
+                        fail_msg("%s %s %g rad/s coordinate %d: mean %.10g (integral) vs %.10g (samples)", var.name,
+                                 rbs_method_name(method), speeds[k], q, a->mean[q], b->mean[q]);
                 }
                 /* the amplitude bounds every Poincaré point's deviation from the mean */
                 for (size_t i = 0; i < a->n_poincare; i++)
@@ -330,12 +348,80 @@ static void test_amplitude_resolution(void **st)
             }
             rbs_rotor_free(r);
         }
-        printf("sim: %s amplitude 1024 vs 4096 points/rev: max rel difference %.2g\n", var.name, worst);
+        printf("sim: %s amplitude polynomial extremes vs 65536 points/rev: max rel difference %.2g (mean %.2g)\n",
+               var.name, worst, worst_mean);
         rbs_sim_result_free(a);
         rbs_sim_result_free(b);
         rbs_integrator_free(it);
         rbs_variant_release(&var);
     }
+}
+
+/* ---------------- settled attractor ---------------- */
+static void test_settle(void **st)
+{
+    (void)st;
+    size_t vi = variants.gl_pathc;
+    for (size_t v = 0; v < variants.gl_pathc; v++)
+        if (strstr(variants.gl_pathv[v], "pump-default.ini"))
+            vi = v;
+    assert_true(vi < variants.gl_pathc);
+    rbs_variant var;
+    assert_int_equal(rbs_variant_load(&var, variants.gl_pathv[vi], NULL), RBS_OK);
+    rbs_sim_opts o, full, never;
+    rbs_sim_opts_default(&o);
+    assert_true(o.early_exit && o.settle_revs == 50);
+    full = o, full.early_exit = 0;
+    never = o, never.settle_tol = 1e-12;
+    rbs_integrator *it = NULL;
+    rbs_sim_result *a = NULL, *b = NULL;
+    rbs_rotor *r = NULL;
+    assert_int_equal(rbs_integrator_new(&it, RBS_NSTATE, NULL), RBS_OK);
+    assert_int_equal(rbs_sim_result_new(&a, &o, NULL), RBS_OK);
+    assert_int_equal(rbs_sim_result_new(&b, &o, NULL), RBS_OK);
+    assert_int_equal(rbs_rotor_new(&r, &var.model, RBS_METHOD_VP, NULL), RBS_OK);
+    /* 1012.7 rad/s: quasi-periodic on pump-default (the period-1 test cannot fire) */
+    double y0[RBS_NSTATE];
+    assert_int_equal(rbs_rotor_set_speed(r, 1012.7, 1, NULL), RBS_OK);
+    assert_int_equal(rbs_rotor_equilibrium(r, y0, NULL, NULL), RBS_OK);
+    assert_int_equal(rbs_sim_run(r, it, &full, y0, b, NULL), RBS_OK);
+    assert_int_equal(rbs_sim_run(r, it, &o, y0, a, NULL), RBS_OK);
+    assert_int_equal(b->transient_used, 300);
+    assert_true(a->transient_used >= 2 * o.settle_revs && a->transient_used < 300);
+    assert_int_equal(a->kept_revs, 150);
+    assert_int_equal(a->n_poincare, 150);
+    assert_true(a->stats.nfev < b->stats.nfev);
+    double d = 0;
+    for (int q = 0; q < 4; q++)
+        d = fmax(d, fabs(a->amplitude[q] - b->amplitude[q]));
+    printf("sim: settle at 1012.7 rad/s: transient %u of 300, amplitude difference to the full transient %.2g C\n",
+           a->transient_used, d);
+    assert_true(d < 1e-3);
+    /* the kept window of the accelerated run is quasi-periodic too: its Poincaré points spread */
+    double lo = INFINITY, hi = -INFINITY;
+    for (size_t i = 0; i < a->n_poincare; i++)
+        lo = fmin(lo, a->poincare[RBS_NPC * i]), hi = fmax(hi, a->poincare[RBS_NPC * i]);
+    assert_true(hi - lo > 0.1);
+    /* no window agrees to 1e-12: the whole transient */
+    assert_int_equal(rbs_sim_run(r, it, &never, y0, a, NULL), RBS_OK);
+    assert_int_equal(a->transient_used, 300);
+    assert_int_equal(a->stats.nfev, b->stats.nfev);
+    /* 613.7 rad/s: period 1; an early end keeps the orbit (Poincaré points and amplitudes) */
+    assert_int_equal(rbs_rotor_set_speed(r, 613.7, 1, NULL), RBS_OK);
+    assert_int_equal(rbs_rotor_equilibrium(r, y0, NULL, NULL), RBS_OK);
+    assert_int_equal(rbs_sim_run(r, it, &full, y0, b, NULL), RBS_OK);
+    assert_int_equal(rbs_sim_run(r, it, &o, y0, a, NULL), RBS_OK);
+    assert_true(a->transient_used < 300);
+    d = 0;
+    for (int q = 0; q < 4; q++)
+        d = fmax(d, fabs(a->amplitude[q] - b->amplitude[q]) + fabs(a->poincare[q] - b->poincare[q]));
+    printf("sim: settle at 613.7 rad/s (period 1): transient %u of 300, difference %.2g C\n", a->transient_used, d);
+    assert_true(d < 1e-4);
+    rbs_rotor_free(r);
+    rbs_sim_result_free(a);
+    rbs_sim_result_free(b);
+    rbs_integrator_free(it);
+    rbs_variant_release(&var);
 }
 
 /* ---------------- contact and options ---------------- */
@@ -410,6 +496,20 @@ static void test_options(void **st)
     assert_int_equal(rbs_sim_opts_check(&b, NULL), RBS_EINVAL);
     b = o, b.revolutions = 1, b.transient = 0;
     assert_int_equal(rbs_sim_opts_check(&b, NULL), RBS_EINVAL);
+    b = o, b.settle_revs = RBS_SIM_SETTLE_MAX + 1;
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_sim_opts_check(&b, &err), RBS_EINVAL);
+    assert_non_null(strstr(err.msg, "settle window"));
+    b = o, b.settle_tol = 0;
+    assert_int_equal(rbs_sim_opts_check(&b, NULL), RBS_EINVAL);
+    b = o, b.settle_tol = NAN;
+    assert_int_equal(rbs_sim_opts_check(&b, NULL), RBS_EINVAL);
+    b = o, b.settle_ks = 1.5;
+    assert_int_equal(rbs_sim_opts_check(&b, NULL), RBS_EINVAL);
+    b = o, b.settle_ks = 0;
+    assert_int_equal(rbs_sim_opts_check(&b, NULL), RBS_EINVAL);
+    b = o, b.settle_revs = 0; /* only the period-1 test */
+    assert_int_equal(rbs_sim_opts_check(&b, NULL), RBS_OK);
     rbs_sim_result *res = NULL;
     b = o, b.transient = 500;
     assert_int_equal(rbs_sim_result_new(&res, &b, NULL), RBS_EINVAL);
@@ -527,7 +627,8 @@ int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_jeffcott),        cmocka_unit_test(test_convergence),
-        cmocka_unit_test(test_amplitude_resolution), cmocka_unit_test(test_contact_outcome),
+        cmocka_unit_test(test_amplitude_resolution), cmocka_unit_test(test_settle),
+        cmocka_unit_test(test_contact_outcome),
         cmocka_unit_test(test_options),         cmocka_unit_test(test_stiff_outcome),
         cmocka_unit_test(test_cancel_inside_run),
     };

@@ -41,6 +41,10 @@ int rbs_integrator_step(rbs_integrator *it, double t_limit, rbs_error *err);
 /* Dense output of components [i0, i0+count) at t in [t_prev, t] of the last step (4th order). */
 void rbs_integrator_dense(const rbs_integrator *it, double t, size_t i0, size_t count, double *out);
 
+/* The same dense polynomial of component i in the power basis: y_i(t_prev + θ h) = Σ_k a[k] θ^k, θ in [0, 1],
+ * h = t − t_prev (a[1] = h f_i(t_prev), and its θ-derivative at 1 is h f_i(t)). */
+void rbs_integrator_dense_poly(const rbs_integrator *it, size_t i, double a[5]);
+
 double rbs_integrator_t(const rbs_integrator *it);
 double rbs_integrator_t_prev(const rbs_integrator *it);
 const double *rbs_integrator_y(const rbs_integrator *it);

@@ -20,6 +20,8 @@ enum { RBS_OUTCOME_OK = 0, RBS_OUTCOME_CONTACT = 1, RBS_OUTCOME_DIVERGED = 2, RB
  * the stiff one; a capped revolution costs about 200 000 x 180 ns = 36 ms. */
 #define RBS_SIM_MAX_RHS_PER_REV 200000.0
 
+#define RBS_SIM_SETTLE_MAX 100 /* largest settle window [revolutions] */
+
 #define RBS_NPC 8  /* values per Poincaré point / history sample: x1 y1 x2 y2 x1' y1' x2' y2' */
 
 typedef struct rbs_sim_opts {
@@ -28,7 +30,14 @@ typedef struct rbs_sim_opts {
     double tolerance;       /* integrator relative tolerance (default 1e-8) */
     int early_exit;         /* end the transient once 3 successive Poincaré points agree to 1e-9 */
     unsigned spectrum_spr;  /* uniform samples per revolution of Y1, Y2 for spectra (>= 32; default 64) */
-    unsigned amp_spr;       /* dense-output points per revolution for the extremes (default 1024) */
+    unsigned amp_spr;       /* uniform grid per revolution that spectra and history subsample (default 1024);
+                             * with amp_sampled also the points whose extremes give the amplitudes */
+    int amp_sampled;        /* 0 (default): amplitudes from the exact extremes of the dense polynomial of
+                             * each step; 1: from amp_spr sampled points (the former method; test reference) */
+    unsigned settle_revs;   /* W: with early_exit, end the transient when two consecutive W-revolution windows
+                             * agree (see sim.c); 0 = only the period-1 test (default 50, <= RBS_SIM_SETTLE_MAX) */
+    double settle_tol;      /* window amplitude and centre agreement [clearance units] (default 5e-4) */
+    double settle_ks;       /* largest KS statistic of the Poincaré radii / phase (default 0.2) */
     unsigned history_spr;   /* time-history samples per revolution (divides amp_spr); 0 = no history */
     unsigned history_revs;  /* keep the last history_revs revolutions of the kept window */
     int fast;               /* VP 1-D tables (1, default) or direct RBF evaluation (0) */

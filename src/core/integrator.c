@@ -258,6 +258,19 @@ void rbs_integrator_dense(const rbs_integrator *it, double t, size_t i0, size_t 
     }
 }
 
+void rbs_integrator_dense_poly(const rbs_integrator *it, size_t i, double a[5])
+{
+    /* r0 + θ r1 + θ(1−θ) r2 + θ²(1−θ) r3 + θ²(1−θ)² r4 expanded in powers of θ */
+    const size_t n = it->n;
+    const double *rc = it->rc;
+    const double r0 = rc[i], r1 = rc[n + i], r2 = rc[2 * n + i], r3 = rc[3 * n + i], r4 = rc[4 * n + i];
+    a[0] = r0;
+    a[1] = r1 + r2;
+    a[2] = -r2 + r3 + r4;
+    a[3] = -r3 - 2.0 * r4;
+    a[4] = r4;
+}
+
 double rbs_integrator_t(const rbs_integrator *it) { return it->t; }
 double rbs_integrator_t_prev(const rbs_integrator *it) { return it->tprev; }
 const double *rbs_integrator_y(const rbs_integrator *it) { return it->y; }

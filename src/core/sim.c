@@ -1,13 +1,24 @@
 /* sim.c — one-speed simulation (SPEC §4–5).
  *
  * Time t = 0 at the start of the run; revolution k ends at t = 2πk/Ω. The Poincaré section is sampled at
- * t_k = 2πk/Ω from the integrator's dense output (no step is forced onto t_k). Over the kept window a
- * uniform grid of amp_spr points per revolution is read from dense output: its extremes (refined with a
- * parabola through the three samples around each extreme, error ~1e-11 of the amplitude for a sine) give
- * the half peak-to-peak amplitudes to better than 1e-5 relative; every (amp_spr/spectrum_spr)-th point
- * feeds the spectra, every (amp_spr/history_spr)-th the history.
- * The transient may end early once three successive Poincaré points agree to 1e-9 (of clearance, in each
- * displacement; velocities carry integration noise of ~1e-8 at the default tolerance): the attractor is then a period-1 orbit and the kept window is the same orbit.
+ * t_k = 2πk/Ω from the integrator's dense output (no step is forced onto t_k). Amplitudes: the half
+ * peak-to-peak of x1 y1 x2 y2 over the kept window is taken from the extremes of the dense polynomial of
+ * every accepted step (its values at the step's ends and at the roots of its derivative, a cubic whose
+ * monotone pieces are split at the roots of the second derivative and solved by bracketed Newton), so it is
+ * the exact extreme of the 4th-order interpolant; the mean is the exact time average of that interpolant.
+ * (amp_sampled = 1 restores the former estimate from amp_spr uniform dense-output points per revolution with
+ * parabolic refinement: the brute-force reference of the tests.) Spectra get spectrum_spr uniform samples per
+ * revolution and the history history_spr, both on the uniform grid of amp_spr points per revolution.
+ * Ending the transient early (early_exit):
+ *  - period 1: three successive Poincaré points agree to 1e-9 (of clearance, in each displacement;
+ *    velocities carry integration noise of ~1e-8 at the default tolerance): the kept window is the same orbit;
+ *  - settled attractor (settle_revs = W > 0): at the end of transient revolution k >= 2W the windows
+ *    A = revolutions k−2W+1 .. k−W and B = k−W+1 .. k agree: for each of x1 y1 x2 y2 the half peak-to-peak
+ *    and the centre (max+min)/2 over the window differ by at most settle_tol (clearance units), and the
+ *    two-sample Kolmogorov–Smirnov statistics of the Poincaré points' radii |(x1,y1)|, |(x2,y2)| and of the
+ *    disk's phase atan2(y1,x1) are at most settle_ks. A still drifting transient moves the radii of all points
+ *    of B away from those of A (KS near 1) or changes the envelope; a torus or chaotic attractor being
+ *    re-sampled does neither. The kept window (revolutions − transient revolutions) follows at once.
  * Work that always ends: a revolution that needs more than max_rhs_per_rev RHS evaluations ends the run
  * with the outcome "stiff" (step size and work recorded), and the stop flag is passed to the integrator. */
 #include "rbs/sim.h"
@@ -24,6 +35,10 @@ void rbs_sim_opts_default(rbs_sim_opts *o)
     o->early_exit = 1;
     o->spectrum_spr = 64;
     o->amp_spr = 1024;
+    o->amp_sampled = 0;
+    o->settle_revs = 50;
+    o->settle_tol = 5e-4;
+    o->settle_ks = 0.2;
     o->history_spr = 0;
     o->history_revs = 0;
     o->fast = 1;
@@ -46,6 +61,12 @@ int rbs_sim_opts_check(const rbs_sim_opts *o, rbs_error *err)
     if (!(o->max_rhs_per_rev >= 0.0))
         return rbs_error_set(err, RBS_EINVAL, "work cap %g RHS evaluations per revolution must be >= 0 (0: none)",
                              o->max_rhs_per_rev);
+    if (o->settle_revs > RBS_SIM_SETTLE_MAX)
+        return rbs_error_set(err, RBS_EINVAL, "settle window %u revolutions, allowed 0 .. %d", o->settle_revs,
+                             RBS_SIM_SETTLE_MAX);
+    if (!(o->settle_tol > 0.0) || !(o->settle_ks > 0.0 && o->settle_ks <= 1.0))
+        return rbs_error_set(err, RBS_EINVAL, "settle tolerances %g (> 0) and %g (0 < ks <= 1)", o->settle_tol,
+                             o->settle_ks);
     if (o->history_spr && (o->amp_spr % o->history_spr))
         return rbs_error_set(err, RBS_EINVAL, "history samples per revolution %u must divide %u", o->history_spr,
                              o->amp_spr);
@@ -140,6 +161,167 @@ static double ext_amplitude(const extreme *e)
     return 0.5 * (mx - mn);
 }
 
+/* The dense polynomial p(θ) = Σ a[k] θ^k of one component over a step (θ in [0, 1]). */
+static double poly_val(const double *a, double th)
+{
+    return a[0] + th * (a[1] + th * (a[2] + th * (a[3] + th * a[4])));
+}
+
+static double poly_d1(const double *a, double th)
+{
+    return a[1] + th * (2.0 * a[2] + th * (3.0 * a[3] + th * 4.0 * a[4]));
+}
+
+static double poly_d2(const double *a, double th)
+{
+    return 2.0 * a[2] + th * (6.0 * a[3] + th * 12.0 * a[4]);
+}
+
+/* ∫_u^v p(θ) dθ */
+static double poly_int(const double *a, double u, double v)
+{
+    double s = 0.0, pu = u, pv = v;
+    for (int k = 0; k < 5; k++) {
+        s += a[k] * (pv - pu) / (double)(k + 1);
+        pu *= u;
+        pv *= v;
+    }
+    return s;
+}
+
+/* Root of p' in [lo, hi] where p'(lo) and p'(hi) have opposite signs: Newton kept inside the bracket
+ * (bisection when it would leave it), to 1e-15 in θ. p'(θ*) = 0, so an error δ in θ* costs only p''δ²/2. */
+static double d1_root(const double *a, double lo, double hi, double flo)
+{
+    double x = 0.5 * (lo + hi);
+    for (int it = 0; it < 60 && hi - lo > 1e-15; it++) {
+        const double f = poly_d1(a, x), g = poly_d2(a, x);
+        if (f == 0.0)
+            return x;
+        if ((f < 0.0) == (flo < 0.0))
+            lo = x, flo = f;
+        else
+            hi = x;
+        double xn = g != 0.0 ? x - f / g : 0.5 * (lo + hi);
+        if (!(xn > lo && xn < hi))
+            xn = 0.5 * (lo + hi);
+        if (fabs(xn - x) < 1e-16)
+            return xn;
+        x = xn;
+    }
+    return x;
+}
+
+/* Extend [*mn, *mx] by the range of p over [u, v]: the ends, and the roots of p' (the cubic p' is monotone
+ * between the roots of p'', a quadratic, so each piece holds at most one root, bracketed by a sign change). */
+static void poly_range(const double *a, double u, double v, double *mx, double *mn)
+{
+    double br[4];
+    int nb = 0;
+    br[nb++] = u;
+    const double A = 12.0 * a[4], B = 6.0 * a[3], Cq = 2.0 * a[2]; /* p'' = A θ² + B θ + Cq */
+    double r[2];
+    int nr = 0;
+    if (A != 0.0) {
+        const double disc = B * B - 4.0 * A * Cq;
+        if (disc >= 0.0) {
+            const double q = -0.5 * (B + copysign(sqrt(disc), B));
+            if (q != 0.0) {
+                r[nr++] = q / A;
+                r[nr++] = Cq / q;
+            } else {
+                r[nr++] = 0.0;
+            }
+        }
+    } else if (B != 0.0) {
+        r[nr++] = -Cq / B;
+    }
+    if (nr == 2 && r[0] > r[1]) {
+        const double t = r[0];
+        r[0] = r[1], r[1] = t;
+    }
+    for (int i = 0; i < nr; i++)
+        if (r[i] > u && r[i] < v)
+            br[nb++] = r[i];
+    br[nb++] = v;
+    double lo = *mn, hi = *mx;
+    double f0 = poly_d1(a, br[0]);
+    for (int i = 0; i < nb; i++) {
+        const double pv = poly_val(a, br[i]);
+        lo = fmin(lo, pv), hi = fmax(hi, pv);
+        if (i + 1 < nb) {
+            const double f1 = poly_d1(a, br[i + 1]);
+            if ((f0 < 0.0 && f1 > 0.0) || (f0 > 0.0 && f1 < 0.0)) {
+                const double x = d1_root(a, br[i], br[i + 1], f0);
+                const double px = poly_val(a, x);
+                lo = fmin(lo, px), hi = fmax(hi, px);
+            }
+            f0 = f1;
+        }
+    }
+    *mn = lo, *mx = hi;
+}
+
+static int cmp_double(const void *pa, const void *pb)
+{
+    const double x = *(const double *)pa, y = *(const double *)pb;
+    return (x > y) - (x < y);
+}
+
+/* Two-sample Kolmogorov–Smirnov statistic sup |F_a − F_b| of two samples of n values (sorted in place). */
+static double ks_stat(double *a, double *b, unsigned n)
+{
+    qsort(a, n, sizeof *a, cmp_double);
+    qsort(b, n, sizeof *b, cmp_double);
+    unsigned i = 0, j = 0;
+    double d = 0.0;
+    while (i < n && j < n) {
+        const double x = fmin(a[i], b[j]);
+        while (i < n && a[i] <= x)
+            i++;
+        while (j < n && b[j] <= x)
+            j++;
+        d = fmax(d, fabs((double)i - (double)j) / (double)n);
+    }
+    return d;
+}
+
+/* Per-revolution record of the transient for the settled-attractor test (ring of 2W revolutions). */
+typedef struct {
+    double mx[2 * RBS_SIM_SETTLE_MAX][4], mn[2 * RBS_SIM_SETTLE_MAX][4];
+    double r1[2 * RBS_SIM_SETTLE_MAX], r2[2 * RBS_SIM_SETTLE_MAX], ph[2 * RBS_SIM_SETTLE_MAX];
+    unsigned long n; /* revolutions recorded */
+} settle_ring;
+
+/* Do the last two windows of W revolutions agree (criterion in the file comment)? */
+static int settled(const settle_ring *sr, unsigned W, double tol, double ksmax)
+{
+    if (sr->n < 2ul * W)
+        return 0;
+    const unsigned L = 2 * W;
+    for (int q = 0; q < 4; q++) {
+        double amx = -INFINITY, amn = INFINITY, bmx = -INFINITY, bmn = INFINITY;
+        for (unsigned i = 0; i < W; i++) {
+            const unsigned ia = (unsigned)((sr->n - L + i) % L), ib = (unsigned)((sr->n - W + i) % L);
+            amx = fmax(amx, sr->mx[ia][q]), amn = fmin(amn, sr->mn[ia][q]);
+            bmx = fmax(bmx, sr->mx[ib][q]), bmn = fmin(bmn, sr->mn[ib][q]);
+        }
+        if (!(fabs((amx - amn) - (bmx - bmn)) <= 2.0 * tol && fabs((amx + amn) - (bmx + bmn)) <= 2.0 * tol))
+            return 0;
+    }
+    const double *src[3] = {sr->r1, sr->r2, sr->ph};
+    for (int v = 0; v < 3; v++) {
+        double a[RBS_SIM_SETTLE_MAX], b[RBS_SIM_SETTLE_MAX];
+        for (unsigned i = 0; i < W; i++) {
+            a[i] = src[v][(sr->n - L + i) % L];
+            b[i] = src[v][(sr->n - W + i) % L];
+        }
+        if (!(ks_stat(a, b, W) <= ksmax))
+            return 0;
+    }
+    return 1;
+}
+
 static int all_finite(const double *v, size_t n)
 {
     for (size_t i = 0; i < n; i++)
@@ -207,6 +389,15 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
     unsigned long j_next = 0;                    /* next fine-grid index inside the kept window */
     const unsigned spec_div = o->amp_spr / o->spectrum_spr;
     const unsigned hist_div = o->history_spr ? o->amp_spr / o->history_spr : 0;
+    /* fine-grid indices visited: every one when sampling the amplitudes, else only those spectra or history use */
+    unsigned j_stride = spec_div;
+    if (o->amp_sampled)
+        j_stride = 1;
+    else if (hist_div)
+        for (unsigned g = hist_div; g;) { /* gcd(spec_div, hist_div) */
+            const unsigned r = j_stride % g;
+            j_stride = g, g = r;
+        }
     const unsigned long nfine = (unsigned long)kept * o->amp_spr;
     const unsigned long hist_from = o->history_spr
         ? (unsigned long)(kept - (o->history_revs && o->history_revs < kept ? o->history_revs : kept)) * o->amp_spr
@@ -216,6 +407,16 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
     extreme ex[4];
     memset(ex, 0, sizeof ex);
     double sum[4] = {0, 0, 0, 0};
+    double kmx[4] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY}, kmn[4] = {INFINITY, INFINITY, INFINITY, INFINITY};
+    double rmx[4], rmn[4]; /* extremes of the current transient revolution */
+    for (int q = 0; q < 4; q++)
+        rmx[q] = -INFINITY, rmn[q] = INFINITY;
+    const unsigned Wset = o->early_exit ? o->settle_revs : 0;
+    settle_ring *ring = NULL, ring_buf;
+    if (Wset) {
+        ring = &ring_buf;
+        ring->n = 0;
+    }
     double clamped_time = 0.0;
     const double dt_fine = T / (double)o->amp_spr;
     double t_end = (double)(kept_start + kept) * T;
@@ -262,12 +463,40 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
                 break;
             }
         }
-        /* Poincaré points in (t0, t1] */
-        while ((double)k_next * T <= t1) {
-            double s[RBS_NSTATE], P[RBS_NPC];
-            rbs_integrator_dense(it, (double)k_next * T, 0, RBS_NSTATE, s);
-            P[0] = s[0] * inv[0], P[1] = s[1] * inv[1], P[2] = s[2] * inv[2], P[3] = s[3] * inv[3];
-            P[4] = s[6] * inv[6], P[5] = s[7] * inv[7], P[6] = s[8] * inv[8], P[7] = s[9] * inv[9];
+        /* the step split at the revolution ends t_k = k T in (t0, t1]: extremes and mean of each piece go to
+         * the kept window or (settle test) to the current transient revolution; then the Poincaré point */
+        const double h = t1 - t0;
+        const int need_poly = !o->amp_sampled || Wset;
+        double pc[4][5];
+        if (need_poly)
+            for (int q = 0; q < 4; q++) {
+                rbs_integrator_dense_poly(it, (size_t)q, pc[q]);
+                for (int m = 0; m < 5; m++)
+                    pc[q][m] *= inv[q];
+            }
+        double ta = t0;
+        for (;;) {
+            const double tk = (double)k_next * T;
+            const double tb = fmin(tk, t1);
+            const int kept_piece = k_next > kept_start;
+            if (need_poly && tb > ta && h > 0.0 && (kept_piece ? !o->amp_sampled : Wset != 0)) {
+                const double u = (ta - t0) / h, v = tb < t1 ? (tb - t0) / h : 1.0;
+                for (int q = 0; q < 4; q++) {
+                    if (kept_piece) {
+                        poly_range(pc[q], u, v, &kmx[q], &kmn[q]);
+                        sum[q] += h * poly_int(pc[q], u, v);
+                    } else {
+                        poly_range(pc[q], u, v, &rmx[q], &rmn[q]);
+                    }
+                }
+            }
+            if (tk > t1)
+                break;
+            /* Poincaré point at t_k */
+            double sv[RBS_NSTATE], P[RBS_NPC];
+            rbs_integrator_dense(it, tk, 0, RBS_NSTATE, sv);
+            P[0] = sv[0] * inv[0], P[1] = sv[1] * inv[1], P[2] = sv[2] * inv[2], P[3] = sv[3] * inv[3];
+            P[4] = sv[6] * inv[6], P[5] = sv[7] * inv[7], P[6] = sv[8] * inv[8], P[7] = sv[9] * inv[9];
             if (k_next > kept_start) {
                 /* points at t_k, k = kept_start+1 .. kept_start+kept: one per kept revolution */
                 if (res->n_poincare < res->cap_poincare)
@@ -285,10 +514,26 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
                 }
                 memcpy(prevP, P, sizeof P);
                 have_prev = 1;
+                if (ring && k_next < kept_start) {
+                    const unsigned i = (unsigned)(ring->n % (2ul * Wset));
+                    for (int q = 0; q < 4; q++) {
+                        ring->mx[i][q] = rmx[q], ring->mn[i][q] = rmn[q];
+                        rmx[q] = -INFINITY, rmn[q] = INFINITY;
+                    }
+                    ring->r1[i] = hypot(P[0], P[1]);
+                    ring->r2[i] = hypot(P[2], P[3]);
+                    ring->ph[i] = atan2(P[1], P[0]);
+                    ring->n++;
+                    if (settled(ring, Wset, o->settle_tol, o->settle_ks)) {
+                        kept_start = (unsigned)k_next;
+                        t_end = (double)(kept_start + kept) * T;
+                    }
+                }
             }
             k_next++;
+            ta = tk;
         }
-        /* fine grid of the kept window in (t0, t1] */
+        /* uniform grid of the kept window in (t0, t1]: spectra, history (and sampled amplitudes) */
         const double tw = (double)kept_start * T;
         while (j_next < nfine) {
             const double tj = tw + (double)j_next * dt_fine;
@@ -297,11 +542,12 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
             if (tj >= t0) {
                 double s[4];
                 rbs_integrator_dense(it, tj, 0, 4, s);
-                for (int q = 0; q < 4; q++) {
-                    const double v = s[q] * inv[q];
-                    ext_push(&ex[q], v);
-                    sum[q] += v;
-                }
+                if (o->amp_sampled)
+                    for (int q = 0; q < 4; q++) {
+                        const double v = s[q] * inv[q];
+                        ext_push(&ex[q], v);
+                        sum[q] += v;
+                    }
                 if (j_next % spec_div == 0 && res->n_spec < res->cap_spec) {
                     res->spec_y1[res->n_spec] = s[1] * inv[1];
                     res->spec_y2[res->n_spec] = s[3] * inv[3];
@@ -315,7 +561,7 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
                     hh[4] = v[6] * inv[6], hh[5] = v[7] * inv[7], hh[6] = v[8] * inv[8], hh[7] = v[9] * inv[9];
                 }
             }
-            j_next++;
+            j_next += j_stride;
         }
     }
     const double tnow = rbs_integrator_t(it);
@@ -329,8 +575,13 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
         return RBS_OK;
     }
     for (int q = 0; q < 4; q++) {
-        res->amplitude[q] = ext_amplitude(&ex[q]);
-        res->mean[q] = ex[q].n ? sum[q] / (double)ex[q].n : 0.0;
+        if (o->amp_sampled) {
+            res->amplitude[q] = ext_amplitude(&ex[q]);
+            res->mean[q] = ex[q].n ? sum[q] / (double)ex[q].n : 0.0;
+        } else {
+            res->amplitude[q] = kmx[q] >= kmn[q] ? 0.5 * (kmx[q] - kmn[q]) : 0.0;
+            res->mean[q] = sum[q] / ((double)kept * T);
+        }
     }
     return RBS_OK;
 }

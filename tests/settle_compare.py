@@ -1,0 +1,55 @@
+#!/usr/bin/env python3
+"""settle_compare.py FULL.json ACCEL.json LABEL [STEP] — compare a full-transient sweep (--no-early-exit) with an
+accelerated one (period-1 and settled-attractor early ends of the transient). Prints one table row per method:
+events full vs accelerated, the largest amplitude difference (clearance units) over all speeds, and the total
+RHS evaluations (rhs_per_rev x revolutions run). Exit 1 when an event moved by more than one grid step or an
+amplitude by more than 1e-3 C. Both runs must use the same grid."""
+import json
+import sys
+
+EVENTS = ("critical_speed", "bifurcation_speed", "oil_whirl_speed", "stability_threshold")
+
+
+def load(p):
+    with open(p) as f:
+        return json.load(f)
+
+
+def main():
+    full, acc, label = load(sys.argv[1]), load(sys.argv[2]), sys.argv[3]
+    step = float(sys.argv[4]) if len(sys.argv) > 4 else 10.0
+    kept = full["sweep"]["revolutions"] - full["sweep"]["transient"]
+    bad = 0
+    for m in full["methods"]:
+        F, A = full["methods"][m], acc["methods"][m]
+        ev = []
+        for e in EVENTS:
+            a, b = F["events"].get(e), A["events"].get(e)
+            same = (a is None and b is None) or (a is not None and b is not None and abs(a - b) <= step * 1.0001)
+            if not same:
+                bad = 1
+            ev.append("%s %s/%s%s" % (e.split("_")[0], "-" if a is None else "%.6g" % a,
+                                      "-" if b is None else "%.6g" % b, "" if same else " (MOVED)"))
+        dmax, wmax, nf, na, tf, ta = 0.0, None, 0.0, 0.0, 0, 0
+        for sf, sa in zip(F["speeds"], A["speeds"]):
+            if sf["speed"] != sa["speed"]:
+                sys.exit("grids differ")
+            if sf["outcome"] != sa["outcome"]:
+                bad = 1
+                print("  %s %s: outcome %s vs %s at %g" % (label, m, sf["outcome"], sa["outcome"], sf["speed"]))
+            for q in ("x1", "y1", "x2", "y2"):
+                d = abs(sf["amplitude"][q] - sa["amplitude"][q])
+                if d > dmax:
+                    dmax, wmax = d, sf["speed"]
+            nf += sf["rhs_per_rev"] * (sf["transient_used"] + kept)
+            na += sa["rhs_per_rev"] * (sa["transient_used"] + kept)
+            tf += sf["transient_used"]
+            ta += sa["transient_used"]
+        if dmax > 1e-3:
+            bad = 1
+        print("| %s | %s | %s | %.2e (at %s) | %.4g | %.4g | %.2f | %d / %d |" % (
+            label, m, "; ".join(ev), dmax, wmax, nf, na, na / nf if nf else 0, tf, ta))
+    sys.exit(bad)
+
+
+main()
