@@ -19,6 +19,7 @@ def main():
     full, acc, label = load(sys.argv[1]), load(sys.argv[2]), sys.argv[3]
     step = float(sys.argv[4]) if len(sys.argv) > 4 else 10.0
     kept = full["sweep"]["revolutions"] - full["sweep"]["transient"]
+    kept_a = acc["sweep"]["revolutions"] - acc["sweep"]["transient"]
     bad = 0
     for m in full["methods"]:
         F, A = full["methods"][m], acc["methods"][m]
@@ -30,25 +31,27 @@ def main():
                 bad = 1
             ev.append("%s %s/%s%s" % (e.split("_")[0], "-" if a is None else "%.6g" % a,
                                       "-" if b is None else "%.6g" % b, "" if same else " (MOVED)"))
-        dmax, wmax, nf, na, tf, ta = 0.0, None, 0.0, 0.0, 0, 0
+        dmax, wmax, nf, na, tf, ta, nbig, dearly = 0.0, None, 0.0, 0.0, 0, 0, 0, 0.0
         for sf, sa in zip(F["speeds"], A["speeds"]):
             if sf["speed"] != sa["speed"]:
                 sys.exit("grids differ")
             if sf["outcome"] != sa["outcome"]:
                 bad = 1
                 print("  %s %s: outcome %s vs %s at %g" % (label, m, sf["outcome"], sa["outcome"], sf["speed"]))
-            for q in ("x1", "y1", "x2", "y2"):
-                d = abs(sf["amplitude"][q] - sa["amplitude"][q])
-                if d > dmax:
-                    dmax, wmax = d, sf["speed"]
+            d = max(abs(sf["amplitude"][q] - sa["amplitude"][q]) for q in ("x1", "y1", "x2", "y2"))
+            if d > dmax:
+                dmax, wmax = d, sf["speed"]
+            nbig += d > 1e-3
+            if sa["transient_used"] < acc["sweep"]["transient"]:
+                dearly = max(dearly, d)
             nf += sf["rhs_per_rev"] * (sf["transient_used"] + kept)
-            na += sa["rhs_per_rev"] * (sa["transient_used"] + kept)
+            na += sa["rhs_per_rev"] * (sa["transient_used"] + kept_a)
             tf += sf["transient_used"]
             ta += sa["transient_used"]
         if dmax > 1e-3:
             bad = 1
-        print("| %s | %s | %s | %.2e (at %s) | %.4g | %.4g | %.2f | %d / %d |" % (
-            label, m, "; ".join(ev), dmax, wmax, nf, na, na / nf if nf else 0, tf, ta))
+        print("| %s | %s | %s | %.2e (at %s) | %d of %d | %.2e | %.4g | %.4g | %.2f | %d / %d |" % (
+            label, m, "; ".join(ev), dmax, wmax, nbig, len(F["speeds"]), dearly, nf, na, na / nf if nf else 0, tf, ta))
     sys.exit(bad)
 
 

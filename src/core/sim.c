@@ -37,7 +37,7 @@ void rbs_sim_opts_default(rbs_sim_opts *o)
     o->amp_spr = 1024;
     o->amp_sampled = 0;
     o->settle_revs = 50;
-    o->settle_tol = 5e-4;
+    o->settle_tol = 2e-4;
     o->settle_ks = 0.2;
     o->history_spr = 0;
     o->history_revs = 0;
