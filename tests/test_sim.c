@@ -380,9 +380,9 @@ static void test_settle(void **st)
     assert_int_equal(rbs_sim_result_new(&a, &o, NULL), RBS_OK);
     assert_int_equal(rbs_sim_result_new(&b, &o, NULL), RBS_OK);
     assert_int_equal(rbs_rotor_new(&r, &var.model, RBS_METHOD_VP, NULL), RBS_OK);
-    /* 1012.7 rad/s: quasi-periodic on pump-default (the period-1 test cannot fire) */
+    /* 1307.3 rad/s: quasi-periodic on pump-default (the period-1 test cannot fire) */
     double y0[RBS_NSTATE];
-    assert_int_equal(rbs_rotor_set_speed(r, 1012.7, 1, NULL), RBS_OK);
+    assert_int_equal(rbs_rotor_set_speed(r, 1307.3, 1, NULL), RBS_OK);
     assert_int_equal(rbs_rotor_equilibrium(r, y0, NULL, NULL), RBS_OK);
     assert_int_equal(rbs_sim_run(r, it, &full, y0, b, NULL), RBS_OK);
     assert_int_equal(rbs_sim_run(r, it, &o, y0, a, NULL), RBS_OK);
@@ -394,7 +394,7 @@ static void test_settle(void **st)
     double d = 0;
     for (int q = 0; q < 4; q++)
         d = fmax(d, fabs(a->amplitude[q] - b->amplitude[q]));
-    printf("sim: settle at 1012.7 rad/s: transient %u of 300, amplitude difference to the full transient %.2g C\n",
+    printf("sim: settle at 1307.3 rad/s: transient %u of 300, amplitude difference to the full transient %.2g C\n",
            a->transient_used, d);
     assert_true(d < 1e-3);
     /* the kept window of the accelerated run is quasi-periodic too: its Poincaré points spread */
