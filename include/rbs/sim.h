@@ -28,7 +28,8 @@ typedef struct rbs_sim_opts {
     unsigned revolutions;   /* total revolutions (default 450) */
     unsigned transient;     /* discarded revolutions (default 300), < revolutions */
     double tolerance;       /* integrator relative tolerance (default 1e-8) */
-    int early_exit;         /* end the transient once 3 successive Poincaré points agree to 1e-9 */
+    int early_exit;         /* end the transient once 3 successive Poincaré points agree to 1e-9, or (settle_revs
+                             * > 0) once the attractor has settled; 0 = always the whole transient */
     unsigned spectrum_spr;  /* uniform samples per revolution of Y1, Y2 for spectra (>= 32; default 64) */
     unsigned amp_spr;       /* uniform grid per revolution that spectra and history subsample (default 1024);
                              * with amp_sampled also the points whose extremes give the amplitudes */

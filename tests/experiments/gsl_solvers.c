@@ -6,7 +6,10 @@
  * against a reference by rbs_integrator at rtol 1e-13 (checked against rk8pd at 1e-13).
  * Build:  cc -O2 -Iinclude tests/experiments/gsl_solvers.c build/librbs.a $(pkg-config --cflags --libs gsl) \
  *            -linih -ljansson -llapacke -lfftw3 -lcrypto -lm -fopenmp -o /tmp/gsl_solvers
- * Run:    /tmp/gsl_solvers templates/variants/pump-default.ini [speeds...]   (Debian package libgsl-dev) */
+ * Run:    /tmp/gsl_solvers templates/variants/pump-default.ini [speeds...]   (Debian package libgsl-dev)
+ * Instructions of one solver (RHS + solver + linear algebra), load-independent:
+ *   GSL_ONLY=msbdf:1e-10 valgrind --tool=callgrind --toggle-collect=measured /tmp/gsl_solvers VARIANT 90
+ *   (GSL_ONLY=dopri:1e-8, rk8pd:1e-7, ...): counts only the measured call of NREV revolutions. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -115,6 +118,19 @@ static unsigned long run_gsl(ctx_t *c, const gsl_odeiv2_step_type *type, const d
     return c->nfev;
 }
 
+/* the one call that callgrind's --toggle-collect=measured counts */
+__attribute__((noinline)) static unsigned long measured(ctx_t *c, const char *name, const double *y0, double eps,
+                                                          double P[NREV][4])
+{
+    if (!strcmp(name, "dopri"))
+        return run_dopri(c, y0, eps, P, NULL);
+    if (!strcmp(name, "rk8pd"))
+        return run_gsl(c, gsl_odeiv2_step_rk8pd, y0, eps, P);
+    if (!strcmp(name, "msbdf"))
+        return run_gsl(c, gsl_odeiv2_step_msbdf, y0, eps, P);
+    return run_gsl(c, gsl_odeiv2_step_rkf45, y0, eps, P);
+}
+
 static double perr(double A[NREV][4], double B[NREV][4])
 {
     double d = 0;
@@ -158,6 +174,16 @@ int main(int argc, char **argv)
             memcpy(y0, ya, sizeof y0);
         }
         run_dopri(&c, y0, 1e-13, Pref, NULL);
+        const char *only = getenv("GSL_ONLY");
+        if (only) {
+            char name[32];
+            double eps = 1e-8;
+            if (sscanf(only, "%31[^:]:%lf", name, &eps) != 2)
+                return 2;
+            const unsigned long n = measured(&c, name, y0, eps, P);
+            printf("%s %g at %g rad/s: error %.3g C, %.1f RHS/rev\n", name, eps, W, perr(P, Pref), (double)n / NREV);
+            continue;
+        }
         run_gsl(&c, gsl_odeiv2_step_rk8pd, y0, 1e-13, Pchk);
         printf("\n%s VP %g rad/s, %d revolutions from the attractor; reference DOPRI5 rtol 1e-13 vs rk8pd 1e-13: "
                "%.2g C\n", var.name, W, NREV, perr(Pref, Pchk));
