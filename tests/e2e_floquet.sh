@@ -47,7 +47,15 @@ for m in ("vp", "traditional"):
     check(abs(math.atan2(mu["im"], mu["re"]) / (2 * math.pi) - e["torus_ratio"]) < 1e-12,
           f"{m}: torus ratio = arg mu / 2 pi")
     check(e["criticality"] in ("supercritical", "subcritical", "undetermined"), f"{m}: criticality {e['criticality']}")
-    check(e["hysteresis_width"] is None and e.get("hysteresis_reason"), f"{m}: hysteresis not computed, with a reason")
+    # the default continuation sweep runs a coast-down: the width is the located loss minus its return speed
+    # (a grid speed), or absent with the reason when the coast-down did not return to period-1
+    if e["return_speed"] is not None:
+        check(e["hysteresis_width"] is not None and abs(e["hysteresis_width"] - (v - e["return_speed"])) < 1e-9,
+              f"{m}: hysteresis {e['hysteresis_width']} = located {v} - coast-down return {e['return_speed']}")
+        check(e["return_speed"] in [s["speed"] for s in M["coastdown"]["speeds"]],
+              f"{m}: the return speed is a coast-down speed")
+    else:
+        check(e["hysteresis_width"] is None and e.get("hysteresis_reason"), f"{m}: hysteresis absent, with a reason")
     p1 = [s for s in sp if s["motion"] == "period-1"]
     good = True
     for s in p1:

@@ -695,7 +695,11 @@ static void describe_loss(rbs_periodic *p, const rbs_periodic_opts *o, const rbs
         if (kr < mr->n_coast)
             f->return_speed = mr->coast[kr].speed;
     }
-    if (rbs_periodic_criticality_of(cr->param, pv, amp, n, RBS_BIF_SPREAD, f->return_speed, r->step, &c, &e) ==
+    /* Hysteresis counts as evidence of a subcritical loss only beyond two grid steps: the located loss lies
+     * up to one step above the coast-down's grid, and a coast-down speed just below the loss can still be
+     * decaying slowly onto the orbit at the end of its kept window (seen on pump-default: the return is one
+     * grid step lower than the run-up's loss, with the orbit stable there). */
+    if (rbs_periodic_criticality_of(cr->param, pv, amp, n, RBS_BIF_SPREAD, f->return_speed, 2.0 * r->step, &c, &e) ==
         RBS_OK) {
         f->criticality = c.kind;
         f->crit_jump = c.jump;
