@@ -79,10 +79,10 @@ static rbs_results *make_results(void)
         M->wall_seconds = 0.5 + m;
         M->cpu_seconds = 0.7 + m;
         M->rhs_evals = 123456789UL + (unsigned long)m;
-        M->linear_critical = m ? NAN : 301.25;
-        M->events[RBS_EV_CRITICAL].value = 300.0 + m;
+        M->linear_critical = m ? NAN : 131.25; /* inside the sweep 90 .. 160 */
+        M->events[RBS_EV_CRITICAL].value = 130.0 + m;
         snprintf(M->events[RBS_EV_CRITICAL].rule, 256, "largest 1x");
-        snprintf(M->events[RBS_EV_CRITICAL].evidence, 512, "peak 0.5 at 300");
+        snprintf(M->events[RBS_EV_CRITICAL].evidence, 512, "peak 0.5 at 130");
         snprintf(M->events[RBS_EV_BIFURCATION].reason, 256, "period-1 over the whole range");
         for (size_t i = 0; i < 2; i++) {
             rbs_speed_result *s = &M->speeds[i];
@@ -197,9 +197,16 @@ static void test_roundtrip_bytes(void **state)
     (void)state;
     char dir[] = "/tmp/rbs_test_results.XXXXXX";
     assert_non_null(mkdtemp(dir));
-    char p1[256], p2[256];
-    snprintf(p1, sizeof p1, "%s/a.json", dir);
-    snprintf(p2, sizeof p2, "%s/b.json", dir);
+    /* two folders, the same file names: results.json records its sidecar's name */
+    char d1[256], d2[256], p1[300], p2[300], b1[300], b2[300];
+    snprintf(d1, sizeof d1, "%s/a", dir);
+    snprintf(d2, sizeof d2, "%s/b", dir);
+    assert_int_equal(mkdir(d1, 0755), 0);
+    assert_int_equal(mkdir(d2, 0755), 0);
+    snprintf(p1, sizeof p1, "%s/results.json", d1);
+    snprintf(p2, sizeof p2, "%s/results.json", d2);
+    snprintf(b1, sizeof b1, "%s/results.bin", d1);
+    snprintf(b2, sizeof b2, "%s/results.bin", d2);
     rbs_results *r = make_results();
     rbs_error err;
     assert_int_equal(rbs_results_write(r, p1, 0, &err), RBS_OK);
@@ -208,10 +215,27 @@ static void test_roundtrip_bytes(void **state)
     if (st != RBS_OK)
         fail_msg("%s", err.msg);
     assert_int_equal(rbs_results_write(q, p2, 0, &err), RBS_OK);
-    size_t n1, n2;
+    size_t n1, n2, m1, m2;
     char *a = slurp(p1, &n1), *b = slurp(p2, &n2);
     assert_int_equal(n1, n2);
     assert_memory_equal(a, b, n1);
+    char *ba = slurp(b1, &m1), *bb = slurp(b2, &m2);
+    assert_int_equal(m1, m2);
+    assert_memory_equal(ba, bb, m1);
+    /* the sidecar: header, then the bulky arrays as little-endian binary64; results.json names it */
+    assert_memory_equal(ba, "RBSBULK\0\1\0\0\0\0\0\0\0", 16);
+    assert_non_null(strstr(a, "\"sidecar\": {\"file\": \"results.bin\""));
+    assert_true(strchr(a, '\n') == a + n1 - 1); /* one line */
+    assert_non_null(strstr(a, "\"poincare\": {\"offset\": "));
+    /* the inline form reads to the same record */
+    char *in = dump(q, 0), *in0 = dump(r, 0);
+    assert_string_equal(in, in0);
+    free(in);
+    free(in0);
+    free(ba);
+    free(bb);
+    unlink(b1);
+    unlink(b2);
     /* values survive exactly */
     assert_true(q->seal_shaft_ratio == r->seal_shaft_ratio);
     assert_true(q->methods[1].speeds[1].poincare[5] == r->methods[1].speeds[1].poincare[5]);
@@ -240,7 +264,7 @@ static void test_roundtrip_bytes(void **state)
     assert_null(qv->coast);
     assert_int_equal(qv->n_coast, 0);
     assert_true(isnan(qv->coastdown_return) && isnan(qv->hysteresis_width) && isnan(qv->coastdown_lowest));
-    assert_non_null(strstr(a, "\"coastdown\": {\n"));
+    assert_non_null(strstr(a, "\"coastdown\": {\"speeds\": [{"));
     assert_non_null(strstr(a, "\"hysteresis_width\": 36.625"));
     /* no NaN / Infinity tokens */
     assert_null(strstr(a, "nan"));
@@ -256,7 +280,9 @@ static void test_roundtrip_bytes(void **state)
     rbs_results_free(r);
     unlink(p1);
     unlink(p2);
-    /* the folder holds no temporary files */
+    /* no temporary files left: both folders are empty again */
+    assert_int_equal(rmdir(d1), 0);
+    assert_int_equal(rmdir(d2), 0);
     DIR *d = opendir(dir);
     struct dirent *e;
     int count = 0;
@@ -310,7 +336,7 @@ static void test_coastdown_optional(void **state)
     rbs_results_free(q);
     free(old);
     free(s);
-    expect_error("\"coastdown\": {\n", "\"coastdown\": 7, \"x\": {\n",
+    expect_error("\"coastdown\": {\"speeds\"", "\"coastdown\": 7, \"x\": {\"speeds\"",
                  "results.json: methods.traditional.coastdown: expected an object");
     expect_error("\"coastdown\": true", "\"coastdown\": 1", "results.json: sweep.coastdown: expected true or false");
     expect_error("\"hysteresis_width\": 36.625", "\"hysteresis_width\": \"wide\"",
@@ -378,15 +404,15 @@ static void test_errors(void **state)
     expect_error("\"bifurcation_speed_reason\"", "\"bifurcation_speed_reasons\"",
                  "methods.vp.events.bifurcation_speed_reason: missing");
     expect_error("\"start_state\": [", "\"start_state\": [1, ", "methods.vp.speeds[0].start_state: expected 12 numbers, found 13");
-    expect_error("\"tool_version\"", "\"tool_version\" 3", "results.json:2:17: malformed JSON");
+    expect_error("\"tool_version\"", "\"tool_version\" 3", "results.json:1:17: malformed JSON");
     expect_error("{", "[", "results.json:");
     expect_error("\"kernel\": \"cubic\"", "\"kernel\": \"a-kernel-name-that-is-far-too-long\"",
                  "variant.samples.kernel: string too long");
-    expect_error("\"data\": [\n      [", "\"data\": [\n      [1, ", "histories[0].data[0]: expected 8 numbers, found 9");
+    expect_error("\"data\": [[", "\"data\": [[1, ", "histories[0].data[0]: expected 8 numbers, found 9");
     expect_error("\"methods\": {", "\"methods\": {\"zz\": 1}, \"methods_old\": {", "methods: neither");
     expect_error("\"linear_critical_speed\": null", "\"linear_critical_speeds\": null",
                  "results.json: methods.vp.linear_critical_speed: missing (expected a number or null)");
-    expect_error("\"linear_critical_speed\": 301.25", "\"linear_critical_speed\": true",
+    expect_error("\"linear_critical_speed\": 131.25", "\"linear_critical_speed\": true",
                  "results.json: methods.traditional.linear_critical_speed: expected a number or null, found boolean");
 }
 
@@ -403,7 +429,7 @@ static void test_bad_inputs(void **state)
     assert_non_null(strstr(err.msg, "/nonexistent/results.json"));
     /* cannot write into a missing folder; nothing left behind */
     rbs_results *r = make_results();
-    assert_int_equal(rbs_results_write(r, "/nonexistent-dir/results.json", 0, &err), RBS_EIO);
+    assert_int_equal(rbs_results_write(r, "/nonexistent-dir/results.json", 0, &err), RBS_EWRITE);
     rbs_results_free(r);
     rbs_results_free(NULL);
     assert_string_equal(rbs_motion_name(RBS_MOTION_QUASI), "quasi-periodic");
@@ -677,11 +703,11 @@ static void test_criteria_roundtrip(void **state)
     assert_string_equal(a, b);
     /* the JSON says what the numbers are: bounds named, never a made-up number */
     assert_non_null(strstr(a, "\"outside_sweep\""));
-    assert_non_null(strstr(a, "\"half_power\": [\n       363."));
+    assert_non_null(strstr(a, "\"half_power\": [363."));
     assert_non_null(strstr(a, "\"bifurcation_bound\": \"lower\""));
     assert_non_null(strstr(a, "\"af_bound\": \"upper\""));
-    assert_non_null(strstr(a, "\"failed\": [\n     \"seal_amplitude\"\n    ]"));
-    assert_non_null(strstr(a, "\"verdict\": {\n  \"vp\": \"pass\",\n  \"traditional\": \"fail\",\n  \"agree\": false,\n  \"reason\": null\n }"));
+    assert_non_null(strstr(a, "\"failed\": [\"seal_amplitude\"]"));
+    assert_non_null(strstr(a, "\"verdict\": {\"vp\": \"pass\", \"traditional\": \"fail\", \"agree\": false, \"reason\": null}"));
     for (int m = 0; m < RBS_NMETHODS; m++) {
         const rbs_criteria_result *x = &r->methods[m].criteria, *y = &q->methods[m].criteria;
         assert_int_equal(y->given, 1);
@@ -754,7 +780,7 @@ static void test_criteria_errors(void **state)
     expect_verdict_error("\"af_critically_damped\": 2.5", "\"af_critically_damped\": \"x\"",
                          "results.json: criteria.af_critically_damped: expected a number");
     expect_verdict_error("\"verdict\": \"pass\"", "\"verdict\": \"fail\"", "methods.vp.criteria.verdict: contradicts");
-    expect_verdict_error("\"failed\": [\n     \"seal_amplitude\"", "\"failed\": [\n     \"leaks\"",
+    expect_verdict_error("\"failed\": [\"seal_amplitude\"", "\"failed\": [\"leaks\"",
                          "methods.traditional.criteria.failed[0]: unknown value \"leaks\"");
     expect_verdict_error("\"vp\": \"pass\"", "\"vp\": \"fail\"", "verdict.vp: does not match the method's criteria");
     expect_verdict_error("\"trip_speed\": 320.5", "\"trip\": 1",

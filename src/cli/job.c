@@ -225,8 +225,8 @@ static void cache_key(const rbs_results *now, const rbs_sweep_opts *o, char *buf
 
 size_t rbs_job_set_names(const char *const **names)
 {
-    static const char *const n[] = {"results.json", "sweep-vp.csv", "sweep-traditional.csv", "report.pdf",
-                                    "cache-key.txt"};
+    static const char *const n[] = {"results.json", "results.bin", "sweep-vp.csv", "sweep-traditional.csv",
+                                    "report.pdf", "cache-key.txt"};
     *names = n;
     return sizeof n / sizeof n[0];
 }

@@ -194,9 +194,10 @@ int rbs_compare_files(const char *cur_path, const char *base_path, double max_sh
     if (c)
         memset(c, 0, sizeof *c);
     rbs_results *cur = NULL, *base = NULL;
-    int st = rbs_results_read(&cur, cur_path, err);
+    /* events, motion types and hashes only: the sidecar's arrays are not needed */
+    int st = rbs_results_read_flags(&cur, cur_path, RBS_RESULTS_SKIP_BULK, err);
     if (st == RBS_OK)
-        st = rbs_results_read(&base, base_path, err);
+        st = rbs_results_read_flags(&base, base_path, RBS_RESULTS_SKIP_BULK, err);
     if (st == RBS_OK)
         st = rbs_compare_results(cur, base, max_shift, c, err);
     rbs_results_free(cur);

@@ -37,6 +37,7 @@
 #include <unistd.h>
 
 #include "rbs/file.h"
+#include "rbs/hash.h"
 #include "rbs/model.h"
 #include "rbs/result_fields.h"
 #include "rbs/sim.h"
@@ -80,10 +81,17 @@ static void *field_at(void *rec, const rbs_field *f, size_t k, size_t size)
 /* ------------------------------------------------------------------------------------------------ */
 /* writer                                                                                           */
 
-/* Building the tree: any allocation failure marks the builder failed; checked once at the end. */
+/* Building the tree: any allocation failure marks the builder failed; checked once at the end. With bin
+ * set, the bulky arrays go to the sidecar bytes and the tree holds {"offset", "count"} references. */
 typedef struct builder {
     int failed;
+    rbs_buf *bin;     /* sidecar being built (NULL: inline form) */
 } builder;
+
+/* The sidecar's fixed header: magic (8 bytes), version and a zero word (uint32 LE each). */
+static const unsigned char SIDECAR_MAGIC[8] = {'R', 'B', 'S', 'B', 'U', 'L', 'K', 0};
+static const char SIDECAR_FORMAT[] = "rbsreport-results-bin";
+static const char SIDECAR_ORDER[] = "little-endian IEEE-754 binary64";
 
 static json_t *chk(builder *b, json_t *v)
 {
@@ -150,6 +158,42 @@ static json_t *rows_array(builder *b, const double *v, size_t rows, size_t cols)
     for (size_t i = 0; i < rows && a; i++)
         push(b, a, num_array(b, v + i * cols, cols));
     return a;
+}
+
+/* n doubles appended to the sidecar as little-endian binary64 (non-finite -> the quiet NaN, as null is
+ * in the inline form); returns the {"offset", "count"} reference. Written in blocks (no per-value call). */
+static json_t *bulk_ref(builder *b, const double *v, size_t n)
+{
+    const size_t off = b->bin->len;
+    unsigned char blk[4096];
+    size_t k = 0;
+    for (size_t i = 0; i < n; i++) {
+        const double x = isfinite(v[i]) ? v[i] : NAN;
+        uint64_t u;
+        memcpy(&u, &x, sizeof u);
+        for (int j = 0; j < 8; j++)
+            blk[k++] = (unsigned char)(u >> (8 * j));
+        if (k == sizeof blk) {
+            rbs_buf_append(b->bin, blk, k);
+            k = 0;
+        }
+    }
+    rbs_buf_append(b->bin, blk, k);
+    if (b->bin->failed)
+        b->failed = 1;
+    json_t *o = chk(b, json_object());
+    put(b, o, "offset", chk(b, json_integer((json_int_t)off)));
+    put(b, o, "count", chk(b, json_integer((json_int_t)n)));
+    return o;
+}
+
+/* a bulky array (rows x cols doubles; cols 0: a flat vector): inline, or to the sidecar when building one
+ * (empty arrays stay inline: []) */
+static json_t *bulk(builder *b, const double *v, size_t rows, size_t cols)
+{
+    if (b->bin && v && rows > 0)
+        return bulk_ref(b, v, rows * (cols ? cols : 1));
+    return cols ? rows_array(b, v, v ? rows : 0, cols) : num_array(b, v, v ? rows : 0);
 }
 
 static json_t *build_variant(builder *b, const rbs_results *r)
@@ -283,9 +327,9 @@ static json_t *build_speed(builder *b, const rbs_speed_result *s)
     size_t nf;
     const rbs_field *fs = rbs_speed_fields(&nf);
     put_fields(b, o, s, fs, nf);
-    put(b, o, "poincare", rows_array(b, s->poincare, s->poincare ? s->n_poincare : 0, RBS_NPC));
-    put(b, o, "spectrum_y1", num_array(b, s->spectrum_y1, s->spectrum_y1 ? s->n_spectrum : 0));
-    put(b, o, "spectrum_y2", num_array(b, s->spectrum_y2, s->spectrum_y2 ? s->n_spectrum : 0));
+    put(b, o, "poincare", bulk(b, s->poincare, s->n_poincare, RBS_NPC));
+    put(b, o, "spectrum_y1", bulk(b, s->spectrum_y1, s->n_spectrum, 0));
+    put(b, o, "spectrum_y2", bulk(b, s->spectrum_y2, s->n_spectrum, 0));
     return o;
 }
 
@@ -334,7 +378,7 @@ static json_t *build_method(builder *b, const rbs_method_result *m)
         put(b, x, "speed", num(b, H->speed));
         put(b, x, "samples_per_rev", uint_(b, H->spr));
         put(b, x, "rev0", uint_(b, H->rev0));
-        put(b, x, "data", rows_array(b, H->data, H->data ? H->n : 0, RBS_NPC));
+        put(b, x, "data", bulk(b, H->data, H->n, RBS_NPC));
         push(b, hs, x);
     }
     put(b, o, "histories", hs);
@@ -352,10 +396,19 @@ static json_t *build_method(builder *b, const rbs_method_result *m)
 
 static void build_verdict(builder *b, json_t *root, json_t *ms, const rbs_results *r);
 
-static json_t *build_root(builder *b, const rbs_results *r, int mask)
+static json_t *build_root(builder *b, const rbs_results *r, int mask, const char *sidecar, json_t **sc)
 {
     json_t *root = chk(b, json_object());
     put(b, root, "tool_version", str(b, r->tool_version));
+    if (sidecar) {
+        /* bytes and sha256 are added once the sidecar is complete (rbs_results_dumps_bulk) */
+        *sc = chk(b, json_object());
+        put(b, *sc, "file", str(b, sidecar));
+        put(b, *sc, "format", str(b, SIDECAR_FORMAT));
+        put(b, *sc, "version", uint_(b, RBS_RESULTS_SIDECAR_VERSION));
+        put(b, *sc, "byte_order", str(b, SIDECAR_ORDER));
+        put(b, root, "sidecar", *sc);
+    }
     put(b, root, "variant", build_variant(b, r));
     put(b, root, "sweep", build_sweep(b, r));
     json_t *rep = chk(b, json_object());
@@ -375,22 +428,18 @@ static json_t *build_root(builder *b, const rbs_results *r, int mask)
     return root;
 }
 
-int rbs_results_dumps(const rbs_results *r, int mask_timings, char **out, size_t *len, rbs_error *err)
+/* One line: no indentation (it was a third of the indented file), jansson's ", " and ": " separators
+ * kept (2 bytes per value, and the file stays readable by grep/awk patterns such as "motion": "period-1"),
+ * 17 significant digits (shortest round-trip printing saves little: the values are genuinely 16-17 digits). */
+#define DUMP_FLAGS (JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(17) | JSON_ENSURE_ASCII)
+
+/* The tree as text with a trailing newline (text-file convention); takes the reference of root. */
+static int dump_tree(json_t *root, char **out, size_t *len, rbs_error *err)
 {
-    if (!r || !out)
-        return rbs_error_set(err, RBS_EINVAL, "rbs_results_dumps: bad argument");
-    *out = NULL;
-    builder b = {0};
-    json_t *root = build_root(&b, r, mask_timings);
-    if (b.failed || !root) {
-        json_decref(root);
-        return rbs_error_set(err, RBS_ENOMEM, "out of memory building results.json");
-    }
-    char *s = json_dumps(root, JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(17) | JSON_INDENT(1) | JSON_ENSURE_ASCII);
+    char *s = json_dumps(root, DUMP_FLAGS);
     json_decref(root);
     if (!s)
         return rbs_error_set(err, RBS_ENOMEM, "out of memory serialising results.json");
-    /* json_dumps has no trailing newline; add one (text-file convention). */
     size_t n = strlen(s);
     char *t = realloc(s, n + 2);
     if (!t) {
@@ -405,20 +454,121 @@ int rbs_results_dumps(const rbs_results *r, int mask_timings, char **out, size_t
     return RBS_OK;
 }
 
+int rbs_results_dumps(const rbs_results *r, int mask_timings, char **out, size_t *len, rbs_error *err)
+{
+    if (!r || !out)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_results_dumps: bad argument");
+    *out = NULL;
+    builder b = {0};
+    json_t *root = build_root(&b, r, mask_timings, NULL, NULL);
+    if (b.failed || !root) {
+        json_decref(root);
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory building results.json");
+    }
+    return dump_tree(root, out, len, err);
+}
+
+/* a plain file name (the sidecar lives beside results.json) */
+static int plain_name(const char *s)
+{
+    return s && s[0] && !strchr(s, '/') && strcmp(s, ".") && strcmp(s, "..") && strlen(s) < 256;
+}
+
+int rbs_results_dumps_bulk(const rbs_results *r, int mask_timings, const char *sidecar_name, char **json,
+                           size_t *json_len, unsigned char **bin, size_t *bin_len, rbs_error *err)
+{
+    if (!r || !json || !bin || !bin_len || !plain_name(sidecar_name))
+        return rbs_error_set(err, RBS_EINVAL, "rbs_results_dumps_bulk: bad argument");
+    *json = NULL;
+    *bin = NULL;
+    *bin_len = 0;
+    rbs_buf sb = {0};
+    unsigned char hdr[RBS_RESULTS_SIDECAR_HEADER] = {0};
+    memcpy(hdr, SIDECAR_MAGIC, sizeof SIDECAR_MAGIC);
+    hdr[8] = (unsigned char)RBS_RESULTS_SIDECAR_VERSION; /* uint32 LE; bytes 9..15 stay 0 */
+    rbs_buf_append(&sb, hdr, sizeof hdr);
+    builder b = {.bin = &sb};
+    json_t *sc = NULL;
+    json_t *root = build_root(&b, r, mask_timings, sidecar_name, &sc);
+    char hex[65] = "";
+    if (!b.failed && root && sc) {
+        if (rbs_hash_buffer(sb.data, sb.len, hex, err) != RBS_OK) {
+            json_decref(root);
+            rbs_buf_release(&sb);
+            return err ? err->status : RBS_EIO;
+        }
+        put(&b, sc, "bytes", uint_(&b, sb.len));
+        put(&b, sc, "sha256", str(&b, hex));
+    }
+    if (b.failed || !root || sb.failed) {
+        json_decref(root);
+        rbs_buf_release(&sb);
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory building results.json");
+    }
+    int st = dump_tree(root, json, json_len, err);
+    if (st != RBS_OK) {
+        rbs_buf_release(&sb);
+        return st;
+    }
+    size_t n = 0;
+    *bin = (unsigned char *)rbs_buf_take(&sb, &n);
+    *bin_len = n;
+    return RBS_OK;
+}
+
 int rbs_results_write_atomic(const char *path, const void *data, size_t len, rbs_error *err)
 {
     return rbs_file_write(path, data, len, err); /* the one atomic writer (output-path checks, fsyncs) */
 }
 
+/* The sidecar's name for results path: its last component with ".json" replaced by ".bin" (or ".bin"
+ * appended); dir receives the folder part including the final '/' ("" for none). */
+static int sidecar_of(const char *path, char *dir, size_t dlen, char *name, size_t nlen)
+{
+    const char *slash = strrchr(path, '/');
+    const char *base = slash ? slash + 1 : path;
+    const size_t dl = (size_t)(base - path), bl = strlen(base);
+    if (dl >= dlen || !bl)
+        return 0;
+    memcpy(dir, path, dl);
+    dir[dl] = '\0';
+    const size_t stem = bl > 5 && !strcmp(base + bl - 5, ".json") ? bl - 5 : bl;
+    if (stem + 5 > nlen)
+        return 0;
+    memcpy(name, base, stem);
+    memcpy(name + stem, ".bin", 5);
+    return plain_name(name);
+}
+
 int rbs_results_write(const rbs_results *r, const char *path, int mask_timings, rbs_error *err)
 {
+    if (!r || !path)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_results_write: bad argument");
     char *s = NULL;
     size_t n = 0;
-    int st = rbs_results_dumps(r, mask_timings, &s, &n, err);
-    if (st != RBS_OK)
+    int st;
+    char dir[RBS_FILE_PATH_MAX], name[256];
+    if (!strcmp(path, "-") || !sidecar_of(path, dir, sizeof dir, name, sizeof name)) {
+        /* standard output (or a name no sidecar can be derived from): the inline form, one file */
+        st = rbs_results_dumps(r, mask_timings, &s, &n, err);
+        if (st == RBS_OK)
+            st = rbs_results_write_atomic(path, s, n, err);
+        free(s);
         return st;
-    st = rbs_results_write_atomic(path, s, n, err);
+    }
+    unsigned char *bin = NULL;
+    size_t bl = 0;
+    st = rbs_results_dumps_bulk(r, mask_timings, name, &s, &n, &bin, &bl, err);
+    if (st == RBS_OK) {
+        /* the sidecar first: a results.json is never left naming a sidecar that was not written */
+        char bp[RBS_FILE_PATH_MAX + 256];
+        snprintf(bp, sizeof bp, "%s%s", dir, name);
+        st = rbs_results_write_atomic(bp, bin, bl, err);
+    }
+    if (st == RBS_OK)
+        st = rbs_results_write_atomic(path, s, n, err);
     free(s);
+    free(bin);
     return st;
 }
 
@@ -470,6 +620,11 @@ typedef struct rd {
     int st;
     char path[512];
     size_t plen;
+    const unsigned char *bin; /* the sidecar's bytes (checked against the record), or NULL */
+    size_t blen;
+    int has_sidecar;          /* the file names a sidecar */
+    int skip_bulk;            /* RBS_RESULTS_SKIP_BULK: references read as empty arrays */
+    const rbs_results *r;     /* for the sweep range of the value checks */
 } rd;
 
 /* path stack: enter a key or an index, leave restores the previous length */
@@ -728,6 +883,201 @@ static int get_rows(rd *c, const json_t *obj, const char *key, size_t cols, doub
     return 1;
 }
 
+/* A bulky array under key: inline (get_rows / get_vec), or a sidecar reference {"offset": BYTES,
+ * "count": DOUBLES} decoded from the sidecar's little-endian binary64 (cols 0: a flat vector). NaN stands
+ * for null; an infinity is refused (the writer never stores one). */
+static int get_bulk(rd *c, const json_t *obj, const char *key, size_t cols, double **out, size_t *n, int nullable)
+{
+    size_t old;
+    const json_t *v = field(c, obj, key, &old);
+    if (!v || !json_is_object(v)) {
+        leave(c, old);
+        return cols ? get_rows(c, obj, key, cols, out, n, nullable) : get_vec(c, obj, key, out, n, nullable);
+    }
+    unsigned long long off, cnt;
+    if (!get_uint(c, v, "offset", (unsigned long long)LLONG_MAX, &off) ||
+        !get_uint(c, v, "count", (unsigned long long)LLONG_MAX, &cnt))
+        return 0;
+    if (!c->has_sidecar)
+        return failm(c, "refers to the sidecar, but the file names none (no \"sidecar\" object)");
+    if (c->skip_bulk) {
+        *out = NULL;
+        *n = 0;
+        leave(c, old);
+        return 1;
+    }
+    const size_t w = cols ? cols : 1;
+    char m[160];
+    if (cnt == 0 || cnt % w) {
+        snprintf(m, sizeof m, "count %llu is not a positive multiple of %zu", cnt, w);
+        return failm(c, m);
+    }
+    if (off < RBS_RESULTS_SIDECAR_HEADER || off % 8 || off > c->blen || cnt > (c->blen - off) / 8) {
+        snprintf(m, sizeof m, "offset %llu, count %llu: not 8-byte aligned data inside the sidecar (%zu bytes)", off,
+                 cnt, c->blen);
+        return failm(c, m);
+    }
+    double *x = malloc((size_t)cnt * sizeof *x);
+    if (!x)
+        return failm(c, "out of memory");
+    const unsigned char *p = c->bin + off;
+    for (size_t i = 0; i < cnt; i++, p += 8) {
+        uint64_t u = 0;
+        for (int j = 7; j >= 0; j--)
+            u = (u << 8) | p[j];
+        memcpy(&x[i], &u, sizeof u);
+        if (isinf(x[i]) || (isnan(x[i]) && !nullable)) {
+            if (cols)
+                snprintf(m, sizeof m, "[%zu][%zu] (sidecar byte %llu): %s", i / w, i % w,
+                         off + 8ull * i, isinf(x[i]) ? "infinite" : "not a number");
+            else
+                snprintf(m, sizeof m, "[%zu] (sidecar byte %llu): %s", i, off + 8ull * i,
+                         isinf(x[i]) ? "infinite" : "not a number");
+            free(x);
+            return failm(c, m);
+        }
+    }
+    *out = x;
+    *n = (size_t)cnt / w;
+    leave(c, old);
+    return 1;
+}
+
+/* ---- value checks (the path of the value entered) ---- */
+
+/* tolerance of "inside the sweep": rounding of start + i step near stop */
+static double sweep_tol(const rbs_results *r) { return 1e-9 * (fabs(r->stop) + 1.0); }
+
+/* a speed [rad/s]: null (NaN), or finite and inside the sweep */
+static int check_in_sweep(rd *c, double v)
+{
+    const rbs_results *r = c->r;
+    if (isnan(v))
+        return 1;
+    if (isfinite(v) && v >= r->start - sweep_tol(r) && v <= r->stop + sweep_tol(r))
+        return 1;
+    char m[160];
+    snprintf(m, sizeof m, "%g rad/s is outside the sweep %g .. %g rad/s", v, r->start, r->stop);
+    return failm(c, m);
+}
+
+/* a magnitude: null (NaN), or finite and >= 0 */
+static int check_magnitude(rd *c, double v)
+{
+    if (isnan(v) || (isfinite(v) && v >= 0.0))
+        return 1;
+    char m[96];
+    snprintf(m, sizeof m, "%g: an amplitude must be >= 0", v);
+    return failm(c, m);
+}
+
+/* Speed-valued and width-valued method fields (by member: the table rows stay the one description of
+ * the fields). */
+static const char *const METHOD_SPEED_MEMBERS[] = {"linear_critical", "coastdown_return", "coastdown_lowest"};
+/* Amplitude-valued speed fields: half peak-to-peak, spectral components, linear response magnitudes. */
+static const char *const SPEED_MAGNITUDE_MEMBERS[] = {"amplitude", "comp1x", "comp_half", "lin_amp"};
+
+static int member_in(const char *m, const char *const *list, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        if (!strcmp(m, list[i]))
+            return 1;
+    return 0;
+}
+
+/* path of element k of field f (as the reader names it) entered */
+static size_t enter_field(rd *c, const rbs_field *f, size_t k)
+{
+    size_t old = enter_key(c, f->json);
+    if (f->keys && f->keys[0])
+        enter_key(c, f->keys[k]);
+    else if (f->keys)
+        enter_index(c, k);
+    return old;
+}
+
+static int check_method_values(rd *c, const rbs_method_result *m)
+{
+    size_t nf;
+    const rbs_field *fs = rbs_method_fields(&nf);
+    for (size_t i = 0; i < nf; i++) {
+        const rbs_field *f = &fs[i];
+        if (!f->json || (f->type != RBS_FT_REAL && f->type != RBS_FT_REAL_OPT && f->type != RBS_FT_REAL_REQ))
+            continue;
+        for (size_t k = 0; k < f->n; k++) {
+            const double v = field_real(m, f, k);
+            size_t old = enter_field(c, f, k);
+            if (member_in(f->member, METHOD_SPEED_MEMBERS, sizeof METHOD_SPEED_MEMBERS / sizeof *METHOD_SPEED_MEMBERS)) {
+                if (!check_in_sweep(c, v))
+                    return 0;
+            } else if (!strcmp(f->member, "hysteresis_width")) {
+                /* bifurcation - coast-down return: both inside the sweep */
+                const double w = c->r->stop - c->r->start + sweep_tol(c->r);
+                if (!isnan(v) && !(isfinite(v) && fabs(v) <= w)) {
+                    char msg[160];
+                    snprintf(msg, sizeof msg, "%g rad/s: a width between two speeds of the sweep %g .. %g rad/s is at "
+                             "most %g rad/s", v, c->r->start, c->r->stop, c->r->stop - c->r->start);
+                    return failm(c, msg);
+                }
+            }
+            leave(c, old);
+        }
+    }
+    return 1;
+}
+
+/* one speed's values (the speed itself is checked against its neighbour by the caller) */
+static int check_speed_values(rd *c, const rbs_speed_result *s)
+{
+    size_t nf, old;
+    const rbs_field *fs = rbs_speed_fields(&nf);
+    old = enter_key(c, "speed");
+    if (!check_in_sweep(c, s->speed))
+        return 0;
+    leave(c, old);
+    for (size_t i = 0; i < nf; i++) {
+        const rbs_field *f = &fs[i];
+        if (!f->json || !member_in(f->member, SPEED_MAGNITUDE_MEMBERS,
+                                   sizeof SPEED_MAGNITUDE_MEMBERS / sizeof *SPEED_MAGNITUDE_MEMBERS))
+            continue;
+        for (size_t k = 0; k < f->n; k++) {
+            old = enter_field(c, f, k);
+            if (!check_magnitude(c, field_real(s, f, k)))
+                return 0;
+            leave(c, old);
+        }
+    }
+    const double *sp[2] = {s->spectrum_y1, s->spectrum_y2};
+    for (int q = 0; q < 2; q++)
+        for (size_t k = 0; sp[q] && k < s->n_spectrum; k++) {
+            old = enter_key(c, q ? "spectrum_y2" : "spectrum_y1");
+            enter_index(c, k);
+            if (!check_magnitude(c, sp[q][k]))
+                return 0;
+            leave(c, old);
+        }
+    return 1;
+}
+
+/* the speeds of a branch in run order: strictly ascending (run-up) or descending (coast-down) */
+static int check_order(rd *c, const rbs_speed_result *s, size_t n, int descending)
+{
+    for (size_t i = 1; i < n; i++) {
+        const double a = s[i - 1].speed, b = s[i].speed;
+        if (descending ? b < a : b > a)
+            continue;
+        size_t old = enter_index(c, i);
+        enter_key(c, "speed");
+        char m[160];
+        snprintf(m, sizeof m, "%.10g rad/s after %.10g rad/s: the speeds must %s", b, a,
+                 descending ? "descend (coast-down, in run order)" : "ascend");
+        failm(c, m);
+        leave(c, old);
+        return 0;
+    }
+    return 1;
+}
+
 static int read_variant(rd *c, const json_t *root, rbs_results *r)
 {
     size_t o0;
@@ -824,6 +1174,12 @@ static int read_sweep(rd *c, const json_t *root, rbs_results *r)
         !get_num(c, s, "spectrum_order_step", &r->spectrum_order_step, 0) ||
         !get_bool(c, s, "early_exit", &r->early_exit))
         return 0;
+    if (!(r->start > 0.0 && r->start <= r->stop && r->step > 0.0)) {
+        char m[160];
+        snprintf(m, sizeof m, "start %g, stop %g, step %g rad/s: need 0 < start <= stop and step > 0", r->start,
+                 r->stop, r->step);
+        return failm(c, m);
+    }
     r->coastdown = 0; /* absent in files written before coast-downs existed */
     if (json_object_get(s, "coastdown") && !get_bool(c, s, "coastdown", &r->coastdown))
         return 0;
@@ -979,11 +1335,11 @@ static int read_speed(rd *c, const json_t *o, rbs_speed_result *s)
     const rbs_field *fs = rbs_speed_fields(&nf);
     if (!read_fields(c, o, s, fs, nf))
         return 0;
-    if (!get_rows(c, o, "poincare", RBS_NPC, &s->poincare, &s->n_poincare, 1))
+    if (!get_bulk(c, o, "poincare", RBS_NPC, &s->poincare, &s->n_poincare, 1))
         return 0;
     size_t n1 = 0, n2 = 0;
-    if (!get_vec(c, o, "spectrum_y1", &s->spectrum_y1, &n1, 1) ||
-        !get_vec(c, o, "spectrum_y2", &s->spectrum_y2, &n2, 1))
+    if (!get_bulk(c, o, "spectrum_y1", 0, &s->spectrum_y1, &n1, 1) ||
+        !get_bulk(c, o, "spectrum_y2", 0, &s->spectrum_y2, &n2, 1))
         return 0;
     if (n1 != n2) {
         enter_key(c, "spectrum_y2");
@@ -992,7 +1348,7 @@ static int read_speed(rd *c, const json_t *o, rbs_speed_result *s)
         return failm(c, m);
     }
     s->n_spectrum = n1;
-    return 1;
+    return check_speed_values(c, s);
 }
 
 static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
@@ -1009,6 +1365,10 @@ static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
         rbs_event *E = &m->events[e];
         if (!get_num(c, ev, rbs_event_key(e), &E->value, 1))
             return 0;
+        size_t oe = enter_key(c, rbs_event_key(e));
+        if (!check_in_sweep(c, E->value))
+            return 0;
+        leave(c, oe);
         E->reason[0] = '\0';
         if (!isfinite(E->value)) {
             snprintf(key, sizeof key, "%s_reason", rbs_event_key(e));
@@ -1035,7 +1395,7 @@ static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
     /* the method's fields after the allocation (which resets them to NaN) */
     size_t nf;
     const rbs_field *fs = rbs_method_fields(&nf);
-    if (!read_fields(c, o, m, fs, nf))
+    if (!read_fields(c, o, m, fs, nf) || !check_method_values(c, m))
         return 0;
     sp = get_arr(c, o, "speeds", &old);
     for (size_t i = 0; i < n; i++) {
@@ -1044,6 +1404,8 @@ static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
             return 0;
         leave(c, oi);
     }
+    if (!check_order(c, m->speeds, n, 0))
+        return 0;
     leave(c, old);
 
     json_t *md = get_arr(c, o, "modes", &old);
@@ -1109,7 +1471,7 @@ static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
         if (!json_is_object(x))
             return failv(c, "an object", x);
         if (!get_num(c, x, "speed", &H->speed, 0) || !get_unsigned(c, x, "samples_per_rev", &H->spr) ||
-            !get_unsigned(c, x, "rev0", &H->rev0) || !get_rows(c, x, "data", RBS_NPC, &H->data, &H->n, 1))
+            !get_unsigned(c, x, "rev0", &H->rev0) || !get_bulk(c, x, "data", RBS_NPC, &H->data, &H->n, 1))
             return 0;
         if (H->spr == 0 && H->n > 0) {
             enter_key(c, "samples_per_rev");
@@ -1143,6 +1505,8 @@ static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
             leave(c, oi);
         }
         m->n_coast = nc;
+        if (!check_order(c, m->coast, nc, 1))
+            return 0;
         leave(c, o2);
         leave(c, old);
     }
@@ -1183,26 +1547,93 @@ static int read_root(rd *c, const json_t *root, rbs_results *r)
     return read_timings(c, root, r);
 }
 
-int rbs_results_parse(rbs_results **out, const char *buf, size_t len, const char *name, rbs_error *err)
+/* The "sidecar" object: which file, its format and version, byte length and SHA-256; with the sidecar's
+ * bytes given, they must match (and its header). Without the object: the inline form. */
+static int read_sidecar(rd *c, const json_t *root)
 {
-    if (!out || (!buf && len))
-        return rbs_error_set(err, RBS_EINVAL, "rbs_results_parse: bad argument");
-    *out = NULL;
-    if (!name)
-        name = "results.json";
-    json_error_t je;
-    json_t *root = json_loadb(buf ? buf : "", len, JSON_REJECT_DUPLICATES, &je);
-    if (!root)
-        return rbs_error_set(err, RBS_EPARSE, "%s:%d:%d: malformed JSON: %s", name, je.line, je.column, je.text);
+    const json_t *sc = json_object_get(root, "sidecar");
+    if (!sc)
+        return 1;
+    size_t o0;
+    sc = get_obj(c, root, "sidecar", &o0);
+    if (!sc)
+        return 0;
+    char file[256], format[64], hex[72];
+    unsigned version;
+    unsigned long long bytes;
+    if (!get_str(c, sc, "file", file, sizeof file) || !get_str(c, sc, "format", format, sizeof format) ||
+        !get_unsigned(c, sc, "version", &version) || !get_uint(c, sc, "bytes", (unsigned long long)LLONG_MAX, &bytes) ||
+        !get_str(c, sc, "sha256", hex, sizeof hex))
+        return 0;
+    char m[320];
+    if (!plain_name(file)) {
+        enter_key(c, "file");
+        return failm(c, "must be a plain file name (the sidecar lies beside results.json)");
+    }
+    if (strcmp(format, SIDECAR_FORMAT)) {
+        enter_key(c, "format");
+        snprintf(m, sizeof m, "\"%.60s\": expected \"%s\"", format, SIDECAR_FORMAT);
+        return failm(c, m);
+    }
+    if (version != RBS_RESULTS_SIDECAR_VERSION) {
+        enter_key(c, "version");
+        snprintf(m, sizeof m, "%u: this reader knows version %d", version, RBS_RESULTS_SIDECAR_VERSION);
+        return failm(c, m);
+    }
+    if (strlen(hex) != 64 || strspn(hex, "0123456789abcdef") != 64) {
+        enter_key(c, "sha256");
+        return failm(c, "expected 64 lower-case hexadecimal digits");
+    }
+    c->has_sidecar = 1;
+    if (c->skip_bulk) {
+        leave(c, o0);
+        return 1;
+    }
+    if (!c->bin) {
+        snprintf(m, sizeof m, "names the sidecar %s: read results.json with rbs_results_read (from its folder)", file);
+        return failm(c, m);
+    }
+    if (c->blen != bytes) {
+        enter_key(c, "bytes");
+        snprintf(m, sizeof m, "%s is %zu bytes, results.json records %llu: the two files are not from one write", file,
+                 c->blen, bytes);
+        return failm(c, m);
+    }
+    char got[65];
+    rbs_error e2;
+    if (rbs_hash_buffer(c->bin, c->blen, got, &e2) != RBS_OK)
+        return failm(c, e2.msg);
+    if (strcmp(got, hex)) {
+        enter_key(c, "sha256");
+        snprintf(m, sizeof m, "%s has SHA-256 %s, results.json records %s: the two files are not from one write", file,
+                 got, hex);
+        return failm(c, m);
+    }
+    if (c->blen < RBS_RESULTS_SIDECAR_HEADER || memcmp(c->bin, SIDECAR_MAGIC, sizeof SIDECAR_MAGIC) ||
+        c->bin[8] != RBS_RESULTS_SIDECAR_VERSION || c->bin[9] || c->bin[10] || c->bin[11]) {
+        snprintf(m, sizeof m, "%s: not a version %d sidecar (header)", file, RBS_RESULTS_SIDECAR_VERSION);
+        return failm(c, m);
+    }
+    leave(c, o0);
+    return 1;
+}
+
+/* The walk over a loaded tree (takes the reference of root). */
+static int parse_tree(rbs_results **out, json_t *root, const void *bin, size_t bin_len, int flags, const char *name,
+                      rbs_error *err)
+{
     rbs_results *r = NULL;
     int st = rbs_results_new(&r, err);
     if (st != RBS_OK) {
         json_decref(root);
         return st;
     }
-    rd c = {.name = name, .err = err, .st = RBS_OK};
+    rd c = {.name = name, .err = err, .st = RBS_OK, .bin = bin, .blen = bin ? bin_len : 0,
+            .skip_bulk = !!(flags & RBS_RESULTS_SKIP_BULK), .r = r};
     c.path[0] = '\0';
-    if (!read_root(&c, root, r) && c.st == RBS_OK)
+    if (json_is_object(root) && !read_sidecar(&c, root) && c.st == RBS_OK)
+        c.st = rbs_error_set(err, RBS_EPARSE, "%s: invalid results", name);
+    if (c.st == RBS_OK && !read_root(&c, root, r) && c.st == RBS_OK)
         c.st = rbs_error_set(err, RBS_EPARSE, "%s: invalid results", name);
     json_decref(root);
     if (c.st != RBS_OK) {
@@ -1213,7 +1644,35 @@ int rbs_results_parse(rbs_results **out, const char *buf, size_t len, const char
     return RBS_OK;
 }
 
-int rbs_results_read(rbs_results **out, const char *path, rbs_error *err)
+static json_t *load_json(const char *buf, size_t len, const char *name, rbs_error *err)
+{
+    json_error_t je;
+    json_t *root = json_loadb(buf ? buf : "", len, JSON_REJECT_DUPLICATES, &je);
+    if (!root)
+        rbs_error_set(err, RBS_EPARSE, "%s:%d:%d: malformed JSON: %s", name, je.line, je.column, je.text);
+    return root;
+}
+
+int rbs_results_parse_bulk(rbs_results **out, const char *buf, size_t len, const void *bin, size_t bin_len,
+                           int flags, const char *name, rbs_error *err)
+{
+    if (!out || (!buf && len))
+        return rbs_error_set(err, RBS_EINVAL, "rbs_results_parse: bad argument");
+    *out = NULL;
+    if (!name)
+        name = "results.json";
+    json_t *root = load_json(buf, len, name, err);
+    if (!root)
+        return RBS_EPARSE;
+    return parse_tree(out, root, bin, bin_len, flags, name, err);
+}
+
+int rbs_results_parse(rbs_results **out, const char *buf, size_t len, const char *name, rbs_error *err)
+{
+    return rbs_results_parse_bulk(out, buf, len, NULL, 0, 0, name, err);
+}
+
+int rbs_results_read_flags(rbs_results **out, const char *path, int flags, rbs_error *err)
 {
     if (!out || !path)
         return rbs_error_set(err, RBS_EINVAL, "rbs_results_read: bad argument");
@@ -1225,9 +1684,35 @@ int rbs_results_read(rbs_results **out, const char *path, rbs_error *err)
     int st = rbs_file_read(path, (size_t)1 << 32, &buf, &n, err);
     if (st != RBS_OK)
         return st;
-    st = rbs_results_parse(out, buf, n, path, err);
+    json_t *root = load_json(buf, n, path, err);
     free(buf);
+    if (!root)
+        return RBS_EPARSE;
+    /* the sidecar named by the file, from the same folder (a bad name is reported by the walk) */
+    char *bin = NULL;
+    size_t bl = 0;
+    const json_t *sc = json_object_get(root, "sidecar");
+    const char *file = sc ? json_string_value(json_object_get(sc, "file")) : NULL;
+    if (file && plain_name(file) && !(flags & RBS_RESULTS_SKIP_BULK)) {
+        const char *slash = strrchr(path, '/');
+        char bp[RBS_FILE_PATH_MAX + 256];
+        snprintf(bp, sizeof bp, "%.*s%s", slash ? (int)(slash - path + 1) : 0, path, file);
+        rbs_error e2;
+        st = rbs_file_read(bp, (size_t)1 << 34, &bin, &bl, &e2);
+        if (st != RBS_OK) {
+            json_decref(root);
+            return rbs_error_set(err, st, "%s: sidecar.file: %s (the sidecar with the arrays must lie beside it)",
+                                 path, e2.msg);
+        }
+    }
+    st = parse_tree(out, root, bin, bl, flags, path, err);
+    free(bin);
     return st;
+}
+
+int rbs_results_read(rbs_results **out, const char *path, rbs_error *err)
+{
+    return rbs_results_read_flags(out, path, 0, err);
 }
 
 /* ------------------------------------------------------------------------------------------------ */
