@@ -17,10 +17,10 @@ rm -rf "$D"
 mkdir -p "$D"
 now() { date +%s.%N; }
 field() { # FILE KEY: a number of the top-level "timings" object
-    awk -v k="\"$2\":" '/^ "timings"/{t=1} t&&index($0,k){sub(/^[^:]*: */,""); sub(/,$/,""); print; exit}' "$1"
+    python3 tests/results_json.py get "$1" "timings.$2"
 }
 array() { # FILE KEY: the values of a timings array, space separated, 2 decimals
-    awk -v k="\"$2\": \\[" '$0 ~ k {s=1; next} s&&/\]/{exit} s{gsub(/[ ,]/,""); printf "%.2f ", $0}' "$1"
+    python3 -c 'import json,sys; print(" ".join("%.2f" % x for x in json.load(open(sys.argv[1]))["timings"][sys.argv[2]]))' "$1" "$2"
 }
 echo "bench-mpi: $RBS_MPI sweep $V --threads 1 --quiet, on $(nproc) cores, fastest of $REPS; load average now: $(cut -d' ' -f1-3 /proc/loadavg)"
 printf '%-13s %5s %8s %8s %8s %8s  %-18s %-18s %s\n' mode ranks wall[s] speedup sweep[s] speedup "busy/rank [s]" "cpu/rank [s]" "finish[s]"
@@ -42,7 +42,9 @@ for mode in independent continuation; do
             "$sw" "$(awk -v a="$s1" -v b="$sw" 'BEGIN{print a / b}')" "$(array "$out/results.json" rank_busy_seconds)" \
             "$(array "$out/results.json" rank_cpu_seconds)" "$(field "$out/results.json" finish_seconds)"
     done
-    if cmp -s <(awk -f tests/mpi_mask.awk "$D/$mode-n1/results.json") <(awk -f tests/mpi_mask.awk "$D/$mode-n2/results.json"); then
+    if cmp -s <(python3 tests/results_json.py mask-timings "$D/$mode-n1/results.json") \
+        <(python3 tests/results_json.py mask-timings "$D/$mode-n2/results.json") &&
+        cmp -s "$D/$mode-n1/results.bin" "$D/$mode-n2/results.bin"; then
         echo "  $mode: N = 2 results.json identical to N = 1 (timings masked)"
     else
         echo "  $mode: N = 2 results.json DIFFERS from N = 1"; exit 1

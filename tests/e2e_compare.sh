@@ -22,9 +22,9 @@ for ev in critical_speed bifurcation_speed oil_whirl_speed stability_threshold; 
     [ "$n" -eq 2 ] && ok "table has $ev for both methods" || nok "table has $n rows for $ev, expected 2"
 done
 
-# edit helpers (sed on the pretty-printed JSON: one key per line)
-set_event() { # file event value -> sets the first occurrence (vp comes first in the file)
-    awk -v ev="\"$2\": " -v val="$3" 'index($0, ev) && !d { sub(/: .*/, ": " val ","); d = 1 } { print }' "$1"
+# edit helper (results.json is one line: edited through its JSON tree)
+set_event() { # file event value -> sets the vp method's event (vp comes first in the file)
+    python3 "$TOP/tests/results_json.py" set "$1" "methods.vp.events.$2" "$3"
 }
 set_event "$A" critical_speed 333.0 >"$T/base.json"
 set_event "$A" critical_speed 338.5 >"$T/near.json"

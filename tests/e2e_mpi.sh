@@ -2,7 +2,7 @@
 # MPI sweeps: builds the MPI binary with `make MPI=1 mpi-bin` into build/mpi/rbsreport (so
 # build/rbsreport, which the other parts test, is left alone), then runs a coarse sweep with mpirun -n 2 and
 # -n 3 in independent and continuation mode and compares results.json byte for byte (timing fields
-# masked by tests/mpi_mask.awk) and the CSV files with the single-process run; a failing rank must end the
+# masked by tests/results_json.py mask-timings), results.bin and the CSV files with the single-process run; a failing rank must end the
 # job with one message, a non-zero exit and no output. Skips (one "ok - skipped" line) only when mpicc
 # cannot be installed.
 set -u
@@ -23,21 +23,22 @@ RUN="mpirun -q --oversubscribe"
 mpi() { local n=$1; shift; timeout 300 $RUN -n "$n" "$@"; }
 A="--start 90 --stop 1500 --step 100 --revolutions 80 --transient 50 --quiet --threads 1"
 VI=$V/pump-default.ini
-masked() { awk -f "$TOP/tests/mpi_mask.awk" "$1"; }
-same_results() { # DESC DIR_A DIR_B: results.json (masked) and both CSV files identical
+RJ="python3 $TOP/tests/results_json.py"
+masked() { $RJ mask-timings "$1"; }
+same_results() { # DESC DIR_A DIR_B: results.json (masked), results.bin and both CSV files identical
     local d=$1 a=$2 b=$3 f
     masked "$a/results.json" >"$T/a.json" 2>/dev/null; masked "$b/results.json" >"$T/b.json" 2>/dev/null
     if [ ! -s "$T/a.json" ] || [ ! -s "$T/b.json" ]; then nok "$d: results.json missing"; return; fi
     if ! cmp -s "$T/a.json" "$T/b.json"; then nok "$d: results.json differs: $(diff "$T/a.json" "$T/b.json" | head -n 6 | tr '\n' ' ')"; return; fi
-    for f in sweep-vp.csv sweep-traditional.csv; do
+    for f in results.bin sweep-vp.csv sweep-traditional.csv; do
         if ! cmp -s "$a/$f" "$b/$f"; then nok "$d: $f differs"; return; fi
     done
-    ok "$d: results.json (timings masked) and CSV files identical"
+    ok "$d: results.json (timings masked), results.bin and CSV files identical"
 }
 ranks_recorded() { # DIR N: timings.ranks and the per-rank busy array have N entries
     local n b
-    n=$(awk '/^ "timings"/{t=1} t&&/"ranks":/{gsub(/[^0-9]/,""); print; exit}' "$1/results.json")
-    b=$(awk '/"rank_busy_seconds": \[$/{s=1; next} s&&/\]/{exit} s{c++} END{print c+0}' "$1/results.json")
+    n=$($RJ get "$1/results.json" timings.ranks)
+    b=$(python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))["timings"]["rank_busy_seconds"]))' "$1/results.json")
     if [ "$n" = "$2" ] && [ "$b" = "$2" ]; then ok "mpirun -n $2: timings.ranks $n and $b per-rank busy times recorded"
     else nok "mpirun -n $2: timings.ranks '$n', $b busy entries, expected $2"; fi
 }

@@ -18,20 +18,18 @@ sweep() { # DIR [options...]: sweep pump-default into DIR
     local out=$1; shift
     "$RBS" sweep "$V/pump-default.ini" -o "$out" $COARSE "$@" >"$out.out" 2>"$out.err"
 }
-# value of KEY in the methods block of METHOD (vp | traditional) of a pretty-printed results.json
+RJ="python3 $TOP/tests/results_json.py"
+# value of KEY of METHOD (vp | traditional): an event (methods.<m>.events.KEY) or a method field
 method_value() { # file method key
-    awk -v m="  \"$2\": {" -v k="\"$3\": " '
-        /^ "methods": \{/ { inm = 1 }
-        inm && index($0, m) == 1 { cur = 1; next }
-        inm && /^  "[a-z]+": \{/ { cur = 0 }
-        cur && index($0, k) { v = $0; sub(/.*": /, "", v); sub(/,$/, "", v); print v; exit }' "$1"
+    $RJ get "$1" "methods.$2.events.$3" 2>/dev/null || $RJ get "$1" "methods.$2.$3"
 }
-# results.json without its "timings" object (the only part allowed to depend on the thread count)
-strip_timings() { awk '/^ "timings": \{/ { skip = 1 } !skip { print } skip && /^ \},?$/ { skip = 0 }' "$1"; }
+# results.json without its "timings" object (the only part allowed to depend on the thread count), in the
+# canonical layout of tests/results_json.py (one key per line, every double printed exactly)
+strip_timings() { $RJ strip-timings "$1"; }
 
 # ---- a coarse sweep, 2 threads ----
 if sweep "$T/c2" --threads 2; then ok "coarse sweep of pump-default (2 threads) exits 0"; else nok "coarse sweep failed: $(head -c 300 "$T/c2.err")"; fi
-for f in results.json sweep-vp.csv sweep-traditional.csv; do
+for f in results.json results.bin sweep-vp.csv sweep-traditional.csv; do
     [ -s "$T/c2/$f" ] && ok "writes $f" || nok "no $f"
 done
 left=$(find "$T/c2" -name '.*' -type f | wc -l)
@@ -63,6 +61,8 @@ else
     nok "results.json differs between 1 and 2 threads: $(cmp "$T/c1.json" "$T/c2.json" 2>&1 | head -c 200)"
 fi
 grep -q '"timings"' "$T/c1.json" && nok "timings not cut out" || ok "only the timings object was cut out for the comparison"
+cmp -s "$T/c1/results.bin" "$T/c2/results.bin" && ok "results.bin byte-identical for 1 and 2 threads ($(wc -c <"$T/c1/results.bin") bytes)" \
+    || nok "results.bin differs between 1 and 2 threads"
 cmp -s "$T/c1/results.json" "$T/c2/results.json" && nok "unmasked files identical: thread count not recorded" \
     || ok "unmasked files differ (timings, thread count recorded)"
 for m in vp traditional; do
@@ -167,3 +167,40 @@ expect_exit 2 "missing variant file" "$RBS" sweep "$T/none.ini" -o "$T/bad"
 expect_err 'none\.ini' "missing file named in the error"
 expect_exit 2 "unknown option" "$RBS" sweep "$V/pump-default.ini" -o "$T/bad" --warp 9
 [ ! -e "$T/bad" ] && ok "failed sweeps write nothing" || nok "a failed sweep wrote $(ls "$T/bad")"
+
+# ---- hand-edited results: values checked on reading (render exits 2 naming the JSON path) ----
+mkdir -p "$T/edit"
+cp "$T/vp/results.bin" "$T/edit/results.bin"
+for v in -500 1e300; do
+    $RJ set "$T/vp/results.json" methods.vp.events.bifurcation_speed "$v" >"$T/edit/results.json"
+    expect_exit 2 "render of results.json with bifurcation_speed $v" "$RBS" render "$T/edit/results.json" -o "$T/edit/r.pdf"
+    [ "$v" = -500 ] && pat=-500 || pat='1e\+300'
+    expect_err "results\.json: methods\.vp\.events\.bifurcation_speed: $pat rad/s is outside the sweep 90 \.\. 190 rad/s" \
+        "bifurcation_speed $v: the message names the JSON path and the sweep"
+done
+[ ! -e "$T/edit/r.pdf" ] && ok "no report written from the edited results" || nok "a report was written from invalid results"
+$RJ set "$T/vp/results.json" methods.vp.speeds[1].speed 90 >"$T/edit/results.json"
+expect_exit 2 "render of results.json with two speeds 90" "$RBS" render "$T/edit/results.json" -o "$T/edit/r.pdf"
+expect_err 'methods\.vp\.speeds\[1\]\.speed: 90 rad/s after 90 rad/s: the speeds must ascend' "speeds not ascending named"
+$RJ set "$T/vp/results.json" methods.vp.speeds[0].amplitude.y1 -0.25 >"$T/edit/results.json"
+expect_exit 2 "render of results.json with a negative amplitude" "$RBS" render "$T/edit/results.json" -o "$T/edit/r.pdf"
+expect_err 'methods\.vp\.speeds\[0\]\.amplitude\.y1: -0\.25: an amplitude must be >= 0' "negative amplitude named"
+# the sidecar must be the one results.json names
+cp "$T/vp/results.json" "$T/edit/results.json"
+expect_exit 0 "render of the unedited copy (results.json and results.bin)" "$RBS" render "$T/edit/results.json" -o "$T/edit/r.pdf"
+printf 'x' >>"$T/edit/results.bin"
+expect_exit 2 "render with a results.bin one byte longer" "$RBS" render "$T/edit/results.json" -o "$T/edit/r2.pdf"
+expect_err 'sidecar\.bytes: results\.bin is [0-9]+ bytes, results\.json records [0-9]+' "longer sidecar: lengths named"
+python3 - "$T/edit/results.bin" <<'PY'
+import sys
+p = sys.argv[1]
+b = bytearray(open(p, "rb").read()[:-1])
+b[100] ^= 1
+open(p, "wb").write(b)
+PY
+expect_exit 2 "render with one bit of results.bin flipped" "$RBS" render "$T/edit/results.json" -o "$T/edit/r2.pdf"
+expect_err 'sidecar\.sha256: results\.bin has SHA-256 [0-9a-f]{64}, results\.json records' "changed sidecar: SHA-256 named"
+rm "$T/edit/results.bin"
+expect_exit 2 "render without results.bin" "$RBS" render "$T/edit/results.json" -o "$T/edit/r2.pdf"
+expect_err 'sidecar\.file: .*results\.bin' "missing sidecar named"
+expect_exit 0 "compare reads the events without the sidecar" "$RBS" compare "$T/edit/results.json" "$T/vp/results.json"
