@@ -10,6 +10,7 @@
 
 #include <dirent.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,6 +20,7 @@
 #include <jansson.h>
 
 #include "rbs/criteria.h"
+#include "rbs/hash.h"
 #include "rbs/model.h"
 #include "rbs/result_fields.h"
 #include "rbs/results.h"
@@ -816,6 +818,189 @@ static void test_criteria_none(void **state)
     rbs_results_free(r);
 }
 
+/* ---- values checked on reading: events and speeds inside the sweep (90 .. 160 rad/s), amplitudes >= 0 ---- */
+static void test_value_checks(void **state)
+{
+    (void)state;
+    expect_error("\"critical_speed\": 131.0", "\"critical_speed\": -500",
+                 "results.json: methods.vp.events.critical_speed: -500 rad/s is outside the sweep 90 .. 160 rad/s");
+    expect_error("\"critical_speed\": 131.0", "\"critical_speed\": 1e300",
+                 "results.json: methods.vp.events.critical_speed: 1e+300 rad/s is outside the sweep 90 .. 160 rad/s");
+    expect_error("\"critical_speed\": 130.0", "\"critical_speed\": 160.5",
+                 "results.json: methods.traditional.events.critical_speed: 160.5 rad/s is outside the sweep");
+    expect_error("\"linear_critical_speed\": 131.25", "\"linear_critical_speed\": 1000",
+                 "results.json: methods.traditional.linear_critical_speed: 1000 rad/s is outside the sweep 90 .. 160 rad/s");
+    expect_error("\"coastdown_return_speed\": 123.375", "\"coastdown_return_speed\": 80",
+                 "methods.traditional.coastdown_return_speed: 80 rad/s is outside the sweep 90 .. 160 rad/s");
+    expect_error("\"coastdown_lowest_speed\": 160.0", "\"coastdown_lowest_speed\": 161.5",
+                 "methods.traditional.coastdown_lowest_speed: 161.5 rad/s is outside the sweep");
+    expect_error("\"hysteresis_width\": 36.625", "\"hysteresis_width\": 70.5",
+                 "methods.traditional.hysteresis_width: 70.5 rad/s: a width between two speeds of the sweep 90 .. 160 "
+                 "rad/s is at most 70 rad/s");
+    expect_error("\"hysteresis_width\": 36.625", "\"hysteresis_width\": -1e300", "hysteresis_width: -1e+300 rad/s");
+    expect_error("\"speed\": 160.0", "\"speed\": 170.5",
+                 "results.json: methods.vp.speeds[1].speed: 170.5 rad/s is outside the sweep 90 .. 160 rad/s");
+    expect_error("\"speed\": 160.0", "\"speed\": 90.0",
+                 "results.json: methods.vp.speeds[1].speed: 90 rad/s after 90 rad/s: the speeds must ascend");
+    expect_error("\"speed\": 90.0", "\"speed\": -3", "methods.vp.speeds[0].speed: -3 rad/s is outside the sweep");
+    expect_error("\"amplitude\": {\"x1\": ", "\"amplitude\": {\"x1\": -1, \"x1_was\": ",
+                 "results.json: methods.vp.speeds[0].amplitude.x1: -1: an amplitude must be >= 0");
+    expect_error("\"component_1x\": {\"y1\": 0.01", "\"component_1x\": {\"y1\": -0.01",
+                 "methods.vp.speeds[0].component_1x.y1: -0.01: an amplitude must be >= 0");
+    expect_error("\"component_half\": {\"y1\": ", "\"component_half\": {\"y1\": -2, \"was\": ",
+                 "methods.vp.speeds[0].component_half.y1: -2: an amplitude must be >= 0");
+    expect_error("\"spectrum_y1\": [0.", "\"spectrum_y1\": [-0.",
+                 "methods.vp.speeds[0].spectrum_y1[0]: -0.1111");
+    expect_error("\"start\": 90.0", "\"start\": 170.0", "results.json: sweep: start 170, stop 160, step 70 rad/s: need "
+                 "0 < start <= stop and step > 0");
+    expect_error("\"step\": 70.0", "\"step\": 0", "sweep: start 90, stop 160, step 0 rad/s");
+    /* null stays allowed for events and amplitudes (NaN): the fixture has both, and a value at either end
+     * of the sweep is inside it */
+    rbs_results *r = make_results();
+    r->methods[RBS_METHOD_VP].events[RBS_EV_OIL_WHIRL].value = 160.0;
+    r->methods[RBS_METHOD_VP].events[RBS_EV_STABILITY].value = 90.0;
+    r->methods[RBS_METHOD_TRAD].hysteresis_width = -70.0;
+    char *a = dump(r, 0);
+    rbs_results *q = NULL;
+    rbs_error err;
+    if (rbs_results_parse(&q, a, strlen(a), "ends.json", &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    assert_true(q->methods[RBS_METHOD_VP].events[RBS_EV_OIL_WHIRL].value == 160.0);
+    rbs_results_free(q);
+    free(a);
+    /* the coast-down branch descends */
+    a = dump(r, 0);
+    json_error_t je;
+    json_t *root = json_loads(a, 0, &je);
+    assert_non_null(root);
+    json_t *cs = json_object_get(json_object_get(json_object_get(json_object_get(root, "methods"), "traditional"),
+                                                 "coastdown"), "speeds");
+    assert_int_equal(json_array_size(cs), 1);
+    assert_int_equal(json_array_append_new(cs, json_deep_copy(json_array_get(cs, 0))), 0);
+    char *t = json_dumps(root, JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(17));
+    json_decref(root);
+    assert_int_equal(rbs_results_parse(&q, t, strlen(t), "results.json", &err), RBS_EPARSE);
+    assert_non_null(strstr(err.msg, "results.json: methods.traditional.coastdown.speeds[1].speed: 160 rad/s after 160 "
+                                    "rad/s: the speeds must descend"));
+    free(t);
+    free(a);
+    rbs_results_free(r);
+}
+
+/* the split form in memory: the sidecar must match its record; references must lie inside it */
+static void expect_bulk_error(const char *json, size_t jl, const unsigned char *bin, size_t bl, const char *expect)
+{
+    rbs_results *q = NULL;
+    rbs_error err;
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_results_parse_bulk(&q, json, jl, bin, bl, 0, "results.json", &err), RBS_EPARSE);
+    assert_null(q);
+    if (!strstr(err.msg, expect))
+        fail_msg("message \"%s\" does not contain \"%s\"", err.msg, expect);
+}
+
+/* json with the first `from` replaced by `to` (malloc'ed) */
+static char *subst(const char *s, const char *from, const char *to)
+{
+    const char *at = strstr(s, from);
+    if (!at)
+        fail_msg("pattern not found: %s", from);
+    size_t nf = strlen(from), nt = strlen(to), n = strlen(s);
+    char *t = malloc(n - nf + nt + 1);
+    memcpy(t, s, (size_t)(at - s));
+    memcpy(t + (at - s), to, nt);
+    memcpy(t + (at - s) + nt, at + nf, n - (size_t)(at - s) - nf + 1);
+    return t;
+}
+
+static void test_sidecar(void **state)
+{
+    (void)state;
+    rbs_results *r = make_results();
+    char *js = NULL;
+    unsigned char *bin = NULL;
+    size_t jl = 0, bl = 0;
+    rbs_error err;
+    assert_int_equal(rbs_results_dumps_bulk(r, 0, "results.bin", &js, &jl, &bin, &bl, &err), RBS_OK);
+    /* 2 methods x 2 speeds x (3 x 8 Poincare + 2 x 5 spectrum), 2 histories x 8 x 8, the coast-down speed
+     * (4 x 8 + 2 x 5): every bulky double once, after the 16-byte header */
+    assert_int_equal(bl, 16 + 8 * (4 * (24 + 10) + 2 * 64 + (32 + 10)));
+    /* the first double (vp speed 90, Poincare point 0, x1) little-endian */
+    const double p0 = r->methods[RBS_METHOD_VP].speeds[0].poincare[0];
+    uint64_t u;
+    memcpy(&u, &p0, sizeof u);
+    for (int j = 0; j < 8; j++)
+        assert_int_equal(bin[16 + j], (unsigned char)(u >> (8 * j)));
+    /* the infinity in the fixture's spectrum_y2 is stored as NaN (null in the inline form) */
+    rbs_results *q = NULL;
+    if (rbs_results_parse_bulk(&q, js, jl, bin, bl, 0, "results.json", &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    assert_true(isnan(q->methods[0].speeds[0].spectrum_y2[2]));
+    assert_true(q->methods[1].hist[0].data[63] == r->methods[1].hist[0].data[63]);
+    rbs_results_free(q);
+    /* SKIP_BULK: no sidecar needed, the arrays are empty, the rest is there */
+    assert_int_equal(rbs_results_parse_bulk(&q, js, jl, NULL, 0, RBS_RESULTS_SKIP_BULK, "results.json", &err), RBS_OK);
+    assert_int_equal(q->methods[0].speeds[1].n_poincare, 0);
+    assert_null(q->methods[0].speeds[1].poincare);
+    assert_int_equal(q->methods[0].speeds[1].n_spectrum, 0);
+    assert_int_equal(q->methods[1].hist[0].n, 0);
+    assert_true(q->methods[0].events[RBS_EV_CRITICAL].value == 130.0);
+    assert_int_equal(q->methods[0].speeds[1].period, 3);
+    rbs_results_free(q);
+    /* without the sidecar's bytes */
+    expect_bulk_error(js, jl, NULL, 0, "results.json: sidecar: names the sidecar results.bin");
+    assert_int_equal(rbs_results_parse(&q, js, jl, "results.json", &err), RBS_EPARSE);
+    /* a sidecar of another length, or with other bytes */
+    expect_bulk_error(js, jl, bin, bl - 8, "results.json: sidecar.bytes: results.bin is");
+    unsigned char *b2 = malloc(bl);
+    memcpy(b2, bin, bl);
+    b2[bl / 2] ^= 0x10;
+    expect_bulk_error(js, jl, b2, bl, "results.json: sidecar.sha256: results.bin has SHA-256 ");
+    /* a damaged header or an infinity, with a matching hash: still refused */
+    char hex[65], oldhex[65];
+    assert_int_equal(rbs_hash_buffer(bin, bl, oldhex, &err), RBS_OK);
+    memcpy(b2, bin, bl);
+    b2[3] = 'X';
+    assert_int_equal(rbs_hash_buffer(b2, bl, hex, &err), RBS_OK);
+    char *t = subst(js, oldhex, hex);
+    expect_bulk_error(t, strlen(t), b2, bl, "sidecar: results.bin: not a version 1 sidecar (header)");
+    free(t);
+    memcpy(b2, bin, bl);
+    const double inf = INFINITY;
+    memcpy(&u, &inf, sizeof u);
+    for (int j = 0; j < 8; j++)
+        b2[16 + 8 + j] = (unsigned char)(u >> (8 * j));
+    assert_int_equal(rbs_hash_buffer(b2, bl, hex, &err), RBS_OK);
+    t = subst(js, oldhex, hex);
+    expect_bulk_error(t, strlen(t), b2, bl, "methods.vp.speeds[0].poincare[0][1]: infinite (sidecar byte 24)");
+    free(t);
+    free(b2);
+    /* references outside the sidecar, misaligned, or not whole rows */
+    t = subst(js, "\"offset\": 16,", "\"offset\": 99999999,");
+    expect_bulk_error(t, strlen(t), bin, bl, "methods.vp.speeds[0].poincare: offset 99999999, count 24: not 8-byte "
+                                             "aligned data inside the sidecar");
+    free(t);
+    t = subst(js, "\"offset\": 16,", "\"offset\": 20,");
+    expect_bulk_error(t, strlen(t), bin, bl, "offset 20, count 24: not 8-byte aligned");
+    free(t);
+    t = subst(js, "\"offset\": 16, \"count\": 24", "\"offset\": 16, \"count\": 23");
+    expect_bulk_error(t, strlen(t), bin, bl, "methods.vp.speeds[0].poincare: count 23 is not a positive multiple of 8");
+    free(t);
+    t = subst(js, "\"file\": \"results.bin\"", "\"file\": \"../results.bin\"");
+    expect_bulk_error(t, strlen(t), bin, bl, "sidecar.file: must be a plain file name");
+    free(t);
+    t = subst(js, "\"version\": 1", "\"version\": 2");
+    expect_bulk_error(t, strlen(t), bin, bl, "sidecar.version: 2: this reader knows version 1");
+    free(t);
+    /* a reference in a file that names no sidecar */
+    t = subst(js, "\"sidecar\": {", "\"sidecar_was\": {");
+    expect_bulk_error(t, strlen(t), bin, bl, "methods.vp.speeds[0].poincare: refers to the sidecar, but the file names none");
+    free(t);
+    free(js);
+    free(bin);
+    rbs_results_free(r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -826,6 +1011,8 @@ int main(void)
         cmocka_unit_test(test_criteria_roundtrip), cmocka_unit_test(test_criteria_errors),
         cmocka_unit_test(test_criteria_none),
         cmocka_unit_test(test_coastdown_optional),
+        cmocka_unit_test(test_value_checks),
+        cmocka_unit_test(test_sidecar),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -927,12 +927,11 @@ static int get_bulk(rd *c, const json_t *obj, const char *key, size_t cols, doub
             u = (u << 8) | p[j];
         memcpy(&x[i], &u, sizeof u);
         if (isinf(x[i]) || (isnan(x[i]) && !nullable)) {
+            enter_index(c, cols ? i / w : i);
             if (cols)
-                snprintf(m, sizeof m, "[%zu][%zu] (sidecar byte %llu): %s", i / w, i % w,
-                         off + 8ull * i, isinf(x[i]) ? "infinite" : "not a number");
-            else
-                snprintf(m, sizeof m, "[%zu] (sidecar byte %llu): %s", i, off + 8ull * i,
-                         isinf(x[i]) ? "infinite" : "not a number");
+                enter_index(c, i % w);
+            snprintf(m, sizeof m, "%s (sidecar byte %llu)", isinf(x[i]) ? "infinite" : "not a number",
+                     off + 8ull * i);
             free(x);
             return failm(c, m);
         }
