@@ -3,13 +3,17 @@
  * Prints wall and CPU time per method, RHS evaluations per revolution and per second, ns per RHS
  * evaluation (whole-solver and isolated RHS calls), peak memory (getrusage), the speed-up from 1 to 2
  * threads, and the same figures for the naive path (VP surfaces evaluated directly — RBF sums and Childs'
- * formulas at every RHS call — and no early end of the transient). Timings only: nothing is asserted. */
+ * formulas at every RHS call — and no early end of the transient), and the time to write and read the
+ * default job's results (results.json + results.bin, best of 3; the sizes of both files and of the inline
+ * form). Timings only: nothing is asserted; on a shared machine they are upper bounds. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <time.h>
+#include <unistd.h>
 
 #include "rbs/cli.h"
 #include "rbs/results.h"
@@ -22,6 +26,54 @@ static double wall(void)
     struct timespec t;
     clock_gettime(CLOCK_MONOTONIC, &t);
     return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+static double file_mb(const char *path)
+{
+    struct stat st;
+    return stat(path, &st) == 0 ? (double)st.st_size / 1e6 : NAN;
+}
+
+/* Write and read the results as the job does (rbs_results_write / rbs_results_read into a temporary
+ * folder), best of 3 each; and the inline form's size (every array in results.json) for comparison. */
+static void results_io(const rbs_results *r)
+{
+    char dir[] = "/tmp/rbs_bench_results.XXXXXX", path[64], bin[64];
+    if (!mkdtemp(dir))
+        return;
+    snprintf(path, sizeof path, "%s/results.json", dir);
+    snprintf(bin, sizeof bin, "%s/results.bin", dir);
+    rbs_error err;
+    double tw = INFINITY, tr = INFINITY, ti = INFINITY;
+    size_t inl = 0;
+    for (int k = 0; k < 3; k++) {
+        double t0 = wall();
+        if (rbs_results_write(r, path, 0, &err) != RBS_OK) {
+            fprintf(stderr, "bench: %s\n", err.msg);
+            break;
+        }
+        double t1 = wall();
+        rbs_results *q = NULL;
+        if (rbs_results_read(&q, path, &err) != RBS_OK) {
+            fprintf(stderr, "bench: %s\n", err.msg);
+            break;
+        }
+        double t2 = wall();
+        rbs_results_free(q);
+        char *s = NULL;
+        double t3 = wall();
+        if (rbs_results_dumps(r, 0, &s, &inl, &err) == RBS_OK)
+            ti = fmin(ti, wall() - t3);
+        free(s);
+        tw = fmin(tw, t1 - t0);
+        tr = fmin(tr, t2 - t1);
+    }
+    printf("  results: write %.3f s, read %.3f s (best of 3): results.json %.2f MB + results.bin %.2f MB; the inline "
+           "form (all in results.json) would be %.2f MB, serialised in %.3f s\n",
+           tw, tr, file_mb(path), file_mb(bin), (double)inl / 1e6, ti);
+    unlink(path);
+    unlink(bin);
+    rmdir(dir);
 }
 
 static int run(const rbs_variant *v, unsigned threads, int fast, int early, const char *label, double *wall_out)
@@ -61,6 +113,8 @@ static int run(const rbs_variant *v, unsigned threads, int fast, int early, cons
                1e9 * M->cpu_seconds / (double)M->rhs_evals);
     }
     printf("  VP / traditional CPU time: %.2f\n", cpu[RBS_METHOD_VP] / cpu[RBS_METHOD_TRAD]);
+    if (threads == 2 && fast && early)
+        results_io(r); /* the default job's results */
     printf("  events vp: critical %.1f bifurcation %.1f oil whirl %.1f threshold %.1f; traditional: %.1f %.1f %.1f %.1f\n",
            r->methods[1].events[0].value, r->methods[1].events[1].value, r->methods[1].events[2].value,
            r->methods[1].events[3].value, r->methods[0].events[0].value, r->methods[0].events[1].value,
