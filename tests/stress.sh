@@ -152,7 +152,7 @@ one() {
         python3 - "$dir" "$cmd" "$rc" "$tag" <<'PY'
 import json, math, os, sys
 d, cmd, rc, tag = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4]
-setf = ["results.json", "sweep-vp.csv", "sweep-traditional.csv"] + (["report.pdf"] if cmd == "run" else [])
+setf = ["results.json", "results.bin", "sweep-vp.csv", "sweep-traditional.csv"] + (["report.pdf"] if cmd == "run" else [])
 have = [f for f in setf if os.path.exists(os.path.join(d, f))]
 tmp = [f for f in (os.listdir(d) if os.path.isdir(d) else []) if f.startswith(".") and f not in (".", "..")]
 if rc == 137:

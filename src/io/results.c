@@ -3,25 +3,46 @@
  * CSV tables.
  *
  * Method
- *   Writer: builds one jansson tree with keys inserted in a fixed order and dumps it with
- *   JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(17) | JSON_INDENT(1), so the same results give the same
- *   bytes and every double round-trips exactly (17 significant digits, strtod on the way back).
- *   Non-finite numbers are never written as numbers: they become null (events also carry a
- *   "<key>_reason" string beside the null). The file is written atomically: a temporary
- *   DIR/.NAME.XXXXXX from mkstemp in the destination folder, write, fsync, rename; on any failure the
- *   temporary file is unlinked and nothing is left behind.
+ *   The record is two files. results.json stays the complete, documented, self-describing record (every
+ *   key named, units in the keys' documentation, the verdict, the settings), so a person or a script can
+ *   read it as JSON; the bulky numeric arrays (each speed's Poincare points and spectra, run-up and
+ *   coast-down, and each method's histories: about 90 % of the numbers) go to the sidecar results.bin
+ *   beside it as little-endian IEEE-754 binary64 after a 16-byte header ("RBSBULK" NUL, version, 0).
+ *   Why: the values are genuinely 16-17 significant digits, so shortest round-trip printing saves little
+ *   and text costs ~24 bytes per double against 8 (the default job: 1.0 MB + 7.7 MB instead of ~30 MB
+ *   indented), and strtod of millions of numbers was the reader's main cost. In results.json such an array
+ *   is {"offset": BYTES, "count": DOUBLES}; the top-level "sidecar" object names the file, its format,
+ *   version, byte length and SHA-256 (libcrypto, rbs/hash.h), and the reader checks all of them before
+ *   using an array, so a results.json beside the results.bin of another write is refused. Non-finite
+ *   sidecar values are stored as the quiet NaN (null in JSON), so the inline form (rbs_results_dumps: every
+ *   array in the JSON, as older files were) and the split form read to the same record.
+ *   Writer: builds one jansson tree with keys inserted in a fixed order and dumps it on one line with
+ *   JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(17) (no indentation: it was a third of the bytes; jansson's
+ *   ", " and ": " separators kept, so grep patterns such as "motion": "period-1" still work), so the same
+ *   results give the same bytes and every double round-trips exactly (17 significant digits, strtod on
+ *   the way back). Non-finite numbers are never written as numbers: they become null (events also carry a
+ *   "<key>_reason" string beside the null). Both files are written atomically (rbs_file_write: a
+ *   temporary file in the destination folder, fsync, rename), the sidecar first; in a results folder both
+ *   are members of the set swapped as a whole (src/cli/job.c).
  *   Reader: json_loadb, then a walk that keeps the JSON path of the value being read, so every
  *   missing or mistyped field is an error naming it, e.g.
  *   "results.json: methods.vp.speeds[3].amplitude.x1: expected a number, found string".
+ *   Values are then checked against the sweep: events, the linearised critical speed and the coast-down
+ *   speeds null or inside [start, stop], the hysteresis width at most stop - start, speeds inside and in
+ *   run order, amplitudes and spectra null or >= 0 ("methods.vp.events.bifurcation_speed: -500 rad/s is
+ *   outside the sweep 90 .. 1500 rad/s"): a hand-edited file cannot reach the renderer with values
+ *   no table or figure can place.
  *   Keys the reader does not know are ignored (newer writers may add fields). Keys added later are
- *   optional on reading (sweep.coastdown, methods.<m>.coastdown, real_opt method fields), so files of
- *   earlier versions still read; within them every field is required as usual.
- *   write -> read -> write is byte-identical (tests/test_results.c).
+ *   optional on reading (the sidecar, sweep.coastdown, methods.<m>.coastdown, real_opt method fields), so
+ *   files of earlier versions still read; within them every field is required as usual.
+ *   write -> read -> write is byte-identical, both files (tests/test_results.c, tests/fuzz/fuzz_results.c).
  *   The fixed fields of a speed and a method are not named here: the writer, the reader and the CSV
  *   walk the rows of RBS_SPEED_FIELDS and RBS_METHOD_FIELDS (rbs/result_fields.h, as data from
- *   rbs_speed_fields() and rbs_method_fields()).
+ *   rbs_speed_fields() and rbs_method_fields()); the value checks pick rows by member name
+ *   (METHOD_SPEED_MEMBERS, SPEED_MAGNITUDE_MEMBERS).
  *
- * References: jansson 2.14 API (json_dumps flags, json_loadb, json_error_t); POSIX mkstemp/fsync/rename. */
+ * References: jansson 2.14 API (json_dumps flags, json_loadb, json_error_t); IEEE 754-2008 binary64;
+ * OpenSSL EVP SHA-256 (rbs_hash_buffer); POSIX mkstemp/fsync/rename. */
 #include "rbs/results.h"
 
 #include <errno.h>
