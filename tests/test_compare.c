@@ -258,7 +258,7 @@ static void test_files(void **state)
     char pa[256], pb[256];
     snprintf(pa, sizeof pa, "%s/a.json", dir);
     snprintf(pb, sizeof pb, "%s/missing.json", dir);
-    rbs_results *a = make(6, 0);
+    rbs_results *a = make(70, 0); /* 100 .. 790 rad/s: the events (330, 750) inside the sweep, as the reader checks */
     rbs_error err;
     rbs_error_clear(&err);
     assert_int_equal(rbs_results_write(a, pa, 1, &err), RBS_OK);
@@ -277,7 +277,9 @@ static void test_files(void **state)
     assert_non_null(strstr(err.msg, "tool_version"));
     unlink(pa);
     unlink(pb);
-    rmdir(dir);
+    snprintf(pa, sizeof pa, "%s/a.bin", dir); /* results.json's sidecar */
+    unlink(pa);
+    assert_int_equal(rmdir(dir), 0);
     rbs_results_free(a);
 }
 
