@@ -48,7 +48,7 @@ expect_exit 3 "an event that disappeared is a regression" "$RBS" compare "$A" "$
 expect_out 'REGRESSION: disappeared' "disappeared flagged"
 
 # a motion-type change at a common speed
-awk '/"motion": "period-1"/ && !d { sub(/period-1/, "chaotic"); d = 1 } { print }' "$A" >"$T/motion.json"
+python3 "$TOP/tests/results_json.py" set "$A" 'methods.vp.speeds[0].motion' '"chaotic"' >"$T/motion.json" # 90 rad/s: period-1
 expect_exit 3 "motion type changed at one speed: regression" "$RBS" compare "$T/motion.json" "$A"
 expect_out 'motion at 90\.0 +chaotic +period-1 .*motion type changed' "motion change listed with speed and both types"
 

@@ -37,7 +37,7 @@ vg "coeffs --json" 0 coeffs $V/pump-default.ini --speed 300 --ecc 0.2 --json
 vg "sweep (4 speeds, one thread)" 0 sweep $V/pump-default.ini --start 90 --stop 400 --step 100 --revolutions 40 \
     --transient 20 --threads 1 --quiet -o "$T/a"
 vg "compare identical" 0 compare "$T/a/results.json" "$T/a/results.json"
-awk '/"motion": "period-1"/ && !d { sub(/period-1/, "chaotic"); d = 1 } { print }' "$T/a/results.json" >"$T/m.json"
+python3 tests/results_json.py set "$T/a/results.json" 'methods.vp.speeds[0].motion' '"chaotic"' >"$T/m.json"
 vg "compare with a regression" 3 compare "$T/m.json" "$T/a/results.json"
 printf '[rotor]\nm1 = -3\n' >"$T/bad.ini"
 vg "variant out of range" 2 simulate "$T/bad.ini" --speed 300
