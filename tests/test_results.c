@@ -10,6 +10,7 @@
 
 #include <dirent.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -19,6 +20,7 @@
 #include <jansson.h>
 
 #include "rbs/criteria.h"
+#include "rbs/hash.h"
 #include "rbs/model.h"
 #include "rbs/periodic.h"
 #include "rbs/result_fields.h"
@@ -80,10 +82,10 @@ static rbs_results *make_results(void)
         M->wall_seconds = 0.5 + m;
         M->cpu_seconds = 0.7 + m;
         M->rhs_evals = 123456789UL + (unsigned long)m;
-        M->linear_critical = m ? NAN : 301.25;
-        M->events[RBS_EV_CRITICAL].value = 300.0 + m;
+        M->linear_critical = m ? NAN : 131.25; /* inside the sweep 90 .. 160 */
+        M->events[RBS_EV_CRITICAL].value = 130.0 + m;
         snprintf(M->events[RBS_EV_CRITICAL].rule, 256, "largest 1x");
-        snprintf(M->events[RBS_EV_CRITICAL].evidence, 512, "peak 0.5 at 300");
+        snprintf(M->events[RBS_EV_CRITICAL].evidence, 512, "peak 0.5 at 130");
         snprintf(M->events[RBS_EV_BIFURCATION].reason, 256, "period-1 over the whole range");
         for (size_t i = 0; i < 2; i++) {
             rbs_speed_result *s = &M->speeds[i];
@@ -198,9 +200,16 @@ static void test_roundtrip_bytes(void **state)
     (void)state;
     char dir[] = "/tmp/rbs_test_results.XXXXXX";
     assert_non_null(mkdtemp(dir));
-    char p1[256], p2[256];
-    snprintf(p1, sizeof p1, "%s/a.json", dir);
-    snprintf(p2, sizeof p2, "%s/b.json", dir);
+    /* two folders, the same file names: results.json records its sidecar's name */
+    char d1[256], d2[256], p1[300], p2[300], b1[300], b2[300];
+    snprintf(d1, sizeof d1, "%s/a", dir);
+    snprintf(d2, sizeof d2, "%s/b", dir);
+    assert_int_equal(mkdir(d1, 0755), 0);
+    assert_int_equal(mkdir(d2, 0755), 0);
+    snprintf(p1, sizeof p1, "%s/results.json", d1);
+    snprintf(p2, sizeof p2, "%s/results.json", d2);
+    snprintf(b1, sizeof b1, "%s/results.bin", d1);
+    snprintf(b2, sizeof b2, "%s/results.bin", d2);
     rbs_results *r = make_results();
     rbs_error err;
     assert_int_equal(rbs_results_write(r, p1, 0, &err), RBS_OK);
@@ -209,10 +218,27 @@ static void test_roundtrip_bytes(void **state)
     if (st != RBS_OK)
         fail_msg("%s", err.msg);
     assert_int_equal(rbs_results_write(q, p2, 0, &err), RBS_OK);
-    size_t n1, n2;
+    size_t n1, n2, m1, m2;
     char *a = slurp(p1, &n1), *b = slurp(p2, &n2);
     assert_int_equal(n1, n2);
     assert_memory_equal(a, b, n1);
+    char *ba = slurp(b1, &m1), *bb = slurp(b2, &m2);
+    assert_int_equal(m1, m2);
+    assert_memory_equal(ba, bb, m1);
+    /* the sidecar: header, then the bulky arrays as little-endian binary64; results.json names it */
+    assert_memory_equal(ba, "RBSBULK\0\1\0\0\0\0\0\0\0", 16);
+    assert_non_null(strstr(a, "\"sidecar\": {\"file\": \"results.bin\""));
+    assert_true(strchr(a, '\n') == a + n1 - 1); /* one line */
+    assert_non_null(strstr(a, "\"poincare\": {\"offset\": "));
+    /* the inline form reads to the same record */
+    char *in = dump(q, 0), *in0 = dump(r, 0);
+    assert_string_equal(in, in0);
+    free(in);
+    free(in0);
+    free(ba);
+    free(bb);
+    unlink(b1);
+    unlink(b2);
     /* values survive exactly */
     assert_true(q->seal_shaft_ratio == r->seal_shaft_ratio);
     assert_true(q->methods[1].speeds[1].poincare[5] == r->methods[1].speeds[1].poincare[5]);
@@ -241,7 +267,7 @@ static void test_roundtrip_bytes(void **state)
     assert_null(qv->coast);
     assert_int_equal(qv->n_coast, 0);
     assert_true(isnan(qv->coastdown_return) && isnan(qv->hysteresis_width) && isnan(qv->coastdown_lowest));
-    assert_non_null(strstr(a, "\"coastdown\": {\n"));
+    assert_non_null(strstr(a, "\"coastdown\": {\"speeds\": [{"));
     assert_non_null(strstr(a, "\"hysteresis_width\": 36.625"));
     /* no NaN / Infinity tokens */
     assert_null(strstr(a, "nan"));
@@ -257,7 +283,9 @@ static void test_roundtrip_bytes(void **state)
     rbs_results_free(r);
     unlink(p1);
     unlink(p2);
-    /* the folder holds no temporary files */
+    /* no temporary files left: both folders are empty again */
+    assert_int_equal(rmdir(d1), 0);
+    assert_int_equal(rmdir(d2), 0);
     DIR *d = opendir(dir);
     struct dirent *e;
     int count = 0;
@@ -311,7 +339,7 @@ static void test_coastdown_optional(void **state)
     rbs_results_free(q);
     free(old);
     free(s);
-    expect_error("\"coastdown\": {\n", "\"coastdown\": 7, \"x\": {\n",
+    expect_error("\"coastdown\": {\"speeds\"", "\"coastdown\": 7, \"x\": {\"speeds\"",
                  "results.json: methods.traditional.coastdown: expected an object");
     expect_error("\"coastdown\": true", "\"coastdown\": 1", "results.json: sweep.coastdown: expected true or false");
     expect_error("\"hysteresis_width\": 36.625", "\"hysteresis_width\": \"wide\"",
@@ -379,15 +407,15 @@ static void test_errors(void **state)
     expect_error("\"bifurcation_speed_reason\"", "\"bifurcation_speed_reasons\"",
                  "methods.vp.events.bifurcation_speed_reason: missing");
     expect_error("\"start_state\": [", "\"start_state\": [1, ", "methods.vp.speeds[0].start_state: expected 12 numbers, found 13");
-    expect_error("\"tool_version\"", "\"tool_version\" 3", "results.json:2:17: malformed JSON");
+    expect_error("\"tool_version\"", "\"tool_version\" 3", "results.json:1:17: malformed JSON");
     expect_error("{", "[", "results.json:");
     expect_error("\"kernel\": \"cubic\"", "\"kernel\": \"a-kernel-name-that-is-far-too-long\"",
                  "variant.samples.kernel: string too long");
-    expect_error("\"data\": [\n      [", "\"data\": [\n      [1, ", "histories[0].data[0]: expected 8 numbers, found 9");
+    expect_error("\"data\": [[", "\"data\": [[1, ", "histories[0].data[0]: expected 8 numbers, found 9");
     expect_error("\"methods\": {", "\"methods\": {\"zz\": 1}, \"methods_old\": {", "methods: neither");
     expect_error("\"linear_critical_speed\": null", "\"linear_critical_speeds\": null",
                  "results.json: methods.vp.linear_critical_speed: missing (expected a number or null)");
-    expect_error("\"linear_critical_speed\": 301.25", "\"linear_critical_speed\": true",
+    expect_error("\"linear_critical_speed\": 131.25", "\"linear_critical_speed\": true",
                  "results.json: methods.traditional.linear_critical_speed: expected a number or null, found boolean");
 }
 
@@ -678,11 +706,11 @@ static void test_criteria_roundtrip(void **state)
     assert_string_equal(a, b);
     /* the JSON says what the numbers are: bounds named, never a made-up number */
     assert_non_null(strstr(a, "\"outside_sweep\""));
-    assert_non_null(strstr(a, "\"half_power\": [\n       363."));
+    assert_non_null(strstr(a, "\"half_power\": [363."));
     assert_non_null(strstr(a, "\"bifurcation_bound\": \"lower\""));
     assert_non_null(strstr(a, "\"af_bound\": \"upper\""));
-    assert_non_null(strstr(a, "\"failed\": [\n     \"seal_amplitude\"\n    ]"));
-    assert_non_null(strstr(a, "\"verdict\": {\n  \"vp\": \"pass\",\n  \"traditional\": \"fail\",\n  \"agree\": false,\n  \"reason\": null\n }"));
+    assert_non_null(strstr(a, "\"failed\": [\"seal_amplitude\"]"));
+    assert_non_null(strstr(a, "\"verdict\": {\"vp\": \"pass\", \"traditional\": \"fail\", \"agree\": false, \"reason\": null}"));
     for (int m = 0; m < RBS_NMETHODS; m++) {
         const rbs_criteria_result *x = &r->methods[m].criteria, *y = &q->methods[m].criteria;
         assert_int_equal(y->given, 1);
@@ -755,7 +783,7 @@ static void test_criteria_errors(void **state)
     expect_verdict_error("\"af_critically_damped\": 2.5", "\"af_critically_damped\": \"x\"",
                          "results.json: criteria.af_critically_damped: expected a number");
     expect_verdict_error("\"verdict\": \"pass\"", "\"verdict\": \"fail\"", "methods.vp.criteria.verdict: contradicts");
-    expect_verdict_error("\"failed\": [\n     \"seal_amplitude\"", "\"failed\": [\n     \"leaks\"",
+    expect_verdict_error("\"failed\": [\"seal_amplitude\"", "\"failed\": [\"leaks\"",
                          "methods.traditional.criteria.failed[0]: unknown value \"leaks\"");
     expect_verdict_error("\"vp\": \"pass\"", "\"vp\": \"fail\"", "verdict.vp: does not match the method's criteria");
     expect_verdict_error("\"trip_speed\": 320.5", "\"trip\": 1",
@@ -814,7 +842,7 @@ static void set_floquet(rbs_results *r)
     M->speeds[1].floquet_residual = 3.71e-4;
     rbs_floquet_event *F = &M->floquet;
     F->computed = 1;
-    F->ev.value = 746.16287724;
+    F->ev.value = 131.16287724;
     snprintf(F->ev.rule, sizeof F->ev.rule, "first |mu| = 1");
     snprintf(F->ev.evidence, sizeof F->ev.evidence, "max |mu| = 0.999996 at 746.1606");
     F->type = RBS_BIF_NEIMARK_SACKER;
@@ -840,8 +868,8 @@ static void set_floquet(rbs_results *r)
     F->locate_solves = 5;
     F->cpu_seconds = 0.0371;
     F->n_crossings = 2;
-    F->crossings[0] = (rbs_floquet_crossing){746.16287724, 0.0045, RBS_BIF_NEIMARK_SACKER, 1, -0.839, 0.544, 0.408};
-    F->crossings[1] = (rbs_floquet_crossing){1187.25, 0.0071, RBS_BIF_PERIOD_DOUBLING, -1, -1.0, 0.0, 0.5};
+    F->crossings[0] = (rbs_floquet_crossing){131.16287724, 0.0045, RBS_BIF_NEIMARK_SACKER, 1, -0.839, 0.544, 0.408};
+    F->crossings[1] = (rbs_floquet_crossing){151.25, 0.0071, RBS_BIF_PERIOD_DOUBLING, -1, -1.0, 0.0, 0.5};
     /* traditional: computed, no loss */
     rbs_floquet_event *G = &r->methods[RBS_METHOD_TRAD].floquet;
     G->computed = 1;
@@ -886,7 +914,7 @@ static void test_floquet_roundtrip(void **state)
     assert_int_equal(F->n_crossings, 2);
     assert_int_equal(F->crossings[1].type, RBS_BIF_PERIOD_DOUBLING);
     assert_int_equal(F->crossings[1].direction, -1);
-    assert_true(F->crossings[1].speed == 1187.25);
+    assert_true(F->crossings[1].speed == 151.25);
     assert_int_equal(F->nfev, 14312UL);
     assert_true(F->cpu_seconds == 0.0371);
     const rbs_floquet_event *G = &q->methods[RBS_METHOD_TRAD].floquet;
@@ -906,7 +934,7 @@ static void test_floquet_roundtrip(void **state)
     free(b);
     /* masked timings: the pass's CPU seconds are a timing */
     b = dump(r, 1);
-    assert_non_null(strstr(b, "\"floquet\": {\n    \"cpu_seconds\": 0.0"));
+    assert_non_null(strstr(b, "\"floquet\": {\"cpu_seconds\": 0.0"));
     assert_null(strstr(b, "0.0371"));
     free(b);
     rbs_results_free(q);
@@ -966,6 +994,189 @@ static void test_floquet_errors(void **state)
                 "methods.traditional.synchronous_stability_loss.speed_reason: missing");
 }
 
+/* ---- values checked on reading: events and speeds inside the sweep (90 .. 160 rad/s), amplitudes >= 0 ---- */
+static void test_value_checks(void **state)
+{
+    (void)state;
+    expect_error("\"critical_speed\": 131.0", "\"critical_speed\": -500",
+                 "results.json: methods.vp.events.critical_speed: -500 rad/s is outside the sweep 90 .. 160 rad/s");
+    expect_error("\"critical_speed\": 131.0", "\"critical_speed\": 1e300",
+                 "results.json: methods.vp.events.critical_speed: 1e+300 rad/s is outside the sweep 90 .. 160 rad/s");
+    expect_error("\"critical_speed\": 130.0", "\"critical_speed\": 160.5",
+                 "results.json: methods.traditional.events.critical_speed: 160.5 rad/s is outside the sweep");
+    expect_error("\"linear_critical_speed\": 131.25", "\"linear_critical_speed\": 1000",
+                 "results.json: methods.traditional.linear_critical_speed: 1000 rad/s is outside the sweep 90 .. 160 rad/s");
+    expect_error("\"coastdown_return_speed\": 123.375", "\"coastdown_return_speed\": 80",
+                 "methods.traditional.coastdown_return_speed: 80 rad/s is outside the sweep 90 .. 160 rad/s");
+    expect_error("\"coastdown_lowest_speed\": 160.0", "\"coastdown_lowest_speed\": 161.5",
+                 "methods.traditional.coastdown_lowest_speed: 161.5 rad/s is outside the sweep");
+    expect_error("\"hysteresis_width\": 36.625", "\"hysteresis_width\": 70.5",
+                 "methods.traditional.hysteresis_width: 70.5 rad/s: a width between two speeds of the sweep 90 .. 160 "
+                 "rad/s is at most 70 rad/s");
+    expect_error("\"hysteresis_width\": 36.625", "\"hysteresis_width\": -1e300", "hysteresis_width: -1e+300 rad/s");
+    expect_error("\"speed\": 160.0", "\"speed\": 170.5",
+                 "results.json: methods.vp.speeds[1].speed: 170.5 rad/s is outside the sweep 90 .. 160 rad/s");
+    expect_error("\"speed\": 160.0", "\"speed\": 90.0",
+                 "results.json: methods.vp.speeds[1].speed: 90 rad/s after 90 rad/s: the speeds must ascend");
+    expect_error("\"speed\": 90.0", "\"speed\": -3", "methods.vp.speeds[0].speed: -3 rad/s is outside the sweep");
+    expect_error("\"amplitude\": {\"x1\": ", "\"amplitude\": {\"x1\": -1, \"x1_was\": ",
+                 "results.json: methods.vp.speeds[0].amplitude.x1: -1: an amplitude must be >= 0");
+    expect_error("\"component_1x\": {\"y1\": 0.01", "\"component_1x\": {\"y1\": -0.01",
+                 "methods.vp.speeds[0].component_1x.y1: -0.01: an amplitude must be >= 0");
+    expect_error("\"component_half\": {\"y1\": ", "\"component_half\": {\"y1\": -2, \"was\": ",
+                 "methods.vp.speeds[0].component_half.y1: -2: an amplitude must be >= 0");
+    expect_error("\"spectrum_y1\": [0.", "\"spectrum_y1\": [-0.",
+                 "methods.vp.speeds[0].spectrum_y1[0]: -0.1111");
+    expect_error("\"start\": 90.0", "\"start\": 170.0", "results.json: sweep: start 170, stop 160, step 70 rad/s: need "
+                 "0 < start <= stop and step > 0");
+    expect_error("\"step\": 70.0", "\"step\": 0", "sweep: start 90, stop 160, step 0 rad/s");
+    /* null stays allowed for events and amplitudes (NaN): the fixture has both, and a value at either end
+     * of the sweep is inside it */
+    rbs_results *r = make_results();
+    r->methods[RBS_METHOD_VP].events[RBS_EV_OIL_WHIRL].value = 160.0;
+    r->methods[RBS_METHOD_VP].events[RBS_EV_STABILITY].value = 90.0;
+    r->methods[RBS_METHOD_TRAD].hysteresis_width = -70.0;
+    char *a = dump(r, 0);
+    rbs_results *q = NULL;
+    rbs_error err;
+    if (rbs_results_parse(&q, a, strlen(a), "ends.json", &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    assert_true(q->methods[RBS_METHOD_VP].events[RBS_EV_OIL_WHIRL].value == 160.0);
+    rbs_results_free(q);
+    free(a);
+    /* the coast-down branch descends */
+    a = dump(r, 0);
+    json_error_t je;
+    json_t *root = json_loads(a, 0, &je);
+    assert_non_null(root);
+    json_t *cs = json_object_get(json_object_get(json_object_get(json_object_get(root, "methods"), "traditional"),
+                                                 "coastdown"), "speeds");
+    assert_int_equal(json_array_size(cs), 1);
+    assert_int_equal(json_array_append_new(cs, json_deep_copy(json_array_get(cs, 0))), 0);
+    char *t = json_dumps(root, JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(17));
+    json_decref(root);
+    assert_int_equal(rbs_results_parse(&q, t, strlen(t), "results.json", &err), RBS_EPARSE);
+    assert_non_null(strstr(err.msg, "results.json: methods.traditional.coastdown.speeds[1].speed: 160 rad/s after 160 "
+                                    "rad/s: the speeds must descend"));
+    free(t);
+    free(a);
+    rbs_results_free(r);
+}
+
+/* the split form in memory: the sidecar must match its record; references must lie inside it */
+static void expect_bulk_error(const char *json, size_t jl, const unsigned char *bin, size_t bl, const char *expect)
+{
+    rbs_results *q = NULL;
+    rbs_error err;
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_results_parse_bulk(&q, json, jl, bin, bl, 0, "results.json", &err), RBS_EPARSE);
+    assert_null(q);
+    if (!strstr(err.msg, expect))
+        fail_msg("message \"%s\" does not contain \"%s\"", err.msg, expect);
+}
+
+/* json with the first `from` replaced by `to` (malloc'ed) */
+static char *subst(const char *s, const char *from, const char *to)
+{
+    const char *at = strstr(s, from);
+    if (!at)
+        fail_msg("pattern not found: %s", from);
+    size_t nf = strlen(from), nt = strlen(to), n = strlen(s);
+    char *t = malloc(n - nf + nt + 1);
+    memcpy(t, s, (size_t)(at - s));
+    memcpy(t + (at - s), to, nt);
+    memcpy(t + (at - s) + nt, at + nf, n - (size_t)(at - s) - nf + 1);
+    return t;
+}
+
+static void test_sidecar(void **state)
+{
+    (void)state;
+    rbs_results *r = make_results();
+    char *js = NULL;
+    unsigned char *bin = NULL;
+    size_t jl = 0, bl = 0;
+    rbs_error err;
+    assert_int_equal(rbs_results_dumps_bulk(r, 0, "results.bin", &js, &jl, &bin, &bl, &err), RBS_OK);
+    /* 2 methods x 2 speeds x (3 x 8 Poincare + 2 x 5 spectrum), 2 histories x 8 x 8, the coast-down speed
+     * (4 x 8 + 2 x 5): every bulky double once, after the 16-byte header */
+    assert_int_equal(bl, 16 + 8 * (4 * (24 + 10) + 2 * 64 + (32 + 10)));
+    /* the first double (vp speed 90, Poincare point 0, x1) little-endian */
+    const double p0 = r->methods[RBS_METHOD_VP].speeds[0].poincare[0];
+    uint64_t u;
+    memcpy(&u, &p0, sizeof u);
+    for (int j = 0; j < 8; j++)
+        assert_int_equal(bin[16 + j], (unsigned char)(u >> (8 * j)));
+    /* the infinity in the fixture's spectrum_y2 is stored as NaN (null in the inline form) */
+    rbs_results *q = NULL;
+    if (rbs_results_parse_bulk(&q, js, jl, bin, bl, 0, "results.json", &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    assert_true(isnan(q->methods[0].speeds[0].spectrum_y2[2]));
+    assert_true(q->methods[1].hist[0].data[63] == r->methods[1].hist[0].data[63]);
+    rbs_results_free(q);
+    /* SKIP_BULK: no sidecar needed, the arrays are empty, the rest is there */
+    assert_int_equal(rbs_results_parse_bulk(&q, js, jl, NULL, 0, RBS_RESULTS_SKIP_BULK, "results.json", &err), RBS_OK);
+    assert_int_equal(q->methods[0].speeds[1].n_poincare, 0);
+    assert_null(q->methods[0].speeds[1].poincare);
+    assert_int_equal(q->methods[0].speeds[1].n_spectrum, 0);
+    assert_int_equal(q->methods[1].hist[0].n, 0);
+    assert_true(q->methods[0].events[RBS_EV_CRITICAL].value == 130.0);
+    assert_int_equal(q->methods[0].speeds[1].period, 3);
+    rbs_results_free(q);
+    /* without the sidecar's bytes */
+    expect_bulk_error(js, jl, NULL, 0, "results.json: sidecar: names the sidecar results.bin");
+    assert_int_equal(rbs_results_parse(&q, js, jl, "results.json", &err), RBS_EPARSE);
+    /* a sidecar of another length, or with other bytes */
+    expect_bulk_error(js, jl, bin, bl - 8, "results.json: sidecar.bytes: results.bin is");
+    unsigned char *b2 = malloc(bl);
+    memcpy(b2, bin, bl);
+    b2[bl / 2] ^= 0x10;
+    expect_bulk_error(js, jl, b2, bl, "results.json: sidecar.sha256: results.bin has SHA-256 ");
+    /* a damaged header or an infinity, with a matching hash: still refused */
+    char hex[65], oldhex[65];
+    assert_int_equal(rbs_hash_buffer(bin, bl, oldhex, &err), RBS_OK);
+    memcpy(b2, bin, bl);
+    b2[3] = 'X';
+    assert_int_equal(rbs_hash_buffer(b2, bl, hex, &err), RBS_OK);
+    char *t = subst(js, oldhex, hex);
+    expect_bulk_error(t, strlen(t), b2, bl, "sidecar: results.bin: not a version 1 sidecar (header)");
+    free(t);
+    memcpy(b2, bin, bl);
+    const double inf = INFINITY;
+    memcpy(&u, &inf, sizeof u);
+    for (int j = 0; j < 8; j++)
+        b2[16 + 8 + j] = (unsigned char)(u >> (8 * j));
+    assert_int_equal(rbs_hash_buffer(b2, bl, hex, &err), RBS_OK);
+    t = subst(js, oldhex, hex);
+    expect_bulk_error(t, strlen(t), b2, bl, "methods.vp.speeds[0].poincare[0][1]: infinite (sidecar byte 24)");
+    free(t);
+    free(b2);
+    /* references outside the sidecar, misaligned, or not whole rows */
+    t = subst(js, "\"offset\": 16,", "\"offset\": 99999999,");
+    expect_bulk_error(t, strlen(t), bin, bl, "methods.vp.speeds[0].poincare: offset 99999999, count 24: not 8-byte "
+                                             "aligned data inside the sidecar");
+    free(t);
+    t = subst(js, "\"offset\": 16,", "\"offset\": 20,");
+    expect_bulk_error(t, strlen(t), bin, bl, "offset 20, count 24: not 8-byte aligned");
+    free(t);
+    t = subst(js, "\"offset\": 16, \"count\": 24", "\"offset\": 16, \"count\": 23");
+    expect_bulk_error(t, strlen(t), bin, bl, "methods.vp.speeds[0].poincare: count 23 is not a positive multiple of 8");
+    free(t);
+    t = subst(js, "\"file\": \"results.bin\"", "\"file\": \"../results.bin\"");
+    expect_bulk_error(t, strlen(t), bin, bl, "sidecar.file: must be a plain file name");
+    free(t);
+    t = subst(js, "\"version\": 1", "\"version\": 2");
+    expect_bulk_error(t, strlen(t), bin, bl, "sidecar.version: 2: this reader knows version 1");
+    free(t);
+    /* a reference in a file that names no sidecar */
+    t = subst(js, "\"sidecar\": {", "\"sidecar_was\": {");
+    expect_bulk_error(t, strlen(t), bin, bl, "methods.vp.speeds[0].poincare: refers to the sidecar, but the file names none");
+    free(t);
+    free(js);
+    free(bin);
+    rbs_results_free(r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -977,6 +1188,8 @@ int main(void)
         cmocka_unit_test(test_criteria_none),
         cmocka_unit_test(test_coastdown_optional),
         cmocka_unit_test(test_floquet_roundtrip),   cmocka_unit_test(test_floquet_errors),
+        cmocka_unit_test(test_value_checks),
+        cmocka_unit_test(test_sidecar),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
