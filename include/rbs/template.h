@@ -27,6 +27,7 @@ enum {
     RBS_SEC_SAMPLES,
     RBS_SEC_METHODS,
     RBS_SEC_WARNINGS,
+    RBS_SEC_VERDICT,   /* design-review verdict page (after the title page) */
     RBS_NSECTIONS
 };
 
@@ -48,7 +49,7 @@ typedef struct rbs_template {
     rbs_template_item items[RBS_TMPL_MAX_ITEMS];
 } rbs_template;
 
-/* Section names, space-separated ("title summary events regressions model samples methods warnings"). */
+/* Section names, space-separated ("title summary events regressions model samples methods warnings verdict"). */
 const char *rbs_template_sections(void);
 const char *rbs_template_section_name(int sec);
 int rbs_template_section_parse(const char *s); /* -1 when unknown */

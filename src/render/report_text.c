@@ -98,6 +98,13 @@ static const rbs_method_result *M(const rbs_report_ctx *c, int method)
     return c->r->methods[method].present ? &c->r->methods[method] : NULL;
 }
 
+/* 1 when both methods have a verdict and pass/fail differs. */
+static int verdicts_differ(const rbs_report_ctx *c)
+{
+    const rbs_method_result *v = M(c, RBS_METHOD_VP), *t = M(c, RBS_METHOD_TRAD);
+    return v && t && v->criteria.given && t->criteria.given && v->criteria.pass != t->criteria.pass;
+}
+
 static double ev(const rbs_report_ctx *c, int method, int e)
 {
     const rbs_method_result *m = M(c, method);
@@ -178,16 +185,35 @@ static void sec_title(rbs_report_ctx *c)
     rbs_pdfdoc_check(&c->doc, "the title page");
 }
 
+/* "333.5 (3185)": rad/s with rpm in brackets ("—" when not finite); sign = 1: signed (differences). */
+static void with_rpm(char *b, size_t n, double v, int sign)
+{
+    char a[32], q[32];
+    if (!isfinite(v)) {
+        snprintf(b, n, "—");
+        return;
+    }
+    if (sign) {
+        fsigned(a, sizeof a, v, 1);
+        fsigned(q, sizeof q, v * 30.0 / M_PI, 0);
+    } else {
+        fnum(a, sizeof a, v, 1);
+        fnum(q, sizeof q, v * 30.0 / M_PI, 0);
+    }
+    snprintf(b, n, "%s (%s)", a, q);
+}
+
 static void event_table(rbs_report_ctx *c)
 {
     int paper = rbs_fig_events_paper_variant(c->r);
-    rbs_pdfdoc_table t = {.ncol = paper ? 6 : 4, .size = 9};
-    static const char *const H6[6] = {"event [rad/s]", "VP", "traditional", "VP − trad.", "paper VP", "paper trad."};
+    rbs_pdfdoc_table t = {.ncol = paper ? 6 : 4, .size = paper ? 8.5 : 9};
+    static const char *const H6[6] = {"event [rad/s (rpm)]", "VP", "traditional", "VP − trad.", "paper VP",
+                                      "paper trad."};
     for (int k = 0; k < t.ncol; k++) {
         t.head[k] = H6[k];
         t.right[k] = k > 0;
     }
-    t.w[0] = paper ? 150 : 250;
+    t.w[0] = paper ? 130 : 220;
     for (int k = 1; k < t.ncol; k++)
         t.w[k] = (RBS_REPORT_TEXT_W - t.w[0]) / (t.ncol - 1);
     table_begin(c, &t,
@@ -197,11 +223,11 @@ static void event_table(rbs_report_ctx *c)
     for (int e = 0; e < RBS_NEVENTS; e++) {
         char a[32], b[32], d[32], p1[32], p2[32];
         double v = ev(c, RBS_METHOD_VP, e), tr = ev(c, RBS_METHOD_TRAD, e);
-        fnum(a, sizeof a, v, 1);
-        fnum(b, sizeof b, tr, 1);
-        fsigned(d, sizeof d, v - tr, 1);
-        fnum(p1, sizeof p1, rbs_fig_events_paper_value(e, RBS_METHOD_VP), 0);
-        fnum(p2, sizeof p2, rbs_fig_events_paper_value(e, RBS_METHOD_TRAD), 0);
+        with_rpm(a, sizeof a, v, 0);
+        with_rpm(b, sizeof b, tr, 0);
+        with_rpm(d, sizeof d, v - tr, 1);
+        with_rpm(p1, sizeof p1, rbs_fig_events_paper_value(e, RBS_METHOD_VP), 0);
+        with_rpm(p2, sizeof p2, rbs_fig_events_paper_value(e, RBS_METHOD_TRAD), 0);
         const char *cells[6] = {EVENT_LOWER[e], a, b, d, p1, p2};
         rbs_pdfdoc_table_row(&c->doc, &t, cells);
     }
@@ -209,13 +235,19 @@ static void event_table(rbs_report_ctx *c)
         char a[32], b[32], d[32];
         double v = M(c, RBS_METHOD_VP) ? M(c, RBS_METHOD_VP)->linear_critical : NAN;
         double tr = M(c, RBS_METHOD_TRAD) ? M(c, RBS_METHOD_TRAD)->linear_critical : NAN;
-        fnum(a, sizeof a, v, 1);
-        fnum(b, sizeof b, tr, 1);
-        fsigned(d, sizeof d, v - tr, 1);
+        with_rpm(a, sizeof a, v, 0);
+        with_rpm(b, sizeof b, tr, 0);
+        with_rpm(d, sizeof d, v - tr, 1);
         const char *cells[6] = {"(linearised critical speed)", a, b, d, "—", "—"};
         rbs_pdfdoc_table_row(&c->doc, &t, cells);
     }
     rbs_pdfdoc_table_end(&c->doc);
+    rbs_pdfdoc_para(&c->doc,
+                    "First critical speed: the peak of the nonlinear sweep's 1× component of the disk (Y1/C) over the "
+                    "period-1 speeds. (Linearised critical speed): the peak of the 1× unbalance response |Y1|/C of "
+                    "the model linearised at the static equilibrium at each speed (the same rotor, seal and bearing "
+                    "coefficients at zero orbit), parabola-refined — an estimate, shown for comparison.",
+                    8.5);
 }
 
 static void moved_sentence(rbs_report_ctx *c, int e, char *out, size_t len)
@@ -277,7 +309,9 @@ static void summary_why(rbs_report_ctx *c)
     if (isfinite(wv) && isfinite(wt) && fabs(wv - wt) > r->step + 1e-9) {
         snprintf(b, sizeof b,
                  "For oil whirl the traditional model predicts %.0f rad/s against %.0f rad/s with VP: it %s the "
-                 "whirl-free range by %.0f rad/s (%.1f %%).",
+                 "speed range below the onset of the large half-frequency journal whirl by %.0f rad/s (%.1f %%). "
+                 "That range is not free of whirl: above the bifurcation point the rotor already whirls "
+                 "sub-synchronously.",
                  wt, wv, wv > wt ? "understates" : "overstates", fabs(wv - wt), 100.0 * fabs(wv - wt) / wt);
         rbs_pdfdoc_para(&c->doc, b, 9.5);
     }
@@ -303,7 +337,10 @@ static void summary_why(rbs_report_ctx *c)
         if (!moved && M(c, RBS_METHOD_VP) && M(c, RBS_METHOD_TRAD)) {
             snprintf(b, sizeof b,
                      "Here the two seal models agree on every event to within half a speed step (%g rad/s)%s.", r->step,
-                     isfinite(r->seal_shaft_ratio) && r->seal_shaft_ratio < 0.05
+                     verdicts_differ(c)
+                         ? ", yet their design-review verdicts differ: the criteria judge margins (log decrement, "
+                           "separation, amplitude) that change although the events do not (see the verdict page)"
+                     : isfinite(r->seal_shaft_ratio) && r->seal_shaft_ratio < 0.05
                          ? ": the seal is too weak against the shaft for its model to matter (see the stiffness ratio below)"
                          : "");
             rbs_pdfdoc_para(&c->doc, b, 9.5);
@@ -315,9 +352,12 @@ static void summary_why(rbs_report_ctx *c)
         fnum(a1, sizeof a1, lv, 0);
         fnum(a2, sizeof a2, lt, 0);
         snprintf(b, sizeof b,
-                 "The linearised models lose stability at %s rad/s (VP) and %s rad/s (traditional); a time-domain "
-                 "bifurcation near that speed is the expected Hopf bifurcation of the static equilibrium, one far "
-                 "from it points at a nonlinear (amplitude-dependent) mechanism.",
+                 "The models linearised at the static equilibrium lose stability at %s rad/s (VP) and %s rad/s "
+                 "(traditional). That is a linear estimate: the unbalance-forced rotor has no static equilibrium "
+                 "to lose, it runs on a synchronous orbit, and the time-domain bifurcation is where that orbit "
+                 "loses its stability. A bifurcation near the linear threshold means the small synchronous orbit "
+                 "loses stability as the linearised model predicts; one far from it points at an "
+                 "amplitude-dependent (nonlinear) mechanism.",
                  a1, a2);
         rbs_pdfdoc_para(&c->doc, b, 9.5);
     }
@@ -338,7 +378,10 @@ static void summary_stiffness(rbs_report_ctx *c)
                                         : "the seal is a first-order part of the dynamics, so the choice of seal model "
                                           "matters";
         snprintf(b, sizeof b,
-                 "K0 (traditional, ε = 0, mid-sweep speed) / (k1 + k2) = %.3g (%.1f %%): %s.", q, 100 * q, verdict);
+                 "K0 (traditional, ε = 0, mid-sweep speed) / (k1 + k2) = %.3g (%.1f %%): %s%s.", q, 100 * q, verdict,
+                 q < 0.05 && verdicts_differ(c) ? "; here the design-review verdicts differ nevertheless (see the "
+                                                  "verdict page)"
+                                                : "");
     } else
         snprintf(b, sizeof b, "not recorded in the results.");
     rbs_pdfdoc_para(&c->doc, b, 9.5);
@@ -392,8 +435,28 @@ static void summary_notes(rbs_report_ctx *c)
     }
 }
 
+/* One line that repeats the verdict page's decision (so the summary cannot read otherwise). */
+static void summary_verdict_line(rbs_report_ctx *c)
+{
+    const rbs_method_result *v = M(c, RBS_METHOD_VP), *t = M(c, RBS_METHOD_TRAD);
+    int gv = v && v->criteria.given, gt = t && t->criteria.given;
+    char b[600];
+    if (!gv && !gt)
+        snprintf(b, sizeof b, "none given — %s.", c->r->verdict_reason[0] ? c->r->verdict_reason : "no verdict in the results");
+    else if (gv && gt)
+        snprintf(b, sizeof b, "VP %s, traditional %s: the seal model %s the decision (design-review verdict page).",
+                 v->criteria.pass ? "PASS" : "FAIL", t->criteria.pass ? "PASS" : "FAIL",
+                 v->criteria.pass != t->criteria.pass ? "changes" : "does not change");
+    else
+        snprintf(b, sizeof b, "%s %s (one method only; design-review verdict page).", gv ? "VP" : "traditional",
+                 (gv ? v : t)->criteria.pass ? "PASS" : "FAIL");
+    rbs_pdfdoc_para_lead(&c->doc, "Verdict:", b, 9.5, 0);
+    rbs_pdfdoc_gap(&c->doc, 2);
+}
+
 static void sec_summary(rbs_report_ctx *c)
 {
+    summary_verdict_line(c);
     event_table(c);
     char b[2048];
     /* what moved */
@@ -754,6 +817,530 @@ static void sec_warnings(rbs_report_ctx *c)
     free(buf);
 }
 
+/* ---- the design-review verdict page ---- */
+
+#define RPM_PER_RADS (30.0 / M_PI)
+
+/* "328.2 rad/s (3134 rpm)" on one line, or with sep = "\n" on two; "—" when not finite. */
+static void fspeed2(char *b, size_t n, const char *prefix, double v, const char *sep)
+{
+    if (!isfinite(v)) {
+        snprintf(b, n, "—");
+        return;
+    }
+    char a[32];
+    fnum(a, sizeof a, v, 1);
+    snprintf(b, n, "%s%s rad/s%s(%.0f rpm)", prefix ? prefix : "", a, sep, v * RPM_PER_RADS);
+}
+
+/* A fraction as a percentage: "43.6 %", "−2.1 %" (signed: "+43.6 %"). */
+static void fpct(char *b, size_t n, double f, int sign)
+{
+    char t[32];
+    if (sign)
+        fsigned(t, sizeof t, 100.0 * f, 1);
+    else
+        fnum(t, sizeof t, 100.0 * f, 1);
+    if (!isfinite(f))
+        snprintf(b, n, "—");
+    else
+        snprintf(b, n, "%s %%", t);
+}
+
+/* A table row whose cells may hold several lines ('\n'): one table row per line. */
+static void row_lines(rbs_report_ctx *c, const rbs_pdfdoc_table *t, const char *const *cells)
+{
+    char buf[8][256];
+    const char *pos[8];
+    int more = 1;
+    for (int k = 0; k < t->ncol; k++)
+        pos[k] = cells[k] ? cells[k] : "";
+    rbs_pdfdoc_ensure(&c->doc, 3 * t->size * 1.35); /* keep short multi-line rows together */
+    while (more && !c->doc.st) {
+        more = 0;
+        const char *line[8];
+        for (int k = 0; k < t->ncol; k++) {
+            const char *e = strchr(pos[k], '\n');
+            size_t L = e ? (size_t)(e - pos[k]) : strlen(pos[k]);
+            if (L >= sizeof buf[k])
+                L = sizeof buf[k] - 1;
+            memcpy(buf[k], pos[k], L);
+            buf[k][L] = '\0';
+            line[k] = buf[k];
+            pos[k] = e ? e + 1 : pos[k] + strlen(pos[k]);
+            if (e)
+                more = 1;
+        }
+        rbs_pdfdoc_table_row(&c->doc, t, line);
+    }
+}
+
+/* The method's verdict, NULL when it was not run or no verdict was given. */
+static const rbs_criteria_result *CR(const rbs_report_ctx *c, int method)
+{
+    const rbs_method_result *m = M(c, method);
+    return m && m->criteria.given ? &m->criteria : NULL;
+}
+
+static const char *pass_word(int pass)
+{
+    return pass ? "PASS" : "FAIL";
+}
+
+/* The tightest item of one criterion of one method: headroom relative to the requirement (speed margins as
+ * fractions of speed: SM − SM_req, margin above trip − required; δ/δ_req − 1; 1 − ratio/limit), NAN when
+ * the criterion has no data, and a phrase with the numbers. */
+typedef struct crit_item {
+    double head;
+    double val;        /* the value in the criterion's own terms (SM or margin [%], δ, ratio) */
+    int dec;           /* decimals of val */
+    const char *unit;  /* " %" or "" */
+    char text[320];
+} crit_item;
+
+static void crit_tightest(const rbs_report_ctx *c, const rbs_criteria_result *cr, int crit, crit_item *out)
+{
+    const rbs_criteria_settings *s = &c->r->criteria;
+    char a[64], b[64], d[64];
+    out->head = out->val = NAN;
+    out->dec = 1;
+    out->unit = " %";
+    snprintf(out->text, sizeof out->text, "no data");
+    switch (crit) {
+    case RBS_CRIT_SEPARATION:
+        for (size_t i = 0; i < cr->n_criticals; i++) {
+            const rbs_margin *mg = &cr->margins[i];
+            double h = mg->actual - mg->required;
+            if (isfinite(out->head) && !(h < out->head))
+                continue;
+            out->head = h;
+            out->val = 100 * mg->actual;
+            fspeed2(a, sizeof a, NULL, cr->criticals[i].speed, " ");
+            fpct(b, sizeof b, mg->actual, 0);
+            fpct(d, sizeof d, mg->required, 0);
+            snprintf(out->text, sizeof out->text, "separation margin %s, required ≥ %s, of the %s critical speed %s",
+                     b, d, cr->source[i] == RBS_SOURCE_LINEAR ? "linearised" : "nonlinear-sweep", a);
+        }
+        if (!cr->n_criticals) {
+            out->head = INFINITY;
+            snprintf(out->text, sizeof out->text, "no critical speed below 1.25 × trip speed");
+        }
+        break;
+    case RBS_CRIT_STABILITY: {
+        double dl = cr->stability.min_log_decrement, rq = s->min_log_decrement;
+        if (!cr->evaluated[crit] || !isfinite(dl))
+            break;
+        out->head = rq > 0 ? dl / rq - 1 : dl;
+        out->val = dl;
+        out->dec = 3;
+        out->unit = "";
+        fnum(a, sizeof a, dl, 3);
+        fnum(b, sizeof b, rq, 3);
+        fspeed2(d, sizeof d, NULL, cr->stability.at_speed, " ");
+        snprintf(out->text, sizeof out->text, "smallest log decrement %s, required ≥ %s, at %s", a, b, d);
+        break;
+    }
+    case RBS_CRIT_NONLINEAR: {
+        const rbs_nonlinear_check *nl = &cr->nonlinear;
+        if (!cr->evaluated[crit])
+            break;
+        int whirl = !(nl->bifurcation_margin <= nl->oil_whirl_margin) && isfinite(nl->oil_whirl_margin);
+        double mg = whirl ? nl->oil_whirl_margin : nl->bifurcation_margin;
+        int bound = whirl ? nl->oil_whirl_bound : nl->bifurcation_bound;
+        out->head = mg - nl->required;
+        out->val = 100 * mg;
+        fpct(a, sizeof a, mg, 0);
+        fpct(b, sizeof b, nl->required, 0);
+        snprintf(out->text, sizeof out->text, "%s %s%s above trip speed, required ≥ %s",
+                 whirl ? "oil-whirl onset" : "loss of synchronous stability", bound ? "≥ " : "", a, b);
+        break;
+    }
+    case RBS_CRIT_SEAL_AMPLITUDE:
+    case RBS_CRIT_BEARING_AMPLITUDE: {
+        int seal = crit == RBS_CRIT_SEAL_AMPLITUDE;
+        double q = seal ? cr->amplitude.seal_ratio : cr->amplitude.bearing_ratio;
+        if (!cr->evaluated[crit] || !isfinite(q))
+            break;
+        out->head = s->max_amplitude_ratio > 0 ? 1 - q / s->max_amplitude_ratio : -q;
+        out->val = q;
+        out->dec = 3;
+        out->unit = "";
+        fnum(a, sizeof a, q, 3);
+        fnum(b, sizeof b, s->max_amplitude_ratio, 2);
+        snprintf(out->text, sizeof out->text, "%s peak-to-peak amplitude %s of the diametral clearance, limit ≤ %s",
+                 seal ? "seal" : "bearing", a, b);
+        break;
+    }
+    default: break;
+    }
+}
+
+static const char *const CRIT_TITLE[RBS_NCRIT] = {"separation margin", "stability criterion", "nonlinear margin",
+                                                  "seal amplitude", "bearing amplitude"};
+
+/* "stability, seal amplitude" (failed criteria of a verdict) */
+static void failed_list(const rbs_criteria_result *cr, char *b, size_t n)
+{
+    b[0] = '\0';
+    for (int k = 0; k < RBS_NCRIT; k++)
+        if (cr->failed[k])
+            snprintf(b + strlen(b), n - strlen(b), "%s%s%s", b[0] ? ", " : "", CRIT_TITLE[k],
+                     cr->evaluated[k] ? "" : " (no data)");
+}
+
+/* The tightest criterion of a method (smallest relative headroom); -1 when none has data. */
+static int tightest(const rbs_report_ctx *c, const rbs_criteria_result *cr, crit_item *it)
+{
+    int best = -1;
+    for (int k = 0; k < RBS_NCRIT; k++) {
+        crit_tightest(c, cr, k, &it[k]);
+        if (isfinite(it[k].head) && (best < 0 || it[k].head < it[best].head))
+            best = k;
+    }
+    return best;
+}
+
+/* The plain-language executive summary (three to six sentences) from the two verdicts. */
+static void verdict_summary(rbs_report_ctx *c)
+{
+    const rbs_results *r = c->r;
+    const rbs_criteria_result *v = CR(c, RBS_METHOD_VP), *t = CR(c, RBS_METHOD_TRAD);
+    char b[4096] = "", lo[32], hi[32], fv[256] = "", ft[256] = "";
+    snprintf(lo, sizeof lo, "%.0f", r->operating.min * RPM_PER_RADS);
+    snprintf(hi, sizeof hi, "%.0f", r->operating.trip * RPM_PER_RADS);
+    crit_item iv[RBS_NCRIT], it[RBS_NCRIT];
+    int kv = v ? tightest(c, v, iv) : -1, kt = t ? tightest(c, t, it) : -1;
+    if (v)
+        failed_list(v, fv, sizeof fv);
+    if (t)
+        failed_list(t, ft, sizeof ft);
+#define ADD(...) snprintf(b + strlen(b), sizeof b - strlen(b), __VA_ARGS__)
+    if (v && t) {
+        /* 1. is the design acceptable */
+        if (v->pass && t->pass)
+            ADD("The design is acceptable: it meets every criterion over the operating range %s–%s rpm (minimum "
+                "continuous to trip speed) with both seal models. ", lo, hi);
+        else if (!v->pass && !t->pass)
+            ADD("The design is not acceptable: over the operating range %s–%s rpm it fails with both seal models "
+                "(VP: %s; traditional: %s). ", lo, hi, fv, ft);
+        else
+            ADD("The verdict depends on the seal model: over the operating range %s–%s rpm the design passes with "
+                "the %s model and fails with the %s model (%s). ",
+                lo, hi, v->pass ? "VP" : "traditional", v->pass ? "traditional" : "VP", v->pass ? ft : fv);
+        /* 2. the tightest criterion */
+        if (kv >= 0 && kv == kt)
+            ADD("The tightest criterion for both models is the %s. ", CRIT_TITLE[kv]);
+        else {
+            if (kv >= 0)
+                ADD("The tightest criterion with the VP model is the %s (%s)", CRIT_TITLE[kv], iv[kv].text);
+            if (kt >= 0)
+                ADD("%s the %s (%s)", kv >= 0 ? "; with the traditional model it is" :
+                                                "The tightest criterion with the traditional model is",
+                    CRIT_TITLE[kt], it[kt].text);
+            if (kv >= 0 || kt >= 0)
+                ADD(". ");
+        }
+        /* 3. does the seal model change the decision, and by how much */
+        int diff = rbs_criteria_compare(v, t);
+        int key = -1; /* the criterion that decides (failed by one only), else the VP model's tightest */
+        for (int k = 0; k < RBS_NCRIT && key < 0; k++)
+            if (v->failed[k] != t->failed[k])
+                key = k;
+        if (key < 0)
+            key = kv >= 0 ? kv : kt;
+        if (diff == 1)
+            ADD("So the seal model changes the decision: ");
+        else if (diff == 2)
+            ADD("The seal model does not change the decision (reject), but it changes the reason: ");
+        else
+            ADD("The seal model does not change the decision; ");
+        if (key >= 0 && isfinite(iv[key].val) && isfinite(it[key].val)) {
+            char dd[32], a1[32], a2[32];
+            fsigned(dd, sizeof dd, iv[key].val - it[key].val, iv[key].dec);
+            fnum(a1, sizeof a1, iv[key].val, iv[key].dec);
+            fnum(a2, sizeof a2, it[key].val, it[key].dec);
+            ADD("on the %s the value is %s%s with VP and %s%s with traditional, a difference of %s%s. ",
+                CRIT_TITLE[key], a1, iv[key].unit, a2, it[key].unit, dd, iv[key].unit);
+        } else if (key >= 0)
+            ADD("the %s could not be compared (no data for one model). ", CRIT_TITLE[key]);
+        else
+            ADD("no criterion has data for both models. ");
+        if (diff == 1 || (!v->pass && !t->pass))
+            ADD("%s", r->samples_stand_in
+                          ? "The VP samples here are a stand-in, not CFD: the VP verdict is provisional until CFD samples "
+                            "replace them."
+                          : "The VP verdict rests on the CFD-based seal samples and is the one to sign off.");
+    } else {
+        const rbs_criteria_result *o = v ? v : t;
+        int k = v ? kv : kt;
+        ADD("Only the %s model was run. Over the operating range %s–%s rpm the design %s",
+            v ? "VP" : "traditional", lo, hi, o->pass ? "passes every criterion" : "fails: ");
+        if (!o->pass)
+            ADD("%s", v ? fv : ft);
+        ADD(". ");
+        if (k >= 0)
+            ADD("The tightest criterion is the %s (%s). ", CRIT_TITLE[k], (v ? iv : it)[k].text);
+        ADD("Whether the seal model changes the decision is not known without the other model.");
+    }
+#undef ADD
+    rbs_pdfdoc_para(&c->doc, b, 10);
+}
+
+/* The requirement column of the separation-margin rows. */
+static void sm_requirement(const rbs_report_ctx *c, char *b, size_t n)
+{
+    const rbs_criteria_settings *s = &c->r->criteria;
+    char af[32];
+    fnum(af, sizeof af, s->af_critically_damped, 2);
+    if (s->sm_mode == RBS_SM_FIXED) {
+        char p[32];
+        fpct(p, sizeof p, s->sm_fixed, 0);
+        snprintf(b, n, "SM ≥ %s\n(none if AF < %s)", p, af);
+    } else
+        snprintf(b, n, "SM ≥ SM_req(AF)\n(API 684; none\nif AF < %s)", af);
+}
+
+/* Value and margin cells of one critical. */
+static void critical_cells(const rbs_criteria_result *cr, size_t i, char *val, size_t nv, char *mar, size_t nm,
+                           const char **res)
+{
+    const rbs_critical *k = &cr->criticals[i];
+    const rbs_margin *g = &cr->margins[i];
+    char sp[64], af[48], a[32], q[32];
+    /* an edge peak: the critical lies at or beyond the end of the curve */
+    fspeed2(sp, sizeof sp, k->edge < 0 ? "≤ " : k->edge > 0 ? "≥ " : NULL, k->speed, "\n");
+    fnum(a, sizeof a, k->af, 2);
+    if (!isfinite(k->af))
+        snprintf(af, sizeof af, "AF unknown (edge)");
+    else
+        snprintf(af, sizeof af, "AF %s%s", k->af_bound ? "≤ " : "", a);
+    snprintf(val, nv, "%s\n%s, %s", sp, af,
+             g->position == RBS_POS_BELOW ? "below" : g->position == RBS_POS_ABOVE ? "above" : "inside");
+    fpct(a, sizeof a, g->actual, 0);
+    fpct(q, sizeof q, g->required, 0);
+    if (g->critically_damped)
+        snprintf(mar, nm, "SM %s\ncrit. damped", a);
+    else
+        snprintf(mar, nm, "SM %s\nneeds ≥ %s", a, q);
+    *res = pass_word(g->pass);
+}
+
+static void sec_verdict(rbs_report_ctx *c)
+{
+    const rbs_results *r = c->r;
+    const rbs_criteria_result *cv = CR(c, RBS_METHOD_VP), *ct = CR(c, RBS_METHOD_TRAD);
+    char b[2048];
+    if (!cv && !ct) {
+        rbs_pdfdoc_text(&c->doc, c->doc.bold, 12, RBS_REPORT_MARGIN_L, c->doc.y, "No verdict can be given.");
+        c->doc.y += 20;
+        snprintf(b, sizeof b,
+                 "%s. The design-review criteria (critical-speed separation margins, log decrement, nonlinear margins "
+                 "above trip speed, amplitude against clearance) are judged against the machine's operating speed range; "
+                 "add an [operating] section (rated_speed, min_speed, max_speed, trip_speed, e.g. 5800 rpm) to the "
+                 "variant and sweep over it to get a verdict. The rest of this report (events, figures) does not depend "
+                 "on it.",
+                 r->verdict_reason[0] ? r->verdict_reason : "no verdict was computed for these results");
+        rbs_pdfdoc_para_lead(&c->doc, "Why:", b, 9.5, 0);
+        c->doc.y = RBS_REPORT_PAGE_H; /* the summary starts on a new page */
+        return;
+    }
+    /* headline */
+    if (cv && ct)
+        snprintf(b, sizeof b, "VP: %s   ·   traditional: %s   —   the seal model %s the decision",
+                 pass_word(cv->pass), pass_word(ct->pass),
+                 cv->pass != ct->pass ? "changes" : "does not change");
+    else
+        snprintf(b, sizeof b, "%s: %s (one method only)", cv ? "VP" : "traditional", pass_word((cv ? cv : ct)->pass));
+    rbs_pdfdoc_text(&c->doc, c->doc.bold, 12, RBS_REPORT_MARGIN_L, c->doc.y, b);
+    c->doc.y += 20;
+    verdict_summary(c);
+    rbs_pdfdoc_gap(&c->doc, 4);
+    {
+        const rbs_operating_range *op = &r->operating;
+        char a1[64], a2[64], a3[64], a4[64];
+        fspeed2(a1, sizeof a1, NULL, op->min, " ");
+        fspeed2(a2, sizeof a2, NULL, op->rated, " ");
+        fspeed2(a3, sizeof a3, NULL, op->max, " ");
+        fspeed2(a4, sizeof a4, NULL, op->trip, " ");
+        snprintf(b, sizeof b, "minimum continuous %s, rated %s, maximum continuous %s, trip %s. Criteria are judged "
+                              "over minimum continuous to trip speed; critical speeds count up to 1.25 × trip speed.",
+                 a1, a2, a3, a4);
+        rbs_pdfdoc_para_lead(&c->doc, "Operating range:", b, 9, 0);
+    }
+    rbs_pdfdoc_gap(&c->doc, 2);
+    rbs_pdfdoc_table t = {.ncol = 8, .size = 7.5};
+    static const char *const H[8] = {"criterion", "requirement", "VP value", "VP margin", "VP",
+                                     "trad. value", "trad. margin", "trad."};
+    static const double W[8] = {92, 88, 70, 55, 28, 70, 55, 23.89};
+    for (int k = 0; k < 8; k++) {
+        t.head[k] = H[k];
+        t.w[k] = W[k];
+        t.right[k] = 0;
+    }
+    table_begin(c, &t,
+                "Design-review verdict, a row per criterion. Speeds in rad/s (rpm). Margin: the separation margin SM "
+                "with what it needs, the log decrement above its requirement, the margin above trip speed, or the "
+                "amplitude ratio's distance below its limit; a negative margin fails. ≤ / ≥ before a value: a "
+                "bound (the event or half-power point lies outside the sweep).");
+    const rbs_criteria_result *cr2[2] = {cv, ct};
+    /* separation margins: criticals paired by source and order */
+    char req[128];
+    sm_requirement(c, req, sizeof req);
+    for (int src = RBS_SOURCE_LINEAR; src <= RBS_SOURCE_NONLINEAR; src++) {
+        size_t idx[2][2 * RBS_CRITERIA_MAX_PEAKS], cnt[2] = {0, 0};
+        for (int m = 0; m < 2; m++)
+            for (size_t i = 0; cr2[m] && i < cr2[m]->n_criticals; i++)
+                if (cr2[m]->source[i] == src)
+                    idx[m][cnt[m]++] = i;
+        size_t nrow = cnt[0] > cnt[1] ? cnt[0] : cnt[1];
+        for (size_t k = 0; k < nrow; k++) {
+            char name[128], val[2][160], mar[2][96];
+            const char *res[2] = {"", ""};
+            snprintf(name, sizeof name, "Separation margin,\ncritical %zu\n(%s)", k + 1,
+                     src == RBS_SOURCE_LINEAR ? "linearised" : "nonlinear sweep");
+            for (int m = 0; m < 2; m++) {
+                val[m][0] = mar[m][0] = '\0';
+                if (k < cnt[m])
+                    critical_cells(cr2[m], idx[m][k], val[m], sizeof val[m], mar[m], sizeof mar[m], &res[m]);
+                else if (cr2[m])
+                    snprintf(val[m], sizeof val[m], "(none)");
+            }
+            const char *cells[8] = {name, k == 0 ? req : "", val[0], mar[0], res[0], val[1], mar[1], res[1]};
+            row_lines(c, &t, cells);
+        }
+        if (nrow == 0) {
+            char name[128];
+            snprintf(name, sizeof name, "Separation margin,\ncritical (%s)",
+                     src == RBS_SOURCE_LINEAR ? "linearised" : "nonlinear sweep");
+            const char *cells[8] = {name, req, cv ? "none below\n1.25 × trip" : "", "", cv ? "PASS" : "",
+                                    ct ? "none below\n1.25 × trip" : "", "", ct ? "PASS" : ""};
+            row_lines(c, &t, cells);
+        }
+    }
+    /* stability */
+    {
+        char rq[64], val[2][160], mar[2][64];
+        const char *res[2] = {"", ""};
+        fnum(rq, sizeof rq, r->criteria.min_log_decrement, 3);
+        char rqs[80];
+        snprintf(rqs, sizeof rqs, "δ ≥ %s", rq);
+        for (int m = 0; m < 2; m++) {
+            val[m][0] = mar[m][0] = '\0';
+            const rbs_criteria_result *x = cr2[m];
+            if (!x)
+                continue;
+            if (!x->evaluated[RBS_CRIT_STABILITY]) {
+                snprintf(val[m], sizeof val[m], "no data");
+                res[m] = "FAIL";
+                continue;
+            }
+            char d[32], sp[64];
+            fnum(d, sizeof d, x->stability.min_log_decrement, 3);
+            fspeed2(sp, sizeof sp, NULL, x->stability.at_speed, "\n");
+            snprintf(val[m], sizeof val[m], "δ = %s at\n%s", d, sp);
+            fsigned(mar[m], sizeof mar[m], x->stability.min_log_decrement - r->criteria.min_log_decrement, 3);
+            res[m] = pass_word(!x->failed[RBS_CRIT_STABILITY]);
+        }
+        const char *cells[8] = {"Stability: smallest log\ndecrement, min–trip\n(linearised model)", rqs, val[0],
+                                mar[0], res[0], val[1], mar[1], res[1]};
+        row_lines(c, &t, cells);
+    }
+    /* nonlinear margins: loss of synchronous stability, oil whirl */
+    for (int w = 0; w < 2; w++) {
+        char rq[128], val[2][160], mar[2][64];
+        const char *res[2] = {"", ""};
+        char sp[64];
+        fspeed2(sp, sizeof sp, "≥ ", r->operating.trip * (1 + r->criteria.nonlinear_margin), "\n");
+        snprintf(rq, sizeof rq, "%s\n(trip × (1 + %g))", sp, r->criteria.nonlinear_margin);
+        for (int m = 0; m < 2; m++) {
+            val[m][0] = mar[m][0] = '\0';
+            const rbs_criteria_result *x = cr2[m];
+            if (!x)
+                continue;
+            if (!x->evaluated[RBS_CRIT_NONLINEAR]) {
+                snprintf(val[m], sizeof val[m], "no data");
+                res[m] = "FAIL";
+                continue;
+            }
+            double mg = w ? x->nonlinear.oil_whirl_margin : x->nonlinear.bifurcation_margin;
+            int bound = w ? x->nonlinear.oil_whirl_bound : x->nonlinear.bifurcation_bound;
+            double n = r->operating.trip * (1 + mg);
+            char s[64], p[32];
+            fspeed2(s, sizeof s, bound ? "≥ " : NULL, n, "\n");
+            snprintf(val[m], sizeof val[m], "%s%s", s, bound ? "\n(none in sweep)" : "");
+            fpct(p, sizeof p, mg, 1);
+            snprintf(mar[m], sizeof mar[m], "%s%s\nabove trip", bound ? "≥ " : "", p);
+            res[m] = pass_word(mg >= x->nonlinear.required);
+        }
+        const char *cells[8] = {w ? "Oil-whirl onset\n(nonlinear sweep)" : "Loss of synchronous\nstability (bifurcation,\nnonlinear sweep)",
+                                rq, val[0], mar[0], res[0], val[1], mar[1], res[1]};
+        row_lines(c, &t, cells);
+    }
+    /* amplitudes */
+    for (int a = 0; a < 2; a++) {
+        int crit = a ? RBS_CRIT_BEARING_AMPLITUDE : RBS_CRIT_SEAL_AMPLITUDE;
+        char rq[64], lim[32], val[2][160], mar[2][64];
+        const char *res[2] = {"", ""};
+        fnum(lim, sizeof lim, r->criteria.max_amplitude_ratio, 2);
+        snprintf(rq, sizeof rq, "p-p / 2C ≤ %s\n(API 610)", lim);
+        for (int m = 0; m < 2; m++) {
+            val[m][0] = mar[m][0] = '\0';
+            const rbs_criteria_result *x = cr2[m];
+            if (!x)
+                continue;
+            double q = a ? x->amplitude.bearing_ratio : x->amplitude.seal_ratio;
+            double um = a ? x->amplitude.bearing_um : x->amplitude.seal_um;
+            double at = a ? x->amplitude.bearing_at : x->amplitude.seal_at;
+            if (!x->evaluated[crit] || !isfinite(q)) {
+                snprintf(val[m], sizeof val[m], "no data");
+                res[m] = "FAIL";
+                continue;
+            }
+            char qs[32], sp[64];
+            fnum(qs, sizeof qs, q, 3);
+            fspeed2(sp, sizeof sp, NULL, at, "\n");
+            snprintf(val[m], sizeof val[m], "%s (%.0f µm)\nat %s", qs, um, sp);
+            fsigned(mar[m], sizeof mar[m], r->criteria.max_amplitude_ratio - q, 3);
+            if (x->amplitude.n_missing)
+                snprintf(mar[m] + strlen(mar[m]), sizeof mar[m] - strlen(mar[m]), "\n%zu speeds\nmissing",
+                         x->amplitude.n_missing);
+            res[m] = pass_word(!x->failed[crit]);
+        }
+        const char *cells[8] = {a ? "Bearing amplitude\n(journal, p-p over\ndiametral clearance)"
+                                  : "Seal amplitude (disk,\np-p over diametral\nclearance)",
+                                rq, val[0], mar[0], res[0], val[1], mar[1], res[1]};
+        row_lines(c, &t, cells);
+    }
+    {
+        char fv[256] = "", ft[256] = "";
+        if (cv)
+            failed_list(cv, fv, sizeof fv);
+        if (ct)
+            failed_list(ct, ft, sizeof ft);
+        const char *cells[8] = {"Verdict", "every criterion", cv ? (cv->pass ? "all met" : "failed:") : "",
+                                "", cv ? pass_word(cv->pass) : "", ct ? (ct->pass ? "all met" : "failed:") : "", "",
+                                ct ? pass_word(ct->pass) : ""};
+        rbs_pdfdoc_hline(&c->doc, RBS_REPORT_MARGIN_L, RBS_REPORT_MARGIN_L + RBS_REPORT_TEXT_W, c->doc.y, 0.4);
+        c->doc.y += 2;
+        rbs_pdfdoc_table_row(&c->doc, &t, cells);
+        rbs_pdfdoc_table_end(&c->doc);
+        if (cv && !cv->pass) {
+            snprintf(b, sizeof b, "fails on %s.", fv);
+            rbs_pdfdoc_para_lead(&c->doc, "VP:", b, 9, 0);
+        }
+        if (ct && !ct->pass) {
+            snprintf(b, sizeof b, "fails on %s.", ft);
+            rbs_pdfdoc_para_lead(&c->doc, "Traditional:", b, 9, 0);
+        }
+    }
+    rbs_pdfdoc_para(&c->doc,
+                    "The log decrement comes from the model linearised at the static equilibrium at each speed (an "
+                    "estimate); the nonlinear margins from the time-domain sweep: above the loss of synchronous "
+                    "stability the unbalance-forced rotor no longer runs on its synchronous orbit.",
+                    8.5);
+    c->doc.y = RBS_REPORT_PAGE_H; /* the summary starts on a new page */
+}
+
 /* The sections after the title page: heading (with its outline entry), content, then the check of the
  * libharu calls naming the section. */
 static const struct section {
@@ -761,6 +1348,7 @@ static const struct section {
     const char *heading, *what;
     void (*write)(rbs_report_ctx *c);
 } SECTIONS[] = {
+    {RBS_SEC_VERDICT, "Design-review verdict", "the verdict page", sec_verdict},
     {RBS_SEC_SUMMARY, "Summary", "the summary", sec_summary},
     {RBS_SEC_EVENTS, "Events: rules and evidence", "the events section", sec_events},
     {RBS_SEC_REGRESSIONS, "Regressions against the baseline", "the regressions section", sec_regressions},

@@ -26,11 +26,11 @@
 #endif
 
 static const char *const SECTIONS[RBS_NSECTIONS] = {"title", "summary", "events", "regressions",
-                                                    "model", "samples", "methods", "warnings"};
+                                                    "model", "samples", "methods", "warnings", "verdict"};
 
 const char *rbs_template_sections(void)
 {
-    return "title summary events regressions model samples methods warnings";
+    return "title summary events regressions model samples methods warnings verdict";
 }
 
 const char *rbs_template_section_name(int sec)
