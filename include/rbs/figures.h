@@ -14,6 +14,8 @@
  *   surfaces             surfaces (RBF response surfaces, Fig 8)
  *   campbell             campbell (linear stability, both methods)
  *   events               events (event comparison table)
+ *   bode                 bode (1× unbalance response with criticals, AF and separation-margin bands)
+ *   coefficients         coefficients (linearised seal and bearing coefficients, both methods)
  * Instances of a method that was not run are left out.
  *
  * Adding a figure family: one file src/render/fig_<family>.c with its header (an rbs_figure_kind per
@@ -40,7 +42,9 @@
     X(SPEED, speed_panels, 5, "speed-panels speed-panels-vp speed-panels-traditional")                            \
     X(SURFACES, surfaces, 6, "surfaces")                                                                          \
     X(CAMPBELL, stability_campbell, 7, "campbell")                                                                \
-    X(EVENTS, events_table, 0, "events")
+    X(EVENTS, events_table, 0, "events")                                                                          \
+    X(BODE, verdict_bode, 8, "bode")                                                                              \
+    X(COEFFICIENTS, verdict_coefficients, 9, "coefficients")
 
 #define RBS_FIGURES_ENUM_(kind, obj, rank, names) RBS_FIG_##kind,
 enum { RBS_FIGURE_KINDS(RBS_FIGURES_ENUM_) RBS_NFIGKINDS };

@@ -132,9 +132,34 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
         snprintf(what, sizeof what, "Events of both methods [rad/s]%s.",
                  rbs_fig_events_paper_variant(r) ? " with the paper's Table 2 as a reference" : "");
         break;
+    case RBS_FIG_BODE: {
+        double C = rbs_figkit_param(r, "seal", "clearance");
+        char cl[64] = "";
+        if (isfinite(C))
+            snprintf(cl, sizeof cl, " (1 = C = %.0f µm; peak-to-peak is twice the amplitude)", C * 1e6);
+        snprintf(what, sizeof what,
+                 "Bode plot of the disk's 1× unbalance response, both methods: (a) amplitude |Y1|/C%s — lines: the "
+                 "model linearised at the static equilibrium at each speed; markers: the 1× component of the "
+                 "nonlinear sweep at period-1 speeds; at each linearised critical speed Nc the half-power points "
+                 "(0.707 × peak, open circles joined by a bar) and the amplification factor AF = Nc/(N2 − N1); "
+                 "shaded in the method's colour: the band [Nc/(1 + SM_above), Nc (1 + SM_below)] the operating "
+                 "range must stay out of (API 684 separation margins from AF; none for a critically damped peak, "
+                 "AF < %.2g). (b) phase lag of Y1 behind the unbalance force; 90° dashed.",
+                 cl, r->criteria.af_critically_damped);
+        break;
+    }
+    case RBS_FIG_COEFFICIENTS:
+        snprintf(what, sizeof what,
+                 "Linearised coefficients at the static equilibrium against speed, VP solid, traditional dashed: "
+                 "Muszynska seal (a) direct stiffness K (including −Mτ²Ω²) and cross-coupled stiffness k, "
+                 "(b) direct damping C and cross-coupled damping c, (c) added mass M, (d) whirl-frequency "
+                 "ratio k/(CΩ) (the seal destabilises the rotor when it is large against the damping); "
+                 "bearing 2 oil film (Capone short bearing, F = −K q − C q̇) (e) direct stiffnesses kxx, kyy and "
+                 "(f) direct dampings cxx, cyy.");
+        break;
     default: snprintf(what, sizeof what, "%s", f->title);
     }
-    if (f->kind == RBS_FIG_SURFACES || f->kind == RBS_FIG_EVENTS)
+    if (f->kind == RBS_FIG_SURFACES || f->kind == RBS_FIG_EVENTS || f->kind == RBS_FIG_COEFFICIENTS)
         snprintf(buf, len, "%s", what);
     else
         snprintf(buf, len, "%s %s", what, sim);

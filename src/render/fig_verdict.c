@@ -1,0 +1,396 @@
+/* fig_verdict.c — design-review figures (rbs/fig_verdict.h): Bode plot and linearised coefficients.
+ *
+ * Method
+ *   Bode: (a) the 1× amplitude of the disk |Y1|/C against speed — the linearised unbalance response per
+ *   speed (results.json speeds[i].linear_response.y1, a line per method) and the nonlinear sweep's 1×
+ *   component at period-1 speeds (component_1x.y1, markers); at every critical speed of
+ *   methods.<m>.criteria.criticals the half-power points (0.707 × peak) joined by a bar labelled with the
+ *   amplification factor AF = Nc/(N2 − N1) (a bound written as a bound), and the band the operating range
+ *   must stay out of, [Nc/(1 + SM_above), Nc (1 + SM_below)] with the API 684 requirements of its AF
+ *   (rbs_criteria_sm_required), shaded in the method's colour; (b) the phase lag of Y1 behind the
+ *   unbalance force of the linearised response [deg].
+ *   Coefficients: Muszynska's linearised seal coefficients at the static equilibrium (direct and
+ *   cross-coupled stiffness K, k, damping C, c, added mass M, whirl-frequency ratio k/(CΩ)) and the
+ *   bearing film coefficients kxx, kyy, cxx, cyy of journal 2 against speed, both methods.
+ * References: API 684 (amplification factor, separation margin); Muszynska (1986) seal model;
+ * PLOTS.md (method styles). */
+#include "rbs/fig_verdict.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "rbs/criteria.h"
+#include "rbs/figkit.h"
+#include "rbs/model.h"
+#include "rbs/plot.h"
+
+/* A light vertical band from data x0 to x1 over the plot height. */
+static void band(rbs_axes *ax, double x0, double x1, rbs_rgb c, double alpha)
+{
+    double a = rbs_plot_px(ax, fmax(x0, ax->x.min)), b = rbs_plot_px(ax, fmin(x1, ax->x.max));
+    if (!(b > a))
+        return;
+    cairo_t *cr = ax->cr;
+    cairo_save(cr);
+    cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
+    cairo_rectangle(cr, a, ax->plot.y, b - a, ax->plot.h);
+    cairo_fill(cr);
+    cairo_restore(cr);
+}
+
+/* One per-speed value of a method into a fresh array (NAN where absent); NULL when out of memory. */
+static double *column(const rbs_method_result *m, double (*get)(const rbs_speed_result *s))
+{
+    double *v = malloc((m->n_speeds ? m->n_speeds : 1) * sizeof *v);
+    if (v)
+        for (size_t i = 0; i < m->n_speeds; i++)
+            v[i] = get(&m->speeds[i]);
+    return v;
+}
+
+static double g_speed(const rbs_speed_result *s) { return s->speed; }
+static double g_amp(const rbs_speed_result *s) { return s->lin_amp[1]; }
+static double g_phase(const rbs_speed_result *s) { return s->lin_phase[1] * 180.0 / M_PI; }
+static double g_nl(const rbs_speed_result *s) { return s->motion == RBS_MOTION_PERIOD1 ? s->comp1x[0] : NAN; }
+static double g_K(const rbs_speed_result *s) { return s->lin_seal[0] * 1e-6; }
+static double g_k(const rbs_speed_result *s) { return s->lin_seal[1] * 1e-6; }
+static double g_C(const rbs_speed_result *s) { return s->lin_seal[2] * 1e-3; }
+static double g_c(const rbs_speed_result *s) { return s->lin_seal[3] * 1e-3; }
+static double g_M(const rbs_speed_result *s) { return s->lin_seal[4]; }
+static double g_wfr(const rbs_speed_result *s) { return s->lin_seal[5]; }
+static double g_kxx(const rbs_speed_result *s) { return s->lin_brg2_k[0] * 1e-6; }
+static double g_kyy(const rbs_speed_result *s) { return s->lin_brg2_k[3] * 1e-6; }
+static double g_cxx(const rbs_speed_result *s) { return s->lin_brg2_c[0] * 1e-3; }
+static double g_cyy(const rbs_speed_result *s) { return s->lin_brg2_c[3] * 1e-3; }
+
+typedef double (*getter)(const rbs_speed_result *s);
+
+/* Range of the finite values of up to 2 getters over both methods. */
+static void value_range(const rbs_results *r, const getter *g, int ng, double *lo, double *hi)
+{
+    *lo = INFINITY;
+    *hi = -INFINITY;
+    for (int k = 0; k < 2; k++) {
+        const rbs_method_result *m = rbs_figkit_method(r, k);
+        for (size_t i = 0; m && i < m->n_speeds; i++)
+            for (int j = 0; j < ng; j++) {
+                double v = g[j](&m->speeds[i]);
+                if (isfinite(v)) {
+                    *lo = fmin(*lo, v);
+                    *hi = fmax(*hi, v);
+                }
+            }
+    }
+    if (!(*hi >= *lo)) {
+        *lo = 0;
+        *hi = 1;
+    }
+    if (*hi == *lo) {
+        double d = fabs(*hi) > 0 ? 0.1 * fabs(*hi) : 1;
+        *lo -= d;
+        *hi += d;
+    }
+}
+
+/* Lines of the getters for both methods (traditional first); the second getter with triangles. */
+static int curves(rbs_axes *ax, const rbs_results *r, const getter *g, int ng, rbs_error *err)
+{
+    rbs_plot_clip(ax);
+    for (int k = 0; k < 2; k++) {
+        int method = RBS_FIGKIT_DRAW_ORDER[k];
+        const rbs_method_result *m = rbs_figkit_method(r, method);
+        if (!m || !m->n_speeds)
+            continue;
+        double *sx = column(m, g_speed);
+        for (int j = 0; j < ng && sx; j++) {
+            double *v = column(m, g[j]);
+            if (!v) {
+                free(sx);
+                rbs_plot_unclip(ax);
+                return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+            }
+            rbs_series_style st = rbs_figkit_method_style(method);
+            st.marker = RBS_MARK_NONE;
+            if (j == 1) {
+                st.line_width = 0.7;
+                st.marker = RBS_MARK_TRIANGLE;
+                st.marker_size = 2.6;
+            }
+            rbs_plot_line(ax, sx, v, m->n_speeds, 1, &st);
+            if (j == 1) {
+                /* markers thinned to about 25 per curve */
+                size_t step = m->n_speeds / 25 + 1;
+                for (size_t i = 0; i < m->n_speeds; i += step)
+                    rbs_plot_scatter(ax, &sx[i], &v[i], 1, 1, &st);
+            }
+            free(v);
+        }
+        if (!sx) {
+            rbs_plot_unclip(ax);
+            return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+        }
+        free(sx);
+    }
+    rbs_plot_unclip(ax);
+    return RBS_OK;
+}
+
+/* The legend of a coefficient panel: method × coefficient. */
+static int legend2(rbs_axes *ax, const char *n0, const char *n1, int corner, rbs_error *err)
+{
+    const char *labels[4];
+    char l[4][96];
+    rbs_series_style ls[4];
+    int n = 0;
+    for (int k = 0; k < 2; k++) {
+        int method = k ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+        for (int j = 0; j < (n1 ? 2 : 1); j++) {
+            snprintf(l[n], sizeof l[n], "%s %s", j ? n1 : n0, rbs_figkit_method_label(method));
+            labels[n] = l[n];
+            ls[n] = rbs_figkit_method_style(method);
+            ls[n].marker = j ? RBS_MARK_TRIANGLE : RBS_MARK_NONE;
+            if (j)
+                ls[n].line_width = 0.7;
+            n++;
+        }
+    }
+    return rbs_plot_legend(ax, labels, ls, (size_t)n, corner, err);
+}
+
+/* ---- Bode ---- */
+
+static int bode_amplitude(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r,
+                          rbs_error *err)
+{
+    double slo, shi;
+    rbs_figkit_speed_range(r, &slo, &shi);
+    getter ga[2] = {g_amp, g_nl};
+    double lo, hi;
+    value_range(r, ga, 2, &lo, &hi);
+    lo = 0;
+    hi *= 1.15;
+    rbs_plot_nice_range(&lo, &hi);
+    lo = 0;
+    double C = rbs_figkit_param(r, "seal", "clearance");
+    char ylab[160];
+    if (isfinite(C))
+        snprintf(ylab, sizeof ylab, "|Y<sub>1</sub>|/C [−]  (1 = C = %.0f µm)", C * 1e6);
+    else
+        snprintf(ylab, sizeof ylab, "|Y<sub>1</sub>|/C [−]");
+    rbs_axes ax;
+    rbs_plot_axes_init(&ax, cr, x, y, w, h);
+    rbs_plot_axes_range(&ax, slo, shi, lo, hi);
+    rbs_plot_axes_labels(&ax, "Ω [rad/s]", ylab,
+                         "(a) 1× amplitude of the disk: linearised response (lines), nonlinear sweep (markers)");
+    RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
+    rbs_plot_axes_grid(&ax);
+    /* separation-margin bands around each critical (API 684 requirement of its AF) */
+    for (int k = 0; k < 2; k++) {
+        int method = RBS_FIGKIT_DRAW_ORDER[k];
+        const rbs_method_result *m = rbs_figkit_method(r, method);
+        if (!m || !m->criteria.given)
+            continue;
+        for (size_t i = 0; i < m->criteria.n_criticals; i++) {
+            const rbs_critical *cr0 = &m->criteria.criticals[i];
+            if (m->criteria.source[i] != RBS_SOURCE_LINEAR || !isfinite(cr0->speed))
+                continue;
+            double below = rbs_criteria_sm_required(cr0->af, 0, &r->criteria),
+                   above = rbs_criteria_sm_required(cr0->af, 1, &r->criteria);
+            if (m->criteria.margins[i].critically_damped)
+                continue;
+            band(&ax, cr0->speed / (1 + above), cr0->speed * (1 + below), rbs_figkit_method_color(method), 0.13);
+        }
+    }
+    RBS_FIGKIT_TRY(curves(&ax, r, ga, 1, err));
+    /* nonlinear 1× component: markers only */
+    rbs_plot_clip(&ax);
+    for (int k = 0; k < 2; k++) {
+        int method = RBS_FIGKIT_DRAW_ORDER[k];
+        const rbs_method_result *m = rbs_figkit_method(r, method);
+        if (!m)
+            continue;
+        rbs_series_style st = rbs_figkit_method_style(method);
+        st.line_width = 0;
+        st.marker_size = 2.6;
+        size_t step = m->n_speeds / 60 + 1;
+        for (size_t i = 0; i < m->n_speeds; i += step) {
+            double sp = m->speeds[i].speed, v = g_nl(&m->speeds[i]);
+            if (isfinite(v))
+                rbs_plot_scatter(&ax, &sp, &v, 1, 1, &st);
+        }
+    }
+    rbs_plot_unclip(&ax);
+    /* half-power points and AF of the linear criticals */
+    for (int k = 0; k < 2; k++) {
+        int method = RBS_FIGKIT_DRAW_ORDER[k];
+        const rbs_method_result *m = rbs_figkit_method(r, method);
+        if (!m || !m->criteria.given)
+            continue;
+        int n_lab = 0;
+        for (size_t i = 0; i < m->criteria.n_criticals; i++) {
+            const rbs_critical *c0 = &m->criteria.criticals[i];
+            if (m->criteria.source[i] != RBS_SOURCE_LINEAR || !isfinite(c0->amp))
+                continue;
+            double yh = c0->amp / sqrt(2.0);
+            rbs_series_style st = rbs_figkit_method_style(method);
+            st.marker = RBS_MARK_NONE;
+            st.dashed = 0;
+            st.line_width = 0.8;
+            double xs[2] = {c0->n1, c0->n2}, ys[2] = {yh, yh};
+            if (isfinite(xs[0]) && isfinite(xs[1]))
+                rbs_plot_line(&ax, xs, ys, 2, 1, &st);
+            rbs_series_style mk = st;
+            mk.marker = RBS_MARK_CIRCLE;
+            mk.filled = 0;
+            mk.marker_size = 3.0;
+            for (int e = 0; e < 2; e++)
+                if (isfinite(xs[e]))
+                    rbs_plot_scatter(&ax, &xs[e], &ys[e], 1, 1, &mk);
+            char lab[96], a[32];
+            if (isfinite(c0->af))
+                rbs_plot_format(a, sizeof a, c0->af, 2);
+            snprintf(lab, sizeof lab, "%s: N<sub>c</sub> %.0f, AF %s%s", rbs_figkit_method_label(method), c0->speed,
+                     c0->af_bound ? "≤ " : "", isfinite(c0->af) ? a : "—");
+            double px = rbs_plot_px(&ax, c0->speed), py = rbs_plot_py(&ax, c0->amp);
+            if (px > ax.plot.x && px < ax.plot.x + ax.plot.w) {
+                double dy = method == RBS_METHOD_VP ? -4 - 10.0 * n_lab : 10 + 10.0 * n_lab;
+                RBS_FIGKIT_TRY(rbs_plot_text(cr, px + 6, py + dy, lab, RBS_PLOT_TICK_PT, 0, 0.5, 0,
+                                             rbs_figkit_method_color(method), NULL, err));
+            }
+            n_lab++;
+        }
+    }
+    {
+        const char *labels[4] = {"VP linearised", "traditional linearised", "VP nonlinear 1×", "traditional nonlinear 1×"};
+        rbs_series_style ls[4] = {rbs_figkit_method_style(RBS_METHOD_VP), rbs_figkit_method_style(RBS_METHOD_TRAD),
+                                  rbs_figkit_method_style(RBS_METHOD_VP), rbs_figkit_method_style(RBS_METHOD_TRAD)};
+        ls[0].marker = ls[1].marker = RBS_MARK_NONE;
+        ls[2].line_width = ls[3].line_width = 0;
+        RBS_FIGKIT_TRY(rbs_plot_legend(&ax, labels, ls, 4, 0, err));
+    }
+    RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
+    return RBS_OK;
+}
+
+static int bode_phase(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, rbs_error *err)
+{
+    double slo, shi;
+    rbs_figkit_speed_range(r, &slo, &shi);
+    getter gp[1] = {g_phase};
+    double lo, hi;
+    value_range(r, gp, 1, &lo, &hi);
+    lo = fmin(lo, 0);
+    hi = fmax(hi, 180);
+    rbs_plot_nice_range(&lo, &hi);
+    rbs_axes ax;
+    rbs_plot_axes_init(&ax, cr, x, y, w, h);
+    rbs_plot_axes_range(&ax, slo, shi, lo, hi);
+    rbs_plot_axes_labels(&ax, "Ω [rad/s]", "phase lag [°]",
+                         "(b) phase lag of Y<sub>1</sub> behind the unbalance force (linearised response)");
+    RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
+    rbs_plot_axes_grid(&ax);
+    RBS_FIGKIT_TRY(curves(&ax, r, gp, 1, err));
+    /* 90° line: the phase at an undamped resonance */
+    {
+        double xs[2] = {slo, shi}, ys[2] = {90, 90};
+        rbs_series_style st = {RBS_FIGKIT_MUTED, 0.5, 1, RBS_MARK_NONE, 0, 0, 1};
+        rbs_plot_line(&ax, xs, ys, 2, 1, &st);
+    }
+    RBS_FIGKIT_TRY(legend2(&ax, "", NULL, 3, err));
+    RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
+    return RBS_OK;
+}
+
+static int draw_bode(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f,
+                     rbs_error *err)
+{
+    (void)f;
+    rbs_figkit_white(cr, x, y, w, h);
+    double top = h * 0.6;
+    RBS_FIGKIT_TRY(bode_amplitude(cr, x, y, w, top, r, err));
+    RBS_FIGKIT_TRY(bode_phase(cr, x, y + top, w, h - top, r, err));
+    return rbs_plot_check(cr, "bode", err);
+}
+
+/* 1 when some method has a finite value of g at some speed. */
+static int has_values(const rbs_results *r, getter g)
+{
+    for (int k = 0; k < 2; k++) {
+        const rbs_method_result *m = rbs_figkit_method(r, k);
+        for (size_t i = 0; m && i < m->n_speeds; i++)
+            if (isfinite(g(&m->speeds[i])))
+                return 1;
+    }
+    return 0;
+}
+
+static int expand_bode(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n, rbs_error *err)
+{
+    (void)name;
+    if (!has_values(r, g_amp))
+        return RBS_OK;
+    return rbs_figkit_add(out, cap, n, RBS_FIG_BODE, -1, 0, 0, "bode", "Bode plot of the 1× unbalance response", err);
+}
+
+/* ---- coefficients ---- */
+
+typedef struct coef_panel {
+    const char *title, *ylabel, *n0, *n1;
+    getter g[2];
+} coef_panel;
+
+static const coef_panel PANELS[6] = {
+    {"(a) seal stiffness: direct K, cross-coupled k", "[MN/m]", "K", "k", {g_K, g_k}},
+    {"(b) seal damping: direct C, cross-coupled c", "[kN s/m]", "C", "c", {g_C, g_c}},
+    {"(c) seal added mass M", "M [kg]", "M", NULL, {g_M, NULL}},
+    {"(d) whirl-frequency ratio k/(CΩ)", "k/(CΩ) [−]", "k/(CΩ)", NULL, {g_wfr, NULL}},
+    {"(e) bearing 2 film stiffness k<sub>xx</sub>, k<sub>yy</sub>", "[MN/m]", "k<sub>xx</sub>", "k<sub>yy</sub>",
+     {g_kxx, g_kyy}},
+    {"(f) bearing 2 film damping c<sub>xx</sub>, c<sub>yy</sub>", "[kN s/m]", "c<sub>xx</sub>", "c<sub>yy</sub>",
+     {g_cxx, g_cyy}},
+};
+
+static int draw_coefficients(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r,
+                             const rbs_figure *f, rbs_error *err)
+{
+    (void)f;
+    rbs_figkit_white(cr, x, y, w, h);
+    double slo, shi;
+    rbs_figkit_speed_range(r, &slo, &shi);
+    for (int p = 0; p < 6; p++) {
+        const coef_panel *P = &PANELS[p];
+        int ng = P->g[1] ? 2 : 1;
+        double lo, hi;
+        value_range(r, P->g, ng, &lo, &hi);
+        double pad = 0.06 * (hi - lo);
+        lo -= pad;
+        hi += pad;
+        rbs_plot_nice_range(&lo, &hi);
+        rbs_axes ax;
+        int col = p % 2, row = p / 2;
+        rbs_plot_axes_init(&ax, cr, x + col * w / 2, y + row * h / 3, w / 2, h / 3);
+        rbs_plot_axes_range(&ax, slo, shi, lo, hi);
+        rbs_plot_axes_labels(&ax, "Ω [rad/s]", P->ylabel, P->title);
+        RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
+        rbs_plot_axes_grid(&ax);
+        RBS_FIGKIT_TRY(curves(&ax, r, P->g, ng, err));
+        RBS_FIGKIT_TRY(legend2(&ax, P->n0, P->n1, p == 3 ? 2 : 1, err));
+        RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
+    }
+    return rbs_plot_check(cr, "coefficients", err);
+}
+
+static int expand_coefficients(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n,
+                               rbs_error *err)
+{
+    (void)name;
+    if (!has_values(r, g_K))
+        return RBS_OK;
+    return rbs_figkit_add(out, cap, n, RBS_FIG_COEFFICIENTS, -1, 0, 0, "coefficients",
+                          "Linearised seal and bearing coefficients", err);
+}
+
+const rbs_figure_kind rbs_fig_verdict_bode = {NULL, expand_bode, NULL, 0.85, draw_bode};
+const rbs_figure_kind rbs_fig_verdict_coefficients = {NULL, expand_coefficients, NULL, 1.05, draw_coefficients};
