@@ -29,6 +29,13 @@ typedef struct rbs_report_ctx {
  * NULL) receives it. */
 void rbs_report_text_outline(rbs_report_ctx *c, HPDF_Outline parent, const char *title, int level, HPDF_Outline *made);
 
+/* The tightest design-review criterion of one method's verdict: the smallest headroom relative to its
+ * requirement (speed margins as fractions of speed: SM − SM_req, margin above trip − required; δ/δ_req − 1;
+ * 1 − ratio/limit). Returns its RBS_CRIT_* (rbs/criteria.h), or -1 when the method has no verdict or no
+ * criterion has data; *head receives the headroom (NAN then), brief (n bytes) a short text such as
+ * "log dec. 0.080 (≥ 0.100)". */
+int rbs_report_text_tightest(const rbs_results *r, int method, double *head, char *brief, size_t n);
+
 /* Write one section (RBS_SEC_*) at the cursor. */
 void rbs_report_text_section(rbs_report_ctx *c, int section);
 

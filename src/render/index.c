@@ -1,5 +1,7 @@
 /* index.c — the batch summary PDF (rbs/index.h): a table, one row per variant, with the four events of
- * each method, the status (error, regression, cached) and a link annotation to the variant's report.
+ * each method, the design-review verdict of each method and the tightest margin (the criterion with the
+ * smallest headroom over its requirement, rbs_report_text_tightest), the status (error, regression,
+ * cached) and a link annotation to the variant's report.
  * Built on the document layer (rbs/pdfdoc.h: DejaVu fonts, libharu errors recorded and reported, never
  * ignored; dates from SOURCE_DATE_EPOCH), A4 landscape, 22 variants a page. */
 #include "rbs/index.h"
@@ -10,7 +12,10 @@
 #include <string.h>
 
 #include "rbs/atomic.h"
+#include "rbs/model.h"
 #include "rbs/pdfdoc.h"
+#include "rbs/report_text.h"
+#include "rbs/results.h"
 #include "rbs/version.h"
 
 static void fmt_ev(double v, char *b, size_t n)
@@ -19,6 +24,53 @@ static void fmt_ev(double v, char *b, size_t n)
         snprintf(b, n, "—");
     else
         snprintf(b, n, "%.0f", v);
+}
+
+void rbs_index_row_verdict(rbs_index_row *row, const rbs_results *r)
+{
+    row->verdict_set = 1;
+    row->tightest[0] = '\0';
+    double best = INFINITY;
+    for (int m = 0; m < 2; m++) {
+        const rbs_method_result *mr = &r->methods[m];
+        row->verdict[m] = mr->present && mr->criteria.given ? (mr->criteria.pass ? 1 : 0) : -1;
+        double head;
+        char brief[128];
+        if (rbs_report_text_tightest(r, m, &head, brief, sizeof brief) >= 0 && head < best) {
+            best = head;
+            snprintf(row->tightest, sizeof row->tightest, "%s: %s", m == RBS_METHOD_VP ? "VP" : "trad.", brief);
+        }
+    }
+}
+
+/* The verdict of a row whose caller did not fill it: from results.json beside its report. */
+static void row_verdict_from_file(const rbs_index_row *in, const char *index_path, rbs_index_row *out)
+{
+    *out = *in;
+    out->verdict[0] = out->verdict[1] = -1;
+    out->tightest[0] = '\0';
+    if (in->verdict_set || !in->ok || !in->report[0])
+        return;
+    char p[4096];
+    const char *slash = strrchr(index_path, '/');
+    int dl = slash ? (int)(slash - index_path) + 1 : 0;
+    const char *rs = strrchr(in->report, '/');
+    int rl = rs ? (int)(rs - in->report) + 1 : 0;
+    snprintf(p, sizeof p, "%.*s%.*sresults.json", dl, index_path, rl, in->report);
+    rbs_results *r = NULL;
+    rbs_error e;
+    rbs_error_clear(&e);
+    if (rbs_results_read(&r, p, &e) == RBS_OK && r) {
+        rbs_index_row_verdict(out, r);
+        out->verdict_set = 0;
+    } else
+        snprintf(out->tightest, sizeof out->tightest, "(verdict not read)");
+    rbs_results_free(r);
+}
+
+static const char *verdict_word(int v)
+{
+    return v > 0 ? "PASS" : v == 0 ? "FAIL" : "—";
 }
 
 int rbs_index_render(const rbs_index_row *rows, size_t n, const char *path, rbs_error *err)
@@ -36,7 +88,8 @@ int rbs_index_render(const rbs_index_row *rows, size_t n, const char *path, rbs_
     HPDF_SetInfoAttr(pdf, HPDF_INFO_SUBJECT, "Events per pump variant, VP vs traditional seal model");
 
     const double W = 841.89, H = 595.28; /* A4 landscape */
-    const double col[] = {36, 190, 245, 300, 355, 410, 470, 525, 580, 635, 700};
+    /* variant, VP events ×4, traditional events ×4, verdict VP, verdict trad., tightest margin */
+    const double col[] = {36, 150, 192, 234, 276, 330, 372, 414, 456, 512, 556, 606};
     const int per_page = 22;
     doc.page_w = W;
     doc.page_h = H;
@@ -50,11 +103,15 @@ int rbs_index_render(const rbs_index_row *rows, size_t n, const char *path, rbs_
             snprintf(sub, sizeof sub, "%zu variant(s), %s, rbsreport %s. Events in rad/s; — = not in the swept range.",
                      n, date, RBS_VERSION);
             rbs_pdfdoc_text_out(&doc, font, 9, 36, H - 64, sub);
+            rbs_pdfdoc_text_out(&doc, font, 8, 36, H - 76,
+                                "Design-review verdict per method (— = none given: no operating range); tightest "
+                                "margin: the criterion closest to its requirement, of either method.");
             rbs_pdfdoc_text_out(&doc, bold, 9, col[1], H - 92, "VP");
             rbs_pdfdoc_text_out(&doc, bold, 9, col[5], H - 92, "traditional");
+            rbs_pdfdoc_text_out(&doc, bold, 9, col[9], H - 92, "verdict");
             static const char *hd[] = {"variant", "crit.", "bif.", "whirl", "thresh.", "crit.", "bif.", "whirl",
-                                       "thresh.", "status"};
-            for (int k = 0; k < 10; k++)
+                                       "thresh.", "VP", "trad.", "tightest margin"};
+            for (int k = 0; k < 12; k++)
                 rbs_pdfdoc_text_out(&doc, bold, 9, col[k], H - 106, hd[k]);
             rbs_pdfdoc_hline(&doc, 36, W - 36, 111, 0.5);
             if (n == 0)
@@ -66,6 +123,14 @@ int rbs_index_render(const rbs_index_row *rows, size_t n, const char *path, rbs_
         const double y = H - 126 - 19.0 * (double)(i % (size_t)per_page);
         rbs_pdfdoc_text_out(&doc, bold, 9, col[0], y, r->name);
         if (r->ok) {
+            rbs_index_row vr;
+            row_verdict_from_file(r, path, &vr);
+            if (r->verdict_set)
+                vr = *r;
+            for (int m = 0; m < 2; m++)
+                rbs_pdfdoc_text_out(&doc, vr.verdict[m == 0 ? 1 : 0] == 0 ? bold : font, 9, col[9 + m], y,
+                                    verdict_word(vr.verdict[m == 0 ? 1 : 0]));
+            rbs_pdfdoc_text_out(&doc, font, 7.5, col[11], y, vr.tightest[0] ? vr.tightest : "—");
             for (int m = 0; m < 2; m++)
                 for (int e = 0; e < 4; e++) {
                     char b[32];
@@ -76,9 +141,9 @@ int rbs_index_render(const rbs_index_row *rows, size_t n, const char *path, rbs_
             char status[96];
             snprintf(status, sizeof status, "%s%s%s", r->regression ? "REGRESSION" : "ok", r->cached ? " (cached)" : "",
                      r->report[0] ? " — report ↗" : "");
-            rbs_pdfdoc_text_out(&doc, r->regression ? bold : font, 9, col[9], y, status);
+            rbs_pdfdoc_text_out(&doc, r->regression ? bold : font, 7, col[0], y - 8.5, status);
             if (r->report[0]) {
-                HPDF_Rect rc = {(HPDF_REAL)col[0], (HPDF_REAL)(y - 4), (HPDF_REAL)(W - 36), (HPDF_REAL)(y + 11)};
+                HPDF_Rect rc = {(HPDF_REAL)col[0], (HPDF_REAL)(y - 11), (HPDF_REAL)(W - 36), (HPDF_REAL)(y + 11)};
                 HPDF_Annotation a = HPDF_Page_CreateURILinkAnnot(doc.page, rc, r->report);
                 if (a)
                     HPDF_LinkAnnot_SetBorderStyle(a, 0, 0, 0);

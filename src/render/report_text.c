@@ -896,16 +896,18 @@ typedef struct crit_item {
     int dec;           /* decimals of val */
     const char *unit;  /* " %" or "" */
     char text[320];
+    char brief[96];    /* short form for the batch index */
 } crit_item;
 
-static void crit_tightest(const rbs_report_ctx *c, const rbs_criteria_result *cr, int crit, crit_item *out)
+static void crit_tightest(const rbs_results *r, const rbs_criteria_result *cr, int crit, crit_item *out)
 {
-    const rbs_criteria_settings *s = &c->r->criteria;
+    const rbs_criteria_settings *s = &r->criteria;
     char a[64], b[64], d[64];
     out->head = out->val = NAN;
     out->dec = 1;
     out->unit = " %";
     snprintf(out->text, sizeof out->text, "no data");
+    snprintf(out->brief, sizeof out->brief, "%s: no data", rbs_criteria_name(crit));
     switch (crit) {
     case RBS_CRIT_SEPARATION:
         for (size_t i = 0; i < cr->n_criticals; i++) {
@@ -920,10 +922,12 @@ static void crit_tightest(const rbs_report_ctx *c, const rbs_criteria_result *cr
             fpct(d, sizeof d, mg->required, 0);
             snprintf(out->text, sizeof out->text, "separation margin %s, required ≥ %s, of the %s critical speed %s",
                      b, d, cr->source[i] == RBS_SOURCE_LINEAR ? "linearised" : "nonlinear-sweep", a);
+            snprintf(out->brief, sizeof out->brief, "SM %s (≥ %s)", b, d);
         }
         if (!cr->n_criticals) {
             out->head = INFINITY;
             snprintf(out->text, sizeof out->text, "no critical speed below 1.25 × trip speed");
+            snprintf(out->brief, sizeof out->brief, "no critical");
         }
         break;
     case RBS_CRIT_STABILITY: {
@@ -938,6 +942,7 @@ static void crit_tightest(const rbs_report_ctx *c, const rbs_criteria_result *cr
         fnum(b, sizeof b, rq, 3);
         fspeed2(d, sizeof d, NULL, cr->stability.at_speed, " ");
         snprintf(out->text, sizeof out->text, "smallest log decrement %s, required ≥ %s, at %s", a, b, d);
+        snprintf(out->brief, sizeof out->brief, "log dec. %s (≥ %s)", a, b);
         break;
     }
     case RBS_CRIT_NONLINEAR: {
@@ -953,6 +958,8 @@ static void crit_tightest(const rbs_report_ctx *c, const rbs_criteria_result *cr
         fpct(b, sizeof b, nl->required, 0);
         snprintf(out->text, sizeof out->text, "%s %s%s above trip speed, required ≥ %s",
                  whirl ? "oil-whirl onset" : "loss of synchronous stability", bound ? "≥ " : "", a, b);
+        snprintf(out->brief, sizeof out->brief, "%s %s%s over trip", whirl ? "oil whirl" : "bifurcation",
+                 bound ? "≥ " : "", a);
         break;
     }
     case RBS_CRIT_SEAL_AMPLITUDE:
@@ -969,6 +976,7 @@ static void crit_tightest(const rbs_report_ctx *c, const rbs_criteria_result *cr
         fnum(b, sizeof b, s->max_amplitude_ratio, 2);
         snprintf(out->text, sizeof out->text, "%s peak-to-peak amplitude %s of the diametral clearance, limit ≤ %s",
                  seal ? "seal" : "bearing", a, b);
+        snprintf(out->brief, sizeof out->brief, "%s p-p/2C %s (≤ %s)", seal ? "seal" : "bearing", a, b);
         break;
     }
     default: break;
@@ -989,15 +997,31 @@ static void failed_list(const rbs_criteria_result *cr, char *b, size_t n)
 }
 
 /* The tightest criterion of a method (smallest relative headroom); -1 when none has data. */
-static int tightest(const rbs_report_ctx *c, const rbs_criteria_result *cr, crit_item *it)
+static int tightest(const rbs_results *r, const rbs_criteria_result *cr, crit_item *it)
 {
     int best = -1;
     for (int k = 0; k < RBS_NCRIT; k++) {
-        crit_tightest(c, cr, k, &it[k]);
+        crit_tightest(r, cr, k, &it[k]);
         if (isfinite(it[k].head) && (best < 0 || it[k].head < it[best].head))
             best = k;
     }
     return best;
+}
+
+int rbs_report_text_tightest(const rbs_results *r, int method, double *head, char *brief, size_t n)
+{
+    *head = NAN;
+    if (n)
+        brief[0] = '\0';
+    if (method < 0 || method >= RBS_NMETHODS || !r->methods[method].present || !r->methods[method].criteria.given)
+        return -1;
+    crit_item it[RBS_NCRIT];
+    int k = tightest(r, &r->methods[method].criteria, it);
+    if (k >= 0) {
+        *head = it[k].head;
+        snprintf(brief, n, "%s", it[k].brief);
+    }
+    return k;
 }
 
 /* The plain-language executive summary (three to six sentences) from the two verdicts. */
@@ -1009,7 +1033,7 @@ static void verdict_summary(rbs_report_ctx *c)
     snprintf(lo, sizeof lo, "%.0f", r->operating.min * RPM_PER_RADS);
     snprintf(hi, sizeof hi, "%.0f", r->operating.trip * RPM_PER_RADS);
     crit_item iv[RBS_NCRIT], it[RBS_NCRIT];
-    int kv = v ? tightest(c, v, iv) : -1, kt = t ? tightest(c, t, it) : -1;
+    int kv = v ? tightest(r, v, iv) : -1, kt = t ? tightest(r, t, it) : -1;
     if (v)
         failed_list(v, fv, sizeof fv);
     if (t)
