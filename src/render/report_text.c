@@ -856,6 +856,8 @@ static void row_lines(rbs_report_ctx *c, const rbs_pdfdoc_table *t, const char *
     for (int k = 0; k < t->ncol; k++)
         pos[k] = cells[k] ? cells[k] : "";
     rbs_pdfdoc_ensure(&c->doc, 3 * t->size * 1.35); /* keep short multi-line rows together */
+    rbs_pdfdoc_hline(&c->doc, RBS_REPORT_MARGIN_L, RBS_REPORT_MARGIN_L + RBS_REPORT_TEXT_W, c->doc.y - 1.5, 0.2);
+    c->doc.y += 2;
     while (more && !c->doc.st) {
         more = 0;
         const char *line[8];
@@ -1195,7 +1197,7 @@ static void sec_verdict(rbs_report_ctx *c)
     rbs_pdfdoc_table t = {.ncol = 8, .size = 7.5};
     static const char *const H[8] = {"criterion", "requirement", "VP value", "VP margin", "VP",
                                      "trad. value", "trad. margin", "trad."};
-    static const double W[8] = {92, 88, 70, 55, 28, 70, 55, 23.89};
+    static const double W[8] = {92, 82, 70, 56, 27, 70, 56, 28.89};
     for (int k = 0; k < 8; k++) {
         t.head[k] = H[k];
         t.w[k] = W[k];
@@ -1336,17 +1338,30 @@ static void sec_verdict(rbs_report_ctx *c)
         row_lines(c, &t, cells);
     }
     {
-        char fv[256] = "", ft[256] = "";
+        char fv[256] = "", ft[256] = "", sv[300] = "", st2[300] = "";
         if (cv)
             failed_list(cv, fv, sizeof fv);
         if (ct)
             failed_list(ct, ft, sizeof ft);
-        const char *cells[8] = {"Verdict", "every criterion", cv ? (cv->pass ? "all met" : "failed:") : "",
-                                "", cv ? pass_word(cv->pass) : "", ct ? (ct->pass ? "all met" : "failed:") : "", "",
+        const rbs_criteria_result *x2[2] = {cv, ct};
+        char *out2[2] = {sv, st2};
+        for (int m = 0; m < 2; m++) {
+            if (!x2[m])
+                continue;
+            if (x2[m]->pass) {
+                snprintf(out2[m], 300, "all met");
+                continue;
+            }
+            snprintf(out2[m], 300, "failed:");
+            for (int k = 0; k < RBS_NCRIT; k++)
+                if (x2[m]->failed[k])
+                    snprintf(out2[m] + strlen(out2[m]), 300 - strlen(out2[m]), "\n%s", CRIT_TITLE[k]);
+        }
+        const char *cells[8] = {"Verdict", "every criterion", sv, "", cv ? pass_word(cv->pass) : "", st2, "",
                                 ct ? pass_word(ct->pass) : ""};
         rbs_pdfdoc_hline(&c->doc, RBS_REPORT_MARGIN_L, RBS_REPORT_MARGIN_L + RBS_REPORT_TEXT_W, c->doc.y, 0.4);
         c->doc.y += 2;
-        rbs_pdfdoc_table_row(&c->doc, &t, cells);
+        row_lines(c, &t, cells);
         rbs_pdfdoc_table_end(&c->doc);
         if (cv && !cv->pass) {
             snprintf(b, sizeof b, "fails on %s.", fv);
