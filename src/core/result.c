@@ -97,6 +97,7 @@ int rbs_method_parse(const char *name) { return rbs_names_parse(RBS_NAMES_METHOD
 
 #define FT_real RBS_FT_REAL
 #define FT_real_req RBS_FT_REAL_REQ
+#define FT_real_opt RBS_FT_REAL_OPT
 #define FT_uint RBS_FT_UINT
 #define FT_count RBS_FT_COUNT
 #define FT_motion RBS_FT_MOTION
@@ -146,8 +147,26 @@ static void free_hist(rbs_method_result *m)
     m->n_hist = 0;
 }
 
+static void slots_release(rbs_speed_result *s, size_t n)
+{
+    for (size_t i = 0; s && i < n; i++) {
+        free(s[i].poincare);
+        free(s[i].spectrum_y1);
+        free(s[i].spectrum_y2);
+    }
+    free(s);
+}
+
+static void coast_release(rbs_method_result *m)
+{
+    slots_release(m->coast, m->cap_coast);
+    m->coast = NULL;
+    m->n_coast = m->cap_coast = 0;
+}
+
 static void method_release(rbs_method_result *m)
 {
+    coast_release(m);
     if (m->speeds) {
         for (size_t i = 0; i < m->n_speeds; i++) {
             free(m->speeds[i].poincare);
@@ -163,13 +182,27 @@ static void method_release(rbs_method_result *m)
     m->n_speeds = 0;
 }
 
+/* Every real row of RBS_METHOD_FIELDS to NaN ("not computed"), by walking the table. */
+static void method_fields_nan(rbs_method_result *m)
+{
+    for (size_t i = 0; i < sizeof METHOD_FIELDS / sizeof METHOD_FIELDS[0]; i++) {
+        const rbs_field *f = &METHOD_FIELDS[i];
+        if (f->type != RBS_FT_REAL && f->type != RBS_FT_REAL_REQ && f->type != RBS_FT_REAL_OPT)
+            continue;
+        for (size_t k = 0; k < f->n; k++) {
+            const double nan = NAN;
+            memcpy((char *)m + f->offset + k * sizeof nan, &nan, sizeof nan);
+        }
+    }
+}
+
 static void method_init(rbs_method_result *m, int method)
 {
     memset(m, 0, sizeof *m);
     m->method = method;
     for (int e = 0; e < RBS_NEVENTS; e++)
         m->events[e].value = NAN;
-    m->linear_critical = NAN;
+    method_fields_nan(m);
 }
 
 int rbs_results_new(rbs_results **out, rbs_error *err)
@@ -229,6 +262,26 @@ int rbs_results_alloc_method(rbs_results *r, int method, size_t n_speeds, rbs_er
     m->modes = md;
     m->n_speeds = n_speeds;
     m->present = 1;
+    method_fields_nan(m); /* new per-speed data: the method's derived fields are not computed yet */
+    return RBS_OK;
+}
+
+int rbs_results_alloc_coast(rbs_results *r, int method, size_t n, rbs_error *err)
+{
+    if (!r || method < 0 || method >= RBS_NMETHODS)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_results_alloc_coast: bad argument");
+    if (n > SIZE_MAX / sizeof(rbs_speed_result) / 2)
+        return rbs_error_set(err, RBS_ENOMEM, "too many speeds (%zu)", n);
+    rbs_method_result *m = &r->methods[method];
+    coast_release(m);
+    if (n == 0)
+        return RBS_OK;
+    m->coast = calloc(n, sizeof *m->coast);
+    if (!m->coast)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory allocating %zu coast-down speeds", n);
+    for (size_t i = 0; i < n; i++)
+        m->coast[i].speed = NAN;
+    m->cap_coast = n;
     return RBS_OK;
 }
 
