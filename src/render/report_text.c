@@ -1031,9 +1031,12 @@ static void verdict_summary(rbs_report_ctx *c)
 {
     const rbs_results *r = c->r;
     const rbs_criteria_result *v = CR(c, RBS_METHOD_VP), *t = CR(c, RBS_METHOD_TRAD);
-    char b[4096] = "", lo[32], hi[32], fv[256] = "", ft[256] = "";
-    snprintf(lo, sizeof lo, "%.0f", r->operating.min * RPM_PER_RADS);
-    snprintf(hi, sizeof hi, "%.0f", r->operating.trip * RPM_PER_RADS);
+    char b[4096] = "", rng[96], fv[256] = "", ft[256] = "";
+    if (r->operating.trip - r->operating.min < 1e-9 * r->operating.trip)
+        snprintf(rng, sizeof rng, "at the fixed speed of %.0f rpm", r->operating.trip * RPM_PER_RADS);
+    else
+        snprintf(rng, sizeof rng, "over the operating range %.0f–%.0f rpm (minimum continuous to trip speed)",
+                 r->operating.min * RPM_PER_RADS, r->operating.trip * RPM_PER_RADS);
     crit_item iv[RBS_NCRIT], it[RBS_NCRIT];
     int kv = v ? tightest(r, v, iv) : -1, kt = t ? tightest(r, t, it) : -1;
     if (v)
@@ -1044,15 +1047,14 @@ static void verdict_summary(rbs_report_ctx *c)
     if (v && t) {
         /* 1. is the design acceptable */
         if (v->pass && t->pass)
-            ADD("The design is acceptable: it meets every criterion over the operating range %s–%s rpm (minimum "
-                "continuous to trip speed) with both seal models. ", lo, hi);
+            ADD("The design is acceptable: it meets every criterion %s with both seal models. ", rng);
         else if (!v->pass && !t->pass)
-            ADD("The design is not acceptable: over the operating range %s–%s rpm it fails with both seal models "
-                "(VP: %s; traditional: %s). ", lo, hi, fv, ft);
+            ADD("The design is not acceptable: %s it fails with both seal models (VP: %s; traditional: %s). ", rng,
+                fv, ft);
         else
-            ADD("The verdict depends on the seal model: over the operating range %s–%s rpm the design passes with "
-                "the %s model and fails with the %s model (%s). ",
-                lo, hi, v->pass ? "VP" : "traditional", v->pass ? "traditional" : "VP", v->pass ? ft : fv);
+            ADD("The verdict depends on the seal model: %s the design passes with the %s model and fails with the "
+                "%s model (%s). ",
+                rng, v->pass ? "VP" : "traditional", v->pass ? "traditional" : "VP", v->pass ? ft : fv);
         /* 2. the tightest criterion */
         if (kv >= 0 && kv == kt)
             ADD("The tightest criterion for both models is the %s. ", CRIT_TITLE[kv]);
@@ -1082,11 +1084,14 @@ static void verdict_summary(rbs_report_ctx *c)
             ADD("The seal model does not change the decision; ");
         if (key >= 0 && isfinite(iv[key].val) && isfinite(it[key].val)) {
             char dd[32], a1[32], a2[32];
-            fsigned(dd, sizeof dd, iv[key].val - it[key].val, iv[key].dec);
+            /* the difference of the printed (rounded) values, so the sentence adds up */
+            double q = pow(10.0, iv[key].dec);
+            fsigned(dd, sizeof dd, (round(iv[key].val * q) - round(it[key].val * q)) / q, iv[key].dec);
             fnum(a1, sizeof a1, iv[key].val, iv[key].dec);
             fnum(a2, sizeof a2, it[key].val, it[key].dec);
             ADD("on the %s the value is %s%s with VP and %s%s with traditional, a difference of %s%s. ",
-                CRIT_TITLE[key], a1, iv[key].unit, a2, it[key].unit, dd, iv[key].unit);
+                CRIT_TITLE[key], a1, iv[key].unit, a2, it[key].unit, dd,
+                iv[key].unit[0] ? " percentage points" : "");
         } else if (key >= 0)
             ADD("the %s could not be compared (no data for one model). ", CRIT_TITLE[key]);
         else
@@ -1099,8 +1104,8 @@ static void verdict_summary(rbs_report_ctx *c)
     } else {
         const rbs_criteria_result *o = v ? v : t;
         int k = v ? kv : kt;
-        ADD("Only the %s model was run. Over the operating range %s–%s rpm the design %s",
-            v ? "VP" : "traditional", lo, hi, o->pass ? "passes every criterion" : "fails: ");
+        ADD("Only the %s model was run; %s the design %s", v ? "VP" : "traditional", rng,
+            o->pass ? "passes every criterion" : "fails: ");
         if (!o->pass)
             ADD("%s", v ? fv : ft);
         ADD(". ");
@@ -1137,7 +1142,7 @@ static void critical_cells(const rbs_criteria_result *cr, size_t i, char *val, s
     fspeed2(sp, sizeof sp, k->edge < 0 ? "≤ " : k->edge > 0 ? "≥ " : NULL, k->speed, "\n");
     fnum(a, sizeof a, k->af, 2);
     if (!isfinite(k->af))
-        snprintf(af, sizeof af, "AF unknown (edge)");
+        snprintf(af, sizeof af, "AF unknown");
     else
         snprintf(af, sizeof af, "AF %s%s", k->af_bound ? "≤ " : "", a);
     snprintf(val, nv, "%s\n%s, %s", sp, af,
