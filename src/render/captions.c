@@ -159,6 +159,18 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
         break;
     default: snprintf(what, sizeof what, "%s", f->title);
     }
+    if (f->kind == RBS_FIG_BIFURCATION || f->kind == RBS_FIG_AMPLITUDE || f->kind == RBS_FIG_SPECTRUM_MAP ||
+        f->kind == RBS_FIG_CAMPBELL || f->kind == RBS_FIG_BODE || f->kind == RBS_FIG_COEFFICIENTS) {
+        /* every speed axis: the rpm scale on top and the operating range */
+        size_t L = strlen(what);
+        if (r->operating.given)
+            snprintf(what + L, sizeof what - L,
+                     " Top axis: speed in rpm. Shaded: the operating range from minimum to maximum continuous speed "
+                     "(%.0f–%.0f rpm); dashed grey line: trip speed (%.0f rpm).",
+                     r->operating.min * 30.0 / M_PI, r->operating.max * 30.0 / M_PI, r->operating.trip * 30.0 / M_PI);
+        else
+            snprintf(what + L, sizeof what - L, " Top axis: speed in rpm (no operating range given).");
+    }
     if (f->kind == RBS_FIG_SURFACES || f->kind == RBS_FIG_EVENTS || f->kind == RBS_FIG_COEFFICIENTS)
         snprintf(buf, len, "%s", what);
     else
