@@ -82,12 +82,24 @@ struct rbs_canvas {
 /* ------------------------------------------------------------------------------------------------ */
 /* errors                                                                                           */
 
+/* The libharu back-end writes page space in units of 1/HPDF_UNITS pt (one Concat at the start of each
+ * canvas) so that path coordinates are short integers (exact in libharu's single-precision reals;
+ * resolution 0.04 pt = 14 um). Page coordinates times HPDF_UNITS must stay below libharu's largest real,
+ * 32767 (HPDF_LIMIT_MAX_REAL; larger values are clamped): pages up to 1310 pt, A3 (1191 pt) included. */
+#define HPDF_UNITS 25.0
+
 static void fail(rbs_canvas *c, int status, const char *what)
 {
     if (c->st != RBS_OK)
         return;
     c->st = status;
     snprintf(c->msg, sizeof c->msg, "canvas: %s", what);
+}
+
+void rbs_canvas_set_error(rbs_canvas *c, int status, const char *what)
+{
+    if (c)
+        fail(c, status, what ? what : "error");
 }
 
 static void hcheck(rbs_canvas *c, HPDF_STATUS s, const char *what)
@@ -265,6 +277,9 @@ int rbs_canvas_new_hpdf(HPDF_Doc pdf, HPDF_Page page, rbs_canvas_fonts *fonts, d
     if (!(w > 0) || !(h > 0) || !isfinite(left) || !isfinite(bottom) || !isfinite(w) || !isfinite(h))
         return rbs_error_set(err, RBS_EINVAL, "canvas: rectangle %g x %g at (%g, %g) must have a finite positive size",
                              w, h, left, bottom);
+    if (fabs(left) + w > 32767.0 / HPDF_UNITS || fabs(bottom) + h > 32767.0 / HPDF_UNITS)
+        return rbs_error_set(err, RBS_EINVAL, "canvas: rectangle reaches beyond %.0f pt (page too large)",
+                             32767.0 / HPDF_UNITS);
     rbs_canvas *c = calloc(1, sizeof *c);
     if (!c)
         return rbs_error_set(err, RBS_ENOMEM, "canvas: out of memory");
@@ -273,7 +288,8 @@ int rbs_canvas_new_hpdf(HPDF_Doc pdf, HPDF_Page page, rbs_canvas_fonts *fonts, d
     c->page = page;
     c->fonts = fonts;
     pstate *s = &c->s[0];
-    cairo_matrix_init(&s->m, 1, 0, 0, -1, left, bottom + h); /* the one flip: y down -> y up */
+    /* the one flip (y down -> y up), into page space in units of 1/HPDF_UNITS pt (see emit_path) */
+    cairo_matrix_init(&s->m, HPDF_UNITS, 0, 0, -HPDF_UNITS, left * HPDF_UNITS, (bottom + h) * HPDF_UNITS);
     s->lw = 2.0;                                              /* cairo's defaults */
     s->cap = RBS_CANVAS_CAP_BUTT;
     s->join = RBS_CANVAS_JOIN_MITER;
@@ -282,8 +298,9 @@ int rbs_canvas_new_hpdf(HPDF_Doc pdf, HPDF_Page page, rbs_canvas_fonts *fonts, d
     hcheck(c, HPDF_Page_Rectangle(page, (HPDF_REAL)left, (HPDF_REAL)bottom, (HPDF_REAL)w, (HPDF_REAL)h), "clip");
     hcheck(c, HPDF_Page_Clip(page), "clip");
     hcheck(c, HPDF_Page_EndPath(page), "clip");
+    hcheck(c, HPDF_Page_Concat(page, (HPDF_REAL)(1.0 / HPDF_UNITS), 0, 0, (HPDF_REAL)(1.0 / HPDF_UNITS), 0, 0), "Concat");
     /* PDF defaults differ from cairo's: set width, cap, join, colours explicitly */
-    hcheck(c, HPDF_Page_SetLineWidth(page, 2.0f), "SetLineWidth");
+    hcheck(c, HPDF_Page_SetLineWidth(page, (HPDF_REAL)(2.0 * HPDF_UNITS)), "SetLineWidth");
     hcheck(c, HPDF_Page_SetLineCap(page, HPDF_BUTT_END), "SetLineCap");
     hcheck(c, HPDF_Page_SetLineJoin(page, HPDF_MITER_JOIN), "SetLineJoin");
     hcheck(c, HPDF_Page_SetRGBStroke(page, 0, 0, 0), "SetRGBStroke");
@@ -584,8 +601,10 @@ static void emit_path(rbs_canvas *c, double scale)
     for (size_t i = 0; i < c->np; i++) {
         const pseg *g = &c->path[i];
         double q[6];
+        /* whole units of 1/HPDF_UNITS pt (far below what any device resolves): short integers, exact in
+         * libharu's single-precision reals (a real such as 305.07 would print as 305.07001) */
         for (int k = 0; k < 6; k++)
-            q[k] = g->p[k] * scale;
+            q[k] = round(g->p[k] * scale);
         switch (g->op) {
         case OP_MOVE: hcheck(c, HPDF_Page_MoveTo(p, (HPDF_REAL)q[0], (HPDF_REAL)q[1]), "MoveTo"); break;
         case OP_LINE: hcheck(c, HPDF_Page_LineTo(p, (HPDF_REAL)q[0], (HPDF_REAL)q[1]), "LineTo"); break;
@@ -891,6 +910,77 @@ void rbs_canvas_image(rbs_canvas *c, const unsigned char *data, int iw, int ih, 
     (void)smooth; /* PDF viewers choose; libharu 2.3 cannot set /Interpolate */
     cairo_matrix_t u;
     cairo_matrix_init(&u, w, 0, 0, -h, x, y + h); /* unit square -> user rectangle, image row 0 on top */
+    draw_unit_image(c, img, &u);
+}
+
+void rbs_canvas_mask(rbs_canvas *c, const unsigned char *alpha, int iw, int ih, int stride, double x, double y,
+                     double w, double h)
+{
+    if (iw <= 0 || ih <= 0 || stride < iw || !alpha) {
+        fail(c, RBS_ELIB, "mask layer: bad size or stride");
+        return;
+    }
+    if (c->kind == BK_CAIRO) {
+        cairo_surface_t *img = cairo_image_surface_create(CAIRO_FORMAT_A8, iw, ih);
+        if (cairo_surface_status(img) != CAIRO_STATUS_SUCCESS) {
+            cairo_surface_destroy(img);
+            fail(c, RBS_ENOMEM, "out of memory (mask layer)");
+            return;
+        }
+        cairo_surface_flush(img);
+        unsigned char *d = cairo_image_surface_get_data(img);
+        int ds = cairo_image_surface_get_stride(img);
+        for (int j = 0; j < ih; j++)
+            memcpy(d + (size_t)ds * j, alpha + (size_t)stride * j, (size_t)iw);
+        cairo_surface_mark_dirty(img);
+        cairo_pattern_t *pat = cairo_pattern_create_for_surface(img);
+        cairo_pattern_set_filter(pat, CAIRO_FILTER_GOOD);
+        cairo_pattern_set_extend(pat, CAIRO_EXTEND_PAD);
+        cairo_matrix_t pm;
+        cairo_matrix_init(&pm, iw / w, 0, 0, ih / h, -x * iw / w, -y * ih / h); /* user -> mask pixels */
+        cairo_pattern_set_matrix(pat, &pm);
+        cairo_save(c->cr);
+        cairo_rectangle(c->cr, x, y, w, h);
+        cairo_clip(c->cr);
+        cairo_mask(c->cr, pat);
+        cairo_restore(c->cr);
+        cairo_pattern_destroy(pat);
+        cairo_surface_destroy(img);
+        return;
+    }
+    if (c->st != RBS_OK)
+        return;
+    size_t npx = (size_t)iw * (size_t)ih;
+    unsigned char *rgb = malloc(3 * npx), *al = malloc(npx);
+    if (!rgb || !al) {
+        free(rgb);
+        free(al);
+        fail(c, RBS_ENOMEM, "out of memory (mask layer)");
+        return;
+    }
+    const pstate *s = S(c);
+    unsigned char col[3] = {(unsigned char)lround(s->r * 255), (unsigned char)lround(s->g * 255),
+                            (unsigned char)lround(s->b * 255)};
+    for (int j = 0; j < ih; j++)
+        for (int i = 0; i < iw; i++) {
+            size_t q = (size_t)j * iw + i;
+            memcpy(rgb + 3 * q, col, 3); /* one colour: compresses to almost nothing */
+            al[q] = (unsigned char)lround(alpha[(size_t)stride * j + i] * s->a);
+        }
+    HPDF_Image img = HPDF_LoadRawImageFromMem(c->pdf, rgb, (HPDF_UINT)iw, (HPDF_UINT)ih, HPDF_CS_DEVICE_RGB, 8);
+    if (img) {
+        HPDF_Image m = HPDF_LoadRawImageFromMem(c->pdf, al, (HPDF_UINT)iw, (HPDF_UINT)ih, HPDF_CS_DEVICE_GRAY, 8);
+        if (m)
+            hcheck(c, HPDF_Image_AddSMask(img, m), "AddSMask");
+    }
+    free(rgb);
+    free(al);
+    if (!img || HPDF_GetError(c->pdf) != HPDF_OK) {
+        hcheck(c, HPDF_GetError(c->pdf), "mask layer");
+        return;
+    }
+    cairo_matrix_t u;
+    cairo_matrix_init(&u, w, 0, 0, -h, x, y + h);
     draw_unit_image(c, img, &u);
 }
 

@@ -1,9 +1,9 @@
-/* export.c — one figure alone as PDF, SVG or PNG (`rbsreport figures`), and as an RGB raster for the
- * PDF report (rbs/export.h).
+/* export.c — one figure alone as PDF, SVG or PNG (`rbsreport figures`) (rbs/export.h).
  *
  * Method: vector formats draw on a cairo PDF/SVG surface of width_mm × the figure's own height, written
  * through a stream callback into memory; PNG draws on an ARGB image surface of round(width_mm/25.4·dpi)
  * pixels, scaled by dpi/72 so the figure code always works in points (same layout in every format).
+ * The figure code draws on an rbs_canvas (rbs/canvas.h) wrapped around the cairo context.
  * The bytes are then written atomically (temporary file + rename), so a failed export leaves nothing.
  * cairo's sticky error status is checked on the context and the surface after drawing and after
  * finishing, and mapped to RBS_ELIB.
@@ -14,7 +14,6 @@
 #include <cairo-svg.h>
 #include <cairo.h>
 #include <math.h>
-#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -66,6 +65,21 @@ static cairo_status_t mem_write(void *closure, const unsigned char *data, unsign
     return CAIRO_STATUS_SUCCESS;
 }
 
+/* Draw figure f on cr (its current transform in points) through a cairo canvas. */
+static int draw_on_cairo(cairo_t *cr, const rbs_results *r, const rbs_figure *f, double wpt, double hpt,
+                         rbs_error *err)
+{
+    rbs_canvas *cv = NULL;
+    int st = rbs_canvas_new_cairo(cr, &cv, err);
+    if (st != RBS_OK)
+        return st;
+    st = rbs_figure_draw(cv, 0, 0, wpt, hpt, r, f, err);
+    if (st == RBS_OK)
+        st = rbs_plot_check(cv, f->id, err);
+    rbs_canvas_free(cv);
+    return st;
+}
+
 static int surface_status(cairo_surface_t *s, const char *what, rbs_error *err)
 {
     cairo_status_t st = cairo_surface_status(s);
@@ -106,9 +120,7 @@ int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double
     if (st == RBS_OK) {
         cr = cairo_create(s);
         cairo_scale(cr, scale, scale);
-        st = rbs_figure_draw(cr, 0, 0, wpt, hpt, r, f, err);
-        if (st == RBS_OK)
-            st = rbs_plot_check(cr, f->id, err);
+        st = draw_on_cairo(cr, r, f, wpt, hpt, err);
         cairo_destroy(cr);
     }
     if (st == RBS_OK && fmt == RBS_EXPORT_PNG) {
@@ -125,52 +137,5 @@ int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double
     if (st == RBS_OK)
         st = rbs_results_write_atomic(path, mb.p, mb.n, err);
     free(mb.p);
-    return st;
-}
-
-int rbs_export_raster(const rbs_results *r, const rbs_figure *f, double width_pt, double height_pt, double dpi,
-                      unsigned char **px, int *pw, int *ph, rbs_error *err)
-{
-    *px = NULL;
-    double scale = dpi / 72.0;
-    long W = lround(width_pt * scale), H = lround(height_pt * scale);
-    if (W < 1 || H < 1 || W > 30000 || H > 30000)
-        return rbs_error_set(err, RBS_EINVAL, "raster %ld x %ld out of range", W, H);
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_RGB24, (int)W, (int)H);
-    int st = surface_status(s, f->id, err);
-    if (st == RBS_OK) {
-        cairo_t *cr = cairo_create(s);
-        cairo_set_source_rgb(cr, 1, 1, 1);
-        cairo_paint(cr);
-        cairo_scale(cr, scale, scale);
-        st = rbs_figure_draw(cr, 0, 0, width_pt, height_pt, r, f, err);
-        if (st == RBS_OK)
-            st = rbs_plot_check(cr, f->id, err);
-        cairo_destroy(cr);
-    }
-    if (st == RBS_OK) {
-        cairo_surface_flush(s);
-        unsigned char *out = malloc((size_t)W * (size_t)H * 3);
-        if (!out)
-            st = rbs_error_set(err, RBS_ENOMEM, "out of memory for a %ld x %ld raster", W, H);
-        else {
-            const unsigned char *d = cairo_image_surface_get_data(s);
-            int stride = cairo_image_surface_get_stride(s);
-            for (long j = 0; j < H; j++) {
-                const uint32_t *row = (const uint32_t *)(d + (size_t)stride * (size_t)j);
-                unsigned char *o = out + (size_t)j * (size_t)W * 3;
-                for (long i = 0; i < W; i++) {
-                    uint32_t v = row[i];
-                    o[3 * i] = (unsigned char)((v >> 16) & 0xff);
-                    o[3 * i + 1] = (unsigned char)((v >> 8) & 0xff);
-                    o[3 * i + 2] = (unsigned char)(v & 0xff);
-                }
-            }
-            *px = out;
-            *pw = (int)W;
-            *ph = (int)H;
-        }
-    }
-    cairo_surface_destroy(s);
     return st;
 }
