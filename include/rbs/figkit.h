@@ -48,6 +48,12 @@ void rbs_figkit_white(rbs_canvas *cv, double x, double y, double w, double h);
 void rbs_figkit_speed_range(const rbs_results *r, double *lo, double *hi);
 /* Event lines of one method on a speed axis; labels staggered so the two methods do not collide. */
 int rbs_figkit_event_lines(rbs_axes *ax, const rbs_method_result *m, int method, int with_threshold, rbs_error *err);
+/* A light vertical band from data x0 to x1 [speed] over the plot height (after layout), colour c at alpha. */
+void rbs_figkit_band(rbs_axes *ax, double x0, double x1, rbs_rgb c, double alpha);
+/* The operating range on a speed axis (after layout, before the data): the band from minimum to maximum
+ * continuous speed shaded light and the trip speed as a dashed grey line labelled in rpm; nothing without
+ * an operating range. */
+int rbs_figkit_operating(rbs_axes *ax, const rbs_results *r, rbs_error *err);
 
 /* Append an instance to out[*n] (at most cap); a name already there is not added twice. */
 int rbs_figkit_add(rbs_figure *out, size_t cap, size_t *n, int kind, int method, int coord, size_t hist,

@@ -63,6 +63,11 @@ typedef struct rbs_axes {
     rbs_box outer;                   /* region given by the caller */
     rbs_box plot;                    /* data area after layout */
     rbs_axis x, y;
+    /* optional secondary x axis at the top: value = x2_scale × x (its own round ticks, label x2.label left of
+     * its tick labels); x2_scale = 0: none. An x axis labelled "Ω [rad/s]..." gets the rpm axis
+     * (x2_scale = 30/π, label "rpm") at layout unless x2_scale < 0 (rbs_plot_axes_secondary_x(ax, -1, NULL)). */
+    rbs_axis x2;
+    double x2_scale;
     char title[200];                 /* markup, above the plot */
     int equal_aspect;                /* 1: one data unit is the same length on both axes */
     int grid;                        /* 1: light grid lines at ticks */
@@ -100,6 +105,9 @@ void rbs_plot_nice_range(double *min, double *max);
 void rbs_plot_axes_init(rbs_axes *ax, rbs_canvas *cv, double x, double y, double w, double h);
 void rbs_plot_axes_range(rbs_axes *ax, double xmin, double xmax, double ymin, double ymax);
 void rbs_plot_axes_labels(rbs_axes *ax, const char *xlabel, const char *ylabel, const char *title);
+/* Secondary x axis at the top showing scale × x with its own round ticks and label (e.g. 30/π, "rpm");
+ * scale < 0: none, not even the automatic rpm axis of a speed axis. Before rbs_plot_axes_layout. */
+void rbs_plot_axes_secondary_x(rbs_axes *ax, double scale, const char *label);
 /* Choose ticks (thinned until labels do not overlap) and the plot area (labels inside the region). */
 int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err);
 int rbs_plot_axes_frame(rbs_axes *ax, rbs_error *err);

@@ -60,6 +60,7 @@ static int draw_map(rbs_canvas *cv, double x, double y, double w, double h, cons
         rbs_plot_axes_labels(&ax, "Ω [rad/s]", COORD_MARKUP[k], TITLES[k]);
         RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
         rbs_plot_axes_grid(&ax);
+        RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
         rbs_plot_clip(&ax);
         /* the whole cloud in one call (an image layer under the vector axes when dense) */
         size_t np = 0, q = 0;
@@ -147,6 +148,7 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
                                   : (w < 380 ? "(a) disk" : "(a) disk: vertical amplitude (half peak-to-peak) and 1× component"));
         RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
         rbs_plot_axes_grid(&ax);
+        RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
         for (int k = 0; k < 2; k++) { /* traditional first, VP on top */
             int method = RBS_FIGKIT_DRAW_ORDER[k];
             const rbs_method_result *m = rbs_figkit_method(r, method);

@@ -86,6 +86,7 @@ static int panel_frequencies(rbs_canvas *cv, double x, double y, double w, doubl
                          "(a) Campbell diagram: damped natural frequencies, colour = log decrement δ");
     RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
     rbs_plot_axes_grid(&ax);
+    RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
     rbs_plot_ray(&ax, 1.0, RBS_FIGKIT_MUTED, 0.6, 0);
     rbs_plot_ray(&ax, 0.5, RBS_FIGKIT_MUTED, 0.6, 1);
     double cl = fmax(dlo, -2.0), ch = fmin(dhi, 6.0);
@@ -161,6 +162,7 @@ static int panel_logdec(rbs_canvas *cv, double x, double y, double w, double h, 
     rbs_plot_axes_labels(&bx, "Ω [rad/s]", "δ [−]", "(b) log decrement of each mode; δ &lt; 0 is unstable");
     RBS_FIGKIT_TRY(rbs_plot_axes_layout(&bx, err));
     rbs_plot_axes_grid(&bx);
+    RBS_FIGKIT_TRY(rbs_figkit_operating(&bx, r, err)); /* operating range, trip speed */
     rbs_plot_ray(&bx, 0.0, RBS_FIGKIT_INK, 0.8, 0);
     rbs_plot_clip(&bx);
     for (int k = 0; k < 2; k++) {

@@ -26,20 +26,6 @@
 #include "rbs/model.h"
 #include "rbs/plot.h"
 
-/* A light vertical band from data x0 to x1 over the plot height. */
-static void band(rbs_axes *ax, double x0, double x1, rbs_rgb c, double alpha)
-{
-    double a = rbs_plot_px(ax, fmax(x0, ax->x.min)), b = rbs_plot_px(ax, fmin(x1, ax->x.max));
-    if (!(b > a))
-        return;
-    cairo_t *cr = ax->cr;
-    cairo_save(cr);
-    cairo_set_source_rgba(cr, c.r, c.g, c.b, alpha);
-    cairo_rectangle(cr, a, ax->plot.y, b - a, ax->plot.h);
-    cairo_fill(cr);
-    cairo_restore(cr);
-}
-
 /* One per-speed value of a method into a fresh array (NAN where absent); NULL when out of memory. */
 static double *column(const rbs_method_result *m, double (*get)(const rbs_speed_result *s))
 {
@@ -161,7 +147,7 @@ static int legend2(rbs_axes *ax, const char *n0, const char *n1, int corner, rbs
 
 /* ---- Bode ---- */
 
-static int bode_amplitude(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r,
+static int bode_amplitude(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
                           rbs_error *err)
 {
     double slo, shi;
@@ -180,12 +166,13 @@ static int bode_amplitude(cairo_t *cr, double x, double y, double w, double h, c
     else
         snprintf(ylab, sizeof ylab, "|Y<sub>1</sub>|/C [−]");
     rbs_axes ax;
-    rbs_plot_axes_init(&ax, cr, x, y, w, h);
+    rbs_plot_axes_init(&ax, cv, x, y, w, h);
     rbs_plot_axes_range(&ax, slo, shi, lo, hi);
     rbs_plot_axes_labels(&ax, "Ω [rad/s]", ylab,
                          "(a) 1× amplitude of the disk: linearised response (lines), nonlinear sweep (markers)");
     RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
     rbs_plot_axes_grid(&ax);
+    RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
     /* separation-margin bands around each critical (API 684 requirement of its AF) */
     for (int k = 0; k < 2; k++) {
         int method = RBS_FIGKIT_DRAW_ORDER[k];
@@ -193,14 +180,14 @@ static int bode_amplitude(cairo_t *cr, double x, double y, double w, double h, c
         if (!m || !m->criteria.given)
             continue;
         for (size_t i = 0; i < m->criteria.n_criticals; i++) {
-            const rbs_critical *cr0 = &m->criteria.criticals[i];
-            if (m->criteria.source[i] != RBS_SOURCE_LINEAR || !isfinite(cr0->speed))
+            const rbs_critical *k0 = &m->criteria.criticals[i];
+            if (m->criteria.source[i] != RBS_SOURCE_LINEAR || !isfinite(k0->speed))
                 continue;
-            double below = rbs_criteria_sm_required(cr0->af, 0, &r->criteria),
-                   above = rbs_criteria_sm_required(cr0->af, 1, &r->criteria);
+            double below = rbs_criteria_sm_required(k0->af, 0, &r->criteria),
+                   above = rbs_criteria_sm_required(k0->af, 1, &r->criteria);
             if (m->criteria.margins[i].critically_damped)
                 continue;
-            band(&ax, cr0->speed / (1 + above), cr0->speed * (1 + below), rbs_figkit_method_color(method), 0.13);
+            rbs_figkit_band(&ax, k0->speed / (1 + above), k0->speed * (1 + below), rbs_figkit_method_color(method), 0.13);
         }
     }
     RBS_FIGKIT_TRY(curves(&ax, r, ga, 1, err));
@@ -256,7 +243,7 @@ static int bode_amplitude(cairo_t *cr, double x, double y, double w, double h, c
             double px = rbs_plot_px(&ax, c0->speed), py = rbs_plot_py(&ax, c0->amp);
             if (px > ax.plot.x && px < ax.plot.x + ax.plot.w) {
                 double dy = method == RBS_METHOD_VP ? -4 - 10.0 * n_lab : 10 + 10.0 * n_lab;
-                RBS_FIGKIT_TRY(rbs_plot_text(cr, px + 6, py + dy, lab, RBS_PLOT_TICK_PT, 0, 0.5, 0,
+                RBS_FIGKIT_TRY(rbs_plot_text(cv, px + 6, py + dy, lab, RBS_PLOT_TICK_PT, 0, 0.5, 0,
                                              rbs_figkit_method_color(method), NULL, err));
             }
             n_lab++;
@@ -274,7 +261,7 @@ static int bode_amplitude(cairo_t *cr, double x, double y, double w, double h, c
     return RBS_OK;
 }
 
-static int bode_phase(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, rbs_error *err)
+static int bode_phase(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, rbs_error *err)
 {
     double slo, shi;
     rbs_figkit_speed_range(r, &slo, &shi);
@@ -285,12 +272,13 @@ static int bode_phase(cairo_t *cr, double x, double y, double w, double h, const
     hi = fmax(hi, 180);
     rbs_plot_nice_range(&lo, &hi);
     rbs_axes ax;
-    rbs_plot_axes_init(&ax, cr, x, y, w, h);
+    rbs_plot_axes_init(&ax, cv, x, y, w, h);
     rbs_plot_axes_range(&ax, slo, shi, lo, hi);
     rbs_plot_axes_labels(&ax, "Ω [rad/s]", "phase lag [°]",
                          "(b) phase lag of Y<sub>1</sub> behind the unbalance force (linearised response)");
     RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
     rbs_plot_axes_grid(&ax);
+    RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
     RBS_FIGKIT_TRY(curves(&ax, r, gp, 1, err));
     /* 90° line: the phase at an undamped resonance */
     {
@@ -303,15 +291,15 @@ static int bode_phase(cairo_t *cr, double x, double y, double w, double h, const
     return RBS_OK;
 }
 
-static int draw_bode(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f,
+static int draw_bode(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f,
                      rbs_error *err)
 {
     (void)f;
-    rbs_figkit_white(cr, x, y, w, h);
+    rbs_figkit_white(cv, x, y, w, h);
     double top = h * 0.6;
-    RBS_FIGKIT_TRY(bode_amplitude(cr, x, y, w, top, r, err));
-    RBS_FIGKIT_TRY(bode_phase(cr, x, y + top, w, h - top, r, err));
-    return rbs_plot_check(cr, "bode", err);
+    RBS_FIGKIT_TRY(bode_amplitude(cv, x, y, w, top, r, err));
+    RBS_FIGKIT_TRY(bode_phase(cv, x, y + top, w, h - top, r, err));
+    return rbs_plot_check(cv, "bode", err);
 }
 
 /* 1 when some method has a finite value of g at some speed. */
@@ -352,11 +340,11 @@ static const coef_panel PANELS[6] = {
      {g_cxx, g_cyy}},
 };
 
-static int draw_coefficients(cairo_t *cr, double x, double y, double w, double h, const rbs_results *r,
+static int draw_coefficients(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
                              const rbs_figure *f, rbs_error *err)
 {
     (void)f;
-    rbs_figkit_white(cr, x, y, w, h);
+    rbs_figkit_white(cv, x, y, w, h);
     double slo, shi;
     rbs_figkit_speed_range(r, &slo, &shi);
     for (int p = 0; p < 6; p++) {
@@ -370,16 +358,17 @@ static int draw_coefficients(cairo_t *cr, double x, double y, double w, double h
         rbs_plot_nice_range(&lo, &hi);
         rbs_axes ax;
         int col = p % 2, row = p / 2;
-        rbs_plot_axes_init(&ax, cr, x + col * w / 2, y + row * h / 3, w / 2, h / 3);
+        rbs_plot_axes_init(&ax, cv, x + col * w / 2, y + row * h / 3, w / 2, h / 3);
         rbs_plot_axes_range(&ax, slo, shi, lo, hi);
         rbs_plot_axes_labels(&ax, "Ω [rad/s]", P->ylabel, P->title);
         RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
         rbs_plot_axes_grid(&ax);
+        RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
         RBS_FIGKIT_TRY(curves(&ax, r, P->g, ng, err));
         RBS_FIGKIT_TRY(legend2(&ax, P->n0, P->n1, p == 3 ? 2 : 1, err));
         RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
     }
-    return rbs_plot_check(cr, "coefficients", err);
+    return rbs_plot_check(cv, "coefficients", err);
 }
 
 static int expand_coefficients(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n,

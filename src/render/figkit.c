@@ -117,6 +117,40 @@ int rbs_figkit_event_lines(rbs_axes *ax, const rbs_method_result *m, int method,
     return RBS_OK;
 }
 
+void rbs_figkit_band(rbs_axes *ax, double x0, double x1, rbs_rgb c, double alpha)
+{
+    double a = rbs_plot_px(ax, fmax(x0, ax->x.min)), b = rbs_plot_px(ax, fmin(x1, ax->x.max));
+    if (!(b >= a))
+        return;
+    if (b - a < 1.5) { /* a single speed (fixed-speed machine): a thin band */
+        double m = 0.5 * (a + b);
+        a = m - 0.75;
+        b = m + 0.75;
+    }
+    rbs_canvas *cv = ax->cv;
+    rbs_canvas_save(cv);
+    rbs_canvas_set_rgba(cv, c.r, c.g, c.b, alpha);
+    rbs_canvas_rectangle(cv, a, ax->plot.y, b - a, ax->plot.h);
+    rbs_canvas_fill(cv);
+    rbs_canvas_restore(cv);
+}
+
+int rbs_figkit_operating(rbs_axes *ax, const rbs_results *r, rbs_error *err)
+{
+    const rbs_operating_range *op = &r->operating;
+    if (!op->given || !ax->laid_out)
+        return RBS_OK;
+    static const rbs_rgb BAND = {0.20, 0.55, 0.25}, TRIP = {0.40, 0.40, 0.40};
+    if (op->max >= ax->x.min && op->min <= ax->x.max)
+        rbs_figkit_band(ax, op->min, op->max, BAND, 0.14);
+    if (op->trip >= ax->x.min && op->trip <= ax->x.max) {
+        char lab[64];
+        snprintf(lab, sizeof lab, "trip %.0f rpm", op->trip * 30.0 / M_PI);
+        return rbs_plot_vline(ax, op->trip, lab, TRIP, 1, 0.0, err);
+    }
+    return RBS_OK;
+}
+
 void rbs_figkit_speed_range(const rbs_results *r, double *lo, double *hi)
 {
     *lo = r->start;

@@ -358,6 +358,24 @@ void rbs_plot_axes_range(rbs_axes *ax, double xmin, double xmax, double ymin, do
     ax->y.max = ymax;
 }
 
+void rbs_plot_axes_secondary_x(rbs_axes *ax, double scale, const char *label)
+{
+    ax->x2_scale = scale;
+    snprintf(ax->x2.label, sizeof ax->x2.label, "%s", label ? label : "");
+}
+
+/* The rpm axis of a speed axis: an x label starting with "Ω [rad/s]" and no secondary axis chosen. */
+#define SPEED_LABEL "Ω [rad/s]"
+static void auto_secondary(rbs_axes *ax)
+{
+    if (ax->x2_scale == 0 && !ax->x.hidden && !ax->x.log && !strncmp(ax->x.label, SPEED_LABEL, strlen(SPEED_LABEL)))
+        rbs_plot_axes_secondary_x(ax, 30.0 / M_PI, "rpm");
+}
+
+/* Ticks of the secondary axis for plot area p: round numbers in its own unit, thinned until the labels keep
+ * a gap; label boxes above the frame. */
+static int layout_x2ticks(rbs_axes *ax, rbs_box p, rbs_error *err);
+
 void rbs_plot_axes_labels(rbs_axes *ax, const char *xlabel, const char *ylabel, const char *title)
 {
     snprintf(ax->x.label, sizeof ax->x.label, "%s", xlabel ? xlabel : "");
@@ -494,6 +512,53 @@ static int layout_xticks(rbs_axes *ax, rbs_box p, rbs_error *err)
     return RBS_OK;
 }
 
+static int layout_x2ticks(rbs_axes *ax, rbs_box p, rbs_error *err)
+{
+    rbs_axis *a = &ax->x2;
+    a->nticks = 0;
+    if (!(ax->x2_scale > 0))
+        return RBS_OK;
+    a->min = ax->x.min * ax->x2_scale;
+    a->max = ax->x.max * ax->x2_scale;
+    int st;
+    double w, h;
+    size_t mx = (size_t)fmax(2.0, floor(p.w / 36.0) + 1);
+    for (;;) {
+        axis_ticks(a, mx);
+        a->exp10 = 0; /* whole numbers (rpm): no ×10^k */
+        int overlap = 0;
+        for (size_t i = 0; i < a->nticks; i++) {
+            char num[48];
+            rbs_plot_format(num, sizeof num, a->ticks[i], 0);
+            snprintf(a->tick_text[i], sizeof a->tick_text[0], "%s", num);
+            if ((st = rbs_plot_text_size(ax->cv, a->tick_text[i], RBS_PLOT_TICK_PT, &w, &h, err)))
+                return st;
+            double xc = rbs_plot_px(ax, a->ticks[i] / ax->x2_scale);
+            a->tick_box[i] = (rbs_box){xc - w / 2, p.y - TICK_LEN - PAD * 0.5 - h, w, h};
+            if (i > 0 && a->tick_box[i - 1].x + a->tick_box[i - 1].w + GAP_X > a->tick_box[i].x)
+                overlap = 1;
+        }
+        if (!overlap || mx <= 2)
+            break;
+        mx--;
+    }
+    /* labels that would leave the plot's width are dropped (the axis label sits left of them) */
+    size_t k = 0;
+    for (size_t i = 0; i < a->nticks; i++) {
+        const rbs_box *b = &a->tick_box[i];
+        if (b->x < p.x - 0.01 || b->x + b->w > ax->outer.x + ax->outer.w - PAD + 0.01)
+            continue;
+        if (k != i) {
+            a->ticks[k] = a->ticks[i];
+            a->tick_box[k] = a->tick_box[i];
+            memcpy(a->tick_text[k], a->tick_text[i], sizeof a->tick_text[0]);
+        }
+        k++;
+    }
+    a->nticks = k;
+    return RBS_OK;
+}
+
 /* Safety net: a tick label that would still leave the region o is dropped rather than clipped. */
 static void drop_outside(rbs_axes *ax, rbs_box o)
 {
@@ -531,8 +596,10 @@ int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
         return st;
 
     rbs_box o = ax->outer;
+    auto_secondary(ax);
+    double x2h = ax->x2_scale > 0 ? digit_h + TICK_LEN + PAD : 0; /* the secondary axis' tick labels */
     /* margins, refined iteratively */
-    double left = PAD + digit_h * 2, right = PAD + 8, top = PAD + (th > 0 ? th + PAD : digit_h * 0.5),
+    double left = PAD + digit_h * 2, right = PAD + 8, top = PAD + (th > 0 ? th + PAD : digit_h * 0.5) + x2h,
            bottom = PAD + (ax->x.hidden ? 0 : digit_h + TICK_LEN + PAD) + (xlh > 0 ? xlh + PAD : 0);
     for (int iter = 0; iter < 8; iter++) {
         rbs_box p = {o.x + left, o.y + top, o.w - left - right, o.h - top - bottom};
@@ -588,6 +655,8 @@ int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
         bottom = nbottom;
     }
     drop_outside(ax, o);
+    if ((st = layout_x2ticks(ax, ax->plot, err)))
+        return st;
     ax->laid_out = 1;
     return RBS_OK;
 }
@@ -647,8 +716,25 @@ int rbs_plot_axes_frame(rbs_axes *ax, rbs_error *err)
         rbs_canvas_move_to(cv, ax->plot.x, Y);
         rbs_canvas_line_to(cv, ax->plot.x - TICK_LEN, Y);
     }
+    for (size_t i = 0; i < ax->x2.nticks; i++) { /* secondary axis: ticks up from the top edge */
+        double X = rbs_plot_px(ax, ax->x2.ticks[i] / ax->x2_scale);
+        rbs_canvas_move_to(cv, X, ax->plot.y);
+        rbs_canvas_line_to(cv, X, ax->plot.y - TICK_LEN);
+    }
     rbs_canvas_stroke(cv);
     rbs_canvas_restore(cv);
+    for (size_t i = 0; i < ax->x2.nticks; i++) {
+        const rbs_box *b = &ax->x2.tick_box[i];
+        if ((st = rbs_plot_text(cv, b->x, b->y, ax->x2.tick_text[i], RBS_PLOT_TICK_PT, 0, 0, 0, INK, NULL, err)))
+            return st;
+    }
+    if (ax->x2.nticks && ax->x2.label[0]) {
+        /* the unit left of the secondary tick labels, on their line */
+        const rbs_box *b = &ax->x2.tick_box[0];
+        if ((st = rbs_plot_text(cv, ax->plot.x - TICK_LEN - PAD, b->y, ax->x2.label, RBS_PLOT_TICK_PT, 1, 0, 0, INK,
+                                NULL, err)))
+            return st;
+    }
     for (size_t i = 0; i < ax->x.nticks; i++) {
         const rbs_box *b = &ax->x.tick_box[i];
         if ((st = rbs_plot_text(cv, b->x, b->y, ax->x.tick_text[i], RBS_PLOT_TICK_PT, 0, 0, 0, INK, NULL, err)))
