@@ -153,6 +153,15 @@ grep -q "k/(CΩ)" "$T/coef.txt" && grep -q "bearing" "$T/coef.txt" && ok "coeffi
 # secondary rpm axis on a speed axis
 pdftotext "$T/fx/amplitude.pdf" - 2>/dev/null | grep -q "rpm" && ok "speed-axis figure (amplitude) has an rpm axis" || nok "no rpm on the amplitude figure"
 grep -q "rpm" "$T/bode.txt" && ok "Bode figure has an rpm axis" || nok "no rpm on the Bode figure"
+# in the report itself (vector figures: their words are text): the Bode page has the rpm axis and the trip line
+bp=$(awk -F'\t' '$1=="outline" && $4 ~ /^Figure [0-9]+: Bode/ {print $2}' "$T/list.txt")
+if [ -n "$bp" ]; then
+    pdftotext -f "$bp" -l "$bp" "$T/v.pdf" - 2>/dev/null | tr '\n' ' ' >"$T/bpage.txt"
+    grep -q "rpm" "$T/bpage.txt" && grep -q "trip 6300 rpm" "$T/bpage.txt" && ok "report's Bode page: rpm axis and trip line are text" ||
+        nok "report's Bode page text: $(head -c 300 "$T/bpage.txt")"
+else
+    nok "no Bode figure in the outline: $(cat "$T/list.txt")"
+fi
 
 # index.pdf of a batch: verdict per method and the tightest margin; — for the variant without [operating]
 printf 'title Batch\nsection title\nsection verdict\n' >"$T/b.tmpl"
