@@ -315,8 +315,8 @@ static void test_expand_names(void **state)
         words++;
         p += k + (p[k] == ' ');
     }
-    assert_int_equal(words, 22);
-    assert_int_equal(RBS_NFIGKINDS, 8);
+    assert_int_equal(words, 24);
+    assert_int_equal(RBS_NFIGKINDS, 10);
     /* a method that was not run has no figures */
     r->methods[RBS_METHOD_TRAD].present = 0;
     n = 0;

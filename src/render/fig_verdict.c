@@ -242,9 +242,15 @@ static int bode_amplitude(rbs_canvas *cv, double x, double y, double w, double h
                      c0->af_bound ? "≤ " : "", isfinite(c0->af) ? a : "—");
             double px = rbs_plot_px(&ax, c0->speed), py = rbs_plot_py(&ax, c0->amp);
             if (px > ax.plot.x && px < ax.plot.x + ax.plot.w) {
+                /* beside the peak, VP above and traditional below its line; kept inside the plot */
                 double dy = method == RBS_METHOD_VP ? -4 - 10.0 * n_lab : 10 + 10.0 * n_lab;
-                RBS_FIGKIT_TRY(rbs_plot_text(cv, px + 6, py + dy, lab, RBS_PLOT_TICK_PT, 0, 0.5, 0,
-                                             rbs_figkit_method_color(method), NULL, err));
+                double ty = fmin(fmax(py + dy, ax.plot.y + 8 + (method == RBS_METHOD_VP ? 0 : 10) + 10.0 * n_lab),
+                                 ax.plot.y + ax.plot.h - 6);
+                double tw = 0, th = 0;
+                RBS_FIGKIT_TRY(rbs_plot_text_size(cv, lab, RBS_PLOT_TICK_PT, &tw, &th, err));
+                int left = px + 6 + tw > ax.plot.x + ax.plot.w - 4;
+                RBS_FIGKIT_TRY(rbs_plot_text(cv, left ? px - 6 : px + 6, ty, lab, RBS_PLOT_TICK_PT, left ? 1 : 0, 0.5,
+                                             0, rbs_figkit_method_color(method), NULL, err));
             }
             n_lab++;
         }

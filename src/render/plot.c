@@ -598,6 +598,11 @@ int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
     rbs_box o = ax->outer;
     auto_secondary(ax);
     double x2h = ax->x2_scale > 0 ? digit_h + TICK_LEN + PAD : 0; /* the secondary axis' tick labels */
+    if (x2h > 0 && o.h - x2h < 8 * digit_h + 2 * PAD + th + xlh) {
+        x2h = 0; /* too low a region for a second row of tick labels: the secondary axis is left out */
+        ax->x2.nticks = 0;
+        ax->x2_scale = -1;
+    }
     /* margins, refined iteratively */
     double left = PAD + digit_h * 2, right = PAD + 8, top = PAD + (th > 0 ? th + PAD : digit_h * 0.5) + x2h,
            bottom = PAD + (ax->x.hidden ? 0 : digit_h + TICK_LEN + PAD) + (xlh > 0 ? xlh + PAD : 0);
