@@ -222,6 +222,7 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
         for (int m = 0; m < 2; m++)
             for (int e = 0; e < 4; e++)
                 row->events[m][e] = r->methods[m].present ? r->methods[m].events[e].value : NAN;
+        rbs_index_row_verdict(row, r); /* the index needs no second read of results.json */
         if (!a.quiet)
             rbs_job_print_events(r, stdout);
     }
