@@ -10,7 +10,7 @@
 . "$(dirname "$0")/e2e_lib.sh"
 
 ARGS="--start 600 --stop 800 --step 20 --revolutions 60 --transient 40 --quiet"
-strip_timings() { awk '/^ "timings": \{/ { skip = 1 } !skip { print } skip && /^ \},?$/ { skip = 0 }' "$1"; }
+strip_timings() { python3 "$TOP/tests/results_json.py" strip-timings "$1"; }  # results.json is one line
 
 if "$RBS" sweep "$V/pump-default.ini" -o "$T/f2" $ARGS --threads 2 >"$T/f2.out" 2>"$T/f2.err"; then
     ok "coarse sweep (2 threads) exits 0"
