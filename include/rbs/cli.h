@@ -42,6 +42,14 @@ void rbs_cli_sibling(const char *file, const char *name, char *out, size_t len);
  * usage is printed for an unknown option) and RBS_EXIT_USAGE. */
 int rbs_cli_option_error(const char *cmd, int c, const char *opt, void (*usage)(FILE *));
 
+/* RBS_EXIT_OK when exactly one argument (the VARIANT.ini) follows the options (first = optind), else the
+ * message "CMD: exactly one VARIANT.ini expected", the usage on stderr and RBS_EXIT_USAGE. */
+int rbs_cli_one_variant(const char *cmd, int argc, int first, void (*usage)(FILE *));
+
+/* RBS_EXIT_OK when --speed was given (speed not NaN) and 0 < speed <= 1e5 rad/s, else the message and
+ * RBS_EXIT_USAGE. */
+int rbs_cli_check_speed(const char *cmd, double speed);
+
 /* Parse a finite double / positive whole number from an option argument; prints the error itself. */
 int rbs_cli_double(const char *opt, const char *s, double *out);
 int rbs_cli_uint(const char *opt, const char *s, unsigned *out);

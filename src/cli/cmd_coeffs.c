@@ -35,19 +35,9 @@ int rbs_cmd_coeffs(int argc, char **argv)
         default: return rbs_cli_option_error("coeffs", c, argv[optind - 1], usage);
         }
     }
-    if (optind != argc - 1) {
-        rbs_cli_errorf("coeffs: exactly one VARIANT.ini expected");
-        usage(stderr);
+    if (rbs_cli_one_variant("coeffs", argc, optind, usage) != RBS_EXIT_OK ||
+        rbs_cli_check_speed("coeffs", speed) != RBS_EXIT_OK)
         return RBS_EXIT_USAGE;
-    }
-    if (isnan(speed)) {
-        rbs_cli_errorf("coeffs: --speed is required, allowed 0 < OMEGA <= 1e5 rad/s");
-        return RBS_EXIT_USAGE;
-    }
-    if (!(speed > 0.0 && speed <= 1e5)) {
-        rbs_cli_errorf("coeffs: --speed %g out of range, allowed 0 < OMEGA <= 1e5 rad/s", speed);
-        return RBS_EXIT_USAGE;
-    }
     if (isnan(ecc)) {
         rbs_cli_errorf("coeffs: --ecc is required, allowed 0 <= EPS < 1");
         return RBS_EXIT_USAGE;

@@ -59,19 +59,9 @@ int rbs_cmd_simulate(int argc, char **argv)
         default: return rbs_cli_option_error("simulate", c, argv[optind - 1], usage);
         }
     }
-    if (optind != argc - 1) {
-        rbs_cli_errorf("simulate: exactly one VARIANT.ini expected");
-        usage(stderr);
+    if (rbs_cli_one_variant("simulate", argc, optind, usage) != RBS_EXIT_OK ||
+        rbs_cli_check_speed("simulate", speed) != RBS_EXIT_OK)
         return RBS_EXIT_USAGE;
-    }
-    if (isnan(speed)) {
-        rbs_cli_errorf("simulate: --speed is required, allowed 0 < OMEGA <= 1e5 rad/s");
-        return RBS_EXIT_USAGE;
-    }
-    if (!(speed > 0.0 && speed <= 1e5)) {
-        rbs_cli_errorf("simulate: --speed %g out of range, allowed 0 < OMEGA <= 1e5 rad/s", speed);
-        return RBS_EXIT_USAGE;
-    }
     if (!isnan(tol) && !(tol > 0.0 && tol <= 1e-3)) {
         rbs_cli_errorf("simulate: --tolerance %g out of range, allowed 0 < TOL <= 1e-3", tol);
         return RBS_EXIT_USAGE;

@@ -92,6 +92,28 @@ void rbs_cli_sibling(const char *file, const char *name, char *out, size_t len)
         snprintf(out, len, "%s", name);
 }
 
+int rbs_cli_one_variant(const char *cmd, int argc, int first, void (*usage)(FILE *))
+{
+    if (first == argc - 1)
+        return RBS_EXIT_OK;
+    rbs_cli_errorf("%s: exactly one VARIANT.ini expected", cmd);
+    usage(stderr);
+    return RBS_EXIT_USAGE;
+}
+
+int rbs_cli_check_speed(const char *cmd, double speed)
+{
+    if (isnan(speed)) {
+        rbs_cli_errorf("%s: --speed is required, allowed 0 < OMEGA <= 1e5 rad/s", cmd);
+        return RBS_EXIT_USAGE;
+    }
+    if (!(speed > 0.0 && speed <= 1e5)) {
+        rbs_cli_errorf("%s: --speed %g out of range, allowed 0 < OMEGA <= 1e5 rad/s", cmd, speed);
+        return RBS_EXIT_USAGE;
+    }
+    return RBS_EXIT_OK;
+}
+
 int rbs_cli_option_error(const char *cmd, int c, const char *opt, void (*usage)(FILE *))
 {
     if (c == ':') {

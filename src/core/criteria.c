@@ -574,12 +574,14 @@ int rbs_criteria_compare(const rbs_criteria_result *a, const rbs_criteria_result
 
 /* ---- linearised coefficients ---- */
 
-int rbs_criteria_bearing_coeffs(const rbs_bearing_params *b, double omega, double X, double Y, double K[4],
-                                double C[4])
+/* A force F (N) at the state q = (X, Y, U, V) (m, m/s); nonzero when it is unavailable there. */
+typedef int (*force_at_fn)(const void *ctx, double omega, const double q[4], double F[2]);
+
+/* Stiffness K = -dF/d(X,Y) and damping C = -dF/d(U,V) (row-major 2x2) at q0 by central differences with
+ * steps hq (positions) and hv (velocities). Nonzero when the force is unavailable at a probe. */
+static int central_coeffs(force_at_fn force, const void *ctx, double omega, const double q0[4], double hq,
+                          double hv, double K[4], double C[4])
 {
-    /* central differences; steps ~ cube root of machine epsilon of the clearance (and of c·Ω) */
-    const double hq = 6e-6 * b->clearance, hv = hq * omega;
-    const double q0[4] = {X, Y, 0.0, 0.0};
     for (int j = 0; j < 4; j++) {
         double qp[4], qm[4], fp[2], fm[2];
         memcpy(qp, q0, sizeof qp);
@@ -587,9 +589,8 @@ int rbs_criteria_bearing_coeffs(const rbs_bearing_params *b, double omega, doubl
         const double h = j < 2 ? hq : hv;
         qp[j] += h;
         qm[j] -= h;
-        if (rbs_bearing_force(b, omega, qp[0], qp[1], qp[2], qp[3], &fp[0], &fp[1]) ||
-            rbs_bearing_force(b, omega, qm[0], qm[1], qm[2], qm[3], &fm[0], &fm[1]))
-            return RBS_EINVAL;
+        if (force(ctx, omega, qp, fp) || force(ctx, omega, qm, fm))
+            return 1;
         for (int i = 0; i < 2; i++) {
             const double d = -(fp[i] - fm[i]) / (2.0 * h);
             if (j < 2)
@@ -598,6 +599,22 @@ int rbs_criteria_bearing_coeffs(const rbs_bearing_params *b, double omega, doubl
                 C[2 * i + (j - 2)] = d;
         }
     }
+    return 0;
+}
+
+static int bearing_force_q(const void *ctx, double omega, const double q[4], double F[2])
+{
+    return rbs_bearing_force((const rbs_bearing_params *)ctx, omega, q[0], q[1], q[2], q[3], &F[0], &F[1]);
+}
+
+int rbs_criteria_bearing_coeffs(const rbs_bearing_params *b, double omega, double X, double Y, double K[4],
+                                double C[4])
+{
+    /* central differences; steps ~ cube root of machine epsilon of the clearance (and of c·Ω) */
+    const double hq = 6e-6 * b->clearance, hv = hq * omega;
+    const double q0[4] = {X, Y, 0.0, 0.0};
+    if (central_coeffs(bearing_force_q, b, omega, q0, hq, hv, K, C))
+        return RBS_EINVAL;
     return RBS_OK;
 }
 
@@ -610,6 +627,12 @@ static int seal_force_at(const rbs_rotor *r, double X, double Y, double U, doubl
         return 1;
     rbs_seal_force(&c, rbs_rotor_speed(r), X, Y, U, V, &F[0], &F[1]);
     return 0;
+}
+
+static int seal_force_q(const void *ctx, double omega, const double q[4], double F[2])
+{
+    (void)omega; /* the rotor knows its speed */
+    return seal_force_at((const rbs_rotor *)ctx, q[0], q[1], q[2], q[3], F);
 }
 
 int rbs_criteria_linear_coeffs(const rbs_rotor *r, rbs_linear_coeffs *out, rbs_error *err)
@@ -635,24 +658,9 @@ int rbs_criteria_linear_coeffs(const rbs_rotor *r, rbs_linear_coeffs *out, rbs_e
     out->seal_wfr = out->seal_C > 0.0 ? out->seal_k / (out->seal_C * W) : NAN;
     const double hq = 6e-6 * Cs, hv = hq * W;
     const double q0[4] = {y[0], y[1], 0.0, 0.0};
-    for (int j = 0; j < 4; j++) {
-        double qp[4], qm[4], fp[2], fm[2];
-        memcpy(qp, q0, sizeof qp);
-        memcpy(qm, q0, sizeof qm);
-        const double h = j < 2 ? hq : hv;
-        qp[j] += h;
-        qm[j] -= h;
-        if (seal_force_at(r, qp[0], qp[1], qp[2], qp[3], fp) || seal_force_at(r, qm[0], qm[1], qm[2], qm[3], fm))
-            return rbs_error_set(err, RBS_ENUMERIC, "linear coefficients: seal force unavailable near eps = %g",
-                                 out->seal_ecc);
-        for (int i = 0; i < 2; i++) {
-            const double d = -(fp[i] - fm[i]) / (2.0 * h);
-            if (j < 2)
-                out->seal_Kxy[2 * i + j] = d;
-            else
-                out->seal_Cxy[2 * i + (j - 2)] = d;
-        }
-    }
+    if (central_coeffs(seal_force_q, r, 0.0, q0, hq, hv, out->seal_Kxy, out->seal_Cxy))
+        return rbs_error_set(err, RBS_ENUMERIC, "linear coefficients: seal force unavailable near eps = %g",
+                             out->seal_ecc);
     for (int b = 0; b < 2; b++) {
         const double X = y[2 + 2 * b], Y = y[3 + 2 * b];
         double Fx, Fy;

@@ -79,7 +79,9 @@ static int vp_direct(const rbs_rotor *r, double eps, double out[4], rbs_error *e
     return RBS_OK;
 }
 
-static inline void table_lookup(const rbs_rotor *r, double eps, double out[4])
+/* Cell of the 1-D table for eccentricity eps: the index i of the second of the four nodes i-1..i+2 of the
+ * Lagrange stencil (clamped to 1..nt-2), and *t, the position from node i in units of the spacing. */
+static inline long table_cell(const rbs_rotor *r, double eps, double *t)
 {
     double s = (eps - r->elo) * r->inv_h;
     long i = (long)floor(s);
@@ -87,7 +89,14 @@ static inline void table_lookup(const rbs_rotor *r, double eps, double out[4])
         i = 1;
     if (i > (long)r->nt - 2)
         i = (long)r->nt - 2;
-    const double t = s - (double)i;
+    *t = s - (double)i;
+    return i;
+}
+
+static inline void table_lookup(const rbs_rotor *r, double eps, double out[4])
+{
+    double t;
+    const long i = table_cell(r, eps, &t);
     const double tm = t - 1.0, tp = t + 1.0, t2 = t - 2.0;
     const double w0 = -t * tm * t2 / 6.0, w1 = tp * tm * t2 / 2.0, w2 = -tp * t * t2 / 2.0,
                  w3 = tp * t * tm / 6.0;
@@ -440,13 +449,8 @@ void rbs_rotor_set_unbalance(rbs_rotor *r, int on) { r->unbalance = on; }
  * m1 = M1 + Mf(ε) divides the disk rows, so its slope enters them too. Bearings: Capone's derivatives. */
 static inline void table_lookup_d(const rbs_rotor *r, double eps, double out[4], double dout[4])
 {
-    double s = (eps - r->elo) * r->inv_h;
-    long i = (long)floor(s);
-    if (i < 1)
-        i = 1;
-    if (i > (long)r->nt - 2)
-        i = (long)r->nt - 2;
-    const double t = s - (double)i;
+    double t;
+    const long i = table_cell(r, eps, &t);
     const double tm = t - 1.0, tp = t + 1.0, t2 = t - 2.0;
     const double w0 = -t * tm * t2 / 6.0, w1 = tp * tm * t2 / 2.0, w2 = -tp * t * t2 / 2.0,
                  w3 = tp * t * tm / 6.0;

@@ -24,6 +24,29 @@ int rbs_stability_eigen(const double *A, int n, double *re, double *im, rbs_erro
     return RBS_OK;
 }
 
+/* Linear unbalance response at speed W (rad/s) about the equilibrium y with Jacobian J: solves
+ * (iW I - J) Z = F, F = (M1 E1 W^2/m1)(1, -i) in the disk's acceleration rows (m1 = M1 + Mf at the
+ * equilibrium's eccentricity). Returns zgesv's info (0 = solved; Z then holds the complex state amplitudes). */
+static lapack_int unbalance_solve(const rbs_rotor *r, const double *y, const double *J, double W,
+                                  lapack_complex_double Z[RBS_NSTATE])
+{
+    const rbs_model *m = rbs_rotor_model(r);
+    const double C = m->seal.clearance;
+    rbs_seal_coeffs c;
+    rbs_rotor_seal_at(r, sqrt(y[0] * y[0] + y[1] * y[1]) / C, &c);
+    const double a = m->rotor.m1 * m->rotor.e1 * W * W / (m->rotor.m1 + c.Mf);
+    lapack_complex_double A[RBS_NSTATE * RBS_NSTATE];
+    lapack_int piv[RBS_NSTATE];
+    for (int i = 0; i < RBS_NSTATE; i++) {
+        for (int k = 0; k < RBS_NSTATE; k++)
+            A[i * RBS_NSTATE + k] = -J[i * RBS_NSTATE + k] + (i == k ? I * W : 0.0);
+        Z[i] = 0.0;
+    }
+    Z[6] = a;
+    Z[7] = -I * a;
+    return LAPACKE_zgesv(LAPACK_ROW_MAJOR, RBS_NSTATE, 1, A, RBS_NSTATE, piv, Z, 1);
+}
+
 int rbs_stability_modes(const rbs_rotor *r, rbs_modes *out, double *eq, rbs_error *err)
 {
     double y[RBS_NSTATE], J[RBS_NSTATE * RBS_NSTATE], re[RBS_NSTATE], im[RBS_NSTATE];
@@ -45,23 +68,10 @@ int rbs_stability_modes(const rbs_rotor *r, rbs_modes *out, double *eq, rbs_erro
             out->equilibrium[q] = y[q] / sc[q];
     }
     {
-        const rbs_model *m = rbs_rotor_model(r);
-        const double W = out->speed, C = m->seal.clearance;
-        rbs_seal_coeffs c;
-        rbs_rotor_seal_at(r, sqrt(y[0] * y[0] + y[1] * y[1]) / C, &c);
-        const double a = m->rotor.m1 * m->rotor.e1 * W * W / (m->rotor.m1 + c.Mf);
-        lapack_complex_double A[RBS_NSTATE * RBS_NSTATE], Z[RBS_NSTATE];
-        lapack_int piv[RBS_NSTATE];
-        for (int i = 0; i < RBS_NSTATE; i++) {
-            for (int k = 0; k < RBS_NSTATE; k++)
-                A[i * RBS_NSTATE + k] = -J[i * RBS_NSTATE + k] + (i == k ? I * W : 0.0);
-            Z[i] = 0.0;
-        }
-        Z[6] = a;
-        Z[7] = -I * a;
+        lapack_complex_double Z[RBS_NSTATE];
         out->unbalance_y1 = NAN;
-        if (LAPACKE_zgesv(LAPACK_ROW_MAJOR, RBS_NSTATE, 1, A, RBS_NSTATE, piv, Z, 1) == 0)
-            out->unbalance_y1 = cabs(Z[1]) / C;
+        if (unbalance_solve(r, y, J, out->speed, Z) == 0)
+            out->unbalance_y1 = cabs(Z[1]) / rbs_rotor_model(r)->seal.clearance;
     }
     out->max_re = -INFINITY;
     for (int i = 0; i < RBS_NSTATE; i++)
@@ -97,21 +107,9 @@ int rbs_stability_unbalance_response(const rbs_rotor *r, double zre[6], double z
         return st;
     if (eq)
         memcpy(eq, y, sizeof y);
-    const rbs_model *m = rbs_rotor_model(r);
-    const double W = rbs_rotor_speed(r), C = m->seal.clearance;
-    rbs_seal_coeffs c;
-    rbs_rotor_seal_at(r, sqrt(y[0] * y[0] + y[1] * y[1]) / C, &c);
-    const double a = m->rotor.m1 * m->rotor.e1 * W * W / (m->rotor.m1 + c.Mf);
-    lapack_complex_double A[RBS_NSTATE * RBS_NSTATE], Z[RBS_NSTATE];
-    lapack_int piv[RBS_NSTATE];
-    for (int i = 0; i < RBS_NSTATE; i++) {
-        for (int k = 0; k < RBS_NSTATE; k++)
-            A[i * RBS_NSTATE + k] = -J[i * RBS_NSTATE + k] + (i == k ? I * W : 0.0);
-        Z[i] = 0.0;
-    }
-    Z[6] = a;
-    Z[7] = -I * a;
-    const lapack_int info = LAPACKE_zgesv(LAPACK_ROW_MAJOR, RBS_NSTATE, 1, A, RBS_NSTATE, piv, Z, 1);
+    const double W = rbs_rotor_speed(r);
+    lapack_complex_double Z[RBS_NSTATE];
+    const lapack_int info = unbalance_solve(r, y, J, W, Z);
     if (info != 0)
         return rbs_error_set(err, RBS_ENUMERIC, "linear unbalance response at %g rad/s: singular system (zgesv info %d)",
                              W, (int)info);

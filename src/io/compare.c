@@ -115,6 +115,31 @@ static void compare_settings(rbs_compare *c, const rbs_results *cur, const rbs_r
 #undef NOTE
 }
 
+/* Status of a row whose current and baseline values are filled in (NaN = no event): cur_has / base_has say
+ * whether the method (and, for Floquet rows, its analysis) is in the current / baseline results. Sets the
+ * change, the status and the regression flag, and counts the regression. */
+static void classify_row(rbs_compare *c, rbs_compare_event *r, int cur_has, int base_has, double max_shift)
+{
+    r->change = NAN;
+    const int hc = !isnan(r->current), hb = !isnan(r->baseline);
+    if (!cur_has)
+        r->status = RBS_CMP_METHOD_GONE;
+    else if (!base_has)
+        r->status = RBS_CMP_METHOD_NEW;
+    else if (hc && hb) {
+        r->change = r->current - r->baseline;
+        r->status = fabs(r->change) > max_shift ? RBS_CMP_SHIFTED : RBS_CMP_SAME;
+    } else if (hc)
+        r->status = RBS_CMP_APPEARED;
+    else if (hb)
+        r->status = RBS_CMP_DISAPPEARED;
+    else
+        r->status = RBS_CMP_ABSENT;
+    r->regression = r->status == RBS_CMP_SHIFTED || r->status == RBS_CMP_APPEARED ||
+                    r->status == RBS_CMP_DISAPPEARED || r->status == RBS_CMP_METHOD_GONE;
+    c->n_regressions += (size_t)r->regression;
+}
+
 static void compare_verdict(rbs_compare *c, const rbs_results *cur, const rbs_results *base);
 /* The located loss of synchronous stability (Floquet analysis) as one more row: the same shift rule. A
  * baseline without Floquet analysis gives no reference (status "no baseline"), not a regression. */
@@ -130,24 +155,7 @@ static void compare_floquet(rbs_compare *c, int m, const rbs_method_result *C, c
     r->event = RBS_EV_SYNC_LOSS;
     r->current = C->present && C->floquet.computed ? C->floquet.ev.value : NAN;
     r->baseline = B->present && B->floquet.computed ? B->floquet.ev.value : NAN;
-    r->change = NAN;
-    const int hc = !isnan(r->current), hb = !isnan(r->baseline);
-    if (!C->present)
-        r->status = RBS_CMP_METHOD_GONE;
-    else if (!B->present || !B->floquet.computed)
-        r->status = RBS_CMP_METHOD_NEW;
-    else if (hc && hb) {
-        r->change = r->current - r->baseline;
-        r->status = fabs(r->change) > max_shift ? RBS_CMP_SHIFTED : RBS_CMP_SAME;
-    } else if (hc)
-        r->status = RBS_CMP_APPEARED;
-    else if (hb)
-        r->status = RBS_CMP_DISAPPEARED;
-    else
-        r->status = RBS_CMP_ABSENT;
-    r->regression = r->status == RBS_CMP_SHIFTED || r->status == RBS_CMP_APPEARED ||
-                    r->status == RBS_CMP_DISAPPEARED || r->status == RBS_CMP_METHOD_GONE;
-    c->n_regressions += (size_t)r->regression;
+    classify_row(c, r, C->present, B->present && B->floquet.computed, max_shift);
 }
 
 int rbs_compare_results(const rbs_results *cur, const rbs_results *base, double max_shift, rbs_compare *c,
@@ -189,24 +197,7 @@ int rbs_compare_results(const rbs_results *cur, const rbs_results *base, double 
             r->event = e;
             r->current = C->present ? C->events[e].value : NAN;
             r->baseline = B->present ? B->events[e].value : NAN;
-            r->change = NAN;
-            const int hc = !isnan(r->current), hb = !isnan(r->baseline);
-            if (!C->present)
-                r->status = RBS_CMP_METHOD_GONE;
-            else if (!B->present)
-                r->status = RBS_CMP_METHOD_NEW;
-            else if (hc && hb) {
-                r->change = r->current - r->baseline;
-                r->status = fabs(r->change) > max_shift ? RBS_CMP_SHIFTED : RBS_CMP_SAME;
-            } else if (hc)
-                r->status = RBS_CMP_APPEARED;
-            else if (hb)
-                r->status = RBS_CMP_DISAPPEARED;
-            else
-                r->status = RBS_CMP_ABSENT;
-            r->regression = r->status == RBS_CMP_SHIFTED || r->status == RBS_CMP_APPEARED ||
-                            r->status == RBS_CMP_DISAPPEARED || r->status == RBS_CMP_METHOD_GONE;
-            c->n_regressions += (size_t)r->regression;
+            classify_row(c, r, C->present, B->present, max_shift);
         }
         compare_floquet(c, m, C, B, max_shift);
         if (C->present && B->present) {

@@ -848,6 +848,44 @@ void rbs_canvas_fill_linear(rbs_canvas *c, double x0, double y0, double x1, doub
     rbs_canvas_new_path(c);
 }
 
+/* PDF back end of the raster layers: an RGB plane and an alpha plane of iw x ih pixels each. */
+static int pdf_layer_alloc(rbs_canvas *c, int iw, int ih, unsigned char **rgb, unsigned char **al, const char *oom)
+{
+    size_t npx = (size_t)iw * (size_t)ih;
+    *rgb = malloc(3 * npx);
+    *al = malloc(npx);
+    if (!*rgb || !*al) {
+        free(*rgb);
+        free(*al);
+        *rgb = *al = NULL;
+        fail(c, RBS_ENOMEM, oom);
+        return RBS_ENOMEM;
+    }
+    return RBS_OK;
+}
+
+/* Loads the planes as an image (with the alpha plane as soft mask when with_alpha), frees both planes, and
+ * paints the image into the user rectangle (x, y, w, h), image row 0 on top. */
+static void pdf_layer_place(rbs_canvas *c, unsigned char *rgb, unsigned char *al, int iw, int ih, int with_alpha,
+                            const char *what, double x, double y, double w, double h)
+{
+    HPDF_Image img = HPDF_LoadRawImageFromMem(c->pdf, rgb, (HPDF_UINT)iw, (HPDF_UINT)ih, HPDF_CS_DEVICE_RGB, 8);
+    if (img && with_alpha) {
+        HPDF_Image m = HPDF_LoadRawImageFromMem(c->pdf, al, (HPDF_UINT)iw, (HPDF_UINT)ih, HPDF_CS_DEVICE_GRAY, 8);
+        if (m)
+            hcheck(c, HPDF_Image_AddSMask(img, m), "AddSMask");
+    }
+    free(rgb);
+    free(al);
+    if (!img || HPDF_GetError(c->pdf) != HPDF_OK) {
+        hcheck(c, HPDF_GetError(c->pdf), what);
+        return;
+    }
+    cairo_matrix_t u;
+    cairo_matrix_init(&u, w, 0, 0, -h, x, y + h); /* unit square -> user rectangle, image row 0 on top */
+    draw_unit_image(c, img, &u);
+}
+
 void rbs_canvas_image(rbs_canvas *c, const unsigned char *data, int iw, int ih, int stride, double x, double y,
                       double w, double h, int smooth)
 {
@@ -873,14 +911,9 @@ void rbs_canvas_image(rbs_canvas *c, const unsigned char *data, int iw, int ih, 
     }
     if (c->st != RBS_OK)
         return;
-    size_t npx = (size_t)iw * (size_t)ih;
-    unsigned char *rgb = malloc(3 * npx), *al = malloc(npx);
-    if (!rgb || !al) {
-        free(rgb);
-        free(al);
-        fail(c, RBS_ENOMEM, "out of memory (image layer)");
+    unsigned char *rgb, *al;
+    if (pdf_layer_alloc(c, iw, ih, &rgb, &al, "out of memory (image layer)") != RBS_OK)
         return;
-    }
     int opaque = 1;
     for (int j = 0; j < ih; j++) {
         const uint32_t *row = (const uint32_t *)(const void *)(data + (size_t)stride * j);
@@ -895,22 +928,8 @@ void rbs_canvas_image(rbs_canvas *c, const unsigned char *data, int iw, int ih, 
                 rgb[3 * q + k] = (unsigned char)(a ? (ch[k] * 255u + a / 2) / a : 255u);
         }
     }
-    HPDF_Image img = HPDF_LoadRawImageFromMem(c->pdf, rgb, (HPDF_UINT)iw, (HPDF_UINT)ih, HPDF_CS_DEVICE_RGB, 8);
-    if (img && !opaque) {
-        HPDF_Image m = HPDF_LoadRawImageFromMem(c->pdf, al, (HPDF_UINT)iw, (HPDF_UINT)ih, HPDF_CS_DEVICE_GRAY, 8);
-        if (m)
-            hcheck(c, HPDF_Image_AddSMask(img, m), "AddSMask");
-    }
-    free(rgb);
-    free(al);
-    if (!img || HPDF_GetError(c->pdf) != HPDF_OK) {
-        hcheck(c, HPDF_GetError(c->pdf), "image layer");
-        return;
-    }
     (void)smooth; /* PDF viewers choose; libharu 2.3 cannot set /Interpolate */
-    cairo_matrix_t u;
-    cairo_matrix_init(&u, w, 0, 0, -h, x, y + h); /* unit square -> user rectangle, image row 0 on top */
-    draw_unit_image(c, img, &u);
+    pdf_layer_place(c, rgb, al, iw, ih, !opaque, "image layer", x, y, w, h);
 }
 
 void rbs_canvas_mask(rbs_canvas *c, const unsigned char *alpha, int iw, int ih, int stride, double x, double y,
@@ -950,14 +969,9 @@ void rbs_canvas_mask(rbs_canvas *c, const unsigned char *alpha, int iw, int ih, 
     }
     if (c->st != RBS_OK)
         return;
-    size_t npx = (size_t)iw * (size_t)ih;
-    unsigned char *rgb = malloc(3 * npx), *al = malloc(npx);
-    if (!rgb || !al) {
-        free(rgb);
-        free(al);
-        fail(c, RBS_ENOMEM, "out of memory (mask layer)");
+    unsigned char *rgb, *al;
+    if (pdf_layer_alloc(c, iw, ih, &rgb, &al, "out of memory (mask layer)") != RBS_OK)
         return;
-    }
     const pstate *s = S(c);
     unsigned char col[3] = {(unsigned char)lround(s->r * 255), (unsigned char)lround(s->g * 255),
                             (unsigned char)lround(s->b * 255)};
@@ -967,21 +981,7 @@ void rbs_canvas_mask(rbs_canvas *c, const unsigned char *alpha, int iw, int ih, 
             memcpy(rgb + 3 * q, col, 3); /* one colour: compresses to almost nothing */
             al[q] = (unsigned char)lround(alpha[(size_t)stride * j + i] * s->a);
         }
-    HPDF_Image img = HPDF_LoadRawImageFromMem(c->pdf, rgb, (HPDF_UINT)iw, (HPDF_UINT)ih, HPDF_CS_DEVICE_RGB, 8);
-    if (img) {
-        HPDF_Image m = HPDF_LoadRawImageFromMem(c->pdf, al, (HPDF_UINT)iw, (HPDF_UINT)ih, HPDF_CS_DEVICE_GRAY, 8);
-        if (m)
-            hcheck(c, HPDF_Image_AddSMask(img, m), "AddSMask");
-    }
-    free(rgb);
-    free(al);
-    if (!img || HPDF_GetError(c->pdf) != HPDF_OK) {
-        hcheck(c, HPDF_GetError(c->pdf), "mask layer");
-        return;
-    }
-    cairo_matrix_t u;
-    cairo_matrix_init(&u, w, 0, 0, -h, x, y + h);
-    draw_unit_image(c, img, &u);
+    pdf_layer_place(c, rgb, al, iw, ih, 1, "mask layer", x, y, w, h);
 }
 
 /* ------------------------------------------------------------------------------------------------ */
