@@ -621,19 +621,14 @@ static void test_events_absent(void **state)
     synth_free(&mr);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_components_pure_1x),
-        cmocka_unit_test(test_components_1x_plus_047),
-        cmocka_unit_test(test_components_band_limits),
-        cmocka_unit_test(test_motion_period1),
-        cmocka_unit_test(test_motion_period_n),
-        cmocka_unit_test(test_motion_quasi_periodic),
-        cmocka_unit_test(test_motion_chaotic),
-        cmocka_unit_test(test_parabola_vertex),
-        cmocka_unit_test(test_events_hand_built),
-        cmocka_unit_test(test_events_absent),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(
+          cmocka_unit_test(test_components_pure_1x),
+          cmocka_unit_test(test_components_1x_plus_047),
+          cmocka_unit_test(test_components_band_limits),
+          cmocka_unit_test(test_motion_period1),
+          cmocka_unit_test(test_motion_period_n),
+          cmocka_unit_test(test_motion_quasi_periodic),
+          cmocka_unit_test(test_motion_chaotic),
+          cmocka_unit_test(test_parabola_vertex),
+          cmocka_unit_test(test_events_hand_built),
+          cmocka_unit_test(test_events_absent))

@@ -15,6 +15,7 @@
 
 #include "rbs/compare.h"
 #include "rbs/results.h"
+#include "testutil.h"
 
 /* A small results object: both methods, n speeds from 100 step 10 (reversed order for coastdown),
  * critical speed and bifurcation present, oil whirl and stability absent. */
@@ -420,14 +421,9 @@ static void test_regression_lines(void **state)
     rbs_results_free(b);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_identical_is_clean),   cmocka_unit_test(test_shift_threshold),
-        cmocka_unit_test(test_appear_disappear),     cmocka_unit_test(test_motion_change_at_common_speed),
-        cmocka_unit_test(test_method_gone_and_new),  cmocka_unit_test(test_hash_change_shown_not_flagged),
-        cmocka_unit_test(test_files),
-        cmocka_unit_test(test_verdict_regressions),   cmocka_unit_test(test_regression_lines),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(
+          cmocka_unit_test(test_identical_is_clean),   cmocka_unit_test(test_shift_threshold),
+          cmocka_unit_test(test_appear_disappear),     cmocka_unit_test(test_motion_change_at_common_speed),
+          cmocka_unit_test(test_method_gone_and_new),  cmocka_unit_test(test_hash_change_shown_not_flagged),
+          cmocka_unit_test(test_files),
+          cmocka_unit_test(test_verdict_regressions),   cmocka_unit_test(test_regression_lines))

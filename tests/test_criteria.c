@@ -409,15 +409,7 @@ static void test_verdict(void **st)
 
 static const char *variant_path(void)
 {
-    static const char *cand[] = {"templates/variants/pump-default.ini", "../templates/variants/pump-default.ini"};
-    for (int i = 0; i < 2; i++) {
-        FILE *f = fopen(cand[i], "r");
-        if (f) {
-            fclose(f);
-            return cand[i];
-        }
-    }
-    return cand[0];
+    return test_variant_file("pump-default.ini");
 }
 
 /* Ocvirk short-bearing coefficients (load W, eccentricity e, clearance c, speed W0) in the load frame. */
@@ -682,15 +674,10 @@ static void test_results_judge(void **st)
     rbs_results_free(r);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_peak_sdof),        cmocka_unit_test(test_peak_bounds),
-        cmocka_unit_test(test_separation_margin), cmocka_unit_test(test_stability),
-        cmocka_unit_test(test_nonlinear_amplitude), cmocka_unit_test(test_verdict),
-        cmocka_unit_test(test_bearing_coeffs),   cmocka_unit_test(test_linear_coeffs),
-        cmocka_unit_test(test_unbalance_phase),
-        cmocka_unit_test(test_results_judge),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(
+          cmocka_unit_test(test_peak_sdof),        cmocka_unit_test(test_peak_bounds),
+          cmocka_unit_test(test_separation_margin), cmocka_unit_test(test_stability),
+          cmocka_unit_test(test_nonlinear_amplitude), cmocka_unit_test(test_verdict),
+          cmocka_unit_test(test_bearing_coeffs),   cmocka_unit_test(test_linear_coeffs),
+          cmocka_unit_test(test_unbalance_phase),
+          cmocka_unit_test(test_results_judge))

@@ -19,6 +19,7 @@
 #include <unistd.h>
 
 #include "rbs/file.h"
+#include "testutil.h"
 
 static char g_dir[256]; /* the test's scratch folder (set up per test; not shared between threads) */
 
@@ -362,15 +363,10 @@ static void test_buf(void **state)
     free(s);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test_setup_teardown(test_read, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_check_output, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_write, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_set, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_lock, setup, teardown),
-        cmocka_unit_test_setup_teardown(test_buf, setup, teardown),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(
+          cmocka_unit_test_setup_teardown(test_read, setup, teardown),
+          cmocka_unit_test_setup_teardown(test_check_output, setup, teardown),
+          cmocka_unit_test_setup_teardown(test_write, setup, teardown),
+          cmocka_unit_test_setup_teardown(test_set, setup, teardown),
+          cmocka_unit_test_setup_teardown(test_lock, setup, teardown),
+          cmocka_unit_test_setup_teardown(test_buf, setup, teardown))

@@ -7,6 +7,7 @@
 #include <stdarg.h>
 #include <stddef.h>
 #include <cmocka.h>
+#include "testutil.h"
 
 #include <dirent.h>
 #include <stdint.h>
@@ -113,12 +114,7 @@ static void test_results(void **state)
     run_harness("fuzz_results", fuzz_results_one, 1);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_variant),
-        cmocka_unit_test(test_samples),
-        cmocka_unit_test(test_results),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(
+          cmocka_unit_test(test_variant),
+          cmocka_unit_test(test_samples),
+          cmocka_unit_test(test_results))

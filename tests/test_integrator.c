@@ -12,6 +12,7 @@
 #include <cmocka.h>
 
 #include "rbs/integrator.h"
+#include "testutil.h"
 
 static const double W0 = 2.385, ZETA = 0.1371, FF = 1.713, WF = 1.618, X0 = 0.4137, V0 = -0.2719;
 static const double TEND = 7.31;
@@ -420,14 +421,9 @@ static void test_cancel_flag(void **st)
     rbs_integrator_free(it);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_exact_solution), cmocka_unit_test(test_fixed_step_order),
-        cmocka_unit_test(test_tolerance),      cmocka_unit_test(test_dense_output),
-        cmocka_unit_test(test_domain),         cmocka_unit_test(test_blowup),
-        cmocka_unit_test(test_limits),         cmocka_unit_test(test_fixed_step_end),
-        cmocka_unit_test(test_cancel_flag),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(
+          cmocka_unit_test(test_exact_solution), cmocka_unit_test(test_fixed_step_order),
+          cmocka_unit_test(test_tolerance),      cmocka_unit_test(test_dense_output),
+          cmocka_unit_test(test_domain),         cmocka_unit_test(test_blowup),
+          cmocka_unit_test(test_limits),         cmocka_unit_test(test_fixed_step_end),
+          cmocka_unit_test(test_cancel_flag))

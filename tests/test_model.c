@@ -12,6 +12,7 @@
 
 #include "rbs/model.h"
 #include "rbs/samples.h"
+#include "testutil.h"
 
 #define HDR "eps,rpm,v_z,z,tau\n"
 #define GRID                                                                                                     \
@@ -105,13 +106,8 @@ static void test_rows_without_lines(void **st)
     rbs_samples_release(&s);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_good_table),
-        cmocka_unit_test(test_close_samples),
-        cmocka_unit_test(test_loo_line),
-        cmocka_unit_test(test_rows_without_lines),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(
+          cmocka_unit_test(test_good_table),
+          cmocka_unit_test(test_close_samples),
+          cmocka_unit_test(test_loo_line),
+          cmocka_unit_test(test_rows_without_lines))

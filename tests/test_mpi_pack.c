@@ -17,6 +17,7 @@
 #include "rbs/results.h"
 #include "rbs/sweep.h"
 #include "rbs/variant.h"
+#include "testutil.h"
 
 static const char *variant_path(void)
 {
@@ -350,12 +351,7 @@ static void test_fingerprint(void **st)
     rbs_variant_release(&b);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_roundtrip_independent), cmocka_unit_test(test_roundtrip_continuation),
-        cmocka_unit_test(test_job_roundtrip),         cmocka_unit_test(test_batch_malformed),
-        cmocka_unit_test(test_fingerprint),           cmocka_unit_test(test_batch_coast_malformed),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(
+          cmocka_unit_test(test_roundtrip_independent), cmocka_unit_test(test_roundtrip_continuation),
+          cmocka_unit_test(test_job_roundtrip),         cmocka_unit_test(test_batch_malformed),
+          cmocka_unit_test(test_fingerprint),           cmocka_unit_test(test_batch_coast_malformed))

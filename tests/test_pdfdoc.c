@@ -12,6 +12,7 @@
 #include <time.h>
 
 #include "rbs/pdfdoc.h"
+#include "testutil.h"
 
 static void open_a4(rbs_pdfdoc *d, rbs_error *err)
 {
@@ -112,12 +113,7 @@ static void test_layout(void **state)
     rbs_pdfdoc_close(&d);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_epoch),
-        cmocka_unit_test(test_errors),
-        cmocka_unit_test(test_layout),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(
+          cmocka_unit_test(test_epoch),
+          cmocka_unit_test(test_errors),
+          cmocka_unit_test(test_layout))

@@ -53,15 +53,7 @@ static double urange(double a, double b) { return a + (b - a) * urand(); }
 
 static const char *variant_path(void)
 {
-    static const char *cand[] = {"templates/variants/pump-default.ini", "../templates/variants/pump-default.ini"};
-    for (int i = 0; i < 2; i++) {
-        FILE *f = fopen(cand[i], "r");
-        if (f) {
-            fclose(f);
-            return cand[i];
-        }
-    }
-    return cand[0];
+    return test_variant_file("pump-default.ini");
 }
 
 static int setup_variant(void **state)
@@ -1279,22 +1271,17 @@ static void test_sweep_criticality(void **state)
     }
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_bearing_jacobian),
-        cmocka_unit_test_setup_teardown(test_rotor_jacobian, setup_variant, teardown_variant),
-        cmocka_unit_test(test_linear_oscillator),
-        cmocka_unit_test_setup_teardown(test_rotor_liouville_and_fd, setup_variant, teardown_variant),
-        cmocka_unit_test(test_known_neimark_sacker),
-        cmocka_unit_test(test_fold_and_classify),
-        cmocka_unit_test(test_criticality_numbers),
-        cmocka_unit_test(test_criticality_hysteresis),
-        cmocka_unit_test_setup_teardown(test_pump_default_convergence, setup_variant, teardown_variant),
-        cmocka_unit_test(test_errors),
-        cmocka_unit_test_setup_teardown(test_sweep_pass, setup_variant, teardown_variant),
-        cmocka_unit_test(test_transient_class),
-        cmocka_unit_test_setup_teardown(test_sweep_criticality, setup_variant, teardown_variant),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(
+          cmocka_unit_test(test_bearing_jacobian),
+          cmocka_unit_test_setup_teardown(test_rotor_jacobian, setup_variant, teardown_variant),
+          cmocka_unit_test(test_linear_oscillator),
+          cmocka_unit_test_setup_teardown(test_rotor_liouville_and_fd, setup_variant, teardown_variant),
+          cmocka_unit_test(test_known_neimark_sacker),
+          cmocka_unit_test(test_fold_and_classify),
+          cmocka_unit_test(test_criticality_numbers),
+          cmocka_unit_test(test_criticality_hysteresis),
+          cmocka_unit_test_setup_teardown(test_pump_default_convergence, setup_variant, teardown_variant),
+          cmocka_unit_test(test_errors),
+          cmocka_unit_test_setup_teardown(test_sweep_pass, setup_variant, teardown_variant),
+          cmocka_unit_test(test_transient_class),
+          cmocka_unit_test_setup_teardown(test_sweep_criticality, setup_variant, teardown_variant))

@@ -405,13 +405,8 @@ static void test_loo_failure_index(void **st)
     }
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_interpolates_samples), cmocka_unit_test(test_polynomial_reproduction),
-        cmocka_unit_test(test_loo),                  cmocka_unit_test(test_clamping),
-        cmocka_unit_test(test_rejections),           cmocka_unit_test(test_kernel_names),
-        cmocka_unit_test(test_ill_conditioned),      cmocka_unit_test(test_loo_failure_index),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(
+          cmocka_unit_test(test_interpolates_samples), cmocka_unit_test(test_polynomial_reproduction),
+          cmocka_unit_test(test_loo),                  cmocka_unit_test(test_clamping),
+          cmocka_unit_test(test_rejections),           cmocka_unit_test(test_kernel_names),
+          cmocka_unit_test(test_ill_conditioned),      cmocka_unit_test(test_loo_failure_index))

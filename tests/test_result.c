@@ -15,6 +15,7 @@
 #include "rbs/model.h"
 #include "rbs/result.h"
 #include "rbs/sim.h"
+#include "testutil.h"
 
 static void test_alloc(void **state)
 {
@@ -205,12 +206,7 @@ static void test_field_table(void **state)
     assert_ptr_equal(rbs_speed_fields(NULL), fs);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_alloc),
-        cmocka_unit_test(test_names),
-        cmocka_unit_test(test_field_table),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(
+          cmocka_unit_test(test_alloc),
+          cmocka_unit_test(test_names),
+          cmocka_unit_test(test_field_table))

@@ -515,13 +515,8 @@ static void test_vertical_equilibrium(void **st)
     rbs_variant_release(&var);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_rhs_vs_spec),     cmocka_unit_test(test_equilibrium_variants),
-        cmocka_unit_test(test_ocvirk_attitude), cmocka_unit_test(test_vp_table),
-        cmocka_unit_test(test_jacobian_and_scales), cmocka_unit_test(test_capone_small_rho),
-        cmocka_unit_test(test_vertical_equilibrium),
-    };
-    return cmocka_run_group_tests(tests, setup_variants, teardown_variants);
-}
+TEST_MAIN_SETUP(setup_variants, teardown_variants,
+          cmocka_unit_test(test_rhs_vs_spec),     cmocka_unit_test(test_equilibrium_variants),
+          cmocka_unit_test(test_ocvirk_attitude), cmocka_unit_test(test_vp_table),
+          cmocka_unit_test(test_jacobian_and_scales), cmocka_unit_test(test_capone_small_rho),
+          cmocka_unit_test(test_vertical_equilibrium))

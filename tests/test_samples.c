@@ -13,6 +13,7 @@
 #include <cmocka.h>
 
 #include "rbs/samples.h"
+#include "testutil.h"
 
 #define HDR "eps,rpm,v_z,z,tau\n"
 /* six distinct rows, high-entropy values */
@@ -234,14 +235,9 @@ static void test_read_files(void **st)
     fail_msg("shipped samples table not found");
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_errors),
-        cmocka_unit_test(test_empty_and_binary),
-        cmocka_unit_test(test_good),
-        cmocka_unit_test(test_read_files),
-        cmocka_unit_test(test_units_and_bom),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(
+          cmocka_unit_test(test_errors),
+          cmocka_unit_test(test_empty_and_binary),
+          cmocka_unit_test(test_good),
+          cmocka_unit_test(test_read_files),
+          cmocka_unit_test(test_units_and_bom))

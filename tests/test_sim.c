@@ -623,14 +623,9 @@ static void test_cancel_inside_run(void **st)
     rbs_variant_release(&var);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_jeffcott),        cmocka_unit_test(test_convergence),
-        cmocka_unit_test(test_amplitude_resolution), cmocka_unit_test(test_settle),
-        cmocka_unit_test(test_contact_outcome),
-        cmocka_unit_test(test_options),         cmocka_unit_test(test_stiff_outcome),
-        cmocka_unit_test(test_cancel_inside_run),
-    };
-    return cmocka_run_group_tests(tests, setup_variants, teardown_variants);
-}
+TEST_MAIN_SETUP(setup_variants, teardown_variants,
+          cmocka_unit_test(test_jeffcott),        cmocka_unit_test(test_convergence),
+          cmocka_unit_test(test_amplitude_resolution), cmocka_unit_test(test_settle),
+          cmocka_unit_test(test_contact_outcome),
+          cmocka_unit_test(test_options),         cmocka_unit_test(test_stiff_outcome),
+          cmocka_unit_test(test_cancel_inside_run))

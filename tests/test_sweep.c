@@ -39,6 +39,7 @@
 #include "rbs/sim.h"
 #include "rbs/sweep.h"
 #include "rbs/variant.h"
+#include "testutil.h"
 
 #define STEP 50.0
 #define REVS 200u
@@ -53,15 +54,7 @@ typedef struct fixture {
 
 static const char *variant_path(void)
 {
-    static const char *cand[] = {"templates/variants/pump-default.ini", "../templates/variants/pump-default.ini"};
-    for (int i = 0; i < 2; i++) {
-        FILE *f = fopen(cand[i], "r");
-        if (f) {
-            fclose(f);
-            return cand[i];
-        }
-    }
-    return cand[0];
+    return test_variant_file("pump-default.ini");
 }
 
 static void opts_for(const fixture *fx, rbs_sweep_opts *o, int mode, unsigned threads, double stop)
@@ -766,21 +759,16 @@ static void test_slow_default_grid(void **state)
     rbs_results_free(r);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_critical_vs_linear),
-        cmocka_unit_test(test_threads_byte_identical),
-        cmocka_unit_test(test_continuation_vs_independent),
-        cmocka_unit_test(test_chaining_continuation),
-        cmocka_unit_test(test_coastdown),
-        cmocka_unit_test(test_coastdown_branch),
-        cmocka_unit_test(test_coastdown_off),
-        cmocka_unit_test(test_contact_does_not_stop),
-        cmocka_unit_test(test_diverged_run),
-        cmocka_unit_test(test_diverged_speed_in_sweep),
-        cmocka_unit_test(test_all_diverged),
-        cmocka_unit_test(test_slow_default_grid),
-    };
-    return cmocka_run_group_tests(tests, group_setup, group_teardown);
-}
+TEST_MAIN_SETUP(group_setup, group_teardown,
+          cmocka_unit_test(test_critical_vs_linear),
+          cmocka_unit_test(test_threads_byte_identical),
+          cmocka_unit_test(test_continuation_vs_independent),
+          cmocka_unit_test(test_chaining_continuation),
+          cmocka_unit_test(test_coastdown),
+          cmocka_unit_test(test_coastdown_branch),
+          cmocka_unit_test(test_coastdown_off),
+          cmocka_unit_test(test_contact_does_not_stop),
+          cmocka_unit_test(test_diverged_run),
+          cmocka_unit_test(test_diverged_speed_in_sweep),
+          cmocka_unit_test(test_all_diverged),
+          cmocka_unit_test(test_slow_default_grid))

@@ -14,6 +14,7 @@
 #include <cmocka.h>
 
 #include "rbs/variant.h"
+#include "testutil.h"
 
 typedef struct {
     const char *what, *text;
@@ -577,13 +578,8 @@ static void test_load(void **st)
     rmdir(tmpdir);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_parse_errors), cmocka_unit_test(test_binary_and_long_lines),
-        cmocka_unit_test(test_long_lines),   cmocka_unit_test(test_units_operating_criteria),
-        cmocka_unit_test(test_parse_good),   cmocka_unit_test(test_key_reference),
-        cmocka_unit_test(test_load),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(
+          cmocka_unit_test(test_parse_errors), cmocka_unit_test(test_binary_and_long_lines),
+          cmocka_unit_test(test_long_lines),   cmocka_unit_test(test_units_operating_criteria),
+          cmocka_unit_test(test_parse_good),   cmocka_unit_test(test_key_reference),
+          cmocka_unit_test(test_load))
