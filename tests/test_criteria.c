@@ -26,6 +26,7 @@
 #include <string.h>
 
 #include "testutil.h"
+#include "testvariant.h"
 
 #include "rbs/criteria.h"
 #include "rbs/integrator.h"
@@ -407,11 +408,6 @@ static void test_verdict(void **st)
 
 /* ---- coefficients and the complex unbalance response on the shipped pump ---- */
 
-static const char *variant_path(void)
-{
-    return test_variant_file("pump-default.ini");
-}
-
 /* Ocvirk short-bearing coefficients (load W, eccentricity e, clearance c, speed W0) in the load frame. */
 static void ocvirk(double Wl, double e, double c, double w, double K[4], double C[4])
 {
@@ -457,24 +453,12 @@ static void test_bearing_coeffs(void **st)
     assert_int_equal(rbs_criteria_bearing_coeffs(&b, w, 0.9999999 * b.clearance, 0, K, C), RBS_EINVAL);
 }
 
-static rbs_variant *load_variant(void)
-{
-    rbs_variant *v = calloc(1, sizeof *v);
-    rbs_error err;
-    if (!v || rbs_variant_load(v, variant_path(), &err) != RBS_OK) {
-        fprintf(stderr, "cannot load %s: %s\n", variant_path(), v ? err.msg : "out of memory");
-        free(v);
-        return NULL;
-    }
-    return v;
-}
-
 /* 8. Seal and bearing coefficients at the equilibrium against the rotor's own Jacobian rows; Muszynska's
  * coefficients against their definitions; the whirl-frequency ratio equals τ. */
 static void test_linear_coeffs(void **st)
 {
     (void)st;
-    rbs_variant *v = load_variant();
+    rbs_variant *v = test_load_variant("pump-default.ini");
     assert_non_null(v);
     const rbs_rotor_params *p = &v->model.rotor;
     rbs_error err;
@@ -523,8 +507,7 @@ static void test_linear_coeffs(void **st)
         }
         rbs_rotor_free(r);
     }
-    rbs_variant_release(v);
-    free(v);
+    test_free_variant(v);
 }
 
 /* 9. The complex unbalance response: |Y1|/C as rbs_modes.unbalance_y1, and amplitude and phase of X1, Y1, X2
@@ -532,7 +515,7 @@ static void test_linear_coeffs(void **st)
 static void test_unbalance_phase(void **st)
 {
     (void)st;
-    rbs_variant *v = load_variant();
+    rbs_variant *v = test_load_variant("pump-default.ini");
     assert_non_null(v);
     rbs_model m = v->model;
     m.rotor.e1 = v->model.rotor.e1 / 100.0;
@@ -589,8 +572,7 @@ static void test_unbalance_phase(void **st)
         rbs_rotor_free(r);
     }
     rbs_integrator_free(it);
-    rbs_variant_release(v);
-    free(v);
+    test_free_variant(v);
 }
 
 /* rbs_criteria_results on a results object: the curves it takes from the data model. A 1-DOF resonance at

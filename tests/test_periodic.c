@@ -28,6 +28,7 @@
 #include <cmocka.h>
 
 #include "testutil.h"
+#include "testvariant.h"
 
 #include <complex.h>
 #include <lapacke.h>
@@ -50,32 +51,6 @@
 static uint64_t rng_state = 0x9e710d1cull;
 static double urand(void) { return test_uniform(&rng_state); }
 static double urange(double a, double b) { return a + (b - a) * urand(); }
-
-static const char *variant_path(void)
-{
-    return test_variant_file("pump-default.ini");
-}
-
-static int setup_variant(void **state)
-{
-    rbs_variant *v = calloc(1, sizeof *v);
-    rbs_error err;
-    if (!v || rbs_variant_load(v, variant_path(), &err) != RBS_OK) {
-        fprintf(stderr, "cannot load %s: %s\n", variant_path(), v ? err.msg : "out of memory");
-        free(v);
-        return -1;
-    }
-    *state = v;
-    return 0;
-}
-
-static int teardown_variant(void **state)
-{
-    rbs_variant *v = *state;
-    rbs_variant_release(v);
-    free(v);
-    return 0;
-}
 
 /* ---------------------------------------------------------------------------------------------------- */
 /* Jacobians */
@@ -1273,15 +1248,15 @@ static void test_sweep_criticality(void **state)
 
 TEST_MAIN(
           cmocka_unit_test(test_bearing_jacobian),
-          cmocka_unit_test_setup_teardown(test_rotor_jacobian, setup_variant, teardown_variant),
+          cmocka_unit_test_setup_teardown(test_rotor_jacobian, test_setup_variant, test_teardown_variant),
           cmocka_unit_test(test_linear_oscillator),
-          cmocka_unit_test_setup_teardown(test_rotor_liouville_and_fd, setup_variant, teardown_variant),
+          cmocka_unit_test_setup_teardown(test_rotor_liouville_and_fd, test_setup_variant, test_teardown_variant),
           cmocka_unit_test(test_known_neimark_sacker),
           cmocka_unit_test(test_fold_and_classify),
           cmocka_unit_test(test_criticality_numbers),
           cmocka_unit_test(test_criticality_hysteresis),
-          cmocka_unit_test_setup_teardown(test_pump_default_convergence, setup_variant, teardown_variant),
+          cmocka_unit_test_setup_teardown(test_pump_default_convergence, test_setup_variant, test_teardown_variant),
           cmocka_unit_test(test_errors),
-          cmocka_unit_test_setup_teardown(test_sweep_pass, setup_variant, teardown_variant),
+          cmocka_unit_test_setup_teardown(test_sweep_pass, test_setup_variant, test_teardown_variant),
           cmocka_unit_test(test_transient_class),
-          cmocka_unit_test_setup_teardown(test_sweep_criticality, setup_variant, teardown_variant))
+          cmocka_unit_test_setup_teardown(test_sweep_criticality, test_setup_variant, test_teardown_variant))

@@ -20,6 +20,7 @@
 #include <cmocka.h>
 
 #include "testutil.h"
+#include "testvariant.h"
 
 #include <math.h>
 #include <stdio.h>
@@ -35,28 +36,6 @@
 
 static uint64_t rng_state = 0x57ab1e7e57ull;
 static double urand(void) { return test_uniform(&rng_state); }
-
-static int setup_variant(void **state)
-{
-    rbs_variant *v = calloc(1, sizeof *v);
-    rbs_error err;
-    const char *path = test_variant_file("pump-default.ini");
-    if (!v || rbs_variant_load(v, path, &err) != RBS_OK) {
-        fprintf(stderr, "cannot load %s: %s\n", path, v ? err.msg : "out of memory");
-        free(v);
-        return -1;
-    }
-    *state = v;
-    return 0;
-}
-
-static int teardown_variant(void **state)
-{
-    rbs_variant *v = *state;
-    rbs_variant_release(v);
-    free(v);
-    return 0;
-}
 
 /* sort complex numbers by (im, re) */
 static int cmp_pair(const void *a, const void *b)
@@ -401,7 +380,7 @@ static void test_unbalance_peak_near_crossing(void **state)
     free(md);
 }
 
-#define WITH_VARIANT(t) cmocka_unit_test_setup_teardown(t, setup_variant, teardown_variant)
+#define WITH_VARIANT(t) cmocka_unit_test_setup_teardown(t, test_setup_variant, test_teardown_variant)
 TEST_MAIN(cmocka_unit_test(test_eigen_damped_oscillators), WITH_VARIANT(test_jacobian),
           WITH_VARIANT(test_modes_consistent), WITH_VARIANT(test_unbalance_response_vs_simulation),
           WITH_VARIANT(test_unbalance_peak_near_crossing))

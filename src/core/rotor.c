@@ -222,6 +222,20 @@ int rbs_rotor_clamped(const rbs_rotor *r, const double *y)
     return eps < r->elo || eps > r->ehi;
 }
 
+/* Unbalance force on the disk at time t (s), speed W (rad/s): M1 E1 W^2 (cos Wt, sin Wt) N, zero when the
+ * rotor's unbalance is off. */
+static inline void unbalance_force(const rbs_rotor *r, const rbs_rotor_params *p, double W, double t, double *ux,
+                                   double *uy)
+{
+    *ux = 0.0;
+    *uy = 0.0;
+    if (r->unbalance) {
+        const double a = p->m1 * p->e1 * W * W;
+        *ux = a * cos(W * t);
+        *uy = a * sin(W * t);
+    }
+}
+
 int rbs_rotor_rhs(double t, const double *y, double *f, void *ctx)
 {
     const rbs_rotor *r = ctx;
@@ -242,12 +256,8 @@ int rbs_rotor_rhs(double t, const double *y, double *f, void *ctx)
         return 1;
     if (rbs_bearing_force(&m->bearing, W, X3, Y3, U3, V3, &F3x, &F3y))
         return 1;
-    double ux = 0.0, uy = 0.0;
-    if (r->unbalance) {
-        const double a = p->m1 * p->e1 * W * W;
-        ux = a * cos(W * t);
-        uy = a * sin(W * t);
-    }
+    double ux, uy;
+    unbalance_force(r, p, W, t, &ux, &uy);
     const double m1 = p->m1 + c.Mf;
     f[0] = U1;
     f[1] = V1;
@@ -543,12 +553,8 @@ int rbs_rotor_jacobian_analytic(double t, const double *y, double *J, void *ctx)
     const double Fsy = -(-kc * X1 + kd * Y1) - (-cc * U1 + c.D * V1);
     const double gx = -(dkd * X1 + dkc * Y1) - (dc.D * U1 + dcc * V1);   /* ∂Fsx/∂ε */
     const double gy = -(-dkc * X1 + dkd * Y1) - (-dcc * U1 + dc.D * V1); /* ∂Fsy/∂ε */
-    double ux = 0.0, uy = 0.0;
-    if (r->unbalance) {
-        const double a = p->m1 * p->e1 * W * W;
-        ux = a * cos(W * t);
-        uy = a * sin(W * t);
-    }
+    double ux, uy;
+    unbalance_force(r, p, W, t, &ux, &uy);
     const double m1 = p->m1 + c.Mf;
     const double N6 = ux - p->d1 * U1 - p->k1 * (X1 - y[2]) - p->k2 * (X1 - y[4]) + Fsx;
     const double N7 = uy - p->m1 * p->g - p->d1 * V1 - p->k1 * (Y1 - y[3]) - p->k2 * (Y1 - y[5]) + Fsy;

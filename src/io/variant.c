@@ -301,6 +301,21 @@ static int in_range(const keydef *k, double v)
     return 1;
 }
 
+/* The number of key k (full = "section.key") from its text: a finite number (a whole one when whole) inside
+ * the key's range, else the error naming the allowed range. */
+static int number_value(parse_state *ps, const keydef *k, const char *full, const char *value, int whole, double *d)
+{
+    char rng[128];
+    if (!parse_double(value, d) || (whole && *d != floor(*d)))
+        return fail(ps, RBS_EINVAL,
+                    whole ? "%s = \"%.60s\" is not a whole number (allowed %s)"
+                          : "%s = \"%.60s\" is not a finite number (allowed %s)",
+                    full, value, range_text(k, rng, sizeof rng));
+    if (!in_range(k, *d))
+        return fail(ps, RBS_EINVAL, "%s = %s out of range (allowed %s)", full, value, range_text(k, rng, sizeof rng));
+    return RBS_OK;
+}
+
 _Static_assert(RBS_MIN_KEPT_REVOLUTIONS >= 2 * RBS_PERIOD_MAX, "the kept window must hold 2 x RBS_PERIOD_MAX points");
 
 static void section_list(char *out, size_t n)
@@ -356,21 +371,17 @@ static int handler(void *user, const char *section, const char *name, const char
     switch (k->type) {
     case T_DOUBLE: {
         double d;
-        if (!parse_double(value, &d))
-            return fail(ps, RBS_EINVAL, "%s = \"%.60s\" is not a finite number (allowed %s)", full, value,
-                        range_text(k, rng, sizeof rng));
-        if (!in_range(k, d))
-            return fail(ps, RBS_EINVAL, "%s = %s out of range (allowed %s)", full, value, range_text(k, rng, sizeof rng));
+        const int st = number_value(ps, k, full, value, 0, &d);
+        if (st != RBS_OK)
+            return st;
         *(double *)(base + k->off) = d;
         break;
     }
     case T_UINT: {
         double d;
-        if (!parse_double(value, &d) || d != floor(d))
-            return fail(ps, RBS_EINVAL, "%s = \"%.60s\" is not a whole number (allowed %s)", full, value,
-                        range_text(k, rng, sizeof rng));
-        if (!in_range(k, d))
-            return fail(ps, RBS_EINVAL, "%s = %s out of range (allowed %s)", full, value, range_text(k, rng, sizeof rng));
+        const int st = number_value(ps, k, full, value, 1, &d);
+        if (st != RBS_OK)
+            return st;
         *(unsigned *)(base + k->off) = (unsigned)d;
         break;
     }
