@@ -369,20 +369,16 @@ static int handler(void *user, const char *section, const char *name, const char
     char rng[128], full[160];
     snprintf(full, sizeof full, "%s.%s", section, name);
     switch (k->type) {
-    case T_DOUBLE: {
-        double d;
-        const int st = number_value(ps, k, full, value, 0, &d);
-        if (st != RBS_OK)
-            return st;
-        *(double *)(base + k->off) = d;
-        break;
-    }
+    case T_DOUBLE:
     case T_UINT: {
         double d;
-        const int st = number_value(ps, k, full, value, 1, &d);
+        const int st = number_value(ps, k, full, value, k->type == T_UINT, &d);
         if (st != RBS_OK)
             return st;
-        *(unsigned *)(base + k->off) = (unsigned)d;
+        if (k->type == T_UINT)
+            *(unsigned *)(base + k->off) = (unsigned)d;
+        else
+            *(double *)(base + k->off) = d;
         break;
     }
     case T_NAME: {
