@@ -50,6 +50,10 @@ int rbs_cli_one_variant(const char *cmd, int argc, int first, void (*usage)(FILE
  * RBS_EXIT_USAGE. */
 int rbs_cli_check_speed(const char *cmd, double speed);
 
+/* rbs_variant_load(v, path, err) after clearing err; on failure prints the error and returns its status. */
+struct rbs_variant;
+int rbs_cli_load_variant(struct rbs_variant *v, const char *path, rbs_error *err);
+
 /* Parse a finite double / positive whole number from an option argument; prints the error itself. */
 int rbs_cli_double(const char *opt, const char *s, double *out);
 int rbs_cli_uint(const char *opt, const char *s, unsigned *out);

@@ -47,13 +47,10 @@ int rbs_cmd_coeffs(int argc, char **argv)
         return RBS_EXIT_USAGE;
     }
     rbs_error err;
-    rbs_error_clear(&err);
     rbs_variant v;
-    int st = rbs_variant_load(&v, argv[optind], &err);
-    if (st != RBS_OK) {
-        rbs_cli_error(&err);
+    int st = rbs_cli_load_variant(&v, argv[optind], &err);
+    if (st != RBS_OK)
         return rbs_cli_exit_code(st);
-    }
     json_t *root = json_object();
     json_object_set_new(root, "speed", json_real(speed));
     json_object_set_new(root, "ecc", json_real(ecc));

@@ -79,13 +79,10 @@ int rbs_cmd_simulate(int argc, char **argv)
         return RBS_EXIT_USAGE;
     }
     rbs_error err;
-    rbs_error_clear(&err);
     rbs_variant v;
-    int st = rbs_variant_load(&v, argv[optind], &err);
-    if (st != RBS_OK) {
-        rbs_cli_error(&err);
+    int st = rbs_cli_load_variant(&v, argv[optind], &err);
+    if (st != RBS_OK)
         return rbs_cli_exit_code(st);
-    }
     rbs_sim_opts o;
     rbs_sim_opts_default(&o);
     o.revolutions = have_revs ? revs : v.sweep.revolutions;

@@ -1,5 +1,7 @@
-/* common.c — small helpers shared by the command files: error printing and option-value parsing. */
+/* common.c — small helpers shared by the command files: error printing, option-value and argument checks,
+ * loading the variant. */
 #include "rbs/cli.h"
+#include "rbs/variant.h"
 
 #include <dlfcn.h>
 
@@ -112,6 +114,15 @@ int rbs_cli_check_speed(const char *cmd, double speed)
         return RBS_EXIT_USAGE;
     }
     return RBS_EXIT_OK;
+}
+
+int rbs_cli_load_variant(struct rbs_variant *v, const char *path, rbs_error *err)
+{
+    rbs_error_clear(err);
+    const int st = rbs_variant_load(v, path, err);
+    if (st != RBS_OK)
+        rbs_cli_error(err);
+    return st;
 }
 
 int rbs_cli_option_error(const char *cmd, int c, const char *opt, void (*usage)(FILE *))
