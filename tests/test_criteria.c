@@ -26,6 +26,7 @@
 #include <string.h>
 
 #include "testutil.h"
+#include "testvariant.h"
 
 #include "rbs/criteria.h"
 #include "rbs/integrator.h"
@@ -407,19 +408,6 @@ static void test_verdict(void **st)
 
 /* ---- coefficients and the complex unbalance response on the shipped pump ---- */
 
-static const char *variant_path(void)
-{
-    static const char *cand[] = {"templates/variants/pump-default.ini", "../templates/variants/pump-default.ini"};
-    for (int i = 0; i < 2; i++) {
-        FILE *f = fopen(cand[i], "r");
-        if (f) {
-            fclose(f);
-            return cand[i];
-        }
-    }
-    return cand[0];
-}
-
 /* Ocvirk short-bearing coefficients (load W, eccentricity e, clearance c, speed W0) in the load frame. */
 static void ocvirk(double Wl, double e, double c, double w, double K[4], double C[4])
 {
@@ -465,24 +453,12 @@ static void test_bearing_coeffs(void **st)
     assert_int_equal(rbs_criteria_bearing_coeffs(&b, w, 0.9999999 * b.clearance, 0, K, C), RBS_EINVAL);
 }
 
-static rbs_variant *load_variant(void)
-{
-    rbs_variant *v = calloc(1, sizeof *v);
-    rbs_error err;
-    if (!v || rbs_variant_load(v, variant_path(), &err) != RBS_OK) {
-        fprintf(stderr, "cannot load %s: %s\n", variant_path(), v ? err.msg : "out of memory");
-        free(v);
-        return NULL;
-    }
-    return v;
-}
-
 /* 8. Seal and bearing coefficients at the equilibrium against the rotor's own Jacobian rows; Muszynska's
  * coefficients against their definitions; the whirl-frequency ratio equals τ. */
 static void test_linear_coeffs(void **st)
 {
     (void)st;
-    rbs_variant *v = load_variant();
+    rbs_variant *v = test_load_variant("pump-default.ini");
     assert_non_null(v);
     const rbs_rotor_params *p = &v->model.rotor;
     rbs_error err;
@@ -531,8 +507,7 @@ static void test_linear_coeffs(void **st)
         }
         rbs_rotor_free(r);
     }
-    rbs_variant_release(v);
-    free(v);
+    test_free_variant(v);
 }
 
 /* 9. The complex unbalance response: |Y1|/C as rbs_modes.unbalance_y1, and amplitude and phase of X1, Y1, X2
@@ -540,7 +515,7 @@ static void test_linear_coeffs(void **st)
 static void test_unbalance_phase(void **st)
 {
     (void)st;
-    rbs_variant *v = load_variant();
+    rbs_variant *v = test_load_variant("pump-default.ini");
     assert_non_null(v);
     rbs_model m = v->model;
     m.rotor.e1 = v->model.rotor.e1 / 100.0;
@@ -597,8 +572,7 @@ static void test_unbalance_phase(void **st)
         rbs_rotor_free(r);
     }
     rbs_integrator_free(it);
-    rbs_variant_release(v);
-    free(v);
+    test_free_variant(v);
 }
 
 /* rbs_criteria_results on a results object: the curves it takes from the data model. A 1-DOF resonance at
@@ -682,15 +656,10 @@ static void test_results_judge(void **st)
     rbs_results_free(r);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_peak_sdof),        cmocka_unit_test(test_peak_bounds),
-        cmocka_unit_test(test_separation_margin), cmocka_unit_test(test_stability),
-        cmocka_unit_test(test_nonlinear_amplitude), cmocka_unit_test(test_verdict),
-        cmocka_unit_test(test_bearing_coeffs),   cmocka_unit_test(test_linear_coeffs),
-        cmocka_unit_test(test_unbalance_phase),
-        cmocka_unit_test(test_results_judge),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(
+          cmocka_unit_test(test_peak_sdof),        cmocka_unit_test(test_peak_bounds),
+          cmocka_unit_test(test_separation_margin), cmocka_unit_test(test_stability),
+          cmocka_unit_test(test_nonlinear_amplitude), cmocka_unit_test(test_verdict),
+          cmocka_unit_test(test_bearing_coeffs),   cmocka_unit_test(test_linear_coeffs),
+          cmocka_unit_test(test_unbalance_phase),
+          cmocka_unit_test(test_results_judge))

@@ -35,19 +35,9 @@ int rbs_cmd_coeffs(int argc, char **argv)
         default: return rbs_cli_option_error("coeffs", c, argv[optind - 1], usage);
         }
     }
-    if (optind != argc - 1) {
-        rbs_cli_errorf("coeffs: exactly one VARIANT.ini expected");
-        usage(stderr);
+    if (rbs_cli_one_variant("coeffs", argc, optind, usage) != RBS_EXIT_OK ||
+        rbs_cli_check_speed("coeffs", speed) != RBS_EXIT_OK)
         return RBS_EXIT_USAGE;
-    }
-    if (isnan(speed)) {
-        rbs_cli_errorf("coeffs: --speed is required, allowed 0 < OMEGA <= 1e5 rad/s");
-        return RBS_EXIT_USAGE;
-    }
-    if (!(speed > 0.0 && speed <= 1e5)) {
-        rbs_cli_errorf("coeffs: --speed %g out of range, allowed 0 < OMEGA <= 1e5 rad/s", speed);
-        return RBS_EXIT_USAGE;
-    }
     if (isnan(ecc)) {
         rbs_cli_errorf("coeffs: --ecc is required, allowed 0 <= EPS < 1");
         return RBS_EXIT_USAGE;
@@ -57,13 +47,10 @@ int rbs_cmd_coeffs(int argc, char **argv)
         return RBS_EXIT_USAGE;
     }
     rbs_error err;
-    rbs_error_clear(&err);
     rbs_variant v;
-    int st = rbs_variant_load(&v, argv[optind], &err);
-    if (st != RBS_OK) {
-        rbs_cli_error(&err);
+    int st = rbs_cli_load_variant(&v, argv[optind], &err);
+    if (st != RBS_OK)
         return rbs_cli_exit_code(st);
-    }
     json_t *root = json_object();
     json_object_set_new(root, "speed", json_real(speed));
     json_object_set_new(root, "ecc", json_real(ecc));

@@ -1,5 +1,7 @@
-/* common.c — small helpers shared by the command files: error printing and option-value parsing. */
+/* common.c — small helpers shared by the command files: error printing, option-value and argument checks,
+ * loading the variant. */
 #include "rbs/cli.h"
+#include "rbs/variant.h"
 
 #include <dlfcn.h>
 
@@ -90,6 +92,37 @@ void rbs_cli_sibling(const char *file, const char *name, char *out, size_t len)
         snprintf(out, len, "%.*s/%s", (int)(slash - file), file, name);
     else
         snprintf(out, len, "%s", name);
+}
+
+int rbs_cli_one_variant(const char *cmd, int argc, int first, void (*usage)(FILE *))
+{
+    if (first == argc - 1)
+        return RBS_EXIT_OK;
+    rbs_cli_errorf("%s: exactly one VARIANT.ini expected", cmd);
+    usage(stderr);
+    return RBS_EXIT_USAGE;
+}
+
+int rbs_cli_check_speed(const char *cmd, double speed)
+{
+    if (isnan(speed)) {
+        rbs_cli_errorf("%s: --speed is required, allowed 0 < OMEGA <= 1e5 rad/s", cmd);
+        return RBS_EXIT_USAGE;
+    }
+    if (!(speed > 0.0 && speed <= 1e5)) {
+        rbs_cli_errorf("%s: --speed %g out of range, allowed 0 < OMEGA <= 1e5 rad/s", cmd, speed);
+        return RBS_EXIT_USAGE;
+    }
+    return RBS_EXIT_OK;
+}
+
+int rbs_cli_load_variant(struct rbs_variant *v, const char *path, rbs_error *err)
+{
+    rbs_error_clear(err);
+    const int st = rbs_variant_load(v, path, err);
+    if (st != RBS_OK)
+        rbs_cli_error(err);
+    return st;
 }
 
 int rbs_cli_option_error(const char *cmd, int c, const char *opt, void (*usage)(FILE *))
