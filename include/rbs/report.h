@@ -19,6 +19,9 @@
 typedef struct rbs_report_extra {
     const rbs_compare *compare;   /* NULL: no comparison */
     const char *baseline_label;   /* how to name the baseline (e.g. its folder); may be NULL */
+    volatile const int *cancel;   /* NULL, or a stop flag (set by a signal handler) read between the
+                                     template's items, between figures and before saving: when non-zero
+                                     the build stops with RBS_EINTR and returns no document */
 } rbs_report_extra;
 
 #define RBS_REPORT_MAX_OUTLINE 256
@@ -34,6 +37,11 @@ typedef struct rbs_report_info {
         int level;     /* 0 top level, 1 under "Figures" */
     } outline[RBS_REPORT_MAX_OUTLINE];
 } rbs_report_info;
+
+/* A template figure item that expands to no figure for these results (e.g. "cascade" when no spectra
+ * were stored) is stated on the page where it would have been ("Figure cascade omitted: the results have
+ * no spectra (...)"); when nothing at all would be drawn (every item is such a figure) the build fails
+ * with RBS_EINVAL naming the template file:line, the figure and why. */
 
 /* Render the report of r with the template (name or path; NULL or "" = r->template_name, else
  * "design-review") to out_pdf atomically (temporary file + rename; nothing left on failure). extra may be

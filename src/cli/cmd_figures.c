@@ -1,7 +1,10 @@
 /* cmd_figures.c — `rbsreport figures DIR/results.json --format pdf|svg|png [--dpi N] [--width MM] [-o DIR]
  * [--only NAME] [--list]`: every figure of the results as its own file (vector for pdf/svg), sized for a
- * journal column (85 mm) or the page width (170 mm). Default output folder: DIR/figures/. */
+ * journal column (85 mm) or the page width (170 mm). Default output folder: DIR/figures/.
+ * SIGINT/SIGTERM end it between figures (each file is written atomically: the finished ones are whole,
+ * the one being drawn is not written) with exit 128 + signal; while reading they end it at once. */
 #include <getopt.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -9,6 +12,7 @@
 #include "rbs/file.h"
 #include "rbs/cli.h"
 #include "rbs/export.h"
+#include "rbs/job.h"
 #include "rbs/results.h"
 
 static void usage(FILE *f)
@@ -81,6 +85,8 @@ int rbs_cmd_figures(int argc, char **argv)
     const char *in = argv[optind];
     rbs_error err;
     rbs_error_clear(&err);
+    signal(SIGINT, SIG_DFL); /* reading writes nothing: a signal ends it as by default */
+    signal(SIGTERM, SIG_DFL);
     rbs_results *r = NULL;
     int st = rbs_results_read(&r, in, &err);
     if (st != RBS_OK) {
@@ -122,8 +128,15 @@ int rbs_cmd_figures(int argc, char **argv)
         snprintf(dir, sizeof dir, "%s", outdir);
     else
         rbs_cli_sibling(in, "figures", dir, sizeof dir);
+    volatile sig_atomic_t stop = 0;
+    rbs_job_install_signals(&stop);
     st = rbs_file_mkdir_p(dir, &err);
-    for (size_t i = 0; i < n && st == RBS_OK; i++) {
+    size_t done = 0;
+    for (size_t i = 0; i < n && st == RBS_OK; i++, done++) {
+        if (stop) {
+            st = RBS_EINTR;
+            break;
+        }
         char path[4400];
         snprintf(path, sizeof path, "%s/%s.%s", dir, figs[i].id, rbs_export_format_ext(fmt));
         char real[RBS_FILE_PATH_MAX];
@@ -135,6 +148,10 @@ int rbs_cmd_figures(int argc, char **argv)
     }
     free(figs);
     rbs_results_free(r);
+    if (st == RBS_EINTR || (st == RBS_OK && stop)) {
+        rbs_cli_errorf("figures: interrupted after %zu of %zu figures (those are complete; no partial file)", done, n);
+        return 128 + (stop ? (int)stop : SIGINT);
+    }
     if (st != RBS_OK) {
         rbs_cli_error(&err);
         return rbs_cli_exit_code(st) == RBS_EXIT_USAGE && st != RBS_EIO ? RBS_EXIT_USAGE : RBS_EXIT_RUNTIME;

@@ -1,8 +1,12 @@
 /* cmd_render.c — `rbsreport render DIR/results.json [--template NAME] [-o FILE] [--list]`: re-render the
  * PDF report from results.json alone (no sweep). Default output DIR/report.pdf, written atomically
  * (rbs_file_write; "-o -" writes the PDF to standard output). The output path is checked before any work.
- * --list prints the pages and the outline (page of every section and figure) and writes nothing. */
+ * --list prints the pages and the outline (page of every section and figure) and writes nothing.
+ * SIGINT/SIGTERM: while results.json is read (nothing written yet) they end the process at once; from then
+ * on the report build sees the stop flag between figures and the command exits 128 + signal with no
+ * output written. */
 #include <getopt.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -11,6 +15,7 @@
 
 #include "rbs/cli.h"
 #include "rbs/file.h"
+#include "rbs/job.h"
 #include "rbs/report.h"
 #include "rbs/results.h"
 #include "rbs/template.h"
@@ -70,6 +75,10 @@ int rbs_cmd_render(int argc, char **argv)
         rbs_cli_error(&err);
         return RBS_EXIT_USAGE;
     }
+    /* reading writes nothing: a signal may end the process there as it would by default (also when the
+     * shell started us with SIGINT ignored, as it does background jobs); the handler comes after */
+    signal(SIGINT, SIG_DFL);
+    signal(SIGTERM, SIG_DFL);
     rbs_results *r = NULL;
     int st = rbs_results_read(&r, in, &err);
     if (st != RBS_OK) {
@@ -94,16 +103,27 @@ int rbs_cmd_render(int argc, char **argv)
         rbs_results_free(r);
         return RBS_EXIT_USAGE;
     }
+    volatile sig_atomic_t stop = 0;
+    rbs_job_install_signals(&stop);
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     unsigned char *pdf = NULL;
     size_t len = 0;
-    st = rbs_report_build(r, t, NULL, &pdf, &len, info, &err);
+    rbs_report_extra ex = {.cancel = (volatile const int *)&stop};
+    st = rbs_report_build(r, t, &ex, &pdf, &len, info, &err);
+    if (st == RBS_OK && stop)
+        st = rbs_error_set(&err, RBS_EINTR, "interrupted");
     if (st == RBS_OK && !list)
         st = rbs_file_write(path, pdf, len, &err);
     clock_gettime(CLOCK_MONOTONIC, &t1);
     free(pdf);
     rbs_results_free(r);
+    if (st == RBS_EINTR) {
+        rbs_cli_errorf("render: interrupted; nothing was written");
+        free(t);
+        free(info);
+        return 128 + (stop ? (int)stop : SIGINT);
+    }
     if (st != RBS_OK) {
         rbs_cli_error(&err);
         free(t);

@@ -202,7 +202,8 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
         }
     }
     if (st == RBS_OK) {
-        rbs_report_extra ex = {.compare = have_cmp ? &cmp : NULL, .baseline_label = rs->baseline};
+        rbs_report_extra ex = {.compare = have_cmp ? &cmp : NULL, .baseline_label = rs->baseline,
+                               .cancel = (volatile const int *)a.cancel};
         st = render_report(r, rs->tmpl, &set, &ex, err);
     }
     if (have_cmp)
@@ -387,6 +388,8 @@ int rbs_cmd_run(int argc, char **argv)
             fail_row(&rs, &rows[i], ini, st, err.msg);
         }
     }
+    if (stop)
+        rs.interrupted = 1; /* a signal after the last variant's checks: no index, exit 128 + signal */
     if (rs.interrupted) {
         rbs_cli_errorf("run: interrupted; finished reports were kept, no partial file was left");
         code = 128 + (stop ? (int)stop : SIGINT);

@@ -17,6 +17,11 @@
  *     figure gets an outline entry under "Figures".
  *   - Reproducibility: the dates come from SOURCE_DATE_EPOCH when set; everything else is a function of
  *     the results and the template.
+ *   - Omissions: a template figure item that stands for no figure of these results is stated where
+ *     it would have been, with the reason read off the results (no spectra, no histories, method not
+ *     run, ...); a template that would draw nothing at all is an error naming its file:line.
+ *   - Interruption: the caller's stop flag (rbs_report_extra.cancel) is read between items, between
+ *     figures and before saving; a set flag ends the build with RBS_EINTR and no document.
  *   - Output: the document is saved into memory, then written atomically (temporary file + fsync +
  *     rename).
  *
@@ -30,11 +35,80 @@
 
 #include "rbs/captions.h"
 #include "rbs/canvas.h"
+#include "rbs/figkit.h"
 #include "rbs/figures.h"
+#include "rbs/rbf.h"
+#include "rbs/sim.h"
 #include "rbs/report_text.h"
 #include "rbs/version.h"
 
 #define MAX_FIGS 256
+
+/* 1 (and the document's status RBS_EINTR) when the caller's stop flag is set. */
+static int cancelled(rbs_report_ctx *c)
+{
+    if (c->doc.st == RBS_OK && c->x && c->x->cancel && *c->x->cancel)
+        rbs_pdfdoc_fail(&c->doc, RBS_EINTR, "interrupted while rendering the report");
+    return c->doc.st == RBS_EINTR;
+}
+
+/* Why the template figure name stands for no figure of r (one sentence without the final period). */
+static void omission_reason(const rbs_results *r, const char *name, char *buf, size_t len)
+{
+    int only = -1;
+    if (strstr(name, "-traditional"))
+        only = RBS_METHOD_TRAD;
+    else if (strstr(name, "-vp"))
+        only = RBS_METHOD_VP;
+    size_t n_speeds = 0, n_ok = 0, n_hist = 0, n_present = 0;
+    for (int m = 0; m < RBS_NMETHODS; m++) {
+        const rbs_method_result *mr = rbs_figkit_method(r, m);
+        if (!mr || (only >= 0 && m != only))
+            continue;
+        n_present++;
+        n_speeds += mr->n_speeds;
+        n_hist += mr->n_hist;
+        for (size_t i = 0; i < mr->n_speeds; i++)
+            n_ok += mr->speeds[i].outcome == RBS_OUTCOME_OK;
+    }
+    if (only >= 0 && !n_present) {
+        snprintf(buf, len, "the %s method was not run", rbs_figkit_method_label(only));
+        return;
+    }
+    if (!n_present) {
+        snprintf(buf, len, "the results hold no method's sweep");
+        return;
+    }
+    const char *why_none = n_ok == 0 ? " (no speed of the sweep ended ok; only those store it)" : "";
+    if (!strncmp(name, "surfaces", 8))
+        snprintf(buf, len, "the results have no RBF samples (at least %d needed)", RBS_RBF_MIN_POINTS);
+    else if (!strncmp(name, "campbell", 8))
+        snprintf(buf, len, "the results have no linear stability modes");
+    else if (!n_speeds)
+        snprintf(buf, len, "the results have no swept speeds");
+    else if (!strncmp(name, "cascade", 7) || !strncmp(name, "spectrum-map", 12))
+        snprintf(buf, len, "the results have no spectra%s", n_ok == 0 ? why_none : " (none stored in the results file)");
+    else if (!strncmp(name, "speed", 5))
+        snprintf(buf, len, "the results store no time history %s%s",
+                 n_hist ? "at that speed" : "of any speed", n_hist ? "" : why_none);
+    else
+        snprintf(buf, len, "the results hold no data it draws%s", why_none);
+}
+
+/* The statement of an omitted figure item at the cursor. */
+static void place_omission(rbs_report_ctx *c, const rbs_template_item *it)
+{
+    rbs_pdfdoc *d = &c->doc;
+    char why[300], lead[100];
+    omission_reason(c->r, it->name, why, sizeof why);
+    snprintf(lead, sizeof lead, "Figure %s omitted:", it->name);
+    strncat(why, ".", sizeof why - strlen(why) - 1);
+    rbs_pdfdoc_ensure(d, 30);
+    if (d->y > RBS_REPORT_MARGIN_T + 1)
+        rbs_pdfdoc_gap(d, 6);
+    rbs_pdfdoc_para_lead(d, lead, why, 9, 0);
+    rbs_pdfdoc_check(d, "a figure omission");
+}
 
 /* Scale and place figure f at the cursor (a new page when it does not fit), with its outline entry and
  * its numbered caption. */
@@ -119,7 +193,8 @@ static void footers(rbs_report_ctx *c)
 }
 
 /* Expand the template's figure items against the data (unknown names are errors before any work):
- * the figures of item i are figs[first[i] .. first[i + 1]). */
+ * the figures of item i are figs[first[i] .. first[i + 1]). A template whose every item is a figure
+ * that these results cannot draw is an error (the first such item is named). */
 static int expand_figures(const rbs_results *r, const rbs_template *t, rbs_figure *figs, size_t *first,
                           rbs_error *err)
 {
@@ -133,6 +208,19 @@ static int expand_figures(const rbs_results *r, const rbs_template *t, rbs_figur
             return rbs_error_prefix(err, "%s:%d", t->path, t->items[i].line);
     }
     first[t->n] = nf;
+    if (nf > 0)
+        return RBS_OK;
+    for (size_t i = 0; i < t->n; i++)
+        if (t->items[i].type != RBS_TMPL_FIGURE)
+            return RBS_OK; /* sections: the omissions are stated beside them */
+    for (size_t i = 0; i < t->n; i++) {
+        char why[300];
+        omission_reason(r, t->items[i].name, why, sizeof why);
+        return rbs_error_set(err, RBS_EINVAL,
+                             "%s:%d: figure \"%s\" cannot be drawn: %s; the template has nothing else to draw, "
+                             "so no report was written",
+                             t->path, t->items[i].line, t->items[i].name, why);
+    }
     return RBS_OK;
 }
 
@@ -170,10 +258,12 @@ static int open_document(rbs_report_ctx *c, rbs_error *err)
 static void lay_out(rbs_report_ctx *c, const rbs_figure *figs, const size_t *first)
 {
     const rbs_template *t = c->t;
-    for (size_t i = 0; i < t->n && c->doc.st == RBS_OK; i++) {
+    for (size_t i = 0; i < t->n && !cancelled(c) && c->doc.st == RBS_OK; i++) {
         const rbs_template_item *it = &t->items[i];
         if (it->type == RBS_TMPL_FIGURE) {
-            for (size_t k = first[i]; k < first[i + 1] && c->doc.st == RBS_OK; k++)
+            if (first[i] == first[i + 1])
+                place_omission(c, it);
+            for (size_t k = first[i]; k < first[i + 1] && !cancelled(c) && c->doc.st == RBS_OK; k++)
                 place_figure(c, &figs[k]);
             continue;
         }
@@ -186,7 +276,7 @@ static void lay_out(rbs_report_ctx *c, const rbs_figure *figs, const size_t *fir
     }
     if (c->doc.st == RBS_OK && c->doc.npages == 0)
         rbs_pdfdoc_new_page(&c->doc);
-    if (c->doc.st == RBS_OK)
+    if (!cancelled(c) && c->doc.st == RBS_OK)
         footers(c);
 }
 
@@ -214,6 +304,12 @@ int rbs_report_build(const rbs_results *r, const rbs_template *t, const rbs_repo
         if (st == RBS_OK) {
             lay_out(c, figs, first);
             st = rbs_pdfdoc_save(&c->doc, out, len);
+            if (st == RBS_OK && cancelled(c)) {
+                st = rbs_error_set(err, RBS_EINTR, "interrupted while rendering the report");
+                free(*out);
+                *out = NULL;
+                *len = 0;
+            }
         }
         if (info && st == RBS_OK)
             info->pages = c->doc.npages;

@@ -1,0 +1,117 @@
+# e2e part: SIGINT/SIGTERM end `render`, `figures` and the render phase of a cached `run` within a second,
+# exit 128 + signal, and leave no output or temporary file. Needs a full-size results.json: one run of
+# pump-default (about 10-20 CPU-s). Usage: RBS=build/rbsreport TOP=$PWD bash tests/e2e_render_signals.sh
+. "$TOP/tests/e2e_lib.sh"
+
+# sig CMD... : start CMD, send the signal $SIG after $DELAY s (or, with $WAIT_FOR set, once its stderr
+# matches that regex), then print "<rc> <seconds from signal to exit>"; rc -N means killed by signal N
+# (the default action, taken while results.json is read: nothing is written there), 128+N an exit of
+# the handler. DONE when the command ended before the signal.
+sig() {
+    python3 - "$SIG" "$DELAY" "${WAIT_FOR:-}" "$@" <<'EOF'
+import re, signal, subprocess, sys, time
+sig, delay, pat, cmd = int(sys.argv[1]), float(sys.argv[2]), sys.argv[3], sys.argv[4:]
+p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+t0 = time.monotonic()
+if pat:
+    seen = ""
+    while p.poll() is None and time.monotonic() - t0 < 120:
+        line = p.stderr.readline()
+        seen += line
+        if re.search(pat, line):
+            break
+else:
+    while p.poll() is None and time.monotonic() - t0 < delay:
+        time.sleep(0.01)
+if p.poll() is not None:
+    print("DONE", p.returncode)
+    sys.exit(0)
+ts = time.monotonic()
+p.send_signal(sig)
+try:
+    rc = p.wait(timeout=10)
+except subprocess.TimeoutExpired:
+    p.kill()
+    rc = p.wait()
+    print("TIMEOUT", rc)
+    sys.exit(0)
+print(rc, "%.3f" % (time.monotonic() - ts))
+EOF
+}
+
+# check DESC EXPECTED_RC RESULT: an exit of the handler (or a default kill while reading) within 1 s
+check() {
+    local desc=$1 want=$2 rc=$3 secs=$4
+    local sn=$((want - 128))
+    if [ "$rc" = "$want" ] || [ "$rc" = "-$sn" ]; then
+        if python3 -c "import sys; sys.exit(0 if float('$secs') <= 1.0 else 1)"; then
+            ok "$desc: exit $rc ${secs}s after the signal"
+        else
+            nok "$desc: exit $rc but ${secs}s after the signal (more than 1 s)"
+        fi
+    else
+        nok "$desc: got '$rc $secs', expected exit $want within 1 s"
+    fi
+}
+
+# no_leftovers DIR DESC: DIR holds no temporary files (dot files, *.tmp*, *.new-*)
+no_leftovers() {
+    local left
+    left=$(find "$1" -mindepth 1 \( -name '.*' -o -name '*tmp*' -o -name '*.new-*' \) 2>/dev/null | head -3)
+    if [ -z "$left" ]; then ok "$2: no temporary file left"; else nok "$2: left $left"; fi
+}
+
+# ---- a full-size result (one real run) ----
+expect_exit 0 "run pump-default (the full-size results.json used below)" \
+    "$RBS" run "$V/pump-default.ini" -o "$T/run" --quiet
+R=$T/run/pump-default/results.json
+[ -s "$R" ] || { nok "no results.json"; exit 0; }
+
+# how long reading it takes (a report with one section: practically only the read)
+printf 'section events\n' >"$T/events.tmpl"
+t0=$(date +%s.%N)
+"$RBS" render "$R" --template "$T/events.tmpl" -o "$T/events.pdf" >/dev/null 2>&1
+t1=$(date +%s.%N)
+LATE=$(python3 -c "print(round(($t1 - $t0) * 1.3 + 0.4, 2))")
+
+# ---- render: early (reading) and late (building the report) ----
+handled=0
+for d in 0.3 "$LATE"; do
+    mkdir -p "$T/r$d"
+    read -r rc secs < <(SIG=2 DELAY=$d sig "$RBS" render "$R" -o "$T/r$d/report.pdf")
+    check "render, SIGINT after ${d}s" 130 "$rc" "$secs"
+    [ "$rc" = 130 ] && handled=$((handled + 1))
+    if [ -e "$T/r$d/report.pdf" ]; then nok "render interrupted after ${d}s wrote report.pdf"; else ok "render interrupted after ${d}s: no report.pdf"; fi
+    no_leftovers "$T/r$d" "render interrupted after ${d}s"
+done
+mkdir -p "$T/rt"
+read -r rc secs < <(SIG=15 DELAY=$LATE sig "$RBS" render "$R" -o "$T/rt/report.pdf")
+check "render, SIGTERM after ${LATE}s" 143 "$rc" "$secs"
+[ "$rc" = 143 ] && handled=$((handled + 1))
+[ -e "$T/rt/report.pdf" ] && nok "render interrupted by SIGTERM wrote report.pdf" || ok "render interrupted by SIGTERM: no report.pdf"
+no_leftovers "$T/rt" "render interrupted by SIGTERM"
+if [ "$handled" -ge 1 ]; then ok "the report build itself was interrupted ($handled times by the handler, not in the read)"; else
+    nok "no signal reached the report build (all arrived while reading); the build's stop check is untested"; fi
+
+# ---- run on a cached result: the signal during the render phase ----
+before=$(sha256sum "$T/run/pump-default/report.pdf" | cut -d' ' -f1)
+read -r rc secs < <(SIG=2 WAIT_FOR='cached sweeps reused' DELAY=0 sig "$RBS" run "$V/pump-default.ini" -o "$T/run")
+check "run (cached), SIGINT in the render phase" 130 "$rc" "$secs"
+after=$(sha256sum "$T/run/pump-default/report.pdf" | cut -d' ' -f1)
+[ "$before" = "$after" ] && ok "cached run interrupted: the earlier report.pdf is untouched" ||
+    nok "cached run interrupted: report.pdf changed"
+no_leftovers "$T/run" "cached run interrupted"
+
+# ---- figures: between figures ----
+read -r rc secs < <(SIG=2 DELAY=$LATE sig "$RBS" figures "$R" --format png --dpi 150 -o "$T/figs")
+check "figures, SIGINT after ${LATE}s" 130 "$rc" "$secs"
+total=$("$RBS" figures "$R" --list | wc -l)
+got=$(find "$T/figs" -name '*.png' 2>/dev/null | wc -l)
+[ "$got" -lt "$total" ] && ok "figures interrupted: $got of $total written" || nok "figures not interrupted: $got of $total"
+no_leftovers "$T/figs" "figures interrupted"
+for f in "$T"/figs/*.png; do
+    [ -e "$f" ] || continue
+    python3 -c "import sys; d=open('$f','rb').read(); sys.exit(0 if d[:8]==b'\x89PNG\r\n\x1a\n' and d[-8:-4]==b'IEND' else 1)" ||
+        nok "figures interrupted: $f is not a complete PNG"
+done
+ok "figures interrupted: every written PNG is complete"
