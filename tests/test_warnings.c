@@ -121,7 +121,8 @@ static void test_warnings_long_list_and_truncation(void **state)
         m->speeds[i].outcome = RBS_OUTCOME_CONTACT;
     char buf[8192];
     size_t n = rbs_warnings_list(r, buf, sizeof buf);
-    assert_int_equal(n, 1);
+    assert_int_equal(n, 2); /* the contact line and: no traditional speed ok, no conclusion */
+    assert_non_null(strstr(buf, "no conclusion can be drawn"));
     char want[64];
     snprintf(want, sizeof want, "contact (a journal at ρ ≥ 1 or the disk at ε ≥ 1: outside the model) at %zu speed",
              m->n_speeds);
@@ -132,11 +133,118 @@ static void test_warnings_long_list_and_truncation(void **state)
     }
     /* a buffer too small for the line: counted, left out */
     char tiny[16];
-    assert_int_equal(rbs_warnings_list(r, tiny, sizeof tiny), 1);
+    assert_int_equal(rbs_warnings_list(r, tiny, sizeof tiny), 2);
     assert_string_equal(tiny, "");
     /* no buffer: nothing counted */
     assert_int_equal(rbs_warnings_list(r, NULL, 0), 0);
     assert_int_equal(rbs_warnings_list(r, buf, 0), 0);
+    rbs_results_free(r);
+}
+
+/* The conclusiveness rule at its boundaries: at least 3 speeds ok and at least half of the speeds. */
+static void test_warnings_method_conclusive_rule(void **state)
+{
+    (void)state;
+    assert_int_equal(rbs_warnings_method_conclusive(0, 0), 0);
+    assert_int_equal(rbs_warnings_method_conclusive(2, 2), 0);  /* all ok but fewer than 3 */
+    assert_int_equal(rbs_warnings_method_conclusive(3, 3), 1);
+    assert_int_equal(rbs_warnings_method_conclusive(3, 6), 1);  /* exactly half */
+    assert_int_equal(rbs_warnings_method_conclusive(3, 7), 0);  /* just under half */
+    assert_int_equal(rbs_warnings_method_conclusive(8, 15), 1);
+    assert_int_equal(rbs_warnings_method_conclusive(7, 15), 0);
+    assert_int_equal(rbs_warnings_method_conclusive(1000, 2000), 1);
+    assert_int_equal(rbs_warnings_method_conclusive(999, 2000), 0);
+}
+
+/* Set the outcome of all but keep_ok speeds of a method (the first keep_ok stay ok). */
+static void fail_speeds(rbs_results *r, int method, size_t keep_ok, int outcome)
+{
+    for (size_t i = 0; i < r->methods[method].n_speeds; i++)
+        r->methods[method].speeds[i].outcome = i < keep_ok ? RBS_OUTCOME_OK : outcome;
+}
+
+static void test_warnings_conclusive_counts(void **state)
+{
+    (void)state;
+    rbs_results *r = fixture();
+    make_clean(r);
+    const size_t nv = r->methods[RBS_METHOD_VP].n_speeds, nt = r->methods[RBS_METHOD_TRAD].n_speeds;
+    assert_true(nv >= 8 && nt >= 8);
+    char buf[2048], want[256];
+    size_t ok = 7, all = 7;
+    /* every speed ok: conclusive, the counts stated */
+    assert_int_equal(rbs_warnings_conclusive(r, buf, sizeof buf, &ok, &all), 1);
+    assert_int_equal(ok, nv + nt);
+    assert_int_equal(all, nv + nt);
+    snprintf(want, sizeof want, "%zu of %zu speeds produced results (VP %zu of %zu, traditional %zu of %zu).", nv + nt,
+             nv + nt, nv, nv, nt, nt);
+    assert_string_equal(buf, want);
+    assert_null(strstr(buf, "no conclusion"));
+    /* half of the VP speeds ok (rounded up): still conclusive; one fewer: not */
+    size_t half = (nv + 1) / 2;
+    fail_speeds(r, RBS_METHOD_VP, half, RBS_OUTCOME_DIVERGED);
+    assert_int_equal(rbs_warnings_conclusive(r, NULL, 0, NULL, NULL), half >= 3);
+    fail_speeds(r, RBS_METHOD_VP, half - 1, RBS_OUTCOME_DIVERGED);
+    assert_int_equal(rbs_warnings_conclusive(r, buf, sizeof buf, &ok, &all), 0);
+    assert_int_equal(ok, half - 1 + nt);
+    assert_int_equal(all, nv + nt);
+    snprintf(want, sizeof want, "%zu of %zu speeds produced results (VP %zu of %zu, traditional %zu of %zu).",
+             half - 1 + nt, nv + nt, half - 1, nv, nt, nt);
+    assert_non_null(strstr(buf, want));
+    assert_non_null(strstr(buf, "no conclusion can be drawn"));
+    snprintf(want, sizeof want, "(VP %zu of %zu; at least 3", half - 1, nv);
+    assert_non_null(strstr(buf, want));
+    assert_null(strstr(buf, "agree"));
+    /* the warnings list carries the same sentence and the divergence */
+    char list[8192];
+    size_t n = rbs_warnings_list(r, list, sizeof list);
+    assert_int_equal(n, 2);
+    assert_non_null(strstr(list, "no conclusion can be drawn"));
+    assert_non_null(strstr(list, "VP: the integration diverged"));
+    /* the traditional method fails too: both named */
+    fail_speeds(r, RBS_METHOD_TRAD, 2, RBS_OUTCOME_CONTACT);
+    assert_int_equal(rbs_warnings_conclusive(r, buf, sizeof buf, NULL, NULL), 0);
+    snprintf(want, sizeof want, "(VP %zu of %zu, traditional 2 of %zu; at least", half - 1, nv, nt);
+    assert_non_null(strstr(buf, want));
+    /* one method only: its counts decide */
+    fail_speeds(r, RBS_METHOD_VP, nv, RBS_OUTCOME_OK);
+    r->methods[RBS_METHOD_TRAD].present = 0;
+    assert_int_equal(rbs_warnings_conclusive(r, buf, sizeof buf, &ok, &all), 1);
+    snprintf(want, sizeof want, "%zu of %zu speeds produced results (VP method only).", nv, nv);
+    assert_string_equal(buf, want);
+    /* no method: never conclusive */
+    r->methods[RBS_METHOD_VP].present = 0;
+    assert_int_equal(rbs_warnings_conclusive(r, buf, sizeof buf, &ok, &all), 0);
+    assert_int_equal(all, 0);
+    assert_non_null(strstr(buf, "no conclusion can be drawn"));
+    /* a small buffer: cut, terminated, same answer */
+    r->methods[RBS_METHOD_VP].present = 1;
+    r->methods[RBS_METHOD_TRAD].present = 1;
+    char tiny[12];
+    assert_int_equal(rbs_warnings_conclusive(r, tiny, sizeof tiny, NULL, NULL), 0);
+    assert_int_equal(strlen(tiny), sizeof tiny - 1);
+    rbs_results_free(r);
+}
+
+/* Stiff speeds: one warning line with their number, the largest work per revolution and the speeds. */
+static void test_warnings_stiff(void **state)
+{
+    (void)state;
+    rbs_results *r = fixture();
+    make_clean(r);
+    rbs_method_result *m = &r->methods[RBS_METHOD_TRAD];
+    assert_true(m->n_speeds >= 3);
+    m->speeds[1].outcome = RBS_OUTCOME_STIFF;
+    m->speeds[1].rhs_per_rev = 1.174e5;
+    m->speeds[2].outcome = RBS_OUTCOME_STIFF;
+    m->speeds[2].rhs_per_rev = 2.3851e5;
+    char buf[8192], want[512];
+    assert_int_equal(rbs_warnings_list(r, buf, sizeof buf), 1); /* 2 of n stiff: still conclusive */
+    snprintf(want, sizeof want, "traditional: 2 speeds ended as stiff (work cap per revolution reached");
+    assert_non_null(strstr(buf, want));
+    assert_non_null(strstr(buf, "up to 2.39e+05 right-hand-side evaluations per revolution"));
+    snprintf(want, sizeof want, "): %g, %g rad/s; those speeds carry no amplitudes.", m->speeds[1].speed, m->speeds[2].speed);
+    assert_non_null(strstr(buf, want));
     rbs_results_free(r);
 }
 
@@ -146,6 +254,9 @@ int main(void)
         cmocka_unit_test(test_warnings_kinds),
         cmocka_unit_test(test_warnings_unsettled),
         cmocka_unit_test(test_warnings_long_list_and_truncation),
+        cmocka_unit_test(test_warnings_method_conclusive_rule),
+        cmocka_unit_test(test_warnings_conclusive_counts),
+        cmocka_unit_test(test_warnings_stiff),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

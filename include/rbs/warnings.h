@@ -1,6 +1,6 @@
 /* rbs/warnings.h — the warnings of a run read off its results (src/core/warnings.c): stand-in samples,
- * clamping of the VP surface inputs, contact, divergence, period-1 speeds whose Poincaré points have not
- * settled. Numbers and strings only (the report prints them). */
+ * clamping of the VP surface inputs, contact, divergence, stiff speeds, period-1 speeds whose Poincaré
+ * points have not settled, too few speeds with results for a conclusion. Numbers and strings only (the report prints them). */
 #ifndef RBS_WARNINGS_H
 #define RBS_WARNINGS_H
 
@@ -10,5 +10,19 @@
 /* The warnings of r, one per line ('\n'-separated) in buf; returns their number (0: none). Lines that do
  * not fit in len are counted but left out. */
 size_t rbs_warnings_list(const rbs_results *r, char *buf, size_t len);
+
+/* Whether a sweep supports conclusions. A method is conclusive when at least RBS_WARNINGS_MIN_OK of its
+ * speeds ended ok (outcome RBS_OUTCOME_OK) and those are at least half of its speeds; events and the
+ * agreement of the methods may be stated only when every method run is conclusive. */
+#define RBS_WARNINGS_MIN_OK 3
+
+/* The rule for one method: 1 when n_ok >= RBS_WARNINGS_MIN_OK and 2 n_ok >= n_speeds, else 0. */
+int rbs_warnings_method_conclusive(size_t n_ok, size_t n_speeds);
+
+/* The whole results: returns 1 when at least one method was run and every method run is conclusive, else
+ * 0. buf (may be NULL) receives the sentence the report prints: always "N of M speeds produced results
+ * (VP a of b, traditional c of d)."; when inconclusive followed by which method has too few and that no
+ * conclusion can be drawn. n_ok, n_speeds (may be NULL) receive the totals over the methods run. */
+int rbs_warnings_conclusive(const rbs_results *r, char *buf, size_t len, size_t *n_ok, size_t *n_speeds);
 
 #endif

@@ -1,6 +1,8 @@
 /* warnings.c — the warnings of a run read off its results (rbs/warnings.h): stand-in samples, VP
- * surface inputs clamped to the sampled box, contact, divergence, and period-1 speeds whose kept
- * Poincaré points have not settled (the transient may not have decayed).
+ * surface inputs clamped to the sampled box, contact, divergence, stiff speeds (work cap per revolution
+ * reached), period-1 speeds whose kept Poincaré points have not settled (the transient may not have
+ * decayed), and whether enough speeds produced results for any conclusion (rbs_warnings_conclusive: at
+ * least 3 speeds ok per method and at least half of its speeds).
  *
  * Method: one pass over each method's speeds; the Poincaré spread is analysis's (rbs_analysis_spread of
  * the disk's x1 and y1), flagged above 1e-6 clearance (far below RBS_BIF_SPREAD, the period-1 limit).
@@ -103,6 +105,26 @@ size_t rbs_warnings_list(const rbs_results *r, char *buf, size_t len)
                 add_line(buf, len, &count, b);
             }
         }
+        /* stiff: the work cap of one revolution was reached */
+        k = 0;
+        double rhs = 0;
+        for (size_t i = 0; i < mr->n_speeds; i++)
+            if (mr->speeds[i].outcome == RBS_OUTCOME_STIFF && k < 4096) {
+                sp[k++] = mr->speeds[i].speed;
+                if (isfinite(mr->speeds[i].rhs_per_rev))
+                    rhs = fmax(rhs, mr->speeds[i].rhs_per_rev);
+            }
+        if (k) {
+            char rs[96] = "";
+            if (rhs > 0)
+                snprintf(rs, sizeof rs, "; up to %.3g right-hand-side evaluations per revolution", rhs);
+            speed_list(lst, sizeof lst, sp, k);
+            snprintf(b, sizeof b,
+                     "%s: %zu speed%s ended as stiff (work cap per revolution reached: the integrator's step size had "
+                     "become too small to finish a revolution%s): %s; those speeds carry no amplitudes.",
+                     ml, k, k == 1 ? "" : "s", rs, lst);
+            add_line(buf, len, &count, b);
+        }
         /* period-1 speeds whose Poincaré points have not settled */
         k = 0;
         double worst = 0;
@@ -126,6 +148,70 @@ size_t rbs_warnings_list(const rbs_results *r, char *buf, size_t len)
             add_line(buf, len, &count, b);
         }
     }
+    /* too few speeds with results for a conclusion */
+    if (!rbs_warnings_conclusive(r, NULL, 0, NULL, NULL)) {
+        rbs_warnings_conclusive(r, b, sizeof b, NULL, NULL);
+        add_line(buf, len, &count, b);
+    }
     free(sp);
     return count;
+}
+
+int rbs_warnings_method_conclusive(size_t n_ok, size_t n_speeds)
+{
+    return n_ok >= RBS_WARNINGS_MIN_OK && 2 * n_ok >= n_speeds;
+}
+
+int rbs_warnings_conclusive(const rbs_results *r, char *buf, size_t len, size_t *n_ok, size_t *n_speeds)
+{
+    static const int order[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
+    size_t ok[2] = {0, 0}, all[2] = {0, 0}, tot_ok = 0, tot = 0;
+    int present[2] = {0, 0}, n_present = 0, conclusive = 1;
+    for (int k = 0; k < 2; k++) {
+        const rbs_method_result *mr = r && r->methods[order[k]].present ? &r->methods[order[k]] : NULL;
+        if (!mr)
+            continue;
+        present[k] = 1;
+        n_present++;
+        all[k] = mr->n_speeds;
+        for (size_t i = 0; i < mr->n_speeds; i++)
+            ok[k] += mr->speeds[i].outcome == RBS_OUTCOME_OK;
+        tot_ok += ok[k];
+        tot += all[k];
+        if (!rbs_warnings_method_conclusive(ok[k], all[k]))
+            conclusive = 0;
+    }
+    if (!n_present)
+        conclusive = 0;
+    if (n_ok)
+        *n_ok = tot_ok;
+    if (n_speeds)
+        *n_speeds = tot;
+    if (!buf || len == 0)
+        return conclusive;
+    static const char *const label[2] = {"VP", "traditional"};
+    if (!n_present) {
+        snprintf(buf, len, "No method was run: no speed produced results and no conclusion can be drawn.");
+        return 0;
+    }
+    char per[160] = "";
+    if (n_present == 2)
+        snprintf(per, sizeof per, " (VP %zu of %zu, traditional %zu of %zu)", ok[0], all[0], ok[1], all[1]);
+    else
+        snprintf(per, sizeof per, " (%s method only)", present[0] ? label[0] : label[1]);
+    int w = snprintf(buf, len, "%zu of %zu speeds produced results%s.", tot_ok, tot, per);
+    if (conclusive || w < 0 || (size_t)w >= len)
+        return conclusive;
+    char few[200] = "";
+    for (int k = 0; k < 2; k++)
+        if (present[k] && !rbs_warnings_method_conclusive(ok[k], all[k])) {
+            char one[96];
+            snprintf(one, sizeof one, "%s%s %zu of %zu", few[0] ? ", " : "", label[k], ok[k], all[k]);
+            strncat(few, one, sizeof few - strlen(few) - 1);
+        }
+    snprintf(buf + w, len - (size_t)w,
+             " Too few speeds produced results (%s; at least %d and at least half of a method's speeds are needed): no "
+             "conclusion can be drawn, so no event and no comparison of the models is stated from this sweep.",
+             few, RBS_WARNINGS_MIN_OK);
+    return conclusive;
 }

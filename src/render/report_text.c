@@ -394,8 +394,15 @@ static void summary_notes(rbs_report_ctx *c)
 
 static void sec_summary(rbs_report_ctx *c)
 {
-    event_table(c);
     char b[2048];
+    /* how many speeds produced results; too few: no events, no comparison (rbs_warnings_conclusive) */
+    int conclusive = rbs_warnings_conclusive(c->r, b, sizeof b, NULL, NULL);
+    rbs_pdfdoc_para(&c->doc, b, 9.5);
+    if (!conclusive) {
+        summary_notes(c);
+        return;
+    }
+    event_table(c);
     /* what moved */
     subheading(c, "What moved");
     for (int e = 0; e < RBS_NEVENTS; e++) {
