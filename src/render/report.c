@@ -20,6 +20,9 @@
  *   - Omissions: a template figure item that stands for no figure of these results is stated where
  *     it would have been, with the reason read off the results (no spectra, no histories, method not
  *     run, ...); a template that would draw nothing at all is an error naming its file:line.
+ *   - Too few speeds with results (rbs_warnings_conclusive): the report is built from a view of the
+ *     results whose events are absent ("not stated: ...") and whose verdict is not given, so no section,
+ *     caption or figure marker states an event or an agreement drawn from failed speeds.
  *   - Interruption: the caller's stop flag (rbs_report_extra.cancel) is read between items, between
  *     figures and before saving; a set flag ends the build with RBS_EINTR and no document.
  *   - Output: the document is saved into memory, then written atomically (temporary file + fsync +
@@ -41,6 +44,7 @@
 #include "rbs/sim.h"
 #include "rbs/report_text.h"
 #include "rbs/version.h"
+#include "rbs/warnings.h"
 
 #define MAX_FIGS 256
 
@@ -280,6 +284,32 @@ static void lay_out(rbs_report_ctx *c, const rbs_figure *figs, const size_t *fir
         footers(c);
 }
 
+/* A shallow copy of r (the arrays shared, never freed through it) with every event absent and no
+ * verdict, for results from which no conclusion can be drawn; NULL when out of memory. */
+static rbs_results *inconclusive_view(const rbs_results *r)
+{
+    rbs_results *v = malloc(sizeof *v);
+    if (!v)
+        return NULL;
+    *v = *r;
+    size_t ok = 0, all = 0;
+    rbs_warnings_conclusive(r, NULL, 0, &ok, &all);
+    for (int m = 0; m < RBS_NMETHODS; m++) {
+        rbs_method_result *mr = &v->methods[m];
+        for (int e = 0; e < RBS_NEVENTS; e++) {
+            mr->events[e].value = NAN;
+            mr->events[e].evidence[0] = '\0';
+            snprintf(mr->events[e].reason, sizeof mr->events[e].reason,
+                     "not stated: only %zu of %zu speeds produced results, too few for a conclusion", ok, all);
+        }
+        mr->linear_critical = NAN;
+        mr->criteria.given = 0;
+    }
+    snprintf(v->verdict_reason, sizeof v->verdict_reason,
+             "no conclusion can be drawn: only %zu of %zu speeds produced results", ok, all);
+    return v;
+}
+
 int rbs_report_build(const rbs_results *r, const rbs_template *t, const rbs_report_extra *extra, unsigned char **out,
                      size_t *len, rbs_report_info *info, rbs_error *err)
 {
@@ -292,7 +322,12 @@ int rbs_report_build(const rbs_results *r, const rbs_template *t, const rbs_repo
     rbs_figure *figs = calloc(MAX_FIGS, sizeof *figs);
     size_t *first = calloc(RBS_TMPL_MAX_ITEMS + 1, sizeof *first);
     rbs_report_ctx *c = calloc(1, sizeof *c);
-    int st = figs && first && c ? RBS_OK : rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    rbs_results *view = NULL;
+    if (!rbs_warnings_conclusive(r, NULL, 0, NULL, NULL) && (view = inconclusive_view(r)) != NULL)
+        r = view;
+    int st = figs && first && c && (view || rbs_warnings_conclusive(r, NULL, 0, NULL, NULL))
+                 ? RBS_OK
+                 : rbs_error_set(err, RBS_ENOMEM, "out of memory");
     if (st == RBS_OK)
         st = expand_figures(r, t, figs, first, err);
     if (st == RBS_OK) {
@@ -318,6 +353,7 @@ int rbs_report_build(const rbs_results *r, const rbs_template *t, const rbs_repo
     free(figs);
     free(first);
     free(c);
+    free(view); /* the shallow copy only: its arrays are r's */
     return st;
 }
 
