@@ -1,8 +1,6 @@
 /* warnings.c — the warnings of a run read off its results (rbs/warnings.h): stand-in samples, VP
- * surface inputs clamped to the sampled box, contact, divergence, stiff speeds (work cap per revolution
- * reached), period-1 speeds whose kept Poincaré points have not settled (the transient may not have
- * decayed), and whether enough speeds produced results for any conclusion (rbs_warnings_conclusive: at
- * least 3 speeds ok per method and at least half of its speeds).
+ * surface inputs clamped to the sampled box, contact, divergence, and period-1 speeds whose kept
+ * Poincaré points have not settled (the transient may not have decayed).
  *
  * Method: one pass over each method's speeds; the Poincaré spread is analysis's (rbs_analysis_spread of
  * the disk's x1 and y1), flagged above 1e-6 clearance (far below RBS_BIF_SPREAD, the period-1 limit).
@@ -61,6 +59,11 @@ size_t rbs_warnings_list(const rbs_results *r, char *buf, size_t len)
     }
     if (r->samples_stand_in)
         add_line(buf, len, &count, "VP samples are a stand-in, not CFD: the VP results show the method, not the pump.");
+    /* too few speeds with results for a conclusion (rbs_warnings_conclusive) */
+    if (!rbs_warnings_conclusive(r, NULL, 0, NULL, NULL)) {
+        rbs_warnings_conclusive(r, b, sizeof b, NULL, NULL);
+        add_line(buf, len, &count, b);
+    }
     for (int m = 0; m < 2; m++) {
         int method = m ? RBS_METHOD_TRAD : RBS_METHOD_VP;
         const rbs_method_result *mr = r->methods[method].present ? &r->methods[method] : NULL;
@@ -148,15 +151,13 @@ size_t rbs_warnings_list(const rbs_results *r, char *buf, size_t len)
             add_line(buf, len, &count, b);
         }
     }
-    /* too few speeds with results for a conclusion */
-    if (!rbs_warnings_conclusive(r, NULL, 0, NULL, NULL)) {
-        rbs_warnings_conclusive(r, b, sizeof b, NULL, NULL);
-        add_line(buf, len, &count, b);
-    }
     free(sp);
     return count;
 }
 
+/* Conclusiveness (rbs/warnings.h): per method at least RBS_WARNINGS_MIN_OK speeds with outcome ok and at
+ * least half of its speeds; stiff speeds (the work cap per revolution reached) are warned about above
+ * with contact and divergence. */
 int rbs_warnings_method_conclusive(size_t n_ok, size_t n_speeds)
 {
     return n_ok >= RBS_WARNINGS_MIN_OK && 2 * n_ok >= n_speeds;
