@@ -63,3 +63,9 @@ if "$RBS" render "$T/novp.json" --template "$T/vp.tmpl" -o "$T/vp.pdf" >"$LAST_O
 else
     ok "results without the VP method are refused on reading ($(head -c 120 "$LAST_ERR"))"
 fi
+
+# figures --only NAME that the results cannot draw: an input error, not "wrote 0 figures"
+expect_exit 2 "figures --only cascade without spectra is an input error" \
+    "$RBS" figures "$T/nospec.json" --format svg --only cascade -o "$T/figs"
+expect_err "--only cascade cannot be drawn: the results have no spectra" "figures --only names the figure and why"
+[ -e "$T/figs" ] && nok "figures --only without spectra created $T/figs" || ok "figures --only without spectra wrote nothing"

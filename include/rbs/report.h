@@ -43,6 +43,10 @@ typedef struct rbs_report_info {
  * no spectra (...)"); when nothing at all would be drawn (every item is such a figure) the build fails
  * with RBS_EINVAL naming the template file:line, the figure and why. */
 
+/* Why the figure name (template or --only name) stands for no figure of r: one sentence without the final
+ * period into buf ("the results have no spectra (...)", "the VP method was not run", ...). */
+void rbs_report_omission_reason(const rbs_results *r, const char *name, char *buf, size_t len);
+
 /* Render the report of r with the template (name or path; NULL or "" = r->template_name, else
  * "design-review") to out_pdf atomically (temporary file + rename; nothing left on failure). extra may be
  * NULL. */

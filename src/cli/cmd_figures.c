@@ -13,6 +13,7 @@
 #include "rbs/cli.h"
 #include "rbs/export.h"
 #include "rbs/job.h"
+#include "rbs/report.h"
 #include "rbs/results.h"
 
 static void usage(FILE *f)
@@ -106,6 +107,14 @@ int rbs_cmd_figures(int argc, char **argv)
         st = rbs_figures_all(r, figs, MAX_FIGS, &n, &err);
     if (st != RBS_OK) {
         rbs_cli_error(&err);
+        free(figs);
+        rbs_results_free(r);
+        return RBS_EXIT_USAGE;
+    }
+    if (n == 0) {
+        char why[300];
+        rbs_report_omission_reason(r, only ? only : "", why, sizeof why);
+        rbs_cli_errorf("figures: --only %s cannot be drawn: %s; nothing was written", only ? only : "(all)", why);
         free(figs);
         rbs_results_free(r);
         return RBS_EXIT_USAGE;

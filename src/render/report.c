@@ -56,8 +56,8 @@ static int cancelled(rbs_report_ctx *c)
     return c->doc.st == RBS_EINTR;
 }
 
-/* Why the template figure name stands for no figure of r (one sentence without the final period). */
-static void omission_reason(const rbs_results *r, const char *name, char *buf, size_t len)
+/* Why the figure name stands for no figure of r, read off the data (rbs/report.h). */
+void rbs_report_omission_reason(const rbs_results *r, const char *name, char *buf, size_t len)
 {
     int only = -1;
     if (strstr(name, "-traditional"))
@@ -104,7 +104,7 @@ static void place_omission(rbs_report_ctx *c, const rbs_template_item *it)
 {
     rbs_pdfdoc *d = &c->doc;
     char why[300], lead[100];
-    omission_reason(c->r, it->name, why, sizeof why);
+    rbs_report_omission_reason(c->r, it->name, why, sizeof why);
     snprintf(lead, sizeof lead, "Figure %s omitted:", it->name);
     strncat(why, ".", sizeof why - strlen(why) - 1);
     rbs_pdfdoc_ensure(d, 30);
@@ -219,7 +219,7 @@ static int expand_figures(const rbs_results *r, const rbs_template *t, rbs_figur
             return RBS_OK; /* sections: the omissions are stated beside them */
     for (size_t i = 0; i < t->n; i++) {
         char why[300];
-        omission_reason(r, t->items[i].name, why, sizeof why);
+        rbs_report_omission_reason(r, t->items[i].name, why, sizeof why);
         return rbs_error_set(err, RBS_EINVAL,
                              "%s:%d: figure \"%s\" cannot be drawn: %s; the template has nothing else to draw, "
                              "so no report was written",
