@@ -429,6 +429,8 @@ int rbs_cmd_run(int argc, char **argv)
                 code = RBS_EXIT_REGRESSION;
         }
     }
+    if (stop && !rs.interrupted)
+        code = 128 + (int)stop; /* a signal while the index was written: it is whole, the exit says so */
     rbs_buf_release(&rs.warnings);
     rbs_buf_release(&rs.regressions);
     for (size_t i = 0; i < nv; i++)
