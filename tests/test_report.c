@@ -241,7 +241,7 @@ static void test_report_regressions(void **state)
     rbs_error err;
     assert_int_equal(rbs_compare_results(cur, base, 10.0, &cmp, &err), RBS_OK);
     assert_true(cmp.n_regressions >= 2);
-    rbs_report_extra x = {&cmp, "out/baseline/pump-default"};
+    rbs_report_extra x = {&cmp, "out/baseline/pump-default", NULL};
     unsigned char *p = NULL;
     size_t n = 0;
     rbs_report_info info;
@@ -286,9 +286,69 @@ const char *__lsan_default_suppressions(void)
     return "leak:libfontconfig.so\nleak:libpangoft2\n";
 }
 
+/* The stop flag: set before the build, the build ends with RBS_EINTR and no document; clear, the same
+ * extra builds normally. */
+static void test_report_cancel(void **state)
+{
+    (void)state;
+    rbs_results *r = fixture();
+    rbs_template t;
+    rbs_error err;
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_template_load(&t, "design-review", &err), RBS_OK);
+    int stop = 2;
+    rbs_report_extra x = {NULL, NULL, &stop};
+    unsigned char *p = (unsigned char *)&stop;
+    size_t n = 7;
+    assert_int_equal(rbs_report_build(r, &t, &x, &p, &n, NULL, &err), RBS_EINTR);
+    assert_null(p);
+    assert_int_equal(n, 0);
+    assert_non_null(strstr(err.msg, "interrupted"));
+    stop = 0;
+    assert_int_equal(rbs_report_build(r, &t, &x, &p, &n, NULL, &err), RBS_OK);
+    assert_true(n > 1000);
+    free(p);
+    rbs_results_free(r);
+}
+
+/* A figure item the results cannot draw: stated when there is other content, an error naming file:line
+ * when there is none. */
+static void test_report_omission(void **state)
+{
+    (void)state;
+    rbs_results *r = fixture();
+    for (int m = 0; m < 2; m++)
+        for (size_t i = 0; i < r->methods[m].n_speeds; i++)
+            r->methods[m].speeds[i].n_spectrum = 0; /* no spectra (the arrays stay owned and freed) */
+    rbs_template t;
+    rbs_error err;
+    const char *only = "# nothing else\nfigure spectrum-map\n";
+    assert_int_equal(rbs_template_parse(&t, only, strlen(only), "x.tmpl", &err), RBS_OK);
+    unsigned char *p = NULL;
+    size_t n = 0;
+    assert_int_equal(rbs_report_build(r, &t, NULL, &p, &n, NULL, &err), RBS_EINVAL);
+    assert_null(p);
+    assert_non_null(strstr(err.msg, "x.tmpl:2: figure \"spectrum-map\" cannot be drawn: the results have no spectra"));
+    const char *mixed = "section events\nfigure spectrum-map\nfigure bifurcation\n";
+    assert_int_equal(rbs_template_parse(&t, mixed, strlen(mixed), "y.tmpl", &err), RBS_OK);
+    rbs_report_info info;
+    assert_int_equal(rbs_report_build(r, &t, NULL, &p, &n, &info, &err), RBS_OK);
+    assert_int_equal(info.n_figures, 2); /* bifurcation-vp and -traditional; the map is stated, not drawn */
+    free(p);
+    char why[300];
+    rbs_report_omission_reason(r, "cascade-y1-vp", why, sizeof why);
+    assert_non_null(strstr(why, "the results have no spectra"));
+    r->methods[RBS_METHOD_VP].present = 0;
+    rbs_report_omission_reason(r, "speed-panels-vp", why, sizeof why);
+    assert_string_equal(why, "the VP method was not run");
+    r->methods[RBS_METHOD_VP].present = 1;
+    rbs_results_free(r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
+        cmocka_unit_test(test_report_cancel),       cmocka_unit_test(test_report_omission),
         cmocka_unit_test(test_template_parse),      cmocka_unit_test(test_template_lookup),
         cmocka_unit_test(test_report_design_review), cmocka_unit_test(test_report_variants),
         cmocka_unit_test(test_report_regressions),  cmocka_unit_test(test_report_render_atomic),
