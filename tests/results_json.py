@@ -89,13 +89,13 @@ def main(argv):
         d.pop("timings", None)
         dump(d)
     elif cmd == "mask-timings" and len(argv) == 3:
-        t = d.get("timings", {})
-        for k in TIMING_KEYS:
-            t.pop(k, None)
-        for v in t.values():
-            if isinstance(v, dict):
-                for k in TIMING_KEYS:
-                    v.pop(k, None)
+        def mask(t):  # the timing fields at every depth of "timings" (e.g. timings.<method>.floquet)
+            for k in TIMING_KEYS:
+                t.pop(k, None)
+            for v in t.values():
+                if isinstance(v, dict):
+                    mask(v)
+        mask(d.get("timings", {}))
         dump(d)
     elif cmd == "inline" and len(argv) in (3, 4):
         d = inline(d, path)
