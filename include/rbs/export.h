@@ -19,4 +19,9 @@ const char *rbs_export_format_ext(int fmt);
 int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double width_mm, double dpi,
                       const char *path, rbs_error *err);
 
+/* Insert a pHYs chunk (dpi as pixels per metre, unit metre) after the IHDR chunk of the PNG stream
+ * (*png, *n) (malloc'ed; reallocated, *n grows by 21 bytes). RBS_EINVAL when it is not a PNG stream
+ * starting with IHDR or dpi is outside 1 .. 1e6; RBS_ENOMEM. */
+int rbs_export_png_set_dpi(unsigned char **png, size_t *n, double dpi, rbs_error *err);
+
 #endif

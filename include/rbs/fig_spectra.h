@@ -3,10 +3,15 @@
 #define RBS_FIG_SPECTRA_H
 
 #include "rbs/figures.h"
+#include "rbs/result.h"
 
 /* Cascade (waterfall) of Y1 or Y2 of one method (paper Figs 12-13). */
 extern const rbs_figure_kind rbs_fig_spectra_cascade;
 /* Spectrum heat map of Y1 or Y2, both methods. */
 extern const rbs_figure_kind rbs_fig_spectra_map;
+
+/* Damped natural frequency [rad/s] of the least-stable stored mode (smallest log decrement) at one
+ * speed; NAN when no mode is stored. The spectrum map draws it as an order ω_d/Ω. */
+double rbs_fig_spectra_least_stable_wd(const rbs_modes *md);
 
 #endif

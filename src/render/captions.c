@@ -72,8 +72,9 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
         snprintf(what, sizeof what,
                  "Spectrum map of %s (%s): speed × order, colour = amplitude on a log scale (five decades), both "
                  "methods on the same colour scale; dashed white lines at 0.5×, 1×, 2×; the solid white curve is "
-                 "the lowest damped natural frequency of the linearised model as an order (ω_d/Ω), so a whirl "
-                 "locking onto it shows as a band following that curve.",
+                 "the damped natural frequency of the least-stable mode (smallest log decrement) of the "
+                 "linearised model as an order (ω_d/Ω), so a whirl locking onto it shows as a band following "
+                 "that curve.",
                  f->coord ? "Y2/c" : "Y1/C", f->coord ? "journal" : "disk");
         break;
     case RBS_FIG_SPEED: {

@@ -8,14 +8,18 @@
  * cairo's sticky error status is checked on the context and the surface after drawing and after
  * finishing, and mapped to RBS_ELIB.
  *
+ * cairo's PNG writer records no resolution, so a pHYs chunk (pixels per metre = dpi / 0.0254, unit 1)
+ * is inserted right after the IHDR chunk of the encoded stream, its CRC-32 computed with zlib's crc32.
+ *
  * References: cairo 1.16 (cairo_pdf_surface_create_for_stream, cairo_svg_surface_create_for_stream,
- * cairo_surface_write_to_png_stream). */
+ * cairo_surface_write_to_png_stream); PNG specification (ISO/IEC 15948) §11.3.5.3 pHYs. */
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <cairo.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <zlib.h>
 
 #include "rbs/export.h"
 #include "rbs/plot.h"
@@ -63,6 +67,40 @@ static cairo_status_t mem_write(void *closure, const unsigned char *data, unsign
     memcpy(b->p + b->n, data, length);
     b->n += length;
     return CAIRO_STATUS_SUCCESS;
+}
+
+static void put_be32(unsigned char *p, unsigned long v)
+{
+    p[0] = (unsigned char)(v >> 24);
+    p[1] = (unsigned char)(v >> 16);
+    p[2] = (unsigned char)(v >> 8);
+    p[3] = (unsigned char)v;
+}
+
+int rbs_export_png_set_dpi(unsigned char **png, size_t *n, double dpi, rbs_error *err)
+{
+    static const unsigned char SIG[8] = {0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a};
+    const size_t ihdr_end = 8 + 4 + 4 + 13 + 4;
+    if (!png || !*png || !n || *n < ihdr_end || memcmp(*png, SIG, 8) || memcmp(*png + 12, "IHDR", 4))
+        return rbs_error_set(err, RBS_EINVAL, "PNG resolution: not a PNG stream starting with IHDR");
+    if (!(dpi >= 1 && dpi <= 1e6))
+        return rbs_error_set(err, RBS_EINVAL, "PNG resolution: %g dpi outside 1 .. 1e6", dpi);
+    unsigned char chunk[4 + 4 + 9 + 4];
+    unsigned long ppm = (unsigned long)lround(dpi / 0.0254);
+    put_be32(chunk, 9);
+    memcpy(chunk + 4, "pHYs", 4);
+    put_be32(chunk + 8, ppm);
+    put_be32(chunk + 12, ppm);
+    chunk[16] = 1; /* unit: metre */
+    put_be32(chunk + 17, crc32(crc32(0L, Z_NULL, 0), chunk + 4, 4 + 9));
+    unsigned char *q = realloc(*png, *n + sizeof chunk);
+    if (!q)
+        return rbs_error_set(err, RBS_ENOMEM, "PNG resolution: out of memory");
+    memmove(q + ihdr_end + sizeof chunk, q + ihdr_end, *n - ihdr_end);
+    memcpy(q + ihdr_end, chunk, sizeof chunk);
+    *png = q;
+    *n += sizeof chunk;
+    return RBS_OK;
 }
 
 /* Draw figure f on cr (its current transform in points) through a cairo canvas. */
@@ -134,6 +172,8 @@ int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double
     cairo_surface_destroy(s);
     if (st == RBS_OK && mb.oom)
         st = rbs_error_set(err, RBS_ENOMEM, "%s: out of memory", f->id);
+    if (st == RBS_OK && fmt == RBS_EXPORT_PNG)
+        st = rbs_export_png_set_dpi(&mb.p, &mb.n, dpi, err);
     if (st == RBS_OK)
         st = rbs_results_write_atomic(path, mb.p, mb.n, err);
     free(mb.p);

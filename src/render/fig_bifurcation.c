@@ -2,7 +2,8 @@
  *
  * Method: four panels (disk and journal, horizontal and vertical) of the kept Poincaré points against
  * speed, one translucent dot per point so dense rings darken; speeds that ended in contact or divergence
- * get an open triangle at the top of the panel. The amplitude figure draws the half peak-to-peak and the
+ * get an open triangle at the top of the panel. Each panel's ordinate spans the union of both methods'
+ * points, so the VP and traditional maps are drawn on the same axis limits and can be compared. The amplitude figure draws the half peak-to-peak and the
  * 1× component of Y1 and Y2 for both methods, traditional first so VP is on top, markers thinned on
  * dense sweeps. References: the paper (Machines 2022, 10, 1238) Figs 10-11; PLOTS.md. */
 #include "rbs/fig_bifurcation.h"
@@ -39,15 +40,19 @@ static int draw_map(rbs_canvas *cv, double x, double y, double w, double h, cons
         int col = k % 2, row = k / 2;
         rbs_axes ax;
         rbs_plot_axes_init(&ax, cv, x + col * w / 2, y + row * h / 2, w / 2, h / 2);
+        /* the union of both methods' ranges, so the VP and traditional maps share their axes */
         double lo = INFINITY, hi = -INFINITY;
-        for (size_t i = 0; i < m->n_speeds; i++)
-            for (size_t p = 0; p < m->speeds[i].n_poincare; p++) {
-                double v = m->speeds[i].poincare[p * RBS_NPC + (size_t)k];
-                if (isfinite(v)) {
-                    lo = fmin(lo, v);
-                    hi = fmax(hi, v);
+        for (int mk = 0; mk < 2; mk++) {
+            const rbs_method_result *mm = rbs_figkit_method(r, mk);
+            for (size_t i = 0; mm && i < mm->n_speeds; i++)
+                for (size_t p = 0; p < mm->speeds[i].n_poincare; p++) {
+                    double v = mm->speeds[i].poincare[p * RBS_NPC + (size_t)k];
+                    if (isfinite(v)) {
+                        lo = fmin(lo, v);
+                        hi = fmax(hi, v);
+                    }
                 }
-            }
+        }
         if (!(hi >= lo)) {
             lo = -1;
             hi = 1;

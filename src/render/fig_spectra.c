@@ -3,7 +3,10 @@
  * Method: the cascade is a hidden-line waterfall (rbs_plot_waterfall) of the stored amplitude spectra,
  * one trace per speed in ascending speed order, orders up to 3× with dashed 0.5×, 1×, 2× lines. The
  * spectrum map puts speed × order on a log colour scale (five decades below the largest component of
- * both methods) with the first damped natural frequency of the linearised model as an order.
+ * both methods) with the damped natural frequency of the least-stable mode (smallest log decrement) of the
+ * linearised model as an order: the mode a self-excited whirl locks onto, not merely the lowest one (which
+ * drops to an overdamped pair's frequency where one appears). The cascade's height scale is common to both
+ * methods, so the VP and traditional cascades of one coordinate can be compared.
  * References: the paper Figs 12-13; Bently Nevada cascade conventions as summarised in PLOTS.md. */
 #include "rbs/fig_spectra.h"
 
@@ -74,6 +77,18 @@ static int draw_cascade(rbs_canvas *cv, double x, double y, double w, double h, 
         n++;
     }
     free(idx);
+    /* height scale common to both methods (the largest component up to the drawn order) */
+    double xmax = fmin(spectrum_max_order(r, m), 3.0), vmax = 0;
+    double ostep = r->spectrum_order_step > 0 ? r->spectrum_order_step : 1.0 / (double)nb;
+    for (int mk = 0; mk < 2; mk++) {
+        const rbs_method_result *mm = rbs_figkit_method(r, mk);
+        for (size_t i = 0; mm && i < mm->n_speeds; i++) {
+            const double *sp = coord ? mm->speeds[i].spectrum_y2 : mm->speeds[i].spectrum_y1;
+            for (size_t b = 0; sp && b < mm->speeds[i].n_spectrum && ostep * (double)b <= xmax + 1e-9; b++)
+                if (isfinite(sp[b]))
+                    vmax = fmax(vmax, sp[b]);
+        }
+    }
     static const double ORD[3] = {0.5, 1.0, 2.0};
     static const char *const OL[3] = {"0.5×", "1×", "2×"};
     char vlabel[64];
@@ -84,9 +99,9 @@ static int draw_cascade(rbs_canvas *cv, double x, double y, double w, double h, 
         .d = d,
         .v = v,
         .x0 = 0,
-        .dx = r->spectrum_order_step > 0 ? r->spectrum_order_step : 1.0 / (double)nb,
-        .xmax = fmin(spectrum_max_order(r, m), 3.0),
-        .vmax = 0,
+        .dx = ostep,
+        .xmax = xmax,
+        .vmax = vmax,
         .xlabel = "f / f<sub>rot</sub>  (order)",
         .dlabel = "Ω [rad/s]",
         .vlabel = vlabel,
@@ -144,8 +159,19 @@ static int map_heat(rbs_axes *ax, const rbs_results *r, const rbs_method_result 
     return RBS_OK;
 }
 
-/* Dashed order lines at 0.5×, 1×, 2× and the first damped natural frequency as an order (ω_d/Ω); the
- * caller clips to the plot area. */
+double rbs_fig_spectra_least_stable_wd(const rbs_modes *md)
+{
+    if (!md)
+        return NAN;
+    size_t n = md->n < 6 ? md->n : 6, best = n;
+    for (size_t j = 0; j < n; j++)
+        if (isfinite(md->wd[j]) && isfinite(md->logdec[j]) && (best == n || md->logdec[j] < md->logdec[best]))
+            best = j;
+    return best < n ? md->wd[best] : NAN;
+}
+
+/* Dashed order lines at 0.5×, 1×, 2× and the least-stable mode's damped natural frequency as an order
+ * (ω_d/Ω of the mode with the smallest log decrement); the caller clips to the plot area. */
 static void map_overlays(rbs_canvas *cv, rbs_axes *ax, const rbs_method_result *m)
 {
     size_t ns = m->n_speeds;
@@ -166,7 +192,7 @@ static void map_overlays(rbs_canvas *cv, rbs_axes *ax, const rbs_method_result *
         if (sx && oy) {
             for (size_t i = 0; i < ns; i++) {
                 sx[i] = m->speeds[i].speed;
-                oy[i] = (m->modes[i].n > 0 && sx[i] > 0) ? m->modes[i].wd[0] / sx[i] : NAN;
+                oy[i] = sx[i] > 0 ? rbs_fig_spectra_least_stable_wd(&m->modes[i]) / sx[i] : NAN;
             }
             rbs_series_style ls = {{1, 1, 1}, 0.7, 0, RBS_MARK_NONE, 0, 0, 0.9};
             rbs_plot_line(ax, sx, oy, ns, 1, &ls);
