@@ -15,9 +15,11 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include "rbs/captions.h"
 #include "rbs/export.h"
+#include "rbs/fig_spectra.h"
 #include "rbs/figures.h"
 #include "rbs/model.h"
 #include "rbs/plot.h"
@@ -494,6 +496,138 @@ static void test_export(void **state)
     rbs_results_free(r);
 }
 
+/* Order lines of a waterfall are drawn in front of the traces and labelled above the top trace: with a
+ * front plateau at full height (which hides everything behind it), the 0.5× order line still changes
+ * pixels inside the plateau's area, and its label lies above the plateau (in the top margin). */
+static cairo_surface_t *waterfall_orders(const double *v, size_t nb, size_t n_orders)
+{
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 400, 300);
+    cairo_t *cr = cairo_create(s);
+    rbs_canvas *cv = wrap(cr);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    double d[2] = {0, 1};
+    static const double ORD[1] = {0.5};
+    static const char *const OL[1] = {"0.5×"};
+    rbs_waterfall wf = {.n = 2, .nb = nb, .d = d, .v = v, .x0 = 0, .dx = 3.0 / (double)(nb - 1), .xmax = 3,
+                        .vmax = 1, .xlabel = "f", .dlabel = "Ω", .vlabel = "a", .color = {0, 0, 0},
+                        .order_x = ORD, .order_label = OL, .n_orders = n_orders, .depth_dx = 0.3, .depth_dy = 0.35};
+    rbs_error err;
+    assert_int_equal(rbs_plot_waterfall(cv, 0, 0, 400, 300, &wf, &err), RBS_OK);
+    rbs_canvas_free(cv);
+    cairo_destroy(cr);
+    return s;
+}
+
+static void test_waterfall_orders_in_front(void **state)
+{
+    (void)state;
+    enum { NB = 61 };
+    double v[2 * NB];
+    for (size_t b = 0; b < 2 * NB; b++)
+        v[b] = 1.0; /* both traces: plateaus at full height */
+    cairo_surface_t *with = waterfall_orders(v, NB, 1), *without = waterfall_orders(v, NB, 0);
+    /* the front plateau's top row: the lowest row of a long dark run in the picture without orders */
+    int ytop_front = -1, ytop_back = -1;
+    for (int y = 0; y < 300 && ytop_front < 0; y++) {
+        int run = 0, best = 0;
+        for (int x = 0; x < 400; x++) {
+            run = (pixel(without, x, y) & 0xff) < 200 ? run + 1 : 0;
+            best = run > best ? run : best;
+        }
+        if (best > 150) {
+            if (ytop_back < 0)
+                ytop_back = y;
+            else if (y > ytop_back + 5)
+                ytop_front = y;
+        }
+    }
+    if (getenv("RBS_TEST_DUMP"))
+        cairo_surface_write_to_png(with, getenv("RBS_TEST_DUMP"));
+    assert_true(ytop_back > 0 && ytop_front > ytop_back + 20);
+    long in_front = 0, above = 0;
+    for (int y = 0; y < 300; y++)
+        for (int x = 0; x < 400; x++)
+            if (pixel(with, x, y) != pixel(without, x, y)) {
+                if (y > ytop_front + 3)
+                    in_front++; /* inside the front plateau's area: the line is in front */
+                if (y < ytop_back - 1)
+                    above++; /* the label above the highest trace */
+            }
+    assert_true(in_front > 20);
+    assert_true(above > 5);
+    cairo_surface_destroy(with);
+    cairo_surface_destroy(without);
+}
+
+/* The spectrum map's white curve follows the least-stable mode (smallest log decrement), not the first. */
+static void test_least_stable_mode(void **state)
+{
+    (void)state;
+    rbs_modes md;
+    memset(&md, 0, sizeof md);
+    md.n = 3;
+    md.wd[0] = 47.13;   /* an overdamped-looking low pair */
+    md.logdec[0] = 3.82;
+    md.wd[1] = 412.7;
+    md.logdec[1] = -0.137; /* the unstable one */
+    md.wd[2] = 1050.2;
+    md.logdec[2] = 0.82;
+    assert_true(fabs(rbs_fig_spectra_least_stable_wd(&md) - 412.7) < 1e-12);
+    md.n = 0;
+    assert_true(isnan(rbs_fig_spectra_least_stable_wd(&md)));
+    assert_true(isnan(rbs_fig_spectra_least_stable_wd(NULL)));
+}
+
+/* PNG exports carry a pHYs chunk right after IHDR: pixels per metre = dpi / 0.0254, unit metre, and a
+ * CRC-32 that zlib recomputes; a non-PNG stream is refused. */
+static uint32_t be32(const unsigned char *p)
+{
+    return (uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 | (uint32_t)p[2] << 8 | p[3];
+}
+
+static void test_png_resolution(void **state)
+{
+    (void)state;
+    rbs_results *r = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_results_read(&r, FIXTURE, &err), RBS_OK);
+    rbs_figure f[4];
+    size_t n = 0;
+    assert_int_equal(rbs_figures_expand(r, "amplitude", f, 4, &n, &err), RBS_OK);
+    char dir[] = "/tmp/rbs_test_phys.XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char path[256];
+    snprintf(path, sizeof path, "%s/a.png", dir);
+    assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_PNG, 85, 173, path, &err), RBS_OK);
+    FILE *fp = fopen(path, "rb");
+    assert_non_null(fp);
+    unsigned char b[64];
+    assert_int_equal(fread(b, 1, sizeof b, fp), sizeof b);
+    fclose(fp);
+    assert_memory_equal(b + 12, "IHDR", 4);
+    assert_int_equal(be32(b + 33), 9);
+    assert_memory_equal(b + 37, "pHYs", 4);
+    uint32_t ppm = (uint32_t)lround(173 / 0.0254); /* 6811 */
+    assert_int_equal(be32(b + 41), ppm);
+    assert_int_equal(be32(b + 45), ppm);
+    assert_int_equal(b[49], 1);
+    assert_int_equal(be32(b + 50), (uint32_t)crc32(0L, b + 37, 13));
+    cairo_surface_t *s = cairo_image_surface_create_from_png(path); /* still a valid PNG */
+    assert_int_equal(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);
+    cairo_surface_destroy(s);
+    unlink(path);
+    rmdir(dir);
+    unsigned char *junk = malloc(40);
+    assert_non_null(junk);
+    memset(junk, 0x5a, 40);
+    size_t jn = 40;
+    assert_int_equal(rbs_export_png_set_dpi(&junk, &jn, 150, &err), RBS_EINVAL);
+    assert_int_equal(jn, 40);
+    free(junk);
+    rbs_results_free(r);
+}
+
 /* Under AddressSanitizer: fontconfig (behind pango's default font map) keeps process-wide caches that
  * are never freed; they are not leaks of rbsreport. */
 const char *__lsan_default_suppressions(void);
@@ -511,6 +645,8 @@ int main(void)
         cmocka_unit_test(test_expand_names),         cmocka_unit_test(test_heatmap_colours),
         cmocka_unit_test(test_waterfall_hidden_lines), cmocka_unit_test(test_errors_mapped),
         cmocka_unit_test(test_export),
+        cmocka_unit_test(test_waterfall_orders_in_front), cmocka_unit_test(test_least_stable_mode),
+        cmocka_unit_test(test_png_resolution),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -162,8 +162,8 @@ int rbs_plot_legend_row(rbs_canvas *cv, double x, double y, double w, const char
 
 /* Oblique waterfall (cascade): n traces, trace k at depth d[k] (ascending), values v[k*nb + b] at
  * abscissa x0 + b*dx. Drawn back to front with the area under each trace filled with the background
- * (hidden-line removal). Order lines: vertical lines at abscissae order_x[] on the floor, hidden like the
- * traces. Axes: abscissa along the front edge, depth along the right edge, height bar at the left. */
+ * (hidden-line removal). Order lines: dashed lines at abscissae order_x[] along the floor from the front
+ * to the back edge, drawn in front of the traces (readable at every depth), labelled above the back end. Axes: abscissa along the front edge, depth along the right edge, height bar at the left. */
 typedef struct rbs_waterfall {
     size_t n, nb;
     const double *d, *v;

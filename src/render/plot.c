@@ -1433,8 +1433,8 @@ static int wf_layout(rbs_canvas *cv, double x, double y, double w, double h, con
     return RBS_OK;
 }
 
-/* Floor outline, order lines on the floor and the traces from the back to the front, each trace's area
- * filled with the background first so nearer traces hide what is behind them. */
+/* Floor outline and the traces from the back to the front, each trace's area filled with the background
+ * first so nearer traces hide what is behind them. */
 static void wf_traces(rbs_canvas *cv, double x, double y, double w, double h, const rbs_waterfall *wf, const wf_geom *g)
 {
     const double ox = g->ox, oy = g->oy, W = g->W, H = g->H, X0 = g->X0, Y0 = g->Y0, xspan = g->xspan,
@@ -1453,23 +1453,6 @@ static void wf_traces(rbs_canvas *cv, double x, double y, double w, double h, co
     for (size_t kk = wf->n; kk-- > 0;) {
         double t = depth_t(wf, g, kk);
         double bx = X0 + t * ox, by = Y0 - t * oy;
-        /* order lines on the floor between this trace and the one behind */
-        if (kk + 1 < wf->n) {
-            double t2 = depth_t(wf, g, kk + 1);
-            rbs_canvas_set_line_width(cv, 0.5);
-            double dsh[2] = {2, 1.5};
-            rbs_canvas_set_dash(cv, dsh, 2, 0);
-            set_rgb(cv, (rbs_rgb){0.45, 0.45, 0.45}, 1.0);
-            for (size_t o = 0; o < wf->n_orders; o++) {
-                double fx = (wf->order_x[o] - wf->x0) / xspan * W;
-                if (fx < 0 || fx > W)
-                    continue;
-                rbs_canvas_move_to(cv, X0 + t2 * ox + fx, Y0 - t2 * oy);
-                rbs_canvas_line_to(cv, bx + fx, by);
-            }
-            rbs_canvas_stroke(cv);
-            rbs_canvas_set_dash(cv, NULL, 0, 0);
-        }
         const double *v = wf->v + kk * wf->nb;
         /* area under the trace: background */
         poly pl = {.cv = cv};
@@ -1580,13 +1563,49 @@ static int wf_axes(rbs_canvas *cv, double x, const rbs_waterfall *wf, const wf_g
         if ((st = rbs_plot_text(cv, x + PAD, Y0 - H / 2, full, RBS_PLOT_LABEL_PT, 0.5, 0, M_PI / 2, INK, NULL, err)))
             return st;
     }
-    /* order labels at the back end of each order line */
+    return RBS_OK;
+}
+
+/* Order lines in front of the traces: dashed along the floor from the front edge to the back edge, so an
+ * order can be read at every depth, with tick marks on both edges and the label above the back end, in
+ * the top margin (above every trace, whose heights are clipped at the scale's top). */
+static int wf_orders(rbs_canvas *cv, double x, double y, double w, double h, const rbs_waterfall *wf,
+                     const wf_geom *g, rbs_error *err)
+{
+    const double ox = g->ox, oy = g->oy, W = g->W, H = g->H, X0 = g->X0, Y0 = g->Y0, xspan = g->xspan;
+    const rbs_rgb oc = {0.30, 0.30, 0.30};
+    rbs_canvas_save(cv);
+    rbs_canvas_rectangle(cv, x, y, w, h);
+    rbs_canvas_clip(cv);
+    rbs_canvas_set_line_width(cv, 0.6);
+    double dsh[2] = {2.5, 1.5};
+    rbs_canvas_set_dash(cv, dsh, 2, 0);
+    set_rgb(cv, oc, 1.0);
+    for (size_t o = 0; o < wf->n_orders; o++) {
+        double fx = (wf->order_x[o] - wf->x0) / xspan * W;
+        if (fx < 0 || fx > W)
+            continue;
+        rbs_canvas_move_to(cv, X0 + fx, Y0);
+        rbs_canvas_line_to(cv, X0 + ox + fx, Y0 - oy);
+    }
+    rbs_canvas_stroke(cv);
+    rbs_canvas_set_dash(cv, NULL, 0, 0);
+    for (size_t o = 0; o < wf->n_orders; o++) {
+        double fx = (wf->order_x[o] - wf->x0) / xspan * W;
+        if (fx < 0 || fx > W)
+            continue;
+        rbs_canvas_move_to(cv, X0 + ox + fx, Y0 - oy);
+        rbs_canvas_line_to(cv, X0 + ox + fx, Y0 - oy + TICK_LEN);
+    }
+    rbs_canvas_stroke(cv);
+    rbs_canvas_restore(cv);
     for (size_t o = 0; o < wf->n_orders; o++) {
         double fx = (wf->order_x[o] - wf->x0) / xspan * W;
         if (fx < 0 || fx > W || !wf->order_label)
             continue;
-        if ((st = rbs_plot_text(cv, X0 + ox + fx, Y0 - oy - 1, wf->order_label[o], RBS_PLOT_TICK_PT, 0.5, 1, 0,
-                                (rbs_rgb){0.35, 0.35, 0.35}, NULL, err)))
+        int st = rbs_plot_text(cv, X0 + ox + fx, Y0 - oy - H - 1, wf->order_label[o], RBS_PLOT_TICK_PT, 0.5, 1, 0, oc,
+                               NULL, err);
+        if (st)
             return st;
     }
     return RBS_OK;
@@ -1602,6 +1621,8 @@ int rbs_plot_waterfall(rbs_canvas *cv, double x, double y, double w, double h, c
     if (st != RBS_OK)
         return st;
     wf_traces(cv, x, y, w, h, wf, &g);
+    if ((st = wf_orders(cv, x, y, w, h, wf, &g, err)))
+        return st;
     if ((st = wf_axes(cv, x, wf, &g, err)))
         return st;
     return rbs_plot_check(cv, "waterfall", err);
