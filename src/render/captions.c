@@ -129,6 +129,16 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
                  "decrement of each mode with the zero line; dashed vertical lines: the threshold speed where the "
                  "least stable mode crosses δ = 0.");
         break;
+    case RBS_FIG_WHIRL:
+        snprintf(what, sizeof what,
+                 "Whirl tracked against speed: the dominant sub-synchronous line (the largest spectrum line "
+                 "between 0.05× and 0.9×) of (a) the disk Y1/C and (b) the journal Y2/c as an order f/f_rot, "
+                 "VP solid blue with filled markers, traditional dashed orange with open markers, shown only "
+                 "where it is significant (at least 5 %% of the 1× component and at least 1e-3 clearance); "
+                 "thin lines: each method's least-stable mode ω_d/Ω; dashed: 0.5×. Order resolution: "
+                 "%.3g.",
+                 r->spectrum_order_step);
+        break;
     case RBS_FIG_EVENTS:
         snprintf(what, sizeof what, "Events of both methods [rad/s]%s.",
                  rbs_fig_events_paper_variant(r) ? " with the paper's Table 2 as a reference" : "");

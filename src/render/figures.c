@@ -14,6 +14,7 @@
 #include "rbs/fig_speed.h"
 #include "rbs/fig_stability.h"
 #include "rbs/fig_surfaces.h"
+#include "rbs/fig_whirl.h"
 
 typedef struct entry {
     const rbs_figure_kind *kind;
