@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# End-to-end tests of honest figures on the committed fixture tests/data/results-small.json: the VP and
+# traditional bifurcation maps and cascades share their axes (same tick labels by pdftotext), the whirl
+# figure exists with its panels and caption, the spectrum map's caption names the least-stable mode, and
+# PNG exports carry their resolution (a pHYs chunk with a valid CRC, parsed by python3's zlib).
+. "$(dirname "$0")/e2e_lib.sh"
+cd "$TOP" || exit 1
+FX=tests/data/results-small.json
+export SOURCE_DATE_EPOCH=1700000000
+
+expect_exit 0 "figures --format pdf" "$RBS" figures "$FX" --format pdf -o "$T/pdf"
+# numbers of the axes, sorted (tick labels; the title words are the same apart from the method)
+# (horizontal words only: the event lines' labels are rotated and differ between the methods by design)
+ticks() {
+    pdftotext -bbox "$1" - 2>/dev/null | python3 -c '
+import re, sys
+out = []
+for m in re.finditer(r"<word xMin=\"([0-9.]+)\" yMin=\"([0-9.]+)\" xMax=\"([0-9.]+)\" yMax=\"([0-9.]+)\">([^<]*)</word>", sys.stdin.read()):
+    x0, y0, x1, y1 = map(float, m.groups()[:4])
+    if x1 - x0 >= y1 - y0 and re.fullmatch(r"[\u2212-]?[0-9]+(\.[0-9]+)?", m.group(5)):
+        out.append(m.group(5))
+print(" ".join(sorted(out)))'
+}
+for fig in bifurcation cascade-y1 cascade-y2; do
+    a=$T/pdf/$fig-vp.pdf b=$T/pdf/$fig-traditional.pdf
+    if [ -f "$a" ] && [ -f "$b" ]; then
+        ta=$(ticks "$a") tb=$(ticks "$b")
+        [ -n "$ta" ] && [ "$ta" = "$tb" ] && ok "$fig: VP and traditional on the same axes ($(echo "$ta" | wc -w) tick labels)" \
+            || nok "$fig: tick labels differ: VP '$ta' / traditional '$tb'"
+    else
+        nok "$fig: $a or $b missing"
+    fi
+done
+
+# the whirl figure: both panels, its legend, and a caption with its significance rule
+if [ -f "$T/pdf/whirl.pdf" ]; then
+    pdftotext "$T/pdf/whirl.pdf" "$T/whirl.txt" 2>/dev/null
+    grep -q "dominant sub-synchronous" "$T/whirl.txt" && grep -q "least-stable mode" "$T/whirl.txt" \
+        && grep -q "journal" "$T/whirl.txt" && ok "whirl figure has its panels and legend" || nok "whirl figure text: $(head -c 300 "$T/whirl.txt")"
+else
+    nok "no whirl figure among the exports: $(ls "$T/pdf" | tr '\n' ' ')"
+fi
+"$RBS" figures "$FX" --list >"$T/list.txt" 2>&1
+grep -q "whirl" "$T/list.txt" && ok "figures --list names the whirl figure" || nok "figures --list: $(head -c 300 "$T/list.txt")"
+grep -q "templates\|whirl" templates/design-review.tmpl && grep -q "^figure whirl" templates/design-review.tmpl \
+    && ok "the design review includes the whirl figure" || nok "design-review.tmpl has no 'figure whirl'"
+expect_exit 0 "render design-review" "$RBS" render "$FX" -o "$T/r.pdf"
+pdftotext "$T/r.pdf" "$T/r.txt" 2>/dev/null
+tr '\n' ' ' <"$T/r.txt" | grep -q "least-stable mode (smallest log decrement)" && ok "spectrum-map caption names the least-stable mode" \
+    || nok "spectrum-map caption does not name the least-stable mode"
+tr '\n' ' ' <"$T/r.txt" | grep -q "Whirl tracked against speed" && ok "the report has the whirl figure's caption" \
+    || nok "the report has no whirl caption"
+
+# PNG resolution: pHYs right after IHDR, pixels per metre = dpi / 0.0254, unit metre, valid CRC
+expect_exit 0 "figures --format png --dpi 137" "$RBS" figures "$FX" --format png --dpi 137 -o "$T/png"
+png=$T/png/amplitude.png
+if python3 - "$png" 137 >"$T/phys.txt" 2>&1 <<'PY'
+import struct, sys, zlib
+data = open(sys.argv[1], "rb").read()
+dpi = float(sys.argv[2])
+assert data[:8] == b"\x89PNG\r\n\x1a\n", "signature"
+pos, chunks = 8, []
+while pos < len(data):
+    n, = struct.unpack(">I", data[pos:pos + 4])
+    typ = data[pos + 4:pos + 8]
+    body = data[pos + 8:pos + 8 + n]
+    crc, = struct.unpack(">I", data[pos + 8 + n:pos + 12 + n])
+    assert zlib.crc32(typ + body) & 0xffffffff == crc, "bad CRC in %r" % typ
+    chunks.append((typ, body))
+    pos += 12 + n
+names = [c[0] for c in chunks]
+assert names[0] == b"IHDR" and names[-1] == b"IEND", names
+assert names.count(b"pHYs") == 1 and names.index(b"pHYs") < names.index(b"IDAT"), names
+x, y, unit = struct.unpack(">IIB", chunks[names.index(b"pHYs")][1])
+want = round(dpi / 0.0254)
+assert x == y == want and unit == 1, (x, y, unit, want)
+print("pHYs %d px/m = %.2f dpi" % (x, x * 0.0254))
+PY
+then ok "PNG carries its resolution: $(cat "$T/phys.txt")"; else nok "PNG pHYs: $(tail -3 "$T/phys.txt")"; fi
+if command -v identify >/dev/null 2>&1; then
+    d=$(identify -units PixelsPerInch -format '%x' "$png" 2>/dev/null)
+    case $d in 137*|136.9*) ok "identify reports $d dpi" ;; *) nok "identify reports '$d', expected 137" ;; esac
+fi
