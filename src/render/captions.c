@@ -10,6 +10,7 @@
 
 #include "rbs/fig_events.h"
 #include "rbs/fig_speed.h"
+#include "rbs/fig_stability.h"
 #include "rbs/figkit.h"
 #include "rbs/model.h"
 #include "rbs/sim.h"
@@ -121,14 +122,36 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
                  r->loo_max[0], r->loo_rms[1], r->loo_max[1], r->loo_rms[2], r->loo_max[2], tr);
         break;
     }
-    case RBS_FIG_CAMPBELL:
+    case RBS_FIG_CAMPBELL: {
+        char cross[700] = "";
+        size_t used = 0;
+        for (int k = 0; k < 2; k++) {
+            static const int MO[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
+            rbs_stability_crossing c[16];
+            size_t nc = rbs_fig_stability_crossings(rbs_figkit_method(r, MO[k]), c, 16);
+            if (!rbs_figkit_method(r, MO[k]) || !r->methods[MO[k]].modes)
+                continue;
+            used += (size_t)snprintf(cross + used, used < sizeof cross ? sizeof cross - used : 0, " %s: %s",
+                                     rbs_figkit_method_label(MO[k]), nc ? "" : "no crossing.");
+            for (size_t i = 0; i < nc && i < 16 && used < sizeof cross; i++) {
+                char sp[32];
+                rbs_figkit_fmt_speed(sp, sizeof sp, c[i].speed);
+                used += (size_t)snprintf(cross + used, sizeof cross - used, "%smode %d at %s rad/s (ω_d ≈ %.0f rad/s, %s)%s",
+                                         i ? "; " : "", c[i].mode, sp, c[i].wd,
+                                         c[i].destabilising ? "becomes unstable" : "becomes stable again",
+                                         i + 1 == nc || i + 1 == 16 ? "." : "");
+            }
+        }
         snprintf(what, sizeof what,
                  "Linear stability of the model linearised at the static equilibrium at each speed: (a) damped "
                  "natural frequencies ω_d against speed coloured by log decrement δ (VP filled circles, "
-                 "traditional open squares, unstable modes ringed), with the 1× and 0.5× lines; (b) log "
-                 "decrement of each mode with the zero line; dashed vertical lines: the threshold speed where the "
-                 "least stable mode crosses δ = 0.");
+                 "traditional open squares drawn on top, unstable modes ringed), with the 1× and 0.5× lines, "
+                 "modes numbered at their right end; (b) log decrement of each mode with the zero line, every "
+                 "crossing of δ = 0 ringed; dashed vertical lines: the threshold speed where the first mode "
+                 "crosses δ = 0 (named in the legend). Crossings of δ = 0:%s",
+                 cross);
         break;
+    }
     case RBS_FIG_WHIRL:
         snprintf(what, sizeof what,
                  "Whirl tracked against speed: the dominant sub-synchronous line (the largest spectrum line "

@@ -2,7 +2,13 @@
  *
  * Method: (a) damped natural frequencies against speed coloured by log decrement (viridis), unstable
  * modes ringed red, 1× and 0.5× order lines; (b) the log decrement of each of the first six modes with
- * the zero line; dashed vertical lines at the linear stability threshold of each method.
+ * the zero line; dashed vertical lines at the linear stability threshold of each method, named in the
+ * legend (a free corner) rather than labelled over the data. VP is drawn first and the traditional
+ * model's open squares as rings on top, so neither hides the other. Modes are numbered at their right
+ * end (mode 1 = lowest frequency at the top speed). Every crossing of δ = 0 of every mode is found by
+ * following each mode from one speed to the next (nearest in frequency and log decrement, so a
+ * frequency sort that swaps two modes is not taken for a crossing), interpolated linearly, marked in (b)
+ * and listed in the caption (rbs_fig_stability_crossings).
  * References: API 684 (Campbell / stability practice); PLOTS.md. */
 #include "rbs/fig_stability.h"
 
@@ -51,7 +57,50 @@ static ranges campbell_ranges(const rbs_results *r)
     return (ranges){slo, shi, wmax, dlo, dhi};
 }
 
-/* Dashed vertical lines at each method's linear stability threshold, labelled or not. */
+size_t rbs_fig_stability_crossings(const rbs_method_result *m, rbs_stability_crossing *out, size_t cap)
+{
+    size_t n = 0;
+    if (!m || !m->modes)
+        return 0;
+    for (size_t i = 0; i + 1 < m->n_speeds; i++) {
+        const rbs_modes *a = &m->modes[i], *b = &m->modes[i + 1];
+        double sa = isfinite(a->speed) ? a->speed : m->speeds[i].speed;
+        double sb = isfinite(b->speed) ? b->speed : m->speeds[i + 1].speed;
+        size_t na = a->n < 6 ? a->n : 6, nb = b->n < 6 ? b->n : 6;
+        for (size_t j = 0; j < na; j++) {
+            double wa = a->wd[j], da = a->logdec[j];
+            if (!isfinite(wa) || !isfinite(da) || !(wa > 0))
+                continue;
+            size_t best = nb;
+            double bd = INFINITY;
+            for (size_t k = 0; k < nb; k++) {
+                if (!isfinite(b->wd[k]) || !isfinite(b->logdec[k]))
+                    continue;
+                double dist = fabs(b->wd[k] - wa) / wa + fabs(b->logdec[k] - da);
+                if (dist < bd) {
+                    bd = dist;
+                    best = k;
+                }
+            }
+            if (best == nb)
+                continue;
+            double db = b->logdec[best];
+            if ((da >= 0) == (db >= 0))
+                continue;
+            if (n < cap) {
+                double t = da / (da - db);
+                out[n].speed = sa + t * (sb - sa);
+                out[n].wd = wa + t * (b->wd[best] - wa);
+                out[n].destabilising = da >= 0;
+                out[n].mode = (int)j + 1;
+            }
+            n++;
+        }
+    }
+    return n;
+}
+
+/* Dashed vertical lines at each method's linear stability threshold (named in the legend). */
 static int threshold_lines(rbs_axes *ax, const rbs_results *r, int labelled, rbs_error *err)
 {
     for (int k = 0; k < 2; k++) {
@@ -65,8 +114,50 @@ static int threshold_lines(rbs_axes *ax, const rbs_results *r, int labelled, rbs
         char lab[64], sp[32];
         rbs_figkit_fmt_speed(sp, sizeof sp, v);
         snprintf(lab, sizeof lab, "threshold %s", sp);
-        RBS_FIGKIT_TRY(rbs_plot_vline(ax, v, labelled ? lab : NULL, rbs_figkit_method_color(method), 1,
-                                      labelled && method != RBS_METHOD_VP ? 0.45 : 0.0, err));
+        (void)labelled;
+        RBS_FIGKIT_TRY(rbs_plot_vline(ax, v, NULL, rbs_figkit_method_color(method), 1, 0.0, err));
+    }
+    return RBS_OK;
+}
+
+/* "mode j" at the right end of each VP mode (the traditional one when VP has no modes): frequency
+ * (logdec = 0) or log decrement (logdec = 1) at the top speed, inside the plot, left of the last point;
+ * labels that would collide with one placed before are moved down. */
+static int mode_labels(rbs_axes *ax, const rbs_results *r, int logdec, rbs_error *err)
+{
+    const rbs_method_result *m = rbs_figkit_method(r, RBS_METHOD_VP);
+    if (!m || !m->modes || !m->n_speeds)
+        m = rbs_figkit_method(r, RBS_METHOD_TRAD);
+    if (!m || !m->modes || !m->n_speeds)
+        return RBS_OK;
+    size_t last = m->n_speeds - 1;
+    const rbs_modes *md = &m->modes[last];
+    double sp = isfinite(md->speed) ? md->speed : m->speeds[last].speed;
+    double Ys[6];
+    size_t js[6], nu = 0;
+    for (size_t j = 0; j < md->n && j < 6; j++) {
+        double v = logdec ? md->logdec[j] : md->wd[j];
+        if (!isfinite(v) || v < ax->y.min || v > ax->y.max)
+            continue;
+        /* insertion by page position (top first) */
+        double Y = rbs_plot_py(ax, v) - 3;
+        size_t u = nu++;
+        for (; u > 0 && Ys[u - 1] > Y; u--) {
+            Ys[u] = Ys[u - 1];
+            js[u] = js[u - 1];
+        }
+        Ys[u] = Y;
+        js[u] = j;
+    }
+    const double gap = 1.45 * RBS_PLOT_TICK_PT;
+    for (size_t u = 1; u < nu; u++) /* stacked downwards, a line apart */
+        if (Ys[u] < Ys[u - 1] + gap)
+            Ys[u] = Ys[u - 1] + gap;
+    for (size_t u = 0; u < nu; u++) {
+        char lab[16];
+        snprintf(lab, sizeof lab, "mode %zu", js[u] + 1);
+        RBS_FIGKIT_TRY(rbs_plot_text(ax->cv, rbs_plot_px(ax, sp) - 6, Ys[u], lab, RBS_PLOT_TICK_PT, 1, 1, 0,
+                                     RBS_FIGKIT_INK, NULL, err));
     }
     return RBS_OK;
 }
@@ -95,8 +186,8 @@ static int panel_frequencies(rbs_canvas *cv, double x, double y, double w, doubl
     }
     rbs_plot_nice_range(&cl, &ch);
     rbs_plot_clip(&ax);
-    for (int k = 0; k < 2; k++) {
-        int method = RBS_FIGKIT_DRAW_ORDER[k];
+    for (int k = 0; k < 2; k++) { /* VP first, the traditional open squares as rings on top */
+        int method = RBS_FIGKIT_DRAW_ORDER[1 - k];
         const rbs_method_result *m = rbs_figkit_method(r, method);
         if (!m || !m->modes)
             continue;
@@ -109,8 +200,9 @@ static int panel_frequencies(rbs_canvas *cv, double x, double y, double w, doubl
                 s.color = rbs_plot_viridis((ld - cl) / (ch - cl));
                 s.marker_size = 3.4;
                 if (method == RBS_METHOD_TRAD) {
-                    s.filled = 0;
+                    s.filled = -1;
                     s.marker = RBS_MARK_SQUARE;
+                    s.marker_size = 4.2;
                 }
                 rbs_plot_scatter(&ax, &sp, &wd, 1, 1, &s);
                 if (ld < 0) { /* unstable mode: a red ring */
@@ -129,9 +221,25 @@ static int panel_frequencies(rbs_canvas *cv, double x, double y, double w, doubl
                           1, 0, 0, RBS_FIGKIT_MUTED, NULL, err));
     }
     RBS_FIGKIT_TRY(threshold_lines(&ax, r, 1, err));
+    RBS_FIGKIT_TRY(mode_labels(&ax, r, 0, err));
     {
-        const char *labels[3] = {"VP (filled circles)", "traditional (open squares)", "δ &lt; 0: unstable"};
-        rbs_series_style ls[3];
+        const char *labels[5] = {"VP (filled circles)", "traditional (open squares)", "δ &lt; 0: unstable"};
+        rbs_series_style ls[5];
+        size_t nl = 3;
+        char tl[2][64];
+        for (int k = 0; k < 2; k++) {
+            static const int MO[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
+            const rbs_method_result *m = rbs_figkit_method(r, MO[k]);
+            double v = m ? m->events[RBS_EV_STABILITY].value : NAN;
+            if (!isfinite(v))
+                continue;
+            char sp[32];
+            rbs_figkit_fmt_speed(sp, sizeof sp, v);
+            snprintf(tl[k], sizeof tl[k], "%s threshold %s rad/s", rbs_figkit_method_label(MO[k]), sp);
+            labels[nl] = tl[k];
+            ls[nl] = (rbs_series_style){rbs_figkit_method_color(MO[k]), 0.8, 1, RBS_MARK_NONE, 0, 0, 1.0};
+            nl++;
+        }
         ls[0] = rbs_figkit_method_style(RBS_METHOD_VP);
         ls[0].line_width = 0;
         ls[0].color = RBS_FIGKIT_INK;
@@ -139,7 +247,7 @@ static int panel_frequencies(rbs_canvas *cv, double x, double y, double w, doubl
         ls[1].line_width = 0;
         ls[1].color = RBS_FIGKIT_INK;
         ls[2] = (rbs_series_style){{0.8, 0, 0}, 0, 0, RBS_MARK_CIRCLE, -1, 5.2, 1.0};
-        RBS_FIGKIT_TRY(rbs_plot_legend(&ax, labels, ls, 3, 1, err));
+        RBS_FIGKIT_TRY(rbs_plot_legend(&ax, labels, ls, nl, 1, err));
     }
     RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
     RBS_FIGKIT_TRY(rbs_plot_colorbar(cv, x + w - cbw + 6, ax.plot.y, cbw - 6, ax.plot.h, cl, ch, 0, "log decrement δ", err));
@@ -163,13 +271,17 @@ static int panel_logdec(rbs_canvas *cv, double x, double y, double w, double h, 
     rbs_plot_axes_grid(&bx);
     rbs_plot_ray(&bx, 0.0, RBS_FIGKIT_INK, 0.8, 0);
     rbs_plot_clip(&bx);
-    for (int k = 0; k < 2; k++) {
-        int method = RBS_FIGKIT_DRAW_ORDER[k];
+    for (int k = 0; k < 2; k++) { /* VP first, the traditional open squares as rings on top */
+        int method = RBS_FIGKIT_DRAW_ORDER[1 - k];
         const rbs_method_result *m = rbs_figkit_method(r, method);
         if (!m || !m->modes)
             continue;
         rbs_series_style s = rbs_figkit_method_style(method);
         s.marker_size = 2.8;
+        if (method == RBS_METHOD_TRAD) {
+            s.filled = -1;
+            s.marker_size = 3.6;
+        }
         for (size_t j = 0; j < 6; j++) {
             double *sx = malloc(m->n_speeds * sizeof *sx), *ld = malloc(m->n_speeds * sizeof *ld);
             if (!sx || !ld) {
@@ -193,13 +305,27 @@ static int panel_logdec(rbs_canvas *cv, double x, double y, double w, double h, 
             free(ld);
         }
     }
+    /* every crossing of δ = 0: a ring on the zero line */
+    for (int k = 0; k < 2; k++) {
+        const rbs_method_result *m = rbs_figkit_method(r, k);
+        rbs_stability_crossing c[32];
+        size_t nc = rbs_fig_stability_crossings(m, c, 32);
+        for (size_t i = 0; i < nc && i < 32; i++) {
+            double zero = 0;
+            rbs_series_style u = {rbs_figkit_method_color(k), 0, 0, RBS_MARK_CIRCLE, -1, 7.0, 1.0};
+            rbs_plot_scatter(&bx, &c[i].speed, &zero, 1, 1, &u);
+        }
+    }
     rbs_plot_unclip(&bx);
     RBS_FIGKIT_TRY(threshold_lines(&bx, r, 0, err));
+    RBS_FIGKIT_TRY(mode_labels(&bx, r, 1, err));
     {
-        const char *labels[2] = {"VP", "traditional"};
-        rbs_series_style ls[2] = {rbs_figkit_method_style(RBS_METHOD_VP), rbs_figkit_method_style(RBS_METHOD_TRAD)};
+        const char *labels[3] = {"VP", "traditional", "crossing of δ = 0"};
+        rbs_series_style ls[3] = {rbs_figkit_method_style(RBS_METHOD_VP), rbs_figkit_method_style(RBS_METHOD_TRAD),
+                                  {RBS_FIGKIT_INK, 0, 0, RBS_MARK_CIRCLE, -1, 7.0, 1.0}};
         ls[0].line_width = ls[1].line_width = 0;
-        RBS_FIGKIT_TRY(rbs_plot_legend(&bx, labels, ls, 2, 0, err));
+        ls[1].filled = -1;
+        RBS_FIGKIT_TRY(rbs_plot_legend(&bx, labels, ls, 3, 0, err));
     }
     RBS_FIGKIT_TRY(rbs_plot_axes_frame(&bx, err));
     return RBS_OK;
