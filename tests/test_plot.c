@@ -20,6 +20,8 @@
 #include "rbs/captions.h"
 #include "rbs/export.h"
 #include "rbs/fig_spectra.h"
+#include "rbs/fig_stability.h"
+#include "rbs/fig_whirl.h"
 #include "rbs/figures.h"
 #include "rbs/model.h"
 #include "rbs/plot.h"
@@ -317,8 +319,8 @@ static void test_expand_names(void **state)
         words++;
         p += k + (p[k] == ' ');
     }
-    assert_int_equal(words, 22);
-    assert_int_equal(RBS_NFIGKINDS, 8);
+    assert_int_equal(words, 23); /* + whirl */
+    assert_int_equal(RBS_NFIGKINDS, 9);
     /* a method that was not run has no figures */
     r->methods[RBS_METHOD_TRAD].present = 0;
     n = 0;
@@ -628,6 +630,100 @@ static void test_png_resolution(void **state)
     rbs_results_free(r);
 }
 
+/* δ = 0 crossings: every mode that changes sign between two speeds is found, at the linearly
+ * interpolated speed, including a second crossing at a higher speed; two modes that swap places in the
+ * stored (frequency) order without changing sign are not taken for a crossing. */
+static void test_stability_crossings(void **state)
+{
+    (void)state;
+    enum { NS = 5 };
+    rbs_modes md[NS];
+    rbs_speed_result sp[NS];
+    memset(md, 0, sizeof md);
+    memset(sp, 0, sizeof sp);
+    /* mode A ~300 rad/s: δ 0.6, 0.2, -0.2, -0.6, -1.0 (crosses at 705.5 between 683 and 728);
+     * mode B rises 250 -> 330 rad/s and stays at δ = 2.9 (swaps places with A in frequency order);
+     * mode C ~650 rad/s: δ 1.1, 0.7, 0.3, 0.1, -0.3 (crosses at 818 + 45/4 = 829.25). */
+    const double S[NS] = {683.0, 728.0, 773.0, 818.0, 863.0};
+    const double dA[NS] = {0.6, 0.2, -0.2, -0.6, -1.0}, wA[NS] = {301.3, 302.1, 302.8, 303.4, 304.0};
+    const double wB[NS] = {250.0, 280.0, 310.0, 320.0, 330.0};
+    const double dC[NS] = {1.1, 0.7, 0.3, 0.1, -0.3}, wC[NS] = {641.7, 645.2, 648.8, 652.3, 655.9};
+    for (size_t i = 0; i < NS; i++) {
+        md[i].speed = S[i];
+        sp[i].speed = S[i];
+        md[i].n = 3;
+        /* stored in frequency order */
+        int a_first = wA[i] < wB[i];
+        md[i].wd[a_first ? 0 : 1] = wA[i];
+        md[i].logdec[a_first ? 0 : 1] = dA[i];
+        md[i].wd[a_first ? 1 : 0] = wB[i];
+        md[i].logdec[a_first ? 1 : 0] = 2.9;
+        md[i].wd[2] = wC[i];
+        md[i].logdec[2] = dC[i];
+    }
+    rbs_method_result m;
+    memset(&m, 0, sizeof m);
+    m.present = 1;
+    m.n_speeds = NS;
+    m.speeds = sp;
+    m.modes = md;
+    rbs_stability_crossing c[8];
+    size_t n = rbs_fig_stability_crossings(&m, c, 8);
+    assert_int_equal(n, 2);
+    int ia = c[0].speed < c[1].speed ? 0 : 1, ic = 1 - ia;
+    /* A: 0.2 at 728, -0.2 at 773 -> 750.5 */
+    assert_true(fabs(c[ia].speed - 750.5) < 1e-9);
+    assert_true(c[ia].destabilising);
+    assert_true(fabs(c[ia].wd - 0.5 * (302.1 + 302.8)) < 1e-9);
+    /* C: 0.1 at 818, -0.3 at 863 -> 818 + 45/4 */
+    assert_true(fabs(c[ic].speed - (818.0 + 45.0 / 4.0)) < 1e-9);
+    assert_int_equal(c[ic].mode, 3);
+    assert_int_equal(rbs_fig_stability_crossings(&m, c, 1), 2); /* the count even when cap is smaller */
+    assert_int_equal(rbs_fig_stability_crossings(NULL, c, 8), 0);
+}
+
+/* The whirl ratio: the largest line strictly between 0.05× and 0.9×, only when significant. */
+static void test_whirl_ratio(void **state)
+{
+    (void)state;
+    enum { NB = 301 };
+    double y1[NB], y2[NB];
+    const double step = 0.01;
+    for (size_t b = 0; b < NB; b++) {
+        y1[b] = 1e-5;
+        y2[b] = 1e-5;
+    }
+    y1[2] = 0.9;      /* 0.02×: the DC / leakage end, ignored */
+    y1[37] = 0.0437;  /* 0.37×: the whirl */
+    y1[51] = 0.0211;  /* 0.51×: a smaller line */
+    y1[95] = 0.5;     /* 0.95×: not sub-synchronous */
+    y1[100] = 0.613;
+    y2[41] = 0.0241;  /* 3.9 % of the 1×: not significant */
+    y2[100] = 0.618;
+    rbs_speed_result s;
+    memset(&s, 0, sizeof s);
+    s.n_spectrum = NB;
+    s.spectrum_y1 = y1;
+    s.spectrum_y2 = y2;
+    s.comp1x[0] = 0.613;
+    s.comp1x[1] = 0.618;
+    double a = 0;
+    assert_true(fabs(rbs_fig_whirl_ratio(&s, 0, step, &a) - 0.37) < 1e-12);
+    assert_true(fabs(a - 0.0437) < 1e-15);
+    assert_true(isnan(rbs_fig_whirl_ratio(&s, 1, step, &a)));
+    assert_true(isnan(a));
+    y2[41] = 0.0312; /* 5.05 % of the 1×: significant */
+    assert_true(fabs(rbs_fig_whirl_ratio(&s, 1, step, NULL) - 0.41) < 1e-12);
+    s.comp1x[1] = NAN; /* the 1× from the spectrum instead */
+    assert_true(fabs(rbs_fig_whirl_ratio(&s, 1, step, NULL) - 0.41) < 1e-12);
+    s.comp1x[0] = 1e-4;
+    y1[37] = 9e-4; /* below 1e-3 clearance: not significant even with a tiny 1× */
+    y1[51] = 8e-4;
+    assert_true(isnan(rbs_fig_whirl_ratio(&s, 0, step, NULL)));
+    assert_true(isnan(rbs_fig_whirl_ratio(NULL, 0, step, NULL)));
+    assert_true(isnan(rbs_fig_whirl_ratio(&s, 0, 0, NULL)));
+}
+
 /* Under AddressSanitizer: fontconfig (behind pango's default font map) keeps process-wide caches that
  * are never freed; they are not leaks of rbsreport. */
 const char *__lsan_default_suppressions(void);
@@ -646,7 +742,8 @@ int main(void)
         cmocka_unit_test(test_waterfall_hidden_lines), cmocka_unit_test(test_errors_mapped),
         cmocka_unit_test(test_export),
         cmocka_unit_test(test_waterfall_orders_in_front), cmocka_unit_test(test_least_stable_mode),
-        cmocka_unit_test(test_png_resolution),
+        cmocka_unit_test(test_png_resolution),    cmocka_unit_test(test_stability_crossings),
+        cmocka_unit_test(test_whirl_ratio),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
