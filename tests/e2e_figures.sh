@@ -81,3 +81,41 @@ if command -v identify >/dev/null 2>&1; then
     d=$(identify -units PixelsPerInch -format '%x' "$png" 2>/dev/null)
     case $d in 137*|136.9*) ok "identify reports $d dpi" ;; *) nok "identify reports '$d', expected 137" ;; esac
 fi
+
+# Campbell: every speed interval where the least log decrement over all modes changes sign (derived here
+# from results.json, independently of the figure code) has a crossing listed in the caption, near that
+# interval; the threshold names are horizontal words (the legend), not rotated labels over the data.
+tr '\n' ' ' <"$T/r.txt" | grep -o "Crossings of δ = 0:[^()]*([^)]*)[^C]*" | head -1 >"$T/cross.txt"
+if python3 - "$FX" "$T/cross.txt" >"$T/cross.out" 2>&1 <<'PY'
+import json, re, sys
+d = json.load(open(sys.argv[1]))
+cap = open(sys.argv[2]).read()
+assert cap.startswith("Crossings of δ = 0:"), "no crossing list in the Campbell caption: %r" % cap[:200]
+label = {"vp": "VP", "traditional": "traditional"}
+parts = re.split(r"\b(VP|traditional): ", cap)
+listed = {parts[i]: [float(v) for v in re.findall(r"mode \d+ at ([0-9.]+) rad/s", parts[i + 1])]
+          for i in range(1, len(parts) - 1, 2)}
+total = 0
+for key, m in d["methods"].items():
+    md = m.get("modes") or []
+    lo = [min(x["logdec"]) if x["logdec"] else None for x in md]
+    for i in range(len(lo) - 1):
+        if lo[i] is None or lo[i + 1] is None or (lo[i] >= 0) == (lo[i + 1] >= 0):
+            continue
+        a, b = md[i]["speed"], md[i + 1]["speed"]
+        got = listed.get(label[key], [])
+        assert any(a - 1e-6 <= s <= b + 1e-6 for s in got), "%s: sign change of min δ in [%g, %g] not listed in %s" % (key, a, b, got)
+        total += 1
+assert total >= 1, "fixture has no crossing"
+print("%d sign changes of the least log decrement, each listed" % total)
+PY
+then ok "Campbell caption lists the δ = 0 crossings: $(cat "$T/cross.out")"; else nok "Campbell crossings: $(tail -2 "$T/cross.out")"; fi
+expect_exit 0 "figures campbell as pdf" "$RBS" figures "$FX" --format pdf -o "$T/pdf"
+if pdftotext -bbox "$T/pdf/campbell.pdf" - 2>/dev/null | python3 -c '
+import re, sys
+words = [(float(a), float(b), float(c), float(d2), w) for a, b, c, d2, w in re.findall(r"<word xMin=\"([0-9.]+)\" yMin=\"([0-9.]+)\" xMax=\"([0-9.]+)\" yMax=\"([0-9.]+)\">([^<]*)</word>", sys.stdin.read())]
+th = [w for w in words if w[4] == "threshold"]
+modes = [w for w in words if w[4] == "mode"]
+assert th and all(w[2] - w[0] > w[3] - w[1] for w in th), th
+assert len(modes) >= 2, "no mode labels"
+'; then ok "Campbell: threshold names horizontal (legend), modes labelled"; else nok "Campbell: threshold labels rotated over the data or modes unlabelled"; fi
