@@ -87,10 +87,12 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
             rbs_figkit_fmt_speed(sp, sizeof sp, H->speed);
         const char *motion = "";
         int period = 0;
+        size_t revs = 0;
         if (m && H) {
             const rbs_speed_result *s = &m->speeds[rbs_figkit_nearest_speed(m, H->speed)];
             motion = rbs_motion_name(s->motion);
             period = s->motion == RBS_MOTION_PERIODN ? s->period : 0;
+            revs = rbs_fig_speed_history_revs(H, s);
         }
         char mot[64];
         if (period)
@@ -99,12 +101,14 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
             snprintf(mot, sizeof mot, "%s", motion);
         snprintf(what, sizeof what,
                  "Ω = %s rad/s (%.0f rpm; %s), %s method, motion classified %s: (a, b) time histories of y1, y2 "
-                 "over the last %zu stored revolutions (from revolution %u) with once-per-revolution marks; "
-                 "(c, g) orbits with the clearance circle (r = 1), keyphasor dots, static equilibrium (red +) and "
-                 "the direction of precession; (d, h) phase portraits y–ẏ (ẏ = dy/d(Ωt)); (e, i) Poincaré maps; "
-                 "(f, j) amplitude spectra (cf. paper Figs 14–16).",
-                 sp, H ? H->speed * 30.0 / M_PI : 0.0, role, ml, mot,
-                 H && H->spr ? H->n / H->spr : (size_t)0, H ? H->rev0 : 0u);
+                 "over the last %zu of %zu stored revolutions (from revolution %u)%s with once-per-revolution "
+                 "marks; (c, g) orbits with keyphasor dots, static equilibrium (red +) and the direction of "
+                 "precession, inside the clearance circle (r = 1) when the orbit is large, else zoomed (marked "
+                 "\"zoomed\"; the circle is then outside the window); (d, h) phase portraits y–ẏ "
+                 "(ẏ = dy/d(Ωt)); (e, i) Poincaré maps; (f, j) amplitude spectra (cf. paper Figs 14–16).",
+                 sp, H ? H->speed * 30.0 / M_PI : 0.0, role, ml, mot, revs,
+                 H && H->spr ? H->n / H->spr : (size_t)0, H ? H->rev0 : 0u,
+                 H && H->spr && revs < H->n / H->spr ? " (fewer shown: the motion is periodic)" : "");
         break;
     }
     case RBS_FIG_SURFACES: {

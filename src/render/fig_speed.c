@@ -2,9 +2,13 @@
  * y1 and y2, and for disk and journal the orbit, phase portrait, Poincaré map and amplitude spectrum.
  *
  * Method: orbits use equal axes, the whole clearance circle when the orbit is large enough to read at
- * that scale, else a zoomed window around orbit and static equilibrium; the direction of precession is
- * the sign of the orbit's area about its mean (forward = the sense of rotation, +X to +Y). Four columns
- * at page width, two in a journal column. References: the paper Figs 14-16; PLOTS.md (orbit conventions). */
+ * that scale, else a zoomed window around orbit and static equilibrium, marked "zoomed" in the panel
+ * (the circle is then outside the window); the direction of precession is the sign of the orbit's area
+ * about its mean (forward = the sense of rotation, +X to +Y). Time histories of periodic motion show
+ * only the last rbs_fig_speed_history_revs revolutions (5 for period-1), so the waveform can be read.
+ * Panel titles that do not fit their panel fall back to a short form ("(i) Poincaré y2"); the
+ * classification label of a Poincaré map goes into the corner of the plot with fewest points under it.
+ * Four columns at page width, two in a journal column. References: the paper Figs 14-16; PLOTS.md (orbit conventions). */
 #include "rbs/fig_speed.h"
 
 #include <math.h>
@@ -117,8 +121,19 @@ static void orbit_range(const double *xs, const double *ys, size_t n, size_t str
     *yhi = cy + half;
 }
 
+/* After layout: when the title does not fit between the plot's left edge and the region's right edge,
+ * use the short form. */
+static int fit_title(rbs_axes *ax, const char *short_title, rbs_error *err)
+{
+    double tw, th;
+    RBS_FIGKIT_TRY(rbs_plot_text_size(ax->cv, ax->title, RBS_PLOT_TITLE_PT, &tw, &th, err));
+    if (short_title && tw > ax->outer.x + ax->outer.w - 3 - ax->plot.x)
+        snprintf(ax->title, sizeof ax->title, "%s", short_title);
+    return RBS_OK;
+}
+
 static int orbit_panel(rbs_canvas *cv, rbs_box bx, const rbs_results *r, const rbs_method_result *m, int method,
-                       const rbs_history *H, int journal, const char *title, rbs_error *err)
+                       const rbs_history *H, int journal, const char *title, const char *short_title, rbs_error *err)
 {
     const double *xs = H->data + (journal ? 2 : 0), *ys = H->data + (journal ? 3 : 1);
     double xlo, xhi, ylo, yhi, eq[2] = {NAN, NAN};
@@ -147,6 +162,7 @@ static int orbit_panel(rbs_canvas *cv, rbs_box bx, const rbs_results *r, const r
     rbs_plot_axes_labels(&ax, journal ? "x<sub>2</sub> = X<sub>2</sub>/c" : "x<sub>1</sub> = X<sub>1</sub>/C",
                          journal ? "y<sub>2</sub>" : "y<sub>1</sub>", title);
     RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
+    RBS_FIGKIT_TRY(fit_title(&ax, short_title, err));
     rbs_plot_axes_grid(&ax);
     rbs_plot_clip(&ax);
     /* clearance circle */
@@ -210,7 +226,7 @@ static int orbit_panel(rbs_canvas *cv, rbs_box bx, const rbs_results *r, const r
     rbs_plot_unclip(&ax);
     /* precession and scale note in the top-left corner (outside the clearance circle in the full view) */
     char note[64];
-    snprintf(note, sizeof note, "%s%s", area > 0 ? "forward" : "backward", full ? "" : ", zoom");
+    snprintf(note, sizeof note, "%s%s", area > 0 ? "forward" : "backward", full ? "" : ", zoomed");
     double nw, nh;
     RBS_FIGKIT_TRY(rbs_plot_text_size(cv, note, RBS_PLOT_TICK_PT - 1, &nw, &nh, err));
     rbs_canvas_save(cv);
@@ -224,7 +240,7 @@ static int orbit_panel(rbs_canvas *cv, rbs_box bx, const rbs_results *r, const r
 }
 
 static int phase_panel(rbs_canvas *cv, rbs_box bx, int method, const rbs_history *H, int journal, const char *title,
-                       rbs_error *err)
+                       const char *short_title, rbs_error *err)
 {
     const double *ys = H->data + (journal ? 3 : 1), *vs = H->data + (journal ? 7 : 5);
     double a = INFINITY, b = -INFINITY, c = INFINITY, d = -INFINITY;
@@ -253,6 +269,7 @@ static int phase_panel(rbs_canvas *cv, rbs_box bx, int method, const rbs_history
     rbs_plot_axes_labels(&ax, journal ? "y<sub>2</sub>" : "y<sub>1</sub>",
                          journal ? "ẏ<sub>2</sub> = dy<sub>2</sub>/d(Ωt)" : "ẏ<sub>1</sub> = dy<sub>1</sub>/d(Ωt)", title);
     RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
+    RBS_FIGKIT_TRY(fit_title(&ax, short_title, err));
     rbs_plot_axes_grid(&ax);
     rbs_plot_clip(&ax);
     rbs_series_style st = rbs_figkit_method_style(method);
@@ -264,7 +281,7 @@ static int phase_panel(rbs_canvas *cv, rbs_box bx, int method, const rbs_history
 }
 
 static int poincare_panel(rbs_canvas *cv, rbs_box bx, int method, const rbs_speed_result *s, int journal,
-                          const char *title, rbs_error *err)
+                          const char *title, const char *short_title, rbs_error *err)
 {
     int iy = journal ? 3 : 1, iv = journal ? 7 : 5;
     double a, b, c, d;
@@ -294,6 +311,7 @@ static int poincare_panel(rbs_canvas *cv, rbs_box bx, int method, const rbs_spee
     rbs_plot_axes_labels(&ax, journal ? "y<sub>2</sub>" : "y<sub>1</sub>",
                          journal ? "ẏ<sub>2</sub>" : "ẏ<sub>1</sub>", title);
     RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
+    RBS_FIGKIT_TRY(fit_title(&ax, short_title, err));
     rbs_plot_axes_grid(&ax);
     rbs_plot_clip(&ax);
     rbs_series_style st = rbs_figkit_method_style(method);
@@ -307,13 +325,37 @@ static int poincare_panel(rbs_canvas *cv, rbs_box bx, int method, const rbs_spee
         snprintf(cls, sizeof cls, "period-%d (%zu points)", s->period, s->n_poincare);
     else
         snprintf(cls, sizeof cls, "%s (%zu points)", rbs_motion_name(s->motion), s->n_poincare);
-    RBS_FIGKIT_TRY(rbs_plot_text(cv, ax.plot.x + 2, ax.plot.y + ax.plot.h - 1, cls, RBS_PLOT_TICK_PT - 0.5, 0, 1, 0, RBS_FIGKIT_INK, NULL,
-                      err));
+    /* the corner (bottom-left, top-left, bottom-right, top-right) with the fewest points under the label */
+    double lw, lh;
+    RBS_FIGKIT_TRY(rbs_plot_text_size(cv, cls, RBS_PLOT_TICK_PT - 0.5, &lw, &lh, err));
+    int bestc = 0;
+    size_t bestn = (size_t)-1;
+    for (int cn = 0; cn < 4 && bestn; cn++) {
+        int right = cn >= 2, top = cn % 2;
+        double X0 = right ? ax.plot.x + ax.plot.w - 2 - lw : ax.plot.x + 2;
+        double Y0 = top ? ax.plot.y + 1 : ax.plot.y + ax.plot.h - 1 - lh;
+        size_t cnt = 0;
+        for (size_t i = 0; i < s->n_poincare; i++) {
+            double px = rbs_plot_px(&ax, s->poincare[i * RBS_NPC + (size_t)iy]);
+            double py = rbs_plot_py(&ax, s->poincare[i * RBS_NPC + (size_t)iv]);
+            cnt += px > X0 - 2 && px < X0 + lw + 2 && py > Y0 - 2 && py < Y0 + lh + 2;
+        }
+        if (cnt < bestn) {
+            bestn = cnt;
+            bestc = cn;
+        }
+    }
+    {
+        int right = bestc >= 2, top = bestc % 2;
+        RBS_FIGKIT_TRY(rbs_plot_text(cv, right ? ax.plot.x + ax.plot.w - 2 : ax.plot.x + 2,
+                                     top ? ax.plot.y + 1 : ax.plot.y + ax.plot.h - 1, cls, RBS_PLOT_TICK_PT - 0.5,
+                                     right ? 1 : 0, top ? 0 : 1, 0, RBS_FIGKIT_INK, NULL, err));
+    }
     return rbs_plot_axes_frame(&ax, err);
 }
 
 static int spectrum_panel(rbs_canvas *cv, rbs_box bx, const rbs_results *r, int method, const rbs_speed_result *s,
-                          int journal, const char *title, rbs_error *err)
+                          int journal, const char *title, const char *short_title, rbs_error *err)
 {
     const double *sp = journal ? s->spectrum_y2 : s->spectrum_y1;
     size_t n = s->n_spectrum;
@@ -333,6 +375,7 @@ static int spectrum_panel(rbs_canvas *cv, rbs_box bx, const rbs_results *r, int 
     rbs_plot_axes_range(&ax, 0, top, lo, hi);
     rbs_plot_axes_labels(&ax, "f / f<sub>rot</sub>", journal ? "Y<sub>2</sub>/c" : "Y<sub>1</sub>/C", title);
     RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
+    RBS_FIGKIT_TRY(fit_title(&ax, short_title, err));
     rbs_plot_axes_grid(&ax);
     static const double ORD[3] = {0.5, 1, 2};
     for (int o = 0; o < 3; o++)
@@ -354,17 +397,33 @@ static int spectrum_panel(rbs_canvas *cv, rbs_box bx, const rbs_results *r, int 
     return rbs_plot_axes_frame(&ax, err);
 }
 
-static int history_panel(rbs_canvas *cv, rbs_box bx, int method, const rbs_history *H, int journal, const char *title,
-                         rbs_error *err)
+size_t rbs_fig_speed_history_revs(const rbs_history *H, const rbs_speed_result *s)
 {
-    size_t n = H->n;
+    if (!H || !H->spr)
+        return 0;
+    size_t stored = H->n / H->spr;
+    size_t want = stored;
+    if (s && s->motion == RBS_MOTION_PERIOD1)
+        want = 5;
+    else if (s && s->motion == RBS_MOTION_PERIODN && s->period > 0)
+        want = (size_t)(4 * s->period) > 5 ? (size_t)(4 * s->period) : 5;
+    return want < stored ? want : stored;
+}
+
+static int history_panel(rbs_canvas *cv, rbs_box bx, int method, const rbs_history *H, const rbs_speed_result *sr,
+                         int journal, const char *title, rbs_error *err)
+{
+    /* the last revs revolutions (all of them unless the motion is periodic) */
+    size_t revs = rbs_fig_speed_history_revs(H, sr);
+    size_t first = H->spr && revs * H->spr < H->n ? H->n - revs * H->spr - 1 : 0;
+    size_t n = H->n - first;
     double *t = malloc((n ? n : 1) * sizeof *t);
     if (!t)
         return rbs_error_set(err, RBS_ENOMEM, "out of memory");
     double lo = INFINITY, hi = -INFINITY;
     for (size_t i = 0; i < n; i++) {
-        t[i] = (double)H->rev0 + (double)i / (double)(H->spr ? H->spr : 1);
-        double v = H->data[i * RBS_NPC + (journal ? 3 : 1)];
+        t[i] = (double)H->rev0 + (double)(first + i) / (double)(H->spr ? H->spr : 1);
+        double v = H->data[(first + i) * RBS_NPC + (journal ? 3 : 1)];
         if (isfinite(v)) {
             lo = fmin(lo, v);
             hi = fmax(hi, v);
@@ -395,12 +454,12 @@ static int history_panel(rbs_canvas *cv, rbs_box bx, int method, const rbs_histo
         double *yv = malloc((n ? n : 1) * sizeof *yv);
         if (yv) {
             for (size_t i = 0; i < n; i++)
-                yv[i] = H->data[i * RBS_NPC + (journal ? 3 : 1)];
+                yv[i] = H->data[(first + i) * RBS_NPC + (journal ? 3 : 1)];
             rbs_plot_line(&ax, t, yv, n, 1, &s);
-            /* once-per-revolution marks */
+            /* once-per-revolution marks (at the same samples as before the window was cut) */
             rbs_series_style kp = {RBS_FIGKIT_INK, 0, 0, RBS_MARK_DOT, 1, 1.6, 0.9};
             if (H->spr > 0)
-                for (size_t i = 0; i < n; i += H->spr)
+                for (size_t i = (H->spr - first % H->spr) % H->spr; i < n; i += H->spr)
                     rbs_plot_scatter(&ax, t + i, yv + i, 1, 1, &kp);
             free(yv);
         } else
@@ -437,17 +496,17 @@ static int draw_panels(rbs_canvas *cv, double x, double y, double w, double h, c
     if (cols == 4) {
         b = (rbs_box){x, y, w / 2, th};
         snprintf(t, sizeof t, "(a) disk Y<sub>1</sub>, Ω = %s rad/s", sp);
-        RBS_FIGKIT_TRY(history_panel(cv, b, method, H, 0, t, err));
+        RBS_FIGKIT_TRY(history_panel(cv, b, method, H, s, 0, t, err));
         b = (rbs_box){x + w / 2, y, w / 2, th};
         snprintf(t, sizeof t, "(b) journal Y<sub>2</sub>, Ω = %s rad/s", sp);
-        RBS_FIGKIT_TRY(history_panel(cv, b, method, H, 1, t, err));
+        RBS_FIGKIT_TRY(history_panel(cv, b, method, H, s, 1, t, err));
     } else {
         b = (rbs_box){x, y, w, th};
         snprintf(t, sizeof t, "(a) disk Y<sub>1</sub>, Ω = %s rad/s", sp);
-        RBS_FIGKIT_TRY(history_panel(cv, b, method, H, 0, t, err));
+        RBS_FIGKIT_TRY(history_panel(cv, b, method, H, s, 0, t, err));
         b = (rbs_box){x, y + th, w, th};
         snprintf(t, sizeof t, "(b) journal Y<sub>2</sub>, Ω = %s rad/s", sp);
-        RBS_FIGKIT_TRY(history_panel(cv, b, method, H, 1, t, err));
+        RBS_FIGKIT_TRY(history_panel(cv, b, method, H, s, 1, t, err));
     }
     double y0 = y + (cols == 4 ? th : 2 * th);
     static const char *LETTERS = "cdefghij";
@@ -458,12 +517,14 @@ static int draw_panels(rbs_canvas *cv, double x, double y, double w, double h, c
             int col = idx % cols, row = idx / cols;
             b = (rbs_box){x + col * cell, y0 + row * ch, cell, ch};
             static const char *const KIND[4] = {"orbit", "phase", "Poincaré", "spectrum"};
+            char ts[96];
             snprintf(t, sizeof t, "(%c) %s %s", LETTERS[idx], who, KIND[p]);
+            snprintf(ts, sizeof ts, "(%c) %s %s<sub>%d</sub>", LETTERS[idx], KIND[p], p == 3 ? "Y" : "y", part + 1);
             switch (p) {
-            case 0: RBS_FIGKIT_TRY(orbit_panel(cv, b, r, m, method, H, part, t, err)); break;
-            case 1: RBS_FIGKIT_TRY(phase_panel(cv, b, method, H, part, t, err)); break;
-            case 2: RBS_FIGKIT_TRY(poincare_panel(cv, b, method, s, part, t, err)); break;
-            default: RBS_FIGKIT_TRY(spectrum_panel(cv, b, r, method, s, part, t, err)); break;
+            case 0: RBS_FIGKIT_TRY(orbit_panel(cv, b, r, m, method, H, part, t, ts, err)); break;
+            case 1: RBS_FIGKIT_TRY(phase_panel(cv, b, method, H, part, t, ts, err)); break;
+            case 2: RBS_FIGKIT_TRY(poincare_panel(cv, b, method, s, part, t, ts, err)); break;
+            default: RBS_FIGKIT_TRY(spectrum_panel(cv, b, r, method, s, part, t, ts, err)); break;
             }
         }
     }
