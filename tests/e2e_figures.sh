@@ -119,3 +119,32 @@ modes = [w for w in words if w[4] == "mode"]
 assert th and all(w[2] - w[0] > w[3] - w[1] for w in th), th
 assert len(modes) >= 2, "no mode labels"
 '; then ok "Campbell: threshold names horizontal (legend), modes labelled"; else nok "Campbell: threshold labels rotated over the data or modes unlabelled"; fi
+
+# Speed panels: a period-1 time history spans at most 5 revolutions
+# (its revolution tick labels), the caption says how many are shown; zoomed orbits are marked "zoomed"
+# and the caption says the circle is then outside the window.
+tr '\n' ' ' <"$T/r.txt" | grep -o "motion classified period-1: (a, b) time histories of y1, y2 over the last [0-9]* of" \
+    | awk '{ n++; if ($(NF-1) + 0 > 5 || $(NF-1) + 0 < 1) bad++ } END { exit !(n > 0 && bad == 0) }' \
+    && ok "period-1 captions: at most 5 revolutions shown" || nok "period-1 captions do not limit the revolutions"
+p1=""
+for f in "$T"/pdf/speed-*.pdf; do
+    # the motion class is printed in the Poincaré panel; the time-history tick labels are the integers
+    # above the orbit panel's title "(c)" (revolution numbers; the speed in the titles left out)
+    pdftotext "$f" - 2>/dev/null | grep -q "^period-1 (" || continue
+    speed=$(basename "$f" .pdf | sed 's/.*-//')
+    span=$(pdftotext -bbox "$f" - 2>/dev/null | SPEED=$speed python3 -c '
+import os, re, sys
+t = sys.stdin.read()
+H = min(float(y) for y in re.findall(r"<word xMin=\"[0-9.]+\" yMin=\"([0-9.]+)\" xMax=\"[0-9.]+\" yMax=\"[0-9.]+\">\(c\)</word>", t))
+v = [int(w) for y, y1, w in re.findall(r"<word xMin=\"[0-9.]+\" yMin=\"([0-9.]+)\" xMax=\"[0-9.]+\" yMax=\"([0-9.]+)\">([0-9]+)</word>", t)
+     if 15 < float(y) < H and float(y1) - float(y) > 5 and w != os.environ["SPEED"]]  # below the titles, no subscripts
+print(max(v) - min(v) if v else -1)')
+    p1="$p1 $(basename "$f" .pdf):$span"
+    [ "$span" -ge 1 ] && [ "$span" -le 5 ] || { nok "$(basename "$f"): period-1 history spans $span revolutions"; p1=bad; break; }
+done
+[ -n "$p1" ] && [ "$p1" != bad ] && ok "period-1 time histories span at most 5 revolutions:$p1"
+[ "$p1" = "" ] && nok "no period-1 speed panel in the fixture"
+zoomed=$(for f in "$T"/pdf/speed-*.pdf; do pdftotext "$f" - 2>/dev/null; done | grep -c "zoom")
+zoomedw=$(for f in "$T"/pdf/speed-*.pdf; do pdftotext "$f" - 2>/dev/null; done | grep -c "zoomed")
+[ "$zoomed" = "$zoomedw" ] && tr '\n' ' ' <"$T/r.txt" | grep -q "else zoomed (marked \"zoomed\"; the circle is then outside the window)" \
+    && ok "zoomed orbits marked \"zoomed\" ($zoomedw panels) and the caption says so" || nok "zoomed orbits: $zoomedw of $zoomed marks say zoomed, or the caption promises a circle"
