@@ -15,9 +15,13 @@
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
+#include <zlib.h>
 
 #include "rbs/captions.h"
 #include "rbs/export.h"
+#include "rbs/fig_spectra.h"
+#include "rbs/fig_stability.h"
+#include "rbs/fig_whirl.h"
 #include "rbs/figures.h"
 #include "rbs/model.h"
 #include "rbs/plot.h"
@@ -315,8 +319,8 @@ static void test_expand_names(void **state)
         words++;
         p += k + (p[k] == ' ');
     }
-    assert_int_equal(words, 24);
-    assert_int_equal(RBS_NFIGKINDS, 10);
+    assert_int_equal(words, 25); /* + bode, coefficients, whirl */
+    assert_int_equal(RBS_NFIGKINDS, 11);
     /* a method that was not run has no figures */
     r->methods[RBS_METHOD_TRAD].present = 0;
     n = 0;
@@ -494,6 +498,232 @@ static void test_export(void **state)
     rbs_results_free(r);
 }
 
+/* Order lines of a waterfall are drawn in front of the traces and labelled above the top trace: with a
+ * front plateau at full height (which hides everything behind it), the 0.5× order line still changes
+ * pixels inside the plateau's area, and its label lies above the plateau (in the top margin). */
+static cairo_surface_t *waterfall_orders(const double *v, size_t nb, size_t n_orders)
+{
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 400, 300);
+    cairo_t *cr = cairo_create(s);
+    rbs_canvas *cv = wrap(cr);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    double d[2] = {0, 1};
+    static const double ORD[1] = {0.5};
+    static const char *const OL[1] = {"0.5×"};
+    rbs_waterfall wf = {.n = 2, .nb = nb, .d = d, .v = v, .x0 = 0, .dx = 3.0 / (double)(nb - 1), .xmax = 3,
+                        .vmax = 1, .xlabel = "f", .dlabel = "Ω", .vlabel = "a", .color = {0, 0, 0},
+                        .order_x = ORD, .order_label = OL, .n_orders = n_orders, .depth_dx = 0.3, .depth_dy = 0.35};
+    rbs_error err;
+    assert_int_equal(rbs_plot_waterfall(cv, 0, 0, 400, 300, &wf, &err), RBS_OK);
+    rbs_canvas_free(cv);
+    cairo_destroy(cr);
+    return s;
+}
+
+static void test_waterfall_orders_in_front(void **state)
+{
+    (void)state;
+    enum { NB = 61 };
+    double v[2 * NB];
+    for (size_t b = 0; b < 2 * NB; b++)
+        v[b] = 1.0; /* both traces: plateaus at full height */
+    cairo_surface_t *with = waterfall_orders(v, NB, 1), *without = waterfall_orders(v, NB, 0);
+    /* the front plateau's top row: the lowest row of a long dark run in the picture without orders */
+    int ytop_front = -1, ytop_back = -1;
+    for (int y = 0; y < 300 && ytop_front < 0; y++) {
+        int run = 0, best = 0;
+        for (int x = 0; x < 400; x++) {
+            run = (pixel(without, x, y) & 0xff) < 200 ? run + 1 : 0;
+            best = run > best ? run : best;
+        }
+        if (best > 150) {
+            if (ytop_back < 0)
+                ytop_back = y;
+            else if (y > ytop_back + 5)
+                ytop_front = y;
+        }
+    }
+    if (getenv("RBS_TEST_DUMP"))
+        cairo_surface_write_to_png(with, getenv("RBS_TEST_DUMP"));
+    assert_true(ytop_back > 0 && ytop_front > ytop_back + 20);
+    long in_front = 0, above = 0;
+    for (int y = 0; y < 300; y++)
+        for (int x = 0; x < 400; x++)
+            if (pixel(with, x, y) != pixel(without, x, y)) {
+                if (y > ytop_front + 3)
+                    in_front++; /* inside the front plateau's area: the line is in front */
+                if (y < ytop_back - 1)
+                    above++; /* the label above the highest trace */
+            }
+    assert_true(in_front > 20);
+    assert_true(above > 5);
+    cairo_surface_destroy(with);
+    cairo_surface_destroy(without);
+}
+
+/* The spectrum map's white curve follows the least-stable mode (smallest log decrement), not the first. */
+static void test_least_stable_mode(void **state)
+{
+    (void)state;
+    rbs_modes md;
+    memset(&md, 0, sizeof md);
+    md.n = 3;
+    md.wd[0] = 47.13;   /* an overdamped-looking low pair */
+    md.logdec[0] = 3.82;
+    md.wd[1] = 412.7;
+    md.logdec[1] = -0.137; /* the unstable one */
+    md.wd[2] = 1050.2;
+    md.logdec[2] = 0.82;
+    assert_true(fabs(rbs_fig_spectra_least_stable_wd(&md) - 412.7) < 1e-12);
+    md.n = 0;
+    assert_true(isnan(rbs_fig_spectra_least_stable_wd(&md)));
+    assert_true(isnan(rbs_fig_spectra_least_stable_wd(NULL)));
+}
+
+/* PNG exports carry a pHYs chunk right after IHDR: pixels per metre = dpi / 0.0254, unit metre, and a
+ * CRC-32 that zlib recomputes; a non-PNG stream is refused. */
+static uint32_t be32(const unsigned char *p)
+{
+    return (uint32_t)p[0] << 24 | (uint32_t)p[1] << 16 | (uint32_t)p[2] << 8 | p[3];
+}
+
+static void test_png_resolution(void **state)
+{
+    (void)state;
+    rbs_results *r = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_results_read(&r, FIXTURE, &err), RBS_OK);
+    rbs_figure f[4];
+    size_t n = 0;
+    assert_int_equal(rbs_figures_expand(r, "amplitude", f, 4, &n, &err), RBS_OK);
+    char dir[] = "/tmp/rbs_test_phys.XXXXXX";
+    assert_non_null(mkdtemp(dir));
+    char path[256];
+    snprintf(path, sizeof path, "%s/a.png", dir);
+    assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_PNG, 85, 173, path, &err), RBS_OK);
+    FILE *fp = fopen(path, "rb");
+    assert_non_null(fp);
+    unsigned char b[64];
+    assert_int_equal(fread(b, 1, sizeof b, fp), sizeof b);
+    fclose(fp);
+    assert_memory_equal(b + 12, "IHDR", 4);
+    assert_int_equal(be32(b + 33), 9);
+    assert_memory_equal(b + 37, "pHYs", 4);
+    uint32_t ppm = (uint32_t)lround(173 / 0.0254); /* 6811 */
+    assert_int_equal(be32(b + 41), ppm);
+    assert_int_equal(be32(b + 45), ppm);
+    assert_int_equal(b[49], 1);
+    assert_int_equal(be32(b + 50), (uint32_t)crc32(0L, b + 37, 13));
+    cairo_surface_t *s = cairo_image_surface_create_from_png(path); /* still a valid PNG */
+    assert_int_equal(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);
+    cairo_surface_destroy(s);
+    unlink(path);
+    rmdir(dir);
+    unsigned char *junk = malloc(40);
+    assert_non_null(junk);
+    memset(junk, 0x5a, 40);
+    size_t jn = 40;
+    assert_int_equal(rbs_export_png_set_dpi(&junk, &jn, 150, &err), RBS_EINVAL);
+    assert_int_equal(jn, 40);
+    free(junk);
+    rbs_results_free(r);
+}
+
+/* δ = 0 crossings: every mode that changes sign between two speeds is found, at the linearly
+ * interpolated speed, including a second crossing at a higher speed; two modes that swap places in the
+ * stored (frequency) order without changing sign are not taken for a crossing. */
+static void test_stability_crossings(void **state)
+{
+    (void)state;
+    enum { NS = 5 };
+    rbs_modes md[NS];
+    rbs_speed_result sp[NS];
+    memset(md, 0, sizeof md);
+    memset(sp, 0, sizeof sp);
+    /* mode A ~300 rad/s: δ 0.6, 0.2, -0.2, -0.6, -1.0 (crosses at 705.5 between 683 and 728);
+     * mode B rises 250 -> 330 rad/s and stays at δ = 2.9 (swaps places with A in frequency order);
+     * mode C ~650 rad/s: δ 1.1, 0.7, 0.3, 0.1, -0.3 (crosses at 818 + 45/4 = 829.25). */
+    const double S[NS] = {683.0, 728.0, 773.0, 818.0, 863.0};
+    const double dA[NS] = {0.6, 0.2, -0.2, -0.6, -1.0}, wA[NS] = {301.3, 302.1, 302.8, 303.4, 304.0};
+    const double wB[NS] = {250.0, 280.0, 310.0, 320.0, 330.0};
+    const double dC[NS] = {1.1, 0.7, 0.3, 0.1, -0.3}, wC[NS] = {641.7, 645.2, 648.8, 652.3, 655.9};
+    for (size_t i = 0; i < NS; i++) {
+        md[i].speed = S[i];
+        sp[i].speed = S[i];
+        md[i].n = 3;
+        /* stored in frequency order */
+        int a_first = wA[i] < wB[i];
+        md[i].wd[a_first ? 0 : 1] = wA[i];
+        md[i].logdec[a_first ? 0 : 1] = dA[i];
+        md[i].wd[a_first ? 1 : 0] = wB[i];
+        md[i].logdec[a_first ? 1 : 0] = 2.9;
+        md[i].wd[2] = wC[i];
+        md[i].logdec[2] = dC[i];
+    }
+    rbs_method_result m;
+    memset(&m, 0, sizeof m);
+    m.present = 1;
+    m.n_speeds = NS;
+    m.speeds = sp;
+    m.modes = md;
+    rbs_stability_crossing c[8];
+    size_t n = rbs_fig_stability_crossings(&m, c, 8);
+    assert_int_equal(n, 2);
+    int ia = c[0].speed < c[1].speed ? 0 : 1, ic = 1 - ia;
+    /* A: 0.2 at 728, -0.2 at 773 -> 750.5 */
+    assert_true(fabs(c[ia].speed - 750.5) < 1e-9);
+    assert_true(c[ia].destabilising);
+    assert_true(fabs(c[ia].wd - 0.5 * (302.1 + 302.8)) < 1e-9);
+    /* C: 0.1 at 818, -0.3 at 863 -> 818 + 45/4 */
+    assert_true(fabs(c[ic].speed - (818.0 + 45.0 / 4.0)) < 1e-9);
+    assert_int_equal(c[ic].mode, 3);
+    assert_int_equal(rbs_fig_stability_crossings(&m, c, 1), 2); /* the count even when cap is smaller */
+    assert_int_equal(rbs_fig_stability_crossings(NULL, c, 8), 0);
+}
+
+/* The whirl ratio: the largest line strictly between 0.05× and 0.9×, only when significant. */
+static void test_whirl_ratio(void **state)
+{
+    (void)state;
+    enum { NB = 301 };
+    double y1[NB], y2[NB];
+    const double step = 0.01;
+    for (size_t b = 0; b < NB; b++) {
+        y1[b] = 1e-5;
+        y2[b] = 1e-5;
+    }
+    y1[2] = 0.9;      /* 0.02×: the DC / leakage end, ignored */
+    y1[37] = 0.0437;  /* 0.37×: the whirl */
+    y1[51] = 0.0211;  /* 0.51×: a smaller line */
+    y1[95] = 0.5;     /* 0.95×: not sub-synchronous */
+    y1[100] = 0.613;
+    y2[41] = 0.0241;  /* 3.9 % of the 1×: not significant */
+    y2[100] = 0.618;
+    rbs_speed_result s;
+    memset(&s, 0, sizeof s);
+    s.n_spectrum = NB;
+    s.spectrum_y1 = y1;
+    s.spectrum_y2 = y2;
+    s.comp1x[0] = 0.613;
+    s.comp1x[1] = 0.618;
+    double a = 0;
+    assert_true(fabs(rbs_fig_whirl_ratio(&s, 0, step, &a) - 0.37) < 1e-12);
+    assert_true(fabs(a - 0.0437) < 1e-15);
+    assert_true(isnan(rbs_fig_whirl_ratio(&s, 1, step, &a)));
+    assert_true(isnan(a));
+    y2[41] = 0.0312; /* 5.05 % of the 1×: significant */
+    assert_true(fabs(rbs_fig_whirl_ratio(&s, 1, step, NULL) - 0.41) < 1e-12);
+    s.comp1x[1] = NAN; /* the 1× from the spectrum instead */
+    assert_true(fabs(rbs_fig_whirl_ratio(&s, 1, step, NULL) - 0.41) < 1e-12);
+    s.comp1x[0] = 1e-4;
+    y1[37] = 9e-4; /* below 1e-3 clearance: not significant even with a tiny 1× */
+    y1[51] = 8e-4;
+    assert_true(isnan(rbs_fig_whirl_ratio(&s, 0, step, NULL)));
+    assert_true(isnan(rbs_fig_whirl_ratio(NULL, 0, step, NULL)));
+    assert_true(isnan(rbs_fig_whirl_ratio(&s, 0, 0, NULL)));
+}
+
 /* Under AddressSanitizer: fontconfig (behind pango's default font map) keeps process-wide caches that
  * are never freed; they are not leaks of rbsreport. */
 const char *__lsan_default_suppressions(void);
@@ -511,6 +741,9 @@ int main(void)
         cmocka_unit_test(test_expand_names),         cmocka_unit_test(test_heatmap_colours),
         cmocka_unit_test(test_waterfall_hidden_lines), cmocka_unit_test(test_errors_mapped),
         cmocka_unit_test(test_export),
+        cmocka_unit_test(test_waterfall_orders_in_front), cmocka_unit_test(test_least_stable_mode),
+        cmocka_unit_test(test_png_resolution),    cmocka_unit_test(test_stability_crossings),
+        cmocka_unit_test(test_whirl_ratio),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -44,7 +44,8 @@
     X(CAMPBELL, stability_campbell, 7, "campbell")                                                                \
     X(EVENTS, events_table, 0, "events")                                                                          \
     X(BODE, verdict_bode, 8, "bode")                                                                              \
-    X(COEFFICIENTS, verdict_coefficients, 9, "coefficients")
+    X(COEFFICIENTS, verdict_coefficients, 9, "coefficients")                                                      \
+    X(WHIRL, whirl_track, 10, "whirl")
 
 #define RBS_FIGURES_ENUM_(kind, obj, rank, names) RBS_FIG_##kind,
 enum { RBS_FIGURE_KINDS(RBS_FIGURES_ENUM_) RBS_NFIGKINDS };

@@ -10,6 +10,7 @@
 
 #include "rbs/fig_events.h"
 #include "rbs/fig_speed.h"
+#include "rbs/fig_stability.h"
 #include "rbs/figkit.h"
 #include "rbs/model.h"
 #include "rbs/sim.h"
@@ -72,8 +73,9 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
         snprintf(what, sizeof what,
                  "Spectrum map of %s (%s): speed × order, colour = amplitude on a log scale (five decades), both "
                  "methods on the same colour scale; dashed white lines at 0.5×, 1×, 2×; the solid white curve is "
-                 "the lowest damped natural frequency of the linearised model as an order (ω_d/Ω), so a whirl "
-                 "locking onto it shows as a band following that curve.",
+                 "the damped natural frequency of the least-stable mode (smallest log decrement) of the "
+                 "linearised model as an order (ω_d/Ω), so a whirl locking onto it shows as a band following "
+                 "that curve.",
                  f->coord ? "Y2/c" : "Y1/C", f->coord ? "journal" : "disk");
         break;
     case RBS_FIG_SPEED: {
@@ -85,10 +87,12 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
             rbs_figkit_fmt_speed(sp, sizeof sp, H->speed);
         const char *motion = "";
         int period = 0;
+        size_t revs = 0;
         if (m && H) {
             const rbs_speed_result *s = &m->speeds[rbs_figkit_nearest_speed(m, H->speed)];
             motion = rbs_motion_name(s->motion);
             period = s->motion == RBS_MOTION_PERIODN ? s->period : 0;
+            revs = rbs_fig_speed_history_revs(H, s);
         }
         char mot[64];
         if (period)
@@ -97,12 +101,14 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
             snprintf(mot, sizeof mot, "%s", motion);
         snprintf(what, sizeof what,
                  "Ω = %s rad/s (%.0f rpm; %s), %s method, motion classified %s: (a, b) time histories of y1, y2 "
-                 "over the last %zu stored revolutions (from revolution %u) with once-per-revolution marks; "
-                 "(c, g) orbits with the clearance circle (r = 1), keyphasor dots, static equilibrium (red +) and "
-                 "the direction of precession; (d, h) phase portraits y–ẏ (ẏ = dy/d(Ωt)); (e, i) Poincaré maps; "
-                 "(f, j) amplitude spectra (cf. paper Figs 14–16).",
-                 sp, H ? H->speed * 30.0 / M_PI : 0.0, role, ml, mot,
-                 H && H->spr ? H->n / H->spr : (size_t)0, H ? H->rev0 : 0u);
+                 "over the last %zu of %zu stored revolutions (from revolution %u)%s with once-per-revolution "
+                 "marks; (c, g) orbits with keyphasor dots, static equilibrium (red +) and the direction of "
+                 "precession, inside the clearance circle (r = 1) when the orbit is large, else zoomed (marked "
+                 "\"zoomed\"; the circle is then outside the window); (d, h) phase portraits y–ẏ "
+                 "(ẏ = dy/d(Ωt)); (e, i) Poincaré maps; (f, j) amplitude spectra (cf. paper Figs 14–16).",
+                 sp, H ? H->speed * 30.0 / M_PI : 0.0, role, ml, mot, revs,
+                 H && H->spr ? H->n / H->spr : (size_t)0, H ? H->rev0 : 0u,
+                 H && H->spr && revs < H->n / H->spr ? " (fewer shown: the motion is periodic)" : "");
         break;
     }
     case RBS_FIG_SURFACES: {
@@ -120,13 +126,45 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
                  r->loo_max[0], r->loo_rms[1], r->loo_max[1], r->loo_rms[2], r->loo_max[2], tr);
         break;
     }
-    case RBS_FIG_CAMPBELL:
+    case RBS_FIG_CAMPBELL: {
+        char cross[700] = "";
+        size_t used = 0;
+        for (int k = 0; k < 2; k++) {
+            static const int MO[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
+            rbs_stability_crossing c[16];
+            size_t nc = rbs_fig_stability_crossings(rbs_figkit_method(r, MO[k]), c, 16);
+            if (!rbs_figkit_method(r, MO[k]) || !r->methods[MO[k]].modes)
+                continue;
+            used += (size_t)snprintf(cross + used, used < sizeof cross ? sizeof cross - used : 0, " %s: %s",
+                                     rbs_figkit_method_label(MO[k]), nc ? "" : "no crossing.");
+            for (size_t i = 0; i < nc && i < 16 && used < sizeof cross; i++) {
+                char sp[32];
+                rbs_figkit_fmt_speed(sp, sizeof sp, c[i].speed);
+                used += (size_t)snprintf(cross + used, sizeof cross - used, "%smode %d at %s rad/s (ω_d ≈ %.0f rad/s, %s)%s",
+                                         i ? "; " : "", c[i].mode, sp, c[i].wd,
+                                         c[i].destabilising ? "becomes unstable" : "becomes stable again",
+                                         i + 1 == nc || i + 1 == 16 ? "." : "");
+            }
+        }
         snprintf(what, sizeof what,
                  "Linear stability of the model linearised at the static equilibrium at each speed: (a) damped "
                  "natural frequencies ω_d against speed coloured by log decrement δ (VP filled circles, "
-                 "traditional open squares, unstable modes ringed), with the 1× and 0.5× lines; (b) log "
-                 "decrement of each mode with the zero line; dashed vertical lines: the threshold speed where the "
-                 "least stable mode crosses δ = 0.");
+                 "traditional open squares drawn on top, unstable modes ringed), with the 1× and 0.5× lines, "
+                 "modes numbered at their right end; (b) log decrement of each mode with the zero line, every "
+                 "crossing of δ = 0 ringed; dashed vertical lines: the threshold speed where the first mode "
+                 "crosses δ = 0 (named in the legend). Crossings of δ = 0:%s",
+                 cross);
+        break;
+    }
+    case RBS_FIG_WHIRL:
+        snprintf(what, sizeof what,
+                 "Whirl tracked against speed: the dominant sub-synchronous line (the largest spectrum line "
+                 "between 0.05× and 0.9×) of (a) the disk Y1/C and (b) the journal Y2/c as an order f/f_rot, "
+                 "VP solid blue with filled markers, traditional dashed orange with open markers, shown only "
+                 "where it is significant (at least 5 %% of the 1× component and at least 1e-3 clearance); "
+                 "thin lines: each method's least-stable mode ω_d/Ω; dashed: 0.5×. Order resolution: "
+                 "%.3g.",
+                 r->spectrum_order_step);
         break;
     case RBS_FIG_EVENTS:
         snprintf(what, sizeof what, "Events of both methods [rad/s]%s.",

@@ -15,6 +15,7 @@
 #include "rbs/fig_stability.h"
 #include "rbs/fig_surfaces.h"
 #include "rbs/fig_verdict.h"
+#include "rbs/fig_whirl.h"
 
 typedef struct entry {
     const rbs_figure_kind *kind;
