@@ -40,7 +40,8 @@
     X(SPEED, speed_panels, 5, "speed-panels speed-panels-vp speed-panels-traditional")                            \
     X(SURFACES, surfaces, 6, "surfaces")                                                                          \
     X(CAMPBELL, stability_campbell, 7, "campbell")                                                                \
-    X(EVENTS, events_table, 0, "events")
+    X(EVENTS, events_table, 0, "events")                                                                          \
+    X(FLOQUET, floquet, 8, "floquet")
 
 #define RBS_FIGURES_ENUM_(kind, obj, rank, names) RBS_FIG_##kind,
 enum { RBS_FIGURE_KINDS(RBS_FIGURES_ENUM_) RBS_NFIGKINDS };

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include "rbs/fig_events.h"
+#include "rbs/fig_floquet.h"
 #include "rbs/fig_speed.h"
 #include "rbs/figkit.h"
 #include "rbs/model.h"
@@ -132,7 +133,44 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
         snprintf(what, sizeof what, "Events of both methods [rad/s]%s.",
                  rbs_fig_events_paper_variant(r) ? " with the paper's Table 2 as a reference" : "");
         break;
+    case RBS_FIG_FLOQUET: {
+        char loc[400] = "";
+        size_t L = 0;
+        for (int k = 0; k < 2 && L < sizeof loc; k++) {
+            int method = k ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+            const rbs_method_result *m = rbs_figkit_method(r, method);
+            if (!m || !m->floquet.computed)
+                continue;
+            if (isfinite(m->floquet.ev.value))
+                L += (size_t)snprintf(loc + L, sizeof loc - L, " %s: %s at %.2f rad/s.", rbs_figkit_method_label(method),
+                                      rbs_fig_floquet_type_words(m->floquet.type), m->floquet.ev.value);
+            else
+                L += (size_t)snprintf(loc + L, sizeof loc - L, " %s: no loss located.", rbs_figkit_method_label(method));
+        }
+        snprintf(what, sizeof what,
+                 "Floquet analysis of the continued period-1 (synchronous) orbit, found at each speed by Newton "
+                 "shooting on the stroboscopic map with the monodromy matrix from the variational equations: "
+                 "(a) largest multiplier modulus max |μ| against speed (VP solid blue with filled circles, "
+                 "traditional dashed orange with open squares), the unit line |μ| = 1 and the located crossings "
+                 "(max |μ| = 1 solved between grid speeds to 0.01 rad/s; rings, vertical lines labelled with speed "
+                 "and type: NS Neimark–Sacker, PD period doubling); (b, c) the 12 multipliers of the first grid "
+                 "speed above each method's located loss in the complex plane with the unit circle, the critical "
+                 "pair at the located speed ringed grey.%s",
+                 loc);
+        break;
+    }
     default: snprintf(what, sizeof what, "%s", f->title);
+    }
+    if (f->kind == RBS_FIG_BIFURCATION) { /* the coast-down overlay of the maps */
+        const rbs_method_result *m = rbs_figkit_method(r, f->method);
+        if (m && m->n_coast) {
+            size_t L = strlen(what);
+            snprintf(what + L, sizeof what - L,
+                     " Coast-down (from %g rad/s down to %g rad/s, each speed from the previous one's last state): "
+                     "open grey rings over the run-up's dots%s.",
+                     m->coast[0].speed, m->coast[m->n_coast - 1].speed,
+                     isfinite(m->coastdown_return) ? "" : "; it does not return to period-1 in that range");
+        }
     }
     if (f->kind == RBS_FIG_SURFACES || f->kind == RBS_FIG_EVENTS)
         snprintf(buf, len, "%s", what);

@@ -20,6 +20,36 @@
 static const char *const COORD_MARKUP[4] = {"x<sub>1</sub> = X<sub>1</sub>/C", "y<sub>1</sub> = Y<sub>1</sub>/C",
                                       "x<sub>2</sub> = X<sub>2</sub>/c", "y<sub>2</sub> = Y<sub>2</sub>/c"};
 
+/* The coast-down branch's Poincaré points of coordinate k as open grey rings over the run-up's dots
+ * (distinguishable in grey-scale: shape and tone), and, in panel (a), a legend "run-up" / "coast-down".
+ * Nothing when the results carry no coast-down. */
+static int draw_coast_cloud(rbs_axes *ax, const rbs_method_result *m, int method, int k, rbs_error *err)
+{
+    if (!m->coast || !m->n_coast)
+        return RBS_OK;
+    rbs_series_style ring = {{0.55, 0.55, 0.55}, 0, 0, RBS_MARK_CIRCLE, -1, 2.6, 0.85};
+    rbs_plot_clip(ax);
+    for (size_t i = 0; i < m->n_coast; i++) {
+        const rbs_speed_result *s = &m->coast[i];
+        for (size_t p = 0; p < s->n_poincare; p++) {
+            double sp = s->speed, v = s->poincare[p * RBS_NPC + (size_t)k];
+            rbs_plot_scatter(ax, &sp, &v, 1, 1, &ring);
+        }
+    }
+    rbs_plot_unclip(ax);
+    if (k != 0)
+        return RBS_OK;
+    rbs_series_style up = rbs_figkit_method_style(method);
+    up.marker = RBS_MARK_CIRCLE;
+    up.filled = 1;
+    up.line_width = 0;
+    up.marker_size = 2.6;
+    ring.alpha = 1.0;
+    const char *labels[2] = {"run-up", "coast-down"};
+    const rbs_series_style styles[2] = {up, ring};
+    return rbs_plot_legend(ax, labels, styles, 2, 1, err);
+}
+
 static int draw_map(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
 {
     int method = f->method;
@@ -88,6 +118,7 @@ static int draw_map(rbs_canvas *cv, double x, double y, double w, double h, cons
             }
         }
         rbs_plot_unclip(&ax);
+        RBS_FIGKIT_TRY(draw_coast_cloud(&ax, m, method, k, err));
         RBS_FIGKIT_TRY(rbs_figkit_event_lines(&ax, m, method, 0, err));
         RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
     }

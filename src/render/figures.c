@@ -10,6 +10,7 @@
 
 #include "rbs/fig_bifurcation.h"
 #include "rbs/fig_events.h"
+#include "rbs/fig_floquet.h"
 #include "rbs/fig_spectra.h"
 #include "rbs/fig_speed.h"
 #include "rbs/fig_stability.h"
