@@ -20,26 +20,32 @@
 static const char *const COORD_MARKUP[4] = {"x<sub>1</sub> = X<sub>1</sub>/C", "y<sub>1</sub> = Y<sub>1</sub>/C",
                                       "x<sub>2</sub> = X<sub>2</sub>/c", "y<sub>2</sub> = Y<sub>2</sub>/c"};
 
-/* The coast-down branch's Poincaré points of coordinate k as open grey rings over the run-up's dots
- * (distinguishable in grey-scale: shape and tone), and, in panel (a), a legend "run-up" / "coast-down".
- * Nothing when the results carry no coast-down. */
-static int draw_coast_cloud(rbs_axes *ax, const rbs_method_result *m, int method, int k, rbs_error *err)
+/* The coast-down branch's Poincaré points of coordinate k as open light-grey rings, drawn under the
+ * run-up's dots (distinguishable in grey-scale by shape and tone: where the branches differ, as in a
+ * hysteresis band, the rings stand alone). Nothing when the results carry no coast-down. */
+static const rbs_series_style COAST_RING = {{0.62, 0.62, 0.62}, 0, 0, RBS_MARK_CIRCLE, -1, 2.4, 0.8};
+
+static void draw_coast_cloud(rbs_axes *ax, const rbs_method_result *m, int k)
 {
     if (!m->coast || !m->n_coast)
-        return RBS_OK;
-    rbs_series_style ring = {{0.55, 0.55, 0.55}, 0, 0, RBS_MARK_CIRCLE, -1, 2.6, 0.85};
+        return;
     rbs_plot_clip(ax);
     for (size_t i = 0; i < m->n_coast; i++) {
         const rbs_speed_result *s = &m->coast[i];
         for (size_t p = 0; p < s->n_poincare; p++) {
             double sp = s->speed, v = s->poincare[p * RBS_NPC + (size_t)k];
-            rbs_plot_scatter(ax, &sp, &v, 1, 1, &ring);
+            rbs_plot_scatter(ax, &sp, &v, 1, 1, &COAST_RING);
         }
     }
     rbs_plot_unclip(ax);
-    if (k != 0)
+}
+
+/* Legend "run-up" / "coast-down" in the top-left corner of panel (a) when there is a coast-down. */
+static int coast_legend(rbs_axes *ax, const rbs_method_result *m, int method, int k, rbs_error *err)
+{
+    if (!m->coast || !m->n_coast || k != 0)
         return RBS_OK;
-    rbs_series_style up = rbs_figkit_method_style(method);
+    rbs_series_style up = rbs_figkit_method_style(method), ring = COAST_RING;
     up.marker = RBS_MARK_CIRCLE;
     up.filled = 1;
     up.line_width = 0;
@@ -90,6 +96,7 @@ static int draw_map(rbs_canvas *cv, double x, double y, double w, double h, cons
         rbs_plot_axes_labels(&ax, "Ω [rad/s]", COORD_MARKUP[k], TITLES[k]);
         RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
         rbs_plot_axes_grid(&ax);
+        draw_coast_cloud(&ax, m, k);
         rbs_plot_clip(&ax);
         /* the whole cloud in one call (an image layer under the vector axes when dense) */
         size_t np = 0, q = 0;
@@ -118,8 +125,8 @@ static int draw_map(rbs_canvas *cv, double x, double y, double w, double h, cons
             }
         }
         rbs_plot_unclip(&ax);
-        RBS_FIGKIT_TRY(draw_coast_cloud(&ax, m, method, k, err));
         RBS_FIGKIT_TRY(rbs_figkit_event_lines(&ax, m, method, 0, err));
+        RBS_FIGKIT_TRY(coast_legend(&ax, m, method, k, err));
         RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
     }
     return rbs_plot_check(cv, "bifurcation map", err);

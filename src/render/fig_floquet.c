@@ -171,9 +171,9 @@ static int panel_plane(rbs_canvas *cv, double x, double y, double w, double h, c
     char title[200], sp[32];
     rbs_figkit_fmt_speed(sp, sizeof sp, s ? s->speed : NAN);
     if (s && isfinite(m->floquet.ev.value))
-        snprintf(title, sizeof title, "(%s) %s: μ at %s rad/s (just above)", letter, rbs_figkit_method_label(method), sp);
+        snprintf(title, sizeof title, "(%s) %s, %s rad/s", letter, rbs_figkit_method_label(method), sp);
     else if (s)
-        snprintf(title, sizeof title, "(%s) %s: μ at %s rad/s (no loss)", letter, rbs_figkit_method_label(method), sp);
+        snprintf(title, sizeof title, "(%s) %s, %s rad/s (no loss)", letter, rbs_figkit_method_label(method), sp);
     else
         snprintf(title, sizeof title, "(%s) %s: no orbit", letter, rbs_figkit_method_label(method));
     rbs_plot_axes_labels(&ax, "Re μ", "Im μ", title);
