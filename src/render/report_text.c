@@ -18,6 +18,7 @@
 #include "rbs/fig_events.h"
 #include "rbs/figkit.h"
 #include "rbs/model.h"
+#include "rbs/periodic.h"
 #include "rbs/sim.h"
 #include "rbs/version.h"
 #include "rbs/warnings.h"
@@ -755,6 +756,8 @@ static void sec_warnings(rbs_report_ctx *c)
     free(buf);
 }
 
+static void sec_floquet(rbs_report_ctx *c);
+
 /* The sections after the title page: heading (with its outline entry), content, then the check of the
  * libharu calls naming the section. */
 static const struct section {
@@ -769,6 +772,8 @@ static const struct section {
     {RBS_SEC_SAMPLES, "VP samples and response surfaces", "the samples section", sec_samples},
     {RBS_SEC_METHODS, "Methods", "the methods section", sec_methods},
     {RBS_SEC_WARNINGS, "Warnings", "the warnings section", sec_warnings},
+    /* written right after the events section (same id): the located loss of synchronous stability */
+    {RBS_SEC_EVENTS, "Synchronous stability loss (Floquet analysis)", "the Floquet section", sec_floquet},
 };
 
 void rbs_report_text_section(rbs_report_ctx *c, int section)
@@ -783,4 +788,134 @@ void rbs_report_text_section(rbs_report_ctx *c, int section)
             SECTIONS[i].write(c);
             rbs_pdfdoc_check(&c->doc, SECTIONS[i].what);
         }
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* Synchronous stability loss: per method, the located loss of the period-1 orbit (Floquet analysis of
+ * the continued branch) in the field's words — type, speed, critical multipliers, torus frequency
+ * ratio against the sweep's sub-synchronous line, criticality, the coast-down return and hysteresis —
+ * related to the linear threshold at the static equilibrium and the grid bifurcation point; absent
+ * events with their reasons; speeds classified transient. */
+
+static const char *floquet_type_phrase(int type)
+{
+    switch (type) {
+    case RBS_BIF_NEIMARK_SACKER: return "Neimark–Sacker bifurcation (secondary Hopf: a complex pair of Floquet multipliers leaves the unit circle)";
+    case RBS_BIF_PERIOD_DOUBLING: return "period-doubling bifurcation (a Floquet multiplier leaves the unit circle through −1)";
+    case RBS_BIF_FOLD: return "fold (saddle-node) of the orbit (a Floquet multiplier leaves the unit circle through +1: a jump)";
+    default: return "bifurcation of undetermined type";
+    }
+}
+
+static void floquet_method_text(rbs_report_ctx *c, int method, char *b, size_t n)
+{
+    const rbs_method_result *m = M(c, method);
+    const rbs_floquet_event *F = &m->floquet;
+    size_t L = 0;
+#define FQ_ADD(...)                                                                                                  \
+    do {                                                                                                          \
+        if (L < n)                                                                                                \
+            L += (size_t)snprintf(b + L, n - L, __VA_ARGS__);                                                     \
+    } while (0)
+    if (!F->computed) {
+        FQ_ADD("no Floquet analysis in these results (an independent sweep, or results written before it existed).");
+        return;
+    }
+    double v = F->ev.value, thr = m->events[RBS_EV_STABILITY].value, grid = m->events[RBS_EV_BIFURCATION].value;
+    if (!isfinite(v)) {
+        FQ_ADD("no loss of synchronous stability located: %s.", F->ev.reason[0] ? F->ev.reason : "not found in the speed range");
+    } else {
+        char re[32], im[32];
+        fnum(re, sizeof re, F->mu_re, 4);
+        fnum(im, sizeof im, fabs(F->mu_im), 4);
+        const char *crit = F->criticality == RBS_CRIT_SUPERCRITICAL ? "supercritical "
+                           : F->criticality == RBS_CRIT_SUBCRITICAL  ? "subcritical "
+                                                                     : "";
+        FQ_ADD("the synchronous orbit loses stability in a %s%s at %.2f rad/s (located to %.2g rad/s; critical "
+               "multipliers μ = %s ± %si, |μ| = %.6f).",
+               crit, floquet_type_phrase(F->type), v, F->bracket, re, im, F->mu_abs);
+        if (F->type == RBS_BIF_NEIMARK_SACKER) {
+            FQ_ADD(" The emerging whirl is at %.3f× (arg μ / 2π)", F->ratio);
+            if (isfinite(F->sweep_line_order))
+                FQ_ADD("; the sweep sees %.3f× at %g rad/s just above.", F->sweep_line_order, F->sweep_line_speed);
+            else
+                FQ_ADD("; the sweep shows no sub-synchronous line just above.");
+        } else if (F->type == RBS_BIF_PERIOD_DOUBLING)
+            FQ_ADD(" The emerging motion is period-2 (a 0.5× line).");
+        if (F->criticality == RBS_CRIT_SUPERCRITICAL)
+            FQ_ADD(" Supercritical: the sub-synchronous amplitude grows from zero above the loss (fit of a² against Ω − Ωc, jump share %.2f).", F->crit_jump);
+        else if (F->criticality == RBS_CRIT_SUBCRITICAL)
+            FQ_ADD(" Subcritical: %s (jump share %.2f of the first amplitude above) — the dangerous kind, a jump with hysteresis.",
+                   isfinite(F->hysteresis) && F->hysteresis > c->r->step ? "the coast-down stays on the whirl below the loss" : "the amplitude jumps at onset",
+                   F->crit_jump);
+        else
+            FQ_ADD(" Super- or subcritical could not be told from the sweep (criticality undetermined).");
+        if (isfinite(F->hysteresis))
+            FQ_ADD(" The coast-down returns to period-1 at %g rad/s: hysteresis %.1f rad/s.", F->return_speed, F->hysteresis);
+        else
+            FQ_ADD(" Hysteresis not determined: %s.", F->hysteresis_reason[0] ? F->hysteresis_reason : "not computed");
+        if (isfinite(thr)) {
+            char d[32];
+            fsigned(d, sizeof d, v - thr, 1);
+            FQ_ADD(" The linear stability threshold at the static equilibrium (eigenvalues of the model linearised "
+                   "there, a linear estimate that ignores the unbalance orbit) is %.1f rad/s: the located loss differs "
+                   "by %s rad/s (%.1f %%).",
+                   thr, d, 100.0 * (v - thr) / thr);
+        } else
+            FQ_ADD(" The linear estimate at the static equilibrium finds no threshold in the range (%s).",
+                   m->events[RBS_EV_STABILITY].reason[0] ? m->events[RBS_EV_STABILITY].reason : "not found");
+        if (isfinite(grid)) {
+            char d[32];
+            fsigned(d, sizeof d, grid - v, 1);
+            FQ_ADD(" The sweep's grid bifurcation point (Poincaré spread above 1e-3 C) is %g rad/s (%s rad/s from the located speed).",
+                   grid, d);
+        }
+        for (size_t k = 1; k < F->n_crossings && k < RBS_FLOQ_MAX_CROSSINGS; k++)
+            FQ_ADD(" Further crossing: the orbit %s stability at %.2f rad/s (%s, arg μ / 2π %.3f).",
+                   F->crossings[k].direction < 0 ? "regains" : "loses", F->crossings[k].speed,
+                   rbs_names_name(RBS_NAMES_BIF, F->crossings[k].type), F->crossings[k].ratio);
+    }
+    FQ_ADD(" Newton: orbits at %u speeds (%u failed), at most %u iterations, residual at most %.2g.", F->orbits,
+           F->failures, F->max_iterations, F->max_residual);
+    size_t nt = 0;
+    for (size_t i = 0; i < m->n_speeds; i++)
+        nt += m->speeds[i].motion == RBS_MOTION_TRANSIENT;
+    if (nt) {
+        FQ_ADD(" %zu speed%s classified transient (Poincaré spread still growing through the kept window while max "
+               "|μ| is within 1e-3 of 1):",
+               nt, nt == 1 ? "" : "s");
+        for (size_t i = 0, k = 0; i < m->n_speeds && k < 12; i++)
+            if (m->speeds[i].motion == RBS_MOTION_TRANSIENT)
+                FQ_ADD("%s %g", k++ ? "," : "", m->speeds[i].speed);
+        FQ_ADD(" rad/s.");
+    }
+#undef FQ_ADD
+}
+
+static void sec_floquet(rbs_report_ctx *c)
+{
+    char b[3000];
+    rbs_pdfdoc_para(&c->doc,
+                    "The period-1 (synchronous) orbit is found at every speed by Newton shooting on the stroboscopic "
+                    "map, continued from the previous speed; its Floquet multipliers μ are the eigenvalues of the "
+                    "monodromy matrix. The orbit is stable while every |μ| < 1; the loss is located where max |μ| = 1 "
+                    "between grid speeds.",
+                    9.5);
+    for (int k = 0; k < 2; k++) {
+        int method = k ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+        if (!M(c, method))
+            continue;
+        floquet_method_text(c, method, b, sizeof b);
+        char lead[32];
+        snprintf(lead, sizeof lead, "%s:", rbs_figkit_method_label(method));
+        rbs_pdfdoc_para_lead(&c->doc, lead, b, 9.5, 0);
+    }
+    const rbs_method_result *v = M(c, RBS_METHOD_VP), *t = M(c, RBS_METHOD_TRAD);
+    if (v && t && isfinite(v->floquet.ev.value) && isfinite(t->floquet.ev.value)) {
+        char d[32];
+        fsigned(d, sizeof d, v->floquet.ev.value - t->floquet.ev.value, 2);
+        snprintf(b, sizeof b, "the VP model moves the located loss of synchronous stability by %s rad/s (%.2f against %.2f rad/s).",
+                 d, v->floquet.ev.value, t->floquet.ev.value);
+        rbs_pdfdoc_para_lead(&c->doc, "VP − traditional:", b, 9.5, 0);
+    }
 }
