@@ -235,6 +235,35 @@ static void check_inside(const rbs_results *r, const rbs_figure *f, double w)
     cairo_surface_destroy(s);
 }
 
+/* The fixture predates the Floquet analysis: give each method a synthetic one (max |mu| rising through 1
+ * at 0.61 of the sweep, a complex critical pair) so the Floquet figure is drawn too. */
+static void synthetic_floquet(rbs_results *r)
+{
+    for (int k = 0; k < 2; k++) {
+        rbs_method_result *m = &r->methods[k];
+        if (!m->present || m->n_speeds < 2)
+            continue;
+        double lo = m->speeds[0].speed, hi = m->speeds[m->n_speeds - 1].speed, vc = lo + 0.61 * (hi - lo);
+        for (size_t i = 0; i < m->n_speeds; i++) {
+            rbs_speed_result *s = &m->speeds[i];
+            s->floquet_status = RBS_FLOQ_OK;
+            s->floquet_max_abs = exp(0.7385 * (s->speed - vc) / (hi - lo));
+            for (int j = 0; j < 12; j++) {
+                double a = (j < 2 ? s->floquet_max_abs : 0.3 / (j + 1)), ph = (j % 2 ? -1 : 1) * 2.617;
+                s->floquet_mu_re[j] = a * cos(ph);
+                s->floquet_mu_im[j] = a * sin(ph);
+            }
+        }
+        m->floquet.computed = 1;
+        m->floquet.ev.value = vc;
+        m->floquet.type = 1;
+        m->floquet.mu_re = cos(2.617);
+        m->floquet.mu_im = sin(2.617);
+        m->floquet.n_crossings = 1;
+        m->floquet.crossings[0] = (rbs_floquet_crossing){vc, 0.004, 1, 1, cos(2.617), sin(2.617), 2.617 / (2 * M_PI)};
+    }
+}
+
 static void test_figures_stay_inside(void **state)
 {
     (void)state;
@@ -242,6 +271,7 @@ static void test_figures_stay_inside(void **state)
     rbs_error err;
     if (rbs_results_read(&r, FIXTURE, &err) != RBS_OK)
         fail_msg("%s", err.msg);
+    synthetic_floquet(r);
     rbs_figure figs[128];
     size_t n = 0;
     assert_int_equal(rbs_figures_all(r, figs, 128, &n, &err), RBS_OK);
@@ -315,8 +345,8 @@ static void test_expand_names(void **state)
         words++;
         p += k + (p[k] == ' ');
     }
-    assert_int_equal(words, 22);
-    assert_int_equal(RBS_NFIGKINDS, 8);
+    assert_int_equal(words, 23);
+    assert_int_equal(RBS_NFIGKINDS, 9);
     /* a method that was not run has no figures */
     r->methods[RBS_METHOD_TRAD].present = 0;
     n = 0;
