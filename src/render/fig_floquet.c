@@ -90,7 +90,8 @@ static int panel_main(rbs_canvas *cv, double x, double y, double w, double h, co
     rbs_plot_axes_init(&ax, cv, x, y, w, h);
     rbs_plot_axes_range(&ax, slo, shi, lo, hi);
     rbs_plot_axes_labels(&ax, "Ω [rad/s]", "max |μ|",
-                         "(a) largest Floquet multiplier of the continued period-1 orbit");
+                         w < 380 ? "(a) largest Floquet multiplier"
+                                 : "(a) largest Floquet multiplier of the continued period-1 orbit");
     RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
     rbs_plot_axes_grid(&ax);
     rbs_plot_clip(&ax);
@@ -171,7 +172,7 @@ static int panel_plane(rbs_canvas *cv, double x, double y, double w, double h, c
     char title[200], sp[32];
     rbs_figkit_fmt_speed(sp, sizeof sp, s ? s->speed : NAN);
     if (s && isfinite(m->floquet.ev.value))
-        snprintf(title, sizeof title, "(%s) %s, %s rad/s", letter, rbs_figkit_method_label(method), sp);
+        snprintf(title, sizeof title, "(%s) %s, %s%s", letter, w < 200 && method == RBS_METHOD_TRAD ? "trad." : rbs_figkit_method_label(method), sp, w < 200 ? "" : " rad/s");
     else if (s)
         snprintf(title, sizeof title, "(%s) %s, %s rad/s (no loss)", letter, rbs_figkit_method_label(method), sp);
     else
