@@ -45,7 +45,8 @@
     X(EVENTS, events_table, 0, "events")                                                                          \
     X(BODE, verdict_bode, 8, "bode")                                                                              \
     X(COEFFICIENTS, verdict_coefficients, 9, "coefficients")                                                      \
-    X(WHIRL, whirl_track, 10, "whirl")
+    X(WHIRL, whirl_track, 10, "whirl")                                                                            \
+    X(FLOQUET, floquet, 11, "floquet")
 
 #define RBS_FIGURES_ENUM_(kind, obj, rank, names) RBS_FIG_##kind,
 enum { RBS_FIGURE_KINDS(RBS_FIGURES_ENUM_) RBS_NFIGKINDS };
