@@ -230,7 +230,7 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
             size_t L = strlen(what);
             snprintf(what + L, sizeof what - L,
                      " Coast-down (from %g rad/s down to %g rad/s, each speed from the previous one's last state): "
-                     "open grey rings over the run-up's dots%s.",
+                     "larger light-grey dots under the run-up's dots%s.",
                      m->coast[0].speed, m->coast[m->n_coast - 1].speed,
                      isfinite(m->coastdown_return) ? "" : "; it does not return to period-1 in that range");
         }

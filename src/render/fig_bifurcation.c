@@ -24,21 +24,31 @@ static const char *const COORD_MARKUP[4] = {"x<sub>1</sub> = X<sub>1</sub>/C", "
 /* The coast-down branch's Poincaré points of coordinate k as open light-grey rings, drawn under the
  * run-up's dots (distinguishable in grey-scale by shape and tone: where the branches differ, as in a
  * hysteresis band, the rings stand alone). Nothing when the results carry no coast-down. */
-static const rbs_series_style COAST_RING = {{0.62, 0.62, 0.62}, 0, 0, RBS_MARK_CIRCLE, -1, 2.4, 0.8};
+/* The coast-down branch: larger light-grey dots under the run-up's dark ones (told apart in grey-scale by
+ * lightness and size), the whole branch in one call so that a dense branch becomes one image layer like
+ * the run-up cloud (a ring per point made the report 2.7x larger). */
+static const rbs_series_style COAST_RING = {{0.70, 0.70, 0.70}, 0, 0, RBS_MARK_DOT, 1, 3.4, 1.0};
 
 static void draw_coast_cloud(rbs_axes *ax, const rbs_method_result *m, int k)
 {
     if (!m->coast || !m->n_coast)
         return;
-    rbs_plot_clip(ax);
-    for (size_t i = 0; i < m->n_coast; i++) {
-        const rbs_speed_result *s = &m->coast[i];
-        for (size_t p = 0; p < s->n_poincare; p++) {
-            double sp = s->speed, v = s->poincare[p * RBS_NPC + (size_t)k];
-            rbs_plot_scatter(ax, &sp, &v, 1, 1, &COAST_RING);
+    size_t np = 0, q = 0;
+    for (size_t i = 0; i < m->n_coast; i++)
+        np += m->coast[i].n_poincare;
+    double *cx = malloc((2 * np + 1) * sizeof *cx);
+    if (!cx)
+        return; /* the overlay is left out; the run-up map is still drawn */
+    for (size_t i = 0; i < m->n_coast; i++)
+        for (size_t p = 0; p < m->coast[i].n_poincare; p++) {
+            cx[q] = m->coast[i].speed;
+            cx[np + q] = m->coast[i].poincare[p * RBS_NPC + (size_t)k];
+            q++;
         }
-    }
+    rbs_plot_clip(ax);
+    rbs_plot_scatter(ax, cx, cx + np, np, 1, &COAST_RING);
     rbs_plot_unclip(ax);
+    free(cx);
 }
 
 /* Legend "run-up" / "coast-down" in the top-left corner of panel (a) when there is a coast-down. */
