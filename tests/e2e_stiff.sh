@@ -68,7 +68,7 @@ done
 # the same inside a sweep (needs the sweep to hand its stop flag to each speed's integration)
 if grep -q 'so->cancel' "$TOP/src/core/sweep.c"; then
     mkdir -p "$T/sweepsig"
-    "$RBS" sweep "$T/slow5.ini" --start 90 --stop 100 --step 10 --revolutions 100000 --transient 99999 --threads 1 \
+    "$RBS" sweep "$T/slow5.ini" --start 90 --stop 100 --step 10 --revolutions 100000 --transient 99970 --threads 1 \
         --quiet -o "$T/sweepsig" >"$T/sw.out" 2>"$T/sw.err" &
     pid=$!
     sleep 1.5

@@ -161,6 +161,8 @@ expect_exit 2 "--step 0" "$RBS" sweep "$V/pump-default.ini" -o "$T/bad" --step 0
 expect_err 'step' "--step error names the step"
 expect_exit 2 "transient not below revolutions" "$RBS" sweep "$V/pump-default.ini" -o "$T/bad" --revolutions 100 --transient 100
 expect_err 'transient' "transient error names it"
+expect_exit 2 "a kept window below 20 revolutions from the command line (revolutions 2, transient 1)" "$RBS" sweep "$V/pump-default.ini" -o "$T/bad2" --revolutions 2 --transient 1
+expect_err 'at least 20 are needed' "the kept-window error states the minimum"
 expect_exit 2 "--threads 0" "$RBS" sweep "$V/pump-default.ini" -o "$T/bad" --threads 0
 expect_exit 2 "non-numeric --start" "$RBS" sweep "$V/pump-default.ini" -o "$T/bad" --start fast
 expect_exit 2 "missing variant file" "$RBS" sweep "$T/none.ini" -o "$T/bad"

@@ -274,6 +274,11 @@ static int prepare(const char *ini, const rbs_job_args *a, rbs_variant *v, rbs_s
                              "sweep settings: need 0 < tolerance <= 1e-3 (got %g) and transient < revolutions (got %u, %u)",
                              s.tolerance, s.transient, s.revolutions);
     }
+    if ((a->revolutions >= 0 || a->transient >= 0) &&
+        rbs_variant_check_window(s.revolutions, s.transient, "--revolutions/--transient", err) != RBS_OK) {
+        rbs_variant_release(v); /* the same minimum kept window as the INI's [sweep] keys */
+        return err ? err->status : RBS_EINVAL;
+    }
     rbs_sweep_opts_default(o, &s);
     if (a->method >= 0) {
         o->run_method[RBS_METHOD_TRAD] = a->method == RBS_METHOD_TRAD;
