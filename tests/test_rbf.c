@@ -1,4 +1,4 @@
-/* test_rbf.c — properties of the RBF interpolant (paper §4, SPEC §3.4) for every kernel:
+/* test_rbf.c — properties of the RBF interpolant (paper §4, doc/method.md §3.4) for every kernel:
  * interpolation of the samples, exact reproduction of the polynomial tail's space (linear; quadratic for
  * the quintic), leave-one-out error (checked against refits done here, and falling as samples are added),
  * clamping, and the rejections (duplicates, too few points, collinear points, samples too close: an

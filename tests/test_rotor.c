@@ -1,4 +1,4 @@
-/* test_rotor.c — the 12-state model (SPEC §3): the RHS against a transcription of SPEC §3's equations done
+/* test_rotor.c — the 12-state model (doc/method.md §3): the RHS against a transcription of doc/method.md §3's equations done
  * here, static equilibrium on every shipped variant (residual recomputed here from the force balance), the
  * Ocvirk attitude/load relation of the journals with a negligible seal, and the VP 1-D table vs direct
  * RBF evaluation; a vertical rotor (g = 0): equilibrium at the centre, the Jacobian there against the
@@ -51,7 +51,7 @@ static void load_variant(rbs_variant *v, const char *path)
         fail_msg("cannot load %s: %s", path, err.msg);
 }
 
-/* SPEC §3 equations written out here: accelerations of the 12-state model. */
+/* doc/method.md §3 equations written out here: accelerations of the 12-state model. */
 static void spec_rhs(const rbs_model *m, int method, double W, double t, const double *y, int unbalance, double *f)
 {
     const rbs_rotor_params *p = &m->rotor;
@@ -94,7 +94,7 @@ static void random_state(const rbs_model *m, double W, double *y, double emax)
     }
 }
 
-/* 1. rbs_rotor_rhs equals the SPEC's equations (traditional; VP on the direct path). */
+/* 1. rbs_rotor_rhs equals the equations of doc/method.md §3 (traditional; VP on the direct path). */
 static void test_rhs_vs_spec(void **st)
 {
     (void)st;
@@ -116,7 +116,7 @@ static void test_rhs_vs_spec(void **st)
                     for (int i = 0; i < RBS_NSTATE; i++) {
                         const double sc = fmax(fabs(g[i]), 1e-6 * speeds[k] * speeds[k] * var.model.bearing.clearance);
                         if (!(fabs(f[i] - g[i]) <= 1e-12 * sc))
-                            fail_msg("%s %s speed %g: rhs[%d] = %.15g, SPEC equations %.15g", var.name,
+                            fail_msg("%s %s speed %g: rhs[%d] = %.15g, doc/method.md equations %.15g", var.name,
                                      rbs_method_name(method), speeds[k], i, f[i], g[i]);
                     }
                     /* unbalance off: the forcing term disappears */
@@ -348,7 +348,7 @@ static void test_vp_table(void **st)
     }
 }
 
-/* 5. Jacobian: the linear entries are known exactly; scales as SPEC §2. */
+/* 5. Jacobian: the linear entries are known exactly; scales as doc/method.md §2. */
 static void test_jacobian_and_scales(void **st)
 {
     (void)st;

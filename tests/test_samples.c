@@ -1,4 +1,4 @@
-/* test_samples.c — the VP samples CSV reader (SPEC §3.3): every error path names file:line and what is
+/* test_samples.c — the VP samples CSV reader (doc/method.md §3.3): every error path names file:line and what is
  * allowed; good tables give the values written, the stand-in flag and the provenance note. */
 #include <math.h>
 #include <setjmp.h>
@@ -168,7 +168,7 @@ static void test_good(void **st)
     rbs_samples_release(&s);
 }
 
-/* SPEC §3.3: the header may carry units; a spreadsheet's UTF-8 byte-order mark is not content */
+/* doc/method.md §3.3: the header may carry units; a spreadsheet's UTF-8 byte-order mark is not content */
 static void test_units_and_bom(void **st)
 {
     (void)st;

@@ -1,4 +1,4 @@
-/* test_sim.c — one-speed simulation (SPEC §4–5):
+/* test_sim.c — one-speed simulation (doc/method.md §4–5):
  *  - linear Jeffcott limit of the real model: rbs_rotor with g = 0, a negligible oil film, constant seal
  *    coefficients (n1 = n2 = 0, b = 0) is a linear isotropic 3-mass system whose unbalance response has a
  *    closed form (complex amplitudes, solved here); rbs_sim_run's Poincaré points and amplitudes must match

@@ -1,4 +1,4 @@
-/* test_variant.c — the variant INI reader (SPEC §8): every error path of rbs_variant_parse and
+/* test_variant.c — the variant INI reader (doc/method.md §8): every error path of rbs_variant_parse and
  * rbs_variant_load names file:line, the key and what is allowed; good files give the values written and
  * the documented defaults. */
 #include <math.h>

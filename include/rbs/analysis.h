@@ -1,4 +1,4 @@
-/* rbs/analysis.h — motion classification, spectral components and the events of SPEC §5. Operates on the
+/* rbs/analysis.h — motion classification, spectral components and the events of doc/method.md §5. Operates on the
  * data model of rbs/results.h (types only). */
 #ifndef RBS_ANALYSIS_H
 #define RBS_ANALYSIS_H

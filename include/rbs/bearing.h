@@ -1,4 +1,4 @@
-/* rbs/bearing.h — Capone's nonlinear short-bearing oil-film force (SPEC §3.5). */
+/* rbs/bearing.h — Capone's nonlinear short-bearing oil-film force (doc/method.md §3.5). */
 #ifndef RBS_BEARING_H
 #define RBS_BEARING_H
 

@@ -151,7 +151,7 @@ typedef struct rbs_amplitude_check {
     int pass;
 } rbs_amplitude_check;
 
-/* seal_half[i], bearing_half[i]: half peak-to-peak displacement in clearance units at speed[i] (SPEC §2: disk
+/* seal_half[i], bearing_half[i]: half peak-to-peak displacement in clearance units at speed[i] (doc/method.md §2: disk
  * over the seal's radial clearance C, journal over the bearing's c; pass the larger of X and Y, and of the
  * two journals). Peak-to-peak over the diametral clearance is (2·a·C)/(2·C) = a: the half peak-to-peak in
  * clearance units is already the ratio. seal_c, bearing_c [m] give the µm values 2·a·C·1e6. Evaluated at the

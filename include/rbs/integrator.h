@@ -1,4 +1,4 @@
-/* rbs/integrator.h — error-controlled Dormand–Prince 5(4) with 4th-order dense output (SPEC §4).
+/* rbs/integrator.h — error-controlled Dormand–Prince 5(4) with 4th-order dense output (doc/method.md §4).
  * One workspace per thread; nothing is allocated after rbs_integrator_new. */
 #ifndef RBS_INTEGRATOR_H
 #define RBS_INTEGRATOR_H

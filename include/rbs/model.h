@@ -1,5 +1,5 @@
 /* rbs/model.h — the physical model of one pump variant: rotor, bearings, seal, the traditional seal
- * constants and the VP response surfaces (SPEC §3). Immutable once built; shared read-only by threads. */
+ * constants and the VP response surfaces (doc/method.md §3). Immutable once built; shared read-only by threads. */
 #ifndef RBS_MODEL_H
 #define RBS_MODEL_H
 
@@ -41,7 +41,7 @@ typedef struct rbs_model {
 
 enum { RBS_VP_VZ = 0, RBS_VP_Z = 1, RBS_VP_TAU = 2 };
 
-/* Defaults of SPEC (pump-default values for the rotor/bearing, paper seal, cubic kernel). */
+/* Defaults of doc/method.md (pump-default values for the rotor/bearing, paper seal, cubic kernel). */
 void rbs_model_default(rbs_model *m);
 
 /* Fit the three VP surfaces to the samples (ω_i = rpm_i / reference_rpm) and compute their LOO errors.

@@ -1,4 +1,4 @@
-/* rbs/mpi_sweep.h — sweeps spread over MPI ranks (OpenMPI), identical to one process (SPEC §9).
+/* rbs/mpi_sweep.h — sweeps spread over MPI ranks (OpenMPI), identical to one process (doc/method.md §9).
  *
  * Two parts:
  *  - the wire format (src/cli/mpi_pack.c, always compiled, no MPI needed, unit-tested): a sweep job

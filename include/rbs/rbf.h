@@ -1,4 +1,4 @@
-/* rbs/rbf.h — radial-basis-function interpolation of scattered 2-D samples (paper §4, SPEC §3.4). */
+/* rbs/rbf.h — radial-basis-function interpolation of scattered 2-D samples (paper §4, doc/method.md §3.4). */
 #ifndef RBS_RBF_H
 #define RBS_RBF_H
 

@@ -1,4 +1,4 @@
-/* rbs/rotor.h — the 3-mass rotor-bearing-seal model at one speed (SPEC §3, paper Eq. 9): the 12-state
+/* rbs/rotor.h — the 3-mass rotor-bearing-seal model at one speed (doc/method.md §3, paper Eq. 9): the 12-state
  * right-hand side, static equilibrium and Jacobian. */
 #ifndef RBS_ROTOR_H
 #define RBS_ROTOR_H
@@ -50,7 +50,7 @@ const rbs_model *rbs_rotor_model(const rbs_rotor *r);
 size_t rbs_rotor_table_size(const rbs_rotor *r);   /* VP table nodes at this speed (0 when direct) */
 double rbs_rotor_table_error(const rbs_rotor *r);  /* measured max relative table error */
 
-/* Scales that make the state dimensionless (SPEC §2): C, C, c, c, c, c, then the same × Ω. */
+/* Scales that make the state dimensionless (doc/method.md §2): C, C, c, c, c, c, then the same × Ω. */
 void rbs_rotor_scales(const rbs_rotor *r, double *scale);
 
 /* Unbalance on/off (default on); the linear-stability analysis and tests switch it off. */

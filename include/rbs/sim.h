@@ -1,6 +1,6 @@
 /* rbs/sim.h — one-speed simulation: integrate `revolutions` revolutions from a given state, drop the
  * transient, collect Poincaré points, amplitudes, uniform samples for spectra and (optionally) the time
- * history of the kept window (SPEC §4–5). Dimensionless outputs as in SPEC §2. */
+ * history of the kept window (doc/method.md §4–5). Dimensionless outputs as in doc/method.md §2. */
 #ifndef RBS_SIM_H
 #define RBS_SIM_H
 

@@ -1,4 +1,4 @@
-/* rbs/sweep.h — speed sweeps of both seal methods (SPEC §4–5): per speed a one-speed simulation, motion
+/* rbs/sweep.h — speed sweeps of both seal methods (doc/method.md §4–5): per speed a one-speed simulation, motion
  * type, spectra, linear modes; per method the events; time histories at the characteristic speeds.
  * Parallel with OpenMP over methods and (independent mode) speeds; results do not depend on the thread
  * count, since every work item is computed the same way whichever thread runs it. */

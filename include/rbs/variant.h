@@ -1,4 +1,4 @@
-/* rbs/variant.h — the pump-variant INI file (SPEC §8): parsed with inih, every key validated against its
+/* rbs/variant.h — the pump-variant INI file (doc/method.md §8): parsed with inih, every key validated against its
  * documented unit and range; errors name file:line, the key and the allowed range. */
 #ifndef RBS_VARIANT_H
 #define RBS_VARIANT_H

@@ -1,5 +1,5 @@
 /* cmd_coeffs.c — `rbsreport coeffs VARIANT.ini --speed OMEGA --ecc EPS [--json]`: the seal coefficients of
- * both methods at one (Ω, ε), SI units (SPEC §3.1–3.3). */
+ * both methods at one (Ω, ε), SI units (doc/method.md §3.1–3.3). */
 #include <getopt.h>
 #include <jansson.h>
 #include <math.h>

@@ -1,6 +1,6 @@
 /* cmd_simulate.c — `rbsreport simulate VARIANT.ini --speed OMEGA --method vp|traditional [...]`: one speed
  * from the static equilibrium; prints amplitudes, the equilibrium and the kept Poincaré points
- * (dimensionless, SPEC §2), or with --csv the kept time history. SIGINT/SIGTERM stop the integration
+ * (dimensionless, doc/method.md §2), or with --csv the kept time history. SIGINT/SIGTERM stop the integration
  * within about a millisecond (exit 128 + signal); a revolution over the work cap ends with outcome "stiff". */
 #include <getopt.h>
 #include <jansson.h>

@@ -1,4 +1,4 @@
-/* mpi_sweep.c — sweeps over MPI ranks (OpenMPI), identical to one process (SPEC §9).
+/* mpi_sweep.c — sweeps over MPI ranks (OpenMPI), identical to one process (doc/method.md §9).
  * Compiled to nothing unless RBS_HAVE_MPI (`make MPI=1`).
  *
  * Roles. Started by an MPI launcher (mpirun sets OMPI_COMM_WORLD_SIZE; PMIx/PMI launchers PMIX_RANK or

@@ -232,7 +232,7 @@ void rbs_analysis_events(rbs_method_result *mr)
     } else {
         size_t iw = n;
         double maxratio = 0.0, maxratio_speed = 0.0, amp_at = 0.0;
-        for (size_t i = ib + 1; i < n; i++) { /* strictly above the bifurcation point (SPEC §5) */
+        for (size_t i = ib + 1; i < n; i++) { /* strictly above the bifurcation point (doc/method.md §5) */
             if (S[i].outcome != RBS_OUTCOME_OK)
                 continue;
             const double ratio = S[i].comp1x[1] > 0 ? S[i].comp_half[1] / S[i].comp1x[1] : INFINITY;

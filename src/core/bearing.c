@@ -1,6 +1,6 @@
 /* bearing.c — Capone's closed-form force of the short (Ocvirk) journal bearing with a half (Gümbel) film,
  * G. Capone, "Orbital motions of rigid symmetric rotor supported on journal bearings", La Meccanica
- * Italiana 199 (1986); as given in SPEC §3.5 with the robust α = atan2(y + 2x', x − 2y') − π.
+ * Italiana 199 (1986); as given in doc/method.md §3.5 with the robust α = atan2(y + 2x', x − 2y') − π.
  *
  * With r = √((x−2y')² + (y+2x')²): cos α = −(x−2y')/r, sin α = −(y+2x')/r, so no sin/cos is called.
  * Checks (tests/test_bearing.c): quadrature of the Ocvirk pressure, static limits

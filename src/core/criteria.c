@@ -19,7 +19,7 @@
  *    crossing of every mode is listed.
  *  - Nonlinear margins: the loss of synchronous stability and the oil-whirl onset relative to trip speed.
  *  - Amplitude: peak-to-peak over diametral clearance = (2a·C)/(2C) = a for a half peak-to-peak a in
- *    clearance units (SPEC §2), at the seal (disk, C) and the bearings (journals, c).
+ *    clearance units (doc/method.md §2), at the seal (disk, C) and the bearings (journals, c).
  *  - Linearised coefficients at the static equilibrium: Muszynska's K − Mf τ²Ω², DτΩ, D, 2MfτΩ, Mf (paper
  *    Eq. 1) at the equilibrium eccentricity, and the full 2×2 matrices of the seal and Capone bearing forces
  *    by central differences. */

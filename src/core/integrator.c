@@ -1,6 +1,6 @@
 /* integrator.c — explicit Runge–Kutta of Dormand & Prince, order 5(4) with FSAL, PI step-size control and
  * the continuous extension of Hairer, Nørsett & Wanner (Solving ODEs I, §II.5–6, code DOPRI5). Dense output
- * lets Poincaré samples fall exactly on t = 2πk/Ω and spectra get uniform samples (SPEC §4).
+ * lets Poincaré samples fall exactly on t = 2πk/Ω and spectra get uniform samples (doc/method.md §4).
  * All work arrays are allocated in rbs_integrator_new; stepping never allocates. An optional stop flag
  * (rbs_ode_opts.cancel) is read every RBS_INTEG_CANCEL_EVERY step attempts, so a run whose steps have
  * become tiny still stops promptly. */

@@ -1,4 +1,4 @@
-/* model.c — the variant's physical model and the VP response surfaces (paper §3–4, SPEC §3.3–3.4).
+/* model.c — the variant's physical model and the VP response surfaces (paper §3–4, doc/method.md §3.3–3.4).
  * The surfaces interpolate the sampled v_z, z and τ over (ε, ω = Ω/Ω_ref) with rbs_rbf; outside the
  * sampled box the arguments are clamped. No I/O. */
 #include "rbs/model.h"

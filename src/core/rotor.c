@@ -1,4 +1,4 @@
-/* rotor.c — right-hand side of the 3-mass rotor-bearing-seal model (paper Eq. 9, SPEC §3 dimensional
+/* rotor.c — right-hand side of the 3-mass rotor-bearing-seal model (paper Eq. 9, doc/method.md §3 dimensional
  * form), its static equilibrium and Jacobian.
  *
  * Disk:     m1 Ẍ1 = M1 E1 Ω² cos Ωt − D1 Ẋ1 − K1(X1−X2) − K2(X1−X3) + Fseal_x,   m1 = M1 + Mf
@@ -6,7 +6,7 @@
  * Journals: M2 Ẍ2 = −D2 Ẋ2 − K1(X2−X1) + FX(2),  M2 Ÿ2 = −D2 Ẏ2 − K1(Y2−Y1) + FY(2) − M2 g  (same for 3)
  * Fseal is Eq. (1) without its inertia term (seal.c); F(2), F(3) Capone's film (bearing.c).
  *
- * Speed-up for VP (SPEC §3.4): Ω is fixed during a run, so v_z(ε), z(ε), τ(ε) at this ω and the Childs
+ * Speed-up for VP (doc/method.md §3.4): Ω is fixed during a run, so v_z(ε), z(ε), τ(ε) at this ω and the Childs
  * coefficients built from them are tabulated once per speed on a uniform ε grid and read with 4-point
  * Lagrange interpolation; the table is refined until it agrees with the direct evaluation to 1e-10. */
 #include "rbs/rotor.h"

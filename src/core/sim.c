@@ -1,4 +1,4 @@
-/* sim.c — one-speed simulation (SPEC §4–5).
+/* sim.c — one-speed simulation (doc/method.md §4–5).
  *
  * Time t = 0 at the start of the run; revolution k ends at t = 2πk/Ω. The Poincaré section is sampled at
  * t_k = 2πk/Ω from the integrator's dense output (no step is forced onto t_k). Amplitudes: the half

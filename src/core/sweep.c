@@ -1,4 +1,4 @@
-/* sweep.c — speed sweeps (SPEC §4–5).
+/* sweep.c — speed sweeps (doc/method.md §4–5).
  *
  * Modes: continuation (run-up; each speed starts from the previous speed's final state, the first from
  * the static equilibrium), independent (each speed from its own equilibrium), coastdown (top speed down).

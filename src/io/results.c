@@ -1,4 +1,4 @@
-/* results.c — results.json, the hand-over between the sweep stage and the rendering stage (SPEC §8):
+/* results.c — results.json, the hand-over between the sweep stage and the rendering stage (doc/method.md §8):
  * the jansson writer and strict reader of the results data model (rbs/result.h), and the per-method
  * CSV tables.
  *

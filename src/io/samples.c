@@ -1,4 +1,4 @@
-/* samples.c — the VP samples table reader (SPEC §3.3, §8). A small hand-written CSV reader: the format is
+/* samples.c — the VP samples table reader (doc/method.md §3.3, §8). A small hand-written CSV reader: the format is
  * five numeric columns with one header line and '#' comments, so a CSV library would add nothing. Every
  * error names file:line and what is allowed. */
 #include "rbs/samples.h"

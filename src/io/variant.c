@@ -1,4 +1,4 @@
-/* variant.c — the pump-variant INI reader (SPEC §8) on top of inih (ini_parse_stream with a line-counting
+/* variant.c — the pump-variant INI reader (doc/method.md §8) on top of inih (ini_parse_stream with a line-counting
  * reader, so every message can name file:line). One table below defines each key: section, name, type,
  * unit, default, allowed range and meaning; it drives parsing, validation and the key reference in the
  * README (`rbsreport help format`).

@@ -181,7 +181,7 @@ static void sec_title(rbs_report_ctx *c)
     }
     rbs_pdfdoc_para_lead(&c->doc, "Note:",
               "the rotor and bearing values of the shipped variants are engineering choices for a 37–39 kg pump "
-              "rotor on plain short journal bearings; the paper publishes none (SPEC §10).",
+              "rotor on plain short journal bearings; the paper publishes none (doc/method.md §10).",
               9.5, 0);
     rbs_pdfdoc_check(&c->doc, "the title page");
 }
@@ -647,7 +647,7 @@ static void sec_model(rbs_report_ctx *c)
     const rbs_results *r = c->r;
     rbs_pdfdoc_para(&c->doc, "Three concentrated masses (disk with the seal, two journals) on a massless shaft of stiffness k1, k2, "
          "plain short journal bearings (Capone's closed-form force) and the seal force of Childs' short-seal "
-         "solution of Hirs' equations (SPEC §3). The traditional method keeps v_z and z constant and "
+         "solution of Hirs' equations (doc/method.md §3). The traditional method keeps v_z and z constant and "
          "τ = τ0 (1 − ε)^b; the VP method reads v_z, z and τ at every step from RBF surfaces over (ε, ω).",
          9.5);
     char b[512];
@@ -657,7 +657,7 @@ static void sec_model(rbs_report_ctx *c)
     rbs_pdfdoc_para_lead(&c->doc, "Seal E factor:", b, 9.5, 0);
     rbs_pdfdoc_para_lead(&c->doc, "Engineering choices:",
               "the paper publishes no rotor or bearing values; those below are engineering choices for a 37–39 kg "
-              "pump rotor on plain short journal bearings (SPEC §10), not data from the paper.",
+              "pump rotor on plain short journal bearings (doc/method.md §10), not data from the paper.",
               9.5, 0);
     rbs_pdfdoc_gap(&c->doc, 4);
     rbs_pdfdoc_table t = {.ncol = 4, .size = 8.5};
@@ -735,7 +735,7 @@ static void sec_methods(rbs_report_ctx *c)
     const rbs_results *r = c->r;
     char b[2048];
     snprintf(b, sizeof b,
-             "the dimensional equations of motion (SPEC §3) are integrated with the embedded Dormand–Prince 5(4) "
+             "the dimensional equations of motion (doc/method.md §3) are integrated with the embedded Dormand–Prince 5(4) "
              "Runge–Kutta pair with error control (relative tolerance %.0e) and dense output, so the Poincaré "
              "samples fall exactly on t = 2πk/Ω and the spectra get uniform samples; the step follows the stiff oil "
              "film rather than a fixed number of steps per revolution.",
