@@ -236,7 +236,8 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
         }
     }
     if (f->kind == RBS_FIG_BIFURCATION || f->kind == RBS_FIG_AMPLITUDE || f->kind == RBS_FIG_SPECTRUM_MAP ||
-        f->kind == RBS_FIG_CAMPBELL || f->kind == RBS_FIG_BODE || f->kind == RBS_FIG_COEFFICIENTS) {
+        f->kind == RBS_FIG_CAMPBELL || f->kind == RBS_FIG_BODE || f->kind == RBS_FIG_COEFFICIENTS ||
+        f->kind == RBS_FIG_WHIRL || f->kind == RBS_FIG_FLOQUET) {
         /* every speed axis: the rpm scale on top and the operating range */
         size_t L = strlen(what);
         if (r->operating.given)

@@ -94,6 +94,7 @@ static int panel_main(rbs_canvas *cv, double x, double y, double w, double h, co
                                  : "(a) largest Floquet multiplier of the continued period-1 orbit");
     RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
     rbs_plot_axes_grid(&ax);
+    RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
     rbs_plot_clip(&ax);
     {
         double ux[2] = {slo, shi}, uy[2] = {1.0, 1.0};

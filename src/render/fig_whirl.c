@@ -87,6 +87,7 @@ static int draw_track(rbs_canvas *cv, double x, double y, double w, double h, co
                                   : "(a) disk Y<sub>1</sub>: dominant sub-synchronous line");
         RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
         rbs_plot_axes_grid(&ax);
+        RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
         rbs_plot_clip(&ax);
         {
             double hx[2] = {slo, shi}, hy[2] = {0.5, 0.5};
