@@ -306,13 +306,19 @@ static int in_range(const keydef *k, double v)
 static int number_value(parse_state *ps, const keydef *k, const char *full, const char *value, int whole, double *d)
 {
     char rng[128];
-    if (!parse_double(value, d) || (whole && *d != floor(*d)))
-        return fail(ps, RBS_EINVAL,
-                    whole ? "%s = \"%.60s\" is not a whole number (allowed %s)"
-                          : "%s = \"%.60s\" is not a finite number (allowed %s)",
-                    full, value, range_text(k, rng, sizeof rng));
-    if (!in_range(k, *d))
-        return fail(ps, RBS_EINVAL, "%s = %s out of range (allowed %s)", full, value, range_text(k, rng, sizeof rng));
+    /* fail() returns inih's 0 ("stop"), not a status: return RBS_EINVAL here, or the caller would store an
+     * out-of-range value (found by the fuzzer: 7.8e74 converted to unsigned) */
+    if (!parse_double(value, d) || (whole && *d != floor(*d))) {
+        fail(ps, RBS_EINVAL,
+             whole ? "%s = \"%.60s\" is not a whole number (allowed %s)"
+                   : "%s = \"%.60s\" is not a finite number (allowed %s)",
+             full, value, range_text(k, rng, sizeof rng));
+        return RBS_EINVAL;
+    }
+    if (!in_range(k, *d)) {
+        fail(ps, RBS_EINVAL, "%s = %s out of range (allowed %s)", full, value, range_text(k, rng, sizeof rng));
+        return RBS_EINVAL;
+    }
     return RBS_OK;
 }
 
@@ -372,9 +378,8 @@ static int handler(void *user, const char *section, const char *name, const char
     case T_DOUBLE:
     case T_UINT: {
         double d;
-        const int st = number_value(ps, k, full, value, k->type == T_UINT, &d);
-        if (st != RBS_OK)
-            return st;
+        if (number_value(ps, k, full, value, k->type == T_UINT, &d) != RBS_OK)
+            return 0; /* inih: stop (the error is in ps) */
         if (k->type == T_UINT)
             *(unsigned *)(base + k->off) = (unsigned)d;
         else
