@@ -64,7 +64,7 @@ same_results "mpirun -n 2 --threads 2 vs one process" "$T/s-independent" "$T/t2"
 # a failing rank: one message, non-zero exit, no output
 fails_cleanly() { # DESC CODE FAULT N MODE
     local d=$1 code=$2 fault=$3 n=$4 mode=$5
-    local out=$T/fail-$fault-$n-$mode
+    local out=$T/fail-${fault//[:*]/_}-$n-$mode
     RBS_MPI_FAULT=$fault expect_exit "$code" "$d" mpi "$n" -x RBS_MPI_FAULT "$M" sweep "$VI" $A --mode "$mode" -o "$out"
     local lines=$(grep -c . "$LAST_ERR")
     if [ "$lines" = 1 ] && grep -Eq '^rbsreport: rank [0-9]+ \(.*\): .*injected fault' "$LAST_ERR"; then ok "$d: one message: $(cat "$LAST_ERR")"
@@ -73,7 +73,9 @@ fails_cleanly() { # DESC CODE FAULT N MODE
 }
 fails_cleanly "item error on rank 1 of 2 (independent)" 1 item:1 2 independent
 fails_cleanly "item error on rank 2 of 3 (independent)" 1 item:2 3 independent
-fails_cleanly "item error on rank 1 of 3 (continuation)" 1 item:1 3 continuation
+# continuation: two items (one chain per method) dealt dynamically over 3 ranks — which worker gets one depends
+# on timing, so the fault is on every worker rank
+fails_cleanly "item error on a worker rank of 3 (continuation)" 1 'item:*' 3 continuation
 fails_cleanly "variant unreadable on rank 2 of 3 (late input error)" 2 load:2 3 independent
 # an input error found by rank 0 before any work: printed once
 expect_exit 2 "mpirun -n 3 with a missing variant" mpi 3 "$M" sweep "$T/missing.ini" $A -o "$T/missing"

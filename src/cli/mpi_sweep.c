@@ -128,12 +128,16 @@ static unsigned threads_of(const rbs_sweep_opts *o)
     return o->threads ? o->threads : (unsigned)omp_get_max_threads();
 }
 
-/* RBS_MPI_FAULT=load:R | item:R — inject a failure on rank R (for the tests of the failure path). */
+/* RBS_MPI_FAULT=load:R | item:R — inject a failure on rank R; R = '*': on every worker rank (rank > 0), for
+ * a test that must not depend on which worker the dynamic dealing hands an item to (tests of the failure
+ * path). */
 static int fault_here(const char *kind)
 {
     const char *f = getenv("RBS_MPI_FAULT");
     const size_t n = strlen(kind);
-    return f && !strncmp(f, kind, n) && f[n] == ':' && atoi(f + n + 1) == g_rank;
+    if (!f || strncmp(f, kind, n) || f[n] != ':')
+        return 0;
+    return f[n + 1] == '*' ? g_rank > 0 : atoi(f + n + 1) == g_rank;
 }
 
 static int send_bytes(const rbs_buf *b, int dest, int tag)
