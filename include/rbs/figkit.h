@@ -55,6 +55,19 @@ void rbs_figkit_band(rbs_axes *ax, double x0, double x1, rbs_rgb c, double alpha
  * an operating range. */
 int rbs_figkit_operating(rbs_axes *ax, const rbs_results *r, rbs_error *err);
 
+/* The Poincaré points of coordinate k (0..3: x1, y1, x2, y2) of method m, the coast-down branch first and
+ * then the run-up, as one array *xy of 2·N doubles (N = *n_coast + *n_up): speeds [rad/s] in xy[0..N),
+ * values in xy[N..2N). The caller frees *xy. RBS_ENOMEM. */
+int rbs_figkit_poincare_points(const rbs_method_result *m, int k, double **xy, size_t *n_coast, size_t *n_up,
+                               rbs_error *err);
+/* The range of coordinate k over the Poincaré points of both methods, run-up and coast-down, so that the
+ * two methods' maps share their axes and no point is clipped; *lo > *hi when there are none. */
+void rbs_figkit_poincare_range(const rbs_results *r, int k, double *lo, double *hi);
+/* Legend entries for the methods present, VP first: the method's style with markers of marker_size [pt]
+ * and the label names[method], appended at labels[*n], styles[*n] (room for RBS_NMETHODS more). */
+void rbs_figkit_method_legend(const rbs_results *r, double marker_size, const char *const names[2],
+                              const char **labels, rbs_series_style *styles, size_t *n);
+
 /* Append an instance to out[*n] (at most cap); a name already there is not added twice. */
 int rbs_figkit_add(rbs_figure *out, size_t cap, size_t *n, int kind, int method, int coord, size_t hist,
                    const char *id, const char *title, rbs_error *err);

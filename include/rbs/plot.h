@@ -72,8 +72,13 @@ typedef struct rbs_axes {
     int equal_aspect;                /* 1: one data unit is the same length on both axes */
     int grid;                        /* 1: light grid lines at ticks */
     int laid_out;
-    size_t nplaced;                  /* labels placed inside the plot (vline labels avoid each other) */
+    size_t nplaced;                  /* labels and legends placed inside the plot (they avoid each other) */
     rbs_box placed[24];
+    rbs_box title_box;               /* where the title goes (after layout; wrapped, never cut short) */
+    int title_lines;                 /* lines of the title (0: none) */
+    /* data that labels and legends avoid (rbs_plot_axes_avoid; not owned, valid while drawing) */
+    const double *avoid_x, *avoid_y;
+    size_t avoid_n, avoid_stride;
 } rbs_axes;
 
 /* Text: draw markup at (x, y) with the anchor (ax, ay) in 0..1 of the text box (0,0 = top left), rotated
@@ -90,6 +95,8 @@ int rbs_plot_text_fit(rbs_canvas *cv, double x, double y, const char *markup, do
 int rbs_plot_text_size(rbs_canvas *cv, const char *markup, double size, double *w, double *h, rbs_error *err);
 
 /* Text wrapped to width w (pt), top-left at (x, y). Height used in *h. */
+int rbs_plot_text_wrapped_size(rbs_canvas *cv, const char *markup, double size, double w, double *h, int *lines,
+                               rbs_error *err);
 int rbs_plot_text_wrapped(rbs_canvas *cv, double x, double y, double w, const char *markup, double size,
                           rbs_rgb color, double *h, rbs_error *err);
 
@@ -108,7 +115,16 @@ void rbs_plot_axes_labels(rbs_axes *ax, const char *xlabel, const char *ylabel, 
 /* Secondary x axis at the top showing scale × x with its own round ticks and label (e.g. 30/π, "rpm");
  * scale < 0: none, not even the automatic rpm axis of a speed axis. Before rbs_plot_axes_layout. */
 void rbs_plot_axes_secondary_x(rbs_axes *ax, double scale, const char *label);
-/* Choose ticks (thinned until labels do not overlap) and the plot area (labels inside the region). */
+/* Points (x[i·stride], y[i·stride]) in data units that labels placed later (rbs_plot_vline) and legends
+ * (rbs_plot_legend) avoid: they take the free position with the fewest points under them. The arrays
+ * are not copied and must stay valid until the last label is drawn; n = 0: none. */
+void rbs_plot_axes_avoid(rbs_axes *ax, const double *x, const double *y, size_t n, size_t stride);
+/* Points of the avoided data whose position falls inside box b [pt] (after layout). */
+size_t rbs_plot_avoid_count(const rbs_axes *ax, rbs_box b);
+/* 1 when the boxes intersect (touching edges do not). */
+int rbs_plot_box_overlap(rbs_box a, rbs_box b);
+/* Choose ticks (thinned until labels do not overlap) and the plot area (labels inside the region). A
+ * title wider than the region is wrapped onto more lines (never shortened); title_box says where. */
 int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err);
 int rbs_plot_axes_frame(rbs_axes *ax, rbs_error *err);
 /* Light grid lines at the ticks (after layout, before data). */
@@ -135,9 +151,12 @@ void rbs_plot_scatter(rbs_axes *ax, const double *x, const double *y, size_t n, 
                       const rbs_series_style *st);
 void rbs_plot_marker(rbs_canvas *cv, double x, double y, const rbs_series_style *st);
 
-/* Thin vertical line at data x over the plot height with a label (rotated, inside the plot, at the top,
- * moved down below labels placed before it where they would collide; label_frac in 0..1 is the preferred
- * start as a share of the free height). */
+/* Thin vertical line at data x over the plot height with a label (rotated, inside the plot): the label
+ * takes a position beside the line that collides with no label or legend placed before (ax->placed)
+ * and covers the fewest avoided data points (rbs_plot_axes_avoid), nearest the preferred start
+ * label_frac (0..1, share of the free height) among equals. When no position is free the label is
+ * shortened to its words from the first number on ("trip 6300 rpm" -> "6300 rpm"), and when that does not fit either it is left out (the
+ * caption states the value): labels never overlap. The label's box is added to ax->placed. */
 int rbs_plot_vline(rbs_axes *ax, double x, const char *label, rbs_rgb color, int dashed, double label_frac,
                    rbs_error *err);
 /* Line y = a x through the plot (order lines in speed/frequency plots). */
@@ -160,9 +179,14 @@ void rbs_plot_contours(rbs_axes *ax, const double *z, size_t nx, size_t ny, doub
 int rbs_plot_colorbar(rbs_canvas *cv, double x, double y, double w, double h, double zmin, double zmax, int log,
                       const char *label, rbs_error *err);
 
-/* Legend in the plot's corner (corner 0 = top right, 1 = top left, 2 = bottom right, 3 = bottom left). */
+/* Legend in a corner of the plot (corner 0 = top right, 1 = top left, 2 = bottom right, 3 = bottom left):
+ * the preferred corner unless another one collides with fewer placed labels and covers fewer avoided
+ * data points (rbs_plot_axes_avoid); its box is added to ax->placed so that labels placed later avoid
+ * it. *box (may be NULL) gets the box drawn. */
 int rbs_plot_legend(rbs_axes *ax, const char *const *labels, const rbs_series_style *styles, size_t n,
                     int corner, rbs_error *err);
+int rbs_plot_legend_box(rbs_axes *ax, const char *const *labels, const rbs_series_style *styles, size_t n,
+                        int corner, rbs_box *box, rbs_error *err);
 
 /* Legend as one row (wrapping to more rows when needed) in the strip (x, y, w); height used in *h. */
 int rbs_plot_legend_row(rbs_canvas *cv, double x, double y, double w, const char *const *labels,
@@ -184,6 +208,11 @@ typedef struct rbs_waterfall {
     rbs_rgb color;
     double depth_dx, depth_dy;      /* oblique offset of the back trace as share of the width/height */
 } rbs_waterfall;
+/* Traces closer than this on the page [pt] are thinned (every k-th drawn, the front one always), so a
+ * dense sweep at a small size shows no moiré. */
+#define RBS_PLOT_WATERFALL_MIN_GAP 2.2
+/* The stride k for n traces spread over a depth of depth_pt [pt] (1: every trace). */
+size_t rbs_plot_waterfall_every(size_t n, double depth_pt);
 int rbs_plot_waterfall(rbs_canvas *cv, double x, double y, double w, double h, const rbs_waterfall *wf,
                        rbs_error *err);
 

@@ -65,7 +65,7 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
         snprintf(what, sizeof what,
                  "Cascade (waterfall) of the %s vertical displacement %s, %s method: amplitude spectrum (Hann "
                  "window, mean removed, FFT of the kept window at %u samples per revolution) against frequency "
-                 "as order f/f_rot, one trace per speed, hidden lines removed; dashed lines at 0.5×, 1× and 2× "
+                 "as order f/f_rot, one trace per speed (at small sizes every k-th speed, traces at least 2.2 pt apart), hidden lines removed; dashed lines at 0.5×, 1× and 2× "
                  "(cf. paper Fig. %s).",
                  f->coord ? "journal" : "disk", f->coord ? "Y2/c" : "Y1/C", ml, r->spectrum_spr,
                  f->method == RBS_METHOD_VP ? "12" : "13");

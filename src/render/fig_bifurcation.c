@@ -21,50 +21,89 @@
 static const char *const COORD_MARKUP[4] = {"x<sub>1</sub> = X<sub>1</sub>/C", "y<sub>1</sub> = Y<sub>1</sub>/C",
                                       "x<sub>2</sub> = X<sub>2</sub>/c", "y<sub>2</sub> = Y<sub>2</sub>/c"};
 
-/* The coast-down branch's Poincaré points of coordinate k as open light-grey rings, drawn under the
- * run-up's dots (distinguishable in grey-scale by shape and tone: where the branches differ, as in a
- * hysteresis band, the rings stand alone). Nothing when the results carry no coast-down. */
 /* The coast-down branch: larger light-grey dots under the run-up's dark ones (told apart in grey-scale by
  * lightness and size), the whole branch in one call so that a dense branch becomes one image layer like
  * the run-up cloud (a ring per point made the report 2.7x larger). */
 static const rbs_series_style COAST_RING = {{0.70, 0.70, 0.70}, 0, 0, RBS_MARK_DOT, 1, 3.4, 1.0};
 
-static void draw_coast_cloud(rbs_axes *ax, const rbs_method_result *m, int k)
+/* Legend "run-up" / "coast-down" as a row above the four panels when there is a coast-down (outside the
+ * plots, so it covers neither data nor event labels); the height used in *used. */
+static int coast_legend(rbs_canvas *cv, double x, double y, double w, const rbs_method_result *m, int method,
+                        double *used, rbs_error *err)
 {
+    *used = 0;
     if (!m->coast || !m->n_coast)
-        return;
-    size_t np = 0, q = 0;
-    for (size_t i = 0; i < m->n_coast; i++)
-        np += m->coast[i].n_poincare;
-    double *cx = malloc((2 * np + 1) * sizeof *cx);
-    if (!cx)
-        return; /* the overlay is left out; the run-up map is still drawn */
-    for (size_t i = 0; i < m->n_coast; i++)
-        for (size_t p = 0; p < m->coast[i].n_poincare; p++) {
-            cx[q] = m->coast[i].speed;
-            cx[np + q] = m->coast[i].poincare[p * RBS_NPC + (size_t)k];
-            q++;
-        }
-    rbs_plot_clip(ax);
-    rbs_plot_scatter(ax, cx, cx + np, np, 1, &COAST_RING);
-    rbs_plot_unclip(ax);
-    free(cx);
-}
-
-/* Legend "run-up" / "coast-down" in the top-left corner of panel (a) when there is a coast-down. */
-static int coast_legend(rbs_axes *ax, const rbs_method_result *m, int method, int k, rbs_error *err)
-{
-    if (!m->coast || !m->n_coast || k != 0)
         return RBS_OK;
     rbs_series_style up = rbs_figkit_method_style(method), ring = COAST_RING;
     up.marker = RBS_MARK_CIRCLE;
     up.filled = 1;
     up.line_width = 0;
     up.marker_size = 2.6;
-    ring.alpha = 1.0;
     const char *labels[2] = {"run-up", "coast-down"};
     const rbs_series_style styles[2] = {up, ring};
-    return rbs_plot_legend(ax, labels, styles, 2, 1, err);
+    double lh = 0;
+    RBS_FIGKIT_TRY(rbs_plot_legend_row(cv, x + 40, y + 2, w - 44, labels, styles, 2, &lh, err));
+    *used = lh + 4;
+    return RBS_OK;
+}
+
+/* One panel: coordinate k of method m in (x, y, w, h), on the ordinate of both methods' points (run-up and
+ * coast-down), event labels placed clear of each other and of the densest data. */
+static int map_panel(rbs_canvas *cv, rbs_box b, const rbs_results *r, const rbs_method_result *m, int method, int k,
+                     rbs_error *err)
+{
+    static const char *const TITLES[4] = {"(a) disk, horizontal", "(b) disk, vertical", "(c) journal, horizontal",
+                                          "(d) journal, vertical"};
+    static const char *const SHORT[4] = {"(a) disk", "(b) disk", "(c) journal", "(d) journal"};
+    double slo, shi, lo, hi;
+    rbs_figkit_speed_range(r, &slo, &shi);
+    rbs_figkit_poincare_range(r, k, &lo, &hi);
+    if (!(hi >= lo)) {
+        lo = -1;
+        hi = 1;
+    }
+    double span = hi - lo;
+    lo -= 0.05 * span + 1e-3;
+    hi += 0.05 * span + 1e-3;
+    rbs_plot_nice_range(&lo, &hi);
+    rbs_axes ax;
+    rbs_plot_axes_init(&ax, cv, b.x, b.y, b.w, b.h);
+    rbs_plot_axes_range(&ax, slo, shi, lo, hi);
+    /* narrow panels: the short title (the ordinate's label names the direction) */
+    rbs_plot_axes_labels(&ax, "Ω [rad/s]", COORD_MARKUP[k], b.w < 190 ? SHORT[k] : TITLES[k]);
+    RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
+    rbs_plot_axes_grid(&ax);
+    RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
+    double *xy = NULL;
+    size_t nc = 0, nu = 0;
+    RBS_FIGKIT_TRY(rbs_figkit_poincare_points(m, k, &xy, &nc, &nu, err));
+    size_t N = nc + nu;
+    rbs_series_style st = rbs_figkit_method_style(method);
+    st.marker = RBS_MARK_DOT;
+    st.marker_size = 1.1;
+    st.alpha = 0.45;
+    rbs_plot_clip(&ax);
+    /* each cloud in one call (an image layer under the vector axes when dense), coast-down below */
+    rbs_plot_scatter(&ax, xy, xy + N, nc, 1, &COAST_RING);
+    rbs_plot_scatter(&ax, xy + nc, xy + N + nc, nu, 1, &st);
+    for (size_t i = 0; i < m->n_speeds; i++) {
+        const rbs_speed_result *s = &m->speeds[i];
+        if (s->outcome != RBS_OUTCOME_OK) {
+            /* contact / divergence: an open triangle at the top of the panel */
+            rbs_series_style c = rbs_figkit_method_style(method);
+            c.marker = RBS_MARK_TRIANGLE;
+            c.filled = 0;
+            double sp = s->speed, v = hi - 0.04 * (hi - lo);
+            rbs_plot_scatter(&ax, &sp, &v, 1, 1, &c);
+        }
+    }
+    rbs_plot_unclip(&ax);
+    rbs_plot_axes_avoid(&ax, xy, xy + N, N, 1);
+    int st2 = rbs_figkit_event_lines(&ax, m, method, 0, err);
+    rbs_plot_axes_avoid(&ax, NULL, NULL, 0, 1);
+    free(xy);
+    RBS_FIGKIT_TRY(st2);
+    return rbs_plot_axes_frame(&ax, err);
 }
 
 static int draw_map(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
@@ -74,78 +113,26 @@ static int draw_map(rbs_canvas *cv, double x, double y, double w, double h, cons
     if (!m)
         return rbs_error_set(err, RBS_EINVAL, "bifurcation map: method %s not in the results", rbs_method_name(method));
     rbs_figkit_white(cv, x, y, w, h);
-    static const char *const TITLES[4] = {"(a) disk, horizontal", "(b) disk, vertical", "(c) journal, horizontal",
-                                    "(d) journal, vertical"};
-    rbs_series_style st = rbs_figkit_method_style(method);
-    st.marker = RBS_MARK_DOT;
-    st.marker_size = 1.1;
-    st.alpha = 0.45;
-    double slo, shi;
-    rbs_figkit_speed_range(r, &slo, &shi);
+    double used = 0;
+    RBS_FIGKIT_TRY(coast_legend(cv, x, y, w, m, method, &used, err));
+    y += used;
+    h -= used;
     for (int k = 0; k < 4; k++) {
         int col = k % 2, row = k / 2;
-        rbs_axes ax;
-        rbs_plot_axes_init(&ax, cv, x + col * w / 2, y + row * h / 2, w / 2, h / 2);
-        /* the union of both methods' ranges, so the VP and traditional maps share their axes */
-        double lo = INFINITY, hi = -INFINITY;
-        for (int mk = 0; mk < 2; mk++) {
-            const rbs_method_result *mm = rbs_figkit_method(r, mk);
-            for (size_t i = 0; mm && i < mm->n_speeds; i++)
-                for (size_t p = 0; p < mm->speeds[i].n_poincare; p++) {
-                    double v = mm->speeds[i].poincare[p * RBS_NPC + (size_t)k];
-                    if (isfinite(v)) {
-                        lo = fmin(lo, v);
-                        hi = fmax(hi, v);
-                    }
-                }
-        }
-        if (!(hi >= lo)) {
-            lo = -1;
-            hi = 1;
-        }
-        double span = hi - lo;
-        lo -= 0.05 * span + 1e-3;
-        hi += 0.05 * span + 1e-3;
-        rbs_plot_nice_range(&lo, &hi);
-        rbs_plot_axes_range(&ax, slo, shi, lo, hi);
-        rbs_plot_axes_labels(&ax, "Ω [rad/s]", COORD_MARKUP[k], TITLES[k]);
-        RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
-        rbs_plot_axes_grid(&ax);
-        RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
-        draw_coast_cloud(&ax, m, k);
-        rbs_plot_clip(&ax);
-        /* the whole cloud in one call (an image layer under the vector axes when dense) */
-        size_t np = 0, q = 0;
-        for (size_t i = 0; i < m->n_speeds; i++)
-            np += m->speeds[i].n_poincare;
-        double *cx = malloc((2 * np + 1) * sizeof *cx);
-        if (!cx)
-            return rbs_error_set(err, RBS_ENOMEM, "bifurcation map: out of memory for %zu points", np);
-        for (size_t i = 0; i < m->n_speeds; i++)
-            for (size_t p = 0; p < m->speeds[i].n_poincare; p++) {
-                cx[q] = m->speeds[i].speed;
-                cx[np + q] = m->speeds[i].poincare[p * RBS_NPC + (size_t)k];
-                q++;
-            }
-        rbs_plot_scatter(&ax, cx, cx + np, np, 1, &st);
-        free(cx);
-        for (size_t i = 0; i < m->n_speeds; i++) {
-            const rbs_speed_result *s = &m->speeds[i];
-            if (s->outcome != RBS_OUTCOME_OK) {
-                /* contact / divergence: a cross at the top of the panel */
-                rbs_series_style c = rbs_figkit_method_style(method);
-                c.marker = RBS_MARK_TRIANGLE;
-                c.filled = 0;
-                double sp = s->speed, v = hi - 0.04 * (hi - lo);
-                rbs_plot_scatter(&ax, &sp, &v, 1, 1, &c);
-            }
-        }
-        rbs_plot_unclip(&ax);
-        RBS_FIGKIT_TRY(rbs_figkit_event_lines(&ax, m, method, 0, err));
-        RBS_FIGKIT_TRY(coast_legend(&ax, m, method, k, err));
-        RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
+        rbs_box b = {x + col * w / 2, y + row * h / 2, w / 2, h / 2};
+        RBS_FIGKIT_TRY(map_panel(cv, b, r, m, method, k, err));
     }
     return rbs_plot_check(cv, "bifurcation map", err);
+}
+
+/* The 1× component's style: thin line with triangles in the method's colour. */
+static rbs_series_style comp1x_style(int method)
+{
+    rbs_series_style s1 = rbs_figkit_method_style(method);
+    s1.line_width = 0.6;
+    s1.marker = RBS_MARK_TRIANGLE;
+    s1.marker_size = 2.8;
+    return s1;
 }
 
 static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
@@ -158,20 +145,13 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
     const char *labels[4];
     rbs_series_style styles[4];
     size_t nl = 0;
-    for (int k = 1; k >= 0; k--) {
-        int method = RBS_FIGKIT_DRAW_ORDER[k];
-        if (!rbs_figkit_method(r, method))
-            continue;
-        rbs_series_style st = rbs_figkit_method_style(method);
-        rbs_series_style s1 = st;
-        s1.line_width = 0.6;
-        s1.marker = RBS_MARK_TRIANGLE;
-        s1.marker_size = 2.8;
-        labels[nl] = method == RBS_METHOD_VP ? "VP, half peak-to-peak" : "traditional, half peak-to-peak";
-        styles[nl++] = st;
-        labels[nl] = method == RBS_METHOD_VP ? "VP, 1× component" : "traditional, 1× component";
-        styles[nl++] = s1;
-    }
+    static const char *const HP[2] = {"traditional, half peak-to-peak", "VP, half peak-to-peak"};
+    static const char *const C1[2] = {"traditional, 1× component", "VP, 1× component"};
+    rbs_figkit_method_legend(r, 3.2, HP, labels, styles, &nl);
+    size_t n_hp = nl;
+    rbs_figkit_method_legend(r, 3.2, C1, labels, styles, &nl);
+    for (size_t i = n_hp; i < nl; i++)
+        styles[i] = comp1x_style(styles[i].filled ? RBS_METHOD_VP : RBS_METHOD_TRAD);
     double legh = 0;
     RBS_FIGKIT_TRY(rbs_plot_legend_row(cv, x + 40, y + 2, w - 44, labels, styles, nl, &legh, err));
     y += legh + 4;
@@ -224,11 +204,7 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
                 a[i] = m->speeds[i].amplitude[part ? 3 : 1];
                 c[i] = m->speeds[i].comp1x[part];
             }
-            rbs_series_style st = rbs_figkit_method_style(method);
-            rbs_series_style s1 = st;
-            s1.line_width = 0.6;
-            s1.marker = RBS_MARK_TRIANGLE;
-            s1.marker_size = 2.8;
+            rbs_series_style st = rbs_figkit_method_style(method), s1 = comp1x_style(method);
             rbs_plot_clip(&ax);
             rbs_plot_line(&ax, sx, c, n, 1, &s1);
             rbs_plot_line(&ax, sx, a, n, 1, &st);
@@ -282,5 +258,13 @@ static int expand_amplitude(const rbs_results *r, const char *name, rbs_figure *
     return rbs_figkit_add(out, cap, n, RBS_FIG_AMPLITUDE, -1, 0, 0, "amplitude", "Amplitude against speed", err);
 }
 
-const rbs_figure_kind rbs_fig_bifurcation_map = {NULL, expand_map, NULL, 0.78, draw_map};
+/* Taller in a journal column, so that the four panels keep room for their event labels. */
+static double map_height(const rbs_results *r, const rbs_figure *f, double w)
+{
+    (void)r;
+    (void)f;
+    return w * (w < 380 ? 0.95 : 0.78);
+}
+
+const rbs_figure_kind rbs_fig_bifurcation_map = {NULL, expand_map, map_height, 0.78, draw_map};
 const rbs_figure_kind rbs_fig_bifurcation_amplitude = {NULL, expand_amplitude, NULL, 0.80, draw_amplitude};

@@ -7,8 +7,9 @@
  * about its mean (forward = the sense of rotation, +X to +Y). Time histories of periodic motion show
  * only the last rbs_fig_speed_history_revs revolutions (5 for period-1), so the waveform can be read.
  * Panel titles that do not fit their panel fall back to a short form ("(i) Poincaré y2"); the
- * classification label of a Poincaré map goes into the corner of the plot with fewest points under it.
- * Four columns at page width, two in a journal column. References: the paper Figs 14-16; PLOTS.md (orbit conventions). */
+ * classification label of a Poincaré map goes into a band above its points (the ordinate is extended for it).
+ * Four columns at page width; in a journal column two (disk left, journal right) with a row per kind,
+ * about 1.6 times as high as wide. References: the paper Figs 14-16; PLOTS.md (orbit conventions). */
 #include "rbs/fig_speed.h"
 
 #include <math.h>
@@ -64,13 +65,21 @@ static int speed_cols(double w)
     return w >= 380 ? 4 : 2;
 }
 
+/* Journal column (two columns: disk left, journal right): one row per kind — time history, orbit, phase
+ * portrait, Poincaré map, spectrum — each this many cell widths high (the orbit nearly square, the
+ * others wider than high), so the figure stays a column figure (about 1.6 × its width). */
+static const double COL_ROW[5] = {0.68, 0.85, 0.60, 0.66, 0.55};
+
 static double speed_height(double w)
 {
     int cols = speed_cols(w);
     double cell = w / cols;
     if (cols == 4)
         return 0.30 * w + 2 * cell * 0.95;
-    return 2 * 0.45 * w + 4 * cell * 0.95;
+    double t = 0;
+    for (int i = 0; i < 5; i++)
+        t += COL_ROW[i] * cell;
+    return t;
 }
 
 /* Range [a, b] × [c, d] of the points (xs[i·stride], ys[i·stride]) with both coordinates finite (a > b
@@ -305,13 +314,33 @@ static int poincare_panel(rbs_canvas *cv, rbs_box bx, int method, const rbs_spee
         d = m + mw / 2;
     }
     double pa = 0.1 * (b - a), pc = 0.1 * (d - c);
+    char cls[96];
+    if (s->motion == RBS_MOTION_PERIODN)
+        snprintf(cls, sizeof cls, "period-%d (%zu points)", s->period, s->n_poincare);
+    else
+        snprintf(cls, sizeof cls, "%s (%zu points)", rbs_motion_name(s->motion), s->n_poincare);
+    double lw, lh;
+    RBS_FIGKIT_TRY(rbs_plot_text_size(cv, cls, RBS_PLOT_TICK_PT - 0.5, &lw, &lh, err));
+    /* the classification goes into a band above the points, so it covers none of them: the ordinate is
+     * extended until the band is one label high */
     rbs_axes ax;
-    rbs_plot_axes_init(&ax, cv, bx.x, bx.y, bx.w, bx.h);
-    rbs_plot_axes_range(&ax, a - pa, b + pa, c - pc, d + pc);
-    rbs_plot_axes_labels(&ax, journal ? "y<sub>2</sub>" : "y<sub>1</sub>",
-                         journal ? "ẏ<sub>2</sub>" : "ẏ<sub>1</sub>", title);
-    RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
+    double top = d + pc;
+    for (int pass = 0; pass < 2; pass++) {
+        rbs_plot_axes_init(&ax, cv, bx.x, bx.y, bx.w, bx.h);
+        rbs_plot_axes_range(&ax, a - pa, b + pa, c - pc, top);
+        rbs_plot_axes_labels(&ax, journal ? "y<sub>2</sub>" : "y<sub>1</sub>",
+                             journal ? "ẏ<sub>2</sub>" : "ẏ<sub>1</sub>", title);
+        RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
+        double frac = fmin(0.45, (lh + 2) / ax.plot.h); /* share of the plot height the band needs */
+        top = (d + pc) + frac / (1 - frac) * ((d + pc) - (c - pc));
+    }
     RBS_FIGKIT_TRY(fit_title(&ax, short_title, err));
+    if (lw > ax.plot.w - 4) { /* too narrow: the class without the count */
+        if (s->motion == RBS_MOTION_PERIODN)
+            snprintf(cls, sizeof cls, "period-%d", s->period);
+        else
+            snprintf(cls, sizeof cls, "%s", rbs_motion_name(s->motion));
+    }
     rbs_plot_axes_grid(&ax);
     rbs_plot_clip(&ax);
     rbs_series_style st = rbs_figkit_method_style(method);
@@ -320,37 +349,8 @@ static int poincare_panel(rbs_canvas *cv, rbs_box bx, int method, const rbs_spee
     st.alpha = 0.8;
     rbs_plot_scatter(&ax, s->poincare + iy, s->poincare + iv, s->n_poincare, RBS_NPC, &st);
     rbs_plot_unclip(&ax);
-    char cls[96];
-    if (s->motion == RBS_MOTION_PERIODN)
-        snprintf(cls, sizeof cls, "period-%d (%zu points)", s->period, s->n_poincare);
-    else
-        snprintf(cls, sizeof cls, "%s (%zu points)", rbs_motion_name(s->motion), s->n_poincare);
-    /* the corner (bottom-left, top-left, bottom-right, top-right) with the fewest points under the label */
-    double lw, lh;
-    RBS_FIGKIT_TRY(rbs_plot_text_size(cv, cls, RBS_PLOT_TICK_PT - 0.5, &lw, &lh, err));
-    int bestc = 0;
-    size_t bestn = (size_t)-1;
-    for (int cn = 0; cn < 4 && bestn; cn++) {
-        int right = cn >= 2, top = cn % 2;
-        double X0 = right ? ax.plot.x + ax.plot.w - 2 - lw : ax.plot.x + 2;
-        double Y0 = top ? ax.plot.y + 1 : ax.plot.y + ax.plot.h - 1 - lh;
-        size_t cnt = 0;
-        for (size_t i = 0; i < s->n_poincare; i++) {
-            double px = rbs_plot_px(&ax, s->poincare[i * RBS_NPC + (size_t)iy]);
-            double py = rbs_plot_py(&ax, s->poincare[i * RBS_NPC + (size_t)iv]);
-            cnt += px > X0 - 2 && px < X0 + lw + 2 && py > Y0 - 2 && py < Y0 + lh + 2;
-        }
-        if (cnt < bestn) {
-            bestn = cnt;
-            bestc = cn;
-        }
-    }
-    {
-        int right = bestc >= 2, top = bestc % 2;
-        RBS_FIGKIT_TRY(rbs_plot_text(cv, right ? ax.plot.x + ax.plot.w - 2 : ax.plot.x + 2,
-                                     top ? ax.plot.y + 1 : ax.plot.y + ax.plot.h - 1, cls, RBS_PLOT_TICK_PT - 0.5,
-                                     right ? 1 : 0, top ? 0 : 1, 0, RBS_FIGKIT_INK, NULL, err));
-    }
+    RBS_FIGKIT_TRY(rbs_plot_text(cv, ax.plot.x + 2, ax.plot.y + 1, cls, RBS_PLOT_TICK_PT - 0.5, 0, 0, 0,
+                                 RBS_FIGKIT_INK, NULL, err));
     return rbs_plot_axes_frame(&ax, err);
 }
 
@@ -488,34 +488,42 @@ static int draw_panels(rbs_canvas *cv, double x, double y, double w, double h, c
     double cell = w / cols;
     double total = speed_height(w);
     double scale = h / total;
-    double th = (cols == 4 ? 0.30 * w : 0.45 * w) * scale;
+    double th = 0.30 * w * scale;
     double ch = cell * 0.95 * scale;
     rbs_box b;
     char t[128], sp[32];
     rbs_figkit_fmt_speed(sp, sizeof sp, H->speed);
+    /* row tops and heights: page width: histories side by side, then two rows of four; column: disk left,
+     * journal right, a row per kind */
+    double rowy[5], rowh[5];
     if (cols == 4) {
-        b = (rbs_box){x, y, w / 2, th};
-        snprintf(t, sizeof t, "(a) disk Y<sub>1</sub>, Ω = %s rad/s", sp);
-        RBS_FIGKIT_TRY(history_panel(cv, b, method, H, s, 0, t, err));
-        b = (rbs_box){x + w / 2, y, w / 2, th};
-        snprintf(t, sizeof t, "(b) journal Y<sub>2</sub>, Ω = %s rad/s", sp);
-        RBS_FIGKIT_TRY(history_panel(cv, b, method, H, s, 1, t, err));
+        rowy[0] = y;
+        rowh[0] = th;
     } else {
-        b = (rbs_box){x, y, w, th};
-        snprintf(t, sizeof t, "(a) disk Y<sub>1</sub>, Ω = %s rad/s", sp);
-        RBS_FIGKIT_TRY(history_panel(cv, b, method, H, s, 0, t, err));
-        b = (rbs_box){x, y + th, w, th};
-        snprintf(t, sizeof t, "(b) journal Y<sub>2</sub>, Ω = %s rad/s", sp);
-        RBS_FIGKIT_TRY(history_panel(cv, b, method, H, s, 1, t, err));
+        double yy = y;
+        for (int i = 0; i < 5; i++) {
+            rowy[i] = yy;
+            rowh[i] = COL_ROW[i] * cell * scale;
+            yy += rowh[i];
+        }
     }
-    double y0 = y + (cols == 4 ? th : 2 * th);
+    for (int part = 0; part < 2; part++) {
+        b = (rbs_box){x + part * w / 2, rowy[0], w / 2, rowh[0]};
+        snprintf(t, sizeof t, part ? "(b) journal Y<sub>2</sub>, Ω = %s rad/s" : "(a) disk Y<sub>1</sub>, Ω = %s rad/s", sp);
+        if (cols == 2)
+            snprintf(t, sizeof t, part ? "(b) journal Y<sub>2</sub>" : "(a) disk Y<sub>1</sub>");
+        RBS_FIGKIT_TRY(history_panel(cv, b, method, H, s, part, t, err));
+    }
+    double y0 = y + th;
     static const char *LETTERS = "cdefghij";
     for (int part = 0; part < 2; part++) {
         const char *who = part ? "journal" : "disk";
         for (int p = 0; p < 4; p++) {
             int idx = part * 4 + p;
-            int col = idx % cols, row = idx / cols;
-            b = (rbs_box){x + col * cell, y0 + row * ch, cell, ch};
+            if (cols == 4)
+                b = (rbs_box){x + (idx % 4) * cell, y0 + (idx / 4) * ch, cell, ch};
+            else
+                b = (rbs_box){x + part * cell, rowy[p + 1], cell, rowh[p + 1]};
             static const char *const KIND[4] = {"orbit", "phase", "Poincaré", "spectrum"};
             char ts[96];
             snprintf(t, sizeof t, "(%c) %s %s", LETTERS[idx], who, KIND[p]);

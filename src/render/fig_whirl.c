@@ -61,15 +61,8 @@ static int draw_track(rbs_canvas *cv, double x, double y, double w, double h, co
     const char *labels[4];
     rbs_series_style styles[4];
     size_t nl = 0;
-    for (int k = 1; k >= 0; k--) {
-        int method = RBS_FIGKIT_DRAW_ORDER[k];
-        if (!rbs_figkit_method(r, method))
-            continue;
-        rbs_series_style st = rbs_figkit_method_style(method);
-        st.marker_size = 3.2;
-        labels[nl] = rbs_figkit_method_label(method);
-        styles[nl++] = st;
-    }
+    static const char *const NAMES[2] = {"traditional", "VP"};
+    rbs_figkit_method_legend(r, 3.2, NAMES, labels, styles, &nl);
     rbs_series_style ms = {RBS_FIGKIT_MUTED, 0.5, 1, RBS_MARK_NONE, 0, 0, 1.0};
     labels[nl] = "least-stable mode ω<sub>d</sub>/Ω";
     styles[nl++] = ms;

@@ -8,9 +8,11 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "rbs/model.h"
+#include "rbs/sim.h"
 
 const int RBS_FIGKIT_DRAW_ORDER[2] = {RBS_METHOD_TRAD, RBS_METHOD_VP};
 
@@ -177,6 +179,75 @@ int rbs_figkit_has_spectra(const rbs_results *r, int method)
         if (m->speeds[i].n_spectrum >= 2)
             return 1;
     return 0;
+}
+
+/* Number of Poincaré points of n speed records. */
+static size_t count_points(const rbs_speed_result *s, size_t n)
+{
+    size_t np = 0;
+    for (size_t i = 0; s && i < n; i++)
+        np += s[i].n_poincare;
+    return np;
+}
+
+/* Append the Poincaré points of coordinate k of n speed records at xy[q], values at xy[N + q]. */
+static size_t put_points(const rbs_speed_result *s, size_t n, int k, double *xy, size_t N, size_t q)
+{
+    for (size_t i = 0; s && i < n; i++)
+        for (size_t p = 0; p < s[i].n_poincare; p++) {
+            xy[q] = s[i].speed;
+            xy[N + q] = s[i].poincare[p * RBS_NPC + (size_t)k];
+            q++;
+        }
+    return q;
+}
+
+int rbs_figkit_poincare_points(const rbs_method_result *m, int k, double **xy, size_t *n_coast, size_t *n_up,
+                               rbs_error *err)
+{
+    size_t nc = count_points(m->coast, m->n_coast), nu = count_points(m->speeds, m->n_speeds), N = nc + nu;
+    *xy = malloc((2 * N + 1) * sizeof **xy);
+    if (!*xy)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory for %zu Poincaré points", N);
+    put_points(m->speeds, m->n_speeds, k, *xy, N, put_points(m->coast, m->n_coast, k, *xy, N, 0));
+    *n_coast = nc;
+    *n_up = nu;
+    return RBS_OK;
+}
+
+void rbs_figkit_poincare_range(const rbs_results *r, int k, double *lo, double *hi)
+{
+    *lo = INFINITY;
+    *hi = -INFINITY;
+    for (int mk = 0; mk < RBS_NMETHODS; mk++) {
+        const rbs_method_result *m = rbs_figkit_method(r, mk);
+        for (int branch = 0; m && branch < 2; branch++) {
+            const rbs_speed_result *s = branch ? m->coast : m->speeds;
+            size_t n = branch ? m->n_coast : m->n_speeds;
+            for (size_t i = 0; s && i < n; i++)
+                for (size_t p = 0; p < s[i].n_poincare; p++) {
+                    double v = s[i].poincare[p * RBS_NPC + (size_t)k];
+                    if (isfinite(v)) {
+                        *lo = fmin(*lo, v);
+                        *hi = fmax(*hi, v);
+                    }
+                }
+        }
+    }
+}
+
+void rbs_figkit_method_legend(const rbs_results *r, double marker_size, const char *const names[2],
+                              const char **labels, rbs_series_style *styles, size_t *n)
+{
+    for (int k = 1; k >= 0; k--) {
+        int method = RBS_FIGKIT_DRAW_ORDER[k];
+        if (!rbs_figkit_method(r, method))
+            continue;
+        rbs_series_style st = rbs_figkit_method_style(method);
+        st.marker_size = marker_size;
+        labels[*n] = names[method];
+        styles[(*n)++] = st;
+    }
 }
 
 int rbs_figkit_add(rbs_figure *out, size_t cap, size_t *n, int kind, int method, int coord, size_t hist,

@@ -220,13 +220,37 @@ int rbs_plot_text_fit(rbs_canvas *cv, double x, double y, const char *markup, do
     return rbs_plot_check(cv, "text", err);
 }
 
+/* A layout of markup wrapped at word boundaries to width w (characters only inside a word wider than w). */
+static PangoLayout *wrapped_layout(rbs_canvas *cv, const char *markup, double size, double w, int *bad)
+{
+    PangoLayout *lay = make_layout(cv, markup ? markup : "", size, bad);
+    pango_layout_set_width(lay, (int)(w * PANGO_SCALE));
+    pango_layout_set_wrap(lay, PANGO_WRAP_WORD_CHAR);
+    return lay;
+}
+
+int rbs_plot_text_wrapped_size(rbs_canvas *cv, const char *markup, double size, double w, double *h, int *lines,
+                               rbs_error *err)
+{
+    int bad = 0;
+    PangoLayout *lay = wrapped_layout(cv, markup, size, w, &bad);
+    double lw, lh;
+    layout_size(lay, &lw, &lh);
+    if (h)
+        *h = lh;
+    if (lines)
+        *lines = pango_layout_get_line_count(lay);
+    g_object_unref(lay);
+    if (bad)
+        return rbs_error_set(err, RBS_ELIB, "pango: invalid markup \"%.80s\"", markup);
+    return RBS_OK;
+}
+
 int rbs_plot_text_wrapped(rbs_canvas *cv, double x, double y, double w, const char *markup, double size,
                           rbs_rgb color, double *h, rbs_error *err)
 {
     int bad = 0;
-    PangoLayout *lay = make_layout(cv, markup ? markup : "", size, &bad);
-    pango_layout_set_width(lay, (int)(w * PANGO_SCALE));
-    pango_layout_set_wrap(lay, PANGO_WRAP_WORD_CHAR);
+    PangoLayout *lay = wrapped_layout(cv, markup, size, w, &bad);
     double lw, lh;
     layout_size(lay, &lw, &lh);
     rbs_canvas_save(cv);
@@ -588,6 +612,8 @@ int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
     char lab[256];
     if (ax->title[0] && (st = rbs_plot_text_size(cv, ax->title, RBS_PLOT_TITLE_PT, &tw, &th, err)))
         return st;
+    double th1 = th; /* one line of the title */
+    ax->title_lines = ax->title[0] ? 1 : 0;
     axis_label_text(&ax->x, lab, sizeof lab);
     if (lab[0] && !ax->x.hidden && (st = rbs_plot_text_size(cv, lab, RBS_PLOT_LABEL_PT, &w, &xlh, err)))
         return st;
@@ -620,6 +646,17 @@ int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
             p.h = nh;
         }
         ax->plot = p;
+        /* the title starts at the plot's left edge; wider than the rest of the region it wraps */
+        double tavail = o.x + o.w - PAD - p.x, title_need = 0;
+        if (ax->title[0]) {
+            double wh = th1;
+            int lines = 1;
+            if (tw > tavail && (st = rbs_plot_text_wrapped_size(cv, ax->title, RBS_PLOT_TITLE_PT, tavail, &wh, &lines, err)))
+                return st;
+            ax->title_lines = lines;
+            ax->title_box = (rbs_box){p.x, o.y + PAD, fmin(tw, tavail), wh};
+            title_need = PAD + wh + PAD + x2h;
+        }
         double ytw = 0;
         if ((st = layout_yticks(ax, p, digit_h, &ytw, err)) || (st = layout_xticks(ax, p, err)))
             return st;
@@ -630,7 +667,7 @@ int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
             return st;
         /* margins only grow (monotone, so the iteration settles) */
         double nleft = fmax(left, PAD + (ylh > 0 ? ylh + PAD : 0) + (ax->y.hidden ? 0 : ytw + TICK_LEN + PAD));
-        double nright = right, ntop = top, nbottom = bottom;
+        double nright = right, ntop = fmax(top, title_need), nbottom = bottom;
         /* x labels must stay inside the region */
         if (ax->x.nticks) {
             const rbs_box *l = &ax->x.tick_box[0], *r = &ax->x.tick_box[ax->x.nticks - 1];
@@ -645,7 +682,7 @@ int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
             const rbs_box *b = &ax->y.tick_box[0], *t = &ax->y.tick_box[ax->y.nticks - 1];
             double over_t = (o.y + PAD) - t->y;
             if (over_t > 0)
-                ntop = top + over_t;
+                ntop = fmax(ntop, top + over_t);
             double over_b = (b->y + b->h) - (o.y + o.h - PAD);
             if (over_b > 0)
                 nbottom = bottom + over_b;
@@ -768,9 +805,11 @@ int rbs_plot_axes_frame(rbs_axes *ax, rbs_error *err)
             return st;
     }
     if (ax->title[0]) {
+        /* wrapped to the width the layout measured (never shortened) */
+        const rbs_box *t = &ax->title_box;
         double maxw = ax->outer.x + ax->outer.w - PAD - ax->plot.x;
-        if ((st = rbs_plot_text_fit(cv, ax->plot.x, ax->outer.y + PAD, ax->title, RBS_PLOT_TITLE_PT, maxw, 0, 0, INK,
-                                    err)))
+        if ((st = rbs_plot_text_wrapped(cv, t->x, t->y, ax->title_lines > 1 ? maxw : maxw + 1e3, ax->title,
+                                        RBS_PLOT_TITLE_PT, INK, NULL, err)))
             return st;
     }
     return rbs_plot_check(cv, "axes", err);
@@ -878,7 +917,8 @@ void rbs_plot_line(rbs_axes *ax, const double *x, const double *y, size_t n, siz
     rbs_canvas_restore(cv);
 }
 
-void rbs_plot_marker(rbs_canvas *cv, double x, double y, const rbs_series_style *st)
+/* The outline of one marker as a sub-path of the current path. */
+static void marker_path(rbs_canvas *cv, double x, double y, const rbs_series_style *st)
 {
     double r = st->marker_size / 2;
     rbs_canvas_new_sub_path(cv);
@@ -890,17 +930,31 @@ void rbs_plot_marker(rbs_canvas *cv, double x, double y, const rbs_series_style 
         rbs_canvas_line_to(cv, x - r, y + r * 0.75);
         rbs_canvas_close_path(cv);
         break;
-    case RBS_MARK_NONE: return;
     default: rbs_canvas_arc(cv, x, y, r, 0, 2 * M_PI); break;
     }
+}
+
+/* Paint the marker paths of the current path: filled, or ring (outline only, what is below stays visible). */
+static void marker_paint(rbs_canvas *cv, const rbs_series_style *st)
+{
     if (st->marker == RBS_MARK_DOT || st->filled > 0) {
         set_rgb(cv, st->color, st->alpha);
         rbs_canvas_fill(cv);
-    } else if (st->filled < 0) { /* ring: outline only, what is below stays visible */
+    } else {
         rbs_canvas_set_dash(cv, NULL, 0, 0);
         rbs_canvas_set_line_width(cv, 0.5);
         set_rgb(cv, st->color, st->alpha);
         rbs_canvas_stroke(cv);
+    }
+}
+
+void rbs_plot_marker(rbs_canvas *cv, double x, double y, const rbs_series_style *st)
+{
+    if (st->marker == RBS_MARK_NONE)
+        return;
+    marker_path(cv, x, y, st);
+    if (st->marker == RBS_MARK_DOT || st->filled != 0) {
+        marker_paint(cv, st);
     } else {
         rbs_canvas_set_rgb(cv, 1, 1, 1);
         rbs_canvas_fill_preserve(cv);
@@ -949,13 +1003,21 @@ void rbs_plot_scatter(rbs_axes *ax, const double *x, const double *y, size_t n, 
     rbs_canvas *cv = ax->cv;
     int round_dot = st->marker == RBS_MARK_DOT || (st->marker == RBS_MARK_CIRCLE && st->filled > 0);
     if (!round_dot || n < 2) {
+        /* opaque filled markers and rings: all in one path, painted once (compact vector output); open
+         * markers with a white inside and translucent ones: one at a time (each covers what is below) */
+        int one_path = st->marker != RBS_MARK_NONE && st->filled != 0 && st->alpha >= 1.0;
         rbs_canvas_save(cv);
         for (size_t i = 0; i < n; i++) {
             double X = x[i * stride], Y = y[i * stride];
             if (!isfinite(X) || !isfinite(Y) || (ax->x.log && X <= 0) || (ax->y.log && Y <= 0))
                 continue;
-            rbs_plot_marker(cv, rbs_plot_px(ax, X), rbs_plot_py(ax, Y), st);
+            if (one_path)
+                marker_path(cv, rbs_plot_px(ax, X), rbs_plot_py(ax, Y), st);
+            else
+                rbs_plot_marker(cv, rbs_plot_px(ax, X), rbs_plot_py(ax, Y), st);
         }
+        if (one_path)
+            marker_paint(cv, st);
         rbs_canvas_restore(cv);
         return;
     }
@@ -996,6 +1058,100 @@ void rbs_plot_scatter(rbs_axes *ax, const double *x, const double *y, size_t n, 
     free(u);
 }
 
+void rbs_plot_axes_avoid(rbs_axes *ax, const double *x, const double *y, size_t n, size_t stride)
+{
+    ax->avoid_x = x;
+    ax->avoid_y = y;
+    ax->avoid_n = x && y ? n : 0;
+    ax->avoid_stride = stride ? stride : 1;
+}
+
+int rbs_plot_box_overlap(rbs_box a, rbs_box b)
+{
+    return a.x < b.x + b.w && b.x < a.x + a.w && a.y < b.y + b.h && b.y < a.y + a.h;
+}
+
+size_t rbs_plot_avoid_count(const rbs_axes *ax, rbs_box b)
+{
+    size_t cnt = 0;
+    for (size_t i = 0; i < ax->avoid_n; i++) {
+        double X = ax->avoid_x[i * ax->avoid_stride], Y = ax->avoid_y[i * ax->avoid_stride];
+        if (!isfinite(X) || !isfinite(Y))
+            continue;
+        double px = rbs_plot_px(ax, X), py = rbs_plot_py(ax, Y);
+        cnt += px >= b.x && px <= b.x + b.w && py >= b.y && py <= b.y + b.h;
+    }
+    return cnt;
+}
+
+static int collides_placed(const rbs_axes *ax, rbs_box b, double gap)
+{
+    rbs_box g = {b.x - gap, b.y - gap, b.w + 2 * gap, b.h + 2 * gap};
+    for (size_t i = 0; i < ax->nplaced; i++)
+        if (rbs_plot_box_overlap(g, ax->placed[i]))
+            return 1;
+    return 0;
+}
+
+static void add_placed(rbs_axes *ax, rbs_box b)
+{
+    if (ax->nplaced < sizeof ax->placed / sizeof ax->placed[0])
+        ax->placed[ax->nplaced++] = b;
+}
+
+/* The best free box of a rotated label (extent across the line tw, along it tl) beside the line at X:
+ * no collision with placed boxes, fewest avoided points, then nearest the preferred top ypref. Candidate
+ * tops in 1.5 pt steps on both sides (the right side first). Returns 0 when none is free. */
+static int free_label_box(const rbs_axes *ax, double X, double tw, double tl, double ypref, rbs_box *out)
+{
+    const rbs_box p = ax->plot;
+    double y0 = p.y + 2, y1 = p.y + p.h - 1 - tl;
+    if (y1 < y0)
+        return 0;
+    /* the avoided points near the line, as page coordinates (a narrow strip: cheap to count) */
+    size_t ns = 0;
+    double *sx = NULL, *sy = NULL;
+    if (ax->avoid_n) {
+        sx = malloc(2 * ax->avoid_n * sizeof *sx);
+        sy = sx ? sx + ax->avoid_n : NULL;
+        for (size_t i = 0; sx && i < ax->avoid_n; i++) {
+            double DX = ax->avoid_x[i * ax->avoid_stride], DY = ax->avoid_y[i * ax->avoid_stride];
+            if (!isfinite(DX) || !isfinite(DY))
+                continue;
+            double px = rbs_plot_px(ax, DX);
+            if (fabs(px - X) > tw + 3)
+                continue;
+            sx[ns] = px;
+            sy[ns++] = rbs_plot_py(ax, DY);
+        }
+    }
+    int found = 0;
+    size_t best_cnt = 0;
+    double best_d = 0;
+    for (int side = 0; side < 2; side++) {
+        double xl = side == 0 ? X + 1.0 : X - 1.0 - tw;
+        if (xl < p.x + 0.5 || xl + tw > p.x + p.w - 0.5)
+            continue;
+        for (double yt = y0; yt <= y1 + 1e-9; yt += 1.5) {
+            rbs_box b = {xl, yt, tw, tl};
+            if (collides_placed(ax, b, 1.0))
+                continue;
+            size_t cnt = 0;
+            for (size_t i = 0; i < ns; i++)
+                cnt += sx[i] >= b.x - 0.5 && sx[i] <= b.x + b.w + 0.5 && sy[i] >= b.y - 0.5 && sy[i] <= b.y + b.h + 0.5;
+            double d = fabs(yt - ypref) + (side ? 0.5 : 0.0);
+            if (!found || cnt < best_cnt || (cnt == best_cnt && d < best_d)) {
+                found = 1;
+                best_cnt = cnt;
+                best_d = d;
+                *out = b;
+            }
+        }
+    }
+    free(sx);
+    return found;
+}
+
 int rbs_plot_vline(rbs_axes *ax, double x, const char *label, rbs_rgb color, int dashed, double label_frac,
                    rbs_error *err)
 {
@@ -1015,50 +1171,34 @@ int rbs_plot_vline(rbs_axes *ax, double x, const char *label, rbs_rgb color, int
     rbs_canvas_stroke(cv);
     rbs_canvas_restore(cv);
     if (label && *label) {
-        /* rotated label along the line, inside the plot; white halo keeps it readable over data */
-        double w, h;
-        int st = rbs_plot_text_size(cv, label, RBS_PLOT_TICK_PT, &w, &h, err);
-        if (st)
-            return st;
-        double free_h = fmax(0.0, ax->plot.h - w - 4);
-        double ytop = ax->plot.y + 2 + fmin(fmax(label_frac, 0.0), 1.0) * free_h;
-        double xl = X + 1.0;
-        if (xl + h > ax->plot.x + ax->plot.w)
-            xl = X - 1.0 - h;
-        /* avoid labels placed before: try below each colliding one, then on the other side of the line */
-        for (int side = 0; side < 2; side++) {
-            int moved = 1;
-            for (int guard = 0; moved && guard < 32; guard++) {
-                moved = 0;
-                for (size_t i = 0; i < ax->nplaced; i++) {
-                    const rbs_box *b = &ax->placed[i];
-                    int xo = xl < b->x + b->w + 0.5 && b->x < xl + h + 0.5;
-                    int yo = ytop < b->y + b->h + 2 && b->y < ytop + w + 2;
-                    if (xo && yo) {
-                        ytop = b->y + b->h + 3;
-                        moved = 1;
-                    }
-                }
-            }
-            if (ytop + w <= ax->plot.y + ax->plot.h - 1)
-                break;
-            /* no room below: restart at the top on the other side of the line */
-            ytop = ax->plot.y + 2;
-            xl = (xl > X) ? X - 1.0 - h : X + 1.0;
+        /* rotated label along the line, inside the plot, where no other label is and fewest data are;
+         * else its last word (the number); else none */
+        const char *num = label;
+        while (*num && !((*num >= '0' && *num <= '9') || (num[0] == '\xe2' && num[1] == '\x88' && num[2] == '\x92')))
+            num = (num = strchr(num, ' ')) ? num + 1 : label + strlen(label);
+        const char *tries[2] = {label, *num && num != label ? num : NULL};
+        for (int t = 0; t < 2 && tries[t]; t++) {
+            double w, h;
+            int st = rbs_plot_text_size(cv, tries[t], RBS_PLOT_TICK_PT, &w, &h, err);
+            if (st)
+                return st;
+            double free_h = fmax(0.0, ax->plot.h - w - 4);
+            double ypref = ax->plot.y + 2 + fmin(fmax(label_frac, 0.0), 1.0) * free_h;
+            rbs_box b = {0, 0, 0, 0};
+            if (!free_label_box(ax, X, h, w, ypref, &b))
+                continue;
+            add_placed(ax, b);
+            rbs_canvas_save(cv);
+            rbs_canvas_set_rgba(cv, 1, 1, 1, 0.8);
+            rbs_canvas_rectangle(cv, b.x, b.y, b.w, b.h);
+            rbs_canvas_fill(cv);
+            rbs_canvas_restore(cv);
+            /* angle π/2: text runs upwards; anchor (1, 0) puts the end of the text at the top */
+            st = rbs_plot_text(cv, b.x, b.y, tries[t], RBS_PLOT_TICK_PT, 1, 0, M_PI / 2, color, NULL, err);
+            if (st)
+                return st;
+            break;
         }
-        if (ytop + w > ax->plot.y + ax->plot.h - 1)
-            ytop = fmax(ax->plot.y + 1, ax->plot.y + ax->plot.h - 1 - w);
-        if (ax->nplaced < sizeof ax->placed / sizeof ax->placed[0])
-            ax->placed[ax->nplaced++] = (rbs_box){xl, ytop, h, w};
-        rbs_canvas_save(cv);
-        rbs_canvas_set_rgba(cv, 1, 1, 1, 0.8);
-        rbs_canvas_rectangle(cv, xl, ytop, h, w);
-        rbs_canvas_fill(cv);
-        rbs_canvas_restore(cv);
-        /* angle π/2: text runs upwards; anchor (1, 0) puts the end of the text at the top */
-        st = rbs_plot_text(cv, xl, ytop, label, RBS_PLOT_TICK_PT, 1, 0, M_PI / 2, color, NULL, err);
-        if (st)
-            return st;
     }
     return rbs_plot_check(cv, "vline", err);
 }
@@ -1356,6 +1496,12 @@ static void legend_sample(rbs_canvas *cv, const rbs_series_style *style, double 
 int rbs_plot_legend(rbs_axes *ax, const char *const *labels, const rbs_series_style *styles, size_t n, int corner,
                     rbs_error *err)
 {
+    return rbs_plot_legend_box(ax, labels, styles, n, corner, NULL, err);
+}
+
+int rbs_plot_legend_box(rbs_axes *ax, const char *const *labels, const rbs_series_style *styles, size_t n,
+                        int corner, rbs_box *box, rbs_error *err)
+{
     rbs_canvas *cv = ax->cv;
     int st;
     double maxw = 0, lh = 0;
@@ -1368,8 +1514,28 @@ int rbs_plot_legend(rbs_axes *ax, const char *const *labels, const rbs_series_st
     }
     double sample = 16, pad = 3;
     double bw = pad * 3 + sample + maxw, bh = pad * 2 + lh * (double)n;
-    double bx = (corner == 1 || corner == 3) ? ax->plot.x + 4 : ax->plot.x + ax->plot.w - bw - 4;
-    double by = (corner >= 2) ? ax->plot.y + ax->plot.h - bh - 4 : ax->plot.y + 4;
+    /* the preferred corner first; another one only when it collides with fewer labels or covers fewer
+     * data points */
+    double bx = 0, by = 0;
+    int bestc = -1;
+    size_t best_hit = 0, best_cnt = 0;
+    for (int k = 0; k < 4; k++) {
+        int c = (corner + k) % 4;
+        double cx = (c == 1 || c == 3) ? ax->plot.x + 4 : ax->plot.x + ax->plot.w - bw - 4;
+        double cy = (c >= 2) ? ax->plot.y + ax->plot.h - bh - 4 : ax->plot.y + 4;
+        rbs_box b = {cx, cy, bw, bh};
+        size_t hit = (size_t)collides_placed(ax, b, 1.0), cnt = rbs_plot_avoid_count(ax, b);
+        if (bestc < 0 || hit < best_hit || (hit == best_hit && cnt < best_cnt)) {
+            bestc = c;
+            best_hit = hit;
+            best_cnt = cnt;
+            bx = cx;
+            by = cy;
+        }
+    }
+    add_placed(ax, (rbs_box){bx, by, bw, bh});
+    if (box)
+        *box = (rbs_box){bx, by, bw, bh};
     rbs_canvas_save(cv);
     rbs_canvas_set_rgba(cv, 1, 1, 1, 0.88);
     rbs_canvas_rectangle(cv, bx, by, bw, bh);
@@ -1524,6 +1690,15 @@ static int wf_layout(rbs_canvas *cv, double x, double y, double w, double h, con
     return RBS_OK;
 }
 
+size_t rbs_plot_waterfall_every(size_t n, double depth_pt)
+{
+    if (n < 2 || !(depth_pt > 0))
+        return 1;
+    double gap = depth_pt / (double)(n - 1);
+    size_t k = (size_t)ceil(RBS_PLOT_WATERFALL_MIN_GAP / gap - 1e-9);
+    return k < 1 ? 1 : k;
+}
+
 /* Floor outline and the traces from the back to the front, each trace's area filled with the background
  * first so nearer traces hide what is behind them. */
 static void wf_traces(rbs_canvas *cv, double x, double y, double w, double h, const rbs_waterfall *wf, const wf_geom *g)
@@ -1540,8 +1715,12 @@ static void wf_traces(rbs_canvas *cv, double x, double y, double w, double h, co
     rbs_canvas_line_to(cv, X0 + ox, Y0 - oy);
     rbs_canvas_line_to(cv, X0 + ox + W, Y0 - oy);
     rbs_canvas_stroke(cv);
-    double lw = wf->n > 80 ? 0.35 : wf->n > 40 ? 0.5 : 0.7;
+    /* traces closer than RBS_PLOT_WATERFALL_MIN_GAP on the page are thinned (no moiré) */
+    size_t every = rbs_plot_waterfall_every(wf->n, oy), shown = (wf->n + every - 1) / every;
+    double lw = shown > 80 ? 0.35 : shown > 40 ? 0.5 : 0.7;
     for (size_t kk = wf->n; kk-- > 0;) {
+        if (kk % every)
+            continue;
         double t = depth_t(wf, g, kk);
         double bx = X0 + t * ox, by = Y0 - t * oy;
         const double *v = wf->v + kk * wf->nb;
