@@ -73,7 +73,13 @@ typedef struct rbs_figure_kind {
     /* Draw into (x, y, w, h) [pt] of cr, white background included. */
     int (*draw)(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f,
                 rbs_error *err);
+    /* Aspect (height / width) below RBS_FIGURE_NARROW_PT (a journal column), where the panels need more
+     * height for the same labels; 0: aspect. Used only when height is NULL. */
+    double narrow_aspect;
 } rbs_figure_kind;
+
+/* Widths below this [pt] are a journal column (85 mm = 241 pt); 170 mm = 482 pt is the page width. */
+#define RBS_FIGURE_NARROW_PT 380.0
 
 /* Names a template may use (groups and exact ids that do not depend on the data), space-separated. */
 const char *rbs_figures_allowed(void);

@@ -159,6 +159,13 @@ void rbs_plot_marker(rbs_canvas *cv, double x, double y, const rbs_series_style 
  * caption states the value): labels never overlap. The label's box is added to ax->placed. */
 int rbs_plot_vline(rbs_axes *ax, double x, const char *label, rbs_rgb color, int dashed, double label_frac,
                    rbs_error *err);
+/* Horizontal text at (x, y) [pt] (anchor ax_, ay_ in 0..1 of its box) or, where that collides with a label
+ * or legend placed before or covers avoided data (rbs_plot_axes_avoid), at the nearest position up or
+ * down (1 pt steps) that is inside the plot, collides with nothing placed and covers the fewest avoided
+ * points. The box is added to ax->placed and returned in *box (w = 0: no position inside the plot was
+ * free, nothing drawn). */
+int rbs_plot_label(rbs_axes *ax, double x, double y, const char *markup, double size, double ax_, double ay_,
+                   rbs_rgb color, rbs_box *box, rbs_error *err);
 /* Line y = a x through the plot (order lines in speed/frequency plots). */
 void rbs_plot_ray(rbs_axes *ax, double slope, rbs_rgb color, double lw, int dashed);
 

@@ -70,7 +70,7 @@ static int map_panel(rbs_canvas *cv, rbs_box b, const rbs_results *r, const rbs_
     rbs_plot_axes_init(&ax, cv, b.x, b.y, b.w, b.h);
     rbs_plot_axes_range(&ax, slo, shi, lo, hi);
     /* narrow panels: the short title (the ordinate's label names the direction) */
-    rbs_plot_axes_labels(&ax, "Ω [rad/s]", COORD_MARKUP[k], b.w < 190 ? SHORT[k] : TITLES[k]);
+    rbs_plot_axes_labels(&ax, "Ω [rad/s]", COORD_MARKUP[k], b.w < RBS_FIGURE_NARROW_PT / 2 ? SHORT[k] : TITLES[k]);
     RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
     rbs_plot_axes_grid(&ax);
     RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
@@ -177,8 +177,8 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
         lo = 0;
         rbs_plot_axes_range(&ax, slo, shi, lo, hi);
         rbs_plot_axes_labels(&ax, "Ω [rad/s]", part ? "Y<sub>2</sub>/c" : "Y<sub>1</sub>/C",
-                             part ? (w < 380 ? "(b) journal" : "(b) journal: vertical amplitude (half peak-to-peak) and 1× component")
-                                  : (w < 380 ? "(a) disk" : "(a) disk: vertical amplitude (half peak-to-peak) and 1× component"));
+                             part ? (w < RBS_FIGURE_NARROW_PT ? "(b) journal" : "(b) journal: vertical amplitude (half peak-to-peak) and 1× component")
+                                  : (w < RBS_FIGURE_NARROW_PT ? "(a) disk" : "(a) disk: vertical amplitude (half peak-to-peak) and 1× component"));
         RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
         rbs_plot_axes_grid(&ax);
         RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
@@ -258,13 +258,5 @@ static int expand_amplitude(const rbs_results *r, const char *name, rbs_figure *
     return rbs_figkit_add(out, cap, n, RBS_FIG_AMPLITUDE, -1, 0, 0, "amplitude", "Amplitude against speed", err);
 }
 
-/* Taller in a journal column, so that the four panels keep room for their event labels. */
-static double map_height(const rbs_results *r, const rbs_figure *f, double w)
-{
-    (void)r;
-    (void)f;
-    return w * (w < 380 ? 0.95 : 0.78);
-}
-
-const rbs_figure_kind rbs_fig_bifurcation_map = {NULL, expand_map, map_height, 0.78, draw_map};
-const rbs_figure_kind rbs_fig_bifurcation_amplitude = {NULL, expand_amplitude, NULL, 0.80, draw_amplitude};
+const rbs_figure_kind rbs_fig_bifurcation_map = {NULL, expand_map, NULL, 0.78, draw_map, 0.95};
+const rbs_figure_kind rbs_fig_bifurcation_amplitude = {NULL, expand_amplitude, NULL, 0.80, draw_amplitude, 0.95};

@@ -104,4 +104,4 @@ static double height_table(const rbs_results *r, const rbs_figure *f, double w)
     return 8 + 18 * (RBS_NEVENTS + 1) + 4;
 }
 
-const rbs_figure_kind rbs_fig_events_table = {NULL, expand_table, height_table, 0, draw_table};
+const rbs_figure_kind rbs_fig_events_table = {NULL, expand_table, height_table, 0, draw_table, 0};

@@ -90,7 +90,7 @@ static int panel_main(rbs_canvas *cv, double x, double y, double w, double h, co
     rbs_plot_axes_init(&ax, cv, x, y, w, h);
     rbs_plot_axes_range(&ax, slo, shi, lo, hi);
     rbs_plot_axes_labels(&ax, "Ω [rad/s]", "max |μ|",
-                         w < 380 ? "(a) largest Floquet multiplier"
+                         w < RBS_FIGURE_NARROW_PT ? "(a) largest Floquet multiplier"
                                  : "(a) largest Floquet multiplier of the continued period-1 orbit");
     RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
     rbs_plot_axes_grid(&ax);
@@ -228,7 +228,7 @@ static int draw(rbs_canvas *cv, double x, double y, double w, double h, const rb
     RBS_FIGKIT_TRY(rbs_plot_legend_row(cv, x + 40, y + 2, w - 44, labels, styles, nl, &legh, err));
     y += legh + 4;
     h -= legh + 4;
-    int wide = w >= 380;
+    int wide = w >= RBS_FIGURE_NARROW_PT;
     double mw = wide ? 0.62 * w : w, mh = wide ? h : 0.52 * h;
     RBS_FIGKIT_TRY(panel_main(cv, x, y, mw, mh, r, err));
     static const char *const LETTER[2] = {"b", "c"};
@@ -246,13 +246,6 @@ static int draw(rbs_canvas *cv, double x, double y, double w, double h, const rb
     return rbs_plot_check(cv, "Floquet figure", err);
 }
 
-static double height(const rbs_results *r, const rbs_figure *f, double w)
-{
-    (void)r;
-    (void)f;
-    return w >= 380 ? 0.62 * w : 1.05 * w;
-}
-
 static int expand(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n, rbs_error *err)
 {
     (void)name;
@@ -262,4 +255,4 @@ static int expand(const rbs_results *r, const char *name, rbs_figure *out, size_
                           "Floquet multipliers: loss of synchronous stability", err);
 }
 
-const rbs_figure_kind rbs_fig_floquet = {NULL, expand, height, 0.62, draw};
+const rbs_figure_kind rbs_fig_floquet = {NULL, expand, NULL, 0.62, draw, 1.05};

@@ -225,7 +225,7 @@ static int draw_map(rbs_canvas *cv, double x, double y, double w, double h, cons
     double zmin = zmax * 1e-5;
     double cbw = 48;
     int nm = (rbs_figkit_method(r, RBS_METHOD_VP) != NULL) + (rbs_figkit_method(r, RBS_METHOD_TRAD) != NULL);
-    int stack = w < 380;
+    int stack = w < RBS_FIGURE_NARROW_PT;
     double pw = stack ? w - cbw : (w - cbw) / (nm > 0 ? nm : 1), ph = stack ? h / (nm > 0 ? nm : 1) : h;
     int slot = 0;
     static const int ORDER2[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
@@ -320,12 +320,5 @@ static int expand_map(const rbs_results *r, const char *name, rbs_figure *out, s
     return RBS_OK;
 }
 
-static double height_map(const rbs_results *r, const rbs_figure *f, double w)
-{
-    (void)r;
-    (void)f;
-    return w < 380 ? w * 1.3 : w * 0.46;
-}
-
-const rbs_figure_kind rbs_fig_spectra_cascade = {NULL, expand_cascade, NULL, 0.72, draw_cascade};
-const rbs_figure_kind rbs_fig_spectra_map = {NULL, expand_map, height_map, 0, draw_map};
+const rbs_figure_kind rbs_fig_spectra_cascade = {NULL, expand_cascade, NULL, 0.72, draw_cascade, 0.80};
+const rbs_figure_kind rbs_fig_spectra_map = {NULL, expand_map, NULL, 0.46, draw_map, 1.3};

@@ -62,7 +62,7 @@ void rbs_fig_speed_history_role(const rbs_results *r, int method, size_t hist, c
 /* panel layout of the speed figure: columns at width w */
 static int speed_cols(double w)
 {
-    return w >= 380 ? 4 : 2;
+    return w >= RBS_FIGURE_NARROW_PT ? 4 : 2;
 }
 
 /* Journal column (two columns: disk left, journal right): one row per kind — time history, orbit, phase
@@ -599,4 +599,4 @@ static double height_panels(const rbs_results *r, const rbs_figure *f, double w)
     return speed_height(w);
 }
 
-const rbs_figure_kind rbs_fig_speed_panels = {known_speed, expand_panels, height_panels, 0, draw_panels};
+const rbs_figure_kind rbs_fig_speed_panels = {known_speed, expand_panels, height_panels, 0, draw_panels, 0};

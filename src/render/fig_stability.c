@@ -156,73 +156,141 @@ static int mode_labels(rbs_axes *ax, const rbs_results *r, int logdec, rbs_error
     for (size_t u = 0; u < nu; u++) {
         char lab[16];
         snprintf(lab, sizeof lab, "mode %zu", js[u] + 1);
-        RBS_FIGKIT_TRY(rbs_plot_text(ax->cv, rbs_plot_px(ax, sp) - 6, Ys[u], lab, RBS_PLOT_TICK_PT, 1, 1, 0,
-                                     RBS_FIGKIT_INK, NULL, err));
+        RBS_FIGKIT_TRY(rbs_plot_label(ax, rbs_plot_px(ax, sp) - 6, Ys[u], lab, RBS_PLOT_TICK_PT, 1, 1, RBS_FIGKIT_INK,
+                                      NULL, err));
     }
     return RBS_OK;
+}
+
+/* Colour classes of the log decrement on the Campbell diagram: markers of one class share one path. */
+#define CAMPBELL_CLASSES 32
+
+/* The modes of method m as markers coloured by log decrement over [cl, ch] (viridis in CAMPBELL_CLASSES
+ * classes, each class drawn as one series so that the vector output stays compact), unstable modes
+ * ringed red. */
+static int campbell_markers(rbs_axes *ax, const rbs_method_result *m, int method, double cl, double ch, rbs_error *err)
+{
+    size_t np = 0;
+    for (size_t i = 0; i < m->n_speeds; i++)
+        np += m->modes[i].n;
+    double *buf = malloc((4 * np + 1) * sizeof *buf);
+    int *cls = malloc((np + 1) * sizeof *cls);
+    if (!buf || !cls) {
+        free(buf);
+        free(cls);
+        return rbs_error_set(err, RBS_ENOMEM, "campbell: out of memory for %zu modes", np);
+    }
+    double *sx = buf, *wy = buf + np, *cx = buf + 2 * np, *cy = buf + 3 * np;
+    size_t q = 0, nu = 0;
+    for (size_t i = 0; i < m->n_speeds; i++)
+        for (size_t j = 0; j < m->modes[i].n; j++) {
+            double sp = isfinite(m->modes[i].speed) ? m->modes[i].speed : m->speeds[i].speed;
+            double ld = m->modes[i].logdec[j], t = (ld - cl) / (ch - cl);
+            sx[q] = sp;
+            wy[q] = m->modes[i].wd[j];
+            cls[q++] = (int)lround(fmin(fmax(isfinite(t) ? t : 0.0, 0.0), 1.0) * (CAMPBELL_CLASSES - 1));
+            if (ld < 0) {
+                cx[nu] = sp;
+                cy[nu++] = m->modes[i].wd[j];
+            }
+        }
+    rbs_series_style s = rbs_figkit_method_style(method);
+    s.marker_size = 3.4;
+    if (method == RBS_METHOD_TRAD) {
+        s.filled = -1;
+        s.marker = RBS_MARK_SQUARE;
+        s.marker_size = 4.2;
+    }
+    /* per class: compact the class's points to the front of scratch arrays and draw them in one call */
+    double *px = malloc((2 * np + 1) * sizeof *px);
+    if (!px) {
+        free(buf);
+        free(cls);
+        return rbs_error_set(err, RBS_ENOMEM, "campbell: out of memory");
+    }
+    for (int c = 0; c < CAMPBELL_CLASSES; c++) {
+        size_t n = 0;
+        for (size_t i = 0; i < np; i++)
+            if (cls[i] == c) {
+                px[n] = sx[i];
+                px[np + n] = wy[i];
+                n++;
+            }
+        if (!n)
+            continue;
+        s.color = rbs_plot_viridis((double)c / (CAMPBELL_CLASSES - 1));
+        rbs_plot_scatter(ax, px, px + np, n, 1, &s);
+    }
+    rbs_series_style u = {{0.8, 0.0, 0.0}, 0, 0, RBS_MARK_CIRCLE, -1, 5.2, 1.0}; /* unstable: a red ring */
+    rbs_plot_scatter(ax, cx, cy, nu, 1, &u);
+    free(px);
+    free(buf);
+    free(cls);
+    return RBS_OK;
+}
+
+/* Every mode of both methods as (speed, value) points, value = ω_d or (logdec) δ: xy[0..n) speeds,
+ * xy[n..2n) values, for the labels to avoid. NULL when out of memory. */
+static double *mode_points(const rbs_results *r, int logdec, size_t *n)
+{
+    size_t np = 0, q = 0;
+    for (int k = 0; k < 2; k++) {
+        const rbs_method_result *m = rbs_figkit_method(r, k);
+        for (size_t i = 0; m && m->modes && i < m->n_speeds; i++)
+            np += m->modes[i].n;
+    }
+    double *xy = malloc((2 * np + 1) * sizeof *xy);
+    for (int k = 0; xy && k < 2; k++) {
+        const rbs_method_result *m = rbs_figkit_method(r, k);
+        for (size_t i = 0; m && m->modes && i < m->n_speeds; i++)
+            for (size_t j = 0; j < m->modes[i].n; j++) {
+                xy[q] = isfinite(m->modes[i].speed) ? m->modes[i].speed : m->speeds[i].speed;
+                xy[np + q++] = logdec ? m->modes[i].logdec[j] : m->modes[i].wd[j];
+            }
+    }
+    *n = np;
+    return xy;
+}
+
+/* A legend row at the top of (x, y, w); height used in *used. */
+static int legend_above(rbs_canvas *cv, double x, double y, double w, const char *const *labels,
+                        const rbs_series_style *ls, size_t n, double *used, rbs_error *err)
+{
+    double lh = 0;
+    RBS_FIGKIT_TRY(rbs_plot_legend_row(cv, x + 40, y + 2, w - 44, labels, ls, n, &lh, err));
+    *used = lh + 4;
+    return RBS_OK;
+}
+
+/* Labels of panel ax (order lines, modes) clear of each other and of the modes' points. */
+static int labels_clear(rbs_axes *ax, const rbs_results *r, int logdec, double shi, double w1, rbs_error *err)
+{
+    size_t np = 0;
+    double *xy = mode_points(r, logdec, &np);
+    if (!xy)
+        return rbs_error_set(err, RBS_ENOMEM, "campbell: out of memory");
+    rbs_plot_axes_avoid(ax, xy, xy + np, np, 1);
+    int st = RBS_OK;
+    for (int o = 0; !logdec && o < 2 && st == RBS_OK; o++) {
+        /* label where the order line leaves the plot (top or right edge) */
+        double sl = o ? 0.5 : 1.0, xe = fmin(shi, w1 / sl), ye = sl * xe;
+        if (xe > ax->x.min)
+            st = rbs_plot_label(ax, rbs_plot_px(ax, xe) - 3, rbs_plot_py(ax, ye) + 2, o ? "0.5×" : "1×", RBS_PLOT_TICK_PT,
+                                1, 0, RBS_FIGKIT_MUTED, NULL, err);
+    }
+    if (st == RBS_OK)
+        st = mode_labels(ax, r, logdec, err);
+    rbs_plot_axes_avoid(ax, NULL, NULL, 0, 1);
+    free(xy);
+    return st;
 }
 
 /* (a) Campbell diagram in (x, y, w − cbw, h) with its colour bar in the last cbw points. */
 static int panel_frequencies(rbs_canvas *cv, double x, double y, double w, double h, double cbw, const rbs_results *r,
                              ranges g, rbs_error *err)
 {
-    double slo = g.slo, shi = g.shi, wmax = g.wmax, dlo = g.dlo, dhi = g.dhi;
-    rbs_axes ax;
-    rbs_plot_axes_init(&ax, cv, x, y, w - cbw, h);
-    double w0 = 0, w1 = wmax;
-    rbs_plot_nice_range(&w0, &w1);
-    w0 = 0;
-    rbs_plot_axes_range(&ax, slo, shi, w0, w1);
-    rbs_plot_axes_labels(&ax, "Ω [rad/s]", "ω<sub>d</sub> [rad/s]",
-                         "(a) Campbell diagram: damped natural frequencies, colour = log decrement δ");
-    RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
-    rbs_plot_axes_grid(&ax);
-    RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
-    rbs_plot_ray(&ax, 1.0, RBS_FIGKIT_MUTED, 0.6, 0);
-    rbs_plot_ray(&ax, 0.5, RBS_FIGKIT_MUTED, 0.6, 1);
-    double cl = fmax(dlo, -2.0), ch = fmin(dhi, 6.0);
-    if (!(ch > cl)) {
-        cl -= 0.5;
-        ch += 0.5;
-    }
-    rbs_plot_nice_range(&cl, &ch);
-    rbs_plot_clip(&ax);
-    for (int k = 0; k < 2; k++) { /* VP first, the traditional open squares as rings on top */
-        int method = RBS_FIGKIT_DRAW_ORDER[1 - k];
-        const rbs_method_result *m = rbs_figkit_method(r, method);
-        if (!m || !m->modes)
-            continue;
-        for (size_t i = 0; i < m->n_speeds; i++)
-            for (size_t j = 0; j < m->modes[i].n; j++) {
-                double sp = m->modes[i].speed, wd = m->modes[i].wd[j], ld = m->modes[i].logdec[j];
-                if (!isfinite(sp))
-                    sp = m->speeds[i].speed;
-                rbs_series_style s = rbs_figkit_method_style(method);
-                s.color = rbs_plot_viridis((ld - cl) / (ch - cl));
-                s.marker_size = 3.4;
-                if (method == RBS_METHOD_TRAD) {
-                    s.filled = -1;
-                    s.marker = RBS_MARK_SQUARE;
-                    s.marker_size = 4.2;
-                }
-                rbs_plot_scatter(&ax, &sp, &wd, 1, 1, &s);
-                if (ld < 0) { /* unstable mode: a red ring */
-                    rbs_series_style u = {{0.8, 0.0, 0.0}, 0, 0, RBS_MARK_CIRCLE, -1, 5.2, 0.9};
-                    rbs_plot_scatter(&ax, &sp, &wd, 1, 1, &u);
-                }
-            }
-    }
-    rbs_plot_unclip(&ax);
-    for (int o = 0; o < 2; o++) {
-        /* label where the order line leaves the plot (top or right edge) */
-        double sl = o ? 0.5 : 1.0, xe = fmin(shi, w1 / sl), ye = sl * xe;
-        if (xe <= slo)
-            continue;
-        RBS_FIGKIT_TRY(rbs_plot_text(cv, rbs_plot_px(&ax, xe) - 3, rbs_plot_py(&ax, ye) + 2, o ? "0.5×" : "1×", RBS_PLOT_TICK_PT,
-                          1, 0, 0, RBS_FIGKIT_MUTED, NULL, err));
-    }
-    RBS_FIGKIT_TRY(threshold_lines(&ax, r, 1, err));
-    RBS_FIGKIT_TRY(mode_labels(&ax, r, 0, err));
+    double slo = g.slo, shi = g.shi, wmax = g.wmax, dlo = g.dlo, dhi = g.dhi, used = 0;
+    /* the legend above the panel, outside the data */
     {
         const char *labels[5] = {"VP (filled circles)", "traditional (open squares)", "δ &lt; 0: unstable"};
         rbs_series_style ls[5];
@@ -248,8 +316,39 @@ static int panel_frequencies(rbs_canvas *cv, double x, double y, double w, doubl
         ls[1].line_width = 0;
         ls[1].color = RBS_FIGKIT_INK;
         ls[2] = (rbs_series_style){{0.8, 0, 0}, 0, 0, RBS_MARK_CIRCLE, -1, 5.2, 1.0};
-        RBS_FIGKIT_TRY(rbs_plot_legend(&ax, labels, ls, nl, 1, err));
+        RBS_FIGKIT_TRY(legend_above(cv, x, y, w - cbw, labels, ls, nl, &used, err));
     }
+    y += used;
+    h -= used;
+    rbs_axes ax;
+    rbs_plot_axes_init(&ax, cv, x, y, w - cbw, h);
+    double w0 = 0, w1 = wmax;
+    rbs_plot_nice_range(&w0, &w1);
+    w0 = 0;
+    rbs_plot_axes_range(&ax, slo, shi, w0, w1);
+    rbs_plot_axes_labels(&ax, "Ω [rad/s]", "ω<sub>d</sub> [rad/s]",
+                         "(a) Campbell diagram: damped natural frequencies, colour = log decrement δ");
+    RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
+    rbs_plot_axes_grid(&ax);
+    RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
+    rbs_plot_ray(&ax, 1.0, RBS_FIGKIT_MUTED, 0.6, 0);
+    rbs_plot_ray(&ax, 0.5, RBS_FIGKIT_MUTED, 0.6, 1);
+    double cl = fmax(dlo, -2.0), ch = fmin(dhi, 6.0);
+    if (!(ch > cl)) {
+        cl -= 0.5;
+        ch += 0.5;
+    }
+    rbs_plot_nice_range(&cl, &ch);
+    rbs_plot_clip(&ax);
+    for (int k = 0; k < 2; k++) { /* VP first, the traditional open squares as rings on top */
+        int method = RBS_FIGKIT_DRAW_ORDER[1 - k];
+        const rbs_method_result *m = rbs_figkit_method(r, method);
+        if (m && m->modes)
+            RBS_FIGKIT_TRY(campbell_markers(&ax, m, method, cl, ch, err));
+    }
+    rbs_plot_unclip(&ax);
+    RBS_FIGKIT_TRY(threshold_lines(&ax, r, 1, err));
+    RBS_FIGKIT_TRY(labels_clear(&ax, r, 0, shi, w1, err));
     RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
     RBS_FIGKIT_TRY(rbs_plot_colorbar(cv, x + w - cbw + 6, ax.plot.y, cbw - 6, ax.plot.h, cl, ch, 0, "log decrement δ", err));
     return RBS_OK;
@@ -259,7 +358,17 @@ static int panel_frequencies(rbs_canvas *cv, double x, double y, double w, doubl
 static int panel_logdec(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, ranges g,
                         rbs_error *err)
 {
-    double slo = g.slo, shi = g.shi, dlo = g.dlo, dhi = g.dhi;
+    double slo = g.slo, shi = g.shi, dlo = g.dlo, dhi = g.dhi, used = 0;
+    {
+        const char *labels[3] = {"VP", "traditional", "crossing of δ = 0"};
+        rbs_series_style ls[3] = {rbs_figkit_method_style(RBS_METHOD_VP), rbs_figkit_method_style(RBS_METHOD_TRAD),
+                                  {RBS_FIGKIT_INK, 0, 0, RBS_MARK_CIRCLE, -1, 7.0, 1.0}};
+        ls[0].line_width = ls[1].line_width = 0;
+        ls[1].filled = -1;
+        RBS_FIGKIT_TRY(legend_above(cv, x, y, w, labels, ls, 3, &used, err));
+    }
+    y += used;
+    h -= used;
     rbs_axes bx;
     rbs_plot_axes_init(&bx, cv, x, y, w, h);
     double l0 = fmin(dlo, 0.0), l1 = fmax(dhi, 0.1);
@@ -320,15 +429,7 @@ static int panel_logdec(rbs_canvas *cv, double x, double y, double w, double h, 
     }
     rbs_plot_unclip(&bx);
     RBS_FIGKIT_TRY(threshold_lines(&bx, r, 0, err));
-    RBS_FIGKIT_TRY(mode_labels(&bx, r, 1, err));
-    {
-        const char *labels[3] = {"VP", "traditional", "crossing of δ = 0"};
-        rbs_series_style ls[3] = {rbs_figkit_method_style(RBS_METHOD_VP), rbs_figkit_method_style(RBS_METHOD_TRAD),
-                                  {RBS_FIGKIT_INK, 0, 0, RBS_MARK_CIRCLE, -1, 7.0, 1.0}};
-        ls[0].line_width = ls[1].line_width = 0;
-        ls[1].filled = -1;
-        RBS_FIGKIT_TRY(rbs_plot_legend(&bx, labels, ls, 3, 0, err));
-    }
+    RBS_FIGKIT_TRY(labels_clear(&bx, r, 1, shi, 0, err));
     RBS_FIGKIT_TRY(rbs_plot_axes_frame(&bx, err));
     return RBS_OK;
 }
@@ -359,4 +460,4 @@ static int expand_campbell(const rbs_results *r, const char *name, rbs_figure *o
     return RBS_OK;
 }
 
-const rbs_figure_kind rbs_fig_stability_campbell = {NULL, expand_campbell, NULL, 0.95, draw_campbell};
+const rbs_figure_kind rbs_fig_stability_campbell = {NULL, expand_campbell, NULL, 0.95, draw_campbell, 1.25};

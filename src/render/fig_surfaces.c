@@ -123,7 +123,7 @@ static int draw_surfaces(rbs_canvas *cv, double x, double y, double w, double h,
                                          "(c) swirl ratio τ"};
     static const char *const CB[3] = {"v<sub>z</sub> [m/s]", "z", "τ"};
     int st = RBS_OK;
-    int stack = w < 380; /* narrow (journal column): panels one below the other */
+    int stack = w < RBS_FIGURE_NARROW_PT; /* narrow (journal column): panels one below the other */
     double pw = stack ? w : w / 3, ph = stack ? h / 3 : h;
     for (int q = 0; q < 3 && st == RBS_OK; q++) {
         rbs_box b = {stack ? x : x + q * pw, stack ? y + q * ph : y, pw, ph};
@@ -145,11 +145,4 @@ static int expand_surfaces(const rbs_results *r, const char *name, rbs_figure *o
     return RBS_OK;
 }
 
-static double height_surfaces(const rbs_results *r, const rbs_figure *f, double w)
-{
-    (void)r;
-    (void)f;
-    return w < 380 ? w * 1.8 : w * 0.42;
-}
-
-const rbs_figure_kind rbs_fig_surfaces = {NULL, expand_surfaces, height_surfaces, 0, draw_surfaces};
+const rbs_figure_kind rbs_fig_surfaces = {NULL, expand_surfaces, NULL, 0.42, draw_surfaces, 1.8};

@@ -123,26 +123,36 @@ static int curves(rbs_axes *ax, const rbs_results *r, const getter *g, int ng, r
     return RBS_OK;
 }
 
-/* The legend of a coefficient panel: method × coefficient. */
-static int legend2(rbs_axes *ax, const char *n0, const char *n1, int corner, rbs_error *err)
+/* The legend of a whole figure as a row above its panels: the methods' lines (and with markers, the
+ * nonlinear sweep's markers) and, for the coefficients, which of a panel's two coefficients is which;
+ * outside the plots, so it covers no data. Height used in *used. */
+static int figure_legend(rbs_canvas *cv, double x, double y, double w, int bode, double *used, rbs_error *err)
 {
     const char *labels[4];
-    char l[4][96];
     rbs_series_style ls[4];
-    int n = 0;
-    for (int k = 0; k < 2; k++) {
-        int method = k ? RBS_METHOD_TRAD : RBS_METHOD_VP;
-        for (int j = 0; j < (n1 ? 2 : 1); j++) {
-            snprintf(l[n], sizeof l[n], "%s %s", j ? n1 : n0, rbs_figkit_method_label(method));
-            labels[n] = l[n];
-            ls[n] = rbs_figkit_method_style(method);
-            ls[n].marker = j ? RBS_MARK_TRIANGLE : RBS_MARK_NONE;
-            if (j)
-                ls[n].line_width = 0.7;
-            n++;
-        }
+    ls[0] = rbs_figkit_method_style(RBS_METHOD_VP);
+    ls[1] = rbs_figkit_method_style(RBS_METHOD_TRAD);
+    ls[0].marker = ls[1].marker = RBS_MARK_NONE;
+    if (bode) {
+        labels[0] = "VP linearised";
+        labels[1] = "traditional linearised";
+        labels[2] = "VP nonlinear 1×";
+        labels[3] = "traditional nonlinear 1×";
+        ls[2] = rbs_figkit_method_style(RBS_METHOD_VP);
+        ls[3] = rbs_figkit_method_style(RBS_METHOD_TRAD);
+        ls[2].line_width = ls[3].line_width = 0;
+    } else {
+        labels[0] = "VP";
+        labels[1] = "traditional";
+        labels[2] = "first coefficient named";
+        labels[3] = "second (triangles)";
+        ls[2] = (rbs_series_style){RBS_FIGKIT_INK, 1.0, 0, RBS_MARK_NONE, 0, 0, 1.0};
+        ls[3] = (rbs_series_style){RBS_FIGKIT_INK, 0.7, 0, RBS_MARK_TRIANGLE, 1, 2.6, 1.0};
     }
-    return rbs_plot_legend(ax, labels, ls, (size_t)n, corner, err);
+    double lh = 0;
+    RBS_FIGKIT_TRY(rbs_plot_legend_row(cv, x + 40, y + 2, w - 44, labels, ls, 4, &lh, err));
+    *used = lh + 4;
+    return RBS_OK;
 }
 
 /* ---- Bode ---- */
@@ -169,7 +179,8 @@ static int bode_amplitude(rbs_canvas *cv, double x, double y, double w, double h
     rbs_plot_axes_init(&ax, cv, x, y, w, h);
     rbs_plot_axes_range(&ax, slo, shi, lo, hi);
     rbs_plot_axes_labels(&ax, "Ω [rad/s]", ylab,
-                         "(a) 1× amplitude of the disk: linearised response (lines), nonlinear sweep (markers)");
+                         w < RBS_FIGURE_NARROW_PT ? "(a) 1× amplitude of the disk"
+                                 : "(a) 1× amplitude of the disk: linearised response (lines), nonlinear sweep (markers)");
     RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
     rbs_plot_axes_grid(&ax);
     RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
@@ -242,26 +253,16 @@ static int bode_amplitude(rbs_canvas *cv, double x, double y, double w, double h
                      c0->af_bound ? "≤ " : "", isfinite(c0->af) ? a : "—");
             double px = rbs_plot_px(&ax, c0->speed), py = rbs_plot_py(&ax, c0->amp);
             if (px > ax.plot.x && px < ax.plot.x + ax.plot.w) {
-                /* beside the peak, VP above and traditional below its line; kept inside the plot */
-                double dy = method == RBS_METHOD_VP ? -4 - 10.0 * n_lab : 10 + 10.0 * n_lab;
-                double ty = fmin(fmax(py + dy, ax.plot.y + 8 + (method == RBS_METHOD_VP ? 0 : 10) + 10.0 * n_lab),
-                                 ax.plot.y + ax.plot.h - 6);
+                /* beside the peak, VP above and traditional below it, moved clear of labels placed before */
                 double tw = 0, th = 0;
                 RBS_FIGKIT_TRY(rbs_plot_text_size(cv, lab, RBS_PLOT_TICK_PT, &tw, &th, err));
                 int left = px + 6 + tw > ax.plot.x + ax.plot.w - 4;
-                RBS_FIGKIT_TRY(rbs_plot_text(cv, left ? px - 6 : px + 6, ty, lab, RBS_PLOT_TICK_PT, left ? 1 : 0, 0.5,
-                                             0, rbs_figkit_method_color(method), NULL, err));
+                double dy = method == RBS_METHOD_VP ? -4 - 10.0 * n_lab : 10 + 10.0 * n_lab;
+                RBS_FIGKIT_TRY(rbs_plot_label(&ax, left ? px - 6 : px + 6, py + dy, lab, RBS_PLOT_TICK_PT, left ? 1 : 0,
+                                              0.5, rbs_figkit_method_color(method), NULL, err));
             }
             n_lab++;
         }
-    }
-    {
-        const char *labels[4] = {"VP linearised", "traditional linearised", "VP nonlinear 1×", "traditional nonlinear 1×"};
-        rbs_series_style ls[4] = {rbs_figkit_method_style(RBS_METHOD_VP), rbs_figkit_method_style(RBS_METHOD_TRAD),
-                                  rbs_figkit_method_style(RBS_METHOD_VP), rbs_figkit_method_style(RBS_METHOD_TRAD)};
-        ls[0].marker = ls[1].marker = RBS_MARK_NONE;
-        ls[2].line_width = ls[3].line_width = 0;
-        RBS_FIGKIT_TRY(rbs_plot_legend(&ax, labels, ls, 4, 0, err));
     }
     RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
     return RBS_OK;
@@ -281,7 +282,8 @@ static int bode_phase(rbs_canvas *cv, double x, double y, double w, double h, co
     rbs_plot_axes_init(&ax, cv, x, y, w, h);
     rbs_plot_axes_range(&ax, slo, shi, lo, hi);
     rbs_plot_axes_labels(&ax, "Ω [rad/s]", "phase lag [°]",
-                         "(b) phase lag of Y<sub>1</sub> behind the unbalance force (linearised response)");
+                         w < RBS_FIGURE_NARROW_PT ? "(b) phase lag of Y<sub>1</sub>"
+                                 : "(b) phase lag of Y<sub>1</sub> behind the unbalance force (linearised response)");
     RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
     rbs_plot_axes_grid(&ax);
     RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
@@ -292,7 +294,6 @@ static int bode_phase(rbs_canvas *cv, double x, double y, double w, double h, co
         rbs_series_style st = {RBS_FIGKIT_MUTED, 0.5, 1, RBS_MARK_NONE, 0, 0, 1};
         rbs_plot_line(&ax, xs, ys, 2, 1, &st);
     }
-    RBS_FIGKIT_TRY(legend2(&ax, "", NULL, 3, err));
     RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
     return RBS_OK;
 }
@@ -302,6 +303,10 @@ static int draw_bode(rbs_canvas *cv, double x, double y, double w, double h, con
 {
     (void)f;
     rbs_figkit_white(cv, x, y, w, h);
+    double used = 0;
+    RBS_FIGKIT_TRY(figure_legend(cv, x, y, w, 1, &used, err));
+    y += used;
+    h -= used;
     double top = h * 0.6;
     RBS_FIGKIT_TRY(bode_amplitude(cv, x, y, w, top, r, err));
     RBS_FIGKIT_TRY(bode_phase(cv, x, y + top, w, h - top, r, err));
@@ -331,19 +336,19 @@ static int expand_bode(const rbs_results *r, const char *name, rbs_figure *out, 
 /* ---- coefficients ---- */
 
 typedef struct coef_panel {
-    const char *title, *ylabel, *n0, *n1;
+    const char *title, *short_title, *ylabel;
     getter g[2];
 } coef_panel;
 
 static const coef_panel PANELS[6] = {
-    {"(a) seal stiffness: direct K, cross-coupled k", "[MN/m]", "K", "k", {g_K, g_k}},
-    {"(b) seal damping: direct C, cross-coupled c", "[kN s/m]", "C", "c", {g_C, g_c}},
-    {"(c) seal added mass M", "M [kg]", "M", NULL, {g_M, NULL}},
-    {"(d) whirl-frequency ratio k/(CΩ)", "k/(CΩ) [−]", "k/(CΩ)", NULL, {g_wfr, NULL}},
-    {"(e) bearing 2 film stiffness k<sub>xx</sub>, k<sub>yy</sub>", "[MN/m]", "k<sub>xx</sub>", "k<sub>yy</sub>",
-     {g_kxx, g_kyy}},
-    {"(f) bearing 2 film damping c<sub>xx</sub>, c<sub>yy</sub>", "[kN s/m]", "c<sub>xx</sub>", "c<sub>yy</sub>",
-     {g_cxx, g_cyy}},
+    {"(a) seal stiffness: direct K, cross-coupled k", "(a) seal K, k", "[MN/m]", {g_K, g_k}},
+    {"(b) seal damping: direct C, cross-coupled c", "(b) seal C, c", "[kN s/m]", {g_C, g_c}},
+    {"(c) seal added mass M", "(c) seal M", "M [kg]", {g_M, NULL}},
+    {"(d) whirl-frequency ratio k/(CΩ)", "(d) k/(CΩ)", "k/(CΩ) [−]", {g_wfr, NULL}},
+    {"(e) bearing 2 film stiffness k<sub>xx</sub>, k<sub>yy</sub>", "(e) bearing k<sub>xx</sub>, k<sub>yy</sub>",
+     "[MN/m]", {g_kxx, g_kyy}},
+    {"(f) bearing 2 film damping c<sub>xx</sub>, c<sub>yy</sub>", "(f) bearing c<sub>xx</sub>, c<sub>yy</sub>",
+     "[kN s/m]", {g_cxx, g_cyy}},
 };
 
 static int draw_coefficients(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
@@ -351,8 +356,11 @@ static int draw_coefficients(rbs_canvas *cv, double x, double y, double w, doubl
 {
     (void)f;
     rbs_figkit_white(cv, x, y, w, h);
-    double slo, shi;
+    double slo, shi, used = 0;
     rbs_figkit_speed_range(r, &slo, &shi);
+    RBS_FIGKIT_TRY(figure_legend(cv, x, y, w, 0, &used, err));
+    y += used;
+    h -= used;
     for (int p = 0; p < 6; p++) {
         const coef_panel *P = &PANELS[p];
         int ng = P->g[1] ? 2 : 1;
@@ -366,12 +374,11 @@ static int draw_coefficients(rbs_canvas *cv, double x, double y, double w, doubl
         int col = p % 2, row = p / 2;
         rbs_plot_axes_init(&ax, cv, x + col * w / 2, y + row * h / 3, w / 2, h / 3);
         rbs_plot_axes_range(&ax, slo, shi, lo, hi);
-        rbs_plot_axes_labels(&ax, "Ω [rad/s]", P->ylabel, P->title);
+        rbs_plot_axes_labels(&ax, "Ω [rad/s]", P->ylabel, w < RBS_FIGURE_NARROW_PT ? P->short_title : P->title);
         RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
         rbs_plot_axes_grid(&ax);
         RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
         RBS_FIGKIT_TRY(curves(&ax, r, P->g, ng, err));
-        RBS_FIGKIT_TRY(legend2(&ax, P->n0, P->n1, p == 3 ? 2 : 1, err));
         RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
     }
     return rbs_plot_check(cv, "coefficients", err);
@@ -387,5 +394,6 @@ static int expand_coefficients(const rbs_results *r, const char *name, rbs_figur
                           "Linearised seal and bearing coefficients", err);
 }
 
-const rbs_figure_kind rbs_fig_verdict_bode = {NULL, expand_bode, NULL, 0.85, draw_bode};
-const rbs_figure_kind rbs_fig_verdict_coefficients = {NULL, expand_coefficients, NULL, 1.05, draw_coefficients};
+const rbs_figure_kind rbs_fig_verdict_bode = {NULL, expand_bode, NULL, 0.85, draw_bode, 1.0};
+const rbs_figure_kind rbs_fig_verdict_coefficients = {NULL, expand_coefficients, NULL, 1.05,
+                                                      draw_coefficients, 1.25};

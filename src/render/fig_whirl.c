@@ -138,4 +138,4 @@ static int expand_track(const rbs_results *r, const char *name, rbs_figure *out,
     return rbs_figkit_add(out, cap, n, RBS_FIG_WHIRL, -1, 0, 0, "whirl", "Whirl frequency ratio against speed", err);
 }
 
-const rbs_figure_kind rbs_fig_whirl_track = {NULL, expand_track, NULL, 0.80, draw_track};
+const rbs_figure_kind rbs_fig_whirl_track = {NULL, expand_track, NULL, 0.80, draw_track, 0.95};

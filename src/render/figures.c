@@ -102,7 +102,9 @@ double rbs_figure_height(const rbs_results *r, const rbs_figure *f, double w)
     if (f->kind < 0 || f->kind >= RBS_NFIGKINDS)
         return w * 0.6;
     const rbs_figure_kind *k = KINDS[f->kind].kind;
-    return k->height ? k->height(r, f, w) : k->aspect * w;
+    if (k->height)
+        return k->height(r, f, w);
+    return (w < RBS_FIGURE_NARROW_PT && k->narrow_aspect > 0 ? k->narrow_aspect : k->aspect) * w;
 }
 
 int rbs_figure_draw(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f,

@@ -1203,6 +1203,52 @@ int rbs_plot_vline(rbs_axes *ax, double x, const char *label, rbs_rgb color, int
     return rbs_plot_check(cv, "vline", err);
 }
 
+int rbs_plot_label(rbs_axes *ax, double x, double y, const char *markup, double size, double ax_, double ay_,
+                   rbs_rgb color, rbs_box *box, rbs_error *err)
+{
+    double w, h;
+    int st = rbs_plot_text_size(ax->cv, markup, size, &w, &h, err);
+    if (box)
+        *box = (rbs_box){x, y, 0, 0};
+    if (st)
+        return st;
+    const rbs_box p = ax->plot;
+    double x0 = x - ax_ * w, y0 = y - ay_ * h;
+    if (x0 < p.x + 0.5)
+        x0 = p.x + 0.5;
+    if (x0 + w > p.x + p.w - 0.5)
+        x0 = p.x + p.w - 0.5 - w;
+    int found = 0;
+    size_t best_cnt = 0;
+    double best_d = 0;
+    rbs_box best = {0, 0, 0, 0};
+    static const double DX[7] = {0, -0.25, 0.25, -0.5, 0.5, -1, 1}; /* shifts along x, as shares of the width */
+    for (int i = 0; i < 7; i++)
+        for (double d = 0; d <= p.h; d += 1.0)
+            for (int sgn = 0; sgn < (d > 0 ? 2 : 1); sgn++) {
+                rbs_box b = {x0 + DX[i] * w, y0 + (sgn ? -d : d), w, h};
+                double dist = d + fabs(DX[i]) * w;
+                if (found && (dist >= best_d && best_cnt == 0))
+                    continue;
+                if (b.y < p.y + 0.5 || b.y + b.h > p.y + p.h - 0.5 || b.x < p.x + 0.5 || b.x + b.w > p.x + p.w - 0.5 ||
+                    collides_placed(ax, b, 0.5))
+                    continue;
+                size_t cnt = rbs_plot_avoid_count(ax, b);
+                if (!found || cnt < best_cnt || (cnt == best_cnt && dist < best_d)) {
+                    found = 1;
+                    best_cnt = cnt;
+                    best_d = dist;
+                    best = b;
+                }
+            }
+    if (!found)
+        return RBS_OK;
+    add_placed(ax, best);
+    if (box)
+        *box = best;
+    return rbs_plot_text(ax->cv, best.x, best.y, markup, size, 0, 0, 0, color, NULL, err);
+}
+
 void rbs_plot_ray(rbs_axes *ax, double slope, rbs_rgb color, double lw, int dashed)
 {
     rbs_canvas *cv = ax->cv;
@@ -1815,8 +1861,8 @@ static int wf_axes(rbs_canvas *cv, double x, const rbs_waterfall *wf, const wf_g
             return st;
     }
     if (wf->dlabel) {
-        double t = 0.5;
-        double xr = X0 + W + t * ox + TICK_LEN + 1 + g->dtw + PAD, yr = Y0 - t * oy;
+        /* right of the rightmost (back) tick labels, at mid depth, so it meets none of them */
+        double xr = X0 + W + ox + TICK_LEN + 1 + g->dtw + PAD, yr = Y0 - 0.5 * oy;
         if ((st = rbs_plot_text(cv, xr, yr, wf->dlabel, RBS_PLOT_LABEL_PT, 0.5, 0, M_PI / 2, INK, NULL, err)))
             return st;
     }
