@@ -22,10 +22,12 @@
 #include "rbs/fig_spectra.h"
 #include "rbs/fig_stability.h"
 #include "rbs/fig_whirl.h"
+#include "rbs/figkit.h"
 #include "rbs/figures.h"
 #include "rbs/model.h"
 #include "rbs/plot.h"
 #include "rbs/results.h"
+#include "rbs/sim.h"
 
 #define FIXTURE "tests/data/results-small.json"
 
@@ -754,6 +756,296 @@ static void test_whirl_ratio(void **state)
     assert_true(isnan(rbs_fig_whirl_ratio(&s, 0, 0, NULL)));
 }
 
+/* ---- layout of labels, legends, titles and column figures ---- */
+
+/* Pixels of a plain grey (r = g = b within 170..188: the coast-down dots' 0.70 grey) in an ARGB image. */
+static long grey_pixels(cairo_surface_t *s)
+{
+    cairo_surface_flush(s);
+    long n = 0;
+    for (int y = 0; y < cairo_image_surface_get_height(s); y++)
+        for (int x = 0; x < cairo_image_surface_get_width(s); x++) {
+            uint32_t v = pixel(s, x, y);
+            int R = (v >> 16) & 0xff, G = (v >> 8) & 0xff, B = v & 0xff;
+            n += R >= 170 && R <= 188 && abs(R - G) <= 2 && abs(R - B) <= 2;
+        }
+    return n;
+}
+
+/* The bifurcation map drawn at 2 px/pt into a fresh image: grey pixels. */
+static long map_grey(const rbs_results *r, const rbs_figure *f, double w)
+{
+    double h = rbs_figure_height(r, f, w);
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, (int)ceil(2 * w), (int)ceil(2 * h));
+    cairo_t *cr = cairo_create(s);
+    cairo_scale(cr, 2, 2);
+    rbs_canvas *cv = wrap(cr);
+    rbs_error err;
+    if (rbs_figure_draw(cv, 0, 0, w, h, r, f, &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    long g = grey_pixels(s);
+    rbs_canvas_free(cv);
+    cairo_destroy(cr);
+    cairo_surface_destroy(s);
+    return g;
+}
+
+/* Both methods' maps share axes that include the coast-down branch: its points beyond every run-up point
+ * are inside the range (rbs_figkit_poincare_range), gathered coast-down first, and drawn (grey dots on the
+ * rendered map; clipped away they would leave only the legend's sample). */
+static void test_coast_in_common_axes(void **state)
+{
+    (void)state;
+    rbs_results *r = NULL;
+    rbs_error err;
+    if (rbs_results_read(&r, FIXTURE, &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    rbs_figure figs[8];
+    size_t nf = 0;
+    assert_int_equal(rbs_figures_expand(r, "bifurcation-vp", figs, 8, &nf, &err), RBS_OK);
+    assert_int_equal(nf, 1);
+    long grey_none = map_grey(r, &figs[0], 241.0);
+    /* the run-up's extremes per coordinate, over both methods, computed here */
+    double hi[4] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY}, lo[4] = {INFINITY, INFINITY, INFINITY, INFINITY};
+    size_t n_up = 0;
+    for (int mk = 0; mk < 2; mk++)
+        for (size_t i = 0; i < r->methods[mk].n_speeds; i++) {
+            const rbs_speed_result *s = &r->methods[mk].speeds[i];
+            if (mk == RBS_METHOD_VP)
+                n_up += s->n_poincare;
+            for (size_t p = 0; p < s->n_poincare; p++)
+                for (int k = 0; k < 4; k++) {
+                    hi[k] = fmax(hi[k], s->poincare[p * RBS_NPC + (size_t)k]);
+                    lo[k] = fmin(lo[k], s->poincare[p * RBS_NPC + (size_t)k]);
+                }
+        }
+    rbs_method_result *m = &r->methods[RBS_METHOD_VP];
+    assert_int_equal(rbs_results_alloc_coast(r, RBS_METHOD_VP, 3, &err), RBS_OK);
+    for (size_t i = 0; i < 3; i++) { /* descending from the top speed, 4 points each above every run-up point */
+        rbs_speed_result *s = &m->coast[i];
+        s->speed = m->speeds[m->n_speeds - 1 - 2 * i].speed;
+        s->n_poincare = 4;
+        s->poincare = calloc(4 * RBS_NPC, sizeof *s->poincare);
+        assert_non_null(s->poincare);
+        for (size_t p = 0; p < 4; p++)
+            for (int k = 0; k < 4; k++)
+                s->poincare[p * RBS_NPC + (size_t)k] = hi[k] + 0.2385 * (double)(p + 1) * (1 + 0.1 * (double)i);
+    }
+    m->n_coast = 3;
+    for (int k = 0; k < 4; k++) {
+        double a, b;
+        rbs_figkit_poincare_range(r, k, &a, &b);
+        assert_true(fabs(a - lo[k]) < 1e-12);
+        assert_true(fabs(b - (hi[k] + 0.2385 * 4 * 1.2)) < 1e-12);
+    }
+    double *xy = NULL;
+    size_t nc = 0, nu = 0;
+    assert_int_equal(rbs_figkit_poincare_points(m, 1, &xy, &nc, &nu, &err), RBS_OK);
+    assert_int_equal(nc, 12);
+    assert_int_equal(nu, n_up);
+    assert_true(xy[0] == m->coast[0].speed && xy[nc + nu] == m->coast[0].poincare[1]);
+    assert_true(xy[nc] == m->speeds[0].speed);
+    free(xy);
+    /* 12 dots of 3.4 pt in each of the 4 panels at 2 px/pt: about 1700 grey pixels more than without */
+    long grey_coast = map_grey(r, &figs[0], 241.0);
+    if (!(grey_coast - grey_none > 600))
+        fail_msg("coast-down dots not drawn: %ld grey pixels with, %ld without", grey_coast, grey_none);
+    rbs_results_free(r);
+}
+
+/* 1 when every pair of the first n boxes is disjoint. */
+static int all_disjoint(const rbs_box *b, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        for (size_t j = i + 1; j < n; j++)
+            if (rbs_plot_box_overlap(b[i], b[j]))
+                return 0;
+    return 1;
+}
+
+/* Event labels and legends never overlap each other (the legend placed after the labels takes a free
+ * corner), stay inside the plot, and avoid the data where there is room: a dense cloud fills the lower
+ * half, so every label and the legend go into the empty upper half. Crowded lines in a small panel get
+ * short labels or none, never overlapping ones. */
+static void test_labels_avoid_each_other_and_data(void **state)
+{
+    (void)state;
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 300, 240);
+    cairo_t *cr = cairo_create(s);
+    rbs_canvas *cv = wrap(cr);
+    rbs_error err;
+    enum { NP = 2400 };
+    static double px[NP], py[NP];
+    for (size_t i = 0; i < NP; i++) { /* the lower half, every x */
+        px[i] = 100.0 * (double)(i % 600) / 599.0;
+        py[i] = -0.97 + 0.94 * (double)(i / 600) / 3.0 + 0.013 * (double)(i % 7u);
+    }
+    rbs_axes ax;
+    rbs_plot_axes_init(&ax, cv, 5, 5, 290, 230);
+    rbs_plot_axes_range(&ax, 0, 100, -1, 1);
+    rbs_plot_axes_labels(&ax, "Ω [rad/s]", "x<sub>1</sub>", "(a) disk, horizontal");
+    assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_OK);
+    rbs_plot_axes_avoid(&ax, px, py, NP, 1);
+    static const double X[5] = {4.5, 14.2, 41.3, 51.85, 63.1};
+    static const char *const L[5] = {"critical 332.6", "critical 335.7", "trip 6300 rpm", "bifurcation 750",
+                                     "oil whirl 1490"};
+    for (int k = 0; k < 5; k++)
+        assert_int_equal(rbs_plot_vline(&ax, X[k], L[k], (rbs_rgb){0.12, 0.31, 0.61}, k == 2, 0.0, &err), RBS_OK);
+    assert_int_equal(ax.nplaced, 5);
+    const char *labels[2] = {"run-up", "coast-down"};
+    rbs_series_style ls[2] = {{{0.12, 0.31, 0.61}, 0, 0, RBS_MARK_CIRCLE, 1, 2.6, 1}, {{0.7, 0.7, 0.7}, 0, 0, RBS_MARK_DOT, 1, 3.4, 1}};
+    rbs_box lb;
+    assert_int_equal(rbs_plot_legend_box(&ax, labels, ls, 2, 1, &lb, &err), RBS_OK); /* top left preferred */
+    assert_int_equal(ax.nplaced, 6);
+    assert_true(all_disjoint(ax.placed, ax.nplaced));
+    for (size_t i = 0; i < ax.nplaced; i++) {
+        const rbs_box *b = &ax.placed[i];
+        assert_true(b->x >= ax.plot.x && b->x + b->w <= ax.plot.x + ax.plot.w && b->y >= ax.plot.y &&
+                    b->y + b->h <= ax.plot.y + ax.plot.h);
+        if (rbs_plot_avoid_count(&ax, *b) != 0)
+            fail_msg("placed box %zu (%.1f %.1f %.1f %.1f) covers %zu data points", i, b->x, b->y, b->w, b->h,
+                     rbs_plot_avoid_count(&ax, *b));
+    }
+    /* free labels: rbs_plot_label moves a label off one placed before */
+    rbs_box a1, a2;
+    assert_int_equal(rbs_plot_label(&ax, ax.plot.x + 150, ax.plot.y + 30, "mode 1", 7, 0, 0, (rbs_rgb){0, 0, 0}, &a1, &err), RBS_OK);
+    assert_int_equal(rbs_plot_label(&ax, ax.plot.x + 150, ax.plot.y + 30, "mode 2", 7, 0, 0, (rbs_rgb){0, 0, 0}, &a2, &err), RBS_OK);
+    assert_true(a1.w > 0 && a2.w > 0 && !rbs_plot_box_overlap(a1, a2));
+    assert_true(all_disjoint(ax.placed, ax.nplaced));
+    /* a crowded small panel: 9 labelled lines within a few points */
+    rbs_axes sm;
+    rbs_plot_axes_init(&sm, cv, 0, 0, 120, 90);
+    rbs_plot_axes_range(&sm, 0, 100, -1, 1);
+    assert_int_equal(rbs_plot_axes_layout(&sm, &err), RBS_OK);
+    for (int k = 0; k < 9; k++)
+        assert_int_equal(rbs_plot_vline(&sm, 40.0 + 1.7 * k, L[k % 5], (rbs_rgb){0, 0, 0}, 0, 0.45, &err), RBS_OK);
+    assert_true(sm.nplaced <= 9);
+    assert_true(all_disjoint(sm.placed, sm.nplaced));
+    rbs_canvas_free(cv);
+    cairo_destroy(cr);
+    cairo_surface_destroy(s);
+}
+
+/* A title wider than its panel wraps onto more lines inside the region, above the plot and clear of the
+ * secondary axis (never shortened with an ellipsis); a short one stays on one line. */
+static void test_titles_wrap_not_cut(void **state)
+{
+    (void)state;
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 10, 10);
+    cairo_t *cr = cairo_create(s);
+    rbs_canvas *cv = wrap(cr);
+    rbs_error err;
+    static const double W[3] = {118.5, 160.3, 241.0};
+    for (int i = 0; i < 3; i++) {
+        rbs_axes ax;
+        rbs_plot_axes_init(&ax, cv, 3, 7, W[i], 170);
+        rbs_plot_axes_range(&ax, 90, 1510, -1, 1);
+        const char *title = "(i) journal Poincaré y<sub>2</sub>–ẏ<sub>2</sub>: quasi-periodic at Ω = 1350 rad/s";
+        rbs_plot_axes_labels(&ax, "Ω [rad/s]", "ẏ<sub>2</sub>", title);
+        assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_OK);
+        double tw, th;
+        assert_int_equal(rbs_plot_text_size(cv, title, RBS_PLOT_TITLE_PT, &tw, &th, &err), RBS_OK);
+        const rbs_box *t = &ax.title_box;
+        assert_true(tw > ax.outer.x + ax.outer.w - ax.plot.x); /* it does not fit on one line */
+        assert_true(ax.title_lines >= 2);
+        assert_true(t->h >= 1.9 * th);
+        assert_true(t->x >= ax.outer.x && t->x + t->w <= ax.outer.x + ax.outer.w + 0.01 && t->y >= ax.outer.y);
+        assert_true(t->y + t->h <= ax.plot.y);
+        for (size_t k = 0; k < ax.x2.nticks; k++) /* the rpm labels below the title */
+            assert_false(rbs_plot_box_overlap(*t, ax.x2.tick_box[k]));
+    }
+    rbs_axes ax;
+    rbs_plot_axes_init(&ax, cv, 0, 0, 481.9, 200);
+    rbs_plot_axes_labels(&ax, "x", "y", "(a) disk");
+    assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_OK);
+    assert_int_equal(ax.title_lines, 1);
+    rbs_canvas_free(cv);
+    cairo_destroy(cr);
+    cairo_surface_destroy(s);
+}
+
+/* A speed panel in a journal column is a column figure (about 1.6 × as high as wide, not an 85 × 238 mm
+ * strip), at page width a landscape one; every figure of the registry keeps a sensible aspect at both. */
+static void test_column_aspects(void **state)
+{
+    (void)state;
+    rbs_results *r = NULL;
+    rbs_error err;
+    if (rbs_results_read(&r, FIXTURE, &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    rbs_figure figs[128];
+    size_t n = 0;
+    assert_int_equal(rbs_figures_all(r, figs, 128, &n, &err), RBS_OK);
+    int speed = 0;
+    for (size_t i = 0; i < n; i++) {
+        double a85 = rbs_figure_height(r, &figs[i], 241.0) / 241.0, a170 = rbs_figure_height(r, &figs[i], 481.9) / 481.9;
+        if (figs[i].kind == RBS_FIG_SPEED) {
+            speed++;
+            if (!(a85 >= 1.2 && a85 <= 1.75))
+                fail_msg("%s at 85 mm: %.0f mm high", figs[i].id, a85 * 85);
+            assert_true(a170 >= 0.5 && a170 <= 1.0);
+        }
+        if (figs[i].kind != RBS_FIG_EVENTS && figs[i].kind != RBS_FIG_SURFACES)
+            if (!(a85 <= 1.75 && a170 <= 1.2))
+                fail_msg("%s: aspect %.2f at 85 mm, %.2f at 170 mm", figs[i].id, a85, a170);
+    }
+    assert_true(speed > 0);
+    rbs_results_free(r);
+}
+
+/* Waterfall at a journal column: traces closer than RBS_PLOT_WATERFALL_MIN_GAP are thinned, so along a
+ * vertical line through the flat floor the drawn traces are at least that far apart (no moiré). */
+static void test_waterfall_no_moire(void **state)
+{
+    (void)state;
+    for (size_t n = 2; n < 400; n += 37)
+        for (double depth = 10; depth < 300; depth += 23.7) {
+            size_t k = rbs_plot_waterfall_every(n, depth);
+            double gap = depth / (double)(n - 1);
+            assert_true(k >= 1 && (double)k * gap >= RBS_PLOT_WATERFALL_MIN_GAP - 1e-9);
+            assert_true(k == 1 || (double)(k - 1) * gap < RBS_PLOT_WATERFALL_MIN_GAP);
+        }
+    enum { NT = 151, NB = 80 };
+    static double d[NT], v[NT * NB];
+    for (size_t i = 0; i < NT; i++) {
+        d[i] = 90 + 9.4 * (double)i;
+        for (size_t b = 0; b < NB; b++)
+            v[i * NB + b] = 0.0413;
+    }
+    rbs_waterfall wf = {.n = NT, .nb = NB, .d = d, .v = v, .x0 = 0, .dx = 3.0 / (NB - 1), .xmax = 3.0, .vmax = 1.0,
+                        .xlabel = "f / f<sub>rot</sub>", .dlabel = "Ω [rad/s]", .vlabel = "Y<sub>1</sub>/C",
+                        .color = {0.12, 0.31, 0.61}, .depth_dx = 0.22, .depth_dy = 0.6};
+    const double K = 3.0; /* px per pt */
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, (int)(241 * K), (int)(175 * K));
+    cairo_t *cr = cairo_create(s);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    cairo_scale(cr, K, K);
+    rbs_canvas *cv = wrap(cr);
+    rbs_error err;
+    assert_int_equal(rbs_plot_waterfall(cv, 0, 0, 241, 175, &wf, &err), RBS_OK);
+    cairo_surface_flush(s);
+    int runs = 0, prev = -1000, min_gap = 100000, in = 0;
+    int col = (int)(0.72 * 241 * K);
+    for (int y = 0; y < (int)(175 * K); y++) {
+        uint32_t p = pixel(s, col, y);
+        int R = (p >> 16) & 0xff, B = p & 0xff;
+        int trace = B > R + 40;
+        if (trace && !in) {
+            if (runs)
+                min_gap = y - prev < min_gap ? y - prev : min_gap;
+            prev = y;
+            runs++;
+        }
+        in = trace;
+    }
+    if (!(runs >= 10 && min_gap >= (int)floor(RBS_PLOT_WATERFALL_MIN_GAP * K) - 1))
+        fail_msg("waterfall at 241 pt: %d traces along x = %d px, closest %d px apart", runs, col, min_gap);
+    rbs_canvas_free(cv);
+    cairo_destroy(cr);
+    cairo_surface_destroy(s);
+}
+
 /* Under AddressSanitizer: fontconfig (behind pango's default font map) keeps process-wide caches that
  * are never freed; they are not leaks of rbsreport. */
 const char *__lsan_default_suppressions(void);
@@ -774,6 +1066,9 @@ int main(void)
         cmocka_unit_test(test_waterfall_orders_in_front), cmocka_unit_test(test_least_stable_mode),
         cmocka_unit_test(test_png_resolution),    cmocka_unit_test(test_stability_crossings),
         cmocka_unit_test(test_whirl_ratio),
+        cmocka_unit_test(test_coast_in_common_axes), cmocka_unit_test(test_labels_avoid_each_other_and_data),
+        cmocka_unit_test(test_titles_wrap_not_cut), cmocka_unit_test(test_column_aspects),
+        cmocka_unit_test(test_waterfall_no_moire),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

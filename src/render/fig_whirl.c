@@ -122,8 +122,9 @@ static int draw_track(rbs_canvas *cv, double x, double y, double w, double h, co
             free(md);
         }
         rbs_plot_unclip(&ax);
-        RBS_FIGKIT_TRY(rbs_plot_text(cv, ax.plot.x + ax.plot.w - 2, rbs_plot_py(&ax, 0.5) - 1, "0.5×",
-                                     RBS_PLOT_TICK_PT, 1, 1, 0, RBS_FIGKIT_MUTED, NULL, err));
+        /* at the low-speed end, where no whirl is tracked, clear of the labels placed before */
+        RBS_FIGKIT_TRY(rbs_plot_label(&ax, ax.plot.x + 2, rbs_plot_py(&ax, 0.5) - 1, "0.5×", RBS_PLOT_TICK_PT, 0, 1,
+                                      RBS_FIGKIT_MUTED, NULL, err));
         RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
     }
     return rbs_plot_check(cv, "whirl", err);
