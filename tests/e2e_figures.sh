@@ -148,3 +148,47 @@ zoomed=$(for f in "$T"/pdf/speed-*.pdf; do pdftotext "$f" - 2>/dev/null; done | 
 zoomedw=$(for f in "$T"/pdf/speed-*.pdf; do pdftotext "$f" - 2>/dev/null; done | grep -c "zoomed")
 [ "$zoomed" = "$zoomedw" ] && tr '\n' ' ' <"$T/r.txt" | grep -q "else zoomed (marked \"zoomed\"; the circle is then outside the window)" \
     && ok "zoomed orbits marked \"zoomed\" ($zoomedw panels) and the caption says so" || nok "zoomed orbits: $zoomedw of $zoomed marks say zoomed, or the caption promises a circle"
+
+# Journal sizes: at 85 mm (a column) and 170 mm (the page) no two words of a figure overlap (labels,
+# legends, titles and tick labels by their pdftotext boxes) and every word is on the page; a speed panel
+# in a column is a column figure, not an 85 × 238 mm strip.
+cat >"$T/words.py" <<'PY'
+import re, subprocess, sys
+bad = []
+for f in sys.argv[1:]:
+    t = subprocess.run(["pdftotext", "-bbox", f, "-"], capture_output=True, text=True).stdout
+    pw, ph = map(float, re.search(r'<page width="([0-9.]+)" height="([0-9.]+)"', t).groups())
+    w = [(float(a), float(b), float(c), float(d), s) for a, b, c, d, s in re.findall(
+        r'<word xMin="([0-9.]+)" yMin="([0-9.]+)" xMax="([0-9.]+)" yMax="([0-9.]+)">([^<]*)</word>', t)]
+    for i, a in enumerate(w):
+        if a[0] < -0.5 or a[1] < -0.5 or a[2] > pw + 0.5 or a[3] > ph + 0.5:
+            bad.append("%s: '%s' off the page" % (f.split("/")[-1], a[4]))
+        for b in w[i + 1:]:
+            if min(a[2], b[2]) - max(a[0], b[0]) > 0.8 and min(a[3], b[3]) - max(a[1], b[1]) > 0.8:
+                bad.append("%s: '%s' over '%s'" % (f.split("/")[-1], a[4], b[4]))
+print("%d figures, %d overlaps%s" % (len(sys.argv) - 1, len(bad), (": " + "; ".join(bad[:6])) if bad else ""))
+sys.exit(1 if bad or len(sys.argv) < 10 else 0)
+PY
+for wmm in 85 170; do
+    expect_exit 0 "figures --width $wmm --format pdf" "$RBS" figures "$FX" --format pdf --width $wmm -o "$T/w$wmm"
+    if python3 "$T/words.py" "$T/w$wmm"/*.pdf >"$T/words$wmm.txt" 2>&1; then ok "$wmm mm: $(cat "$T/words$wmm.txt")"
+    else nok "$wmm mm: $(cat "$T/words$wmm.txt")"; fi
+done
+sp=$(ls "$T"/w85/speed-*.pdf | head -1)
+if [ -n "$sp" ] && pdfinfo "$sp" 2>/dev/null | awk '/Page size/ { w = $3; h = $5 } END { r = h / w; print w, h, r; exit !(w > 240 && w < 242 && r >= 1.2 && r <= 1.75) }' >"$T/sp.txt"; then
+    ok "speed panel at 85 mm is a column figure ($(cat "$T/sp.txt") pt, h/w)"
+else nok "speed panel at 85 mm: page $(cat "$T/sp.txt" 2>/dev/null) (expected 241 pt wide, 1.2-1.75 x as high)"; fi
+
+# Compact exports: every SVG and PDF of the fixture stays small; the Campbell markers are one path per
+# colour class, not one per mode (dense clouds as image layers: test_plot's test_export_compact).
+expect_exit 0 "figures --format svg" "$RBS" figures "$FX" --format svg -o "$T/svg"
+big=$(find "$T/svg" "$T/pdf" "$T/w85" -name '*.svg' -size +800k -o -name '*.pdf' -size +400k | tr '\n' ' ')
+[ -z "$big" ] && ok "every SVG <= 800 KB and PDF <= 400 KB (largest $(ls -S "$T"/svg/*.svg | head -1 | xargs basename) $(( $(stat -c %s "$(ls -S "$T"/svg/*.svg | head -1)") / 1024 )) KB)" \
+    || nok "exports too large: $big"
+modes=$(python3 -c "
+import json, sys
+d = json.load(open(sys.argv[1]))
+print(sum(len(x['logdec']) for m in d['methods'].values() for x in (m.get('modes') or [])))" "$FX")
+cpaths=$(grep -c "<path" "$T/svg/campbell.svg")
+[ "$cpaths" -lt $((modes + 100)) ] && ok "Campbell SVG: $cpaths paths for $modes mode markers" \
+    || nok "Campbell SVG: $cpaths paths for $modes mode markers (a path per marker?)"

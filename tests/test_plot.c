@@ -1046,6 +1046,70 @@ static void test_waterfall_no_moire(void **state)
     cairo_surface_destroy(s);
 }
 
+/* Size of a file [bytes] and the count of a tag in it. */
+static long file_count(const char *path, const char *tag, long *count)
+{
+    FILE *f = fopen(path, "rb");
+    assert_non_null(f);
+    fseek(f, 0, SEEK_END);
+    long n = ftell(f);
+    fseek(f, 0, SEEK_SET);
+    char *b = malloc((size_t)n + 1);
+    assert_non_null(b);
+    assert_int_equal(fread(b, 1, (size_t)n, f), (size_t)n);
+    b[n] = '\0';
+    fclose(f);
+    *count = 0;
+    size_t L = strlen(tag);
+    for (long i = 0; i + (long)L <= n; i++) /* binary data (compressed PDF streams): no strstr */
+        *count += !memcmp(b + i, tag, L);
+    free(b);
+    return n;
+}
+
+/* A dense bifurcation map (4 × 15 × 400 Poincaré points) exported as SVG and PDF is compact: each cloud
+ * one image layer under vector axes (not a path per dot), far below a vector dot's cost per point. */
+static void test_export_compact(void **state)
+{
+    (void)state;
+    rbs_results *r = NULL;
+    rbs_error err;
+    if (rbs_results_read(&r, FIXTURE, &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    rbs_method_result *m = &r->methods[RBS_METHOD_VP];
+    size_t np = 0;
+    for (size_t i = 0; i < m->n_speeds; i++) { /* a ring of 400 points per speed, growing with speed */
+        rbs_speed_result *s = &m->speeds[i];
+        free(s->poincare);
+        s->n_poincare = 400;
+        s->poincare = calloc(400 * RBS_NPC, sizeof *s->poincare);
+        assert_non_null(s->poincare);
+        for (size_t p = 0; p < 400; p++)
+            for (int k = 0; k < RBS_NPC; k++)
+                s->poincare[p * RBS_NPC + (size_t)k] = 0.0385 * (double)i * sin(0.731 * (double)p + k);
+        np += 400;
+    }
+    rbs_figure figs[4];
+    size_t nf = 0;
+    assert_int_equal(rbs_figures_expand(r, "bifurcation-vp", figs, 4, &nf, &err), RBS_OK);
+    char svg[] = "/tmp/test_plot_compact_XXXXXX";
+    int fd = mkstemp(svg);
+    assert_true(fd >= 0);
+    close(fd);
+    assert_int_equal(rbs_export_figure(r, &figs[0], RBS_EXPORT_SVG, 170, 300, svg, &err), RBS_OK);
+    long images, paths;
+    long bytes = file_count(svg, "<image", &images);
+    file_count(svg, "<path", &paths);
+    if (!(images >= 4 && paths < 600 && bytes < 1500000))
+        fail_msg("bifurcation SVG of %zu points a panel: %ld bytes, %ld images, %ld paths", np, bytes, images, paths);
+    assert_int_equal(rbs_export_figure(r, &figs[0], RBS_EXPORT_PDF, 85, 300, svg, &err), RBS_OK);
+    bytes = file_count(svg, "/Subtype /Image", &images);
+    if (!(images >= 4 && bytes < 400000))
+        fail_msg("bifurcation PDF at 85 mm: %ld bytes, %ld images", bytes, images);
+    unlink(svg);
+    rbs_results_free(r);
+}
+
 /* Under AddressSanitizer: fontconfig (behind pango's default font map) keeps process-wide caches that
  * are never freed; they are not leaks of rbsreport. */
 const char *__lsan_default_suppressions(void);
@@ -1068,7 +1132,7 @@ int main(void)
         cmocka_unit_test(test_whirl_ratio),
         cmocka_unit_test(test_coast_in_common_axes), cmocka_unit_test(test_labels_avoid_each_other_and_data),
         cmocka_unit_test(test_titles_wrap_not_cut), cmocka_unit_test(test_column_aspects),
-        cmocka_unit_test(test_waterfall_no_moire),
+        cmocka_unit_test(test_waterfall_no_moire), cmocka_unit_test(test_export_compact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }
