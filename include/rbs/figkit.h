@@ -68,6 +68,17 @@ void rbs_figkit_poincare_range(const rbs_results *r, int k, double *lo, double *
 void rbs_figkit_method_legend(const rbs_results *r, double marker_size, const char *const names[2],
                               const char **labels, rbs_series_style *styles, size_t *n);
 
+/* A panel on the speed axis in region b [pt]: abscissa the padded speed range (rbs_figkit_speed_range,
+ * "Ω [rad/s]" with its rpm axis), ordinate [lo, hi] labelled ylabel, the title; laid out, with the grid and
+ * the operating range drawn (before the data). */
+int rbs_figkit_speed_axes(rbs_axes *ax, rbs_canvas *cv, rbs_box b, const rbs_results *r, double lo, double hi,
+                          const char *ylabel, const char *title, rbs_error *err);
+
+/* A legend row across the top of a figure's region (x, *y, w, *h): outside the plots, so it covers no data
+ * and no label; *y and *h are moved below it. */
+int rbs_figkit_legend_top(rbs_canvas *cv, double x, double *y, double w, double *h, const char *const *labels,
+                          const rbs_series_style *styles, size_t n, rbs_error *err);
+
 /* Append an instance to out[*n] (at most cap); a name already there is not added twice. */
 int rbs_figkit_add(rbs_figure *out, size_t cap, size_t *n, int kind, int method, int coord, size_t hist,
                    const char *id, const char *title, rbs_error *err);

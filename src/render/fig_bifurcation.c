@@ -27,24 +27,19 @@ static const char *const COORD_MARKUP[4] = {"x<sub>1</sub> = X<sub>1</sub>/C", "
 static const rbs_series_style COAST_RING = {{0.70, 0.70, 0.70}, 0, 0, RBS_MARK_DOT, 1, 3.4, 1.0};
 
 /* Legend "run-up" / "coast-down" as a row above the four panels when there is a coast-down (outside the
- * plots, so it covers neither data nor event labels); the height used in *used. */
-static int coast_legend(rbs_canvas *cv, double x, double y, double w, const rbs_method_result *m, int method,
-                        double *used, rbs_error *err)
+ * plots, so it covers neither data nor event labels); *y and *h are moved below it. */
+static int coast_legend(rbs_canvas *cv, double x, double *y, double w, double *h, const rbs_method_result *m,
+                        int method, rbs_error *err)
 {
-    *used = 0;
     if (!m->coast || !m->n_coast)
         return RBS_OK;
-    rbs_series_style up = rbs_figkit_method_style(method), ring = COAST_RING;
+    rbs_series_style up = rbs_figkit_method_style(method);
     up.marker = RBS_MARK_CIRCLE;
-    up.filled = 1;
     up.line_width = 0;
     up.marker_size = 2.6;
     const char *labels[2] = {"run-up", "coast-down"};
-    const rbs_series_style styles[2] = {up, ring};
-    double lh = 0;
-    RBS_FIGKIT_TRY(rbs_plot_legend_row(cv, x + 40, y + 2, w - 44, labels, styles, 2, &lh, err));
-    *used = lh + 4;
-    return RBS_OK;
+    const rbs_series_style styles[2] = {up, COAST_RING};
+    return rbs_figkit_legend_top(cv, x, y, w, h, labels, styles, 2, err);
 }
 
 /* One panel: coordinate k of method m in (x, y, w, h), on the ordinate of both methods' points (run-up and
@@ -55,8 +50,7 @@ static int map_panel(rbs_canvas *cv, rbs_box b, const rbs_results *r, const rbs_
     static const char *const TITLES[4] = {"(a) disk, horizontal", "(b) disk, vertical", "(c) journal, horizontal",
                                           "(d) journal, vertical"};
     static const char *const SHORT[4] = {"(a) disk", "(b) disk", "(c) journal", "(d) journal"};
-    double slo, shi, lo, hi;
-    rbs_figkit_speed_range(r, &slo, &shi);
+    double lo, hi;
     rbs_figkit_poincare_range(r, k, &lo, &hi);
     if (!(hi >= lo)) {
         lo = -1;
@@ -67,13 +61,9 @@ static int map_panel(rbs_canvas *cv, rbs_box b, const rbs_results *r, const rbs_
     hi += 0.05 * span + 1e-3;
     rbs_plot_nice_range(&lo, &hi);
     rbs_axes ax;
-    rbs_plot_axes_init(&ax, cv, b.x, b.y, b.w, b.h);
-    rbs_plot_axes_range(&ax, slo, shi, lo, hi);
     /* narrow panels: the short title (the ordinate's label names the direction) */
-    rbs_plot_axes_labels(&ax, "Ω [rad/s]", COORD_MARKUP[k], b.w < RBS_FIGURE_NARROW_PT / 2 ? SHORT[k] : TITLES[k]);
-    RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
-    rbs_plot_axes_grid(&ax);
-    RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
+    RBS_FIGKIT_TRY(rbs_figkit_speed_axes(&ax, cv, b, r, lo, hi, COORD_MARKUP[k],
+                                         b.w < RBS_FIGURE_NARROW_PT / 2 ? SHORT[k] : TITLES[k], err));
     double *xy = NULL;
     size_t nc = 0, nu = 0;
     RBS_FIGKIT_TRY(rbs_figkit_poincare_points(m, k, &xy, &nc, &nu, err));
@@ -113,10 +103,7 @@ static int draw_map(rbs_canvas *cv, double x, double y, double w, double h, cons
     if (!m)
         return rbs_error_set(err, RBS_EINVAL, "bifurcation map: method %s not in the results", rbs_method_name(method));
     rbs_figkit_white(cv, x, y, w, h);
-    double used = 0;
-    RBS_FIGKIT_TRY(coast_legend(cv, x, y, w, m, method, &used, err));
-    y += used;
-    h -= used;
+    RBS_FIGKIT_TRY(coast_legend(cv, x, &y, w, &h, m, method, err));
     for (int k = 0; k < 4; k++) {
         int col = k % 2, row = k / 2;
         rbs_box b = {x + col * w / 2, y + row * h / 2, w / 2, h / 2};
@@ -139,8 +126,6 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
 {
     (void)f;
     rbs_figkit_white(cv, x, y, w, h);
-    double slo, shi;
-    rbs_figkit_speed_range(r, &slo, &shi);
     /* one legend for both panels, above them */
     const char *labels[4];
     rbs_series_style styles[4];
@@ -152,14 +137,10 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
     rbs_figkit_method_legend(r, 3.2, C1, labels, styles, &nl);
     for (size_t i = n_hp; i < nl; i++)
         styles[i] = comp1x_style(styles[i].filled ? RBS_METHOD_VP : RBS_METHOD_TRAD);
-    double legh = 0;
-    RBS_FIGKIT_TRY(rbs_plot_legend_row(cv, x + 40, y + 2, w - 44, labels, styles, nl, &legh, err));
-    y += legh + 4;
-    h -= legh + 4;
+    RBS_FIGKIT_TRY(rbs_figkit_legend_top(cv, x, &y, w, &h, labels, styles, nl, err));
     for (int part = 0; part < 2; part++) { /* 0 disk, 1 journal */
         rbs_axes ax;
         double lh = h * 0.5;
-        rbs_plot_axes_init(&ax, cv, x, y + part * lh, w, lh);
         double hi = 0;
         for (int k = 0; k < 2; k++) {
             const rbs_method_result *m = rbs_figkit_method(r, RBS_FIGKIT_DRAW_ORDER[k]);
@@ -175,13 +156,12 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
         hi *= 1.08;
         rbs_plot_nice_range(&lo, &hi);
         lo = 0;
-        rbs_plot_axes_range(&ax, slo, shi, lo, hi);
-        rbs_plot_axes_labels(&ax, "Ω [rad/s]", part ? "Y<sub>2</sub>/c" : "Y<sub>1</sub>/C",
-                             part ? (w < RBS_FIGURE_NARROW_PT ? "(b) journal" : "(b) journal: vertical amplitude (half peak-to-peak) and 1× component")
-                                  : (w < RBS_FIGURE_NARROW_PT ? "(a) disk" : "(a) disk: vertical amplitude (half peak-to-peak) and 1× component"));
-        RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
-        rbs_plot_axes_grid(&ax);
-        RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
+        int narrow = w < RBS_FIGURE_NARROW_PT;
+        RBS_FIGKIT_TRY(rbs_figkit_speed_axes(
+            &ax, cv, (rbs_box){x, y + part * lh, w, lh}, r, lo, hi, part ? "Y<sub>2</sub>/c" : "Y<sub>1</sub>/C",
+            part ? (narrow ? "(b) journal" : "(b) journal: vertical amplitude (half peak-to-peak) and 1× component")
+                 : (narrow ? "(a) disk" : "(a) disk: vertical amplitude (half peak-to-peak) and 1× component"),
+            err));
         for (int k = 0; k < 2; k++) { /* traditional first, VP on top */
             int method = RBS_FIGKIT_DRAW_ORDER[k];
             const rbs_method_result *m = rbs_figkit_method(r, method);
@@ -191,14 +171,10 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
             /* dense sweeps: a marker every `every` speeds, the two methods offset so they do not stack */
             size_t every = n > 36 ? (n + 35) / 36 : 1;
             size_t phase = method == RBS_METHOD_VP ? 0 : every / 2;
-            double *sx = malloc((n ? n : 1) * sizeof *sx), *a = malloc((n ? n : 1) * sizeof *a),
-                   *c = malloc((n ? n : 1) * sizeof *c);
-            if (!sx || !a || !c) {
-                free(sx);
-                free(a);
-                free(c);
+            double *sx = malloc((3 * n + 1) * sizeof *sx); /* speeds, amplitudes, 1x components */
+            if (!sx)
                 return rbs_error_set(err, RBS_ENOMEM, "out of memory");
-            }
+            double *a = sx + n, *c = sx + 2 * n;
             for (size_t i = 0; i < n; i++) {
                 sx[i] = m->speeds[i].speed;
                 a[i] = m->speeds[i].amplitude[part ? 3 : 1];
@@ -214,8 +190,6 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
             }
             rbs_plot_unclip(&ax);
             free(sx);
-            free(a);
-            free(c);
         }
         for (int k = 0; k < 2; k++) {
             const rbs_method_result *m = rbs_figkit_method(r, RBS_FIGKIT_DRAW_ORDER[k]);

@@ -87,14 +87,9 @@ static int panel_main(rbs_canvas *cv, double x, double y, double w, double h, co
     rbs_plot_nice_range(&lo, &hi);
     lo = 0;
     rbs_axes ax;
-    rbs_plot_axes_init(&ax, cv, x, y, w, h);
-    rbs_plot_axes_range(&ax, slo, shi, lo, hi);
-    rbs_plot_axes_labels(&ax, "Ω [rad/s]", "max |μ|",
+    RBS_FIGKIT_TRY(rbs_figkit_speed_axes(&ax, cv, (rbs_box){x, y, w, h}, r, lo, hi, "max |μ|",
                          w < RBS_FIGURE_NARROW_PT ? "(a) largest Floquet multiplier"
-                                 : "(a) largest Floquet multiplier of the continued period-1 orbit");
-    RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
-    rbs_plot_axes_grid(&ax);
-    RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
+                                 : "(a) largest Floquet multiplier of the continued period-1 orbit", err));
     rbs_plot_clip(&ax);
     {
         double ux[2] = {slo, shi}, uy[2] = {1.0, 1.0};
@@ -224,10 +219,7 @@ static int draw(rbs_canvas *cv, double x, double y, double w, double h, const rb
     styles[nl++] = (rbs_series_style){RBS_FIGKIT_INK, 0.8, 0, RBS_MARK_NONE, 0, 0, 1.0};
     labels[nl] = "located max |μ| = 1";
     styles[nl++] = (rbs_series_style){RBS_FIGKIT_INK, 0, 0, RBS_MARK_CIRCLE, -1, 7.0, 1.0};
-    double legh = 0;
-    RBS_FIGKIT_TRY(rbs_plot_legend_row(cv, x + 40, y + 2, w - 44, labels, styles, nl, &legh, err));
-    y += legh + 4;
-    h -= legh + 4;
+    RBS_FIGKIT_TRY(rbs_figkit_legend_top(cv, x, &y, w, &h, labels, styles, nl, err));
     int wide = w >= RBS_FIGURE_NARROW_PT;
     double mw = wide ? 0.62 * w : w, mh = wide ? h : 0.52 * h;
     RBS_FIGKIT_TRY(panel_main(cv, x, y, mw, mh, r, err));

@@ -131,13 +131,29 @@ static void orbit_range(const double *xs, const double *ys, size_t n, size_t str
 }
 
 /* After layout: when the title does not fit between the plot's left edge and the region's right edge,
- * use the short form. */
+ * use the short form (and lay out again). */
 static int fit_title(rbs_axes *ax, const char *short_title, rbs_error *err)
 {
     double tw, th;
     RBS_FIGKIT_TRY(rbs_plot_text_size(ax->cv, ax->title, RBS_PLOT_TITLE_PT, &tw, &th, err));
-    if (short_title && tw > ax->outer.x + ax->outer.w - 3 - ax->plot.x)
-        snprintf(ax->title, sizeof ax->title, "%s", short_title);
+    if (!short_title || tw <= ax->outer.x + ax->outer.w - 3 - ax->plot.x)
+        return RBS_OK;
+    snprintf(ax->title, sizeof ax->title, "%s", short_title);
+    return rbs_plot_axes_layout(ax, err); /* again, for the short title's height */
+}
+
+/* A sub-panel's axes in bx over [x0, x1] × [y0, y1] (equal: one data unit the same length on both axes),
+ * laid out with its title (the short form when the full one does not fit) and grid. */
+static int panel_axes(rbs_axes *ax, rbs_canvas *cv, rbs_box bx, const double lim[4], int equal, const char *xlabel,
+                      const char *ylabel, const char *title, const char *short_title, rbs_error *err)
+{
+    rbs_plot_axes_init(ax, cv, bx.x, bx.y, bx.w, bx.h);
+    ax->equal_aspect = equal;
+    rbs_plot_axes_range(ax, lim[0], lim[1], lim[2], lim[3]);
+    rbs_plot_axes_labels(ax, xlabel, ylabel, title);
+    RBS_FIGKIT_TRY(rbs_plot_axes_layout(ax, err));
+    RBS_FIGKIT_TRY(fit_title(ax, short_title, err));
+    rbs_plot_axes_grid(ax);
     return RBS_OK;
 }
 
@@ -165,14 +181,10 @@ static int orbit_panel(rbs_canvas *cv, rbs_box bx, const rbs_results *r, const r
         area += (xs[i * RBS_NPC] - mx) * (ys[(i + 1) * RBS_NPC] - my) -
                 (xs[(i + 1) * RBS_NPC] - mx) * (ys[i * RBS_NPC] - my);
     rbs_axes ax;
-    rbs_plot_axes_init(&ax, cv, bx.x, bx.y, bx.w, bx.h);
-    ax.equal_aspect = 1;
-    rbs_plot_axes_range(&ax, xlo, xhi, ylo, yhi);
-    rbs_plot_axes_labels(&ax, journal ? "x<sub>2</sub> = X<sub>2</sub>/c" : "x<sub>1</sub> = X<sub>1</sub>/C",
-                         journal ? "y<sub>2</sub>" : "y<sub>1</sub>", title);
-    RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
-    RBS_FIGKIT_TRY(fit_title(&ax, short_title, err));
-    rbs_plot_axes_grid(&ax);
+    const double lim[4] = {xlo, xhi, ylo, yhi};
+    RBS_FIGKIT_TRY(panel_axes(&ax, cv, bx, lim, 1,
+                              journal ? "x<sub>2</sub> = X<sub>2</sub>/c" : "x<sub>1</sub> = X<sub>1</sub>/C",
+                              journal ? "y<sub>2</sub>" : "y<sub>1</sub>", title, short_title, err));
     rbs_plot_clip(&ax);
     /* clearance circle */
     rbs_canvas_save(cv);
@@ -273,13 +285,10 @@ static int phase_panel(rbs_canvas *cv, rbs_box bx, int method, const rbs_history
     c -= pc;
     d += pc;
     rbs_axes ax;
-    rbs_plot_axes_init(&ax, cv, bx.x, bx.y, bx.w, bx.h);
-    rbs_plot_axes_range(&ax, a, b, c, d);
-    rbs_plot_axes_labels(&ax, journal ? "y<sub>2</sub>" : "y<sub>1</sub>",
-                         journal ? "ẏ<sub>2</sub> = dy<sub>2</sub>/d(Ωt)" : "ẏ<sub>1</sub> = dy<sub>1</sub>/d(Ωt)", title);
-    RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
-    RBS_FIGKIT_TRY(fit_title(&ax, short_title, err));
-    rbs_plot_axes_grid(&ax);
+    const double lim[4] = {a, b, c, d};
+    RBS_FIGKIT_TRY(panel_axes(&ax, cv, bx, lim, 0, journal ? "y<sub>2</sub>" : "y<sub>1</sub>",
+                              journal ? "ẏ<sub>2</sub> = dy<sub>2</sub>/d(Ωt)" : "ẏ<sub>1</sub> = dy<sub>1</sub>/d(Ωt)",
+                              title, short_title, err));
     rbs_plot_clip(&ax);
     rbs_series_style st = rbs_figkit_method_style(method);
     st.dashed = 0;
@@ -371,12 +380,9 @@ static int spectrum_panel(rbs_canvas *cv, rbs_box bx, const rbs_results *r, int 
     rbs_plot_nice_range(&lo, &hi);
     lo = 0;
     rbs_axes ax;
-    rbs_plot_axes_init(&ax, cv, bx.x, bx.y, bx.w, bx.h);
-    rbs_plot_axes_range(&ax, 0, top, lo, hi);
-    rbs_plot_axes_labels(&ax, "f / f<sub>rot</sub>", journal ? "Y<sub>2</sub>/c" : "Y<sub>1</sub>/C", title);
-    RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
-    RBS_FIGKIT_TRY(fit_title(&ax, short_title, err));
-    rbs_plot_axes_grid(&ax);
+    const double lim[4] = {0, top, lo, hi};
+    RBS_FIGKIT_TRY(panel_axes(&ax, cv, bx, lim, 0, "f / f<sub>rot</sub>", journal ? "Y<sub>2</sub>/c" : "Y<sub>1</sub>/C",
+                              title, short_title, err));
     static const double ORD[3] = {0.5, 1, 2};
     for (int o = 0; o < 3; o++)
         RBS_FIGKIT_TRY(rbs_plot_vline(&ax, ORD[o], NULL, RBS_FIGKIT_MUTED, 1, 0, err));

@@ -100,22 +100,15 @@ size_t rbs_fig_stability_crossings(const rbs_method_result *m, rbs_stability_cro
     return n;
 }
 
-/* Dashed vertical lines at each method's linear stability threshold (named in the legend). */
-static int threshold_lines(rbs_axes *ax, const rbs_results *r, int labelled, rbs_error *err)
+/* Dashed vertical lines at each method's linear stability threshold (named in the legend, not labelled). */
+static int threshold_lines(rbs_axes *ax, const rbs_results *r, rbs_error *err)
 {
     for (int k = 0; k < 2; k++) {
         int method = RBS_FIGKIT_DRAW_ORDER[k];
         const rbs_method_result *m = rbs_figkit_method(r, method);
-        if (!m)
-            continue;
-        double v = m->events[RBS_EV_STABILITY].value;
-        if (!isfinite(v))
-            continue;
-        char lab[64], sp[32];
-        rbs_figkit_fmt_speed(sp, sizeof sp, v);
-        snprintf(lab, sizeof lab, "threshold %s", sp);
-        (void)labelled;
-        RBS_FIGKIT_TRY(rbs_plot_vline(ax, v, NULL, rbs_figkit_method_color(method), 1, 0.0, err));
+        if (m)
+            RBS_FIGKIT_TRY(rbs_plot_vline(ax, m->events[RBS_EV_STABILITY].value, NULL, rbs_figkit_method_color(method), 1,
+                                          0.0, err));
     }
     return RBS_OK;
 }
@@ -252,16 +245,6 @@ static double *mode_points(const rbs_results *r, int logdec, size_t *n)
     return xy;
 }
 
-/* A legend row at the top of (x, y, w); height used in *used. */
-static int legend_above(rbs_canvas *cv, double x, double y, double w, const char *const *labels,
-                        const rbs_series_style *ls, size_t n, double *used, rbs_error *err)
-{
-    double lh = 0;
-    RBS_FIGKIT_TRY(rbs_plot_legend_row(cv, x + 40, y + 2, w - 44, labels, ls, n, &lh, err));
-    *used = lh + 4;
-    return RBS_OK;
-}
-
 /* Labels of panel ax (order lines, modes) clear of each other and of the modes' points. */
 static int labels_clear(rbs_axes *ax, const rbs_results *r, int logdec, double shi, double w1, rbs_error *err)
 {
@@ -289,7 +272,7 @@ static int labels_clear(rbs_axes *ax, const rbs_results *r, int logdec, double s
 static int panel_frequencies(rbs_canvas *cv, double x, double y, double w, double h, double cbw, const rbs_results *r,
                              ranges g, rbs_error *err)
 {
-    double slo = g.slo, shi = g.shi, wmax = g.wmax, dlo = g.dlo, dhi = g.dhi, used = 0;
+    double shi = g.shi, wmax = g.wmax, dlo = g.dlo, dhi = g.dhi;
     /* the legend above the panel, outside the data */
     {
         const char *labels[5] = {"VP (filled circles)", "traditional (open squares)", "δ &lt; 0: unstable"};
@@ -316,21 +299,15 @@ static int panel_frequencies(rbs_canvas *cv, double x, double y, double w, doubl
         ls[1].line_width = 0;
         ls[1].color = RBS_FIGKIT_INK;
         ls[2] = (rbs_series_style){{0.8, 0, 0}, 0, 0, RBS_MARK_CIRCLE, -1, 5.2, 1.0};
-        RBS_FIGKIT_TRY(legend_above(cv, x, y, w - cbw, labels, ls, nl, &used, err));
+        RBS_FIGKIT_TRY(rbs_figkit_legend_top(cv, x, &y, w - cbw, &h, labels, ls, nl, err));
     }
-    y += used;
-    h -= used;
     rbs_axes ax;
-    rbs_plot_axes_init(&ax, cv, x, y, w - cbw, h);
     double w0 = 0, w1 = wmax;
     rbs_plot_nice_range(&w0, &w1);
     w0 = 0;
-    rbs_plot_axes_range(&ax, slo, shi, w0, w1);
-    rbs_plot_axes_labels(&ax, "Ω [rad/s]", "ω<sub>d</sub> [rad/s]",
-                         "(a) Campbell diagram: damped natural frequencies, colour = log decrement δ");
-    RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
-    rbs_plot_axes_grid(&ax);
-    RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
+    RBS_FIGKIT_TRY(rbs_figkit_speed_axes(&ax, cv, (rbs_box){x, y, w - cbw, h}, r, w0, w1, "ω<sub>d</sub> [rad/s]",
+                                         "(a) Campbell diagram: damped natural frequencies, colour = log decrement δ",
+                                         err));
     rbs_plot_ray(&ax, 1.0, RBS_FIGKIT_MUTED, 0.6, 0);
     rbs_plot_ray(&ax, 0.5, RBS_FIGKIT_MUTED, 0.6, 1);
     double cl = fmax(dlo, -2.0), ch = fmin(dhi, 6.0);
@@ -347,7 +324,7 @@ static int panel_frequencies(rbs_canvas *cv, double x, double y, double w, doubl
             RBS_FIGKIT_TRY(campbell_markers(&ax, m, method, cl, ch, err));
     }
     rbs_plot_unclip(&ax);
-    RBS_FIGKIT_TRY(threshold_lines(&ax, r, 1, err));
+    RBS_FIGKIT_TRY(threshold_lines(&ax, r, err));
     RBS_FIGKIT_TRY(labels_clear(&ax, r, 0, shi, w1, err));
     RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
     RBS_FIGKIT_TRY(rbs_plot_colorbar(cv, x + w - cbw + 6, ax.plot.y, cbw - 6, ax.plot.h, cl, ch, 0, "log decrement δ", err));
@@ -358,28 +335,22 @@ static int panel_frequencies(rbs_canvas *cv, double x, double y, double w, doubl
 static int panel_logdec(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, ranges g,
                         rbs_error *err)
 {
-    double slo = g.slo, shi = g.shi, dlo = g.dlo, dhi = g.dhi, used = 0;
+    double shi = g.shi, dlo = g.dlo, dhi = g.dhi;
     {
         const char *labels[3] = {"VP", "traditional", "crossing of δ = 0"};
         rbs_series_style ls[3] = {rbs_figkit_method_style(RBS_METHOD_VP), rbs_figkit_method_style(RBS_METHOD_TRAD),
                                   {RBS_FIGKIT_INK, 0, 0, RBS_MARK_CIRCLE, -1, 7.0, 1.0}};
         ls[0].line_width = ls[1].line_width = 0;
         ls[1].filled = -1;
-        RBS_FIGKIT_TRY(legend_above(cv, x, y, w, labels, ls, 3, &used, err));
+        RBS_FIGKIT_TRY(rbs_figkit_legend_top(cv, x, &y, w, &h, labels, ls, 3, err));
     }
-    y += used;
-    h -= used;
     rbs_axes bx;
-    rbs_plot_axes_init(&bx, cv, x, y, w, h);
     double l0 = fmin(dlo, 0.0), l1 = fmax(dhi, 0.1);
     l0 = fmax(l0, -3);
     l1 = fmin(l1, 8);
     rbs_plot_nice_range(&l0, &l1);
-    rbs_plot_axes_range(&bx, slo, shi, l0, l1);
-    rbs_plot_axes_labels(&bx, "Ω [rad/s]", "δ [−]", "(b) log decrement of each mode; δ &lt; 0 is unstable");
-    RBS_FIGKIT_TRY(rbs_plot_axes_layout(&bx, err));
-    rbs_plot_axes_grid(&bx);
-    RBS_FIGKIT_TRY(rbs_figkit_operating(&bx, r, err)); /* operating range, trip speed */
+    RBS_FIGKIT_TRY(rbs_figkit_speed_axes(&bx, cv, (rbs_box){x, y, w, h}, r, l0, l1, "δ [−]",
+                                         "(b) log decrement of each mode; δ &lt; 0 is unstable", err));
     rbs_plot_ray(&bx, 0.0, RBS_FIGKIT_INK, 0.8, 0);
     rbs_plot_clip(&bx);
     for (int k = 0; k < 2; k++) { /* VP first, the traditional open squares as rings on top */
@@ -428,7 +399,7 @@ static int panel_logdec(rbs_canvas *cv, double x, double y, double w, double h, 
         }
     }
     rbs_plot_unclip(&bx);
-    RBS_FIGKIT_TRY(threshold_lines(&bx, r, 0, err));
+    RBS_FIGKIT_TRY(threshold_lines(&bx, r, err));
     RBS_FIGKIT_TRY(labels_clear(&bx, r, 1, shi, 0, err));
     RBS_FIGKIT_TRY(rbs_plot_axes_frame(&bx, err));
     return RBS_OK;

@@ -125,8 +125,8 @@ static int curves(rbs_axes *ax, const rbs_results *r, const getter *g, int ng, r
 
 /* The legend of a whole figure as a row above its panels: the methods' lines (and with markers, the
  * nonlinear sweep's markers) and, for the coefficients, which of a panel's two coefficients is which;
- * outside the plots, so it covers no data. Height used in *used. */
-static int figure_legend(rbs_canvas *cv, double x, double y, double w, int bode, double *used, rbs_error *err)
+ * outside the plots, so it covers no data; *y and *h are moved below it. */
+static int figure_legend(rbs_canvas *cv, double x, double *y, double w, double *h, int bode, rbs_error *err)
 {
     const char *labels[4];
     rbs_series_style ls[4];
@@ -149,10 +149,7 @@ static int figure_legend(rbs_canvas *cv, double x, double y, double w, int bode,
         ls[2] = (rbs_series_style){RBS_FIGKIT_INK, 1.0, 0, RBS_MARK_NONE, 0, 0, 1.0};
         ls[3] = (rbs_series_style){RBS_FIGKIT_INK, 0.7, 0, RBS_MARK_TRIANGLE, 1, 2.6, 1.0};
     }
-    double lh = 0;
-    RBS_FIGKIT_TRY(rbs_plot_legend_row(cv, x + 40, y + 2, w - 44, labels, ls, 4, &lh, err));
-    *used = lh + 4;
-    return RBS_OK;
+    return rbs_figkit_legend_top(cv, x, y, w, h, labels, ls, 4, err);
 }
 
 /* ---- Bode ---- */
@@ -176,14 +173,9 @@ static int bode_amplitude(rbs_canvas *cv, double x, double y, double w, double h
     else
         snprintf(ylab, sizeof ylab, "|Y<sub>1</sub>|/C [−]");
     rbs_axes ax;
-    rbs_plot_axes_init(&ax, cv, x, y, w, h);
-    rbs_plot_axes_range(&ax, slo, shi, lo, hi);
-    rbs_plot_axes_labels(&ax, "Ω [rad/s]", ylab,
+    RBS_FIGKIT_TRY(rbs_figkit_speed_axes(&ax, cv, (rbs_box){x, y, w, h}, r, lo, hi, ylab,
                          w < RBS_FIGURE_NARROW_PT ? "(a) 1× amplitude of the disk"
-                                 : "(a) 1× amplitude of the disk: linearised response (lines), nonlinear sweep (markers)");
-    RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
-    rbs_plot_axes_grid(&ax);
-    RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
+                                 : "(a) 1× amplitude of the disk: linearised response (lines), nonlinear sweep (markers)", err));
     /* separation-margin bands around each critical (API 684 requirement of its AF) */
     for (int k = 0; k < 2; k++) {
         int method = RBS_FIGKIT_DRAW_ORDER[k];
@@ -279,14 +271,9 @@ static int bode_phase(rbs_canvas *cv, double x, double y, double w, double h, co
     hi = fmax(hi, 180);
     rbs_plot_nice_range(&lo, &hi);
     rbs_axes ax;
-    rbs_plot_axes_init(&ax, cv, x, y, w, h);
-    rbs_plot_axes_range(&ax, slo, shi, lo, hi);
-    rbs_plot_axes_labels(&ax, "Ω [rad/s]", "phase lag [°]",
+    RBS_FIGKIT_TRY(rbs_figkit_speed_axes(&ax, cv, (rbs_box){x, y, w, h}, r, lo, hi, "phase lag [°]",
                          w < RBS_FIGURE_NARROW_PT ? "(b) phase lag of Y<sub>1</sub>"
-                                 : "(b) phase lag of Y<sub>1</sub> behind the unbalance force (linearised response)");
-    RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
-    rbs_plot_axes_grid(&ax);
-    RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
+                                 : "(b) phase lag of Y<sub>1</sub> behind the unbalance force (linearised response)", err));
     RBS_FIGKIT_TRY(curves(&ax, r, gp, 1, err));
     /* 90° line: the phase at an undamped resonance */
     {
@@ -303,10 +290,7 @@ static int draw_bode(rbs_canvas *cv, double x, double y, double w, double h, con
 {
     (void)f;
     rbs_figkit_white(cv, x, y, w, h);
-    double used = 0;
-    RBS_FIGKIT_TRY(figure_legend(cv, x, y, w, 1, &used, err));
-    y += used;
-    h -= used;
+    RBS_FIGKIT_TRY(figure_legend(cv, x, &y, w, &h, 1, err));
     double top = h * 0.6;
     RBS_FIGKIT_TRY(bode_amplitude(cv, x, y, w, top, r, err));
     RBS_FIGKIT_TRY(bode_phase(cv, x, y + top, w, h - top, r, err));
@@ -356,11 +340,7 @@ static int draw_coefficients(rbs_canvas *cv, double x, double y, double w, doubl
 {
     (void)f;
     rbs_figkit_white(cv, x, y, w, h);
-    double slo, shi, used = 0;
-    rbs_figkit_speed_range(r, &slo, &shi);
-    RBS_FIGKIT_TRY(figure_legend(cv, x, y, w, 0, &used, err));
-    y += used;
-    h -= used;
+    RBS_FIGKIT_TRY(figure_legend(cv, x, &y, w, &h, 0, err));
     for (int p = 0; p < 6; p++) {
         const coef_panel *P = &PANELS[p];
         int ng = P->g[1] ? 2 : 1;
@@ -372,12 +352,7 @@ static int draw_coefficients(rbs_canvas *cv, double x, double y, double w, doubl
         rbs_plot_nice_range(&lo, &hi);
         rbs_axes ax;
         int col = p % 2, row = p / 2;
-        rbs_plot_axes_init(&ax, cv, x + col * w / 2, y + row * h / 3, w / 2, h / 3);
-        rbs_plot_axes_range(&ax, slo, shi, lo, hi);
-        rbs_plot_axes_labels(&ax, "Ω [rad/s]", P->ylabel, w < RBS_FIGURE_NARROW_PT ? P->short_title : P->title);
-        RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
-        rbs_plot_axes_grid(&ax);
-        RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
+        RBS_FIGKIT_TRY(rbs_figkit_speed_axes(&ax, cv, (rbs_box){x + col * w / 2, y + row * h / 3, w / 2, h / 3}, r, lo, hi, P->ylabel, w < RBS_FIGURE_NARROW_PT ? P->short_title : P->title, err));
         RBS_FIGKIT_TRY(curves(&ax, r, P->g, ng, err));
         RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
     }

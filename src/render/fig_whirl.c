@@ -56,8 +56,6 @@ static int draw_track(rbs_canvas *cv, double x, double y, double w, double h, co
 {
     (void)f;
     rbs_figkit_white(cv, x, y, w, h);
-    double slo, shi;
-    rbs_figkit_speed_range(r, &slo, &shi);
     const char *labels[4];
     rbs_series_style styles[4];
     size_t nl = 0;
@@ -66,24 +64,16 @@ static int draw_track(rbs_canvas *cv, double x, double y, double w, double h, co
     rbs_series_style ms = {RBS_FIGKIT_MUTED, 0.5, 1, RBS_MARK_NONE, 0, 0, 1.0};
     labels[nl] = "least-stable mode ω<sub>d</sub>/Ω";
     styles[nl++] = ms;
-    double legh = 0;
-    RBS_FIGKIT_TRY(rbs_plot_legend_row(cv, x + 40, y + 2, w - 44, labels, styles, nl, &legh, err));
-    y += legh + 4;
-    h -= legh + 4;
+    RBS_FIGKIT_TRY(rbs_figkit_legend_top(cv, x, &y, w, &h, labels, styles, nl, err));
     for (int part = 0; part < 2; part++) { /* 0 disk, 1 journal */
         rbs_axes ax;
         double ph = h * 0.5;
-        rbs_plot_axes_init(&ax, cv, x, y + part * ph, w, ph);
-        rbs_plot_axes_range(&ax, slo, shi, 0, RBS_FIG_WHIRL_MAX_ORDER);
-        rbs_plot_axes_labels(&ax, "Ω [rad/s]", "f / f<sub>rot</sub>",
+        RBS_FIGKIT_TRY(rbs_figkit_speed_axes(&ax, cv, (rbs_box){x, y + part * ph, w, ph}, r, 0, RBS_FIG_WHIRL_MAX_ORDER, "f / f<sub>rot</sub>",
                              part ? "(b) journal Y<sub>2</sub>: dominant sub-synchronous line"
-                                  : "(a) disk Y<sub>1</sub>: dominant sub-synchronous line");
-        RBS_FIGKIT_TRY(rbs_plot_axes_layout(&ax, err));
-        rbs_plot_axes_grid(&ax);
-        RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
+                                  : "(a) disk Y<sub>1</sub>: dominant sub-synchronous line", err));
         rbs_plot_clip(&ax);
         {
-            double hx[2] = {slo, shi}, hy[2] = {0.5, 0.5};
+            double hx[2] = {ax.x.min, ax.x.max}, hy[2] = {0.5, 0.5};
             rbs_series_style hs = {RBS_FIGKIT_MUTED, 0.5, 1, RBS_MARK_NONE, 0, 0, 1.0};
             rbs_plot_line(&ax, hx, hy, 2, 1, &hs);
         }
@@ -93,14 +83,12 @@ static int draw_track(rbs_canvas *cv, double x, double y, double w, double h, co
             if (!m || !m->n_speeds)
                 continue;
             size_t n = m->n_speeds;
-            double *sx = malloc(n * sizeof *sx), *q = malloc(n * sizeof *q), *md = malloc(n * sizeof *md);
-            if (!sx || !q || !md) {
-                free(sx);
-                free(q);
-                free(md);
+            double *sx = malloc(3 * n * sizeof *sx); /* speeds, whirl orders, mode orders */
+            if (!sx) {
                 rbs_plot_unclip(&ax);
                 return rbs_error_set(err, RBS_ENOMEM, "whirl: out of memory");
             }
+            double *q = sx + n, *md = sx + 2 * n;
             for (size_t i = 0; i < n; i++) {
                 const rbs_speed_result *s = &m->speeds[i];
                 sx[i] = s->speed;
@@ -118,8 +106,6 @@ static int draw_track(rbs_canvas *cv, double x, double y, double w, double h, co
             rbs_plot_line(&ax, sx, q, n, 1, &ln);
             rbs_plot_scatter(&ax, sx, q, n, 1, &st);
             free(sx);
-            free(q);
-            free(md);
         }
         rbs_plot_unclip(&ax);
         /* at the low-speed end, where no whirl is tracked, clear of the labels placed before */

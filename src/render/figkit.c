@@ -153,6 +153,29 @@ int rbs_figkit_operating(rbs_axes *ax, const rbs_results *r, rbs_error *err)
     return RBS_OK;
 }
 
+int rbs_figkit_speed_axes(rbs_axes *ax, rbs_canvas *cv, rbs_box b, const rbs_results *r, double lo, double hi,
+                          const char *ylabel, const char *title, rbs_error *err)
+{
+    double slo, shi;
+    rbs_figkit_speed_range(r, &slo, &shi);
+    rbs_plot_axes_init(ax, cv, b.x, b.y, b.w, b.h);
+    rbs_plot_axes_range(ax, slo, shi, lo, hi);
+    rbs_plot_axes_labels(ax, "Ω [rad/s]", ylabel, title);
+    RBS_FIGKIT_TRY(rbs_plot_axes_layout(ax, err));
+    rbs_plot_axes_grid(ax);
+    return rbs_figkit_operating(ax, r, err); /* operating range, trip speed */
+}
+
+int rbs_figkit_legend_top(rbs_canvas *cv, double x, double *y, double w, double *h, const char *const *labels,
+                          const rbs_series_style *styles, size_t n, rbs_error *err)
+{
+    double lh = 0;
+    RBS_FIGKIT_TRY(rbs_plot_legend_row(cv, x + 40, *y + 2, w - 44, labels, styles, n, &lh, err));
+    *y += lh + 4;
+    *h -= lh + 4;
+    return RBS_OK;
+}
+
 void rbs_figkit_speed_range(const rbs_results *r, double *lo, double *hi)
 {
     *lo = r->start;
