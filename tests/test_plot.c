@@ -23,6 +23,7 @@
 #include "rbs/fig_stability.h"
 #include "rbs/fig_whirl.h"
 #include "rbs/figkit.h"
+#include "rbs/file.h"
 #include "rbs/figures.h"
 #include "rbs/model.h"
 #include "rbs/plot.h"
@@ -758,6 +759,46 @@ static void test_whirl_ratio(void **state)
 
 /* ---- layout of labels, legends, titles and column figures ---- */
 
+/* An ARGB image of w × h pixels with a canvas drawing in points at scale px/pt (white when asked). */
+typedef struct pad {
+    cairo_surface_t *s;
+    cairo_t *cr;
+    rbs_canvas *cv;
+} pad;
+
+static pad pad_new(double w, double h, double scale, int white)
+{
+    pad p;
+    p.s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, (int)ceil(w * scale), (int)ceil(h * scale));
+    p.cr = cairo_create(p.s);
+    if (white) {
+        cairo_set_source_rgb(p.cr, 1, 1, 1);
+        cairo_paint(p.cr);
+    }
+    cairo_scale(p.cr, scale, scale);
+    p.cv = wrap(p.cr);
+    return p;
+}
+
+static void pad_free(pad *p)
+{
+    rbs_error err;
+    if (rbs_canvas_status(p->cv, &err) != RBS_OK) /* nothing drawn went wrong */
+        fail_msg("%s", err.msg);
+    rbs_canvas_free(p->cv);
+    cairo_destroy(p->cr);
+    cairo_surface_destroy(p->s);
+}
+
+/* The committed fixture, or the test fails. */
+static rbs_results *fixture(void)
+{
+    rbs_results *r = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_results_read(&r, FIXTURE, &err), RBS_OK);
+    return r;
+}
+
 /* Pixels of a plain grey (r = g = b within 170..188: the coast-down dots' 0.70 grey) in an ARGB image. */
 static long grey_pixels(cairo_surface_t *s)
 {
@@ -776,17 +817,12 @@ static long grey_pixels(cairo_surface_t *s)
 static long map_grey(const rbs_results *r, const rbs_figure *f, double w)
 {
     double h = rbs_figure_height(r, f, w);
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, (int)ceil(2 * w), (int)ceil(2 * h));
-    cairo_t *cr = cairo_create(s);
-    cairo_scale(cr, 2, 2);
-    rbs_canvas *cv = wrap(cr);
+    pad p = pad_new(w, h, 2, 0);
     rbs_error err;
-    if (rbs_figure_draw(cv, 0, 0, w, h, r, f, &err) != RBS_OK)
+    if (rbs_figure_draw(p.cv, 0, 0, w, h, r, f, &err) != RBS_OK)
         fail_msg("%s", err.msg);
-    long g = grey_pixels(s);
-    rbs_canvas_free(cv);
-    cairo_destroy(cr);
-    cairo_surface_destroy(s);
+    long g = grey_pixels(p.s);
+    pad_free(&p);
     return g;
 }
 
@@ -796,10 +832,8 @@ static long map_grey(const rbs_results *r, const rbs_figure *f, double w)
 static void test_coast_in_common_axes(void **state)
 {
     (void)state;
-    rbs_results *r = NULL;
+    rbs_results *r = fixture();
     rbs_error err;
-    if (rbs_results_read(&r, FIXTURE, &err) != RBS_OK)
-        fail_msg("%s", err.msg);
     rbs_figure figs[8];
     size_t nf = 0;
     assert_int_equal(rbs_figures_expand(r, "bifurcation-vp", figs, 8, &nf, &err), RBS_OK);
@@ -870,9 +904,8 @@ static int all_disjoint(const rbs_box *b, size_t n)
 static void test_labels_avoid_each_other_and_data(void **state)
 {
     (void)state;
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 300, 240);
-    cairo_t *cr = cairo_create(s);
-    rbs_canvas *cv = wrap(cr);
+    pad pd = pad_new(300, 240, 1, 0);
+    rbs_canvas *cv = pd.cv;
     rbs_error err;
     enum { NP = 2400 };
     static double px[NP], py[NP];
@@ -921,9 +954,7 @@ static void test_labels_avoid_each_other_and_data(void **state)
         assert_int_equal(rbs_plot_vline(&sm, 40.0 + 1.7 * k, L[k % 5], (rbs_rgb){0, 0, 0}, 0, 0.45, &err), RBS_OK);
     assert_true(sm.nplaced <= 9);
     assert_true(all_disjoint(sm.placed, sm.nplaced));
-    rbs_canvas_free(cv);
-    cairo_destroy(cr);
-    cairo_surface_destroy(s);
+    pad_free(&pd);
 }
 
 /* A title wider than its panel wraps onto more lines inside the region, above the plot and clear of the
@@ -931,9 +962,8 @@ static void test_labels_avoid_each_other_and_data(void **state)
 static void test_titles_wrap_not_cut(void **state)
 {
     (void)state;
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 10, 10);
-    cairo_t *cr = cairo_create(s);
-    rbs_canvas *cv = wrap(cr);
+    pad pd = pad_new(10, 10, 1, 0);
+    rbs_canvas *cv = pd.cv;
     rbs_error err;
     static const double W[3] = {118.5, 160.3, 241.0};
     for (int i = 0; i < 3; i++) {
@@ -959,22 +989,18 @@ static void test_titles_wrap_not_cut(void **state)
     rbs_plot_axes_labels(&ax, "x", "y", "(a) disk");
     assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_OK);
     assert_int_equal(ax.title_lines, 1);
-    rbs_canvas_free(cv);
-    cairo_destroy(cr);
-    cairo_surface_destroy(s);
+    pad_free(&pd);
 }
 
 /* A speed panel in a journal column is a column figure (about 1.6 × as high as wide, not an 85 × 238 mm
  * strip), at page width a landscape one; every figure of the registry keeps a sensible aspect at both. */
 static void test_column_aspects(void **state)
 {
-    (void)state;
-    rbs_results *r = NULL;
-    rbs_error err;
-    if (rbs_results_read(&r, FIXTURE, &err) != RBS_OK)
-        fail_msg("%s", err.msg);
     rbs_figure figs[128];
     size_t n = 0;
+    rbs_error err;
+    (void)state;
+    rbs_results *r = fixture();
     assert_int_equal(rbs_figures_all(r, figs, 128, &n, &err), RBS_OK);
     int speed = 0;
     for (size_t i = 0; i < n; i++) {
@@ -1016,14 +1042,10 @@ static void test_waterfall_no_moire(void **state)
                         .xlabel = "f / f<sub>rot</sub>", .dlabel = "Ω [rad/s]", .vlabel = "Y<sub>1</sub>/C",
                         .color = {0.12, 0.31, 0.61}, .depth_dx = 0.22, .depth_dy = 0.6};
     const double K = 3.0; /* px per pt */
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, (int)(241 * K), (int)(175 * K));
-    cairo_t *cr = cairo_create(s);
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_paint(cr);
-    cairo_scale(cr, K, K);
-    rbs_canvas *cv = wrap(cr);
+    pad pd = pad_new(241, 175, K, 1);
+    cairo_surface_t *s = pd.s;
     rbs_error err;
-    assert_int_equal(rbs_plot_waterfall(cv, 0, 0, 241, 175, &wf, &err), RBS_OK);
+    assert_int_equal(rbs_plot_waterfall(pd.cv, 0, 0, 241, 175, &wf, &err), RBS_OK);
     cairo_surface_flush(s);
     int runs = 0, prev = -1000, min_gap = 100000, in = 0;
     int col = (int)(0.72 * 241 * K);
@@ -1041,30 +1063,22 @@ static void test_waterfall_no_moire(void **state)
     }
     if (!(runs >= 10 && min_gap >= (int)floor(RBS_PLOT_WATERFALL_MIN_GAP * K) - 1))
         fail_msg("waterfall at 241 pt: %d traces along x = %d px, closest %d px apart", runs, col, min_gap);
-    rbs_canvas_free(cv);
-    cairo_destroy(cr);
-    cairo_surface_destroy(s);
+    pad_free(&pd);
 }
 
-/* Size of a file [bytes] and the count of a tag in it. */
+/* Size of a file [bytes] and the count of a tag in it (binary data: compressed PDF streams hold NULs). */
 static long file_count(const char *path, const char *tag, long *count)
 {
-    FILE *f = fopen(path, "rb");
-    assert_non_null(f);
-    fseek(f, 0, SEEK_END);
-    long n = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *b = malloc((size_t)n + 1);
-    assert_non_null(b);
-    assert_int_equal(fread(b, 1, (size_t)n, f), (size_t)n);
-    b[n] = '\0';
-    fclose(f);
+    char *b = NULL;
+    size_t n = 0;
+    rbs_error err;
+    if (rbs_file_read(path, 64u << 20, &b, &n, &err) != RBS_OK)
+        fail_msg("%s", err.msg);
     *count = 0;
-    size_t L = strlen(tag);
-    for (long i = 0; i + (long)L <= n; i++) /* binary data (compressed PDF streams): no strstr */
+    for (size_t i = 0, L = strlen(tag); i + L <= n; i++)
         *count += !memcmp(b + i, tag, L);
     free(b);
-    return n;
+    return (long)n;
 }
 
 /* A dense bifurcation map (4 × 15 × 400 Poincaré points) exported as SVG and PDF is compact: each cloud
@@ -1072,10 +1086,8 @@ static long file_count(const char *path, const char *tag, long *count)
 static void test_export_compact(void **state)
 {
     (void)state;
-    rbs_results *r = NULL;
+    rbs_results *r = fixture();
     rbs_error err;
-    if (rbs_results_read(&r, FIXTURE, &err) != RBS_OK)
-        fail_msg("%s", err.msg);
     rbs_method_result *m = &r->methods[RBS_METHOD_VP];
     size_t np = 0;
     for (size_t i = 0; i < m->n_speeds; i++) { /* a ring of 400 points per speed, growing with speed */

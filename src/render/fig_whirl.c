@@ -55,12 +55,13 @@ static int draw_track(rbs_canvas *cv, double x, double y, double w, double h, co
                       const rbs_figure *f, rbs_error *err)
 {
     (void)f;
-    rbs_figkit_white(cv, x, y, w, h);
+    /* the legend: both methods and the reference line, above the panels */
+    static const char *const NAMES[2] = {"traditional", "VP"};
     const char *labels[4];
     rbs_series_style styles[4];
     size_t nl = 0;
-    static const char *const NAMES[2] = {"traditional", "VP"};
     rbs_figkit_method_legend(r, 3.2, NAMES, labels, styles, &nl);
+    rbs_figkit_white(cv, x, y, w, h);
     rbs_series_style ms = {RBS_FIGKIT_MUTED, 0.5, 1, RBS_MARK_NONE, 0, 0, 1.0};
     labels[nl] = "least-stable mode ω<sub>d</sub>/Ω";
     styles[nl++] = ms;

@@ -475,63 +475,46 @@ static void axis_label_text(const rbs_axis *a, char *buf, size_t len)
 #define GAP_X 5.0  /* minimal horizontal gap between x tick labels */
 #define GAP_Y 2.0  /* minimal vertical gap between y tick labels */
 
-/* y ticks for plot area p: thinned (fewer, rounder steps) until the labels keep a vertical gap; *ytw_out
- * gets the widest label. */
-static int layout_yticks(rbs_axes *ax, rbs_box p, double digit_h, double *ytw_out, rbs_error *err)
+/* Ticks of one axis for plot area p, thinned from at most maxt (fewer, rounder steps) until neighbouring
+ * labels keep a gap: which = 0 the x axis (labels below p), 1 the y axis (left of p), 2 the secondary x
+ * axis (above p, whole numbers, at x = value / x2_scale). The widest label in *wmax (may be NULL). */
+static int layout_ticks(rbs_axes *ax, int which, rbs_box p, size_t maxt, double *wmax, rbs_error *err)
 {
-    rbs_canvas *cv = ax->cv;
-    int st;
-    double w, h;
-    size_t my = (size_t)fmax(2.0, floor(p.h / (digit_h * 2.2)) + 1);
-    double ytw = 0;
+    rbs_axis *a = which == 1 ? &ax->y : which == 2 ? &ax->x2 : &ax->x;
     for (;;) {
-        axis_ticks(&ax->y, my);
+        axis_ticks(a, maxt);
+        if (which == 2)
+            a->exp10 = 0; /* whole numbers (rpm): no ×10^k */
         int overlap = 0;
-        ytw = 0;
-        for (size_t i = 0; i < ax->y.nticks; i++) {
-            if ((st = rbs_plot_text_size(cv, ax->y.tick_text[i], RBS_PLOT_TICK_PT, &w, &h, err)))
-                return st;
-            ytw = fmax(ytw, w);
-            double yc = rbs_plot_py(ax, ax->y.ticks[i]);
-            ax->y.tick_box[i] = (rbs_box){p.x - TICK_LEN - PAD - w, yc - h / 2, w, h};
-            if (i > 0) {
-                const rbs_box *a = &ax->y.tick_box[i - 1], *b = &ax->y.tick_box[i];
-                if (a->y < b->y + b->h + GAP_Y)
-                    overlap = 1;
+        double wm = 0;
+        for (size_t i = 0; i < a->nticks; i++) {
+            if (which == 2) {
+                char num[48];
+                rbs_plot_format(num, sizeof num, a->ticks[i], 0);
+                snprintf(a->tick_text[i], sizeof a->tick_text[0], "%s", num);
             }
-        }
-        if (!overlap || my <= 2)
-            break;
-        my--;
-    }
-    *ytw_out = ytw;
-    return RBS_OK;
-}
-
-/* x ticks for plot area p: thinned until neighbouring labels keep a horizontal gap. */
-static int layout_xticks(rbs_axes *ax, rbs_box p, rbs_error *err)
-{
-    rbs_canvas *cv = ax->cv;
-    int st;
-    double w, h;
-    size_t mx = (size_t)fmax(2.0, floor(p.w / 36.0) + 1);
-    for (;;) {
-        axis_ticks(&ax->x, mx);
-        int overlap = 0;
-        for (size_t i = 0; i < ax->x.nticks; i++) {
-            if ((st = rbs_plot_text_size(cv, ax->x.tick_text[i], RBS_PLOT_TICK_PT, &w, &h, err)))
+            double w, h;
+            int st = rbs_plot_text_size(ax->cv, a->tick_text[i], RBS_PLOT_TICK_PT, &w, &h, err);
+            if (st)
                 return st;
-            double xc = rbs_plot_px(ax, ax->x.ticks[i]);
-            ax->x.tick_box[i] = (rbs_box){xc - w / 2, p.y + p.h + TICK_LEN + PAD * 0.5, w, h};
-            if (i > 0) {
-                const rbs_box *a = &ax->x.tick_box[i - 1], *b = &ax->x.tick_box[i];
-                if (a->x + a->w + GAP_X > b->x)
-                    overlap = 1;
+            wm = fmax(wm, w);
+            rbs_box *b = &a->tick_box[i];
+            if (which == 1) {
+                *b = (rbs_box){p.x - TICK_LEN - PAD - w, rbs_plot_py(ax, a->ticks[i]) - h / 2, w, h};
+            } else {
+                double xc = rbs_plot_px(ax, which == 2 ? a->ticks[i] / ax->x2_scale : a->ticks[i]);
+                double yb = which == 2 ? p.y - TICK_LEN - PAD * 0.5 - h : p.y + p.h + TICK_LEN + PAD * 0.5;
+                *b = (rbs_box){xc - w / 2, yb, w, h};
             }
+            const rbs_box *q = b - 1; /* the previous label (below, or to the left) */
+            if (i > 0 && (which == 1 ? q->y < b->y + b->h + GAP_Y : q->x + q->w + GAP_X > b->x))
+                overlap = 1;
         }
-        if (!overlap || mx <= 2)
+        if (wmax)
+            *wmax = wm;
+        if (!overlap || maxt <= 2)
             break;
-        mx--;
+        maxt--;
     }
     return RBS_OK;
 }
@@ -544,28 +527,9 @@ static int layout_x2ticks(rbs_axes *ax, rbs_box p, rbs_error *err)
         return RBS_OK;
     a->min = ax->x.min * ax->x2_scale;
     a->max = ax->x.max * ax->x2_scale;
-    int st;
-    double w, h;
-    size_t mx = (size_t)fmax(2.0, floor(p.w / 36.0) + 1);
-    for (;;) {
-        axis_ticks(a, mx);
-        a->exp10 = 0; /* whole numbers (rpm): no ×10^k */
-        int overlap = 0;
-        for (size_t i = 0; i < a->nticks; i++) {
-            char num[48];
-            rbs_plot_format(num, sizeof num, a->ticks[i], 0);
-            snprintf(a->tick_text[i], sizeof a->tick_text[0], "%s", num);
-            if ((st = rbs_plot_text_size(ax->cv, a->tick_text[i], RBS_PLOT_TICK_PT, &w, &h, err)))
-                return st;
-            double xc = rbs_plot_px(ax, a->ticks[i] / ax->x2_scale);
-            a->tick_box[i] = (rbs_box){xc - w / 2, p.y - TICK_LEN - PAD * 0.5 - h, w, h};
-            if (i > 0 && a->tick_box[i - 1].x + a->tick_box[i - 1].w + GAP_X > a->tick_box[i].x)
-                overlap = 1;
-        }
-        if (!overlap || mx <= 2)
-            break;
-        mx--;
-    }
+    int st = layout_ticks(ax, 2, p, (size_t)fmax(2.0, floor(p.w / 36.0) + 1), NULL, err);
+    if (st)
+        return st;
     /* labels that would leave the plot's width are dropped (the axis label sits left of them) */
     size_t k = 0;
     for (size_t i = 0; i < a->nticks; i++) {
@@ -658,7 +622,8 @@ int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
             title_need = PAD + wh + PAD + x2h;
         }
         double ytw = 0;
-        if ((st = layout_yticks(ax, p, digit_h, &ytw, err)) || (st = layout_xticks(ax, p, err)))
+        if ((st = layout_ticks(ax, 1, p, (size_t)fmax(2.0, floor(p.h / (digit_h * 2.2)) + 1), &ytw, err)) ||
+            (st = layout_ticks(ax, 0, p, (size_t)fmax(2.0, floor(p.w / 36.0) + 1), NULL, err)))
             return st;
         /* new margins from what was measured */
         axis_label_text(&ax->y, lab, sizeof lab);
