@@ -519,6 +519,24 @@ static int layout_ticks(rbs_axes *ax, int which, rbs_box p, size_t maxt, double 
     return RBS_OK;
 }
 
+/* Keep only the ticks of A whose label box lies inside o. */
+static void drop_ticks(rbs_axis *A, rbs_box o)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < A->nticks; i++) {
+        const rbs_box *b = &A->tick_box[i];
+        if (b->x < o.x || b->y < o.y || b->x + b->w > o.x + o.w || b->y + b->h > o.y + o.h)
+            continue;
+        if (k != i) {
+            A->ticks[k] = A->ticks[i];
+            A->tick_box[k] = A->tick_box[i];
+            memcpy(A->tick_text[k], A->tick_text[i], sizeof A->tick_text[0]);
+        }
+        k++;
+    }
+    A->nticks = k;
+}
+
 static int layout_x2ticks(rbs_axes *ax, rbs_box p, rbs_error *err)
 {
     rbs_axis *a = &ax->x2;
@@ -531,41 +549,16 @@ static int layout_x2ticks(rbs_axes *ax, rbs_box p, rbs_error *err)
     if (st)
         return st;
     /* labels that would leave the plot's width are dropped (the axis label sits left of them) */
-    size_t k = 0;
-    for (size_t i = 0; i < a->nticks; i++) {
-        const rbs_box *b = &a->tick_box[i];
-        if (b->x < p.x - 0.01 || b->x + b->w > ax->outer.x + ax->outer.w - PAD + 0.01)
-            continue;
-        if (k != i) {
-            a->ticks[k] = a->ticks[i];
-            a->tick_box[k] = a->tick_box[i];
-            memcpy(a->tick_text[k], a->tick_text[i], sizeof a->tick_text[0]);
-        }
-        k++;
-    }
-    a->nticks = k;
+    drop_ticks(a, (rbs_box){p.x - 0.01, -1e9, ax->outer.x + ax->outer.w - PAD - p.x + 0.02, 2e9});
     return RBS_OK;
 }
 
 /* Safety net: a tick label that would still leave the region o is dropped rather than clipped. */
 static void drop_outside(rbs_axes *ax, rbs_box o)
 {
-    for (int which = 0; which < 2; which++) {
-        rbs_axis *A = which ? &ax->y : &ax->x;
-        size_t k = 0;
-        for (size_t i = 0; i < A->nticks; i++) {
-            const rbs_box *b = &A->tick_box[i];
-            if (b->x < o.x - 0.01 || b->y < o.y - 0.01 || b->x + b->w > o.x + o.w + 0.01 || b->y + b->h > o.y + o.h + 0.01)
-                continue;
-            if (k != i) {
-                A->ticks[k] = A->ticks[i];
-                A->tick_box[k] = A->tick_box[i];
-                memcpy(A->tick_text[k], A->tick_text[i], sizeof A->tick_text[0]);
-            }
-            k++;
-        }
-        A->nticks = k;
-    }
+    rbs_box g = {o.x - 0.01, o.y - 0.01, o.w + 0.02, o.h + 0.02};
+    drop_ticks(&ax->x, g);
+    drop_ticks(&ax->y, g);
 }
 
 int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
