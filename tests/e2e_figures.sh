@@ -2,7 +2,8 @@
 # End-to-end tests of honest figures on the committed fixture tests/data/results-small.json: the VP and
 # traditional bifurcation maps and cascades share their axes (same tick labels by pdftotext), the whirl
 # figure exists with its panels and caption, the spectrum map's caption names the least-stable mode, and
-# PNG exports carry their resolution (a pHYs chunk with a valid CRC, parsed by python3's zlib).
+# PNG exports carry their resolution (a pHYs chunk with a valid CRC, parsed by python3's zlib); at 85
+# and 170 mm no two words overlap, the speed panel is a column figure, and the exports stay compact.
 . "$(dirname "$0")/e2e_lib.sh"
 cd "$TOP" || exit 1
 FX=tests/data/results-small.json

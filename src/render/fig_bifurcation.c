@@ -3,7 +3,10 @@
  * Method: four panels (disk and journal, horizontal and vertical) of the kept Poincaré points against
  * speed, one translucent dot per point so dense rings darken; speeds that ended in contact or divergence
  * get an open triangle at the top of the panel. Each panel's ordinate spans the union of both methods'
- * points, so the VP and traditional maps are drawn on the same axis limits and can be compared. The amplitude figure draws the half peak-to-peak and the
+ * points, run-up and coast-down (rbs_figkit_poincare_range), so the VP and traditional maps are drawn
+ * on the same axis limits, can be compared, and clip no point. The run-up / coast-down legend is a row
+ * above the panels; event labels are placed clear of each other and of the densest points. The
+ * amplitude figure draws the half peak-to-peak and the
  * 1× component of Y1 and Y2 for both methods, traditional first so VP is on top, markers thinned on
  * dense sweeps. References: the paper (Machines 2022, 10, 1238) Figs 10-11; PLOTS.md. */
 #include "rbs/fig_bifurcation.h"
@@ -35,6 +38,7 @@ static int coast_legend(rbs_canvas *cv, double x, double *y, double w, double *h
         return RBS_OK;
     rbs_series_style up = rbs_figkit_method_style(method);
     up.marker = RBS_MARK_CIRCLE;
+    up.filled = 1; /* the run-up's dots are filled in both methods */
     up.line_width = 0;
     up.marker_size = 2.6;
     const char *labels[2] = {"run-up", "coast-down"};

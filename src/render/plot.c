@@ -27,6 +27,13 @@
  *     curve filled with the background before it is stroked, so nearer traces hide what is behind them
  *     (painter's algorithm hidden-line removal). Order lines are drawn on the floor one depth slab at a
  *     time, just before the trace in front of that slab, so they are hidden the same way.
+ *   - Labels and legends: every label or legend placed inside a plot records its box (ax->placed); a
+ *     later one takes the free position (no intersection with a placed box) that covers the fewest of
+ *     the data points registered with rbs_plot_axes_avoid, nearest its preferred place; a label with
+ *     no free position is shortened to its number or left out, so they never overlap. Titles wider
+ *     than their panel wrap (never cut short with an ellipsis).
+ *   - Waterfall traces closer than RBS_PLOT_WATERFALL_MIN_GAP on the page are thinned (every k-th
+ *     speed, the front one always), so a dense sweep at a journal-column size shows no moiré.
  *   - The canvas's sticky error status is checked by rbs_plot_check and mapped to RBS_ELIB.
  *
  * References: P. Heckbert, "Nice numbers for graph labels", Graphics Gems (1990); matplotlib's viridis
