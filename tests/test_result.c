@@ -63,7 +63,7 @@ static void test_alloc(void **state)
         assert_true(isnan(M->modes[i].speed) && isnan(M->modes[i].max_re) && isnan(M->modes[i].equilibrium[3]));
         assert_null(M->speeds[i].poincare);
     }
-    /* arrays owned by the results: re-allocating frees them (valgrind/ASan would see a leak otherwise) */
+    /* the results own their arrays: re-allocating frees them (valgrind/ASan would see a leak otherwise) */
     M->speeds[2].poincare = malloc(3 * sizeof(double));
     M->speeds[2].spectrum_y1 = malloc(5 * sizeof(double));
     assert_int_equal(rbs_results_alloc_hist(r, RBS_METHOD_VP, 2, &err), RBS_OK);

@@ -2,7 +2,7 @@
  * change, regressions flagged, changed input hashes and settings. Used by `rbsreport compare`,
  * `rbsreport run --baseline DIR` and the nightly report.
  *
- * Rules (issue 5):
+ * Rules:
  *   - an event present in both whose value moved by more than max_shift rad/s is a regression;
  *   - an event that appears or disappears is a regression (it counts as a change beyond max_shift);
  *   - a method present in the baseline but missing from the current results is a regression (each of its

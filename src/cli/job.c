@@ -24,7 +24,7 @@
 #include "rbs/cli.h"
 #include "rbs/file.h"
 #include "rbs/sim.h"
-#ifdef RBS_HAVE_MPI /* issue 6 */
+#ifdef RBS_HAVE_MPI
 #include "rbs/mpi_sweep.h"
 #endif
 

@@ -1,4 +1,4 @@
-/* compare.c — results now vs a baseline (rbs/compare.h, issue 5): one row per method and event with the
+/* compare.c — results now vs a baseline (rbs/compare.h): one row per method and event with the
  * change, regressions flagged (an event moved beyond max_shift, appeared or disappeared; a method no longer
  * run; a change of motion type at a speed both results have), and what else differs (input hashes, tool
  * version, sweep settings). Also the plain-text table printed by `rbsreport compare`.

@@ -11,7 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "rbs/atomic.h"
+#include "rbs/file.h"
 #include "rbs/model.h"
 #include "rbs/pdfdoc.h"
 #include "rbs/report_text.h"
@@ -158,26 +158,13 @@ int rbs_index_render(const rbs_index_row *rows, size_t n, const char *path, rbs_
         rbs_pdfdoc_close(&doc);
         return doc.st;
     }
-    rbs_atomic a;
-    st = rbs_atomic_open(&a, path, err);
-    if (st != RBS_OK) {
-        rbs_pdfdoc_close(&doc);
-        return st;
-    }
-    /* libharu writes to a file name; save next to the temporary name, then move it over */
-    fclose(a.f);
-    a.f = NULL;
-    if (HPDF_SaveToFile(pdf, a.tmp) != HPDF_OK || doc.failed) {
-        unsigned code = (unsigned)doc.code;
-        rbs_pdfdoc_close(&doc);
-        rbs_atomic_abort(&a);
-        return rbs_error_set(err, RBS_EIO, "%s: libharu could not write the PDF (error 0x%04X)", path, code);
-    }
+    /* into memory, then the one atomic writer (temporary file, fsync of file and folder, rename) */
+    unsigned char *buf = NULL;
+    size_t len = 0;
+    st = rbs_pdfdoc_save(&doc, &buf, &len);
     rbs_pdfdoc_close(&doc);
-    if (rename(a.tmp, a.path) != 0) {
-        rbs_atomic_abort(&a);
-        return rbs_error_set(err, RBS_EIO, "%s: rename failed", path);
-    }
-    a.tmp[0] = '\0';
-    return RBS_OK;
+    if (st == RBS_OK)
+        st = rbs_file_write(path, buf, len, err);
+    free(buf);
+    return st;
 }
