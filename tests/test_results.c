@@ -8,6 +8,8 @@
 #include <stddef.h>
 #include <cmocka.h>
 
+#include "testutil.h"
+
 #include <dirent.h>
 #include <math.h>
 #include <stdint.h>
@@ -180,19 +182,76 @@ static char *dump(const rbs_results *r, int mask)
     return s;
 }
 
-static char *slurp(const char *path, size_t *n)
+/* Dump r, parse the text back under name and dump that: the two texts must be equal byte for byte. Returns
+ * the record read (caller frees); *text (when not NULL) receives the first text (caller frees). */
+static rbs_results *reparse(const rbs_results *r, const char *name, char **text)
 {
-    FILE *f = fopen(path, "rb");
-    assert_non_null(f);
-    fseek(f, 0, SEEK_END);
-    long L = ftell(f);
-    fseek(f, 0, SEEK_SET);
-    char *b = malloc((size_t)L + 1);
-    assert_int_equal(fread(b, 1, (size_t)L, f), (size_t)L);
-    b[L] = '\0';
-    fclose(f);
-    *n = (size_t)L;
-    return b;
+    char *a = dump(r, 0);
+    rbs_results *q = NULL;
+    rbs_error err;
+    if (rbs_results_parse(&q, a, strlen(a), name, &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    char *b = dump(q, 0);
+    assert_string_equal(a, b);
+    free(b);
+    if (text)
+        *text = a;
+    else
+        free(a);
+    return q;
+}
+
+/* The dump of r as a jansson tree, to be edited (caller releases it, or hands it to parse_tree). */
+static json_t *dump_tree(const rbs_results *r)
+{
+    char *s = dump(r, 0);
+    json_error_t je;
+    json_t *root = json_loads(s, 0, &je);
+    assert_non_null(root);
+    free(s);
+    return root;
+}
+
+/* An edited tree as text (17 significant digits; takes root's reference) parsed under name: the reader's
+ * status; the record read goes to *q when q is not NULL, else it is freed. */
+static int parse_tree(json_t *root, const char *name, rbs_results **q, rbs_error *err)
+{
+    char *t = json_dumps(root, JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(17));
+    json_decref(root);
+    assert_non_null(t);
+    rbs_results *x = NULL;
+    rbs_error_clear(err);
+    int st = rbs_results_parse(&x, t, strlen(t), name, err);
+    free(t);
+    if (q)
+        *q = x;
+    else
+        rbs_results_free(x);
+    return st;
+}
+
+/* A refused parse: RBS_EPARSE, no record, a message containing expect. */
+static void assert_refused(int st, rbs_results *const *q, const rbs_error *err, const char *expect)
+{
+    assert_int_equal(st, RBS_EPARSE);
+    assert_null(*q);
+    if (!strstr(err->msg, expect))
+        fail_msg("message \"%s\" does not contain \"%s\"", err->msg, expect);
+}
+
+/* Parse the dump of the fixture r (freed here) with its first `from` replaced by `to`, under name: refused
+ * with a message containing expect. */
+static void expect_subst_error(rbs_results *r, const char *name, const char *from, const char *to, const char *expect)
+{
+    char *s = dump(r, 0);
+    rbs_results_free(r);
+    char *t = test_subst(s, from, to);
+    free(s);
+    rbs_results *q = NULL;
+    rbs_error err;
+    rbs_error_clear(&err);
+    assert_refused(rbs_results_parse(&q, t, strlen(t), name, &err), &q, &err, expect);
+    free(t);
 }
 
 static void test_roundtrip_bytes(void **state)
@@ -219,10 +278,10 @@ static void test_roundtrip_bytes(void **state)
         fail_msg("%s", err.msg);
     assert_int_equal(rbs_results_write(q, p2, 0, &err), RBS_OK);
     size_t n1, n2, m1, m2;
-    char *a = slurp(p1, &n1), *b = slurp(p2, &n2);
+    char *a = test_slurp(p1, &n1), *b = test_slurp(p2, &n2);
     assert_int_equal(n1, n2);
     assert_memory_equal(a, b, n1);
-    char *ba = slurp(b1, &m1), *bb = slurp(b2, &m2);
+    char *ba = test_slurp(b1, &m1), *bb = test_slurp(b2, &m2);
     assert_int_equal(m1, m2);
     assert_memory_equal(ba, bb, m1);
     /* the sidecar: header, then the bulky arrays as little-endian binary64; results.json names it */
@@ -305,11 +364,8 @@ static void test_coastdown_optional(void **state)
 {
     (void)state;
     rbs_results *r = make_results();
-    char *s = dump(r, 0);
+    json_t *root = dump_tree(r);
     rbs_results_free(r);
-    json_error_t je;
-    json_t *root = json_loads(s, 0, &je);
-    assert_non_null(root);
     assert_int_equal(json_object_del(json_object_get(root, "sweep"), "coastdown"), 0);
     json_t *ms = json_object_get(root, "methods");
     const char *keys[] = {"vp", "traditional"};
@@ -320,12 +376,9 @@ static void test_coastdown_optional(void **state)
         assert_int_equal(json_object_del(m, "coastdown_lowest_speed"), 0);
         json_object_del(m, "coastdown");
     }
-    char *old = json_dumps(root, JSON_PRESERVE_ORDER);
-    json_decref(root);
     rbs_results *q = NULL;
     rbs_error err;
-    rbs_error_clear(&err);
-    if (rbs_results_parse(&q, old, strlen(old), "old.json", &err) != RBS_OK)
+    if (parse_tree(root, "old.json", &q, &err) != RBS_OK)
         fail_msg("older file refused: %s", err.msg);
     assert_int_equal(q->coastdown, 0);
     for (int m = 0; m < RBS_NMETHODS; m++) {
@@ -337,8 +390,6 @@ static void test_coastdown_optional(void **state)
     }
     assert_int_equal(q->methods[RBS_METHOD_TRAD].n_speeds, 2);
     rbs_results_free(q);
-    free(old);
-    free(s);
     expect_error("\"coastdown\": {\"speeds\"", "\"coastdown\": 7, \"x\": {\"speeds\"",
                  "results.json: methods.traditional.coastdown: expected an object");
     expect_error("\"coastdown\": true", "\"coastdown\": 1", "results.json: sweep.coastdown: expected true or false");
@@ -366,30 +417,10 @@ static void test_mask_timings(void **state)
     rbs_results_free(r);
 }
 
-/* Parse text made from the valid dump with one substitution; expect failure naming `expect`. */
+/* The valid dump with one substitution is refused with a message containing expect. */
 static void expect_error(const char *from, const char *to, const char *expect)
 {
-    rbs_results *r = make_results();
-    char *s = dump(r, 0);
-    rbs_results_free(r);
-    char *at = strstr(s, from);
-    if (!at)
-        fail_msg("pattern not in dump: %s", from);
-    size_t nf = strlen(from), nt = strlen(to), n = strlen(s);
-    char *t = malloc(n - nf + nt + 1);
-    memcpy(t, s, (size_t)(at - s));
-    memcpy(t + (at - s), to, nt);
-    memcpy(t + (at - s) + nt, at + nf, n - (size_t)(at - s) - nf + 1);
-    rbs_results *q = NULL;
-    rbs_error err;
-    rbs_error_clear(&err);
-    int st = rbs_results_parse(&q, t, strlen(t), "results.json", &err);
-    assert_int_not_equal(st, RBS_OK);
-    assert_null(q);
-    if (!strstr(err.msg, expect))
-        fail_msg("message \"%s\" does not contain \"%s\"", err.msg, expect);
-    free(s);
-    free(t);
+    expect_subst_error(make_results(), "results.json", from, to, expect);
 }
 
 static void test_errors(void **state)
@@ -447,17 +478,12 @@ static void test_one_method(void **state)
     rbs_results *r = make_results();
     /* drop traditional: only vp written and read back */
     r->methods[RBS_METHOD_TRAD].present = 0;
-    char *a = dump(r, 0);
+    char *a = NULL;
+    rbs_results *q = reparse(r, "x.json", &a);
     assert_null(strstr(a, "\"traditional\""));
-    rbs_results *q = NULL;
-    rbs_error err;
-    assert_int_equal(rbs_results_parse(&q, a, strlen(a), "x.json", &err), RBS_OK);
     assert_int_equal(q->methods[RBS_METHOD_TRAD].present, 0);
     assert_int_equal(q->methods[RBS_METHOD_VP].present, 1);
-    char *b = dump(q, 0);
-    assert_string_equal(a, b);
     free(a);
-    free(b);
     rbs_results_free(q);
     rbs_results_free(r);
 }
@@ -545,12 +571,8 @@ static void test_csv(void **state)
 static int parse_with(const rbs_field *f, size_t k, json_t *v, rbs_error *err)
 {
     rbs_results *r = make_results();
-    char *s = dump(r, 0);
+    json_t *root = dump_tree(r);
     rbs_results_free(r);
-    json_error_t je;
-    json_t *root = json_loads(s, 0, &je);
-    assert_non_null(root);
-    free(s);
     json_t *sp = json_array_get(json_object_get(json_object_get(json_object_get(root, "methods"), "vp"), "speeds"), 1);
     assert_non_null(sp);
     json_t *parent = sp;
@@ -567,14 +589,7 @@ static int parse_with(const rbs_field *f, size_t k, json_t *v, rbs_error *err)
     } else {
         assert_int_equal(json_object_del(parent, key), 0);
     }
-    char *t = json_dumps(root, JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(17));
-    json_decref(root);
-    rbs_results *q = NULL;
-    rbs_error_clear(err);
-    int st = rbs_results_parse(&q, t, strlen(t), "r.json", err);
-    free(t);
-    rbs_results_free(q);
-    return st;
+    return parse_tree(root, "r.json", NULL, err);
 }
 
 /* Every row of the field table: removing it, or giving it the wrong type, is an error naming its path. */
@@ -696,14 +711,8 @@ static void test_criteria_roundtrip(void **state)
     assert_int_equal(cv->nonlinear.bifurcation_bound, 1);
     assert_true(cv->pass);
     assert_false(r->methods[RBS_METHOD_TRAD].criteria.pass);
-    char *a = dump(r, 0);
-    rbs_results *q = NULL;
-    rbs_error err;
-    int st = rbs_results_parse(&q, a, strlen(a), "x.json", &err);
-    if (st != RBS_OK)
-        fail_msg("%s", err.msg);
-    char *b = dump(q, 0);
-    assert_string_equal(a, b);
+    char *a = NULL;
+    rbs_results *q = reparse(r, "x.json", &a);
     /* the JSON says what the numbers are: bounds named, never a made-up number */
     assert_non_null(strstr(a, "\"outside_sweep\""));
     assert_non_null(strstr(a, "\"half_power\": [363."));
@@ -743,33 +752,13 @@ static void test_criteria_roundtrip(void **state)
     assert_true(q->operating.trip == 320.5);
     assert_true(q->criteria.max_amplitude_ratio == 0.2875);
     free(a);
-    free(b);
     rbs_results_free(q);
     rbs_results_free(r);
 }
 
 static void expect_verdict_error(const char *from, const char *to, const char *expect)
 {
-    rbs_results *r = make_verdict_results();
-    char *s = dump(r, 0);
-    rbs_results_free(r);
-    char *at = strstr(s, from);
-    if (!at)
-        fail_msg("pattern not in dump: %s", from);
-    size_t nf = strlen(from), nt = strlen(to), n = strlen(s);
-    char *t = malloc(n - nf + nt + 1);
-    memcpy(t, s, (size_t)(at - s));
-    memcpy(t + (at - s), to, nt);
-    memcpy(t + (at - s) + nt, at + nf, n - (size_t)(at - s) - nf + 1);
-    rbs_results *q = NULL;
-    rbs_error err;
-    rbs_error_clear(&err);
-    assert_int_not_equal(rbs_results_parse(&q, t, strlen(t), "results.json", &err), RBS_OK);
-    assert_null(q);
-    if (!strstr(err.msg, expect))
-        fail_msg("message \"%s\" does not contain \"%s\"", err.msg, expect);
-    free(s);
-    free(t);
+    expect_subst_error(make_verdict_results(), "results.json", from, to, expect);
 }
 
 static void test_criteria_errors(void **state)
@@ -840,36 +829,21 @@ static void set_floquet(rbs_results *r)
     M->speeds[1].floquet_status = RBS_FLOQ_FAILED;
     M->speeds[1].floquet_iterations = 40;
     M->speeds[1].floquet_residual = 3.71e-4;
-    rbs_floquet_event *F = &M->floquet;
-    F->computed = 1;
-    F->ev.value = 131.16287724;
-    snprintf(F->ev.rule, sizeof F->ev.rule, "first |mu| = 1");
-    snprintf(F->ev.evidence, sizeof F->ev.evidence, "max |mu| = 0.999996 at 746.1606");
-    F->type = RBS_BIF_NEIMARK_SACKER;
-    F->bracket = 0.0045;
-    F->mu_re = -0.8391280763528908;
-    F->mu_im = 0.5439349640806146;
-    F->mu_abs = 1.000000586836369;
-    F->ratio = 0.40846696939097965;
-    F->line_order = 0.40846696939097965;
-    F->line_share = 0.9124338895898105;
-    F->sweep_line_order = 0.4;
-    F->sweep_line_speed = 760.0;
-    F->criticality = RBS_CRIT_SUPERCRITICAL;
-    F->crit_jump = 0.0;
-    F->crit_slope = 0.00527;
-    F->crit_used = 3;
-    snprintf(F->hysteresis_reason, sizeof F->hysteresis_reason, "no coast-down branch");
-    F->orbits = 10;
-    F->failures = 1;
-    F->max_iterations = 3;
-    F->max_residual = 7.85e-12;
-    F->nfev = 14312;
-    F->locate_solves = 5;
-    F->cpu_seconds = 0.0371;
-    F->n_crossings = 2;
-    F->crossings[0] = (rbs_floquet_crossing){131.16287724, 0.0045, RBS_BIF_NEIMARK_SACKER, 1, -0.839, 0.544, 0.408};
-    F->crossings[1] = (rbs_floquet_crossing){151.25, 0.0071, RBS_BIF_PERIOD_DOUBLING, -1, -1.0, 0.0, 0.5};
+    M->floquet = (rbs_floquet_event){
+        .computed = 1,
+        .ev = {.value = 131.16287724, .rule = "first |mu| = 1", .evidence = "max |mu| = 0.999996 at 746.1606"},
+        .type = RBS_BIF_NEIMARK_SACKER, .bracket = 0.0045,
+        .mu_re = -0.8391280763528908, .mu_im = 0.5439349640806146, .mu_abs = 1.000000586836369,
+        .ratio = 0.40846696939097965, .line_order = 0.40846696939097965, .line_share = 0.9124338895898105,
+        .sweep_line_order = 0.4, .sweep_line_speed = 760.0,
+        .criticality = RBS_CRIT_SUPERCRITICAL, .crit_jump = 0.0, .crit_slope = 0.00527, .crit_used = 3,
+        .return_speed = NAN, .hysteresis = NAN, .hysteresis_reason = "no coast-down branch",
+        .orbits = 10, .failures = 1, .max_iterations = 3, .max_residual = 7.85e-12, .nfev = 14312, .locate_solves = 5,
+        .cpu_seconds = 0.0371,
+        .n_crossings = 2,
+        .crossings = {{131.16287724, 0.0045, RBS_BIF_NEIMARK_SACKER, 1, -0.839, 0.544, 0.408},
+                      {151.25, 0.0071, RBS_BIF_PERIOD_DOUBLING, -1, -1.0, 0.0, 0.5}},
+    };
     /* traditional: computed, no loss */
     rbs_floquet_event *G = &r->methods[RBS_METHOD_TRAD].floquet;
     G->computed = 1;
@@ -882,13 +856,8 @@ static void test_floquet_roundtrip(void **state)
     (void)state;
     rbs_results *r = make_results();
     set_floquet(r);
-    char *a = dump(r, 0);
-    rbs_results *q = NULL;
-    rbs_error err;
-    if (rbs_results_parse(&q, a, strlen(a), "f.json", &err) != RBS_OK)
-        fail_msg("%s", err.msg);
-    char *b = dump(q, 0);
-    assert_string_equal(a, b);
+    char *a = NULL;
+    rbs_results *q = reparse(r, "f.json", &a);
     const rbs_speed_result *s = &q->methods[RBS_METHOD_VP].speeds[0], *s0 = &r->methods[RBS_METHOD_VP].speeds[0];
     assert_int_equal(s->floquet_status, RBS_FLOQ_OK);
     assert_int_equal(s->floquet_period, 1);
@@ -931,9 +900,8 @@ static void test_floquet_roundtrip(void **state)
     assert_non_null(strstr(a, "\"speed_reason\": \"max |mu| stays below 1\""));
     assert_non_null(strstr(a, "\"status\": \"failed\""));
     assert_null(strstr(a, "nan"));
-    free(b);
     /* masked timings: the pass's CPU seconds are a timing */
-    b = dump(r, 1);
+    char *b = dump(r, 1);
     assert_non_null(strstr(b, "\"floquet\": {\"cpu_seconds\": 0.0"));
     assert_null(strstr(b, "0.0371"));
     free(b);
@@ -942,6 +910,7 @@ static void test_floquet_roundtrip(void **state)
     rbs_results *plain = make_results();
     char *c = dump(plain, 0);
     assert_null(strstr(c, "floquet"));
+    rbs_error err;
     assert_int_equal(rbs_results_parse(&q, c, strlen(c), "p.json", &err), RBS_OK);
     assert_int_equal(q->methods[RBS_METHOD_VP].floquet.computed, 0);
     assert_true(isnan(q->methods[RBS_METHOD_VP].floquet.ev.value));
@@ -957,23 +926,7 @@ static void floquet_bad(const char *from, const char *to, const char *want)
 {
     rbs_results *r = make_results();
     set_floquet(r);
-    char *a = dump(r, 0);
-    rbs_results_free(r);
-    char *at = strstr(a, from);
-    assert_non_null(at);
-    size_t nf = strlen(from), nt = strlen(to), n = strlen(a);
-    char *t = malloc(n - nf + nt + 1);
-    memcpy(t, a, (size_t)(at - a));
-    memcpy(t + (at - a), to, nt);
-    memcpy(t + (at - a) + nt, at + nf, n - (size_t)(at - a) - nf + 1);
-    rbs_results *q = NULL;
-    rbs_error err;
-    assert_int_equal(rbs_results_parse(&q, t, strlen(t), "f.json", &err), RBS_EPARSE);
-    if (!strstr(err.msg, want))
-        fail_msg("message \"%s\" does not contain \"%s\"", err.msg, want);
-    assert_null(q);
-    free(t);
-    free(a);
+    expect_subst_error(r, "f.json", from, to, want);
 }
 
 static void test_floquet_errors(void **state)
@@ -1036,30 +989,19 @@ static void test_value_checks(void **state)
     r->methods[RBS_METHOD_VP].events[RBS_EV_OIL_WHIRL].value = 160.0;
     r->methods[RBS_METHOD_VP].events[RBS_EV_STABILITY].value = 90.0;
     r->methods[RBS_METHOD_TRAD].hysteresis_width = -70.0;
-    char *a = dump(r, 0);
-    rbs_results *q = NULL;
-    rbs_error err;
-    if (rbs_results_parse(&q, a, strlen(a), "ends.json", &err) != RBS_OK)
-        fail_msg("%s", err.msg);
+    rbs_results *q = reparse(r, "ends.json", NULL);
     assert_true(q->methods[RBS_METHOD_VP].events[RBS_EV_OIL_WHIRL].value == 160.0);
     rbs_results_free(q);
-    free(a);
+    rbs_error err;
     /* the coast-down branch descends */
-    a = dump(r, 0);
-    json_error_t je;
-    json_t *root = json_loads(a, 0, &je);
-    assert_non_null(root);
+    json_t *root = dump_tree(r);
     json_t *cs = json_object_get(json_object_get(json_object_get(json_object_get(root, "methods"), "traditional"),
                                                  "coastdown"), "speeds");
     assert_int_equal(json_array_size(cs), 1);
     assert_int_equal(json_array_append_new(cs, json_deep_copy(json_array_get(cs, 0))), 0);
-    char *t = json_dumps(root, JSON_PRESERVE_ORDER | JSON_REAL_PRECISION(17));
-    json_decref(root);
-    assert_int_equal(rbs_results_parse(&q, t, strlen(t), "results.json", &err), RBS_EPARSE);
-    assert_non_null(strstr(err.msg, "results.json: methods.traditional.coastdown.speeds[1].speed: 160 rad/s after 160 "
-                                    "rad/s: the speeds must descend"));
-    free(t);
-    free(a);
+    assert_refused(parse_tree(root, "results.json", &q, &err), &q, &err,
+                   "results.json: methods.traditional.coastdown.speeds[1].speed: 160 rad/s after 160 rad/s: the speeds "
+                   "must descend");
     rbs_results_free(r);
 }
 
@@ -1069,24 +1011,7 @@ static void expect_bulk_error(const char *json, size_t jl, const unsigned char *
     rbs_results *q = NULL;
     rbs_error err;
     rbs_error_clear(&err);
-    assert_int_equal(rbs_results_parse_bulk(&q, json, jl, bin, bl, 0, "results.json", &err), RBS_EPARSE);
-    assert_null(q);
-    if (!strstr(err.msg, expect))
-        fail_msg("message \"%s\" does not contain \"%s\"", err.msg, expect);
-}
-
-/* json with the first `from` replaced by `to` (malloc'ed) */
-static char *subst(const char *s, const char *from, const char *to)
-{
-    const char *at = strstr(s, from);
-    if (!at)
-        fail_msg("pattern not found: %s", from);
-    size_t nf = strlen(from), nt = strlen(to), n = strlen(s);
-    char *t = malloc(n - nf + nt + 1);
-    memcpy(t, s, (size_t)(at - s));
-    memcpy(t + (at - s), to, nt);
-    memcpy(t + (at - s) + nt, at + nf, n - (size_t)(at - s) - nf + 1);
-    return t;
+    assert_refused(rbs_results_parse_bulk(&q, json, jl, bin, bl, 0, "results.json", &err), &q, &err, expect);
 }
 
 static void test_sidecar(void **state)
@@ -1138,7 +1063,7 @@ static void test_sidecar(void **state)
     memcpy(b2, bin, bl);
     b2[3] = 'X';
     assert_int_equal(rbs_hash_buffer(b2, bl, hex, &err), RBS_OK);
-    char *t = subst(js, oldhex, hex);
+    char *t = test_subst(js, oldhex, hex);
     expect_bulk_error(t, strlen(t), b2, bl, "sidecar: results.bin: not a version 1 sidecar (header)");
     free(t);
     memcpy(b2, bin, bl);
@@ -1147,29 +1072,29 @@ static void test_sidecar(void **state)
     for (int j = 0; j < 8; j++)
         b2[16 + 8 + j] = (unsigned char)(u >> (8 * j));
     assert_int_equal(rbs_hash_buffer(b2, bl, hex, &err), RBS_OK);
-    t = subst(js, oldhex, hex);
+    t = test_subst(js, oldhex, hex);
     expect_bulk_error(t, strlen(t), b2, bl, "methods.vp.speeds[0].poincare[0][1]: infinite (sidecar byte 24)");
     free(t);
     free(b2);
     /* references outside the sidecar, misaligned, or not whole rows */
-    t = subst(js, "\"offset\": 16,", "\"offset\": 99999999,");
+    t = test_subst(js, "\"offset\": 16,", "\"offset\": 99999999,");
     expect_bulk_error(t, strlen(t), bin, bl, "methods.vp.speeds[0].poincare: offset 99999999, count 24: not 8-byte "
                                              "aligned data inside the sidecar");
     free(t);
-    t = subst(js, "\"offset\": 16,", "\"offset\": 20,");
+    t = test_subst(js, "\"offset\": 16,", "\"offset\": 20,");
     expect_bulk_error(t, strlen(t), bin, bl, "offset 20, count 24: not 8-byte aligned");
     free(t);
-    t = subst(js, "\"offset\": 16, \"count\": 24", "\"offset\": 16, \"count\": 23");
+    t = test_subst(js, "\"offset\": 16, \"count\": 24", "\"offset\": 16, \"count\": 23");
     expect_bulk_error(t, strlen(t), bin, bl, "methods.vp.speeds[0].poincare: count 23 is not a positive multiple of 8");
     free(t);
-    t = subst(js, "\"file\": \"results.bin\"", "\"file\": \"../results.bin\"");
+    t = test_subst(js, "\"file\": \"results.bin\"", "\"file\": \"../results.bin\"");
     expect_bulk_error(t, strlen(t), bin, bl, "sidecar.file: must be a plain file name");
     free(t);
-    t = subst(js, "\"version\": 1", "\"version\": 2");
+    t = test_subst(js, "\"version\": 1", "\"version\": 2");
     expect_bulk_error(t, strlen(t), bin, bl, "sidecar.version: 2: this reader knows version 1");
     free(t);
     /* a reference in a file that names no sidecar */
-    t = subst(js, "\"sidecar\": {", "\"sidecar_was\": {");
+    t = test_subst(js, "\"sidecar\": {", "\"sidecar_was\": {");
     expect_bulk_error(t, strlen(t), bin, bl, "methods.vp.speeds[0].poincare: refers to the sidecar, but the file names none");
     free(t);
     free(js);
@@ -1177,19 +1102,9 @@ static void test_sidecar(void **state)
     rbs_results_free(r);
 }
 
-int main(void)
-{
-    const struct CMUnitTest tests[] = {
-        cmocka_unit_test(test_roundtrip_bytes), cmocka_unit_test(test_mask_timings),
-        cmocka_unit_test(test_errors),          cmocka_unit_test(test_bad_inputs),
-        cmocka_unit_test(test_one_method),      cmocka_unit_test(test_csv),
-        cmocka_unit_test(test_every_field_required),
-        cmocka_unit_test(test_criteria_roundtrip), cmocka_unit_test(test_criteria_errors),
-        cmocka_unit_test(test_criteria_none),
-        cmocka_unit_test(test_coastdown_optional),
-        cmocka_unit_test(test_floquet_roundtrip),   cmocka_unit_test(test_floquet_errors),
-        cmocka_unit_test(test_value_checks),
-        cmocka_unit_test(test_sidecar),
-    };
-    return cmocka_run_group_tests(tests, NULL, NULL);
-}
+TEST_MAIN(cmocka_unit_test(test_roundtrip_bytes), cmocka_unit_test(test_mask_timings), cmocka_unit_test(test_errors),
+          cmocka_unit_test(test_bad_inputs), cmocka_unit_test(test_one_method), cmocka_unit_test(test_csv),
+          cmocka_unit_test(test_every_field_required), cmocka_unit_test(test_criteria_roundtrip),
+          cmocka_unit_test(test_criteria_errors), cmocka_unit_test(test_criteria_none),
+          cmocka_unit_test(test_coastdown_optional), cmocka_unit_test(test_floquet_roundtrip),
+          cmocka_unit_test(test_floquet_errors), cmocka_unit_test(test_value_checks), cmocka_unit_test(test_sidecar))

@@ -1,7 +1,8 @@
 /* testutil.h — small helpers shared by the unit tests (header only; include after <cmocka.h>):
  * a seeded splitmix64 uniform generator (each test file keeps its own seed, so its draws do not depend on
  * the other files), a tolerance assertion that prints both values in full, checked allocation, the index
- * of a maximum, the shipped variants' paths, and TEST_MAIN (the cmocka group runner of a file). */
+ * of a maximum, the shipped variants' paths, whole-file reading, text substitution, and TEST_MAIN (the
+ * cmocka group runner of a file). */
 #ifndef RBS_TESTUTIL_H
 #define RBS_TESTUTIL_H
 
@@ -10,6 +11,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 
 /* Uniform double in [0, 1) from the splitmix64 sequence whose state is *s (Steele, Lea & Flood 2014). */
@@ -61,6 +63,42 @@ static inline const char *test_variant_file(const char *name)
     }
     snprintf(path, sizeof path, "%s/%s", dirs[0], name);
     return path;
+}
+
+/* The whole file at path, NUL-terminated; *n (may be NULL) receives its length. The test fails when the
+ * file cannot be read. Release with free(). */
+static inline char *test_slurp(const char *path, size_t *n)
+{
+    FILE *f = fopen(path, "rb");
+    if (!f)
+        fail_msg("cannot open %s", path);
+    assert_int_equal(fseek(f, 0, SEEK_END), 0);
+    const long L = ftell(f);
+    assert_true(L >= 0);
+    assert_int_equal(fseek(f, 0, SEEK_SET), 0);
+    char *b = malloc((size_t)L + 1);
+    assert_non_null(b);
+    assert_int_equal(fread(b, 1, (size_t)L, f), (size_t)L);
+    b[L] = '\0';
+    fclose(f);
+    if (n)
+        *n = (size_t)L;
+    return b;
+}
+
+/* s with its first `from` replaced by `to` (malloc'ed); the test fails when s has no `from`. */
+static inline char *test_subst(const char *s, const char *from, const char *to)
+{
+    const char *at = strstr(s, from);
+    if (!at)
+        fail_msg("pattern not found: %s", from);
+    const size_t nf = strlen(from), nt = strlen(to), n = strlen(s), pre = (size_t)(at - s);
+    char *t = malloc(n - nf + nt + 1);
+    assert_non_null(t);
+    memcpy(t, s, pre);
+    memcpy(t + pre, to, nt);
+    memcpy(t + pre + nt, at + nf, n - pre - nf + 1);
+    return t;
 }
 
 /* main() of a test file: TEST_MAIN(cmocka_unit_test(a), cmocka_unit_test(b), ...) runs them as one group;
