@@ -36,14 +36,16 @@
  *   optional on reading (the sidecar, sweep.coastdown, methods.<m>.coastdown, real_opt method fields), so
  *   files of earlier versions still read; within them every field is required as usual.
  *   write -> read -> write is byte-identical, both files (tests/test_results.c, tests/fuzz/fuzz_results.c).
- *   Floquet analysis (rbs_periodic_sweep): a speed's "floquet" object and a method's
- *   "synchronous_stability_loss" object are written by hand (nested arrays, names of the bifurcation type
- *   and criticality), only when computed, and read back optionally (files without them read as "not
- *   computed"); mistyped values are errors naming their path like the rest.
  *   The fixed fields of a speed and a method are not named here: the writer, the reader and the CSV
  *   walk the rows of RBS_SPEED_FIELDS and RBS_METHOD_FIELDS (rbs/result_fields.h, as data from
  *   rbs_speed_fields() and rbs_method_fields()); the value checks pick rows by member name
- *   (METHOD_SPEED_MEMBERS, SPEED_MAGNITUDE_MEMBERS).
+ *   (METHOD_SPEED_MEMBERS, SPEED_MAGNITUDE_MEMBERS). The nested objects with fixed keys (variant and
+ *   sweep headers, a speed's "floquet" and a method's "synchronous_stability_loss" with its crossings,
+ *   the criteria checks, the operating range, the sidecar record) are tables of obj_field rows (key, kind,
+ *   offsetof) walked by put_obj and read_obj, so each key is named once; only derived keys (a "required"
+ *   copied from the settings, verdict words, reasons of absent values) are written and read by hand.
+ *   The Floquet objects are written only when computed and read back optionally (files without them read
+ *   as "not computed").
  *
  * References: jansson 2.14 API (json_dumps flags, json_loadb, json_error_t); IEEE 754-2008 binary64;
  * OpenSSL EVP SHA-256 (rbs_hash_buffer); POSIX mkstemp/fsync/rename. */
@@ -104,6 +106,225 @@ static void *field_at(void *rec, const rbs_field *f, size_t k, size_t size)
 }
 
 /* ------------------------------------------------------------------------------------------------ */
+/* nested objects described once                                                                    */
+
+/* The nested objects with a fixed set of keys (a speed's "floquet", "synchronous_stability_loss" and its
+ * crossings, the criteria checks, the operating range, the sidecar record) are tables of rows: the JSON
+ * key, the kind of value and where it lives in the C record (offsetof). put_obj writes the rows in table
+ * order, read_obj reads them back (each missing or mistyped key an error naming its path, as for the
+ * field tables of rbs/result_fields.h). Keys whose value is derived (a "required" copied from the
+ * settings, a verdict word) stay written and read by hand around them. */
+enum {
+    OF_NUM,     /* double; non-finite written as null, null read as NaN */
+    OF_NUM_REQ, /* double that must be a number on reading */
+    OF_UINT,    /* unsigned, 0 .. max */
+    OF_ULONG,   /* unsigned long, 0 .. max */
+    OF_SIZE,    /* size_t, 0 .. max */
+    OF_ULL,     /* unsigned long long, 0 .. max */
+    OF_STR,     /* char[n] */
+    OF_BOOL,    /* int 0/1 as false/true */
+    OF_NAME,    /* int: a name of the rbs_names table n (RBS_NAMES_*) */
+    OF_FLAG,    /* int: 0 as null, 1 as the string word */
+    OF_SIGN,    /* int: +1 as word, -1 as word2 */
+    OF_TRI,     /* int: 0 as null, +1 as word, -1 as word2 */
+    OF_NUMS,    /* double[n]; elements as OF_NUM */
+    OF_OBJ,     /* a nested object of the rows sub[0 .. n-1] (offsets in the same record) */
+    OF_EVENT    /* double as OF_NUM; when not finite, also the string word2 (key) from the char[n] at aux,
+                   or word when it is empty; in_sweep: on reading, null or inside the sweep */
+};
+
+typedef struct obj_field {
+    const char *key;
+    int kind;
+    size_t off;                  /* offsetof the value in the record */
+    size_t n;                    /* OF_STR, OF_EVENT: capacity; OF_NUMS: count; OF_NAME: table; OF_OBJ: rows */
+    unsigned long long max;      /* integer kinds: the largest value read */
+    const char *word, *word2;    /* OF_FLAG, OF_SIGN, OF_TRI: the strings; OF_EVENT: default reason, its key */
+    size_t aux;                  /* OF_EVENT: offsetof the reason */
+    const struct obj_field *sub; /* OF_OBJ */
+    int in_sweep;                /* OF_EVENT */
+} obj_field;
+
+#define OF_ROWS(t) (sizeof(t) / sizeof(t)[0])
+#define R_NUM(T, k, m) {.key = k, .kind = OF_NUM, .off = offsetof(T, m)}
+#define R_NUMREQ(T, k, m) {.key = k, .kind = OF_NUM_REQ, .off = offsetof(T, m)}
+#define R_INT(kd, T, k, m, mx) {.key = k, .kind = kd, .off = offsetof(T, m), .max = mx}
+#define R_STR(T, k, m) {.key = k, .kind = OF_STR, .off = offsetof(T, m), .n = sizeof(((T *)0)->m)}
+#define R_BOOL(T, k, m) {.key = k, .kind = OF_BOOL, .off = offsetof(T, m)}
+#define R_NAME(T, k, m, tab) {.key = k, .kind = OF_NAME, .off = offsetof(T, m), .n = tab}
+#define R_WORD(kd, T, k, m, w1, w2) {.key = k, .kind = kd, .off = offsetof(T, m), .word = w1, .word2 = w2}
+#define R_NUMS(T, k, m) {.key = k, .kind = OF_NUMS, .off = offsetof(T, m), .n = sizeof(((T *)0)->m) / sizeof(double)}
+#define R_OBJ(k, rows) {.key = k, .kind = OF_OBJ, .n = OF_ROWS(rows), .sub = rows}
+#define R_EVENT(T, k, m, rk, rm, dflt, chk)                                                                   \
+    {.key = k, .kind = OF_EVENT, .off = offsetof(T, m), .n = sizeof(((T *)0)->rm), .word = dflt, .word2 = rk,  \
+     .aux = offsetof(T, rm), .in_sweep = chk}
+
+/* "variant": these, its "parameters" (rows of PARAMETER, then "text" or "value"), "samples" (SAMPLES,
+ * the rows, the leave-one-out errors), "seal_shaft_ratio" and "e_formula" */
+static const obj_field VARIANT[] = {
+    R_STR(rbs_results, "name", variant_name),
+    R_STR(rbs_results, "description", variant_description),
+    R_STR(rbs_results, "path", variant_path),
+    R_STR(rbs_results, "samples_path", samples_path),
+    R_STR(rbs_results, "ini_sha256", ini_sha256),
+    R_STR(rbs_results, "samples_sha256", samples_sha256),
+};
+/* a parameter: offsets inside one element of rbs_results.params */
+#define R_PARAM(k, m)                                                                                          \
+    {.key = k, .kind = OF_STR, .off = offsetof(rbs_results, params[0].m) - offsetof(rbs_results, params[0]),   \
+     .n = sizeof(((rbs_results *)0)->params[0].m)}
+static const obj_field PARAMETER[] = {R_PARAM("section", section), R_PARAM("key", key), R_PARAM("unit", unit)};
+static const obj_field SAMPLES[] = {
+    R_BOOL(rbs_results, "stand_in", samples_stand_in),
+    R_STR(rbs_results, "note", samples_note),
+    R_STR(rbs_results, "kernel", kernel),
+};
+/* "sweep": these, then "coastdown" (optional on reading: files written before coast-downs have none) */
+static const obj_field SWEEP[] = {
+    R_NUMREQ(rbs_results, "start", start),
+    R_NUMREQ(rbs_results, "stop", stop),
+    R_NUMREQ(rbs_results, "step", step),
+    R_INT(OF_UINT, rbs_results, "revolutions", revolutions, UINT_MAX),
+    R_INT(OF_UINT, rbs_results, "transient", transient, UINT_MAX),
+    R_NUMREQ(rbs_results, "tolerance", tolerance),
+    R_STR(rbs_results, "mode", mode),
+    R_INT(OF_UINT, rbs_results, "spectrum_samples_per_rev", spectrum_spr, UINT_MAX),
+    R_NUMREQ(rbs_results, "spectrum_order_step", spectrum_order_step),
+    R_BOOL(rbs_results, "early_exit", early_exit),
+};
+
+/* Floquet analysis (rbs_periodic_sweep): a speed's "floquet" object after its "status" */
+static const char *const FLOQ_STATUS[] = {"none", "converged", "failed"};
+static const obj_field FLOQ_SPEED[] = {
+    R_INT(OF_UINT, rbs_speed_result, "period", floquet_period, UINT_MAX),
+    R_NUM(rbs_speed_result, "max_abs", floquet_max_abs),
+    R_NUM(rbs_speed_result, "critical_arg", floquet_crit_arg),
+    R_INT(OF_UINT, rbs_speed_result, "newton_iterations", floquet_iterations, UINT_MAX),
+    R_NUM(rbs_speed_result, "residual", floquet_residual),
+    R_INT(OF_UINT, rbs_speed_result, "evaluations", floquet_nfev, UINT_MAX),
+    R_NUMS(rbs_speed_result, "multipliers_re", floquet_mu_re),
+    R_NUMS(rbs_speed_result, "multipliers_im", floquet_mu_im),
+};
+
+/* methods.<m>.synchronous_stability_loss: the event (rule, evidence, reason as the other events), the
+ * numbers of the Floquet analysis, then its "crossings" (rows of FLOQ_CROSSING) */
+static const obj_field FLOQ_MU[] = {
+    R_NUM(rbs_floquet_event, "re", mu_re),
+    R_NUM(rbs_floquet_event, "im", mu_im),
+    R_NUM(rbs_floquet_event, "abs", mu_abs),
+};
+static const obj_field FLOQ_EVENT[] = {
+    /* the located speed lies between two swept speeds */
+    R_EVENT(rbs_floquet_event, "speed", ev.value, "speed_reason", ev.reason, "not found in the speed range", 1),
+    R_STR(rbs_floquet_event, "rule", ev.rule),
+    R_STR(rbs_floquet_event, "evidence", ev.evidence),
+    R_NAME(rbs_floquet_event, "type", type, RBS_NAMES_BIF),
+    R_NUM(rbs_floquet_event, "bracket", bracket),
+    R_OBJ("critical_multiplier", FLOQ_MU),
+    R_NUM(rbs_floquet_event, "torus_ratio", ratio),
+    R_NUM(rbs_floquet_event, "line_order", line_order),
+    R_NUM(rbs_floquet_event, "line_share", line_share),
+    R_NUM(rbs_floquet_event, "sweep_line_order", sweep_line_order),
+    R_NUM(rbs_floquet_event, "sweep_line_speed", sweep_line_speed),
+    R_NAME(rbs_floquet_event, "criticality", criticality, RBS_NAMES_CRIT),
+    R_NUM(rbs_floquet_event, "criticality_jump", crit_jump),
+    R_NUM(rbs_floquet_event, "criticality_slope", crit_slope),
+    R_INT(OF_UINT, rbs_floquet_event, "criticality_points", crit_used, UINT_MAX),
+    R_NUM(rbs_floquet_event, "return_speed", return_speed),
+    R_EVENT(rbs_floquet_event, "hysteresis_width", hysteresis, "hysteresis_reason", hysteresis_reason, "not computed",
+            0),
+    R_INT(OF_UINT, rbs_floquet_event, "orbits", orbits, UINT_MAX),
+    R_INT(OF_UINT, rbs_floquet_event, "failed_solves", failures, UINT_MAX),
+    R_INT(OF_UINT, rbs_floquet_event, "newton_iterations_max", max_iterations, UINT_MAX),
+    R_NUM(rbs_floquet_event, "residual_max", max_residual),
+    R_INT(OF_ULONG, rbs_floquet_event, "evaluations", nfev, ULONG_MAX),
+    R_INT(OF_UINT, rbs_floquet_event, "locate_solves", locate_solves, UINT_MAX),
+};
+static const obj_field FLOQ_CROSSING[] = {
+    R_NUM(rbs_floquet_crossing, "speed", speed),
+    R_NUM(rbs_floquet_crossing, "bracket", bracket),
+    R_NAME(rbs_floquet_crossing, "type", type, RBS_NAMES_BIF),
+    R_WORD(OF_SIGN, rbs_floquet_crossing, "direction", direction, "loss", "regain"),
+    R_NUM(rbs_floquet_crossing, "mu_re", mu_re),
+    R_NUM(rbs_floquet_crossing, "mu_im", mu_im),
+    R_NUM(rbs_floquet_crossing, "ratio", ratio),
+};
+
+/* design-review criteria (methods.<m>.criteria, top-level "operating" and "criteria") */
+static const obj_field OPERATING[] = {
+    R_NUMREQ(rbs_operating_range, "rated_speed", rated),
+    R_NUMREQ(rbs_operating_range, "min_speed", min),
+    R_NUMREQ(rbs_operating_range, "max_speed", max),
+    R_NUMREQ(rbs_operating_range, "trip_speed", trip),
+};
+/* a critical speed: after "speed" and "source" ... */
+static const obj_field CRITICAL[] = {
+    R_NUM(rbs_critical, "amplitude", amp),
+    R_WORD(OF_TRI, rbs_critical, "edge", edge, "upper", "lower"),
+    R_NUM(rbs_critical, "af", af),
+    R_WORD(OF_FLAG, rbs_critical, "af_bound", af_bound, "upper", NULL),
+};
+/* ... and after its half-power points and "position": its margin */
+static const obj_field MARGIN[] = {
+    R_BOOL(rbs_margin, "critically_damped", critically_damped),
+    R_NUM(rbs_margin, "sm_required", required),
+    R_NUM(rbs_margin, "sm_actual", actual),
+    R_BOOL(rbs_margin, "pass", pass),
+};
+/* stability: these, "required" (the setting), the zero crossings (rows of ZERO_CROSSING), their total
+ * and "pass" */
+static const obj_field STABILITY[] = {
+    R_NUM(rbs_stability_check, "min_log_decrement", min_log_decrement),
+    R_NUM(rbs_stability_check, "at_speed", at_speed),
+    R_NUM(rbs_stability_check, "criterion_speed", criterion_speed),
+};
+static const obj_field ZERO_CROSSING[] = {
+    R_NUMREQ(rbs_crossing, "speed", speed),
+    R_NUM(rbs_crossing, "frequency", frequency),
+    R_WORD(OF_SIGN, rbs_crossing, "direction", direction, "unstable", "stable"),
+};
+/* nonlinear: the bifurcation margin and bound, "bifurcation_source" (derived), then these */
+static const obj_field NONLINEAR_BIF[] = {
+    R_NUM(rbs_nonlinear_check, "bifurcation_margin", bifurcation_margin),
+    R_WORD(OF_FLAG, rbs_nonlinear_check, "bifurcation_bound", bifurcation_bound, "lower", NULL),
+};
+static const obj_field NONLINEAR_WHIRL[] = {
+    R_NUM(rbs_nonlinear_check, "oil_whirl_margin", oil_whirl_margin),
+    R_WORD(OF_FLAG, rbs_nonlinear_check, "oil_whirl_bound", oil_whirl_bound, "lower", NULL),
+    R_NUMREQ(rbs_nonlinear_check, "required", required),
+    R_BOOL(rbs_nonlinear_check, "pass", pass),
+};
+/* amplitude: these, then "required" (the setting), "seal_pass" and "bearing_pass" (the failed flags),
+ * "pass" */
+static const obj_field AMPLITUDE[] = {
+    R_NUM(rbs_amplitude_check, "seal_ratio", seal_ratio),
+    R_NUM(rbs_amplitude_check, "bearing_ratio", bearing_ratio),
+    R_NUM(rbs_amplitude_check, "seal_at", seal_at),
+    R_NUM(rbs_amplitude_check, "bearing_at", bearing_at),
+    R_NUM(rbs_amplitude_check, "seal_um", seal_um),
+    R_NUM(rbs_amplitude_check, "bearing_um", bearing_um),
+    R_INT(OF_SIZE, rbs_amplitude_check, "missing", n_missing, 100000000),
+};
+
+/* The top-level "sidecar" object: file, format, version and byte_order are written with the tree, bytes
+ * and sha256 once the sidecar is complete; the reader checks all but byte_order. */
+typedef struct sidecar_rec {
+    char file[256], format[64], byte_order[64], sha256[72];
+    unsigned version;
+    unsigned long long bytes;
+} sidecar_rec;
+static const obj_field SIDECAR_HEAD[] = {
+    R_STR(sidecar_rec, "file", file),
+    R_STR(sidecar_rec, "format", format),
+    R_INT(OF_UINT, sidecar_rec, "version", version, UINT_MAX),
+};
+static const obj_field SIDECAR_ORDER_ROW[] = {R_STR(sidecar_rec, "byte_order", byte_order)};
+static const obj_field SIDECAR_TAIL[] = {
+    R_INT(OF_ULL, sidecar_rec, "bytes", bytes, (unsigned long long)LLONG_MAX),
+    R_STR(sidecar_rec, "sha256", sha256),
+};
+
+/* ------------------------------------------------------------------------------------------------ */
 /* writer                                                                                           */
 
 /* Building the tree: any allocation failure marks the builder failed; checked once at the end. With bin
@@ -159,6 +380,8 @@ static json_t *uint_(builder *b, unsigned long long v)
 {
     return chk(b, json_integer((json_int_t)v));
 }
+
+static json_t *bool_(builder *b, int v) { return chk(b, json_boolean(v)); }
 
 static json_t *str(builder *b, const char *s)
 {
@@ -221,21 +444,79 @@ static json_t *bulk(builder *b, const double *v, size_t rows, size_t cols)
     return cols ? rows_array(b, v, v ? rows : 0, cols) : num_array(b, v, v ? rows : 0);
 }
 
+/* value of a row in rec */
+static const void *of_at(const void *rec, const obj_field *f) { return (const char *)rec + f->off; }
+static int of_int(const void *rec, const obj_field *f)
+{
+    int v;
+    memcpy(&v, of_at(rec, f), sizeof v);
+    return v;
+}
+static double of_real(const void *rec, const obj_field *f)
+{
+    double v;
+    memcpy(&v, of_at(rec, f), sizeof v);
+    return v;
+}
+
+/* The rows fs[0 .. n-1] of rec into obj, in table order. */
+static void put_obj(builder *b, json_t *obj, const void *rec, const obj_field *fs, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        const obj_field *f = &fs[i];
+        const void *at = of_at(rec, f);
+        json_t *v = NULL;
+        switch (f->kind) {
+        case OF_NUM:
+        case OF_NUM_REQ: v = num(b, of_real(rec, f)); break;
+        case OF_UINT: v = uint_(b, *(const unsigned *)at); break;
+        case OF_ULONG: v = uint_(b, *(const unsigned long *)at); break;
+        case OF_SIZE: v = uint_(b, *(const size_t *)at); break;
+        case OF_ULL: v = uint_(b, *(const unsigned long long *)at); break;
+        case OF_STR: v = str(b, (const char *)at); break;
+        case OF_BOOL: v = bool_(b, of_int(rec, f)); break;
+        case OF_NAME: v = str(b, rbs_names_name((int)f->n, of_int(rec, f))); break;
+        case OF_FLAG: v = of_int(rec, f) ? str(b, f->word) : chk(b, json_null()); break;
+        case OF_SIGN: v = str(b, of_int(rec, f) > 0 ? f->word : f->word2); break;
+        case OF_TRI: v = of_int(rec, f) ? str(b, of_int(rec, f) > 0 ? f->word : f->word2) : chk(b, json_null()); break;
+        case OF_NUMS: v = num_array(b, (const double *)at, f->n); break;
+        case OF_OBJ:
+            v = chk(b, json_object());
+            if (v)
+                put_obj(b, v, rec, f->sub, f->n);
+            break;
+        default: /* OF_EVENT */
+            put(b, obj, f->key, num(b, of_real(rec, f)));
+            if (!isfinite(of_real(rec, f))) {
+                const char *why = (const char *)rec + f->aux;
+                put(b, obj, f->word2, str(b, why[0] ? why : f->word));
+            }
+            continue;
+        }
+        put(b, obj, f->key, v);
+    }
+}
+
+/* an array of n records of size sz (rows fs each) */
+static json_t *obj_array(builder *b, const void *recs, size_t n, size_t sz, const obj_field *fs, size_t nf)
+{
+    json_t *a = chk(b, json_array());
+    for (size_t i = 0; i < n && a; i++) {
+        json_t *x = chk(b, json_object());
+        put_obj(b, x, (const char *)recs + i * sz, fs, nf);
+        push(b, a, x);
+    }
+    return a;
+}
+
 static json_t *build_variant(builder *b, const rbs_results *r)
 {
     json_t *v = chk(b, json_object());
-    put(b, v, "name", str(b, r->variant_name));
-    put(b, v, "description", str(b, r->variant_description));
-    put(b, v, "path", str(b, r->variant_path));
-    put(b, v, "samples_path", str(b, r->samples_path));
-    put(b, v, "ini_sha256", str(b, r->ini_sha256));
-    put(b, v, "samples_sha256", str(b, r->samples_sha256));
+    put_obj(b, v, r, VARIANT, OF_ROWS(VARIANT));
     json_t *params = chk(b, json_array());
     for (size_t i = 0; i < r->n_params && params; i++) {
         json_t *p = chk(b, json_object());
-        put(b, p, "section", str(b, r->params[i].section));
-        put(b, p, "key", str(b, r->params[i].key));
-        put(b, p, "unit", str(b, r->params[i].unit));
+        put_obj(b, p, &r->params[i], PARAMETER, OF_ROWS(PARAMETER));
         if (r->params[i].text[0])
             put(b, p, "text", str(b, r->params[i].text));
         else
@@ -244,9 +525,7 @@ static json_t *build_variant(builder *b, const rbs_results *r)
     }
     put(b, v, "parameters", params);
     json_t *s = chk(b, json_object());
-    put(b, s, "stand_in", chk(b, json_boolean(r->samples_stand_in)));
-    put(b, s, "note", str(b, r->samples_note));
-    put(b, s, "kernel", str(b, r->kernel));
+    put_obj(b, s, r, SAMPLES, OF_ROWS(SAMPLES));
     put(b, s, "rows", rows_array(b, r->samples, r->samples ? r->n_samples : 0, 5));
     json_t *rms = chk(b, json_object()), *mx = chk(b, json_object());
     for (int k = 0; k < 3; k++) {
@@ -264,16 +543,7 @@ static json_t *build_variant(builder *b, const rbs_results *r)
 static json_t *build_sweep(builder *b, const rbs_results *r)
 {
     json_t *s = chk(b, json_object());
-    put(b, s, "start", num(b, r->start));
-    put(b, s, "stop", num(b, r->stop));
-    put(b, s, "step", num(b, r->step));
-    put(b, s, "revolutions", uint_(b, r->revolutions));
-    put(b, s, "transient", uint_(b, r->transient));
-    put(b, s, "tolerance", num(b, r->tolerance));
-    put(b, s, "mode", str(b, r->mode));
-    put(b, s, "spectrum_samples_per_rev", uint_(b, r->spectrum_spr));
-    put(b, s, "spectrum_order_step", num(b, r->spectrum_order_step));
-    put(b, s, "early_exit", chk(b, json_boolean(r->early_exit)));
+    put_obj(b, s, r, SWEEP, OF_ROWS(SWEEP));
     put(b, s, "coastdown", chk(b, json_boolean(r->coastdown)));
     return s;
 }
@@ -352,78 +622,26 @@ static void put_fields(builder *b, json_t *obj, const void *rec, const rbs_field
 }
 
 /* Floquet analysis (rbs_periodic_sweep): a speed's "floquet" object, written only when computed */
-static const char *const FLOQ_STATUS[] = {"none", "converged", "failed"};
-
 static void put_floquet_speed(builder *b, json_t *o, const rbs_speed_result *s)
 {
     if (s->floquet_status != RBS_FLOQ_OK && s->floquet_status != RBS_FLOQ_FAILED)
         return;
     json_t *f = chk(b, json_object());
     put(b, f, "status", str(b, FLOQ_STATUS[s->floquet_status]));
-    put(b, f, "period", uint_(b, s->floquet_period));
-    put(b, f, "max_abs", num(b, s->floquet_max_abs));
-    put(b, f, "critical_arg", num(b, s->floquet_crit_arg));
-    put(b, f, "newton_iterations", uint_(b, s->floquet_iterations));
-    put(b, f, "residual", num(b, s->floquet_residual));
-    put(b, f, "evaluations", uint_(b, s->floquet_nfev));
-    put(b, f, "multipliers_re", num_array(b, s->floquet_mu_re, 12));
-    put(b, f, "multipliers_im", num_array(b, s->floquet_mu_im, 12));
+    put_obj(b, f, s, FLOQ_SPEED, OF_ROWS(FLOQ_SPEED));
     put(b, o, "floquet", f);
 }
 
-/* methods.<m>.synchronous_stability_loss: the event (rule, evidence, reason as the other events) and the
- * numbers of the Floquet analysis; written only when computed */
+/* methods.<m>.synchronous_stability_loss: written only when computed */
 static void put_floquet_event(builder *b, json_t *o, const rbs_method_result *m)
 {
     const rbs_floquet_event *F = &m->floquet;
     if (!F->computed)
         return;
     json_t *e = chk(b, json_object());
-    put(b, e, "speed", num(b, F->ev.value));
-    if (!isfinite(F->ev.value))
-        put(b, e, "speed_reason", str(b, F->ev.reason[0] ? F->ev.reason : "not found in the speed range"));
-    put(b, e, "rule", str(b, F->ev.rule));
-    put(b, e, "evidence", str(b, F->ev.evidence));
-    put(b, e, "type", str(b, rbs_names_name(RBS_NAMES_BIF, F->type)));
-    put(b, e, "bracket", num(b, F->bracket));
-    json_t *mu = chk(b, json_object());
-    put(b, mu, "re", num(b, F->mu_re));
-    put(b, mu, "im", num(b, F->mu_im));
-    put(b, mu, "abs", num(b, F->mu_abs));
-    put(b, e, "critical_multiplier", mu);
-    put(b, e, "torus_ratio", num(b, F->ratio));
-    put(b, e, "line_order", num(b, F->line_order));
-    put(b, e, "line_share", num(b, F->line_share));
-    put(b, e, "sweep_line_order", num(b, F->sweep_line_order));
-    put(b, e, "sweep_line_speed", num(b, F->sweep_line_speed));
-    put(b, e, "criticality", str(b, rbs_names_name(RBS_NAMES_CRIT, F->criticality)));
-    put(b, e, "criticality_jump", num(b, F->crit_jump));
-    put(b, e, "criticality_slope", num(b, F->crit_slope));
-    put(b, e, "criticality_points", uint_(b, F->crit_used));
-    put(b, e, "return_speed", num(b, F->return_speed));
-    put(b, e, "hysteresis_width", num(b, F->hysteresis));
-    if (!isfinite(F->hysteresis))
-        put(b, e, "hysteresis_reason", str(b, F->hysteresis_reason[0] ? F->hysteresis_reason : "not computed"));
-    put(b, e, "orbits", uint_(b, F->orbits));
-    put(b, e, "failed_solves", uint_(b, F->failures));
-    put(b, e, "newton_iterations_max", uint_(b, F->max_iterations));
-    put(b, e, "residual_max", num(b, F->max_residual));
-    put(b, e, "evaluations", uint_(b, F->nfev));
-    put(b, e, "locate_solves", uint_(b, F->locate_solves));
-    json_t *xs = chk(b, json_array());
-    for (size_t i = 0; i < F->n_crossings && i < RBS_FLOQ_MAX_CROSSINGS && xs; i++) {
-        const rbs_floquet_crossing *X = &F->crossings[i];
-        json_t *x = chk(b, json_object());
-        put(b, x, "speed", num(b, X->speed));
-        put(b, x, "bracket", num(b, X->bracket));
-        put(b, x, "type", str(b, rbs_names_name(RBS_NAMES_BIF, X->type)));
-        put(b, x, "direction", str(b, X->direction > 0 ? "loss" : "regain"));
-        put(b, x, "mu_re", num(b, X->mu_re));
-        put(b, x, "mu_im", num(b, X->mu_im));
-        put(b, x, "ratio", num(b, X->ratio));
-        push(b, xs, x);
-    }
-    put(b, e, "crossings", xs);
+    put_obj(b, e, F, FLOQ_EVENT, OF_ROWS(FLOQ_EVENT));
+    const size_t nx = F->n_crossings < RBS_FLOQ_MAX_CROSSINGS ? F->n_crossings : RBS_FLOQ_MAX_CROSSINGS;
+    put(b, e, "crossings", obj_array(b, F->crossings, nx, sizeof F->crossings[0], FLOQ_CROSSING, OF_ROWS(FLOQ_CROSSING)));
     put(b, o, rbs_event_key(RBS_EV_SYNC_LOSS), e);
 }
 
@@ -510,11 +728,13 @@ static json_t *build_root(builder *b, const rbs_results *r, int mask, const char
     put(b, root, "tool_version", str(b, r->tool_version));
     if (sidecar) {
         /* bytes and sha256 are added once the sidecar is complete (rbs_results_dumps_bulk) */
+        sidecar_rec h = {.version = RBS_RESULTS_SIDECAR_VERSION};
+        snprintf(h.file, sizeof h.file, "%s", sidecar);
+        snprintf(h.format, sizeof h.format, "%s", SIDECAR_FORMAT);
+        snprintf(h.byte_order, sizeof h.byte_order, "%s", SIDECAR_ORDER);
         *sc = chk(b, json_object());
-        put(b, *sc, "file", str(b, sidecar));
-        put(b, *sc, "format", str(b, SIDECAR_FORMAT));
-        put(b, *sc, "version", uint_(b, RBS_RESULTS_SIDECAR_VERSION));
-        put(b, *sc, "byte_order", str(b, SIDECAR_ORDER));
+        put_obj(b, *sc, &h, SIDECAR_HEAD, OF_ROWS(SIDECAR_HEAD));
+        put_obj(b, *sc, &h, SIDECAR_ORDER_ROW, 1);
         put(b, root, "sidecar", *sc);
     }
     put(b, root, "variant", build_variant(b, r));
@@ -598,15 +818,14 @@ int rbs_results_dumps_bulk(const rbs_results *r, int mask_timings, const char *s
     builder b = {.bin = &sb};
     json_t *sc = NULL;
     json_t *root = build_root(&b, r, mask_timings, sidecar_name, &sc);
-    char hex[65] = "";
     if (!b.failed && root && sc) {
-        if (rbs_hash_buffer(sb.data, sb.len, hex, err) != RBS_OK) {
+        sidecar_rec t = {.bytes = sb.len};
+        if (rbs_hash_buffer(sb.data, sb.len, t.sha256, err) != RBS_OK) {
             json_decref(root);
             rbs_buf_release(&sb);
             return err ? err->status : RBS_EIO;
         }
-        put(&b, sc, "bytes", uint_(&b, sb.len));
-        put(&b, sc, "sha256", str(&b, hex));
+        put_obj(&b, sc, &t, SIDECAR_TAIL, OF_ROWS(SIDECAR_TAIL));
     }
     if (b.failed || !root || sb.failed) {
         json_decref(root);
@@ -1185,18 +1404,203 @@ static int check_order(rd *c, const rbs_speed_result *s, size_t n, int descendin
     return 1;
 }
 
+static int name_index(rd *c, const json_t *v, const char *const *names, int n, int *out)
+{
+    if (!v || !json_is_string(v))
+        return failv(c, "a string", v);
+    for (int i = 0; i < n; i++)
+        if (!strcmp(json_string_value(v), names[i])) {
+            *out = i;
+            return 1;
+        }
+    char m[160];
+    size_t k = (size_t)snprintf(m, sizeof m, "unknown value \"%.40s\" (allowed:", json_string_value(v));
+    for (int i = 0; i < n && k < sizeof m; i++)
+        k += (size_t)snprintf(m + k, sizeof m - k, " %s", names[i]);
+    if (k < sizeof m)
+        snprintf(m + k, sizeof m - k, ")");
+    return failm(c, m);
+}
+
+static int get_name_in(rd *c, const json_t *obj, const char *key, const char *const *names, int n, int *out)
+{
+    size_t old;
+    json_t *v = field(c, obj, key, &old);
+    if (!name_index(c, v, names, n, out))
+        return 0;
+    leave(c, old);
+    return 1;
+}
+
+/* null -> 0, or the one allowed string -> 1 */
+static int get_flag(rd *c, const json_t *obj, const char *key, const char *word, int *out)
+{
+    size_t old;
+    json_t *v = field(c, obj, key, &old);
+    if (v && json_is_null(v)) {
+        *out = 0;
+    } else {
+        int i;
+        const char *const names[1] = {word};
+        if (!name_index(c, v, names, 1, &i))
+            return 0;
+        *out = 1;
+    }
+    leave(c, old);
+    return 1;
+}
+
+/* a name of table kind under key (path entered on failure) */
+static int get_name(rd *c, const json_t *obj, const char *key, int kind, int *out)
+{
+    char name[64], allowed[200];
+    if (!get_str(c, obj, key, name, sizeof name))
+        return 0;
+    const int x = rbs_names_parse(kind, name);
+    if (x < 0) {
+        enter_key(c, key);
+        char m[260];
+        snprintf(m, sizeof m, "expected one of %s", rbs_names_join(kind, allowed, sizeof allowed));
+        return failm(c, m);
+    }
+    *out = x;
+    return 1;
+}
+
+
+/* value of a row in rec, for writing */
+static void *of_mut(void *rec, const obj_field *f) { return (char *)rec + f->off; }
+static void of_set_int(void *rec, const obj_field *f, int v) { memcpy(of_mut(rec, f), &v, sizeof v); }
+
+/* One of two words under key: +1 for w1, -1 for w2 (path entered on failure). */
+static int get_sign(rd *c, const json_t *obj, const char *key, const char *w1, const char *w2, int *out)
+{
+    char w[32];
+    if (!get_str(c, obj, key, w, sizeof w))
+        return 0;
+    if (strcmp(w, w1) && strcmp(w, w2)) {
+        enter_key(c, key);
+        char m[96];
+        snprintf(m, sizeof m, "expected \"%s\" or \"%s\"", w1, w2);
+        return failm(c, m);
+    }
+    *out = strcmp(w, w1) ? -1 : 1;
+    return 1;
+}
+
+/* The rows fs[0 .. n-1] from obj into rec (the inverse of put_obj). */
+static int read_obj(rd *c, const json_t *obj, void *rec, const obj_field *fs, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        const obj_field *f = &fs[i];
+        void *at = of_mut(rec, f);
+        unsigned long long u = 0;
+        int v = 0, ok = 1;
+        size_t old;
+        switch (f->kind) {
+        case OF_NUM:
+        case OF_NUM_REQ: ok = get_num(c, obj, f->key, (double *)at, f->kind == OF_NUM); break;
+        case OF_UINT:
+        case OF_ULONG:
+        case OF_SIZE:
+        case OF_ULL:
+            ok = get_uint(c, obj, f->key, f->max, &u);
+            if (f->kind == OF_UINT)
+                *(unsigned *)at = (unsigned)u;
+            else if (f->kind == OF_ULONG)
+                *(unsigned long *)at = (unsigned long)u;
+            else if (f->kind == OF_SIZE)
+                *(size_t *)at = (size_t)u;
+            else
+                *(unsigned long long *)at = u;
+            break;
+        case OF_STR: ok = get_str(c, obj, f->key, (char *)at, f->n); break;
+        case OF_BOOL:
+            ok = get_bool(c, obj, f->key, &v);
+            of_set_int(rec, f, v);
+            break;
+        case OF_NAME:
+            ok = get_name(c, obj, f->key, (int)f->n, &v);
+            of_set_int(rec, f, v);
+            break;
+        case OF_FLAG:
+            ok = get_flag(c, obj, f->key, f->word, &v);
+            of_set_int(rec, f, v);
+            break;
+        case OF_SIGN:
+            ok = get_sign(c, obj, f->key, f->word, f->word2, &v);
+            of_set_int(rec, f, v);
+            break;
+        case OF_TRI: {
+            const json_t *x = json_object_get(obj, f->key);
+            if (x && json_is_null(x))
+                v = 0;
+            else
+                ok = get_sign(c, obj, f->key, f->word, f->word2, &v);
+            of_set_int(rec, f, v);
+            break;
+        }
+        case OF_NUMS:
+            ok = read_fixed(c, field(c, obj, f->key, &old), (double *)at, f->n, 1);
+            if (ok)
+                leave(c, old);
+            break;
+        case OF_OBJ: {
+            const json_t *x = get_obj(c, obj, f->key, &old);
+            ok = x && read_obj(c, x, rec, f->sub, f->n);
+            if (ok)
+                leave(c, old);
+            break;
+        }
+        default: /* OF_EVENT */
+            ok = get_num(c, obj, f->key, (double *)at, 1);
+            if (ok && f->in_sweep) {
+                old = enter_key(c, f->key);
+                ok = check_in_sweep(c, *(double *)at);
+                if (ok)
+                    leave(c, old);
+            }
+            if (ok && !isfinite(*(double *)at))
+                ok = get_str(c, obj, f->word2, (char *)rec + f->aux, f->n);
+            break;
+        }
+        if (!ok)
+            return 0;
+    }
+    return 1;
+}
+
+/* An array of at most cap objects of rows fs under key into recs (records of size sz); *n their count. */
+static int read_obj_array(rd *c, const json_t *obj, const char *key, void *recs, size_t cap, size_t sz,
+                          const obj_field *fs, size_t nf, size_t *n, const char *too_many)
+{
+    size_t old;
+    json_t *a = get_arr(c, obj, key, &old);
+    if (!a)
+        return 0;
+    if (json_array_size(a) > cap)
+        return failm(c, too_many);
+    *n = json_array_size(a);
+    for (size_t i = 0; i < *n; i++) {
+        size_t oi = enter_index(c, i);
+        json_t *x = json_array_get(a, i);
+        if (!json_is_object(x))
+            return failv(c, "an object", x);
+        if (!read_obj(c, x, (char *)recs + i * sz, fs, nf))
+            return 0;
+        leave(c, oi);
+    }
+    leave(c, old);
+    return 1;
+}
+
 static int read_variant(rd *c, const json_t *root, rbs_results *r)
 {
     size_t o0;
     json_t *v = get_obj(c, root, "variant", &o0);
     if (!v)
         return 0;
-    if (!get_str(c, v, "name", r->variant_name, sizeof r->variant_name) ||
-        !get_str(c, v, "description", r->variant_description, sizeof r->variant_description) ||
-        !get_str(c, v, "path", r->variant_path, sizeof r->variant_path) ||
-        !get_str(c, v, "samples_path", r->samples_path, sizeof r->samples_path) ||
-        !get_str(c, v, "ini_sha256", r->ini_sha256, sizeof r->ini_sha256) ||
-        !get_str(c, v, "samples_sha256", r->samples_sha256, sizeof r->samples_sha256))
+    if (!read_obj(c, v, r, VARIANT, OF_ROWS(VARIANT)))
         return 0;
     size_t o1;
     json_t *ps = get_arr(c, v, "parameters", &o1);
@@ -1210,9 +1614,7 @@ static int read_variant(rd *c, const json_t *root, rbs_results *r)
         json_t *p = json_array_get(ps, i);
         if (!json_is_object(p))
             return failv(c, "an object", p);
-        if (!get_str(c, p, "section", r->params[i].section, sizeof r->params[i].section) ||
-            !get_str(c, p, "key", r->params[i].key, sizeof r->params[i].key) ||
-            !get_str(c, p, "unit", r->params[i].unit, sizeof r->params[i].unit))
+        if (!read_obj(c, p, &r->params[i], PARAMETER, OF_ROWS(PARAMETER)))
             return 0;
         r->params[i].text[0] = '\0';
         r->params[i].value = NAN;
@@ -1231,9 +1633,7 @@ static int read_variant(rd *c, const json_t *root, rbs_results *r)
     leave(c, o1);
 
     json_t *s = get_obj(c, v, "samples", &o1);
-    if (!s || !get_bool(c, s, "stand_in", &r->samples_stand_in) ||
-        !get_str(c, s, "note", r->samples_note, sizeof r->samples_note) ||
-        !get_str(c, s, "kernel", r->kernel, sizeof r->kernel) ||
+    if (!s || !read_obj(c, s, r, SAMPLES, OF_ROWS(SAMPLES)) ||
         !get_rows(c, s, "rows", 5, &r->samples, &r->n_samples, 0))
         return 0;
     size_t o2;
@@ -1273,13 +1673,7 @@ static int read_sweep(rd *c, const json_t *root, rbs_results *r)
 {
     size_t o0;
     json_t *s = get_obj(c, root, "sweep", &o0);
-    if (!s || !get_num(c, s, "start", &r->start, 0) || !get_num(c, s, "stop", &r->stop, 0) ||
-        !get_num(c, s, "step", &r->step, 0) || !get_unsigned(c, s, "revolutions", &r->revolutions) ||
-        !get_unsigned(c, s, "transient", &r->transient) || !get_num(c, s, "tolerance", &r->tolerance, 0) ||
-        !get_str(c, s, "mode", r->mode, sizeof r->mode) ||
-        !get_unsigned(c, s, "spectrum_samples_per_rev", &r->spectrum_spr) ||
-        !get_num(c, s, "spectrum_order_step", &r->spectrum_order_step, 0) ||
-        !get_bool(c, s, "early_exit", &r->early_exit))
+    if (!s || !read_obj(c, s, r, SWEEP, OF_ROWS(SWEEP)))
         return 0;
     if (!(r->start > 0.0 && r->start <= r->stop && r->step > 0.0)) {
         char m[160];
@@ -1441,23 +1835,6 @@ static int read_fields(rd *c, const json_t *obj, void *rec, const rbs_field *fs,
     return 1;
 }
 
-/* a name of table kind under key (path entered on failure) */
-static int get_name(rd *c, const json_t *obj, const char *key, int kind, int *out)
-{
-    char name[64], allowed[200];
-    if (!get_str(c, obj, key, name, sizeof name))
-        return 0;
-    const int x = rbs_names_parse(kind, name);
-    if (x < 0) {
-        enter_key(c, key);
-        char m[260];
-        snprintf(m, sizeof m, "expected one of %s", rbs_names_join(kind, allowed, sizeof allowed));
-        return failm(c, m);
-    }
-    *out = x;
-    return 1;
-}
-
 /* A speed's "floquet" object (optional: files without the Floquet analysis have none). */
 static int read_floquet_speed(rd *c, const json_t *o, rbs_speed_result *s)
 {
@@ -1479,21 +1856,8 @@ static int read_floquet_speed(rd *c, const json_t *o, rbs_speed_result *s)
         enter_key(c, "status");
         return failm(c, "expected \"converged\" or \"failed\"");
     }
-    unsigned long long ev;
-    if (!get_unsigned(c, f, "period", &s->floquet_period))
+    if (!read_obj(c, f, s, FLOQ_SPEED, OF_ROWS(FLOQ_SPEED)))
         return 0;
-    if (!get_num(c, f, "max_abs", &s->floquet_max_abs, 1) || !get_num(c, f, "critical_arg", &s->floquet_crit_arg, 1) ||
-        !get_unsigned(c, f, "newton_iterations", &s->floquet_iterations) ||
-        !get_num(c, f, "residual", &s->floquet_residual, 1) || !get_uint(c, f, "evaluations", UINT_MAX, &ev))
-        return 0;
-    s->floquet_nfev = (unsigned)ev;
-    size_t o2;
-    if (!read_fixed(c, field(c, f, "multipliers_re", &o2), s->floquet_mu_re, 12, 1))
-        return 0;
-    leave(c, o2);
-    if (!read_fixed(c, field(c, f, "multipliers_im", &o2), s->floquet_mu_im, 12, 1))
-        return 0;
-    leave(c, o2);
     leave(c, old);
     return 1;
 }
@@ -1506,75 +1870,15 @@ static int read_floquet_event(rd *c, const json_t *o, rbs_method_result *m)
     const char *key = rbs_event_key(RBS_EV_SYNC_LOSS);
     if (!json_object_get(o, key))
         return 1;
-    size_t old, o2;
+    size_t old;
     json_t *e = get_obj(c, o, key, &old);
     if (!e)
         return 0;
     F->computed = 1;
-    unsigned long long u;
-    if (!get_num(c, e, "speed", &F->ev.value, 1))
+    if (!read_obj(c, e, F, FLOQ_EVENT, OF_ROWS(FLOQ_EVENT)) ||
+        !read_obj_array(c, e, "crossings", F->crossings, RBS_FLOQ_MAX_CROSSINGS, sizeof F->crossings[0], FLOQ_CROSSING,
+                        OF_ROWS(FLOQ_CROSSING), &F->n_crossings, "too many crossings (at most 8)"))
         return 0;
-    size_t os = enter_key(c, "speed");
-    if (!check_in_sweep(c, F->ev.value)) /* the located speed lies between two swept speeds */
-        return 0;
-    leave(c, os);
-    if (!isfinite(F->ev.value) && !get_str(c, e, "speed_reason", F->ev.reason, sizeof F->ev.reason))
-        return 0;
-    if (!get_str(c, e, "rule", F->ev.rule, sizeof F->ev.rule) ||
-        !get_str(c, e, "evidence", F->ev.evidence, sizeof F->ev.evidence) ||
-        !get_name(c, e, "type", RBS_NAMES_BIF, &F->type) || !get_num(c, e, "bracket", &F->bracket, 1))
-        return 0;
-    json_t *mu = get_obj(c, e, "critical_multiplier", &o2);
-    if (!mu || !get_num(c, mu, "re", &F->mu_re, 1) || !get_num(c, mu, "im", &F->mu_im, 1) ||
-        !get_num(c, mu, "abs", &F->mu_abs, 1))
-        return 0;
-    leave(c, o2);
-    if (!get_num(c, e, "torus_ratio", &F->ratio, 1) || !get_num(c, e, "line_order", &F->line_order, 1) ||
-        !get_num(c, e, "line_share", &F->line_share, 1) ||
-        !get_num(c, e, "sweep_line_order", &F->sweep_line_order, 1) ||
-        !get_num(c, e, "sweep_line_speed", &F->sweep_line_speed, 1) ||
-        !get_name(c, e, "criticality", RBS_NAMES_CRIT, &F->criticality) ||
-        !get_num(c, e, "criticality_jump", &F->crit_jump, 1) ||
-        !get_num(c, e, "criticality_slope", &F->crit_slope, 1) ||
-        !get_unsigned(c, e, "criticality_points", &F->crit_used) ||
-        !get_num(c, e, "return_speed", &F->return_speed, 1) || !get_num(c, e, "hysteresis_width", &F->hysteresis, 1))
-        return 0;
-    if (!isfinite(F->hysteresis) &&
-        !get_str(c, e, "hysteresis_reason", F->hysteresis_reason, sizeof F->hysteresis_reason))
-        return 0;
-    if (!get_unsigned(c, e, "orbits", &F->orbits) || !get_unsigned(c, e, "failed_solves", &F->failures) ||
-        !get_unsigned(c, e, "newton_iterations_max", &F->max_iterations) ||
-        !get_num(c, e, "residual_max", &F->max_residual, 1) || !get_uint(c, e, "evaluations", ULONG_MAX, &u))
-        return 0;
-    F->nfev = (unsigned long)u;
-    if (!get_unsigned(c, e, "locate_solves", &F->locate_solves))
-        return 0;
-    json_t *xs = get_arr(c, e, "crossings", &o2);
-    if (!xs)
-        return 0;
-    if (json_array_size(xs) > RBS_FLOQ_MAX_CROSSINGS)
-        return failm(c, "too many crossings (at most 8)");
-    F->n_crossings = json_array_size(xs);
-    for (size_t i = 0; i < F->n_crossings; i++) {
-        size_t oi = enter_index(c, i);
-        json_t *x = json_array_get(xs, i);
-        rbs_floquet_crossing *X = &F->crossings[i];
-        char dir[16];
-        if (!json_is_object(x))
-            return failv(c, "an object", x);
-        if (!get_num(c, x, "speed", &X->speed, 1) || !get_num(c, x, "bracket", &X->bracket, 1) ||
-            !get_name(c, x, "type", RBS_NAMES_BIF, &X->type) || !get_str(c, x, "direction", dir, sizeof dir) ||
-            !get_num(c, x, "mu_re", &X->mu_re, 1) || !get_num(c, x, "mu_im", &X->mu_im, 1) ||
-            !get_num(c, x, "ratio", &X->ratio, 1))
-            return 0;
-        if (strcmp(dir, "loss") && strcmp(dir, "regain")) {
-            enter_key(c, "direction");
-            return failm(c, "expected \"loss\" or \"regain\"");
-        }
-        X->direction = strcmp(dir, "loss") ? -1 : 1;
-        leave(c, oi);
-    }
-    leave(c, o2);
     leave(c, old);
     return 1;
 }
@@ -1814,13 +2118,13 @@ static int read_sidecar(rd *c, const json_t *root)
     sc = get_obj(c, root, "sidecar", &o0);
     if (!sc)
         return 0;
-    char file[256], format[64], hex[72];
-    unsigned version;
-    unsigned long long bytes;
-    if (!get_str(c, sc, "file", file, sizeof file) || !get_str(c, sc, "format", format, sizeof format) ||
-        !get_unsigned(c, sc, "version", &version) || !get_uint(c, sc, "bytes", (unsigned long long)LLONG_MAX, &bytes) ||
-        !get_str(c, sc, "sha256", hex, sizeof hex))
+    sidecar_rec h;
+    if (!read_obj(c, sc, &h, SIDECAR_HEAD, OF_ROWS(SIDECAR_HEAD)) ||
+        !read_obj(c, sc, &h, SIDECAR_TAIL, OF_ROWS(SIDECAR_TAIL)))
         return 0;
+    const char *file = h.file, *format = h.format, *hex = h.sha256;
+    const unsigned version = h.version;
+    const unsigned long long bytes = h.bytes;
     char m[320];
     if (!plain_name(file)) {
         enter_key(c, "file");
@@ -1978,15 +2282,10 @@ static const char *const HP_FLAG_NAMES[] = {"found", "outside_sweep", "merged", 
 static const char *const POSITION_NAMES[] = {"below", "inside", "above"};               /* RBS_POS_* + 1 */
 static const char *const SOURCE_NAMES[] = {"linear", "nonlinear"};                       /* RBS_SOURCE_* */
 
-static json_t *bool_(builder *b, int v) { return chk(b, json_boolean(v)); }
-
 static json_t *build_operating(builder *b, const rbs_operating_range *op)
 {
     json_t *o = chk(b, json_object());
-    put(b, o, "rated_speed", num(b, op->rated));
-    put(b, o, "min_speed", num(b, op->min));
-    put(b, o, "max_speed", num(b, op->max));
-    put(b, o, "trip_speed", num(b, op->trip));
+    put_obj(b, o, op, OPERATING, OF_ROWS(OPERATING));
     return o;
 }
 
@@ -2024,10 +2323,7 @@ static json_t *build_criteria(builder *b, const rbs_results *r, const rbs_criter
         json_t *x = chk(b, json_object());
         put(b, x, "speed", num(b, k->speed));
         put(b, x, "source", str(b, SOURCE_NAMES[cr->source[j] == RBS_SOURCE_NONLINEAR]));
-        put(b, x, "amplitude", num(b, k->amp));
-        put(b, x, "edge", k->edge ? str(b, k->edge < 0 ? "lower" : "upper") : chk(b, json_null()));
-        put(b, x, "af", num(b, k->af));
-        put(b, x, "af_bound", k->af_bound ? str(b, "upper") : chk(b, json_null()));
+        put_obj(b, x, k, CRITICAL, OF_ROWS(CRITICAL));
         const double hp[2] = {k->n1, k->n2};
         put(b, x, "half_power", num_array(b, hp, 2));
         json_t *hf = chk(b, json_array());
@@ -2035,30 +2331,18 @@ static json_t *build_criteria(builder *b, const rbs_results *r, const rbs_criter
         push(b, hf, str(b, HP_FLAG_NAMES[k->n2_flag & 3]));
         put(b, x, "half_power_bound", hf);
         put(b, x, "position", str(b, POSITION_NAMES[(g->position + 1) % 3]));
-        put(b, x, "critically_damped", bool_(b, g->critically_damped));
-        put(b, x, "sm_required", num(b, g->required));
-        put(b, x, "sm_actual", num(b, g->actual));
-        put(b, x, "pass", bool_(b, g->pass));
+        put_obj(b, x, g, MARGIN, OF_ROWS(MARGIN));
         push(b, cs, x);
     }
     put(b, o, "criticals", cs);
     if (cr->evaluated[RBS_CRIT_STABILITY]) {
         const rbs_stability_check *s = &cr->stability;
         json_t *x = chk(b, json_object());
-        put(b, x, "min_log_decrement", num(b, s->min_log_decrement));
-        put(b, x, "at_speed", num(b, s->at_speed));
-        put(b, x, "criterion_speed", num(b, s->criterion_speed));
+        put_obj(b, x, s, STABILITY, OF_ROWS(STABILITY));
         put(b, x, "required", num(b, r->criteria.min_log_decrement));
-        json_t *zc = chk(b, json_array());
         const size_t nz = s->n_crossings < RBS_CRITERIA_MAX_CROSSINGS ? s->n_crossings : RBS_CRITERIA_MAX_CROSSINGS;
-        for (size_t j = 0; j < nz && zc; j++) {
-            json_t *z = chk(b, json_object());
-            put(b, z, "speed", num(b, s->crossings[j].speed));
-            put(b, z, "frequency", num(b, s->crossings[j].frequency));
-            put(b, z, "direction", str(b, s->crossings[j].direction > 0 ? "unstable" : "stable"));
-            push(b, zc, z);
-        }
-        put(b, x, "zero_crossings", zc);
+        put(b, x, "zero_crossings",
+            obj_array(b, s->crossings, nz, sizeof s->crossings[0], ZERO_CROSSING, OF_ROWS(ZERO_CROSSING)));
         put(b, x, "zero_crossings_total", uint_(b, s->n_crossings));
         put(b, x, "pass", bool_(b, s->pass));
         put(b, o, "stability", x);
@@ -2068,18 +2352,14 @@ static json_t *build_criteria(builder *b, const rbs_results *r, const rbs_criter
     if (cr->evaluated[RBS_CRIT_NONLINEAR]) {
         const rbs_nonlinear_check *n = &cr->nonlinear;
         json_t *x = chk(b, json_object());
-        put(b, x, "bifurcation_margin", num(b, n->bifurcation_margin));
-        put(b, x, "bifurcation_bound", n->bifurcation_bound ? str(b, "lower") : chk(b, json_null()));
+        put_obj(b, x, n, NONLINEAR_BIF, OF_ROWS(NONLINEAR_BIF));
         const char *src_name = "sweep"; /* the located Floquet speed when the analysis found one */
         for (int k = 0; k < RBS_NMETHODS; k++)
             if (&r->methods[k].criteria == cr && r->methods[k].floquet.computed &&
                 isfinite(r->methods[k].floquet.ev.value))
                 src_name = "floquet";
         put(b, x, "bifurcation_source", str(b, src_name));
-        put(b, x, "oil_whirl_margin", num(b, n->oil_whirl_margin));
-        put(b, x, "oil_whirl_bound", n->oil_whirl_bound ? str(b, "lower") : chk(b, json_null()));
-        put(b, x, "required", num(b, n->required));
-        put(b, x, "pass", bool_(b, n->pass));
+        put_obj(b, x, n, NONLINEAR_WHIRL, OF_ROWS(NONLINEAR_WHIRL));
         put(b, o, "nonlinear", x);
     } else {
         put(b, o, "nonlinear", chk(b, json_null()));
@@ -2087,13 +2367,7 @@ static json_t *build_criteria(builder *b, const rbs_results *r, const rbs_criter
     if (cr->evaluated[RBS_CRIT_SEAL_AMPLITUDE]) {
         const rbs_amplitude_check *a = &cr->amplitude;
         json_t *x = chk(b, json_object());
-        put(b, x, "seal_ratio", num(b, a->seal_ratio));
-        put(b, x, "bearing_ratio", num(b, a->bearing_ratio));
-        put(b, x, "seal_at", num(b, a->seal_at));
-        put(b, x, "bearing_at", num(b, a->bearing_at));
-        put(b, x, "seal_um", num(b, a->seal_um));
-        put(b, x, "bearing_um", num(b, a->bearing_um));
-        put(b, x, "missing", uint_(b, a->n_missing));
+        put_obj(b, x, a, AMPLITUDE, OF_ROWS(AMPLITUDE));
         put(b, x, "required", num(b, r->criteria.max_amplitude_ratio));
         put(b, x, "seal_pass", bool_(b, !cr->failed[RBS_CRIT_SEAL_AMPLITUDE]));
         put(b, x, "bearing_pass", bool_(b, !cr->failed[RBS_CRIT_BEARING_AMPLITUDE]));
@@ -2135,59 +2409,12 @@ static void build_verdict(builder *b, json_t *root, json_t *ms, const rbs_result
     put(b, root, "verdict", v);
 }
 
-static int name_index(rd *c, const json_t *v, const char *const *names, int n, int *out)
-{
-    if (!v || !json_is_string(v))
-        return failv(c, "a string", v);
-    for (int i = 0; i < n; i++)
-        if (!strcmp(json_string_value(v), names[i])) {
-            *out = i;
-            return 1;
-        }
-    char m[160];
-    size_t k = (size_t)snprintf(m, sizeof m, "unknown value \"%.40s\" (allowed:", json_string_value(v));
-    for (int i = 0; i < n && k < sizeof m; i++)
-        k += (size_t)snprintf(m + k, sizeof m - k, " %s", names[i]);
-    if (k < sizeof m)
-        snprintf(m + k, sizeof m - k, ")");
-    return failm(c, m);
-}
-
-static int get_name_in(rd *c, const json_t *obj, const char *key, const char *const *names, int n, int *out)
-{
-    size_t old;
-    json_t *v = field(c, obj, key, &old);
-    if (!name_index(c, v, names, n, out))
-        return 0;
-    leave(c, old);
-    return 1;
-}
-
-/* null -> 0, or the one allowed string -> 1 */
-static int get_flag(rd *c, const json_t *obj, const char *key, const char *word, int *out)
-{
-    size_t old;
-    json_t *v = field(c, obj, key, &old);
-    if (v && json_is_null(v)) {
-        *out = 0;
-    } else {
-        int i;
-        const char *const names[1] = {word};
-        if (!name_index(c, v, names, 1, &i))
-            return 0;
-        *out = 1;
-    }
-    leave(c, old);
-    return 1;
-}
-
 static int read_operating(rd *c, const json_t *o, rbs_operating_range *op)
 {
     if (!json_is_object(o))
         return failv(c, "an object", o);
     op->given = 1;
-    return get_num(c, o, "rated_speed", &op->rated, 0) && get_num(c, o, "min_speed", &op->min, 0) &&
-           get_num(c, o, "max_speed", &op->max, 0) && get_num(c, o, "trip_speed", &op->trip, 0);
+    return read_obj(c, o, op, OPERATING, OF_ROWS(OPERATING));
 }
 
 static int read_crit_names(rd *c, const json_t *o, const char *key, int *flags)
@@ -2239,19 +2466,11 @@ static int read_criteria(rd *c, const json_t *o, rbs_results *r, rbs_criteria_re
         rbs_margin *g = &cr->margins[j];
         if (!json_is_object(y))
             return failv(c, "an object", y);
-        int edge_lower = 0, edge_upper = 0, pos = 1;
-        json_t *ev = json_object_get(y, "edge");
-        if (ev && json_is_string(ev) && !strcmp(json_string_value(ev), "upper")) {
-            if (!get_flag(c, y, "edge", "upper", &edge_upper))
-                return 0;
-        } else if (!get_flag(c, y, "edge", "lower", &edge_lower))
-            return 0;
-        k->edge = edge_upper ? 1 : edge_lower ? -1 : 0;
+        int pos = 1;
         double hp[2];
         json_t *hf;
         if (!get_num(c, y, "speed", &k->speed, 0) || !get_name_in(c, y, "source", SOURCE_NAMES, 2, &cr->source[j]) ||
-            !get_num(c, y, "amplitude", &k->amp, 1) || !get_num(c, y, "af", &k->af, 1) ||
-            !get_flag(c, y, "af_bound", "upper", &k->af_bound))
+            !read_obj(c, y, k, CRITICAL, OF_ROWS(CRITICAL)))
             return 0;
         hf = field(c, y, "half_power", &o2);
         if (!read_fixed(c, hf, hp, 2, 1))
@@ -2274,10 +2493,7 @@ static int read_criteria(rd *c, const json_t *o, rbs_results *r, rbs_criteria_re
         leave(c, o2);
         k->n1_flag = fl[0];
         k->n2_flag = fl[1];
-        if (!get_name_in(c, y, "position", POSITION_NAMES, 3, &pos) ||
-            !get_bool(c, y, "critically_damped", &g->critically_damped) ||
-            !get_num(c, y, "sm_required", &g->required, 1) || !get_num(c, y, "sm_actual", &g->actual, 1) ||
-            !get_bool(c, y, "pass", &g->pass))
+        if (!get_name_in(c, y, "position", POSITION_NAMES, 3, &pos) || !read_obj(c, y, g, MARGIN, OF_ROWS(MARGIN)))
             return 0;
         g->position = pos - 1;
         leave(c, oi);
@@ -2298,32 +2514,19 @@ static int read_criteria(rd *c, const json_t *o, rbs_results *r, rbs_criteria_re
             return failv(c, "an object (stability is evaluated)", x);
         double req;
         unsigned long long tot;
-        if (!get_num(c, x, "min_log_decrement", &s->min_log_decrement, 1) ||
-            !get_num(c, x, "at_speed", &s->at_speed, 1) || !get_num(c, x, "criterion_speed", &s->criterion_speed, 1) ||
-            !get_num(c, x, "required", &req, 0) || !get_uint(c, x, "zero_crossings_total", 1000000, &tot) ||
-            !get_bool(c, x, "pass", &s->pass))
+        if (!read_obj(c, x, s, STABILITY, OF_ROWS(STABILITY)) || !get_num(c, x, "required", &req, 0) ||
+            !get_uint(c, x, "zero_crossings_total", 1000000, &tot) || !get_bool(c, x, "pass", &s->pass))
             return 0;
         s->n_crossings = (size_t)tot;
-        json_t *zc = get_arr(c, x, "zero_crossings", &o2);
-        if (!zc)
+        size_t nz = 0;
+        const size_t want = tot < RBS_CRITERIA_MAX_CROSSINGS ? (size_t)tot : RBS_CRITERIA_MAX_CROSSINGS;
+        if (!read_obj_array(c, x, "zero_crossings", s->crossings, want, sizeof s->crossings[0], ZERO_CROSSING,
+                            OF_ROWS(ZERO_CROSSING), &nz, "length does not match zero_crossings_total"))
             return 0;
-        const size_t nz = json_array_size(zc);
-        if (nz != (tot < RBS_CRITERIA_MAX_CROSSINGS ? tot : RBS_CRITERIA_MAX_CROSSINGS))
+        if (nz != want) {
+            enter_key(c, "zero_crossings");
             return failm(c, "length does not match zero_crossings_total");
-        static const char *const DIR[2] = {"stable", "unstable"};
-        for (size_t j = 0; j < nz; j++) {
-            size_t oj = enter_index(c, j);
-            json_t *z = json_array_get(zc, j);
-            int d;
-            if (!json_is_object(z))
-                return failv(c, "an object", z);
-            if (!get_num(c, z, "speed", &s->crossings[j].speed, 0) ||
-                !get_num(c, z, "frequency", &s->crossings[j].frequency, 1) || !get_name_in(c, z, "direction", DIR, 2, &d))
-                return 0;
-            s->crossings[j].direction = d ? 1 : -1;
-            leave(c, oj);
         }
-        leave(c, o2);
     } else {
         if (!x || !json_is_null(x))
             return failv(c, "null (stability is not evaluated)", x);
@@ -2337,12 +2540,9 @@ static int read_criteria(rd *c, const json_t *o, rbs_results *r, rbs_criteria_re
         char src[32];
         if (!x || !json_is_object(x))
             return failv(c, "an object (nonlinear is evaluated)", x);
-        if (!get_num(c, x, "bifurcation_margin", &n->bifurcation_margin, 1) ||
-            !get_flag(c, x, "bifurcation_bound", "lower", &n->bifurcation_bound) ||
+        if (!read_obj(c, x, n, NONLINEAR_BIF, OF_ROWS(NONLINEAR_BIF)) ||
             !get_str(c, x, "bifurcation_source", src, sizeof src) ||
-            !get_num(c, x, "oil_whirl_margin", &n->oil_whirl_margin, 1) ||
-            !get_flag(c, x, "oil_whirl_bound", "lower", &n->oil_whirl_bound) ||
-            !get_num(c, x, "required", &n->required, 0) || !get_bool(c, x, "pass", &n->pass))
+            !read_obj(c, x, n, NONLINEAR_WHIRL, OF_ROWS(NONLINEAR_WHIRL)))
             return 0;
     } else if (!x || !json_is_null(x))
         return failv(c, "null (nonlinear is not evaluated)", x);
@@ -2353,16 +2553,11 @@ static int read_criteria(rd *c, const json_t *o, rbs_results *r, rbs_criteria_re
         rbs_amplitude_check *a = &cr->amplitude;
         double req;
         int sp, bp;
-        unsigned long long miss;
         if (!x || !json_is_object(x))
             return failv(c, "an object (amplitude is evaluated)", x);
-        if (!get_num(c, x, "seal_ratio", &a->seal_ratio, 1) || !get_num(c, x, "bearing_ratio", &a->bearing_ratio, 1) ||
-            !get_num(c, x, "seal_at", &a->seal_at, 1) || !get_num(c, x, "bearing_at", &a->bearing_at, 1) ||
-            !get_num(c, x, "seal_um", &a->seal_um, 1) || !get_num(c, x, "bearing_um", &a->bearing_um, 1) ||
-            !get_uint(c, x, "missing", 100000000, &miss) || !get_num(c, x, "required", &req, 0) ||
+        if (!read_obj(c, x, a, AMPLITUDE, OF_ROWS(AMPLITUDE)) || !get_num(c, x, "required", &req, 0) ||
             !get_bool(c, x, "seal_pass", &sp) || !get_bool(c, x, "bearing_pass", &bp) || !get_bool(c, x, "pass", &a->pass))
             return 0;
-        a->n_missing = (size_t)miss;
     } else if (!x || !json_is_null(x))
         return failv(c, "null (amplitude is not evaluated)", x);
     leave(c, old);
