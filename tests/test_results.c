@@ -356,7 +356,18 @@ static void test_roundtrip_bytes(void **state)
     rmdir(dir);
 }
 
-static void expect_error(const char *from, const char *to, const char *expect);
+/* One substitution in the dump of a fixture and the message the reader must then give. */
+typedef struct subst_case {
+    const char *from, *to, *expect;
+} subst_case;
+#define NCASES(t) (sizeof(t) / sizeof(t)[0])
+
+/* Every case on a fresh fixture from make, parsed under name: each is refused with its message. */
+static void expect_errors(rbs_results *(*make)(void), const char *name, const subst_case *cases, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        expect_subst_error(make(), name, cases[i].from, cases[i].to, cases[i].expect);
+}
 
 /* A file written before coast-downs existed (no sweep.coastdown, no methods.*.coastdown, none of the
  * coast-down method fields) still reads: no branch, the fields NaN. The branch's own errors name it. */
@@ -390,11 +401,14 @@ static void test_coastdown_optional(void **state)
     }
     assert_int_equal(q->methods[RBS_METHOD_TRAD].n_speeds, 2);
     rbs_results_free(q);
-    expect_error("\"coastdown\": {\"speeds\"", "\"coastdown\": 7, \"x\": {\"speeds\"",
-                 "results.json: methods.traditional.coastdown: expected an object");
-    expect_error("\"coastdown\": true", "\"coastdown\": 1", "results.json: sweep.coastdown: expected true or false");
-    expect_error("\"hysteresis_width\": 36.625", "\"hysteresis_width\": \"wide\"",
-                 "results.json: methods.traditional.hysteresis_width: expected a number or null, found string");
+    static const subst_case cases[] = {
+        {"\"coastdown\": {\"speeds\"", "\"coastdown\": 7, \"x\": {\"speeds\"",
+         "results.json: methods.traditional.coastdown: expected an object"},
+        {"\"coastdown\": true", "\"coastdown\": 1", "results.json: sweep.coastdown: expected true or false"},
+        {"\"hysteresis_width\": 36.625", "\"hysteresis_width\": \"wide\"",
+         "results.json: methods.traditional.hysteresis_width: expected a number or null, found string"},
+    };
+    expect_errors(make_results, "results.json", cases, NCASES(cases));
 }
 
 static void test_mask_timings(void **state)
@@ -417,37 +431,35 @@ static void test_mask_timings(void **state)
     rbs_results_free(r);
 }
 
-/* The valid dump with one substitution is refused with a message containing expect. */
-static void expect_error(const char *from, const char *to, const char *expect)
-{
-    expect_subst_error(make_results(), "results.json", from, to, expect);
-}
+static const subst_case ERRORS[] = {
+    {"\"x1\": 0.033333333333333333", "\"x1\": \"big\"",
+     "results.json: methods.vp.speeds[0].amplitude.x1: expected a number or null, found string"},
+    {"\"tool_version\": \"0.1.0\",", "", "results.json: tool_version: missing (expected a string)"},
+    {"\"motion\": \"period-n\"", "\"motion\": \"wobbly\"", "methods.vp.speeds[1].motion: expected one of"},
+    {"\"revolutions\": 20", "\"revolutions\": 20.5", "sweep.revolutions: expected a whole number"},
+    {"\"revolutions\": 20", "\"revolutions\": -1", "sweep.revolutions: -1 out of range"},
+    {"\"start\": 90.0", "\"start\": null", "sweep.start: expected a number, found null"},
+    {"\"stand_in\": true", "\"stand_in\": 1", "variant.samples.stand_in: expected true or false"},
+    {"\"e_formula\": \"childs\"", "\"e_formula\": \"other\"", "variant.e_formula: expected \"childs\""},
+    {"\"bifurcation_speed_reason\"", "\"bifurcation_speed_reasons\"",
+     "methods.vp.events.bifurcation_speed_reason: missing"},
+    {"\"start_state\": [", "\"start_state\": [1, ", "methods.vp.speeds[0].start_state: expected 12 numbers, found 13"},
+    {"\"tool_version\"", "\"tool_version\" 3", "results.json:1:17: malformed JSON"},
+    {"{", "[", "results.json:"},
+    {"\"kernel\": \"cubic\"", "\"kernel\": \"a-kernel-name-that-is-far-too-long\"",
+     "variant.samples.kernel: string too long"},
+    {"\"data\": [[", "\"data\": [[1, ", "histories[0].data[0]: expected 8 numbers, found 9"},
+    {"\"methods\": {", "\"methods\": {\"zz\": 1}, \"methods_old\": {", "methods: neither"},
+    {"\"linear_critical_speed\": null", "\"linear_critical_speeds\": null",
+     "results.json: methods.vp.linear_critical_speed: missing (expected a number or null)"},
+    {"\"linear_critical_speed\": 131.25", "\"linear_critical_speed\": true",
+     "results.json: methods.traditional.linear_critical_speed: expected a number or null, found boolean"},
+};
 
 static void test_errors(void **state)
 {
     (void)state;
-    expect_error("\"x1\": 0.033333333333333333", "\"x1\": \"big\"",
-                 "results.json: methods.vp.speeds[0].amplitude.x1: expected a number or null, found string");
-    expect_error("\"tool_version\": \"0.1.0\",", "", "results.json: tool_version: missing (expected a string)");
-    expect_error("\"motion\": \"period-n\"", "\"motion\": \"wobbly\"", "methods.vp.speeds[1].motion: expected one of");
-    expect_error("\"revolutions\": 20", "\"revolutions\": 20.5", "sweep.revolutions: expected a whole number");
-    expect_error("\"revolutions\": 20", "\"revolutions\": -1", "sweep.revolutions: -1 out of range");
-    expect_error("\"start\": 90.0", "\"start\": null", "sweep.start: expected a number, found null");
-    expect_error("\"stand_in\": true", "\"stand_in\": 1", "variant.samples.stand_in: expected true or false");
-    expect_error("\"e_formula\": \"childs\"", "\"e_formula\": \"other\"", "variant.e_formula: expected \"childs\"");
-    expect_error("\"bifurcation_speed_reason\"", "\"bifurcation_speed_reasons\"",
-                 "methods.vp.events.bifurcation_speed_reason: missing");
-    expect_error("\"start_state\": [", "\"start_state\": [1, ", "methods.vp.speeds[0].start_state: expected 12 numbers, found 13");
-    expect_error("\"tool_version\"", "\"tool_version\" 3", "results.json:1:17: malformed JSON");
-    expect_error("{", "[", "results.json:");
-    expect_error("\"kernel\": \"cubic\"", "\"kernel\": \"a-kernel-name-that-is-far-too-long\"",
-                 "variant.samples.kernel: string too long");
-    expect_error("\"data\": [[", "\"data\": [[1, ", "histories[0].data[0]: expected 8 numbers, found 9");
-    expect_error("\"methods\": {", "\"methods\": {\"zz\": 1}, \"methods_old\": {", "methods: neither");
-    expect_error("\"linear_critical_speed\": null", "\"linear_critical_speeds\": null",
-                 "results.json: methods.vp.linear_critical_speed: missing (expected a number or null)");
-    expect_error("\"linear_critical_speed\": 131.25", "\"linear_critical_speed\": true",
-                 "results.json: methods.traditional.linear_critical_speed: expected a number or null, found boolean");
+    expect_errors(make_results, "results.json", ERRORS, NCASES(ERRORS));
 }
 
 static void test_bad_inputs(void **state)
@@ -756,28 +768,27 @@ static void test_criteria_roundtrip(void **state)
     rbs_results_free(r);
 }
 
-static void expect_verdict_error(const char *from, const char *to, const char *expect)
-{
-    expect_subst_error(make_verdict_results(), "results.json", from, to, expect);
-}
+static const subst_case VERDICT_ERRORS[] = {
+    {"\"source\": \"linear\"", "\"source\": \"guess\"",
+     "results.json: methods.vp.criteria.criticals[0].source: unknown value \"guess\" (allowed: linear nonlinear)"},
+    {"\"outside_sweep\"", "\"beyond\"", "methods.vp.criteria.criticals[0].half_power_bound[1]: unknown value"},
+    {"\"bifurcation_bound\": \"lower\"", "\"bifurcation_bound\": \"upper\"",
+     "methods.vp.criteria.nonlinear.bifurcation_bound: unknown value \"upper\""},
+    {"\"af_critically_damped\": 2.5", "\"af_critically_damped\": \"x\"",
+     "results.json: criteria.af_critically_damped: expected a number"},
+    {"\"verdict\": \"pass\"", "\"verdict\": \"fail\"", "methods.vp.criteria.verdict: contradicts"},
+    {"\"failed\": [\"seal_amplitude\"", "\"failed\": [\"leaks\"",
+     "methods.traditional.criteria.failed[0]: unknown value \"leaks\""},
+    {"\"vp\": \"pass\"", "\"vp\": \"fail\"", "verdict.vp: does not match the method's criteria"},
+    {"\"trip_speed\": 320.5", "\"trip\": 1",
+     "methods.vp.criteria.operating.trip_speed: missing"},
+    {"\"seal_pass\": true", "\"seal_pass\": 1", "methods.vp.criteria.amplitude.seal_pass: expected true or false"},
+};
 
 static void test_criteria_errors(void **state)
 {
     (void)state;
-    expect_verdict_error("\"source\": \"linear\"", "\"source\": \"guess\"",
-                         "results.json: methods.vp.criteria.criticals[0].source: unknown value \"guess\" (allowed: linear nonlinear)");
-    expect_verdict_error("\"outside_sweep\"", "\"beyond\"", "methods.vp.criteria.criticals[0].half_power_bound[1]: unknown value");
-    expect_verdict_error("\"bifurcation_bound\": \"lower\"", "\"bifurcation_bound\": \"upper\"",
-                         "methods.vp.criteria.nonlinear.bifurcation_bound: unknown value \"upper\"");
-    expect_verdict_error("\"af_critically_damped\": 2.5", "\"af_critically_damped\": \"x\"",
-                         "results.json: criteria.af_critically_damped: expected a number");
-    expect_verdict_error("\"verdict\": \"pass\"", "\"verdict\": \"fail\"", "methods.vp.criteria.verdict: contradicts");
-    expect_verdict_error("\"failed\": [\"seal_amplitude\"", "\"failed\": [\"leaks\"",
-                         "methods.traditional.criteria.failed[0]: unknown value \"leaks\"");
-    expect_verdict_error("\"vp\": \"pass\"", "\"vp\": \"fail\"", "verdict.vp: does not match the method's criteria");
-    expect_verdict_error("\"trip_speed\": 320.5", "\"trip\": 1",
-                         "methods.vp.criteria.operating.trip_speed: missing");
-    expect_verdict_error("\"seal_pass\": true", "\"seal_pass\": 1", "methods.vp.criteria.amplitude.seal_pass: expected true or false");
+    expect_errors(make_verdict_results, "results.json", VERDICT_ERRORS, NCASES(VERDICT_ERRORS));
 }
 
 /* Without an operating range the criteria are null and the top-level verdict gives the reason. */
@@ -851,6 +862,13 @@ static void set_floquet(rbs_results *r)
     snprintf(G->hysteresis_reason, sizeof G->hysteresis_reason, "no loss of synchronous stability");
 }
 
+static rbs_results *make_floquet_results(void)
+{
+    rbs_results *r = make_results();
+    set_floquet(r);
+    return r;
+}
+
 static void test_floquet_roundtrip(void **state)
 {
     (void)state;
@@ -921,68 +939,68 @@ static void test_floquet_roundtrip(void **state)
     rbs_results_free(r);
 }
 
-/* Mistyped Floquet values are errors naming their path. */
-static void floquet_bad(const char *from, const char *to, const char *want)
-{
-    rbs_results *r = make_results();
-    set_floquet(r);
-    expect_subst_error(r, "f.json", from, to, want);
-}
+static const subst_case FLOQUET_ERRORS[] = {
+    {"\"type\": \"neimark-sacker\"", "\"type\": \"hopf\"",
+     "methods.vp.synchronous_stability_loss.type: expected one of none, neimark-sacker, period-doubling, fold"},
+    {"\"criticality\": \"supercritical\"", "\"criticality\": 2",
+     "methods.vp.synchronous_stability_loss.criticality: expected a string"},
+    {"\"direction\": \"regain\"", "\"direction\": \"up\"",
+     "synchronous_stability_loss.crossings[1].direction: expected \"loss\" or \"regain\""},
+    {"\"status\": \"failed\"", "\"status\": \"maybe\"", "methods.vp.speeds[1].floquet.status"},
+    {"\"newton_iterations\": 3,", "\"newton_iterations\": -3,",
+     "methods.vp.speeds[0].floquet.newton_iterations: -3 out of range"},
+    {"\"multipliers_re\": [", "\"multipliers_re\": [1.5, ",
+     "methods.vp.speeds[0].floquet.multipliers_re: expected 12 numbers, found 13"},
+    {"\"speed_reason\": \"max |mu| stays below 1\",", "",
+     "methods.traditional.synchronous_stability_loss.speed_reason: missing"},
+};
 
 static void test_floquet_errors(void **state)
 {
     (void)state;
-    floquet_bad("\"type\": \"neimark-sacker\"", "\"type\": \"hopf\"",
-                "methods.vp.synchronous_stability_loss.type: expected one of none, neimark-sacker, period-doubling, fold");
-    floquet_bad("\"criticality\": \"supercritical\"", "\"criticality\": 2",
-                "methods.vp.synchronous_stability_loss.criticality: expected a string");
-    floquet_bad("\"direction\": \"regain\"", "\"direction\": \"up\"",
-                "synchronous_stability_loss.crossings[1].direction: expected \"loss\" or \"regain\"");
-    floquet_bad("\"status\": \"failed\"", "\"status\": \"maybe\"", "methods.vp.speeds[1].floquet.status");
-    floquet_bad("\"newton_iterations\": 3,", "\"newton_iterations\": -3,",
-                "methods.vp.speeds[0].floquet.newton_iterations: -3 out of range");
-    floquet_bad("\"multipliers_re\": [", "\"multipliers_re\": [1.5, ",
-                "methods.vp.speeds[0].floquet.multipliers_re: expected 12 numbers, found 13");
-    floquet_bad("\"speed_reason\": \"max |mu| stays below 1\",", "",
-                "methods.traditional.synchronous_stability_loss.speed_reason: missing");
+    expect_errors(make_floquet_results, "f.json", FLOQUET_ERRORS, NCASES(FLOQUET_ERRORS));
 }
 
 /* ---- values checked on reading: events and speeds inside the sweep (90 .. 160 rad/s), amplitudes >= 0 ---- */
+static const subst_case VALUE_ERRORS[] = {
+    {"\"critical_speed\": 131.0", "\"critical_speed\": -500",
+     "results.json: methods.vp.events.critical_speed: -500 rad/s is outside the sweep 90 .. 160 rad/s"},
+    {"\"critical_speed\": 131.0", "\"critical_speed\": 1e300",
+     "results.json: methods.vp.events.critical_speed: 1e+300 rad/s is outside the sweep 90 .. 160 rad/s"},
+    {"\"critical_speed\": 130.0", "\"critical_speed\": 160.5",
+     "results.json: methods.traditional.events.critical_speed: 160.5 rad/s is outside the sweep"},
+    {"\"linear_critical_speed\": 131.25", "\"linear_critical_speed\": 1000",
+     "results.json: methods.traditional.linear_critical_speed: 1000 rad/s is outside the sweep 90 .. 160 rad/s"},
+    {"\"coastdown_return_speed\": 123.375", "\"coastdown_return_speed\": 80",
+     "methods.traditional.coastdown_return_speed: 80 rad/s is outside the sweep 90 .. 160 rad/s"},
+    {"\"coastdown_lowest_speed\": 160.0", "\"coastdown_lowest_speed\": 161.5",
+     "methods.traditional.coastdown_lowest_speed: 161.5 rad/s is outside the sweep"},
+    {"\"hysteresis_width\": 36.625", "\"hysteresis_width\": 70.5",
+     "methods.traditional.hysteresis_width: 70.5 rad/s: a width between two speeds of the sweep 90 .. 160 "
+     "rad/s is at most 70 rad/s"},
+    {"\"hysteresis_width\": 36.625", "\"hysteresis_width\": -1e300", "hysteresis_width: -1e+300 rad/s"},
+    {"\"speed\": 160.0", "\"speed\": 170.5",
+     "results.json: methods.vp.speeds[1].speed: 170.5 rad/s is outside the sweep 90 .. 160 rad/s"},
+    {"\"speed\": 160.0", "\"speed\": 90.0",
+     "results.json: methods.vp.speeds[1].speed: 90 rad/s after 90 rad/s: the speeds must ascend"},
+    {"\"speed\": 90.0", "\"speed\": -3", "methods.vp.speeds[0].speed: -3 rad/s is outside the sweep"},
+    {"\"amplitude\": {\"x1\": ", "\"amplitude\": {\"x1\": -1, \"x1_was\": ",
+     "results.json: methods.vp.speeds[0].amplitude.x1: -1: an amplitude must be >= 0"},
+    {"\"component_1x\": {\"y1\": 0.01", "\"component_1x\": {\"y1\": -0.01",
+     "methods.vp.speeds[0].component_1x.y1: -0.01: an amplitude must be >= 0"},
+    {"\"component_half\": {\"y1\": ", "\"component_half\": {\"y1\": -2, \"was\": ",
+     "methods.vp.speeds[0].component_half.y1: -2: an amplitude must be >= 0"},
+    {"\"spectrum_y1\": [0.", "\"spectrum_y1\": [-0.",
+     "methods.vp.speeds[0].spectrum_y1[0]: -0.1111"},
+    {"\"start\": 90.0", "\"start\": 170.0", "results.json: sweep: start 170, stop 160, step 70 rad/s: need "
+     "0 < start <= stop and step > 0"},
+    {"\"step\": 70.0", "\"step\": 0", "sweep: start 90, stop 160, step 0 rad/s"},
+};
+
 static void test_value_checks(void **state)
 {
     (void)state;
-    expect_error("\"critical_speed\": 131.0", "\"critical_speed\": -500",
-                 "results.json: methods.vp.events.critical_speed: -500 rad/s is outside the sweep 90 .. 160 rad/s");
-    expect_error("\"critical_speed\": 131.0", "\"critical_speed\": 1e300",
-                 "results.json: methods.vp.events.critical_speed: 1e+300 rad/s is outside the sweep 90 .. 160 rad/s");
-    expect_error("\"critical_speed\": 130.0", "\"critical_speed\": 160.5",
-                 "results.json: methods.traditional.events.critical_speed: 160.5 rad/s is outside the sweep");
-    expect_error("\"linear_critical_speed\": 131.25", "\"linear_critical_speed\": 1000",
-                 "results.json: methods.traditional.linear_critical_speed: 1000 rad/s is outside the sweep 90 .. 160 rad/s");
-    expect_error("\"coastdown_return_speed\": 123.375", "\"coastdown_return_speed\": 80",
-                 "methods.traditional.coastdown_return_speed: 80 rad/s is outside the sweep 90 .. 160 rad/s");
-    expect_error("\"coastdown_lowest_speed\": 160.0", "\"coastdown_lowest_speed\": 161.5",
-                 "methods.traditional.coastdown_lowest_speed: 161.5 rad/s is outside the sweep");
-    expect_error("\"hysteresis_width\": 36.625", "\"hysteresis_width\": 70.5",
-                 "methods.traditional.hysteresis_width: 70.5 rad/s: a width between two speeds of the sweep 90 .. 160 "
-                 "rad/s is at most 70 rad/s");
-    expect_error("\"hysteresis_width\": 36.625", "\"hysteresis_width\": -1e300", "hysteresis_width: -1e+300 rad/s");
-    expect_error("\"speed\": 160.0", "\"speed\": 170.5",
-                 "results.json: methods.vp.speeds[1].speed: 170.5 rad/s is outside the sweep 90 .. 160 rad/s");
-    expect_error("\"speed\": 160.0", "\"speed\": 90.0",
-                 "results.json: methods.vp.speeds[1].speed: 90 rad/s after 90 rad/s: the speeds must ascend");
-    expect_error("\"speed\": 90.0", "\"speed\": -3", "methods.vp.speeds[0].speed: -3 rad/s is outside the sweep");
-    expect_error("\"amplitude\": {\"x1\": ", "\"amplitude\": {\"x1\": -1, \"x1_was\": ",
-                 "results.json: methods.vp.speeds[0].amplitude.x1: -1: an amplitude must be >= 0");
-    expect_error("\"component_1x\": {\"y1\": 0.01", "\"component_1x\": {\"y1\": -0.01",
-                 "methods.vp.speeds[0].component_1x.y1: -0.01: an amplitude must be >= 0");
-    expect_error("\"component_half\": {\"y1\": ", "\"component_half\": {\"y1\": -2, \"was\": ",
-                 "methods.vp.speeds[0].component_half.y1: -2: an amplitude must be >= 0");
-    expect_error("\"spectrum_y1\": [0.", "\"spectrum_y1\": [-0.",
-                 "methods.vp.speeds[0].spectrum_y1[0]: -0.1111");
-    expect_error("\"start\": 90.0", "\"start\": 170.0", "results.json: sweep: start 170, stop 160, step 70 rad/s: need "
-                 "0 < start <= stop and step > 0");
-    expect_error("\"step\": 70.0", "\"step\": 0", "sweep: start 90, stop 160, step 0 rad/s");
+    expect_errors(make_results, "results.json", VALUE_ERRORS, NCASES(VALUE_ERRORS));
     /* null stays allowed for events and amplitudes (NaN): the fixture has both, and a value at either end
      * of the sweep is inside it */
     rbs_results *r = make_results();
