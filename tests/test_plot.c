@@ -491,35 +491,58 @@ static void test_errors_mapped(void **state)
     cairo_surface_destroy(s);
 }
 
+/* The fixture's first amplitude figure exported as an 85 mm PNG at dpi into a new temporary folder: a
+ * valid PNG of the width that makes. */
+typedef struct export_fx {
+    rbs_results *r;       /* the fixture's results (free with rbs_results_free) */
+    rbs_figure f[4];      /* its amplitude figures */
+    char dir[64];         /* the temporary folder (remove it when done) */
+    char path[256];       /* dir/a.png */
+} export_fx;
+
+static void export_png(export_fx *x, int dpi)
+{
+    rbs_error err;
+    x->r = NULL;
+    assert_int_equal(rbs_results_read(&x->r, FIXTURE, &err), RBS_OK);
+    size_t n = 0;
+    assert_int_equal(rbs_figures_expand(x->r, "amplitude", x->f, 4, &n, &err), RBS_OK);
+    snprintf(x->dir, sizeof x->dir, "/tmp/rbs_test_plot.XXXXXX");
+    assert_non_null(mkdtemp(x->dir));
+    snprintf(x->path, sizeof x->path, "%s/a.png", x->dir);
+    assert_int_equal(rbs_export_figure(x->r, &x->f[0], RBS_EXPORT_PNG, 85, dpi, x->path, &err), RBS_OK);
+    cairo_surface_t *s = cairo_image_surface_create_from_png(x->path);
+    assert_int_equal(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);
+    assert_int_equal(cairo_image_surface_get_width(s), (int)lround(85 / 25.4 * dpi));
+    cairo_surface_destroy(s);
+}
+
+/* The first len bytes of the file at path (the test fails when it is shorter than min). */
+static void read_head(const char *path, unsigned char *buf, size_t len, size_t min)
+{
+    FILE *fp = fopen(path, "rb");
+    assert_non_null(fp);
+    assert_true(fread(buf, 1, len, fp) >= min);
+    fclose(fp);
+}
+
 static void test_export(void **state)
 {
     (void)state;
-    rbs_results *r = NULL;
+    export_fx x;
+    export_png(&x, 200);
+    rbs_results *r = x.r;
+    rbs_figure *f = x.f;
+    char *dir = x.dir, *path = x.path;
     rbs_error err;
-    assert_int_equal(rbs_results_read(&r, FIXTURE, &err), RBS_OK);
-    rbs_figure f[4];
-    size_t n = 0;
-    assert_int_equal(rbs_figures_expand(r, "amplitude", f, 4, &n, &err), RBS_OK);
-    char dir[] = "/tmp/rbs_test_plot.XXXXXX";
-    assert_non_null(mkdtemp(dir));
-    char path[256];
-    snprintf(path, sizeof path, "%s/a.png", dir);
-    assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_PNG, 85, 200, path, &err), RBS_OK);
-    cairo_surface_t *s = cairo_image_surface_create_from_png(path);
-    assert_int_equal(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);
-    assert_int_equal(cairo_image_surface_get_width(s), (int)lround(85 / 25.4 * 200));
-    cairo_surface_destroy(s);
     unlink(path);
-    snprintf(path, sizeof path, "%s/a.svg", dir);
+    snprintf(path, sizeof x.path, "%s/a.svg", dir);
     assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_SVG, 170, 0, path, &err), RBS_OK);
-    FILE *fp = fopen(path, "r");
     char head[64] = "";
-    assert_non_null(fp);
-    assert_true(fread(head, 1, 63, fp) > 10);
-    fclose(fp);
+    read_head(path, (unsigned char *)head, 63, 11);
     assert_non_null(strstr(head, "<?xml"));
     unlink(path);
-    snprintf(path, sizeof path, "%s/no/such/a.pdf", dir);
+    snprintf(path, sizeof x.path, "%s/no/such/a.pdf", dir);
     assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_PDF, 170, 0, path, &err), RBS_EWRITE); /* a write failure (exit 1), from the one file helper */
     assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_PNG, 5, 200, path, &err), RBS_EINVAL);
     rmdir(dir);
@@ -621,22 +644,10 @@ static uint32_t be32(const unsigned char *p)
 static void test_png_resolution(void **state)
 {
     (void)state;
-    rbs_results *r = NULL;
-    rbs_error err;
-    assert_int_equal(rbs_results_read(&r, FIXTURE, &err), RBS_OK);
-    rbs_figure f[4];
-    size_t n = 0;
-    assert_int_equal(rbs_figures_expand(r, "amplitude", f, 4, &n, &err), RBS_OK);
-    char dir[] = "/tmp/rbs_test_phys.XXXXXX";
-    assert_non_null(mkdtemp(dir));
-    char path[256];
-    snprintf(path, sizeof path, "%s/a.png", dir);
-    assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_PNG, 85, 173, path, &err), RBS_OK);
-    FILE *fp = fopen(path, "rb");
-    assert_non_null(fp);
+    export_fx x;
+    export_png(&x, 173); /* still a valid PNG with the chunk inserted */
     unsigned char b[64];
-    assert_int_equal(fread(b, 1, sizeof b, fp), sizeof b);
-    fclose(fp);
+    read_head(x.path, b, sizeof b, sizeof b);
     assert_memory_equal(b + 12, "IHDR", 4);
     assert_int_equal(be32(b + 33), 9);
     assert_memory_equal(b + 37, "pHYs", 4);
@@ -645,11 +656,9 @@ static void test_png_resolution(void **state)
     assert_int_equal(be32(b + 45), ppm);
     assert_int_equal(b[49], 1);
     assert_int_equal(be32(b + 50), (uint32_t)crc32(0L, b + 37, 13));
-    cairo_surface_t *s = cairo_image_surface_create_from_png(path); /* still a valid PNG */
-    assert_int_equal(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);
-    cairo_surface_destroy(s);
-    unlink(path);
-    rmdir(dir);
+    unlink(x.path);
+    rmdir(x.dir);
+    rbs_error err;
     unsigned char *junk = malloc(40);
     assert_non_null(junk);
     memset(junk, 0x5a, 40);
@@ -657,7 +666,7 @@ static void test_png_resolution(void **state)
     assert_int_equal(rbs_export_png_set_dpi(&junk, &jn, 150, &err), RBS_EINVAL);
     assert_int_equal(jn, 40);
     free(junk);
-    rbs_results_free(r);
+    rbs_results_free(x.r);
 }
 
 /* δ = 0 crossings: every mode that changes sign between two speeds is found, at the linearly
