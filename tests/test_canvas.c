@@ -31,6 +31,7 @@
 #include <unistd.h>
 
 #include "rbs/canvas.h"
+#include "rbs/file.h"
 #include "testutil.h"
 
 #define W 360.0 /* scene size [pt]: 500 x 400 px at 100 dpi */
@@ -201,34 +202,55 @@ static HPDF_Doc pdf_doc(void)
     return pdf;
 }
 
+/* A document with one page of w x h pt and its canvas font cache. */
+typedef struct pdf_fx {
+    HPDF_Doc pdf;
+    HPDF_Page page;
+    rbs_canvas_fonts *f;
+} pdf_fx;
+
+static void pdf_open(pdf_fx *x, double w, double h)
+{
+    x->pdf = pdf_doc();
+    x->page = HPDF_AddPage(x->pdf);
+    assert_non_null(x->page);
+    HPDF_Page_SetWidth(x->page, (HPDF_REAL)w);
+    HPDF_Page_SetHeight(x->page, (HPDF_REAL)h);
+    x->f = NULL;
+    rbs_error e;
+    assert_int_equal(rbs_canvas_fonts_new(x->pdf, &x->f, &e), RBS_OK);
+}
+
+/* The document's bytes (caller frees; *n of them); the document and its fonts released. */
+static unsigned char *pdf_close(pdf_fx *x, size_t *n)
+{
+    assert_int_equal(HPDF_SaveToStream(x->pdf), HPDF_OK);
+    HPDF_UINT32 sz = HPDF_GetStreamSize(x->pdf);
+    unsigned char *buf = malloc(sz);
+    assert_non_null(buf);
+    HPDF_UINT32 got = sz;
+    assert_int_equal(HPDF_ReadFromStream(x->pdf, buf, &got), HPDF_OK);
+    assert_int_equal(got, sz);
+    HPDF_Free(x->pdf);
+    rbs_canvas_fonts_free(x->f);
+    *n = sz;
+    return buf;
+}
+
 /* the scene in a PDF page; returns the bytes (caller frees) */
 static unsigned char *draw_pdf(size_t *n)
 {
-    HPDF_Doc pdf = pdf_doc();
-    HPDF_Page page = HPDF_AddPage(pdf);
-    HPDF_Page_SetWidth(page, (HPDF_REAL)PW);
-    HPDF_Page_SetHeight(page, (HPDF_REAL)PH);
-    rbs_canvas_fonts *f = NULL;
+    pdf_fx x;
+    pdf_open(&x, PW, PH);
     rbs_canvas *c = NULL;
     rbs_error e;
-    assert_int_equal(rbs_canvas_fonts_new(pdf, &f, &e), RBS_OK);
-    if (rbs_canvas_new_hpdf(pdf, page, f, OFFX, OFFB, W, H, &c, &e) != RBS_OK)
+    if (rbs_canvas_new_hpdf(x.pdf, x.page, x.f, OFFX, OFFB, W, H, &c, &e) != RBS_OK)
         fail_msg("hpdf back-end: %s", e.msg);
     scene(c);
     if (rbs_canvas_status(c, &e) != RBS_OK)
         fail_msg("hpdf back-end: %s", e.msg);
     rbs_canvas_free(c);
-    assert_int_equal(HPDF_SaveToStream(pdf), HPDF_OK);
-    HPDF_UINT32 sz = HPDF_GetStreamSize(pdf);
-    unsigned char *buf = malloc(sz);
-    assert_non_null(buf);
-    HPDF_UINT32 got = sz;
-    assert_int_equal(HPDF_ReadFromStream(pdf, buf, &got), HPDF_OK);
-    assert_int_equal(got, sz);
-    HPDF_Free(pdf);
-    rbs_canvas_fonts_free(f);
-    *n = sz;
-    return buf;
+    return pdf_close(&x, n);
 }
 
 static void write_file(const char *path, const unsigned char *b, size_t n)
@@ -553,17 +575,25 @@ static void test_cairo_identical(void **state)
     cairo_stroke(ca);
     cairo_arc(ca, 60, 40, 17.3, 0.3, 2.9);
     cairo_fill(ca);
-    PangoContext *ctx = pango_font_map_create_context(pango_cairo_font_map_get_default());
-    cairo_font_options_t *fo = cairo_font_options_create();
-    cairo_font_options_set_hint_metrics(fo, CAIRO_HINT_METRICS_OFF);
-    cairo_font_options_set_hint_style(fo, CAIRO_HINT_STYLE_NONE);
-    cairo_font_options_set_antialias(fo, CAIRO_ANTIALIAS_GRAY);
-    pango_cairo_context_set_font_options(ctx, fo);
-    cairo_font_options_destroy(fo);
-    pango_cairo_context_set_resolution(ctx, 72.0);
-    pango_context_set_round_glyph_positions(ctx, FALSE);
+    /* the text: a plain pango layout in a context with the settings the canvas documents (72 dpi, no
+     * hinting of metrics or outlines, grey antialiasing, unrounded glyph positions), checked one by one on
+     * the canvas's own context */
+    cairo_scale(cb, 1.37, 1.37);
+    rbs_canvas *c = NULL;
+    rbs_error e;
+    assert_int_equal(rbs_canvas_new_cairo(cb, &c, &e), RBS_OK);
+    PangoLayout *probe = rbs_canvas_layout(c, "DejaVu Sans", 9.5, "x");
+    assert_non_null(probe);
+    PangoContext *ctx = pango_layout_get_context(probe);
+    const cairo_font_options_t *fo = pango_cairo_context_get_font_options(ctx);
+    assert_non_null(fo);
+    assert_int_equal(cairo_font_options_get_hint_metrics(fo), CAIRO_HINT_METRICS_OFF);
+    assert_int_equal(cairo_font_options_get_hint_style(fo), CAIRO_HINT_STYLE_NONE);
+    assert_int_equal(cairo_font_options_get_antialias(fo), CAIRO_ANTIALIAS_GRAY);
+    assert_true(pango_cairo_context_get_resolution(ctx) == 72.0);
+    assert_false(pango_context_get_round_glyph_positions(ctx));
     PangoLayout *l = pango_layout_new(ctx);
-    g_object_unref(ctx);
+    g_object_unref(probe);
     PangoFontDescription *fd = pango_font_description_from_string("DejaVu Sans");
     pango_font_description_set_size(fd, (gint)lround(9.5 * PANGO_SCALE));
     pango_layout_set_font_description(l, fd);
@@ -573,10 +603,6 @@ static void test_cairo_identical(void **state)
     pango_cairo_show_layout(ca, l);
     g_object_unref(l);
     /* through the canvas */
-    cairo_scale(cb, 1.37, 1.37);
-    rbs_canvas *c = NULL;
-    rbs_error e;
-    assert_int_equal(rbs_canvas_new_cairo(cb, &c, &e), RBS_OK);
     rbs_canvas_set_rgba(c, 0.2, 0.4, 0.9, 0.6);
     rbs_canvas_set_line_width(c, 1.7);
     rbs_canvas_set_dash(c, d, 2, 1.1);
@@ -725,8 +751,7 @@ static void test_errors(void **state)
 static int setup(void **state)
 {
     (void)state;
-    snprintf(tmpdir, sizeof tmpdir, "/tmp/rbs-canvas-XXXXXX");
-    return mkdtemp(tmpdir) ? 0 : -1;
+    return test_scratch_new(tmpdir, sizeof tmpdir, "rbs-canvas");
 }
 
 static int teardown(void **state)
@@ -734,9 +759,7 @@ static int teardown(void **state)
     (void)state;
     if (getenv("RBS_KEEP_CANVAS"))
         return 0;
-    char cmd[128];
-    snprintf(cmd, sizeof cmd, "rm -rf %s", tmpdir);
-    return system(cmd) == 0 ? 0 : -1;
+    return rbs_file_remove_tree(tmpdir, NULL) == RBS_OK ? 0 : -1;
 }
 
 /* A canvas over a whole A3 page (842 x 1191 pt): a square near the far corner lands where it should
@@ -747,17 +770,13 @@ static void test_large_page_and_mask(void **state)
     (void)state;
     need_tools();
     const double PWA = 842, PHA = 1191;
-    HPDF_Doc pdf = pdf_doc();
-    HPDF_Page page = HPDF_AddPage(pdf);
-    HPDF_Page_SetWidth(page, (HPDF_REAL)PWA);
-    HPDF_Page_SetHeight(page, (HPDF_REAL)PHA);
-    rbs_canvas_fonts *f = NULL;
+    pdf_fx x;
+    pdf_open(&x, PWA, PHA);
     rbs_canvas *c = NULL;
     rbs_error e;
-    assert_int_equal(rbs_canvas_fonts_new(pdf, &f, &e), RBS_OK);
-    assert_int_equal(rbs_canvas_new_hpdf(pdf, page, f, 0, 0, 1400, PHA, &c, &e), RBS_EINVAL); /* too large */
+    assert_int_equal(rbs_canvas_new_hpdf(x.pdf, x.page, x.f, 0, 0, 1400, PHA, &c, &e), RBS_EINVAL); /* too large */
     assert_null(c);
-    assert_int_equal(rbs_canvas_new_hpdf(pdf, page, f, 0, 0, PWA, PHA, &c, &e), RBS_OK);
+    assert_int_equal(rbs_canvas_new_hpdf(x.pdf, x.page, x.f, 0, 0, PWA, PHA, &c, &e), RBS_OK);
     rbs_canvas_set_rgb(c, 0.9, 0.1, 0.1);
     rbs_canvas_rectangle(c, 781.5, 1127.25, 40, 40); /* y down: near the bottom right corner */
     rbs_canvas_fill(c);
@@ -768,13 +787,8 @@ static void test_large_page_and_mask(void **state)
     rbs_canvas_mask(c, NULL, 4, 2, 8, 0, 0, 1, 1);
     assert_int_equal(rbs_canvas_status(c, &e), RBS_ELIB); /* the bad mask is an error */
     rbs_canvas_free(c);
-    assert_int_equal(HPDF_SaveToStream(pdf), HPDF_OK);
-    HPDF_UINT32 sz = HPDF_GetStreamSize(pdf);
-    unsigned char *buf = malloc(sz);
-    assert_non_null(buf);
-    assert_int_equal(HPDF_ReadFromStream(pdf, buf, &sz), HPDF_OK);
-    HPDF_Free(pdf);
-    rbs_canvas_fonts_free(f);
+    size_t sz = 0;
+    unsigned char *buf = pdf_close(&x, &sz);
     char path[128], cmd[512], png[128];
     snprintf(path, sizeof path, "%s/a3.pdf", tmpdir);
     write_file(path, buf, sz);

@@ -26,8 +26,7 @@ static char g_dir[256]; /* the test's scratch folder (set up per test; not share
 static int setup(void **state)
 {
     (void)state;
-    snprintf(g_dir, sizeof g_dir, "/tmp/rbs-test-file-XXXXXX");
-    return mkdtemp(g_dir) ? 0 : -1;
+    return test_scratch_new(g_dir, sizeof g_dir, "rbs-test-file");
 }
 
 static int teardown(void **state)

@@ -101,6 +101,15 @@ static inline char *test_subst(const char *s, const char *from, const char *to)
     return t;
 }
 
+/* A new scratch folder "/tmp/<name>-XXXXXX" into dir (capacity n): 0, or -1 when it cannot be made (the
+ * return value of a cmocka set-up function). */
+static inline int test_scratch_new(char *dir, size_t n, const char *name)
+{
+    if (snprintf(dir, n, "/tmp/%s-XXXXXX", name) >= (int)n)
+        return -1;
+    return mkdtemp(dir) ? 0 : -1;
+}
+
 /* main() of a test file: TEST_MAIN(cmocka_unit_test(a), cmocka_unit_test(b), ...) runs them as one group;
  * TEST_MAIN_SETUP(setup, teardown, tests...) with group set-up and tear-down functions. */
 #define TEST_MAIN_SETUP(setup, teardown, ...)                                                              \
