@@ -45,90 +45,99 @@ ROWS='0,900,5.4315,0.0783,0.4238
 0.1,4300,5.2419,0.0607,0.4271
 0.3,4300,5.2531,0.0588,0.4119'
 
-bad_variant "unknown key" 5 'mass' 'allowed' <<'EOF'
+# variant_cases < TABLE: for each case of TABLE, a header line "== DESC | LINE | REGEX | ..." and the INI text
+# up to the next header, runs bad_variant DESC LINE REGEX... with that text
+variant_cases() {
+    local line hdr= body=$T/case.ini
+    : >"$body"
+    while IFS= read -r line; do
+        if [ "${line#== }" != "$line" ]; then
+            [ -z "$hdr" ] || variant_case "$hdr" <"$body"
+            hdr=${line#== }
+            : >"$body"
+        else
+            printf '%s\n' "$line" >>"$body"
+        fi
+    done
+    [ -z "$hdr" ] || variant_case "$hdr" <"$body"
+}
+variant_case() { # "DESC | LINE | REGEX | ...": the fields without their surrounding blanks
+    local -a a
+    local i
+    IFS='|' read -r -a a <<<"$1"
+    for i in "${!a[@]}"; do
+        a[i]=${a[i]#"${a[i]%%[![:space:]]*}"}
+        a[i]=${a[i]%"${a[i]##*[![:space:]]}"}
+    done
+    bad_variant "${a[@]}"
+}
+
+variant_cases <<'EOF'
+== unknown key | 5 | mass | allowed
 [rotor]
 m1 = 23.85
 mass = 3
-EOF
-bad_variant "unknown section" 4 '\[rotors\]' 'allowed' <<'EOF'
+== unknown section | 4 | \[rotors\] | allowed
 [rotors]
 m1 = 23.85
-EOF
-bad_variant "duplicate key" 6 'seal\.radius' 'line 4' <<'EOF'
+== duplicate key | 6 | seal\.radius | line 4
 [seal]
 radius = 0.1
 length = 0.01
 radius = 0.11
-EOF
-bad_variant "non-number" 4 'bearing\.viscosity' 'allowed 0 < x <= 10' <<'EOF'
+== non-number | 4 | bearing\.viscosity | allowed 0 < x <= 10
 [bearing]
 viscosity = thick
-EOF
-bad_variant "NaN" 4 'rotor\.k1' 'finite' 'allowed 0 < x' <<'EOF'
+== NaN | 4 | rotor\.k1 | finite | allowed 0 < x
 [rotor]
 k1 = nan
-EOF
-bad_variant "inf" 4 'seal\.pressure_drop' 'finite' <<'EOF'
+== inf | 4 | seal\.pressure_drop | finite
 [seal]
 pressure_drop = inf
-EOF
-bad_variant "out of range below" 5 'rotor\.m2' 'out of range' 'allowed 0 < x <= 100000' <<'EOF'
+== out of range below | 5 | rotor\.m2 | out of range | allowed 0 < x <= 100000
 [rotor]
 m1 = 23
 m2 = -7.13
-EOF
-bad_variant "out of range above" 4 'bearing\.clearance' 'allowed 0 < x <= 0\.01' <<'EOF'
+== out of range above | 4 | bearing\.clearance | allowed 0 < x <= 0\.01
 [bearing]
 clearance = 0.02385
-EOF
-bad_variant "transient >= revolutions" 5 'sweep\.transient' 'sweep\.revolutions' <<'EOF'
+== transient >= revolutions | 5 | sweep\.transient | sweep\.revolutions
 [sweep]
 revolutions = 200
 transient = 238
-EOF
-bad_variant "stop < start" 5 'sweep\.stop' 'sweep\.start' <<'EOF'
+== stop < start | 5 | sweep\.stop | sweep\.start
 [sweep]
 start = 617
 stop = 238.5
-EOF
-bad_variant "report speed outside the sweep" 6 'report\.speeds' '2385' <<'EOF'
+== report speed outside the sweep | 6 | report\.speeds | 2385
 [sweep]
 stop = 1500
 [report]
 speeds = 300, 2385
-EOF
-bad_variant "bad mode" 4 'sweep\.mode' 'continuation' <<'EOF'
+== bad mode | 4 | sweep\.mode | continuation
 [sweep]
 mode = run-up
-EOF
-bad_variant "bad kernel" 4 'vp\.kernel' 'thin-plate' <<'EOF'
+== bad kernel | 4 | vp\.kernel | thin-plate
 [vp]
 kernel = multiquadric
-EOF
-bad_variant "bad e_formula" 4 'seal\.e_formula' 'childs, paper' <<'EOF'
+== bad e_formula | 4 | seal\.e_formula | childs, paper
 [seal]
 e_formula = black
-EOF
-bad_variant "bad template" 4 'report\.template' 'design-review' <<'EOF'
+== bad template | 4 | report\.template | design-review
 [report]
 template = glossy
-EOF
-bad_variant "syntax error" 3 'syntax' <<'EOF'
+== syntax error | 3 | syntax
 [rotor
 m1 = 23
-EOF
-
-bad_variant "unknown speed unit" 4 'sweep\.stop' 'rps' 'allowed units: rad/s, rpm' <<'EOF'
+== unknown speed unit | 4 | sweep\.stop | rps | allowed units: rad/s, rpm
 [sweep]
 stop = 6000 rps
-EOF
-bad_variant "operating range out of order" 6 'operating\.rated_speed' 'operating\.max_speed' 'allowed min_speed <= rated_speed <= max_speed <= trip_speed' <<'EOF'
+== operating range out of order | 6 | operating\.rated_speed | operating\.max_speed | allowed min_speed <= rated_speed <= max_speed <= trip_speed
 [operating]
 min_speed = 4500 rpm
 rated_speed = 6100 rpm
 max_speed = 6000 rpm
-EOF
-bad_variant "operating range outside the sweep" 11 'operating\.trip_speed' 'outside the sweep' <<'EOF'
+== operating range outside the sweep | 11 | operating\.trip_speed | outside the sweep
 [sweep]
 stop = 650
 [report]
@@ -138,18 +147,15 @@ rated_speed = 5800 rpm
 min_speed = 4500 rpm
 max_speed = 6000 rpm
 trip_speed = 6300 rpm
-EOF
-bad_variant "kept window too short (revolutions 2, transient 1)" 4 'sweep\.revolutions' '20 <= x' <<'EOF'
+== kept window too short (revolutions 2, transient 1) | 4 | sweep\.revolutions | 20 <= x
 [sweep]
 revolutions = 2
 transient = 1
-EOF
-bad_variant "kept window too short (30 - 15)" 5 'keeps 15 revolutions' 'at least 20' '0\.4x' <<'EOF'
+== kept window too short (30 - 15) | 5 | keeps 15 revolutions | at least 20 | 0\.4x
 [sweep]
 revolutions = 30
 transient = 15
-EOF
-bad_variant "fixed separation margin without %" 4 'criteria\.separation_margin' '15 %' <<'EOF'
+== fixed separation margin without % | 4 | criteria\.separation_margin | 15 %
 [criteria]
 separation_margin = 15
 EOF
