@@ -42,17 +42,15 @@ void rbs_cli_sibling(const char *file, const char *name, char *out, size_t len);
  * usage is printed for an unknown option) and RBS_EXIT_USAGE. */
 int rbs_cli_option_error(const char *cmd, int c, const char *opt, void (*usage)(FILE *));
 
-/* RBS_EXIT_OK when exactly one argument (the VARIANT.ini) follows the options (first = optind), else the
- * message "CMD: exactly one VARIANT.ini expected", the usage on stderr and RBS_EXIT_USAGE. */
-int rbs_cli_one_variant(const char *cmd, int argc, int first, void (*usage)(FILE *));
-
-/* RBS_EXIT_OK when --speed was given (speed not NaN) and 0 < speed <= 1e5 rad/s, else the message and
- * RBS_EXIT_USAGE. */
-int rbs_cli_check_speed(const char *cmd, double speed);
-
-/* rbs_variant_load(v, path, err) after clearing err; on failure prints the error and returns its status. */
+/* The front of a command at one speed of one variant (coeffs, simulate), in this order: exactly one
+ * argument (the VARIANT.ini, argv[first]) after the options, else "CMD: exactly one VARIANT.ini expected"
+ * and the usage on stderr; --speed given (not NaN) and 0 < speed <= 1e5 rad/s; the command's own checks
+ * (check(ctx) returns an exit code after printing its message; NULL: none); then the variant loaded into
+ * v. Returns RBS_EXIT_OK with v loaded (release it with rbs_variant_release), else the exit code, the
+ * message printed. */
 struct rbs_variant;
-int rbs_cli_load_variant(struct rbs_variant *v, const char *path, rbs_error *err);
+int rbs_cli_speed_variant(const char *cmd, int argc, char **argv, int first, double speed, void (*usage)(FILE *),
+                          int (*check)(const void *ctx), const void *ctx, struct rbs_variant *v);
 
 /* Parse a finite double / positive whole number from an option argument; prints the error itself. */
 int rbs_cli_double(const char *opt, const char *s, double *out);

@@ -17,6 +17,21 @@ static void usage(FILE *f)
                "  --json         JSON on stdout instead of a table\n");
 }
 
+/* --ecc given and 0 <= EPS < 1 */
+static int check_ecc(const void *ctx)
+{
+    const double ecc = *(const double *)ctx;
+    if (isnan(ecc)) {
+        rbs_cli_errorf("coeffs: --ecc is required, allowed 0 <= EPS < 1");
+        return RBS_EXIT_USAGE;
+    }
+    if (!(ecc >= 0.0 && ecc < 1.0)) {
+        rbs_cli_errorf("coeffs: --ecc %g out of range, allowed 0 <= EPS < 1", ecc);
+        return RBS_EXIT_USAGE;
+    }
+    return RBS_EXIT_OK;
+}
+
 int rbs_cmd_coeffs(int argc, char **argv)
 {
     static const struct option lo[] = {{"speed", required_argument, 0, 's'}, {"ecc", required_argument, 0, 'e'},
@@ -35,22 +50,12 @@ int rbs_cmd_coeffs(int argc, char **argv)
         default: return rbs_cli_option_error("coeffs", c, argv[optind - 1], usage);
         }
     }
-    if (rbs_cli_one_variant("coeffs", argc, optind, usage) != RBS_EXIT_OK ||
-        rbs_cli_check_speed("coeffs", speed) != RBS_EXIT_OK)
-        return RBS_EXIT_USAGE;
-    if (isnan(ecc)) {
-        rbs_cli_errorf("coeffs: --ecc is required, allowed 0 <= EPS < 1");
-        return RBS_EXIT_USAGE;
-    }
-    if (!(ecc >= 0.0 && ecc < 1.0)) {
-        rbs_cli_errorf("coeffs: --ecc %g out of range, allowed 0 <= EPS < 1", ecc);
-        return RBS_EXIT_USAGE;
-    }
-    rbs_error err;
     rbs_variant v;
-    int st = rbs_cli_load_variant(&v, argv[optind], &err);
-    if (st != RBS_OK)
-        return rbs_cli_exit_code(st);
+    const int ex = rbs_cli_speed_variant("coeffs", argc, argv, optind, speed, usage, check_ecc, &ecc, &v);
+    if (ex != RBS_EXIT_OK)
+        return ex;
+    rbs_error err;
+    int st = RBS_OK;
     json_t *root = json_object();
     json_object_set_new(root, "speed", json_real(speed));
     json_object_set_new(root, "ecc", json_real(ecc));

@@ -26,6 +26,36 @@ static void usage(FILE *f)
                "  --no-early-exit  always discard the whole transient\n");
 }
 
+/* the options after parsing */
+typedef struct sim_args {
+    double speed, tol;         /* NAN: not given */
+    unsigned revs, trans;
+    int have_revs, have_trans, json, csv, method, early;
+} sim_args;
+
+/* the options' ranges and combinations (after --speed and the variant count) */
+static int check_args(const void *ctx)
+{
+    const sim_args *a = ctx;
+    if (!isnan(a->tol) && !(a->tol > 0.0 && a->tol <= 1e-3)) {
+        rbs_cli_errorf("simulate: --tolerance %g out of range, allowed 0 < TOL <= 1e-3", a->tol);
+        return RBS_EXIT_USAGE;
+    }
+    if (a->have_revs && (a->revs < 2 || a->revs > 100000)) {
+        rbs_cli_errorf("simulate: --revolutions %u out of range, allowed 2 .. 100000", a->revs);
+        return RBS_EXIT_USAGE;
+    }
+    if (a->method < 0) {
+        rbs_cli_errorf("simulate: --method is required (vp or traditional)");
+        return RBS_EXIT_USAGE;
+    }
+    if (a->json && a->csv) {
+        rbs_cli_errorf("simulate: --json and --csv exclude each other");
+        return RBS_EXIT_USAGE;
+    }
+    return RBS_EXIT_OK;
+}
+
 int rbs_cmd_simulate(int argc, char **argv)
 {
     static const struct option lo[] = {
@@ -34,61 +64,51 @@ int rbs_cmd_simulate(int argc, char **argv)
         {"tolerance", required_argument, 0, 'o'}, {"json", no_argument, 0, 'j'},
         {"csv", no_argument, 0, 'c'},             {"no-early-exit", no_argument, 0, 'E'},
         {"help", no_argument, 0, 'h'},            {0, 0, 0, 0}};
-    double speed = NAN, tol = NAN;
-    unsigned revs = 0, trans = 0;
-    int have_revs = 0, have_trans = 0, json = 0, csv = 0, method = -1, early = 1, c;
+    sim_args opt = {.speed = NAN, .tol = NAN, .method = -1, .early = 1};
+    int c;
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":h", lo, NULL)) != -1) {
         switch (c) {
-        case 's': if (!rbs_cli_double("--speed", optarg, &speed)) return RBS_EXIT_USAGE; break;
-        case 'o': if (!rbs_cli_double("--tolerance", optarg, &tol)) return RBS_EXIT_USAGE; break;
-        case 'r': if (!rbs_cli_uint("--revolutions", optarg, &revs)) return RBS_EXIT_USAGE; have_revs = 1; break;
-        case 't': if (!rbs_cli_uint("--transient", optarg, &trans)) return RBS_EXIT_USAGE; have_trans = 1; break;
+        case 's': if (!rbs_cli_double("--speed", optarg, &opt.speed)) return RBS_EXIT_USAGE; break;
+        case 'o': if (!rbs_cli_double("--tolerance", optarg, &opt.tol)) return RBS_EXIT_USAGE; break;
+        case 'r':
+            if (!rbs_cli_uint("--revolutions", optarg, &opt.revs)) return RBS_EXIT_USAGE;
+            opt.have_revs = 1;
+            break;
+        case 't':
+            if (!rbs_cli_uint("--transient", optarg, &opt.trans)) return RBS_EXIT_USAGE;
+            opt.have_trans = 1;
+            break;
         case 'm':
-            method = rbs_method_parse(optarg);
-            if (method < 0) {
+            opt.method = rbs_method_parse(optarg);
+            if (opt.method < 0) {
                 rbs_cli_errorf("simulate: --method \"%s\": allowed vp, traditional", optarg);
                 return RBS_EXIT_USAGE;
             }
             break;
-        case 'j': json = 1; break;
-        case 'c': csv = 1; break;
-        case 'E': early = 0; break;
+        case 'j': opt.json = 1; break;
+        case 'c': opt.csv = 1; break;
+        case 'E': opt.early = 0; break;
         case 'h': usage(stdout); return RBS_EXIT_OK;
         default: return rbs_cli_option_error("simulate", c, argv[optind - 1], usage);
         }
     }
-    if (rbs_cli_one_variant("simulate", argc, optind, usage) != RBS_EXIT_OK ||
-        rbs_cli_check_speed("simulate", speed) != RBS_EXIT_OK)
-        return RBS_EXIT_USAGE;
-    if (!isnan(tol) && !(tol > 0.0 && tol <= 1e-3)) {
-        rbs_cli_errorf("simulate: --tolerance %g out of range, allowed 0 < TOL <= 1e-3", tol);
-        return RBS_EXIT_USAGE;
-    }
-    if (have_revs && (revs < 2 || revs > 100000)) {
-        rbs_cli_errorf("simulate: --revolutions %u out of range, allowed 2 .. 100000", revs);
-        return RBS_EXIT_USAGE;
-    }
-    if (method < 0) {
-        rbs_cli_errorf("simulate: --method is required (vp or traditional)");
-        return RBS_EXIT_USAGE;
-    }
-    if (json && csv) {
-        rbs_cli_errorf("simulate: --json and --csv exclude each other");
-        return RBS_EXIT_USAGE;
-    }
-    rbs_error err;
     rbs_variant v;
-    int st = rbs_cli_load_variant(&v, argv[optind], &err);
-    if (st != RBS_OK)
-        return rbs_cli_exit_code(st);
+    const int ex = rbs_cli_speed_variant("simulate", argc, argv, optind, opt.speed, usage, check_args, &opt, &v);
+    if (ex != RBS_EXIT_OK)
+        return ex;
+    rbs_error err;
+    rbs_error_clear(&err);
+    const double speed = opt.speed;
+    const int method = opt.method, json = opt.json, csv = opt.csv;
+    int st;
     rbs_sim_opts o;
     rbs_sim_opts_default(&o);
-    o.revolutions = have_revs ? revs : v.sweep.revolutions;
-    o.transient = have_trans ? trans : v.sweep.transient;
-    o.tolerance = isnan(tol) ? v.sweep.tolerance : tol;
-    o.early_exit = early;
+    o.revolutions = opt.have_revs ? opt.revs : v.sweep.revolutions;
+    o.transient = opt.have_trans ? opt.trans : v.sweep.transient;
+    o.tolerance = isnan(opt.tol) ? v.sweep.tolerance : opt.tol;
+    o.early_exit = opt.early;
     if (csv) {
         o.history_spr = 64;
         o.history_revs = 0;

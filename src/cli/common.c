@@ -94,7 +94,7 @@ void rbs_cli_sibling(const char *file, const char *name, char *out, size_t len)
         snprintf(out, len, "%s", name);
 }
 
-int rbs_cli_one_variant(const char *cmd, int argc, int first, void (*usage)(FILE *))
+static int one_variant(const char *cmd, int argc, int first, void (*usage)(FILE *))
 {
     if (first == argc - 1)
         return RBS_EXIT_OK;
@@ -103,7 +103,7 @@ int rbs_cli_one_variant(const char *cmd, int argc, int first, void (*usage)(FILE
     return RBS_EXIT_USAGE;
 }
 
-int rbs_cli_check_speed(const char *cmd, double speed)
+static int check_speed(const char *cmd, double speed)
 {
     if (isnan(speed)) {
         rbs_cli_errorf("%s: --speed is required, allowed 0 < OMEGA <= 1e5 rad/s", cmd);
@@ -116,13 +116,22 @@ int rbs_cli_check_speed(const char *cmd, double speed)
     return RBS_EXIT_OK;
 }
 
-int rbs_cli_load_variant(struct rbs_variant *v, const char *path, rbs_error *err)
+int rbs_cli_speed_variant(const char *cmd, int argc, char **argv, int first, double speed, void (*usage)(FILE *),
+                          int (*check)(const void *ctx), const void *ctx, struct rbs_variant *v)
 {
-    rbs_error_clear(err);
-    const int st = rbs_variant_load(v, path, err);
+    int ex = one_variant(cmd, argc, first, usage);
+    if (ex == RBS_EXIT_OK)
+        ex = check_speed(cmd, speed);
+    if (ex == RBS_EXIT_OK && check)
+        ex = check(ctx);
+    if (ex != RBS_EXIT_OK)
+        return ex;
+    rbs_error err;
+    rbs_error_clear(&err);
+    const int st = rbs_variant_load(v, argv[first], &err);
     if (st != RBS_OK)
-        rbs_cli_error(err);
-    return st;
+        rbs_cli_error(&err);
+    return rbs_cli_exit_code(st);
 }
 
 int rbs_cli_option_error(const char *cmd, int c, const char *opt, void (*usage)(FILE *))

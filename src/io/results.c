@@ -641,7 +641,8 @@ static void put_floquet_event(builder *b, json_t *o, const rbs_method_result *m)
     json_t *e = chk(b, json_object());
     put_obj(b, e, F, FLOQ_EVENT, OF_ROWS(FLOQ_EVENT));
     const size_t nx = F->n_crossings < RBS_FLOQ_MAX_CROSSINGS ? F->n_crossings : RBS_FLOQ_MAX_CROSSINGS;
-    put(b, e, "crossings", obj_array(b, F->crossings, nx, sizeof F->crossings[0], FLOQ_CROSSING, OF_ROWS(FLOQ_CROSSING)));
+    put(b, e, "crossings",
+        obj_array(b, F->crossings, nx, sizeof F->crossings[0], FLOQ_CROSSING, OF_ROWS(FLOQ_CROSSING)));
     put(b, o, rbs_event_key(RBS_EV_SYNC_LOSS), e);
 }
 
@@ -2556,7 +2557,8 @@ static int read_criteria(rd *c, const json_t *o, rbs_results *r, rbs_criteria_re
         if (!x || !json_is_object(x))
             return failv(c, "an object (amplitude is evaluated)", x);
         if (!read_obj(c, x, a, AMPLITUDE, OF_ROWS(AMPLITUDE)) || !get_num(c, x, "required", &req, 0) ||
-            !get_bool(c, x, "seal_pass", &sp) || !get_bool(c, x, "bearing_pass", &bp) || !get_bool(c, x, "pass", &a->pass))
+            !get_bool(c, x, "seal_pass", &sp) || !get_bool(c, x, "bearing_pass", &bp) ||
+            !get_bool(c, x, "pass", &a->pass))
             return 0;
     } else if (!x || !json_is_null(x))
         return failv(c, "null (amplitude is not evaluated)", x);
