@@ -4,6 +4,7 @@
 #include "rbs/model.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -33,13 +34,13 @@ void rbs_model_release(rbs_model *m)
     }
 }
 
-/* "line 7" when the row's file line is known, else "row 7" (1-based). */
-static void row_name(const rbs_samples *s, size_t i, char *buf, size_t len)
+/* Sample i for a message: "line 7 (eps 0.3, rpm 900)" when its file line is known, else "row 7 (...)"
+ * (1-based). */
+static void sample_name(const rbs_samples *s, size_t i, char *buf, size_t len)
 {
-    if (s->line && s->line[i] > 0)
-        snprintf(buf, len, "line %ld", s->line[i]);
-    else
-        snprintf(buf, len, "row %zu", i + 1);
+    const int known = s->line && s->line[i] > 0;
+    snprintf(buf, len, "%s %ld (eps %.10g, rpm %.10g)", known ? "line" : "row", known ? s->line[i] : (long)(i + 1),
+             s->eps[i], s->rpm[i]);
 }
 
 int rbs_model_fit_surfaces(rbs_model *m, const rbs_samples *s, rbs_error *err)
@@ -57,15 +58,14 @@ int rbs_model_fit_surfaces(rbs_model *m, const rbs_samples *s, rbs_error *err)
         size_t a = 0, b = 0;
         const double sep = rbs_rbf_min_separation(s->n, s->eps, w, &a, &b);
         if (sep < RBS_RBF_MIN_SEPARATION) {
-            char ra[32], rb[32];
-            row_name(s, a, ra, sizeof ra);
-            row_name(s, b, rb, sizeof rb);
+            char ra[96], rb[96];
+            sample_name(s, a, ra, sizeof ra);
+            sample_name(s, b, rb, sizeof rb);
             st = rbs_error_set(err, RBS_EINVAL,
-                               "the samples on %s (eps %.10g, rpm %.10g) and %s (eps %.10g, rpm %.10g) are %.3g of the "
-                               "sample box's diagonal apart, closer than the %g allowed: the RBF system would be "
-                               "ill-conditioned and the surfaces would swing far outside the sampled values; merge "
-                               "or remove one of them",
-                               ra, s->eps[a], s->rpm[a], rb, s->eps[b], s->rpm[b], sep, RBS_RBF_MIN_SEPARATION);
+                               "the samples on %s and %s are %.3g of the sample box's diagonal apart, closer than "
+                               "the %g allowed: the RBF system would be ill-conditioned and the surfaces would swing "
+                               "far outside the sampled values; merge or remove one of them",
+                               ra, rb, sep, RBS_RBF_MIN_SEPARATION);
         }
     }
     for (int q = 0; q < 3 && st == RBS_OK; q++) {
@@ -77,15 +77,14 @@ int rbs_model_fit_surfaces(rbs_model *m, const rbs_samples *s, rbs_error *err)
         size_t bad = 0;
         st = rbs_rbf_loo_ex(m->vp[q], &m->loo_rms[q], &m->loo_max[q], &bad, err);
         if (st == RBS_ENUMERIC) {
-            char rb[32];
-            row_name(s, bad, rb, sizeof rb);
+            char rb[96];
+            sample_name(s, bad, rb, sizeof rb);
             st = rbs_error_set(err, RBS_EINVAL,
-                               "VP surface %s: the leave-one-out check failed: without the sample on %s (eps %g, "
-                               "rpm %g) the other %zu samples give a singular interpolation system (they lie on one "
-                               "line, or are too few for the %s tail); every sample must be dispensable: add samples "
-                               "off the line the others lie on",
-                               names[q], rb, s->eps[bad], s->rpm[bad], s->n - 1,
-                               m->kernel == RBS_RBF_QUINTIC ? "quadratic" : "linear");
+                               "VP surface %s: the leave-one-out check failed: without the sample on %s the other %zu "
+                               "samples give a singular interpolation system (they lie on one line, or are too few "
+                               "for the %s tail); every sample must be dispensable: add samples off the line the "
+                               "others lie on",
+                               names[q], rb, s->n - 1, m->kernel == RBS_RBF_QUINTIC ? "quadratic" : "linear");
         } else if (st != RBS_OK) {
             rbs_error_prefix(err, "VP surface %s", names[q]);
         }
@@ -139,14 +138,12 @@ int rbs_model_coeffs(const rbs_model *m, int method, double omega, double eps, r
 int rbs_samples_alloc(rbs_samples *s, size_t n, rbs_error *err)
 {
     memset(s, 0, sizeof *s);
-    double *blk = calloc(5 * (n ? n : 1), sizeof *blk);
-    long *line = calloc(n ? n : 1, sizeof *line);
-    if (!blk || !line) {
-        free(blk);
-        free(line);
+    const size_t m = n ? n : 1;
+    /* one block: the five columns, then the file lines (a long is no wider than a double) */
+    double *blk = m <= SIZE_MAX / (6 * sizeof(double)) ? calloc(6 * m, sizeof *blk) : NULL;
+    if (!blk)
         return rbs_error_set(err, RBS_ENOMEM, "out of memory for %zu samples", n);
-    }
-    s->line = line;
+    s->line = (long *)(void *)(blk + 5 * m);
     s->n = n;
     s->eps = blk;
     s->rpm = blk + n;
@@ -160,8 +157,7 @@ void rbs_samples_release(rbs_samples *s)
 {
     if (!s)
         return;
-    free(s->eps);
-    free(s->line);
+    free(s->eps); /* the one block of rbs_samples_alloc */
     memset(s, 0, sizeof *s);
 }
 
