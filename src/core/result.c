@@ -266,13 +266,26 @@ void rbs_results_free(rbs_results *r)
     free(r);
 }
 
-int rbs_results_alloc_method(rbs_results *r, int method, size_t n_speeds, rbs_error *err)
+/* The checks of the allocators: *m = the method's record, for n records of size sz (fn: the function's
+ * name, what: the records', for the messages). */
+static int method_for(rbs_results *r, int method, size_t n, size_t sz, const char *fn, const char *what,
+                      rbs_method_result **m, rbs_error *err)
 {
     if (!r || method < 0 || method >= RBS_NMETHODS)
-        return rbs_error_set(err, RBS_EINVAL, "rbs_results_alloc_method: bad argument");
-    if (n_speeds > SIZE_MAX / sizeof(rbs_speed_result) / 2)
-        return rbs_error_set(err, RBS_ENOMEM, "too many speeds (%zu)", n_speeds);
-    rbs_method_result *m = &r->methods[method];
+        return rbs_error_set(err, RBS_EINVAL, "%s: bad argument", fn);
+    if (n > SIZE_MAX / sz / 2)
+        return rbs_error_set(err, RBS_ENOMEM, "too many %s (%zu)", what, n);
+    *m = &r->methods[method];
+    return RBS_OK;
+}
+
+int rbs_results_alloc_method(rbs_results *r, int method, size_t n_speeds, rbs_error *err)
+{
+    rbs_method_result *m = NULL;
+    const int st =
+        method_for(r, method, n_speeds, sizeof(rbs_speed_result), "rbs_results_alloc_method", "speeds", &m, err);
+    if (st != RBS_OK)
+        return st;
     method_release(m);
     rbs_speed_result *sp = calloc(n_speeds ? n_speeds : 1, sizeof *sp);
     rbs_modes *md = calloc(n_speeds ? n_speeds : 1, sizeof *md);
@@ -299,11 +312,10 @@ int rbs_results_alloc_method(rbs_results *r, int method, size_t n_speeds, rbs_er
 
 int rbs_results_alloc_coast(rbs_results *r, int method, size_t n, rbs_error *err)
 {
-    if (!r || method < 0 || method >= RBS_NMETHODS)
-        return rbs_error_set(err, RBS_EINVAL, "rbs_results_alloc_coast: bad argument");
-    if (n > SIZE_MAX / sizeof(rbs_speed_result) / 2)
-        return rbs_error_set(err, RBS_ENOMEM, "too many speeds (%zu)", n);
-    rbs_method_result *m = &r->methods[method];
+    rbs_method_result *m = NULL;
+    const int st = method_for(r, method, n, sizeof(rbs_speed_result), "rbs_results_alloc_coast", "speeds", &m, err);
+    if (st != RBS_OK)
+        return st;
     coast_release(m);
     if (n == 0)
         return RBS_OK;
@@ -318,9 +330,10 @@ int rbs_results_alloc_coast(rbs_results *r, int method, size_t n, rbs_error *err
 
 int rbs_results_alloc_hist(rbs_results *r, int method, size_t n_hist, rbs_error *err)
 {
-    if (!r || method < 0 || method >= RBS_NMETHODS)
-        return rbs_error_set(err, RBS_EINVAL, "rbs_results_alloc_hist: bad argument");
-    rbs_method_result *m = &r->methods[method];
+    rbs_method_result *m = NULL;
+    const int st = method_for(r, method, n_hist, sizeof(rbs_history), "rbs_results_alloc_hist", "histories", &m, err);
+    if (st != RBS_OK)
+        return st;
     free_hist(m);
     if (n_hist == 0)
         return RBS_OK;
