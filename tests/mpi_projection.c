@@ -298,7 +298,7 @@ int main(int argc, char **argv)
                 }
             if (done)
                 service += (wallclock() - t0) / (double)done;
-            rbs_buf_free(&b);
+            rbs_buf_release(&b);
         }
         rbs_results_free(dst);
         free(its);

@@ -96,7 +96,7 @@ static void roundtrip(int mode)
         assert_int_equal(back.status, RBS_OK);
         assert_int_equal(back.fail_item, -1);
         assert_int_equal(back.m_rhs[1], 42);
-        rbs_buf_free(&b);
+        rbs_buf_release(&b);
     }
     /* slot by slot: every field and array equal, bit for bit */
     for (int m = 0; m < RBS_NMETHODS; m++)
@@ -210,7 +210,7 @@ static void test_job_roundtrip(void **st)
     b.data[0] ^= 1;
     assert_int_equal(rbs_mpi_unpack_job(b.data, b.len, &k, &err), RBS_EPARSE);
     assert_non_null(strstr(err.msg, "magic"));
-    rbs_buf_free(&b);
+    rbs_buf_release(&b);
 }
 
 /* Malformed batches: truncations, trailing bytes, an index out of range, another speed grid. */
@@ -254,7 +254,7 @@ static void test_batch_malformed(void **st)
     /* and the intact message still unpacks */
     assert_int_equal(rbs_mpi_unpack_batch(b.data, b.len, &back, got, fx.items, fx.n_items, NULL, &nb, &err), RBS_OK);
     assert_int_equal(nb, 2);
-    rbs_buf_free(&b);
+    rbs_buf_release(&b);
     /* a failure carries no slots but its message and item */
     memset(&info, 0, sizeof info);
     info.status = RBS_ENUMERIC;
@@ -266,7 +266,7 @@ static void test_batch_malformed(void **st)
     assert_int_equal(back.status, RBS_ENUMERIC);
     assert_int_equal(back.fail_item, 4);
     assert_string_equal(back.msg, info.msg);
-    rbs_buf_free(&b);
+    rbs_buf_release(&b);
     rbs_results_free(got);
     free_fixture(&fx);
 }
@@ -322,8 +322,8 @@ static void test_batch_coast_malformed(void **st)
         assert_int_not_equal(rbs_mpi_unpack_batch(b.data, n, &back, got, fx.items, fx.n_items, NULL, &nb, &err), RBS_OK);
     assert_int_equal(rbs_mpi_unpack_batch(b.data, b.len, &back, got, fx.items, fx.n_items, NULL, &nb, &err), RBS_OK);
     assert_int_equal(got->methods[fx.items[1].method].n_coast, keep);
-    rbs_buf_free(&b);
-    rbs_buf_free(&b0);
+    rbs_buf_release(&b);
+    rbs_buf_release(&b0);
     rbs_results_free(got);
     free_fixture(&fx);
 }

@@ -21,8 +21,7 @@
 #include "rbs/sweep.h"
 
 /* ---- growable byte buffer ---------------------------------------------------------------------- */
-#include "rbs/file.h" /* rbs_buf */
-void rbs_buf_free(rbs_buf *b);
+#include "rbs/file.h" /* rbs_buf: the messages are built in it (free with rbs_buf_release) */
 
 /* ---- a sweep job, sent by rank 0 to every worker --------------------------------------------------- */
 typedef struct rbs_mpi_job {

@@ -25,31 +25,7 @@ enum { MAGIC_JOB = 0x52425331u /* "RBS1" */, MAGIC_BATCH = 0x52425342u /* "RBSB"
 
 /* ---- writer ------------------------------------------------------------------------------------- */
 
-void rbs_buf_free(rbs_buf *b)
-{
-    free(b->data);
-    memset(b, 0, sizeof *b);
-}
-
-static void put(rbs_buf *b, const void *p, size_t n)
-{
-    if (b->failed)
-        return;
-    if (b->len + n > b->cap) {
-        size_t c = b->cap ? b->cap : 4096;
-        while (c < b->len + n)
-            c *= 2;
-        unsigned char *d = realloc(b->data, c);
-        if (!d) {
-            b->failed = 1;
-            return;
-        }
-        b->data = d;
-        b->cap = c;
-    }
-    memcpy(b->data + b->len, p, n);
-    b->len += n;
-}
+static void put(rbs_buf *b, const void *p, size_t n) { rbs_buf_append(b, p, n); }
 
 static void put_u32(rbs_buf *b, uint32_t v) { put(b, &v, sizeof v); }
 static void put_i32(rbs_buf *b, int32_t v) { put(b, &v, sizeof v); }
@@ -196,11 +172,11 @@ int rbs_mpi_model_fingerprint(const rbs_model *m, const rbs_sweep_opts *o, char 
             put_f64s(&b, in, 3);
         }
     if (b.failed) {
-        rbs_buf_free(&b);
+        rbs_buf_release(&b);
         return rbs_error_set(err, RBS_ENOMEM, "out of memory");
     }
     const int st = rbs_hash_buffer(b.data, b.len, hex, err);
-    rbs_buf_free(&b);
+    rbs_buf_release(&b);
     return st;
 }
 

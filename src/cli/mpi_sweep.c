@@ -258,7 +258,7 @@ static void worker_job(const unsigned char *msg, size_t len)
             fprintf(stderr, "rbsreport: rank %d: out of memory\n", g_rank);
             MPI_Abort(MPI_COMM_WORLD, 1);
         }
-        rbs_buf_free(&b);
+        rbs_buf_release(&b);
     }
     /* work loop: queue of dealt batches; results go with MPI_Isend while the next batch runs */
     enum { QCAP = PREFETCH + 2 };
@@ -385,7 +385,7 @@ static void worker_job(const unsigned char *msg, size_t len)
         MPI_Isend(out.data, (int)out.len, MPI_BYTE, 0, TAG_RESULT, MPI_COMM_WORLD, &req);
     }
     request_wait(&req);
-    rbs_buf_free(&out);
+    rbs_buf_release(&out);
     free(in);
     free(items);
     rbs_results_free(r);
@@ -729,7 +729,7 @@ int rbs_mpi_sweep_run(const char *ini, const rbs_model *m, const rbs_sweep_opts 
     }
     if (!items || !bi || !own || !c.w || !c.busy || !c.cpu || !c.scratch || !c.got ||
         rbs_mpi_pack_job(&jb, &j) != RBS_OK || jb.len > (size_t)INT_MAX) {
-        rbs_buf_free(&jb);
+        rbs_buf_release(&jb);
         free(items), free(bi), free(own), free(c.w), free(c.busy), free(c.cpu), free(c.scratch), free(c.got);
         return rbs_error_set(err, RBS_ENOMEM, "out of memory");
     }
@@ -739,7 +739,7 @@ int rbs_mpi_sweep_run(const char *ini, const rbs_model *m, const rbs_sweep_opts 
         c.total_speeds += items[i].count * (items[i].coastdown ? 2 : 1); /* a coast-down counts its whole grid */
     for (int w = 1; w < g_size; w++) /* the job, to every worker */
         send_bytes(&jb, w, TAG_JOB);
-    rbs_buf_free(&jb);
+    rbs_buf_release(&jb);
 
     /* rank 0's own batches, serving the workers between them and after each of its speeds */
     rbs_sweep_opts o0 = *o;

@@ -22,6 +22,7 @@
 #include <zlib.h>
 
 #include "rbs/export.h"
+#include "rbs/file.h"
 #include "rbs/plot.h"
 #include "rbs/results.h"
 
@@ -43,30 +44,12 @@ const char *rbs_export_format_ext(int fmt)
     return fmt == RBS_EXPORT_PDF ? "pdf" : fmt == RBS_EXPORT_SVG ? "svg" : "png";
 }
 
-typedef struct membuf {
-    unsigned char *p;
-    size_t n, cap;
-    int oom;
-} membuf;
-
+/* cairo's write callback into the growable byte buffer of rbs/file.h */
 static cairo_status_t mem_write(void *closure, const unsigned char *data, unsigned int length)
 {
-    membuf *b = closure;
-    if (b->n + length > b->cap) {
-        size_t nc = b->cap ? b->cap : 65536;
-        while (nc < b->n + length)
-            nc *= 2;
-        unsigned char *q = realloc(b->p, nc);
-        if (!q) {
-            b->oom = 1;
-            return CAIRO_STATUS_NO_MEMORY;
-        }
-        b->p = q;
-        b->cap = nc;
-    }
-    memcpy(b->p + b->n, data, length);
-    b->n += length;
-    return CAIRO_STATUS_SUCCESS;
+    rbs_buf *b = closure;
+    rbs_buf_append(b, data, length);
+    return b->failed ? CAIRO_STATUS_NO_MEMORY : CAIRO_STATUS_SUCCESS;
 }
 
 static void put_be32(unsigned char *p, unsigned long v)
@@ -137,7 +120,7 @@ int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double
         return rbs_error_set(err, RBS_EINVAL, "export: %g dpi outside 30 .. 2400", dpi);
     double wpt = width_mm / 25.4 * 72.0;
     double hpt = rbs_figure_height(r, f, wpt);
-    membuf mb = {0};
+    rbs_buf mb = {0};
     cairo_surface_t *s = NULL;
     double scale = 1.0;
     if (fmt == RBS_EXPORT_PDF) {
@@ -170,12 +153,12 @@ int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double
     if (st == RBS_OK)
         st = surface_status(s, f->id, err);
     cairo_surface_destroy(s);
-    if (st == RBS_OK && mb.oom)
+    if (st == RBS_OK && mb.failed)
         st = rbs_error_set(err, RBS_ENOMEM, "%s: out of memory", f->id);
     if (st == RBS_OK && fmt == RBS_EXPORT_PNG)
-        st = rbs_export_png_set_dpi(&mb.p, &mb.n, dpi, err);
+        st = rbs_export_png_set_dpi(&mb.data, &mb.len, dpi, err);
     if (st == RBS_OK)
-        st = rbs_results_write_atomic(path, mb.p, mb.n, err);
-    free(mb.p);
+        st = rbs_results_write_atomic(path, mb.data, mb.len, err);
+    rbs_buf_release(&mb);
     return st;
 }
