@@ -397,6 +397,21 @@ static int lock_path(const char *dir, char *lock, size_t n, rbs_error *err)
     return st;
 }
 
+/* flock(f) exclusive without waiting; on failure f is closed and the message names dir and what is locked
+ * ("the lock file PATH" or "the folder"). */
+static int flock_now(int f, const char *dir, const char *what, rbs_error *err)
+{
+    if (flock(f, LOCK_EX | LOCK_NB) == 0)
+        return RBS_OK;
+    const int e = errno;
+    close(f);
+    if (e == EWOULDBLOCK)
+        return rbs_error_set(err, RBS_EBUSY,
+                             "%s: another rbsreport is writing this folder (%s is locked); run again when it has finished",
+                             dir, what);
+    return rbs_error_set(err, RBS_EWRITE, "%s: cannot lock %s: %s", dir, what, strerror(e));
+}
+
 int rbs_file_lock(const char *dir, int *fd, rbs_error *err)
 {
     *fd = -1;
@@ -411,16 +426,10 @@ int rbs_file_lock(const char *dir, int *fd, rbs_error *err)
         if (f < 0)
             return rbs_error_set(err, RBS_EINVAL, "%s: cannot write in the folder of %s: %s", dir, lock,
                                  strerror(errno));
-        if (flock(f, LOCK_EX | LOCK_NB) != 0) {
-            int e = errno;
-            close(f);
-            if (e == EWOULDBLOCK)
-                return rbs_error_set(err, RBS_EBUSY,
-                                     "%s: another rbsreport is writing this folder (lock %s held); run again when "
-                                     "it has finished",
-                                     dir, lock);
-            return rbs_error_set(err, RBS_EWRITE, "%s: cannot lock %s: %s", dir, lock, strerror(e));
-        }
+        char what[sizeof lock + 16];
+        snprintf(what, sizeof what, "the lock file %s", lock);
+        if ((st = flock_now(f, dir, what, err)) != RBS_OK)
+            return st;
         struct stat a, b;
         if (fstat(f, &a) == 0 && stat(lock, &b) == 0 && a.st_dev == b.st_dev && a.st_ino == b.st_ino) {
             *fd = f;
@@ -447,16 +456,9 @@ int rbs_file_lock_folder(const char *dir, int *fd, rbs_error *err)
     int f = open(dir, O_RDONLY | O_DIRECTORY | O_CLOEXEC);
     if (f < 0)
         return rbs_error_set(err, RBS_EINVAL, "%s: cannot open the output folder: %s", dir, strerror(errno));
-    if (flock(f, LOCK_EX | LOCK_NB) != 0) {
-        int e = errno;
-        close(f);
-        if (e == EWOULDBLOCK)
-            return rbs_error_set(err, RBS_EBUSY,
-                                 "%s: another rbsreport is writing this folder (lock held); run again when it has "
-                                 "finished",
-                                 dir);
-        return rbs_error_set(err, RBS_EWRITE, "%s: cannot lock the folder: %s", dir, strerror(e));
-    }
+    const int st = flock_now(f, dir, "the folder", err);
+    if (st != RBS_OK)
+        return st;
     *fd = f;
     return RBS_OK;
 }
