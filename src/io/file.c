@@ -407,7 +407,8 @@ static int flock_now(int f, const char *dir, const char *what, rbs_error *err)
     close(f);
     if (e == EWOULDBLOCK)
         return rbs_error_set(err, RBS_EBUSY,
-                             "%s: another rbsreport is writing this folder (%s is locked); run again when it has finished",
+                             "%s: another rbsreport is writing this folder (%s is locked); run again when it "
+                             "has finished",
                              dir, what);
     return rbs_error_set(err, RBS_EWRITE, "%s: cannot lock %s: %s", dir, what, strerror(e));
 }
