@@ -17,6 +17,7 @@
 #include <cmocka.h>
 
 #include "testutil.h"
+#include "testvariant.h"
 
 #include "rbs/bearing.h"
 #include "rbs/model.h"
@@ -29,20 +30,7 @@ static uint64_t rng_state = 0x6131u;
 static double urand(void) { return test_uniform(&rng_state); }
 static double urange(double a, double b) { return a + (b - a) * urand(); }
 
-/* ---- the shipped variants ---- */
-static glob_t variants;
-static int setup_variants(void **st)
-{
-    (void)st;
-    return test_glob_variants(&variants);
-}
-static int teardown_variants(void **st)
-{
-    (void)st;
-    globfree(&variants);
-    return 0;
-}
-
+/* ---- the shipped variants: their paths are the group state (testvariant.h) ---- */
 static void load_variant(rbs_variant *v, const char *path)
 {
     rbs_error err;
@@ -95,54 +83,46 @@ static void random_state(const rbs_model *m, double W, double *y, double emax)
 }
 
 /* 1. rbs_rotor_rhs equals the equations of doc/method.md §3 (traditional; VP on the direct path). */
-static void test_rhs_vs_spec(void **st)
+static void rhs_vs_spec(rbs_rotor *r, const rbs_variant *var, int method, void *ctx)
 {
-    (void)st;
-    for (size_t v = 0; v < variants.gl_pathc; v++) {
-        rbs_variant var;
-        load_variant(&var, variants.gl_pathv[v]);
-        for (int method = 0; method < 2; method++) {
-            rbs_rotor *r = NULL;
-            assert_int_equal(rbs_rotor_new(&r, &var.model, method, NULL), RBS_OK);
-            const double speeds[] = {91.7, 613.7, 1237.1};
-            for (int k = 0; k < 3; k++) {
-                assert_int_equal(rbs_rotor_set_speed(r, speeds[k], 0, NULL), RBS_OK);
-                for (int q = 0; q < 20; q++) {
-                    double y[RBS_NSTATE], f[RBS_NSTATE], g[RBS_NSTATE];
-                    random_state(&var.model, speeds[k], y, 0.85);
-                    const double t = urange(0, 3.0);
-                    assert_int_equal(rbs_rotor_rhs(t, y, f, r), 0);
-                    spec_rhs(&var.model, method, speeds[k], t, y, 1, g);
-                    for (int i = 0; i < RBS_NSTATE; i++) {
-                        const double sc = fmax(fabs(g[i]), 1e-6 * speeds[k] * speeds[k] * var.model.bearing.clearance);
-                        if (!(fabs(f[i] - g[i]) <= 1e-12 * sc))
-                            fail_msg("%s %s speed %g: rhs[%d] = %.15g, doc/method.md equations %.15g", var.name,
-                                     rbs_method_name(method), speeds[k], i, f[i], g[i]);
-                    }
-                    /* unbalance off: the forcing term disappears */
-                    rbs_rotor_set_unbalance(r, 0);
-                    assert_int_equal(rbs_rotor_rhs(t, y, f, r), 0);
-                    spec_rhs(&var.model, method, speeds[k], t, y, 0, g);
-                    assert_true(fabs(f[6] - g[6]) <= 1e-12 * fmax(fabs(g[6]), 1.0));
-                    rbs_rotor_set_unbalance(r, 1);
-                }
+    (void)ctx;
+    const double speeds[] = {91.7, 613.7, 1237.1};
+    for (int k = 0; k < 3; k++) {
+        assert_int_equal(rbs_rotor_set_speed(r, speeds[k], 0, NULL), RBS_OK);
+        for (int q = 0; q < 20; q++) {
+            double y[RBS_NSTATE], f[RBS_NSTATE], g[RBS_NSTATE];
+            random_state(&var->model, speeds[k], y, 0.85);
+            const double t = urange(0, 3.0);
+            assert_int_equal(rbs_rotor_rhs(t, y, f, r), 0);
+            spec_rhs(&var->model, method, speeds[k], t, y, 1, g);
+            for (int i = 0; i < RBS_NSTATE; i++) {
+                const double sc = fmax(fabs(g[i]), 1e-6 * speeds[k] * speeds[k] * var->model.bearing.clearance);
+                if (!(fabs(f[i] - g[i]) <= 1e-12 * sc))
+                    fail_msg("%s %s speed %g: rhs[%d] = %.15g, doc/method.md equations %.15g", var->name,
+                             rbs_method_name(method), speeds[k], i, f[i], g[i]);
             }
-            /* contact: journal at ρ >= 1, disk at ε >= 1 */
-            double y[RBS_NSTATE] = {0}, f[RBS_NSTATE];
-            y[2] = 1.0000001 * var.model.bearing.clearance;
-            assert_int_equal(rbs_rotor_rhs(0.0, y, f, r), 1);
-            y[2] = 0;
-            y[5] = -var.model.bearing.clearance;
-            assert_int_equal(rbs_rotor_rhs(0.0, y, f, r), 1);
-            y[5] = 0;
-            y[0] = 0.6 * var.model.seal.clearance;
-            y[1] = -0.8 * var.model.seal.clearance;
-            assert_int_equal(rbs_rotor_rhs(0.0, y, f, r), 1);
-            rbs_rotor_free(r);
+            /* unbalance off: the forcing term disappears */
+            rbs_rotor_set_unbalance(r, 0);
+            assert_int_equal(rbs_rotor_rhs(t, y, f, r), 0);
+            spec_rhs(&var->model, method, speeds[k], t, y, 0, g);
+            assert_true(fabs(f[6] - g[6]) <= 1e-12 * fmax(fabs(g[6]), 1.0));
+            rbs_rotor_set_unbalance(r, 1);
         }
-        rbs_variant_release(&var);
     }
+    /* contact: journal at ρ >= 1, disk at ε >= 1 */
+    double y[RBS_NSTATE] = {0}, f[RBS_NSTATE];
+    y[2] = 1.0000001 * var->model.bearing.clearance;
+    assert_int_equal(rbs_rotor_rhs(0.0, y, f, r), 1);
+    y[2] = 0;
+    y[5] = -var->model.bearing.clearance;
+    assert_int_equal(rbs_rotor_rhs(0.0, y, f, r), 1);
+    y[5] = 0;
+    y[0] = 0.6 * var->model.seal.clearance;
+    y[1] = -0.8 * var->model.seal.clearance;
+    assert_int_equal(rbs_rotor_rhs(0.0, y, f, r), 1);
 }
+
+static void test_rhs_vs_spec(void **st) { test_each_rotor(*st, rhs_vs_spec, NULL); }
 
 /* static balance recomputed here: max |force| / total weight */
 static double own_residual(const rbs_model *m, int method, double W, const double *q)
@@ -173,47 +153,39 @@ static double own_residual(const rbs_model *m, int method, double W, const doubl
 }
 
 /* 2. Equilibrium on every shipped variant, several speeds, both methods. */
-static void test_equilibrium_variants(void **st)
+static void equilibrium_at_speeds(rbs_rotor *r, const rbs_variant *var, int method, void *ctx)
 {
-    (void)st;
-    for (size_t v = 0; v < variants.gl_pathc; v++) {
-        rbs_variant var;
-        load_variant(&var, variants.gl_pathv[v]);
-        for (int method = 0; method < 2; method++) {
-            rbs_rotor *r = NULL;
-            assert_int_equal(rbs_rotor_new(&r, &var.model, method, NULL), RBS_OK);
-            double worst = 0, worst_own = 0;
-            const double speeds[] = {90, 157.3, 250, 600, 1000, 1500};
-            for (int k = 0; k < 6; k++) {
-                for (int fast = 0; fast < 2; fast++) {
-                    rbs_error err;
-                    rbs_error_clear(&err);
-                    assert_int_equal(rbs_rotor_set_speed(r, speeds[k], fast, &err), RBS_OK);
-                    double y[RBS_NSTATE], res = -1;
-                    if (rbs_rotor_equilibrium(r, y, &res, &err) != RBS_OK)
-                        fail_msg("%s %s %g rad/s: %s", var.name, rbs_method_name(method), speeds[k], err.msg);
-                    const double own = own_residual(&var.model, method, speeds[k], y);
-                    if (!(res < 1e-10) || !(own < 1e-10))
-                        fail_msg("%s %s %g rad/s fast %d: residual %.3g (recomputed here %.3g) of the weight",
-                                 var.name, rbs_method_name(method), speeds[k], fast, res, own);
-                    worst = fmax(worst, res);
-                    worst_own = fmax(worst_own, own);
-                    const double C = var.model.seal.clearance, c = var.model.bearing.clearance;
-                    assert_true(hypot(y[0], y[1]) < C);
-                    assert_true(hypot(y[2], y[3]) < c && hypot(y[4], y[5]) < c);
-                    for (int i = 6; i < 12; i++)
-                        assert_true(y[i] == 0.0);
-                    /* (the journals need not hang below the centre: at high speed a strong seal's
-                     * cross-coupled force can carry more than the disk's weight) */
-                }
-            }
-            printf("rotor: %s %s equilibrium residual max %.3g (recomputed here %.3g) of the weight\n", var.name,
-                   rbs_method_name(method), worst, worst_own);
-            rbs_rotor_free(r);
+    (void)ctx;
+    double worst = 0, worst_own = 0;
+    const double speeds[] = {90, 157.3, 250, 600, 1000, 1500};
+    for (int k = 0; k < 6; k++) {
+        for (int fast = 0; fast < 2; fast++) {
+            rbs_error err;
+            rbs_error_clear(&err);
+            assert_int_equal(rbs_rotor_set_speed(r, speeds[k], fast, &err), RBS_OK);
+            double y[RBS_NSTATE], res = -1;
+            if (rbs_rotor_equilibrium(r, y, &res, &err) != RBS_OK)
+                fail_msg("%s %s %g rad/s: %s", var->name, rbs_method_name(method), speeds[k], err.msg);
+            const double own = own_residual(&var->model, method, speeds[k], y);
+            if (!(res < 1e-10) || !(own < 1e-10))
+                fail_msg("%s %s %g rad/s fast %d: residual %.3g (recomputed here %.3g) of the weight",
+                         var->name, rbs_method_name(method), speeds[k], fast, res, own);
+            worst = fmax(worst, res);
+            worst_own = fmax(worst_own, own);
+            const double C = var->model.seal.clearance, c = var->model.bearing.clearance;
+            assert_true(hypot(y[0], y[1]) < C);
+            assert_true(hypot(y[2], y[3]) < c && hypot(y[4], y[5]) < c);
+            for (int i = 6; i < 12; i++)
+                assert_true(y[i] == 0.0);
+            /* (the journals need not hang below the centre: at high speed a strong seal's
+             * cross-coupled force can carry more than the disk's weight) */
         }
-        rbs_variant_release(&var);
     }
+    printf("rotor: %s %s equilibrium residual max %.3g (recomputed here %.3g) of the weight\n", var->name,
+           rbs_method_name(method), worst, worst_own);
 }
+
+static void test_equilibrium_variants(void **st) { test_each_rotor(*st, equilibrium_at_speeds, NULL); }
 
 /* 3. Short-bearing static solution: with a negligible seal each journal sits at ε, ψ from its load line with
  *    tan ψ = π√(1−ε²)/(4ε) and W/sP = ε/(1−ε²)² √(16ε² + π²(1−ε²)). */
@@ -269,10 +241,10 @@ static void test_ocvirk_attitude(void **st)
 /* 4. VP: the per-speed 1-D table (fast = 1) vs direct RBF + Childs evaluation (fast = 0). */
 static void test_vp_table(void **st)
 {
-    (void)st;
-    for (size_t v = 0; v < variants.gl_pathc; v++) {
+    const glob_t *variants = *st;
+    for (size_t v = 0; v < variants->gl_pathc; v++) {
         rbs_variant var;
-        load_variant(&var, variants.gl_pathv[v]);
+        load_variant(&var, variants->gl_pathv[v]);
         rbs_rotor *fast = NULL, *direct = NULL;
         assert_int_equal(rbs_rotor_new(&fast, &var.model, RBS_METHOD_VP, NULL), RBS_OK);
         assert_int_equal(rbs_rotor_new(&direct, &var.model, RBS_METHOD_VP, NULL), RBS_OK);
@@ -351,9 +323,9 @@ static void test_vp_table(void **st)
 /* 5. Jacobian: the linear entries are known exactly; scales as doc/method.md §2. */
 static void test_jacobian_and_scales(void **st)
 {
-    (void)st;
+    const glob_t *variants = *st;
     rbs_variant var;
-    load_variant(&var, variants.gl_pathv[0]);
+    load_variant(&var, variants->gl_pathv[0]);
     rbs_rotor *r = NULL;
     assert_int_equal(rbs_rotor_new(&r, &var.model, RBS_METHOD_TRAD, NULL), RBS_OK);
     assert_int_equal(rbs_rotor_set_speed(r, 417.3, 1, NULL), RBS_OK);
@@ -452,9 +424,9 @@ static void test_capone_small_rho(void **st)
  * load moves the journals linearly in it (continuity with g > 0). */
 static void test_vertical_equilibrium(void **st)
 {
-    (void)st;
+    const glob_t *variants = *st;
     rbs_variant var;
-    load_variant(&var, variants.gl_pathv[0]);
+    load_variant(&var, variants->gl_pathv[0]);
     var.model.rotor.g = 0.0;
     const double C = var.model.seal.clearance, c = var.model.bearing.clearance;
     const rbs_rotor_params *p = &var.model.rotor;
@@ -515,7 +487,7 @@ static void test_vertical_equilibrium(void **st)
     rbs_variant_release(&var);
 }
 
-TEST_MAIN_SETUP(setup_variants, teardown_variants,
+TEST_MAIN_SETUP(test_setup_variants, test_teardown_variants,
           cmocka_unit_test(test_rhs_vs_spec),     cmocka_unit_test(test_equilibrium_variants),
           cmocka_unit_test(test_ocvirk_attitude), cmocka_unit_test(test_vp_table),
           cmocka_unit_test(test_jacobian_and_scales), cmocka_unit_test(test_capone_small_rho),
