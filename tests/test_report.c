@@ -22,7 +22,9 @@
 #include "rbs/sim.h"
 #include "rbs/template.h"
 
-#define FIXTURE "tests/data/results-small.json"
+#include "testresults.h"
+
+#define FIXTURE TEST_RESULTS_SMALL
 
 static void parse_ok(rbs_template *t, const char *text)
 {
@@ -112,14 +114,7 @@ static void test_template_lookup(void **state)
     assert_int_equal(rbs_template_resolve("../etc/passwd", path, sizeof path, &err), RBS_EINVAL);
 }
 
-static rbs_results *fixture(void)
-{
-    rbs_results *r = NULL;
-    rbs_error err;
-    if (rbs_results_read(&r, FIXTURE, &err) != RBS_OK)
-        fail_msg("%s", err.msg);
-    return r;
-}
+static rbs_results *fixture(void) { return test_read_results(FIXTURE); }
 
 static void build(const rbs_results *r, const char *tmpl, const rbs_report_extra *x, unsigned char **pdf, size_t *len,
                   rbs_report_info *info)

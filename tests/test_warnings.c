@@ -16,16 +16,11 @@
 #include "rbs/sim.h"
 #include "rbs/warnings.h"
 
-#define FIXTURE "tests/data/results-small.json"
+#include "testresults.h"
 
-static rbs_results *fixture(void)
-{
-    rbs_results *r = NULL;
-    rbs_error err;
-    if (rbs_results_read(&r, FIXTURE, &err) != RBS_OK)
-        fail_msg("%s", err.msg);
-    return r;
-}
+#define FIXTURE TEST_RESULTS_SMALL
+
+static rbs_results *fixture(void) { return test_read_results(FIXTURE); }
 
 /* The fixture made clean: no stand-in, no clamping, no contact, every Poincaré point the first one. */
 static void make_clean(rbs_results *r)
@@ -39,6 +34,13 @@ static void make_clean(rbs_results *r)
             for (size_t p = 1; p < s->n_poincare; p++)
                 memcpy(s->poincare + p * RBS_NPC, s->poincare, RBS_NPC * sizeof(double));
         }
+}
+
+static rbs_results *clean_fixture(void)
+{
+    rbs_results *r = fixture();
+    make_clean(r);
+    return r;
 }
 
 /* The first period-1 speed of the method with at least 2 Poincaré points (fails the test if none). */
@@ -88,8 +90,7 @@ static void test_warnings_kinds(void **state)
 static void test_warnings_unsettled(void **state)
 {
     (void)state;
-    rbs_results *r = fixture();
-    make_clean(r);
+    rbs_results *r = clean_fixture();
     char buf[8192];
     rbs_speed_result *s = period1(r, RBS_METHOD_VP);
     /* a spread of the disk's y1 above 1e-6 C is flagged with its size; x2, y2 (journal) are not read */
@@ -114,8 +115,7 @@ static void test_warnings_unsettled(void **state)
 static void test_warnings_long_list_and_truncation(void **state)
 {
     (void)state;
-    rbs_results *r = fixture();
-    make_clean(r);
+    rbs_results *r = clean_fixture();
     rbs_method_result *m = &r->methods[RBS_METHOD_TRAD];
     for (size_t i = 0; i < m->n_speeds; i++)
         m->speeds[i].outcome = RBS_OUTCOME_CONTACT;
@@ -166,8 +166,7 @@ static void fail_speeds(rbs_results *r, int method, size_t keep_ok, int outcome)
 static void test_warnings_conclusive_counts(void **state)
 {
     (void)state;
-    rbs_results *r = fixture();
-    make_clean(r);
+    rbs_results *r = clean_fixture();
     const size_t nv = r->methods[RBS_METHOD_VP].n_speeds, nt = r->methods[RBS_METHOD_TRAD].n_speeds;
     assert_true(nv >= 8 && nt >= 8);
     char buf[2048], want[256];
@@ -230,8 +229,7 @@ static void test_warnings_conclusive_counts(void **state)
 static void test_warnings_stiff(void **state)
 {
     (void)state;
-    rbs_results *r = fixture();
-    make_clean(r);
+    rbs_results *r = clean_fixture();
     rbs_method_result *m = &r->methods[RBS_METHOD_TRAD];
     assert_true(m->n_speeds >= 3);
     m->speeds[1].outcome = RBS_OUTCOME_STIFF;
