@@ -18,12 +18,13 @@ static void open_a4(rbs_pdfdoc *d, rbs_error *err)
 {
     assert_int_equal(rbs_pdfdoc_open(d, 1, err), RBS_OK);
     assert_non_null(d->mono);
-    d->page_w = 595.276;
-    d->page_h = 841.890;
-    d->margin_l = 56.693;
-    d->margin_t = 56.693;
-    d->bottom = 841.890 - 62.0;
-    d->text_w = 481.890;
+    /* A4 (210 x 297 mm), 20 mm margins left, right and top, 62 pt at the foot */
+    const double mm = 72.0 / 25.4;
+    d->page_w = 210 * mm;
+    d->page_h = 297 * mm;
+    d->margin_l = d->margin_t = 20 * mm;
+    d->bottom = d->page_h - 62.0;
+    d->text_w = d->page_w - 2 * d->margin_l;
 }
 
 static void test_epoch(void **state)
