@@ -52,97 +52,127 @@ static rbs_results *make(size_t n, int reversed)
     return r;
 }
 
+/* A comparison under test: current a and baseline b (freed with it), their comparison c, its text. */
+typedef struct pair {
+    rbs_results *a, *b;
+    rbs_compare c;
+    char *text;
+} pair;
+
+/* a and b are make(12, 0) unless given */
+static void pair_init(pair *p, rbs_results *a, rbs_results *b)
+{
+    memset(p, 0, sizeof *p);
+    p->a = a ? a : make(12, 0);
+    p->b = b ? b : make(12, 0);
+}
+
+/* a compared with b at max_shift (it must succeed; the previous comparison released): the regressions */
+static size_t pair_compare(pair *p, double max_shift)
+{
+    rbs_compare_release(&p->c);
+    rbs_error err;
+    assert_int_equal(rbs_compare_results(p->a, p->b, max_shift, &p->c, &err), RBS_OK);
+    return p->c.n_regressions;
+}
+
+/* compare's table of the comparison, the files named cur and base */
+static const char *pair_text(pair *p, const char *cur, const char *base)
+{
+    free(p->text);
+    p->text = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_compare_format(&p->c, cur, base, &p->text, &err), RBS_OK);
+    return p->text;
+}
+
+static void pair_free(pair *p)
+{
+    free(p->text);
+    rbs_compare_release(&p->c);
+    rbs_results_free(p->a);
+    rbs_results_free(p->b);
+}
+
 static void test_identical_is_clean(void **state)
 {
     (void)state;
-    rbs_results *a = make(12, 0), *b = make(12, 0);
-    rbs_compare c;
-    rbs_error err;
-    assert_int_equal(rbs_compare_results(a, b, 10, &c, &err), RBS_OK);
-    assert_int_equal(c.n_regressions, 0);
-    assert_int_equal(c.n_rows, RBS_NMETHODS * RBS_NEVENTS);
-    assert_int_equal(c.n_motion, 0);
-    assert_int_equal(c.n_common_speeds[RBS_METHOD_VP], 12);
-    assert_false(c.ini_changed || c.samples_changed || c.settings_changed || c.version_changed);
+    pair p;
+    pair_init(&p, NULL, NULL);
+    assert_int_equal(pair_compare(&p, 10), 0);
+    const rbs_compare *c = &p.c;
+    assert_int_equal(c->n_rows, RBS_NMETHODS * RBS_NEVENTS);
+    assert_int_equal(c->n_motion, 0);
+    assert_int_equal(c->n_common_speeds[RBS_METHOD_VP], 12);
+    assert_false(c->ini_changed || c->samples_changed || c->settings_changed || c->version_changed);
     /* canonical order: vp first, then traditional, events in RBS_EV_* order */
-    assert_int_equal(c.rows[0].method, RBS_METHOD_VP);
-    assert_int_equal(c.rows[RBS_NEVENTS].method, RBS_METHOD_TRAD);
-    for (size_t i = 0; i < c.n_rows; i++) {
-        assert_int_equal(c.rows[i].event, (int)(i % RBS_NEVENTS));
-        const int ev = c.rows[i].event;
+    assert_int_equal(c->rows[0].method, RBS_METHOD_VP);
+    assert_int_equal(c->rows[RBS_NEVENTS].method, RBS_METHOD_TRAD);
+    for (size_t i = 0; i < c->n_rows; i++) {
+        assert_int_equal(c->rows[i].event, (int)(i % RBS_NEVENTS));
+        const int ev = c->rows[i].event;
         if (ev == RBS_EV_CRITICAL || ev == RBS_EV_BIFURCATION) {
-            assert_int_equal(c.rows[i].status, RBS_CMP_SAME);
-            assert_true(c.rows[i].change == 0.0);
+            assert_int_equal(c->rows[i].status, RBS_CMP_SAME);
+            assert_true(c->rows[i].change == 0.0);
         } else {
-            assert_int_equal(c.rows[i].status, RBS_CMP_ABSENT);
-            assert_true(isnan(c.rows[i].change));
+            assert_int_equal(c->rows[i].status, RBS_CMP_ABSENT);
+            assert_true(isnan(c->rows[i].change));
         }
     }
-    char *text = NULL;
-    assert_int_equal(rbs_compare_format(&c, "cur.json", "base.json", &text, &err), RBS_OK);
-    assert_non_null(strstr(text, "result: clean"));
+    const char *text = pair_text(&p, "cur.json", "base.json");
+    assert_contains(text, "result: clean");
     assert_null(strstr(text, "REGRESSION"));
     assert_null(strstr(text, "CHANGED"));
-    free(text);
-    rbs_compare_release(&c);
-    rbs_results_free(a);
-    rbs_results_free(b);
+    pair_free(&p);
 }
 
 static void test_shift_threshold(void **state)
 {
     (void)state;
-    rbs_results *a = make(12, 0), *b = make(12, 0);
-    rbs_compare c;
-    rbs_error err;
-    a->methods[RBS_METHOD_VP].events[RBS_EV_CRITICAL].value += 10.0; /* exactly max_shift: tolerated */
-    a->methods[RBS_METHOD_TRAD].events[RBS_EV_BIFURCATION].value -= 10.5; /* beyond */
-    assert_int_equal(rbs_compare_results(a, b, 10, &c, &err), RBS_OK);
-    assert_int_equal(c.n_regressions, 1);
-    const rbs_compare_event *vc = &c.rows[RBS_EV_CRITICAL], *tb = &c.rows[RBS_NEVENTS + RBS_EV_BIFURCATION];
+    pair p;
+    pair_init(&p, NULL, NULL);
+    p.a->methods[RBS_METHOD_VP].events[RBS_EV_CRITICAL].value += 10.0; /* exactly max_shift: tolerated */
+    p.a->methods[RBS_METHOD_TRAD].events[RBS_EV_BIFURCATION].value -= 10.5; /* beyond */
+    assert_int_equal(pair_compare(&p, 10), 1);
+    const rbs_compare_event *vc = &p.c.rows[RBS_EV_CRITICAL], *tb = &p.c.rows[RBS_NEVENTS + RBS_EV_BIFURCATION];
     assert_int_equal(vc->status, RBS_CMP_SAME);
     assert_false(vc->regression);
     assert_true(fabs(vc->change - 10.0) < 1e-12);
     assert_int_equal(tb->status, RBS_CMP_SHIFTED);
     assert_true(tb->regression);
     assert_true(fabs(tb->change + 10.5) < 1e-12);
-    rbs_compare_release(&c);
     /* max shift 0: any change is a regression */
-    assert_int_equal(rbs_compare_results(a, b, 0, &c, &err), RBS_OK);
-    assert_int_equal(c.n_regressions, 2);
-    rbs_compare_release(&c);
+    assert_int_equal(pair_compare(&p, 0), 2);
     /* bad max shift */
-    assert_int_equal(rbs_compare_results(a, b, -1, &c, &err), RBS_EINVAL);
-    assert_int_equal(rbs_compare_results(a, b, NAN, &c, &err), RBS_EINVAL);
-    rbs_results_free(a);
-    rbs_results_free(b);
+    rbs_compare c;
+    rbs_error err;
+    assert_int_equal(rbs_compare_results(p.a, p.b, -1, &c, &err), RBS_EINVAL);
+    assert_int_equal(rbs_compare_results(p.a, p.b, NAN, &c, &err), RBS_EINVAL);
+    pair_free(&p);
 }
 
 static void test_appear_disappear(void **state)
 {
     (void)state;
-    rbs_results *a = make(12, 0), *b = make(12, 0);
-    rbs_compare c;
-    rbs_error err;
-    a->methods[RBS_METHOD_VP].events[RBS_EV_OIL_WHIRL].value = 1370; /* appeared */
-    a->methods[RBS_METHOD_TRAD].events[RBS_EV_CRITICAL].value = NAN; /* disappeared */
-    assert_int_equal(rbs_compare_results(a, b, 1e6, &c, &err), RBS_OK);
-    assert_int_equal(c.n_regressions, 2);
-    assert_int_equal(c.rows[RBS_EV_OIL_WHIRL].status, RBS_CMP_APPEARED);
-    assert_int_equal(c.rows[RBS_NEVENTS + RBS_EV_CRITICAL].status, RBS_CMP_DISAPPEARED);
-    assert_true(c.rows[RBS_EV_OIL_WHIRL].regression && c.rows[RBS_NEVENTS + RBS_EV_CRITICAL].regression);
-    rbs_compare_release(&c);
-    rbs_results_free(a);
-    rbs_results_free(b);
+    pair p;
+    pair_init(&p, NULL, NULL);
+    p.a->methods[RBS_METHOD_VP].events[RBS_EV_OIL_WHIRL].value = 1370; /* appeared */
+    p.a->methods[RBS_METHOD_TRAD].events[RBS_EV_CRITICAL].value = NAN; /* disappeared */
+    assert_int_equal(pair_compare(&p, 1e6), 2);
+    const rbs_compare_event *ow = &p.c.rows[RBS_EV_OIL_WHIRL], *cr = &p.c.rows[RBS_NEVENTS + RBS_EV_CRITICAL];
+    assert_int_equal(ow->status, RBS_CMP_APPEARED);
+    assert_int_equal(cr->status, RBS_CMP_DISAPPEARED);
+    assert_true(ow->regression && cr->regression);
+    pair_free(&p);
 }
 
 static void test_motion_change_at_common_speed(void **state)
 {
     (void)state;
     /* current is a coastdown (speeds descending) over a longer range; baseline ascending */
-    rbs_results *a = make(16, 1), *b = make(12, 0);
-    rbs_compare c;
-    rbs_error err;
+    pair p;
+    pair_init(&p, make(16, 1), NULL);
+    rbs_results *a = p.a, *b = p.b;
     /* the ranges differ, so the motion split point differs: recompute baseline so speeds < 180 are
      * period-1 in both, then flip one common speed (150 rad/s) and one speed only the current has */
     for (int m = 0; m < RBS_NMETHODS; m++) {
@@ -159,32 +189,24 @@ static void test_motion_change_at_common_speed(void **state)
         if (A->speeds[i].speed == 240) /* not in the baseline (100..210) */
             A->speeds[i].motion = RBS_MOTION_CONTACT;
     }
-    assert_int_equal(rbs_compare_results(a, b, 10, &c, &err), RBS_OK);
-    assert_int_equal(c.n_common_speeds[RBS_METHOD_TRAD], 12);
-    assert_int_equal(c.n_motion, 1);
-    assert_int_equal(c.n_regressions, 1);
-    assert_int_equal(c.motion[0].method, RBS_METHOD_TRAD);
-    assert_true(c.motion[0].speed == 150);
-    assert_int_equal(c.motion[0].current, RBS_MOTION_CHAOTIC);
-    assert_int_equal(c.motion[0].baseline, RBS_MOTION_PERIOD1);
-    assert_true(c.settings_changed);
-    assert_non_null(strstr(c.settings_note, "stop 210 -> 250"));
-    char *text = NULL;
-    assert_int_equal(rbs_compare_format(&c, "cur", "base", &text, &err), RBS_OK);
-    assert_non_null(strstr(text, "motion at 150.0"));
-    assert_non_null(strstr(text, "chaotic"));
-    assert_non_null(strstr(text, "motion type changed"));
-    free(text);
-    rbs_compare_release(&c);
-    rbs_results_free(a);
-    rbs_results_free(b);
+    assert_int_equal(pair_compare(&p, 10), 1);
+    const rbs_compare *c = &p.c;
+    assert_int_equal(c->n_common_speeds[RBS_METHOD_TRAD], 12);
+    assert_int_equal(c->n_motion, 1);
+    assert_int_equal(c->motion[0].method, RBS_METHOD_TRAD);
+    assert_true(c->motion[0].speed == 150);
+    assert_int_equal(c->motion[0].current, RBS_MOTION_CHAOTIC);
+    assert_int_equal(c->motion[0].baseline, RBS_MOTION_PERIOD1);
+    assert_true(c->settings_changed);
+    assert_non_null(strstr(c->settings_note, "stop 210 -> 250"));
+    assert_contains(pair_text(&p, "cur", "base"), "motion at 150.0", "chaotic", "motion type changed");
+    pair_free(&p);
 }
 
 static void test_method_gone_and_new(void **state)
 {
     (void)state;
-    rbs_results *a = make(12, 0), *b = make(12, 0);
-    rbs_compare c;
+    rbs_results *a = make(12, 0);
     rbs_error err;
     /* current lacks vp; baseline lacks traditional */
     rbs_results *a2 = NULL;
@@ -198,57 +220,44 @@ static void test_method_gone_and_new(void **state)
     assert_int_equal(rbs_results_alloc_method(b2, RBS_METHOD_VP, 1, &err), RBS_OK);
     b2->methods[RBS_METHOD_VP].events[RBS_EV_CRITICAL].value = 330;
     b2->methods[RBS_METHOD_VP].speeds[0].speed = 100;
-    assert_int_equal(rbs_compare_results(a2, b2, 10, &c, &err), RBS_OK);
-    assert_int_equal(c.n_rows, 2 * RBS_NEVENTS);
+    pair p;
+    pair_init(&p, a2, b2);
+    assert_int_equal(pair_compare(&p, 10), RBS_NEVENTS);
+    const rbs_compare *c = &p.c;
+    assert_int_equal(c->n_rows, 2 * RBS_NEVENTS);
     for (int e = 0; e < RBS_NEVENTS; e++) {
-        assert_int_equal(c.rows[e].status, RBS_CMP_METHOD_GONE);
-        assert_true(c.rows[e].regression);
-        assert_int_equal(c.rows[RBS_NEVENTS + e].status, RBS_CMP_METHOD_NEW);
-        assert_false(c.rows[RBS_NEVENTS + e].regression);
+        assert_int_equal(c->rows[e].status, RBS_CMP_METHOD_GONE);
+        assert_true(c->rows[e].regression);
+        assert_int_equal(c->rows[RBS_NEVENTS + e].status, RBS_CMP_METHOD_NEW);
+        assert_false(c->rows[RBS_NEVENTS + e].regression);
     }
-    assert_int_equal(c.n_regressions, RBS_NEVENTS);
-    char *text = NULL;
-    assert_int_equal(rbs_compare_format(&c, "cur", "base", &text, &err), RBS_OK);
-    assert_non_null(strstr(text, "method not run now"));
-    assert_non_null(strstr(text, "no baseline for this method"));
-    free(text);
-    rbs_compare_release(&c);
-    rbs_results_free(a2);
-    rbs_results_free(b2);
+    assert_contains(pair_text(&p, "cur", "base"), "method not run now", "no baseline for this method");
+    pair_free(&p);
     rbs_results_free(a);
-    rbs_results_free(b);
 }
 
 static void test_hash_change_shown_not_flagged(void **state)
 {
     (void)state;
-    rbs_results *a = make(12, 0), *b = make(12, 0);
-    rbs_compare c;
-    rbs_error err;
-    memset(a->samples_sha256, 'c', 64);
-    a->methods[RBS_METHOD_VP].events[RBS_EV_STABILITY].value = 700; /* appeared: a regression */
-    assert_int_equal(rbs_compare_results(a, b, 10, &c, &err), RBS_OK);
-    assert_true(c.samples_changed);
-    assert_false(c.ini_changed);
-    assert_int_equal(c.n_regressions, 1);
-    char *text = NULL;
-    assert_int_equal(rbs_compare_format(&c, "cur", "base", &text, &err), RBS_OK);
+    pair p;
+    pair_init(&p, NULL, NULL);
+    memset(p.a->samples_sha256, 'c', 64);
+    p.a->methods[RBS_METHOD_VP].events[RBS_EV_STABILITY].value = 700; /* appeared: a regression */
+    assert_int_equal(pair_compare(&p, 10), 1);
+    assert_true(p.c.samples_changed);
+    assert_false(p.c.ini_changed);
+    const char *text = pair_text(&p, "cur", "base");
     char cc[65], bb[65];
     memset(cc, 'c', 64), cc[64] = '\0';
     memset(bb, 'b', 64), bb[64] = '\0';
-    assert_non_null(strstr(text, "samples_sha256      CHANGED"));
-    assert_non_null(strstr(text, cc));
-    assert_non_null(strstr(text, bb));
+    assert_contains(text, "samples_sha256      CHANGED", cc, bb);
     /* regressions first: the flagged row comes before every unflagged one */
     const char *reg = strstr(text, "REGRESSION: appeared"), *other = strstr(text, "other events");
     assert_non_null(reg);
     assert_non_null(other);
     assert_true(reg < other);
     assert_true(strstr(text, "vp           critical_speed") > other);
-    free(text);
-    rbs_compare_release(&c);
-    rbs_results_free(a);
-    rbs_results_free(b);
+    pair_free(&p);
 }
 
 static void test_files(void **state)

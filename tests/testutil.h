@@ -110,6 +110,15 @@ static inline int test_scratch_new(char *dir, size_t n, const char *name)
     return mkdtemp(dir) ? 0 : -1;
 }
 
+/* Fails unless text contains every string of the NULL-ended list want (naming the first one missing). */
+static inline void test_contains_all(const char *text, const char *const *want)
+{
+    for (; *want; want++)
+        if (!text || !strstr(text, *want))
+            fail_msg("\"%s\" not found in: %.2000s", *want, text ? text : "(null)");
+}
+#define assert_contains(text, ...) test_contains_all((text), (const char *const[]){__VA_ARGS__, NULL})
+
 /* main() of a test file: TEST_MAIN(cmocka_unit_test(a), cmocka_unit_test(b), ...) runs them as one group;
  * TEST_MAIN_SETUP(setup, teardown, tests...) with group set-up and tear-down functions. */
 #define TEST_MAIN_SETUP(setup, teardown, ...)                                                              \
