@@ -390,7 +390,10 @@ static void test_heatmap_colours(void **state)
     cairo_surface_destroy(s);
 }
 
-static cairo_surface_t *waterfall(size_t n, const double *v, size_t nb)
+/* A 400 x 300 white picture of a waterfall of n traces of nb bins each (v), depth offsets depth_dx, depth_dy
+ * of the plot per trace, the first n_orders of the order lines {0.5×}. */
+static cairo_surface_t *waterfall_draw(size_t n, const double *v, size_t nb, size_t n_orders, double depth_dx,
+                                       double depth_dy)
 {
     cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 400, 300);
     cairo_t *cr = cairo_create(s);
@@ -398,14 +401,22 @@ static cairo_surface_t *waterfall(size_t n, const double *v, size_t nb)
     cairo_set_source_rgb(cr, 1, 1, 1);
     cairo_paint(cr);
     double d[2] = {0, 1};
+    static const double ORD[1] = {0.5};
+    static const char *const OL[1] = {"0.5×"};
     rbs_waterfall wf = {.n = n, .nb = nb, .d = d, .v = v, .x0 = 0, .dx = 3.0 / (double)(nb - 1), .xmax = 3,
                         .vmax = 1, .xlabel = "f", .dlabel = "Ω", .vlabel = "a", .color = {0, 0, 0},
-                        .depth_dx = 0.1, .depth_dy = 0.15};
+                        .order_x = ORD, .order_label = OL, .n_orders = n_orders, .depth_dx = depth_dx,
+                        .depth_dy = depth_dy};
     rbs_error err;
     assert_int_equal(rbs_plot_waterfall(cv, 0, 0, 400, 300, &wf, &err), RBS_OK);
     rbs_canvas_free(cv);
     cairo_destroy(cr);
     return s;
+}
+
+static cairo_surface_t *waterfall(size_t n, const double *v, size_t nb)
+{
+    return waterfall_draw(n, v, nb, 0, 0.1, 0.15);
 }
 
 static void test_waterfall_hidden_lines(void **state)
@@ -556,22 +567,7 @@ static void test_export(void **state)
  * pixels inside the plateau's area, and its label lies above the plateau (in the top margin). */
 static cairo_surface_t *waterfall_orders(const double *v, size_t nb, size_t n_orders)
 {
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 400, 300);
-    cairo_t *cr = cairo_create(s);
-    rbs_canvas *cv = wrap(cr);
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_paint(cr);
-    double d[2] = {0, 1};
-    static const double ORD[1] = {0.5};
-    static const char *const OL[1] = {"0.5×"};
-    rbs_waterfall wf = {.n = 2, .nb = nb, .d = d, .v = v, .x0 = 0, .dx = 3.0 / (double)(nb - 1), .xmax = 3,
-                        .vmax = 1, .xlabel = "f", .dlabel = "Ω", .vlabel = "a", .color = {0, 0, 0},
-                        .order_x = ORD, .order_label = OL, .n_orders = n_orders, .depth_dx = 0.3, .depth_dy = 0.35};
-    rbs_error err;
-    assert_int_equal(rbs_plot_waterfall(cv, 0, 0, 400, 300, &wf, &err), RBS_OK);
-    rbs_canvas_free(cv);
-    cairo_destroy(cr);
-    return s;
+    return waterfall_draw(2, v, nb, n_orders, 0.3, 0.35);
 }
 
 static void test_waterfall_orders_in_front(void **state)

@@ -1094,27 +1094,24 @@ static void test_sidecar(void **state)
     expect_bulk_error(t, strlen(t), b2, bl, "methods.vp.speeds[0].poincare[0][1]: infinite (sidecar byte 24)");
     free(t);
     free(b2);
-    /* references outside the sidecar, misaligned, or not whole rows */
-    t = test_subst(js, "\"offset\": 16,", "\"offset\": 99999999,");
-    expect_bulk_error(t, strlen(t), bin, bl, "methods.vp.speeds[0].poincare: offset 99999999, count 24: not 8-byte "
-                                             "aligned data inside the sidecar");
-    free(t);
-    t = test_subst(js, "\"offset\": 16,", "\"offset\": 20,");
-    expect_bulk_error(t, strlen(t), bin, bl, "offset 20, count 24: not 8-byte aligned");
-    free(t);
-    t = test_subst(js, "\"offset\": 16, \"count\": 24", "\"offset\": 16, \"count\": 23");
-    expect_bulk_error(t, strlen(t), bin, bl, "methods.vp.speeds[0].poincare: count 23 is not a positive multiple of 8");
-    free(t);
-    t = test_subst(js, "\"file\": \"results.bin\"", "\"file\": \"../results.bin\"");
-    expect_bulk_error(t, strlen(t), bin, bl, "sidecar.file: must be a plain file name");
-    free(t);
-    t = test_subst(js, "\"version\": 1", "\"version\": 2");
-    expect_bulk_error(t, strlen(t), bin, bl, "sidecar.version: 2: this reader knows version 1");
-    free(t);
-    /* a reference in a file that names no sidecar */
-    t = test_subst(js, "\"sidecar\": {", "\"sidecar_was\": {");
-    expect_bulk_error(t, strlen(t), bin, bl, "methods.vp.speeds[0].poincare: refers to the sidecar, but the file names none");
-    free(t);
+    /* references outside the sidecar, misaligned, or not whole rows; a bad sidecar record; a reference in a
+     * file that names no sidecar */
+    static const subst_case cases[] = {
+        {"\"offset\": 16,", "\"offset\": 99999999,",
+         "methods.vp.speeds[0].poincare: offset 99999999, count 24: not 8-byte aligned data inside the sidecar"},
+        {"\"offset\": 16,", "\"offset\": 20,", "offset 20, count 24: not 8-byte aligned"},
+        {"\"offset\": 16, \"count\": 24", "\"offset\": 16, \"count\": 23",
+         "methods.vp.speeds[0].poincare: count 23 is not a positive multiple of 8"},
+        {"\"file\": \"results.bin\"", "\"file\": \"../results.bin\"", "sidecar.file: must be a plain file name"},
+        {"\"version\": 1", "\"version\": 2", "sidecar.version: 2: this reader knows version 1"},
+        {"\"sidecar\": {", "\"sidecar_was\": {",
+         "methods.vp.speeds[0].poincare: refers to the sidecar, but the file names none"},
+    };
+    for (size_t i = 0; i < NCASES(cases); i++) {
+        t = test_subst(js, cases[i].from, cases[i].to);
+        expect_bulk_error(t, strlen(t), bin, bl, cases[i].expect);
+        free(t);
+    }
     free(js);
     free(bin);
     rbs_results_free(r);

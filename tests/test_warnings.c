@@ -64,15 +64,7 @@ static void test_warnings_kinds(void **state)
     assert_true(n >= 1);
     assert_non_null(strstr(buf, "stand-in, not CFD"));
     /* a clean run: no stand-in, no clamping, settled period-1 speeds, no contact */
-    r->samples_stand_in = 0;
-    for (int m = 0; m < 2; m++)
-        for (size_t i = 0; i < r->methods[m].n_speeds; i++) {
-            rbs_speed_result *s = &r->methods[m].speeds[i];
-            s->clamped_share = 0;
-            s->outcome = RBS_OUTCOME_OK;
-            for (size_t p = 1; p < s->n_poincare; p++)
-                memcpy(s->poincare + p * 8, s->poincare, 8 * sizeof(double));
-        }
+    make_clean(r);
     n = rbs_warnings_list(r, buf, sizeof buf);
     assert_int_equal(n, 0);
     assert_string_equal(buf, "");
