@@ -26,6 +26,7 @@
 #include <string.h>
 
 #include "testutil.h"
+#include "testcriteria.h"
 #include "testvariant.h"
 
 #include "rbs/criteria.h"
@@ -344,24 +345,9 @@ static void test_verdict(void **st)
         bh[i] = 0.5 * amp[i];
     }
     rbs_criteria_input in;
-    memset(&in, 0, sizeof in);
-    rbs_criteria_default(&in.set);
-    in.sweep_start = 90;
-    in.sweep_stop = 1500;
-    in.n_lin = N;
-    in.lin_speed = x;
-    in.lin_amp = amp;
-    in.lin_n_modes = nm;
-    in.lin_wd = wd;
-    in.lin_logdec = ld;
-    in.n_nl = N;
-    in.nl_speed = x;
-    in.nl_amp1x = amp;
-    in.nl_seal_half = sh;
-    in.nl_bearing_half = bh;
-    in.seal_clearance = 0.4e-3;
-    in.bearing_clearance = 0.8e-4;
-    in.bifurcation = in.oil_whirl = NAN;
+    const test_curves cv = {.n = N, .sp = x, .lin_amp = amp, .wd = wd, .ld = ld, .nl_amp1x = amp, .seal_half = sh,
+                            .bearing_half = bh, .n_modes = nm};
+    test_criteria_input(&in, &cv, 90, 1500);
     /* range well above the critical (AF ≈ 10: 15 % required; (600 − 520)/520 = 15.4 %) and below the δ limit */
     in.op = (rbs_operating_range){1, 640, 600, 660, 690};
     rbs_criteria_result ok, bad;

@@ -9,6 +9,7 @@
 #include <cmocka.h>
 
 #include "testutil.h"
+#include "testcriteria.h"
 
 #include <dirent.h>
 #include <math.h>
@@ -680,23 +681,11 @@ static void synth_criteria(rbs_results *r, int method, double seal_half)
         ld[i * RBS_CRITERIA_MAX_MODES] = 0.3485 - 0.00097 * (sp[i] - 100.0);
     }
     rbs_criteria_input in;
-    memset(&in, 0, sizeof in);
+    const test_curves cv = {.n = N, .sp = sp, .lin_amp = amp, .wd = wd, .ld = ld, .nl_amp1x = nl, .seal_half = seal,
+                            .bearing_half = brg, .n_modes = nm};
+    test_criteria_input(&in, &cv, 100, 400);
     in.op = r->operating;
     in.set = r->criteria;
-    in.sweep_start = 100;
-    in.sweep_stop = 400;
-    in.n_lin = in.n_nl = N;
-    in.lin_speed = in.nl_speed = sp;
-    in.lin_amp = amp;
-    in.lin_n_modes = nm;
-    in.lin_wd = wd;
-    in.lin_logdec = ld;
-    in.nl_amp1x = nl;
-    in.nl_seal_half = seal;
-    in.nl_bearing_half = brg;
-    in.seal_clearance = 0.4e-3;
-    in.bearing_clearance = 0.8e-4;
-    in.bifurcation = NAN;
     in.oil_whirl = 391.25;
     rbs_error err;
     assert_int_equal(rbs_criteria_evaluate(&in, &r->methods[method].criteria, &err), RBS_OK);
