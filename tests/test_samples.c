@@ -61,11 +61,16 @@ static const bad_case BAD[] = {
      {"tau", NULL, NULL}},
 };
 
-static int starts_with_line(const char *msg, const char *name, long line)
+/* The table text parsed under name; the test fails with the reader's message (what: the table) when it is
+ * refused. Release with rbs_samples_release. */
+static rbs_samples parse_ok(const char *text, const char *name, const char *what)
 {
-    char want[300];
-    snprintf(want, sizeof want, "%s:%ld:", name, line);
-    return strncmp(msg, want, strlen(want)) == 0;
+    rbs_samples s;
+    rbs_error err;
+    rbs_error_clear(&err);
+    if (rbs_samples_parse(&s, text, strlen(text), name, &err) != RBS_OK)
+        fail_msg("%s refused: %s", what, err.msg);
+    return s;
 }
 
 static void test_errors(void **st)
@@ -80,7 +85,7 @@ static void test_errors(void **st)
         if (r != c->status)
             fail_msg("%s: status %d (%s), expected %d", c->what, r, err.msg, c->status);
         assert_true(s.n == 0 && s.eps == NULL); /* nothing to release after a failure */
-        if (c->line && !starts_with_line(err.msg, "cfd/run-2385.csv", c->line))
+        if (c->line && !test_names_line(err.msg, "cfd/run-2385.csv", c->line))
             fail_msg("%s: message does not start with cfd/run-2385.csv:%ld: — \"%s\"", c->what, c->line, err.msg);
         if (!c->line && strncmp(err.msg, "cfd/run-2385.csv", 16) != 0)
             fail_msg("%s: message does not name the file: \"%s\"", c->what, err.msg);
@@ -128,11 +133,7 @@ static void test_good(void **st)
                        "0.1,4300,5.2419,0.0607,2\n"
                        "0.9,14500,1.7e1,99.5,0.4119\n"
                        "0.3,4300,5.2531,-0.9999,0.4119"; /* no final newline */
-    rbs_samples s;
-    rbs_error err;
-    rbs_error_clear(&err);
-    if (rbs_samples_parse(&s, text, strlen(text), "g.csv", &err) != RBS_OK)
-        fail_msg("good table refused: %s", err.msg);
+    rbs_samples s = parse_ok(text, "g.csv", "good table");
     assert_int_equal(s.n, 7);
     assert_true(s.eps[1] == 0.1 && s.rpm[1] == 900 && s.v_z[1] == 5.4326 && s.z[1] == 0.0778 && s.tau[1] == 0.4185);
     assert_true(s.z[2] == -0.0738 && s.tau[3] == 0 && s.tau[4] == 2);
@@ -148,15 +149,12 @@ static void test_good(void **st)
     rbs_samples_release(&s); /* twice is harmless */
     /* the smallest normal double is a number like any other (only subnormals and underflow are refused) */
     const char *tiny = HDR ROWS6 "2.2250738585072014e-308,900,5.1,-2.3e-308,2.3e-308\n";
-    rbs_error_clear(&err);
-    if (rbs_samples_parse(&s, tiny, strlen(tiny), "t.csv", &err) != RBS_OK)
-        fail_msg("smallest normal values refused: %s", err.msg);
+    s = parse_ok(tiny, "t.csv", "smallest normal values");
     assert_true(s.eps[6] == 2.2250738585072014e-308 && s.z[6] == -2.3e-308);
     rbs_samples_release(&s);
     /* CFD data: no stand-in marker */
     const char *cfd = "# ANSYS CFX run 2385, k-omega SST\n" HDR ROWS6;
-    rbs_error_clear(&err);
-    assert_int_equal(rbs_samples_parse(&s, cfd, strlen(cfd), "cfd.csv", &err), RBS_OK);
+    s = parse_ok(cfd, "cfd.csv", "CFD table");
     assert_int_equal(s.stand_in, 0);
     assert_string_equal(s.note, "ANSYS CFX run 2385, k-omega SST");
     rbs_samples_release(&s);
@@ -173,17 +171,15 @@ static void test_units_and_bom(void **st)
 {
     (void)st;
     const char *text = "\xEF\xBB\xBF# exported\neps [-], rpm [1/min], v_z (m/s), z [-], tau [-]\n" ROWS6;
-    rbs_samples s;
-    rbs_error err;
-    rbs_error_clear(&err);
-    if (rbs_samples_parse(&s, text, strlen(text), "u.csv", &err) != RBS_OK)
-        fail_msg("header with units refused: %s", err.msg);
+    rbs_samples s = parse_ok(text, "u.csv", "header with units");
     assert_int_equal(s.n, 6);
     assert_true(s.v_z[3] == 5.2385 && s.rpm[5] == 4300);
     assert_string_equal(s.note, "exported");
     rbs_samples_release(&s);
     /* units do not excuse a wrong name */
     const char *bad = "eps [-],rpm,v [m/s],z,tau\n" ROWS6;
+    rbs_error err;
+    rbs_error_clear(&err);
     assert_int_equal(rbs_samples_parse(&s, bad, strlen(bad), "w.csv", &err), RBS_EPARSE);
     assert_non_null(strstr(err.msg, "w.csv:1:"));
 }

@@ -117,13 +117,6 @@ static const bad_case BAD[] = {
     {"CRLF line endings", "[rotor]\r\nm1 = 23\r\nm2 = -8\r\n", RBS_EINVAL, 3, {"rotor.m2", "0 < x", NULL}},
 };
 
-static int has_line(const char *msg, const char *name, long line)
-{
-    char want[300];
-    snprintf(want, sizeof want, "%s:%ld:", name, line);
-    return strncmp(msg, want, strlen(want)) == 0;
-}
-
 /* 1. Every error path of rbs_variant_parse. */
 static void test_parse_errors(void **st)
 {
@@ -137,7 +130,7 @@ static void test_parse_errors(void **st)
         if (s != c->status)
             fail_msg("%s: status %d (%s), expected %d", c->what, s, err.msg, c->status);
         assert_int_equal(err.status, s);
-        if (c->line && !has_line(err.msg, "dir/t-2385.ini", c->line))
+        if (c->line && !test_names_line(err.msg, "dir/t-2385.ini", c->line))
             fail_msg("%s: message does not start with dir/t-2385.ini:%ld: — \"%s\"", c->what, c->line, err.msg);
         for (int f = 0; f < 3; f++)
             if (c->frag[f] && !strstr(err.msg, c->frag[f]))
@@ -188,7 +181,7 @@ static void test_long_lines(void **st)
     assert_int_equal(strlen(buf), 8 + 4001 + 11 + 8);
     rbs_error_clear(&err);
     assert_int_equal(rbs_variant_parse(&v, buf, strlen(buf), "c.ini", &err), RBS_EINVAL);
-    if (!has_line(err.msg, "c.ini", 4) || !strstr(err.msg, "rotor.m2"))
+    if (!test_names_line(err.msg, "c.ini", 4) || !strstr(err.msg, "rotor.m2"))
         fail_msg("after a 4000-character comment: %s", err.msg);
     /* the same comment with '#', indented, and CRLF: accepted */
     snprintf(buf, big, "[rotor]\r\n   #%s\r\nm1 = 23.85\r\n", pad);
@@ -220,14 +213,14 @@ static void test_long_lines(void **st)
     {
         const int s = rbs_variant_parse(&v, buf, strlen(buf), "k.ini", &err);
         assert_int_equal(s, RBS_EINVAL);
-        if (!has_line(err.msg, "k.ini", 3))
+        if (!test_names_line(err.msg, "k.ini", 3))
             fail_msg("over-long line 3: %s", err.msg);
         assert_non_null(strstr(err.msg, "too long"));
     }
     snprintf(buf, big, "[rotor]\nm1 = 23\nk1 = %sstiff\n", pad);
     rbs_error_clear(&err);
     assert_int_equal(rbs_variant_parse(&v, buf, strlen(buf), "k.ini", &err), RBS_EINVAL);
-    if (!has_line(err.msg, "k.ini", 3) || !strstr(err.msg, "rotor.k1") || !strstr(err.msg, "stiff"))
+    if (!test_names_line(err.msg, "k.ini", 3) || !strstr(err.msg, "rotor.k1") || !strstr(err.msg, "stiff"))
         fail_msg("long bad value: %s", err.msg);
     /* a long inline comment after a value: the value counts */
     snprintf(buf, big, "[rotor]\nk2 = 0.6137e6 ;%s\n", pad);
@@ -243,14 +236,14 @@ static void test_long_lines(void **st)
     snprintf(buf, big, "[rotor]\nm1 = 23\n   m2 = 7 ;%s\n", pad);
     rbs_error_clear(&err);
     assert_int_equal(rbs_variant_parse(&v, buf, strlen(buf), "i.ini", &err), RBS_EINVAL);
-    assert_true(has_line(err.msg, "i.ini", 3) && strstr(err.msg, "rotor.m1") && strstr(err.msg, "twice"));
+    assert_true(test_names_line(err.msg, "i.ini", 3) && strstr(err.msg, "rotor.m1") && strstr(err.msg, "twice"));
     /* a 5000-character line: an error naming the line, its length and the limit */
     memset(pad, ';', 5000);
     pad[5000] = '\0';
     snprintf(buf, big, "[rotor]\nm1 = 23\n%s\nm2 = 7\n", pad);
     rbs_error_clear(&err);
     assert_int_equal(rbs_variant_parse(&v, buf, strlen(buf), "l.ini", &err), RBS_EINVAL);
-    if (!has_line(err.msg, "l.ini", 3) || !strstr(err.msg, "5000 characters") || !strstr(err.msg, "4096"))
+    if (!test_names_line(err.msg, "l.ini", 3) || !strstr(err.msg, "5000 characters") || !strstr(err.msg, "4096"))
         fail_msg("5000-character line: %s", err.msg);
     /* exactly 4096 characters is allowed, 4097 is not */
     memset(pad, '#', 4096);
@@ -269,7 +262,7 @@ static void test_long_lines(void **st)
     snprintf(buf, big, "[variant]\ndescription = %s\n", pad);
     rbs_error_clear(&err);
     assert_int_equal(rbs_variant_parse(&v, buf, strlen(buf), "d.ini", &err), RBS_EINVAL);
-    assert_true(has_line(err.msg, "d.ini", 2) && strstr(err.msg, "variant.description") && strstr(err.msg, "511"));
+    assert_true(test_names_line(err.msg, "d.ini", 2) && strstr(err.msg, "variant.description") && strstr(err.msg, "511"));
     free(buf);
     free(pad);
 }
@@ -557,7 +550,7 @@ static void test_load(void **st)
     write_file(p, "[variant]\nname = bad\n\n[rotor]\nm1 = -23.85\n");
     rbs_error_clear(&err);
     assert_int_equal(rbs_variant_load(&v, p, &err), RBS_EINVAL);
-    if (!has_line(err.msg, p, 5))
+    if (!test_names_line(err.msg, p, 5))
         fail_msg("load: \"%s\" does not start with %s:5:", err.msg, p);
 
     /* missing INI, a folder instead of a file */

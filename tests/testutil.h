@@ -119,6 +119,14 @@ static inline void test_contains_all(const char *text, const char *const *want)
 }
 #define assert_contains(text, ...) test_contains_all((text), (const char *const[]){__VA_ARGS__, NULL})
 
+/* Does msg start with "name:line:" (an error message naming the file and line)? */
+static inline int test_names_line(const char *msg, const char *name, long line)
+{
+    char want[300];
+    snprintf(want, sizeof want, "%s:%ld:", name, line);
+    return strncmp(msg, want, strlen(want)) == 0;
+}
+
 /* main() of a test file: TEST_MAIN(cmocka_unit_test(a), cmocka_unit_test(b), ...) runs them as one group;
  * TEST_MAIN_SETUP(setup, teardown, tests...) with group set-up and tear-down functions. */
 #define TEST_MAIN_SETUP(setup, teardown, ...)                                                              \
