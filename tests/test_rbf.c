@@ -54,15 +54,21 @@ static size_t scattered(double *x, double *y, size_t n)
     return n;
 }
 
+/* h[i] = smooth(x[i], y[i]) for the n points; returns n */
+static size_t sample_smooth(const double *x, const double *y, double *h, size_t n)
+{
+    for (size_t i = 0; i < n; i++)
+        h[i] = smooth(x[i], y[i]);
+    return n;
+}
+
 /* 1. Every kernel reproduces every sample (paper grid and a scattered set). */
 static void test_interpolates_samples(void **st)
 {
     (void)st;
     double x[64], y[64], h[64];
     for (int set = 0; set < 2; set++) {
-        size_t n = set == 0 ? paper_grid(x, y) : scattered(x, y, 41);
-        for (size_t i = 0; i < n; i++)
-            h[i] = smooth(x[i], y[i]);
+        size_t n = sample_smooth(x, y, h, set == 0 ? paper_grid(x, y) : scattered(x, y, 41));
         for (int k = 0; k < 4; k++) {
             rbs_rbf *f = NULL;
             rbs_error err;
@@ -120,9 +126,7 @@ static void test_loo(void **st)
 {
     (void)st;
     double x[64], y[64], h[64];
-    size_t n = scattered(x, y, 24);
-    for (size_t i = 0; i < n; i++)
-        h[i] = smooth(x[i], y[i]);
+    size_t n = sample_smooth(x, y, h, scattered(x, y, 24));
     for (int k = 0; k < 4; k++) {
         rbs_rbf *f = NULL;
         assert_int_equal(rbs_rbf_new(&f, KERNELS[k], n, x, y, h, NULL), RBS_OK);
@@ -223,9 +227,7 @@ static void test_rejections(void **st)
 {
     (void)st;
     double x[64], y[64], h[64];
-    size_t n = scattered(x, y, 12);
-    for (size_t i = 0; i < n; i++)
-        h[i] = smooth(x[i], y[i]);
+    size_t n = sample_smooth(x, y, h, scattered(x, y, 12));
     rbs_rbf *f = (rbs_rbf *)&f;
     rbs_error err;
     for (int k = 0; k < 4; k++) {
