@@ -40,6 +40,16 @@ typedef struct fixture {
     size_t n_items;
 } fixture;
 
+/* New results prepared for the sweep of o on the fixture's model (the receiving side of a batch). */
+static rbs_results *prepared(const fixture *fx, const rbs_sweep_opts *o)
+{
+    rbs_results *r = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_results_new(&r, &err), RBS_OK);
+    assert_int_equal(rbs_sweep_prepare(&fx->v.model, o, r, &err), RBS_OK);
+    return r;
+}
+
 static void run_fixture(fixture *fx, int mode)
 {
     rbs_error err;
@@ -55,8 +65,7 @@ static void run_fixture(fixture *fx, int mode)
     s.mode = mode;
     rbs_sweep_opts_default(&fx->o, &s);
     fx->o.threads = 1;
-    assert_int_equal(rbs_results_new(&fx->ref, &err), RBS_OK);
-    assert_int_equal(rbs_sweep_prepare(&fx->v.model, &fx->o, fx->ref, &err), RBS_OK);
+    fx->ref = prepared(fx, &fx->o);
     fx->n_items = rbs_sweep_items(&fx->o, NULL, 0);
     fx->items = malloc(fx->n_items * sizeof *fx->items);
     rbs_sweep_items(&fx->o, fx->items, fx->n_items);
@@ -76,9 +85,7 @@ static void roundtrip(int mode)
     fixture fx;
     run_fixture(&fx, mode);
     rbs_error err;
-    rbs_results *got = NULL;
-    assert_int_equal(rbs_results_new(&got, &err), RBS_OK);
-    assert_int_equal(rbs_sweep_prepare(&fx.v.model, &fx.o, got, &err), RBS_OK);
+    rbs_results *got = prepared(&fx, &fx.o);
     for (size_t k = fx.n_items; k-- > 0;) {
         rbs_mpi_batch_info info;
         memset(&info, 0, sizeof info);
@@ -220,9 +227,7 @@ static void test_batch_malformed(void **st)
     fixture fx;
     run_fixture(&fx, RBS_MODE_INDEPENDENT);
     rbs_error err;
-    rbs_results *got = NULL;
-    assert_int_equal(rbs_results_new(&got, &err), RBS_OK);
-    assert_int_equal(rbs_sweep_prepare(&fx.v.model, &fx.o, got, &err), RBS_OK);
+    rbs_results *got = prepared(&fx, &fx.o);
     rbs_mpi_batch_info info, back;
     memset(&info, 0, sizeof info);
     info.fail_item = -1;
@@ -243,11 +248,9 @@ static void test_batch_malformed(void **st)
     /* the message is from a job with fewer items: index out of range */
     assert_int_equal(rbs_mpi_unpack_batch(b.data, b.len, &back, got, fx.items, 2, NULL, &nb, &err), RBS_EPARSE);
     /* another speed grid: the slot's speed does not match */
-    rbs_results *other = NULL;
     rbs_sweep_opts o2 = fx.o;
     o2.s.start = 91;
-    assert_int_equal(rbs_results_new(&other, &err), RBS_OK);
-    assert_int_equal(rbs_sweep_prepare(&fx.v.model, &o2, other, &err), RBS_OK);
+    rbs_results *other = prepared(&fx, &o2);
     assert_int_equal(rbs_mpi_unpack_batch(b.data, b.len, &back, other, fx.items, fx.n_items, NULL, &nb, &err), RBS_EPARSE);
     assert_non_null(strstr(err.msg, "speed grid"));
     rbs_results_free(other);
@@ -289,11 +292,9 @@ static void test_batch_coast_malformed(void **st)
     rbs_buf b = {0};
     assert_int_equal(rbs_mpi_pack_batch(&b, &info, fx.ref, fx.items, fx.n_items, &idx, 1), RBS_OK);
     /* the receiver's job has no coast-down: the item description disagrees, the bytes are left over */
-    rbs_results *other = NULL;
     rbs_sweep_opts o2 = fx.o;
     o2.coastdown = 0;
-    assert_int_equal(rbs_results_new(&other, &err), RBS_OK);
-    assert_int_equal(rbs_sweep_prepare(&fx.v.model, &o2, other, &err), RBS_OK);
+    rbs_results *other = prepared(&fx, &o2);
     assert_null(other->methods[0].coast);
     rbs_sweep_item it2[2];
     assert_int_equal(rbs_sweep_items(&o2, it2, 2), 2);
@@ -304,9 +305,7 @@ static void test_batch_coast_malformed(void **st)
     assert_non_null(strstr(err.msg, "coast-down"));
     rbs_results_free(other);
     /* a count beyond the branch: find the count (u64 after the run-up slots) by packing with n_coast + 1000 */
-    rbs_results *got = NULL;
-    assert_int_equal(rbs_results_new(&got, &err), RBS_OK);
-    assert_int_equal(rbs_sweep_prepare(&fx.v.model, &fx.o, got, &err), RBS_OK);
+    rbs_results *got = prepared(&fx, &fx.o);
     rbs_method_result *mw = &fx.ref->methods[fx.items[1].method];
     const size_t keep = mw->n_coast;
     mw->n_coast = 0;
