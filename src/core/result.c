@@ -310,18 +310,26 @@ int rbs_results_alloc_method(rbs_results *r, int method, size_t n_speeds, rbs_er
     return RBS_OK;
 }
 
+/* n zeroed records of size sz in *out (NULL for n = 0); what names them in the message */
+static int alloc_records(void **out, size_t n, size_t sz, const char *what, rbs_error *err)
+{
+    *out = n ? calloc(n, sz) : NULL;
+    if (n && !*out)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory allocating %zu %s", n, what);
+    return RBS_OK;
+}
+
 int rbs_results_alloc_coast(rbs_results *r, int method, size_t n, rbs_error *err)
 {
     rbs_method_result *m = NULL;
-    const int st = method_for(r, method, n, sizeof(rbs_speed_result), "rbs_results_alloc_coast", "speeds", &m, err);
+    int st = method_for(r, method, n, sizeof(rbs_speed_result), "rbs_results_alloc_coast", "speeds", &m, err);
     if (st != RBS_OK)
         return st;
     coast_release(m);
-    if (n == 0)
-        return RBS_OK;
-    m->coast = calloc(n, sizeof *m->coast);
-    if (!m->coast)
-        return rbs_error_set(err, RBS_ENOMEM, "out of memory allocating %zu coast-down speeds", n);
+    void *p = NULL;
+    if ((st = alloc_records(&p, n, sizeof *m->coast, "coast-down speeds", err)) != RBS_OK)
+        return st;
+    m->coast = p;
     for (size_t i = 0; i < n; i++)
         m->coast[i].speed = NAN;
     m->cap_coast = n;
@@ -331,15 +339,14 @@ int rbs_results_alloc_coast(rbs_results *r, int method, size_t n, rbs_error *err
 int rbs_results_alloc_hist(rbs_results *r, int method, size_t n_hist, rbs_error *err)
 {
     rbs_method_result *m = NULL;
-    const int st = method_for(r, method, n_hist, sizeof(rbs_history), "rbs_results_alloc_hist", "histories", &m, err);
+    int st = method_for(r, method, n_hist, sizeof(rbs_history), "rbs_results_alloc_hist", "histories", &m, err);
     if (st != RBS_OK)
         return st;
     free_hist(m);
-    if (n_hist == 0)
-        return RBS_OK;
-    m->hist = calloc(n_hist, sizeof *m->hist);
-    if (!m->hist)
-        return rbs_error_set(err, RBS_ENOMEM, "out of memory allocating %zu histories", n_hist);
+    void *p = NULL;
+    if ((st = alloc_records(&p, n_hist, sizeof *m->hist, "histories", err)) != RBS_OK)
+        return st;
+    m->hist = p;
     m->n_hist = n_hist;
     return RBS_OK;
 }

@@ -333,14 +333,23 @@ int rbs_file_write(const char *path, const void *data, size_t len, rbs_error *er
     return st;
 }
 
+/* dir copied into buf (RBS_FILE_PATH_MAX bytes): not empty, not too long */
+static int copy_dir(const char *dir, char *buf, rbs_error *err)
+{
+    if (!dir || !dir[0])
+        return rbs_error_set(err, RBS_EINVAL, "output folder path is empty");
+    if (strlen(dir) >= RBS_FILE_PATH_MAX)
+        return rbs_error_set(err, RBS_EINVAL, "folder path too long: %.200s...", dir);
+    snprintf(buf, RBS_FILE_PATH_MAX, "%s", dir);
+    return RBS_OK;
+}
+
 int rbs_file_mkdir_p(const char *dir, rbs_error *err)
 {
     char buf[RBS_FILE_PATH_MAX];
-    if (!dir || !dir[0])
-        return rbs_error_set(err, RBS_EINVAL, "output folder path is empty");
-    if (strlen(dir) >= sizeof buf)
-        return rbs_error_set(err, RBS_EINVAL, "folder path too long: %.200s...", dir);
-    snprintf(buf, sizeof buf, "%s", dir);
+    const int st = copy_dir(dir, buf, err);
+    if (st != RBS_OK)
+        return st;
     for (char *p = buf + 1;; p++) {
         const int last = *p == '\0';
         if (!last && *p != '/')
@@ -369,11 +378,9 @@ int rbs_file_mkdir_p(const char *dir, rbs_error *err)
 static int split_dir(const char *dir, char *parent, size_t np, char *name, size_t nn, rbs_error *err)
 {
     char d[RBS_FILE_PATH_MAX];
-    if (!dir || !dir[0])
-        return rbs_error_set(err, RBS_EINVAL, "output folder path is empty");
-    if (strlen(dir) >= sizeof d)
-        return rbs_error_set(err, RBS_EINVAL, "folder path too long: %.200s...", dir);
-    snprintf(d, sizeof d, "%s", dir);
+    const int st = copy_dir(dir, d, err);
+    if (st != RBS_OK)
+        return st;
     size_t n = strlen(d);
     while (n > 1 && d[n - 1] == '/')
         d[--n] = '\0';
