@@ -347,9 +347,9 @@ static int copy_dir(const char *dir, char *buf, rbs_error *err)
 int rbs_file_mkdir_p(const char *dir, rbs_error *err)
 {
     char buf[RBS_FILE_PATH_MAX];
-    const int st = copy_dir(dir, buf, err);
-    if (st != RBS_OK)
-        return st;
+    const int cst = copy_dir(dir, buf, err);
+    if (cst != RBS_OK)
+        return cst;
     for (char *p = buf + 1;; p++) {
         const int last = *p == '\0';
         if (!last && *p != '/')
