@@ -4,7 +4,6 @@
 #define RBS_TESTCRITERIA_H
 
 #include <math.h>
-#include <string.h>
 
 #include "rbs/criteria.h"
 
@@ -21,22 +20,13 @@ typedef struct test_curves {
  * no bifurcation or oil whirl. */
 static inline void test_criteria_input(rbs_criteria_input *in, const test_curves *c, double start, double stop)
 {
-    memset(in, 0, sizeof *in);
+    *in = (rbs_criteria_input){.sweep_start = start, .sweep_stop = stop, .n_lin = c->n, .n_nl = c->n,
+                               .lin_speed = c->sp, .lin_amp = c->lin_amp, .lin_n_modes = c->n_modes,
+                               .lin_wd = c->wd, .lin_logdec = c->ld, .nl_speed = c->sp, .nl_amp1x = c->nl_amp1x,
+                               .nl_seal_half = c->seal_half, .nl_bearing_half = c->bearing_half,
+                               .seal_clearance = 0.4e-3, .bearing_clearance = 0.8e-4, .bifurcation = NAN,
+                               .oil_whirl = NAN};
     rbs_criteria_default(&in->set);
-    in->sweep_start = start;
-    in->sweep_stop = stop;
-    in->n_lin = in->n_nl = c->n;
-    in->lin_speed = in->nl_speed = c->sp;
-    in->lin_amp = c->lin_amp;
-    in->lin_n_modes = c->n_modes;
-    in->lin_wd = c->wd;
-    in->lin_logdec = c->ld;
-    in->nl_amp1x = c->nl_amp1x;
-    in->nl_seal_half = c->seal_half;
-    in->nl_bearing_half = c->bearing_half;
-    in->seal_clearance = 0.4e-3;
-    in->bearing_clearance = 0.8e-4;
-    in->bifurcation = in->oil_whirl = NAN;
 }
 
 #endif

@@ -310,9 +310,16 @@ int rbs_results_alloc_method(rbs_results *r, int method, size_t n_speeds, rbs_er
     return RBS_OK;
 }
 
-/* n zeroed records of size sz in *out (NULL for n = 0); what names them in the message */
-static int alloc_records(void **out, size_t n, size_t sz, const char *what, rbs_error *err)
+/* The method's old records released (release) and n new zeroed ones of size sz in *out (NULL for n = 0);
+ * fn and what name the function and the records in the messages. */
+static int method_records(rbs_results *r, int method, size_t n, size_t sz, const char *fn, const char *what,
+                          void (*release)(rbs_method_result *), rbs_method_result **m, void **out, rbs_error *err)
 {
+    *out = NULL;
+    const int st = method_for(r, method, n, sz, fn, what, m, err);
+    if (st != RBS_OK)
+        return st;
+    release(*m);
     *out = n ? calloc(n, sz) : NULL;
     if (n && !*out)
         return rbs_error_set(err, RBS_ENOMEM, "out of memory allocating %zu %s", n, what);
@@ -322,12 +329,10 @@ static int alloc_records(void **out, size_t n, size_t sz, const char *what, rbs_
 int rbs_results_alloc_coast(rbs_results *r, int method, size_t n, rbs_error *err)
 {
     rbs_method_result *m = NULL;
-    int st = method_for(r, method, n, sizeof(rbs_speed_result), "rbs_results_alloc_coast", "speeds", &m, err);
-    if (st != RBS_OK)
-        return st;
-    coast_release(m);
     void *p = NULL;
-    if ((st = alloc_records(&p, n, sizeof *m->coast, "coast-down speeds", err)) != RBS_OK)
+    const int st = method_records(r, method, n, sizeof(rbs_speed_result), "rbs_results_alloc_coast",
+                                  "coast-down speeds", coast_release, &m, &p, err);
+    if (st != RBS_OK)
         return st;
     m->coast = p;
     for (size_t i = 0; i < n; i++)
@@ -339,14 +344,12 @@ int rbs_results_alloc_coast(rbs_results *r, int method, size_t n, rbs_error *err
 int rbs_results_alloc_hist(rbs_results *r, int method, size_t n_hist, rbs_error *err)
 {
     rbs_method_result *m = NULL;
-    int st = method_for(r, method, n_hist, sizeof(rbs_history), "rbs_results_alloc_hist", "histories", &m, err);
-    if (st != RBS_OK)
-        return st;
-    free_hist(m);
     void *p = NULL;
-    if ((st = alloc_records(&p, n_hist, sizeof *m->hist, "histories", err)) != RBS_OK)
-        return st;
-    m->hist = p;
-    m->n_hist = n_hist;
-    return RBS_OK;
+    const int st = method_records(r, method, n_hist, sizeof(rbs_history), "rbs_results_alloc_hist", "histories",
+                                  free_hist, &m, &p, err);
+    if (st == RBS_OK) {
+        m->hist = p;
+        m->n_hist = n_hist;
+    }
+    return st;
 }
