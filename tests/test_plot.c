@@ -47,6 +47,17 @@ static rbs_canvas *wrap(cairo_t *cr)
     return cv;
 }
 
+/* A white w x h picture (*s) with its cairo context (*cr) and a canvas on it (free all three). */
+static rbs_canvas *white_canvas(int w, int h, cairo_surface_t **s, cairo_t **cr)
+{
+    *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
+    *cr = cairo_create(*s);
+    rbs_canvas *cv = wrap(*cr);
+    cairo_set_source_rgb(*cr, 1, 1, 1);
+    cairo_paint(*cr);
+    return cv;
+}
+
 static void test_nice_ticks(void **state)
 {
     (void)state;
@@ -79,11 +90,9 @@ static void test_nice_ticks(void **state)
 static void test_axes_mapping_and_point(void **state)
 {
     (void)state;
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 400, 300);
-    cairo_t *cr = cairo_create(s);
-    rbs_canvas *cv = wrap(cr);
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_paint(cr);
+    cairo_surface_t *s;
+    cairo_t *cr;
+    rbs_canvas *cv = white_canvas(400, 300, &s, &cr);
     rbs_axes ax;
     rbs_error err;
     rbs_plot_axes_init(&ax, cv, 20, 10, 360, 280);
@@ -119,11 +128,9 @@ static void test_axes_mapping_and_point(void **state)
  * both land where the data are, keep the series colour, and darken where translucent dots overlap. */
 static void check_dots(size_t n)
 {
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 400, 300);
-    cairo_t *cr = cairo_create(s);
-    rbs_canvas *cv = wrap(cr);
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_paint(cr);
+    cairo_surface_t *s;
+    cairo_t *cr;
+    rbs_canvas *cv = white_canvas(400, 300, &s, &cr);
     rbs_axes ax;
     rbs_error err;
     rbs_plot_axes_init(&ax, cv, 20, 10, 360, 280);
@@ -395,11 +402,9 @@ static void test_heatmap_colours(void **state)
 static cairo_surface_t *waterfall_draw(size_t n, const double *v, size_t nb, size_t n_orders, double depth_dx,
                                        double depth_dy)
 {
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 400, 300);
-    cairo_t *cr = cairo_create(s);
-    rbs_canvas *cv = wrap(cr);
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_paint(cr);
+    cairo_surface_t *s;
+    cairo_t *cr;
+    rbs_canvas *cv = white_canvas(400, 300, &s, &cr);
     double d[2] = {0, 1};
     static const double ORD[1] = {0.5};
     static const char *const OL[1] = {"0.5×"};
