@@ -21,12 +21,7 @@
     "0,900,5.4315,0.0783,0.4238\n0.1,900,5.4326,0.0778,0.4185\n0.3,900,5.4412,0.0738,0.4061\n"                  \
     "0,4300,5.2385,0.0612,0.4317\n0.1,4300,5.2419,0.0607,0.4271\n0.3,4300,5.2531,0.0588,0.4119\n"
 
-typedef struct {
-    const char *what, *text;
-    int status;
-    long line;            /* 0: no line in the message */
-    const char *frag[3];
-} bad_case;
+typedef test_bad_case bad_case; /* line 0: the message names the file without a line */
 
 static const bad_case BAD[] = {
     {"only comments", "# nothing here\n\n   \n# still nothing\n", RBS_EPARSE, 0, {"header", "eps,rpm,v_z,z,tau", NULL}},
@@ -82,16 +77,10 @@ static void test_errors(void **st)
         rbs_error err;
         rbs_error_clear(&err);
         const int r = rbs_samples_parse(&s, c->text, strlen(c->text), "cfd/run-2385.csv", &err);
-        if (r != c->status)
-            fail_msg("%s: status %d (%s), expected %d", c->what, r, err.msg, c->status);
+        test_check_refusal(c, r, err.msg, "cfd/run-2385.csv");
         assert_true(s.n == 0 && s.eps == NULL); /* nothing to release after a failure */
-        if (c->line && !test_names_line(err.msg, "cfd/run-2385.csv", c->line))
-            fail_msg("%s: message does not start with cfd/run-2385.csv:%ld: — \"%s\"", c->what, c->line, err.msg);
         if (!c->line && strncmp(err.msg, "cfd/run-2385.csv", 16) != 0)
             fail_msg("%s: message does not name the file: \"%s\"", c->what, err.msg);
-        for (int f = 0; f < 3; f++)
-            if (c->frag[f] && !strstr(err.msg, c->frag[f]))
-                fail_msg("%s: message lacks \"%s\": \"%s\"", c->what, c->frag[f], err.msg);
     }
 }
 

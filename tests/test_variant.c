@@ -16,12 +16,7 @@
 #include "rbs/variant.h"
 #include "testutil.h"
 
-typedef struct {
-    const char *what, *text;
-    int status;         /* expected status */
-    long line;          /* expected line in "name:LINE:" (0: no line expected) */
-    const char *frag[3];/* fragments the message must contain */
-} bad_case;
+typedef test_bad_case bad_case;
 
 static const bad_case BAD[] = {
     {"unknown key", "[variant]\nname = x1\n\n[rotor]\nm1 = 23.85\nmass = 3\n", RBS_EINVAL, 6, {"mass", "allowed", "m1"}},
@@ -127,14 +122,8 @@ static void test_parse_errors(void **st)
         rbs_error err;
         rbs_error_clear(&err);
         const int s = rbs_variant_parse(&v, c->text, strlen(c->text), "dir/t-2385.ini", &err);
-        if (s != c->status)
-            fail_msg("%s: status %d (%s), expected %d", c->what, s, err.msg, c->status);
+        test_check_refusal(c, s, err.msg, "dir/t-2385.ini");
         assert_int_equal(err.status, s);
-        if (c->line && !test_names_line(err.msg, "dir/t-2385.ini", c->line))
-            fail_msg("%s: message does not start with dir/t-2385.ini:%ld: — \"%s\"", c->what, c->line, err.msg);
-        for (int f = 0; f < 3; f++)
-            if (c->frag[f] && !strstr(err.msg, c->frag[f]))
-                fail_msg("%s: message lacks \"%s\": \"%s\"", c->what, c->frag[f], err.msg);
         rbs_variant_release(&v); /* harmless after a failed parse */
     }
 }

@@ -127,6 +127,27 @@ static inline int test_names_line(const char *msg, const char *name, long line)
     return strncmp(msg, want, strlen(want)) == 0;
 }
 
+/* An input a reader must refuse: what it is, the text, the status expected, the line the message must name
+ * ("name:LINE:"; 0: none expected) and up to 3 fragments it must contain. */
+typedef struct test_bad_case {
+    const char *what, *text;
+    int status;
+    long line;
+    const char *frag[3];
+} test_bad_case;
+
+/* The reader's answer to c under the file name `name`: status got and message msg, as c expects. */
+static inline void test_check_refusal(const test_bad_case *c, int got, const char *msg, const char *name)
+{
+    if (got != c->status)
+        fail_msg("%s: status %d (%s), expected %d", c->what, got, msg, c->status);
+    if (c->line && !test_names_line(msg, name, c->line))
+        fail_msg("%s: message does not start with %s:%ld: — \"%s\"", c->what, name, c->line, msg);
+    for (int f = 0; f < 3; f++)
+        if (c->frag[f] && !strstr(msg, c->frag[f]))
+            fail_msg("%s: message lacks \"%s\": \"%s\"", c->what, c->frag[f], msg);
+}
+
 /* main() of a test file: TEST_MAIN(cmocka_unit_test(a), cmocka_unit_test(b), ...) runs them as one group;
  * TEST_MAIN_SETUP(setup, teardown, tests...) with group set-up and tear-down functions. */
 #define TEST_MAIN_SETUP(setup, teardown, ...)                                                              \
