@@ -87,9 +87,7 @@ static void roundtrip(int mode)
     rbs_error err;
     rbs_results *got = prepared(&fx, &fx.o);
     for (size_t k = fx.n_items; k-- > 0;) {
-        rbs_mpi_batch_info info;
-        memset(&info, 0, sizeof info);
-        info.fail_item = -1;
+        rbs_mpi_batch_info info = {.fail_item = -1}; /* a batch that did not fail */
         info.m_rhs[1] = 42;
         uint32_t idx = (uint32_t)k;
         rbs_buf b = {0};
@@ -228,9 +226,7 @@ static void test_batch_malformed(void **st)
     run_fixture(&fx, RBS_MODE_INDEPENDENT);
     rbs_error err;
     rbs_results *got = prepared(&fx, &fx.o);
-    rbs_mpi_batch_info info, back;
-    memset(&info, 0, sizeof info);
-    info.fail_item = -1;
+    rbs_mpi_batch_info info = {.fail_item = -1}, back; /* a batch that did not fail */
     uint32_t idx[2] = {1, 4};
     size_t nb;
     rbs_buf b = {0};
@@ -282,9 +278,7 @@ static void test_batch_coast_malformed(void **st)
     fixture fx;
     run_fixture(&fx, RBS_MODE_CONTINUATION);
     rbs_error err;
-    rbs_mpi_batch_info info, back;
-    memset(&info, 0, sizeof info);
-    info.fail_item = -1;
+    rbs_mpi_batch_info info = {.fail_item = -1}, back; /* a batch that did not fail */
     uint32_t idx = 1;
     size_t nb;
     const rbs_method_result *mr = &fx.ref->methods[fx.items[1].method];
