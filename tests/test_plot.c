@@ -58,6 +58,15 @@ static rbs_canvas *white_canvas(int w, int h, cairo_surface_t **s, cairo_t **cr)
     return cv;
 }
 
+/* white_canvas of 400 x 300 with axes in (20, 10, 360, 280) over x 0 .. 100, y -1 .. 1 */
+static rbs_canvas *white_axes(cairo_surface_t **s, cairo_t **cr, rbs_axes *ax)
+{
+    rbs_canvas *cv = white_canvas(400, 300, s, cr);
+    rbs_plot_axes_init(ax, cv, 20, 10, 360, 280);
+    rbs_plot_axes_range(ax, 0, 100, -1, 1);
+    return cv;
+}
+
 static void test_nice_ticks(void **state)
 {
     (void)state;
@@ -92,11 +101,9 @@ static void test_axes_mapping_and_point(void **state)
     (void)state;
     cairo_surface_t *s;
     cairo_t *cr;
-    rbs_canvas *cv = white_canvas(400, 300, &s, &cr);
     rbs_axes ax;
+    rbs_canvas *cv = white_axes(&s, &cr, &ax);
     rbs_error err;
-    rbs_plot_axes_init(&ax, cv, 20, 10, 360, 280);
-    rbs_plot_axes_range(&ax, 0, 100, -1, 1);
     rbs_plot_axes_labels(&ax, "Ω [rad/s]", "x<sub>1</sub> = X<sub>1</sub>/C", "title");
     assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_OK);
     /* the range maps onto the plot area */
@@ -130,11 +137,9 @@ static void check_dots(size_t n)
 {
     cairo_surface_t *s;
     cairo_t *cr;
-    rbs_canvas *cv = white_canvas(400, 300, &s, &cr);
     rbs_axes ax;
+    rbs_canvas *cv = white_axes(&s, &cr, &ax);
     rbs_error err;
-    rbs_plot_axes_init(&ax, cv, 20, 10, 360, 280);
-    rbs_plot_axes_range(&ax, 0, 100, -1, 1);
     assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_OK);
     double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
     assert_non_null(x);

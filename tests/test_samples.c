@@ -68,20 +68,22 @@ static rbs_samples parse_ok(const char *text, const char *name, const char *what
     return s;
 }
 
+/* a refused table: nothing to release, and the message names the file even without a line */
+static int parse_samples(const char *text, size_t len, const char *name, rbs_error *err, void *ctx)
+{
+    (void)ctx;
+    rbs_samples s;
+    const int st = rbs_samples_parse(&s, text, len, name, err);
+    assert_true(s.n == 0 && s.eps == NULL);
+    if (strncmp(err->msg, name, strlen(name)) != 0)
+        fail_msg("message does not name the file: \"%s\"", err->msg);
+    return st;
+}
+
 static void test_errors(void **st)
 {
     (void)st;
-    for (size_t i = 0; i < sizeof BAD / sizeof BAD[0]; i++) {
-        const bad_case *c = &BAD[i];
-        rbs_samples s;
-        rbs_error err;
-        rbs_error_clear(&err);
-        const int r = rbs_samples_parse(&s, c->text, strlen(c->text), "cfd/run-2385.csv", &err);
-        test_check_refusal(c, r, err.msg, "cfd/run-2385.csv");
-        assert_true(s.n == 0 && s.eps == NULL); /* nothing to release after a failure */
-        if (!c->line && strncmp(err.msg, "cfd/run-2385.csv", 16) != 0)
-            fail_msg("%s: message does not name the file: \"%s\"", c->what, err.msg);
-    }
+    test_each_refusal(BAD, sizeof BAD / sizeof BAD[0], "cfd/run-2385.csv", parse_samples, NULL);
 }
 
 static void test_empty_and_binary(void **st)

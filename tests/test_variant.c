@@ -113,19 +113,19 @@ static const bad_case BAD[] = {
 };
 
 /* 1. Every error path of rbs_variant_parse. */
+static int parse_variant(const char *text, size_t len, const char *name, rbs_error *err, void *ctx)
+{
+    (void)ctx;
+    rbs_variant v;
+    const int st = rbs_variant_parse(&v, text, len, name, err);
+    rbs_variant_release(&v); /* harmless after a failed parse */
+    return st;
+}
+
 static void test_parse_errors(void **st)
 {
     (void)st;
-    for (size_t i = 0; i < sizeof BAD / sizeof BAD[0]; i++) {
-        const bad_case *c = &BAD[i];
-        rbs_variant v;
-        rbs_error err;
-        rbs_error_clear(&err);
-        const int s = rbs_variant_parse(&v, c->text, strlen(c->text), "dir/t-2385.ini", &err);
-        test_check_refusal(c, s, err.msg, "dir/t-2385.ini");
-        assert_int_equal(err.status, s);
-        rbs_variant_release(&v); /* harmless after a failed parse */
-    }
+    test_each_refusal(BAD, sizeof BAD / sizeof BAD[0], "dir/t-2385.ini", parse_variant, NULL);
 }
 
 /* 2. Binary content and over-long lines are refused, not misparsed. */

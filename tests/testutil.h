@@ -14,6 +14,8 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "rbs/error.h"
+
 /* Uniform double in [0, 1) from the splitmix64 sequence whose state is *s (Steele, Lea & Flood 2014). */
 static inline double test_uniform(uint64_t *s)
 {
@@ -146,6 +148,21 @@ static inline void test_check_refusal(const test_bad_case *c, int got, const cha
     for (int f = 0; f < 3; f++)
         if (c->frag[f] && !strstr(msg, c->frag[f]))
             fail_msg("%s: message lacks \"%s\": \"%s\"", c->what, c->frag[f], msg);
+}
+
+/* Every case of cases[0 .. n-1] through parse(text, len, name, err, ctx) (which also makes the reader's
+ * own checks of a refused input): each is refused as test_check_refusal expects. */
+typedef int test_parse_fn(const char *text, size_t len, const char *name, rbs_error *err, void *ctx);
+static inline void test_each_refusal(const test_bad_case *cases, size_t n, const char *name, test_parse_fn *parse,
+                                     void *ctx)
+{
+    for (size_t i = 0; i < n; i++) {
+        rbs_error err;
+        rbs_error_clear(&err);
+        const int st = parse(cases[i].text, strlen(cases[i].text), name, &err, ctx);
+        test_check_refusal(&cases[i], st, err.msg, name);
+        assert_int_equal(err.status, st);
+    }
 }
 
 /* main() of a test file: TEST_MAIN(cmocka_unit_test(a), cmocka_unit_test(b), ...) runs them as one group;
