@@ -40,6 +40,16 @@ typedef struct fixture {
     size_t n_items;
 } fixture;
 
+/* New results prepared for the sweep of o on the fixture's model (the receiving side of a batch). */
+static rbs_results *prepared(const fixture *fx, const rbs_sweep_opts *o)
+{
+    rbs_results *r = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_results_new(&r, &err), RBS_OK);
+    assert_int_equal(rbs_sweep_prepare(&fx->v.model, o, r, &err), RBS_OK);
+    return r;
+}
+
 static void run_fixture(fixture *fx, int mode)
 {
     rbs_error err;
@@ -55,8 +65,7 @@ static void run_fixture(fixture *fx, int mode)
     s.mode = mode;
     rbs_sweep_opts_default(&fx->o, &s);
     fx->o.threads = 1;
-    assert_int_equal(rbs_results_new(&fx->ref, &err), RBS_OK);
-    assert_int_equal(rbs_sweep_prepare(&fx->v.model, &fx->o, fx->ref, &err), RBS_OK);
+    fx->ref = prepared(fx, &fx->o);
     fx->n_items = rbs_sweep_items(&fx->o, NULL, 0);
     fx->items = malloc(fx->n_items * sizeof *fx->items);
     rbs_sweep_items(&fx->o, fx->items, fx->n_items);
@@ -76,13 +85,9 @@ static void roundtrip(int mode)
     fixture fx;
     run_fixture(&fx, mode);
     rbs_error err;
-    rbs_results *got = NULL;
-    assert_int_equal(rbs_results_new(&got, &err), RBS_OK);
-    assert_int_equal(rbs_sweep_prepare(&fx.v.model, &fx.o, got, &err), RBS_OK);
+    rbs_results *got = prepared(&fx, &fx.o);
     for (size_t k = fx.n_items; k-- > 0;) {
-        rbs_mpi_batch_info info;
-        memset(&info, 0, sizeof info);
-        info.fail_item = -1;
+        rbs_mpi_batch_info info = {.fail_item = -1}; /* a batch that did not fail */
         info.m_rhs[1] = 42;
         uint32_t idx = (uint32_t)k;
         rbs_buf b = {0};
@@ -96,7 +101,7 @@ static void roundtrip(int mode)
         assert_int_equal(back.status, RBS_OK);
         assert_int_equal(back.fail_item, -1);
         assert_int_equal(back.m_rhs[1], 42);
-        rbs_buf_free(&b);
+        rbs_buf_release(&b);
     }
     /* slot by slot: every field and array equal, bit for bit */
     for (int m = 0; m < RBS_NMETHODS; m++)
@@ -210,7 +215,7 @@ static void test_job_roundtrip(void **st)
     b.data[0] ^= 1;
     assert_int_equal(rbs_mpi_unpack_job(b.data, b.len, &k, &err), RBS_EPARSE);
     assert_non_null(strstr(err.msg, "magic"));
-    rbs_buf_free(&b);
+    rbs_buf_release(&b);
 }
 
 /* Malformed batches: truncations, trailing bytes, an index out of range, another speed grid. */
@@ -220,12 +225,8 @@ static void test_batch_malformed(void **st)
     fixture fx;
     run_fixture(&fx, RBS_MODE_INDEPENDENT);
     rbs_error err;
-    rbs_results *got = NULL;
-    assert_int_equal(rbs_results_new(&got, &err), RBS_OK);
-    assert_int_equal(rbs_sweep_prepare(&fx.v.model, &fx.o, got, &err), RBS_OK);
-    rbs_mpi_batch_info info, back;
-    memset(&info, 0, sizeof info);
-    info.fail_item = -1;
+    rbs_results *got = prepared(&fx, &fx.o);
+    rbs_mpi_batch_info info = {.fail_item = -1}, back; /* a batch that did not fail */
     uint32_t idx[2] = {1, 4};
     size_t nb;
     rbs_buf b = {0};
@@ -243,18 +244,16 @@ static void test_batch_malformed(void **st)
     /* the message is from a job with fewer items: index out of range */
     assert_int_equal(rbs_mpi_unpack_batch(b.data, b.len, &back, got, fx.items, 2, NULL, &nb, &err), RBS_EPARSE);
     /* another speed grid: the slot's speed does not match */
-    rbs_results *other = NULL;
     rbs_sweep_opts o2 = fx.o;
     o2.s.start = 91;
-    assert_int_equal(rbs_results_new(&other, &err), RBS_OK);
-    assert_int_equal(rbs_sweep_prepare(&fx.v.model, &o2, other, &err), RBS_OK);
+    rbs_results *other = prepared(&fx, &o2);
     assert_int_equal(rbs_mpi_unpack_batch(b.data, b.len, &back, other, fx.items, fx.n_items, NULL, &nb, &err), RBS_EPARSE);
     assert_non_null(strstr(err.msg, "speed grid"));
     rbs_results_free(other);
     /* and the intact message still unpacks */
     assert_int_equal(rbs_mpi_unpack_batch(b.data, b.len, &back, got, fx.items, fx.n_items, NULL, &nb, &err), RBS_OK);
     assert_int_equal(nb, 2);
-    rbs_buf_free(&b);
+    rbs_buf_release(&b);
     /* a failure carries no slots but its message and item */
     memset(&info, 0, sizeof info);
     info.status = RBS_ENUMERIC;
@@ -266,7 +265,7 @@ static void test_batch_malformed(void **st)
     assert_int_equal(back.status, RBS_ENUMERIC);
     assert_int_equal(back.fail_item, 4);
     assert_string_equal(back.msg, info.msg);
-    rbs_buf_free(&b);
+    rbs_buf_release(&b);
     rbs_results_free(got);
     free_fixture(&fx);
 }
@@ -279,9 +278,7 @@ static void test_batch_coast_malformed(void **st)
     fixture fx;
     run_fixture(&fx, RBS_MODE_CONTINUATION);
     rbs_error err;
-    rbs_mpi_batch_info info, back;
-    memset(&info, 0, sizeof info);
-    info.fail_item = -1;
+    rbs_mpi_batch_info info = {.fail_item = -1}, back; /* a batch that did not fail */
     uint32_t idx = 1;
     size_t nb;
     const rbs_method_result *mr = &fx.ref->methods[fx.items[1].method];
@@ -289,11 +286,9 @@ static void test_batch_coast_malformed(void **st)
     rbs_buf b = {0};
     assert_int_equal(rbs_mpi_pack_batch(&b, &info, fx.ref, fx.items, fx.n_items, &idx, 1), RBS_OK);
     /* the receiver's job has no coast-down: the item description disagrees, the bytes are left over */
-    rbs_results *other = NULL;
     rbs_sweep_opts o2 = fx.o;
     o2.coastdown = 0;
-    assert_int_equal(rbs_results_new(&other, &err), RBS_OK);
-    assert_int_equal(rbs_sweep_prepare(&fx.v.model, &o2, other, &err), RBS_OK);
+    rbs_results *other = prepared(&fx, &o2);
     assert_null(other->methods[0].coast);
     rbs_sweep_item it2[2];
     assert_int_equal(rbs_sweep_items(&o2, it2, 2), 2);
@@ -304,9 +299,7 @@ static void test_batch_coast_malformed(void **st)
     assert_non_null(strstr(err.msg, "coast-down"));
     rbs_results_free(other);
     /* a count beyond the branch: find the count (u64 after the run-up slots) by packing with n_coast + 1000 */
-    rbs_results *got = NULL;
-    assert_int_equal(rbs_results_new(&got, &err), RBS_OK);
-    assert_int_equal(rbs_sweep_prepare(&fx.v.model, &fx.o, got, &err), RBS_OK);
+    rbs_results *got = prepared(&fx, &fx.o);
     rbs_method_result *mw = &fx.ref->methods[fx.items[1].method];
     const size_t keep = mw->n_coast;
     mw->n_coast = 0;
@@ -322,8 +315,8 @@ static void test_batch_coast_malformed(void **st)
         assert_int_not_equal(rbs_mpi_unpack_batch(b.data, n, &back, got, fx.items, fx.n_items, NULL, &nb, &err), RBS_OK);
     assert_int_equal(rbs_mpi_unpack_batch(b.data, b.len, &back, got, fx.items, fx.n_items, NULL, &nb, &err), RBS_OK);
     assert_int_equal(got->methods[fx.items[1].method].n_coast, keep);
-    rbs_buf_free(&b);
-    rbs_buf_free(&b0);
+    rbs_buf_release(&b);
+    rbs_buf_release(&b0);
     rbs_results_free(got);
     free_fixture(&fx);
 }

@@ -50,6 +50,26 @@ static rbs_canvas *wrap(cairo_t *cr)
     return cv;
 }
 
+/* A white w x h picture (*s) with its cairo context (*cr) and a canvas on it (free all three). */
+static rbs_canvas *white_canvas(int w, int h, cairo_surface_t **s, cairo_t **cr)
+{
+    *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, w, h);
+    *cr = cairo_create(*s);
+    rbs_canvas *cv = wrap(*cr);
+    cairo_set_source_rgb(*cr, 1, 1, 1);
+    cairo_paint(*cr);
+    return cv;
+}
+
+/* white_canvas of 400 x 300 with axes in (20, 10, 360, 280) over x 0 .. 100, y -1 .. 1 */
+static rbs_canvas *white_axes(cairo_surface_t **s, cairo_t **cr, rbs_axes *ax)
+{
+    rbs_canvas *cv = white_canvas(400, 300, s, cr);
+    rbs_plot_axes_init(ax, cv, 20, 10, 360, 280);
+    rbs_plot_axes_range(ax, 0, 100, -1, 1);
+    return cv;
+}
+
 static void test_nice_ticks(void **state)
 {
     (void)state;
@@ -82,15 +102,11 @@ static void test_nice_ticks(void **state)
 static void test_axes_mapping_and_point(void **state)
 {
     (void)state;
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 400, 300);
-    cairo_t *cr = cairo_create(s);
-    rbs_canvas *cv = wrap(cr);
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_paint(cr);
+    cairo_surface_t *s;
+    cairo_t *cr;
     rbs_axes ax;
+    rbs_canvas *cv = white_axes(&s, &cr, &ax);
     rbs_error err;
-    rbs_plot_axes_init(&ax, cv, 20, 10, 360, 280);
-    rbs_plot_axes_range(&ax, 0, 100, -1, 1);
     rbs_plot_axes_labels(&ax, "Ω [rad/s]", "x<sub>1</sub> = X<sub>1</sub>/C", "title");
     assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_OK);
     /* the range maps onto the plot area */
@@ -122,15 +138,11 @@ static void test_axes_mapping_and_point(void **state)
  * both land where the data are, keep the series colour, and darken where translucent dots overlap. */
 static void check_dots(size_t n)
 {
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 400, 300);
-    cairo_t *cr = cairo_create(s);
-    rbs_canvas *cv = wrap(cr);
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_paint(cr);
+    cairo_surface_t *s;
+    cairo_t *cr;
     rbs_axes ax;
+    rbs_canvas *cv = white_axes(&s, &cr, &ax);
     rbs_error err;
-    rbs_plot_axes_init(&ax, cv, 20, 10, 360, 280);
-    rbs_plot_axes_range(&ax, 0, 100, -1, 1);
     assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_OK);
     double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
     assert_non_null(x);
@@ -393,22 +405,31 @@ static void test_heatmap_colours(void **state)
     cairo_surface_destroy(s);
 }
 
-static cairo_surface_t *waterfall(size_t n, const double *v, size_t nb)
+/* A 400 x 300 white picture of a waterfall of n traces of nb bins each (v), depth offsets depth_dx, depth_dy
+ * of the plot per trace, the first n_orders of the order lines {0.5×}. */
+static cairo_surface_t *waterfall_draw(size_t n, const double *v, size_t nb, size_t n_orders, double depth_dx,
+                                       double depth_dy)
 {
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 400, 300);
-    cairo_t *cr = cairo_create(s);
-    rbs_canvas *cv = wrap(cr);
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_paint(cr);
+    cairo_surface_t *s;
+    cairo_t *cr;
+    rbs_canvas *cv = white_canvas(400, 300, &s, &cr);
     double d[2] = {0, 1};
+    static const double ORD[1] = {0.5};
+    static const char *const OL[1] = {"0.5×"};
     rbs_waterfall wf = {.n = n, .nb = nb, .d = d, .v = v, .x0 = 0, .dx = 3.0 / (double)(nb - 1), .xmax = 3,
                         .vmax = 1, .xlabel = "f", .dlabel = "Ω", .vlabel = "a", .color = {0, 0, 0},
-                        .depth_dx = 0.1, .depth_dy = 0.15};
+                        .order_x = ORD, .order_label = OL, .n_orders = n_orders, .depth_dx = depth_dx,
+                        .depth_dy = depth_dy};
     rbs_error err;
     assert_int_equal(rbs_plot_waterfall(cv, 0, 0, 400, 300, &wf, &err), RBS_OK);
     rbs_canvas_free(cv);
     cairo_destroy(cr);
     return s;
+}
+
+static cairo_surface_t *waterfall(size_t n, const double *v, size_t nb)
+{
+    return waterfall_draw(n, v, nb, 0, 0.1, 0.15);
 }
 
 static void test_waterfall_hidden_lines(void **state)
@@ -494,35 +515,58 @@ static void test_errors_mapped(void **state)
     cairo_surface_destroy(s);
 }
 
+/* The fixture's first amplitude figure exported as an 85 mm PNG at dpi into a new temporary folder: a
+ * valid PNG of the width that makes. */
+typedef struct export_fx {
+    rbs_results *r;       /* the fixture's results (free with rbs_results_free) */
+    rbs_figure f[4];      /* its amplitude figures */
+    char dir[64];         /* the temporary folder (remove it when done) */
+    char path[256];       /* dir/a.png */
+} export_fx;
+
+static void export_png(export_fx *x, int dpi)
+{
+    rbs_error err;
+    x->r = NULL;
+    assert_int_equal(rbs_results_read(&x->r, FIXTURE, &err), RBS_OK);
+    size_t n = 0;
+    assert_int_equal(rbs_figures_expand(x->r, "amplitude", x->f, 4, &n, &err), RBS_OK);
+    snprintf(x->dir, sizeof x->dir, "/tmp/rbs_test_plot.XXXXXX");
+    assert_non_null(mkdtemp(x->dir));
+    snprintf(x->path, sizeof x->path, "%s/a.png", x->dir);
+    assert_int_equal(rbs_export_figure(x->r, &x->f[0], RBS_EXPORT_PNG, 85, dpi, x->path, &err), RBS_OK);
+    cairo_surface_t *s = cairo_image_surface_create_from_png(x->path);
+    assert_int_equal(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);
+    assert_int_equal(cairo_image_surface_get_width(s), (int)lround(85 / 25.4 * dpi));
+    cairo_surface_destroy(s);
+}
+
+/* The first len bytes of the file at path (the test fails when it is shorter than min). */
+static void read_head(const char *path, unsigned char *buf, size_t len, size_t min)
+{
+    FILE *fp = fopen(path, "rb");
+    assert_non_null(fp);
+    assert_true(fread(buf, 1, len, fp) >= min);
+    fclose(fp);
+}
+
 static void test_export(void **state)
 {
     (void)state;
-    rbs_results *r = NULL;
+    export_fx x;
+    export_png(&x, 200);
+    rbs_results *r = x.r;
+    rbs_figure *f = x.f;
+    char *dir = x.dir, *path = x.path;
     rbs_error err;
-    assert_int_equal(rbs_results_read(&r, FIXTURE, &err), RBS_OK);
-    rbs_figure f[4];
-    size_t n = 0;
-    assert_int_equal(rbs_figures_expand(r, "amplitude", f, 4, &n, &err), RBS_OK);
-    char dir[] = "/tmp/rbs_test_plot.XXXXXX";
-    assert_non_null(mkdtemp(dir));
-    char path[256];
-    snprintf(path, sizeof path, "%s/a.png", dir);
-    assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_PNG, 85, 200, path, &err), RBS_OK);
-    cairo_surface_t *s = cairo_image_surface_create_from_png(path);
-    assert_int_equal(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);
-    assert_int_equal(cairo_image_surface_get_width(s), (int)lround(85 / 25.4 * 200));
-    cairo_surface_destroy(s);
     unlink(path);
-    snprintf(path, sizeof path, "%s/a.svg", dir);
+    snprintf(path, sizeof x.path, "%s/a.svg", dir);
     assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_SVG, 170, 0, path, &err), RBS_OK);
-    FILE *fp = fopen(path, "r");
     char head[64] = "";
-    assert_non_null(fp);
-    assert_true(fread(head, 1, 63, fp) > 10);
-    fclose(fp);
+    read_head(path, (unsigned char *)head, 63, 11);
     assert_non_null(strstr(head, "<?xml"));
     unlink(path);
-    snprintf(path, sizeof path, "%s/no/such/a.pdf", dir);
+    snprintf(path, sizeof x.path, "%s/no/such/a.pdf", dir);
     assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_PDF, 170, 0, path, &err), RBS_EWRITE); /* a write failure (exit 1), from the one file helper */
     assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_PNG, 5, 200, path, &err), RBS_EINVAL);
     rmdir(dir);
@@ -536,22 +580,7 @@ static void test_export(void **state)
  * pixels inside the plateau's area, and its label lies above the plateau (in the top margin). */
 static cairo_surface_t *waterfall_orders(const double *v, size_t nb, size_t n_orders)
 {
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 400, 300);
-    cairo_t *cr = cairo_create(s);
-    rbs_canvas *cv = wrap(cr);
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_paint(cr);
-    double d[2] = {0, 1};
-    static const double ORD[1] = {0.5};
-    static const char *const OL[1] = {"0.5×"};
-    rbs_waterfall wf = {.n = 2, .nb = nb, .d = d, .v = v, .x0 = 0, .dx = 3.0 / (double)(nb - 1), .xmax = 3,
-                        .vmax = 1, .xlabel = "f", .dlabel = "Ω", .vlabel = "a", .color = {0, 0, 0},
-                        .order_x = ORD, .order_label = OL, .n_orders = n_orders, .depth_dx = 0.3, .depth_dy = 0.35};
-    rbs_error err;
-    assert_int_equal(rbs_plot_waterfall(cv, 0, 0, 400, 300, &wf, &err), RBS_OK);
-    rbs_canvas_free(cv);
-    cairo_destroy(cr);
-    return s;
+    return waterfall_draw(2, v, nb, n_orders, 0.3, 0.35);
 }
 
 static void test_waterfall_orders_in_front(void **state)
@@ -624,22 +653,10 @@ static uint32_t be32(const unsigned char *p)
 static void test_png_resolution(void **state)
 {
     (void)state;
-    rbs_results *r = NULL;
-    rbs_error err;
-    assert_int_equal(rbs_results_read(&r, FIXTURE, &err), RBS_OK);
-    rbs_figure f[4];
-    size_t n = 0;
-    assert_int_equal(rbs_figures_expand(r, "amplitude", f, 4, &n, &err), RBS_OK);
-    char dir[] = "/tmp/rbs_test_phys.XXXXXX";
-    assert_non_null(mkdtemp(dir));
-    char path[256];
-    snprintf(path, sizeof path, "%s/a.png", dir);
-    assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_PNG, 85, 173, path, &err), RBS_OK);
-    FILE *fp = fopen(path, "rb");
-    assert_non_null(fp);
+    export_fx x;
+    export_png(&x, 173); /* still a valid PNG with the chunk inserted */
     unsigned char b[64];
-    assert_int_equal(fread(b, 1, sizeof b, fp), sizeof b);
-    fclose(fp);
+    read_head(x.path, b, sizeof b, sizeof b);
     assert_memory_equal(b + 12, "IHDR", 4);
     assert_int_equal(be32(b + 33), 9);
     assert_memory_equal(b + 37, "pHYs", 4);
@@ -648,11 +665,9 @@ static void test_png_resolution(void **state)
     assert_int_equal(be32(b + 45), ppm);
     assert_int_equal(b[49], 1);
     assert_int_equal(be32(b + 50), (uint32_t)crc32(0L, b + 37, 13));
-    cairo_surface_t *s = cairo_image_surface_create_from_png(path); /* still a valid PNG */
-    assert_int_equal(cairo_surface_status(s), CAIRO_STATUS_SUCCESS);
-    cairo_surface_destroy(s);
-    unlink(path);
-    rmdir(dir);
+    unlink(x.path);
+    rmdir(x.dir);
+    rbs_error err;
     unsigned char *junk = malloc(40);
     assert_non_null(junk);
     memset(junk, 0x5a, 40);
@@ -660,7 +675,7 @@ static void test_png_resolution(void **state)
     assert_int_equal(rbs_export_png_set_dpi(&junk, &jn, 150, &err), RBS_EINVAL);
     assert_int_equal(jn, 40);
     free(junk);
-    rbs_results_free(r);
+    rbs_results_free(x.r);
 }
 
 /* δ = 0 crossings: every mode that changes sign between two speeds is found, at the linearly

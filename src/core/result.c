@@ -266,13 +266,26 @@ void rbs_results_free(rbs_results *r)
     free(r);
 }
 
-int rbs_results_alloc_method(rbs_results *r, int method, size_t n_speeds, rbs_error *err)
+/* The checks of the allocators: *m = the method's record, for n records of size sz (fn: the function's
+ * name, what: the records', for the messages). */
+static int method_for(rbs_results *r, int method, size_t n, size_t sz, const char *fn, const char *what,
+                      rbs_method_result **m, rbs_error *err)
 {
     if (!r || method < 0 || method >= RBS_NMETHODS)
-        return rbs_error_set(err, RBS_EINVAL, "rbs_results_alloc_method: bad argument");
-    if (n_speeds > SIZE_MAX / sizeof(rbs_speed_result) / 2)
-        return rbs_error_set(err, RBS_ENOMEM, "too many speeds (%zu)", n_speeds);
-    rbs_method_result *m = &r->methods[method];
+        return rbs_error_set(err, RBS_EINVAL, "%s: bad argument", fn);
+    if (n > SIZE_MAX / sz / 2)
+        return rbs_error_set(err, RBS_ENOMEM, "too many %s (%zu)", what, n);
+    *m = &r->methods[method];
+    return RBS_OK;
+}
+
+int rbs_results_alloc_method(rbs_results *r, int method, size_t n_speeds, rbs_error *err)
+{
+    rbs_method_result *m = NULL;
+    const int st =
+        method_for(r, method, n_speeds, sizeof(rbs_speed_result), "rbs_results_alloc_method", "speeds", &m, err);
+    if (st != RBS_OK)
+        return st;
     method_release(m);
     rbs_speed_result *sp = calloc(n_speeds ? n_speeds : 1, sizeof *sp);
     rbs_modes *md = calloc(n_speeds ? n_speeds : 1, sizeof *md);
@@ -297,19 +310,31 @@ int rbs_results_alloc_method(rbs_results *r, int method, size_t n_speeds, rbs_er
     return RBS_OK;
 }
 
+/* The method's old records released (release) and n new zeroed ones of size sz in *out (NULL for n = 0);
+ * fn and what name the function and the records in the messages. */
+static int method_records(rbs_results *r, int method, size_t n, size_t sz, const char *fn, const char *what,
+                          void (*release)(rbs_method_result *), rbs_method_result **m, void **out, rbs_error *err)
+{
+    *out = NULL;
+    const int st = method_for(r, method, n, sz, fn, what, m, err);
+    if (st != RBS_OK)
+        return st;
+    release(*m);
+    *out = n ? calloc(n, sz) : NULL;
+    if (n && !*out)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory allocating %zu %s", n, what);
+    return RBS_OK;
+}
+
 int rbs_results_alloc_coast(rbs_results *r, int method, size_t n, rbs_error *err)
 {
-    if (!r || method < 0 || method >= RBS_NMETHODS)
-        return rbs_error_set(err, RBS_EINVAL, "rbs_results_alloc_coast: bad argument");
-    if (n > SIZE_MAX / sizeof(rbs_speed_result) / 2)
-        return rbs_error_set(err, RBS_ENOMEM, "too many speeds (%zu)", n);
-    rbs_method_result *m = &r->methods[method];
-    coast_release(m);
-    if (n == 0)
-        return RBS_OK;
-    m->coast = calloc(n, sizeof *m->coast);
-    if (!m->coast)
-        return rbs_error_set(err, RBS_ENOMEM, "out of memory allocating %zu coast-down speeds", n);
+    rbs_method_result *m = NULL;
+    void *p = NULL;
+    const int st = method_records(r, method, n, sizeof(rbs_speed_result), "rbs_results_alloc_coast",
+                                  "coast-down speeds", coast_release, &m, &p, err);
+    if (st != RBS_OK)
+        return st;
+    m->coast = p;
     for (size_t i = 0; i < n; i++)
         m->coast[i].speed = NAN;
     m->cap_coast = n;
@@ -318,15 +343,13 @@ int rbs_results_alloc_coast(rbs_results *r, int method, size_t n, rbs_error *err
 
 int rbs_results_alloc_hist(rbs_results *r, int method, size_t n_hist, rbs_error *err)
 {
-    if (!r || method < 0 || method >= RBS_NMETHODS)
-        return rbs_error_set(err, RBS_EINVAL, "rbs_results_alloc_hist: bad argument");
-    rbs_method_result *m = &r->methods[method];
-    free_hist(m);
-    if (n_hist == 0)
-        return RBS_OK;
-    m->hist = calloc(n_hist, sizeof *m->hist);
-    if (!m->hist)
-        return rbs_error_set(err, RBS_ENOMEM, "out of memory allocating %zu histories", n_hist);
-    m->n_hist = n_hist;
-    return RBS_OK;
+    rbs_method_result *m = NULL;
+    void *p = NULL;
+    const int st = method_records(r, method, n_hist, sizeof(rbs_history), "rbs_results_alloc_hist", "histories",
+                                  free_hist, &m, &p, err);
+    if (st == RBS_OK) {
+        m->hist = p;
+        m->n_hist = n_hist;
+    }
+    return st;
 }
