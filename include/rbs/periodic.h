@@ -125,6 +125,21 @@ typedef struct rbs_periodic_crossing {
 int rbs_periodic_locate(rbs_periodic *p, const rbs_periodic_opts *o, double pa, const double *xa, double pb,
                         const double *xb, double ptol, rbs_periodic_crossing *out, rbs_error *err);
 
+/* Tolerance convergence of a located crossing (numbers for the methods page): max |mu| = 1 re-located from
+ * cr's final bracket widened by `widen` [parameter units] on either side (Newton started from cr's stable
+ * and unstable orbits), to the bracket width ptol, once at the tolerance o->tolerance (tol_a) and once at
+ * tol_b (e.g. tol_a / 100); speed_a, speed_b the two midpoints, bracket the wider of the two final
+ * brackets (so |speed_a − speed_b| is the tolerance effect up to `bracket`), nfev the augmented RHS
+ * evaluations spent. Fails like rbs_periodic_locate (e.g. RBS_EINVAL when the widened ends do not
+ * bracket at tol_b). */
+typedef struct rbs_periodic_tolcheck {
+    double tol_a, speed_a, tol_b, speed_b, bracket;
+    unsigned long nfev;
+} rbs_periodic_tolcheck;
+int rbs_periodic_tolerance_check(rbs_periodic *p, const rbs_periodic_opts *o, const rbs_periodic_crossing *cr,
+                                 double widen, double tol_b, double ptol, rbs_periodic_tolcheck *out,
+                                 rbs_error *err);
+
 enum { RBS_CRIT_UNDETERMINED = 0, RBS_CRIT_SUPERCRITICAL = 1, RBS_CRIT_SUBCRITICAL = 2 };
 const char *rbs_crit_name(int kind); /* "supercritical", "subcritical", "undetermined" */
 
@@ -164,6 +179,8 @@ int rbs_periodic_line_order(rbs_periodic *p, const rbs_periodic_opts *o, const r
 
 #define RBS_FLOQ_LOCATE_TOL 0.01   /* [rad/s] width of the final bracket of a located crossing */
 #define RBS_FLOQ_CRIT_STEPS 5.0   /* criticality only from settled amplitudes starting within 5 grid steps */
+#define RBS_FLOQ_TOLCHECK_FACTOR 0.01 /* tolerance check of the located loss: at tol × 0.01 ... */
+#define RBS_FLOQ_TOLCHECK_PTOL 1e-4   /* ... both re-located to this bracket [rad/s] */
 
 /* For each method present in r (OpenMP over the methods, at most `threads` threads, 0 = default; results
  * do not depend on the thread count): the period-1 orbit at every speed of the continued branch, in
@@ -177,8 +194,12 @@ int rbs_periodic_line_order(rbs_periodic *p, const rbs_periodic_opts *o, const r
  * Poincaré spread of the grid speeds above it — rbs_periodic_criticality_of on the speeds whose spread
  * has settled (rbs_analysis_spread_growing 0), undetermined when the first settled amplitude above the
  * noise is more than RBS_FLOQ_CRIT_STEPS grid steps above the crossing —, hysteresis NAN without a
- * coast-down branch). Then
- * rbs_analysis_transient reclassifies speeds near the threshold. Uses its own rotor per method (model m,
+ * coast-down branch), and its tolerance check (rbs_periodic_tolerance_check with tol_b = tolerance ×
+ * RBS_FLOQ_TOLCHECK_FACTOR, ptol RBS_FLOQ_TOLCHECK_PTOL, into mr->floquet.tol_*). Then
+ * rbs_analysis_transient reclassifies speeds near the threshold, and every speed still classified period-n
+ * with 2 <= n <= RBS_PERIODIC_MAXN gets its period-n orbit: Newton on Pⁿ from the sweep's own state at
+ * that speed (as above), into the speed's floquet_pn_* fields, with max|P(x0) − x0| / scale at the orbit
+ * (floquet_pn_p1_residual: a genuine period-n orbit is not a fixed point of P). Uses its own rotor per method (model m,
  * VP tables when fast). Returns RBS_OK unless set-up fails (a failed solve is a result, not an error). */
 int rbs_periodic_sweep(const rbs_model *m, int fast, unsigned threads, rbs_results *r, rbs_error *err);
 

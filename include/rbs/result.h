@@ -103,6 +103,10 @@ typedef struct rbs_floquet_event {
     unsigned long nfev;        /* augmented RHS evaluations of the whole pass (solves + locate + line) */
     unsigned locate_solves;
     double cpu_seconds;        /* CPU of the pass (a timing: masked like the others) */
+    /* tolerance convergence of the located loss (rbs_periodic_tolerance_check): re-located at the run's
+     * integrator tolerance tol_a and at tol_b; tol_a = 0: not computed */
+    double tol_a, speed_a, tol_b, speed_b, tol_bracket;
+    unsigned long tol_nfev;
     size_t n_crossings;        /* all crossings in the sweep, ascending; the event is the first loss */
     rbs_floquet_crossing crossings[RBS_FLOQ_MAX_CROSSINGS];
 } rbs_floquet_event;

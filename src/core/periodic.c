@@ -39,7 +39,7 @@ struct rbs_periodic {
     double param, period;
     int have_param;
     double scale[NM];
-    double *z0, *atol;          /* augmented start and tolerances (na each) */
+    double z0[NM + NM * NM + 1], atol[NM + NM * NM + 1]; /* augmented start and tolerances (na used) */
     double J[NM * NM];          /* RHS scratch */
     double rows[LINE_SPR * RBS_PERIODIC_MAXN * NM]; /* line order: samples of one row of Φ */
     /* rotor client */
@@ -97,14 +97,11 @@ int rbs_periodic_new(rbs_periodic **out, const rbs_periodic_problem *prob, rbs_e
     p->prob = *prob;
     p->n = prob->n;
     p->na = p->n + p->n * p->n + 1;
-    p->z0 = calloc(2 * p->na, sizeof *p->z0);
-    int st = p->z0 ? rbs_integrator_new(&p->it, p->na, err)
-                   : rbs_error_set(err, RBS_ENOMEM, "periodic: out of memory");
+    int st = rbs_integrator_new(&p->it, p->na, err);
     if (st != RBS_OK) {
-        rbs_periodic_free(p);
+        free(p);
         return st;
     }
-    p->atol = p->z0 + p->na;
     *out = p;
     return RBS_OK;
 }
@@ -135,10 +132,8 @@ int rbs_periodic_new_rotor(rbs_periodic **out, rbs_rotor *rot, int fast, rbs_err
 
 void rbs_periodic_free(rbs_periodic *p)
 {
-    if (!p)
-        return;
-    rbs_integrator_free(p->it);
-    free(p->z0);
+    if (p)
+        rbs_integrator_free(p->it);
     free(p);
 }
 
@@ -181,14 +176,10 @@ static int check_opts(const rbs_periodic *p, const rbs_periodic_opts *o, rbs_err
     return RBS_OK;
 }
 
-int rbs_periodic_map(rbs_periodic *p, const rbs_periodic_opts *o, const double *x0, double *xT, double *M,
-                     double *trJ, unsigned long *nfev, rbs_error *err)
+/* Start the augmented integration at t = 0 from (x0, I, 0) with the tolerances of the method comment. */
+static int start_shot(rbs_periodic *p, double tol, const double *x0, rbs_error *err)
 {
-    int st = check_opts(p, o, err);
-    if (st != RBS_OK)
-        return st;
     const size_t n = p->n, na = p->na;
-    const double tol = o->tolerance, tend = (double)o->period_n * p->period;
     memset(p->z0, 0, na * sizeof *p->z0);
     memcpy(p->z0, x0, n * sizeof *x0);
     for (size_t i = 0; i < n; i++) {
@@ -199,7 +190,18 @@ int rbs_periodic_map(rbs_periodic *p, const rbs_periodic_opts *o, const double *
     }
     p->atol[na - 1] = tol;
     rbs_ode_opts oo = {.rtol = tol, .atol = p->atol, .h_init = p->period / 200.0, .h_max = p->period / 8.0};
-    st = rbs_integrator_reset(p->it, aug_rhs, p, &oo, 0.0, p->z0, err);
+    return rbs_integrator_reset(p->it, aug_rhs, p, &oo, 0.0, p->z0, err);
+}
+
+int rbs_periodic_map(rbs_periodic *p, const rbs_periodic_opts *o, const double *x0, double *xT, double *M,
+                     double *trJ, unsigned long *nfev, rbs_error *err)
+{
+    int st = check_opts(p, o, err);
+    if (st != RBS_OK)
+        return st;
+    const size_t n = p->n, na = p->na;
+    const double tend = (double)o->period_n * p->period;
+    st = start_shot(p, o->tolerance, x0, err);
     while (st == RBS_OK && rbs_integrator_t(p->it) < tend)
         st = rbs_integrator_step(p->it, tend, err);
     if (nfev)
@@ -429,6 +431,36 @@ int rbs_periodic_locate(rbs_periodic *p, const rbs_periodic_opts *o, double pa, 
     return RBS_OK;
 }
 
+int rbs_periodic_tolerance_check(rbs_periodic *p, const rbs_periodic_opts *o, const rbs_periodic_crossing *cr,
+                                 double widen, double tol_b, double ptol, rbs_periodic_tolcheck *out, rbs_error *err)
+{
+    memset(out, 0, sizeof *out);
+    out->speed_a = out->speed_b = out->bracket = NAN;
+    if (!(widen > 0.0) || !(tol_b > 0.0))
+        return rbs_error_set(err, RBS_EINVAL, "tolerance check: widen %g and tol_b %g must be > 0", widen, tol_b);
+    const rbs_periodic_orbit *a = &cr->stable, *b = &cr->unstable;
+    const double dir = b->param > a->param ? 1.0 : -1.0;
+    const double pa = a->param - dir * widen, pb = b->param + dir * widen;
+    rbs_periodic_opts ob = *o;
+    ob.tolerance = tol_b;
+    const rbs_periodic_opts *oo[2] = {o, &ob};
+    double *speed[2] = {&out->speed_a, &out->speed_b};
+    out->tol_a = o->tolerance;
+    out->tol_b = tol_b;
+    double br = 0.0;
+    for (int k = 0; k < 2; k++) {
+        rbs_periodic_crossing c;
+        int st = rbs_periodic_locate(p, oo[k], pa, a->x0, pb, b->x0, ptol, &c, err);
+        out->nfev += c.nfev;
+        if (st != RBS_OK)
+            return rbs_error_prefix(err, "tolerance check at tolerance %g", oo[k]->tolerance);
+        *speed[k] = c.param;
+        br = fmax(br, c.bracket);
+    }
+    out->bracket = br;
+    return RBS_OK;
+}
+
 const char *rbs_crit_name(int kind)
 {
     const char *s = rbs_names_name(RBS_NAMES_CRIT, kind);
@@ -493,7 +525,7 @@ int rbs_periodic_line_order(rbs_periodic *p, const rbs_periodic_opts *o, const r
     int st = check_opts(p, o, err);
     if (st != RBS_OK)
         return st;
-    const size_t n = p->n, na = p->na;
+    const size_t n = p->n;
     if (comp >= n)
         return rbs_error_set(err, RBS_EINVAL, "line order: component %zu, allowed 0 .. %zu", comp, n - 1);
     if (orb->period_n < 1 || orb->period_n > RBS_PERIODIC_MAXN)
@@ -529,17 +561,7 @@ int rbs_periodic_line_order(rbs_periodic *p, const rbs_periodic_opts *o, const r
     const size_t N = (size_t)LINE_SPR * nper;
     const double tend = (double)nper * p->period, dt = tend / (double)N;
     /* one shot from the orbit, sampling row comp of Φ at t_j = j dt, j = 0 .. N−1 */
-    memset(p->z0, 0, na * sizeof *p->z0);
-    memcpy(p->z0, orb->x0, n * sizeof *p->z0);
-    for (size_t i = 0; i < n; i++) {
-        p->z0[n + i * n + i] = 1.0;
-        p->atol[i] = o->tolerance * p->scale[i];
-        for (size_t j = 0; j < n; j++)
-            p->atol[n + i * n + j] = o->tolerance * p->scale[i] / p->scale[j];
-    }
-    p->atol[na - 1] = o->tolerance;
-    rbs_ode_opts oo = {.rtol = o->tolerance, .atol = p->atol, .h_init = p->period / 200.0, .h_max = p->period / 8.0};
-    st = rbs_integrator_reset(p->it, aug_rhs, p, &oo, 0.0, p->z0, err);
+    st = start_shot(p, o->tolerance, orb->x0, err);
     size_t j = 0;
     while (st == RBS_OK) {
         while (j < N && (double)j * dt <= rbs_integrator_t(p->it)) {
@@ -642,6 +664,47 @@ static double sweep_line(const rbs_speed_result *s, double order_step)
         }
     }
     return at;
+}
+
+/* The period-n orbit at every speed the sweep classifies period-n (2 <= n <= RBS_PERIODIC_MAXN): Newton on
+ * Pⁿ from the sweep's own state there, and max|P(x0) − x0| / scale at the orbit it finds. */
+static void period_n_pass(rbs_periodic *p, const rbs_periodic_opts *o1, rbs_method_result *mr, int mode,
+                          rbs_floquet_event *f)
+{
+    for (size_t i = 0; i < mr->n_speeds; i++) {
+        rbs_speed_result *s = &mr->speeds[i];
+        s->floquet_pn_status = RBS_FLOQ_NONE;
+        s->floquet_pn_period = s->floquet_pn_iterations = s->floquet_pn_nfev = 0;
+        s->floquet_pn_residual = s->floquet_pn_p1_residual = s->floquet_pn_max_abs = s->floquet_pn_crit_arg = NAN;
+        for (int k = 0; k < 12; k++)
+            s->floquet_pn_mu_re[k] = s->floquet_pn_mu_im[k] = NAN;
+        if (s->outcome != RBS_OUTCOME_OK || s->motion != RBS_MOTION_PERIODN || s->period < 2 ||
+            s->period > RBS_PERIODIC_MAXN)
+            continue;
+        rbs_periodic_opts o = *o1;
+        o.period_n = (unsigned)s->period;
+        rbs_error e;
+        rbs_error_clear(&e);
+        rbs_periodic_orbit orb;
+        if (rbs_periodic_set_param(p, s->speed, &e) != RBS_OK)
+            continue;
+        const int ok = rbs_periodic_solve(p, &o, sweep_state(mr, mode, i), &orb, &e) == RBS_OK;
+        double xT[NM];
+        if (ok && rbs_periodic_map(p, o1, orb.x0, xT, NULL, NULL, &orb.nfev, &e) == RBS_OK)
+            s->floquet_pn_p1_residual = scaled_res(p, orb.x0, xT);
+        f->nfev += orb.nfev;
+        s->floquet_pn_status = ok ? RBS_FLOQ_OK : RBS_FLOQ_FAILED;
+        s->floquet_pn_period = o.period_n;
+        s->floquet_pn_iterations = orb.iterations;
+        s->floquet_pn_nfev = (unsigned)(orb.nfev > 0xffffffffUL ? 0xffffffffUL : orb.nfev);
+        s->floquet_pn_residual = orb.residual;
+        if (!ok)
+            continue;
+        s->floquet_pn_max_abs = orb.max_abs;
+        s->floquet_pn_crit_arg = orb.crit_arg;
+        memcpy(s->floquet_pn_mu_re, orb.mu_re, sizeof s->floquet_pn_mu_re);
+        memcpy(s->floquet_pn_mu_im, orb.mu_im, sizeof s->floquet_pn_mu_im);
+    }
 }
 
 /* Describe the first loss of stability (cr, located between grid indices ia < ib) in f. */
@@ -827,6 +890,17 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
                 if (loss && !found_loss) {
                     found_loss = 1;
                     describe_loss(p, &o, r, mr, &cr, i, f);
+                    rbs_periodic_tolcheck tc;
+                    const int tst = rbs_periodic_tolerance_check(p, &o, &cr, fmax(cr.bracket, RBS_FLOQ_LOCATE_TOL),
+                                                                 o.tolerance * RBS_FLOQ_TOLCHECK_FACTOR,
+                                                                 RBS_FLOQ_TOLCHECK_PTOL, &tc, &e);
+                    f->nfev += tc.nfev;
+                    f->tol_nfev = tc.nfev;
+                    f->tol_a = tc.tol_a;
+                    f->tol_b = tc.tol_b;
+                    f->speed_a = tst == RBS_OK ? tc.speed_a : NAN;
+                    f->speed_b = tst == RBS_OK ? tc.speed_b : NAN;
+                    f->tol_bracket = tst == RBS_OK ? tc.bracket : NAN;
                 }
             } else {
                 f->nfev += cr.nfev;
@@ -858,6 +932,7 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
         snprintf(f->hysteresis_reason, sizeof f->hysteresis_reason, "no loss of synchronous stability");
     }
     rbs_analysis_transient(mr);
+    period_n_pass(p, &o, mr, mode, f);
     rbs_periodic_free(p);
     rbs_rotor_free(rot);
     f->cpu_seconds = cpu_now() - c0;

@@ -356,7 +356,8 @@ static const char *const FLOQ_STATUS[] = {"none", "converged", "failed"};
 
 static void put_floquet_speed(builder *b, json_t *o, const rbs_speed_result *s)
 {
-    if (s->floquet_status != RBS_FLOQ_OK && s->floquet_status != RBS_FLOQ_FAILED)
+    const int pn = s->floquet_pn_status == RBS_FLOQ_OK || s->floquet_pn_status == RBS_FLOQ_FAILED;
+    if (s->floquet_status != RBS_FLOQ_OK && s->floquet_status != RBS_FLOQ_FAILED && !pn)
         return;
     json_t *f = chk(b, json_object());
     put(b, f, "status", str(b, FLOQ_STATUS[s->floquet_status]));
@@ -368,6 +369,20 @@ static void put_floquet_speed(builder *b, json_t *o, const rbs_speed_result *s)
     put(b, f, "evaluations", uint_(b, s->floquet_nfev));
     put(b, f, "multipliers_re", num_array(b, s->floquet_mu_re, 12));
     put(b, f, "multipliers_im", num_array(b, s->floquet_mu_im, 12));
+    if (pn) { /* the period-n orbit at a speed the sweep classifies period-n */
+        json_t *g = chk(b, json_object());
+        put(b, g, "period", uint_(b, s->floquet_pn_period));
+        put(b, g, "status", str(b, FLOQ_STATUS[s->floquet_pn_status]));
+        put(b, g, "newton_iterations", uint_(b, s->floquet_pn_iterations));
+        put(b, g, "residual", num(b, s->floquet_pn_residual));
+        put(b, g, "residual_period1", num(b, s->floquet_pn_p1_residual));
+        put(b, g, "max_abs", num(b, s->floquet_pn_max_abs));
+        put(b, g, "critical_arg", num(b, s->floquet_pn_crit_arg));
+        put(b, g, "evaluations", uint_(b, s->floquet_pn_nfev));
+        put(b, g, "multipliers_re", num_array(b, s->floquet_pn_mu_re, 12));
+        put(b, g, "multipliers_im", num_array(b, s->floquet_pn_mu_im, 12));
+        put(b, f, "period_n_orbit", g);
+    }
     put(b, o, "floquet", f);
 }
 
@@ -410,6 +425,17 @@ static void put_floquet_event(builder *b, json_t *o, const rbs_method_result *m)
     put(b, e, "residual_max", num(b, F->max_residual));
     put(b, e, "evaluations", uint_(b, F->nfev));
     put(b, e, "locate_solves", uint_(b, F->locate_solves));
+    if (F->tol_a > 0.0) { /* the located speed at the run's tolerance and at a tighter one */
+        json_t *tc = chk(b, json_object());
+        put(b, tc, "tol_a", num(b, F->tol_a));
+        put(b, tc, "speed_a", num(b, F->speed_a));
+        put(b, tc, "tol_b", num(b, F->tol_b));
+        put(b, tc, "speed_b", num(b, F->speed_b));
+        put(b, tc, "difference", num(b, F->speed_b - F->speed_a));
+        put(b, tc, "bracket", num(b, F->tol_bracket));
+        put(b, tc, "evaluations", uint_(b, F->tol_nfev));
+        put(b, e, "tolerance_check", tc);
+    }
     json_t *xs = chk(b, json_array());
     for (size_t i = 0; i < F->n_crossings && i < RBS_FLOQ_MAX_CROSSINGS && xs; i++) {
         const rbs_floquet_crossing *X = &F->crossings[i];
@@ -1458,10 +1484,54 @@ static int get_name(rd *c, const json_t *obj, const char *key, int kind, int *ou
     return 1;
 }
 
+/* A Floquet status name into *out ("none" only with the period-n orbit beside it, see put_floquet_speed). */
+static int read_floq_status(rd *c, const char *st, unsigned *out)
+{
+    for (unsigned k = 0; k < 3; k++)
+        if (!strcmp(st, FLOQ_STATUS[k])) {
+            *out = k;
+            return 1;
+        }
+    enter_key(c, "status");
+    return failm(c, "expected \"none\", \"converged\" or \"failed\"");
+}
+
+/* floquet.period_n_orbit (optional) */
+static int read_floquet_pn(rd *c, const json_t *f, rbs_speed_result *s)
+{
+    size_t old, o2;
+    json_t *g = get_obj(c, f, "period_n_orbit", &old);
+    char st[16];
+    unsigned long long ev;
+    if (!g || !get_unsigned(c, g, "period", &s->floquet_pn_period) || !get_str(c, g, "status", st, sizeof st) ||
+        !read_floq_status(c, st, &s->floquet_pn_status) ||
+        !get_unsigned(c, g, "newton_iterations", &s->floquet_pn_iterations) ||
+        !get_num(c, g, "residual", &s->floquet_pn_residual, 1) ||
+        !get_num(c, g, "residual_period1", &s->floquet_pn_p1_residual, 1) ||
+        !get_num(c, g, "max_abs", &s->floquet_pn_max_abs, 1) ||
+        !get_num(c, g, "critical_arg", &s->floquet_pn_crit_arg, 1) ||
+        !get_uint(c, g, "evaluations", UINT_MAX, &ev))
+        return 0;
+    s->floquet_pn_nfev = (unsigned)ev;
+    if (s->floquet_pn_period < 2 || s->floquet_pn_period > 4) {
+        enter_key(c, "period");
+        return failm(c, "expected 2 .. 4");
+    }
+    if (!read_fixed(c, field(c, g, "multipliers_re", &o2), s->floquet_pn_mu_re, 12, 1))
+        return 0;
+    leave(c, o2);
+    if (!read_fixed(c, field(c, g, "multipliers_im", &o2), s->floquet_pn_mu_im, 12, 1))
+        return 0;
+    leave(c, o2);
+    leave(c, old);
+    return 1;
+}
+
 /* A speed's "floquet" object (optional: files without the Floquet analysis have none). */
 static int read_floquet_speed(rd *c, const json_t *o, rbs_speed_result *s)
 {
     rbs_results_floquet_clear(s);
+    s->floquet_pn_status = RBS_FLOQ_NONE;
     if (!json_object_get(o, "floquet"))
         return 1;
     size_t old;
@@ -1471,14 +1541,8 @@ static int read_floquet_speed(rd *c, const json_t *o, rbs_speed_result *s)
     char st[16];
     if (!get_str(c, f, "status", st, sizeof st))
         return 0;
-    if (!strcmp(st, FLOQ_STATUS[RBS_FLOQ_OK]))
-        s->floquet_status = RBS_FLOQ_OK;
-    else if (!strcmp(st, FLOQ_STATUS[RBS_FLOQ_FAILED]))
-        s->floquet_status = RBS_FLOQ_FAILED;
-    else {
-        enter_key(c, "status");
-        return failm(c, "expected \"converged\" or \"failed\"");
-    }
+    if (!read_floq_status(c, st, &s->floquet_status))
+        return 0;
     unsigned long long ev;
     if (!get_unsigned(c, f, "period", &s->floquet_period))
         return 0;
@@ -1494,6 +1558,8 @@ static int read_floquet_speed(rd *c, const json_t *o, rbs_speed_result *s)
     if (!read_fixed(c, field(c, f, "multipliers_im", &o2), s->floquet_mu_im, 12, 1))
         return 0;
     leave(c, o2);
+    if (json_object_get(f, "period_n_orbit") && !read_floquet_pn(c, f, s))
+        return 0;
     leave(c, old);
     return 1;
 }
@@ -1549,6 +1615,19 @@ static int read_floquet_event(rd *c, const json_t *o, rbs_method_result *m)
     F->nfev = (unsigned long)u;
     if (!get_unsigned(c, e, "locate_solves", &F->locate_solves))
         return 0;
+    if (json_object_get(e, "tolerance_check")) { /* optional (files before it have none: tol_a stays 0) */
+        json_t *tc = get_obj(c, e, "tolerance_check", &o2);
+        if (!tc || !get_num(c, tc, "tol_a", &F->tol_a, 0) || !get_num(c, tc, "speed_a", &F->speed_a, 1) ||
+            !get_num(c, tc, "tol_b", &F->tol_b, 0) || !get_num(c, tc, "speed_b", &F->speed_b, 1) ||
+            !get_num(c, tc, "bracket", &F->tol_bracket, 1) || !get_uint(c, tc, "evaluations", ULONG_MAX, &u))
+            return 0;
+        F->tol_nfev = (unsigned long)u;
+        if (!(F->tol_a > 0.0) || !(F->tol_b > 0.0)) {
+            enter_key(c, "tol_a");
+            return failm(c, "tolerances must be > 0");
+        }
+        leave(c, o2);
+    }
     json_t *xs = get_arr(c, e, "crossings", &o2);
     if (!xs)
         return 0;
