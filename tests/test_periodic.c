@@ -348,13 +348,13 @@ static double log_abs_det(const double *A, int n)
 }
 
 /* Pⁿ by a plain state integration (no variational equations) */
-static int plain_map(const rbs_rotor *r, rbs_integrator *it, double tol, const double *x0, double *xT)
+static int plain_map(const rbs_rotor *r, rbs_integrator *it, double tol, const double *x0, double *xT, unsigned nper)
 {
     double sc[RBS_NSTATE], atol[RBS_NSTATE];
     rbs_rotor_scales(r, sc);
     for (int i = 0; i < RBS_NSTATE; i++)
         atol[i] = tol * sc[i];
-    const double T = 2 * M_PI / rbs_rotor_speed(r);
+    const double T = nper * 2 * M_PI / rbs_rotor_speed(r);
     rbs_ode_opts oo = {.rtol = tol, .atol = atol, .h_init = T / 200, .h_max = T / 8};
     rbs_error err;
     int st = rbs_integrator_reset(it, rbs_rotor_rhs, (void *)r, &oo, 0.0, x0, &err);
@@ -416,8 +416,8 @@ static void test_rotor_liouville_and_fd(void **state)
                 const double h = 1e-4 * sc[j];
                 xp[j] += h;
                 xm[j] -= h;
-                assert_int_equal(plain_map(r, it, 1e-13, xp, fp), RBS_OK);
-                assert_int_equal(plain_map(r, it, 1e-13, xm, fm), RBS_OK);
+                assert_int_equal(plain_map(r, it, 1e-13, xp, fp, 1), RBS_OK);
+                assert_int_equal(plain_map(r, it, 1e-13, xm, fm, 1), RBS_OK);
                 for (int i = 0; i < RBS_NSTATE; i++) {
                     const double fd = (fp[i] - fm[i]) / (2 * h) * sc[j] / sc[i];
                     const double va = M[i * RBS_NSTATE + j] * sc[j] / sc[i];
@@ -432,6 +432,111 @@ static void test_rotor_liouville_and_fd(void **state)
         rbs_periodic_free(p);
         rbs_rotor_free(r);
     }
+    rbs_integrator_free(it);
+}
+
+/* The rotor's period-3 orbit: pump-default, traditional seal, inside the window the sweeps classify
+ * period-3 (1050 .. 1080 rad/s), reached by a plain transient from the static equilibrium. Properties: a
+ * fixed point of P³ but not of P, whose images under P return to it after three periods; the monodromy of
+ * P³ against central differences of P³ by a plain integration, and against the product of the three
+ * one-period monodromies at the orbit's points (chain rule); Liouville over 3T: log|det M(P³)| =
+ * Σ_k log|det M(x_k)| = ∫₀³ᵀ tr J dt. The product of the multipliers of P³ itself is not resolved in double
+ * precision (the smallest are ~1e-17, below round-off of the O(1) entries), so det M(P³) is checked as the
+ * product of the three one-period determinants (loosely, see there). */
+static void test_rotor_period3(void **state)
+{
+    rbs_variant *v = *state;
+    rbs_error err;
+    rbs_integrator *it = NULL;
+    rbs_rotor *r = NULL;
+    rbs_periodic *p = NULL;
+    assert_int_equal(rbs_integrator_new(&it, RBS_NSTATE, &err), RBS_OK);
+    assert_int_equal(rbs_rotor_new(&r, &v->model, RBS_METHOD_TRAD, &err), RBS_OK);
+    assert_int_equal(rbs_periodic_new_rotor(&p, r, 1, &err), RBS_OK);
+    const double W = 1061.37;
+    assert_int_equal(rbs_periodic_set_param(p, W, &err), RBS_OK);
+    double y[RBS_NSTATE];
+    assert_int_equal(rbs_rotor_equilibrium(r, y, NULL, &err), RBS_OK);
+    for (int k = 0; k < 300; k++)
+        assert_int_equal(plain_map(r, it, 1e-8, y, y, 1), RBS_OK);
+    rbs_periodic_opts o, o1;
+    rbs_periodic_opts_default(&o);
+    o.tolerance = 1e-11;
+    o.period_n = 3;
+    o1 = o;
+    o1.period_n = 1;
+    rbs_periodic_orbit orb;
+    if (rbs_periodic_solve(p, &o, y, &orb, &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    assert_true(orb.residual <= 1e-10);
+    assert_int_equal(orb.period_n, 3);
+    const double *sc = rbs_periodic_scale(p);
+    /* the three points of the orbit and the one-period monodromies there */
+    double x[4][RBS_NSTATE], M1[3][144], tr1[3], ldet = 0.0;
+    memcpy(x[0], orb.x0, sizeof x[0]);
+    for (int k = 0; k < 3; k++) {
+        assert_int_equal(rbs_periodic_map(p, &o1, x[k], x[k + 1], M1[k], &tr1[k], NULL, &err), RBS_OK);
+        ldet += log_abs_det(M1[k], RBS_NSTATE);
+    }
+    double d1 = 0.0, d3 = 0.0;
+    for (int i = 0; i < RBS_NSTATE; i++) {
+        d1 = fmax(d1, fabs(x[1][i] - x[0][i]) / sc[i]);
+        d3 = fmax(d3, fabs(x[3][i] - x[0][i]) / sc[i]);
+    }
+    print_message("period-3 orbit at %g rad/s: Newton %u its, residual %.2g; |P(x) - x| = %.3g, |P^3(x) - x| = "
+                  "%.2g (scaled); max |mu| = %.6f\n", W, orb.iterations, orb.residual, d1, d3, orb.max_abs);
+    assert_true(d1 > 0.05);  /* not period-1 */
+    assert_true(d3 < 1e-9);  /* three single periods close the orbit */
+    /* chain rule: M(P³) = M(x2) M(x1) M(x0) */
+    double A[144], B[144], worst = 0.0, mx = 0.0;
+    memcpy(A, M1[0], sizeof A);
+    for (int k = 1; k < 3; k++) {
+        for (int i = 0; i < RBS_NSTATE; i++)
+            for (int j = 0; j < RBS_NSTATE; j++) {
+                double acc = 0.0;
+                for (int q = 0; q < RBS_NSTATE; q++)
+                    acc += M1[k][i * RBS_NSTATE + q] * A[q * RBS_NSTATE + j];
+                B[i * RBS_NSTATE + j] = acc;
+            }
+        memcpy(A, B, sizeof A);
+    }
+    /* and central differences of P³ by a plain integration, in scaled units */
+    double wfd = 0.0;
+    for (int j = 0; j < RBS_NSTATE; j++) {
+        double xp[RBS_NSTATE], xm[RBS_NSTATE], fp[RBS_NSTATE], fm[RBS_NSTATE];
+        memcpy(xp, orb.x0, sizeof xp);
+        memcpy(xm, orb.x0, sizeof xm);
+        const double h = 1e-4 * sc[j];
+        xp[j] += h;
+        xm[j] -= h;
+        assert_int_equal(plain_map(r, it, 1e-13, xp, fp, 3), RBS_OK);
+        assert_int_equal(plain_map(r, it, 1e-13, xm, fm, 3), RBS_OK);
+        for (int i = 0; i < RBS_NSTATE; i++) {
+            const double va = orb.M[i * RBS_NSTATE + j] * sc[j] / sc[i];
+            wfd = fmax(wfd, fabs((fp[i] - fm[i]) / (2 * h) * sc[j] / sc[i] - va));
+            worst = fmax(worst, fabs(A[i * RBS_NSTATE + j] * sc[j] / sc[i] - va));
+            mx = fmax(mx, fabs(va));
+        }
+    }
+    print_message("  monodromy of P^3 vs central differences %.3g, vs the product of three periods %.3g "
+                  "(of max |entry| %.3g)\n", wfd / mx, worst / mx, mx);
+    assert_true(wfd <= 1e-6 * mx);
+    assert_true(worst <= 1e-8 * mx);
+    /* Liouville over 3T: the multipliers' product against exp ∫ tr J */
+    double xT[RBS_NSTATE], M[144], trJ = 0.0, slog = 0.0;
+    assert_int_equal(rbs_periodic_map(p, &o, orb.x0, xT, M, &trJ, NULL, &err), RBS_OK);
+    for (int i = 0; i < RBS_NSTATE; i++)
+        slog += log(hypot(orb.mu_re[i], orb.mu_im[i]));
+    print_message("  int_0^3T tr J = %.9g (three periods %.9g), sum of the one-period log|det M| %.9g; "
+                  "(unresolved: sum log|mu| of P^3 %.6g, smallest |mu| %.3g)\n", trJ, tr1[0] + tr1[1] + tr1[2], ldet,
+                  slog, hypot(orb.mu_re[11], orb.mu_im[11]));
+    assert_true(fabs(tr1[0] + tr1[1] + tr1[2] - trJ) < 1e-9 * fabs(trJ));
+    /* not a derived bound: the smallest one-period multipliers (~1e-12) sit near the absolute tolerance, so
+     * only a loose agreement is claimed (seen: 2e-7 relative); a wrong trace or Φ term would miss it by far */
+    assert_true(fabs(ldet - trJ) < 1e-6 * fabs(trJ));
+    assert_true(slog > trJ); /* unresolved multipliers sit at round-off, above their true size */
+    rbs_periodic_free(p);
+    rbs_rotor_free(r);
     rbs_integrator_free(it);
 }
 
@@ -1251,6 +1356,7 @@ TEST_MAIN(
           cmocka_unit_test_setup_teardown(test_rotor_jacobian, test_setup_variant, test_teardown_variant),
           cmocka_unit_test(test_linear_oscillator),
           cmocka_unit_test_setup_teardown(test_rotor_liouville_and_fd, test_setup_variant, test_teardown_variant),
+          cmocka_unit_test_setup_teardown(test_rotor_period3, test_setup_variant, test_teardown_variant),
           cmocka_unit_test(test_known_neimark_sacker),
           cmocka_unit_test(test_fold_and_classify),
           cmocka_unit_test(test_criticality_numbers),
