@@ -5,6 +5,9 @@
 #    neimark-sacker with 0.3 < torus ratio < 0.5 and the critical multiplier on the unit circle (1e-4);
 #  - every period-1 speed carries "floquet" data (converged, 12 multipliers, residual <= 1e-10, max_abs
 #    equal to the largest multiplier modulus); orbits past the loss point (unstable) are found too;
+#  - the tolerance check of the located speed (tol and tol/100, 1e-4 rad/s brackets) moves it < 0.01 rad/s;
+#  - a traditional sweep over the period-3 window (1040..1080): each period-n speed has a converged
+#    period_n_orbit of that n (residual <= 1e-10) that is not a fixed point of P;
 #  - --threads 1 and 2 give identical results.json apart from timings;
 #  - compare: the located speed shifted by 4 rad/s is a regression with --max-shift 1, not with 5.
 . "$(dirname "$0")/e2e_lib.sh"
@@ -73,6 +76,11 @@ for m in ("vp", "traditional"):
           f"{m}: Newton iterations max {e['newton_iterations_max']}, residual max {e['residual_max']:.3g}")
     check(len(e["crossings"]) >= 1 and e["crossings"][0]["direction"] == "loss" and e["crossings"][0]["speed"] == v,
           f"{m}: the event is the first crossing ({len(e['crossings'])} in all)")
+    tc = e.get("tolerance_check")
+    check(tc is not None and abs(tc["tol_b"] - tc["tol_a"] / 100) < 1e-20 and tc["bracket"] <= 1e-4
+          and abs(tc["speed_a"] - v) <= e["bracket"] / 2 + tc["bracket"] and abs(tc["difference"]) < 0.01
+          and abs(tc["difference"] - (tc["speed_b"] - tc["speed_a"])) < 1e-12,
+          f"{m}: tolerance check {tc}: the located speed at tol/100 moves by less than 0.01 rad/s")
 PY
 
 if "$RBS" sweep "$V/pump-default.ini" -o "$T/f1" $ARGS --threads 1 >"$T/f1.out" 2>"$T/f1.err"; then
@@ -87,6 +95,35 @@ if grep -q '"synchronous_stability_loss"' "$T/f1.json" && cmp -s "$T/f1.json" "$
 else
     nok "results.json differs between 1 and 2 threads: $(cmp "$T/f1.json" "$T/f2.json" 2>&1 | head -c 200)"
 fi
+
+# ---- period-n orbits: the traditional model's period-3 window (Newton on P^3 at the speeds classified so) ----
+if "$RBS" sweep "$V/pump-default.ini" -o "$T/pn" --method traditional --start 1040 --stop 1080 --step 20 \
+        --revolutions 200 --transient 120 --quiet >"$T/pn.out" 2>"$T/pn.err"; then
+    ok "period-3 window sweep exits 0"
+else
+    nok "period-3 window sweep failed: $(head -c 300 "$T/pn.err")"
+fi
+python3 - "$T/pn/results.json" <<'PY'
+import json, math, sys
+r = json.load(open(sys.argv[1]))
+def check(cond, msg):
+    print(("ok - " if cond else "not ok - ") + msg)
+sp = r["methods"]["traditional"]["speeds"]
+pn = [s for s in sp if s["motion"] == "period-n" and 2 <= s["period"] <= 4]
+check(len(pn) >= 1, f"{len(pn)} speeds classified period-n (2..4) in 1040..1080 rad/s")
+for s in pn:
+    g = s.get("floquet", {}).get("period_n_orbit")
+    if not g:
+        check(False, f"{s['speed']}: no period_n_orbit")
+        continue
+    mods = [math.hypot(a, b) for a, b in zip(g["multipliers_re"], g["multipliers_im"])]
+    check(g["status"] == "converged" and g["period"] == s["period"] and g["residual"] <= 1e-10
+          and g["residual_period1"] > 1e-3 and abs(mods[0] - g["max_abs"]) < 1e-12 and len(mods) == 12,
+          f"{s['speed']} rad/s: period-{g['period']} orbit, {g['newton_iterations']} Newton its, residual "
+          f"{g['residual']:.2g}, |P(x)-x| {g['residual_period1']:.3g} (not period-1), max|mu| {g['max_abs']:.6f}")
+others = [s for s in sp if s.get("floquet", {}).get("period_n_orbit") and s not in pn]
+check(not others, "no period_n_orbit at speeds not classified period-n")
+PY
 
 # ---- compare: a 4 rad/s shift of the located speed ----
 python3 - "$T/f2/results.json" "$T/shift.json" <<'PY'
