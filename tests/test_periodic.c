@@ -41,6 +41,7 @@
 #include "rbs/bearing.h"
 #include "rbs/integrator.h"
 #include "rbs/periodic.h"
+#include "rbs/results.h"
 #include "rbs/rotor.h"
 #include "rbs/sim.h"
 #include "rbs/spectrum.h"
@@ -443,6 +444,19 @@ static void test_rotor_liouville_and_fd(void **state)
  * Σ_k log|det M(x_k)| = ∫₀³ᵀ tr J dt. The product of the multipliers of P³ itself is not resolved in double
  * precision (the smallest are ~1e-17, below round-off of the O(1) entries), so det M(P³) is checked as the
  * product of the three one-period determinants (loosely, see there). */
+#define P3_SPEED 1061.37
+
+/* The state after 300 revolutions from the static equilibrium at P3_SPEED (traditional), on t = 0 of the
+ * forcing: a point near the period-3 orbit. */
+static void period3_state(rbs_rotor *r, rbs_integrator *it, double *y)
+{
+    rbs_error err;
+    assert_int_equal(rbs_rotor_set_speed(r, P3_SPEED, 1, &err), RBS_OK);
+    assert_int_equal(rbs_rotor_equilibrium(r, y, NULL, &err), RBS_OK);
+    for (int k = 0; k < 300; k++)
+        assert_int_equal(plain_map(r, it, 1e-8, y, y, 1), RBS_OK);
+}
+
 static void test_rotor_period3(void **state)
 {
     rbs_variant *v = *state;
@@ -453,12 +467,10 @@ static void test_rotor_period3(void **state)
     assert_int_equal(rbs_integrator_new(&it, RBS_NSTATE, &err), RBS_OK);
     assert_int_equal(rbs_rotor_new(&r, &v->model, RBS_METHOD_TRAD, &err), RBS_OK);
     assert_int_equal(rbs_periodic_new_rotor(&p, r, 1, &err), RBS_OK);
-    const double W = 1061.37;
-    assert_int_equal(rbs_periodic_set_param(p, W, &err), RBS_OK);
+    const double W = P3_SPEED;
     double y[RBS_NSTATE];
-    assert_int_equal(rbs_rotor_equilibrium(r, y, NULL, &err), RBS_OK);
-    for (int k = 0; k < 300; k++)
-        assert_int_equal(plain_map(r, it, 1e-8, y, y, 1), RBS_OK);
+    period3_state(r, it, y);
+    assert_int_equal(rbs_periodic_set_param(p, W, &err), RBS_OK);
     rbs_periodic_opts o, o1;
     rbs_periodic_opts_default(&o);
     o.tolerance = 1e-11;
@@ -1111,6 +1123,19 @@ static void test_errors(void **state)
     int st = rbs_periodic_solve(p, &o, &x, &orb, &err);
     /* sin forcing over a whole period returns to the start: already converged, or singular */
     assert_true(st == RBS_OK || st == RBS_ENUMERIC);
+    /* tolerance check: widen and tol_b must be > 0; ends that do not bracket max |mu| = 1 */
+    rbs_periodic_crossing cr;
+    memset(&cr, 0, sizeof cr);
+    cr.stable.param = 2.0;
+    cr.unstable.param = 2.01;
+    cr.stable.max_abs = 1.2;
+    cr.unstable.max_abs = 1.3;
+    rbs_periodic_tolcheck tc;
+    assert_int_equal(rbs_periodic_tolerance_check(p, &o, &cr, 0.0, 1e-10, 1e-6, &tc, &err), RBS_EINVAL);
+    assert_int_equal(rbs_periodic_tolerance_check(p, &o, &cr, 0.01, -1.0, 1e-6, &tc, &err), RBS_EINVAL);
+    assert_int_equal(rbs_periodic_tolerance_check(p, &o, &cr, 0.01, 1e-10, 1e-6, &tc, &err), RBS_EINVAL);
+    assert_non_null(strstr(err.msg, "do not bracket"));
+    assert_true(isnan(tc.speed_a) && isnan(tc.speed_b));
     rbs_periodic_free(p);
 }
 
@@ -1149,8 +1174,9 @@ static rbs_results *fake_sweep(const rbs_variant *v, double w0, double dw, size_
     return r;
 }
 
-/* max |mu| of a fresh solve at speed w from the static equilibrium (independent of the branch) */
-static double fresh_max_abs(const rbs_variant *v, int method, double w)
+/* max |mu| of a fresh solve at speed w from the static equilibrium (independent of the branch), at the
+ * integrator tolerance tol */
+static double fresh_max_abs_tol(const rbs_variant *v, int method, double w, double tol)
 {
     rbs_error err;
     rbs_rotor *r = NULL;
@@ -1159,6 +1185,7 @@ static double fresh_max_abs(const rbs_variant *v, int method, double w)
     assert_int_equal(rbs_periodic_new_rotor(&p, r, 1, &err), RBS_OK);
     rbs_periodic_opts o;
     rbs_periodic_opts_default(&o);
+    o.tolerance = tol;
     double y[RBS_NSTATE];
     assert_int_equal(rbs_periodic_set_param(p, w, &err), RBS_OK);
     assert_int_equal(rbs_rotor_equilibrium(r, y, NULL, &err), RBS_OK);
@@ -1169,6 +1196,8 @@ static double fresh_max_abs(const rbs_variant *v, int method, double w)
     rbs_rotor_free(r);
     return orb.max_abs;
 }
+
+static double fresh_max_abs(const rbs_variant *v, int method, double w) { return fresh_max_abs_tol(v, method, w, 1e-8); }
 
 static void test_sweep_pass(void **state)
 {
@@ -1195,7 +1224,7 @@ static void test_sweep_pass(void **state)
             assert_true(fabs(hypot(s->floquet_mu_re[0], s->floquet_mu_im[0]) - s->floquet_max_abs) < 1e-12);
             /* thread count does not change a bit */
             assert_memory_equal(&s->floquet_status, &M2->speeds[i].floquet_status,
-                                offsetof(rbs_speed_result, floquet_mu_im) + sizeof s->floquet_mu_im -
+                                offsetof(rbs_speed_result, floquet_pn_mu_im) + sizeof s->floquet_pn_mu_im -
                                     offsetof(rbs_speed_result, floquet_status));
         }
         assert_true(F->ev.value == M2->floquet.ev.value);
@@ -1211,6 +1240,16 @@ static void test_sweep_pass(void **state)
         assert_true(fabs(F->line_order - F->ratio) < 1e-9); /* pump-default: the line is the ratio itself */
         assert_int_equal(F->n_crossings, 1);
         assert_int_equal(F->crossings[0].direction, 1);
+        /* tolerance check: re-located at 1e-8 and 1e-10 (fresh solves at 1e-10 bracket speed_b), moving less
+         * than the 0.01 rad/s the located speed is given to */
+        assert_true(F->tol_a == 1e-8 && F->tol_b == 1e-10 && F->tol_bracket <= RBS_FLOQ_TOLCHECK_PTOL);
+        assert_true(fabs(F->speed_a - F->ev.value) <= 0.5 * F->bracket + F->tol_bracket);
+        assert_true(fabs(F->speed_b - F->speed_a) < 0.01);
+        assert_true(fresh_max_abs_tol(v, m, F->speed_b - 2e-6, 1e-10) < 1.0);
+        assert_true(fresh_max_abs_tol(v, m, F->speed_b + 2e-6, 1e-10) > 1.0);
+        assert_true(F->tol_nfev > 0 && F->tol_nfev < F->nfev);
+        print_message("method %d: tolerance check %.9f (1e-8) %.9f (1e-10), bracket %.2g, %lu of %lu evaluations\n", m,
+                      F->speed_a, F->speed_b, F->tol_bracket, F->tol_nfev, F->nfev);
         /* no Poincaré points in this fake sweep: nothing to fit, so undetermined; no coast-down */
         assert_int_equal(F->criticality, RBS_CRIT_UNDETERMINED);
         assert_true(isnan(F->hysteresis));
@@ -1235,6 +1274,91 @@ static void test_sweep_pass(void **state)
     assert_non_null(strstr(r4->methods[1].floquet.ev.reason, "stays below 1"));
     rbs_results_free(r4);
     assert_int_equal(rbs_periodic_sweep(NULL, 1, 0, NULL, &err), RBS_EINVAL);
+}
+
+/* The period-n pass of rbs_periodic_sweep on a hand-made traditional sweep: 1041.37 .. 1101.37 rad/s, none
+ * period-1; the second speed classified period-3 with the state a plain transient reaches there as the
+ * sweep's state (the next speed's start), the last classified period-2 with only the static equilibrium as
+ * its state. Expected: at P3_SPEED the period-3 orbit of test_rotor_period3 (not a fixed point of P, same
+ * max |mu| as a direct solve at a tighter tolerance); at the last speed Newton on P² finds the (unstable)
+ * period-1 orbit, so distinct_from_period1 is 0 and its multipliers are the squares of a fresh P solve's;
+ * the JSON round trip keeps every period-n field. */
+static void test_sweep_period_n(void **state)
+{
+    rbs_variant *v = *state;
+    rbs_error err;
+    rbs_results *r = fake_sweep(v, P3_SPEED - 20.0, 20.0, 4, 0.0);
+    rbs_method_result *M = &r->methods[RBS_METHOD_TRAD];
+    M->speeds[1].motion = M->speeds[3].motion = RBS_MOTION_PERIODN;
+    M->speeds[1].period = 3;
+    M->speeds[3].period = 2;
+    rbs_integrator *it = NULL;
+    rbs_rotor *rot = NULL;
+    assert_int_equal(rbs_integrator_new(&it, RBS_NSTATE, &err), RBS_OK);
+    assert_int_equal(rbs_rotor_new(&rot, &v->model, RBS_METHOD_TRAD, &err), RBS_OK);
+    period3_state(rot, it, M->speeds[2].start_state);
+    rbs_rotor_free(rot);
+    rbs_integrator_free(it);
+    assert_int_equal(rbs_periodic_sweep(&v->model, 1, 1, r, &err), RBS_OK);
+    const rbs_speed_result *s1 = &M->speeds[1], *s2 = &M->speeds[3];
+    assert_int_equal(M->speeds[0].floquet_pn_status, RBS_FLOQ_NONE); /* not period-n */
+    assert_int_equal(M->speeds[2].floquet_pn_status, RBS_FLOQ_NONE);
+    assert_int_equal(s1->floquet_pn_status, RBS_FLOQ_OK);
+    assert_int_equal(s1->floquet_pn_period, 3);
+    assert_true(s1->floquet_pn_residual <= 1e-10);
+    assert_true(s1->floquet_pn_p1_residual > 0.05);
+    assert_int_equal(s1->floquet_pn_distinct, 1);
+    assert_true(fabs(hypot(s1->floquet_pn_mu_re[0], s1->floquet_pn_mu_im[0]) - s1->floquet_pn_max_abs) < 1e-12);
+    {   /* the same orbit by a direct solve at tolerance 1e-11 */
+        rbs_rotor *r3 = NULL;
+        rbs_periodic *p = NULL;
+        assert_int_equal(rbs_rotor_new(&r3, &v->model, RBS_METHOD_TRAD, &err), RBS_OK);
+        assert_int_equal(rbs_periodic_new_rotor(&p, r3, 1, &err), RBS_OK);
+        assert_int_equal(rbs_periodic_set_param(p, P3_SPEED, &err), RBS_OK);
+        rbs_periodic_opts o;
+        rbs_periodic_opts_default(&o);
+        o.tolerance = 1e-11;
+        o.period_n = 3;
+        rbs_periodic_orbit orb;
+        assert_int_equal(rbs_periodic_solve(p, &o, M->speeds[2].start_state, &orb, &err), RBS_OK);
+        print_message("period-n pass at %g: P^3 orbit, %u its, residual %.2g, |P(x)-x| %.3g, max|mu| %.9f (direct "
+                      "solve at 1e-11: %.9f)\n", s1->speed, s1->floquet_pn_iterations, s1->floquet_pn_residual,
+                      s1->floquet_pn_p1_residual, s1->floquet_pn_max_abs, orb.max_abs);
+        assert_true(fabs(orb.max_abs - s1->floquet_pn_max_abs) < 1e-6);
+        rbs_periodic_free(p);
+        rbs_rotor_free(r3);
+    }
+    assert_int_equal(s2->floquet_pn_status, RBS_FLOQ_OK);
+    assert_int_equal(s2->floquet_pn_period, 2);
+    assert_int_equal(s2->floquet_pn_distinct, 0);
+    assert_true(s2->floquet_pn_p1_residual < RBS_FLOQ_PN_DISTINCT);
+    const double p1 = fresh_max_abs(v, RBS_METHOD_TRAD, s2->speed);
+    print_message("period-n pass at %g: P^2 from the equilibrium finds the period-1 orbit (|P(x)-x| %.2g): max|mu| "
+                  "%.9f, fresh P solve squared %.9f\n", s2->speed, s2->floquet_pn_p1_residual, s2->floquet_pn_max_abs,
+                  p1 * p1);
+    assert_true(p1 > 1.0 && fabs(s2->floquet_pn_max_abs - p1 * p1) < 1e-6);
+    /* VP speeds are not period-n here */
+    for (size_t i = 0; i < 4; i++)
+        assert_int_equal(r->methods[RBS_METHOD_VP].speeds[i].floquet_pn_status, RBS_FLOQ_NONE);
+    /* JSON round trip */
+    char *buf = NULL;
+    size_t len = 0;
+    assert_int_equal(rbs_results_dumps(r, 1, &buf, &len, &err), RBS_OK);
+    rbs_results *back = NULL;
+    if (rbs_results_parse(&back, buf, len, "period-n", &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    for (size_t i = 0; i < 4; i++) {
+        const rbs_speed_result *a = &M->speeds[i], *b = &back->methods[RBS_METHOD_TRAD].speeds[i];
+        assert_int_equal(a->floquet_pn_status, b->floquet_pn_status);
+        if (!a->floquet_pn_status)
+            continue;
+        assert_memory_equal(&a->floquet_pn_status, &b->floquet_pn_status,
+                            offsetof(rbs_speed_result, floquet_pn_mu_im) + sizeof a->floquet_pn_mu_im -
+                                offsetof(rbs_speed_result, floquet_pn_status));
+    }
+    free(buf);
+    rbs_results_free(back);
+    rbs_results_free(r);
 }
 
 /* Poincaré points of a slowly growing (g > 1) or settled (g = 1) spiral: x1 y1 rotate by 2π·0.41 per
@@ -1364,5 +1488,6 @@ TEST_MAIN(
           cmocka_unit_test_setup_teardown(test_pump_default_convergence, test_setup_variant, test_teardown_variant),
           cmocka_unit_test(test_errors),
           cmocka_unit_test_setup_teardown(test_sweep_pass, test_setup_variant, test_teardown_variant),
+          cmocka_unit_test_setup_teardown(test_sweep_period_n, test_setup_variant, test_teardown_variant),
           cmocka_unit_test(test_transient_class),
           cmocka_unit_test_setup_teardown(test_sweep_criticality, test_setup_variant, test_teardown_variant))

@@ -88,13 +88,15 @@
     A(real, floquet_mu_im, 12, NULL, (NULL), (NULL), NULL) /* imaginary parts */                             \
     /* the period-n orbit (Newton on P^n, n = the sweep's period 2..4) at a speed the sweep classifies period-n: */\
     /* written inside "floquet" as "period_n_orbit" {period, status, newton_iterations, residual, */               \
-    /* residual_period1, max_abs, critical_arg, evaluations, multipliers_re[12], multipliers_im[12]} */           \
+    /* residual_period1, distinct_from_period1, max_abs, critical_arg, evaluations, multipliers_re[12], multipliers_im[12]} */           \
     S(uint, floquet_pn_status, NULL, NULL, NULL)   /* RBS_FLOQ_* as floquet_status */                              \
     S(uint, floquet_pn_period, NULL, NULL, NULL)   /* n */                                                         \
     S(uint, floquet_pn_iterations, NULL, NULL, NULL) /* Newton iterations on P^n */                                \
     S(uint, floquet_pn_nfev, NULL, NULL, NULL)     /* augmented RHS evaluations (solve + the P check) */          \
     S(real, floquet_pn_residual, NULL, NULL, NULL) /* max|P^n(x0) - x0| / scale */                                 \
     S(real, floquet_pn_p1_residual, NULL, NULL, NULL) /* max|P(x0) - x0| / scale: > 0 unless it is period-1 */   \
+    S(uint, floquet_pn_distinct, NULL, NULL, NULL) /* 1: p1_residual > RBS_FLOQ_PN_DISTINCT (a genuine period-n */ \
+                                                   /* orbit); 0: Newton on P^n found the period-1 orbit */         \
     S(real, floquet_pn_max_abs, NULL, NULL, NULL)  /* max |mu| of the period-n orbit (multipliers of P^n) */       \
     S(real, floquet_pn_crit_arg, NULL, NULL, NULL) /* |arg mu| of its largest multiplier [rad] */                 \
     A(real, floquet_pn_mu_re, 12, NULL, (NULL), (NULL), NULL) /* multipliers of P^n: real parts */                \

@@ -141,6 +141,8 @@ int rbs_periodic_set_param(rbs_periodic *p, double param, rbs_error *err)
 {
     if (!isfinite(param))
         return rbs_error_set(err, RBS_EINVAL, "periodic: parameter %g is not finite", param);
+    if (p->have_param && param == p->param)
+        return RBS_OK; /* already there (the rotor's VP table at a speed costs about three shots) */
     double per = 0.0;
     /* the rotor client's set_param needs the rbs_periodic (for fast); generic ones get their ctx */
     int st = p->rot ? rotor_setp(p, param, &per, p->scale, err)
@@ -356,6 +358,9 @@ int rbs_periodic_classify(double mu_re, double mu_im, double arg_tol)
     return mu_re < 0.0 ? RBS_BIF_PERIOD_DOUBLING : RBS_BIF_FOLD;
 }
 
+static int locate_between(rbs_periodic *p, const rbs_periodic_opts *o, double ptol, rbs_periodic_crossing *out,
+                          rbs_error *err);
+
 int rbs_periodic_locate(rbs_periodic *p, const rbs_periodic_opts *o, double pa, const double *xa, double pb,
                         const double *xb, double ptol, rbs_periodic_crossing *out, rbs_error *err)
 {
@@ -363,25 +368,34 @@ int rbs_periodic_locate(rbs_periodic *p, const rbs_periodic_opts *o, double pa, 
     if (!(ptol > 0.0) || !isfinite(pa) || !isfinite(pb) || pa == pb)
         return rbs_error_set(err, RBS_EINVAL, "locate: need distinct finite ends (%g, %g) and tolerance %g > 0",
                              pa, pb, ptol);
-    rbs_periodic_orbit *oa = &out->stable, *ob = &out->unstable, cur;
     int st = rbs_periodic_set_param(p, pa, err);
     if (st == RBS_OK)
-        st = rbs_periodic_solve(p, o, xa, oa, err);
-    out->nfev += oa->nfev;
+        st = rbs_periodic_solve(p, o, xa, &out->stable, err);
+    out->nfev += out->stable.nfev;
     if (st == RBS_OK)
         st = rbs_periodic_set_param(p, pb, err);
     if (st == RBS_OK)
-        st = rbs_periodic_solve(p, o, xb, ob, err);
-    out->nfev += ob->nfev;
+        st = rbs_periodic_solve(p, o, xb, &out->unstable, err);
+    out->nfev += out->unstable.nfev;
     out->solves = 2;
     if (st != RBS_OK)
         return rbs_error_prefix(err, "locate");
+    return locate_between(p, o, ptol, out, err);
+}
+
+/* The bracketing loop of rbs_periodic_locate from the solved orbits out->stable, out->unstable (at o's
+ * tolerance); adds to out->nfev and out->solves. */
+static int locate_between(rbs_periodic *p, const rbs_periodic_opts *o, double ptol, rbs_periodic_crossing *out,
+                          rbs_error *err)
+{
+    rbs_periodic_orbit *oa = &out->stable, *ob = &out->unstable, cur;
+    int st;
     double ga = oa->max_abs - 1.0, gb = ob->max_abs - 1.0;
     if (!(ga < 0.0 && gb > 0.0))
         return rbs_error_set(err, RBS_EINVAL, "locate: max |mu| = %.9g at %g and %.9g at %g do not bracket 1",
-                             oa->max_abs, pa, ob->max_abs, pb);
+                             oa->max_abs, oa->param, ob->max_abs, ob->param);
     int side = 0;
-    double width_before = fabs(pb - pa);
+    double width_before = fabs(ob->param - oa->param);
     for (unsigned k = 0; fabs(ob->param - oa->param) > ptol; k++) {
         if (k >= 200)
             return rbs_error_set(err, RBS_ENUMERIC, "locate: no convergence in 200 steps (bracket %g)",
@@ -443,21 +457,25 @@ int rbs_periodic_tolerance_check(rbs_periodic *p, const rbs_periodic_opts *o, co
     const double pa = a->param - dir * widen, pb = b->param + dir * widen;
     rbs_periodic_opts ob = *o;
     ob.tolerance = tol_b;
-    const rbs_periodic_opts *oo[2] = {o, &ob};
-    double *speed[2] = {&out->speed_a, &out->speed_b};
     out->tol_a = o->tolerance;
     out->tol_b = tol_b;
-    double br = 0.0;
-    for (int k = 0; k < 2; k++) {
-        rbs_periodic_crossing c;
-        int st = rbs_periodic_locate(p, oo[k], pa, a->x0, pb, b->x0, ptol, &c, err);
-        out->nfev += c.nfev;
-        if (st != RBS_OK)
-            return rbs_error_prefix(err, "tolerance check at tolerance %g", oo[k]->tolerance);
-        *speed[k] = c.param;
-        br = fmax(br, c.bracket);
-    }
-    out->bracket = br;
+    /* at tol_a cr's final bracket (solved at o's tolerance) brackets: narrow it on; at tol_b from the widened
+     * ends (the crossing moves with the tolerance, so cr's ends need not bracket there) */
+    rbs_periodic_crossing ca, cb;
+    memset(&ca, 0, sizeof ca);
+    ca.stable = *a;
+    ca.unstable = *b;
+    int st = locate_between(p, o, ptol, &ca, err);
+    out->nfev += ca.nfev;
+    if (st != RBS_OK)
+        return rbs_error_prefix(err, "tolerance check at tolerance %g", o->tolerance);
+    st = rbs_periodic_locate(p, &ob, pa, a->x0, pb, b->x0, ptol, &cb, err);
+    out->nfev += cb.nfev;
+    if (st != RBS_OK)
+        return rbs_error_prefix(err, "tolerance check at tolerance %g", tol_b);
+    out->speed_a = ca.param;
+    out->speed_b = cb.param;
+    out->bracket = fmax(ca.bracket, cb.bracket);
     return RBS_OK;
 }
 
@@ -674,7 +692,7 @@ static void period_n_pass(rbs_periodic *p, const rbs_periodic_opts *o1, rbs_meth
     for (size_t i = 0; i < mr->n_speeds; i++) {
         rbs_speed_result *s = &mr->speeds[i];
         s->floquet_pn_status = RBS_FLOQ_NONE;
-        s->floquet_pn_period = s->floquet_pn_iterations = s->floquet_pn_nfev = 0;
+        s->floquet_pn_period = s->floquet_pn_iterations = s->floquet_pn_nfev = s->floquet_pn_distinct = 0;
         s->floquet_pn_residual = s->floquet_pn_p1_residual = s->floquet_pn_max_abs = s->floquet_pn_crit_arg = NAN;
         for (int k = 0; k < 12; k++)
             s->floquet_pn_mu_re[k] = s->floquet_pn_mu_im[k] = NAN;
@@ -700,6 +718,7 @@ static void period_n_pass(rbs_periodic *p, const rbs_periodic_opts *o1, rbs_meth
         s->floquet_pn_residual = orb.residual;
         if (!ok)
             continue;
+        s->floquet_pn_distinct = s->floquet_pn_p1_residual > RBS_FLOQ_PN_DISTINCT;
         s->floquet_pn_max_abs = orb.max_abs;
         s->floquet_pn_crit_arg = orb.crit_arg;
         memcpy(s->floquet_pn_mu_re, orb.mu_re, sizeof s->floquet_pn_mu_re);
@@ -834,6 +853,7 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
     rbs_periodic_opts_default(&o);
     const int mode = rbs_mode_parse(r->mode);
     rbs_periodic_orbit prev, cur;
+    double xpp[NM], wpp = NAN; /* the orbit before prev on the branch (NAN: none), for the secant predictor */
     size_t iprev = 0;
     int have = 0, found_loss = 0, any_p1 = 0, first_unstable = 0;
     double first_speed = NAN, first_abs = NAN;
@@ -846,7 +866,18 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
         rbs_error e;
         rbs_error_clear(&e);
         int ok = rbs_periodic_set_param(p, s->speed, &e) == RBS_OK;
-        int solved = ok && rbs_periodic_solve(p, &o, have ? prev.x0 : sweep_state(mr, mode, i), &cur, &e) == RBS_OK;
+        /* start: the secant through the two previous orbits of the branch, else the previous orbit */
+        double xs[NM];
+        const int secant = have && isfinite(wpp);
+        for (size_t q = 0; secant && q < RBS_NSTATE; q++)
+            xs[q] = prev.x0[q] + (prev.x0[q] - xpp[q]) * (s->speed - prev.param) / (prev.param - wpp);
+        int solved = ok && rbs_periodic_solve(p, &o, secant ? xs : have ? prev.x0 : sweep_state(mr, mode, i), &cur,
+                                              &e) == RBS_OK;
+        if (!solved && secant) { /* the predictor overshot (e.g. near a fold): the previous orbit as before */
+            f->nfev += ok ? cur.nfev : 0;
+            rbs_error_clear(&e);
+            solved = ok && rbs_periodic_solve(p, &o, prev.x0, &cur, &e) == RBS_OK;
+        }
         f->nfev += ok ? cur.nfev : 0;
         if (!solved && have && p1) { /* the branch was lost: restart from this speed's own state */
             have = 0;
@@ -855,12 +886,14 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
         }
         if (!ok) {
             have = 0;
+            wpp = NAN;
             continue;
         }
         store_orbit(s, &cur, solved);
         if (!solved) {
             f->failures++;
             have = 0;
+            wpp = NAN;
             continue;
         }
         f->orbits++;
@@ -873,10 +906,12 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
         }
         if (have && (prev.max_abs - 1.0) * (cur.max_abs - 1.0) < 0.0 && f->n_crossings < RBS_FLOQ_MAX_CROSSINGS) {
             const int loss = cur.max_abs > 1.0;
-            const rbs_periodic_orbit *a = loss ? &prev : &cur, *b = loss ? &cur : &prev;
-            rbs_periodic_crossing cr;
+            rbs_periodic_crossing cr; /* from the two solved orbits (re-solving them would give the same bits) */
+            memset(&cr, 0, sizeof cr);
+            cr.stable = loss ? prev : cur;
+            cr.unstable = loss ? cur : prev;
             rbs_error_clear(&e);
-            if (rbs_periodic_locate(p, &o, a->param, a->x0, b->param, b->x0, RBS_FLOQ_LOCATE_TOL, &cr, &e) == RBS_OK) {
+            if (locate_between(p, &o, RBS_FLOQ_LOCATE_TOL, &cr, &e) == RBS_OK) {
                 f->nfev += cr.nfev;
                 f->locate_solves += cr.solves;
                 rbs_floquet_crossing *x = &f->crossings[f->n_crossings++];
@@ -909,6 +944,12 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
         }
         (void)iprev;
         iprev = i;
+        if (have) {
+            memcpy(xpp, prev.x0, sizeof xpp);
+            wpp = prev.param;
+        } else {
+            wpp = NAN;
+        }
         prev = cur;
         have = 1;
     }

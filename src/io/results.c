@@ -376,6 +376,7 @@ static void put_floquet_speed(builder *b, json_t *o, const rbs_speed_result *s)
         put(b, g, "newton_iterations", uint_(b, s->floquet_pn_iterations));
         put(b, g, "residual", num(b, s->floquet_pn_residual));
         put(b, g, "residual_period1", num(b, s->floquet_pn_p1_residual));
+        put(b, g, "distinct_from_period1", chk(b, json_boolean(s->floquet_pn_distinct)));
         put(b, g, "max_abs", num(b, s->floquet_pn_max_abs));
         put(b, g, "critical_arg", num(b, s->floquet_pn_crit_arg));
         put(b, g, "evaluations", uint_(b, s->floquet_pn_nfev));
@@ -1503,16 +1504,19 @@ static int read_floquet_pn(rd *c, const json_t *f, rbs_speed_result *s)
     json_t *g = get_obj(c, f, "period_n_orbit", &old);
     char st[16];
     unsigned long long ev;
+    int distinct = 0;
     if (!g || !get_unsigned(c, g, "period", &s->floquet_pn_period) || !get_str(c, g, "status", st, sizeof st) ||
         !read_floq_status(c, st, &s->floquet_pn_status) ||
         !get_unsigned(c, g, "newton_iterations", &s->floquet_pn_iterations) ||
         !get_num(c, g, "residual", &s->floquet_pn_residual, 1) ||
         !get_num(c, g, "residual_period1", &s->floquet_pn_p1_residual, 1) ||
+        !get_bool(c, g, "distinct_from_period1", &distinct) ||
         !get_num(c, g, "max_abs", &s->floquet_pn_max_abs, 1) ||
         !get_num(c, g, "critical_arg", &s->floquet_pn_crit_arg, 1) ||
         !get_uint(c, g, "evaluations", UINT_MAX, &ev))
         return 0;
     s->floquet_pn_nfev = (unsigned)ev;
+    s->floquet_pn_distinct = (unsigned)distinct;
     if (s->floquet_pn_period < 2 || s->floquet_pn_period > 4) {
         enter_key(c, "period");
         return failm(c, "expected 2 .. 4");
