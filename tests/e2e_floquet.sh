@@ -15,13 +15,22 @@
 ARGS="--start 600 --stop 800 --step 20 --revolutions 60 --transient 40 --quiet"
 strip_timings() { python3 "$TOP/tests/results_json.py" strip-timings "$1"; }  # results.json is one line
 
-if "$RBS" sweep "$V/pump-default.ini" -o "$T/f2" $ARGS --threads 2 >"$T/f2.out" 2>"$T/f2.err"; then
-    ok "coarse sweep (2 threads) exits 0"
-else
-    nok "coarse sweep failed: $(head -c 300 "$T/f2.err")"
-fi
+# run_sweep DIR DESCRIPTION ARGS...: a pump-default sweep into $T/DIR, ok when it exits 0
+run_sweep() {
+    local dir=$1 desc=$2
+    shift 2
+    if "$RBS" sweep "$V/pump-default.ini" -o "$T/$dir" "$@" >"$T/$dir.out" 2>"$T/$dir.err"; then
+        ok "$desc exits 0"
+    else
+        nok "$desc failed: $(head -c 300 "$T/$dir.err")"
+    fi
+}
+run_sweep f2 "coarse sweep (2 threads)" $ARGS --threads 2
+# period-n orbits: the traditional model's period-3 window (Newton on P^3 at the speeds classified so)
+run_sweep pn "period-3 window sweep" --method traditional --start 1040 --stop 1080 --step 20 --revolutions 200 \
+    --transient 120 --quiet
 
-python3 - "$T/f2/results.json" <<'PY'
+python3 - "$T/f2/results.json" "$T/pn/results.json" <<'PY'
 import json, math, sys
 r = json.load(open(sys.argv[1]))
 def check(cond, msg):
@@ -81,34 +90,8 @@ for m in ("vp", "traditional"):
           and abs(tc["speed_a"] - v) <= e["bracket"] / 2 + tc["bracket"] and abs(tc["difference"]) < 0.01
           and abs(tc["difference"] - (tc["speed_b"] - tc["speed_a"])) < 1e-12,
           f"{m}: tolerance check {tc}: the located speed at tol/100 moves by less than 0.01 rad/s")
-PY
 
-if "$RBS" sweep "$V/pump-default.ini" -o "$T/f1" $ARGS --threads 1 >"$T/f1.out" 2>"$T/f1.err"; then
-    ok "same sweep with 1 thread exits 0"
-else
-    nok "1-thread sweep failed: $(head -c 300 "$T/f1.err")"
-fi
-strip_timings "$T/f1/results.json" >"$T/f1.json"
-strip_timings "$T/f2/results.json" >"$T/f2.json"
-if grep -q '"synchronous_stability_loss"' "$T/f1.json" && cmp -s "$T/f1.json" "$T/f2.json"; then
-    ok "results.json (with the Floquet analysis) identical for 1 and 2 threads apart from timings"
-else
-    nok "results.json differs between 1 and 2 threads: $(cmp "$T/f1.json" "$T/f2.json" 2>&1 | head -c 200)"
-fi
-
-# ---- period-n orbits: the traditional model's period-3 window (Newton on P^3 at the speeds classified so) ----
-if "$RBS" sweep "$V/pump-default.ini" -o "$T/pn" --method traditional --start 1040 --stop 1080 --step 20 \
-        --revolutions 200 --transient 120 --quiet >"$T/pn.out" 2>"$T/pn.err"; then
-    ok "period-3 window sweep exits 0"
-else
-    nok "period-3 window sweep failed: $(head -c 300 "$T/pn.err")"
-fi
-python3 - "$T/pn/results.json" <<'PY'
-import json, math, sys
-r = json.load(open(sys.argv[1]))
-def check(cond, msg):
-    print(("ok - " if cond else "not ok - ") + msg)
-sp = r["methods"]["traditional"]["speeds"]
+sp = json.load(open(sys.argv[2]))["methods"]["traditional"]["speeds"]
 pn = [s for s in sp if s["motion"] == "period-n" and 2 <= s["period"] <= 4]
 check(len(pn) >= 1, f"{len(pn)} speeds classified period-n (2..4) in 1040..1080 rad/s")
 for s in pn:
@@ -118,12 +101,22 @@ for s in pn:
         continue
     mods = [math.hypot(a, b) for a, b in zip(g["multipliers_re"], g["multipliers_im"])]
     check(g["status"] == "converged" and g["period"] == s["period"] and g["residual"] <= 1e-10
-          and g["residual_period1"] > 1e-3 and abs(mods[0] - g["max_abs"]) < 1e-12 and len(mods) == 12,
+          and g["residual_period1"] > 1e-3 and g["distinct_from_period1"] is True
+          and abs(mods[0] - g["max_abs"]) < 1e-12 and len(mods) == 12,
           f"{s['speed']} rad/s: period-{g['period']} orbit, {g['newton_iterations']} Newton its, residual "
           f"{g['residual']:.2g}, |P(x)-x| {g['residual_period1']:.3g} (not period-1), max|mu| {g['max_abs']:.6f}")
 others = [s for s in sp if s.get("floquet", {}).get("period_n_orbit") and s not in pn]
 check(not others, "no period_n_orbit at speeds not classified period-n")
 PY
+
+run_sweep f1 "same sweep with 1 thread" $ARGS --threads 1
+strip_timings "$T/f1/results.json" >"$T/f1.json"
+strip_timings "$T/f2/results.json" >"$T/f2.json"
+if grep -q '"synchronous_stability_loss"' "$T/f1.json" && cmp -s "$T/f1.json" "$T/f2.json"; then
+    ok "results.json (with the Floquet analysis) identical for 1 and 2 threads apart from timings"
+else
+    nok "results.json differs between 1 and 2 threads: $(cmp "$T/f1.json" "$T/f2.json" 2>&1 | head -c 200)"
+fi
 
 # ---- compare: a 4 rad/s shift of the located speed ----
 python3 - "$T/f2/results.json" "$T/shift.json" <<'PY'

@@ -365,6 +365,35 @@ static int plain_map(const rbs_rotor *r, rbs_integrator *it, double tol, const d
     return st;
 }
 
+/* Scaled deviation of A from M (both n×n monodromies at the same point, scales sc), and M's largest scaled
+ * entry in *mx; a NULL A means: against central differences of a plain-integration Pⁿ from x0 (tolerance
+ * 1e-13, steps 1e-4 of the scales). */
+static double monodromy_dev(const rbs_rotor *r, rbs_integrator *it, const double *sc, const double *x0,
+                            const double *M, const double *A, unsigned nper, double *mx)
+{
+    double worst = 0.0;
+    *mx = 0.0;
+    for (int j = 0; j < RBS_NSTATE; j++) {
+        double xp[RBS_NSTATE], xm[RBS_NSTATE], fp[RBS_NSTATE], fm[RBS_NSTATE];
+        const double h = 1e-4 * sc[j];
+        if (!A) {
+            memcpy(xp, x0, sizeof xp);
+            memcpy(xm, x0, sizeof xm);
+            xp[j] += h;
+            xm[j] -= h;
+            assert_int_equal(plain_map(r, it, 1e-13, xp, fp, nper), RBS_OK);
+            assert_int_equal(plain_map(r, it, 1e-13, xm, fm, nper), RBS_OK);
+        }
+        for (int i = 0; i < RBS_NSTATE; i++) {
+            const double va = M[i * RBS_NSTATE + j] * sc[j] / sc[i];
+            const double other = A ? A[i * RBS_NSTATE + j] : (fp[i] - fm[i]) / (2 * h);
+            worst = fmax(worst, fabs(other * sc[j] / sc[i] - va));
+            *mx = fmax(*mx, fabs(va));
+        }
+    }
+    return worst;
+}
+
 static void test_rotor_liouville_and_fd(void **state)
 {
     rbs_variant *v = *state;
@@ -408,24 +437,8 @@ static void test_rotor_liouville_and_fd(void **state)
             else /* multipliers below the absolute tolerance are not resolved: no claim on det M */
                 print_message("  (smallest multiplier below the tolerance: Liouville not checked here)\n");
             /* monodromy against central differences of a plain-integration map, scaled units */
-            const double *sc = rbs_periodic_scale(p);
-            double worst = 0.0, mx = 0.0;
-            for (int j = 0; j < RBS_NSTATE; j++) {
-                double xp[RBS_NSTATE], xm[RBS_NSTATE], fp[RBS_NSTATE], fm[RBS_NSTATE];
-                memcpy(xp, orb.x0, sizeof xp);
-                memcpy(xm, orb.x0, sizeof xm);
-                const double h = 1e-4 * sc[j];
-                xp[j] += h;
-                xm[j] -= h;
-                assert_int_equal(plain_map(r, it, 1e-13, xp, fp, 1), RBS_OK);
-                assert_int_equal(plain_map(r, it, 1e-13, xm, fm, 1), RBS_OK);
-                for (int i = 0; i < RBS_NSTATE; i++) {
-                    const double fd = (fp[i] - fm[i]) / (2 * h) * sc[j] / sc[i];
-                    const double va = M[i * RBS_NSTATE + j] * sc[j] / sc[i];
-                    worst = fmax(worst, fabs(fd - va));
-                    mx = fmax(mx, fabs(va));
-                }
-            }
+            double mx;
+            const double worst = monodromy_dev(r, it, rbs_periodic_scale(p), orb.x0, M, NULL, 1, &mx);
             print_message("  monodromy vs differences of the map: %.3g of max |entry| %.3g\n", worst / mx, mx);
             assert_true(worst <= 1e-6 * mx);
         }
@@ -500,7 +513,7 @@ static void test_rotor_period3(void **state)
     assert_true(d1 > 0.05);  /* not period-1 */
     assert_true(d3 < 1e-9);  /* three single periods close the orbit */
     /* chain rule: M(P³) = M(x2) M(x1) M(x0) */
-    double A[144], B[144], worst = 0.0, mx = 0.0;
+    double A[144], B[144], mx;
     memcpy(A, M1[0], sizeof A);
     for (int k = 1; k < 3; k++) {
         for (int i = 0; i < RBS_NSTATE; i++)
@@ -512,24 +525,9 @@ static void test_rotor_period3(void **state)
             }
         memcpy(A, B, sizeof A);
     }
+    const double worst = monodromy_dev(r, it, sc, orb.x0, orb.M, A, 3, &mx);
     /* and central differences of P³ by a plain integration, in scaled units */
-    double wfd = 0.0;
-    for (int j = 0; j < RBS_NSTATE; j++) {
-        double xp[RBS_NSTATE], xm[RBS_NSTATE], fp[RBS_NSTATE], fm[RBS_NSTATE];
-        memcpy(xp, orb.x0, sizeof xp);
-        memcpy(xm, orb.x0, sizeof xm);
-        const double h = 1e-4 * sc[j];
-        xp[j] += h;
-        xm[j] -= h;
-        assert_int_equal(plain_map(r, it, 1e-13, xp, fp, 3), RBS_OK);
-        assert_int_equal(plain_map(r, it, 1e-13, xm, fm, 3), RBS_OK);
-        for (int i = 0; i < RBS_NSTATE; i++) {
-            const double va = orb.M[i * RBS_NSTATE + j] * sc[j] / sc[i];
-            wfd = fmax(wfd, fabs((fp[i] - fm[i]) / (2 * h) * sc[j] / sc[i] - va));
-            worst = fmax(worst, fabs(A[i * RBS_NSTATE + j] * sc[j] / sc[i] - va));
-            mx = fmax(mx, fabs(va));
-        }
-    }
+    const double wfd = monodromy_dev(r, it, sc, orb.x0, orb.M, NULL, 3, &mx);
     print_message("  monodromy of P^3 vs central differences %.3g, vs the product of three periods %.3g "
                   "(of max |entry| %.3g)\n", wfd / mx, worst / mx, mx);
     assert_true(wfd <= 1e-6 * mx);

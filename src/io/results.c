@@ -1497,10 +1497,24 @@ static int read_floq_status(rd *c, const char *st, unsigned *out)
     return failm(c, "expected \"none\", \"converged\" or \"failed\"");
 }
 
+/* "multipliers_re" and "multipliers_im" of obj: 12 numbers each (null: NaN) */
+static int read_multipliers(rd *c, const json_t *obj, double *re, double *im)
+{
+    const char *key[2] = {"multipliers_re", "multipliers_im"};
+    double *out[2] = {re, im};
+    for (int k = 0; k < 2; k++) {
+        size_t o2;
+        if (!read_fixed(c, field(c, obj, key[k], &o2), out[k], 12, 1))
+            return 0;
+        leave(c, o2);
+    }
+    return 1;
+}
+
 /* floquet.period_n_orbit (optional) */
 static int read_floquet_pn(rd *c, const json_t *f, rbs_speed_result *s)
 {
-    size_t old, o2;
+    size_t old;
     json_t *g = get_obj(c, f, "period_n_orbit", &old);
     char st[16];
     unsigned long long ev;
@@ -1521,12 +1535,8 @@ static int read_floquet_pn(rd *c, const json_t *f, rbs_speed_result *s)
         enter_key(c, "period");
         return failm(c, "expected 2 .. 4");
     }
-    if (!read_fixed(c, field(c, g, "multipliers_re", &o2), s->floquet_pn_mu_re, 12, 1))
+    if (!read_multipliers(c, g, s->floquet_pn_mu_re, s->floquet_pn_mu_im))
         return 0;
-    leave(c, o2);
-    if (!read_fixed(c, field(c, g, "multipliers_im", &o2), s->floquet_pn_mu_im, 12, 1))
-        return 0;
-    leave(c, o2);
     leave(c, old);
     return 1;
 }
@@ -1555,13 +1565,8 @@ static int read_floquet_speed(rd *c, const json_t *o, rbs_speed_result *s)
         !get_num(c, f, "residual", &s->floquet_residual, 1) || !get_uint(c, f, "evaluations", UINT_MAX, &ev))
         return 0;
     s->floquet_nfev = (unsigned)ev;
-    size_t o2;
-    if (!read_fixed(c, field(c, f, "multipliers_re", &o2), s->floquet_mu_re, 12, 1))
+    if (!read_multipliers(c, f, s->floquet_mu_re, s->floquet_mu_im))
         return 0;
-    leave(c, o2);
-    if (!read_fixed(c, field(c, f, "multipliers_im", &o2), s->floquet_mu_im, 12, 1))
-        return 0;
-    leave(c, o2);
     if (json_object_get(f, "period_n_orbit") && !read_floquet_pn(c, f, s))
         return 0;
     leave(c, old);
