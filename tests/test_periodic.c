@@ -15,6 +15,9 @@
  *    one-way into a forced oscillator: b < 0 is supercritical (cycle r² = (b + √(b² + 4δ))/2 from zero),
  *    b > 0 subcritical with the large cycle down to δ = −b²/4, i.e. an analytic hysteresis width
  *    b²/(4 c1); time-domain run-up / coast-down sweeps here measure the amplitudes;
+ *  - the rotor's period-3 orbit (pump-default, traditional, 1061.37 rad/s): a fixed point of P³ but not of P,
+ *    its monodromy against central differences of P³ and the chain rule over the three points, Liouville
+ *    over 3T; the period-n pass of a sweep on it (and on a speed where P² only has the period-1 orbit);
  *  - pump-default: the located loss of synchronous stability converged in the integrator tolerance
  *    (1e-8 against 1e-10) and below the time-domain grid events (which are biased upward);
  *  - the Floquet pass of a sweep (rbs_periodic_sweep) on a hand-made pump-default sweep: every orbit of the
@@ -198,44 +201,64 @@ static void test_rotor_jacobian(void **state)
 /* ---------------------------------------------------------------------------------------------------- */
 /* Generic test systems */
 
-/* Two linear damped oscillators, the first forced: x'' + 2ζ1ω1 x' + ω1² x = F cos Ωt, u'' + 2ζ2ω2 u' + ω2² u = 0 */
-typedef struct lin2 {
-    double w1, z1, w2, z2, F, W;
-} lin2;
+/* Two oscillators A (y0, y1) and B (y2, y3), both forced at Ω, A driving B one way:
+ *   y0'' + (c_A − c_slope Ω) y0' + k_A y0 = F_A cos Ωt,
+ *   y2'' + c_B y2' + k_B y2 + β y2³ = F_B cos Ωt + γ y0².
+ * With γ = β = 0 two linear damped oscillators (closed-form orbit and multipliers); with F_A = 0, γ, β != 0
+ * a forced oscillator B driven by an autonomous A whose damping crosses zero at Ω* = c_A / c_slope (a known
+ * Neimark–Sacker point). Scales: 1 for displacements, Ω for velocities. */
+typedef struct osc2 {
+    double k[2], c[2], F[2]; /* stiffness, damping and forcing of A and B */
+    double c_slope, gam, beta, W;
+} osc2;
 
-static int lin2_rhs(double t, const double *y, double *f, void *ctx)
+static int osc2_rhs(double t, const double *y, double *f, void *ctx)
 {
-    const lin2 *s = ctx;
+    const osc2 *s = ctx;
+    const double cw = cos(s->W * t);
     f[0] = y[1];
-    f[1] = s->F * cos(s->W * t) - 2 * s->z1 * s->w1 * y[1] - s->w1 * s->w1 * y[0];
+    f[1] = s->F[0] * cw - (s->c[0] - s->c_slope * s->W) * y[1] - s->k[0] * y[0];
     f[2] = y[3];
-    f[3] = -2 * s->z2 * s->w2 * y[3] - s->w2 * s->w2 * y[2];
+    f[3] = s->F[1] * cw + s->gam * y[0] * y[0] - s->c[1] * y[3] - s->k[1] * y[2] - s->beta * y[2] * y[2] * y[2];
     return 0;
 }
 
-static int lin2_jac(double t, const double *y, double *J, void *ctx)
+static int osc2_jac(double t, const double *y, double *J, void *ctx)
 {
-    (void)t, (void)y;
-    const lin2 *s = ctx;
+    (void)t;
+    const osc2 *s = ctx;
     memset(J, 0, 16 * sizeof *J);
     J[1] = 1;
-    J[4] = -s->w1 * s->w1;
-    J[5] = -2 * s->z1 * s->w1;
+    J[4] = -s->k[0];
+    J[5] = -(s->c[0] - s->c_slope * s->W);
     J[11] = 1;
-    J[14] = -s->w2 * s->w2;
-    J[15] = -2 * s->z2 * s->w2;
+    J[12] = 2 * s->gam * y[0];
+    J[14] = -s->k[1] - 3 * s->beta * y[2] * y[2];
+    J[15] = -s->c[1];
     return 0;
 }
 
-static int lin2_setp(void *ctx, double p, double *period, double *scale, rbs_error *err)
+static int osc2_setp(void *ctx, double p, double *period, double *scale, rbs_error *err)
 {
     (void)err;
-    lin2 *s = ctx;
+    osc2 *s = ctx;
     s->W = p;
     *period = 2 * M_PI / p;
     scale[0] = scale[2] = 1.0;
     scale[1] = scale[3] = p;
     return RBS_OK;
+}
+
+/* A shooter for the osc2 system s, with options at tolerance 1e-11 in *o; the caller frees it. */
+static rbs_periodic *osc2_shooter(osc2 *s, rbs_periodic_opts *o)
+{
+    rbs_periodic_problem pr = {.n = 4, .rhs = osc2_rhs, .jac = osc2_jac, .set_param = osc2_setp, .ctx = s};
+    rbs_periodic *p = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_periodic_new(&p, &pr, &err), RBS_OK);
+    rbs_periodic_opts_default(o);
+    o->tolerance = 1e-11;
+    return p;
 }
 
 static int cmp_c(const void *a, const void *b)
@@ -249,14 +272,11 @@ static int cmp_c(const void *a, const void *b)
 static void test_linear_oscillator(void **state)
 {
     (void)state;
-    lin2 s = {.w1 = 3.17, .z1 = 0.083, .w2 = 5.41, .z2 = 0.0371, .F = 2.385};
-    rbs_periodic_problem pr = {.n = 4, .rhs = lin2_rhs, .jac = lin2_jac, .set_param = lin2_setp, .ctx = &s};
-    rbs_periodic *p = NULL;
-    rbs_error err;
-    assert_int_equal(rbs_periodic_new(&p, &pr, &err), RBS_OK);
+    const double w1 = 3.17, z1 = 0.083, w2 = 5.41, z2 = 0.0371, F = 2.385; /* A forced, B free */
+    osc2 s = {.k = {w1 * w1, w2 * w2}, .c = {2 * z1 * w1, 2 * z2 * w2}, .F = {F, 0.0}};
     rbs_periodic_opts o;
-    rbs_periodic_opts_default(&o);
-    o.tolerance = 1e-11;
+    rbs_periodic *p = osc2_shooter(&s, &o);
+    rbs_error err;
     const double W = 2.9137;
     assert_int_equal(rbs_periodic_set_param(p, W, &err), RBS_OK);
     const double T = 2 * M_PI / W;
@@ -268,13 +288,13 @@ static void test_linear_oscillator(void **state)
         assert_true(orb.residual <= 1e-10);
         assert_true(orb.iterations <= 2); /* a linear map: one Newton step (plus one for round-off) */
         /* closed-form periodic solution at t = 0: x = Re(A), x' = Re(iΩA), A = F/(ω² − Ω² + 2iζωΩ) */
-        const double complex A = s.F / (s.w1 * s.w1 - W * W + 2 * I * s.z1 * s.w1 * W);
+        const double complex A = F / (w1 * w1 - W * W + 2 * I * z1 * w1 * W);
         assert_double_equal(orb.x0[0], creal(A), 1e-8 * cabs(A));
         assert_double_equal(orb.x0[1], creal(I * W * A), 1e-8 * W * cabs(A));
         assert_double_equal(orb.x0[2], 0.0, 1e-12);
         /* multipliers exp(nλT) */
         double complex ex[4], got[4];
-        const double wz[2][2] = {{s.w1, s.z1}, {s.w2, s.z2}};
+        const double wz[2][2] = {{w1, z1}, {w2, z2}};
         for (int b = 0; b < 2; b++) {
             const double complex lam = -wz[b][1] * wz[b][0] + I * wz[b][0] * sqrt(1 - wz[b][1] * wz[b][1]);
             ex[2 * b] = cexp(lam * (double)nper * T);
@@ -293,9 +313,9 @@ static void test_linear_oscillator(void **state)
         for (int i = 1; i < 4; i++)
             assert_true(hypot(orb.mu_re[i], orb.mu_im[i]) <= hypot(orb.mu_re[i - 1], orb.mu_im[i - 1]) * (1 + 1e-15));
         assert_double_equal(orb.max_abs, hypot(orb.mu_re[0], orb.mu_im[0]), 0.0);
-        const double lead = exp(-s.z2 * s.w2 * (double)nper * T); /* oscillator 2 is the least damped */
+        const double lead = exp(-z2 * w2 * (double)nper * T); /* oscillator 2 is the least damped */
         assert_double_equal(orb.max_abs, lead, 1e-9);
-        double ea = fmod(s.w2 * sqrt(1 - s.z2 * s.z2) * (double)nper * T, 2 * M_PI);
+        double ea = fmod(w2 * sqrt(1 - z2 * z2) * (double)nper * T, 2 * M_PI);
         if (ea > M_PI)
             ea = 2 * M_PI - ea;
         assert_double_equal(orb.crit_arg, ea, 1e-8);
@@ -303,7 +323,7 @@ static void test_linear_oscillator(void **state)
     /* the line the critical mode (oscillator 2, seen in component 2) shows: ω_d/Ω, whatever the folding of
      * arg μ — 1.857 (arg/2π = 0.143), 0.58 (arg/2π = 0.42: the 1 − arg/2π line) and 0.42 */
     {
-        const double wd = s.w2 * sqrt(1 - s.z2 * s.z2), want[3] = {wd / W, 0.58, 0.42};
+        const double wd = w2 * sqrt(1 - z2 * z2), want[3] = {wd / W, 0.58, 0.42};
         for (int c = 0; c < 3; c++) {
             assert_int_equal(rbs_periodic_set_param(p, wd / want[c], &err), RBS_OK);
             rbs_periodic_orbit orb;
@@ -328,7 +348,7 @@ static void test_linear_oscillator(void **state)
     o.period_n = 1;
     double x0[4] = {0.1, 0.2, 0.3, 0.4}, xT[4], M[16], trJ = 0;
     assert_int_equal(rbs_periodic_map(p, &o, x0, xT, M, &trJ, NULL, &err), RBS_OK);
-    assert_double_equal(trJ, -2 * (s.z1 * s.w1 + s.z2 * s.w2) * T, 1e-10);
+    assert_double_equal(trJ, -2 * (z1 * w1 + z2 * w2) * T, 1e-10);
     rbs_periodic_free(p);
 }
 
@@ -394,6 +414,20 @@ static double monodromy_dev(const rbs_rotor *r, rbs_integrator *it, const double
     return worst;
 }
 
+/* A pump-default rotor (method) with its shooter at speed w, options at the tolerance tol, and the static
+ * equilibrium there in y; the caller frees *p and *r. */
+static void rotor_shooter(const rbs_variant *v, int method, double w, double tol, rbs_rotor **r, rbs_periodic **p,
+                          rbs_periodic_opts *o, double *y)
+{
+    rbs_error err;
+    assert_int_equal(rbs_rotor_new(r, &v->model, method, &err), RBS_OK);
+    assert_int_equal(rbs_periodic_new_rotor(p, *r, 1, &err), RBS_OK);
+    rbs_periodic_opts_default(o);
+    o->tolerance = tol;
+    assert_int_equal(rbs_periodic_set_param(*p, w, &err), RBS_OK);
+    assert_int_equal(rbs_rotor_equilibrium(*r, y, NULL, &err), RBS_OK);
+}
+
 static void test_rotor_liouville_and_fd(void **state)
 {
     rbs_variant *v = *state;
@@ -404,14 +438,9 @@ static void test_rotor_liouville_and_fd(void **state)
     for (int method = 0; method < 2; method++) {
         rbs_rotor *r = NULL;
         rbs_periodic *p = NULL;
-        assert_int_equal(rbs_rotor_new(&r, &v->model, method, &err), RBS_OK);
-        assert_int_equal(rbs_periodic_new_rotor(&p, r, 1, &err), RBS_OK);
         rbs_periodic_opts o;
-        rbs_periodic_opts_default(&o);
-        o.tolerance = 1e-11;
         double y[RBS_NSTATE];
-        assert_int_equal(rbs_periodic_set_param(p, speeds[0], &err), RBS_OK);
-        assert_int_equal(rbs_rotor_equilibrium(r, y, NULL, &err), RBS_OK);
+        rotor_shooter(v, method, speeds[0], 1e-11, &r, &p, &o, y);
         int checked = 0;
         for (size_t k = 0; k < 4; k++) {
             assert_int_equal(rbs_periodic_set_param(p, speeds[k], &err), RBS_OK);
@@ -551,63 +580,20 @@ static void test_rotor_period3(void **state)
 }
 
 /* ---------------------------------------------------------------------------------------------------- */
-/* Known Neimark–Sacker point: z'' + (c0 − c1Ω) z' + ω0² z = 0 driving w'' + 2ζ w' + w = cos Ωt + γ z² */
-typedef struct ns4 {
-    double c0, c1, w0, zeta, gam, W;
-} ns4;
-
-static int ns4_rhs(double t, const double *y, double *f, void *ctx)
-{
-    const ns4 *s = ctx;
-    f[0] = y[1];
-    f[1] = -(s->c0 - s->c1 * s->W) * y[1] - s->w0 * s->w0 * y[0];
-    f[2] = y[3];
-    f[3] = cos(s->W * t) + s->gam * y[0] * y[0] - 2 * s->zeta * y[3] - y[2] - 0.3 * y[2] * y[2] * y[2];
-    return 0;
-}
-
-static int ns4_jac(double t, const double *y, double *J, void *ctx)
-{
-    (void)t;
-    const ns4 *s = ctx;
-    memset(J, 0, 16 * sizeof *J);
-    J[1] = 1;
-    J[4] = -s->w0 * s->w0;
-    J[5] = -(s->c0 - s->c1 * s->W);
-    J[11] = 1;
-    J[12] = 2 * s->gam * y[0];
-    J[14] = -1 - 0.9 * y[2] * y[2];
-    J[15] = -2 * s->zeta;
-    return 0;
-}
-
-static int ns4_setp(void *ctx, double p, double *period, double *scale, rbs_error *err)
-{
-    (void)err;
-    ns4 *s = ctx;
-    s->W = p;
-    *period = 2 * M_PI / p;
-    for (int i = 0; i < 4; i++)
-        scale[i] = 1.0;
-    return RBS_OK;
-}
-
+/* Known Neimark–Sacker point: osc2 with A autonomous, its damping c_A − c_slope Ω crossing zero at Ω* */
 static void test_known_neimark_sacker(void **state)
 {
     (void)state;
     /* ω0/Ω* = 0.58 and 0.42: the ratio is frac(ω0/Ω*) folded into [0, 1/2], so 0.42 both times */
     const double ratios[2] = {0.58, 0.42};
     for (int c = 0; c < 2; c++) {
-        ns4 s = {.c0 = 0.1731, .c1 = 0.0957, .zeta = 0.21, .gam = 0.37};
-        const double Wstar = s.c0 / s.c1;
-        s.w0 = ratios[c] * Wstar;
-        rbs_periodic_problem pr = {.n = 4, .rhs = ns4_rhs, .jac = ns4_jac, .set_param = ns4_setp, .ctx = &s};
-        rbs_periodic *p = NULL;
-        rbs_error err;
-        assert_int_equal(rbs_periodic_new(&p, &pr, &err), RBS_OK);
+        osc2 s = {.c = {0.1731, 2 * 0.21}, .c_slope = 0.0957, .k = {0.0, 1.0}, .F = {0.0, 1.0}, .gam = 0.37,
+                  .beta = 0.3};
+        const double Wstar = s.c[0] / s.c_slope, w0 = ratios[c] * Wstar;
+        s.k[0] = w0 * w0;
         rbs_periodic_opts o;
-        rbs_periodic_opts_default(&o);
-        o.tolerance = 1e-11;
+        rbs_periodic *p = osc2_shooter(&s, &o);
+        rbs_error err;
         /* continued branch from a stable point below to one above */
         const double pa = 0.93 * Wstar, pb = 1.08 * Wstar;
         double x[4] = {0.01, 0.0, 0.2, 0.1};
@@ -908,14 +894,9 @@ static void locate_pump(const rbs_variant *v, int method, double tol, rbs_period
     rbs_error err;
     rbs_rotor *r = NULL;
     rbs_periodic *p = NULL;
-    assert_int_equal(rbs_rotor_new(&r, &v->model, method, &err), RBS_OK);
-    assert_int_equal(rbs_periodic_new_rotor(&p, r, 1, &err), RBS_OK);
     rbs_periodic_opts o;
-    rbs_periodic_opts_default(&o);
-    o.tolerance = tol;
     double y[RBS_NSTATE];
-    assert_int_equal(rbs_periodic_set_param(p, 680.0, &err), RBS_OK);
-    assert_int_equal(rbs_rotor_equilibrium(r, y, NULL, &err), RBS_OK);
+    rotor_shooter(v, method, 680.0, tol, &r, &p, &o, y);
     rbs_periodic_orbit prev, orb;
     int have = 0, found = 0;
     *chain_nfev = 0;
@@ -1179,14 +1160,9 @@ static double fresh_max_abs_tol(const rbs_variant *v, int method, double w, doub
     rbs_error err;
     rbs_rotor *r = NULL;
     rbs_periodic *p = NULL;
-    assert_int_equal(rbs_rotor_new(&r, &v->model, method, &err), RBS_OK);
-    assert_int_equal(rbs_periodic_new_rotor(&p, r, 1, &err), RBS_OK);
     rbs_periodic_opts o;
-    rbs_periodic_opts_default(&o);
-    o.tolerance = tol;
     double y[RBS_NSTATE];
-    assert_int_equal(rbs_periodic_set_param(p, w, &err), RBS_OK);
-    assert_int_equal(rbs_rotor_equilibrium(r, y, NULL, &err), RBS_OK);
+    rotor_shooter(v, method, w, tol, &r, &p, &o, y);
     rbs_periodic_orbit orb;
     if (rbs_periodic_solve(p, &o, y, &orb, &err) != RBS_OK)
         fail_msg("%s", err.msg);
@@ -1310,12 +1286,9 @@ static void test_sweep_period_n(void **state)
     {   /* the same orbit by a direct solve at tolerance 1e-11 */
         rbs_rotor *r3 = NULL;
         rbs_periodic *p = NULL;
-        assert_int_equal(rbs_rotor_new(&r3, &v->model, RBS_METHOD_TRAD, &err), RBS_OK);
-        assert_int_equal(rbs_periodic_new_rotor(&p, r3, 1, &err), RBS_OK);
-        assert_int_equal(rbs_periodic_set_param(p, P3_SPEED, &err), RBS_OK);
         rbs_periodic_opts o;
-        rbs_periodic_opts_default(&o);
-        o.tolerance = 1e-11;
+        double y[RBS_NSTATE];
+        rotor_shooter(v, RBS_METHOD_TRAD, P3_SPEED, 1e-11, &r3, &p, &o, y);
         o.period_n = 3;
         rbs_periodic_orbit orb;
         assert_int_equal(rbs_periodic_solve(p, &o, M->speeds[2].start_state, &orb, &err), RBS_OK);
@@ -1473,19 +1446,13 @@ static void test_sweep_criticality(void **state)
     }
 }
 
-TEST_MAIN(
-          cmocka_unit_test(test_bearing_jacobian),
-          cmocka_unit_test_setup_teardown(test_rotor_jacobian, test_setup_variant, test_teardown_variant),
-          cmocka_unit_test(test_linear_oscillator),
-          cmocka_unit_test_setup_teardown(test_rotor_liouville_and_fd, test_setup_variant, test_teardown_variant),
-          cmocka_unit_test_setup_teardown(test_rotor_period3, test_setup_variant, test_teardown_variant),
-          cmocka_unit_test(test_known_neimark_sacker),
-          cmocka_unit_test(test_fold_and_classify),
-          cmocka_unit_test(test_criticality_numbers),
-          cmocka_unit_test(test_criticality_hysteresis),
-          cmocka_unit_test_setup_teardown(test_pump_default_convergence, test_setup_variant, test_teardown_variant),
-          cmocka_unit_test(test_errors),
-          cmocka_unit_test_setup_teardown(test_sweep_pass, test_setup_variant, test_teardown_variant),
-          cmocka_unit_test_setup_teardown(test_sweep_period_n, test_setup_variant, test_teardown_variant),
-          cmocka_unit_test(test_transient_class),
-          cmocka_unit_test_setup_teardown(test_sweep_criticality, test_setup_variant, test_teardown_variant))
+/* a test that gets the pump-default variant in *state */
+#define WITH_VARIANT(f) cmocka_unit_test_setup_teardown(f, test_setup_variant, test_teardown_variant)
+
+TEST_MAIN(cmocka_unit_test(test_bearing_jacobian), WITH_VARIANT(test_rotor_jacobian),
+          cmocka_unit_test(test_linear_oscillator), WITH_VARIANT(test_rotor_liouville_and_fd),
+          WITH_VARIANT(test_rotor_period3), cmocka_unit_test(test_known_neimark_sacker),
+          cmocka_unit_test(test_fold_and_classify), cmocka_unit_test(test_criticality_numbers),
+          cmocka_unit_test(test_criticality_hysteresis), WITH_VARIANT(test_pump_default_convergence),
+          cmocka_unit_test(test_errors), WITH_VARIANT(test_sweep_pass), WITH_VARIANT(test_sweep_period_n),
+          cmocka_unit_test(test_transient_class), WITH_VARIANT(test_sweep_criticality))
