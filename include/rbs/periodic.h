@@ -63,7 +63,8 @@ int rbs_periodic_new(rbs_periodic **out, const rbs_periodic_problem *prob, rbs_e
 int rbs_periodic_new_rotor(rbs_periodic **out, rbs_rotor *rot, int fast, rbs_error *err);
 void rbs_periodic_free(rbs_periodic *p);
 
-/* Set the parameter (calls the problem's set_param). */
+/* Set the parameter (calls the problem's set_param; nothing to do when it equals the current one, so a
+ * client's ctx — e.g. the rotor's speed — must not be changed behind the shooter's back). */
 int rbs_periodic_set_param(rbs_periodic *p, double param, rbs_error *err);
 double rbs_periodic_param(const rbs_periodic *p);
 double rbs_periodic_period(const rbs_periodic *p);

@@ -13,7 +13,9 @@
  * Newton works on the scaled fixed-point equation G(z) = S⁻¹Pⁿ(Sz) − z, DG = S⁻¹MS − I, solved with
  * LAPACKE_dgesv; a step that leaves the domain or does not lower max|G| is halved (up to 20 times).
  * Multipliers: LAPACKE_dgeev on M. Loss of stability: Illinois regula falsi on max|μ|(p) − 1 with a
- * bisection safeguard. References: Seydel, "Practical Bifurcation and Stability Analysis" (3rd ed.,
+ * bisection safeguard. Along a sweep's branch each Newton start is the secant through the two previous
+ * orbits (the previous orbit when that fails); a located crossing starts from the two solved grid orbits.
+ * Period-n speeds of a sweep: Newton on Pⁿ from the sweep's own state there. References: Seydel, "Practical Bifurcation and Stability Analysis" (3rd ed.,
  * Springer 2010), ch. 7 (shooting, monodromy, Floquet multipliers); Kuznetsov, "Elements of Applied
  * Bifurcation Theory" (3rd ed., 2004), ch. 4 (fold, flip, Neimark–Sacker of maps). */
 #include "rbs/periodic.h"
