@@ -1281,7 +1281,6 @@ static void test_sweep_period_n(void **state)
     assert_int_equal(s1->floquet_pn_period, 3);
     assert_true(s1->floquet_pn_residual <= 1e-10);
     assert_true(s1->floquet_pn_p1_residual > 0.05);
-    assert_int_equal(s1->floquet_pn_distinct, 1);
     assert_true(fabs(hypot(s1->floquet_pn_mu_re[0], s1->floquet_pn_mu_im[0]) - s1->floquet_pn_max_abs) < 1e-12);
     {   /* the same orbit by a direct solve at tolerance 1e-11 */
         rbs_rotor *r3 = NULL;
@@ -1301,7 +1300,6 @@ static void test_sweep_period_n(void **state)
     }
     assert_int_equal(s2->floquet_pn_status, RBS_FLOQ_OK);
     assert_int_equal(s2->floquet_pn_period, 2);
-    assert_int_equal(s2->floquet_pn_distinct, 0);
     assert_true(s2->floquet_pn_p1_residual < RBS_FLOQ_PN_DISTINCT);
     const double p1 = fresh_max_abs(v, RBS_METHOD_TRAD, s2->speed);
     print_message("period-n pass at %g: P^2 from the equilibrium finds the period-1 orbit (|P(x)-x| %.2g): max|mu| "

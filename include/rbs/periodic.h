@@ -180,7 +180,6 @@ int rbs_periodic_line_order(rbs_periodic *p, const rbs_periodic_opts *o, const r
 
 #define RBS_FLOQ_LOCATE_TOL 0.01   /* [rad/s] width of the final bracket of a located crossing */
 #define RBS_FLOQ_CRIT_STEPS 5.0   /* criticality only from settled amplitudes starting within 5 grid steps */
-#define RBS_FLOQ_PN_DISTINCT 1e-6    /* a period-n orbit with max|P(x0) − x0| / scale above this is not period-1 */
 #define RBS_FLOQ_TOLCHECK_FACTOR 0.01 /* tolerance check of the located loss: at tol × 0.01 ... */
 #define RBS_FLOQ_TOLCHECK_PTOL 1e-6   /* ... both re-located to this bracket [rad/s] */
 
@@ -201,9 +200,9 @@ int rbs_periodic_line_order(rbs_periodic *p, const rbs_periodic_opts *o, const r
  * rbs_analysis_transient reclassifies speeds near the threshold, and every speed still classified period-n
  * with 2 <= n <= RBS_PERIODIC_MAXN gets its period-n orbit: Newton on Pⁿ from the sweep's own state at
  * that speed (as above), into the speed's floquet_pn_* fields, with max|P(x0) − x0| / scale at the orbit
- * (floquet_pn_p1_residual: a genuine period-n orbit is not a fixed point of P; floquet_pn_distinct = 1 when
- * it exceeds RBS_FLOQ_PN_DISTINCT, 0 when Newton on Pⁿ converged to the period-1 orbit, i.e. the sweep's
- * period-n was a slow transient or sampling of the period-1 motion). Uses its own rotor per method (model m,
+ * (floquet_pn_p1_residual: a genuine period-n orbit is not a fixed point of P; above RBS_FLOQ_PN_DISTINCT
+ * it is distinct, below it Newton on Pⁿ converged to the period-1 orbit, i.e. the sweep's period-n was a
+ * slow transient or a sampling of the period-1 motion). Uses its own rotor per method (model m,
  * VP tables when fast). Returns RBS_OK unless set-up fails (a failed solve is a result, not an error). */
 int rbs_periodic_sweep(const rbs_model *m, int fast, unsigned threads, rbs_results *r, rbs_error *err);
 

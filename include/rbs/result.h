@@ -68,6 +68,7 @@ typedef struct rbs_speed_result {
 enum { RBS_FLOQ_NONE = 0, RBS_FLOQ_OK = 1, RBS_FLOQ_FAILED = 2 }; /* rbs_speed_result.floquet_status */
 enum { RBS_MOTION_TRANSIENT = 6 }; /* growing spread with max |mu| within RBS_TRANSIENT_MU_TOL of 1 */
 #define RBS_FLOQ_MAX_CROSSINGS 8
+#define RBS_FLOQ_PN_DISTINCT 1e-6 /* a period-n orbit with floquet_pn_p1_residual above this is not period-1 */
 /* key of the event in results.json and compare (rbs_event_key(RBS_EV_SYNC_LOSS)); not one of the
  * RBS_NEVENTS events[] (it has more fields): rbs_method_result.floquet */
 #define RBS_EV_SYNC_LOSS RBS_NEVENTS

@@ -95,8 +95,7 @@
     S(uint, floquet_pn_nfev, NULL, NULL, NULL)     /* augmented RHS evaluations (solve + the P check) */          \
     S(real, floquet_pn_residual, NULL, NULL, NULL) /* max|P^n(x0) - x0| / scale */                                 \
     S(real, floquet_pn_p1_residual, NULL, NULL, NULL) /* max|P(x0) - x0| / scale: > 0 unless it is period-1 */   \
-    S(uint, floquet_pn_distinct, NULL, NULL, NULL) /* 1: p1_residual > RBS_FLOQ_PN_DISTINCT (a genuine period-n */ \
-                                                   /* orbit); 0: Newton on P^n found the period-1 orbit */         \
+                                     /* (JSON distinct_from_period1: above RBS_FLOQ_PN_DISTINCT, rbs/periodic.h) */ \
     S(real, floquet_pn_max_abs, NULL, NULL, NULL)  /* max |mu| of the period-n orbit (multipliers of P^n) */       \
     S(real, floquet_pn_crit_arg, NULL, NULL, NULL) /* |arg mu| of its largest multiplier [rad] */                 \
     A(real, floquet_pn_mu_re, 12, NULL, (NULL), (NULL), NULL) /* multipliers of P^n: real parts */                \

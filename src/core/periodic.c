@@ -694,7 +694,7 @@ static void period_n_pass(rbs_periodic *p, const rbs_periodic_opts *o1, rbs_meth
     for (size_t i = 0; i < mr->n_speeds; i++) {
         rbs_speed_result *s = &mr->speeds[i];
         s->floquet_pn_status = RBS_FLOQ_NONE;
-        s->floquet_pn_period = s->floquet_pn_iterations = s->floquet_pn_nfev = s->floquet_pn_distinct = 0;
+        s->floquet_pn_period = s->floquet_pn_iterations = s->floquet_pn_nfev = 0;
         s->floquet_pn_residual = s->floquet_pn_p1_residual = s->floquet_pn_max_abs = s->floquet_pn_crit_arg = NAN;
         for (int k = 0; k < 12; k++)
             s->floquet_pn_mu_re[k] = s->floquet_pn_mu_im[k] = NAN;
@@ -720,7 +720,6 @@ static void period_n_pass(rbs_periodic *p, const rbs_periodic_opts *o1, rbs_meth
         s->floquet_pn_residual = orb.residual;
         if (!ok)
             continue;
-        s->floquet_pn_distinct = s->floquet_pn_p1_residual > RBS_FLOQ_PN_DISTINCT;
         s->floquet_pn_max_abs = orb.max_abs;
         s->floquet_pn_crit_arg = orb.crit_arg;
         memcpy(s->floquet_pn_mu_re, orb.mu_re, sizeof s->floquet_pn_mu_re);

@@ -376,7 +376,7 @@ static void put_floquet_speed(builder *b, json_t *o, const rbs_speed_result *s)
         put(b, g, "newton_iterations", uint_(b, s->floquet_pn_iterations));
         put(b, g, "residual", num(b, s->floquet_pn_residual));
         put(b, g, "residual_period1", num(b, s->floquet_pn_p1_residual));
-        put(b, g, "distinct_from_period1", chk(b, json_boolean(s->floquet_pn_distinct)));
+        put(b, g, "distinct_from_period1", chk(b, json_boolean(s->floquet_pn_p1_residual > RBS_FLOQ_PN_DISTINCT)));
         put(b, g, "max_abs", num(b, s->floquet_pn_max_abs));
         put(b, g, "critical_arg", num(b, s->floquet_pn_crit_arg));
         put(b, g, "evaluations", uint_(b, s->floquet_pn_nfev));
@@ -1530,7 +1530,10 @@ static int read_floquet_pn(rd *c, const json_t *f, rbs_speed_result *s)
         !get_uint(c, g, "evaluations", UINT_MAX, &ev))
         return 0;
     s->floquet_pn_nfev = (unsigned)ev;
-    s->floquet_pn_distinct = (unsigned)distinct;
+    if (distinct != (s->floquet_pn_p1_residual > RBS_FLOQ_PN_DISTINCT)) { /* derived from residual_period1 */
+        enter_key(c, "distinct_from_period1");
+        return failm(c, "disagrees with residual_period1 (distinct above 1e-6)");
+    }
     if (s->floquet_pn_period < 2 || s->floquet_pn_period > 4) {
         enter_key(c, "period");
         return failm(c, "expected 2 .. 4");
