@@ -5,6 +5,9 @@
 #    neimark-sacker with 0.3 < torus ratio < 0.5 and the critical multiplier on the unit circle (1e-4);
 #  - every period-1 speed carries "floquet" data (converged, 12 multipliers, residual <= 1e-10, max_abs
 #    equal to the largest multiplier modulus); orbits past the loss point (unstable) are found too;
+#  - the tolerance check of the located speed (tol and tol/100, 1e-4 rad/s brackets) moves it < 0.01 rad/s;
+#  - a traditional sweep over the period-3 window (1040..1080): each period-n speed has a converged
+#    period_n_orbit of that n (residual <= 1e-10) that is not a fixed point of P;
 #  - --threads 1 and 2 give identical results.json apart from timings;
 #  - compare: the located speed shifted by 4 rad/s is a regression with --max-shift 1, not with 5.
 . "$(dirname "$0")/e2e_lib.sh"
@@ -12,13 +15,22 @@
 ARGS="--start 600 --stop 800 --step 20 --revolutions 60 --transient 40 --quiet"
 strip_timings() { python3 "$TOP/tests/results_json.py" strip-timings "$1"; }  # results.json is one line
 
-if "$RBS" sweep "$V/pump-default.ini" -o "$T/f2" $ARGS --threads 2 >"$T/f2.out" 2>"$T/f2.err"; then
-    ok "coarse sweep (2 threads) exits 0"
-else
-    nok "coarse sweep failed: $(head -c 300 "$T/f2.err")"
-fi
+# run_sweep DIR DESCRIPTION ARGS...: a pump-default sweep into $T/DIR, ok when it exits 0
+run_sweep() {
+    local dir=$1 desc=$2
+    shift 2
+    if "$RBS" sweep "$V/pump-default.ini" -o "$T/$dir" "$@" >"$T/$dir.out" 2>"$T/$dir.err"; then
+        ok "$desc exits 0"
+    else
+        nok "$desc failed: $(head -c 300 "$T/$dir.err")"
+    fi
+}
+run_sweep f2 "coarse sweep (2 threads)" $ARGS --threads 2
+# period-n orbits: the traditional model's period-3 window (Newton on P^3 at the speeds classified so)
+run_sweep pn "period-3 window sweep" --method traditional --start 1040 --stop 1080 --step 20 --revolutions 200 \
+    --transient 120 --quiet
 
-python3 - "$T/f2/results.json" <<'PY'
+python3 - "$T/f2/results.json" "$T/pn/results.json" <<'PY'
 import json, math, sys
 r = json.load(open(sys.argv[1]))
 def check(cond, msg):
@@ -73,13 +85,31 @@ for m in ("vp", "traditional"):
           f"{m}: Newton iterations max {e['newton_iterations_max']}, residual max {e['residual_max']:.3g}")
     check(len(e["crossings"]) >= 1 and e["crossings"][0]["direction"] == "loss" and e["crossings"][0]["speed"] == v,
           f"{m}: the event is the first crossing ({len(e['crossings'])} in all)")
+    tc = e.get("tolerance_check")
+    check(tc is not None and abs(tc["tol_b"] - tc["tol_a"] / 100) < 1e-20 and tc["bracket"] <= 1e-4
+          and abs(tc["speed_a"] - v) <= e["bracket"] / 2 + tc["bracket"] and abs(tc["difference"]) < 0.01
+          and abs(tc["difference"] - (tc["speed_b"] - tc["speed_a"])) < 1e-12,
+          f"{m}: tolerance check {tc}: the located speed at tol/100 moves by less than 0.01 rad/s")
+
+sp = json.load(open(sys.argv[2]))["methods"]["traditional"]["speeds"]
+pn = [s for s in sp if s["motion"] == "period-n" and 2 <= s["period"] <= 4]
+check(len(pn) >= 1, f"{len(pn)} speeds classified period-n (2..4) in 1040..1080 rad/s")
+for s in pn:
+    g = s.get("floquet", {}).get("period_n_orbit")
+    if not g:
+        check(False, f"{s['speed']}: no period_n_orbit")
+        continue
+    mods = [math.hypot(a, b) for a, b in zip(g["multipliers_re"], g["multipliers_im"])]
+    check(g["status"] == "converged" and g["period"] == s["period"] and g["residual"] <= 1e-10
+          and g["residual_period1"] > 1e-3 and g["distinct_from_period1"] is True
+          and abs(mods[0] - g["max_abs"]) < 1e-12 and len(mods) == 12,
+          f"{s['speed']} rad/s: period-{g['period']} orbit, {g['newton_iterations']} Newton its, residual "
+          f"{g['residual']:.2g}, |P(x)-x| {g['residual_period1']:.3g} (not period-1), max|mu| {g['max_abs']:.6f}")
+others = [s for s in sp if s.get("floquet", {}).get("period_n_orbit") and s not in pn]
+check(not others, "no period_n_orbit at speeds not classified period-n")
 PY
 
-if "$RBS" sweep "$V/pump-default.ini" -o "$T/f1" $ARGS --threads 1 >"$T/f1.out" 2>"$T/f1.err"; then
-    ok "same sweep with 1 thread exits 0"
-else
-    nok "1-thread sweep failed: $(head -c 300 "$T/f1.err")"
-fi
+run_sweep f1 "same sweep with 1 thread" $ARGS --threads 1
 strip_timings "$T/f1/results.json" >"$T/f1.json"
 strip_timings "$T/f2/results.json" >"$T/f2.json"
 if grep -q '"synchronous_stability_loss"' "$T/f1.json" && cmp -s "$T/f1.json" "$T/f2.json"; then

@@ -15,6 +15,9 @@
  *    one-way into a forced oscillator: b < 0 is supercritical (cycle r² = (b + √(b² + 4δ))/2 from zero),
  *    b > 0 subcritical with the large cycle down to δ = −b²/4, i.e. an analytic hysteresis width
  *    b²/(4 c1); time-domain run-up / coast-down sweeps here measure the amplitudes;
+ *  - the rotor's period-3 orbit (pump-default, traditional, 1061.37 rad/s): a fixed point of P³ but not of P,
+ *    its monodromy against central differences of P³ and the chain rule over the three points, Liouville
+ *    over 3T; the period-n pass of a sweep on it (and on a speed where P² only has the period-1 orbit);
  *  - pump-default: the located loss of synchronous stability converged in the integrator tolerance
  *    (1e-8 against 1e-10) and below the time-domain grid events (which are biased upward);
  *  - the Floquet pass of a sweep (rbs_periodic_sweep) on a hand-made pump-default sweep: every orbit of the
@@ -41,6 +44,7 @@
 #include "rbs/bearing.h"
 #include "rbs/integrator.h"
 #include "rbs/periodic.h"
+#include "rbs/results.h"
 #include "rbs/rotor.h"
 #include "rbs/sim.h"
 #include "rbs/spectrum.h"
@@ -197,44 +201,64 @@ static void test_rotor_jacobian(void **state)
 /* ---------------------------------------------------------------------------------------------------- */
 /* Generic test systems */
 
-/* Two linear damped oscillators, the first forced: x'' + 2ζ1ω1 x' + ω1² x = F cos Ωt, u'' + 2ζ2ω2 u' + ω2² u = 0 */
-typedef struct lin2 {
-    double w1, z1, w2, z2, F, W;
-} lin2;
+/* Two oscillators A (y0, y1) and B (y2, y3), both forced at Ω, A driving B one way:
+ *   y0'' + (c_A − c_slope Ω) y0' + k_A y0 = F_A cos Ωt,
+ *   y2'' + c_B y2' + k_B y2 + β y2³ = F_B cos Ωt + γ y0².
+ * With γ = β = 0 two linear damped oscillators (closed-form orbit and multipliers); with F_A = 0, γ, β != 0
+ * a forced oscillator B driven by an autonomous A whose damping crosses zero at Ω* = c_A / c_slope (a known
+ * Neimark–Sacker point). Scales: 1 for displacements, Ω for velocities. */
+typedef struct osc2 {
+    double k[2], c[2], F[2]; /* stiffness, damping and forcing of A and B */
+    double c_slope, gam, beta, W;
+} osc2;
 
-static int lin2_rhs(double t, const double *y, double *f, void *ctx)
+static int osc2_rhs(double t, const double *y, double *f, void *ctx)
 {
-    const lin2 *s = ctx;
+    const osc2 *s = ctx;
+    const double cw = cos(s->W * t);
     f[0] = y[1];
-    f[1] = s->F * cos(s->W * t) - 2 * s->z1 * s->w1 * y[1] - s->w1 * s->w1 * y[0];
+    f[1] = s->F[0] * cw - (s->c[0] - s->c_slope * s->W) * y[1] - s->k[0] * y[0];
     f[2] = y[3];
-    f[3] = -2 * s->z2 * s->w2 * y[3] - s->w2 * s->w2 * y[2];
+    f[3] = s->F[1] * cw + s->gam * y[0] * y[0] - s->c[1] * y[3] - s->k[1] * y[2] - s->beta * y[2] * y[2] * y[2];
     return 0;
 }
 
-static int lin2_jac(double t, const double *y, double *J, void *ctx)
+static int osc2_jac(double t, const double *y, double *J, void *ctx)
 {
-    (void)t, (void)y;
-    const lin2 *s = ctx;
+    (void)t;
+    const osc2 *s = ctx;
     memset(J, 0, 16 * sizeof *J);
     J[1] = 1;
-    J[4] = -s->w1 * s->w1;
-    J[5] = -2 * s->z1 * s->w1;
+    J[4] = -s->k[0];
+    J[5] = -(s->c[0] - s->c_slope * s->W);
     J[11] = 1;
-    J[14] = -s->w2 * s->w2;
-    J[15] = -2 * s->z2 * s->w2;
+    J[12] = 2 * s->gam * y[0];
+    J[14] = -s->k[1] - 3 * s->beta * y[2] * y[2];
+    J[15] = -s->c[1];
     return 0;
 }
 
-static int lin2_setp(void *ctx, double p, double *period, double *scale, rbs_error *err)
+static int osc2_setp(void *ctx, double p, double *period, double *scale, rbs_error *err)
 {
     (void)err;
-    lin2 *s = ctx;
+    osc2 *s = ctx;
     s->W = p;
     *period = 2 * M_PI / p;
     scale[0] = scale[2] = 1.0;
     scale[1] = scale[3] = p;
     return RBS_OK;
+}
+
+/* A shooter for the osc2 system s, with options at tolerance 1e-11 in *o; the caller frees it. */
+static rbs_periodic *osc2_shooter(osc2 *s, rbs_periodic_opts *o)
+{
+    rbs_periodic_problem pr = {.n = 4, .rhs = osc2_rhs, .jac = osc2_jac, .set_param = osc2_setp, .ctx = s};
+    rbs_periodic *p = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_periodic_new(&p, &pr, &err), RBS_OK);
+    rbs_periodic_opts_default(o);
+    o->tolerance = 1e-11;
+    return p;
 }
 
 static int cmp_c(const void *a, const void *b)
@@ -248,14 +272,11 @@ static int cmp_c(const void *a, const void *b)
 static void test_linear_oscillator(void **state)
 {
     (void)state;
-    lin2 s = {.w1 = 3.17, .z1 = 0.083, .w2 = 5.41, .z2 = 0.0371, .F = 2.385};
-    rbs_periodic_problem pr = {.n = 4, .rhs = lin2_rhs, .jac = lin2_jac, .set_param = lin2_setp, .ctx = &s};
-    rbs_periodic *p = NULL;
-    rbs_error err;
-    assert_int_equal(rbs_periodic_new(&p, &pr, &err), RBS_OK);
+    const double w1 = 3.17, z1 = 0.083, w2 = 5.41, z2 = 0.0371, F = 2.385; /* A forced, B free */
+    osc2 s = {.k = {w1 * w1, w2 * w2}, .c = {2 * z1 * w1, 2 * z2 * w2}, .F = {F, 0.0}};
     rbs_periodic_opts o;
-    rbs_periodic_opts_default(&o);
-    o.tolerance = 1e-11;
+    rbs_periodic *p = osc2_shooter(&s, &o);
+    rbs_error err;
     const double W = 2.9137;
     assert_int_equal(rbs_periodic_set_param(p, W, &err), RBS_OK);
     const double T = 2 * M_PI / W;
@@ -267,13 +288,13 @@ static void test_linear_oscillator(void **state)
         assert_true(orb.residual <= 1e-10);
         assert_true(orb.iterations <= 2); /* a linear map: one Newton step (plus one for round-off) */
         /* closed-form periodic solution at t = 0: x = Re(A), x' = Re(iΩA), A = F/(ω² − Ω² + 2iζωΩ) */
-        const double complex A = s.F / (s.w1 * s.w1 - W * W + 2 * I * s.z1 * s.w1 * W);
+        const double complex A = F / (w1 * w1 - W * W + 2 * I * z1 * w1 * W);
         assert_double_equal(orb.x0[0], creal(A), 1e-8 * cabs(A));
         assert_double_equal(orb.x0[1], creal(I * W * A), 1e-8 * W * cabs(A));
         assert_double_equal(orb.x0[2], 0.0, 1e-12);
         /* multipliers exp(nλT) */
         double complex ex[4], got[4];
-        const double wz[2][2] = {{s.w1, s.z1}, {s.w2, s.z2}};
+        const double wz[2][2] = {{w1, z1}, {w2, z2}};
         for (int b = 0; b < 2; b++) {
             const double complex lam = -wz[b][1] * wz[b][0] + I * wz[b][0] * sqrt(1 - wz[b][1] * wz[b][1]);
             ex[2 * b] = cexp(lam * (double)nper * T);
@@ -292,9 +313,9 @@ static void test_linear_oscillator(void **state)
         for (int i = 1; i < 4; i++)
             assert_true(hypot(orb.mu_re[i], orb.mu_im[i]) <= hypot(orb.mu_re[i - 1], orb.mu_im[i - 1]) * (1 + 1e-15));
         assert_double_equal(orb.max_abs, hypot(orb.mu_re[0], orb.mu_im[0]), 0.0);
-        const double lead = exp(-s.z2 * s.w2 * (double)nper * T); /* oscillator 2 is the least damped */
+        const double lead = exp(-z2 * w2 * (double)nper * T); /* oscillator 2 is the least damped */
         assert_double_equal(orb.max_abs, lead, 1e-9);
-        double ea = fmod(s.w2 * sqrt(1 - s.z2 * s.z2) * (double)nper * T, 2 * M_PI);
+        double ea = fmod(w2 * sqrt(1 - z2 * z2) * (double)nper * T, 2 * M_PI);
         if (ea > M_PI)
             ea = 2 * M_PI - ea;
         assert_double_equal(orb.crit_arg, ea, 1e-8);
@@ -302,7 +323,7 @@ static void test_linear_oscillator(void **state)
     /* the line the critical mode (oscillator 2, seen in component 2) shows: ω_d/Ω, whatever the folding of
      * arg μ — 1.857 (arg/2π = 0.143), 0.58 (arg/2π = 0.42: the 1 − arg/2π line) and 0.42 */
     {
-        const double wd = s.w2 * sqrt(1 - s.z2 * s.z2), want[3] = {wd / W, 0.58, 0.42};
+        const double wd = w2 * sqrt(1 - z2 * z2), want[3] = {wd / W, 0.58, 0.42};
         for (int c = 0; c < 3; c++) {
             assert_int_equal(rbs_periodic_set_param(p, wd / want[c], &err), RBS_OK);
             rbs_periodic_orbit orb;
@@ -327,7 +348,7 @@ static void test_linear_oscillator(void **state)
     o.period_n = 1;
     double x0[4] = {0.1, 0.2, 0.3, 0.4}, xT[4], M[16], trJ = 0;
     assert_int_equal(rbs_periodic_map(p, &o, x0, xT, M, &trJ, NULL, &err), RBS_OK);
-    assert_double_equal(trJ, -2 * (s.z1 * s.w1 + s.z2 * s.w2) * T, 1e-10);
+    assert_double_equal(trJ, -2 * (z1 * w1 + z2 * w2) * T, 1e-10);
     rbs_periodic_free(p);
 }
 
@@ -348,13 +369,13 @@ static double log_abs_det(const double *A, int n)
 }
 
 /* Pⁿ by a plain state integration (no variational equations) */
-static int plain_map(const rbs_rotor *r, rbs_integrator *it, double tol, const double *x0, double *xT)
+static int plain_map(const rbs_rotor *r, rbs_integrator *it, double tol, const double *x0, double *xT, unsigned nper)
 {
     double sc[RBS_NSTATE], atol[RBS_NSTATE];
     rbs_rotor_scales(r, sc);
     for (int i = 0; i < RBS_NSTATE; i++)
         atol[i] = tol * sc[i];
-    const double T = 2 * M_PI / rbs_rotor_speed(r);
+    const double T = nper * 2 * M_PI / rbs_rotor_speed(r);
     rbs_ode_opts oo = {.rtol = tol, .atol = atol, .h_init = T / 200, .h_max = T / 8};
     rbs_error err;
     int st = rbs_integrator_reset(it, rbs_rotor_rhs, (void *)r, &oo, 0.0, x0, &err);
@@ -362,6 +383,49 @@ static int plain_map(const rbs_rotor *r, rbs_integrator *it, double tol, const d
         st = rbs_integrator_step(it, T, &err);
     memcpy(xT, rbs_integrator_y(it), RBS_NSTATE * sizeof *xT);
     return st;
+}
+
+/* Scaled deviation of A from M (both n×n monodromies at the same point, scales sc), and M's largest scaled
+ * entry in *mx; a NULL A means: against central differences of a plain-integration Pⁿ from x0 (tolerance
+ * 1e-13, steps 1e-4 of the scales). */
+static double monodromy_dev(const rbs_rotor *r, rbs_integrator *it, const double *sc, const double *x0,
+                            const double *M, const double *A, unsigned nper, double *mx)
+{
+    double worst = 0.0;
+    *mx = 0.0;
+    for (int j = 0; j < RBS_NSTATE; j++) {
+        double xp[RBS_NSTATE], xm[RBS_NSTATE], fp[RBS_NSTATE], fm[RBS_NSTATE];
+        const double h = 1e-4 * sc[j];
+        if (!A) {
+            memcpy(xp, x0, sizeof xp);
+            memcpy(xm, x0, sizeof xm);
+            xp[j] += h;
+            xm[j] -= h;
+            assert_int_equal(plain_map(r, it, 1e-13, xp, fp, nper), RBS_OK);
+            assert_int_equal(plain_map(r, it, 1e-13, xm, fm, nper), RBS_OK);
+        }
+        for (int i = 0; i < RBS_NSTATE; i++) {
+            const double va = M[i * RBS_NSTATE + j] * sc[j] / sc[i];
+            const double other = A ? A[i * RBS_NSTATE + j] : (fp[i] - fm[i]) / (2 * h);
+            worst = fmax(worst, fabs(other * sc[j] / sc[i] - va));
+            *mx = fmax(*mx, fabs(va));
+        }
+    }
+    return worst;
+}
+
+/* A pump-default rotor (method) with its shooter at speed w, options at the tolerance tol, and the static
+ * equilibrium there in y; the caller frees *p and *r. */
+static void rotor_shooter(const rbs_variant *v, int method, double w, double tol, rbs_rotor **r, rbs_periodic **p,
+                          rbs_periodic_opts *o, double *y)
+{
+    rbs_error err;
+    assert_int_equal(rbs_rotor_new(r, &v->model, method, &err), RBS_OK);
+    assert_int_equal(rbs_periodic_new_rotor(p, *r, 1, &err), RBS_OK);
+    rbs_periodic_opts_default(o);
+    o->tolerance = tol;
+    assert_int_equal(rbs_periodic_set_param(*p, w, &err), RBS_OK);
+    assert_int_equal(rbs_rotor_equilibrium(*r, y, NULL, &err), RBS_OK);
 }
 
 static void test_rotor_liouville_and_fd(void **state)
@@ -374,14 +438,9 @@ static void test_rotor_liouville_and_fd(void **state)
     for (int method = 0; method < 2; method++) {
         rbs_rotor *r = NULL;
         rbs_periodic *p = NULL;
-        assert_int_equal(rbs_rotor_new(&r, &v->model, method, &err), RBS_OK);
-        assert_int_equal(rbs_periodic_new_rotor(&p, r, 1, &err), RBS_OK);
         rbs_periodic_opts o;
-        rbs_periodic_opts_default(&o);
-        o.tolerance = 1e-11;
         double y[RBS_NSTATE];
-        assert_int_equal(rbs_periodic_set_param(p, speeds[0], &err), RBS_OK);
-        assert_int_equal(rbs_rotor_equilibrium(r, y, NULL, &err), RBS_OK);
+        rotor_shooter(v, method, speeds[0], 1e-11, &r, &p, &o, y);
         int checked = 0;
         for (size_t k = 0; k < 4; k++) {
             assert_int_equal(rbs_periodic_set_param(p, speeds[k], &err), RBS_OK);
@@ -407,24 +466,8 @@ static void test_rotor_liouville_and_fd(void **state)
             else /* multipliers below the absolute tolerance are not resolved: no claim on det M */
                 print_message("  (smallest multiplier below the tolerance: Liouville not checked here)\n");
             /* monodromy against central differences of a plain-integration map, scaled units */
-            const double *sc = rbs_periodic_scale(p);
-            double worst = 0.0, mx = 0.0;
-            for (int j = 0; j < RBS_NSTATE; j++) {
-                double xp[RBS_NSTATE], xm[RBS_NSTATE], fp[RBS_NSTATE], fm[RBS_NSTATE];
-                memcpy(xp, orb.x0, sizeof xp);
-                memcpy(xm, orb.x0, sizeof xm);
-                const double h = 1e-4 * sc[j];
-                xp[j] += h;
-                xm[j] -= h;
-                assert_int_equal(plain_map(r, it, 1e-13, xp, fp), RBS_OK);
-                assert_int_equal(plain_map(r, it, 1e-13, xm, fm), RBS_OK);
-                for (int i = 0; i < RBS_NSTATE; i++) {
-                    const double fd = (fp[i] - fm[i]) / (2 * h) * sc[j] / sc[i];
-                    const double va = M[i * RBS_NSTATE + j] * sc[j] / sc[i];
-                    worst = fmax(worst, fabs(fd - va));
-                    mx = fmax(mx, fabs(va));
-                }
-            }
+            double mx;
+            const double worst = monodromy_dev(r, it, rbs_periodic_scale(p), orb.x0, M, NULL, 1, &mx);
             print_message("  monodromy vs differences of the map: %.3g of max |entry| %.3g\n", worst / mx, mx);
             assert_true(worst <= 1e-6 * mx);
         }
@@ -435,64 +478,122 @@ static void test_rotor_liouville_and_fd(void **state)
     rbs_integrator_free(it);
 }
 
+/* The rotor's period-3 orbit: pump-default, traditional seal, inside the window the sweeps classify
+ * period-3 (1050 .. 1080 rad/s), reached by a plain transient from the static equilibrium. Properties: a
+ * fixed point of P³ but not of P, whose images under P return to it after three periods; the monodromy of
+ * P³ against central differences of P³ by a plain integration, and against the product of the three
+ * one-period monodromies at the orbit's points (chain rule); Liouville over 3T: log|det M(P³)| =
+ * Σ_k log|det M(x_k)| = ∫₀³ᵀ tr J dt. The product of the multipliers of P³ itself is not resolved in double
+ * precision (the smallest are ~1e-17, below round-off of the O(1) entries), so det M(P³) is checked as the
+ * product of the three one-period determinants (loosely, see there). */
+#define P3_SPEED 1061.37
+
+/* The state after 300 revolutions from the static equilibrium at P3_SPEED (traditional), on t = 0 of the
+ * forcing: a point near the period-3 orbit. */
+static void period3_state(rbs_rotor *r, rbs_integrator *it, double *y)
+{
+    rbs_error err;
+    assert_int_equal(rbs_rotor_set_speed(r, P3_SPEED, 1, &err), RBS_OK);
+    assert_int_equal(rbs_rotor_equilibrium(r, y, NULL, &err), RBS_OK);
+    for (int k = 0; k < 300; k++)
+        assert_int_equal(plain_map(r, it, 1e-8, y, y, 1), RBS_OK);
+}
+
+static void test_rotor_period3(void **state)
+{
+    rbs_variant *v = *state;
+    rbs_error err;
+    rbs_integrator *it = NULL;
+    rbs_rotor *r = NULL;
+    rbs_periodic *p = NULL;
+    assert_int_equal(rbs_integrator_new(&it, RBS_NSTATE, &err), RBS_OK);
+    assert_int_equal(rbs_rotor_new(&r, &v->model, RBS_METHOD_TRAD, &err), RBS_OK);
+    assert_int_equal(rbs_periodic_new_rotor(&p, r, 1, &err), RBS_OK);
+    const double W = P3_SPEED;
+    double y[RBS_NSTATE];
+    period3_state(r, it, y);
+    assert_int_equal(rbs_periodic_set_param(p, W, &err), RBS_OK);
+    rbs_periodic_opts o, o1;
+    rbs_periodic_opts_default(&o);
+    o.tolerance = 1e-11;
+    o.period_n = 3;
+    o1 = o;
+    o1.period_n = 1;
+    rbs_periodic_orbit orb;
+    if (rbs_periodic_solve(p, &o, y, &orb, &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    assert_true(orb.residual <= 1e-10);
+    assert_int_equal(orb.period_n, 3);
+    const double *sc = rbs_periodic_scale(p);
+    /* the three points of the orbit and the one-period monodromies there */
+    double x[4][RBS_NSTATE], M1[3][144], tr1[3], ldet = 0.0;
+    memcpy(x[0], orb.x0, sizeof x[0]);
+    for (int k = 0; k < 3; k++) {
+        assert_int_equal(rbs_periodic_map(p, &o1, x[k], x[k + 1], M1[k], &tr1[k], NULL, &err), RBS_OK);
+        ldet += log_abs_det(M1[k], RBS_NSTATE);
+    }
+    double d1 = 0.0, d3 = 0.0;
+    for (int i = 0; i < RBS_NSTATE; i++) {
+        d1 = fmax(d1, fabs(x[1][i] - x[0][i]) / sc[i]);
+        d3 = fmax(d3, fabs(x[3][i] - x[0][i]) / sc[i]);
+    }
+    print_message("period-3 orbit at %g rad/s: Newton %u its, residual %.2g; |P(x) - x| = %.3g, |P^3(x) - x| = "
+                  "%.2g (scaled); max |mu| = %.6f\n", W, orb.iterations, orb.residual, d1, d3, orb.max_abs);
+    assert_true(d1 > 0.05);  /* not period-1 */
+    assert_true(d3 < 1e-9);  /* three single periods close the orbit */
+    /* chain rule: M(P³) = M(x2) M(x1) M(x0) */
+    double A[144], B[144], mx;
+    memcpy(A, M1[0], sizeof A);
+    for (int k = 1; k < 3; k++) {
+        for (int i = 0; i < RBS_NSTATE; i++)
+            for (int j = 0; j < RBS_NSTATE; j++) {
+                double acc = 0.0;
+                for (int q = 0; q < RBS_NSTATE; q++)
+                    acc += M1[k][i * RBS_NSTATE + q] * A[q * RBS_NSTATE + j];
+                B[i * RBS_NSTATE + j] = acc;
+            }
+        memcpy(A, B, sizeof A);
+    }
+    const double worst = monodromy_dev(r, it, sc, orb.x0, orb.M, A, 3, &mx);
+    /* and central differences of P³ by a plain integration, in scaled units */
+    const double wfd = monodromy_dev(r, it, sc, orb.x0, orb.M, NULL, 3, &mx);
+    print_message("  monodromy of P^3 vs central differences %.3g, vs the product of three periods %.3g "
+                  "(of max |entry| %.3g)\n", wfd / mx, worst / mx, mx);
+    assert_true(wfd <= 1e-6 * mx);
+    assert_true(worst <= 1e-8 * mx);
+    /* Liouville over 3T: the multipliers' product against exp ∫ tr J */
+    double xT[RBS_NSTATE], M[144], trJ = 0.0, slog = 0.0;
+    assert_int_equal(rbs_periodic_map(p, &o, orb.x0, xT, M, &trJ, NULL, &err), RBS_OK);
+    for (int i = 0; i < RBS_NSTATE; i++)
+        slog += log(hypot(orb.mu_re[i], orb.mu_im[i]));
+    print_message("  int_0^3T tr J = %.9g (three periods %.9g), sum of the one-period log|det M| %.9g; "
+                  "(unresolved: sum log|mu| of P^3 %.6g, smallest |mu| %.3g)\n", trJ, tr1[0] + tr1[1] + tr1[2], ldet,
+                  slog, hypot(orb.mu_re[11], orb.mu_im[11]));
+    assert_true(fabs(tr1[0] + tr1[1] + tr1[2] - trJ) < 1e-9 * fabs(trJ));
+    /* not a derived bound: the smallest one-period multipliers (~1e-12) sit near the absolute tolerance, so
+     * only a loose agreement is claimed (seen: 2e-7 relative); a wrong trace or Φ term would miss it by far */
+    assert_true(fabs(ldet - trJ) < 1e-6 * fabs(trJ));
+    assert_true(slog > trJ); /* unresolved multipliers sit at round-off, above their true size */
+    rbs_periodic_free(p);
+    rbs_rotor_free(r);
+    rbs_integrator_free(it);
+}
+
 /* ---------------------------------------------------------------------------------------------------- */
-/* Known Neimark–Sacker point: z'' + (c0 − c1Ω) z' + ω0² z = 0 driving w'' + 2ζ w' + w = cos Ωt + γ z² */
-typedef struct ns4 {
-    double c0, c1, w0, zeta, gam, W;
-} ns4;
-
-static int ns4_rhs(double t, const double *y, double *f, void *ctx)
-{
-    const ns4 *s = ctx;
-    f[0] = y[1];
-    f[1] = -(s->c0 - s->c1 * s->W) * y[1] - s->w0 * s->w0 * y[0];
-    f[2] = y[3];
-    f[3] = cos(s->W * t) + s->gam * y[0] * y[0] - 2 * s->zeta * y[3] - y[2] - 0.3 * y[2] * y[2] * y[2];
-    return 0;
-}
-
-static int ns4_jac(double t, const double *y, double *J, void *ctx)
-{
-    (void)t;
-    const ns4 *s = ctx;
-    memset(J, 0, 16 * sizeof *J);
-    J[1] = 1;
-    J[4] = -s->w0 * s->w0;
-    J[5] = -(s->c0 - s->c1 * s->W);
-    J[11] = 1;
-    J[12] = 2 * s->gam * y[0];
-    J[14] = -1 - 0.9 * y[2] * y[2];
-    J[15] = -2 * s->zeta;
-    return 0;
-}
-
-static int ns4_setp(void *ctx, double p, double *period, double *scale, rbs_error *err)
-{
-    (void)err;
-    ns4 *s = ctx;
-    s->W = p;
-    *period = 2 * M_PI / p;
-    for (int i = 0; i < 4; i++)
-        scale[i] = 1.0;
-    return RBS_OK;
-}
-
+/* Known Neimark–Sacker point: osc2 with A autonomous, its damping c_A − c_slope Ω crossing zero at Ω* */
 static void test_known_neimark_sacker(void **state)
 {
     (void)state;
     /* ω0/Ω* = 0.58 and 0.42: the ratio is frac(ω0/Ω*) folded into [0, 1/2], so 0.42 both times */
     const double ratios[2] = {0.58, 0.42};
     for (int c = 0; c < 2; c++) {
-        ns4 s = {.c0 = 0.1731, .c1 = 0.0957, .zeta = 0.21, .gam = 0.37};
-        const double Wstar = s.c0 / s.c1;
-        s.w0 = ratios[c] * Wstar;
-        rbs_periodic_problem pr = {.n = 4, .rhs = ns4_rhs, .jac = ns4_jac, .set_param = ns4_setp, .ctx = &s};
-        rbs_periodic *p = NULL;
-        rbs_error err;
-        assert_int_equal(rbs_periodic_new(&p, &pr, &err), RBS_OK);
+        osc2 s = {.c = {0.1731, 2 * 0.21}, .c_slope = 0.0957, .k = {0.0, 1.0}, .F = {0.0, 1.0}, .gam = 0.37,
+                  .beta = 0.3};
+        const double Wstar = s.c[0] / s.c_slope, w0 = ratios[c] * Wstar;
+        s.k[0] = w0 * w0;
         rbs_periodic_opts o;
-        rbs_periodic_opts_default(&o);
-        o.tolerance = 1e-11;
+        rbs_periodic *p = osc2_shooter(&s, &o);
+        rbs_error err;
         /* continued branch from a stable point below to one above */
         const double pa = 0.93 * Wstar, pb = 1.08 * Wstar;
         double x[4] = {0.01, 0.0, 0.2, 0.1};
@@ -793,14 +894,9 @@ static void locate_pump(const rbs_variant *v, int method, double tol, rbs_period
     rbs_error err;
     rbs_rotor *r = NULL;
     rbs_periodic *p = NULL;
-    assert_int_equal(rbs_rotor_new(&r, &v->model, method, &err), RBS_OK);
-    assert_int_equal(rbs_periodic_new_rotor(&p, r, 1, &err), RBS_OK);
     rbs_periodic_opts o;
-    rbs_periodic_opts_default(&o);
-    o.tolerance = tol;
     double y[RBS_NSTATE];
-    assert_int_equal(rbs_periodic_set_param(p, 680.0, &err), RBS_OK);
-    assert_int_equal(rbs_rotor_equilibrium(r, y, NULL, &err), RBS_OK);
+    rotor_shooter(v, method, 680.0, tol, &r, &p, &o, y);
     rbs_periodic_orbit prev, orb;
     int have = 0, found = 0;
     *chain_nfev = 0;
@@ -1006,6 +1102,19 @@ static void test_errors(void **state)
     int st = rbs_periodic_solve(p, &o, &x, &orb, &err);
     /* sin forcing over a whole period returns to the start: already converged, or singular */
     assert_true(st == RBS_OK || st == RBS_ENUMERIC);
+    /* tolerance check: widen and tol_b must be > 0; ends that do not bracket max |mu| = 1 */
+    rbs_periodic_crossing cr;
+    memset(&cr, 0, sizeof cr);
+    cr.stable.param = 2.0;
+    cr.unstable.param = 2.01;
+    cr.stable.max_abs = 1.2;
+    cr.unstable.max_abs = 1.3;
+    rbs_periodic_tolcheck tc;
+    assert_int_equal(rbs_periodic_tolerance_check(p, &o, &cr, 0.0, 1e-10, 1e-6, &tc, &err), RBS_EINVAL);
+    assert_int_equal(rbs_periodic_tolerance_check(p, &o, &cr, 0.01, -1.0, 1e-6, &tc, &err), RBS_EINVAL);
+    assert_int_equal(rbs_periodic_tolerance_check(p, &o, &cr, 0.01, 1e-10, 1e-6, &tc, &err), RBS_EINVAL);
+    assert_non_null(strstr(err.msg, "do not bracket"));
+    assert_true(isnan(tc.speed_a) && isnan(tc.speed_b));
     rbs_periodic_free(p);
 }
 
@@ -1044,19 +1153,16 @@ static rbs_results *fake_sweep(const rbs_variant *v, double w0, double dw, size_
     return r;
 }
 
-/* max |mu| of a fresh solve at speed w from the static equilibrium (independent of the branch) */
-static double fresh_max_abs(const rbs_variant *v, int method, double w)
+/* max |mu| of a fresh solve at speed w from the static equilibrium (independent of the branch), at the
+ * integrator tolerance tol */
+static double fresh_max_abs_tol(const rbs_variant *v, int method, double w, double tol)
 {
     rbs_error err;
     rbs_rotor *r = NULL;
     rbs_periodic *p = NULL;
-    assert_int_equal(rbs_rotor_new(&r, &v->model, method, &err), RBS_OK);
-    assert_int_equal(rbs_periodic_new_rotor(&p, r, 1, &err), RBS_OK);
     rbs_periodic_opts o;
-    rbs_periodic_opts_default(&o);
     double y[RBS_NSTATE];
-    assert_int_equal(rbs_periodic_set_param(p, w, &err), RBS_OK);
-    assert_int_equal(rbs_rotor_equilibrium(r, y, NULL, &err), RBS_OK);
+    rotor_shooter(v, method, w, tol, &r, &p, &o, y);
     rbs_periodic_orbit orb;
     if (rbs_periodic_solve(p, &o, y, &orb, &err) != RBS_OK)
         fail_msg("%s", err.msg);
@@ -1064,6 +1170,8 @@ static double fresh_max_abs(const rbs_variant *v, int method, double w)
     rbs_rotor_free(r);
     return orb.max_abs;
 }
+
+static double fresh_max_abs(const rbs_variant *v, int method, double w) { return fresh_max_abs_tol(v, method, w, 1e-8); }
 
 static void test_sweep_pass(void **state)
 {
@@ -1090,7 +1198,7 @@ static void test_sweep_pass(void **state)
             assert_true(fabs(hypot(s->floquet_mu_re[0], s->floquet_mu_im[0]) - s->floquet_max_abs) < 1e-12);
             /* thread count does not change a bit */
             assert_memory_equal(&s->floquet_status, &M2->speeds[i].floquet_status,
-                                offsetof(rbs_speed_result, floquet_mu_im) + sizeof s->floquet_mu_im -
+                                offsetof(rbs_speed_result, floquet_pn_mu_im) + sizeof s->floquet_pn_mu_im -
                                     offsetof(rbs_speed_result, floquet_status));
         }
         assert_true(F->ev.value == M2->floquet.ev.value);
@@ -1106,6 +1214,16 @@ static void test_sweep_pass(void **state)
         assert_true(fabs(F->line_order - F->ratio) < 1e-9); /* pump-default: the line is the ratio itself */
         assert_int_equal(F->n_crossings, 1);
         assert_int_equal(F->crossings[0].direction, 1);
+        /* tolerance check: re-located at 1e-8 and 1e-10 (fresh solves at 1e-10 bracket speed_b), moving less
+         * than the 0.01 rad/s the located speed is given to */
+        assert_true(F->tol_a == 1e-8 && F->tol_b == 1e-10 && F->tol_bracket <= RBS_FLOQ_TOLCHECK_PTOL);
+        assert_true(fabs(F->speed_a - F->ev.value) <= 0.5 * F->bracket + F->tol_bracket);
+        assert_true(fabs(F->speed_b - F->speed_a) < 0.01);
+        assert_true(fresh_max_abs_tol(v, m, F->speed_b - 2e-6, 1e-10) < 1.0);
+        assert_true(fresh_max_abs_tol(v, m, F->speed_b + 2e-6, 1e-10) > 1.0);
+        assert_true(F->tol_nfev > 0 && F->tol_nfev < F->nfev);
+        print_message("method %d: tolerance check %.9f (1e-8) %.9f (1e-10), bracket %.2g, %lu of %lu evaluations\n", m,
+                      F->speed_a, F->speed_b, F->tol_bracket, F->tol_nfev, F->nfev);
         /* no Poincaré points in this fake sweep: nothing to fit, so undetermined; no coast-down */
         assert_int_equal(F->criticality, RBS_CRIT_UNDETERMINED);
         assert_true(isnan(F->hysteresis));
@@ -1130,6 +1248,86 @@ static void test_sweep_pass(void **state)
     assert_non_null(strstr(r4->methods[1].floquet.ev.reason, "stays below 1"));
     rbs_results_free(r4);
     assert_int_equal(rbs_periodic_sweep(NULL, 1, 0, NULL, &err), RBS_EINVAL);
+}
+
+/* The period-n pass of rbs_periodic_sweep on a hand-made traditional sweep: 1041.37 .. 1101.37 rad/s, none
+ * period-1; the second speed classified period-3 with the state a plain transient reaches there as the
+ * sweep's state (the next speed's start), the last classified period-2 with only the static equilibrium as
+ * its state. Expected: at P3_SPEED the period-3 orbit of test_rotor_period3 (not a fixed point of P, same
+ * max |mu| as a direct solve at a tighter tolerance); at the last speed Newton on P² finds the (unstable)
+ * period-1 orbit, so distinct_from_period1 is 0 and its multipliers are the squares of a fresh P solve's;
+ * the JSON round trip keeps every period-n field. */
+static void test_sweep_period_n(void **state)
+{
+    rbs_variant *v = *state;
+    rbs_error err;
+    rbs_results *r = fake_sweep(v, P3_SPEED - 20.0, 20.0, 4, 0.0);
+    rbs_method_result *M = &r->methods[RBS_METHOD_TRAD];
+    M->speeds[1].motion = M->speeds[3].motion = RBS_MOTION_PERIODN;
+    M->speeds[1].period = 3;
+    M->speeds[3].period = 2;
+    rbs_integrator *it = NULL;
+    rbs_rotor *rot = NULL;
+    assert_int_equal(rbs_integrator_new(&it, RBS_NSTATE, &err), RBS_OK);
+    assert_int_equal(rbs_rotor_new(&rot, &v->model, RBS_METHOD_TRAD, &err), RBS_OK);
+    period3_state(rot, it, M->speeds[2].start_state);
+    rbs_rotor_free(rot);
+    rbs_integrator_free(it);
+    assert_int_equal(rbs_periodic_sweep(&v->model, 1, 1, r, &err), RBS_OK);
+    const rbs_speed_result *s1 = &M->speeds[1], *s2 = &M->speeds[3];
+    assert_int_equal(M->speeds[0].floquet_pn_status, RBS_FLOQ_NONE); /* not period-n */
+    assert_int_equal(M->speeds[2].floquet_pn_status, RBS_FLOQ_NONE);
+    assert_int_equal(s1->floquet_pn_status, RBS_FLOQ_OK);
+    assert_int_equal(s1->floquet_pn_period, 3);
+    assert_true(s1->floquet_pn_residual <= 1e-10);
+    assert_true(s1->floquet_pn_p1_residual > 0.05);
+    assert_true(fabs(hypot(s1->floquet_pn_mu_re[0], s1->floquet_pn_mu_im[0]) - s1->floquet_pn_max_abs) < 1e-12);
+    {   /* the same orbit by a direct solve at tolerance 1e-11 */
+        rbs_rotor *r3 = NULL;
+        rbs_periodic *p = NULL;
+        rbs_periodic_opts o;
+        double y[RBS_NSTATE];
+        rotor_shooter(v, RBS_METHOD_TRAD, P3_SPEED, 1e-11, &r3, &p, &o, y);
+        o.period_n = 3;
+        rbs_periodic_orbit orb;
+        assert_int_equal(rbs_periodic_solve(p, &o, M->speeds[2].start_state, &orb, &err), RBS_OK);
+        print_message("period-n pass at %g: P^3 orbit, %u its, residual %.2g, |P(x)-x| %.3g, max|mu| %.9f (direct "
+                      "solve at 1e-11: %.9f)\n", s1->speed, s1->floquet_pn_iterations, s1->floquet_pn_residual,
+                      s1->floquet_pn_p1_residual, s1->floquet_pn_max_abs, orb.max_abs);
+        assert_true(fabs(orb.max_abs - s1->floquet_pn_max_abs) < 1e-6);
+        rbs_periodic_free(p);
+        rbs_rotor_free(r3);
+    }
+    assert_int_equal(s2->floquet_pn_status, RBS_FLOQ_OK);
+    assert_int_equal(s2->floquet_pn_period, 2);
+    assert_true(s2->floquet_pn_p1_residual < RBS_FLOQ_PN_DISTINCT);
+    const double p1 = fresh_max_abs(v, RBS_METHOD_TRAD, s2->speed);
+    print_message("period-n pass at %g: P^2 from the equilibrium finds the period-1 orbit (|P(x)-x| %.2g): max|mu| "
+                  "%.9f, fresh P solve squared %.9f\n", s2->speed, s2->floquet_pn_p1_residual, s2->floquet_pn_max_abs,
+                  p1 * p1);
+    assert_true(p1 > 1.0 && fabs(s2->floquet_pn_max_abs - p1 * p1) < 1e-6);
+    /* VP speeds are not period-n here */
+    for (size_t i = 0; i < 4; i++)
+        assert_int_equal(r->methods[RBS_METHOD_VP].speeds[i].floquet_pn_status, RBS_FLOQ_NONE);
+    /* JSON round trip */
+    char *buf = NULL;
+    size_t len = 0;
+    assert_int_equal(rbs_results_dumps(r, 1, &buf, &len, &err), RBS_OK);
+    rbs_results *back = NULL;
+    if (rbs_results_parse(&back, buf, len, "period-n", &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    for (size_t i = 0; i < 4; i++) {
+        const rbs_speed_result *a = &M->speeds[i], *b = &back->methods[RBS_METHOD_TRAD].speeds[i];
+        assert_int_equal(a->floquet_pn_status, b->floquet_pn_status);
+        if (!a->floquet_pn_status)
+            continue;
+        assert_memory_equal(&a->floquet_pn_status, &b->floquet_pn_status,
+                            offsetof(rbs_speed_result, floquet_pn_mu_im) + sizeof a->floquet_pn_mu_im -
+                                offsetof(rbs_speed_result, floquet_pn_status));
+    }
+    free(buf);
+    rbs_results_free(back);
+    rbs_results_free(r);
 }
 
 /* Poincaré points of a slowly growing (g > 1) or settled (g = 1) spiral: x1 y1 rotate by 2π·0.41 per
@@ -1246,17 +1444,13 @@ static void test_sweep_criticality(void **state)
     }
 }
 
-TEST_MAIN(
-          cmocka_unit_test(test_bearing_jacobian),
-          cmocka_unit_test_setup_teardown(test_rotor_jacobian, test_setup_variant, test_teardown_variant),
-          cmocka_unit_test(test_linear_oscillator),
-          cmocka_unit_test_setup_teardown(test_rotor_liouville_and_fd, test_setup_variant, test_teardown_variant),
-          cmocka_unit_test(test_known_neimark_sacker),
-          cmocka_unit_test(test_fold_and_classify),
-          cmocka_unit_test(test_criticality_numbers),
-          cmocka_unit_test(test_criticality_hysteresis),
-          cmocka_unit_test_setup_teardown(test_pump_default_convergence, test_setup_variant, test_teardown_variant),
-          cmocka_unit_test(test_errors),
-          cmocka_unit_test_setup_teardown(test_sweep_pass, test_setup_variant, test_teardown_variant),
-          cmocka_unit_test(test_transient_class),
-          cmocka_unit_test_setup_teardown(test_sweep_criticality, test_setup_variant, test_teardown_variant))
+/* a test that gets the pump-default variant in *state */
+#define WITH_VARIANT(f) cmocka_unit_test_setup_teardown(f, test_setup_variant, test_teardown_variant)
+
+TEST_MAIN(cmocka_unit_test(test_bearing_jacobian), WITH_VARIANT(test_rotor_jacobian),
+          cmocka_unit_test(test_linear_oscillator), WITH_VARIANT(test_rotor_liouville_and_fd),
+          WITH_VARIANT(test_rotor_period3), cmocka_unit_test(test_known_neimark_sacker),
+          cmocka_unit_test(test_fold_and_classify), cmocka_unit_test(test_criticality_numbers),
+          cmocka_unit_test(test_criticality_hysteresis), WITH_VARIANT(test_pump_default_convergence),
+          cmocka_unit_test(test_errors), WITH_VARIANT(test_sweep_pass), WITH_VARIANT(test_sweep_period_n),
+          cmocka_unit_test(test_transient_class), WITH_VARIANT(test_sweep_criticality))

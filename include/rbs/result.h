@@ -68,6 +68,7 @@ typedef struct rbs_speed_result {
 enum { RBS_FLOQ_NONE = 0, RBS_FLOQ_OK = 1, RBS_FLOQ_FAILED = 2 }; /* rbs_speed_result.floquet_status */
 enum { RBS_MOTION_TRANSIENT = 6 }; /* growing spread with max |mu| within RBS_TRANSIENT_MU_TOL of 1 */
 #define RBS_FLOQ_MAX_CROSSINGS 8
+#define RBS_FLOQ_PN_DISTINCT 1e-6 /* a period-n orbit with floquet_pn_p1_residual above this is not period-1 */
 /* key of the event in results.json and compare (rbs_event_key(RBS_EV_SYNC_LOSS)); not one of the
  * RBS_NEVENTS events[] (it has more fields): rbs_method_result.floquet */
 #define RBS_EV_SYNC_LOSS RBS_NEVENTS
@@ -103,6 +104,10 @@ typedef struct rbs_floquet_event {
     unsigned long nfev;        /* augmented RHS evaluations of the whole pass (solves + locate + line) */
     unsigned locate_solves;
     double cpu_seconds;        /* CPU of the pass (a timing: masked like the others) */
+    /* tolerance convergence of the located loss (rbs_periodic_tolerance_check): re-located at the run's
+     * integrator tolerance tol_a and at tol_b; tol_a = 0: not computed */
+    double tol_a, speed_a, tol_b, speed_b, tol_bracket;
+    unsigned long tol_nfev;
     size_t n_crossings;        /* all crossings in the sweep, ascending; the event is the first loss */
     rbs_floquet_crossing crossings[RBS_FLOQ_MAX_CROSSINGS];
 } rbs_floquet_event;

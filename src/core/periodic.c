@@ -13,7 +13,9 @@
  * Newton works on the scaled fixed-point equation G(z) = S⁻¹Pⁿ(Sz) − z, DG = S⁻¹MS − I, solved with
  * LAPACKE_dgesv; a step that leaves the domain or does not lower max|G| is halved (up to 20 times).
  * Multipliers: LAPACKE_dgeev on M. Loss of stability: Illinois regula falsi on max|μ|(p) − 1 with a
- * bisection safeguard. References: Seydel, "Practical Bifurcation and Stability Analysis" (3rd ed.,
+ * bisection safeguard. Along a sweep's branch each Newton start is the secant through the two previous
+ * orbits (the previous orbit when that fails); a located crossing starts from the two solved grid orbits.
+ * Period-n speeds of a sweep: Newton on Pⁿ from the sweep's own state there. References: Seydel, "Practical Bifurcation and Stability Analysis" (3rd ed.,
  * Springer 2010), ch. 7 (shooting, monodromy, Floquet multipliers); Kuznetsov, "Elements of Applied
  * Bifurcation Theory" (3rd ed., 2004), ch. 4 (fold, flip, Neimark–Sacker of maps). */
 #include "rbs/periodic.h"
@@ -39,7 +41,7 @@ struct rbs_periodic {
     double param, period;
     int have_param;
     double scale[NM];
-    double *z0, *atol;          /* augmented start and tolerances (na each) */
+    double z0[NM + NM * NM + 1], atol[NM + NM * NM + 1]; /* augmented start and tolerances (na used) */
     double J[NM * NM];          /* RHS scratch */
     double rows[LINE_SPR * RBS_PERIODIC_MAXN * NM]; /* line order: samples of one row of Φ */
     /* rotor client */
@@ -97,14 +99,11 @@ int rbs_periodic_new(rbs_periodic **out, const rbs_periodic_problem *prob, rbs_e
     p->prob = *prob;
     p->n = prob->n;
     p->na = p->n + p->n * p->n + 1;
-    p->z0 = calloc(2 * p->na, sizeof *p->z0);
-    int st = p->z0 ? rbs_integrator_new(&p->it, p->na, err)
-                   : rbs_error_set(err, RBS_ENOMEM, "periodic: out of memory");
+    int st = rbs_integrator_new(&p->it, p->na, err);
     if (st != RBS_OK) {
-        rbs_periodic_free(p);
+        free(p);
         return st;
     }
-    p->atol = p->z0 + p->na;
     *out = p;
     return RBS_OK;
 }
@@ -135,10 +134,8 @@ int rbs_periodic_new_rotor(rbs_periodic **out, rbs_rotor *rot, int fast, rbs_err
 
 void rbs_periodic_free(rbs_periodic *p)
 {
-    if (!p)
-        return;
-    rbs_integrator_free(p->it);
-    free(p->z0);
+    if (p)
+        rbs_integrator_free(p->it);
     free(p);
 }
 
@@ -146,6 +143,8 @@ int rbs_periodic_set_param(rbs_periodic *p, double param, rbs_error *err)
 {
     if (!isfinite(param))
         return rbs_error_set(err, RBS_EINVAL, "periodic: parameter %g is not finite", param);
+    if (p->have_param && param == p->param)
+        return RBS_OK; /* already there (the rotor's VP table at a speed costs about three shots) */
     double per = 0.0;
     /* the rotor client's set_param needs the rbs_periodic (for fast); generic ones get their ctx */
     int st = p->rot ? rotor_setp(p, param, &per, p->scale, err)
@@ -181,14 +180,10 @@ static int check_opts(const rbs_periodic *p, const rbs_periodic_opts *o, rbs_err
     return RBS_OK;
 }
 
-int rbs_periodic_map(rbs_periodic *p, const rbs_periodic_opts *o, const double *x0, double *xT, double *M,
-                     double *trJ, unsigned long *nfev, rbs_error *err)
+/* Start the augmented integration at t = 0 from (x0, I, 0) with the tolerances of the method comment. */
+static int start_shot(rbs_periodic *p, double tol, const double *x0, rbs_error *err)
 {
-    int st = check_opts(p, o, err);
-    if (st != RBS_OK)
-        return st;
     const size_t n = p->n, na = p->na;
-    const double tol = o->tolerance, tend = (double)o->period_n * p->period;
     memset(p->z0, 0, na * sizeof *p->z0);
     memcpy(p->z0, x0, n * sizeof *x0);
     for (size_t i = 0; i < n; i++) {
@@ -199,7 +194,18 @@ int rbs_periodic_map(rbs_periodic *p, const rbs_periodic_opts *o, const double *
     }
     p->atol[na - 1] = tol;
     rbs_ode_opts oo = {.rtol = tol, .atol = p->atol, .h_init = p->period / 200.0, .h_max = p->period / 8.0};
-    st = rbs_integrator_reset(p->it, aug_rhs, p, &oo, 0.0, p->z0, err);
+    return rbs_integrator_reset(p->it, aug_rhs, p, &oo, 0.0, p->z0, err);
+}
+
+int rbs_periodic_map(rbs_periodic *p, const rbs_periodic_opts *o, const double *x0, double *xT, double *M,
+                     double *trJ, unsigned long *nfev, rbs_error *err)
+{
+    int st = check_opts(p, o, err);
+    if (st != RBS_OK)
+        return st;
+    const size_t n = p->n, na = p->na;
+    const double tend = (double)o->period_n * p->period;
+    st = start_shot(p, o->tolerance, x0, err);
     while (st == RBS_OK && rbs_integrator_t(p->it) < tend)
         st = rbs_integrator_step(p->it, tend, err);
     if (nfev)
@@ -354,6 +360,9 @@ int rbs_periodic_classify(double mu_re, double mu_im, double arg_tol)
     return mu_re < 0.0 ? RBS_BIF_PERIOD_DOUBLING : RBS_BIF_FOLD;
 }
 
+static int locate_between(rbs_periodic *p, const rbs_periodic_opts *o, double ptol, rbs_periodic_crossing *out,
+                          rbs_error *err);
+
 int rbs_periodic_locate(rbs_periodic *p, const rbs_periodic_opts *o, double pa, const double *xa, double pb,
                         const double *xb, double ptol, rbs_periodic_crossing *out, rbs_error *err)
 {
@@ -361,25 +370,34 @@ int rbs_periodic_locate(rbs_periodic *p, const rbs_periodic_opts *o, double pa, 
     if (!(ptol > 0.0) || !isfinite(pa) || !isfinite(pb) || pa == pb)
         return rbs_error_set(err, RBS_EINVAL, "locate: need distinct finite ends (%g, %g) and tolerance %g > 0",
                              pa, pb, ptol);
-    rbs_periodic_orbit *oa = &out->stable, *ob = &out->unstable, cur;
     int st = rbs_periodic_set_param(p, pa, err);
     if (st == RBS_OK)
-        st = rbs_periodic_solve(p, o, xa, oa, err);
-    out->nfev += oa->nfev;
+        st = rbs_periodic_solve(p, o, xa, &out->stable, err);
+    out->nfev += out->stable.nfev;
     if (st == RBS_OK)
         st = rbs_periodic_set_param(p, pb, err);
     if (st == RBS_OK)
-        st = rbs_periodic_solve(p, o, xb, ob, err);
-    out->nfev += ob->nfev;
+        st = rbs_periodic_solve(p, o, xb, &out->unstable, err);
+    out->nfev += out->unstable.nfev;
     out->solves = 2;
     if (st != RBS_OK)
         return rbs_error_prefix(err, "locate");
+    return locate_between(p, o, ptol, out, err);
+}
+
+/* The bracketing loop of rbs_periodic_locate from the solved orbits out->stable, out->unstable (at o's
+ * tolerance); adds to out->nfev and out->solves. */
+static int locate_between(rbs_periodic *p, const rbs_periodic_opts *o, double ptol, rbs_periodic_crossing *out,
+                          rbs_error *err)
+{
+    rbs_periodic_orbit *oa = &out->stable, *ob = &out->unstable, cur;
+    int st;
     double ga = oa->max_abs - 1.0, gb = ob->max_abs - 1.0;
     if (!(ga < 0.0 && gb > 0.0))
         return rbs_error_set(err, RBS_EINVAL, "locate: max |mu| = %.9g at %g and %.9g at %g do not bracket 1",
-                             oa->max_abs, pa, ob->max_abs, pb);
+                             oa->max_abs, oa->param, ob->max_abs, ob->param);
     int side = 0;
-    double width_before = fabs(pb - pa);
+    double width_before = fabs(ob->param - oa->param);
     for (unsigned k = 0; fabs(ob->param - oa->param) > ptol; k++) {
         if (k >= 200)
             return rbs_error_set(err, RBS_ENUMERIC, "locate: no convergence in 200 steps (bracket %g)",
@@ -426,6 +444,40 @@ int rbs_periodic_locate(rbs_periodic *p, const rbs_periodic_opts *o, double pa, 
     out->mu_abs = ob->max_abs;
     out->ratio = fabs(atan2(out->mu_im, out->mu_re)) / (2.0 * M_PI);
     out->type = rbs_periodic_classify(out->mu_re, out->mu_im, 1e-6);
+    return RBS_OK;
+}
+
+int rbs_periodic_tolerance_check(rbs_periodic *p, const rbs_periodic_opts *o, const rbs_periodic_crossing *cr,
+                                 double widen, double tol_b, double ptol, rbs_periodic_tolcheck *out, rbs_error *err)
+{
+    memset(out, 0, sizeof *out);
+    out->speed_a = out->speed_b = out->bracket = NAN;
+    if (!(widen > 0.0) || !(tol_b > 0.0))
+        return rbs_error_set(err, RBS_EINVAL, "tolerance check: widen %g and tol_b %g must be > 0", widen, tol_b);
+    const rbs_periodic_orbit *a = &cr->stable, *b = &cr->unstable;
+    const double dir = b->param > a->param ? 1.0 : -1.0;
+    const double pa = a->param - dir * widen, pb = b->param + dir * widen;
+    rbs_periodic_opts ob = *o;
+    ob.tolerance = tol_b;
+    out->tol_a = o->tolerance;
+    out->tol_b = tol_b;
+    /* at tol_a cr's final bracket (solved at o's tolerance) brackets: narrow it on; at tol_b from the widened
+     * ends (the crossing moves with the tolerance, so cr's ends need not bracket there) */
+    rbs_periodic_crossing ca, cb;
+    memset(&ca, 0, sizeof ca);
+    ca.stable = *a;
+    ca.unstable = *b;
+    int st = locate_between(p, o, ptol, &ca, err);
+    out->nfev += ca.nfev;
+    if (st != RBS_OK)
+        return rbs_error_prefix(err, "tolerance check at tolerance %g", o->tolerance);
+    st = rbs_periodic_locate(p, &ob, pa, a->x0, pb, b->x0, ptol, &cb, err);
+    out->nfev += cb.nfev;
+    if (st != RBS_OK)
+        return rbs_error_prefix(err, "tolerance check at tolerance %g", tol_b);
+    out->speed_a = ca.param;
+    out->speed_b = cb.param;
+    out->bracket = fmax(ca.bracket, cb.bracket);
     return RBS_OK;
 }
 
@@ -493,7 +545,7 @@ int rbs_periodic_line_order(rbs_periodic *p, const rbs_periodic_opts *o, const r
     int st = check_opts(p, o, err);
     if (st != RBS_OK)
         return st;
-    const size_t n = p->n, na = p->na;
+    const size_t n = p->n;
     if (comp >= n)
         return rbs_error_set(err, RBS_EINVAL, "line order: component %zu, allowed 0 .. %zu", comp, n - 1);
     if (orb->period_n < 1 || orb->period_n > RBS_PERIODIC_MAXN)
@@ -529,17 +581,7 @@ int rbs_periodic_line_order(rbs_periodic *p, const rbs_periodic_opts *o, const r
     const size_t N = (size_t)LINE_SPR * nper;
     const double tend = (double)nper * p->period, dt = tend / (double)N;
     /* one shot from the orbit, sampling row comp of Φ at t_j = j dt, j = 0 .. N−1 */
-    memset(p->z0, 0, na * sizeof *p->z0);
-    memcpy(p->z0, orb->x0, n * sizeof *p->z0);
-    for (size_t i = 0; i < n; i++) {
-        p->z0[n + i * n + i] = 1.0;
-        p->atol[i] = o->tolerance * p->scale[i];
-        for (size_t j = 0; j < n; j++)
-            p->atol[n + i * n + j] = o->tolerance * p->scale[i] / p->scale[j];
-    }
-    p->atol[na - 1] = o->tolerance;
-    rbs_ode_opts oo = {.rtol = o->tolerance, .atol = p->atol, .h_init = p->period / 200.0, .h_max = p->period / 8.0};
-    st = rbs_integrator_reset(p->it, aug_rhs, p, &oo, 0.0, p->z0, err);
+    st = start_shot(p, o->tolerance, orb->x0, err);
     size_t j = 0;
     while (st == RBS_OK) {
         while (j < N && (double)j * dt <= rbs_integrator_t(p->it)) {
@@ -642,6 +684,47 @@ static double sweep_line(const rbs_speed_result *s, double order_step)
         }
     }
     return at;
+}
+
+/* The period-n orbit at every speed the sweep classifies period-n (2 <= n <= RBS_PERIODIC_MAXN): Newton on
+ * Pⁿ from the sweep's own state there, and max|P(x0) − x0| / scale at the orbit it finds. */
+static void period_n_pass(rbs_periodic *p, const rbs_periodic_opts *o1, rbs_method_result *mr, int mode,
+                          rbs_floquet_event *f)
+{
+    for (size_t i = 0; i < mr->n_speeds; i++) {
+        rbs_speed_result *s = &mr->speeds[i];
+        s->floquet_pn_status = RBS_FLOQ_NONE;
+        s->floquet_pn_period = s->floquet_pn_iterations = s->floquet_pn_nfev = 0;
+        s->floquet_pn_residual = s->floquet_pn_p1_residual = s->floquet_pn_max_abs = s->floquet_pn_crit_arg = NAN;
+        for (int k = 0; k < 12; k++)
+            s->floquet_pn_mu_re[k] = s->floquet_pn_mu_im[k] = NAN;
+        if (s->outcome != RBS_OUTCOME_OK || s->motion != RBS_MOTION_PERIODN || s->period < 2 ||
+            s->period > RBS_PERIODIC_MAXN)
+            continue;
+        rbs_periodic_opts o = *o1;
+        o.period_n = (unsigned)s->period;
+        rbs_error e;
+        rbs_error_clear(&e);
+        rbs_periodic_orbit orb;
+        if (rbs_periodic_set_param(p, s->speed, &e) != RBS_OK)
+            continue;
+        const int ok = rbs_periodic_solve(p, &o, sweep_state(mr, mode, i), &orb, &e) == RBS_OK;
+        double xT[NM];
+        if (ok && rbs_periodic_map(p, o1, orb.x0, xT, NULL, NULL, &orb.nfev, &e) == RBS_OK)
+            s->floquet_pn_p1_residual = scaled_res(p, orb.x0, xT);
+        f->nfev += orb.nfev;
+        s->floquet_pn_status = ok ? RBS_FLOQ_OK : RBS_FLOQ_FAILED;
+        s->floquet_pn_period = o.period_n;
+        s->floquet_pn_iterations = orb.iterations;
+        s->floquet_pn_nfev = (unsigned)(orb.nfev > 0xffffffffUL ? 0xffffffffUL : orb.nfev);
+        s->floquet_pn_residual = orb.residual;
+        if (!ok)
+            continue;
+        s->floquet_pn_max_abs = orb.max_abs;
+        s->floquet_pn_crit_arg = orb.crit_arg;
+        memcpy(s->floquet_pn_mu_re, orb.mu_re, sizeof s->floquet_pn_mu_re);
+        memcpy(s->floquet_pn_mu_im, orb.mu_im, sizeof s->floquet_pn_mu_im);
+    }
 }
 
 /* Describe the first loss of stability (cr, located between grid indices ia < ib) in f. */
@@ -771,6 +854,7 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
     rbs_periodic_opts_default(&o);
     const int mode = rbs_mode_parse(r->mode);
     rbs_periodic_orbit prev, cur;
+    double xpp[NM], wpp = NAN; /* the orbit before prev on the branch (NAN: none), for the secant predictor */
     size_t iprev = 0;
     int have = 0, found_loss = 0, any_p1 = 0, first_unstable = 0;
     double first_speed = NAN, first_abs = NAN;
@@ -783,7 +867,18 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
         rbs_error e;
         rbs_error_clear(&e);
         int ok = rbs_periodic_set_param(p, s->speed, &e) == RBS_OK;
-        int solved = ok && rbs_periodic_solve(p, &o, have ? prev.x0 : sweep_state(mr, mode, i), &cur, &e) == RBS_OK;
+        /* start: the secant through the two previous orbits of the branch, else the previous orbit */
+        double xs[NM];
+        const int secant = have && isfinite(wpp);
+        for (size_t q = 0; secant && q < RBS_NSTATE; q++)
+            xs[q] = prev.x0[q] + (prev.x0[q] - xpp[q]) * (s->speed - prev.param) / (prev.param - wpp);
+        int solved = ok && rbs_periodic_solve(p, &o, secant ? xs : have ? prev.x0 : sweep_state(mr, mode, i), &cur,
+                                              &e) == RBS_OK;
+        if (!solved && secant) { /* the predictor overshot (e.g. near a fold): the previous orbit as before */
+            f->nfev += ok ? cur.nfev : 0;
+            rbs_error_clear(&e);
+            solved = ok && rbs_periodic_solve(p, &o, prev.x0, &cur, &e) == RBS_OK;
+        }
         f->nfev += ok ? cur.nfev : 0;
         if (!solved && have && p1) { /* the branch was lost: restart from this speed's own state */
             have = 0;
@@ -792,12 +887,14 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
         }
         if (!ok) {
             have = 0;
+            wpp = NAN;
             continue;
         }
         store_orbit(s, &cur, solved);
         if (!solved) {
             f->failures++;
             have = 0;
+            wpp = NAN;
             continue;
         }
         f->orbits++;
@@ -810,10 +907,12 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
         }
         if (have && (prev.max_abs - 1.0) * (cur.max_abs - 1.0) < 0.0 && f->n_crossings < RBS_FLOQ_MAX_CROSSINGS) {
             const int loss = cur.max_abs > 1.0;
-            const rbs_periodic_orbit *a = loss ? &prev : &cur, *b = loss ? &cur : &prev;
-            rbs_periodic_crossing cr;
+            rbs_periodic_crossing cr; /* from the two solved orbits (re-solving them would give the same bits) */
+            memset(&cr, 0, sizeof cr);
+            cr.stable = loss ? prev : cur;
+            cr.unstable = loss ? cur : prev;
             rbs_error_clear(&e);
-            if (rbs_periodic_locate(p, &o, a->param, a->x0, b->param, b->x0, RBS_FLOQ_LOCATE_TOL, &cr, &e) == RBS_OK) {
+            if (locate_between(p, &o, RBS_FLOQ_LOCATE_TOL, &cr, &e) == RBS_OK) {
                 f->nfev += cr.nfev;
                 f->locate_solves += cr.solves;
                 rbs_floquet_crossing *x = &f->crossings[f->n_crossings++];
@@ -827,6 +926,17 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
                 if (loss && !found_loss) {
                     found_loss = 1;
                     describe_loss(p, &o, r, mr, &cr, i, f);
+                    rbs_periodic_tolcheck tc;
+                    const int tst = rbs_periodic_tolerance_check(p, &o, &cr, fmax(cr.bracket, RBS_FLOQ_LOCATE_TOL),
+                                                                 o.tolerance * RBS_FLOQ_TOLCHECK_FACTOR,
+                                                                 RBS_FLOQ_TOLCHECK_PTOL, &tc, &e);
+                    f->nfev += tc.nfev;
+                    f->tol_nfev = tc.nfev;
+                    f->tol_a = tc.tol_a;
+                    f->tol_b = tc.tol_b;
+                    f->speed_a = tst == RBS_OK ? tc.speed_a : NAN;
+                    f->speed_b = tst == RBS_OK ? tc.speed_b : NAN;
+                    f->tol_bracket = tst == RBS_OK ? tc.bracket : NAN;
                 }
             } else {
                 f->nfev += cr.nfev;
@@ -835,6 +945,12 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
         }
         (void)iprev;
         iprev = i;
+        if (have) {
+            memcpy(xpp, prev.x0, sizeof xpp);
+            wpp = prev.param;
+        } else {
+            wpp = NAN;
+        }
         prev = cur;
         have = 1;
     }
@@ -858,6 +974,7 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
         snprintf(f->hysteresis_reason, sizeof f->hysteresis_reason, "no loss of synchronous stability");
     }
     rbs_analysis_transient(mr);
+    period_n_pass(p, &o, mr, mode, f);
     rbs_periodic_free(p);
     rbs_rotor_free(rot);
     f->cpu_seconds = cpu_now() - c0;

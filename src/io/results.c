@@ -206,6 +206,18 @@ static const obj_field FLOQ_SPEED[] = {
     R_NUMS(rbs_speed_result, "multipliers_im", floquet_mu_im),
 };
 
+static const obj_field FLOQ_PN[] = { /* floquet.period_n_orbit after its "status" */
+    R_INT(OF_UINT, rbs_speed_result, "period", floquet_pn_period, UINT_MAX),
+    R_INT(OF_UINT, rbs_speed_result, "newton_iterations", floquet_pn_iterations, UINT_MAX),
+    R_NUM(rbs_speed_result, "residual", floquet_pn_residual),
+    R_NUM(rbs_speed_result, "residual_period1", floquet_pn_p1_residual),
+    R_NUM(rbs_speed_result, "max_abs", floquet_pn_max_abs),
+    R_NUM(rbs_speed_result, "critical_arg", floquet_pn_crit_arg),
+    R_INT(OF_UINT, rbs_speed_result, "evaluations", floquet_pn_nfev, UINT_MAX),
+    R_NUMS(rbs_speed_result, "multipliers_re", floquet_pn_mu_re),
+    R_NUMS(rbs_speed_result, "multipliers_im", floquet_pn_mu_im),
+};
+
 /* methods.<m>.synchronous_stability_loss: the event (rule, evidence, reason as the other events), the
  * numbers of the Floquet analysis, then its "crossings" (rows of FLOQ_CROSSING) */
 static const obj_field FLOQ_MU[] = {
@@ -239,6 +251,15 @@ static const obj_field FLOQ_EVENT[] = {
     R_NUM(rbs_floquet_event, "residual_max", max_residual),
     R_INT(OF_ULONG, rbs_floquet_event, "evaluations", nfev, ULONG_MAX),
     R_INT(OF_UINT, rbs_floquet_event, "locate_solves", locate_solves, UINT_MAX),
+};
+/* synchronous_stability_loss.tolerance_check: the located speed at two tolerances (+ "difference") */
+static const obj_field FLOQ_TOLCHECK[] = {
+    R_NUM(rbs_floquet_event, "tol_a", tol_a),
+    R_NUM(rbs_floquet_event, "speed_a", speed_a),
+    R_NUM(rbs_floquet_event, "tol_b", tol_b),
+    R_NUM(rbs_floquet_event, "speed_b", speed_b),
+    R_NUM(rbs_floquet_event, "bracket", tol_bracket),
+    R_INT(OF_ULONG, rbs_floquet_event, "evaluations", tol_nfev, ULONG_MAX),
 };
 static const obj_field FLOQ_CROSSING[] = {
     R_NUM(rbs_floquet_crossing, "speed", speed),
@@ -624,11 +645,19 @@ static void put_fields(builder *b, json_t *obj, const void *rec, const rbs_field
 /* Floquet analysis (rbs_periodic_sweep): a speed's "floquet" object, written only when computed */
 static void put_floquet_speed(builder *b, json_t *o, const rbs_speed_result *s)
 {
-    if (s->floquet_status != RBS_FLOQ_OK && s->floquet_status != RBS_FLOQ_FAILED)
+    const int pn = s->floquet_pn_status == RBS_FLOQ_OK || s->floquet_pn_status == RBS_FLOQ_FAILED;
+    if (s->floquet_status != RBS_FLOQ_OK && s->floquet_status != RBS_FLOQ_FAILED && !pn)
         return;
     json_t *f = chk(b, json_object());
     put(b, f, "status", str(b, FLOQ_STATUS[s->floquet_status]));
     put_obj(b, f, s, FLOQ_SPEED, OF_ROWS(FLOQ_SPEED));
+    if (pn) { /* the period-n orbit at a speed the sweep classifies period-n */
+        json_t *g = chk(b, json_object());
+        put(b, g, "status", str(b, FLOQ_STATUS[s->floquet_pn_status]));
+        put_obj(b, g, s, FLOQ_PN, OF_ROWS(FLOQ_PN));
+        put(b, g, "distinct_from_period1", chk(b, json_boolean(s->floquet_pn_p1_residual > RBS_FLOQ_PN_DISTINCT)));
+        put(b, f, "period_n_orbit", g);
+    }
     put(b, o, "floquet", f);
 }
 
@@ -640,6 +669,12 @@ static void put_floquet_event(builder *b, json_t *o, const rbs_method_result *m)
         return;
     json_t *e = chk(b, json_object());
     put_obj(b, e, F, FLOQ_EVENT, OF_ROWS(FLOQ_EVENT));
+    if (F->tol_a > 0.0) { /* the located speed at the run's tolerance and at a tighter one */
+        json_t *tc = chk(b, json_object());
+        put_obj(b, tc, F, FLOQ_TOLCHECK, OF_ROWS(FLOQ_TOLCHECK));
+        put(b, tc, "difference", num(b, F->speed_b - F->speed_a));
+        put(b, e, "tolerance_check", tc);
+    }
     const size_t nx = F->n_crossings < RBS_FLOQ_MAX_CROSSINGS ? F->n_crossings : RBS_FLOQ_MAX_CROSSINGS;
     put(b, e, "crossings",
         obj_array(b, F->crossings, nx, sizeof F->crossings[0], FLOQ_CROSSING, OF_ROWS(FLOQ_CROSSING)));
@@ -1836,10 +1871,45 @@ static int read_fields(rd *c, const json_t *obj, void *rec, const rbs_field *fs,
     return 1;
 }
 
+/* A Floquet status name into *out ("none" only with the period-n orbit beside it, see put_floquet_speed). */
+static int read_floq_status(rd *c, const char *st, unsigned *out)
+{
+    for (unsigned k = 0; k < 3; k++)
+        if (!strcmp(st, FLOQ_STATUS[k])) {
+            *out = k;
+            return 1;
+        }
+    enter_key(c, "status");
+    return failm(c, "expected \"none\", \"converged\" or \"failed\"");
+}
+
+/* floquet.period_n_orbit (optional) */
+static int read_floquet_pn(rd *c, const json_t *f, rbs_speed_result *s)
+{
+    size_t old;
+    json_t *g = get_obj(c, f, "period_n_orbit", &old);
+    char st[16];
+    int distinct = 0;
+    if (!g || !get_str(c, g, "status", st, sizeof st) || !read_floq_status(c, st, &s->floquet_pn_status) ||
+        !read_obj(c, g, s, FLOQ_PN, OF_ROWS(FLOQ_PN)) || !get_bool(c, g, "distinct_from_period1", &distinct))
+        return 0;
+    if (distinct != (s->floquet_pn_p1_residual > RBS_FLOQ_PN_DISTINCT)) { /* derived from residual_period1 */
+        enter_key(c, "distinct_from_period1");
+        return failm(c, "disagrees with residual_period1 (distinct above 1e-6)");
+    }
+    if (s->floquet_pn_period < 2 || s->floquet_pn_period > 4) {
+        enter_key(c, "period");
+        return failm(c, "expected 2 .. 4");
+    }
+    leave(c, old);
+    return 1;
+}
+
 /* A speed's "floquet" object (optional: files without the Floquet analysis have none). */
 static int read_floquet_speed(rd *c, const json_t *o, rbs_speed_result *s)
 {
     rbs_results_floquet_clear(s);
+    s->floquet_pn_status = RBS_FLOQ_NONE;
     if (!json_object_get(o, "floquet"))
         return 1;
     size_t old;
@@ -1849,15 +1919,9 @@ static int read_floquet_speed(rd *c, const json_t *o, rbs_speed_result *s)
     char st[16];
     if (!get_str(c, f, "status", st, sizeof st))
         return 0;
-    if (!strcmp(st, FLOQ_STATUS[RBS_FLOQ_OK]))
-        s->floquet_status = RBS_FLOQ_OK;
-    else if (!strcmp(st, FLOQ_STATUS[RBS_FLOQ_FAILED]))
-        s->floquet_status = RBS_FLOQ_FAILED;
-    else {
-        enter_key(c, "status");
-        return failm(c, "expected \"converged\" or \"failed\"");
-    }
-    if (!read_obj(c, f, s, FLOQ_SPEED, OF_ROWS(FLOQ_SPEED)))
+    if (!read_floq_status(c, st, &s->floquet_status) || !read_obj(c, f, s, FLOQ_SPEED, OF_ROWS(FLOQ_SPEED)))
+        return 0;
+    if (json_object_get(f, "period_n_orbit") && !read_floquet_pn(c, f, s))
         return 0;
     leave(c, old);
     return 1;
@@ -1880,6 +1944,17 @@ static int read_floquet_event(rd *c, const json_t *o, rbs_method_result *m)
         !read_obj_array(c, e, "crossings", F->crossings, RBS_FLOQ_MAX_CROSSINGS, sizeof F->crossings[0], FLOQ_CROSSING,
                         OF_ROWS(FLOQ_CROSSING), &F->n_crossings, "too many crossings (at most 8)"))
         return 0;
+    if (json_object_get(e, "tolerance_check")) { /* optional (files before it have none: tol_a stays 0) */
+        size_t o2;
+        json_t *tc = get_obj(c, e, "tolerance_check", &o2);
+        if (!tc || !read_obj(c, tc, F, FLOQ_TOLCHECK, OF_ROWS(FLOQ_TOLCHECK)))
+            return 0;
+        if (!(F->tol_a > 0.0) || !(F->tol_b > 0.0)) {
+            enter_key(c, "tol_a");
+            return failm(c, "tolerances must be > 0");
+        }
+        leave(c, o2);
+    }
     leave(c, old);
     return 1;
 }
