@@ -1,5 +1,6 @@
-/* rbs/canvas.h — a narrow 2-D drawing interface with two back-ends: cairo (PNG/SVG/PDF exports) and
- * libharu (vector figures inside the report's PDF document).
+/* rbs/canvas.h — a narrow 2-D drawing interface with three back-ends: cairo (PNG/SVG/PDF exports),
+ * libharu (vector figures inside the report's PDF document) and a recording one (the libharu back-end's
+ * drawing as a display list made without a document, e.g. on another thread, replayed into a page later).
  *
  * Why this design. The plot layer uses about thirty cairo calls (paths, strokes, fills, clips, a
  * transform stack, dashes, alpha, one linear gradient, image layers, pango layouts). Putting exactly those
@@ -13,14 +14,24 @@
  * metrics off), and only the final output differs (cairo glyphs vs PDF text runs in the embedded DejaVu
  * font, so figure words are searchable).
  *
+ * Threads: libharu documents are not thread-safe, so the report records its figures concurrently (one
+ * recording canvas per figure and thread; pango's default font map is per thread since pango 1.32.6, and
+ * rbs_canvas_layout makes a new context per layout) and replays the recordings one after the other in
+ * document order. A replay writes exactly the bytes that drawing straight into the page would have written
+ * (the libharu back-end is itself a recording replayed as it goes), so the document does not depend on
+ * the number of threads.
+ *
  * Coordinates: cairo's convention everywhere — user units are points, x to the right, y DOWN, angles in
  * radians measured from +x towards +y (clockwise on screen), as cairo_arc. The libharu back-end maps its
  * user space (0,0)–(w,h) onto a rectangle of the page with one flip; it keeps its own transformation matrix
- * and writes path coordinates in page space, so a path survives a transform change (as in cairo) and
- * fill_preserve can replay it.
+ * and writes path coordinates in the rectangle's space (placed on the page by one PDF Concat), so a path
+ * survives a transform change (as in cairo), fill_preserve can replay it, and a recording does not depend
+ * on where it is replayed.
  *
  * Errors are sticky, as in cairo: drawing calls return nothing; rbs_canvas_status() reports the first
  * failure (cairo status, libharu error code, invalid pango markup, out of memory) as RBS_ELIB/RBS_ENOMEM.
+ * The libharu back-end writes to its page when rbs_canvas_status or rbs_canvas_free is called (libharu
+ * errors show then); a recording reports libharu errors from rbs_canvas_replay.
  *
  * Ownership: the canvas borrows the cairo_t / HPDF_Doc / HPDF_Page / font cache; it never frees them.
  * Not thread-safe per object; no globals. */
@@ -73,6 +84,21 @@ int rbs_canvas_new_cairo(cairo_t *cr, rbs_canvas **out, rbs_error *err);
  * rbs_canvas_free). Page coordinates up to 1310 pt (A3 and smaller; RBS_EINVAL beyond). */
 int rbs_canvas_new_hpdf(HPDF_Doc pdf, HPDF_Page page, rbs_canvas_fonts *fonts, double left, double bottom,
                         double w, double h, rbs_canvas **out, rbs_error *err);
+
+/* Canvas recording the drawing of a w x h [pt] region (user space (0,0)-(w,h), y down, as
+ * rbs_canvas_new_hpdf) into a display list: no document, page or font cache is touched, so it may be
+ * drawn on any thread. Pixels of image and mask layers are copied. Sizes up to 1310 pt (RBS_EINVAL
+ * beyond, or when not finite and positive). Free with rbs_canvas_free. */
+int rbs_canvas_new_record(double w, double h, rbs_canvas **out, rbs_error *err);
+
+/* Draws recording rec (borrowed, unchanged; may be replayed again) into page of pdf with the region's
+ * lower-left corner at (left, bottom) [pt, PDF page coordinates], clipped to the region: the same bytes
+ * as rbs_canvas_new_hpdf(pdf, page, fonts, left, bottom, w, h) followed by the same drawing. Fonts,
+ * ExtGStates and images are created in the document here, in the order of the drawing. Returns RBS_OK;
+ * the recording's own sticky error (nothing is drawn then); RBS_ELIB for a libharu failure; RBS_EINVAL for
+ * a canvas that is not a recording or a NULL document, page or font cache. Not thread-safe per document. */
+int rbs_canvas_replay(const rbs_canvas *rec, HPDF_Doc pdf, HPDF_Page page, rbs_canvas_fonts *fonts, double left,
+                      double bottom, rbs_error *err);
 
 /* Ends the drawing (libharu: balances the save stack) and frees the canvas. Accepts NULL. */
 void rbs_canvas_free(rbs_canvas *c);
@@ -131,11 +157,18 @@ void rbs_canvas_image(rbs_canvas *c, const unsigned char *data, int iw, int ih, 
 
 /* Paints the current colour through a coverage mask: alpha is 8-bit (0 transparent .. 255 the current
  * colour's own alpha), iw x ih pixels, stride bytes per row, row 0 on top, mapped onto the user rectangle
- * (x, y, w, h). For one-colour layers such as point clouds: the libharu back-end writes a constant RGB
- * image (compresses to almost nothing) with the mask as its DeviceGray soft mask; cairo: cairo_mask with
+ * (x, y, w, h). For one-colour layers such as point clouds: the libharu back-end writes a 1 x 1 RGB image
+ * of the colour with the mask as its DeviceGray soft mask (PDF 1.7 §11.6.5.3); cairo: cairo_mask with
  * filter GOOD. */
 void rbs_canvas_mask(rbs_canvas *c, const unsigned char *alpha, int iw, int ih, int stride, double x, double y,
                      double w, double h);
+
+/* The same with the coverage taken from the alpha channel of cairo ARGB32 pixels (native-endian uint32,
+ * stride >= 4 iw): a cloud rasterised by cairo into an ARGB32 surface, where pixman composites translucent
+ * dots on a fast path (into A8 it takes a generic path that clears a 24 KB buffer per dot), gives the same
+ * coverage. */
+void rbs_canvas_mask_argb32(rbs_canvas *c, const unsigned char *data, int iw, int ih, int stride, double x,
+                            double y, double w, double h);
 
 /* --- text ---------------------------------------------------------------------------------------------- */
 

@@ -22,6 +22,8 @@ typedef struct rbs_report_extra {
     volatile const int *cancel;   /* NULL, or a stop flag (set by a signal handler) read between the
                                      template's items, between figures and before saving: when non-zero
                                      the build stops with RBS_EINTR and returns no document */
+    unsigned threads;             /* threads recording the figures (0: the OpenMP default); the document
+                                     does not depend on it */
 } rbs_report_extra;
 
 #define RBS_REPORT_MAX_OUTLINE 256

@@ -30,11 +30,12 @@ const char *__lsan_default_suppressions(void)
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: rbsreport render DIR/results.json [--template NAME|FILE.tmpl] [-o FILE.pdf] [--list]\n"
+    fprintf(f, "usage: rbsreport render DIR/results.json [--template NAME|FILE.tmpl] [-o FILE.pdf] [--list] [--threads N]\n"
                "  re-renders the report from results.json (default DIR/report.pdf; -o - standard output)\n"
                "  an existing FILE.pdf must be a regular file (or a link to one: its target is replaced)\n"
                "  --template  design-review, nightly, paper or a .tmpl file (default: the one in results.json)\n"
                "  --list      print pages and outline entries, write nothing\n"
+               "  --threads N threads drawing the figures (default: OpenMP's; the PDF does not depend on N)\n"
                "  SOURCE_DATE_EPOCH set: the date printed and stored (same results give the same bytes)\n"
                "exit status: 0 ok, 1 runtime or write failure, 2 usage or input error (also an output path that\n"
                "  is empty, a folder, a device, a FIFO or a socket)\n");
@@ -43,9 +44,11 @@ static void usage(FILE *f)
 int rbs_cmd_render(int argc, char **argv)
 {
     static const struct option lo[] = {{"template", required_argument, 0, 't'}, {"list", no_argument, 0, 'l'},
-                                       {"help", no_argument, 0, 'h'},           {0, 0, 0, 0}};
+                                       {"help", no_argument, 0, 'h'},           {"threads", required_argument, 0, 'j'},
+                                       {0, 0, 0, 0}};
     const char *tmpl = NULL, *out = NULL;
     int list = 0, c, idx;
+    unsigned threads = 0;
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":ho:t:", lo, &idx)) != -1) {
@@ -53,6 +56,14 @@ int rbs_cmd_render(int argc, char **argv)
         case 't': tmpl = optarg; break;
         case 'o': out = optarg; break;
         case 'l': list = 1; break;
+        case 'j':
+            if (!rbs_cli_uint("--threads", optarg, &threads))
+                return RBS_EXIT_USAGE;
+            if (threads < 1 || threads > 256) {
+                rbs_cli_errorf("--threads %u: allowed 1 .. 256", threads);
+                return RBS_EXIT_USAGE;
+            }
+            break;
         case 'h': usage(stdout); return RBS_EXIT_OK;
         default: return rbs_cli_option_error("render", c, argv[optind - 1], usage);
         }
@@ -109,7 +120,7 @@ int rbs_cmd_render(int argc, char **argv)
     clock_gettime(CLOCK_MONOTONIC, &t0);
     unsigned char *pdf = NULL;
     size_t len = 0;
-    rbs_report_extra ex = {.cancel = (volatile const int *)&stop};
+    rbs_report_extra ex = {.cancel = (volatile const int *)&stop, .threads = threads};
     st = rbs_report_build(r, t, &ex, &pdf, &len, info, &err);
     if (st == RBS_OK && stop)
         st = rbs_error_set(&err, RBS_EINTR, "interrupted");

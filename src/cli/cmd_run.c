@@ -203,7 +203,7 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
     }
     if (st == RBS_OK) {
         rbs_report_extra ex = {.compare = have_cmp ? &cmp : NULL, .baseline_label = rs->baseline,
-                               .cancel = (volatile const int *)a.cancel};
+                               .cancel = (volatile const int *)a.cancel, .threads = a.threads};
         st = render_report(r, rs->tmpl, &set, &ex, err);
     }
     if (have_cmp)

@@ -1,41 +1,66 @@
-/* canvas.c — the narrow drawing interface of include/rbs/canvas.h: a cairo back-end (forwarding) and a
- * libharu back-end (vector output into a page of the report).
+/* canvas.c — the narrow drawing interface of include/rbs/canvas.h: a cairo back-end (forwarding), a
+ * recording back-end (a display list of PDF drawing operations, no document needed) and a libharu
+ * back-end (a recording replayed into a page of the report as it goes).
  *
- * Method (libharu back-end). The canvas keeps its own cairo-style state: a cairo_matrix_t from user space
- * (y down) to PDF page space (y up; one flip in the initial matrix), line width, dash, cap, join, colour
- * and alpha, with a save/restore stack mirrored by GSave/GRestore (clips live in the PDF graphics state).
- * Paths are recorded in page coordinates (so they survive transform changes and fill_preserve can replay
- * them) and written at paint time after the changed state parameters. Arcs become cubic Bézier segments of
- * at most 90° (control distance 4/3·tan(θ/4)·r). Line widths and dashes are scaled by √|det M| at stroke
- * time as cairo does for uniform scales; dashes (integers 1..100 in libharu 2.3's HPDF_Page_SetDash) are
- * written in a scaled coordinate system where the longest dash is 100 units. Alpha: one ExtGState per (stroke,
- * fill) alpha pair, cached per document. Gradients: a 256 x 1 RGB image strip clipped to the path. Image
- * layers: cairo ARGB32 un-premultiplied to RGB (+ a DeviceGray soft mask unless opaque). Text: laid out by
- * pango as in the cairo back-end; each pango run becomes a PDF text run (BT, Tf, Tm, Tc, Tj, ET) at its
- * baseline (pango's run y_offset carries the rise of <sub>/<sup>) in the run's DejaVu face, its character
- * spacing chosen so the run spans exactly pango's advance (pango kerns, libharu does not).
+ * Method (libharu and recording back-ends). The canvas keeps its own cairo-style state: a cairo_matrix_t
+ * from user space (y down) to the region's PDF space (y up; one flip in the initial matrix), line width,
+ * dash, cap, join, colour and alpha, with a save/restore stack mirrored by GSave/GRestore (clips live in
+ * the PDF graphics state). Paths are recorded in region coordinates (so they survive transform changes and
+ * fill_preserve can replay them) and written at paint time after the changed state parameters. Arcs
+ * become cubic Bézier segments of at most 90° (control distance 4/3·tan(θ/4)·r). Line widths and dashes
+ * are scaled by √|det M| at stroke time as cairo does for uniform scales; dashes (integers 1..100 in
+ * libharu 2.3's HPDF_Page_SetDash) are written in a scaled coordinate system where the longest dash is
+ * 100 units. Alpha: one ExtGState per (stroke, fill) alpha pair, cached per document. Gradients: a 256 x 1
+ * RGB image strip clipped to the path. Image layers: cairo ARGB32 un-premultiplied to RGB (+ a DeviceGray
+ * soft mask unless opaque); coverage masks: a 1 x 1 RGB image of the colour with the mask as its soft
+ * mask (PDF 1.7 §11.6.5.3: a soft mask need not have its image's size). Text: laid out by pango as in the
+ * cairo back-end; each pango run becomes a PDF text run (BT, Tf, Tm, Tc, Tj, ET) at its baseline (pango's
+ * run y_offset carries the rise of <sub>/<sup>) in the run's DejaVu face, its character spacing chosen so
+ * the run spans exactly pango's advance (pango kerns, libharu does not).
+ *
+ * Display list. Everything that needs no document is done while drawing: state, transforms, pango
+ * layout and run iteration, and path construction operators formatted into text with libharu's own
+ * number formatter (HPDF_FToA, a pure function) exactly as HPDF_Page_LineTo & co. would write them.
+ * What touches the document — fonts, widths of text in the embedded font, ExtGStates, image objects,
+ * the page's content stream — is deferred to the replay, which runs the operations in order through the
+ * libharu API (path text is appended to the page's content stream after an HPDF_Page_MoveTo, which puts
+ * libharu's page into its path state). So a recording made on any thread and replayed later writes the
+ * same bytes as drawing directly, and replays in document order make identical documents whatever the
+ * threads. The region is placed on the page by one Concat (scale 1/HPDF_UNITS and the translation to its
+ * lower-left corner), so the recorded coordinates do not depend on where the region lands.
+ *
  * ToUnicode: libharu 2.3.0 gives UTF-8 TrueType fonts a ToUnicode stream holding a code-to-CID map
  * (`1 begincidrange <0000> <ffff> 0 endcidrange`), which is not a ToUnicode map (poppler: "Invalid
  * 'begincidrange'"). The font dictionary's stream is rewritten in place with the identity bfrange map the
  * encoding implies (the UTF-8 encoder's codes are the UCS-2 values), using libharu's installed object API
  * (hpdf_objects.h, hpdf_streams.h).
  * References: PDF 1.7 (ISO 32000-1) §8.4 (graphics state), §8.5 (paths), §9.4 (text objects), §9.10.3
- * (ToUnicode CMaps); cairo and pango reference manuals. */
+ * (ToUnicode CMaps), §11.6.5.3 (soft-mask images); cairo and pango reference manuals. */
 #include "rbs/canvas.h"
 
 #include <hpdf_doc.h>
 #include <hpdf_objects.h>
+#include <hpdf_pages.h>
 #include <hpdf_streams.h>
+#include <hpdf_utils.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
-enum { BK_CAIRO = 0, BK_HPDF = 1 };
+enum { BK_CAIRO = 0, BK_HPDF = 1, BK_REC = 2 };
 enum { OP_MOVE, OP_LINE, OP_CURVE, OP_CLOSE };
 
+/* display-list operations (one libharu call each, unless noted) */
+enum {
+    R_GSAVE, R_GRESTORE, R_PATH /* MoveTo + the path text */, R_FILL, R_STROKE, R_CLIP /* Clip + EndPath */,
+    R_RGB_STROKE, R_RGB_FILL, R_ALPHA /* ExtGState of the (stroke, fill) alpha pair */, R_CAP, R_JOIN,
+    R_WIDTH, R_DASH, R_CONCAT, R_TEXT_BEGIN, R_TEXT_END, R_TEXT /* font, Tf, Tc, Tm, Tj */,
+    R_IMAGE /* image object(s), GSave, Concat, DrawImage, GRestore */
+};
+
 typedef struct pstate {
-    cairo_matrix_t m; /* user -> page */
+    cairo_matrix_t m; /* user -> region (PDF units of 1/HPDF_UNITS pt, y up) */
     double lw;
     double dash[8];
     int ndash;
@@ -46,8 +71,17 @@ typedef struct pstate {
 
 typedef struct pseg {
     int op;
-    double p[6]; /* page coordinates */
+    double p[6]; /* region coordinates */
 } pseg;
+
+typedef struct rop {
+    int op;
+    int i, j;           /* integer arguments: cap, join, dash count + phase, font + characters, image size */
+    int rw, rh, alpha;  /* images: RGB plane size, 1 when an alpha plane (i x j) follows it */
+    double v[8];        /* real arguments */
+    size_t off, len;    /* path or text bytes in the canvas's text buffer */
+    unsigned char *px;  /* images: owned pixels (RGB plane, then the alpha plane) */
+} rop;
 
 #define MAX_DEPTH 64
 #define MAX_ALPHA 64
@@ -60,16 +94,24 @@ struct rbs_canvas_fonts {
     HPDF_ExtGState gs[MAX_ALPHA];
 };
 
+/* where a recording is replayed, and the first failure there */
+typedef struct player {
+    HPDF_Doc pdf;
+    HPDF_Page page;
+    rbs_canvas_fonts *fonts;
+    double left, bottom;
+    int st;
+    char msg[RBS_ERRMSG_LEN];
+} player;
+
 struct rbs_canvas {
     int kind;
     int st;
     char msg[RBS_ERRMSG_LEN];
     /* cairo */
     cairo_t *cr;
-    /* libharu */
-    HPDF_Doc pdf;
-    HPDF_Page page;
-    rbs_canvas_fonts *fonts;
+    /* recording (BK_REC, BK_HPDF) */
+    double w, h; /* region [pt] */
     pstate s[MAX_DEPTH];
     int depth;
     pseg *path;
@@ -77,16 +119,25 @@ struct rbs_canvas {
     int has_cur;
     double cx, cy;   /* current point, user space */
     double sx0, sy0; /* start of the current sub-path, user space */
+    rop *ops;
+    size_t nops, capops;
+    char *txt;
+    size_t ntxt, captxt;
+    /* BK_HPDF: the page the recording goes to, how much of it has gone */
+    player pl;
+    size_t done;
+    int opened;
 };
 
 /* ------------------------------------------------------------------------------------------------ */
 /* errors                                                                                           */
 
-/* The libharu back-end writes page space in units of 1/HPDF_UNITS pt (one Concat at the start of each
+/* The libharu back-end writes region space in units of 1/HPDF_UNITS pt (one Concat at the start of each
  * canvas) so that path coordinates are short integers (exact in libharu's single-precision reals;
- * resolution 0.04 pt = 14 um). Page coordinates times HPDF_UNITS must stay below libharu's largest real,
- * 32767 (HPDF_LIMIT_MAX_REAL; larger values are clamped): pages up to 1310 pt, A3 (1191 pt) included. */
+ * resolution 0.04 pt = 14 um). Region coordinates times HPDF_UNITS must stay below libharu's largest real,
+ * 32767 (HPDF_LIMIT_MAX_REAL; larger values are clamped): regions up to 1310 pt, A3 (1191 pt) included. */
 #define HPDF_UNITS 25.0
+#define MAX_PT (32767.0 / HPDF_UNITS)
 
 static void fail(rbs_canvas *c, int status, const char *what)
 {
@@ -102,30 +153,38 @@ void rbs_canvas_set_error(rbs_canvas *c, int status, const char *what)
         fail(c, status, what ? what : "error");
 }
 
-static void hcheck(rbs_canvas *c, HPDF_STATUS s, const char *what)
+static void pfail(player *p, int status, const char *what)
 {
-    if (s != HPDF_OK && c->st == RBS_OK) {
+    if (p->st != RBS_OK)
+        return;
+    p->st = status;
+    snprintf(p->msg, sizeof p->msg, "canvas: %s", what);
+}
+
+static void hcheck(player *p, HPDF_STATUS s, const char *what)
+{
+    if (s != HPDF_OK && p->st == RBS_OK) {
         char buf[200];
         snprintf(buf, sizeof buf, "libharu error 0x%04X (detail %u) in %s", (unsigned)s,
-                 (unsigned)HPDF_GetErrorDetail(c->pdf), what);
-        fail(c, RBS_ELIB, buf);
+                 (unsigned)HPDF_GetErrorDetail(p->pdf), what);
+        pfail(p, RBS_ELIB, buf);
     }
 }
+
+static void flush(rbs_canvas *c);
 
 int rbs_canvas_status(rbs_canvas *c, rbs_error *err)
 {
     if (!c)
         return rbs_error_set(err, RBS_EINVAL, "canvas: NULL canvas");
-    if (c->st == RBS_OK) {
-        if (c->kind == BK_CAIRO) {
-            cairo_status_t s = cairo_status(c->cr);
-            if (s == CAIRO_STATUS_SUCCESS)
-                s = cairo_surface_status(cairo_get_target(c->cr));
-            if (s != CAIRO_STATUS_SUCCESS)
-                fail(c, RBS_ELIB, cairo_status_to_string(s));
-        } else if (HPDF_GetError(c->pdf) != HPDF_OK) {
-            hcheck(c, HPDF_GetError(c->pdf), "document");
-        }
+    if (c->kind == BK_HPDF)
+        flush(c);
+    if (c->st == RBS_OK && c->kind == BK_CAIRO) {
+        cairo_status_t s = cairo_status(c->cr);
+        if (s == CAIRO_STATUS_SUCCESS)
+            s = cairo_surface_status(cairo_get_target(c->cr));
+        if (s != CAIRO_STATUS_SUCCESS)
+            fail(c, RBS_ELIB, cairo_status_to_string(s));
     }
     if (c->st != RBS_OK)
         return rbs_error_set(err, c->st, "%s", c->msg);
@@ -227,44 +286,141 @@ int rbs_canvas_fonts_get(rbs_canvas_fonts *f, int which, HPDF_Font *font, rbs_er
     return RBS_OK;
 }
 
-static HPDF_ExtGState alpha_state(rbs_canvas *c, double as, double af)
+static HPDF_ExtGState alpha_state(player *p, double as, double af)
 {
-    rbs_canvas_fonts *f = c->fonts;
+    rbs_canvas_fonts *f = p->fonts;
     int ks = (int)lround(fmin(fmax(as, 0), 1) * 1000), kf = (int)lround(fmin(fmax(af, 0), 1) * 1000);
     int key = ks * 1001 + kf;
     for (int i = 0; i < f->nalpha; i++)
         if (f->akey[i] == key)
             return f->gs[i];
     if (f->nalpha == MAX_ALPHA) {
-        fail(c, RBS_ELIB, "more than 64 distinct alpha values in one document");
+        pfail(p, RBS_ELIB, "more than 64 distinct alpha values in one document");
         return NULL;
     }
-    HPDF_ExtGState g = HPDF_CreateExtGState(c->pdf);
+    HPDF_ExtGState g = HPDF_CreateExtGState(p->pdf);
     if (!g) {
-        hcheck(c, HPDF_GetError(c->pdf), "HPDF_CreateExtGState");
+        hcheck(p, HPDF_GetError(p->pdf), "HPDF_CreateExtGState");
         return NULL;
     }
-    hcheck(c, HPDF_ExtGState_SetAlphaStroke(g, (HPDF_REAL)(ks / 1000.0)), "SetAlphaStroke");
-    hcheck(c, HPDF_ExtGState_SetAlphaFill(g, (HPDF_REAL)(kf / 1000.0)), "SetAlphaFill");
+    hcheck(p, HPDF_ExtGState_SetAlphaStroke(g, (HPDF_REAL)(ks / 1000.0)), "SetAlphaStroke");
+    hcheck(p, HPDF_ExtGState_SetAlphaFill(g, (HPDF_REAL)(kf / 1000.0)), "SetAlphaFill");
     f->akey[f->nalpha] = key;
     f->gs[f->nalpha++] = g;
     return g;
 }
 
 /* ------------------------------------------------------------------------------------------------ */
+/* the display list                                                                                 */
+
+/* Room for one more element of size sz in the array *v of *n used, *capn allocated (doubling); 0 and the
+ * canvas's status set when out of memory. */
+static int grow(rbs_canvas *c, void **v, size_t *capn, size_t n, size_t more, size_t sz, const char *what)
+{
+    if (n + more <= *capn)
+        return 1;
+    size_t nc = *capn ? *capn : 64;
+    while (nc < n + more)
+        nc *= 2;
+    void *q = realloc(*v, nc * sz);
+    if (!q) {
+        fail(c, RBS_ENOMEM, what);
+        return 0;
+    }
+    *v = q;
+    *capn = nc;
+    return 1;
+}
+
+/* A new operation (zeroed) at the end of the list, or NULL (status set). */
+static rop *op(rbs_canvas *c, int code)
+{
+    if (c->st != RBS_OK || !grow(c, (void **)&c->ops, &c->capops, c->nops, 1, sizeof *c->ops, "out of memory (display list)"))
+        return NULL;
+    rop *o = &c->ops[c->nops++];
+    memset(o, 0, sizeof *o);
+    o->op = code;
+    return o;
+}
+
+static void op_real(rbs_canvas *c, int code, int n, const double *v)
+{
+    rop *o = op(c, code);
+    if (o)
+        memcpy(o->v, v, (size_t)n * sizeof *v);
+}
+
+static void op_int(rbs_canvas *c, int code, int i)
+{
+    rop *o = op(c, code);
+    if (o)
+        o->i = i;
+}
+
+static void free_ops(rbs_canvas *c, size_t from)
+{
+    for (size_t k = from; k < c->nops; k++)
+        free(c->ops[k].px);
+    c->nops = from;
+}
+
+/* ------------------------------------------------------------------------------------------------ */
 /* construction                                                                                     */
+
+static rbs_canvas *canvas_alloc(int kind, rbs_error *err)
+{
+    rbs_canvas *c = calloc(1, sizeof *c);
+    if (!c)
+        rbs_error_set(err, RBS_ENOMEM, "canvas: out of memory");
+    else
+        c->kind = kind;
+    return c;
+}
 
 int rbs_canvas_new_cairo(cairo_t *cr, rbs_canvas **out, rbs_error *err)
 {
     *out = NULL;
     if (!cr)
         return rbs_error_set(err, RBS_EINVAL, "canvas: NULL cairo context");
-    rbs_canvas *c = calloc(1, sizeof *c);
+    rbs_canvas *c = canvas_alloc(BK_CAIRO, err);
     if (!c)
-        return rbs_error_set(err, RBS_ENOMEM, "canvas: out of memory");
-    c->kind = BK_CAIRO;
+        return RBS_ENOMEM;
     c->cr = cr;
     *out = c;
+    return RBS_OK;
+}
+
+int rbs_canvas_new_record(double w, double h, rbs_canvas **out, rbs_error *err)
+{
+    *out = NULL;
+    if (!(w > 0) || !(h > 0) || !isfinite(w) || !isfinite(h))
+        return rbs_error_set(err, RBS_EINVAL, "canvas: rectangle %g x %g must have a finite positive size", w, h);
+    if (w > MAX_PT || h > MAX_PT)
+        return rbs_error_set(err, RBS_EINVAL, "canvas: rectangle %g x %g reaches beyond %.0f pt (page too large)", w,
+                             h, MAX_PT);
+    rbs_canvas *c = canvas_alloc(BK_REC, err);
+    if (!c)
+        return RBS_ENOMEM;
+    c->w = w;
+    c->h = h;
+    pstate *s = &c->s[0];
+    /* the one flip (y down -> y up), into region space in units of 1/HPDF_UNITS pt (see emit_path) */
+    cairo_matrix_init(&s->m, HPDF_UNITS, 0, 0, -HPDF_UNITS, 0, h * HPDF_UNITS);
+    s->lw = 2.0; /* cairo's defaults */
+    s->cap = RBS_CANVAS_CAP_BUTT;
+    s->join = RBS_CANVAS_JOIN_MITER;
+    s->a = 1.0;
+    *out = c;
+    return RBS_OK;
+}
+
+static int check_target(HPDF_Doc pdf, HPDF_Page page, rbs_canvas_fonts *fonts, double left, double bottom,
+                        rbs_error *err)
+{
+    if (!pdf || !page || !fonts)
+        return rbs_error_set(err, RBS_EINVAL, "canvas: NULL document, page or font cache");
+    if (!isfinite(left) || !isfinite(bottom))
+        return rbs_error_set(err, RBS_EINVAL, "canvas: corner (%g, %g) must be finite", left, bottom);
     return RBS_OK;
 }
 
@@ -272,60 +428,39 @@ int rbs_canvas_new_hpdf(HPDF_Doc pdf, HPDF_Page page, rbs_canvas_fonts *fonts, d
                         double w, double h, rbs_canvas **out, rbs_error *err)
 {
     *out = NULL;
-    if (!pdf || !page || !fonts)
-        return rbs_error_set(err, RBS_EINVAL, "canvas: NULL document, page or font cache");
-    if (!(w > 0) || !(h > 0) || !isfinite(left) || !isfinite(bottom) || !isfinite(w) || !isfinite(h))
-        return rbs_error_set(err, RBS_EINVAL, "canvas: rectangle %g x %g at (%g, %g) must have a finite positive size",
-                             w, h, left, bottom);
-    if (fabs(left) + w > 32767.0 / HPDF_UNITS || fabs(bottom) + h > 32767.0 / HPDF_UNITS)
-        return rbs_error_set(err, RBS_EINVAL, "canvas: rectangle reaches beyond %.0f pt (page too large)",
-                             32767.0 / HPDF_UNITS);
-    rbs_canvas *c = calloc(1, sizeof *c);
-    if (!c)
-        return rbs_error_set(err, RBS_ENOMEM, "canvas: out of memory");
+    int st = check_target(pdf, page, fonts, left, bottom, err);
+    if (st == RBS_OK && (fabs(left) + w > MAX_PT || fabs(bottom) + h > MAX_PT))
+        st = rbs_error_set(err, RBS_EINVAL, "canvas: rectangle reaches beyond %.0f pt (page too large)", MAX_PT);
+    if (st == RBS_OK)
+        st = rbs_canvas_new_record(w, h, out, err);
+    if (st != RBS_OK)
+        return st;
+    rbs_canvas *c = *out;
     c->kind = BK_HPDF;
-    c->pdf = pdf;
-    c->page = page;
-    c->fonts = fonts;
-    pstate *s = &c->s[0];
-    /* the one flip (y down -> y up), into page space in units of 1/HPDF_UNITS pt (see emit_path) */
-    cairo_matrix_init(&s->m, HPDF_UNITS, 0, 0, -HPDF_UNITS, left * HPDF_UNITS, (bottom + h) * HPDF_UNITS);
-    s->lw = 2.0;                                              /* cairo's defaults */
-    s->cap = RBS_CANVAS_CAP_BUTT;
-    s->join = RBS_CANVAS_JOIN_MITER;
-    s->a = 1.0;
-    hcheck(c, HPDF_Page_GSave(page), "GSave");
-    hcheck(c, HPDF_Page_Rectangle(page, (HPDF_REAL)left, (HPDF_REAL)bottom, (HPDF_REAL)w, (HPDF_REAL)h), "clip");
-    hcheck(c, HPDF_Page_Clip(page), "clip");
-    hcheck(c, HPDF_Page_EndPath(page), "clip");
-    hcheck(c, HPDF_Page_Concat(page, (HPDF_REAL)(1.0 / HPDF_UNITS), 0, 0, (HPDF_REAL)(1.0 / HPDF_UNITS), 0, 0), "Concat");
-    /* PDF defaults differ from cairo's: set width, cap, join, colours explicitly */
-    hcheck(c, HPDF_Page_SetLineWidth(page, (HPDF_REAL)(2.0 * HPDF_UNITS)), "SetLineWidth");
-    hcheck(c, HPDF_Page_SetLineCap(page, HPDF_BUTT_END), "SetLineCap");
-    hcheck(c, HPDF_Page_SetLineJoin(page, HPDF_MITER_JOIN), "SetLineJoin");
-    hcheck(c, HPDF_Page_SetRGBStroke(page, 0, 0, 0), "SetRGBStroke");
-    hcheck(c, HPDF_Page_SetRGBFill(page, 0, 0, 0), "SetRGBFill");
-    *out = c;
+    c->pl = (player){.pdf = pdf, .page = page, .fonts = fonts, .left = left, .bottom = bottom};
+    flush(c); /* the region's clip and initial state go to the page now */
     if (c->st != RBS_OK) {
-        int st = rbs_error_set(err, c->st, "%s", c->msg);
+        st = rbs_error_set(err, c->st, "%s", c->msg);
         rbs_canvas_free(c);
         *out = NULL;
-        return st;
     }
-    return RBS_OK;
+    return st;
 }
+
+static void replay_open(player *p, double w, double h);
+static void replay_close(player *p, int depth);
 
 void rbs_canvas_free(rbs_canvas *c)
 {
     if (!c)
         return;
     if (c->kind == BK_HPDF) {
-        while (c->depth > 0) {
-            HPDF_Page_GRestore(c->page);
-            c->depth--;
-        }
-        HPDF_Page_GRestore(c->page);
+        flush(c);
+        replay_close(&c->pl, c->depth);
     }
+    free_ops(c, 0);
+    free(c->ops);
+    free(c->txt);
     free(c->path);
     free(c);
 }
@@ -347,7 +482,7 @@ void rbs_canvas_save(rbs_canvas *c)
     }
     c->s[c->depth + 1] = c->s[c->depth];
     c->depth++;
-    hcheck(c, HPDF_Page_GSave(c->page), "GSave");
+    op(c, R_GSAVE);
 }
 
 void rbs_canvas_restore(rbs_canvas *c)
@@ -361,7 +496,7 @@ void rbs_canvas_restore(rbs_canvas *c)
         return;
     }
     c->depth--;
-    hcheck(c, HPDF_Page_GRestore(c->page), "GRestore");
+    op(c, R_GRESTORE);
 }
 
 void rbs_canvas_translate(rbs_canvas *c, double tx, double ty)
@@ -434,45 +569,36 @@ void rbs_canvas_set_dash(rbs_canvas *c, const double *dashes, int n, double offs
     s->doff = offset;
 }
 
-void rbs_canvas_set_line_cap(rbs_canvas *c, int cap)
+/* cap (which = 0) or join (1): the canvas's constant v as cairo's enum value, else kept in the state */
+static void set_cap_join(rbs_canvas *c, int which, int v)
 {
+    static const cairo_line_cap_t caps[3] = {CAIRO_LINE_CAP_BUTT, CAIRO_LINE_CAP_ROUND, CAIRO_LINE_CAP_SQUARE};
+    static const cairo_line_join_t joins[3] = {CAIRO_LINE_JOIN_MITER, CAIRO_LINE_JOIN_ROUND, CAIRO_LINE_JOIN_BEVEL};
+    int k = v == 1 || v == 2 ? v : 0;
     if (c->kind == BK_CAIRO) {
-        cairo_set_line_cap(c->cr, cap == RBS_CANVAS_CAP_ROUND    ? CAIRO_LINE_CAP_ROUND
-                                  : cap == RBS_CANVAS_CAP_SQUARE ? CAIRO_LINE_CAP_SQUARE
-                                                                 : CAIRO_LINE_CAP_BUTT);
-        return;
+        if (which)
+            cairo_set_line_join(c->cr, joins[k]);
+        else
+            cairo_set_line_cap(c->cr, caps[k]);
+    } else if (which) {
+        S(c)->join = v;
+    } else {
+        S(c)->cap = v;
     }
-    S(c)->cap = cap;
 }
 
-void rbs_canvas_set_line_join(rbs_canvas *c, int join)
-{
-    if (c->kind == BK_CAIRO) {
-        cairo_set_line_join(c->cr, join == RBS_CANVAS_JOIN_ROUND   ? CAIRO_LINE_JOIN_ROUND
-                                   : join == RBS_CANVAS_JOIN_BEVEL ? CAIRO_LINE_JOIN_BEVEL
-                                                                   : CAIRO_LINE_JOIN_MITER);
-        return;
-    }
-    S(c)->join = join;
-}
+void rbs_canvas_set_line_cap(rbs_canvas *c, int cap) { set_cap_join(c, 0, cap); }
+void rbs_canvas_set_line_join(rbs_canvas *c, int join) { set_cap_join(c, 1, join); }
 
 /* ------------------------------------------------------------------------------------------------ */
 /* paths                                                                                            */
 
-static void push(rbs_canvas *c, int op, const double *p, int n)
+static void push(rbs_canvas *c, int op_code, const double *p, int n)
 {
-    if (c->np == c->cap) {
-        size_t cap = c->cap ? 2 * c->cap : 64;
-        pseg *q = realloc(c->path, cap * sizeof *q);
-        if (!q) {
-            fail(c, RBS_ENOMEM, "out of memory (path)");
-            return;
-        }
-        c->path = q;
-        c->cap = cap;
-    }
+    if (!grow(c, (void **)&c->path, &c->cap, c->np, 1, sizeof *c->path, "out of memory (path)"))
+        return;
     pseg *g = &c->path[c->np++];
-    g->op = op;
+    g->op = op_code;
     memset(g->p, 0, sizeof g->p);
     const cairo_matrix_t *m = &S(c)->m;
     for (int i = 0; i < n; i++) {
@@ -595,9 +721,33 @@ void rbs_canvas_arc(rbs_canvas *c, double xc, double yc, double r, double a1, do
     }
 }
 
+/* Appends the path construction text of segment g (its coordinates q, whole units) at the end of the
+ * text buffer, as libharu's HPDF_Page_MoveTo/LineTo/CurveTo/ClosePath write it. */
+static void format_seg(rbs_canvas *c, const pseg *g, const double *q)
+{
+    static const char *const tail[4] = {" m\012", " l\012", " c\012", "h\012"};
+    int npt = g->op == OP_CURVE ? 3 : g->op == OP_CLOSE ? 0 : 1;
+    if (!grow(c, (void **)&c->txt, &c->captxt, c->ntxt, 6 * (HPDF_REAL_LEN + 2) + 4, 1, "out of memory (path)"))
+        return;
+    char *s = c->txt + c->ntxt, *e = s + 6 * (HPDF_REAL_LEN + 2) + 3;
+    for (int k = 0; k < 2 * npt; k++) {
+        if (k)
+            *s++ = ' ';
+        s = HPDF_FToA(s, (HPDF_REAL)q[k], e);
+    }
+    const char *t = tail[g->op];
+    size_t n = strlen(t);
+    memcpy(s, t, n);
+    c->ntxt = (size_t)(s + n - c->txt);
+}
+
+/* The current path as one R_PATH operation: its first point (a move) and the text of the others. */
 static void emit_path(rbs_canvas *c, double scale)
 {
-    HPDF_Page p = c->page;
+    rop *o = op(c, R_PATH);
+    if (!o)
+        return;
+    o->off = c->ntxt;
     for (size_t i = 0; i < c->np; i++) {
         const pseg *g = &c->path[i];
         double q[6];
@@ -605,17 +755,14 @@ static void emit_path(rbs_canvas *c, double scale)
          * libharu's single-precision reals (a real such as 305.07 would print as 305.07001) */
         for (int k = 0; k < 6; k++)
             q[k] = round(g->p[k] * scale);
-        switch (g->op) {
-        case OP_MOVE: hcheck(c, HPDF_Page_MoveTo(p, (HPDF_REAL)q[0], (HPDF_REAL)q[1]), "MoveTo"); break;
-        case OP_LINE: hcheck(c, HPDF_Page_LineTo(p, (HPDF_REAL)q[0], (HPDF_REAL)q[1]), "LineTo"); break;
-        case OP_CURVE:
-            hcheck(c, HPDF_Page_CurveTo(p, (HPDF_REAL)q[0], (HPDF_REAL)q[1], (HPDF_REAL)q[2], (HPDF_REAL)q[3],
-                                        (HPDF_REAL)q[4], (HPDF_REAL)q[5]),
-                   "CurveTo");
-            break;
-        default: hcheck(c, HPDF_Page_ClosePath(p), "ClosePath"); break;
+        if (i == 0) { /* a path always starts with a move (line_to, curve_to and arc insert one) */
+            o->v[0] = q[0];
+            o->v[1] = q[1];
+            continue;
         }
+        format_seg(c, g, q);
     }
+    o->len = c->ntxt - o->off;
 }
 
 /* the linear scale of the current matrix (exact for uniform scales and rotations) */
@@ -627,13 +774,12 @@ static double mscale(const cairo_matrix_t *m)
 static void emit_colour(rbs_canvas *c, int stroke, int fill)
 {
     const pstate *s = S(c);
+    double rgb[3] = {s->r, s->g, s->b}, al[2] = {stroke ? s->a : 1.0, fill ? s->a : 1.0};
     if (stroke)
-        hcheck(c, HPDF_Page_SetRGBStroke(c->page, (HPDF_REAL)s->r, (HPDF_REAL)s->g, (HPDF_REAL)s->b), "SetRGBStroke");
+        op_real(c, R_RGB_STROKE, 3, rgb);
     if (fill)
-        hcheck(c, HPDF_Page_SetRGBFill(c->page, (HPDF_REAL)s->r, (HPDF_REAL)s->g, (HPDF_REAL)s->b), "SetRGBFill");
-    HPDF_ExtGState g = alpha_state(c, stroke ? s->a : 1.0, fill ? s->a : 1.0);
-    if (g)
-        hcheck(c, HPDF_Page_SetExtGState(c->page, g), "SetExtGState");
+        op_real(c, R_RGB_FILL, 3, rgb);
+    op_real(c, R_ALPHA, 2, al);
 }
 
 static void do_stroke(rbs_canvas *c, int preserve)
@@ -647,7 +793,6 @@ static void do_stroke(rbs_canvas *c, int preserve)
     }
     if (c->np > 0 && c->st == RBS_OK && S(c)->lw > 0) { /* PDF's width 0 is a hairline, cairo's nothing */
         const pstate *s = S(c);
-        HPDF_Page p = c->page;
         double k = mscale(&s->m);
         /* dashed: libharu 2.3's dash lengths are integers in 1..100, so the stroke is written in a scaled
          * coordinate system where the longest dash is 100 units (resolution: 1 % of the longest dash) */
@@ -658,32 +803,31 @@ static void do_stroke(rbs_canvas *c, int preserve)
                 mx = fmax(mx, s->dash[i] * k);
             f = mx > 0 ? 100.0 / mx : 1.0;
         }
-        hcheck(c, HPDF_Page_GSave(p), "GSave");
+        op(c, R_GSAVE);
         emit_colour(c, 1, 0);
-        hcheck(c, HPDF_Page_SetLineCap(p, s->cap == RBS_CANVAS_CAP_ROUND    ? HPDF_ROUND_END
-                                          : s->cap == RBS_CANVAS_CAP_SQUARE ? HPDF_PROJECTING_SCUARE_END
-                                                                            : HPDF_BUTT_END),
-               "SetLineCap");
-        hcheck(c, HPDF_Page_SetLineJoin(p, s->join == RBS_CANVAS_JOIN_ROUND   ? HPDF_ROUND_JOIN
-                                           : s->join == RBS_CANVAS_JOIN_BEVEL ? HPDF_BEVEL_JOIN
-                                                                              : HPDF_MITER_JOIN),
-               "SetLineJoin");
+        op_int(c, R_CAP, s->cap);
+        op_int(c, R_JOIN, s->join);
         if (s->ndash > 0) {
-            hcheck(c, HPDF_Page_Concat(p, (HPDF_REAL)(1 / f), 0, 0, (HPDF_REAL)(1 / f), 0, 0), "Concat");
-            HPDF_UINT16 d[8];
-            double tot = 0;
-            for (int i = 0; i < s->ndash; i++) {
-                double v = round(s->dash[i] * k * f);
-                d[i] = (HPDF_UINT16)fmin(fmax(v, 1), 100);
-                tot += d[i];
+            double cm[6] = {1 / f, 0, 0, 1 / f, 0, 0};
+            op_real(c, R_CONCAT, 6, cm);
+            rop *o = op(c, R_DASH);
+            if (o) {
+                double tot = 0;
+                for (int i = 0; i < s->ndash; i++) {
+                    double v = round(s->dash[i] * k * f);
+                    o->v[i] = fmin(fmax(v, 1), 100);
+                    tot += (HPDF_UINT16)o->v[i];
+                }
+                double ph = fmod(s->doff * k * f, tot);
+                o->i = s->ndash;
+                o->j = (int)lround(ph < 0 ? ph + tot : ph);
             }
-            double ph = fmod(s->doff * k * f, tot);
-            hcheck(c, HPDF_Page_SetDash(p, d, (HPDF_UINT)s->ndash, (HPDF_UINT)lround(ph < 0 ? ph + tot : ph)), "SetDash");
         }
-        hcheck(c, HPDF_Page_SetLineWidth(p, (HPDF_REAL)(s->lw * k * f)), "SetLineWidth");
+        double lw = s->lw * k * f;
+        op_real(c, R_WIDTH, 1, &lw);
         emit_path(c, f);
-        hcheck(c, HPDF_Page_Stroke(p), "Stroke");
-        hcheck(c, HPDF_Page_GRestore(p), "GRestore");
+        op(c, R_STROKE);
+        op(c, R_GRESTORE);
     }
     if (!preserve)
         rbs_canvas_new_path(c);
@@ -702,11 +846,11 @@ static void do_fill(rbs_canvas *c, int preserve)
         return;
     }
     if (c->np > 0 && c->st == RBS_OK) {
-        hcheck(c, HPDF_Page_GSave(c->page), "GSave");
+        op(c, R_GSAVE);
         emit_colour(c, 0, 1);
         emit_path(c, 1.0);
-        hcheck(c, HPDF_Page_Fill(c->page), "Fill");
-        hcheck(c, HPDF_Page_GRestore(c->page), "GRestore");
+        op(c, R_FILL);
+        op(c, R_GRESTORE);
     }
     if (!preserve)
         rbs_canvas_new_path(c);
@@ -723,8 +867,7 @@ void rbs_canvas_clip(rbs_canvas *c)
     }
     if (c->np > 0 && c->st == RBS_OK) {
         emit_path(c, 1.0);
-        hcheck(c, HPDF_Page_Clip(c->page), "Clip");
-        hcheck(c, HPDF_Page_EndPath(c->page), "EndPath");
+        op(c, R_CLIP);
     }
     rbs_canvas_new_path(c);
 }
@@ -732,18 +875,27 @@ void rbs_canvas_clip(rbs_canvas *c)
 /* ------------------------------------------------------------------------------------------------ */
 /* gradients and images                                                                             */
 
-/* Draws img on the unit square mapped by the user-space matrix u (unit square -> user), PDF style. */
-static void draw_unit_image(rbs_canvas *c, HPDF_Image img, const cairo_matrix_t *u)
+/* An image operation: the RGB plane px (rw x rh, owned from here on) with, when al, a soft mask of iw x ih
+ * (the second plane of px), drawn on the unit square mapped by the user-space matrix u (unit square ->
+ * user), PDF style. Frees px when the operation cannot be recorded. */
+static void draw_unit_image(rbs_canvas *c, unsigned char *px, int rw, int rh, int al, int iw, int ih,
+                            const cairo_matrix_t *u)
 {
+    rop *o = op(c, R_IMAGE);
+    if (!o) {
+        free(px);
+        return;
+    }
     cairo_matrix_t m;
     cairo_matrix_multiply(&m, u, &S(c)->m);
-    HPDF_Page p = c->page;
-    hcheck(c, HPDF_Page_GSave(p), "GSave");
-    hcheck(c, HPDF_Page_Concat(p, (HPDF_REAL)m.xx, (HPDF_REAL)m.yx, (HPDF_REAL)m.xy, (HPDF_REAL)m.yy, (HPDF_REAL)m.x0,
-                               (HPDF_REAL)m.y0),
-           "Concat");
-    hcheck(c, HPDF_Page_DrawImage(p, img, 0, 0, 1, 1), "DrawImage");
-    hcheck(c, HPDF_Page_GRestore(p), "GRestore");
+    double v[6] = {m.xx, m.yx, m.xy, m.yy, m.x0, m.y0};
+    memcpy(o->v, v, sizeof v);
+    o->px = px;
+    o->rw = rw;
+    o->rh = rh;
+    o->alpha = al;
+    o->i = iw;
+    o->j = ih;
 }
 
 void rbs_canvas_fill_linear(rbs_canvas *c, double x0, double y0, double x1, double y1, const double *off,
@@ -765,12 +917,17 @@ void rbs_canvas_fill_linear(rbs_canvas *c, double x0, double y0, double x1, doub
         cairo_pattern_destroy(g);
         return;
     }
-    if (c->np == 0 || c->st != RBS_OK) {
+    double ux = x1 - x0, uy = y1 - y0, len = hypot(ux, uy);
+    if (c->np == 0 || c->st != RBS_OK || !(len > 0)) {
         rbs_canvas_new_path(c);
         return;
     }
     enum { NS = 256 };
-    unsigned char px[3 * NS];
+    unsigned char *px = malloc(3 * NS);
+    if (!px) {
+        fail(c, RBS_ENOMEM, "out of memory (gradient)");
+        return;
+    }
     for (int i = 0; i < NS; i++) {
         double t = (i + 0.5) / NS;
         int k = 0;
@@ -787,11 +944,6 @@ void rbs_canvas_fill_linear(rbs_canvas *c, double x0, double y0, double x1, doub
             px[3 * i + ch] = (unsigned char)lround(fmin(fmax(v, 0), 1) * 255);
         }
     }
-    HPDF_Image img = HPDF_LoadRawImageFromMem(c->pdf, px, NS, 1, HPDF_CS_DEVICE_RGB, 8);
-    if (!img) {
-        hcheck(c, HPDF_GetError(c->pdf), "gradient image");
-        return;
-    }
     /* the path's extent in user space bounds how far the strip must reach across the axis */
     cairo_matrix_t inv = S(c)->m;
     cairo_matrix_invert(&inv);
@@ -802,29 +954,24 @@ void rbs_canvas_fill_linear(rbs_canvas *c, double x0, double y0, double x1, doub
             cairo_matrix_transform_point(&inv, &x, &y);
             L = fmax(L, hypot(x - x0, y - y0));
         }
-    double ux = x1 - x0, uy = y1 - y0, len = hypot(ux, uy);
-    if (!(len > 0)) {
-        rbs_canvas_new_path(c);
-        return;
-    }
     double nx = -uy / len * 2 * (L + 1), ny = ux / len * 2 * (L + 1);
-    hcheck(c, HPDF_Page_GSave(c->page), "GSave");
+    op(c, R_GSAVE);
     emit_path(c, 1.0);
-    hcheck(c, HPDF_Page_Clip(c->page), "Clip");
-    hcheck(c, HPDF_Page_EndPath(c->page), "EndPath");
+    op(c, R_CLIP);
     /* pad: the end colours beyond the ends, as two long bands */
     pstate *s = S(c);
     double sr = s->r, sg = s->g, sb = s->b, sa = s->a;
+    pseg *keep = c->path;
+    size_t save = c->np, savecap = c->cap;
+    int hc = c->has_cur;
+    c->path = NULL;
+    c->np = c->cap = 0;
     for (int e = 0; e < 2; e++) {
         const double *col = &rgb[3 * (e ? n - 1 : 0)];
         double bx = e ? x1 : x0, by = e ? y1 : y0, dir = e ? 1 : -1;
         double ex = ux / len * (L + len + 1) * dir, ey = uy / len * (L + len + 1) * dir;
         rbs_canvas_set_rgb(c, col[0], col[1], col[2]);
-        size_t save = c->np, savecap = c->cap;
-        pseg *keep = c->path;
-        c->path = NULL;
-        c->np = c->cap = 0;
-        int hc = c->has_cur;
+        c->np = 0;
         rbs_canvas_move_to(c, bx - nx / 2, by - ny / 2);
         rbs_canvas_line_to(c, bx + nx / 2, by + ny / 2);
         rbs_canvas_line_to(c, bx + nx / 2 + ex, by + ny / 2 + ey);
@@ -832,58 +979,39 @@ void rbs_canvas_fill_linear(rbs_canvas *c, double x0, double y0, double x1, doub
         rbs_canvas_close_path(c);
         emit_colour(c, 0, 1);
         emit_path(c, 1.0);
-        hcheck(c, HPDF_Page_Fill(c->page), "Fill");
-        free(c->path);
-        c->path = keep;
-        c->np = save;
-        c->cap = savecap;
-        c->has_cur = hc;
+        op(c, R_FILL);
     }
+    free(c->path);
+    c->path = keep;
+    c->np = save;
+    c->cap = savecap;
+    c->has_cur = hc;
     rbs_canvas_set_rgba(c, sr, sg, sb, sa);
     /* image x axis along (x0,y0)->(x1,y1), image y across; image space (0,0)-(1,1), row 0 at t = 1 */
     cairo_matrix_t u;
     cairo_matrix_init(&u, ux, uy, nx, ny, x0 - nx / 2, y0 - ny / 2);
-    draw_unit_image(c, img, &u);
-    hcheck(c, HPDF_Page_GRestore(c->page), "GRestore");
+    draw_unit_image(c, px, NS, 1, 0, 0, 0, &u);
+    op(c, R_GRESTORE);
     rbs_canvas_new_path(c);
 }
 
-/* PDF back end of the raster layers: an RGB plane and an alpha plane of iw x ih pixels each. */
-static int pdf_layer_alloc(rbs_canvas *c, int iw, int ih, unsigned char **rgb, unsigned char **al, const char *oom)
+/* The planes of a raster layer in one block: RGB rw x rh, then alpha iw x ih; NULL (status set) when out
+ * of memory. */
+static unsigned char *layer_alloc(rbs_canvas *c, int rw, int rh, int iw, int ih, const char *oom)
 {
-    size_t npx = (size_t)iw * (size_t)ih;
-    *rgb = malloc(3 * npx);
-    *al = malloc(npx);
-    if (!*rgb || !*al) {
-        free(*rgb);
-        free(*al);
-        *rgb = *al = NULL;
+    unsigned char *px = malloc(3 * (size_t)rw * (size_t)rh + (size_t)iw * (size_t)ih);
+    if (!px)
         fail(c, RBS_ENOMEM, oom);
-        return RBS_ENOMEM;
-    }
-    return RBS_OK;
+    return px;
 }
 
-/* Loads the planes as an image (with the alpha plane as soft mask when with_alpha), frees both planes, and
- * paints the image into the user rectangle (x, y, w, h), image row 0 on top. */
-static void pdf_layer_place(rbs_canvas *c, unsigned char *rgb, unsigned char *al, int iw, int ih, int with_alpha,
-                            const char *what, double x, double y, double w, double h)
+/* the layer's image drawn into the user rectangle (x, y, w, h), image row 0 on top */
+static void layer_place(rbs_canvas *c, unsigned char *px, int rw, int rh, int al, int iw, int ih, double x,
+                        double y, double w, double h)
 {
-    HPDF_Image img = HPDF_LoadRawImageFromMem(c->pdf, rgb, (HPDF_UINT)iw, (HPDF_UINT)ih, HPDF_CS_DEVICE_RGB, 8);
-    if (img && with_alpha) {
-        HPDF_Image m = HPDF_LoadRawImageFromMem(c->pdf, al, (HPDF_UINT)iw, (HPDF_UINT)ih, HPDF_CS_DEVICE_GRAY, 8);
-        if (m)
-            hcheck(c, HPDF_Image_AddSMask(img, m), "AddSMask");
-    }
-    free(rgb);
-    free(al);
-    if (!img || HPDF_GetError(c->pdf) != HPDF_OK) {
-        hcheck(c, HPDF_GetError(c->pdf), what);
-        return;
-    }
     cairo_matrix_t u;
     cairo_matrix_init(&u, w, 0, 0, -h, x, y + h); /* unit square -> user rectangle, image row 0 on top */
-    draw_unit_image(c, img, &u);
+    draw_unit_image(c, px, rw, rh, al, iw, ih, &u);
 }
 
 void rbs_canvas_image(rbs_canvas *c, const unsigned char *data, int iw, int ih, int stride, double x, double y,
@@ -911,9 +1039,10 @@ void rbs_canvas_image(rbs_canvas *c, const unsigned char *data, int iw, int ih, 
     }
     if (c->st != RBS_OK)
         return;
-    unsigned char *rgb, *al;
-    if (pdf_layer_alloc(c, iw, ih, &rgb, &al, "out of memory (image layer)") != RBS_OK)
+    unsigned char *px = layer_alloc(c, iw, ih, iw, ih, "out of memory (image layer)");
+    if (!px)
         return;
+    unsigned char *rgb = px, *al = px + 3 * (size_t)iw * (size_t)ih;
     int opaque = 1;
     for (int j = 0; j < ih; j++) {
         const uint32_t *row = (const uint32_t *)(const void *)(data + (size_t)stride * j);
@@ -929,13 +1058,22 @@ void rbs_canvas_image(rbs_canvas *c, const unsigned char *data, int iw, int ih, 
         }
     }
     (void)smooth; /* PDF viewers choose; libharu 2.3 cannot set /Interpolate */
-    pdf_layer_place(c, rgb, al, iw, ih, !opaque, "image layer", x, y, w, h);
+    layer_place(c, px, iw, ih, !opaque, iw, ih, x, y, w, h);
 }
 
-void rbs_canvas_mask(rbs_canvas *c, const unsigned char *alpha, int iw, int ih, int stride, double x, double y,
-                     double w, double h)
+/* the coverage of pixel (i, j): an 8-bit plane (step 1) or the alpha of cairo ARGB32 pixels (step 4) */
+static unsigned mask_at(const unsigned char *m, int stride, int step, int i, int j)
 {
-    if (iw <= 0 || ih <= 0 || stride < iw || !alpha) {
+    const unsigned char *row = m + (size_t)stride * j;
+    if (step == 4)
+        return ((const uint32_t *)(const void *)row)[i] >> 24;
+    return row[i];
+}
+
+static void do_mask(rbs_canvas *c, const unsigned char *alpha, int step, int iw, int ih, int stride, double x,
+                    double y, double w, double h)
+{
+    if (iw <= 0 || ih <= 0 || stride < step * iw || !alpha) {
         fail(c, RBS_ELIB, "mask layer: bad size or stride");
         return;
     }
@@ -950,7 +1088,8 @@ void rbs_canvas_mask(rbs_canvas *c, const unsigned char *alpha, int iw, int ih, 
         unsigned char *d = cairo_image_surface_get_data(img);
         int ds = cairo_image_surface_get_stride(img);
         for (int j = 0; j < ih; j++)
-            memcpy(d + (size_t)ds * j, alpha + (size_t)stride * j, (size_t)iw);
+            for (int i = 0; i < iw; i++)
+                d[(size_t)ds * j + i] = (unsigned char)mask_at(alpha, stride, step, i, j);
         cairo_surface_mark_dirty(img);
         cairo_pattern_t *pat = cairo_pattern_create_for_surface(img);
         cairo_pattern_set_filter(pat, CAIRO_FILTER_GOOD);
@@ -969,19 +1108,31 @@ void rbs_canvas_mask(rbs_canvas *c, const unsigned char *alpha, int iw, int ih, 
     }
     if (c->st != RBS_OK)
         return;
-    unsigned char *rgb, *al;
-    if (pdf_layer_alloc(c, iw, ih, &rgb, &al, "out of memory (mask layer)") != RBS_OK)
+    /* one colour: a 1 x 1 RGB image, the coverage as its soft mask (mapped onto the same unit square) */
+    unsigned char *px = layer_alloc(c, 1, 1, iw, ih, "out of memory (mask layer)");
+    if (!px)
         return;
     const pstate *s = S(c);
-    unsigned char col[3] = {(unsigned char)lround(s->r * 255), (unsigned char)lround(s->g * 255),
-                            (unsigned char)lround(s->b * 255)};
+    px[0] = (unsigned char)lround(s->r * 255);
+    px[1] = (unsigned char)lround(s->g * 255);
+    px[2] = (unsigned char)lround(s->b * 255);
+    unsigned char *al = px + 3;
     for (int j = 0; j < ih; j++)
-        for (int i = 0; i < iw; i++) {
-            size_t q = (size_t)j * iw + i;
-            memcpy(rgb + 3 * q, col, 3); /* one colour: compresses to almost nothing */
-            al[q] = (unsigned char)lround(alpha[(size_t)stride * j + i] * s->a);
-        }
-    pdf_layer_place(c, rgb, al, iw, ih, 1, "mask layer", x, y, w, h);
+        for (int i = 0; i < iw; i++)
+            al[(size_t)j * iw + i] = (unsigned char)lround(mask_at(alpha, stride, step, i, j) * s->a);
+    layer_place(c, px, 1, 1, 1, iw, ih, x, y, w, h);
+}
+
+void rbs_canvas_mask(rbs_canvas *c, const unsigned char *alpha, int iw, int ih, int stride, double x, double y,
+                     double w, double h)
+{
+    do_mask(c, alpha, 1, iw, ih, stride, x, y, w, h);
+}
+
+void rbs_canvas_mask_argb32(rbs_canvas *c, const unsigned char *data, int iw, int ih, int stride, double x,
+                            double y, double w, double h)
+{
+    do_mask(c, data, 4, iw, ih, stride, x, y, w, h);
 }
 
 /* ------------------------------------------------------------------------------------------------ */
@@ -1077,7 +1228,6 @@ void rbs_canvas_show_layout(rbs_canvas *c, PangoLayout *layout)
     rbs_canvas_new_path(c);
     const char *text = pango_layout_get_text(layout);
     const pstate *s = S(c);
-    HPDF_Page p = c->page;
     int began = 0;
     PangoLayoutIter *it = pango_layout_get_iter(layout);
     do {
@@ -1092,7 +1242,6 @@ void rbs_canvas_show_layout(rbs_canvas *c, PangoLayout *layout)
         pango_layout_iter_get_run_extents(it, NULL, &log);
         double bx = ox + (double)log.x / PANGO_SCALE;
         double by = oy + (double)(pango_layout_iter_get_baseline(it) - run->y_offset) / PANGO_SCALE;
-        double size = font_size_of(item->analysis.font);
         const char *t = text + item->offset;
         int len = item->length;
         /* an ellipsized run keeps the elided text's range but shows one "…" */
@@ -1114,39 +1263,213 @@ void rbs_canvas_show_layout(rbs_canvas *c, PangoLayout *layout)
         }
         if (len == 0)
             continue;
-        double pw = (double)pw_units / PANGO_SCALE;
-        HPDF_Font font;
-        rbs_error e;
-        if (rbs_canvas_fonts_get(c->fonts, face_of(item->analysis.font), &font, &e) != RBS_OK) {
-            fail(c, e.status, e.msg);
-            break;
-        }
         if (!began) {
-            hcheck(c, HPDF_Page_GSave(p), "GSave");
+            op(c, R_GSAVE);
             emit_colour(c, 0, 1);
-            hcheck(c, HPDF_Page_BeginText(p), "BeginText");
+            op(c, R_TEXT_BEGIN);
             began = 1;
         }
-        HPDF_TextWidth tw = HPDF_Font_TextWidth(font, (const HPDF_BYTE *)t, (HPDF_UINT)len);
-        double hw = tw.width * size / 1000.0;
-        long nch = g_utf8_strlen(t, len);
-        double tc = nch > 0 ? (pw - hw) / (double)nch : 0;
         /* text matrix: user matrix at the baseline, y flipped back up so glyphs stand upright */
         cairo_matrix_t tm, fl;
         cairo_matrix_init(&fl, 1, 0, 0, -1, bx, by);
         cairo_matrix_multiply(&tm, &fl, &s->m);
-        hcheck(c, HPDF_Page_SetFontAndSize(p, font, (HPDF_REAL)size), "SetFontAndSize");
-        hcheck(c, HPDF_Page_SetCharSpace(p, (HPDF_REAL)tc), "SetCharSpace");
-        hcheck(c, HPDF_Page_SetTextMatrix(p, (HPDF_REAL)tm.xx, (HPDF_REAL)tm.yx, (HPDF_REAL)tm.xy, (HPDF_REAL)tm.yy,
-                                          (HPDF_REAL)tm.x0, (HPDF_REAL)tm.y0),
-               "SetTextMatrix");
-        char *dup = g_strndup(t, (gsize)len);
-        hcheck(c, HPDF_Page_ShowText(p, dup), "ShowText");
-        g_free(dup);
+        rop *o = op(c, R_TEXT);
+        if (!o || !grow(c, (void **)&c->txt, &c->captxt, c->ntxt, (size_t)len + 1, 1, "out of memory (text)"))
+            break;
+        o->i = face_of(item->analysis.font);
+        o->j = (int)g_utf8_strlen(t, len);
+        double v[8] = {font_size_of(item->analysis.font), (double)pw_units / PANGO_SCALE, tm.xx, tm.yx, tm.xy, tm.yy,
+                       tm.x0, tm.y0};
+        memcpy(o->v, v, sizeof v);
+        o->off = c->ntxt;
+        o->len = (size_t)len;
+        memcpy(c->txt + c->ntxt, t, (size_t)len);
+        c->txt[c->ntxt + (size_t)len] = '\0';
+        c->ntxt += (size_t)len + 1;
     } while (c->st == RBS_OK && pango_layout_iter_next_run(it));
     pango_layout_iter_free(it);
     if (began) {
-        hcheck(c, HPDF_Page_EndText(p), "EndText");
-        hcheck(c, HPDF_Page_GRestore(p), "GRestore");
+        op(c, R_TEXT_END);
+        op(c, R_GRESTORE);
     }
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* replay                                                                                           */
+
+/* The region's clip and the PDF defaults that differ from cairo's. */
+static void replay_open(player *p, double w, double h)
+{
+    HPDF_Page page = p->page;
+    hcheck(p, HPDF_Page_GSave(page), "GSave");
+    hcheck(p, HPDF_Page_Rectangle(page, (HPDF_REAL)p->left, (HPDF_REAL)p->bottom, (HPDF_REAL)w, (HPDF_REAL)h), "clip");
+    hcheck(p, HPDF_Page_Clip(page), "clip");
+    hcheck(p, HPDF_Page_EndPath(page), "clip");
+    hcheck(p, HPDF_Page_Concat(page, (HPDF_REAL)(1.0 / HPDF_UNITS), 0, 0, (HPDF_REAL)(1.0 / HPDF_UNITS),
+                               (HPDF_REAL)p->left, (HPDF_REAL)p->bottom),
+           "Concat");
+    hcheck(p, HPDF_Page_SetLineWidth(page, (HPDF_REAL)(2.0 * HPDF_UNITS)), "SetLineWidth");
+    hcheck(p, HPDF_Page_SetLineCap(page, HPDF_BUTT_END), "SetLineCap");
+    hcheck(p, HPDF_Page_SetLineJoin(page, HPDF_MITER_JOIN), "SetLineJoin");
+    hcheck(p, HPDF_Page_SetRGBStroke(page, 0, 0, 0), "SetRGBStroke");
+    hcheck(p, HPDF_Page_SetRGBFill(page, 0, 0, 0), "SetRGBFill");
+}
+
+/* Balances the save stack (depth saves left open by the drawing, and the region's own). */
+static void replay_close(player *p, int depth)
+{
+    for (int k = 0; k <= depth; k++)
+        HPDF_Page_GRestore(p->page);
+}
+
+static void replay_image(player *p, const rop *o)
+{
+    HPDF_Image img = HPDF_LoadRawImageFromMem(p->pdf, o->px, (HPDF_UINT)o->rw, (HPDF_UINT)o->rh, HPDF_CS_DEVICE_RGB, 8);
+    if (img && o->alpha) {
+        HPDF_Image m = HPDF_LoadRawImageFromMem(p->pdf, o->px + 3 * (size_t)o->rw * (size_t)o->rh, (HPDF_UINT)o->i,
+                                                (HPDF_UINT)o->j, HPDF_CS_DEVICE_GRAY, 8);
+        if (m)
+            hcheck(p, HPDF_Image_AddSMask(img, m), "AddSMask");
+    }
+    if (!img || HPDF_GetError(p->pdf) != HPDF_OK) {
+        hcheck(p, HPDF_GetError(p->pdf), "image layer");
+        return;
+    }
+    HPDF_Page page = p->page;
+    const double *v = o->v;
+    hcheck(p, HPDF_Page_GSave(page), "GSave");
+    hcheck(p, HPDF_Page_Concat(page, (HPDF_REAL)v[0], (HPDF_REAL)v[1], (HPDF_REAL)v[2], (HPDF_REAL)v[3],
+                               (HPDF_REAL)v[4], (HPDF_REAL)v[5]),
+           "Concat");
+    hcheck(p, HPDF_Page_DrawImage(page, img, 0, 0, 1, 1), "DrawImage");
+    hcheck(p, HPDF_Page_GRestore(page), "GRestore");
+}
+
+static void replay_text(player *p, const rop *o, const char *t)
+{
+    HPDF_Font font;
+    rbs_error e;
+    if (rbs_canvas_fonts_get(p->fonts, o->i, &font, &e) != RBS_OK) {
+        pfail(p, e.status, e.msg);
+        return;
+    }
+    HPDF_Page page = p->page;
+    const double *v = o->v;
+    double size = v[0];
+    HPDF_TextWidth tw = HPDF_Font_TextWidth(font, (const HPDF_BYTE *)t, (HPDF_UINT)o->len);
+    double hw = tw.width * size / 1000.0;
+    double tc = o->j > 0 ? (v[1] - hw) / (double)o->j : 0;
+    hcheck(p, HPDF_Page_SetFontAndSize(page, font, (HPDF_REAL)size), "SetFontAndSize");
+    hcheck(p, HPDF_Page_SetCharSpace(page, (HPDF_REAL)tc), "SetCharSpace");
+    hcheck(p, HPDF_Page_SetTextMatrix(page, (HPDF_REAL)v[2], (HPDF_REAL)v[3], (HPDF_REAL)v[4], (HPDF_REAL)v[5],
+                                      (HPDF_REAL)v[6], (HPDF_REAL)v[7]),
+           "SetTextMatrix");
+    hcheck(p, HPDF_Page_ShowText(page, t), "ShowText");
+}
+
+static HPDF_LineCap pdf_cap(int cap)
+{
+    return cap == RBS_CANVAS_CAP_ROUND ? HPDF_ROUND_END : cap == RBS_CANVAS_CAP_SQUARE ? HPDF_PROJECTING_SCUARE_END : HPDF_BUTT_END;
+}
+
+static HPDF_LineJoin pdf_join(int join)
+{
+    return join == RBS_CANVAS_JOIN_ROUND ? HPDF_ROUND_JOIN : join == RBS_CANVAS_JOIN_BEVEL ? HPDF_BEVEL_JOIN : HPDF_MITER_JOIN;
+}
+
+/* Runs ops[0 .. n) against the player's page, stopping at the first failure. */
+static void replay_ops(player *p, const rop *ops, size_t n, const char *txt)
+{
+    HPDF_Page page = p->page;
+    for (size_t k = 0; k < n && p->st == RBS_OK; k++) {
+        const rop *o = &ops[k];
+        const double *v = o->v;
+        switch (o->op) {
+        case R_GSAVE: hcheck(p, HPDF_Page_GSave(page), "GSave"); break;
+        case R_GRESTORE: hcheck(p, HPDF_Page_GRestore(page), "GRestore"); break;
+        case R_PATH:
+            /* the move through libharu (it enters its path state), the rest as libharu would write it */
+            hcheck(p, HPDF_Page_MoveTo(page, (HPDF_REAL)v[0], (HPDF_REAL)v[1]), "MoveTo");
+            if (o->len && p->st == RBS_OK)
+                hcheck(p, HPDF_Stream_Write(((HPDF_PageAttr)page->attr)->stream, (const HPDF_BYTE *)txt + o->off,
+                                            (HPDF_UINT)o->len),
+                       "path");
+            break;
+        case R_FILL: hcheck(p, HPDF_Page_Fill(page), "Fill"); break;
+        case R_STROKE: hcheck(p, HPDF_Page_Stroke(page), "Stroke"); break;
+        case R_CLIP:
+            hcheck(p, HPDF_Page_Clip(page), "Clip");
+            hcheck(p, HPDF_Page_EndPath(page), "EndPath");
+            break;
+        case R_RGB_STROKE:
+            hcheck(p, HPDF_Page_SetRGBStroke(page, (HPDF_REAL)v[0], (HPDF_REAL)v[1], (HPDF_REAL)v[2]), "SetRGBStroke");
+            break;
+        case R_RGB_FILL:
+            hcheck(p, HPDF_Page_SetRGBFill(page, (HPDF_REAL)v[0], (HPDF_REAL)v[1], (HPDF_REAL)v[2]), "SetRGBFill");
+            break;
+        case R_ALPHA: {
+            HPDF_ExtGState g = alpha_state(p, v[0], v[1]);
+            if (g)
+                hcheck(p, HPDF_Page_SetExtGState(page, g), "SetExtGState");
+            break;
+        }
+        case R_CAP: hcheck(p, HPDF_Page_SetLineCap(page, pdf_cap(o->i)), "SetLineCap"); break;
+        case R_JOIN: hcheck(p, HPDF_Page_SetLineJoin(page, pdf_join(o->i)), "SetLineJoin"); break;
+        case R_WIDTH: hcheck(p, HPDF_Page_SetLineWidth(page, (HPDF_REAL)v[0]), "SetLineWidth"); break;
+        case R_DASH: {
+            HPDF_UINT16 d[8];
+            for (int i = 0; i < o->i; i++)
+                d[i] = (HPDF_UINT16)v[i];
+            hcheck(p, HPDF_Page_SetDash(page, d, (HPDF_UINT)o->i, (HPDF_UINT)o->j), "SetDash");
+            break;
+        }
+        case R_CONCAT:
+            hcheck(p, HPDF_Page_Concat(page, (HPDF_REAL)v[0], (HPDF_REAL)v[1], (HPDF_REAL)v[2], (HPDF_REAL)v[3],
+                                       (HPDF_REAL)v[4], (HPDF_REAL)v[5]),
+                   "Concat");
+            break;
+        case R_TEXT_BEGIN: hcheck(p, HPDF_Page_BeginText(page), "BeginText"); break;
+        case R_TEXT_END: hcheck(p, HPDF_Page_EndText(page), "EndText"); break;
+        case R_TEXT: replay_text(p, o, txt + o->off); break;
+        default: replay_image(p, o); break;
+        }
+    }
+}
+
+/* BK_HPDF: what was drawn since the last flush goes to the page (the first flush opens the region); a
+ * failure there becomes the canvas's status. */
+static void flush(rbs_canvas *c)
+{
+    player *p = &c->pl;
+    if (!c->opened) {
+        replay_open(p, c->w, c->h);
+        c->opened = 1;
+    }
+    if (c->st == RBS_OK)
+        replay_ops(p, c->ops, c->nops, c->txt);
+    free_ops(c, 0);
+    c->ntxt = 0;
+    if (p->st == RBS_OK && HPDF_GetError(p->pdf) != HPDF_OK)
+        hcheck(p, HPDF_GetError(p->pdf), "document");
+    if (p->st != RBS_OK)
+        fail(c, p->st, p->msg + strlen("canvas: "));
+}
+
+int rbs_canvas_replay(const rbs_canvas *rec, HPDF_Doc pdf, HPDF_Page page, rbs_canvas_fonts *fonts, double left,
+                      double bottom, rbs_error *err)
+{
+    if (!rec || rec->kind != BK_REC)
+        return rbs_error_set(err, RBS_EINVAL, "canvas: replay of something that is not a recording");
+    int st = check_target(pdf, page, fonts, left, bottom, err);
+    if (st != RBS_OK)
+        return st;
+    if (rec->st != RBS_OK)
+        return rbs_error_set(err, rec->st, "%s", rec->msg);
+    player p = {.pdf = pdf, .page = page, .fonts = fonts, .left = left, .bottom = bottom};
+    replay_open(&p, rec->w, rec->h);
+    replay_ops(&p, rec->ops, rec->nops, rec->txt);
+    replay_close(&p, rec->depth);
+    if (p.st == RBS_OK && HPDF_GetError(pdf) != HPDF_OK)
+        hcheck(&p, HPDF_GetError(pdf), "document");
+    return p.st == RBS_OK ? RBS_OK : rbs_error_set(err, p.st, "%s", p.msg);
 }

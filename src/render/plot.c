@@ -919,7 +919,8 @@ static void scatter_cloud(rbs_axes *ax, const double *ux, const double *uy, size
     int iw = (int)ceil(ax->plot.w * k), ih = (int)ceil(ax->plot.h * k);
     if (iw < 1 || ih < 1 || iw > 30000 || ih > 30000)
         return;
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_A8, iw, ih);
+    /* ARGB32, not A8: the same coverage, on pixman's fast path (rbs_canvas_mask_argb32) */
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, iw, ih);
     cairo_t *cr = cairo_create(s);
     cairo_scale(cr, k, k);
     cairo_translate(cr, -ax->plot.x, -ax->plot.y);
@@ -935,7 +936,7 @@ static void scatter_cloud(rbs_axes *ax, const double *ux, const double *uy, size
     if (cairo_surface_status(s) == CAIRO_STATUS_SUCCESS) {
         rbs_canvas_save(ax->cv);
         rbs_canvas_set_rgb(ax->cv, st->color.r, st->color.g, st->color.b);
-        rbs_canvas_mask(ax->cv, cairo_image_surface_get_data(s), iw, ih, cairo_image_surface_get_stride(s), ax->plot.x,
+        rbs_canvas_mask_argb32(ax->cv, cairo_image_surface_get_data(s), iw, ih, cairo_image_surface_get_stride(s), ax->plot.x,
                         ax->plot.y, iw / k, ih / k);
         rbs_canvas_restore(ax->cv);
     } else

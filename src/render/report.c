@@ -10,8 +10,9 @@
  *     written after the last page, when the count is known (libharu keeps every page's content stream
  *     open until saving).
  *   - Figures: vector graphics. Each figure is laid out at its design size (the 170 mm text width) and
- *     drawn by its family through a libharu canvas (rbs/canvas.h) straight into its place on the page,
- *     with one uniform scale when it is placed smaller (figure and caption would not fit a page): paths,
+ *     drawn by its family into a recording canvas (rbs/canvas.h) — all figures concurrently before the
+ *     layout (OpenMP; libharu is not thread-safe) — which is replayed into its place on the page in
+ *     document order (the same bytes whatever the number of threads), with one uniform scale when it is placed smaller (figure and caption would not fit a page): paths,
  *     real PDF text in the document's embedded DejaVu fonts (shared with the body text through one font
  *     cache), and only heat maps and dense point clouds as image layers under the vector axes. Each
  *     figure gets an outline entry under "Figures".
@@ -32,6 +33,7 @@
 #include "rbs/report.h"
 
 #include <math.h>
+#include <omp.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -114,26 +116,70 @@ static void place_omission(rbs_report_ctx *c, const rbs_template_item *it)
     rbs_pdfdoc_check(d, "a figure omission");
 }
 
+/* The size [pt] figure f is placed at (w x h: smaller than its design size at the text width when figure
+ * and caption would not fit a page), its caption (cap, n bytes) and that caption's estimated height. */
+static void figure_box(const rbs_report_ctx *c, const rbs_figure *f, double *w, double *h, char *cap, size_t n,
+                       double *cap_h)
+{
+    const rbs_pdfdoc *d = &c->doc;
+    *w = RBS_REPORT_TEXT_W;
+    *h = rbs_figure_height(c->r, f, *w);
+    rbs_captions_figure(c->r, f, cap, n);
+    /* estimate caption height: characters per line at 8.5 pt */
+    double cap_lines = ceil((double)strlen(cap) * 4.6 / RBS_REPORT_TEXT_W) + 1;
+    *cap_h = cap_lines * 8.5 * 1.32;
+    double avail = d->bottom - RBS_REPORT_MARGIN_T;
+    if (*h + *cap_h + 8 > avail) {
+        double s = (avail - *cap_h - 8) / *h;
+        *w *= s;
+        *h *= s;
+    }
+}
+
+/* A figure drawn into a recording canvas (rbs/canvas.h) at its placed size w x h, designed at the text
+ * width and scaled uniformly into it: RBS_OK and *out, or the status with the message in err. Reads the
+ * results only, so figures can be recorded on several threads at once. */
+static int record_figure(const rbs_report_ctx *c, const rbs_figure *f, double w, double h, rbs_canvas **out,
+                         rbs_error *err)
+{
+    double W = RBS_REPORT_TEXT_W, H = rbs_figure_height(c->r, f, W);
+    rbs_canvas *cv = NULL;
+    int st = rbs_canvas_new_record(w, h, &cv, err);
+    if (st == RBS_OK) {
+        if (fabs(w - W) > 1e-9 || fabs(h - H) > 1e-9)
+            rbs_canvas_scale(cv, w / W, h / H);
+        st = rbs_figure_draw(cv, 0, 0, W, H, c->r, f, err);
+        if (st == RBS_OK)
+            st = rbs_canvas_status(cv, err);
+    }
+    if (st != RBS_OK) {
+        rbs_canvas_free(cv);
+        cv = NULL;
+    }
+    *out = cv;
+    return st;
+}
+
+/* A figure's recording made ahead of the layout (record_figures), or its failure. */
+typedef struct fig_rec {
+    rbs_canvas *cv; /* NULL: not recorded (failed, or interrupted) */
+    double w, h;    /* the size it was recorded at */
+    int st;
+    rbs_error err;
+} fig_rec;
+
 /* Scale and place figure f at the cursor (a new page when it does not fit), with its outline entry and
- * its numbered caption. */
-static void place_figure(rbs_report_ctx *c, const rbs_figure *f)
+ * its numbered caption; its drawing is the recording fr when made at the size placed (drawn here
+ * otherwise). */
+static void place_figure(rbs_report_ctx *c, const rbs_figure *f, const fig_rec *fr)
 {
     rbs_pdfdoc *d = &c->doc;
     if (d->st)
         return;
-    double w = RBS_REPORT_TEXT_W, h = rbs_figure_height(c->r, f, w);
+    double w, h, cap_h;
     char cap[4096], lead[32];
-    rbs_captions_figure(c->r, f, cap, sizeof cap);
+    figure_box(c, f, &w, &h, cap, sizeof cap, &cap_h);
     snprintf(lead, sizeof lead, "Figure %d.", c->fig_no + 1);
-    /* estimate caption height: characters per line at 8.5 pt */
-    double cap_lines = ceil((double)strlen(cap) * 4.6 / RBS_REPORT_TEXT_W) + 1;
-    double cap_h = cap_lines * 8.5 * 1.32;
-    double avail = d->bottom - RBS_REPORT_MARGIN_T;
-    if (h + cap_h + 8 > avail) {
-        double s = (avail - cap_h - 8) / h;
-        w *= s;
-        h *= s;
-    }
     if (c->t->figures_per_page || !d->page || d->y + h + cap_h + 8 > d->bottom)
         rbs_pdfdoc_new_page(d);
     else if (d->y > RBS_REPORT_MARGIN_T + 1)
@@ -150,21 +196,23 @@ static void place_figure(rbs_report_ctx *c, const rbs_figure *f)
     snprintf(ot, sizeof ot, "Figure %d: %s", c->fig_no, f->title);
     rbs_report_text_outline(c, c->fig_parent, ot, 1, NULL);
     /* the figure is designed at the text width and drawn as vector graphics with one uniform scale into
-     * its placed rectangle (smaller when figure and caption would not fit a page) */
-    double W = RBS_REPORT_TEXT_W, H = rbs_figure_height(c->r, f, W);
+     * its placed rectangle (smaller when figure and caption would not fit a page): its recording replayed
+     * here, in document order */
     double x = RBS_REPORT_MARGIN_L + (RBS_REPORT_TEXT_W - w) / 2;
     rbs_error e2;
     rbs_error_clear(&e2);
-    rbs_canvas *cv = NULL;
-    int st = rbs_canvas_new_hpdf(d->pdf, d->page, d->fonts, x, d->page_h - d->y - h, w, h, &cv, &e2);
-    if (st == RBS_OK) {
-        if (fabs(w - W) > 1e-9 || fabs(h - H) > 1e-9)
-            rbs_canvas_scale(cv, w / W, h / H);
-        st = rbs_figure_draw(cv, 0, 0, W, H, c->r, f, &e2);
-        if (st == RBS_OK)
-            st = rbs_canvas_status(cv, &e2);
-        rbs_canvas_free(cv);
+    rbs_canvas *own = NULL;
+    const rbs_canvas *cv = fr ? fr->cv : NULL;
+    int st = fr && !fr->cv ? fr->st : RBS_OK;
+    if (st != RBS_OK)
+        e2 = fr->err;
+    else if (!cv || fr->w != w || fr->h != h) { /* not recorded ahead (or at another size): now */
+        st = record_figure(c, f, w, h, &own, &e2);
+        cv = own;
     }
+    if (st == RBS_OK)
+        st = rbs_canvas_replay(cv, d->pdf, d->page, d->fonts, x, d->page_h - d->y - h, &e2);
+    rbs_canvas_free(own);
     if (st != RBS_OK) {
         d->st = rbs_error_set(d->err, st, "figure %s: %s", f->id, e2.msg);
         return;
@@ -258,17 +306,42 @@ static int open_document(rbs_report_ctx *c, rbs_error *err)
     return rbs_pdfdoc_check(d, "the document info");
 }
 
+/* Records figures figs[0 .. nf) into fr[] concurrently (OpenMP, rbs_report_extra.threads or the OpenMP
+ * default; dynamic schedule, each figure on one thread with its own canvas and pango objects): the drawing
+ * reads the results only, libharu is not touched. Stops starting figures when the stop flag is set. */
+static void record_figures(const rbs_report_ctx *c, const rbs_figure *figs, size_t nf, fig_rec *fr)
+{
+    int nt = c->x && c->x->threads ? (int)c->x->threads : omp_get_max_threads();
+    if (nt > (int)nf)
+        nt = nf > 0 ? (int)nf : 1;
+    volatile const int *stop = c->x ? c->x->cancel : NULL;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+    for (size_t k = 0; k < nf; k++) {
+        if (stop && *stop)
+            continue; /* lay_out sees the flag too */
+        char cap[4096];
+        double cap_h;
+        figure_box(c, &figs[k], &fr[k].w, &fr[k].h, cap, sizeof cap, &cap_h);
+        rbs_error_clear(&fr[k].err);
+        fr[k].st = record_figure(c, &figs[k], fr[k].w, fr[k].h, &fr[k].cv, &fr[k].err);
+    }
+}
+
 /* The template's items in order: figures placed, sections written. */
 static void lay_out(rbs_report_ctx *c, const rbs_figure *figs, const size_t *first)
 {
     const rbs_template *t = c->t;
+    size_t nf = first[t->n];
+    fig_rec *fr = nf ? calloc(nf, sizeof *fr) : NULL;
+    if (fr)
+        record_figures(c, figs, nf, fr); /* else each figure is drawn when placed */
     for (size_t i = 0; i < t->n && !cancelled(c) && c->doc.st == RBS_OK; i++) {
         const rbs_template_item *it = &t->items[i];
         if (it->type == RBS_TMPL_FIGURE) {
             if (first[i] == first[i + 1])
                 place_omission(c, it);
             for (size_t k = first[i]; k < first[i + 1] && !cancelled(c) && c->doc.st == RBS_OK; k++)
-                place_figure(c, &figs[k]);
+                place_figure(c, &figs[k], fr ? &fr[k] : NULL);
             continue;
         }
         /* sections after a figure start on a new page (the next ensure opens it) */
@@ -282,6 +355,9 @@ static void lay_out(rbs_report_ctx *c, const rbs_figure *figs, const size_t *fir
         rbs_pdfdoc_new_page(&c->doc);
     if (!cancelled(c) && c->doc.st == RBS_OK)
         footers(c);
+    for (size_t k = 0; fr && k < nf; k++)
+        rbs_canvas_free(fr[k].cv);
+    free(fr);
 }
 
 /* A shallow copy of r (the arrays shared, never freed through it) with every event absent and no
