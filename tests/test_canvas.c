@@ -22,7 +22,10 @@
 
 #include <cairo.h>
 #include <hpdf.h>
+#include <hpdf_pages.h>
+#include <hpdf_streams.h>
 #include <math.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -801,6 +804,288 @@ static void test_large_page_and_mask(void **state)
     cairo_surface_destroy(ps);
 }
 
+/* ------------------------------------------------------------------------------------------------ */
+/* recording canvases                                                                               */
+
+/* the PDF bytes of a document whose one page holds the scene at (OFFX, OFFB): drawn directly (rec NULL)
+ * or by replaying rec there; a second page with the scene replayed again when twice */
+static unsigned char *doc_bytes(const rbs_canvas *rec, int twice, size_t *n)
+{
+    HPDF_Doc pdf = pdf_doc();
+    rbs_canvas_fonts *f = NULL;
+    rbs_error e;
+    assert_int_equal(rbs_canvas_fonts_new(pdf, &f, &e), RBS_OK);
+    for (int pg = 0; pg < 1 + twice; pg++) {
+        HPDF_Page page = HPDF_AddPage(pdf);
+        HPDF_Page_SetWidth(page, (HPDF_REAL)PW);
+        HPDF_Page_SetHeight(page, (HPDF_REAL)PH);
+        if (rec) {
+            if (rbs_canvas_replay(rec, pdf, page, f, OFFX, OFFB, &e) != RBS_OK)
+                fail_msg("replay: %s", e.msg);
+            continue;
+        }
+        rbs_canvas *c = NULL;
+        assert_int_equal(rbs_canvas_new_hpdf(pdf, page, f, OFFX, OFFB, W, H, &c, &e), RBS_OK);
+        scene(c);
+        assert_int_equal(rbs_canvas_status(c, &e), RBS_OK);
+        rbs_canvas_free(c);
+    }
+    assert_int_equal(HPDF_SaveToStream(pdf), HPDF_OK);
+    HPDF_UINT32 sz = HPDF_GetStreamSize(pdf);
+    unsigned char *buf = malloc(sz);
+    assert_non_null(buf);
+    assert_int_equal(HPDF_ReadFromStream(pdf, buf, &sz), HPDF_OK);
+    HPDF_Free(pdf);
+    rbs_canvas_fonts_free(f);
+    *n = sz;
+    return buf;
+}
+
+typedef struct rec_job {
+    rbs_canvas *c;
+    int st;
+} rec_job;
+
+static void *record_scene(void *arg)
+{
+    rec_job *j = arg;
+    rbs_error e;
+    j->st = rbs_canvas_new_record(W, H, &j->c, &e);
+    if (j->st == RBS_OK) {
+        scene(j->c);
+        j->st = rbs_canvas_status(j->c, &e);
+    }
+    return NULL;
+}
+
+/* The scene recorded (on other threads, two at once, each with its own pango font map) and replayed gives
+ * exactly the bytes of drawing it straight into the page; a recording can be replayed more than once, and
+ * the replayed page is the scene (the raster comparison of test_pdf_against_cairo holds for the direct
+ * drawing, and the bytes are the same). The document does not depend on which thread recorded. */
+static void test_record_replay_identical(void **state)
+{
+    (void)state;
+    size_t nd = 0, nr = 0, nd2 = 0, nr2 = 0;
+    unsigned char *direct = doc_bytes(NULL, 0, &nd);
+    rec_job j[2] = {{0}, {0}};
+    pthread_t th[2];
+    for (int k = 0; k < 2; k++)
+        assert_int_equal(pthread_create(&th[k], NULL, record_scene, &j[k]), 0);
+    for (int k = 0; k < 2; k++) {
+        assert_int_equal(pthread_join(th[k], NULL), 0);
+        assert_int_equal(j[k].st, RBS_OK);
+    }
+    unsigned char *replayed = doc_bytes(j[0].c, 0, &nr);
+    assert_true(nd > 20000); /* fonts, image layer, text: a real page */
+    assert_int_equal(nr, nd);
+    assert_memory_equal(replayed, direct, nd);
+    unsigned char *other = doc_bytes(j[1].c, 0, &nr);
+    assert_int_equal(nr, nd);
+    assert_memory_equal(other, direct, nd);
+    /* replayed twice (two pages) = drawn twice */
+    unsigned char *d2 = doc_bytes(NULL, 1, &nd2), *r2 = doc_bytes(j[0].c, 1, &nr2);
+    assert_true(nd2 > nd);
+    assert_int_equal(nr2, nd2);
+    assert_memory_equal(r2, d2, nd2);
+    for (int k = 0; k < 2; k++)
+        rbs_canvas_free(j[k].c);
+    free(direct);
+    free(replayed);
+    free(other);
+    free(d2);
+    free(r2);
+}
+
+/* A recording does not depend on where it is replayed: the same recording at two corners of a page gives
+ * two content blocks that differ only in the region's clip rectangle and placing Concat (page coordinates
+ * of the corner), and the shapes land at the corner + scene geometry (pdftoppm). */
+static void test_record_placement(void **state)
+{
+    (void)state;
+    need_tools();
+    rbs_canvas *rec = NULL;
+    rbs_error e;
+    assert_int_equal(rbs_canvas_new_record(120, 80, &rec, &e), RBS_OK);
+    rbs_canvas_set_rgb(rec, 0.85, 0.15, 0.1);
+    rbs_canvas_rectangle(rec, 10.5, 20.25, 30, 15); /* y down from the region's top-left corner */
+    rbs_canvas_fill(rec);
+    assert_int_equal(rbs_canvas_status(rec, &e), RBS_OK);
+    HPDF_Doc pdf = pdf_doc();
+    HPDF_SetCompressionMode(pdf, HPDF_COMP_NONE);
+    HPDF_Page page = HPDF_AddPage(pdf);
+    HPDF_Page_SetWidth(page, 400);
+    HPDF_Page_SetHeight(page, 300);
+    rbs_canvas_fonts *f = NULL;
+    assert_int_equal(rbs_canvas_fonts_new(pdf, &f, &e), RBS_OK);
+    const double L[2] = {23.5, 251.75}, B[2] = {187.25, 41.5};
+    for (int k = 0; k < 2; k++)
+        assert_int_equal(rbs_canvas_replay(rec, pdf, page, f, L[k], B[k], &e), RBS_OK);
+    assert_int_equal(HPDF_SaveToStream(pdf), HPDF_OK);
+    HPDF_UINT32 sz = HPDF_GetStreamSize(pdf);
+    unsigned char *buf = malloc(sz + 1);
+    assert_non_null(buf);
+    assert_int_equal(HPDF_ReadFromStream(pdf, buf, &sz), HPDF_OK);
+    buf[sz] = '\0';
+    HPDF_Free(pdf);
+    rbs_canvas_fonts_free(f);
+    /* the path text (integer units of 1/25 pt in the region, y up: x = 10.5 * 25, y = (80 - 20.25) * 25)
+     * rounded to 263 1494) occurs twice, once per placement */
+    const char *p1 = strstr((const char *)buf, "263 1494 m");
+    assert_non_null(p1);
+    assert_non_null(strstr(p1 + 1, "263 1494 m"));
+    char png[128], cmd[512], pdfp[128];
+    snprintf(pdfp, sizeof pdfp, "%s/place.pdf", tmpdir);
+    write_file(pdfp, buf, sz);
+    free(buf);
+    snprintf(cmd, sizeof cmd, "pdftoppm -r 72 -png -singlefile %s %s/place", pdfp, tmpdir);
+    const char *o = run(cmd);
+    if (*o)
+        fail_msg("pdftoppm printed: %s", o);
+    snprintf(png, sizeof png, "%s/place.png", tmpdir);
+    cairo_surface_t *ps = cairo_image_surface_create_from_png(png);
+    assert_int_equal(cairo_surface_status(ps), CAIRO_STATUS_SUCCESS);
+    cairo_surface_flush(ps);
+    for (int k = 0; k < 2; k++) {
+        /* 72 dpi: 1 px per pt; page y down from the top = 300 - (bottom + 80) + 20.25 .. + 15 */
+        double top = 300 - (B[k] + 80) + 20.25, left = L[k] + 10.5;
+        double r, g, b;
+        rgb_at(ps, (int)(left + 15), (int)(top + 7.5), &r, &g, &b); /* centre: red */
+        if (!(r > 0.75 && g < 0.3 && b < 0.3))
+            fail_msg("placement %d: centre %.2f %.2f %.2f", k, r, g, b);
+        rgb_at(ps, (int)(left - 3), (int)(top + 7.5), &r, &g, &b); /* left of it: white */
+        assert_true(r > 0.95 && g > 0.95 && b > 0.95);
+        rgb_at(ps, (int)(left + 15), (int)(top + 18), &r, &g, &b); /* below: white */
+        assert_true(r > 0.95 && g > 0.95 && b > 0.95);
+    }
+    cairo_surface_destroy(ps);
+    rbs_canvas_free(rec);
+}
+
+/* Errors of a recording: a failure while drawing (invalid markup, restore without save) is kept and
+ * returned by the replay, which then draws nothing; bad sizes and targets are RBS_EINVAL; a canvas that
+ * is not a recording cannot be replayed; an ARGB32 mask with a short stride is an error. */
+static void test_record_errors(void **state)
+{
+    (void)state;
+    rbs_canvas *rec = NULL;
+    rbs_error e;
+    assert_int_equal(rbs_canvas_new_record(-2.385, 10, &rec, &e), RBS_EINVAL);
+    assert_null(rec);
+    assert_int_equal(rbs_canvas_new_record(10, INFINITY, &rec, &e), RBS_EINVAL);
+    assert_int_equal(rbs_canvas_new_record(1400, 10, &rec, &e), RBS_EINVAL); /* beyond 1310 pt */
+    assert_non_null(strstr(e.msg, "too large"));
+    HPDF_Doc pdf = pdf_doc();
+    HPDF_Page page = HPDF_AddPage(pdf);
+    rbs_canvas_fonts *f = NULL;
+    assert_int_equal(rbs_canvas_fonts_new(pdf, &f, &e), RBS_OK);
+    assert_int_equal(rbs_canvas_new_record(100, 60, &rec, &e), RBS_OK);
+    rbs_canvas_set_rgb(rec, 0.2, 0.3, 0.4);
+    rbs_canvas_rectangle(rec, 1, 2, 3, 4);
+    rbs_canvas_fill(rec);
+    assert_int_equal(rbs_canvas_replay(rec, NULL, page, f, 0, 0, &e), RBS_EINVAL);
+    assert_int_equal(rbs_canvas_replay(rec, pdf, page, f, NAN, 0, &e), RBS_EINVAL);
+    PangoLayout *l = rbs_canvas_layout(rec, "DejaVu Sans", 9, "ω<sup>broken");
+    g_object_unref(l);
+    rbs_canvas_restore(rec); /* a second error: the first one stays */
+    assert_int_equal(rbs_canvas_status(rec, &e), RBS_ELIB);
+    assert_non_null(strstr(e.msg, "invalid markup"));
+    HPDF_Page_SetRGBFill(page, 0.5, 0.5, 0.5); /* something on the page before */
+    HPDF_UINT32 before = HPDF_Stream_Size(((HPDF_PageAttr)page->attr)->stream);
+    assert_int_equal(rbs_canvas_replay(rec, pdf, page, f, 10, 10, &e), RBS_ELIB);
+    assert_non_null(strstr(e.msg, "invalid markup"));
+    assert_int_equal(HPDF_Stream_Size(((HPDF_PageAttr)page->attr)->stream), before); /* nothing drawn */
+    rbs_canvas_free(rec);
+    /* only recordings replay */
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 8, 8);
+    cairo_t *cr = cairo_create(s);
+    rbs_canvas *cc = NULL;
+    assert_int_equal(rbs_canvas_new_cairo(cr, &cc, &e), RBS_OK);
+    assert_int_equal(rbs_canvas_replay(cc, pdf, page, f, 0, 0, &e), RBS_EINVAL);
+    assert_int_equal(rbs_canvas_replay(NULL, pdf, page, f, 0, 0, &e), RBS_EINVAL);
+    uint32_t px[4] = {0};
+    rbs_canvas_mask_argb32(cc, (const unsigned char *)px, 2, 2, 4, 0, 0, 1, 1); /* stride < 4 * width */
+    assert_int_equal(rbs_canvas_status(cc, &e), RBS_ELIB);
+    rbs_canvas_free(cc);
+    cairo_destroy(cr);
+    cairo_surface_destroy(s);
+    rbs_canvas_fonts_free(f);
+    HPDF_Free(pdf);
+}
+
+/* The alpha channel of ARGB32 pixels as a mask paints like the same coverage as an 8-bit plane: on cairo
+ * the two give identical pixels, in the PDF identical bytes. */
+static void test_mask_argb32(void **state)
+{
+    (void)state;
+    enum { MW = 7, MH = 5 };
+    unsigned char a8[MH][8];
+    uint32_t argb[MH][MW];
+    for (int j = 0; j < MH; j++)
+        for (int i = 0; i < MW; i++) {
+            unsigned v = (unsigned)((37 * i + 91 * j + 13) % 256);
+            a8[j][i] = (unsigned char)v;
+            argb[j][i] = v << 24 | (v / 3) << 16 | (v / 5) << 8 | (v / 7); /* premultiplied black-ish */
+        }
+    cairo_surface_t *sa = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 60, 40);
+    cairo_surface_t *sb = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 60, 40);
+    cairo_t *ca = cairo_create(sa), *cb = cairo_create(sb);
+    rbs_canvas *a = NULL, *b = NULL;
+    rbs_error e;
+    assert_int_equal(rbs_canvas_new_cairo(ca, &a, &e), RBS_OK);
+    assert_int_equal(rbs_canvas_new_cairo(cb, &b, &e), RBS_OK);
+    rbs_canvas_set_rgba(a, 0.1, 0.6, 0.3, 0.8);
+    rbs_canvas_set_rgba(b, 0.1, 0.6, 0.3, 0.8);
+    rbs_canvas_mask(a, &a8[0][0], MW, MH, 8, 3.5, 2.25, 50, 30);
+    rbs_canvas_mask_argb32(b, (const unsigned char *)argb, MW, MH, MW * 4, 3.5, 2.25, 50, 30);
+    assert_int_equal(rbs_canvas_status(a, &e), RBS_OK);
+    assert_int_equal(rbs_canvas_status(b, &e), RBS_OK);
+    rbs_canvas_free(a);
+    rbs_canvas_free(b);
+    cairo_surface_flush(sa);
+    cairo_surface_flush(sb);
+    size_t nb = (size_t)cairo_image_surface_get_stride(sa) * 40;
+    assert_memory_equal(cairo_image_surface_get_data(sa), cairo_image_surface_get_data(sb), nb);
+    size_t ink = 0;
+    for (size_t i = 0; i < nb; i++)
+        ink += cairo_image_surface_get_data(sa)[i] != 0;
+    assert_true(ink > 1000);
+    cairo_destroy(ca);
+    cairo_destroy(cb);
+    cairo_surface_destroy(sa);
+    cairo_surface_destroy(sb);
+    /* PDF: record both ways */
+    rbs_canvas *ra = NULL, *rb = NULL;
+    assert_int_equal(rbs_canvas_new_record(60, 40, &ra, &e), RBS_OK);
+    assert_int_equal(rbs_canvas_new_record(60, 40, &rb, &e), RBS_OK);
+    rbs_canvas_set_rgba(ra, 0.1, 0.6, 0.3, 0.8);
+    rbs_canvas_set_rgba(rb, 0.1, 0.6, 0.3, 0.8);
+    rbs_canvas_mask(ra, &a8[0][0], MW, MH, 8, 3.5, 2.25, 50, 30);
+    rbs_canvas_mask_argb32(rb, (const unsigned char *)argb, MW, MH, MW * 4, 3.5, 2.25, 50, 30);
+    unsigned char *bytes[2];
+    size_t n[2];
+    for (int k = 0; k < 2; k++) {
+        HPDF_Doc pdf = pdf_doc();
+        HPDF_Page page = HPDF_AddPage(pdf);
+        rbs_canvas_fonts *f = NULL;
+        assert_int_equal(rbs_canvas_fonts_new(pdf, &f, &e), RBS_OK);
+        assert_int_equal(rbs_canvas_replay(k ? rb : ra, pdf, page, f, 20, 30, &e), RBS_OK);
+        assert_int_equal(HPDF_SaveToStream(pdf), HPDF_OK);
+        HPDF_UINT32 sz = HPDF_GetStreamSize(pdf);
+        bytes[k] = malloc(sz);
+        assert_non_null(bytes[k]);
+        assert_int_equal(HPDF_ReadFromStream(pdf, bytes[k], &sz), HPDF_OK);
+        n[k] = sz;
+        HPDF_Free(pdf);
+        rbs_canvas_fonts_free(f);
+    }
+    assert_int_equal(n[0], n[1]);
+    assert_memory_equal(bytes[0], bytes[1], n[0]);
+    free(bytes[0]);
+    free(bytes[1]);
+    rbs_canvas_free(ra);
+    rbs_canvas_free(rb);
+}
+
 /* Under AddressSanitizer: fontconfig (behind pango's default font map) keeps process-wide caches that
  * are never freed; they are not leaks of rbsreport (as in test_plot.c). */
 const char *__lsan_default_suppressions(void);
@@ -812,4 +1097,6 @@ const char *__lsan_default_suppressions(void)
 TEST_MAIN_SETUP(setup, teardown, cmocka_unit_test(test_cairo_identical), cmocka_unit_test(test_same_metrics),
                 cmocka_unit_test(test_errors), cmocka_unit_test(test_tounicode_bug_is_real),
                 cmocka_unit_test(test_pdf_tools), cmocka_unit_test(test_pdf_against_cairo),
-                cmocka_unit_test(test_large_page_and_mask))
+                cmocka_unit_test(test_large_page_and_mask), cmocka_unit_test(test_record_replay_identical),
+                cmocka_unit_test(test_record_placement), cmocka_unit_test(test_record_errors),
+                cmocka_unit_test(test_mask_argb32))

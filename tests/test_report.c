@@ -241,7 +241,7 @@ static void test_report_regressions(void **state)
     rbs_error err;
     assert_int_equal(rbs_compare_results(cur, base, 10.0, &cmp, &err), RBS_OK);
     assert_true(cmp.n_regressions >= 2);
-    rbs_report_extra x = {&cmp, "out/baseline/pump-default", NULL};
+    rbs_report_extra x = {&cmp, "out/baseline/pump-default", NULL, 0};
     unsigned char *p = NULL;
     size_t n = 0;
     rbs_report_info info;
@@ -297,7 +297,7 @@ static void test_report_cancel(void **state)
     rbs_error_clear(&err);
     assert_int_equal(rbs_template_load(&t, "design-review", &err), RBS_OK);
     int stop = 2;
-    rbs_report_extra x = {NULL, NULL, &stop};
+    rbs_report_extra x = {NULL, NULL, &stop, 0};
     unsigned char *p = (unsigned char *)&stop;
     size_t n = 7;
     assert_int_equal(rbs_report_build(r, &t, &x, &p, &n, NULL, &err), RBS_EINTR);

@@ -1445,8 +1445,7 @@ static void flush(rbs_canvas *c)
         replay_open(p, c->w, c->h);
         c->opened = 1;
     }
-    if (c->st == RBS_OK)
-        replay_ops(p, c->ops, c->nops, c->txt);
+    replay_ops(p, c->ops, c->nops, c->txt); /* after a drawing error: what came before it (as cairo) */
     free_ops(c, 0);
     c->ntxt = 0;
     if (p->st == RBS_OK && HPDF_GetError(p->pdf) != HPDF_OK)
