@@ -807,6 +807,40 @@ static void test_large_page_and_mask(void **state)
 /* ------------------------------------------------------------------------------------------------ */
 /* recording canvases                                                                               */
 
+/* Saves pdf into memory and frees it with its font cache f: the bytes (NUL-terminated; caller frees), *n
+ * their count. */
+static unsigned char *saved(HPDF_Doc pdf, rbs_canvas_fonts *f, size_t *n)
+{
+    assert_int_equal(HPDF_SaveToStream(pdf), HPDF_OK);
+    HPDF_UINT32 sz = HPDF_GetStreamSize(pdf), got = sz;
+    unsigned char *buf = malloc((size_t)sz + 1);
+    assert_non_null(buf);
+    assert_int_equal(HPDF_ReadFromStream(pdf, buf, &got), HPDF_OK);
+    assert_int_equal(got, sz);
+    buf[sz] = '\0';
+    HPDF_Free(pdf);
+    rbs_canvas_fonts_free(f);
+    *n = sz;
+    return buf;
+}
+
+/* pdftoppm's raster of the PDF bytes (first page, dpi), kept under tmpdir as name.pdf / name.png */
+static cairo_surface_t *raster_of(const unsigned char *b, size_t n, const char *name, int dpi)
+{
+    char pdfp[128], png[128], cmd[512];
+    snprintf(pdfp, sizeof pdfp, "%s/%s.pdf", tmpdir, name);
+    write_file(pdfp, b, n);
+    snprintf(cmd, sizeof cmd, "pdftoppm -r %d -png -singlefile %s %s/%s", dpi, pdfp, tmpdir, name);
+    const char *o = run(cmd);
+    if (*o)
+        fail_msg("pdftoppm printed: %s", o);
+    snprintf(png, sizeof png, "%s/%s.png", tmpdir, name);
+    cairo_surface_t *ps = cairo_image_surface_create_from_png(png);
+    assert_int_equal(cairo_surface_status(ps), CAIRO_STATUS_SUCCESS);
+    cairo_surface_flush(ps);
+    return ps;
+}
+
 /* the PDF bytes of a document whose one page holds the scene at (OFFX, OFFB): drawn directly (rec NULL)
  * or by replaying rec there; a second page with the scene replayed again when twice */
 static unsigned char *doc_bytes(const rbs_canvas *rec, int twice, size_t *n)
@@ -830,15 +864,7 @@ static unsigned char *doc_bytes(const rbs_canvas *rec, int twice, size_t *n)
         assert_int_equal(rbs_canvas_status(c, &e), RBS_OK);
         rbs_canvas_free(c);
     }
-    assert_int_equal(HPDF_SaveToStream(pdf), HPDF_OK);
-    HPDF_UINT32 sz = HPDF_GetStreamSize(pdf);
-    unsigned char *buf = malloc(sz);
-    assert_non_null(buf);
-    assert_int_equal(HPDF_ReadFromStream(pdf, buf, &sz), HPDF_OK);
-    HPDF_Free(pdf);
-    rbs_canvas_fonts_free(f);
-    *n = sz;
-    return buf;
+    return saved(pdf, f, n);
 }
 
 typedef struct rec_job {
@@ -920,31 +946,15 @@ static void test_record_placement(void **state)
     const double L[2] = {23.5, 251.75}, B[2] = {187.25, 41.5};
     for (int k = 0; k < 2; k++)
         assert_int_equal(rbs_canvas_replay(rec, pdf, page, f, L[k], B[k], &e), RBS_OK);
-    assert_int_equal(HPDF_SaveToStream(pdf), HPDF_OK);
-    HPDF_UINT32 sz = HPDF_GetStreamSize(pdf);
-    unsigned char *buf = malloc(sz + 1);
-    assert_non_null(buf);
-    assert_int_equal(HPDF_ReadFromStream(pdf, buf, &sz), HPDF_OK);
-    buf[sz] = '\0';
-    HPDF_Free(pdf);
-    rbs_canvas_fonts_free(f);
+    size_t sz = 0;
+    unsigned char *buf = saved(pdf, f, &sz);
     /* the path text (integer units of 1/25 pt in the region, y up: x = 10.5 * 25, y = (80 - 20.25) * 25)
      * rounded to 263 1494) occurs twice, once per placement */
     const char *p1 = strstr((const char *)buf, "263 1494 m");
     assert_non_null(p1);
     assert_non_null(strstr(p1 + 1, "263 1494 m"));
-    char png[128], cmd[512], pdfp[128];
-    snprintf(pdfp, sizeof pdfp, "%s/place.pdf", tmpdir);
-    write_file(pdfp, buf, sz);
+    cairo_surface_t *ps = raster_of(buf, sz, "place", 72);
     free(buf);
-    snprintf(cmd, sizeof cmd, "pdftoppm -r 72 -png -singlefile %s %s/place", pdfp, tmpdir);
-    const char *o = run(cmd);
-    if (*o)
-        fail_msg("pdftoppm printed: %s", o);
-    snprintf(png, sizeof png, "%s/place.png", tmpdir);
-    cairo_surface_t *ps = cairo_image_surface_create_from_png(png);
-    assert_int_equal(cairo_surface_status(ps), CAIRO_STATUS_SUCCESS);
-    cairo_surface_flush(ps);
     for (int k = 0; k < 2; k++) {
         /* 72 dpi: 1 px per pt; page y down from the top = 300 - (bottom + 80) + 20.25 .. + 15 */
         double top = 300 - (B[k] + 80) + 20.25, left = L[k] + 10.5;
@@ -1029,18 +1039,22 @@ static void test_mask_argb32(void **state)
     cairo_surface_t *sa = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 60, 40);
     cairo_surface_t *sb = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 60, 40);
     cairo_t *ca = cairo_create(sa), *cb = cairo_create(sb);
-    rbs_canvas *a = NULL, *b = NULL;
+    rbs_canvas *cv[4] = {NULL, NULL, NULL, NULL}; /* cairo 8-bit, cairo ARGB32, recorded 8-bit, ARGB32 */
     rbs_error e;
-    assert_int_equal(rbs_canvas_new_cairo(ca, &a, &e), RBS_OK);
-    assert_int_equal(rbs_canvas_new_cairo(cb, &b, &e), RBS_OK);
-    rbs_canvas_set_rgba(a, 0.1, 0.6, 0.3, 0.8);
-    rbs_canvas_set_rgba(b, 0.1, 0.6, 0.3, 0.8);
-    rbs_canvas_mask(a, &a8[0][0], MW, MH, 8, 3.5, 2.25, 50, 30);
-    rbs_canvas_mask_argb32(b, (const unsigned char *)argb, MW, MH, MW * 4, 3.5, 2.25, 50, 30);
-    assert_int_equal(rbs_canvas_status(a, &e), RBS_OK);
-    assert_int_equal(rbs_canvas_status(b, &e), RBS_OK);
-    rbs_canvas_free(a);
-    rbs_canvas_free(b);
+    assert_int_equal(rbs_canvas_new_cairo(ca, &cv[0], &e), RBS_OK);
+    assert_int_equal(rbs_canvas_new_cairo(cb, &cv[1], &e), RBS_OK);
+    assert_int_equal(rbs_canvas_new_record(60, 40, &cv[2], &e), RBS_OK);
+    assert_int_equal(rbs_canvas_new_record(60, 40, &cv[3], &e), RBS_OK);
+    for (int k = 0; k < 4; k++) {
+        rbs_canvas_set_rgba(cv[k], 0.1, 0.6, 0.3, 0.8);
+        if (k % 2)
+            rbs_canvas_mask_argb32(cv[k], (const unsigned char *)argb, MW, MH, MW * 4, 3.5, 2.25, 50, 30);
+        else
+            rbs_canvas_mask(cv[k], &a8[0][0], MW, MH, 8, 3.5, 2.25, 50, 30);
+        assert_int_equal(rbs_canvas_status(cv[k], &e), RBS_OK);
+    }
+    rbs_canvas_free(cv[0]);
+    rbs_canvas_free(cv[1]);
     cairo_surface_flush(sa);
     cairo_surface_flush(sb);
     size_t nb = (size_t)cairo_image_surface_get_stride(sa) * 40;
@@ -1053,14 +1067,7 @@ static void test_mask_argb32(void **state)
     cairo_destroy(cb);
     cairo_surface_destroy(sa);
     cairo_surface_destroy(sb);
-    /* PDF: record both ways */
-    rbs_canvas *ra = NULL, *rb = NULL;
-    assert_int_equal(rbs_canvas_new_record(60, 40, &ra, &e), RBS_OK);
-    assert_int_equal(rbs_canvas_new_record(60, 40, &rb, &e), RBS_OK);
-    rbs_canvas_set_rgba(ra, 0.1, 0.6, 0.3, 0.8);
-    rbs_canvas_set_rgba(rb, 0.1, 0.6, 0.3, 0.8);
-    rbs_canvas_mask(ra, &a8[0][0], MW, MH, 8, 3.5, 2.25, 50, 30);
-    rbs_canvas_mask_argb32(rb, (const unsigned char *)argb, MW, MH, MW * 4, 3.5, 2.25, 50, 30);
+    /* PDF: the two recordings replayed */
     unsigned char *bytes[2];
     size_t n[2];
     for (int k = 0; k < 2; k++) {
@@ -1068,22 +1075,15 @@ static void test_mask_argb32(void **state)
         HPDF_Page page = HPDF_AddPage(pdf);
         rbs_canvas_fonts *f = NULL;
         assert_int_equal(rbs_canvas_fonts_new(pdf, &f, &e), RBS_OK);
-        assert_int_equal(rbs_canvas_replay(k ? rb : ra, pdf, page, f, 20, 30, &e), RBS_OK);
-        assert_int_equal(HPDF_SaveToStream(pdf), HPDF_OK);
-        HPDF_UINT32 sz = HPDF_GetStreamSize(pdf);
-        bytes[k] = malloc(sz);
-        assert_non_null(bytes[k]);
-        assert_int_equal(HPDF_ReadFromStream(pdf, bytes[k], &sz), HPDF_OK);
-        n[k] = sz;
-        HPDF_Free(pdf);
-        rbs_canvas_fonts_free(f);
+        assert_int_equal(rbs_canvas_replay(cv[2 + k], pdf, page, f, 20, 30, &e), RBS_OK);
+        bytes[k] = saved(pdf, f, &n[k]);
     }
     assert_int_equal(n[0], n[1]);
     assert_memory_equal(bytes[0], bytes[1], n[0]);
     free(bytes[0]);
     free(bytes[1]);
-    rbs_canvas_free(ra);
-    rbs_canvas_free(rb);
+    rbs_canvas_free(cv[2]);
+    rbs_canvas_free(cv[3]);
 }
 
 /* Under AddressSanitizer: fontconfig (behind pango's default font map) keeps process-wide caches that
