@@ -1086,6 +1086,50 @@ static void test_mask_argb32(void **state)
     rbs_canvas_free(cv[3]);
 }
 
+/* Deflating the streams ahead of saving (on 1 and 2 threads) leaves the saved bytes as libharu's own
+ * deflating makes them: a page with the scene (content stream, image layer with soft mask, gradient
+ * strip) and a second page; the streams were really taken over (their filter is no longer libharu's);
+ * a NULL document is an error. */
+static void test_precompress_same_bytes(void **state)
+{
+    (void)state;
+    unsigned char *b[3];
+    size_t n[3];
+    for (int k = 0; k < 3; k++) {
+        HPDF_Doc pdf = pdf_doc();
+        rbs_canvas_fonts *f = NULL;
+        rbs_error e;
+        assert_int_equal(rbs_canvas_fonts_new(pdf, &f, &e), RBS_OK);
+        HPDF_Page pages[2];
+        for (int pg = 0; pg < 2; pg++) {
+            pages[pg] = HPDF_AddPage(pdf);
+            rbs_canvas *c = NULL;
+            assert_int_equal(rbs_canvas_new_hpdf(pdf, pages[pg], f, OFFX, OFFB + 7.25 * pg, W, H, &c, &e), RBS_OK);
+            scene(c);
+            assert_int_equal(rbs_canvas_status(c, &e), RBS_OK);
+            rbs_canvas_free(c);
+        }
+        if (k > 0) {
+            assert_int_equal(rbs_canvas_precompress(pdf, pages, 2, (unsigned)k, &e), RBS_OK);
+            HPDF_Dict cs = ((HPDF_PageAttr)pages[0]->attr)->contents;
+            assert_int_equal(cs->filter, HPDF_STREAM_FILTER_NONE);
+            assert_non_null(cs->write_fn);
+            /* a second call finds nothing left to do */
+            assert_int_equal(rbs_canvas_precompress(pdf, pages, 2, 1, &e), RBS_OK);
+        }
+        b[k] = saved(pdf, f, &n[k]);
+    }
+    assert_true(n[0] > 20000);
+    for (int k = 1; k < 3; k++) {
+        assert_int_equal(n[k], n[0]);
+        assert_memory_equal(b[k], b[0], n[0]);
+    }
+    for (int k = 0; k < 3; k++)
+        free(b[k]);
+    rbs_error e;
+    assert_int_equal(rbs_canvas_precompress(NULL, NULL, 0, 1, &e), RBS_EINVAL);
+}
+
 /* Under AddressSanitizer: fontconfig (behind pango's default font map) keeps process-wide caches that
  * are never freed; they are not leaks of rbsreport (as in test_plot.c). */
 const char *__lsan_default_suppressions(void);
@@ -1099,4 +1143,4 @@ TEST_MAIN_SETUP(setup, teardown, cmocka_unit_test(test_cairo_identical), cmocka_
                 cmocka_unit_test(test_pdf_tools), cmocka_unit_test(test_pdf_against_cairo),
                 cmocka_unit_test(test_large_page_and_mask), cmocka_unit_test(test_record_replay_identical),
                 cmocka_unit_test(test_record_placement), cmocka_unit_test(test_record_errors),
-                cmocka_unit_test(test_mask_argb32))
+                cmocka_unit_test(test_mask_argb32), cmocka_unit_test(test_precompress_same_bytes))

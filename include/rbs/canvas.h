@@ -100,6 +100,13 @@ int rbs_canvas_new_record(double w, double h, rbs_canvas **out, rbs_error *err);
 int rbs_canvas_replay(const rbs_canvas *rec, HPDF_Doc pdf, HPDF_Page page, rbs_canvas_fonts *fonts, double left,
                       double bottom, rbs_error *err);
 
+/* Deflates, on `threads` OpenMP threads (0: the OpenMP default), the content streams of pages[0 .. n) of
+ * pdf and the images (with their soft masks) they draw — what libharu (HPDF_COMP_ALL) would deflate one
+ * after the other when saving. Call it when nothing more is drawn on those pages, just before saving. The
+ * saved document has the same bytes as without it (zlib's default parameters, as libharu; zlib's output
+ * does not depend on how its input is fed). Returns RBS_OK, RBS_ENOMEM or RBS_ELIB. */
+int rbs_canvas_precompress(HPDF_Doc pdf, const HPDF_Page *pages, size_t n, unsigned threads, rbs_error *err);
+
 /* Ends the drawing (libharu: balances the save stack) and frees the canvas. Accepts NULL. */
 void rbs_canvas_free(rbs_canvas *c);
 

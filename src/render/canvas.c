@@ -44,9 +44,11 @@
 #include <hpdf_streams.h>
 #include <hpdf_utils.h>
 #include <math.h>
+#include <omp.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
+#include <zlib.h>
 
 enum { BK_CAIRO = 0, BK_HPDF = 1, BK_REC = 2 };
 enum { OP_MOVE, OP_LINE, OP_CURVE, OP_CLOSE };
@@ -196,15 +198,13 @@ int rbs_canvas_status(rbs_canvas *c, rbs_error *err)
 
 int rbs_canvas_fonts_new(HPDF_Doc pdf, rbs_canvas_fonts **out, rbs_error *err)
 {
-    *out = NULL;
-    if (!pdf)
-        return rbs_error_set(err, RBS_EINVAL, "canvas fonts: NULL document");
-    rbs_canvas_fonts *f = calloc(1, sizeof *f);
-    if (!f)
-        return rbs_error_set(err, RBS_ENOMEM, "canvas fonts: out of memory");
-    f->pdf = pdf;
-    *out = f;
-    return RBS_OK;
+    *out = pdf ? calloc(1, sizeof **out) : NULL;
+    if (*out) {
+        (*out)->pdf = pdf;
+        return RBS_OK;
+    }
+    return pdf ? rbs_error_set(err, RBS_ENOMEM, "canvas fonts: out of memory")
+               : rbs_error_set(err, RBS_EINVAL, "canvas fonts: NULL document");
 }
 
 void rbs_canvas_fonts_free(rbs_canvas_fonts *f)
@@ -782,15 +782,21 @@ static void emit_colour(rbs_canvas *c, int stroke, int fill)
     op_real(c, R_ALPHA, 2, al);
 }
 
+/* cairo back-end of stroke (stroke = 1) and fill (0), with or without preserving the path: 1 when done */
+static int cairo_paint_path(rbs_canvas *c, int stroke, int preserve)
+{
+    static void (*const paint[2][2])(cairo_t *) = {{cairo_fill, cairo_fill_preserve},
+                                                   {cairo_stroke, cairo_stroke_preserve}};
+    if (c->kind != BK_CAIRO)
+        return 0;
+    paint[stroke][preserve](c->cr);
+    return 1;
+}
+
 static void do_stroke(rbs_canvas *c, int preserve)
 {
-    if (c->kind == BK_CAIRO) {
-        if (preserve)
-            cairo_stroke_preserve(c->cr);
-        else
-            cairo_stroke(c->cr);
+    if (cairo_paint_path(c, 1, preserve))
         return;
-    }
     if (c->np > 0 && c->st == RBS_OK && S(c)->lw > 0) { /* PDF's width 0 is a hairline, cairo's nothing */
         const pstate *s = S(c);
         double k = mscale(&s->m);
@@ -838,13 +844,8 @@ void rbs_canvas_stroke_preserve(rbs_canvas *c) { do_stroke(c, 1); }
 
 static void do_fill(rbs_canvas *c, int preserve)
 {
-    if (c->kind == BK_CAIRO) {
-        if (preserve)
-            cairo_fill_preserve(c->cr);
-        else
-            cairo_fill(c->cr);
+    if (cairo_paint_path(c, 0, preserve))
         return;
-    }
     if (c->np > 0 && c->st == RBS_OK) {
         op(c, R_GSAVE);
         emit_colour(c, 0, 1);
@@ -1471,4 +1472,129 @@ int rbs_canvas_replay(const rbs_canvas *rec, HPDF_Doc pdf, HPDF_Page page, rbs_c
     if (p.st == RBS_OK && HPDF_GetError(pdf) != HPDF_OK)
         hcheck(&p, HPDF_GetError(pdf), "document");
     return p.st == RBS_OK ? RBS_OK : rbs_error_set(err, p.st, "%s", p.msg);
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* stream compression ahead of saving                                                               */
+
+/* What libharu writes for a Flate stream's filter (the last element of its dictionary): a stream whose
+ * bytes were deflated here is written with filter NONE (as it is) and this element added. */
+static HPDF_STATUS write_flate_filter(HPDF_Dict d, HPDF_Stream s)
+{
+    (void)d;
+    return HPDF_Stream_WriteStr(s, "/Filter [ /FlateDecode ]\012");
+}
+
+/* d when it is a stream libharu would deflate when saving (and not taken yet), else NULL */
+static HPDF_Dict flate_stream(HPDF_Dict d)
+{
+    return d && d->stream && d->filter == HPDF_STREAM_FILTER_FLATE_DECODE && !d->write_fn &&
+                   d->stream->type == HPDF_STREAM_MEMORY
+               ? d
+               : NULL;
+}
+
+typedef struct zjob {
+    HPDF_Dict d;
+    unsigned char *in, *out;
+    uLong nin;
+    uLongf nout;
+    int zst;
+} zjob;
+
+/* the streams to compress: each page's content stream and its image XObjects with their soft masks */
+static size_t collect(const HPDF_Page *pages, size_t n, zjob *z, size_t cap)
+{
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++) {
+        HPDF_PageAttr a = (HPDF_PageAttr)pages[i]->attr;
+        HPDF_Dict c = flate_stream(a->contents);
+        if (c && m < cap)
+            z[m++].d = c;
+        for (HPDF_UINT k = 0; a->xobjects && k < a->xobjects->list->count; k++) {
+            HPDF_DictElement el = (HPDF_DictElement)HPDF_List_ItemAt(a->xobjects->list, k);
+            HPDF_Dict img = el ? flate_stream((HPDF_Dict)el->value) : NULL;
+            if (!img)
+                continue;
+            HPDF_Dict sm = flate_stream(HPDF_Dict_GetItem(img, "SMask", HPDF_OCLASS_DICT));
+            for (int t = 0; t < 2; t++) {
+                HPDF_Dict x = t ? sm : img;
+                int seen = 0;
+                for (size_t q = 0; x && q < m && !seen; q++)
+                    seen = z[q].d == x;
+                if (x && !seen && m < cap)
+                    z[m++].d = x;
+            }
+        }
+    }
+    return m;
+}
+
+static size_t count_streams(const HPDF_Page *pages, size_t n)
+{
+    size_t m = 0;
+    for (size_t i = 0; i < n; i++) {
+        HPDF_PageAttr a = (HPDF_PageAttr)pages[i]->attr;
+        m += 1 + 2 * (a->xobjects ? a->xobjects->list->count : 0);
+    }
+    return m;
+}
+
+int rbs_canvas_precompress(HPDF_Doc pdf, const HPDF_Page *pages, size_t n, unsigned threads, rbs_error *err)
+{
+    if (!pdf || (n && !pages))
+        return rbs_error_set(err, RBS_EINVAL, "canvas: NULL document or pages");
+    size_t cap = count_streams(pages, n);
+    zjob *z = cap ? calloc(cap, sizeof *z) : NULL;
+    if (cap && !z)
+        return rbs_error_set(err, RBS_ENOMEM, "canvas: out of memory (stream compression)");
+    size_t m = collect(pages, n, z, cap);
+    int st = RBS_OK;
+    /* read out (libharu's memory streams: serially) */
+    for (size_t k = 0; k < m && st == RBS_OK; k++) {
+        HPDF_Stream s = z[k].d->stream;
+        HPDF_UINT sz = HPDF_Stream_Size(s);
+        z[k].nin = sz;
+        z[k].nout = compressBound(sz);
+        z[k].in = malloc(sz ? sz : 1);
+        z[k].out = malloc(z[k].nout);
+        if (!z[k].in || !z[k].out) {
+            st = rbs_error_set(err, RBS_ENOMEM, "canvas: out of memory (stream compression)");
+            break;
+        }
+        HPDF_UINT got = sz;
+        if (HPDF_Stream_Seek(s, 0, HPDF_SEEK_SET) != HPDF_OK || (sz && HPDF_Stream_Read(s, z[k].in, &got) != HPDF_OK) ||
+            got != sz)
+            st = rbs_error_set(err, RBS_ELIB, "canvas: cannot read back a stream of the document (libharu error 0x%04X)",
+                               (unsigned)HPDF_GetError(pdf));
+    }
+    /* deflate as libharu would (zlib's default level and parameters), concurrently */
+    int nt = threads ? (int)threads : omp_get_max_threads();
+    if (st == RBS_OK) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+        for (size_t k = 0; k < m; k++)
+            z[k].zst = compress2(z[k].out, &z[k].nout, z[k].in, z[k].nin, Z_DEFAULT_COMPRESSION);
+    }
+    /* write back: the deflated bytes as they are, the filter named by write_flate_filter */
+    for (size_t k = 0; k < m && st == RBS_OK; k++) {
+        if (z[k].zst != Z_OK) {
+            st = rbs_error_set(err, RBS_ENOMEM, "canvas: zlib error %d compressing a stream", z[k].zst);
+            break;
+        }
+        HPDF_Dict d = z[k].d;
+        HPDF_MemStream_FreeData(d->stream);
+        if (HPDF_Stream_Write(d->stream, z[k].out, (HPDF_UINT)z[k].nout) != HPDF_OK) {
+            st = rbs_error_set(err, RBS_ELIB, "canvas: cannot write a compressed stream (libharu error 0x%04X)",
+                               (unsigned)HPDF_GetError(pdf));
+            break;
+        }
+        d->filter = HPDF_STREAM_FILTER_NONE;
+        d->write_fn = write_flate_filter;
+    }
+    for (size_t k = 0; k < m; k++) {
+        free(z[k].in);
+        free(z[k].out);
+    }
+    free(z);
+    return st;
 }
