@@ -22,6 +22,8 @@
 
 #include <cairo.h>
 #include <hpdf.h>
+#include <hpdf_list.h>
+#include <hpdf_objects.h>
 #include <hpdf_pages.h>
 #include <hpdf_streams.h>
 #include <math.h>
@@ -1114,6 +1116,19 @@ static void test_precompress_same_bytes(void **state)
             HPDF_Dict cs = ((HPDF_PageAttr)pages[0]->attr)->contents;
             assert_int_equal(cs->filter, HPDF_STREAM_FILTER_NONE);
             assert_non_null(cs->write_fn);
+            /* and the images: every XObject of the page with its soft mask */
+            HPDF_Dict xo = ((HPDF_PageAttr)pages[0]->attr)->xobjects;
+            assert_non_null(xo);
+            assert_true(xo->list->count >= 2); /* image layer, gradient strip */
+            for (HPDF_UINT q = 0; q < xo->list->count; q++) {
+                HPDF_DictElement el = (HPDF_DictElement)HPDF_List_ItemAt(xo->list, q);
+                HPDF_Dict img = HPDF_Dict_GetItem(xo, el->key, HPDF_OCLASS_DICT);
+                assert_non_null(img);
+                assert_int_equal(img->filter, HPDF_STREAM_FILTER_NONE);
+                HPDF_Dict sm = HPDF_Dict_GetItem(img, "SMask", HPDF_OCLASS_DICT);
+                if (sm)
+                    assert_int_equal(sm->filter, HPDF_STREAM_FILTER_NONE);
+            }
             /* a second call finds nothing left to do */
             assert_int_equal(rbs_canvas_precompress(pdf, pages, 2, 1, &e), RBS_OK);
         }

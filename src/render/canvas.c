@@ -1485,6 +1485,16 @@ static HPDF_STATUS write_flate_filter(HPDF_Dict d, HPDF_Stream s)
     return HPDF_Stream_WriteStr(s, "/Filter [ /FlateDecode ]\012");
 }
 
+/* The dictionary behind a dictionary element's value (libharu stores indirect objects through a proxy),
+ * or NULL when it is not a dictionary. */
+static HPDF_Dict dict_of(void *value)
+{
+    const HPDF_Obj_Header *h = value;
+    if (h && (h->obj_class & HPDF_OCLASS_ANY) == HPDF_OCLASS_PROXY)
+        h = ((HPDF_Proxy)value)->obj;
+    return h && (h->obj_class & HPDF_OCLASS_ANY) == HPDF_OCLASS_DICT ? (HPDF_Dict)(uintptr_t)h : NULL;
+}
+
 /* d when it is a stream libharu would deflate when saving (and not taken yet), else NULL */
 static HPDF_Dict flate_stream(HPDF_Dict d)
 {
@@ -1513,7 +1523,7 @@ static size_t collect(const HPDF_Page *pages, size_t n, zjob *z, size_t cap)
             z[m++].d = c;
         for (HPDF_UINT k = 0; a->xobjects && k < a->xobjects->list->count; k++) {
             HPDF_DictElement el = (HPDF_DictElement)HPDF_List_ItemAt(a->xobjects->list, k);
-            HPDF_Dict img = el ? flate_stream((HPDF_Dict)el->value) : NULL;
+            HPDF_Dict img = el ? flate_stream(dict_of(el->value)) : NULL;
             if (!img)
                 continue;
             HPDF_Dict sm = flate_stream(HPDF_Dict_GetItem(img, "SMask", HPDF_OCLASS_DICT));
