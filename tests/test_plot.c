@@ -1145,11 +1145,89 @@ const char *__lsan_default_suppressions(void)
     return "leak:libfontconfig.so\nleak:libpangoft2\n";
 }
 
+/* A dense cloud (one image layer, dots stamped at quantised sub-pixel phases) against the same dots drawn
+ * one by one as vector discs by cairo, at the layer's own resolution: the same picture within the phase
+ * quantisation (1/8 px) — a dot put at the wrong phase or place moves whole edges (~0.3 of the ink). */
+static void test_cloud_matches_vector_dots(void **state)
+{
+    (void)state;
+    const double k = RBS_PLOT_CLOUD_PX;
+    const int W = (int)(400 * k), H = (int)(300 * k);
+    cairo_surface_t *s[2];
+    cairo_t *cr[2];
+    for (int v = 0; v < 2; v++) {
+        s[v] = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
+        cr[v] = cairo_create(s[v]);
+        cairo_set_source_rgb(cr[v], 1, 1, 1);
+        cairo_paint(cr[v]);
+        cairo_scale(cr[v], k, k);
+    }
+    rbs_canvas *cv = wrap(cr[0]);
+    rbs_axes ax;
+    rbs_error err;
+    rbs_plot_axes_init(&ax, cv, 20, 10, 360, 280);
+    rbs_plot_axes_range(&ax, 0, 100, -1, 1);
+    assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_OK);
+    /* the layer's pixels on the surface's pixels (no resampling in the comparison) */
+    ax.plot.x = round(ax.plot.x * k) / k;
+    ax.plot.y = round(ax.plot.y * k) / k;
+    const size_t n = RBS_PLOT_CLOUD_MIN + 613;
+    double *x = malloc(n * sizeof *x), *y = malloc(n * sizeof *y);
+    assert_non_null(x);
+    assert_non_null(y);
+    unsigned long g = 2385;
+    for (size_t i = 0; i < n; i++) {
+        g = g * 6364136223846793005ul + 1442695040888963407ul;
+        x[i] = 3.0 + 94.0 * (double)(g >> 11) / 9007199254740992.0;
+        g = g * 6364136223846793005ul + 1442695040888963407ul;
+        y[i] = -0.95 + 1.9 * (double)(g >> 11) / 9007199254740992.0;
+    }
+    rbs_series_style st = {{0.1, 0.2, 0.7}, 0, 0, RBS_MARK_DOT, 1, 1.1, 0.9};
+    rbs_plot_scatter(&ax, x, y, n, 1, &st);
+    assert_int_equal(rbs_plot_check(cv, "cloud", &err), RBS_OK);
+    cairo_set_source_rgba(cr[1], st.color.r, st.color.g, st.color.b, st.alpha);
+    for (size_t i = 0; i < n; i++) {
+        cairo_new_sub_path(cr[1]);
+        cairo_arc(cr[1], rbs_plot_px(&ax, x[i]), rbs_plot_py(&ax, y[i]), st.marker_size / 2, 0, 2 * M_PI);
+        cairo_fill(cr[1]);
+    }
+    double ink[2] = {0, 0}, sum = 0;
+    int worst = 0;
+    for (int v = 0; v < 2; v++)
+        cairo_surface_flush(s[v]);
+    const int X0 = (int)(ax.plot.x * k) + 2, X1 = (int)((ax.plot.x + ax.plot.w) * k) - 2;
+    const int Y0 = (int)(ax.plot.y * k) + 2, Y1 = (int)((ax.plot.y + ax.plot.h) * k) - 2;
+    for (int j = Y0; j < Y1; j++)
+        for (int i = X0; i < X1; i++) {
+            int gv[2];
+            for (int v = 0; v < 2; v++) {
+                gv[v] = (int)((pixel(s[v], i, j) >> 8) & 0xff);
+                ink[v] += 255 - gv[v];
+            }
+            int d = abs(gv[0] - gv[1]);
+            sum += d;
+            if (d > worst)
+                worst = d;
+        }
+    const double mean = sum / ((double)(X1 - X0) * (Y1 - Y0));
+    assert_true(ink[1] > 0);
+    assert_true(fabs(ink[0] - ink[1]) < 0.02 * ink[1]); /* the same ink */
+    assert_true(mean < 1.5);                           /* the same place */
+    assert_true(worst < 90);                           /* no dot misplaced by a fraction of a pixel */
+    free(x);
+    free(y);
+    rbs_canvas_free(cv);
+    for (int v = 0; v < 2; v++) {
+        cairo_destroy(cr[v]);
+        cairo_surface_destroy(s[v]);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_nice_ticks),           cmocka_unit_test(test_axes_mapping_and_point),
-        cmocka_unit_test(test_dots_and_clouds),
+        cmocka_unit_test(test_dots_and_clouds),         cmocka_unit_test(test_cloud_matches_vector_dots),
         cmocka_unit_test(test_tick_labels_never_overlap), cmocka_unit_test(test_figures_stay_inside),
         cmocka_unit_test(test_expand_names),         cmocka_unit_test(test_heatmap_colours),
         cmocka_unit_test(test_waterfall_hidden_lines), cmocka_unit_test(test_errors_mapped),

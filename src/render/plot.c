@@ -42,6 +42,7 @@
 
 #include <math.h>
 #include <pango/pangocairo.h>
+#include <pixman.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -931,32 +932,71 @@ void rbs_plot_marker(rbs_canvas *cv, double x, double y, const rbs_series_style 
 }
 
 /* A dense cloud of round dots as one image layer over the plot area (RBS_PLOT_CLOUD_PX pixels per point),
- * each dot composited on its own so that overlapping translucent dots darken as they do in vector form. */
+ * each dot composited on its own (OVER) so that overlapping translucent dots darken as they do in vector
+ * form. One cairo fill per dot costs ~35k instructions (path, tessellation, a mask the size of the dot's
+ * extents cleared each time); instead the dot is drawn once by cairo at CLOUD_PHASES x CLOUD_PHASES
+ * sub-pixel positions and pixman composites the stamp of the nearest phase at each dot (centre within
+ * 1/(2 CLOUD_PHASES) px = 0.04 pt of the exact one at 3 px/pt): the same coverage and compositing rule. */
+#define CLOUD_PHASES 4
 static void scatter_cloud(rbs_axes *ax, const double *ux, const double *uy, size_t n, const rbs_series_style *st)
 {
     double k = RBS_PLOT_CLOUD_PX;
     int iw = (int)ceil(ax->plot.w * k), ih = (int)ceil(ax->plot.h * k);
     if (iw < 1 || ih < 1 || iw > 30000 || ih > 30000)
         return;
+    const double R = st->marker_size / 2 * k;        /* dot radius [px] */
+    const int c = (int)ceil(R) + 1, sw = 2 * c + 2; /* stamp: the dot's centre at (c + qx/P, c + qy/P) */
     /* ARGB32, not A8: the same coverage, on pixman's fast path (rbs_canvas_mask_argb32) */
     cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, iw, ih);
-    cairo_t *cr = cairo_create(s);
-    cairo_scale(cr, k, k);
-    cairo_translate(cr, -ax->plot.x, -ax->plot.y);
-    cairo_set_source_rgba(cr, 0, 0, 0, st->alpha);
-    double r = st->marker_size / 2;
-    for (size_t i = 0; i < n; i++) {
-        cairo_new_sub_path(cr);
-        cairo_arc(cr, ux[i], uy[i], r, 0, 2 * M_PI);
+    cairo_surface_t *stamp[CLOUD_PHASES * CLOUD_PHASES] = {0};
+    pixman_image_t *pstamp[CLOUD_PHASES * CLOUD_PHASES] = {0}, *dst = NULL;
+    int ok = cairo_surface_status(s) == CAIRO_STATUS_SUCCESS;
+    for (int q = 0; ok && q < CLOUD_PHASES * CLOUD_PHASES; q++) {
+        stamp[q] = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, sw, sw);
+        cairo_t *cr = cairo_create(stamp[q]);
+        cairo_set_source_rgba(cr, 0, 0, 0, st->alpha);
+        cairo_arc(cr, c + (double)(q % CLOUD_PHASES) / CLOUD_PHASES, c + (double)(q / CLOUD_PHASES) / CLOUD_PHASES, R,
+                  0, 2 * M_PI);
         cairo_fill(cr);
+        ok = cairo_status(cr) == CAIRO_STATUS_SUCCESS;
+        cairo_destroy(cr);
+        cairo_surface_flush(stamp[q]);
+        ok = ok && cairo_surface_status(stamp[q]) == CAIRO_STATUS_SUCCESS;
+        if (ok)
+            pstamp[q] = pixman_image_create_bits(PIXMAN_a8r8g8b8, sw, sw,
+                                                 (uint32_t *)(void *)cairo_image_surface_get_data(stamp[q]),
+                                                 cairo_image_surface_get_stride(stamp[q]));
+        ok = ok && pstamp[q];
     }
-    cairo_destroy(cr);
-    cairo_surface_flush(s);
-    if (cairo_surface_status(s) == CAIRO_STATUS_SUCCESS) {
+    if (ok) {
+        cairo_surface_flush(s);
+        dst = pixman_image_create_bits(PIXMAN_a8r8g8b8, iw, ih, (uint32_t *)(void *)cairo_image_surface_get_data(s),
+                                       cairo_image_surface_get_stride(s));
+        ok = dst != NULL;
+    }
+    for (size_t i = 0; ok && i < n; i++) {
+        const double px = (ux[i] - ax->plot.x) * k, py = (uy[i] - ax->plot.y) * k;
+        if (!(px > -sw && px < iw + sw && py > -sw && py < ih + sw))
+            continue; /* wholly outside the layer (pixman clips the rest to the destination) */
+        const double fx = floor(px * CLOUD_PHASES + 0.5) / CLOUD_PHASES, fy = floor(py * CLOUD_PHASES + 0.5) / CLOUD_PHASES;
+        const int ix = (int)floor(fx), iy = (int)floor(fy);
+        const int q = (int)((fx - ix) * CLOUD_PHASES + 0.5) + CLOUD_PHASES * (int)((fy - iy) * CLOUD_PHASES + 0.5);
+        pixman_image_composite32(PIXMAN_OP_OVER, pstamp[q], NULL, dst, 0, 0, 0, 0, ix - c, iy - c, sw, sw);
+    }
+    if (dst) {
+        pixman_image_unref(dst);
+        cairo_surface_mark_dirty(s);
+    }
+    for (int q = 0; q < CLOUD_PHASES * CLOUD_PHASES; q++) {
+        if (pstamp[q])
+            pixman_image_unref(pstamp[q]);
+        cairo_surface_destroy(stamp[q]);
+    }
+    if (ok) {
         rbs_canvas_save(ax->cv);
         rbs_canvas_set_rgb(ax->cv, st->color.r, st->color.g, st->color.b);
-        rbs_canvas_mask_argb32(ax->cv, cairo_image_surface_get_data(s), iw, ih, cairo_image_surface_get_stride(s), ax->plot.x,
-                        ax->plot.y, iw / k, ih / k);
+        rbs_canvas_mask_argb32(ax->cv, cairo_image_surface_get_data(s), iw, ih, cairo_image_surface_get_stride(s),
+                               ax->plot.x, ax->plot.y, iw / k, ih / k);
         rbs_canvas_restore(ax->cv);
     } else
         rbs_canvas_set_error(ax->cv, RBS_ENOMEM, "out of memory for a point-cloud image layer");
