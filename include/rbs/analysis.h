@@ -64,4 +64,42 @@ int rbs_analysis_spread_growing(const double *P, size_t n, size_t stride);
  * continued period-1 orbit has |max |mu| - 1| < 1e-3 (floquet_status RBS_FLOQ_OK). Returns the count. */
 size_t rbs_analysis_transient(rbs_method_result *mr);
 
+/* ---- periodic windows inside the whirl, the dominant journal line, threshold sensitivity ---- */
+#define RBS_LINE_MIN_ORDER 0.05 /* lowest order the dominant line is looked for at (below: the drift of a
+                                 * slow transient, not a whirl) */
+
+/* Dominant line of a speed's stored amplitude spectrum (coord 0: Y1, 1: Y2; bin k = order k·order_step):
+ * the largest finite bin at order >= RBS_LINE_MIN_ORDER. Returns its order and *amp (may be NULL) its
+ * amplitude [clearances]; NAN (both) without a spectrum or with order_step <= 0. */
+double rbs_analysis_dominant_line(const rbs_speed_result *s, int coord, double order_step, double *amp);
+
+/* Distinct Poincaré points: how many of the n points have no earlier point within tol in every
+ * displacement (max norm over x1 y1 x2 y2). n for a cloud, n' for a period-n' orbit whose clusters are more
+ * than tol apart and less than tol wide. */
+unsigned rbs_analysis_distinct_points(const double *P, size_t n, size_t stride, double tol);
+
+/* Periodic windows of a method (speeds sorted by speed, motions as classified): every maximal run of
+ * consecutive grid speeds with outcome ok classified period-1 or period-n whose grid neighbours right
+ * below and right above are both quasi-periodic or chaotic with outcome ok (strictly inside an irregular
+ * stretch: a run next to a contact, transient or unfinished speed, or at either end of the sweep, is none).
+ * The first cap windows go to w with their evidence (rbs_periodic_window: bounds, periods, the return
+ * distance, the distinct points at period_tol [C], the journal's dominant line, the neighbours' spread).
+ * Returns the number of windows (may exceed cap). */
+size_t rbs_analysis_windows(const rbs_method_result *mr, double period_tol, double order_step, rbs_periodic_window *w,
+                            size_t cap);
+
+/* The events recomputed with both Poincaré tolerances (RBS_BIF_SPREAD, RBS_PERIOD_TOL) multiplied by
+ * factor, from the stored Poincaré points (no new simulation): every speed with outcome ok is classified
+ * again, the transient rule applied again (rbs_analysis_transient), then the critical speed, bifurcation
+ * point and oil whirl (events[], the stability threshold unchanged: it does not read the Poincaré points),
+ * the coast-down return and the periodic windows. mr is not changed. Returns RBS_OK or RBS_ENOMEM. */
+int rbs_analysis_threshold_case(const rbs_method_result *mr, double order_step, double factor, rbs_threshold_case *out);
+
+/* After rbs_analysis_events and rbs_analysis_coastdown: the journal's dominant Y2 line at the oil-whirl
+ * speed (whirl_line_order, whirl_line_amp; appended to the oil whirl's evidence), the periodic windows
+ * (windows, n_windows) and the threshold sensitivity (sensitivity[0]: factor 0.5, [1]: 2); sets annotated.
+ * order_step: the spectra's order spacing (rbs_results.spectrum_order_step). Returns RBS_OK or
+ * RBS_ENOMEM. */
+int rbs_analysis_annotate(rbs_method_result *mr, double order_step);
+
 #endif

@@ -107,6 +107,29 @@ typedef struct rbs_floquet_event {
     rbs_floquet_crossing crossings[RBS_FLOQ_MAX_CROSSINGS];
 } rbs_floquet_event;
 
+/* Periodic windows inside the whirl and the sensitivity of the events to the Poincaré tolerances
+ * (rbs_analysis_annotate, src/core/analysis.c; results.json methods.<m>.periodic_windows and
+ * methods.<m>.threshold_sensitivity). A window: a run of grid speeds classified period-n (n >= 2) or
+ * period-1 with a quasi-periodic or chaotic grid speed right below and right above it. */
+#define RBS_MAX_WINDOWS 16
+typedef struct rbs_periodic_window {
+    double start, stop;        /* first and last grid speed of the run [rad/s] */
+    int period, period_max;    /* smallest and largest n over its speeds (1: period-1 re-entry) */
+    unsigned n_speeds;         /* grid speeds in the run */
+    double below, above;       /* the bounding quasi-periodic/chaotic grid speeds [rad/s] */
+    double spread_below, spread_above; /* their Poincaré spread [C] */
+    double return_max;         /* largest |P(k+n) - P(k)| over the run's speeds [C] */
+    unsigned distinct;         /* distinct Poincaré points at start (clusters RBS_PERIOD_TOL apart) */
+    double line_order, line_amp; /* dominant line of the journal's Y2 spectrum at start: order, amplitude [c] */
+} rbs_periodic_window;
+typedef struct rbs_threshold_case {
+    double threshold;          /* both Poincaré tolerances (RBS_BIF_SPREAD, RBS_PERIOD_TOL) set to this [C] */
+    double events[RBS_NEVENTS]; /* recomputed events [rad/s] (the stability threshold does not depend) */
+    double coastdown_return;   /* [rad/s] (NAN without a coast-down) */
+    size_t n_windows;
+    rbs_periodic_window windows[RBS_MAX_WINDOWS]; /* start, stop, period, period_max, n_speeds set */
+} rbs_threshold_case;
+
 typedef struct rbs_method_result {
     int method;                 /* RBS_METHOD_* */
     int present;                /* 0 when the method was not run */
@@ -133,6 +156,11 @@ typedef struct rbs_method_result {
      * when no verdict can be given (results.json "criteria": null; the reason is rbs_results.verdict_reason) */
     rbs_criteria_result criteria;
     struct rbs_floquet_event floquet; /* synchronous_stability_loss (rbs_periodic_sweep) */
+    /* rbs_analysis_annotate: annotated = 0 when not computed (files written before it) */
+    int annotated;
+    size_t n_windows;
+    rbs_periodic_window windows[RBS_MAX_WINDOWS];
+    rbs_threshold_case sensitivity[2]; /* tolerances halved, doubled */
 } rbs_method_result;
 
 /* The rows of RBS_SPEED_FIELDS / RBS_METHOD_FIELDS as data (offsets into rbs_speed_result /

@@ -97,7 +97,10 @@
     S(real, linear_critical, "linear_critical_speed", NULL, NULL) /* linearised first critical speed [rad/s] */   \
     S(real_opt, coastdown_return, "coastdown_return_speed", NULL, NULL) /* coast-down: period-1 returns [rad/s] */ \
     S(real_opt, hysteresis_width, "hysteresis_width", NULL, NULL) /* bifurcation − coastdown_return [rad/s] */    \
-    S(real_opt, coastdown_lowest, "coastdown_lowest_speed", NULL, NULL) /* lowest coast-down speed run [rad/s] */
+    S(real_opt, coastdown_lowest, "coastdown_lowest_speed", NULL, NULL) /* lowest coast-down speed run [rad/s] */ \
+    /* the journal's dominant Y2 line at the oil-whirl speed (rbs_analysis_annotate; NAN without one) */        \
+    S(real_opt, whirl_line_order, "oil_whirl_line_order", NULL, NULL) /* its order [-] */                       \
+    S(real_opt, whirl_line_amp, "oil_whirl_line_amplitude", NULL, NULL) /* its amplitude [c] */
 
 /* C type of each field type */
 #define RBS_RF_CTYPE_real double

@@ -19,6 +19,7 @@
 
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "rbs/sim.h"
@@ -44,25 +45,34 @@ static double dist(const double *a, const double *b, int dim)
     return sqrt(s);
 }
 
-int rbs_analysis_motion(const double *P, size_t n, size_t stride, int *period, double *spread, double *divergence)
+/* Largest |P(k+m) - P(k)| over k and the four displacements (0 with fewer than m + 1 points). */
+static double return_distance(const double *P, size_t n, size_t stride, int m)
+{
+    double worst = 0.0;
+    for (size_t k = 0; k + (size_t)m < n; k++)
+        for (int q = 0; q < 4; q++)
+            worst = fmax(worst, fabs(P[(k + (size_t)m) * stride + (size_t)q] - P[k * stride + (size_t)q]));
+    return worst;
+}
+
+/* rbs_analysis_motion with both Poincaré tolerances given: spread_tol for period-1, period_tol for
+ * period-n (the threshold sensitivity scales them). */
+static int motion_tol(const double *P, size_t n, size_t stride, double spread_tol, double period_tol, int *period,
+                      double *spread, double *divergence)
 {
     double sp = 0.0;
     for (int q = 0; q < 4; q++)
         sp = fmax(sp, rbs_analysis_spread(P, n, stride, q));
     *spread = sp;
     *divergence = 0.0;
-    if (sp <= RBS_BIF_SPREAD) {
+    if (sp <= spread_tol) {
         *period = 1;
         return RBS_MOTION_PERIOD1;
     }
     for (int m = 2; m <= RBS_PERIOD_MAX; m++) {
         if (n < (size_t)(2 * m))
             break;
-        double worst = 0.0;
-        for (size_t k = 0; k + (size_t)m < n; k++)
-            for (int q = 0; q < 4; q++)
-                worst = fmax(worst, fabs(P[(k + (size_t)m) * stride + (size_t)q] - P[k * stride + (size_t)q]));
-        if (worst < RBS_PERIOD_TOL) {
+        if (return_distance(P, n, stride, m) < period_tol) {
             *period = m;
             return RBS_MOTION_PERIODN;
         }
@@ -119,6 +129,11 @@ int rbs_analysis_motion(const double *P, size_t n, size_t stride, int *period, d
     return *divergence > RBS_CHAOS_DIVERGENCE ? RBS_MOTION_CHAOTIC : RBS_MOTION_QUASI;
 }
 
+int rbs_analysis_motion(const double *P, size_t n, size_t stride, int *period, double *spread, double *divergence)
+{
+    return motion_tol(P, n, stride, RBS_BIF_SPREAD, RBS_PERIOD_TOL, period, spread, divergence);
+}
+
 void rbs_analysis_components(const double *amp, size_t nbins, unsigned revs, double *c1x, double *chalf,
                              double *half_order)
 {
@@ -147,6 +162,13 @@ double rbs_analysis_parabola_vertex(const double *x, const double *y)
     return (v >= x[0] && v <= x[2]) ? v : x[1];
 }
 
+/* disk spread of one speed (x1, y1), as the bifurcation rule measures it */
+static double disk_spread(const rbs_speed_result *s)
+{
+    return fmax(rbs_analysis_spread(s->poincare, s->n_poincare, RBS_NPC, 0),
+                rbs_analysis_spread(s->poincare, s->n_poincare, RBS_NPC, 1));
+}
+
 static void set_event(rbs_event *e, double v, const char *rule)
 {
     e->value = v;
@@ -154,17 +176,20 @@ static void set_event(rbs_event *e, double v, const char *rule)
     e->evidence[0] = e->reason[0] = '\0';
 }
 
-static const char *RULE_CRIT = "speed of the largest 1x disk amplitude (Y1) among period-1 speeds, refined by a "
+static const char *RULE_CRIT = "speed of the largest 1× disk amplitude (Y1) among period-1 speeds, refined by a "
                                "parabola through the three speeds around the peak";
-static const char *RULE_BIF = "first speed where the disk's kept Poincare points (x1, y1) spread more than 1e-3 C "
+static const char *RULE_BIF = "first speed where the disk's kept Poincaré points (x1, y1) spread more than 1e-3 C "
                               "(loss of period-1)";
 static const char *RULE_WHIRL = "first speed above the bifurcation point where the journal's (Y2) largest "
-                                "component in 0.40-0.60x is at least 5x its 1x component and the journal's half "
+                                "component in 0.40–0.60× is at least 5× its 1× component and the journal's half "
                                 "peak-to-peak Y2 exceeds 0.5 c";
 static const char *RULE_STAB = "lowest speed where the largest real part of the eigenvalues of the model "
                                "linearised at the static equilibrium crosses zero (linear interpolation)";
 
-void rbs_analysis_events(rbs_method_result *mr)
+/* The events with the Poincaré spread tolerance tol (RBS_BIF_SPREAD nominally): the bifurcation rule
+ * compares the disk spread with it; the critical speed and the oil whirl read the motion classes and the
+ * bifurcation index as classified (at the same tolerance by the caller). */
+static void events_tol(rbs_method_result *mr, double tol)
 {
     const size_t n = mr->n_speeds;
     rbs_speed_result *S = mr->speeds;
@@ -180,16 +205,14 @@ void rbs_analysis_events(rbs_method_result *mr)
     for (size_t i = 0; i < n; i++) {
         if (S[i].outcome != RBS_OUTCOME_OK)
             continue;
-        const double sp = fmax(rbs_analysis_spread(S[i].poincare, S[i].n_poincare, RBS_NPC, 0),
-                               rbs_analysis_spread(S[i].poincare, S[i].n_poincare, RBS_NPC, 1));
-        if (sp > RBS_BIF_SPREAD) {
+        const double sp = disk_spread(&S[i]);
+        if (sp > tol) {
             ib = i;
             ev[RBS_EV_BIFURCATION].value = S[i].speed;
             snprintf(ev[RBS_EV_BIFURCATION].evidence, sizeof ev[0].evidence,
-                     "disk Poincare spread %.3g C at %g rad/s%s", sp, S[i].speed, "");
+                     "disk Poincaré spread %.3g C at %g rad/s%s", sp, S[i].speed, "");
             if (i > 0) {
-                const double sp0 = fmax(rbs_analysis_spread(S[i - 1].poincare, S[i - 1].n_poincare, RBS_NPC, 0),
-                                        rbs_analysis_spread(S[i - 1].poincare, S[i - 1].n_poincare, RBS_NPC, 1));
+                const double sp0 = disk_spread(&S[i - 1]);
                 size_t L = strlen(ev[RBS_EV_BIFURCATION].evidence);
                 snprintf(ev[RBS_EV_BIFURCATION].evidence + L, sizeof ev[0].evidence - L,
                          "; %.3g C at %g rad/s", sp0, S[i - 1].speed);
@@ -199,8 +222,8 @@ void rbs_analysis_events(rbs_method_result *mr)
     }
     if (ib == n)
         snprintf(ev[RBS_EV_BIFURCATION].reason, sizeof ev[0].reason,
-                 "the disk stays period-1 (Poincare spread <= 1e-3 C) at every speed without contact in %g..%g rad/s",
-                 n ? S[0].speed : 0.0, n ? S[n - 1].speed : 0.0);
+                 "the disk stays period-1 (Poincaré spread ≤ %.2g C) at every speed without contact in %g..%g rad/s",
+                 tol, n ? S[0].speed : 0.0, n ? S[n - 1].speed : 0.0);
 
     /* critical speed: largest 1x disk amplitude among period-1 speeds */
     size_t ic = n;
@@ -216,14 +239,14 @@ void rbs_analysis_events(rbs_method_result *mr)
                S[ic + 1].motion != RBS_MOTION_PERIOD1) {
         /* peak at the end of the period-1 range: no interior maximum */
         snprintf(ev[RBS_EV_CRITICAL].reason, sizeof ev[0].reason,
-                 "the largest 1x disk amplitude (%.4g C) is at the edge of the period-1 range (%g rad/s): no "
+                 "the largest 1× disk amplitude (%.4g C) is at the edge of the period-1 range (%g rad/s): no "
                  "interior peak", best, S[ic].speed);
     } else {
         const double x[3] = {S[ic - 1].speed, S[ic].speed, S[ic + 1].speed};
         const double y[3] = {S[ic - 1].comp1x[0], S[ic].comp1x[0], S[ic + 1].comp1x[0]};
         ev[RBS_EV_CRITICAL].value = rbs_analysis_parabola_vertex(x, y);
         snprintf(ev[RBS_EV_CRITICAL].evidence, sizeof ev[0].evidence,
-                 "1x Y1 amplitude %.5g / %.5g / %.5g C at %g / %g / %g rad/s", y[0], y[1], y[2], x[0], x[1], x[2]);
+                 "1× Y1 amplitude %.5g / %.5g / %.5g C at %g / %g / %g rad/s", y[0], y[1], y[2], x[0], x[1], x[2]);
     }
 
     /* oil whirl above the bifurcation */
@@ -249,12 +272,12 @@ void rbs_analysis_events(rbs_method_result *mr)
         if (iw < n) {
             ev[RBS_EV_OIL_WHIRL].value = S[iw].speed;
             snprintf(ev[RBS_EV_OIL_WHIRL].evidence, sizeof ev[0].evidence,
-                     "journal Y2: %.4g C at %.3fx vs 1x %.4g C (ratio %.3g >= 5); half peak-to-peak %.3g c > 0.5",
+                     "journal Y2: %.4g c at %.3f× vs 1× %.4g c (ratio %.3g ≥ 5); half peak-to-peak %.3g c > 0.5",
                      S[iw].comp_half[1], S[iw].half_order[1], S[iw].comp1x[1],
                      S[iw].comp1x[1] > 0 ? S[iw].comp_half[1] / S[iw].comp1x[1] : INFINITY, S[iw].amplitude[3]);
         } else {
             snprintf(ev[RBS_EV_OIL_WHIRL].reason, sizeof ev[0].reason,
-                     "above the bifurcation no speed has both a 0.40-0.60x journal component >= 5x its 1x and Y2 > 0.5 c "
+                     "above the bifurcation no speed has both a 0.40–0.60× journal component ≥ 5× its 1× and Y2 > 0.5 c "
                      "(largest ratio %.3g at %g rad/s, Y2 %.3g c there)", maxratio, maxratio_speed, amp_at);
         }
     }
@@ -270,13 +293,13 @@ void rbs_analysis_events(rbs_method_result *mr)
         if (n && mr->modes[0].max_re >= 0.0) {
             ev[RBS_EV_STABILITY].value = S[0].speed;
             snprintf(ev[RBS_EV_STABILITY].evidence, sizeof ev[0].evidence,
-                     "already unstable at the first speed: max Re(lambda) = %.4g 1/s", mr->modes[0].max_re);
+                     "already unstable at the first speed: max Re(λ) = %.4g 1/s", mr->modes[0].max_re);
         } else if (is < n) {
             const double a = mr->modes[is - 1].max_re, b = mr->modes[is].max_re;
             const double w0 = mr->modes[is - 1].speed, w1 = mr->modes[is].speed;
             ev[RBS_EV_STABILITY].value = w0 + (w1 - w0) * (-a) / (b - a);
             snprintf(ev[RBS_EV_STABILITY].evidence, sizeof ev[0].evidence,
-                     "max Re(lambda) = %.4g 1/s at %g rad/s, %.4g 1/s at %g rad/s", a, w0, b, w1);
+                     "max Re(λ) = %.4g 1/s at %g rad/s, %.4g 1/s at %g rad/s", a, w0, b, w1);
         } else {
             /* the largest real part over the speeds that had a linear analysis (a speed without a static
              * equilibrium has max_re = NAN and says nothing about stability) */
@@ -314,25 +337,28 @@ void rbs_analysis_events(rbs_method_result *mr)
     }
 }
 
-/* disk spread of one speed (x1, y1), as the bifurcation rule measures it */
-static double disk_spread(const rbs_speed_result *s)
+void rbs_analysis_events(rbs_method_result *mr)
 {
-    return fmax(rbs_analysis_spread(s->poincare, s->n_poincare, RBS_NPC, 0),
-                rbs_analysis_spread(s->poincare, s->n_poincare, RBS_NPC, 1));
+    events_tol(mr, RBS_BIF_SPREAD);
 }
 
-size_t rbs_analysis_coastdown_return(const rbs_speed_result *S, size_t n)
+static size_t coastdown_return_tol(const rbs_speed_result *S, size_t n, double tol)
 {
     int left = 0;
     for (size_t k = 0; k < n; k++) {
         if (S[k].outcome != RBS_OUTCOME_OK)
             continue;
-        if (disk_spread(&S[k]) > RBS_BIF_SPREAD)
+        if (disk_spread(&S[k]) > tol)
             left = 1;
         else if (left)
             return k;
     }
     return n;
+}
+
+size_t rbs_analysis_coastdown_return(const rbs_speed_result *S, size_t n)
+{
+    return coastdown_return_tol(S, n, RBS_BIF_SPREAD);
 }
 
 void rbs_analysis_coastdown(rbs_method_result *mr)
@@ -381,4 +407,175 @@ size_t rbs_analysis_transient(rbs_method_result *mr)
         k++;
     }
     return k;
+}
+
+/* ------------------------------------------------------------------------------------------------ */
+/* the dominant journal line, periodic windows inside the whirl, threshold sensitivity               */
+
+double rbs_analysis_dominant_line(const rbs_speed_result *s, int coord, double order_step, double *amp)
+{
+    if (amp)
+        *amp = NAN;
+    const double *sp = s ? (coord ? s->spectrum_y2 : s->spectrum_y1) : NULL;
+    if (!sp || !(order_step > 0))
+        return NAN;
+    size_t best = s->n_spectrum;
+    for (size_t k = 0; k < s->n_spectrum; k++)
+        if ((double)k * order_step >= RBS_LINE_MIN_ORDER && isfinite(sp[k]) &&
+            (best == s->n_spectrum || sp[k] > sp[best]))
+            best = k;
+    if (best == s->n_spectrum)
+        return NAN;
+    if (amp)
+        *amp = sp[best];
+    return (double)best * order_step;
+}
+
+unsigned rbs_analysis_distinct_points(const double *P, size_t n, size_t stride, double tol)
+{
+    unsigned d = 0;
+    for (size_t i = 0; P && i < n; i++) {
+        int seen = 0;
+        for (size_t j = 0; j < i && !seen; j++) {
+            double m = 0.0;
+            for (int q = 0; q < 4; q++)
+                m = fmax(m, fabs(P[i * stride + (size_t)q] - P[j * stride + (size_t)q]));
+            seen = m < tol;
+        }
+        d += !seen;
+    }
+    return d;
+}
+
+/* 1: period-1 or period-n; 2: quasi-periodic or chaotic; 0: anything else (contact, diverged, stiff,
+ * transient): a window must be bounded by settled irregular motion on both sides. */
+static int window_class(const rbs_speed_result *s)
+{
+    if (s->outcome != RBS_OUTCOME_OK)
+        return 0;
+    if (s->motion == RBS_MOTION_PERIOD1 || s->motion == RBS_MOTION_PERIODN)
+        return 1;
+    return s->motion == RBS_MOTION_QUASI || s->motion == RBS_MOTION_CHAOTIC ? 2 : 0;
+}
+
+static double motion_spread(const rbs_speed_result *s)
+{
+    double sp = 0.0;
+    for (int q = 0; q < 4; q++)
+        sp = fmax(sp, rbs_analysis_spread(s->poincare, s->n_poincare, RBS_NPC, q));
+    return sp;
+}
+
+size_t rbs_analysis_windows(const rbs_method_result *mr, double period_tol, double order_step, rbs_periodic_window *w,
+                            size_t cap)
+{
+    const size_t n = mr ? mr->n_speeds : 0;
+    const rbs_speed_result *S = n ? mr->speeds : NULL;
+    size_t found = 0;
+    for (size_t a = 1; a + 1 < n; a++) {
+        if (window_class(&S[a]) != 1 || window_class(&S[a - 1]) != 2)
+            continue;
+        size_t b = a;
+        while (b + 1 < n && window_class(&S[b + 1]) == 1)
+            b++;
+        if (b + 1 < n && window_class(&S[b + 1]) == 2) {
+            if (found < cap) {
+                rbs_periodic_window *x = &w[found];
+                x->start = S[a].speed;
+                x->stop = S[b].speed;
+                x->n_speeds = (unsigned)(b - a + 1);
+                x->period = RBS_PERIOD_MAX;
+                x->period_max = 1;
+                x->return_max = 0.0;
+                for (size_t k = a; k <= b; k++) {
+                    const int p = S[k].period > 0 ? S[k].period : 1;
+                    x->period = p < x->period ? p : x->period;
+                    x->period_max = p > x->period_max ? p : x->period_max;
+                    x->return_max = fmax(x->return_max, return_distance(S[k].poincare, S[k].n_poincare, RBS_NPC, p));
+                }
+                x->below = S[a - 1].speed;
+                x->above = S[b + 1].speed;
+                x->spread_below = motion_spread(&S[a - 1]);
+                x->spread_above = motion_spread(&S[b + 1]);
+                x->distinct = rbs_analysis_distinct_points(S[a].poincare, S[a].n_poincare, RBS_NPC, period_tol);
+                x->line_order = rbs_analysis_dominant_line(&S[a], 1, order_step, &x->line_amp);
+            }
+            found++;
+        }
+        a = b;
+    }
+    return found;
+}
+
+int rbs_analysis_threshold_case(const rbs_method_result *mr, double order_step, double factor, rbs_threshold_case *out)
+{
+    memset(out, 0, sizeof *out);
+    out->threshold = factor * RBS_BIF_SPREAD;
+    for (int e = 0; e < RBS_NEVENTS; e++)
+        out->events[e] = NAN;
+    out->coastdown_return = NAN;
+    const size_t n = mr->n_speeds;
+    rbs_method_result *T = malloc(sizeof *T);
+    rbs_speed_result *S = malloc((n ? n : 1) * sizeof *S);
+    if (!T || !S) {
+        free(T);
+        free(S);
+        return RBS_ENOMEM;
+    }
+    *T = *mr; /* shallow: the copy shares the Poincaré points, spectra and modes, and writes only its own fields */
+    if (n)
+        memcpy(S, mr->speeds, n * sizeof *S);
+    T->speeds = S;
+    const double period_tol = factor * RBS_PERIOD_TOL;
+    for (size_t i = 0; i < n; i++) {
+        if (S[i].outcome != RBS_OUTCOME_OK || !S[i].poincare || !S[i].n_poincare)
+            continue;
+        double sp, dv;
+        S[i].motion = motion_tol(S[i].poincare, S[i].n_poincare, RBS_NPC, out->threshold, period_tol, &S[i].period, &sp,
+                                 &dv);
+    }
+    rbs_analysis_transient(T); /* the same transient rule as the sweep's classification */
+    events_tol(T, out->threshold);
+    for (int e = 0; e < RBS_NEVENTS; e++)
+        out->events[e] = T->events[e].value;
+    if (mr->coast && mr->n_coast) {
+        const size_t k = coastdown_return_tol(mr->coast, mr->n_coast, out->threshold);
+        out->coastdown_return = k < mr->n_coast ? mr->coast[k].speed : NAN;
+    }
+    const size_t nw = rbs_analysis_windows(T, period_tol, order_step, out->windows, RBS_MAX_WINDOWS);
+    out->n_windows = nw < RBS_MAX_WINDOWS ? nw : RBS_MAX_WINDOWS;
+    free(S);
+    free(T);
+    return RBS_OK;
+}
+
+int rbs_analysis_annotate(rbs_method_result *mr, double order_step)
+{
+    mr->annotated = 0;
+    mr->whirl_line_order = mr->whirl_line_amp = NAN;
+    mr->n_windows = 0;
+    rbs_event *w = &mr->events[RBS_EV_OIL_WHIRL];
+    for (size_t i = 0; isfinite(w->value) && i < mr->n_speeds; i++) {
+        if (mr->speeds[i].speed != w->value)
+            continue;
+        mr->whirl_line_order = rbs_analysis_dominant_line(&mr->speeds[i], 1, order_step, &mr->whirl_line_amp);
+        if (isfinite(mr->whirl_line_order)) {
+            const size_t L = strlen(w->evidence);
+            const int in_band = mr->whirl_line_order >= RBS_WHIRL_BAND_LO && mr->whirl_line_order <= RBS_WHIRL_BAND_HI;
+            snprintf(w->evidence + L, sizeof w->evidence - L, "; dominant journal Y2 line %.3g c at %.3f×%s",
+                     mr->whirl_line_amp, mr->whirl_line_order,
+                     in_band ? "" : " (outside the 0.40–0.60× band the rule reads)");
+        }
+        break;
+    }
+    const size_t nw = rbs_analysis_windows(mr, RBS_PERIOD_TOL, order_step, mr->windows, RBS_MAX_WINDOWS);
+    mr->n_windows = nw < RBS_MAX_WINDOWS ? nw : RBS_MAX_WINDOWS;
+    static const double FACTOR[2] = {0.5, 2.0};
+    for (int k = 0; k < 2; k++) {
+        const int st = rbs_analysis_threshold_case(mr, order_step, FACTOR[k], &mr->sensitivity[k]);
+        if (st != RBS_OK)
+            return st;
+    }
+    mr->annotated = 1;
+    return RBS_OK;
 }

@@ -509,6 +509,8 @@ int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *
         if (r->methods[k].present) {
             rbs_analysis_events(&r->methods[k]);
             rbs_analysis_coastdown(&r->methods[k]);
+            if (rbs_analysis_annotate(&r->methods[k], r->spectrum_order_step) != RBS_OK)
+                return rbs_error_set(err, RBS_ENOMEM, "out of memory");
         }
     int cst = rbs_criteria_results(m, r, err);
     if (cst != RBS_OK)

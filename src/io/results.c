@@ -427,6 +427,57 @@ static void put_floquet_event(builder *b, json_t *o, const rbs_method_result *m)
     put(b, o, rbs_event_key(RBS_EV_SYNC_LOSS), e);
 }
 
+/* methods.<m>.periodic_windows [{start, stop, period, period_max, speeds, below, above, spread_below,
+ * spread_above, return_max, distinct_points, line_order, line_amplitude}] and
+ * methods.<m>.threshold_sensitivity {half, double: {threshold, critical_speed, bifurcation_speed,
+ * oil_whirl_speed, coastdown_return_speed, periodic_windows [{start, stop, period, period_max, speeds}]}}
+ * (rbs_analysis_annotate): written only when computed, read back optionally (read_annotations). */
+static const char *const SENS_CASE[2] = {"half", "double"};
+static const int SENS_EVENTS[3] = {RBS_EV_CRITICAL, RBS_EV_BIFURCATION, RBS_EV_OIL_WHIRL};
+static void put_annotations(builder *b, json_t *o, const rbs_method_result *m)
+{
+    if (!m->annotated)
+        return;
+    json_t *sens = chk(b, json_object());
+    for (int k = -1; k < 2; k++) {
+        const rbs_periodic_window *W = k < 0 ? m->windows : m->sensitivity[k].windows;
+        const size_t nw = k < 0 ? m->n_windows : m->sensitivity[k].n_windows;
+        json_t *arr = chk(b, json_array());
+        for (size_t i = 0; i < nw && i < RBS_MAX_WINDOWS && arr; i++) {
+            json_t *x = chk(b, json_object());
+            put(b, x, "start", num(b, W[i].start));
+            put(b, x, "stop", num(b, W[i].stop));
+            put(b, x, "period", uint_(b, (unsigned)W[i].period));
+            put(b, x, "period_max", uint_(b, (unsigned)W[i].period_max));
+            put(b, x, "speeds", uint_(b, W[i].n_speeds));
+            if (k < 0) {
+                put(b, x, "below", num(b, W[i].below));
+                put(b, x, "above", num(b, W[i].above));
+                put(b, x, "spread_below", num(b, W[i].spread_below));
+                put(b, x, "spread_above", num(b, W[i].spread_above));
+                put(b, x, "return_max", num(b, W[i].return_max));
+                put(b, x, "distinct_points", uint_(b, W[i].distinct));
+                put(b, x, "line_order", num(b, W[i].line_order));
+                put(b, x, "line_amplitude", num(b, W[i].line_amp));
+            }
+            push(b, arr, x);
+        }
+        if (k < 0) {
+            put(b, o, "periodic_windows", arr);
+            continue;
+        }
+        const rbs_threshold_case *T = &m->sensitivity[k];
+        json_t *t = chk(b, json_object());
+        put(b, t, "threshold", num(b, T->threshold));
+        for (int e = 0; e < 3; e++)
+            put(b, t, rbs_event_key(SENS_EVENTS[e]), num(b, T->events[SENS_EVENTS[e]]));
+        put(b, t, "coastdown_return_speed", num(b, T->coastdown_return));
+        put(b, t, "periodic_windows", arr);
+        put(b, sens, SENS_CASE[k], t);
+    }
+    put(b, o, "threshold_sensitivity", sens);
+}
+
 static json_t *build_speed(builder *b, const rbs_speed_result *s)
 {
     json_t *o = chk(b, json_object());
@@ -462,6 +513,7 @@ static json_t *build_method(builder *b, const rbs_method_result *m)
     size_t nf;
     const rbs_field *fs = rbs_method_fields(&nf);
     put_fields(b, o, m, fs, nf);
+    put_annotations(b, o, m);
     json_t *sp = chk(b, json_array());
     for (size_t i = 0; i < m->n_speeds && m->speeds && sp; i++)
         push(b, sp, build_speed(b, &m->speeds[i]));
@@ -1605,6 +1657,91 @@ static int read_speed(rd *c, const json_t *o, rbs_speed_result *s)
     return read_floquet_speed(c, o, s);
 }
 
+/* methods.<m>.periodic_windows and threshold_sensitivity (put_annotations; optional: without them the
+ * method reads as not annotated). Speeds inside the sweep, 1 <= period <= period_max, start <= stop. */
+static int read_annotations(rd *c, const json_t *o, rbs_method_result *m)
+{
+    m->annotated = 0;
+    m->n_windows = 0;
+    memset(m->sensitivity, 0, sizeof m->sensitivity);
+    if (!json_object_get(o, "periodic_windows"))
+        return 1;
+    json_t *sens = NULL;
+    size_t os = 0;
+    for (int k = -1; k < 2; k++) {
+        rbs_threshold_case *T = k >= 0 ? &m->sensitivity[k] : NULL;
+        const json_t *par = o;
+        size_t ot = 0;
+        if (k == 0 && !(sens = get_obj(c, o, "threshold_sensitivity", &os)))
+            return 0;
+        if (T) {
+            json_t *t = get_obj(c, sens, SENS_CASE[k], &ot);
+            if (!t || !get_num(c, t, "threshold", &T->threshold, 1))
+                return 0;
+            for (int e = 0; e < RBS_NEVENTS; e++)
+                T->events[e] = NAN;
+            for (int e = 0; e < 4; e++) {
+                const char *key = e < 3 ? rbs_event_key(SENS_EVENTS[e]) : "coastdown_return_speed";
+                double *v = e < 3 ? &T->events[SENS_EVENTS[e]] : &T->coastdown_return;
+                if (!get_num(c, t, key, v, 1))
+                    return 0;
+                const size_t oe = enter_key(c, key);
+                if (!check_in_sweep(c, *v))
+                    return 0;
+                leave(c, oe);
+            }
+            par = t;
+        }
+        size_t oa;
+        json_t *arr = get_arr(c, par, "periodic_windows", &oa);
+        if (!arr)
+            return 0;
+        const size_t nw = json_array_size(arr);
+        if (nw > RBS_MAX_WINDOWS)
+            return failm(c, "too many windows (at most 16)");
+        rbs_periodic_window *W = T ? T->windows : m->windows;
+        for (size_t i = 0; i < nw; i++) {
+            const size_t oi = enter_index(c, i);
+            json_t *x = json_array_get(arr, i);
+            rbs_periodic_window *w = &W[i];
+            unsigned p, pm;
+            memset(w, 0, sizeof *w);
+            if (!json_is_object(x))
+                return failv(c, "an object", x);
+            if (!get_num(c, x, "start", &w->start, 0) || !get_num(c, x, "stop", &w->stop, 0) ||
+                !get_unsigned(c, x, "period", &p) || !get_unsigned(c, x, "period_max", &pm) ||
+                !get_unsigned(c, x, "speeds", &w->n_speeds))
+                return 0;
+            if (!check_in_sweep(c, w->start) || !check_in_sweep(c, w->stop))
+                return 0;
+            if (!(w->start <= w->stop) || p < 1 || pm < p || pm > 64)
+                return failm(c, "expected start <= stop and 1 <= period <= period_max <= 64");
+            w->period = (int)p;
+            w->period_max = (int)pm;
+            w->line_order = w->line_amp = w->below = w->above = w->spread_below = w->spread_above = NAN;
+            w->return_max = NAN;
+            if (!T && (!get_num(c, x, "below", &w->below, 1) || !get_num(c, x, "above", &w->above, 1) ||
+                       !get_num(c, x, "spread_below", &w->spread_below, 1) ||
+                       !get_num(c, x, "spread_above", &w->spread_above, 1) ||
+                       !get_num(c, x, "return_max", &w->return_max, 1) ||
+                       !get_unsigned(c, x, "distinct_points", &w->distinct) ||
+                       !get_num(c, x, "line_order", &w->line_order, 1) ||
+                       !get_num(c, x, "line_amplitude", &w->line_amp, 1)))
+                return 0;
+            leave(c, oi);
+        }
+        leave(c, oa);
+        if (T) {
+            T->n_windows = nw;
+            leave(c, ot);
+        } else
+            m->n_windows = nw;
+    }
+    leave(c, os);
+    m->annotated = 1;
+    return 1;
+}
+
 static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
 {
     rbs_method_result *m = &r->methods[method];
@@ -1651,7 +1788,7 @@ static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
     /* the method's fields after the allocation (which resets them to NaN) */
     size_t nf;
     const rbs_field *fs = rbs_method_fields(&nf);
-    if (!read_fields(c, o, m, fs, nf) || !check_method_values(c, m))
+    if (!read_fields(c, o, m, fs, nf) || !check_method_values(c, m) || !read_annotations(c, o, m))
         return 0;
     sp = get_arr(c, o, "speeds", &old);
     for (size_t i = 0; i < n; i++) {
