@@ -621,6 +621,236 @@ static void test_events_absent(void **state)
     synth_free(&mr);
 }
 
+/* ---- periodic windows, dominant line, threshold sensitivity (rbs_analysis_windows / _threshold_case) ---- */
+
+/* Speed s gets m clusters visited in turn (m = 1: one point), cluster j at c_j, each visit v offset in
+ * x1 by drift·v and by a deterministic ±noise in y1 (so |P(k+m) − P(k)| = max(drift, 2 noise) exactly). */
+static void set_clusters(rbs_speed_result *s, size_t np, int m, double drift, double noise)
+{
+    free(s->poincare);
+    s->n_poincare = np;
+    s->poincare = test_doubles(np * RBS_NPC);
+    for (size_t k = 0; k < np; k++) {
+        const size_t j = k % (size_t)m, v = k / (size_t)m;
+        double *p = s->poincare + k * RBS_NPC;
+        for (int q = 0; q < RBS_NPC; q++)
+            p[q] = 0.31 * cos(2.1 * (double)j + 0.7 * q) + 0.02 * q;
+        p[0] += drift * (double)v;
+        p[1] += (v % 2 ? noise : -noise);
+    }
+}
+
+static void set_torus(rbs_speed_result *s, size_t np)
+{
+    free(s->poincare);
+    s->n_poincare = np;
+    s->poincare = test_doubles(np * RBS_NPC);
+    fill_torus(s->poincare, np, (sqrt(5.0) - 1.0) / 2.0, 0.0);
+}
+
+/* A line spectrum: order step 1/150, 451 bins, lines (order bin, amplitude). */
+static void set_spectrum(rbs_speed_result *s, const size_t *bin, const double *amp, size_t nl)
+{
+    free(s->spectrum_y2);
+    s->n_spectrum = 451;
+    s->spectrum_y2 = test_doubles(451);
+    for (size_t k = 0; k < 451; k++)
+        s->spectrum_y2[k] = 1e-4 / (1.0 + (double)k);
+    for (size_t i = 0; i < nl; i++)
+        s->spectrum_y2[bin[i]] = amp[i];
+}
+
+static void free_spectra(rbs_method_result *mr)
+{
+    for (size_t i = 0; i < mr->n_speeds; i++)
+        free(mr->speeds[i].spectrum_y2);
+}
+
+/* Grid (classes by construction): 0-3 period-1, 4-7 torus, 8-10 period-3, 11-13 torus, 14 period-1,
+ * 15 torus, 16 period-2, 17 contact, 18 torus, 19 period-3 (at the end). Windows: 8-10 (period 3, strictly
+ * inside the torus stretch) and 14 (period-1 re-entry); 16 is next to a contact, 19 at the sweep's end,
+ * 0-3 below the first irregular speed: none of them is a window. */
+static void test_windows_constructed(void **state)
+{
+    (void)state;
+    rbs_method_result mr;
+    const size_t n = 20;
+    const double w0 = 611.3, h = 13.7, step = 1.0 / 150.0;
+    synth_make(&mr, n, w0, h);
+    for (size_t i = 0; i < n; i++) {
+        rbs_speed_result *s = &mr.speeds[i];
+        if ((i >= 4 && i <= 7) || (i >= 11 && i <= 13) || i == 15 || i == 18)
+            set_torus(s, 150);
+        else if ((i >= 8 && i <= 10) || i == 19)
+            set_clusters(s, 150, 3, 0.0, 1.7e-4 + 1e-5 * (double)i);
+        else if (i == 16)
+            set_clusters(s, 150, 2, 0.0, 1e-4);
+        else
+            set_clusters(s, 150, 1, 0.0, 2.3e-5);
+    }
+    mr.speeds[17].outcome = RBS_OUTCOME_CONTACT;
+    const size_t lb[3] = {2, 50, 150};
+    const double la[3] = {0.93, 0.357, 0.21}; /* bin 2 is order 0.013 < RBS_LINE_MIN_ORDER: not a line */
+    set_spectrum(&mr.speeds[8], lb, la, 3);
+    synth_classify(&mr);
+    mr.speeds[17].motion = RBS_MOTION_CONTACT;
+    for (size_t i = 8; i <= 10; i++)
+        assert_int_equal(mr.speeds[i].period, 3);
+    assert_int_equal(mr.speeds[4].motion, RBS_MOTION_QUASI);
+    rbs_periodic_window w[4];
+    assert_int_equal(rbs_analysis_windows(&mr, RBS_PERIOD_TOL, step, w, 4), 2);
+    assert_true(w[0].start == mr.speeds[8].speed && w[0].stop == mr.speeds[10].speed);
+    assert_int_equal(w[0].period, 3);
+    assert_int_equal(w[0].period_max, 3);
+    assert_int_equal(w[0].n_speeds, 3);
+    assert_true(w[0].below == mr.speeds[7].speed && w[0].above == mr.speeds[11].speed);
+    assert_int_equal(w[0].distinct, 3);
+    /* return distance: 2 × the largest noise of the three speeds (speed 10: 1.8e-4) */
+    assert_double_equal(w[0].return_max, 2.0 * (1.7e-4 + 1e-4), 1e-15);
+    assert_double_equal(w[0].spread_below, own_spread(mr.speeds[7].poincare, 150), 0.0);
+    assert_double_equal(w[0].line_order, 50.0 * step, 1e-15);
+    assert_double_equal(w[0].line_amp, 0.357, 0.0);
+    assert_true(w[1].start == mr.speeds[14].speed && w[1].stop == w[1].start);
+    assert_int_equal(w[1].period, 1);
+    assert_int_equal(w[1].distinct, 1);
+    assert_true(isnan(w[1].line_order)); /* no spectrum stored at that speed */
+    /* cap: the count is still the number of windows */
+    assert_int_equal(rbs_analysis_windows(&mr, RBS_PERIOD_TOL, step, w, 1), 2);
+    /* the contact speed turned into a torus speed: 16 (period-2) becomes a window too */
+    mr.speeds[17].outcome = RBS_OUTCOME_OK;
+    set_torus(&mr.speeds[17], 150);
+    synth_classify(&mr);
+    assert_int_equal(rbs_analysis_windows(&mr, RBS_PERIOD_TOL, step, w, 4), 3);
+    assert_int_equal(w[2].period, 2);
+    assert_true(w[2].start == mr.speeds[16].speed);
+    /* two adjacent periodic speeds of different periods make one window with period 2..3 */
+    set_clusters(&mr.speeds[15], 150, 2, 0.0, 1e-4);
+    synth_classify(&mr);
+    assert_int_equal(rbs_analysis_windows(&mr, RBS_PERIOD_TOL, step, w, 4), 2);
+    assert_true(w[1].start == mr.speeds[14].speed && w[1].stop == mr.speeds[16].speed);
+    assert_int_equal(w[1].period, 1);
+    assert_int_equal(w[1].period_max, 2);
+    /* nothing to find: no speeds, all period-1 */
+    assert_int_equal(rbs_analysis_windows(NULL, RBS_PERIOD_TOL, step, w, 4), 0);
+    free_spectra(&mr);
+    synth_free(&mr);
+}
+
+static void test_dominant_line_and_distinct(void **state)
+{
+    (void)state;
+    rbs_speed_result s;
+    memset(&s, 0, sizeof s);
+    double a = 0.0;
+    assert_true(isnan(rbs_analysis_dominant_line(&s, 1, 0.01, &a)) && isnan(a));
+    const size_t lb[2] = {56, 150};
+    const double la[2] = {0.467, 0.0056}; /* the VP whirl of pump-default: 0.373× dominates the 1× */
+    set_spectrum(&s, lb, la, 2);
+    assert_double_equal(rbs_analysis_dominant_line(&s, 1, 1.0 / 150.0, &a), 56.0 / 150.0, 1e-15);
+    assert_double_equal(a, 0.467, 0.0);
+    assert_true(isnan(rbs_analysis_dominant_line(&s, 1, 0.0, &a)));
+    assert_true(isnan(rbs_analysis_dominant_line(&s, 0, 1.0 / 150.0, NULL))); /* no Y1 spectrum */
+    free(s.spectrum_y2);
+    /* distinct points: 5 clusters 0.2 apart, each 3e-4 wide */
+    double P[40 * RBS_NPC];
+    for (size_t k = 0; k < 40; k++)
+        for (int q = 0; q < RBS_NPC; q++)
+            P[k * RBS_NPC + q] = 0.2 * (double)(k % 5) + (q == 1 ? 3e-4 * (double)(k % 2) : 0.0);
+    assert_int_equal(rbs_analysis_distinct_points(P, 40, RBS_NPC, 1e-3), 5);
+    assert_int_equal(rbs_analysis_distinct_points(P, 40, RBS_NPC, 1e-4), 10); /* tol below the width */
+    assert_int_equal(rbs_analysis_distinct_points(P, 0, RBS_NPC, 1e-3), 0);
+}
+
+/* Sensitivity on a constructed sweep. Disk spreads: 0-5 period-1 (2.3e-5), 6: 0.7e-3, 7: 1.5e-3, 8-14 a
+ * torus; speeds 10-12 are period-3 clusters drifting 1.4e-3 per visit (period-3 only when the return
+ * tolerance exceeds 1.4e-3), bounded by torus speeds 9 and 13. Oil-whirl candidates at 7 and 11.
+ * Expected by construction:
+ *   factor   bifurcation  oil whirl  windows
+ *   0.5      6            7          none
+ *   1        7            11         none
+ *   2        8            11         10-12 (period 3) */
+static void test_threshold_sensitivity(void **state)
+{
+    (void)state;
+    rbs_method_result mr;
+    const size_t n = 15;
+    const double w0 = 402.9, h = 10.3;
+    synth_make(&mr, n, w0, h);
+    for (size_t i = 0; i < n; i++) {
+        const double d = mr.speeds[i].speed - (w0 + 2.4 * h);
+        mr.speeds[i].comp1x[0] = 0.3 - 1e-4 * d * d; /* interior peak among period-1 speeds 0..5 */
+    }
+    set_clusters(&mr.speeds[6], 40, 1, 0.0, 0.35e-3);
+    set_clusters(&mr.speeds[7], 40, 1, 0.0, 0.75e-3);
+    for (size_t i = 8; i < n; i++)
+        if (i >= 10 && i <= 12)
+            set_clusters(&mr.speeds[i], 150, 3, 1.4e-3, 0.0);
+        else
+            set_torus(&mr.speeds[i], 150);
+    const size_t wi[2] = {7, 11};
+    for (size_t k = 0; k < 2; k++) {
+        mr.speeds[wi[k]].comp1x[1] = 0.01;
+        mr.speeds[wi[k]].comp_half[1] = 0.07;
+        mr.speeds[wi[k]].amplitude[3] = 0.61;
+    }
+    synth_classify(&mr);
+    rbs_analysis_events(&mr);
+    const rbs_event *E = mr.events;
+    assert_true(E[RBS_EV_BIFURCATION].value == mr.speeds[7].speed);
+    assert_true(E[RBS_EV_OIL_WHIRL].value == mr.speeds[11].speed);
+    const double crit = E[RBS_EV_CRITICAL].value;
+    assert_true(crit > mr.speeds[1].speed && crit < mr.speeds[4].speed);
+    int motion[15];
+    for (size_t i = 0; i < n; i++)
+        motion[i] = mr.speeds[i].motion;
+    rbs_threshold_case T;
+    /* factor 1 reproduces the events */
+    assert_int_equal(rbs_analysis_threshold_case(&mr, 1.0 / 150.0, 1.0, &T), RBS_OK);
+    for (int e = 0; e < RBS_NEVENTS; e++)
+        if (!(T.events[e] == E[e].value || (isnan(T.events[e]) && isnan(E[e].value))))
+            fail_msg("event %d: factor 1 gives %g, the events %g", e, T.events[e], E[e].value);
+    assert_int_equal(T.n_windows, 0);
+    assert_double_equal(T.threshold, RBS_BIF_SPREAD, 0.0);
+    assert_true(isnan(T.coastdown_return)); /* no coast-down */
+    /* halved */
+    assert_int_equal(rbs_analysis_threshold_case(&mr, 1.0 / 150.0, 0.5, &T), RBS_OK);
+    assert_double_equal(T.threshold, 0.5e-3, 0.0);
+    assert_true(T.events[RBS_EV_BIFURCATION] == mr.speeds[6].speed);
+    assert_true(T.events[RBS_EV_OIL_WHIRL] == mr.speeds[7].speed);
+    assert_true(T.events[RBS_EV_CRITICAL] == crit); /* speeds 0..5 stay period-1 */
+    assert_int_equal(T.n_windows, 0);
+    /* doubled */
+    assert_int_equal(rbs_analysis_threshold_case(&mr, 1.0 / 150.0, 2.0, &T), RBS_OK);
+    assert_true(T.events[RBS_EV_BIFURCATION] == mr.speeds[8].speed);
+    assert_true(T.events[RBS_EV_OIL_WHIRL] == mr.speeds[11].speed);
+    assert_int_equal(T.n_windows, 1);
+    assert_true(T.windows[0].start == mr.speeds[10].speed && T.windows[0].stop == mr.speeds[12].speed);
+    assert_int_equal(T.windows[0].period, 3);
+    /* the method's own classification is untouched */
+    for (size_t i = 0; i < n; i++)
+        assert_int_equal(mr.speeds[i].motion, motion[i]);
+    /* annotate: both cases stored, the windows at the nominal tolerance */
+    assert_int_equal(rbs_analysis_annotate(&mr, 1.0 / 150.0), RBS_OK);
+    assert_int_equal(mr.annotated, 1);
+    assert_int_equal(mr.n_windows, 0);
+    assert_double_equal(mr.sensitivity[0].threshold, 0.5e-3, 0.0);
+    assert_double_equal(mr.sensitivity[1].threshold, 2e-3, 0.0);
+    assert_int_equal(mr.sensitivity[1].n_windows, 1);
+    assert_true(isnan(mr.whirl_line_order)); /* no spectrum at the whirl speed */
+    /* with a spectrum at the whirl speed the evidence states the dominant line */
+    const size_t lb[2] = {56, 77};
+    const double la[2] = {0.467, 0.1485};
+    set_spectrum(&mr.speeds[11], lb, la, 2);
+    rbs_analysis_events(&mr);
+    assert_int_equal(rbs_analysis_annotate(&mr, 1.0 / 150.0), RBS_OK);
+    assert_double_equal(mr.whirl_line_order, 56.0 / 150.0, 1e-15);
+    assert_double_equal(mr.whirl_line_amp, 0.467, 0.0);
+    assert_non_null(strstr(mr.events[RBS_EV_OIL_WHIRL].evidence, "dominant journal Y2 line 0.467 c at 0.373×"));
+    assert_non_null(strstr(mr.events[RBS_EV_OIL_WHIRL].evidence, "outside the 0.40–0.60× band"));
+    free_spectra(&mr);
+    synth_free(&mr);
+}
+
 TEST_MAIN(
           cmocka_unit_test(test_components_pure_1x),
           cmocka_unit_test(test_components_1x_plus_047),
@@ -631,4 +861,7 @@ TEST_MAIN(
           cmocka_unit_test(test_motion_chaotic),
           cmocka_unit_test(test_parabola_vertex),
           cmocka_unit_test(test_events_hand_built),
-          cmocka_unit_test(test_events_absent))
+          cmocka_unit_test(test_events_absent),
+          cmocka_unit_test(test_windows_constructed),
+          cmocka_unit_test(test_dominant_line_and_distinct),
+          cmocka_unit_test(test_threshold_sensitivity))
