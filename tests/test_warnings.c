@@ -248,6 +248,69 @@ static void test_warnings_stiff(void **state)
     rbs_results_free(r);
 }
 
+/* The oil whirl's dominant journal line outside 0.40–0.60×, and the threshold sensitivity: an event that
+ * moves by more than one step, appears or vanishes, or a changed window count is warned about; a move of
+ * one step (the grid's resolution) is not. */
+static void test_warnings_evidence_and_sensitivity(void **state)
+{
+    (void)state;
+    rbs_results *r = fixture();
+    make_clean(r);
+    char buf[8192], want[512];
+    assert_int_equal(rbs_warnings_list(r, buf, sizeof buf), 0);
+    rbs_method_result *m = &r->methods[RBS_METHOD_VP];
+    const double step = r->step, ww = m->speeds[m->n_speeds - 1].speed;
+    assert_true(step > 0);
+    m->events[RBS_EV_OIL_WHIRL].value = ww;
+    m->whirl_line_order = 0.47;
+    m->whirl_line_amp = 0.3;
+    assert_int_equal(rbs_warnings_list(r, buf, sizeof buf), 0); /* inside the band */
+    m->whirl_line_order = 56.0 / 150.0;
+    m->whirl_line_amp = 0.467;
+    assert_int_equal(rbs_warnings_list(r, buf, sizeof buf), 1);
+    snprintf(want, sizeof want, "VP: at the oil-whirl speed %g rad/s the journal's dominant Y2 line (0.467 c at 0.373×)", ww);
+    assert_non_null(strstr(buf, want));
+    m->whirl_line_order = 0.61; /* above the band too */
+    assert_int_equal(rbs_warnings_list(r, buf, sizeof buf), 1);
+    m->whirl_line_order = NAN;
+    /* sensitivity: both cases equal to the events */
+    m->annotated = 1;
+    m->n_windows = 0;
+    for (int k = 0; k < 2; k++) {
+        m->sensitivity[k].threshold = k ? 2e-3 : 0.5e-3;
+        for (int e = 0; e < RBS_NEVENTS; e++)
+            m->sensitivity[k].events[e] = m->events[e].value;
+        m->sensitivity[k].n_windows = 0;
+    }
+    assert_int_equal(rbs_warnings_list(r, buf, sizeof buf), 0);
+    const double bif = m->events[RBS_EV_BIFURCATION].value;
+    assert_true(isfinite(bif));
+    m->sensitivity[1].events[RBS_EV_BIFURCATION] = bif + step; /* one step: the grid's resolution */
+    assert_int_equal(rbs_warnings_list(r, buf, sizeof buf), 0);
+    m->sensitivity[1].events[RBS_EV_BIFURCATION] = bif + 2.0 * step;
+    assert_int_equal(rbs_warnings_list(r, buf, sizeof buf), 1);
+    snprintf(want, sizeof want, "VP: with the Poincaré tolerances doubled (0.002 C instead of 0.001 C) bifurcation point "
+             "moves %g -> %g rad/s", bif, bif + 2.0 * step);
+    assert_non_null(strstr(buf, want));
+    m->sensitivity[1].events[RBS_EV_BIFURCATION] = bif;
+    m->sensitivity[0].events[RBS_EV_OIL_WHIRL] = NAN;
+    m->sensitivity[0].n_windows = 1;
+    assert_int_equal(rbs_warnings_list(r, buf, sizeof buf), 1);
+    snprintf(want, sizeof want, "halved (0.0005 C instead of 0.001 C) oil-film instability vanishes (%g rad/s nominally); "
+             "periodic windows 0 -> 1", ww);
+    assert_non_null(strstr(buf, want));
+    m->events[RBS_EV_OIL_WHIRL].value = NAN;
+    m->sensitivity[0].events[RBS_EV_OIL_WHIRL] = ww;
+    m->sensitivity[1].events[RBS_EV_OIL_WHIRL] = NAN; /* absent nominally and doubled: nothing to say there */
+    m->sensitivity[0].n_windows = 0;
+    assert_int_equal(rbs_warnings_list(r, buf, sizeof buf), 1);
+    snprintf(want, sizeof want, "oil-film instability appears at %g rad/s", ww);
+    assert_non_null(strstr(buf, want));
+    m->annotated = 0; /* not computed: nothing said */
+    assert_int_equal(rbs_warnings_list(r, buf, sizeof buf), 0);
+    rbs_results_free(r);
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -257,6 +320,7 @@ int main(void)
         cmocka_unit_test(test_warnings_method_conclusive_rule),
         cmocka_unit_test(test_warnings_conclusive_counts),
         cmocka_unit_test(test_warnings_stiff),
+        cmocka_unit_test(test_warnings_evidence_and_sensitivity),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

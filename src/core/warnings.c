@@ -1,7 +1,9 @@
 /* warnings.c — the warnings of a run read off its results (rbs/warnings.h): stand-in samples, VP
  * surface inputs clamped to the sampled box, contact, divergence, and period-1 speeds whose kept
  * Poincaré points have not settled (the transient may not have decayed); speeds classified transient
- * near the loss of synchronous stability and speeds where Newton found no period-1 orbit (Floquet).
+ * near the loss of synchronous stability and speeds where Newton found no period-1 orbit (Floquet); an
+ * oil whirl whose dominant journal line lies outside the band its rule reads, and events that move by more
+ * than one speed step when the Poincaré tolerances are halved or doubled (rbs_analysis_annotate).
  *
  * Method: one pass over each method's speeds; the Poincaré spread is analysis's (rbs_analysis_spread of
  * the disk's x1 and y1), flagged above 1e-6 clearance (far below RBS_BIF_SPREAD, the period-1 limit).
@@ -46,18 +48,41 @@ static void add_line(char *buf, size_t len, size_t *count, const char *line)
     (*count)++;
 }
 
+/* Which speeds a warning lists (collect). */
+enum { SEL_TRANSIENT, SEL_FLOQ_FAILED, SEL_OUTCOME_CONTACT, SEL_OUTCOME_DIVERGED, SEL_OUTCOME_STIFF };
+
+static int selected(const rbs_speed_result *s, int sel)
+{
+    switch (sel) {
+    case SEL_TRANSIENT: return s->motion == RBS_MOTION_TRANSIENT;
+    case SEL_FLOQ_FAILED: return s->floquet_status == RBS_FLOQ_FAILED;
+    case SEL_OUTCOME_CONTACT: return s->outcome == RBS_OUTCOME_CONTACT;
+    case SEL_OUTCOME_DIVERGED: return s->outcome == RBS_OUTCOME_DIVERGED;
+    default: return s->outcome == RBS_OUTCOME_STIFF;
+    }
+}
+
+/* The speeds of mr selected by sel into sp (at most 4096); returns their count and, when k > 0, their
+ * list in lst (speed_list). */
+static size_t collect(const rbs_method_result *mr, int sel, double *sp, char *lst, size_t nlst)
+{
+    size_t k = 0;
+    for (size_t i = 0; i < mr->n_speeds; i++)
+        if (selected(&mr->speeds[i], sel) && k < 4096)
+            sp[k++] = mr->speeds[i].speed;
+    if (k)
+        speed_list(lst, nlst, sp, k);
+    return k;
+}
+
 /* Floquet analysis: speeds reclassified transient, and speeds where Newton found no orbit (sp: scratch
  * of 4096 speeds). */
 static void floquet_warnings(const rbs_method_result *mr, const char *ml, char *buf, size_t len, size_t *count,
                              double *sp)
 {
     char b[2048], lst[1200];
-    size_t k = 0;
-    for (size_t i = 0; i < mr->n_speeds; i++)
-        if (mr->speeds[i].motion == RBS_MOTION_TRANSIENT && k < 4096)
-            sp[k++] = mr->speeds[i].speed;
+    size_t k = collect(mr, SEL_TRANSIENT, sp, lst, sizeof lst);
     if (k) {
-        speed_list(lst, sizeof lst, sp, k);
         snprintf(b, sizeof b,
                  "%s: %zu speed%s classified transient, not period-n or quasi-periodic: the kept Poincaré spread is "
                  "still growing while the period-1 orbit's largest Floquet multiplier is within 1e-3 of the unit "
@@ -65,17 +90,64 @@ static void floquet_warnings(const rbs_method_result *mr, const char *ml, char *
                  ml, k, k == 1 ? "" : "s", lst);
         add_line(buf, len, count, b);
     }
-    k = 0;
-    for (size_t i = 0; i < mr->n_speeds; i++)
-        if (mr->speeds[i].floquet_status == RBS_FLOQ_FAILED && k < 4096)
-            sp[k++] = mr->speeds[i].speed;
+    k = collect(mr, SEL_FLOQ_FAILED, sp, lst, sizeof lst);
     if (k) {
-        speed_list(lst, sizeof lst, sp, k);
         snprintf(b, sizeof b,
                  "%s: Newton found no period-1 orbit at %zu speed%s (no Floquet multipliers there; the branch "
                  "restarts at the next period-1 speed): %s.",
                  ml, k, k == 1 ? "" : "s", lst);
         add_line(buf, len, count, b);
+    }
+}
+
+/* The oil whirl's dominant journal line outside the band its rule reads, and events that move by more
+ * than one speed step (or appear, vanish, or change the windows) when the Poincaré tolerances are halved
+ * or doubled (rbs_analysis_annotate). */
+static void evidence_warnings(const rbs_method_result *mr, const char *ml, double step, char *buf, size_t len,
+                              size_t *count)
+{
+    char b[2048];
+    const double wv = mr->events[RBS_EV_OIL_WHIRL].value, lo = mr->whirl_line_order;
+    if (isfinite(wv) && isfinite(lo) && (lo < RBS_WHIRL_BAND_LO || lo > RBS_WHIRL_BAND_HI)) {
+        snprintf(b, sizeof b,
+                 "%s: at the oil-whirl speed %g rad/s the journal's dominant Y2 line (%.3g c at %.3f×) lies outside the "
+                 "0.40–0.60× band the oil-whirl rule reads: the event marks a large sub-synchronous whirl, not a "
+                 "half-frequency one.",
+                 ml, wv, mr->whirl_line_amp, lo);
+        add_line(buf, len, count, b);
+    }
+    if (!mr->annotated)
+        return;
+    static const int EV[3] = {RBS_EV_CRITICAL, RBS_EV_BIFURCATION, RBS_EV_OIL_WHIRL};
+    static const char *const NAME[3] = {"first critical speed", "bifurcation point", "oil-film instability"};
+    for (int k = 0; k < 2; k++) {
+        const rbs_threshold_case *T = &mr->sensitivity[k];
+        char moved[1024] = "";
+        for (int e = 0; e < 3; e++) {
+            const double a = mr->events[EV[e]].value, c = T->events[EV[e]];
+            if ((isnan(a) && isnan(c)) || fabs(a - c) <= step + 1e-9 * fabs(a))
+                continue;
+            char one[160];
+            if (isnan(c))
+                snprintf(one, sizeof one, "%s%s vanishes (%g rad/s nominally)", moved[0] ? "; " : "", NAME[e], a);
+            else if (isnan(a))
+                snprintf(one, sizeof one, "%s%s appears at %g rad/s", moved[0] ? "; " : "", NAME[e], c);
+            else
+                snprintf(one, sizeof one, "%s%s moves %g -> %g rad/s", moved[0] ? "; " : "", NAME[e], a, c);
+            strncat(moved, one, sizeof moved - strlen(moved) - 1);
+        }
+        if (T->n_windows != mr->n_windows) {
+            char one[96];
+            snprintf(one, sizeof one, "%speriodic windows %zu -> %zu", moved[0] ? "; " : "", mr->n_windows, T->n_windows);
+            strncat(moved, one, sizeof moved - strlen(moved) - 1);
+        }
+        if (moved[0]) {
+            snprintf(b, sizeof b,
+                     "%s: with the Poincaré tolerances %s (%.2g C instead of %.2g C) %s: those results depend on the "
+                     "threshold by more than one speed step (%g rad/s).",
+                     ml, k ? "doubled" : "halved", T->threshold, RBS_BIF_SPREAD, moved, step);
+            add_line(buf, len, count, b);
+        }
     }
 }
 
@@ -126,12 +198,8 @@ size_t rbs_warnings_list(const rbs_results *r, char *buf, size_t len)
         }
         /* contact, divergence */
         for (int o = RBS_OUTCOME_CONTACT; o <= RBS_OUTCOME_DIVERGED; o++) {
-            k = 0;
-            for (size_t i = 0; i < mr->n_speeds; i++)
-                if (mr->speeds[i].outcome == o && k < 4096)
-                    sp[k++] = mr->speeds[i].speed;
+            k = collect(mr, o == RBS_OUTCOME_CONTACT ? SEL_OUTCOME_CONTACT : SEL_OUTCOME_DIVERGED, sp, lst, sizeof lst);
             if (k) {
-                speed_list(lst, sizeof lst, sp, k);
                 snprintf(b, sizeof b,
                          o == RBS_OUTCOME_CONTACT
                              ? "%s: contact (a journal at ρ ≥ 1 or the disk at ε ≥ 1: outside the model) at %zu speed%s: "
@@ -143,19 +211,15 @@ size_t rbs_warnings_list(const rbs_results *r, char *buf, size_t len)
             }
         }
         /* stiff: the work cap of one revolution was reached */
-        k = 0;
         double rhs = 0;
         for (size_t i = 0; i < mr->n_speeds; i++)
-            if (mr->speeds[i].outcome == RBS_OUTCOME_STIFF && k < 4096) {
-                sp[k++] = mr->speeds[i].speed;
-                if (isfinite(mr->speeds[i].rhs_per_rev))
-                    rhs = fmax(rhs, mr->speeds[i].rhs_per_rev);
-            }
+            if (mr->speeds[i].outcome == RBS_OUTCOME_STIFF && isfinite(mr->speeds[i].rhs_per_rev))
+                rhs = fmax(rhs, mr->speeds[i].rhs_per_rev);
+        k = collect(mr, SEL_OUTCOME_STIFF, sp, lst, sizeof lst);
         if (k) {
             char rs[96] = "";
             if (rhs > 0)
                 snprintf(rs, sizeof rs, "; up to %.3g right-hand-side evaluations per revolution", rhs);
-            speed_list(lst, sizeof lst, sp, k);
             snprintf(b, sizeof b,
                      "%s: %zu speed%s ended as stiff (work cap per revolution reached: the integrator's step size had "
                      "become too small to finish a revolution%s): %s; those speeds carry no amplitudes.",
@@ -185,6 +249,7 @@ size_t rbs_warnings_list(const rbs_results *r, char *buf, size_t len)
             add_line(buf, len, &count, b);
         }
         floquet_warnings(mr, ml, buf, len, &count, sp);
+        evidence_warnings(mr, ml, r->step, buf, len, &count);
     }
     free(sp);
     return count;
