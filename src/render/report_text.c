@@ -15,6 +15,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "rbs/analysis.h"
 #include "rbs/fig_events.h"
 #include "rbs/figkit.h"
 #include "rbs/model.h"
@@ -204,6 +205,69 @@ static void with_rpm(char *b, size_t n, double v, int sign)
     snprintf(b, n, "%s (%s)", a, q);
 }
 
+/* v in the report's short exponent form with at most sig significant digits: 1e-3, 1.5e-6, 2e4. */
+static const char *e_text(char *b, size_t n, double v, int sig)
+{
+    char t[48];
+    snprintf(t, sizeof t, "%.*e", sig > 1 ? sig - 1 : 0, v);
+    char *e = strchr(t, 'e');
+    if (!e) {
+        snprintf(b, n, "%s", t);
+        return b;
+    }
+    char *z = e; /* trailing zeros of the mantissa: 1.0e-8 -> 1e-8 */
+    while (z > t + 1 && z[-1] == '0')
+        z--;
+    if (z > t + 1 && z[-1] == '.')
+        z--;
+    memmove(z, e, strlen(e) + 1);
+    e = z;
+    char *p = e + 1, *q = e + 1;
+    if (*p == '+')
+        p++;
+    else if (*p == '-')
+        *q++ = *p++;
+    while (*p == '0' && p[1])
+        p++;
+    memmove(q, p, strlen(p) + 1);
+    snprintf(b, n, "%s", t);
+    return b;
+}
+
+/* A method's periodic windows in a table cell: "none", "1050–1080 (P3)", "2: 1050–1080 (P3), …". */
+static void windows_cell(char *b, size_t n, const rbs_periodic_window *w, size_t nw)
+{
+    if (!nw) {
+        snprintf(b, n, "none");
+        return;
+    }
+    char p[16];
+    if (w[0].period_max > w[0].period)
+        snprintf(p, sizeof p, "P%d–%d", w[0].period, w[0].period_max);
+    else
+        snprintf(p, sizeof p, "P%d", w[0].period);
+    if (w[0].stop > w[0].start)
+        snprintf(b, n, "%g–%g (%s)%s", w[0].start, w[0].stop, p, nw > 1 ? ", …" : "");
+    else
+        snprintf(b, n, "%g (%s)%s", w[0].start, p, nw > 1 ? ", …" : "");
+}
+
+/* 1 when some event of a run method (or its linearised critical speed) is absent: the table's "—". */
+static int any_event_absent(const rbs_report_ctx *c)
+{
+    for (int m = 0; m < RBS_NMETHODS; m++) {
+        const rbs_method_result *mr = M(c, m);
+        if (!mr)
+            return 1;
+        for (int e = 0; e < RBS_NEVENTS; e++)
+            if (!isfinite(mr->events[e].value))
+                return 1;
+        if (!isfinite(mr->linear_critical))
+            return 1;
+    }
+    return 0;
+}
+
 static void event_table(rbs_report_ctx *c)
 {
     int paper = rbs_fig_events_paper_variant(c->r);
@@ -220,7 +284,9 @@ static void event_table(rbs_report_ctx *c)
     table_begin(c, &t,
                 paper ? "Events of both methods; the last two columns are the paper's Table 2 (its CFD-based VP "
                         "and constant-coefficient results)."
-                      : "Events of both methods ( — : not in the swept range; the reason is given below).");
+                      : any_event_absent(c) ? "Events of both methods ( — : not in the swept range; the reason is "
+                                              "given below)."
+                                            : "Events of both methods.");
     for (int e = 0; e < RBS_NEVENTS; e++) {
         char a[32], b[32], d[32], p1[32], p2[32];
         double v = ev(c, RBS_METHOD_VP, e), tr = ev(c, RBS_METHOD_TRAD, e);
@@ -241,6 +307,20 @@ static void event_table(rbs_report_ctx *c)
         with_rpm(d, sizeof d, v - tr, 1);
         const char *cells[6] = {"(linearised critical speed)", a, b, d, "—", "—"};
         rbs_pdfdoc_table_row(&c->doc, &t, cells);
+    }
+    {
+        /* periodic windows inside the whirl (rbs_analysis_windows), when computed and stated */
+        const rbs_method_result *v = M(c, RBS_METHOD_VP), *tr = M(c, RBS_METHOD_TRAD);
+        if ((v && v->annotated) || (tr && tr->annotated)) {
+            char a[64] = "", b[64] = "";
+            if (v && v->annotated)
+                windows_cell(a, sizeof a, v->windows, v->n_windows);
+            if (tr && tr->annotated)
+                windows_cell(b, sizeof b, tr->windows, tr->n_windows);
+            const char *cells[6] = {"periodic windows in the whirl", a, b, "", "", ""};
+            if (rbs_warnings_conclusive(c->r, NULL, 0, NULL, NULL))
+                rbs_pdfdoc_table_row(&c->doc, &t, cells);
+        }
     }
     rbs_pdfdoc_table_end(&c->doc);
     rbs_pdfdoc_para(&c->doc,
@@ -479,6 +559,69 @@ static void sec_summary(rbs_report_ctx *c)
     summary_notes(c);
 }
 
+/* The motion name of the grid speed v of mr ("" when not on the grid). */
+static const char *motion_at(const rbs_method_result *mr, double v)
+{
+    for (size_t i = 0; i < mr->n_speeds; i++)
+        if (mr->speeds[i].speed == v)
+            return rbs_motion_name(mr->speeds[i].motion);
+    return "";
+}
+
+/* Periodic windows inside the whirl: the rule once, then per method each window with its evidence. */
+static void sec_windows(rbs_report_ctx *c)
+{
+    const rbs_method_result *v = M(c, RBS_METHOD_VP), *t = M(c, RBS_METHOD_TRAD);
+    if (!(v && v->annotated) && !(t && t->annotated))
+        return;
+    subheading(c, "Periodic windows inside the whirl");
+    rbs_pdfdoc_para_lead(&c->doc, "Rule:",
+                         "a run of one or more grid speeds classified period-n (n ≥ 2) or period-1, with a "
+                         "quasi-periodic or chaotic grid speed right below and right above it (doc/method.md §5).",
+                         9, 0);
+    const int conclusive = rbs_warnings_conclusive(c->r, NULL, 0, NULL, NULL);
+    char b[1600];
+    for (int m = 0; m < 2; m++) {
+        const int method = m ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+        const rbs_method_result *mr = M(c, method);
+        if (!mr || !mr->annotated)
+            continue;
+        size_t L = 0;
+        b[0] = '\0';
+        if (!conclusive)
+            L += (size_t)snprintf(b, sizeof b, "not stated: too few speeds produced results for a conclusion.");
+        else if (!mr->n_windows)
+            L += (size_t)snprintf(b, sizeof b, "none: no periodic run lies between quasi-periodic or chaotic grid "
+                                               "speeds.");
+        for (size_t k = 0; conclusive && k < mr->n_windows && L < sizeof b; k++) {
+            const rbs_periodic_window *w = &mr->windows[k];
+            char range[64], per[32], line[96] = "";
+            if (w->stop > w->start)
+                snprintf(range, sizeof range, "%g–%g rad/s (%u speeds)", w->start, w->stop, w->n_speeds);
+            else
+                snprintf(range, sizeof range, "%g rad/s (1 speed)", w->start);
+            if (w->period_max > w->period)
+                snprintf(per, sizeof per, "period-%d to period-%d", w->period, w->period_max);
+            else
+                snprintf(per, sizeof per, w->period == 1 ? "period-1 re-entry" : "period-%d", w->period);
+            if (isfinite(w->line_order))
+                snprintf(line, sizeof line, "; dominant journal Y2 line %.3g c at %.3f×", w->line_amp, w->line_order);
+            char rm[16];
+            L += (size_t)snprintf(b + L, sizeof b - L,
+                                  "%s%s, %s: %u distinct Poincaré point%s, |P(k+n) − P(k)| ≤ %s C; %s at %g rad/s "
+                                  "(spread %.3g C) and %s at %g rad/s (%.3g C)%s.",
+                                  k ? " " : "", range, per, w->distinct, w->distinct == 1 ? "" : "s",
+                                  e_text(rm, sizeof rm, w->return_max, 2),
+                                  motion_at(mr, w->below), w->below, w->spread_below, motion_at(mr, w->above),
+                                  w->above, w->spread_above, line);
+        }
+        char lead[32];
+        snprintf(lead, sizeof lead, "%s:", rbs_figkit_method_label(method));
+        rbs_pdfdoc_para_lead(&c->doc, lead, b, 9, 10);
+    }
+    rbs_pdfdoc_gap(&c->doc, 3);
+}
+
 static void sec_events(rbs_report_ctx *c)
 {
     char b[1200];
@@ -510,6 +653,7 @@ static void sec_events(rbs_report_ctx *c)
         }
         rbs_pdfdoc_gap(&c->doc, 3);
     }
+    sec_windows(c);
 }
 
 static void sec_regressions(rbs_report_ctx *c)
@@ -730,6 +874,148 @@ static void sec_samples(rbs_report_ctx *c)
     rbs_pdfdoc_table_end(&c->doc);
 }
 
+/* Motion classes and the chaos criterion as analysis.c decides them, with the count of each class. */
+static void methods_classification(rbs_report_ctx *c)
+{
+    char b[2048], e1[16], e2[16], e3[16];
+    snprintf(b, sizeof b,
+             "period-1 when each displacement's kept Poincaré points spread by at most %s C; period-n for the "
+             "smallest n ≤ %d with every |P(k+n) − P(k)| < %s C; otherwise quasi-periodic or chaotic. Chaos "
+             "criterion: for each Poincaré point the nearest other point in the 8-dimensional section (displacements "
+             "and velocities) is found, and both are followed for %d revolutions; the least-squares slope of the mean "
+             "logarithm of their distance against revolutions is a largest-Lyapunov estimate (Rosenstein et al. "
+             "1993). Chaotic when it exceeds %.2f per revolution, quasi-periodic otherwise (about 0 on an invariant "
+             "torus, where the section map is a smooth rotation). A speed whose spread still grows through the kept "
+             "window while its period-1 orbit's largest Floquet multiplier is within %s of 1 is classified "
+             "transient.",
+             e_text(e1, sizeof e1, RBS_BIF_SPREAD, 1), RBS_PERIOD_MAX, e_text(e2, sizeof e2, RBS_PERIOD_TOL, 1),
+             RBS_CHAOS_STEPS, RBS_CHAOS_DIVERGENCE, e_text(e3, sizeof e3, RBS_TRANSIENT_MU_TOL, 1));
+    rbs_pdfdoc_para_lead(&c->doc, "Motion classes:", b, 9.5, 0);
+    for (int m = 0; m < 2; m++) {
+        const int method = m ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+        const rbs_method_result *mr = M(c, method);
+        if (!mr || !mr->n_speeds)
+            continue;
+        size_t k[RBS_MOTION_TRANSIENT + 1] = {0};
+        for (size_t i = 0; i < mr->n_speeds; i++)
+            if (mr->speeds[i].motion >= 0 && mr->speeds[i].motion <= RBS_MOTION_TRANSIENT)
+                k[mr->speeds[i].motion]++;
+        size_t L = 0;
+        b[0] = '\0';
+        for (int q = 0; q <= RBS_MOTION_TRANSIENT && L < sizeof b; q++)
+            if (k[q])
+                L += (size_t)snprintf(b + L, sizeof b - L, "%s%zu %s", L ? ", " : "", k[q], rbs_motion_name(q));
+        snprintf(b + L, sizeof b - L, " of %zu speeds.", mr->n_speeds);
+        char lead[48];
+        snprintf(lead, sizeof lead, "%s:", rbs_figkit_method_label(method));
+        rbs_pdfdoc_para_lead(&c->doc, lead, b, 9.5, 10);
+    }
+}
+
+/* The tolerance study of the located loss of synchronous stability (rbs_floquet_event: tol_a, speed_a,
+ * tol_b, speed_b; tol_a = 0 when not computed). Until the Floquet pass stores it, every method reads as
+ * not computed. */
+#define FLOQ_TOLERANCE_CHECK(F, ta, sa, tb, sb) ((void)(F), (ta) = 0.0, (sa) = (tb) = (sb) = NAN)
+
+static void methods_convergence(rbs_report_ctx *c)
+{
+    char b[1024];
+    for (int m = 0; m < 2; m++) {
+        const int method = m ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+        const rbs_method_result *mr = M(c, method);
+        if (!mr || !mr->floquet.computed || !isfinite(mr->floquet.ev.value))
+            continue;
+        double ta, sa, tb, sb;
+        char e1[16], e2[16], e3[16], e4[16];
+        FLOQ_TOLERANCE_CHECK(&mr->floquet, ta, sa, tb, sb);
+        if (ta > 0 && isfinite(sa) && isfinite(tb) && isfinite(sb))
+            snprintf(b, sizeof b,
+                     "the loss of synchronous stability located at integrator tolerance %s is %.4f rad/s, at %s "
+                     "%.4f rad/s: it moves by %s rad/s (%s of the speed step).",
+                     e_text(e1, sizeof e1, ta, 2), sa, e_text(e2, sizeof e2, tb, 2), sb,
+                     e_text(e3, sizeof e3, fabs(sa - sb), 2), e_text(e4, sizeof e4, fabs(sa - sb) / c->r->step, 2));
+        else
+            snprintf(b, sizeof b,
+                     "no tolerance study is stored in these results: the loss of synchronous stability (%.2f rad/s) "
+                     "was located at the run's integrator tolerance %s only (Newton residual at most %s).",
+                     mr->floquet.ev.value, e_text(e1, sizeof e1, c->r->tolerance, 2),
+                     e_text(e2, sizeof e2, mr->floquet.max_residual, 2));
+        char lead[48];
+        snprintf(lead, sizeof lead, "Convergence (%s):", rbs_figkit_method_label(method));
+        rbs_pdfdoc_para_lead(&c->doc, lead, b, 9.5, 0);
+    }
+}
+
+/* One cell of the sensitivity table: a speed, or the windows ("none", "1050–1080 (P3)"). */
+static void sens_cell(char *b, size_t n, int row, const double *ev, double coast, const rbs_periodic_window *w,
+                      size_t nw)
+{
+    static const int EV[3] = {RBS_EV_CRITICAL, RBS_EV_BIFURCATION, RBS_EV_OIL_WHIRL};
+    if (row < 3)
+        fnum(b, n, ev[EV[row]], 1);
+    else if (row == 3)
+        fnum(b, n, coast, 1);
+    else if (!nw)
+        snprintf(b, n, "none");
+    else if (w[0].stop > w[0].start) /* compact: the columns are narrow */
+        snprintf(b, n, "%g–%g P%d%s", w[0].start, w[0].stop, w[0].period, nw > 1 ? " …" : "");
+    else
+        snprintf(b, n, "%g P%d%s", w[0].start, w[0].period, nw > 1 ? " …" : "");
+}
+
+/* The events recomputed with the Poincaré tolerances halved and doubled (rbs_analysis_threshold_case). */
+static void methods_sensitivity(rbs_report_ctx *c)
+{
+    int any = 0;
+    for (int m = 0; m < RBS_NMETHODS; m++)
+        any |= M(c, m) && M(c, m)->annotated;
+    if (!any || !rbs_warnings_conclusive(c->r, NULL, 0, NULL, NULL))
+        return;
+    rbs_pdfdoc_table t = {.ncol = 7, .size = 8};
+    static const char *const H[7] = {"[rad/s]", "VP ½×", "VP 1×", "VP 2×", "trad. ½×", "trad. 1×", "trad. 2×"};
+    t.w[0] = 100;
+    for (int k = 0; k < 7; k++) {
+        t.head[k] = H[k];
+        t.right[k] = k > 0;
+        if (k)
+            t.w[k] = (RBS_REPORT_TEXT_W - t.w[0]) / 6;
+    }
+    char cap[256], e1[16];
+    snprintf(cap, sizeof cap,
+             "Threshold sensitivity: the events recomputed from the stored Poincaré points with both tolerances "
+             "(%s C) halved (½×) and doubled (2×); 1× as reported. Windows: speeds, P = period.",
+             e_text(e1, sizeof e1, RBS_BIF_SPREAD, 1));
+    table_begin(c, &t, cap);
+    static const char *const ROW[5] = {"first critical speed", "bifurcation point", "oil-film instability",
+                                       "coast-down return", "periodic windows"};
+    const int cols = 1 + 3 * RBS_NMETHODS;
+    for (int row = 0; row < 5; row++) {
+        char cell[7][64];
+        const char *cells[7] = {ROW[row]};
+        for (int q = 1; q < cols; q++) {
+            const int method = q <= 3 ? RBS_METHOD_VP : RBS_METHOD_TRAD, f = (q - 1) % 3;
+            const rbs_method_result *mr = M(c, method);
+            cell[q][0] = '\0';
+            if (mr && mr->annotated) {
+                double ev[RBS_NEVENTS];
+                for (int e = 0; e < RBS_NEVENTS; e++)
+                    ev[e] = f == 1 ? mr->events[e].value : mr->sensitivity[f / 2].events[e];
+                const rbs_threshold_case *T = f == 1 ? NULL : &mr->sensitivity[f / 2];
+                sens_cell(cell[q], sizeof cell[q], row, ev, T ? T->coastdown_return : mr->coastdown_return,
+                          T ? T->windows : mr->windows, T ? T->n_windows : mr->n_windows);
+            }
+            cells[q] = cell[q];
+        }
+        rbs_pdfdoc_table_row(&c->doc, &t, cells);
+    }
+    rbs_pdfdoc_table_end(&c->doc);
+    rbs_pdfdoc_para(&c->doc,
+                    "The linear stability threshold and the located loss of synchronous stability do not read the "
+                    "Poincaré points and are the same at every threshold. A move of one speed step is the sweep's "
+                    "resolution; larger moves are listed under Warnings.",
+                    8.5);
+}
+
 static void sec_methods(rbs_report_ctx *c)
 {
     const rbs_results *r = c->r;
@@ -786,15 +1072,9 @@ static void sec_methods(rbs_report_ctx *c)
               "frequencies, log decrements δ = −2π Re λ / |Im λ|, and the threshold speed where the largest real "
               "part crosses zero.",
               9.5, 0);
-    rbs_pdfdoc_gap(&c->doc, 4);
-    subheading(c, "Event rules (as applied by the sweep)");
-    for (int e = 0; e < RBS_NEVENTS; e++) {
-        const rbs_method_result *v = M(c, RBS_METHOD_VP), *t = M(c, RBS_METHOD_TRAD);
-        const char *rule = v ? v->events[e].rule : t ? t->events[e].rule : "";
-        char lead[64];
-        snprintf(lead, sizeof lead, "%s:", EVENT_NAME[e]);
-        rbs_pdfdoc_para_lead(&c->doc, lead, rule[0] ? rule : "(not recorded in the results)", 9.5, 0);
-    }
+    methods_classification(c);
+    methods_convergence(c);
+    methods_sensitivity(c);
     rbs_pdfdoc_gap(&c->doc, 4);
     unsigned long rv = M(c, RBS_METHOD_VP) ? M(c, RBS_METHOD_VP)->rhs_evals : 0,
                   rt = M(c, RBS_METHOD_TRAD) ? M(c, RBS_METHOD_TRAD)->rhs_evals : 0;
