@@ -11,6 +11,8 @@
  *     method (event RBS_EV_SYNC_LOSS), same shift rule; a baseline without Floquet analysis is "no baseline";
  *   - a change of motion type (RBS_MOTION_*) at a speed present in both results of a method is a regression
  *     (one rbs_compare_motion entry per speed);
+ *   - a periodic window inside the whirl that appears, disappears or whose bounds move by more than
+ *     max_shift is a regression (window_note; also when the speed grids differ and motions are not compared);
  *   - changed input hashes (variant.ini_sha256, samples_sha256), tool version and sweep settings are shown,
  *     they are not regressions by themselves.
  * Identical inputs always compare clean. */
@@ -73,6 +75,11 @@ typedef struct rbs_compare {
      * regression; one note each (counted in n_regressions) */
     size_t n_verdict;
     char verdict_note[RBS_NMETHODS * 8][200];
+    /* periodic windows inside the whirl (methods.<m>.periodic_windows, both results annotated): a window
+     * that disappeared (no window of the same smallest period overlapping it now), appeared, or whose start
+     * or stop moved by more than max_shift is a regression; one note each (counted in n_regressions) */
+    size_t n_window;
+    char window_note[RBS_NMETHODS * 8][200];
 } rbs_compare;
 
 /* Compare cur against base. max_shift must be finite and >= 0. On success c owns its memory (release

@@ -1,6 +1,7 @@
 /* compare.c — results now vs a baseline (rbs/compare.h, issue 5): one row per method and event with the
  * change, regressions flagged (an event moved beyond max_shift, appeared or disappeared; a method no longer
- * run; a change of motion type at a speed both results have), and what else differs (input hashes, tool
+ * run; a change of motion type at a speed both results have; a periodic window inside the whirl that
+ * appeared, disappeared or moved), and what else differs (input hashes, tool
  * version, sweep settings). Also the plain-text table printed by `rbsreport compare`.
  *
  * Method: events are compared value by value (NAN = absent). Motion types are compared on the speeds the
@@ -141,6 +142,39 @@ static void classify_row(rbs_compare *c, rbs_compare_event *r, int cur_has, int 
 }
 
 static void compare_verdict(rbs_compare *c, const rbs_results *cur, const rbs_results *base);
+
+/* Periodic windows (rbs/compare.h): windows match when their smallest periods agree and their speed ranges
+ * overlap; an unmatched window appeared or disappeared, a matched one whose start or stop moved by more than
+ * max_shift moved. Only where both results carry the window analysis (annotated). */
+static void compare_windows(rbs_compare *c, int m, const rbs_method_result *C, const rbs_method_result *B)
+{
+    if (!C->present || !B->present || !C->annotated || !B->annotated)
+        return;
+    const size_t cap = sizeof c->window_note / sizeof c->window_note[0];
+    for (int side = 0; side < 2; side++) {
+        const rbs_method_result *X = side ? B : C, *Y = side ? C : B;
+        for (size_t i = 0; i < X->n_windows; i++) {
+            const rbs_periodic_window *w = &X->windows[i], *match = NULL;
+            for (size_t j = 0; j < Y->n_windows && !match; j++)
+                if (Y->windows[j].period == w->period && Y->windows[j].start <= w->stop && w->start <= Y->windows[j].stop)
+                    match = &Y->windows[j];
+            char note[200] = "";
+            if (!match)
+                snprintf(note, sizeof note, "%s: period-%d window %g..%g rad/s %s", rbs_method_name(m), w->period,
+                         w->start, w->stop, side ? "disappeared (none now)" : "appeared (none in the baseline)");
+            else if (!side && (fabs(w->start - match->start) > c->max_shift || fabs(w->stop - match->stop) > c->max_shift))
+                snprintf(note, sizeof note, "%s: period-%d window moved from %g..%g to %g..%g rad/s (more than %g rad/s)",
+                         rbs_method_name(m), w->period, match->start, match->stop, w->start, w->stop, c->max_shift);
+            if (!note[0])
+                continue;
+            if (c->n_window < cap)
+                snprintf(c->window_note[c->n_window], sizeof c->window_note[0], "%s", note);
+            c->n_window++;
+            c->n_regressions++;
+        }
+    }
+}
+
 /* The located loss of synchronous stability (Floquet analysis) as one more row: the same shift rule. A
  * baseline without Floquet analysis gives no reference (status "no baseline"), not a regression. */
 static void compare_floquet(rbs_compare *c, int m, const rbs_method_result *C, const rbs_method_result *B,
@@ -200,6 +234,7 @@ int rbs_compare_results(const rbs_results *cur, const rbs_results *base, double 
             classify_row(c, r, C->present, B->present, max_shift);
         }
         compare_floquet(c, m, C, B, max_shift);
+        compare_windows(c, m, C, B);
         if (C->present && B->present) {
             int st = compare_motion(c, &cap, m, C, B, err);
             if (st != RBS_OK) {
@@ -338,8 +373,13 @@ int rbs_compare_format(const rbs_compare *c, const char *cur_name, const char *b
     else
         rbs_buf_printf(&b, "result: clean (no regression)\n");
     verdict_text(&b, c);
+    if (c->n_window) {
+        rbs_buf_printf(&b, "\nperiodic window regressions\n");
+        for (size_t i = 0; i < c->n_window && i < sizeof c->window_note / sizeof c->window_note[0]; i++)
+            rbs_buf_printf(&b, "  REGRESSION: %s\n", c->window_note[i]);
+    }
     const char *hdr = "%-12s %-20s %12s %12s %10s  %s\n";
-    if (c->n_regressions) {
+    if (c->n_regressions > c->n_verdict + c->n_window) {
         rbs_buf_printf(&b, "\nregressions [rad/s]\n");
         rbs_buf_printf(&b, hdr, "method", "event", "now", "baseline", "change", "status");
         for (size_t i = 0; i < c->n_rows; i++)
@@ -396,6 +436,8 @@ int rbs_compare_regressions_text(const rbs_compare *c, const char *label, char *
         rbs_buf_printf(&b, "%s: %s motion at %.1f rad/s: %s -> %s: %s\n", lab, rbs_method_name(m->method), m->speed,
                        rbs_motion_name(m->baseline), rbs_motion_name(m->current), rbs_compare_motion_words());
     }
+    for (size_t i = 0; i < c->n_window && i < sizeof c->window_note / sizeof c->window_note[0]; i++)
+        rbs_buf_printf(&b, "%s: %s\n", lab, c->window_note[i]);
     *out = rbs_buf_take(&b, NULL);
     if (!*out)
         return rbs_error_set(err, RBS_ENOMEM, "out of memory listing the regressions");

@@ -719,6 +719,11 @@ static void sec_regressions(rbs_report_ctx *c)
             rbs_pdfdoc_para(&c->doc, b, 9);
         }
     }
+    if (cmp->n_window) {
+        subheading(c, "Periodic window changes (regressions)");
+        for (size_t i = 0; i < cmp->n_window && i < sizeof cmp->window_note / sizeof cmp->window_note[0]; i++)
+            rbs_pdfdoc_para_lead(&c->doc, "•", cmp->window_note[i], 9, 0);
+    }
 }
 
 /* "2×10⁻⁵" with Unicode superscripts (DejaVu has them). */
