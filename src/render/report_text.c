@@ -1450,6 +1450,21 @@ static void critical_cells(const rbs_criteria_result *cr, size_t i, char *val, s
     *res = pass_word(g->pass);
 }
 
+/* A method's cells of one criterion row start empty; without the method they stay so, without the
+ * criterion's data (have = 0) they read "no data" and FAIL. Returns 1 when the caller fills them. */
+static int crit_cells_begin(const rbs_criteria_result *x, int have, char *val, size_t nv, char *mar, const char **res)
+{
+    val[0] = mar[0] = '\0';
+    if (!x)
+        return 0;
+    if (!have) {
+        snprintf(val, nv, "no data");
+        *res = "FAIL";
+        return 0;
+    }
+    return 1;
+}
+
 static void sec_verdict(rbs_report_ctx *c)
 {
     const rbs_results *r = c->r;
@@ -1550,15 +1565,9 @@ static void sec_verdict(rbs_report_ctx *c)
         char rqs[80];
         snprintf(rqs, sizeof rqs, "δ ≥ %s", rq);
         for (int m = 0; m < 2; m++) {
-            val[m][0] = mar[m][0] = '\0';
             const rbs_criteria_result *x = cr2[m];
-            if (!x)
+            if (!crit_cells_begin(x, x && x->evaluated[RBS_CRIT_STABILITY], val[m], sizeof val[m], mar[m], &res[m]))
                 continue;
-            if (!x->evaluated[RBS_CRIT_STABILITY]) {
-                snprintf(val[m], sizeof val[m], "no data");
-                res[m] = "FAIL";
-                continue;
-            }
             char d[32], sp[64];
             fnum(d, sizeof d, x->stability.min_log_decrement, 3);
             fspeed2(sp, sizeof sp, NULL, x->stability.at_speed, "\n");
@@ -1578,15 +1587,9 @@ static void sec_verdict(rbs_report_ctx *c)
         fspeed2(sp, sizeof sp, "≥ ", r->operating.trip * (1 + r->criteria.nonlinear_margin), "\n");
         snprintf(rq, sizeof rq, "%s\n(trip × (1 + %g))", sp, r->criteria.nonlinear_margin);
         for (int m = 0; m < 2; m++) {
-            val[m][0] = mar[m][0] = '\0';
             const rbs_criteria_result *x = cr2[m];
-            if (!x)
+            if (!crit_cells_begin(x, x && x->evaluated[RBS_CRIT_NONLINEAR], val[m], sizeof val[m], mar[m], &res[m]))
                 continue;
-            if (!x->evaluated[RBS_CRIT_NONLINEAR]) {
-                snprintf(val[m], sizeof val[m], "no data");
-                res[m] = "FAIL";
-                continue;
-            }
             double mg = w ? x->nonlinear.oil_whirl_margin : x->nonlinear.bifurcation_margin;
             int bound = w ? x->nonlinear.oil_whirl_bound : x->nonlinear.bifurcation_bound;
             double n = r->operating.trip * (1 + mg);
@@ -1609,18 +1612,12 @@ static void sec_verdict(rbs_report_ctx *c)
         fnum(lim, sizeof lim, r->criteria.max_amplitude_ratio, 2);
         snprintf(rq, sizeof rq, "p-p / 2C ≤ %s\n(API 610)", lim);
         for (int m = 0; m < 2; m++) {
-            val[m][0] = mar[m][0] = '\0';
             const rbs_criteria_result *x = cr2[m];
-            if (!x)
+            const double q = !x ? NAN : a ? x->amplitude.bearing_ratio : x->amplitude.seal_ratio;
+            if (!crit_cells_begin(x, x && x->evaluated[crit] && isfinite(q), val[m], sizeof val[m], mar[m], &res[m]))
                 continue;
-            double q = a ? x->amplitude.bearing_ratio : x->amplitude.seal_ratio;
             double um = a ? x->amplitude.bearing_um : x->amplitude.seal_um;
             double at = a ? x->amplitude.bearing_at : x->amplitude.seal_at;
-            if (!x->evaluated[crit] || !isfinite(q)) {
-                snprintf(val[m], sizeof val[m], "no data");
-                res[m] = "FAIL";
-                continue;
-            }
             char qs[32], sp[64];
             fnum(qs, sizeof qs, q, 3);
             fspeed2(sp, sizeof sp, NULL, at, "\n");
