@@ -773,9 +773,9 @@ static void test_threshold_sensitivity(void **state)
 {
     (void)state;
     rbs_method_result mr;
-    const size_t n = 15;
-    const double w0 = 402.9, h = 10.3;
-    synth_make(&mr, n, w0, h);
+    synth_make(&mr, 15, 402.9, 10.3);
+    const size_t n = mr.n_speeds;
+    const double w0 = mr.speeds[0].speed, h = mr.speeds[1].speed - w0;
     for (size_t i = 0; i < n; i++) {
         const double d = mr.speeds[i].speed - (w0 + 2.4 * h);
         mr.speeds[i].comp1x[0] = 0.3 - 1e-4 * d * d; /* interior peak among period-1 speeds 0..5 */
