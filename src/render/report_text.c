@@ -1068,8 +1068,7 @@ static void sec_methods(rbs_report_ctx *c)
     snprintf(b, sizeof b,
              "amplitude = half peak-to-peak over the kept window from dense output; Poincaré section stroboscopic "
              "at t = 2πk/Ω; spectra of Y1 and Y2 over the kept window, mean removed, Hann window, FFTW real-to-complex "
-             "at %u samples per revolution, amplitude in clearance units, bins every %.4g order; motion classified "
-             "from the Poincaré points (period-1, period-n for n ≤ 8 clusters, quasi-periodic, chaotic, contact).",
+             "at %u samples per revolution, amplitude in clearance units, bins every %.4g order.",
              r->spectrum_spr, r->spectrum_order_step);
     rbs_pdfdoc_para_lead(&c->doc, "Analysis:", b, 9.5, 0);
     rbs_pdfdoc_para_lead(&c->doc, "Linear stability:",
@@ -1517,11 +1516,21 @@ static void sec_verdict(rbs_report_ctx *c)
         t.w[k] = W[k];
         t.right[k] = 0;
     }
-    table_begin(c, &t,
-                "Design-review verdict, a row per criterion. Speeds in rad/s (rpm). Margin: the separation margin SM "
-                "with what it needs, the log decrement above its requirement, the margin above trip speed, or the "
-                "amplitude ratio's distance below its limit; a negative margin fails. ≤ / ≥ before a value: a "
-                "bound (the event or half-power point lies outside the sweep).");
+    /* the bound legend only when a value is a bound */
+    int bounded = 0;
+    for (int m = 0; m < 2; m++) {
+        const rbs_criteria_result *x = m ? ct : cv;
+        for (size_t i = 0; x && i < x->n_criticals; i++)
+            bounded |= x->criticals[i].edge != 0 || x->criticals[i].af_bound;
+        bounded |= x && (x->nonlinear.oil_whirl_bound || x->nonlinear.bifurcation_bound);
+    }
+    char vcap[512];
+    snprintf(vcap, sizeof vcap,
+             "Design-review verdict, a row per criterion. Speeds in rad/s (rpm). Margin: the separation margin SM "
+             "with what it needs, the log decrement above its requirement, the margin above trip speed, or the "
+             "amplitude ratio's distance below its limit; a negative margin fails.%s",
+             bounded ? " ≤ / ≥ before a value: a bound (the event or half-power point lies outside the sweep)." : "");
+    table_begin(c, &t, vcap);
     const rbs_criteria_result *cr2[2] = {cv, ct};
     /* separation margins: criticals paired by source and order */
     char req[128];
