@@ -151,3 +151,22 @@ expect_exit 3 "compare against a baseline without the window" "$RBS" compare "$D
 expect_out "REGRESSION: traditional: period-3 window [0-9]+\.\.[0-9]+ rad/s appeared \(none in the baseline\)" \
     "compare names the window that appeared"
 expect_exit 0 "compare of the run with itself" "$RBS" compare "$D/results.json" "$D/results.json"
+
+# the reader refuses a hand-edited window or sensitivity value it cannot place, naming the JSON path
+mkdir -p "$T/bad"
+cp "$D/results.bin" "$T/bad/"
+python3 -c '
+import json, sys
+r = json.load(open(sys.argv[1]))
+r["methods"]["traditional"]["periodic_windows"][0]["period"] = 0
+json.dump(r, open(sys.argv[2], "w"))' "$D/results.json" "$T/bad/results.json"
+expect_exit 2 "render refuses a window of period 0" "$RBS" render "$T/bad/results.json" -o "$T/bad/x.pdf"
+expect_err "methods\.traditional\.periodic_windows\[0\]: expected start <= stop and 1 <= period" "the error names the window"
+python3 -c '
+import json, sys
+r = json.load(open(sys.argv[1]))
+r["methods"]["vp"]["threshold_sensitivity"]["double"]["bifurcation_speed"] = 5000.0
+json.dump(r, open(sys.argv[2], "w"))' "$D/results.json" "$T/bad/results.json"
+expect_exit 2 "render refuses a sensitivity speed outside the sweep" "$RBS" render "$T/bad/results.json" -o "$T/bad/x.pdf"
+expect_err "methods\.vp\.threshold_sensitivity\.double\.bifurcation_speed: 5000 rad/s is outside the sweep" \
+    "the error names the sensitivity value"
