@@ -553,6 +553,17 @@ static void sec_summary(rbs_report_ctx *c)
         moved_sentence(c, e, b, sizeof b);
         rbs_pdfdoc_para_lead(&c->doc, "•", b, 9.5, 0);
     }
+    const rbs_method_result *v = M(c, RBS_METHOD_VP), *t = M(c, RBS_METHOD_TRAD);
+    if (v && t && v->annotated && t->annotated && (v->n_windows || t->n_windows)) {
+        char a[64], d[64];
+        windows_cell(a, sizeof a, v->windows, v->n_windows);
+        windows_cell(d, sizeof d, t->windows, t->n_windows);
+        snprintf(b, sizeof b, "Periodic windows inside the whirl [rad/s]: VP %s, traditional %s%s.", a, d,
+                 !v->n_windows ? " — only the traditional model shows one"
+                 : !t->n_windows ? " — only the VP model shows one"
+                                 : "");
+        rbs_pdfdoc_para_lead(&c->doc, "•", b, 9.5, 0);
+    }
     rbs_pdfdoc_gap(&c->doc, 4);
     summary_why(c);
     summary_stiffness(c);
