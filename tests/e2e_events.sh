@@ -14,15 +14,11 @@
 #  - compare against a baseline without the window: a regression naming it, exit status 3.
 . "$(dirname "$0")/e2e_lib.sh"
 
-ARGS="--start 1000 --stop 1500 --step 10"
-if "$RBS" run "$V/pump-default.ini" -o "$T/run" $ARGS >"$T/run.out" 2>"$T/run.err"; then
-    ok "whirl-range run exits 0"
-else
-    nok "whirl-range run failed: $(head -c 300 "$T/run.err")"
-fi
+expect_exit 0 "whirl-range run (1000..1500 rad/s)" "$RBS" run "$V/pump-default.ini" -o "$T/run" --start 1000 --stop 1500 --step 10
 D=$T/run/pump-default
-pdftotext -layout "$D/report.pdf" "$T/report.txt" 2>/dev/null || nok "pdftotext of the report failed"
-tr -s ' \n' '  ' <"$T/report.txt" >"$T/flat.txt"
+# the report's words with line breaks and runs of blanks folded into single spaces
+pdftotext -layout "$D/report.pdf" - 2>/dev/null | tr -s ' \n' '  ' >"$T/flat.txt"
+[ -s "$T/flat.txt" ] || nok "no text from pdftotext of $D/report.pdf"
 
 python3 - "$D/results.json" "$D/results.bin" "$T/flat.txt" <<'PY'
 import json, re, struct, sys
