@@ -1,6 +1,8 @@
 /* rbs/warnings.h — the warnings of a run read off its results (src/core/warnings.c): stand-in samples,
  * clamping of the VP surface inputs, contact, divergence, stiff speeds, period-1 speeds whose Poincaré
- * points have not settled, too few speeds with results for a conclusion. Numbers and strings only (the report prints them). */
+ * points have not settled, too few speeds with results for a conclusion, an oil whirl whose dominant journal
+ * line lies outside the band its rule reads, events that move by more than a speed step when the Poincaré
+ * tolerances are halved or doubled. Numbers and strings only (the report prints them). */
 #ifndef RBS_WARNINGS_H
 #define RBS_WARNINGS_H
 

@@ -14,7 +14,13 @@
  * Transient (rbs_analysis_transient): a speed classified period-n / quasi-periodic / chaotic whose kept
  * Poincaré spread still grows (second half's range > 1.01 × the first half's) while its continued
  * period-1 orbit has |max |μ| − 1| < 1e-3 (rbs_periodic_sweep) is a slow transient near the loss of
- * synchronous stability, not a settled motion. */
+ * synchronous stability, not a settled motion.
+ * Periodic windows (rbs_analysis_windows): maximal runs of period-1 / period-n grid speeds whose neighbours
+ * right below and above are quasi-periodic or chaotic, with their evidence (return distance, distinct
+ * Poincaré points, the journal's dominant line, the neighbours' spread). Threshold sensitivity
+ * (rbs_analysis_threshold_case): a shallow copy of the speeds classified again with both Poincaré
+ * tolerances scaled, the transient rule and the event rules applied to the copy — no new simulation.
+ * rbs_analysis_annotate stores both and states the oil whirl's dominant journal line in its evidence. */
 #include "rbs/analysis.h"
 
 #include <math.h>
