@@ -101,7 +101,7 @@ for m in ("vp", "traditional"):
         k = max((k for k in range(len(y2)) if k * step >= 0.05), key=lambda k: y2[k])
         check(abs(k * step - M["oil_whirl_line_order"]) < 1e-12 and y2[k] == M["oil_whirl_line_amplitude"],
               f"{m}: dominant journal line {y2[k]:.3g} c at {k * step:.3f}× (stored {M['oil_whirl_line_amplitude']:.3g} at {M['oil_whirl_line_order']:.3f})")
-        phrase = f"dominant journal Y2 line {y2[k]:.3g} c at {k * step:.3f}×"
+        phrase = f"strongest journal Y2 line {y2[k]:.3g} c at {k * step:.3f}×"
         check(phrase in M["events"]["oil_whirl_speed_evidence"], f"{m}: oil-whirl evidence states '{phrase}'")
         check(phrase in text, f"{m}: the report text states '{phrase}'")
     else:
@@ -133,6 +133,9 @@ for m, label in (("vp", "VP"), ("traditional", "traditional")):
 check("Event rules (as applied by the sweep)" not in text, "methods page does not repeat the event rules")
 bad = sorted(set(re.findall(r"Poincare\b|\b\d+(?:\.\d+)?x\b", text)))
 check(not bad, f"one spelling: no {bad} in the report text")
+# the words this analysis writes into results.json hold no "nan"/"inf" substring (e2e_vertical greps for them)
+words = json.dumps([r["methods"][m]["events"]["oil_whirl_speed_evidence"] for m in r["methods"]])
+check("nan" not in words and "inf" not in words, "oil-whirl evidence has no 'nan'/'inf' substring")
 PY
 
 # compare against a baseline whose traditional window list is empty: the window appeared

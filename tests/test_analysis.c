@@ -845,7 +845,7 @@ static void test_threshold_sensitivity(void **state)
     assert_int_equal(rbs_analysis_annotate(&mr, 1.0 / 150.0), RBS_OK);
     assert_double_equal(mr.whirl_line_order, 56.0 / 150.0, 1e-15);
     assert_double_equal(mr.whirl_line_amp, 0.467, 0.0);
-    assert_non_null(strstr(mr.events[RBS_EV_OIL_WHIRL].evidence, "dominant journal Y2 line 0.467 c at 0.373×"));
+    assert_non_null(strstr(mr.events[RBS_EV_OIL_WHIRL].evidence, "strongest journal Y2 line 0.467 c at 0.373×"));
     assert_non_null(strstr(mr.events[RBS_EV_OIL_WHIRL].evidence, "outside the 0.40–0.60× band"));
     free_spectra(&mr);
     synth_free(&mr);

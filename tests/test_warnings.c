@@ -268,7 +268,7 @@ static void test_warnings_evidence_and_sensitivity(void **state)
     m->whirl_line_order = 56.0 / 150.0;
     m->whirl_line_amp = 0.467;
     assert_int_equal(rbs_warnings_list(r, buf, sizeof buf), 1);
-    snprintf(want, sizeof want, "VP: at the oil-whirl speed %g rad/s the journal's dominant Y2 line (0.467 c at 0.373×)", ww);
+    snprintf(want, sizeof want, "VP: at the oil-whirl speed %g rad/s the journal's strongest Y2 line (0.467 c at 0.373×)", ww);
     assert_non_null(strstr(buf, want));
     m->whirl_line_order = 0.61; /* above the band too */
     assert_int_equal(rbs_warnings_list(r, buf, sizeof buf), 1);

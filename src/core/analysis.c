@@ -568,7 +568,7 @@ int rbs_analysis_annotate(rbs_method_result *mr, double order_step)
         if (isfinite(mr->whirl_line_order)) {
             const size_t L = strlen(w->evidence);
             const int in_band = mr->whirl_line_order >= RBS_WHIRL_BAND_LO && mr->whirl_line_order <= RBS_WHIRL_BAND_HI;
-            snprintf(w->evidence + L, sizeof w->evidence - L, "; dominant journal Y2 line %.3g c at %.3f×%s",
+            snprintf(w->evidence + L, sizeof w->evidence - L, "; strongest journal Y2 line %.3g c at %.3f×%s",
                      mr->whirl_line_amp, mr->whirl_line_order,
                      in_band ? "" : " (outside the 0.40–0.60× band the rule reads)");
         }

@@ -110,7 +110,7 @@ static void evidence_warnings(const rbs_method_result *mr, const char *ml, doubl
     const double wv = mr->events[RBS_EV_OIL_WHIRL].value, lo = mr->whirl_line_order;
     if (isfinite(wv) && isfinite(lo) && (lo < RBS_WHIRL_BAND_LO || lo > RBS_WHIRL_BAND_HI)) {
         snprintf(b, sizeof b,
-                 "%s: at the oil-whirl speed %g rad/s the journal's dominant Y2 line (%.3g c at %.3f×) lies outside the "
+                 "%s: at the oil-whirl speed %g rad/s the journal's strongest Y2 line (%.3g c at %.3f×) lies outside the "
                  "0.40–0.60× band the oil-whirl rule reads: the event marks a large sub-synchronous whirl, not a "
                  "half-frequency one.",
                  ml, wv, mr->whirl_line_amp, lo);

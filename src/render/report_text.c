@@ -616,7 +616,7 @@ static void sec_windows(rbs_report_ctx *c)
             else
                 snprintf(per, sizeof per, w->period == 1 ? "period-1 re-entry" : "period-%d", w->period);
             if (isfinite(w->line_order))
-                snprintf(line, sizeof line, "; dominant journal Y2 line %.3g c at %.3f×", w->line_amp, w->line_order);
+                snprintf(line, sizeof line, "; strongest journal Y2 line %.3g c at %.3f×", w->line_amp, w->line_order);
             char rm[16];
             L += (size_t)snprintf(b + L, sizeof b - L,
                                   "%s%s, %s: %u distinct Poincaré point%s, |P(k+n) − P(k)| ≤ %s C; %s at %g rad/s "
