@@ -813,7 +813,7 @@ static void describe_loss(rbs_periodic *p, const rbs_periodic_opts *o, const rbs
              RBS_FLOQ_LOCATE_TOL);
     char extra[260] = "";
     if (n) {
-        size_t L = (size_t)snprintf(extra, sizeof extra, "; settled Poincare spread above:");
+        size_t L = (size_t)snprintf(extra, sizeof extra, "; settled Poincaré spread above:");
         for (size_t k = 0; k < n && k < 3 && L < sizeof extra; k++)
             L += (size_t)snprintf(extra + L, sizeof extra - L, " %.3g C at %g rad/s%s", amp[k], pv[k],
                                   k + 1 < n && k < 2 ? "," : "");

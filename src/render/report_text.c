@@ -928,10 +928,9 @@ static void methods_classification(rbs_report_ctx *c)
     }
 }
 
-/* The tolerance study of the located loss of synchronous stability (rbs_floquet_event: tol_a, speed_a,
- * tol_b, speed_b; tol_a = 0 when not computed). Until the Floquet pass stores it, every method reads as
- * not computed. */
-#define FLOQ_TOLERANCE_CHECK(F, ta, sa, tb, sb) ((void)(F), (ta) = 0.0, (sa) = (tb) = (sb) = NAN)
+/* The tolerance study of the located loss of synchronous stability (rbs_periodic_tolerance_check: the
+ * speed re-located to a 1e-6 rad/s bracket at the run's tolerance tol_a and at tol_b = tol_a/100; tol_a = 0
+ * when not computed, e.g. results written before it). */
 
 static void methods_convergence(rbs_report_ctx *c)
 {
@@ -941,9 +940,9 @@ static void methods_convergence(rbs_report_ctx *c)
         const rbs_method_result *mr = M(c, method);
         if (!mr || !mr->floquet.computed || !isfinite(mr->floquet.ev.value))
             continue;
-        double ta, sa, tb, sb;
+        const double ta = mr->floquet.tol_a, sa = mr->floquet.speed_a, tb = mr->floquet.tol_b,
+                     sb = mr->floquet.speed_b;
         char e1[16], e2[16], e3[16], e4[16];
-        FLOQ_TOLERANCE_CHECK(&mr->floquet, ta, sa, tb, sb);
         if (ta > 0 && isfinite(sa) && isfinite(tb) && isfinite(sb))
             snprintf(b, sizeof b,
                      "the loss of synchronous stability located at integrator tolerance %s is %.4f rad/s, at %s "
