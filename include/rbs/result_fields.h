@@ -70,7 +70,15 @@
       "bearing3_kyy"), (NULL), NULL)                                                                               \
     A(real, lin_brg3_c, 4, "linear_coefficients", ("bearing3_cxx", "bearing3_cxy", "bearing3_cyx",               \
       "bearing3_cyy"), (NULL), NULL)                                                                               \
-    RBS_SPEED_FIELDS_FLOQUET(S, A)
+    RBS_SPEED_FIELDS_FLOQUET(S, A)                                                                                 \
+    /* the kept window's make-up (src/core/sim.c): revolutions kept (run-up: revolutions − transient; */          \
+    /* coast-down: RBS_SWEEP_COAST_KEPT), how many of them passed the settle test before the kept window */       \
+    /* was declared (reused), how many the run integrated (transient_used + kept, less when a period-1 */          \
+    /* kept window repeats its one integrated orbit), and the shooting solve's augmented evaluations */           \
+    S(real_opt, kept_revs, "kept_revolutions", NULL, NULL)                                                         \
+    S(real_opt, kept_reused, "kept_reused", NULL, NULL)                                                            \
+    S(real_opt, revs_run, "revolutions_run", NULL, NULL)                                                           \
+    S(real_opt, shoot_nfev, "shooting_evaluations", NULL, NULL)
 
 /* Floquet analysis of the continued period-1 branch at this speed (rbs_periodic_sweep, src/core/periodic.c).
  * Not walked by the generic JSON code (json NULL): src/io/results.c writes them as one nested object

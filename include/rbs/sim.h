@@ -21,8 +21,14 @@ enum { RBS_OUTCOME_OK = 0, RBS_OUTCOME_CONTACT = 1, RBS_OUTCOME_DIVERGED = 2, RB
 #define RBS_SIM_MAX_RHS_PER_REV 200000.0
 
 #define RBS_SIM_SETTLE_MAX 100 /* largest settle window [revolutions] */
+/* The settled-attractor test applies only to motion whose disk Poincaré points spread at least this much
+ * [clearance units] in both windows (10x the bifurcation rule's 1e-3): near period-1, slow growth or decay
+ * passes a window comparison; there the period-1 test or the shooting solution ends the transient. */
+#define RBS_SIM_SETTLE_SPREAD 1e-2
 
 #define RBS_NPC 8  /* values per Poincaré point / history sample: x1 y1 x2 y2 x1' y1' x2' y2' */
+
+struct rbs_periodic; /* rbs/periodic.h */
 
 typedef struct rbs_sim_opts {
     unsigned revolutions;   /* total revolutions (default 450) */
@@ -39,6 +45,17 @@ typedef struct rbs_sim_opts {
                              * agree (see sim.c); 0 = only the period-1 test (default 50, <= RBS_SIM_SETTLE_MAX) */
     double settle_tol;      /* window amplitude and centre agreement [clearance units] (default 2e-4) */
     double settle_ks;       /* largest KS statistic of the Poincaré radii / phase (default 0.2) */
+    int settle_reuse;       /* 1 (default): when the attractor has settled, the agreeing settle windows (2W or
+                             * 3W revolutions already integrated, see sim.c) are the start of the kept window;
+                             * 0: the kept window follows the settle decision. Needs amp_sampled = 0 */
+    int p1_repeat;          /* 1 (default): a period-1 kept window (the early end by agreeing Poincaré points, or
+                             * a shooting solution) integrates one revolution of the orbit and repeats it
+                             * kept_revs times; 0: integrates every kept revolution */
+    struct rbs_periodic *shoot; /* NULL (default), or the shooting workspace of the same rotor model and method
+                             * (rbs_periodic_new_rotor on a rotor of its own): with early_exit, a transient
+                             * that is near period-1 and still decaying after shoot_after revolutions is
+                             * ended by Newton on the stroboscopic map (see sim.c) */
+    unsigned shoot_after;   /* first revolution of a shooting attempt (default 30, >= 20) */
     unsigned history_spr;   /* time-history samples per revolution (divides amp_spr); 0 = no history */
     unsigned history_revs;  /* keep the last history_revs revolutions of the kept window */
     int fast;               /* VP 1-D tables (1, default) or direct RBF evaluation (0) */
@@ -63,12 +80,23 @@ typedef struct rbs_sim_result {
     size_t n_hist;             /* history samples (RBS_NPC values each), history_spr per revolution */
     double *hist;
     unsigned kept_revs;        /* revolutions in the kept window (= revolutions − transient) */
-    unsigned transient_used;   /* revolutions actually discarded (< transient when ended early) */
+    unsigned transient_used;   /* revolutions before the kept window (< transient when ended early); the run
+                                * integrated transient_used + kept_revs revolutions */
+    unsigned revs_run;         /* revolutions integrated (transient_used + kept_revs, or transient_used + 1 when
+                                * the period-1 kept window repeats its orbit) */
+    unsigned long shoot_nfev;  /* augmented RHS evaluations of shooting solves (not in stats.nfev) */
+    int shot;                  /* 1: the kept window starts from a converged, stable shooting orbit */
+    double shoot_x0[RBS_NSTATE]; /* that orbit's state at the kept window's start (SI) */
+    unsigned kept_reused;      /* revolutions at the kept window's start that were integrated before the
+                                * settle decision and passed it (0 .. 3 settle_revs; 0 without reuse) */
     double clamped_share;      /* VP: share of integration time with clamped surface inputs */
     rbs_integrator_stats stats;
     double start_state[RBS_NSTATE], final_state[RBS_NSTATE]; /* SI */
     /* capacities (from the options the result was made for) */
     size_t cap_poincare, cap_spec, cap_hist;
+    /* private: ring of per-revolution samples of the transient (spectrum, history) for settle_reuse */
+    unsigned cap_ring, ring_spr, ring_hspr;
+    double *ring_spec, *ring_hist;
 } rbs_sim_result;
 
 void rbs_sim_opts_default(rbs_sim_opts *o);

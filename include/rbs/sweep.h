@@ -26,7 +26,9 @@ typedef struct rbs_sweep_opts {
     int run_method[RBS_NMETHODS]; /* 1 = run this method */
     unsigned threads;          /* 0 = OpenMP default */
     int fast;                  /* VP tables (1) or direct RBF evaluation in the RHS (0: reference path) */
-    int early_exit;            /* transient may end early once period-1 is reached */
+    int early_exit;            /* transient may end early once period-1 is reached or the attractor settled */
+    int shooting;              /* with early_exit: a slowly decaying near-period-1 transient is ended by the
+                                  shooting solution (rbs/sim.h shoot; default 1) */
     int linear;                /* run the linear stability analysis per speed */
     int coastdown;             /* continuation mode: after each run-up, a coast-down from its final state at
                                   the top speed down the grid (default 1; ignored in the other modes) */
@@ -47,6 +49,11 @@ int rbs_sweep_coastdown_on(const rbs_sweep_opts *o);
 /* The coast-down may stop once it has run this many grid steps below the speed where period-1 returns
  * (rbs_analysis_coastdown_return); otherwise it runs down to the first speed. */
 #define RBS_COAST_BELOW 5
+
+/* Kept revolutions per coast-down speed (the run-up keeps revolutions − transient): the coast-down feeds the
+ * return of period-1 (Poincaré spread), the bifurcation map's overlay (50 points per speed) and the coast-down
+ * table (amplitudes, 1x and sub-synchronous components: bins of 1/50 order). */
+#define RBS_SWEEP_COAST_KEPT 50u
 
 /* Number of speeds start, start+step, ..., <= stop (1 when start == stop). */
 size_t rbs_sweep_count(const rbs_sweep_settings *s);

@@ -24,6 +24,7 @@
 #include "rbs/sim.h"
 
 #include <math.h>
+#include "rbs/periodic.h"
 #include <stdlib.h>
 #include <string.h>
 
@@ -39,6 +40,10 @@ void rbs_sim_opts_default(rbs_sim_opts *o)
     o->settle_revs = 50;
     o->settle_tol = 2e-4;
     o->settle_ks = 0.2;
+    o->settle_reuse = 1;
+    o->p1_repeat = 1;
+    o->shoot = NULL;
+    o->shoot_after = 30;
     o->history_spr = 0;
     o->history_revs = 0;
     o->fast = 1;
@@ -67,6 +72,8 @@ int rbs_sim_opts_check(const rbs_sim_opts *o, rbs_error *err)
     if (!(o->settle_tol > 0.0) || !(o->settle_ks > 0.0 && o->settle_ks <= 1.0))
         return rbs_error_set(err, RBS_EINVAL, "settle tolerances %g (> 0) and %g (0 < ks <= 1)", o->settle_tol,
                              o->settle_ks);
+    if (o->shoot && o->shoot_after < 20)
+        return rbs_error_set(err, RBS_EINVAL, "shooting after %u revolutions, allowed >= 20", o->shoot_after);
     if (o->history_spr && (o->amp_spr % o->history_spr))
         return rbs_error_set(err, RBS_EINVAL, "history samples per revolution %u must divide %u", o->history_spr,
                              o->amp_spr);
@@ -92,7 +99,17 @@ int rbs_sim_result_new(rbs_sim_result **out, const rbs_sim_opts *o, rbs_error *e
     r->spec_y1 = malloc(r->cap_spec * sizeof(double));
     r->spec_y2 = malloc(r->cap_spec * sizeof(double));
     r->hist = r->cap_hist ? malloc(r->cap_hist * RBS_NPC * sizeof(double)) : NULL;
-    if (!r->poincare || !r->spec_y1 || !r->spec_y2 || (r->cap_hist && !r->hist)) {
+    /* per-revolution samples of the transient that a settled kept window may reuse (3W + 1 revolutions: the
+     * three windows and the revolution being sampled while the decision is taken) */
+    r->cap_ring = (o->early_exit && o->settle_revs && o->settle_reuse && !o->amp_sampled)
+        ? 3u * o->settle_revs + 1u : 0u;
+    r->ring_spr = o->spectrum_spr;
+    r->ring_hspr = o->history_spr;
+    r->ring_spec = r->cap_ring ? malloc((size_t)r->cap_ring * 2u * o->spectrum_spr * sizeof(double)) : NULL;
+    r->ring_hist = r->cap_ring && o->history_spr
+        ? malloc((size_t)r->cap_ring * o->history_spr * RBS_NPC * sizeof(double)) : NULL;
+    if (!r->poincare || !r->spec_y1 || !r->spec_y2 || (r->cap_hist && !r->hist) || (r->cap_ring && !r->ring_spec)
+        || (r->cap_ring && o->history_spr && !r->ring_hist)) {
         rbs_sim_result_free(r);
         return rbs_error_set(err, RBS_ENOMEM, "out of memory for a %u-revolution run", o->revolutions);
     }
@@ -108,6 +125,8 @@ void rbs_sim_result_free(rbs_sim_result *r)
     free(r->spec_y1);
     free(r->spec_y2);
     free(r->hist);
+    free(r->ring_spec);
+    free(r->ring_hist);
     free(r);
 }
 
@@ -286,23 +305,25 @@ static double ks_stat(double *a, double *b, unsigned n)
     return d;
 }
 
-/* Per-revolution record of the transient for the settled-attractor test (ring of 2W revolutions). */
+/* Per-revolution record of the transient for the settled-attractor test and the reuse of its windows
+ * (ring of 3W revolutions; revolution r, 1-based, in slot (r − 1) mod 3W). */
+#define RING_REVS (3 * RBS_SIM_SETTLE_MAX)
 typedef struct {
-    double mx[2 * RBS_SIM_SETTLE_MAX][4], mn[2 * RBS_SIM_SETTLE_MAX][4];
-    double r1[2 * RBS_SIM_SETTLE_MAX], r2[2 * RBS_SIM_SETTLE_MAX], ph[2 * RBS_SIM_SETTLE_MAX];
+    double mx[RING_REVS][4], mn[RING_REVS][4], sum[RING_REVS][4]; /* extremes, ∫ x dt [C s] per revolution */
+    double P[RING_REVS][RBS_NPC];                                 /* Poincaré point at its end */
+    double r1[RING_REVS], r2[RING_REVS], ph[RING_REVS];
     unsigned long n; /* revolutions recorded */
 } settle_ring;
 
-/* Do the last two windows of W revolutions agree (criterion in the file comment)? */
-static int settled(const settle_ring *sr, unsigned W, double tol, double ksmax)
+/* Do windows a and b (window j = revolutions n−(j+1)W+1 .. n−jW) agree (criterion in the file comment)? */
+static int windows_agree(const settle_ring *sr, unsigned W, unsigned L, unsigned wa, unsigned wb, double tol,
+                         double ksmax)
 {
-    if (sr->n < 2ul * W)
-        return 0;
-    const unsigned L = 2 * W;
+    const unsigned long a0 = sr->n - (wa + 1ul) * W, b0 = sr->n - (wb + 1ul) * W; /* 0-based first revolutions */
     for (int q = 0; q < 4; q++) {
         double amx = -INFINITY, amn = INFINITY, bmx = -INFINITY, bmn = INFINITY;
         for (unsigned i = 0; i < W; i++) {
-            const unsigned ia = (unsigned)((sr->n - L + i) % L), ib = (unsigned)((sr->n - W + i) % L);
+            const unsigned ia = (unsigned)((a0 + i) % L), ib = (unsigned)((b0 + i) % L);
             amx = fmax(amx, sr->mx[ia][q]), amn = fmin(amn, sr->mn[ia][q]);
             bmx = fmax(bmx, sr->mx[ib][q]), bmn = fmin(bmn, sr->mn[ib][q]);
         }
@@ -313,13 +334,40 @@ static int settled(const settle_ring *sr, unsigned W, double tol, double ksmax)
     for (int v = 0; v < 3; v++) {
         double a[RBS_SIM_SETTLE_MAX], b[RBS_SIM_SETTLE_MAX];
         for (unsigned i = 0; i < W; i++) {
-            a[i] = src[v][(sr->n - L + i) % L];
-            b[i] = src[v][(sr->n - W + i) % L];
+            a[i] = src[v][(a0 + i) % L];
+            b[i] = src[v][(b0 + i) % L];
         }
         if (!(ks_stat(a, b, W) <= ksmax))
             return 0;
     }
     return 1;
+}
+
+/* The settle decision at the end of revolution n: 0 = not settled; else the number of revolutions, ending at
+ * n, whose windows agree pairwise: 2W (windows A, B) or 3W (C, A, B) when reuse asks for three. */
+static unsigned settled(const settle_ring *sr, unsigned W, double tol, double ksmax, int three)
+{
+    const unsigned L = 3 * W;
+    if (sr->n < 2ul * W)
+        return 0;
+    /* near period-1 (disk Poincaré spread below RBS_SIM_SETTLE_SPREAD in window A or B) two windows agree
+     * also while the motion slowly grows from an unstable orbit or decays to a stable one: not settled */
+    for (unsigned w = 0; w < 2; w++) {
+        double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+        for (unsigned i = 0; i < W; i++) {
+            const unsigned j = (unsigned)((sr->n - (w + 1ul) * W + i) % L);
+            for (int q = 0; q < 2; q++)
+                lo[q] = fmin(lo[q], sr->P[j][q]), hi[q] = fmax(hi[q], sr->P[j][q]);
+        }
+        if (!(fmax(hi[0] - lo[0], hi[1] - lo[1]) >= RBS_SIM_SETTLE_SPREAD))
+            return 0;
+    }
+    if (!windows_agree(sr, W, L, 1, 0, tol, ksmax))
+        return 0;
+    if (three && sr->n >= 3ul * W && windows_agree(sr, W, L, 2, 1, tol, ksmax)
+        && windows_agree(sr, W, L, 2, 0, tol, ksmax))
+        return 3 * W;
+    return 2 * W;
 }
 
 static int all_finite(const double *v, size_t n)
@@ -345,6 +393,107 @@ static int domain_outcome(const rbs_rotor *rot, const rbs_integrator *it)
     return all_finite(f, RBS_NSTATE) ? RBS_OUTCOME_CONTACT : RBS_OUTCOME_DIVERGED;
 }
 
+/* One history / Poincaré record at t from the dense output: x1 y1 x2 y2 and their velocities, scaled. */
+static void hist_point(const rbs_integrator *it, double t, const double *inv, double *hh)
+{
+    double v[RBS_NSTATE];
+    rbs_integrator_dense(it, t, 0, RBS_NSTATE, v);
+    hh[0] = v[0] * inv[0], hh[1] = v[1] * inv[1], hh[2] = v[2] * inv[2], hh[3] = v[3] * inv[3];
+    hh[4] = v[6] * inv[6], hh[5] = v[7] * inv[7], hh[6] = v[8] * inv[8], hh[7] = v[9] * inv[9];
+}
+
+/* Revolution rev0 + 1 (0-based rev0), recorded in the rings during the transient, becomes kept revolution
+ * i: its Poincaré point, spectrum samples, history samples (those inside the history range), extremes and
+ * integral go to the kept window's outputs. */
+static void reuse_revolution(rbs_sim_result *res, const settle_ring *ring, unsigned long rev0, unsigned i,
+                             unsigned W, unsigned Ls, const rbs_sim_opts *o, unsigned hist_div,
+                             unsigned long hist_from, double *kmx, double *kmn, double *sum)
+{
+    const unsigned a = (unsigned)(rev0 % (3ul * W));
+    const size_t b = (size_t)(rev0 % Ls);
+    if (res->n_poincare < res->cap_poincare)
+        memcpy(res->poincare + RBS_NPC * res->n_poincare++, ring->P[a], sizeof ring->P[a]);
+    for (int q = 0; q < 4; q++) {
+        kmx[q] = fmax(kmx[q], ring->mx[a][q]), kmn[q] = fmin(kmn[q], ring->mn[a][q]);
+        sum[q] += ring->sum[a][q];
+    }
+    const double *rs = res->ring_spec + b * 2u * o->spectrum_spr;
+    for (unsigned m = 0; m < o->spectrum_spr && res->n_spec < res->cap_spec; m++) {
+        res->spec_y1[res->n_spec] = rs[m];
+        res->spec_y2[res->n_spec] = rs[o->spectrum_spr + m];
+        res->n_spec++;
+    }
+    for (unsigned m = 0; hist_div && m < o->history_spr; m++) {
+        const unsigned long j = (unsigned long)i * o->amp_spr + (unsigned long)m * hist_div;
+        if (j >= hist_from && res->n_hist < res->cap_hist)
+            memcpy(res->hist + RBS_NPC * res->n_hist++, res->ring_hist + (b * o->history_spr + m) * RBS_NPC,
+                   RBS_NPC * sizeof(double));
+    }
+}
+
+/* The period-1 kept window of one integrated revolution, repeated: the Poincaré point, spectrum samples and
+ * history samples of that revolution copied kept times (history: its last history_revs revolutions). */
+static void repeat_orbit(rbs_sim_result *res, const rbs_sim_opts *o, unsigned kept)
+{
+    for (size_t i = 1; i < kept && res->n_poincare == i && i < res->cap_poincare; i++, res->n_poincare++)
+        memcpy(res->poincare + RBS_NPC * i, res->poincare, RBS_NPC * sizeof(double));
+    const size_t ns = res->n_spec;
+    for (size_t i = ns; ns && i < (size_t)kept * ns && i < res->cap_spec; i++, res->n_spec++) {
+        res->spec_y1[i] = res->spec_y1[i % ns];
+        res->spec_y2[i] = res->spec_y2[i % ns];
+    }
+    if (o->history_spr && res->n_hist) {
+        const size_t nh = res->n_hist;
+        const unsigned hr = o->history_revs && o->history_revs < kept ? o->history_revs : kept;
+        for (size_t i = nh; i < (size_t)hr * nh && i < res->cap_hist; i++, res->n_hist++)
+            memcpy(res->hist + RBS_NPC * i, res->hist + RBS_NPC * (i % nh), RBS_NPC * sizeof(double));
+    }
+}
+
+/* Shooting attempt at the end of a transient revolution (state sv at t_k, the last n Poincaré displacements
+ * in the ring rec): when the last 10 points spread less than 0.05 C and less than the 10 before (near period-1,
+ * still decaying), Newton on the stroboscopic map from sv; accepted when it converges (rbs_periodic_solve's
+ * 1e-10 residual), the orbit is stable (max |mu| < 1) and sv lies within twice the recent spread of it (the
+ * orbit the trajectory approaches). Returns 1 (accepted, res->shoot_x0 holds the orbit's state), 0 (tried, not
+ * accepted), 2 (not near period-1: not tried), -1 (set-up failed). */
+static int try_shoot(struct rbs_periodic *p, const rbs_sim_opts *o, double W, const double *sv,
+                     double (*rec)[4], unsigned long n, rbs_sim_result *res)
+{
+    if (n < 20)
+        return 2;
+    double s_new = 0.0, s_old = 0.0;
+    for (int q = 0; q < 4; q++) {
+        double a = INFINITY, b = -INFINITY, c = INFINITY, d = -INFINITY;
+        for (unsigned long i = 0; i < 10; i++) {
+            const double vn = rec[(n - 1 - i) % 20][q], vo = rec[(n - 11 - i) % 20][q];
+            a = fmin(a, vn), b = fmax(b, vn), c = fmin(c, vo), d = fmax(d, vo);
+        }
+        s_new = fmax(s_new, b - a), s_old = fmax(s_old, d - c);
+    }
+    if (!(s_new < 0.05 && s_new < s_old))
+        return 2;
+    rbs_error e;
+    rbs_error_clear(&e);
+    if (rbs_periodic_param(p) != W && rbs_periodic_set_param(p, W, &e) != RBS_OK)
+        return -1;
+    rbs_periodic_opts po;
+    rbs_periodic_opts_default(&po);
+    po.tolerance = o->tolerance;
+    rbs_periodic_orbit orb;
+    const int st = rbs_periodic_solve(p, &po, sv, &orb, &e);
+    res->shoot_nfev += orb.nfev;
+    if (st != RBS_OK || !(orb.max_abs < 1.0))
+        return 0;
+    const double *sc = rbs_periodic_scale(p);
+    double dist = 0.0;
+    for (int q = 0; q < 4; q++)
+        dist = fmax(dist, fabs(orb.x0[q] - sv[q]) / sc[q]);
+    if (!(dist <= 2.0 * s_new + 1e-9))
+        return 0;
+    memcpy(res->shoot_x0, orb.x0, sizeof res->shoot_x0);
+    return 1;
+}
+
 int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o, const double *y0,
                 rbs_sim_result *res, rbs_error *err)
 {
@@ -364,6 +513,7 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
     res->outcome_rev = 0;
     res->step_reached = res->rhs_in_rev = 0.0;
     res->n_poincare = res->n_spec = res->n_hist = 0;
+    res->kept_reused = 0;
     res->clamped_share = 0.0;
     memcpy(res->start_state, y0, sizeof res->start_state);
     memset(res->amplitude, 0, sizeof res->amplitude);
@@ -398,8 +548,8 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
             const unsigned r = j_stride % g;
             j_stride = g, g = r;
         }
-    const unsigned long nfine = (unsigned long)kept * o->amp_spr;
-    const unsigned long hist_from = o->history_spr
+    unsigned long nfine = (unsigned long)kept * o->amp_spr; /* one revolution when the orbit repeats */
+    unsigned long hist_from = o->history_spr
         ? (unsigned long)(kept - (o->history_revs && o->history_revs < kept ? o->history_revs : kept)) * o->amp_spr
         : 0;
     double prevP[RBS_NPC] = {0};
@@ -417,6 +567,21 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
         ring = &ring_buf;
         ring->n = 0;
     }
+    /* reuse of the settle windows as the kept window's start: the transient's uniform samples go to a ring */
+    const int reuse = Wset && o->settle_reuse && !o->amp_sampled && res->cap_ring >= 3 * Wset + 1
+        && res->ring_spr == o->spectrum_spr && (!hist_div || (res->ring_hist && res->ring_hspr == o->history_spr));
+    const unsigned Ls = 3 * Wset + 1; /* revolutions in the sample ring */
+    unsigned reused = 0;
+    unsigned long f_next = 0; /* next transient fine-grid index (revolution f / amp_spr, point f mod amp_spr) */
+    double rsum[4] = {0, 0, 0, 0};
+    /* period-1 kept window of one integrated revolution (p1_repeat); shooting bookkeeping */
+    int repeat = 0;
+    unsigned long nfev_done = 0;  /* RHS evaluations of integrator runs before a restart from a shooting orbit */
+    double recent[20][4];         /* displacements of the last 20 Poincaré points (ring) */
+    unsigned long n_recent = 0, shoot_next = o->shoot ? o->shoot_after : 0;
+    unsigned shoot_tries = 0;
+    res->shoot_nfev = 0;
+    res->shot = 0;
     double clamped_time = 0.0;
     const double dt_fine = T / (double)o->amp_spr;
     double t_end = (double)(kept_start + kept) * T;
@@ -466,6 +631,28 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
         /* the step split at the revolution ends t_k = k T in (t0, t1]: extremes and mean of each piece go to
          * the kept window or (settle test) to the current transient revolution; then the Poincaré point */
         const double h = t1 - t0;
+        /* transient uniform samples for a later reuse (revolutions before the kept window's current start) */
+        while (reuse) {
+            const unsigned long rev0 = f_next / o->amp_spr, m = f_next % o->amp_spr;
+            if (rev0 >= kept_start)
+                break;
+            const double tf = (double)rev0 * T + (double)m * dt_fine;
+            if (tf > t1)
+                break;
+            if (tf >= t0) {
+                const size_t slot = (size_t)(rev0 % Ls);
+                if (m % spec_div == 0) {
+                    double s[3];
+                    rbs_integrator_dense(it, tf, 1, 3, s);
+                    double *rs = res->ring_spec + slot * 2u * o->spectrum_spr;
+                    rs[m / spec_div] = s[0] * inv[1];
+                    rs[o->spectrum_spr + m / spec_div] = s[2] * inv[3];
+                }
+                if (hist_div && m % hist_div == 0)
+                    hist_point(it, tf, inv, res->ring_hist + (slot * o->history_spr + m / hist_div) * RBS_NPC);
+            }
+            f_next += j_stride;
+        }
         const int need_poly = !o->amp_sampled || Wset;
         double pc[4][5];
         if (need_poly)
@@ -475,6 +662,7 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
                     pc[q][m] *= inv[q];
             }
         double ta = t0;
+        int restarted = 0;
         for (;;) {
             const double tk = (double)k_next * T;
             const double tb = fmin(tk, t1);
@@ -487,6 +675,8 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
                         sum[q] += h * poly_int(pc[q], u, v);
                     } else {
                         poly_range(pc[q], u, v, &rmx[q], &rmn[q]);
+                        if (reuse)
+                            rsum[q] += h * poly_int(pc[q], u, v);
                     }
                 }
             }
@@ -509,30 +699,70 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
                     agree = (d < 1e-9) ? agree + 1 : 0;
                     if (agree >= 3 && k_next < kept_start) {
                         kept_start = (unsigned)k_next;
-                        t_end = (double)(kept_start + kept) * T;
+                        repeat = o->p1_repeat;
+                        t_end = (double)(kept_start + (repeat ? 1u : kept)) * T;
+                        if (repeat)
+                            hist_from = 0, nfine = o->amp_spr;
                     }
                 }
                 memcpy(prevP, P, sizeof P);
                 have_prev = 1;
-                if (ring && k_next < kept_start) {
-                    const unsigned i = (unsigned)(ring->n % (2ul * Wset));
-                    for (int q = 0; q < 4; q++) {
-                        ring->mx[i][q] = rmx[q], ring->mn[i][q] = rmn[q];
-                        rmx[q] = -INFINITY, rmn[q] = INFINITY;
+                memcpy(recent[n_recent++ % 20], P, 4 * sizeof(double));
+                if (shoot_next && k_next >= shoot_next && k_next < kept_start && shoot_tries < 3) {
+                    const int sh = try_shoot(o->shoot, o, W, sv, recent, n_recent, res);
+                    if (sh < 0)
+                        return err ? rbs_error_set(err, RBS_ENUMERIC, "shooting set-up failed at %g rad/s", W)
+                                   : RBS_ENUMERIC;
+                    if (sh == 0 || sh == 1)
+                        shoot_tries++, shoot_next = k_next + 50; /* 2: not near period-1 yet, try again next revolution */
+                    if (sh == 1) {
+                        /* restart on the orbit at t_k: the kept window starts there */
+                        nfev_done += rbs_integrator_get_stats(it).nfev;
+                        st = rbs_integrator_reset(it, rbs_rotor_rhs, (void *)rot, &oo, tk, res->shoot_x0, err);
+                        if (st != RBS_OK)
+                            return st == RBS_INTEG_DOMAIN ? rbs_error_set(err, RBS_ENUMERIC, "shooting orbit refused")
+                                                          : st;
+                        kept_start = (unsigned)k_next;
+                        repeat = o->p1_repeat;
+                        t_end = (double)(kept_start + (repeat ? 1u : kept)) * T;
+                        if (repeat)
+                            hist_from = 0, nfine = o->amp_spr;
+                        rev_nfev0 = 0;
+                        res->shot = 1;
+                        restarted = 1;
+                        k_next++;
+                        break;
                     }
+                }
+                if (ring && k_next < kept_start) {
+                    const unsigned i = (unsigned)(ring->n % (3ul * Wset));
+                    for (int q = 0; q < 4; q++) {
+                        ring->mx[i][q] = rmx[q], ring->mn[i][q] = rmn[q], ring->sum[i][q] = rsum[q];
+                        rmx[q] = -INFINITY, rmn[q] = INFINITY, rsum[q] = 0.0;
+                    }
+                    memcpy(ring->P[i], P, sizeof P);
                     ring->r1[i] = hypot(P[0], P[1]);
                     ring->r2[i] = hypot(P[2], P[3]);
                     ring->ph[i] = atan2(P[1], P[0]);
                     ring->n++;
-                    if (settled(ring, Wset, o->settle_tol, o->settle_ks)) {
-                        kept_start = (unsigned)k_next;
+                    const unsigned agree_revs =
+                        settled(ring, Wset, o->settle_tol, o->settle_ks, reuse && kept >= 3 * Wset);
+                    if (agree_revs) {
+                        reused = reuse ? (agree_revs < kept ? agree_revs : kept) : 0;
+                        kept_start = (unsigned)k_next - reused;
                         t_end = (double)(kept_start + kept) * T;
+                        j_next = (unsigned long)reused * o->amp_spr;
+                        for (unsigned r = 0; r < reused; r++)
+                            reuse_revolution(res, ring, (unsigned long)kept_start + r, r, Wset, Ls, o, hist_div,
+                                             hist_from, kmx, kmn, sum);
                     }
                 }
             }
             k_next++;
             ta = tk;
         }
+        if (restarted)
+            continue;
         /* uniform grid of the kept window in (t0, t1]: spectra, history (and sampled amplitudes) */
         const double tw = (double)kept_start * T;
         while (j_next < nfine) {
@@ -553,13 +783,8 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
                     res->spec_y2[res->n_spec] = s[3] * inv[3];
                     res->n_spec++;
                 }
-                if (hist_div && j_next >= hist_from && j_next % hist_div == 0 && res->n_hist < res->cap_hist) {
-                    double v[RBS_NSTATE];
-                    rbs_integrator_dense(it, tj, 0, RBS_NSTATE, v);
-                    double *hh = res->hist + RBS_NPC * res->n_hist++;
-                    hh[0] = v[0] * inv[0], hh[1] = v[1] * inv[1], hh[2] = v[2] * inv[2], hh[3] = v[3] * inv[3];
-                    hh[4] = v[6] * inv[6], hh[5] = v[7] * inv[7], hh[6] = v[8] * inv[8], hh[7] = v[9] * inv[9];
-                }
+                if (hist_div && j_next >= hist_from && j_next % hist_div == 0 && res->n_hist < res->cap_hist)
+                    hist_point(it, tj, inv, res->hist + RBS_NPC * res->n_hist++);
             }
             j_next += j_stride;
         }
@@ -567,20 +792,25 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
     const double tnow = rbs_integrator_t(it);
     memcpy(res->final_state, rbs_integrator_y(it), sizeof res->final_state);
     res->stats = rbs_integrator_get_stats(it);
+    res->stats.nfev += nfev_done;
     res->kept_revs = kept;
     res->transient_used = kept_start;
+    res->revs_run = kept_start + (repeat ? 1u : kept);
+    res->kept_reused = reused;
     res->clamped_share = tnow > 0 ? clamped_time / tnow : 0.0;
     if (res->outcome != RBS_OUTCOME_OK) {
         res->outcome_rev = (unsigned)floor(tnow / T) + 1;
         return RBS_OK;
     }
+    if (repeat)
+        repeat_orbit(res, o, kept);
     for (int q = 0; q < 4; q++) {
         if (o->amp_sampled) {
             res->amplitude[q] = ext_amplitude(&ex[q]);
             res->mean[q] = ex[q].n ? sum[q] / (double)ex[q].n : 0.0;
         } else {
             res->amplitude[q] = kmx[q] >= kmn[q] ? 0.5 * (kmx[q] - kmn[q]) : 0.0;
-            res->mean[q] = sum[q] / ((double)kept * T);
+            res->mean[q] = sum[q] / ((double)(repeat ? 1u : kept) * T);
         }
     }
     return RBS_OK;

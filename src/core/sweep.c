@@ -47,6 +47,7 @@ void rbs_sweep_opts_default(rbs_sweep_opts *o, const rbs_sweep_settings *s)
     o->early_exit = 1;
     o->linear = 1;
     o->coastdown = 1;
+    o->shooting = 1;
     o->spectrum_spr = 64;
     o->max_order = 3.0;
     o->history_revs = 40;
@@ -89,22 +90,35 @@ size_t rbs_sweep_items(const rbs_sweep_opts *o, rbs_sweep_item *items, size_t ca
 
 typedef struct workspace {
     rbs_rotor *rot[RBS_NMETHODS];
+    rbs_rotor *srot[RBS_NMETHODS];       /* the shooting solver's own rotors (it moves their speed) */
+    rbs_periodic *shoot[RBS_NMETHODS];
     rbs_integrator *it;
     rbs_sim_result *res, *hres;
-    rbs_spectrum *spec;
+    rbs_spectrum *spec, *spec_coast;     /* kept window of the run-up / of the coast-down */
     double *amp;
 } workspace;
 
 static void ws_free(workspace *w)
 {
-    for (int m = 0; m < RBS_NMETHODS; m++)
+    for (int m = 0; m < RBS_NMETHODS; m++) {
         rbs_rotor_free(w->rot[m]);
+        rbs_periodic_free(w->shoot[m]);
+        rbs_rotor_free(w->srot[m]);
+    }
     rbs_integrator_free(w->it);
     rbs_sim_result_free(w->res);
     rbs_sim_result_free(w->hres);
     rbs_spectrum_free(w->spec);
+    rbs_spectrum_free(w->spec_coast);
     free(w->amp);
     memset(w, 0, sizeof *w);
+}
+
+/* Kept revolutions of the coast-down: RBS_SWEEP_COAST_KEPT, or the run-up's when that is shorter. */
+static unsigned coast_kept(const rbs_sweep_opts *o)
+{
+    const unsigned k = o->s.revolutions - o->s.transient;
+    return k < RBS_SWEEP_COAST_KEPT ? k : RBS_SWEEP_COAST_KEPT;
 }
 
 static void sim_opts_from(const rbs_sweep_opts *o, rbs_sim_opts *so, int history)
@@ -131,13 +145,20 @@ static int ws_new(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, rbs
     sim_opts_from(o, &sh, 1);
     int st = RBS_OK;
     for (int k = 0; k < RBS_NMETHODS && st == RBS_OK; k++)
-        if (o->run_method[k])
+        if (o->run_method[k]) {
             st = rbs_rotor_new(&w->rot[k], m, k, err);
+            if (st == RBS_OK && o->early_exit && o->shooting)
+                st = rbs_rotor_new(&w->srot[k], m, k, err);
+            if (st == RBS_OK && w->srot[k])
+                st = rbs_periodic_new_rotor(&w->shoot[k], w->srot[k], o->fast, err);
+        }
     if (st == RBS_OK) st = rbs_integrator_new(&w->it, RBS_NSTATE, err);
     if (st == RBS_OK) st = rbs_sim_result_new(&w->res, &so, err);
     if (st == RBS_OK && o->history_spr) st = rbs_sim_result_new(&w->hres, &sh, err);
     const size_t nspec = (size_t)(o->s.revolutions - o->s.transient) * o->spectrum_spr;
     if (st == RBS_OK) st = rbs_spectrum_new(&w->spec, nspec, err);
+    if (st == RBS_OK && rbs_sweep_coastdown_on(o))
+        st = rbs_spectrum_new(&w->spec_coast, (size_t)coast_kept(o) * o->spectrum_spr, err);
     if (st == RBS_OK) {
         w->amp = malloc(rbs_spectrum_bins(w->spec) * sizeof *w->amp);
         if (!w->amp)
@@ -239,8 +260,11 @@ static int store_speed(workspace *w, const rbs_sweep_opts *o, const rbs_sim_resu
     memcpy(sr->start_state, res->start_state, sizeof sr->start_state);
     sr->clamped_share = res->clamped_share;
     sr->transient_used = res->transient_used;
-    const double revs = (double)res->transient_used + (double)res->kept_revs;
-    sr->rhs_per_rev = (double)res->stats.nfev / (res->outcome == RBS_OUTCOME_OK ? revs : fmax(1.0, (double)res->outcome_rev));
+    sr->kept_revs = res->kept_revs;
+    sr->kept_reused = res->kept_reused;
+    sr->revs_run = res->outcome == RBS_OUTCOME_OK ? res->revs_run : fmax(1.0, (double)res->outcome_rev);
+    sr->shoot_nfev = (double)res->shoot_nfev;
+    sr->rhs_per_rev = (double)res->stats.nfev / sr->revs_run;
     free(sr->poincare);
     free(sr->spectrum_y1);
     free(sr->spectrum_y2);
@@ -254,9 +278,10 @@ static int store_speed(workspace *w, const rbs_sweep_opts *o, const rbs_sim_resu
     }
     sr->poincare = malloc(res->n_poincare * RBS_NPC * sizeof(double));
     const size_t kept = res->kept_revs;
+    rbs_spectrum *spec = w->spec_coast && res->n_spec == rbs_spectrum_length(w->spec_coast) ? w->spec_coast : w->spec;
     size_t nb = (size_t)floor(o->max_order * (double)kept) + 1;
-    if (nb > rbs_spectrum_bins(w->spec))
-        nb = rbs_spectrum_bins(w->spec);
+    if (nb > rbs_spectrum_bins(spec))
+        nb = rbs_spectrum_bins(spec);
     if (spectra) {
         sr->spectrum_y1 = malloc(nb * sizeof(double));
         sr->spectrum_y2 = malloc(nb * sizeof(double));
@@ -270,13 +295,13 @@ static int store_speed(workspace *w, const rbs_sweep_opts *o, const rbs_sim_resu
     sr->n_spectrum = spectra ? nb : 0;
     const double *sig[2] = {res->spec_y1, res->spec_y2};
     for (int c = 0; c < 2; c++) {
-        if (res->n_spec != rbs_spectrum_length(w->spec))
+        if (res->n_spec != rbs_spectrum_length(spec))
             return rbs_error_set(err, RBS_ENUMERIC, "spectrum: %zu samples, expected %zu", res->n_spec,
-                                 rbs_spectrum_length(w->spec));
-        rbs_spectrum_amplitude(w->spec, sig[c], w->amp);
+                                 rbs_spectrum_length(spec));
+        rbs_spectrum_amplitude(spec, sig[c], w->amp);
         if (spectra)
             memcpy(c == 0 ? sr->spectrum_y1 : sr->spectrum_y2, w->amp, nb * sizeof(double));
-        rbs_analysis_components(w->amp, rbs_spectrum_bins(w->spec), (unsigned)kept, &sr->comp1x[c], &sr->comp_half[c],
+        rbs_analysis_components(w->amp, rbs_spectrum_bins(spec), (unsigned)kept, &sr->comp1x[c], &sr->comp_half[c],
                                 &sr->half_order[c]);
     }
     return RBS_OK;
@@ -341,6 +366,9 @@ static int run_chain(workspace *w, const rbs_sweep_opts *o, int method, rbs_spee
     rbs_rotor *rot = w->rot[method];
     rbs_sim_opts so;
     sim_opts_from(o, &so, 0);
+    so.shoot = w->shoot[method];
+    if (coast)
+        so.revolutions = so.transient + coast_kept(o); /* a shorter kept window on the coast-down */
     int st = RBS_OK;
     size_t k = 0;
     for (; k < count && st == RBS_OK; k++) {
@@ -563,6 +591,7 @@ int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *
             rbs_history *h = &mr->hist[slot[i]];
             rbs_sim_opts sh;
             sim_opts_from(o, &sh, 1);
+            sh.shoot = w->shoot[items[i].method]; /* the same trajectory as the sweep's run */
             rbs_error e;
             rbs_error_clear(&e);
             int s = rbs_rotor_set_speed(w->rot[items[i].method], sr->speed, o->fast, &e);
