@@ -1,9 +1,12 @@
 #!/usr/bin/env python3
 """settle_compare.py FULL.json ACCEL.json LABEL [STEP] — compare a full-transient sweep (--no-early-exit) with an
-accelerated one (period-1 and settled-attractor early ends of the transient). Prints one table row per method:
-events full vs accelerated, the largest amplitude difference (clearance units) over all speeds, and the total
-RHS evaluations (rhs_per_rev x revolutions run). Exit 1 when an event moved by more than one grid step or an
-amplitude by more than 1e-3 C. Both runs must use the same grid."""
+accelerated one (period-1 and settled-attractor early ends of the transient, reuse of the settle windows, the
+repeated period-1 orbit, shooting, the shorter coast-down kept window). Prints one table row per method: events
+full vs accelerated (the sweep's events, the coast-down's return of period-1, and the Floquet-located loss of
+synchronous stability "sync"), the largest run-up amplitude difference (clearance units) over all speeds, and
+the RHS evaluations of the run-up (rhs_per_rev x revolutions run) and of the whole method (timings, run-up +
+coast-down). Exit 1 when a grid event moved by more than one grid step, the located speed by more than
+0.01 rad/s, or an amplitude by more than 1e-3 C. Both runs must use the same grid."""
 import json
 import sys
 
@@ -24,9 +27,12 @@ def main():
     for m in full["methods"]:
         F, A = full["methods"][m], acc["methods"][m]
         ev = []
-        for e in EVENTS:
-            a, b = F["events"].get(e), A["events"].get(e)
-            same = (a is None and b is None) or (a is not None and b is not None and abs(a - b) <= step * 1.0001)
+        pairs = [(e, F["events"].get(e), A["events"].get(e), step) for e in EVENTS]
+        pairs.append(("return_coastdown", F.get("coastdown_return_speed"), A.get("coastdown_return_speed"), step))
+        fs, as_ = F.get("synchronous_stability_loss") or {}, A.get("synchronous_stability_loss") or {}
+        pairs.append(("sync_loss", fs.get("speed"), as_.get("speed"), 0.01))
+        for e, a, b, tol in pairs:
+            same = (a is None and b is None) or (a is not None and b is not None and abs(a - b) <= tol * 1.0001)
             if not same:
                 bad = 1
             ev.append("%s %s/%s%s" % (e.split("_")[0], "-" if a is None else "%.6g" % a,
@@ -44,14 +50,17 @@ def main():
             nbig += d > 1e-3
             if sa["transient_used"] < acc["sweep"]["transient"]:
                 dearly = max(dearly, d)
-            nf += sf["rhs_per_rev"] * (sf["transient_used"] + kept)
-            na += sa["rhs_per_rev"] * (sa["transient_used"] + kept_a)
+            nf += sf["rhs_per_rev"] * sf.get("revolutions_run", sf["transient_used"] + kept)
+            na += sa["rhs_per_rev"] * sa.get("revolutions_run", sa["transient_used"] + kept_a)
             tf += sf["transient_used"]
             ta += sa["transient_used"]
         if dmax > 1e-3:
             bad = 1
-        print("| %s | %s | %s | %.2e (at %s) | %d of %d | %.2e | %.4g | %.4g | %.2f | %d / %d |" % (
-            label, m, "; ".join(ev), dmax, wmax, nbig, len(F["speeds"]), dearly, nf, na, na / nf if nf else 0, tf, ta))
+        tf_all = full.get("timings", {}).get(m, {}).get("rhs_evals", 0)
+        ta_all = acc.get("timings", {}).get(m, {}).get("rhs_evals", 0)
+        print("| %s | %s | %s | %.2e (at %s) | %d of %d | %.2e | %.4g | %.4g | %.2f | %d / %d | %.4g / %.4g |" % (
+            label, m, "; ".join(ev), dmax, wmax, nbig, len(F["speeds"]), dearly, nf, na, na / nf if nf else 0, tf, ta,
+            tf_all, ta_all))
     sys.exit(bad)
 
 

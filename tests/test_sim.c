@@ -29,8 +29,10 @@
 #include <cmocka.h>
 
 #include "testutil.h"
+#include "sim_util.h"
 
 #include "rbs/integrator.h"
+#include "rbs/periodic.h"
 #include "rbs/rotor.h"
 #include "rbs/sim.h"
 #include "rbs/variant.h"
@@ -387,7 +389,10 @@ static void test_settle(void **st)
     assert_int_equal(rbs_sim_run(r, it, &full, y0, b, NULL), RBS_OK);
     assert_int_equal(rbs_sim_run(r, it, &o, y0, a, NULL), RBS_OK);
     assert_int_equal(b->transient_used, 300);
-    assert_true(a->transient_used >= 2 * o.settle_revs && a->transient_used < 300);
+    /* the decision at revolution transient_used + kept_reused >= 2W; the agreeing windows start the kept window */
+    assert_true(a->transient_used + a->kept_reused >= 2 * o.settle_revs && a->transient_used < 300);
+    assert_true(a->kept_reused == 2 * o.settle_revs || a->kept_reused == 3 * o.settle_revs);
+    assert_int_equal(a->revs_run, a->transient_used + 150);
     assert_int_equal(a->kept_revs, 150);
     assert_int_equal(a->n_poincare, 150);
     assert_true(a->stats.nfev < b->stats.nfev);
@@ -412,6 +417,9 @@ static void test_settle(void **st)
     assert_int_equal(rbs_sim_run(r, it, &full, y0, b, NULL), RBS_OK);
     assert_int_equal(rbs_sim_run(r, it, &o, y0, a, NULL), RBS_OK);
     assert_true(a->transient_used < 300);
+    assert_int_equal(a->kept_reused, 0);
+    assert_int_equal(a->revs_run, a->transient_used + 1); /* one revolution of the orbit, repeated */
+    assert_int_equal(a->n_poincare, 150);
     d = 0;
     for (int q = 0; q < 4; q++)
         d = fmax(d, fabs(a->amplitude[q] - b->amplitude[q]) + fabs(a->poincare[q] - b->poincare[q]));
@@ -421,6 +429,155 @@ static void test_settle(void **st)
     rbs_sim_result_free(a);
     rbs_sim_result_free(b);
     rbs_integrator_free(it);
+    rbs_variant_release(&var);
+}
+
+/* The reused settle windows: a run whose kept window starts with the agreeing windows is the run without
+ * early end whose transient is exactly transient_used revolutions (the stepping does not depend on where the
+ * kept window starts): the same Poincaré points and extremes bit for bit, means and spectrum samples (taken
+ * at the same phases, times computed differently) to rounding. Without reuse the decision revolution is
+ * the same and the kept window follows it. */
+static void test_settle_reuse_exact(void **st)
+{
+    (void)st;
+    rbs_variant var;
+    assert_int_equal(rbs_variant_load(&var, test_variant_file("pump-default.ini"), NULL), RBS_OK);
+    rbs_sim_opts o, ex, noreuse;
+    rbs_sim_opts_default(&o);
+    sim_rig g;
+    sim_rig_open(&g, &var.model, RBS_METHOD_VP, &o, 1307.3);
+    rbs_sim_result *b = NULL;
+    assert_int_equal(rbs_sim_result_new(&b, &o, NULL), RBS_OK);
+    rbs_sim_result *a = g.res;
+    assert_int_equal(rbs_sim_run(g.r, g.it, &o, g.y0, a, NULL), RBS_OK);
+    assert_true(a->kept_reused >= 2 * o.settle_revs);
+    ex = o, ex.early_exit = 0, ex.transient = a->transient_used, ex.revolutions = a->transient_used + 150;
+    if (ex.transient == 0) /* the kept window is the whole run: one revolution more of both (same stepping) */
+        ex.revolutions = 151, ex.transient = 1, a->transient_used = 0;
+    if (a->transient_used > 0) {
+        assert_int_equal(rbs_sim_run(g.r, g.it, &ex, g.y0, b, NULL), RBS_OK);
+        assert_int_equal(b->n_poincare, a->n_poincare);
+        assert_memory_equal(b->poincare, a->poincare, a->n_poincare * RBS_NPC * sizeof(double));
+        assert_memory_equal(b->amplitude, a->amplitude, sizeof a->amplitude);
+        assert_int_equal(b->n_spec, a->n_spec);
+        double ds = 0.0, dm = 0.0;
+        for (size_t i = 0; i < a->n_spec; i++)
+            ds = fmax(ds, fmax(fabs(a->spec_y1[i] - b->spec_y1[i]), fabs(a->spec_y2[i] - b->spec_y2[i])));
+        for (int q = 0; q < 4; q++)
+            dm = fmax(dm, fabs(a->mean[q] - b->mean[q]));
+        print_message("sim: reuse at 1307.3 rad/s: %u revolutions reused, transient %u; spectrum samples %.2g, "
+                      "means %.2g from the run with that transient\n", a->kept_reused, a->transient_used, ds, dm);
+        assert_true(ds < 1e-9 && dm < 1e-12);
+        assert_int_equal(b->stats.nfev, a->stats.nfev);
+    }
+    noreuse = o, noreuse.settle_reuse = 0;
+    assert_int_equal(rbs_sim_run(g.r, g.it, &noreuse, g.y0, b, NULL), RBS_OK);
+    assert_int_equal(b->kept_reused, 0);
+    assert_int_equal(b->transient_used, a->transient_used + a->kept_reused);
+    assert_true(b->stats.nfev > a->stats.nfev);
+    rbs_sim_result_free(b);
+    sim_rig_close(&g);
+    rbs_variant_release(&var);
+}
+
+/* A period-1 kept window of one integrated revolution repeated, against all 150 integrated (p1_repeat 0):
+ * Poincaré points, amplitudes, means, spectrum and history samples within 1e-8 C. */
+static void test_p1_repeat(void **st)
+{
+    (void)st;
+    rbs_variant var;
+    assert_int_equal(rbs_variant_load(&var, test_variant_file("pump-default.ini"), NULL), RBS_OK);
+    rbs_sim_opts o, full;
+    rbs_sim_opts_default(&o);
+    o.history_spr = 32, o.history_revs = 40;
+    full = o, full.p1_repeat = 0;
+    sim_rig g;
+    sim_rig_open(&g, &var.model, RBS_METHOD_TRAD, &o, 483.1);
+    rbs_sim_result *a = g.res, *b = NULL;
+    assert_int_equal(rbs_sim_result_new(&b, &o, NULL), RBS_OK);
+    assert_int_equal(rbs_sim_run(g.r, g.it, &o, g.y0, a, NULL), RBS_OK);
+    assert_int_equal(rbs_sim_run(g.r, g.it, &full, g.y0, b, NULL), RBS_OK);
+    assert_int_equal(a->transient_used, b->transient_used);
+    assert_true(a->transient_used < o.transient);
+    assert_int_equal(a->revs_run, a->transient_used + 1);
+    assert_int_equal(b->revs_run, b->transient_used + 150);
+    assert_int_equal(a->n_poincare, b->n_poincare);
+    assert_int_equal(a->n_spec, b->n_spec);
+    assert_int_equal(a->n_hist, b->n_hist);
+    assert_int_equal(a->n_hist, 40 * 32);
+    double d = 0.0;
+    for (size_t i = 0; i < a->n_poincare * RBS_NPC; i++)
+        d = fmax(d, fabs(a->poincare[i] - b->poincare[i]) / (i % RBS_NPC < 4 ? 1.0 : 100.0));
+    for (size_t i = 0; i < a->n_spec; i++)
+        d = fmax(d, fmax(fabs(a->spec_y1[i] - b->spec_y1[i]), fabs(a->spec_y2[i] - b->spec_y2[i])));
+    for (size_t i = 0; i < a->n_hist * RBS_NPC; i++)
+        if (i % RBS_NPC < 4)
+            d = fmax(d, fabs(a->hist[i] - b->hist[i]));
+    for (int q = 0; q < 4; q++)
+        d = fmax(d, fmax(fabs(a->amplitude[q] - b->amplitude[q]), fabs(a->mean[q] - b->mean[q])));
+    print_message("sim: period-1 at 483.1 rad/s: one kept revolution repeated vs 150 integrated: %.2g C; RHS %lu vs %lu\n",
+                  d, a->stats.nfev, b->stats.nfev);
+    assert_true(d < 1e-8);
+    assert_true(a->stats.nfev * 3 < b->stats.nfev);
+    rbs_sim_result_free(b);
+    sim_rig_close(&g);
+    rbs_variant_release(&var);
+}
+
+/* Shooting: just below the loss of synchronous stability (pump-default VP, max |mu| -> 1 at 746 rad/s) a
+ * transient from the orbit of a lower speed decays slowly; the shooting solution ends it: the kept
+ * window is the stable orbit (rbs_periodic_solve at that speed: within 1e-8 C), and the full transient
+ * agrees within 1e-3 C. Above the loss (the orbit is unstable) no shooting solution is accepted. */
+static void test_shooting(void **st)
+{
+    (void)st;
+    rbs_variant var;
+    assert_int_equal(rbs_variant_load(&var, test_variant_file("pump-default.ini"), NULL), RBS_OK);
+    rbs_rotor *sr = NULL;
+    rbs_periodic *p = NULL;
+    assert_int_equal(rbs_rotor_new(&sr, &var.model, RBS_METHOD_VP, NULL), RBS_OK);
+    assert_int_equal(rbs_periodic_new_rotor(&p, sr, 1, NULL), RBS_OK);
+    rbs_sim_opts o, full;
+    rbs_sim_opts_default(&o);
+    o.shoot = p;
+    full = o, full.early_exit = 0;
+    rbs_periodic_opts po;
+    rbs_periodic_opts_default(&po);
+    rbs_periodic_orbit lo, at;
+    sim_rig g;
+    sim_rig_open(&g, &var.model, RBS_METHOD_VP, &o, 703.9);
+    assert_int_equal(rbs_periodic_set_param(p, 683.9, NULL), RBS_OK);
+    assert_int_equal(rbs_periodic_solve(p, &po, g.y0, &lo, NULL), RBS_OK);
+    rbs_sim_result *a = g.res, *b = NULL;
+    assert_int_equal(rbs_sim_result_new(&b, &o, NULL), RBS_OK);
+    assert_int_equal(rbs_sim_run(g.r, g.it, &o, lo.x0, a, NULL), RBS_OK);
+    assert_int_equal(rbs_sim_run(g.r, g.it, &full, lo.x0, b, NULL), RBS_OK);
+    assert_int_equal(a->shot, 1);
+    assert_true(a->shoot_nfev > 0 && a->transient_used >= o.shoot_after && a->transient_used < 300);
+    assert_int_equal(a->revs_run, a->transient_used + 1);
+    assert_int_equal(rbs_periodic_solve(p, &po, lo.x0, &at, NULL), RBS_OK); /* param is 703.9 now */
+    assert_true(rbs_periodic_param(p) == 703.9 && at.max_abs < 1.0);
+    double sc[RBS_NSTATE], d = 0.0, dfull = 0.0;
+    rbs_rotor_scales(g.r, sc);
+    for (int q = 0; q < 4; q++) {
+        d = fmax(d, fabs(a->poincare[q] - at.x0[q] / sc[q]));
+        dfull = fmax(dfull, fabs(a->amplitude[q] - b->amplitude[q]));
+    }
+    print_message("sim: shooting at 703.9 rad/s: transient %u (full 300), max |mu| %.6f, kept point %.2g C from the "
+                  "orbit, amplitudes %.2g C from the full transient; RHS %lu + %lu augmented vs %lu\n",
+                  a->transient_used, at.max_abs, d, dfull, a->stats.nfev, a->shoot_nfev, b->stats.nfev);
+    assert_true(d < 1e-8 && dfull < 1e-3);
+    /* above the loss: started from the stable orbit below, no accepted shooting solution */
+    assert_int_equal(rbs_rotor_set_speed(g.r, 771.3, 1, NULL), RBS_OK);
+    assert_int_equal(rbs_sim_run(g.r, g.it, &o, at.x0, a, NULL), RBS_OK);
+    assert_int_equal(a->shot, 0);
+    /* shooting needs a transient of at least 20 revolutions before it */
+    o.shoot_after = 19;
+    assert_int_equal(rbs_sim_opts_check(&o, NULL), RBS_EINVAL);
+    rbs_sim_result_free(b);
+    sim_rig_close(&g);
+    rbs_periodic_free(p);
+    rbs_rotor_free(sr);
     rbs_variant_release(&var);
 }
 
@@ -439,15 +596,12 @@ static void test_contact_outcome(void **st)
     rbs_sim_opts_default(&o);
     o.revolutions = 50;
     o.transient = 20;
-    rbs_rotor *r = NULL;
-    rbs_integrator *it = NULL;
-    rbs_sim_result *res = NULL;
-    assert_int_equal(rbs_rotor_new(&r, &var.model, RBS_METHOD_TRAD, NULL), RBS_OK);
-    assert_int_equal(rbs_integrator_new(&it, RBS_NSTATE, NULL), RBS_OK);
-    assert_int_equal(rbs_sim_result_new(&res, &o, NULL), RBS_OK);
-    assert_int_equal(rbs_rotor_set_speed(r, 613.7, 1, NULL), RBS_OK);
-    double y0[RBS_NSTATE];
-    assert_int_equal(rbs_rotor_equilibrium(r, y0, NULL, NULL), RBS_OK);
+    sim_rig g;
+    sim_rig_open(&g, &var.model, RBS_METHOD_TRAD, &o, 613.7);
+    rbs_rotor *r = g.r;
+    rbs_integrator *it = g.it;
+    rbs_sim_result *res = g.res;
+    double *y0 = g.y0;
     rbs_error err;
     rbs_error_clear(&err);
     assert_int_equal(rbs_sim_run(r, it, &o, y0, res, &err), RBS_OK);
@@ -465,9 +619,7 @@ static void test_contact_outcome(void **st)
     assert_int_equal(rbs_sim_run(r, it, &o, y0, res, &err), RBS_OK);
     assert_int_equal(res->outcome, RBS_OUTCOME_CONTACT);
     assert_int_equal(res->outcome_rev, 1);
-    rbs_sim_result_free(res);
-    rbs_integrator_free(it);
-    rbs_rotor_free(r);
+    sim_rig_close(&g);
     rbs_variant_release(&var);
 }
 
@@ -597,35 +749,28 @@ static void test_cancel_inside_run(void **st)
     o.max_rhs_per_rev = 0.0; /* no cap */
     volatile int flag = 2;
     o.cancel = (volatile const int *)&flag;
-    rbs_rotor *r = NULL;
-    rbs_integrator *it = NULL;
-    rbs_sim_result *res = NULL;
-    assert_int_equal(rbs_rotor_new(&r, &var.model, RBS_METHOD_VP, NULL), RBS_OK);
-    assert_int_equal(rbs_integrator_new(&it, RBS_NSTATE, NULL), RBS_OK);
-    assert_int_equal(rbs_sim_result_new(&res, &o, NULL), RBS_OK);
-    assert_int_equal(rbs_rotor_set_speed(r, 241.3, 1, NULL), RBS_OK);
-    double y0[RBS_NSTATE];
-    assert_int_equal(rbs_rotor_equilibrium(r, y0, NULL, NULL), RBS_OK);
+    sim_rig g;
+    sim_rig_open(&g, &var.model, RBS_METHOD_VP, &o, 241.3);
+    rbs_integrator *it = g.it;
     rbs_error err;
     rbs_error_clear(&err);
-    assert_int_equal(rbs_sim_run(r, it, &o, y0, res, &err), RBS_EINTR);
+    assert_int_equal(rbs_sim_run(g.r, it, &o, g.y0, g.res, &err), RBS_EINTR);
     assert_non_null(strstr(err.msg, "interrupted"));
     assert_true(rbs_integrator_get_stats(it).nfev <= 6u * RBS_INTEG_CANCEL_EVERY + 1u);
     /* flag down: the same options run (a short cap keeps this test quick) */
     flag = 0;
     o.max_rhs_per_rev = 5000.0;
     rbs_error_clear(&err);
-    assert_int_equal(rbs_sim_run(r, it, &o, y0, res, &err), RBS_OK);
-    assert_int_equal(res->outcome, RBS_OUTCOME_STIFF);
-    rbs_sim_result_free(res);
-    rbs_integrator_free(it);
-    rbs_rotor_free(r);
+    assert_int_equal(rbs_sim_run(g.r, it, &o, g.y0, g.res, &err), RBS_OK);
+    assert_int_equal(g.res->outcome, RBS_OUTCOME_STIFF);
+    sim_rig_close(&g);
     rbs_variant_release(&var);
 }
 
 TEST_MAIN_SETUP(setup_variants, teardown_variants,
           cmocka_unit_test(test_jeffcott),        cmocka_unit_test(test_convergence),
           cmocka_unit_test(test_amplitude_resolution), cmocka_unit_test(test_settle),
+          cmocka_unit_test(test_settle_reuse_exact), cmocka_unit_test(test_p1_repeat), cmocka_unit_test(test_shooting),
           cmocka_unit_test(test_contact_outcome),
           cmocka_unit_test(test_options),         cmocka_unit_test(test_stiff_outcome),
           cmocka_unit_test(test_cancel_inside_run))

@@ -1,7 +1,7 @@
 #!/bin/bash
 # validate_settle.sh [VARIANT...] — the accelerated transient (period-1 and settled-attractor early ends)
 # against the full transient (--no-early-exit) on the variants' whole grids, both methods. Prints a Markdown
-# table (events full/accelerated, largest amplitude difference, total RHS evaluations full vs accelerated) and
+# table (events full/accelerated incl. the coast-down return and the Floquet-located speed, largest amplitude difference, total RHS evaluations full vs accelerated) and
 # exits non-zero when an event moved by more than one grid step or an amplitude by more than 1e-3 C.
 # Takes minutes (paper-geometry alone ~1-2 min per sweep): not part of `make test`; e2e_settle.sh is the cheap
 # version. Usage: RBS=build/rbsreport bash tests/validate_settle.sh [pump-default ...]; THREADS=2 by default,
@@ -20,8 +20,8 @@ OUT=${OUT:-$(mktemp -d)}
 variants=("$@")
 [ ${#variants[@]} -eq 0 ] && variants=(pump-default pump-short-bearing pump-vertical paper-geometry)
 echo "mode $MODE; amplitude differences in clearance units: max over all speeds (speed), number of speeds above 1e-3"
-echo "| variant | method | events full/accelerated | max amplitude difference | speeds > 1e-3 | max difference where the accelerated run ended early | RHS full | RHS accelerated | ratio | transient revs full / accelerated |"
-echo "|---|---|---|---|---|---|---|---|---|---|"
+echo "| variant | method | events full/accelerated | max amplitude difference | speeds > 1e-3 | max difference where the accelerated run ended early | RHS run-up full | RHS run-up accelerated | ratio | transient revs full / accelerated | RHS method (up + coast) full / accelerated |"
+echo "|---|---|---|---|---|---|---|---|---|---|---|"
 rc=0
 for v in "${variants[@]}"; do
     ini=$TOP/templates/variants/$v.ini

@@ -9,6 +9,7 @@
 #include "rbs/error.h"
 #include "rbs/model.h"
 #include "rbs/result.h"
+#include "rbs/sim.h"
 
 /* The speeds and integration settings of a sweep (the [sweep] section of a variant). */
 typedef struct rbs_sweep_settings {
@@ -54,6 +55,11 @@ int rbs_sweep_coastdown_on(const rbs_sweep_opts *o);
  * return of period-1 (Poincaré spread), the bifurcation map's overlay (50 points per speed) and the coast-down
  * table (amplitudes, 1x and sub-synchronous components: bins of 1/50 order). */
 #define RBS_SWEEP_COAST_KEPT 50u
+
+/* The one-speed options a sweep uses: history (the re-runs of characteristic speeds keep a time history),
+ * coast (a coast-down speed: kept window RBS_SWEEP_COAST_KEPT). so->shoot is left NULL: the sweep sets it
+ * to its workspace's shooting solver (rbs_periodic_new_rotor on a rotor of the method) when o->shooting. */
+void rbs_sweep_sim_opts(const rbs_sweep_opts *o, int history, int coast, rbs_sim_opts *so);
 
 /* Number of speeds start, start+step, ..., <= stop (1 when start == stop). */
 size_t rbs_sweep_count(const rbs_sweep_settings *s);

@@ -121,7 +121,7 @@ static unsigned coast_kept(const rbs_sweep_opts *o)
     return k < RBS_SWEEP_COAST_KEPT ? k : RBS_SWEEP_COAST_KEPT;
 }
 
-static void sim_opts_from(const rbs_sweep_opts *o, rbs_sim_opts *so, int history)
+void rbs_sweep_sim_opts(const rbs_sweep_opts *o, int history, int coast, rbs_sim_opts *so)
 {
     rbs_sim_opts_default(so);
     so->revolutions = o->s.revolutions;
@@ -135,14 +135,16 @@ static void sim_opts_from(const rbs_sweep_opts *o, rbs_sim_opts *so, int history
         so->history_spr = o->history_spr;
         so->history_revs = o->history_revs;
     }
+    if (coast)
+        so->revolutions = so->transient + coast_kept(o); /* a shorter kept window on the coast-down */
 }
 
 static int ws_new(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, rbs_error *err)
 {
     memset(w, 0, sizeof *w);
     rbs_sim_opts so, sh;
-    sim_opts_from(o, &so, 0);
-    sim_opts_from(o, &sh, 1);
+    rbs_sweep_sim_opts(o, 0, 0, &so);
+    rbs_sweep_sim_opts(o, 1, 0, &sh);
     int st = RBS_OK;
     for (int k = 0; k < RBS_NMETHODS && st == RBS_OK; k++)
         if (o->run_method[k]) {
@@ -365,10 +367,8 @@ static int run_chain(workspace *w, const rbs_sweep_opts *o, int method, rbs_spee
 {
     rbs_rotor *rot = w->rot[method];
     rbs_sim_opts so;
-    sim_opts_from(o, &so, 0);
+    rbs_sweep_sim_opts(o, 0, coast, &so);
     so.shoot = w->shoot[method];
-    if (coast)
-        so.revolutions = so.transient + coast_kept(o); /* a shorter kept window on the coast-down */
     int st = RBS_OK;
     size_t k = 0;
     for (; k < count && st == RBS_OK; k++) {
@@ -590,7 +590,7 @@ int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *
             rbs_speed_result *sr = &mr->speeds[items[i].idx];
             rbs_history *h = &mr->hist[slot[i]];
             rbs_sim_opts sh;
-            sim_opts_from(o, &sh, 1);
+            rbs_sweep_sim_opts(o, 1, 0, &sh);
             sh.shoot = w->shoot[items[i].method]; /* the same trajectory as the sweep's run */
             rbs_error e;
             rbs_error_clear(&e);

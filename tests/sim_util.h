@@ -1,0 +1,36 @@
+/* sim_util.h — a one-speed simulation rig for the tests of rbs_sim_run (tests/test_sim.c): a rotor of one
+ * method at one speed, an integrator, a result made for given options, and the static equilibrium there as
+ * the start state. Include after cmocka.h. */
+#ifndef RBS_TEST_SIM_UTIL_H
+#define RBS_TEST_SIM_UTIL_H
+
+#include "rbs/integrator.h"
+#include "rbs/rotor.h"
+#include "rbs/sim.h"
+
+typedef struct sim_rig {
+    rbs_rotor *r;
+    rbs_integrator *it;
+    rbs_sim_result *res;
+    double y0[RBS_NSTATE]; /* static equilibrium at the speed (SI) */
+} sim_rig;
+
+static inline void sim_rig_open(sim_rig *g, const rbs_model *m, int method, const rbs_sim_opts *o, double speed)
+{
+    g->r = NULL, g->it = NULL, g->res = NULL;
+    assert_int_equal(rbs_rotor_new(&g->r, m, method, NULL), RBS_OK);
+    assert_int_equal(rbs_integrator_new(&g->it, RBS_NSTATE, NULL), RBS_OK);
+    assert_int_equal(rbs_sim_result_new(&g->res, o, NULL), RBS_OK);
+    assert_int_equal(rbs_rotor_set_speed(g->r, speed, 1, NULL), RBS_OK);
+    assert_int_equal(rbs_rotor_equilibrium(g->r, g->y0, NULL, NULL), RBS_OK);
+}
+
+static inline void sim_rig_close(sim_rig *g)
+{
+    rbs_sim_result_free(g->res);
+    rbs_integrator_free(g->it);
+    rbs_rotor_free(g->r);
+    g->r = NULL, g->it = NULL, g->res = NULL;
+}
+
+#endif
