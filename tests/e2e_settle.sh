@@ -10,13 +10,17 @@ expect_exit 0 "settle: accelerated sweep" "$RBS" "${args[@]}" -o "$T/acc"
 python3 "$TOP/tests/settle_compare.py" "$T/full/results.json" "$T/acc/results.json" pump-default 100 >"$T/cmp.txt" \
     && ok "settle: events within one grid step, amplitudes within 1e-3 C of the full transient" \
     || nok "settle: accelerated vs full: $(cat "$T/cmp.txt")"
-python3 - "$T/full/results.json" "$T/acc/results.json" <<'PY' && ok "settle: transients ended early (>= 100 revolutions kept as transient) and fewer RHS evaluations" || nok "settle: no early end or no saving"
+python3 - "$T/full/results.json" "$T/acc/results.json" <<'PY' && ok "settle: transients ended early (decision after >= 100 revolutions, the agreeing windows start the kept window) and fewer RHS evaluations" || nok "settle: no early end or no saving"
 import json, sys
 F, A = (json.load(open(p))["methods"]["vp"]["speeds"] for p in sys.argv[1:3])
 tu = [s["transient_used"] for s in A]
-assert all(s["transient_used"] == 300 for s in F)
+assert all(s["transient_used"] == 300 and s["kept_reused"] == 0 for s in F)
 assert sum(t < 300 for t in tu) >= 3, tu
-assert all(100 <= t <= 300 for t in tu), tu   # two 50-revolution windows at least
-rhs = lambda S: sum(s["rhs_per_rev"] * (s["transient_used"] + 150) for s in S)
+for s in A:
+    # the decision needs two 50-revolution windows; what they reuse is 100 or 150 revolutions of the kept window
+    assert s["transient_used"] + s["kept_reused"] >= 100 and s["kept_reused"] in (0, 100, 150), s
+    assert s["kept_revolutions"] == 150 and s["revolutions_run"] == s["transient_used"] + 150, s
+assert sum(s["kept_reused"] > 0 for s in A) >= 3
+rhs = lambda S: sum(s["rhs_per_rev"] * s["revolutions_run"] for s in S)
 assert rhs(A) < 0.9 * rhs(F), (rhs(A), rhs(F))
 PY

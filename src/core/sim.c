@@ -9,16 +9,28 @@
  * (amp_sampled = 1 restores the former estimate from amp_spr uniform dense-output points per revolution with
  * parabolic refinement: the brute-force reference of the tests.) Spectra get spectrum_spr uniform samples per
  * revolution and the history history_spr, both on the uniform grid of amp_spr points per revolution.
- * Ending the transient early (early_exit):
+ * Ending the transient early (early_exit); transient_used = revolutions before the kept window, revs_run =
+ * revolutions integrated:
  *  - period 1: three successive Poincaré points agree to 1e-9 (of clearance, in each displacement;
- *    velocities carry integration noise of ~1e-8 at the default tolerance): the kept window is the same orbit;
+ *    velocities carry integration noise of ~1e-8 at the default tolerance): the kept window is the same orbit.
+ *    With p1_repeat (default) one revolution of it is integrated and repeated kept times (Poincaré point,
+ *    spectrum and history samples copied; amplitudes and mean of that revolution);
+ *  - shooting (opts->shoot, from revolution shoot_after on): when the last 10 Poincaré points spread less
+ *    than 0.05 C and less than the 10 before (near period-1, decaying slowly), Newton on the stroboscopic
+ *    map from the state at t_k (rbs_periodic_solve); a converged, stable (max |mu| < 1) orbit within twice
+ *    that spread of the state restarts the integration on the orbit at t_k, and the kept window is that
+ *    orbit (as for period 1). At most 3 attempts, 50 revolutions apart;
  *  - settled attractor (settle_revs = W > 0): at the end of transient revolution k >= 2W the windows
  *    A = revolutions k−2W+1 .. k−W and B = k−W+1 .. k agree: for each of x1 y1 x2 y2 the half peak-to-peak
  *    and the centre (max+min)/2 over the window differ by at most settle_tol (clearance units), and the
  *    two-sample Kolmogorov–Smirnov statistics of the Poincaré points' radii |(x1,y1)|, |(x2,y2)| and of the
- *    disk's phase atan2(y1,x1) are at most settle_ks. A still drifting transient moves the radii of all points
- *    of B away from those of A (KS near 1) or changes the envelope; a torus or chaotic attractor being
- *    re-sampled does neither. The kept window (revolutions − transient revolutions) follows at once.
+ *    disk's phase atan2(y1,x1) are at most settle_ks; and the disk's Poincaré points spread at least
+ *    RBS_SIM_SETTLE_SPREAD in A and in B. A still drifting transient moves the radii of all points of B away
+ *    from those of A (KS near 1) or changes the envelope; a torus or chaotic attractor being re-sampled does
+ *    neither. With settle_reuse the windows that passed start the kept window: A and B, or C = k−3W+1 .. k−2W,
+ *    A and B when C agrees with A and with B by the same test (kept_reused = 2W or 3W, at most the kept
+ *    window); their samples were recorded per revolution during the transient (rings), and the rest of the
+ *    kept window is integrated. Without reuse the kept window follows revolution k.
  * Work that always ends: a revolution that needs more than max_rhs_per_rev RHS evaluations ends the run
  * with the outcome "stiff" (step size and work recorded), and the stop flag is passed to the integrator. */
 #include "rbs/sim.h"
