@@ -7,6 +7,7 @@
 #include "rbs/integrator.h"
 #include "rbs/rotor.h"
 #include "rbs/sim.h"
+#include "rbs/variant.h"
 
 typedef struct sim_rig {
     rbs_rotor *r;
@@ -31,6 +32,24 @@ static inline void sim_rig_close(sim_rig *g)
     rbs_integrator_free(g->it);
     rbs_rotor_free(g->r);
     g->r = NULL, g->it = NULL, g->res = NULL;
+}
+
+/* pump-default (test_variant_file of testutil.h) at one speed: the rig and a second result b for the same
+ * options (a reference run). */
+static inline void sim_pair_open(sim_rig *g, rbs_sim_result **b, rbs_variant *var, int method,
+                                 const rbs_sim_opts *o, double speed)
+{
+    assert_int_equal(rbs_variant_load(var, test_variant_file("pump-default.ini"), NULL), RBS_OK);
+    sim_rig_open(g, &var->model, method, o, speed);
+    *b = NULL;
+    assert_int_equal(rbs_sim_result_new(b, o, NULL), RBS_OK);
+}
+
+static inline void sim_pair_close(sim_rig *g, rbs_sim_result *b, rbs_variant *var)
+{
+    rbs_sim_result_free(b);
+    sim_rig_close(g);
+    rbs_variant_release(var);
 }
 
 #endif

@@ -441,13 +441,11 @@ static void test_settle_reuse_exact(void **st)
 {
     (void)st;
     rbs_variant var;
-    assert_int_equal(rbs_variant_load(&var, test_variant_file("pump-default.ini"), NULL), RBS_OK);
     rbs_sim_opts o, ex, noreuse;
     rbs_sim_opts_default(&o);
     sim_rig g;
-    sim_rig_open(&g, &var.model, RBS_METHOD_VP, &o, 1307.3);
-    rbs_sim_result *b = NULL;
-    assert_int_equal(rbs_sim_result_new(&b, &o, NULL), RBS_OK);
+    rbs_sim_result *b;
+    sim_pair_open(&g, &b, &var, RBS_METHOD_VP, &o, 1307.3);
     rbs_sim_result *a = g.res;
     assert_int_equal(rbs_sim_run(g.r, g.it, &o, g.y0, a, NULL), RBS_OK);
     assert_true(a->kept_reused >= 2 * o.settle_revs);
@@ -475,9 +473,7 @@ static void test_settle_reuse_exact(void **st)
     assert_int_equal(b->kept_reused, 0);
     assert_int_equal(b->transient_used, a->transient_used + a->kept_reused);
     assert_true(b->stats.nfev > a->stats.nfev);
-    rbs_sim_result_free(b);
-    sim_rig_close(&g);
-    rbs_variant_release(&var);
+    sim_pair_close(&g, b, &var);
 }
 
 /* A period-1 kept window of one integrated revolution repeated, against all 150 integrated (p1_repeat 0):
@@ -486,15 +482,14 @@ static void test_p1_repeat(void **st)
 {
     (void)st;
     rbs_variant var;
-    assert_int_equal(rbs_variant_load(&var, test_variant_file("pump-default.ini"), NULL), RBS_OK);
     rbs_sim_opts o, full;
     rbs_sim_opts_default(&o);
     o.history_spr = 32, o.history_revs = 40;
     full = o, full.p1_repeat = 0;
     sim_rig g;
-    sim_rig_open(&g, &var.model, RBS_METHOD_TRAD, &o, 483.1);
-    rbs_sim_result *a = g.res, *b = NULL;
-    assert_int_equal(rbs_sim_result_new(&b, &o, NULL), RBS_OK);
+    rbs_sim_result *b;
+    sim_pair_open(&g, &b, &var, RBS_METHOD_TRAD, &o, 483.1);
+    rbs_sim_result *a = g.res;
     assert_int_equal(rbs_sim_run(g.r, g.it, &o, g.y0, a, NULL), RBS_OK);
     assert_int_equal(rbs_sim_run(g.r, g.it, &full, g.y0, b, NULL), RBS_OK);
     assert_int_equal(a->transient_used, b->transient_used);
@@ -519,9 +514,7 @@ static void test_p1_repeat(void **st)
                   d, a->stats.nfev, b->stats.nfev);
     assert_true(d < 1e-8);
     assert_true(a->stats.nfev * 3 < b->stats.nfev);
-    rbs_sim_result_free(b);
-    sim_rig_close(&g);
-    rbs_variant_release(&var);
+    sim_pair_close(&g, b, &var);
 }
 
 /* Shooting: just below the loss of synchronous stability (pump-default VP, max |mu| -> 1 at 746 rad/s) a
@@ -532,24 +525,23 @@ static void test_shooting(void **st)
 {
     (void)st;
     rbs_variant var;
-    assert_int_equal(rbs_variant_load(&var, test_variant_file("pump-default.ini"), NULL), RBS_OK);
     rbs_rotor *sr = NULL;
     rbs_periodic *p = NULL;
-    assert_int_equal(rbs_rotor_new(&sr, &var.model, RBS_METHOD_VP, NULL), RBS_OK);
-    assert_int_equal(rbs_periodic_new_rotor(&p, sr, 1, NULL), RBS_OK);
     rbs_sim_opts o, full;
     rbs_sim_opts_default(&o);
+    sim_rig g;
+    rbs_sim_result *b;
+    sim_pair_open(&g, &b, &var, RBS_METHOD_VP, &o, 703.9);
+    assert_int_equal(rbs_rotor_new(&sr, &var.model, RBS_METHOD_VP, NULL), RBS_OK);
+    assert_int_equal(rbs_periodic_new_rotor(&p, sr, 1, NULL), RBS_OK);
     o.shoot = p;
     full = o, full.early_exit = 0;
     rbs_periodic_opts po;
     rbs_periodic_opts_default(&po);
     rbs_periodic_orbit lo, at;
-    sim_rig g;
-    sim_rig_open(&g, &var.model, RBS_METHOD_VP, &o, 703.9);
     assert_int_equal(rbs_periodic_set_param(p, 683.9, NULL), RBS_OK);
     assert_int_equal(rbs_periodic_solve(p, &po, g.y0, &lo, NULL), RBS_OK);
-    rbs_sim_result *a = g.res, *b = NULL;
-    assert_int_equal(rbs_sim_result_new(&b, &o, NULL), RBS_OK);
+    rbs_sim_result *a = g.res;
     assert_int_equal(rbs_sim_run(g.r, g.it, &o, lo.x0, a, NULL), RBS_OK);
     assert_int_equal(rbs_sim_run(g.r, g.it, &full, lo.x0, b, NULL), RBS_OK);
     assert_int_equal(a->shot, 1);
@@ -574,11 +566,9 @@ static void test_shooting(void **st)
     /* shooting needs a transient of at least 20 revolutions before it */
     o.shoot_after = 19;
     assert_int_equal(rbs_sim_opts_check(&o, NULL), RBS_EINVAL);
-    rbs_sim_result_free(b);
-    sim_rig_close(&g);
     rbs_periodic_free(p);
     rbs_rotor_free(sr);
-    rbs_variant_release(&var);
+    sim_pair_close(&g, b, &var);
 }
 
 /* ---------------- contact and options ---------------- */

@@ -163,6 +163,19 @@ static void test_critical_vs_linear(void **state)
 }
 
 /* ---- thread count: byte-identical results.json (timings masked) ---- */
+/* The results.json text of a and b (timings masked or not): do they differ? */
+static int dumps_differ(const rbs_results *a, const rbs_results *b, int mask)
+{
+    char *sa = NULL, *sb = NULL;
+    size_t la = 0, lb = 0;
+    assert_int_equal(rbs_results_dumps(a, mask, &sa, &la, NULL), RBS_OK);
+    assert_int_equal(rbs_results_dumps(b, mask, &sb, &lb, NULL), RBS_OK);
+    const int d = la != lb || memcmp(sa, sb, la) != 0;
+    free(sa);
+    free(sb);
+    return d;
+}
+
 static void compare_masked(const rbs_results *a, const rbs_results *b, const char *what)
 {
     char *sa = NULL, *sb = NULL;
@@ -197,13 +210,7 @@ static void test_threads_byte_identical(void **state)
     rbs_results *i1 = get(fx, &fx->ind1, RBS_MODE_INDEPENDENT, 1);
     compare_masked(i1, i2, "independent");
     /* the mask hides the timings only: unmasked, the files differ (threads = 1 vs 2) */
-    char *sa = NULL, *sb = NULL;
-    size_t la, lb;
-    assert_int_equal(rbs_results_dumps(i1, 0, &sa, &la, NULL), RBS_OK);
-    assert_int_equal(rbs_results_dumps(i2, 0, &sb, &lb, NULL), RBS_OK);
-    assert_true(la != lb || memcmp(sa, sb, la) != 0);
-    free(sa);
-    free(sb);
+    assert_true(dumps_differ(i1, i2, 0));
 }
 
 /* ---- continuation vs independent below the bifurcation ---- */

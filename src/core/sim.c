@@ -42,25 +42,9 @@
 
 void rbs_sim_opts_default(rbs_sim_opts *o)
 {
-    o->revolutions = 450;
-    o->transient = 300;
-    o->tolerance = 1e-8;
-    o->early_exit = 1;
-    o->spectrum_spr = 64;
-    o->amp_spr = 1024;
-    o->amp_sampled = 0;
-    o->settle_revs = 50;
-    o->settle_tol = 2e-4;
-    o->settle_ks = 0.2;
-    o->settle_reuse = 1;
-    o->p1_repeat = 1;
-    o->shoot = NULL;
-    o->shoot_after = 30;
-    o->history_spr = 0;
-    o->history_revs = 0;
-    o->fast = 1;
-    o->max_rhs_per_rev = RBS_SIM_MAX_RHS_PER_REV;
-    o->cancel = NULL;
+    *o = (rbs_sim_opts){.revolutions = 450, .transient = 300, .tolerance = 1e-8, .early_exit = 1, .spectrum_spr = 64,
+                        .amp_spr = 1024, .settle_revs = 50, .settle_tol = 2e-4, .settle_ks = 0.2, .settle_reuse = 1,
+                        .p1_repeat = 1, .shoot_after = 30, .fast = 1, .max_rhs_per_rev = RBS_SIM_MAX_RHS_PER_REV};
 }
 
 int rbs_sim_opts_check(const rbs_sim_opts *o, rbs_error *err)
@@ -133,12 +117,9 @@ void rbs_sim_result_free(rbs_sim_result *r)
 {
     if (!r)
         return;
-    free(r->poincare);
-    free(r->spec_y1);
-    free(r->spec_y2);
-    free(r->hist);
-    free(r->ring_spec);
-    free(r->ring_hist);
+    double *const bufs[] = {r->poincare, r->spec_y1, r->spec_y2, r->hist, r->ring_spec, r->ring_hist};
+    for (size_t i = 0; i < sizeof bufs / sizeof bufs[0]; i++)
+        free(bufs[i]);
     free(r);
 }
 

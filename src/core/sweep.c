@@ -40,18 +40,9 @@
 
 void rbs_sweep_opts_default(rbs_sweep_opts *o, const rbs_sweep_settings *s)
 {
-    memset(o, 0, sizeof *o);
-    o->s = *s;
+    *o = (rbs_sweep_opts){.s = *s, .fast = 1, .early_exit = 1, .linear = 1, .coastdown = 1, .shooting = 1,
+                          .spectrum_spr = 64, .max_order = 3.0, .history_revs = 40, .history_spr = 32};
     o->run_method[RBS_METHOD_TRAD] = o->run_method[RBS_METHOD_VP] = 1;
-    o->fast = 1;
-    o->early_exit = 1;
-    o->linear = 1;
-    o->coastdown = 1;
-    o->shooting = 1;
-    o->spectrum_spr = 64;
-    o->max_order = 3.0;
-    o->history_revs = 40;
-    o->history_spr = 32;
 }
 
 int rbs_sweep_coastdown_on(const rbs_sweep_opts *o)
