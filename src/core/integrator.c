@@ -15,7 +15,7 @@ struct rbs_integrator {
     rbs_ode_rhs f;
     void *ctx;
     rbs_ode_opts o;
-    double t, tprev, h, facold;
+    double t, tprev, h, lfacold; /* lfacold: log of the previous accepted step's error norm (>= 1e-4) */
     double *blk; /* one allocation for all arrays (y/ynew and k1/k7 swap) */
     double *y, *ynew, *k1, *k2, *k3, *k4, *k5, *k6, *k7, *ys, *atol, *rc; /* rc: 5 × n dense coefficients */
     rbs_integrator_stats st;
@@ -91,7 +91,7 @@ int rbs_integrator_reset(rbs_integrator *it, rbs_ode_rhs f, void *ctx, const rbs
     it->o.atol = it->atol;
     it->t = it->tprev = t0;
     it->h = o->fixed_h > 0.0 ? o->fixed_h : o->h_init;
-    it->facold = 1e-4;
+    it->lfacold = log(1e-4);
     memset(&it->st, 0, sizeof it->st);
     memcpy(it->y, y0, it->n * sizeof *y0);
     if (f(t0, it->y, it->k1, ctx))
@@ -225,12 +225,12 @@ int rbs_integrator_step(rbs_integrator *it, double t_limit, rbs_error *err)
             it->h = 0.1 * h;
             continue;
         }
-        /* PI controller (Hairer's DOPRI5: beta = 0.04, safety 0.9, factor bounds 0.2 .. 10) */
-        const double fac11 = pow(en, 0.17);
-        double fac = fac11 / pow(it->facold, 0.04);
-        fac = fmax(0.1, fmin(5.0, fac / 0.9));
+        /* PI controller (Hairer's DOPRI5: beta = 0.04, safety 0.9, factor bounds 0.2 .. 10); the powers
+         * en^0.17 / facold^0.04 as one exp of logs (the two pow calls cost about 10 % of a step) */
+        const double len = log(en); /* -inf for en = 0: the factors become 0 as with pow */
         if (en <= 1.0) {
-            it->facold = fmax(en, 1e-4);
+            const double fac = fmax(0.1, fmin(5.0, exp(0.17 * len - 0.04 * it->lfacold) / 0.9));
+            it->lfacold = fmax(len, log(1e-4));
             accept(it, h);
             if (last)
                 it->t = t_limit;
@@ -242,7 +242,7 @@ int rbs_integrator_step(rbs_integrator *it, double t_limit, rbs_error *err)
             return RBS_OK;
         }
         it->st.nreject++;
-        it->h = h / fmin(5.0, fac11 / 0.9);
+        it->h = h / fmin(5.0, exp(0.17 * len) / 0.9);
     }
 }
 

@@ -228,6 +228,13 @@ static double d1_root(const double *a, double lo, double hi, double flo)
  * between the roots of p'', a quadratic, so each piece holds at most one root, bracketed by a sign change). */
 static void poly_range(const double *a, double u, double v, double *mx, double *mn)
 {
+    /* monotone on [0, 1] when |p'(θ) − a1| <= 2|a2| + 3|a3| + 4|a4| < |a1|: the range is that of the ends
+     * (what the root search below finds too); most steps away from a turning point end here */
+    if (fabs(a[1]) > 2.0 * fabs(a[2]) + 3.0 * fabs(a[3]) + 4.0 * fabs(a[4])) {
+        const double pu = poly_val(a, u), pv = poly_val(a, v);
+        *mn = fmin(*mn, fmin(pu, pv)), *mx = fmax(*mx, fmax(pu, pv));
+        return;
+    }
     double br[4];
     int nb = 0;
     br[nb++] = u;
@@ -615,8 +622,8 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
             clamped_time += t1 - t0;
         /* contact on the accepted state (the RHS refuses stages outside, so this is a safety net) */
         {
-            const double C = sc[0], c = sc[2];
-            if (hypot(y[0], y[1]) >= C || hypot(y[2], y[3]) >= c || hypot(y[4], y[5]) >= c) {
+            const double C2 = sc[0] * sc[0], c2 = sc[2] * sc[2]; /* squared radii: no hypot per step */
+            if (y[0] * y[0] + y[1] * y[1] >= C2 || y[2] * y[2] + y[3] * y[3] >= c2 || y[4] * y[4] + y[5] * y[5] >= c2) {
                 res->outcome = RBS_OUTCOME_CONTACT;
                 break;
             }
