@@ -73,7 +73,8 @@ static int make_profile(const rbs_results *r, profile *p)
         for (size_t i = 0; i < p->n; i++) {
             const rbs_speed_result *s = &M->speeds[i];
             const double kept = (double)(r->revolutions - r->transient);
-            const double revs = s->outcome == 0 ? (double)s->transient_used + kept : fmax(1.0, (double)s->outcome_rev);
+            const double revs = isfinite(s->revs_run) ? s->revs_run /* integrated revolutions (older files: none) */
+                                : s->outcome == 0 ? (double)s->transient_used + kept : fmax(1.0, (double)s->outcome_rev);
             p->cost[m][i] = s->rhs_per_rev * revs;
             p->speed[i] = s->speed;
             tot += p->cost[m][i];

@@ -177,7 +177,7 @@ int rbs_cmd_simulate(int argc, char **argv)
                y0[2] / sc[2], y0[3] / sc[3], resid);
         printf("amplitude   x1 %.6f y1 %.6f x2 %.6f y2 %.6f (half peak-to-peak, clearance units)\n", res->amplitude[0],
                res->amplitude[1], res->amplitude[2], res->amplitude[3]);
-        double revs_run = res->outcome == RBS_OUTCOME_OK ? (double)(res->transient_used + res->kept_revs)
+        double revs_run = res->outcome == RBS_OUTCOME_OK ? (double)res->revs_run /* integrated revolutions */
                                                          : fmax(1.0, (double)res->outcome_rev);
         printf("transient %u revolutions, kept %zu Poincare points, %lu steps, %.0f RHS evaluations per revolution\n",
                res->transient_used, res->n_poincare, res->stats.naccept, (double)res->stats.nfev / revs_run);
