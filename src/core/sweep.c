@@ -9,7 +9,12 @@
  * stops once it has run RBS_COAST_BELOW grid steps below the speed where period-1 returns
  * (rbs_analysis_coastdown_return), else at the first speed. No linear modes (the run-up's are the same
  * speeds), no histories and no spectrum arrays are kept on the coast-down (its 1x and sub-synchronous
- * components are; the spectra would add about 3.5 MB to results.json of pump-default for no figure).
+ * components are; the spectra would add about 3.5 MB to results.json of pump-default for no figure), and its
+ * kept window is RBS_SWEEP_COAST_KEPT = 50 revolutions (the return of period-1, the bifurcation map's overlay
+ * and the coast-down table need no more; a spectrum plan of its own length).
+ * With early_exit and shooting on, each workspace has a shooting solver per method (rbs_periodic_new_rotor on
+ * a rotor of its own): a slowly decaying near-period-1 transient ends on the converged, stable orbit
+ * (rbs/sim.h); the history re-runs use it too, so they follow the same trajectory.
  * Work items (one chain per method, run-up + coast-down, or one (method, speed) in independent mode) run
  * under OpenMP with a dynamic schedule. The coast-down depends on its run-up's final state, so a method's
  * up and down stay in one item on one thread: on 2 threads one thread runs VP up then down, the other
