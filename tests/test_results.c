@@ -597,7 +597,9 @@ static void test_every_field_required(void **state)
             else
                 snprintf(path, sizeof path, "r.json: methods.vp.speeds[1].%s: ", f->json);
             rbs_error err;
-            if (!(f->keys && !f->keys[0])) { /* an element of a JSON array cannot go missing alone */
+            if (f->type == RBS_FT_REAL_OPT) /* optional row (added later): a missing key reads as NaN */
+                assert_int_equal(parse_with(f, k, NULL, &err), RBS_OK);
+            else if (!(f->keys && !f->keys[0])) { /* an element of a JSON array cannot go missing alone */
                 assert_int_equal(parse_with(f, k, NULL, &err), RBS_EPARSE);
                 snprintf(want, sizeof want, "%smissing", path);
                 if (!strstr(err.msg, want))
