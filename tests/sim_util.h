@@ -16,14 +16,20 @@ typedef struct sim_rig {
     double y0[RBS_NSTATE]; /* static equilibrium at the speed (SI) */
 } sim_rig;
 
+/* Rotor r moved to speed [rad/s] (VP tables) with its static equilibrium there in y0 (SI). */
+static inline void sim_rotor_at(rbs_rotor *r, double speed, double *y0)
+{
+    assert_int_equal(rbs_rotor_set_speed(r, speed, 1, NULL), RBS_OK);
+    assert_int_equal(rbs_rotor_equilibrium(r, y0, NULL, NULL), RBS_OK);
+}
+
 static inline void sim_rig_open(sim_rig *g, const rbs_model *m, int method, const rbs_sim_opts *o, double speed)
 {
     g->r = NULL, g->it = NULL, g->res = NULL;
     assert_int_equal(rbs_rotor_new(&g->r, m, method, NULL), RBS_OK);
     assert_int_equal(rbs_integrator_new(&g->it, RBS_NSTATE, NULL), RBS_OK);
     assert_int_equal(rbs_sim_result_new(&g->res, o, NULL), RBS_OK);
-    assert_int_equal(rbs_rotor_set_speed(g->r, speed, 1, NULL), RBS_OK);
-    assert_int_equal(rbs_rotor_equilibrium(g->r, g->y0, NULL, NULL), RBS_OK);
+    sim_rotor_at(g->r, speed, g->y0);
 }
 
 static inline void sim_rig_close(sim_rig *g)

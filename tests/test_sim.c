@@ -206,8 +206,7 @@ static void test_convergence(void **st)
             assert_int_equal(rbs_rotor_new(&r, &var.model, method, NULL), RBS_OK);
             for (int k = 0; k < 4; k++) {
                 double y0[RBS_NSTATE];
-                assert_int_equal(rbs_rotor_set_speed(r, speeds[k], 1, NULL), RBS_OK);
-                assert_int_equal(rbs_rotor_equilibrium(r, y0, NULL, NULL), RBS_OK);
+                sim_rotor_at(r, speeds[k], y0);
                 o.tolerance = 1e-8;
                 if (rbs_sim_run(r, it, &o, y0, a, &err) != RBS_OK)
                     fail_msg("%s %s %g: %s", var.name, rbs_method_name(method), speeds[k], err.msg);
@@ -314,8 +313,7 @@ static void test_amplitude_resolution(void **st)
             assert_int_equal(rbs_rotor_new(&r, &var.model, method, NULL), RBS_OK);
             for (int k = 0; k < 3; k++) {
                 double y0[RBS_NSTATE];
-                assert_int_equal(rbs_rotor_set_speed(r, speeds[k], 1, NULL), RBS_OK);
-                assert_int_equal(rbs_rotor_equilibrium(r, y0, NULL, NULL), RBS_OK);
+                sim_rotor_at(r, speeds[k], y0);
                 assert_int_equal(rbs_sim_run(r, it, &o1, y0, a, NULL), RBS_OK);
                 assert_int_equal(rbs_sim_run(r, it, &o2, y0, b, NULL), RBS_OK);
                 if (a->outcome != RBS_OUTCOME_OK)
