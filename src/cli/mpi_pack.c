@@ -146,7 +146,7 @@ static const struct {
     {J_I32, offsetof(rbs_sweep_opts, early_exit)},      {J_I32, offsetof(rbs_sweep_opts, linear)},
     {J_U32, offsetof(rbs_sweep_opts, spectrum_spr)},    {J_F64, offsetof(rbs_sweep_opts, max_order)},
     {J_U32, offsetof(rbs_sweep_opts, history_revs)},    {J_U32, offsetof(rbs_sweep_opts, history_spr)},
-    {J_I32, offsetof(rbs_sweep_opts, coastdown)},
+    {J_I32, offsetof(rbs_sweep_opts, coastdown)},      {J_I32, offsetof(rbs_sweep_opts, shooting)},
 };
 _Static_assert(RBS_NMETHODS == 2, "JOB_FIELDS lists run_method of both methods");
 _Static_assert(sizeof(int) == 4 && sizeof(unsigned) == 4, "J_U32 / J_I32 fields are 4 bytes");
