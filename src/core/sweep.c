@@ -9,7 +9,12 @@
  * stops once it has run RBS_COAST_BELOW grid steps below the speed where period-1 returns
  * (rbs_analysis_coastdown_return), else at the first speed. No linear modes (the run-up's are the same
  * speeds), no histories and no spectrum arrays are kept on the coast-down (its 1x and sub-synchronous
- * components are; the spectra would add about 3.5 MB to results.json of pump-default for no figure).
+ * components are; the spectra would add about 3.5 MB to results.json of pump-default for no figure), and its
+ * kept window is RBS_SWEEP_COAST_KEPT = 50 revolutions (the return of period-1, the bifurcation map's overlay
+ * and the coast-down table need no more; a spectrum plan of its own length).
+ * With early_exit and shooting on, each workspace has a shooting solver per method (rbs_periodic_new_rotor on
+ * a rotor of its own): a slowly decaying near-period-1 transient ends on the converged, stable orbit
+ * (rbs/sim.h); the history re-runs use it too, so they follow the same trajectory.
  * Work items (one chain per method, run-up + coast-down, or one (method, speed) in independent mode) run
  * under OpenMP with a dynamic schedule. The coast-down depends on its run-up's final state, so a method's
  * up and down stay in one item on one thread: on 2 threads one thread runs VP up then down, the other
@@ -40,17 +45,9 @@
 
 void rbs_sweep_opts_default(rbs_sweep_opts *o, const rbs_sweep_settings *s)
 {
-    memset(o, 0, sizeof *o);
-    o->s = *s;
+    *o = (rbs_sweep_opts){.s = *s, .fast = 1, .early_exit = 1, .linear = 1, .coastdown = 1, .shooting = 1,
+                          .spectrum_spr = 64, .max_order = 3.0, .history_revs = 40, .history_spr = 32};
     o->run_method[RBS_METHOD_TRAD] = o->run_method[RBS_METHOD_VP] = 1;
-    o->fast = 1;
-    o->early_exit = 1;
-    o->linear = 1;
-    o->coastdown = 1;
-    o->spectrum_spr = 64;
-    o->max_order = 3.0;
-    o->history_revs = 40;
-    o->history_spr = 32;
 }
 
 int rbs_sweep_coastdown_on(const rbs_sweep_opts *o)
@@ -89,25 +86,38 @@ size_t rbs_sweep_items(const rbs_sweep_opts *o, rbs_sweep_item *items, size_t ca
 
 typedef struct workspace {
     rbs_rotor *rot[RBS_NMETHODS];
+    rbs_rotor *srot[RBS_NMETHODS];       /* the shooting solver's own rotors (it moves their speed) */
+    rbs_periodic *shoot[RBS_NMETHODS];
     rbs_integrator *it;
     rbs_sim_result *res, *hres;
-    rbs_spectrum *spec;
+    rbs_spectrum *spec, *spec_coast;     /* kept window of the run-up / of the coast-down */
     double *amp;
 } workspace;
 
 static void ws_free(workspace *w)
 {
-    for (int m = 0; m < RBS_NMETHODS; m++)
+    for (int m = 0; m < RBS_NMETHODS; m++) {
         rbs_rotor_free(w->rot[m]);
+        rbs_periodic_free(w->shoot[m]);
+        rbs_rotor_free(w->srot[m]);
+    }
     rbs_integrator_free(w->it);
     rbs_sim_result_free(w->res);
     rbs_sim_result_free(w->hres);
     rbs_spectrum_free(w->spec);
+    rbs_spectrum_free(w->spec_coast);
     free(w->amp);
     memset(w, 0, sizeof *w);
 }
 
-static void sim_opts_from(const rbs_sweep_opts *o, rbs_sim_opts *so, int history)
+/* Kept revolutions of the coast-down: RBS_SWEEP_COAST_KEPT, or the run-up's when that is shorter. */
+static unsigned coast_kept(const rbs_sweep_opts *o)
+{
+    const unsigned k = o->s.revolutions - o->s.transient;
+    return k < RBS_SWEEP_COAST_KEPT ? k : RBS_SWEEP_COAST_KEPT;
+}
+
+void rbs_sweep_sim_opts(const rbs_sweep_opts *o, int history, int coast, rbs_sim_opts *so)
 {
     rbs_sim_opts_default(so);
     so->revolutions = o->s.revolutions;
@@ -121,23 +131,32 @@ static void sim_opts_from(const rbs_sweep_opts *o, rbs_sim_opts *so, int history
         so->history_spr = o->history_spr;
         so->history_revs = o->history_revs;
     }
+    if (coast)
+        so->revolutions = so->transient + coast_kept(o); /* a shorter kept window on the coast-down */
 }
 
 static int ws_new(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, rbs_error *err)
 {
     memset(w, 0, sizeof *w);
     rbs_sim_opts so, sh;
-    sim_opts_from(o, &so, 0);
-    sim_opts_from(o, &sh, 1);
+    rbs_sweep_sim_opts(o, 0, 0, &so);
+    rbs_sweep_sim_opts(o, 1, 0, &sh);
     int st = RBS_OK;
     for (int k = 0; k < RBS_NMETHODS && st == RBS_OK; k++)
-        if (o->run_method[k])
+        if (o->run_method[k]) {
             st = rbs_rotor_new(&w->rot[k], m, k, err);
+            if (st == RBS_OK && o->early_exit && o->shooting)
+                st = rbs_rotor_new(&w->srot[k], m, k, err);
+            if (st == RBS_OK && w->srot[k])
+                st = rbs_periodic_new_rotor(&w->shoot[k], w->srot[k], o->fast, err);
+        }
     if (st == RBS_OK) st = rbs_integrator_new(&w->it, RBS_NSTATE, err);
     if (st == RBS_OK) st = rbs_sim_result_new(&w->res, &so, err);
     if (st == RBS_OK && o->history_spr) st = rbs_sim_result_new(&w->hres, &sh, err);
     const size_t nspec = (size_t)(o->s.revolutions - o->s.transient) * o->spectrum_spr;
     if (st == RBS_OK) st = rbs_spectrum_new(&w->spec, nspec, err);
+    if (st == RBS_OK && rbs_sweep_coastdown_on(o))
+        st = rbs_spectrum_new(&w->spec_coast, (size_t)coast_kept(o) * o->spectrum_spr, err);
     if (st == RBS_OK) {
         w->amp = malloc(rbs_spectrum_bins(w->spec) * sizeof *w->amp);
         if (!w->amp)
@@ -239,8 +258,11 @@ static int store_speed(workspace *w, const rbs_sweep_opts *o, const rbs_sim_resu
     memcpy(sr->start_state, res->start_state, sizeof sr->start_state);
     sr->clamped_share = res->clamped_share;
     sr->transient_used = res->transient_used;
-    const double revs = (double)res->transient_used + (double)res->kept_revs;
-    sr->rhs_per_rev = (double)res->stats.nfev / (res->outcome == RBS_OUTCOME_OK ? revs : fmax(1.0, (double)res->outcome_rev));
+    sr->kept_revs = res->kept_revs;
+    sr->kept_reused = res->kept_reused;
+    sr->revs_run = res->outcome == RBS_OUTCOME_OK ? res->revs_run : fmax(1.0, (double)res->outcome_rev);
+    sr->shoot_nfev = (double)res->shoot_nfev;
+    sr->rhs_per_rev = (double)res->stats.nfev / sr->revs_run;
     free(sr->poincare);
     free(sr->spectrum_y1);
     free(sr->spectrum_y2);
@@ -254,9 +276,10 @@ static int store_speed(workspace *w, const rbs_sweep_opts *o, const rbs_sim_resu
     }
     sr->poincare = malloc(res->n_poincare * RBS_NPC * sizeof(double));
     const size_t kept = res->kept_revs;
+    rbs_spectrum *spec = w->spec_coast && res->n_spec == rbs_spectrum_length(w->spec_coast) ? w->spec_coast : w->spec;
     size_t nb = (size_t)floor(o->max_order * (double)kept) + 1;
-    if (nb > rbs_spectrum_bins(w->spec))
-        nb = rbs_spectrum_bins(w->spec);
+    if (nb > rbs_spectrum_bins(spec))
+        nb = rbs_spectrum_bins(spec);
     if (spectra) {
         sr->spectrum_y1 = malloc(nb * sizeof(double));
         sr->spectrum_y2 = malloc(nb * sizeof(double));
@@ -270,13 +293,13 @@ static int store_speed(workspace *w, const rbs_sweep_opts *o, const rbs_sim_resu
     sr->n_spectrum = spectra ? nb : 0;
     const double *sig[2] = {res->spec_y1, res->spec_y2};
     for (int c = 0; c < 2; c++) {
-        if (res->n_spec != rbs_spectrum_length(w->spec))
+        if (res->n_spec != rbs_spectrum_length(spec))
             return rbs_error_set(err, RBS_ENUMERIC, "spectrum: %zu samples, expected %zu", res->n_spec,
-                                 rbs_spectrum_length(w->spec));
-        rbs_spectrum_amplitude(w->spec, sig[c], w->amp);
+                                 rbs_spectrum_length(spec));
+        rbs_spectrum_amplitude(spec, sig[c], w->amp);
         if (spectra)
             memcpy(c == 0 ? sr->spectrum_y1 : sr->spectrum_y2, w->amp, nb * sizeof(double));
-        rbs_analysis_components(w->amp, rbs_spectrum_bins(w->spec), (unsigned)kept, &sr->comp1x[c], &sr->comp_half[c],
+        rbs_analysis_components(w->amp, rbs_spectrum_bins(spec), (unsigned)kept, &sr->comp1x[c], &sr->comp_half[c],
                                 &sr->half_order[c]);
     }
     return RBS_OK;
@@ -340,7 +363,8 @@ static int run_chain(workspace *w, const rbs_sweep_opts *o, int method, rbs_spee
 {
     rbs_rotor *rot = w->rot[method];
     rbs_sim_opts so;
-    sim_opts_from(o, &so, 0);
+    rbs_sweep_sim_opts(o, 0, coast, &so);
+    so.shoot = w->shoot[method];
     int st = RBS_OK;
     size_t k = 0;
     for (; k < count && st == RBS_OK; k++) {
@@ -564,7 +588,8 @@ int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *
             rbs_speed_result *sr = &mr->speeds[items[i].idx];
             rbs_history *h = &mr->hist[slot[i]];
             rbs_sim_opts sh;
-            sim_opts_from(o, &sh, 1);
+            rbs_sweep_sim_opts(o, 1, 0, &sh);
+            sh.shoot = w->shoot[items[i].method]; /* the same trajectory as the sweep's run */
             rbs_error e;
             rbs_error_clear(&e);
             int s = rbs_rotor_set_speed(w->rot[items[i].method], sr->speed, o->fast, &e);
