@@ -94,6 +94,10 @@ void rbs_pdfdoc_hline(rbs_pdfdoc *d, double x0, double x1, double y, double lw);
  * breaks between lines. */
 void rbs_pdfdoc_para_lead(rbs_pdfdoc *d, const char *lead, const char *s, double size, double indent);
 void rbs_pdfdoc_para(rbs_pdfdoc *d, const char *s, double size);
+/* The same in the column x .. x + w [pt from the left edge] (figure captions beside each other). */
+void rbs_pdfdoc_para_box(rbs_pdfdoc *d, double x, double w, const char *lead, const char *s, double size);
+/* The height [pt] that paragraph takes at width w (its lines × 1.32 size); nothing is written. */
+double rbs_pdfdoc_para_height(rbs_pdfdoc *d, double w, const char *lead, const char *s, double size);
 
 /* Tables: begin (optional caption paragraph with a bold lead such as "Table 3.", then the header), rows
  * (the header is repeated after a page break), end (closing rule). */

@@ -18,7 +18,8 @@
  * that section says that no baseline was supplied. */
 typedef struct rbs_report_extra {
     const rbs_compare *compare;   /* NULL: no comparison */
-    const char *baseline_label;   /* how to name the baseline (e.g. its folder); may be NULL */
+    const char *baseline_label;   /* how to name the baseline (the path of its results.json); may be NULL */
+    const rbs_results *baseline;  /* the baseline results compared with (costs in the nightly); may be NULL */
     volatile const int *cancel;   /* NULL, or a stop flag (set by a signal handler) read between the
                                      template's items, between figures and before saving: when non-zero
                                      the build stops with RBS_EINTR and returns no document */

@@ -223,33 +223,55 @@ static const char *fit_words(const rbs_pdfdoc *d, const char *p, double size, do
     return last_fit ? last_fit : q;
 }
 
-void rbs_pdfdoc_para_lead(rbs_pdfdoc *d, const char *lead, const char *s, double size, double indent)
+/* The paragraph in the column x0 .. x0 + w starting at the cursor; draw = 0 only counts its lines (no
+ * page break, nothing written). Returns the number of lines. */
+static int para_core(rbs_pdfdoc *d, double x0, double w, const char *lead, const char *s, double size, int draw)
 {
-    if (d->st)
-        return;
     double lead_h = size * 1.32;
-    double x0 = d->margin_l + indent, w = d->text_w - indent;
     double lw = lead && *lead ? rbs_pdfdoc_text_width(d->bold, size, lead, strlen(lead)) + size * 0.3 : 0;
     const char *p = s ? s : "";
-    int first = 1;
+    int first = 1, lines = 0;
     while (first || *p) {
         const char *last_fit = fit_words(d, p, size, w - (first ? lw : 0));
-        rbs_pdfdoc_ensure(d, lead_h);
-        if (first && lw > 0)
-            rbs_pdfdoc_text(d, d->bold, size, x0, d->y, lead);
-        size_t n = (size_t)(last_fit - p);
-        char line[2048];
-        if (n >= sizeof line)
-            n = sizeof line - 1;
-        memcpy(line, p, n);
-        line[n] = '\0';
-        rbs_pdfdoc_text(d, d->font, size, x0 + (first ? lw : 0), d->y, line);
-        d->y += lead_h;
+        if (draw) {
+            rbs_pdfdoc_ensure(d, lead_h);
+            if (first && lw > 0)
+                rbs_pdfdoc_text(d, d->bold, size, x0, d->y, lead);
+            size_t n = (size_t)(last_fit - p);
+            char line[2048];
+            if (n >= sizeof line)
+                n = sizeof line - 1;
+            memcpy(line, p, n);
+            line[n] = '\0';
+            rbs_pdfdoc_text(d, d->font, size, x0 + (first ? lw : 0), d->y, line);
+            d->y += lead_h;
+        }
+        lines++;
         p = last_fit;
         while (*p == ' ')
             p++;
         first = 0;
     }
+    return lines;
+}
+
+void rbs_pdfdoc_para_lead(rbs_pdfdoc *d, const char *lead, const char *s, double size, double indent)
+{
+    if (d->st)
+        return;
+    para_core(d, d->margin_l + indent, d->text_w - indent, lead, s, size, 1);
+}
+
+void rbs_pdfdoc_para_box(rbs_pdfdoc *d, double x, double w, const char *lead, const char *s, double size)
+{
+    if (d->st)
+        return;
+    para_core(d, x, w, lead, s, size, 1);
+}
+
+double rbs_pdfdoc_para_height(rbs_pdfdoc *d, double w, const char *lead, const char *s, double size)
+{
+    return para_core(d, 0, w, lead, s, size, 0) * size * 1.32;
 }
 
 void rbs_pdfdoc_para(rbs_pdfdoc *d, const char *s, double size)

@@ -42,6 +42,7 @@
 #include "rbs/figures.h"
 #include "rbs/rbf.h"
 #include "rbs/sim.h"
+#include "rbs/report_nightly.h"
 #include "rbs/report_text.h"
 #include "rbs/version.h"
 #include "rbs/warnings.h"
@@ -99,45 +100,188 @@ void rbs_report_omission_reason(const rbs_results *r, const char *name, char *bu
         snprintf(buf, len, "the results hold no data it draws%s", why_none);
 }
 
-/* The statement of an omitted figure item at the cursor. */
-static void place_omission(rbs_report_ctx *c, const rbs_template_item *it)
+/* ---- figure layout ------------------------------------------------------------------------------
+ * A run of consecutive figure items is planned before anything of it is drawn: every figure (or omission
+ * statement) gets a slot — its design size W × H (the size its family lays it out at) and its placed
+ * rectangle on a page — and only then are the slots drawn in order. Planning first is what lets a page
+ * be filled: a figure that does not fit the rest of a page is shrunk to fit when that costs little
+ * (down to FIG_SHRINK of its size), else it opens a new page; the figures of a page that still has room
+ * at its foot are then made taller (design height, up to FIG_STRETCH more) until the page is full.
+ * Characteristic-speed panels are sized two to a page. Journal sizes (option figure-sizes journal): every
+ * figure at its own width exactly, no shrinking or stretching unless it exceeds a page, figures of at
+ * most half the text width side by side in pairs (a 5 mm gutter: two 85 mm columns span 175 mm). */
+
+#define FIG_GAP 8.0       /* between figures on a page [pt] */
+#define CAP_GAP 5.0       /* between a figure and its caption [pt] */
+#define CAP_SIZE 8.5      /* caption font size [pt] */
+#define FIG_SHRINK 0.72   /* smallest scale (of the size that fits a page) a figure is shrunk to, to fit */
+#define FIG_STRETCH 0.35  /* largest relative growth of a figure's design height to fill its page */
+#define MM 2.834645669    /* pt per mm */
+#define GUTTER (5.0 * MM)
+
+typedef struct fig_slot {
+    const rbs_figure *f;          /* NULL: the omission statement of item it */
+    const rbs_template_item *it;
+    double W, H;                  /* design size [pt]: the figure is laid out at W × H */
+    double x, y, w, h;            /* placed rectangle [pt]; y from the top of the page */
+    double cap_w, cap_h;          /* caption column width and height [pt] (omissions: their paragraph) */
+    int new_page;                 /* a page break before the slot */
+    int beside;                   /* journal sizes: on the row of the slot before (right column) */
+    int pair;                     /* sized two to a page (characteristic-speed panels, regressed figures) */
+    char cap[4096];
+} fig_slot;
+
+/* Caption of f as the template wants it: the full caption, or its title alone. */
+static void caption_of(const rbs_report_ctx *c, const rbs_figure *f, char *buf, size_t len)
 {
-    rbs_pdfdoc *d = &c->doc;
-    char why[300], lead[100];
-    rbs_report_omission_reason(c->r, it->name, why, sizeof why);
-    snprintf(lead, sizeof lead, "Figure %s omitted:", it->name);
-    strncat(why, ".", sizeof why - strlen(why) - 1);
-    rbs_pdfdoc_ensure(d, 30);
-    if (d->y > RBS_REPORT_MARGIN_T + 1)
-        rbs_pdfdoc_gap(d, 6);
-    rbs_pdfdoc_para_lead(d, lead, why, 9, 0);
-    rbs_pdfdoc_check(d, "a figure omission");
+    if (c->t->short_captions)
+        snprintf(buf, len, "%s.", f->title);
+    else
+        rbs_captions_figure(c->r, f, buf, len);
 }
 
-/* Scale and place figure f at the cursor (a new page when it does not fit), with its outline entry and
- * its numbered caption. */
-static void place_figure(rbs_report_ctx *c, const rbs_figure *f)
+/* Bottom of a slot with its caption [pt from the top]. */
+static double slot_end(const fig_slot *a)
+{
+    return a->f ? a->y + a->h + CAP_GAP + a->cap_h : a->y + a->cap_h;
+}
+
+/* Plan the slots s[0 .. n) from the cursor on. */
+static void plan_run(rbs_report_ctx *c, fig_slot *s, size_t n)
+{
+    rbs_pdfdoc *d = &c->doc;
+    /* (half a point below the foot: a caption planned to end there does not spill over by rounding) */
+    const double top = RBS_REPORT_MARGIN_T, bottom = d->bottom - 0.5, avail = bottom - top;
+    const int journal = c->t->journal_sizes, one_per_page = c->t->figures_per_page;
+    double y = d->page ? d->y : bottom + 1; /* no page yet: the first slot opens one */
+    int used = d->page && d->y > top + 1;   /* something above the cursor on this page */
+    for (size_t i = 0; i < n; i++) {
+        fig_slot *a = &s[i];
+        double gap = used ? FIG_GAP : 0;
+        if (!a->f) { /* an omission statement */
+            char lead[100];
+            snprintf(lead, sizeof lead, "Figure %s omitted:", a->it->name);
+            a->cap_w = RBS_REPORT_TEXT_W;
+            a->cap_h = rbs_pdfdoc_para_height(d, a->cap_w, lead, a->cap, 9);
+            a->x = RBS_REPORT_MARGIN_L;
+            if (y + gap + a->cap_h > bottom) {
+                a->new_page = 1;
+                y = top;
+                gap = 0;
+            }
+            a->y = y + gap;
+            y = slot_end(a);
+            used = 1;
+            continue;
+        }
+        a->W = a->it->width_mm > 0 ? a->it->width_mm * MM : RBS_REPORT_TEXT_W;
+        if (!journal && a->W > RBS_REPORT_TEXT_W)
+            a->W = RBS_REPORT_TEXT_W;
+        a->H = rbs_figure_height(c->r, a->f, a->W);
+        const int column = journal && a->W <= RBS_REPORT_TEXT_W / 2 + 1e-6;
+        /* journal sizes: a column figure is captioned under itself; else across the text width */
+        a->cap_w = column ? a->W : RBS_REPORT_TEXT_W;
+        char lead[32];
+        snprintf(lead, sizeof lead, "Figure %zu.", (size_t)c->fig_no + i + 1);
+        a->cap_h = rbs_pdfdoc_para_height(d, a->cap_w, lead, a->cap, CAP_SIZE);
+        /* the largest scale that fits a page alone (two to a page for speed panels, unless journal) */
+        double smax = (avail - CAP_GAP - a->cap_h) / a->H;
+        if (!journal && (a->pair || a->f->kind == RBS_FIG_SPEED))
+            smax = fmin(smax, (avail - FIG_GAP - 2 * (CAP_GAP + a->cap_h)) / (2 * a->H));
+        smax = fmin(1.0, smax);
+        double sc = smax;
+        /* journal: the right column of the figure before, when both are columns and it fits that row */
+        if (column && i > 0 && s[i - 1].f && !s[i - 1].beside && !one_per_page &&
+            s[i - 1].w <= RBS_REPORT_TEXT_W / 2 + 1e-6 && s[i - 1].y + sc * a->H + CAP_GAP + a->cap_h <= bottom) {
+            a->beside = 1;
+            a->y = s[i - 1].y;
+            a->w = sc * a->W;
+            a->h = sc * a->H;
+            a->x = RBS_REPORT_MARGIN_L + RBS_REPORT_TEXT_W / 2 + GUTTER / 2;
+            a->cap_w = a->w;
+            y = fmax(y, slot_end(a));
+            continue;
+        }
+        if (one_per_page || y + gap + smax * a->H + CAP_GAP + a->cap_h > bottom) {
+            double fit = (bottom - y - gap - CAP_GAP - a->cap_h) / a->H;
+            if (!one_per_page && !journal && fit >= FIG_SHRINK * smax)
+                sc = fit;
+            else {
+                a->new_page = 1;
+                y = top;
+                gap = 0;
+            }
+        }
+        a->w = sc * a->W;
+        a->h = sc * a->H;
+        a->y = y + gap;
+        a->x = column ? RBS_REPORT_MARGIN_L + RBS_REPORT_TEXT_W / 2 - GUTTER / 2 - a->w
+                      : RBS_REPORT_MARGIN_L + (RBS_REPORT_TEXT_W - a->w) / 2;
+        if (column)
+            a->cap_w = a->w;
+        y = slot_end(a);
+        used = 1;
+    }
+    if (journal || one_per_page)
+        return;
+    /* fill: the figures of each page grow (design height) into the room left at its foot */
+    for (size_t i = 0; i < n;) {
+        size_t j = i + 1;
+        while (j < n && !s[j].new_page)
+            j++;
+        double room = bottom - slot_end(&s[j - 1]) - 1, figs_h = 0;
+        for (size_t k = i; k < j; k++)
+            figs_h += s[k].f ? s[k].h : 0;
+        if (room > 1 && figs_h > 0) {
+            double g = fmin(FIG_STRETCH, room / figs_h), shift = 0;
+            for (size_t k = i; k < j; k++) {
+                s[k].y += shift;
+                if (!s[k].f)
+                    continue;
+                shift += s[k].h * g;
+                s[k].H *= 1 + g;
+                s[k].h *= 1 + g;
+            }
+        }
+        i = j;
+    }
+}
+
+/* Draw figure a->f into its placed rectangle on the current page: laid out at its design size W × H and
+ * drawn as vector graphics with one uniform scale into the rectangle. */
+static int draw_slot(rbs_report_ctx *c, const fig_slot *a, rbs_error *e2)
+{
+    rbs_pdfdoc *d = &c->doc;
+    rbs_canvas *cv = NULL;
+    int st = rbs_canvas_new_hpdf(d->pdf, d->page, d->fonts, a->x, d->page_h - a->y - a->h, a->w, a->h, &cv, e2);
+    if (st == RBS_OK) {
+        if (fabs(a->w - a->W) > 1e-9 || fabs(a->h - a->H) > 1e-9)
+            rbs_canvas_scale(cv, a->w / a->W, a->h / a->H);
+        st = rbs_figure_draw(cv, 0, 0, a->W, a->H, c->r, a->f, e2);
+        if (st == RBS_OK)
+            st = rbs_canvas_status(cv, e2);
+        rbs_canvas_free(cv);
+    }
+    return st;
+}
+
+/* Place slot a (planned): its page break, outline entry, the figure and its numbered caption (or the
+ * omission statement). */
+static void place_slot(rbs_report_ctx *c, const fig_slot *a)
 {
     rbs_pdfdoc *d = &c->doc;
     if (d->st)
         return;
-    double w = RBS_REPORT_TEXT_W, h = rbs_figure_height(c->r, f, w);
-    char cap[4096], lead[32];
-    rbs_captions_figure(c->r, f, cap, sizeof cap);
-    snprintf(lead, sizeof lead, "Figure %d.", c->fig_no + 1);
-    /* estimate caption height: characters per line at 8.5 pt */
-    double cap_lines = ceil((double)strlen(cap) * 4.6 / RBS_REPORT_TEXT_W) + 1;
-    double cap_h = cap_lines * 8.5 * 1.32;
-    double avail = d->bottom - RBS_REPORT_MARGIN_T;
-    if (h + cap_h + 8 > avail) {
-        double s = (avail - cap_h - 8) / h;
-        w *= s;
-        h *= s;
-    }
-    if (c->t->figures_per_page || !d->page || d->y + h + cap_h + 8 > d->bottom)
+    if (a->new_page || !d->page)
         rbs_pdfdoc_new_page(d);
-    else if (d->y > RBS_REPORT_MARGIN_T + 1)
-        rbs_pdfdoc_gap(d, 8);
+    d->y = a->y;
+    if (!a->f) {
+        char lead[100];
+        snprintf(lead, sizeof lead, "Figure %s omitted:", a->it->name);
+        rbs_pdfdoc_para_lead(d, lead, a->cap, 9, 0);
+        rbs_pdfdoc_check(d, "a figure omission");
+        return;
+    }
     c->fig_no++;
     if (!c->fig_parent) {
         rbs_report_text_outline(c, NULL, "Figures", 0, &c->fig_parent);
@@ -146,36 +290,144 @@ static void place_figure(rbs_report_ctx *c, const rbs_figure *f)
         if (c->fig_parent)
             HPDF_Outline_SetOpened(c->fig_parent, HPDF_FALSE);
     }
-    char ot[260];
-    snprintf(ot, sizeof ot, "Figure %d: %s", c->fig_no, f->title);
+    char ot[260], lead[32];
+    snprintf(ot, sizeof ot, "Figure %d: %s", c->fig_no, a->f->title);
     rbs_report_text_outline(c, c->fig_parent, ot, 1, NULL);
-    /* the figure is designed at the text width and drawn as vector graphics with one uniform scale into
-     * its placed rectangle (smaller when figure and caption would not fit a page) */
-    double W = RBS_REPORT_TEXT_W, H = rbs_figure_height(c->r, f, W);
-    double x = RBS_REPORT_MARGIN_L + (RBS_REPORT_TEXT_W - w) / 2;
     rbs_error e2;
     rbs_error_clear(&e2);
-    rbs_canvas *cv = NULL;
-    int st = rbs_canvas_new_hpdf(d->pdf, d->page, d->fonts, x, d->page_h - d->y - h, w, h, &cv, &e2);
-    if (st == RBS_OK) {
-        if (fabs(w - W) > 1e-9 || fabs(h - H) > 1e-9)
-            rbs_canvas_scale(cv, w / W, h / H);
-        st = rbs_figure_draw(cv, 0, 0, W, H, c->r, f, &e2);
-        if (st == RBS_OK)
-            st = rbs_canvas_status(cv, &e2);
-        rbs_canvas_free(cv);
-    }
+    int st = draw_slot(c, a, &e2);
     if (st != RBS_OK) {
-        d->st = rbs_error_set(d->err, st, "figure %s: %s", f->id, e2.msg);
+        d->st = rbs_error_set(d->err, st, "figure %s: %s", a->f->id, e2.msg);
         return;
     }
     if (rbs_pdfdoc_check(d, "a figure"))
         return;
-    d->y += h + 5;
-    rbs_pdfdoc_para_lead(d, lead, cap, 8.5, 0);
+    d->y = a->y + a->h + CAP_GAP;
+    snprintf(lead, sizeof lead, "Figure %d.", c->fig_no);
+    rbs_pdfdoc_para_box(d, a->cap_w < RBS_REPORT_TEXT_W ? a->x : RBS_REPORT_MARGIN_L, a->cap_w, lead, a->cap,
+                        CAP_SIZE);
     if (c->info)
         c->info->n_figures++;
     rbs_pdfdoc_check(d, "a figure");
+}
+
+/* The slots of the figure items i0 .. i1 (exclusive): one per figure, one per item that stands for none. */
+static fig_slot *run_slots(rbs_report_ctx *c, const rbs_figure *figs, const size_t *first, size_t i0, size_t i1,
+                           size_t *n)
+{
+    size_t cnt = 0;
+    for (size_t i = i0; i < i1; i++)
+        cnt += first[i] == first[i + 1] ? 1 : first[i + 1] - first[i];
+    fig_slot *s = calloc(cnt ? cnt : 1, sizeof *s);
+    if (!s) {
+        rbs_pdfdoc_fail(&c->doc, RBS_ENOMEM, "out of memory");
+        return NULL;
+    }
+    size_t k = 0;
+    for (size_t i = i0; i < i1; i++) {
+        const rbs_template_item *it = &c->t->items[i];
+        if (first[i] == first[i + 1]) {
+            s[k].it = it;
+            rbs_report_omission_reason(c->r, it->name, s[k].cap, sizeof s[k].cap);
+            strncat(s[k].cap, ".", sizeof s[k].cap - strlen(s[k].cap) - 1);
+            k++;
+        }
+        for (size_t f = first[i]; f < first[i + 1]; f++, k++) {
+            s[k].it = it;
+            s[k].f = &figs[f];
+            caption_of(c, &figs[f], s[k].cap, sizeof s[k].cap);
+        }
+    }
+    *n = cnt;
+    return s;
+}
+
+/* Plan and place a run of figures (any of them an omission). */
+static void place_run(rbs_report_ctx *c, fig_slot *s, size_t n)
+{
+    plan_run(c, s, n);
+    for (size_t k = 0; k < n && !cancelled(c) && c->doc.st == RBS_OK; k++)
+        place_slot(c, &s[k]);
+    if (n && c->doc.st == RBS_OK)
+        c->doc.y = slot_end(&s[n - 1]);
+}
+
+/* The figure (template name) that shows regressed event e of method m, or NULL. */
+static const char *regressed_figure(int m, int e, char *buf, size_t n)
+{
+    const char *ml = m == RBS_METHOD_VP ? "vp" : "traditional";
+    switch (e) {
+    case RBS_EV_CRITICAL: return "amplitude";
+    case RBS_EV_BIFURCATION: snprintf(buf, n, "bifurcation-%s", ml); return buf;
+    case RBS_EV_OIL_WHIRL: snprintf(buf, n, "cascade-y2-%s", ml); return buf;
+    case RBS_EV_STABILITY: return "campbell";
+    case RBS_EV_SYNC_LOSS: return "floquet";
+    }
+    return NULL;
+}
+
+#define MAX_REGRESSED_FIGS 2 /* the nightly stays within two pages */
+
+/* The figures of the events that regressed (and of a method whose motion type changed: its bifurcation
+ * map), each once, at most MAX_REGRESSED_FIGS, sized two to a page; nothing without a regression. */
+static void place_regressed(rbs_report_ctx *c)
+{
+    const rbs_compare *cmp = c->x ? c->x->compare : NULL;
+    if (!cmp || !cmp->n_regressions)
+        return;
+    char names[RBS_NMETHODS * (RBS_NEVENTS + 2)][64];
+    size_t nn = 0;
+    for (size_t i = 0; i <= cmp->n_rows; i++) {
+        char b[64];
+        const char *name = NULL;
+        if (i < cmp->n_rows && cmp->rows[i].regression)
+            name = regressed_figure(cmp->rows[i].method, cmp->rows[i].event, b, sizeof b);
+        for (int m = 0; i == cmp->n_rows && m < RBS_NMETHODS; m++)
+            for (size_t k = 0; k < cmp->n_motion; k++)
+                if (cmp->motion[k].method == m) {
+                    snprintf(names[nn], sizeof names[nn], "bifurcation-%s", m == RBS_METHOD_VP ? "vp" : "traditional");
+                    int dup = 0;
+                    for (size_t q = 0; q < nn; q++)
+                        dup |= !strcmp(names[q], names[nn]);
+                    nn += !dup;
+                    break;
+                }
+        if (!name)
+            continue;
+        int dup = 0;
+        for (size_t q = 0; q < nn; q++)
+            dup |= !strcmp(names[q], name);
+        if (!dup)
+            snprintf(names[nn++], sizeof names[0], "%s", name);
+    }
+    rbs_figure figs[MAX_REGRESSED_FIGS];
+    rbs_template_item items[MAX_REGRESSED_FIGS];
+    fig_slot *s = calloc(MAX_REGRESSED_FIGS, sizeof *s);
+    if (!s) {
+        rbs_pdfdoc_fail(&c->doc, RBS_ENOMEM, "out of memory");
+        return;
+    }
+    size_t n = 0;
+    for (size_t q = 0; q < nn && n < MAX_REGRESSED_FIGS; q++) {
+        rbs_figure one[8];
+        size_t k = 0;
+        rbs_error e2;
+        rbs_error_clear(&e2);
+        if (rbs_figures_expand(c->r, names[q], one, 8, &k, &e2) != RBS_OK || k == 0)
+            continue; /* (a figure these results cannot draw is left out) */
+        figs[n] = one[0];
+        memset(&items[n], 0, sizeof items[n]);
+        items[n].type = RBS_TMPL_FIGURE;
+        snprintf(items[n].name, sizeof items[n].name, "%s", names[q]);
+        s[n].it = &items[n];
+        s[n].f = &figs[n];
+        s[n].pair = 1;
+        caption_of(c, &figs[n], s[n].cap, sizeof s[n].cap);
+        n++;
+    }
+    if (n)
+        place_run(c, s, n);
+    free(s);
 }
 
 /* Footer and "page i of n" on every page. */
@@ -258,23 +510,33 @@ static int open_document(rbs_report_ctx *c, rbs_error *err)
     return rbs_pdfdoc_check(d, "the document info");
 }
 
-/* The template's items in order: figures placed, sections written. */
+/* The template's items in order: figures placed (a run of consecutive figure items planned together),
+ * sections written. */
 static void lay_out(rbs_report_ctx *c, const rbs_figure *figs, const size_t *first)
 {
     const rbs_template *t = c->t;
     for (size_t i = 0; i < t->n && !cancelled(c) && c->doc.st == RBS_OK; i++) {
         const rbs_template_item *it = &t->items[i];
         if (it->type == RBS_TMPL_FIGURE) {
-            if (first[i] == first[i + 1])
-                place_omission(c, it);
-            for (size_t k = first[i]; k < first[i + 1] && !cancelled(c) && c->doc.st == RBS_OK; k++)
-                place_figure(c, &figs[k]);
+            size_t j = i + 1, n = 0;
+            while (j < t->n && t->items[j].type == RBS_TMPL_FIGURE)
+                j++;
+            fig_slot *s = run_slots(c, figs, first, i, j, &n);
+            if (s)
+                place_run(c, s, n);
+            free(s);
+            i = j - 1;
             continue;
         }
         /* sections after a figure start on a new page (the next ensure opens it) */
         if (it->section != RBS_SEC_TITLE && i > 0 && t->items[i - 1].type == RBS_TMPL_FIGURE)
             c->doc.y = RBS_REPORT_PAGE_H;
-        rbs_report_text_section(c, it->section);
+        if (it->section == RBS_SEC_NIGHTLY)
+            rbs_report_nightly_section(c);
+        else if (it->section == RBS_SEC_REGRESSED_FIGURES)
+            place_regressed(c);
+        else
+            rbs_report_text_section(c, it->section);
         if (it->section == RBS_SEC_TITLE)
             c->doc.y = RBS_REPORT_PAGE_H; /* nothing else on the title page */
     }

@@ -1181,7 +1181,6 @@ static void sec_verdict(rbs_report_ctx *c)
                  "on it.",
                  r->verdict_reason[0] ? r->verdict_reason : "no verdict was computed for these results");
         rbs_pdfdoc_para_lead(&c->doc, "Why:", b, 9.5, 0);
-        c->doc.y = RBS_REPORT_PAGE_H; /* the summary starts on a new page */
         return;
     }
     /* headline */
@@ -1391,7 +1390,6 @@ static void sec_verdict(rbs_report_ctx *c)
                     "estimate); the nonlinear margins from the time-domain sweep: above the loss of synchronous "
                     "stability the unbalance-forced rotor no longer runs on its synchronous orbit.",
                     8.5);
-    c->doc.y = RBS_REPORT_PAGE_H; /* the summary starts on a new page */
 }
 static void sec_floquet(rbs_report_ctx *c);
 

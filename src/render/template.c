@@ -1,6 +1,6 @@
 /* template.c — report templates (rbs/template.h): lookup of a template name in $RBS_TEMPLATE_DIR,
  * ./templates and the installed share folder, and a line parser for the declarative format
- * (`section NAME`, `figure NAME`, `title TEXT`, `option figures-per-page N`, `#` comments).
+ * (`section NAME`, `figure NAME [WIDTH_MM]`, `title TEXT`, `option KEY VALUE`, `#` comments).
  *
  * Method: the file is read whole (at most 64 KiB), split into lines; each line is trimmed, comments
  * removed, and the first word selects the directive. Section names are checked against the fixed list
@@ -26,12 +26,13 @@
 #define RBS_DATADIR "/usr/local/share/rbsreport"
 #endif
 
-static const char *const SECTIONS[RBS_NSECTIONS] = {"title", "summary", "events", "regressions",
-                                                    "model", "samples", "methods", "warnings", "verdict"};
+static const char *const SECTIONS[RBS_NSECTIONS] = {"title",    "summary", "events",  "regressions",
+                                                    "model",    "samples", "methods", "warnings",
+                                                    "verdict",  "nightly", "regressed-figures"};
 
 const char *rbs_template_sections(void)
 {
-    return "title summary events regressions model samples methods warnings verdict";
+    return "title summary events regressions model samples methods warnings verdict nightly regressed-figures";
 }
 
 const char *rbs_template_section_name(int sec)
@@ -59,8 +60,12 @@ static int ends_with(const char *s, const char *suf)
     return a >= b && !strcmp(s + a - b, suf);
 }
 
-int rbs_template_resolve(const char *name, char *path, size_t len, rbs_error *err)
+/* rbs_template_resolve; *shipped (may be NULL) = 1 when the file was found in the share folder or beside
+ * the binary (not through $RBS_TEMPLATE_DIR, ./templates or a path). */
+static int resolve(const char *name, char *path, size_t len, int *shipped, rbs_error *err)
 {
+    if (shipped)
+        *shipped = 0;
     if (!name || !*name)
         return rbs_error_set(err, RBS_EINVAL, "template: empty name");
     if (ends_with(name, ".tmpl")) {
@@ -75,11 +80,12 @@ int rbs_template_resolve(const char *name, char *path, size_t len, rbs_error *er
                                  "template \"%s\": a name (letters, digits, - _ .) or a path ending in .tmpl expected",
                                  name);
     char tried[5][4200];
-    int nt = 0;
+    int nt = 0, first_shipped;
     const char *env = getenv("RBS_TEMPLATE_DIR");
     if (env && *env)
         snprintf(tried[nt++], sizeof tried[0], "%s/%s.tmpl", env, name);
     snprintf(tried[nt++], sizeof tried[0], "templates/%s.tmpl", name);
+    first_shipped = nt;
     snprintf(tried[nt++], sizeof tried[0], "%s/%s.tmpl", RBS_DATADIR, name);
     {   /* a checkout's binary (build/rbsreport, build/san/rbsreport) run from another folder */
         char exe[4000];
@@ -97,12 +103,38 @@ int rbs_template_resolve(const char *name, char *path, size_t len, rbs_error *er
     for (int i = 0; i < nt; i++)
         if (is_file(tried[i])) {
             snprintf(path, len, "%s", tried[i]);
+            if (shipped)
+                *shipped = i >= first_shipped;
             return RBS_OK;
         }
     return rbs_error_set(err, RBS_EINVAL, "template \"%s\" not found (tried %s%s%s%s%s); shipped: design-review, nightly, paper",
                          name, tried[0], nt > 1 ? ", " : "", nt > 1 ? tried[1] : "", nt > 2 ? ", " : "",
                          nt > 2 ? tried[2] : "");
     /* (the checkout-relative candidates are not listed: they are a convenience, not a documented place) */
+}
+
+int rbs_template_resolve(const char *name, char *path, size_t len, rbs_error *err)
+{
+    return resolve(name, path, len, NULL, err);
+}
+
+/* How the report names the template file: a shipped one as templates/NAME.tmpl, an absolute path under
+ * the working folder relative to it, anything else as given. */
+static void shown_path(rbs_template *t, int shipped)
+{
+    if (shipped) {
+        snprintf(t->shown, sizeof t->shown, "templates/%s.tmpl", t->name);
+        return;
+    }
+    snprintf(t->shown, sizeof t->shown, "%s", t->path);
+    if (t->path[0] != '/')
+        return;
+    char *cwd = getcwd(NULL, 0), *real = realpath(t->path, NULL);
+    size_t n = cwd ? strlen(cwd) : 0;
+    if (cwd && real && n > 1 && !strncmp(real, cwd, n) && real[n] == '/')
+        snprintf(t->shown, sizeof t->shown, "%s", real + n + 1);
+    free(cwd);
+    free(real);
 }
 
 static char *trim(char *s)
@@ -121,6 +153,7 @@ int rbs_template_parse(rbs_template *t, const char *buf, size_t len, const char 
     if (!file)
         file = "template";
     snprintf(t->path, sizeof t->path, "%s", file);
+    snprintf(t->shown, sizeof t->shown, "%s", file);
     const char *base = strrchr(file, '/');
     base = base ? base + 1 : file;
     snprintf(t->name, sizeof t->name, "%s", base);
@@ -161,11 +194,18 @@ int rbs_template_parse(rbs_template *t, const char *buf, size_t len, const char 
         }
         if (!strcmp(s, "option")) {
             char key[64] = "", val[64] = "";
-            if (sscanf(arg, "%63s %63s", key, val) != 2 || strcmp(key, "figures-per-page") ||
-                (strcmp(val, "0") && strcmp(val, "1")))
-                return rbs_error_set(err, RBS_EPARSE, "%s:%d: unknown option \"%s\"; allowed: figures-per-page 0|1",
+            int ok = sscanf(arg, "%63s %63s", key, val) == 2;
+            if (ok && !strcmp(key, "figures-per-page") && (!strcmp(val, "0") || !strcmp(val, "1")))
+                t->figures_per_page = atoi(val);
+            else if (ok && !strcmp(key, "captions") && (!strcmp(val, "short") || !strcmp(val, "full")))
+                t->short_captions = !strcmp(val, "short");
+            else if (ok && !strcmp(key, "figure-sizes") && (!strcmp(val, "journal") || !strcmp(val, "fill")))
+                t->journal_sizes = !strcmp(val, "journal");
+            else
+                return rbs_error_set(err, RBS_EPARSE,
+                                     "%s:%d: unknown option \"%s\"; allowed: figures-per-page 0|1, captions "
+                                     "short|full, figure-sizes journal|fill",
                                      file, line, arg);
-            t->figures_per_page = atoi(val);
             continue;
         }
         int type;
@@ -176,8 +216,22 @@ int rbs_template_parse(rbs_template *t, const char *buf, size_t len, const char 
         else
             return rbs_error_set(err, RBS_EPARSE, "%s:%d: unknown directive \"%s\"; allowed: section, figure, title, option",
                                  file, line, s);
+        double width_mm = 0;
+        char *sp2 = arg;
+        while (*sp2 && !isspace((unsigned char)*sp2))
+            sp2++;
+        if (type == RBS_TMPL_FIGURE && *sp2) {
+            /* figure NAME WIDTH_MM */
+            char *wtxt = trim(sp2 + 1), *end = NULL;
+            *sp2 = '\0';
+            width_mm = strtod(wtxt, &end);
+            if (end == wtxt || *end || !(width_mm >= RBS_TMPL_MIN_WIDTH_MM && width_mm <= RBS_TMPL_MAX_WIDTH_MM))
+                return rbs_error_set(err, RBS_EPARSE, "%s:%d: figure width \"%s\": allowed %g to %g (mm)", file,
+                                     line, wtxt, RBS_TMPL_MIN_WIDTH_MM, RBS_TMPL_MAX_WIDTH_MM);
+        }
         if (!*arg || strchr(arg, ' ') || strchr(arg, '\t'))
-            return rbs_error_set(err, RBS_EPARSE, "%s:%d: %s needs exactly one name", file, line, s);
+            return rbs_error_set(err, RBS_EPARSE, "%s:%d: %s needs exactly one name%s", file, line, s,
+                                 type == RBS_TMPL_FIGURE ? " (and optionally its width in mm)" : "");
         if (strlen(arg) >= sizeof t->items[0].name)
             return rbs_error_set(err, RBS_EPARSE, "%s:%d: name too long", file, line);
         int sec = -1;
@@ -193,6 +247,7 @@ int rbs_template_parse(rbs_template *t, const char *buf, size_t len, const char 
         it->type = type;
         it->section = sec;
         it->line = line;
+        it->width_mm = width_mm;
         snprintf(it->name, sizeof it->name, "%s", arg);
     }
     if (t->n == 0)
@@ -203,7 +258,8 @@ int rbs_template_parse(rbs_template *t, const char *buf, size_t len, const char 
 int rbs_template_load(rbs_template *t, const char *name, rbs_error *err)
 {
     char path[4096];
-    int st = rbs_template_resolve(name, path, sizeof path, err);
+    int shipped = 0;
+    int st = resolve(name, path, sizeof path, &shipped, err);
     if (st != RBS_OK)
         return st;
     char *buf = NULL;
@@ -213,5 +269,7 @@ int rbs_template_load(rbs_template *t, const char *name, rbs_error *err)
         return st;
     st = rbs_template_parse(t, buf, n, path, err);
     free(buf);
+    if (st == RBS_OK)
+        shown_path(t, shipped);
     return st;
 }
