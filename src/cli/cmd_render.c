@@ -1,5 +1,8 @@
-/* cmd_render.c — `rbsreport render DIR/results.json [--template NAME] [-o FILE] [--list]`: re-render the
- * PDF report from results.json alone (no sweep). Default output DIR/report.pdf, written atomically
+/* cmd_render.c — `rbsreport render DIR/results.json [--template NAME] [-o FILE] [--baseline BASE/results.json]
+ * [--max-shift W] [--list]`: re-render the PDF report from results.json alone (no sweep). With --baseline
+ * the results are compared with that baseline (rbs/compare.h, as `run --baseline` does), so the regressions
+ * section and the nightly template show the regressions; the exit status stays 0 (the regressions are the
+ * report's content here, `run` and `compare` exit 3). Default output DIR/report.pdf, written atomically
  * (rbs_file_write; "-o -" writes the PDF to standard output). The output path is checked before any work.
  * --list prints the pages and the outline (page of every section and figure) and writes nothing.
  * SIGINT/SIGTERM: while results.json is read (nothing written yet) they end the process at once; from then
@@ -14,6 +17,7 @@
 #include <time.h>
 
 #include "rbs/cli.h"
+#include "rbs/compare.h"
 #include "rbs/file.h"
 #include "rbs/job.h"
 #include "rbs/report.h"
@@ -30,8 +34,12 @@ const char *__lsan_default_suppressions(void)
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: rbsreport render DIR/results.json [--template NAME|FILE.tmpl] [-o FILE.pdf] [--list]\n"
+    fprintf(f, "usage: rbsreport render DIR/results.json [--template NAME|FILE.tmpl] [-o FILE.pdf]\n"
+               "         [--baseline BASE/results.json] [--max-shift W] [--list]\n"
                "  re-renders the report from results.json (default DIR/report.pdf; -o - standard output)\n"
+               "  --baseline  compare with that baseline's results (as run --baseline DIR does): the regressions\n"
+               "              section and the nightly template list the regressions\n"
+               "  --max-shift event change that counts as a regression [rad/s] (default 10; with --baseline)\n"
                "  an existing FILE.pdf must be a regular file (or a link to one: its target is replaced)\n"
                "  --template  design-review, nightly, paper or a .tmpl file (default: the one in results.json)\n"
                "  --list      print pages and outline entries, write nothing\n"
@@ -43,26 +51,40 @@ static void usage(FILE *f)
 int rbs_cmd_render(int argc, char **argv)
 {
     static const struct option lo[] = {{"template", required_argument, 0, 't'}, {"list", no_argument, 0, 'l'},
+                                       {"baseline", required_argument, 0, 'b'}, {"max-shift", required_argument, 0, 'm'},
                                        {"help", no_argument, 0, 'h'},           {0, 0, 0, 0}};
-    const char *tmpl = NULL, *out = NULL;
+    const char *tmpl = NULL, *out = NULL, *base_path = NULL;
+    double max_shift = RBS_COMPARE_DEFAULT_SHIFT;
     int list = 0, c, idx;
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":ho:t:", lo, &idx)) != -1) {
-        switch (c) {
-        case 't': tmpl = optarg; break;
-        case 'o': out = optarg; break;
-        case 'l': list = 1; break;
-        case 'h': usage(stdout); return RBS_EXIT_OK;
-        default: return rbs_cli_option_error("render", c, argv[optind - 1], usage);
+        if (c == 'h') {
+            usage(stdout);
+            return RBS_EXIT_OK;
         }
+        if (c == 'm' && (!rbs_cli_double("--max-shift", optarg, &max_shift) || !(max_shift >= 0.0))) {
+            if (!(max_shift >= 0.0))
+                rbs_cli_errorf("render: --max-shift %g: allowed >= 0 rad/s", max_shift);
+            return RBS_EXIT_USAGE;
+        }
+        if (c == 't')
+            tmpl = optarg;
+        else if (c == 'o')
+            out = optarg;
+        else if (c == 'l')
+            list = 1;
+        else if (c == 'b')
+            base_path = optarg;
+        else if (c != 'm')
+            return rbs_cli_option_error("render", c, argv[optind - 1], usage);
     }
-    if (optind != argc - 1) {
-        rbs_cli_errorf("render: exactly one results.json expected");
+    const char *in = argc - optind == 1 ? argv[optind] : NULL;
+    if (!in) {
+        rbs_cli_errorf("render: exactly one results.json expected (given %d)", argc - optind);
         usage(stderr);
         return RBS_EXIT_USAGE;
     }
-    const char *in = argv[optind];
     rbs_error err;
     rbs_error_clear(&err);
     char path[RBS_FILE_PATH_MAX];
@@ -85,12 +107,30 @@ int rbs_cmd_render(int argc, char **argv)
         rbs_cli_error(&err);
         return rbs_cli_exit_code(st);
     }
+    rbs_results *base = NULL;
+    rbs_compare cmp;
+    int have_cmp = 0;
+    if (base_path) {
+        st = rbs_results_read(&base, base_path, &err);
+        if (st == RBS_OK)
+            st = rbs_compare_results(r, base, max_shift, &cmp, &err);
+        if (st != RBS_OK) {
+            rbs_cli_error(&err);
+            rbs_results_free(base);
+            rbs_results_free(r);
+            return rbs_cli_exit_code(st);
+        }
+        have_cmp = 1;
+    }
     const char *name = tmpl ? tmpl : r->template_name[0] ? r->template_name : "design-review";
     rbs_template *t = malloc(sizeof *t);
     rbs_report_info *info = malloc(sizeof *info);
     if (!t || !info) {
         free(t);
         free(info);
+        if (have_cmp)
+            rbs_compare_release(&cmp);
+        rbs_results_free(base);
         rbs_results_free(r);
         rbs_cli_errorf("render: out of memory");
         return RBS_EXIT_RUNTIME;
@@ -100,6 +140,9 @@ int rbs_cmd_render(int argc, char **argv)
         rbs_cli_error(&err);
         free(t);
         free(info);
+        if (have_cmp)
+            rbs_compare_release(&cmp);
+        rbs_results_free(base);
         rbs_results_free(r);
         return RBS_EXIT_USAGE;
     }
@@ -109,7 +152,8 @@ int rbs_cmd_render(int argc, char **argv)
     clock_gettime(CLOCK_MONOTONIC, &t0);
     unsigned char *pdf = NULL;
     size_t len = 0;
-    rbs_report_extra ex = {.cancel = (volatile const int *)&stop};
+    rbs_report_extra ex = {.cancel = (volatile const int *)&stop, .compare = have_cmp ? &cmp : NULL,
+                           .baseline = base, .baseline_label = base_path};
     st = rbs_report_build(r, t, &ex, &pdf, &len, info, &err);
     if (st == RBS_OK && stop)
         st = rbs_error_set(&err, RBS_EINTR, "interrupted");
@@ -117,6 +161,9 @@ int rbs_cmd_render(int argc, char **argv)
         st = rbs_file_write(path, pdf, len, &err);
     clock_gettime(CLOCK_MONOTONIC, &t1);
     free(pdf);
+    if (have_cmp)
+        rbs_compare_release(&cmp);
+    rbs_results_free(base);
     rbs_results_free(r);
     if (st == RBS_EINTR) {
         rbs_cli_errorf("render: interrupted; nothing was written");

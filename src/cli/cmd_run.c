@@ -121,27 +121,14 @@ static int check_options(const char *root, const char *baseline, const char *tmp
     return 0;
 }
 
-/* Render the report of r into the folder being built. */
+/* Render the report of r into the folder being built (rbs_report_render: the template of --template, else
+ * the variant's [report] one, else design-review). */
 static int render_report(const rbs_results *r, const char *tmpl, const rbs_file_set *set, const rbs_report_extra *ex,
                          rbs_error *err)
 {
-    const char *name = tmpl ? tmpl : r->template_name[0] ? r->template_name : "design-review";
-    rbs_template *t = malloc(sizeof *t);
-    if (!t)
-        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
-    int st = rbs_template_load(t, name, err);
-    unsigned char *pdf = NULL;
-    size_t len = 0;
-    if (st == RBS_OK)
-        st = rbs_report_build(r, t, ex, &pdf, &len, NULL, err);
-    free(t);
-    if (st == RBS_OK) {
-        char path[RBS_FILE_PATH_MAX + 64];
-        rbs_file_set_path(set, "report.pdf", path, sizeof path);
-        st = rbs_file_write(path, pdf, len, err);
-    }
-    free(pdf);
-    return st;
+    char path[RBS_FILE_PATH_MAX + 64];
+    rbs_file_set_path(set, "report.pdf", path, sizeof path);
+    return rbs_report_render(r, tmpl, path, ex, err);
 }
 
 typedef struct run_state {
@@ -168,6 +155,8 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
     st = rbs_job_sweep(ini, &a, &r, dir, sizeof dir, &cached, err);
     rbs_compare cmp;
     int have_cmp = 0;
+    rbs_results *old = NULL;
+    char bp[4300] = "";
     if (st == RBS_OK) {
         snprintf(row->name, sizeof row->name, "%s", r->variant_name);
         row->cached = cached;
@@ -175,7 +164,6 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
             fprintf(stderr, "rbsreport: %s: %s\n", r->variant_name, cached ? "inputs unchanged, cached sweeps reused"
                                                                           : "swept");
         if (rs->baseline) {
-            char bp[4300];
             snprintf(bp, sizeof bp, "%s/%s/results.json", rs->baseline, r->variant_name);
             if (access(bp, F_OK) != 0) {
                 rbs_buf_printf(&rs->warnings, "rbsreport: warning: %s: new variant, no baseline (%s does not exist)\n",
@@ -183,11 +171,9 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
                 fprintf(stderr, "rbsreport: warning: %s: new variant, no baseline (%s does not exist)\n",
                         r->variant_name, bp);
             } else {
-                rbs_results *old = NULL;
                 st = rbs_results_read(&old, bp, err);
                 if (st == RBS_OK)
                     st = rbs_compare_results(r, old, rs->max_shift, &cmp, err);
-                rbs_results_free(old);
                 if (st == RBS_OK) {
                     have_cmp = 1;
                     row->regression = cmp.n_regressions > 0;
@@ -202,12 +188,14 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
         }
     }
     if (st == RBS_OK) {
-        rbs_report_extra ex = {.compare = have_cmp ? &cmp : NULL, .baseline_label = rs->baseline,
-                               .cancel = (volatile const int *)a.cancel};
+        /* the baseline named by its results.json, as `render --baseline BASE/results.json` names it */
+        rbs_report_extra ex = {.compare = have_cmp ? &cmp : NULL, .baseline_label = have_cmp ? bp : NULL,
+                               .baseline = have_cmp ? old : NULL, .cancel = (volatile const int *)a.cancel};
         st = render_report(r, rs->tmpl, &set, &ex, err);
     }
     if (have_cmp)
         rbs_compare_release(&cmp);
+    rbs_results_free(old);
     if (st == RBS_OK) {
         /* a cached set keeps its results and CSVs (carried over); a new one replaces them all */
         const char *const *names;

@@ -93,6 +93,14 @@ static void status_line(rbs_report_ctx *c, const rbs_compare *cmp, const char *b
                               "passes count too.", cmp->max_shift);
         rbs_pdfdoc_para_lead(d, "Rule:", b, 8.5, 0);
     }
+    {
+        const rbs_method_result *v = rbs_figkit_method(c->r, RBS_METHOD_VP), *t = rbs_figkit_method(c->r, RBS_METHOD_TRAD);
+        const char *wv = v && v->criteria.given ? (v->criteria.pass ? "PASS" : "FAIL") : "not given";
+        const char *wt = t && t->criteria.given ? (t->criteria.pass ? "PASS" : "FAIL") : "not given";
+        snprintf(b, sizeof b, "VP %s, traditional %s%s", wv, wt,
+                 (v && !v->criteria.given) || (t && !t->criteria.given) ? " (see the design-review template)" : ".");
+        rbs_pdfdoc_para_lead(d, "Design-review verdict:", b, 8.5, 0);
+    }
     if (cmp && (cmp->ini_changed || cmp->samples_changed || cmp->version_changed || cmp->settings_changed)) {
         snprintf(b, sizeof b, "%s%s%s%s%s", cmp->ini_changed ? "variant file changed; " : "",
                  cmp->samples_changed ? "samples file changed; " : "",
@@ -198,7 +206,9 @@ static void cost_table(rbs_report_ctx *c, const rbs_results *base)
         t.right[k] = k > 0;
     }
     rbs_pdfdoc_table_begin(d, &t, NULL, NULL);
-    for (int m = 0; m < RBS_NMETHODS; m++) {
+    static const int ORDER[RBS_NMETHODS] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
+    for (int o = 0; o < RBS_NMETHODS; o++) {
+        const int m = ORDER[o];
         const rbs_method_result *mr = rbs_figkit_method(c->r, m);
         if (!mr)
             continue;
