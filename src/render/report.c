@@ -128,6 +128,7 @@ typedef struct fig_slot {
     int new_page;                 /* a page break before the slot */
     int beside;                   /* journal sizes: on the row of the slot before (right column) */
     int pair;                     /* sized two to a page (characteristic-speed panels, regressed figures) */
+    double gap;                   /* space above the slot [pt] (0 at the top of a page) */
     char cap[4096];
 } fig_slot;
 
@@ -146,6 +147,34 @@ static double slot_end(const fig_slot *a)
     return a->f ? a->y + a->h + CAP_GAP + a->cap_h : a->y + a->cap_h;
 }
 
+/* Fill layout: figure i (at scale smax) did not fit below the slots from .. i-1 of its page, whose run
+ * started at y0. When shrinking all of them and it by one factor (at least FIG_SHRINK) puts them all on the
+ * page, do so and return 1; else 0 (nothing changed). */
+static int shrink_page(fig_slot *s, size_t from, size_t i, double smax, double y0, double bottom)
+{
+    double fixed = 0, figs = 0;
+    for (size_t k = from; k <= i; k++) {
+        fixed += s[k].gap + (s[k].f ? CAP_GAP + s[k].cap_h : s[k].cap_h);
+        figs += k == i ? smax * s[k].H : s[k].f ? s[k].h : 0;
+    }
+    double q = (bottom - y0 - fixed) / figs;
+    if (!(q >= FIG_SHRINK && q < 1))
+        return 0;
+    s[i].w = smax * s[i].W;
+    s[i].h = smax * s[i].H;
+    double y = y0;
+    for (size_t k = from; k <= i; k++) {
+        if (s[k].f) {
+            s[k].w *= q;
+            s[k].h *= q;
+            s[k].x = RBS_REPORT_MARGIN_L + (RBS_REPORT_TEXT_W - s[k].w) / 2;
+        }
+        s[k].y = y + s[k].gap;
+        y = slot_end(&s[k]);
+    }
+    return 1;
+}
+
 /* Plan the slots s[0 .. n) from the cursor on. */
 static void plan_run(rbs_report_ctx *c, fig_slot *s, size_t n)
 {
@@ -155,6 +184,8 @@ static void plan_run(rbs_report_ctx *c, fig_slot *s, size_t n)
     const int journal = c->t->journal_sizes, one_per_page = c->t->figures_per_page;
     double y = d->page ? d->y : bottom + 1; /* no page yet: the first slot opens one */
     int used = d->page && d->y > top + 1;   /* something above the cursor on this page */
+    size_t pf = 0;                           /* the first slot on the current page */
+    double y0 = y;                           /* where the run starts on that page */
     for (size_t i = 0; i < n; i++) {
         fig_slot *a = &s[i];
         double gap = used ? FIG_GAP : 0;
@@ -166,9 +197,11 @@ static void plan_run(rbs_report_ctx *c, fig_slot *s, size_t n)
             a->x = RBS_REPORT_MARGIN_L;
             if (y + gap + a->cap_h > bottom) {
                 a->new_page = 1;
-                y = top;
+                y = y0 = top;
                 gap = 0;
+                pf = i;
             }
+            a->gap = gap;
             a->y = y + gap;
             y = slot_end(a);
             used = 1;
@@ -204,14 +237,20 @@ static void plan_run(rbs_report_ctx *c, fig_slot *s, size_t n)
         }
         if (one_per_page || y + gap + smax * a->H + CAP_GAP + a->cap_h > bottom) {
             double fit = (bottom - y - gap - CAP_GAP - a->cap_h) / a->H;
+            a->gap = gap;
             if (!one_per_page && !journal && fit >= FIG_SHRINK * smax)
                 sc = fit;
-            else {
+            else if (!one_per_page && !journal && shrink_page(s, pf, i, smax, y0, bottom)) {
+                y = slot_end(a);
+                continue;
+            } else {
                 a->new_page = 1;
-                y = top;
+                y = y0 = top;
                 gap = 0;
+                pf = i;
             }
         }
+        a->gap = gap;
         a->w = sc * a->W;
         a->h = sc * a->H;
         a->y = y + gap;
