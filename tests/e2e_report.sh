@@ -76,21 +76,27 @@ done
 # figures are vector graphics with real text. Every word of every figure (tick labels, axis labels, titles,
 # legends, event labels) that cairo's own PDF export of the same figure at the same 170 mm design width
 # holds as text is found by pdftotext on the figure's report page (an independent text path: cairo's PDF
-# surface vs our libharu canvas).
+# surface vs our libharu canvas). A figure the fill layout laid out taller than its natural height (render
+# --list: its design height against the export's page height) has axes with their own tick values: for it
+# every word but the tick numbers.
 "$RBS" figures "$FX" --list >"$T/flist.txt" 2>/dev/null
 "$RBS" figures "$FX" --format pdf --width 170 -o "$T/vec" >/dev/null 2>&1
-miss=""; nchk=0
+miss=""; nchk=0; nstretch=0
 while IFS=$'\t' read -r id title; do
     p=$(awk -F'\t' -v t="$title" '$1=="outline" && $3=="1" { sub(/^Figure [0-9]+: /, "", $4); if ($4 == t) { print $2; exit } }' "$T/list.txt")
     [ -n "$p" ] || continue
     nchk=$((nchk + 1))
-    pdftotext "$T/vec/$id.pdf" - 2>/dev/null | tr -s ' \t' '\n\n' | grep -v '^$' | sort -u >"$T/want.txt"
+    dh=$(awk -F'\t' -v id="$id" '$1=="figure" && $3==id {print $5; exit}' "$T/list.txt")
+    eh=$(pdfinfo "$T/vec/$id.pdf" 2>/dev/null | awk '/^Page size:/{print $5}')
+    ticks='^$'
+    awk -v a="$dh" -v b="$eh" 'BEGIN { exit !(a != "" && b != "" && (a - b) ^ 2 > 1) }' && { ticks='^[−0-9.×]+$'; nstretch=$((nstretch + 1)); }
+    pdftotext "$T/vec/$id.pdf" - 2>/dev/null | tr -s ' \t' '\n\n' | grep -v '^$' | grep -Ev -- "$ticks" | sort -u >"$T/want.txt"
     pdftotext -f "$p" -l "$p" "$T/r.pdf" - 2>/dev/null | tr -s ' \t' '\n\n' | grep -v '^$' | sort -u >"$T/have.txt"
     nw=$(wc -l <"$T/want.txt")
     lost=$(comm -23 "$T/want.txt" "$T/have.txt" | head -5 | tr '\n' ' ')
     [ "$nw" -gt 5 ] && [ -z "$lost" ] || miss="$miss $id(p$p, $nw words, missing: $lost)"
 done <"$T/flist.txt"
-[ "$nchk" -gt 10 ] && [ -z "$miss" ] && ok "every word of $nchk figures is searchable text on its report page" || nok "figure text not found:$miss ($nchk figures checked)"
+[ "$nchk" -gt 10 ] && [ -z "$miss" ] && ok "every word of $nchk figures is searchable text on its report page ($nstretch grown to fill their page: tick numbers not compared)" || nok "figure text not found:$miss ($nchk figures checked)"
 # axis labels written by the figure code, on the pages of their figures (subscripts extract inline)
 fig_page() { awk -F'\t' -v t="$1" '$1=="outline" && $3=="1" && index($4, t) { print $2; exit }' "$T/list.txt"; }
 lab_missing=""
@@ -142,13 +148,49 @@ ls -a "$T/d" | grep -q '^\.report\.pdf\.' && nok "temporary file left behind" ||
 # --- other templates ---------------------------------------------------------------------------------------
 expect_exit 0 "render nightly" "$RBS" render "$FX" --template nightly -o "$T/n.pdf"
 np=$(pdfinfo "$T/n.pdf" 2>/dev/null | awk '/^Pages:/{print $2}')
-[ -n "$np" ] && [ "$np" -lt "$got" ] && ok "nightly is shorter ($np pages < $got)" || nok "nightly pages $np"
-pdftotext "$T/n.pdf" - 2>/dev/null | grep -q "No baseline comparison was supplied" && ok "nightly regressions section says no baseline" || nok "nightly regressions text"
+[ -n "$np" ] && [ "$np" -le 2 ] && [ "$np" -lt "$got" ] && ok "nightly is 1-2 pages ($np < $got)" || nok "nightly pages $np"
+pdftotext "$T/n.pdf" - 2>/dev/null >"$T/n.txt"
+grep -q "Exit status 0 — no baseline was supplied" "$T/n.txt" && ok "nightly without a baseline says so and implies exit 0" || nok "nightly text: $(head -c 300 "$T/n.txt")"
+grep -q "Figure 1\." "$T/n.txt" && nok "nightly without a regression shows a figure" || ok "nightly without a regression shows no figure"
+# paper: journal sizes, several figures to a page, short captions, the amplitude and spectrum maps and both
+# methods' speed panels
 "$RBS" render "$FX" --template paper --list >"$T/plist.txt" 2>&1
 expect_exit 0 "render paper" "$RBS" render "$FX" --template paper -o "$T/p.pdf"
 pp=$(pdfinfo "$T/p.pdf" 2>/dev/null | awk '/^Pages:/{print $2}')
 pf=$(awk -F'\t' '$1=="figures"{print $2}' "$T/plist.txt")
-[ -n "$pp" ] && [ "$pp" = "$pf" ] && ok "paper: one figure per page ($pp pages, $pf figures)" || nok "paper: $pp pages for $pf figures"
+[ -n "$pp" ] && [ -n "$pf" ] && [ "$((2 * pp))" -le "$pf" ] && ok "paper: several figures to a page ($pf figures on $pp pages)" || nok "paper: $pp pages for $pf figures"
+pmiss=""
+for t in ": Amplitude against speed" ": Spectrum map of Y1" ": Spectrum map of Y2" ": Cascade of Y[12] " \
+    ": Ω = [0-9]+ rad/s, VP method" ": Ω = [0-9]+ rad/s, traditional method"; do
+    grep -Eq -- "$t" "$T/plist.txt" || pmiss="$pmiss '$t'"
+done
+[ -z "$pmiss" ] && ok "paper has the amplitude, spectrum-map, cascade figures and both methods' speed panels" || nok "paper lacks$pmiss"
+pdftotext "$T/p.pdf" - 2>/dev/null >"$T/p.txt"
+grep -q "Dormand\|discarded as transient\|relative tolerance" "$T/p.txt" && nok "paper captions carry the design-review boilerplate" || ok "paper captions are short (no simulation boilerplate)"
+# two 85 mm column figures side by side: their captions start 85 mm + the 5 mm gutter apart on one line
+side=0
+for p in $(seq 1 "$pp"); do
+    pdftotext -bbox -f "$p" -l "$p" "$T/p.pdf" - 2>/dev/null | grep '>Figure<' | sed 's/.*xMin="\([0-9.]*\)" yMin="\([0-9.]*\)".*/\1 \2/' >"$T/cap.txt"
+    side=$((side + $(awk '{ x[NR] = $1; y[NR] = $2 } END { for (i = 1; i <= NR; i++) for (j = 1; j <= NR; j++)
+        if (i != j && (y[i] - y[j]) ^ 2 < 0.01 && ((x[j] - x[i]) - 90 * 72 / 25.4) ^ 2 < 0.25) c++; print c + 0 }' "$T/cap.txt")))
+done
+[ "$side" -ge 3 ] && ok "paper: $side pairs of 85 mm figures side by side (captions 90 mm apart)" || nok "paper: $side side-by-side pairs"
+# the paper's Table 2 reference column for paper-geometry, by content: the paper's values (Machines 2022,
+# Table 2: VP 300 / 880 / 1400, traditional 300 / 710 / 1360 rad/s) with their rpm in the event rows
+python3 tests/results_json.py set "$FX" variant.name '"paper-geometry"' >"$T/pg.json"
+"$RBS" render "$T/pg.json" -o "$T/pg.pdf" >/dev/null 2>&1
+pdftotext -layout "$T/pg.pdf" - 2>/dev/null >"$T/pg.txt"
+t2() { awk -v v="$1" 'BEGIN { printf "%.1f (%.0f)", v, v * 60 / (2 * 3.14159265358979) }'; }
+miss=""
+for row in "first critical speed:300:300" "bifurcation point:880:710" "oil-film instability:1400:1360"; do
+    IFS=: read -r name vp tr <<<"$row"
+    grep -E "^$name " "$T/pg.txt" | grep -qF -- "$(t2 "$vp")   $(t2 "$tr")" ||
+        grep -E "^$name " "$T/pg.txt" | grep -Eq -- "$(t2 "$vp" | sed 's/[()]/\\&/g') +$(t2 "$tr" | sed 's/[()]/\\&/g')\$" ||
+        miss="$miss $name"
+done
+grep -q "paper VP" "$T/pg.txt" && grep -q "paper trad\." "$T/pg.txt" && grep -q "the last two columns are the paper's Table 2" "$T/pg.txt" &&
+    [ -z "$miss" ] && ok "paper-geometry: Table 2 reference columns hold the paper's values (rad/s and rpm)" || nok "paper-geometry Table 2 column:$miss"
+pdftotext -layout "$T/r.pdf" - 2>/dev/null | grep -q "paper VP" && nok "pump-default shows the paper's Table 2 column" || ok "other variants have no Table 2 column"
 RBS_TEMPLATE_DIR=$T/tmpl; mkdir -p "$RBS_TEMPLATE_DIR"; printf 'section summary\nfigure amplitude\n' >"$RBS_TEMPLATE_DIR/mine.tmpl"
 RBS_TEMPLATE_DIR=$RBS_TEMPLATE_DIR expect_exit 0 "template found through RBS_TEMPLATE_DIR" "$RBS" render "$FX" --template mine -o "$T/m.pdf"
 

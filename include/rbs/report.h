@@ -37,6 +37,14 @@ typedef struct rbs_report_info {
         size_t page;   /* 1-based */
         int level;     /* 0 top level, 1 under "Figures" */
     } outline[RBS_REPORT_MAX_OUTLINE];
+    /* the figures placed, in order: id, page, the design size the figure was laid out at and the placed
+     * size [pt] (the fill layout grows a figure's design height to fill its page) */
+    size_t n_placed;
+    struct {
+        char id[64];
+        size_t page;
+        double design_w, design_h, w, h;
+    } placed[RBS_REPORT_MAX_OUTLINE];
 } rbs_report_info;
 
 /* A template figure item that expands to no figure for these results (e.g. "cascade" when no spectra

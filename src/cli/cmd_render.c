@@ -42,7 +42,8 @@ static void usage(FILE *f)
                "  --max-shift event change that counts as a regression [rad/s] (default 10; with --baseline)\n"
                "  an existing FILE.pdf must be a regular file (or a link to one: its target is replaced)\n"
                "  --template  design-review, nightly, paper or a .tmpl file (default: the one in results.json)\n"
-               "  --list      print pages and outline entries, write nothing\n"
+               "  --list      print pages, outline entries and placed figures (page, id, design and placed\n"
+               "              width and height in pt), write nothing\n"
                "  SOURCE_DATE_EPOCH set: the date printed and stored (same results give the same bytes)\n"
                "exit status: 0 ok, 1 runtime or write failure, 2 usage or input error (also an output path that\n"
                "  is empty, a folder, a device, a FIFO or a socket)\n");
@@ -182,6 +183,9 @@ int rbs_cmd_render(int argc, char **argv)
         printf("pages\t%zu\nfigures\t%zu\n", info->pages, info->n_figures);
         for (size_t i = 0; i < info->n_outline; i++)
             printf("outline\t%zu\t%d\t%s\n", info->outline[i].page, info->outline[i].level, info->outline[i].title);
+        for (size_t i = 0; i < info->n_placed; i++)
+            printf("figure\t%zu\t%s\t%.1f\t%.1f\t%.1f\t%.1f\n", info->placed[i].page, info->placed[i].id,
+                   info->placed[i].design_w, info->placed[i].design_h, info->placed[i].w, info->placed[i].h);
     } else
         fprintf(strcmp(path, "-") ? stdout : stderr, "wrote %s (%zu pages, %zu figures, %.1f MB, template %s, %.1f s)\n", path, info->pages,
                info->n_figures, (double)len / 1e6, t->name, secs);

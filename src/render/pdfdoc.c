@@ -8,7 +8,8 @@
  *     and the text is searchable; the fonts come from the document's canvas font cache (rbs/canvas.h),
  *     shared with the vector figures, which also repairs libharu's ToUnicode maps; HPDF_COMP_ALL Flate-compresses text, fonts and images.
  *   - Layout: a cursor runs down the page; paragraphs are wrapped by measuring words with
- *     HPDF_Font_TextWidth; tables repeat their header after a page break.
+ *     HPDF_Font_TextWidth (and measured the same way without drawing, for planning); a table starts on a
+ *     new page unless its caption, header and first six rows fit, and repeats its header after a break.
  *   - Reproducibility: the dates come from SOURCE_DATE_EPOCH when it is set (else now); no encryption,
  *     so libharu writes no time-based /ID.
  *
@@ -301,9 +302,14 @@ static void table_head(rbs_pdfdoc *d, const rbs_pdfdoc_table *t)
     d->y += 3;
 }
 
+/* Rows a table keeps with its caption and header: a short table is not split, a long one breaks after at
+ * least this many rows. */
+#define TABLE_KEEP_ROWS 6
+
 void rbs_pdfdoc_table_begin(rbs_pdfdoc *d, const rbs_pdfdoc_table *t, const char *lead, const char *caption)
 {
-    rbs_pdfdoc_ensure(d, 60);
+    double cap_h = caption ? rbs_pdfdoc_para_height(d, d->text_w, lead, caption, 9) + 2 : 0;
+    rbs_pdfdoc_ensure(d, cap_h + 3 + t->size * 1.35 + 4 + TABLE_KEEP_ROWS * t->size * 1.35);
     if (caption) {
         rbs_pdfdoc_para_lead(d, lead, caption, 9, 0);
         rbs_pdfdoc_gap(d, 2);

@@ -175,6 +175,13 @@ static int shrink_page(fig_slot *s, size_t from, size_t i, double smax, double y
     return 1;
 }
 
+/* Whether the fill layout may make slot a taller: figures, except those sized two to a page (speed
+ * panels keep their proportions; a lone one ends its run). */
+static int grows(const fig_slot *a)
+{
+    return a->f && !a->pair && a->f->kind != RBS_FIG_SPEED;
+}
+
 /* Plan the slots s[0 .. n) from the cursor on. */
 static void plan_run(rbs_report_ctx *c, fig_slot *s, size_t n)
 {
@@ -270,12 +277,12 @@ static void plan_run(rbs_report_ctx *c, fig_slot *s, size_t n)
             j++;
         double room = bottom - slot_end(&s[j - 1]) - 1, figs_h = 0;
         for (size_t k = i; k < j; k++)
-            figs_h += s[k].f ? s[k].h : 0;
+            figs_h += grows(&s[k]) ? s[k].h : 0;
         if (room > 1 && figs_h > 0) {
             double g = fmin(FIG_STRETCH, room / figs_h), shift = 0;
             for (size_t k = i; k < j; k++) {
                 s[k].y += shift;
-                if (!s[k].f)
+                if (!grows(&s[k]))
                     continue;
                 shift += s[k].h * g;
                 s[k].H *= 1 + g;
@@ -345,8 +352,18 @@ static void place_slot(rbs_report_ctx *c, const fig_slot *a)
     snprintf(lead, sizeof lead, "Figure %d.", c->fig_no);
     rbs_pdfdoc_para_box(d, a->cap_w < RBS_REPORT_TEXT_W ? a->x : RBS_REPORT_MARGIN_L, a->cap_w, lead, a->cap,
                         CAP_SIZE);
-    if (c->info)
+    if (c->info) {
         c->info->n_figures++;
+        if (c->info->n_placed < RBS_REPORT_MAX_OUTLINE) {
+            size_t k = c->info->n_placed++;
+            snprintf(c->info->placed[k].id, sizeof c->info->placed[k].id, "%s", a->f->id);
+            c->info->placed[k].page = d->npages;
+            c->info->placed[k].design_w = a->W;
+            c->info->placed[k].design_h = a->H;
+            c->info->placed[k].w = a->w;
+            c->info->placed[k].h = a->h;
+        }
+    }
     rbs_pdfdoc_check(d, "a figure");
 }
 
