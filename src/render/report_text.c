@@ -157,7 +157,7 @@ static void sec_title(rbs_report_ctx *c)
     rbs_pdfdoc_para_lead(&c->doc, "Date:", b, 10, 0);
     snprintf(b, sizeof b, "rbsreport %s (results written by rbsreport %s)", RBS_VERSION, r->tool_version);
     rbs_pdfdoc_para_lead(&c->doc, "Tool:", b, 10, 0);
-    snprintf(b, sizeof b, "%s (%s)", c->t->name, c->t->path);
+    snprintf(b, sizeof b, "%s (%s)", c->t->name, c->t->shown);
     rbs_pdfdoc_para_lead(&c->doc, "Template:", b, 10, 0);
     rbs_pdfdoc_gap(&c->doc, 8);
     rbs_pdfdoc_text(&c->doc, c->doc.bold, 10, RBS_REPORT_MARGIN_L, c->doc.y, "Inputs (SHA-256)");
