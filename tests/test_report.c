@@ -63,6 +63,18 @@ static void test_template_parse(void **state)
     parse_err("section\n", "x.tmpl:1: section needs exactly one name");
     parse_err("figure a b\n", "x.tmpl:1: figure needs exactly one name");
     parse_err("option figures-per-page 3\n", "x.tmpl:1: unknown option");
+    /* figure widths and the layout options */
+    parse_ok(&t, "option captions short\noption figure-sizes journal\nfigure amplitude 85\nfigure campbell\n"
+                 "figure whirl 172.5\nsection nightly\nsection regressed-figures\n");
+    assert_true(t.short_captions && t.journal_sizes);
+    assert_true(t.items[0].width_mm == 85.0 && t.items[1].width_mm == 0.0 && t.items[2].width_mm == 172.5);
+    assert_int_equal(t.items[3].section, RBS_SEC_NIGHTLY);
+    assert_int_equal(t.items[4].section, RBS_SEC_REGRESSED_FIGURES);
+    parse_err("figure amplitude 39.5\n", "x.tmpl:1: figure width \"39.5\": allowed 40 to 175 (mm)");
+    parse_err("figure amplitude 85 mm\n", "x.tmpl:1: figure needs exactly one name (and optionally its width in mm)");
+    parse_err("section title 85\n", "x.tmpl:1: section needs exactly one name");
+    parse_err("option captions tiny\n", "x.tmpl:1: unknown option \"captions tiny\"; allowed: figures-per-page 0|1, captions short|full");
+    parse_err("option figure-sizes\n", "x.tmpl:1: unknown option");
     parse_err("# only comments\n\n", "x.tmpl: no sections or figures");
     char big[700];
     memset(big, 'a', sizeof big - 1);
@@ -208,7 +220,7 @@ static void test_report_variants(void **state)
     build(r, "nightly", NULL, &p, &n, info);
     free(p);
     build(r, "paper", NULL, &p, &n, info);
-    assert_int_equal(info->pages, info->n_figures); /* one figure per page */
+    assert_true(info->pages < info->n_figures); /* journal sizes: several figures to a page */
     free(p);
     r->methods[RBS_METHOD_TRAD].present = 1;
     /* no histories, no modes, no samples: sections still render, figures that need them are left out */
@@ -224,7 +236,10 @@ static void test_report_variants(void **state)
             r->methods[m].speeds[i].n_spectrum = 0;
     r->n_samples = 0;
     build(r, "nightly", NULL, &p, &n, info);
-    assert_int_equal(info->n_figures, 2); /* the two bifurcation maps */
+    assert_int_equal(info->n_figures, 0); /* no comparison: the nightly shows no figure */
+    free(p);
+    build(r, "design-review", NULL, &p, &n, info);
+    assert_true(info->n_figures >= 2); /* the bifurcation maps, still drawn without spectra and histories */
     free(p);
     free(info);
     rbs_results_free(r);
@@ -241,13 +256,15 @@ static void test_report_regressions(void **state)
     rbs_error err;
     assert_int_equal(rbs_compare_results(cur, base, 10.0, &cmp, &err), RBS_OK);
     assert_true(cmp.n_regressions >= 2);
-    rbs_report_extra x = {&cmp, "out/baseline/pump-default", NULL};
+    rbs_report_extra x = {&cmp, "out/baseline/pump-default/results.json", NULL, base};
     unsigned char *p = NULL;
     size_t n = 0;
     rbs_report_info info;
     build(cur, "nightly", &x, &p, &n, &info);
-    assert_true(info.n_outline > 3);
-    assert_string_equal(info.outline[1].title, "Regressions against the baseline");
+    assert_true(info.n_outline >= 3);
+    assert_string_equal(info.outline[0].title, "Nightly summary");
+    assert_string_equal(info.outline[1].title, "Figures"); /* the figures of the regressed events */
+    assert_true(info.n_figures >= 1 && info.n_figures <= 2 && info.pages <= 2);
     free(p);
     rbs_compare_release(&cmp);
     rbs_results_free(cur);
@@ -297,7 +314,7 @@ static void test_report_cancel(void **state)
     rbs_error_clear(&err);
     assert_int_equal(rbs_template_load(&t, "design-review", &err), RBS_OK);
     int stop = 2;
-    rbs_report_extra x = {NULL, NULL, &stop};
+    rbs_report_extra x = {NULL, NULL, &stop, NULL};
     unsigned char *p = (unsigned char *)&stop;
     size_t n = 7;
     assert_int_equal(rbs_report_build(r, &t, &x, &p, &n, NULL, &err), RBS_EINTR);

@@ -19,10 +19,10 @@
 typedef struct rbs_report_extra {
     const rbs_compare *compare;   /* NULL: no comparison */
     const char *baseline_label;   /* how to name the baseline (the path of its results.json); may be NULL */
-    const rbs_results *baseline;  /* the baseline results compared with (costs in the nightly); may be NULL */
     volatile const int *cancel;   /* NULL, or a stop flag (set by a signal handler) read between the
                                      template's items, between figures and before saving: when non-zero
                                      the build stops with RBS_EINTR and returns no document */
+    const rbs_results *baseline;  /* the baseline results compared with (costs in the nightly); may be NULL */
 } rbs_report_extra;
 
 #define RBS_REPORT_MAX_OUTLINE 256

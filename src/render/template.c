@@ -225,7 +225,10 @@ int rbs_template_parse(rbs_template *t, const char *buf, size_t len, const char 
             char *wtxt = trim(sp2 + 1), *end = NULL;
             *sp2 = '\0';
             width_mm = strtod(wtxt, &end);
-            if (end == wtxt || *end || !(width_mm >= RBS_TMPL_MIN_WIDTH_MM && width_mm <= RBS_TMPL_MAX_WIDTH_MM))
+            if (end == wtxt || *end)
+                return rbs_error_set(err, RBS_EPARSE, "%s:%d: figure needs exactly one name (and optionally its "
+                                     "width in mm)", file, line);
+            if (!(width_mm >= RBS_TMPL_MIN_WIDTH_MM && width_mm <= RBS_TMPL_MAX_WIDTH_MM))
                 return rbs_error_set(err, RBS_EPARSE, "%s:%d: figure width \"%s\": allowed %g to %g (mm)", file,
                                      line, wtxt, RBS_TMPL_MIN_WIDTH_MM, RBS_TMPL_MAX_WIDTH_MM);
         }
