@@ -18,9 +18,10 @@ expect_exit 0 "render the verdict page" "$RBS" render "$R" --template "$T/v.tmpl
 "$RBS" render "$R" --template "$T/v.tmpl" --list >"$T/list.txt" 2>/dev/null
 vp=$(awk -F'\t' '$1=="outline" && $4=="Design-review verdict" {print $2}' "$T/list.txt")
 [ "$vp" = 2 ] && ok "the verdict page follows the title page (page 2)" || nok "verdict page at '$vp': $(cat "$T/list.txt")"
-pdftotext -layout -f 2 -l 2 "$T/v.pdf" "$T/page.txt" 2>/dev/null
+# the verdict section: page 2 up to the summary's heading (the summary follows on the same page when it fits)
+pdftotext -layout -f 2 -l 2 "$T/v.pdf" - 2>/dev/null | sed '/^Summary$/,$d' >"$T/page.txt"
 sp=$(awk -F'\t' '$1=="outline" && $4=="Summary" {print $2}' "$T/list.txt")
-pdftotext -layout -f "$sp" -l "$sp" "$T/v.pdf" "$T/summary.txt" 2>/dev/null
+pdftotext -layout -f "$sp" -l "$((sp + 1))" "$T/v.pdf" - 2>/dev/null | sed -n '/^Summary$/,$p' >"$T/summary.txt"
 
 # every expected string (derived from results.json here, formatted as the report prints: 1 decimal for
 # percentages, 3 for log decrements and ratios, U+2212 for minus) must be on the verdict page
@@ -141,7 +142,11 @@ grep -q "^figure bode" "$TOP/templates/design-review.tmpl" && grep -q "^figure c
     ok "design-review template has both figures" || nok "design-review template lacks bode/coefficients"
 awk '/^section title/{t=NR} /^section verdict/{v=NR} END{exit !(v == t + 1)}' "$TOP/templates/design-review.tmpl" &&
     ok "design-review: verdict section right after the title" || nok "design-review: verdict not after title"
-grep -q "^section verdict" "$TOP/templates/nightly.tmpl" && ok "nightly template has the verdict section" || nok "nightly lacks verdict"
+# the nightly summary states both verdicts (words from results.json)
+"$RBS" render "$R" --template nightly -o "$T/ng.pdf" >/dev/null 2>&1
+word() { case "$(python3 "$TOP/tests/results_json.py" get "$R" "verdict.$1")" in '"pass"') echo PASS ;; '"fail"') echo FAIL ;; *) echo "not given" ;; esac; }
+want="Design-review verdict: VP $(word vp), traditional $(word traditional)"
+pdftotext "$T/ng.pdf" - 2>/dev/null | tr '\n' ' ' | grep -qF -- "$want" && ok "nightly states the verdicts ($want)" || nok "nightly verdict line: want '$want'"
 awk -F'\t' '$1=="figures"{exit !($2 == 2)}' "$T/list.txt" && ok "both figures placed in the report" || nok "figures placed: $(grep figures "$T/list.txt")"
 mkdir -p "$T/fx"
 expect_exit 0 "export the figures as PDF" "$RBS" figures "$R" --format pdf -o "$T/fx"
