@@ -49,6 +49,58 @@ static void usage(FILE *f)
                "  is empty, a folder, a device, a FIFO or a socket)\n");
 }
 
+/* What a render reads before it builds: the results, the baseline and their comparison (with --baseline),
+ * the template; and the info the build fills. */
+typedef struct inputs {
+    rbs_results *r, *base;
+    rbs_compare cmp;
+    int have_cmp;
+    rbs_template *t;
+    rbs_report_info *info;
+} inputs;
+
+static void inputs_release(inputs *io)
+{
+    if (io->have_cmp)
+        rbs_compare_release(&io->cmp);
+    rbs_results_free(io->base);
+    rbs_results_free(io->r);
+    free(io->t);
+    free(io->info);
+    memset(io, 0, sizeof *io);
+}
+
+/* Read everything into io (released by the caller in any case); RBS_EXIT_OK or the exit code (message
+ * printed). */
+static int read_inputs(const char *path, const char *base_path, double max_shift, const char *tmpl, inputs *io,
+                       rbs_error *err)
+{
+    memset(io, 0, sizeof *io);
+    int st = rbs_results_read(&io->r, path, err);
+    if (st == RBS_OK && base_path) {
+        st = rbs_results_read(&io->base, base_path, err);
+        if (st == RBS_OK)
+            st = rbs_compare_results(io->r, io->base, max_shift, &io->cmp, err);
+        io->have_cmp = st == RBS_OK;
+    }
+    if (st != RBS_OK) {
+        rbs_cli_error(err);
+        return rbs_cli_exit_code(st);
+    }
+    io->t = malloc(sizeof *io->t);
+    io->info = malloc(sizeof *io->info);
+    if (!io->t || !io->info) {
+        rbs_cli_errorf("render: out of memory");
+        return RBS_EXIT_RUNTIME;
+    }
+    const char *name = tmpl ? tmpl : io->r->template_name[0] ? io->r->template_name : "design-review";
+    if (rbs_template_load(io->t, name, err) != RBS_OK) {
+        rbs_cli_error(err);
+        return RBS_EXIT_USAGE;
+    }
+    return RBS_EXIT_OK;
+}
+
 int rbs_cmd_render(int argc, char **argv)
 {
     static const struct option lo[] = {{"template", required_argument, 0, 't'}, {"list", no_argument, 0, 'l'},
@@ -102,59 +154,24 @@ int rbs_cmd_render(int argc, char **argv)
      * shell started us with SIGINT ignored, as it does background jobs); the handler comes after */
     signal(SIGINT, SIG_DFL);
     signal(SIGTERM, SIG_DFL);
-    rbs_results *r = NULL;
-    int st = rbs_results_read(&r, in, &err);
-    if (st != RBS_OK) {
-        rbs_cli_error(&err);
-        return rbs_cli_exit_code(st);
+    inputs io;
+    int code = read_inputs(in, base_path, max_shift, tmpl, &io, &err);
+    if (code != RBS_EXIT_OK) {
+        inputs_release(&io);
+        return code;
     }
-    rbs_results *base = NULL;
-    rbs_compare cmp;
-    int have_cmp = 0;
-    if (base_path) {
-        st = rbs_results_read(&base, base_path, &err);
-        if (st == RBS_OK)
-            st = rbs_compare_results(r, base, max_shift, &cmp, &err);
-        if (st != RBS_OK) {
-            rbs_cli_error(&err);
-            rbs_results_free(base);
-            rbs_results_free(r);
-            return rbs_cli_exit_code(st);
-        }
-        have_cmp = 1;
-    }
-    const char *name = tmpl ? tmpl : r->template_name[0] ? r->template_name : "design-review";
-    rbs_template *t = malloc(sizeof *t);
-    rbs_report_info *info = malloc(sizeof *info);
-    if (!t || !info) {
-        free(t);
-        free(info);
-        if (have_cmp)
-            rbs_compare_release(&cmp);
-        rbs_results_free(base);
-        rbs_results_free(r);
-        rbs_cli_errorf("render: out of memory");
-        return RBS_EXIT_RUNTIME;
-    }
-    st = rbs_template_load(t, name, &err);
-    if (st != RBS_OK) {
-        rbs_cli_error(&err);
-        free(t);
-        free(info);
-        if (have_cmp)
-            rbs_compare_release(&cmp);
-        rbs_results_free(base);
-        rbs_results_free(r);
-        return RBS_EXIT_USAGE;
-    }
+    rbs_results *r = io.r;
+    rbs_template *t = io.t;
+    rbs_report_info *info = io.info;
+    int st;
     volatile sig_atomic_t stop = 0;
     rbs_job_install_signals(&stop);
     struct timespec t0, t1;
     clock_gettime(CLOCK_MONOTONIC, &t0);
     unsigned char *pdf = NULL;
     size_t len = 0;
-    rbs_report_extra ex = {.cancel = (volatile const int *)&stop, .compare = have_cmp ? &cmp : NULL,
-                           .baseline = base, .baseline_label = base_path};
+    rbs_report_extra ex = {.cancel = (volatile const int *)&stop, .compare = io.have_cmp ? &io.cmp : NULL,
+                           .baseline = io.base, .baseline_label = base_path};
     st = rbs_report_build(r, t, &ex, &pdf, &len, info, &err);
     if (st == RBS_OK && stop)
         st = rbs_error_set(&err, RBS_EINTR, "interrupted");
@@ -162,20 +179,14 @@ int rbs_cmd_render(int argc, char **argv)
         st = rbs_file_write(path, pdf, len, &err);
     clock_gettime(CLOCK_MONOTONIC, &t1);
     free(pdf);
-    if (have_cmp)
-        rbs_compare_release(&cmp);
-    rbs_results_free(base);
-    rbs_results_free(r);
     if (st == RBS_EINTR) {
         rbs_cli_errorf("render: interrupted; nothing was written");
-        free(t);
-        free(info);
+        inputs_release(&io);
         return 128 + (stop ? (int)stop : SIGINT);
     }
     if (st != RBS_OK) {
         rbs_cli_error(&err);
-        free(t);
-        free(info);
+        inputs_release(&io);
         return st == RBS_EINVAL || st == RBS_EPARSE ? RBS_EXIT_USAGE : RBS_EXIT_RUNTIME; /* write failures: 1 */
     }
     double secs = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
@@ -189,7 +200,6 @@ int rbs_cmd_render(int argc, char **argv)
     } else
         fprintf(strcmp(path, "-") ? stdout : stderr, "wrote %s (%zu pages, %zu figures, %.1f MB, template %s, %.1f s)\n", path, info->pages,
                info->n_figures, (double)len / 1e6, t->name, secs);
-    free(t);
-    free(info);
+    inputs_release(&io);
     return RBS_EXIT_OK;
 }
