@@ -9,9 +9,14 @@
  *     170 mm); a section that follows a figure starts on a new page; page numbers and the footer are
  *     written after the last page, when the count is known (libharu keeps every page's content stream
  *     open until saving).
- *   - Figures: vector graphics. Each figure is laid out at its design size (the 170 mm text width) and
- *     drawn by its family through a libharu canvas (rbs/canvas.h) straight into its place on the page,
- *     with one uniform scale when it is placed smaller (figure and caption would not fit a page): paths,
+ *   - Page layout of figures: a run of consecutive figure items is planned before it is drawn (see
+ *     "figure layout" below): figures shrink a little to share a page, grow in height to fill one,
+ *     characteristic-speed panels go two to a page; with journal sizes (the paper template) each figure
+ *     keeps its width (85 mm column or 170 mm page) and column figures stand side by side. The nightly
+ *     template's summary page is report_nightly.c; its figures are those of the regressed events.
+ *   - Figures: vector graphics. Each figure is laid out at its design size (its planned width and height)
+ *     and drawn by its family through a libharu canvas (rbs/canvas.h) straight into its place on the
+ *     page, with one uniform scale when it is placed smaller: paths,
  *     real PDF text in the document's embedded DejaVu fonts (shared with the body text through one font
  *     cache), and only heat maps and dense point clouds as image layers under the vector axes. Each
  *     figure gets an outline entry under "Figures".
@@ -404,8 +409,13 @@ static void place_run(rbs_report_ctx *c, fig_slot *s, size_t n)
     plan_run(c, s, n);
     for (size_t k = 0; k < n && !cancelled(c) && c->doc.st == RBS_OK; k++)
         place_slot(c, &s[k]);
-    if (n && c->doc.st == RBS_OK)
-        c->doc.y = slot_end(&s[n - 1]);
+    if (n && c->doc.st == RBS_OK) { /* below the lowest slot of the last page (columns end unevenly) */
+        size_t k = n - 1;
+        while (k > 0 && !s[k].new_page)
+            k--;
+        for (c->doc.y = 0; k < n; k++)
+            c->doc.y = fmax(c->doc.y, slot_end(&s[k]));
+    }
 }
 
 /* The figure (template name) that shows regressed event e of method m, or NULL. */
