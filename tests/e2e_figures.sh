@@ -85,7 +85,7 @@ fi
 # Campbell: every speed interval where the least log decrement over all modes changes sign (derived here
 # from results.json, independently of the figure code) has a crossing listed in the caption, near that
 # interval; the threshold names are horizontal words (the legend), not rotated labels over the data.
-tr '\n' ' ' <"$T/r.txt" | grep -o "Crossings of δ = 0:[^()]*([^)]*)[^C]*" | head -1 >"$T/cross.txt"
+tr '\n' ' ' <"$T/r.txt" | grep -o "Crossings of δ = 0:[^()]*([^)]*)[^C]*" | head -1 | sed "s/ rbsreport [0-9][^ ]* — .*//" >"$T/cross.txt"
 if python3 - "$FX" "$T/cross.txt" >"$T/cross.out" 2>&1 <<'PY'
 import json, re, sys
 d = json.load(open(sys.argv[1]))
