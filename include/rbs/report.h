@@ -18,10 +18,11 @@
  * that section says that no baseline was supplied. */
 typedef struct rbs_report_extra {
     const rbs_compare *compare;   /* NULL: no comparison */
-    const char *baseline_label;   /* how to name the baseline (e.g. its folder); may be NULL */
+    const char *baseline_label;   /* how to name the baseline (the path of its results.json); may be NULL */
     volatile const int *cancel;   /* NULL, or a stop flag (set by a signal handler) read between the
                                      template's items, between figures and before saving: when non-zero
                                      the build stops with RBS_EINTR and returns no document */
+    const rbs_results *baseline;  /* the baseline results compared with (costs in the nightly); may be NULL */
     unsigned threads;             /* threads recording the figures (0: the OpenMP default); the document
                                      does not depend on it */
 } rbs_report_extra;
@@ -38,6 +39,14 @@ typedef struct rbs_report_info {
         size_t page;   /* 1-based */
         int level;     /* 0 top level, 1 under "Figures" */
     } outline[RBS_REPORT_MAX_OUTLINE];
+    /* the figures placed, in order: id, page, the design size the figure was laid out at and the placed
+     * size [pt] (the fill layout grows a figure's design height to fill its page) */
+    size_t n_placed;
+    struct {
+        char id[64];
+        size_t page;
+        double design_w, design_h, w, h;
+    } placed[RBS_REPORT_MAX_OUTLINE];
 } rbs_report_info;
 
 /* A template figure item that expands to no figure for these results (e.g. "cascade" when no spectra

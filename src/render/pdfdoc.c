@@ -8,7 +8,8 @@
  *     and the text is searchable; the fonts come from the document's canvas font cache (rbs/canvas.h),
  *     shared with the vector figures, which also repairs libharu's ToUnicode maps; HPDF_COMP_ALL Flate-compresses text, fonts and images.
  *   - Layout: a cursor runs down the page; paragraphs are wrapped by measuring words with
- *     HPDF_Font_TextWidth; tables repeat their header after a page break.
+ *     HPDF_Font_TextWidth (and measured the same way without drawing, for planning); a table starts on a
+ *     new page unless its caption, header and first six rows fit, and repeats its header after a break.
  *   - Reproducibility: the dates come from SOURCE_DATE_EPOCH when it is set (else now); no encryption,
  *     so libharu writes no time-based /ID.
  *
@@ -223,33 +224,55 @@ static const char *fit_words(const rbs_pdfdoc *d, const char *p, double size, do
     return last_fit ? last_fit : q;
 }
 
-void rbs_pdfdoc_para_lead(rbs_pdfdoc *d, const char *lead, const char *s, double size, double indent)
+/* The paragraph in the column x0 .. x0 + w starting at the cursor; draw = 0 only counts its lines (no
+ * page break, nothing written). Returns the number of lines. */
+static int para_core(rbs_pdfdoc *d, double x0, double w, const char *lead, const char *s, double size, int draw)
 {
-    if (d->st)
-        return;
     double lead_h = size * 1.32;
-    double x0 = d->margin_l + indent, w = d->text_w - indent;
     double lw = lead && *lead ? rbs_pdfdoc_text_width(d->bold, size, lead, strlen(lead)) + size * 0.3 : 0;
     const char *p = s ? s : "";
-    int first = 1;
+    int first = 1, lines = 0;
     while (first || *p) {
         const char *last_fit = fit_words(d, p, size, w - (first ? lw : 0));
-        rbs_pdfdoc_ensure(d, lead_h);
-        if (first && lw > 0)
-            rbs_pdfdoc_text(d, d->bold, size, x0, d->y, lead);
-        size_t n = (size_t)(last_fit - p);
-        char line[2048];
-        if (n >= sizeof line)
-            n = sizeof line - 1;
-        memcpy(line, p, n);
-        line[n] = '\0';
-        rbs_pdfdoc_text(d, d->font, size, x0 + (first ? lw : 0), d->y, line);
-        d->y += lead_h;
+        if (draw) {
+            rbs_pdfdoc_ensure(d, lead_h);
+            if (first && lw > 0)
+                rbs_pdfdoc_text(d, d->bold, size, x0, d->y, lead);
+            size_t n = (size_t)(last_fit - p);
+            char line[2048];
+            if (n >= sizeof line)
+                n = sizeof line - 1;
+            memcpy(line, p, n);
+            line[n] = '\0';
+            rbs_pdfdoc_text(d, d->font, size, x0 + (first ? lw : 0), d->y, line);
+            d->y += lead_h;
+        }
+        lines++;
         p = last_fit;
         while (*p == ' ')
             p++;
         first = 0;
     }
+    return lines;
+}
+
+void rbs_pdfdoc_para_lead(rbs_pdfdoc *d, const char *lead, const char *s, double size, double indent)
+{
+    if (d->st)
+        return;
+    para_core(d, d->margin_l + indent, d->text_w - indent, lead, s, size, 1);
+}
+
+void rbs_pdfdoc_para_box(rbs_pdfdoc *d, double x, double w, const char *lead, const char *s, double size)
+{
+    if (d->st)
+        return;
+    para_core(d, x, w, lead, s, size, 1);
+}
+
+double rbs_pdfdoc_para_height(rbs_pdfdoc *d, double w, const char *lead, const char *s, double size)
+{
+    return para_core(d, 0, w, lead, s, size, 0) * size * 1.32;
 }
 
 void rbs_pdfdoc_para(rbs_pdfdoc *d, const char *s, double size)
@@ -279,9 +302,14 @@ static void table_head(rbs_pdfdoc *d, const rbs_pdfdoc_table *t)
     d->y += 3;
 }
 
+/* Rows a table keeps with its caption and header: a short table is not split, a long one breaks after at
+ * least this many rows. */
+#define TABLE_KEEP_ROWS 6
+
 void rbs_pdfdoc_table_begin(rbs_pdfdoc *d, const rbs_pdfdoc_table *t, const char *lead, const char *caption)
 {
-    rbs_pdfdoc_ensure(d, 60);
+    double cap_h = caption ? rbs_pdfdoc_para_height(d, d->text_w, lead, caption, 9) + 2 : 0;
+    rbs_pdfdoc_ensure(d, cap_h + 3 + t->size * 1.35 + 4 + TABLE_KEEP_ROWS * t->size * 1.35);
     if (caption) {
         rbs_pdfdoc_para_lead(d, lead, caption, 9, 0);
         rbs_pdfdoc_gap(d, 2);

@@ -9,10 +9,16 @@
  *     170 mm); a section that follows a figure starts on a new page; page numbers and the footer are
  *     written after the last page, when the count is known (libharu keeps every page's content stream
  *     open until saving).
- *   - Figures: vector graphics. Each figure is laid out at its design size (the 170 mm text width) and
- *     drawn by its family into a recording canvas (rbs/canvas.h) — all figures concurrently before the
- *     layout (OpenMP; libharu is not thread-safe) — which is replayed into its place on the page in
- *     document order (the same bytes whatever the number of threads), with one uniform scale when it is placed smaller (figure and caption would not fit a page): paths,
+ *   - Page layout of figures: a run of consecutive figure items is planned before it is drawn (see
+ *     "figure layout" below): figures shrink a little to share a page, grow in height to fill one,
+ *     characteristic-speed panels go two to a page; with journal sizes (the paper template) each figure
+ *     keeps its width (85 mm column or 170 mm page) and column figures stand side by side. The nightly
+ *     template's summary page is report_nightly.c; its figures are those of the regressed events.
+ *   - Figures: vector graphics. Each figure is laid out at its design size (its planned width and height)
+ *     and drawn by its family into a recording canvas (rbs/canvas.h) — the figures of a planned run
+ *     concurrently (OpenMP; libharu is not thread-safe, so nothing touches the document there) — which is
+ *     replayed into its place on the page in document order (the same bytes whatever the number of
+ *     threads), with one uniform scale when it is placed smaller: paths,
  *     real PDF text in the document's embedded DejaVu fonts (shared with the body text through one font
  *     cache), and only heat maps and dense point clouds as image layers under the vector axes. Each
  *     figure gets an outline entry under "Figures".
@@ -44,6 +50,7 @@
 #include "rbs/figures.h"
 #include "rbs/rbf.h"
 #include "rbs/sim.h"
+#include "rbs/report_nightly.h"
 #include "rbs/report_text.h"
 #include "rbs/version.h"
 #include "rbs/warnings.h"
@@ -101,56 +108,215 @@ void rbs_report_omission_reason(const rbs_results *r, const char *name, char *bu
         snprintf(buf, len, "the results hold no data it draws%s", why_none);
 }
 
-/* The statement of an omitted figure item at the cursor. */
-static void place_omission(rbs_report_ctx *c, const rbs_template_item *it)
+/* ---- figure layout ------------------------------------------------------------------------------
+ * A run of consecutive figure items is planned before anything of it is drawn: every figure (or omission
+ * statement) gets a slot — its design size W × H (the size its family lays it out at) and its placed
+ * rectangle on a page — and only then are the slots drawn in order. Planning first is what lets a page
+ * be filled: a figure that does not fit the rest of a page is shrunk to fit when that costs little
+ * (down to FIG_SHRINK of its size), else it opens a new page; the figures of a page that still has room
+ * at its foot are then made taller (design height, up to FIG_STRETCH more) until the page is full.
+ * Characteristic-speed panels are sized two to a page. Journal sizes (option figure-sizes journal): every
+ * figure at its own width exactly, no shrinking or stretching unless it exceeds a page, figures of at
+ * most half the text width side by side in pairs (a 5 mm gutter: two 85 mm columns span 175 mm). */
+
+#define FIG_GAP 8.0       /* between figures on a page [pt] */
+#define CAP_GAP 5.0       /* between a figure and its caption [pt] */
+#define CAP_SIZE 8.5      /* caption font size [pt] */
+#define FIG_SHRINK 0.72   /* smallest scale (of the size that fits a page) a figure is shrunk to, to fit */
+#define FIG_STRETCH 0.35  /* largest relative growth of a figure's design height to fill its page */
+#define MM 2.834645669    /* pt per mm */
+#define GUTTER (5.0 * MM)
+
+typedef struct fig_slot {
+    const rbs_figure *f;          /* NULL: the omission statement of item it */
+    const rbs_template_item *it;
+    double W, H;                  /* design size [pt]: the figure is laid out at W × H */
+    double x, y, w, h;            /* placed rectangle [pt]; y from the top of the page */
+    double cap_w, cap_h;          /* caption column width and height [pt] (omissions: their paragraph) */
+    int new_page;                 /* a page break before the slot */
+    int beside;                   /* journal sizes: on the row of the slot before (right column) */
+    int pair;                     /* sized two to a page (characteristic-speed panels, regressed figures) */
+    double gap;                   /* space above the slot [pt] (0 at the top of a page) */
+    rbs_canvas *rec;              /* its drawing recorded ahead (record_run), or NULL */
+    int rec_st;                   /* the recording's status (RBS_OK also when not recorded) */
+    rbs_error rec_err;
+    char cap[4096];
+} fig_slot;
+
+/* Caption of f as the template wants it: the full caption, or its title alone. */
+static void caption_of(const rbs_report_ctx *c, const rbs_figure *f, char *buf, size_t len)
 {
-    rbs_pdfdoc *d = &c->doc;
-    char why[300], lead[100];
-    rbs_report_omission_reason(c->r, it->name, why, sizeof why);
-    snprintf(lead, sizeof lead, "Figure %s omitted:", it->name);
-    strncat(why, ".", sizeof why - strlen(why) - 1);
-    rbs_pdfdoc_ensure(d, 30);
-    if (d->y > RBS_REPORT_MARGIN_T + 1)
-        rbs_pdfdoc_gap(d, 6);
-    rbs_pdfdoc_para_lead(d, lead, why, 9, 0);
-    rbs_pdfdoc_check(d, "a figure omission");
+    if (c->t->short_captions)
+        snprintf(buf, len, "%s.", f->title);
+    else
+        rbs_captions_figure(c->r, f, buf, len);
 }
 
-/* The size [pt] figure f is placed at (w x h: smaller than its design size at the text width when figure
- * and caption would not fit a page), its caption (cap, n bytes) and that caption's estimated height. */
-static void figure_box(const rbs_report_ctx *c, const rbs_figure *f, double *w, double *h, char *cap, size_t n,
-                       double *cap_h)
+/* Bottom of a slot with its caption [pt from the top]. */
+static double slot_end(const fig_slot *a)
 {
-    const rbs_pdfdoc *d = &c->doc;
-    *w = RBS_REPORT_TEXT_W;
-    *h = rbs_figure_height(c->r, f, *w);
-    rbs_captions_figure(c->r, f, cap, n);
-    /* estimate caption height: characters per line at 8.5 pt */
-    double cap_lines = ceil((double)strlen(cap) * 4.6 / RBS_REPORT_TEXT_W) + 1;
-    *cap_h = cap_lines * 8.5 * 1.32;
-    double avail = d->bottom - RBS_REPORT_MARGIN_T;
-    if (*h + *cap_h + 8 > avail) {
-        double s = (avail - *cap_h - 8) / *h;
-        *w *= s;
-        *h *= s;
+    return a->f ? a->y + a->h + CAP_GAP + a->cap_h : a->y + a->cap_h;
+}
+
+/* Fill layout: figure i (at scale smax) did not fit below the slots from .. i-1 of its page, whose run
+ * started at y0. When shrinking all of them and it by one factor (at least FIG_SHRINK) puts them all on the
+ * page, do so and return 1; else 0 (nothing changed). */
+static int shrink_page(fig_slot *s, size_t from, size_t i, double smax, double y0, double bottom)
+{
+    double fixed = 0, figs = 0;
+    for (size_t k = from; k <= i; k++) {
+        fixed += s[k].gap + (s[k].f ? CAP_GAP + s[k].cap_h : s[k].cap_h);
+        figs += k == i ? smax * s[k].H : s[k].f ? s[k].h : 0;
+    }
+    double q = (bottom - y0 - fixed) / figs;
+    if (!(q >= FIG_SHRINK && q < 1))
+        return 0;
+    s[i].w = smax * s[i].W;
+    s[i].h = smax * s[i].H;
+    double y = y0;
+    for (size_t k = from; k <= i; k++) {
+        if (s[k].f) {
+            s[k].w *= q;
+            s[k].h *= q;
+            s[k].x = RBS_REPORT_MARGIN_L + (RBS_REPORT_TEXT_W - s[k].w) / 2;
+        }
+        s[k].y = y + s[k].gap;
+        y = slot_end(&s[k]);
+    }
+    return 1;
+}
+
+/* Whether the fill layout may make slot a taller: figures, except those sized two to a page (speed
+ * panels keep their proportions; a lone one ends its run). */
+static int grows(const fig_slot *a)
+{
+    return a->f && !a->pair && a->f->kind != RBS_FIG_SPEED;
+}
+
+/* Plan the slots s[0 .. n) from the cursor on. */
+static void plan_run(rbs_report_ctx *c, fig_slot *s, size_t n)
+{
+    rbs_pdfdoc *d = &c->doc;
+    /* (half a point below the foot: a caption planned to end there does not spill over by rounding) */
+    const double top = RBS_REPORT_MARGIN_T, bottom = d->bottom - 0.5, avail = bottom - top;
+    const int journal = c->t->journal_sizes, one_per_page = c->t->figures_per_page;
+    double y = d->page ? d->y : bottom + 1; /* no page yet: the first slot opens one */
+    int used = d->page && d->y > top + 1;   /* something above the cursor on this page */
+    size_t pf = 0;                           /* the first slot on the current page */
+    double y0 = y;                           /* where the run starts on that page */
+    for (size_t i = 0; i < n; i++) {
+        fig_slot *a = &s[i];
+        double gap = used ? FIG_GAP : 0;
+        if (!a->f) { /* an omission statement */
+            char lead[100];
+            snprintf(lead, sizeof lead, "Figure %s omitted:", a->it->name);
+            a->cap_w = RBS_REPORT_TEXT_W;
+            a->cap_h = rbs_pdfdoc_para_height(d, a->cap_w, lead, a->cap, 9);
+            a->x = RBS_REPORT_MARGIN_L;
+            if (y + gap + a->cap_h > bottom) {
+                a->new_page = 1;
+                y = y0 = top;
+                gap = 0;
+                pf = i;
+            }
+            a->gap = gap;
+            a->y = y + gap;
+            y = slot_end(a);
+            used = 1;
+            continue;
+        }
+        a->W = a->it->width_mm > 0 ? a->it->width_mm * MM : RBS_REPORT_TEXT_W;
+        if (!journal && a->W > RBS_REPORT_TEXT_W)
+            a->W = RBS_REPORT_TEXT_W;
+        a->H = rbs_figure_height(c->r, a->f, a->W);
+        const int column = journal && a->W <= RBS_REPORT_TEXT_W / 2 + 1e-6;
+        /* journal sizes: a column figure is captioned under itself; else across the text width */
+        a->cap_w = column ? a->W : RBS_REPORT_TEXT_W;
+        char lead[32];
+        snprintf(lead, sizeof lead, "Figure %zu.", (size_t)c->fig_no + i + 1);
+        a->cap_h = rbs_pdfdoc_para_height(d, a->cap_w, lead, a->cap, CAP_SIZE);
+        /* the largest scale that fits a page alone (two to a page for speed panels, unless journal) */
+        double smax = (avail - CAP_GAP - a->cap_h) / a->H;
+        if (!journal && (a->pair || a->f->kind == RBS_FIG_SPEED))
+            smax = fmin(smax, (avail - FIG_GAP - 2 * (CAP_GAP + a->cap_h)) / (2 * a->H));
+        smax = fmin(1.0, smax);
+        double sc = smax;
+        /* journal: the right column of the figure before, when both are columns and it fits that row */
+        if (column && i > 0 && s[i - 1].f && !s[i - 1].beside && !one_per_page &&
+            s[i - 1].w <= RBS_REPORT_TEXT_W / 2 + 1e-6 && s[i - 1].y + sc * a->H + CAP_GAP + a->cap_h <= bottom) {
+            a->beside = 1;
+            a->y = s[i - 1].y;
+            a->w = sc * a->W;
+            a->h = sc * a->H;
+            a->x = RBS_REPORT_MARGIN_L + RBS_REPORT_TEXT_W / 2 + GUTTER / 2;
+            a->cap_w = a->w;
+            y = fmax(y, slot_end(a));
+            continue;
+        }
+        if (one_per_page || y + gap + smax * a->H + CAP_GAP + a->cap_h > bottom) {
+            double fit = (bottom - y - gap - CAP_GAP - a->cap_h) / a->H;
+            a->gap = gap;
+            if (!one_per_page && !journal && fit >= FIG_SHRINK * smax)
+                sc = fit;
+            else if (!one_per_page && !journal && shrink_page(s, pf, i, smax, y0, bottom)) {
+                y = slot_end(a);
+                continue;
+            } else {
+                a->new_page = 1;
+                y = y0 = top;
+                gap = 0;
+                pf = i;
+            }
+        }
+        a->gap = gap;
+        a->w = sc * a->W;
+        a->h = sc * a->H;
+        a->y = y + gap;
+        a->x = column ? RBS_REPORT_MARGIN_L + RBS_REPORT_TEXT_W / 2 - GUTTER / 2 - a->w
+                      : RBS_REPORT_MARGIN_L + (RBS_REPORT_TEXT_W - a->w) / 2;
+        if (column)
+            a->cap_w = a->w;
+        y = slot_end(a);
+        used = 1;
+    }
+    if (journal || one_per_page)
+        return;
+    /* fill: the figures of each page grow (design height) into the room left at its foot */
+    for (size_t i = 0; i < n;) {
+        size_t j = i + 1;
+        while (j < n && !s[j].new_page)
+            j++;
+        double room = bottom - slot_end(&s[j - 1]) - 1, figs_h = 0;
+        for (size_t k = i; k < j; k++)
+            figs_h += grows(&s[k]) ? s[k].h : 0;
+        if (room > 1 && figs_h > 0) {
+            double g = fmin(FIG_STRETCH, room / figs_h), shift = 0;
+            for (size_t k = i; k < j; k++) {
+                s[k].y += shift;
+                if (!grows(&s[k]))
+                    continue;
+                shift += s[k].h * g;
+                s[k].H *= 1 + g;
+                s[k].h *= 1 + g;
+            }
+        }
+        i = j;
     }
 }
 
-/* A figure drawn into a recording canvas (rbs/canvas.h) at its placed size w x h, designed at the text
- * width and scaled uniformly into it: RBS_OK and *out, or the status with the message in err. Reads the
- * results only, so figures can be recorded on several threads at once. */
-static int record_figure(const rbs_report_ctx *c, const rbs_figure *f, double w, double h, rbs_canvas **out,
-                         rbs_error *err)
+/* Figure a->f recorded (rbs_canvas_new_record) at its placed size: laid out at its design size W × H and
+ * drawn with one uniform scale into the rectangle. Reads the results only, so slots can be recorded on
+ * several threads at once. */
+static int record_slot(const rbs_report_ctx *c, const fig_slot *a, rbs_canvas **out, rbs_error *e2)
 {
-    double W = RBS_REPORT_TEXT_W, H = rbs_figure_height(c->r, f, W);
     rbs_canvas *cv = NULL;
-    int st = rbs_canvas_new_record(w, h, &cv, err);
+    int st = rbs_canvas_new_record(a->w, a->h, &cv, e2);
     if (st == RBS_OK) {
-        if (fabs(w - W) > 1e-9 || fabs(h - H) > 1e-9)
-            rbs_canvas_scale(cv, w / W, h / H);
-        st = rbs_figure_draw(cv, 0, 0, W, H, c->r, f, err);
+        if (fabs(a->w - a->W) > 1e-9 || fabs(a->h - a->H) > 1e-9)
+            rbs_canvas_scale(cv, a->w / a->W, a->h / a->H);
+        st = rbs_figure_draw(cv, 0, 0, a->W, a->H, c->r, a->f, e2);
         if (st == RBS_OK)
-            st = rbs_canvas_status(cv, err);
+            st = rbs_canvas_status(cv, e2);
     }
     if (st != RBS_OK) {
         rbs_canvas_free(cv);
@@ -160,30 +326,65 @@ static int record_figure(const rbs_report_ctx *c, const rbs_figure *f, double w,
     return st;
 }
 
-/* A figure's recording made ahead of the layout (record_figures), or its failure. */
-typedef struct fig_rec {
-    rbs_canvas *cv; /* NULL: not recorded (failed, or interrupted) */
-    double w, h;    /* the size it was recorded at */
-    int st;
-    rbs_error err;
-} fig_rec;
+/* Records the figures of planned slots s[0 .. n) concurrently (OpenMP, rbs_report_extra.threads or the
+ * OpenMP default; dynamic schedule, each figure on one thread with its own canvas and pango objects).
+ * Stops starting figures when the stop flag is set (the layout sees the flag too). */
+static void record_run(const rbs_report_ctx *c, fig_slot *s, size_t n)
+{
+    int nt = c->x && c->x->threads ? (int)c->x->threads : omp_get_max_threads();
+    if (nt > (int)n)
+        nt = n > 0 ? (int)n : 1;
+    volatile const int *stop = c->x ? c->x->cancel : NULL;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+    for (size_t k = 0; k < n; k++) {
+        s[k].rec = NULL;
+        s[k].rec_st = RBS_OK;
+        rbs_error_clear(&s[k].rec_err);
+        if (!s[k].f || (stop && *stop))
+            continue;
+        s[k].rec_st = record_slot(c, &s[k], &s[k].rec, &s[k].rec_err);
+    }
+}
 
-/* Scale and place figure f at the cursor (a new page when it does not fit), with its outline entry and
- * its numbered caption; its drawing is the recording fr when made at the size placed (drawn here
- * otherwise). */
-static void place_figure(rbs_report_ctx *c, const rbs_figure *f, const fig_rec *fr)
+/* Draw figure a->f into its placed rectangle on the current page: its recording replayed (recorded now
+ * when it was not recorded ahead). */
+static int draw_slot(rbs_report_ctx *c, const fig_slot *a, rbs_error *e2)
+{
+    rbs_pdfdoc *d = &c->doc;
+    if (a->rec_st != RBS_OK) {
+        *e2 = a->rec_err;
+        return a->rec_st;
+    }
+    rbs_canvas *own = NULL;
+    const rbs_canvas *cv = a->rec;
+    int st = RBS_OK;
+    if (!cv) {
+        st = record_slot(c, a, &own, e2);
+        cv = own;
+    }
+    if (st == RBS_OK)
+        st = rbs_canvas_replay(cv, d->pdf, d->page, d->fonts, a->x, d->page_h - a->y - a->h, e2);
+    rbs_canvas_free(own);
+    return st;
+}
+
+/* Place slot a (planned): its page break, outline entry, the figure and its numbered caption (or the
+ * omission statement). */
+static void place_slot(rbs_report_ctx *c, const fig_slot *a)
 {
     rbs_pdfdoc *d = &c->doc;
     if (d->st)
         return;
-    double w, h, cap_h;
-    char cap[4096], lead[32];
-    figure_box(c, f, &w, &h, cap, sizeof cap, &cap_h);
-    snprintf(lead, sizeof lead, "Figure %d.", c->fig_no + 1);
-    if (c->t->figures_per_page || !d->page || d->y + h + cap_h + 8 > d->bottom)
+    if (a->new_page || !d->page)
         rbs_pdfdoc_new_page(d);
-    else if (d->y > RBS_REPORT_MARGIN_T + 1)
-        rbs_pdfdoc_gap(d, 8);
+    d->y = a->y;
+    if (!a->f) {
+        char lead[100];
+        snprintf(lead, sizeof lead, "Figure %s omitted:", a->it->name);
+        rbs_pdfdoc_para_lead(d, lead, a->cap, 9, 0);
+        rbs_pdfdoc_check(d, "a figure omission");
+        return;
+    }
     c->fig_no++;
     if (!c->fig_parent) {
         rbs_report_text_outline(c, NULL, "Figures", 0, &c->fig_parent);
@@ -192,38 +393,165 @@ static void place_figure(rbs_report_ctx *c, const rbs_figure *f, const fig_rec *
         if (c->fig_parent)
             HPDF_Outline_SetOpened(c->fig_parent, HPDF_FALSE);
     }
-    char ot[260];
-    snprintf(ot, sizeof ot, "Figure %d: %s", c->fig_no, f->title);
+    char ot[260], lead[32];
+    snprintf(ot, sizeof ot, "Figure %d: %s", c->fig_no, a->f->title);
     rbs_report_text_outline(c, c->fig_parent, ot, 1, NULL);
-    /* the figure is designed at the text width and drawn as vector graphics with one uniform scale into
-     * its placed rectangle (smaller when figure and caption would not fit a page): its recording replayed
-     * here, in document order */
-    double x = RBS_REPORT_MARGIN_L + (RBS_REPORT_TEXT_W - w) / 2;
     rbs_error e2;
     rbs_error_clear(&e2);
-    rbs_canvas *own = NULL;
-    const rbs_canvas *cv = fr ? fr->cv : NULL;
-    int st = fr && !fr->cv ? fr->st : RBS_OK;
-    if (st != RBS_OK)
-        e2 = fr->err;
-    else if (!cv || fr->w != w || fr->h != h) { /* not recorded ahead (or at another size): now */
-        st = record_figure(c, f, w, h, &own, &e2);
-        cv = own;
-    }
-    if (st == RBS_OK)
-        st = rbs_canvas_replay(cv, d->pdf, d->page, d->fonts, x, d->page_h - d->y - h, &e2);
-    rbs_canvas_free(own);
+    int st = draw_slot(c, a, &e2);
     if (st != RBS_OK) {
-        d->st = rbs_error_set(d->err, st, "figure %s: %s", f->id, e2.msg);
+        d->st = rbs_error_set(d->err, st, "figure %s: %s", a->f->id, e2.msg);
         return;
     }
     if (rbs_pdfdoc_check(d, "a figure"))
         return;
-    d->y += h + 5;
-    rbs_pdfdoc_para_lead(d, lead, cap, 8.5, 0);
-    if (c->info)
+    d->y = a->y + a->h + CAP_GAP;
+    snprintf(lead, sizeof lead, "Figure %d.", c->fig_no);
+    rbs_pdfdoc_para_box(d, a->cap_w < RBS_REPORT_TEXT_W ? a->x : RBS_REPORT_MARGIN_L, a->cap_w, lead, a->cap,
+                        CAP_SIZE);
+    if (c->info) {
         c->info->n_figures++;
+        if (c->info->n_placed < RBS_REPORT_MAX_OUTLINE) {
+            size_t k = c->info->n_placed++;
+            snprintf(c->info->placed[k].id, sizeof c->info->placed[k].id, "%s", a->f->id);
+            c->info->placed[k].page = d->npages;
+            c->info->placed[k].design_w = a->W;
+            c->info->placed[k].design_h = a->H;
+            c->info->placed[k].w = a->w;
+            c->info->placed[k].h = a->h;
+        }
+    }
     rbs_pdfdoc_check(d, "a figure");
+}
+
+/* The slots of the figure items i0 .. i1 (exclusive): one per figure, one per item that stands for none. */
+static fig_slot *run_slots(rbs_report_ctx *c, const rbs_figure *figs, const size_t *first, size_t i0, size_t i1,
+                           size_t *n)
+{
+    size_t cnt = 0;
+    for (size_t i = i0; i < i1; i++)
+        cnt += first[i] == first[i + 1] ? 1 : first[i + 1] - first[i];
+    fig_slot *s = calloc(cnt ? cnt : 1, sizeof *s);
+    if (!s) {
+        rbs_pdfdoc_fail(&c->doc, RBS_ENOMEM, "out of memory");
+        return NULL;
+    }
+    size_t k = 0;
+    for (size_t i = i0; i < i1; i++) {
+        const rbs_template_item *it = &c->t->items[i];
+        if (first[i] == first[i + 1]) {
+            s[k].it = it;
+            rbs_report_omission_reason(c->r, it->name, s[k].cap, sizeof s[k].cap);
+            strncat(s[k].cap, ".", sizeof s[k].cap - strlen(s[k].cap) - 1);
+            k++;
+        }
+        for (size_t f = first[i]; f < first[i + 1]; f++, k++) {
+            s[k].it = it;
+            s[k].f = &figs[f];
+            caption_of(c, &figs[f], s[k].cap, sizeof s[k].cap);
+        }
+    }
+    *n = cnt;
+    return s;
+}
+
+/* Plan and place a run of figures (any of them an omission). */
+static void place_run(rbs_report_ctx *c, fig_slot *s, size_t n)
+{
+    plan_run(c, s, n);
+    if (!cancelled(c) && c->doc.st == RBS_OK)
+        record_run(c, s, n);
+    for (size_t k = 0; k < n && !cancelled(c) && c->doc.st == RBS_OK; k++)
+        place_slot(c, &s[k]);
+    for (size_t k = 0; k < n; k++) {
+        rbs_canvas_free(s[k].rec);
+        s[k].rec = NULL;
+    }
+    if (n && c->doc.st == RBS_OK) { /* below the lowest slot of the last page (columns end unevenly) */
+        size_t k = n - 1;
+        while (k > 0 && !s[k].new_page)
+            k--;
+        for (c->doc.y = 0; k < n; k++)
+            c->doc.y = fmax(c->doc.y, slot_end(&s[k]));
+    }
+}
+
+/* The figure (template name) that shows regressed event e of method m, or NULL. */
+static const char *regressed_figure(int m, int e, char *buf, size_t n)
+{
+    const char *ml = m == RBS_METHOD_VP ? "vp" : "traditional";
+    switch (e) {
+    case RBS_EV_CRITICAL: return "amplitude";
+    case RBS_EV_BIFURCATION: snprintf(buf, n, "bifurcation-%s", ml); return buf;
+    case RBS_EV_OIL_WHIRL: snprintf(buf, n, "cascade-y2-%s", ml); return buf;
+    case RBS_EV_STABILITY: return "campbell";
+    case RBS_EV_SYNC_LOSS: return "floquet";
+    }
+    return NULL;
+}
+
+#define MAX_REGRESSED_FIGS 2 /* the nightly stays within two pages */
+
+/* The figures of the events that regressed (and of a method whose motion type changed: its bifurcation
+ * map), each once, at most MAX_REGRESSED_FIGS, sized two to a page; nothing without a regression. */
+static void place_regressed(rbs_report_ctx *c)
+{
+    const rbs_compare *cmp = c->x ? c->x->compare : NULL;
+    if (!cmp || !cmp->n_regressions)
+        return;
+    char names[RBS_NMETHODS * (RBS_NEVENTS + 2)][64];
+    size_t nn = 0;
+    for (size_t i = 0; i <= cmp->n_rows; i++) {
+        char b[64];
+        const char *name = NULL;
+        if (i < cmp->n_rows && cmp->rows[i].regression)
+            name = regressed_figure(cmp->rows[i].method, cmp->rows[i].event, b, sizeof b);
+        for (int m = 0; i == cmp->n_rows && m < RBS_NMETHODS; m++)
+            for (size_t k = 0; k < cmp->n_motion; k++)
+                if (cmp->motion[k].method == m) {
+                    snprintf(names[nn], sizeof names[nn], "bifurcation-%s", m == RBS_METHOD_VP ? "vp" : "traditional");
+                    int dup = 0;
+                    for (size_t q = 0; q < nn; q++)
+                        dup |= !strcmp(names[q], names[nn]);
+                    nn += !dup;
+                    break;
+                }
+        if (!name)
+            continue;
+        int dup = 0;
+        for (size_t q = 0; q < nn; q++)
+            dup |= !strcmp(names[q], name);
+        if (!dup)
+            snprintf(names[nn++], sizeof names[0], "%s", name);
+    }
+    rbs_figure figs[MAX_REGRESSED_FIGS];
+    rbs_template_item items[MAX_REGRESSED_FIGS];
+    fig_slot *s = calloc(MAX_REGRESSED_FIGS, sizeof *s);
+    if (!s) {
+        rbs_pdfdoc_fail(&c->doc, RBS_ENOMEM, "out of memory");
+        return;
+    }
+    size_t n = 0;
+    for (size_t q = 0; q < nn && n < MAX_REGRESSED_FIGS; q++) {
+        rbs_figure one[8];
+        size_t k = 0;
+        rbs_error e2;
+        rbs_error_clear(&e2);
+        if (rbs_figures_expand(c->r, names[q], one, 8, &k, &e2) != RBS_OK || k == 0)
+            continue; /* (a figure these results cannot draw is left out) */
+        figs[n] = one[0];
+        memset(&items[n], 0, sizeof items[n]);
+        items[n].type = RBS_TMPL_FIGURE;
+        snprintf(items[n].name, sizeof items[n].name, "%s", names[q]);
+        s[n].it = &items[n];
+        s[n].f = &figs[n];
+        s[n].pair = 1;
+        caption_of(c, &figs[n], s[n].cap, sizeof s[n].cap);
+        n++;
+    }
+    if (n)
+        place_run(c, s, n);
+    free(s);
 }
 
 /* Footer and "page i of n" on every page. */
@@ -306,48 +634,33 @@ static int open_document(rbs_report_ctx *c, rbs_error *err)
     return rbs_pdfdoc_check(d, "the document info");
 }
 
-/* Records figures figs[0 .. nf) into fr[] concurrently (OpenMP, rbs_report_extra.threads or the OpenMP
- * default; dynamic schedule, each figure on one thread with its own canvas and pango objects): the drawing
- * reads the results only, libharu is not touched. Stops starting figures when the stop flag is set. */
-static void record_figures(const rbs_report_ctx *c, const rbs_figure *figs, size_t nf, fig_rec *fr)
-{
-    int nt = c->x && c->x->threads ? (int)c->x->threads : omp_get_max_threads();
-    if (nt > (int)nf)
-        nt = nf > 0 ? (int)nf : 1;
-    volatile const int *stop = c->x ? c->x->cancel : NULL;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
-    for (size_t k = 0; k < nf; k++) {
-        if (stop && *stop)
-            continue; /* lay_out sees the flag too */
-        char cap[4096];
-        double cap_h;
-        figure_box(c, &figs[k], &fr[k].w, &fr[k].h, cap, sizeof cap, &cap_h);
-        rbs_error_clear(&fr[k].err);
-        fr[k].st = record_figure(c, &figs[k], fr[k].w, fr[k].h, &fr[k].cv, &fr[k].err);
-    }
-}
-
-/* The template's items in order: figures placed, sections written. */
+/* The template's items in order: figures placed (a run of consecutive figure items planned together),
+ * sections written. */
 static void lay_out(rbs_report_ctx *c, const rbs_figure *figs, const size_t *first)
 {
     const rbs_template *t = c->t;
-    size_t nf = first[t->n];
-    fig_rec *fr = nf ? calloc(nf, sizeof *fr) : NULL;
-    if (fr)
-        record_figures(c, figs, nf, fr); /* else each figure is drawn when placed */
     for (size_t i = 0; i < t->n && !cancelled(c) && c->doc.st == RBS_OK; i++) {
         const rbs_template_item *it = &t->items[i];
         if (it->type == RBS_TMPL_FIGURE) {
-            if (first[i] == first[i + 1])
-                place_omission(c, it);
-            for (size_t k = first[i]; k < first[i + 1] && !cancelled(c) && c->doc.st == RBS_OK; k++)
-                place_figure(c, &figs[k], fr ? &fr[k] : NULL);
+            size_t j = i + 1, n = 0;
+            while (j < t->n && t->items[j].type == RBS_TMPL_FIGURE)
+                j++;
+            fig_slot *s = run_slots(c, figs, first, i, j, &n);
+            if (s)
+                place_run(c, s, n);
+            free(s);
+            i = j - 1;
             continue;
         }
         /* sections after a figure start on a new page (the next ensure opens it) */
         if (it->section != RBS_SEC_TITLE && i > 0 && t->items[i - 1].type == RBS_TMPL_FIGURE)
             c->doc.y = RBS_REPORT_PAGE_H;
-        rbs_report_text_section(c, it->section);
+        if (it->section == RBS_SEC_NIGHTLY)
+            rbs_report_nightly_section(c);
+        else if (it->section == RBS_SEC_REGRESSED_FIGURES)
+            place_regressed(c);
+        else
+            rbs_report_text_section(c, it->section);
         if (it->section == RBS_SEC_TITLE)
             c->doc.y = RBS_REPORT_PAGE_H; /* nothing else on the title page */
     }
@@ -360,9 +673,6 @@ static void lay_out(rbs_report_ctx *c, const rbs_figure *figs, const size_t *fir
         if (rbs_canvas_precompress(c->doc.pdf, c->doc.pages, c->doc.npages, c->x ? c->x->threads : 0, &e) != RBS_OK)
             rbs_pdfdoc_fail(&c->doc, e.status, e.msg);
     }
-    for (size_t k = 0; fr && k < nf; k++)
-        rbs_canvas_free(fr[k].cv);
-    free(fr);
 }
 
 /* A shallow copy of r (the arrays shared, never freed through it) with every event absent and no

@@ -158,7 +158,7 @@ static void sec_title(rbs_report_ctx *c)
     rbs_pdfdoc_para_lead(&c->doc, "Date:", b, 10, 0);
     snprintf(b, sizeof b, "rbsreport %s (results written by rbsreport %s)", RBS_VERSION, r->tool_version);
     rbs_pdfdoc_para_lead(&c->doc, "Tool:", b, 10, 0);
-    snprintf(b, sizeof b, "%s (%s)", c->t->name, c->t->path);
+    snprintf(b, sizeof b, "%s (%s)", c->t->name, c->t->shown);
     rbs_pdfdoc_para_lead(&c->doc, "Template:", b, 10, 0);
     rbs_pdfdoc_gap(&c->doc, 8);
     rbs_pdfdoc_text(&c->doc, c->doc.bold, 10, RBS_REPORT_MARGIN_L, c->doc.y, "Inputs (SHA-256)");
@@ -1490,7 +1490,6 @@ static void sec_verdict(rbs_report_ctx *c)
                  "on it.",
                  r->verdict_reason[0] ? r->verdict_reason : "no verdict was computed for these results");
         rbs_pdfdoc_para_lead(&c->doc, "Why:", b, 9.5, 0);
-        c->doc.y = RBS_REPORT_PAGE_H; /* the summary starts on a new page */
         return;
     }
     /* headline */
@@ -1692,7 +1691,6 @@ static void sec_verdict(rbs_report_ctx *c)
                     "estimate); the nonlinear margins from the time-domain sweep: above the loss of synchronous "
                     "stability the unbalance-forced rotor no longer runs on its synchronous orbit.",
                     8.5);
-    c->doc.y = RBS_REPORT_PAGE_H; /* the summary starts on a new page */
 }
 static void sec_floquet(rbs_report_ctx *c);
 
