@@ -89,19 +89,22 @@ t0=$(date +%s.%N)
 "$RBS" render "$R" --template "$T/events.tmpl" -o "$T/events.pdf" >/dev/null 2>&1
 t1=$(date +%s.%N)
 LATE=$(python3 -c "print(round(($t1 - $t0) * 1.3 + 0.4, 2))")
+# the design review renders in well under a second: the late signals go to a long build (every figure
+# item of the design review seven times, one thread), so that they arrive while the report is being built
+{ printf 'section title\n'; for k in 1 2 3 4 5 6 7; do grep '^figure ' "$TOP/templates/design-review.tmpl"; done; } >"$T/long.tmpl"
 
 # ---- render: early (reading) and late (building the report) ----
 handled=0
 for d in 0.3 "$LATE"; do
     mkdir -p "$T/r$d"
-    read -r rc cpu wall < <(SIG=2 DELAY=$d sig "$RBS" render "$R" -o "$T/r$d/report.pdf")
+    read -r rc cpu wall < <(SIG=2 DELAY=$d sig "$RBS" render "$R" --template "$T/long.tmpl" --threads 1 -o "$T/r$d/report.pdf")
     check "render, SIGINT after ${d}s" 130 "$rc" "$cpu" "$wall"
     [ "$rc" = 130 ] && handled=$((handled + 1))
     if [ -e "$T/r$d/report.pdf" ]; then nok "render interrupted after ${d}s wrote report.pdf"; else ok "render interrupted after ${d}s: no report.pdf"; fi
     no_leftovers "$T/r$d" "render interrupted after ${d}s"
 done
 mkdir -p "$T/rt"
-read -r rc cpu wall < <(SIG=15 DELAY=$LATE sig "$RBS" render "$R" -o "$T/rt/report.pdf")
+read -r rc cpu wall < <(SIG=15 DELAY=$LATE sig "$RBS" render "$R" --template "$T/long.tmpl" --threads 1 -o "$T/rt/report.pdf")
 check "render, SIGTERM after ${LATE}s" 143 "$rc" "$cpu" "$wall"
 [ "$rc" = 143 ] && handled=$((handled + 1))
 [ -e "$T/rt/report.pdf" ] && nok "render interrupted by SIGTERM wrote report.pdf" || ok "render interrupted by SIGTERM: no report.pdf"

@@ -25,7 +25,7 @@ static void sim_text(const rbs_results *r, char *buf, size_t len)
              "Variant %s; sweep %g–%g rad/s in steps of %g rad/s, %s; %u revolutions per speed, the first %u "
              "discarded as transient%s, %u sampled; Dormand–Prince 5(4), relative tolerance %s.",
              r->variant_name, r->start, r->stop, r->step, rbs_figkit_mode_text(r->mode), r->revolutions, r->transient,
-             r->early_exit ? " (or fewer: the transient ends early once successive Poincaré points agree to 1e-9)"
+             r->early_exit ? " (or fewer: the transient ends early once the motion has settled, doc/method.md §5)"
                            : "",
              kept, tol);
 }

@@ -1051,26 +1051,37 @@ static void sec_methods(rbs_report_ctx *c)
              "%u revolutions per speed, of which the first %u are discarded as transient%s; the remaining "
              "revolutions are sampled.",
              r->revolutions, r->transient,
-             r->early_exit ? " — the transient ends early once successive Poincaré points agree to 1e-9 of the "
-                             "clearance (the kept window is then the same periodic orbit; transient_used in "
-                             "results.json records where)"
-                           : " (no early exit)");
+             r->early_exit
+                 ? " or fewer (doc/method.md §5): a period-1 transient ends once three successive Poincaré points "
+                   "agree to 1e-9 of the clearance, and its kept window is that orbit, integrated once and repeated; "
+                   "near the threshold, where it converges slowly, the period-1 orbit is found by shooting (Newton "
+                   "on the stroboscopic map) and accepted only when stable and next to the current state; a "
+                   "quasi-periodic or chaotic transient ends when two consecutive 50-revolution windows match "
+                   "(amplitude envelope and centre within 2e-4 C, Poincaré radius and phase distributions within "
+                   "a Kolmogorov–Smirnov distance of 0.2), and the matching windows count as the start of the kept "
+                   "window. Coast-down speeds keep 50 revolutions"
+                 : " (no early exit)");
     rbs_pdfdoc_para_lead(&c->doc, "Transient:", b, 9.5, 0);
     for (int m = 0; m < 2; m++) {
         int method = m ? RBS_METHOD_TRAD : RBS_METHOD_VP;
         const rbs_method_result *mr = M(c, method);
         if (!mr || !mr->n_speeds)
             continue;
-        size_t early = 0;
+        size_t early = 0, shot = 0, reused = 0;
         unsigned lo = UINT_MAX, hi = 0;
         for (size_t i = 0; i < mr->n_speeds; i++) {
-            unsigned u = mr->speeds[i].transient_used;
+            const rbs_speed_result *sp = &mr->speeds[i];
+            unsigned u = sp->transient_used;
             early += u < r->transient;
+            shot += sp->shoot_nfev > 0;
+            reused += sp->kept_reused > 0;
             lo = u < lo ? u : lo;
             hi = u > hi ? u : hi;
         }
-        snprintf(b, sizeof b, "the transient ended early at %zu of %zu speeds (%u to %u revolutions discarded).", early,
-                 mr->n_speeds, lo, hi);
+        snprintf(b, sizeof b,
+                 "the transient ended early at %zu of %zu speeds (%u to %u revolutions discarded); shooting was "
+                 "used at %zu, settled windows were reused at %zu.",
+                 early, mr->n_speeds, lo, hi, shot, reused);
         char lead[48];
         snprintf(lead, sizeof lead, "%s:", rbs_figkit_method_label(method));
         rbs_pdfdoc_para_lead(&c->doc, lead, b, 9.5, 10);
