@@ -235,36 +235,33 @@ static void fail_row(run_state *rs, rbs_index_row *row, const char *ini, int st,
         rs->worst_runtime = 1;
 }
 
-int rbs_cmd_run(int argc, char **argv)
+/* The options of run into a and rs. Returns -1 to go on, else the exit code (help printed, usage error). */
+static int parse_options(int argc, char **argv, rbs_job_args *a, run_state *rs)
 {
     static const struct option lo[] = {
         RBS_JOB_LONG_OPTIONS,
         {"template", required_argument, 0, 't'}, {"baseline", required_argument, 0, 'b'},
         {"max-shift", required_argument, 0, 'm'}, {"force", no_argument, 0, 'f'},
         {"help", no_argument, 0, 'h'},         {0, 0, 0, 0}};
-    rbs_job_args a;
-    rbs_job_args_default(&a);
-    a.use_cache = 1;
-    run_state rs = {.root = "out", .max_shift = RBS_COMPARE_DEFAULT_SHIFT};
     int c, idx;
     optind = 1;
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":ho:q", lo, &idx)) != -1) {
         switch (c) {
         case 1:
-            if (rbs_job_parse_option(&a, lo[idx].name, optarg ? optarg : "") < 0)
+            if (rbs_job_parse_option(a, lo[idx].name, optarg ? optarg : "") < 0)
                 return RBS_EXIT_USAGE;
             break;
-        case 'o': rs.root = optarg; break;
-        case 'q': a.quiet = 1; break;
-        case 't': rs.tmpl = optarg; break;
-        case 'b': rs.baseline = optarg; break;
-        case 'f': a.force = 1; break;
+        case 'o': rs->root = optarg; break;
+        case 'q': a->quiet = 1; break;
+        case 't': rs->tmpl = optarg; break;
+        case 'b': rs->baseline = optarg; break;
+        case 'f': a->force = 1; break;
         case 'm':
-            if (!rbs_cli_double("--max-shift", optarg, &rs.max_shift))
+            if (!rbs_cli_double("--max-shift", optarg, &rs->max_shift))
                 return RBS_EXIT_USAGE;
-            if (!(rs.max_shift >= 0.0)) {
-                rbs_cli_errorf("run: --max-shift %g: allowed >= 0 rad/s", rs.max_shift);
+            if (!(rs->max_shift >= 0.0)) {
+                rbs_cli_errorf("run: --max-shift %g: allowed >= 0 rad/s", rs->max_shift);
                 return RBS_EXIT_USAGE;
             }
             break;
@@ -277,105 +274,197 @@ int rbs_cmd_run(int argc, char **argv)
         usage(stderr);
         return RBS_EXIT_USAGE;
     }
-    int code = check_options(rs.root, rs.baseline, rs.tmpl);
-    if (code)
-        return code;
-    const size_t nv = (size_t)(argc - optind);
-    rbs_index_row *rows = calloc(nv, sizeof *rows);
-    rbs_job_plan *plans = calloc(nv, sizeof *plans);
-    int *locks = malloc(nv * sizeof *locks);
-    int *planned = calloc(nv, sizeof *planned);
-    if (!rows || !plans || !locks || !planned) {
-        free(rows), free(plans), free(locks), free(planned);
-        rbs_cli_errorf("run: out of memory");
-        return RBS_EXIT_RUNTIME;
-    }
-    a.outroot = rs.root;
-    /* every variant checked before any sweep */
-    size_t n_planned = 0;
-    for (size_t i = 0; i < nv; i++) {
-        const char *ini = argv[optind + (int)i];
-        rbs_index_row *row = &rows[i];
-        locks[i] = -1;
+    return -1;
+}
+
+/* The variants of one run: their index rows, plans and folder locks. */
+typedef struct run_batch {
+    char **inis;
+    size_t nv, n_planned;
+    rbs_index_row *rows;
+    rbs_job_plan *plans;
+    int *locks, *planned;
+    int root_lock;
+} run_batch;
+
+static int batch_alloc(run_batch *b, char **inis, size_t nv)
+{
+    *b = (run_batch){.inis = inis, .nv = nv, .root_lock = -1};
+    b->rows = calloc(nv, sizeof *b->rows);
+    b->plans = calloc(nv, sizeof *b->plans);
+    b->locks = malloc(nv * sizeof *b->locks);
+    b->planned = calloc(nv, sizeof *b->planned);
+    return b->rows && b->plans && b->locks && b->planned;
+}
+
+static void batch_free(run_batch *b)
+{
+    free(b->rows), free(b->plans), free(b->locks), free(b->planned);
+}
+
+/* The folder locks taken so far released. */
+static void batch_unlock(run_batch *b)
+{
+    for (size_t i = 0; i < b->nv; i++)
+        if (b->planned[i])
+            rbs_file_unlock(b->plans[i].outdir, b->locks[i]);
+    rbs_file_unlock(NULL, b->root_lock);
+}
+
+/* Every variant checked before any sweep (a failing one is a row with its error), then no two with the same
+ * [variant] name. Returns 0, or the exit code when two variants share a name. */
+static int plan_variants(run_state *rs, run_batch *b, const rbs_job_args *a)
+{
+    for (size_t i = 0; i < b->nv; i++) {
+        const char *ini = b->inis[i];
+        rbs_index_row *row = &b->rows[i];
+        b->locks[i] = -1;
         rbs_job_variant_name(ini, row->name, sizeof row->name);
         for (int m = 0; m < 2; m++)
             for (int e = 0; e < 4; e++)
                 row->events[m][e] = NAN;
         rbs_error err;
         rbs_error_clear(&err);
-        int st = rbs_job_check(ini, &a, &plans[i], &err);
-        if (st == RBS_OK && !rs.tmpl && plans[i].template_name[0]) {
+        int st = rbs_job_check(ini, a, &b->plans[i], &err);
+        if (st == RBS_OK && !rs->tmpl && b->plans[i].template_name[0]) {
             rbs_template *t = malloc(sizeof *t);
-            st = t ? rbs_template_load(t, plans[i].template_name, &err) : rbs_error_set(&err, RBS_ENOMEM, "out of memory");
+            st = t ? rbs_template_load(t, b->plans[i].template_name, &err)
+                   : rbs_error_set(&err, RBS_ENOMEM, "out of memory");
             free(t);
         }
         if (st != RBS_OK) {
-            fail_row(&rs, row, ini, st, err.msg);
+            fail_row(rs, row, ini, st, err.msg);
             continue;
         }
-        snprintf(row->name, sizeof row->name, "%s", plans[i].name);
-        planned[i] = 1;
-        n_planned++;
+        snprintf(row->name, sizeof row->name, "%s", b->plans[i].name);
+        b->planned[i] = 1;
+        b->n_planned++;
     }
-    for (size_t i = 0; i < nv; i++)
-        for (size_t j = i + 1; j < nv; j++)
-            if (planned[i] && planned[j] && !strcmp(plans[i].name, plans[j].name)) {
-                const char *fi = argv[optind + (int)i], *fj = argv[optind + (int)j];
+    for (size_t i = 0; i < b->nv; i++)
+        for (size_t j = i + 1; j < b->nv; j++)
+            if (b->planned[i] && b->planned[j] && !strcmp(b->plans[i].name, b->plans[j].name)) {
+                const char *fi = b->inis[i], *fj = b->inis[j];
                 const int li = name_line(fi), lj = name_line(fj);
                 char a_at[64] = "", b_at[64] = "";
                 if (li) snprintf(a_at, sizeof a_at, ":%d", li);
                 if (lj) snprintf(b_at, sizeof b_at, ":%d", lj);
                 rbs_cli_errorf("run: %s%s and %s%s have the same [variant] name \"%s\" (both would write %s/%s/): "
                                "give each variant its own name; nothing was run",
-                               fi, a_at, fj, b_at, plans[i].name, rs.root, plans[i].name);
-                free(rows), free(plans), free(locks), free(planned);
+                               fi, a_at, fj, b_at, b->plans[i].name, rs->root, b->plans[i].name);
                 return RBS_EXIT_USAGE;
             }
-    int root_lock = -1;
-    if (n_planned) {
-        /* the output folders: they can be written and no other run holds them */
+    return 0;
+}
+
+/* The output folders: they can be written and no other run holds them. Returns 0 or the exit code (the
+ * locks taken released). */
+static int lock_outputs(const run_state *rs, run_batch *b)
+{
+    rbs_error err;
+    rbs_error_clear(&err);
+    char ip[4200];
+    snprintf(ip, sizeof ip, "%s/index.pdf", rs->root);
+    char real[RBS_FILE_PATH_MAX];
+    int st = rbs_file_mkdir_p(rs->root, &err);
+    if (st == RBS_OK)
+        st = rbs_file_check_output(ip, 0, real, &err);
+    if (st == RBS_OK)
+        st = rbs_file_lock_folder(rs->root, &b->root_lock, &err);
+    for (size_t i = 0; i < b->nv && st == RBS_OK; i++)
+        if (b->planned[i]) {
+            st = rbs_file_lock(b->plans[i].outdir, &b->locks[i], &err);
+            if (st == RBS_OK)
+                st = rbs_file_set_check(b->plans[i].outdir, &err);
+        }
+    if (st != RBS_OK) {
+        rbs_cli_errorf("run: %s", err.msg);
+        batch_unlock(b);
+        return rbs_cli_exit_code(st);
+    }
+    return 0;
+}
+
+/* After the variants of an uninterrupted run: the index (when at least one variant produced a report: a run
+ * whose every input is invalid writes nothing at all), the batch's warnings and regressions repeated, and
+ * the exit code. */
+static int finish_run(run_state *rs, const run_batch *b)
+{
+    size_t n_ok = 0;
+    for (size_t i = 0; i < b->nv; i++)
+        n_ok += (size_t)b->rows[i].ok;
+    if (n_ok > 0) {
         rbs_error err;
         rbs_error_clear(&err);
         char ip[4200];
-        snprintf(ip, sizeof ip, "%s/index.pdf", rs.root);
-        char real[RBS_FILE_PATH_MAX];
-        int st = rbs_file_mkdir_p(rs.root, &err);
-        if (st == RBS_OK)
-            st = rbs_file_check_output(ip, 0, real, &err);
-        if (st == RBS_OK)
-            st = rbs_file_lock_folder(rs.root, &root_lock, &err);
-        for (size_t i = 0; i < nv && st == RBS_OK; i++)
-            if (planned[i]) {
-                st = rbs_file_lock(plans[i].outdir, &locks[i], &err);
-                if (st == RBS_OK)
-                    st = rbs_file_set_check(plans[i].outdir, &err);
-            }
+        snprintf(ip, sizeof ip, "%s/index.pdf", rs->root);
+        int st = rbs_index_render(b->rows, b->nv, ip, &err);
         if (st != RBS_OK) {
-            rbs_cli_errorf("run: %s", err.msg);
-            for (size_t i = 0; i < nv; i++)
-                if (planned[i])
-                    rbs_file_unlock(plans[i].outdir, locks[i]);
-            rbs_file_unlock(NULL, root_lock);
-            free(rows), free(plans), free(locks), free(planned);
-            return rbs_cli_exit_code(st);
+            rbs_cli_error(&err);
+            rs->worst_runtime = 1;
+        } else {
+            printf("%s\n", ip);
         }
+    }
+    char *w = rbs_buf_take(&rs->warnings, NULL), *g = rbs_buf_take(&rs->regressions, NULL);
+    if (w && w[0] && b->nv > 1)
+        fputs(w, stderr); /* repeated at the end of a batch, where it is read */
+    if (g && g[0]) {
+        fprintf(stderr, "rbsreport: regressions against the baseline %s (max shift %g rad/s):\n", rs->baseline,
+                rs->max_shift);
+        fputs(g, stderr);
+    }
+    free(w);
+    free(g);
+    int code = rs->worst_input ? RBS_EXIT_USAGE : rs->worst_runtime ? RBS_EXIT_RUNTIME : RBS_EXIT_OK;
+    if (rs->n_regressed) {
+        rbs_cli_errorf("run: %d variant(s) regressed against the baseline %s", rs->n_regressed, rs->baseline);
+        if (code == RBS_EXIT_OK)
+            code = RBS_EXIT_REGRESSION;
+    }
+    return code;
+}
+
+int rbs_cmd_run(int argc, char **argv)
+{
+    rbs_job_args a;
+    rbs_job_args_default(&a);
+    a.use_cache = 1;
+    run_state rs = {.root = "out", .max_shift = RBS_COMPARE_DEFAULT_SHIFT};
+    int code = parse_options(argc, argv, &a, &rs);
+    if (code >= 0)
+        return code;
+    code = check_options(rs.root, rs.baseline, rs.tmpl);
+    if (code)
+        return code;
+    run_batch b;
+    if (!batch_alloc(&b, argv + optind, (size_t)(argc - optind))) {
+        batch_free(&b);
+        rbs_cli_errorf("run: out of memory");
+        return RBS_EXIT_RUNTIME;
+    }
+    a.outroot = rs.root;
+    code = plan_variants(&rs, &b, &a);
+    if (!code && b.n_planned)
+        code = lock_outputs(&rs, &b);
+    if (code) {
+        batch_free(&b);
+        return code;
     }
     volatile sig_atomic_t stop = 0;
     a.cancel = &stop;
     rbs_job_install_signals(&stop);
-    for (size_t i = 0; i < nv && !rs.interrupted; i++) {
-        if (!planned[i])
+    for (size_t i = 0; i < b.nv && !rs.interrupted; i++) {
+        if (!b.planned[i])
             continue;
-        const char *ini = argv[optind + (int)i];
         rbs_error err;
         rbs_error_clear(&err);
-        int st = run_variant(&rs, ini, &a, &rows[i], &err);
+        int st = run_variant(&rs, b.inis[i], &a, &b.rows[i], &err);
         if (st != RBS_OK) {
             if (st == RBS_EINTR) {
                 rs.interrupted = 1;
                 snprintf(err.msg, sizeof err.msg, "interrupted");
             }
-            fail_row(&rs, &rows[i], ini, st, err.msg);
+            fail_row(&rs, &b.rows[i], b.inis[i], st, err.msg);
         }
     }
     if (stop)
@@ -384,49 +473,13 @@ int rbs_cmd_run(int argc, char **argv)
         rbs_cli_errorf("run: interrupted; finished reports were kept, no partial file was left");
         code = 128 + (stop ? (int)stop : SIGINT);
     } else {
-        /* the index is written when at least one variant produced a report: a run whose every input is
-         * invalid writes nothing at all */
-        size_t n_ok = 0;
-        for (size_t i = 0; i < nv; i++)
-            n_ok += (size_t)rows[i].ok;
-        if (n_ok > 0) {
-            rbs_error err;
-            rbs_error_clear(&err);
-            char ip[4200];
-            snprintf(ip, sizeof ip, "%s/index.pdf", rs.root);
-            int st = rbs_index_render(rows, nv, ip, &err);
-            if (st != RBS_OK) {
-                rbs_cli_error(&err);
-                rs.worst_runtime = 1;
-            } else {
-                printf("%s\n", ip);
-            }
-        }
-        char *w = rbs_buf_take(&rs.warnings, NULL), *g = rbs_buf_take(&rs.regressions, NULL);
-        if (w && w[0] && nv > 1)
-            fputs(w, stderr); /* repeated at the end of a batch, where it is read */
-        if (g && g[0]) {
-            fprintf(stderr, "rbsreport: regressions against the baseline %s (max shift %g rad/s):\n", rs.baseline,
-                    rs.max_shift);
-            fputs(g, stderr);
-        }
-        free(w);
-        free(g);
-        code = rs.worst_input ? RBS_EXIT_USAGE : rs.worst_runtime ? RBS_EXIT_RUNTIME : RBS_EXIT_OK;
-        if (rs.n_regressed) {
-            rbs_cli_errorf("run: %d variant(s) regressed against the baseline %s", rs.n_regressed, rs.baseline);
-            if (code == RBS_EXIT_OK)
-                code = RBS_EXIT_REGRESSION;
-        }
+        code = finish_run(&rs, &b);
     }
     if (stop && !rs.interrupted)
         code = 128 + (int)stop; /* a signal while the index was written: it is whole, the exit says so */
     rbs_buf_release(&rs.warnings);
     rbs_buf_release(&rs.regressions);
-    for (size_t i = 0; i < nv; i++)
-        if (planned[i])
-            rbs_file_unlock(plans[i].outdir, locks[i]);
-    rbs_file_unlock(NULL, root_lock);
-    free(rows), free(plans), free(locks), free(planned);
+    batch_unlock(&b);
+    batch_free(&b);
     return code;
 }
