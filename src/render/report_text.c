@@ -1485,24 +1485,29 @@ static int crit_cells_begin(const rbs_criteria_result *x, int have, char *val, s
     return 1;
 }
 
-static void sec_verdict(rbs_report_ctx *c)
+/* No criteria for either method: why, and what the variant needs for a verdict. */
+static void verdict_none(rbs_report_ctx *c)
 {
     const rbs_results *r = c->r;
-    const rbs_criteria_result *cv = CR(c, RBS_METHOD_VP), *ct = CR(c, RBS_METHOD_TRAD);
     char b[2048];
-    if (!cv && !ct) {
-        rbs_pdfdoc_text(&c->doc, c->doc.bold, 12, RBS_REPORT_MARGIN_L, c->doc.y, "No verdict can be given.");
-        c->doc.y += 20;
-        snprintf(b, sizeof b,
-                 "%s. The design-review criteria (critical-speed separation margins, log decrement, nonlinear margins "
-                 "above trip speed, amplitude against clearance) are judged against the machine's operating speed range; "
-                 "add an [operating] section (rated_speed, min_speed, max_speed, trip_speed, e.g. 5800 rpm) to the "
-                 "variant and sweep over it to get a verdict. The rest of this report (events, figures) does not depend "
-                 "on it.",
-                 r->verdict_reason[0] ? r->verdict_reason : "no verdict was computed for these results");
-        rbs_pdfdoc_para_lead(&c->doc, "Why:", b, 9.5, 0);
-        return;
-    }
+    rbs_pdfdoc_text(&c->doc, c->doc.bold, 12, RBS_REPORT_MARGIN_L, c->doc.y, "No verdict can be given.");
+    c->doc.y += 20;
+    snprintf(b, sizeof b,
+             "%s. The design-review criteria (critical-speed separation margins, log decrement, nonlinear margins "
+             "above trip speed, amplitude against clearance) are judged against the machine's operating speed range; "
+             "add an [operating] section (rated_speed, min_speed, max_speed, trip_speed, e.g. 5800 rpm) to the "
+             "variant and sweep over it to get a verdict. The rest of this report (events, figures) does not depend "
+             "on it.",
+             r->verdict_reason[0] ? r->verdict_reason : "no verdict was computed for these results");
+    rbs_pdfdoc_para_lead(&c->doc, "Why:", b, 9.5, 0);
+}
+
+/* The headline (each method's verdict and whether the seal model changes it), the summary and the
+ * operating range. */
+static void verdict_headline(rbs_report_ctx *c, const rbs_criteria_result *cv, const rbs_criteria_result *ct)
+{
+    const rbs_results *r = c->r;
+    char b[2048];
     /* headline */
     if (cv && ct)
         snprintf(b, sizeof b, "VP: %s   ·   traditional: %s   —   the seal model %s the decision",
@@ -1526,15 +1531,20 @@ static void sec_verdict(rbs_report_ctx *c)
                  a1, a2, a3, a4);
         rbs_pdfdoc_para_lead(&c->doc, "Operating range:", b, 9, 0);
     }
-    rbs_pdfdoc_gap(&c->doc, 2);
-    rbs_pdfdoc_table t = {.ncol = 8, .size = 7.5};
+}
+
+/* The verdict table's columns and caption (the bound legend only when a value is a bound), begun. */
+static void verdict_table_begin(rbs_report_ctx *c, rbs_pdfdoc_table *t, const rbs_criteria_result *cv,
+                                const rbs_criteria_result *ct)
+{
+    *t = (rbs_pdfdoc_table){.ncol = 8, .size = 7.5};
     static const char *const H[8] = {"criterion", "requirement", "VP value", "VP margin", "VP",
                                      "trad. value", "trad. margin", "trad."};
     static const double W[8] = {92, 82, 70, 56, 27, 70, 56, 28.89};
     for (int k = 0; k < 8; k++) {
-        t.head[k] = H[k];
-        t.w[k] = W[k];
-        t.right[k] = 0;
+        t->head[k] = H[k];
+        t->w[k] = W[k];
+        t->right[k] = 0;
     }
     /* the bound legend only when a value is a bound */
     int bounded = 0;
@@ -1550,9 +1560,13 @@ static void sec_verdict(rbs_report_ctx *c)
              "with what it needs, the log decrement above its requirement, the margin above trip speed, or the "
              "amplitude ratio's distance below its limit; a negative margin fails.%s",
              bounded ? " ≤ / ≥ before a value: a bound (the event or half-power point lies outside the sweep)." : "");
-    table_begin(c, &t, vcap);
-    const rbs_criteria_result *cr2[2] = {cv, ct};
-    /* separation margins: criticals paired by source and order */
+    table_begin(c, t, vcap);
+}
+
+/* separation margins: criticals paired by source and order */
+static void verdict_rows_separation(rbs_report_ctx *c, rbs_pdfdoc_table *t, const rbs_criteria_result *const cr2[2])
+{
+    const rbs_criteria_result *cv = cr2[0], *ct = cr2[1];
     char req[128];
     sm_requirement(c, req, sizeof req);
     for (int src = RBS_SOURCE_LINEAR; src <= RBS_SOURCE_NONLINEAR; src++) {
@@ -1575,7 +1589,7 @@ static void sec_verdict(rbs_report_ctx *c)
                     snprintf(val[m], sizeof val[m], "(none)");
             }
             const char *cells[8] = {name, k == 0 ? req : "", val[0], mar[0], res[0], val[1], mar[1], res[1]};
-            row_lines(c, &t, cells);
+            row_lines(c, t, cells);
         }
         if (nrow == 0) {
             char name[128];
@@ -1583,32 +1597,40 @@ static void sec_verdict(rbs_report_ctx *c)
                      src == RBS_SOURCE_LINEAR ? "linearised" : "nonlinear sweep");
             const char *cells[8] = {name, req, cv ? "none below\n1.25 × trip" : "", "", cv ? "PASS" : "",
                                     ct ? "none below\n1.25 × trip" : "", "", ct ? "PASS" : ""};
-            row_lines(c, &t, cells);
+            row_lines(c, t, cells);
         }
     }
-    /* stability */
-    {
-        char rq[64], val[2][160], mar[2][64];
-        const char *res[2] = {"", ""};
-        fnum(rq, sizeof rq, r->criteria.min_log_decrement, 3);
-        char rqs[80];
-        snprintf(rqs, sizeof rqs, "δ ≥ %s", rq);
-        for (int m = 0; m < 2; m++) {
-            const rbs_criteria_result *x = cr2[m];
-            if (!crit_cells_begin(x, x && x->evaluated[RBS_CRIT_STABILITY], val[m], sizeof val[m], mar[m], &res[m]))
-                continue;
-            char d[32], sp[64];
-            fnum(d, sizeof d, x->stability.min_log_decrement, 3);
-            fspeed2(sp, sizeof sp, NULL, x->stability.at_speed, "\n");
-            snprintf(val[m], sizeof val[m], "δ = %s at\n%s", d, sp);
-            fsigned(mar[m], sizeof mar[m], x->stability.min_log_decrement - r->criteria.min_log_decrement, 3);
-            res[m] = pass_word(!x->failed[RBS_CRIT_STABILITY]);
-        }
-        const char *cells[8] = {"Stability: smallest log\ndecrement, min–trip\n(linearised model)", rqs, val[0],
-                                mar[0], res[0], val[1], mar[1], res[1]};
-        row_lines(c, &t, cells);
+}
+
+/* stability: the smallest log decrement */
+static void verdict_row_stability(rbs_report_ctx *c, rbs_pdfdoc_table *t, const rbs_criteria_result *const cr2[2])
+{
+    const rbs_results *r = c->r;
+    char rq[64], val[2][160], mar[2][64];
+    const char *res[2] = {"", ""};
+    fnum(rq, sizeof rq, r->criteria.min_log_decrement, 3);
+    char rqs[80];
+    snprintf(rqs, sizeof rqs, "δ ≥ %s", rq);
+    for (int m = 0; m < 2; m++) {
+        const rbs_criteria_result *x = cr2[m];
+        if (!crit_cells_begin(x, x && x->evaluated[RBS_CRIT_STABILITY], val[m], sizeof val[m], mar[m], &res[m]))
+            continue;
+        char d[32], sp[64];
+        fnum(d, sizeof d, x->stability.min_log_decrement, 3);
+        fspeed2(sp, sizeof sp, NULL, x->stability.at_speed, "\n");
+        snprintf(val[m], sizeof val[m], "δ = %s at\n%s", d, sp);
+        fsigned(mar[m], sizeof mar[m], x->stability.min_log_decrement - r->criteria.min_log_decrement, 3);
+        res[m] = pass_word(!x->failed[RBS_CRIT_STABILITY]);
     }
-    /* nonlinear margins: loss of synchronous stability, oil whirl */
+    const char *cells[8] = {"Stability: smallest log\ndecrement, min–trip\n(linearised model)", rqs, val[0],
+                            mar[0], res[0], val[1], mar[1], res[1]};
+    row_lines(c, t, cells);
+}
+
+/* nonlinear margins: loss of synchronous stability, oil whirl */
+static void verdict_rows_nonlinear(rbs_report_ctx *c, rbs_pdfdoc_table *t, const rbs_criteria_result *const cr2[2])
+{
+    const rbs_results *r = c->r;
     for (int w = 0; w < 2; w++) {
         char rq[128], val[2][160], mar[2][64];
         const char *res[2] = {"", ""};
@@ -1631,9 +1653,14 @@ static void sec_verdict(rbs_report_ctx *c)
         }
         const char *cells[8] = {w ? "Oil-whirl onset\n(nonlinear sweep)" : "Loss of synchronous\nstability (bifurcation,\nnonlinear sweep)",
                                 rq, val[0], mar[0], res[0], val[1], mar[1], res[1]};
-        row_lines(c, &t, cells);
+        row_lines(c, t, cells);
     }
-    /* amplitudes */
+}
+
+/* amplitudes: seal and bearing against the clearance */
+static void verdict_rows_amplitude(rbs_report_ctx *c, rbs_pdfdoc_table *t, const rbs_criteria_result *const cr2[2])
+{
+    const rbs_results *r = c->r;
     for (int a = 0; a < 2; a++) {
         int crit = a ? RBS_CRIT_BEARING_AMPLITUDE : RBS_CRIT_SEAL_AMPLITUDE;
         char rq[64], lim[32], val[2][160], mar[2][64];
@@ -1660,43 +1687,67 @@ static void sec_verdict(rbs_report_ctx *c)
         const char *cells[8] = {a ? "Bearing amplitude\n(journal, p-p over\ndiametral clearance)"
                                   : "Seal amplitude (disk,\np-p over diametral\nclearance)",
                                 rq, val[0], mar[0], res[0], val[1], mar[1], res[1]};
-        row_lines(c, &t, cells);
+        row_lines(c, t, cells);
     }
-    {
-        char fv[256] = "", ft[256] = "", sv[300] = "", st2[300] = "";
-        if (cv)
-            failed_list(cv, fv, sizeof fv);
-        if (ct)
-            failed_list(ct, ft, sizeof ft);
-        const rbs_criteria_result *x2[2] = {cv, ct};
-        char *out2[2] = {sv, st2};
-        for (int m = 0; m < 2; m++) {
-            if (!x2[m])
-                continue;
-            if (x2[m]->pass) {
-                snprintf(out2[m], 300, "all met");
-                continue;
-            }
-            snprintf(out2[m], 300, "failed:");
-            for (int k = 0; k < RBS_NCRIT; k++)
-                if (x2[m]->failed[k])
-                    snprintf(out2[m] + strlen(out2[m]), 300 - strlen(out2[m]), "\n%s", CRIT_TITLE[k]);
+}
+
+/* The closing verdict row (what failed), the table ended, and the failures of each method spelled out. */
+static void verdict_row_final(rbs_report_ctx *c, rbs_pdfdoc_table *t, const rbs_criteria_result *cv,
+                              const rbs_criteria_result *ct)
+{
+    char b[2048];
+    char fv[256] = "", ft[256] = "", sv[300] = "", st2[300] = "";
+    if (cv)
+        failed_list(cv, fv, sizeof fv);
+    if (ct)
+        failed_list(ct, ft, sizeof ft);
+    const rbs_criteria_result *x2[2] = {cv, ct};
+    char *out2[2] = {sv, st2};
+    for (int m = 0; m < 2; m++) {
+        if (!x2[m])
+            continue;
+        if (x2[m]->pass) {
+            snprintf(out2[m], 300, "all met");
+            continue;
         }
-        const char *cells[8] = {"Verdict", "every criterion", sv, "", cv ? pass_word(cv->pass) : "", st2, "",
-                                ct ? pass_word(ct->pass) : ""};
-        rbs_pdfdoc_hline(&c->doc, RBS_REPORT_MARGIN_L, RBS_REPORT_MARGIN_L + RBS_REPORT_TEXT_W, c->doc.y, 0.4);
-        c->doc.y += 2;
-        row_lines(c, &t, cells);
-        rbs_pdfdoc_table_end(&c->doc);
-        if (cv && !cv->pass) {
-            snprintf(b, sizeof b, "fails on %s.", fv);
-            rbs_pdfdoc_para_lead(&c->doc, "VP:", b, 9, 0);
-        }
-        if (ct && !ct->pass) {
-            snprintf(b, sizeof b, "fails on %s.", ft);
-            rbs_pdfdoc_para_lead(&c->doc, "Traditional:", b, 9, 0);
-        }
+        snprintf(out2[m], 300, "failed:");
+        for (int k = 0; k < RBS_NCRIT; k++)
+            if (x2[m]->failed[k])
+                snprintf(out2[m] + strlen(out2[m]), 300 - strlen(out2[m]), "\n%s", CRIT_TITLE[k]);
     }
+    const char *cells[8] = {"Verdict", "every criterion", sv, "", cv ? pass_word(cv->pass) : "", st2, "",
+                            ct ? pass_word(ct->pass) : ""};
+    rbs_pdfdoc_hline(&c->doc, RBS_REPORT_MARGIN_L, RBS_REPORT_MARGIN_L + RBS_REPORT_TEXT_W, c->doc.y, 0.4);
+    c->doc.y += 2;
+    row_lines(c, t, cells);
+    rbs_pdfdoc_table_end(&c->doc);
+    if (cv && !cv->pass) {
+        snprintf(b, sizeof b, "fails on %s.", fv);
+        rbs_pdfdoc_para_lead(&c->doc, "VP:", b, 9, 0);
+    }
+    if (ct && !ct->pass) {
+        snprintf(b, sizeof b, "fails on %s.", ft);
+        rbs_pdfdoc_para_lead(&c->doc, "Traditional:", b, 9, 0);
+    }
+}
+
+static void sec_verdict(rbs_report_ctx *c)
+{
+    const rbs_criteria_result *cv = CR(c, RBS_METHOD_VP), *ct = CR(c, RBS_METHOD_TRAD);
+    if (!cv && !ct) {
+        verdict_none(c);
+        return;
+    }
+    verdict_headline(c, cv, ct);
+    rbs_pdfdoc_gap(&c->doc, 2);
+    rbs_pdfdoc_table t;
+    verdict_table_begin(c, &t, cv, ct);
+    const rbs_criteria_result *const cr2[2] = {cv, ct};
+    verdict_rows_separation(c, &t, cr2);
+    verdict_row_stability(c, &t, cr2);
+    verdict_rows_nonlinear(c, &t, cr2);
+    verdict_rows_amplitude(c, &t, cr2);
+    verdict_row_final(c, &t, cv, ct);
     rbs_pdfdoc_para(&c->doc,
                     "The log decrement comes from the model linearised at the static equilibrium at each speed (an "
                     "estimate); the nonlinear margins from the time-domain sweep: above the loss of synchronous "
