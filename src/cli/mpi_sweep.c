@@ -197,165 +197,233 @@ static void worker_msg(char *dst, size_t n, const char *msg)
     snprintf(dst, n, "rank %d (%s): %s", g_rank, g_host, msg);
 }
 
-static void worker_job(const unsigned char *msg, size_t len)
-{
-    rbs_error err;
-    rbs_error_clear(&err);
+/* One job on a worker: the variant it sweeps, the results it fills, the sweep's items. */
+typedef struct wjob {
     rbs_mpi_job j;
     rbs_variant v;
-    int have_v = 0;
-    rbs_results *r = NULL;
-    rbs_sweep_item *items = NULL;
-    size_t n_items = 0;
-    int st = rbs_mpi_unpack_job(msg, len, &j, &err);
+    int have_v;
+    rbs_results *r;
+    rbs_sweep_item *items;
+    size_t n_items;
+    wctx c;
+} wjob;
+
+/* The batches dealt to a worker and not yet run (a ring), and the receive buffer. */
+enum { QCAP = PREFETCH + 2 };
+typedef struct wqueue {
+    wbatch q[QCAP];
+    size_t qh, qn;
+    int ended;
+    unsigned char *in;
+    size_t in_cap;
+} wqueue;
+
+/* The job message unpacked, the variant loaded and checked against rank 0's (files and fitted surfaces), the
+ * sweep prepared and its items listed. Returns a library status (the worker still answers READY). */
+static int job_setup(wjob *w, const unsigned char *msg, size_t len, rbs_error *err)
+{
+    int st = rbs_mpi_unpack_job(msg, len, &w->j, err);
     if (st == RBS_OK && fault_here("load"))
-        st = rbs_error_set(&err, RBS_EINVAL, "%s: injected fault (RBS_MPI_FAULT=load)", j.ini);
-    if (st == RBS_OK && (st = rbs_variant_load(&v, j.ini, &err)) == RBS_OK)
-        have_v = 1;
+        st = rbs_error_set(err, RBS_EINVAL, "%s: injected fault (RBS_MPI_FAULT=load)", w->j.ini);
+    if (st == RBS_OK && (st = rbs_variant_load(&w->v, w->j.ini, err)) == RBS_OK)
+        w->have_v = 1;
     if (st == RBS_OK) {
         char h[65];
-        if ((st = rbs_hash_file(v.path, h, &err)) == RBS_OK && strcmp(h, j.ini_sha256))
-            st = rbs_error_set(&err, RBS_EINVAL, "%s differs from rank 0's file (SHA-256 %.12s..., rank 0 %.12s...)",
-                               v.path, h, j.ini_sha256);
-        if (st == RBS_OK && (st = rbs_hash_file(v.samples_path, h, &err)) == RBS_OK && strcmp(h, j.samples_sha256))
-            st = rbs_error_set(&err, RBS_EINVAL, "%s differs from rank 0's file (SHA-256 %.12s..., rank 0 %.12s...)",
-                               v.samples_path, h, j.samples_sha256);
-        if (st == RBS_OK && (st = rbs_mpi_model_fingerprint(&v.model, &j.opts, h, &err)) == RBS_OK &&
-            strcmp(h, j.model_fingerprint))
-            st = rbs_error_set(&err, RBS_ENUMERIC,
+        if ((st = rbs_hash_file(w->v.path, h, err)) == RBS_OK && strcmp(h, w->j.ini_sha256))
+            st = rbs_error_set(err, RBS_EINVAL, "%s differs from rank 0's file (SHA-256 %.12s..., rank 0 %.12s...)",
+                               w->v.path, h, w->j.ini_sha256);
+        if (st == RBS_OK && (st = rbs_hash_file(w->v.samples_path, h, err)) == RBS_OK &&
+            strcmp(h, w->j.samples_sha256))
+            st = rbs_error_set(err, RBS_EINVAL, "%s differs from rank 0's file (SHA-256 %.12s..., rank 0 %.12s...)",
+                               w->v.samples_path, h, w->j.samples_sha256);
+        if (st == RBS_OK && (st = rbs_mpi_model_fingerprint(&w->v.model, &w->j.opts, h, err)) == RBS_OK &&
+            strcmp(h, w->j.model_fingerprint))
+            st = rbs_error_set(err, RBS_ENUMERIC,
                                "the VP surfaces fitted here differ from rank 0's in the last bits (another CPU "
                                "kernel of BLAS/LAPACK?): results would not be identical; run every rank on the "
                                "same CPU type or pin the kernel (e.g. OPENBLAS_CORETYPE) on every host");
     }
     if (st == RBS_OK)
-        st = rbs_results_new(&r, &err);
+        st = rbs_results_new(&w->r, err);
     if (st == RBS_OK)
-        st = rbs_sweep_prepare(&v.model, &j.opts, r, &err);
+        st = rbs_sweep_prepare(&w->v.model, &w->j.opts, w->r, err);
     if (st == RBS_OK) {
-        n_items = rbs_sweep_items(&j.opts, NULL, 0);
-        items = malloc((n_items ? n_items : 1) * sizeof *items);
-        if (!items)
-            st = rbs_error_set(&err, RBS_ENOMEM, "out of memory");
+        w->n_items = rbs_sweep_items(&w->j.opts, NULL, 0);
+        w->items = malloc((w->n_items ? w->n_items : 1) * sizeof *w->items);
+        if (!w->items)
+            st = rbs_error_set(err, RBS_ENOMEM, "out of memory");
         else
-            rbs_sweep_items(&j.opts, items, n_items);
+            rbs_sweep_items(&w->j.opts, w->items, w->n_items);
     }
-    wctx c = {0};
-    j.opts.progress = worker_hook;
-    j.opts.progress_ud = &c;
-    j.opts.cancel = &c.cancel;
-    /* ready (or not): status, threads, message */
-    {
-        rbs_mpi_batch_info ready;
-        memset(&ready, 0, sizeof ready);
-        ready.status = st;
-        ready.fail_item = -1;
-        ready.threads = threads_of(&j.opts);
-        if (st != RBS_OK)
-            worker_msg(ready.msg, sizeof ready.msg, err.msg);
-        rbs_buf b = {0};
-        rbs_mpi_pack_batch(&b, &ready, NULL, NULL, 0, NULL, 0);
-        if (b.failed || send_bytes(&b, 0, TAG_READY) != RBS_OK) {
+    return st;
+}
+
+/* ready (or not): status, threads, message */
+static void send_ready(const wjob *w, int st, const rbs_error *err)
+{
+    rbs_mpi_batch_info ready;
+    memset(&ready, 0, sizeof ready);
+    ready.status = st;
+    ready.fail_item = -1;
+    ready.threads = threads_of(&w->j.opts);
+    if (st != RBS_OK)
+        worker_msg(ready.msg, sizeof ready.msg, err->msg);
+    rbs_buf b = {0};
+    rbs_mpi_pack_batch(&b, &ready, NULL, NULL, 0, NULL, 0);
+    if (b.failed || send_bytes(&b, 0, TAG_READY) != RBS_OK) {
+        fprintf(stderr, "rbsreport: rank %d: out of memory\n", g_rank);
+        MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+    rbs_buf_release(&b);
+}
+
+/* Take every WORK message already here into the queue; block only when the queue is empty. The end of
+ * the job (an empty batch) sets wq->ended. */
+static void take_work(wjob *w, wqueue *wq)
+{
+    while (!wq->ended) {
+        MPI_Status ms;
+        int flag = 1;
+        if (wq->qn)
+            MPI_Iprobe(0, TAG_WORK, MPI_COMM_WORLD, &flag, &ms);
+        else
+            probe_wait(0, TAG_WORK, &ms);
+        if (!flag)
+            return;
+        const size_t n = recv_bytes(&ms, &wq->in, &wq->in_cap);
+        const unsigned char *in = wq->in;
+        uint32_t k = 0;
+        if (n >= 8)
+            memcpy(&k, in, 4);
+        if (n < 8 || n != 8 + 4 * (size_t)k || (k && (k > w->n_items || wq->qn >= QCAP))) {
+            fprintf(stderr, "rbsreport: rank %d: malformed work message\n", g_rank);
+            MPI_Abort(MPI_COMM_WORLD, 1);
+        }
+        if (k == 0) { /* end of job; in[4..8) says whether an abort was sent to us before it */
+            uint32_t ab;
+            memcpy(&ab, in + 4, 4);
+            if (ab) {
+                MPI_Recv(NULL, 0, MPI_BYTE, 0, TAG_ABORT, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+                w->c.cancel = 1;
+            }
+            wq->ended = 1;
+            return;
+        }
+        wbatch *wb = &wq->q[(wq->qh + wq->qn) % QCAP];
+        wb->n = k;
+        wb->idx = malloc(k * sizeof *wb->idx);
+        if (!wb->idx) {
             fprintf(stderr, "rbsreport: rank %d: out of memory\n", g_rank);
             MPI_Abort(MPI_COMM_WORLD, 1);
         }
-        rbs_buf_release(&b);
+        memcpy(wb->idx, in + 8, 4 * (size_t)k);
+        for (uint32_t i = 0; i < k; i++)
+            if (wb->idx[i] >= w->n_items) {
+                fprintf(stderr, "rbsreport: rank %d: work item %u out of range\n", g_rank, (unsigned)wb->idx[i]);
+                MPI_Abort(MPI_COMM_WORLD, 1);
+            }
+        wq->qn++;
     }
+}
+
+/* Sweep the items of one batch (or refuse it: the job failed here or was aborted; an injected fault),
+ * the cost it took into info. Returns a library status, message in e. */
+static int run_batch(wjob *w, const wbatch *wb, int failed_here, int first_batch, rbs_mpi_batch_info *info,
+                     rbs_error *e)
+{
+    rbs_results *r = w->r;
+    if (failed_here || w->c.cancel)
+        return rbs_error_set(e, RBS_EINTR, "aborted");
+    if (first_batch && fault_here("item")) {
+        const rbs_sweep_item *it = &w->items[wb->idx[0]];
+        return rbs_error_set(e, RBS_ENUMERIC, "%s speed %g rad/s: injected fault (RBS_MPI_FAULT=item)",
+                             rbs_method_name(it->method), r->methods[it->method].speeds[it->first].speed);
+    }
+    int s;
+    rbs_sweep_item *bi = malloc(wb->n * sizeof *bi);
+    double w0[RBS_NMETHODS], c0[RBS_NMETHODS];
+    unsigned long h0[RBS_NMETHODS];
+    for (int m = 0; m < RBS_NMETHODS; m++) {
+        w0[m] = r->methods[m].wall_seconds;
+        c0[m] = r->methods[m].cpu_seconds;
+        h0[m] = r->methods[m].rhs_evals;
+    }
+    const double t0 = wall();
+    if (!bi)
+        s = rbs_error_set(e, RBS_ENOMEM, "out of memory");
+    else {
+        for (uint32_t k = 0; k < wb->n; k++)
+            bi[k] = w->items[wb->idx[k]];
+        s = rbs_sweep_run_items(&w->v.model, &w->j.opts, bi, wb->n, r, e);
+    }
+    free(bi);
+    info->busy_wall = wall() - t0;
+    for (int m = 0; m < RBS_NMETHODS; m++) {
+        info->m_wall[m] = r->methods[m].wall_seconds - w0[m];
+        info->m_cpu[m] = r->methods[m].cpu_seconds - c0[m];
+        info->m_rhs[m] = r->methods[m].rhs_evals - h0[m];
+        info->busy_cpu += info->m_cpu[m];
+    }
+    return s;
+}
+
+/* Pack the batch's results into out (when they do not fit: the failure alone) and start sending them to
+ * rank 0 once the previous result has gone; the batch's item results released. */
+static void send_result(wjob *w, rbs_mpi_batch_info *info, wbatch *wb, rbs_buf *out, MPI_Request *req,
+                        int *failed_here)
+{
+    rbs_results *r = w->r;
+    request_wait(req); /* the previous result has gone: its buffer may be reused */
+    out->len = 0;
+    out->failed = 0;
+    if (rbs_mpi_pack_batch(out, info, r, w->items, w->n_items, wb->idx, wb->n) != RBS_OK ||
+        out->len > (size_t)INT_MAX) {
+        out->len = 0;
+        out->failed = 0;
+        info->status = RBS_ENOMEM;
+        worker_msg(info->msg, sizeof info->msg, "out of memory packing results");
+        rbs_mpi_pack_batch(out, info, r, w->items, w->n_items, wb->idx, 0);
+        *failed_here = 1;
+        if (out->failed) {
+            fprintf(stderr, "rbsreport: rank %d: out of memory\n", g_rank);
+            MPI_Abort(MPI_COMM_WORLD, 1);
+        }
+    }
+    if (r)
+        for (uint32_t k = 0; k < wb->n; k++)
+            rbs_mpi_release_item(r, &w->items[wb->idx[k]]);
+    free(wb->idx);
+    MPI_Isend(out->data, (int)out->len, MPI_BYTE, 0, TAG_RESULT, MPI_COMM_WORLD, req);
+}
+
+static void worker_job(const unsigned char *msg, size_t len)
+{
+    rbs_error err;
+    rbs_error_clear(&err);
+    wjob w = {.have_v = 0, .r = NULL, .items = NULL, .n_items = 0};
+    const int st = job_setup(&w, msg, len, &err);
+    w.j.opts.progress = worker_hook;
+    w.j.opts.progress_ud = &w.c;
+    w.j.opts.cancel = &w.c.cancel;
+    send_ready(&w, st, &err);
     /* work loop: queue of dealt batches; results go with MPI_Isend while the next batch runs */
-    enum { QCAP = PREFETCH + 2 };
-    wbatch q[QCAP];
-    size_t qh = 0, qn = 0;
-    int ended = 0;
-    unsigned char *in = NULL;
-    size_t in_cap = 0;
+    wqueue wq = {.qh = 0, .qn = 0, .ended = 0, .in = NULL, .in_cap = 0};
     rbs_buf out = {0};
     MPI_Request req = MPI_REQUEST_NULL;
     int failed_here = st != RBS_OK, first_batch = 1;
-    while (!ended || qn) {
-        while (!ended) { /* take every WORK message already here; block only when the queue is empty */
-            MPI_Status ms;
-            int flag = 1;
-            if (qn)
-                MPI_Iprobe(0, TAG_WORK, MPI_COMM_WORLD, &flag, &ms);
-            else
-                probe_wait(0, TAG_WORK, &ms);
-            if (!flag)
-                break;
-            const size_t n = recv_bytes(&ms, &in, &in_cap);
-            uint32_t k = 0;
-            if (n >= 8)
-                memcpy(&k, in, 4);
-            if (n < 8 || n != 8 + 4 * (size_t)k || (k && (k > n_items || qn >= QCAP))) {
-                fprintf(stderr, "rbsreport: rank %d: malformed work message\n", g_rank);
-                MPI_Abort(MPI_COMM_WORLD, 1);
-            }
-            if (k == 0) { /* end of job; in[4..8) says whether an abort was sent to us before it */
-                uint32_t ab;
-                memcpy(&ab, in + 4, 4);
-                if (ab) {
-                    MPI_Recv(NULL, 0, MPI_BYTE, 0, TAG_ABORT, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-                    c.cancel = 1;
-                }
-                ended = 1;
-                break;
-            }
-            wbatch *wb = &q[(qh + qn) % QCAP];
-            wb->n = k;
-            wb->idx = malloc(k * sizeof *wb->idx);
-            if (!wb->idx) {
-                fprintf(stderr, "rbsreport: rank %d: out of memory\n", g_rank);
-                MPI_Abort(MPI_COMM_WORLD, 1);
-            }
-            memcpy(wb->idx, in + 8, 4 * (size_t)k);
-            for (uint32_t i = 0; i < k; i++)
-                if (wb->idx[i] >= n_items) {
-                    fprintf(stderr, "rbsreport: rank %d: work item %u out of range\n", g_rank, (unsigned)wb->idx[i]);
-                    MPI_Abort(MPI_COMM_WORLD, 1);
-                }
-            qn++;
-        }
-        if (!qn)
+    while (!wq.ended || wq.qn) {
+        take_work(&w, &wq);
+        if (!wq.qn)
             continue;
-        wbatch wb = q[qh];
-        qh = (qh + 1) % QCAP;
-        qn--;
+        wbatch wb = wq.q[wq.qh];
+        wq.qh = (wq.qh + 1) % QCAP;
+        wq.qn--;
         rbs_mpi_batch_info info;
         memset(&info, 0, sizeof info);
         info.fail_item = -1;
         rbs_error e;
         rbs_error_clear(&e);
-        int s;
-        if (failed_here || c.cancel) {
-            s = rbs_error_set(&e, RBS_EINTR, "aborted");
-        } else if (first_batch && fault_here("item")) {
-            const rbs_sweep_item *it = &items[wb.idx[0]];
-            s = rbs_error_set(&e, RBS_ENUMERIC, "%s speed %g rad/s: injected fault (RBS_MPI_FAULT=item)",
-                              rbs_method_name(it->method), r->methods[it->method].speeds[it->first].speed);
-        } else {
-            rbs_sweep_item *bi = malloc(wb.n * sizeof *bi);
-            double w0[RBS_NMETHODS], c0[RBS_NMETHODS];
-            unsigned long h0[RBS_NMETHODS];
-            for (int m = 0; m < RBS_NMETHODS; m++) {
-                w0[m] = r->methods[m].wall_seconds;
-                c0[m] = r->methods[m].cpu_seconds;
-                h0[m] = r->methods[m].rhs_evals;
-            }
-            const double t0 = wall();
-            if (!bi)
-                s = rbs_error_set(&e, RBS_ENOMEM, "out of memory");
-            else {
-                for (uint32_t k = 0; k < wb.n; k++)
-                    bi[k] = items[wb.idx[k]];
-                s = rbs_sweep_run_items(&v.model, &j.opts, bi, wb.n, r, &e);
-            }
-            free(bi);
-            info.busy_wall = wall() - t0;
-            for (int m = 0; m < RBS_NMETHODS; m++) {
-                info.m_wall[m] = r->methods[m].wall_seconds - w0[m];
-                info.m_cpu[m] = r->methods[m].cpu_seconds - c0[m];
-                info.m_rhs[m] = r->methods[m].rhs_evals - h0[m];
-                info.busy_cpu += info.m_cpu[m];
-            }
-        }
+        const int s = run_batch(&w, &wb, failed_here, first_batch, &info, &e);
         first_batch = 0;
         info.status = s;
         if (s != RBS_OK) {
@@ -363,34 +431,15 @@ static void worker_job(const unsigned char *msg, size_t len)
             worker_msg(info.msg, sizeof info.msg, e.msg);
             failed_here = 1;
         }
-        request_wait(&req); /* the previous result has gone: its buffer may be reused */
-        out.len = 0;
-        out.failed = 0;
-        if (rbs_mpi_pack_batch(&out, &info, r, items, n_items, wb.idx, wb.n) != RBS_OK || out.len > (size_t)INT_MAX) {
-            out.len = 0;
-            out.failed = 0;
-            info.status = RBS_ENOMEM;
-            worker_msg(info.msg, sizeof info.msg, "out of memory packing results");
-            rbs_mpi_pack_batch(&out, &info, r, items, n_items, wb.idx, 0);
-            failed_here = 1;
-            if (out.failed) {
-                fprintf(stderr, "rbsreport: rank %d: out of memory\n", g_rank);
-                MPI_Abort(MPI_COMM_WORLD, 1);
-            }
-        }
-        if (r)
-            for (uint32_t k = 0; k < wb.n; k++)
-                rbs_mpi_release_item(r, &items[wb.idx[k]]);
-        free(wb.idx);
-        MPI_Isend(out.data, (int)out.len, MPI_BYTE, 0, TAG_RESULT, MPI_COMM_WORLD, &req);
+        send_result(&w, &info, &wb, &out, &req, &failed_here);
     }
     request_wait(&req);
     rbs_buf_release(&out);
-    free(in);
-    free(items);
-    rbs_results_free(r);
-    if (have_v)
-        rbs_variant_release(&v);
+    free(wq.in);
+    free(w.items);
+    rbs_results_free(w.r);
+    if (w.have_v)
+        rbs_variant_release(&w.v);
 }
 
 static void worker_main(void)
