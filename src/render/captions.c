@@ -30,30 +30,184 @@ static void sim_text(const rbs_results *r, char *buf, size_t len)
              kept, tol);
 }
 
+/* The caption of the bifurcation maps, with the events marked and the coast-down overlay. */
+static void cap_bifurcation(const rbs_results *r, const rbs_figure *f, const char *ml, char *what, size_t n)
+{
+    const rbs_method_result *m = rbs_figkit_method(r, f->method);
+    char ev[400] = "";
+    if (m) {
+        char a[32], b[32], c[32];
+        rbs_figkit_fmt_speed(a, sizeof a, m->events[RBS_EV_CRITICAL].value);
+        rbs_figkit_fmt_speed(b, sizeof b, m->events[RBS_EV_BIFURCATION].value);
+        rbs_figkit_fmt_speed(c, sizeof c, m->events[RBS_EV_OIL_WHIRL].value);
+        snprintf(ev, sizeof ev, " Vertical lines: critical speed %s, bifurcation point %s, oil whirl %s rad/s.", a,
+                 b, c);
+    }
+    snprintf(what, n,
+             "Bifurcation maps, %s method: Poincaré-sampled (once per revolution, t = 2πk/Ω) displacements "
+             "x1 = X1/C, y1 = Y1/C of the disk and x2 = X2/c, y2 = Y2/c of the journal against speed; one dot "
+             "per kept revolution (cf. paper Fig. %s).%s",
+             ml, f->method == RBS_METHOD_VP ? "10" : "11", ev);
+    if (m && m->n_coast) { /* the coast-down overlay of the maps */
+        size_t L = strlen(what);
+        snprintf(what + L, n - L,
+                 " Coast-down (from %g rad/s down to %g rad/s, each speed from the previous one's last state): "
+                 "larger light-grey dots under the run-up's dots%s.",
+                 m->coast[0].speed, m->coast[m->n_coast - 1].speed,
+                 isfinite(m->coastdown_return) ? "" : "; it does not return to period-1 in that range");
+    }
+}
+
+/* The caption of the panels of one speed: its role, the motion, the revolutions shown. */
+static void cap_speed(const rbs_results *r, const rbs_figure *f, const char *ml, char *what, size_t n)
+{
+    const rbs_method_result *m = rbs_figkit_method(r, f->method);
+    const rbs_history *H = m && f->hist < m->n_hist ? &m->hist[f->hist] : NULL;
+    char role[256] = "", sp[32] = "";
+    rbs_fig_speed_history_role(r, f->method, f->hist, role, sizeof role);
+    if (H)
+        rbs_figkit_fmt_speed(sp, sizeof sp, H->speed);
+    const char *motion = "";
+    int period = 0;
+    size_t revs = 0;
+    if (m && H) {
+        const rbs_speed_result *s = &m->speeds[rbs_figkit_nearest_speed(m, H->speed)];
+        motion = rbs_motion_name(s->motion);
+        period = s->motion == RBS_MOTION_PERIODN ? s->period : 0;
+        revs = rbs_fig_speed_history_revs(H, s);
+    }
+    char mot[64];
+    if (period)
+        snprintf(mot, sizeof mot, "period-%d", period);
+    else
+        snprintf(mot, sizeof mot, "%s", motion);
+    snprintf(what, n,
+             "Ω = %s rad/s (%.0f rpm; %s), %s method, motion classified %s: (a, b) time histories of y1, y2 "
+             "over the last %zu of %zu stored revolutions (from revolution %u)%s with once-per-revolution "
+             "marks; (c, g) orbits with keyphasor dots, static equilibrium (red +) and the direction of "
+             "precession, inside the clearance circle (r = 1) when the orbit is large, else zoomed (marked "
+             "\"zoomed\"; the circle is then outside the window); (d, h) phase portraits y–ẏ "
+             "(ẏ = dy/d(Ωt)); (e, i) Poincaré maps; (f, j) amplitude spectra (cf. paper Figs 14–16).",
+             sp, H ? H->speed * 30.0 / M_PI : 0.0, role, ml, mot, revs,
+             H && H->spr ? H->n / H->spr : (size_t)0, H ? H->rev0 : 0u,
+             H && H->spr && revs < H->n / H->spr ? " (fewer shown: the motion is periodic)" : "");
+}
+
+/* The caption of the RBF surfaces, their leave-one-out errors and the traditional constants. */
+static void cap_surfaces(const rbs_results *r, char *what, size_t n)
+{
+    char tr[200] = "";
+    double vz = rbs_figkit_param(r, "traditional", "v_z"), z = rbs_figkit_param(r, "traditional", "z"),
+           t0 = rbs_figkit_param(r, "traditional", "tau0"), b = rbs_figkit_param(r, "traditional", "b");
+    snprintf(tr, sizeof tr, "The traditional method uses the constants v_z = %g m/s, z = %g and τ = %g (1 − ε)^%g.",
+             vz, z, t0, b);
+    snprintf(what, n,
+             "RBF response surfaces (kernel %s) of (a) the axial velocity v_z, (b) the inlet loss z and (c) the "
+             "circumferential velocity ratio τ over eccentricity ε and speed ω = Ω/Ω_ref, rebuilt from the %zu "
+             "samples (circles)%s; white contour lines. Leave-one-out error (rms / max): v_z %.3g / %.3g m/s, "
+             "z %.3g / %.3g, τ %.3g / %.3g. %s (cf. paper Fig. 8).",
+             r->kernel, r->n_samples, r->samples_stand_in ? " — a stand-in, not CFD" : "", r->loo_rms[0],
+             r->loo_max[0], r->loo_rms[1], r->loo_max[1], r->loo_rms[2], r->loo_max[2], tr);
+}
+
+/* The caption of linear stability, with every crossing of zero log decrement listed. */
+static void cap_campbell(const rbs_results *r, char *what, size_t n)
+{
+    char cross[700] = "";
+    size_t used = 0;
+    for (int k = 0; k < 2; k++) {
+        static const int MO[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
+        rbs_stability_crossing c[16];
+        size_t nc = rbs_fig_stability_crossings(rbs_figkit_method(r, MO[k]), c, 16);
+        if (!rbs_figkit_method(r, MO[k]) || !r->methods[MO[k]].modes)
+            continue;
+        used += (size_t)snprintf(cross + used, used < sizeof cross ? sizeof cross - used : 0, " %s: %s",
+                                 rbs_figkit_method_label(MO[k]), nc ? "" : "no crossing.");
+        for (size_t i = 0; i < nc && i < 16 && used < sizeof cross; i++) {
+            char sp[32];
+            rbs_figkit_fmt_speed(sp, sizeof sp, c[i].speed);
+            used += (size_t)snprintf(cross + used, sizeof cross - used, "%smode %d at %s rad/s (ω_d ≈ %.0f rad/s, %s)%s",
+                                     i ? "; " : "", c[i].mode, sp, c[i].wd,
+                                     c[i].destabilising ? "becomes unstable" : "becomes stable again",
+                                     i + 1 == nc || i + 1 == 16 ? "." : "");
+        }
+    }
+    snprintf(what, n,
+             "Linear stability of the model linearised at the static equilibrium at each speed: (a) damped "
+             "natural frequencies ω_d against speed coloured by log decrement δ (VP filled circles, "
+             "traditional open squares drawn on top, unstable modes ringed), with the 1× and 0.5× lines, "
+             "modes numbered at their right end; (b) log decrement of each mode with the zero line, every "
+             "crossing of δ = 0 ringed; dashed vertical lines: the threshold speed where the first mode "
+             "crosses δ = 0 (named in the legend). Crossings of δ = 0:%s",
+             cross);
+}
+
+/* The caption of the 1× unbalance response. */
+static void cap_bode(const rbs_results *r, char *what, size_t n)
+{
+    double C = rbs_figkit_param(r, "seal", "clearance");
+    char cl[64] = "";
+    if (isfinite(C))
+        snprintf(cl, sizeof cl, " (1 = C = %.0f µm; peak-to-peak is twice the amplitude)", C * 1e6);
+    snprintf(what, n,
+             "Bode plot of the disk's 1× unbalance response, both methods: (a) amplitude |Y1|/C%s — lines: the "
+             "model linearised at the static equilibrium at each speed; markers: the 1× component of the "
+             "nonlinear sweep at period-1 speeds; at each linearised critical speed Nc the half-power points "
+             "(0.707 × peak, open circles joined by a bar) and the amplification factor AF = Nc/(N2 − N1); "
+             "shaded in the method's colour: the band [Nc/(1 + SM_above), Nc (1 + SM_below)] the operating "
+             "range must stay out of (API 684 separation margins from AF; none for a critically damped peak, "
+             "AF < %.2g). (b) phase lag of Y1 behind the unbalance force; 90° dashed.",
+             cl, r->criteria.af_critically_damped);
+}
+
+/* The caption of the Floquet analysis, with each method's located loss of stability. */
+static void cap_floquet(const rbs_results *r, char *what, size_t n)
+{
+    char loc[400] = "";
+    size_t L = 0;
+    for (int k = 0; k < 2 && L < sizeof loc; k++) {
+        int method = k ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+        const rbs_method_result *m = rbs_figkit_method(r, method);
+        if (!m || !m->floquet.computed)
+            continue;
+        if (isfinite(m->floquet.ev.value))
+            L += (size_t)snprintf(loc + L, sizeof loc - L, " %s: %s at %.2f rad/s.", rbs_figkit_method_label(method),
+                                  rbs_fig_floquet_type_words(m->floquet.type), m->floquet.ev.value);
+        else
+            L += (size_t)snprintf(loc + L, sizeof loc - L, " %s: no loss located.", rbs_figkit_method_label(method));
+    }
+    snprintf(what, n,
+             "Floquet analysis of the continued period-1 (synchronous) orbit, found at each speed by Newton "
+             "shooting on the stroboscopic map with the monodromy matrix from the variational equations: "
+             "(a) largest multiplier modulus max |μ| against speed (VP solid blue with filled circles, "
+             "traditional dashed orange with open squares), the unit line |μ| = 1 and the located crossings "
+             "(max |μ| = 1 solved between grid speeds to 0.01 rad/s; rings, vertical lines labelled with speed "
+             "and type: NS Neimark–Sacker, PD period doubling); (b, c) the 12 multipliers of the first grid "
+             "speed above each method's located loss in the complex plane with the unit circle, the critical "
+             "pair at the located speed ringed grey.%s",
+             loc);
+}
+
+/* Every speed axis: the rpm scale on top and the operating range, appended to what. */
+static void speed_axis_note(const rbs_results *r, char *what, size_t n)
+{
+    size_t L = strlen(what);
+    if (r->operating.given)
+        snprintf(what + L, n - L,
+                 " Top axis: speed in rpm. Shaded: the operating range from minimum to maximum continuous speed "
+                 "(%.0f–%.0f rpm); dashed grey line: trip speed (%.0f rpm).",
+                 r->operating.min * 30.0 / M_PI, r->operating.max * 30.0 / M_PI, r->operating.trip * 30.0 / M_PI);
+    else
+        snprintf(what + L, n - L, " Top axis: speed in rpm (no operating range given).");
+}
+
 void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, size_t len)
 {
     char sim[600], what[1400];
     sim_text(r, sim, sizeof sim);
     const char *ml = f->method >= 0 ? rbs_figkit_method_label(f->method) : "VP and traditional";
     switch (f->kind) {
-    case RBS_FIG_BIFURCATION: {
-        const rbs_method_result *m = rbs_figkit_method(r, f->method);
-        char ev[400] = "";
-        if (m) {
-            char a[32], b[32], c[32];
-            rbs_figkit_fmt_speed(a, sizeof a, m->events[RBS_EV_CRITICAL].value);
-            rbs_figkit_fmt_speed(b, sizeof b, m->events[RBS_EV_BIFURCATION].value);
-            rbs_figkit_fmt_speed(c, sizeof c, m->events[RBS_EV_OIL_WHIRL].value);
-            snprintf(ev, sizeof ev, " Vertical lines: critical speed %s, bifurcation point %s, oil whirl %s rad/s.", a,
-                     b, c);
-        }
-        snprintf(what, sizeof what,
-                 "Bifurcation maps, %s method: Poincaré-sampled (once per revolution, t = 2πk/Ω) displacements "
-                 "x1 = X1/C, y1 = Y1/C of the disk and x2 = X2/c, y2 = Y2/c of the journal against speed; one dot "
-                 "per kept revolution (cf. paper Fig. %s).%s",
-                 ml, f->method == RBS_METHOD_VP ? "10" : "11", ev);
-        break;
-    }
+    case RBS_FIG_BIFURCATION: cap_bifurcation(r, f, ml, what, sizeof what); break;
     case RBS_FIG_AMPLITUDE:
         snprintf(what, sizeof what,
                  "Vertical amplitude (half peak-to-peak over the kept window, clearance units) of the disk (Y1/C) "
@@ -79,84 +233,9 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
                  "that curve.",
                  f->coord ? "Y2/c" : "Y1/C", f->coord ? "journal" : "disk");
         break;
-    case RBS_FIG_SPEED: {
-        const rbs_method_result *m = rbs_figkit_method(r, f->method);
-        const rbs_history *H = m && f->hist < m->n_hist ? &m->hist[f->hist] : NULL;
-        char role[256] = "", sp[32] = "";
-        rbs_fig_speed_history_role(r, f->method, f->hist, role, sizeof role);
-        if (H)
-            rbs_figkit_fmt_speed(sp, sizeof sp, H->speed);
-        const char *motion = "";
-        int period = 0;
-        size_t revs = 0;
-        if (m && H) {
-            const rbs_speed_result *s = &m->speeds[rbs_figkit_nearest_speed(m, H->speed)];
-            motion = rbs_motion_name(s->motion);
-            period = s->motion == RBS_MOTION_PERIODN ? s->period : 0;
-            revs = rbs_fig_speed_history_revs(H, s);
-        }
-        char mot[64];
-        if (period)
-            snprintf(mot, sizeof mot, "period-%d", period);
-        else
-            snprintf(mot, sizeof mot, "%s", motion);
-        snprintf(what, sizeof what,
-                 "Ω = %s rad/s (%.0f rpm; %s), %s method, motion classified %s: (a, b) time histories of y1, y2 "
-                 "over the last %zu of %zu stored revolutions (from revolution %u)%s with once-per-revolution "
-                 "marks; (c, g) orbits with keyphasor dots, static equilibrium (red +) and the direction of "
-                 "precession, inside the clearance circle (r = 1) when the orbit is large, else zoomed (marked "
-                 "\"zoomed\"; the circle is then outside the window); (d, h) phase portraits y–ẏ "
-                 "(ẏ = dy/d(Ωt)); (e, i) Poincaré maps; (f, j) amplitude spectra (cf. paper Figs 14–16).",
-                 sp, H ? H->speed * 30.0 / M_PI : 0.0, role, ml, mot, revs,
-                 H && H->spr ? H->n / H->spr : (size_t)0, H ? H->rev0 : 0u,
-                 H && H->spr && revs < H->n / H->spr ? " (fewer shown: the motion is periodic)" : "");
-        break;
-    }
-    case RBS_FIG_SURFACES: {
-        char tr[200] = "";
-        double vz = rbs_figkit_param(r, "traditional", "v_z"), z = rbs_figkit_param(r, "traditional", "z"),
-               t0 = rbs_figkit_param(r, "traditional", "tau0"), b = rbs_figkit_param(r, "traditional", "b");
-        snprintf(tr, sizeof tr, "The traditional method uses the constants v_z = %g m/s, z = %g and τ = %g (1 − ε)^%g.",
-                 vz, z, t0, b);
-        snprintf(what, sizeof what,
-                 "RBF response surfaces (kernel %s) of (a) the axial velocity v_z, (b) the inlet loss z and (c) the "
-                 "circumferential velocity ratio τ over eccentricity ε and speed ω = Ω/Ω_ref, rebuilt from the %zu "
-                 "samples (circles)%s; white contour lines. Leave-one-out error (rms / max): v_z %.3g / %.3g m/s, "
-                 "z %.3g / %.3g, τ %.3g / %.3g. %s (cf. paper Fig. 8).",
-                 r->kernel, r->n_samples, r->samples_stand_in ? " — a stand-in, not CFD" : "", r->loo_rms[0],
-                 r->loo_max[0], r->loo_rms[1], r->loo_max[1], r->loo_rms[2], r->loo_max[2], tr);
-        break;
-    }
-    case RBS_FIG_CAMPBELL: {
-        char cross[700] = "";
-        size_t used = 0;
-        for (int k = 0; k < 2; k++) {
-            static const int MO[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
-            rbs_stability_crossing c[16];
-            size_t nc = rbs_fig_stability_crossings(rbs_figkit_method(r, MO[k]), c, 16);
-            if (!rbs_figkit_method(r, MO[k]) || !r->methods[MO[k]].modes)
-                continue;
-            used += (size_t)snprintf(cross + used, used < sizeof cross ? sizeof cross - used : 0, " %s: %s",
-                                     rbs_figkit_method_label(MO[k]), nc ? "" : "no crossing.");
-            for (size_t i = 0; i < nc && i < 16 && used < sizeof cross; i++) {
-                char sp[32];
-                rbs_figkit_fmt_speed(sp, sizeof sp, c[i].speed);
-                used += (size_t)snprintf(cross + used, sizeof cross - used, "%smode %d at %s rad/s (ω_d ≈ %.0f rad/s, %s)%s",
-                                         i ? "; " : "", c[i].mode, sp, c[i].wd,
-                                         c[i].destabilising ? "becomes unstable" : "becomes stable again",
-                                         i + 1 == nc || i + 1 == 16 ? "." : "");
-            }
-        }
-        snprintf(what, sizeof what,
-                 "Linear stability of the model linearised at the static equilibrium at each speed: (a) damped "
-                 "natural frequencies ω_d against speed coloured by log decrement δ (VP filled circles, "
-                 "traditional open squares drawn on top, unstable modes ringed), with the 1× and 0.5× lines, "
-                 "modes numbered at their right end; (b) log decrement of each mode with the zero line, every "
-                 "crossing of δ = 0 ringed; dashed vertical lines: the threshold speed where the first mode "
-                 "crosses δ = 0 (named in the legend). Crossings of δ = 0:%s",
-                 cross);
-        break;
-    }
+    case RBS_FIG_SPEED: cap_speed(r, f, ml, what, sizeof what); break;
+    case RBS_FIG_SURFACES: cap_surfaces(r, what, sizeof what); break;
+    case RBS_FIG_CAMPBELL: cap_campbell(r, what, sizeof what); break;
     case RBS_FIG_WHIRL:
         snprintf(what, sizeof what,
                  "Whirl tracked against speed: the dominant sub-synchronous line (the largest spectrum line "
@@ -171,22 +250,7 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
         snprintf(what, sizeof what, "Events of both methods [rad/s]%s.",
                  rbs_fig_events_paper_variant(r) ? " with the paper's Table 2 as a reference" : "");
         break;
-    case RBS_FIG_BODE: {
-        double C = rbs_figkit_param(r, "seal", "clearance");
-        char cl[64] = "";
-        if (isfinite(C))
-            snprintf(cl, sizeof cl, " (1 = C = %.0f µm; peak-to-peak is twice the amplitude)", C * 1e6);
-        snprintf(what, sizeof what,
-                 "Bode plot of the disk's 1× unbalance response, both methods: (a) amplitude |Y1|/C%s — lines: the "
-                 "model linearised at the static equilibrium at each speed; markers: the 1× component of the "
-                 "nonlinear sweep at period-1 speeds; at each linearised critical speed Nc the half-power points "
-                 "(0.707 × peak, open circles joined by a bar) and the amplification factor AF = Nc/(N2 − N1); "
-                 "shaded in the method's colour: the band [Nc/(1 + SM_above), Nc (1 + SM_below)] the operating "
-                 "range must stay out of (API 684 separation margins from AF; none for a critically damped peak, "
-                 "AF < %.2g). (b) phase lag of Y1 behind the unbalance force; 90° dashed.",
-                 cl, r->criteria.af_critically_damped);
-        break;
-    }
+    case RBS_FIG_BODE: cap_bode(r, what, sizeof what); break;
     case RBS_FIG_COEFFICIENTS:
         snprintf(what, sizeof what,
                  "Linearised coefficients at the static equilibrium against speed, VP solid, traditional dashed: "
@@ -196,57 +260,13 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
                  "bearing 2 oil film (Capone short bearing, F = −K q − C q̇) (e) direct stiffnesses kxx, kyy and "
                  "(f) direct dampings cxx, cyy.");
         break;
-    case RBS_FIG_FLOQUET: {
-        char loc[400] = "";
-        size_t L = 0;
-        for (int k = 0; k < 2 && L < sizeof loc; k++) {
-            int method = k ? RBS_METHOD_TRAD : RBS_METHOD_VP;
-            const rbs_method_result *m = rbs_figkit_method(r, method);
-            if (!m || !m->floquet.computed)
-                continue;
-            if (isfinite(m->floquet.ev.value))
-                L += (size_t)snprintf(loc + L, sizeof loc - L, " %s: %s at %.2f rad/s.", rbs_figkit_method_label(method),
-                                      rbs_fig_floquet_type_words(m->floquet.type), m->floquet.ev.value);
-            else
-                L += (size_t)snprintf(loc + L, sizeof loc - L, " %s: no loss located.", rbs_figkit_method_label(method));
-        }
-        snprintf(what, sizeof what,
-                 "Floquet analysis of the continued period-1 (synchronous) orbit, found at each speed by Newton "
-                 "shooting on the stroboscopic map with the monodromy matrix from the variational equations: "
-                 "(a) largest multiplier modulus max |μ| against speed (VP solid blue with filled circles, "
-                 "traditional dashed orange with open squares), the unit line |μ| = 1 and the located crossings "
-                 "(max |μ| = 1 solved between grid speeds to 0.01 rad/s; rings, vertical lines labelled with speed "
-                 "and type: NS Neimark–Sacker, PD period doubling); (b, c) the 12 multipliers of the first grid "
-                 "speed above each method's located loss in the complex plane with the unit circle, the critical "
-                 "pair at the located speed ringed grey.%s",
-                 loc);
-        break;
-    }
+    case RBS_FIG_FLOQUET: cap_floquet(r, what, sizeof what); break;
     default: snprintf(what, sizeof what, "%s", f->title);
-    }
-    if (f->kind == RBS_FIG_BIFURCATION) { /* the coast-down overlay of the maps */
-        const rbs_method_result *m = rbs_figkit_method(r, f->method);
-        if (m && m->n_coast) {
-            size_t L = strlen(what);
-            snprintf(what + L, sizeof what - L,
-                     " Coast-down (from %g rad/s down to %g rad/s, each speed from the previous one's last state): "
-                     "larger light-grey dots under the run-up's dots%s.",
-                     m->coast[0].speed, m->coast[m->n_coast - 1].speed,
-                     isfinite(m->coastdown_return) ? "" : "; it does not return to period-1 in that range");
-        }
     }
     if (f->kind == RBS_FIG_BIFURCATION || f->kind == RBS_FIG_AMPLITUDE || f->kind == RBS_FIG_SPECTRUM_MAP ||
         f->kind == RBS_FIG_CAMPBELL || f->kind == RBS_FIG_BODE || f->kind == RBS_FIG_COEFFICIENTS ||
         f->kind == RBS_FIG_WHIRL || f->kind == RBS_FIG_FLOQUET) {
-        /* every speed axis: the rpm scale on top and the operating range */
-        size_t L = strlen(what);
-        if (r->operating.given)
-            snprintf(what + L, sizeof what - L,
-                     " Top axis: speed in rpm. Shaded: the operating range from minimum to maximum continuous speed "
-                     "(%.0f–%.0f rpm); dashed grey line: trip speed (%.0f rpm).",
-                     r->operating.min * 30.0 / M_PI, r->operating.max * 30.0 / M_PI, r->operating.trip * 30.0 / M_PI);
-        else
-            snprintf(what + L, sizeof what - L, " Top axis: speed in rpm (no operating range given).");
+        speed_axis_note(r, what, sizeof what);
     }
     if (f->kind == RBS_FIG_SURFACES || f->kind == RBS_FIG_EVENTS || f->kind == RBS_FIG_COEFFICIENTS)
         snprintf(buf, len, "%s", what);
