@@ -494,324 +494,406 @@ static int try_shoot(struct rbs_periodic *p, const rbs_sim_opts *o, double W, co
     return 1;
 }
 
+/* The state of one rbs_sim_run: set up once per speed, carried through the step loop (no allocation). */
+typedef struct sim_state {
+    const rbs_rotor *rot;
+    rbs_integrator *it;
+    const rbs_sim_opts *o;
+    rbs_sim_result *res;
+    rbs_ode_opts oo;
+    double W, T, dt_fine, t_end;
+    double sc[RBS_NSTATE], atol[RBS_NSTATE], inv[RBS_NSTATE];
+    unsigned kept, kept_start;                  /* kept_start: first revolution index of the kept window */
+    unsigned long k_next;                       /* next Poincaré index: t = k T */
+    unsigned long j_next;                       /* next fine-grid index inside the kept window */
+    unsigned spec_div, hist_div, j_stride;
+    unsigned long nfine, hist_from;
+    double prevP[RBS_NPC];
+    int have_prev, agree;
+    extreme ex[4];
+    double sum[4], kmx[4], kmn[4];
+    double rmx[4], rmn[4]; /* extremes of the current transient revolution */
+    unsigned Wset;
+    settle_ring *ring, ring_buf;
+    int reuse;
+    unsigned Ls, reused;
+    unsigned long f_next; /* next transient fine-grid index (revolution f / amp_spr, point f mod amp_spr) */
+    double rsum[4];
+    int repeat;
+    unsigned long nfev_done;  /* RHS evaluations of integrator runs before a restart from a shooting orbit */
+    double recent[20][4];     /* displacements of the last 20 Poincaré points (ring) */
+    unsigned long n_recent, shoot_next;
+    unsigned shoot_tries;
+    double clamped_time;
+    unsigned long rev_cur, rev_nfev0; /* work cap bookkeeping */
+} sim_state;
+
+/* The speed, scales and tolerances of the run, and the result's fields reset. */
+static void sim_begin(sim_state *S, const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
+                      const double *y0, rbs_sim_result *res)
+{
+    S->rot = rot, S->it = it, S->o = o, S->res = res;
+    S->W = rbs_rotor_speed(S->rot), S->T = 2.0 * M_PI / S->W;
+    rbs_rotor_scales(S->rot, S->sc);
+    for (int i = 0; i < RBS_NSTATE; i++) {
+        S->atol[i] = S->o->tolerance * S->sc[i];
+        S->inv[i] = 1.0 / S->sc[i];
+    }
+    S->res->speed = S->W;
+    S->res->method = rbs_rotor_method(S->rot);
+    S->res->outcome = RBS_OUTCOME_OK;
+    S->res->outcome_rev = 0;
+    S->res->step_reached = S->res->rhs_in_rev = 0.0;
+    S->res->n_poincare = S->res->n_spec = S->res->n_hist = 0;
+    S->res->kept_reused = 0;
+    S->res->clamped_share = 0.0;
+    memcpy(S->res->start_state, y0, sizeof S->res->start_state);
+    memset(S->res->amplitude, 0, sizeof S->res->amplitude);
+    memset(S->res->mean, 0, sizeof S->res->mean);
+    S->oo = (rbs_ode_opts){.rtol = S->o->tolerance, .atol = S->atol, .h_init = S->T / 200.0, .h_max = S->T / 8.0,
+                        .cancel = S->o->cancel};
+}
+
+/* The bookkeeping of the step loop, after the integrator's reset at t = 0. */
+static void sim_init_loop(sim_state *S)
+{
+    S->kept = S->o->revolutions - S->o->transient;
+    S->kept_start = S->o->transient;
+    S->k_next = 1;
+    S->j_next = 0;
+    S->spec_div = S->o->amp_spr / S->o->spectrum_spr;
+    S->hist_div = S->o->history_spr ? S->o->amp_spr / S->o->history_spr : 0;
+    /* fine-grid indices visited: every one when sampling the amplitudes, else only those spectra or history use */
+    S->j_stride = S->spec_div;
+    if (S->o->amp_sampled)
+        S->j_stride = 1;
+    else if (S->hist_div)
+        for (unsigned g = S->hist_div; g;) { /* gcd(spec_div, hist_div) */
+            const unsigned r = S->j_stride % g;
+            S->j_stride = g, g = r;
+        }
+    S->nfine = (unsigned long)S->kept * S->o->amp_spr; /* one revolution when the orbit repeats */
+    S->hist_from = S->o->history_spr
+        ? (unsigned long)(S->kept - (S->o->history_revs && S->o->history_revs < S->kept ? S->o->history_revs : S->kept)) * S->o->amp_spr
+        : 0;
+    memset(S->prevP, 0, sizeof S->prevP);
+    S->have_prev = 0, S->agree = 0;
+    memset(S->ex, 0, sizeof S->ex);
+    for (int q = 0; q < 4; q++) {
+        S->sum[q] = 0.0;
+        S->kmx[q] = -INFINITY, S->kmn[q] = INFINITY;
+        S->rmx[q] = -INFINITY, S->rmn[q] = INFINITY;
+        S->rsum[q] = 0.0;
+    }
+    S->Wset = S->o->early_exit ? S->o->settle_revs : 0;
+    S->ring = NULL;
+    if (S->Wset) {
+        S->ring = &S->ring_buf;
+        S->ring->n = 0;
+    }
+    /* reuse of the settle windows as the kept window's start: the transient's uniform samples go to a ring */
+    S->reuse = S->Wset && S->o->settle_reuse && !S->o->amp_sampled && S->res->cap_ring >= 3 * S->Wset + 1
+        && S->res->ring_spr == S->o->spectrum_spr && (!S->hist_div || (S->res->ring_hist && S->res->ring_hspr == S->o->history_spr));
+    S->Ls = 3 * S->Wset + 1; /* revolutions in the sample ring */
+    S->reused = 0;
+    S->f_next = 0;
+    /* period-1 kept window of one integrated revolution (p1_repeat); shooting bookkeeping */
+    S->repeat = 0;
+    S->nfev_done = 0;
+    S->n_recent = 0, S->shoot_next = S->o->shoot ? S->o->shoot_after : 0;
+    S->shoot_tries = 0;
+    S->res->shoot_nfev = 0;
+    S->res->shot = 0;
+    S->clamped_time = 0.0;
+    S->dt_fine = S->T / (double)S->o->amp_spr;
+    S->t_end = (double)(S->kept_start + S->kept) * S->T;
+    S->rev_cur = 0, S->rev_nfev0 = rbs_integrator_get_stats(S->it).nfev;
+}
+
+/* Transient uniform samples in [t0, t1] for a later reuse (revolutions before the kept window's current
+ * start) into the result's sample rings. */
+static void sample_transient(sim_state *S, double t0, double t1)
+{
+    while (S->reuse) {
+        const unsigned long rev0 = S->f_next / S->o->amp_spr, m = S->f_next % S->o->amp_spr;
+        if (rev0 >= S->kept_start)
+            break;
+        const double tf = (double)rev0 * S->T + (double)m * S->dt_fine;
+        if (tf > t1)
+            break;
+        if (tf >= t0) {
+            const size_t slot = (size_t)(rev0 % S->Ls);
+            if (m % S->spec_div == 0) {
+                double ds[3];
+                rbs_integrator_dense(S->it, tf, 1, 3, ds);
+                double *rs = S->res->ring_spec + slot * 2u * S->o->spectrum_spr;
+                rs[m / S->spec_div] = ds[0] * S->inv[1];
+                rs[S->o->spectrum_spr + m / S->spec_div] = ds[2] * S->inv[3];
+            }
+            if (S->hist_div && m % S->hist_div == 0)
+                hist_point(S->it, tf, S->inv, S->res->ring_hist + (slot * S->o->history_spr + m / S->hist_div) * RBS_NPC);
+        }
+        S->f_next += S->j_stride;
+    }
+}
+
+/* A transient Poincaré point P (state sv) at t_k: the period-1 early exit (three equal points), a shooting
+ * attempt (on success the integrator restarts on the orbit at t_k: *restarted = 1, k_next advanced) and the
+ * settle ring with its settled-attractor test (the kept window then starts earlier, its first revolutions
+ * reused from the ring). Returns a library status. */
+static int transient_point(sim_state *S, double tk, const double *sv, const double *P, int *restarted,
+                           rbs_error *err)
+{
+    if (S->have_prev) {
+        double d = 0.0;
+        for (int q = 0; q < 4; q++) /* displacements, clearance units */
+            d = fmax(d, fabs(P[q] - S->prevP[q]));
+        S->agree = (d < 1e-9) ? S->agree + 1 : 0;
+        if (S->agree >= 3 && S->k_next < S->kept_start) {
+            S->kept_start = (unsigned)S->k_next;
+            S->repeat = S->o->p1_repeat;
+            S->t_end = (double)(S->kept_start + (S->repeat ? 1u : S->kept)) * S->T;
+            if (S->repeat)
+                S->hist_from = 0, S->nfine = S->o->amp_spr;
+        }
+    }
+    memcpy(S->prevP, P, sizeof S->prevP);
+    S->have_prev = 1;
+    memcpy(S->recent[S->n_recent++ % 20], P, 4 * sizeof(double));
+    if (S->shoot_next && S->k_next >= S->shoot_next && S->k_next < S->kept_start && S->shoot_tries < 3) {
+        const int sh = try_shoot(S->o->shoot, S->o, S->W, sv, S->recent, S->n_recent, S->res);
+        if (sh < 0)
+            return err ? rbs_error_set(err, RBS_ENUMERIC, "shooting set-up failed at %g rad/s", S->W)
+                       : RBS_ENUMERIC;
+        if (sh == 0 || sh == 1)
+            S->shoot_tries++, S->shoot_next = S->k_next + 50; /* 2: not near period-1 yet, try again next revolution */
+        if (sh == 1) {
+            /* restart on the orbit at t_k: the kept window starts there */
+            S->nfev_done += rbs_integrator_get_stats(S->it).nfev;
+            const int st = rbs_integrator_reset(S->it, rbs_rotor_rhs, (void *)S->rot, &S->oo, tk, S->res->shoot_x0, err);
+            if (st != RBS_OK)
+                return st == RBS_INTEG_DOMAIN ? rbs_error_set(err, RBS_ENUMERIC, "shooting orbit refused")
+                                              : st;
+            S->kept_start = (unsigned)S->k_next;
+            S->repeat = S->o->p1_repeat;
+            S->t_end = (double)(S->kept_start + (S->repeat ? 1u : S->kept)) * S->T;
+            if (S->repeat)
+                S->hist_from = 0, S->nfine = S->o->amp_spr;
+            S->rev_nfev0 = 0;
+            S->res->shot = 1;
+            *restarted = 1;
+            S->k_next++;
+            return RBS_OK;
+        }
+    }
+    if (S->ring && S->k_next < S->kept_start) {
+        const unsigned i = (unsigned)(S->ring->n % (3ul * S->Wset));
+        for (int q = 0; q < 4; q++) {
+            S->ring->mx[i][q] = S->rmx[q], S->ring->mn[i][q] = S->rmn[q], S->ring->sum[i][q] = S->rsum[q];
+            S->rmx[q] = -INFINITY, S->rmn[q] = INFINITY, S->rsum[q] = 0.0;
+        }
+        memcpy(S->ring->P[i], P, sizeof S->ring->P[i]);
+        S->ring->r1[i] = hypot(P[0], P[1]);
+        S->ring->r2[i] = hypot(P[2], P[3]);
+        S->ring->ph[i] = atan2(P[1], P[0]);
+        S->ring->n++;
+        const unsigned agree_revs = settled(S->ring, S->Wset, S->o->settle_tol, S->o->settle_ks, S->reuse && S->kept >= 3 * S->Wset);
+        if (agree_revs) {
+            S->reused = S->reuse ? (agree_revs < S->kept ? agree_revs : S->kept) : 0;
+            S->kept_start = (unsigned)S->k_next - S->reused;
+            S->t_end = (double)(S->kept_start + S->kept) * S->T;
+            S->j_next = (unsigned long)S->reused * S->o->amp_spr;
+            for (unsigned r = 0; r < S->reused; r++)
+                reuse_revolution(S->res, S->ring, (unsigned long)S->kept_start + r, r, S->Wset, S->Ls, S->o, S->hist_div, S->hist_from,
+                                 S->kmx, S->kmn, S->sum);
+        }
+    }
+    return RBS_OK;
+}
+
+/* The step (t0, t1] split at the revolution ends t_k = k T: extremes and mean of each piece go to the kept
+ * window or (settle test) to the current transient revolution; then the Poincaré point at t_k. Returns a
+ * library status; *restarted = 1 when a shooting orbit restarted the integration. */
+static int step_pieces(sim_state *S, double t0, double t1, int *restarted, rbs_error *err)
+{
+    const double h = t1 - t0;
+    const int need_poly = !S->o->amp_sampled || S->Wset;
+    double pc[4][5];
+    if (need_poly)
+        for (int q = 0; q < 4; q++) {
+            rbs_integrator_dense_poly(S->it, (size_t)q, pc[q]);
+            for (int m = 0; m < 5; m++)
+                pc[q][m] *= S->inv[q];
+        }
+    double ta = t0;
+    for (;;) {
+        const double tk = (double)S->k_next * S->T;
+        const double tb = fmin(tk, t1);
+        const int kept_piece = S->k_next > S->kept_start;
+        if (need_poly && tb > ta && h > 0.0 && (kept_piece ? !S->o->amp_sampled : S->Wset != 0)) {
+            const double u = (ta - t0) / h, v = tb < t1 ? (tb - t0) / h : 1.0;
+            for (int q = 0; q < 4; q++) {
+                if (kept_piece) {
+                    poly_range(pc[q], u, v, &S->kmx[q], &S->kmn[q]);
+                    S->sum[q] += h * poly_int(pc[q], u, v);
+                } else {
+                    poly_range(pc[q], u, v, &S->rmx[q], &S->rmn[q]);
+                    if (S->reuse)
+                        S->rsum[q] += h * poly_int(pc[q], u, v);
+                }
+            }
+        }
+        if (tk > t1)
+            break;
+        /* Poincaré point at t_k */
+        double sv[RBS_NSTATE], P[RBS_NPC];
+        rbs_integrator_dense(S->it, tk, 0, RBS_NSTATE, sv);
+        P[0] = sv[0] * S->inv[0], P[1] = sv[1] * S->inv[1], P[2] = sv[2] * S->inv[2], P[3] = sv[3] * S->inv[3];
+        P[4] = sv[6] * S->inv[6], P[5] = sv[7] * S->inv[7], P[6] = sv[8] * S->inv[8], P[7] = sv[9] * S->inv[9];
+        if (S->k_next > S->kept_start) {
+            /* points at t_k, k = kept_start+1 .. kept_start+kept: one per kept revolution */
+            if (S->res->n_poincare < S->res->cap_poincare)
+                memcpy(S->res->poincare + RBS_NPC * S->res->n_poincare++, P, sizeof P);
+        } else if (S->o->early_exit) {
+            const int st = transient_point(S, tk, sv, P, restarted, err);
+            if (st != RBS_OK || *restarted)
+                return st;
+        }
+        S->k_next++;
+        ta = tk;
+    }
+    return RBS_OK;
+}
+
+/* Uniform grid of the kept window in (t0, t1]: spectra, history (and sampled amplitudes). */
+static void kept_grid(sim_state *S, double t0, double t1)
+{
+    const double tw = (double)S->kept_start * S->T;
+    while (S->j_next < S->nfine) {
+        const double tj = tw + (double)S->j_next * S->dt_fine;
+        if (tj > t1)
+            break;
+        if (tj >= t0) {
+            double ds[4];
+            rbs_integrator_dense(S->it, tj, 0, 4, ds);
+            if (S->o->amp_sampled)
+                for (int q = 0; q < 4; q++) {
+                    const double v = ds[q] * S->inv[q];
+                    ext_push(&S->ex[q], v);
+                    S->sum[q] += v;
+                }
+            if (S->j_next % S->spec_div == 0 && S->res->n_spec < S->res->cap_spec) {
+                S->res->spec_y1[S->res->n_spec] = ds[1] * S->inv[1];
+                S->res->spec_y2[S->res->n_spec] = ds[3] * S->inv[3];
+                S->res->n_spec++;
+            }
+            if (S->hist_div && S->j_next >= S->hist_from && S->j_next % S->hist_div == 0 && S->res->n_hist < S->res->cap_hist)
+                hist_point(S->it, tj, S->inv, S->res->hist + RBS_NPC * S->res->n_hist++);
+        }
+        S->j_next += S->j_stride;
+    }
+}
+
+/* After the loop: final state, cost, the window's bookkeeping, amplitudes and means. */
+static void sim_finish(sim_state *S)
+{
+    const double tnow = rbs_integrator_t(S->it);
+    memcpy(S->res->final_state, rbs_integrator_y(S->it), sizeof S->res->final_state);
+    S->res->stats = rbs_integrator_get_stats(S->it);
+    S->res->stats.nfev += S->nfev_done;
+    S->res->kept_revs = S->kept;
+    S->res->transient_used = S->kept_start;
+    S->res->revs_run = S->kept_start + (S->repeat ? 1u : S->kept);
+    S->res->kept_reused = S->reused;
+    S->res->clamped_share = tnow > 0 ? S->clamped_time / tnow : 0.0;
+    if (S->res->outcome != RBS_OUTCOME_OK) {
+        S->res->outcome_rev = (unsigned)floor(tnow / S->T) + 1;
+        return;
+    }
+    if (S->repeat)
+        repeat_orbit(S->res, S->o, S->kept);
+    for (int q = 0; q < 4; q++) {
+        if (S->o->amp_sampled) {
+            S->res->amplitude[q] = ext_amplitude(&S->ex[q]);
+            S->res->mean[q] = S->ex[q].n ? S->sum[q] / (double)S->ex[q].n : 0.0;
+        } else {
+            S->res->amplitude[q] = S->kmx[q] >= S->kmn[q] ? 0.5 * (S->kmx[q] - S->kmn[q]) : 0.0;
+            S->res->mean[q] = S->sum[q] / ((double)(S->repeat ? 1u : S->kept) * S->T);
+        }
+    }
+}
+
 int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o, const double *y0,
                 rbs_sim_result *res, rbs_error *err)
 {
     int st = rbs_sim_opts_check(o, err);
     if (st != RBS_OK)
         return st;
-    const double W = rbs_rotor_speed(rot), T = 2.0 * M_PI / W;
-    double sc[RBS_NSTATE], atol[RBS_NSTATE], inv[RBS_NSTATE];
-    rbs_rotor_scales(rot, sc);
-    for (int i = 0; i < RBS_NSTATE; i++) {
-        atol[i] = o->tolerance * sc[i];
-        inv[i] = 1.0 / sc[i];
-    }
-    res->speed = W;
-    res->method = rbs_rotor_method(rot);
-    res->outcome = RBS_OUTCOME_OK;
-    res->outcome_rev = 0;
-    res->step_reached = res->rhs_in_rev = 0.0;
-    res->n_poincare = res->n_spec = res->n_hist = 0;
-    res->kept_reused = 0;
-    res->clamped_share = 0.0;
-    memcpy(res->start_state, y0, sizeof res->start_state);
-    memset(res->amplitude, 0, sizeof res->amplitude);
-    memset(res->mean, 0, sizeof res->mean);
-
-    rbs_ode_opts oo = {.rtol = o->tolerance, .atol = atol, .h_init = T / 200.0, .h_max = T / 8.0,
-                       .cancel = o->cancel};
-    st = rbs_integrator_reset(it, rbs_rotor_rhs, (void *)rot, &oo, 0.0, y0, err);
+    sim_state state;
+    sim_state *const S = &state;
+    sim_begin(S, rot, it, o, y0, res);
+    st = rbs_integrator_reset(S->it, rbs_rotor_rhs, (void *)S->rot, &S->oo, 0.0, y0, err);
     if (st == RBS_INTEG_DOMAIN) {
         rbs_error_clear(err);
-        res->outcome = all_finite(y0, RBS_NSTATE) ? RBS_OUTCOME_CONTACT : RBS_OUTCOME_DIVERGED;
-        res->outcome_rev = 1;
-        memcpy(res->final_state, y0, sizeof res->final_state);
-        res->stats = rbs_integrator_get_stats(it);
+        S->res->outcome = all_finite(y0, RBS_NSTATE) ? RBS_OUTCOME_CONTACT : RBS_OUTCOME_DIVERGED;
+        S->res->outcome_rev = 1;
+        memcpy(S->res->final_state, y0, sizeof S->res->final_state);
+        S->res->stats = rbs_integrator_get_stats(S->it);
         return RBS_OK;
     }
     if (st != RBS_OK)
         return st;
-
-    const unsigned kept = o->revolutions - o->transient;
-    unsigned kept_start = o->transient;          /* first revolution index of the kept window */
-    unsigned long k_next = 1;                    /* next Poincaré index: t = k T */
-    unsigned long j_next = 0;                    /* next fine-grid index inside the kept window */
-    const unsigned spec_div = o->amp_spr / o->spectrum_spr;
-    const unsigned hist_div = o->history_spr ? o->amp_spr / o->history_spr : 0;
-    /* fine-grid indices visited: every one when sampling the amplitudes, else only those spectra or history use */
-    unsigned j_stride = spec_div;
-    if (o->amp_sampled)
-        j_stride = 1;
-    else if (hist_div)
-        for (unsigned g = hist_div; g;) { /* gcd(spec_div, hist_div) */
-            const unsigned r = j_stride % g;
-            j_stride = g, g = r;
-        }
-    unsigned long nfine = (unsigned long)kept * o->amp_spr; /* one revolution when the orbit repeats */
-    unsigned long hist_from = o->history_spr
-        ? (unsigned long)(kept - (o->history_revs && o->history_revs < kept ? o->history_revs : kept)) * o->amp_spr
-        : 0;
-    double prevP[RBS_NPC] = {0};
-    int have_prev = 0, agree = 0;
-    extreme ex[4];
-    memset(ex, 0, sizeof ex);
-    double sum[4] = {0, 0, 0, 0};
-    double kmx[4] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY}, kmn[4] = {INFINITY, INFINITY, INFINITY, INFINITY};
-    double rmx[4], rmn[4]; /* extremes of the current transient revolution */
-    for (int q = 0; q < 4; q++)
-        rmx[q] = -INFINITY, rmn[q] = INFINITY;
-    const unsigned Wset = o->early_exit ? o->settle_revs : 0;
-    settle_ring *ring = NULL, ring_buf;
-    if (Wset) {
-        ring = &ring_buf;
-        ring->n = 0;
-    }
-    /* reuse of the settle windows as the kept window's start: the transient's uniform samples go to a ring */
-    const int reuse = Wset && o->settle_reuse && !o->amp_sampled && res->cap_ring >= 3 * Wset + 1
-        && res->ring_spr == o->spectrum_spr && (!hist_div || (res->ring_hist && res->ring_hspr == o->history_spr));
-    const unsigned Ls = 3 * Wset + 1; /* revolutions in the sample ring */
-    unsigned reused = 0;
-    unsigned long f_next = 0; /* next transient fine-grid index (revolution f / amp_spr, point f mod amp_spr) */
-    double rsum[4] = {0, 0, 0, 0};
-    /* period-1 kept window of one integrated revolution (p1_repeat); shooting bookkeeping */
-    int repeat = 0;
-    unsigned long nfev_done = 0;  /* RHS evaluations of integrator runs before a restart from a shooting orbit */
-    double recent[20][4];         /* displacements of the last 20 Poincaré points (ring) */
-    unsigned long n_recent = 0, shoot_next = o->shoot ? o->shoot_after : 0;
-    unsigned shoot_tries = 0;
-    res->shoot_nfev = 0;
-    res->shot = 0;
-    double clamped_time = 0.0;
-    const double dt_fine = T / (double)o->amp_spr;
-    double t_end = (double)(kept_start + kept) * T;
-    unsigned long rev_cur = 0, rev_nfev0 = rbs_integrator_get_stats(it).nfev; /* work cap bookkeeping */
-
+    sim_init_loop(S);
     for (;;) {
-        if (rbs_integrator_t(it) >= t_end)
+        if (rbs_integrator_t(S->it) >= S->t_end)
             break;
-        st = rbs_integrator_step(it, t_end, err);
+        st = rbs_integrator_step(S->it, S->t_end, err);
         if (st == RBS_INTEG_DOMAIN) {
             rbs_error_clear(err);
-            res->outcome = domain_outcome(rot, it);
+            S->res->outcome = domain_outcome(S->rot, S->it);
             break;
         }
         if (st == RBS_ENUMERIC) {
             rbs_error_clear(err);
-            res->outcome = RBS_OUTCOME_DIVERGED;
+            S->res->outcome = RBS_OUTCOME_DIVERGED;
             break;
         }
         if (st != RBS_OK)
             return st; /* RBS_EINTR included: the caller stops */
-        const double t0 = rbs_integrator_t_prev(it), t1 = rbs_integrator_t(it);
+        const double t0 = rbs_integrator_t_prev(S->it), t1 = rbs_integrator_t(S->it);
         /* work cap: RHS evaluations since the current revolution began */
-        if (o->max_rhs_per_rev > 0.0) {
-            const unsigned long nfev = rbs_integrator_get_stats(it).nfev, rev = (unsigned long)floor(t0 / T);
-            if (rev != rev_cur) {
-                rev_cur = rev;
-                rev_nfev0 = nfev;
-            } else if ((double)(nfev - rev_nfev0) > o->max_rhs_per_rev) {
-                res->outcome = RBS_OUTCOME_STIFF;
-                res->step_reached = t1 - t0;
-                res->rhs_in_rev = (double)(nfev - rev_nfev0);
+        if (S->o->max_rhs_per_rev > 0.0) {
+            const unsigned long nfev = rbs_integrator_get_stats(S->it).nfev, rev = (unsigned long)floor(t0 / S->T);
+            if (rev != S->rev_cur) {
+                S->rev_cur = rev;
+                S->rev_nfev0 = nfev;
+            } else if ((double)(nfev - S->rev_nfev0) > S->o->max_rhs_per_rev) {
+                S->res->outcome = RBS_OUTCOME_STIFF;
+                S->res->step_reached = t1 - t0;
+                S->res->rhs_in_rev = (double)(nfev - S->rev_nfev0);
                 break;
             }
         }
-        const double *y = rbs_integrator_y(it);
-        if (rbs_rotor_clamped(rot, y))
-            clamped_time += t1 - t0;
+        const double *y = rbs_integrator_y(S->it);
+        if (rbs_rotor_clamped(S->rot, y))
+            S->clamped_time += t1 - t0;
         /* contact on the accepted state (the RHS refuses stages outside, so this is a safety net) */
         {
-            const double C2 = sc[0] * sc[0], c2 = sc[2] * sc[2]; /* squared radii: no hypot per step */
+            const double C2 = S->sc[0] * S->sc[0], c2 = S->sc[2] * S->sc[2]; /* squared radii: no hypot per step */
             if (y[0] * y[0] + y[1] * y[1] >= C2 || y[2] * y[2] + y[3] * y[3] >= c2 || y[4] * y[4] + y[5] * y[5] >= c2) {
-                res->outcome = RBS_OUTCOME_CONTACT;
+                S->res->outcome = RBS_OUTCOME_CONTACT;
                 break;
             }
         }
-        /* the step split at the revolution ends t_k = k T in (t0, t1]: extremes and mean of each piece go to
-         * the kept window or (settle test) to the current transient revolution; then the Poincaré point */
-        const double h = t1 - t0;
-        /* transient uniform samples for a later reuse (revolutions before the kept window's current start) */
-        while (reuse) {
-            const unsigned long rev0 = f_next / o->amp_spr, m = f_next % o->amp_spr;
-            if (rev0 >= kept_start)
-                break;
-            const double tf = (double)rev0 * T + (double)m * dt_fine;
-            if (tf > t1)
-                break;
-            if (tf >= t0) {
-                const size_t slot = (size_t)(rev0 % Ls);
-                if (m % spec_div == 0) {
-                    double s[3];
-                    rbs_integrator_dense(it, tf, 1, 3, s);
-                    double *rs = res->ring_spec + slot * 2u * o->spectrum_spr;
-                    rs[m / spec_div] = s[0] * inv[1];
-                    rs[o->spectrum_spr + m / spec_div] = s[2] * inv[3];
-                }
-                if (hist_div && m % hist_div == 0)
-                    hist_point(it, tf, inv, res->ring_hist + (slot * o->history_spr + m / hist_div) * RBS_NPC);
-            }
-            f_next += j_stride;
-        }
-        const int need_poly = !o->amp_sampled || Wset;
-        double pc[4][5];
-        if (need_poly)
-            for (int q = 0; q < 4; q++) {
-                rbs_integrator_dense_poly(it, (size_t)q, pc[q]);
-                for (int m = 0; m < 5; m++)
-                    pc[q][m] *= inv[q];
-            }
-        double ta = t0;
+        sample_transient(S, t0, t1);
         int restarted = 0;
-        for (;;) {
-            const double tk = (double)k_next * T;
-            const double tb = fmin(tk, t1);
-            const int kept_piece = k_next > kept_start;
-            if (need_poly && tb > ta && h > 0.0 && (kept_piece ? !o->amp_sampled : Wset != 0)) {
-                const double u = (ta - t0) / h, v = tb < t1 ? (tb - t0) / h : 1.0;
-                for (int q = 0; q < 4; q++) {
-                    if (kept_piece) {
-                        poly_range(pc[q], u, v, &kmx[q], &kmn[q]);
-                        sum[q] += h * poly_int(pc[q], u, v);
-                    } else {
-                        poly_range(pc[q], u, v, &rmx[q], &rmn[q]);
-                        if (reuse)
-                            rsum[q] += h * poly_int(pc[q], u, v);
-                    }
-                }
-            }
-            if (tk > t1)
-                break;
-            /* Poincaré point at t_k */
-            double sv[RBS_NSTATE], P[RBS_NPC];
-            rbs_integrator_dense(it, tk, 0, RBS_NSTATE, sv);
-            P[0] = sv[0] * inv[0], P[1] = sv[1] * inv[1], P[2] = sv[2] * inv[2], P[3] = sv[3] * inv[3];
-            P[4] = sv[6] * inv[6], P[5] = sv[7] * inv[7], P[6] = sv[8] * inv[8], P[7] = sv[9] * inv[9];
-            if (k_next > kept_start) {
-                /* points at t_k, k = kept_start+1 .. kept_start+kept: one per kept revolution */
-                if (res->n_poincare < res->cap_poincare)
-                    memcpy(res->poincare + RBS_NPC * res->n_poincare++, P, sizeof P);
-            } else if (o->early_exit) {
-                if (have_prev) {
-                    double d = 0.0;
-                    for (int q = 0; q < 4; q++) /* displacements, clearance units */
-                        d = fmax(d, fabs(P[q] - prevP[q]));
-                    agree = (d < 1e-9) ? agree + 1 : 0;
-                    if (agree >= 3 && k_next < kept_start) {
-                        kept_start = (unsigned)k_next;
-                        repeat = o->p1_repeat;
-                        t_end = (double)(kept_start + (repeat ? 1u : kept)) * T;
-                        if (repeat)
-                            hist_from = 0, nfine = o->amp_spr;
-                    }
-                }
-                memcpy(prevP, P, sizeof P);
-                have_prev = 1;
-                memcpy(recent[n_recent++ % 20], P, 4 * sizeof(double));
-                if (shoot_next && k_next >= shoot_next && k_next < kept_start && shoot_tries < 3) {
-                    const int sh = try_shoot(o->shoot, o, W, sv, recent, n_recent, res);
-                    if (sh < 0)
-                        return err ? rbs_error_set(err, RBS_ENUMERIC, "shooting set-up failed at %g rad/s", W)
-                                   : RBS_ENUMERIC;
-                    if (sh == 0 || sh == 1)
-                        shoot_tries++, shoot_next = k_next + 50; /* 2: not near period-1 yet, try again next revolution */
-                    if (sh == 1) {
-                        /* restart on the orbit at t_k: the kept window starts there */
-                        nfev_done += rbs_integrator_get_stats(it).nfev;
-                        st = rbs_integrator_reset(it, rbs_rotor_rhs, (void *)rot, &oo, tk, res->shoot_x0, err);
-                        if (st != RBS_OK)
-                            return st == RBS_INTEG_DOMAIN ? rbs_error_set(err, RBS_ENUMERIC, "shooting orbit refused")
-                                                          : st;
-                        kept_start = (unsigned)k_next;
-                        repeat = o->p1_repeat;
-                        t_end = (double)(kept_start + (repeat ? 1u : kept)) * T;
-                        if (repeat)
-                            hist_from = 0, nfine = o->amp_spr;
-                        rev_nfev0 = 0;
-                        res->shot = 1;
-                        restarted = 1;
-                        k_next++;
-                        break;
-                    }
-                }
-                if (ring && k_next < kept_start) {
-                    const unsigned i = (unsigned)(ring->n % (3ul * Wset));
-                    for (int q = 0; q < 4; q++) {
-                        ring->mx[i][q] = rmx[q], ring->mn[i][q] = rmn[q], ring->sum[i][q] = rsum[q];
-                        rmx[q] = -INFINITY, rmn[q] = INFINITY, rsum[q] = 0.0;
-                    }
-                    memcpy(ring->P[i], P, sizeof P);
-                    ring->r1[i] = hypot(P[0], P[1]);
-                    ring->r2[i] = hypot(P[2], P[3]);
-                    ring->ph[i] = atan2(P[1], P[0]);
-                    ring->n++;
-                    const unsigned agree_revs =
-                        settled(ring, Wset, o->settle_tol, o->settle_ks, reuse && kept >= 3 * Wset);
-                    if (agree_revs) {
-                        reused = reuse ? (agree_revs < kept ? agree_revs : kept) : 0;
-                        kept_start = (unsigned)k_next - reused;
-                        t_end = (double)(kept_start + kept) * T;
-                        j_next = (unsigned long)reused * o->amp_spr;
-                        for (unsigned r = 0; r < reused; r++)
-                            reuse_revolution(res, ring, (unsigned long)kept_start + r, r, Wset, Ls, o, hist_div,
-                                             hist_from, kmx, kmn, sum);
-                    }
-                }
-            }
-            k_next++;
-            ta = tk;
-        }
+        st = step_pieces(S, t0, t1, &restarted, err);
+        if (st != RBS_OK)
+            return st;
         if (restarted)
             continue;
-        /* uniform grid of the kept window in (t0, t1]: spectra, history (and sampled amplitudes) */
-        const double tw = (double)kept_start * T;
-        while (j_next < nfine) {
-            const double tj = tw + (double)j_next * dt_fine;
-            if (tj > t1)
-                break;
-            if (tj >= t0) {
-                double s[4];
-                rbs_integrator_dense(it, tj, 0, 4, s);
-                if (o->amp_sampled)
-                    for (int q = 0; q < 4; q++) {
-                        const double v = s[q] * inv[q];
-                        ext_push(&ex[q], v);
-                        sum[q] += v;
-                    }
-                if (j_next % spec_div == 0 && res->n_spec < res->cap_spec) {
-                    res->spec_y1[res->n_spec] = s[1] * inv[1];
-                    res->spec_y2[res->n_spec] = s[3] * inv[3];
-                    res->n_spec++;
-                }
-                if (hist_div && j_next >= hist_from && j_next % hist_div == 0 && res->n_hist < res->cap_hist)
-                    hist_point(it, tj, inv, res->hist + RBS_NPC * res->n_hist++);
-            }
-            j_next += j_stride;
-        }
+        kept_grid(S, t0, t1);
     }
-    const double tnow = rbs_integrator_t(it);
-    memcpy(res->final_state, rbs_integrator_y(it), sizeof res->final_state);
-    res->stats = rbs_integrator_get_stats(it);
-    res->stats.nfev += nfev_done;
-    res->kept_revs = kept;
-    res->transient_used = kept_start;
-    res->revs_run = kept_start + (repeat ? 1u : kept);
-    res->kept_reused = reused;
-    res->clamped_share = tnow > 0 ? clamped_time / tnow : 0.0;
-    if (res->outcome != RBS_OUTCOME_OK) {
-        res->outcome_rev = (unsigned)floor(tnow / T) + 1;
-        return RBS_OK;
-    }
-    if (repeat)
-        repeat_orbit(res, o, kept);
-    for (int q = 0; q < 4; q++) {
-        if (o->amp_sampled) {
-            res->amplitude[q] = ext_amplitude(&ex[q]);
-            res->mean[q] = ex[q].n ? sum[q] / (double)ex[q].n : 0.0;
-        } else {
-            res->amplitude[q] = kmx[q] >= kmn[q] ? 0.5 * (kmx[q] - kmn[q]) : 0.0;
-            res->mean[q] = sum[q] / ((double)(repeat ? 1u : kept) * T);
-        }
-    }
+    sim_finish(S);
     return RBS_OK;
 }
