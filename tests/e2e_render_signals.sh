@@ -83,34 +83,46 @@ expect_exit 0 "run pump-default (the full-size results.json used below)" \
 R=$T/run/pump-default/results.json
 [ -s "$R" ] || { nok "no results.json"; exit 0; }
 
-# how long reading it takes (a report with one section: practically only the read)
+# how long reading takes (a report with one section: practically only the read) and how long the whole
+# build takes on one thread; the design review renders in well under a second, so the late signals are
+# spread over the build (after the read) and a render that finished before its signal is said so
 printf 'section events\n' >"$T/events.tmpl"
 t0=$(date +%s.%N)
 "$RBS" render "$R" --template "$T/events.tmpl" -o "$T/events.pdf" >/dev/null 2>&1
 t1=$(date +%s.%N)
+"$RBS" render "$R" --threads 1 -o "$T/full.pdf" >/dev/null 2>&1
+t2=$(date +%s.%N)
 LATE=$(python3 -c "print(round(($t1 - $t0) * 1.3 + 0.4, 2))")
-# the design review renders in well under a second: the late signals go to a long build (every figure
-# item of the design review seven times, one thread), so that they arrive while the report is being built
-{ printf 'section title\n'; for k in 1 2 3 4 5 6 7; do grep '^figure ' "$TOP/templates/design-review.tmpl"; done; } >"$T/long.tmpl"
+DELAYS=$(python3 -c "
+r, f = $t1 - $t0, $t2 - $t1
+print(' '.join('%.2f' % (r + k * max(f - r, 0.05) / 6) for k in range(1, 6)))")
 
 # ---- render: early (reading) and late (building the report) ----
+# render_sig SIG WANT DELAY: one interrupted render; counts a handled build signal in $handled
 handled=0
-for d in 0.3 "$LATE"; do
-    mkdir -p "$T/r$d"
-    read -r rc cpu wall < <(SIG=2 DELAY=$d sig "$RBS" render "$R" --template "$T/long.tmpl" --threads 1 -o "$T/r$d/report.pdf")
-    check "render, SIGINT after ${d}s" 130 "$rc" "$cpu" "$wall"
-    [ "$rc" = 130 ] && handled=$((handled + 1))
-    if [ -e "$T/r$d/report.pdf" ]; then nok "render interrupted after ${d}s wrote report.pdf"; else ok "render interrupted after ${d}s: no report.pdf"; fi
-    no_leftovers "$T/r$d" "render interrupted after ${d}s"
+render_sig() {
+    local d=$3 dir="$T/r$1-$3"
+    mkdir -p "$dir"
+    read -r rc cpu wall < <(SIG=$1 DELAY=$d sig "$RBS" render "$R" --threads 1 -o "$dir/report.pdf")
+    if [ "$rc" = DONE ]; then # finished before the signal: then it must be the complete report
+        if [ "$cpu" = 0 ] && pdfinfo "$dir/report.pdf" >/dev/null 2>&1; then ok "render finished before signal $1 at ${d}s: a complete report"; else
+            nok "render finished before signal $1 at ${d}s with '$cpu' or an unreadable report"; fi
+        return
+    fi
+    check "render, signal $1 after ${d}s" "$2" "$rc" "$cpu" "$wall"
+    [ "$rc" = "$2" ] && handled=$((handled + 1))
+    if [ -e "$dir/report.pdf" ]; then nok "render interrupted after ${d}s wrote report.pdf"; else ok "render interrupted after ${d}s: no report.pdf"; fi
+    no_leftovers "$dir" "render interrupted after ${d}s"
+}
+render_sig 2 130 0.3
+handled=0 # from here on the signals come after the read: in the build
+k=0
+for d in $DELAYS; do
+    if [ $((k % 2)) = 0 ]; then render_sig 2 130 "$d"; else render_sig 15 143 "$d"; fi
+    k=$((k + 1))
 done
-mkdir -p "$T/rt"
-read -r rc cpu wall < <(SIG=15 DELAY=$LATE sig "$RBS" render "$R" --template "$T/long.tmpl" --threads 1 -o "$T/rt/report.pdf")
-check "render, SIGTERM after ${LATE}s" 143 "$rc" "$cpu" "$wall"
-[ "$rc" = 143 ] && handled=$((handled + 1))
-[ -e "$T/rt/report.pdf" ] && nok "render interrupted by SIGTERM wrote report.pdf" || ok "render interrupted by SIGTERM: no report.pdf"
-no_leftovers "$T/rt" "render interrupted by SIGTERM"
-if [ "$handled" -ge 1 ]; then ok "the report build itself was interrupted ($handled times by the handler, not in the read)"; else
-    nok "no signal reached the report build (all arrived while reading); the build's stop check is untested"; fi
+if [ "$handled" -ge 1 ]; then ok "the report build itself was interrupted ($handled of 5 times after the read)"; else
+    nok "no signal reached the report build (delays $DELAYS s after a read of about $LATE s); its stop check is untested"; fi
 
 # ---- run on a cached result: the signal during the render phase ----
 before=$(sha256sum "$T/run/pump-default/report.pdf" | cut -d' ' -f1)
