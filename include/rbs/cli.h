@@ -55,5 +55,7 @@ int rbs_cli_speed_variant(const char *cmd, int argc, char **argv, int first, dou
 /* Parse a finite double / positive whole number from an option argument; prints the error itself. */
 int rbs_cli_double(const char *opt, const char *s, double *out);
 int rbs_cli_uint(const char *opt, const char *s, unsigned *out);
+/* --threads N: a whole number 1 .. 256 (sweeps and the report's figures); prints the error itself. */
+int rbs_cli_threads(const char *s, unsigned *out);
 
 #endif

@@ -124,12 +124,8 @@ int rbs_cmd_render(int argc, char **argv)
             return RBS_EXIT_USAGE;
         }
         if (c == 'j') {
-            if (!rbs_cli_uint("--threads", optarg, &threads))
+            if (!rbs_cli_threads(optarg, &threads))
                 return RBS_EXIT_USAGE;
-            if (threads < 1 || threads > 256) {
-                rbs_cli_errorf("--threads %u: allowed 1 .. 256", threads);
-                return RBS_EXIT_USAGE;
-            }
             continue;
         }
         if (c == 't')

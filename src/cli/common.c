@@ -73,6 +73,19 @@ int rbs_cli_uint(const char *opt, const char *s, unsigned *out)
     return 1;
 }
 
+int rbs_cli_threads(const char *s, unsigned *out)
+{
+    unsigned u;
+    if (!rbs_cli_uint("--threads", s, &u))
+        return 0;
+    if (u < 1 || u > 256) {
+        rbs_cli_errorf("--threads %u: allowed 1 .. 256", u);
+        return 0;
+    }
+    *out = u;
+    return 1;
+}
+
 void rbs_cli_pin_blas_threads(void)
 {
     /* OpenBLAS splits even the small LU of the RBF fit over the cores it sees, and its rounding then

@@ -91,18 +91,14 @@ int rbs_job_parse_option(rbs_job_args *a, const char *name, const char *value)
             *dp[i] = d;
             return 1;
         }
-    if (!strcmp(name, "revolutions") || !strcmp(name, "transient") || !strcmp(name, "threads")) {
+    if (!strcmp(name, "threads"))
+        return rbs_cli_threads(value, &a->threads) ? 1 : -1;
+    if (!strcmp(name, "revolutions") || !strcmp(name, "transient")) {
         char opt[32];
         snprintf(opt, sizeof opt, "--%s", name);
         if (!rbs_cli_uint(opt, value, &u))
             return -1;
-        if (!strcmp(name, "threads")) {
-            if (u < 1 || u > 256) {
-                rbs_cli_errorf("--threads %u: allowed 1 .. 256", u);
-                return -1;
-            }
-            a->threads = u;
-        } else if (!strcmp(name, "revolutions"))
+        if (!strcmp(name, "revolutions"))
             a->revolutions = (int)u;
         else
             a->transient = (int)u;
