@@ -346,8 +346,8 @@ static void record_run(const rbs_report_ctx *c, fig_slot *s, size_t n)
     }
 }
 
-/* Draw figure a->f into its placed rectangle on the current page: its recording replayed (recorded now
- * when it was not recorded ahead). */
+/* Draw figure a->f into its placed rectangle on the current page: its recording (record_run) replayed.
+ * A slot without one was skipped because the stop flag was set. */
 static int draw_slot(rbs_report_ctx *c, const fig_slot *a, rbs_error *e2)
 {
     rbs_pdfdoc *d = &c->doc;
@@ -355,17 +355,9 @@ static int draw_slot(rbs_report_ctx *c, const fig_slot *a, rbs_error *e2)
         *e2 = a->rec_err;
         return a->rec_st;
     }
-    rbs_canvas *own = NULL;
-    const rbs_canvas *cv = a->rec;
-    int st = RBS_OK;
-    if (!cv) {
-        st = record_slot(c, a, &own, e2);
-        cv = own;
-    }
-    if (st == RBS_OK)
-        st = rbs_canvas_replay(cv, d->pdf, d->page, d->fonts, a->x, d->page_h - a->y - a->h, e2);
-    rbs_canvas_free(own);
-    return st;
+    if (!a->rec)
+        return rbs_error_set(e2, RBS_EINTR, "interrupted");
+    return rbs_canvas_replay(a->rec, d->pdf, d->page, d->fonts, a->x, d->page_h - a->y - a->h, e2);
 }
 
 /* Place slot a (planned): its page break, outline entry, the figure and its numbered caption (or the
