@@ -482,6 +482,17 @@ static const char *regressed_figure(int m, int e, char *buf, size_t n)
     return NULL;
 }
 
+/* Append name to names[0 .. *nn) unless it is NULL or already there. */
+static void add_name(char (*names)[64], size_t *nn, const char *name)
+{
+    if (!name)
+        return;
+    for (size_t q = 0; q < *nn; q++)
+        if (!strcmp(names[q], name))
+            return;
+    snprintf(names[(*nn)++], 64, "%s", name);
+}
+
 #define MAX_REGRESSED_FIGS 2 /* the nightly stays within two pages */
 
 /* The figures of the events that regressed (and of a method whose motion type changed: its bifurcation
@@ -493,29 +504,17 @@ static void place_regressed(rbs_report_ctx *c)
         return;
     char names[RBS_NMETHODS * (RBS_NEVENTS + 2)][64];
     size_t nn = 0;
-    for (size_t i = 0; i <= cmp->n_rows; i++) {
+    for (size_t i = 0; i < cmp->n_rows; i++) {
         char b[64];
-        const char *name = NULL;
-        if (i < cmp->n_rows && cmp->rows[i].regression)
-            name = regressed_figure(cmp->rows[i].method, cmp->rows[i].event, b, sizeof b);
-        for (int m = 0; i == cmp->n_rows && m < RBS_NMETHODS; m++)
-            for (size_t k = 0; k < cmp->n_motion; k++)
-                if (cmp->motion[k].method == m) {
-                    snprintf(names[nn], sizeof names[nn], "bifurcation-%s", m == RBS_METHOD_VP ? "vp" : "traditional");
-                    int dup = 0;
-                    for (size_t q = 0; q < nn; q++)
-                        dup |= !strcmp(names[q], names[nn]);
-                    nn += !dup;
-                    break;
-                }
-        if (!name)
-            continue;
-        int dup = 0;
-        for (size_t q = 0; q < nn; q++)
-            dup |= !strcmp(names[q], name);
-        if (!dup)
-            snprintf(names[nn++], sizeof names[0], "%s", name);
+        if (cmp->rows[i].regression)
+            add_name(names, &nn, regressed_figure(cmp->rows[i].method, cmp->rows[i].event, b, sizeof b));
     }
+    for (int m = 0; m < RBS_NMETHODS; m++)
+        for (size_t k = 0; k < cmp->n_motion; k++)
+            if (cmp->motion[k].method == m) {
+                add_name(names, &nn, m == RBS_METHOD_VP ? "bifurcation-vp" : "bifurcation-traditional");
+                break;
+            }
     rbs_figure figs[MAX_REGRESSED_FIGS];
     rbs_template_item items[MAX_REGRESSED_FIGS];
     fig_slot *s = calloc(MAX_REGRESSED_FIGS, sizeof *s);
