@@ -6,7 +6,11 @@ full vs accelerated (the sweep's events, the coast-down's return of period-1, an
 synchronous stability "sync"), the largest run-up amplitude difference (clearance units) over all speeds, and
 the RHS evaluations of the run-up (rhs_per_rev x revolutions run) and of the whole method (timings, run-up +
 coast-down). Exit 1 when a grid event moved by more than one grid step, the located speed by more than
-0.01 rad/s, or an amplitude by more than 1e-3 C. Both runs must use the same grid."""
+0.01 rad/s, or an amplitude by more than 1e-3 C. Both runs must use the same grid.
+With a fifth argument NOISE.json (a second full-transient sweep whose transient is 10 revolutions longer) the
+row also counts the speeds whose difference exceeds that speed's own reproducibility band
+max(1e-3 C, |full - noise|): the amplitude a full transient gives there when its start moves along the
+attractor. Such speeds are listed."""
 import json
 import sys
 
@@ -21,6 +25,7 @@ def load(p):
 def main():
     full, acc, label = load(sys.argv[1]), load(sys.argv[2]), sys.argv[3]
     step = float(sys.argv[4]) if len(sys.argv) > 4 else 10.0
+    noise = load(sys.argv[5]) if len(sys.argv) > 5 else None
     kept = full["sweep"]["revolutions"] - full["sweep"]["transient"]
     kept_a = acc["sweep"]["revolutions"] - acc["sweep"]["transient"]
     bad = 0
@@ -38,7 +43,9 @@ def main():
             ev.append("%s %s/%s%s" % (e.split("_")[0], "-" if a is None else "%.6g" % a,
                                       "-" if b is None else "%.6g" % b, "" if same else " (MOVED)"))
         dmax, wmax, nf, na, tf, ta, nbig, dearly = 0.0, None, 0.0, 0.0, 0, 0, 0, 0.0
-        for sf, sa in zip(F["speeds"], A["speeds"]):
+        outside = []
+        NS = noise["methods"][m]["speeds"] if noise else [None] * len(F["speeds"])
+        for sf, sa, sn in zip(F["speeds"], A["speeds"], NS):
             if sf["speed"] != sa["speed"]:
                 sys.exit("grids differ")
             if sf["outcome"] != sa["outcome"]:
@@ -48,6 +55,11 @@ def main():
             if d > dmax:
                 dmax, wmax = d, sf["speed"]
             nbig += d > 1e-3
+            if sn is not None:
+                band = max(1e-3, max(abs(sf["amplitude"][q] - sn["amplitude"][q]) for q in ("x1", "y1", "x2", "y2")))
+                if d > band:
+                    outside.append("%g (%.1e > %.1e%s)" % (sf["speed"], d, band,
+                                                           ", ended early" if sa["transient_used"] < acc["sweep"]["transient"] else ""))
             if sa["transient_used"] < acc["sweep"]["transient"]:
                 dearly = max(dearly, d)
             nf += sf["rhs_per_rev"] * sf.get("revolutions_run", sf["transient_used"] + kept)
@@ -61,6 +73,9 @@ def main():
         print("| %s | %s | %s | %.2e (at %s) | %d of %d | %.2e | %.4g | %.4g | %.2f | %d / %d | %.4g / %.4g |" % (
             label, m, "; ".join(ev), dmax, wmax, nbig, len(F["speeds"]), dearly, nf, na, na / nf if nf else 0, tf, ta,
             tf_all, ta_all))
+        if noise:
+            print("  %s %s: %d speed(s) outside the full transient's own band max(1e-3 C, |full - full+10|)%s" % (
+                label, m, len(outside), (": " + "; ".join(outside)) if outside else ""))
     sys.exit(bad)
 
 

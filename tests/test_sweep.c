@@ -266,7 +266,8 @@ static void test_continuation_vs_independent(void **state)
 
 /* ---- chaining: start states ---- */
 
-/* Re-run speed index i of method k from its stored start state (coast: a coast-down speed): its final state. */
+/* Re-run speed index i of method k from its stored start state (coast: 1 a coast-down speed, 2 the coast-down's
+ * first speed, which starts on the run-up's top-speed attractor with no transient): its final state. */
 static void rerun_final(const rbs_model *m, int k, const rbs_sweep_opts *o, const rbs_speed_result *s,
                         int coast, double *final)
 {
@@ -277,6 +278,10 @@ static void rerun_final(const rbs_model *m, int k, const rbs_sweep_opts *o, cons
     rbs_sim_opts so;
     rbs_error err;
     rbs_sweep_sim_opts(o, 0, coast, &so);
+    if (coast == 2) {
+        so.transient = 0;
+        so.revolutions = RBS_SWEEP_COAST_KEPT;
+    }
     if (o->early_exit && o->shooting) { /* the sweep's own shooting solver: a rotor of its own */
         assert_int_equal(rbs_rotor_new(&srot, m, k, &err), RBS_OK);
         assert_int_equal(rbs_periodic_new_rotor(&shoot, srot, o->fast, &err), RBS_OK);
@@ -417,8 +422,10 @@ static void test_coastdown_branch(void **state)
         double fin[RBS_NSTATE];
         rerun_final(&fx->v.model, k, &o, &mr->speeds[n - 1], 0, fin);
         assert_memory_equal(mr->coast[0].start_state, fin, sizeof fin);
+        /* the top speed is run again from the attractor it ended on: no transient */
+        assert_int_equal(mr->coast[0].transient_used, 0);
         for (size_t j = 1; j < nc && j < 3; j++) {
-            rerun_final(&fx->v.model, k, &o, &mr->coast[j - 1], 1, fin);
+            rerun_final(&fx->v.model, k, &o, &mr->coast[j - 1], j == 1 ? 2 : 1, fin);
             assert_memory_equal(mr->coast[j].start_state, fin, sizeof fin);
         }
         /* the return of period-1, found here from the spreads: first <= 1e-3 C after one above */

@@ -31,9 +31,13 @@ for v in "${variants[@]}"; do
     run=("$RBS" sweep "$ini" --method both --mode "$MODE" --threads "$THREADS" --quiet)
     "${run[@]}" --no-early-exit -o "$OUT/$v-full" >/dev/null || { echo "$v: full sweep failed"; rc=1; continue; }
     "${run[@]}" -o "$OUT/$v-acc" >/dev/null || { echo "$v: accelerated sweep failed"; rc=1; continue; }
-    python3 "$TOP/tests/settle_compare.py" "$OUT/$v-full/results.json" "$OUT/$v-acc/results.json" "$v" "${step:-10}" || rc=1
+    band=()
     if [ "$NOISE" = 1 ]; then
         "${run[@]}" --no-early-exit --revolutions $((revs + 10)) --transient $((trans + 10)) -o "$OUT/$v-noise" >/dev/null || { echo "$v: noise sweep failed"; rc=1; continue; }
+        band=("$OUT/$v-noise/results.json")
+    fi
+    python3 "$TOP/tests/settle_compare.py" "$OUT/$v-full/results.json" "$OUT/$v-acc/results.json" "$v" "${step:-10}" "${band[@]}" || rc=1
+    if [ "$NOISE" = 1 ]; then
         python3 "$TOP/tests/settle_compare.py" "$OUT/$v-full/results.json" "$OUT/$v-noise/results.json" "$v (full vs full with transient $((trans + 10)))" "${step:-10}"
     fi
 done

@@ -206,4 +206,12 @@ int rbs_periodic_line_order(rbs_periodic *p, const rbs_periodic_opts *o, const r
  * VP tables when fast). Returns RBS_OK unless set-up fails (a failed solve is a result, not an error). */
 int rbs_periodic_sweep(const rbs_model *m, int fast, unsigned threads, rbs_results *r, rbs_error *err);
 
+/* The two parts of rbs_periodic_sweep for one method: rbs_periodic_method is everything that reads only the
+ * run-up (continuation, location, tolerance check, transient class, period-n orbits; it may run while the
+ * method's coast-down is still being computed, it does not touch mr->coast), rbs_periodic_hysteresis the
+ * criticality and hysteresis of the located loss, which read the coast-down (no-op without a loss or
+ * before rbs_periodic_method). rbs_periodic_sweep = both, for every present method. */
+int rbs_periodic_method(const rbs_model *m, int fast, rbs_results *r, int method, rbs_error *err);
+void rbs_periodic_hysteresis(rbs_results *r, int method);
+
 #endif

@@ -110,6 +110,9 @@ typedef struct rbs_floquet_event {
     unsigned long tol_nfev;
     size_t n_crossings;        /* all crossings in the sweep, ascending; the event is the first loss */
     rbs_floquet_crossing crossings[RBS_FLOQ_MAX_CROSSINGS];
+    /* in-process only (not stored): the grid index right above the first loss, for rbs_periodic_hysteresis
+     * (which runs once the coast-down is there); SIZE_MAX: no loss */
+    size_t loss_index;
 } rbs_floquet_event;
 
 /* Periodic windows inside the whirl and the sensitivity of the events to the Poincaré tolerances

@@ -37,6 +37,10 @@ typedef struct rbs_sweep_opts {
     double max_order;          /* spectra stored up to this order (default 3) */
     unsigned history_revs, history_spr; /* time histories at characteristic speeds: the last history_revs
                                             revolutions at history_spr samples/rev (defaults 40, 32) */
+    int floquet_in_chain;      /* 1: a continuation item starts the method's Floquet pass (rbs_periodic_method)
+                                  as an OpenMP task once its run-up is done, beside its coast-down; the
+                                  hysteresis part and methods not done that way follow in rbs_sweep_finish.
+                                  rbs_sweep_run sets it; 0 (default): all of it in rbs_sweep_finish */
     rbs_progress_fn progress;
     void *progress_ud;
     volatile const int *cancel; /* when it becomes non-zero the sweep stops with RBS_EINTR */

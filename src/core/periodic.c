@@ -24,6 +24,7 @@
 #include <math.h>
 #include <omp.h>
 #include <stdio.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <time.h>
@@ -727,6 +728,35 @@ static void period_n_pass(rbs_periodic *p, const rbs_periodic_opts *o1, rbs_meth
     }
 }
 
+/* The grid speeds right above the first loss (from index ib, at most 8 kept, 16 looked at): pv, amp = speed
+ * and Poincaré spread of those whose spread has settled (*skipped: the still-growing ones); also the sweep
+ * line of f when not yet set. */
+static void above_loss(const rbs_results *r, const rbs_method_result *mr, double loss, size_t ib,
+                       rbs_floquet_event *f, double pv[8], double amp[8], size_t *np, size_t *skippedp)
+{
+    /* the sweep above the crossing: Poincaré spread growth and the sub-synchronous line. A speed whose
+     * spread still grows through the kept window shows how far a slow transient got, not the amplitude of
+     * the new motion (near the threshold the growth rate ln|mu| per revolution is tiny): left out of the fit. */
+    size_t n = 0, skipped = 0;
+    for (size_t i = ib; i < mr->n_speeds && n < 8 && i < ib + 16; i++) {
+        const rbs_speed_result *s = &mr->speeds[i];
+        if (s->outcome != RBS_OUTCOME_OK || !(s->speed > loss))
+            break;
+        if (isnan(f->sweep_line_speed) && s->motion != RBS_MOTION_PERIOD1) {
+            f->sweep_line_speed = s->speed;
+            f->sweep_line_order = sweep_line(s, r->spectrum_order_step);
+        }
+        if (rbs_analysis_spread_growing(s->poincare, s->n_poincare, RBS_NPC)) {
+            skipped++;
+            continue;
+        }
+        pv[n] = s->speed;
+        amp[n] = disk_spread(s);
+        n++;
+    }
+    *np = n, *skippedp = skipped;
+}
+
 /* Describe the first loss of stability (cr, located between grid indices ia < ib) in f. */
 static void describe_loss(rbs_periodic *p, const rbs_periodic_opts *o, const rbs_results *r,
                           const rbs_method_result *mr, const rbs_periodic_crossing *cr, size_t ib,
@@ -749,27 +779,33 @@ static void describe_loss(rbs_periodic *p, const rbs_periodic_opts *o, const rbs
         f->line_order = line;
         f->line_share = share;
     }
-    /* the sweep above the crossing: Poincaré spread growth and the sub-synchronous line. A speed whose
-     * spread still grows through the kept window shows how far a slow transient got, not the amplitude of
-     * the new motion (near the threshold the growth rate ln|mu| per revolution is tiny): left out of the fit. */
+    f->loss_index = ib;
     double pv[8], amp[8];
-    size_t n = 0, skipped = 0;
-    for (size_t i = ib; i < mr->n_speeds && n < 8 && i < ib + 16; i++) {
-        const rbs_speed_result *s = &mr->speeds[i];
-        if (s->outcome != RBS_OUTCOME_OK || !(s->speed > cr->param))
-            break;
-        if (isnan(f->sweep_line_speed) && s->motion != RBS_MOTION_PERIOD1) {
-            f->sweep_line_speed = s->speed;
-            f->sweep_line_order = sweep_line(s, r->spectrum_order_step);
-        }
-        if (rbs_analysis_spread_growing(s->poincare, s->n_poincare, RBS_NPC)) {
-            skipped++;
-            continue;
-        }
-        pv[n] = s->speed;
-        amp[n] = disk_spread(s);
-        n++;
-    }
+    size_t n, skipped;
+    above_loss(r, mr, cr->param, ib, f, pv, amp, &n, &skipped);
+    snprintf(f->ev.rule, sizeof f->ev.rule,
+             "first speed where the continued period-1 orbit's largest Floquet multiplier leaves the unit circle "
+             "(max |mu| = 1 located to %g rad/s between grid speeds; type from the critical multiplier)",
+             RBS_FLOQ_LOCATE_TOL);
+    snprintf(f->ev.evidence, sizeof f->ev.evidence,
+             "max |mu| = %.6f at %.4f rad/s, %.6f at %.4f rad/s; critical mu = %.6f %+.6fi (arg/2pi %.4f); "
+             "mode line %.4fx (share %.2f), sweep line %.4fx at %g rad/s",
+             cr->stable.max_abs, cr->stable.param, cr->unstable.max_abs, cr->unstable.param, cr->mu_re, cr->mu_im,
+             cr->ratio, f->line_order, f->line_share, f->sweep_line_order, f->sweep_line_speed);
+}
+
+void rbs_periodic_hysteresis(rbs_results *r, int method)
+{
+    rbs_method_result *mr = &r->methods[method];
+    rbs_floquet_event *f = &mr->floquet;
+    if (!f->computed || f->loss_index == SIZE_MAX || !isfinite(f->ev.value))
+        return;
+    const double loss = f->ev.value;
+    double pv[8], amp[8];
+    size_t n, skipped;
+    above_loss(r, mr, loss, f->loss_index, f, pv, amp, &n, &skipped);
+    rbs_error e;
+    rbs_error_clear(&e);
     rbs_periodic_criticality c;
     /* the coast-down branch (when the sweep ran one): where period-1 returns going down */
     f->return_speed = NAN;
@@ -782,7 +818,7 @@ static void describe_loss(rbs_periodic *p, const rbs_periodic_opts *o, const rbs
      * up to one step above the coast-down's grid, and a coast-down speed just below the loss can still be
      * decaying slowly onto the orbit at the end of its kept window (seen on pump-default: the return is one
      * grid step lower than the run-up's loss, with the orbit stable there). */
-    if (rbs_periodic_criticality_of(cr->param, pv, amp, n, RBS_BIF_SPREAD, f->return_speed, 2.0 * r->step, &c, &e) ==
+    if (rbs_periodic_criticality_of(loss, pv, amp, n, RBS_BIF_SPREAD, f->return_speed, 2.0 * r->step, &c, &e) ==
         RBS_OK) {
         f->criticality = c.kind;
         f->crit_jump = c.jump;
@@ -794,23 +830,19 @@ static void describe_loss(rbs_periodic *p, const rbs_periodic_opts *o, const rbs
     size_t first = 0;
     while (first < n && !(amp[first] > RBS_BIF_SPREAD))
         first++;
-    const int far = first == n || pv[first] - cr->param > RBS_FLOQ_CRIT_STEPS * r->step;
+    const int far = first == n || pv[first] - loss > RBS_FLOQ_CRIT_STEPS * r->step;
     if (far && f->criticality != RBS_CRIT_UNDETERMINED)
         f->criticality = RBS_CRIT_UNDETERMINED;
     f->hysteresis = NAN;
     f->hysteresis_reason[0] = '\0';
     if (isfinite(f->return_speed))
-        f->hysteresis = cr->param - f->return_speed; /* located loss minus the coast-down's grid return */
+        f->hysteresis = loss - f->return_speed; /* located loss minus the coast-down's grid return */
     else if (mr->coast && mr->n_coast)
         snprintf(f->hysteresis_reason, sizeof f->hysteresis_reason,
                  "the coast-down did not return to period-1 down to %g rad/s", mr->coast[mr->n_coast - 1].speed);
     else
         snprintf(f->hysteresis_reason, sizeof f->hysteresis_reason,
                  "no coast-down branch in these results (independent sweep, or --no-coastdown)");
-    snprintf(f->ev.rule, sizeof f->ev.rule,
-             "first speed where the continued period-1 orbit's largest Floquet multiplier leaves the unit circle "
-             "(max |mu| = 1 located to %g rad/s between grid speeds; type from the critical multiplier)",
-             RBS_FLOQ_LOCATE_TOL);
     char extra[260] = "";
     if (n) {
         size_t L = (size_t)snprintf(extra, sizeof extra, "; settled Poincaré spread above:");
@@ -824,11 +856,9 @@ static void describe_loss(rbs_periodic *p, const rbs_periodic_opts *o, const rbs
             snprintf(extra + L, sizeof extra - L, "; the first settled amplitude is more than %g grid steps above: "
                      "criticality undetermined", RBS_FLOQ_CRIT_STEPS);
     }
-    snprintf(f->ev.evidence, sizeof f->ev.evidence,
-             "max |mu| = %.6f at %.4f rad/s, %.6f at %.4f rad/s; critical mu = %.6f %+.6fi (arg/2pi %.4f); "
-             "mode line %.4fx (share %.2f), sweep line %.4fx at %g rad/s%s",
-             cr->stable.max_abs, cr->stable.param, cr->unstable.max_abs, cr->unstable.param, cr->mu_re, cr->mu_im,
-             cr->ratio, f->line_order, f->line_share, f->sweep_line_order, f->sweep_line_speed, extra);
+    const size_t L0 = strlen(f->ev.evidence);
+    if (L0 + 1 < sizeof f->ev.evidence)
+        snprintf(f->ev.evidence + L0, sizeof f->ev.evidence - L0, "%s", extra);
 }
 
 static int branch_method(const rbs_model *m, int fast, rbs_results *r, int method, rbs_error *err)
@@ -837,6 +867,7 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
     rbs_method_result *mr = &r->methods[method];
     rbs_floquet_event *f = &mr->floquet;
     rbs_floquet_event_clear(f);
+    f->loss_index = SIZE_MAX;
     for (size_t i = 0; i < mr->n_speeds; i++)
         rbs_results_floquet_clear(&mr->speeds[i]);
     rbs_rotor *rot = NULL;
@@ -1000,5 +1031,17 @@ int rbs_periodic_sweep(const rbs_model *m, int fast, unsigned threads, rbs_resul
                 *err = e[k];
             return st[k];
         }
+    for (int k = 0; k < RBS_NMETHODS; k++)
+        if (r->methods[k].present && r->methods[k].n_speeds)
+            rbs_periodic_hysteresis(r, k);
     return RBS_OK;
+}
+
+int rbs_periodic_method(const rbs_model *m, int fast, rbs_results *r, int method, rbs_error *err)
+{
+    if (!m || !r || method < 0 || method >= RBS_NMETHODS)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_periodic_method: bad argument");
+    if (!r->methods[method].present || !r->methods[method].n_speeds)
+        return RBS_OK;
+    return branch_method(m, fast, r, method, err);
 }

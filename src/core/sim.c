@@ -43,7 +43,7 @@
 void rbs_sim_opts_default(rbs_sim_opts *o)
 {
     *o = (rbs_sim_opts){.revolutions = 450, .transient = 300, .tolerance = 1e-8, .early_exit = 1, .spectrum_spr = 64,
-                        .amp_spr = 1024, .settle_revs = 50, .settle_tol = 2e-4, .settle_ks = 0.2, .settle_reuse = 1,
+                        .amp_spr = 1024, .settle_revs = 50, .settle_tol = 1e-3, .settle_ks = 0.2, .settle_reuse = 1,
                         .p1_repeat = 1, .shoot_after = 30, .fast = 1, .max_rhs_per_rev = RBS_SIM_MAX_RHS_PER_REV};
 }
 

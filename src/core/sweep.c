@@ -16,11 +16,13 @@
  * a rotor of its own): a slowly decaying near-period-1 transient ends on the converged, stable orbit
  * (rbs/sim.h); the history re-runs use it too, so they follow the same trajectory.
  * Work items (one chain per method, run-up + coast-down, or one (method, speed) in independent mode) run
- * under OpenMP with a dynamic schedule. The coast-down depends on its run-up's final state, so a method's
- * up and down stay in one item on one thread: on 2 threads one thread runs VP up then down, the other
- * traditional up then down, which is the best that dependency allows (the sweep's wall time is the
- * longer of the two chains); every item writes only its own slots of the results, and each is computed the same way
- * on any thread, so results do not depend on the thread count. Per-thread workspaces (rotor contexts,
+ * as OpenMP tasks (whichever thread is free takes the next). The coast-down depends on its run-up's final
+ * state, so a method's up and down stay in one item on one thread; the method's Floquet pass needs only the
+ * run-up, so in rbs_sweep_run (floquet_in_chain) the item starts it as a task of its own once the run-up is
+ * done, and the thread whose chain ends first takes it (on 2 threads: the shorter VP chain's thread runs
+ * both Floquet passes while the traditional coast-down goes on); the hysteresis part, which reads the
+ * coast-down, follows in rbs_sweep_finish. Every item and task writes only its own slots of the results,
+ * and each is computed the same way on any thread, so results do not depend on the thread count. Per-thread workspaces (rotor contexts,
  * integrator, simulation buffers, FFTW plan) are made once; no allocation happens inside a run except the
  * per-speed result arrays, which are the output.
  * Characteristic speeds (report speeds and events) are re-run from their stored start states with the
@@ -406,7 +408,14 @@ static int run_chain(workspace *w, const rbs_sweep_opts *o, int method, rbs_spee
                 continue;
             }
         }
-        st = rbs_sim_run(rot, w->it, &so, y, w->res, err);
+        rbs_sim_opts top = so;
+        if (coast && k == 0 && continue_chain) {
+            /* the coast-down's first speed is the run-up's top speed, started on the attractor the run-up
+             * ended on after its whole transient and kept window at this same speed: no transient */
+            top.transient = 0;
+            top.revolutions = coast_kept(o);
+        }
+        st = rbs_sim_run(rot, w->it, &top, y, w->res, err);
         if (st != RBS_OK)
             break;
         *nfev += w->res->stats.nfev;
@@ -433,10 +442,29 @@ static int run_chain(workspace *w, const rbs_sweep_opts *o, int method, rbs_spee
     return st;
 }
 
-static int run_item(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, const rbs_sweep_item *it,
-                    rbs_results *r, size_t *done, size_t total, rbs_error *err)
+/* Status of the Floquet tasks started by the items (rbs_sweep_opts.floquet_in_chain), per method. */
+typedef struct {
+    int st[RBS_NMETHODS];
+    rbs_error e[RBS_NMETHODS];
+} floquet_tasks;
+
+/* After a whole continuation run-up: its Floquet pass as an OpenMP task (any idle thread takes it while
+ * this one goes on with the coast-down). It reads only the run-up's slots and writes their floquet fields
+ * and methods[k].floquet; the coast-down writes methods[k].coast: no slot is shared. */
+static void start_floquet(const rbs_model *m, const rbs_sweep_opts *o, const rbs_sweep_item *it, rbs_results *r,
+                          floquet_tasks *ft)
 {
-    (void)m;
+    if (!ft || !o->floquet_in_chain || o->s.mode != RBS_MODE_CONTINUATION || it->first != 0 ||
+        it->count != r->methods[it->method].n_speeds)
+        return;
+    const int k = it->method;
+#pragma omp task firstprivate(k) shared(ft)
+    ft->st[k] = rbs_periodic_method(m, o->fast, r, k, &ft->e[k]);
+}
+
+static int run_item(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, const rbs_sweep_item *it,
+                    rbs_results *r, size_t *done, size_t total, floquet_tasks *ft, rbs_error *err)
+{
     rbs_method_result *mr = &r->methods[it->method];
     double y[RBS_NSTATE];
     int have_prev = 0;
@@ -447,6 +475,8 @@ static int run_item(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, c
     int st = run_chain(w, o, it->method, mr->speeds, o->linear ? mr->modes : NULL,
                        down ? it->first + it->count - 1 : it->first, it->count, down ? -1 : 1, 0, y, &have_prev, &ran,
                        &nfev, done, total, err);
+    if (st == RBS_OK)
+        start_floquet(m, o, it, r, ft);
     if (st == RBS_OK && it->coastdown && mr->coast) {
         /* coast-down: from the run-up's final state at the top speed (have_prev and y carry it) */
         st = run_chain(w, o, it->method, mr->coast, NULL, 0, mr->cap_coast, 1, 1, y, &have_prev, &ran, &nfev, done,
@@ -481,17 +511,25 @@ int rbs_sweep_run_items(const rbs_model *m, const rbs_sweep_opts *o, const rbs_s
     size_t fail_idx = n_items;
     rbs_error first;
     rbs_error_clear(&first);
+    floquet_tasks ft;
+    for (int k = 0; k < RBS_NMETHODS; k++) {
+        ft.st[k] = RBS_OK;
+        rbs_error_clear(&ft.e[k]);
+    }
     if (st == RBS_OK) {
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
-        for (size_t i = 0; i < n_items; i++) {
+        /* one task per item (dynamic: whichever thread is free takes the next); an item may add its Floquet
+         * task; the end of the parallel region waits for all of them */
+#pragma omp parallel num_threads(nt)
+#pragma omp single
+        for (size_t i = 0; i < n_items; i++)
+#pragma omp task firstprivate(i) shared(fail, fail_idx, first, done, ft)
+        {
             int f;
 #pragma omp atomic read
             f = fail;
-            if (f)
-                continue;
             rbs_error e;
             rbs_error_clear(&e);
-            int s = run_item(&W[omp_get_thread_num()], m, o, &items[i], r, &done, total, &e);
+            int s = f ? RBS_OK : run_item(&W[omp_get_thread_num()], m, o, &items[i], r, &done, total, &ft, &e);
             if (s != RBS_OK) {
 #pragma omp critical(rbs_sweep_fail)
                 {
@@ -510,6 +548,12 @@ int rbs_sweep_run_items(const rbs_model *m, const rbs_sweep_opts *o, const rbs_s
             if (err)
                 *err = first;
         }
+        for (int k = 0; k < RBS_NMETHODS && st == RBS_OK; k++)
+            if (ft.st[k] != RBS_OK) {
+                st = ft.st[k];
+                if (err)
+                    *err = ft.e[k];
+            }
     }
     ws_array_free(W, nt);
     return st;
@@ -528,7 +572,29 @@ static size_t nearest(const rbs_method_result *mr, double v)
 int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *char_speeds, size_t n_char,
                      rbs_results *r, rbs_error *err)
 {
-    if (rbs_periodic_sweep(m, o->fast, o->threads, r, err) != RBS_OK) return err ? err->status : RBS_ENUMERIC;
+    if (!o->floquet_in_chain) {
+        if (rbs_periodic_sweep(m, o->fast, o->threads, r, err) != RBS_OK)
+            return err ? err->status : RBS_ENUMERIC;
+    } else {
+        /* the methods whose Floquet pass the items did not start (independent mode): here, in parallel */
+        int fst[RBS_NMETHODS] = {RBS_OK, RBS_OK};
+        rbs_error fe[RBS_NMETHODS];
+#pragma omp parallel for schedule(static, 1) num_threads(thread_count(o) < RBS_NMETHODS ? thread_count(o) : RBS_NMETHODS)
+        for (int k = 0; k < RBS_NMETHODS; k++) {
+            rbs_error_clear(&fe[k]);
+            if (!r->methods[k].floquet.computed)
+                fst[k] = rbs_periodic_method(m, o->fast, r, k, &fe[k]);
+        }
+        for (int k = 0; k < RBS_NMETHODS; k++) {
+            if (fst[k] != RBS_OK) {
+                if (err)
+                    *err = fe[k];
+                return fst[k];
+            }
+            if (r->methods[k].present && r->methods[k].n_speeds)
+                rbs_periodic_hysteresis(r, k);
+        }
+    }
     for (int k = 0; k < RBS_NMETHODS; k++)
         if (r->methods[k].present) {
             rbs_analysis_events(&r->methods[k]);
@@ -630,10 +696,12 @@ int rbs_sweep_run(const rbs_model *m, const rbs_sweep_opts *o, const double *cha
     if (!items)
         return rbs_error_set(err, RBS_ENOMEM, "out of memory");
     rbs_sweep_items(o, items, cap);
-    st = rbs_sweep_run_items(m, o, items, cap, r, err);
+    rbs_sweep_opts oc = *o;
+    oc.floquet_in_chain = 1;
+    st = rbs_sweep_run_items(m, &oc, items, cap, r, err);
     free(items);
     if (st == RBS_OK)
-        st = rbs_sweep_finish(m, o, char_speeds, n_char, r, err);
+        st = rbs_sweep_finish(m, &oc, char_speeds, n_char, r, err);
     r->threads = thread_count(o);
     r->ranks = 1;
     r->wall_seconds = now_wall() - t0;
