@@ -60,6 +60,12 @@ typedef struct rbs_speed_result {
     double *poincare;      /* n_poincare × 8 */
     size_t n_spectrum;     /* bins 0 .. n_spectrum-1 at order k·spectrum_order_step */
     double *spectrum_y1, *spectrum_y2;
+    /* in-process only (not stored): the time history of the sweep's own run of this speed (n_hist samples,
+     * RBS_NPC values each: the kept window's last history_revs revolutions), kept by the run-up when the sweep
+     * keeps histories; rbs_sweep_finish moves those of characteristic speeds to methods[].hist and frees the
+     * rest (NULL: none, e.g. a speed computed on another MPI rank, then re-run) */
+    size_t n_hist;
+    double *hist;
 } rbs_speed_result;
 
 /* ------------------------------------------------------------------------------------------------ */

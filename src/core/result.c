@@ -159,6 +159,7 @@ static void slots_release(rbs_speed_result *s, size_t n)
         free(s[i].poincare);
         free(s[i].spectrum_y1);
         free(s[i].spectrum_y2);
+        free(s[i].hist);
     }
     free(s);
 }

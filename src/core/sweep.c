@@ -141,7 +141,7 @@ static int ws_new(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, rbs
 {
     memset(w, 0, sizeof *w);
     rbs_sim_opts so, sh;
-    rbs_sweep_sim_opts(o, 0, 0, &so);
+    rbs_sweep_sim_opts(o, o->history_spr ? 1 : 0, 0, &so); /* the run-up keeps each speed's history */
     rbs_sweep_sim_opts(o, 1, 0, &sh);
     int st = RBS_OK;
     for (int k = 0; k < RBS_NMETHODS && st == RBS_OK; k++)
@@ -268,9 +268,11 @@ static int store_speed(workspace *w, const rbs_sweep_opts *o, const rbs_sim_resu
     free(sr->poincare);
     free(sr->spectrum_y1);
     free(sr->spectrum_y2);
+    free(sr->hist);
     sr->poincare = NULL;
     sr->spectrum_y1 = sr->spectrum_y2 = NULL;
-    sr->n_poincare = sr->n_spectrum = 0;
+    sr->hist = NULL;
+    sr->n_poincare = sr->n_spectrum = sr->n_hist = 0;
     if (res->outcome != RBS_OUTCOME_OK) {
         sr->motion = res->outcome == RBS_OUTCOME_CONTACT ? RBS_MOTION_CONTACT : RBS_MOTION_DIVERGED;
         sr->period = 0;
@@ -290,6 +292,13 @@ static int store_speed(workspace *w, const rbs_sweep_opts *o, const rbs_sim_resu
         return rbs_error_set(err, RBS_ENOMEM, "out of memory");
     memcpy(sr->poincare, res->poincare, res->n_poincare * RBS_NPC * sizeof(double));
     sr->n_poincare = res->n_poincare;
+    if (spectra && res->n_hist) {
+        sr->hist = malloc(res->n_hist * RBS_NPC * sizeof(double));
+        if (!sr->hist)
+            return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+        memcpy(sr->hist, res->hist, res->n_hist * RBS_NPC * sizeof(double));
+        sr->n_hist = res->n_hist;
+    }
     double spread, div;
     sr->motion = rbs_analysis_motion(sr->poincare, sr->n_poincare, RBS_NPC, &sr->period, &spread, &div);
     sr->n_spectrum = spectra ? nb : 0;
@@ -365,7 +374,9 @@ static int run_chain(workspace *w, const rbs_sweep_opts *o, int method, rbs_spee
 {
     rbs_rotor *rot = w->rot[method];
     rbs_sim_opts so;
-    rbs_sweep_sim_opts(o, 0, coast, &so);
+    /* the run-up keeps every speed's time history (history capture does not change the stepping): the
+     * characteristic speeds' histories then need no re-run */
+    rbs_sweep_sim_opts(o, !coast && o->history_spr, coast, &so);
     so.shoot = w->shoot[method];
     int st = RBS_OK;
     size_t k = 0;
@@ -653,6 +664,16 @@ int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *
             rbs_method_result *mr = &r->methods[items[i].method];
             rbs_speed_result *sr = &mr->speeds[items[i].idx];
             rbs_history *h = &mr->hist[slot[i]];
+            if (sr->hist) { /* the sweep's own run kept it: the same trajectory, no re-run */
+                h->speed = sr->speed;
+                h->spr = o->history_spr;
+                h->n = sr->n_hist;
+                h->rev0 = sr->transient_used + (unsigned)sr->kept_revs - (unsigned)(h->n / h->spr);
+                h->data = sr->hist;
+                sr->hist = NULL;
+                sr->n_hist = 0;
+                continue;
+            }
             rbs_sim_opts sh;
             rbs_sweep_sim_opts(o, 1, 0, &sh);
             sh.shoot = w->shoot[items[i].method]; /* the same trajectory as the sweep's run */
@@ -679,6 +700,12 @@ int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *
         }
     }
     ws_array_free(W, nt);
+    for (int k = 0; k < RBS_NMETHODS; k++) /* the other speeds' histories are not needed */
+        for (size_t i = 0; i < r->methods[k].n_speeds; i++) {
+            free(r->methods[k].speeds[i].hist);
+            r->methods[k].speeds[i].hist = NULL;
+            r->methods[k].speeds[i].n_hist = 0;
+        }
     if (st == RBS_OK && fail)
         st = rbs_error_set(err, fail, "re-running a characteristic speed with its time history failed");
     return st;
