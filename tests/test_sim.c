@@ -430,6 +430,48 @@ static void test_settle(void **st)
     rbs_variant_release(&var);
 }
 
+/* The long settle windows: a settled torus whose 50-revolution envelopes differ by more than settle_tol only
+ * through the sampling of its second phase ends on the 100-revolution windows (settle_window 2W) after 4W
+ * revolutions, with the last 150 of them as the kept window; that run is the full-transient run whose
+ * transient is transient_used (Poincaré points bit for bit), and its amplitudes are within
+ * 1e-3 C of the full 300-revolution transient's. A tolerance no window can meet runs the whole transient. */
+static void test_settle_long_windows(void **st)
+{
+    (void)st;
+    rbs_variant var;
+    rbs_sim_opts o, ex, never;
+    rbs_sim_opts_default(&o);
+    sim_rig g;
+    rbs_sim_result *b;
+    sim_pair_open(&g, &b, &var, RBS_METHOD_VP, &o, 888.6);
+    rbs_sim_result *a = g.res;
+    assert_int_equal(rbs_sim_run(g.r, g.it, &o, g.y0, a, NULL), RBS_OK);
+    assert_int_equal(a->settle_window, 2 * o.settle_revs);
+    assert_int_equal(a->kept_reused, 150);
+    assert_true(a->transient_used + a->kept_reused >= 4 * o.settle_revs && a->transient_used < 300);
+    assert_int_equal(a->revs_run, a->transient_used + 150);
+    /* the reference runs one revolution longer: a run that ends exactly at t_k takes its last Poincaré point
+     * from a step clipped there, the early-ended run from the dense output of the step across it */
+    ex = o, ex.early_exit = 0, ex.transient = a->transient_used, ex.revolutions = a->transient_used + 151;
+    assert_int_equal(rbs_sim_run(g.r, g.it, &ex, g.y0, b, NULL), RBS_OK);
+    assert_int_equal(b->n_poincare, a->n_poincare + 1);
+    assert_memory_equal(b->poincare, a->poincare, a->n_poincare * RBS_NPC * sizeof(double));
+    ex = o, ex.early_exit = 0;
+    assert_int_equal(rbs_sim_run(g.r, g.it, &ex, g.y0, b, NULL), RBS_OK);
+    double d = 0.0;
+    for (int q = 0; q < 4; q++)
+        d = fmax(d, fabs(a->amplitude[q] - b->amplitude[q]));
+    print_message("sim: long windows at 888.6 rad/s: transient %u of 300, %u revolutions run, amplitude difference "
+                  "to the full transient %.2g C\n", a->transient_used, a->revs_run, d);
+    assert_true(d < 1e-3);
+    assert_true(a->stats.nfev < b->stats.nfev);
+    never = o, never.settle_tol = 1e-12;
+    assert_int_equal(rbs_sim_run(g.r, g.it, &never, g.y0, a, NULL), RBS_OK);
+    assert_int_equal(a->settle_window, 0);
+    assert_int_equal(a->transient_used, 300);
+    sim_pair_close(&g, b, &var);
+}
+
 /* The reused settle windows: a run whose kept window starts with the agreeing windows is the run without
  * early end whose transient is exactly transient_used revolutions (the stepping does not depend on where the
  * kept window starts): the same Poincaré points and extremes bit for bit, means and spectrum samples (taken
@@ -758,7 +800,7 @@ static void test_cancel_inside_run(void **st)
 TEST_MAIN_SETUP(setup_variants, teardown_variants,
           cmocka_unit_test(test_jeffcott),        cmocka_unit_test(test_convergence),
           cmocka_unit_test(test_amplitude_resolution), cmocka_unit_test(test_settle),
-          cmocka_unit_test(test_settle_reuse_exact), cmocka_unit_test(test_p1_repeat), cmocka_unit_test(test_shooting),
+          cmocka_unit_test(test_settle_reuse_exact), cmocka_unit_test(test_settle_long_windows), cmocka_unit_test(test_p1_repeat), cmocka_unit_test(test_shooting),
           cmocka_unit_test(test_contact_outcome),
           cmocka_unit_test(test_options),         cmocka_unit_test(test_stiff_outcome),
           cmocka_unit_test(test_cancel_inside_run))

@@ -43,7 +43,7 @@ typedef struct rbs_sim_opts {
                              * each step; 1: from amp_spr sampled points (the former method; test reference) */
     unsigned settle_revs;   /* W: with early_exit, end the transient when two consecutive W-revolution windows
                              * agree (see sim.c); 0 = only the period-1 test (default 50, <= RBS_SIM_SETTLE_MAX) */
-    double settle_tol;      /* window amplitude and centre agreement [clearance units] (default 1e-3) */
+    double settle_tol;      /* window amplitude and centre agreement [clearance units] (default 2e-4) */
     double settle_ks;       /* largest KS statistic of the Poincaré radii / phase (default 0.2) */
     int settle_reuse;       /* 1 (default): when the attractor has settled, the agreeing settle windows (2W or
                              * 3W revolutions already integrated, see sim.c) are the start of the kept window;
@@ -87,6 +87,8 @@ typedef struct rbs_sim_result {
     unsigned long shoot_nfev;  /* augmented RHS evaluations of shooting solves (not in stats.nfev) */
     int shot;                  /* 1: the kept window starts from a converged, stable shooting orbit */
     double shoot_x0[RBS_NSTATE]; /* that orbit's state at the kept window's start (SI) */
+    unsigned settle_window;    /* the settle windows that ended the transient [revolutions]: W, the long
+                                * windows 2W, or 0 (not ended by the settle test) */
     unsigned kept_reused;      /* revolutions at the kept window's start that were integrated before the
                                 * settle decision and passed it (0 .. 3 settle_revs; 0 without reuse) */
     double clamped_share;      /* VP: share of integration time with clamped surface inputs */

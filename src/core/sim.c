@@ -30,7 +30,11 @@
  *    neither. With settle_reuse the windows that passed start the kept window: A and B, or C = k−3W+1 .. k−2W,
  *    A and B when C agrees with A and with B by the same test (kept_reused = 2W or 3W, at most the kept
  *    window); their samples were recorded per revolution during the transient (rings), and the rest of the
- *    kept window is integrated. Without reuse the kept window follows revolution k.
+ *    kept window is integrated. Without reuse the kept window follows revolution k. When A and B do not
+ *    agree, from k >= 4W the long windows k−4W+1 .. k−2W and k−2W+1 .. k (2W revolutions each) are compared
+ *    by the same test: a torus's envelope over 2W revolutions is resolved about four times better than over
+ *    W (its two phases line up to within 2π/2W instead of 2π/W), so a settled torus whose W-window envelopes
+ *    differ by more than settle_tol only through that sampling passes there (kept_reused = min(4W, kept)).
  * Work that always ends: a revolution that needs more than max_rhs_per_rev RHS evaluations ends the run
  * with the outcome "stiff" (step size and work recorded), and the stop flag is passed to the integrator. */
 #include "rbs/sim.h"
@@ -43,7 +47,7 @@
 void rbs_sim_opts_default(rbs_sim_opts *o)
 {
     *o = (rbs_sim_opts){.revolutions = 450, .transient = 300, .tolerance = 1e-8, .early_exit = 1, .spectrum_spr = 64,
-                        .amp_spr = 1024, .settle_revs = 50, .settle_tol = 1e-3, .settle_ks = 0.2, .settle_reuse = 1,
+                        .amp_spr = 1024, .settle_revs = 50, .settle_tol = 2e-4, .settle_ks = 0.2, .settle_reuse = 1,
                         .p1_repeat = 1, .shoot_after = 30, .fast = 1, .max_rhs_per_rev = RBS_SIM_MAX_RHS_PER_REV};
 }
 
@@ -306,8 +310,9 @@ static double ks_stat(double *a, double *b, unsigned n)
 }
 
 /* Per-revolution record of the transient for the settled-attractor test and the reuse of its windows
- * (ring of 3W revolutions; revolution r, 1-based, in slot (r − 1) mod 3W). */
-#define RING_REVS (3 * RBS_SIM_SETTLE_MAX)
+ * (ring of 4W revolutions: two windows of 2W for the long-window test; revolution r, 1-based, in slot
+ * (r − 1) mod 4W). */
+#define RING_REVS (4 * RBS_SIM_SETTLE_MAX)
 typedef struct {
     double mx[RING_REVS][4], mn[RING_REVS][4], sum[RING_REVS][4]; /* extremes, ∫ x dt [C s] per revolution */
     double P[RING_REVS][RBS_NPC];                                 /* Poincaré point at its end */
@@ -344,10 +349,11 @@ static int windows_agree(const settle_ring *sr, unsigned W, unsigned L, unsigned
 }
 
 /* The settle decision at the end of revolution n: 0 = not settled; else the number of revolutions, ending at
- * n, whose windows agree pairwise: 2W (windows A, B) or 3W (C, A, B) when reuse asks for three. */
+ * n, whose windows agree pairwise: 2W (windows A, B), 3W (C, A, B) when reuse asks for three, or 4W (the two
+ * long windows of 2W). */
 static unsigned settled(const settle_ring *sr, unsigned W, double tol, double ksmax, int three)
 {
-    const unsigned L = 3 * W;
+    const unsigned L = 4 * W;
     if (sr->n < 2ul * W)
         return 0;
     /* near period-1 (disk Poincaré spread below RBS_SIM_SETTLE_SPREAD in window A or B) two windows agree
@@ -362,8 +368,15 @@ static unsigned settled(const settle_ring *sr, unsigned W, double tol, double ks
         if (!(fmax(hi[0] - lo[0], hi[1] - lo[1]) >= RBS_SIM_SETTLE_SPREAD))
             return 0;
     }
-    if (!windows_agree(sr, W, L, 1, 0, tol, ksmax))
+    if (!windows_agree(sr, W, L, 1, 0, tol, ksmax)) {
+        /* the long windows: revolutions n−4W+1 .. n−2W and n−2W+1 .. n by the same test. A torus's envelope
+         * over 2W revolutions is resolved about 4 times better (its phases line up to within 2π/2W), so a
+         * settled torus that the W windows cannot tell from a drift passes here; a drift must stay below
+         * tol per 2W revolutions. All 4W revolutions agree pairwise in the two long windows: 4W reusable */
+        if (2 * W <= RBS_SIM_SETTLE_MAX && sr->n >= 4ul * W && windows_agree(sr, 2 * W, L, 1, 0, tol, ksmax))
+            return 4 * W;
         return 0;
+    }
     if (three && sr->n >= 3ul * W && windows_agree(sr, W, L, 2, 1, tol, ksmax)
         && windows_agree(sr, W, L, 2, 0, tol, ksmax))
         return 3 * W;
@@ -409,7 +422,7 @@ static void reuse_revolution(rbs_sim_result *res, const settle_ring *ring, unsig
                              unsigned W, unsigned Ls, const rbs_sim_opts *o, unsigned hist_div,
                              unsigned long hist_from, double *kmx, double *kmn, double *sum)
 {
-    const unsigned a = (unsigned)(rev0 % (3ul * W));
+    const unsigned a = (unsigned)(rev0 % (4ul * W));
     const size_t b = (size_t)(rev0 % Ls);
     if (res->n_poincare < res->cap_poincare)
         memcpy(res->poincare + RBS_NPC * res->n_poincare++, ring->P[a], sizeof ring->P[a]);
@@ -546,6 +559,7 @@ static void sim_begin(sim_state *S, const rbs_rotor *rot, rbs_integrator *it, co
     S->res->step_reached = S->res->rhs_in_rev = 0.0;
     S->res->n_poincare = S->res->n_spec = S->res->n_hist = 0;
     S->res->kept_reused = 0;
+    S->res->settle_window = 0;
     S->res->clamped_share = 0.0;
     memcpy(S->res->start_state, y0, sizeof S->res->start_state);
     memset(S->res->amplitude, 0, sizeof S->res->amplitude);
@@ -687,7 +701,7 @@ static int transient_point(sim_state *S, double tk, const double *sv, const doub
         }
     }
     if (S->ring && S->k_next < S->kept_start) {
-        const unsigned i = (unsigned)(S->ring->n % (3ul * S->Wset));
+        const unsigned i = (unsigned)(S->ring->n % (4ul * S->Wset));
         for (int q = 0; q < 4; q++) {
             S->ring->mx[i][q] = S->rmx[q], S->ring->mn[i][q] = S->rmn[q], S->ring->sum[i][q] = S->rsum[q];
             S->rmx[q] = -INFINITY, S->rmn[q] = INFINITY, S->rsum[q] = 0.0;
@@ -699,6 +713,7 @@ static int transient_point(sim_state *S, double tk, const double *sv, const doub
         S->ring->n++;
         const unsigned agree_revs = settled(S->ring, S->Wset, S->o->settle_tol, S->o->settle_ks, S->reuse && S->kept >= 3 * S->Wset);
         if (agree_revs) {
+            S->res->settle_window = agree_revs == 4 * S->Wset ? 2 * S->Wset : S->Wset;
             S->reused = S->reuse ? (agree_revs < S->kept ? agree_revs : S->kept) : 0;
             S->kept_start = (unsigned)S->k_next - S->reused;
             S->t_end = (double)(S->kept_start + S->kept) * S->T;

@@ -262,6 +262,7 @@ static int store_speed(workspace *w, const rbs_sweep_opts *o, const rbs_sim_resu
     sr->transient_used = res->transient_used;
     sr->kept_revs = res->kept_revs;
     sr->kept_reused = res->kept_reused;
+    sr->settle_win = res->settle_window;
     sr->revs_run = res->outcome == RBS_OUTCOME_OK ? res->revs_run : fmax(1.0, (double)res->outcome_rev);
     sr->shoot_nfev = (double)res->shoot_nfev;
     sr->rhs_per_rev = (double)res->stats.nfev / sr->revs_run;

@@ -335,8 +335,26 @@ static void record_run(const rbs_report_ctx *c, fig_slot *s, size_t n)
     if (nt > (int)n)
         nt = n > 0 ? (int)n : 1;
     volatile const int *stop = c->x ? c->x->cancel : NULL;
+    /* the figures that take longest (point clouds of every kept Poincaré point, the surfaces' RBF grid:
+     * 0.08-0.12 s each against 0.02-0.04 s for the others) start first, so that no thread is left with one
+     * of them at the end; the rest in document order. Recording order does not change the output. */
+    size_t *ord = malloc((n ? n : 1) * sizeof *ord);
+    if (!ord) {
+        for (size_t k = 0; k < n; k++)
+            s[k].rec = NULL, s[k].rec_st = RBS_ENOMEM, rbs_error_set(&s[k].rec_err, RBS_ENOMEM, "out of memory");
+        return;
+    }
+    size_t no = 0;
+    for (int heavy = 1; heavy >= 0; heavy--)
+        for (size_t k = 0; k < n; k++) {
+            const int h = s[k].f && (s[k].f->kind == RBS_FIG_BIFURCATION || s[k].f->kind == RBS_FIG_SURFACES ||
+                                     s[k].f->kind == RBS_FIG_SPECTRUM_MAP);
+            if (h == heavy)
+                ord[no++] = k;
+        }
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
-    for (size_t k = 0; k < n; k++) {
+    for (size_t j = 0; j < n; j++) {
+        const size_t k = ord[j];
         s[k].rec = NULL;
         s[k].rec_st = RBS_OK;
         rbs_error_clear(&s[k].rec_err);
@@ -344,6 +362,7 @@ static void record_run(const rbs_report_ctx *c, fig_slot *s, size_t n)
             continue;
         s[k].rec_st = record_slot(c, &s[k], &s[k].rec, &s[k].rec_err);
     }
+    free(ord);
 }
 
 /* Draw figure a->f into its placed rectangle on the current page: its recording (record_run) replayed.

@@ -1056,10 +1056,10 @@ static void sec_methods(rbs_report_ctx *c)
                    "agree to 1e-9 of the clearance, and its kept window is that orbit, integrated once and repeated; "
                    "near the threshold, where it converges slowly, the period-1 orbit is found by shooting (Newton "
                    "on the stroboscopic map) and accepted only when stable and next to the current state; a "
-                   "quasi-periodic or chaotic transient ends when two consecutive 50-revolution windows match "
-                   "(amplitude envelope and centre within 1e-3 C, Poincaré radius and phase distributions within "
-                   "a Kolmogorov–Smirnov distance of 0.2), and the matching windows count as the start of the kept "
-                   "window. Coast-down speeds keep 50 revolutions; the first of them, the run-up's top speed again, "
+                   "quasi-periodic or chaotic transient ends when two consecutive 50-revolution windows match, or "
+                   "from revolution 200 on two consecutive 100-revolution windows (amplitude envelope and centre "
+                   "within 2e-4 C, Poincaré radius and phase distributions within a Kolmogorov–Smirnov distance "
+                   "of 0.2), and the matching windows count as the start of the kept window. Coast-down speeds keep 50 revolutions; the first of them, the run-up's top speed again, "
                    "starts on the attractor the run-up ended on there and has no transient"
                  : " (no early exit)");
     rbs_pdfdoc_para_lead(&c->doc, "Transient:", b, 9.5, 0);
