@@ -76,6 +76,26 @@ def main():
         if noise:
             print("  %s %s: %d speed(s) outside the full transient's own band max(1e-3 C, |full - full+10|)%s" % (
                 label, m, len(outside), (": " + "; ".join(outside)) if outside else ""))
+        # the coast-down, speed by speed where both ran it (its stop rule can end the two at different speeds)
+        cf = {c["speed"]: c for c in (F.get("coastdown") or {}).get("speeds", [])}
+        cn = {c["speed"]: c for c in ((noise["methods"][m].get("coastdown") or {}).get("speeds", []) if noise else [])}
+        cd, cw, cout, cref, cnum = 0.0, None, [], 0, 0
+        for c in (A.get("coastdown") or {}).get("speeds", []):
+            f = cf.get(c["speed"])
+            if f is None or f["outcome"] != "ok" or c["outcome"] != "ok":
+                continue
+            cnum += 1
+            d = max(abs(f["amplitude"][q] - c["amplitude"][q]) for q in ("x1", "y1", "x2", "y2"))
+            cref += bool(c.get("settle_reference"))
+            if d > cd:
+                cd, cw = d, c["speed"]
+            n = cn.get(c["speed"])
+            band = max(1e-3, max(abs(f["amplitude"][q] - n["amplitude"][q]) for q in ("x1", "y1", "x2", "y2"))) if n else 1e-3
+            if d > band:
+                cout.append("%g (%.1e > %.1e%s)" % (c["speed"], d, band, ", on the run-up's attractor" if c.get("settle_reference") else ""))
+        if cnum:
+            print("  %s %s coast-down: %d speeds compared, %d ended on the run-up's attractor; largest amplitude difference %.2e (at %s); %d outside %s%s" % (
+                label, m, cnum, cref, cd, cw, len(cout), "the band" if noise else "1e-3 C", (": " + "; ".join(cout)) if cout else ""))
     sys.exit(bad)
 
 

@@ -472,6 +472,76 @@ static void test_settle_long_windows(void **st)
     sim_pair_close(&g, b, &var);
 }
 
+/* The reference attractor (the coast-down's test, rbs_sim_opts.ref_poincare): a run started on the
+ * attractor of a settled run at the same speed ends after 2W revolutions when its last W agree with that
+ * run's kept window (settle_ref 1, settle_window W, the window is the kept window, and it is the run without
+ * early end whose transient is transient_used, bit for bit); a reference of another size (its amplitudes 2 %
+ * larger) or of another speed's attractor is not matched, and the whole transient runs (the W-window test
+ * is switched off here by a tolerance no window meets, so that only the reference can end it). */
+static void test_settle_reference(void **st)
+{
+    (void)st;
+    rbs_variant var;
+    rbs_sim_opts o, c, ex;
+    rbs_sim_opts_default(&o);
+    sim_rig g;
+    rbs_sim_result *ref;
+    sim_pair_open(&g, &ref, &var, RBS_METHOD_VP, &o, 1307.3);
+    rbs_sim_result *a = g.res;
+    assert_int_equal(rbs_sim_run(g.r, g.it, &o, g.y0, ref, NULL), RBS_OK);
+    assert_true(ref->transient_used < 300 && ref->n_poincare == 150);
+    double y1[RBS_NSTATE];
+    memcpy(y1, ref->final_state, sizeof y1);
+    c = o;
+    c.revolutions = c.transient + 50; /* a coast-down speed's kept window */
+    c.settle_tol = 1e-12;
+    c.ref_poincare = ref->poincare;
+    c.ref_n = ref->n_poincare;
+    memcpy(c.ref_amp, ref->amplitude, sizeof c.ref_amp);
+    rbs_sim_result *b = NULL;
+    assert_int_equal(rbs_sim_result_new(&b, &o, NULL), RBS_OK);
+    assert_int_equal(rbs_sim_run(g.r, g.it, &c, y1, a, NULL), RBS_OK);
+    assert_int_equal(a->settle_ref, 1);
+    assert_int_equal(a->settle_window, o.settle_revs);
+    assert_int_equal(a->transient_used, o.settle_revs);
+    assert_int_equal(a->kept_reused, 50);
+    assert_int_equal(a->revs_run, 2 * o.settle_revs);
+    ex = c, ex.early_exit = 0, ex.transient = a->transient_used, ex.revolutions = a->transient_used + 51;
+    ex.ref_poincare = NULL;
+    assert_int_equal(rbs_sim_run(g.r, g.it, &ex, y1, b, NULL), RBS_OK);
+    assert_int_equal(b->n_poincare, a->n_poincare + 1);
+    assert_memory_equal(b->poincare, a->poincare, a->n_poincare * RBS_NPC * sizeof(double));
+    double d = 0.0;
+    for (int q = 0; q < 4; q++)
+        d = fmax(d, fabs(a->amplitude[q] - ref->amplitude[q]) / ref->amplitude[q]);
+    print_message("sim: reference attractor at 1307.3 rad/s: ended after %u revolutions, amplitudes within %.2g "
+                  "of the reference's\n", a->revs_run, d);
+    assert_true(d <= RBS_SIM_REF_AMP_REL);
+    /* a reference 2 % larger: not this attractor */
+    for (int q = 0; q < 4; q++)
+        c.ref_amp[q] = 1.02 * ref->amplitude[q];
+    assert_int_equal(rbs_sim_run(g.r, g.it, &c, y1, a, NULL), RBS_OK);
+    assert_int_equal(a->settle_ref, 0);
+    assert_int_equal(a->transient_used, 300);
+    /* the attractor of another speed (1104.9 rad/s) as the reference */
+    rbs_sim_result *other = NULL;
+    assert_int_equal(rbs_sim_result_new(&other, &o, NULL), RBS_OK);
+    double y2[RBS_NSTATE];
+    assert_int_equal(rbs_rotor_set_speed(g.r, 1104.9, 1, NULL), RBS_OK);
+    assert_int_equal(rbs_rotor_equilibrium(g.r, y2, NULL, NULL), RBS_OK);
+    assert_int_equal(rbs_sim_run(g.r, g.it, &o, y2, other, NULL), RBS_OK);
+    assert_int_equal(rbs_rotor_set_speed(g.r, 1307.3, 1, NULL), RBS_OK);
+    c.ref_poincare = other->poincare;
+    c.ref_n = other->n_poincare;
+    memcpy(c.ref_amp, other->amplitude, sizeof c.ref_amp);
+    assert_int_equal(rbs_sim_run(g.r, g.it, &c, y1, a, NULL), RBS_OK);
+    assert_int_equal(a->settle_ref, 0);
+    assert_int_equal(a->transient_used, 300);
+    rbs_sim_result_free(other);
+    rbs_sim_result_free(b);
+    sim_pair_close(&g, ref, &var);
+}
+
 /* The reused settle windows: a run whose kept window starts with the agreeing windows is the run without
  * early end whose transient is exactly transient_used revolutions (the stepping does not depend on where the
  * kept window starts): the same Poincaré points and extremes bit for bit, means and spectrum samples (taken
@@ -800,7 +870,7 @@ static void test_cancel_inside_run(void **st)
 TEST_MAIN_SETUP(setup_variants, teardown_variants,
           cmocka_unit_test(test_jeffcott),        cmocka_unit_test(test_convergence),
           cmocka_unit_test(test_amplitude_resolution), cmocka_unit_test(test_settle),
-          cmocka_unit_test(test_settle_reuse_exact), cmocka_unit_test(test_settle_long_windows), cmocka_unit_test(test_p1_repeat), cmocka_unit_test(test_shooting),
+          cmocka_unit_test(test_settle_reuse_exact), cmocka_unit_test(test_settle_long_windows), cmocka_unit_test(test_settle_reference), cmocka_unit_test(test_p1_repeat), cmocka_unit_test(test_shooting),
           cmocka_unit_test(test_contact_outcome),
           cmocka_unit_test(test_options),         cmocka_unit_test(test_stiff_outcome),
           cmocka_unit_test(test_cancel_inside_run))

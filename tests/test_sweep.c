@@ -269,7 +269,7 @@ static void test_continuation_vs_independent(void **state)
 /* Re-run speed index i of method k from its stored start state (coast: 1 a coast-down speed, 2 the coast-down's
  * first speed, which starts on the run-up's top-speed attractor with no transient): its final state. */
 static void rerun_final(const rbs_model *m, int k, const rbs_sweep_opts *o, const rbs_speed_result *s,
-                        int coast, double *final)
+                        int coast, const rbs_speed_result *ref, double *final)
 {
     rbs_rotor *rot = NULL, *srot = NULL;
     rbs_periodic *shoot = NULL;
@@ -281,6 +281,11 @@ static void rerun_final(const rbs_model *m, int k, const rbs_sweep_opts *o, cons
     if (coast == 2) {
         so.transient = 0;
         so.revolutions = RBS_SWEEP_COAST_KEPT;
+    }
+    if (ref) { /* a coast-down speed may end on the run-up's attractor at the same speed */
+        so.ref_poincare = ref->poincare;
+        so.ref_n = ref->n_poincare;
+        memcpy(so.ref_amp, ref->amplitude, sizeof so.ref_amp);
     }
     if (o->early_exit && o->shooting) { /* the sweep's own shooting solver: a rotor of its own */
         assert_int_equal(rbs_rotor_new(&srot, m, k, &err), RBS_OK);
@@ -327,7 +332,7 @@ static void test_chaining_continuation(void **state)
         for (size_t l = 0; l < 3; l++) {
             const size_t i = links[l];
             double fin[RBS_NSTATE];
-            rerun_final(&fx->v.model, k, &o, &mr->speeds[i - 1], 0, fin);
+            rerun_final(&fx->v.model, k, &o, &mr->speeds[i - 1], 0, NULL, fin);
             assert_memory_equal(mr->speeds[i].start_state, fin, sizeof fin);
         }
     }
@@ -356,7 +361,7 @@ static void test_coastdown(void **state)
     for (size_t l = 0; l < 3; l++) {
         const size_t i = links[l];
         double fin[RBS_NSTATE];
-        rerun_final(&fx->v.model, RBS_METHOD_TRAD, &o, &mr->speeds[i + 1], 0, fin);
+        rerun_final(&fx->v.model, RBS_METHOD_TRAD, &o, &mr->speeds[i + 1], 0, NULL, fin);
         assert_memory_equal(mr->speeds[i].start_state, fin, sizeof fin);
     }
     /* below the bifurcation, run-down and run-up reach the same orbits where converged */
@@ -420,12 +425,13 @@ static void test_coastdown_branch(void **state)
         }
         /* the first coast-down speed starts where the run-up's top speed ended; then the chain goes on */
         double fin[RBS_NSTATE];
-        rerun_final(&fx->v.model, k, &o, &mr->speeds[n - 1], 0, fin);
+        rerun_final(&fx->v.model, k, &o, &mr->speeds[n - 1], 0, NULL, fin);
         assert_memory_equal(mr->coast[0].start_state, fin, sizeof fin);
         /* the top speed is run again from the attractor it ended on: no transient */
         assert_int_equal(mr->coast[0].transient_used, 0);
         for (size_t j = 1; j < nc && j < 3; j++) {
-            rerun_final(&fx->v.model, k, &o, &mr->coast[j - 1], j == 1 ? 2 : 1, fin);
+            rerun_final(&fx->v.model, k, &o, &mr->coast[j - 1], j == 1 ? 2 : 1, j == 1 ? NULL : &mr->speeds[n - j],
+                        fin);
             assert_memory_equal(mr->coast[j].start_state, fin, sizeof fin);
         }
         /* the return of period-1, found here from the spreads: first <= 1e-3 C after one above */

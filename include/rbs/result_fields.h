@@ -74,11 +74,13 @@
     /* the kept window's make-up (src/core/sim.c): revolutions kept (run-up: revolutions − transient; */          \
     /* coast-down: RBS_SWEEP_COAST_KEPT), how many of them passed the settle test before the kept window */       \
     /* was declared (reused), the settle windows that ended the transient (50, the long 100, 0: not */           \
-    /* ended by the settle test), how many the run integrated (transient_used + kept, less when a period-1 */      \
+    /* ended by the settle test), whether they matched the run-up's attractor at the same speed (1: a */          \
+    /* coast-down speed), how many the run integrated (transient_used + kept, less when a period-1 */              \
     /* kept window repeats its one integrated orbit), and the shooting solve's augmented evaluations */           \
     S(real_opt, kept_revs, "kept_revolutions", NULL, NULL)                                                         \
     S(real_opt, kept_reused, "kept_reused", NULL, NULL)                                                            \
     S(real_opt, settle_win, "settle_window", NULL, NULL)                                                           \
+    S(real_opt, settle_ref, "settle_reference", NULL, NULL)                                                        \
     S(real_opt, revs_run, "revolutions_run", NULL, NULL)                                                           \
     S(real_opt, shoot_nfev, "shooting_evaluations", NULL, NULL)
 

@@ -25,6 +25,11 @@ enum { RBS_OUTCOME_OK = 0, RBS_OUTCOME_CONTACT = 1, RBS_OUTCOME_DIVERGED = 2, RB
  * [clearance units] in both windows (10x the bifurcation rule's 1e-3): near period-1, slow growth or decay
  * passes a window comparison; there the period-1 test or the shooting solution ends the transient. */
 #define RBS_SIM_SETTLE_SPREAD 1e-2
+/* The reference-attractor test (rbs_sim_opts.ref_poincare): statistics compared (x1 y1 x2 y2, both radii, the
+ * disk phase), the reference's points used (its last ones), and the relative envelope agreement. */
+#define RBS_SIM_REF_STATS 7
+#define RBS_SIM_REF_MAX 300
+#define RBS_SIM_REF_AMP_REL 0.01
 
 #define RBS_NPC 8  /* values per Poincaré point / history sample: x1 y1 x2 y2 x1' y1' x2' y2' */
 
@@ -56,6 +61,14 @@ typedef struct rbs_sim_opts {
                              * that is near period-1 and still decaying after shoot_after revolutions is
                              * ended by Newton on the stroboscopic map (see sim.c) */
     unsigned shoot_after;   /* first revolution of a shooting attempt (default 30, >= 20) */
+    const double *ref_poincare; /* NULL (default), or a settled attractor of the same rotor at this speed:
+                             * ref_n Poincaré points (RBS_NPC values each, clearance units, as in the result)
+                             * and its amplitudes ref_amp (half peak-to-peak x1 y1 x2 y2). With early_exit,
+                             * from revolution 2W on, a W-revolution window that agrees with it in
+                             * distribution and envelope ends the transient (see sim.c): the coast-down passes
+                             * the run-up's kept window at the same speed */
+    size_t ref_n;
+    double ref_amp[4];
     unsigned history_spr;   /* time-history samples per revolution (divides amp_spr); 0 = no history */
     unsigned history_revs;  /* keep the last history_revs revolutions of the kept window */
     int fast;               /* VP 1-D tables (1, default) or direct RBF evaluation (0) */
@@ -89,6 +102,8 @@ typedef struct rbs_sim_result {
     double shoot_x0[RBS_NSTATE]; /* that orbit's state at the kept window's start (SI) */
     unsigned settle_window;    /* the settle windows that ended the transient [revolutions]: W, the long
                                 * windows 2W, or 0 (not ended by the settle test) */
+    int settle_ref;            /* 1: the transient ended because its last W revolutions agree with
+                                * opts->ref_poincare (settle_window W) */
     unsigned kept_reused;      /* revolutions at the kept window's start that were integrated before the
                                 * settle decision and passed it (0 .. 3 settle_revs; 0 without reuse) */
     double clamped_share;      /* VP: share of integration time with clamped surface inputs */

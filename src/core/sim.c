@@ -291,22 +291,28 @@ static int cmp_double(const void *pa, const void *pb)
     return (x > y) - (x < y);
 }
 
-/* Two-sample Kolmogorov–Smirnov statistic sup |F_a − F_b| of two samples of n values (sorted in place). */
+/* Two-sample Kolmogorov–Smirnov statistic sup |F_a − F_b| of samples of na and nb values, both sorted. */
+static double ks_sorted(const double *a, size_t na, const double *b, size_t nb)
+{
+    size_t i = 0, j = 0;
+    double d = 0.0;
+    while (i < na && j < nb) {
+        const double x = fmin(a[i], b[j]);
+        while (i < na && a[i] <= x)
+            i++;
+        while (j < nb && b[j] <= x)
+            j++;
+        d = fmax(d, fabs((double)i / (double)na - (double)j / (double)nb));
+    }
+    return d;
+}
+
+/* The same for two samples of n values each (sorted in place). */
 static double ks_stat(double *a, double *b, unsigned n)
 {
     qsort(a, n, sizeof *a, cmp_double);
     qsort(b, n, sizeof *b, cmp_double);
-    unsigned i = 0, j = 0;
-    double d = 0.0;
-    while (i < n && j < n) {
-        const double x = fmin(a[i], b[j]);
-        while (i < n && a[i] <= x)
-            i++;
-        while (j < n && b[j] <= x)
-            j++;
-        d = fmax(d, fabs((double)i - (double)j) / (double)n);
-    }
-    return d;
+    return ks_sorted(a, n, b, n);
 }
 
 /* Per-revolution record of the transient for the settled-attractor test and the reuse of its windows
@@ -343,6 +349,56 @@ static int windows_agree(const settle_ring *sr, unsigned W, unsigned L, unsigned
             b[i] = src[v][(b0 + i) % L];
         }
         if (!(ks_stat(a, b, W) <= ksmax))
+            return 0;
+    }
+    return 1;
+}
+
+/* The statistics the reference test compares, of one Poincaré point P (clearance units): x1 y1 x2 y2, the
+ * radii |(x1, y1)|, |(x2, y2)| and the disk phase. */
+static void point_stats(const double *P, double v[RBS_SIM_REF_STATS])
+{
+    v[0] = P[0], v[1] = P[1], v[2] = P[2], v[3] = P[3];
+    v[4] = hypot(P[0], P[1]), v[5] = hypot(P[2], P[3]), v[6] = atan2(P[1], P[0]);
+}
+
+/* Does the last window of W revolutions (ending at revolution n) lie on the reference attractor? Every one of
+ * the RBS_SIM_REF_STATS Poincaré statistics within a Kolmogorov–Smirnov distance ksmax of the reference's
+ * (W points against nref, both sorted), the disk's points spread at least RBS_SIM_SETTLE_SPREAD in both, and
+ * for each of x1 y1 x2 y2 the window's half peak-to-peak within max(tol, RBS_SIM_REF_AMP_REL × ref) of the
+ * reference's amplitude (the allowance for a W-revolution sample against the reference's longer window,
+ * whose envelope it cannot resolve as well; an attractor of another size does not pass). */
+static int on_reference(const settle_ring *sr, unsigned W, const double ref[RBS_SIM_REF_STATS][RBS_SIM_REF_MAX],
+                        size_t nref, const double *ref_amp, double tol, double ksmax)
+{
+    const unsigned L = 4 * W;
+    const unsigned long a0 = sr->n - W;
+    double mx[4] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY}, mn[4] = {INFINITY, INFINITY, INFINITY, INFINITY};
+    double v[RBS_SIM_REF_STATS][RBS_SIM_SETTLE_MAX];
+    for (unsigned i = 0; i < W; i++) {
+        const unsigned ia = (unsigned)((a0 + i) % L);
+        double st[RBS_SIM_REF_STATS];
+        point_stats(sr->P[ia], st);
+        for (int q = 0; q < RBS_SIM_REF_STATS; q++)
+            v[q][i] = st[q];
+        for (int q = 0; q < 4; q++)
+            mx[q] = fmax(mx[q], sr->mx[ia][q]), mn[q] = fmin(mn[q], sr->mn[ia][q]);
+    }
+    for (int q = 0; q < 4; q++) {
+        const double e = 0.5 * (mx[q] - mn[q]);
+        if (!(fabs(e - ref_amp[q]) <= fmax(tol, RBS_SIM_REF_AMP_REL * ref_amp[q])))
+            return 0;
+    }
+    for (int q = 0; q < 2; q++) { /* disk spread, window and reference (sorted: last − first) */
+        double lo = INFINITY, hi = -INFINITY;
+        for (unsigned i = 0; i < W; i++)
+            lo = fmin(lo, v[q][i]), hi = fmax(hi, v[q][i]);
+        if (!(hi - lo >= RBS_SIM_SETTLE_SPREAD) || !(ref[q][nref - 1] - ref[q][0] >= RBS_SIM_SETTLE_SPREAD))
+            return 0;
+    }
+    for (int q = 0; q < RBS_SIM_REF_STATS; q++) {
+        qsort(v[q], W, sizeof v[q][0], cmp_double);
+        if (!(ks_sorted(v[q], W, ref[q], nref) <= ksmax))
             return 0;
     }
     return 1;
@@ -539,6 +595,9 @@ typedef struct sim_state {
     unsigned shoot_tries;
     double clamped_time;
     unsigned long rev_cur, rev_nfev0; /* work cap bookkeeping */
+    /* the reference attractor (opts->ref_poincare): its last nref points' statistics, sorted */
+    size_t nref;
+    double ref[RBS_SIM_REF_STATS][RBS_SIM_REF_MAX];
 } sim_state;
 
 /* The speed, scales and tolerances of the run, and the result's fields reset. */
@@ -560,6 +619,7 @@ static void sim_begin(sim_state *S, const rbs_rotor *rot, rbs_integrator *it, co
     S->res->n_poincare = S->res->n_spec = S->res->n_hist = 0;
     S->res->kept_reused = 0;
     S->res->settle_window = 0;
+    S->res->settle_ref = 0;
     S->res->clamped_share = 0.0;
     memcpy(S->res->start_state, y0, sizeof S->res->start_state);
     memset(S->res->amplitude, 0, sizeof S->res->amplitude);
@@ -622,6 +682,20 @@ static void sim_init_loop(sim_state *S)
     S->dt_fine = S->T / (double)S->o->amp_spr;
     S->t_end = (double)(S->kept_start + S->kept) * S->T;
     S->rev_cur = 0, S->rev_nfev0 = rbs_integrator_get_stats(S->it).nfev;
+    /* the reference attractor's statistics (its last RBS_SIM_REF_MAX points), sorted once */
+    S->nref = 0;
+    if (S->Wset && S->o->ref_poincare && S->o->ref_n >= S->Wset) {
+        S->nref = S->o->ref_n < RBS_SIM_REF_MAX ? S->o->ref_n : RBS_SIM_REF_MAX;
+        const double *P0 = S->o->ref_poincare + RBS_NPC * (S->o->ref_n - S->nref);
+        for (size_t i = 0; i < S->nref; i++) {
+            double st[RBS_SIM_REF_STATS];
+            point_stats(P0 + RBS_NPC * i, st);
+            for (int q = 0; q < RBS_SIM_REF_STATS; q++)
+                S->ref[q][i] = st[q];
+        }
+        for (int q = 0; q < RBS_SIM_REF_STATS; q++)
+            qsort(S->ref[q], S->nref, sizeof S->ref[q][0], cmp_double);
+    }
 }
 
 /* Transient uniform samples in [t0, t1] for a later reuse (revolutions before the kept window's current
@@ -711,7 +785,13 @@ static int transient_point(sim_state *S, double tk, const double *sv, const doub
         S->ring->r2[i] = hypot(P[2], P[3]);
         S->ring->ph[i] = atan2(P[1], P[0]);
         S->ring->n++;
-        const unsigned agree_revs = settled(S->ring, S->Wset, S->o->settle_tol, S->o->settle_ks, S->reuse && S->kept >= 3 * S->Wset);
+        unsigned agree_revs = settled(S->ring, S->Wset, S->o->settle_tol, S->o->settle_ks, S->reuse && S->kept >= 3 * S->Wset);
+        if (!agree_revs && S->nref && S->ring->n >= 2ul * S->Wset &&
+            on_reference(S->ring, S->Wset, (const double(*)[RBS_SIM_REF_MAX])S->ref, S->nref, S->o->ref_amp,
+                         S->o->settle_tol, S->o->settle_ks)) {
+            agree_revs = S->Wset; /* the last W revolutions are on the reference attractor */
+            S->res->settle_ref = 1;
+        }
         if (agree_revs) {
             S->res->settle_window = agree_revs == 4 * S->Wset ? 2 * S->Wset : S->Wset;
             S->reused = S->reuse ? (agree_revs < S->kept ? agree_revs : S->kept) : 0;

@@ -263,6 +263,7 @@ static int store_speed(workspace *w, const rbs_sweep_opts *o, const rbs_sim_resu
     sr->kept_revs = res->kept_revs;
     sr->kept_reused = res->kept_reused;
     sr->settle_win = res->settle_window;
+    sr->settle_ref = res->settle_ref;
     sr->revs_run = res->outcome == RBS_OUTCOME_OK ? res->revs_run : fmax(1.0, (double)res->outcome_rev);
     sr->shoot_nfev = (double)res->shoot_nfev;
     sr->rhs_per_rev = (double)res->stats.nfev / sr->revs_run;
@@ -370,8 +371,8 @@ static void tick(const rbs_sweep_opts *o, int method, double speed, size_t *done
  * first speed starts when *have_prev; out: the final state of the last speed run). coast (with dir = +1,
  * i0 = 0): stop by the coast-down rule; *ran gets the number of slots run. */
 static int run_chain(workspace *w, const rbs_sweep_opts *o, int method, rbs_speed_result *S, rbs_modes *M, size_t i0,
-                     size_t count, int dir, int coast, double *y, int *have_prev, size_t *ran, unsigned long *nfev,
-                     size_t *done, size_t total, rbs_error *err)
+                     size_t count, int dir, int coast, const rbs_speed_result *up, size_t n_up, double *y,
+                     int *have_prev, size_t *ran, unsigned long *nfev, size_t *done, size_t total, rbs_error *err)
 {
     rbs_rotor *rot = w->rot[method];
     rbs_sim_opts so;
@@ -426,6 +427,14 @@ static int run_chain(workspace *w, const rbs_sweep_opts *o, int method, rbs_spee
              * ended on after its whole transient and kept window at this same speed: no transient */
             top.transient = 0;
             top.revolutions = coast_kept(o);
+        }
+        /* a coast-down speed may end its transient on the run-up's attractor at the same speed (its kept
+         * window, after the run-up's own transient rules): rbs/sim.h ref_poincare */
+        const rbs_speed_result *ru = coast && up && k < n_up ? &up[n_up - 1 - k] : NULL;
+        if (ru && ru->speed == sr->speed && ru->outcome == RBS_OUTCOME_OK && ru->poincare) {
+            top.ref_poincare = ru->poincare;
+            top.ref_n = ru->n_poincare;
+            memcpy(top.ref_amp, ru->amplitude, sizeof top.ref_amp);
         }
         st = rbs_sim_run(rot, w->it, &top, y, w->res, err);
         if (st != RBS_OK)
@@ -485,14 +494,14 @@ static int run_item(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, c
     unsigned long nfev = 0;
     size_t ran = 0;
     int st = run_chain(w, o, it->method, mr->speeds, o->linear ? mr->modes : NULL,
-                       down ? it->first + it->count - 1 : it->first, it->count, down ? -1 : 1, 0, y, &have_prev, &ran,
-                       &nfev, done, total, err);
+                       down ? it->first + it->count - 1 : it->first, it->count, down ? -1 : 1, 0, NULL, 0, y,
+                       &have_prev, &ran, &nfev, done, total, err);
     if (st == RBS_OK)
         start_floquet(m, o, it, r, ft);
     if (st == RBS_OK && it->coastdown && mr->coast) {
         /* coast-down: from the run-up's final state at the top speed (have_prev and y carry it) */
-        st = run_chain(w, o, it->method, mr->coast, NULL, 0, mr->cap_coast, 1, 1, y, &have_prev, &ran, &nfev, done,
-                       total, err);
+        st = run_chain(w, o, it->method, mr->coast, NULL, 0, mr->cap_coast, 1, 1, mr->speeds, mr->n_speeds, y,
+                       &have_prev, &ran, &nfev, done, total, err);
         mr->n_coast = ran;
     }
     const double dc = now_cpu() - c0, dw = now_wall() - w0;
