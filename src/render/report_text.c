@@ -1059,8 +1059,11 @@ static void sec_methods(rbs_report_ctx *c)
                    "quasi-periodic or chaotic transient ends when two consecutive 50-revolution windows match, or "
                    "from revolution 200 on two consecutive 100-revolution windows (amplitude envelope and centre "
                    "within 2e-4 C, Poincaré radius and phase distributions within a Kolmogorov–Smirnov distance "
-                   "of 0.2), and the matching windows count as the start of the kept window. Coast-down speeds keep 50 revolutions; the first of them, the run-up's top speed again, "
-                   "starts on the attractor the run-up ended on there and has no transient"
+                   "of 0.2), and the matching windows count as the start of the kept window. Coast-down speeds "
+                   "keep 50 revolutions; the first of them, the run-up's top speed again, starts on the attractor "
+                   "the run-up ended on there and has no transient; the others may end on the run-up's attractor "
+                   "at the same speed (from revolution 100, their last 50 revolutions within the distribution "
+                   "tests and 1 % of its amplitudes)"
                  : " (no early exit)");
     rbs_pdfdoc_para_lead(&c->doc, "Transient:", b, 9.5, 0);
     for (int m = 0; m < 2; m++) {
