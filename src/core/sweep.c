@@ -422,7 +422,7 @@ static int run_chain(workspace *w, const rbs_sweep_opts *o, int method, rbs_spee
             }
         }
         rbs_sim_opts top = so;
-        if (coast && k == 0 && continue_chain) {
+        if (coast && k == 0 && continue_chain && o->early_exit) {
             /* the coast-down's first speed is the run-up's top speed, started on the attractor the run-up
              * ended on after its whole transient and kept window at this same speed: no transient */
             top.transient = 0;
