@@ -16,6 +16,8 @@ RBS=${RBS:-$TOP/build/rbsreport}
 THREADS=${THREADS:-2}
 MODE=${MODE:-continuation}
 NOISE=${NOISE:-0}
+REF_RBS=${REF_RBS:-$RBS} # the binary of the full-transient (and noise) runs: e.g. an older tree's, "today's full transient"
+REF=${REF:-}             # a folder with <variant>-full/ (and <variant>-noise/) from an earlier run: reused
 OUT=${OUT:-$(mktemp -d)}
 variants=("$@")
 [ ${#variants[@]} -eq 0 ] && variants=(pump-default pump-short-bearing pump-vertical paper-geometry)
@@ -29,11 +31,20 @@ for v in "${variants[@]}"; do
     revs=$(awk -F'[=;]' '/^\[sweep\]/{s=1} s && $1 ~ /^revolutions/ {gsub(/ /,"",$2); print $2; exit}' "$ini")
     trans=$(awk -F'[=;]' '/^\[sweep\]/{s=1} s && $1 ~ /^transient/ {gsub(/ /,"",$2); print $2; exit}' "$ini")
     run=("$RBS" sweep "$ini" --method both --mode "$MODE" --threads "$THREADS" --quiet)
-    "${run[@]}" --no-early-exit -o "$OUT/$v-full" >/dev/null || { echo "$v: full sweep failed"; rc=1; continue; }
+    ref=("$REF_RBS" sweep "$ini" --method both --mode "$MODE" --threads "$THREADS" --quiet)
+    if [ -n "$REF" ] && [ -f "$REF/$v-full/results.json" ]; then
+        ln -sfn "$REF/$v-full" "$OUT/$v-full"
+    else
+        "${ref[@]}" --no-early-exit -o "$OUT/$v-full" >/dev/null || { echo "$v: full sweep failed"; rc=1; continue; }
+    fi
     "${run[@]}" -o "$OUT/$v-acc" >/dev/null || { echo "$v: accelerated sweep failed"; rc=1; continue; }
     band=()
     if [ "$NOISE" = 1 ]; then
-        "${run[@]}" --no-early-exit --revolutions $((revs + 10)) --transient $((trans + 10)) -o "$OUT/$v-noise" >/dev/null || { echo "$v: noise sweep failed"; rc=1; continue; }
+        if [ -n "$REF" ] && [ -f "$REF/$v-noise/results.json" ]; then
+            ln -sfn "$REF/$v-noise" "$OUT/$v-noise"
+        else
+            "${ref[@]}" --no-early-exit --revolutions $((revs + 10)) --transient $((trans + 10)) -o "$OUT/$v-noise" >/dev/null || { echo "$v: noise sweep failed"; rc=1; continue; }
+        fi
         band=("$OUT/$v-noise/results.json")
     fi
     python3 "$TOP/tests/settle_compare.py" "$OUT/$v-full/results.json" "$OUT/$v-acc/results.json" "$v" "${step:-10}" "${band[@]}" || rc=1
