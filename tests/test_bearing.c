@@ -327,6 +327,61 @@ static void test_dimensional(void **st)
     assert_int_equal(rbs_bearing_force(&b, W, 0.873e-4 * 1.0001, 0.0, 0.0, 0.0, &Fx, &Fy), 1);
 }
 
+/* 8. The closed form against its textbook transcription (doc/method.md §3.5 as printed: α from atan2, cos α
+ * and sin α by the trigonometric functions, one division per quotient), written independently here: the
+ * implementation's shared reciprocals change only the rounding. Where the bracket's three terms cancel
+ * (|f| down to 1/60 of them at large |x'|, |y'|) any two roundings of the formula differ by more than
+ * 1e-14 of |f|, so the difference is measured against the size of the terms,
+ *   T = r/(1 − ρ²) · (3ρ (2 + |wG|)/(1 − ρ²) + |G| + 2|S|)   (|Δf| <= T · 1e-14; measured ~1e-15),
+ * on a dense grid of positions (ρ up to 0.97) and velocities (|x'|, |y'| up to 2); the largest plain
+ * |Δf|/|f| is printed as well. */
+static void textbook_force(double x, double y, double xp, double yp, double *fx, double *fy, double *terms)
+{
+    const double al = atan2(y + 2.0 * xp, x - 2.0 * yp) - M_PI, ca = cos(al), sa = sin(al);
+    const double rho2 = x * x + y * y, mag = sqrt((x - 2.0 * yp) * (x - 2.0 * yp) + (y + 2.0 * xp) * (y + 2.0 * xp));
+    const double w = y * ca - x * sa, v = x * ca + y * sa;
+    const double G = 2.0 / sqrt(1.0 - rho2) * (M_PI / 2.0 + atan(w / sqrt(1.0 - rho2)));
+    const double V = (2.0 + w * G) / (1.0 - rho2);
+    const double S = v / (1.0 - v * v);
+    *fx = -mag / (1.0 - rho2) * (3.0 * x * V - sa * G - 2.0 * ca * S);
+    *fy = -mag / (1.0 - rho2) * (3.0 * y * V + ca * G - 2.0 * sa * S);
+    *terms = mag / (1.0 - rho2) * (3.0 * sqrt(rho2) * (2.0 + fabs(w * G)) / (1.0 - rho2) + fabs(G) + 2.0 * fabs(S));
+}
+
+static void test_vs_textbook(void **st)
+{
+    (void)st;
+    double worst = 0.0, worst_rel = 0.0;
+    long n = 0;
+    const int NR = 23, NA = 29, NV = 13, NB = 17;
+    for (int ir = 0; ir < NR; ir++) {
+        const double rho = 0.97 * (ir + 0.2385) / NR;
+        for (int ia = 0; ia < NA; ia++) {
+            const double a = -M_PI + 2.0 * M_PI * (ia + 0.3719) / NA;
+            const double x = rho * cos(a), y = rho * sin(a);
+            for (int iv = 0; iv < NV; iv++) {
+                const double vm = 2.0 * pow((iv + 0.5) / NV, 2.0);
+                for (int ib = 0; ib < NB; ib++) {
+                    const double b = -M_PI + 2.0 * M_PI * (ib + 0.6181) / NB;
+                    const double xp = vm * cos(b), yp = vm * sin(b);
+                    double fx, fy, tx, ty, T;
+                    assert_int_equal(rbs_bearing_force_dimless(x, y, xp, yp, &fx, &fy), 0);
+                    textbook_force(x, y, xp, yp, &tx, &ty, &T);
+                    const double e = hypot(fx - tx, fy - ty) / T;
+                    if (!(e < 1e-14))
+                        fail_msg("state (%.17g, %.17g, %.17g, %.17g): (%.17g, %.17g) textbook (%.17g, %.17g), "
+                                 "difference %.3g of the terms' size %.6g", x, y, xp, yp, fx, fy, tx, ty, e, T);
+                    worst = fmax(worst, e);
+                    worst_rel = fmax(worst_rel, rel_err(fx, fy, tx, ty));
+                    n++;
+                }
+            }
+        }
+    }
+    printf("bearing: closed form vs its textbook transcription, %ld states (rho <= 0.97, |x'|, |y'| <= 2): max "
+           "difference %.3g of the terms' size (%.3g of |f|)\n", n, worst, worst_rel);
+}
+
 TEST_MAIN(cmocka_unit_test(test_reference_static), cmocka_unit_test(test_static_limits),
           cmocka_unit_test(test_vs_quadrature), cmocka_unit_test(test_alpha_edges), cmocka_unit_test(test_rotation),
-          cmocka_unit_test(test_contact), cmocka_unit_test(test_dimensional))
+          cmocka_unit_test(test_contact), cmocka_unit_test(test_dimensional), cmocka_unit_test(test_vs_textbook))

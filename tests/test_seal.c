@@ -266,6 +266,32 @@ static void test_ecc_factor(void **st)
     assert_true(rbs_seal_ecc_factor(0.6, -3.0) < 1.0); /* the paper's literal print makes it fall */
 }
 
+/* 7b. rbs_seal_ecc_factors: both factors of a model vs pow, for integer pairs (one reciprocal, powers of it),
+ * mixed and real pairs (each by rbs_seal_ecc_factor); the exponents are classified once. */
+static void test_ecc_factors(void **st)
+{
+    (void)st;
+    const double pairs[][2] = {{3, 2}, {3, 4}, {0, 8}, {1, 0}, {2.7, 3.4}, {3, -2}, {-1.35, 4}, {9, 2}, {3.0000001, 2}};
+    const double es[] = {0.0, 0.02385, 0.2385, 0.5, 0.7713, 0.9, 0.95, 0.999};
+    for (size_t i = 0; i < sizeof pairs / sizeof pairs[0]; i++) {
+        rbs_seal_params p = test_params(RBS_E_CHILDS);
+        p.n1 = pairs[i][0];
+        p.n2 = pairs[i][1];
+        rbs_seal_ecc e;
+        rbs_seal_ecc_prepare(&p, &e);
+        assert_true((e.k1 >= 0) == (p.n1 >= 0 && p.n1 <= 8 && p.n1 == floor(p.n1)));
+        for (size_t j = 0; j < sizeof es / sizeof es[0]; j++) {
+            double f1 = 0, f2 = 0;
+            rbs_seal_ecc_factors(&e, es[j], &f1, &f2);
+            const double u = 1.0 - es[j] * es[j], w1 = pow(u, -p.n1), w2 = pow(u, -p.n2);
+            if (!(fabs(f1 - w1) <= 4e-15 * w1 * fmax(1.0, fabs(p.n1))) ||
+                !(fabs(f2 - w2) <= 4e-15 * w2 * fmax(1.0, fabs(p.n2))))
+                fail_msg("ecc factors eps %g n (%g, %g): (%.17g, %.17g) vs pow (%.17g, %.17g)", es[j], p.n1, p.n2, f1,
+                         f2, w1, w2);
+        }
+    }
+}
+
 /* 8. Traditional τ = τ0 (1 − ε)^b and the model's traditional path. */
 static void test_traditional(void **st)
 {
@@ -299,4 +325,5 @@ static void test_traditional(void **st)
 TEST_MAIN(cmocka_unit_test(test_hand_calculation), cmocka_unit_test(test_mpmath_literals),
           cmocka_unit_test(test_childs_centred), cmocka_unit_test(test_force_general),
           cmocka_unit_test(test_e_formula_switch), cmocka_unit_test(test_rejections),
-          cmocka_unit_test(test_ecc_factor), cmocka_unit_test(test_traditional))
+          cmocka_unit_test(test_ecc_factor), cmocka_unit_test(test_ecc_factors),
+          cmocka_unit_test(test_traditional))

@@ -52,6 +52,16 @@ int rbs_seal_base_compute(const rbs_seal_params *p, double omega, double v_z, do
 /* (1-ε²)^-n, with repeated multiplication when n is a small integer (hot path). eps must be < 1. */
 double rbs_seal_ecc_factor(double eps, double n);
 
+/* Both factors (1-ε²)^-n1, (1-ε²)^-n2 of one model, its exponents classified once (rbs_seal_ecc_prepare):
+ * when both are integers in 0..8 they are powers of the one reciprocal 1/(1-ε²) (equal to
+ * rbs_seal_ecc_factor up to rounding), otherwise rbs_seal_ecc_factor each. eps must be < 1. */
+typedef struct rbs_seal_ecc {
+    double n1, n2;
+    int k1, k2;   /* n1, n2 as integers 0..8, or -1 */
+} rbs_seal_ecc;
+void rbs_seal_ecc_prepare(const rbs_seal_params *p, rbs_seal_ecc *e);
+void rbs_seal_ecc_factors(const rbs_seal_ecc *e, double eps, double *f1, double *f2);
+
 /* K, D (with their (1-ε²) factors), Mf and the given τ, at eccentricity eps (< 1). */
 void rbs_seal_coeffs_eval(const rbs_seal_params *p, const rbs_seal_base *b, double eps, double tau,
                           rbs_seal_coeffs *out);

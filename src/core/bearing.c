@@ -2,7 +2,9 @@
  * G. Capone, "Orbital motions of rigid symmetric rotor supported on journal bearings", La Meccanica
  * Italiana 199 (1986); as given in doc/method.md §3.5 with the robust α = atan2(y + 2x', x − 2y') − π.
  *
- * With r = √((x−2y')² + (y+2x')²): cos α = −(x−2y')/r, sin α = −(y+2x')/r, so no sin/cos is called.
+ * With r = √((x−2y')² + (y+2x')²): cos α = −(x−2y')/r, sin α = −(y+2x')/r, so no sin/cos is called; the
+ * quotients share the reciprocals 1/r and 1/(1 − ρ²) (tests/test_bearing.c checks the result against the
+ * textbook form with atan2, cos α, sin α and one division per quotient to ~1e-14 over a dense grid).
  * Checks (tests/test_bearing.c): quadrature of the Ocvirk pressure, static limits
  * fx = −4ε²/(1−ε²)², fy = πε/(1−ε²)^{3/2} at (x, y) = (ε, 0).
  * Centre (ρ → 0, a vertical rotor's equilibrium): w and v are bounded by ρ, so G, V, S stay finite and the
@@ -21,20 +23,22 @@ int rbs_bearing_force_dimless(double x, double y, double xp, double yp, double *
         return 1;
     }
     const double ax = x - 2.0 * yp, ay = y + 2.0 * xp;
-    const double r = sqrt(ax * ax + ay * ay);
-    if (r == 0.0) { /* squeeze and wedge cancel: no pressure anywhere */
+    const double r2 = ax * ax + ay * ay;
+    if (r2 == 0.0) { /* squeeze and wedge cancel: no pressure anywhere */
         *fx = 0.0;
         *fy = 0.0;
         return 0;
     }
-    const double ca = -ax / r, sa = -ay / r;
-    const double u = 1.0 - rho2, su = sqrt(u);
+    /* three divisions (1/r, 1/u, S) instead of one per quotient; 1/√u as √(1/u) */
+    const double r = sqrt(r2), ir = 1.0 / r;
+    const double ca = -ax * ir, sa = -ay * ir;
+    const double u = 1.0 - rho2, iu = 1.0 / u, isu = sqrt(iu);
     const double w = y * ca - x * sa;      /* y cos α − x sin α */
     const double v = x * ca + y * sa;      /* x cos α + y sin α */
-    const double G = 2.0 / su * (M_PI_2 + atan(w / su));
-    const double V = (2.0 + w * G) / u;
+    const double G = 2.0 * isu * (M_PI_2 + atan(w * isu));
+    const double V = (2.0 + w * G) * iu;
     const double S = v / (1.0 - v * v);
-    const double pre = -r / u;
+    const double pre = -r * iu;
     *fx = pre * (3.0 * x * V - sa * G - 2.0 * ca * S);
     *fy = pre * (3.0 * y * V + ca * G - 2.0 * sa * S);
     return 0;
@@ -46,16 +50,30 @@ double rbs_bearing_scale(const rbs_bearing_params *b, double omega)
     return b->viscosity * omega * b->radius * b->length * Rc * Rc * ld * ld;
 }
 
+void rbs_bearing_prepare(const rbs_bearing_params *b, double omega, rbs_bearing_at_speed *k)
+{
+    k->inv_c = 1.0 / b->clearance;
+    k->inv_cw = 1.0 / (b->clearance * omega);
+    k->scale = rbs_bearing_scale(b, omega);
+}
+
+int rbs_bearing_force_prepared(const rbs_bearing_at_speed *k, double X, double Y, double Xd, double Yd, double *Fx,
+                               double *Fy)
+{
+    double fx, fy;
+    const int contact =
+        rbs_bearing_force_dimless(X * k->inv_c, Y * k->inv_c, Xd * k->inv_cw, Yd * k->inv_cw, &fx, &fy);
+    *Fx = k->scale * fx;
+    *Fy = k->scale * fy;
+    return contact;
+}
+
 int rbs_bearing_force(const rbs_bearing_params *b, double omega, double X, double Y, double Xd, double Yd,
                       double *Fx, double *Fy)
 {
-    const double c = b->clearance, cw = c * omega;
-    double fx, fy;
-    int contact = rbs_bearing_force_dimless(X / c, Y / c, Xd / cw, Yd / cw, &fx, &fy);
-    const double s = rbs_bearing_scale(b, omega);
-    *Fx = s * fx;
-    *Fy = s * fy;
-    return contact;
+    rbs_bearing_at_speed k;
+    rbs_bearing_prepare(b, omega, &k);
+    return rbs_bearing_force_prepared(&k, X, Y, Xd, Yd, Fx, Fy);
 }
 
 /* Derivatives of the dimensionless Capone force: forward-mode differentiation of the same expression

@@ -57,6 +57,21 @@ int rbs_seal_base_compute(const rbs_seal_params *p, double omega, double v_z, do
     return RBS_OK;
 }
 
+/* u^k for a small k >= 0 by repeated multiplication */
+static double small_power(double u, int k)
+{
+    double r = 1.0;
+    for (int i = 0; i < k; i++)
+        r *= u;
+    return r;
+}
+
+/* n as a small integer power (0..8), or -1 */
+static int small_exponent(double n)
+{
+    return (n >= 0.0 && n <= 8.0 && n == floor(n)) ? (int)n : -1;
+}
+
 double rbs_seal_ecc_factor(double eps, double n)
 {
     const double u = 1.0 - eps * eps;
@@ -64,13 +79,30 @@ double rbs_seal_ecc_factor(double eps, double n)
     if (n == 0.0)
         return 1.0;
     if (n == floor(n) && fabs(n) <= 8.0) {
-        int k = (int)fabs(n);
-        double r = 1.0;
-        for (int i = 0; i < k; i++)
-            r *= u;
+        const double r = small_power(u, (int)fabs(n));
         return n > 0 ? 1.0 / r : r;
     }
     return pow(u, -n);
+}
+
+void rbs_seal_ecc_prepare(const rbs_seal_params *p, rbs_seal_ecc *e)
+{
+    e->n1 = p->n1;
+    e->n2 = p->n2;
+    e->k1 = small_exponent(p->n1);
+    e->k2 = small_exponent(p->n2);
+}
+
+void rbs_seal_ecc_factors(const rbs_seal_ecc *e, double eps, double *f1, double *f2)
+{
+    if (e->k1 >= 0 && e->k2 >= 0) { /* one division for both: (1/u)^k */
+        const double iu = 1.0 / (1.0 - eps * eps);
+        *f1 = small_power(iu, e->k1);
+        *f2 = small_power(iu, e->k2);
+        return;
+    }
+    *f1 = rbs_seal_ecc_factor(eps, e->n1);
+    *f2 = rbs_seal_ecc_factor(eps, e->n2);
 }
 
 void rbs_seal_coeffs_eval(const rbs_seal_params *p, const rbs_seal_base *b, double eps, double tau,
