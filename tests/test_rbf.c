@@ -407,8 +407,57 @@ static void test_loo_failure_index(void **st)
     }
 }
 
+/* 9. Shared evaluation: three interpolants on the same points (one kernel, different data) give, in one
+ * pass, exactly (bit for bit) what each gives alone; every kernel, on and off the samples. Interpolants on
+ * other points, of another kernel or another size are told apart by rbs_rbf_same_points. */
+static void test_eval_shared(void **st)
+{
+    (void)st;
+    double x[64], y[64], h[3][64];
+    const size_t n = scattered(x, y, 33);
+    for (size_t i = 0; i < n; i++) {
+        h[0][i] = smooth(x[i], y[i]);
+        h[1][i] = quad_fn(x[i], y[i]);
+        h[2][i] = exp(-1.713 * x[i]) * (0.2385 + y[i] * y[i]);
+    }
+    for (int k = 0; k < 4; k++) {
+        rbs_rbf *f[3] = {NULL, NULL, NULL}, *other = NULL, *fewer = NULL, *kern = NULL;
+        for (int q = 0; q < 3; q++)
+            assert_int_equal(rbs_rbf_new(&f[q], KERNELS[k], n, x, y, h[q], NULL), RBS_OK);
+        for (int q = 0; q < 3; q++)
+            assert_true(rbs_rbf_same_points(f[0], f[q]));
+        double x2[64];
+        memcpy(x2, x, n * sizeof *x);
+        x2[17] += 1e-3;
+        assert_int_equal(rbs_rbf_new(&other, KERNELS[k], n, x2, y, h[0], NULL), RBS_OK);
+        assert_int_equal(rbs_rbf_new(&fewer, KERNELS[k], n - 1, x, y, h[0], NULL), RBS_OK);
+        assert_int_equal(rbs_rbf_new(&kern, KERNELS[(k + 1) % 4], n, x, y, h[0], NULL), RBS_OK);
+        assert_false(rbs_rbf_same_points(f[0], other));
+        assert_false(rbs_rbf_same_points(f[0], fewer));
+        assert_false(rbs_rbf_same_points(f[0], kern));
+        const rbs_rbf *const cf[3] = {f[0], f[1], f[2]};
+        for (int t = 0; t < 300; t++) {
+            const double px = t < 33 ? x[t] : urange(-0.05, 0.95), py = t < 33 ? y[t] : urange(0.03, 1.04);
+            double out[3];
+            rbs_rbf_eval_shared(cf, 3, px, py, out);
+            for (int q = 0; q < 3; q++) {
+                const double one = rbs_rbf_eval(f[q], px, py);
+                if (memcmp(&one, &out[q], sizeof one))
+                    fail_msg("%s surface %d at (%.17g, %.17g): shared %.17g alone %.17g", rbs_rbf_kernel_name(KERNELS[k]),
+                             q, px, py, out[q], one);
+            }
+        }
+        for (int q = 0; q < 3; q++)
+            rbs_rbf_free(f[q]);
+        rbs_rbf_free(other);
+        rbs_rbf_free(fewer);
+        rbs_rbf_free(kern);
+    }
+}
+
 TEST_MAIN(
           cmocka_unit_test(test_interpolates_samples), cmocka_unit_test(test_polynomial_reproduction),
           cmocka_unit_test(test_loo),                  cmocka_unit_test(test_clamping),
           cmocka_unit_test(test_rejections),           cmocka_unit_test(test_kernel_names),
-          cmocka_unit_test(test_ill_conditioned),      cmocka_unit_test(test_loo_failure_index))
+          cmocka_unit_test(test_ill_conditioned),      cmocka_unit_test(test_loo_failure_index),
+          cmocka_unit_test(test_eval_shared))

@@ -39,6 +39,14 @@ void rbs_rbf_free(rbs_rbf *f);
 /* Interpolant at (x, y), no clamping. Thread-safe (read-only). */
 double rbs_rbf_eval(const rbs_rbf *f, double x, double y);
 
+/* 1 when a and b interpolate at the same points (bitwise) with the same kernel, else 0. */
+int rbs_rbf_same_points(const rbs_rbf *a, const rbs_rbf *b);
+
+/* out[q] = rbs_rbf_eval(f[q], x, y) for q < nf, bit for bit, for interpolants that share their points
+ * (rbs_rbf_same_points(f[0], f[q]) for every q; the caller checks that once): each kernel value is
+ * computed once for all nf. Thread-safe (read-only). */
+void rbs_rbf_eval_shared(const rbs_rbf *const *f, size_t nf, double x, double y, double *out);
+
 /* Clamp (x, y) into the bounding box of the samples; returns 1 if either coordinate moved. */
 int rbs_rbf_clamp(const rbs_rbf *f, double *x, double *y);
 

@@ -211,6 +211,31 @@ double rbs_rbf_eval(const rbs_rbf *f, double x, double y)
     return eval_with(f->kernel, f->m, f->n, NULL, f->px, f->py, f->lam, x, y);
 }
 
+int rbs_rbf_same_points(const rbs_rbf *a, const rbs_rbf *b)
+{
+    return a->kernel == b->kernel && a->n == b->n && !memcmp(a->px, b->px, a->n * sizeof *a->px) &&
+           !memcmp(a->py, b->py, a->n * sizeof *a->py);
+}
+
+void rbs_rbf_eval_shared(const rbs_rbf *const *f, size_t nf, double x, double y, double *out)
+{
+    const rbs_rbf *a = f[0];
+    for (size_t q = 0; q < nf; q++)
+        out[q] = 0.0;
+    /* the same sums as eval_with, term by term, with each kernel value computed once for all nf */
+    for (size_t i = 0; i < a->n; i++) {
+        const double dx = x - a->px[i], dy = y - a->py[i];
+        const double ph = phi(a->kernel, sqrt(dx * dx + dy * dy));
+        for (size_t q = 0; q < nf; q++)
+            out[q] += f[q]->lam[i] * ph;
+    }
+    double row[6];
+    tail_row(a->m, x, y, row);
+    for (size_t q = 0; q < nf; q++)
+        for (size_t c = 0; c < a->m; c++)
+            out[q] += f[q]->lam[a->n + c] * row[c];
+}
+
 int rbs_rbf_clamp(const rbs_rbf *f, double *x, double *y)
 {
     int c = 0;

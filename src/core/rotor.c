@@ -32,7 +32,14 @@ struct rbs_rotor {
     double h, inv_h;
     double *tab;             /* (nt+1) × 4: K0, D0, Mf, tau */
     size_t cap;
+    double *mid;             /* nt × 4: direct values at the interval middles checked (the next level's odd nodes) */
+    int shared;              /* the three surfaces share their points: one pass of kernel values (rbf.c) */
     double tab_err;
+    /* per-speed constants of the right-hand side (rbs_rotor_set_speed) and the model's seal exponents */
+    rbs_bearing_at_speed bk;
+    rbs_seal_ecc ecc;
+    double inv_C, unb_amp, inv_m2, inv_m3;
+    int have_speed, have_fast; /* the state above is for (omega, have_fast) */
 };
 
 int rbs_rotor_new(rbs_rotor **out, const rbs_model *m, int method, rbs_error *err)
@@ -46,8 +53,14 @@ int rbs_rotor_new(rbs_rotor **out, const rbs_model *m, int method, rbs_error *er
     r->m = m;
     r->method = method;
     r->unbalance = 1;
-    if (method == RBS_METHOD_VP)
+    rbs_seal_ecc_prepare(&m->seal, &r->ecc);
+    r->inv_C = 1.0 / m->seal.clearance;
+    r->inv_m2 = 1.0 / m->rotor.m2;
+    r->inv_m3 = 1.0 / m->rotor.m3;
+    if (method == RBS_METHOD_VP) {
         rbs_rbf_bounds(m->vp[0], &r->elo, &r->ehi, &r->wlo, &r->whi);
+        r->shared = rbs_rbf_same_points(m->vp[0], m->vp[1]) && rbs_rbf_same_points(m->vp[0], m->vp[2]);
+    }
     *out = r;
     return RBS_OK;
 }
@@ -57,6 +70,7 @@ void rbs_rotor_free(rbs_rotor *r)
     if (!r)
         return;
     free(r->tab);
+    free(r->mid);
     free(r);
 }
 
@@ -66,8 +80,13 @@ static int vp_direct(const rbs_rotor *r, double eps, double out[4], rbs_error *e
     const rbs_model *m = r->m;
     double x = eps, y = r->wclamped, in[3];
     rbs_rbf_clamp(m->vp[0], &x, &y);
-    for (int q = 0; q < 3; q++)
-        in[q] = rbs_rbf_eval(m->vp[q], x, y);
+    if (r->shared) {
+        const rbs_rbf *const f[3] = {m->vp[0], m->vp[1], m->vp[2]};
+        rbs_rbf_eval_shared(f, 3, x, y, in);
+    } else {
+        for (int q = 0; q < 3; q++)
+            in[q] = rbs_rbf_eval(m->vp[q], x, y);
+    }
     rbs_seal_base b;
     int st = rbs_seal_base_compute(&m->seal, r->omega, in[0], in[1], &b, err);
     if (st != RBS_OK)
@@ -83,8 +102,8 @@ static int vp_direct(const rbs_rotor *r, double eps, double out[4], rbs_error *e
  * Lagrange stencil (clamped to 1..nt-2), and *t, the position from node i in units of the spacing. */
 static inline long table_cell(const rbs_rotor *r, double eps, double *t)
 {
-    double s = (eps - r->elo) * r->inv_h;
-    long i = (long)floor(s);
+    const double s = (eps - r->elo) * r->inv_h;
+    long i = (long)s; /* = floor(s): eps >= elo (the callers clamp it) */
     if (i < 1)
         i = 1;
     if (i > (long)r->nt - 2)
@@ -105,20 +124,54 @@ static inline void table_lookup(const rbs_rotor *r, double eps, double out[4])
         out[q] = w0 * a[q] + w1 * a[4 + q] + w2 * a[8 + q] + w3 * a[12 + q];
 }
 
+/* Largest relative difference (per column, against the column scale sc) between the table and the direct
+ * values d at eps. */
+static double table_diff(const rbs_rotor *r, double eps, const double d[4], const double sc[4])
+{
+    double t[4], worst = 0.0;
+    table_lookup(r, eps, t);
+    for (int q = 0; q < 4; q++)
+        if (sc[q] > 0)
+            worst = fmax(worst, fabs(t[q] - d[q]) / sc[q]);
+    return worst;
+}
+
+/* The table at this speed: nt = 256, 512, ... intervals until the interpolant matches the direct values to
+ * TABLE_TOL at the middle of every interval (the cubic RBF's third derivative jumps at the samples' ε, so the
+ * error is not smooth across the range and a sparse check can miss it) and at 97 points at irrational
+ * offsets. The result depends on ω alone. No value is evaluated twice: the nodes of level 2nt are those of
+ * level nt (even) and its interval middles (odd; elo + (2j+1)(h/2) and elo + (j+½)h are the same double,
+ * as h/2 is exact), and a level's check stops at its first miss — the middles checked so far become nodes,
+ * the rest are evaluated then. */
 static int build_table(rbs_rotor *r, rbs_error *err)
 {
+    size_t nmid = 0; /* middles of the previous level evaluated (a prefix: they are checked in order) */
     for (size_t nt = TABLE_MIN; nt <= TABLE_MAX; nt *= 2) {
         if (nt + 1 > r->cap) {
-            double *t = realloc(r->tab, 4 * (nt + 1) * sizeof *t);
-            if (!t)
+            double *t = realloc(r->tab, 4 * (nt + 1) * sizeof *t), *mid = NULL;
+            if (t)
+                r->tab = t;
+            if (t)
+                mid = realloc(r->mid, 4 * nt * sizeof *mid);
+            if (!t || !mid)
                 return rbs_error_set(err, RBS_ENOMEM, "out of memory for the VP table");
-            r->tab = t;
+            r->mid = mid;
             r->cap = nt + 1;
         }
+        const size_t prev = nt == TABLE_MIN ? 0 : nt / 2; /* intervals of the previous level (0: none) */
         r->nt = nt;
         r->h = (r->ehi - r->elo) / (double)nt;
         r->inv_h = 1.0 / r->h;
-        for (size_t i = 0; i <= nt; i++) {
+        if (prev) { /* spread the previous nodes to the even places (from the top: no overwrite) */
+            for (size_t j = prev + 1; j-- > 0;)
+                memmove(r->tab + 8 * j, r->tab + 4 * j, 4 * sizeof *r->tab);
+        }
+        for (size_t i = prev ? 1 : 0; i <= nt; i += prev ? 2 : 1) {
+            const size_t j = i / 2; /* odd node i = middle j of the previous level */
+            if (prev && j < nmid) {
+                memcpy(r->tab + 4 * i, r->mid + 4 * j, 4 * sizeof *r->tab);
+                continue;
+            }
             int st = vp_direct(r, r->elo + (double)i * r->h, r->tab + 4 * i, err);
             if (st != RBS_OK)
                 return st;
@@ -128,37 +181,34 @@ static int build_table(rbs_rotor *r, rbs_error *err)
         for (size_t i = 0; i <= nt; i++)
             for (int q = 0; q < 4; q++)
                 sc[q] = fmax(sc[q], fabs(r->tab[4 * i + q]));
-        /* check between nodes: the middle of every interval (the cubic RBF's third derivative jumps at the
-         * samples' ε, so the error is not smooth across the range and a sparse check can miss it), plus 97
-         * points at irrational offsets */
         double worst = 0.0;
-        for (size_t k = 0; k < nt + 97; k++) {
-            double e = k < nt ? r->elo + ((double)k + 0.5) * r->h
-                              : r->elo + (r->ehi - r->elo) * fmod(0.5 + (double)(k - nt) * 0.6180339887498949, 1.0);
-            double d[4], t[4];
-            int st = vp_direct(r, e, d, err);
+        nmid = 0;
+        for (size_t k = 0; k < nt + 97 && worst < TABLE_TOL; k++) {
+            double d[4], *dk = k < nt ? r->mid + 4 * k : d;
+            const double e = k < nt ? r->elo + ((double)k + 0.5) * r->h
+                                    : r->elo + (r->ehi - r->elo) * fmod(0.5 + (double)(k - nt) * 0.6180339887498949, 1.0);
+            int st = vp_direct(r, e, dk, err);
             if (st != RBS_OK)
                 return st;
-            table_lookup(r, e, t);
-            for (int q = 0; q < 4; q++)
-                if (sc[q] > 0)
-                    worst = fmax(worst, fabs(t[q] - d[q]) / sc[q]);
+            if (k < nt)
+                nmid = k + 1;
+            worst = fmax(worst, table_diff(r, e, dk, sc));
         }
-        r->tab_err = worst;
+        r->tab_err = worst; /* at a miss: the first difference above the tolerance */
         if (worst < TABLE_TOL)
             return RBS_OK;
     }
     return rbs_error_set(err, RBS_ENUMERIC,
-                         "VP table at speed %g rad/s did not reach %g relative error with %d nodes (%.3g)",
-                         r->omega, TABLE_TOL, TABLE_MAX, r->tab_err);
+                         "VP table at speed %g rad/s did not reach %g relative error with %d nodes (%.3g at the first "
+                         "miss)", r->omega, TABLE_TOL, TABLE_MAX, r->tab_err);
 }
 
-int rbs_rotor_set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err)
+static int set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err)
 {
-    if (!(omega > 0.0) || !isfinite(omega))
-        return rbs_error_set(err, RBS_EINVAL, "speed %g rad/s must be > 0", omega);
     r->omega = omega;
     r->fast = fast;
+    rbs_bearing_prepare(&r->m->bearing, omega, &r->bk);
+    r->unb_amp = r->m->rotor.m1 * r->m->rotor.e1 * omega * omega;
     if (r->method == RBS_METHOD_TRAD) {
         int st = rbs_seal_base_compute(&r->m->seal, omega, r->m->trad.v_z, r->m->trad.z, &r->base, err);
         if (st != RBS_OK)
@@ -184,6 +234,22 @@ int rbs_rotor_set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err)
         r->nt = 0;
         double tmp[4];
         return vp_direct(r, 0.5 * (r->elo + r->ehi), tmp, err);
+    }
+    return st;
+}
+
+int rbs_rotor_set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err)
+{
+    if (!(omega > 0.0) || !isfinite(omega))
+        return rbs_error_set(err, RBS_EINVAL, "speed %g rad/s must be > 0", omega);
+    /* the same speed again (a history re-run, a repeated Floquet parameter): everything is as it was set */
+    if (r->have_speed && omega == r->omega && fast == r->have_fast)
+        return RBS_OK;
+    r->have_speed = 0;
+    const int st = set_speed(r, omega, fast, err);
+    if (st == RBS_OK) {
+        r->have_speed = 1;
+        r->have_fast = fast;
     }
     return st;
 }
