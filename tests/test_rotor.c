@@ -320,6 +320,47 @@ static void test_vp_table(void **st)
     }
 }
 
+/* 4b. The VP table depends on the speed alone: a rotor that went through other speeds (and the same speed
+ * twice in a row) gives bit for bit the coefficients, table size and error of a fresh rotor at that speed. */
+static void test_vp_table_history(void **st)
+{
+    const glob_t *variants = *st;
+    for (size_t v = 0; v < variants->gl_pathc; v++) {
+        rbs_variant var;
+        load_variant(&var, variants->gl_pathv[v]);
+        rbs_rotor *walk = NULL;
+        assert_int_equal(rbs_rotor_new(&walk, &var.model, RBS_METHOD_VP, NULL), RBS_OK);
+        const double speeds[] = {1613.7, 90, 871.3, 871.3, 327.1, 1518.4, 871.3, 871.3};
+        for (int k = 0; k < 8; k++) {
+            assert_int_equal(rbs_rotor_set_speed(walk, speeds[k], 1, NULL), RBS_OK);
+            rbs_rotor *fresh = NULL;
+            assert_int_equal(rbs_rotor_new(&fresh, &var.model, RBS_METHOD_VP, NULL), RBS_OK);
+            assert_int_equal(rbs_rotor_set_speed(fresh, speeds[k], 1, NULL), RBS_OK);
+            assert_int_equal(rbs_rotor_table_size(walk), rbs_rotor_table_size(fresh));
+            const double ew = rbs_rotor_table_error(walk), ef = rbs_rotor_table_error(fresh);
+            assert_memory_equal(&ew, &ef, sizeof ew);
+            for (int q = 0; q < 400; q++) {
+                const double eps = 0.97 * (q + 0.2385) / 400.0;
+                rbs_seal_coeffs a, b;
+                assert_int_equal(rbs_rotor_seal_at(walk, eps, &a), 0);
+                assert_int_equal(rbs_rotor_seal_at(fresh, eps, &b), 0);
+                const double av[4] = {a.K, a.D, a.Mf, a.tau}, bv[4] = {b.K, b.D, b.Mf, b.tau};
+                if (memcmp(av, bv, sizeof av))
+                    fail_msg("%s %g rad/s (step %d) eps %.6f: table after other speeds differs from a fresh one",
+                             var.name, speeds[k], k, eps);
+            }
+            rbs_rotor_free(fresh);
+        }
+        /* direct and table paths at one speed: switching fast also rebuilds (not mistaken for the same state) */
+        assert_int_equal(rbs_rotor_set_speed(walk, 871.3, 0, NULL), RBS_OK);
+        assert_int_equal(rbs_rotor_table_size(walk), 0);
+        assert_int_equal(rbs_rotor_set_speed(walk, 871.3, 1, NULL), RBS_OK);
+        assert_true(rbs_rotor_table_size(walk) > 0);
+        rbs_rotor_free(walk);
+        rbs_variant_release(&var);
+    }
+}
+
 /* 5. Jacobian: the linear entries are known exactly; scales as doc/method.md §2. */
 static void test_jacobian_and_scales(void **st)
 {
@@ -490,5 +531,5 @@ static void test_vertical_equilibrium(void **st)
 TEST_MAIN_SETUP(test_setup_variants, test_teardown_variants,
           cmocka_unit_test(test_rhs_vs_spec),     cmocka_unit_test(test_equilibrium_variants),
           cmocka_unit_test(test_ocvirk_attitude), cmocka_unit_test(test_vp_table),
-          cmocka_unit_test(test_jacobian_and_scales), cmocka_unit_test(test_capone_small_rho),
-          cmocka_unit_test(test_vertical_equilibrium))
+          cmocka_unit_test(test_vp_table_history), cmocka_unit_test(test_jacobian_and_scales),
+          cmocka_unit_test(test_capone_small_rho), cmocka_unit_test(test_vertical_equilibrium))

@@ -23,11 +23,11 @@ double rbs_bearing_scale(const rbs_bearing_params *b, double omega);
 int rbs_bearing_force(const rbs_bearing_params *b, double omega, double X, double Y, double Xd, double Yd,
                       double *Fx, double *Fy);
 
-/* The per-speed constants of the dimensional force: 1/c [1/m], 1/(cΩ) [s/m] and sP [N] (rbs_bearing_prepare),
- * so that a right-hand side evaluated many times at one speed (rotor.c) divides nothing but the film's own
- * quotients. rbs_bearing_force_prepared(k, ...) is rbs_bearing_force at the prepared speed. */
+/* The per-speed constants of the dimensional force: c [m], 1/(cΩ) [s/m] and sP [N] (rbs_bearing_prepare),
+ * for a right-hand side evaluated many times at one speed (rotor.c); rbs_bearing_force_prepared(k, ...) is
+ * rbs_bearing_force at the prepared speed (positions are still divided by c, so that X = c is contact). */
 typedef struct rbs_bearing_at_speed {
-    double inv_c, inv_cw, scale;
+    double c, inv_cw, scale;
 } rbs_bearing_at_speed;
 void rbs_bearing_prepare(const rbs_bearing_params *b, double omega, rbs_bearing_at_speed *k);
 int rbs_bearing_force_prepared(const rbs_bearing_at_speed *k, double X, double Y, double Xd, double Yd, double *Fx,

@@ -52,7 +52,7 @@ double rbs_bearing_scale(const rbs_bearing_params *b, double omega)
 
 void rbs_bearing_prepare(const rbs_bearing_params *b, double omega, rbs_bearing_at_speed *k)
 {
-    k->inv_c = 1.0 / b->clearance;
+    k->c = b->clearance;
     k->inv_cw = 1.0 / (b->clearance * omega);
     k->scale = rbs_bearing_scale(b, omega);
 }
@@ -61,8 +61,8 @@ int rbs_bearing_force_prepared(const rbs_bearing_at_speed *k, double X, double Y
                                double *Fy)
 {
     double fx, fy;
-    const int contact =
-        rbs_bearing_force_dimless(X * k->inv_c, Y * k->inv_c, Xd * k->inv_cw, Yd * k->inv_cw, &fx, &fy);
+    /* positions divided (contact exactly at ρ = 1: X = c gives x = 1), velocities multiplied */
+    const int contact = rbs_bearing_force_dimless(X / k->c, Y / k->c, Xd * k->inv_cw, Yd * k->inv_cw, &fx, &fy);
     *Fx = k->scale * fx;
     *Fy = k->scale * fy;
     return contact;

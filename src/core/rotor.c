@@ -38,7 +38,7 @@ struct rbs_rotor {
     /* per-speed constants of the right-hand side (rbs_rotor_set_speed) and the model's seal exponents */
     rbs_bearing_at_speed bk;
     rbs_seal_ecc ecc;
-    double inv_C, unb_amp, inv_m2, inv_m3;
+    double unb_amp, inv_m2, inv_m3;
     int have_speed, have_fast; /* the state above is for (omega, have_fast) */
 };
 
@@ -54,7 +54,6 @@ int rbs_rotor_new(rbs_rotor **out, const rbs_model *m, int method, rbs_error *er
     r->method = method;
     r->unbalance = 1;
     rbs_seal_ecc_prepare(&m->seal, &r->ecc);
-    r->inv_C = 1.0 / m->seal.clearance;
     r->inv_m2 = 1.0 / m->rotor.m2;
     r->inv_m3 = 1.0 / m->rotor.m3;
     if (method == RBS_METHOD_VP) {
@@ -186,7 +185,8 @@ static int build_table(rbs_rotor *r, rbs_error *err)
         for (size_t k = 0; k < nt + 97 && worst < TABLE_TOL; k++) {
             double d[4], *dk = k < nt ? r->mid + 4 * k : d;
             const double e = k < nt ? r->elo + ((double)k + 0.5) * r->h
-                                    : r->elo + (r->ehi - r->elo) * fmod(0.5 + (double)(k - nt) * 0.6180339887498949, 1.0);
+                                    : r->elo + (r->ehi - r->elo) *
+                                                   fmod(0.5 + (double)(k - nt) * 0.6180339887498949, 1.0);
             int st = vp_direct(r, e, dk, err);
             if (st != RBS_OK)
                 return st;
@@ -254,12 +254,14 @@ int rbs_rotor_set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err)
     return st;
 }
 
-int rbs_rotor_seal_at(const rbs_rotor *r, double eps, rbs_seal_coeffs *c)
+/* The seal coefficients at eps (rbs_rotor_seal_at), inlined into the right-hand side. */
+static inline int seal_at(const rbs_rotor *r, double eps, rbs_seal_coeffs *c)
 {
-    const rbs_seal_params *sp = &r->m->seal;
+    double f1, f2;
+    rbs_seal_ecc_factors(&r->ecc, eps, &f1, &f2);
     if (r->method == RBS_METHOD_TRAD) {
-        c->K = r->base.K0 * rbs_seal_ecc_factor(eps, sp->n1);
-        c->D = r->base.D0 * rbs_seal_ecc_factor(eps, sp->n2);
+        c->K = r->base.K0 * f1;
+        c->D = r->base.D0 * f2;
         c->Mf = r->base.Mf;
         c->tau = rbs_seal_tau_trad(&r->m->trad, eps);
         return 0;
@@ -271,12 +273,14 @@ int rbs_rotor_seal_at(const rbs_rotor *r, double eps, rbs_seal_coeffs *c)
     } else if (vp_direct(r, ec, v, NULL) != RBS_OK) {
         return 1;
     }
-    c->K = v[0] * rbs_seal_ecc_factor(eps, sp->n1);
-    c->D = v[1] * rbs_seal_ecc_factor(eps, sp->n2);
+    c->K = v[0] * f1;
+    c->D = v[1] * f2;
     c->Mf = v[2];
     c->tau = v[3];
     return 0;
 }
+
+int rbs_rotor_seal_at(const rbs_rotor *r, double eps, rbs_seal_coeffs *c) { return seal_at(r, eps, c); }
 
 int rbs_rotor_clamped(const rbs_rotor *r, const double *y)
 {
@@ -290,13 +294,12 @@ int rbs_rotor_clamped(const rbs_rotor *r, const double *y)
 
 /* Unbalance force on the disk at time t (s), speed W (rad/s): M1 E1 W^2 (cos Wt, sin Wt) N, zero when the
  * rotor's unbalance is off. */
-static inline void unbalance_force(const rbs_rotor *r, const rbs_rotor_params *p, double W, double t, double *ux,
-                                   double *uy)
+static inline void unbalance_force(const rbs_rotor *r, double W, double t, double *ux, double *uy)
 {
     *ux = 0.0;
     *uy = 0.0;
     if (r->unbalance) {
-        const double a = p->m1 * p->e1 * W * W;
+        const double a = r->unb_amp; /* M1 E1 W² of this speed */
         *ux = a * cos(W * t);
         *uy = a * sin(W * t);
     }
@@ -310,33 +313,33 @@ int rbs_rotor_rhs(double t, const double *y, double *f, void *ctx)
     const double W = r->omega;
     const double X1 = y[0], Y1 = y[1], X2 = y[2], Y2 = y[3], X3 = y[4], Y3 = y[5];
     const double U1 = y[6], V1 = y[7], U2 = y[8], V2 = y[9], U3 = y[10], V3 = y[11];
-    const double eps = sqrt(X1 * X1 + Y1 * Y1) / m->seal.clearance;
+    const double eps = sqrt(X1 * X1 + Y1 * Y1) / m->seal.clearance; /* divided: contact exactly at ε >= 1 */
     if (!(eps < 1.0))
         return 1;
     rbs_seal_coeffs c;
-    if (rbs_rotor_seal_at(r, eps, &c))
+    if (seal_at(r, eps, &c))
         return 1;
     double Fsx, Fsy, F2x, F2y, F3x, F3y;
     rbs_seal_force(&c, W, X1, Y1, U1, V1, &Fsx, &Fsy);
-    if (rbs_bearing_force(&m->bearing, W, X2, Y2, U2, V2, &F2x, &F2y))
+    if (rbs_bearing_force_prepared(&r->bk, X2, Y2, U2, V2, &F2x, &F2y))
         return 1;
-    if (rbs_bearing_force(&m->bearing, W, X3, Y3, U3, V3, &F3x, &F3y))
+    if (rbs_bearing_force_prepared(&r->bk, X3, Y3, U3, V3, &F3x, &F3y))
         return 1;
     double ux, uy;
-    unbalance_force(r, p, W, t, &ux, &uy);
-    const double m1 = p->m1 + c.Mf;
+    unbalance_force(r, W, t, &ux, &uy);
+    const double im1 = 1.0 / (p->m1 + c.Mf);
     f[0] = U1;
     f[1] = V1;
     f[2] = U2;
     f[3] = V2;
     f[4] = U3;
     f[5] = V3;
-    f[6] = (ux - p->d1 * U1 - p->k1 * (X1 - X2) - p->k2 * (X1 - X3) + Fsx) / m1;
-    f[7] = (uy - p->m1 * p->g - p->d1 * V1 - p->k1 * (Y1 - Y2) - p->k2 * (Y1 - Y3) + Fsy) / m1;
-    f[8] = (-p->d2 * U2 - p->k1 * (X2 - X1) + F2x) / p->m2;
-    f[9] = (-p->d2 * V2 - p->k1 * (Y2 - Y1) + F2y - p->m2 * p->g) / p->m2;
-    f[10] = (-p->d3 * U3 - p->k2 * (X3 - X1) + F3x) / p->m3;
-    f[11] = (-p->d3 * V3 - p->k2 * (Y3 - Y1) + F3y - p->m3 * p->g) / p->m3;
+    f[6] = (ux - p->d1 * U1 - p->k1 * (X1 - X2) - p->k2 * (X1 - X3) + Fsx) * im1;
+    f[7] = (uy - p->m1 * p->g - p->d1 * V1 - p->k1 * (Y1 - Y2) - p->k2 * (Y1 - Y3) + Fsy) * im1;
+    f[8] = (-p->d2 * U2 - p->k1 * (X2 - X1) + F2x) * r->inv_m2;
+    f[9] = (-p->d2 * V2 - p->k1 * (Y2 - Y1) + F2y - p->m2 * p->g) * r->inv_m2;
+    f[10] = (-p->d3 * U3 - p->k2 * (X3 - X1) + F3x) * r->inv_m3;
+    f[11] = (-p->d3 * V3 - p->k2 * (Y3 - Y1) + F3y - p->m3 * p->g) * r->inv_m3;
     return 0;
 }
 
@@ -545,7 +548,8 @@ static int seal_at_d(const rbs_rotor *r, double eps, rbs_seal_coeffs *c, rbs_sea
 {
     const rbs_seal_params *sp = &r->m->seal;
     const double u = 1.0 - eps * eps;
-    const double f1 = rbs_seal_ecc_factor(eps, sp->n1), f2 = rbs_seal_ecc_factor(eps, sp->n2);
+    double f1, f2;
+    rbs_seal_ecc_factors(&r->ecc, eps, &f1, &f2); /* as the right-hand side */
     const double df1 = 2.0 * sp->n1 * eps * f1 / u, df2 = 2.0 * sp->n2 * eps * f2 / u;
     if (r->method == RBS_METHOD_TRAD) {
         c->K = r->base.K0 * f1;
@@ -620,7 +624,7 @@ int rbs_rotor_jacobian_analytic(double t, const double *y, double *J, void *ctx)
     const double gx = -(dkd * X1 + dkc * Y1) - (dc.D * U1 + dcc * V1);   /* ∂Fsx/∂ε */
     const double gy = -(-dkc * X1 + dkd * Y1) - (-dcc * U1 + dc.D * V1); /* ∂Fsy/∂ε */
     double ux, uy;
-    unbalance_force(r, p, W, t, &ux, &uy);
+    unbalance_force(r, W, t, &ux, &uy);
     const double m1 = p->m1 + c.Mf;
     const double N6 = ux - p->d1 * U1 - p->k1 * (X1 - y[2]) - p->k2 * (X1 - y[4]) + Fsx;
     const double N7 = uy - p->m1 * p->g - p->d1 * V1 - p->k1 * (Y1 - y[3]) - p->k2 * (Y1 - y[5]) + Fsy;
