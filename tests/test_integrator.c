@@ -421,9 +421,73 @@ static void test_cancel_flag(void **st)
     rbs_integrator_free(it);
 }
 
+/* 10. An odd dimension (the workspace pads its arrays to an even length): the oscillator plus a decay
+ * z' = −0.7319 z, z(0) = 1.2385. With fixed steps the oscillator's components are bit for bit those of the
+ * two-component run (the components' stage sums are independent, the padding adds nothing); with error
+ * control z follows its closed form, and the dense output of every component (value and power-basis
+ * polynomial) matches the closed forms inside the steps. */
+static const double LAM = 0.7319, Z0 = 1.2385;
+static int osc_decay_rhs(double t, const double *y, double *f, void *ctx)
+{
+    osc_rhs(t, y, f, ctx);
+    f[2] = -LAM * y[2];
+    return 0;
+}
+
+static void test_odd_dimension(void **st)
+{
+    (void)st;
+    rbs_integrator *i2 = NULL, *i3 = NULL;
+    assert_int_equal(rbs_integrator_new(&i2, 2, NULL), RBS_OK);
+    assert_int_equal(rbs_integrator_new(&i3, 3, NULL), RBS_OK);
+    const double y2[2] = {X0, V0}, y3[3] = {X0, V0, Z0};
+    rbs_ode_opts o = {.fixed_h = TEND / 97};
+    assert_int_equal(rbs_integrator_reset(i2, osc_rhs, NULL, &o, 0.0, y2, NULL), RBS_OK);
+    assert_int_equal(rbs_integrator_reset(i3, osc_decay_rhs, NULL, &o, 0.0, y3, NULL), RBS_OK);
+    while (rbs_integrator_t(i2) < TEND) {
+        assert_int_equal(rbs_integrator_step(i2, TEND, NULL), RBS_OK);
+        assert_int_equal(rbs_integrator_step(i3, TEND, NULL), RBS_OK);
+        const double tm = 0.5 * (rbs_integrator_t_prev(i2) + rbs_integrator_t(i2));
+        double d2[2], d3[3];
+        rbs_integrator_dense(i2, tm, 0, 2, d2);
+        rbs_integrator_dense(i3, tm, 0, 3, d3);
+        assert_memory_equal(rbs_integrator_y(i2), rbs_integrator_y(i3), 2 * sizeof(double));
+        assert_memory_equal(d2, d3, 2 * sizeof(double));
+    }
+    const double zexact = Z0 * exp(-LAM * TEND);
+    if (!(fabs(rbs_integrator_y(i3)[2] - zexact) < 1e-9 * Z0))
+        fail_msg("fixed steps: z(T) = %.15g, exact %.15g", rbs_integrator_y(i3)[2], zexact);
+    /* error control */
+    const double atol[3] = {1e-10, 1e-10, 1e-10};
+    rbs_ode_opts oa = {.rtol = 1e-10, .atol = atol, .h_init = 1e-3};
+    assert_int_equal(rbs_integrator_reset(i3, osc_decay_rhs, NULL, &oa, 0.0, y3, NULL), RBS_OK);
+    double worst = 0.0;
+    while (rbs_integrator_t(i3) < TEND) {
+        assert_int_equal(rbs_integrator_step(i3, TEND, NULL), RBS_OK);
+        const double t0 = rbs_integrator_t_prev(i3), h = rbs_integrator_t(i3) - t0;
+        const double th = 0.3719, tm = t0 + th * h;
+        double d[3], x, v, a[5];
+        rbs_integrator_dense(i3, tm, 0, 3, d);
+        osc_exact(tm, &x, &v);
+        const double z = Z0 * exp(-LAM * tm);
+        worst = fmax(worst, fmax(fmax(fabs(d[0] - x), fabs(d[1] - v)), fabs(d[2] - z)));
+        for (size_t c = 0; c < 3; c++) {
+            rbs_integrator_dense_poly(i3, c, a);
+            const double p = a[0] + th * (a[1] + th * (a[2] + th * (a[3] + th * a[4])));
+            if (!(fabs(p - d[c]) <= 1e-13 * (fabs(d[c]) + 1.0)))
+                fail_msg("component %zu at t %.6g: power basis %.17g, dense %.17g", c, tm, p, d[c]);
+        }
+    }
+    if (!(worst < 1e-7))
+        fail_msg("odd dimension, rtol 1e-10: dense error %.3g", worst);
+    printf("integrator: 3 components (odd): fixed steps bitwise as 2; adaptive dense error %.3g\n", worst);
+    rbs_integrator_free(i2);
+    rbs_integrator_free(i3);
+}
+
 TEST_MAIN(
           cmocka_unit_test(test_exact_solution), cmocka_unit_test(test_fixed_step_order),
           cmocka_unit_test(test_tolerance),      cmocka_unit_test(test_dense_output),
           cmocka_unit_test(test_domain),         cmocka_unit_test(test_blowup),
           cmocka_unit_test(test_limits),         cmocka_unit_test(test_fixed_step_end),
-          cmocka_unit_test(test_cancel_flag))
+          cmocka_unit_test(test_cancel_flag),    cmocka_unit_test(test_odd_dimension))

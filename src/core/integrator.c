@@ -3,7 +3,11 @@
  * lets Poincaré samples fall exactly on t = 2πk/Ω and spectra get uniform samples (doc/method.md §4).
  * All work arrays are allocated in rbs_integrator_new; stepping never allocates. An optional stop flag
  * (rbs_ode_opts.cancel) is read every RBS_INTEG_CANCEL_EVERY step attempts, so a run whose steps have
- * become tiny still stops promptly. */
+ * become tiny still stops promptly.
+ * The arrays are padded to an even length np (the padding entries stay 0, their tolerance 1) so that the
+ * stage sums run over pairs of components with restrict-qualified arrays, which the compiler turns into
+ * two-wide SIMD operations at -O2: the same operations in the same order per component, so the results are
+ * bit for bit those of the plain loops. */
 #include "rbs/integrator.h"
 
 #include <math.h>
@@ -11,13 +15,13 @@
 #include <string.h>
 
 struct rbs_integrator {
-    size_t n;
+    size_t n, np; /* dimension, and it rounded up to even (the arrays' length) */
     rbs_ode_rhs f;
     void *ctx;
     rbs_ode_opts o;
     double t, tprev, h, lfacold; /* lfacold: log of the previous accepted step's error norm (>= 1e-4) */
     double *blk; /* one allocation for all arrays (y/ynew and k1/k7 swap) */
-    double *y, *ynew, *k1, *k2, *k3, *k4, *k5, *k6, *k7, *ys, *atol, *rc; /* rc: 5 × n dense coefficients */
+    double *y, *ynew, *k1, *k2, *k3, *k4, *k5, *k6, *k7, *ys, *atol, *rc; /* rc: 5 × np dense coefficients */
     rbs_integrator_stats st;
 };
 
@@ -42,28 +46,32 @@ int rbs_integrator_new(rbs_integrator **out, size_t n, rbs_error *err)
     *out = NULL;
     if (n == 0)
         return rbs_error_set(err, RBS_EINVAL, "integrator: dimension 0");
+    const size_t np = n + (n & 1);
     rbs_integrator *it = calloc(1, sizeof *it);
-    double *blk = calloc(16 * n, sizeof *blk);
+    double *blk = calloc(16 * np, sizeof *blk);
     if (!it || !blk) {
         free(it);
         free(blk);
         return rbs_error_set(err, RBS_ENOMEM, "integrator: out of memory");
     }
     it->n = n;
+    it->np = np;
     it->blk = blk;
     double *p = blk;
-    it->y = p; p += n;
-    it->ynew = p; p += n;
-    it->k1 = p; p += n;
-    it->k2 = p; p += n;
-    it->k3 = p; p += n;
-    it->k4 = p; p += n;
-    it->k5 = p; p += n;
-    it->k6 = p; p += n;
-    it->k7 = p; p += n;
-    it->ys = p; p += n;
-    it->atol = p; p += n;
-    it->rc = p; /* 5n */
+    it->y = p; p += np;
+    it->ynew = p; p += np;
+    it->k1 = p; p += np;
+    it->k2 = p; p += np;
+    it->k3 = p; p += np;
+    it->k4 = p; p += np;
+    it->k5 = p; p += np;
+    it->k6 = p; p += np;
+    it->k7 = p; p += np;
+    it->ys = p; p += np;
+    it->atol = p; p += np;
+    it->rc = p; /* 5 np */
+    for (size_t i = n; i < np; i++)
+        it->atol[i] = 1.0; /* the padding's error term is 0/1 */
     *out = it;
     return RBS_OK;
 }
@@ -98,40 +106,55 @@ int rbs_integrator_reset(rbs_integrator *it, rbs_ode_rhs f, void *ctx, const rbs
         return rbs_error_set(err, RBS_INTEG_DOMAIN, "integrator: initial state outside the model's range");
     it->st.nfev = 1;
     /* dense output of a "zero-length step" at t0 */
+    const size_t np = it->np;
     for (size_t i = 0; i < it->n; i++) {
         it->rc[i] = it->y[i];
-        it->rc[it->n + i] = it->rc[2 * it->n + i] = it->rc[3 * it->n + i] = it->rc[4 * it->n + i] = 0.0;
+        it->rc[np + i] = it->rc[2 * np + i] = it->rc[3 * np + i] = it->rc[4 * np + i] = 0.0;
     }
     return RBS_OK;
 }
 
-/* Stages 2..7 from y, k1 with step h; returns non-zero if the RHS refused a stage. */
+/* OUT[j] = EXPR for every component j < np (even), two at a time (see the opening comment). */
+#define PAIRWISE(NP, OUT, EXPR)                                                                                    \
+    for (size_t i_ = 0; i_ < (NP); i_ += 2) {                                                                      \
+        {                                                                                                          \
+            const size_t j = i_;                                                                                   \
+            (OUT)[j] = (EXPR);                                                                                     \
+        }                                                                                                          \
+        {                                                                                                          \
+            const size_t j = i_ + 1;                                                                               \
+            (OUT)[j] = (EXPR);                                                                                     \
+        }                                                                                                          \
+    }
+
+/* Stages 2..7 from y, k1 with step h (the arrays are the workspace's: disjoint, length np); returns non-zero
+ * if the RHS refused a stage. */
+static int stage_sums(const rbs_integrator *it, double t, double h, const double *restrict y, double *restrict ys,
+                      double *restrict k1, double *restrict k2, double *restrict k3, double *restrict k4,
+                      double *restrict k5, double *restrict k6, double *restrict k7, double *restrict ynew)
+{
+    const size_t np = it->np;
+    const rbs_ode_rhs f = it->f;
+    void *ctx = it->ctx;
+    PAIRWISE(np, ys, y[j] + h * a21 * k1[j]);
+    if (f(t + c2 * h, ys, k2, ctx)) return 1;
+    PAIRWISE(np, ys, y[j] + h * (a31 * k1[j] + a32 * k2[j]));
+    if (f(t + c3 * h, ys, k3, ctx)) return 1;
+    PAIRWISE(np, ys, y[j] + h * (a41 * k1[j] + a42 * k2[j] + a43 * k3[j]));
+    if (f(t + c4 * h, ys, k4, ctx)) return 1;
+    PAIRWISE(np, ys, y[j] + h * (a51 * k1[j] + a52 * k2[j] + a53 * k3[j] + a54 * k4[j]));
+    if (f(t + c5 * h, ys, k5, ctx)) return 1;
+    PAIRWISE(np, ys, y[j] + h * (a61 * k1[j] + a62 * k2[j] + a63 * k3[j] + a64 * k4[j] + a65 * k5[j]));
+    if (f(t + h, ys, k6, ctx)) return 1;
+    PAIRWISE(np, ynew, y[j] + h * (a71 * k1[j] + a73 * k3[j] + a74 * k4[j] + a75 * k5[j] + a76 * k6[j]));
+    if (f(t + h, ynew, k7, ctx)) return 1;
+    return 0;
+}
+
 static int stages(rbs_integrator *it, double h)
 {
-    const size_t n = it->n;
-    const double t = it->t;
-    double *y = it->y, *ys = it->ys;
-    double *k1 = it->k1, *k2 = it->k2, *k3 = it->k3, *k4 = it->k4, *k5 = it->k5, *k6 = it->k6, *k7 = it->k7;
-    void *ctx = it->ctx;
-    for (size_t i = 0; i < n; i++)
-        ys[i] = y[i] + h * a21 * k1[i];
-    if (it->f(t + c2 * h, ys, k2, ctx)) return 1;
-    for (size_t i = 0; i < n; i++)
-        ys[i] = y[i] + h * (a31 * k1[i] + a32 * k2[i]);
-    if (it->f(t + c3 * h, ys, k3, ctx)) return 1;
-    for (size_t i = 0; i < n; i++)
-        ys[i] = y[i] + h * (a41 * k1[i] + a42 * k2[i] + a43 * k3[i]);
-    if (it->f(t + c4 * h, ys, k4, ctx)) return 1;
-    for (size_t i = 0; i < n; i++)
-        ys[i] = y[i] + h * (a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]);
-    if (it->f(t + c5 * h, ys, k5, ctx)) return 1;
-    for (size_t i = 0; i < n; i++)
-        ys[i] = y[i] + h * (a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] + a65 * k5[i]);
-    if (it->f(t + h, ys, k6, ctx)) return 1;
-    for (size_t i = 0; i < n; i++)
-        it->ynew[i] = y[i] + h * (a71 * k1[i] + a73 * k3[i] + a74 * k4[i] + a75 * k5[i] + a76 * k6[i]);
-    if (it->f(t + h, it->ynew, k7, ctx)) return 1;
-    return 0;
+    return stage_sums(it, it->t, h, it->y, it->ys, it->k1, it->k2, it->k3, it->k4, it->k5, it->k6, it->k7,
+                      it->ynew);
 }
 
 static double error_norm(const rbs_integrator *it, double h)
@@ -141,25 +164,34 @@ static double error_norm(const rbs_integrator *it, double h)
     for (size_t i = 0; i < n; i++) {
         const double e = h * (e1 * it->k1[i] + e3 * it->k3[i] + e4 * it->k4[i] + e5 * it->k5[i] +
                               e6 * it->k6[i] + e7 * it->k7[i]);
-        const double sc = it->atol[i] + it->o.rtol * fmax(fabs(it->y[i]), fabs(it->ynew[i]));
+        const double a = fabs(it->y[i]), b = fabs(it->ynew[i]);
+        const double sc = it->atol[i] + it->o.rtol * (a > b ? a : b); /* fmax without the call (no NaN here:
+                                                                       * a NaN state fails isfinite(en)) */
         s += (e / sc) * (e / sc);
     }
     return sqrt(s / (double)n);
 }
 
+/* The dense-output coefficients of the step just taken (Hairer's CONTD5 form). */
+static void dense_coeffs(size_t np, double h, const double *restrict y, const double *restrict ynew,
+                         const double *restrict k1, const double *restrict k3, const double *restrict k4,
+                         const double *restrict k5, const double *restrict k6, const double *restrict k7,
+                         double *restrict r0, double *restrict r1, double *restrict r2, double *restrict r3,
+                         double *restrict r4)
+{
+    PAIRWISE(np, r0, y[j]);
+    PAIRWISE(np, r1, ynew[j] - y[j]);
+    PAIRWISE(np, r2, h * k1[j] - r1[j]);
+    PAIRWISE(np, r3, r1[j] - h * k7[j] - r2[j]);
+    PAIRWISE(np, r4, h * (d1 * k1[j] + d3 * k3[j] + d4 * k4[j] + d5 * k5[j] + d6 * k6[j] + d7 * k7[j]));
+}
+
 static void accept(rbs_integrator *it, double h)
 {
-    const size_t n = it->n;
+    const size_t np = it->np;
     double *rc = it->rc;
-    for (size_t i = 0; i < n; i++) {
-        const double dy = it->ynew[i] - it->y[i], bspl = h * it->k1[i] - dy;
-        rc[i] = it->y[i];
-        rc[n + i] = dy;
-        rc[2 * n + i] = bspl;
-        rc[3 * n + i] = dy - h * it->k7[i] - bspl;
-        rc[4 * n + i] = h * (d1 * it->k1[i] + d3 * it->k3[i] + d4 * it->k4[i] + d5 * it->k5[i] +
-                             d6 * it->k6[i] + d7 * it->k7[i]);
-    }
+    dense_coeffs(np, h, it->y, it->ynew, it->k1, it->k3, it->k4, it->k5, it->k6, it->k7, rc, rc + np, rc + 2 * np,
+                 rc + 3 * np, rc + 4 * np);
     it->tprev = it->t;
     it->t += h;
     /* FSAL: k7 of this step is k1 of the next */
@@ -248,7 +280,7 @@ int rbs_integrator_step(rbs_integrator *it, double t_limit, rbs_error *err)
 
 void rbs_integrator_dense(const rbs_integrator *it, double t, size_t i0, size_t count, double *out)
 {
-    const size_t n = it->n;
+    const size_t n = it->np; /* the coefficient blocks' stride */
     const double h = it->t - it->tprev;
     const double th = h > 0.0 ? (t - it->tprev) / h : 0.0, th1 = 1.0 - th;
     const double *rc = it->rc;
@@ -261,7 +293,7 @@ void rbs_integrator_dense(const rbs_integrator *it, double t, size_t i0, size_t 
 void rbs_integrator_dense_poly(const rbs_integrator *it, size_t i, double a[5])
 {
     /* r0 + θ r1 + θ(1−θ) r2 + θ²(1−θ) r3 + θ²(1−θ)² r4 expanded in powers of θ */
-    const size_t n = it->n;
+    const size_t n = it->np; /* the coefficient blocks' stride */
     const double *rc = it->rc;
     const double r0 = rc[i], r1 = rc[n + i], r2 = rc[2 * n + i], r3 = rc[3 * n + i], r4 = rc[4 * n + i];
     a[0] = r0;
