@@ -300,6 +300,17 @@ static void test_traditional(void **st)
     const double es[] = {0.0, 0.1137, 0.5, 0.8713};
     for (size_t i = 0; i < 4; i++)
         CHECK_REL(rbs_seal_tau_trad(&t, es[i]), 0.3719 * exp(0.2385 * log1p(-es[i])), 1e-14, "tau trad");
+    /* a dense ε grid and exponents of both signs (and b = 0: τ0 exactly) against pow */
+    const double bs[] = {0.12, 0.2385, -0.3719, 0.0, 1.713};
+    for (size_t k = 0; k < sizeof bs / sizeof bs[0]; k++) {
+        rbs_seal_trad tk = t;
+        tk.b = bs[k];
+        for (int q = 0; q <= 2000; q++) {
+            const double e = 0.999 * q / 2000.0, want = tk.tau0 * pow(1.0 - e, tk.b), got = rbs_seal_tau_trad(&tk, e);
+            if (!(fabs(got - want) <= 4e-16 * fabs(want) * (4.0 + fabs(tk.b * log(1.0 - e)))))
+                fail_msg("tau trad b %g eps %.17g: %.17g vs pow %.17g", tk.b, e, got, want);
+        }
+    }
     rbs_model m;
     rbs_model_default(&m);
     m.seal = test_params(RBS_E_CHILDS);

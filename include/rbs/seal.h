@@ -66,7 +66,7 @@ void rbs_seal_ecc_factors(const rbs_seal_ecc *e, double eps, double *f1, double 
 void rbs_seal_coeffs_eval(const rbs_seal_params *p, const rbs_seal_base *b, double eps, double tau,
                           rbs_seal_coeffs *out);
 
-/* Traditional τ = τ0 (1-ε)^b. */
+/* Traditional τ = τ0 (1-ε)^b (to a few ulp; eps < 1). */
 double rbs_seal_tau_trad(const rbs_seal_trad *t, double eps);
 
 /* Seal force of Eq. (1) without its inertia term −Mf·(Ẍ, Ÿ) (that term is moved into the disk mass,

@@ -116,7 +116,9 @@ void rbs_seal_coeffs_eval(const rbs_seal_params *p, const rbs_seal_base *b, doub
 
 double rbs_seal_tau_trad(const rbs_seal_trad *t, double eps)
 {
-    return t->tau0 * pow(1.0 - eps, t->b);
+    /* (1-ε)^b as exp(b log(1-ε)): a few ulp from pow, about a quarter cheaper (it is called at every
+     * right-hand side of the traditional method); b = 0 is exact */
+    return t->b == 0.0 ? t->tau0 : t->tau0 * exp(t->b * log(1.0 - eps));
 }
 
 void rbs_seal_force(const rbs_seal_coeffs *c, double omega, double X, double Y, double Xd, double Yd,
