@@ -19,6 +19,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "rbs/bearing.h"
 #include "rbs/cli.h"
 #include "rbs/periodic.h"
 #include "rbs/results.h"
@@ -239,6 +240,41 @@ static void rhs_cost(const rbs_variant *v, int method, int fast)
     rbs_rotor_free(r);
 }
 
+/* Isolated cost of the Capone film force (dimensionless, at a moving state) and of preparing a VP speed (the
+ * 1-D table of rbs_rotor_set_speed) over the sweep's grid. */
+static void model_parts_cost(const rbs_variant *v, const rbs_sweep_settings *ss)
+{
+    const long n = 4000000;
+    double sink = 0.0, x = 0.3127, t0 = wall();
+    for (long i = 0; i < n; i++) {
+        double fx, fy;
+        x += 1e-14; /* defeat hoisting */
+        rbs_bearing_force_dimless(x, -0.4417, 0.0713, 0.1193, &fx, &fy);
+        sink += fx;
+    }
+    printf("  isolated Capone force (dimensionless): %6.1f ns per call (checksum %.3g)\n", 1e9 * (wall() - t0) / (double)n,
+           sink);
+    rbs_rotor *r = NULL;
+    rbs_error err;
+    if (rbs_rotor_new(&r, &v->model, RBS_METHOD_VP, &err) != RBS_OK) {
+        fprintf(stderr, "bench: %s\n", err.msg);
+        return;
+    }
+    const size_t ns = rbs_sweep_count(ss);
+    size_t nodes = 0;
+    t0 = wall();
+    for (size_t k = 0; k < ns; k++) {
+        if (rbs_rotor_set_speed(r, ss->start + (double)k * ss->step, 1, &err) != RBS_OK) {
+            fprintf(stderr, "bench: %s\n", err.msg);
+            break;
+        }
+        nodes += rbs_rotor_table_size(r);
+    }
+    printf("  VP speed set-up (1-D table): %.3f ms per speed over the %zu grid speeds, %.0f nodes on average\n",
+           1e3 * (wall() - t0) / (double)ns, ns, (double)nodes / (double)ns);
+    rbs_rotor_free(r);
+}
+
 int main(int argc, char **argv)
 {
     rbs_cli_pin_blas_threads(); /* as the command line does: one BLAS thread */
@@ -276,6 +312,7 @@ int main(int argc, char **argv)
     rhs_cost(&v, RBS_METHOD_TRAD, 1);
     rhs_cost(&v, RBS_METHOD_VP, 1);
     rhs_cost(&v, RBS_METHOD_VP, 0);
+    model_parts_cost(&v, &ss);
     struct rusage ru;
     getrusage(RUSAGE_SELF, &ru);
     printf("\npeak memory (max RSS): %.1f MiB\n", (double)ru.ru_maxrss / 1024.0);
