@@ -157,19 +157,31 @@ static int stages(rbs_integrator *it, double h)
                       it->ynew);
 }
 
-static double error_norm(const rbs_integrator *it, double h)
+/* The squared scaled error terms of the step into q (pairwise), then their sum in component order. */
+static double error_sum(size_t n, size_t np, double h, double rtol, const double *restrict y,
+                        const double *restrict ynew, const double *restrict atol, const double *restrict k1,
+                        const double *restrict k3, const double *restrict k4, const double *restrict k5,
+                        const double *restrict k6, const double *restrict k7, double *restrict q)
 {
-    const size_t n = it->n;
+    /* e / sc with sc = atol + rtol max(|y|, |ynew|) (the ternary instead of an fmax call: no NaN reaches
+     * here that would not make the norm non-finite anyway); the padding gives 0 / 1 */
+#define ERR_TERM                                                                                                   \
+    (h * (e1 * k1[j] + e3 * k3[j] + e4 * k4[j] + e5 * k5[j] + e6 * k6[j] + e7 * k7[j]) /                          \
+     (atol[j] + rtol * (fabs(y[j]) > fabs(ynew[j]) ? fabs(y[j]) : fabs(ynew[j]))))
+    PAIRWISE(np, q, ERR_TERM * ERR_TERM);
+#undef ERR_TERM
     double s = 0.0;
-    for (size_t i = 0; i < n; i++) {
-        const double e = h * (e1 * it->k1[i] + e3 * it->k3[i] + e4 * it->k4[i] + e5 * it->k5[i] +
-                              e6 * it->k6[i] + e7 * it->k7[i]);
-        const double a = fabs(it->y[i]), b = fabs(it->ynew[i]);
-        const double sc = it->atol[i] + it->o.rtol * (a > b ? a : b); /* fmax without the call (no NaN here:
-                                                                       * a NaN state fails isfinite(en)) */
-        s += (e / sc) * (e / sc);
-    }
-    return sqrt(s / (double)n);
+    for (size_t i = 0; i < n; i++)
+        s += q[i];
+    return s;
+}
+
+static double error_norm(rbs_integrator *it, double h)
+{
+    /* ys is free once the stages are done */
+    const double s = error_sum(it->n, it->np, h, it->o.rtol, it->y, it->ynew, it->atol, it->k1, it->k3, it->k4,
+                               it->k5, it->k6, it->k7, it->ys);
+    return sqrt(s / (double)it->n);
 }
 
 /* The dense-output coefficients of the step just taken (Hairer's CONTD5 form). */
