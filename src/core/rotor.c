@@ -32,7 +32,14 @@ struct rbs_rotor {
     double h, inv_h;
     double *tab;             /* (nt+1) × 4: K0, D0, Mf, tau */
     size_t cap;
+    double *mid;             /* nt × 4: direct values at the interval middles checked (the next level's odd nodes) */
+    int shared;              /* the three surfaces share their points: one pass of kernel values (rbf.c) */
     double tab_err;
+    /* per-speed constants of the right-hand side (rbs_rotor_set_speed) and the model's seal exponents */
+    rbs_bearing_at_speed bk;
+    rbs_seal_ecc ecc;
+    double unb_amp, inv_m2, inv_m3;
+    int have_speed, have_fast; /* the state above is for (omega, have_fast) */
 };
 
 int rbs_rotor_new(rbs_rotor **out, const rbs_model *m, int method, rbs_error *err)
@@ -46,8 +53,13 @@ int rbs_rotor_new(rbs_rotor **out, const rbs_model *m, int method, rbs_error *er
     r->m = m;
     r->method = method;
     r->unbalance = 1;
-    if (method == RBS_METHOD_VP)
+    rbs_seal_ecc_prepare(&m->seal, &r->ecc);
+    r->inv_m2 = 1.0 / m->rotor.m2;
+    r->inv_m3 = 1.0 / m->rotor.m3;
+    if (method == RBS_METHOD_VP) {
         rbs_rbf_bounds(m->vp[0], &r->elo, &r->ehi, &r->wlo, &r->whi);
+        r->shared = rbs_rbf_same_points(m->vp[0], m->vp[1]) && rbs_rbf_same_points(m->vp[0], m->vp[2]);
+    }
     *out = r;
     return RBS_OK;
 }
@@ -57,6 +69,7 @@ void rbs_rotor_free(rbs_rotor *r)
     if (!r)
         return;
     free(r->tab);
+    free(r->mid);
     free(r);
 }
 
@@ -66,8 +79,13 @@ static int vp_direct(const rbs_rotor *r, double eps, double out[4], rbs_error *e
     const rbs_model *m = r->m;
     double x = eps, y = r->wclamped, in[3];
     rbs_rbf_clamp(m->vp[0], &x, &y);
-    for (int q = 0; q < 3; q++)
-        in[q] = rbs_rbf_eval(m->vp[q], x, y);
+    if (r->shared) {
+        const rbs_rbf *const f[3] = {m->vp[0], m->vp[1], m->vp[2]};
+        rbs_rbf_eval_shared(f, 3, x, y, in);
+    } else {
+        for (int q = 0; q < 3; q++)
+            in[q] = rbs_rbf_eval(m->vp[q], x, y);
+    }
     rbs_seal_base b;
     int st = rbs_seal_base_compute(&m->seal, r->omega, in[0], in[1], &b, err);
     if (st != RBS_OK)
@@ -83,8 +101,8 @@ static int vp_direct(const rbs_rotor *r, double eps, double out[4], rbs_error *e
  * Lagrange stencil (clamped to 1..nt-2), and *t, the position from node i in units of the spacing. */
 static inline long table_cell(const rbs_rotor *r, double eps, double *t)
 {
-    double s = (eps - r->elo) * r->inv_h;
-    long i = (long)floor(s);
+    const double s = (eps - r->elo) * r->inv_h;
+    long i = (long)s; /* = floor(s): eps >= elo (the callers clamp it) */
     if (i < 1)
         i = 1;
     if (i > (long)r->nt - 2)
@@ -105,20 +123,54 @@ static inline void table_lookup(const rbs_rotor *r, double eps, double out[4])
         out[q] = w0 * a[q] + w1 * a[4 + q] + w2 * a[8 + q] + w3 * a[12 + q];
 }
 
+/* Largest relative difference (per column, against the column scale sc) between the table and the direct
+ * values d at eps. */
+static double table_diff(const rbs_rotor *r, double eps, const double d[4], const double sc[4])
+{
+    double t[4], worst = 0.0;
+    table_lookup(r, eps, t);
+    for (int q = 0; q < 4; q++)
+        if (sc[q] > 0)
+            worst = fmax(worst, fabs(t[q] - d[q]) / sc[q]);
+    return worst;
+}
+
+/* The table at this speed: nt = 256, 512, ... intervals until the interpolant matches the direct values to
+ * TABLE_TOL at the middle of every interval (the cubic RBF's third derivative jumps at the samples' ε, so the
+ * error is not smooth across the range and a sparse check can miss it) and at 97 points at irrational
+ * offsets. The result depends on ω alone. No value is evaluated twice: the nodes of level 2nt are those of
+ * level nt (even) and its interval middles (odd; elo + (2j+1)(h/2) and elo + (j+½)h are the same double,
+ * as h/2 is exact), and a level's check stops at its first miss — the middles checked so far become nodes,
+ * the rest are evaluated then. */
 static int build_table(rbs_rotor *r, rbs_error *err)
 {
+    size_t nmid = 0; /* middles of the previous level evaluated (a prefix: they are checked in order) */
     for (size_t nt = TABLE_MIN; nt <= TABLE_MAX; nt *= 2) {
         if (nt + 1 > r->cap) {
-            double *t = realloc(r->tab, 4 * (nt + 1) * sizeof *t);
-            if (!t)
+            double *t = realloc(r->tab, 4 * (nt + 1) * sizeof *t), *mid = NULL;
+            if (t)
+                r->tab = t;
+            if (t)
+                mid = realloc(r->mid, 4 * nt * sizeof *mid);
+            if (!t || !mid)
                 return rbs_error_set(err, RBS_ENOMEM, "out of memory for the VP table");
-            r->tab = t;
+            r->mid = mid;
             r->cap = nt + 1;
         }
+        const size_t prev = nt == TABLE_MIN ? 0 : nt / 2; /* intervals of the previous level (0: none) */
         r->nt = nt;
         r->h = (r->ehi - r->elo) / (double)nt;
         r->inv_h = 1.0 / r->h;
-        for (size_t i = 0; i <= nt; i++) {
+        if (prev) { /* spread the previous nodes to the even places (from the top: no overwrite) */
+            for (size_t j = prev + 1; j-- > 0;)
+                memmove(r->tab + 8 * j, r->tab + 4 * j, 4 * sizeof *r->tab);
+        }
+        for (size_t i = prev ? 1 : 0; i <= nt; i += prev ? 2 : 1) {
+            const size_t j = i / 2; /* odd node i = middle j of the previous level */
+            if (prev && j < nmid) {
+                memcpy(r->tab + 4 * i, r->mid + 4 * j, 4 * sizeof *r->tab);
+                continue;
+            }
             int st = vp_direct(r, r->elo + (double)i * r->h, r->tab + 4 * i, err);
             if (st != RBS_OK)
                 return st;
@@ -128,37 +180,35 @@ static int build_table(rbs_rotor *r, rbs_error *err)
         for (size_t i = 0; i <= nt; i++)
             for (int q = 0; q < 4; q++)
                 sc[q] = fmax(sc[q], fabs(r->tab[4 * i + q]));
-        /* check between nodes: the middle of every interval (the cubic RBF's third derivative jumps at the
-         * samples' ε, so the error is not smooth across the range and a sparse check can miss it), plus 97
-         * points at irrational offsets */
         double worst = 0.0;
-        for (size_t k = 0; k < nt + 97; k++) {
-            double e = k < nt ? r->elo + ((double)k + 0.5) * r->h
-                              : r->elo + (r->ehi - r->elo) * fmod(0.5 + (double)(k - nt) * 0.6180339887498949, 1.0);
-            double d[4], t[4];
-            int st = vp_direct(r, e, d, err);
+        nmid = 0;
+        for (size_t k = 0; k < nt + 97 && worst < TABLE_TOL; k++) {
+            double d[4], *dk = k < nt ? r->mid + 4 * k : d;
+            const double e = k < nt ? r->elo + ((double)k + 0.5) * r->h
+                                    : r->elo + (r->ehi - r->elo) *
+                                                   fmod(0.5 + (double)(k - nt) * 0.6180339887498949, 1.0);
+            int st = vp_direct(r, e, dk, err);
             if (st != RBS_OK)
                 return st;
-            table_lookup(r, e, t);
-            for (int q = 0; q < 4; q++)
-                if (sc[q] > 0)
-                    worst = fmax(worst, fabs(t[q] - d[q]) / sc[q]);
+            if (k < nt)
+                nmid = k + 1;
+            worst = fmax(worst, table_diff(r, e, dk, sc));
         }
-        r->tab_err = worst;
+        r->tab_err = worst; /* at a miss: the first difference above the tolerance */
         if (worst < TABLE_TOL)
             return RBS_OK;
     }
     return rbs_error_set(err, RBS_ENUMERIC,
-                         "VP table at speed %g rad/s did not reach %g relative error with %d nodes (%.3g)",
-                         r->omega, TABLE_TOL, TABLE_MAX, r->tab_err);
+                         "VP table at speed %g rad/s did not reach %g relative error with %d nodes (%.3g at the first "
+                         "miss)", r->omega, TABLE_TOL, TABLE_MAX, r->tab_err);
 }
 
-int rbs_rotor_set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err)
+static int set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err)
 {
-    if (!(omega > 0.0) || !isfinite(omega))
-        return rbs_error_set(err, RBS_EINVAL, "speed %g rad/s must be > 0", omega);
     r->omega = omega;
     r->fast = fast;
+    rbs_bearing_prepare(&r->m->bearing, omega, &r->bk);
+    r->unb_amp = r->m->rotor.m1 * r->m->rotor.e1 * omega * omega;
     if (r->method == RBS_METHOD_TRAD) {
         int st = rbs_seal_base_compute(&r->m->seal, omega, r->m->trad.v_z, r->m->trad.z, &r->base, err);
         if (st != RBS_OK)
@@ -188,12 +238,30 @@ int rbs_rotor_set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err)
     return st;
 }
 
-int rbs_rotor_seal_at(const rbs_rotor *r, double eps, rbs_seal_coeffs *c)
+int rbs_rotor_set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err)
 {
-    const rbs_seal_params *sp = &r->m->seal;
+    if (!(omega > 0.0) || !isfinite(omega))
+        return rbs_error_set(err, RBS_EINVAL, "speed %g rad/s must be > 0", omega);
+    /* the same speed again (a history re-run, a repeated Floquet parameter): everything is as it was set */
+    if (r->have_speed && omega == r->omega && fast == r->have_fast)
+        return RBS_OK;
+    r->have_speed = 0;
+    const int st = set_speed(r, omega, fast, err);
+    if (st == RBS_OK) {
+        r->have_speed = 1;
+        r->have_fast = fast;
+    }
+    return st;
+}
+
+/* The seal coefficients at eps (rbs_rotor_seal_at), inlined into the right-hand side. */
+static inline int seal_at(const rbs_rotor *r, double eps, rbs_seal_coeffs *c)
+{
+    double f1, f2;
+    rbs_seal_ecc_factors(&r->ecc, eps, &f1, &f2);
     if (r->method == RBS_METHOD_TRAD) {
-        c->K = r->base.K0 * rbs_seal_ecc_factor(eps, sp->n1);
-        c->D = r->base.D0 * rbs_seal_ecc_factor(eps, sp->n2);
+        c->K = r->base.K0 * f1;
+        c->D = r->base.D0 * f2;
         c->Mf = r->base.Mf;
         c->tau = rbs_seal_tau_trad(&r->m->trad, eps);
         return 0;
@@ -205,12 +273,14 @@ int rbs_rotor_seal_at(const rbs_rotor *r, double eps, rbs_seal_coeffs *c)
     } else if (vp_direct(r, ec, v, NULL) != RBS_OK) {
         return 1;
     }
-    c->K = v[0] * rbs_seal_ecc_factor(eps, sp->n1);
-    c->D = v[1] * rbs_seal_ecc_factor(eps, sp->n2);
+    c->K = v[0] * f1;
+    c->D = v[1] * f2;
     c->Mf = v[2];
     c->tau = v[3];
     return 0;
 }
+
+int rbs_rotor_seal_at(const rbs_rotor *r, double eps, rbs_seal_coeffs *c) { return seal_at(r, eps, c); }
 
 int rbs_rotor_clamped(const rbs_rotor *r, const double *y)
 {
@@ -224,13 +294,12 @@ int rbs_rotor_clamped(const rbs_rotor *r, const double *y)
 
 /* Unbalance force on the disk at time t (s), speed W (rad/s): M1 E1 W^2 (cos Wt, sin Wt) N, zero when the
  * rotor's unbalance is off. */
-static inline void unbalance_force(const rbs_rotor *r, const rbs_rotor_params *p, double W, double t, double *ux,
-                                   double *uy)
+static inline void unbalance_force(const rbs_rotor *r, double W, double t, double *ux, double *uy)
 {
     *ux = 0.0;
     *uy = 0.0;
     if (r->unbalance) {
-        const double a = p->m1 * p->e1 * W * W;
+        const double a = r->unb_amp; /* M1 E1 W² of this speed */
         *ux = a * cos(W * t);
         *uy = a * sin(W * t);
     }
@@ -244,33 +313,33 @@ int rbs_rotor_rhs(double t, const double *y, double *f, void *ctx)
     const double W = r->omega;
     const double X1 = y[0], Y1 = y[1], X2 = y[2], Y2 = y[3], X3 = y[4], Y3 = y[5];
     const double U1 = y[6], V1 = y[7], U2 = y[8], V2 = y[9], U3 = y[10], V3 = y[11];
-    const double eps = sqrt(X1 * X1 + Y1 * Y1) / m->seal.clearance;
+    const double eps = sqrt(X1 * X1 + Y1 * Y1) / m->seal.clearance; /* divided: contact exactly at ε >= 1 */
     if (!(eps < 1.0))
         return 1;
     rbs_seal_coeffs c;
-    if (rbs_rotor_seal_at(r, eps, &c))
+    if (seal_at(r, eps, &c))
         return 1;
     double Fsx, Fsy, F2x, F2y, F3x, F3y;
     rbs_seal_force(&c, W, X1, Y1, U1, V1, &Fsx, &Fsy);
-    if (rbs_bearing_force(&m->bearing, W, X2, Y2, U2, V2, &F2x, &F2y))
+    if (rbs_bearing_force_prepared(&r->bk, X2, Y2, U2, V2, &F2x, &F2y))
         return 1;
-    if (rbs_bearing_force(&m->bearing, W, X3, Y3, U3, V3, &F3x, &F3y))
+    if (rbs_bearing_force_prepared(&r->bk, X3, Y3, U3, V3, &F3x, &F3y))
         return 1;
     double ux, uy;
-    unbalance_force(r, p, W, t, &ux, &uy);
-    const double m1 = p->m1 + c.Mf;
+    unbalance_force(r, W, t, &ux, &uy);
+    const double im1 = 1.0 / (p->m1 + c.Mf);
     f[0] = U1;
     f[1] = V1;
     f[2] = U2;
     f[3] = V2;
     f[4] = U3;
     f[5] = V3;
-    f[6] = (ux - p->d1 * U1 - p->k1 * (X1 - X2) - p->k2 * (X1 - X3) + Fsx) / m1;
-    f[7] = (uy - p->m1 * p->g - p->d1 * V1 - p->k1 * (Y1 - Y2) - p->k2 * (Y1 - Y3) + Fsy) / m1;
-    f[8] = (-p->d2 * U2 - p->k1 * (X2 - X1) + F2x) / p->m2;
-    f[9] = (-p->d2 * V2 - p->k1 * (Y2 - Y1) + F2y - p->m2 * p->g) / p->m2;
-    f[10] = (-p->d3 * U3 - p->k2 * (X3 - X1) + F3x) / p->m3;
-    f[11] = (-p->d3 * V3 - p->k2 * (Y3 - Y1) + F3y - p->m3 * p->g) / p->m3;
+    f[6] = (ux - p->d1 * U1 - p->k1 * (X1 - X2) - p->k2 * (X1 - X3) + Fsx) * im1;
+    f[7] = (uy - p->m1 * p->g - p->d1 * V1 - p->k1 * (Y1 - Y2) - p->k2 * (Y1 - Y3) + Fsy) * im1;
+    f[8] = (-p->d2 * U2 - p->k1 * (X2 - X1) + F2x) * r->inv_m2;
+    f[9] = (-p->d2 * V2 - p->k1 * (Y2 - Y1) + F2y - p->m2 * p->g) * r->inv_m2;
+    f[10] = (-p->d3 * U3 - p->k2 * (X3 - X1) + F3x) * r->inv_m3;
+    f[11] = (-p->d3 * V3 - p->k2 * (Y3 - Y1) + F3y - p->m3 * p->g) * r->inv_m3;
     return 0;
 }
 
@@ -479,7 +548,8 @@ static int seal_at_d(const rbs_rotor *r, double eps, rbs_seal_coeffs *c, rbs_sea
 {
     const rbs_seal_params *sp = &r->m->seal;
     const double u = 1.0 - eps * eps;
-    const double f1 = rbs_seal_ecc_factor(eps, sp->n1), f2 = rbs_seal_ecc_factor(eps, sp->n2);
+    double f1, f2;
+    rbs_seal_ecc_factors(&r->ecc, eps, &f1, &f2); /* as the right-hand side */
     const double df1 = 2.0 * sp->n1 * eps * f1 / u, df2 = 2.0 * sp->n2 * eps * f2 / u;
     if (r->method == RBS_METHOD_TRAD) {
         c->K = r->base.K0 * f1;
@@ -554,7 +624,7 @@ int rbs_rotor_jacobian_analytic(double t, const double *y, double *J, void *ctx)
     const double gx = -(dkd * X1 + dkc * Y1) - (dc.D * U1 + dcc * V1);   /* ∂Fsx/∂ε */
     const double gy = -(-dkc * X1 + dkd * Y1) - (-dcc * U1 + dc.D * V1); /* ∂Fsy/∂ε */
     double ux, uy;
-    unbalance_force(r, p, W, t, &ux, &uy);
+    unbalance_force(r, W, t, &ux, &uy);
     const double m1 = p->m1 + c.Mf;
     const double N6 = ux - p->d1 * U1 - p->k1 * (X1 - y[2]) - p->k2 * (X1 - y[4]) + Fsx;
     const double N7 = uy - p->m1 * p->g - p->d1 * V1 - p->k1 * (Y1 - y[3]) - p->k2 * (Y1 - y[5]) + Fsy;
