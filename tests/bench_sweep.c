@@ -206,8 +206,12 @@ static int scaling(const rbs_variant *v, const rbs_sweep_settings *base)
             break;
         const double size = dim ? 2.0 : (double)rbs_sweep_count(&b) / (double)rbs_sweep_count(&a);
         const double q = cb / ca;
+        /* more revolutions per speed with the same early-end rules: a transient that ends early does not grow
+         * with the transient budget, so the cost may grow less than linearly (never more) */
         printf("  %s x%.2f: CPU x%.2f, RHS evaluations x%.2f: %s\n", dim ? "revolutions" : "speeds", size, q, rb / ra,
-               fabs(q / size - 1.0) <= 0.2 ? "linear" : "NOT linear (beyond 20 %)");
+               fabs(q / size - 1.0) <= 0.2 ? "linear"
+               : q < size ? "less than linear (early ends do not grow with the transient budget)"
+                          : "MORE than linear (beyond 20 %)");
     }
     return bad;
 }
