@@ -273,8 +273,10 @@ int rbs_integrator_step(rbs_integrator *it, double t_limit, rbs_error *err)
          * en^0.17 / facold^0.04 as one exp of logs (the two pow calls cost about 10 % of a step) */
         const double len = log(en); /* -inf for en = 0: the factors become 0 as with pow */
         if (en <= 1.0) {
-            const double fac = fmax(0.1, fmin(5.0, exp(0.17 * len - 0.04 * it->lfacold) / 0.9));
-            it->lfacold = fmax(len, log(1e-4));
+            /* ternaries, not fmax/fmin (library calls): en is finite and >= 0 here, len is -inf or finite */
+            const double q = exp(0.17 * len - 0.04 * it->lfacold) / 0.9;
+            const double fac = q > 5.0 ? 5.0 : q < 0.1 ? 0.1 : q;
+            it->lfacold = len > log(1e-4) ? len : log(1e-4);
             accept(it, h);
             if (last)
                 it->t = t_limit;
@@ -286,7 +288,8 @@ int rbs_integrator_step(rbs_integrator *it, double t_limit, rbs_error *err)
             return RBS_OK;
         }
         it->st.nreject++;
-        it->h = h / fmin(5.0, exp(0.17 * len) / 0.9);
+        const double qr = exp(0.17 * len) / 0.9;
+        it->h = h / (qr < 5.0 ? qr : 5.0);
     }
 }
 

@@ -267,7 +267,7 @@ static inline int seal_at(const rbs_rotor *r, double eps, rbs_seal_coeffs *c)
         return 0;
     }
     double v[4];
-    const double ec = fmin(fmax(eps, r->elo), r->ehi);
+    const double ec = eps < r->elo ? r->elo : eps > r->ehi ? r->ehi : eps; /* eps is finite: no fmin/fmax call */
     if (r->fast) {
         table_lookup(r, ec, v);
     } else if (vp_direct(r, ec, v, NULL) != RBS_OK) {

@@ -44,6 +44,18 @@
 #include <stdlib.h>
 #include <string.h>
 
+/* Larger / smaller of two numbers that are never NaN here (extremes start at ±INFINITY, samples are finite):
+ * the comparison inlines, where fmax/fmin are library calls (about 2 % of a sweep's time). */
+static inline double dmax(double a, double b)
+{
+    return a > b ? a : b;
+}
+
+static inline double dmin(double a, double b)
+{
+    return a < b ? a : b;
+}
+
 void rbs_sim_opts_default(rbs_sim_opts *o)
 {
     *o = (rbs_sim_opts){.revolutions = 450, .transient = 300, .tolerance = 1e-8, .early_exit = 1, .spectrum_spr = 64,
@@ -141,8 +153,8 @@ static void ext_push(extreme *e, double s)
     if (e->n == 0) {
         e->raw_max = e->raw_min = s;
     } else {
-        e->raw_max = fmax(e->raw_max, s);
-        e->raw_min = fmin(e->raw_min, s);
+        e->raw_max = dmax(e->raw_max, s);
+        e->raw_min = dmin(e->raw_min, s);
     }
     if (e->n >= 2) {
         if (e->p1 >= e->p2 && e->p1 > s && (!e->has_max || e->p1 > e->tmax[1])) {
@@ -171,9 +183,9 @@ static double ext_amplitude(const extreme *e)
 {
     double mx = e->raw_max, mn = e->raw_min;
     if (e->has_max)
-        mx = fmax(mx, vertex(e->tmax));
+        mx = dmax(mx, vertex(e->tmax));
     if (e->has_min)
-        mn = fmin(mn, vertex(e->tmin));
+        mn = dmin(mn, vertex(e->tmin));
     return 0.5 * (mx - mn);
 }
 
@@ -236,7 +248,7 @@ static void poly_range(const double *a, double u, double v, double *mx, double *
      * (what the root search below finds too); most steps away from a turning point end here */
     if (fabs(a[1]) > 2.0 * fabs(a[2]) + 3.0 * fabs(a[3]) + 4.0 * fabs(a[4])) {
         const double pu = poly_val(a, u), pv = poly_val(a, v);
-        *mn = fmin(*mn, fmin(pu, pv)), *mx = fmax(*mx, fmax(pu, pv));
+        *mn = dmin(*mn, dmin(pu, pv)), *mx = dmax(*mx, dmax(pu, pv));
         return;
     }
     double br[4];
@@ -271,13 +283,13 @@ static void poly_range(const double *a, double u, double v, double *mx, double *
     double f0 = poly_d1(a, br[0]);
     for (int i = 0; i < nb; i++) {
         const double pv = poly_val(a, br[i]);
-        lo = fmin(lo, pv), hi = fmax(hi, pv);
+        lo = dmin(lo, pv), hi = dmax(hi, pv);
         if (i + 1 < nb) {
             const double f1 = poly_d1(a, br[i + 1]);
             if ((f0 < 0.0 && f1 > 0.0) || (f0 > 0.0 && f1 < 0.0)) {
                 const double x = d1_root(a, br[i], br[i + 1], f0);
                 const double px = poly_val(a, x);
-                lo = fmin(lo, px), hi = fmax(hi, px);
+                lo = dmin(lo, px), hi = dmax(hi, px);
             }
             f0 = f1;
         }
@@ -297,12 +309,12 @@ static double ks_sorted(const double *a, size_t na, const double *b, size_t nb)
     size_t i = 0, j = 0;
     double d = 0.0;
     while (i < na && j < nb) {
-        const double x = fmin(a[i], b[j]);
+        const double x = dmin(a[i], b[j]);
         while (i < na && a[i] <= x)
             i++;
         while (j < nb && b[j] <= x)
             j++;
-        d = fmax(d, fabs((double)i / (double)na - (double)j / (double)nb));
+        d = dmax(d, fabs((double)i / (double)na - (double)j / (double)nb));
     }
     return d;
 }
@@ -335,8 +347,8 @@ static int windows_agree(const settle_ring *sr, unsigned W, unsigned L, unsigned
         double amx = -INFINITY, amn = INFINITY, bmx = -INFINITY, bmn = INFINITY;
         for (unsigned i = 0; i < W; i++) {
             const unsigned ia = (unsigned)((a0 + i) % L), ib = (unsigned)((b0 + i) % L);
-            amx = fmax(amx, sr->mx[ia][q]), amn = fmin(amn, sr->mn[ia][q]);
-            bmx = fmax(bmx, sr->mx[ib][q]), bmn = fmin(bmn, sr->mn[ib][q]);
+            amx = dmax(amx, sr->mx[ia][q]), amn = dmin(amn, sr->mn[ia][q]);
+            bmx = dmax(bmx, sr->mx[ib][q]), bmn = dmin(bmn, sr->mn[ib][q]);
         }
         if (!(fabs((amx - amn) - (bmx - bmn)) <= 2.0 * tol && fabs((amx + amn) - (bmx + bmn)) <= 2.0 * tol))
             return 0;
@@ -382,17 +394,17 @@ static int on_reference(const settle_ring *sr, unsigned W, const double ref[RBS_
         for (int q = 0; q < RBS_SIM_REF_STATS; q++)
             v[q][i] = st[q];
         for (int q = 0; q < 4; q++)
-            mx[q] = fmax(mx[q], sr->mx[ia][q]), mn[q] = fmin(mn[q], sr->mn[ia][q]);
+            mx[q] = dmax(mx[q], sr->mx[ia][q]), mn[q] = dmin(mn[q], sr->mn[ia][q]);
     }
     for (int q = 0; q < 4; q++) {
         const double e = 0.5 * (mx[q] - mn[q]);
-        if (!(fabs(e - ref_amp[q]) <= fmax(tol, RBS_SIM_REF_AMP_REL * ref_amp[q])))
+        if (!(fabs(e - ref_amp[q]) <= dmax(tol, RBS_SIM_REF_AMP_REL * ref_amp[q])))
             return 0;
     }
     for (int q = 0; q < 2; q++) { /* disk spread, window and reference (sorted: last − first) */
         double lo = INFINITY, hi = -INFINITY;
         for (unsigned i = 0; i < W; i++)
-            lo = fmin(lo, v[q][i]), hi = fmax(hi, v[q][i]);
+            lo = dmin(lo, v[q][i]), hi = dmax(hi, v[q][i]);
         if (!(hi - lo >= RBS_SIM_SETTLE_SPREAD) || !(ref[q][nref - 1] - ref[q][0] >= RBS_SIM_SETTLE_SPREAD))
             return 0;
     }
@@ -419,9 +431,9 @@ static unsigned settled(const settle_ring *sr, unsigned W, double tol, double ks
         for (unsigned i = 0; i < W; i++) {
             const unsigned j = (unsigned)((sr->n - (w + 1ul) * W + i) % L);
             for (int q = 0; q < 2; q++)
-                lo[q] = fmin(lo[q], sr->P[j][q]), hi[q] = fmax(hi[q], sr->P[j][q]);
+                lo[q] = dmin(lo[q], sr->P[j][q]), hi[q] = dmax(hi[q], sr->P[j][q]);
         }
-        if (!(fmax(hi[0] - lo[0], hi[1] - lo[1]) >= RBS_SIM_SETTLE_SPREAD))
+        if (!(dmax(hi[0] - lo[0], hi[1] - lo[1]) >= RBS_SIM_SETTLE_SPREAD))
             return 0;
     }
     if (!windows_agree(sr, W, L, 1, 0, tol, ksmax)) {
@@ -483,7 +495,7 @@ static void reuse_revolution(rbs_sim_result *res, const settle_ring *ring, unsig
     if (res->n_poincare < res->cap_poincare)
         memcpy(res->poincare + RBS_NPC * res->n_poincare++, ring->P[a], sizeof ring->P[a]);
     for (int q = 0; q < 4; q++) {
-        kmx[q] = fmax(kmx[q], ring->mx[a][q]), kmn[q] = fmin(kmn[q], ring->mn[a][q]);
+        kmx[q] = dmax(kmx[q], ring->mx[a][q]), kmn[q] = dmin(kmn[q], ring->mn[a][q]);
         sum[q] += ring->sum[a][q];
     }
     const double *rs = res->ring_spec + b * 2u * o->spectrum_spr;
@@ -535,9 +547,9 @@ static int try_shoot(struct rbs_periodic *p, const rbs_sim_opts *o, double W, co
         double a = INFINITY, b = -INFINITY, c = INFINITY, d = -INFINITY;
         for (unsigned long i = 0; i < 10; i++) {
             const double vn = rec[(n - 1 - i) % 20][q], vo = rec[(n - 11 - i) % 20][q];
-            a = fmin(a, vn), b = fmax(b, vn), c = fmin(c, vo), d = fmax(d, vo);
+            a = dmin(a, vn), b = dmax(b, vn), c = dmin(c, vo), d = dmax(d, vo);
         }
-        s_new = fmax(s_new, b - a), s_old = fmax(s_old, d - c);
+        s_new = dmax(s_new, b - a), s_old = dmax(s_old, d - c);
     }
     if (!(s_new < 0.05 && s_new < s_old))
         return 2;
@@ -556,7 +568,7 @@ static int try_shoot(struct rbs_periodic *p, const rbs_sim_opts *o, double W, co
     const double *sc = rbs_periodic_scale(p);
     double dist = 0.0;
     for (int q = 0; q < 4; q++)
-        dist = fmax(dist, fabs(orb.x0[q] - sv[q]) / sc[q]);
+        dist = dmax(dist, fabs(orb.x0[q] - sv[q]) / sc[q]);
     if (!(dist <= 2.0 * s_new + 1e-9))
         return 0;
     memcpy(res->shoot_x0, orb.x0, sizeof res->shoot_x0);
@@ -735,7 +747,7 @@ static int transient_point(sim_state *S, double tk, const double *sv, const doub
     if (S->have_prev) {
         double d = 0.0;
         for (int q = 0; q < 4; q++) /* displacements, clearance units */
-            d = fmax(d, fabs(P[q] - S->prevP[q]));
+            d = dmax(d, fabs(P[q] - S->prevP[q]));
         S->agree = (d < 1e-9) ? S->agree + 1 : 0;
         if (S->agree >= 3 && S->k_next < S->kept_start) {
             S->kept_start = (unsigned)S->k_next;
@@ -823,7 +835,7 @@ static int step_pieces(sim_state *S, double t0, double t1, int *restarted, rbs_e
     double ta = t0;
     for (;;) {
         const double tk = (double)S->k_next * S->T;
-        const double tb = fmin(tk, t1);
+        const double tb = dmin(tk, t1);
         const int kept_piece = S->k_next > S->kept_start;
         if (need_poly && tb > ta && h > 0.0 && (kept_piece ? !S->o->amp_sampled : S->Wset != 0)) {
             const double u = (ta - t0) / h, v = tb < t1 ? (tb - t0) / h : 1.0;
