@@ -19,6 +19,7 @@ NOISE=${NOISE:-0}
 REF_RBS=${REF_RBS:-$RBS} # the binary of the full-transient (and noise) runs: e.g. an older tree's, "today's full transient"
 REF=${REF:-}             # a folder with <variant>-full/ (and <variant>-noise/) from an earlier run: reused
 OUT=${OUT:-$(mktemp -d)}
+mkdir -p "$OUT"
 variants=("$@")
 [ ${#variants[@]} -eq 0 ] && variants=(pump-default pump-short-bearing pump-vertical paper-geometry)
 echo "mode $MODE; amplitude differences in clearance units: max over all speeds (speed), number of speeds above 1e-3"
