@@ -430,6 +430,16 @@ static void test_settle(void **st)
     rbs_variant_release(&var);
 }
 
+/* The settle tests' rig on pump-default VP at speed: default options in *o, a second result *b, and the
+ * default run from the equilibrium done into the rig's own result, which is returned. */
+static rbs_sim_result *settle_rig(sim_rig *g, rbs_sim_result **b, rbs_variant *var, rbs_sim_opts *o, double speed)
+{
+    rbs_sim_opts_default(o);
+    sim_pair_open(g, b, var, RBS_METHOD_VP, o, speed);
+    assert_int_equal(rbs_sim_run(g->r, g->it, o, g->y0, g->res, NULL), RBS_OK);
+    return g->res;
+}
+
 /* The long settle windows: a settled torus whose 50-revolution envelopes differ by more than settle_tol only
  * through the sampling of its second phase ends on the 100-revolution windows (settle_window 2W) after 4W
  * revolutions, with the last 150 of them as the kept window; that run is the full-transient run whose
@@ -440,12 +450,9 @@ static void test_settle_long_windows(void **st)
     (void)st;
     rbs_variant var;
     rbs_sim_opts o, ex, never;
-    rbs_sim_opts_default(&o);
     sim_rig g;
     rbs_sim_result *b;
-    sim_pair_open(&g, &b, &var, RBS_METHOD_VP, &o, 888.6);
-    rbs_sim_result *a = g.res;
-    assert_int_equal(rbs_sim_run(g.r, g.it, &o, g.y0, a, NULL), RBS_OK);
+    rbs_sim_result *a = settle_rig(&g, &b, &var, &o, 888.6);
     assert_int_equal(a->settle_window, 2 * o.settle_revs);
     assert_int_equal(a->kept_reused, 150);
     assert_true(a->transient_used + a->kept_reused >= 4 * o.settle_revs && a->transient_used < 300);
@@ -483,12 +490,9 @@ static void test_settle_reference(void **st)
     (void)st;
     rbs_variant var;
     rbs_sim_opts o, c, ex;
-    rbs_sim_opts_default(&o);
     sim_rig g;
-    rbs_sim_result *ref;
-    sim_pair_open(&g, &ref, &var, RBS_METHOD_VP, &o, 1307.3);
-    rbs_sim_result *a = g.res;
-    assert_int_equal(rbs_sim_run(g.r, g.it, &o, g.y0, ref, NULL), RBS_OK);
+    rbs_sim_result *a;
+    const rbs_sim_result *ref = settle_rig(&g, &a, &var, &o, 1307.3);
     assert_true(ref->transient_used < 300 && ref->n_poincare == 150);
     double y1[RBS_NSTATE];
     memcpy(y1, ref->final_state, sizeof y1);
@@ -539,7 +543,7 @@ static void test_settle_reference(void **st)
     assert_int_equal(a->transient_used, 300);
     rbs_sim_result_free(other);
     rbs_sim_result_free(b);
-    sim_pair_close(&g, ref, &var);
+    sim_pair_close(&g, a, &var);
 }
 
 /* The reused settle windows: a run whose kept window starts with the agreeing windows is the run without
@@ -552,12 +556,9 @@ static void test_settle_reuse_exact(void **st)
     (void)st;
     rbs_variant var;
     rbs_sim_opts o, ex, noreuse;
-    rbs_sim_opts_default(&o);
     sim_rig g;
     rbs_sim_result *b;
-    sim_pair_open(&g, &b, &var, RBS_METHOD_VP, &o, 1307.3);
-    rbs_sim_result *a = g.res;
-    assert_int_equal(rbs_sim_run(g.r, g.it, &o, g.y0, a, NULL), RBS_OK);
+    rbs_sim_result *a = settle_rig(&g, &b, &var, &o, 1307.3);
     assert_true(a->kept_reused >= 2 * o.settle_revs);
     ex = o, ex.early_exit = 0, ex.transient = a->transient_used, ex.revolutions = a->transient_used + 150;
     if (ex.transient == 0) /* the kept window is the whole run: one revolution more of both (same stepping) */
