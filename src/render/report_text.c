@@ -1071,7 +1071,7 @@ static void sec_methods(rbs_report_ctx *c)
         const rbs_method_result *mr = M(c, method);
         if (!mr || !mr->n_speeds)
             continue;
-        size_t early = 0, shot = 0, reused = 0;
+        size_t early = 0, shot = 0, reused = 0, longw = 0, on_ref = 0;
         unsigned lo = UINT_MAX, hi = 0;
         for (size_t i = 0; i < mr->n_speeds; i++) {
             const rbs_speed_result *sp = &mr->speeds[i];
@@ -1079,13 +1079,20 @@ static void sec_methods(rbs_report_ctx *c)
             early += u < r->transient;
             shot += sp->shoot_nfev > 0;
             reused += sp->kept_reused > 0;
+            longw += sp->settle_win > 50.0; /* NaN (files without the key) counts as none */
             lo = u < lo ? u : lo;
             hi = u > hi ? u : hi;
         }
-        snprintf(b, sizeof b,
-                 "the transient ended early at %zu of %zu speeds (%u to %u revolutions discarded); shooting was "
-                 "used at %zu, settled windows were reused at %zu.",
-                 early, mr->n_speeds, lo, hi, shot, reused);
+        for (size_t i = 0; i < mr->n_coast; i++)
+            on_ref += mr->coast[i].settle_ref > 0.0;
+        size_t L = (size_t)snprintf(b, sizeof b,
+                                    "the transient ended early at %zu of %zu speeds (%u to %u revolutions discarded); "
+                                    "shooting was used at %zu, settled windows were reused at %zu (the long windows "
+                                    "at %zu).",
+                                    early, mr->n_speeds, lo, hi, shot, reused, longw);
+        if (mr->n_coast && L < sizeof b)
+            snprintf(b + L, sizeof b - L, " Coast-down: %zu of %zu speeds ended on the run-up's attractor.", on_ref,
+                     mr->n_coast);
         char lead[48];
         snprintf(lead, sizeof lead, "%s:", rbs_figkit_method_label(method));
         rbs_pdfdoc_para_lead(&c->doc, lead, b, 9.5, 10);
