@@ -137,8 +137,9 @@ typedef struct fig_slot {
     int beside;                   /* journal sizes: on the row of the slot before (right column) */
     int pair;                     /* sized two to a page (characteristic-speed panels, regressed figures) */
     double gap;                   /* space above the slot [pt] (0 at the top of a page) */
-    rbs_canvas *rec;              /* its drawing recorded ahead (record_run), or NULL */
+    rbs_canvas *rec;              /* its drawing recorded ahead (record_place), or NULL */
     int rec_st;                   /* the recording's status (RBS_OK also when not recorded) */
+    int done;                     /* 1 once rec / rec_st are final (set and read atomically) */
     rbs_error rec_err;
     char cap[4096];
 } fig_slot;
@@ -326,22 +327,38 @@ static int record_slot(const rbs_report_ctx *c, const fig_slot *a, rbs_canvas **
     return st;
 }
 
-/* Records the figures of planned slots s[0 .. n) concurrently (OpenMP, rbs_report_extra.threads or the
- * OpenMP default; dynamic schedule, each figure on one thread with its own canvas and pango objects).
- * Stops starting figures when the stop flag is set (the layout sees the flag too). */
-static void record_run(const rbs_report_ctx *c, fig_slot *s, size_t n)
+/* Record slot s[k] (a figure: its canvas; an omission or a stop request: nothing) and mark it done. */
+static void record_one(const rbs_report_ctx *c, fig_slot *a, volatile const int *stop)
+{
+    a->rec = NULL;
+    a->rec_st = RBS_OK;
+    rbs_error_clear(&a->rec_err);
+    if (a->f && !(stop && *stop))
+        a->rec_st = record_slot(c, a, &a->rec, &a->rec_err);
+#pragma omp atomic write seq_cst
+    a->done = 1;
+}
+
+static void place_slot(rbs_report_ctx *c, const fig_slot *a);
+
+/* Records the figures of planned slots s[0 .. n) concurrently and places them in document order as their
+ * recordings become ready (OpenMP, rbs_report_extra.threads or the OpenMP default; each figure on one
+ * thread with its own canvas and pango objects). Thread 0 places: before slot k it records pending figures
+ * itself until slot k is done, then replays it into the PDF (libharu is used by that thread only), so the
+ * replay of early figures overlaps the recording of later ones. The figures that take longest (point clouds
+ * of every kept Poincaré point, the surfaces' RBF grid, the spectrum maps: 0.04–0.12 s each against
+ * 0.02–0.03 s for the others) are recorded first, the rest in document order. Neither order changes the
+ * output. Stops starting figures when the stop flag is set, and placing when the document fails or is
+ * cancelled (the layout sees the flag too). */
+static void record_place(rbs_report_ctx *c, fig_slot *s, size_t n)
 {
     int nt = c->x && c->x->threads ? (int)c->x->threads : omp_get_max_threads();
     if (nt > (int)n)
         nt = n > 0 ? (int)n : 1;
     volatile const int *stop = c->x ? c->x->cancel : NULL;
-    /* the figures that take longest (point clouds of every kept Poincaré point, the surfaces' RBF grid:
-     * 0.08-0.12 s each against 0.02-0.04 s for the others) start first, so that no thread is left with one
-     * of them at the end; the rest in document order. Recording order does not change the output. */
     size_t *ord = malloc((n ? n : 1) * sizeof *ord);
     if (!ord) {
-        for (size_t k = 0; k < n; k++)
-            s[k].rec = NULL, s[k].rec_st = RBS_ENOMEM, rbs_error_set(&s[k].rec_err, RBS_ENOMEM, "out of memory");
+        rbs_pdfdoc_fail(&c->doc, RBS_ENOMEM, "out of memory");
         return;
     }
     size_t no = 0;
@@ -352,20 +369,45 @@ static void record_run(const rbs_report_ctx *c, fig_slot *s, size_t n)
             if (h == heavy)
                 ord[no++] = k;
         }
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
-    for (size_t j = 0; j < n; j++) {
-        const size_t k = ord[j];
-        s[k].rec = NULL;
-        s[k].rec_st = RBS_OK;
-        rbs_error_clear(&s[k].rec_err);
-        if (!s[k].f || (stop && *stop))
-            continue;
-        s[k].rec_st = record_slot(c, &s[k], &s[k].rec, &s[k].rec_err);
+    for (size_t k = 0; k < n; k++)
+        s[k].done = 0, s[k].rec = NULL;
+    size_t next = 0; /* next entry of ord to record */
+#pragma omp parallel num_threads(nt) shared(next)
+    {
+        const int placer = omp_get_thread_num() == 0;
+        size_t k = 0; /* the placer's next slot */
+        for (;;) {
+            if (placer && k < n) {
+                int d;
+#pragma omp atomic read seq_cst
+                d = s[k].done;
+                if (d) {
+                    if (!cancelled(c) && c->doc.st == RBS_OK)
+                        place_slot(c, &s[k]);
+                    k++;
+                    continue;
+                }
+            }
+            size_t j;
+#pragma omp atomic read seq_cst
+            j = next;
+            if (j < n) {
+#pragma omp atomic capture seq_cst
+                j = next++;
+                if (j < n) {
+                    record_one(c, &s[ord[j]], stop);
+                    continue;
+                }
+            }
+            if (!placer || k >= n)
+                break; /* nothing left to record (and, for the placer, nothing left to place) */
+            /* the placer waits for slot k, which another thread is recording */
+        }
     }
     free(ord);
 }
 
-/* Draw figure a->f into its placed rectangle on the current page: its recording (record_run) replayed.
+/* Draw figure a->f into its placed rectangle on the current page: its recording (record_place) replayed.
  * A slot without one was skipped because the stop flag was set. */
 static int draw_slot(rbs_report_ctx *c, const fig_slot *a, rbs_error *e2)
 {
@@ -471,9 +513,7 @@ static void place_run(rbs_report_ctx *c, fig_slot *s, size_t n)
 {
     plan_run(c, s, n);
     if (!cancelled(c) && c->doc.st == RBS_OK)
-        record_run(c, s, n);
-    for (size_t k = 0; k < n && !cancelled(c) && c->doc.st == RBS_OK; k++)
-        place_slot(c, &s[k]);
+        record_place(c, s, n);
     for (size_t k = 0; k < n; k++) {
         rbs_canvas_free(s[k].rec);
         s[k].rec = NULL;
