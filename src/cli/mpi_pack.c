@@ -281,8 +281,10 @@ static void free_slot_arrays(rbs_speed_result *s)
     free(s->poincare);
     free(s->spectrum_y1);
     free(s->spectrum_y2);
+    free(s->hist); /* the sweep's own history of the speed (in-process only: never packed) */
     s->poincare = s->spectrum_y1 = s->spectrum_y2 = NULL;
-    s->n_poincare = 0;
+    s->hist = NULL;
+    s->n_poincare = s->n_hist = 0;
 }
 
 void rbs_mpi_release_item(rbs_results *r, const rbs_sweep_item *it)

@@ -174,14 +174,7 @@ static void coast_release(rbs_method_result *m)
 static void method_release(rbs_method_result *m)
 {
     coast_release(m);
-    if (m->speeds) {
-        for (size_t i = 0; i < m->n_speeds; i++) {
-            free(m->speeds[i].poincare);
-            free(m->speeds[i].spectrum_y1);
-            free(m->speeds[i].spectrum_y2);
-        }
-    }
-    free(m->speeds);
+    slots_release(m->speeds, m->n_speeds); /* the slots' arrays (histories included) and the array */
     free(m->modes);
     free_hist(m);
     m->speeds = NULL;
