@@ -14,7 +14,9 @@
  * and the coast-down table need no more; a spectrum plan of its own length).
  * With early_exit and shooting on, each workspace has a shooting solver per method (rbs_periodic_new_rotor on
  * a rotor of its own): a slowly decaying near-period-1 transient ends on the converged, stable orbit
- * (rbs/sim.h); the history re-runs use it too, so they follow the same trajectory.
+ * (rbs/sim.h); a history re-run uses it too, so it follows the same trajectory.
+ * Coast-down speeds pass the run-up's kept window at the same speed to the simulation as a reference
+ * attractor (rbs/sim.h ref_poincare): the transient may end once the last 50 revolutions lie on it.
  * Work items (one chain per method, run-up + coast-down, or one (method, speed) in independent mode) run
  * as OpenMP tasks (whichever thread is free takes the next). The coast-down depends on its run-up's final
  * state, so a method's up and down stay in one item on one thread; the method's Floquet pass needs only the
@@ -22,11 +24,13 @@
  * done, and the thread whose chain ends first takes it (on 2 threads: the shorter VP chain's thread runs
  * both Floquet passes while the traditional coast-down goes on); the hysteresis part, which reads the
  * coast-down, follows in rbs_sweep_finish. Every item and task writes only its own slots of the results,
- * and each is computed the same way on any thread, so results do not depend on the thread count. Per-thread workspaces (rotor contexts,
- * integrator, simulation buffers, FFTW plan) are made once; no allocation happens inside a run except the
- * per-speed result arrays, which are the output.
- * Characteristic speeds (report speeds and events) are re-run from their stored start states with the
- * time history kept: the trajectory is the same, since history capture does not change the stepping. */
+ * and each is computed the same way on any thread, so results do not depend on the thread count.
+ * Per-thread workspaces (rotor contexts, integrator, simulation buffers, FFTW plan) are made once; no
+ * allocation happens inside a run except the per-speed result arrays, which are the output.
+ * Characteristic speeds (report speeds and events): the run-up keeps every speed's time history while it
+ * runs (history capture does not change the stepping), rbs_sweep_finish moves those of the characteristic
+ * speeds to methods[].hist and frees the rest; a speed without one (computed on another MPI rank) is re-run
+ * from its stored start state, on the same trajectory. */
 #include "rbs/sweep.h"
 
 #include <math.h>
