@@ -339,17 +339,41 @@ typedef struct {
 } settle_ring;
 
 /* Do windows a and b (window j = revolutions n−(j+1)W+1 .. n−jW) agree (criterion in the file comment)? */
+/* Extremes *mx, *mn of coordinate q (x1 y1 x2 y2) over the W ring revolutions from 0-based revolution a0. */
+static void window_envelope(const settle_ring *sr, unsigned L, unsigned long a0, unsigned W, int q, double *mx,
+                            double *mn)
+{
+    double hi = -INFINITY, lo = INFINITY;
+    for (unsigned i = 0; i < W; i++) {
+        const unsigned ia = (unsigned)((a0 + i) % L);
+        hi = dmax(hi, sr->mx[ia][q]), lo = dmin(lo, sr->mn[ia][q]);
+    }
+    *mx = hi, *mn = lo;
+}
+
+/* Do the disk's Poincaré points of the W ring revolutions from 0-based revolution a0 spread at least
+ * RBS_SIM_SETTLE_SPREAD in x1 or y1 (both: in x1 and in y1)? (Near period-1 the window tests would also pass
+ * while the motion slowly grows from an unstable orbit or decays to a stable one.) */
+static int window_spread(const settle_ring *sr, unsigned L, unsigned long a0, unsigned W, int both)
+{
+    double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
+    for (unsigned i = 0; i < W; i++) {
+        const unsigned j = (unsigned)((a0 + i) % L);
+        for (int q = 0; q < 2; q++)
+            lo[q] = dmin(lo[q], sr->P[j][q]), hi[q] = dmax(hi[q], sr->P[j][q]);
+    }
+    const double d0 = hi[0] - lo[0], d1 = hi[1] - lo[1];
+    return (both ? dmin(d0, d1) : dmax(d0, d1)) >= RBS_SIM_SETTLE_SPREAD;
+}
+
 static int windows_agree(const settle_ring *sr, unsigned W, unsigned L, unsigned wa, unsigned wb, double tol,
                          double ksmax)
 {
     const unsigned long a0 = sr->n - (wa + 1ul) * W, b0 = sr->n - (wb + 1ul) * W; /* 0-based first revolutions */
     for (int q = 0; q < 4; q++) {
-        double amx = -INFINITY, amn = INFINITY, bmx = -INFINITY, bmn = INFINITY;
-        for (unsigned i = 0; i < W; i++) {
-            const unsigned ia = (unsigned)((a0 + i) % L), ib = (unsigned)((b0 + i) % L);
-            amx = dmax(amx, sr->mx[ia][q]), amn = dmin(amn, sr->mn[ia][q]);
-            bmx = dmax(bmx, sr->mx[ib][q]), bmn = dmin(bmn, sr->mn[ib][q]);
-        }
+        double amx, amn, bmx, bmn;
+        window_envelope(sr, L, a0, W, q, &amx, &amn);
+        window_envelope(sr, L, b0, W, q, &bmx, &bmn);
         if (!(fabs((amx - amn) - (bmx - bmn)) <= 2.0 * tol && fabs((amx + amn) - (bmx + bmn)) <= 2.0 * tol))
             return 0;
     }
@@ -376,7 +400,8 @@ static void point_stats(const double *P, double v[RBS_SIM_REF_STATS])
 
 /* Does the last window of W revolutions (ending at revolution n) lie on the reference attractor? Every one of
  * the RBS_SIM_REF_STATS Poincaré statistics within a Kolmogorov–Smirnov distance ksmax of the reference's
- * (W points against nref, both sorted), the disk's points spread at least RBS_SIM_SETTLE_SPREAD in both, and
+ * (W points against nref, both sorted), the disk's points spread at least RBS_SIM_SETTLE_SPREAD in x1 and in
+ * y1 (the reference's were checked once, sim_init_loop), and
  * for each of x1 y1 x2 y2 the window's half peak-to-peak within max(tol, RBS_SIM_REF_AMP_REL × ref) of the
  * reference's amplitude (the allowance for a W-revolution sample against the reference's longer window,
  * whose envelope it cannot resolve as well; an attractor of another size does not pass). */
@@ -385,28 +410,20 @@ static int on_reference(const settle_ring *sr, unsigned W, const double ref[RBS_
 {
     const unsigned L = 4 * W;
     const unsigned long a0 = sr->n - W;
-    double mx[4] = {-INFINITY, -INFINITY, -INFINITY, -INFINITY}, mn[4] = {INFINITY, INFINITY, INFINITY, INFINITY};
+    for (int q = 0; q < 4; q++) {
+        double mx, mn;
+        window_envelope(sr, L, a0, W, q, &mx, &mn);
+        if (!(fabs(0.5 * (mx - mn) - ref_amp[q]) <= dmax(tol, RBS_SIM_REF_AMP_REL * ref_amp[q])))
+            return 0;
+    }
+    if (!window_spread(sr, L, a0, W, 1))
+        return 0;
     double v[RBS_SIM_REF_STATS][RBS_SIM_SETTLE_MAX];
     for (unsigned i = 0; i < W; i++) {
-        const unsigned ia = (unsigned)((a0 + i) % L);
         double st[RBS_SIM_REF_STATS];
-        point_stats(sr->P[ia], st);
+        point_stats(sr->P[(a0 + i) % L], st);
         for (int q = 0; q < RBS_SIM_REF_STATS; q++)
             v[q][i] = st[q];
-        for (int q = 0; q < 4; q++)
-            mx[q] = dmax(mx[q], sr->mx[ia][q]), mn[q] = dmin(mn[q], sr->mn[ia][q]);
-    }
-    for (int q = 0; q < 4; q++) {
-        const double e = 0.5 * (mx[q] - mn[q]);
-        if (!(fabs(e - ref_amp[q]) <= dmax(tol, RBS_SIM_REF_AMP_REL * ref_amp[q])))
-            return 0;
-    }
-    for (int q = 0; q < 2; q++) { /* disk spread, window and reference (sorted: last − first) */
-        double lo = INFINITY, hi = -INFINITY;
-        for (unsigned i = 0; i < W; i++)
-            lo = dmin(lo, v[q][i]), hi = dmax(hi, v[q][i]);
-        if (!(hi - lo >= RBS_SIM_SETTLE_SPREAD) || !(ref[q][nref - 1] - ref[q][0] >= RBS_SIM_SETTLE_SPREAD))
-            return 0;
     }
     for (int q = 0; q < RBS_SIM_REF_STATS; q++) {
         qsort(v[q], W, sizeof v[q][0], cmp_double);
@@ -424,18 +441,10 @@ static unsigned settled(const settle_ring *sr, unsigned W, double tol, double ks
     const unsigned L = 4 * W;
     if (sr->n < 2ul * W)
         return 0;
-    /* near period-1 (disk Poincaré spread below RBS_SIM_SETTLE_SPREAD in window A or B) two windows agree
-     * also while the motion slowly grows from an unstable orbit or decays to a stable one: not settled */
-    for (unsigned w = 0; w < 2; w++) {
-        double lo[2] = {INFINITY, INFINITY}, hi[2] = {-INFINITY, -INFINITY};
-        for (unsigned i = 0; i < W; i++) {
-            const unsigned j = (unsigned)((sr->n - (w + 1ul) * W + i) % L);
-            for (int q = 0; q < 2; q++)
-                lo[q] = dmin(lo[q], sr->P[j][q]), hi[q] = dmax(hi[q], sr->P[j][q]);
-        }
-        if (!(dmax(hi[0] - lo[0], hi[1] - lo[1]) >= RBS_SIM_SETTLE_SPREAD))
+    /* near period-1 (disk Poincaré spread below RBS_SIM_SETTLE_SPREAD in window A or B): not settled */
+    for (unsigned w = 0; w < 2; w++)
+        if (!window_spread(sr, L, sr->n - (w + 1ul) * W, W, 0))
             return 0;
-    }
     if (!windows_agree(sr, W, L, 1, 0, tol, ksmax)) {
         /* the long windows: revolutions n−4W+1 .. n−2W and n−2W+1 .. n by the same test. A torus's envelope
          * over 2W revolutions is resolved about 4 times better (its phases line up to within 2π/2W), so a
@@ -707,6 +716,11 @@ static void sim_init_loop(sim_state *S)
         }
         for (int q = 0; q < RBS_SIM_REF_STATS; q++)
             qsort(S->ref[q], S->nref, sizeof S->ref[q][0], cmp_double);
+        /* a reference near period-1 (disk spread in x1 or y1 below RBS_SIM_SETTLE_SPREAD, sorted: last −
+         * first) is not used: the period-1 test and shooting apply there */
+        if (!(dmin(S->ref[0][S->nref - 1] - S->ref[0][0], S->ref[1][S->nref - 1] - S->ref[1][0]) >=
+              RBS_SIM_SETTLE_SPREAD))
+            S->nref = 0;
     }
 }
 
