@@ -213,5 +213,8 @@ int rbs_periodic_sweep(const rbs_model *m, int fast, unsigned threads, rbs_resul
  * before rbs_periodic_method). rbs_periodic_sweep = both, for every present method. */
 int rbs_periodic_method(const rbs_model *m, int fast, rbs_results *r, int method, rbs_error *err);
 void rbs_periodic_hysteresis(rbs_results *r, int method);
+/* rbs_periodic_sweep for the methods whose pass has not run yet (floquet.computed 0; the others were done
+ * by rbs_periodic_method beside their coast-down), then the hysteresis of every method. */
+int rbs_periodic_finish(const rbs_model *m, int fast, unsigned threads, rbs_results *r, rbs_error *err);
 
 #endif

@@ -1012,7 +1012,10 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
     return RBS_OK;
 }
 
-int rbs_periodic_sweep(const rbs_model *m, int fast, unsigned threads, rbs_results *r, rbs_error *err)
+/* rbs_periodic_sweep and rbs_periodic_finish: the methods' passes in parallel (pending: only those not yet
+ * computed), then the hysteresis of every method. */
+static int sweep_methods(const rbs_model *m, int fast, unsigned threads, rbs_results *r, int pending,
+                         rbs_error *err)
 {
     if (!m || !r)
         return rbs_error_set(err, RBS_EINVAL, "rbs_periodic_sweep: bad argument");
@@ -1022,7 +1025,7 @@ int rbs_periodic_sweep(const rbs_model *m, int fast, unsigned threads, rbs_resul
 #pragma omp parallel for schedule(static, 1) num_threads(nt)
     for (int k = 0; k < RBS_NMETHODS; k++) {
         rbs_error_clear(&e[k]);
-        if (r->methods[k].present && r->methods[k].n_speeds)
+        if (r->methods[k].present && r->methods[k].n_speeds && !(pending && r->methods[k].floquet.computed))
             st[k] = branch_method(m, fast, r, k, &e[k]);
     }
     for (int k = 0; k < RBS_NMETHODS; k++)
@@ -1035,6 +1038,16 @@ int rbs_periodic_sweep(const rbs_model *m, int fast, unsigned threads, rbs_resul
         if (r->methods[k].present && r->methods[k].n_speeds)
             rbs_periodic_hysteresis(r, k);
     return RBS_OK;
+}
+
+int rbs_periodic_sweep(const rbs_model *m, int fast, unsigned threads, rbs_results *r, rbs_error *err)
+{
+    return sweep_methods(m, fast, threads, r, 0, err);
+}
+
+int rbs_periodic_finish(const rbs_model *m, int fast, unsigned threads, rbs_results *r, rbs_error *err)
+{
+    return sweep_methods(m, fast, threads, r, 1, err);
 }
 
 int rbs_periodic_method(const rbs_model *m, int fast, rbs_results *r, int method, rbs_error *err)

@@ -597,29 +597,11 @@ static size_t nearest(const rbs_method_result *mr, double v)
 int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *char_speeds, size_t n_char,
                      rbs_results *r, rbs_error *err)
 {
-    if (!o->floquet_in_chain) {
-        if (rbs_periodic_sweep(m, o->fast, o->threads, r, err) != RBS_OK)
-            return err ? err->status : RBS_ENUMERIC;
-    } else {
-        /* the methods whose Floquet pass the items did not start (independent mode): here, in parallel */
-        int fst[RBS_NMETHODS] = {RBS_OK, RBS_OK};
-        rbs_error fe[RBS_NMETHODS];
-#pragma omp parallel for schedule(static, 1) num_threads(thread_count(o) < RBS_NMETHODS ? thread_count(o) : RBS_NMETHODS)
-        for (int k = 0; k < RBS_NMETHODS; k++) {
-            rbs_error_clear(&fe[k]);
-            if (!r->methods[k].floquet.computed)
-                fst[k] = rbs_periodic_method(m, o->fast, r, k, &fe[k]);
-        }
-        for (int k = 0; k < RBS_NMETHODS; k++) {
-            if (fst[k] != RBS_OK) {
-                if (err)
-                    *err = fe[k];
-                return fst[k];
-            }
-            if (r->methods[k].present && r->methods[k].n_speeds)
-                rbs_periodic_hysteresis(r, k);
-        }
-    }
+    /* with floquet_in_chain the continuation items ran their methods' passes already (independent mode: not) */
+    const int fst = o->floquet_in_chain ? rbs_periodic_finish(m, o->fast, o->threads, r, err)
+                                        : rbs_periodic_sweep(m, o->fast, o->threads, r, err);
+    if (fst != RBS_OK)
+        return fst;
     for (int k = 0; k < RBS_NMETHODS; k++)
         if (r->methods[k].present) {
             rbs_analysis_events(&r->methods[k]);
