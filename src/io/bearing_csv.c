@@ -4,44 +4,18 @@
  * (bearing_table.c); this file only reads and checks it. */
 #include "rbs/bearing_csv.h"
 
-#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "rbs/csvtext.h"
 #include "rbs/file.h"
 #include "rbs/number.h"
 
 #define NCOL 9
 static const char *const COLS[NCOL] = {"speed", "kxx", "kxy", "kyx", "kyy", "cxx", "cxy", "cyx", "cyy"};
 #define HEADER "speed,kxx,kxy,kyx,kyy,cxx,cxy,cyx,cyy"
-
-static char *trim(char *s)
-{
-    while (*s && isspace((unsigned char)*s))
-        s++;
-    char *e = s + strlen(s);
-    while (e > s && isspace((unsigned char)e[-1]))
-        *--e = '\0';
-    return s;
-}
-
-/* the header without white space and without units in brackets or parentheses */
-static void header_names(const char *l, char *hdr, size_t n)
-{
-    size_t k = 0;
-    int depth = 0;
-    for (const char *c = l; *c && k < n - 1; c++) {
-        if (*c == '[' || *c == '(')
-            depth++;
-        else if ((*c == ']' || *c == ')') && depth > 0)
-            depth--;
-        else if (!depth && !isspace((unsigned char)*c))
-            hdr[k++] = *c;
-    }
-    hdr[k] = '\0';
-}
 
 static int check_value(int col, double v, const char *name, long line, rbs_error *err)
 {
@@ -58,41 +32,27 @@ int rbs_bearing_csv_parse(rbs_bearing_table **out, const char *buf, size_t len, 
                           rbs_error *err)
 {
     *out = NULL;
-    if (len == 0)
-        return rbs_error_set(err, RBS_EPARSE, "%s: empty bearing table (expected header " HEADER ")", name);
-    for (size_t i = 0; i < len; i++) {
-        const unsigned char c = (unsigned char)buf[i];
-        if (c == 0 || (c < 32 && c != '\n' && c != '\r' && c != '\t'))
-            return rbs_error_set(err, RBS_EPARSE,
-                                 "%s: binary content (byte 0x%02x at offset %zu); expected a CSV text table", name, c, i);
-    }
+    rbs_csvtext txt;
+    int st = rbs_csvtext_open(&txt, buf, len, name, "bearing table", HEADER, err);
+    if (st != RBS_OK)
+        return st;
     size_t cap = 16, n = 0;
     double *rows = malloc(cap * NCOL * sizeof *rows);
     long *lines = malloc(cap * sizeof *lines);
-    char *copy = malloc(len + 1);
-    if (!rows || !lines || !copy) {
-        free(rows), free(lines), free(copy);
+    if (!rows || !lines) {
+        free(rows), free(lines), rbs_csvtext_close(&txt);
         return rbs_error_set(err, RBS_ENOMEM, "out of memory");
     }
-    memcpy(copy, buf, len);
-    copy[len] = '\0';
-    if (len >= 3 && (unsigned char)copy[0] == 0xEF && (unsigned char)copy[1] == 0xBB && (unsigned char)copy[2] == 0xBF)
-        memmove(copy, copy + 3, len - 2);
     const double to_rad = speed_unit == RBS_BEARING_CSV_RPM ? M_PI / 30.0 : 1.0;
-    int st = RBS_OK, have_header = 0;
-    long line = 0;
-    for (char *p = copy; p && *p && st == RBS_OK;) {
-        char *nl = strchr(p, '\n');
-        if (nl)
-            *nl = '\0';
-        line++;
-        char *l = trim(p);
-        p = nl ? nl + 1 : NULL;
+    int have_header = 0;
+    char *l;
+    while (st == RBS_OK && (l = rbs_csvtext_next(&txt)) != NULL) {
+        const long line = txt.line;
         if (*l == '\0' || *l == '#')
             continue;
         if (!have_header) {
             char hdr[256];
-            header_names(l, hdr, sizeof hdr);
+            rbs_csvtext_header(l, hdr, sizeof hdr);
             if (strcmp(hdr, HEADER) != 0) {
                 st = rbs_error_set(err, RBS_EPARSE, "%s:%ld: header is \"%.60s\"; expected " HEADER, name, line, l);
                 break;
@@ -100,18 +60,8 @@ int rbs_bearing_csv_parse(rbs_bearing_table **out, const char *buf, size_t len, 
             have_header = 1;
             continue;
         }
-        if (n == cap) {
-            cap *= 2;
-            double *r2 = realloc(rows, cap * NCOL * sizeof *rows);
-            if (r2)
-                rows = r2;
-            long *l2 = r2 ? realloc(lines, cap * sizeof *lines) : NULL;
-            if (!r2 || !l2) {
-                st = rbs_error_set(err, RBS_ENOMEM, "out of memory");
-                break;
-            }
-            lines = l2;
-        }
+        if (n == cap && (st = rbs_csvtext_grow(&rows, &lines, &cap, NCOL, err)) != RBS_OK)
+            break;
         char *q = l;
         for (int col = 0; col < NCOL && st == RBS_OK; col++) {
             char *comma = strchr(q, ',');
@@ -126,7 +76,7 @@ int rbs_bearing_csv_parse(rbs_bearing_table **out, const char *buf, size_t len, 
             }
             if (comma)
                 *comma = '\0';
-            char *f = trim(q);
+            char *f = rbs_csvtext_trim(q);
             double v = 0.0;
             const int nc = rbs_number_parse(f, &v); /* the number rule of every input file (rbs/number.h) */
             if (nc != RBS_NUMBER_OK) {
@@ -169,7 +119,7 @@ int rbs_bearing_csv_parse(rbs_bearing_table **out, const char *buf, size_t len, 
     }
     free(rows);
     free(lines);
-    free(copy);
+    rbs_csvtext_close(&txt);
     return st;
 }
 

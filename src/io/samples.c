@@ -9,20 +9,11 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "rbs/csvtext.h"
 #include "rbs/file.h"
 #include "rbs/number.h"
 
 static const char *COLS[5] = {"eps", "rpm", "v_z", "z", "tau"};
-
-static char *trim(char *s)
-{
-    while (*s && isspace((unsigned char)*s))
-        s++;
-    char *e = s + strlen(s);
-    while (e > s && isspace((unsigned char)e[-1]))
-        *--e = '\0';
-    return s;
-}
 
 static const char *RULES[5] = {"0 <= eps < 1", "0 < rpm <= 1e6", "0 < v_z <= 1000 m/s", "-1 < z <= 100 (1 + z > 0)",
                                 "0 <= tau <= 2"};
@@ -46,45 +37,26 @@ static int check_range(int col, double v, const char *name, long line, rbs_error
 int rbs_samples_parse(rbs_samples *s, const char *buf, size_t len, const char *name, rbs_error *err)
 {
     memset(s, 0, sizeof *s);
-    if (len == 0)
-        return rbs_error_set(err, RBS_EPARSE, "%s: empty samples file (expected header eps,rpm,v_z,z,tau)", name);
-    for (size_t i = 0; i < len; i++) {
-        unsigned char c = (unsigned char)buf[i];
-        if (c == 0 || (c < 32 && c != '\n' && c != '\r' && c != '\t'))
-            return rbs_error_set(err, RBS_EPARSE, "%s: binary content (byte 0x%02x at offset %zu); expected a CSV text table",
-                                 name, c, i);
-    }
+    rbs_csvtext txt;
+    int st = rbs_csvtext_open(&txt, buf, len, name, "samples file", "eps,rpm,v_z,z,tau", err);
+    if (st != RBS_OK)
+        return st;
     size_t cap = 64, n = 0;
     double *rows = malloc(cap * 5 * sizeof *rows);
     long *lines = malloc(cap * sizeof *lines);
-    char *copy = malloc(len + 1);
-    if (!rows || !lines || !copy) {
-        free(rows), free(lines), free(copy);
+    if (!rows || !lines) {
+        free(rows), free(lines), rbs_csvtext_close(&txt);
         return rbs_error_set(err, RBS_ENOMEM, "out of memory");
     }
-    memcpy(copy, buf, len);
-    copy[len] = '\0';
-    /* a UTF-8 byte-order mark (spreadsheet exports) is not content */
-    if (len >= 3 && (unsigned char)copy[0] == 0xEF && (unsigned char)copy[1] == 0xBB && (unsigned char)copy[2] == 0xBF)
-        memmove(copy, copy + 3, len - 2);
-    int st = RBS_OK, have_header = 0, stand_in = 0;
+    int have_header = 0, stand_in = 0;
     char note[512] = "";
-    long line = 0;
-    char *save = NULL;
-    /* strtok_r would merge empty lines; walk lines by hand to keep the numbering exact */
-    char *p = copy;
-    (void)save;
-    while (p && *p && st == RBS_OK) {
-        char *nl = strchr(p, '\n');
-        if (nl)
-            *nl = '\0';
-        line++;
-        char *l = trim(p);
-        p = nl ? nl + 1 : NULL;
+    char *l;
+    while (st == RBS_OK && (l = rbs_csvtext_next(&txt)) != NULL) {
+        const long line = txt.line;
         if (*l == '\0')
             continue;
         if (*l == '#') {
-            const char *c = trim(l + 1);
+            const char *c = rbs_csvtext_trim(l + 1);
             if (!note[0])
                 snprintf(note, sizeof note, "%s", c);
             char up[512];
@@ -98,18 +70,8 @@ int rbs_samples_parse(rbs_samples *s, const char *buf, size_t len, const char *n
         }
         if (!have_header) {
             char hdr[256];
-            size_t k = 0;
             /* units may follow each name in brackets or parentheses: "v_z [m/s]" */
-            int depth = 0;
-            for (const char *c = l; *c && k < sizeof hdr - 1; c++) {
-                if (*c == '[' || *c == '(')
-                    depth++;
-                else if ((*c == ']' || *c == ')') && depth > 0)
-                    depth--;
-                else if (!depth && !isspace((unsigned char)*c))
-                    hdr[k++] = *c;
-            }
-            hdr[k] = '\0';
+            rbs_csvtext_header(l, hdr, sizeof hdr);
             if (strcmp(hdr, "eps,rpm,v_z,z,tau") != 0) {
                 st = rbs_error_set(err, RBS_EPARSE, "%s:%ld: header is \"%.60s\"; expected eps,rpm,v_z,z,tau", name,
                                    line, l);
@@ -118,18 +80,8 @@ int rbs_samples_parse(rbs_samples *s, const char *buf, size_t len, const char *n
             have_header = 1;
             continue;
         }
-        if (n == cap) {
-            cap *= 2;
-            double *r2 = realloc(rows, cap * 5 * sizeof *rows);
-            long *l2 = r2 ? realloc(lines, cap * sizeof *lines) : NULL;
-            if (!r2 || !l2) {
-                if (r2) rows = r2;
-                st = rbs_error_set(err, RBS_ENOMEM, "out of memory");
-                break;
-            }
-            rows = r2;
-            lines = l2;
-        }
+        if (n == cap && (st = rbs_csvtext_grow(&rows, &lines, &cap, 5, err)) != RBS_OK)
+            break;
         char *q = l;
         for (int col = 0; col < 5 && st == RBS_OK; col++) {
             char *comma = strchr(q, ',');
@@ -144,7 +96,7 @@ int rbs_samples_parse(rbs_samples *s, const char *buf, size_t len, const char *n
             }
             if (comma)
                 *comma = '\0';
-            char *f = trim(q);
+            char *f = rbs_csvtext_trim(q);
             double v = 0.0;
             /* the number rule of every input file (rbs/number.h): decimal only; subnormals are finite */
             const int nc = rbs_number_parse(f, &v);
@@ -193,7 +145,7 @@ int rbs_samples_parse(rbs_samples *s, const char *buf, size_t len, const char *n
     }
     free(rows);
     free(lines);
-    free(copy);
+    rbs_csvtext_close(&txt);
     return st;
 }
 
