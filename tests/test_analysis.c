@@ -1172,7 +1172,34 @@ static void test_coeffs_at(void **state)
     assert_int_equal(rbs_analysis_coeffs_at(NULL, 500.0, 1, k, c, &lo, &hi), 0);
 }
 
+/* the speeds walked in ascending order whatever their storage order; NaN speeds and repeats skipped */
+static void test_next_speed(void **st)
+{
+    (void)st;
+    rbs_speed_result sp[6];
+    memset(sp, 0, sizeof sp);
+    const double v[6] = {352.75, NAN, 101.25, 238.5, 101.25, -INFINITY};
+    for (int i = 0; i < 6; i++)
+        sp[i].speed = v[i];
+    rbs_method_result m;
+    memset(&m, 0, sizeof m);
+    m.speeds = sp;
+    m.n_speeds = 6;
+    const rbs_speed_result *s = rbs_analysis_next_speed(&m, -INFINITY);
+    assert_ptr_equal(s, &sp[2]); /* the first of two equal speeds */
+    s = rbs_analysis_next_speed(&m, s->speed);
+    assert_ptr_equal(s, &sp[3]);
+    s = rbs_analysis_next_speed(&m, s->speed);
+    assert_ptr_equal(s, &sp[0]);
+    assert_null(rbs_analysis_next_speed(&m, s->speed));
+    assert_ptr_equal(rbs_analysis_next_speed(&m, 200.0), &sp[3]);
+    assert_null(rbs_analysis_next_speed(NULL, -INFINITY));
+    m.n_speeds = 0;
+    assert_null(rbs_analysis_next_speed(&m, -INFINITY));
+}
+
 TEST_MAIN(
+          cmocka_unit_test(test_next_speed),
           cmocka_unit_test(test_unstable_ranges),
           cmocka_unit_test(test_coeffs_at),
           cmocka_unit_test(test_seal_wfr_mean),

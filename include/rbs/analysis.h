@@ -127,6 +127,10 @@ typedef struct rbs_whirl_track {
 } rbs_whirl_track;
 void rbs_analysis_whirl_track(const rbs_method_result *m, int coord, double order_step, rbs_whirl_track *out);
 
+/* The run-up speed of m with the smallest finite speed above last [rad/s] (-INFINITY for the first), NULL
+ * after the largest or for m NULL: the speeds in ascending order without sorting them (borrowed from m). */
+const rbs_speed_result *rbs_analysis_next_speed(const rbs_method_result *m, double last);
+
 /* Mean of the seal's whirl-frequency ratio k/(C Ω) (linear_coefficients seal_wfr) over the run-up speeds in
  * [lo, hi] [rad/s] with a finite value; *n (may be NULL) the speeds used. NAN when there are none. */
 double rbs_analysis_seal_wfr_mean(const rbs_method_result *m, double lo, double hi, unsigned *n);

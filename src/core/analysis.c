@@ -427,17 +427,27 @@ size_t rbs_analysis_coastdown_return(const rbs_speed_result *S, size_t n)
     return coastdown_return_tol(S, n, RBS_BIF_SPREAD);
 }
 
-/* 1 when the kept spread differs by more than RBS_SPREAD_GROWTH between the two halves (either way) */
-static int spread_changing(const double *P, size_t n, size_t stride)
+/* The largest Poincaré spread of the first (*a) and the last (*b) half of n points; 0 when there are too few
+ * points (< 8) to tell. */
+static int half_spreads(const double *P, size_t n, size_t stride, double *a, double *b)
 {
+    *a = *b = 0.0;
     if (!P || n < 8)
         return 0;
     const size_t h = n / 2;
-    double a = 0.0, b = 0.0;
     for (int q = 0; q < 4; q++) {
-        a = fmax(a, rbs_analysis_spread(P, h, stride, q));
-        b = fmax(b, rbs_analysis_spread(P + (n - h) * stride, h, stride, q));
+        *a = fmax(*a, rbs_analysis_spread(P, h, stride, q));
+        *b = fmax(*b, rbs_analysis_spread(P + (n - h) * stride, h, stride, q));
     }
+    return 1;
+}
+
+/* 1 when the kept spread differs by more than RBS_SPREAD_GROWTH between the two halves (either way) */
+static int spread_changing(const double *P, size_t n, size_t stride)
+{
+    double a, b;
+    if (!half_spreads(P, n, stride, &a, &b))
+        return 0;
     return fabs(b - a) > RBS_SPREAD_GROWTH * fmax(a, b);
 }
 
@@ -497,14 +507,9 @@ void rbs_analysis_coastdown(rbs_method_result *mr)
 
 int rbs_analysis_spread_growing(const double *P, size_t n, size_t stride)
 {
-    if (!P || n < 8)
+    double a, b;
+    if (!half_spreads(P, n, stride, &a, &b))
         return 0;
-    const size_t h = n / 2;
-    double a = 0.0, b = 0.0;
-    for (int q = 0; q < 4; q++) {
-        a = fmax(a, rbs_analysis_spread(P, h, stride, q));
-        b = fmax(b, rbs_analysis_spread(P + (n - h) * stride, h, stride, q));
-    }
     return b > 0.1 * RBS_PERIOD_TOL && b > (1.0 + RBS_SPREAD_GROWTH) * a;
 }
 
@@ -716,20 +721,22 @@ int rbs_analysis_coeffs_at(const rbs_method_result *m, double v, int element, do
     return 1;
 }
 
+const rbs_speed_result *rbs_analysis_next_speed(const rbs_method_result *m, double last)
+{
+    const rbs_speed_result *s = NULL;
+    for (size_t i = 0; m && i < m->n_speeds; i++)
+        if (isfinite(m->speeds[i].speed) && m->speeds[i].speed > last && (!s || m->speeds[i].speed < s->speed))
+            s = &m->speeds[i];
+    return s;
+}
+
 void rbs_analysis_whirl_track(const rbs_method_result *m, int coord, double order_step, rbs_whirl_track *t)
 {
     *t = (rbs_whirl_track){0, 0, 0, NAN, NAN, NAN, NAN, 0, 0, NAN, NAN, NAN, NAN};
     if (!m)
         return;
-    double last = -INFINITY;
-    for (;;) { /* speeds in ascending order without sorting: the next larger speed each pass */
-        const rbs_speed_result *s = NULL;
-        for (size_t i = 0; i < m->n_speeds; i++)
-            if (isfinite(m->speeds[i].speed) && m->speeds[i].speed > last && (!s || m->speeds[i].speed < s->speed))
-                s = &m->speeds[i];
-        if (!s)
-            break;
-        last = s->speed;
+    for (const rbs_speed_result *s = rbs_analysis_next_speed(m, -INFINITY); s;
+         s = rbs_analysis_next_speed(m, s->speed)) {
         if (!s->n_fullspec)
             continue;
         t->n_speeds++;

@@ -101,15 +101,8 @@ static int table_spectra(const rbs_results *r, int table, int method, int coord,
         const rbs_method_result *m = method_of(r, ms[k]);
         if (!m)
             continue;
-        double last = -INFINITY;
-        for (;;) { /* ascending speed */
-            const rbs_speed_result *s = NULL;
-            for (size_t i = 0; i < m->n_speeds; i++)
-                if (isfinite(m->speeds[i].speed) && m->speeds[i].speed > last && (!s || m->speeds[i].speed < s->speed))
-                    s = &m->speeds[i];
-            if (!s)
-                break;
-            last = s->speed;
+        for (const rbs_speed_result *s = rbs_analysis_next_speed(m, -INFINITY); s;
+             s = rbs_analysis_next_speed(m, s->speed)) { /* ascending speed */
             const double *sp = full ? (coord ? s->fullspec_journal : s->fullspec_disk)
                                     : (coord ? s->spectrum_y2 : s->spectrum_y1);
             const size_t ns = full ? s->n_fullspec : s->n_spectrum;
