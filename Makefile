@@ -53,6 +53,9 @@ else ifneq ($(SANITIZE),)
 BUILD    := $(BUILD)/san
 CFLAGS   += -fsanitize=$(SANITIZE) -fno-omit-frame-pointer -fno-sanitize-recover=all
 LDFLAGS  += -fsanitize=$(SANITIZE)
+# LeakSanitizer reads the suppressions of tests/lsan.supp (fontconfig's process-wide caches) in every
+# program the sanitizer build runs; options of the caller's own LSAN_OPTIONS are kept before them
+export LSAN_OPTIONS := $(if $(LSAN_OPTIONS),$(LSAN_OPTIONS):)suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0
 endif
 ifneq ($(NAIVE),)
 BUILD    := $(BUILD)/naive

@@ -1159,14 +1159,6 @@ static void test_precompress_same_bytes(void **state)
     assert_int_equal(rbs_canvas_precompress(NULL, NULL, 0, 1, &e), RBS_EINVAL);
 }
 
-/* Under AddressSanitizer: fontconfig (behind pango's default font map) keeps process-wide caches that
- * are never freed; they are not leaks of rbsreport (as in test_plot.c). */
-const char *__lsan_default_suppressions(void);
-const char *__lsan_default_suppressions(void)
-{
-    return "leak:libfontconfig.so\nleak:libpangoft2\n";
-}
-
 TEST_MAIN_SETUP(setup, teardown, cmocka_unit_test(test_cairo_identical), cmocka_unit_test(test_same_metrics),
                 cmocka_unit_test(test_errors), cmocka_unit_test(test_tounicode_bug_is_real),
                 cmocka_unit_test(test_pdf_tools), cmocka_unit_test(test_pdf_against_cairo),

@@ -1330,14 +1330,6 @@ static void test_export_compact(void **state)
     rbs_results_free(r);
 }
 
-/* Under AddressSanitizer: fontconfig (behind pango's default font map) keeps process-wide caches that
- * are never freed; they are not leaks of rbsreport. */
-const char *__lsan_default_suppressions(void);
-const char *__lsan_default_suppressions(void)
-{
-    return "leak:libfontconfig.so\nleak:libpangoft2\n";
-}
-
 /* A dense cloud (one image layer, dots stamped at quantised sub-pixel phases) against the same dots drawn
  * one by one as vector discs by cairo, at the layer's own resolution: the same picture within the phase
  * quantisation (1/8 px) — a dot put at the wrong phase or place moves whole edges (~0.3 of the ink). */

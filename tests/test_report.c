@@ -290,14 +290,6 @@ static void test_report_render_atomic(void **state)
     rbs_results_free(r);
 }
 
-/* Under AddressSanitizer: fontconfig (behind pango's default font map) keeps process-wide caches that
- * are never freed; they are not leaks of rbsreport. */
-const char *__lsan_default_suppressions(void);
-const char *__lsan_default_suppressions(void)
-{
-    return "leak:libfontconfig.so\nleak:libpangoft2\n";
-}
-
 /* The stop flag: set before the build, the build ends with RBS_EINTR and no document; clear, the same
  * extra builds normally. */
 static void test_report_cancel(void **state)

@@ -28,14 +28,6 @@
 #include "rbs/results.h"
 #include "rbs/template.h"
 
-/* Under AddressSanitizer (make SANITIZE=address test): fontconfig, behind pango's default font map, keeps
- * process-wide caches it never frees; they are not leaks of rbsreport. Unused in normal builds. */
-const char *__lsan_default_suppressions(void);
-const char *__lsan_default_suppressions(void)
-{
-    return "leak:libfontconfig.so\nleak:libpangoft2\n";
-}
-
 static void usage(FILE *f)
 {
     fprintf(f, "usage: rbsreport render DIR/results.json [--template NAME|FILE.tmpl] [-o FILE.pdf]\n"
