@@ -18,7 +18,8 @@ enum {
     RBS_ELIB = 6,     /* a third-party library reported an error */
     RBS_EINTR = 7,    /* interrupted by a signal */
     RBS_EWRITE = 8,   /* an output could not be written (disk full, I/O error): exit 1 */
-    RBS_EBUSY = 9     /* an output folder is locked by another run */
+    RBS_EBUSY = 9,    /* an output folder is locked by another run */
+    RBS_INTEG_DOMAIN = 10 /* the integrated state left the model's domain (the RHS kept refusing it) */
 };
 
 #define RBS_ERRMSG_LEN 1024

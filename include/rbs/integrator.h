@@ -40,7 +40,7 @@ typedef struct rbs_ode_opts {
 #define RBS_INTEG_CANCEL_EVERY 1024u
 #define RBS_INTEG_ROS_NMAX 64 /* largest dimension of the Rosenbrock method (stack work vectors) */
 
-enum { RBS_INTEG_DOMAIN = 100 };  /* status: the RHS kept reporting "outside the domain" */
+/* a state the RHS kept refusing ends the step with RBS_INTEG_DOMAIN (rbs/error.h) */
 
 typedef struct rbs_integrator rbs_integrator;
 

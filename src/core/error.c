@@ -53,6 +53,7 @@ const char *rbs_status_name(int status)
     case RBS_EINTR: return "interrupted";
     case RBS_EWRITE: return "write error";
     case RBS_EBUSY: return "busy";
+    case RBS_INTEG_DOMAIN: return "state outside the model's domain";
     default: return "unknown error";
     }
 }
