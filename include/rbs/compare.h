@@ -80,6 +80,15 @@ typedef struct rbs_compare {
      * or stop moved by more than max_shift is a regression; one note each (counted in n_regressions) */
     size_t n_window;
     char window_note[RBS_NMETHODS * 8][200];
+    /* issue 23: the other windows, each a regression counted in n_window (one window_note each): the
+     * hysteresis window [coastdown_return_speed, bifurcation_speed] of a method that appeared, disappeared or
+     * whose bounds moved by more than max_shift; the unstable range (from the lowest of stability threshold,
+     * bifurcation point and coast-down return) that now reaches into the operating range [min, trip] and did
+     * not in the baseline. */
+    /* issue 23: the input keys that differ (variant.parameters by section and key, operating range), named
+     * with both values: "[rotor] k1 450000 -> 460000 N/m; ..." ("" when none); n_keys of them */
+    size_t n_keys;
+    char keys_note[1024];
 } rbs_compare;
 
 /* Compare cur against base. max_shift must be finite and >= 0. On success c owns its memory (release

@@ -142,7 +142,20 @@ typedef struct run_state {
     double max_shift;
     rbs_buf warnings, regressions;
     int worst_input, worst_runtime, n_regressed, interrupted;
+    /* issue 23: regressions in total and per variant / case ("pump-default: 2; pump-default/worn-seal: 1") */
+    size_t n_reg_total;
+    rbs_buf per_case;
 } run_state;
+
+/* Count n regressions of label (and its case, NULL for the variant as written) in the run's totals. */
+static void count_regressions(run_state *rs, const char *label, const char *case_name, const char *what, size_t n)
+{
+    if (!n)
+        return;
+    rs->n_reg_total += n;
+    rbs_buf_printf(&rs->per_case, "%s%s%s%s%s: %zu", rs->per_case.len ? "; " : "", label, case_name ? "/" : "",
+                   case_name ? case_name : "", what, n);
+}
 
 static void case_rows_free(rbs_case_row *rows, size_t n)
 {
@@ -353,6 +366,7 @@ static int cases_finish(run_state *rs, rbs_index_row *row, const rbs_case_row *r
             fprintf(stderr, "rbsreport: warning: %s: baseline cases not compared: %s\n", row->name, e2.msg);
         } else if (rbs_cases_compare(rows, n, base, nb, row->name, &text, &nreg, &e2) == RBS_OK) {
             if (nreg) {
+                count_regressions(rs, row->name, NULL, " case matrix", nreg);
                 rbs_buf_printf(&rs->regressions, "%s", text);
                 if (!row->regression) /* counted once per variant */
                     rs->n_regressed++;
@@ -469,6 +483,7 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
                     have_cmp = 1;
                     row->regression = cmp.n_regressions > 0;
                     rs->n_regressed += row->regression;
+                    count_regressions(rs, r->variant_name, case_name, "", cmp.n_regressions);
                     char *text = NULL;
                     if (rbs_compare_regressions_text(&cmp, r->variant_name, &text, NULL) == RBS_OK) {
                         rbs_buf_printf(&rs->regressions, "%s", text);
@@ -779,9 +794,16 @@ static int finish_run(run_state *rs, const run_batch *b)
     }
     free(w);
     free(g);
+    if (rs->n_reg_total) { /* issue 23: the count per variant and case, and the total */
+        char *pc = rbs_buf_take(&rs->per_case, NULL);
+        rbs_cli_errorf("run: %zu regression%s in total (per variant and case: %s)", rs->n_reg_total,
+                       rs->n_reg_total == 1 ? "" : "s", pc ? pc : "");
+        free(pc);
+    }
     int code = rs->worst_input ? RBS_EXIT_USAGE : rs->worst_runtime ? RBS_EXIT_RUNTIME : RBS_EXIT_OK;
     if (rs->n_regressed) {
-        rbs_cli_errorf("run: %d variant(s) regressed against the baseline %s", rs->n_regressed, rs->baseline);
+        rbs_cli_errorf("run: %d variant(s) or case(s) regressed against the baseline %s", rs->n_regressed,
+                       rs->baseline);
         if (code == RBS_EXIT_OK)
             code = RBS_EXIT_REGRESSION;
     }
@@ -843,6 +865,7 @@ int rbs_cmd_run(int argc, char **argv)
         code = 128 + (int)stop; /* a signal while the index was written: it is whole, the exit says so */
     rbs_buf_release(&rs.warnings);
     rbs_buf_release(&rs.regressions);
+    rbs_buf_release(&rs.per_case);
     batch_unlock(&b);
     batch_free(&b);
     return code;

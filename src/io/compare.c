@@ -143,6 +143,16 @@ static void classify_row(rbs_compare *c, rbs_compare_event *r, int cur_has, int 
 
 static void compare_verdict(rbs_compare *c, const rbs_results *cur, const rbs_results *base);
 
+/* One window regression: its note (kept while there is room) and the counts. */
+static void window_regression(rbs_compare *c, const char *note)
+{
+    const size_t cap = sizeof c->window_note / sizeof c->window_note[0];
+    if (c->n_window < cap)
+        snprintf(c->window_note[c->n_window], sizeof c->window_note[0], "%s", note);
+    c->n_window++;
+    c->n_regressions++;
+}
+
 /* Periodic windows (rbs/compare.h): windows match when their smallest periods agree and their speed ranges
  * overlap; an unmatched window appeared or disappeared, a matched one whose start or stop moved by more than
  * max_shift moved. Only where both results carry the window analysis (annotated). */
@@ -150,7 +160,6 @@ static void compare_windows(rbs_compare *c, int m, const rbs_method_result *C, c
 {
     if (!C->present || !B->present || !C->annotated || !B->annotated)
         return;
-    const size_t cap = sizeof c->window_note / sizeof c->window_note[0];
     for (int side = 0; side < 2; side++) {
         const rbs_method_result *X = side ? B : C, *Y = side ? C : B;
         for (size_t i = 0; i < X->n_windows; i++) {
@@ -167,12 +176,126 @@ static void compare_windows(rbs_compare *c, int m, const rbs_method_result *C, c
                          rbs_method_name(m), w->period, match->start, match->stop, w->start, w->stop, c->max_shift);
             if (!note[0])
                 continue;
-            if (c->n_window < cap)
-                snprintf(c->window_note[c->n_window], sizeof c->window_note[0], "%s", note);
-            c->n_window++;
-            c->n_regressions++;
+            window_regression(c, note);
         }
     }
+}
+
+/* The hysteresis window [coastdown_return_speed, bifurcation_speed] of a method (NAN bounds: none; a
+ * window of zero width is still a window: the return is at the loss). */
+static int hysteresis_window(const rbs_method_result *m, double *lo, double *hi)
+{
+    *lo = m->coastdown_return;
+    *hi = m->events[RBS_EV_BIFURCATION].value;
+    return m->present && isfinite(*lo) && isfinite(*hi);
+}
+
+/* The lowest speed of the method's unstable range: the least of stability threshold, bifurcation point and
+ * coast-down return (NAN when none is found). */
+static double unstable_from(const rbs_method_result *m)
+{
+    const double v[3] = {m->events[RBS_EV_STABILITY].value, m->events[RBS_EV_BIFURCATION].value, m->coastdown_return};
+    double lo = NAN;
+    for (int k = 0; k < 3; k++)
+        if (isfinite(v[k]) && !(v[k] >= lo))
+            lo = v[k];
+    return lo;
+}
+
+/* issue 23: the hysteresis window and the unstable range against the operating range (rbs/compare.h). */
+static void compare_other_windows(rbs_compare *c, int m, const rbs_results *cur, const rbs_results *base)
+{
+    const rbs_method_result *C = &cur->methods[m], *B = &base->methods[m];
+    if (!C->present || !B->present)
+        return;
+    char note[200] = "";
+    double cl, ch, bl, bh;
+    const int hc = hysteresis_window(C, &cl, &ch), hb = hysteresis_window(B, &bl, &bh);
+    if (hc && !hb)
+        snprintf(note, sizeof note, "%s: hysteresis window %g..%g rad/s (coast-down return..bifurcation point) "
+                                    "appeared (none in the baseline)", rbs_method_name(m), cl, ch);
+    else if (!hc && hb)
+        snprintf(note, sizeof note, "%s: hysteresis window %g..%g rad/s (coast-down return..bifurcation point) "
+                                    "disappeared (none now)", rbs_method_name(m), bl, bh);
+    else if (hc && hb && (fabs(cl - bl) > c->max_shift || fabs(ch - bh) > c->max_shift))
+        snprintf(note, sizeof note, "%s: hysteresis window (coast-down return..bifurcation point) moved from "
+                                    "%g..%g to %g..%g rad/s (more than %g rad/s)", rbs_method_name(m), bl, bh, cl, ch,
+                 c->max_shift);
+    if (note[0])
+        window_regression(c, note);
+    const rbs_operating_range *oc = &cur->operating, *ob = &base->operating;
+    if (!oc->given)
+        return;
+    const double uc = unstable_from(C), ub = unstable_from(B);
+    const int in_c = isfinite(uc) && uc <= oc->trip;
+    const int in_b = isfinite(ub) && ob->given && ub <= ob->trip;
+    if (in_c && !in_b) {
+        snprintf(note, sizeof note, "%s: unstable range from %g rad/s now reaches into the operating range "
+                                    "%g..%g rad/s (baseline: from %s)", rbs_method_name(m), uc, oc->min, oc->trip,
+                 isfinite(ub) ? "above the trip speed" : "none");
+        window_regression(c, note);
+    }
+}
+
+/* issue 23: the input keys that differ, named (variant.parameters by section and key; the operating range). */
+static void compare_keys(rbs_compare *c, const rbs_results *cur, const rbs_results *base)
+{
+    char *p = c->keys_note;
+    size_t left = sizeof c->keys_note;
+#define KEY(...)                                                                                                  \
+    do {                                                                                                      \
+        int n_ = snprintf(p, left, "%s", c->n_keys ? "; " : "");                                              \
+        if (n_ > 0 && (size_t)n_ < left) p += n_, left -= (size_t)n_;                                         \
+        n_ = snprintf(p, left, __VA_ARGS__);                                                                  \
+        if (n_ > 0 && (size_t)n_ < left) p += n_, left -= (size_t)n_;                                         \
+        c->n_keys++;                                                                                          \
+    } while (0)
+    for (size_t i = 0; i < cur->n_params; i++) {
+        const size_t j0 = i < base->n_params ? i : 0; /* the same order in both files: look there first */
+        size_t j = base->n_params;
+        for (size_t q = 0; q < base->n_params && j == base->n_params; q++) {
+            const size_t k = (j0 + q) % base->n_params;
+            if (!strcmp(cur->params[i].section, base->params[k].section) && !strcmp(cur->params[i].key, base->params[k].key))
+                j = k;
+        }
+        if (j == base->n_params) {
+            if (cur->params[i].text[0])
+                KEY("[%s] %s new (%s)", cur->params[i].section, cur->params[i].key, cur->params[i].text);
+            else
+                KEY("[%s] %s new (%.6g %s)", cur->params[i].section, cur->params[i].key, cur->params[i].value,
+                    cur->params[i].unit);
+            continue;
+        }
+        const int same_v = cur->params[i].value == base->params[j].value ||
+                           (isnan(cur->params[i].value) && isnan(base->params[j].value));
+        if (!same_v || strcmp(cur->params[i].text, base->params[j].text)) {
+            if (cur->params[i].text[0] || base->params[j].text[0])
+                KEY("[%s] %s %s -> %s", cur->params[i].section, cur->params[i].key, base->params[j].text,
+                    cur->params[i].text);
+            else
+                KEY("[%s] %s %.6g -> %.6g %s", cur->params[i].section, cur->params[i].key, base->params[j].value,
+                    cur->params[i].value, cur->params[i].unit);
+        }
+    }
+    for (size_t j = 0; j < base->n_params; j++) {
+        size_t i = 0;
+        while (i < cur->n_params && (strcmp(cur->params[i].section, base->params[j].section) ||
+                                     strcmp(cur->params[i].key, base->params[j].key)))
+            i++;
+        if (i == cur->n_params)
+            KEY("[%s] %s removed", base->params[j].section, base->params[j].key);
+    }
+    const rbs_operating_range *oc = &cur->operating, *ob = &base->operating;
+    if (oc->given != ob->given)
+        KEY("[operating] %s", oc->given ? "given now (none in the baseline)" : "no longer given");
+    else if (oc->given) {
+        static const char *const NM[4] = {"min", "rated", "max", "trip"};
+        const double vc[4] = {oc->min, oc->rated, oc->max, oc->trip}, vb[4] = {ob->min, ob->rated, ob->max, ob->trip};
+        for (int k = 0; k < 4; k++)
+            if (vc[k] != vb[k])
+                KEY("[operating] %s %.6g -> %.6g rad/s", NM[k], vb[k], vc[k]);
+    }
+#undef KEY
 }
 
 /* The located loss of synchronous stability (Floquet analysis) as one more row: the same shift rule. A
@@ -216,6 +339,7 @@ int rbs_compare_results(const rbs_results *cur, const rbs_results *base, double 
     c->ini_changed = strcmp(cur->ini_sha256, base->ini_sha256) != 0;
     c->samples_changed = strcmp(cur->samples_sha256, base->samples_sha256) != 0;
     compare_settings(c, cur, base);
+    compare_keys(c, cur, base);
 
     size_t cap = 0;
     for (int k = 0; k < RBS_NMETHODS; k++) {
@@ -235,6 +359,7 @@ int rbs_compare_results(const rbs_results *cur, const rbs_results *base, double 
         }
         compare_floquet(c, m, C, B, max_shift);
         compare_windows(c, m, C, B);
+        compare_other_windows(c, m, cur, base);
         if (C->present && B->present) {
             int st = compare_motion(c, &cap, m, C, B, err);
             if (st != RBS_OK) {
@@ -363,6 +488,8 @@ int rbs_compare_format(const rbs_compare *c, const char *cur_name, const char *b
         rbs_buf_printf(&b, "  %-27s CHANGED: %s -> %s\n", "tool version", c->base_version, c->cur_version);
     if (c->settings_changed)
         rbs_buf_printf(&b, "  %-27s CHANGED: %s\n", "sweep settings", c->settings_note);
+    if (c->n_keys)
+        rbs_buf_printf(&b, "  %-27s CHANGED: %s\n", "input keys", c->keys_note);
     for (int k = 0; k < RBS_NMETHODS; k++) {
         const int m = METHOD_ORDER[k];
         if (c->in_current[m] && c->in_baseline[m])
@@ -374,7 +501,7 @@ int rbs_compare_format(const rbs_compare *c, const char *cur_name, const char *b
         rbs_buf_printf(&b, "result: clean (no regression)\n");
     verdict_text(&b, c);
     if (c->n_window) {
-        rbs_buf_printf(&b, "\nperiodic window regressions\n");
+        rbs_buf_printf(&b, "\nwindow regressions (periodic, hysteresis, operating range)\n");
         for (size_t i = 0; i < c->n_window && i < sizeof c->window_note / sizeof c->window_note[0]; i++)
             rbs_buf_printf(&b, "  REGRESSION: %s\n", c->window_note[i]);
     }

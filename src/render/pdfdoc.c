@@ -411,6 +411,18 @@ static size_t wrap_line(const rbs_pdfdoc *d, const rbs_pdfdoc_table *t, const ch
         if (rbs_pdfdoc_text_width(d->font, t->size, s, i) > w)
             break; /* one word longer than the column */
     }
+    if (best && rbs_pdfdoc_text_width(d->font, t->size, s, best) > w) { /* issue 23: a word longer than the
+        column is cut where it fits (at a UTF-8 character boundary, one character at least) */
+        size_t cut = 0;
+        for (size_t i = 1; i <= best; i++) {
+            if (i < best && ((unsigned char)s[i] & 0xC0) == 0x80)
+                continue;
+            if (cut && rbs_pdfdoc_text_width(d->font, t->size, s, i) > w)
+                break;
+            cut = i;
+        }
+        best = cut;
+    }
     const char *e = s + best;
     while (*e == ' ')
         e++;

@@ -548,7 +548,7 @@ static void add_name(char (*names)[64], size_t *nn, const char *name)
     snprintf(names[(*nn)++], 64, "%s", name);
 }
 
-#define MAX_REGRESSED_FIGS 2 /* the nightly stays within two pages */
+#define MAX_REGRESSED_FIGS 4 /* two pages of figures at most (two when only the critical speed moved) */
 
 /* The figures of the events that regressed (and of a method whose motion type changed: its bifurcation
  * map), each once, at most MAX_REGRESSED_FIGS, sized two to a page; nothing without a regression. */
@@ -564,6 +564,11 @@ static void place_regressed(rbs_report_ctx *c)
         if (cmp->rows[i].regression)
             add_name(names, &nn, regressed_figure(cmp->rows[i].method, cmp->rows[i].event, b, sizeof b));
     }
+    for (size_t i = 0; i < cmp->n_rows; i++) /* issue 23: a stability event moved: Floquet and Campbell too */
+        if (cmp->rows[i].regression && cmp->rows[i].event != RBS_EV_CRITICAL) {
+            add_name(names, &nn, "floquet");
+            add_name(names, &nn, "campbell");
+        }
     for (int m = 0; m < RBS_NMETHODS; m++)
         for (size_t k = 0; k < cmp->n_motion; k++)
             if (cmp->motion[k].method == m) {

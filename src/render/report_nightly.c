@@ -109,11 +109,14 @@ static void status_line(rbs_report_ctx *c, const rbs_compare *cmp, const char *b
                                                                             : ".");
         rbs_pdfdoc_para_lead(d, "Design-review verdict:", b, 8.5, 0);
     }
-    if (cmp && (cmp->ini_changed || cmp->samples_changed || cmp->version_changed || cmp->settings_changed)) {
-        snprintf(b, sizeof b, "%s%s%s%s%s", cmp->ini_changed ? "variant file changed; " : "",
+    if (cmp && (cmp->ini_changed || cmp->samples_changed || cmp->version_changed || cmp->settings_changed ||
+                cmp->n_keys)) {
+        snprintf(b, sizeof b, "%s%s%s%s%s%s%s", cmp->ini_changed ? "variant file changed; " : "",
                  cmp->samples_changed ? "samples file changed; " : "",
                  cmp->version_changed ? "tool version changed; " : "",
-                 cmp->settings_changed ? "sweep settings changed: " : "", cmp->settings_changed ? cmp->settings_note : "");
+                 cmp->settings_changed ? "sweep settings changed: " : "", cmp->settings_changed ? cmp->settings_note : "",
+                 cmp->n_keys ? (cmp->settings_changed ? "; keys changed: " : "keys changed: ") : "",
+                 cmp->n_keys ? cmp->keys_note : "");
         rbs_pdfdoc_para_lead(d, "Inputs:", b, 8.5, 0);
     }
     rbs_pdfdoc_gap(d, 4);
@@ -150,7 +153,7 @@ static void regression_table(rbs_report_ctx *c, const rbs_compare *cmp, const ch
         num(ch, sizeof ch, e->change, 1, 1);
         rbs_compare_row_words(cmp, e, why, sizeof why);
         const char *cells[5] = {what, was, now, ch, why};
-        rbs_pdfdoc_table_row(d, &t, cells);
+        rbs_pdfdoc_table_row_wrap(d, &t, cells);
         shown++;
     }
     for (int m = 0; m < RBS_NMETHODS; m++) {
@@ -167,16 +170,27 @@ static void regression_table(rbs_report_ctx *c, const rbs_compare *cmp, const ch
         snprintf(why, sizeof why, "%s at %zu speed%s from %.0f", rbs_compare_motion_words(), k, k == 1 ? "" : "s",
                  mo->speed);
         const char *cells[5] = {what, at, rbs_motion_name(mo->current), "", why};
-        rbs_pdfdoc_table_row(d, &t, cells);
+        rbs_pdfdoc_table_row_wrap(d, &t, cells);
         shown++;
     }
-    if (!shown && !cmp->n_verdict) {
+    if (!shown && !cmp->n_verdict && !cmp->n_window) {
         const char *cells[5] = {"(none)", "", "", "", ""};
-        rbs_pdfdoc_table_row(d, &t, cells);
+        rbs_pdfdoc_table_row_wrap(d, &t, cells);
     }
     rbs_pdfdoc_table_end(d);
-    for (size_t i = 0; i < cmp->n_verdict && i < 8; i++)
+    const size_t vcap = sizeof cmp->verdict_note / sizeof cmp->verdict_note[0];
+    for (size_t i = 0; i < cmp->n_verdict && i < vcap; i++)
         rbs_pdfdoc_para_lead(d, "Verdict:", cmp->verdict_note[i], 8.5, 0);
+    /* issue 23: every window regression (periodic windows, hysteresis window, unstable range in the
+     * operating range), one paragraph each */
+    const size_t wcap = sizeof cmp->window_note / sizeof cmp->window_note[0];
+    for (size_t i = 0; i < cmp->n_window && i < wcap; i++)
+        rbs_pdfdoc_para_lead(d, "Window:", cmp->window_note[i], 8.5, 0);
+    if (cmp->n_window > wcap || cmp->n_verdict > vcap) {
+        snprintf(b, sizeof b, "%zu more window and verdict regressions (rbsreport compare lists them all).",
+                 (cmp->n_window > wcap ? cmp->n_window - wcap : 0) + (cmp->n_verdict > vcap ? cmp->n_verdict - vcap : 0));
+        rbs_pdfdoc_para(d, b, 8.5);
+    }
     /* the rest, in one paragraph */
     size_t len = 0, nrest = 0;
     b[0] = '\0';
@@ -229,7 +243,7 @@ static void cost_table(rbs_report_ctx *c, const rbs_results *base)
         rel(dwall, sizeof dwall, mr->wall_seconds, mb ? mb->wall_seconds : NAN);
         rel(drhs, sizeof drhs, (double)mr->rhs_evals, mb ? (double)mb->rhs_evals : NAN);
         const char *cells[7] = {rbs_figkit_method_label(m), cpu, dcpu, wall, dwall, rhs, drhs};
-        rbs_pdfdoc_table_row(d, &t, cells);
+        rbs_pdfdoc_table_row_wrap(d, &t, cells);
     }
     rbs_pdfdoc_table_end(d);
     rbs_pdfdoc_para(d, base ? "Change: now against the baseline. CPU and wall times depend on the machine and its load; "
