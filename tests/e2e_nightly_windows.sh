@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# e2e (issue 23): the nightly comparison lists every regression, the window regressions too, names the
+# input key that changed, keeps every table cell inside its column, and `run --baseline` gives the count
+# per variant and case and the total.
+#   - a hysteresis window (coast-down return .. bifurcation point) whose return moved by 30 rad/s (the
+#     bifurcation point itself only 2 rad/s, not a regression) is a regression: `compare` exits 3 and lists
+#     it, the nightly PDF lists it ("Window: ...");
+#   - a changed [rotor] k1 in variant.parameters is named with both values in compare and in the nightly;
+#   - the words of the nightly regression table (pdftotext -bbox) end inside the column they start in,
+#     with a --max-shift whose words ("moved more than 0.000123457 rad/s") are longer than the column;
+#   - run --baseline on a planted regression prints "N regression(s) in total (per variant and case: ...)".
+. "$(dirname "$0")/e2e_lib.sh"
+cd "$TOP" || exit 1
+export SOURCE_DATE_EPOCH=1700000000
+J=tests/results_json.py
+"$RBS" sweep "$V/pump-default.ini" --start 90 --stop 400 --step 100 --revolutions 60 --transient 40 --quiet \
+    -o "$T/a" --threads 2 >/dev/null 2>"$T/sweep.err" || nok "sweep failed: $(cat "$T/sweep.err")"
+A=$T/a/results.json
+# the baseline: a hysteresis window 300..350 rad/s of VP; now: 330..352 (return moved 30, bifurcation 2)
+python3 $J set "$A" methods.vp.coastdown_return_speed 300.0 >"$T/a/b1.json"
+python3 $J set "$T/a/b1.json" methods.vp.events.bifurcation_speed 350.0 >"$T/a/base.json"
+python3 $J set "$A" methods.vp.coastdown_return_speed 330.0 >"$T/a/c1.json"
+python3 $J set "$T/a/c1.json" methods.vp.events.bifurcation_speed 352.0 >"$T/a/cur.json"
+k1=$(python3 $J get "$A" 'variant.parameters[3].key')
+[ "$k1" = '"k1"' ] || nok "variant.parameters[3] is $k1, not k1 (the test edits the wrong key)"
+python3 $J set "$T/a/cur.json" 'variant.parameters[3].value' 461234.5 >"$T/a/cur2.json"
+
+expect_exit 3 "a moved hysteresis window is a regression" "$RBS" compare "$T/a/cur.json" "$T/a/base.json"
+expect_out 'REGRESSION: vp: hysteresis window .*moved from 300\.\.350 to 330\.\.352' "compare lists the window regression"
+if grep -q 'bifurcation_speed .*REGRESSION' "$LAST_OUT"; then nok "a 2 rad/s bifurcation move flagged"; else ok "the 2 rad/s bifurcation move alone is no regression"; fi
+expect_exit 0 "the window against itself compares clean" "$RBS" compare "$T/a/cur.json" "$T/a/cur.json"
+expect_exit 3 "a changed key with the window" "$RBS" compare "$T/a/cur2.json" "$T/a/base.json"
+expect_out 'input keys +CHANGED: \[rotor\] k1 450000 -> 461234 N/m' "compare names the changed key with both values"
+
+"$RBS" render "$T/a/cur2.json" --template nightly --baseline "$T/a/base.json" --max-shift 0.000123456789 \
+    -o "$T/n.pdf" >/dev/null 2>"$T/r.err" || nok "nightly render failed: $(cat "$T/r.err")"
+pdftotext "$T/n.pdf" "$T/n.txt" 2>/dev/null
+grep -q "^Window: vp: hysteresis window" "$T/n.txt" && ok "the nightly lists the window regression" ||
+    nok "window regression missing: $(grep -n 'Window' "$T/n.txt" | head -3)"
+tr '\n' ' ' <"$T/n.txt" | grep -q "keys changed: \[rotor\] k1 450000 -> 461234 N/m" &&
+    ok "the nightly names the changed key" || nok "changed key missing: $(grep -n 'Inputs' "$T/n.txt")"
+# every word of the regression table inside its column: columns as report_nightly.c sets them
+pdftotext -bbox "$T/n.pdf" "$T/n.html" 2>/dev/null
+python3 - "$T/n.html" <<'EOF' && ok "every word of the nightly regression table ends inside its column" || nok "a word crosses its column (above)"
+import re, sys
+words = [(float(a), float(b), float(c), float(d), w) for a, b, c, d, w in
+         re.findall(r'<word xMin="([\d.]+)" yMin="([\d.]+)" xMax="([\d.]+)" yMax="([\d.]+)">([^<]*)</word>',
+                    open(sys.argv[1]).read().split('</page>')[0])]
+top = next(y for x, y, X, Y, w in words if w == 'Regressions')
+bottom = min(y for x, y, X, Y, w in words if w in ('Cost', 'Window:', 'Verdict:', 'Not') and y > top)
+left, widths = 56.693, [170, 62, 62, 58, 129.89]
+edges = [left]
+for wd in widths:
+    edges.append(edges[-1] + wd)
+bad = 0
+rows = [t for t in words if top + 12 < t[1] < bottom and t[0] < edges[-1] + 30]
+for x, y, X, Y, w in rows:
+    if not (edges[0] - 1 <= x < edges[-1]):
+        continue
+    k = max(i for i in range(len(widths)) if edges[i] - 1 <= x)
+    if X > edges[k + 1] + 0.5:
+        print("word %r at x %.1f..%.1f crosses column %d (%.1f..%.1f)" % (w, x, X, k, edges[k], edges[k + 1]))
+        bad += 1
+sys.exit(1 if bad or not rows else 0)
+EOF
+
+# run --baseline: the count per variant and case and the total
+FAST="--start 90 --stop 590 --step 100 --revolutions 60 --transient 40 --quiet --threads 2"
+"$RBS" run "$V/pump-default.ini" -o "$T/rb" $FAST >"$T/rb.log" 2>&1 || nok "baseline run failed: $(tail -3 "$T/rb.log")"
+RB=$T/rb/pump-default/results.json
+old=$(python3 $J get "$RB" methods.vp.events.critical_speed)
+python3 $J set "$RB" methods.vp.events.critical_speed "$(awk -v v="$old" 'BEGIN { printf "%.4f", v + 47.25 }')" >"$T/x.json" && mv "$T/x.json" "$RB"
+expect_exit 3 "run --baseline with a planted regression" "$RBS" run "$V/pump-default.ini" -o "$T/rn" --baseline "$T/rb" $FAST
+expect_err 'run: [0-9]+ regressions? in total \(per variant and case: pump-default: [0-9]+' "run names the total and the count per variant/case"
