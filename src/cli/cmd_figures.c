@@ -6,6 +6,7 @@
  * SIGINT/SIGTERM end it between figures (each file is written atomically: the finished ones are whole,
  * the one being drawn is not written) with exit 128 + signal; while reading they end it at once. */
 #include <getopt.h>
+#include <omp.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -223,23 +224,50 @@ int rbs_cmd_figures(int argc, char **argv)
     volatile sig_atomic_t stop = 0;
     rbs_job_install_signals(&stop);
     st = rbs_file_mkdir_p(dir, &err);
+    /* issue 23: the figures on the OpenMP threads (each draws on its own surface from the shared, read-only
+     * results; each file is written atomically); the first failure in figure order is the one reported, the
+     * figures after a failure or a signal are not started */
+    int *fst = st == RBS_OK ? calloc(n, sizeof *fst) : NULL;
+    rbs_error *ferr = fst ? calloc(n, sizeof *ferr) : NULL;
+    if (st == RBS_OK && !ferr)
+        st = rbs_error_set(&err, RBS_ENOMEM, "figures: out of memory");
     size_t done = 0;
-    for (size_t i = 0; i < n && st == RBS_OK; i++, done++) {
-        if (stop) {
-            st = RBS_EINTR;
-            break;
+    if (st == RBS_OK) {
+        volatile int failed = 0;
+        const int nt = omp_get_max_threads() < (int)n ? omp_get_max_threads() : (int)n;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+        for (size_t i = 0; i < n; i++) {
+            rbs_error_clear(&ferr[i]);
+            if (stop || failed) {
+                fst[i] = RBS_EINTR;
+                continue;
+            }
+            char path[4400];
+            snprintf(path, sizeof path, "%s/%s.%s", dir, figs[i].id, rbs_export_format_ext(fmt));
+            char real[RBS_FILE_PATH_MAX];
+            int s1 = rbs_file_check_output(path, 0, real, &ferr[i]);
+            if (s1 == RBS_OK)
+                s1 = rbs_export_figure(r, &figs[i], fmt, width, dpi, path, &ferr[i]);
+            if (s1 == RBS_OK && data)
+                s1 = write_data(r, &figs[i], dir, inputs, &ferr[i]);
+            if (s1 != RBS_OK) {
+                rbs_error_prefix(&ferr[i], "figure %s", figs[i].id);
+                failed = 1;
+            }
+            fst[i] = s1;
         }
-        char path[4400];
-        snprintf(path, sizeof path, "%s/%s.%s", dir, figs[i].id, rbs_export_format_ext(fmt));
-        char real[RBS_FILE_PATH_MAX];
-        st = rbs_file_check_output(path, 0, real, &err);
-        if (st == RBS_OK)
-            st = rbs_export_figure(r, &figs[i], fmt, width, dpi, path, &err);
-        if (st == RBS_OK && data)
-            st = write_data(r, &figs[i], dir, inputs, &err);
-        if (st != RBS_OK)
-            rbs_error_prefix(&err, "figure %s", figs[i].id);
+        for (size_t i = 0; i < n; i++) /* the first failure (not an unstarted figure) wins */
+            if (fst[i] == RBS_OK)
+                done++;
+            else if (st == RBS_OK && fst[i] != RBS_EINTR) {
+                st = fst[i];
+                err = ferr[i];
+            }
+        if (st == RBS_OK && done < n)
+            st = RBS_EINTR;
     }
+    free(fst);
+    free(ferr);
     free(figs);
     rbs_results_free(r);
     if (st == RBS_EINTR || (st == RBS_OK && stop)) {

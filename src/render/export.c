@@ -17,7 +17,9 @@
 #include <cairo-svg.h>
 #include <cairo.h>
 #include <math.h>
+#include <png.h>
 #include <stdlib.h>
+#include <stdint.h>
 #include <string.h>
 #include <zlib.h>
 
@@ -86,6 +88,77 @@ int rbs_export_png_set_dpi(unsigned char **png, size_t *n, double dpi, rbs_error
     return RBS_OK;
 }
 
+/* libpng's error callback: the message kept, then back to png_encode's setjmp. */
+static void png_fail(png_structp png, png_const_charp msg)
+{
+    rbs_error *err = png_get_error_ptr(png);
+    if (err)
+        rbs_error_set(err, RBS_ELIB, "PNG encoding: libpng: %s", msg);
+    png_longjmp(png, 1);
+}
+
+static void png_mem_write(png_structp png, png_bytep data, png_size_t n)
+{
+    rbs_buf *b = png_get_io_ptr(png);
+    rbs_buf_append(b, data, n);
+    if (b->failed)
+        png_error(png, "out of memory");
+}
+
+static void png_no_flush(png_structp png) { (void)png; }
+
+/* issue 23: the image surface s as an 8-bit RGBA PNG into mb, through libpng with the fast settings
+ * (zlib level RBS_EXPORT_PNG_LEVEL, the Up filter only): the pixels are those cairo's own writer
+ * writes (un-premultiplied ARGB32), the file a little larger, written in a fraction of the time (the
+ * adaptive filter search and level-6 deflate were 3/4 of `figures --format png`). row is a caller-owned
+ * buffer of 4·width bytes. */
+#define RBS_EXPORT_PNG_LEVEL 1
+static int png_encode(cairo_surface_t *s, rbs_buf *mb, unsigned char *row, rbs_error *err)
+{
+    cairo_surface_flush(s);
+    const int w = cairo_image_surface_get_width(s), h = cairo_image_surface_get_height(s);
+    const int stride = cairo_image_surface_get_stride(s);
+    const unsigned char *px = cairo_image_surface_get_data(s);
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, err, png_fail, NULL);
+    png_infop info = png ? png_create_info_struct(png) : NULL;
+    if (!png || !info) {
+        png_destroy_write_struct(&png, NULL);
+        return rbs_error_set(err, RBS_ENOMEM, "PNG encoding: out of memory");
+    }
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
+        return err && err->status ? err->status : RBS_ELIB;
+    }
+    png_set_write_fn(png, mb, png_mem_write, png_no_flush);
+    png_set_compression_level(png, RBS_EXPORT_PNG_LEVEL);
+    png_set_compression_strategy(png, Z_DEFAULT_STRATEGY);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+    png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
+    png_write_info(png, info);
+    for (int y = 0; y < h; y++) {
+        const uint32_t *src = (const uint32_t *)(const void *)(px + (size_t)y * (size_t)stride);
+        unsigned char *q = row;
+        for (int x = 0; x < w; x++, q += 4) { /* premultiplied native ARGB -> straight RGBA, as cairo does */
+            const uint32_t v = src[x];
+            const unsigned a = v >> 24;
+            if (a == 0) {
+                q[0] = q[1] = q[2] = q[3] = 0;
+            } else {
+                const unsigned r = (v >> 16) & 0xffu, g = (v >> 8) & 0xffu, b = v & 0xffu;
+                q[0] = (unsigned char)((r * 255u + a / 2) / a);
+                q[1] = (unsigned char)((g * 255u + a / 2) / a);
+                q[2] = (unsigned char)((b * 255u + a / 2) / a);
+                q[3] = (unsigned char)a;
+            }
+        }
+        png_write_row(png, row);
+    }
+    png_write_end(png, info);
+    png_destroy_write_struct(&png, &info);
+    return RBS_OK;
+}
+
 /* Draw figure f on cr (its current transform in points) through a cairo canvas. */
 static int draw_on_cairo(cairo_t *cr, const rbs_results *r, const rbs_figure *f, double wpt, double hpt,
                          rbs_error *err)
@@ -145,9 +218,11 @@ int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double
         cairo_destroy(cr);
     }
     if (st == RBS_OK && fmt == RBS_EXPORT_PNG) {
-        cairo_status_t cs = cairo_surface_write_to_png_stream(s, mem_write, &mb);
-        if (cs != CAIRO_STATUS_SUCCESS)
-            st = rbs_error_set(err, RBS_ELIB, "%s: PNG encoding: %s", f->id, cairo_status_to_string(cs));
+        unsigned char *row = malloc(4 * (size_t)cairo_image_surface_get_width(s));
+        st = row ? png_encode(s, &mb, row, err) : rbs_error_set(err, RBS_ENOMEM, "%s: out of memory", f->id);
+        free(row);
+        if (st != RBS_OK)
+            rbs_error_prefix(err, "%s", f->id);
     }
     cairo_surface_finish(s);
     if (st == RBS_OK)
