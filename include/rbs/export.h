@@ -24,4 +24,10 @@ int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double
  * starting with IHDR or dpi is outside 1 .. 1e6; RBS_ENOMEM. */
 int rbs_export_png_set_dpi(unsigned char **png, size_t *n, double dpi, rbs_error *err);
 
+/* issue 23: cairo's SVG text in[0..n) compacted (src/render/export.c): the numbers of path data (d) and of
+ * glyph placements (<use x y>) rounded to 0.01 pt, each distinct style attribute replaced by a class of
+ * one CSS sheet after the <svg> tag; everything else copied. *out malloc'ed (caller frees), *out_len its
+ * length. RBS_ENOMEM; RBS_ELIB when there is no <svg> element. */
+int rbs_export_svg_compact(const char *in, size_t n, char **out, size_t *out_len, rbs_error *err);
+
 #endif

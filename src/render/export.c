@@ -159,6 +159,338 @@ static int png_encode(cairo_surface_t *s, rbs_buf *mb, unsigned char *row, rbs_e
     return RBS_OK;
 }
 
+/* ---- SVG compaction (issue 23) ----
+ * cairo's SVG surface writes every coordinate with six decimals and every element's whole style inline
+ * (a Poincaré dot: ~180 bytes of style for a 20-byte path). The figures need neither: the coordinates of
+ * path data and of glyph placements (<use x= y=>) are rounded to RBS_EXPORT_SVG_DECIMALS decimals of a
+ * point (0.01 pt = 3.5 µm, a twentieth of a 300-dpi pixel), and each distinct style string becomes one CSS
+ * class of a <style> sheet after the <svg> tag (SVG 1.1 §6.2; an element's class rule applies exactly
+ * what its style attribute did: the sheet has no other rule). Transforms, image data and everything else
+ * are copied unchanged. */
+#define RBS_EXPORT_SVG_DECIMALS 2
+
+/* Copy the attribute value v[0..n) to out with each decimal number rounded to RBS_EXPORT_SVG_DECIMALS
+ * decimals (trailing zeros and a bare point dropped; "-0" written as "0"). */
+static void svg_round_numbers(rbs_buf *out, const char *v, size_t n)
+{
+    size_t i = 0;
+    while (i < n) {
+        size_t j = i;
+        if (v[j] == '-')
+            j++;
+        const size_t d0 = j;
+        while (j < n && v[j] >= '0' && v[j] <= '9')
+            j++;
+        if (j > d0 && j < n && v[j] == '.' && (d0 == i || d0 == i + 1) &&
+            (i == 0 || !((v[i - 1] >= '0' && v[i - 1] <= '9') || v[i - 1] == '.' || v[i - 1] == 'e'))) {
+            size_t k = j + 1;
+            while (k < n && v[k] >= '0' && v[k] <= '9')
+                k++;
+            if (k < n && (v[k] == 'e' || v[k] == 'E')) { /* an exponent: copied as it is */
+                rbs_buf_append(out, v + i, k - i);
+                i = k;
+                continue;
+            }
+            char num[64], t[64];
+            const size_t len = k - i < sizeof num - 1 ? k - i : sizeof num - 1;
+            memcpy(num, v + i, len);
+            num[len] = '\0';
+            snprintf(t, sizeof t, "%.*f", RBS_EXPORT_SVG_DECIMALS, strtod(num, NULL));
+            char *dot = strchr(t, '.');
+            if (dot) {
+                char *e = t + strlen(t) - 1;
+                while (e > dot && *e == '0')
+                    *e-- = '\0';
+                if (e == dot)
+                    *e = '\0';
+            }
+            rbs_buf_append(out, !strcmp(t, "-0") ? "0" : t, strlen(!strcmp(t, "-0") ? "0" : t));
+            i = k;
+            continue;
+        }
+        rbs_buf_append(out, v + i, j > i ? j - i : 1);
+        i = j > i ? j : i + 1;
+    }
+}
+
+/* v [pt] in hundredths (the grid the compacted SVG writes on). */
+static long svg_h(double v) { return lround(v * 100.0); }
+
+/* A number of hundredths as the shortest decimal: 150 -> "1.5", -13 -> "-.13" when short, 0 -> "0". */
+static void svg_hnum(rbs_buf *out, long h, int short_form)
+{
+    char t[48];
+    const long a = h < 0 ? -h : h;
+    int n = snprintf(t, sizeof t, "%s%ld", h < 0 ? "-" : "", a / 100);
+    if (a % 100) {
+        if (short_form && a < 100)
+            n = snprintf(t, sizeof t, "%s", h < 0 ? "-" : ""); /* "-.13", ".52" */
+        n += snprintf(t + n, sizeof t - (size_t)n, a % 10 ? ".%02ld" : ".%ld", a % 10 ? a % 100 : (a % 100) / 10);
+    }
+    rbs_buf_append(out, t, (size_t)n);
+}
+
+/* One number rounded to 0.01, trailing zeros dropped, appended to out. */
+static void svg_num(rbs_buf *out, double v) { svg_hnum(out, svg_h(v), 0); }
+
+/* Distance [pt] of p from the segment a-b. */
+static double seg_dist(const double *a, const double *b, const double *p)
+{
+    const double dx = b[0] - a[0], dy = b[1] - a[1], L2 = dx * dx + dy * dy;
+    double t = L2 > 0 ? ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / L2 : 0;
+    t = t < 0 ? 0 : t > 1 ? 1 : t;
+    const double ex = a[0] + t * dx - p[0], ey = a[1] + t * dy - p[1];
+    return sqrt(ex * ex + ey * ey);
+}
+
+/* Emit the line-to points q[1..m) of a polyline that starts at q[0] (already drawn) as one relative "l"
+ * command on the 0.01-pt grid, leaving out each point
+ * whose removal moves no left-out point farther than RBS_EXPORT_SVG_TOL from the drawn line (greedy, at
+ * most 64 points left out in a row); the last point is always kept (a dot "M p L p" stays a dot). */
+#define RBS_EXPORT_SVG_TOL 0.03 /* [pt]: 10 µm, an eighth of a 300-dpi pixel */
+static void svg_polyline(rbs_buf *out, const double (*q)[2], size_t m)
+{
+    size_t anchor = 0;
+    long px = svg_h(q[0][0]), py = svg_h(q[0][1]); /* the point drawn last, as written (hundredths) */
+    int opened = 0;
+    for (size_t i = 1; i < m; i++) {
+        if (i + 1 < m && i - anchor < 64) {
+            int ok = 1;
+            for (size_t k = anchor + 1; k <= i && ok; k++)
+                ok = seg_dist(q[anchor], q[i + 1], q[k]) <= RBS_EXPORT_SVG_TOL;
+            if (ok)
+                continue;
+        }
+        /* relative line-tos on the written grid: "l dx dy dx dy ..." (no rounding drift) */
+        const long hx = svg_h(q[i][0]), hy = svg_h(q[i][1]);
+        rbs_buf_append(out, opened ? " " : " l ", opened ? 1 : 3);
+        svg_hnum(out, hx - px, 1);
+        rbs_buf_append(out, " ", 1);
+        svg_hnum(out, hy - py, 1);
+        px = hx, py = hy;
+        opened = 1;
+        anchor = i;
+    }
+}
+
+/* A path's data (cairo writes "M x y L x y C x y x y x y Z", space-separated) with its numbers rounded and
+ * its runs of line-tos decimated (svg_polyline). Data of any other form is copied with rounding only. */
+static void svg_path_data(rbs_buf *out, const char *v, size_t n)
+{
+    double (*q)[2] = NULL;
+    size_t nq = 0, cap = 0;
+    double cur[2] = {0, 0};
+    rbs_buf o = {0};
+    const char *p = v, *end = v + n;
+    int bad = 0, first = 1;
+    while (p < end && !bad) {
+        while (p < end && *p == ' ')
+            p++;
+        if (p >= end)
+            break;
+        const char c = *p++;
+        const int np = c == 'M' || c == 'L' ? 2 : c == 'C' ? 6 : c == 'Z' ? 0 : -1;
+        if (np < 0) {
+            bad = 1;
+            break;
+        }
+        double a[6];
+        for (int k = 0; k < np && !bad; k++) {
+            char *e;
+            a[k] = strtod(p, &e);
+            bad = e == p;
+            p = e;
+        }
+        if (bad)
+            break;
+        if (c == 'L') {
+            if (nq + 2 > cap) {
+                cap = cap ? 2 * cap : 256;
+                double (*q2)[2] = realloc(q, cap * sizeof *q2);
+                if (!q2) {
+                    bad = 1;
+                    break;
+                }
+                q = q2;
+            }
+            if (nq == 0) {
+                q[0][0] = cur[0], q[0][1] = cur[1];
+                nq = 1;
+            }
+            q[nq][0] = a[0], q[nq][1] = a[1];
+            nq++;
+            cur[0] = a[0], cur[1] = a[1];
+            continue;
+        }
+        if (nq) {
+            svg_polyline(&o, (const double (*)[2])q, nq);
+            nq = 0;
+        }
+        if (!first)
+            rbs_buf_append(&o, " ", 1);
+        rbs_buf_append(&o, &c, 1);
+        for (int k = 0; k < np; k++) {
+            rbs_buf_append(&o, " ", 1);
+            svg_num(&o, a[k]);
+        }
+        if (np)
+            cur[0] = a[np - 2], cur[1] = a[np - 1];
+        first = 0;
+    }
+    if (!bad && nq)
+        svg_polyline(&o, (const double (*)[2])q, nq);
+    if (!bad && !o.failed) {
+        const char *d = o.data ? (const char *)o.data : "";
+        size_t len = o.len;
+        if (len && d[0] == ' ') /* a path starting with a line-to */
+            d++, len--;
+        rbs_buf_append(out, d, len);
+        if (o.len && n && v[n - 1] == ' ')
+            rbs_buf_append(out, " ", 1);
+    } else {
+        svg_round_numbers(out, v, n);
+    }
+    rbs_buf_release(&o);
+    free(q);
+}
+
+/* The attribute name ending right before p[0] == '=' (p at '='), whole-word match. */
+static int attr_is(const char *start, const char *p, const char *name)
+{
+    const size_t n = strlen(name);
+    return (size_t)(p - start) >= n + 1 && !strncmp(p - n, name, n) && p[-(long)n - 1] == ' ';
+}
+
+/* The first occurrence of the NUL-terminated s in [p, end), or NULL. */
+static const char *find_str(const char *p, const char *end, const char *s)
+{
+    const size_t k = strlen(s);
+    for (; p && (size_t)(end - p) >= k; p++) {
+        p = memchr(p, s[0], (size_t)(end - p) - k + 1);
+        if (!p)
+            return NULL;
+        if (!memcmp(p, s, k))
+            return p;
+    }
+    return NULL;
+}
+
+int rbs_export_svg_compact(const char *in, size_t n, char **out, size_t *out_len, rbs_error *err)
+{
+    *out = NULL;
+    *out_len = 0;
+    /* the distinct style strings, in order of appearance */
+    size_t ns = 0, cap = 0;
+    const char **sv = NULL;
+    size_t *sl = NULL;
+    rbs_buf o = {0}, sheet = {0};
+    int st = RBS_OK;
+    for (const char *p = in; (p = find_str(p, in + n, " style=\"")) != NULL;) {
+        const char *v = p + 8, *e = memchr(v, '"', n - (size_t)(v - in));
+        if (!e)
+            break;
+        size_t k = 0;
+        while (k < ns && !(sl[k] == (size_t)(e - v) && !memcmp(sv[k], v, sl[k])))
+            k++;
+        if (k == ns) {
+            if (ns == cap) {
+                cap = cap ? 2 * cap : 64;
+                const char **a = realloc(sv, cap * sizeof *a);
+                size_t *b = a ? realloc(sl, cap * sizeof *b) : NULL;
+                if (a)
+                    sv = a;
+                if (!a || !b) {
+                    st = rbs_error_set(err, RBS_ENOMEM, "SVG: out of memory");
+                    goto done;
+                }
+                sl = b;
+            }
+            sv[ns] = v;
+            sl[ns++] = (size_t)(e - v);
+        }
+        p = e;
+    }
+    rbs_buf_printf(&sheet, "<style type=\"text/css\"><![CDATA[\n");
+    for (size_t k = 0; k < ns; k++) {
+        rbs_buf_printf(&sheet, ".s%zu{", k);
+        rbs_buf_append(&sheet, sv[k], sl[k]);
+        rbs_buf_printf(&sheet, "}\n");
+    }
+    rbs_buf_printf(&sheet, "]]></style>\n");
+    const char *p = in, *end = in + n;
+    int sheet_done = 0;
+    while (p < end) {
+        const char *q = memchr(p, '<', (size_t)(end - p));
+        if (!q) {
+            rbs_buf_append(&o, p, (size_t)(end - p));
+            break;
+        }
+        rbs_buf_append(&o, p, (size_t)(q - p));
+        const char *gt = memchr(q, '>', (size_t)(end - q));
+        if (!gt)
+            gt = end - 1;
+        const char *tag_end = gt + 1;
+        /* attributes of this tag: style -> class, d / x / y values rounded */
+        const char *a = q;
+        while (a < tag_end) {
+            const char *eq = memchr(a, '=', (size_t)(tag_end - a));
+            if (!eq || eq + 1 >= tag_end || eq[1] != '"') {
+                rbs_buf_append(&o, a, (size_t)(tag_end - a));
+                break;
+            }
+            const char *v = eq + 2, *ve = memchr(v, '"', (size_t)(end - v));
+            if (!ve) {
+                rbs_buf_append(&o, a, (size_t)(end - a));
+                a = end;
+                break;
+            }
+            if (attr_is(q, eq, "style")) {
+                size_t k = 0;
+                while (k < ns && !(sl[k] == (size_t)(ve - v) && !memcmp(sv[k], v, sl[k])))
+                    k++;
+                rbs_buf_append(&o, a, (size_t)(eq - 5 - a));
+                rbs_buf_printf(&o, "class=\"s%zu\"", k);
+            } else if (attr_is(q, eq, "d")) {
+                rbs_buf_append(&o, a, (size_t)(v - a));
+                svg_path_data(&o, v, (size_t)(ve - v));
+                rbs_buf_append(&o, "\"", 1);
+            } else if (!strncmp(q, "<use", 4) && (attr_is(q, eq, "x") || attr_is(q, eq, "y"))) {
+                rbs_buf_append(&o, a, (size_t)(v - a));
+                svg_round_numbers(&o, v, (size_t)(ve - v));
+                rbs_buf_append(&o, "\"", 1);
+            } else {
+                rbs_buf_append(&o, a, (size_t)(ve + 1 - a));
+            }
+            a = ve + 1;
+            if (a > gt) { /* a '>' inside a value: the tag ends after it */
+                gt = memchr(a, '>', (size_t)(end - a));
+                tag_end = gt ? gt + 1 : end;
+            }
+        }
+        if (!sheet_done && !strncmp(q, "<svg", 4)) {
+            rbs_buf_append(&o, "\n", 1);
+            rbs_buf_append(&o, sheet.data ? (const void *)sheet.data : (const void *)"", sheet.len);
+            sheet_done = 1;
+        }
+        p = tag_end;
+    }
+    if (o.failed || sheet.failed)
+        st = rbs_error_set(err, RBS_ENOMEM, "SVG: out of memory");
+    if (st == RBS_OK && !sheet_done)
+        st = rbs_error_set(err, RBS_ELIB, "SVG: no <svg> element in cairo's output");
+    if (st == RBS_OK) {
+        *out = rbs_buf_take(&o, out_len);
+        if (!*out)
+            st = rbs_error_set(err, RBS_ENOMEM, "SVG: out of memory");
+    }
+done:
+    free(sv);
+    free(sl);
+    rbs_buf_release(&o);
+    rbs_buf_release(&sheet);
+    return st;
+}
+
 /* Draw figure f on cr (its current transform in points) through a cairo canvas. */
 static int draw_on_cairo(cairo_t *cr, const rbs_results *r, const rbs_figure *f, double wpt, double hpt,
                          rbs_error *err)
@@ -232,6 +564,16 @@ int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double
         st = rbs_error_set(err, RBS_ENOMEM, "%s: out of memory", f->id);
     if (st == RBS_OK && fmt == RBS_EXPORT_PNG)
         st = rbs_export_png_set_dpi(&mb.data, &mb.len, dpi, err);
+    if (st == RBS_OK && fmt == RBS_EXPORT_SVG) {
+        char *c = NULL;
+        size_t cl = 0;
+        st = rbs_export_svg_compact((const char *)mb.data, mb.len, &c, &cl, err);
+        if (st == RBS_OK) {
+            rbs_buf_release(&mb);
+            mb.data = (unsigned char *)c;
+            mb.len = cl;
+        }
+    }
     if (st == RBS_OK)
         st = rbs_results_write_atomic(path, mb.data, mb.len, err);
     rbs_buf_release(&mb);
