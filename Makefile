@@ -203,6 +203,7 @@ bench: $(BENCH_BIN) $(BUILD)/rbsreport
 	@for b in $(BENCH_BIN); do $$b; done
 	@RBS=$(BUILD)/rbsreport bash tests/bench_job.sh
 	@RBS=$(BUILD)/rbsreport bash tests/bench_variants.sh
+	@RBS=$(BUILD)/rbsreport bash tests/bench_figures.sh
 
 # the OpenMP code checked (tests/omp_check.sh): races with ThreadSanitizer (clang -fsanitize=thread in
 # build/clang/tsan/, LLVM's OpenMP runtime with its TSan annotations, libarcher from libomp-dev), the lifetime of

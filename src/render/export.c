@@ -165,8 +165,9 @@ static int png_encode(cairo_surface_t *s, rbs_buf *mb, unsigned char *row, rbs_e
  * path data and of glyph placements (<use x= y=>) are rounded to RBS_EXPORT_SVG_DECIMALS decimals of a
  * point (0.01 pt = 3.5 µm, a twentieth of a 300-dpi pixel), and each distinct style string becomes one CSS
  * class of a <style> sheet after the <svg> tag (SVG 1.1 §6.2; an element's class rule applies exactly
- * what its style attribute did: the sheet has no other rule). Transforms, image data and everything else
- * are copied unchanged. */
+ * what its style attribute did: the sheet has no other rule); cairo's process-wide surface and image ids
+ * are numbered per file (the same file whatever was exported before it, on whichever thread). Transforms,
+ * image data and everything else are copied unchanged. */
 #define RBS_EXPORT_SVG_DECIMALS 2
 
 /* Copy the attribute value v[0..n) to out with each decimal number rounded to RBS_EXPORT_SVG_DECIMALS
@@ -361,6 +362,19 @@ static int attr_is(const char *start, const char *p, const char *name)
     return (size_t)(p - start) >= n + 1 && !strncmp(p - n, name, n) && p[-(long)n - 1] == ' ';
 }
 
+/* The attribute value [v, ve) is "name<digits>" or "#name<digits>" (nothing else). */
+static int global_id(const char *v, const char *ve, const char *name)
+{
+    const size_t k = strlen(name);
+    v += *v == '#';
+    if ((size_t)(ve - v) <= k || strncmp(v, name, k))
+        return 0;
+    for (v += k; v < ve; v++)
+        if (*v < '0' || *v > '9')
+            return 0;
+    return 1;
+}
+
 /* The first occurrence of the NUL-terminated s in [p, end), or NULL. */
 static const char *find_str(const char *p, const char *end, const char *s)
 {
@@ -419,6 +433,8 @@ int rbs_export_svg_compact(const char *in, size_t n, char **out, size_t *out_len
     rbs_buf_printf(&sheet, "]]></style>\n");
     const char *p = in, *end = in + n;
     int sheet_done = 0;
+    long surf[2][256];
+    size_t nsurf[2] = {0, 0};
     while (p < end) {
         const char *q = memchr(p, '<', (size_t)(end - p));
         if (!q) {
@@ -458,6 +474,22 @@ int rbs_export_svg_compact(const char *in, size_t n, char **out, size_t *out_len
                 rbs_buf_append(&o, a, (size_t)(v - a));
                 svg_round_numbers(&o, v, (size_t)(ve - v));
                 rbs_buf_append(&o, "\"", 1);
+            } else if ((attr_is(q, eq, "id") || attr_is(q, eq, "xlink:href")) &&
+                       (global_id(v, ve, "surface") || global_id(v, ve, "image"))) {
+                /* cairo numbers its surfaces and images per process: "surface15" depends on how many
+                 * figures were drawn before (and on which thread); renumbered per file in order of
+                 * appearance */
+                const int im = global_id(v, ve, "image");
+                const char *nm = im ? "image" : "surface";
+                const long id = strtol(v + (*v == '#') + strlen(nm), NULL, 10);
+                long *tab = surf[im];
+                size_t *nt = &nsurf[im], k = 0;
+                while (k < *nt && tab[k] != id)
+                    k++;
+                if (k == *nt && *nt < sizeof surf[0] / sizeof surf[0][0])
+                    tab[(*nt)++] = id;
+                rbs_buf_append(&o, a, (size_t)(v - a));
+                rbs_buf_printf(&o, "%s%s%zu\"", *v == '#' ? "#" : "", nm, k + 1);
             } else {
                 rbs_buf_append(&o, a, (size_t)(ve + 1 - a));
             }
