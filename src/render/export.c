@@ -142,7 +142,12 @@ static int png_encode(cairo_surface_t *s, rbs_buf *mb, unsigned char *row, rbs_e
         for (int x = 0; x < w; x++, q += 4) { /* premultiplied native ARGB -> straight RGBA, as cairo does */
             const uint32_t v = src[x];
             const unsigned a = v >> 24;
-            if (a == 0) {
+            if (a == 255) { /* opaque (most pixels): no division */
+                q[0] = (unsigned char)(v >> 16);
+                q[1] = (unsigned char)(v >> 8);
+                q[2] = (unsigned char)v;
+                q[3] = 255;
+            } else if (a == 0) {
                 q[0] = q[1] = q[2] = q[3] = 0;
             } else {
                 const unsigned r = (v >> 16) & 0xffu, g = (v >> 8) & 0xffu, b = v & 0xffu;
