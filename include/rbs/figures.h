@@ -68,6 +68,9 @@ typedef struct rbs_figure {
     int coord;           /* 0 = Y1 (disk), 1 = Y2 (journal) for cascades / spectrum maps */
     size_t hist;         /* history index (speed panels) */
     char title[200];     /* short title (outline entry; UTF-8, no markup) */
+    /* issue 23: results drawn under the figure for comparison, grey and dashed (the nightly's regressed
+     * figures: the baseline), where the kind supports it (amplitude); NULL: none. Not owned. */
+    const rbs_results *overlay;
 } rbs_figure;
 
 /* What a family provides for one kind. */

@@ -140,13 +140,41 @@ static rbs_series_style comp1x_style(int method)
     return s1;
 }
 
+/* issue 23: the half peak-to-peak amplitudes of f->overlay (the baseline) in grey, dashed, under the
+ * current curves; *hi (may be NULL) raised to their largest value. */
+static const rbs_series_style OVERLAY_STYLE = {{0.55, 0.55, 0.55}, 1.0, 1, RBS_MARK_NONE, 0, 0.0, 1.0};
+static void overlay_amplitude(rbs_axes *ax, const rbs_figure *f, int part, double *hi)
+{
+    for (int k = 0; f->overlay && k < 2; k++) {
+        const rbs_method_result *m = rbs_figkit_method(f->overlay, RBS_FIGKIT_DRAW_ORDER[k]);
+        if (!m || !m->n_speeds)
+            continue;
+        double *sx = malloc(2 * m->n_speeds * sizeof *sx);
+        if (!sx) {
+            rbs_canvas_set_error(ax->cv, RBS_ENOMEM, "out of memory for the baseline overlay");
+            return;
+        }
+        for (size_t i = 0; i < m->n_speeds; i++) {
+            sx[i] = m->speeds[i].speed;
+            sx[m->n_speeds + i] = m->speeds[i].amplitude[part ? 3 : 1];
+            if (hi && isfinite(sx[m->n_speeds + i]))
+                *hi = fmax(*hi, sx[m->n_speeds + i]);
+        }
+        if (!hi) {
+            rbs_plot_clip(ax);
+            rbs_plot_line(ax, sx, sx + m->n_speeds, m->n_speeds, 1, &OVERLAY_STYLE);
+            rbs_plot_unclip(ax);
+        }
+        free(sx);
+    }
+}
+
 static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
 {
-    (void)f;
     rbs_figkit_white(cv, x, y, w, h);
     /* one legend for both panels, above them */
-    const char *labels[4];
-    rbs_series_style styles[4];
+    const char *labels[5];
+    rbs_series_style styles[5];
     size_t nl = 0;
     static const char *const HP[2] = {"traditional, half peak-to-peak", "VP, half peak-to-peak"};
     static const char *const C1[2] = {"traditional, 1× component", "VP, 1× component"};
@@ -155,6 +183,10 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
     rbs_figkit_method_legend(r, 3.2, C1, labels, styles, &nl);
     for (size_t i = n_hp; i < nl; i++)
         styles[i] = comp1x_style(styles[i].filled ? RBS_METHOD_VP : RBS_METHOD_TRAD);
+    if (f->overlay) { /* issue 23 */
+        labels[nl] = "baseline, half peak-to-peak";
+        styles[nl++] = OVERLAY_STYLE;
+    }
     RBS_FIGKIT_TRY(rbs_figkit_legend_top(cv, x, &y, w, &h, labels, styles, nl, err));
     for (int part = 0; part < 2; part++) { /* 0 disk, 1 journal */
         rbs_axes ax;
@@ -170,6 +202,7 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
                     hi = fmax(hi, a);
             }
         }
+        overlay_amplitude(NULL, f, part, &hi); /* issue 23: the baseline's range too */
         double lo = 0;
         /* issue 22: the amplitude limit (peak-to-peak over the diametral clearance = half peak-to-peak over
          * the radial clearance) is drawn where a verdict is judged */
@@ -185,6 +218,7 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
             part ? (narrow ? "(b) journal" : "(b) journal: vertical amplitude (half peak-to-peak) and 1× component")
                  : (narrow ? "(a) disk" : "(a) disk: vertical amplitude (half peak-to-peak) and 1× component"),
             err));
+        overlay_amplitude(&ax, f, part, NULL); /* issue 23: the baseline under the current curves */
         for (int k = 0; k < 2; k++) { /* traditional first, VP on top */
             int method = RBS_FIGKIT_DRAW_ORDER[k];
             const rbs_method_result *m = rbs_figkit_method(r, method);

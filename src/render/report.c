@@ -591,6 +591,7 @@ static void place_regressed(rbs_report_ctx *c)
         if (rbs_figures_expand(c->r, names[q], one, 8, &k, &e2) != RBS_OK || k == 0)
             continue; /* (a figure these results cannot draw is left out) */
         figs[n] = one[0];
+        figs[n].overlay = c->x ? c->x->baseline : NULL; /* issue 23: drawn against the baseline */
         memset(&items[n], 0, sizeof items[n]);
         items[n].type = RBS_TMPL_FIGURE;
         snprintf(items[n].name, sizeof items[n].name, "%s", names[q]);
