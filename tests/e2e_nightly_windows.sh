@@ -8,7 +8,9 @@
 #   - a changed [rotor] k1 in variant.parameters is named with both values in compare and in the nightly;
 #   - the words of the nightly regression table (pdftotext -bbox) end inside the column they start in,
 #     with a --max-shift whose words ("moved more than 0.000123457 rad/s") are longer than the column;
-#   - run --baseline on a planted regression prints "N regression(s) in total (per variant and case: ...)".
+#   - run --baseline on a planted regression prints "N regression(s) in total (per variant and case: ...)";
+#   - the regressed amplitude figure of the nightly carries the baseline overlay (its legend entry; not in
+#     the design review); a moved stability threshold brings the Campbell and Floquet figures.
 . "$(dirname "$0")/e2e_lib.sh"
 cd "$TOP" || exit 1
 export SOURCE_DATE_EPOCH=1700000000
@@ -72,3 +74,27 @@ old=$(python3 $J get "$RB" methods.vp.events.critical_speed)
 python3 $J set "$RB" methods.vp.events.critical_speed "$(awk -v v="$old" 'BEGIN { printf "%.4f", v + 47.25 }')" >"$T/x.json" && mv "$T/x.json" "$RB"
 expect_exit 3 "run --baseline with a planted regression" "$RBS" run "$V/pump-default.ini" -o "$T/rn" --baseline "$T/rb" $FAST
 expect_err 'run: [0-9]+ regressions? in total \(per variant and case: pump-default: [0-9]+' "run names the total and the count per variant/case"
+
+# the regressed figure against the baseline: the nightly's amplitude figure carries the baseline overlay
+# (its legend entry), the design review of the same comparison does not
+"$RBS" render "$T/rn/pump-default/results.json" --template nightly --baseline "$RB" -o "$T/rn.pdf" >/dev/null 2>&1
+pdftotext "$T/rn.pdf" "$T/rn.txt" 2>/dev/null
+grep -q "^Figure 1\. Amplitude against speed" "$T/rn.txt" && grep -q "baseline, half peak-to-peak" "$T/rn.txt" &&
+    ok "the regressed amplitude figure is drawn against the baseline (overlay legend)" ||
+    nok "no baseline overlay in the nightly's amplitude figure: $(grep -n 'Figure\|baseline, half' "$T/rn.txt" | head -3)"
+"$RBS" render "$T/rn/pump-default/results.json" --template design-review --baseline "$RB" -o "$T/dr.pdf" >/dev/null 2>&1
+pdftotext "$T/dr.pdf" - 2>/dev/null | grep -q "baseline, half peak-to-peak" && nok "the design review draws an overlay" ||
+    ok "the design review's figures carry no overlay"
+# a stability event that moved: the Campbell (and, where computed, the Floquet) figure among the regressed ones
+st=$(python3 $J get "$T/rn/pump-default/results.json" methods.traditional.events.stability_threshold)
+if [ "$st" = null ] || [ -z "$st" ]; then planted_st=300.0; else planted_st=$(awk -v v="$st" 'BEGIN { printf "%.4f", v - 37.5 }'); fi
+python3 $J set "$RB" methods.traditional.events.stability_threshold "$planted_st" >"$T/rb/pump-default/base_st.json"
+"$RBS" render "$T/rn/pump-default/results.json" --template nightly --baseline "$T/rb/pump-default/base_st.json" -o "$T/st.pdf" >/dev/null 2>"$T/st.err" ||
+    nok "render with a moved stability threshold: $(cat "$T/st.err")"
+pdftotext "$T/st.pdf" "$T/st.txt" 2>/dev/null
+grep -q "^Figure [0-9]*\. Campbell" "$T/st.txt" && ok "a moved stability threshold brings the Campbell figure" ||
+    nok "no Campbell figure for a moved stability threshold: $(grep '^Figure' "$T/st.txt" | head -3)"
+if [ "$(python3 $J get "$T/rn/pump-default/results.json" methods.vp.synchronous_stability_loss)" != null ]; then
+    grep -q "^Figure [0-9]*\. Floquet" "$T/st.txt" && ok "and the Floquet figure" ||
+        nok "no Floquet figure for a moved stability threshold: $(grep '^Figure' "$T/st.txt" | head -3)"
+fi
