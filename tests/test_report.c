@@ -259,7 +259,9 @@ static void test_report_regressions(void **state)
     assert_true(info.n_outline >= 3);
     assert_string_equal(info.outline[0].title, "Nightly summary");
     assert_string_equal(info.outline[1].title, "Figures"); /* the figures of the regressed events */
-    assert_true(info.n_figures >= 1 && info.n_figures <= 2 && info.pages <= 2);
+    /* issue 23: a stability event moved (the bifurcation point): the Floquet and Campbell figures join the
+     * bifurcation map, at most four figures, two to a page after the summary */
+    assert_true(info.n_figures >= 1 && info.n_figures <= 4 && info.pages <= 3);
     free(p);
     rbs_compare_release(&cmp);
     rbs_results_free(cur);
