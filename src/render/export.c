@@ -107,9 +107,10 @@ static void png_mem_write(png_structp png, png_bytep data, png_size_t n)
 
 static void png_no_flush(png_structp png) { (void)png; }
 
-/* issue 23: the image surface s as an 8-bit RGBA PNG into mb, through libpng with the fast settings
- * (zlib level RBS_EXPORT_PNG_LEVEL, the Up filter only): the pixels are those cairo's own writer
- * writes (un-premultiplied ARGB32), the file a little larger, written in a fraction of the time (the
+/* issue 23: the image surface s as an 8-bit RGBA PNG into mb (RGB when every pixel is opaque, as a figure
+ * on its white background is), through libpng with the fast settings (zlib level RBS_EXPORT_PNG_LEVEL,
+ * the Up filter only): the pixels are those cairo's own writer writes (un-premultiplied ARGB32), the file
+ * a little larger, written in a fraction of the time (the
  * adaptive filter search and level-6 deflate were 3/4 of `figures --format png`). row is a caller-owned
  * buffer of 4·width bytes. */
 #define RBS_EXPORT_PNG_LEVEL 1
@@ -129,24 +130,33 @@ static int png_encode(cairo_surface_t *s, rbs_buf *mb, unsigned char *row, rbs_e
         png_destroy_write_struct(&png, &info);
         return err && err->status ? err->status : RBS_ELIB;
     }
+    int opaque = 1; /* a figure on its white background: RGB, a quarter less to deflate and to store */
+    for (int y = 0; y < h && opaque; y++) {
+        const uint32_t *src = (const uint32_t *)(const void *)(px + (size_t)y * (size_t)stride);
+        for (int x = 0; x < w && opaque; x++)
+            opaque = src[x] >> 24 == 255;
+    }
+    const int ch = opaque ? 3 : 4;
     png_set_write_fn(png, mb, png_mem_write, png_no_flush);
     png_set_compression_level(png, RBS_EXPORT_PNG_LEVEL);
     png_set_compression_strategy(png, Z_DEFAULT_STRATEGY);
     png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
-    png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, PNG_COLOR_TYPE_RGB_ALPHA, PNG_INTERLACE_NONE,
+    png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, opaque ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGB_ALPHA,
+                 PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
     png_write_info(png, info);
     for (int y = 0; y < h; y++) {
         const uint32_t *src = (const uint32_t *)(const void *)(px + (size_t)y * (size_t)stride);
         unsigned char *q = row;
-        for (int x = 0; x < w; x++, q += 4) { /* premultiplied native ARGB -> straight RGBA, as cairo does */
+        for (int x = 0; x < w; x++, q += ch) { /* premultiplied native ARGB -> straight RGB(A), as cairo does */
             const uint32_t v = src[x];
             const unsigned a = v >> 24;
             if (a == 255) { /* opaque (most pixels): no division */
                 q[0] = (unsigned char)(v >> 16);
                 q[1] = (unsigned char)(v >> 8);
                 q[2] = (unsigned char)v;
-                q[3] = 255;
+                if (ch == 4)
+                    q[3] = 255;
             } else if (a == 0) {
                 q[0] = q[1] = q[2] = q[3] = 0;
             } else {
@@ -582,6 +592,11 @@ int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double
     cairo_t *cr = NULL;
     if (st == RBS_OK) {
         cr = cairo_create(s);
+        if (fmt == RBS_EXPORT_PNG) { /* issue 23: white under the figure, also in the last pixel column and
+            row the rounded pixel size adds (they were left partly transparent): an opaque RGB image */
+            cairo_set_source_rgb(cr, 1, 1, 1);
+            cairo_paint(cr);
+        }
         cairo_scale(cr, scale, scale);
         st = draw_on_cairo(cr, r, f, wpt, hpt, err);
         cairo_destroy(cr);
