@@ -13,6 +13,10 @@
  *     (one rbs_compare_motion entry per speed);
  *   - a periodic window inside the whirl that appears, disappears or whose bounds move by more than
  *     max_shift is a regression (window_note; also when the speed grids differ and motions are not compared);
+ *   - issue 23: the hysteresis window [coastdown_return_speed, bifurcation_speed] that appears, disappears or
+ *     whose bounds move by more than max_shift, and an unstable range that now reaches into the operating
+ *     range [min, trip], are window regressions (window_note); the input keys that differ are named
+ *     (keys_note), shown, not regressions by themselves;
  *   - changed input hashes (variant.ini_sha256, samples_sha256), tool version and sweep settings are shown,
  *     they are not regressions by themselves.
  * Identical inputs always compare clean. */
