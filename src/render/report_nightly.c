@@ -164,11 +164,19 @@ static void regression_table(rbs_report_ctx *c, const rbs_compare *cmp, const ch
         if (!k)
             continue;
         const rbs_compare_motion *mo = &cmp->motion[first];
-        char what[96], at[64], why[96];
+        char what[96], at[64], why[600];
         snprintf(what, sizeof what, "%s: motion type", rbs_figkit_method_label(m));
         snprintf(at, sizeof at, "%s", rbs_motion_name(mo->baseline));
-        snprintf(why, sizeof why, "%s at %zu speed%s from %.0f", rbs_compare_motion_words(), k, k == 1 ? "" : "s",
-                 mo->speed);
+        /* issue 23: every speed listed (the first 40; baseline and now of the first in the columns) */
+        int len = snprintf(why, sizeof why, "%s at %zu speed%s:", rbs_compare_motion_words(), k, k == 1 ? "" : "s");
+        size_t listed = 0;
+        for (size_t i = first; i < cmp->n_motion && listed < 40 && len > 0 && (size_t)len + 16 < sizeof why; i++)
+            if (cmp->motion[i].method == m) {
+                len += snprintf(why + len, sizeof why - (size_t)len, "%s %.0f", listed ? "," : "", cmp->motion[i].speed);
+                listed++;
+            }
+        if (listed < k && len > 0 && (size_t)len + 24 < sizeof why)
+            snprintf(why + len, sizeof why - (size_t)len, " and %zu more", k - listed);
         const char *cells[5] = {what, at, rbs_motion_name(mo->current), "", why};
         rbs_pdfdoc_table_row_wrap(d, &t, cells);
         shown++;
