@@ -74,7 +74,7 @@ endif
 # --- dependencies -------------------------------------------------------------------------------------
 # Libraries of the program (pkg-config names) and the Debian packages that provide them; cmocka is only
 # for the unit tests (build/unit-tools.stamp), so a plain `make` neither needs nor links it.
-PKGS      := inih jansson lapacke fftw3 cairo pangocairo pixman-1 libcrypto zlib
+PKGS      := inih jansson lapacke fftw3 cairo pangocairo pixman-1 libcrypto zlib libpng16
 DEB_PKGS  := pkg-config libinih-dev libjansson-dev liblapacke-dev liblapack-dev \
              libfftw3-dev libcairo2-dev libpixman-1-dev libpango1.0-dev libhpdf-dev libssl-dev zlib1g-dev fonts-dejavu-core
 LIB_CHECK := command -v pkg-config && pkg-config --exists $(PKGS) && [ -f /usr/include/hpdf.h ] && \
@@ -206,6 +206,7 @@ bench: $(BENCH_BIN) $(BUILD)/rbsreport
 	@for b in $(BENCH_BIN); do $$b; done
 	@RBS=$(BUILD)/rbsreport bash tests/bench_job.sh
 	@RBS=$(BUILD)/rbsreport bash tests/bench_variants.sh
+	@RBS=$(BUILD)/rbsreport bash tests/bench_figures.sh
 
 # the OpenMP code checked (tests/omp_check.sh): races with ThreadSanitizer (clang -fsanitize=thread in
 # build/clang/tsan/, LLVM's OpenMP runtime with its TSan annotations, libarcher from libomp-dev), the lifetime of
