@@ -22,6 +22,7 @@
 
 #include "testutil.h"
 
+#include "rbs/seal_model.h"
 #include "rbs/bearing.h"
 #include "rbs/bearing_model.h"
 #include "rbs/bearing_table.h"
@@ -170,7 +171,7 @@ static void test_jeffcott_critical(void **st)
         kb_iso = 3.117e6;
         cb_iso = 0.0;
         rbs_model m = table_model(make_table(2, sp, isotropic), 1.2e-4);
-        m.seal_none = 1;
+        m.seal.type = &rbs_seal_type_none;
         m.rotor.m1 = 23.7;
         m.rotor.m2 = m.rotor.m3 = mjs[c];
         m.rotor.k1 = m.rotor.k2 = 0.4517e6;
@@ -239,7 +240,7 @@ static void test_cross_coupling_onset(void **st)
     for (int side = -1; side <= 1; side += 2) {
         q_cc = q0 * (1.0 + 0.1 * side);
         rbs_model m = table_model(make_table(2, sp, cross), 1.2e-4);
-        m.seal_none = 1;
+        m.seal.type = &rbs_seal_type_none;
         m.rotor.m1 = m1;
         m.rotor.m2 = m.rotor.m3 = mj;
         m.rotor.k1 = m.rotor.k2 = 4.5e9; /* rigid shaft */

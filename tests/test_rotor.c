@@ -19,6 +19,7 @@
 #include "testutil.h"
 #include "testvariant.h"
 
+#include "rbs/seal_model.h"
 #include "rbs/bearing.h"
 #include "rbs/model.h"
 #include "rbs/rotor.h"
@@ -536,7 +537,7 @@ static void test_dry_rotor(void **st)
     (void)st;
     rbs_variant var;
     load_variant(&var, test_variant_file("pump-default.ini"));
-    var.model.seal_none = 1;
+    var.model.seal.type = &rbs_seal_type_none;
     const rbs_rotor_params *p = &var.model.rotor;
     for (int method = 0; method < 2; method++)
         for (int fast = 0; fast < 2; fast++) {

@@ -13,6 +13,7 @@
 #include <unistd.h>
 #include <cmocka.h>
 
+#include "rbs/seal_model.h"
 #include "rbs/bearing.h"
 #include "rbs/variant.h"
 #include "testutil.h"
@@ -654,9 +655,9 @@ static void test_cases_api610(void **state)
     assert_int_equal(rbs_variant_parse_case(&v, t2, strlen(t2), "a.ini", "worn", &err), RBS_OK);
     assert_true(v.model.seal.clearance == 2.5 * 0.385e-3);
     assert_int_equal(rbs_variant_parse_case(&v, t2, strlen(t2), "a.ini", "dry", &err), RBS_OK);
-    assert_int_equal(v.model.seal_none, 1);
+    assert_ptr_equal(rbs_seal_params_type(&v.model.seal), &rbs_seal_type_none);
     assert_int_equal(rbs_variant_parse_case(&v, t2, strlen(t2), "a.ini", "as-new", &err), RBS_OK);
-    assert_int_equal(v.model.seal_none, 0);
+    assert_ptr_equal(rbs_seal_params_type(&v.model.seal), &rbs_seal_type_muszynska);
 }
 
 static void test_cases_sensitivity(void **state)

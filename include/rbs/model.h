@@ -31,9 +31,8 @@ typedef struct rbs_samples {
 typedef struct rbs_model {
     rbs_rotor_params rotor;
     rbs_bearing_params bearing;
-    rbs_seal_params seal;
+    rbs_seal_params seal;        /* the seal and its model (seal.type, rbs/seal_model.h: muszynska or none) */
     rbs_seal_trad trad;
-    int seal_none;               /* [seal] model = none: no seal force (a dry rotor: the dry critical speeds) */
     double reference_rpm;        /* Ω_ref in rpm: ω = Ω/Ω_ref is the surfaces' speed coordinate */
     rbs_rbf_kernel kernel;
     rbs_rbf *vp[3];              /* v_z, z, τ over (ε, ω); owned; NULL before rbs_model_fit_surfaces */

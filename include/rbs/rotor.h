@@ -62,6 +62,13 @@ int rbs_rotor_bearing_force(const rbs_rotor *r, double X, double Y, double Xd, d
 /* The bearing model's K [N/m] and C [N s/m] (row-major 2x2, F = -K q - C q') at journal position (X, Y) [m],
  * zero velocity, at the current speed; non-zero when the force is unavailable there. */
 int rbs_rotor_bearing_coeffs(const rbs_rotor *r, double X, double Y, double K[4], double C[4]);
+/* The seal model's force [N] on the disk at X, Y [m], Xd, Yd [m/s] at the current speed, from the method's
+ * coefficients at the position's ε (rbs/seal_model.h); 1 at contact (ε >= 1) or when they are unavailable
+ * there, else 0. */
+int rbs_rotor_seal_force(const rbs_rotor *r, double X, double Y, double Xd, double Yd, double *Fx, double *Fy);
+/* The seal model's linearised K [N/m], C [N s/m] (row-major 2x2) and added mass M [kg] at the current speed
+ * for the coefficients c (rbs_rotor_seal_at). Returns 0. */
+int rbs_rotor_seal_linear(const rbs_rotor *r, const rbs_seal_coeffs *c, double K[4], double C[4], double *M);
 
 /* Analytic Jacobian ∂f/∂y (12×12, row-major) of the full right-hand side at (t [s], y) — with the
  * unbalance when it is on (the disk rows depend on t through it, since m1 = M1 + Mf(ε) divides the

@@ -17,6 +17,7 @@ typedef struct rbs_seal_params {
     double n0, m0;          /* Hirs' friction law λ = n0 Ra^m0 [...], defaults 0.079, -0.25 */
     double n1, n2;          /* K = K0 (1-ε²)^-n1, D = D0 (1-ε²)^-n2 (real exponents) */
     int e_formula;          /* RBS_E_CHILDS: E = (1+z)/(2(1+z+Bσ)); RBS_E_PAPER: 2σ as printed */
+    const struct rbs_seal_type *type; /* the seal model (rbs/seal_model.h; NULL: the default, muszynska) */
 } rbs_seal_params;
 
 /* Traditional constants (doc/method.md §3.2). */

@@ -692,25 +692,11 @@ int rbs_criteria_bearing_coeffs(const rbs_bearing_params *b, double omega, doubl
                                                                                                    : RBS_OK;
 }
 
-/* Seal force at disk position (X, Y) and velocity (U, V), coefficients read at the position's ε. */
-static int seal_force_at(const rbs_rotor *r, double X, double Y, double U, double V, double *F)
-{
-    const rbs_model *m = rbs_rotor_model(r);
-    rbs_seal_coeffs c;
-    if (rbs_rotor_seal_at(r, hypot(X, Y) / m->seal.clearance, &c))
-        return 1;
-    rbs_seal_force(&c, rbs_rotor_speed(r), X, Y, U, V, &F[0], &F[1]);
-    return 0;
-}
-
+/* The seal model's force at disk position (X, Y) and velocity (U, V), coefficients read at the position's ε
+ * (rbs/seal_model.h through the rotor). */
 static int seal_force_xy(const void *ctx, double X, double Y, double U, double V, double *Fx, double *Fy)
 {
-    double F[2];
-    if (seal_force_at((const rbs_rotor *)ctx, X, Y, U, V, F))
-        return 1;
-    *Fx = F[0];
-    *Fy = F[1];
-    return 0;
+    return rbs_rotor_seal_force((const rbs_rotor *)ctx, X, Y, U, V, Fx, Fy);
 }
 
 int rbs_criteria_linear_coeffs(const rbs_rotor *r, rbs_linear_coeffs *out, rbs_error *err)
@@ -728,11 +714,14 @@ int rbs_criteria_linear_coeffs(const rbs_rotor *r, rbs_linear_coeffs *out, rbs_e
     if (rbs_rotor_seal_at(r, out->seal_ecc, &c))
         return rbs_error_set(err, RBS_ENUMERIC, "linear coefficients: seal coefficients unavailable at eps = %g",
                              out->seal_ecc);
-    out->seal_K = c.K - c.Mf * c.tau * c.tau * W * W;
-    out->seal_k = c.D * c.tau * W;
-    out->seal_C = c.D;
-    out->seal_c = 2.0 * c.Mf * c.tau * W;
-    out->seal_M = c.Mf;
+    {   /* the seal model's linear coefficients (Muszynska's: K − Mf τ²Ω², DτΩ, D, 2MfτΩ, Mf) */
+        double K[4], C[4];
+        rbs_rotor_seal_linear(r, &c, K, C, &out->seal_M);
+        out->seal_K = K[0];
+        out->seal_k = K[1];
+        out->seal_C = C[0];
+        out->seal_c = C[1];
+    }
     out->seal_wfr = out->seal_C > 0.0 ? out->seal_k / (out->seal_C * W) : NAN;
     if (rbs_bearing_coeffs_by_differences(seal_force_xy, r, Cs, W, y[0], y[1], out->seal_Kxy, out->seal_Cxy))
         return rbs_error_set(err, RBS_ENUMERIC, "linear coefficients: seal force unavailable near eps = %g",

@@ -4,13 +4,16 @@
  * Disk:     m1 Ẍ1 = M1 E1 Ω² cos Ωt − D1 Ẋ1 − K1(X1−X2) − K2(X1−X3) + Fseal_x,   m1 = M1 + Mf
  *           m1 Ÿ1 = M1 E1 Ω² sin Ωt − M1 g − D1 Ẏ1 − K1(Y1−Y2) − K2(Y1−Y3) + Fseal_y
  * Journals: M2 Ẍ2 = −D2 Ẋ2 − K1(X2−X1) + FX(2),  M2 Ÿ2 = −D2 Ẏ2 − K1(Y2−Y1) + FY(2) − M2 g  (same for 3)
- * Fseal is Eq. (1) without its inertia term (seal.c); F(2), F(3) the bearing model's force (rbs/bearing_model.h:
+ * Fseal is the seal model's force (rbs/seal_model.h: Eq. (1) without its inertia term by default, seal.c) from
+ * the method's coefficients (the coefficient source: traditional or VP); F(2), F(3) the bearing model's force (rbs/bearing_model.h:
  * Capone's film, bearing.c, by default; a coefficient table, bearing_table.c), through its type record.
  *
  * Speed-up for VP (doc/method.md §3.4): Ω is fixed during a run, so v_z(ε), z(ε), τ(ε) at this ω and the Childs
  * coefficients built from them are tabulated once per speed on a uniform ε grid and read with 4-point
  * Lagrange interpolation; the table is refined until it agrees with the direct evaluation to 1e-10. */
 #include "rbs/rotor.h"
+
+#include "rbs/seal_model.h"
 
 #include <lapacke.h>
 #include <math.h>
@@ -41,6 +44,8 @@ struct rbs_rotor {
     void *bs;
     int (*bforce)(const void *, double, double, double, double, double *, double *); /* bt->force */
     rbs_seal_ecc ecc;
+    const rbs_seal_type *st;    /* the seal model and its evaluation state (prepared per speed) */
+    void *ss;
     double unb_amp, inv_m2, inv_m3;
     int have_speed, have_fast; /* the state above is for (omega, have_fast) */
 };
@@ -63,6 +68,13 @@ int rbs_rotor_new(rbs_rotor **out, const rbs_model *m, int method, rbs_error *er
         free(r);
         return rbs_error_set(err, RBS_ENOMEM, "out of memory");
     }
+    r->st = rbs_seal_params_type(&m->seal);
+    r->ss = r->st->alloc(&m->seal);
+    if (!r->ss) {
+        r->bt->free(r->bs);
+        free(r);
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    }
     rbs_seal_ecc_prepare(&m->seal, &r->ecc);
     r->inv_m2 = 1.0 / m->rotor.m2;
     r->inv_m3 = 1.0 / m->rotor.m3;
@@ -81,6 +93,7 @@ void rbs_rotor_free(rbs_rotor *r)
     free(r->tab);
     free(r->mid);
     r->bt->free(r->bs);
+    r->st->free(r->ss);
     free(r);
 }
 
@@ -219,6 +232,8 @@ static int set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err)
     r->omega = omega;
     r->fast = fast;
     int bst = r->bt->prepare(r->bs, omega, err);
+    if (bst == RBS_OK)
+        bst = r->st->prepare(r->ss, omega, err);
     if (bst != RBS_OK)
         return bst;
     r->unb_amp = r->m->rotor.m1 * r->m->rotor.e1 * omega * omega;
@@ -273,7 +288,7 @@ int rbs_rotor_set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err)
 /* The seal coefficients at eps (rbs_rotor_seal_at), inlined into the right-hand side. */
 static inline int seal_at(const rbs_rotor *r, double eps, rbs_seal_coeffs *c)
 {
-    if (r->m->seal_none) { /* a dry rotor: no seal force, no added mass */
+    if (!r->st->uses_source) { /* a model without coefficients (none: a dry rotor): zeros, no added mass */
         *c = (rbs_seal_coeffs){0.0, 0.0, 0.0, 0.0};
         return 0;
     }
@@ -340,7 +355,7 @@ int rbs_rotor_rhs(double t, const double *y, double *f, void *ctx)
     if (seal_at(r, eps, &c))
         return 1;
     double Fsx, Fsy, F2x, F2y, F3x, F3y;
-    rbs_seal_force(&c, W, X1, Y1, U1, V1, &Fsx, &Fsy);
+    r->st->force(r->ss, &c, X1, Y1, U1, V1, &Fsx, &Fsy);
     if (r->bforce(r->bs, X2, Y2, U2, V2, &F2x, &F2y))
         return 1;
     if (r->bforce(r->bs, X3, Y3, U3, V3, &F3x, &F3y))
@@ -530,6 +545,22 @@ int rbs_rotor_bearing_coeffs(const rbs_rotor *r, double X, double Y, double K[4]
     return r->bt->linear_coefficients(r->bs, X, Y, K, C);
 }
 
+int rbs_rotor_seal_force(const rbs_rotor *r, double X, double Y, double Xd, double Yd, double *Fx, double *Fy)
+{
+    rbs_seal_coeffs c;
+    const double eps = hypot(X, Y) / r->m->seal.clearance;
+    if (!(eps < 1.0) || seal_at(r, eps, &c)) /* contact, as the right-hand side */
+        return 1;
+    r->st->force(r->ss, &c, X, Y, Xd, Yd, Fx, Fy);
+    return 0;
+}
+
+int rbs_rotor_seal_linear(const rbs_rotor *r, const rbs_seal_coeffs *c, double K[4], double C[4], double *M)
+{
+    r->st->linear_coefficients(r->ss, c, K, C, M);
+    return 0;
+}
+
 /* ---- Analytic Jacobian ∂f/∂y of the full right-hand side (with the unbalance when it is on). ----
  * Chain rule through the seal coefficients' eccentricity dependence (ε = √(X1²+Y1²)/C):
  * traditional K0(1−ε²)^−n1, D0(1−ε²)^−n2, τ0(1−ε)^b; VP the same factors times the 1-D table's
@@ -558,7 +589,7 @@ static inline void table_lookup_d(const rbs_rotor *r, double eps, double out[4],
 static int seal_at_d(const rbs_rotor *r, double eps, rbs_seal_coeffs *c, rbs_seal_coeffs *dc)
 {
     const rbs_seal_params *sp = &r->m->seal;
-    if (r->m->seal_none) {
+    if (!r->st->uses_source) {
         *c = *dc = (rbs_seal_coeffs){0.0, 0.0, 0.0, 0.0};
         return 0;
     }
@@ -604,6 +635,35 @@ static int seal_at_d(const rbs_rotor *r, double eps, rbs_seal_coeffs *c, rbs_sea
     dc->D = dv[1] * f2 + v[1] * df2;
     dc->Mf = dv[2];
     dc->tau = dv[3];
+    return 0;
+}
+
+/* The disk rows 6 and 7 of the Jacobian (entries 0, 1, 2, 4, 6, 7 and 0, 1, 3, 5, 6, 7) from the seal
+ * model's force_jac: every model but Muszynska's, whose rows are formed inline below (as the bearing's
+ * Capone film keeps its forward-mode path), so that its Jacobian stays what it was to the last bit. */
+static int seal_rows_model(const rbs_rotor *r, double t, const double *y, const rbs_seal_coeffs *c,
+                           const rbs_seal_coeffs *dc, double ex, double ey, double *r6, double *r7)
+{
+    const rbs_rotor_params *p = &r->m->rotor;
+    const double X1 = y[0], Y1 = y[1], U1 = y[6], V1 = y[7];
+    double Fsx, Fsy, dFx[4], dFy[4], ux, uy;
+    r->st->force_jac(r->ss, c, dc, ex, ey, X1, Y1, U1, V1, &Fsx, &Fsy, dFx, dFy);
+    unbalance_force(r, r->omega, t, &ux, &uy);
+    const double m1 = p->m1 + c->Mf;
+    const double N6 = ux - p->d1 * U1 - p->k1 * (X1 - y[2]) - p->k2 * (X1 - y[4]) + Fsx;
+    const double N7 = uy - p->m1 * p->g - p->d1 * V1 - p->k1 * (Y1 - y[3]) - p->k2 * (Y1 - y[5]) + Fsy;
+    r6[0] = (-p->k1 - p->k2 + dFx[0] - N6 / m1 * dc->Mf * ex) / m1;
+    r6[1] = (dFx[1] - N6 / m1 * dc->Mf * ey) / m1;
+    r6[2] = p->k1 / m1;
+    r6[4] = p->k2 / m1;
+    r6[6] = (-p->d1 + dFx[2]) / m1;
+    r6[7] = dFx[3] / m1;
+    r7[0] = (dFy[0] - N7 / m1 * dc->Mf * ex) / m1;
+    r7[1] = (-p->k1 - p->k2 + dFy[1] - N7 / m1 * dc->Mf * ey) / m1;
+    r7[3] = p->k1 / m1;
+    r7[5] = p->k2 / m1;
+    r7[6] = dFy[2] / m1;
+    r7[7] = (-p->d1 + dFy[3]) / m1;
     return 0;
 }
 
@@ -656,6 +716,8 @@ int rbs_rotor_jacobian_analytic(double t, const double *y, double *J, void *ctx)
     r7[5] = p->k2 / m1;
     r7[6] = cc / m1;
     r7[7] = (-p->d1 - c.D) / m1;
+    if (r->st != &rbs_seal_type_muszynska)
+        seal_rows_model(r, t, y, &c, &dc, ex, ey, r6, r7);
     /* journals: rows 8, 9 (journal 2, states 2, 3, 8, 9) and 10, 11 (journal 3, states 4, 5, 10, 11) */
     const double kj[2] = {p->k1, p->k2}, dj[2] = {p->d2, p->d3}, mj[2] = {p->m2, p->m3};
     const double *dx[2] = {d2x, d3x}, *dy[2] = {d2y, d3y};
@@ -732,6 +794,15 @@ int rbs_rotor_jvp(double t, const double *y, const double *w, double *Jw, void *
              p->k1 * w[2] + p->k2 * w[4] + (-p->d1 - c.D) * w[6] - cc * w[7]) / m1;
     Jw[7] = ((kc + gy * ex - N7 / m1 * dc.Mf * ex) * w[0] + (-p->k1 - p->k2 - kd + gy * ey - N7 / m1 * dc.Mf * ey) * w[1] +
              p->k1 * w[3] + p->k2 * w[5] + cc * w[6] + (-p->d1 - c.D) * w[7]) / m1;
+    if (r->st != &rbs_seal_type_muszynska) { /* any other seal model: its rows (seal_rows_model) applied to w */
+        double r6[RBS_NSTATE] = {0}, r7[RBS_NSTATE] = {0};
+        seal_rows_model(r, t, y, &c, &dc, ex, ey, r6, r7);
+        Jw[6] = Jw[7] = 0.0;
+        for (int k = 0; k < 8; k++) {
+            Jw[6] += r6[k] * w[k];
+            Jw[7] += r7[k] * w[k];
+        }
+    }
     /* journals: F/m − k (X_j − X1)/m − d U_j/m */
     Jw[8] = (g2x - p->k1 * (w[2] - w[0]) - p->d2 * w[8]) / p->m2;
     Jw[9] = (g2y - p->k1 * (w[3] - w[1]) - p->d2 * w[9]) / p->m2;

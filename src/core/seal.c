@@ -3,10 +3,16 @@
  *
  * Resolved typos (doc/method.md §3.1): E uses Bσ (Childs) unless e_formula = paper (2σ, as printed); the exponents
  * enter as (1-ε²)^-n with n1 = 3, n2 = 2 by default so stiffness and damping grow with ε (Muszynska).
+ * The record of [seal] model = muszynska (rbs/seal_model.h, doc/method.md §3.9) is at the end: Eq. (1) from
+ * the coefficient source's K, D, Mf, τ at the disk's ε, its Jacobian by the chain rule through ε.
  * Only numbers here: no I/O. */
 #include "rbs/seal.h"
 
 #include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "rbs/seal_model.h"
 
 void rbs_seal_params_default(rbs_seal_params *p)
 {
@@ -21,6 +27,7 @@ void rbs_seal_params_default(rbs_seal_params *p)
     p->n1 = 3.0;
     p->n2 = 2.0;
     p->e_formula = RBS_E_CHILDS;
+    p->type = NULL;
 }
 
 int rbs_seal_base_compute(const rbs_seal_params *p, double omega, double v_z, double z,
@@ -130,3 +137,97 @@ void rbs_seal_force(const rbs_seal_coeffs *c, double omega, double X, double Y, 
     *Fx = -(kd * X + kc * Y) - (c->D * Xd + cc * Yd);
     *Fy = -(-kc * X + kd * Y) - (-cc * Xd + c->D * Yd);
 }
+
+/* ---- the model record: [seal] model = muszynska ---- */
+
+typedef struct muszynska_state {
+    const rbs_seal_params *p;
+    double omega;
+} muszynska_state;
+
+static void *muszynska_alloc(const rbs_seal_params *p)
+{
+    muszynska_state *s = calloc(1, sizeof *s);
+    if (s)
+        s->p = p;
+    return s;
+}
+
+static void muszynska_free(void *state) { free(state); }
+
+static int muszynska_prepare(void *state, double omega, rbs_error *err)
+{
+    (void)err;
+    ((muszynska_state *)state)->omega = omega;
+    return RBS_OK;
+}
+
+static void muszynska_force(const void *state, const rbs_seal_coeffs *c, double X, double Y, double Xd, double Yd,
+                            double *Fx, double *Fy)
+{
+    rbs_seal_force(c, ((const muszynska_state *)state)->omega, X, Y, Xd, Yd, Fx, Fy);
+}
+
+/* F = −[kd kc; −kc kd](X, Y) − [D cc; −cc D](Xd, Yd) with kd = K − Mf Ω² τ², kc = Ω D τ, cc = 2 Mf Ω τ, each
+ * a function of ε: ∂F/∂X = the matrix's column plus ∂F/∂ε ∂ε/∂X (the rotor's disk rows, rotor.c, are this) */
+static void muszynska_force_jac(const void *state, const rbs_seal_coeffs *c, const rbs_seal_coeffs *dc, double ex,
+                                double ey, double X, double Y, double Xd, double Yd, double *Fx, double *Fy,
+                                double dFx[4], double dFy[4])
+{
+    const double W = ((const muszynska_state *)state)->omega;
+    const double kd = c->K - c->Mf * W * W * c->tau * c->tau, kc = W * c->D * c->tau, cc = 2.0 * c->Mf * W * c->tau;
+    const double dkd = dc->K - W * W * (dc->Mf * c->tau * c->tau + 2.0 * c->Mf * c->tau * dc->tau);
+    const double dkc = W * (dc->D * c->tau + c->D * dc->tau), dcc = 2.0 * W * (dc->Mf * c->tau + c->Mf * dc->tau);
+    rbs_seal_force(c, W, X, Y, Xd, Yd, Fx, Fy);
+    const double gx = -(dkd * X + dkc * Y) - (dc->D * Xd + dcc * Yd);   /* ∂Fx/∂ε */
+    const double gy = -(-dkc * X + dkd * Y) - (-dcc * Xd + dc->D * Yd); /* ∂Fy/∂ε */
+    dFx[0] = -kd + gx * ex;
+    dFx[1] = -kc + gx * ey;
+    dFx[2] = -c->D;
+    dFx[3] = -cc;
+    dFy[0] = kc + gy * ex;
+    dFy[1] = -kd + gy * ey;
+    dFy[2] = cc;
+    dFy[3] = -c->D;
+}
+
+static void muszynska_linear(const void *state, const rbs_seal_coeffs *c, double K[4], double C[4], double *M)
+{
+    const double W = ((const muszynska_state *)state)->omega;
+    const double kd = c->K - c->Mf * c->tau * c->tau * W * W, kc = c->D * c->tau * W, cc = 2.0 * c->Mf * c->tau * W;
+    K[0] = kd, K[1] = kc, K[2] = -kc, K[3] = kd;
+    C[0] = c->D, C[1] = cc, C[2] = -cc, C[3] = c->D;
+    *M = c->Mf;
+}
+
+static void muszynska_describe(const rbs_seal_params *p, char *buf, size_t len)
+{
+    snprintf(buf, len,
+             "Muszynska's nonlinear seal force (paper Eq. 1) with K = K0 (1 - eps^2)^-%g, D = D0 (1 - eps^2)^-%g and "
+             "the fluid's inertia Mf at the disk; K0, D0, Mf from Childs' short-seal coefficients (E with %s) of the "
+             "method's v_z, z, tau; seal radius %.4g m, length %.4g m, radial clearance %.4g m, pressure drop %.4g Pa.",
+             p->n1, p->n2, p->e_formula == RBS_E_PAPER ? "2 sigma, as printed" : "B sigma", p->radius, p->length,
+             p->clearance, p->pressure_drop);
+}
+
+#define P(f) offsetof(rbs_seal_params, f)
+static const rbs_model_param MUSZYNSKA_PARAMS[] = {
+    {"n1", RBS_PARAM_NUMBER, P(n1), -10, 10, 0, 0, "-", "3", "K = K0 (1-eps^2)^-n1", NULL, 0, NULL},
+    {"n2", RBS_PARAM_NUMBER, P(n2), -10, 10, 0, 0, "-", "2", "D = D0 (1-eps^2)^-n2", NULL, 0, NULL},
+};
+#undef P
+
+const rbs_seal_type rbs_seal_type_muszynska = {
+    .name = "muszynska",
+    .title = "Childs' coefficients in Muszynska's force",
+    .params = MUSZYNSKA_PARAMS,
+    .n_params = sizeof MUSZYNSKA_PARAMS / sizeof MUSZYNSKA_PARAMS[0],
+    .uses_source = 1,
+    .alloc = muszynska_alloc,
+    .free = muszynska_free,
+    .prepare = muszynska_prepare,
+    .force = muszynska_force,
+    .force_jac = muszynska_force_jac,
+    .linear_coefficients = muszynska_linear,
+    .describe = muszynska_describe,
+};

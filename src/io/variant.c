@@ -30,6 +30,7 @@
 #include "rbs/hash.h"
 #include "rbs/number.h"
 #include "rbs/samples.h"
+#include "rbs/seal_model.h"
 #include "rbs/unbalance.h"
 #include "rbs/version.h"
 
@@ -41,6 +42,8 @@ enum { T_STABRULE = 102 }; /* [criteria] stability_speeds */
 /* [bearing] model, the place of the bearing models' keys in the table (expanded from their parameter tables
  * by keys_build), a model's choice and table-file keys */
 enum { T_BEARINGMODEL = 103, T_MODELKEYS = 104, T_BCHOICE = 105, T_BTABLE = 106 };
+/* the place of the seal models' keys (rbs/seal_model.h, expanded from their parameter tables by keys_build) */
+enum { T_SEALKEYS = 107 };
 
 typedef struct keydef {
     const char *section, *key;
@@ -72,7 +75,7 @@ static const keydef BASE_KEYS[] = {
     {"bearing", "clearance_max", T_DOUBLE, V(bearing_clearance_max), 0, 1e-2, 1, 0, "m", "1.2 x clearance", "largest radial clearance of the tolerance band (review case bearing-max)"},
     {"bearing", "viscosity_hot", T_DOUBLE, V(viscosity_hot), 0, 10, 1, 0, "Pa s", "none", "oil viscosity at the hottest oil temperature (review case oil-hot)"},
     {"bearing", "viscosity_cold", T_DOUBLE, V(viscosity_cold), 0, 10, 1, 0, "Pa s", "none", "oil viscosity at the coldest oil temperature (review case oil-cold)"},
-    {"seal", "model", T_SEALMODEL, V(model.seal_none), 0, 0, 0, 0, "", "muszynska", "muszynska (Childs' coefficients in Muszynska's force) or none (no seal force: a dry rotor, for the dry critical speeds)"},
+    {"seal", "model", T_SEALMODEL, V(model.seal.type), 0, 0, 0, 0, "", "muszynska", "seal model"},
     {"seal", "radius", T_DOUBLE, V(model.seal.radius), 0, 10, 1, 0, "m", "0.100", "seal (impeller ring) radius R"},
     {"seal", "length", T_DOUBLE, V(model.seal.length), 0, 1, 1, 0, "m", "0.5e-3", "seal length or tooth width L"},
     {"seal", "clearance", T_DOUBLE, V(model.seal.clearance), 0, 1e-2, 1, 0, "m", "0.4e-3", "seal radial clearance C"},
@@ -81,8 +84,7 @@ static const keydef BASE_KEYS[] = {
     {"seal", "kinematic_viscosity", T_DOUBLE, V(model.seal.kin_viscosity), 0, 1, 1, 0, "m^2/s", "1.0e-6", "fluid kinematic viscosity"},
     {"seal", "n0", T_DOUBLE, V(model.seal.n0), 0, 10, 1, 0, "-", "0.079", "Hirs friction coefficient n0"},
     {"seal", "m0", T_DOUBLE, V(model.seal.m0), -1, 0, 0, 0, "-", "-0.25", "Hirs friction exponent m0"},
-    {"seal", "n1", T_DOUBLE, V(model.seal.n1), -10, 10, 0, 0, "-", "3", "K = K0 (1-eps^2)^-n1"},
-    {"seal", "n2", T_DOUBLE, V(model.seal.n2), -10, 10, 0, 0, "-", "2", "D = D0 (1-eps^2)^-n2"},
+    {"seal", "", T_SEALKEYS, V(model.seal), 0, 0, 0, 0, "", "", ""}, /* each seal model's keys (keys_build) */
     {"seal", "e_formula", T_EFORM, V(model.seal.e_formula), 0, 0, 0, 0, "", "childs", "childs (E with B sigma) or paper (2 sigma, as printed)"},
     {"seal", "coefficients", T_SEALFORM, V(model.seal_coefficients), 0, 0, 0, 0, "", "childs", "childs (short seal, section 3.1) or black-jenssen (K0, D0, Mf times Black-Jenssen's finite-length factors)"},
     {"seal", "inlet_loss", T_DOUBLE, V(model.seal_inlet_loss), -1, 100, 1, 0, "-", "0.1", "bulk-flow inlet loss xi of the leakage solution (v_z = leakage, rbsreport seal, samples)"},
@@ -135,13 +137,60 @@ typedef struct keytab {
     size_t n, model_lo, model_hi;
     char help[MAX_MODEL_KEYS][384];
     char model_help[512];
+    size_t seal_lo, seal_hi;       /* rows of the seal models' keys (numbers: RBS_PARAM_NUMBER only) */
+    char seal_model_help[512];
 } keytab;
+
+/* The T_SEALMODEL row's help and the T_SEALKEYS rows: the seal models of rbs/seal_model.h, each key once with
+ * the models that have it; *nh counts t->help's rows used. */
+static void keys_build_seal(keytab *t, const keydef *row, size_t *nh)
+{
+    if (row->type == T_SEALMODEL) {
+        t->k[t->n] = *row;
+        char *h = t->seal_model_help;
+        snprintf(h, sizeof t->seal_model_help, "seal model:");
+        for (size_t m = 0; m < rbs_seal_type_count(); m++) {
+            const rbs_seal_type *st = rbs_seal_type_at(m);
+            const size_t u = strlen(h);
+            snprintf(h + u, sizeof t->seal_model_help - u, "%s %s (%s)", m ? "," : "", st->name, st->title);
+        }
+        t->k[t->n++].help = h;
+        return;
+    }
+    t->seal_lo = t->n;
+    for (size_t m = 0; m < rbs_seal_type_count(); m++) {
+        const rbs_seal_type *st = rbs_seal_type_at(m);
+        for (size_t j = 0; j < st->n_params && t->n < MAX_KEYS && *nh < MAX_MODEL_KEYS; j++) {
+            const rbs_model_param *p = &st->params[j];
+            int seen = 0;
+            for (size_t q = t->seal_lo; q < t->n; q++)
+                seen |= !strcmp(t->k[q].key, p->key);
+            if (seen || p->kind != RBS_PARAM_NUMBER)
+                continue;
+            char *h = t->help[(*nh)++], names[160] = "";
+            int nm = 0;
+            for (size_t o = 0; o < rbs_seal_type_count(); o++)
+                if (rbs_seal_type_param(rbs_seal_type_at(o), p->key)) {
+                    const size_t u = strlen(names);
+                    snprintf(names + u, sizeof names - u, "%s%s", nm++ ? ", " : "", rbs_seal_type_at(o)->name);
+                }
+            snprintf(h, sizeof t->help[0], "%s (model%s %s)", p->help, nm > 1 ? "s" : "", names);
+            t->k[t->n++] = (keydef){"seal", p->key, T_DOUBLE, row->off + p->off, p->min, p->max, p->min_open,
+                                    p->max_open, p->unit, p->def, h};
+        }
+    }
+    t->seal_hi = t->n;
+}
 
 static void keys_build(keytab *t)
 {
-    t->n = t->model_lo = t->model_hi = 0;
+    t->n = t->model_lo = t->model_hi = t->seal_lo = t->seal_hi = 0;
     size_t nh = 0;
     for (size_t i = 0; i < NBASE && t->n < MAX_KEYS; i++) {
+        if (BASE_KEYS[i].type == T_SEALMODEL || BASE_KEYS[i].type == T_SEALKEYS) {
+            keys_build_seal(t, &BASE_KEYS[i], &nh);
+            continue;
+        }
         if (BASE_KEYS[i].type == T_BEARINGMODEL) {
             t->k[t->n] = BASE_KEYS[i];
             char *h = t->model_help;
@@ -951,14 +1000,19 @@ static int set_value(parse_state *ps, size_t i, const char *value)
         *(double *)(base + k->off) = d;
         break;
     }
-    case T_SEALMODEL:
-        if (!strcmp(value, "muszynska"))
-            ps->v->model.seal_none = 0;
-        else if (!strcmp(value, "none"))
-            ps->v->model.seal_none = 1;
-        else
-            return fail(ps, RBS_EINVAL, "%s = \"%.60s\": allowed muszynska, none%s", full, value, "");
+    case T_SEALMODEL: {
+        const rbs_seal_type *st = rbs_seal_type_find(value);
+        if (!st) {
+            char names[256] = "";
+            for (size_t m = 0; m < rbs_seal_type_count(); m++) {
+                const size_t u = strlen(names);
+                snprintf(names + u, sizeof names - u, "%s%s", m ? ", " : "", rbs_seal_type_at(m)->name);
+            }
+            return fail(ps, RBS_EINVAL, "%s = \"%.60s\": allowed %s", full, value, names);
+        }
+        ps->v->model.seal.type = st;
         break;
+    }
     case T_BEARINGMODEL: {
         const rbs_bearing_type *bt = rbs_bearing_type_find(value);
         if (!bt) {
@@ -1408,7 +1462,7 @@ static int parse_text(rbs_variant *v, const char *buf, size_t len, const char *n
         return st;
     /* the traditional seal must be inside Childs' range over the whole sweep (a dry rotor has no seal force) */
     const double ends[2] = {s->start, s->stop};
-    for (int e = 0; e < 2 && !v->model.seal_none; e++) {
+    for (int e = 0; e < 2 && rbs_seal_params_type(&v->model.seal)->uses_source; e++) {
         rbs_seal_base b;
         rbs_error tmp;
         rbs_error_clear(&tmp);
@@ -1700,8 +1754,10 @@ int rbs_variant_describe(const rbs_variant *v, rbs_results *r, rbs_error *err)
             continue;
         if (k->type == T_UNBALANCE && v->unbalance.kind == RBS_UNBALANCE_E1)
             continue; /* e1 as given: its row is e1's */
-        if (k->type == T_SEALMODEL && !v->model.seal_none)
+        if (k->type == T_SEALMODEL && rbs_seal_params_type(&v->model.seal) == rbs_seal_type_at(0))
             continue; /* the default model: recorded only when another is chosen */
+        /* the seal models' keys are all recorded, whichever model is chosen (a dry case keeps the wet seal's
+         * n1, n2 in its results, as before the seal models had records) */
         if (k->type == T_DOUBLE && isnan(*(const double *)(base + k->off)))
             continue; /* an optional key the file does not give (bearing.clearance_min, ...) */
         __typeof__(r->params[0]) *p = &r->params[r->n_params++];
@@ -1724,7 +1780,7 @@ int rbs_variant_describe(const rbs_variant *v, rbs_results *r, rbs_error *err)
         case T_EFORM: snprintf(p->text, sizeof p->text, "%s", v->model.seal.e_formula == RBS_E_PAPER ? "paper" : "childs"); break;
         case T_KERNEL: snprintf(p->text, sizeof p->text, "%s", rbs_rbf_kernel_name(v->model.kernel)); break;
         case T_MODE: snprintf(p->text, sizeof p->text, "%s", rbs_mode_name(v->sweep.mode)); break;
-        case T_SEALMODEL: snprintf(p->text, sizeof p->text, "none"); break;
+        case T_SEALMODEL: snprintf(p->text, sizeof p->text, "%s", rbs_seal_params_type(&v->model.seal)->name); break;
         case T_BEARINGMODEL: snprintf(p->text, sizeof p->text, "%s", bt->name); break;
         case T_BCHOICE: {
             const rbs_model_param *mp = row_param(kt, i, bt);
