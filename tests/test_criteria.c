@@ -744,6 +744,72 @@ static void test_results_judge(void **st)
     rbs_results_free(r);
 }
 
+
+/* The headroom of each criterion and the tightest (rbs_criteria_headroom, rbs_criteria_tightest), by hand:
+ * SM − SM_req of the tightest critical, δ/δ_req − 1, the binding nonlinear margin − required, 1 − ratio/limit,
+ * d/d_req − 1; NAN without data, INFINITY without a critical, the first of equal ones. */
+static void test_headroom(void **state)
+{
+    (void)state;
+    rbs_criteria_settings s;
+    memset(&s, 0, sizeof s);
+    s.min_log_decrement = 0.1385;
+    s.max_amplitude_ratio = 0.35;
+    s.min_orbit_decrement = 0.117;
+    static rbs_criteria_result cr;
+    memset(&cr, 0, sizeof cr);
+    size_t w = 99;
+    /* nothing evaluated: separation without criticals is INFINITY, the rest NAN; no tightest */
+    assert_true(isinf(rbs_criteria_headroom(&s, &cr, RBS_CRIT_SEPARATION, &w)) && w == 0);
+    for (int k = 1; k < RBS_NCRIT; k++)
+        assert_true(isnan(rbs_criteria_headroom(&s, &cr, k, NULL)));
+    w = 99;
+    assert_true(isnan(rbs_criteria_headroom(&s, &cr, RBS_NCRIT, &w)) && w == 0);
+    double h = 0;
+    assert_int_equal(rbs_criteria_tightest(&s, &cr, &h), -1); /* INFINITY is no finite headroom */
+    assert_true(isnan(h));
+    /* three criticals: the second the tightest; a later equal one does not replace it */
+    cr.n_criticals = 3;
+    cr.margins[0] = (rbs_margin){.required = 0.16, .actual = 0.4217};
+    cr.margins[1] = (rbs_margin){.required = 0.26, .actual = 0.3117};
+    cr.margins[2] = (rbs_margin){.required = 0.26, .actual = 0.3117};
+    assert_double_equal(rbs_criteria_headroom(&s, &cr, RBS_CRIT_SEPARATION, &w), 0.3117 - 0.26, 1e-15);
+    assert_int_equal(w, 1);
+    cr.evaluated[RBS_CRIT_STABILITY] = 1;
+    cr.stability.min_log_decrement = 0.1712;
+    assert_double_equal(rbs_criteria_headroom(&s, &cr, RBS_CRIT_STABILITY, NULL), 0.1712 / 0.1385 - 1, 1e-15);
+    cr.evaluated[RBS_CRIT_NONLINEAR] = 1;
+    cr.nonlinear = (rbs_nonlinear_check){.bifurcation_margin = 0.2385, .oil_whirl_margin = 0.1917, .required = 0.05};
+    assert_double_equal(rbs_criteria_headroom(&s, &cr, RBS_CRIT_NONLINEAR, &w), 0.1917 - 0.05, 1e-15);
+    assert_int_equal(w, 1); /* the oil whirl binds */
+    cr.nonlinear.oil_whirl_margin = NAN;
+    assert_double_equal(rbs_criteria_headroom(&s, &cr, RBS_CRIT_NONLINEAR, &w), 0.2385 - 0.05, 1e-15);
+    assert_int_equal(w, 0);
+    cr.evaluated[RBS_CRIT_SEAL_AMPLITUDE] = cr.evaluated[RBS_CRIT_BEARING_AMPLITUDE] = 1;
+    cr.amplitude.seal_ratio = 0.2117;
+    cr.amplitude.bearing_ratio = NAN;
+    assert_double_equal(rbs_criteria_headroom(&s, &cr, RBS_CRIT_SEAL_AMPLITUDE, NULL), 1 - 0.2117 / 0.35, 1e-15);
+    assert_true(isnan(rbs_criteria_headroom(&s, &cr, RBS_CRIT_BEARING_AMPLITUDE, NULL)));
+    cr.evaluated[RBS_CRIT_ORBIT] = 1;
+    cr.orbit.min_decrement = 0.1013;
+    assert_double_equal(rbs_criteria_headroom(&s, &cr, RBS_CRIT_ORBIT, NULL), 0.1013 / 0.117 - 1, 1e-15);
+    /* the tightest: the orbit (−0.134) */
+    assert_int_equal(rbs_criteria_tightest(&s, &cr, &h), RBS_CRIT_ORBIT);
+    assert_double_equal(h, 0.1013 / 0.117 - 1, 1e-15);
+    assert_int_equal(rbs_criteria_tightest(&s, &cr, NULL), RBS_CRIT_ORBIT);
+    /* zero requirements: the value itself (δ, d), −ratio */
+    s.min_log_decrement = s.min_orbit_decrement = s.max_amplitude_ratio = 0.0;
+    assert_double_equal(rbs_criteria_headroom(&s, &cr, RBS_CRIT_STABILITY, NULL), 0.1712, 1e-15);
+    assert_double_equal(rbs_criteria_headroom(&s, &cr, RBS_CRIT_ORBIT, NULL), 0.1013, 1e-15);
+    assert_double_equal(rbs_criteria_headroom(&s, &cr, RBS_CRIT_SEAL_AMPLITUDE, NULL), -0.2117, 1e-15);
+    assert_int_equal(rbs_criteria_tightest(&s, &cr, &h), RBS_CRIT_SEAL_AMPLITUDE);
+    /* an evaluated criterion whose value is NAN, or one not evaluated, has no data */
+    cr.stability.min_log_decrement = NAN;
+    assert_true(isnan(rbs_criteria_headroom(&s, &cr, RBS_CRIT_STABILITY, NULL)));
+    cr.evaluated[RBS_CRIT_SEAL_AMPLITUDE] = 0;
+    assert_true(isnan(rbs_criteria_headroom(&s, &cr, RBS_CRIT_SEAL_AMPLITUDE, NULL)));
+}
+
 TEST_MAIN(
           cmocka_unit_test(test_peak_sdof),        cmocka_unit_test(test_peak_bounds),
           cmocka_unit_test(test_separation_margin), cmocka_unit_test(test_stability),
@@ -751,4 +817,4 @@ TEST_MAIN(
           cmocka_unit_test(test_bearing_coeffs),   cmocka_unit_test(test_linear_coeffs),
           cmocka_unit_test(test_unbalance_phase),
           cmocka_unit_test(test_results_judge), cmocka_unit_test(test_stability_rule),
-          cmocka_unit_test(test_orbit_decrement))
+          cmocka_unit_test(test_orbit_decrement), cmocka_unit_test(test_headroom))

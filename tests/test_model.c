@@ -106,8 +106,38 @@ static void test_rows_without_lines(void **st)
     rbs_samples_release(&s);
 }
 
+/* The seal-to-shaft stiffness ratio (rbs_model_seal_shaft_ratio): Childs' K0 of §3.1 at ε = 0 with the
+ * traditional v_z, z (rbs_seal_base_compute, the formula itself) over k1 + k2; NAN where Childs' formula has
+ * no value (1 + z <= 0); its reading (rbs_model_seal_shaft_class) at and around the thresholds 0.05 and 0.2. */
+static void test_seal_shaft_ratio(void **st)
+{
+    (void)st;
+    rbs_model m;
+    rbs_model_default(&m);
+    m.rotor.k1 = 0.4517e6;
+    m.rotor.k2 = 0.3853e6;
+    m.trad.v_z = 4.817;
+    const double w = 713.9;
+    rbs_seal_base b;
+    assert_int_equal(rbs_seal_base_compute(&m.seal, w, m.trad.v_z, m.trad.z, &b, NULL), RBS_OK);
+    const double q = rbs_model_seal_shaft_ratio(&m, w);
+    assert_double_equal(q, b.K0 / (0.4517e6 + 0.3853e6), 1e-14 * q);
+    assert_true(q > 0.0);
+    m.trad.z = -1.0; /* 1 + z = 0: outside Childs' range */
+    assert_true(isnan(rbs_model_seal_shaft_ratio(&m, w)));
+    assert_int_equal(rbs_model_seal_shaft_class(NAN), RBS_SEAL_UNKNOWN);
+    assert_int_equal(rbs_model_seal_shaft_class(INFINITY), RBS_SEAL_UNKNOWN);
+    assert_int_equal(rbs_model_seal_shaft_class(0.0), RBS_SEAL_WEAK);
+    assert_int_equal(rbs_model_seal_shaft_class(0.0499), RBS_SEAL_WEAK);
+    assert_int_equal(rbs_model_seal_shaft_class(0.05), RBS_SEAL_SECOND_ORDER);
+    assert_int_equal(rbs_model_seal_shaft_class(0.1999), RBS_SEAL_SECOND_ORDER);
+    assert_int_equal(rbs_model_seal_shaft_class(0.2), RBS_SEAL_FIRST_ORDER);
+    assert_int_equal(rbs_model_seal_shaft_class(3.17), RBS_SEAL_FIRST_ORDER);
+}
+
 TEST_MAIN(
           cmocka_unit_test(test_good_table),
           cmocka_unit_test(test_close_samples),
           cmocka_unit_test(test_loo_line),
-          cmocka_unit_test(test_rows_without_lines))
+          cmocka_unit_test(test_rows_without_lines),
+          cmocka_unit_test(test_seal_shaft_ratio))

@@ -280,6 +280,19 @@ int rbs_criteria_evaluate(const rbs_criteria_input *in, rbs_criteria_result *out
  * 2: both fail, on different criteria. */
 int rbs_criteria_compare(const rbs_criteria_result *a, const rbs_criteria_result *b);
 
+/* The headroom of criterion crit (RBS_CRIT_*) of verdict cr over its requirement in s, relative: speed margins
+ * as fractions of speed (separation SM − SM_req of the tightest critical; nonlinear: the binding margin above
+ * trip − required), δ/δ_req − 1 (stability; δ itself when δ_req = 0), 1 − ratio/limit (amplitudes; −ratio when
+ * the limit is 0), d/d_req − 1 (orbit decrement). NAN when the criterion has no data; INFINITY for the
+ * separation margin when there is no critical speed. *which (may be NULL) receives, for the separation margin,
+ * the index of the tightest critical (cr->criticals, cr->margins; the first of equal ones) and for the
+ * nonlinear margin 1 when the oil-whirl onset binds (0: the loss of synchronous stability); 0 otherwise. */
+double rbs_criteria_headroom(const rbs_criteria_settings *s, const rbs_criteria_result *cr, int crit, size_t *which);
+
+/* The tightest criterion of a verdict: the smallest finite headroom (rbs_criteria_headroom; the first of
+ * equal ones), -1 when none has data; *head (may be NULL) receives its headroom (NAN then). */
+int rbs_criteria_tightest(const rbs_criteria_settings *s, const rbs_criteria_result *cr, double *head);
+
 /* ---- linearised coefficients at the static equilibrium ---- */
 
 typedef struct rbs_linear_coeffs {

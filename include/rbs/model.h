@@ -86,6 +86,16 @@ int rbs_model_seal_base(const rbs_model *m, double omega, double v_z, double z, 
  * inlet loss and swirl). Fails when the pressure balance or the friction law's range fails. */
 int rbs_model_trad_vz(const rbs_model *m, double omega, double *v_z, rbs_error *err);
 
+/* The seal-to-shaft stiffness ratio at speed omega [rad/s]: the traditional seal's direct stiffness at ε = 0,
+ * K0 (rbs_model_seal_base with rbs_model_trad_vz and trad.z), over the shaft's k1 + k2 [-]; NAN when the
+ * coefficients are unavailable at omega. */
+double rbs_model_seal_shaft_ratio(const rbs_model *m, double omega);
+/* What a ratio means (doc/method.md §8): below 0.05 the seal is a small part of the shaft's restoring force
+ * (RBS_SEAL_WEAK: the seal models are expected to nearly coincide), below 0.2 a second-order part, else a
+ * first-order part of the dynamics; RBS_SEAL_UNKNOWN for NAN. */
+enum { RBS_SEAL_UNKNOWN = -1, RBS_SEAL_WEAK = 0, RBS_SEAL_SECOND_ORDER = 1, RBS_SEAL_FIRST_ORDER = 2 };
+int rbs_model_seal_shaft_class(double ratio);
+
 /* Sample table helpers (the table is filled by the CSV reader in src/io). */
 int rbs_samples_alloc(rbs_samples *s, size_t n, rbs_error *err);
 void rbs_samples_release(rbs_samples *s);

@@ -667,6 +667,75 @@ int rbs_criteria_compare(const rbs_criteria_result *a, const rbs_criteria_result
     return 0;
 }
 
+/* ---- headroom over the requirements (doc/method.md §8.4): the tightest criterion ---- */
+
+double rbs_criteria_headroom(const rbs_criteria_settings *s, const rbs_criteria_result *cr, int crit, size_t *which)
+{
+    double head = NAN;
+    size_t w = 0;
+    switch (crit) {
+    case RBS_CRIT_SEPARATION:
+        for (size_t i = 0; i < cr->n_criticals; i++) {
+            const double h = cr->margins[i].actual - cr->margins[i].required;
+            if (isfinite(head) && !(h < head))
+                continue;
+            head = h;
+            w = i;
+        }
+        if (!cr->n_criticals)
+            head = INFINITY;
+        break;
+    case RBS_CRIT_STABILITY: {
+        const double dl = cr->stability.min_log_decrement, rq = s->min_log_decrement;
+        if (cr->evaluated[crit] && isfinite(dl))
+            head = rq > 0 ? dl / rq - 1 : dl;
+        break;
+    }
+    case RBS_CRIT_NONLINEAR: {
+        const rbs_nonlinear_check *nl = &cr->nonlinear;
+        if (!cr->evaluated[crit])
+            break;
+        const int whirl = !(nl->bifurcation_margin <= nl->oil_whirl_margin) && isfinite(nl->oil_whirl_margin);
+        head = (whirl ? nl->oil_whirl_margin : nl->bifurcation_margin) - nl->required;
+        w = (size_t)whirl;
+        break;
+    }
+    case RBS_CRIT_SEAL_AMPLITUDE:
+    case RBS_CRIT_BEARING_AMPLITUDE: {
+        const double q = crit == RBS_CRIT_SEAL_AMPLITUDE ? cr->amplitude.seal_ratio : cr->amplitude.bearing_ratio;
+        if (cr->evaluated[crit] && isfinite(q))
+            head = s->max_amplitude_ratio > 0 ? 1 - q / s->max_amplitude_ratio : -q;
+        break;
+    }
+    case RBS_CRIT_ORBIT: {
+        const double d = cr->orbit.min_decrement, rq = s->min_orbit_decrement;
+        if (cr->evaluated[crit] && isfinite(d))
+            head = rq > 0 ? d / rq - 1 : d;
+        break;
+    }
+    default: break;
+    }
+    if (which)
+        *which = w;
+    return head;
+}
+
+int rbs_criteria_tightest(const rbs_criteria_settings *s, const rbs_criteria_result *cr, double *head)
+{
+    int best = -1;
+    double hb = NAN;
+    for (int k = 0; k < RBS_NCRIT; k++) {
+        const double h = rbs_criteria_headroom(s, cr, k, NULL);
+        if (isfinite(h) && (best < 0 || h < hb)) {
+            best = k;
+            hb = h;
+        }
+    }
+    if (head)
+        *head = hb;
+    return best;
+}
+
 /* ---- linearised coefficients ---- */
 
 /* K = -dF/d(X,Y) and C = -dF/d(U,V) of the bearing film and of the seal come from one central-difference

@@ -57,6 +57,22 @@ int rbs_model_trad_vz(const rbs_model *m, double omega, double *v_z, rbs_error *
     return RBS_OK;
 }
 
+double rbs_model_seal_shaft_ratio(const rbs_model *m, double omega)
+{
+    double vz = m->trad.v_z;
+    rbs_seal_base b;
+    if (rbs_model_trad_vz(m, omega, &vz, NULL) == RBS_OK &&
+        rbs_model_seal_base(m, omega, vz, m->trad.z, &b, NULL) == RBS_OK)
+        return b.K0 / (m->rotor.k1 + m->rotor.k2);
+    return NAN;
+}
+
+int rbs_model_seal_shaft_class(double q)
+{
+    return !isfinite(q) ? RBS_SEAL_UNKNOWN : q < 0.05 ? RBS_SEAL_WEAK : q < 0.2 ? RBS_SEAL_SECOND_ORDER
+                                                                         : RBS_SEAL_FIRST_ORDER;
+}
+
 double rbs_model_omega_ref(const rbs_model *m) { return m->reference_rpm * 2.0 * M_PI / 60.0; }
 
 /* The VP surfaces only (a refit replaces them; the bearing model's data stay). */

@@ -1819,7 +1819,6 @@ int rbs_variant_describe(const rbs_variant *v, rbs_results *r, rbs_error *err)
     memcpy(r->loo_rms, v->model.loo_rms, sizeof r->loo_rms);
     memcpy(r->loo_max, v->model.loo_max, sizeof r->loo_max);
     r->e_formula_paper = v->model.seal.e_formula == RBS_E_PAPER;
-    rbs_seal_base b;
     const double mid = 0.5 * (v->sweep.start + v->sweep.stop);
     snprintf(r->case_name, sizeof r->case_name, "%s", v->case_name);
     const rbs_rotor_params *rp = &v->model.rotor;
@@ -1841,9 +1840,6 @@ int rbs_variant_describe(const rbs_variant *v, rbs_results *r, rbs_error *err)
         if (st != RBS_OK)
             return st;
     }
-    double vz_mid = v->model.trad.v_z;
-    if (rbs_model_trad_vz(&v->model, mid, &vz_mid, NULL) == RBS_OK &&
-        rbs_model_seal_base(&v->model, mid, vz_mid, v->model.trad.z, &b, NULL) == RBS_OK)
-        r->seal_shaft_ratio = b.K0 / (v->model.rotor.k1 + v->model.rotor.k2);
+    r->seal_shaft_ratio = rbs_model_seal_shaft_ratio(&v->model, mid); /* core's (model.c) */
     return RBS_OK;
 }

@@ -1,6 +1,6 @@
 /* index.c — the batch summary PDF (rbs/index.h): a table, one row per variant, with the four events of
  * each method, the design-review verdict of each method and the tightest margin (the criterion with the
- * smallest headroom over its requirement, rbs_report_text_tightest), the status (error, regression,
+ * smallest headroom over its requirement: core's rbs_criteria_tightest, worded by rbs_report_text_tightest), the status (error, regression,
  * cached) and a link annotation to the variant's report.
  * Built on the document layer (rbs/pdfdoc.h: DejaVu fonts, libharu errors recorded and reported, never
  * ignored; dates from SOURCE_DATE_EPOCH), A4 landscape, 22 variants a page. */

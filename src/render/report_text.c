@@ -522,7 +522,7 @@ static void summary_why(rbs_report_ctx *c)
                      verdicts_differ(c)
                          ? ", yet their design-review verdicts differ: the criteria judge margins (log decrement, "
                            "separation, amplitude) that change although the events do not (see the verdict page)"
-                     : isfinite(r->seal_shaft_ratio) && r->seal_shaft_ratio < 0.05
+                     : rbs_model_seal_shaft_class(r->seal_shaft_ratio) == RBS_SEAL_WEAK
                          ? ": the seal is too weak against the shaft for its model to matter (see the stiffness ratio below)"
                          : "");
             rbs_pdfdoc_para(&c->doc, b, 9.5);
@@ -575,15 +575,16 @@ static void summary_stiffness(rbs_report_ctx *c)
     rbs_pdfdoc_gap(&c->doc, 4);
     subheading(c, "Seal-to-shaft stiffness ratio");
     double q = r->seal_shaft_ratio;
-    if (isfinite(q)) {
-        const char *verdict = q < 0.05 ? "the seal force is only a small part of the shaft's restoring force, so the VP "
+    const int cls = rbs_model_seal_shaft_class(q); /* core's reading */
+    if (cls != RBS_SEAL_UNKNOWN) {
+        const char *verdict = cls == RBS_SEAL_WEAK ? "the seal force is only a small part of the shaft's restoring force, so the VP "
                                          "and traditional models are expected to nearly coincide"
-                              : q < 0.2 ? "the seal is a noticeable, second-order part of the dynamics"
+                              : cls == RBS_SEAL_SECOND_ORDER ? "the seal is a noticeable, second-order part of the dynamics"
                                         : "the seal is a first-order part of the dynamics, so the choice of seal model "
                                           "matters";
         snprintf(b, sizeof b,
                  "K0 (traditional, ε = 0, mid-sweep speed) / (k1 + k2) = %.3g (%.1f %%): %s%s.", q, 100 * q, verdict,
-                 q < 0.05 && verdicts_differ(c) ? "; here the design-review verdicts differ nevertheless (see the "
+                 cls == RBS_SEAL_WEAK && verdicts_differ(c) ? "; here the design-review verdicts differ nevertheless (see the "
                                                   "verdict page)"
                                                 : "");
     } else
@@ -1383,9 +1384,8 @@ static const char *pass_word(int pass)
     return pass ? "PASS" : "FAIL";
 }
 
-/* The tightest item of one criterion of one method: headroom relative to the requirement (speed margins as
- * fractions of speed: SM − SM_req, margin above trip − required; δ/δ_req − 1; 1 − ratio/limit), NAN when
- * the criterion has no data, and a phrase with the numbers. */
+/* The tightest item of one criterion of one method: the headroom core decided (rbs_criteria_headroom: relative
+ * to the requirement, NAN when the criterion has no data) and a phrase with the numbers. */
 typedef struct crit_item {
     double head;
     double val;        /* the value in the criterion's own terms (SM or margin [%], δ, ratio) */
@@ -1404,14 +1404,14 @@ static void crit_tightest(const rbs_results *r, const rbs_criteria_result *cr, i
     out->unit = " %";
     snprintf(out->text, sizeof out->text, "no data");
     snprintf(out->brief, sizeof out->brief, "%s: no data", rbs_criteria_name(crit));
+    size_t which = 0;
+    const double head = rbs_criteria_headroom(s, cr, crit, &which);
     switch (crit) {
     case RBS_CRIT_SEPARATION:
-        for (size_t i = 0; i < cr->n_criticals; i++) {
+        if (which < cr->n_criticals) { /* the tightest critical, core's */
+            const size_t i = which;
             const rbs_margin *mg = &cr->margins[i];
-            double h = mg->actual - mg->required;
-            if (isfinite(out->head) && !(h < out->head))
-                continue;
-            out->head = h;
+            out->head = head;
             out->val = 100 * mg->actual;
             fspeed2(a, sizeof a, NULL, cr->criticals[i].speed, " ");
             fpct(b, sizeof b, mg->actual, 0);
@@ -1430,7 +1430,7 @@ static void crit_tightest(const rbs_results *r, const rbs_criteria_result *cr, i
         double dl = cr->stability.min_log_decrement, rq = s->min_log_decrement;
         if (!cr->evaluated[crit] || !isfinite(dl))
             break;
-        out->head = rq > 0 ? dl / rq - 1 : dl;
+        out->head = head;
         out->val = dl;
         out->dec = 3;
         out->unit = "";
@@ -1445,10 +1445,10 @@ static void crit_tightest(const rbs_results *r, const rbs_criteria_result *cr, i
         const rbs_nonlinear_check *nl = &cr->nonlinear;
         if (!cr->evaluated[crit])
             break;
-        int whirl = !(nl->bifurcation_margin <= nl->oil_whirl_margin) && isfinite(nl->oil_whirl_margin);
+        const int whirl = which == 1; /* core's: the oil-whirl onset binds */
         double mg = whirl ? nl->oil_whirl_margin : nl->bifurcation_margin;
         int bound = whirl ? nl->oil_whirl_bound : nl->bifurcation_bound;
-        out->head = mg - nl->required;
+        out->head = head;
         out->val = 100 * mg;
         fpct(a, sizeof a, mg, 0);
         fpct(b, sizeof b, nl->required, 0);
@@ -1464,7 +1464,7 @@ static void crit_tightest(const rbs_results *r, const rbs_criteria_result *cr, i
         double q = seal ? cr->amplitude.seal_ratio : cr->amplitude.bearing_ratio;
         if (!cr->evaluated[crit] || !isfinite(q))
             break;
-        out->head = s->max_amplitude_ratio > 0 ? 1 - q / s->max_amplitude_ratio : -q;
+        out->head = head;
         out->val = q;
         out->dec = 3;
         out->unit = "";
@@ -1480,7 +1480,7 @@ static void crit_tightest(const rbs_results *r, const rbs_criteria_result *cr, i
         const double rq = s->min_orbit_decrement;
         if (!cr->evaluated[crit] || !isfinite(ob->min_decrement))
             break;
-        out->head = rq > 0 ? ob->min_decrement / rq - 1 : ob->min_decrement;
+        out->head = head;
         out->val = ob->min_decrement;
         out->dec = 3;
         out->unit = "";
@@ -1511,16 +1511,13 @@ static void failed_list(const rbs_criteria_result *cr, char *b, size_t n)
                      cr->evaluated[k] ? "" : " (no data)");
 }
 
-/* The tightest criterion of a method (smallest relative headroom); -1 when none has data. */
+/* The tightest criterion of a method (core's rbs_criteria_tightest: smallest relative headroom) and each
+ * criterion's item; -1 when none has data. */
 static int tightest(const rbs_results *r, const rbs_criteria_result *cr, crit_item *it)
 {
-    int best = -1;
-    for (int k = 0; k < RBS_NCRIT; k++) {
+    for (int k = 0; k < RBS_NCRIT; k++)
         crit_tightest(r, cr, k, &it[k]);
-        if (isfinite(it[k].head) && (best < 0 || it[k].head < it[best].head))
-            best = k;
-    }
-    return best;
+    return rbs_criteria_tightest(&r->criteria, cr, NULL);
 }
 
 int rbs_report_text_tightest(const rbs_results *r, int method, double *head, char *brief, size_t n)
