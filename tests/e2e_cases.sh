@@ -154,3 +154,44 @@ printf '\n[case bad]\nseal.clearance = 40x\n' >>"$T/pc.ini"
 expect_exit 2 "run: an override out of range" "$RBS" run "$T/pc.ini" -o "$T/out2" $FAST
 expect_err "pc.ini:[0-9]+: \[case bad\]: seal.clearance = 40x gives 0.016" "the error names file:line, the case and the value"
 [ ! -e "$T/out2/pc" ] && ok "nothing was written for the refused variant" || nok "out2/pc exists"
+
+# a case that switches the bearing model: [case tilting-pad] bearing.model = table with its coefficient file
+# (relative to the INI file); the variant's own Capone keys stay unused in that case, the case records the
+# table model's keys and the table's hash, the variant itself stays on Capone's film
+cp "$TOP/tests/data/bearing-table-coeffs.csv" "$T/"
+sed 's/^name = .*/name = pt/' "$V/pump-default.ini" >"$T/pt.ini"
+cat >>"$T/pt.ini" <<'INI'
+
+[case tilting-pad]   ; the bearing code's coefficients instead of Capone's film
+bearing.model = table
+bearing.file = bearing-table-coeffs.csv
+bearing.speed_unit = rpm
+INI
+expect_exit 0 "run: a case that switches bearing.model to table" "$RBS" run "$T/pt.ini" -o "$T/out" $FAST
+python3 - "$T/out/pt" "$T/bearing-table-coeffs.csv" <<'PY' && ok "the tilting-pad case swept the table bearings (model, file, hash recorded), the variant Capone's film" || nok "case switching bearing.model (above)"
+import hashlib, json, sys
+top, csv = sys.argv[1], sys.argv[2]
+d = json.load(open(top + "/cases.json"))
+c = {x["case"]: x for x in d["cases"]}
+assert list(c) == ["as-written", "tilting-pad"], list(c)
+tp = c["tilting-pad"]
+assert tp["error"] is None and tp["results"] == "cases/tilting-pad/results.json", tp
+case = json.load(open(top + "/cases/tilting-pad/results.json"))["variant"]
+own = json.load(open(top + "/results.json"))["variant"]
+bp = lambda v: {p["key"]: p for p in v["parameters"] if p["section"] == "bearing"}
+b1, b0 = bp(case), bp(own)
+assert b1["model"]["text"] == "table" and b1["file"]["text"] == "bearing-table-coeffs.csv", b1
+assert b1["speed_unit"]["text"] == "rpm" and "viscosity" not in b1 and "radius" not in b1, b1
+assert "model" not in b0 and "viscosity" in b0 and "file" not in b0, b0
+assert case["bearing_data_sha256"] == hashlib.sha256(open(csv, "rb").read()).hexdigest(), case["bearing_data_sha256"]
+assert "coefficient table" in case["bearing_description"], case["bearing_description"]
+assert not own.get("bearing_description"), own.get("bearing_description")
+# different bearings, a different rotor: the linearised critical speeds differ
+l0, l1 = c["as-written"]["linear_critical_speed"]["vp"], tp["linear_critical_speed"]["vp"]
+print("# linear critical speed: Capone %s rad/s, table %s rad/s" % (l0, l1))
+assert isinstance(l0, float) and isinstance(l1, float) and abs(l1 - l0) > 1.0, (l0, l1)
+PY
+# the case may not keep a key of the variant's own model that it sets itself
+printf '\n[case tp-bad]\nbearing.model = table\nbearing.file = bearing-table-coeffs.csv\nbearing.viscosity = 0.02\n' >>"$T/pt.ini"
+expect_exit 2 "run: a case that switches to table and sets a Capone key" "$RBS" run "$T/pt.ini" -o "$T/out3" $FAST
+expect_err "pt.ini:[0-9]+: \[case tp-bad\] bearing.viscosity is not a key of \[bearing\] model = table" "the error names file:line, the case and the key"

@@ -804,7 +804,55 @@ static const test_bad_case BAD_MODEL[] = {
      {"[case c]", "bearing.viscosity is not a key of [bearing] model = table", NULL}},
     {"clearance out of range", TABLE_BEARING "[case c]\nbearing.clearance = 2x\n[case d]\nbearing.clearance = 200x\n",
      RBS_EINVAL, 9, {"[case d]", "bearing.clearance", "out of range"}},
+    /* a case that switches the model: its own keys must be the new model's, and its required ones given */
+    {"a case switches to table without its file", "[bearing]\nviscosity = 0.0185\n[case tp]\nbearing.model = table\n",
+     RBS_EINVAL, 4, {"[case tp]", "model = table needs bearing.file", NULL}},
+    {"a case switches to table and sets a Capone key",
+     "[bearing]\nviscosity = 0.0185\n[case tp]\nbearing.model = table\nbearing.file = k.csv\nbearing.viscosity = 0.02\n",
+     RBS_EINVAL, 6, {"[case tp]", "bearing.viscosity is not a key of [bearing] model = table", NULL}},
+    {"a case switches to capone and sets a table key", TABLE_BEARING "[case c]\nbearing.model = capone\nbearing.file = j.csv\n",
+     RBS_EINVAL, 8, {"[case c]", "bearing.file is not a key of [bearing] model = capone", NULL}},
+    {"a case with an unknown model", "[case tp]\nbearing.model = tilting-pad\n", RBS_EINVAL, 2,
+     {"bearing.model", "allowed capone, table", NULL}},
 };
+
+/* A case that switches bearing.model: the variant's keys of its own model stay unused in the case, the
+ * case's keys are the case model's; the variant without the case keeps its model. */
+static void test_case_switches_bearing_model(void **state)
+{
+    (void)state;
+    rbs_variant v;
+    rbs_error err;
+    rbs_error_clear(&err);
+    const char *text = "[bearing]\nradius = 0.0265\nlength = 0.0213\nclearance = 0.87e-4\nviscosity = 0.0185\n"
+                       "[case tilting-pad]\nbearing.model = table\nbearing.file = tp-2385.csv\nbearing.speed_unit = rpm\n"
+                       "[case hot]\nbearing.viscosity = 0.6x\n";
+    if (rbs_variant_parse(&v, text, strlen(text), "s.ini", &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    assert_int_equal(v.n_cases, 2);
+    assert_ptr_equal(rbs_bearing_params_type(&v.model.bearing), &rbs_bearing_type_capone);
+    assert_true(v.model.bearing.viscosity == 0.0185 && v.model.bearing.radius == 0.0265);
+    assert_int_equal(v.bearing_table_line, 0);
+    if (rbs_variant_parse_case(&v, text, strlen(text), "s.ini", "tilting-pad", &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    assert_ptr_equal(v.model.bearing.type, rbs_bearing_type_find("table"));
+    assert_string_equal(v.model.bearing.text, "tp-2385.csv");
+    assert_int_equal(v.model.bearing.choice[0], 1); /* rpm */
+    assert_true(v.model.bearing.clearance == 0.87e-4); /* shared by both models: the variant's */
+    assert_int_equal(v.bearing_table_line, 8);        /* the case's file line */
+    assert_string_equal(v.case_name, "tilting-pad");
+    /* the other case keeps the variant's model */
+    assert_int_equal(rbs_variant_parse_case(&v, text, strlen(text), "s.ini", "hot", &err), RBS_OK);
+    assert_ptr_equal(rbs_bearing_params_type(&v.model.bearing), &rbs_bearing_type_capone);
+    assert_true(v.model.bearing.viscosity == 0.6 * 0.0185);
+    /* and back: a table variant whose case switches to Capone's film (its file key unused there) */
+    const char *back = TABLE_BEARING "[case film]\nbearing.model = capone\nbearing.viscosity = 0.0213\n";
+    if (rbs_variant_parse_case(&v, back, strlen(back), "b.ini", "film", &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    assert_ptr_equal(v.model.bearing.type, &rbs_bearing_type_capone);
+    assert_true(v.model.bearing.viscosity == 0.0213);
+    assert_int_equal(v.bearing_table_line, 0);
+}
 
 static void test_bearing_model_keys(void **state)
 {
@@ -847,6 +895,7 @@ static void test_bearing_model_keys(void **state)
 
 TEST_MAIN(
           cmocka_unit_test(test_cases_apply), cmocka_unit_test(test_bearing_model_keys), cmocka_unit_test(test_cases_api610), cmocka_unit_test(test_cases_errors),
+          cmocka_unit_test(test_case_switches_bearing_model),
           cmocka_unit_test(test_cases_sensitivity),
           cmocka_unit_test(test_parse_errors), cmocka_unit_test(test_binary_and_long_lines),
           cmocka_unit_test(test_long_lines),   cmocka_unit_test(test_units_operating_criteria),

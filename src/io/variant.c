@@ -1342,9 +1342,23 @@ static int check_unbalance(const parse_state *ps, rbs_variant *v)
     return RBS_OK;
 }
 
+/* 1 when case c (may be NULL) overrides [section] key */
+static int case_gives(const rbs_variant_case *c, const char *section, const char *key)
+{
+    char full[160];
+    snprintf(full, sizeof full, "%s.%s", section, key);
+    for (size_t q = 0; c && q < c->n; q++)
+        if (!strcmp(c->over[q].key, full))
+            return 1;
+    return 0;
+}
+
 /* The bearing model's keys: every [bearing] key of a model the file (or the case) gives is a key of the chosen
- * model, and the model's required keys are given. */
-static int check_model_keys(parse_state *ps, rbs_variant *v)
+ * model, and the model's required keys are given. A case that switches the model (bearing.model = table in
+ * [case NAME]) leaves the variant's keys of its own model (base_bt, the model without the case) unused: only
+ * the keys the case itself gives must be the case model's. */
+static int check_model_keys(parse_state *ps, rbs_variant *v, const rbs_bearing_type *base_bt,
+                            const rbs_variant_case *c)
 {
     const rbs_bearing_type *bt = rbs_bearing_params_type(&v->model.bearing);
     const long lm = key_line(ps, "bearing", "model");
@@ -1355,6 +1369,9 @@ static int check_model_keys(parse_state *ps, rbs_variant *v)
     }
     for (size_t i = ps->kt.model_lo; i < ps->kt.model_hi; i++) {
         const rbs_model_param *p = row_param(&ps->kt, i, bt);
+        if (ps->key_line[i] && !p && base_bt && base_bt != bt && row_param(&ps->kt, i, base_bt) &&
+            !case_gives(c, "bearing", ps->kt.k[i].key))
+            continue; /* the variant's key of its own model, which the case replaced */
         if (ps->key_line[i] && !p)
             return rbs_error_set(ps->err, RBS_EINVAL,
                                  "%s:%ld: bearing.%s is not a key of [bearing] model = %s (its keys:%s)", ps->name,
@@ -1396,6 +1413,8 @@ static int parse_text(rbs_variant *v, const char *buf, size_t len, const char *n
         st = sensitivity_cases(&ps);
     if (st != RBS_OK)
         return st;
+    const rbs_bearing_type *base_bt = rbs_bearing_params_type(&v->model.bearing); /* before the case */
+    const rbs_variant_case *applied = NULL;
     if (want && *want) {
         const int j = find_case(v, want, strlen(want));
         if (j < 0) {
@@ -1411,8 +1430,9 @@ static int parse_text(rbs_variant *v, const char *buf, size_t len, const char *n
         st = apply_case(&ps, &v->cases[j]);
         if (st != RBS_OK)
             return st;
+        applied = &v->cases[j];
     }
-    st = check_model_keys(&ps, v);
+    st = check_model_keys(&ps, v, base_bt, applied);
     if (st != RBS_OK)
         return st;
     for (size_t i = ps.kt.model_lo; i < ps.kt.model_hi; i++)
