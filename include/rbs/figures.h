@@ -1,4 +1,4 @@
-/* rbs/figures.h — the figure registry (src/render/figures.c): the figures of the report (PLOTS.md), each
+/* rbs/figures.h — the figure registry (src/render/figures.c): the figures of the report (doc/method.md §6.1), each
  * drawn from an rbs_results onto a region of a drawing canvas (rbs/canvas.h) by its family (src/render/fig_*.c), and
  * exported alone as PDF, SVG or PNG (src/render/export.c). Captions: rbs/captions.h.
  *

@@ -9,7 +9,7 @@
  * Numbers are printed with 10 significant digits ("%.10g"), NaN as an empty field. The seal's 2×2 matrices
  * are the isotropic Muszynska form of the stored coefficients (doc/method.md §3; F = −K q − C q̇ with
  * K = [[K, k], [−k, K]], C = [[C, c], [−c, C]]); the bearings' are the stored central-difference matrices of
- * Capone's film (row-major xx, xy, yx, yy). References: PLOTS.md; doc/method.md §3, §5. */
+ * Capone's film (row-major xx, xy, yx, yy). References: doc/method.md §6.1; doc/method.md §3, §5. */
 #include "rbs/figdata.h"
 
 #include <math.h>

@@ -8,7 +8,7 @@
  * above the panels; event labels are placed clear of each other and of the densest points. The
  * amplitude figure draws the half peak-to-peak and the
  * 1× component of Y1 and Y2 for both methods, traditional first so VP is on top, markers thinned on
- * dense sweeps. References: the paper (Machines 2022, 10, 1238) Figs 10-11; PLOTS.md. */
+ * dense sweeps. References: the paper (Machines 2022, 10, 1238) Figs 10-11; doc/method.md §6.1. */
 #include "rbs/fig_bifurcation.h"
 
 #include <math.h>

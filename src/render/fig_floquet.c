@@ -7,7 +7,7 @@
  * type; (b, c) per method, the 12 multipliers of the first grid speed above the located loss in the
  * complex plane with the unit circle (equal aspect), the located critical pair marked on the circle.
  * References: Floquet theory of periodic orbits (e.g. Nayfeh & Balachandran, Applied Nonlinear Dynamics,
- * ch. 7); PLOTS.md (method styles). */
+ * ch. 7); doc/method.md §6.1 (method styles). */
 #include "rbs/fig_floquet.h"
 
 #include <math.h>

@@ -11,7 +11,7 @@
  * whirl at positive orders, reverse at negative) from −2.5× to +2.5× with order lines at ±0.5×, ±1×, ±2×,
  * the height scale common to both methods of one coordinate.
  * References: the paper Figs 12-13; Bently Nevada cascade (full spectrum) conventions as summarised in
- * PLOTS.md. */
+ * doc/method.md §6.1. */
 #include "rbs/fig_spectra.h"
 
 #include <math.h>

@@ -9,7 +9,7 @@
  * Panel titles that do not fit their panel fall back to a short form ("(i) Poincaré y2"); the
  * classification label of a Poincaré map goes into a band above its points (the ordinate is extended for it).
  * Four columns at page width; in a journal column two (disk left, journal right) with a row per kind,
- * about 1.6 times as high as wide. References: the paper Figs 14-16; PLOTS.md (orbit conventions). */
+ * about 1.6 times as high as wide. References: the paper Figs 14-16; doc/method.md §6.1 (orbit conventions). */
 #include "rbs/fig_speed.h"
 
 #include <math.h>

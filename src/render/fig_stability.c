@@ -9,7 +9,7 @@
  * core's one mode tracker (rbs_stability_track: nearest eigenvalue from one speed to the next, each mode
  * used once), the one the verdict and results.json use, marked in (b) and listed in the caption
  * (rbs_fig_stability_crossings).
- * References: API 684 (Campbell / stability practice); PLOTS.md. */
+ * References: API 684 (Campbell / stability practice); doc/method.md §6.1. */
 #include "rbs/fig_stability.h"
 
 #include <math.h>

@@ -15,7 +15,7 @@
  *   cross-coupled stiffness K, k, damping C, c, added mass M, whirl-frequency ratio k/(CΩ)) and the
  *   bearing film coefficients kxx, kyy, cxx, cyy of journal 2 against speed, both methods.
  * References: API 684 (amplification factor, separation margin); Muszynska (1986) seal model;
- * PLOTS.md (method styles). */
+ * doc/method.md §6.1 (method styles). */
 #include "rbs/fig_verdict.h"
 
 #include <math.h>

@@ -7,7 +7,7 @@
  * line and the least-stable mode's damped natural frequency ω_d/Ω of each method as thin references, so
  * a whirl that locks onto a natural frequency (oil whip) and one that stays near half speed can be told
  * apart. The order resolution is the spectrum's bin spacing (1 / kept revolutions).
- * References: Muszynska, Rotordynamics (2005) ch. 4 (whirl ratio λ ≈ 0.4-0.48); PLOTS.md. */
+ * References: Muszynska, Rotordynamics (2005) ch. 4 (whirl ratio λ ≈ 0.4-0.48); doc/method.md §6.1. */
 #include "rbs/fig_whirl.h"
 
 #include <math.h>

@@ -3,7 +3,7 @@
  *
  * Method: the speed axis is padded by half a step (at least 2 % of the span) and rounded outwards to a
  * multiple of 50 rad/s (10 rad/s for spans up to 400 rad/s); event lines carry "critical", "bifurcation",
- * "oil whirl" labels in the method's colour. References: PLOTS.md (method styles). */
+ * "oil whirl" labels in the method's colour. References: doc/method.md §6.1 (method styles). */
 #include "rbs/figkit.h"
 
 #include <math.h>

@@ -3,7 +3,7 @@
  *
  * Method: RBS_FIGURE_KINDS (rbs/figures.h) lists every kind once, with its family object, its rank in
  * the report order and its template names; the list of allowed names is that table's names joined.
- * The families (src/render/fig_*.c) draw with the plotting layer of plot.c. References: PLOTS.md. */
+ * The families (src/render/fig_*.c) draw with the plotting layer of plot.c. References: doc/method.md §6.1. */
 #include "rbs/figures.h"
 
 #include <string.h>
