@@ -893,9 +893,59 @@ static void test_bearing_model_keys(void **state)
     free(buf);
 }
 
+static const test_bad_case BAD_SEAL_MODEL[] = {
+    {"unknown seal model", "[seal]\nmodel = labyrinth\n", RBS_EINVAL, 2, {"seal.model", "allowed muszynska, none", NULL}},
+    {"a muszynska key out of its table's range", "[seal]\nmodel = muszynska\nn2 = 10.5\n", RBS_EINVAL, 3,
+     {"seal.n2", "out of range", "-10 <= x <= 10"}},
+    {"a case with an unknown seal model", "[case c]\nseal.model = bulk-flow\n", RBS_EINVAL, 2,
+     {"seal.model", "allowed muszynska, none", NULL}},
+};
+
+/* [seal] model from the seal models' registry (rbs/seal_model.h): the default, none, the model's keys from its
+ * parameter table (n1, n2: muszynska's; readable, unused with none, so a case can switch a variant dry), the
+ * key reference listing them with their model. */
+static void test_seal_model_keys(void **state)
+{
+    (void)state;
+    rbs_variant v;
+    rbs_error err;
+    rbs_error_clear(&err);
+    const char *d = "[seal]\nclearance = 0.385e-3\n";
+    assert_int_equal(rbs_variant_parse(&v, d, strlen(d), "d.ini", &err), RBS_OK);
+    assert_ptr_equal(rbs_seal_params_type(&v.model.seal), &rbs_seal_type_muszynska);
+    assert_true(v.model.seal.n1 == 3 && v.model.seal.n2 == 2);
+    const char *dry = "[seal]\nmodel = none\nn1 = 2.385\n";
+    if (rbs_variant_parse(&v, dry, strlen(dry), "n.ini", &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    assert_ptr_equal(v.model.seal.type, &rbs_seal_type_none);
+    assert_true(v.model.seal.n1 == 2.385);
+    const char *wet = "[seal]\nmodel = muszynska\nn1 = 2.7\n[case dry]\nseal.model = none\n";
+    assert_int_equal(rbs_variant_parse_case(&v, wet, strlen(wet), "w.ini", "dry", &err), RBS_OK);
+    assert_ptr_equal(v.model.seal.type, &rbs_seal_type_none);
+    assert_int_equal(rbs_variant_parse(&v, wet, strlen(wet), "w.ini", &err), RBS_OK);
+    assert_ptr_equal(v.model.seal.type, &rbs_seal_type_muszynska);
+    assert_true(v.model.seal.n1 == 2.7);
+    test_each_refusal(BAD_SEAL_MODEL, sizeof BAD_SEAL_MODEL / sizeof BAD_SEAL_MODEL[0], "m-2385.ini", parse_variant,
+                      NULL);
+    const size_t n = rbs_variant_key_reference(NULL, 0);
+    char *buf = malloc(n + 1);
+    assert_non_null(buf);
+    rbs_variant_key_reference(buf, n + 1);
+    assert_contains(buf, "| [seal] | model |", "seal model: muszynska (", ", none (no seal force",
+                    "| [seal] | n1 | - | 3 | -10 <= x <= 10 | K = K0 (1-eps^2)^-n1 (model muszynska) |",
+                    "| [seal] | n2 | - | 2 |");
+    /* the model's keys sit where the seal's exponents always were: after m0, before e_formula */
+    const char *m0 = strstr(buf, "| [seal] | m0 |"), *n1 = strstr(buf, "| [seal] | n1 |"),
+               *ef = strstr(buf, "| [seal] | e_formula |");
+    assert_true(m0 && n1 && ef && m0 < n1 && n1 < ef);
+    assert_null(strstr(n1 + 1, "| [seal] | n1 |"));
+    free(buf);
+}
+
 TEST_MAIN(
           cmocka_unit_test(test_cases_apply), cmocka_unit_test(test_bearing_model_keys), cmocka_unit_test(test_cases_api610), cmocka_unit_test(test_cases_errors),
           cmocka_unit_test(test_case_switches_bearing_model),
+          cmocka_unit_test(test_seal_model_keys),
           cmocka_unit_test(test_cases_sensitivity),
           cmocka_unit_test(test_parse_errors), cmocka_unit_test(test_binary_and_long_lines),
           cmocka_unit_test(test_long_lines),   cmocka_unit_test(test_units_operating_criteria),
