@@ -159,7 +159,10 @@ expect_err "pc.ini:[0-9]+: \[case bad\]: seal.clearance = 40x gives 0.016" "the 
 # (relative to the INI file); the variant's own Capone keys stay unused in that case, the case records the
 # table model's keys and the table's hash, the variant itself stays on Capone's film
 cp "$TOP/tests/data/bearing-table-coeffs.csv" "$T/"
-sed 's/^name = .*/name = pt/' "$V/pump-default.ini" >"$T/pt.ini"
+# (the table's speeds begin at 900 rpm, 94.2 rad/s: the variant's own sweep, which the load checks against
+# the table whatever the command line sweeps, starts at 100 rad/s)
+sed 's/^name = .*/name = pt/; s/^start = 90$/start = 100/' "$V/pump-default.ini" >"$T/pt.ini"
+grep -q '^start = 100$' "$T/pt.ini" || nok "pt.ini: the sweep start was not set to 100 rad/s"
 cat >>"$T/pt.ini" <<'INI'
 
 [case tilting-pad]   ; the bearing code's coefficients instead of Capone's film
@@ -168,7 +171,7 @@ bearing.file = bearing-table-coeffs.csv
 bearing.speed_unit = rpm
 INI
 expect_exit 0 "run: a case that switches bearing.model to table" "$RBS" run "$T/pt.ini" -o "$T/out" $FAST
-python3 - "$T/out/pt" "$T/bearing-table-coeffs.csv" <<'PY' && ok "the tilting-pad case swept the table bearings (model, file, hash recorded), the variant Capone's film" || nok "case switching bearing.model (above)"
+python3 - "$T/out/pt" "$T/bearing-table-coeffs.csv" <<'PY' && ok "the tilting-pad case swept the table bearings (model, file, hash recorded), the variant Capone's film; the case's bearing K, C = the table interpolated at every speed" || nok "case switching bearing.model (above)"
 import hashlib, json, sys
 top, csv = sys.argv[1], sys.argv[2]
 d = json.load(open(top + "/cases.json"))
@@ -176,8 +179,8 @@ c = {x["case"]: x for x in d["cases"]}
 assert list(c) == ["as-written", "tilting-pad"], list(c)
 tp = c["tilting-pad"]
 assert tp["error"] is None and tp["results"] == "cases/tilting-pad/results.json", tp
-case = json.load(open(top + "/cases/tilting-pad/results.json"))["variant"]
-own = json.load(open(top + "/results.json"))["variant"]
+dc, do = json.load(open(top + "/cases/tilting-pad/results.json")), json.load(open(top + "/results.json"))
+case, own = dc["variant"], do["variant"]
 bp = lambda v: {p["key"]: p for p in v["parameters"] if p["section"] == "bearing"}
 b1, b0 = bp(case), bp(own)
 assert b1["model"]["text"] == "table" and b1["file"]["text"] == "bearing-table-coeffs.csv", b1
@@ -186,10 +189,26 @@ assert "model" not in b0 and "viscosity" in b0 and "file" not in b0, b0
 assert case["bearing_data_sha256"] == hashlib.sha256(open(csv, "rb").read()).hexdigest(), case["bearing_data_sha256"]
 assert "coefficient table" in case["bearing_description"], case["bearing_description"]
 assert not own.get("bearing_description"), own.get("bearing_description")
-# different bearings, a different rotor: the linearised critical speeds differ
-l0, l1 = c["as-written"]["linear_critical_speed"]["vp"], tp["linear_critical_speed"]["vp"]
-print("# linear critical speed: Capone %s rad/s, table %s rad/s" % (l0, l1))
-assert isinstance(l0, float) and isinstance(l1, float) and abs(l1 - l0) > 1.0, (l0, l1)
+# the case's bearings are the table interpolated by hand at every swept speed; the variant's are not
+import math
+rows = [l for l in open(csv) if l.strip() and not l.startswith("#")][1:]
+tab = [[float(x) for x in l.split(",")] for l in rows]
+n = 0
+for s0, s1 in zip(do["methods"]["vp"]["speeds"], dc["methods"]["vp"]["speeds"]):
+    assert s0["speed"] == s1["speed"], (s0["speed"], s1["speed"])
+    rpm = s1["speed"] * 30 / math.pi
+    i = max(j for j in range(len(tab) - 1) if tab[j][0] <= rpm)
+    a, b = tab[i], tab[i + 1]
+    t = (rpm - a[0]) / (b[0] - a[0])
+    for q, nm in ((0, "kxx"), (3, "kyy"), (4, "cxx")):
+        want = a[q + 1] + t * (b[q + 1] - a[q + 1])
+        got = s1["linear_coefficients"]["bearing2_" + nm]
+        assert abs(got - want) <= 1e-9 * abs(want), (s1["speed"], nm, got, want)
+        assert abs(s0["linear_coefficients"]["bearing2_" + nm] / want - 1) > 1e-3, (s0["speed"], nm)
+    n += 1
+assert n >= 25, n
+print("# linear critical speed: Capone %s rad/s, table %s rad/s" %
+      (c["as-written"]["linear_critical_speed"]["vp"], tp["linear_critical_speed"]["vp"]))
 PY
 # the case may not keep a key of the variant's own model that it sets itself
 printf '\n[case tp-bad]\nbearing.model = table\nbearing.file = bearing-table-coeffs.csv\nbearing.viscosity = 0.02\n' >>"$T/pt.ini"
