@@ -22,6 +22,7 @@
 
 #include "rbs/model.h"
 #include "rbs/rotor.h"
+#include "rbs/samples.h"
 #include "rbs/seal.h"
 #include "rbs/seal_model.h"
 
@@ -252,6 +253,112 @@ static void test_rotor_through_record(void **st)
     }
 }
 
+/* ---- a test-only seal model (a new model as a user would add it): the source's K and D with a constant
+ * cross-coupled stiffness Q, F = −[K Q; −Q K] q − D q̇, and the source's Mf at the disk. Its Jacobian is
+ * written out here; the rotor reads its rows through force_jac (not inline). ---- */
+typedef struct probe_state {
+    double omega;
+} probe_state;
+static const double PROBE_Q = 2.385e5;
+static probe_state probe_one;
+static void *probe_alloc(const rbs_seal_params *p)
+{
+    (void)p;
+    return &probe_one;
+}
+static void probe_free(void *s) { (void)s; }
+static int probe_prepare(void *s, double omega, rbs_error *err)
+{
+    (void)err;
+    ((probe_state *)s)->omega = omega;
+    return RBS_OK;
+}
+static void probe_force(const void *s, const rbs_seal_coeffs *c, double X, double Y, double Xd, double Yd, double *Fx,
+                        double *Fy)
+{
+    (void)s;
+    *Fx = -c->K * X - PROBE_Q * Y - c->D * Xd;
+    *Fy = PROBE_Q * X - c->K * Y - c->D * Yd;
+}
+static void probe_force_jac(const void *s, const rbs_seal_coeffs *c, const rbs_seal_coeffs *dc, double ex, double ey,
+                            double X, double Y, double Xd, double Yd, double *Fx, double *Fy, double dFx[4],
+                            double dFy[4])
+{
+    probe_force(s, c, X, Y, Xd, Yd, Fx, Fy);
+    const double gx = -dc->K * X - dc->D * Xd, gy = -dc->K * Y - dc->D * Yd; /* ∂F/∂ε */
+    dFx[0] = -c->K + gx * ex, dFx[1] = -PROBE_Q + gx * ey, dFx[2] = -c->D, dFx[3] = 0.0;
+    dFy[0] = PROBE_Q + gy * ex, dFy[1] = -c->K + gy * ey, dFy[2] = 0.0, dFy[3] = -c->D;
+}
+static void probe_linear(const void *s, const rbs_seal_coeffs *c, double K[4], double C[4], double *M)
+{
+    (void)s;
+    K[0] = c->K, K[1] = PROBE_Q, K[2] = -PROBE_Q, K[3] = c->K;
+    C[0] = c->D, C[1] = 0.0, C[2] = 0.0, C[3] = c->D;
+    *M = c->Mf;
+}
+static void probe_describe(const rbs_seal_params *p, char *buf, size_t len)
+{
+    (void)p;
+    snprintf(buf, len, "probe");
+}
+static const rbs_seal_type PROBE = {
+    .name = "probe", .title = "test", .params = NULL, .n_params = 0, .uses_source = 1, .alloc = probe_alloc,
+    .free = probe_free, .prepare = probe_prepare, .force = probe_force, .force_jac = probe_force_jac,
+    .linear_coefficients = probe_linear, .describe = probe_describe,
+};
+
+/* 5. A model that is not Muszynska's: the rotor's right-hand side, seal force and linear coefficients go
+ * through its record, and the analytic Jacobian and J·w (its rows from force_jac, the source's Mf slope
+ * included: VP) agree with the central-difference Jacobian of that right-hand side. */
+static void test_rotor_other_model(void **st)
+{
+    (void)st;
+    for (int method = 0; method < 2; method++) {
+        rbs_model m;
+        rbs_model_default(&m);
+        m.seal.type = &PROBE;
+        m.seal.length = 10.0e-3; /* pump-default's 10 mm seal: a fluid mass that matters */
+        rbs_samples smp;
+        if (method == RBS_METHOD_VP) { /* a small sample table: v_z, z, τ varying with ε and speed */
+            assert_int_equal(rbs_samples_alloc(&smp, 12, NULL), RBS_OK);
+            for (size_t i = 0; i < 12; i++) {
+                smp.eps[i] = 0.05 + 0.2 * (double)(i % 4) + 0.013 * (double)(i / 4);
+                smp.rpm[i] = 4000.0 + 4000.0 * (double)(i / 4) + 170.0 * (double)(i % 4);
+                smp.v_z[i] = 2.0 + 6.0 * smp.eps[i] + 1e-4 * smp.rpm[i]; /* Mf ∝ 1/v_z²: a strong slope */
+                smp.z[i] = -0.12 + 0.05 * smp.eps[i] * smp.eps[i];
+                smp.tau[i] = 0.33 + 0.1 * smp.eps[i] - 2e-6 * smp.rpm[i];
+            }
+            assert_int_equal(rbs_model_fit_surfaces(&m, &smp, NULL), RBS_OK);
+        }
+        rbs_rotor *r = NULL;
+        rbs_error err;
+        assert_int_equal(rbs_rotor_new(&r, &m, method, &err), RBS_OK);
+        const double W = 917.3;
+        assert_int_equal(rbs_rotor_set_speed(r, W, 1, &err), RBS_OK);
+        double y[RBS_NSTATE];
+        assert_int_equal(rbs_rotor_equilibrium(r, y, NULL, &err), RBS_OK);
+        const double C = m.seal.clearance, c = m.bearing.clearance;
+        const double d[RBS_NSTATE] = {0.21 * C, -0.13 * C, 0.05 * c, 0.03 * c, -0.04 * c, 0.02 * c,
+                                      0.03 * C * W, 0.05 * C * W, 0.01 * c * W, -0.02 * c * W, 0.02 * c * W, 0.01 * c * W};
+        for (int k = 0; k < RBS_NSTATE; k++)
+            y[k] += d[k];
+        rbs_seal_coeffs sc;
+        assert_int_equal(rbs_rotor_seal_at(r, hypot(y[0], y[1]) / C, &sc), 0);
+        double Fx, Fy;
+        assert_int_equal(rbs_rotor_seal_force(r, y[0], y[1], y[6], y[7], &Fx, &Fy), 0);
+        assert_double_equal(Fx, -sc.K * y[0] - PROBE_Q * y[1] - sc.D * y[6], 1e-12 * fabs(Fx));
+        assert_double_equal(Fy, PROBE_Q * y[0] - sc.K * y[1] - sc.D * y[7], 1e-12 * fabs(Fy));
+        double K[4], Cm[4], M;
+        assert_int_equal(rbs_rotor_seal_linear(r, &sc, K, Cm, &M), 0);
+        assert_true(K[1] == PROBE_Q && K[2] == -PROBE_Q && M == sc.Mf && M > 0.0);
+        check_jacobians(r, y, 2e-5);
+        rbs_rotor_free(r);
+        rbs_model_release(&m);
+        if (method == RBS_METHOD_VP)
+            rbs_samples_release(&smp);
+    }
+}
+
 int main(void)
 {
     const struct CMUnitTest tests[] = {
@@ -259,6 +366,7 @@ int main(void)
         cmocka_unit_test(test_muszynska),
         cmocka_unit_test(test_none),
         cmocka_unit_test(test_rotor_through_record),
+        cmocka_unit_test(test_rotor_other_model),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -638,9 +638,17 @@ static int seal_at_d(const rbs_rotor *r, double eps, rbs_seal_coeffs *c, rbs_sea
     return 0;
 }
 
+/* 1 when the disk rows are formed inline (Muszynska's form, as the bearing's Capone film keeps its
+ * forward-mode path): Muszynska's model, and a model that reads no coefficients (none), whose zero
+ * coefficients make those rows the dry rotor's exactly — so that their Jacobians and J·w stay what they
+ * were to the last bit. Any other model's rows come from its force_jac (seal_rows_model). */
+static inline int seal_rows_inline(const rbs_rotor *r)
+{
+    return r->st == &rbs_seal_type_muszynska || !r->st->uses_source;
+}
+
 /* The disk rows 6 and 7 of the Jacobian (entries 0, 1, 2, 4, 6, 7 and 0, 1, 3, 5, 6, 7) from the seal
- * model's force_jac: every model but Muszynska's, whose rows are formed inline below (as the bearing's
- * Capone film keeps its forward-mode path), so that its Jacobian stays what it was to the last bit. */
+ * model's force_jac (a model whose rows are not inline, seal_rows_inline). */
 static int seal_rows_model(const rbs_rotor *r, double t, const double *y, const rbs_seal_coeffs *c,
                            const rbs_seal_coeffs *dc, double ex, double ey, double *r6, double *r7)
 {
@@ -716,7 +724,7 @@ int rbs_rotor_jacobian_analytic(double t, const double *y, double *J, void *ctx)
     r7[5] = p->k2 / m1;
     r7[6] = cc / m1;
     r7[7] = (-p->d1 - c.D) / m1;
-    if (r->st != &rbs_seal_type_muszynska)
+    if (!seal_rows_inline(r))
         seal_rows_model(r, t, y, &c, &dc, ex, ey, r6, r7);
     /* journals: rows 8, 9 (journal 2, states 2, 3, 8, 9) and 10, 11 (journal 3, states 4, 5, 10, 11) */
     const double kj[2] = {p->k1, p->k2}, dj[2] = {p->d2, p->d3}, mj[2] = {p->m2, p->m3};
@@ -794,7 +802,7 @@ int rbs_rotor_jvp(double t, const double *y, const double *w, double *Jw, void *
              p->k1 * w[2] + p->k2 * w[4] + (-p->d1 - c.D) * w[6] - cc * w[7]) / m1;
     Jw[7] = ((kc + gy * ex - N7 / m1 * dc.Mf * ex) * w[0] + (-p->k1 - p->k2 - kd + gy * ey - N7 / m1 * dc.Mf * ey) * w[1] +
              p->k1 * w[3] + p->k2 * w[5] + cc * w[6] + (-p->d1 - c.D) * w[7]) / m1;
-    if (r->st != &rbs_seal_type_muszynska) { /* any other seal model: its rows (seal_rows_model) applied to w */
+    if (!seal_rows_inline(r)) { /* any other seal model: its rows (seal_rows_model) applied to w */
         double r6[RBS_NSTATE] = {0}, r7[RBS_NSTATE] = {0};
         seal_rows_model(r, t, y, &c, &dc, ex, ey, r6, r7);
         Jw[6] = Jw[7] = 0.0;
