@@ -6,8 +6,8 @@
  *    cc = 2 Mf Ω τ) written out here, and rbs_seal_force (the function the record wraps);
  *  - the Jacobian of F(q, q̇; c(ε)) with ε = |q|/C by central differences of the composite force, the
  *    coefficients' ε-dependence taken from Childs' formulas (rbs_seal_coeffs_eval, traditional τ);
- *  - the rotor's analytic Jacobian and J·w against its central-difference Jacobian (rbs_rotor_jacobian) for a
- *    dry rotor (the record's force_jac path) and the default (the inline path). */
+ *  - the rotor's analytic Jacobian and J·w against its central-difference Jacobian (rbs_rotor_jacobian): the
+ *    default and the dry rotor (the inline rows) and a test-only model (its rows from the record's force_jac). */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
