@@ -13,6 +13,7 @@
 #include <unistd.h>
 #include <cmocka.h>
 
+#include "rbs/seal_model.h"
 #include "rbs/bearing.h"
 #include "rbs/variant.h"
 #include "testutil.h"
@@ -654,9 +655,9 @@ static void test_cases_api610(void **state)
     assert_int_equal(rbs_variant_parse_case(&v, t2, strlen(t2), "a.ini", "worn", &err), RBS_OK);
     assert_true(v.model.seal.clearance == 2.5 * 0.385e-3);
     assert_int_equal(rbs_variant_parse_case(&v, t2, strlen(t2), "a.ini", "dry", &err), RBS_OK);
-    assert_int_equal(v.model.seal_none, 1);
+    assert_ptr_equal(rbs_seal_params_type(&v.model.seal), &rbs_seal_type_none);
     assert_int_equal(rbs_variant_parse_case(&v, t2, strlen(t2), "a.ini", "as-new", &err), RBS_OK);
-    assert_int_equal(v.model.seal_none, 0);
+    assert_ptr_equal(rbs_seal_params_type(&v.model.seal), &rbs_seal_type_muszynska);
 }
 
 static void test_cases_sensitivity(void **state)
@@ -803,7 +804,55 @@ static const test_bad_case BAD_MODEL[] = {
      {"[case c]", "bearing.viscosity is not a key of [bearing] model = table", NULL}},
     {"clearance out of range", TABLE_BEARING "[case c]\nbearing.clearance = 2x\n[case d]\nbearing.clearance = 200x\n",
      RBS_EINVAL, 9, {"[case d]", "bearing.clearance", "out of range"}},
+    /* a case that switches the model: its own keys must be the new model's, and its required ones given */
+    {"a case switches to table without its file", "[bearing]\nviscosity = 0.0185\n[case tp]\nbearing.model = table\n",
+     RBS_EINVAL, 4, {"[case tp]", "model = table needs bearing.file", NULL}},
+    {"a case switches to table and sets a Capone key",
+     "[bearing]\nviscosity = 0.0185\n[case tp]\nbearing.model = table\nbearing.file = k.csv\nbearing.viscosity = 0.02\n",
+     RBS_EINVAL, 6, {"[case tp]", "bearing.viscosity is not a key of [bearing] model = table", NULL}},
+    {"a case switches to capone and sets a table key", TABLE_BEARING "[case c]\nbearing.model = capone\nbearing.file = j.csv\n",
+     RBS_EINVAL, 8, {"[case c]", "bearing.file is not a key of [bearing] model = capone", NULL}},
+    {"a case with an unknown model", "[case tp]\nbearing.model = tilting-pad\n", RBS_EINVAL, 2,
+     {"bearing.model", "allowed capone, table", NULL}},
 };
+
+/* A case that switches bearing.model: the variant's keys of its own model stay unused in the case, the
+ * case's keys are the case model's; the variant without the case keeps its model. */
+static void test_case_switches_bearing_model(void **state)
+{
+    (void)state;
+    rbs_variant v;
+    rbs_error err;
+    rbs_error_clear(&err);
+    const char *text = "[bearing]\nradius = 0.0265\nlength = 0.0213\nclearance = 0.87e-4\nviscosity = 0.0185\n"
+                       "[case tilting-pad]\nbearing.model = table\nbearing.file = tp-2385.csv\nbearing.speed_unit = rpm\n"
+                       "[case hot]\nbearing.viscosity = 0.6x\n";
+    if (rbs_variant_parse(&v, text, strlen(text), "s.ini", &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    assert_int_equal(v.n_cases, 2);
+    assert_ptr_equal(rbs_bearing_params_type(&v.model.bearing), &rbs_bearing_type_capone);
+    assert_true(v.model.bearing.viscosity == 0.0185 && v.model.bearing.radius == 0.0265);
+    assert_int_equal(v.bearing_table_line, 0);
+    if (rbs_variant_parse_case(&v, text, strlen(text), "s.ini", "tilting-pad", &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    assert_ptr_equal(v.model.bearing.type, rbs_bearing_type_find("table"));
+    assert_string_equal(v.model.bearing.text, "tp-2385.csv");
+    assert_int_equal(v.model.bearing.choice[0], 1); /* rpm */
+    assert_true(v.model.bearing.clearance == 0.87e-4); /* shared by both models: the variant's */
+    assert_int_equal(v.bearing_table_line, 8);        /* the case's file line */
+    assert_string_equal(v.case_name, "tilting-pad");
+    /* the other case keeps the variant's model */
+    assert_int_equal(rbs_variant_parse_case(&v, text, strlen(text), "s.ini", "hot", &err), RBS_OK);
+    assert_ptr_equal(rbs_bearing_params_type(&v.model.bearing), &rbs_bearing_type_capone);
+    assert_true(v.model.bearing.viscosity == 0.6 * 0.0185);
+    /* and back: a table variant whose case switches to Capone's film (its file key unused there) */
+    const char *back = TABLE_BEARING "[case film]\nbearing.model = capone\nbearing.viscosity = 0.0213\n";
+    if (rbs_variant_parse_case(&v, back, strlen(back), "b.ini", "film", &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    assert_ptr_equal(v.model.bearing.type, &rbs_bearing_type_capone);
+    assert_true(v.model.bearing.viscosity == 0.0213);
+    assert_int_equal(v.bearing_table_line, 0);
+}
 
 static void test_bearing_model_keys(void **state)
 {
@@ -844,8 +893,59 @@ static void test_bearing_model_keys(void **state)
     free(buf);
 }
 
+static const test_bad_case BAD_SEAL_MODEL[] = {
+    {"unknown seal model", "[seal]\nmodel = labyrinth\n", RBS_EINVAL, 2, {"seal.model", "allowed muszynska, none", NULL}},
+    {"a muszynska key out of its table's range", "[seal]\nmodel = muszynska\nn2 = 10.5\n", RBS_EINVAL, 3,
+     {"seal.n2", "out of range", "-10 <= x <= 10"}},
+    {"a case with an unknown seal model", "[case c]\nseal.model = bulk-flow\n", RBS_EINVAL, 2,
+     {"seal.model", "allowed muszynska, none", NULL}},
+};
+
+/* [seal] model from the seal models' registry (rbs/seal_model.h): the default, none, the model's keys from its
+ * parameter table (n1, n2: muszynska's; readable, unused with none, so a case can switch a variant dry), the
+ * key reference listing them with their model. */
+static void test_seal_model_keys(void **state)
+{
+    (void)state;
+    rbs_variant v;
+    rbs_error err;
+    rbs_error_clear(&err);
+    const char *d = "[seal]\nclearance = 0.385e-3\n";
+    assert_int_equal(rbs_variant_parse(&v, d, strlen(d), "d.ini", &err), RBS_OK);
+    assert_ptr_equal(rbs_seal_params_type(&v.model.seal), &rbs_seal_type_muszynska);
+    assert_true(v.model.seal.n1 == 3 && v.model.seal.n2 == 2);
+    const char *dry = "[seal]\nmodel = none\nn1 = 2.385\n";
+    if (rbs_variant_parse(&v, dry, strlen(dry), "n.ini", &err) != RBS_OK)
+        fail_msg("%s", err.msg);
+    assert_ptr_equal(v.model.seal.type, &rbs_seal_type_none);
+    assert_true(v.model.seal.n1 == 2.385);
+    const char *wet = "[seal]\nmodel = muszynska\nn1 = 2.7\n[case dry]\nseal.model = none\n";
+    assert_int_equal(rbs_variant_parse_case(&v, wet, strlen(wet), "w.ini", "dry", &err), RBS_OK);
+    assert_ptr_equal(v.model.seal.type, &rbs_seal_type_none);
+    assert_int_equal(rbs_variant_parse(&v, wet, strlen(wet), "w.ini", &err), RBS_OK);
+    assert_ptr_equal(v.model.seal.type, &rbs_seal_type_muszynska);
+    assert_true(v.model.seal.n1 == 2.7);
+    test_each_refusal(BAD_SEAL_MODEL, sizeof BAD_SEAL_MODEL / sizeof BAD_SEAL_MODEL[0], "m-2385.ini", parse_variant,
+                      NULL);
+    const size_t n = rbs_variant_key_reference(NULL, 0);
+    char *buf = malloc(n + 1);
+    assert_non_null(buf);
+    rbs_variant_key_reference(buf, n + 1);
+    assert_contains(buf, "| [seal] | model |", "seal model: muszynska (", ", none (no seal force",
+                    "| [seal] | n1 | - | 3 | -10 <= x <= 10 | K = K0 (1-eps^2)^-n1 (model muszynska) |",
+                    "| [seal] | n2 | - | 2 |");
+    /* the model's keys sit where the seal's exponents always were: after m0, before e_formula */
+    const char *m0 = strstr(buf, "| [seal] | m0 |"), *n1 = strstr(buf, "| [seal] | n1 |"),
+               *ef = strstr(buf, "| [seal] | e_formula |");
+    assert_true(m0 && n1 && ef && m0 < n1 && n1 < ef);
+    assert_null(strstr(n1 + 1, "| [seal] | n1 |"));
+    free(buf);
+}
+
 TEST_MAIN(
           cmocka_unit_test(test_cases_apply), cmocka_unit_test(test_bearing_model_keys), cmocka_unit_test(test_cases_api610), cmocka_unit_test(test_cases_errors),
+          cmocka_unit_test(test_case_switches_bearing_model),
+          cmocka_unit_test(test_seal_model_keys),
           cmocka_unit_test(test_cases_sensitivity),
           cmocka_unit_test(test_parse_errors), cmocka_unit_test(test_binary_and_long_lines),
           cmocka_unit_test(test_long_lines),   cmocka_unit_test(test_units_operating_criteria),

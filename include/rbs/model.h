@@ -31,9 +31,8 @@ typedef struct rbs_samples {
 typedef struct rbs_model {
     rbs_rotor_params rotor;
     rbs_bearing_params bearing;
-    rbs_seal_params seal;
+    rbs_seal_params seal;        /* the seal and its model (seal.type, rbs/seal_model.h: muszynska or none) */
     rbs_seal_trad trad;
-    int seal_none;               /* [seal] model = none: no seal force (a dry rotor: the dry critical speeds) */
     double reference_rpm;        /* Ω_ref in rpm: ω = Ω/Ω_ref is the surfaces' speed coordinate */
     rbs_rbf_kernel kernel;
     rbs_rbf *vp[3];              /* v_z, z, τ over (ε, ω); owned; NULL before rbs_model_fit_surfaces */
@@ -86,6 +85,16 @@ int rbs_model_seal_base(const rbs_model *m, double omega, double v_z, double z, 
  * the bulk-flow leakage velocity at the seal's clearance (rbs_bulkflow_leakage_solve with the model's
  * inlet loss and swirl). Fails when the pressure balance or the friction law's range fails. */
 int rbs_model_trad_vz(const rbs_model *m, double omega, double *v_z, rbs_error *err);
+
+/* The seal-to-shaft stiffness ratio at speed omega [rad/s]: the traditional seal's direct stiffness at ε = 0,
+ * K0 (rbs_model_seal_base with rbs_model_trad_vz and trad.z), over the shaft's k1 + k2 [-]; NAN when the
+ * coefficients are unavailable at omega. */
+double rbs_model_seal_shaft_ratio(const rbs_model *m, double omega);
+/* What a ratio means (doc/method.md §8): below 0.05 the seal is a small part of the shaft's restoring force
+ * (RBS_SEAL_WEAK: the seal models are expected to nearly coincide), below 0.2 a second-order part, else a
+ * first-order part of the dynamics; RBS_SEAL_UNKNOWN for NAN. */
+enum { RBS_SEAL_UNKNOWN = -1, RBS_SEAL_WEAK = 0, RBS_SEAL_SECOND_ORDER = 1, RBS_SEAL_FIRST_ORDER = 2 };
+int rbs_model_seal_shaft_class(double ratio);
 
 /* Sample table helpers (the table is filled by the CSV reader in src/io). */
 int rbs_samples_alloc(rbs_samples *s, size_t n, rbs_error *err);

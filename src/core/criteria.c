@@ -667,6 +667,75 @@ int rbs_criteria_compare(const rbs_criteria_result *a, const rbs_criteria_result
     return 0;
 }
 
+/* ---- headroom over the requirements (doc/method.md §8.4): the tightest criterion ---- */
+
+double rbs_criteria_headroom(const rbs_criteria_settings *s, const rbs_criteria_result *cr, int crit, size_t *which)
+{
+    double head = NAN;
+    size_t w = 0;
+    switch (crit) {
+    case RBS_CRIT_SEPARATION:
+        for (size_t i = 0; i < cr->n_criticals; i++) {
+            const double h = cr->margins[i].actual - cr->margins[i].required;
+            if (isfinite(head) && !(h < head))
+                continue;
+            head = h;
+            w = i;
+        }
+        if (!cr->n_criticals)
+            head = INFINITY;
+        break;
+    case RBS_CRIT_STABILITY: {
+        const double dl = cr->stability.min_log_decrement, rq = s->min_log_decrement;
+        if (cr->evaluated[crit] && isfinite(dl))
+            head = rq > 0 ? dl / rq - 1 : dl;
+        break;
+    }
+    case RBS_CRIT_NONLINEAR: {
+        const rbs_nonlinear_check *nl = &cr->nonlinear;
+        if (!cr->evaluated[crit])
+            break;
+        const int whirl = !(nl->bifurcation_margin <= nl->oil_whirl_margin) && isfinite(nl->oil_whirl_margin);
+        head = (whirl ? nl->oil_whirl_margin : nl->bifurcation_margin) - nl->required;
+        w = (size_t)whirl;
+        break;
+    }
+    case RBS_CRIT_SEAL_AMPLITUDE:
+    case RBS_CRIT_BEARING_AMPLITUDE: {
+        const double q = crit == RBS_CRIT_SEAL_AMPLITUDE ? cr->amplitude.seal_ratio : cr->amplitude.bearing_ratio;
+        if (cr->evaluated[crit] && isfinite(q))
+            head = s->max_amplitude_ratio > 0 ? 1 - q / s->max_amplitude_ratio : -q;
+        break;
+    }
+    case RBS_CRIT_ORBIT: {
+        const double d = cr->orbit.min_decrement, rq = s->min_orbit_decrement;
+        if (cr->evaluated[crit] && isfinite(d))
+            head = rq > 0 ? d / rq - 1 : d;
+        break;
+    }
+    default: break;
+    }
+    if (which)
+        *which = w;
+    return head;
+}
+
+int rbs_criteria_tightest(const rbs_criteria_settings *s, const rbs_criteria_result *cr, double *head)
+{
+    int best = -1;
+    double hb = NAN;
+    for (int k = 0; k < RBS_NCRIT; k++) {
+        const double h = rbs_criteria_headroom(s, cr, k, NULL);
+        if (isfinite(h) && (best < 0 || h < hb)) {
+            best = k;
+            hb = h;
+        }
+    }
+    if (head)
+        *head = hb;
+    return best;
+}
+
 /* ---- linearised coefficients ---- */
 
 /* K = -dF/d(X,Y) and C = -dF/d(U,V) of the bearing film and of the seal come from one central-difference
@@ -692,25 +761,11 @@ int rbs_criteria_bearing_coeffs(const rbs_bearing_params *b, double omega, doubl
                                                                                                    : RBS_OK;
 }
 
-/* Seal force at disk position (X, Y) and velocity (U, V), coefficients read at the position's ε. */
-static int seal_force_at(const rbs_rotor *r, double X, double Y, double U, double V, double *F)
-{
-    const rbs_model *m = rbs_rotor_model(r);
-    rbs_seal_coeffs c;
-    if (rbs_rotor_seal_at(r, hypot(X, Y) / m->seal.clearance, &c))
-        return 1;
-    rbs_seal_force(&c, rbs_rotor_speed(r), X, Y, U, V, &F[0], &F[1]);
-    return 0;
-}
-
+/* The seal model's force at disk position (X, Y) and velocity (U, V), coefficients read at the position's ε
+ * (rbs/seal_model.h through the rotor). */
 static int seal_force_xy(const void *ctx, double X, double Y, double U, double V, double *Fx, double *Fy)
 {
-    double F[2];
-    if (seal_force_at((const rbs_rotor *)ctx, X, Y, U, V, F))
-        return 1;
-    *Fx = F[0];
-    *Fy = F[1];
-    return 0;
+    return rbs_rotor_seal_force((const rbs_rotor *)ctx, X, Y, U, V, Fx, Fy);
 }
 
 int rbs_criteria_linear_coeffs(const rbs_rotor *r, rbs_linear_coeffs *out, rbs_error *err)
@@ -728,11 +783,14 @@ int rbs_criteria_linear_coeffs(const rbs_rotor *r, rbs_linear_coeffs *out, rbs_e
     if (rbs_rotor_seal_at(r, out->seal_ecc, &c))
         return rbs_error_set(err, RBS_ENUMERIC, "linear coefficients: seal coefficients unavailable at eps = %g",
                              out->seal_ecc);
-    out->seal_K = c.K - c.Mf * c.tau * c.tau * W * W;
-    out->seal_k = c.D * c.tau * W;
-    out->seal_C = c.D;
-    out->seal_c = 2.0 * c.Mf * c.tau * W;
-    out->seal_M = c.Mf;
+    {   /* the seal model's linear coefficients (Muszynska's: K − Mf τ²Ω², DτΩ, D, 2MfτΩ, Mf) */
+        double K[4], C[4];
+        rbs_rotor_seal_linear(r, &c, K, C, &out->seal_M);
+        out->seal_K = K[0];
+        out->seal_k = K[1];
+        out->seal_C = C[0];
+        out->seal_c = C[1];
+    }
     out->seal_wfr = out->seal_C > 0.0 ? out->seal_k / (out->seal_C * W) : NAN;
     if (rbs_bearing_coeffs_by_differences(seal_force_xy, r, Cs, W, y[0], y[1], out->seal_Kxy, out->seal_Cxy))
         return rbs_error_set(err, RBS_ENUMERIC, "linear coefficients: seal force unavailable near eps = %g",
