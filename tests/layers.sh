@@ -13,41 +13,50 @@ set -u
 # headers implemented by no .c of the same name
 declare -A EXTRA=([version.h]=core [result_fields.h]=core [cli.h]=cli)
 RANKS="core io render cli"
-rank() { local i=0 l; for l in $RANKS; do [ "$l" = "$1" ] && { echo $i; return; }; i=$((i + 1)); done; echo -1; }
-
-# layer of a header name (X.h) in tree $1
-header_layer() {
-    local root=$1 h=$2 l
-    [ -n "${EXTRA[$h]:-}" ] && { echo "${EXTRA[$h]}"; return; }
-    for l in $RANKS; do [ -f "$root/src/$l/${h%.h}.c" ] && { echo "$l"; return; }; done
-    echo unknown
-}
-
-# check tree $1; prints "not ok" lines for each violation; returns the number found (capped at 255)
+# check tree $1; prints "not ok" lines for each violation; returns the number found (capped at 255).
+# One grep over every file and one awk pass (a shell loop per include took most of a minute).
 check_tree() {
-    local root=$1 bad=0 f layer line num inc hl
-    for f in "$root"/src/*/*.c "$root"/include/rbs/*.h; do
-        [ -f "$f" ] || continue
-        case $f in
-        "$root"/src/*) layer=$(basename "$(dirname "$f")") ;;
-        *) layer=$(header_layer "$root" "$(basename "$f")") ;;
-        esac
-        if [ "$(rank "$layer")" -lt 0 ]; then
-            echo "not ok - ${f#"$root"/}: header of no layer (add src/<layer>/$(basename "${f%.h}").c or list it in EXTRA of tests/layers.sh)"
-            bad=$((bad + 1))
-            continue
-        fi
-        while IFS=: read -r num line; do
-            inc=$(sed -n 's/^[[:space:]]*#[[:space:]]*include[[:space:]]*"rbs\/\([^"]*\)".*/\1/p' <<<"$line")
-            [ -n "$inc" ] || continue
-            hl=$(header_layer "$root" "$inc")
-            if [ "$hl" = unknown ] || [ "$(rank "$hl")" -gt "$(rank "$layer")" ]; then
-                echo "not ok - ${f#"$root"/}:$num: $layer file includes rbs/$inc ($hl layer)"
-                bad=$((bad + 1))
-            fi
-        done < <(grep -n '^[[:space:]]*#[[:space:]]*include[[:space:]]*"rbs/' "$f")
-    done
-    return $((bad > 255 ? 255 : bad))
+    local root=$1 h l c
+    local files=("$root"/src/*/*.c "$root"/include/rbs/*.h)
+    {
+        # the layer of each header name: EXTRA first, then the lowest layer with src/<layer>/X.c
+        for h in "${!EXTRA[@]}"; do echo "L $h ${EXTRA[$h]}"; done
+        for l in $RANKS; do
+            for c in "$root"/src/"$l"/*.c; do [ -f "$c" ] && echo "L $(basename "${c%.c}").h $l"; done
+        done
+        for c in "${files[@]}"; do [ -f "$c" ] && echo "F $c"; done
+        grep -Hn '^[[:space:]]*#[[:space:]]*include[[:space:]]*"rbs/' "${files[@]}" 2>/dev/null | sed 's/^/I /'
+    } | awk -v root="$root/" -v ranks="$RANKS" '
+        BEGIN { n = split(ranks, R, " "); for (i = 1; i <= n; i++) RANK[R[i]] = i - 1 }
+        function rank(l) { return (l in RANK) ? RANK[l] : -1 }
+        function rel(f) { return index(f, root) == 1 ? substr(f, length(root) + 1) : f }
+        function layer_of(f,   b, parts, k) {
+            if (index(f, root "src/") == 1) { k = split(rel(f), parts, "/"); return parts[2] }
+            b = f; sub(/.*\//, "", b); return (b in HL) ? HL[b] : "unknown"
+        }
+        $1 == "L" { if (!($2 in HL)) HL[$2] = $3; next }
+        $1 == "F" {
+            f = substr($0, 3); fl = layer_of(f)
+            if (rank(fl) < 0) {
+                b = f; sub(/.*\//, "", b); sub(/\.h$/, "", b)
+                printf "not ok - %s: header of no layer (add src/<layer>/%s.c or list it in EXTRA of tests/layers.sh)\n", rel(f), b
+                bad++; SKIP[f] = 1
+            }
+            next
+        }
+        $1 == "I" {
+            rest = substr($0, 3); p = index(rest, ":"); f = substr(rest, 1, p - 1); rest = substr(rest, p + 1)
+            p = index(rest, ":"); num = substr(rest, 1, p - 1); line = substr(rest, p + 1)
+            if (f in SKIP) next
+            if (!match(line, /"rbs\/[^"]*"/)) next
+            inc = substr(line, RSTART + 5, RLENGTH - 6)
+            hl = (inc in HL) ? HL[inc] : "unknown"; fl = layer_of(f)
+            if (hl == "unknown" || rank(hl) > rank(fl)) {
+                printf "not ok - %s:%s: %s file includes rbs/%s (%s layer)\n", rel(f), num, fl, inc, hl
+                bad++
+            }
+        }
+        END { exit bad > 255 ? 255 : bad }'
 }
 
 ROOT=${1:-$(cd "$(dirname "$0")/.." && pwd)}
