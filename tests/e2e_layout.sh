@@ -3,7 +3,8 @@
 # sweeps): no page more than a third empty (tests/page_fill.py: pixel rows with ink, blank bands of at
 # least 8 mm count as empty) except the title page, the last page and a page whose successor is a section
 # the layout starts on a new page (a section after the figures); characteristic-speed panels two to a page;
-# every figure's caption on the figure's page (captions that fit); the page count that --list predicts.
+# every figure's caption on the figure's page (captions that fit); the page count that --list predicts; the
+# VP and traditional figures of a pair at the same size and scale (issue 23).
 . "$(dirname "$0")/e2e_lib.sh"
 cd "$TOP" || exit 1
 export SOURCE_DATE_EPOCH=1700000000
@@ -35,6 +36,25 @@ for v in pump-default pump-short-bearing pump-vertical paper-geometry; do
         END { for (p in c) pages++; exit !(n >= 2 && pages == int((n + 1) / 2)) }' "$T/$v.list" &&
         ok "$v: characteristic-speed panels two to a page" ||
         nok "$v: speed panels per page: $(awk -F'\t' '$1 == "outline" && $4 ~ /: Ω = / {print $2}' "$T/$v.list" | uniq -c | tr '\n' ' ')"
+    # issue 23: the VP and traditional figures of a pair (ids that differ only in -vp / -traditional) at the
+    # same design size (so the same scale) and the same placed size
+    pairs=$(awk -F'\t' '$1 == "figure" { dw[$3] = $4; dh[$3] = $5; w[$3] = $6; h[$3] = $7; ids[++n] = $3 }
+        END {
+            for (k = 1; k <= n; k++) {
+                id = ids[k]
+                if (!match(id, /-vp(-|$)/)) continue
+                t = substr(id, 1, RSTART - 1) "-traditional" substr(id, RSTART + 3)
+                if (!(t in w)) continue
+                np++
+                if (dw[id] != dw[t] || dh[id] != dh[t] || w[id] != w[t] || h[id] != h[t])
+                    printf " %s %sx%s (design %sx%s) against %sx%s (design %sx%s);", id, w[id], h[id], dw[id],
+                           dh[id], w[t], h[t], dw[t], dh[t]
+            }
+            printf "\t%d", np
+        }' "$T/$v.list")
+    npairs=${pairs##*$'\t'}
+    [ "${pairs%$'\t'*}" = "" ] && [ "$npairs" -ge 4 ] && ok "$v: the $npairs VP/traditional figure pairs at equal size and scale" ||
+        nok "$v: figure pairs ($npairs) of unequal size:${pairs%$'\t'*}"
     # every caption on its figure's page
     lost=""
     while IFS=$'\t' read -r _ p _ title; do

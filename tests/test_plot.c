@@ -1200,6 +1200,61 @@ static void test_bode_unstable_gap(void **state)
     rbs_results_free(r);
 }
 
+/* VP-coloured pixels of the coefficients figure with bearing 2's cross-coupled terms (kxy, kyx, cxy, cyx) of
+ * every speed set to the given scale of a smooth curve (NAN: absent). */
+static long coeff_vp_pixels(rbs_results *r, double scale)
+{
+    for (int k = 0; k < 2; k++) {
+        rbs_method_result *m = &r->methods[k];
+        for (size_t i = 0; i < m->n_speeds; i++) {
+            const double s = m->speeds[i].speed;
+            m->speeds[i].lin_brg2_k[1] = scale * (2.385e6 + 3.1e3 * s);
+            m->speeds[i].lin_brg2_k[2] = -scale * (1.917e6 + 2.3e3 * s);
+            m->speeds[i].lin_brg2_c[1] = scale * (4.27e3 - 1.3 * s);
+            m->speeds[i].lin_brg2_c[2] = scale * (3.61e3 - 0.9 * s);
+        }
+    }
+    rbs_figure f[4];
+    size_t n = 0;
+    rbs_error err;
+    assert_int_equal(rbs_figures_expand(r, "coefficients", f, 4, &n, &err), RBS_OK);
+    assert_int_equal(n, 1);
+    const double w = 481.9, h = rbs_figure_height(r, &f[0], w);
+    const int W = 3 * (int)ceil(w), H = 3 * (int)ceil(h);
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
+    cairo_t *cr = cairo_create(s);
+    cairo_scale(cr, 3, 3);
+    rbs_canvas *cv = wrap(cr);
+    assert_int_equal(rbs_figure_draw(cv, 0, 0, w, h, r, &f[0], &err), RBS_OK);
+    cairo_surface_flush(s);
+    const long blue = colour_pixels(s, W, H, rbs_figkit_method_color(RBS_METHOD_VP));
+    rbs_canvas_free(cv);
+    cairo_destroy(cr);
+    cairo_surface_destroy(s);
+    return blue;
+}
+
+/* Issue 23: the coefficients figure draws the bearing's cross-coupled terms too (not only kxx, kyy, cxx, cyy):
+ * with them present there are more VP-coloured pixels than with them absent (four more lines), and the
+ * caption names them. */
+static void test_coefficients_cross_coupled(void **state)
+{
+    (void)state;
+    rbs_results *r = fixture();
+    const long absent = coeff_vp_pixels(r, NAN), present = coeff_vp_pixels(r, 1.0);
+    if (!(present > absent + 3000))
+        fail_msg("VP pixels: %ld with the cross-coupled terms, %ld without", present, absent);
+    rbs_figure f[4];
+    size_t n = 0;
+    rbs_error err;
+    assert_int_equal(rbs_figures_expand(r, "coefficients", f, 4, &n, &err), RBS_OK);
+    char cap[4096];
+    rbs_captions_figure(r, &f[0], cap, sizeof cap);
+    if (!strstr(cap, "cross-coupled stiffnesses kxy, kyx") || !strstr(cap, "cross-coupled dampings cxy, cyx"))
+        fail_msg("caption: %s", cap);
+    rbs_results_free(r);
+}
+
 /* A speed panel in a journal column is a column figure (about 1.6 × as high as wide, not an 85 × 238 mm
  * strip), at page width a landscape one; every figure of the registry keeps a sensible aspect at both. */
 static void test_column_aspects(void **state)
@@ -1430,6 +1485,7 @@ int main(void)
         cmocka_unit_test(test_whirl_ratio),
         cmocka_unit_test(test_coast_in_common_axes), cmocka_unit_test(test_labels_avoid_each_other_and_data),
         cmocka_unit_test(test_titles_wrap_not_cut), cmocka_unit_test(test_column_aspects), cmocka_unit_test(test_bode_unstable_gap),
+        cmocka_unit_test(test_coefficients_cross_coupled),
         cmocka_unit_test(test_waterfall_no_moire), cmocka_unit_test(test_export_compact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

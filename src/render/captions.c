@@ -405,7 +405,8 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
                  "Muszynska seal (a) direct stiffness K (including −Mτ²Ω²) and cross-coupled stiffness k, "
                  "(b) direct damping C and cross-coupled damping c, (c) added mass M, (d) whirl-frequency "
                  "ratio k/(CΩ) (the seal destabilises the rotor when it is large against the damping); "
-                 "bearing 2 %s (e) direct stiffnesses kxx, kyy and (f) direct dampings cxx, cyy.",
+                 "bearing 2 %s (e) direct stiffnesses kxx, kyy, (f) direct dampings cxx, cyy, (g) cross-coupled "
+                 "stiffnesses kxy, kyx and (h) cross-coupled dampings cxy, cyx.",
                  r->bearing_description[0] ? "(the variant's bearing model, F = −K q − C q̇)"
                                            : "oil film (Capone short bearing, F = −K q − C q̇)");
         break;

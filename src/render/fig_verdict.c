@@ -13,7 +13,8 @@
  *   response) and those ranges shaded grey and labelled (rbs_analysis_unstable_ranges).
  *   Coefficients: Muszynska's linearised seal coefficients at the static equilibrium (direct and
  *   cross-coupled stiffness K, k, damping C, c, added mass M, whirl-frequency ratio k/(CΩ)) and the
- *   bearing film coefficients kxx, kyy, cxx, cyy of journal 2 against speed, both methods.
+ *   bearing film coefficients of journal 2 against speed, both methods: direct kxx, kyy, cxx, cyy and
+ *   cross-coupled kxy, kyx, cxy, cyx (issue 23: the cross-coupled film stiffness is what drives oil whirl).
  * References: API 684 (amplification factor, separation margin); Muszynska (1986) seal model;
  * PLOTS.md (method styles). */
 #include "rbs/fig_verdict.h"
@@ -55,6 +56,10 @@ static double g_kxx(const rbs_speed_result *s) { return s->lin_brg2_k[0] * 1e-6;
 static double g_kyy(const rbs_speed_result *s) { return s->lin_brg2_k[3] * 1e-6; }
 static double g_cxx(const rbs_speed_result *s) { return s->lin_brg2_c[0] * 1e-3; }
 static double g_cyy(const rbs_speed_result *s) { return s->lin_brg2_c[3] * 1e-3; }
+static double g_kxy(const rbs_speed_result *s) { return s->lin_brg2_k[1] * 1e-6; }
+static double g_kyx(const rbs_speed_result *s) { return s->lin_brg2_k[2] * 1e-6; }
+static double g_cxy(const rbs_speed_result *s) { return s->lin_brg2_c[1] * 1e-3; }
+static double g_cyx(const rbs_speed_result *s) { return s->lin_brg2_c[2] * 1e-3; }
 
 typedef double (*getter)(const rbs_speed_result *s);
 
@@ -373,7 +378,8 @@ typedef struct coef_panel {
     getter g[2];
 } coef_panel;
 
-static const coef_panel PANELS[6] = {
+#define COEF_PANELS 8
+static const coef_panel PANELS[COEF_PANELS] = {
     {"(a) seal stiffness: direct K, cross-coupled k", "(a) seal K, k", "[MN/m]", {g_K, g_k}},
     {"(b) seal damping: direct C, cross-coupled c", "(b) seal C, c", "[kN s/m]", {g_C, g_c}},
     {"(c) seal added mass M", "(c) seal M", "M [kg]", {g_M, NULL}},
@@ -382,6 +388,10 @@ static const coef_panel PANELS[6] = {
      "[MN/m]", {g_kxx, g_kyy}},
     {"(f) bearing 2 film damping c<sub>xx</sub>, c<sub>yy</sub>", "(f) bearing c<sub>xx</sub>, c<sub>yy</sub>",
      "[kN s/m]", {g_cxx, g_cyy}},
+    {"(g) bearing 2 cross-coupled stiffness k<sub>xy</sub>, k<sub>yx</sub>",
+     "(g) bearing k<sub>xy</sub>, k<sub>yx</sub>", "[MN/m]", {g_kxy, g_kyx}},
+    {"(h) bearing 2 cross-coupled damping c<sub>xy</sub>, c<sub>yx</sub>",
+     "(h) bearing c<sub>xy</sub>, c<sub>yx</sub>", "[kN s/m]", {g_cxy, g_cyx}},
 };
 
 static int draw_coefficients(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
@@ -390,7 +400,8 @@ static int draw_coefficients(rbs_canvas *cv, double x, double y, double w, doubl
     (void)f;
     rbs_figkit_white(cv, x, y, w, h);
     RBS_FIGKIT_TRY(figure_legend(cv, x, &y, w, &h, 0, err));
-    for (int p = 0; p < 6; p++) {
+    const int rows = COEF_PANELS / 2;
+    for (int p = 0; p < COEF_PANELS; p++) {
         const coef_panel *P = &PANELS[p];
         int ng = P->g[1] ? 2 : 1;
         double lo, hi;
@@ -401,7 +412,7 @@ static int draw_coefficients(rbs_canvas *cv, double x, double y, double w, doubl
         rbs_plot_nice_range(&lo, &hi);
         rbs_axes ax;
         int col = p % 2, row = p / 2;
-        RBS_FIGKIT_TRY(rbs_figkit_speed_axes(&ax, cv, (rbs_box){x + col * w / 2, y + row * h / 3, w / 2, h / 3}, r, lo, hi, P->ylabel, w < RBS_FIGURE_NARROW_PT ? P->short_title : P->title, err));
+        RBS_FIGKIT_TRY(rbs_figkit_speed_axes(&ax, cv, (rbs_box){x + col * w / 2, y + row * h / rows, w / 2, h / rows}, r, lo, hi, P->ylabel, w < RBS_FIGURE_NARROW_PT ? P->short_title : P->title, err));
         RBS_FIGKIT_TRY(curves(&ax, r, P->g, ng, 0, err));
         RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
     }
@@ -419,5 +430,5 @@ static int expand_coefficients(const rbs_results *r, const char *name, rbs_figur
 }
 
 const rbs_figure_kind rbs_fig_verdict_bode = {NULL, expand_bode, NULL, 1.05, draw_bode, 1.0};
-const rbs_figure_kind rbs_fig_verdict_coefficients = {NULL, expand_coefficients, NULL, 1.05,
-                                                      draw_coefficients, 1.25};
+const rbs_figure_kind rbs_fig_verdict_coefficients = {NULL, expand_coefficients, NULL, 1.2,
+                                                      draw_coefficients, 1.6};

@@ -198,6 +198,64 @@ static int grows(const fig_slot *a)
     return a->f && !a->pair && a->f->kind != RBS_FIG_SPEED;
 }
 
+/* ---- VP / traditional pairs (issue 23: the two methods' figures of one quantity at the same size and
+ * scale, so a reader compares them by eye) ----
+ * Slot j is slot i's partner when their ids differ only in the method ("-vp" in i's id where j's has
+ * "-traditional": bifurcation-vp / bifurcation-traditional, full-cascade-disk-vp / ...). Once the run is
+ * planned (and its pages filled), the larger member of each pair is made the smaller one's size, design size
+ * (so the same scale) and placed size alike; the slots below it on its page move up by what it gave. */
+
+/* The index of slot i's traditional partner in s[0 .. n), or n (none). */
+static size_t partner_of(const fig_slot *s, size_t n, size_t i)
+{
+    if (!s[i].f || s[i].f->method != RBS_METHOD_VP)
+        return n;
+    const char *id = s[i].f->id, *vp = strstr(id, "-vp");
+    if (!vp || (vp[3] != '\0' && vp[3] != '-'))
+        return n;
+    char want[96];
+    snprintf(want, sizeof want, "%.*s-traditional%s", (int)(vp - id), id, vp + 3);
+    for (size_t j = 0; j < n; j++)
+        if (j != i && s[j].f && s[j].f->method == RBS_METHOD_TRAD && !strcmp(s[j].f->id, want))
+            return j;
+    return n;
+}
+
+/* Slot k made w × h (design W × H), the slots after it on its page moved up by what it gave (centred again
+ * when full-width). */
+static void shrink_slot(fig_slot *s, size_t n, size_t k, double W, double H, double w, double h)
+{
+    const double dy = s[k].h - h;
+    s[k].W = W;
+    s[k].H = H;
+    if (s[k].w > RBS_REPORT_TEXT_W / 2 + 1e-6)
+        s[k].x += (s[k].w - w) / 2; /* centred */
+    else if (!s[k].beside)
+        s[k].x += s[k].w - w;       /* a left column ends at the gutter */
+    s[k].w = w;
+    s[k].h = h;
+    for (size_t q = k + 1; q < n && !s[q].new_page; q++)
+        if (!s[q].beside || q > k + 1)
+            s[q].y -= dy;
+}
+
+/* Each pair of s[0 .. n) at the smaller member's size (both scale and placed size). */
+static void equal_pairs(fig_slot *s, size_t n)
+{
+    for (size_t i = 0; i < n; i++) {
+        size_t j = partner_of(s, n, i);
+        if (j >= n)
+            continue;
+        const double W = fmin(s[i].W, s[j].W), H = fmin(s[i].H, s[j].H);
+        const double q = fmin(fmin(s[i].w / s[i].W, s[j].w / s[j].W), 1.0);
+        const double w = q * W, h = q * H;
+        if (fabs(s[i].w - w) > 1e-9 || fabs(s[i].h - h) > 1e-9 || s[i].W != W || s[i].H != H)
+            shrink_slot(s, n, i, W, H, w, h);
+        if (fabs(s[j].w - w) > 1e-9 || fabs(s[j].h - h) > 1e-9 || s[j].W != W || s[j].H != H)
+            shrink_slot(s, n, j, W, H, w, h);
+    }
+}
+
 /* Plan the slots s[0 .. n) from the cursor on. */
 static void plan_run(rbs_report_ctx *c, fig_slot *s, size_t n)
 {
@@ -284,8 +342,10 @@ static void plan_run(rbs_report_ctx *c, fig_slot *s, size_t n)
         y = slot_end(a);
         used = 1;
     }
-    if (journal || one_per_page)
+    if (journal || one_per_page) {
+        equal_pairs(s, n);
         return;
+    }
     /* fill: the figures of each page grow (design height) into the room left at its foot */
     for (size_t i = 0; i < n;) {
         size_t j = i + 1;
@@ -307,6 +367,7 @@ static void plan_run(rbs_report_ctx *c, fig_slot *s, size_t n)
         }
         i = j;
     }
+    equal_pairs(s, n);
 }
 
 /* Figure a->f recorded (rbs_canvas_new_record) at its placed size: laid out at its design size W × H and
