@@ -1255,6 +1255,56 @@ static void test_coefficients_cross_coupled(void **state)
     rbs_results_free(r);
 }
 
+/* Issue 23: the clearance inset of a zoomed operating orbit goes into a free right-hand corner. A circular orbit
+ * in a window 1.6 times its diameter (the operating orbits' zoom) leaves the top-right corner free for a square
+ * of about a quarter of the plot; an orbit through that corner sends it to the bottom right; points in both
+ * right-hand corners leave no place; a plot too small for a 14 pt inset has none. */
+static void test_orbit_inset_place(void **state)
+{
+    (void)state;
+    enum { N = 720 };
+    double px[N + 1], py[N + 1], x0, y0, s;
+    const double X0 = 61.3, Y0 = 37.9, W = 97.4, cx = X0 + W / 2, cy = Y0 + W / 2, rad = W / 1.6 / 2;
+    for (int i = 0; i < N; i++) {
+        px[i] = cx + rad * cos(2 * M_PI * i / N);
+        py[i] = cy + 0.93 * rad * sin(2 * M_PI * i / N);
+    }
+    px[N] = cx + 2.385; /* the equilibrium */
+    py[N] = cy - 1.17;
+    assert_int_equal(rbs_fig_speed_inset_place(X0, Y0, W, W, px, py, N + 1, &x0, &y0, &s), 1);
+    assert_true(s >= 0.2 * W && s <= 0.36 * W + 1e-9);
+    assert_true(fabs(x0 + s - (X0 + W - 1.5)) < 1e-9 && fabs(y0 - (Y0 + 1.5)) < 1e-9);
+    for (int i = 0; i <= N; i++) /* every inset point clear of the orbit by the margin */
+        assert_false(px[i] >= x0 - 2 && px[i] <= x0 + s + 2 && py[i] >= y0 - 2 && py[i] <= y0 + s + 2);
+    /* a point in the top-right corner: the bottom right */
+    px[N] = X0 + W - 4.1;
+    py[N] = Y0 + 5.3;
+    assert_int_equal(rbs_fig_speed_inset_place(X0, Y0, W, W, px, py, N + 1, &x0, &y0, &s), 2);
+    assert_true(fabs(y0 + s - (Y0 + W - 1.5)) < 1e-9);
+    /* and one in the bottom-right corner too: none */
+    double qx[3] = {px[N], X0 + W - 4.1, NAN}, qy[3] = {py[N], Y0 + W - 5.3, 2.0};
+    assert_int_equal(rbs_fig_speed_inset_place(X0, Y0, W, W, qx, qy, 3, &x0, &y0, &s), 0);
+    /* nothing to avoid, but a plot of 30 pt: a 10.8 pt square is below 14 pt */
+    assert_int_equal(rbs_fig_speed_inset_place(X0, Y0, 30, 30, qx + 2, qy + 2, 1, &x0, &y0, &s), 0);
+    assert_int_equal(rbs_fig_speed_inset_place(X0, Y0, 50, 50, qx + 2, qy + 2, 1, &x0, &y0, &s), 1);
+    assert_true(fabs(s - 18.0) < 1e-9);
+    /* the fixture's operating orbits draw (with their insets) */
+    rbs_results *r = fixture();
+    rbs_figure f[4];
+    size_t n = 0;
+    rbs_error err;
+    assert_int_equal(rbs_figures_expand(r, "operating-orbits", f, 4, &n, &err), RBS_OK);
+    assert_int_equal(n, 1);
+    cairo_surface_t *sf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 482, 300);
+    cairo_t *cr = cairo_create(sf);
+    rbs_canvas *cv = wrap(cr);
+    assert_int_equal(rbs_figure_draw(cv, 0, 0, 481.9, rbs_figure_height(r, &f[0], 481.9), r, &f[0], &err), RBS_OK);
+    rbs_canvas_free(cv);
+    cairo_destroy(cr);
+    cairo_surface_destroy(sf);
+    rbs_results_free(r);
+}
+
 /* A speed panel in a journal column is a column figure (about 1.6 × as high as wide, not an 85 × 238 mm
  * strip), at page width a landscape one; every figure of the registry keeps a sensible aspect at both. */
 static void test_column_aspects(void **state)
@@ -1485,7 +1535,7 @@ int main(void)
         cmocka_unit_test(test_whirl_ratio),
         cmocka_unit_test(test_coast_in_common_axes), cmocka_unit_test(test_labels_avoid_each_other_and_data),
         cmocka_unit_test(test_titles_wrap_not_cut), cmocka_unit_test(test_column_aspects), cmocka_unit_test(test_bode_unstable_gap),
-        cmocka_unit_test(test_coefficients_cross_coupled),
+        cmocka_unit_test(test_coefficients_cross_coupled), cmocka_unit_test(test_orbit_inset_place),
         cmocka_unit_test(test_waterfall_no_moire), cmocka_unit_test(test_export_compact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -25,4 +25,12 @@ extern const rbs_figure_kind rbs_fig_speed_operating;
  * comma-separated (buf). */
 void rbs_fig_speed_operating_label(unsigned roles, char *buf, size_t len);
 
+/* Where a zoomed orbit's clearance inset goes (issue 23): the plot is [px0, px0 + pw] × [py0, py0 + ph] [pt, y
+ * down]; px, py the n points it must not cover (the orbit and the static equilibrium, in pt; non-finite ones
+ * ignored). Tries a square of side 0.36 min(pw, ph) in the top-right, then the bottom-right corner (1.5 pt
+ * in), then 0.88 times that side, five sizes in all, a point's margin 2 pt. Returns 1 (top right) or 2
+ * (bottom right) with its corner *x0, *y0 and side *s, or 0 when no corner is free at a side of at least 14 pt. */
+int rbs_fig_speed_inset_place(double px0, double py0, double pw, double ph, const double *px, const double *py, size_t n,
+                              double *x0, double *y0, double *s);
+
 #endif

@@ -119,8 +119,9 @@ static void cap_operating(const rbs_results *r, const rbs_figure *f, const char 
              "and at the speed of the smallest orbit margin (decrement of the synchronous orbit's Floquet "
              "multipliers), each at the nearest swept speed: %s. Keyphasor dots once per revolution, static "
              "equilibrium (red +), the direction of precession as an arrow and the word forward/backward, "
-             "inside the clearance circle (r = 1) when the orbit is large, else zoomed (the circle then outside "
-             "the window); r_max: the orbit's largest distance from the bearing centre in clearances, the share "
+             "inside the clearance circle (r = 1) when the orbit is large, else zoomed, with the clearance circle "
+             "in an inset in a free right-hand corner (the orbit to its scale, the zoomed window as a black "
+             "square); r_max: the orbit's largest distance from the bearing centre in clearances, the share "
              "of the clearance it uses.",
              ml, cols);
 }

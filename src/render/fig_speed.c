@@ -3,7 +3,8 @@
  *
  * Method: orbits use equal axes, the whole clearance circle when the orbit is large enough to read at
  * that scale, else a zoomed window around orbit and static equilibrium, marked "zoomed" in the panel
- * (the circle is then outside the window); the direction of precession is the sign of the orbit's area
+ * (the circle is then outside the window; on the operating orbits an inset in a free corner shows the clearance
+ * circle, the orbit to its scale and the window); the direction of precession is the sign of the orbit's area
  * about its mean (forward = the sense of rotation, +X to +Y). Time histories of periodic motion show
  * only the last rbs_fig_speed_history_revs revolutions (5 for period-1), so the waveform can be read.
  * Panel titles that do not fit their panel fall back to a short form ("(i) Poincaré y2"); the
@@ -103,8 +104,8 @@ static void finite_box(const double *xs, const double *ys, size_t n, size_t stri
 
 /* Equal-aspect range: the whole clearance circle when the orbit is large enough to read at that scale,
  * else a window around the orbit and the static equilibrium (the circle then shows where it crosses). */
-static void orbit_range(const double *xs, const double *ys, size_t n, size_t stride, const double *eq, double *xlo,
-                        double *xhi, double *ylo, double *yhi, int *full)
+static void orbit_range(const double *xs, const double *ys, size_t n, size_t stride, const double *eq, double room,
+                        double *xlo, double *xhi, double *ylo, double *yhi, int *full)
 {
     double a, b, c, d;
     finite_box(xs, ys, n, stride, &a, &b, &c, &d);
@@ -122,7 +123,7 @@ static void orbit_range(const double *xs, const double *ys, size_t n, size_t str
         c = fmin(c, eq[1]);
         d = fmax(d, eq[1]);
     }
-    double cx = 0.5 * (a + b), cy = 0.5 * (c + d), half = 0.5 * fmax(b - a, d - c) * 1.3;
+    double cx = 0.5 * (a + b), cy = 0.5 * (c + d), half = 0.5 * fmax(b - a, d - c) * room;
     if (!(half > 0.005))
         half = 0.005;
     *xlo = cx - half;
@@ -158,6 +159,109 @@ static int panel_axes(rbs_axes *ax, rbs_canvas *cv, rbs_box bx, const double lim
     return RBS_OK;
 }
 
+int rbs_fig_speed_inset_place(double px0, double py0, double pw, double ph, const double *px, const double *py, size_t n,
+                              double *x0, double *y0, double *s)
+{
+    const double m = 2.0;
+    double side = 0.36 * fmin(pw, ph);
+    for (int tries = 0; tries < 5; tries++, side *= 0.88) {
+        if (side < 14)
+            return 0;
+        const double xa = px0 + pw - side - 1.5;
+        for (int k = 1; k <= 2; k++) {
+            const double ya = k == 1 ? py0 + 1.5 : py0 + ph - side - 1.5;
+            size_t c = 0;
+            for (size_t i = 0; i < n && !c; i++)
+                c += isfinite(px[i]) && isfinite(py[i]) && px[i] >= xa - m && px[i] <= xa + side + m &&
+                     py[i] >= ya - m && py[i] <= ya + side + m;
+            if (!c) {
+                *x0 = xa;
+                *y0 = ya;
+                *s = side;
+                return k;
+            }
+        }
+    }
+    return 0;
+}
+
+/* The clearance locator of a zoomed orbit (issue 23: the clearance circle on the operating orbits): in the
+ * right-hand corner (top or bottom) of the plot that no orbit point or equilibrium falls in, a square inset
+ * with the clearance circle r = 1 about the bearing centre, the orbit to that scale in the method's colour and
+ * the zoomed window as a black rectangle, so the share of the clearance used is seen as well as read (r_max).
+ * Its place: rbs_fig_speed_inset_place (none free: no inset). *corner is set to 1 (top right), 2 (bottom
+ * right) or 0 (none). */
+static int clearance_inset(rbs_canvas *cv, const rbs_axes *ax, const double *xs, const double *ys, size_t n,
+                           const double *eq, int method, int *corner, rbs_error *err)
+{
+    double *px = malloc((n + 1) * sizeof *px), *py = malloc((n + 1) * sizeof *py);
+    if (!px || !py) {
+        free(px);
+        free(py);
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    }
+    for (size_t i = 0; i <= n; i++) {
+        const double X = i < n ? xs[i * RBS_NPC] : eq[0], Y = i < n ? ys[i * RBS_NPC] : eq[1];
+        px[i] = isfinite(X) && isfinite(Y) ? rbs_plot_px(ax, X) : NAN;
+        py[i] = isfinite(X) && isfinite(Y) ? rbs_plot_py(ax, Y) : NAN;
+    }
+    double x0, y0, s;
+    *corner = rbs_fig_speed_inset_place(ax->plot.x, ax->plot.y, ax->plot.w, ax->plot.h, px, py, n + 1, &x0, &y0, &s);
+    free(px);
+    free(py);
+    if (!*corner)
+        return RBS_OK;
+    const double cx = x0 + s / 2, cy = y0 + s / 2, R = s / 2 - 1.5;
+    rbs_canvas_save(cv);
+    rbs_canvas_set_rgba(cv, 1, 1, 1, 0.92);
+    rbs_canvas_rectangle(cv, x0, y0, s, s);
+    rbs_canvas_fill(cv);
+    rbs_canvas_set_line_width(cv, 0.4);
+    rbs_canvas_set_rgb(cv, 0.6, 0.6, 0.6);
+    rbs_canvas_rectangle(cv, x0, y0, s, s);
+    rbs_canvas_stroke(cv);
+    /* the clearance circle and the bearing centre */
+    rbs_canvas_set_line_width(cv, 0.6);
+    rbs_canvas_set_rgb(cv, 0.3, 0.3, 0.3);
+    rbs_canvas_arc(cv, cx, cy, R, 0, 2 * M_PI);
+    rbs_canvas_stroke(cv);
+    rbs_canvas_move_to(cv, cx - 1.5, cy);
+    rbs_canvas_line_to(cv, cx + 1.5, cy);
+    rbs_canvas_move_to(cv, cx, cy - 1.5);
+    rbs_canvas_line_to(cv, cx, cy + 1.5);
+    rbs_canvas_stroke(cv);
+    /* the orbit to scale (about 400 points) */
+    const rbs_rgb c = rbs_figkit_method_color(method);
+    rbs_canvas_set_rgb(cv, c.r, c.g, c.b);
+    rbs_canvas_set_line_width(cv, 0.5);
+    const size_t step = n / 400 + 1;
+    int pen = 0;
+    for (size_t i = 0; i < n; i += step) {
+        const double X = xs[i * RBS_NPC], Y = ys[i * RBS_NPC];
+        if (!isfinite(X) || !isfinite(Y) || hypot(X, Y) > 1.05) {
+            pen = 0;
+            continue;
+        }
+        if (pen)
+            rbs_canvas_line_to(cv, cx + X * R, cy - Y * R);
+        else
+            rbs_canvas_move_to(cv, cx + X * R, cy - Y * R);
+        pen = 1;
+    }
+    rbs_canvas_stroke(cv);
+    /* the zoomed window */
+    rbs_canvas_set_rgb(cv, 0, 0, 0);
+    rbs_canvas_set_line_width(cv, 0.4);
+    const double wx0 = fmax(-1.05, ax->x.min), wx1 = fmin(1.05, ax->x.max);
+    const double wy0 = fmax(-1.05, ax->y.min), wy1 = fmin(1.05, ax->y.max);
+    if (wx1 > wx0 && wy1 > wy0) {
+        rbs_canvas_rectangle(cv, cx + wx0 * R, cy - wy1 * R, fmax((wx1 - wx0) * R, 0.8), fmax((wy1 - wy0) * R, 0.8));
+        rbs_canvas_stroke(cv);
+    }
+    rbs_canvas_restore(cv);
+    return RBS_OK;
+}
+
 /* rmax_note: the note also gives the orbit's largest radius from the bearing centre in clearances (how much
  * of the clearance the orbit uses, readable when the view is zoomed and the circle outside it) */
 static int orbit_panel(rbs_canvas *cv, rbs_box bx, const rbs_results *r, const rbs_method_result *m, int method,
@@ -172,7 +276,8 @@ static int orbit_panel(rbs_canvas *cv, rbs_box bx, const rbs_results *r, const r
         eq[0] = m->modes[ks].equilibrium[journal ? 2 : 0];
         eq[1] = m->modes[ks].equilibrium[journal ? 3 : 1];
     }
-    orbit_range(xs, ys, H->n, RBS_NPC, eq, &xlo, &xhi, &ylo, &yhi, &full);
+    /* (the operating orbits' window leaves its corners free for the clearance inset) */
+    orbit_range(xs, ys, H->n, RBS_NPC, eq, rmax_note ? 1.6 : 1.3, &xlo, &xhi, &ylo, &yhi, &full);
     /* direction of precession: signed area about the mean; forward = the sense of rotation (+X to +Y) */
     double area = 0, mx = 0, my = 0;
     for (size_t i = 0; i < H->n; i++) {
@@ -249,6 +354,10 @@ static int orbit_panel(rbs_canvas *cv, rbs_box bx, const rbs_results *r, const r
         }
     }
     rbs_plot_unclip(&ax);
+    if (!full && rmax_note) {
+        int corner;
+        RBS_FIGKIT_TRY(clearance_inset(cv, &ax, xs, ys, H->n, eq, method, &corner, err));
+    }
     /* precession and scale note in the top-left corner (outside the clearance circle in the full view) */
     char note[96];
     snprintf(note, sizeof note, "%s%s", area > 0 ? "forward" : "backward", full ? "" : ", zoomed");
