@@ -957,6 +957,99 @@ static void unbalance_para(rbs_report_ctx *c)
     rbs_pdfdoc_para_lead(&c->doc, "Unbalance:", b, 9.5, 0);
 }
 
+/* The damped modes at the maximum continuous speed (issue 23: the linear model a board expects): per method the
+ * oscillatory modes core's stability analysis stored at the swept speed nearest MCS (rbs_modes: damped frequency,
+ * log decrement; sorted by frequency), and for the least-damped of them the shape core computed at MCS itself
+ * (criteria.stability.mode_mcs: whirl direction, the disk's share of the displacement, the journals' the rest).
+ * The results store no shape of the other modes: their cells say so. Nothing without an operating range. */
+static const rbs_criteria_result *CR(const rbs_report_ctx *c, int method);
+static void row_lines(rbs_report_ctx *c, const rbs_pdfdoc_table *t, const char *const *cells);
+
+static void model_modes(rbs_report_ctx *c)
+{
+    const rbs_results *r = c->r;
+    if (!r->operating.given || !isfinite(r->operating.max))
+        return;
+    const rbs_method_result *mm[2] = {M(c, RBS_METHOD_VP), M(c, RBS_METHOD_TRAD)};
+    const rbs_modes *md[2] = {NULL, NULL};
+    int least[2] = {-1, -1};
+    size_t rows = 0;
+    for (int m = 0; m < 2; m++) {
+        if (!mm[m] || !mm[m]->modes || !mm[m]->n_speeds)
+            continue;
+        md[m] = &mm[m]->modes[rbs_figkit_nearest_speed(mm[m], r->operating.max)];
+        if (md[m]->n > rows)
+            rows = md[m]->n;
+        /* the stored mode that is the least damped one whose shape core computed at MCS: the nearest
+           eigenvalue −δωd/(2π) + iωd, as the tracker matches modes */
+        const rbs_criteria_result *x = CR(c, m == 0 ? RBS_METHOD_VP : RBS_METHOD_TRAD);
+        const rbs_mode_shape *ms = x && x->evaluated[RBS_CRIT_STABILITY] ? &x->stability.mode_mcs : NULL;
+        if (ms && ms->ok && isfinite(ms->wd) && isfinite(ms->logdec)) {
+            double best = 0.25;
+            for (size_t k = 0; k < md[m]->n; k++) {
+                const double re = -md[m]->logdec[k] * md[m]->wd[k] / (2 * M_PI), tre = -ms->logdec * ms->wd / (2 * M_PI);
+                const double d = hypot(re - tre, md[m]->wd[k] - ms->wd) / fmax(hypot(tre, ms->wd), 1e-12);
+                if (d < best) {
+                    best = d;
+                    least[m] = (int)k;
+                }
+            }
+        }
+    }
+    if (!rows)
+        return;
+    rbs_pdfdoc_gap(&c->doc, 4);
+    rbs_pdfdoc_table t = {.ncol = 7, .size = 8.5};
+    static const char *const H[7] = {"mode", "VP ωd [rad/s]", "δ", "shape", "trad. ωd [rad/s]", "δ", "shape"};
+    static const double W[7] = {30, 72, 36, 110, 76, 36, 0};
+    double used = 0;
+    for (int k = 0; k < 7; k++) {
+        t.head[k] = H[k];
+        t.right[k] = k == 1 || k == 2 || k == 4 || k == 5;
+        t.w[k] = W[k];
+        used += W[k];
+    }
+    t.w[6] = RBS_REPORT_TEXT_W - used;
+    char cap[600], sp[2][48];
+    for (int m = 0; m < 2; m++) {
+        if (md[m])
+            snprintf(sp[m], sizeof sp[m], "%.0f rad/s", md[m]->speed);
+        else
+            snprintf(sp[m], sizeof sp[m], "not run");
+    }
+    snprintf(cap, sizeof cap,
+             "Damped modes of the linearised rotor at the maximum continuous speed %.0f rad/s (%.0f rpm), from the "
+             "stability analysis at the nearest swept speed (VP %s, traditional %s), sorted by frequency: damped "
+             "natural frequency ωd (and its ratio to the running speed), log decrement δ. Shape (whirl direction, "
+             "the disk's share of the mode's displacement, the two journals' the rest): of the least-damped mode, "
+             "computed at MCS itself; the results store no shape of the other modes.",
+             r->operating.max, r->operating.max * 30.0 / M_PI, sp[0], sp[1]);
+    table_begin(c, &t, cap);
+    for (size_t k = 0; k < rows && !c->doc.st; k++) {
+        char cell[7][96];
+        snprintf(cell[0], sizeof cell[0], "%zu", k + 1);
+        for (int m = 0; m < 2; m++) {
+            char *f = cell[1 + 3 * m], *d = cell[2 + 3 * m], *sh = cell[3 + 3 * m];
+            f[0] = d[0] = sh[0] = '\0';
+            if (!md[m] || k >= md[m]->n)
+                continue;
+            snprintf(f, 96, "%.1f (%.2f×)", md[m]->wd[k], md[m]->speed > 0 ? md[m]->wd[k] / md[m]->speed : NAN);
+            fnum(d, 96, md[m]->logdec[k], 3);
+            if ((int)k == least[m]) {
+                const rbs_criteria_result *x = CR(c, m == 0 ? RBS_METHOD_VP : RBS_METHOD_TRAD);
+                const rbs_mode_shape *ms = &x->stability.mode_mcs;
+                snprintf(sh, 96, "least damped, %s\ndisk %.0f %%, journals %.0f %%",
+                         ms->whirl > 0 ? "forward" : "backward", 100.0 * ms->disk_share,
+                         100.0 * (1.0 - ms->disk_share));
+            } else
+                snprintf(sh, 96, "not stored");
+        }
+        const char *cells[7] = {cell[0], cell[1], cell[2], cell[3], cell[4], cell[5], cell[6]};
+        row_lines(c, &t, cells);
+    }
+    rbs_pdfdoc_table_end(&c->doc);
+}
+
 static void sec_model(rbs_report_ctx *c)
 {
     const rbs_results *r = c->r;
@@ -1010,6 +1103,7 @@ static void sec_model(rbs_report_ctx *c)
         rbs_pdfdoc_table_row(&c->doc, &t, cells);
     }
     rbs_pdfdoc_table_end(&c->doc);
+    model_modes(c);
 }
 
 static void sec_samples(rbs_report_ctx *c)

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# e2e_linear_model.sh — issue 23, the linear model a board expects: the design review's table of the damped
+# modes at the maximum continuous speed holds, for each method, every oscillatory mode results.json stores at
+# the swept speed nearest MCS (damped frequency, its ratio to that speed, log decrement) and the shape of the
+# least-damped mode that core computed at MCS (criteria.stability.mode_max_speed: whirl, disk share) — read
+# back from the PDF's text and compared with results.json by an independent reader (python).
+. "$(dirname "$0")/e2e_lib.sh"
+export SOURCE_DATE_EPOCH=1700000000
+SWEEP="--start 90 --stop 1490 --step 100 --revolutions 80 --transient 50 --threads 2 --quiet"
+cd "$T" || exit 1
+expect_exit 0 "run pump-default (coarse)" "$RBS" run "$V/pump-default.ini" -o "$T/out" --template design-review $SWEEP
+pdf=$T/out/pump-default/report.pdf
+pdftotext -layout "$pdf" "$T/report.txt"
+out=$(python3 - "$T/out/pump-default/results.json" "$T/report.txt" <<'PY'
+import json, re, sys
+d = json.load(open(sys.argv[1]))
+txt = open(sys.argv[2], encoding="utf-8").read()
+mcs = d["operating"]["max_speed"]
+i = txt.find("Damped modes of the linearised rotor at the maximum continuous speed")
+if i < 0:
+    print("FAIL no damped-modes table"); sys.exit()
+tab = txt[i:i + 4000]
+head = "%.0f rad/s (%.0f rpm)" % (mcs, mcs * 30 / 3.141592653589793)
+if head not in tab[:200]:
+    print("FAIL the table does not name MCS as", head); sys.exit()
+rows = [l for l in tab.splitlines() if re.match(r"^\s*\d+\s+\d", l)]
+n_checked = 0
+for col, m in enumerate(("vp", "traditional")):
+    modes = d["methods"][m]["modes"]
+    k = min(range(len(modes)), key=lambda j: abs(modes[j]["speed"] - mcs))
+    md = modes[k]
+    if ("%.0f rad/s" % md["speed"]) not in tab[:500]:
+        print("FAIL %s: the nearest swept speed %.0f is not named" % (m, md["speed"])); sys.exit()
+    ms = d["methods"][m]["criteria"]["stability"]["mode_max_speed"]
+    least = min(range(len(md["wd"])), key=lambda j: abs(md["wd"][j] - ms["frequency"]) / ms["frequency"] +
+                abs(md["logdec"][j] - ms["log_decrement"]))
+    for j, (wd, ld) in enumerate(zip(md["wd"], md["logdec"])):
+        cells = re.findall(r"(\d+\.\d) \((\d+\.\d\d)×\)\s+(-?\d+\.\d\d\d)", rows[j])
+        if len(cells) <= col:
+            print("FAIL %s mode %d: row '%s'" % (m, j + 1, rows[j])); sys.exit()
+        f, ratio, dl = cells[col]
+        if f != "%.1f" % wd or ratio != "%.2f" % (wd / md["speed"]) or dl != "%.3f" % ld:
+            print("FAIL %s mode %d: table %s %s %s, results.json %.1f %.2f %.3f" % (m, j + 1, f, ratio, dl, wd,
+                  wd / md["speed"], ld)); sys.exit()
+        n_checked += 1
+    # the least-damped row carries its shape (the line below it: disk share); the whirl word on the row
+    want = "disk %.0f %%, journals %.0f %%" % (100 * ms["disk_share"], 100 - round(100 * ms["disk_share"]))
+    if want not in tab or ("least damped, " + ms["whirl"]) not in rows[least]:
+        print("FAIL %s: least-damped mode %d lacks '%s' / whirl %s" % (m, least + 1, want, ms["whirl"])); sys.exit()
+print("OK %d modes" % n_checked)
+PY
+)
+case "$out" in
+OK*) ok "damped modes at MCS: the table's ${out#OK } match results.json, least-damped shapes too" ;;
+*) nok "damped modes at MCS: $out" ;;
+esac
