@@ -3,7 +3,9 @@
 # modes at the maximum continuous speed holds, for each method, every oscillatory mode results.json stores at
 # the swept speed nearest MCS (damped frequency, its ratio to that speed, log decrement) and the shape of the
 # least-damped mode that core computed at MCS (criteria.stability.mode_max_speed: whirl, disk share) — read
-# back from the PDF's text and compared with results.json by an independent reader (python).
+# back from the PDF's text and compared with results.json by an independent reader (python). The rotor
+# schematic in the model section labels every mass, shaft stiffness, damper, the bearings' and the seal's
+# radius, length and clearance with the variant's values (pump-default; pump-vertical's g = 0 named).
 . "$(dirname "$0")/e2e_lib.sh"
 export SOURCE_DATE_EPOCH=1700000000
 SWEEP="--start 90 --stop 1490 --step 100 --revolutions 80 --transient 50 --threads 2 --quiet"
@@ -54,3 +56,37 @@ case "$out" in
 OK*) ok "damped modes at MCS: the table's ${out#OK } match results.json, least-damped shapes too" ;;
 *) nok "damped modes at MCS: $out" ;;
 esac
+# the rotor schematic: its labels carry results.json's parameters
+out=$(python3 - "$T/out/pump-default/results.json" "$pdf" <<'PY'
+import json, subprocess, sys
+d = json.load(open(sys.argv[1]))
+P = {(p["section"], p["key"]): p.get("value") for p in d["variant"]["parameters"]}
+pages = subprocess.run(["pdftotext", sys.argv[2], "-"], capture_output=True, text=True).stdout.split("\f")
+pg = [p for p in pages if "Rotor schematic." in p]
+if not pg:
+    print("FAIL no page with the rotor schematic"); sys.exit()
+t = pg[0]
+want = ["m1 = %.3g kg" % P["rotor", "m1"], "m2 = %.3g kg" % P["rotor", "m2"], "m3 = %.3g kg" % P["rotor", "m3"],
+        "k1 = %.3g kN/m" % (P["rotor", "k1"] / 1e3), "k2 = %.3g kN/m" % (P["rotor", "k2"] / 1e3),
+        "d1 = %.3g N s/m" % P["rotor", "d1"], "d2 = %.3g N s/m" % P["rotor", "d2"], "d3 = %.3g N s/m" % P["rotor", "d3"],
+        "e1 = %.3g µm" % (P["rotor", "e1"] * 1e6), "g = %.3g m/s²" % P["rotor", "g"],
+        "R = %.3g mm, L = %.3g mm" % (P["bearing", "radius"] * 1e3, P["bearing", "length"] * 1e3),
+        "c = %.3g µm" % (P["bearing", "clearance"] * 1e6), "R = %.3g mm," % (P["seal", "radius"] * 1e3),
+        "L = %.3g mm, C = %.3g mm" % (P["seal", "length"] * 1e3, P["seal", "clearance"] * 1e3)]
+miss = [w for w in want if w not in t]
+# the schematic comes in the model section: after its heading, before the parameter table
+at = lambda s: min([i for i, p in enumerate(pages) if s in p] or [-1])
+ps, pm, pt = at("Rotor schematic."), at("Model and parameters"), at("Parameters of the variant as used by the sweeps")
+if miss or not (0 <= pm <= ps <= pt):
+    print("FAIL missing labels %s; pages: model %d, schematic %d, parameters %d" % (miss, pm, ps, pt)); sys.exit()
+print("OK %d labels" % len(want))
+PY
+)
+case "$out" in
+OK*) ok "rotor schematic in the model section: ${out#OK } read off results.json's parameters" ;;
+*) nok "rotor schematic: $out" ;;
+esac
+# a vertical pump: no gravity across the shaft, and the schematic says so
+expect_exit 0 "run pump-vertical (coarse)" "$RBS" run "$V/pump-vertical.ini" -o "$T/out" --template design-review $SWEEP
+pdftotext "$T/out/pump-vertical/report.pdf" - | grep -q "g = 0 (vertical shaft)" &&
+    ok "pump-vertical's schematic: g = 0 (vertical shaft)" || nok "pump-vertical's schematic does not name g = 0"

@@ -26,6 +26,7 @@
 #include "rbs/file.h"
 #include "rbs/figures.h"
 #include "rbs/fig_speed.h"
+#include "rbs/fig_model.h"
 #include "rbs/sweep.h"
 #include "rbs/fig_speed.h"
 #include "rbs/sweep.h"
@@ -1305,6 +1306,35 @@ static void test_orbit_inset_place(void **state)
     rbs_results_free(r);
 }
 
+/* Issue 23: the rotor schematic draws from the fixture's parameters, and without any recorded (its note then
+ * says it is not to scale) — in both cases without a text outside its box (rbs_plot_check). */
+static void test_model_schematic(void **state)
+{
+    (void)state;
+    rbs_results *r = fixture();
+    rbs_error err;
+    for (int pass = 0; pass < 2; pass++) {
+        if (pass == 1)
+            r->n_params = 0;
+        const double w = 481.9, h = rbs_fig_model_height(w);
+        assert_true(h > 100 && h < 0.5 * w);
+        cairo_surface_t *sf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 2 * 482, 2 * (int)ceil(h));
+        cairo_t *cr = cairo_create(sf);
+        cairo_scale(cr, 2, 2);
+        rbs_canvas *cv = wrap(cr);
+        if (rbs_fig_model_schematic(cv, 0, 0, w, h, r, &err) != RBS_OK)
+            fail_msg("pass %d: %s", pass, err.msg);
+        cairo_surface_flush(sf);
+        /* the disk (0.30 grey, filled) is drawn in both cases */
+        if (colour_pixels(sf, 2 * 482, 2 * (int)ceil(h), (rbs_rgb){0.30, 0.30, 0.30}) < 500)
+            fail_msg("pass %d: no disk drawn", pass);
+        rbs_canvas_free(cv);
+        cairo_destroy(cr);
+        cairo_surface_destroy(sf);
+    }
+    rbs_results_free(r);
+}
+
 /* A speed panel in a journal column is a column figure (about 1.6 × as high as wide, not an 85 × 238 mm
  * strip), at page width a landscape one; every figure of the registry keeps a sensible aspect at both. */
 static void test_column_aspects(void **state)
@@ -1536,6 +1566,7 @@ int main(void)
         cmocka_unit_test(test_coast_in_common_axes), cmocka_unit_test(test_labels_avoid_each_other_and_data),
         cmocka_unit_test(test_titles_wrap_not_cut), cmocka_unit_test(test_column_aspects), cmocka_unit_test(test_bode_unstable_gap),
         cmocka_unit_test(test_coefficients_cross_coupled), cmocka_unit_test(test_orbit_inset_place),
+        cmocka_unit_test(test_model_schematic),
         cmocka_unit_test(test_waterfall_no_moire), cmocka_unit_test(test_export_compact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -140,6 +140,8 @@ typedef struct fig_slot {
     int new_page;                 /* a page break before the slot */
     int beside;                   /* journal sizes: on the row of the slot before (right column) */
     int pair;                     /* sized two to a page (characteristic-speed panels, regressed figures) */
+    long twin;                    /* the slot index of its VP / traditional partner in the run (-1: none) */
+    double cap_scale;             /* planning: the largest scale the slot may get (0: no cap) */
     double gap;                   /* space above the slot [pt] (0 at the top of a page) */
     rbs_canvas *rec;              /* its drawing recorded ahead (record_place), or NULL */
     int rec_st;                   /* the recording's status (RBS_OK also when not recorded) */
@@ -201,9 +203,12 @@ static int grows(const fig_slot *a)
 /* ---- VP / traditional pairs (issue 23: the two methods' figures of one quantity at the same size and
  * scale, so a reader compares them by eye) ----
  * Slot j is slot i's partner when their ids differ only in the method ("-vp" in i's id where j's has
- * "-traditional": bifurcation-vp / bifurcation-traditional, full-cascade-disk-vp / ...). Once the run is
- * planned (and its pages filled), the larger member of each pair is made the smaller one's size, design size
- * (so the same scale) and placed size alike; the slots below it on its page move up by what it gave. */
+ * "-traditional": bifurcation-vp / bifurcation-traditional, full-cascade-disk-vp / ...). The second member is
+ * planned at most at the first one's scale, the two grow by the same factor to fill their pages, and once the
+ * run is planned
+ * the larger member of a pair that still differs (the second had to be shrunk to fit) is made the smaller
+ * one's size, design size (so the same scale) and placed size alike; the slots below it on its page move up
+ * by what it gave. */
 
 /* The index of slot i's traditional partner in s[0 .. n), or n (none). */
 static size_t partner_of(const fig_slot *s, size_t n, size_t i)
@@ -256,8 +261,8 @@ static void equal_pairs(fig_slot *s, size_t n)
     }
 }
 
-/* Plan the slots s[0 .. n) from the cursor on. */
-static void plan_run(rbs_report_ctx *c, fig_slot *s, size_t n)
+/* Plan the slots s[0 .. n) from the cursor on, each at most at its cap_scale (plan_run). */
+static void plan_once(rbs_report_ctx *c, fig_slot *s, size_t n)
 {
     rbs_pdfdoc *d = &c->doc;
     /* (half a point below the foot: a caption planned to end there does not spill over by rounding) */
@@ -267,6 +272,15 @@ static void plan_run(rbs_report_ctx *c, fig_slot *s, size_t n)
     int used = d->page && d->y > top + 1;   /* something above the cursor on this page */
     size_t pf = 0;                           /* the first slot on the current page */
     double y0 = y;                           /* where the run starts on that page */
+    for (size_t i = 0; i < n; i++)
+        s[i].twin = -1;
+    for (size_t i = 0; i < n; i++) {
+        size_t j = partner_of(s, n, i);
+        if (j < n) {
+            s[i].twin = (long)j;
+            s[j].twin = (long)i;
+        }
+    }
     for (size_t i = 0; i < n; i++) {
         fig_slot *a = &s[i];
         double gap = used ? FIG_GAP : 0;
@@ -303,6 +317,11 @@ static void plan_run(rbs_report_ctx *c, fig_slot *s, size_t n)
         if (!journal && (a->pair || a->f->kind == RBS_FIG_SPEED))
             smax = fmin(smax, (avail - FIG_GAP - 2 * (CAP_GAP + a->cap_h)) / (2 * a->H));
         smax = fmin(1.0, smax);
+        if (a->cap_scale > 0)
+            smax = fmin(smax, a->cap_scale);
+        /* the second of a pair: at most its partner's scale (the pair at one size) */
+        if (a->twin >= 0 && (size_t)a->twin < i && s[a->twin].f && s[a->twin].W > 0)
+            smax = fmin(smax, s[a->twin].w / s[a->twin].W);
         double sc = smax;
         /* journal: the right column of the figure before, when both are columns and it fits that row */
         if (column && i > 0 && s[i - 1].f && !s[i - 1].beside && !one_per_page &&
@@ -346,7 +365,13 @@ static void plan_run(rbs_report_ctx *c, fig_slot *s, size_t n)
         equal_pairs(s, n);
         return;
     }
-    /* fill: the figures of each page grow (design height) into the room left at its foot */
+    /* fill: the figures of each page grow (design height) into the room left at its foot; the two figures of
+     * a pair by the same factor, the smaller of their pages' (so they stay one size) */
+    double *g = malloc(n * sizeof *g);
+    if (!g) {
+        rbs_pdfdoc_fail(&c->doc, RBS_ENOMEM, "out of memory");
+        return;
+    }
     for (size_t i = 0; i < n;) {
         size_t j = i + 1;
         while (j < n && !s[j].new_page)
@@ -354,20 +379,93 @@ static void plan_run(rbs_report_ctx *c, fig_slot *s, size_t n)
         double room = bottom - slot_end(&s[j - 1]) - 1, figs_h = 0;
         for (size_t k = i; k < j; k++)
             figs_h += grows(&s[k]) ? s[k].h : 0;
-        if (room > 1 && figs_h > 0) {
-            double g = fmin(FIG_STRETCH, room / figs_h), shift = 0;
-            for (size_t k = i; k < j; k++) {
-                s[k].y += shift;
-                if (!grows(&s[k]))
-                    continue;
-                shift += s[k].h * g;
-                s[k].H *= 1 + g;
-                s[k].h *= 1 + g;
-            }
+        for (size_t k = i; k < j; k++)
+            g[k] = room > 1 && figs_h > 0 ? fmin(FIG_STRETCH, room / figs_h) : 0;
+        i = j;
+    }
+    for (size_t i = 0; i < n;) {
+        size_t j = i + 1;
+        while (j < n && !s[j].new_page)
+            j++;
+        double shift = 0;
+        for (size_t k = i; k < j; k++) {
+            s[k].y += shift;
+            if (!grows(&s[k]))
+                continue;
+            const double gk = s[k].twin >= 0 ? fmin(g[k], g[s[k].twin]) : g[k];
+            shift += s[k].h * gk;
+            s[k].H *= 1 + gk;
+            s[k].h *= 1 + gk;
         }
         i = j;
     }
+    free(g);
     equal_pairs(s, n);
+}
+
+/* Pages of a planned run that are more than 30 % empty, its last page (the text goes on there) not counted. */
+static int sparse_pages(const rbs_report_ctx *c, const fig_slot *s, size_t n)
+{
+    const double top = RBS_REPORT_MARGIN_T, avail = c->doc.bottom - 0.5 - top;
+    int bad = 0;
+    for (size_t i = 0; i < n;) {
+        size_t j = i + 1;
+        while (j < n && !s[j].new_page)
+            j++;
+        double end = top;
+        for (size_t k = i; k < j; k++)
+            end = fmax(end, slot_end(&s[k]));
+        if (j < n && (end - top) / avail < 0.70)
+            bad++;
+        i = j;
+    }
+    return bad;
+}
+
+/* Plan the slots s[0 .. n): the greedy plan (plan_once); when it leaves pages more than 30 % empty and the run
+ * has VP / traditional pairs, the plans with one pair held smaller (its first member at most 0.8, 0.65 or 0.55
+ * of its scale in the greedy plan, the second following it: so the figure after the pair may share the
+ * second's page) are tried too, and the plan with the fewest such pages is kept (the greedy one on a tie). */
+static void plan_run(rbs_report_ctx *c, fig_slot *s, size_t n)
+{
+    for (size_t k = 0; k < n; k++)
+        s[k].cap_scale = 0;
+    fig_slot *orig = malloc((n ? n : 1) * sizeof *orig);
+    if (!orig) {
+        plan_once(c, s, n);
+        return;
+    }
+    memcpy(orig, s, n * sizeof *s);
+    plan_once(c, s, n);
+    int best = sparse_pages(c, s, n);
+    if (best > 0 && !c->t->journal_sizes && !c->t->figures_per_page) {
+        fig_slot *base = malloc(n * sizeof *base), *keep = malloc(n * sizeof *keep);
+        if (base && keep) {
+            memcpy(base, s, n * sizeof *s);
+            memcpy(keep, s, n * sizeof *s);
+            static const double F[3] = {0.8, 0.65, 0.55};
+            for (size_t i = 0; i < n && best > 0; i++) {
+                if (!(base[i].twin > (long)i) || !(base[i].W > 0))
+                    continue;
+                for (int q = 0; q < 3 && best > 0; q++) {
+                    memcpy(s, orig, n * sizeof *s);
+                    for (size_t k = 0; k < n; k++)
+                        s[k].cap_scale = 0;
+                    s[i].cap_scale = F[q] * base[i].w / base[i].W;
+                    plan_once(c, s, n);
+                    const int sp = sparse_pages(c, s, n);
+                    if (sp < best) {
+                        best = sp;
+                        memcpy(keep, s, n * sizeof *s);
+                    }
+                }
+            }
+            memcpy(s, keep, n * sizeof *s);
+        }
+        free(base);
+        free(keep);
+    }
+    free(orig);
 }
 
 /* Figure a->f recorded (rbs_canvas_new_record) at its placed size: laid out at its design size W × H and

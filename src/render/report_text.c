@@ -19,6 +19,7 @@
 #include "rbs/bulkflow.h"
 #include "rbs/report_cases.h"
 #include "rbs/fig_events.h"
+#include "rbs/fig_model.h"
 #include "rbs/figkit.h"
 #include "rbs/model.h"
 #include "rbs/periodic.h"
@@ -1050,6 +1051,44 @@ static void model_modes(rbs_report_ctx *c)
     rbs_pdfdoc_table_end(&c->doc);
 }
 
+/* The rotor schematic (rbs_fig_model_schematic; issue 23), across the text width with its caption, kept on one
+ * page: drawn into a recording canvas and replayed at the cursor. */
+static void model_schematic(rbs_report_ctx *c)
+{
+    rbs_pdfdoc *d = &c->doc;
+    if (d->st)
+        return;
+    const double w = RBS_REPORT_TEXT_W, h = rbs_fig_model_height(w);
+    const char *lead = "Rotor schematic.";
+    const char *cap = "Journal 2 — shaft spring k1 — disk with the seal — shaft spring k2 — journal 3, as the sweeps "
+                      "model it (doc/method.md §3): three lumped masses on a massless shaft, the journals in their "
+                      "bearings, the seal acting on the disk, a viscous damper from each mass to ground, the "
+                      "unbalance at the disk. Radii and axial lengths of seal and bearings to the scale of the bar; "
+                      "the clearances are enlarged, and the spans between the stations are not to scale (the model "
+                      "has no axial positions).";
+    const double cap_h = rbs_pdfdoc_para_height(d, w, lead, cap, 8.5);
+    rbs_pdfdoc_gap(d, 4);
+    rbs_pdfdoc_ensure(d, h + 5 + cap_h);
+    rbs_canvas *cv = NULL;
+    rbs_error e;
+    rbs_error_clear(&e);
+    int st = rbs_canvas_new_record(w, h, &cv, &e);
+    if (st == RBS_OK)
+        st = rbs_fig_model_schematic(cv, 0, 0, w, h, c->r, &e);
+    if (st == RBS_OK)
+        st = rbs_canvas_status(cv, &e);
+    if (st == RBS_OK)
+        st = rbs_canvas_replay(cv, d->pdf, d->page, d->fonts, RBS_REPORT_MARGIN_L, d->page_h - d->y - h, &e);
+    rbs_canvas_free(cv);
+    if (st != RBS_OK) {
+        d->st = rbs_error_set(d->err, st, "rotor schematic: %s", e.msg);
+        return;
+    }
+    d->y += h + 5;
+    rbs_pdfdoc_para_lead(d, lead, cap, 8.5, 0);
+    rbs_pdfdoc_check(d, "the rotor schematic");
+}
+
 static void sec_model(rbs_report_ctx *c)
 {
     const rbs_results *r = c->r;
@@ -1075,6 +1114,7 @@ static void sec_model(rbs_report_ctx *c)
                             "pump rotor on plain short journal bearings (doc/method.md §10), not data from the paper.",
               9.5, 0);
     unbalance_para(c);
+    model_schematic(c);
     rbs_pdfdoc_gap(&c->doc, 4);
     rbs_pdfdoc_table t = {.ncol = 4, .size = 8.5};
     static const char *const H[4] = {"section", "key", "value", "unit"};

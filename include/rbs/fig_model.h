@@ -1,0 +1,20 @@
+/* rbs/fig_model.h — the rotor schematic of the model section (src/render/fig_model.c; issue 23: the linear
+ * model a board expects): the three lumped masses, the two shaft springs, the journal bearings, the seal at
+ * the disk, the dampers to ground, the unbalance and gravity, each labelled with the variant's values. */
+#ifndef RBS_FIG_MODEL_H
+#define RBS_FIG_MODEL_H
+
+#include "rbs/canvas.h"
+#include "rbs/error.h"
+#include "rbs/result.h"
+#include "rbs/results.h"
+
+/* Height [pt] the schematic wants at width w [pt]. */
+double rbs_fig_model_height(double w);
+
+/* Draw the schematic of r's model into (x, y, w, h) [pt] of cv (white background included). Parameters that
+ * r does not record are drawn without a value. Returns RBS_OK or the canvas/text error. */
+int rbs_fig_model_schematic(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
+                            rbs_error *err);
+
+#endif
