@@ -57,6 +57,12 @@ grep -q "STAND-IN, NOT CFD" "$T/r.txt" && ok "stand-in notice printed" || nok "s
 grep -q "engineering choices" "$T/r.txt" && ok "engineering-choices note printed" || nok "engineering-choices note missing"
 grep -q "1970\|2023-11-14" "$T/r.txt" && ok "title page date from SOURCE_DATE_EPOCH" || nok "date not on the title page"
 grep -q "Dormand–Prince 5(4)" "$T/r.txt" && ok "methods page names the integrator" || nok "integrator not named"
+# issue 23: the sweep's settings once (the methods section), not in every caption (whose form was "Variant X;
+# sweep A–B rad/s ...; N revolutions per speed, the first M discarded as transient ...; Dormand–Prince 5(4) ...")
+n_dp=$(grep -o "Dormand–Prince" "$T/r.txt" | wc -l)
+n_cap=$(grep -o "revolutions per speed, the first" "$T/r.txt" | wc -l)
+[ "$n_dp" = 1 ] && [ "$n_cap" = 0 ] && ok "the integrator stated once (the methods section), no caption repeats the sweep" ||
+    nok "sweep boilerplate repeated: Dormand–Prince $n_dp times, caption form $n_cap times"
 grep -Eq "Warnings" "$T/r.txt" && ok "warnings section present" || nok "warnings section missing"
 
 # each figure page has ink in its plot area (upper part of the page below the margin)

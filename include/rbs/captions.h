@@ -7,8 +7,8 @@
 #include "rbs/figures.h"
 #include "rbs/results.h"
 
-/* Caption of figure f (plain UTF-8) into buf: what is shown and what was simulated (method, variant,
- * sweep mode, transient and sampled revolutions, tolerance). */
+/* Caption of figure f (plain UTF-8) into buf: what is shown, from the data (the sweep's settings are the
+ * methods section's, stated once there). */
 void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, size_t len);
 
 #endif

@@ -1,6 +1,6 @@
 /* captions.c — the figure captions of the report and of `rbsreport figures --list` (rbs/captions.h):
- * what each figure shows and, for the simulated ones, what was simulated (variant, sweep, revolutions,
- * integrator tolerance). Texts only; the figures themselves are drawn by src/render/fig_*.c.
+ * what each figure shows, read off the data. The sweep's settings (variant, speeds, revolutions, integrator)
+ * are not repeated in each caption: the methods section states them once (issue 23). Texts only; the figures themselves are drawn by src/render/fig_*.c.
  * References: the paper's figure numbers (Figs 8, 10-16). */
 #include "rbs/captions.h"
 
@@ -19,20 +19,6 @@
 #include "rbs/model.h"
 #include "rbs/sim.h"
 #include "rbs/stability.h"
-
-static void sim_text(const rbs_results *r, char *buf, size_t len)
-{
-    unsigned kept = r->revolutions > r->transient ? r->revolutions - r->transient : 0;
-    char tol[32];
-    snprintf(tol, sizeof tol, "%.0e", r->tolerance);
-    snprintf(buf, len,
-             "Variant %s; sweep %g–%g rad/s in steps of %g rad/s, %s; %u revolutions per speed, the first %u "
-             "discarded as transient%s, %u sampled; Dormand–Prince 5(4), relative tolerance %s.",
-             r->variant_name, r->start, r->stop, r->step, rbs_figkit_mode_text(r->mode), r->revolutions, r->transient,
-             r->early_exit ? " (or fewer: the transient ends early once the motion has settled, doc/method.md §5)"
-                           : "",
-             kept, tol);
-}
 
 /* The caption of the bifurcation maps, with the events marked and the coast-down overlay. */
 static void cap_bifurcation(const rbs_results *r, const rbs_figure *f, const char *ml, char *what, size_t n)
@@ -352,8 +338,7 @@ static void speed_axis_note(const rbs_results *r, char *what, size_t n)
 
 void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, size_t len)
 {
-    char sim[600], what[2600];
-    sim_text(r, sim, sizeof sim);
+    char what[2600];
     const char *ml = f->method >= 0 ? rbs_figkit_method_label(f->method) : "VP and traditional";
     switch (f->kind) {
     case RBS_FIG_BIFURCATION: cap_bifurcation(r, f, ml, what, sizeof what); break;
@@ -422,9 +407,7 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
         f->kind == RBS_FIG_WHIRL || f->kind == RBS_FIG_FLOQUET) {
         speed_axis_note(r, what, sizeof what);
     }
-    if (f->kind == RBS_FIG_SURFACES || f->kind == RBS_FIG_EVENTS || f->kind == RBS_FIG_COEFFICIENTS ||
-        f->kind == RBS_FIG_COEFF_TABLE)
-        snprintf(buf, len, "%s", what);
-    else
-        snprintf(buf, len, "%s %s", what, sim);
+    /* the sweep's settings (variant, speeds, mode, revolutions, integrator) are stated once, in the methods
+       section, not in every caption (issue 23) */
+    snprintf(buf, len, "%s", what);
 }

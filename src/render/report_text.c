@@ -1347,7 +1347,8 @@ static void sec_methods(rbs_report_ctx *c)
     rbs_pdfdoc_para_lead(&c->doc, "Integration:", b, 9.5, 0);
     snprintf(b, sizeof b,
              "%g to %g rad/s in steps of %g rad/s, %s. The first speed starts from the static equilibrium (Newton "
-             "solve of the static balance).",
+             "solve of the static balance). These settings, the revolutions and the integrator below hold for every "
+             "figure of the sweeps; the captions do not repeat them.",
              r->start, r->stop, r->step, rbs_figkit_mode_text(r->mode));
     rbs_pdfdoc_para_lead(&c->doc, "Sweep:", b, 9.5, 0);
     snprintf(b, sizeof b,
