@@ -25,7 +25,7 @@ r = json.load(open(sys.argv[1]))
 text = open(sys.argv[2]).read()
 def check(cond, msg):
     print(("ok - " if cond else "not ok - ") + msg)
-check("Synchronous stability loss (Floquet analysis)" in text, "report has the Floquet section heading")
+check("Located loss of synchronous stability (Floquet analysis)" in text, "report has the Floquet section heading")
 check("Neimark" in text, "report names the Neimark–Sacker bifurcation")
 for m, label in (("vp", "VP"), ("traditional", "traditional")):
     e = r["methods"][m].get("synchronous_stability_loss")

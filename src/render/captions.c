@@ -268,7 +268,8 @@ static void cap_floquet(const rbs_results *r, char *what, size_t n)
              "traditional dashed orange with open squares), the unit line |μ| = 1 and the located crossings "
              "(max |μ| = 1 solved between grid speeds to 0.01 rad/s; rings, vertical lines labelled with speed "
              "and type: NS Neimark–Sacker, PD period doubling); (b, c) the 12 multipliers of the first grid "
-             "speed above each method's located loss in the complex plane with the unit circle, the critical "
+             "speed above each method's located loss of synchronous stability in the complex plane with the unit "
+             "circle, the critical "
              "pair at the located speed ringed grey.%s",
              loc);
 }

@@ -1588,7 +1588,7 @@ static void crit_tightest(const rbs_results *r, const rbs_criteria_result *cr, i
         fpct(a, sizeof a, mg, 0);
         fpct(b, sizeof b, nl->required, 0);
         snprintf(out->text, sizeof out->text, "%s %s%s above trip speed, required ≥ %s",
-                 whirl ? "oil-whirl onset" : "loss of synchronous stability", bound ? "≥ " : "", a, b);
+                 whirl ? "oil-whirl onset" : "located loss of synchronous stability", bound ? "≥ " : "", a, b);
         snprintf(out->brief, sizeof out->brief, "%s %s%s over trip", whirl ? "oil whirl" : "bifurcation",
                  bound ? "≥ " : "", a);
         break;
@@ -1683,7 +1683,7 @@ static void verdict_summary(rbs_report_ctx *c)
     if (r->operating.trip - r->operating.min < 1e-9 * r->operating.trip)
         snprintf(rng, sizeof rng, "at the fixed speed of %.0f rpm", r->operating.trip * RPM_PER_RADS);
     else
-        snprintf(rng, sizeof rng, "over the operating range %.0f–%.0f rpm (minimum continuous to trip speed)",
+        snprintf(rng, sizeof rng, "from minimum continuous to trip speed, %.0f–%.0f rpm",
                  r->operating.min * RPM_PER_RADS, r->operating.trip * RPM_PER_RADS);
     crit_item iv[RBS_NCRIT], it[RBS_NCRIT];
     int kv = v ? tightest(r, v, iv) : -1, kt = t ? tightest(r, t, it) : -1;
@@ -1828,7 +1828,7 @@ static void verdict_none(rbs_report_ctx *c)
     c->doc.y += 20;
     snprintf(b, sizeof b,
              "%s. The design-review criteria (critical-speed separation margins, log decrement, nonlinear margins "
-             "above trip speed, amplitude against clearance) are judged against the machine's operating speed range; "
+             "above trip speed, amplitude against clearance) are judged against the machine's operating range; "
              "add an [operating] section (rated_speed, min_speed, max_speed, trip_speed, e.g. 5800 rpm) to the "
              "variant and sweep over it to get a verdict. The rest of this report (events, figures) does not depend "
              "on it.",
@@ -1860,9 +1860,9 @@ static void verdict_headline(rbs_report_ctx *c, const rbs_criteria_result *cv, c
         fspeed2(a2, sizeof a2, NULL, op->rated, " ");
         fspeed2(a3, sizeof a3, NULL, op->max, " ");
         fspeed2(a4, sizeof a4, NULL, op->trip, " ");
-        snprintf(b, sizeof b, "minimum continuous %s, rated %s, maximum continuous %s, trip %s. Criteria are judged "
-                              "over minimum continuous to trip speed; critical speeds count up to 1.25 × trip speed.",
-                 a1, a2, a3, a4);
+        snprintf(b, sizeof b, "minimum to maximum continuous %s to %s; rated %s; trip %s. Criteria are judged "
+                              "from minimum continuous to trip speed; critical speeds count up to 1.25 × trip speed.",
+                 a1, a3, a2, a4);
         rbs_pdfdoc_para_lead(&c->doc, "Operating range:", b, 9, 0);
     }
 }
@@ -2296,7 +2296,7 @@ static const struct section {
     {RBS_SEC_WARNINGS, "Warnings", "the warnings section", sec_warnings},
     {RBS_SEC_VALIDATION, "Seal model validation", "the validation section", sec_validation},
     /* written right after the events section (same id): the located loss of synchronous stability */
-    {RBS_SEC_EVENTS, "Synchronous stability loss (Floquet analysis)", "the Floquet section", sec_floquet},
+    {RBS_SEC_EVENTS, "Located loss of synchronous stability (Floquet analysis)", "the Floquet section", sec_floquet},
 };
 
 void rbs_report_text_section(rbs_report_ctx *c, int section)
@@ -2409,7 +2409,7 @@ static void floquet_method_text(rbs_report_ctx *c, int method, char *b, size_t n
             char d[32];
             fsigned(d, sizeof d, v - thr, 1);
             FQ_ADD(" The linear stability threshold at the static equilibrium (eigenvalues of the model linearised "
-                   "there, a linear estimate that ignores the unbalance orbit) is %.1f rad/s: the located loss differs "
+                   "there, a linear estimate that ignores the unbalance orbit) is %.1f rad/s: the located loss of synchronous stability differs "
                    "by %s rad/s (%.1f %%).",
                    thr, d, 100.0 * (v - thr) / thr);
         } else
@@ -2418,7 +2418,7 @@ static void floquet_method_text(rbs_report_ctx *c, int method, char *b, size_t n
         if (isfinite(grid)) {
             char d[32];
             fsigned(d, sizeof d, grid - v, 1);
-            FQ_ADD(" The sweep's grid bifurcation point (Poincaré spread above 1e-3 C) is %g rad/s (%s rad/s from the located speed).",
+            FQ_ADD(" The bifurcation point (the first grid speed whose Poincaré spread exceeds 1e-3 C) is %g rad/s (%s rad/s from the located loss of synchronous stability).",
                    grid, d);
         }
         for (size_t k = 1; k < F->n_crossings && k < RBS_FLOQ_MAX_CROSSINGS; k++)
