@@ -57,6 +57,21 @@ grep -q "STAND-IN, NOT CFD" "$T/r.txt" && ok "stand-in notice printed" || nok "s
 grep -q "engineering choices" "$T/r.txt" && ok "engineering-choices note printed" || nok "engineering-choices note missing"
 grep -q "1970\|2023-11-14" "$T/r.txt" && ok "title page date from SOURCE_DATE_EPOCH" || nok "date not on the title page"
 grep -q "Dormand–Prince 5(4)" "$T/r.txt" && ok "methods page names the integrator" || nok "integrator not named"
+# issue 23: one name per quantity — "the located loss of synchronous stability" (never a bare "located loss"),
+# "the bifurcation point" (never "grid bifurcation point"); the operating range is minimum to maximum continuous
+# speed (never "operating range ... minimum continuous to trip")
+names=$(tr '\n' ' ' <"$T/r.txt" | sed 's/  */ /g' | python3 -c '
+import re, sys
+t = sys.stdin.read()
+bad = []
+bare = [m.start() for m in re.finditer(r"located loss(?! of synchronous stability)", t)]
+if bare: bad.append("bare located loss x%d: %s" % (len(bare), t[bare[0] - 40:bare[0] + 40]))
+if "grid bifurcation point" in t: bad.append("grid bifurcation point")
+m = re.search(r"operating range[^.;]{0,40}minimum continuous to trip", t)
+if m: bad.append("operating range called min-trip: " + m.group(0))
+print("; ".join(bad))')
+[ -z "$names" ] && ok "one name per quantity (located loss of synchronous stability, bifurcation point, operating range)" ||
+    nok "names: $names"
 # issue 23: the sweep's settings once (the methods section), not in every caption (whose form was "Variant X;
 # sweep A–B rad/s ...; N revolutions per speed, the first M discarded as transient ...; Dormand–Prince 5(4) ...")
 n_dp=$(grep -o "Dormand–Prince" "$T/r.txt" | wc -l)
