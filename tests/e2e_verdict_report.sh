@@ -1,7 +1,7 @@
 # e2e: the design-review verdict in the report. A short sweep of pump-default is rendered; the verdict page's
 # numbers (separation margins, the smallest log decrement, the nonlinear margins, the amplitude ratios) and its
 # PASS/FAIL words are recomputed from results.json by python3 and looked up in pdftotext of the page; the summary
-# repeats the same decision; without [operating] the page says that no verdict is given and why (the reason of
+# points to it rather than repeating the decision (issue 23: the verdict stated once); without [operating] the page says that no verdict is given and why (the reason of
 # results.json); the Bode and coefficients figures are registered, listed and in the design-review template;
 # an exported speed-axis figure carries the rpm axis; index.pdf of a batch has the verdict column and the
 # tightest margin.
@@ -50,9 +50,14 @@ check(("the seal model %s the decision" % ("changes" if changes else "does not c
 vrow = [l for l in page.splitlines() if l.strip().startswith("Verdict ")]
 check(len(vrow) == 1 and re.findall(r"\b(PASS|FAIL)\b", vrow[0]) == [words[d["verdict"]["vp"]], words[d["verdict"]["traditional"]]],
       "the table's verdict row reads %s / %s" % (words[d["verdict"]["vp"]], words[d["verdict"]["traditional"]]))
-# summary page repeats the decision
-check(("VP %s, traditional %s" % (words[d["verdict"]["vp"]], words[d["verdict"]["traditional"]])) in summ,
-      "the summary page repeats the verdicts")
+# issue 23: the verdict stated once — the summary points to the verdict page instead of repeating it, and the
+# decision sentence ("the seal model changes / does not change the decision") is the headline's alone
+check("stated on the design-review verdict page" in summ and
+      ("VP %s, traditional %s" % (words[d["verdict"]["vp"]], words[d["verdict"]["traditional"]])) not in summ,
+      "the summary points to the verdict page, without repeating the verdicts")
+whole = " ".join((page + " " + summ).split())
+n_dec = len(re.findall(r"the seal model (?:changes|does not change) the decision", whole))
+check(n_dec == 1 and "fails on" not in whole, "the decision stated once (%d decision sentences)" % n_dec)
 missing = []
 npass = nfail = 0
 for m in ("vp", "traditional"):

@@ -646,6 +646,17 @@ static void summary_verdict_line(rbs_report_ctx *c)
     const rbs_method_result *v = M(c, RBS_METHOD_VP), *t = M(c, RBS_METHOD_TRAD);
     int gv = v && v->criteria.given, gt = t && t->criteria.given;
     char b[600];
+    /* the verdict is stated once (issue 23): with the design-review verdict section in the template, the
+       summary points to it */
+    int has_verdict = 0;
+    for (size_t i = 0; i < c->t->n; i++)
+        has_verdict |= c->t->items[i].type == RBS_TMPL_SECTION && c->t->items[i].section == RBS_SEC_VERDICT;
+    if (has_verdict && (gv || gt)) {
+        rbs_pdfdoc_para_lead(&c->doc, "Verdict:", "stated on the design-review verdict page (after the title page).",
+                             9.5, 0);
+        rbs_pdfdoc_gap(&c->doc, 2);
+        return;
+    }
     if (!gv && !gt)
         snprintf(b, sizeof b, "none given — %s.", c->r->verdict_reason[0] ? c->r->verdict_reason : "no verdict in the results");
     else if (gv && gt)
@@ -1724,12 +1735,13 @@ static void verdict_summary(rbs_report_ctx *c)
                 key = k;
         if (key < 0)
             key = kv >= 0 ? kv : kt;
+        /* (the headline above states whether the seal model changes the decision: not said again here) */
         if (diff == 1)
-            ADD("So the seal model changes the decision: ");
+            ADD("What decides: ");
         else if (diff == 2)
-            ADD("The seal model does not change the decision (reject), but it changes the reason: ");
+            ADD("Both reject, for different reasons: ");
         else
-            ADD("The seal model does not change the decision; ");
+            ADD("How close the models are: ");
         if (key >= 0 && isfinite(iv[key].val) && isfinite(it[key].val)) {
             char dd[32], a1[32], a2[32];
             /* the difference of the printed (rounded) values, so the sentence adds up */
@@ -2130,16 +2142,11 @@ static void verdict_rows_amplitude(rbs_report_ctx *c, rbs_pdfdoc_table *t, const
     }
 }
 
-/* The closing verdict row (what failed), the table ended, and the failures of each method spelled out. */
+/* The closing verdict row (what failed) and the table ended. */
 static void verdict_row_final(rbs_report_ctx *c, rbs_pdfdoc_table *t, const rbs_criteria_result *cv,
                               const rbs_criteria_result *ct)
 {
-    char b[2048];
-    char fv[256] = "", ft[256] = "", sv[300] = "", st2[300] = "";
-    if (cv)
-        failed_list(cv, fv, sizeof fv);
-    if (ct)
-        failed_list(ct, ft, sizeof ft);
+    char sv[300] = "", st2[300] = "";
     const rbs_criteria_result *x2[2] = {cv, ct};
     char *out2[2] = {sv, st2};
     for (int m = 0; m < 2; m++) {
@@ -2160,14 +2167,7 @@ static void verdict_row_final(rbs_report_ctx *c, rbs_pdfdoc_table *t, const rbs_
     c->doc.y += 2;
     row_lines(c, t, cells);
     rbs_pdfdoc_table_end(&c->doc);
-    if (cv && !cv->pass) {
-        snprintf(b, sizeof b, "fails on %s.", fv);
-        rbs_pdfdoc_para_lead(&c->doc, "VP:", b, 9, 0);
-    }
-    if (ct && !ct->pass) {
-        snprintf(b, sizeof b, "fails on %s.", ft);
-        rbs_pdfdoc_para_lead(&c->doc, "Traditional:", b, 9, 0);
-    }
+    /* (the failed criteria are the verdict row's and the headline paragraph's: not listed a third time) */
 }
 
 static void sec_verdict(rbs_report_ctx *c)
