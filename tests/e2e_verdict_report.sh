@@ -105,6 +105,11 @@ s = "%s rad/s (%.0f rpm)" % (f(op["trip_speed"], 1), op["trip_speed"] * 30 / mat
 check(s in page, "the operating range is printed as rad/s (rpm): " + s)
 check("≥ 0.100" in page or "≥ " + f(d["criteria"]["min_log_decrement"], 3) in page, "the log-decrement bound is written as a bound")
 check(("≤ " + f(d["criteria"]["max_amplitude_ratio"], 2)) in page, "the amplitude limit is written as a bound")
+# issue 23: a stand-in samples table (this variant's) is named where the verdict is, with whether the decision
+# rests on it (it does when the two models decide differently)
+stand = "that table is a stand-in, not CFD" if d["verdict"]["vp"] != d["verdict"]["traditional"] else "The VP samples table is a stand-in, not CFD"
+check(stand in " ".join(page.split()), "the verdict says the decision %s on the stand-in table" %
+      ("rests" if d["verdict"]["vp"] != d["verdict"]["traditional"] else "does not rest"))
 # the executive summary: 3 to 6 sentences between the headline and the operating range
 body = page.split("decision", 1)[1].split("Operating range:")[0]
 n = len(re.findall(r"[.!?](\s|$)", " ".join(body.split())))
@@ -198,3 +203,10 @@ line = [l for l in txt.splitlines() if l.startswith("pump-default ")][0]
 check(any(("%.3f" % v) in line for v in st) or "SM " in line or "over trip" in line or "p-p/2C" in line,
       "index row names the tightest margin: " + " ".join(line.split()[11:]))
 EOF
+# issue 23: a bulk-flow samples table is named as such beside the verdict
+cp "$V/pump-bulkflow.ini" "$V/pump-bulkflow-samples.csv" "$T/"
+coarse "$T/pump-bulkflow.ini" "$T/bf" || nok "bulk-flow coarse sweep failed: $(cat "$T/sweep.err")"
+"$RBS" render "$T/bf/results.json" --template "$T/v.tmpl" -o "$T/bf.pdf" >/dev/null 2>&1
+pdftotext -f 2 -l 2 "$T/bf.pdf" - 2>/dev/null | tr '\n' ' ' | grep -q "is a bulk-flow estimate, not CFD" &&
+    ok "pump-bulkflow: the verdict names the bulk-flow samples table" ||
+    nok "pump-bulkflow: no bulk-flow sentence beside the verdict: $(pdftotext -f 2 -l 2 "$T/bf.pdf" - | head -c 600)"

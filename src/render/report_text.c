@@ -138,6 +138,16 @@ static const char *const EVENT_NAME[RBS_NEVENTS] = {"First critical speed", "Bif
 static const char *const EVENT_LOWER[RBS_NEVENTS] = {"first critical speed", "bifurcation point", "oil-film instability",
                                                "linear stability threshold"};
 
+/* 1 when word occurs in s, ignoring case (ASCII). */
+static int has_word(const char *s, const char *word)
+{
+    const size_t n = strlen(word);
+    for (; *s; s++)
+        if (!strncasecmp(s, word, n))
+            return 1;
+    return 0;
+}
+
 /* The samples' provenance note without a leading "STAND-IN, NOT CFD." (the report prints that itself). */
 static const char *note_tail(const rbs_results *r)
 {
@@ -1756,11 +1766,20 @@ static void verdict_summary(rbs_report_ctx *c)
             ADD("the %s could not be compared (no data for one model). ", CRIT_TITLE[key]);
         else
             ADD("no criterion has data for both models. ");
-        if (diff == 1 || (!v->pass && !t->pass))
-            ADD("%s", r->samples_stand_in
-                          ? "The VP samples here are a stand-in, not CFD: the VP verdict is provisional until CFD samples "
-                            "replace them."
-                          : "The VP verdict rests on the CFD-based seal samples and is the one to sign off.");
+        if (r->samples_stand_in) {
+            /* issue 23: say whether the decision rests on a table that is not CFD (a stand-in, a bulk-flow
+               estimate: rbs_samples' "STAND-IN" / "NOT CFD" note) */
+            const char *what = has_word(r->samples_note, "stand-in") ? "a stand-in, not CFD"
+                               : has_word(r->samples_note, "bulk-flow") ? "a bulk-flow estimate, not CFD"
+                                                                        : "not CFD";
+            if (diff == 1)
+                ADD("The decision rests on the VP samples table, and that table is %s: the VP verdict, and with it "
+                    "the decision, is provisional until CFD samples replace it.", what);
+            else
+                ADD("The VP samples table is %s; the decision does not rest on it (both models reach it), but the "
+                    "VP margins do, and are provisional until CFD samples replace it.", what);
+        } else if (diff == 1 || (!v->pass && !t->pass))
+            ADD("%s", "The VP verdict rests on the CFD-based seal samples and is the one to sign off.");
     } else {
         const rbs_criteria_result *o = v ? v : t;
         int k = v ? kv : kt;
