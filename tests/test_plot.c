@@ -1335,6 +1335,43 @@ static void test_model_schematic(void **state)
     rbs_results_free(r);
 }
 
+/* Issue 23: the operating range is visible on the dark spectrum maps: light lines at its edges (and the word
+ * operating), pixels of their colour that the heat map's own colours do not have; none without a range. */
+static long map_edge_pixels(rbs_results *r)
+{
+    rbs_figure f[4];
+    size_t n = 0;
+    rbs_error err;
+    assert_int_equal(rbs_figures_expand(r, "spectrum-map-y1", f, 4, &n, &err), RBS_OK);
+    assert_int_equal(n, 1);
+    const double w = 481.9, h = rbs_figure_height(r, &f[0], w);
+    const int W = 3 * (int)ceil(w), H = 3 * (int)ceil(h);
+    cairo_surface_t *sf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
+    cairo_t *cr = cairo_create(sf);
+    cairo_scale(cr, 3, 3);
+    rbs_canvas *cv = wrap(cr);
+    assert_int_equal(rbs_figure_draw(cv, 0, 0, w, h, r, &f[0], &err), RBS_OK);
+    cairo_surface_flush(sf);
+    const long k = colour_pixels(sf, W, H, (rbs_rgb){0.80, 1.00, 0.80});
+    rbs_canvas_free(cv);
+    cairo_destroy(cr);
+    cairo_surface_destroy(sf);
+    return k;
+}
+
+static void test_map_operating_visible(void **state)
+{
+    (void)state;
+    rbs_results *r = fixture();
+    assert_true(r->operating.given);
+    const long with = map_edge_pixels(r);
+    r->operating.given = 0;
+    const long without = map_edge_pixels(r);
+    if (!(with > without + 400))
+        fail_msg("light edge pixels: %ld with the operating range, %ld without", with, without);
+    rbs_results_free(r);
+}
+
 /* A speed panel in a journal column is a column figure (about 1.6 × as high as wide, not an 85 × 238 mm
  * strip), at page width a landscape one; every figure of the registry keeps a sensible aspect at both. */
 static void test_column_aspects(void **state)
@@ -1566,7 +1603,7 @@ int main(void)
         cmocka_unit_test(test_coast_in_common_axes), cmocka_unit_test(test_labels_avoid_each_other_and_data),
         cmocka_unit_test(test_titles_wrap_not_cut), cmocka_unit_test(test_column_aspects), cmocka_unit_test(test_bode_unstable_gap),
         cmocka_unit_test(test_coefficients_cross_coupled), cmocka_unit_test(test_orbit_inset_place),
-        cmocka_unit_test(test_model_schematic),
+        cmocka_unit_test(test_model_schematic), cmocka_unit_test(test_map_operating_visible),
         cmocka_unit_test(test_waterfall_no_moire), cmocka_unit_test(test_export_compact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

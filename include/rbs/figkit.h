@@ -54,6 +54,9 @@ void rbs_figkit_band(rbs_axes *ax, double x0, double x1, rbs_rgb c, double alpha
  * continuous speed shaded light and the trip speed as a dashed grey line labelled in rpm; nothing without
  * an operating range. */
 int rbs_figkit_operating(rbs_axes *ax, const rbs_results *r, rbs_error *err);
+/* The same on a dark map (heat maps; issue 23: the operating range visible there): the band lightened, its
+ * edges as light lines, "operating" along it, the trip line light grey. */
+int rbs_figkit_operating_dark(rbs_axes *ax, const rbs_results *r, rbs_error *err);
 
 /* The Poincaré points of coordinate k (0..3: x1, y1, x2, y2) of method m, the coast-down branch first and
  * then the run-up, as one array *xy of 2·N doubles (N = *n_coast + *n_up): speeds [rad/s] in xy[0..N),

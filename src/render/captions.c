@@ -325,14 +325,16 @@ static void cap_full_cascade(const rbs_results *r, const rbs_figure *f, const ch
 }
 
 /* Every speed axis: the rpm scale on top and the operating range, appended to what. */
-static void speed_axis_note(const rbs_results *r, char *what, size_t n)
+static void speed_axis_note(const rbs_results *r, char *what, size_t n, int dark)
 {
     size_t L = strlen(what);
     if (r->operating.given)
         snprintf(what + L, n - L,
-                 " Top axis: speed in rpm. Shaded: the operating range from minimum to maximum continuous speed "
-                 "(%.0f–%.0f rpm); dashed grey line: trip speed (%.0f rpm).",
-                 r->operating.min * 30.0 / M_PI, r->operating.max * 30.0 / M_PI, r->operating.trip * 30.0 / M_PI);
+                 " Top axis: speed in rpm. %s: the operating range from minimum to maximum continuous speed "
+                 "(%.0f–%.0f rpm); dashed %s line: trip speed (%.0f rpm).",
+                 dark ? "Between the light lines (labelled operating)" : "Shaded",
+                 r->operating.min * 30.0 / M_PI, r->operating.max * 30.0 / M_PI, dark ? "light" : "grey",
+                 r->operating.trip * 30.0 / M_PI);
     else
         snprintf(what + L, n - L, " Top axis: speed in rpm (no operating range given).");
 }
@@ -406,7 +408,7 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
     if (f->kind == RBS_FIG_BIFURCATION || f->kind == RBS_FIG_AMPLITUDE || f->kind == RBS_FIG_SPECTRUM_MAP ||
         f->kind == RBS_FIG_CAMPBELL || f->kind == RBS_FIG_BODE || f->kind == RBS_FIG_COEFFICIENTS ||
         f->kind == RBS_FIG_WHIRL || f->kind == RBS_FIG_FLOQUET) {
-        speed_axis_note(r, what, sizeof what);
+        speed_axis_note(r, what, sizeof what, f->kind == RBS_FIG_SPECTRUM_MAP);
     }
     /* the sweep's settings (variant, speeds, mode, revolutions, integrator) are stated once, in the methods
        section, not in every caption (issue 23) */

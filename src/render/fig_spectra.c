@@ -276,7 +276,7 @@ static int draw_map(rbs_canvas *cv, double x, double y, double w, double h, cons
         rbs_plot_clip(&ax);
         map_overlays(cv, &ax, m);
         rbs_plot_unclip(&ax);
-        RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err)); /* operating range, trip speed */
+        RBS_FIGKIT_TRY(rbs_figkit_operating_dark(&ax, r, err)); /* operating range, trip speed (on the dark map) */
         static const double ORD[3] = {0.5, 1, 2};
         for (int o = 0; o < 3; o++) {
             static const char *const OL[3] = {"0.5×", "1×", "2×"};

@@ -85,9 +85,11 @@ static int threshold_lines(rbs_axes *ax, const rbs_results *r, rbs_error *err)
     return RBS_OK;
 }
 
-/* "mode j" at the right end of each VP mode (the traditional one when VP has no modes): frequency
- * (logdec = 0) or log decrement (logdec = 1) at the top speed, inside the plot, left of the last point;
- * labels that would collide with one placed before are moved down. */
+/* "mode j" on each VP mode's own curve (the traditional one when VP has no modes; issue 23): frequency
+ * (logdec = 0) or log decrement (logdec = 1) of the j-th mode by frequency. Each label is tried just above its
+ * curve's point at the top speed, then at speeds further left (about 60 steps), and put at the first place
+ * inside the plot that collides with no label placed before and covers no avoided data (the markers); where
+ * none is free, at the top speed as before (rbs_plot_label then moves it to the nearest free place). */
 static int mode_labels(rbs_axes *ax, const rbs_results *r, int logdec, rbs_error *err)
 {
     const rbs_method_result *m = rbs_figkit_method(r, RBS_METHOD_VP);
@@ -95,34 +97,54 @@ static int mode_labels(rbs_axes *ax, const rbs_results *r, int logdec, rbs_error
         m = rbs_figkit_method(r, RBS_METHOD_TRAD);
     if (!m || !m->modes || !m->n_speeds)
         return RBS_OK;
-    size_t last = m->n_speeds - 1;
+    const size_t last = m->n_speeds - 1;
     const rbs_modes *md = &m->modes[last];
-    double sp = isfinite(md->speed) ? md->speed : m->speeds[last].speed;
-    double Ys[6];
-    size_t js[6], nu = 0;
+    const size_t step = m->n_speeds / 60 + 1;
+    /* top of the page first, so the upper modes take their places first */
+    size_t order[6], no = 0;
     for (size_t j = 0; j < md->n && j < 6; j++) {
-        double v = logdec ? md->logdec[j] : md->wd[j];
+        const double v = logdec ? md->logdec[j] : md->wd[j];
         if (!isfinite(v) || v < ax->y.min || v > ax->y.max)
             continue;
-        /* insertion by page position (top first) */
-        double Y = rbs_plot_py(ax, v) - 3;
-        size_t u = nu++;
-        for (; u > 0 && Ys[u - 1] > Y; u--) {
-            Ys[u] = Ys[u - 1];
-            js[u] = js[u - 1];
-        }
-        Ys[u] = Y;
-        js[u] = j;
+        size_t u = no++;
+        for (; u > 0 && (logdec ? md->logdec[order[u - 1]] : md->wd[order[u - 1]]) < v; u--)
+            order[u] = order[u - 1];
+        order[u] = j;
     }
-    const double gap = 1.45 * RBS_PLOT_TICK_PT;
-    for (size_t u = 1; u < nu; u++) /* stacked downwards, a line apart */
-        if (Ys[u] < Ys[u - 1] + gap)
-            Ys[u] = Ys[u - 1] + gap;
-    for (size_t u = 0; u < nu; u++) {
+    for (size_t q = 0; q < no; q++) {
+        const size_t j = order[q];
         char lab[16];
-        snprintf(lab, sizeof lab, "mode %zu", js[u] + 1);
-        RBS_FIGKIT_TRY(rbs_plot_label(ax, rbs_plot_px(ax, sp) - 6, Ys[u], lab, RBS_PLOT_TICK_PT, 1, 1, RBS_FIGKIT_INK,
-                                      NULL, err));
+        snprintf(lab, sizeof lab, "mode %zu", j + 1);
+        double tw, th;
+        RBS_FIGKIT_TRY(rbs_plot_text_size(ax->cv, lab, RBS_PLOT_TICK_PT, &tw, &th, err));
+        double bx = NAN, by = NAN;
+        for (size_t k = last + step; k >= step && !isfinite(bx); k -= step) {
+            const size_t i = k - step;
+            const rbs_modes *mi = &m->modes[i];
+            if (mi->n <= j)
+                continue;
+            const double v = logdec ? mi->logdec[j] : mi->wd[j], sp = isfinite(mi->speed) ? mi->speed : m->speeds[i].speed;
+            if (!isfinite(v) || v < ax->y.min || v > ax->y.max || !isfinite(sp))
+                continue;
+            const double X = rbs_plot_px(ax, sp) - 3, Y = rbs_plot_py(ax, v) - 2;
+            const rbs_box b = {X - tw, Y - th, tw, th};
+            if (b.x < ax->plot.x + 1 || b.y < ax->plot.y + 1 || b.x + b.w > ax->plot.x + ax->plot.w - 1 ||
+                b.y + b.h > ax->plot.y + ax->plot.h - 1)
+                continue;
+            int hit = rbs_plot_avoid_count(ax, b) > 0;
+            for (size_t p = 0; p < ax->nplaced && !hit; p++)
+                hit = rbs_plot_box_overlap((rbs_box){b.x - 0.5, b.y - 0.5, b.w + 1, b.h + 1}, ax->placed[p]);
+            if (!hit) {
+                bx = X;
+                by = Y;
+            }
+        }
+        if (!isfinite(bx)) {
+            const double v = logdec ? md->logdec[j] : md->wd[j];
+            bx = rbs_plot_px(ax, isfinite(md->speed) ? md->speed : m->speeds[last].speed) - 6;
+            by = rbs_plot_py(ax, v) - 3;
+        }
+        RBS_FIGKIT_TRY(rbs_plot_label(ax, bx, by, lab, RBS_PLOT_TICK_PT, 1, 1, RBS_FIGKIT_INK, NULL, err));
     }
     return RBS_OK;
 }

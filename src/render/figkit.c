@@ -153,6 +153,43 @@ int rbs_figkit_operating(rbs_axes *ax, const rbs_results *r, rbs_error *err)
     return RBS_OK;
 }
 
+int rbs_figkit_operating_dark(rbs_axes *ax, const rbs_results *r, rbs_error *err)
+{
+    const rbs_operating_range *op = &r->operating;
+    if (!op->given || !ax->laid_out)
+        return RBS_OK;
+    static const rbs_rgb EDGE = {0.80, 1.00, 0.80}, TRIP = {0.92, 0.92, 0.92};
+    if (op->max >= ax->x.min && op->min <= ax->x.max) {
+        rbs_figkit_band(ax, op->min, op->max, (rbs_rgb){1, 1, 1}, 0.10);
+        rbs_canvas *cv = ax->cv;
+        rbs_canvas_save(cv);
+        rbs_canvas_set_line_width(cv, 0.7);
+        rbs_canvas_set_rgb(cv, EDGE.r, EDGE.g, EDGE.b);
+        const double e[2] = {op->min, op->max};
+        for (int k = 0; k < 2; k++)
+            if (e[k] >= ax->x.min && e[k] <= ax->x.max) {
+                const double X = rbs_plot_px(ax, e[k]);
+                rbs_canvas_move_to(cv, X, ax->plot.y);
+                rbs_canvas_line_to(cv, X, ax->plot.y + ax->plot.h);
+            }
+        rbs_canvas_stroke(cv);
+        rbs_canvas_restore(cv);
+        /* "operating" along the band's top, when it is wide enough */
+        const double a = rbs_plot_px(ax, fmax(op->min, ax->x.min)), b = rbs_plot_px(ax, fmin(op->max, ax->x.max));
+        double tw, th;
+        RBS_FIGKIT_TRY(rbs_plot_text_size(cv, "operating", RBS_PLOT_TICK_PT - 1, &tw, &th, err));
+        if (b - a >= th + 2)
+            RBS_FIGKIT_TRY(rbs_plot_text(cv, 0.5 * (a + b), ax->plot.y + 3, "operating", RBS_PLOT_TICK_PT - 1, 1, 0.5,
+                                         M_PI / 2, EDGE, NULL, err));
+    }
+    if (op->trip >= ax->x.min && op->trip <= ax->x.max) {
+        char lab[64];
+        snprintf(lab, sizeof lab, "trip %.0f rpm", op->trip * 30.0 / M_PI);
+        return rbs_plot_vline(ax, op->trip, lab, TRIP, 1, 0.0, err);
+    }
+    return RBS_OK;
+}
+
 int rbs_figkit_speed_axes(rbs_axes *ax, rbs_canvas *cv, rbs_box b, const rbs_results *r, double lo, double hi,
                           const char *ylabel, const char *title, rbs_error *err)
 {
