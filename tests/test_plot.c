@@ -456,9 +456,9 @@ static void test_expand_names(void **state)
     char cap[4096];
     rbs_captions_figure(r, &f[0], cap, sizeof cap);
     assert_non_null(strstr(cap, "VP method"));
-    assert_non_null(strstr(cap, "run-up"));
-    assert_non_null(strstr(cap, "tolerance"));
-    assert_non_null(strstr(cap, "transient"));
+    /* issue 23: the sweep's settings are the methods section's, not repeated in the caption */
+    assert_null(strstr(cap, "tolerance"));
+    assert_null(strstr(cap, "discarded as transient"));
     r->methods[RBS_METHOD_TRAD].present = 1;
     rbs_results_free(r);
 }
