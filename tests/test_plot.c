@@ -1372,6 +1372,53 @@ static void test_map_operating_visible(void **state)
     rbs_results_free(r);
 }
 
+/* Issue 23: with labels_off_data a vertical line's label never sits on the avoided data: over a cloud that fills
+ * the plot it is left out (without the flag it is drawn over the cloud), and over a cloud that leaves the top
+ * free it goes there, every point of the cloud clear of its box by more than a marker's radius. */
+static void test_vline_label_off_cloud(void **state)
+{
+    (void)state;
+    enum { NX = 90, NY = 120 };
+    static double cx[NX * NY], cy[NX * NY];
+    cairo_surface_t *sf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 400, 300);
+    cairo_t *cr = cairo_create(sf);
+    rbs_canvas *cv = wrap(cr);
+    rbs_error err;
+    for (int pass = 0; pass < 3; pass++) {
+        const double top = pass == 2 ? 0.45 : 1.02; /* the cloud's upper edge (data units; the axis ends at 1) */
+        for (int i = 0; i < NX; i++)
+            for (int j = 0; j < NY; j++) {
+                cx[i * NY + j] = 100.0 + 1400.0 * i / (NX - 1);
+                cy[i * NY + j] = -1.02 + (top + 1.02) * j / (NY - 1);
+            }
+        rbs_axes ax;
+        rbs_plot_axes_init(&ax, cv, 10, 10, 380, 280);
+        rbs_plot_axes_range(&ax, 100, 1500, -1, 1);
+        rbs_plot_axes_labels(&ax, "x", "y", NULL);
+        assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_OK);
+        rbs_plot_axes_avoid(&ax, cx, cy, NX * NY, 1);
+        ax.labels_off_data = pass != 1;
+        assert_int_equal(rbs_plot_vline(&ax, 1350.0, "oil whirl 1350", (rbs_rgb){0.8, 0.4, 0.1}, 0, 0.0, &err), RBS_OK);
+        if (pass == 0)
+            assert_int_equal(ax.nplaced, 0);
+        if (pass == 1)
+            assert_int_equal(ax.nplaced, 1);
+        if (pass == 2) {
+            assert_int_equal(ax.nplaced, 1);
+            const rbs_box b = ax.placed[0];
+            for (size_t k = 0; k < NX * NY; k++) {
+                const double px = rbs_plot_px(&ax, cx[k]), py = rbs_plot_py(&ax, cy[k]);
+                if (px >= b.x - 2.5 && px <= b.x + b.w + 2.5 && py >= b.y - 2.5 && py <= b.y + b.h + 2.5)
+                    fail_msg("cloud point (%.1f, %.1f) under the label box (%.1f, %.1f, %.1f, %.1f)", px, py, b.x, b.y,
+                             b.w, b.h);
+            }
+        }
+    }
+    rbs_canvas_free(cv);
+    cairo_destroy(cr);
+    cairo_surface_destroy(sf);
+}
+
 /* A speed panel in a journal column is a column figure (about 1.6 × as high as wide, not an 85 × 238 mm
  * strip), at page width a landscape one; every figure of the registry keeps a sensible aspect at both. */
 static void test_column_aspects(void **state)
@@ -1604,6 +1651,7 @@ int main(void)
         cmocka_unit_test(test_titles_wrap_not_cut), cmocka_unit_test(test_column_aspects), cmocka_unit_test(test_bode_unstable_gap),
         cmocka_unit_test(test_coefficients_cross_coupled), cmocka_unit_test(test_orbit_inset_place),
         cmocka_unit_test(test_model_schematic), cmocka_unit_test(test_map_operating_visible),
+        cmocka_unit_test(test_vline_label_off_cloud),
         cmocka_unit_test(test_waterfall_no_moire), cmocka_unit_test(test_export_compact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -79,6 +79,9 @@ typedef struct rbs_axes {
     /* data that labels and legends avoid (rbs_plot_axes_avoid; not owned, valid while drawing) */
     const double *avoid_x, *avoid_y;
     size_t avoid_n, avoid_stride;
+    /* 1: a vertical line's label (rbs_plot_vline) that would cover avoided data anywhere along the line is
+     * left out rather than drawn over them (dense clouds; the caption names the line) */
+    int labels_off_data;
 } rbs_axes;
 
 /* Text: draw markup at (x, y) with the anchor (ax, ay) in 0..1 of the text box (0,0 = top left), rotated

@@ -107,7 +107,9 @@ static int map_panel(rbs_canvas *cv, rbs_box b, const rbs_results *r, const rbs_
     }
     rbs_plot_unclip(&ax);
     rbs_plot_axes_avoid(&ax, xy, xy + N, N, 1);
+    ax.labels_off_data = 1; /* no event label on the cloud (the caption lists the lines' speeds) */
     int st2 = rbs_figkit_event_lines(&ax, m, method, 0, err);
+    ax.labels_off_data = 0;
     rbs_plot_axes_avoid(&ax, NULL, NULL, 0, 1);
     free(xy);
     RBS_FIGKIT_TRY(st2);

@@ -1108,7 +1108,8 @@ static void add_placed(rbs_axes *ax, rbs_box b)
 /* The best free box of a rotated label (extent across the line tw, along it tl) beside the line at X:
  * no collision with placed boxes, fewest avoided points, then nearest the preferred top ypref. Candidate
  * tops in 1.5 pt steps on both sides (the right side first). Returns 0 when none is free. */
-static int free_label_box(const rbs_axes *ax, double X, double tw, double tl, double ypref, rbs_box *out)
+static int free_label_box(const rbs_axes *ax, double X, double tw, double tl, double ypref, rbs_box *out,
+                          size_t *covered)
 {
     const rbs_box p = ax->plot;
     double y0 = p.y + 2, y1 = p.y + p.h - 1 - tl;
@@ -1143,8 +1144,10 @@ static int free_label_box(const rbs_axes *ax, double X, double tw, double tl, do
             if (collides_placed(ax, b, 1.0))
                 continue;
             size_t cnt = 0;
+            /* (off the data: a marker's radius and more clear of the box, not just its centre) */
+            const double mg = ax->labels_off_data ? 2.5 : 0.5;
             for (size_t i = 0; i < ns; i++)
-                cnt += sx[i] >= b.x - 0.5 && sx[i] <= b.x + b.w + 0.5 && sy[i] >= b.y - 0.5 && sy[i] <= b.y + b.h + 0.5;
+                cnt += sx[i] >= b.x - mg && sx[i] <= b.x + b.w + mg && sy[i] >= b.y - mg && sy[i] <= b.y + b.h + mg;
             double d = fabs(yt - ypref) + (side ? 0.5 : 0.0);
             if (!found || cnt < best_cnt || (cnt == best_cnt && d < best_d)) {
                 found = 1;
@@ -1155,6 +1158,7 @@ static int free_label_box(const rbs_axes *ax, double X, double tw, double tl, do
         }
     }
     free(sx);
+    *covered = best_cnt;
     return found;
 }
 
@@ -1191,8 +1195,11 @@ int rbs_plot_vline(rbs_axes *ax, double x, const char *label, rbs_rgb color, int
             double free_h = fmax(0.0, ax->plot.h - w - 4);
             double ypref = ax->plot.y + 2 + fmin(fmax(label_frac, 0.0), 1.0) * free_h;
             rbs_box b = {0, 0, 0, 0};
-            if (!free_label_box(ax, X, h, w, ypref, &b))
+            size_t covered = 0;
+            if (!free_label_box(ax, X, h, w, ypref, &b, &covered))
                 continue;
+            if (ax->labels_off_data && covered > 0)
+                continue; /* (issue 23: a label that would sit on the data is left out; the caption names it) */
             add_placed(ax, b);
             rbs_canvas_save(cv);
             rbs_canvas_set_rgba(cv, 1, 1, 1, 0.8);
