@@ -1,7 +1,7 @@
 # e2e: the design-review verdict in the report. A short sweep of pump-default is rendered; the verdict page's
 # numbers (separation margins, the smallest log decrement, the nonlinear margins, the amplitude ratios) and its
 # PASS/FAIL words are recomputed from results.json by python3 and looked up in pdftotext of the page; the summary
-# repeats the same decision; without [operating] the page says that no verdict is given and why (the reason of
+# points to it rather than repeating the decision (issue 23: the verdict stated once); without [operating] the page says that no verdict is given and why (the reason of
 # results.json); the Bode and coefficients figures are registered, listed and in the design-review template;
 # an exported speed-axis figure carries the rpm axis; index.pdf of a batch has the verdict column and the
 # tightest margin.
@@ -50,9 +50,14 @@ check(("the seal model %s the decision" % ("changes" if changes else "does not c
 vrow = [l for l in page.splitlines() if l.strip().startswith("Verdict ")]
 check(len(vrow) == 1 and re.findall(r"\b(PASS|FAIL)\b", vrow[0]) == [words[d["verdict"]["vp"]], words[d["verdict"]["traditional"]]],
       "the table's verdict row reads %s / %s" % (words[d["verdict"]["vp"]], words[d["verdict"]["traditional"]]))
-# summary page repeats the decision
-check(("VP %s, traditional %s" % (words[d["verdict"]["vp"]], words[d["verdict"]["traditional"]])) in summ,
-      "the summary page repeats the verdicts")
+# issue 23: the verdict stated once — the summary points to the verdict page instead of repeating it, and the
+# decision sentence ("the seal model changes / does not change the decision") is the headline's alone
+check("stated on the design-review verdict page" in summ and
+      ("VP %s, traditional %s" % (words[d["verdict"]["vp"]], words[d["verdict"]["traditional"]])) not in summ,
+      "the summary points to the verdict page, without repeating the verdicts")
+whole = " ".join((page + " " + summ).split())
+n_dec = len(re.findall(r"the seal model (?:changes|does not change) the decision", whole))
+check(n_dec == 1 and "fails on" not in whole, "the decision stated once (%d decision sentences)" % n_dec)
 missing = []
 npass = nfail = 0
 for m in ("vp", "traditional"):
@@ -100,6 +105,11 @@ s = "%s rad/s (%.0f rpm)" % (f(op["trip_speed"], 1), op["trip_speed"] * 30 / mat
 check(s in page, "the operating range is printed as rad/s (rpm): " + s)
 check("≥ 0.100" in page or "≥ " + f(d["criteria"]["min_log_decrement"], 3) in page, "the log-decrement bound is written as a bound")
 check(("≤ " + f(d["criteria"]["max_amplitude_ratio"], 2)) in page, "the amplitude limit is written as a bound")
+# issue 23: a stand-in samples table (this variant's) is named where the verdict is, with whether the decision
+# rests on it (it does when the two models decide differently)
+stand = "that table is a stand-in, not CFD" if d["verdict"]["vp"] != d["verdict"]["traditional"] else "The VP samples table is a stand-in, not CFD"
+check(stand in " ".join(page.split()), "the verdict says the decision %s on the stand-in table" %
+      ("rests" if d["verdict"]["vp"] != d["verdict"]["traditional"] else "does not rest"))
 # the executive summary: 3 to 6 sentences between the headline and the operating range
 body = page.split("decision", 1)[1].split("Operating range:")[0]
 n = len(re.findall(r"[.!?](\s|$)", " ".join(body.split())))
@@ -193,3 +203,10 @@ line = [l for l in txt.splitlines() if l.startswith("pump-default ")][0]
 check(any(("%.3f" % v) in line for v in st) or "SM " in line or "over trip" in line or "p-p/2C" in line,
       "index row names the tightest margin: " + " ".join(line.split()[11:]))
 EOF
+# issue 23: a bulk-flow samples table is named as such beside the verdict
+cp "$V/pump-bulkflow.ini" "$V/pump-bulkflow-samples.csv" "$T/"
+coarse "$T/pump-bulkflow.ini" "$T/bf" || nok "bulk-flow coarse sweep failed: $(cat "$T/sweep.err")"
+"$RBS" render "$T/bf/results.json" --template "$T/v.tmpl" -o "$T/bf.pdf" >/dev/null 2>&1
+pdftotext -f 2 -l 2 "$T/bf.pdf" - 2>/dev/null | tr '\n' ' ' | grep -q "is a bulk-flow estimate, not CFD" &&
+    ok "pump-bulkflow: the verdict names the bulk-flow samples table" ||
+    nok "pump-bulkflow: no bulk-flow sentence beside the verdict: $(pdftotext -f 2 -l 2 "$T/bf.pdf" - | head -c 600)"

@@ -26,6 +26,7 @@
 #include "rbs/file.h"
 #include "rbs/figures.h"
 #include "rbs/fig_speed.h"
+#include "rbs/fig_model.h"
 #include "rbs/sweep.h"
 #include "rbs/fig_speed.h"
 #include "rbs/sweep.h"
@@ -455,9 +456,9 @@ static void test_expand_names(void **state)
     char cap[4096];
     rbs_captions_figure(r, &f[0], cap, sizeof cap);
     assert_non_null(strstr(cap, "VP method"));
-    assert_non_null(strstr(cap, "run-up"));
-    assert_non_null(strstr(cap, "tolerance"));
-    assert_non_null(strstr(cap, "transient"));
+    /* issue 23: the sweep's settings are the methods section's, not repeated in the caption */
+    assert_null(strstr(cap, "tolerance"));
+    assert_null(strstr(cap, "discarded as transient"));
     r->methods[RBS_METHOD_TRAD].present = 1;
     rbs_results_free(r);
 }
@@ -1200,6 +1201,224 @@ static void test_bode_unstable_gap(void **state)
     rbs_results_free(r);
 }
 
+/* VP-coloured pixels of the coefficients figure with bearing 2's cross-coupled terms (kxy, kyx, cxy, cyx) of
+ * every speed set to the given scale of a smooth curve (NAN: absent). */
+static long coeff_vp_pixels(rbs_results *r, double scale)
+{
+    for (int k = 0; k < 2; k++) {
+        rbs_method_result *m = &r->methods[k];
+        for (size_t i = 0; i < m->n_speeds; i++) {
+            const double s = m->speeds[i].speed;
+            m->speeds[i].lin_brg2_k[1] = scale * (2.385e6 + 3.1e3 * s);
+            m->speeds[i].lin_brg2_k[2] = -scale * (1.917e6 + 2.3e3 * s);
+            m->speeds[i].lin_brg2_c[1] = scale * (4.27e3 - 1.3 * s);
+            m->speeds[i].lin_brg2_c[2] = scale * (3.61e3 - 0.9 * s);
+        }
+    }
+    rbs_figure f[4];
+    size_t n = 0;
+    rbs_error err;
+    assert_int_equal(rbs_figures_expand(r, "coefficients", f, 4, &n, &err), RBS_OK);
+    assert_int_equal(n, 1);
+    const double w = 481.9, h = rbs_figure_height(r, &f[0], w);
+    const int W = 3 * (int)ceil(w), H = 3 * (int)ceil(h);
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
+    cairo_t *cr = cairo_create(s);
+    cairo_scale(cr, 3, 3);
+    rbs_canvas *cv = wrap(cr);
+    assert_int_equal(rbs_figure_draw(cv, 0, 0, w, h, r, &f[0], &err), RBS_OK);
+    cairo_surface_flush(s);
+    const long blue = colour_pixels(s, W, H, rbs_figkit_method_color(RBS_METHOD_VP));
+    rbs_canvas_free(cv);
+    cairo_destroy(cr);
+    cairo_surface_destroy(s);
+    return blue;
+}
+
+/* Issue 23: the coefficients figure draws the bearing's cross-coupled terms too (not only kxx, kyy, cxx, cyy):
+ * with them present there are more VP-coloured pixels than with them absent (four more lines), and the
+ * caption names them. */
+static void test_coefficients_cross_coupled(void **state)
+{
+    (void)state;
+    rbs_results *r = fixture();
+    const long absent = coeff_vp_pixels(r, NAN), present = coeff_vp_pixels(r, 1.0);
+    if (!(present > absent + 3000))
+        fail_msg("VP pixels: %ld with the cross-coupled terms, %ld without", present, absent);
+    rbs_figure f[4];
+    size_t n = 0;
+    rbs_error err;
+    assert_int_equal(rbs_figures_expand(r, "coefficients", f, 4, &n, &err), RBS_OK);
+    char cap[4096];
+    rbs_captions_figure(r, &f[0], cap, sizeof cap);
+    if (!strstr(cap, "cross-coupled stiffnesses kxy, kyx") || !strstr(cap, "cross-coupled dampings cxy, cyx"))
+        fail_msg("caption: %s", cap);
+    rbs_results_free(r);
+}
+
+/* Issue 23: the clearance inset of a zoomed operating orbit goes into a free right-hand corner. A circular orbit
+ * in a window 1.6 times its diameter (the operating orbits' zoom) leaves the top-right corner free for a square
+ * of about a quarter of the plot; an orbit through that corner sends it to the bottom right; points in both
+ * right-hand corners leave no place; a plot too small for a 14 pt inset has none. */
+static void test_orbit_inset_place(void **state)
+{
+    (void)state;
+    enum { N = 720 };
+    double px[N + 1], py[N + 1], x0, y0, s;
+    const double X0 = 61.3, Y0 = 37.9, W = 97.4, cx = X0 + W / 2, cy = Y0 + W / 2, rad = W / 1.6 / 2;
+    for (int i = 0; i < N; i++) {
+        px[i] = cx + rad * cos(2 * M_PI * i / N);
+        py[i] = cy + 0.93 * rad * sin(2 * M_PI * i / N);
+    }
+    px[N] = cx + 2.385; /* the equilibrium */
+    py[N] = cy - 1.17;
+    assert_int_equal(rbs_fig_speed_inset_place(X0, Y0, W, W, px, py, N + 1, &x0, &y0, &s), 1);
+    assert_true(s >= 0.2 * W && s <= 0.36 * W + 1e-9);
+    assert_true(fabs(x0 + s - (X0 + W - 1.5)) < 1e-9 && fabs(y0 - (Y0 + 1.5)) < 1e-9);
+    for (int i = 0; i <= N; i++) /* every inset point clear of the orbit by the margin */
+        assert_false(px[i] >= x0 - 2 && px[i] <= x0 + s + 2 && py[i] >= y0 - 2 && py[i] <= y0 + s + 2);
+    /* a point in the top-right corner: the bottom right */
+    px[N] = X0 + W - 4.1;
+    py[N] = Y0 + 5.3;
+    assert_int_equal(rbs_fig_speed_inset_place(X0, Y0, W, W, px, py, N + 1, &x0, &y0, &s), 2);
+    assert_true(fabs(y0 + s - (Y0 + W - 1.5)) < 1e-9);
+    /* and one in the bottom-right corner too: none */
+    double qx[3] = {px[N], X0 + W - 4.1, NAN}, qy[3] = {py[N], Y0 + W - 5.3, 2.0};
+    assert_int_equal(rbs_fig_speed_inset_place(X0, Y0, W, W, qx, qy, 3, &x0, &y0, &s), 0);
+    /* nothing to avoid, but a plot of 30 pt: a 10.8 pt square is below 14 pt */
+    assert_int_equal(rbs_fig_speed_inset_place(X0, Y0, 30, 30, qx + 2, qy + 2, 1, &x0, &y0, &s), 0);
+    assert_int_equal(rbs_fig_speed_inset_place(X0, Y0, 50, 50, qx + 2, qy + 2, 1, &x0, &y0, &s), 1);
+    assert_true(fabs(s - 18.0) < 1e-9);
+    /* the fixture's operating orbits draw (with their insets) */
+    rbs_results *r = fixture();
+    rbs_figure f[4];
+    size_t n = 0;
+    rbs_error err;
+    assert_int_equal(rbs_figures_expand(r, "operating-orbits", f, 4, &n, &err), RBS_OK);
+    assert_int_equal(n, 1);
+    cairo_surface_t *sf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 482, 300);
+    cairo_t *cr = cairo_create(sf);
+    rbs_canvas *cv = wrap(cr);
+    assert_int_equal(rbs_figure_draw(cv, 0, 0, 481.9, rbs_figure_height(r, &f[0], 481.9), r, &f[0], &err), RBS_OK);
+    rbs_canvas_free(cv);
+    cairo_destroy(cr);
+    cairo_surface_destroy(sf);
+    rbs_results_free(r);
+}
+
+/* Issue 23: the rotor schematic draws from the fixture's parameters, and without any recorded (its note then
+ * says it is not to scale) — in both cases without a text outside its box (rbs_plot_check). */
+static void test_model_schematic(void **state)
+{
+    (void)state;
+    rbs_results *r = fixture();
+    rbs_error err;
+    for (int pass = 0; pass < 2; pass++) {
+        if (pass == 1)
+            r->n_params = 0;
+        const double w = 481.9, h = rbs_fig_model_height(w);
+        assert_true(h > 100 && h < 0.5 * w);
+        cairo_surface_t *sf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 2 * 482, 2 * (int)ceil(h));
+        cairo_t *cr = cairo_create(sf);
+        cairo_scale(cr, 2, 2);
+        rbs_canvas *cv = wrap(cr);
+        if (rbs_fig_model_schematic(cv, 0, 0, w, h, r, &err) != RBS_OK)
+            fail_msg("pass %d: %s", pass, err.msg);
+        cairo_surface_flush(sf);
+        /* the disk (0.30 grey, filled) is drawn in both cases */
+        if (colour_pixels(sf, 2 * 482, 2 * (int)ceil(h), (rbs_rgb){0.30, 0.30, 0.30}) < 500)
+            fail_msg("pass %d: no disk drawn", pass);
+        rbs_canvas_free(cv);
+        cairo_destroy(cr);
+        cairo_surface_destroy(sf);
+    }
+    rbs_results_free(r);
+}
+
+/* Issue 23: the operating range is visible on the dark spectrum maps: light lines at its edges (and the word
+ * operating), pixels of their colour that the heat map's own colours do not have; none without a range. */
+static long map_edge_pixels(rbs_results *r)
+{
+    rbs_figure f[4];
+    size_t n = 0;
+    rbs_error err;
+    assert_int_equal(rbs_figures_expand(r, "spectrum-map-y1", f, 4, &n, &err), RBS_OK);
+    assert_int_equal(n, 1);
+    const double w = 481.9, h = rbs_figure_height(r, &f[0], w);
+    const int W = 3 * (int)ceil(w), H = 3 * (int)ceil(h);
+    cairo_surface_t *sf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
+    cairo_t *cr = cairo_create(sf);
+    cairo_scale(cr, 3, 3);
+    rbs_canvas *cv = wrap(cr);
+    assert_int_equal(rbs_figure_draw(cv, 0, 0, w, h, r, &f[0], &err), RBS_OK);
+    cairo_surface_flush(sf);
+    const long k = colour_pixels(sf, W, H, (rbs_rgb){0.80, 1.00, 0.80});
+    rbs_canvas_free(cv);
+    cairo_destroy(cr);
+    cairo_surface_destroy(sf);
+    return k;
+}
+
+static void test_map_operating_visible(void **state)
+{
+    (void)state;
+    rbs_results *r = fixture();
+    assert_true(r->operating.given);
+    const long with = map_edge_pixels(r);
+    r->operating.given = 0;
+    const long without = map_edge_pixels(r);
+    if (!(with > without + 400))
+        fail_msg("light edge pixels: %ld with the operating range, %ld without", with, without);
+    rbs_results_free(r);
+}
+
+/* Issue 23: with labels_off_data a vertical line's label never sits on the avoided data: over a cloud that fills
+ * the plot it is left out (without the flag it is drawn over the cloud), and over a cloud that leaves the top
+ * free it goes there, every point of the cloud clear of its box by more than a marker's radius. */
+static void test_vline_label_off_cloud(void **state)
+{
+    (void)state;
+    enum { NX = 90, NY = 120 };
+    static double cx[NX * NY], cy[NX * NY];
+    cairo_surface_t *sf = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 400, 300);
+    cairo_t *cr = cairo_create(sf);
+    rbs_canvas *cv = wrap(cr);
+    rbs_error err;
+    for (int pass = 0; pass < 3; pass++) {
+        const double top = pass == 2 ? 0.45 : 1.02; /* the cloud's upper edge (data units; the axis ends at 1) */
+        for (int i = 0; i < NX; i++)
+            for (int j = 0; j < NY; j++) {
+                cx[i * NY + j] = 100.0 + 1400.0 * i / (NX - 1);
+                cy[i * NY + j] = -1.02 + (top + 1.02) * j / (NY - 1);
+            }
+        rbs_axes ax;
+        rbs_plot_axes_init(&ax, cv, 10, 10, 380, 280);
+        rbs_plot_axes_range(&ax, 100, 1500, -1, 1);
+        rbs_plot_axes_labels(&ax, "x", "y", NULL);
+        assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_OK);
+        rbs_plot_axes_avoid(&ax, cx, cy, NX * NY, 1);
+        ax.labels_off_data = pass != 1;
+        assert_int_equal(rbs_plot_vline(&ax, 1350.0, "oil whirl 1350", (rbs_rgb){0.8, 0.4, 0.1}, 0, 0.0, &err), RBS_OK);
+        if (pass == 0)
+            assert_int_equal(ax.nplaced, 0);
+        if (pass == 1)
+            assert_int_equal(ax.nplaced, 1);
+        if (pass == 2) {
+            assert_int_equal(ax.nplaced, 1);
+            const rbs_box b = ax.placed[0];
+            for (size_t k = 0; k < NX * NY; k++) {
+                const double px = rbs_plot_px(&ax, cx[k]), py = rbs_plot_py(&ax, cy[k]);
+                if (px >= b.x - 2.5 && px <= b.x + b.w + 2.5 && py >= b.y - 2.5 && py <= b.y + b.h + 2.5)
+                    fail_msg("cloud point (%.1f, %.1f) under the label box (%.1f, %.1f, %.1f, %.1f)", px, py, b.x, b.y,
+                             b.w, b.h);
+            }
+        }
+    }
+    rbs_canvas_free(cv);
+    cairo_destroy(cr);
+    cairo_surface_destroy(sf);
+}
+
 /* A speed panel in a journal column is a column figure (about 1.6 × as high as wide, not an 85 × 238 mm
  * strip), at page width a landscape one; every figure of the registry keeps a sensible aspect at both. */
 static void test_column_aspects(void **state)
@@ -1422,6 +1641,9 @@ int main(void)
         cmocka_unit_test(test_whirl_ratio),
         cmocka_unit_test(test_coast_in_common_axes), cmocka_unit_test(test_labels_avoid_each_other_and_data),
         cmocka_unit_test(test_titles_wrap_not_cut), cmocka_unit_test(test_column_aspects), cmocka_unit_test(test_bode_unstable_gap),
+        cmocka_unit_test(test_coefficients_cross_coupled), cmocka_unit_test(test_orbit_inset_place),
+        cmocka_unit_test(test_model_schematic), cmocka_unit_test(test_map_operating_visible),
+        cmocka_unit_test(test_vline_label_off_cloud),
         cmocka_unit_test(test_waterfall_no_moire), cmocka_unit_test(test_export_compact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

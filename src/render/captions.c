@@ -1,6 +1,6 @@
 /* captions.c — the figure captions of the report and of `rbsreport figures --list` (rbs/captions.h):
- * what each figure shows and, for the simulated ones, what was simulated (variant, sweep, revolutions,
- * integrator tolerance). Texts only; the figures themselves are drawn by src/render/fig_*.c.
+ * what each figure shows, read off the data. The sweep's settings (variant, speeds, revolutions, integrator)
+ * are not repeated in each caption: the methods section states them once (issue 23). Texts only; the figures themselves are drawn by src/render/fig_*.c.
  * References: the paper's figure numbers (Figs 8, 10-16). */
 #include "rbs/captions.h"
 
@@ -19,20 +19,6 @@
 #include "rbs/model.h"
 #include "rbs/sim.h"
 #include "rbs/stability.h"
-
-static void sim_text(const rbs_results *r, char *buf, size_t len)
-{
-    unsigned kept = r->revolutions > r->transient ? r->revolutions - r->transient : 0;
-    char tol[32];
-    snprintf(tol, sizeof tol, "%.0e", r->tolerance);
-    snprintf(buf, len,
-             "Variant %s; sweep %g–%g rad/s in steps of %g rad/s, %s; %u revolutions per speed, the first %u "
-             "discarded as transient%s, %u sampled; Dormand–Prince 5(4), relative tolerance %s.",
-             r->variant_name, r->start, r->stop, r->step, rbs_figkit_mode_text(r->mode), r->revolutions, r->transient,
-             r->early_exit ? " (or fewer: the transient ends early once the motion has settled, doc/method.md §5)"
-                           : "",
-             kept, tol);
-}
 
 /* The caption of the bifurcation maps, with the events marked and the coast-down overlay. */
 static void cap_bifurcation(const rbs_results *r, const rbs_figure *f, const char *ml, char *what, size_t n)
@@ -119,8 +105,9 @@ static void cap_operating(const rbs_results *r, const rbs_figure *f, const char 
              "and at the speed of the smallest orbit margin (decrement of the synchronous orbit's Floquet "
              "multipliers), each at the nearest swept speed: %s. Keyphasor dots once per revolution, static "
              "equilibrium (red +), the direction of precession as an arrow and the word forward/backward, "
-             "inside the clearance circle (r = 1) when the orbit is large, else zoomed (the circle then outside "
-             "the window); r_max: the orbit's largest distance from the bearing centre in clearances, the share "
+             "inside the clearance circle (r = 1) when the orbit is large, else zoomed, with the clearance circle "
+             "in an inset in a free right-hand corner (the orbit to its scale, the zoomed window as a black "
+             "square); r_max: the orbit's largest distance from the bearing centre in clearances, the share "
              "of the clearance it uses.",
              ml, cols);
 }
@@ -281,7 +268,8 @@ static void cap_floquet(const rbs_results *r, char *what, size_t n)
              "traditional dashed orange with open squares), the unit line |μ| = 1 and the located crossings "
              "(max |μ| = 1 solved between grid speeds to 0.01 rad/s; rings, vertical lines labelled with speed "
              "and type: NS Neimark–Sacker, PD period doubling); (b, c) the 12 multipliers of the first grid "
-             "speed above each method's located loss in the complex plane with the unit circle, the critical "
+             "speed above each method's located loss of synchronous stability in the complex plane with the unit "
+             "circle, the critical "
              "pair at the located speed ringed grey.%s",
              loc);
 }
@@ -337,22 +325,23 @@ static void cap_full_cascade(const rbs_results *r, const rbs_figure *f, const ch
 }
 
 /* Every speed axis: the rpm scale on top and the operating range, appended to what. */
-static void speed_axis_note(const rbs_results *r, char *what, size_t n)
+static void speed_axis_note(const rbs_results *r, char *what, size_t n, int dark)
 {
     size_t L = strlen(what);
     if (r->operating.given)
         snprintf(what + L, n - L,
-                 " Top axis: speed in rpm. Shaded: the operating range from minimum to maximum continuous speed "
-                 "(%.0f–%.0f rpm); dashed grey line: trip speed (%.0f rpm).",
-                 r->operating.min * 30.0 / M_PI, r->operating.max * 30.0 / M_PI, r->operating.trip * 30.0 / M_PI);
+                 " Top axis: speed in rpm. %s: the operating range from minimum to maximum continuous speed "
+                 "(%.0f–%.0f rpm); dashed %s line: trip speed (%.0f rpm).",
+                 dark ? "Between the light lines (labelled operating)" : "Shaded",
+                 r->operating.min * 30.0 / M_PI, r->operating.max * 30.0 / M_PI, dark ? "light" : "grey",
+                 r->operating.trip * 30.0 / M_PI);
     else
         snprintf(what + L, n - L, " Top axis: speed in rpm (no operating range given).");
 }
 
 void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, size_t len)
 {
-    char sim[600], what[2600];
-    sim_text(r, sim, sizeof sim);
+    char what[2600];
     const char *ml = f->method >= 0 ? rbs_figkit_method_label(f->method) : "VP and traditional";
     switch (f->kind) {
     case RBS_FIG_BIFURCATION: cap_bifurcation(r, f, ml, what, sizeof what); break;
@@ -405,7 +394,8 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
                  "Muszynska seal (a) direct stiffness K (including −Mτ²Ω²) and cross-coupled stiffness k, "
                  "(b) direct damping C and cross-coupled damping c, (c) added mass M, (d) whirl-frequency "
                  "ratio k/(CΩ) (the seal destabilises the rotor when it is large against the damping); "
-                 "bearing 2 %s (e) direct stiffnesses kxx, kyy and (f) direct dampings cxx, cyy.",
+                 "bearing 2 %s (e) direct stiffnesses kxx, kyy, (f) direct dampings cxx, cyy, (g) cross-coupled "
+                 "stiffnesses kxy, kyx and (h) cross-coupled dampings cxy, cyx.",
                  r->bearing_description[0] ? "(the variant's bearing model, F = −K q − C q̇)"
                                            : "oil film (Capone short bearing, F = −K q − C q̇)");
         break;
@@ -418,11 +408,9 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
     if (f->kind == RBS_FIG_BIFURCATION || f->kind == RBS_FIG_AMPLITUDE || f->kind == RBS_FIG_SPECTRUM_MAP ||
         f->kind == RBS_FIG_CAMPBELL || f->kind == RBS_FIG_BODE || f->kind == RBS_FIG_COEFFICIENTS ||
         f->kind == RBS_FIG_WHIRL || f->kind == RBS_FIG_FLOQUET) {
-        speed_axis_note(r, what, sizeof what);
+        speed_axis_note(r, what, sizeof what, f->kind == RBS_FIG_SPECTRUM_MAP);
     }
-    if (f->kind == RBS_FIG_SURFACES || f->kind == RBS_FIG_EVENTS || f->kind == RBS_FIG_COEFFICIENTS ||
-        f->kind == RBS_FIG_COEFF_TABLE)
-        snprintf(buf, len, "%s", what);
-    else
-        snprintf(buf, len, "%s %s", what, sim);
+    /* the sweep's settings (variant, speeds, mode, revolutions, integrator) are stated once, in the methods
+       section, not in every caption (issue 23) */
+    snprintf(buf, len, "%s", what);
 }

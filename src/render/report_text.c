@@ -19,6 +19,7 @@
 #include "rbs/bulkflow.h"
 #include "rbs/report_cases.h"
 #include "rbs/fig_events.h"
+#include "rbs/fig_model.h"
 #include "rbs/figkit.h"
 #include "rbs/model.h"
 #include "rbs/periodic.h"
@@ -136,6 +137,16 @@ static const char *const EVENT_NAME[RBS_NEVENTS] = {"First critical speed", "Bif
                                               "Oil-film instability (oil whirl)", "Linear stability threshold"};
 static const char *const EVENT_LOWER[RBS_NEVENTS] = {"first critical speed", "bifurcation point", "oil-film instability",
                                                "linear stability threshold"};
+
+/* 1 when word occurs in s, ignoring case (ASCII). */
+static int has_word(const char *s, const char *word)
+{
+    const size_t n = strlen(word);
+    for (; *s; s++)
+        if (!strncasecmp(s, word, n))
+            return 1;
+    return 0;
+}
 
 /* The samples' provenance note without a leading "STAND-IN, NOT CFD." (the report prints that itself). */
 static const char *note_tail(const rbs_results *r)
@@ -646,6 +657,17 @@ static void summary_verdict_line(rbs_report_ctx *c)
     const rbs_method_result *v = M(c, RBS_METHOD_VP), *t = M(c, RBS_METHOD_TRAD);
     int gv = v && v->criteria.given, gt = t && t->criteria.given;
     char b[600];
+    /* the verdict is stated once (issue 23): with the design-review verdict section in the template, the
+       summary points to it */
+    int has_verdict = 0;
+    for (size_t i = 0; i < c->t->n; i++)
+        has_verdict |= c->t->items[i].type == RBS_TMPL_SECTION && c->t->items[i].section == RBS_SEC_VERDICT;
+    if (has_verdict && (gv || gt)) {
+        rbs_pdfdoc_para_lead(&c->doc, "Verdict:", "stated on the design-review verdict page (after the title page).",
+                             9.5, 0);
+        rbs_pdfdoc_gap(&c->doc, 2);
+        return;
+    }
     if (!gv && !gt)
         snprintf(b, sizeof b, "none given — %s.", c->r->verdict_reason[0] ? c->r->verdict_reason : "no verdict in the results");
     else if (gv && gt)
@@ -958,6 +980,137 @@ static void unbalance_para(rbs_report_ctx *c)
     rbs_pdfdoc_para_lead(&c->doc, "Unbalance:", b, 9.5, 0);
 }
 
+/* The damped modes at the maximum continuous speed (issue 23: the linear model a board expects): per method the
+ * oscillatory modes core's stability analysis stored at the swept speed nearest MCS (rbs_modes: damped frequency,
+ * log decrement; sorted by frequency), and for the least-damped of them the shape core computed at MCS itself
+ * (criteria.stability.mode_mcs: whirl direction, the disk's share of the displacement, the journals' the rest).
+ * The results store no shape of the other modes: their cells say so. Nothing without an operating range. */
+static const rbs_criteria_result *CR(const rbs_report_ctx *c, int method);
+static void row_lines(rbs_report_ctx *c, const rbs_pdfdoc_table *t, const char *const *cells);
+
+static void model_modes(rbs_report_ctx *c)
+{
+    const rbs_results *r = c->r;
+    if (!r->operating.given || !isfinite(r->operating.max))
+        return;
+    const rbs_method_result *mm[2] = {M(c, RBS_METHOD_VP), M(c, RBS_METHOD_TRAD)};
+    const rbs_modes *md[2] = {NULL, NULL};
+    int least[2] = {-1, -1};
+    size_t rows = 0;
+    for (int m = 0; m < 2; m++) {
+        if (!mm[m] || !mm[m]->modes || !mm[m]->n_speeds)
+            continue;
+        md[m] = &mm[m]->modes[rbs_figkit_nearest_speed(mm[m], r->operating.max)];
+        if (md[m]->n > rows)
+            rows = md[m]->n;
+        /* the stored mode that is the least damped one whose shape core computed at MCS: the nearest
+           eigenvalue −δωd/(2π) + iωd, as the tracker matches modes */
+        const rbs_criteria_result *x = CR(c, m == 0 ? RBS_METHOD_VP : RBS_METHOD_TRAD);
+        const rbs_mode_shape *ms = x && x->evaluated[RBS_CRIT_STABILITY] ? &x->stability.mode_mcs : NULL;
+        if (ms && ms->ok && isfinite(ms->wd) && isfinite(ms->logdec)) {
+            double best = 0.25;
+            for (size_t k = 0; k < md[m]->n; k++) {
+                const double re = -md[m]->logdec[k] * md[m]->wd[k] / (2 * M_PI), tre = -ms->logdec * ms->wd / (2 * M_PI);
+                const double d = hypot(re - tre, md[m]->wd[k] - ms->wd) / fmax(hypot(tre, ms->wd), 1e-12);
+                if (d < best) {
+                    best = d;
+                    least[m] = (int)k;
+                }
+            }
+        }
+    }
+    if (!rows)
+        return;
+    rbs_pdfdoc_gap(&c->doc, 4);
+    rbs_pdfdoc_table t = {.ncol = 7, .size = 8.5};
+    static const char *const H[7] = {"mode", "VP ωd [rad/s]", "δ", "shape", "trad. ωd [rad/s]", "δ", "shape"};
+    static const double W[7] = {30, 72, 36, 110, 76, 36, 0};
+    double used = 0;
+    for (int k = 0; k < 7; k++) {
+        t.head[k] = H[k];
+        t.right[k] = k == 1 || k == 2 || k == 4 || k == 5;
+        t.w[k] = W[k];
+        used += W[k];
+    }
+    t.w[6] = RBS_REPORT_TEXT_W - used;
+    char cap[600], sp[2][48];
+    for (int m = 0; m < 2; m++) {
+        if (md[m])
+            snprintf(sp[m], sizeof sp[m], "%.0f rad/s", md[m]->speed);
+        else
+            snprintf(sp[m], sizeof sp[m], "not run");
+    }
+    snprintf(cap, sizeof cap,
+             "Damped modes of the linearised rotor at the maximum continuous speed %.0f rad/s (%.0f rpm), from the "
+             "stability analysis at the nearest swept speed (VP %s, traditional %s), sorted by frequency: damped "
+             "natural frequency ωd (and its ratio to the running speed), log decrement δ. Shape (whirl direction, "
+             "the disk's share of the mode's displacement, the two journals' the rest): of the least-damped mode, "
+             "computed at MCS itself; the results store no shape of the other modes.",
+             r->operating.max, r->operating.max * 30.0 / M_PI, sp[0], sp[1]);
+    table_begin(c, &t, cap);
+    for (size_t k = 0; k < rows && !c->doc.st; k++) {
+        char cell[7][96];
+        snprintf(cell[0], sizeof cell[0], "%zu", k + 1);
+        for (int m = 0; m < 2; m++) {
+            char *f = cell[1 + 3 * m], *d = cell[2 + 3 * m], *sh = cell[3 + 3 * m];
+            f[0] = d[0] = sh[0] = '\0';
+            if (!md[m] || k >= md[m]->n)
+                continue;
+            snprintf(f, 96, "%.1f (%.2f×)", md[m]->wd[k], md[m]->speed > 0 ? md[m]->wd[k] / md[m]->speed : NAN);
+            fnum(d, 96, md[m]->logdec[k], 3);
+            if ((int)k == least[m]) {
+                const rbs_criteria_result *x = CR(c, m == 0 ? RBS_METHOD_VP : RBS_METHOD_TRAD);
+                const rbs_mode_shape *ms = &x->stability.mode_mcs;
+                snprintf(sh, 96, "least damped, %s\ndisk %.0f %%, journals %.0f %%",
+                         ms->whirl > 0 ? "forward" : "backward", 100.0 * ms->disk_share,
+                         100.0 * (1.0 - ms->disk_share));
+            } else
+                snprintf(sh, 96, "not stored");
+        }
+        const char *cells[7] = {cell[0], cell[1], cell[2], cell[3], cell[4], cell[5], cell[6]};
+        row_lines(c, &t, cells);
+    }
+    rbs_pdfdoc_table_end(&c->doc);
+}
+
+/* The rotor schematic (rbs_fig_model_schematic; issue 23), across the text width with its caption, kept on one
+ * page: drawn into a recording canvas and replayed at the cursor. */
+static void model_schematic(rbs_report_ctx *c)
+{
+    rbs_pdfdoc *d = &c->doc;
+    if (d->st)
+        return;
+    const double w = RBS_REPORT_TEXT_W, h = rbs_fig_model_height(w);
+    const char *lead = "Rotor schematic.";
+    const char *cap = "Journal 2 — shaft spring k1 — disk with the seal — shaft spring k2 — journal 3, as the sweeps "
+                      "model it (doc/method.md §3): three lumped masses on a massless shaft, the journals in their "
+                      "bearings, the seal acting on the disk, a viscous damper from each mass to ground, the "
+                      "unbalance at the disk. Radii and axial lengths of seal and bearings to the scale of the bar; "
+                      "the clearances are enlarged, and the spans between the stations are not to scale (the model "
+                      "has no axial positions).";
+    const double cap_h = rbs_pdfdoc_para_height(d, w, lead, cap, 8.5);
+    rbs_pdfdoc_gap(d, 4);
+    rbs_pdfdoc_ensure(d, h + 5 + cap_h);
+    rbs_canvas *cv = NULL;
+    rbs_error e;
+    rbs_error_clear(&e);
+    int st = rbs_canvas_new_record(w, h, &cv, &e);
+    if (st == RBS_OK)
+        st = rbs_fig_model_schematic(cv, 0, 0, w, h, c->r, &e);
+    if (st == RBS_OK)
+        st = rbs_canvas_status(cv, &e);
+    if (st == RBS_OK)
+        st = rbs_canvas_replay(cv, d->pdf, d->page, d->fonts, RBS_REPORT_MARGIN_L, d->page_h - d->y - h, &e);
+    rbs_canvas_free(cv);
+    if (st != RBS_OK) {
+        d->st = rbs_error_set(d->err, st, "rotor schematic: %s", e.msg);
+        return;
+    }
+    d->y += h + 5;
+    rbs_pdfdoc_para_lead(d, lead, cap, 8.5, 0);
+    rbs_pdfdoc_check(d, "the rotor schematic");
+}
+
 static void sec_model(rbs_report_ctx *c)
 {
     const rbs_results *r = c->r;
@@ -983,6 +1136,7 @@ static void sec_model(rbs_report_ctx *c)
                             "pump rotor on plain short journal bearings (doc/method.md §10), not data from the paper.",
               9.5, 0);
     unbalance_para(c);
+    model_schematic(c);
     rbs_pdfdoc_gap(&c->doc, 4);
     rbs_pdfdoc_table t = {.ncol = 4, .size = 8.5};
     static const char *const H[4] = {"section", "key", "value", "unit"};
@@ -1011,6 +1165,7 @@ static void sec_model(rbs_report_ctx *c)
         rbs_pdfdoc_table_row(&c->doc, &t, cells);
     }
     rbs_pdfdoc_table_end(&c->doc);
+    model_modes(c);
 }
 
 static void sec_samples(rbs_report_ctx *c)
@@ -1214,7 +1369,8 @@ static void sec_methods(rbs_report_ctx *c)
     rbs_pdfdoc_para_lead(&c->doc, "Integration:", b, 9.5, 0);
     snprintf(b, sizeof b,
              "%g to %g rad/s in steps of %g rad/s, %s. The first speed starts from the static equilibrium (Newton "
-             "solve of the static balance).",
+             "solve of the static balance). These settings, the revolutions and the integrator below hold for every "
+             "figure of the sweeps; the captions do not repeat them.",
              r->start, r->stop, r->step, rbs_figkit_mode_text(r->mode));
     rbs_pdfdoc_para_lead(&c->doc, "Sweep:", b, 9.5, 0);
     snprintf(b, sizeof b,
@@ -1453,7 +1609,7 @@ static void crit_tightest(const rbs_results *r, const rbs_criteria_result *cr, i
         fpct(a, sizeof a, mg, 0);
         fpct(b, sizeof b, nl->required, 0);
         snprintf(out->text, sizeof out->text, "%s %s%s above trip speed, required ≥ %s",
-                 whirl ? "oil-whirl onset" : "loss of synchronous stability", bound ? "≥ " : "", a, b);
+                 whirl ? "oil-whirl onset" : "located loss of synchronous stability", bound ? "≥ " : "", a, b);
         snprintf(out->brief, sizeof out->brief, "%s %s%s over trip", whirl ? "oil whirl" : "bifurcation",
                  bound ? "≥ " : "", a);
         break;
@@ -1545,7 +1701,7 @@ static void verdict_summary(rbs_report_ctx *c)
     if (r->operating.trip - r->operating.min < 1e-9 * r->operating.trip)
         snprintf(rng, sizeof rng, "at the fixed speed of %.0f rpm", r->operating.trip * RPM_PER_RADS);
     else
-        snprintf(rng, sizeof rng, "over the operating range %.0f–%.0f rpm (minimum continuous to trip speed)",
+        snprintf(rng, sizeof rng, "from minimum continuous to trip speed, %.0f–%.0f rpm",
                  r->operating.min * RPM_PER_RADS, r->operating.trip * RPM_PER_RADS);
     crit_item iv[RBS_NCRIT], it[RBS_NCRIT];
     int kv = v ? tightest(r, v, iv) : -1, kt = t ? tightest(r, t, it) : -1;
@@ -1586,12 +1742,13 @@ static void verdict_summary(rbs_report_ctx *c)
                 key = k;
         if (key < 0)
             key = kv >= 0 ? kv : kt;
+        /* (the headline above states whether the seal model changes the decision: not said again here) */
         if (diff == 1)
-            ADD("So the seal model changes the decision: ");
+            ADD("What decides: ");
         else if (diff == 2)
-            ADD("The seal model does not change the decision (reject), but it changes the reason: ");
+            ADD("Both reject, for different reasons: ");
         else
-            ADD("The seal model does not change the decision; ");
+            ADD("How close the models are: ");
         if (key >= 0 && isfinite(iv[key].val) && isfinite(it[key].val)) {
             char dd[32], a1[32], a2[32];
             /* the difference of the printed (rounded) values, so the sentence adds up */
@@ -1606,11 +1763,20 @@ static void verdict_summary(rbs_report_ctx *c)
             ADD("the %s could not be compared (no data for one model). ", CRIT_TITLE[key]);
         else
             ADD("no criterion has data for both models. ");
-        if (diff == 1 || (!v->pass && !t->pass))
-            ADD("%s", r->samples_stand_in
-                          ? "The VP samples here are a stand-in, not CFD: the VP verdict is provisional until CFD samples "
-                            "replace them."
-                          : "The VP verdict rests on the CFD-based seal samples and is the one to sign off.");
+        if (r->samples_stand_in) {
+            /* issue 23: say whether the decision rests on a table that is not CFD (a stand-in, a bulk-flow
+               estimate: rbs_samples' "STAND-IN" / "NOT CFD" note) */
+            const char *what = has_word(r->samples_note, "stand-in") ? "a stand-in, not CFD"
+                               : has_word(r->samples_note, "bulk-flow") ? "a bulk-flow estimate, not CFD"
+                                                                        : "not CFD";
+            if (diff == 1)
+                ADD("The decision rests on the VP samples table, and that table is %s: the VP verdict, and with it "
+                    "the decision, is provisional until CFD samples replace it.", what);
+            else
+                ADD("The VP samples table is %s; the decision does not rest on it (both models reach it), but the "
+                    "VP margins do, and are provisional until CFD samples replace it.", what);
+        } else if (diff == 1 || (!v->pass && !t->pass))
+            ADD("%s", "The VP verdict rests on the CFD-based seal samples and is the one to sign off.");
     } else {
         const rbs_criteria_result *o = v ? v : t;
         int k = v ? kv : kt;
@@ -1690,7 +1856,7 @@ static void verdict_none(rbs_report_ctx *c)
     c->doc.y += 20;
     snprintf(b, sizeof b,
              "%s. The design-review criteria (critical-speed separation margins, log decrement, nonlinear margins "
-             "above trip speed, amplitude against clearance) are judged against the machine's operating speed range; "
+             "above trip speed, amplitude against clearance) are judged against the machine's operating range; "
              "add an [operating] section (rated_speed, min_speed, max_speed, trip_speed, e.g. 5800 rpm) to the "
              "variant and sweep over it to get a verdict. The rest of this report (events, figures) does not depend "
              "on it.",
@@ -1722,9 +1888,9 @@ static void verdict_headline(rbs_report_ctx *c, const rbs_criteria_result *cv, c
         fspeed2(a2, sizeof a2, NULL, op->rated, " ");
         fspeed2(a3, sizeof a3, NULL, op->max, " ");
         fspeed2(a4, sizeof a4, NULL, op->trip, " ");
-        snprintf(b, sizeof b, "minimum continuous %s, rated %s, maximum continuous %s, trip %s. Criteria are judged "
-                              "over minimum continuous to trip speed; critical speeds count up to 1.25 × trip speed.",
-                 a1, a2, a3, a4);
+        snprintf(b, sizeof b, "minimum to maximum continuous %s to %s; rated %s; trip %s. Criteria are judged "
+                              "from minimum continuous to trip speed; critical speeds count up to 1.25 × trip speed.",
+                 a1, a3, a2, a4);
         rbs_pdfdoc_para_lead(&c->doc, "Operating range:", b, 9, 0);
     }
 }
@@ -1992,16 +2158,11 @@ static void verdict_rows_amplitude(rbs_report_ctx *c, rbs_pdfdoc_table *t, const
     }
 }
 
-/* The closing verdict row (what failed), the table ended, and the failures of each method spelled out. */
+/* The closing verdict row (what failed) and the table ended. */
 static void verdict_row_final(rbs_report_ctx *c, rbs_pdfdoc_table *t, const rbs_criteria_result *cv,
                               const rbs_criteria_result *ct)
 {
-    char b[2048];
-    char fv[256] = "", ft[256] = "", sv[300] = "", st2[300] = "";
-    if (cv)
-        failed_list(cv, fv, sizeof fv);
-    if (ct)
-        failed_list(ct, ft, sizeof ft);
+    char sv[300] = "", st2[300] = "";
     const rbs_criteria_result *x2[2] = {cv, ct};
     char *out2[2] = {sv, st2};
     for (int m = 0; m < 2; m++) {
@@ -2022,14 +2183,7 @@ static void verdict_row_final(rbs_report_ctx *c, rbs_pdfdoc_table *t, const rbs_
     c->doc.y += 2;
     row_lines(c, t, cells);
     rbs_pdfdoc_table_end(&c->doc);
-    if (cv && !cv->pass) {
-        snprintf(b, sizeof b, "fails on %s.", fv);
-        rbs_pdfdoc_para_lead(&c->doc, "VP:", b, 9, 0);
-    }
-    if (ct && !ct->pass) {
-        snprintf(b, sizeof b, "fails on %s.", ft);
-        rbs_pdfdoc_para_lead(&c->doc, "Traditional:", b, 9, 0);
-    }
+    /* (the failed criteria are the verdict row's and the headline paragraph's: not listed a third time) */
 }
 
 static void sec_verdict(rbs_report_ctx *c)
@@ -2158,7 +2312,7 @@ static const struct section {
     {RBS_SEC_WARNINGS, "Warnings", "the warnings section", sec_warnings},
     {RBS_SEC_VALIDATION, "Seal model validation", "the validation section", sec_validation},
     /* written right after the events section (same id): the located loss of synchronous stability */
-    {RBS_SEC_EVENTS, "Synchronous stability loss (Floquet analysis)", "the Floquet section", sec_floquet},
+    {RBS_SEC_EVENTS, "Located loss of synchronous stability (Floquet analysis)", "the Floquet section", sec_floquet},
 };
 
 void rbs_report_text_section(rbs_report_ctx *c, int section)
@@ -2271,7 +2425,7 @@ static void floquet_method_text(rbs_report_ctx *c, int method, char *b, size_t n
             char d[32];
             fsigned(d, sizeof d, v - thr, 1);
             FQ_ADD(" The linear stability threshold at the static equilibrium (eigenvalues of the model linearised "
-                   "there, a linear estimate that ignores the unbalance orbit) is %.1f rad/s: the located loss differs "
+                   "there, a linear estimate that ignores the unbalance orbit) is %.1f rad/s: the located loss of synchronous stability differs "
                    "by %s rad/s (%.1f %%).",
                    thr, d, 100.0 * (v - thr) / thr);
         } else
@@ -2280,7 +2434,7 @@ static void floquet_method_text(rbs_report_ctx *c, int method, char *b, size_t n
         if (isfinite(grid)) {
             char d[32];
             fsigned(d, sizeof d, grid - v, 1);
-            FQ_ADD(" The sweep's grid bifurcation point (Poincaré spread above 1e-3 C) is %g rad/s (%s rad/s from the located speed).",
+            FQ_ADD(" The bifurcation point (the first grid speed whose Poincaré spread exceeds 1e-3 C) is %g rad/s (%s rad/s from the located loss of synchronous stability).",
                    grid, d);
         }
         for (size_t k = 1; k < F->n_crossings && k < RBS_FLOQ_MAX_CROSSINGS; k++)
