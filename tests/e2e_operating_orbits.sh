@@ -69,6 +69,10 @@ expect_exit 0 "figures --only operating-orbits --data" "$RBS" figures "$T/out/op
 csv=$T/figs/operating-orbits-traditional.csv
 [ "$(grep -v '^#' "$csv" | head -1)" = "roles,speed,rev,x1,y1,x2,y2" ] && grep -q '^min,' "$csv" && grep -Eq '(^|\|)trip(\||,)' "$csv" &&
     grep -Eq '(^|\|)MCS(\||,)' "$csv" && ok "the operating-orbits CSV names min, MCS and trip rows" || nok "CSV: $(head -3 "$csv")"
+# a journal column (85 mm): every speed's orbit keeps room for its labels (three per row left 80 x 76 pt cells)
+expect_exit 0 "figures --only operating-orbits --width 85" "$RBS" figures "$T/out/op/results.json" --only operating-orbits --format pdf --width 85 -o "$T/col"
+[ -f "$T/col/operating-orbits-vp.pdf" ] && [ -f "$T/col/operating-orbits-traditional.pdf" ] &&
+    ok "both operating-orbits figures at 85 mm" || nok "85 mm figures: $(ls "$T/col" 2>&1 | head -3)"
 pdftotext "$T/out/op/report.pdf" "$T/op.txt"
 pdftotext "$T/out/noop/report.pdf" "$T/noop.txt"
 grep -q "Orbits where the pump runs" "$T/op.txt" && ! grep -q "Orbits where the pump runs" "$T/noop.txt" &&

@@ -807,7 +807,7 @@ static int expand_operating(const rbs_results *r, const char *name, rbs_figure *
 
 /* Layout at width w for n speeds: few speeds (two at page width, one in a column) put each speed's disk and
  * journal side by side in one row; otherwise a disk row above a journal row, all speeds in a row at page width,
- * at most three per row in a column. */
+ * at most two per row in a column. */
 typedef struct { int side, cols; size_t rows; double cell; /* row height / 0.95 */ } op_layout;
 
 static op_layout operating_layout(double w, size_t n)
@@ -821,7 +821,9 @@ static op_layout operating_layout(double w, size_t n)
         L.cols = (int)(2 * n);
         L.rows = 1;
     } else {
-        L.cols = wide ? (int)n : (n < 3 ? (int)n : 3);
+        /* in a column at most two per row: three leave a cell (80 pt at 85 mm) too small for an orbit's tick
+         * labels and title */
+        L.cols = wide ? (int)n : (n < 2 ? (int)n : 2);
         L.rows = 2 * ((n + (size_t)L.cols - 1) / (size_t)L.cols);
     }
     /* cell height: the column width, but at most a quarter of a page-wide figure (half of a column one), so
