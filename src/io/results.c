@@ -57,8 +57,6 @@
 /* ------------------------------------------------------------------------------------------------ */
 /* writer                                                                                           */
 
-
-
 json_t *rbs_rj_chk(builder *b, json_t *v)
 {
     if (!v)
@@ -543,7 +541,6 @@ static json_t *build_method(builder *b, const rbs_method_result *m)
     }
     return o;
 }
-
 
 static json_t *build_root(builder *b, const rbs_results *r, int mask, const char *sidecar, json_t **sc)
 {

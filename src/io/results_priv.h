@@ -90,7 +90,6 @@ typedef struct rd {
     const rbs_results *r;     /* for the sweep range of the value checks */
 } rd;
 
-
 /* results.c */
 extern const char *const rbs_rj_sens_case[2];
 extern const int rbs_rj_sens_events[3];

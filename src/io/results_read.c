@@ -38,8 +38,6 @@
 /* ------------------------------------------------------------------------------------------------ */
 /* reader                                                                                           */
 
-
-
 /* path stack: enter a key or an index, leave restores the previous length */
 size_t rbs_rj_enter_key(rd *c, const char *key)
 {
@@ -561,7 +559,6 @@ static int get_name(rd *c, const json_t *obj, const char *key, int kind, int *ou
     *out = x;
     return 1;
 }
-
 
 /* value of a row in rec, for writing */
 static void *of_mut(void *rec, const obj_field *f) { return (char *)rec + f->off; }

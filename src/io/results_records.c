@@ -714,7 +714,6 @@ static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
     return 1;
 }
 
-
 static int read_root(rd *c, const json_t *root, rbs_results *r)
 {
     if (!json_is_object(root))

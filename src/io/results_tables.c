@@ -72,8 +72,6 @@ void *rbs_rj_field_at(void *rec, const rbs_field *f, size_t k, size_t size)
     return (char *)rec + f->offset + k * size;
 }
 
-
-
 /* "variant": these, its "parameters" (rows of rbs_rj_parameter, then "text" or "value"), "samples" (rbs_rj_samples,
  * the rows, the leave-one-out errors), "seal_shaft_ratio" and "e_formula" */
 const obj_field rbs_rj_variant[] = {
@@ -214,7 +212,6 @@ const obj_field rbs_rj_floq_crossing[] = {
     R_NUM(rbs_floquet_crossing, "ratio", ratio),
 };
 
-
 const obj_field rbs_rj_sidecar_head[] = {
     R_STR(sidecar_rec, "file", file),
     R_STR(sidecar_rec, "format", format),
@@ -225,7 +222,6 @@ const obj_field rbs_rj_sidecar_tail[] = {
     R_INT(OF_ULL, sidecar_rec, "bytes", bytes, (unsigned long long)LLONG_MAX),
     R_STR(sidecar_rec, "sha256", sha256),
 };
-
 
 /* The sidecar's fixed header: magic (8 bytes), version and a zero word (uint32 LE each). */
 const unsigned char rbs_rj_sidecar_magic[8] = {'R', 'B', 'S', 'B', 'U', 'L', 'K', 0};

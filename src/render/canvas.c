@@ -63,8 +63,6 @@ void rbs_canvas_set_error(rbs_canvas *c, int status, const char *what)
         rbs_cv_fail(c, status, what ? what : "error");
 }
 
-
-
 int rbs_canvas_status(rbs_canvas *c, rbs_error *err)
 {
     if (!c)
@@ -82,7 +80,6 @@ int rbs_canvas_status(rbs_canvas *c, rbs_error *err)
         return rbs_error_set(err, c->st, "%s", c->msg);
     return RBS_OK;
 }
-
 
 /* ------------------------------------------------------------------------------------------------ */
 /* the display list                                                                                 */
@@ -220,7 +217,6 @@ int rbs_canvas_new_hpdf(HPDF_Doc pdf, HPDF_Page page, rbs_canvas_fonts *fonts, d
     }
     return st;
 }
-
 
 void rbs_canvas_free(rbs_canvas *c)
 {
@@ -644,7 +640,6 @@ void rbs_canvas_clip(rbs_canvas *c)
     }
     rbs_canvas_new_path(c);
 }
-
 
 /* ------------------------------------------------------------------------------------------------ */
 /* text                                                                                             */

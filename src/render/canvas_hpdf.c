@@ -51,7 +51,6 @@ static void hcheck(player *p, HPDF_STATUS s, const char *what)
     }
 }
 
-
 /* ------------------------------------------------------------------------------------------------ */
 /* font cache and the ToUnicode repair                                                              */
 
@@ -168,7 +167,6 @@ static HPDF_ExtGState alpha_state(player *p, double as, double af)
     f->gs[f->nalpha++] = g;
     return g;
 }
-
 
 /* ------------------------------------------------------------------------------------------------ */
 /* replay                                                                                           */

@@ -89,14 +89,12 @@ struct rbs_canvas {
     int opened;
 };
 
-
 /* The libharu back-end writes region space in units of 1/HPDF_UNITS pt (one Concat at the start of each
  * canvas) so that path coordinates are short integers (exact in libharu's single-precision reals;
  * resolution 0.04 pt = 14 um). Region coordinates times HPDF_UNITS must stay below libharu's largest real,
  * 32767 (HPDF_LIMIT_MAX_REAL; larger values are clamped): regions up to 1310 pt, A3 (1191 pt) included. */
 #define HPDF_UNITS 25.0
 #define MAX_PT (32767.0 / HPDF_UNITS)
-
 
 /* canvas.c */
 pstate *rbs_cv_state(rbs_canvas *c);
