@@ -1,6 +1,6 @@
 /* results_read.c — the strict reader's primitives for results.json (doc/method.md §8): the JSON path
  * stack, typed getters, bulky arrays (inline or sidecar references), the value checks against the sweep,
- * and read_obj over the obj_field tables.
+ * and rbs_rj_read_obj over the obj_field tables.
  *
  * Method
  *   Reader: json_loadb, then a walk that keeps the JSON path of the value being read, so every

@@ -5,10 +5,11 @@
  *   The fixed fields of a speed and a method are not named here: the writer, the reader and the CSV
  *   walk the rows of RBS_SPEED_FIELDS and RBS_METHOD_FIELDS (rbs/result_fields.h, as data from
  *   rbs_speed_fields() and rbs_method_fields()); the value checks pick rows by member name
- *   (METHOD_SPEED_MEMBERS, SPEED_MAGNITUDE_MEMBERS). The nested objects with fixed keys (variant and
- *   sweep headers, a speed's "floquet" and a method's "synchronous_stability_loss" with its crossings,
- *   the criteria checks, the operating range, the sidecar record) are tables of obj_field rows (key, kind,
- *   offsetof) walked by put_obj and read_obj, so each key is named once; only derived keys (a "required"
+ *   (METHOD_SPEED_MEMBERS, SPEED_MAGNITUDE_MEMBERS in results_read.c). The nested objects with fixed keys
+ *   (variant and sweep headers, a speed's "floquet" and a method's "synchronous_stability_loss" with its
+ *   crossings, the sidecar record here; the criteria checks and the operating range in results_criteria.c)
+ *   are tables of obj_field rows (key, kind, offsetof) walked by rbs_rj_put_obj (results.c) and
+ *   rbs_rj_read_obj (results_read.c), so each key is named once; only derived keys (a "required"
  *   copied from the settings, verdict words, reasons of absent values) are written and read by hand.
  *   The Floquet objects are written only when computed and read back optionally (files without them read
  *   as "not computed").
