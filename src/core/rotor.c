@@ -14,6 +14,7 @@
 
 #include <lapacke.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -325,6 +326,20 @@ static inline void unbalance_force(const rbs_rotor *r, double W, double t, doubl
     }
 }
 
+/* Journals 2 and 3 in bit-identical states (X, Y, Ẋ, Ẏ): a symmetric rotor (k1 = k2, d2 = d3, m2 = m3, as every
+ * shipped variant) started symmetric keeps them so through every stage of both integrators (the same
+ * operations on the same bits), so the second bearing force is the first one's, exactly (issue 24: half the
+ * film evaluations). Bits, not ==, so that −0 and +0 stay apart. */
+static inline int same_journals(const double *y)
+{
+    uint64_t a[4], b[4];
+    memcpy(a, y + 2, 2 * sizeof *y);
+    memcpy(a + 2, y + 8, 2 * sizeof *y);
+    memcpy(b, y + 4, 2 * sizeof *y);
+    memcpy(b + 2, y + 10, 2 * sizeof *y);
+    return a[0] == b[0] && a[1] == b[1] && a[2] == b[2] && a[3] == b[3];
+}
+
 int rbs_rotor_rhs(double t, const double *y, double *f, void *ctx)
 {
     const rbs_rotor *r = ctx;
@@ -343,7 +358,10 @@ int rbs_rotor_rhs(double t, const double *y, double *f, void *ctx)
     rbs_seal_force(&c, W, X1, Y1, U1, V1, &Fsx, &Fsy);
     if (r->bforce(r->bs, X2, Y2, U2, V2, &F2x, &F2y))
         return 1;
-    if (r->bforce(r->bs, X3, Y3, U3, V3, &F3x, &F3y))
+    if (same_journals(y)) { /* the bearings' model is a function of its four inputs: the same bits out */
+        F3x = F2x;
+        F3y = F2y;
+    } else if (r->bforce(r->bs, X3, Y3, U3, V3, &F3x, &F3y))
         return 1;
     double ux, uy;
     unbalance_force(r, W, t, &ux, &uy);
@@ -623,7 +641,12 @@ int rbs_rotor_jacobian_analytic(double t, const double *y, double *J, void *ctx)
     double F2x, F2y, F3x, F3y, d2x[4], d2y[4], d3x[4], d3y[4];
     if (r->bt->force_jac(r->bs, y[2], y[3], y[8], y[9], &F2x, &F2y, d2x, d2y))
         return 1;
-    if (r->bt->force_jac(r->bs, y[4], y[5], y[10], y[11], &F3x, &F3y, d3x, d3y))
+    if (same_journals(y)) {
+        F3x = F2x;
+        F3y = F2y;
+        memcpy(d3x, d2x, sizeof d3x);
+        memcpy(d3y, d2y, sizeof d3y);
+    } else if (r->bt->force_jac(r->bs, y[4], y[5], y[10], y[11], &F3x, &F3y, d3x, d3y))
         return 1;
     const int n = RBS_NSTATE;
     memset(J, 0, (size_t)(n * n) * sizeof *J);
