@@ -25,6 +25,7 @@
 #include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
+#include <string.h>
 #include <cmocka.h>
 
 #include "testutil.h"
@@ -382,6 +383,49 @@ static void test_vs_textbook(void **st)
            "difference %.3g of the terms' size (%.3g of |f|)\n", n, worst, worst_rel);
 }
 
+/* 9. Two directions at one state (the Lyapunov tangent of a symmetric rotor): bit for bit the one-direction
+ * function along each (the same operations per derivative component), dimensionless and dimensional; the
+ * contact and centre returns too. */
+static void test_dir2_bits(void **st)
+{
+    (void)st;
+    const rbs_bearing_params b = {.radius = 0.02385, .length = 0.01713, .clearance = 0.873e-4, .viscosity = 0.0217};
+    const double W = 613.7, c = b.clearance;
+    for (int q = 0; q < 4000; q++) {
+        const double rho = 0.985 * sqrt(urand()), a = urange(-M_PI, M_PI);
+        const double x = rho * cos(a), y = rho * sin(a), xp = urange(-0.4, 0.4), yp = urange(-0.4, 0.4);
+        double d0[4], d1[4];
+        for (int k = 0; k < 4; k++) {
+            d0[k] = urange(-2.385, 2.385);
+            d1[k] = urange(-1.713, 1.713);
+        }
+        double g[2][2], fx, fy, gx0, gy0, gx1, gy1;
+        const int rc = rbs_bearing_force_dimless_dir2(x, y, xp, yp, d0, d1, g);
+        assert_int_equal(rbs_bearing_force_dimless_dir(x, y, xp, yp, d0, &fx, &fy, &gx0, &gy0), rc);
+        assert_int_equal(rbs_bearing_force_dimless_dir(x, y, xp, yp, d1, &fx, &fy, &gx1, &gy1), rc);
+        if (memcmp(&g[0][0], &gx0, sizeof gx0) || memcmp(&g[0][1], &gy0, sizeof gy0) ||
+            memcmp(&g[1][0], &gx1, sizeof gx1) || memcmp(&g[1][1], &gy1, sizeof gy1))
+            fail_msg("state (%.17g, %.17g, %.17g, %.17g): dir2 (%.17g %.17g | %.17g %.17g), dir (%.17g %.17g | "
+                     "%.17g %.17g)", x, y, xp, yp, g[0][0], g[0][1], g[1][0], g[1][1], gx0, gy0, gx1, gy1);
+        const double D0[4] = {d0[0] * c, d0[1] * c, d0[2] * c * W, d0[3] * c * W};
+        const double D1[4] = {d1[0] * c, d1[1] * c, d1[2] * c * W, d1[3] * c * W};
+        double gF[2][2], Gx0, Gy0, Gx1, Gy1;
+        const int rF = rbs_bearing_force_dir2(&b, W, x * c, y * c, xp * c * W, yp * c * W, D0, D1, gF);
+        assert_int_equal(rbs_bearing_force_dir(&b, W, x * c, y * c, xp * c * W, yp * c * W, D0, &Gx0, &Gy0), rF);
+        assert_int_equal(rbs_bearing_force_dir(&b, W, x * c, y * c, xp * c * W, yp * c * W, D1, &Gx1, &Gy1), rF);
+        assert_true(!memcmp(&gF[0][0], &Gx0, sizeof Gx0) && !memcmp(&gF[0][1], &Gy0, sizeof Gy0) &&
+                    !memcmp(&gF[1][0], &Gx1, sizeof Gx1) && !memcmp(&gF[1][1], &Gy1, sizeof Gy1));
+    }
+    const double d0[4] = {0.31, -0.72, 0.113, 0.9}, d1[4] = {-1.1, 0.27, 0.6, -0.05};
+    double g[2][2] = {{7, 7}, {7, 7}};
+    assert_int_equal(rbs_bearing_force_dimless_dir2(0.6, -0.8, 0.01, 0.02, d0, d1, g), 1); /* ρ = 1: contact */
+    assert_true(g[0][0] == 0.0 && g[0][1] == 0.0 && g[1][0] == 0.0 && g[1][1] == 0.0);
+    g[0][0] = g[1][1] = 7;
+    assert_int_equal(rbs_bearing_force_dimless_dir2(0.2, 0.1, -0.05, 0.1, d0, d1, g), 0); /* r = 0: no film */
+    assert_true(g[0][0] == 0.0 && g[0][1] == 0.0 && g[1][0] == 0.0 && g[1][1] == 0.0);
+}
+
 TEST_MAIN(cmocka_unit_test(test_reference_static), cmocka_unit_test(test_static_limits),
           cmocka_unit_test(test_vs_quadrature), cmocka_unit_test(test_alpha_edges), cmocka_unit_test(test_rotation),
-          cmocka_unit_test(test_contact), cmocka_unit_test(test_dimensional), cmocka_unit_test(test_vs_textbook))
+          cmocka_unit_test(test_contact), cmocka_unit_test(test_dimensional), cmocka_unit_test(test_vs_textbook),
+          cmocka_unit_test(test_dir2_bits))

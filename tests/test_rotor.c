@@ -124,6 +124,73 @@ static void rhs_vs_spec(rbs_rotor *r, const rbs_variant *var, int method, void *
 
 static void test_rhs_vs_spec(void **st) { test_each_rotor(*st, rhs_vs_spec, NULL); }
 
+/* 1b. Journals 2 and 3 in the same state (a symmetric rotor started symmetric: the RHS evaluates the film once,
+ * the Jacobian its derivatives once, the tangent Capone's two directions in one pass): the RHS still equals the
+ * doc/method.md equations, the analytic Jacobian the central differences of the RHS (whose perturbed states
+ * take the two-evaluation path), and J·w (rbs_rotor_jvp) the product with that Jacobian, for tangent parts
+ * of the two journals that differ. */
+static void symmetric_journals(rbs_rotor *r, const rbs_variant *var, int method, void *ctx)
+{
+    (void)ctx;
+    const double speeds[] = {91.7, 613.7, 1237.1};
+    double sc[RBS_NSTATE];
+    for (int k = 0; k < 3; k++) {
+        assert_int_equal(rbs_rotor_set_speed(r, speeds[k], 0, NULL), RBS_OK);
+        rbs_rotor_scales(r, sc);
+        for (int q = 0; q < 10; q++) {
+            double y[RBS_NSTATE], f[RBS_NSTATE], g[RBS_NSTATE], J[RBS_NSTATE * RBS_NSTATE];
+            random_state(&var->model, speeds[k], y, 0.85);
+            y[4] = y[2], y[5] = y[3], y[10] = y[8], y[11] = y[9];
+            const double t = urange(0, 3.0);
+            assert_int_equal(rbs_rotor_rhs(t, y, f, r), 0);
+            spec_rhs(&var->model, method, speeds[k], t, y, 1, g);
+            for (int i = 0; i < RBS_NSTATE; i++) {
+                const double s = fmax(fabs(g[i]), 1e-6 * speeds[k] * speeds[k] * var->model.bearing.clearance);
+                if (!(fabs(f[i] - g[i]) <= 1e-12 * s))
+                    fail_msg("%s %s speed %g, symmetric journals: rhs[%d] = %.15g, equations %.15g", var->name,
+                             rbs_method_name(method), speeds[k], i, f[i], g[i]);
+            }
+            assert_int_equal(rbs_rotor_jacobian_analytic(t, y, J, r), 0);
+            for (int c = 2; c < RBS_NSTATE; c++) {
+                double yp[RBS_NSTATE], ym[RBS_NSTATE], fp[RBS_NSTATE], fm[RBS_NSTATE];
+                memcpy(yp, y, sizeof y);
+                memcpy(ym, y, sizeof y);
+                const double h = 1e-6 * sc[c];
+                yp[c] += h;
+                ym[c] -= h;
+                assert_int_equal(rbs_rotor_rhs(t, yp, fp, r), 0);
+                assert_int_equal(rbs_rotor_rhs(t, ym, fm, r), 0);
+                for (int i = 8; i < RBS_NSTATE; i++) {
+                    const double fd = (fp[i] - fm[i]) / (2 * h), an = J[i * RBS_NSTATE + c];
+                    double rs = 0.0;
+                    for (int j = 0; j < RBS_NSTATE; j++)
+                        rs = fmax(rs, fabs(J[i * RBS_NSTATE + j]) * sc[j]);
+                    if (!(fabs(fd - an) * sc[c] <= 1e-5 * rs))
+                        fail_msg("%s speed %g, symmetric journals: J[%d][%d] = %.10g, differences %.10g", var->name,
+                                 speeds[k], i, c, an, fd);
+                }
+            }
+            double w[RBS_NSTATE], Jw[RBS_NSTATE];
+            for (int i = 0; i < RBS_NSTATE; i++)
+                w[i] = urange(-1.0, 1.0) * sc[i];
+            assert_int_equal(rbs_rotor_jvp(t, y, w, Jw, r), 0);
+            for (int i = 0; i < RBS_NSTATE; i++) {
+                double mw = 0.0, am = 0.0;
+                for (int j = 0; j < RBS_NSTATE; j++) {
+                    mw += J[i * RBS_NSTATE + j] * w[j];
+                    am += fabs(J[i * RBS_NSTATE + j] * w[j]);
+                }
+                if (!(fabs(Jw[i] - mw) <= 1e-12 * am + 1e-300))
+                    fail_msg("%s speed %g, symmetric journals: jvp row %d %.17g, J w %.17g", var->name, speeds[k], i,
+                             Jw[i], mw);
+            }
+        }
+    }
+}
+
+static void test_symmetric_journals(void **st) { test_each_rotor(*st, symmetric_journals, NULL); }
+
+
 /* static balance recomputed here: max |force| / total weight */
 static double own_residual(const rbs_model *m, int method, double W, const double *q)
 {
@@ -588,6 +655,7 @@ static void test_dry_rotor(void **st)
 TEST_MAIN_SETUP(test_setup_variants, test_teardown_variants,
           cmocka_unit_test(test_dry_rotor),
           cmocka_unit_test(test_rhs_vs_spec),     cmocka_unit_test(test_equilibrium_variants),
+          cmocka_unit_test(test_symmetric_journals),
           cmocka_unit_test(test_ocvirk_attitude), cmocka_unit_test(test_vp_table),
           cmocka_unit_test(test_vp_table_history), cmocka_unit_test(test_jacobian_and_scales),
           cmocka_unit_test(test_capone_small_rho), cmocka_unit_test(test_vertical_equilibrium))

@@ -54,4 +54,12 @@ int rbs_bearing_force_dimless_dir(double x, double y, double xp, double yp, cons
 int rbs_bearing_force_dir(const rbs_bearing_params *b, double omega, double X, double Y, double Xd, double Yd,
                           const double dir[4], double *gFx, double *gFy);
 
+/* Two directional derivatives at one state: g[k][0], g[k][1] (dimensionless) / gF[k][0], gF[k][1] [N] are bit
+ * for bit those of rbs_bearing_force_dimless_dir / rbs_bearing_force_dir along dir0 (k = 0) and dir1 (k = 1),
+ * the shared values computed once. Same return values. */
+int rbs_bearing_force_dimless_dir2(double x, double y, double xp, double yp, const double dir0[4],
+                                   const double dir1[4], double g[2][2]);
+int rbs_bearing_force_dir2(const rbs_bearing_params *b, double omega, double X, double Y, double Xd, double Yd,
+                           const double dir0[4], const double dir1[4], double gF[2][2]);
+
 #endif

@@ -224,6 +224,81 @@ int rbs_bearing_force_dimless_dir(double x, double y, double xp, double yp, cons
     return 0;
 }
 
+/* Two directional derivatives at one state (issue 24: the Lyapunov tangent of a symmetric rotor, whose two
+ * journals share their state but not their tangent): the values once, each derivative component through the
+ * very operations of rbs_bearing_force_dimless_dir, so that g[k] is bit for bit that function's along
+ * dir[k] (tests/test_bearing.c). */
+typedef struct { double v, d[2]; } bdir2;
+
+static bdir2 d2_lin(double a, bdir2 p, double b, bdir2 q)
+{
+    return (bdir2){a * p.v + b * q.v, {a * p.d[0] + b * q.d[0], a * p.d[1] + b * q.d[1]}};
+}
+static bdir2 d2_mul(bdir2 p, bdir2 q)
+{
+    return (bdir2){p.v * q.v, {p.d[0] * q.v + p.v * q.d[0], p.d[1] * q.v + p.v * q.d[1]}};
+}
+static bdir2 d2_div(bdir2 p, bdir2 q)
+{
+    const double v = p.v / q.v;
+    return (bdir2){v, {(p.d[0] - v * q.d[0]) / q.v, (p.d[1] - v * q.d[1]) / q.v}};
+}
+static bdir2 d2_fun(bdir2 p, double f, double fp) { return (bdir2){f, {fp * p.d[0], fp * p.d[1]}}; }
+
+int rbs_bearing_force_dimless_dir2(double x, double y, double xp, double yp, const double dir0[4],
+                                   const double dir1[4], double g[2][2])
+{
+    g[0][0] = g[0][1] = g[1][0] = g[1][1] = 0.0;
+    const double rho2 = x * x + y * y;
+    if (!(rho2 < 1.0))
+        return 1;
+    const bdir2 X = {x, {dir0[0], dir1[0]}}, Y = {y, {dir0[1], dir1[1]}}, XP = {xp, {dir0[2], dir1[2]}},
+                YP = {yp, {dir0[3], dir1[3]}};
+    const bdir2 ax = d2_lin(1.0, X, -2.0, YP), ay = d2_lin(1.0, Y, 2.0, XP);
+    const double rv = sqrt(ax.v * ax.v + ay.v * ay.v);
+    if (rv == 0.0)
+        return 0;
+    const bdir2 one = {1.0, {0.0, 0.0}}, two = {2.0, {0.0, 0.0}};
+    const bdir2 r2 = d2_lin(1.0, d2_mul(ax, ax), 1.0, d2_mul(ay, ay));
+    const bdir2 r = d2_fun(r2, rv, 0.5 / rv);
+    const bdir2 ca = d2_lin(-1.0, d2_div(ax, r), 0.0, r), sa = d2_lin(-1.0, d2_div(ay, r), 0.0, r);
+    const bdir2 u = d2_lin(1.0, one, -1.0, d2_lin(1.0, d2_mul(X, X), 1.0, d2_mul(Y, Y)));
+    const double suv = sqrt(u.v);
+    const bdir2 su = d2_fun(u, suv, 0.5 / suv);
+    const bdir2 w = d2_lin(1.0, d2_mul(Y, ca), -1.0, d2_mul(X, sa));
+    const bdir2 v = d2_lin(1.0, d2_mul(X, ca), 1.0, d2_mul(Y, sa));
+    const bdir2 q = d2_div(w, su);
+    const bdir2 at = d2_fun(q, M_PI_2 + atan(q.v), 1.0 / (1.0 + q.v * q.v));
+    const bdir2 G = d2_div(d2_lin(2.0, at, 0.0, at), su);
+    const bdir2 V = d2_div(d2_lin(1.0, two, 1.0, d2_mul(w, G)), u);
+    const bdir2 S = d2_div(v, d2_lin(1.0, one, -1.0, d2_mul(v, v)));
+    const bdir2 pre = d2_lin(-1.0, d2_div(r, u), 0.0, r);
+    const bdir2 bx = d2_lin(1.0, d2_lin(3.0, d2_mul(X, V), -1.0, d2_mul(sa, G)), -2.0, d2_mul(ca, S));
+    const bdir2 by = d2_lin(1.0, d2_lin(3.0, d2_mul(Y, V), 1.0, d2_mul(ca, G)), -2.0, d2_mul(sa, S));
+    const bdir2 Fx = d2_mul(pre, bx), Fy = d2_mul(pre, by);
+    for (int k = 0; k < 2; k++) {
+        g[k][0] = Fx.d[k];
+        g[k][1] = Fy.d[k];
+    }
+    return 0;
+}
+
+int rbs_bearing_force_dir2(const rbs_bearing_params *b, double omega, double X, double Y, double Xd, double Yd,
+                           const double dir0[4], const double dir1[4], double gF[2][2])
+{
+    const double c = b->clearance, cw = c * omega;
+    const double d0[4] = {dir0[0] / c, dir0[1] / c, dir0[2] / cw, dir0[3] / cw};
+    const double d1[4] = {dir1[0] / c, dir1[1] / c, dir1[2] / cw, dir1[3] / cw};
+    double g[2][2];
+    const int contact = rbs_bearing_force_dimless_dir2(X / c, Y / c, Xd / cw, Yd / cw, d0, d1, g);
+    const double s = rbs_bearing_scale(b, omega);
+    for (int k = 0; k < 2; k++) {
+        gF[k][0] = s * g[k][0];
+        gF[k][1] = s * g[k][1];
+    }
+    return contact;
+}
+
 int rbs_bearing_force_dir(const rbs_bearing_params *b, double omega, double X, double Y, double Xd, double Yd,
                           const double dir[4], double *gFx, double *gFy)
 {

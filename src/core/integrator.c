@@ -392,7 +392,16 @@ static double spectral_estimate(rbs_integrator *it)
     double *v = it->pv, w[RBS_INTEG_ROS_NMAX], r = 0.0;
     for (int k = 0; k < 3; k++) {
         double nw = 0.0, nv = 0.0;
-        for (size_t i = 0; i < n; i++) {
+        /* a second-order system's rows i < m are [0 I]: their product is v[m + i] (the full sum's value for
+         * finite v; at most the sign of a zero differs, which no later quantity reads) */
+        const size_t i0 = it->m != n ? it->m : 0;
+        for (size_t i = 0; i < i0; i++) {
+            const double s = v[i0 + i];
+            w[i] = s;
+            nw += s * s;
+            nv += v[i] * v[i];
+        }
+        for (size_t i = i0; i < n; i++) {
             double s = 0.0;
             for (size_t j = 0; j < n; j++)
                 s += it->J[i * n + j] * v[j];

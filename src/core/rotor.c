@@ -731,10 +731,17 @@ int rbs_rotor_jvp(double t, const double *y, const double *w, double *Jw, void *
         return 1;
     double g2x, g2y, g3x, g3y;
     const double w2[4] = {w[2], w[3], w[8], w[9]}, w3[4] = {w[4], w[5], w[10], w[11]};
-    if (bearing_dir(r, y[2], y[3], y[8], y[9], w2, &g2x, &g2y))
-        return 1;
-    if (bearing_dir(r, y[4], y[5], y[10], y[11], w3, &g3x, &g3y))
-        return 1;
+    if (r->bt == &rbs_bearing_type_capone && same_journals(y)) { /* one film state, two tangent directions */
+        double gF[2][2];
+        if (rbs_bearing_force_dir2(&r->m->bearing, r->omega, y[2], y[3], y[8], y[9], w2, w3, gF))
+            return 1;
+        g2x = gF[0][0], g2y = gF[0][1], g3x = gF[1][0], g3y = gF[1][1];
+    } else {
+        if (bearing_dir(r, y[2], y[3], y[8], y[9], w2, &g2x, &g2y))
+            return 1;
+        if (bearing_dir(r, y[4], y[5], y[10], y[11], w3, &g3x, &g3y))
+            return 1;
+    }
     for (int i = 0; i < 6; i++)
         Jw[i] = w[6 + i];
     /* the disk rows as rbs_rotor_jacobian_analytic forms them, applied to w */
