@@ -9,7 +9,10 @@
  *
  * Speed-up for VP (doc/method.md §3.4): Ω is fixed during a run, so v_z(ε), z(ε), τ(ε) at this ω and the Childs
  * coefficients built from them are tabulated once per speed on a uniform ε grid and read with 4-point
- * Lagrange interpolation; the table is refined until it agrees with the direct evaluation to 1e-10. */
+ * Lagrange interpolation; the table is refined until it agrees with the direct evaluation to 1e-10.
+ * Symmetric rotors (issue 24): where journals 2 and 3 are in bit-identical states, as a rotor with k1 = k2,
+ * d2 = d3, m2 = m3 started symmetric stays in every stage, the RHS, the Jacobian and the tangent evaluate the
+ * bearing model once for both (the same function of the same bits: results unchanged bit for bit). */
 #include "rbs/rotor.h"
 
 #include <lapacke.h>
