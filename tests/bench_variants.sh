@@ -7,7 +7,8 @@
 # decompositions and solves at their cost, rbs/integrator.h RBS_COST_*), the augmented evaluations of the
 # Floquet pass and of shooting (each one RHS, one Jacobian and the 12x12 variational product), the speeds
 # that ran on the Rosenbrock method are not told apart in results.json; then the ten most expensive speeds
-# (branch, method, speed, motion, work per revolution x revolutions). Timings only, nothing asserted; on a
+# (branch, method, speed, motion, work per revolution x revolutions); for a case matrix (pump-api610) the
+# cases' work and CPU. Timings only, nothing asserted; on a
 # shared machine wall times are upper bounds, the work counts are deterministic.
 # Usage: RBS=build/rbsreport bash tests/bench_variants.sh [VARIANT...]; RUNS=3 for a min of 3.
 set -u
@@ -19,7 +20,7 @@ TIME=/usr/bin/time
 T=$(mktemp -d)
 trap 'rm -rf "$T"' EXIT
 variants=("$@")
-[ ${#variants[@]} -eq 0 ] && variants=(pump-default pump-short-bearing pump-vertical paper-geometry)
+[ ${#variants[@]} -eq 0 ] && variants=(pump-default pump-short-bearing pump-vertical paper-geometry pump-api610)
 echo
 echo "shipped variants, complete job (run --force, 2 threads, min of $RUNS):"
 for v in "${variants[@]}"; do
@@ -49,6 +50,21 @@ for m, M in R["methods"].items():
     for b, S in (("run-up", M["speeds"]), ("coast-down", cs)):
         for s in S:
             rows.append((s["rhs_per_rev"] * s.get("revolutions_run", 0), b, m, s))
+# a case matrix (pump-api610: the review cases, the wear margin and the sensitivity runs, each a sweep of
+# both methods in DIR/<variant>/cases/<case>/): their sweeps' work, which the job's wall time includes
+import glob, os
+cases = sorted(glob.glob(os.path.join(os.path.dirname(sys.argv[1]), "cases", "*", "results.json")))
+if cases:
+    per = []
+    for c in cases:
+        T = json.load(open(c)).get("timings", {})
+        e = sum(T.get(m, {}).get("rhs_evals", 0) for m in ("vp", "traditional"))
+        u = sum(T.get(m, {}).get("cpu_seconds", 0) + T.get(m, {}).get("floquet", {}).get("cpu_seconds", 0)
+                for m in ("vp", "traditional"))
+        per.append((e, u, os.path.basename(os.path.dirname(c))))
+    print("  %d cases besides the variant: work %.2f M RHS-eq, chains + Floquet %.2f s CPU; the costliest: %s" % (
+        len(cases), sum(p[0] for p in per) / 1e6, sum(p[1] for p in per),
+        ", ".join("%s %.1f M / %.1f s" % (n, e / 1e6, u) for e, u, n in sorted(per, reverse=True)[:5])))
 rows.sort(key=lambda r: -r[0])
 print("  ten most expensive speeds:")
 for w, b, m, s in rows[:10]:
