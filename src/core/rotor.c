@@ -10,13 +10,17 @@
  *
  * Speed-up for VP (doc/method.md §3.4): Ω is fixed during a run, so v_z(ε), z(ε), τ(ε) at this ω and the Childs
  * coefficients built from them are tabulated once per speed on a uniform ε grid and read with 4-point
- * Lagrange interpolation; the table is refined until it agrees with the direct evaluation to 1e-10. */
+ * Lagrange interpolation; the table is refined until it agrees with the direct evaluation to 1e-10.
+ * Symmetric rotors (issue 24): where journals 2 and 3 are in bit-identical states, as a rotor with k1 = k2,
+ * d2 = d3, m2 = m3 started symmetric stays in every stage, the RHS, the Jacobian and the tangent evaluate the
+ * bearing model once for both (the same function of the same bits: results unchanged bit for bit). */
 #include "rbs/rotor.h"
 
 #include "rbs/seal_model.h"
 
 #include <lapacke.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -340,6 +344,20 @@ static inline void unbalance_force(const rbs_rotor *r, double W, double t, doubl
     }
 }
 
+/* Journals 2 and 3 in bit-identical states (X, Y, Ẋ, Ẏ): a symmetric rotor (k1 = k2, d2 = d3, m2 = m3, as every
+ * shipped variant) started symmetric keeps them so through every stage of both integrators (the same
+ * operations on the same bits), so the second bearing force is the first one's, exactly (issue 24: half the
+ * film evaluations). Bits, not ==, so that −0 and +0 stay apart. */
+static inline int same_journals(const double *y)
+{
+    uint64_t a[4], b[4];
+    memcpy(a, y + 2, 2 * sizeof *y);
+    memcpy(a + 2, y + 8, 2 * sizeof *y);
+    memcpy(b, y + 4, 2 * sizeof *y);
+    memcpy(b + 2, y + 10, 2 * sizeof *y);
+    return a[0] == b[0] && a[1] == b[1] && a[2] == b[2] && a[3] == b[3];
+}
+
 int rbs_rotor_rhs(double t, const double *y, double *f, void *ctx)
 {
     const rbs_rotor *r = ctx;
@@ -358,7 +376,10 @@ int rbs_rotor_rhs(double t, const double *y, double *f, void *ctx)
     r->st->force(r->ss, &c, X1, Y1, U1, V1, &Fsx, &Fsy);
     if (r->bforce(r->bs, X2, Y2, U2, V2, &F2x, &F2y))
         return 1;
-    if (r->bforce(r->bs, X3, Y3, U3, V3, &F3x, &F3y))
+    if (same_journals(y)) { /* the bearings' model is a function of its four inputs: the same bits out */
+        F3x = F2x;
+        F3y = F2y;
+    } else if (r->bforce(r->bs, X3, Y3, U3, V3, &F3x, &F3y))
         return 1;
     double ux, uy;
     unbalance_force(r, W, t, &ux, &uy);
@@ -691,7 +712,12 @@ int rbs_rotor_jacobian_analytic(double t, const double *y, double *J, void *ctx)
     double F2x, F2y, F3x, F3y, d2x[4], d2y[4], d3x[4], d3y[4];
     if (r->bt->force_jac(r->bs, y[2], y[3], y[8], y[9], &F2x, &F2y, d2x, d2y))
         return 1;
-    if (r->bt->force_jac(r->bs, y[4], y[5], y[10], y[11], &F3x, &F3y, d3x, d3y))
+    if (same_journals(y)) {
+        F3x = F2x;
+        F3y = F2y;
+        memcpy(d3x, d2x, sizeof d3x);
+        memcpy(d3y, d2y, sizeof d3y);
+    } else if (r->bt->force_jac(r->bs, y[4], y[5], y[10], y[11], &F3x, &F3y, d3x, d3y))
         return 1;
     const int n = RBS_NSTATE;
     memset(J, 0, (size_t)(n * n) * sizeof *J);
@@ -778,10 +804,17 @@ int rbs_rotor_jvp(double t, const double *y, const double *w, double *Jw, void *
         return 1;
     double g2x, g2y, g3x, g3y;
     const double w2[4] = {w[2], w[3], w[8], w[9]}, w3[4] = {w[4], w[5], w[10], w[11]};
-    if (bearing_dir(r, y[2], y[3], y[8], y[9], w2, &g2x, &g2y))
-        return 1;
-    if (bearing_dir(r, y[4], y[5], y[10], y[11], w3, &g3x, &g3y))
-        return 1;
+    if (r->bt == &rbs_bearing_type_capone && same_journals(y)) { /* one film state, two tangent directions */
+        double gF[2][2];
+        if (rbs_bearing_force_dir2(&r->m->bearing, r->omega, y[2], y[3], y[8], y[9], w2, w3, gF))
+            return 1;
+        g2x = gF[0][0], g2y = gF[0][1], g3x = gF[1][0], g3y = gF[1][1];
+    } else {
+        if (bearing_dir(r, y[2], y[3], y[8], y[9], w2, &g2x, &g2y))
+            return 1;
+        if (bearing_dir(r, y[4], y[5], y[10], y[11], w3, &g3x, &g3y))
+            return 1;
+    }
     for (int i = 0; i < 6; i++)
         Jw[i] = w[6 + i];
     /* the disk rows as rbs_rotor_jacobian_analytic forms them, applied to w */
