@@ -163,7 +163,9 @@ after=$(sha256sum "$T/run/pump-default/report.pdf" | cut -d' ' -f1)
 no_leftovers "$T/run" "cached run interrupted"
 
 # ---- figures: between figures ----
-read -r rc cpu wall < <(SIG=2 DELAY=$LATE sig "$RBS" figures "$R" --format png --dpi 150 -o "$T/figs")
+# one OpenMP thread at 300 dpi: the export (on the OpenMP threads since issue 23, and much faster) must still
+# outlast the late signal, or "not interrupted" says nothing about the signal handling
+read -r rc cpu wall < <(OMP_NUM_THREADS=1 SIG=2 DELAY=$LATE sig "$RBS" figures "$R" --format png --dpi 300 -o "$T/figs")
 check "figures, SIGINT after ${LATE}s" 130 "$rc" "$cpu" "$wall"
 total=$("$RBS" figures "$R" --list | wc -l)
 got=$(find "$T/figs" -name '*.png' 2>/dev/null | wc -l)
