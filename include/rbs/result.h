@@ -124,6 +124,9 @@ typedef struct rbs_floquet_event {
     double return_lo, return_hi;
     unsigned return_runs;
     char return_stop[96];
+    int return_done;           /* issue 24: the hysteresis and the located return were made in the sweep's chain as
+                                  soon as the method's Floquet pass and coast-down were both done (rbs_sweep_run_items);
+                                  rbs_periodic_finish and rbs_sweep_finish skip them (not in results.json) */
     double crit_alpha;         /* intercept of the criticality fit a² = alpha + beta (p - pc) [C²] */
     double fold_lo, fold_hi;   /* "soft, then folds": a small torus at fold_lo jumps to a large whirl by
                                   fold_hi (NAN: none) */

@@ -582,8 +582,8 @@ static int sweep_methods(const rbs_model *m, int fast, unsigned threads, rbs_res
                 *err = e[k];
             return st[k];
         }
-    for (int k = 0; k < RBS_NMETHODS; k++)
-        if (r->methods[k].present && r->methods[k].n_speeds)
+    for (int k = 0; k < RBS_NMETHODS; k++) /* return_done: made in the sweep's chain already (issue 24) */
+        if (r->methods[k].present && r->methods[k].n_speeds && !(pending && r->methods[k].floquet.return_done))
             rbs_periodic_hysteresis(r, k);
     return RBS_OK;
 }

@@ -487,28 +487,56 @@ static int run_chain(workspace *w, const rbs_sweep_opts *o, int method, rbs_spee
     return st;
 }
 
-/* Status of the Floquet tasks started by the items (rbs_sweep_opts.floquet_in_chain), per method. */
+/* Status of the Floquet tasks started by the items (rbs_sweep_opts.floquet_in_chain), per method; left: the
+ * parts of the method still running (its Floquet task and its coast-down), the last one done makes the
+ * method's hysteresis and located return (lst, le: that step's status). */
 typedef struct {
-    int st[RBS_NMETHODS];
-    rbs_error e[RBS_NMETHODS];
+    int st[RBS_NMETHODS], lst[RBS_NMETHODS];
+    int left[RBS_NMETHODS], cfail[RBS_NMETHODS]; /* cfail: the chain's coast-down failed */
+    rbs_error e[RBS_NMETHODS], le[RBS_NMETHODS];
 } floquet_tasks;
+
+static int locate_return(const rbs_model *m, const rbs_sweep_opts *o, rbs_method_result *mr, rbs_error *err);
+
+/* Issue 24 (work balance): one part of method k done (its Floquet task or its chain's coast-down); the last
+ * of the two makes the method's hysteresis (rbs_periodic_hysteresis) and located return (locate_return) at
+ * once, while the other method may still run, instead of in rbs_sweep_finish after both. Both read and
+ * write only method k's slots, the same steps in the same order as rbs_sweep_finish takes them: the same
+ * results. The seq_cst capture orders the other part's writes before this thread's reads. */
+static void part_done(const rbs_model *m, const rbs_sweep_opts *o, rbs_results *r, floquet_tasks *ft, int k)
+{
+    int left;
+#pragma omp atomic capture seq_cst
+    left = --ft->left[k];
+    if (left != 0 || ft->st[k] != RBS_OK || ft->cfail[k])
+        return;
+    rbs_method_result *mr = &r->methods[k];
+    rbs_periodic_hysteresis(r, k);
+    ft->lst[k] = mr->floquet.computed ? locate_return(m, o, mr, &ft->le[k]) : RBS_OK;
+    mr->floquet.return_done = ft->lst[k] == RBS_OK;
+}
 
 /* After a whole continuation run-up: its Floquet pass as an OpenMP task (any idle thread takes it while
  * this one goes on with the coast-down). It reads only the run-up's slots and writes their floquet fields
  * and methods[k].floquet; the coast-down writes methods[k].coast: no slot is shared. */
-static void start_floquet(const rbs_model *m, const rbs_sweep_opts *o, const rbs_sweep_item *it, rbs_results *r,
-                          floquet_tasks *ft)
+static int start_floquet(const rbs_model *m, const rbs_sweep_opts *o, const rbs_sweep_item *it, rbs_results *r,
+                         floquet_tasks *ft)
 {
     if (!ft || !o->floquet_in_chain || o->s.mode != RBS_MODE_CONTINUATION || it->first != 0 ||
         it->count != r->methods[it->method].n_speeds)
-        return;
+        return 0;
     const int k = it->method;
+    ft->left[k] = 2; /* the task and this chain's coast-down (part_done) */
     /* every variable by value: the task outlives this frame (it runs after start_floquet has returned), so
      * the pointers are copied, never shared; what they point to (the caller's floquet_tasks, the results,
      * the model and options) lives until the end of rbs_sweep_run_items' parallel region, which waits for
      * the task */
 #pragma omp task default(none) firstprivate(k, m, o, r, ft)
-    ft->st[k] = rbs_periodic_method(m, o->fast, r, k, &ft->e[k]);
+    {
+        ft->st[k] = rbs_periodic_method(m, o->fast, r, k, &ft->e[k]);
+        part_done(m, o, r, ft, k);
+    }
+    return 1;
 }
 
 static int run_item(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, const rbs_sweep_item *it,
@@ -524,8 +552,7 @@ static int run_item(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, c
     int st = run_chain(w, o, it->method, mr->speeds, o->linear ? mr->modes : NULL,
                        down ? it->first + it->count - 1 : it->first, it->count, down ? -1 : 1, 0, NULL, 0, y,
                        &have_prev, &ran, &nfev, done, total, err);
-    if (st == RBS_OK)
-        start_floquet(m, o, it, r, ft);
+    const int started = st == RBS_OK && start_floquet(m, o, it, r, ft);
     if (st == RBS_OK && it->coastdown && mr->coast) {
         /* coast-down: from the run-up's final state at the top speed (have_prev and y carry it) */
         st = run_chain(w, o, it->method, mr->coast, NULL, 0, mr->cap_coast, 1, 1, mr->speeds, mr->n_speeds, y,
@@ -538,6 +565,10 @@ static int run_item(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, c
         mr->cpu_seconds += dc;
         mr->wall_seconds += dw;
         mr->rhs_evals += nfev;
+    }
+    if (started) {
+        ft->cfail[it->method] = st != RBS_OK;
+        part_done(m, o, r, ft, it->method); /* after a failed chain as well: the task's count */
     }
     return st;
 }
@@ -562,8 +593,10 @@ int rbs_sweep_run_items(const rbs_model *m, const rbs_sweep_opts *o, const rbs_s
     rbs_error_clear(&first);
     floquet_tasks ft;
     for (int k = 0; k < RBS_NMETHODS; k++) {
-        ft.st[k] = RBS_OK;
+        ft.st[k] = ft.lst[k] = RBS_OK;
+        ft.left[k] = ft.cfail[k] = 0;
         rbs_error_clear(&ft.e[k]);
+        rbs_error_clear(&ft.le[k]);
     }
     if (st == RBS_OK) {
         /* one task per item (dynamic: whichever thread is free takes the next); an item may add its Floquet
@@ -603,6 +636,12 @@ int rbs_sweep_run_items(const rbs_model *m, const rbs_sweep_opts *o, const rbs_s
                 st = ft.st[k];
                 if (err)
                     *err = ft.e[k];
+            }
+        for (int k = 0; k < RBS_NMETHODS && st == RBS_OK; k++)
+            if (ft.lst[k] != RBS_OK) {
+                st = ft.lst[k];
+                if (err)
+                    *err = ft.le[k];
             }
     }
     ws_array_free(W, nt);
@@ -795,7 +834,7 @@ int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *
     shared(m, o, r, lst, le)
     for (int k = 0; k < RBS_NMETHODS; k++) {
         rbs_error_clear(&le[k]);
-        lst[k] = r->methods[k].present && r->methods[k].floquet.computed
+        lst[k] = r->methods[k].present && r->methods[k].floquet.computed && !r->methods[k].floquet.return_done
                      ? locate_return(m, o, &r->methods[k], &le[k])
                      : RBS_OK;
     }
