@@ -1,5 +1,5 @@
 /* rbs/report_text.h — the sections of the PDF report written at the cursor of the document layer
- * (src/render/report_text.c), and the context the report's layout shares with them. */
+ * (src/render/report_text*.c), and the context the report's layout shares with them. */
 #ifndef RBS_REPORT_TEXT_H
 #define RBS_REPORT_TEXT_H
 
