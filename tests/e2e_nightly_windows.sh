@@ -10,7 +10,10 @@
 #     with a --max-shift whose words ("moved more than 0.000123457 rad/s") are longer than the column;
 #   - run --baseline on a planted regression prints "N regression(s) in total (per variant and case: ...)";
 #   - the regressed amplitude figure of the nightly carries the baseline overlay (its legend entry; not in
-#     the design review); a moved stability threshold brings the Campbell and Floquet figures.
+#     the design review); a moved stability threshold brings the Campbell and Floquet figures;
+#   - the regressed bifurcation map, Campbell and Floquet figures are drawn against the baseline too (their
+#     legend entries "baseline: points and events", "baseline δ and threshold", "baseline max |μ|" in the
+#     nightly, none of them in the design review).
 . "$(dirname "$0")/e2e_lib.sh"
 cd "$TOP" || exit 1
 export SOURCE_DATE_EPOCH=1700000000
@@ -98,3 +101,25 @@ if [ "$(python3 $J get "$T/rn/pump-default/results.json" methods.vp.synchronous_
     grep -q "^Figure [0-9]*\. Floquet" "$T/st.txt" && ok "and the Floquet figure" ||
         nok "no Floquet figure for a moved stability threshold: $(grep '^Figure' "$T/st.txt" | head -3)"
 fi
+# the regressed bifurcation map, Campbell and Floquet figures against the baseline (issue 23): a baseline whose
+# VP bifurcation point and traditional stability threshold differ from now
+python3 $J set "$RB" methods.vp.events.bifurcation_speed 451.25 >"$T/rb/pump-default/b1.json"
+python3 $J set "$T/rb/pump-default/b1.json" methods.traditional.events.stability_threshold 300.0 >"$T/rb/pump-default/base_ov.json"
+"$RBS" render "$RB" --template nightly --baseline "$T/rb/pump-default/base_ov.json" -o "$T/ov.pdf" >/dev/null 2>"$T/ov.err" ||
+    nok "nightly render with a moved bifurcation point: $(cat "$T/ov.err")"
+pdftotext "$T/ov.pdf" "$T/ov.txt" 2>/dev/null
+for want in "Bifurcation maps, VP method|baseline: points and events" "Campbell and stability|baseline δ and threshold" \
+    "Floquet multipliers|baseline max |μ|"; do
+    fig=${want%%|*} leg=${want#*|}
+    if ! grep -q "^Figure [0-9]*\. $fig" "$T/ov.txt"; then
+        nok "no regressed figure '$fig' in the nightly: $(grep '^Figure' "$T/ov.txt" | head -4)"
+    elif grep -qF "$leg" "$T/ov.txt"; then
+        ok "the regressed figure '$fig' is drawn against the baseline (legend '$leg')"
+    else
+        nok "the regressed figure '$fig' carries no baseline overlay (no legend '$leg')"
+    fi
+done
+"$RBS" render "$RB" --template design-review --baseline "$T/rb/pump-default/base_ov.json" -o "$T/dr2.pdf" >/dev/null 2>&1
+pdftotext "$T/dr2.pdf" - 2>/dev/null | grep -qF -e "baseline: points and events" -e "baseline δ and threshold" -e "baseline max |μ|" &&
+    nok "the design review's maps, Campbell or Floquet figure draw an overlay" ||
+    ok "the design review's maps, Campbell and Floquet figures carry no overlay"

@@ -14,6 +14,9 @@
 /* Text and muted grey of every figure. */
 static const rbs_rgb RBS_FIGKIT_INK = {0.13, 0.13, 0.13};
 static const rbs_rgb RBS_FIGKIT_MUTED = {0.45, 0.45, 0.45};
+/* issue 23: the baseline a regressed figure of the nightly is drawn against (rbs_figure.overlay): grey, dashed,
+ * under the current data, named "baseline ..." in the figure's legend. */
+static const rbs_series_style RBS_FIGKIT_BASELINE = {{0.55, 0.55, 0.55}, 1.0, 1, RBS_MARK_NONE, 0, 0.0, 1.0};
 
 /* The two methods in drawing order: traditional first so VP (the subject) is on top. */
 extern const int RBS_FIGKIT_DRAW_ORDER[2];
@@ -48,6 +51,9 @@ void rbs_figkit_white(rbs_canvas *cv, double x, double y, double w, double h);
 void rbs_figkit_speed_range(const rbs_results *r, double *lo, double *hi);
 /* Event lines of one method on a speed axis; labels staggered so the two methods do not collide. */
 int rbs_figkit_event_lines(rbs_axes *ax, const rbs_method_result *m, int method, int with_threshold, rbs_error *err);
+/* issue 23: the events of a baseline's method m (NULL: none) as unlabelled grey dashed lines, under the current
+ * ones (the stability threshold too when with_threshold). */
+int rbs_figkit_baseline_lines(rbs_axes *ax, const rbs_method_result *m, int with_threshold, rbs_error *err);
 /* A light vertical band from data x0 to x1 [speed] over the plot height (after layout), colour c at alpha. */
 void rbs_figkit_band(rbs_axes *ax, double x0, double x1, rbs_rgb c, double alpha);
 /* The operating range on a speed axis (after layout, before the data): the band from minimum to maximum

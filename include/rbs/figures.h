@@ -69,7 +69,7 @@ typedef struct rbs_figure {
     size_t hist;         /* history index (speed panels) */
     char title[200];     /* short title (outline entry; UTF-8, no markup) */
     /* issue 23: results drawn under the figure for comparison, grey and dashed (the nightly's regressed
-     * figures: the baseline), where the kind supports it (amplitude); NULL: none. Not owned. */
+     * figures: the baseline), where the kind supports it (amplitude, bifurcation maps, Campbell, Floquet); NULL: none. Not owned. */
     const rbs_results *overlay;
 } rbs_figure;
 

@@ -28,34 +28,58 @@ static const char *const COORD_MARKUP[4] = {"x<sub>1</sub> = X<sub>1</sub>/C", "
  * lightness and size), the whole branch in one call so that a dense branch becomes one image layer like
  * the run-up cloud (a ring per point made the report 2.7x larger). */
 static const rbs_series_style COAST_RING = {{0.70, 0.70, 0.70}, 0, 0, RBS_MARK_DOT, 1, 3.4, 1.0};
+/* issue 23: the baseline's points (the nightly's regressed maps): small mid-grey dots over the coast-down's
+ * light ones and under the current run-up. */
+static const rbs_series_style BASE_DOT = {{0.50, 0.50, 0.50}, 0, 0, RBS_MARK_DOT, 1, 1.5, 0.55};
 
 /* Legend "run-up" / "coast-down" as a row above the four panels when there is a coast-down (outside the
  * plots, so it covers neither data nor event labels); *y and *h are moved below it. */
 static int coast_legend(rbs_canvas *cv, double x, double *y, double w, double *h, const rbs_method_result *m,
-                        int method, rbs_error *err)
+                        int method, int baseline, rbs_error *err)
 {
-    if (!m->coast || !m->n_coast)
+    const int coast = m->coast && m->n_coast;
+    if (!coast && !baseline)
         return RBS_OK;
     rbs_series_style up = rbs_figkit_method_style(method);
     up.marker = RBS_MARK_CIRCLE;
     up.filled = 1; /* the run-up's dots are filled in both methods */
     up.line_width = 0;
     up.marker_size = 2.6;
-    const char *labels[2] = {"run-up", "coast-down"};
-    const rbs_series_style styles[2] = {up, COAST_RING};
-    return rbs_figkit_legend_top(cv, x, y, w, h, labels, styles, 2, err);
+    const char *labels[3] = {"run-up", "coast-down"};
+    rbs_series_style styles[3] = {up, COAST_RING};
+    size_t n = coast ? 2 : 0;
+    if (baseline) { /* issue 23: the nightly's regressed map against the baseline */
+        labels[n] = "baseline: points and events (grey, dashed)";
+        styles[n] = BASE_DOT;
+        styles[n].line_width = RBS_FIGKIT_BASELINE.line_width;
+        styles[n].dashed = 1;
+        n++;
+    }
+    return rbs_figkit_legend_top(cv, x, y, w, h, labels, styles, n, err);
 }
 
 /* One panel: coordinate k of method m in (x, y, w, h), on the ordinate of both methods' points (run-up and
  * coast-down), event labels placed clear of each other and of the densest data. */
 static int map_panel(rbs_canvas *cv, rbs_box b, const rbs_results *r, const rbs_method_result *m, int method, int k,
-                     rbs_error *err)
+                     const rbs_results *base, rbs_error *err)
 {
+    const rbs_method_result *bm = base ? rbs_figkit_method(base, method) : NULL;
     static const char *const TITLES[4] = {"(a) disk, horizontal", "(b) disk, vertical", "(c) journal, horizontal",
                                           "(d) journal, vertical"};
     static const char *const SHORT[4] = {"(a) disk", "(b) disk", "(c) journal", "(d) journal"};
     double lo, hi;
     rbs_figkit_poincare_range(r, k, &lo, &hi);
+    if (bm) { /* issue 23: the baseline's points inside the axis too */
+        double blo, bhi;
+        rbs_figkit_poincare_range(base, k, &blo, &bhi);
+        if (bhi >= blo && hi >= lo) {
+            lo = fmin(lo, blo);
+            hi = fmax(hi, bhi);
+        } else if (bhi >= blo) {
+            lo = blo;
+            hi = bhi;
+        }
+    }
     if (!(hi >= lo)) {
         lo = -1;
         hi = 1;
@@ -93,6 +117,18 @@ static int map_panel(rbs_canvas *cv, rbs_box b, const rbs_results *r, const rbs_
     rbs_plot_clip(&ax);
     /* each cloud in one call (an image layer under the vector axes when dense), coast-down below */
     rbs_plot_scatter(&ax, xy, xy + N, nc, 1, &COAST_RING);
+    if (bm) { /* issue 23: the baseline's points (run-up and coast-down) under the current run-up */
+        double *bxy = NULL;
+        size_t bc = 0, bu = 0;
+        int sb = rbs_figkit_poincare_points(bm, k, &bxy, &bc, &bu, err);
+        if (sb != RBS_OK) {
+            rbs_plot_unclip(&ax);
+            free(xy);
+            return sb;
+        }
+        rbs_plot_scatter(&ax, bxy, bxy + bc + bu, bc + bu, 1, &BASE_DOT);
+        free(bxy);
+    }
     rbs_plot_scatter(&ax, xy + nc, xy + N + nc, nu, 1, &st);
     for (size_t i = 0; i < m->n_speeds; i++) {
         const rbs_speed_result *s = &m->speeds[i];
@@ -108,7 +144,9 @@ static int map_panel(rbs_canvas *cv, rbs_box b, const rbs_results *r, const rbs_
     rbs_plot_unclip(&ax);
     rbs_plot_axes_avoid(&ax, xy, xy + N, N, 1);
     ax.labels_off_data = 1; /* no event label on the cloud (the caption lists the lines' speeds) */
-    int st2 = rbs_figkit_event_lines(&ax, m, method, 0, err);
+    int st2 = rbs_figkit_baseline_lines(&ax, bm, 0, err); /* issue 23 (NULL: none) */
+    if (st2 == RBS_OK)
+        st2 = rbs_figkit_event_lines(&ax, m, method, 0, err);
     ax.labels_off_data = 0;
     rbs_plot_axes_avoid(&ax, NULL, NULL, 0, 1);
     free(xy);
@@ -123,11 +161,11 @@ static int draw_map(rbs_canvas *cv, double x, double y, double w, double h, cons
     if (!m)
         return rbs_error_set(err, RBS_EINVAL, "bifurcation map: method %s not in the results", rbs_method_name(method));
     rbs_figkit_white(cv, x, y, w, h);
-    RBS_FIGKIT_TRY(coast_legend(cv, x, &y, w, &h, m, method, err));
+    RBS_FIGKIT_TRY(coast_legend(cv, x, &y, w, &h, m, method, f->overlay != NULL, err));
     for (int k = 0; k < 4; k++) {
         int col = k % 2, row = k / 2;
         rbs_box b = {x + col * w / 2, y + row * h / 2, w / 2, h / 2};
-        RBS_FIGKIT_TRY(map_panel(cv, b, r, m, method, k, err));
+        RBS_FIGKIT_TRY(map_panel(cv, b, r, m, method, k, f->overlay, err));
     }
     return rbs_plot_check(cv, "bifurcation map", err);
 }
@@ -144,7 +182,6 @@ static rbs_series_style comp1x_style(int method)
 
 /* issue 23: the half peak-to-peak amplitudes of f->overlay (the baseline) in grey, dashed, under the
  * current curves; *hi (may be NULL) raised to their largest value. */
-static const rbs_series_style OVERLAY_STYLE = {{0.55, 0.55, 0.55}, 1.0, 1, RBS_MARK_NONE, 0, 0.0, 1.0};
 static void overlay_amplitude(rbs_axes *ax, const rbs_figure *f, int part, double *hi)
 {
     for (int k = 0; f->overlay && k < 2; k++) {
@@ -164,7 +201,7 @@ static void overlay_amplitude(rbs_axes *ax, const rbs_figure *f, int part, doubl
         }
         if (!hi) {
             rbs_plot_clip(ax);
-            rbs_plot_line(ax, sx, sx + m->n_speeds, m->n_speeds, 1, &OVERLAY_STYLE);
+            rbs_plot_line(ax, sx, sx + m->n_speeds, m->n_speeds, 1, &RBS_FIGKIT_BASELINE);
             rbs_plot_unclip(ax);
         }
         free(sx);
@@ -187,7 +224,7 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
         styles[i] = comp1x_style(styles[i].filled ? RBS_METHOD_VP : RBS_METHOD_TRAD);
     if (f->overlay) { /* issue 23 */
         labels[nl] = "baseline, half peak-to-peak";
-        styles[nl++] = OVERLAY_STYLE;
+        styles[nl++] = RBS_FIGKIT_BASELINE;
     }
     RBS_FIGKIT_TRY(rbs_figkit_legend_top(cv, x, &y, w, &h, labels, styles, nl, err));
     for (int part = 0; part < 2; part++) { /* 0 disk, 1 journal */

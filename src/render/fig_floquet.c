@@ -69,13 +69,26 @@ static size_t panel_speed(const rbs_method_result *m)
     return best;
 }
 
-static int panel_main(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, rbs_error *err)
+/* The max |mu| of method m as (speed, value) in sx[0..n), sx[n..2n) (NAN where no orbit); NULL when out of memory. */
+static double *max_abs_curve(const rbs_method_result *m)
+{
+    const size_t n = m->n_speeds;
+    double *sx = malloc((2 * n + 1) * sizeof *sx);
+    for (size_t i = 0; sx && i < n; i++) {
+        sx[i] = m->speeds[i].speed;
+        sx[n + i] = m->speeds[i].floquet_status == RBS_FLOQ_OK ? m->speeds[i].floquet_max_abs : NAN;
+    }
+    return sx;
+}
+
+static int panel_main(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
+                      const rbs_results *base, rbs_error *err)
 {
     double slo, shi;
     rbs_figkit_speed_range(r, &slo, &shi);
     double hi = 1.05;
-    for (int k = 0; k < 2; k++) {
-        const rbs_method_result *m = rbs_figkit_method(r, k);
+    for (int k = 0; k < 4; k++) { /* the current results, then the baseline's (issue 23; NULL: none) */
+        const rbs_method_result *m = k < 2 ? rbs_figkit_method(r, k) : base ? rbs_figkit_method(base, k - 2) : NULL;
         if (!has_floquet(m))
             continue;
         for (size_t i = 0; i < m->n_speeds; i++)
@@ -95,6 +108,18 @@ static int panel_main(rbs_canvas *cv, double x, double y, double w, double h, co
         double ux[2] = {slo, shi}, uy[2] = {1.0, 1.0};
         rbs_series_style u = {RBS_FIGKIT_INK, 0.8, 0, RBS_MARK_NONE, 0, 0, 1.0};
         rbs_plot_line(&ax, ux, uy, 2, 1, &u);
+    }
+    for (int k = 0; base && k < 2; k++) { /* issue 23: the baseline's max |mu| grey dashed, under the current */
+        const rbs_method_result *m = rbs_figkit_method(base, RBS_FIGKIT_DRAW_ORDER[k]);
+        if (!has_floquet(m))
+            continue;
+        double *sx = max_abs_curve(m);
+        if (!sx) {
+            rbs_plot_unclip(&ax);
+            return rbs_error_set(err, RBS_ENOMEM, "Floquet figure: out of memory for the baseline");
+        }
+        rbs_plot_line(&ax, sx, sx + m->n_speeds, m->n_speeds, 1, &RBS_FIGKIT_BASELINE);
+        free(sx);
     }
     for (int k = 0; k < 2; k++) { /* traditional first, VP on top */
         int method = RBS_FIGKIT_DRAW_ORDER[k];
@@ -203,10 +228,9 @@ static int panel_plane(rbs_canvas *cv, double x, double y, double w, double h, c
 static int draw(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f,
                 rbs_error *err)
 {
-    (void)f;
     rbs_figkit_white(cv, x, y, w, h);
-    const char *labels[4];
-    rbs_series_style styles[4];
+    const char *labels[5];
+    rbs_series_style styles[5];
     size_t nl = 0;
     for (int k = 1; k >= 0; k--) {
         int method = RBS_FIGKIT_DRAW_ORDER[k];
@@ -219,10 +243,14 @@ static int draw(rbs_canvas *cv, double x, double y, double w, double h, const rb
     styles[nl++] = (rbs_series_style){RBS_FIGKIT_INK, 0.8, 0, RBS_MARK_NONE, 0, 0, 1.0};
     labels[nl] = "located max |μ| = 1";
     styles[nl++] = (rbs_series_style){RBS_FIGKIT_INK, 0, 0, RBS_MARK_CIRCLE, -1, 7.0, 1.0};
+    if (f->overlay) { /* issue 23 */
+        labels[nl] = "baseline max |μ|";
+        styles[nl++] = RBS_FIGKIT_BASELINE;
+    }
     RBS_FIGKIT_TRY(rbs_figkit_legend_top(cv, x, &y, w, &h, labels, styles, nl, err));
     int wide = w >= RBS_FIGURE_NARROW_PT;
     double mw = wide ? 0.62 * w : w, mh = wide ? h : 0.52 * h;
-    RBS_FIGKIT_TRY(panel_main(cv, x, y, mw, mh, r, err));
+    RBS_FIGKIT_TRY(panel_main(cv, x, y, mw, mh, r, f->overlay, err));
     static const char *const LETTER[2] = {"b", "c"};
     int np = 0;
     for (int k = 1; k >= 0; k--) { /* VP first */

@@ -326,17 +326,48 @@ static int panel_frequencies(rbs_canvas *cv, double x, double y, double w, doubl
 }
 
 /* (b) log decrement of each mode against speed in (x, y, w, h). */
+/* issue 23: the log decrement of each of the first six modes of the baseline base (the nightly's regressed
+ * figure), both methods, as grey dashed curves under the current markers, and its thresholds dashed grey. */
+static int baseline_logdec(rbs_axes *bx, const rbs_results *base, rbs_error *err)
+{
+    for (int k = 0; base && k < 2; k++) {
+        const rbs_method_result *m = rbs_figkit_method(base, RBS_FIGKIT_DRAW_ORDER[k]);
+        if (!m || !m->modes || !m->n_speeds)
+            continue;
+        double *sx = malloc(2 * m->n_speeds * sizeof *sx);
+        if (!sx)
+            return rbs_error_set(err, RBS_ENOMEM, "campbell: out of memory for the baseline");
+        double *ld = sx + m->n_speeds;
+        rbs_plot_clip(bx);
+        for (size_t j = 0; j < 6; j++) {
+            size_t cnt = 0;
+            for (size_t i = 0; i < m->n_speeds; i++) {
+                sx[i] = isfinite(m->modes[i].speed) ? m->modes[i].speed : m->speeds[i].speed;
+                ld[i] = j < m->modes[i].n ? m->modes[i].logdec[j] : NAN;
+                cnt += isfinite(ld[i]) != 0;
+            }
+            if (cnt)
+                rbs_plot_line(bx, sx, ld, m->n_speeds, 1, &RBS_FIGKIT_BASELINE);
+        }
+        rbs_plot_unclip(bx);
+        free(sx);
+        RBS_FIGKIT_TRY(rbs_plot_vline(bx, m->events[RBS_EV_STABILITY].value, NULL, RBS_FIGKIT_BASELINE.color, 1, 0.0,
+                                      err));
+    }
+    return RBS_OK;
+}
+
 static int panel_logdec(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, ranges g,
-                        rbs_error *err)
+                        const rbs_results *base, rbs_error *err)
 {
     double shi = g.shi, dlo = g.dlo, dhi = g.dhi;
     {
-        const char *labels[3] = {"VP", "traditional", "crossing of δ = 0"};
-        rbs_series_style ls[3] = {rbs_figkit_method_style(RBS_METHOD_VP), rbs_figkit_method_style(RBS_METHOD_TRAD),
-                                  {RBS_FIGKIT_INK, 0, 0, RBS_MARK_CIRCLE, -1, 7.0, 1.0}};
+        const char *labels[4] = {"VP", "traditional", "crossing of δ = 0", "baseline δ and threshold"};
+        rbs_series_style ls[4] = {rbs_figkit_method_style(RBS_METHOD_VP), rbs_figkit_method_style(RBS_METHOD_TRAD),
+                                  {RBS_FIGKIT_INK, 0, 0, RBS_MARK_CIRCLE, -1, 7.0, 1.0}, RBS_FIGKIT_BASELINE};
         ls[0].line_width = ls[1].line_width = 0;
         ls[1].filled = -1;
-        RBS_FIGKIT_TRY(rbs_figkit_legend_top(cv, x, &y, w, &h, labels, ls, 3, err));
+        RBS_FIGKIT_TRY(rbs_figkit_legend_top(cv, x, &y, w, &h, labels, ls, base ? 4 : 3, err));
     }
     rbs_axes bx;
     /* issue 22: an axis on which the requirement can be read (0.08 and 0.19 visibly apart): at most −0.5 .. 1,
@@ -349,6 +380,7 @@ static int panel_logdec(rbs_canvas *cv, double x, double y, double w, double h, 
     RBS_FIGKIT_TRY(rbs_figkit_speed_axes(&bx, cv, (rbs_box){x, y, w, h}, r, l0, l1, "δ [−]",
                                          "(b) log decrement of each mode; δ &lt; 0 is unstable", err));
     rbs_plot_ray(&bx, 0.0, RBS_FIGKIT_INK, 0.8, 0);
+    RBS_FIGKIT_TRY(baseline_logdec(&bx, base, err)); /* issue 23 (NULL: none) */
     rbs_plot_clip(&bx);
     for (int k = 0; k < 2; k++) { /* VP first, the traditional open squares as rings on top */
         int method = RBS_FIGKIT_DRAW_ORDER[1 - k];
@@ -415,12 +447,11 @@ static int panel_logdec(rbs_canvas *cv, double x, double y, double w, double h, 
 static int draw_campbell(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
                          const rbs_figure *f, rbs_error *err)
 {
-    (void)f;
     rbs_figkit_white(cv, x, y, w, h);
     ranges g = campbell_ranges(r);
     double cbw = 52, top_h = h * 0.58;
     RBS_FIGKIT_TRY(panel_frequencies(cv, x, y, w, top_h, cbw, r, g, err));
-    RBS_FIGKIT_TRY(panel_logdec(cv, x, y + top_h, w - cbw, h - top_h, r, g, err));
+    RBS_FIGKIT_TRY(panel_logdec(cv, x, y + top_h, w - cbw, h - top_h, r, g, f->overlay, err));
     return rbs_plot_check(cv, "campbell", err);
 }
 

@@ -119,6 +119,14 @@ int rbs_figkit_event_lines(rbs_axes *ax, const rbs_method_result *m, int method,
     return RBS_OK;
 }
 
+int rbs_figkit_baseline_lines(rbs_axes *ax, const rbs_method_result *m, int with_threshold, rbs_error *err)
+{
+    for (int e = 0; m && e < RBS_NEVENTS; e++)
+        if ((e != RBS_EV_STABILITY || with_threshold) && isfinite(m->events[e].value))
+            RBS_FIGKIT_TRY(rbs_plot_vline(ax, m->events[e].value, NULL, RBS_FIGKIT_BASELINE.color, 1, 0.0, err));
+    return RBS_OK;
+}
+
 void rbs_figkit_band(rbs_axes *ax, double x0, double x1, rbs_rgb c, double alpha)
 {
     double a = rbs_plot_px(ax, fmax(x0, ax->x.min)), b = rbs_plot_px(ax, fmin(x1, ax->x.max));
