@@ -1419,6 +1419,126 @@ static void test_vline_label_off_cloud(void **state)
     cairo_surface_destroy(sf);
 }
 
+/* issue 23: a vertical line's label clear of a curve's segments, not only of its vertices. A limit line across
+ * the plot (two vertices, far from the label) and a sparse rising curve (five vertices): avoiding their
+ * vertices (the old way) the label "critical 335.7 rad/s" sits on them (the control: curve pixels under its
+ * box); avoiding their traces (rbs_plot_trace_add) none of the curves' pixels lies under the box. And
+ * labels_off_curves: a label whose every full-length place covers a curve is shortened to its number. */
+static int curve_pixels_under(const rbs_axes *ax, const double (*cx)[5], const double (*cy)[5], const int *nv, int nc,
+                              rbs_box b)
+{
+    /* the curves alone on a fresh white picture, then their (red) pixels inside the box counted */
+    cairo_surface_t *s;
+    cairo_t *cr;
+    rbs_canvas *cv = white_canvas(400, 300, &s, &cr);
+    rbs_axes a2 = *ax;
+    a2.cv = cv;
+    const rbs_series_style red = {{1, 0, 0}, 1.0, 0, RBS_MARK_NONE, 0, 0, 1};
+    for (int c = 0; c < nc; c++)
+        rbs_plot_line(&a2, cx[c], cy[c], (size_t)nv[c], 1, &red);
+    int n = 0; /* pixels whose centre lies inside the box */
+    for (int y = (int)floor(b.y); y <= (int)ceil(b.y + b.h) && y < 300; y++)
+        for (int x = (int)floor(b.x); x <= (int)ceil(b.x + b.w) && x < 400; x++) {
+            if (x + 0.5 < b.x || x + 0.5 > b.x + b.w || y + 0.5 < b.y || y + 0.5 > b.y + b.h)
+                continue;
+            const uint32_t v = pixel(s, x, y);
+            n += ((v >> 16) & 0xff) > 0xc0 && ((v >> 8) & 0xff) < 0x90 && (v & 0xff) < 0x90;
+        }
+    rbs_canvas_free(cv);
+    cairo_destroy(cr);
+    cairo_surface_destroy(s);
+    return n;
+}
+
+static void test_vline_label_off_curve(void **state)
+{
+    (void)state;
+    /* limit line at 0.35 (the label's preferred top reaches below it) and a curve rising through the line's place */
+    static const double cx[2][5] = {{90, 1500}, {90, 300, 600, 900, 1500}};
+    static const double cy[2][5] = {{0.35, 0.35}, {0.02, 0.12, 0.58, 0.91, 0.97}};
+    static const int nv[2] = {2, 5};
+    rbs_error err;
+    for (int pass = 0; pass < 2; pass++) {
+        cairo_surface_t *s;
+        cairo_t *cr;
+        rbs_canvas *cv = white_canvas(400, 300, &s, &cr);
+        rbs_axes ax;
+        rbs_plot_axes_init(&ax, cv, 10, 10, 380, 200);
+        rbs_plot_axes_range(&ax, 90, 1500, 0, 1);
+        rbs_plot_axes_labels(&ax, "Ω [rad/s]", "Y/C", NULL);
+        assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_OK);
+        double vx[7], vy[7];
+        rbs_plot_trace tr = {NULL, NULL, 0, 0};
+        size_t q = 0;
+        for (int c = 0; c < 2; c++)
+            for (int i = 0; i < nv[c]; i++, q++) {
+                vx[q] = cx[c][i];
+                vy[q] = cy[c][i];
+            }
+        if (pass == 0) /* the vertices only */
+            rbs_plot_axes_avoid(&ax, vx, vy, q, 1);
+        else {
+            for (int c = 0; c < 2; c++)
+                assert_int_equal(rbs_plot_trace_add(&tr, &ax, cx[c], cy[c], (size_t)nv[c], 1, 1.0, &err), RBS_OK);
+            assert_true(tr.n > 100); /* resampled: about a point per pt along the curves */
+            rbs_plot_axes_avoid(&ax, tr.x, tr.y, tr.n, 1);
+            ax.labels_off_curves = 1;
+        }
+        assert_int_equal(rbs_plot_vline(&ax, 700.0, "critical 335.7 rad/s", (rbs_rgb){0.1, 0.3, 0.6}, 0, 0.0, &err),
+                         RBS_OK);
+        assert_int_equal(ax.nplaced, 1);
+        const int n = curve_pixels_under(&ax, cx, cy, nv, 2, ax.placed[0]);
+        if (pass == 0 && n == 0)
+            fail_msg("control: avoiding the vertices only, the label is already clear of the curves (test is void)");
+        if (pass == 1 && n > 0)
+            fail_msg("%d curve pixels under the label box (%.1f, %.1f, %.1f, %.1f)", n, ax.placed[0].x,
+                     ax.placed[0].y, ax.placed[0].w, ax.placed[0].h);
+        rbs_plot_trace_free(&tr);
+        rbs_plot_trace_free(&tr); /* (twice: harmless) */
+        rbs_plot_trace_free(NULL);
+        rbs_canvas_free(cv);
+        cairo_destroy(cr);
+        cairo_surface_destroy(s);
+    }
+    /* labels_off_curves: two curves whose gaps (below, between, above) are all shorter than the full label
+     * but the middle one longer than its number "6300 rpm": no full-length place is free, the number fits */
+    for (int pass = 0; pass < 2; pass++) {
+        cairo_surface_t *s;
+        cairo_t *cr;
+        rbs_canvas *cv = white_canvas(400, 300, &s, &cr);
+        rbs_axes ax;
+        rbs_plot_axes_init(&ax, cv, 10, 10, 380, 150);
+        rbs_plot_axes_range(&ax, 90, 1500, 0, 1);
+        rbs_plot_axes_labels(&ax, "Ω [rad/s]", "k [MN/m]", NULL);
+        assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_OK);
+        double tw, ts, th;
+        assert_int_equal(rbs_plot_text_size(cv, "trip 6300 rpm", RBS_PLOT_TICK_PT, &tw, &th, &err), RBS_OK);
+        assert_int_equal(rbs_plot_text_size(cv, "6300 rpm", RBS_PLOT_TICK_PT, &ts, &th, &err), RBS_OK);
+        const double gap = (0.5 * (tw + ts) + 4) / ax.plot.h; /* the middle gap in data units */
+        assert_true(0.5 * (1 - gap) * ax.plot.h < tw - 2); /* (the outer gaps too short for the full label) */
+        double hx[2][5] = {{90, 1500}, {90, 1500}}, hy[2][5] = {{0.5 - 0.5 * gap, 0.5 - 0.5 * gap},
+                                                                  {0.5 + 0.5 * gap, 0.5 + 0.5 * gap}};
+        static const int hn[2] = {2, 2};
+        rbs_plot_trace tr = {NULL, NULL, 0, 0};
+        for (int c = 0; c < 2; c++)
+            assert_int_equal(rbs_plot_trace_add(&tr, &ax, hx[c], hy[c], 2, 1, 1.0, &err), RBS_OK);
+        rbs_plot_axes_avoid(&ax, tr.x, tr.y, tr.n, 1);
+        ax.labels_off_curves = pass;
+        assert_int_equal(rbs_plot_vline(&ax, 660.0, "trip 6300 rpm", (rbs_rgb){0.4, 0.4, 0.4}, 1, 0.0, &err), RBS_OK);
+        assert_int_equal(ax.nplaced, 1);
+        const int n = curve_pixels_under(&ax, (const double (*)[5])hx, (const double (*)[5])hy, hn, 2, ax.placed[0]);
+        if (pass == 0 && n == 0)
+            fail_msg("control: the full label fits clear of the curves (test is void)");
+        if (pass == 1 && (n > 0 || ax.placed[0].h > ts + 0.5))
+            fail_msg("shortened label: %d curve pixels under it, length %.1f pt (number %.1f, full %.1f)", n,
+                     ax.placed[0].h, ts, tw);
+        rbs_plot_trace_free(&tr);
+        rbs_canvas_free(cv);
+        cairo_destroy(cr);
+        cairo_surface_destroy(s);
+    }
+}
+
 /* A speed panel in a journal column is a column figure (about 1.6 × as high as wide, not an 85 × 238 mm
  * strip), at page width a landscape one; every figure of the registry keeps a sensible aspect at both. */
 static void test_column_aspects(void **state)
@@ -1643,7 +1763,7 @@ int main(void)
         cmocka_unit_test(test_titles_wrap_not_cut), cmocka_unit_test(test_column_aspects), cmocka_unit_test(test_bode_unstable_gap),
         cmocka_unit_test(test_coefficients_cross_coupled), cmocka_unit_test(test_orbit_inset_place),
         cmocka_unit_test(test_model_schematic), cmocka_unit_test(test_map_operating_visible),
-        cmocka_unit_test(test_vline_label_off_cloud),
+        cmocka_unit_test(test_vline_label_off_cloud), cmocka_unit_test(test_vline_label_off_curve),
         cmocka_unit_test(test_waterfall_no_moire), cmocka_unit_test(test_export_compact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

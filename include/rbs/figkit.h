@@ -60,6 +60,10 @@ void rbs_figkit_band(rbs_axes *ax, double x0, double x1, rbs_rgb c, double alpha
  * continuous speed shaded light and the trip speed as a dashed grey line labelled in rpm; nothing without
  * an operating range. */
 int rbs_figkit_operating(rbs_axes *ax, const rbs_results *r, rbs_error *err);
+/* issue 23: its two halves, for a figure whose trip label must avoid its curves (rbs_plot_axes_avoid set
+ * between them): the band, then the trip line and label. */
+void rbs_figkit_operating_band(rbs_axes *ax, const rbs_results *r);
+int rbs_figkit_trip_line(rbs_axes *ax, const rbs_results *r, rbs_error *err);
 /* The same on a dark map (heat maps; issue 23: the operating range visible there): the band lightened, its
  * edges as light lines, "operating" along it, the trip line light grey. */
 int rbs_figkit_operating_dark(rbs_axes *ax, const rbs_results *r, rbs_error *err);
@@ -82,6 +86,10 @@ void rbs_figkit_method_legend(const rbs_results *r, double marker_size, const ch
  * the operating range drawn (before the data). */
 int rbs_figkit_speed_axes(rbs_axes *ax, rbs_canvas *cv, rbs_box b, const rbs_results *r, double lo, double hi,
                           const char *ylabel, const char *title, rbs_error *err);
+/* The same with the band but without the trip line (issue 23): the caller sets the data the trip label avoids
+ * (rbs_plot_axes_avoid) and calls rbs_figkit_trip_line before drawing its data. */
+int rbs_figkit_speed_axes_band(rbs_axes *ax, rbs_canvas *cv, rbs_box b, const rbs_results *r, double lo, double hi,
+                               const char *ylabel, const char *title, rbs_error *err);
 
 /* A legend row across the top of a figure's region (x, *y, w, *h): outside the plots, so it covers no data
  * and no label; *y and *h are moved below it. */

@@ -82,6 +82,10 @@ typedef struct rbs_axes {
     /* 1: a vertical line's label (rbs_plot_vline) that would cover avoided data anywhere along the line is
      * left out rather than drawn over them (dense clouds; the caption names the line) */
     int labels_off_data;
+    /* issue 23: 1: the avoided data are curves (rbs_plot_trace): a vertical line's label keeps 1.5 pt clear of
+     * them, and one that would cover them wherever it goes is shortened to its number ("trip 6300 rpm" ->
+     * "6300 rpm") where that fits clear of them; else the full label, fewest points covered */
+    int labels_off_curves;
 } rbs_axes;
 
 /* Text: draw markup at (x, y) with the anchor (ax, ay) in 0..1 of the text box (0,0 = top left), rotated
@@ -122,6 +126,18 @@ void rbs_plot_axes_secondary_x(rbs_axes *ax, double scale, const char *label);
  * (rbs_plot_legend) avoid: they take the free position with the fewest points under them. The arrays
  * are not copied and must stay valid until the last label is drawn; n = 0: none. */
 void rbs_plot_axes_avoid(rbs_axes *ax, const double *x, const double *y, size_t n, size_t stride);
+/* issue 23: a polyline as points labels can avoid. The avoidance counts points, so a curve given only by its
+ * vertices (a horizontal limit line has two) lets a label sit on its segments; rbs_plot_trace_add appends the
+ * polyline (x[i·stride], y[i·stride]) in data units, resampled so that neighbours lie at most step_pt [pt]
+ * apart on the page (after layout; linear interpolation in data units, exact on linear axes; broken at
+ * non-finite values). Pass t->x, t->y, t->n to rbs_plot_axes_avoid. Owns its arrays: rbs_plot_trace_free. */
+typedef struct rbs_plot_trace {
+    double *x, *y;
+    size_t n, cap;
+} rbs_plot_trace;
+int rbs_plot_trace_add(rbs_plot_trace *t, const rbs_axes *ax, const double *x, const double *y, size_t n,
+                       size_t stride, double step_pt, rbs_error *err);
+void rbs_plot_trace_free(rbs_plot_trace *t); /* t's arrays (t itself is the caller's); NULL accepted */
 /* Points of the avoided data whose position falls inside box b [pt] (after layout). */
 size_t rbs_plot_avoid_count(const rbs_axes *ax, rbs_box b);
 /* 1 when the boxes intersect (touching edges do not). */

@@ -208,6 +208,42 @@ static void overlay_amplitude(rbs_axes *ax, const rbs_figure *f, int part, doubl
     }
 }
 
+/* issue 23: the curves of amplitude panel `part` as points labels avoid (rbs_plot_trace): half peak-to-peak and
+ * 1× component of both methods, the baseline's half peak-to-peak (f->overlay), the limit line at lim (NAN: none). */
+static int amplitude_trace(rbs_plot_trace *tr, const rbs_axes *ax, const rbs_results *r, const rbs_figure *f,
+                           int part, double lim, rbs_error *err)
+{
+    for (int src = 0; src < 2; src++) {
+        const rbs_results *rr = src ? f->overlay : r;
+        for (int k = 0; rr && k < 2; k++) {
+            const rbs_method_result *m = rbs_figkit_method(rr, k);
+            if (!m || !m->n_speeds)
+                continue;
+            const size_t n = m->n_speeds;
+            double *sx = malloc(3 * n * sizeof *sx);
+            if (!sx)
+                return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+            for (size_t i = 0; i < n; i++) {
+                sx[i] = m->speeds[i].speed;
+                sx[n + i] = m->speeds[i].amplitude[part ? 3 : 1];
+                sx[2 * n + i] = src ? NAN : m->speeds[i].comp1x[part];
+            }
+            int st = rbs_plot_trace_add(tr, ax, sx, sx + n, n, 1, 1.0, err);
+            if (st == RBS_OK)
+                st = rbs_plot_trace_add(tr, ax, sx, sx + 2 * n, n, 1, 1.0, err);
+            free(sx);
+            RBS_FIGKIT_TRY(st);
+        }
+    }
+    if (isfinite(lim)) {
+        double s0, s1;
+        rbs_figkit_speed_range(r, &s0, &s1);
+        const double hx[2] = {s0, s1}, hy[2] = {lim, lim};
+        RBS_FIGKIT_TRY(rbs_plot_trace_add(tr, ax, hx, hy, 2, 1, 1.0, err));
+    }
+    return RBS_OK;
+}
+
 static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
 {
     rbs_figkit_white(cv, x, y, w, h);
@@ -252,11 +288,23 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
         rbs_plot_nice_range(&lo, &hi);
         lo = 0;
         int narrow = w < RBS_FIGURE_NARROW_PT;
-        RBS_FIGKIT_TRY(rbs_figkit_speed_axes(
+        RBS_FIGKIT_TRY(rbs_figkit_speed_axes_band(
             &ax, cv, (rbs_box){x, y + part * lh, w, lh}, r, lo, hi, part ? "Y<sub>2</sub>/c" : "Y<sub>1</sub>/C",
             part ? (narrow ? "(b) journal" : "(b) journal: vertical amplitude (half peak-to-peak) and 1× component")
                  : (narrow ? "(a) disk" : "(a) disk: vertical amplitude (half peak-to-peak) and 1× component"),
             err));
+        /* issue 23: the trip and critical-speed labels clear of the curves and the limit line (their segments,
+         * not only their vertices) */
+        rbs_plot_trace tr = {NULL, NULL, 0, 0};
+        int st_tr = amplitude_trace(&tr, &ax, r, f, part, isfinite(lim) && lim < hi ? lim : NAN, err);
+        rbs_plot_axes_avoid(&ax, tr.x, tr.y, tr.n, 1);
+        ax.labels_off_curves = 1;
+        if (st_tr == RBS_OK)
+            st_tr = rbs_figkit_trip_line(&ax, r, err);
+        if (st_tr != RBS_OK) {
+            rbs_plot_trace_free(&tr);
+            return st_tr;
+        }
         overlay_amplitude(&ax, f, part, NULL); /* issue 23: the baseline under the current curves */
         for (int k = 0; k < 2; k++) { /* traditional first, VP on top */
             int method = RBS_FIGKIT_DRAW_ORDER[k];
@@ -268,8 +316,10 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
             size_t every = n > 36 ? (n + 35) / 36 : 1;
             size_t phase = method == RBS_METHOD_VP ? 0 : every / 2;
             double *sx = malloc((3 * n + 1) * sizeof *sx); /* speeds, amplitudes, 1x components */
-            if (!sx)
+            if (!sx) {
+                rbs_plot_trace_free(&tr);
                 return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+            }
             double *a = sx + n, *c = sx + 2 * n;
             for (size_t i = 0; i < n; i++) {
                 sx[i] = m->speeds[i].speed;
@@ -287,6 +337,24 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
             rbs_plot_unclip(&ax);
             free(sx);
         }
+        if (isfinite(lim) && lim < hi) {
+            /* issue 23: the limit line and its label before the critical speeds' labels, which then avoid both */
+            double s0, s1;
+            rbs_figkit_speed_range(r, &s0, &s1);
+            const double hx[2] = {s0, s1}, hy[2] = {lim, lim};
+            const rbs_series_style rs = {RBS_FIGKIT_INK, 0.8, 1, RBS_MARK_NONE, 0, 0.0, 1.0};
+            rbs_plot_line(&ax, hx, hy, 2, 1, &rs);
+            char lab[64];
+            snprintf(lab, sizeof lab, "limit %g %% of the clearance", 100.0 * lim);
+            rbs_plot_axes_avoid(&ax, NULL, NULL, 0, 1); /* (the label sits on its own line) */
+            st_tr = rbs_plot_label(&ax, rbs_plot_px(&ax, s0) + 3, rbs_plot_py(&ax, lim) - 1, lab, RBS_PLOT_TICK_PT, 0, 1,
+                                   RBS_FIGKIT_INK, NULL, err);
+            rbs_plot_axes_avoid(&ax, tr.x, tr.y, tr.n, 1);
+            if (st_tr != RBS_OK) {
+                rbs_plot_trace_free(&tr);
+                return st_tr;
+            }
+        }
         for (int k = 0; k < 2; k++) {
             const rbs_method_result *m = rbs_figkit_method(r, RBS_FIGKIT_DRAW_ORDER[k]);
             if (!m)
@@ -296,21 +364,16 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
                 char lab[64], sp[32];
                 rbs_figkit_fmt_speed(sp, sizeof sp, v);
                 snprintf(lab, sizeof lab, "critical %s rad/s", sp);
-                RBS_FIGKIT_TRY(rbs_plot_vline(&ax, v, lab, rbs_figkit_method_color(RBS_FIGKIT_DRAW_ORDER[k]), 0,
-                                   RBS_FIGKIT_DRAW_ORDER[k] == RBS_METHOD_VP ? 0.0 : 0.5, err));
+                st_tr = rbs_plot_vline(&ax, v, lab, rbs_figkit_method_color(RBS_FIGKIT_DRAW_ORDER[k]), 0,
+                                       RBS_FIGKIT_DRAW_ORDER[k] == RBS_METHOD_VP ? 0.0 : 0.5, err);
+                if (st_tr != RBS_OK) {
+                    rbs_plot_trace_free(&tr);
+                    return st_tr;
+                }
             }
         }
-        if (isfinite(lim) && lim < hi) {
-            double s0, s1;
-            rbs_figkit_speed_range(r, &s0, &s1);
-            const double hx[2] = {s0, s1}, hy[2] = {lim, lim};
-            const rbs_series_style rs = {RBS_FIGKIT_INK, 0.8, 1, RBS_MARK_NONE, 0, 0.0, 1.0};
-            rbs_plot_line(&ax, hx, hy, 2, 1, &rs);
-            char lab[64];
-            snprintf(lab, sizeof lab, "limit %g %% of the clearance", 100.0 * lim);
-            RBS_FIGKIT_TRY(rbs_plot_label(&ax, rbs_plot_px(&ax, s0) + 3, rbs_plot_py(&ax, lim) - 1, lab, RBS_PLOT_TICK_PT,
-                                          0, 1, RBS_FIGKIT_INK, NULL, err));
-        }
+        rbs_plot_axes_avoid(&ax, NULL, NULL, 0, 1);
+        rbs_plot_trace_free(&tr);
         RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
     }
     return rbs_plot_check(cv, "amplitude", err);

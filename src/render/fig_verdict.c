@@ -373,6 +373,32 @@ static int expand_bode(const rbs_results *r, const char *name, rbs_figure *out, 
 
 /* ---- coefficients ---- */
 
+/* issue 23: the lines of curves() (unstable_gap 0) as points labels avoid (rbs_plot_trace). */
+static int curves_trace(rbs_plot_trace *tr, const rbs_axes *ax, const rbs_results *r, const getter *g, int ng,
+                        rbs_error *err)
+{
+    for (int k = 0; k < 2; k++) {
+        const rbs_method_result *m = rbs_figkit_method(r, k);
+        if (!m || !m->n_speeds)
+            continue;
+        double *sx = column(m, g_speed);
+        for (int j = 0; j < ng && sx; j++) {
+            double *v = column(m, g[j]);
+            int st = v ? rbs_plot_trace_add(tr, ax, sx, v, m->n_speeds, 1, 1.0, err)
+                       : rbs_error_set(err, RBS_ENOMEM, "out of memory");
+            free(v);
+            if (st != RBS_OK) {
+                free(sx);
+                return st;
+            }
+        }
+        if (!sx)
+            return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+        free(sx);
+    }
+    return RBS_OK;
+}
+
 typedef struct coef_panel {
     const char *title, *short_title, *ylabel;
     getter g[2];
@@ -412,7 +438,17 @@ static int draw_coefficients(rbs_canvas *cv, double x, double y, double w, doubl
         rbs_plot_nice_range(&lo, &hi);
         rbs_axes ax;
         int col = p % 2, row = p / 2;
-        RBS_FIGKIT_TRY(rbs_figkit_speed_axes(&ax, cv, (rbs_box){x + col * w / 2, y + row * h / rows, w / 2, h / rows}, r, lo, hi, P->ylabel, w < RBS_FIGURE_NARROW_PT ? P->short_title : P->title, err));
+        RBS_FIGKIT_TRY(rbs_figkit_speed_axes_band(&ax, cv, (rbs_box){x + col * w / 2, y + row * h / rows, w / 2, h / rows}, r, lo, hi, P->ylabel, w < RBS_FIGURE_NARROW_PT ? P->short_title : P->title, err));
+        /* issue 23: the trip label clear of the curves (their segments, not only their vertices) */
+        rbs_plot_trace tr = {NULL, NULL, 0, 0};
+        int st = curves_trace(&tr, &ax, r, P->g, ng, err);
+        rbs_plot_axes_avoid(&ax, tr.x, tr.y, tr.n, 1);
+        ax.labels_off_curves = 1;
+        if (st == RBS_OK)
+            st = rbs_figkit_trip_line(&ax, r, err);
+        rbs_plot_axes_avoid(&ax, NULL, NULL, 0, 1);
+        rbs_plot_trace_free(&tr);
+        RBS_FIGKIT_TRY(st);
         RBS_FIGKIT_TRY(curves(&ax, r, P->g, ng, 0, err));
         RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
     }

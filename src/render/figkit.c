@@ -145,20 +145,34 @@ void rbs_figkit_band(rbs_axes *ax, double x0, double x1, rbs_rgb c, double alpha
     rbs_canvas_restore(cv);
 }
 
-int rbs_figkit_operating(rbs_axes *ax, const rbs_results *r, rbs_error *err)
+void rbs_figkit_operating_band(rbs_axes *ax, const rbs_results *r)
+{
+    const rbs_operating_range *op = &r->operating;
+    if (!op->given || !ax->laid_out)
+        return;
+    static const rbs_rgb BAND = {0.20, 0.55, 0.25};
+    if (op->max >= ax->x.min && op->min <= ax->x.max)
+        rbs_figkit_band(ax, op->min, op->max, BAND, 0.14);
+}
+
+int rbs_figkit_trip_line(rbs_axes *ax, const rbs_results *r, rbs_error *err)
 {
     const rbs_operating_range *op = &r->operating;
     if (!op->given || !ax->laid_out)
         return RBS_OK;
-    static const rbs_rgb BAND = {0.20, 0.55, 0.25}, TRIP = {0.40, 0.40, 0.40};
-    if (op->max >= ax->x.min && op->min <= ax->x.max)
-        rbs_figkit_band(ax, op->min, op->max, BAND, 0.14);
+    static const rbs_rgb TRIP = {0.40, 0.40, 0.40};
     if (op->trip >= ax->x.min && op->trip <= ax->x.max) {
         char lab[64];
         snprintf(lab, sizeof lab, "trip %.0f rpm", op->trip * 30.0 / M_PI);
         return rbs_plot_vline(ax, op->trip, lab, TRIP, 1, 0.0, err);
     }
     return RBS_OK;
+}
+
+int rbs_figkit_operating(rbs_axes *ax, const rbs_results *r, rbs_error *err)
+{
+    rbs_figkit_operating_band(ax, r);
+    return rbs_figkit_trip_line(ax, r, err);
 }
 
 int rbs_figkit_operating_dark(rbs_axes *ax, const rbs_results *r, rbs_error *err)
@@ -209,6 +223,20 @@ int rbs_figkit_speed_axes(rbs_axes *ax, rbs_canvas *cv, rbs_box b, const rbs_res
     RBS_FIGKIT_TRY(rbs_plot_axes_layout(ax, err));
     rbs_plot_axes_grid(ax);
     return rbs_figkit_operating(ax, r, err); /* operating range, trip speed */
+}
+
+int rbs_figkit_speed_axes_band(rbs_axes *ax, rbs_canvas *cv, rbs_box b, const rbs_results *r, double lo, double hi,
+                               const char *ylabel, const char *title, rbs_error *err)
+{
+    double slo, shi;
+    rbs_figkit_speed_range(r, &slo, &shi);
+    rbs_plot_axes_init(ax, cv, b.x, b.y, b.w, b.h);
+    rbs_plot_axes_range(ax, slo, shi, lo, hi);
+    rbs_plot_axes_labels(ax, "Ω [rad/s]", ylabel, title);
+    RBS_FIGKIT_TRY(rbs_plot_axes_layout(ax, err));
+    rbs_plot_axes_grid(ax);
+    rbs_figkit_operating_band(ax, r);
+    return RBS_OK;
 }
 
 int rbs_figkit_legend_top(rbs_canvas *cv, double x, double *y, double w, double *h, const char *const *labels,

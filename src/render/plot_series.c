@@ -297,6 +297,60 @@ void rbs_plot_axes_avoid(rbs_axes *ax, const double *x, const double *y, size_t 
     ax->avoid_stride = stride ? stride : 1;
 }
 
+static int trace_push(rbs_plot_trace *t, double x, double y)
+{
+    if (t->n == t->cap) {
+        size_t cap = t->cap ? 2 * t->cap : 256;
+        double *nx = realloc(t->x, cap * sizeof *nx);
+        if (!nx)
+            return 0;
+        t->x = nx;
+        double *ny = realloc(t->y, cap * sizeof *ny);
+        if (!ny)
+            return 0;
+        t->y = ny;
+        t->cap = cap;
+    }
+    t->x[t->n] = x;
+    t->y[t->n++] = y;
+    return 1;
+}
+
+int rbs_plot_trace_add(rbs_plot_trace *t, const rbs_axes *ax, const double *x, const double *y, size_t n,
+                       size_t stride, double step_pt, rbs_error *err)
+{
+    stride = stride ? stride : 1;
+    step_pt = step_pt > 0.05 ? step_pt : 0.05;
+    for (size_t i = 0; i < n; i++) {
+        const double x1 = x[i * stride], y1 = y[i * stride];
+        if (!isfinite(x1) || !isfinite(y1))
+            continue;
+        const double x0 = i ? x[(i - 1) * stride] : NAN, y0 = i ? y[(i - 1) * stride] : NAN;
+        size_t k = 1; /* sub-steps from the previous vertex (none when there is no finite one) */
+        if (isfinite(x0) && isfinite(y0)) {
+            const double d = hypot(rbs_plot_px(ax, x1) - rbs_plot_px(ax, x0), rbs_plot_py(ax, y1) - rbs_plot_py(ax, y0));
+            k = isfinite(d) ? (size_t)fmin(ceil(d / step_pt), 1e5) : 1;
+            k = k ? k : 1;
+        }
+        for (size_t j = 1; j <= k; j++) {
+            const double u = (double)j / (double)k;
+            const int okp = k == 1 ? trace_push(t, x1, y1) : trace_push(t, x0 + u * (x1 - x0), y0 + u * (y1 - y0));
+            if (!okp)
+                return rbs_error_set(err, RBS_ENOMEM, "out of memory for a curve the labels avoid");
+        }
+    }
+    return RBS_OK;
+}
+
+void rbs_plot_trace_free(rbs_plot_trace *t)
+{
+    if (!t)
+        return;
+    free(t->x);
+    free(t->y);
+    *t = (rbs_plot_trace){NULL, NULL, 0, 0};
+}
+
 int rbs_plot_box_overlap(rbs_box a, rbs_box b)
 {
     return a.x < b.x + b.w && b.x < a.x + a.w && a.y < b.y + b.h && b.y < a.y + a.h;
@@ -370,7 +424,7 @@ static int free_label_box(const rbs_axes *ax, double X, double tw, double tl, do
                 continue;
             size_t cnt = 0;
             /* (off the data: a marker's radius and more clear of the box, not just its centre) */
-            const double mg = ax->labels_off_data ? 2.5 : 0.5;
+            const double mg = ax->labels_off_data ? 2.5 : ax->labels_off_curves ? 1.5 : 0.5;
             for (size_t i = 0; i < ns; i++)
                 cnt += sx[i] >= b.x - mg && sx[i] <= b.x + b.w + mg && sy[i] >= b.y - mg && sy[i] <= b.y + b.h + mg;
             double d = fabs(yt - ypref) + (side ? 0.5 : 0.0);
@@ -425,6 +479,20 @@ int rbs_plot_vline(rbs_axes *ax, double x, const char *label, rbs_rgb color, int
                 continue;
             if (ax->labels_off_data && covered > 0)
                 continue; /* (issue 23: a label that would sit on the data is left out; the caption names it) */
+            if (ax->labels_off_curves && covered > 0 && t == 0 && tries[1]) {
+                /* issue 23: the number alone where it is clear of the curves */
+                double w1, h1;
+                st = rbs_plot_text_size(cv, tries[1], RBS_PLOT_TICK_PT, &w1, &h1, err);
+                if (st)
+                    return st;
+                rbs_box b1 = {0, 0, 0, 0};
+                size_t c1 = 0;
+                const double yp1 = ax->plot.y + 2 + fmin(fmax(label_frac, 0.0), 1.0) * fmax(0.0, ax->plot.h - w1 - 4);
+                if (free_label_box(ax, X, h1, w1, yp1, &b1, &c1) && c1 == 0) {
+                    b = b1;
+                    t = 1;
+                }
+            }
             add_placed(ax, b);
             rbs_canvas_save(cv);
             rbs_canvas_set_rgba(cv, 1, 1, 1, 0.8);
