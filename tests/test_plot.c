@@ -1539,6 +1539,84 @@ static void test_vline_label_off_curve(void **state)
     }
 }
 
+/* Distance [pt] from box b to the polyline of mode j of method result m in panel p of the Campbell layout
+ * (frequency or log decrement against speed; only points inside the plot). INFINITY when it has none. */
+static double box_to_mode(const rbs_fig_stability_layout *lay, const rbs_method_result *m, int p, size_t j, rbs_box b)
+{
+    const rbs_axes *ax = &lay->panel[p];
+    double best = INFINITY, px0 = NAN, py0 = NAN;
+    for (size_t i = 0; i < m->n_speeds; i++) {
+        const rbs_modes *md = &m->modes[i];
+        double v = j < md->n ? (p ? md->logdec[j] : md->wd[j]) : NAN;
+        double sp = isfinite(md->speed) ? md->speed : m->speeds[i].speed;
+        if (!isfinite(v) || v < ax->y.min || v > ax->y.max) {
+            px0 = py0 = NAN;
+            continue;
+        }
+        const double px1 = rbs_plot_px(ax, sp), py1 = rbs_plot_py(ax, v);
+        /* the segment from the previous point, sampled every 0.25 pt */
+        const int ns = isfinite(px0) ? (int)ceil(hypot(px1 - px0, py1 - py0) / 0.25) + 1 : 1;
+        for (int k = 0; k < ns; k++) {
+            const double u = ns > 1 ? (double)k / (ns - 1) : 1.0;
+            const double X = isfinite(px0) ? px0 + u * (px1 - px0) : px1, Y = isfinite(py0) ? py0 + u * (py1 - py0) : py1;
+            const double dx = fmax(fmax(b.x - X, X - (b.x + b.w)), 0), dy = fmax(fmax(b.y - Y, Y - (b.y + b.h)), 0);
+            best = fmin(best, hypot(dx, dy));
+        }
+        px0 = px1;
+        py0 = py1;
+    }
+    return best;
+}
+
+/* issue 23: each "mode j" label of the Campbell figure lies on its own curve: within 5 pt of the polyline of
+ * mode j (the labelled method's), in both panels, at page and column width, and on no other mode's curve
+ * (nearer its own, or 3 pt clear of the other). */
+static void test_campbell_labels_on_curves(void **state)
+{
+    (void)state;
+    rbs_results *r = fixture();
+    rbs_figure f[4];
+    size_t nf = 0;
+    rbs_error err;
+    assert_int_equal(rbs_figures_expand(r, "campbell", f, 4, &nf, &err), RBS_OK);
+    assert_int_equal(nf, 1);
+    static const double W[2] = {481.9, 241.0};
+    for (int wi = 0; wi < 2; wi++) {
+        const double w = W[wi], h = rbs_figure_height(r, &f[0], w);
+        cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, (int)ceil(w), (int)ceil(h));
+        cairo_t *cr = cairo_create(s);
+        rbs_canvas *cv = wrap(cr);
+        static rbs_fig_stability_layout lay;
+        if (rbs_fig_stability_layout_draw(cv, 0, 0, w, h, r, &f[0], &lay, &err) != RBS_OK)
+            fail_msg("campbell at %.0f pt: %s", w, err.msg);
+        if (lay.n < 2)
+            fail_msg("campbell at %.0f pt: only %zu mode labels", w, lay.n);
+        for (size_t q = 0; q < lay.n; q++) {
+            const rbs_fig_mode_label *L = &lay.labels[q];
+            const rbs_method_result *m = &r->methods[L->method];
+            const double own = box_to_mode(&lay, m, L->panel, L->mode, L->box);
+            double other = INFINITY;
+            size_t jo = 0;
+            for (size_t j = 0; j < 6; j++)
+                if (j != L->mode) {
+                    const double d = box_to_mode(&lay, m, L->panel, j, L->box);
+                    if (d < other) {
+                        other = d;
+                        jo = j;
+                    }
+                }
+            if (!(own <= 5.0) || !(other > own || other >= 3.0))
+                fail_msg("%.0f pt, panel (%c): \"mode %zu\" at (%.1f, %.1f, %.1f x %.1f) is %.1f pt from its curve, "
+                         "%.1f pt from mode %zu's", w, L->panel ? 'b' : 'a', L->mode + 1, L->box.x, L->box.y, L->box.w,
+                         L->box.h, own, other, jo + 1);
+        }
+        rbs_canvas_free(cv);
+        cairo_destroy(cr);
+        cairo_surface_destroy(s);
+    }
+    rbs_results_free(r);
+}
+
 /* A speed panel in a journal column is a column figure (about 1.6 × as high as wide, not an 85 × 238 mm
  * strip), at page width a landscape one; every figure of the registry keeps a sensible aspect at both. */
 static void test_column_aspects(void **state)
@@ -1764,6 +1842,7 @@ int main(void)
         cmocka_unit_test(test_coefficients_cross_coupled), cmocka_unit_test(test_orbit_inset_place),
         cmocka_unit_test(test_model_schematic), cmocka_unit_test(test_map_operating_visible),
         cmocka_unit_test(test_vline_label_off_cloud), cmocka_unit_test(test_vline_label_off_curve),
+        cmocka_unit_test(test_campbell_labels_on_curves),
         cmocka_unit_test(test_waterfall_no_moire), cmocka_unit_test(test_export_compact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -90,7 +90,25 @@ static int threshold_lines(rbs_axes *ax, const rbs_results *r, rbs_error *err)
  * curve's point at the top speed, then at speeds further left (about 60 steps), and put at the first place
  * inside the plot that collides with no label placed before and covers no avoided data (the markers); where
  * none is free, at the top speed as before (rbs_plot_label then moves it to the nearest free place). */
-static int mode_labels(rbs_axes *ax, const rbs_results *r, int logdec, rbs_error *err)
+/* Distance [pt] from box b to the nearest point of trace t inside the plot (INFINITY: none). */
+static double trace_dist(const rbs_axes *ax, const rbs_plot_trace *t, rbs_box b)
+{
+    double d = INFINITY;
+    for (size_t i = 0; i < t->n; i++) {
+        if (!(t->y[i] >= ax->y.min && t->y[i] <= ax->y.max))
+            continue;
+        const double X = rbs_plot_px(ax, t->x[i]), Y = rbs_plot_py(ax, t->y[i]);
+        const double dx = fmax(fmax(b.x - X, X - (b.x + b.w)), 0), dy = fmax(fmax(b.y - Y, Y - (b.y + b.h)), 0);
+        d = fmin(d, hypot(dx, dy));
+    }
+    return d;
+}
+
+static int mode_label(rbs_axes *ax, const rbs_method_result *m, const rbs_modes *md, size_t last, size_t step, size_t j,
+                      int logdec, const rbs_plot_trace *tr, rbs_fig_stability_layout *lay, const rbs_results *r,
+                      rbs_error *err);
+
+static int mode_labels(rbs_axes *ax, const rbs_results *r, int logdec, rbs_fig_stability_layout *lay, rbs_error *err)
 {
     const rbs_method_result *m = rbs_figkit_method(r, RBS_METHOD_VP);
     if (!m || !m->modes || !m->n_speeds)
@@ -111,13 +129,40 @@ static int mode_labels(rbs_axes *ax, const rbs_results *r, int logdec, rbs_error
             order[u] = order[u - 1];
         order[u] = j;
     }
-    for (size_t q = 0; q < no; q++) {
-        const size_t j = order[q];
+    /* issue 23: each mode's curve of m as points about 1 pt apart, for a label to keep off the other modes' */
+    rbs_plot_trace tr[6];
+    memset(tr, 0, sizeof tr);
+    double *cx = malloc(2 * m->n_speeds * sizeof *cx);
+    int st = cx ? RBS_OK : rbs_error_set(err, RBS_ENOMEM, "campbell: out of memory for the mode labels");
+    for (size_t j = 0; j < 6 && st == RBS_OK; j++) {
+        for (size_t i = 0; i < m->n_speeds; i++) {
+            const rbs_modes *mi = &m->modes[i];
+            cx[i] = isfinite(mi->speed) ? mi->speed : m->speeds[i].speed;
+            cx[m->n_speeds + i] = j < mi->n ? (logdec ? mi->logdec[j] : mi->wd[j]) : NAN;
+        }
+        st = rbs_plot_trace_add(&tr[j], ax, cx, cx + m->n_speeds, m->n_speeds, 1, 1.0, err);
+    }
+    free(cx);
+    for (size_t q = 0; q < no && st == RBS_OK; q++)
+        st = mode_label(ax, m, md, last, step, order[q], logdec, tr, lay, r, err);
+    for (size_t j = 0; j < 6; j++)
+        rbs_plot_trace_free(&tr[j]);
+    return st;
+}
+
+/* The label "mode j+1" of mode_labels (tr: the six modes' traces). */
+static int mode_label(rbs_axes *ax, const rbs_method_result *m, const rbs_modes *md, size_t last, size_t step, size_t j,
+                      int logdec, const rbs_plot_trace *tr, rbs_fig_stability_layout *lay, const rbs_results *r,
+                      rbs_error *err)
+{
+    (void)md; /* (the top speed's modes: the labels' order, chosen by the caller) */
+    {
         char lab[16];
         snprintf(lab, sizeof lab, "mode %zu", j + 1);
         double tw, th;
         RBS_FIGKIT_TRY(rbs_plot_text_size(ax->cv, lab, RBS_PLOT_TICK_PT, &tw, &th, err));
-        double bx = NAN, by = NAN;
+        double bx = NAN, by = NAN, best_x = NAN, best_y = NAN;
+        size_t best_cnt = (size_t)-1;
         for (size_t k = last + step; k >= step && !isfinite(bx); k -= step) {
             const size_t i = k - step;
             const rbs_modes *mi = &m->modes[i];
@@ -126,25 +171,51 @@ static int mode_labels(rbs_axes *ax, const rbs_results *r, int logdec, rbs_error
             const double v = logdec ? mi->logdec[j] : mi->wd[j], sp = isfinite(mi->speed) ? mi->speed : m->speeds[i].speed;
             if (!isfinite(v) || v < ax->y.min || v > ax->y.max || !isfinite(sp))
                 continue;
-            const double X = rbs_plot_px(ax, sp) - 3, Y = rbs_plot_py(ax, v) - 2;
-            const rbs_box b = {X - tw, Y - th, tw, th};
+            /* above left of the point first (as before), then above right, below left, below right (issue 23) */
+            for (int c = 0; c < 4 && !isfinite(bx); c++) {
+            const double PX = rbs_plot_px(ax, sp), PY = rbs_plot_py(ax, v);
+            const rbs_box b = {c % 2 ? PX + 3 : PX - 3 - tw, c < 2 ? PY - 2 - th : PY + 2, tw, th};
+            const double X = b.x + tw, Y = b.y + th; /* (the box's lower right corner: the label's anchor) */
             if (b.x < ax->plot.x + 1 || b.y < ax->plot.y + 1 || b.x + b.w > ax->plot.x + ax->plot.w - 1 ||
                 b.y + b.h > ax->plot.y + ax->plot.h - 1)
                 continue;
-            int hit = rbs_plot_avoid_count(ax, b) > 0;
+            const size_t cnt = rbs_plot_avoid_count(ax, b);
+            int hit = 0;
+            /* issue 23: on no other mode's curve (their segments too): 3 pt clear of it, or nearer its own by 1 pt */
+            const double own = trace_dist(ax, &tr[j], b);
+            for (size_t o = 0; o < 6 && !hit; o++) {
+                const double d = o != j ? trace_dist(ax, &tr[o], b) : INFINITY;
+                hit = d < 3.0 && d < own + 1.0;
+            }
             for (size_t p = 0; p < ax->nplaced && !hit; p++)
                 hit = rbs_plot_box_overlap((rbs_box){b.x - 0.5, b.y - 0.5, b.w + 1, b.h + 1}, ax->placed[p]);
-            if (!hit) {
+            if (!hit && cnt == 0) {
                 bx = X;
                 by = Y;
+            } else if (!hit && cnt < best_cnt) { /* issue 23: else the place on the curve covering fewest markers */
+                best_cnt = cnt;
+                best_x = X;
+                best_y = Y;
+            }
             }
         }
-        if (!isfinite(bx)) {
-            const double v = logdec ? md->logdec[j] : md->wd[j];
-            bx = rbs_plot_px(ax, isfinite(md->speed) ? md->speed : m->speeds[last].speed) - 6;
-            by = rbs_plot_py(ax, v) - 3;
+        if (!isfinite(bx) && isfinite(best_x)) {
+            bx = best_x;
+            by = best_y;
         }
-        RBS_FIGKIT_TRY(rbs_plot_label(ax, bx, by, lab, RBS_PLOT_TICK_PT, 1, 1, RBS_FIGKIT_INK, NULL, err));
+        if (!isfinite(bx))
+            return RBS_OK; /* issue 23: no place on its own curve (a narrow panel): left out, not put on another */
+        /* (the place checked above is kept: rbs_plot_label would move a label covering markers off its curve) */
+        const double *avx = ax->avoid_x, *avy = ax->avoid_y;
+        const size_t avn = ax->avoid_n, avs = ax->avoid_stride;
+        rbs_plot_axes_avoid(ax, NULL, NULL, 0, 1);
+        rbs_box box;
+        const int st = rbs_plot_label(ax, bx, by, lab, RBS_PLOT_TICK_PT, 1, 1, RBS_FIGKIT_INK, &box, err);
+        rbs_plot_axes_avoid(ax, avx, avy, avn, avs);
+        RBS_FIGKIT_TRY(st);
+        if (lay && lay->n < sizeof lay->labels / sizeof lay->labels[0])
+            lay->labels[lay->n++] = (rbs_fig_mode_label){logdec, m == rbs_figkit_method(r, RBS_METHOD_VP)
+                                                                       ? RBS_METHOD_VP : RBS_METHOD_TRAD, j, box};
     }
     return RBS_OK;
 }
@@ -240,7 +311,8 @@ static double *mode_points(const rbs_results *r, int logdec, size_t *n)
 }
 
 /* Labels of panel ax (order lines, modes) clear of each other and of the modes' points. */
-static int labels_clear(rbs_axes *ax, const rbs_results *r, int logdec, double shi, double w1, rbs_error *err)
+static int labels_clear(rbs_axes *ax, const rbs_results *r, int logdec, double shi, double w1,
+                        rbs_fig_stability_layout *lay, rbs_error *err)
 {
     size_t np = 0;
     double *xy = mode_points(r, logdec, &np);
@@ -256,7 +328,7 @@ static int labels_clear(rbs_axes *ax, const rbs_results *r, int logdec, double s
                                 1, 0, RBS_FIGKIT_MUTED, NULL, err);
     }
     if (st == RBS_OK)
-        st = mode_labels(ax, r, logdec, err);
+        st = mode_labels(ax, r, logdec, lay, err);
     rbs_plot_axes_avoid(ax, NULL, NULL, 0, 1);
     free(xy);
     return st;
@@ -264,7 +336,7 @@ static int labels_clear(rbs_axes *ax, const rbs_results *r, int logdec, double s
 
 /* (a) Campbell diagram in (x, y, w − cbw, h) with its colour bar in the last cbw points. */
 static int panel_frequencies(rbs_canvas *cv, double x, double y, double w, double h, double cbw, const rbs_results *r,
-                             ranges g, rbs_error *err)
+                             ranges g, rbs_fig_stability_layout *lay, rbs_error *err)
 {
     double shi = g.shi, wmax = g.wmax, dlo = g.dlo, dhi = g.dhi;
     /* the legend above the panel, outside the data */
@@ -319,7 +391,9 @@ static int panel_frequencies(rbs_canvas *cv, double x, double y, double w, doubl
     }
     rbs_plot_unclip(&ax);
     RBS_FIGKIT_TRY(threshold_lines(&ax, r, err));
-    RBS_FIGKIT_TRY(labels_clear(&ax, r, 0, shi, w1, err));
+    RBS_FIGKIT_TRY(labels_clear(&ax, r, 0, shi, w1, lay, err));
+    if (lay)
+        lay->panel[0] = ax;
     RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
     RBS_FIGKIT_TRY(rbs_plot_colorbar(cv, x + w - cbw + 6, ax.plot.y, cbw - 6, ax.plot.h, cl, ch, 0, "log decrement δ", err));
     return RBS_OK;
@@ -358,7 +432,7 @@ static int baseline_logdec(rbs_axes *bx, const rbs_results *base, rbs_error *err
 }
 
 static int panel_logdec(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, ranges g,
-                        const rbs_results *base, rbs_error *err)
+                        const rbs_results *base, rbs_fig_stability_layout *lay, rbs_error *err)
 {
     double shi = g.shi, dlo = g.dlo, dhi = g.dhi;
     {
@@ -439,20 +513,36 @@ static int panel_logdec(rbs_canvas *cv, double x, double y, double w, double h, 
                                       0, 1, RBS_FIGKIT_INK, NULL, err));
     }
     RBS_FIGKIT_TRY(threshold_lines(&bx, r, err));
-    RBS_FIGKIT_TRY(labels_clear(&bx, r, 1, shi, 0, err));
+    RBS_FIGKIT_TRY(labels_clear(&bx, r, 1, shi, 0, lay, err));
+    if (lay)
+        lay->panel[1] = bx;
     RBS_FIGKIT_TRY(rbs_plot_axes_frame(&bx, err));
     return RBS_OK;
+}
+
+static int draw_layout(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
+                       const rbs_figure *f, rbs_fig_stability_layout *lay, rbs_error *err)
+{
+    rbs_figkit_white(cv, x, y, w, h);
+    ranges g = campbell_ranges(r);
+    double cbw = 52, top_h = h * 0.58;
+    if (lay)
+        lay->n = 0;
+    RBS_FIGKIT_TRY(panel_frequencies(cv, x, y, w, top_h, cbw, r, g, lay, err));
+    RBS_FIGKIT_TRY(panel_logdec(cv, x, y + top_h, w - cbw, h - top_h, r, g, f->overlay, lay, err));
+    return rbs_plot_check(cv, "campbell", err);
 }
 
 static int draw_campbell(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
                          const rbs_figure *f, rbs_error *err)
 {
-    rbs_figkit_white(cv, x, y, w, h);
-    ranges g = campbell_ranges(r);
-    double cbw = 52, top_h = h * 0.58;
-    RBS_FIGKIT_TRY(panel_frequencies(cv, x, y, w, top_h, cbw, r, g, err));
-    RBS_FIGKIT_TRY(panel_logdec(cv, x, y + top_h, w - cbw, h - top_h, r, g, f->overlay, err));
-    return rbs_plot_check(cv, "campbell", err);
+    return draw_layout(cv, x, y, w, h, r, f, NULL, err);
+}
+
+int rbs_fig_stability_layout_draw(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
+                                  const rbs_figure *f, rbs_fig_stability_layout *out, rbs_error *err)
+{
+    return draw_layout(cv, x, y, w, h, r, f, out, err);
 }
 
 static int expand_campbell(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n,
