@@ -17,6 +17,24 @@ while IFS=$'\t' read -r id _; do
     [ -s "$T/figs/$id.svg" ] && [ -s "$T/figs/$id.csv" ] || missing="$missing $id"
 done <"$T/list"
 [ "$nfig" -ge 30 ] && [ -z "$missing" ] && ok "a CSV beside each of the $nfig exported figures" || nok "figures without a CSV ($nfig listed):$missing"
+# issue 23: the rotor schematic is a registry figure: listed, exported, its CSV the parameters it draws (the
+# shaft stiffness k1 read back equal to results.json's variant.parameters)
+grep -q "^rotor-schematic"$'\t' "$T/list" && [ -s "$T/figs/rotor-schematic.svg" ] &&
+    ok "figures exports the rotor schematic (rotor-schematic.svg)" || nok "no rotor-schematic in figures --list / the export"
+k1=$(python3 -c "
+import json, sys
+p = [q for q in json.load(open(sys.argv[1]))['variant']['parameters'] if q['section'] == 'rotor' and q['key'] == 'k1']
+print(p[0]['value'] if p else '')" "$res")
+if [ "$(head -1 "$T/figs/rotor-schematic.csv" 2>/dev/null)" = "station,quantity,symbol,value,unit" ] &&
+    python3 - "$T/figs/rotor-schematic.csv" "$k1" <<'PY'
+import csv, sys
+rows = {r["symbol"]: r for r in csv.DictReader(open(sys.argv[1]))}
+r = rows.get("[rotor] k1")
+sys.exit(0 if r and sys.argv[2] and abs(float(r["value"]) - float(sys.argv[2])) <= 1e-9 * abs(float(sys.argv[2]))
+         and r["unit"] == "N/m" and {"[rotor] m1", "[seal] radius", "[bearing] clearance"} <= rows.keys() else 1)
+PY
+then ok "rotor-schematic.csv: station,quantity,symbol,value,unit with k1 = $k1 N/m as results.json records"
+else nok "rotor-schematic.csv: $(head -3 "$T/figs/rotor-schematic.csv" 2>&1 | tr '\n' '|') (k1 in results.json: $k1)"; fi
 # every CSV: a header line (after # comments) and at least one row, every row as wide as the header
 bad=$(python3 - "$T/figs" <<'PY'
 import csv, glob, sys

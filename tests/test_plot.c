@@ -396,9 +396,9 @@ static void test_expand_names(void **state)
         words++;
         p += k + (p[k] == ' ');
     }
-    assert_int_equal(words, 41); /* + bode, coefficients, whirl, floquet; + 9 full-cascade names, + 3 + 3
-                                    operating-orbits and coefficient-table names (issue 23) */
-    assert_int_equal(RBS_NFIGKINDS, 15);
+    assert_int_equal(words, 42); /* + bode, coefficients, whirl, floquet; + 9 full-cascade names, + 3 + 3
+                                    operating-orbits and coefficient-table names, + rotor-schematic (issue 23) */
+    assert_int_equal(RBS_NFIGKINDS, 16);
     /* operating orbits: the fixture's range (min 471, rated 607, MCS 628, trip 660 rad/s) on its 100 rad/s grid
      * snaps to 490, 590, 590, 690; only the traditional method stores a history there (590): one figure with
      * one column that is both rated and MCS; the VP method none */

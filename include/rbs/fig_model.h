@@ -6,6 +6,7 @@
 
 #include "rbs/canvas.h"
 #include "rbs/error.h"
+#include "rbs/figures.h"
 #include "rbs/result.h"
 #include "rbs/results.h"
 
@@ -16,5 +17,9 @@ double rbs_fig_model_height(double w);
  * r does not record are drawn without a value. Returns RBS_OK or the canvas/text error. */
 int rbs_fig_model_schematic(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
                             rbs_error *err);
+
+/* The schematic as a registry figure (id "rotor-schematic"; `figures` exports it, its --data CSV lists the
+ * parameters it draws). */
+extern const rbs_figure_kind rbs_fig_model_rotor;
 
 #endif

@@ -32,6 +32,8 @@ enum {
                                     rbs_sweep_operating_histories; roles e.g. "MCS|trip") */
     RBS_FIGDATA_COEFF_TABLE,     /* method: point,speed,element,from_speed,to_speed,kxx..cyy at the operating
                                     speeds (rbs_analysis_coeffs_at; SI units) */
+    RBS_FIGDATA_SCHEMATIC,       /* station,quantity,symbol,value,unit: the parameters the rotor schematic draws
+                                    (SI; empty value where the results do not record it) */
     RBS_FIGDATA_N
 };
 

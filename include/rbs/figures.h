@@ -18,6 +18,7 @@
  *   coefficients         coefficients (linearised seal and bearing coefficients, both methods)
  *   operating-orbits     operating-orbits-{vp,traditional} (orbits at min, rated, MCS, trip, least orbit margin)
  *   coefficient-table    coefficient-table-{vp,traditional} (8 coefficients of seal and bearings at min..trip)
+ *   rotor-schematic      rotor-schematic (the linear model: masses, shaft springs, bearings, seal; issue 23)
  *   full-cascade         full-cascade-{disk,journal}-{vp,traditional} (full spectra of x + iy, forward and
  *                        reverse; subsets full-cascade-disk, -journal, -vp, -traditional)
  * Instances of a method that was not run are left out.
@@ -55,7 +56,8 @@
       "full-cascade full-cascade-disk full-cascade-journal full-cascade-vp full-cascade-traditional "              \
       "full-cascade-disk-vp full-cascade-disk-traditional full-cascade-journal-vp full-cascade-journal-traditional") \
     X(OPERATING, speed_operating, 13, "operating-orbits operating-orbits-vp operating-orbits-traditional") \
-    X(COEFF_TABLE, coefftab_table, 14, "coefficient-table coefficient-table-vp coefficient-table-traditional")
+    X(COEFF_TABLE, coefftab_table, 14, "coefficient-table coefficient-table-vp coefficient-table-traditional") \
+    X(SCHEMATIC, model_rotor, 15, "rotor-schematic")
 
 #define RBS_FIGURES_ENUM_(kind, obj, rank, names) RBS_FIG_##kind,
 enum { RBS_FIGURE_KINDS(RBS_FIGURES_ENUM_) RBS_NFIGKINDS };

@@ -56,6 +56,7 @@ static int data_table(int kind)
     case RBS_FIG_FLOQUET: return RBS_FIGDATA_FLOQUET;
     case RBS_FIG_OPERATING: return RBS_FIGDATA_OPERATING;
     case RBS_FIG_COEFF_TABLE: return RBS_FIGDATA_COEFF_TABLE;
+    case RBS_FIG_SCHEMATIC: return RBS_FIGDATA_SCHEMATIC;
     default: return -1;
     }
 }

@@ -157,6 +157,42 @@ int rbs_figdata_csv(const rbs_results *r, int table, int method, int coord, size
         }
         return RBS_OK;
     }
+    case RBS_FIGDATA_SCHEMATIC: { /* issue 23: the parameters the rotor schematic draws, one row each */
+        static const struct {
+            const char *station, *quantity, *section, *key, *unit;
+        } P[] = {
+            {"journal 2", "mass", "rotor", "m2", "kg"},
+            {"disk", "mass", "rotor", "m1", "kg"},
+            {"journal 3", "mass", "rotor", "m3", "kg"},
+            {"journal 2 - disk", "shaft stiffness", "rotor", "k1", "N/m"},
+            {"disk - journal 3", "shaft stiffness", "rotor", "k2", "N/m"},
+            {"journal 2", "damping to ground", "rotor", "d2", "N s/m"},
+            {"disk", "damping to ground", "rotor", "d1", "N s/m"},
+            {"journal 3", "damping to ground", "rotor", "d3", "N s/m"},
+            {"disk", "unbalance eccentricity", "rotor", "e1", "m"},
+            {"all", "gravity", "rotor", "g", "m/s^2"},
+            {"journals 2 and 3", "bearing radius", "bearing", "radius", "m"},
+            {"journals 2 and 3", "bearing length", "bearing", "length", "m"},
+            {"journals 2 and 3", "bearing radial clearance", "bearing", "clearance", "m"},
+            {"journals 2 and 3", "oil viscosity", "bearing", "viscosity", "Pa s"},
+            {"disk", "seal radius", "seal", "radius", "m"},
+            {"disk", "seal length", "seal", "length", "m"},
+            {"disk", "seal radial clearance", "seal", "clearance", "m"},
+        };
+        rbs_buf_printf(b, "station,quantity,symbol,value,unit\n");
+        for (size_t i = 0; i < sizeof P / sizeof P[0]; i++) {
+            double v = NAN;
+            for (size_t q = 0; q < r->n_params; q++)
+                if (!strcmp(r->params[q].section, P[i].section) && !strcmp(r->params[q].key, P[i].key) &&
+                    !r->params[q].text[0])
+                    v = r->params[q].value;
+            rbs_buf_printf(b, "%s,%s,[%s] %s", P[i].station, P[i].quantity, P[i].section, P[i].key);
+            num(b, v, 1);
+            rbs_buf_printf(b, ",%s", P[i].unit);
+            eol(b);
+        }
+        return RBS_OK;
+    }
     case RBS_FIGDATA_COEFF_TABLE: {
         const rbs_method_result *m = method_of(r, method);
         if (!m || !r->operating.given)

@@ -275,3 +275,40 @@ int rbs_fig_model_schematic(rbs_canvas *cv, double x, double y, double w, double
     }
     return rbs_plot_check(cv, "rotor schematic", err);
 }
+
+/* ---- the registry figure (issue 23: `figures` exports the schematic) ---- */
+
+#define MIN_W 420.0 /* [pt] the narrowest width the schematic's labels fit (narrower: scaled down) */
+
+static double kind_height(const rbs_results *r, const rbs_figure *f, double w)
+{
+    (void)r;
+    (void)f;
+    return rbs_fig_model_height(w);
+}
+
+static int kind_draw(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f,
+                     rbs_error *err)
+{
+    (void)f;
+    if (w >= MIN_W)
+        return rbs_fig_model_schematic(cv, x, y, w, h, r, err);
+    /* narrower (a journal column): drawn at MIN_W and scaled down, so that its labels stay inside */
+    const double s = w / MIN_W;
+    rbs_canvas_save(cv);
+    rbs_canvas_translate(cv, x, y);
+    rbs_canvas_scale(cv, s, s);
+    const int st = rbs_fig_model_schematic(cv, 0, 0, MIN_W, h / s, r, err);
+    rbs_canvas_restore(cv);
+    return st;
+}
+
+static int kind_expand(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n, rbs_error *err)
+{
+    (void)r;
+    (void)name;
+    return rbs_figkit_add(out, cap, n, RBS_FIG_SCHEMATIC, -1, 0, 0, "rotor-schematic", "Rotor schematic of the model",
+                          err);
+}
+
+const rbs_figure_kind rbs_fig_model_rotor = {NULL, kind_expand, kind_height, 0.32, kind_draw, 0};

@@ -12,6 +12,7 @@
 #include "rbs/fig_coefftab.h"
 #include "rbs/fig_events.h"
 #include "rbs/fig_floquet.h"
+#include "rbs/fig_model.h"
 #include "rbs/fig_spectra.h"
 #include "rbs/fig_speed.h"
 #include "rbs/fig_stability.h"
