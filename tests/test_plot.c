@@ -1285,6 +1285,28 @@ static void test_orbit_inset_place(void **state)
     /* and one in the bottom-right corner too: none */
     double qx[3] = {px[N], X0 + W - 4.1, NAN}, qy[3] = {py[N], Y0 + W - 5.3, 2.0};
     assert_int_equal(rbs_fig_speed_inset_place(X0, Y0, W, W, qx, qy, 3, &x0, &y0, &s), 0);
+    /* issue 23: both right-hand corners taken: rbs_fig_speed_inset_place_any puts it in a left-hand corner, below
+     * the top-left note (7.3 pt) or above the bottom-left one, clear of every point */
+    {
+        const double tn = 7.3, bn = 6.9;
+        assert_int_equal(rbs_fig_speed_inset_place_any(X0, Y0, W, W, qx, qy, 3, tn, bn, &x0, &y0, &s), 3);
+        assert_true(fabs(x0 - (X0 + 1.5)) < 1e-9 && fabs(y0 - (Y0 + 1.5 + tn)) < 1e-9 && s > 0.3 * W);
+        double rx[4] = {qx[0], qx[1], X0 + 3.2, NAN}, ry[4] = {qy[0], qy[1], Y0 + 12.4, 0};
+        assert_int_equal(rbs_fig_speed_inset_place_any(X0, Y0, W, W, rx, ry, 3, tn, bn, &x0, &y0, &s), 4);
+        assert_true(fabs(y0 + s - (Y0 + W - 1.5 - bn)) < 1e-9);
+        for (int i = 0; i < 3; i++)
+            assert_false(rx[i] >= x0 - 2 && rx[i] <= x0 + s + 2 && ry[i] >= y0 - 2 && ry[i] <= y0 + s + 2);
+        /* every corner taken at the five sizes (points 0.22 W in from each corner), free at a smaller one */
+        const double d = 0.2 * W;
+        double cx4[4] = {X0 + W - d, X0 + W - d, X0 + d, X0 + d}, cy4[4] = {Y0 + d, Y0 + W - d, Y0 + tn + d, Y0 + W - bn - d};
+        assert_int_equal(rbs_fig_speed_inset_place(X0, Y0, W, W, cx4, cy4, 4, &x0, &y0, &s), 0);
+        const int c = rbs_fig_speed_inset_place_any(X0, Y0, W, W, cx4, cy4, 4, tn, bn, &x0, &y0, &s);
+        assert_true(c >= 1 && c <= 4 && s < 0.36 * pow(0.88, 4) * W && s >= 14);
+        for (int i = 0; i < 4; i++)
+            assert_false(cx4[i] >= x0 - 2 && cx4[i] <= x0 + s + 2 && cy4[i] >= y0 - 2 && cy4[i] <= y0 + s + 2);
+        /* the one old placement unchanged where a right-hand corner is free */
+        assert_int_equal(rbs_fig_speed_inset_place_any(X0, Y0, W, W, px, py, N + 1, tn, bn, &x0, &y0, &s), 2);
+    }
     /* nothing to avoid, but a plot of 30 pt: a 10.8 pt square is below 14 pt */
     assert_int_equal(rbs_fig_speed_inset_place(X0, Y0, 30, 30, qx + 2, qy + 2, 1, &x0, &y0, &s), 0);
     assert_int_equal(rbs_fig_speed_inset_place(X0, Y0, 50, 50, qx + 2, qy + 2, 1, &x0, &y0, &s), 1);

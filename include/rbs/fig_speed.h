@@ -32,5 +32,11 @@ void rbs_fig_speed_operating_label(unsigned roles, char *buf, size_t len);
  * (bottom right) with its corner *x0, *y0 and side *s, or 0 when no corner is free at a side of at least 14 pt. */
 int rbs_fig_speed_inset_place(double px0, double py0, double pw, double ph, const double *px, const double *py, size_t n,
                               double *x0, double *y0, double *s);
+/* The same, and where no right-hand corner is free (issue 23): the left-hand corners at those five sizes (the
+ * top-left square top_note [pt] lower, the bottom-left bottom_note higher: the panel's notes), then five sizes
+ * smaller still (0.88 each), right-hand corners first, while the side is 14 pt at least. Returns 1, 2, 3 (top
+ * left), 4 (bottom left) or 0. */
+int rbs_fig_speed_inset_place_any(double px0, double py0, double pw, double ph, const double *px, const double *py,
+                                  size_t n, double top_note, double bottom_note, double *x0, double *y0, double *s);
 
 #endif

@@ -185,12 +185,49 @@ int rbs_fig_speed_inset_place(double px0, double py0, double pw, double ph, cons
     return 0;
 }
 
+/* 1 when no point (px, py) lies in the square (xa, ya, side) widened by margin m. */
+static int square_free(const double *px, const double *py, size_t n, double xa, double ya, double side, double m)
+{
+    for (size_t i = 0; i < n; i++)
+        if (isfinite(px[i]) && isfinite(py[i]) && px[i] >= xa - m && px[i] <= xa + side + m && py[i] >= ya - m &&
+            py[i] <= ya + side + m)
+            return 0;
+    return 1;
+}
+
+int rbs_fig_speed_inset_place_any(double px0, double py0, double pw, double ph, const double *px, const double *py,
+                                  size_t n, double top_note, double bottom_note, double *x0, double *y0, double *s)
+{
+    const int k = rbs_fig_speed_inset_place(px0, py0, pw, ph, px, py, n, x0, y0, s);
+    if (k)
+        return k; /* (a right-hand corner, as before) */
+    double side = 0.36 * fmin(pw, ph);
+    for (int tries = 0; tries < 10 && side >= 14; tries++, side *= 0.88) {
+        for (int c = tries < 5 ? 3 : 1; c <= 4; c++) { /* smaller sizes: the right-hand corners again first */
+            const double xa = c <= 2 ? px0 + pw - side - 1.5 : px0 + 1.5;
+            const double ya = c == 1   ? py0 + 1.5
+                              : c == 2 ? py0 + ph - side - 1.5
+                              : c == 3 ? py0 + 1.5 + top_note
+                                       : py0 + ph - side - 1.5 - bottom_note;
+            if (ya < py0 + 1.5 - 1e-9 || ya + side > py0 + ph - 1.5 + 1e-9)
+                continue;
+            if (square_free(px, py, n, xa, ya, side, 2.0)) {
+                *x0 = xa;
+                *y0 = ya;
+                *s = side;
+                return c;
+            }
+        }
+    }
+    return 0;
+}
+
 /* The clearance locator of a zoomed orbit (issue 23: the clearance circle on the operating orbits): in the
  * right-hand corner (top or bottom) of the plot that no orbit point or equilibrium falls in, a square inset
  * with the clearance circle r = 1 about the bearing centre, the orbit to that scale in the method's colour and
  * the zoomed window as a black rectangle, so the share of the clearance used is seen as well as read (r_max).
- * Its place: rbs_fig_speed_inset_place (none free: no inset). *corner is set to 1 (top right), 2 (bottom
- * right) or 0 (none). */
+ * Its place: rbs_fig_speed_inset_place_any (none free: no inset). *corner is set to 1 (top right), 2 (bottom
+ * right), 3 (top left), 4 (bottom left) or 0 (none). */
 static int clearance_inset(rbs_canvas *cv, const rbs_axes *ax, const double *xs, const double *ys, size_t n,
                            const double *eq, int method, int *corner, rbs_error *err)
 {
@@ -205,8 +242,17 @@ static int clearance_inset(rbs_canvas *cv, const rbs_axes *ax, const double *xs,
         px[i] = isfinite(X) && isfinite(Y) ? rbs_plot_px(ax, X) : NAN;
         py[i] = isfinite(X) && isfinite(Y) ? rbs_plot_py(ax, Y) : NAN;
     }
-    double x0, y0, s;
-    *corner = rbs_fig_speed_inset_place(ax->plot.x, ax->plot.y, ax->plot.w, ax->plot.h, px, py, n + 1, &x0, &y0, &s);
+    double x0, y0, s, nw, nh;
+    /* issue 23: no right-hand corner free: a left one below the precession note / above the r_max note, or a
+     * smaller square (the notes' heights: one line of RBS_PLOT_TICK_PT - 1) */
+    int st = rbs_plot_text_size(cv, "forward, zoomed", RBS_PLOT_TICK_PT - 1, &nw, &nh, err);
+    if (st != RBS_OK) {
+        free(px);
+        free(py);
+        return st;
+    }
+    *corner = rbs_fig_speed_inset_place_any(ax->plot.x, ax->plot.y, ax->plot.w, ax->plot.h, px, py, n + 1, nh + 1.5,
+                                            nh + 1.5, &x0, &y0, &s);
     free(px);
     free(py);
     if (!*corner)
