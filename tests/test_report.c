@@ -167,7 +167,13 @@ static void test_report_design_review(void **state)
     size_t nf = 0;
     rbs_error err;
     assert_int_equal(rbs_figures_all(r, figs, 256, &nf, &err), RBS_OK);
-    assert_int_equal(info->n_figures, nf - 1); /* all but the event table, which is the summary's table */
+    /* all but the event table, which is the summary's table, and the rotor schematic (a registry figure for
+     * `figures` since issue 23; the report draws it in its model section, not as a template figure) */
+    size_t nt = 0;
+    for (size_t i = 0; i < nf; i++)
+        nt += figs[i].kind != RBS_FIG_EVENTS && figs[i].kind != RBS_FIG_SCHEMATIC;
+    assert_int_equal(nf - nt, 2);
+    assert_int_equal(info->n_figures, nt);
     size_t lvl1 = 0;
     for (size_t i = 0; i < info->n_outline; i++) {
         assert_true(info->outline[i].page >= 1 && info->outline[i].page <= info->pages);
