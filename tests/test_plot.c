@@ -396,9 +396,9 @@ static void test_expand_names(void **state)
         words++;
         p += k + (p[k] == ' ');
     }
-    assert_int_equal(words, 41); /* + bode, coefficients, whirl, floquet; + 9 full-cascade names, + 3 + 3
-                                    operating-orbits and coefficient-table names (issue 23) */
-    assert_int_equal(RBS_NFIGKINDS, 15);
+    assert_int_equal(words, 42); /* + bode, coefficients, whirl, floquet; + 9 full-cascade names, + 3 + 3
+                                    operating-orbits and coefficient-table names, + rotor-schematic (issue 23) */
+    assert_int_equal(RBS_NFIGKINDS, 16);
     /* operating orbits: the fixture's range (min 471, rated 607, MCS 628, trip 660 rad/s) on its 100 rad/s grid
      * snaps to 490, 590, 590, 690; only the traditional method stores a history there (590): one figure with
      * one column that is both rated and MCS; the VP method none */
@@ -1285,6 +1285,28 @@ static void test_orbit_inset_place(void **state)
     /* and one in the bottom-right corner too: none */
     double qx[3] = {px[N], X0 + W - 4.1, NAN}, qy[3] = {py[N], Y0 + W - 5.3, 2.0};
     assert_int_equal(rbs_fig_speed_inset_place(X0, Y0, W, W, qx, qy, 3, &x0, &y0, &s), 0);
+    /* issue 23: both right-hand corners taken: rbs_fig_speed_inset_place_any puts it in a left-hand corner, below
+     * the top-left note (7.3 pt) or above the bottom-left one, clear of every point */
+    {
+        const double tn = 7.3, bn = 6.9;
+        assert_int_equal(rbs_fig_speed_inset_place_any(X0, Y0, W, W, qx, qy, 3, tn, bn, &x0, &y0, &s), 3);
+        assert_true(fabs(x0 - (X0 + 1.5)) < 1e-9 && fabs(y0 - (Y0 + 1.5 + tn)) < 1e-9 && s > 0.3 * W);
+        double rx[4] = {qx[0], qx[1], X0 + 3.2, NAN}, ry[4] = {qy[0], qy[1], Y0 + 12.4, 0};
+        assert_int_equal(rbs_fig_speed_inset_place_any(X0, Y0, W, W, rx, ry, 3, tn, bn, &x0, &y0, &s), 4);
+        assert_true(fabs(y0 + s - (Y0 + W - 1.5 - bn)) < 1e-9);
+        for (int i = 0; i < 3; i++)
+            assert_false(rx[i] >= x0 - 2 && rx[i] <= x0 + s + 2 && ry[i] >= y0 - 2 && ry[i] <= y0 + s + 2);
+        /* every corner taken at the five sizes (points 0.22 W in from each corner), free at a smaller one */
+        const double d = 0.2 * W;
+        double cx4[4] = {X0 + W - d, X0 + W - d, X0 + d, X0 + d}, cy4[4] = {Y0 + d, Y0 + W - d, Y0 + tn + d, Y0 + W - bn - d};
+        assert_int_equal(rbs_fig_speed_inset_place(X0, Y0, W, W, cx4, cy4, 4, &x0, &y0, &s), 0);
+        const int c = rbs_fig_speed_inset_place_any(X0, Y0, W, W, cx4, cy4, 4, tn, bn, &x0, &y0, &s);
+        assert_true(c >= 1 && c <= 4 && s < 0.36 * pow(0.88, 4) * W && s >= 14);
+        for (int i = 0; i < 4; i++)
+            assert_false(cx4[i] >= x0 - 2 && cx4[i] <= x0 + s + 2 && cy4[i] >= y0 - 2 && cy4[i] <= y0 + s + 2);
+        /* the one old placement unchanged where a right-hand corner is free */
+        assert_int_equal(rbs_fig_speed_inset_place_any(X0, Y0, W, W, px, py, N + 1, tn, bn, &x0, &y0, &s), 2);
+    }
     /* nothing to avoid, but a plot of 30 pt: a 10.8 pt square is below 14 pt */
     assert_int_equal(rbs_fig_speed_inset_place(X0, Y0, 30, 30, qx + 2, qy + 2, 1, &x0, &y0, &s), 0);
     assert_int_equal(rbs_fig_speed_inset_place(X0, Y0, 50, 50, qx + 2, qy + 2, 1, &x0, &y0, &s), 1);
@@ -1417,6 +1439,204 @@ static void test_vline_label_off_cloud(void **state)
     rbs_canvas_free(cv);
     cairo_destroy(cr);
     cairo_surface_destroy(sf);
+}
+
+/* issue 23: a vertical line's label clear of a curve's segments, not only of its vertices. A limit line across
+ * the plot (two vertices, far from the label) and a sparse rising curve (five vertices): avoiding their
+ * vertices (the old way) the label "critical 335.7 rad/s" sits on them (the control: curve pixels under its
+ * box); avoiding their traces (rbs_plot_trace_add) none of the curves' pixels lies under the box. And
+ * labels_off_curves: a label whose every full-length place covers a curve is shortened to its number. */
+static int curve_pixels_under(const rbs_axes *ax, const double (*cx)[5], const double (*cy)[5], const int *nv, int nc,
+                              rbs_box b)
+{
+    /* the curves alone on a fresh white picture, then their (red) pixels inside the box counted */
+    cairo_surface_t *s;
+    cairo_t *cr;
+    rbs_canvas *cv = white_canvas(400, 300, &s, &cr);
+    rbs_axes a2 = *ax;
+    a2.cv = cv;
+    const rbs_series_style red = {{1, 0, 0}, 1.0, 0, RBS_MARK_NONE, 0, 0, 1};
+    for (int c = 0; c < nc; c++)
+        rbs_plot_line(&a2, cx[c], cy[c], (size_t)nv[c], 1, &red);
+    int n = 0; /* pixels whose centre lies inside the box */
+    for (int y = (int)floor(b.y); y <= (int)ceil(b.y + b.h) && y < 300; y++)
+        for (int x = (int)floor(b.x); x <= (int)ceil(b.x + b.w) && x < 400; x++) {
+            if (x + 0.5 < b.x || x + 0.5 > b.x + b.w || y + 0.5 < b.y || y + 0.5 > b.y + b.h)
+                continue;
+            const uint32_t v = pixel(s, x, y);
+            n += ((v >> 16) & 0xff) > 0xc0 && ((v >> 8) & 0xff) < 0x90 && (v & 0xff) < 0x90;
+        }
+    rbs_canvas_free(cv);
+    cairo_destroy(cr);
+    cairo_surface_destroy(s);
+    return n;
+}
+
+static void test_vline_label_off_curve(void **state)
+{
+    (void)state;
+    /* limit line at 0.35 (the label's preferred top reaches below it) and a curve rising through the line's place */
+    static const double cx[2][5] = {{90, 1500}, {90, 300, 600, 900, 1500}};
+    static const double cy[2][5] = {{0.35, 0.35}, {0.02, 0.12, 0.58, 0.91, 0.97}};
+    static const int nv[2] = {2, 5};
+    rbs_error err;
+    for (int pass = 0; pass < 2; pass++) {
+        cairo_surface_t *s;
+        cairo_t *cr;
+        rbs_canvas *cv = white_canvas(400, 300, &s, &cr);
+        rbs_axes ax;
+        rbs_plot_axes_init(&ax, cv, 10, 10, 380, 200);
+        rbs_plot_axes_range(&ax, 90, 1500, 0, 1);
+        rbs_plot_axes_labels(&ax, "Ω [rad/s]", "Y/C", NULL);
+        assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_OK);
+        double vx[7], vy[7];
+        rbs_plot_trace tr = {NULL, NULL, 0, 0};
+        size_t q = 0;
+        for (int c = 0; c < 2; c++)
+            for (int i = 0; i < nv[c]; i++, q++) {
+                vx[q] = cx[c][i];
+                vy[q] = cy[c][i];
+            }
+        if (pass == 0) /* the vertices only */
+            rbs_plot_axes_avoid(&ax, vx, vy, q, 1);
+        else {
+            for (int c = 0; c < 2; c++)
+                assert_int_equal(rbs_plot_trace_add(&tr, &ax, cx[c], cy[c], (size_t)nv[c], 1, 1.0, &err), RBS_OK);
+            assert_true(tr.n > 100); /* resampled: about a point per pt along the curves */
+            rbs_plot_axes_avoid(&ax, tr.x, tr.y, tr.n, 1);
+            ax.labels_off_curves = 1;
+        }
+        assert_int_equal(rbs_plot_vline(&ax, 700.0, "critical 335.7 rad/s", (rbs_rgb){0.1, 0.3, 0.6}, 0, 0.0, &err),
+                         RBS_OK);
+        assert_int_equal(ax.nplaced, 1);
+        const int n = curve_pixels_under(&ax, cx, cy, nv, 2, ax.placed[0]);
+        if (pass == 0 && n == 0)
+            fail_msg("control: avoiding the vertices only, the label is already clear of the curves (test is void)");
+        if (pass == 1 && n > 0)
+            fail_msg("%d curve pixels under the label box (%.1f, %.1f, %.1f, %.1f)", n, ax.placed[0].x,
+                     ax.placed[0].y, ax.placed[0].w, ax.placed[0].h);
+        rbs_plot_trace_free(&tr);
+        rbs_plot_trace_free(&tr); /* (twice: harmless) */
+        rbs_plot_trace_free(NULL);
+        rbs_canvas_free(cv);
+        cairo_destroy(cr);
+        cairo_surface_destroy(s);
+    }
+    /* labels_off_curves: two curves whose gaps (below, between, above) are all shorter than the full label
+     * but the middle one longer than its number "6300 rpm": no full-length place is free, the number fits */
+    for (int pass = 0; pass < 2; pass++) {
+        cairo_surface_t *s;
+        cairo_t *cr;
+        rbs_canvas *cv = white_canvas(400, 300, &s, &cr);
+        rbs_axes ax;
+        rbs_plot_axes_init(&ax, cv, 10, 10, 380, 150);
+        rbs_plot_axes_range(&ax, 90, 1500, 0, 1);
+        rbs_plot_axes_labels(&ax, "Ω [rad/s]", "k [MN/m]", NULL);
+        assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_OK);
+        double tw, ts, th;
+        assert_int_equal(rbs_plot_text_size(cv, "trip 6300 rpm", RBS_PLOT_TICK_PT, &tw, &th, &err), RBS_OK);
+        assert_int_equal(rbs_plot_text_size(cv, "6300 rpm", RBS_PLOT_TICK_PT, &ts, &th, &err), RBS_OK);
+        const double gap = (0.5 * (tw + ts) + 4) / ax.plot.h; /* the middle gap in data units */
+        assert_true(0.5 * (1 - gap) * ax.plot.h < tw - 2); /* (the outer gaps too short for the full label) */
+        double hx[2][5] = {{90, 1500}, {90, 1500}}, hy[2][5] = {{0.5 - 0.5 * gap, 0.5 - 0.5 * gap},
+                                                                  {0.5 + 0.5 * gap, 0.5 + 0.5 * gap}};
+        static const int hn[2] = {2, 2};
+        rbs_plot_trace tr = {NULL, NULL, 0, 0};
+        for (int c = 0; c < 2; c++)
+            assert_int_equal(rbs_plot_trace_add(&tr, &ax, hx[c], hy[c], 2, 1, 1.0, &err), RBS_OK);
+        rbs_plot_axes_avoid(&ax, tr.x, tr.y, tr.n, 1);
+        ax.labels_off_curves = pass;
+        assert_int_equal(rbs_plot_vline(&ax, 660.0, "trip 6300 rpm", (rbs_rgb){0.4, 0.4, 0.4}, 1, 0.0, &err), RBS_OK);
+        assert_int_equal(ax.nplaced, 1);
+        const int n = curve_pixels_under(&ax, (const double (*)[5])hx, (const double (*)[5])hy, hn, 2, ax.placed[0]);
+        if (pass == 0 && n == 0)
+            fail_msg("control: the full label fits clear of the curves (test is void)");
+        if (pass == 1 && (n > 0 || ax.placed[0].h > ts + 0.5))
+            fail_msg("shortened label: %d curve pixels under it, length %.1f pt (number %.1f, full %.1f)", n,
+                     ax.placed[0].h, ts, tw);
+        rbs_plot_trace_free(&tr);
+        rbs_canvas_free(cv);
+        cairo_destroy(cr);
+        cairo_surface_destroy(s);
+    }
+}
+
+/* Distance [pt] from box b to the polyline of mode j of method result m in panel p of the Campbell layout
+ * (frequency or log decrement against speed; only points inside the plot). INFINITY when it has none. */
+static double box_to_mode(const rbs_fig_stability_layout *lay, const rbs_method_result *m, int p, size_t j, rbs_box b)
+{
+    const rbs_axes *ax = &lay->panel[p];
+    double best = INFINITY, px0 = NAN, py0 = NAN;
+    for (size_t i = 0; i < m->n_speeds; i++) {
+        const rbs_modes *md = &m->modes[i];
+        double v = j < md->n ? (p ? md->logdec[j] : md->wd[j]) : NAN;
+        double sp = isfinite(md->speed) ? md->speed : m->speeds[i].speed;
+        if (!isfinite(v) || v < ax->y.min || v > ax->y.max) {
+            px0 = py0 = NAN;
+            continue;
+        }
+        const double px1 = rbs_plot_px(ax, sp), py1 = rbs_plot_py(ax, v);
+        /* the segment from the previous point, sampled every 0.25 pt */
+        const int ns = isfinite(px0) ? (int)ceil(hypot(px1 - px0, py1 - py0) / 0.25) + 1 : 1;
+        for (int k = 0; k < ns; k++) {
+            const double u = ns > 1 ? (double)k / (ns - 1) : 1.0;
+            const double X = isfinite(px0) ? px0 + u * (px1 - px0) : px1, Y = isfinite(py0) ? py0 + u * (py1 - py0) : py1;
+            const double dx = fmax(fmax(b.x - X, X - (b.x + b.w)), 0), dy = fmax(fmax(b.y - Y, Y - (b.y + b.h)), 0);
+            best = fmin(best, hypot(dx, dy));
+        }
+        px0 = px1;
+        py0 = py1;
+    }
+    return best;
+}
+
+/* issue 23: each "mode j" label of the Campbell figure lies on its own curve: within 5 pt of the polyline of
+ * mode j (the labelled method's), in both panels, at page and column width, and on no other mode's curve
+ * (nearer its own, or 3 pt clear of the other). */
+static void test_campbell_labels_on_curves(void **state)
+{
+    (void)state;
+    rbs_results *r = fixture();
+    rbs_figure f[4];
+    size_t nf = 0;
+    rbs_error err;
+    assert_int_equal(rbs_figures_expand(r, "campbell", f, 4, &nf, &err), RBS_OK);
+    assert_int_equal(nf, 1);
+    static const double W[2] = {481.9, 241.0};
+    for (int wi = 0; wi < 2; wi++) {
+        const double w = W[wi], h = rbs_figure_height(r, &f[0], w);
+        cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, (int)ceil(w), (int)ceil(h));
+        cairo_t *cr = cairo_create(s);
+        rbs_canvas *cv = wrap(cr);
+        static rbs_fig_stability_layout lay;
+        if (rbs_fig_stability_layout_draw(cv, 0, 0, w, h, r, &f[0], &lay, &err) != RBS_OK)
+            fail_msg("campbell at %.0f pt: %s", w, err.msg);
+        if (lay.n < 2)
+            fail_msg("campbell at %.0f pt: only %zu mode labels", w, lay.n);
+        for (size_t q = 0; q < lay.n; q++) {
+            const rbs_fig_mode_label *L = &lay.labels[q];
+            const rbs_method_result *m = &r->methods[L->method];
+            const double own = box_to_mode(&lay, m, L->panel, L->mode, L->box);
+            double other = INFINITY;
+            size_t jo = 0;
+            for (size_t j = 0; j < 6; j++)
+                if (j != L->mode) {
+                    const double d = box_to_mode(&lay, m, L->panel, j, L->box);
+                    if (d < other) {
+                        other = d;
+                        jo = j;
+                    }
+                }
+            if (!(own <= 5.0) || !(other > own || other >= 3.0))
+                fail_msg("%.0f pt, panel (%c): \"mode %zu\" at (%.1f, %.1f, %.1f x %.1f) is %.1f pt from its curve, "
+                         "%.1f pt from mode %zu's", w, L->panel ? 'b' : 'a', L->mode + 1, L->box.x, L->box.y, L->box.w,
+                         L->box.h, own, other, jo + 1);
+        }
+        rbs_canvas_free(cv);
+        cairo_destroy(cr);
+        cairo_surface_destroy(s);
+    }
+    rbs_results_free(r);
 }
 
 /* A speed panel in a journal column is a column figure (about 1.6 × as high as wide, not an 85 × 238 mm
@@ -1643,7 +1863,8 @@ int main(void)
         cmocka_unit_test(test_titles_wrap_not_cut), cmocka_unit_test(test_column_aspects), cmocka_unit_test(test_bode_unstable_gap),
         cmocka_unit_test(test_coefficients_cross_coupled), cmocka_unit_test(test_orbit_inset_place),
         cmocka_unit_test(test_model_schematic), cmocka_unit_test(test_map_operating_visible),
-        cmocka_unit_test(test_vline_label_off_cloud),
+        cmocka_unit_test(test_vline_label_off_cloud), cmocka_unit_test(test_vline_label_off_curve),
+        cmocka_unit_test(test_campbell_labels_on_curves),
         cmocka_unit_test(test_waterfall_no_moire), cmocka_unit_test(test_export_compact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

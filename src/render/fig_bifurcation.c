@@ -28,34 +28,58 @@ static const char *const COORD_MARKUP[4] = {"x<sub>1</sub> = X<sub>1</sub>/C", "
  * lightness and size), the whole branch in one call so that a dense branch becomes one image layer like
  * the run-up cloud (a ring per point made the report 2.7x larger). */
 static const rbs_series_style COAST_RING = {{0.70, 0.70, 0.70}, 0, 0, RBS_MARK_DOT, 1, 3.4, 1.0};
+/* issue 23: the baseline's points (the nightly's regressed maps): small mid-grey dots over the coast-down's
+ * light ones and under the current run-up. */
+static const rbs_series_style BASE_DOT = {{0.50, 0.50, 0.50}, 0, 0, RBS_MARK_DOT, 1, 1.5, 0.55};
 
 /* Legend "run-up" / "coast-down" as a row above the four panels when there is a coast-down (outside the
  * plots, so it covers neither data nor event labels); *y and *h are moved below it. */
 static int coast_legend(rbs_canvas *cv, double x, double *y, double w, double *h, const rbs_method_result *m,
-                        int method, rbs_error *err)
+                        int method, int baseline, rbs_error *err)
 {
-    if (!m->coast || !m->n_coast)
+    const int coast = m->coast && m->n_coast;
+    if (!coast && !baseline)
         return RBS_OK;
     rbs_series_style up = rbs_figkit_method_style(method);
     up.marker = RBS_MARK_CIRCLE;
     up.filled = 1; /* the run-up's dots are filled in both methods */
     up.line_width = 0;
     up.marker_size = 2.6;
-    const char *labels[2] = {"run-up", "coast-down"};
-    const rbs_series_style styles[2] = {up, COAST_RING};
-    return rbs_figkit_legend_top(cv, x, y, w, h, labels, styles, 2, err);
+    const char *labels[3] = {"run-up", "coast-down"};
+    rbs_series_style styles[3] = {up, COAST_RING};
+    size_t n = coast ? 2 : 0;
+    if (baseline) { /* issue 23: the nightly's regressed map against the baseline */
+        labels[n] = "baseline: points and events (grey, dashed)";
+        styles[n] = BASE_DOT;
+        styles[n].line_width = RBS_FIGKIT_BASELINE.line_width;
+        styles[n].dashed = 1;
+        n++;
+    }
+    return rbs_figkit_legend_top(cv, x, y, w, h, labels, styles, n, err);
 }
 
 /* One panel: coordinate k of method m in (x, y, w, h), on the ordinate of both methods' points (run-up and
  * coast-down), event labels placed clear of each other and of the densest data. */
 static int map_panel(rbs_canvas *cv, rbs_box b, const rbs_results *r, const rbs_method_result *m, int method, int k,
-                     rbs_error *err)
+                     const rbs_results *base, rbs_error *err)
 {
+    const rbs_method_result *bm = base ? rbs_figkit_method(base, method) : NULL;
     static const char *const TITLES[4] = {"(a) disk, horizontal", "(b) disk, vertical", "(c) journal, horizontal",
                                           "(d) journal, vertical"};
     static const char *const SHORT[4] = {"(a) disk", "(b) disk", "(c) journal", "(d) journal"};
     double lo, hi;
     rbs_figkit_poincare_range(r, k, &lo, &hi);
+    if (bm) { /* issue 23: the baseline's points inside the axis too */
+        double blo, bhi;
+        rbs_figkit_poincare_range(base, k, &blo, &bhi);
+        if (bhi >= blo && hi >= lo) {
+            lo = fmin(lo, blo);
+            hi = fmax(hi, bhi);
+        } else if (bhi >= blo) {
+            lo = blo;
+            hi = bhi;
+        }
+    }
     if (!(hi >= lo)) {
         lo = -1;
         hi = 1;
@@ -93,6 +117,18 @@ static int map_panel(rbs_canvas *cv, rbs_box b, const rbs_results *r, const rbs_
     rbs_plot_clip(&ax);
     /* each cloud in one call (an image layer under the vector axes when dense), coast-down below */
     rbs_plot_scatter(&ax, xy, xy + N, nc, 1, &COAST_RING);
+    if (bm) { /* issue 23: the baseline's points (run-up and coast-down) under the current run-up */
+        double *bxy = NULL;
+        size_t bc = 0, bu = 0;
+        int sb = rbs_figkit_poincare_points(bm, k, &bxy, &bc, &bu, err);
+        if (sb != RBS_OK) {
+            rbs_plot_unclip(&ax);
+            free(xy);
+            return sb;
+        }
+        rbs_plot_scatter(&ax, bxy, bxy + bc + bu, bc + bu, 1, &BASE_DOT);
+        free(bxy);
+    }
     rbs_plot_scatter(&ax, xy + nc, xy + N + nc, nu, 1, &st);
     for (size_t i = 0; i < m->n_speeds; i++) {
         const rbs_speed_result *s = &m->speeds[i];
@@ -108,7 +144,9 @@ static int map_panel(rbs_canvas *cv, rbs_box b, const rbs_results *r, const rbs_
     rbs_plot_unclip(&ax);
     rbs_plot_axes_avoid(&ax, xy, xy + N, N, 1);
     ax.labels_off_data = 1; /* no event label on the cloud (the caption lists the lines' speeds) */
-    int st2 = rbs_figkit_event_lines(&ax, m, method, 0, err);
+    int st2 = rbs_figkit_baseline_lines(&ax, bm, 0, err); /* issue 23 (NULL: none) */
+    if (st2 == RBS_OK)
+        st2 = rbs_figkit_event_lines(&ax, m, method, 0, err);
     ax.labels_off_data = 0;
     rbs_plot_axes_avoid(&ax, NULL, NULL, 0, 1);
     free(xy);
@@ -123,11 +161,11 @@ static int draw_map(rbs_canvas *cv, double x, double y, double w, double h, cons
     if (!m)
         return rbs_error_set(err, RBS_EINVAL, "bifurcation map: method %s not in the results", rbs_method_name(method));
     rbs_figkit_white(cv, x, y, w, h);
-    RBS_FIGKIT_TRY(coast_legend(cv, x, &y, w, &h, m, method, err));
+    RBS_FIGKIT_TRY(coast_legend(cv, x, &y, w, &h, m, method, f->overlay != NULL, err));
     for (int k = 0; k < 4; k++) {
         int col = k % 2, row = k / 2;
         rbs_box b = {x + col * w / 2, y + row * h / 2, w / 2, h / 2};
-        RBS_FIGKIT_TRY(map_panel(cv, b, r, m, method, k, err));
+        RBS_FIGKIT_TRY(map_panel(cv, b, r, m, method, k, f->overlay, err));
     }
     return rbs_plot_check(cv, "bifurcation map", err);
 }
@@ -144,7 +182,6 @@ static rbs_series_style comp1x_style(int method)
 
 /* issue 23: the half peak-to-peak amplitudes of f->overlay (the baseline) in grey, dashed, under the
  * current curves; *hi (may be NULL) raised to their largest value. */
-static const rbs_series_style OVERLAY_STYLE = {{0.55, 0.55, 0.55}, 1.0, 1, RBS_MARK_NONE, 0, 0.0, 1.0};
 static void overlay_amplitude(rbs_axes *ax, const rbs_figure *f, int part, double *hi)
 {
     for (int k = 0; f->overlay && k < 2; k++) {
@@ -164,11 +201,47 @@ static void overlay_amplitude(rbs_axes *ax, const rbs_figure *f, int part, doubl
         }
         if (!hi) {
             rbs_plot_clip(ax);
-            rbs_plot_line(ax, sx, sx + m->n_speeds, m->n_speeds, 1, &OVERLAY_STYLE);
+            rbs_plot_line(ax, sx, sx + m->n_speeds, m->n_speeds, 1, &RBS_FIGKIT_BASELINE);
             rbs_plot_unclip(ax);
         }
         free(sx);
     }
+}
+
+/* issue 23: the curves of amplitude panel `part` as points labels avoid (rbs_plot_trace): half peak-to-peak and
+ * 1× component of both methods, the baseline's half peak-to-peak (f->overlay), the limit line at lim (NAN: none). */
+static int amplitude_trace(rbs_plot_trace *tr, const rbs_axes *ax, const rbs_results *r, const rbs_figure *f,
+                           int part, double lim, rbs_error *err)
+{
+    for (int src = 0; src < 2; src++) {
+        const rbs_results *rr = src ? f->overlay : r;
+        for (int k = 0; rr && k < 2; k++) {
+            const rbs_method_result *m = rbs_figkit_method(rr, k);
+            if (!m || !m->n_speeds)
+                continue;
+            const size_t n = m->n_speeds;
+            double *sx = malloc(3 * n * sizeof *sx);
+            if (!sx)
+                return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+            for (size_t i = 0; i < n; i++) {
+                sx[i] = m->speeds[i].speed;
+                sx[n + i] = m->speeds[i].amplitude[part ? 3 : 1];
+                sx[2 * n + i] = src ? NAN : m->speeds[i].comp1x[part];
+            }
+            int st = rbs_plot_trace_add(tr, ax, sx, sx + n, n, 1, 1.0, err);
+            if (st == RBS_OK)
+                st = rbs_plot_trace_add(tr, ax, sx, sx + 2 * n, n, 1, 1.0, err);
+            free(sx);
+            RBS_FIGKIT_TRY(st);
+        }
+    }
+    if (isfinite(lim)) {
+        double s0, s1;
+        rbs_figkit_speed_range(r, &s0, &s1);
+        const double hx[2] = {s0, s1}, hy[2] = {lim, lim};
+        RBS_FIGKIT_TRY(rbs_plot_trace_add(tr, ax, hx, hy, 2, 1, 1.0, err));
+    }
+    return RBS_OK;
 }
 
 static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, const rbs_figure *f, rbs_error *err)
@@ -187,7 +260,7 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
         styles[i] = comp1x_style(styles[i].filled ? RBS_METHOD_VP : RBS_METHOD_TRAD);
     if (f->overlay) { /* issue 23 */
         labels[nl] = "baseline, half peak-to-peak";
-        styles[nl++] = OVERLAY_STYLE;
+        styles[nl++] = RBS_FIGKIT_BASELINE;
     }
     RBS_FIGKIT_TRY(rbs_figkit_legend_top(cv, x, &y, w, &h, labels, styles, nl, err));
     for (int part = 0; part < 2; part++) { /* 0 disk, 1 journal */
@@ -215,11 +288,23 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
         rbs_plot_nice_range(&lo, &hi);
         lo = 0;
         int narrow = w < RBS_FIGURE_NARROW_PT;
-        RBS_FIGKIT_TRY(rbs_figkit_speed_axes(
+        RBS_FIGKIT_TRY(rbs_figkit_speed_axes_band(
             &ax, cv, (rbs_box){x, y + part * lh, w, lh}, r, lo, hi, part ? "Y<sub>2</sub>/c" : "Y<sub>1</sub>/C",
             part ? (narrow ? "(b) journal" : "(b) journal: vertical amplitude (half peak-to-peak) and 1× component")
                  : (narrow ? "(a) disk" : "(a) disk: vertical amplitude (half peak-to-peak) and 1× component"),
             err));
+        /* issue 23: the trip and critical-speed labels clear of the curves and the limit line (their segments,
+         * not only their vertices) */
+        rbs_plot_trace tr = {NULL, NULL, 0, 0};
+        int st_tr = amplitude_trace(&tr, &ax, r, f, part, isfinite(lim) && lim < hi ? lim : NAN, err);
+        rbs_plot_axes_avoid(&ax, tr.x, tr.y, tr.n, 1);
+        ax.labels_off_curves = 1;
+        if (st_tr == RBS_OK)
+            st_tr = rbs_figkit_trip_line(&ax, r, err);
+        if (st_tr != RBS_OK) {
+            rbs_plot_trace_free(&tr);
+            return st_tr;
+        }
         overlay_amplitude(&ax, f, part, NULL); /* issue 23: the baseline under the current curves */
         for (int k = 0; k < 2; k++) { /* traditional first, VP on top */
             int method = RBS_FIGKIT_DRAW_ORDER[k];
@@ -231,8 +316,10 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
             size_t every = n > 36 ? (n + 35) / 36 : 1;
             size_t phase = method == RBS_METHOD_VP ? 0 : every / 2;
             double *sx = malloc((3 * n + 1) * sizeof *sx); /* speeds, amplitudes, 1x components */
-            if (!sx)
+            if (!sx) {
+                rbs_plot_trace_free(&tr);
                 return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+            }
             double *a = sx + n, *c = sx + 2 * n;
             for (size_t i = 0; i < n; i++) {
                 sx[i] = m->speeds[i].speed;
@@ -250,6 +337,24 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
             rbs_plot_unclip(&ax);
             free(sx);
         }
+        if (isfinite(lim) && lim < hi) {
+            /* issue 23: the limit line and its label before the critical speeds' labels, which then avoid both */
+            double s0, s1;
+            rbs_figkit_speed_range(r, &s0, &s1);
+            const double hx[2] = {s0, s1}, hy[2] = {lim, lim};
+            const rbs_series_style rs = {RBS_FIGKIT_INK, 0.8, 1, RBS_MARK_NONE, 0, 0.0, 1.0};
+            rbs_plot_line(&ax, hx, hy, 2, 1, &rs);
+            char lab[64];
+            snprintf(lab, sizeof lab, "limit %g %% of the clearance", 100.0 * lim);
+            rbs_plot_axes_avoid(&ax, NULL, NULL, 0, 1); /* (the label sits on its own line) */
+            st_tr = rbs_plot_label(&ax, rbs_plot_px(&ax, s0) + 3, rbs_plot_py(&ax, lim) - 1, lab, RBS_PLOT_TICK_PT, 0, 1,
+                                   RBS_FIGKIT_INK, NULL, err);
+            rbs_plot_axes_avoid(&ax, tr.x, tr.y, tr.n, 1);
+            if (st_tr != RBS_OK) {
+                rbs_plot_trace_free(&tr);
+                return st_tr;
+            }
+        }
         for (int k = 0; k < 2; k++) {
             const rbs_method_result *m = rbs_figkit_method(r, RBS_FIGKIT_DRAW_ORDER[k]);
             if (!m)
@@ -259,21 +364,16 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
                 char lab[64], sp[32];
                 rbs_figkit_fmt_speed(sp, sizeof sp, v);
                 snprintf(lab, sizeof lab, "critical %s rad/s", sp);
-                RBS_FIGKIT_TRY(rbs_plot_vline(&ax, v, lab, rbs_figkit_method_color(RBS_FIGKIT_DRAW_ORDER[k]), 0,
-                                   RBS_FIGKIT_DRAW_ORDER[k] == RBS_METHOD_VP ? 0.0 : 0.5, err));
+                st_tr = rbs_plot_vline(&ax, v, lab, rbs_figkit_method_color(RBS_FIGKIT_DRAW_ORDER[k]), 0,
+                                       RBS_FIGKIT_DRAW_ORDER[k] == RBS_METHOD_VP ? 0.0 : 0.5, err);
+                if (st_tr != RBS_OK) {
+                    rbs_plot_trace_free(&tr);
+                    return st_tr;
+                }
             }
         }
-        if (isfinite(lim) && lim < hi) {
-            double s0, s1;
-            rbs_figkit_speed_range(r, &s0, &s1);
-            const double hx[2] = {s0, s1}, hy[2] = {lim, lim};
-            const rbs_series_style rs = {RBS_FIGKIT_INK, 0.8, 1, RBS_MARK_NONE, 0, 0.0, 1.0};
-            rbs_plot_line(&ax, hx, hy, 2, 1, &rs);
-            char lab[64];
-            snprintf(lab, sizeof lab, "limit %g %% of the clearance", 100.0 * lim);
-            RBS_FIGKIT_TRY(rbs_plot_label(&ax, rbs_plot_px(&ax, s0) + 3, rbs_plot_py(&ax, lim) - 1, lab, RBS_PLOT_TICK_PT,
-                                          0, 1, RBS_FIGKIT_INK, NULL, err));
-        }
+        rbs_plot_axes_avoid(&ax, NULL, NULL, 0, 1);
+        rbs_plot_trace_free(&tr);
         RBS_FIGKIT_TRY(rbs_plot_axes_frame(&ax, err));
     }
     return rbs_plot_check(cv, "amplitude", err);
