@@ -215,14 +215,9 @@ int rbs_figkit_operating_dark(rbs_axes *ax, const rbs_results *r, rbs_error *err
 int rbs_figkit_speed_axes(rbs_axes *ax, rbs_canvas *cv, rbs_box b, const rbs_results *r, double lo, double hi,
                           const char *ylabel, const char *title, rbs_error *err)
 {
-    double slo, shi;
-    rbs_figkit_speed_range(r, &slo, &shi);
-    rbs_plot_axes_init(ax, cv, b.x, b.y, b.w, b.h);
-    rbs_plot_axes_range(ax, slo, shi, lo, hi);
-    rbs_plot_axes_labels(ax, "Ω [rad/s]", ylabel, title);
-    RBS_FIGKIT_TRY(rbs_plot_axes_layout(ax, err));
-    rbs_plot_axes_grid(ax);
-    return rbs_figkit_operating(ax, r, err); /* operating range, trip speed */
+    /* the band variant's axes, then the trip line (rbs_figkit_operating: band + trip line) */
+    RBS_FIGKIT_TRY(rbs_figkit_speed_axes_band(ax, cv, b, r, lo, hi, ylabel, title, err));
+    return rbs_figkit_trip_line(ax, r, err);
 }
 
 int rbs_figkit_speed_axes_band(rbs_axes *ax, rbs_canvas *cv, rbs_box b, const rbs_results *r, double lo, double hi,
