@@ -682,8 +682,11 @@ static void root_hook(void *ud, int method, double speed, size_t done, size_t to
     size_t d;
 #pragma omp atomic capture
     d = ++c->done;
-    if (c->o->cancel && *c->o->cancel)
+    if (c->o->cancel && *c->o->cancel) {
+        /* several sweep threads may pass here at once; the main thread's fail() writes it too */
+#pragma omp atomic write
         c->cancel = 1;
+    }
     if (on_main_thread()) {
         const double t0 = wall();
         serve(c, 0);
