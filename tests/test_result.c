@@ -1,8 +1,7 @@
 /* test_result.c — the core results data model (src/core/result.c): allocation and release (NaN
- * markers, re-allocation frees the earlier storage, free accepts NULL), the name tables (every name
- * parses back to its value, out-of-range values and unknown names are refused), and the field table
+ * markers, re-allocation frees the earlier storage, free accepts NULL) and the field table
  * generated from RBS_SPEED_FIELDS (rows tile the fixed part of rbs_speed_result without overlap, each
- * row's offset is its member's). */
+ * row's offset is its member's). The name tables: test_vocab.c. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -81,48 +80,6 @@ static void test_alloc(void **state)
     r->rank_busy = malloc(sizeof(double));
     rbs_results_free(r);
     rbs_results_free(NULL);
-}
-
-static void check_names(int kind, int n, const char *const *want)
-{
-    for (int i = 0; i < n; i++) {
-        assert_string_equal(rbs_names_name(kind, i), want[i]);
-        assert_int_equal(rbs_names_parse(kind, want[i]), i);
-    }
-    assert_string_equal(rbs_names_name(kind, n), "unknown");
-    assert_string_equal(rbs_names_name(kind, -1), "unknown");
-    assert_int_equal(rbs_names_parse(kind, "Period-1"), -1);
-    assert_int_equal(rbs_names_parse(kind, NULL), -1);
-}
-
-static void test_names(void **state)
-{
-    (void)state;
-    static const char *const motion[] = {"period-1", "period-n", "quasi-periodic", "chaotic", "contact", "diverged",
-                                                 "transient"};
-    static const char *const outcome[] = {"ok", "contact", "diverged", "stiff"};
-    static const char *const event[] = {"critical_speed", "bifurcation_speed", "oil_whirl_speed", "stability_threshold"};
-    static const char *const mode[] = {"continuation", "independent", "coastdown"};
-    static const char *const method[] = {"traditional", "vp"};
-    check_names(RBS_NAMES_MOTION, RBS_MOTION_TRANSIENT + 1, motion);
-    check_names(RBS_NAMES_OUTCOME, RBS_OUTCOME_STIFF + 1, outcome);
-    check_names(RBS_NAMES_EVENT, RBS_NEVENTS, event);
-    check_names(RBS_NAMES_MODE, 3, mode);
-    check_names(RBS_NAMES_METHOD, RBS_NMETHODS, method);
-    /* the public helpers are the same tables */
-    assert_string_equal(rbs_motion_name(RBS_MOTION_CHAOTIC), "chaotic");
-    assert_int_equal(rbs_outcome_parse("contact"), RBS_OUTCOME_CONTACT);
-    assert_string_equal(rbs_event_key(RBS_EV_STABILITY), "stability_threshold");
-    assert_string_equal(rbs_mode_name(RBS_MODE_COASTDOWN), "coastdown");
-    assert_int_equal(rbs_mode_parse("independent"), RBS_MODE_INDEPENDENT);
-    assert_string_equal(rbs_method_name(RBS_METHOD_VP), "vp");
-    assert_int_equal(rbs_method_parse("traditional"), RBS_METHOD_TRAD);
-    assert_int_equal(rbs_method_parse("both"), -1);
-    assert_string_equal(rbs_names_name(99, 0), "unknown");
-    char buf[64];
-    assert_string_equal(rbs_names_join(RBS_NAMES_MODE, buf, sizeof buf), "continuation, independent, coastdown");
-    assert_string_equal(rbs_names_join(RBS_NAMES_OUTCOME, buf, 8), "ok, con"); /* truncated, terminated */
-    assert_string_equal(rbs_names_join(99, buf, sizeof buf), "");
 }
 
 static size_t type_size(int t)
@@ -208,5 +165,4 @@ static void test_field_table(void **state)
 
 TEST_MAIN(
           cmocka_unit_test(test_alloc),
-          cmocka_unit_test(test_names),
           cmocka_unit_test(test_field_table))

@@ -26,7 +26,6 @@
 #include <stddef.h>
 #include "rbs/error.h"
 #include "rbs/results.h"
-#include "rbs/model.h"
 
 #define RBS_COMPARE_DEFAULT_SHIFT 10.0 /* rad/s */
 

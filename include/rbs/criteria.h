@@ -9,7 +9,11 @@
 
 #include <stddef.h>
 #include "rbs/error.h"
-#include "rbs/rotor.h"
+/* the physics the linearised coefficients and the verdict of a sweep take, by pointer only (rbs/rotor.h,
+ * rbs/bearing_model.h, rbs/model.h): this header pulls in no physics header */
+struct rbs_rotor;
+struct rbs_bearing_params;
+struct rbs_model;
 
 /* The operating speed range [rad/s]. given = 0: the variant has none, so no verdict can be given. */
 typedef struct rbs_operating_range {
@@ -311,11 +315,11 @@ typedef struct rbs_linear_coeffs {
 } rbs_linear_coeffs;
 
 /* Coefficients at the rotor's current speed (rbs_rotor_set_speed) and its static equilibrium. */
-int rbs_criteria_linear_coeffs(const rbs_rotor *r, rbs_linear_coeffs *out, rbs_error *err);
+int rbs_criteria_linear_coeffs(const struct rbs_rotor *r, rbs_linear_coeffs *out, rbs_error *err);
 
 /* Capone-film stiffness and damping matrices [N/m, N s/m] (row-major xx xy yx yy, F = −K q − C q̇) at the
  * journal position X, Y [m] with zero velocity, by central differences of rbs_bearing_force. */
-int rbs_criteria_bearing_coeffs(const rbs_bearing_params *b, double omega, double X, double Y, double K[4],
+int rbs_criteria_bearing_coeffs(const struct rbs_bearing_params *b, double omega, double X, double Y, double K[4],
                                 double C[4]);
 
 /* ---- the verdict of a finished sweep (the results data model, rbs/result.h) ---- */
@@ -330,6 +334,6 @@ struct rbs_results;
  * (comp1x[0], NAN where the motion is not period-1), half peak-to-peak of the disk max(x1, y1) and of the
  * journal max(x2, y2) (NAN where the run ended in contact or divergence); the bifurcation and oil-whirl
  * events. Returns RBS_ENOMEM or RBS_EINVAL (inconsistent operating range). */
-int rbs_criteria_results(const rbs_model *m, struct rbs_results *r, rbs_error *err);
+int rbs_criteria_results(const struct rbs_model *m, struct rbs_results *r, rbs_error *err);
 
 #endif

@@ -8,8 +8,7 @@
 #include "rbs/error.h"
 #include "rbs/rbf.h"
 #include "rbs/seal.h"
-
-enum { RBS_METHOD_TRAD = 0, RBS_METHOD_VP = 1, RBS_NMETHODS = 2 };
+#include "rbs/vocab.h" /* RBS_METHOD_*, rbs_method_name */
 
 typedef struct rbs_rotor_params {
     double m1, m2, m3;   /* [kg] disk (impeller, without the seal's added mass), journals 2 and 3 */
@@ -99,8 +98,5 @@ int rbs_model_seal_shaft_class(double ratio);
 /* Sample table helpers (the table is filled by the CSV reader in src/io). */
 int rbs_samples_alloc(rbs_samples *s, size_t n, rbs_error *err);
 void rbs_samples_release(rbs_samples *s);
-
-const char *rbs_method_name(int method);   /* "traditional", "vp" */
-int rbs_method_parse(const char *name);    /* -1 when unknown */
 
 #endif

@@ -91,12 +91,7 @@ int rbs_periodic_solve(rbs_periodic *p, const rbs_periodic_opts *o, const double
 int rbs_periodic_multipliers(const double *M, size_t n, double *re, double *im, double *max_abs,
                              double *crit_arg, rbs_error *err);
 
-enum {
-    RBS_BIF_NONE = 0,
-    RBS_BIF_NEIMARK_SACKER = 1, /* complex pair leaves the unit circle: secondary Hopf, a torus emerges */
-    RBS_BIF_PERIOD_DOUBLING = 2,/* μ = −1 */
-    RBS_BIF_FOLD = 3            /* μ = +1: saddle-node of the orbit (a jump) */
-};
+/* bifurcation types RBS_BIF_*: rbs/vocab.h */
 const char *rbs_bif_name(int type); /* "neimark-sacker", "period-doubling", "fold", "none" */
 
 /* Type of the crossing from the critical (largest) multiplier: complex (|arg μ| in (arg_tol, π − arg_tol))
@@ -144,7 +139,7 @@ int rbs_periodic_tolerance_check(rbs_periodic *p, const rbs_periodic_opts *o, co
                                  double widen, double tol_b, double ptol, rbs_periodic_tolcheck *out,
                                  rbs_error *err);
 
-enum { RBS_CRIT_UNDETERMINED = 0, RBS_CRIT_SUPERCRITICAL = 1, RBS_CRIT_SUBCRITICAL = 2 };
+/* criticality RBS_CRIT_UNDETERMINED, _SUPERCRITICAL, _SUBCRITICAL: rbs/vocab.h */
 const char *rbs_crit_name(int kind); /* "supercritical", "subcritical", "undetermined" */
 
 typedef struct rbs_periodic_criticality {

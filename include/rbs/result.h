@@ -9,12 +9,10 @@
 #include "rbs/criteria.h"
 #include "rbs/error.h"
 #include "rbs/result_fields.h"
+#include "rbs/vocab.h"
 
-enum { RBS_MOTION_PERIOD1 = 0, RBS_MOTION_PERIODN = 1, RBS_MOTION_QUASI = 2, RBS_MOTION_CHAOTIC = 3,
-       RBS_MOTION_CONTACT = 4, RBS_MOTION_DIVERGED = 5 };
-
-/* Sweep modes: run-up from the previous speed, each speed from its own equilibrium, top speed down. */
-enum { RBS_MODE_CONTINUATION = 0, RBS_MODE_INDEPENDENT = 1, RBS_MODE_COASTDOWN = 2 };
+/* motions (RBS_MOTION_*), sweep modes (RBS_MODE_*), events (RBS_EV_*), methods, outcomes, bifurcation types,
+ * criticality, hysteresis status and their names: rbs/vocab.h */
 
 #define RBS_MAX_REPORT_SPEEDS 32
 
@@ -25,8 +23,6 @@ typedef struct rbs_event {
     char evidence[512];    /* the numbers compared */
     char reason[256];      /* why absent, when value is NAN */
 } rbs_event;
-
-enum { RBS_EV_CRITICAL = 0, RBS_EV_BIFURCATION = 1, RBS_EV_OIL_WHIRL = 2, RBS_EV_STABILITY = 3, RBS_NEVENTS = 4 };
 
 /* Time history kept for a characteristic speed: n samples of x1 y1 x2 y2 x1' y1' x2' y2' (dimensionless,
  * velocities as d/d(Ωt)), spr samples per revolution, starting at revolution rev0 of the run. */
@@ -77,12 +73,8 @@ typedef struct rbs_speed_result {
 /* Floquet analysis of a method's continued period-1 branch (rbs_periodic_sweep, src/core/periodic.c)   */
 
 enum { RBS_FLOQ_NONE = 0, RBS_FLOQ_OK = 1, RBS_FLOQ_FAILED = 2 }; /* rbs_speed_result.floquet_status */
-enum { RBS_MOTION_TRANSIENT = 6 }; /* growing spread with max |mu| within RBS_TRANSIENT_MU_TOL of 1 */
 #define RBS_FLOQ_MAX_CROSSINGS 8
 #define RBS_FLOQ_PN_DISTINCT 1e-6 /* a period-n orbit with floquet_pn_p1_residual above this is not period-1 */
-/* key of the event in results.json and compare (rbs_event_key(RBS_EV_SYNC_LOSS)); not one of the
- * RBS_NEVENTS events[] (it has more fields): rbs_method_result.floquet */
-#define RBS_EV_SYNC_LOSS RBS_NEVENTS
 
 /* One crossing of max |mu| = 1 between two grid speeds of the continued branch, located. */
 typedef struct rbs_floquet_crossing {
@@ -146,15 +138,6 @@ typedef struct rbs_floquet_event {
      * (which runs once the coast-down is there); SIZE_MAX: no loss */
     size_t loss_index;
 } rbs_floquet_event;
-
-/* Hysteresis of the located loss (rbs_analysis_regain): not determined (no coast-down, or it never
- * regains period-1), none (the coast-down regains period-1 within the grid step that holds the loss: a
- * supercritical loss), a bracket (a settled non-period-1 motion coexists with the stable orbit below the
- * loss: subcritical). */
-/* located (issue 22): the grid said none, but the return located between the grid speeds of that step
- * (rbs_sweep_finish) lies below the loss: a hysteresis narrower than the grid step, its width from the
- * located return (return_lo, return_hi), so that the status and the widths say the same. */
-enum { RBS_HYST_UNKNOWN = 0, RBS_HYST_NONE = 1, RBS_HYST_BRACKET = 2, RBS_HYST_LOCATED = 3 };
 
 /* Periodic windows inside the whirl and the sensitivity of the events to the Poincaré tolerances
  * (rbs_analysis_annotate, src/core/analysis.c; results.json methods.<m>.periodic_windows and
@@ -307,32 +290,12 @@ int rbs_results_alloc_hist(rbs_results *r, int method, size_t n_hist, rbs_error 
 /* Ownership: every pointer inside rbs_results (samples, speeds[i].poincare / spectrum_y1 / spectrum_y2,
  * coast and its slots' arrays, modes, hist, hist[i].data, rank_busy, rank_cpu) is malloc'ed and freed by rbs_results_free. */
 
-/* Names (the spelling used in results.json, the CSV files and on the command line). The *_name
- * functions return "unknown" for an out-of-range value; the *_parse functions -1 for an unknown name. */
-const char *rbs_motion_name(int motion);   /* "period-1", "period-n", "quasi-periodic", "chaotic", "contact", "diverged" */
-int rbs_motion_parse(const char *s);
-const char *rbs_event_key(int ev);         /* "critical_speed", "bifurcation_speed", "oil_whirl_speed", "stability_threshold";
-                                              RBS_EV_SYNC_LOSS: "synchronous_stability_loss" */
-const char *rbs_outcome_name(int outcome); /* "ok", "contact", "diverged" (RBS_OUTCOME_* of sim.h) */
-int rbs_outcome_parse(const char *s);
-const char *rbs_mode_name(int mode);       /* "continuation", "independent", "coastdown" */
-int rbs_mode_parse(const char *s);
-/* rbs_method_name / rbs_method_parse ("traditional", "vp") are declared in rbs/model.h. */
+/* Names of motions, outcomes, events, modes, methods, bifurcation types, criticality and hysteresis
+ * status (rbs_motion_name, rbs_names_name, ...): rbs/vocab.h (src/core/vocab.c). */
 
 /* Floquet fields of a speed to "not computed" (NAN, status RBS_FLOQ_NONE); a Floquet event to empty
  * (computed 0, every number NAN). rbs_results_alloc_method and rbs_results_new call them. */
 void rbs_results_floquet_clear(rbs_speed_result *s);
 void rbs_floquet_event_clear(rbs_floquet_event *f);
-
-/* The same tables by kind, for generic code (the results reader, the CSV writer, messages). */
-enum { RBS_NAMES_MOTION, RBS_NAMES_OUTCOME, RBS_NAMES_EVENT, RBS_NAMES_MODE, RBS_NAMES_METHOD };
-/* bifurcation types (index RBS_BIF_*: "none", "neimark-sacker", "period-doubling", "fold") and
- * criticality (RBS_CRIT_*: "undetermined", "supercritical", "subcritical") of the Floquet analysis */
-enum { RBS_NAMES_BIF = RBS_NAMES_METHOD + 1, RBS_NAMES_CRIT };
-enum { RBS_NAMES_HYST = RBS_NAMES_CRIT + 1 }; /* RBS_HYST_*: "not determined", "none", "bracket", "located" */
-const char *rbs_names_name(int kind, int value);      /* "unknown" when out of range */
-int rbs_names_parse(int kind, const char *s);          /* -1 when unknown */
-/* Write the allowed names as "a, b, c" to buf (truncated to len); returns buf. */
-char *rbs_names_join(int kind, char *buf, size_t len);
 
 #endif

@@ -8,11 +8,7 @@
 #include "rbs/error.h"
 #include "rbs/integrator.h"
 #include "rbs/rotor.h"
-
-/* Outcomes of one speed. STIFF: one revolution needed more than max_rhs_per_rev right-hand-side
- * evaluations (the oil film drove the explicit integrator's step to a tiny fraction of a revolution);
- * the run is stopped there and recorded, not waited for. */
-enum { RBS_OUTCOME_OK = 0, RBS_OUTCOME_CONTACT = 1, RBS_OUTCOME_DIVERGED = 2, RBS_OUTCOME_STIFF = 3 };
+#include "rbs/vocab.h" /* the outcomes of one speed, RBS_OUTCOME_* */
 
 /* Default work cap [RHS evaluations per revolution]. Measured normal values: 200-350 above 600 rad/s and
  * about 2000 at 90 rad/s on pump-default, up to 13 000 on paper-geometry (journals at 0.96 c); the stiff

@@ -24,7 +24,6 @@
 #include "rbs/cli.h"
 #include "rbs/report_text.h"
 #include "rbs/file.h"
-#include "rbs/sim.h"
 #include "rbs/wear.h"
 #include "rbs/warnings.h"
 #ifdef RBS_HAVE_MPI

@@ -37,7 +37,6 @@
 #include "rbs/bearing.h"
 #include "rbs/result.h"
 #include "rbs/seal.h"
-#include "rbs/sim.h"
 #include "rbs/stability.h"
 
 void rbs_criteria_default(rbs_criteria_settings *c)

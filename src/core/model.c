@@ -233,4 +233,4 @@ void rbs_samples_release(rbs_samples *s)
     memset(s, 0, sizeof *s);
 }
 
-/* rbs_method_name / rbs_method_parse: with the other name tables in result.c */
+/* rbs_method_name / rbs_method_parse: declared in rbs/vocab.h, with the other name tables in vocab.c */

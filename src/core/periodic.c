@@ -30,8 +30,6 @@
 #include <string.h>
 #include <time.h>
 
-#include "rbs/analysis.h"
-#include "rbs/sim.h"
 
 #include "periodic_priv.h"
 

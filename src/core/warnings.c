@@ -16,7 +16,6 @@
 #include <string.h>
 
 #include "rbs/analysis.h"
-#include "rbs/model.h"
 #include "rbs/sim.h"
 
 /* Compact list of speeds "90, 160, 230 rad/s" (at most 24 shown). */

@@ -12,7 +12,6 @@
 #include <string.h>
 
 #include "rbs/file.h"
-#include "rbs/model.h"
 
 int rbs_cases_design_verdict(const rbs_case_row *rows, size_t n, int method, int *governing)
 {

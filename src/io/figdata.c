@@ -17,7 +17,6 @@
 #include <string.h>
 
 #include "rbs/analysis.h"
-#include "rbs/model.h"
 #include "rbs/sim.h"
 #include "rbs/sweep.h"
 

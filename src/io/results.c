@@ -48,7 +48,6 @@
 
 #include "rbs/file.h"
 #include "rbs/hash.h"
-#include "rbs/model.h"
 #include "rbs/result_fields.h"
 #include "rbs/sim.h"
 

@@ -24,9 +24,7 @@
 
 #include "rbs/file.h"
 #include "rbs/hash.h"
-#include "rbs/model.h"
 #include "rbs/result_fields.h"
-#include "rbs/sim.h"
 
 #include "results_priv.h"
 

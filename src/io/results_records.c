@@ -27,7 +27,6 @@
 
 #include "rbs/file.h"
 #include "rbs/hash.h"
-#include "rbs/model.h"
 #include "rbs/result_fields.h"
 #include "rbs/sim.h"
 

@@ -16,8 +16,6 @@
 #include "rbs/fig_floquet.h"
 #include "rbs/figkit.h"
 #include "rbs/sweep.h"
-#include "rbs/model.h"
-#include "rbs/sim.h"
 #include "rbs/stability.h"
 
 /* The caption of the bifurcation maps, with the events marked and the coast-down overlay. */

@@ -15,7 +15,6 @@
 
 #include "rbs/analysis.h"
 #include "rbs/figkit.h"
-#include "rbs/model.h"
 #include "rbs/plot.h"
 
 size_t rbs_fig_coefftab_speeds(const rbs_results *r, double v[4], const char *names[4])

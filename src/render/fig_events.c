@@ -8,8 +8,6 @@
 #include <string.h>
 
 #include "rbs/figkit.h"
-#include "rbs/model.h"
-#include "rbs/sim.h"
 #include "rbs/plot.h"
 
 double rbs_fig_events_paper_value(int event, int method)

@@ -16,8 +16,6 @@
 #include <string.h>
 
 #include "rbs/figkit.h"
-#include "rbs/model.h"
-#include "rbs/periodic.h"
 #include "rbs/plot.h"
 
 const char *rbs_fig_floquet_type_words(int type)

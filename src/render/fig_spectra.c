@@ -20,8 +20,6 @@
 #include <string.h>
 
 #include "rbs/figkit.h"
-#include "rbs/model.h"
-#include "rbs/sim.h"
 #include "rbs/plot.h"
 
 static double spectrum_max_order(const rbs_results *r, const rbs_method_result *m)

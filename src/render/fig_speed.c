@@ -19,7 +19,6 @@
 #include <string.h>
 
 #include "rbs/figkit.h"
-#include "rbs/model.h"
 #include "rbs/sim.h"
 #include "rbs/sweep.h"
 #include "rbs/plot.h"

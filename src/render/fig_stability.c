@@ -18,8 +18,6 @@
 #include <string.h>
 
 #include "rbs/figkit.h"
-#include "rbs/model.h"
-#include "rbs/sim.h"
 #include "rbs/plot.h"
 #include "rbs/stability.h"
 

@@ -13,7 +13,6 @@
 
 #include "rbs/figkit.h"
 #include "rbs/model.h"
-#include "rbs/sim.h"
 #include "rbs/plot.h"
 #include "rbs/rbf.h"
 

@@ -27,7 +27,6 @@
 #include "rbs/analysis.h"
 #include "rbs/criteria.h"
 #include "rbs/figkit.h"
-#include "rbs/model.h"
 #include "rbs/plot.h"
 
 /* One per-speed value of a method into a fresh array (NAN where absent); NULL when out of memory. */

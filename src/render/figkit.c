@@ -11,7 +11,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "rbs/model.h"
 #include "rbs/sim.h"
 
 const int RBS_FIGKIT_DRAW_ORDER[2] = {RBS_METHOD_TRAD, RBS_METHOD_VP};

@@ -12,7 +12,6 @@
 #include <string.h>
 
 #include "rbs/file.h"
-#include "rbs/model.h"
 #include "rbs/pdfdoc.h"
 #include "rbs/report_text.h"
 #include "rbs/results.h"

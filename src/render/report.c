@@ -49,7 +49,6 @@
 #include "rbs/figkit.h"
 #include "rbs/figures.h"
 #include "rbs/rbf.h"
-#include "rbs/sim.h"
 #include "rbs/report_nightly.h"
 #include "rbs/report_text.h"
 #include "rbs/version.h"

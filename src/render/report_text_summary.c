@@ -17,7 +17,6 @@
 #include "rbs/fig_events.h"
 #include "rbs/figkit.h"
 #include "rbs/model.h"
-#include "rbs/periodic.h"
 #include "rbs/warnings.h"
 
 #include "report_text_priv.h"

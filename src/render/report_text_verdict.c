@@ -15,7 +15,6 @@
 
 #include "rbs/analysis.h"
 #include "rbs/report_cases.h"
-#include "rbs/sim.h"
 #include "rbs/stability.h"
 
 #include "report_text_priv.h"
