@@ -122,7 +122,7 @@ build/%-tools.stamp: | build/config.mk
 CMOCKA_CFLAGS = $(shell pkg-config --cflags cmocka)
 CMOCKA_LIBS   = $(shell pkg-config --libs cmocka)
 
-ALL_CPPFLAGS := -Iinclude $(PKG_CFLAGS) -DRBS_DATADIR='"$(PREFIX)/share/rbsreport"' $(CPPFLAGS)
+ALL_CPPFLAGS := -Iinclude -Isrc/include $(PKG_CFLAGS) -DRBS_DATADIR='"$(PREFIX)/share/rbsreport"' $(CPPFLAGS)
 ALL_CFLAGS   := -std=c11 -D_DEFAULT_SOURCE -fopenmp $(WARN) $(CFLAGS) -MMD -MP
 ALL_LDLIBS   := $(PKG_LIBS) -lhpdf -fopenmp -lm $(LDLIBS)
 
@@ -232,6 +232,7 @@ stress: $(BUILD)/rbsreport
 #   PREFIX/bin/rbsreport, PREFIX/share/rbsreport/*.tmpl (templates), PREFIX/share/rbsreport/variants/
 #   (shipped variants and their samples), PREFIX/share/man/man1/rbsreport.1 (from man/rbsreport.1.in),
 #   the library: PREFIX/lib/librbs.a, its headers PREFIX/include/rbs/*.h, PREFIX/lib/pkgconfig/rbs.pc.
+#   Only the public headers (include/rbs/, umbrella rbs/rbs.h) are installed; src/include/rbs/ is private.
 # The binary looks for templates in PREFIX/share/rbsreport (RBS_DATADIR), so the objects that use it are
 # rebuilt when PREFIX changes ($(BUILD)/datadir.stamp holds the PREFIX they were built for).
 TEMPLATES   := $(wildcard templates/*.tmpl)
@@ -288,7 +289,7 @@ FUZZ_NAMES   := fuzz_variant fuzz_samples fuzz_results fuzz_bearing_csv
 FUZZ_BIN     := $(FUZZ_NAMES:%=$(FUZZ_DIR)/%)
 FUZZ_OBJ     := $(CORE_SRC:%.c=$(FUZZ_DIR)/obj/%.o) $(IO_SRC:%.c=$(FUZZ_DIR)/obj/%.o)
 FUZZ_CFLAGS  := -std=c11 -D_DEFAULT_SOURCE -fopenmp -g -O1 -fno-omit-frame-pointer \
-                -fsanitize=address,undefined -fno-sanitize-recover=undefined -Iinclude $(PKG_CFLAGS)
+                -fsanitize=address,undefined -fno-sanitize-recover=undefined -Iinclude -Isrc/include $(PKG_CFLAGS)
 FUZZ_DEB     := clang libclang-rt-dev libomp-dev
 
 .PHONY: fuzz fuzz-build

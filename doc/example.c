@@ -3,10 +3,7 @@
  * `make test` (make example); against an installed library: cc example.c $(pkg-config --cflags --libs rbs) */
 #include <stdio.h>
 #include <stdlib.h>
-#include <rbs/integrator.h>
-#include <rbs/sim.h>
-#include <rbs/stability.h>
-#include <rbs/variant.h>
+#include <rbs/rbs.h>
 
 int main(int argc, char **argv)
 {

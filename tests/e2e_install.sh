@@ -102,9 +102,35 @@ cd "$TOP" || exit 1
 [ -f "$P/lib/librbs.a" ] && ok "librbs.a installed" || nok "no $P/lib/librbs.a"
 [ -f "$P/include/rbs/variant.h" ] && [ -f "$P/include/rbs/bearing_model.h" ] && ok "headers installed in include/rbs/" \
     || nok "headers missing in $P/include/rbs"
-pc() { PKG_CONFIG_PATH=$P/lib/pkgconfig pkg-config --define-variable=prefix="$P" "$@" rbs; }
+# rbs.pc's prefix pointed at the staged install in a copy (--define-variable=prefix would move the prefix of
+# every required .pc too: cairo's headers looked for under the staged root)
+mkdir -p "$T/pc"; sed "s|^prefix=.*|prefix=$P|" "$P/lib/pkgconfig/rbs.pc" >"$T/pc/rbs.pc" 2>/dev/null
+pc() { PKG_CONFIG_PATH=$T/pc pkg-config "$@" rbs; }
+# the public headers only (include/rbs/ of the tree, the umbrella rbs.h among them); no private one
+# (src/include/rbs/); each compiles on its own with nothing but the installed include folder (and the
+# flags of the libraries rbs.pc requires)
+want=$(cd "$TOP/include/rbs" && ls *.h | sort); have=$(cd "$P/include/rbs" 2>/dev/null && ls *.h | sort)
+[ -n "$want" ] && [ "$want" = "$have" ] && ok "installed headers are exactly the public set ($(echo "$want" | wc -l) headers)" \
+    || nok "installed headers differ from include/rbs/: $(diff <(echo "$want") <(echo "$have") | head -c 300)"
+[ -f "$P/include/rbs/rbs.h" ] && ok "umbrella header rbs/rbs.h installed" || nok "no umbrella header rbs/rbs.h"
+leaked=""
+for h in "$TOP"/src/include/rbs/*.h; do [ -e "$P/include/rbs/$(basename "$h")" ] && leaked="$leaked $(basename "$h")"; done
+[ -z "$leaked" ] && ok "no private header installed ($(ls "$TOP"/src/include/rbs/*.h | wc -l) kept back)" \
+    || nok "private headers installed:$leaked"
+alone_bad=""
+for h in "$P"/include/rbs/*.h; do
+    b=$(basename "$h")
+    printf '#include <rbs/%s>\n#include <rbs/%s>\nint rbs_alone_probe(void);\nint rbs_alone_probe(void) { return 0; }\n' "$b" "$b" |
+        ${CC:-cc} -std=c11 -Wall -Wextra -Wstrict-prototypes -Werror -fsyntax-only $(pc --cflags) -x c - 2>"$T/alone.err" ||
+        alone_bad="$alone_bad $b($(grep -m1 -o 'error: .*' "$T/alone.err" | head -c 120))"
+done
+[ -z "$alone_bad" ] && ok "each installed header compiles alone (twice, include guard) against the installed include folder" \
+    || nok "installed headers that do not compile alone:$alone_bad"
+pc --cflags | grep -q -- "$TOP" && nok "rbs.pc's flags point into the source tree" || ok "rbs.pc's flags name no folder of the tree"
 if pc --exists && ${CC:-cc} -std=c11 -o "$T/example" "$TOP/doc/example.c" $(pc --cflags) $(pc --libs) 2>"$T/cc.err"; then
     ok "doc/example.c builds against the installed library (pkg-config rbs)"
+    grep -q '^#include <rbs/rbs.h>' "$TOP/doc/example.c" && ok "the example includes the umbrella header" \
+        || nok "doc/example.c does not include <rbs/rbs.h>"
     expect_exit 0 "the example runs one speed on the installed default variant" "$T/example" "$iv" 450
     expect_out "pump-default at 450.0 rad/s: disk half p-p" "the example prints the orbit's amplitudes"
     expect_out "^mode 1: " "the example prints the modes"

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """include_use.py — which symbols of each project header a file actually uses (a developer's tool, not a test).
 
-For every header include/rbs/*.h and src/*/*_priv.h, the names it declares (ctags: macros, enumerators,
+For every header include/rbs/*.h, src/include/rbs/*.h and src/*/*_priv.h, the names it declares (ctags: macros, enumerators,
 typedefs, struct/enum tags, prototypes, variables). For every file (src/*/*.c, the headers themselves,
 tests/*.c, doc/example.c), its direct #include "rbs/..."/"..._priv.h" lines and the identifiers it uses
 (comments and string literals removed). Prints, per file:
@@ -28,12 +28,12 @@ if "--users" in args:
 root = args[0] if args else os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
 os.chdir(root)
 
-headers = sorted(glob.glob("include/rbs/*.h") + glob.glob("src/*/*.h"))
+headers = sorted(glob.glob("include/rbs/*.h") + glob.glob("src/include/rbs/*.h") + glob.glob("src/*/*.h"))
 
 
 def hkey(path):
     """the name an #include line gives: rbs/X.h for public headers, X.h for private ones beside their .c"""
-    return "rbs/" + os.path.basename(path) if path.startswith("include/") else os.path.basename(path)
+    return "rbs/" + os.path.basename(path) if "include/rbs/" in path else os.path.basename(path)
 
 
 def symbols(path):

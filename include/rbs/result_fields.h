@@ -34,6 +34,8 @@
 #ifndef RBS_RESULT_FIELDS_H
 #define RBS_RESULT_FIELDS_H
 
+#include <stddef.h>
+
 #define RBS_SPEED_FIELDS(S, A)                                                                                     \
     S(real_req, speed, "speed", "speed", "%.10g")                  /* [rad/s] */                                   \
     S(motion, motion, "motion", "motion", "%s")                    /* RBS_MOTION_* */                              \
