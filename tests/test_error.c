@@ -1,6 +1,7 @@
 /* test_error.c — the error context (src/core/error.c): set records status and message and returns the
- * status (with a NULL context too), prefix prepends and returns the recorded status, clear resets, a
- * message longer than the buffer is cut with its terminator kept, every status has its own name. */
+ * status (with a NULL context too), prefix prepends and returns the status it is given (with a NULL context
+ * too), clear resets, a message longer than the buffer is cut with its terminator kept, every status has its
+ * own name. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -23,8 +24,12 @@ static void test_set_prefix_clear(void **st)
     assert_string_equal(err.msg, "");
     assert_int_equal(rbs_error_set(&err, RBS_EPARSE, "line %d: %.3f", 17, 2.385), RBS_EPARSE);
     assert_string_equal(err.msg, "line 17: 2.385");
-    assert_int_equal(rbs_error_prefix(&err, "%s", "pump.ini"), RBS_EPARSE);
+    assert_int_equal(rbs_error_prefix(&err, RBS_EPARSE, "%s", "pump.ini"), RBS_EPARSE);
     assert_string_equal(err.msg, "pump.ini: line 17: 2.385");
+    /* the status given is the one returned, with a NULL context too (it used to turn into RBS_EINVAL) */
+    assert_int_equal(rbs_error_prefix(NULL, RBS_ENUMERIC, "orbit at %g", 2.385), RBS_ENUMERIC);
+    assert_int_equal(rbs_error_prefix(NULL, RBS_EIO, "%s", "samples.csv"), RBS_EIO);
+    assert_int_equal(rbs_error_prefix(NULL, RBS_OK, "nothing"), RBS_OK);
     assert_int_equal(rbs_error_set(NULL, RBS_INTEG_DOMAIN, "ignored"), RBS_INTEG_DOMAIN);
     rbs_error_clear(NULL);
     char big[3 * RBS_ERRMSG_LEN];
@@ -32,7 +37,7 @@ static void test_set_prefix_clear(void **st)
     big[sizeof big - 1] = '\0';
     rbs_error_set(&err, RBS_EINVAL, "%s", big);
     assert_int_equal(strlen(err.msg), RBS_ERRMSG_LEN - 1);
-    rbs_error_prefix(&err, "p");
+    rbs_error_prefix(&err, RBS_EINVAL, "p");
     assert_int_equal(strlen(err.msg), RBS_ERRMSG_LEN - 1);
     assert_true(strncmp(err.msg, "p: qq", 5) == 0);
 }

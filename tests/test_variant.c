@@ -524,6 +524,8 @@ static void test_load(void **st)
     assert_non_null(strstr(err.msg, p));
     assert_non_null(strstr(err.msg, "nowhere-2385.csv"));
     assert_non_null(strstr(err.msg, "No such file"));
+    /* without an error context the status is the same (rbs_error_prefix(NULL, st, ...) keeps it) */
+    assert_int_equal(rbs_variant_load(&v, p, NULL), RBS_EIO);
     /* the default samples name (<name>-samples.csv) when [vp] samples is not given */
     write_file(p, "[variant]\nname = dflt\n");
     rbs_error_clear(&err);

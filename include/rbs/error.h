@@ -40,11 +40,11 @@ int rbs_error_set(rbs_error *err, int status, const char *fmt, ...)
 #endif
     ;
 
-/* Prefix the current message with "prefix: " (e.g. a file name). Returns err->status (RBS_EINVAL when err
- * is NULL). */
-int rbs_error_prefix(rbs_error *err, const char *fmt, ...)
+/* Prefix the current message with "prefix: " (e.g. a file name) when err is not NULL; returns status, the
+ * status of the failure being prefixed (so `return rbs_error_prefix(err, st, ...)` keeps it, err NULL too). */
+int rbs_error_prefix(rbs_error *err, int status, const char *fmt, ...)
 #if defined(__GNUC__)
-    __attribute__((format(printf, 2, 3)))
+    __attribute__((format(printf, 3, 4)))
 #endif
     ;
 

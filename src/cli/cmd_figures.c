@@ -252,7 +252,7 @@ int rbs_cmd_figures(int argc, char **argv)
             if (s1 == RBS_OK && data)
                 s1 = write_data(r, &figs[i], dir, inputs, &ferr[i]);
             if (s1 != RBS_OK) {
-                rbs_error_prefix(&ferr[i], "figure %s", figs[i].id);
+                rbs_error_prefix(&ferr[i], s1, "figure %s", figs[i].id);
                 failed = 1;
             }
             fst[i] = s1;

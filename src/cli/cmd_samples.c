@@ -157,7 +157,7 @@ int rbs_cmd_samples(int argc, char **argv)
             }
         }
         if (st != RBS_OK)
-            rbs_error_prefix(&err, "at %g rpm", rpm[j]);
+            rbs_error_prefix(&err, st, "at %g rpm", rpm[j]);
     }
     if (st != RBS_OK) {
         rbs_cli_errorf("%s: samples: %s", path, err.msg);

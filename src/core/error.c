@@ -26,10 +26,10 @@ int rbs_error_set(rbs_error *err, int status, const char *fmt, ...)
     return status;
 }
 
-int rbs_error_prefix(rbs_error *err, const char *fmt, ...)
+int rbs_error_prefix(rbs_error *err, int status, const char *fmt, ...)
 {
     if (!err)
-        return RBS_EINVAL;
+        return status;
     char pre[RBS_ERRMSG_LEN], old[RBS_ERRMSG_LEN];
     va_list ap;
     va_start(ap, fmt);
@@ -37,7 +37,7 @@ int rbs_error_prefix(rbs_error *err, const char *fmt, ...)
     va_end(ap);
     memcpy(old, err->msg, sizeof old);
     snprintf(err->msg, sizeof err->msg, "%s: %s", pre, old);
-    return err->status;
+    return status;
 }
 
 const char *rbs_status_name(int status)

@@ -52,7 +52,7 @@ int rbs_model_trad_vz(const rbs_model *m, double omega, double *v_z, rbs_error *
     if (st == RBS_OK)
         st = rbs_bulkflow_check_re(&l, NULL, 0, err);
     if (st != RBS_OK)
-        return rbs_error_prefix(err, "traditional.v_z = leakage at speed %g rad/s", omega);
+        return rbs_error_prefix(err, st, "traditional.v_z = leakage at speed %g rad/s", omega);
     *v_z = l.V;
     return RBS_OK;
 }
@@ -135,7 +135,7 @@ int rbs_model_fit_surfaces_ex(rbs_model *m, const rbs_samples *s, int loo, volat
     for (int q = 0; q < 3 && st == RBS_OK; q++) {
         st = rbs_rbf_new(&m->vp[q], m->kernel, s->n, s->eps, w, h[q], err);
         if (st != RBS_OK)
-            rbs_error_prefix(err, "VP surface %s", names[q]);
+            rbs_error_prefix(err, st, "VP surface %s", names[q]);
     }
     for (int q = 0; q < 3; q++)
         m->loo_rms[q] = m->loo_max[q] = NAN;
@@ -156,7 +156,7 @@ int rbs_model_fit_surfaces_ex(rbs_model *m, const rbs_samples *s, int loo, volat
                                "others lie on",
                                names[q], rb, s->n - 1, m->kernel == RBS_RBF_QUINTIC ? "quadratic" : "linear");
         } else if (st != RBS_OK && st != RBS_EINTR) {
-            rbs_error_prefix(err, "VP surface %s", names[q]);
+            rbs_error_prefix(err, st, "VP surface %s", names[q]);
         }
     }
     free(w);
@@ -196,7 +196,7 @@ int rbs_model_coeffs(const rbs_model *m, int method, double omega, double eps, r
     rbs_seal_base b;
     int st = rbs_model_seal_base(m, omega, in[0], in[1], &b, err);
     if (st != RBS_OK)
-        return rbs_error_prefix(err, "%s seal at speed %g rad/s, eps %g", rbs_method_name(method), omega, eps);
+        return rbs_error_prefix(err, st, "%s seal at speed %g rad/s, eps %g", rbs_method_name(method), omega, eps);
     rbs_seal_coeffs_eval(&m->seal, &b, eps, in[2], out);
     if (base)
         *base = b;

@@ -400,7 +400,7 @@ int rbs_periodic_solve(rbs_periodic *p, const rbs_periodic_opts *o, const double
     memcpy(x, x_start, n * sizeof *x);
     st = rbs_periodic_map(p, o, x, xT, M, NULL, &orb->nfev, err);
     if (st != RBS_OK)
-        return rbs_error_prefix(err, "periodic orbit at parameter %g: start state", p->param);
+        return rbs_error_prefix(err, st, "periodic orbit at parameter %g: start state", p->param);
     double res = rbs_pd_scaled_res(p, x, xT);
     unsigned it = 0;
     int ok = res <= o->newton_tol;
@@ -495,7 +495,7 @@ int rbs_periodic_locate(rbs_periodic *p, const rbs_periodic_opts *o, double pa, 
     out->nfev += out->unstable.nfev;
     out->solves = 2;
     if (st != RBS_OK)
-        return rbs_error_prefix(err, "locate");
+        return rbs_error_prefix(err, st, "locate");
     return rbs_pd_locate_between(p, o, ptol, out, err);
 }
 
@@ -535,7 +535,7 @@ int rbs_pd_locate_between(rbs_periodic *p, const rbs_periodic_opts *o, double pt
         out->nfev += cur.nfev;
         out->solves++;
         if (st != RBS_OK)
-            return rbs_error_prefix(err, "locate at %g", c);
+            return rbs_error_prefix(err, st, "locate at %g", c);
         const double gc = cur.max_abs - 1.0;
         if (gc > 0.0) {
             *ob = cur;
@@ -584,11 +584,11 @@ int rbs_periodic_tolerance_check(rbs_periodic *p, const rbs_periodic_opts *o, co
     int st = rbs_pd_locate_between(p, o, ptol, &ca, err);
     out->nfev += ca.nfev;
     if (st != RBS_OK)
-        return rbs_error_prefix(err, "tolerance check at tolerance %g", o->tolerance);
+        return rbs_error_prefix(err, st, "tolerance check at tolerance %g", o->tolerance);
     st = rbs_periodic_locate(p, &ob, pa, a->x0, pb, b->x0, ptol, &cb, err);
     out->nfev += cb.nfev;
     if (st != RBS_OK)
-        return rbs_error_prefix(err, "tolerance check at tolerance %g", tol_b);
+        return rbs_error_prefix(err, st, "tolerance check at tolerance %g", tol_b);
     out->speed_a = ca.param;
     out->speed_b = cb.param;
     out->bracket = fmax(ca.bracket, cb.bracket);

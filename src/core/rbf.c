@@ -292,8 +292,8 @@ static int loo_singular(const rbs_rbf *f, size_t i, size_t *failed, rbs_error *e
     rbs_error_set(err, RBS_ENUMERIC,
                   "rbf: singular interpolation system (samples on a line, or too few for the %s tail)",
                   f->m == 6 ? "quadratic" : "linear");
-    rbs_error_prefix(err, "without sample %zu", i + 1);
-    rbs_error_prefix(err, "leave-one-out");
+    rbs_error_prefix(err, RBS_ENUMERIC, "without sample %zu", i + 1);
+    rbs_error_prefix(err, RBS_ENUMERIC, "leave-one-out");
     return RBS_ENUMERIC;
 }
 

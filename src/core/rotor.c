@@ -117,7 +117,7 @@ static int vp_direct(const rbs_rotor *r, double eps, double out[4], rbs_error *e
     rbs_seal_base b;
     int st = rbs_model_seal_base(m, r->omega, in[0], in[1], &b, err);
     if (st != RBS_OK)
-        return rbs_error_prefix(err, "VP seal coefficients at eps %.4g, speed %g rad/s", x, r->omega);
+        return rbs_error_prefix(err, st, "VP seal coefficients at eps %.4g, speed %g rad/s", x, r->omega);
     out[0] = b.K0;
     out[1] = b.D0;
     out[2] = b.Mf;
@@ -247,7 +247,7 @@ static int set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err)
         if (st == RBS_OK)
             st = rbs_model_seal_base(r->m, omega, vz, r->m->trad.z, &r->base, err);
         if (st != RBS_OK)
-            return rbs_error_prefix(err, "traditional seal at speed %g rad/s", omega);
+            return rbs_error_prefix(err, st, "traditional seal at speed %g rad/s", omega);
         r->nt = 0;
         return RBS_OK;
     }

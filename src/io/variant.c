@@ -393,7 +393,7 @@ static int load_bearing_data(rbs_variant *v, const char *path, rbs_error *err)
         rbs_bearing_table *t = NULL;
         const int st = rbs_bearing_csv_read(&t, full, unit, err);
         if (st != RBS_OK)
-            return rbs_error_prefix(err, "%s:%ld: bearing.%s", path, line, p->key);
+            return rbs_error_prefix(err, st, "%s:%ld: bearing.%s", path, line, p->key);
         rbs_bearing_params_release(b);
         b->data = t;
     }
@@ -438,7 +438,7 @@ int rbs_variant_load_case_ex(rbs_variant *v, const char *path, const char *case_
     }
     st = rbs_samples_read(&v->samples, v->samples_path, err);
     if (st != RBS_OK)
-        return rbs_error_prefix(err, "%s: [vp] samples", path);
+        return rbs_error_prefix(err, st, "%s: [vp] samples", path);
     st = rbs_model_fit_surfaces_ex(&v->model, &v->samples, loo, cancel, err);
     if (st != RBS_OK) {
         /* samples the surfaces cannot interpolate (all on one line, ...) are an input error of the table */
@@ -449,7 +449,7 @@ int rbs_variant_load_case_ex(rbs_variant *v, const char *path, const char *case_
                                "%s: [vp] samples: %s: %s", path,
                                v->samples_path, m);
         } else
-            rbs_error_prefix(err, "%s: [vp] samples: %s", path, v->samples_path);
+            rbs_error_prefix(err, st, "%s: [vp] samples: %s", path, v->samples_path);
         rbs_variant_release(v);
         return st;
     }

@@ -606,7 +606,7 @@ int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double
         st = row ? png_encode(s, &mb, row, err) : rbs_error_set(err, RBS_ENOMEM, "%s: out of memory", f->id);
         free(row);
         if (st != RBS_OK)
-            rbs_error_prefix(err, "%s", f->id);
+            rbs_error_prefix(err, st, "%s", f->id);
     }
     cairo_surface_finish(s);
     if (st == RBS_OK)

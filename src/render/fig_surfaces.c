@@ -44,7 +44,7 @@ static int fit_model(const rbs_results *r, rbs_model *m, rbs_error *err)
     st = rbs_model_fit_surfaces_ex(m, &s, RBS_LOO_NONE, NULL, err); /* the errors are in the results */
     rbs_samples_release(&s);
     if (st != RBS_OK)
-        rbs_error_prefix(err, "surfaces");
+        rbs_error_prefix(err, st, "surfaces");
     return st;
 }
 

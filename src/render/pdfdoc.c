@@ -52,7 +52,7 @@ int rbs_pdfdoc_open(rbs_pdfdoc *d, int with_mono, rbs_error *err)
         st = rbs_canvas_fonts_get(d->fonts, RBS_CANVAS_FONT_MONO, &d->mono, err);
     if (st != RBS_OK) {
         rbs_pdfdoc_close(d);
-        return rbs_error_prefix(err, "libharu: cannot load the DejaVu fonts (Debian package fonts-dejavu-core)");
+        return rbs_error_prefix(err, st, "libharu: cannot load the DejaVu fonts (Debian package fonts-dejavu-core)");
     }
     return RBS_OK;
 }

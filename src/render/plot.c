@@ -38,7 +38,7 @@ int rbs_plot_check(rbs_canvas *cv, const char *what, rbs_error *err)
 {
     int st = rbs_canvas_status(cv, err);
     if (st != RBS_OK)
-        return rbs_error_prefix(err, "%s", what);
+        return rbs_error_prefix(err, st, "%s", what);
     return RBS_OK;
 }
 

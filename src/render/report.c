@@ -795,7 +795,7 @@ static int expand_figures(const rbs_results *r, const rbs_template *t, rbs_figur
             continue;
         int st = rbs_figures_expand(r, t->items[i].name, figs, MAX_FIGS, &nf, err);
         if (st != RBS_OK)
-            return rbs_error_prefix(err, "%s:%d", t->path, t->items[i].line);
+            return rbs_error_prefix(err, st, "%s:%d", t->path, t->items[i].line);
     }
     first[t->n] = nf;
     if (nf > 0)
