@@ -1,7 +1,7 @@
 /* test_error.c — the error context (src/core/error.c): set records status and message and returns the
  * status (with a NULL context too), prefix prepends and returns the status it is given (with a NULL context
  * too), clear resets, a message longer than the buffer is cut with its terminator kept, every status has its
- * own name. */
+ * own name; the parse helpers (numbers, speeds, command-line values) return RBS_OK or a status. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -12,8 +12,11 @@
 
 #include "testutil.h"
 
+#include "rbs/cli.h"
 #include "rbs/error.h"
 #include "rbs/integrator.h"
+#include "rbs/number.h"
+#include "rbs/variant.h"
 
 static void test_set_prefix_clear(void **st)
 {
@@ -59,4 +62,33 @@ static void test_status_names(void **st)
     assert_string_equal(rbs_status_name(RBS_INTEG_DOMAIN + 1), "unknown error");
 }
 
-TEST_MAIN(cmocka_unit_test(test_set_prefix_clear), cmocka_unit_test(test_status_names))
+/* One return polarity for the parse helpers: RBS_OK (0) on success, a nonzero status otherwise (the command
+ * line's and the speed reader's returned 1 on success before). */
+static void test_parse_polarity(void **st)
+{
+    (void)st;
+    double d = 0.0;
+    unsigned u = 0;
+    assert_int_equal(RBS_NUMBER_OK, RBS_OK);
+    assert_int_equal(rbs_number_parse(" 2.385 ", &d), RBS_OK);
+    assert_true(d == 2.385);
+    assert_int_not_equal(rbs_number_parse("0x1p3", &d), RBS_OK);
+    assert_int_equal(rbs_variant_parse_speed("2385 rpm", &d), RBS_OK);
+    assert_double_equal(d, 2385.0 * 2.0 * 3.141592653589793 / 60.0, 1e-12);
+    assert_int_equal(rbs_variant_parse_speed("fast", &d), RBS_EPARSE);
+    assert_int_equal(rbs_variant_parse_speed("2385 furlong", &d), RBS_EINVAL);
+    assert_int_equal(rbs_cli_double("--x", "2.385", &d), RBS_OK);
+    assert_int_equal(rbs_cli_double("--x", "2.385q", &d), RBS_EINVAL);
+    assert_int_equal(rbs_cli_speed("--speed", "238.5 rad/s", &d), RBS_OK);
+    assert_true(d == 238.5);
+    assert_int_equal(rbs_cli_speed("--speed", "238.5 rps", &d), RBS_EINVAL);
+    assert_int_equal(rbs_cli_uint("--n", "2385", &u), RBS_OK);
+    assert_int_equal(u, 2385);
+    assert_int_equal(rbs_cli_uint("--n", "-3", &u), RBS_EINVAL);
+    assert_int_equal(rbs_cli_threads("7", &u), RBS_OK);
+    assert_int_equal(u, 7);
+    assert_int_equal(rbs_cli_threads("0", &u), RBS_EINVAL);
+}
+
+TEST_MAIN(cmocka_unit_test(test_set_prefix_clear), cmocka_unit_test(test_status_names),
+          cmocka_unit_test(test_parse_polarity))

@@ -325,12 +325,12 @@ static void test_units_operating_criteria(void **st)
     assert_true(v.operating.min == v.operating.trip && v.operating.rated == 2980.0 * 2.0 * M_PI / 60.0);
     /* the speed parser for command-line options */
     double w = 0;
-    assert_int_equal(rbs_variant_parse_speed(" 6000 rpm ", &w), 1);
+    assert_int_equal(rbs_variant_parse_speed(" 6000 rpm ", &w), RBS_OK);
     assert_true(w == 6000.0 * 2.0 * M_PI / 60.0);
-    assert_int_equal(rbs_variant_parse_speed("317.3", &w), 1);
+    assert_int_equal(rbs_variant_parse_speed("317.3", &w), RBS_OK);
     assert_true(w == 317.3);
-    assert_int_equal(rbs_variant_parse_speed("6000 rps", &w), -1);
-    assert_int_equal(rbs_variant_parse_speed("fast", &w), 0);
+    assert_int_equal(rbs_variant_parse_speed("6000 rps", &w), RBS_EINVAL);
+    assert_int_equal(rbs_variant_parse_speed("fast", &w), RBS_EPARSE);
     /* the window check for settings from the command line */
     rbs_error_clear(&err);
     assert_int_equal(rbs_variant_check_window(40, 20, "--revolutions/--transient", &err), RBS_OK);
@@ -779,13 +779,13 @@ static void test_check_speeds(void **state)
     assert_non_null(strstr(err.msg, "t.ini:6: sweep.step = 1e-19 gives more than 100000 speeds"));
     /* speeds with units, as the command line takes them */
     double w = 0.0;
-    assert_int_equal(rbs_variant_parse_speed("4500rpm", &w), 1);
+    assert_int_equal(rbs_variant_parse_speed("4500rpm", &w), RBS_OK);
     assert_true(fabs(w - 4500.0 * 2.0 * M_PI / 60.0) < 1e-12);
-    assert_int_equal(rbs_variant_parse_speed("4500 rpm", &w), 1);
+    assert_int_equal(rbs_variant_parse_speed("4500 rpm", &w), RBS_OK);
     assert_true(fabs(w - 471.238898038469) < 1e-9);
-    assert_int_equal(rbs_variant_parse_speed("523.6 rad/s", &w), 1);
+    assert_int_equal(rbs_variant_parse_speed("523.6 rad/s", &w), RBS_OK);
     assert_true(w == 523.6);
-    assert_int_equal(rbs_variant_parse_speed("4500 furlong", &w), -1);
+    assert_int_equal(rbs_variant_parse_speed("4500 furlong", &w), RBS_EINVAL);
 }
 
 /* [bearing] model (rbs/bearing_model.h): the model's keys from its parameter table, stored where its table

@@ -88,8 +88,8 @@ int rbs_variant_check_window(unsigned revolutions, unsigned transient, const cha
  * with a message naming the value ("<prefix>step = ..."; prefix "sweep." or "--"). */
 int rbs_variant_check_speeds(const rbs_sweep_settings *s, const char *prefix, rbs_error *err);
 
-/* Speed [rad/s] of "<number> [rad/s|rpm]" (bare number: rad/s). Returns 1, 0 when there is no number,
- * -1 for an unknown unit. For command-line options that take a speed. */
+/* Speed [rad/s] of "<number> [rad/s|rpm]" (bare number: rad/s). Returns RBS_OK, RBS_EPARSE when there is no
+ * number, RBS_EINVAL for a number with an unknown unit. For command-line options that take a speed. */
 int rbs_variant_parse_speed(const char *text, double *omega);
 
 /* Load, validate and prepare (read samples, fit VP surfaces). On failure v holds nothing to release. */

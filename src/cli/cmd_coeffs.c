@@ -43,8 +43,8 @@ int rbs_cmd_coeffs(int argc, char **argv)
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":h", lo, NULL)) != -1) {
         switch (c) {
-        case 's': if (!rbs_cli_speed("--speed", optarg, &speed)) return RBS_EXIT_USAGE; break;
-        case 'e': if (!rbs_cli_double("--ecc", optarg, &ecc)) return RBS_EXIT_USAGE; break;
+        case 's': if (rbs_cli_speed("--speed", optarg, &speed) != RBS_OK) return RBS_EXIT_USAGE; break;
+        case 'e': if (rbs_cli_double("--ecc", optarg, &ecc) != RBS_OK) return RBS_EXIT_USAGE; break;
         case 'j': json = 1; break;
         case 'h': usage(stdout); return RBS_EXIT_OK;
         default: return rbs_cli_option_error("coeffs", c, rbs_cli_bad_option(c, argc, argv), usage);

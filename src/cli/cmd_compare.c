@@ -94,7 +94,7 @@ int rbs_cmd_compare(int argc, char **argv)
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":hqo:", lo, NULL)) != -1) {
         if (c == 's') {
-            if (!rbs_cli_double("--max-shift", optarg, &max_shift))
+            if (rbs_cli_double("--max-shift", optarg, &max_shift) != RBS_OK)
                 return RBS_EXIT_USAGE;
             if (max_shift < 0) {
                 rbs_cli_errorf("option --max-shift: %s: allowed a number >= 0 (rad/s)", optarg);

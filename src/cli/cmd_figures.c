@@ -115,11 +115,11 @@ int rbs_cmd_figures(int argc, char **argv)
         switch (c) {
         case 'f': format = optarg; break;
         case 'd':
-            if (!rbs_cli_double("--dpi", optarg, &dpi))
+            if (rbs_cli_double("--dpi", optarg, &dpi) != RBS_OK)
                 return RBS_EXIT_USAGE;
             break;
         case 'w':
-            if (!rbs_cli_double("--width", optarg, &width))
+            if (rbs_cli_double("--width", optarg, &width) != RBS_OK)
                 return RBS_EXIT_USAGE;
             break;
         case 'n': only = optarg; break;

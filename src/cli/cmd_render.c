@@ -183,13 +183,13 @@ int rbs_cmd_render(int argc, char **argv)
             usage(stdout);
             return RBS_EXIT_OK;
         }
-        if (c == 'm' && (!rbs_cli_double("--max-shift", optarg, &max_shift) || !(max_shift >= 0.0))) {
+        if (c == 'm' && (rbs_cli_double("--max-shift", optarg, &max_shift) != RBS_OK || !(max_shift >= 0.0))) {
             if (!(max_shift >= 0.0))
                 rbs_cli_errorf("render: --max-shift %g: allowed >= 0 rad/s", max_shift);
             return RBS_EXIT_USAGE;
         }
         if (c == 'j') {
-            if (!rbs_cli_threads(optarg, &threads))
+            if (rbs_cli_threads(optarg, &threads) != RBS_OK)
                 return RBS_EXIT_USAGE;
             continue;
         }

@@ -581,7 +581,7 @@ static int parse_options(int argc, char **argv, rbs_job_args *a, run_state *rs)
         case 'b': rs->baseline = optarg; break;
         case 'f': a->force = 1; break;
         case 'm':
-            if (!rbs_cli_double("--max-shift", optarg, &rs->max_shift))
+            if (rbs_cli_double("--max-shift", optarg, &rs->max_shift) != RBS_OK)
                 return RBS_EXIT_USAGE;
             if (!(rs->max_shift >= 0.0)) {
                 rbs_cli_errorf("run: --max-shift %g: allowed >= 0 rad/s", rs->max_shift);

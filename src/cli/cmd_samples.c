@@ -26,26 +26,26 @@ static void usage(FILE *f)
                "  --rpm LIST              speeds in rpm, comma-separated, each > 0 (default 900,4300,7700,11100,14500)\n");
 }
 
-/* "A:STEP:B" -> values; 0 on a malformed or out-of-range range */
+/* "A:STEP:B" -> values; RBS_OK, RBS_EINVAL on a malformed or out-of-range range */
 static int parse_eps(const char *s, double *out, int *n)
 {
     double a, st, b;
     char tail;
     if (sscanf(s, "%lf:%lf:%lf%c", &a, &st, &b, &tail) != 3)
-        return 0;
+        return RBS_EINVAL;
     if (!(a >= 0.0 && b < 1.0 && a <= b && st > 0.0) || !isfinite(a + st + b))
-        return 0;
+        return RBS_EINVAL;
     int k = 0;
     for (int i = 0;; i++) {
         const double e = a + i * st;
         if (e > b + 1e-9 * (1.0 + b))
             break;
         if (k >= MAX_VALUES)
-            return 0;
+            return RBS_EINVAL;
         out[k++] = fmin(e, b);
     }
     *n = k;
-    return k > 0;
+    return k > 0 ? RBS_OK : RBS_EINVAL;
 }
 
 static int parse_rpm(const char *s, double *out, int *n)
@@ -56,18 +56,18 @@ static int parse_rpm(const char *s, double *out, int *n)
         char *end;
         const double v = strtod(p, &end);
         if (end == p || !(v > 0.0 && v <= 1e6) || !isfinite(v) || k >= MAX_VALUES)
-            return 0;
+            return RBS_EINVAL;
         out[k++] = v;
         while (*end == ' ')
             end++;
         if (*end == ',')
             end++;
         else if (*end)
-            return 0;
+            return RBS_EINVAL;
         p = end;
     }
     *n = k;
-    return k > 0;
+    return k > 0 ? RBS_OK : RBS_EINVAL;
 }
 
 int rbs_cmd_samples(int argc, char **argv)
@@ -86,14 +86,14 @@ int rbs_cmd_samples(int argc, char **argv)
         switch (c) {
         case 'o': out = optarg; break;
         case 'e':
-            if (!parse_eps(optarg, eps, &ne)) {
+            if (parse_eps(optarg, eps, &ne) != RBS_OK) {
                 rbs_cli_errorf("samples: --eps \"%s\": allowed A:STEP:B with 0 <= A <= B < 1, STEP > 0, at most %d values",
                                optarg, MAX_VALUES);
                 return RBS_EXIT_USAGE;
             }
             break;
         case 'r':
-            if (!parse_rpm(optarg, rpm, &nr)) {
+            if (parse_rpm(optarg, rpm, &nr) != RBS_OK) {
                 rbs_cli_errorf("samples: --rpm \"%s\": allowed a comma-separated list of speeds in rpm, each 0 < rpm <= 1e6, "
                                "at most %d", optarg, MAX_VALUES);
                 return RBS_EXIT_USAGE;

@@ -48,14 +48,14 @@ int rbs_cmd_seal(int argc, char **argv)
         switch (c) {
         case 's': {
             const int r = rbs_variant_parse_speed(optarg, &speed);
-            if (r <= 0 || !(speed > 0.0 && speed <= 1e5)) {
+            if (r != RBS_OK || !(speed > 0.0 && speed <= 1e5)) {
                 rbs_cli_errorf("seal: --speed \"%s\": allowed 0 < W <= 1e5 rad/s, a unit rad/s or rpm may follow", optarg);
                 return RBS_EXIT_USAGE;
             }
             break;
         }
         case 'e':
-            if (!rbs_cli_double("--ecc", optarg, &ecc))
+            if (rbs_cli_double("--ecc", optarg, &ecc) != RBS_OK)
                 return RBS_EXIT_USAGE;
             if (!(ecc >= 0.0 && ecc < 1.0)) {
                 rbs_cli_errorf("seal: --ecc %g out of range, allowed 0 <= E < 1", ecc);

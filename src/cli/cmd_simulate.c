@@ -70,14 +70,14 @@ static int parse_options(int argc, char **argv, sim_args *opt)
     opterr = 0;
     while ((c = getopt_long(argc, argv, ":h", lo, NULL)) != -1) {
         switch (c) {
-        case 's': if (!rbs_cli_speed("--speed", optarg, &opt->speed)) return RBS_EXIT_USAGE; break;
-        case 'o': if (!rbs_cli_double("--tolerance", optarg, &opt->tol)) return RBS_EXIT_USAGE; break;
+        case 's': if (rbs_cli_speed("--speed", optarg, &opt->speed) != RBS_OK) return RBS_EXIT_USAGE; break;
+        case 'o': if (rbs_cli_double("--tolerance", optarg, &opt->tol) != RBS_OK) return RBS_EXIT_USAGE; break;
         case 'r':
-            if (!rbs_cli_uint("--revolutions", optarg, &opt->revs)) return RBS_EXIT_USAGE;
+            if (rbs_cli_uint("--revolutions", optarg, &opt->revs) != RBS_OK) return RBS_EXIT_USAGE;
             opt->have_revs = 1;
             break;
         case 't':
-            if (!rbs_cli_uint("--transient", optarg, &opt->trans)) return RBS_EXIT_USAGE;
+            if (rbs_cli_uint("--transient", optarg, &opt->trans) != RBS_OK) return RBS_EXIT_USAGE;
             opt->have_trans = 1;
             break;
         case 'm':

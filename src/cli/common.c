@@ -55,23 +55,23 @@ int rbs_cli_double(const char *opt, const char *s, double *out)
                        isinf(v) ? "overflows (larger than the largest double, 1.8e308)"
                        : v == 0.0 ? "underflows (nonzero but smaller than the smallest double: it would read as 0)"
                                   : "is subnormal (below the smallest normal double, 2.2e-308)");
-        return 0;
+        return RBS_EINVAL;
     }
     if (end == s || *end != '\0' || !isfinite(v)) {
         rbs_cli_errorf("option %s: \"%s\" is not a finite number", opt, s);
-        return 0;
+        return RBS_EINVAL;
     }
     *out = v;
-    return 1;
+    return RBS_OK;
 }
 
 int rbs_cli_speed(const char *opt, const char *s, double *out)
 {
     double v = NAN;
     const int r = rbs_variant_parse_speed(s, &v); /* the file's reading of "<number> [rad/s|rpm]" */
-    if (r == 1 && isfinite(v)) {
+    if (r == RBS_OK && isfinite(v)) {
         *out = v;
-        return 1;
+        return RBS_OK;
     }
     const char *u = s;
     while (isspace((unsigned char)*u))
@@ -84,11 +84,11 @@ int rbs_cli_speed(const char *opt, const char *s, double *out)
     while (isspace((unsigned char)*u))
         u++;
     double tmp;
-    if (r < 0) /* a number and an unknown unit */
+    if (r == RBS_EINVAL) /* a number and an unknown unit */
         rbs_cli_errorf("option %s: \"%s\": unknown unit \"%s\" (allowed rad/s, the default, or rpm)", opt, s, u);
-    else if (!num[0] || rbs_cli_double(opt, num, &tmp)) /* else rbs_cli_double said what is wrong */
+    else if (!num[0] || rbs_cli_double(opt, num, &tmp) == RBS_OK) /* else rbs_cli_double said what is wrong */
         rbs_cli_errorf("option %s: \"%s\" is not a speed (a finite number, optionally with rad/s or rpm)", opt, s);
-    return 0;
+    return RBS_EINVAL;
 }
 
 int rbs_cli_uint(const char *opt, const char *s, unsigned *out)
@@ -98,23 +98,23 @@ int rbs_cli_uint(const char *opt, const char *s, unsigned *out)
     long v = strtol(s, &end, 10);
     if (end == s || *end != '\0' || errno == ERANGE || v < 0 || v > 10000000) {
         rbs_cli_errorf("option %s: \"%s\" is not a whole number in 0 .. 10000000", opt, s);
-        return 0;
+        return RBS_EINVAL;
     }
     *out = (unsigned)v;
-    return 1;
+    return RBS_OK;
 }
 
 int rbs_cli_threads(const char *s, unsigned *out)
 {
     unsigned u;
-    if (!rbs_cli_uint("--threads", s, &u))
-        return 0;
+    if (rbs_cli_uint("--threads", s, &u) != RBS_OK)
+        return RBS_EINVAL;
     if (u < 1 || u > 256) {
         rbs_cli_errorf("--threads %u: allowed 1 .. 256", u);
-        return 0;
+        return RBS_EINVAL;
     }
     *out = u;
-    return 1;
+    return RBS_OK;
 }
 
 void rbs_cli_pin_blas_threads(void)

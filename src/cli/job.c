@@ -90,17 +90,17 @@ int rbs_job_parse_option(rbs_job_args *a, const char *name, const char *value)
         if (!strcmp(name, dn[i])) {
             char opt[32];
             snprintf(opt, sizeof opt, "--%s", dn[i]);
-            if (!(i < 3 ? rbs_cli_speed(opt, value, &d) : rbs_cli_double(opt, value, &d))) /* speeds take units */
+            if ((i < 3 ? rbs_cli_speed(opt, value, &d) : rbs_cli_double(opt, value, &d)) != RBS_OK) /* speeds take units */
                 return -1;
             *dp[i] = d;
             return 1;
         }
     if (!strcmp(name, "threads"))
-        return rbs_cli_threads(value, &a->threads) ? 1 : -1;
+        return rbs_cli_threads(value, &a->threads) == RBS_OK ? 1 : -1;
     if (!strcmp(name, "revolutions") || !strcmp(name, "transient")) {
         char opt[32];
         snprintf(opt, sizeof opt, "--%s", name);
-        if (!rbs_cli_uint(opt, value, &u))
+        if (rbs_cli_uint(opt, value, &u) != RBS_OK)
             return -1;
         if (!strcmp(name, "revolutions"))
             a->revolutions = (int)u;

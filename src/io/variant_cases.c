@@ -163,7 +163,7 @@ int rbs_vr_case_line(parse_state *ps, const char *section, const char *name, con
     return 1;
 }
 
-/* "<factor>x" (white space allowed before x): 1 with the factor, else 0. */
+/* "<factor>x" (white space allowed before x): RBS_OK with the factor, else RBS_EINVAL. */
 static int scale_factor(const char *value, double *f)
 {
     char t[128];
@@ -171,7 +171,7 @@ static int scale_factor(const char *value, double *f)
     rbs_vr_rstrip(t);
     const size_t n = strlen(t);
     if (n < 2 || (t[n - 1] != 'x' && t[n - 1] != 'X'))
-        return 0;
+        return RBS_EINVAL;
     t[n - 1] = '\0';
     return rbs_vr_parse_double(t, f);
 }
@@ -199,7 +199,7 @@ int rbs_vr_apply_case(parse_state *ps, const rbs_variant_case *c)
             ps->key_line[key_index(ps, "rotor.unbalance")] = 0;
         }
         double f;
-        if (scale_factor(o->value, &f)) {
+        if (scale_factor(o->value, &f) == RBS_OK) {
             char rng[128], num[64];
             double cur;
             if (k->type == T_DOUBLE || k->type == T_SPEED || (k->type == T_VZ && !ps->v->model.trad.v_z_leakage))

@@ -114,10 +114,13 @@ char *rbs_vr_reader(char *str, int num, void *stream)
 }
 
 /* the number rule of every input file (rbs/number.h: decimal only, subnormals finite) */
-int rbs_vr_parse_double(const char *s, double *out) { return rbs_number_parse(s, out) == RBS_NUMBER_OK; }
+int rbs_vr_parse_double(const char *s, double *out)
+{
+    return rbs_number_parse(s, out) == RBS_NUMBER_OK ? RBS_OK : RBS_EINVAL;
+}
 
-/* "<number> [unit]": unit rad/s (default) or rpm, case-insensitive. 1 ok, 0 no number, -1 unknown unit (the
- * unit, at most ulen - 1 characters, goes to unit). */
+/* "<number> [unit]": unit rad/s (default) or rpm, case-insensitive. RBS_OK, RBS_EPARSE no number, RBS_EINVAL
+ * a number with an unknown unit (the unit, at most ulen - 1 characters, goes to unit). */
 
 static int speed_with_unit(const char *s, double *out, char *unit, size_t ulen)
 {
@@ -128,11 +131,11 @@ static int speed_with_unit(const char *s, double *out, char *unit, size_t ulen)
         e++;
     char num[64];
     if (e == s || (size_t)(e - s) >= sizeof num)
-        return 0;
+        return RBS_EPARSE;
     snprintf(num, sizeof num, "%.*s", (int)(e - s), s);
     double v;
-    if (!rbs_vr_parse_double(num, &v))
-        return 0;
+    if (rbs_vr_parse_double(num, &v) != RBS_OK)
+        return RBS_EPARSE;
     while (isspace((unsigned char)*e))
         e++;
     char u[64];
@@ -140,15 +143,15 @@ static int speed_with_unit(const char *s, double *out, char *unit, size_t ulen)
     rbs_vr_rstrip(u);
     if (!*u || !strcasecmp(u, "rad/s")) {
         *out = v;
-        return 1;
+        return RBS_OK;
     }
     if (!strcasecmp(u, "rpm")) {
         *out = v * 2.0 * M_PI / 60.0;
-        return 1;
+        return RBS_OK;
     }
     if (unit && ulen)
         snprintf(unit, ulen, "%s", u);
-    return -1;
+    return RBS_EINVAL;
 }
 
 int rbs_variant_parse_speed(const char *text, double *omega)
@@ -311,7 +314,7 @@ int rbs_vr_set_value(parse_state *ps, size_t i, const char *value)
         }
         {
             double d;
-            if (!rbs_vr_parse_double(value, &d))
+            if (rbs_vr_parse_double(value, &d) != RBS_OK)
                 return rbs_vr_fail(ps, RBS_EINVAL, "%s = \"%.60s\" is neither leakage nor a finite number (allowed leakage or %s)",
                             full, value, rbs_vr_range_text(k, rng, sizeof rng));
         }
@@ -380,10 +383,10 @@ int rbs_vr_set_value(parse_state *ps, size_t i, const char *value)
             return rbs_vr_fail(ps, RBS_EINVAL, "%s = %s (allowed %s rad/s)", full, said, rbs_vr_range_text(k, rng, sizeof rng));
         }
         const int r = speed_with_unit(value, &d, unit, sizeof unit);
-        if (r < 0)
+        if (r == RBS_EINVAL)
             return rbs_vr_fail(ps, RBS_EINVAL, "%s = \"%.60s\": unknown unit \"%s\" (allowed units: rad/s, rpm; a bare number is rad/s)",
                         full, value, unit);
-        if (r == 0)
+        if (r != RBS_OK)
             return rbs_vr_fail(ps, RBS_EINVAL, "%s = \"%.60s\" is not a finite number with an optional unit rad/s or rpm (allowed %s rad/s)",
                         full, value, rbs_vr_range_text(k, rng, sizeof rng));
         if (!rbs_vr_in_range(k, d)) {
@@ -491,7 +494,7 @@ int rbs_vr_set_value(parse_state *ps, size_t i, const char *value)
         const char *pc = strchr(value, '%');
         double d;
         if (!pc || pc[1] != '\0' || (size_t)(pc - value) >= sizeof num ||
-            (snprintf(num, sizeof num, "%.*s", (int)(pc - value), value), !rbs_vr_parse_double(num, &d)))
+            (snprintf(num, sizeof num, "%.*s", (int)(pc - value), value), rbs_vr_parse_double(num, &d) != RBS_OK))
             return rbs_vr_fail(ps, RBS_EINVAL, "%s = \"%.60s\": allowed api684 or a percentage 0 %% <= x <= 100 %% such as \"15 %%\"%s",
                         full, value, "");
         if (!(d >= 0.0 && d <= 100.0))
@@ -530,7 +533,7 @@ int rbs_vr_set_value(parse_state *ps, size_t i, const char *value)
                 snprintf(num, sizeof num, "%.*s", (int)(e - s), s);
         }
         const double hi = kind == RBS_UNBALANCE_ISO ? 4000.0 : 100.0;
-        if (kind < 0 || !rbs_vr_parse_double(num, &d) || !(d > 0.0 && d <= hi))
+        if (kind < 0 || rbs_vr_parse_double(num, &d) != RBS_OK || !(d > 0.0 && d <= hi))
             return rbs_vr_fail(ps, RBS_EINVAL,
                         "%s = \"%.60s\": allowed \"K api\" with 0 < K <= 100 (K x the API level 6350 W/N g mm, e.g. "
                         "\"4 api\") or an ISO 21940-11 grade \"G\" with 0 < G <= 4000 mm/s (e.g. \"G6.3\")%s",
@@ -591,10 +594,10 @@ int rbs_vr_set_value(parse_state *ps, size_t i, const char *value)
             while (isspace((unsigned char)*tok))
                 tok++;
             const int r = speed_with_unit(tok, &d, unit, sizeof unit);
-            if (r < 0)
+            if (r == RBS_EINVAL)
                 return rbs_vr_fail(ps, RBS_EINVAL, "%s: \"%.40s\": unknown unit \"%s\" (allowed units: rad/s, rpm; a bare number is rad/s)",
                             full, tok, unit);
-            if (r == 0 || !rbs_vr_in_range(k, d))
+            if (r != RBS_OK || !rbs_vr_in_range(k, d))
                 return rbs_vr_fail(ps, RBS_EINVAL, "%s: \"%.40s\" is not a speed (allowed %s rad/s; a unit rad/s or rpm may follow the number)", full, tok,
                             rbs_vr_range_text(k, rng, sizeof rng));
             ps->v->report_speeds[n++] = d;

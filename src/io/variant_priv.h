@@ -78,7 +78,7 @@ int rbs_vr_handler(void *user, const char *section, const char *name, const char
 long rbs_vr_key_line(const parse_state *ps, const char *section, const char *key);
 /* inih's white space rules: t without leading (lskip) or trailing (rstrip, in place) white space */
 char *rbs_vr_lskip(char *t);
-/* the number rule of every input file (rbs/number.h): 1 ok, 0 not a number */
+/* the number rule of every input file (rbs/number.h): RBS_OK, RBS_EINVAL when not a number */
 int rbs_vr_parse_double(const char *s, double *out);
 char *rbs_vr_reader(char *str, int num, void *stream);
 char *rbs_vr_rstrip(char *t);

@@ -76,7 +76,8 @@ void rbs_cli_guard_stdio(void);
  * 128+N is kept, it comes first). Else code. */
 int rbs_cli_stdout_status(int code);
 
-/* Parse a finite double / positive whole number from an option argument; prints the error itself. */
+/* Parse a finite double / positive whole number from an option argument; prints the error itself. These
+ * parse helpers return RBS_OK or RBS_EINVAL (the polarity of every parse helper, rbs/number.h too). */
 int rbs_cli_double(const char *opt, const char *s, double *out);
 int rbs_cli_uint(const char *opt, const char *s, unsigned *out);
 /* A speed as the INI takes it: "<number> [rad/s|rpm]" (bare: rad/s), into rad/s; prints the error itself. */

@@ -8,7 +8,7 @@
 #define RBS_NUMBER_H
 
 enum {
-    RBS_NUMBER_OK = 0,
+    RBS_NUMBER_OK = 0,     /* = RBS_OK: every parse helper returns 0 on success, a nonzero reason or status else */
     RBS_NUMBER_SYNTAX,     /* not a number in decimal notation (empty, letters, "1.2.3", ...) */
     RBS_NUMBER_HEX,        /* hexadecimal notation */
     RBS_NUMBER_NONFINITE,  /* "inf", "infinity", "nan" */
