@@ -115,11 +115,11 @@ int rbs_cmd_figures(int argc, char **argv)
         switch (c) {
         case 'f': format = optarg; break;
         case 'd':
-            if (!rbs_cli_double("--dpi", optarg, &dpi))
+            if (rbs_cli_double("--dpi", optarg, &dpi) != RBS_OK)
                 return RBS_EXIT_USAGE;
             break;
         case 'w':
-            if (!rbs_cli_double("--width", optarg, &width))
+            if (rbs_cli_double("--width", optarg, &width) != RBS_OK)
                 return RBS_EXIT_USAGE;
             break;
         case 'n': only = optarg; break;
@@ -252,7 +252,7 @@ int rbs_cmd_figures(int argc, char **argv)
             if (s1 == RBS_OK && data)
                 s1 = write_data(r, &figs[i], dir, inputs, &ferr[i]);
             if (s1 != RBS_OK) {
-                rbs_error_prefix(&ferr[i], "figure %s", figs[i].id);
+                rbs_error_prefix(&ferr[i], s1, "figure %s", figs[i].id);
                 failed = 1;
             }
             fst[i] = s1;
