@@ -13,10 +13,15 @@ cd "$T" || exit 1
 expect_exit 0 "run pump-default (coarse)" "$RBS" run "$V/pump-default.ini" -o "$T/out" --template design-review $SWEEP
 pdf=$T/out/pump-default/report.pdf
 pdftotext -layout "$pdf" "$T/report.txt"
-out=$(python3 - "$T/out/pump-default/results.json" "$T/report.txt" <<'PY'
+# the table of the new results: every mode of criteria.stability.modes_max_speed (exact at MCS) with its shape;
+# then the same results with those keys removed (a file written before them): it still renders, from the modes
+# stored at the swept speed nearest MCS with the least-damped mode's shape only
+check_modes() { # results.json report.txt mode(new|old)
+python3 - "$1" "$2" "$3" <<'PY'
 import json, re, sys
 d = json.load(open(sys.argv[1]))
 txt = open(sys.argv[2], encoding="utf-8").read()
+mode = sys.argv[3]
 mcs = d["operating"]["max_speed"]
 i = txt.find("Damped modes of the linearised rotor at the maximum continuous speed")
 if i < 0:
@@ -25,36 +30,84 @@ tab = txt[i:i + 4000]
 head = "%.0f rad/s (%.0f rpm)" % (mcs, mcs * 30 / 3.141592653589793)
 if head not in tab[:200]:
     print("FAIL the table does not name MCS as", head); sys.exit()
-rows = [l for l in tab.splitlines() if re.match(r"^\s*\d+\s+\d", l)]
+lines = tab.splitlines()
+rows = [j for j, l in enumerate(lines) if re.match(r"^\s*\d+\s+\d", l)]
 n_checked = 0
 for col, m in enumerate(("vp", "traditional")):
-    modes = d["methods"][m]["modes"]
-    k = min(range(len(modes)), key=lambda j: abs(modes[j]["speed"] - mcs))
-    md = modes[k]
-    if ("%.0f rad/s" % md["speed"]) not in tab[:500]:
-        print("FAIL %s: the nearest swept speed %.0f is not named" % (m, md["speed"])); sys.exit()
-    ms = d["methods"][m]["criteria"]["stability"]["mode_max_speed"]
-    least = min(range(len(md["wd"])), key=lambda j: abs(md["wd"][j] - ms["frequency"]) / ms["frequency"] +
-                abs(md["logdec"][j] - ms["log_decrement"]))
-    for j, (wd, ld) in enumerate(zip(md["wd"], md["logdec"])):
-        cells = re.findall(r"(\d+\.\d) \((\d+\.\d\d)×\)\s+(-?\d+\.\d\d\d)", rows[j])
+    st = d["methods"][m]["criteria"]["stability"]
+    if mode == "new":
+        mm = st["modes_max_speed"]
+        wds = [x["frequency"] for x in mm]; lds = [x["log_decrement"] for x in mm]; sp = mcs
+        least = min(range(len(mm)), key=lambda j: lds[j])
+    else:
+        if "modes_max_speed" in st:
+            print("FAIL the stripped file still has modes_max_speed"); sys.exit()
+        modes = d["methods"][m]["modes"]
+        k = min(range(len(modes)), key=lambda j: abs(modes[j]["speed"] - mcs))
+        md = modes[k]; wds, lds, sp = md["wd"], md["logdec"], md["speed"]
+        if ("%.0f rad/s" % sp) not in tab[:700]:
+            print("FAIL %s: the nearest swept speed %.0f is not named" % (m, sp)); sys.exit()
+        ms = st["mode_max_speed"]
+        least = min(range(len(wds)), key=lambda j: abs(wds[j] - ms["frequency"]) / ms["frequency"] +
+                    abs(lds[j] - ms["log_decrement"]))
+    for j, (wd, ld) in enumerate(zip(wds, lds)):
+        row, below = lines[rows[j]], lines[rows[j] + 1]
+        cells = re.findall(r"(\d+\.\d) \((\d+\.\d\d)×\)\s+(-?\d+\.\d\d\d)", row)
         if len(cells) <= col:
-            print("FAIL %s mode %d: row '%s'" % (m, j + 1, rows[j])); sys.exit()
+            print("FAIL %s mode %d: row '%s'" % (m, j + 1, row)); sys.exit()
         f, ratio, dl = cells[col]
-        if f != "%.1f" % wd or ratio != "%.2f" % (wd / md["speed"]) or dl != "%.3f" % ld:
+        if f != "%.1f" % wd or ratio != "%.2f" % (wd / sp) or dl != "%.3f" % ld:
             print("FAIL %s mode %d: table %s %s %s, results.json %.1f %.2f %.3f" % (m, j + 1, f, ratio, dl, wd,
-                  wd / md["speed"], ld)); sys.exit()
+                  wd / sp, ld)); sys.exit()
+        if mode == "new":
+            x = mm[j]
+            want = "disk %.0f, J2 %.0f, J3 %.0f %%" % (100 * x["disk_share"], 100 * x["journal2_share"],
+                                                      100 * x["journal3_share"])
+            whirls = re.findall(r"\b(forward|backward)\b", row)
+            shares = re.findall(r"disk \d+, J2 \d+, J3 \d+ %", below)
+            if len(whirls) <= col or whirls[col] != x["whirl"] or len(shares) <= col or shares[col] != want:
+                print("FAIL %s mode %d: whirl %s / shares %s, results.json %s / %s" % (m, j + 1, whirls, shares,
+                      x["whirl"], want)); sys.exit()
+            if abs(x["disk_share"] + x["journal2_share"] + x["journal3_share"] - 1) > 1e-9:
+                print("FAIL %s mode %d: shares do not add up to 1" % (m, j + 1)); sys.exit()
+            if (j == least) != ("least damped" in row.split("×)")[1 + col] if row.count("×)") > col else False):
+                print("FAIL %s mode %d: 'least damped' marks the wrong row" % (m, j + 1)); sys.exit()
+        else:
+            if j != least and "not stored" not in row:
+                print("FAIL %s mode %d: an old file's row without shape does not say 'not stored'" % (m, j + 1))
+                sys.exit()
         n_checked += 1
-    # the least-damped row carries its shape (the line below it: disk share); the whirl word on the row
-    want = "disk %.0f %%, journals %.0f %%" % (100 * ms["disk_share"], 100 - round(100 * ms["disk_share"]))
-    if want not in tab or ("least damped, " + ms["whirl"]) not in rows[least]:
-        print("FAIL %s: least-damped mode %d lacks '%s' / whirl %s" % (m, least + 1, want, ms["whirl"])); sys.exit()
+    if mode == "old":
+        ms = st["mode_max_speed"]
+        want = "disk %.0f %%, journals %.0f %%" % (100 * ms["disk_share"], 100 - round(100 * ms["disk_share"]))
+        if want not in tab or ("least damped, " + ms["whirl"]) not in lines[rows[least]]:
+            print("FAIL %s: least-damped mode %d lacks '%s' / whirl %s" % (m, least + 1, want, ms["whirl"]))
+            sys.exit()
 print("OK %d modes" % n_checked)
 PY
-)
+}
+out=$(check_modes "$T/out/pump-default/results.json" "$T/report.txt" new)
 case "$out" in
-OK*) ok "damped modes at MCS: the table's ${out#OK } match results.json, least-damped shapes too" ;;
+OK*) ok "damped modes at MCS: the table's ${out#OK } match modes_max_speed (whirl, disk/J2/J3 shares)" ;;
 *) nok "damped modes at MCS: $out" ;;
+esac
+mkdir -p "$T/old"
+python3 - "$T/out/pump-default/results.json" "$T/old/results.json" <<'PY'
+import json, sys
+d = json.load(open(sys.argv[1]))
+def strip(o):
+    if isinstance(o, dict):
+        return {k: strip(v) for k, v in o.items() if k not in ("journal2_share", "journal3_share", "modes_max_speed")}
+    return [strip(v) for v in o] if isinstance(o, list) else o
+json.dump(strip(d), open(sys.argv[2], "w"))
+PY
+cp "$T/out/pump-default/results.bin" "$T/old/" 2>/dev/null
+expect_exit 0 "render results.json written before the mode shapes" "$RBS" render "$T/old/results.json" -o "$T/old.pdf"
+pdftotext -layout "$T/old.pdf" "$T/old.txt"
+out=$(check_modes "$T/old/results.json" "$T/old.txt" old)
+case "$out" in
+OK*) ok "old results.json: the table's ${out#OK } from the nearest swept speed, least-damped shape only" ;;
+*) nok "old results.json: $out" ;;
 esac
 # the rotor schematic: its labels carry results.json's parameters
 out=$(python3 - "$T/out/pump-default/results.json" "$pdf" <<'PY'

@@ -22,6 +22,7 @@
 #include "testutil.h"
 #include "testvariant.h"
 
+#include <complex.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -537,8 +538,113 @@ static void test_mode_near(void **state)
     assert_int_equal(rbs_stability_mode_near(J, 4, xi, yi, 1, 3.1, NAN, &ms, &err), RBS_EINVAL);
 }
 
+
+/* Issue 23, every mode's shape (rbs_stability_shapes). (a) A Jeffcott rotor on rigid supports with a cross-coupled
+ * stiffness Q (m z'' + c z' + (k − iQ) z = 0 for z = x + iy): its two oscillatory modes are a forward one,
+ * the root of m λ² + c λ + k − iQ = 0 with Im λ > 0, and a backward one, the root of m λ² + c λ + k + iQ = 0
+ * with Im λ > 0 (z̄ whirls against the shaft); both have the same frequency, and Q > 0 takes damping from the
+ * forward mode and gives it to the backward one. Both found, sorted by
+ * frequency, with the exact ωd, δ and whirl. (b) Argument errors. */
+static void test_shapes_jeffcott(void **state)
+{
+    (void)state;
+    const double m = 23.85, c = 412.7, k = 3.917e7, Q = 1.173e5;
+    double J[16];
+    jeffcott(m, c, k, Q, J);
+    const int xi[1] = {0}, yi[1] = {1};
+    rbs_mode_shape ms[6];
+    size_t n = 0;
+    rbs_error err;
+    assert_int_equal(rbs_stability_shapes(J, 4, xi, yi, 1, ms, 6, &n, &err), RBS_OK);
+    assert_int_equal(n, 2);
+    int seen_f = 0, seen_b = 0;
+    for (int sgn = -1; sgn <= 1; sgn += 2) {
+        /* λ = (−c ± √(c² − 4m(k ∓ iQ)))/(2m), the root with Im λ > 0; sgn +1: forward (k − iQ) */
+        const double complex disc = csqrt(c * c - 4.0 * m * (k - (double)sgn * I * Q));
+        double complex l = (-c + disc) / (2.0 * m);
+        if (cimag(l) <= 0)
+            l = (-c - disc) / (2.0 * m);
+        const double wd = cimag(l), ld = -2.0 * M_PI * creal(l) / cimag(l);
+        /* the two modes have the same |Im λ| (the roots of one quadratic: −c/2m ± (p + iq)): told apart by δ */
+        size_t hit = 0;
+        for (size_t q = 0; q < n; q++)
+            if (fabs(ms[q].wd - wd) < 1e-9 * wd && fabs(ms[q].logdec - ld) < 1e-3 * fabs(ld)) {
+                hit = q + 1;
+                assert_int_equal(ms[q].whirl, sgn);
+                assert_true(fabs(ms[q].logdec - ld) < 1e-8 * fabs(ld));
+                assert_true(fabs(ms[q].disk_share - 1.0) < 1e-12);
+                assert_true(isnan(ms[q].journal2_share) && isnan(ms[q].journal3_share));
+            }
+        print_message("Jeffcott with Q: %s mode %.6f rad/s, δ %.6f, found as mode %zu\n", sgn > 0 ? "forward" : "backward",
+                      wd, ld, hit);
+        assert_true(hit > 0);
+        if (sgn > 0)
+            seen_f = 1;
+        else
+            seen_b = 1;
+    }
+    assert_true(seen_f && seen_b);
+    assert_true(ms[0].wd <= ms[1].wd * (1.0 + 1e-12));
+    /* the forward mode is the less damped one (Q > 0) and is the least-damped of rbs_stability_least_damped */
+    rbs_mode_shape ld;
+    assert_int_equal(rbs_stability_least_damped(J, 4, xi, yi, 1, &ld, &err), RBS_OK);
+    assert_int_equal(ld.whirl, 1);
+    /* cap: only the first (lowest) mode written */
+    assert_int_equal(rbs_stability_shapes(J, 4, xi, yi, 1, ms, 1, &n, &err), RBS_OK);
+    assert_int_equal(n, 1);
+    assert_int_equal(rbs_stability_shapes(J, 4, xi, yi, 3, ms, 6, &n, &err), RBS_EINVAL);
+    assert_int_equal(rbs_stability_shapes(J, 1, xi, yi, 1, ms, 6, &n, &err), RBS_EINVAL);
+}
+
+/* Every mode of pump-default's rotor at 628.3 rad/s (its MCS), both methods: the stations' shares add up to 1;
+ * the rotor is symmetric (m2 = m3, k1 = k2, d2 = d3, equal bearings), so the journals' shares are equal in
+ * every mode; the least-damped of them is rbs_stability_mode_shape's. With m3 raised to 11.37 kg they are not
+ * (the check can fail). */
+static void test_shapes_rotor_symmetric(void **state)
+{
+    const rbs_variant *v = *state;
+    for (int asym = 0; asym < 2; asym++)
+        for (int method = 0; method < RBS_NMETHODS; method++) {
+            rbs_model mdl = v->model;
+            if (asym)
+                mdl.rotor.m3 = 11.37;
+            rbs_rotor *rot = NULL;
+            rbs_error err;
+            assert_int_equal(rbs_rotor_new(&rot, &mdl, method, &err), RBS_OK);
+            assert_int_equal(rbs_rotor_set_speed(rot, 628.3, 0, &err), RBS_OK);
+            rbs_mode_shape ms[6], least;
+            size_t n = 0;
+            assert_int_equal(rbs_stability_rotor_shapes(rot, ms, 6, &n, &err), RBS_OK);
+            assert_int_equal(rbs_stability_mode_shape(rot, &least, &err), RBS_OK);
+            assert_true(n >= 3);
+            double worst = 0.0;
+            int found_least = 0;
+            for (size_t q = 0; q < n; q++) {
+                const double sum = ms[q].disk_share + ms[q].journal2_share + ms[q].journal3_share;
+                print_message("%s %s mode %zu: %.2f rad/s δ %.4f %s disk %.4f J2 %.4f J3 %.4f\n",
+                              asym ? "m3 11.37" : "symmetric", method == RBS_METHOD_VP ? "VP" : "trad", q + 1, ms[q].wd, ms[q].logdec,
+                              ms[q].whirl > 0 ? "forward" : "backward", ms[q].disk_share, ms[q].journal2_share,
+                              ms[q].journal3_share);
+                assert_true(fabs(sum - 1.0) < 1e-12);
+                assert_true(ms[q].whirl == 1 || ms[q].whirl == -1);
+                assert_true(ms[q].speed == 628.3);
+                assert_true(q == 0 || ms[q].wd >= ms[q - 1].wd);
+                worst = fmax(worst, fabs(ms[q].journal2_share - ms[q].journal3_share));
+                if (ms[q].wd == least.wd && ms[q].logdec == least.logdec && ms[q].disk_share == least.disk_share)
+                    found_least = 1;
+            }
+            assert_true(found_least);
+            if (asym)
+                assert_true(worst > 1e-3);
+            else
+                assert_true(worst < 1e-6);
+            rbs_rotor_free(rot);
+        }
+}
+
 #define WITH_VARIANT(t) cmocka_unit_test_setup_teardown(t, test_setup_variant, test_teardown_variant)
 TEST_MAIN(cmocka_unit_test(test_eigen_damped_oscillators), WITH_VARIANT(test_jacobian),
           WITH_VARIANT(test_modes_consistent), WITH_VARIANT(test_unbalance_response_vs_simulation),
           WITH_VARIANT(test_unbalance_peak_near_crossing), cmocka_unit_test(test_q0_jeffcott),
-          WITH_VARIANT(test_q0_rotor), cmocka_unit_test(test_track_crossings), cmocka_unit_test(test_mode_near))
+          WITH_VARIANT(test_q0_rotor), cmocka_unit_test(test_track_crossings), cmocka_unit_test(test_mode_near),
+          cmocka_unit_test(test_shapes_jeffcott), WITH_VARIANT(test_shapes_rotor_symmetric))

@@ -45,6 +45,9 @@ typedef struct rbs_mode_shape {
     int ok;
     double speed, logdec, wd, disk_share;
     int whirl;
+    /* issue 23: journal 2's and journal 3's shares of the same sum (disk + journal 2 + journal 3 = 1; NAN: not
+       computed, e.g. results written before issue 23) */
+    double journal2_share, journal3_share;
 } rbs_mode_shape;
 
 void rbs_criteria_default(rbs_criteria_settings *c);
@@ -146,6 +149,10 @@ typedef struct rbs_stability_check {
     double q0, q0_wd;           /* Level I style margin: cross-coupled stiffness at the disk [N/m] that brings
                                    the smallest δ at the maximum continuous speed to 0, and the frequency of
                                    that mode there [rad/s] (NAN: not computed) */
+    /* issue 23: every oscillatory mode of the exact linear analysis at the maximum continuous speed, sorted by
+       ascending damped frequency (as rbs_modes), with its shape (0: not computed, or results before issue 23) */
+    size_t n_modes_mcs;
+    rbs_mode_shape modes_mcs[RBS_CRITERIA_MAX_MODES];
 } rbs_stability_check;
 
 /* Modes per speed: n_modes[i] (<= RBS_CRITERIA_MAX_MODES) oscillatory modes at speed[i] with damped natural

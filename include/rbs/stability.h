@@ -28,6 +28,15 @@ int rbs_stability_least_damped(const double *J, int n, const int *xi, const int 
  * 2, journal 3). */
 int rbs_stability_mode_shape(const rbs_rotor *r, rbs_mode_shape *out, rbs_error *err);
 
+/* Issue 23: the shape of every oscillatory mode of J (eigenvalues with im > 0), sorted by ascending damped
+ * frequency (the order of rbs_modes), as rbs_stability_least_damped describes one: whirl, and the stations'
+ * shares disk_share (station 0), journal2_share (station 1), journal3_share (station 2; NAN when nst < 3),
+ * which sum to 1. Writes at most cap into out (caller-owned) and their count to *n_out. */
+int rbs_stability_shapes(const double *J, int n, const int *xi, const int *yi, int nst, rbs_mode_shape *out,
+                         size_t cap, size_t *n_out, rbs_error *err);
+/* The same for the rotor at its current speed (stations disk, journal 2, journal 3; out[k].speed set). */
+int rbs_stability_rotor_shapes(const rbs_rotor *r, rbs_mode_shape *out, size_t cap, size_t *n_out, rbs_error *err);
+
 /* Q0 (API 684 Level I style): add a destabilising cross-coupled stiffness Q at one station, force
  * (Fx, Fy) = (−Q y, Q x) (it pushes a forward whirl along), i.e. J[ax][iy] −= Q/mass, J[ay][ix] += Q/mass,
  * and find the smallest Q >= 0 that brings the largest real part of the oscillatory eigenvalues to 0

@@ -838,7 +838,7 @@ static void stability_extras(const rbs_model *m, const rbs_results *r, rbs_metho
     for (int k = 0; k < 3; k++) {
         memset(dst[k], 0, sizeof *dst[k]);
         dst[k]->speed = at[k];
-        dst[k]->logdec = dst[k]->wd = dst[k]->disk_share = NAN;
+        dst[k]->logdec = dst[k]->wd = dst[k]->disk_share = dst[k]->journal2_share = dst[k]->journal3_share = NAN;
         rbs_error_clear(&e);
         if (!isfinite(at[k]) || rbs_rotor_set_speed(rot, at[k], 0, &e) != RBS_OK)
             continue;
@@ -848,6 +848,11 @@ static void stability_extras(const rbs_model *m, const rbs_results *r, rbs_metho
             rbs_error_clear(&e);
             if (rbs_stability_rotor_q0(rot, &sc->q0, &sc->q0_wd, &e) != RBS_OK)
                 sc->q0 = sc->q0_wd = NAN;
+            /* issue 23: every mode's shape at the maximum continuous speed (none when it fails) */
+            rbs_error_clear(&e);
+            if (rbs_stability_rotor_shapes(rot, sc->modes_mcs, RBS_CRITERIA_MAX_MODES, &sc->n_modes_mcs, &e) !=
+                RBS_OK)
+                sc->n_modes_mcs = 0;
         }
     }
     /* the shape of each crossing mode at its crossing speed (is it a journal mode, the film's own?) */

@@ -101,13 +101,42 @@ int rbs_stability_modes(const rbs_rotor *r, rbs_modes *out, double *eq, rbs_erro
 
 /* ---- issue 22: least-damped mode shape, Q0 ---- */
 
+/* The shape of eigenvalue i of dgeev's right eigenvectors vr (n×n row-major; the pair (i, i+1) with
+ * wi[i] > 0 has the vector vr[:, i] + i vr[:, i+1]): whirl sense, the stations' shares of Σ_k |x_k|² + |y_k|². */
+static void fill_shape(const double *vr, int n, int i, double wr, double wi, const int *xi, const int *yi, int nst,
+                       rbs_mode_shape *out)
+{
+    double cross = 0.0, tot = 0.0, e3[3] = {0.0, 0.0, 0.0};
+    for (int k = 0; k < nst; k++) {
+        const double complex x = vr[xi[k] * n + i] + I * vr[xi[k] * n + i + 1];
+        const double complex y = vr[yi[k] * n + i] + I * vr[yi[k] * n + i + 1];
+        cross += cimag(x * conj(y));
+        const double e = creal(x * conj(x)) + creal(y * conj(y));
+        tot += e;
+        if (k < 3)
+            e3[k] = e;
+    }
+    out->ok = 1;
+    out->logdec = -2.0 * M_PI * wr / wi;
+    out->wd = wi;
+    out->whirl = cross > 0.0 ? 1 : -1;
+    out->disk_share = tot > 0.0 ? e3[0] / tot : NAN;
+    out->journal2_share = tot > 0.0 && nst >= 3 ? e3[1] / tot : NAN;
+    out->journal3_share = tot > 0.0 && nst >= 3 ? e3[2] / tot : NAN;
+}
+
+static void shape_clear(rbs_mode_shape *out)
+{
+    memset(out, 0, sizeof *out);
+    out->speed = out->logdec = out->wd = out->disk_share = out->journal2_share = out->journal3_share = NAN;
+}
+
 /* The shape of one oscillatory eigenvalue of J: the least damped (near = 0) or the one nearest to
  * −δ ωd/(2π) + i ωd relative to its size (near = 1). */
 static int shape_select(const double *J, int n, const int *xi, const int *yi, int nst, int near, double twd,
                         double tld, rbs_mode_shape *out, rbs_error *err)
 {
-    memset(out, 0, sizeof *out);
-    out->speed = out->logdec = out->wd = out->disk_share = NAN;
+    shape_clear(out);
     if (n < 2 || n > RBS_NSTATE || nst < 1)
         return rbs_error_set(err, RBS_EINVAL, "mode shape: n = %d, %d stations", n, nst);
     if (near && !(isfinite(twd) && twd > 0.0 && isfinite(tld)))
@@ -120,35 +149,19 @@ static int shape_select(const double *J, int n, const int *xi, const int *yi, in
         return rbs_error_set(err, RBS_ENUMERIC, "LAPACKE_dgeev failed (info %d)", (int)info);
     const double tre = -tld * twd / (2.0 * M_PI);
     int best = -1;
-    double bd = INFINITY, bkey = INFINITY;
+    double bkey = INFINITY;
     for (int i = 0; i < n; i++)
         if (wi[i] > 0.0) {
             const double d = -2.0 * M_PI * wr[i] / wi[i];
             const double key = near ? hypot(wr[i] - tre, wi[i] - twd) / fmax(hypot(wr[i], wi[i]), hypot(tre, twd)) : d;
             if (key < bkey) {
                 bkey = key;
-                bd = d;
                 best = i;
             }
         }
     if (best < 0)
         return rbs_error_set(err, RBS_ENUMERIC, "mode shape: no oscillatory eigenvalue");
-    /* LAPACK: the pair (best, best+1) with wi[best] > 0 has the vector vr[:, best] + i vr[:, best+1] */
-    double cross = 0.0, tot = 0.0, disk = 0.0;
-    for (int k = 0; k < nst; k++) {
-        const double complex x = vr[xi[k] * n + best] + I * vr[xi[k] * n + best + 1];
-        const double complex y = vr[yi[k] * n + best] + I * vr[yi[k] * n + best + 1];
-        cross += cimag(x * conj(y));
-        const double e = creal(x * conj(x)) + creal(y * conj(y));
-        tot += e;
-        if (k == 0)
-            disk = e;
-    }
-    out->ok = 1;
-    out->logdec = bd;
-    out->wd = wi[best];
-    out->whirl = cross > 0.0 ? 1 : -1;
-    out->disk_share = tot > 0.0 ? disk / tot : NAN;
+    fill_shape(vr, n, best, wr[best], wi[best], xi, yi, nst, out);
     return RBS_OK;
 }
 
@@ -171,8 +184,7 @@ int rbs_stability_rotor_mode_near(const rbs_rotor *r, double wd, double logdec, 
     if (st == RBS_OK)
         st = rbs_rotor_jacobian(r, y, J, err);
     if (st != RBS_OK) {
-        memset(out, 0, sizeof *out);
-        out->speed = out->logdec = out->wd = out->disk_share = NAN;
+        shape_clear(out);
         return st;
     }
     static const int xi[3] = {0, 2, 4}, yi[3] = {1, 3, 5};
@@ -300,12 +312,62 @@ int rbs_stability_mode_shape(const rbs_rotor *r, rbs_mode_shape *out, rbs_error 
     if (st == RBS_OK)
         st = rbs_rotor_jacobian(r, y, J, err);
     if (st != RBS_OK) {
-        memset(out, 0, sizeof *out);
+        shape_clear(out);
         return st;
     }
     static const int xi[3] = {0, 2, 4}, yi[3] = {1, 3, 5};
     st = rbs_stability_least_damped(J, RBS_NSTATE, xi, yi, 3, out, err);
     out->speed = rbs_rotor_speed(r);
+    return st;
+}
+
+/* ---- issue 23: every mode's shape ---- */
+
+int rbs_stability_shapes(const double *J, int n, const int *xi, const int *yi, int nst, rbs_mode_shape *out,
+                         size_t cap, size_t *n_out, rbs_error *err)
+{
+    *n_out = 0;
+    if (n < 2 || n > RBS_NSTATE || nst < 1 || nst > n / 2)
+        return rbs_error_set(err, RBS_EINVAL, "mode shapes: n = %d, %d stations", n, nst);
+    double A[RBS_NSTATE * RBS_NSTATE], wr[RBS_NSTATE], wi[RBS_NSTATE], vr[RBS_NSTATE * RBS_NSTATE];
+    memcpy(A, J, (size_t)(n * n) * sizeof *A);
+    lapack_int info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'V', n, A, n, wr, wi, NULL, 1, vr, n);
+    if (info != 0)
+        return rbs_error_set(err, RBS_ENUMERIC, "LAPACKE_dgeev failed (info %d)", (int)info);
+    /* the oscillatory eigenvalues by ascending frequency (insertion sort of their indices; n <= RBS_NSTATE) */
+    int idx[RBS_NSTATE];
+    size_t m = 0;
+    for (int i = 0; i < n; i++) {
+        if (!(wi[i] > 0.0))
+            continue;
+        size_t k = m++;
+        while (k > 0 && wi[idx[k - 1]] > wi[i]) {
+            idx[k] = idx[k - 1];
+            k--;
+        }
+        idx[k] = i;
+    }
+    for (size_t k = 0; k < m && k < cap; k++) {
+        shape_clear(&out[k]);
+        fill_shape(vr, n, idx[k], wr[idx[k]], wi[idx[k]], xi, yi, nst, &out[k]);
+    }
+    *n_out = m < cap ? m : cap;
+    return RBS_OK;
+}
+
+int rbs_stability_rotor_shapes(const rbs_rotor *r, rbs_mode_shape *out, size_t cap, size_t *n_out, rbs_error *err)
+{
+    double y[RBS_NSTATE], J[RBS_NSTATE * RBS_NSTATE];
+    *n_out = 0;
+    int st = rbs_rotor_equilibrium(r, y, NULL, err);
+    if (st == RBS_OK)
+        st = rbs_rotor_jacobian(r, y, J, err);
+    if (st != RBS_OK)
+        return st;
+    static const int xi[3] = {0, 2, 4}, yi[3] = {1, 3, 5};
+    st = rbs_stability_shapes(J, RBS_NSTATE, xi, yi, 3, out, cap, n_out, err);
+    for (size_t k = 0; k < *n_out; k++)
+        out[k].speed = rbs_rotor_speed(r);
     return st;
 }
 

@@ -66,6 +66,21 @@ static const obj_field MODE_SHAPE[] = {
     R_WORD(OF_TRI, rbs_mode_shape, "whirl", whirl, "forward", "backward"),
     R_NUM(rbs_mode_shape, "disk_share", disk_share),
 };
+/* issue 23: after those, the journals' shares (optional on reading: files before issue 23 have none) */
+static const obj_field MODE_SHAPE_J[] = {
+    R_NUM(rbs_mode_shape, "journal2_share", journal2_share),
+    R_NUM(rbs_mode_shape, "journal3_share", journal3_share),
+};
+/* issue 23: stability.modes_max_speed[], every mode at the maximum continuous speed (both tables) */
+static const obj_field MODE_SHAPE_ALL[] = {
+    R_NUM(rbs_mode_shape, "speed", speed),
+    R_NUM(rbs_mode_shape, "log_decrement", logdec),
+    R_NUM(rbs_mode_shape, "frequency", wd),
+    R_WORD(OF_TRI, rbs_mode_shape, "whirl", whirl, "forward", "backward"),
+    R_NUM(rbs_mode_shape, "disk_share", disk_share),
+    R_NUM(rbs_mode_shape, "journal2_share", journal2_share),
+    R_NUM(rbs_mode_shape, "journal3_share", journal3_share),
+};
 static const obj_field STAB_Q0[] = {
     R_NUM(rbs_stability_check, "log_decrement_max_speed", ld_mcs),
     R_NUM(rbs_stability_check, "log_decrement_trip_speed", ld_trip),
@@ -200,8 +215,13 @@ static json_t *build_criteria(builder *b, const rbs_results *r, const rbs_criter
         for (int q = 0; q < 3; q++) {
             json_t *mo = rbs_rj_chk(b, json_object());
             rbs_rj_put_obj(b, mo, ms3[q], MODE_SHAPE, OF_ROWS(MODE_SHAPE));
+            rbs_rj_put_obj(b, mo, ms3[q], MODE_SHAPE_J, OF_ROWS(MODE_SHAPE_J));
             rbs_rj_put(b, x, MK[q], ms3[q]->ok ? mo : (json_decref(mo), rbs_rj_chk(b, json_null())));
         }
+        const size_t nmm = s->n_modes_mcs < RBS_CRITERIA_MAX_MODES ? s->n_modes_mcs : RBS_CRITERIA_MAX_MODES;
+        rbs_rj_put(b, x, "modes_max_speed",
+                   rbs_rj_obj_array(b, s->modes_mcs, nmm, sizeof s->modes_mcs[0], MODE_SHAPE_ALL,
+                                    OF_ROWS(MODE_SHAPE_ALL)));
         rbs_rj_put(b, o, "stability", x);
     } else {
         rbs_rj_put(b, o, "stability", rbs_rj_chk(b, json_null()));
@@ -425,14 +445,30 @@ static int read_criteria(rd *c, const json_t *o, rbs_results *r, rbs_criteria_re
                 json_t *mo = rbs_rj_field(c, x, MK[q], &o3);
                 memset(ms3[q], 0, sizeof *ms3[q]);
                 ms3[q]->speed = ms3[q]->logdec = ms3[q]->wd = ms3[q]->disk_share = NAN;
+                ms3[q]->journal2_share = ms3[q]->journal3_share = NAN;
                 if (mo && !json_is_null(mo)) {
                     if (!json_is_object(mo))
                         return rbs_rj_failv(c, "an object or null", mo);
                     if (!rbs_rj_read_obj(c, mo, ms3[q], MODE_SHAPE, OF_ROWS(MODE_SHAPE)))
                         return 0;
+                    if (json_object_get(mo, "journal2_share") &&
+                        !rbs_rj_read_obj(c, mo, ms3[q], MODE_SHAPE_J, OF_ROWS(MODE_SHAPE_J)))
+                        return 0;
                     ms3[q]->ok = 1;
                 }
                 rbs_rj_leave(c, o3);
+            }
+            /* issue 23 (optional: files before it have none) */
+            s->n_modes_mcs = 0;
+            if (json_object_get(x, "modes_max_speed")) {
+                size_t nmm = 0;
+                if (!rbs_rj_read_obj_array(c, x, "modes_max_speed", s->modes_mcs, RBS_CRITERIA_MAX_MODES,
+                                           sizeof s->modes_mcs[0], MODE_SHAPE_ALL, OF_ROWS(MODE_SHAPE_ALL), &nmm,
+                                           "more modes than the 6 a method stores"))
+                    return 0;
+                s->n_modes_mcs = nmm;
+                for (size_t q = 0; q < nmm; q++)
+                    s->modes_mcs[q].ok = 1;
             }
         }
     } else {

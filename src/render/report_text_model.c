@@ -105,41 +105,103 @@ static void unbalance_para(rbs_report_ctx *c)
     rbs_pdfdoc_para_lead(&c->doc, "Unbalance:", b, 9.5, 0);
 }
 
-/* The damped modes at the maximum continuous speed (issue 23: the linear model a board expects): per method the
- * oscillatory modes core's stability analysis stored at the swept speed nearest MCS (rbs_modes: damped frequency,
- * log decrement; sorted by frequency), and for the least-damped of them the shape core computed at MCS itself
- * (criteria.stability.mode_mcs: whirl direction, the disk's share of the displacement, the journals' the rest).
- * The results store no shape of the other modes: their cells say so. Nothing without an operating range. */
+/* The damped modes at the maximum continuous speed (issue 23: the linear model a board expects): per method every
+ * oscillatory mode of core's exact linear analysis at MCS (criteria.stability.modes_max_speed, sorted by frequency:
+ * damped frequency, log decrement, whirl direction, the disk's and each journal's share of the mode's displacement),
+ * the least-damped one marked. Results written before issue 23 have no such list: then the modes stored at the
+ * swept speed nearest MCS (rbs_modes) with the one shape they keep (criteria.stability.mode_mcs, the least-damped
+ * mode), the other shape cells saying so. Nothing without an operating range. */
+
+/* the modes at MCS of one method: from the exact list (shapes of all) or the stored sweep (one shape) */
+typedef struct mcs_modes {
+    size_t n;
+    double speed;          /* where the frequencies were computed [rad/s] */
+    int exact;             /* 1: the exact list at MCS (every shape); 0: the nearest swept speed */
+    double wd[RBS_CRITERIA_MAX_MODES], ld[RBS_CRITERIA_MAX_MODES];
+    const rbs_mode_shape *shape[RBS_CRITERIA_MAX_MODES]; /* NULL: no shape stored */
+    int least;             /* the least-damped row (-1: none) */
+} mcs_modes;
+
+static int mcs_modes_of(const rbs_report_ctx *c, int method, mcs_modes *o)
+{
+    memset(o, 0, sizeof *o);
+    o->least = -1;
+    const rbs_method_result *mr = rbs_rt_method(c, method);
+    const rbs_criteria_result *x = rbs_rt_criteria(c, method);
+    const rbs_stability_check *sc = x && x->evaluated[RBS_CRIT_STABILITY] ? &x->stability : NULL;
+    if (sc && sc->n_modes_mcs > 0) {
+        o->exact = 1;
+        o->n = sc->n_modes_mcs < RBS_CRITERIA_MAX_MODES ? sc->n_modes_mcs : RBS_CRITERIA_MAX_MODES;
+        o->speed = sc->modes_mcs[0].speed;
+        double best = INFINITY;
+        for (size_t k = 0; k < o->n; k++) {
+            o->wd[k] = sc->modes_mcs[k].wd;
+            o->ld[k] = sc->modes_mcs[k].logdec;
+            o->shape[k] = &sc->modes_mcs[k];
+            if (o->ld[k] < best) {
+                best = o->ld[k];
+                o->least = (int)k;
+            }
+        }
+        return 1;
+    }
+    if (!mr || !mr->modes || !mr->n_speeds)
+        return 0;
+    const rbs_modes *md = &mr->modes[rbs_figkit_nearest_speed(mr, c->r->operating.max)];
+    o->speed = md->speed;
+    o->n = md->n < RBS_CRITERIA_MAX_MODES ? md->n : RBS_CRITERIA_MAX_MODES;
+    for (size_t k = 0; k < o->n; k++) {
+        o->wd[k] = md->wd[k];
+        o->ld[k] = md->logdec[k];
+    }
+    /* the stored mode that is the least damped one whose shape core computed at MCS: the nearest eigenvalue
+       −δωd/(2π) + iωd, as the tracker matches modes */
+    const rbs_mode_shape *ms = sc ? &sc->mode_mcs : NULL;
+    if (ms && ms->ok && isfinite(ms->wd) && isfinite(ms->logdec)) {
+        double best = 0.25;
+        for (size_t k = 0; k < o->n; k++) {
+            const double re = -o->ld[k] * o->wd[k] / (2 * M_PI), tre = -ms->logdec * ms->wd / (2 * M_PI);
+            const double d = hypot(re - tre, o->wd[k] - ms->wd) / fmax(hypot(tre, ms->wd), 1e-12);
+            if (d < best) {
+                best = d;
+                o->least = (int)k;
+            }
+        }
+        if (o->least >= 0)
+            o->shape[o->least] = ms;
+    }
+    return o->n > 0;
+}
+
+/* a shape cell: whirl (and "least damped"), then the stations' shares in per cent */
+static void shape_cell(char *sh, size_t n, const rbs_mode_shape *ms, int least)
+{
+    if (!ms) {
+        snprintf(sh, n, "not stored");
+        return;
+    }
+    const char *wh = ms->whirl > 0 ? "forward" : ms->whirl < 0 ? "backward" : "—";
+    if (isfinite(ms->journal2_share) && isfinite(ms->journal3_share))
+        snprintf(sh, n, "%s%s\ndisk %.0f, J2 %.0f, J3 %.0f %%", wh, least ? ", least damped" : "",
+                 100.0 * ms->disk_share, 100.0 * ms->journal2_share, 100.0 * ms->journal3_share);
+    else
+        snprintf(sh, n, "%s%s\ndisk %.0f %%, journals %.0f %%", least ? "least damped, " : "", wh,
+                 100.0 * ms->disk_share, 100.0 * (1.0 - ms->disk_share));
+}
 
 static void model_modes(rbs_report_ctx *c)
 {
     const rbs_results *r = c->r;
     if (!r->operating.given || !isfinite(r->operating.max))
         return;
-    const rbs_method_result *mm[2] = {rbs_rt_method(c, RBS_METHOD_VP), rbs_rt_method(c, RBS_METHOD_TRAD)};
-    const rbs_modes *md[2] = {NULL, NULL};
-    int least[2] = {-1, -1};
+    mcs_modes md[2];
+    int have[2], exact = 1;
     size_t rows = 0;
     for (int m = 0; m < 2; m++) {
-        if (!mm[m] || !mm[m]->modes || !mm[m]->n_speeds)
-            continue;
-        md[m] = &mm[m]->modes[rbs_figkit_nearest_speed(mm[m], r->operating.max)];
-        if (md[m]->n > rows)
-            rows = md[m]->n;
-        /* the stored mode that is the least damped one whose shape core computed at MCS: the nearest
-           eigenvalue −δωd/(2π) + iωd, as the tracker matches modes */
-        const rbs_criteria_result *x = rbs_rt_criteria(c, m == 0 ? RBS_METHOD_VP : RBS_METHOD_TRAD);
-        const rbs_mode_shape *ms = x && x->evaluated[RBS_CRIT_STABILITY] ? &x->stability.mode_mcs : NULL;
-        if (ms && ms->ok && isfinite(ms->wd) && isfinite(ms->logdec)) {
-            double best = 0.25;
-            for (size_t k = 0; k < md[m]->n; k++) {
-                const double re = -md[m]->logdec[k] * md[m]->wd[k] / (2 * M_PI), tre = -ms->logdec * ms->wd / (2 * M_PI);
-                const double d = hypot(re - tre, md[m]->wd[k] - ms->wd) / fmax(hypot(tre, ms->wd), 1e-12);
-                if (d < best) {
-                    best = d;
-                    least[m] = (int)k;
-                }
-            }
+        have[m] = mcs_modes_of(c, m == 0 ? RBS_METHOD_VP : RBS_METHOD_TRAD, &md[m]);
+        if (have[m]) {
+            rows = md[m].n > rows ? md[m].n : rows;
+            exact &= md[m].exact;
         }
     }
     if (!rows)
@@ -147,7 +209,7 @@ static void model_modes(rbs_report_ctx *c)
     rbs_pdfdoc_gap(&c->doc, 4);
     rbs_pdfdoc_table t = {.ncol = 7, .size = 8.5};
     static const char *const H[7] = {"mode", "VP ωd [rad/s]", "δ", "shape", "trad. ωd [rad/s]", "δ", "shape"};
-    static const double W[7] = {30, 72, 36, 110, 76, 36, 0};
+    static const double W[7] = {28, 70, 34, 120, 74, 34, 0};
     double used = 0;
     for (int k = 0; k < 7; k++) {
         t.head[k] = H[k];
@@ -156,20 +218,30 @@ static void model_modes(rbs_report_ctx *c)
         used += W[k];
     }
     t.w[6] = RBS_REPORT_TEXT_W - used;
-    char cap[600], sp[2][48];
+    char cap[700], sp[2][48];
     for (int m = 0; m < 2; m++) {
-        if (md[m])
-            snprintf(sp[m], sizeof sp[m], "%.0f rad/s", md[m]->speed);
+        if (have[m])
+            snprintf(sp[m], sizeof sp[m], "%.0f rad/s", md[m].speed);
         else
             snprintf(sp[m], sizeof sp[m], "not run");
     }
-    snprintf(cap, sizeof cap,
-             "Damped modes of the linearised rotor at the maximum continuous speed %.0f rad/s (%.0f rpm), from the "
-             "stability analysis at the nearest swept speed (VP %s, traditional %s), sorted by frequency: damped "
-             "natural frequency ωd (and its ratio to the running speed), log decrement δ. Shape (whirl direction, "
-             "the disk's share of the mode's displacement, the two journals' the rest): of the least-damped mode, "
-             "computed at MCS itself; the results store no shape of the other modes.",
-             r->operating.max, r->operating.max * 30.0 / M_PI, sp[0], sp[1]);
+    if (exact)
+        snprintf(cap, sizeof cap,
+                 "Damped modes of the linearised rotor at the maximum continuous speed %.0f rad/s (%.0f rpm), every "
+                 "oscillatory mode of the linear analysis at that speed, sorted by frequency: damped natural "
+                 "frequency ωd (and its ratio to the running speed), log decrement δ, and the shape: whirl direction "
+                 "(forward: with the shaft's rotation) and the shares of the disk and of journals 2 and 3 (J2, J3) in "
+                 "the mode's displacement Σ|x|² + |y|² (they add up to 100 %%).",
+                 r->operating.max, r->operating.max * 30.0 / M_PI);
+    else
+        snprintf(cap, sizeof cap,
+                 "Damped modes of the linearised rotor at the maximum continuous speed %.0f rad/s (%.0f rpm), from "
+                 "the stability analysis at the nearest swept speed (VP %s, traditional %s), sorted by frequency: "
+                 "damped natural frequency ωd (and its ratio to the running speed), log decrement δ. Shape (whirl "
+                 "direction, the disk's share of the mode's displacement, the two journals' the rest): of the "
+                 "least-damped mode, computed at MCS itself; these results (written before the shapes of all modes "
+                 "were stored) hold no shape of the other modes.",
+                 r->operating.max, r->operating.max * 30.0 / M_PI, sp[0], sp[1]);
     rbs_rt_table_begin(c, &t, cap);
     for (size_t k = 0; k < rows && !c->doc.st; k++) {
         char cell[7][96];
@@ -177,18 +249,11 @@ static void model_modes(rbs_report_ctx *c)
         for (int m = 0; m < 2; m++) {
             char *f = cell[1 + 3 * m], *d = cell[2 + 3 * m], *sh = cell[3 + 3 * m];
             f[0] = d[0] = sh[0] = '\0';
-            if (!md[m] || k >= md[m]->n)
+            if (!have[m] || k >= md[m].n)
                 continue;
-            snprintf(f, 96, "%.1f (%.2f×)", md[m]->wd[k], md[m]->speed > 0 ? md[m]->wd[k] / md[m]->speed : NAN);
-            rbs_rt_fnum(d, 96, md[m]->logdec[k], 3);
-            if ((int)k == least[m]) {
-                const rbs_criteria_result *x = rbs_rt_criteria(c, m == 0 ? RBS_METHOD_VP : RBS_METHOD_TRAD);
-                const rbs_mode_shape *ms = &x->stability.mode_mcs;
-                snprintf(sh, 96, "least damped, %s\ndisk %.0f %%, journals %.0f %%",
-                         ms->whirl > 0 ? "forward" : "backward", 100.0 * ms->disk_share,
-                         100.0 * (1.0 - ms->disk_share));
-            } else
-                snprintf(sh, 96, "not stored");
+            snprintf(f, 96, "%.1f (%.2f×)", md[m].wd[k], md[m].speed > 0 ? md[m].wd[k] / md[m].speed : NAN);
+            rbs_rt_fnum(d, 96, md[m].ld[k], 3);
+            shape_cell(sh, 96, md[m].shape[k], (int)k == md[m].least);
         }
         const char *cells[7] = {cell[0], cell[1], cell[2], cell[3], cell[4], cell[5], cell[6]};
         rbs_rt_row_lines(c, &t, cells);
