@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # e2e_linear_model.sh — issue 23, the linear model a board expects: the design review's table of the damped
-# modes at the maximum continuous speed holds, for each method, every oscillatory mode results.json stores at
-# the swept speed nearest MCS (damped frequency, its ratio to that speed, log decrement) and the shape of the
-# least-damped mode that core computed at MCS (criteria.stability.mode_max_speed: whirl, disk share) — read
+# modes at the maximum continuous speed holds, for each method, every oscillatory mode of the linear analysis at
+# MCS (criteria.stability.modes_max_speed: damped frequency, its ratio to MCS, log decrement, whirl, the disk's and
+# the journals' shares) and the mode-shape figure labels each; a results.json written before those keys still
+# renders, from the modes stored at the swept speed nearest MCS with the least-damped mode's shape only — read
 # back from the PDF's text and compared with results.json by an independent reader (python). The rotor
 # schematic in the model section labels every mass, shaft stiffness, damper, the bearings' and the seal's
 # radius, length and clearance with the variant's values (pump-default; pump-vertical's g = 0 named).
@@ -90,6 +91,28 @@ out=$(check_modes "$T/out/pump-default/results.json" "$T/report.txt" new)
 case "$out" in
 OK*) ok "damped modes at MCS: the table's ${out#OK } match modes_max_speed (whirl, disk/J2/J3 shares)" ;;
 *) nok "damped modes at MCS: $out" ;;
+esac
+# the mode-shape figure under the table: every mode of both methods labelled with its frequency, whirl and δ
+out=$(python3 - "$T/out/pump-default/results.json" "$pdf" <<'PY'
+import json, subprocess, sys
+d = json.load(open(sys.argv[1]))
+pages = subprocess.run(["pdftotext", sys.argv[2], "-"], capture_output=True, text=True).stdout.split("\f")
+pg = [p for p in pages if "Mode shapes at the maximum continuous speed." in p]
+if not pg:
+    print("FAIL no page with the mode shapes"); sys.exit()
+t, n = pg[0], 0
+for m in ("vp", "traditional"):
+    for k, x in enumerate(d["methods"][m]["criteria"]["stability"]["modes_max_speed"]):
+        for want in ("mode %d: ωd %.1f rad/s" % (k + 1, x["frequency"]), "%s, δ %.3f" % (x["whirl"], x["log_decrement"])):
+            if want not in t:
+                print("FAIL %s: '%s' not in the mode-shape figure" % (m, want)); sys.exit()
+        n += 1
+print("OK %d modes" % n)
+PY
+)
+case "$out" in
+OK*) ok "mode-shape figure: ${out#OK } labelled from modes_max_speed" ;;
+*) nok "mode-shape figure: $out" ;;
 esac
 mkdir -p "$T/old"
 python3 - "$T/out/pump-default/results.json" "$T/old/results.json" <<'PY'

@@ -18,6 +18,14 @@ double rbs_fig_model_height(double w);
 int rbs_fig_model_schematic(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
                             rbs_error *err);
 
+/* Issue 23: the shape of every mode at the maximum continuous speed (criteria.stability.modes_max_speed), one
+ * panel per method, a row per mode: its damped frequency, whirl direction and log decrement, and a bar per
+ * station (journal 2, disk, journal 3) of height √share / max √share, the station's orbit size relative to
+ * the largest. Height [pt] it wants at width w (0: the results hold no such modes, e.g. written before them). */
+double rbs_fig_model_shapes_height(const rbs_results *r, double w);
+int rbs_fig_model_shapes(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
+                         rbs_error *err);
+
 /* The schematic as a registry figure (id "rotor-schematic"; `figures` exports it, its --data CSV lists the
  * parameters it draws). */
 extern const rbs_figure_kind rbs_fig_model_rotor;

@@ -312,3 +312,100 @@ static int kind_expand(const rbs_results *r, const char *name, rbs_figure *out, 
 }
 
 const rbs_figure_kind rbs_fig_model_rotor = {NULL, kind_expand, kind_height, 0.32, kind_draw, 0};
+
+/* ---- issue 23: the mode shapes at the maximum continuous speed ---- */
+
+#define SHAPE_ROW 22.0  /* [pt] one mode's row */
+#define SHAPE_HEAD 14.0 /* [pt] a panel's title */
+#define SHAPE_FOOT 11.0 /* [pt] the station names */
+
+static size_t shapes_rows(const rbs_results *r)
+{
+    size_t n = 0;
+    for (int m = 0; m < RBS_NMETHODS; m++) {
+        const rbs_method_result *mr = &r->methods[m];
+        if (mr->present && mr->criteria.given && mr->criteria.evaluated[RBS_CRIT_STABILITY] &&
+            mr->criteria.stability.n_modes_mcs > n)
+            n = mr->criteria.stability.n_modes_mcs;
+    }
+    return n > RBS_CRITERIA_MAX_MODES ? RBS_CRITERIA_MAX_MODES : n;
+}
+
+double rbs_fig_model_shapes_height(const rbs_results *r, double w)
+{
+    (void)w;
+    const size_t n = shapes_rows(r);
+    return n ? SHAPE_HEAD + (double)n * SHAPE_ROW + SHAPE_FOOT + 4.0 : 0.0;
+}
+
+/* one method's panel at (x, y, w): a row per mode, its label at the left, then a bar per station (journal 2, disk,
+ * journal 3, in the schematic's order) whose height is the station's relative orbit size √share / max √share */
+static int shapes_panel(rbs_canvas *cv, double x, double y, double w, int method, const rbs_stability_check *sc,
+                        size_t rows, rbs_error *err)
+{
+    const rbs_rgb col = rbs_figkit_method_color(method);
+    RBS_FIGKIT_TRY(rbs_plot_text(cv, x, y + 2, method == RBS_METHOD_VP ? "VP seal coefficients"
+                                                                      : "traditional seal coefficients",
+                                 LAB_PT + 0.5, 0, 0, 0, RBS_FIGKIT_INK, NULL, err));
+    const double lab_w = 0.46 * w, x0 = x + lab_w, bw = w - lab_w;
+    const double xs[3] = {x0 + bw / 6, x0 + bw / 2, x0 + 5 * bw / 6}; /* J2, disk, J3 */
+    const size_t n = sc->n_modes_mcs < rows ? sc->n_modes_mcs : rows;
+    for (size_t k = 0; k < n; k++) {
+        const rbs_mode_shape *ms = &sc->modes_mcs[k];
+        const double ry = y + SHAPE_HEAD + (double)k * SHAPE_ROW, base = ry + SHAPE_ROW - 4, top = ry + 3;
+        char l1[96], l2[96];
+        snprintf(l1, sizeof l1, "mode %zu: ω<sub>d</sub> %.1f rad/s", k + 1, ms->wd);
+        snprintf(l2, sizeof l2, "%s, δ %.3f", ms->whirl > 0 ? "forward" : ms->whirl < 0 ? "backward" : "whirl unknown",
+                 ms->logdec);
+        RBS_FIGKIT_TRY(rbs_plot_text_fit(cv, x, ry + 0.5 * SHAPE_ROW - 1, l1, LAB_PT, lab_w - 4, 0, 1, RBS_FIGKIT_INK,
+                                         err));
+        RBS_FIGKIT_TRY(rbs_plot_text_fit(cv, x, ry + 0.5 * SHAPE_ROW + 1, l2, LAB_PT, lab_w - 4, 0, 0,
+                                         ms->whirl < 0 ? (rbs_rgb){0.75, 0.35, 0.05} : RBS_FIGKIT_INK, err));
+        const double sh[3] = {ms->journal2_share, ms->disk_share, ms->journal3_share};
+        double amax = 0.0;
+        for (int s = 0; s < 3; s++)
+            if (isfinite(sh[s]) && sh[s] > 0)
+                amax = fmax(amax, sqrt(sh[s]));
+        rbs_canvas_save(cv);
+        rbs_canvas_set_rgb(cv, 0.6, 0.6, 0.6);
+        rbs_canvas_set_line_width(cv, 0.5);
+        rbs_canvas_move_to(cv, x0 + 2, base);
+        rbs_canvas_line_to(cv, x + w - 2, base);
+        rbs_canvas_stroke(cv);
+        rbs_canvas_set_rgb(cv, col.r, col.g, col.b);
+        for (int s = 0; s < 3; s++) {
+            if (!(amax > 0) || !isfinite(sh[s]))
+                continue;
+            const double hgt = (base - top) * sqrt(fmax(sh[s], 0.0)) / amax;
+            rbs_canvas_rectangle(cv, xs[s] - 5, base - hgt, 10, hgt);
+            rbs_canvas_fill(cv);
+        }
+        rbs_canvas_restore(cv);
+    }
+    static const char *const ST[3] = {"journal 2", "disk", "journal 3"};
+    const double fy = y + SHAPE_HEAD + (double)rows * SHAPE_ROW + 1;
+    for (int s = 0; s < 3; s++)
+        RBS_FIGKIT_TRY(rbs_plot_text(cv, xs[s], fy, ST[s], LAB_PT - 0.5, 0.5, 0, 0, RBS_FIGKIT_MUTED, NULL, err));
+    return RBS_OK;
+}
+
+int rbs_fig_model_shapes(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, rbs_error *err)
+{
+    const size_t rows = shapes_rows(r);
+    rbs_canvas_save(cv);
+    rbs_canvas_set_rgb(cv, 1, 1, 1);
+    rbs_canvas_rectangle(cv, x, y, w, h);
+    rbs_canvas_fill(cv);
+    rbs_canvas_restore(cv);
+    if (!rows)
+        return rbs_plot_check(cv, "mode shapes", err);
+    static const int ORDER[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
+    const double gap = 18, pw = 0.5 * (w - gap);
+    for (int p = 0; p < 2; p++) {
+        const rbs_method_result *mr = &r->methods[ORDER[p]];
+        if (!mr->present || !mr->criteria.given || !mr->criteria.evaluated[RBS_CRIT_STABILITY])
+            continue;
+        RBS_FIGKIT_TRY(shapes_panel(cv, x + p * (pw + gap), y, pw, ORDER[p], &mr->criteria.stability, rows, err));
+    }
+    return rbs_plot_check(cv, "mode shapes", err);
+}

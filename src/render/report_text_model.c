@@ -299,6 +299,45 @@ static void model_schematic(rbs_report_ctx *c)
     rbs_pdfdoc_check(d, "the rotor schematic");
 }
 
+/* The mode shapes at MCS (rbs_fig_model_shapes; issue 23) under the modes table, every mode of both methods (at
+ * most 6 each, all the linear analysis finds: nothing is left out), kept on one page with its caption. Nothing
+ * for results without the list (written before it). */
+static void model_shapes(rbs_report_ctx *c)
+{
+    rbs_pdfdoc *d = &c->doc;
+    if (d->st || !c->r->operating.given)
+        return;
+    const double w = RBS_REPORT_TEXT_W, h = rbs_fig_model_shapes_height(c->r, w);
+    if (!(h > 0))
+        return;
+    const char *lead = "Mode shapes at the maximum continuous speed.";
+    const char *cap = "Every mode of the table above, per method: the bars are the size of each station's orbit in "
+                      "the mode (√ of its share of the displacement), relative to the largest station; whirl "
+                      "direction and log decrement δ beside them. The linear analysis gives magnitudes and the whirl "
+                      "sense; the relative phase of the stations is not drawn.";
+    const double cap_h = rbs_pdfdoc_para_height(d, w, lead, cap, 8.5);
+    rbs_pdfdoc_gap(d, 4);
+    rbs_pdfdoc_ensure(d, h + 5 + cap_h);
+    rbs_canvas *cv = NULL;
+    rbs_error e;
+    rbs_error_clear(&e);
+    int st = rbs_canvas_new_record(w, h, &cv, &e);
+    if (st == RBS_OK)
+        st = rbs_fig_model_shapes(cv, 0, 0, w, h, c->r, &e);
+    if (st == RBS_OK)
+        st = rbs_canvas_status(cv, &e);
+    if (st == RBS_OK)
+        st = rbs_canvas_replay(cv, d->pdf, d->page, d->fonts, RBS_REPORT_MARGIN_L, d->page_h - d->y - h, &e);
+    rbs_canvas_free(cv);
+    if (st != RBS_OK) {
+        d->st = rbs_error_set(d->err, st, "mode shapes: %s", e.msg);
+        return;
+    }
+    d->y += h + 5;
+    rbs_pdfdoc_para_lead(d, lead, cap, 8.5, 0);
+    rbs_pdfdoc_check(d, "the mode shapes");
+}
+
 void rbs_rt_sec_model(rbs_report_ctx *c)
 {
     const rbs_results *r = c->r;
@@ -354,6 +393,7 @@ void rbs_rt_sec_model(rbs_report_ctx *c)
     }
     rbs_pdfdoc_table_end(&c->doc);
     model_modes(c);
+    model_shapes(c);
 }
 
 void rbs_rt_sec_samples(rbs_report_ctx *c)
