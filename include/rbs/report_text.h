@@ -44,6 +44,46 @@ int rbs_report_text_figure_outline(rbs_report_ctx *c, const char *title);
  * table of each review case on the variant's verdict page (src/render/report_cases.c). */
 void rbs_report_text_verdict_body(rbs_report_ctx *c);
 
+/* ---- issue 23: why the methods differ, one sentence per result (words from the data) ---- */
+
+/* The results the two methods are compared on, in sentence order. */
+enum { RBS_WHY_CRITICAL = 0, RBS_WHY_LOSS, RBS_WHY_WHIRL, RBS_WHY_LD_MCS, RBS_WHY_AMPLITUDE, RBS_WHY_N };
+
+/* One result of both methods (index RBS_METHOD_*): the value (an event speed [rad/s], NAN when the method finds
+ * none in its sweep; the smallest log decrement at MCS [-]; the largest seal amplitude over its diametral
+ * clearance from minimum continuous to trip [-]), the speed the seal coefficients were read at [rad/s] (the
+ * same for both methods: the lower of the two event speeds, MCS, or where the larger amplitude is; NAN: none),
+ * and each method's Muszynska coefficients there: K [N/m], k [N/m], C [N s/m], whirl-frequency ratio k/(CΩ). */
+typedef struct rbs_report_why_item {
+    double value[2];
+    double at;
+    double K[2], k[2], C[2], wfr[2];
+} rbs_report_why_item;
+
+typedef struct rbs_report_why {
+    int both;                         /* 1: both methods were run (else nothing is compared) */
+    double step;                      /* the sweep's speed step [rad/s] (events within half of it agree) */
+    rbs_report_why_item item[RBS_WHY_N];
+} rbs_report_why;
+
+/* Gathers the comparison from r: first critical speed (events), located loss of synchronous stability (the
+ * Floquet-located speed, else the bifurcation point), oil-whirl onset, δ at MCS and the largest seal amplitude
+ * ratio (criteria; NAN without an operating range or criteria), each method's seal coefficients at the nearest
+ * swept speed to the item's speed. */
+void rbs_report_text_why_gather(const rbs_results *r, rbs_report_why *out);
+
+/* One sentence per item into out (len bytes, NUL-terminated, sentences separated by a space), from the data
+ * only: when the methods differ (events: by half a speed step or more, or one method only; δ: by more than
+ * 0.005 and 2 %; amplitude: by more than 2 %) the sentence gives both values and the seal quantity that drives
+ * that result (critical speed: direct stiffness K; loss of stability, oil whirl and δ at MCS: the
+ * whirl-frequency ratio k/(CΩ) with k and C; amplitude: direct damping C), and says whether its difference
+ * goes the way that explains the result or does not; when they agree it says so (and never "differ"). An event
+ * neither method finds is an agreement too; δ or amplitude with no value in either method is left out; so are agreeing events when skip_agreeing_events (the report
+ * states that agreement once elsewhere). Returns how many sentences say the methods differ; *n_agree (may be
+ * NULL) receives how many say they agree. */
+int rbs_report_text_why_sentences(const rbs_report_why *w, int skip_agreeing_events, char *out, size_t len,
+                                  int *n_agree);
+
 /* Write one section (RBS_SEC_*) at the cursor. */
 void rbs_report_text_section(rbs_report_ctx *c, int section);
 

@@ -152,6 +152,232 @@ static void event_table(rbs_report_ctx *c)
                     8.5);
 }
 
+/* ---- issue 23: why the methods differ, per result (rbs/report_text.h) ---- */
+
+static void why_coeffs(const rbs_method_result *mr, double at, rbs_report_why_item *it, int m)
+{
+    it->K[m] = it->k[m] = it->C[m] = it->wfr[m] = NAN;
+    if (!mr || !mr->n_speeds || !isfinite(at))
+        return;
+    const rbs_speed_result *s = &mr->speeds[rbs_figkit_nearest_speed(mr, at)];
+    it->K[m] = s->lin_seal[0];
+    it->k[m] = s->lin_seal[1];
+    it->C[m] = s->lin_seal[2];
+    it->wfr[m] = s->lin_seal[5];
+}
+
+void rbs_report_text_why_gather(const rbs_results *r, rbs_report_why *out)
+{
+    memset(out, 0, sizeof *out);
+    const rbs_method_result *mm[2] = {r->methods[RBS_METHOD_TRAD].present ? &r->methods[RBS_METHOD_TRAD] : NULL,
+                                      r->methods[RBS_METHOD_VP].present ? &r->methods[RBS_METHOD_VP] : NULL};
+    out->both = mm[0] && mm[1];
+    out->step = r->step;
+    for (int i = 0; i < RBS_WHY_N; i++) {
+        rbs_report_why_item *it = &out->item[i];
+        it->at = NAN;
+        double amp_at[2] = {NAN, NAN};
+        for (int m = 0; m < 2; m++) {
+            const rbs_method_result *mr = mm[m];
+            double v = NAN;
+            const rbs_criteria_result *cr = mr && mr->criteria.given ? &mr->criteria : NULL;
+            if (mr)
+                switch (i) {
+                case RBS_WHY_CRITICAL: v = mr->events[RBS_EV_CRITICAL].value; break;
+                case RBS_WHY_LOSS:
+                    v = mr->floquet.computed && isfinite(mr->floquet.ev.value) ? mr->floquet.ev.value
+                                                                                : mr->events[RBS_EV_BIFURCATION].value;
+                    break;
+                case RBS_WHY_WHIRL: v = mr->events[RBS_EV_OIL_WHIRL].value; break;
+                case RBS_WHY_LD_MCS:
+                    v = cr && cr->evaluated[RBS_CRIT_STABILITY] ? cr->stability.ld_mcs : NAN;
+                    break;
+                default:
+                    if (cr && cr->evaluated[RBS_CRIT_SEAL_AMPLITUDE]) {
+                        v = cr->amplitude.seal_ratio;
+                        amp_at[m] = cr->amplitude.seal_at;
+                    }
+                    break;
+                }
+            it->value[m] = v;
+        }
+        if (i == RBS_WHY_LD_MCS)
+            it->at = r->operating.given ? r->operating.max : NAN;
+        else if (i == RBS_WHY_AMPLITUDE) {
+            const int big = !(it->value[0] >= it->value[1]) && isfinite(it->value[1]); /* the larger one's method */
+            it->at = isfinite(amp_at[big]) ? amp_at[big] : amp_at[!big];
+        } else
+            it->at = isfinite(it->value[0]) && isfinite(it->value[1]) ? fmin(it->value[0], it->value[1])
+                     : isfinite(it->value[0])                        ? it->value[0]
+                                                                     : it->value[1];
+        for (int m = 0; m < 2; m++)
+            why_coeffs(mm[m], it->at, it, m);
+    }
+}
+
+/* relative difference of VP against traditional [%] */
+static double why_rel(double vp, double tr)
+{
+    return tr != 0 ? 100.0 * (vp - tr) / fabs(tr) : NAN;
+}
+
+/* "the seal's whirl-frequency ratio k/(CΩ) at 628 rad/s is 0.306 with VP against 0.336 (k 12.3 against 13.9
+ * kN/m, C 1.02 against 1.04 kN s/m)" */
+static int why_wfr_text(char *b, size_t n, const rbs_report_why_item *it)
+{
+    return snprintf(b, n,
+                    "the seal's whirl-frequency ratio k/(CΩ) at %.0f rad/s is %.3f with VP against %.3f traditional "
+                    "(cross-coupled k %.4g against %.4g kN/m, damping C %.3g against %.3g kN s/m)",
+                    it->at, it->wfr[RBS_METHOD_VP], it->wfr[RBS_METHOD_TRAD], it->k[RBS_METHOD_VP] / 1e3,
+                    it->k[RBS_METHOD_TRAD] / 1e3, it->C[RBS_METHOD_VP] / 1e3, it->C[RBS_METHOD_TRAD] / 1e3);
+}
+
+int rbs_report_text_why_sentences(const rbs_report_why *w, int skip_agreeing_events, char *out, size_t len,
+                                  int *n_agree)
+{
+    static const char *const NAME[RBS_WHY_N] = {"First critical speed", "Located loss of synchronous stability",
+                                                "Oil-whirl onset", "Smallest log decrement at MCS",
+                                                "Largest seal amplitude (minimum continuous to trip)"};
+    int nd = 0, na = 0;
+    size_t L = 0;
+    if (len)
+        out[0] = '\0';
+    if (n_agree)
+        *n_agree = 0;
+    if (!w->both || !len)
+        return 0;
+    const int V = RBS_METHOD_VP, T = RBS_METHOD_TRAD;
+    for (int i = 0; i < RBS_WHY_N && L + 1 < len; i++) {
+        const rbs_report_why_item *it = &w->item[i];
+        const double v = it->value[V], t = it->value[T];
+        const int event = i <= RBS_WHY_WHIRL;
+        char s[900], drv[400];
+        s[0] = drv[0] = '\0';
+        const int coeffs = isfinite(it->wfr[V]) && isfinite(it->wfr[T]) && isfinite(it->K[V]) && isfinite(it->K[T]);
+        if (!isfinite(v) && !isfinite(t)) {
+            if (!event || skip_agreeing_events)
+                continue;
+            snprintf(s, sizeof s, "%s: the methods agree, neither finds one in its sweep.", NAME[i]);
+            na++;
+            const int wr = snprintf(out + L, len - L, "%s%s", L ? " " : "", s);
+            if (wr < 0 || (size_t)wr >= len - L) {
+                out[L] = '\0';
+                break;
+            }
+            L += (size_t)wr;
+            continue;
+        }
+        int differ;
+        if (event)
+            differ = isfinite(v) != isfinite(t) || fabs(v - t) >= 0.5 * w->step;
+        else if (i == RBS_WHY_LD_MCS)
+            differ = isfinite(v) != isfinite(t) || (fabs(v - t) > 0.005 && fabs(v - t) > 0.02 * fabs(t));
+        else
+            differ = isfinite(v) != isfinite(t) || fabs(v - t) > 0.02 * fabs(t);
+        if (!differ) {
+            if (event && skip_agreeing_events)
+                continue;
+            if (event)
+                snprintf(s, sizeof s, "%s: the methods agree (VP %.0f, traditional %.0f rad/s, within half a speed "
+                                      "step).", NAME[i], v, t);
+            else if (i == RBS_WHY_LD_MCS)
+                snprintf(s, sizeof s, "%s: the methods agree (VP %.3f, traditional %.3f).", NAME[i], v, t);
+            else
+                snprintf(s, sizeof s, "%s: the methods agree (VP %.3f, traditional %.3f of the clearance, within "
+                                      "2 %%).", NAME[i], v, t);
+            na++;
+        } else {
+            /* the value part */
+            char val[300];
+            if (isfinite(v) && isfinite(t)) {
+                char rs[32];
+                rbs_rt_fsigned(rs, sizeof rs, why_rel(v, t), 1);
+                if (event)
+                    snprintf(val, sizeof val, "VP %.0f, traditional %.0f rad/s (%s %%)", v, t, rs);
+                else
+                    snprintf(val, sizeof val, "VP %.3f, traditional %.3f (%s %%)", v, t, rs);
+            } else
+                snprintf(val, sizeof val, isfinite(v) ? "VP %.*f%s, the traditional model none in its sweep"
+                                                      : "traditional %.*f%s, the VP model none in its sweep",
+                         event ? 0 : 3, isfinite(v) ? v : t, event ? " rad/s" : "");
+            /* the driver: its difference and whether it goes the way that explains the result (sign of the VP −
+               traditional difference of the result, +1 higher with VP; one-sided events: the method that finds it
+               reaches it, taken as "lower" for it) */
+            int dres = isfinite(v) && isfinite(t) ? (v > t ? 1 : -1) : isfinite(v) ? -1 : 1;
+            if (coeffs) {
+                if (i == RBS_WHY_CRITICAL) {
+                    const double dk = it->K[V] - it->K[T];
+                    const int fits = (dk > 0) == (dres > 0) && dk != 0;
+                    char rk[32];
+                    rbs_rt_fsigned(rk, sizeof rk, why_rel(it->K[V], it->K[T]), 1);
+                    snprintf(drv, sizeof drv,
+                             "the seal's direct stiffness K at %.0f rad/s is %.4g kN/m with VP against %.4g "
+                             "traditional (%s %%), %s",
+                             it->at, it->K[V] / 1e3, it->K[T] / 1e3, rk,
+                             fits ? (dk > 0 ? "a stiffer seal that raises the rotor's first mode"
+                                            : "a softer seal that lowers the rotor's first mode")
+                                  : (dk > 0 ? "which alone would raise it, so the direct stiffness does not explain "
+                                              "the difference"
+                                            : "which alone would lower it, so the direct stiffness does not explain "
+                                              "the difference"));
+                } else if (i == RBS_WHY_AMPLITUDE) {
+                    const double dc = it->C[V] - it->C[T];
+                    const int fits = (dc < 0) == (dres > 0) && dc != 0;
+                    char rc[32];
+                    rbs_rt_fsigned(rc, sizeof rc, why_rel(it->C[V], it->C[T]), 1);
+                    snprintf(drv, sizeof drv,
+                             "the seal's direct damping C at %.0f rad/s is %.4g kN s/m with VP against %.4g "
+                             "traditional (%s %%), %s (direct stiffness K %.4g against %.4g kN/m)",
+                             it->at, it->C[V] / 1e3, it->C[T] / 1e3, rc,
+                             fits ? (dc < 0 ? "less damping, so the larger orbit" : "more damping, so the smaller orbit")
+                                  : (dc < 0 ? "less damping, which alone would enlarge the orbit, so the damping does "
+                                              "not explain the difference"
+                                            : "more damping, which alone would shrink the orbit, so the damping does "
+                                              "not explain the difference"),
+                             it->K[V] / 1e3, it->K[T] / 1e3);
+                } else {
+                    /* a lower whirl-frequency ratio delays a loss of stability and the oil whirl (higher speed) and
+                       raises δ */
+                    const double df = it->wfr[V] - it->wfr[T];
+                    const int fits = df != 0 && (df < 0) == (dres > 0);
+                    char wt[400];
+                    why_wfr_text(wt, sizeof wt, it);
+                    snprintf(drv, sizeof drv, "%s: %s", wt,
+                             fits ? (i == RBS_WHY_LD_MCS
+                                         ? (df < 0 ? "less destabilising cross-coupling per unit of damping, so the "
+                                                     "higher log decrement"
+                                                   : "more destabilising cross-coupling per unit of damping, so the "
+                                                     "lower log decrement")
+                                         : (df < 0 ? "less destabilising cross-coupling per unit of damping, so it "
+                                                     "comes later"
+                                                   : "more destabilising cross-coupling per unit of damping, so it "
+                                                     "comes earlier"))
+                                  : (i == RBS_WHY_LD_MCS
+                                         ? (df < 0 ? "that alone would raise the log decrement with VP, so the seal's "
+                                                     "swirl does not explain the difference"
+                                                   : "that alone would lower the log decrement with VP, so the seal's "
+                                                     "swirl does not explain the difference")
+                                         : (df < 0 ? "that alone would bring it later with VP, so the seal's swirl "
+                                                     "does not explain the difference"
+                                                   : "that alone would bring it earlier with VP, so the seal's swirl "
+                                                     "does not explain the difference")));
+                }
+            }
+            snprintf(s, sizeof s, "%s: %s — the methods differ%s%s.", NAME[i], val, drv[0] ? "; " : "", drv);
+            nd++;
+        }
+        const int wr = snprintf(out + L, len - L, "%s%s", L ? " " : "", s);
+        if (wr < 0 || (size_t)wr >= len - L) {
+            out[L] = '\0';
+            break;
+        }
+        L += (size_t)wr;
+    }
+    if (n_agree)
+        *n_agree = na;
+    return nd;
+}
+
 static void moved_sentence(rbs_report_ctx *c, int e, char *out, size_t len)
 {
     double v = rbs_rt_ev(c, RBS_METHOD_VP, e), t = rbs_rt_ev(c, RBS_METHOD_TRAD, e);
@@ -255,6 +481,16 @@ static void summary_why(rbs_report_ctx *c)
                                  "of damping");
             rbs_pdfdoc_para(&c->doc, b, 9.5);
         }
+    }
+    if (both) { /* issue 23: every result the methods are compared on, with the seal quantity that drives it */
+        rbs_report_why w;
+        char wb[4096];
+        rbs_report_text_why_gather(r, &w);
+        int na = 0;
+        const int nd = rbs_report_text_why_sentences(&w, !moved, wb, sizeof wb, &na);
+        if (nd + na > 0)
+            rbs_pdfdoc_para_lead(&c->doc, nd ? "Result by result:" : "Result by result, the methods agree:", wb, 9.5,
+                                 0);
     }
     if (isfinite(bv) && isfinite(bt) && fabs(bv - bt) > r->step + 1e-9) {
         snprintf(b, sizeof b,
