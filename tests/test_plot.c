@@ -1201,6 +1201,69 @@ static void test_bode_unstable_gap(void **state)
     rbs_results_free(r);
 }
 
+/* The Bode drawn at 3x into a fresh image (caller frees the surface); *hp its height [pt]. */
+static cairo_surface_t *bode_image(const rbs_results *r, int *W, int *H, double *hp)
+{
+    rbs_figure f[4];
+    size_t n = 0;
+    rbs_error err;
+    assert_int_equal(rbs_figures_expand(r, "bode", f, 4, &n, &err), RBS_OK);
+    const double w = 481.9, h = rbs_figure_height(r, &f[0], w);
+    *W = 3 * (int)ceil(w);
+    *H = 3 * (int)ceil(h);
+    *hp = h;
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, *W, *H);
+    cairo_t *cr = cairo_create(s);
+    cairo_scale(cr, 3, 3);
+    rbs_canvas *cv = wrap(cr);
+    assert_int_equal(rbs_figure_draw(cv, 0, 0, w, h, r, &f[0], &err), RBS_OK);
+    cairo_surface_flush(s);
+    rbs_canvas_free(cv);
+    cairo_destroy(cr);
+    return s;
+}
+
+/* Issue 23: the journal panel (b) of the Bode marks the nonlinear sweep's 1× of journal 2 (component_1x.y2),
+ * not the disk's: with the disk's 1× components removed (component_1x.y1 NAN at every speed) panel (a) loses
+ * its markers and panel (b) — every row from the lower edge of panel (a) down — stays the same pixel for pixel.
+ * (Before the fix panel (b) drew the disk's |Y1|/C there, above its own |Y2|/c curve.) */
+static void test_bode_journal_markers(void **state)
+{
+    (void)state;
+    rbs_results *r = fixture();
+    int W, H, W2, H2;
+    double h, h2;
+    cairo_surface_t *a = bode_image(r, &W, &H, &h);
+    for (int k = 0; k < 2; k++)
+        for (size_t i = 0; i < r->methods[k].n_speeds; i++)
+            r->methods[k].speeds[i].comp1x[0] = NAN;
+    cairo_surface_t *b = bode_image(r, &W2, &H2, &h2);
+    assert_int_equal(W, W2);
+    assert_int_equal(H, H2);
+    const unsigned char *pa = cairo_image_surface_get_data(a), *pb = cairo_image_surface_get_data(b);
+    const int sa = cairo_image_surface_get_stride(a);
+    int first = -1, last = -1;
+    long below = 0;
+    /* panel (a) takes 40 % of the height under the legend: it ends above 0.40 h + 0.6 × the legend (< 0.1 h) */
+    const int lim = (int)(3 * 0.46 * h);
+    for (int y = 0; y < H; y++)
+        if (memcmp(pa + (size_t)y * (size_t)sa, pb + (size_t)y * (size_t)sa, (size_t)W * 4) != 0) {
+            if (first < 0)
+                first = y;
+            last = y;
+            below += y > lim;
+        }
+    print_message("rows that differ: %d .. %d of %d (panel (a) ends above row %d); %ld rows below it\n", first, last,
+                  H, lim, below);
+    assert_true(first >= 0); /* panel (a) lost its markers */
+    if (below)
+        fail_msg("%ld rows below panel (a) changed with the disk's 1× (rows %d .. %d): panel (b) draws the disk's",
+                 below, first, last);
+    cairo_surface_destroy(a);
+    cairo_surface_destroy(b);
+    rbs_results_free(r);
+}
+
 /* VP-coloured pixels of the coefficients figure with bearing 2's cross-coupled terms (kxy, kyx, cxy, cyx) of
  * every speed set to the given scale of a smooth curve (NAN: absent). */
 static long coeff_vp_pixels(rbs_results *r, double scale)
@@ -1861,6 +1924,7 @@ int main(void)
         cmocka_unit_test(test_whirl_ratio),
         cmocka_unit_test(test_coast_in_common_axes), cmocka_unit_test(test_labels_avoid_each_other_and_data),
         cmocka_unit_test(test_titles_wrap_not_cut), cmocka_unit_test(test_column_aspects), cmocka_unit_test(test_bode_unstable_gap),
+        cmocka_unit_test(test_bode_journal_markers),
         cmocka_unit_test(test_coefficients_cross_coupled), cmocka_unit_test(test_orbit_inset_place),
         cmocka_unit_test(test_model_schematic), cmocka_unit_test(test_map_operating_visible),
         cmocka_unit_test(test_vline_label_off_cloud), cmocka_unit_test(test_vline_label_off_curve),

@@ -258,7 +258,9 @@ static int bode_amplitude(rbs_canvas *cv, double x, double y, double w, double h
         st.marker_size = 2.6;
         size_t step = m->n_speeds / 60 + 1;
         for (size_t i = 0; i < m->n_speeds; i += step) {
-            double sp = m->speeds[i].speed, v = g_nl(&m->speeds[i]);
+            /* the panel's own station: the disk's 1× in (a), journal 2's in (b) (issue 23: (b) drew the disk's
+               |Y1|/C, which sat above journal 2's |Y2|/c curve) */
+            double sp = m->speeds[i].speed, v = ga[1](&m->speeds[i]);
             if (isfinite(v))
                 rbs_plot_scatter(&ax, &sp, &v, 1, 1, &st);
         }
