@@ -36,6 +36,11 @@ typedef struct rbs_pdfdoc {
     int failed;
     rbs_error *err;
     int st;
+    /* issue 23, no text outside its box: text drawn wider than its box (a table cell less its 3 pt padding, a
+       paragraph's line, or past the right edge of the text area), counted as drawn; the first one's text and
+       widths in overflow_first ("" when none) */
+    size_t overflow;
+    char overflow_first[240];
 } rbs_pdfdoc;
 
 /* A table of at most 8 columns. */
@@ -108,6 +113,11 @@ void rbs_pdfdoc_para(rbs_pdfdoc *d, const char *s, double size);
 void rbs_pdfdoc_para_box(rbs_pdfdoc *d, double x, double w, const char *lead, const char *s, double size);
 /* The height [pt] that paragraph takes at width w (its lines × 1.32 size); nothing is written. */
 double rbs_pdfdoc_para_height(rbs_pdfdoc *d, double w, const char *lead, const char *s, double size);
+
+/* Issue 23: the next line of s (up to its end; s holds no '\n') that fits w [pt] at t's size and regular font:
+ * its length in bytes, cut after a word, or inside a word longer than w (at a UTF-8 character boundary);
+ * *next the start of the line after it (spaces skipped). */
+size_t rbs_pdfdoc_table_wrap(const rbs_pdfdoc *d, const rbs_pdfdoc_table *t, const char *s, double w, const char **next);
 
 /* Tables: begin (optional caption paragraph with a bold lead such as "Table 3.", then the header), rows
  * (the header is repeated after a page break), end (closing rule). */

@@ -52,6 +52,11 @@ typedef struct rbs_report_info {
         size_t page;
         double design_w, design_h, w, h;
     } placed[RBS_REPORT_MAX_OUTLINE];
+    /* issue 23, no text outside its box: text blocks drawn wider than their box (rbs_pdfdoc.overflow: table
+       cells, paragraph lines, text past the right margin; figures are checked by their own layout), and the
+       first one ("" when none) */
+    size_t text_overflow;
+    char text_overflow_first[240];
 } rbs_report_info;
 
 /* A template figure item that expands to no figure for these results (e.g. "cascade" when no spectra

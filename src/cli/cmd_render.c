@@ -331,9 +331,15 @@ int rbs_cmd_render(int argc, char **argv)
         for (size_t i = 0; i < info->n_placed; i++)
             printf("figure\t%zu\t%s\t%.1f\t%.1f\t%.1f\t%.1f\n", info->placed[i].page, info->placed[i].id,
                    info->placed[i].design_w, info->placed[i].design_h, info->placed[i].w, info->placed[i].h);
+        /* issue 23: text blocks wider than their box (0: every one fits) and the first */
+        printf("text_overflow\t%zu\t%s\n", info->text_overflow, info->text_overflow_first);
     } else
         fprintf(strcmp(path, "-") ? stdout : stderr, "wrote %s (%zu pages, %zu figures, %.1f MB, template %s, %.1f s)\n", path, info->pages,
                info->n_figures, (double)len / 1e6, t->name, secs);
+    if (info->text_overflow && !list)
+        fprintf(stderr, "render: warning: %zu text block%s wider than %s box; the first: %s\n", info->text_overflow,
+                info->text_overflow == 1 ? "" : "s", info->text_overflow == 1 ? "its" : "their",
+                info->text_overflow_first);
     inputs_release(&io);
     render_unlock(&lk);
     return RBS_EXIT_OK;

@@ -178,10 +178,25 @@ void rbs_pdfdoc_text_out(rbs_pdfdoc *d, HPDF_Font f, double size, double x, doub
     HPDF_Page_EndText(d->page);
 }
 
+/* Issue 23: one more piece of text wider than its box (w drawn against avail [pt]; a tolerance of 0.01 pt). */
+static void note_overflow(rbs_pdfdoc *d, const char *what, const char *s, double w, double avail)
+{
+    if (!(w > avail + 0.01))
+        return;
+    if (d->overflow++ == 0)
+        snprintf(d->overflow_first, sizeof d->overflow_first, "%s on page %zu, %.1f pt wide in %.1f pt: \"%.120s\"",
+                 what, d->npages, w, avail, s);
+}
+
 void rbs_pdfdoc_text(rbs_pdfdoc *d, HPDF_Font f, double size, double x, double ytop, const char *s)
 {
     if (d->st || !s || !*s)
         return;
+    /* no text past the right edge of the text area (the header and footer lie inside it too) */
+    if (d->text_w > 0) {
+        const double tw = rbs_pdfdoc_text_width(f, size, s, strlen(s));
+        note_overflow(d, "text past the right margin", s, x + tw - d->margin_l, d->text_w);
+    }
     rbs_pdfdoc_text_out(d, f, size, x, d->page_h - ytop - size * 0.8, s);
 }
 
@@ -308,6 +323,8 @@ static int para_core(rbs_pdfdoc *d, double x0, double w, const char *lead, const
                 n = sizeof line - 1;
             memcpy(line, p, n);
             line[n] = '\0';
+            note_overflow(d, "a paragraph's line", line, rbs_pdfdoc_text_width(d->font, size, line, n),
+                          w - (first ? lw : 0));
             rbs_pdfdoc_text(d, d->font, size, x0 + (first ? lw : 0), d->y, line);
             d->y += lead_h;
         }
@@ -346,6 +363,8 @@ void rbs_pdfdoc_para(rbs_pdfdoc *d, const char *s, double size)
 
 static void cell(rbs_pdfdoc *d, HPDF_Font f, const rbs_pdfdoc_table *t, int k, double x, const char *s)
 {
+    if (!d->st && s && *s) /* a cell's box: its column less 3 pt on either side */
+        note_overflow(d, "a table cell", s, rbs_pdfdoc_text_width(f, t->size, s, strlen(s)), t->w[k] - 6);
     if (t->right[k])
         rbs_pdfdoc_text_right(d, f, t->size, x + t->w[k] - 3, d->y, s);
     else
@@ -428,6 +447,11 @@ static size_t wrap_line(const rbs_pdfdoc *d, const rbs_pdfdoc_table *t, const ch
         e++;
     *next = e;
     return best;
+}
+
+size_t rbs_pdfdoc_table_wrap(const rbs_pdfdoc *d, const rbs_pdfdoc_table *t, const char *s, double w, const char **next)
+{
+    return wrap_line(d, t, s, w, next);
 }
 
 void rbs_pdfdoc_table_row_wrap(rbs_pdfdoc *d, const rbs_pdfdoc_table *t, const char *const *cells)

@@ -941,8 +941,11 @@ int rbs_report_build(const rbs_results *r, const rbs_template *t, const rbs_repo
                 *len = 0;
             }
         }
-        if (info && st == RBS_OK)
+        if (info && st == RBS_OK) {
             info->pages = c->doc.npages;
+            info->text_overflow = c->doc.overflow;
+            snprintf(info->text_overflow_first, sizeof info->text_overflow_first, "%s", c->doc.overflow_first);
+        }
         rbs_pdfdoc_close(&c->doc);
     }
     free(figs);

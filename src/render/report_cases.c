@@ -409,9 +409,9 @@ static void sensitivity(rbs_report_ctx *c)
                                      "trad. tightest −/+"};
     for (int k = 0; k < 5; k++)
         t.head[k] = H[k];
-    t.w[0] = 82;
+    t.w[0] = 78; /* the others 101 pt: "trad. loss −/+ [rad/s]" fits (issue 23: no text outside its box) */
     for (int k = 1; k < 5; k++)
-        t.w[k] = (RBS_REPORT_TEXT_W - 82) / 4;
+        t.w[k] = (RBS_REPORT_TEXT_W - 78) / 4;
     char lead[32], cap[400];
     snprintf(lead, sizeof lead, "Table %d.", ++c->tab_no);
     snprintf(cap, sizeof cap,

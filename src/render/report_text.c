@@ -163,7 +163,7 @@ const char *rbs_rt_note_tail(const rbs_results *r)
 /* A table row whose cells may hold several lines ('\n'): one table row per line. */
 void rbs_rt_row_lines(rbs_report_ctx *c, const rbs_pdfdoc_table *t, const char *const *cells)
 {
-    char buf[8][256];
+    char buf[8][256], seg[1024];
     const char *pos[8];
     int more = 1;
     for (int k = 0; k < t->ncol; k++)
@@ -175,15 +175,26 @@ void rbs_rt_row_lines(rbs_report_ctx *c, const rbs_pdfdoc_table *t, const char *
         more = 0;
         const char *line[8];
         for (int k = 0; k < t->ncol; k++) {
+            /* the rest of this '\n'-separated line, wrapped to the cell (issue 23: no text outside its box) */
             const char *e = strchr(pos[k], '\n');
-            size_t L = e ? (size_t)(e - pos[k]) : strlen(pos[k]);
+            size_t S = e ? (size_t)(e - pos[k]) : strlen(pos[k]);
+            if (S >= sizeof seg)
+                S = sizeof seg - 1;
+            memcpy(seg, pos[k], S);
+            seg[S] = '\0';
+            const char *next = seg + S;
+            size_t L = S ? rbs_pdfdoc_table_wrap(&c->doc, t, seg, t->w[k] - 6, &next) : 0;
             if (L >= sizeof buf[k])
                 L = sizeof buf[k] - 1;
-            memcpy(buf[k], pos[k], L);
+            memcpy(buf[k], seg, L);
             buf[k][L] = '\0';
             line[k] = buf[k];
-            pos[k] = e ? e + 1 : pos[k] + strlen(pos[k]);
-            if (e)
+            const size_t used = (size_t)(next - seg);
+            if (used < S)
+                pos[k] += used; /* the line goes on in the next row */
+            else
+                pos[k] = e ? e + 1 : pos[k] + strlen(pos[k]);
+            if (*pos[k] || (used < S))
                 more = 1;
         }
         rbs_pdfdoc_table_row(&c->doc, t, line);

@@ -209,7 +209,7 @@ static void model_modes(rbs_report_ctx *c)
     rbs_pdfdoc_gap(&c->doc, 4);
     rbs_pdfdoc_table t = {.ncol = 7, .size = 8.5};
     static const char *const H[7] = {"mode", "VP ωd [rad/s]", "δ", "shape", "trad. ωd [rad/s]", "δ", "shape"};
-    static const double W[7] = {28, 70, 34, 120, 74, 34, 0};
+    static const double W[7] = {33, 71, 34, 116, 81, 34, 0}; /* the bold headers fit their columns */
     double used = 0;
     for (int k = 0; k < 7; k++) {
         t.head[k] = H[k];
@@ -384,8 +384,24 @@ void rbs_rt_sec_model(rbs_report_ctx *c)
             fmt_param(v, sizeof v, r->params[i].value);
         char u[48];
         fmt_unit(u, sizeof u, r->params[i].unit);
-        const char *cells[4] = {r->params[i].section, r->params[i].key, v, u};
-        rbs_pdfdoc_table_row(&c->doc, &t, cells);
+        /* a value wider than its column (a long file name) goes on in the rows below (issue 23: no text
+           outside its box) */
+        const char *p = v;
+        int first = 1;
+        do {
+            char line[96];
+            const char *next = p + strlen(p);
+            size_t L = *p ? rbs_pdfdoc_table_wrap(&c->doc, &t, p, t.w[2] - 6, &next) : 0;
+            if (L >= sizeof line)
+                L = sizeof line - 1;
+            memcpy(line, p, L);
+            line[L] = '\0';
+            const char *cells[4] = {first ? r->params[i].section : "", first ? r->params[i].key : "", line,
+                                    first ? u : ""};
+            rbs_pdfdoc_table_row(&c->doc, &t, cells);
+            p = next;
+            first = 0;
+        } while (*p && !c->doc.st);
     }
     if (r->n_params == 0) {
         const char *cells[4] = {"(none recorded)", "", "", ""};

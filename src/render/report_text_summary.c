@@ -102,6 +102,11 @@ static void event_table(rbs_report_ctx *c)
     t.w[0] = paper ? 130 : 220;
     for (int k = 1; k < t.ncol; k++)
         t.w[k] = (RBS_REPORT_TEXT_W - t.w[0]) / (t.ncol - 1);
+    if (paper) { /* issue 23, no text outside its box: the speed columns hold "1400.0 (13369)", the difference less */
+        for (int k = 1; k < t.ncol; k++)
+            t.w[k] = 72.2;
+        t.w[3] = RBS_REPORT_TEXT_W - t.w[0] - 4 * 72.2;
+    }
     rbs_rt_table_begin(c, &t,
                 paper ? "Events of both methods; the last two columns are the paper's Table 2 (its CFD-based VP "
                         "and constant-coefficient results)."

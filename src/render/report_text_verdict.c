@@ -402,7 +402,11 @@ static void verdict_headline(rbs_report_ctx *c, const rbs_criteria_result *cv, c
                  cv->pass != ct->pass ? "changes" : "does not change");
     else
         snprintf(b, sizeof b, "%s: %s (one method only)", cv ? "VP" : "traditional", pass_word((cv ? cv : ct)->pass));
-    rbs_pdfdoc_text(&c->doc, c->doc.bold, 12, RBS_REPORT_MARGIN_L, c->doc.y, b);
+    {   /* 12 pt, or smaller when it would pass the right margin (issue 23: no text outside its box) */
+        const double bw = rbs_pdfdoc_text_width(c->doc.bold, 12, b, strlen(b));
+        const double size = bw > RBS_REPORT_TEXT_W ? 12 * RBS_REPORT_TEXT_W / bw * 0.999 : 12;
+        rbs_pdfdoc_text(&c->doc, c->doc.bold, size, RBS_REPORT_MARGIN_L, c->doc.y + 0.8 * (12 - size), b);
+    }
     c->doc.y += 20;
     verdict_summary(c);
     rbs_pdfdoc_gap(&c->doc, 4);
@@ -427,7 +431,7 @@ static void verdict_table_begin(rbs_report_ctx *c, rbs_pdfdoc_table *t, const rb
     *t = (rbs_pdfdoc_table){.ncol = 8, .size = 7.5};
     static const char *const H[8] = {"criterion", "requirement", "VP value", "VP margin", "VP",
                                      "trad. value", "trad. margin", "trad."};
-    static const double W[8] = {92, 82, 70, 56, 27, 70, 56, 28.89};
+    static const double W[8] = {89, 82, 70, 56, 27, 70, 59, 28.89}; /* "trad. margin" needs 59 */
     for (int k = 0; k < 8; k++) {
         t->head[k] = H[k];
         t->w[k] = W[k];
