@@ -92,21 +92,18 @@ static int any_event_absent(const rbs_report_ctx *c)
 static void event_table(rbs_report_ctx *c)
 {
     int paper = rbs_fig_events_paper_variant(c->r);
-    rbs_pdfdoc_table t = {.ncol = paper ? 6 : 4, .size = paper ? 8.5 : 9};
+    /* paper: 7.9 pt and a 124 pt first column, so that "1400.0 (13369)" and "+200.0 (+1910)" fit the six
+       columns (issue 23: no text outside its box) */
+    rbs_pdfdoc_table t = {.ncol = paper ? 6 : 4, .size = paper ? 7.9 : 9};
     static const char *const H6[6] = {"event [rad/s (rpm)]", "VP", "traditional", "VP − trad.", "paper VP",
                                       "paper trad."};
     for (int k = 0; k < t.ncol; k++) {
         t.head[k] = H6[k];
         t.right[k] = k > 0;
     }
-    t.w[0] = paper ? 130 : 220;
+    t.w[0] = paper ? 124 : 220;
     for (int k = 1; k < t.ncol; k++)
         t.w[k] = (RBS_REPORT_TEXT_W - t.w[0]) / (t.ncol - 1);
-    if (paper) { /* issue 23, no text outside its box: the speed columns hold "1400.0 (13369)", the difference less */
-        for (int k = 1; k < t.ncol; k++)
-            t.w[k] = 72.2;
-        t.w[3] = RBS_REPORT_TEXT_W - t.w[0] - 4 * 72.2;
-    }
     rbs_rt_table_begin(c, &t,
                 paper ? "Events of both methods; the last two columns are the paper's Table 2 (its CFD-based VP "
                         "and constant-coefficient results)."
