@@ -428,10 +428,12 @@ static void verdict_headline(rbs_report_ctx *c, const rbs_criteria_result *cv, c
 static void verdict_table_begin(rbs_report_ctx *c, rbs_pdfdoc_table *t, const rbs_criteria_result *cv,
                                 const rbs_criteria_result *ct)
 {
-    *t = (rbs_pdfdoc_table){.ncol = 8, .size = 7.5};
-    static const char *const H[8] = {"criterion", "requirement", "VP value", "VP margin", "VP",
-                                     "trad. value", "trad. margin", "trad."};
-    static const double W[8] = {89, 82, 70, 56, 27, 70, 59, 28.89}; /* "trad. margin" needs 59 */
+    *t = (rbs_pdfdoc_table){.ncol = 8, .size = 7.0};
+    /* issue 23, no text outside its box: the cells wrap to these widths; the margin columns are named by the
+       value column before them */
+    static const char *const H[8] = {"criterion", "requirement", "VP value", "margin", "VP",
+                                     "trad. value", "margin", "trad."};
+    static const double W[8] = {88, 82, 84, 44, 26, 84, 44, 29.89};
     for (int k = 0; k < 8; k++) {
         t->head[k] = H[k];
         t->w[k] = W[k];
@@ -585,7 +587,7 @@ static void verdict_row_orbit(rbs_report_ctx *c, rbs_pdfdoc_table *t, const rbs_
         rbs_rt_fsigned(mar[m], sizeof mar[m], ob->min_decrement - r->criteria.min_orbit_decrement, 3);
         res[m] = pass_word(!x->failed[RBS_CRIT_ORBIT]);
     }
-    const char *cells[8] = {"Synchronous orbit:\nsmallest decrement per\nwhirl cycle (Floquet)", rqs, val[0],
+    const char *cells[8] = {"Synchronous orbit:\nsmallest decrement\nper whirl cycle (Floquet)", rqs, val[0],
                             mar[0], res[0], val[1], mar[1], res[1]};
     rbs_rt_row_lines(c, t, cells);
 }
