@@ -3,8 +3,9 @@
 # wider than its box (a table cell less its padding, a paragraph's line, text past the right margin of the text
 # area; src/render/pdfdoc.c) and `render --list` prints the count as "text_overflow N first"; it is 0 for the
 # design reviews of pump-default, pump-short-bearing and pump-api610 with each of its review cases (coarse
-# sweeps). A planted 127-character name without a space (the longest [report] prepared allows) is counted, and
-# a plain render warns on stderr.
+# sweeps); a render warns on stderr only when text overflows. A planted 127-character name without a space (the
+# longest [report] prepared allows: before, drawn past the right margin, 4 pieces counted) is cut inside the
+# text width. The counter itself: tests/test_pdfdoc.c (test_overflow).
 . "$(dirname "$0")/e2e_lib.sh"
 export SOURCE_DATE_EPOCH=1700000000
 SWEEP="--start 90 --stop 1490 --step 100 --revolutions 80 --transient 50 --threads 2 --quiet"
@@ -35,12 +36,10 @@ json.dump(d, open(sys.argv[2], "w"))
 PY
 cp "$T/out/pump-default/results.bin" "$T/long/" 2>/dev/null
 line=$("$RBS" render "$T/long/results.json" --list | awk -F'\t' '$1 == "text_overflow"')
-cnt=$(printf '%s' "$line" | cut -f2)
-[ "${cnt:-0}" -gt 0 ] 2>/dev/null && printf '%s' "$line" | grep -q "WWWW" &&
-    ok "a 127-character word is counted ($cnt): $(printf '%s' "$line" | cut -f3 | cut -c1-80)" ||
-    nok "planted overflow not counted: '$line'"
 "$RBS" render "$T/long/results.json" -o "$T/long.pdf" >/dev/null 2>"$T/err"
-grep -q "^render: warning: [0-9]* text blocks\? wider than" "$T/err" && ok "render warns about it on stderr" ||
-    nok "no warning: $(cat "$T/err")"
+ws=$(pdftotext "$T/long.pdf" - 2>/dev/null | tr -cd 'W\n' | awk '{ n += length($0) } END { print n + 0 }')
+[ "$line" = "text_overflow	0	" ] && [ ! -s "$T/err" ] && [ "$ws" -ge 127 ] &&
+    ok "a 127-character word is cut inside the text width (text_overflow 0, $ws W's on the pages)" ||
+    nok "the long word: '$line', stderr '$(cat "$T/err")', $ws W's"
 "$RBS" render "$T/out/pump-default/results.json" -o "$T/plain.pdf" >/dev/null 2>"$T/err0"
 [ ! -s "$T/err0" ] && ok "no warning when every text fits" || nok "unexpected stderr: $(cat "$T/err0")"

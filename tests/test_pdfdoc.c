@@ -114,7 +114,45 @@ static void test_layout(void **state)
     rbs_pdfdoc_close(&d);
 }
 
+/* Issue 23, no text outside its box: text wider than its box is counted (d.overflow, the first one named in
+ * d.overflow_first) — a table cell wider than its column less 6 pt, text past the right margin — and what
+ * fits is not: a cell that fits, a paragraph of ordinary words, and a paragraph with one 180-character word
+ * (cut where it fits, every line inside the text width). */
+static void test_overflow(void **state)
+{
+    (void)state;
+    rbs_pdfdoc d;
+    rbs_error err;
+    open_a4(&d, &err);
+    rbs_pdfdoc_new_page(&d);
+    rbs_pdfdoc_table t = {.ncol = 2, .w = {60, 421.89}, .head = {"key", "value"}, .size = 8.5};
+    rbs_pdfdoc_table_begin(&d, &t, "Table 1.", "Cells.");
+    assert_int_equal(d.overflow, 0);
+    const char *fits[2] = {"k1", "2.385"};
+    rbs_pdfdoc_table_row(&d, &t, fits);
+    assert_int_equal(d.overflow, 0);
+    const char *wide[2] = {"a-key-far-wider-than-its-column", "2.385"};
+    rbs_pdfdoc_table_row(&d, &t, wide);
+    assert_int_equal(d.overflow, 1);
+    assert_non_null(strstr(d.overflow_first, "a table cell on page 1"));
+    assert_non_null(strstr(d.overflow_first, "in 54.0 pt: \"a-key-far-wider-than-its-column\""));
+    rbs_pdfdoc_table_end(&d);
+    char word[200];
+    memset(word, 'W', 180);
+    word[180] = '\0';
+    char text[400];
+    snprintf(text, sizeof text, "Ordinary words first, then %s and more words.", word);
+    const double y0 = d.y;
+    rbs_pdfdoc_para_lead(&d, "Lead:", text, 9.5, 0);
+    assert_int_equal(d.overflow, 1); /* the long word is cut, not drawn past the margin */
+    assert_true(d.y - y0 >= 3 * 9.5 * 1.32 - 1e-9);
+    rbs_pdfdoc_text(&d, d.font, 12, d.margin_l + d.text_w - 20, d.y, "past the right margin");
+    assert_int_equal(d.overflow, 2);
+    rbs_pdfdoc_close(&d);
+}
+
 TEST_MAIN(
           cmocka_unit_test(test_epoch),
           cmocka_unit_test(test_errors),
-          cmocka_unit_test(test_layout))
+          cmocka_unit_test(test_layout),
+          cmocka_unit_test(test_overflow))

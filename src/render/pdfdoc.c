@@ -285,9 +285,25 @@ void rbs_pdfdoc_ellipsize(HPDF_Font f, double size, const char *s, double w, cha
 }
 
 /* End of the longest prefix of whole words of p that fits in avail (a single word longer than the line
- * is broken anyway). */
+ * is cut where it fits, at a UTF-8 character boundary: issue 23, no text outside its box). */
 static const char *fit_words(const rbs_pdfdoc *d, const char *p, double size, double avail)
 {
+    {
+        const char *e = p;
+        while (*e && *e != ' ')
+            e++;
+        if (e > p && rbs_pdfdoc_text_width(d->font, size, p, (size_t)(e - p)) > avail) {
+            size_t cut = 0;
+            for (size_t k = 1; k <= (size_t)(e - p); k++)
+                if ((k == (size_t)(e - p) || char_start((unsigned char)p[k])) &&
+                    rbs_pdfdoc_text_width(d->font, size, p, k) <= avail)
+                    cut = k;
+            if (!cut) /* not even one character: one anyway (the caller always advances) */
+                for (cut = 1; cut < (size_t)(e - p) && !char_start((unsigned char)p[cut]); cut++)
+                    ;
+            return p + cut;
+        }
+    }
     const char *q = p, *last_fit = NULL;
     while (*q) {
         const char *e = q;
