@@ -37,7 +37,7 @@ PY
 cp "$T/out/pump-default/results.bin" "$T/long/" 2>/dev/null
 line=$("$RBS" render "$T/long/results.json" --list | awk -F'\t' '$1 == "text_overflow"')
 "$RBS" render "$T/long/results.json" -o "$T/long.pdf" >/dev/null 2>"$T/err"
-ws=$(pdftotext "$T/long.pdf" - 2>/dev/null | tr -cd 'W\n' | awk '{ n += length($0) } END { print n + 0 }')
+ws=$(pdftotext "$T/long.pdf" - 2>/dev/null | grep -o 'WWWWWW*' | awk '{ n += length($0) } END { print n + 0 }')
 [ "$line" = "text_overflow	0	" ] && [ ! -s "$T/err" ] && [ "$ws" -ge 127 ] &&
     ok "a 127-character word is cut inside the text width (text_overflow 0, $ws W's on the pages)" ||
     nok "the long word: '$line', stderr '$(cat "$T/err")', $ws W's"
