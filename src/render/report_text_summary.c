@@ -285,8 +285,8 @@ int rbs_report_text_why_sentences(const rbs_report_why *w, int skip_agreeing_eve
             else if (i == RBS_WHY_LD_MCS)
                 snprintf(s, sizeof s, "%s: the methods agree (VP %.3f, traditional %.3f).", NAME[i], v, t);
             else
-                snprintf(s, sizeof s, "%s: the methods agree (VP %.3f, traditional %.3f of the clearance, within "
-                                      "2 %%).", NAME[i], v, t);
+                snprintf(s, sizeof s, "%s: the methods agree (VP %.3f, traditional %.3f, peak-to-peak over the "
+                                      "diametral clearance; within 2 %%).", NAME[i], v, t);
             na++;
         } else {
             /* the value part */
