@@ -401,7 +401,11 @@ static void verdict_headline(rbs_report_ctx *c, const rbs_criteria_result *cv, c
                  cv->pass != ct->pass ? "changes" : "does not change");
     else
         snprintf(b, sizeof b, "%s: %s (one method only)", cv ? "VP" : "traditional", pass_word((cv ? cv : ct)->pass));
-    rbs_pdfdoc_text(&c->doc, c->doc.bold, 12, RBS_REPORT_MARGIN_L, c->doc.y, b);
+    {   /* 12 pt, or smaller when it would pass the right margin (issue 23: no text outside its box) */
+        const double bw = rbs_pdfdoc_text_width(c->doc.bold, 12, b, strlen(b));
+        const double size = bw > RBS_REPORT_TEXT_W ? 12 * RBS_REPORT_TEXT_W / bw * 0.999 : 12;
+        rbs_pdfdoc_text(&c->doc, c->doc.bold, size, RBS_REPORT_MARGIN_L, c->doc.y + 0.8 * (12 - size), b);
+    }
     c->doc.y += 20;
     verdict_summary(c);
     rbs_pdfdoc_gap(&c->doc, 4);
@@ -423,10 +427,12 @@ static void verdict_headline(rbs_report_ctx *c, const rbs_criteria_result *cv, c
 static void verdict_table_begin(rbs_report_ctx *c, rbs_pdfdoc_table *t, const rbs_criteria_result *cv,
                                 const rbs_criteria_result *ct)
 {
-    *t = (rbs_pdfdoc_table){.ncol = 8, .size = 7.5};
-    static const char *const H[8] = {"criterion", "requirement", "VP value", "VP margin", "VP",
-                                     "trad. value", "trad. margin", "trad."};
-    static const double W[8] = {92, 82, 70, 56, 27, 70, 56, 28.89};
+    *t = (rbs_pdfdoc_table){.ncol = 8, .size = 7.0};
+    /* issue 23, no text outside its box: the cells wrap to these widths; the margin columns are named by the
+       value column before them */
+    static const char *const H[8] = {"criterion", "requirement", "VP value", "margin", "VP",
+                                     "trad. value", "margin", "trad."};
+    static const double W[8] = {88, 82, 84, 44, 26, 84, 44, 29.89};
     for (int k = 0; k < 8; k++) {
         t->head[k] = H[k];
         t->w[k] = W[k];
@@ -580,7 +586,7 @@ static void verdict_row_orbit(rbs_report_ctx *c, rbs_pdfdoc_table *t, const rbs_
         rbs_rt_fsigned(mar[m], sizeof mar[m], ob->min_decrement - r->criteria.min_orbit_decrement, 3);
         res[m] = pass_word(!x->failed[RBS_CRIT_ORBIT]);
     }
-    const char *cells[8] = {"Synchronous orbit:\nsmallest decrement per\nwhirl cycle (Floquet)", rqs, val[0],
+    const char *cells[8] = {"Synchronous orbit:\nsmallest decrement\nper whirl cycle (Floquet)", rqs, val[0],
                             mar[0], res[0], val[1], mar[1], res[1]};
     rbs_rt_row_lines(c, t, cells);
 }
