@@ -36,6 +36,33 @@ if grep -q 'bifurcation_speed .*REGRESSION' "$LAST_OUT"; then nok "a 2 rad/s bif
 expect_exit 0 "the window against itself compares clean" "$RBS" compare "$T/a/cur.json" "$T/a/cur.json"
 expect_exit 3 "a changed key with the window" "$RBS" compare "$T/a/cur2.json" "$T/a/base.json"
 expect_out 'input keys +CHANGED: \[rotor\] k1 450000 -> 461234 N/m' "compare names the changed key with both values"
+# issue 23: the criteria keys, the [report] keys and the samples table named too (not the hash alone)
+python3 $J set "$T/a/cur2.json" criteria.min_log_decrement 0.125 >"$T/a/k1.json"
+python3 $J set "$T/a/k1.json" report.revision '"C.2"' >"$T/a/k2.json"
+python3 $J set "$T/a/k2.json" 'variant.samples.rows[2][4]' 0.4123 >"$T/a/k3.json"
+python3 $J set "$T/a/k3.json" variant.samples_sha256 "\"$(printf '%064d' 7)\"" >"$T/a/cur3.json"
+expect_exit 3 "changed criteria, report and samples keys" "$RBS" compare "$T/a/cur3.json" "$T/a/base.json"
+expect_out '\[criteria\] min_log_decrement 0\.1 -> 0\.125' "compare names the changed criteria key"
+expect_out '\[report\] revision "\(none\)" -> "C\.2"' "compare names the changed [report] key"
+expect_out 'samples table: row 3 \(eps 0\.3, [0-9.]+ rpm\): tau [0-9.]+ -> 0\.4123' "compare names the samples row and column that differ"
+python3 $J set "$T/a/cur.json" variant.samples_sha256 "\"$(printf '%064d' 7)\"" >"$T/a/cur4.json"
+expect_exit 3 "a samples file that differs in its hash only" "$RBS" compare "$T/a/cur4.json" "$T/a/base.json"
+expect_out 'samples table: the same rows and values' "compare says the samples rows are the same when only the hash differs"
+"$RBS" render "$T/a/cur3.json" --template nightly --baseline "$T/a/base.json" -o "$T/n3.pdf" >/dev/null 2>"$T/r3.err" ||
+    nok "nightly render with changed keys failed: $(cat "$T/r3.err")"
+pdftotext "$T/n3.pdf" - 2>/dev/null | tr '\n' ' ' | grep -q 'min_log_decrement 0\.1 -> 0\.125.*revision "(none)" -> "C\.2".*samples table: row 3' &&
+    ok "the nightly names the criteria, report and samples changes" ||
+    nok "the nightly's Inputs line lacks them: $(pdftotext "$T/n3.pdf" - 2>/dev/null | grep -n -A3 'Inputs' | head -5)"
+# the regressions section (a template with it) heads each kind of window note by its kind
+printf 'title Regressions\nsection regressions\n' >"$T/reg.tmpl"
+"$RBS" render "$T/a/cur.json" --template "$T/reg.tmpl" --baseline "$T/a/base.json" -o "$T/dw.pdf" >/dev/null 2>"$T/dw.err" ||
+    nok "design review with a window regression failed: $(cat "$T/dw.err")"
+pdftotext "$T/dw.pdf" "$T/dw.txt" 2>/dev/null
+if grep -q "^Hysteresis window changes (regressions)" "$T/dw.txt" && ! grep -q "^Periodic window changes" "$T/dw.txt"; then
+    ok "the hysteresis window note stands under its own heading"
+else
+    nok "window heading: $(grep -n 'window changes' "$T/dw.txt" | head -3)"
+fi
 
 "$RBS" render "$T/a/cur2.json" --template nightly --baseline "$T/a/base.json" --max-shift 0.000123456789 \
     -o "$T/n.pdf" >/dev/null 2>"$T/r.err" || nok "nightly render failed: $(cat "$T/r.err")"

@@ -84,15 +84,20 @@ typedef struct rbs_compare {
      * or stop moved by more than max_shift is a regression; one note each (counted in n_regressions) */
     size_t n_window;
     char window_note[RBS_NMETHODS * 8][200];
+    int window_kind[RBS_NMETHODS * 8]; /* RBS_CMP_WINDOW_* of each window_note (issue 23) */
     /* issue 23: the other windows, each a regression counted in n_window (one window_note each): the
      * hysteresis window [coastdown_return_speed, bifurcation_speed] of a method that appeared, disappeared or
      * whose bounds moved by more than max_shift; the unstable range (from the lowest of stability threshold,
      * bifurcation point and coast-down return) that now reaches into the operating range [min, trip] and did
      * not in the baseline. */
-    /* issue 23: the input keys that differ (variant.parameters by section and key, operating range), named
-     * with both values: "[rotor] k1 450000 -> 460000 N/m; ..." ("" when none); n_keys of them */
+    /* issue 23: the input keys that differ (variant.parameters by section and key, operating range, the
+     * [criteria] settings, the [report] keys results.json records: template, reference, revision, prepared,
+     * checked, speeds), named with both values: "[rotor] k1 450000 -> 460000 N/m; ..." ("" when none), and
+     * the samples table: its differing rows and columns ("samples table: row 3 (eps 0.3, 900 rpm): tau
+     * 0.4061 -> 0.4123"; the first 4 rows, then a count) when both results carry the rows, else that only
+     * its SHA-256 differs; n_keys of them */
     size_t n_keys;
-    char keys_note[1024];
+    char keys_note[2048];
 } rbs_compare;
 
 /* Compare cur against base. max_shift must be finite and >= 0. On success c owns its memory (release
@@ -124,6 +129,12 @@ const char *rbs_compare_motion_words(void);
  *   LABEL: METHOD motion at SPEED rad/s: OLD_TYPE -> NEW_TYPE: motion type changed
  * LABEL defaults to the current variant's name. *out is malloc'ed ("" when clean; caller frees). */
 int rbs_compare_regressions_text(const rbs_compare *c, const char *label, char **out, rbs_error *err);
+
+/* issue 23: the kind of a window regression (rbs_compare.window_kind) and the heading its notes stand under:
+ * "Periodic window changes", "Hysteresis window changes", "Unstable range reaching into the operating
+ * range" ("Window changes" for any other value). */
+enum { RBS_CMP_WINDOW_PERIODIC = 0, RBS_CMP_WINDOW_HYSTERESIS = 1, RBS_CMP_WINDOW_UNSTABLE = 2, RBS_CMP_NWINDOW_KINDS = 3 };
+const char *rbs_compare_window_heading(int kind);
 
 /* Short name of an RBS_CMP_* status: "same", "shifted", "appeared", "disappeared", "absent",
  * "method not run", "no baseline". */

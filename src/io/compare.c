@@ -144,11 +144,13 @@ static void classify_row(rbs_compare *c, rbs_compare_event *r, int cur_has, int 
 static void compare_verdict(rbs_compare *c, const rbs_results *cur, const rbs_results *base);
 
 /* One window regression: its note (kept while there is room) and the counts. */
-static void window_regression(rbs_compare *c, const char *note)
+static void window_regression(rbs_compare *c, int kind, const char *note)
 {
     const size_t cap = sizeof c->window_note / sizeof c->window_note[0];
-    if (c->n_window < cap)
+    if (c->n_window < cap) {
         snprintf(c->window_note[c->n_window], sizeof c->window_note[0], "%s", note);
+        c->window_kind[c->n_window] = kind;
+    }
     c->n_window++;
     c->n_regressions++;
 }
@@ -176,7 +178,7 @@ static void compare_windows(rbs_compare *c, int m, const rbs_method_result *C, c
                          rbs_method_name(m), w->period, match->start, match->stop, w->start, w->stop, c->max_shift);
             if (!note[0])
                 continue;
-            window_regression(c, note);
+            window_regression(c, RBS_CMP_WINDOW_PERIODIC, note);
         }
     }
 }
@@ -222,7 +224,7 @@ static void compare_other_windows(rbs_compare *c, int m, const rbs_results *cur,
                                     "%g..%g to %g..%g rad/s (more than %g rad/s)", rbs_method_name(m), bl, bh, cl, ch,
                  c->max_shift);
     if (note[0])
-        window_regression(c, note);
+        window_regression(c, RBS_CMP_WINDOW_HYSTERESIS, note);
     const rbs_operating_range *oc = &cur->operating, *ob = &base->operating;
     if (!oc->given)
         return;
@@ -233,8 +235,21 @@ static void compare_other_windows(rbs_compare *c, int m, const rbs_results *cur,
         snprintf(note, sizeof note, "%s: unstable range from %g rad/s now reaches into the operating range "
                                     "%g..%g rad/s (baseline: from %s)", rbs_method_name(m), uc, oc->min, oc->trip,
                  isfinite(ub) ? "above the trip speed" : "none");
-        window_regression(c, note);
+        window_regression(c, RBS_CMP_WINDOW_UNSTABLE, note);
     }
+}
+
+/* "300, 880, 1250" (the first 8, then "…") into buf */
+static void speed_list_text(const double *v, size_t n, char *buf, size_t len)
+{
+    size_t l = 0;
+    buf[0] = '\0';
+    if (!n)
+        snprintf(buf, len, "(none)");
+    for (size_t i = 0; i < n && i < 8 && l + 24 < len; i++)
+        l += (size_t)snprintf(buf + l, len - l, "%s%.6g", i ? ", " : "", v[i]);
+    if (n > 8 && l + 8 < len)
+        snprintf(buf + l, len - l, ", …");
 }
 
 /* issue 23: the input keys that differ, named (variant.parameters by section and key; the operating range). */
@@ -294,6 +309,87 @@ static void compare_keys(rbs_compare *c, const rbs_results *cur, const rbs_resul
         for (int k = 0; k < 4; k++)
             if (vc[k] != vb[k])
                 KEY("[operating] %s %.6g -> %.6g rad/s", NM[k], vb[k], vc[k]);
+    }
+    /* [criteria]: the design-review settings the verdict is judged by */
+    const rbs_criteria_settings *kc = &cur->criteria, *kb = &base->criteria;
+    {
+        static const char *const CN[6] = {"min_log_decrement", "af_critically_damped", "max_amplitude_ratio",
+                                          "nonlinear_margin", "min_orbit_decrement", NULL};
+        const double vc[5] = {kc->min_log_decrement, kc->af_critically_damped, kc->max_amplitude_ratio,
+                              kc->nonlinear_margin, kc->min_orbit_decrement};
+        const double vb[5] = {kb->min_log_decrement, kb->af_critically_damped, kb->max_amplitude_ratio,
+                              kb->nonlinear_margin, kb->min_orbit_decrement};
+        for (int k = 0; CN[k]; k++)
+            if (!(vc[k] == vb[k] || (isnan(vc[k]) && isnan(vb[k]))))
+                KEY("[criteria] %s %.6g -> %.6g", CN[k], vb[k], vc[k]);
+        if (kc->sm_mode != kb->sm_mode || (kc->sm_mode == RBS_SM_FIXED && kc->sm_fixed != kb->sm_fixed)) {
+            char a[32], z[32];
+            snprintf(a, sizeof a, kb->sm_mode == RBS_SM_FIXED ? "%.6g %%" : "api684", 100.0 * kb->sm_fixed);
+            snprintf(z, sizeof z, kc->sm_mode == RBS_SM_FIXED ? "%.6g %%" : "api684", 100.0 * kc->sm_fixed);
+            KEY("[criteria] separation_margin %s -> %s", a, z);
+        }
+        if (kc->stability_speeds != kb->stability_speeds)
+            KEY("[criteria] stability_speeds %s -> %s", rbs_criteria_stab_rule_name(kb->stability_speeds),
+                rbs_criteria_stab_rule_name(kc->stability_speeds));
+    }
+    /* [report]: the keys results.json records */
+    {
+        static const char *const RN[5] = {"template", "reference", "revision", "prepared", "checked"};
+        const char *const rc[5] = {cur->template_name, cur->reference, cur->revision, cur->prepared, cur->checked};
+        const char *const rb[5] = {base->template_name, base->reference, base->revision, base->prepared, base->checked};
+        for (int k = 0; k < 5; k++)
+            if (strcmp(rc[k], rb[k]))
+                KEY("[report] %s \"%s\" -> \"%s\"", RN[k], rb[k][0] ? rb[k] : "(none)", rc[k][0] ? rc[k] : "(none)");
+        int same = cur->n_report_speeds == base->n_report_speeds;
+        for (size_t i = 0; same && i < cur->n_report_speeds; i++)
+            same = cur->report_speeds[i] == base->report_speeds[i];
+        if (!same) {
+            char a[160], z[160];
+            speed_list_text(base->report_speeds, base->n_report_speeds, a, sizeof a);
+            speed_list_text(cur->report_speeds, cur->n_report_speeds, z, sizeof z);
+            KEY("[report] speeds %s -> %s rad/s", a, z);
+        }
+    }
+    /* the samples table: the rows and columns that differ when both results carry the table, else the hash */
+    if (cur->n_samples && base->n_samples) {
+        static const char *const SC[5] = {"eps", "rpm", "v_z", "z", "tau"};
+        size_t nd = 0, shown = 0;
+        char rows[600] = "";
+        size_t rl = 0;
+        const size_t nmin = cur->n_samples < base->n_samples ? cur->n_samples : base->n_samples;
+        for (size_t i = 0; i < nmin; i++) {
+            const double *a = base->samples + 5 * i, *z = cur->samples + 5 * i;
+            int diff = 0;
+            for (int k = 0; k < 5; k++)
+                diff |= a[k] != z[k];
+            if (!diff)
+                continue;
+            nd++;
+            if (shown >= 4 || rl + 120 >= sizeof rows)
+                continue;
+            int w = snprintf(rows + rl, sizeof rows - rl, "%srow %zu (eps %.6g, %.6g rpm):", shown ? "; " : "", i + 1,
+                             z[0], z[1]);
+            for (int k = 0; k < 5 && w > 0 && rl + (size_t)w + 40 < sizeof rows; k++)
+                if (a[k] != z[k])
+                    w += snprintf(rows + rl + (size_t)w, sizeof rows - rl - (size_t)w, " %s %.6g -> %.6g", SC[k], a[k], z[k]);
+            if (w > 0)
+                rl += (size_t)w;
+            shown++;
+        }
+        if (nd || cur->n_samples != base->n_samples) {
+            char more[120] = "";
+            if (nd > shown)
+                snprintf(more, sizeof more, "; %zu more row%s differ", nd - shown, nd - shown == 1 ? "" : "s");
+            if (cur->n_samples != base->n_samples)
+                snprintf(more + strlen(more), sizeof more - strlen(more), "%s%zu -> %zu rows", rl || more[0] ? "; " : "",
+                         base->n_samples, cur->n_samples);
+            KEY("samples table: %s%s", rows, more);
+        } else if (c->samples_changed) {
+            KEY("samples table: the same rows and values (the file differs in comments or layout only)");
+        }
+    } else if (c->samples_changed) {
+        KEY("samples table: changed (SHA-256 only: %s carries no rows)",
+            !base->n_samples && !cur->n_samples ? "neither result" : !base->n_samples ? "the baseline" : "the current result");
     }
 #undef KEY
 }
@@ -397,6 +493,16 @@ void rbs_compare_release(rbs_compare *c)
     free(c->motion);
     c->motion = NULL;
     c->n_motion = 0;
+}
+
+const char *rbs_compare_window_heading(int kind)
+{
+    switch (kind) {
+    case RBS_CMP_WINDOW_PERIODIC: return "Periodic window changes";
+    case RBS_CMP_WINDOW_HYSTERESIS: return "Hysteresis window changes";
+    case RBS_CMP_WINDOW_UNSTABLE: return "Unstable range reaching into the operating range";
+    }
+    return "Window changes";
 }
 
 const char *rbs_compare_status_name(int status)

@@ -74,7 +74,7 @@ static void title_block(rbs_report_ctx *c)
 static void status_line(rbs_report_ctx *c, const rbs_compare *cmp, const char *base)
 {
     rbs_pdfdoc *d = &c->doc;
-    char b[1400];
+    char b[3200];
     if (!cmp && c->x && c->x->baseline_error)
         snprintf(b, sizeof b, "Exit status 2 — the baseline %s could not be read (%s), nothing was compared.",
                  c->x->baseline_label ? c->x->baseline_label : "given", c->x->baseline_error);

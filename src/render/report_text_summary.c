@@ -574,7 +574,7 @@ void rbs_rt_sec_events(rbs_report_ctx *c)
 void rbs_rt_sec_regressions(rbs_report_ctx *c)
 {
     const rbs_compare *cmp = c->x ? c->x->compare : NULL;
-    char b[1024];
+    char b[3200];
     if (!cmp && c->x && c->x->baseline_error) {
         snprintf(b, sizeof b, "The baseline %s could not be read (%s), so nothing was compared; rbsreport run "
                               "lists it as a warning and exits 2 for it.",
@@ -593,11 +593,13 @@ void rbs_rt_sec_regressions(rbs_report_ctx *c)
     snprintf(b, sizeof b, "%s; an event counts as moved when it shifts by more than %g rad/s, appears or disappears.",
              c->x->baseline_label ? c->x->baseline_label : "baseline results", cmp->max_shift);
     rbs_pdfdoc_para_lead(&c->doc, "Baseline:", b, 9.5, 0);
-    if (cmp->ini_changed || cmp->samples_changed || cmp->version_changed || cmp->settings_changed) {
-        snprintf(b, sizeof b, "%s%s%s%s%s", cmp->ini_changed ? "variant file changed; " : "",
+    if (cmp->ini_changed || cmp->samples_changed || cmp->version_changed || cmp->settings_changed || cmp->n_keys) {
+        snprintf(b, sizeof b, "%s%s%s%s%s%s%s", cmp->ini_changed ? "variant file changed; " : "",
                  cmp->samples_changed ? "samples file changed; " : "",
                  cmp->version_changed ? "tool version changed; " : "",
-                 cmp->settings_changed ? "sweep settings changed: " : "", cmp->settings_changed ? cmp->settings_note : "");
+                 cmp->settings_changed ? "sweep settings changed: " : "", cmp->settings_changed ? cmp->settings_note : "",
+                 cmp->n_keys ? (cmp->settings_changed ? "; keys changed: " : "keys changed: ") : "",
+                 cmp->n_keys ? cmp->keys_note : ""); /* issue 23: the keys named */
         rbs_pdfdoc_para_lead(&c->doc, "Inputs:", b, 9.5, 0);
     }
     snprintf(b, sizeof b, "%zu regression%s.", cmp->n_regressions, cmp->n_regressions == 1 ? "" : "s");
@@ -642,9 +644,17 @@ void rbs_rt_sec_regressions(rbs_report_ctx *c)
             rbs_pdfdoc_para(&c->doc, b, 9);
         }
     }
-    if (cmp->n_window) {
-        subheading(c, "Periodic window changes (regressions)");
-        for (size_t i = 0; i < cmp->n_window && i < sizeof cmp->window_note / sizeof cmp->window_note[0]; i++)
+    /* issue 23: each kind of window note under its own heading */
+    for (int kind = 0; kind < RBS_CMP_NWINDOW_KINDS; kind++) {
+        int headed = 0;
+        for (size_t i = 0; i < cmp->n_window && i < sizeof cmp->window_note / sizeof cmp->window_note[0]; i++) {
+            if (cmp->window_kind[i] != kind)
+                continue;
+            if (!headed++) {
+                snprintf(b, sizeof b, "%s (regressions)", rbs_compare_window_heading(kind));
+                subheading(c, b);
+            }
             rbs_pdfdoc_para_lead(&c->doc, "•", cmp->window_note[i], 9, 0);
+        }
     }
 }
