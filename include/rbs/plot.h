@@ -235,6 +235,13 @@ typedef struct rbs_waterfall {
     size_t n_orders;
     rbs_rgb color;
     double depth_dx, depth_dy;      /* oblique offset of the back trace as share of the width/height */
+    /* issue 23: a track on the floor drawn over the traces (the nightly's baseline sub-synchronous line):
+     * n_track points at abscissa track_x[i] and depth track_d[i] (NAN abscissa: no point there, the line
+     * breaks), as open circles joined by a dashed line in track_color; points outside the axes are left out.
+     * n_track 0: none. */
+    size_t n_track;
+    const double *track_x, *track_d;
+    rbs_rgb track_color;
 } rbs_waterfall;
 /* Traces closer than this on the page [pt] are thinned (every k-th drawn, the front one always), so a
  * dense sweep at a small size shows no moiré. */

@@ -18,6 +18,7 @@
 #include <cairo.h>
 #include <math.h>
 #include <png.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <stdint.h>
 #include <string.h>
@@ -138,9 +139,11 @@ static int png_encode(cairo_surface_t *s, rbs_buf *mb, unsigned char *row, rbs_e
     }
     const int ch = opaque ? 3 : 4;
     png_set_write_fn(png, mb, png_mem_write, png_no_flush);
-    png_set_compression_level(png, RBS_EXPORT_PNG_LEVEL);
-    png_set_compression_strategy(png, Z_DEFAULT_STRATEGY);
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+    { const char *tune = getenv("RBS_PNG_TUNE"); int lv = RBS_EXPORT_PNG_LEVEL, sg = Z_DEFAULT_STRATEGY, fl = PNG_FILTER_UP;
+      if (tune) sscanf(tune, "%d %d %d", &lv, &sg, &fl);
+    png_set_compression_level(png, lv);
+    png_set_compression_strategy(png, sg);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, fl); }
     png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, opaque ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGB_ALPHA,
                  PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);

@@ -19,6 +19,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "rbs/analysis.h"
 #include "rbs/figkit.h"
 #include "rbs/model.h"
 #include "rbs/sim.h"
@@ -129,10 +130,36 @@ static int draw_cascade(rbs_canvas *cv, double x, double y, double w, double h, 
         .depth_dx = 0.22,
         .depth_dy = 0.6,
     };
-    char title[160];
-    snprintf(title, sizeof title, "%s method: cascade of %s", rbs_figkit_method_label(method),
-             coord ? "Y<sub>2</sub> (journal)" : "Y<sub>1</sub> (disk)");
+    /* issue 23: the nightly's regressed cascade against the baseline (f->overlay): the baseline's dominant
+     * sub-synchronous line at each of its speeds, on the floor over the current traces, so the onset speed
+     * and the whirl ratio of the baseline are read at the current cascade's scale */
+    double *tr = NULL;
+    const rbs_method_result *bm = f->overlay ? rbs_figkit_method(f->overlay, method) : NULL;
+    if (bm && bm->n_speeds) {
+        tr = malloc(2 * bm->n_speeds * sizeof *tr);
+        if (!tr) {
+            free(d);
+            free(v);
+            return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+        }
+        size_t k = 0;
+        double bstep = f->overlay->spectrum_order_step > 0 ? f->overlay->spectrum_order_step : ostep;
+        for (const rbs_speed_result *s = rbs_analysis_next_speed(bm, -INFINITY); s; s = rbs_analysis_next_speed(bm, s->speed)) {
+            tr[k] = rbs_analysis_subsync_line(s, coord, bstep, NULL);
+            tr[bm->n_speeds + k] = s->speed;
+            k++;
+        }
+        wf.n_track = k;
+        wf.track_x = tr;
+        wf.track_d = tr + bm->n_speeds;
+        wf.track_color = RBS_FIGKIT_BASELINE.color;
+    }
+    char title[240];
+    snprintf(title, sizeof title, "%s method: cascade of %s%s", rbs_figkit_method_label(method),
+             coord ? "Y<sub>2</sub> (journal)" : "Y<sub>1</sub> (disk)",
+             tr ? "; grey ○ on the floor: the baseline's sub-synchronous line" : "");
     int st = titled_waterfall(cv, x, y, w, h, title, &wf, err);
+    free(tr);
     free(d);
     free(v);
     return st ? st : rbs_plot_check(cv, "cascade", err);

@@ -318,6 +318,49 @@ static int wf_orders(rbs_canvas *cv, double x, double y, double w, double h, con
     return RBS_OK;
 }
 
+/* issue 23: the track (rbs_waterfall.n_track) on the floor, over the traces: a dashed line through the points
+ * of consecutive depths that both have one, and an open circle at each point. */
+static void wf_track(rbs_canvas *cv, double x, double y, double w, double h, const rbs_waterfall *wf, const wf_geom *g)
+{
+    if (!wf->n_track || !wf->track_x || !wf->track_d)
+        return;
+    rbs_canvas_save(cv);
+    rbs_canvas_rectangle(cv, x, y, w, h);
+    rbs_canvas_clip(cv);
+    rbs_pl_set_rgb(cv, wf->track_color, 1.0);
+    rbs_canvas_set_line_width(cv, 0.9);
+    const double dsh[2] = {3.0, 1.5}, span = g->dmax > g->dmin ? g->dmax - g->dmin : 1.0;
+    for (int pass = 0; pass < 2; pass++) {
+        int open = 0;
+        double lx = -INFINITY, ly = -INFINITY; /* the last circle: circles closer than 3.6 pt are left out */
+        rbs_canvas_set_dash(cv, pass ? NULL : dsh, pass ? 0 : 2, 0);
+        for (size_t i = 0; i < wf->n_track; i++) {
+            const double t = (wf->track_d[i] - g->dmin) / span, fx = (wf->track_x[i] - wf->x0) / g->xspan;
+            if (!(isfinite(t) && isfinite(fx) && t >= -1e-9 && t <= 1 + 1e-9 && fx >= 0 && fx <= 1)) {
+                open = 0;
+                continue;
+            }
+            const double px = g->X0 + t * g->ox + fx * g->W, py = g->Y0 - t * g->oy;
+            if (pass) {
+                if (hypot(px - lx, py - ly) < 3.6)
+                    continue;
+                lx = px, ly = py;
+                rbs_canvas_new_path(cv);
+                rbs_canvas_arc(cv, px, py, 1.6, 0, 2 * M_PI);
+                rbs_canvas_stroke(cv);
+            } else if (open) {
+                rbs_canvas_line_to(cv, px, py);
+            } else {
+                rbs_canvas_move_to(cv, px, py);
+                open = 1;
+            }
+        }
+        if (!pass)
+            rbs_canvas_stroke(cv);
+    }
+    rbs_canvas_restore(cv);
+}
+
 int rbs_plot_waterfall(rbs_canvas *cv, double x, double y, double w, double h, const rbs_waterfall *wf,
                        rbs_error *err)
 {
@@ -330,6 +373,7 @@ int rbs_plot_waterfall(rbs_canvas *cv, double x, double y, double w, double h, c
     wf_traces(cv, x, y, w, h, wf, &g);
     if ((st = wf_orders(cv, x, y, w, h, wf, &g, err)))
         return st;
+    wf_track(cv, x, y, w, h, wf, &g);
     if ((st = wf_axes(cv, x, wf, &g, err)))
         return st;
     return rbs_plot_check(cv, "waterfall", err);
