@@ -150,3 +150,15 @@ done
 pdftotext "$T/dr2.pdf" - 2>/dev/null | grep -qF -e "baseline: points and events" -e "baseline δ and threshold" -e "baseline max |μ|" &&
     nok "the design review's maps, Campbell or Floquet figure draw an overlay" ||
     ok "the design review's maps, Campbell and Floquet figures carry no overlay"
+# an oil-whirl regression: the journal cascade placed and drawn against the baseline (its sub-synchronous
+# line named in the cascade's title; not in the design review)
+python3 $J set "$RB" methods.vp.events.oil_whirl_speed 555.5 >"$T/rb/pump-default/base_ow.json"
+"$RBS" render "$RB" --template nightly --baseline "$T/rb/pump-default/base_ow.json" -o "$T/ow.pdf" >/dev/null 2>"$T/ow.err" ||
+    nok "nightly render with a moved oil whirl: $(cat "$T/ow.err")"
+pdftotext "$T/ow.pdf" "$T/ow.txt" 2>/dev/null
+grep -q "^Figure [0-9]*\. Cascade of Y2 (journal), VP method" "$T/ow.txt" && tr '\n' ' ' <"$T/ow.txt" | grep -q "the baseline's sub-synchronous line" &&
+    ok "the oil-whirl regression's cascade is drawn against the baseline" ||
+    nok "no baseline track on the regressed cascade: $(grep -n '^Figure\|sub-synchronous' "$T/ow.txt" | head -4)"
+"$RBS" render "$RB" --template design-review --baseline "$T/rb/pump-default/base_ow.json" -o "$T/dr3.pdf" >/dev/null 2>&1
+pdftotext "$T/dr3.pdf" - 2>/dev/null | grep -q "the baseline's sub-synchronous line" && nok "the design review's cascades carry the track" ||
+    ok "the design review's cascades carry no baseline track"

@@ -17,6 +17,7 @@
 #include <unistd.h>
 #include <zlib.h>
 
+#include "rbs/analysis.h"
 #include "rbs/captions.h"
 #include "rbs/export.h"
 #include "rbs/fig_spectra.h"
@@ -1666,6 +1667,97 @@ static void test_column_aspects(void **state)
     rbs_results_free(r);
 }
 
+/* issue 23: the nightly's overlays tested by their pixels. The figure drawn at 2 px/pt on white with the
+ * baseline f.overlay (NULL: none); the pixels of the baseline's grey (RBS_FIGKIT_BASELINE, R = G = B within
+ * 4 of it), their count and mean column. */
+static long baseline_pixels(const rbs_results *r, const char *name, const rbs_results *base, double *mean_x)
+{
+    rbs_figure f[8];
+    size_t nf = 0;
+    rbs_error err;
+    assert_int_equal(rbs_figures_expand(r, name, f, 8, &nf, &err), RBS_OK);
+    assert_true(nf >= 1);
+    f[0].overlay = base;
+    const double w = 481.9, h = rbs_figure_height(r, &f[0], w);
+    pad p = pad_new(w, h, 2, 1);
+    if (rbs_figure_draw(p.cv, 0, 0, w, h, r, &f[0], &err) != RBS_OK)
+        fail_msg("%s: %s", name, err.msg);
+    cairo_surface_flush(p.s);
+    const int g = (int)lround(RBS_FIGKIT_BASELINE.color.r * 255);
+    long n = 0;
+    double sx = 0;
+    for (int y = 0; y < cairo_image_surface_get_height(p.s); y++)
+        for (int x = 0; x < cairo_image_surface_get_width(p.s); x++) {
+            const uint32_t v = pixel(p.s, x, y);
+            const int R = (v >> 16) & 0xff, G = (v >> 8) & 0xff, B = v & 0xff;
+            if (abs(R - g) <= 4 && abs(G - g) <= 4 && abs(B - g) <= 4)
+                n++, sx += x;
+        }
+    pad_free(&p);
+    if (mean_x)
+        *mean_x = n ? sx / (double)n : NAN;
+    return n;
+}
+
+/* The amplitude overlay: a baseline 35 % higher puts baseline-grey pixels on the figure (along its own
+ * curves, above the current ones); a baseline equal to the run puts (almost) none: its curves lie under the
+ * current ones. */
+static void test_overlay_amplitude_pixels(void **state)
+{
+    (void)state;
+    rbs_results *r = fixture(), *same = fixture(), *moved = fixture();
+    for (int m = 0; m < RBS_NMETHODS; m++)
+        for (size_t i = 0; i < moved->methods[m].n_speeds; i++)
+            for (int k = 0; k < 4; k++)
+                moved->methods[m].speeds[i].amplitude[k] *= 1.35;
+    const long none = baseline_pixels(r, "amplitude", NULL, NULL);
+    const long eq = baseline_pixels(r, "amplitude", same, NULL);
+    const long mv = baseline_pixels(r, "amplitude", moved, NULL);
+    print_message("amplitude: baseline-grey pixels %ld without, %ld with an equal, %ld with a moved baseline\n", none,
+                  eq, mv);
+    assert_true(mv - none > 400);
+    assert_true(eq - none < (mv - none) / 5);
+    rbs_results_free(r);
+    rbs_results_free(same);
+    rbs_results_free(moved);
+}
+
+/* The cascade overlay (an oil-whirl regression): the baseline's sub-synchronous line as grey circles on the
+ * floor; a baseline whose spectra sit 0.25 order higher moves them right by about 0.25 / 3 of the floor. */
+static void test_overlay_cascade_pixels(void **state)
+{
+    (void)state;
+    rbs_results *r = fixture(), *same = fixture(), *moved = fixture();
+    const double step = moved->spectrum_order_step;
+    assert_true(step > 0);
+    const size_t sh = (size_t)lround(0.25 / step);
+    rbs_method_result *m = &moved->methods[RBS_METHOD_VP];
+    size_t lines = 0;
+    for (size_t i = 0; i < m->n_speeds; i++) {
+        rbs_speed_result *sp = &m->speeds[i];
+        lines += isfinite(rbs_analysis_subsync_line(&same->methods[RBS_METHOD_VP].speeds[i], 1, step, NULL));
+        for (size_t b = sp->n_spectrum; sp->spectrum_y2 && b-- > 0;) /* the spectrum moved up by sh bins */
+            sp->spectrum_y2[b] = b >= sh ? sp->spectrum_y2[b - sh] : 0.0;
+    }
+    assert_true(lines >= 3); /* the fixture's VP journal has a sub-synchronous line at some speeds */
+    double x_none, x_eq, x_mv;
+    const long none = baseline_pixels(r, "cascade-y2-vp", NULL, &x_none);
+    const long eq = baseline_pixels(r, "cascade-y2-vp", same, &x_eq);
+    const long mv = baseline_pixels(r, "cascade-y2-vp", moved, &x_mv);
+    assert_true(eq - none > 100);
+    assert_true(mv - none > 100);
+    /* the mean column of the pixels the overlay adds */
+    const double c_eq = (x_eq * (double)eq - x_none * (double)none) / (double)(eq - none);
+    const double c_mv = (x_mv * (double)mv - x_none * (double)none) / (double)(mv - none);
+    print_message("cascade: baseline-grey pixels %ld / %ld / %ld, the overlay's mean column %.1f / %.1f px\n", none, eq,
+                  mv, c_eq, c_mv);
+    /* 0.25 order of the 3-order floor at 2 px/pt: the floor is at least 240 pt wide, so more than 40 px */
+    assert_true(c_mv - c_eq > 40 && c_mv - c_eq < 70);
+    rbs_results_free(r);
+    rbs_results_free(same);
+    rbs_results_free(moved);
+}
+
 /* Waterfall at a journal column: traces closer than RBS_PLOT_WATERFALL_MIN_GAP are thinned, so along a
  * vertical line through the flat floor the drawn traces are at least that far apart (no moiré). */
 static void test_waterfall_no_moire(void **state)
@@ -1865,7 +1957,8 @@ int main(void)
         cmocka_unit_test(test_model_schematic), cmocka_unit_test(test_map_operating_visible),
         cmocka_unit_test(test_vline_label_off_cloud), cmocka_unit_test(test_vline_label_off_curve),
         cmocka_unit_test(test_campbell_labels_on_curves),
-        cmocka_unit_test(test_waterfall_no_moire), cmocka_unit_test(test_export_compact),
+        cmocka_unit_test(test_waterfall_no_moire), cmocka_unit_test(test_overlay_amplitude_pixels),
+        cmocka_unit_test(test_overlay_cascade_pixels), cmocka_unit_test(test_export_compact),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

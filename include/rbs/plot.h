@@ -237,7 +237,8 @@ typedef struct rbs_waterfall {
     double depth_dx, depth_dy;      /* oblique offset of the back trace as share of the width/height */
     /* issue 23: a track on the floor drawn over the traces (the nightly's baseline sub-synchronous line):
      * n_track points at abscissa track_x[i] and depth track_d[i] (NAN abscissa: no point there, the line
-     * breaks), as open circles joined by a dashed line in track_color; points outside the axes are left out.
+     * breaks), as open circles (none closer than 3.6 pt to the last) joined by a dashed line in track_color;
+     * points outside the axes are left out.
      * n_track 0: none. */
     size_t n_track;
     const double *track_x, *track_d;
