@@ -18,7 +18,6 @@
 #include <cairo.h>
 #include <math.h>
 #include <png.h>
-#include <stdio.h>
 #include <stdlib.h>
 #include <stdint.h>
 #include <string.h>
@@ -109,11 +108,13 @@ static void png_mem_write(png_structp png, png_bytep data, png_size_t n)
 static void png_no_flush(png_structp png) { (void)png; }
 
 /* issue 23: the image surface s as an 8-bit RGBA PNG into mb (RGB when every pixel is opaque, as a figure
- * on its white background is), through libpng with the fast settings (zlib level RBS_EXPORT_PNG_LEVEL,
- * the Up filter only): the pixels are those cairo's own writer writes (un-premultiplied ARGB32), the file
- * a little larger, written in a fraction of the time (the
- * adaptive filter search and level-6 deflate were 3/4 of `figures --format png`). row is a caller-owned
- * buffer of 4·width bytes. */
+ * on its white background is), through libpng with the fast settings: zlib level RBS_EXPORT_PNG_LEVEL and no
+ * row filter (PNG_FILTER_NONE). The pixels are those cairo's own writer writes (un-premultiplied ARGB32).
+ * Measured on pump-default's 40 figures at 300 dpi (callgrind, one thread): the Up filter cost 2.1e9
+ * instructions and made deflate slower and the files 4 % larger than no filter (figures are mostly flat areas
+ * and antialiased lines, where Up's differences are no more compressible than the pixels); the adaptive
+ * filter search and level-6 deflate were 3/4 of `figures --format png` before that. The opaque rows are
+ * converted by a branch-free loop. row is a caller-owned buffer of 4·width bytes. */
 #define RBS_EXPORT_PNG_LEVEL 1
 static int png_encode(cairo_surface_t *s, rbs_buf *mb, unsigned char *row, rbs_error *err)
 {
@@ -131,19 +132,18 @@ static int png_encode(cairo_surface_t *s, rbs_buf *mb, unsigned char *row, rbs_e
         png_destroy_write_struct(&png, &info);
         return err && err->status ? err->status : RBS_ELIB;
     }
-    int opaque = 1; /* a figure on its white background: RGB, a quarter less to deflate and to store */
-    for (int y = 0; y < h && opaque; y++) {
+    uint32_t all = 0xffffffffu; /* the AND of every pixel: opaque when its alpha byte is 255 */
+    for (int y = 0; y < h && all >> 24 == 255; y++) {
         const uint32_t *src = (const uint32_t *)(const void *)(px + (size_t)y * (size_t)stride);
-        for (int x = 0; x < w && opaque; x++)
-            opaque = src[x] >> 24 == 255;
+        for (int x = 0; x < w; x++)
+            all &= src[x];
     }
+    const int opaque = all >> 24 == 255; /* a figure on its white background: RGB, a quarter less to deflate */
     const int ch = opaque ? 3 : 4;
     png_set_write_fn(png, mb, png_mem_write, png_no_flush);
-    { const char *tune = getenv("RBS_PNG_TUNE"); int lv = RBS_EXPORT_PNG_LEVEL, sg = Z_DEFAULT_STRATEGY, fl = PNG_FILTER_UP;
-      if (tune) sscanf(tune, "%d %d %d", &lv, &sg, &fl);
-    png_set_compression_level(png, lv);
-    png_set_compression_strategy(png, sg);
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, fl); }
+    png_set_compression_level(png, RBS_EXPORT_PNG_LEVEL);
+    png_set_compression_strategy(png, Z_DEFAULT_STRATEGY);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
     png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, opaque ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGB_ALPHA,
                  PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
@@ -151,16 +151,20 @@ static int png_encode(cairo_surface_t *s, rbs_buf *mb, unsigned char *row, rbs_e
     for (int y = 0; y < h; y++) {
         const uint32_t *src = (const uint32_t *)(const void *)(px + (size_t)y * (size_t)stride);
         unsigned char *q = row;
-        for (int x = 0; x < w; x++, q += ch) { /* premultiplied native ARGB -> straight RGB(A), as cairo does */
-            const uint32_t v = src[x];
-            const unsigned a = v >> 24;
-            if (a == 255) { /* opaque (most pixels): no division */
+        if (opaque) { /* native ARGB with A = 255: premultiplied is straight */
+            for (int x = 0; x < w; x++, q += 3) {
+                const uint32_t v = src[x];
                 q[0] = (unsigned char)(v >> 16);
                 q[1] = (unsigned char)(v >> 8);
                 q[2] = (unsigned char)v;
-                if (ch == 4)
-                    q[3] = 255;
-            } else if (a == 0) {
+            }
+            png_write_row(png, row);
+            continue;
+        }
+        for (int x = 0; x < w; x++, q += ch) { /* premultiplied native ARGB -> straight RGBA, as cairo does */
+            const uint32_t v = src[x];
+            const unsigned a = v >> 24;
+            if (a == 0) {
                 q[0] = q[1] = q[2] = q[3] = 0;
             } else {
                 const unsigned r = (v >> 16) & 0xffu, g = (v >> 8) & 0xffu, b = v & 0xffu;
