@@ -2,8 +2,9 @@
 # e2e_figures_size.sh — issue 23: the exported figures are no larger than they need (properties, not
 # timings; the times are in `make bench`, tests/bench_figures.sh):
 #   - SVG: no inline style attribute (one CSS class per distinct style), no coordinate of path data with
-#     more than two decimals of a point, well-formed XML, and all SVGs together at most 4.5 times the PDFs
-#     of the same figures (cairo's own SVG of this coarse run: 6.9 times);
+#     more than two decimals of a point, well-formed XML, and all SVGs together at most 3.3 times the PDFs
+#     of the same figures (cairo's own SVG of this coarse run: 6.9 times; 9290cbe's compaction 3.77 times);
+#     path data with no separator after a command or before a minus sign and no move back after a close;
 #   - PNG: each file at most a quarter of its raw RGBA size, with the IHDR width of --width at --dpi;
 #   - the export on 1 or 2 threads writes the same bytes (PNG and SVG).
 . "$(dirname "$0")/e2e_lib.sh"
@@ -23,7 +24,11 @@ if command -v xmllint >/dev/null; then
     [ -z "$bad" ] && ok "every SVG is well-formed XML" || nok "malformed SVG: $bad"
 fi
 s=$(cat "$T"/svg/*.svg | wc -c) p=$(cat "$T"/pdf/*.pdf | wc -c)
-[ "$s" -le $((p * 9 / 2)) ] && ok "SVGs $s bytes <= 4.5 x PDFs $p bytes" || nok "SVGs $s bytes > 4.5 x PDFs $p bytes"
+[ "$s" -le $((p * 33 / 10)) ] && ok "SVGs $s bytes <= 3.3 x PDFs $p bytes" || nok "SVGs $s bytes > 3.3 x PDFs $p bytes"
+# the path data without what SVG does not need: no separator after a command letter or before a minus sign,
+# (the moves back to a subpath's start after a close path, which cairo writes, are tested in test_export)
+sep=$(grep -ho ' d="[^"]*"' "$T"/svg/*.svg | grep -Eo '[MlcZ] |[0-9] -' | sort | uniq -c | head -3 | tr '\n' ' ')
+[ -z "$sep" ] && ok "path data without needless separators" || nok "path data with: $sep"
 
 expect_exit 0 "figures --format png --dpi 100" env OMP_NUM_THREADS=2 "$RBS" figures "$res" --format png --dpi 100 -o "$T/png"
 python3 - "$T/png" 100 170 <<'EOF' && ok "every PNG at most 1/4 of its raw size, 170 mm at 100 dpi wide" || nok "PNG size or width (above)"

@@ -128,15 +128,15 @@ static void test_collinear_dot_curve(void **state)
                       "<image id=\"image9\"/><use xlink:href=\"#glyph0-12\" x=\"3.14159\" y=\"2.5\"/></g>\n</svg>\n";
     size_t n = 0;
     char *out = compact(svg, &n);
-    assert_non_null(strstr(out, "d=\"M 10.12 20.5 l 3 3 \""));
-    assert_non_null(strstr(out, "d=\"M 30.33 40.67 l 0 0 \""));
-    assert_non_null(strstr(out, "d=\"M 1 2 C 3.14 4.5 5.25 6.75 7.99 8.01 Z\""));
+    assert_non_null(strstr(out, "d=\"M10.12 20.5l3 3\""));
+    assert_non_null(strstr(out, "d=\"M30.33 40.67l0 0\""));
+    assert_non_null(strstr(out, "d=\"M1 2c2.14 2.5 4.25 4.75 6.99 6.01Z\"")); /* relative to (1, 2) */
     assert_non_null(strstr(out, "transform=\"matrix(0.0423611,0,0,0.0423611,12.345678,9.87654)\""));
-    /* cairo's process-wide ids numbered per file, glyph references kept, glyph placements rounded */
+    /* cairo's process-wide ids numbered per file, glyph ids shortened, glyph placements rounded */
     assert_non_null(strstr(out, "<g id=\"surface1\">"));
     assert_non_null(strstr(out, "<image id=\"image1\" width=\"3\"/><use xlink:href=\"#image1\"/>"));
     assert_non_null(strstr(out, "<image id=\"image2\"/>"));
-    assert_non_null(strstr(out, "xlink:href=\"#glyph0-12\" x=\"3.14\" y=\"2.5\""));
+    assert_non_null(strstr(out, "xlink:href=\"#g0-12\" x=\"3.14\" y=\"2.5\"")); /* glyph ids shortened */
     /* two distinct styles: two classes, in order of appearance, no style attribute left */
     assert_non_null(strstr(out, ".s0{a:1;}"));
     assert_non_null(strstr(out, ".s1{b:2;}"));
@@ -150,6 +150,94 @@ static void test_collinear_dot_curve(void **state)
     /* the sheet right after the <svg> tag */
     const char *svg_end = strchr(strstr(out, "<svg"), '>');
     assert_true(strstr(out, "<style") > svg_end && strstr(out, "<style") < strstr(out, "<path"));
+    free(out);
+}
+
+/* An SVG path parser of the compacted syntax (M, l, c, Z; absolute M, relative l and c; implicit separators
+ * as ".33.16" and "1-2"): every point (end and control points) as absolute coordinates, the command each
+ * belongs to in cmds. */
+static size_t parse_all(const char *d, double (*pts)[2], char *cmds, size_t cap)
+{
+    size_t n = 0;
+    double cx = 0, cy = 0, sx = 0, sy = 0;
+    char cmd = 0;
+    int k = 0;
+    double v[6];
+    while (*d && *d != '"') {
+        if (*d == ' ') {
+            d++;
+            continue;
+        }
+        if (strchr("MlcZ", *d)) {
+            cmd = *d++;
+            k = 0;
+            if (cmd == 'Z')
+                cx = sx, cy = sy;
+            continue;
+        }
+        char *e;
+        v[k++] = strtod(d, &e);
+        assert_true(e != d);
+        d = e;
+        const int need = cmd == 'c' ? 6 : 2;
+        if (k < need)
+            continue;
+        k = 0;
+        assert_true(n + 3 <= cap);
+        if (cmd == 'M') {
+            cx = sx = v[0], cy = sy = v[1];
+            pts[n][0] = cx, pts[n][1] = cy, cmds[n++] = 'M';
+        } else if (cmd == 'l') {
+            cx += v[0], cy += v[1];
+            pts[n][0] = cx, pts[n][1] = cy, cmds[n++] = 'L';
+        } else if (cmd == 'c') {
+            for (int j = 0; j < 3; j++)
+                pts[n][0] = cx + v[2 * j], pts[n][1] = cy + v[2 * j + 1], cmds[n++] = 'C';
+            cx += v[4], cy += v[5];
+        } else {
+            fail_msg("numbers after command %c", cmd);
+        }
+    }
+    return n;
+}
+
+/* A path of subpaths with curves, closes and the move cairo writes after each close: the compacted data
+ * parsed back gives every point of cairo's (no line-to left out: they are not collinear) within half the
+ * grid (0.005 pt) per coordinate, without the moves back to a subpath's start, with every other move. */
+static void test_path_roundtrip(void **state)
+{
+    (void)state;
+    static const double P[][2] = {{12.345678, 20.987654}, {14.5, 19.25}, {16.125, 23.75}, {18.0625, 24.3125},
+                                  {21.777777, 19.111111}, {25.5, 30.25}, {-3.456789, 7.654321}, {-1.25, 9.5},
+                                  {0.333333, -2.666667}, {40.5, 41.25}};
+    char svg[2048];
+    snprintf(svg, sizeof svg,
+             "<svg version=\"1.1\"><path style=\"a:1;\" d=\"M %f %f L %f %f C %f %f %f %f %f %f Z M %f %f "
+             "L %f %f M %f %f L %f %f C %f %f %f %f %f %f Z M %f %f M %f %f \"/></svg>",
+             P[0][0], P[0][1], P[1][0], P[1][1], P[2][0], P[2][1], P[3][0], P[3][1], P[4][0], P[4][1], P[0][0], P[0][1],
+             P[5][0], P[5][1], P[6][0], P[6][1], P[7][0], P[7][1], P[8][0], P[8][1], P[5][0], P[5][1], P[9][0], P[9][1],
+             P[6][0], P[6][1], P[9][0], P[9][1]);
+    size_t n = 0;
+    char *out = compact(svg, &n);
+    const char *d = strstr(out, " d=\"");
+    assert_non_null(d);
+    double got[32][2];
+    char cmds[32];
+    const size_t m = parse_all(d + 4, got, cmds, 32);
+    /* expected: M P0, L P1, C P2 P3 P4, Z (the M back to P0 left out), L P5 (after Z from P0), M P6, L P7,
+     * C P8 P5 P9, Z (the M back to P6 left out), M P9 (a real move: kept) */
+    static const int E[] = {0, 1, 2, 3, 4, 5, 6, 7, 8, 5, 9, 9};
+    static const char EC[] = "MLCCCLMLCCCM";
+    if (m != sizeof E / sizeof E[0])
+        fail_msg("%zu points parsed back, expected %zu: %s", m, sizeof E / sizeof E[0], d);
+    for (size_t i = 0; i < m; i++) {
+        assert_int_equal(cmds[i], EC[i]);
+        if (fabs(got[i][0] - P[E[i]][0]) > 0.005 + 1e-9 || fabs(got[i][1] - P[E[i]][1]) > 0.005 + 1e-9)
+            fail_msg("point %zu: (%.4f, %.4f), expected (%.6f, %.6f): %s", i, got[i][0], got[i][1], P[E[i]][0],
+                     P[E[i]][1], d);
+    }
+    assert_null(strstr(d, "Z M")); /* the moves back are gone, no separator after a command */
+    assert_null(strstr(d, " -"));  /* none before a minus sign */
     free(out);
 }
 
@@ -172,6 +260,7 @@ int main(void)
     const struct CMUnitTest tests[] = {
         cmocka_unit_test(test_polyline_within_tolerance),
         cmocka_unit_test(test_collinear_dot_curve),
+        cmocka_unit_test(test_path_roundtrip),
         cmocka_unit_test(test_no_svg_element),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -253,8 +253,34 @@ static void svg_hnum(rbs_buf *out, long h, int short_form)
     rbs_buf_append(out, t, (size_t)n);
 }
 
-/* One number rounded to 0.01, trailing zeros dropped, appended to out. */
-static void svg_num(rbs_buf *out, double v) { svg_hnum(out, svg_h(v), 0); }
+/* The path-data writer of the compacted SVG: commands and numbers with a separator only where the SVG path
+ * grammar needs one (SVG 1.1 §8.3.9: none after a command letter, none before a minus sign, none before a
+ * number starting with its point after a number with a point), every number on
+ * the 0.01-pt grid in its shortest form (".5", "-.13"). at: the point written last [hundredths]. */
+typedef struct svg_pw {
+    rbs_buf *b;
+    int num;      /* the last thing written was a number */
+    int dot;      /* ... with a decimal point */
+    long at[2];   /* current point, as written [hundredths] */
+    long start[2]; /* the current subpath's start [hundredths] */
+} svg_pw;
+
+static void pw_cmd(svg_pw *w, char c)
+{
+    rbs_buf_append(w->b, &c, 1);
+    w->num = 0;
+}
+
+static void pw_num(svg_pw *w, long h)
+{
+    const long ah = h < 0 ? -h : h;
+    /* a number starting with "." after one with a point needs no separator either (".33.16": .33, .16) */
+    if (w->num && h >= 0 && !(ah < 100 && ah % 100 && w->dot))
+        rbs_buf_append(w->b, " ", 1);
+    svg_hnum(w->b, h, 1);
+    w->num = 1;
+    w->dot = ah % 100 != 0;
+}
 
 /* Distance [pt] of p from the segment a-b. */
 static double seg_dist(const double *a, const double *b, const double *p)
@@ -271,10 +297,9 @@ static double seg_dist(const double *a, const double *b, const double *p)
  * whose removal moves no left-out point farther than RBS_EXPORT_SVG_TOL from the drawn line (greedy, at
  * most 64 points left out in a row); the last point is always kept (a dot "M p L p" stays a dot). */
 #define RBS_EXPORT_SVG_TOL 0.03 /* [pt]: 10 µm, an eighth of a 300-dpi pixel */
-static void svg_polyline(rbs_buf *out, const double (*q)[2], size_t m)
+static void svg_polyline(svg_pw *w, const double (*q)[2], size_t m)
 {
     size_t anchor = 0;
-    long px = svg_h(q[0][0]), py = svg_h(q[0][1]); /* the point drawn last, as written (hundredths) */
     int opened = 0;
     for (size_t i = 1; i < m; i++) {
         if (i + 1 < m && i - anchor < 64) {
@@ -286,26 +311,30 @@ static void svg_polyline(rbs_buf *out, const double (*q)[2], size_t m)
         }
         /* relative line-tos on the written grid: "l dx dy dx dy ..." (no rounding drift) */
         const long hx = svg_h(q[i][0]), hy = svg_h(q[i][1]);
-        rbs_buf_append(out, opened ? " " : " l ", opened ? 1 : 3);
-        svg_hnum(out, hx - px, 1);
-        rbs_buf_append(out, " ", 1);
-        svg_hnum(out, hy - py, 1);
-        px = hx, py = hy;
+        if (!opened)
+            pw_cmd(w, 'l');
+        pw_num(w, hx - w->at[0]);
+        pw_num(w, hy - w->at[1]);
+        w->at[0] = hx, w->at[1] = hy;
         opened = 1;
         anchor = i;
     }
 }
 
-/* A path's data (cairo writes "M x y L x y C x y x y x y Z", space-separated) with its numbers rounded and
- * its runs of line-tos decimated (svg_polyline). Data of any other form is copied with rounding only. */
+/* A path's data (cairo writes "M x y L x y C x y x y x y Z", space-separated) rewritten: moves absolute,
+ * line-to runs decimated (svg_polyline) and curves as relative "l" / "c" on the 0.01-pt grid, the move cairo
+ * writes after each close path to the subpath's start left out (after "Z" the current point is that start
+ * already, SVG 1.1 §8.3.3), separators only where needed (svg_pw). Data of any other form is copied with
+ * rounding only. */
 static void svg_path_data(rbs_buf *out, const char *v, size_t n)
 {
     double (*q)[2] = NULL;
     size_t nq = 0, cap = 0;
     double cur[2] = {0, 0};
     rbs_buf o = {0};
+    svg_pw w = {.b = &o};
     const char *p = v, *end = v + n;
-    int bad = 0, first = 1;
+    int bad = 0, closed = 0;
     while (p < end && !bad) {
         while (p < end && *p == ' ')
             p++;
@@ -343,36 +372,42 @@ static void svg_path_data(rbs_buf *out, const char *v, size_t n)
             q[nq][0] = a[0], q[nq][1] = a[1];
             nq++;
             cur[0] = a[0], cur[1] = a[1];
+            closed = 0;
             continue;
         }
         if (nq) {
-            svg_polyline(&o, (const double (*)[2])q, nq);
+            svg_polyline(&w, (const double (*)[2])q, nq);
             nq = 0;
         }
-        if (!first)
-            rbs_buf_append(&o, " ", 1);
-        rbs_buf_append(&o, &c, 1);
-        for (int k = 0; k < np; k++) {
-            rbs_buf_append(&o, " ", 1);
-            svg_num(&o, a[k]);
+        if (c == 'M') {
+            const long hx = svg_h(a[0]), hy = svg_h(a[1]);
+            if (!(closed && hx == w.start[0] && hy == w.start[1])) { /* not the move back to the start */
+                pw_cmd(&w, 'M');
+                pw_num(&w, hx);
+                pw_num(&w, hy);
+            }
+            w.at[0] = w.start[0] = hx, w.at[1] = w.start[1] = hy;
+        } else if (c == 'C') {
+            pw_cmd(&w, 'c');
+            for (int k = 0; k < 6; k += 2) {
+                pw_num(&w, svg_h(a[k]) - w.at[0]);
+                pw_num(&w, svg_h(a[k + 1]) - w.at[1]);
+            }
+            w.at[0] = svg_h(a[4]), w.at[1] = svg_h(a[5]);
+        } else { /* Z: back at the subpath's start */
+            pw_cmd(&w, 'Z');
+            w.at[0] = w.start[0], w.at[1] = w.start[1];
         }
+        closed = c == 'Z';
         if (np)
             cur[0] = a[np - 2], cur[1] = a[np - 1];
-        first = 0;
     }
     if (!bad && nq)
-        svg_polyline(&o, (const double (*)[2])q, nq);
-    if (!bad && !o.failed) {
-        const char *d = o.data ? (const char *)o.data : "";
-        size_t len = o.len;
-        if (len && d[0] == ' ') /* a path starting with a line-to */
-            d++, len--;
-        rbs_buf_append(out, d, len);
-        if (o.len && n && v[n - 1] == ' ')
-            rbs_buf_append(out, " ", 1);
-    } else {
+        svg_polyline(&w, (const double (*)[2])q, nq);
+    if (!bad && !o.failed)
+        rbs_buf_append(out, o.data ? (const void *)o.data : (const void *)"", o.len);
+    else
         svg_round_numbers(out, v, n);
-    }
     rbs_buf_release(&o);
     free(q);
 }
@@ -395,6 +430,26 @@ static int global_id(const char *v, const char *ve, const char *name)
         if (*v < '0' || *v > '9')
             return 0;
     return 1;
+}
+
+/* The attribute value [v, ve) is cairo's glyph id "glyph<digits>-<digits>" (or a reference "#glyph...");
+ * no other id of cairo's SVG starts with "g" followed by a digit. */
+static int glyph_id(const char *v, const char *ve)
+{
+    v += *v == '#';
+    if (ve - v < 8 || strncmp(v, "glyph", 5))
+        return 0;
+    const char *p = v + 5;
+    int d1 = 0, dash = 0, d2 = 0;
+    for (; p < ve; p++) {
+        if (*p >= '0' && *p <= '9')
+            dash ? d2++ : d1++;
+        else if (*p == '-' && !dash && d1)
+            dash = 1;
+        else
+            return 0;
+    }
+    return d1 && d2;
 }
 
 /* The first occurrence of the NUL-terminated s in [p, end), or NULL. */
@@ -494,8 +549,21 @@ int rbs_export_svg_compact(const char *in, size_t n, char **out, size_t *out_len
                 rbs_buf_append(&o, "\"", 1);
             } else if (!strncmp(q, "<use", 4) && (attr_is(q, eq, "x") || attr_is(q, eq, "y"))) {
                 rbs_buf_append(&o, a, (size_t)(v - a));
-                svg_round_numbers(&o, v, (size_t)(ve - v));
+                char *e2 = NULL;
+                const double xv = strtod(v, &e2);
+                if (e2 == ve && isfinite(xv)) /* one number: its shortest form on the grid */
+                    svg_hnum(&o, svg_h(xv), 1);
+                else
+                    svg_round_numbers(&o, v, (size_t)(ve - v));
                 rbs_buf_append(&o, "\"", 1);
+            } else if ((attr_is(q, eq, "id") || attr_is(q, eq, "xlink:href")) && glyph_id(v, ve)) {
+                /* cairo's glyph ids "glyph<font>-<glyph>" as "g<font>-<glyph>" (every <use> names one) */
+                rbs_buf_append(&o, a, (size_t)(v - a));
+                if (*v == '#')
+                    rbs_buf_append(&o, "#", 1);
+                rbs_buf_append(&o, "g", 1);
+                const char *g = v + (*v == '#') + 5;
+                rbs_buf_append(&o, g, (size_t)(ve + 1 - g));
             } else if ((attr_is(q, eq, "id") || attr_is(q, eq, "xlink:href")) &&
                        (global_id(v, ve, "surface") || global_id(v, ve, "image"))) {
                 /* cairo numbers its surfaces and images per process: "surface15" depends on how many
