@@ -241,6 +241,46 @@ static void test_path_roundtrip(void **state)
     free(out);
 }
 
+/* A periodic orbit traced three times (the same 7 points each revolution, as a period-1 time history is):
+ * a plain stroke writes the loop once (its coverage is the union of its segments), a fill or a dashed stroke
+ * keeps all three (winding and dash phase count there); a later new segment is reached by a move. */
+static void test_repeated_loop(void **state)
+{
+    (void)state;
+    static const double L[7][2] = {{50.125, 20.5}, {61.75, 24.25}, {66.5, 33.875}, {60.25, 44.5},
+                                   {48.625, 41.125}, {43.375, 30.75}, {50.125, 20.5}};
+    const char *const style[3] = {"fill:none;stroke-width:0.5;stroke:rgb(12%,31%,61%);",
+                                  "stroke:none;fill-rule:evenodd;fill:rgb(12%,31%,61%);",
+                                  "fill:none;stroke-width:0.5;stroke-dasharray:2.5,1.5;"};
+    for (int k = 0; k < 3; k++) {
+        rbs_buf b = {0};
+        rbs_buf_printf(&b, "<svg version=\"1.1\"><path style=\"%s\" d=\"M %f %f ", style[k], L[0][0], L[0][1]);
+        for (int rev = 0; rev < 3; rev++) /* the third revolution stops at L[3] */
+            for (int i = 1; i < (rev < 2 ? 7 : 4); i++)
+                rbs_buf_printf(&b, "L %f %f ", L[i][0], L[i][1]);
+        rbs_buf_printf(&b, "L 70.5 50.25 \"/></svg>");
+        char *in = rbs_buf_take(&b, NULL);
+        size_t n = 0;
+        char *out = compact(in, &n);
+        double got[64][2];
+        char cmds[64];
+        const size_t m = parse_all(strstr(out, " d=\"") + 4, got, cmds, 64);
+        if (k == 0) { /* the loop once, then a move to where the pen stopped (L[3]) and the new segment */
+            assert_int_equal(m, 7 + 2);
+            assert_int_equal(cmds[7], 'M');
+            assert_int_equal(cmds[8], 'L');
+            assert_true(fabs(got[7][0] - L[3][0]) < 0.006 && fabs(got[7][1] - L[3][1]) < 0.006);
+            assert_true(fabs(got[8][0] - 70.5) < 0.006 && fabs(got[8][1] - 50.25) < 0.006);
+        } else {
+            assert_int_equal(m, 1 + 6 + 6 + 3 + 1);
+        }
+        for (size_t i = 0; i < 7 && i < m; i++)
+            assert_true(fabs(got[i][0] - L[i][0]) <= 0.005 + 1e-9 && fabs(got[i][1] - L[i][1]) <= 0.005 + 1e-9);
+        free(in);
+        free(out);
+    }
+}
+
 static void test_no_svg_element(void **state)
 {
     (void)state;
@@ -261,6 +301,7 @@ int main(void)
         cmocka_unit_test(test_polyline_within_tolerance),
         cmocka_unit_test(test_collinear_dot_curve),
         cmocka_unit_test(test_path_roundtrip),
+        cmocka_unit_test(test_repeated_loop),
         cmocka_unit_test(test_no_svg_element),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

@@ -16,6 +16,7 @@
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <cairo.h>
+#include <limits.h>
 #include <math.h>
 #include <png.h>
 #include <stdlib.h>
@@ -263,7 +264,59 @@ typedef struct svg_pw {
     int dot;      /* ... with a decimal point */
     long at[2];   /* current point, as written [hundredths] */
     long start[2]; /* the current subpath's start [hundredths] */
+    /* issue 23: the segments of a plain stroke written so far (dedup set), so a segment drawn again is left
+     * out: a periodic orbit traced over 40 revolutions is one loop on the grid, written once (a stroke's
+     * coverage is the union of its segments'; not done for fills, whose winding counts, or dashes, whose
+     * phase runs on). pos: the logical current point, where the pen would be [hundredths]. */
+    int dedup;
+    long pos[2];
+    long (*seg)[4];
+    size_t nseg, capseg; /* hash table of capseg (a power of 2) undirected segments, nseg used */
 } svg_pw;
+
+/* 1 when the segment a-b (either direction) was written in this path; else it is added (0). A table that
+ * cannot grow turns dedup off (the rest is written as it is). */
+static int seg_seen(svg_pw *w, const long *a, const long *b)
+{
+    long k[4];
+    const int sw = a[0] > b[0] || (a[0] == b[0] && a[1] > b[1]);
+    k[0] = sw ? b[0] : a[0], k[1] = sw ? b[1] : a[1], k[2] = sw ? a[0] : b[0], k[3] = sw ? a[1] : b[1];
+    if (2 * (w->nseg + 1) > w->capseg) {
+        const size_t nc = w->capseg ? 2 * w->capseg : 1024;
+        long (*t)[4] = malloc(nc * sizeof *t);
+        if (!t) {
+            w->dedup = 0;
+            return 0;
+        }
+        for (size_t i = 0; i < nc; i++)
+            t[i][0] = LONG_MIN;
+        for (size_t i = 0; i < w->capseg; i++)
+            if (w->seg[i][0] != LONG_MIN) {
+                unsigned long h = 1469598103934665603ul;
+                for (int j = 0; j < 4; j++)
+                    h = (h ^ (unsigned long)w->seg[i][j]) * 1099511628211ul;
+                size_t q = h & (nc - 1);
+                while (t[q][0] != LONG_MIN)
+                    q = (q + 1) & (nc - 1);
+                memcpy(t[q], w->seg[i], sizeof t[q]);
+            }
+        free(w->seg);
+        w->seg = t;
+        w->capseg = nc;
+    }
+    unsigned long h = 1469598103934665603ul;
+    for (int j = 0; j < 4; j++)
+        h = (h ^ (unsigned long)k[j]) * 1099511628211ul;
+    size_t q = h & (w->capseg - 1);
+    while (w->seg[q][0] != LONG_MIN) {
+        if (!memcmp(w->seg[q], k, sizeof k))
+            return 1;
+        q = (q + 1) & (w->capseg - 1);
+    }
+    memcpy(w->seg[q], k, sizeof k);
+    w->nseg++;
+    return 0;
+}
 
 static void pw_cmd(svg_pw *w, char c)
 {
@@ -310,14 +363,27 @@ static void svg_polyline(svg_pw *w, const double (*q)[2], size_t m)
                 continue;
         }
         /* relative line-tos on the written grid: "l dx dy dx dy ..." (no rounding drift) */
-        const long hx = svg_h(q[i][0]), hy = svg_h(q[i][1]);
+        const long hx = svg_h(q[i][0]), hy = svg_h(q[i][1]), h[2] = {hx, hy};
+        anchor = i;
+        if (w->dedup) {
+            if (seg_seen(w, w->pos, h)) { /* drawn already: left out, the pen moves on unseen */
+                w->pos[0] = hx, w->pos[1] = hy;
+                continue;
+            }
+            if (w->pos[0] != w->at[0] || w->pos[1] != w->at[1]) { /* after left-out segments: move there */
+                pw_cmd(w, 'M');
+                pw_num(w, w->pos[0]);
+                pw_num(w, w->pos[1]);
+                w->at[0] = w->pos[0], w->at[1] = w->pos[1];
+                opened = 0;
+            }
+        }
         if (!opened)
             pw_cmd(w, 'l');
         pw_num(w, hx - w->at[0]);
         pw_num(w, hy - w->at[1]);
-        w->at[0] = hx, w->at[1] = hy;
+        w->at[0] = w->pos[0] = hx, w->at[1] = w->pos[1] = hy;
         opened = 1;
-        anchor = i;
     }
 }
 
@@ -326,13 +392,14 @@ static void svg_polyline(svg_pw *w, const double (*q)[2], size_t m)
  * writes after each close path to the subpath's start left out (after "Z" the current point is that start
  * already, SVG 1.1 §8.3.3), separators only where needed (svg_pw). Data of any other form is copied with
  * rounding only. */
-static void svg_path_data(rbs_buf *out, const char *v, size_t n)
+static void svg_path_data(rbs_buf *out, const char *v, size_t n, int plain_stroke)
 {
     double (*q)[2] = NULL;
     size_t nq = 0, cap = 0;
     double cur[2] = {0, 0};
     rbs_buf o = {0};
-    svg_pw w = {.b = &o};
+    /* segments written twice left out only in a plain stroke of moves and line-tos */
+    svg_pw w = {.b = &o, .dedup = plain_stroke && !memchr(v, 'C', n) && !memchr(v, 'Z', n)};
     const char *p = v, *end = v + n;
     int bad = 0, closed = 0;
     while (p < end && !bad) {
@@ -386,7 +453,7 @@ static void svg_path_data(rbs_buf *out, const char *v, size_t n)
                 pw_num(&w, hx);
                 pw_num(&w, hy);
             }
-            w.at[0] = w.start[0] = hx, w.at[1] = w.start[1] = hy;
+            w.at[0] = w.start[0] = w.pos[0] = hx, w.at[1] = w.start[1] = w.pos[1] = hy;
         } else if (c == 'C') {
             pw_cmd(&w, 'c');
             for (int k = 0; k < 6; k += 2) {
@@ -410,6 +477,7 @@ static void svg_path_data(rbs_buf *out, const char *v, size_t n)
         svg_round_numbers(out, v, n);
     rbs_buf_release(&o);
     free(q);
+    free(w.seg);
 }
 
 /* The attribute name ending right before p[0] == '=' (p at '='), whole-word match. */
@@ -525,6 +593,7 @@ int rbs_export_svg_compact(const char *in, size_t n, char **out, size_t *out_len
         const char *tag_end = gt + 1;
         /* attributes of this tag: style -> class, d / x / y values rounded */
         const char *a = q;
+        int plain = 0; /* the tag's style (before its d) is a plain stroke */
         while (a < tag_end) {
             const char *eq = memchr(a, '=', (size_t)(tag_end - a));
             if (!eq || eq + 1 >= tag_end || eq[1] != '"') {
@@ -541,11 +610,13 @@ int rbs_export_svg_compact(const char *in, size_t n, char **out, size_t *out_len
                 size_t k = 0;
                 while (k < ns && !(sl[k] == (size_t)(ve - v) && !memcmp(sv[k], v, sl[k])))
                     k++;
+                /* a plain stroke: no fill, no dashes (the d after it may leave out repeated segments) */
+                plain = find_str(v, ve, "fill:none") && !find_str(v, ve, "stroke-dasharray");
                 rbs_buf_append(&o, a, (size_t)(eq - 5 - a));
                 rbs_buf_printf(&o, "class=\"s%zu\"", k);
             } else if (attr_is(q, eq, "d")) {
                 rbs_buf_append(&o, a, (size_t)(v - a));
-                svg_path_data(&o, v, (size_t)(ve - v));
+                svg_path_data(&o, v, (size_t)(ve - v), plain);
                 rbs_buf_append(&o, "\"", 1);
             } else if (!strncmp(q, "<use", 4) && (attr_is(q, eq, "x") || attr_is(q, eq, "y"))) {
                 rbs_buf_append(&o, a, (size_t)(v - a));
