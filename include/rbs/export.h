@@ -25,9 +25,12 @@ int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double
 int rbs_export_png_set_dpi(unsigned char **png, size_t *n, double dpi, rbs_error *err);
 
 /* issue 23: cairo's SVG text in[0..n) compacted (src/render/export.c): the numbers of path data (d) and of
- * glyph placements (<use x y>) rounded to 0.01 pt, each distinct style attribute replaced by a class of
- * one CSS sheet after the <svg> tag; everything else copied. *out malloc'ed (caller frees), *out_len its
- * length. RBS_ENOMEM; RBS_ELIB when there is no <svg> element. */
+ * glyph placements (<use x y>) on a 0.01-pt grid in their shortest form, path data with relative line-tos
+ * (runs decimated within 0.03 pt) and curves, separators only where the path grammar needs them, no move
+ * back to a subpath's start after a close, each segment of a plain stroke (no fill, no dashes) written
+ * once; glyph ids "glyph0-1" as "g0-1"; each distinct style attribute replaced by a class of one CSS sheet
+ * after the <svg> tag; cairo's surface and image ids numbered per file; everything else copied. *out
+ * malloc'ed (caller frees), *out_len its length. RBS_ENOMEM; RBS_ELIB when there is no <svg> element. */
 int rbs_export_svg_compact(const char *in, size_t n, char **out, size_t *out_len, rbs_error *err);
 
 #endif

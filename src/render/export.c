@@ -8,6 +8,9 @@
  * cairo's sticky error status is checked on the context and the surface after drawing and after
  * finishing, and mapped to RBS_ELIB.
  *
+ * PNG (issue 23): libpng at zlib level 1 with no row filter (png_encode); SVG (issue 23): cairo's text
+ * compacted (rbs_export_svg_compact: the grid, relative and decimated path data, repeated stroke segments
+ * written once, one class per style).
  * cairo's PNG writer records no resolution, so a pHYs chunk (pixels per metre = dpi / 0.0254, unit 1)
  * is inserted right after the IHDR chunk of the encoded stream, its CRC-32 computed with zlib's crc32.
  *
