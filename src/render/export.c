@@ -8,6 +8,9 @@
  * cairo's sticky error status is checked on the context and the surface after drawing and after
  * finishing, and mapped to RBS_ELIB.
  *
+ * PNG (issue 23): libpng at zlib level 1 with no row filter (png_encode); SVG (issue 23): cairo's text
+ * compacted (rbs_export_svg_compact: the grid, relative and decimated path data, repeated stroke segments
+ * written once, one class per style).
  * cairo's PNG writer records no resolution, so a pHYs chunk (pixels per metre = dpi / 0.0254, unit 1)
  * is inserted right after the IHDR chunk of the encoded stream, its CRC-32 computed with zlib's crc32.
  *
@@ -16,6 +19,7 @@
 #include <cairo-pdf.h>
 #include <cairo-svg.h>
 #include <cairo.h>
+#include <limits.h>
 #include <math.h>
 #include <png.h>
 #include <stdlib.h>
@@ -108,11 +112,13 @@ static void png_mem_write(png_structp png, png_bytep data, png_size_t n)
 static void png_no_flush(png_structp png) { (void)png; }
 
 /* issue 23: the image surface s as an 8-bit RGBA PNG into mb (RGB when every pixel is opaque, as a figure
- * on its white background is), through libpng with the fast settings (zlib level RBS_EXPORT_PNG_LEVEL,
- * the Up filter only): the pixels are those cairo's own writer writes (un-premultiplied ARGB32), the file
- * a little larger, written in a fraction of the time (the
- * adaptive filter search and level-6 deflate were 3/4 of `figures --format png`). row is a caller-owned
- * buffer of 4·width bytes. */
+ * on its white background is), through libpng with the fast settings: zlib level RBS_EXPORT_PNG_LEVEL and no
+ * row filter (PNG_FILTER_NONE). The pixels are those cairo's own writer writes (un-premultiplied ARGB32).
+ * Measured on pump-default's 40 figures at 300 dpi (callgrind, one thread): the Up filter cost 2.1e9
+ * instructions and made deflate slower and the files 4 % larger than no filter (figures are mostly flat areas
+ * and antialiased lines, where Up's differences are no more compressible than the pixels); the adaptive
+ * filter search and level-6 deflate were 3/4 of `figures --format png` before that. The opaque rows are
+ * converted by a branch-free loop. row is a caller-owned buffer of 4·width bytes. */
 #define RBS_EXPORT_PNG_LEVEL 1
 static int png_encode(cairo_surface_t *s, rbs_buf *mb, unsigned char *row, rbs_error *err)
 {
@@ -130,17 +136,18 @@ static int png_encode(cairo_surface_t *s, rbs_buf *mb, unsigned char *row, rbs_e
         png_destroy_write_struct(&png, &info);
         return err && err->status ? err->status : RBS_ELIB;
     }
-    int opaque = 1; /* a figure on its white background: RGB, a quarter less to deflate and to store */
-    for (int y = 0; y < h && opaque; y++) {
+    uint32_t all = 0xffffffffu; /* the AND of every pixel: opaque when its alpha byte is 255 */
+    for (int y = 0; y < h && all >> 24 == 255; y++) {
         const uint32_t *src = (const uint32_t *)(const void *)(px + (size_t)y * (size_t)stride);
-        for (int x = 0; x < w && opaque; x++)
-            opaque = src[x] >> 24 == 255;
+        for (int x = 0; x < w; x++)
+            all &= src[x];
     }
+    const int opaque = all >> 24 == 255; /* a figure on its white background: RGB, a quarter less to deflate */
     const int ch = opaque ? 3 : 4;
     png_set_write_fn(png, mb, png_mem_write, png_no_flush);
     png_set_compression_level(png, RBS_EXPORT_PNG_LEVEL);
     png_set_compression_strategy(png, Z_DEFAULT_STRATEGY);
-    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_UP);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
     png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, opaque ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGB_ALPHA,
                  PNG_INTERLACE_NONE,
                  PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
@@ -148,16 +155,20 @@ static int png_encode(cairo_surface_t *s, rbs_buf *mb, unsigned char *row, rbs_e
     for (int y = 0; y < h; y++) {
         const uint32_t *src = (const uint32_t *)(const void *)(px + (size_t)y * (size_t)stride);
         unsigned char *q = row;
-        for (int x = 0; x < w; x++, q += ch) { /* premultiplied native ARGB -> straight RGB(A), as cairo does */
-            const uint32_t v = src[x];
-            const unsigned a = v >> 24;
-            if (a == 255) { /* opaque (most pixels): no division */
+        if (opaque) { /* native ARGB with A = 255: premultiplied is straight */
+            for (int x = 0; x < w; x++, q += 3) {
+                const uint32_t v = src[x];
                 q[0] = (unsigned char)(v >> 16);
                 q[1] = (unsigned char)(v >> 8);
                 q[2] = (unsigned char)v;
-                if (ch == 4)
-                    q[3] = 255;
-            } else if (a == 0) {
+            }
+            png_write_row(png, row);
+            continue;
+        }
+        for (int x = 0; x < w; x++, q += ch) { /* premultiplied native ARGB -> straight RGBA, as cairo does */
+            const uint32_t v = src[x];
+            const unsigned a = v >> 24;
+            if (a == 0) {
                 q[0] = q[1] = q[2] = q[3] = 0;
             } else {
                 const unsigned r = (v >> 16) & 0xffu, g = (v >> 8) & 0xffu, b = v & 0xffu;
@@ -246,8 +257,86 @@ static void svg_hnum(rbs_buf *out, long h, int short_form)
     rbs_buf_append(out, t, (size_t)n);
 }
 
-/* One number rounded to 0.01, trailing zeros dropped, appended to out. */
-static void svg_num(rbs_buf *out, double v) { svg_hnum(out, svg_h(v), 0); }
+/* The path-data writer of the compacted SVG: commands and numbers with a separator only where the SVG path
+ * grammar needs one (SVG 1.1 §8.3.9: none after a command letter, none before a minus sign, none before a
+ * number starting with its point after a number with a point), every number on
+ * the 0.01-pt grid in its shortest form (".5", "-.13"). at: the point written last [hundredths]. */
+typedef struct svg_pw {
+    rbs_buf *b;
+    int num;      /* the last thing written was a number */
+    int dot;      /* ... with a decimal point */
+    long at[2];   /* current point, as written [hundredths] */
+    long start[2]; /* the current subpath's start [hundredths] */
+    /* issue 23: the segments of a plain stroke written so far (dedup set), so a segment drawn again is left
+     * out: a periodic orbit traced over 40 revolutions is one loop on the grid, written once (a stroke's
+     * coverage is the union of its segments'; not done for fills, whose winding counts, or dashes, whose
+     * phase runs on). pos: the logical current point, where the pen would be [hundredths]. */
+    int dedup;
+    long pos[2];
+    long (*seg)[4];
+    size_t nseg, capseg; /* hash table of capseg (a power of 2) undirected segments, nseg used */
+} svg_pw;
+
+/* 1 when the segment a-b (either direction) was written in this path; else it is added (0). A table that
+ * cannot grow turns dedup off (the rest is written as it is). */
+static int seg_seen(svg_pw *w, const long *a, const long *b)
+{
+    long k[4];
+    const int sw = a[0] > b[0] || (a[0] == b[0] && a[1] > b[1]);
+    k[0] = sw ? b[0] : a[0], k[1] = sw ? b[1] : a[1], k[2] = sw ? a[0] : b[0], k[3] = sw ? a[1] : b[1];
+    if (2 * (w->nseg + 1) > w->capseg) {
+        const size_t nc = w->capseg ? 2 * w->capseg : 1024;
+        long (*t)[4] = malloc(nc * sizeof *t);
+        if (!t) {
+            w->dedup = 0;
+            return 0;
+        }
+        for (size_t i = 0; i < nc; i++)
+            t[i][0] = LONG_MIN;
+        for (size_t i = 0; i < w->capseg; i++)
+            if (w->seg[i][0] != LONG_MIN) {
+                unsigned long h = 1469598103934665603ul;
+                for (int j = 0; j < 4; j++)
+                    h = (h ^ (unsigned long)w->seg[i][j]) * 1099511628211ul;
+                size_t q = h & (nc - 1);
+                while (t[q][0] != LONG_MIN)
+                    q = (q + 1) & (nc - 1);
+                memcpy(t[q], w->seg[i], sizeof t[q]);
+            }
+        free(w->seg);
+        w->seg = t;
+        w->capseg = nc;
+    }
+    unsigned long h = 1469598103934665603ul;
+    for (int j = 0; j < 4; j++)
+        h = (h ^ (unsigned long)k[j]) * 1099511628211ul;
+    size_t q = h & (w->capseg - 1);
+    while (w->seg[q][0] != LONG_MIN) {
+        if (!memcmp(w->seg[q], k, sizeof k))
+            return 1;
+        q = (q + 1) & (w->capseg - 1);
+    }
+    memcpy(w->seg[q], k, sizeof k);
+    w->nseg++;
+    return 0;
+}
+
+static void pw_cmd(svg_pw *w, char c)
+{
+    rbs_buf_append(w->b, &c, 1);
+    w->num = 0;
+}
+
+static void pw_num(svg_pw *w, long h)
+{
+    const long ah = h < 0 ? -h : h;
+    /* a number starting with "." after one with a point needs no separator either (".33.16": .33, .16) */
+    if (w->num && h >= 0 && !(ah < 100 && ah % 100 && w->dot))
+        rbs_buf_append(w->b, " ", 1);
+    svg_hnum(w->b, h, 1);
+    w->num = 1;
+    w->dot = ah % 100 != 0;
+}
 
 /* Distance [pt] of p from the segment a-b. */
 static double seg_dist(const double *a, const double *b, const double *p)
@@ -264,10 +353,9 @@ static double seg_dist(const double *a, const double *b, const double *p)
  * whose removal moves no left-out point farther than RBS_EXPORT_SVG_TOL from the drawn line (greedy, at
  * most 64 points left out in a row); the last point is always kept (a dot "M p L p" stays a dot). */
 #define RBS_EXPORT_SVG_TOL 0.03 /* [pt]: 10 µm, an eighth of a 300-dpi pixel */
-static void svg_polyline(rbs_buf *out, const double (*q)[2], size_t m)
+static void svg_polyline(svg_pw *w, const double (*q)[2], size_t m)
 {
     size_t anchor = 0;
-    long px = svg_h(q[0][0]), py = svg_h(q[0][1]); /* the point drawn last, as written (hundredths) */
     int opened = 0;
     for (size_t i = 1; i < m; i++) {
         if (i + 1 < m && i - anchor < 64) {
@@ -278,27 +366,45 @@ static void svg_polyline(rbs_buf *out, const double (*q)[2], size_t m)
                 continue;
         }
         /* relative line-tos on the written grid: "l dx dy dx dy ..." (no rounding drift) */
-        const long hx = svg_h(q[i][0]), hy = svg_h(q[i][1]);
-        rbs_buf_append(out, opened ? " " : " l ", opened ? 1 : 3);
-        svg_hnum(out, hx - px, 1);
-        rbs_buf_append(out, " ", 1);
-        svg_hnum(out, hy - py, 1);
-        px = hx, py = hy;
-        opened = 1;
+        const long hx = svg_h(q[i][0]), hy = svg_h(q[i][1]), h[2] = {hx, hy};
         anchor = i;
+        if (w->dedup) {
+            if (seg_seen(w, w->pos, h)) { /* drawn already: left out, the pen moves on unseen */
+                w->pos[0] = hx, w->pos[1] = hy;
+                continue;
+            }
+            if (w->pos[0] != w->at[0] || w->pos[1] != w->at[1]) { /* after left-out segments: move there */
+                pw_cmd(w, 'M');
+                pw_num(w, w->pos[0]);
+                pw_num(w, w->pos[1]);
+                w->at[0] = w->pos[0], w->at[1] = w->pos[1];
+                opened = 0;
+            }
+        }
+        if (!opened)
+            pw_cmd(w, 'l');
+        pw_num(w, hx - w->at[0]);
+        pw_num(w, hy - w->at[1]);
+        w->at[0] = w->pos[0] = hx, w->at[1] = w->pos[1] = hy;
+        opened = 1;
     }
 }
 
-/* A path's data (cairo writes "M x y L x y C x y x y x y Z", space-separated) with its numbers rounded and
- * its runs of line-tos decimated (svg_polyline). Data of any other form is copied with rounding only. */
-static void svg_path_data(rbs_buf *out, const char *v, size_t n)
+/* A path's data (cairo writes "M x y L x y C x y x y x y Z", space-separated) rewritten: moves absolute,
+ * line-to runs decimated (svg_polyline) and curves as relative "l" / "c" on the 0.01-pt grid, the move cairo
+ * writes after each close path to the subpath's start left out (after "Z" the current point is that start
+ * already, SVG 1.1 §8.3.3), separators only where needed (svg_pw). Data of any other form is copied with
+ * rounding only. */
+static void svg_path_data(rbs_buf *out, const char *v, size_t n, int plain_stroke)
 {
     double (*q)[2] = NULL;
     size_t nq = 0, cap = 0;
     double cur[2] = {0, 0};
     rbs_buf o = {0};
+    /* segments written twice left out only in a plain stroke of moves and line-tos */
+    svg_pw w = {.b = &o, .dedup = plain_stroke && !memchr(v, 'C', n) && !memchr(v, 'Z', n)};
     const char *p = v, *end = v + n;
-    int bad = 0, first = 1;
+    int bad = 0, closed = 0;
     while (p < end && !bad) {
         while (p < end && *p == ' ')
             p++;
@@ -336,38 +442,45 @@ static void svg_path_data(rbs_buf *out, const char *v, size_t n)
             q[nq][0] = a[0], q[nq][1] = a[1];
             nq++;
             cur[0] = a[0], cur[1] = a[1];
+            closed = 0;
             continue;
         }
         if (nq) {
-            svg_polyline(&o, (const double (*)[2])q, nq);
+            svg_polyline(&w, (const double (*)[2])q, nq);
             nq = 0;
         }
-        if (!first)
-            rbs_buf_append(&o, " ", 1);
-        rbs_buf_append(&o, &c, 1);
-        for (int k = 0; k < np; k++) {
-            rbs_buf_append(&o, " ", 1);
-            svg_num(&o, a[k]);
+        if (c == 'M') {
+            const long hx = svg_h(a[0]), hy = svg_h(a[1]);
+            if (!(closed && hx == w.start[0] && hy == w.start[1])) { /* not the move back to the start */
+                pw_cmd(&w, 'M');
+                pw_num(&w, hx);
+                pw_num(&w, hy);
+            }
+            w.at[0] = w.start[0] = w.pos[0] = hx, w.at[1] = w.start[1] = w.pos[1] = hy;
+        } else if (c == 'C') {
+            pw_cmd(&w, 'c');
+            for (int k = 0; k < 6; k += 2) {
+                pw_num(&w, svg_h(a[k]) - w.at[0]);
+                pw_num(&w, svg_h(a[k + 1]) - w.at[1]);
+            }
+            w.at[0] = svg_h(a[4]), w.at[1] = svg_h(a[5]);
+        } else { /* Z: back at the subpath's start */
+            pw_cmd(&w, 'Z');
+            w.at[0] = w.start[0], w.at[1] = w.start[1];
         }
+        closed = c == 'Z';
         if (np)
             cur[0] = a[np - 2], cur[1] = a[np - 1];
-        first = 0;
     }
     if (!bad && nq)
-        svg_polyline(&o, (const double (*)[2])q, nq);
-    if (!bad && !o.failed) {
-        const char *d = o.data ? (const char *)o.data : "";
-        size_t len = o.len;
-        if (len && d[0] == ' ') /* a path starting with a line-to */
-            d++, len--;
-        rbs_buf_append(out, d, len);
-        if (o.len && n && v[n - 1] == ' ')
-            rbs_buf_append(out, " ", 1);
-    } else {
+        svg_polyline(&w, (const double (*)[2])q, nq);
+    if (!bad && !o.failed)
+        rbs_buf_append(out, o.data ? (const void *)o.data : (const void *)"", o.len);
+    else
         svg_round_numbers(out, v, n);
-    }
     rbs_buf_release(&o);
     free(q);
+    free(w.seg);
 }
 
 /* The attribute name ending right before p[0] == '=' (p at '='), whole-word match. */
@@ -388,6 +501,26 @@ static int global_id(const char *v, const char *ve, const char *name)
         if (*v < '0' || *v > '9')
             return 0;
     return 1;
+}
+
+/* The attribute value [v, ve) is cairo's glyph id "glyph<digits>-<digits>" (or a reference "#glyph...");
+ * no other id of cairo's SVG starts with "g" followed by a digit. */
+static int glyph_id(const char *v, const char *ve)
+{
+    v += *v == '#';
+    if (ve - v < 8 || strncmp(v, "glyph", 5))
+        return 0;
+    const char *p = v + 5;
+    int d1 = 0, dash = 0, d2 = 0;
+    for (; p < ve; p++) {
+        if (*p >= '0' && *p <= '9')
+            dash ? d2++ : d1++;
+        else if (*p == '-' && !dash && d1)
+            dash = 1;
+        else
+            return 0;
+    }
+    return d1 && d2;
 }
 
 /* The first occurrence of the NUL-terminated s in [p, end), or NULL. */
@@ -463,6 +596,7 @@ int rbs_export_svg_compact(const char *in, size_t n, char **out, size_t *out_len
         const char *tag_end = gt + 1;
         /* attributes of this tag: style -> class, d / x / y values rounded */
         const char *a = q;
+        int plain = 0; /* the tag's style (before its d) is a plain stroke */
         while (a < tag_end) {
             const char *eq = memchr(a, '=', (size_t)(tag_end - a));
             if (!eq || eq + 1 >= tag_end || eq[1] != '"') {
@@ -479,16 +613,31 @@ int rbs_export_svg_compact(const char *in, size_t n, char **out, size_t *out_len
                 size_t k = 0;
                 while (k < ns && !(sl[k] == (size_t)(ve - v) && !memcmp(sv[k], v, sl[k])))
                     k++;
+                /* a plain stroke: no fill, no dashes (the d after it may leave out repeated segments) */
+                plain = find_str(v, ve, "fill:none") && !find_str(v, ve, "stroke-dasharray");
                 rbs_buf_append(&o, a, (size_t)(eq - 5 - a));
                 rbs_buf_printf(&o, "class=\"s%zu\"", k);
             } else if (attr_is(q, eq, "d")) {
                 rbs_buf_append(&o, a, (size_t)(v - a));
-                svg_path_data(&o, v, (size_t)(ve - v));
+                svg_path_data(&o, v, (size_t)(ve - v), plain);
                 rbs_buf_append(&o, "\"", 1);
             } else if (!strncmp(q, "<use", 4) && (attr_is(q, eq, "x") || attr_is(q, eq, "y"))) {
                 rbs_buf_append(&o, a, (size_t)(v - a));
-                svg_round_numbers(&o, v, (size_t)(ve - v));
+                char *e2 = NULL;
+                const double xv = strtod(v, &e2);
+                if (e2 == ve && isfinite(xv)) /* one number: its shortest form on the grid */
+                    svg_hnum(&o, svg_h(xv), 1);
+                else
+                    svg_round_numbers(&o, v, (size_t)(ve - v));
                 rbs_buf_append(&o, "\"", 1);
+            } else if ((attr_is(q, eq, "id") || attr_is(q, eq, "xlink:href")) && glyph_id(v, ve)) {
+                /* cairo's glyph ids "glyph<font>-<glyph>" as "g<font>-<glyph>" (every <use> names one) */
+                rbs_buf_append(&o, a, (size_t)(v - a));
+                if (*v == '#')
+                    rbs_buf_append(&o, "#", 1);
+                rbs_buf_append(&o, "g", 1);
+                const char *g = v + (*v == '#') + 5;
+                rbs_buf_append(&o, g, (size_t)(ve + 1 - g));
             } else if ((attr_is(q, eq, "id") || attr_is(q, eq, "xlink:href")) &&
                        (global_id(v, ve, "surface") || global_id(v, ve, "image"))) {
                 /* cairo numbers its surfaces and images per process: "surface15" depends on how many
