@@ -35,9 +35,6 @@ typedef struct rbs_ode_opts {
     double stiff_h;      /* RBS_STIFF_AUTO: switch only where the Dormand–Prince step is held below this
                           * [s] by stability (e.g. a fraction of the forcing period), and back where its
                           * stable step would exceed 1.5× it; 0: switch on stiffness alone */
-    double stiff_tol;    /* the Rosenbrock method's error test uses rtol and atol times this factor (>= 1; 0 = 1):
-                          * its steps are limited by accuracy alone, and a stiff stretch's accuracy need not be
-                          * the explicit method's (see integrator.c) */
 } rbs_ode_opts;
 
 #define RBS_INTEG_CANCEL_EVERY 1024u

@@ -24,11 +24,7 @@ enum { RBS_OUTCOME_OK = 0, RBS_OUTCOME_CONTACT = 1, RBS_OUTCOME_DIVERGED = 2, RB
  * T/1000 (6000 RHS evaluations per revolution; pump-default's stiffest speed, 90 rad/s, takes about 2000):
  * a Rosenbrock step costs about three explicit ones and takes 300-400 per revolution on paper-geometry's
  * whip (doc/method.md §4), so shorter explicit steps than T/1000 are where it pays. */
-#define RBS_SIM_STIFF_SPR 300u
-
-/* The Rosenbrock method's error test at this factor times the sweep's tolerance (rbs_ode_opts.stiff_tol; see
- * doc/method.md §4). */
-#define RBS_SIM_STIFF_TOL 100.0
+#define RBS_SIM_STIFF_SPR 1000u
 
 #define RBS_SIM_PERIOD_MAX 4 /* largest period of the period-n early end [revolutions] */
 

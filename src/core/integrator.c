@@ -47,12 +47,10 @@ struct rbs_integrator {
     int last_meth;          /* of the last accepted step */
     int iasti, nonsti;      /* Hairer's stiffness detection counters */
     double hsti;            /* sum of the step sizes of the current run of stiff-flagged steps */
-    double hdp;             /* the mean explicit step of the run that switched to the Rosenbrock method */
     int nback;              /* accepted Rosenbrock steps in a row that would be cheaper explicit */
     int need_jac, ros_rej;  /* J is of an earlier state; the last Rosenbrock attempt was rejected */
     unsigned long ros_nacc; /* accepted Rosenbrock steps since the switch (Gustafsson's controller) */
     double hacc, erracc, rho;
-    double ros_tolfac;      /* the Rosenbrock error test's tolerance factor (rbs_ode_opts.stiff_tol, >= 1) */
     size_t m;               /* order of the linear systems: n, or n/2 for a second-order system */
     double *rblk, *J, *E, *ft, *ak[6], *pv;
     lapack_int *piv;
@@ -200,11 +198,10 @@ int rbs_integrator_reset(rbs_integrator *it, rbs_ode_rhs f, void *ctx, const rbs
     memset(&it->st, 0, sizeof it->st);
     it->meth = it->last_meth = o->stiff == RBS_STIFF_ALWAYS;
     it->iasti = it->nonsti = it->nback = 0;
-    it->hsti = it->hdp = 0.0;
+    it->hsti = 0.0;
     it->need_jac = 1, it->ros_rej = 0, it->ros_nacc = 0;
     it->hacc = it->erracc = 0.0;
     it->rho = 0.0;
-    it->ros_tolfac = o->stiff_tol > 1.0 ? o->stiff_tol : 1.0;
     it->m = o->second_order ? o->second_order : it->n;
     for (size_t i = 0; i < it->n; i++)
         it->pv[i] = 1.0 / sqrt((double)it->n);
@@ -483,12 +480,6 @@ static int ros_stages(rbs_integrator *it, double h)
     return 0;
 }
 
-/* Back to the explicit method where the Rosenbrock step is shorter than this times the explicit step that
- * would replace it (a Rosenbrock step costs about three explicit ones, RBS_COST_*; below that, hysteresis) */
-#ifndef RBS_INTEG_BACK_RATIO
-#define RBS_INTEG_BACK_RATIO 2.0
-#endif
-
 /* One accepted Rosenbrock step (or an error), never past t_limit. */
 static int ros_step(rbs_integrator *it, double t_limit, rbs_error *err)
 {
@@ -536,7 +527,7 @@ static int ros_step(rbs_integrator *it, double t_limit, rbs_error *err)
                 const double e = it->ak[5][i] / (it->atol[i] + it->o.rtol * (a > b ? a : b));
                 en += e * e;
             }
-            en = sqrt(en / (double)n) / it->ros_tolfac;
+            en = sqrt(en / (double)n);
         }
         /* the new state's f (the next step's k1 and the switch back's FSAL), part of the step */
         const int accept_err = bad == 0 && (it->o.fixed_h > 0.0 || en <= 1.0) && isfinite(en);
@@ -610,8 +601,7 @@ static int ros_step(rbs_integrator *it, double t_limit, rbs_error *err)
         if (it->o.stiff == RBS_STIFF_AUTO) {
             it->rho = spectral_estimate(it);
             const double hex = it->rho > 0.0 ? 3.0 / it->rho : INFINITY;
-            const double hdp = hex < it->hdp ? hex : it->hdp;
-            const int cheap = h < RBS_INTEG_BACK_RATIO * hdp;
+            const int cheap = (it->o.stiff_h > 0.0 && hex > 1.5 * it->o.stiff_h) || h < 1.6 * hex;
             it->nback = cheap ? it->nback + 1 : 0;
             if (it->nback >= 10) {
                 it->meth = 0;
@@ -633,9 +623,7 @@ static int ros_step(rbs_integrator *it, double t_limit, rbs_error *err)
  * "Stiff": the estimate above RBS_INTEG_STIFF_HL = 2.5, not DOPRI5's 3.25: on paper-geometry's run-up at
  * 850 rad/s the controller holds h|λ| at 2.7–3.2 (the estimate, from two stage states, lies below |λ|h of
  * the Jacobian), 2000 steps per revolution that never count as stiff at 3.25. */
-#ifndef RBS_INTEG_STIFF_HL
-#define RBS_INTEG_STIFF_HL 1.0
-#endif
+#define RBS_INTEG_STIFF_HL 2.5
 static void detect_stiff(rbs_integrator *it, double h)
 {
     double num = 0.0, den = 0.0;
@@ -653,7 +641,6 @@ static void detect_stiff(rbs_integrator *it, double h)
             if (!(it->o.stiff_h > 0.0) || it->hsti / it->iasti < it->o.stiff_h) {
                 it->meth = 1;
                 it->st.nswitch++;
-                it->hdp = it->hsti / it->iasti;
                 it->need_jac = 1;
                 it->ros_rej = 0;
                 it->ros_nacc = 0;

@@ -696,7 +696,6 @@ static void sim_begin(sim_state *S, const rbs_rotor *rot, rbs_integrator *it, co
         S->oo.jac = rbs_rotor_jacobian_ode;
         S->oo.second_order = RBS_NSTATE / 2;
         S->oo.stiff_h = S->o->stiff_spr > 0 ? S->T / (double)S->o->stiff_spr : 0.0;
-        S->oo.stiff_tol = RBS_SIM_STIFF_TOL;
     }
 }
 
