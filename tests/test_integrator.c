@@ -645,6 +645,49 @@ static void test_stiff_auto_nonstiff(void **st)
     rbs_integrator_free(it);
 }
 
+/* 14. The Rosenbrock error test's tolerance factor (rbs_ode_opts.stiff_tol): 0 and 1 are the plain test, bit
+ * for bit; 100 at rtol 1e-9 takes the steps of about rtol 1e-7 (fewer than at factor 1, an error above the
+ * factor-1 run's and within 30× of 1e-7, as test 11 asks of rtol 1e-7); below 1, negative or not finite is
+ * refused. */
+static void test_rosenbrock_tol_factor(void **st)
+{
+    (void)st;
+    rbs_integrator *it = NULL;
+    assert_int_equal(rbs_integrator_new(&it, 2, NULL), RBS_OK);
+    const double tol = 1e-9, atol[2] = {tol, tol};
+    rbs_ode_opts o = {.rtol = tol, .atol = atol, .h_init = 1e-3, .stiff = RBS_STIFF_ALWAYS, .jac = osc_jac,
+                      .second_order = 1};
+    double y0[2], y1[2], e[3];
+    rbs_integrator_stats s[3];
+    const double fac[3] = {0.0, 1.0, 100.0};
+    for (int k = 0; k < 3; k++) {
+        o.stiff_tol = fac[k];
+        assert_int_equal(run_to(it, &o, TEND, NULL), RBS_OK);
+        s[k] = rbs_integrator_get_stats(it);
+        e[k] = err_at(rbs_integrator_y(it), TEND);
+        memcpy(k == 0 ? y0 : y1, rbs_integrator_y(it), sizeof y0);
+        if (k == 1) {
+            assert_memory_equal(y0, y1, sizeof y0);
+            assert_int_equal(s[1].naccept, s[0].naccept);
+            assert_int_equal(s[1].nreject, s[0].nreject);
+            assert_int_equal(s[1].nfev, s[0].nfev);
+        }
+        printf("integrator: RODAS rtol %.0e, error test x %g: %lu steps (%lu rejected), error at TEND %.3g\n", tol,
+               fac[k], s[k].naccept, s[k].nreject, e[k]);
+    }
+    if (!(s[2].naccept < s[1].naccept / 2) || !(e[2] > e[1]) || !(e[2] < 30.0 * 100.0 * tol))
+        fail_msg("factor 100: %lu steps (factor 1: %lu), error %.3g (factor 1: %.3g)", s[2].naccept, s[1].naccept,
+                 e[2], e[1]);
+    rbs_error err;
+    const double yy[2] = {X0, V0}, bad[4] = {0.5, -1.0, NAN, INFINITY};
+    for (int k = 0; k < 4; k++) {
+        o.stiff_tol = bad[k];
+        assert_int_equal(rbs_integrator_reset(it, osc_rhs, NULL, &o, 0.0, yy, &err), RBS_EINVAL);
+        assert_non_null(strstr(err.msg, "tolerance factor"));
+    }
+    rbs_integrator_free(it);
+}
+
 TEST_MAIN(
           cmocka_unit_test(test_exact_solution), cmocka_unit_test(test_fixed_step_order),
           cmocka_unit_test(test_tolerance),      cmocka_unit_test(test_dense_output),
@@ -652,4 +695,5 @@ TEST_MAIN(
           cmocka_unit_test(test_limits),         cmocka_unit_test(test_fixed_step_end),
           cmocka_unit_test(test_cancel_flag),    cmocka_unit_test(test_odd_dimension),
           cmocka_unit_test(test_rosenbrock_order), cmocka_unit_test(test_rosenbrock_tolerance),
-          cmocka_unit_test(test_stiff_switch),   cmocka_unit_test(test_stiff_auto_nonstiff))
+          cmocka_unit_test(test_stiff_switch),   cmocka_unit_test(test_stiff_auto_nonstiff),
+          cmocka_unit_test(test_rosenbrock_tol_factor))

@@ -35,6 +35,9 @@ typedef struct rbs_ode_opts {
     double stiff_h;      /* RBS_STIFF_AUTO: switch only where the Dormand–Prince step is held below this
                           * [s] by stability (e.g. a fraction of the forcing period), and back where its
                           * stable step would exceed 1.5× it; 0: switch on stiffness alone */
+    double stiff_tol;    /* the Rosenbrock method's error test at rtol and atol times this factor (>= 1; 0: 1,
+                          * the same test as the explicit method's). Off in the sweeps: see integrator.c for
+                          * what a factor of 10–100 breaks there */
 } rbs_ode_opts;
 
 #define RBS_INTEG_CANCEL_EVERY 1024u

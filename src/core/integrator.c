@@ -51,6 +51,7 @@ struct rbs_integrator {
     int need_jac, ros_rej;  /* J is of an earlier state; the last Rosenbrock attempt was rejected */
     unsigned long ros_nacc; /* accepted Rosenbrock steps since the switch (Gustafsson's controller) */
     double hacc, erracc, rho;
+    double ros_tolfac;      /* the Rosenbrock error test's tolerance factor (rbs_ode_opts.stiff_tol, >= 1) */
     size_t m;               /* order of the linear systems: n, or n/2 for a second-order system */
     double *rblk, *J, *E, *ft, *ak[6], *pv;
     lapack_int *piv;
@@ -183,6 +184,9 @@ int rbs_integrator_reset(rbs_integrator *it, rbs_ode_rhs f, void *ctx, const rbs
     if (o->stiff != RBS_STIFF_OFF && it->n > RBS_INTEG_ROS_NMAX)
         return rbs_error_set(err, RBS_EINVAL, "integrator: the Rosenbrock method takes at most %d components",
                              RBS_INTEG_ROS_NMAX);
+    if (!(o->stiff_tol == 0.0 || (o->stiff_tol >= 1.0 && isfinite(o->stiff_tol))))
+        return rbs_error_set(err, RBS_EINVAL, "integrator: Rosenbrock tolerance factor %g, allowed 0 or 1 .. inf",
+                             o->stiff_tol);
     if (o->second_order && 2 * o->second_order != it->n)
         return rbs_error_set(err, RBS_EINVAL, "integrator: second-order half %zu of dimension %zu", o->second_order,
                              it->n);
@@ -202,6 +206,7 @@ int rbs_integrator_reset(rbs_integrator *it, rbs_ode_rhs f, void *ctx, const rbs
     it->need_jac = 1, it->ros_rej = 0, it->ros_nacc = 0;
     it->hacc = it->erracc = 0.0;
     it->rho = 0.0;
+    it->ros_tolfac = o->stiff_tol > 1.0 ? o->stiff_tol : 1.0;
     it->m = o->second_order ? o->second_order : it->n;
     for (size_t i = 0; i < it->n; i++)
         it->pv[i] = 1.0 / sqrt((double)it->n);
@@ -527,7 +532,7 @@ static int ros_step(rbs_integrator *it, double t_limit, rbs_error *err)
                 const double e = it->ak[5][i] / (it->atol[i] + it->o.rtol * (a > b ? a : b));
                 en += e * e;
             }
-            en = sqrt(en / (double)n);
+            en = sqrt(en / (double)n) / it->ros_tolfac; /* x / 1.0 is x: the default's bits are kept */
         }
         /* the new state's f (the next step's k1 and the switch back's FSAL), part of the step */
         const int accept_err = bad == 0 && (it->o.fixed_h > 0.0 || en <= 1.0) && isfinite(en);
