@@ -1144,6 +1144,29 @@ static long colour_pixels(cairo_surface_t *s, int w, int h, rbs_rgb c)
     return n;
 }
 
+/* The Bode drawn at 3x into a fresh image (caller frees the surface); *hp its height [pt]. */
+static cairo_surface_t *bode_image(const rbs_results *r, int *W, int *H, double *hp)
+{
+    rbs_figure f[4];
+    size_t n = 0;
+    rbs_error err;
+    assert_int_equal(rbs_figures_expand(r, "bode", f, 4, &n, &err), RBS_OK);
+    assert_int_equal(n, 1);
+    const double w = 481.9, h = rbs_figure_height(r, &f[0], w);
+    *W = 3 * (int)ceil(w);
+    *H = 3 * (int)ceil(h);
+    *hp = h;
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, *W, *H);
+    cairo_t *cr = cairo_create(s);
+    cairo_scale(cr, 3, 3);
+    rbs_canvas *cv = wrap(cr);
+    assert_int_equal(rbs_figure_draw(cv, 0, 0, w, h, r, &f[0], &err), RBS_OK);
+    cairo_surface_flush(s);
+    rbs_canvas_free(cv);
+    cairo_destroy(cr);
+    return s;
+}
+
 /* Count the VP-coloured pixels of the Bode drawn with the fixture's modes all stable, or unstable (max Re > 0)
  * above speed `above`; the grey band's pixels (r = g = b, darker than the grid) in *grey. */
 static long bode_vp_pixels(rbs_results *r, double above, long *grey)
@@ -1154,23 +1177,11 @@ static long bode_vp_pixels(rbs_results *r, double above, long *grey)
         m->modes[i].max_re = m->speeds[i].speed > above ? 2.385 : -1.173;
     for (size_t i = 0; i < t->n_speeds; i++)
         t->modes[i].max_re = -1.173;
-    rbs_figure f[4];
-    size_t n = 0;
-    rbs_error err;
-    assert_int_equal(rbs_figures_expand(r, "bode", f, 4, &n, &err), RBS_OK);
-    assert_int_equal(n, 1);
-    const double w = 481.9, h = rbs_figure_height(r, &f[0], w);
-    const int W = 3 * (int)ceil(w), H = 3 * (int)ceil(h); /* at 3x, so thin lines have solid pixels */
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
-    cairo_t *cr = cairo_create(s);
-    cairo_scale(cr, 3, 3);
-    rbs_canvas *cv = wrap(cr);
-    assert_int_equal(rbs_figure_draw(cv, 0, 0, w, h, r, &f[0], &err), RBS_OK);
-    cairo_surface_flush(s);
+    int W, H;
+    double h;
+    cairo_surface_t *s = bode_image(r, &W, &H, &h);
     const long blue = colour_pixels(s, W, H, rbs_figkit_method_color(RBS_METHOD_VP));
     *grey = colour_pixels(s, W, H, (rbs_rgb){0.35 * 0.16 + 0.84, 0.35 * 0.16 + 0.84, 0.35 * 0.16 + 0.84});
-    rbs_canvas_free(cv);
-    cairo_destroy(cr);
     cairo_surface_destroy(s);
     return blue;
 }
@@ -1200,28 +1211,6 @@ static void test_bode_unstable_gap(void **state)
     if (!strstr(cap, "VP 823–1490 rad/s; traditional stable over the whole sweep") || !strstr(cap, "broken"))
         fail_msg("caption: %s", cap);
     rbs_results_free(r);
-}
-
-/* The Bode drawn at 3x into a fresh image (caller frees the surface); *hp its height [pt]. */
-static cairo_surface_t *bode_image(const rbs_results *r, int *W, int *H, double *hp)
-{
-    rbs_figure f[4];
-    size_t n = 0;
-    rbs_error err;
-    assert_int_equal(rbs_figures_expand(r, "bode", f, 4, &n, &err), RBS_OK);
-    const double w = 481.9, h = rbs_figure_height(r, &f[0], w);
-    *W = 3 * (int)ceil(w);
-    *H = 3 * (int)ceil(h);
-    *hp = h;
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, *W, *H);
-    cairo_t *cr = cairo_create(s);
-    cairo_scale(cr, 3, 3);
-    rbs_canvas *cv = wrap(cr);
-    assert_int_equal(rbs_figure_draw(cv, 0, 0, w, h, r, &f[0], &err), RBS_OK);
-    cairo_surface_flush(s);
-    rbs_canvas_free(cv);
-    cairo_destroy(cr);
-    return s;
 }
 
 /* Issue 23: the journal panel (b) of the Bode marks the nonlinear sweep's 1× of journal 2 (component_1x.y2),
