@@ -71,8 +71,11 @@ double rbs_model_omega_ref(const rbs_model *m);
 /* VP inputs v_z, z, τ at (eps, omega [rad/s]), clamped into the sample box; *clamped set to 1 if so. */
 void rbs_model_vp_inputs(const rbs_model *m, double eps, double omega, double out[3], int *clamped);
 
-/* Seal coefficients of method at speed omega and eccentricity eps (< 1), evaluated directly (no tables).
- * inputs (may be NULL) receives (v_z, z, τ) used; base (may be NULL) Childs' intermediates. */
+/* Seal coefficients of method (RBS_METHOD_*) at speed omega [rad/s] and eccentricity eps (0 <= eps < 1),
+ * evaluated directly (no tables) by the method's coefficient source (src/include/rbs/coeff_source.h, its
+ * direct). inputs (may be NULL) receives (v_z, z, τ) used; base (may be NULL) Childs' intermediates; clamped
+ * (may be NULL) 1 when the VP inputs were clamped. RBS_EINVAL for eps outside [0, 1), an unknown method, VP
+ * without surfaces; nothing is written on failure. */
 int rbs_model_coeffs(const rbs_model *m, int method, double omega, double eps, rbs_seal_coeffs *out,
                      rbs_seal_base *base, double inputs[3], int *clamped, rbs_error *err);
 

@@ -11,14 +11,24 @@
 
 typedef struct rbs_rotor rbs_rotor;
 
-/* Per-thread evaluation context for one model and method. The model must outlive the context. */
-int rbs_rotor_new(rbs_rotor **out, const rbs_model *m, int method, rbs_error *err);
-void rbs_rotor_free(rbs_rotor *r);
+/* A seal-coefficient source (src/include/rbs/coeff_source.h: traditional, vp, or a caller's own record). */
+struct rbs_coeff_source_type;
 
-/* Prepare speed omega [rad/s] > 0: Childs' ε-independent numbers once per speed; for VP the surfaces are
- * reduced to a 1-D table in ε of (K0, D0, Mf, τ) at this ω, refined until it matches the direct RBF
- * evaluation to 1e-10 (relative) at test points between nodes. fast = 0 keeps direct evaluation
- * (RBF + Childs' formulas at every RHS call: the reference path). */
+/* Per-thread evaluation context for one model and method (RBS_METHOD_*: the index of its coefficient source
+ * in the registry; RBS_EINVAL for another number, or for VP without fitted surfaces). The model must outlive
+ * the context; *out is NULL on failure. */
+int rbs_rotor_new(rbs_rotor **out, const rbs_model *m, int method, rbs_error *err);
+/* The same with the coefficient source src (a registered record or the caller's own, which must outlive the
+ * context); rbs_rotor_method is then src's registry index, -1 for an unregistered one. */
+int rbs_rotor_new_source(rbs_rotor **out, const rbs_model *m, const struct rbs_coeff_source_type *src,
+                         rbs_error *err);
+void rbs_rotor_free(rbs_rotor *r); /* accepts NULL */
+
+/* Prepare speed omega [rad/s] > 0: the bearing and seal models' and the coefficient source's per-speed part
+ * (traditional: Childs' ε-independent numbers once per speed; VP: the surfaces reduced to a 1-D table in ε
+ * of (K0, D0, Mf, τ) at this ω, refined until it matches the direct RBF evaluation to 1e-10 (relative) at
+ * test points between nodes). fast = 0 keeps direct evaluation (for VP: RBF + Childs' formulas at every RHS
+ * call, the reference path). */
 int rbs_rotor_set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err);
 
 /* Right-hand side dy/dt at time t [s] (ODE callback: ctx is the rbs_rotor). Returns 0, or 1 when the state
@@ -28,7 +38,7 @@ int rbs_rotor_rhs(double t, const double *y, double *dydt, void *ctx);
 /* Seal coefficients the RHS uses at disk eccentricity eps (table path when fast). */
 int rbs_rotor_seal_at(const rbs_rotor *r, double eps, rbs_seal_coeffs *c);
 
-/* 1 when the VP inputs at state y lie outside the sample box (ε or ω clamped); 0 for traditional. */
+/* 1 when the source's data are clamped at state y (VP: ε or ω outside the sample box); 0 for traditional. */
 int rbs_rotor_clamped(const rbs_rotor *r, const double *y);
 
 /* Static equilibrium at the current speed (no unbalance, zero velocities): Newton with a backtracking
@@ -45,10 +55,11 @@ int rbs_rotor_jacobian(const rbs_rotor *r, const double *y, double *J, rbs_error
 
 /* Accessors. */
 double rbs_rotor_speed(const rbs_rotor *r);
-int rbs_rotor_method(const rbs_rotor *r);
+int rbs_rotor_method(const rbs_rotor *r);          /* RBS_METHOD_* of the source; -1: an unregistered source */
+const struct rbs_coeff_source_type *rbs_rotor_source(const rbs_rotor *r);
 const rbs_model *rbs_rotor_model(const rbs_rotor *r);
-size_t rbs_rotor_table_size(const rbs_rotor *r);   /* VP table nodes at this speed (0 when direct) */
-double rbs_rotor_table_error(const rbs_rotor *r);  /* measured max relative table error */
+size_t rbs_rotor_table_size(const rbs_rotor *r);   /* the source's table nodes at this speed (0: direct, none) */
+double rbs_rotor_table_error(const rbs_rotor *r);  /* its measured max relative error (0 without a table) */
 
 /* Scales that make the state dimensionless (doc/method.md §2): C, C, c, c, c, c, then the same × Ω. */
 void rbs_rotor_scales(const rbs_rotor *r, double *scale);

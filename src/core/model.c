@@ -1,9 +1,11 @@
 /* model.c — the variant's physical model and the VP response surfaces (paper §3–4, doc/method.md §3.3–3.4).
  * The surfaces interpolate the sampled v_z, z and τ over (ε, ω = Ω/Ω_ref) with rbs_rbf; outside the
- * sampled box the arguments are clamped. No I/O. */
+ * sampled box the arguments are clamped. rbs_model_coeffs evaluates a method's coefficients directly through its
+ * coefficient source's record (rbs/coeff_source.h). No I/O. */
 #include "rbs/model.h"
 
 #include "rbs/bulkflow.h"
+#include "rbs/coeff_source.h"
 
 #include <math.h>
 #include <stdint.h>
@@ -180,30 +182,23 @@ int rbs_model_coeffs(const rbs_model *m, int method, double omega, double eps, r
 {
     if (!(eps >= 0.0 && eps < 1.0))
         return rbs_error_set(err, RBS_EINVAL, "eccentricity %g outside [0, 1)", eps);
-    double in[3];
-    int c = 0;
-    if (method == RBS_METHOD_VP) {
-        if (!m->vp[0])
-            return rbs_error_set(err, RBS_EINVAL, "VP surfaces not fitted");
-        rbs_model_vp_inputs(m, eps, omega, in, &c);
-    } else {
-        int sv = rbs_model_trad_vz(m, omega, &in[0], err);
-        if (sv != RBS_OK)
-            return sv;
-        in[1] = m->trad.z;
-        in[2] = rbs_seal_tau_trad(&m->trad, eps);
-    }
+    const rbs_coeff_source_type *src = method >= 0 ? rbs_coeff_source_at((size_t)method) : NULL;
+    if (!src)
+        return rbs_error_set(err, RBS_EINVAL, "no seal-coefficient method %d", method);
+    rbs_seal_coeffs c;
     rbs_seal_base b;
-    int st = rbs_model_seal_base(m, omega, in[0], in[1], &b, err);
+    double in[3];
+    int cl = 0;
+    const int st = src->direct(m, omega, eps, &c, &b, in, &cl, err);
     if (st != RBS_OK)
-        return rbs_error_prefix(err, st, "%s seal at speed %g rad/s, eps %g", rbs_method_name(method), omega, eps);
-    rbs_seal_coeffs_eval(&m->seal, &b, eps, in[2], out);
+        return st;
+    *out = c;
     if (base)
         *base = b;
     if (inputs)
         memcpy(inputs, in, sizeof in);
     if (clamped)
-        *clamped = c;
+        *clamped = cl;
     return RBS_OK;
 }
 

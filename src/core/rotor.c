@@ -5,17 +5,16 @@
  *           m1 Ÿ1 = M1 E1 Ω² sin Ωt − M1 g − D1 Ẏ1 − K1(Y1−Y2) − K2(Y1−Y3) + Fseal_y
  * Journals: M2 Ẍ2 = −D2 Ẋ2 − K1(X2−X1) + FX(2),  M2 Ÿ2 = −D2 Ẏ2 − K1(Y2−Y1) + FY(2) − M2 g  (same for 3)
  * Fseal is the seal model's force (rbs/seal_model.h: Eq. (1) without its inertia term by default, seal.c) from
- * the method's coefficients (the coefficient source: traditional or VP); F(2), F(3) the bearing model's force (rbs/bearing_model.h:
- * Capone's film, bearing.c, by default; a coefficient table, bearing_table.c), through its type record.
- *
- * Speed-up for VP (doc/method.md §3.4): Ω is fixed during a run, so v_z(ε), z(ε), τ(ε) at this ω and the Childs
- * coefficients built from them are tabulated once per speed on a uniform ε grid and read with 4-point
- * Lagrange interpolation; the table is refined until it agrees with the direct evaluation to 1e-10.
+ * the coefficients K, D, Mf, τ at the disk's ε of the method's coefficient source (rbs/coeff_source.h:
+ * traditional, coeff_trad.c; VP, coeff_vp.c, with its per-speed table), through its type record; F(2), F(3) the
+ * bearing model's force (rbs/bearing_model.h: Capone's film, bearing.c, by default; a coefficient table,
+ * bearing_table.c), through its type record.
  * Symmetric rotors (issue 24): where journals 2 and 3 are in bit-identical states, as a rotor with k1 = k2,
  * d2 = d3, m2 = m3 started symmetric stays in every stage, the RHS, the Jacobian and the tangent evaluate the
  * bearing model once for both (the same function of the same bits: results unchanged bit for bit). */
 #include "rbs/rotor.h"
 
+#include "rbs/coeff_source.h"
 #include "rbs/seal_model.h"
 
 #include <lapacke.h>
@@ -24,30 +23,18 @@
 #include <stdlib.h>
 #include <string.h>
 
-#define TABLE_MIN 256
-#define TABLE_MAX 65536
-#define TABLE_TOL 1e-10
-
 struct rbs_rotor {
     const rbs_model *m;
-    int method, fast, unbalance;
+    int method, unbalance;      /* method: the source's registry index (RBS_METHOD_*), -1 for another source */
     double omega;
-    rbs_seal_base base;      /* traditional: the constant part at this speed */
-    /* VP: box and table */
-    double elo, ehi, wlo, whi, wclamped; /* wclamped: ω used (inside the box) */
-    int speed_clamped;
-    size_t nt;               /* intervals; nodes = nt + 1 */
-    double h, inv_h;
-    double *tab;             /* (nt+1) × 4: K0, D0, Mf, tau */
-    size_t cap;
-    double *mid;             /* nt × 4: direct values at the interval middles checked (the next level's odd nodes) */
-    int shared;              /* the three surfaces share their points: one pass of kernel values (rbf.c) */
-    double tab_err;
-    /* per-speed constants of the right-hand side (rbs_rotor_set_speed) and the model's seal exponents */
+    /* the coefficient source and its evaluation state (prepared per speed); cat = src->at (the hot call) */
+    const rbs_coeff_source_type *src;
+    void *cs;
+    int (*cat)(const void *, double, rbs_seal_coeffs *);
+    /* per-speed constants of the right-hand side (rbs_rotor_set_speed) */
     const rbs_bearing_type *bt; /* the bearing model and its evaluation state (prepared per speed) */
     void *bs;
     int (*bforce)(const void *, double, double, double, double, double *, double *); /* bt->force */
-    rbs_seal_ecc ecc;
     const rbs_seal_type *st;    /* the seal model and its evaluation state (prepared per speed) */
     void *ss;
     double unb_amp, inv_m2, inv_m3;
@@ -57,18 +44,35 @@ struct rbs_rotor {
 int rbs_rotor_new(rbs_rotor **out, const rbs_model *m, int method, rbs_error *err)
 {
     *out = NULL;
-    if (method == RBS_METHOD_VP && !m->vp[0])
-        return rbs_error_set(err, RBS_EINVAL, "VP method needs fitted response surfaces");
+    const rbs_coeff_source_type *src = method >= 0 ? rbs_coeff_source_at((size_t)method) : NULL;
+    if (!src)
+        return rbs_error_set(err, RBS_EINVAL, "no seal-coefficient method %d", method);
+    return rbs_rotor_new_source(out, m, src, err);
+}
+
+int rbs_rotor_new_source(rbs_rotor **out, const rbs_model *m, const rbs_coeff_source_type *src, rbs_error *err)
+{
+    *out = NULL;
+    void *cs = NULL;
+    int sst = src->alloc(m, &cs, err); /* first: a model without what the source reads fails before the rest */
+    if (sst != RBS_OK)
+        return sst;
     rbs_rotor *r = calloc(1, sizeof *r);
-    if (!r)
+    if (!r) {
+        src->free(cs);
         return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    }
     r->m = m;
-    r->method = method;
+    r->src = src;
+    r->cs = cs;
+    r->cat = src->at;
+    r->method = rbs_coeff_source_index(src);
     r->unbalance = 1;
     r->bt = rbs_bearing_params_type(&m->bearing);
     r->bs = r->bt->alloc(&m->bearing);
     r->bforce = r->bt->force;
     if (!r->bs) {
+        src->free(cs);
         free(r);
         return rbs_error_set(err, RBS_ENOMEM, "out of memory");
     }
@@ -76,16 +80,12 @@ int rbs_rotor_new(rbs_rotor **out, const rbs_model *m, int method, rbs_error *er
     r->ss = r->st->alloc(&m->seal);
     if (!r->ss) {
         r->bt->free(r->bs);
+        src->free(cs);
         free(r);
         return rbs_error_set(err, RBS_ENOMEM, "out of memory");
     }
-    rbs_seal_ecc_prepare(&m->seal, &r->ecc);
     r->inv_m2 = 1.0 / m->rotor.m2;
     r->inv_m3 = 1.0 / m->rotor.m3;
-    if (method == RBS_METHOD_VP) {
-        rbs_rbf_bounds(m->vp[0], &r->elo, &r->ehi, &r->wlo, &r->whi);
-        r->shared = rbs_rbf_same_points(m->vp[0], m->vp[1]) && rbs_rbf_same_points(m->vp[0], m->vp[2]);
-    }
     *out = r;
     return RBS_OK;
 }
@@ -94,183 +94,22 @@ void rbs_rotor_free(rbs_rotor *r)
 {
     if (!r)
         return;
-    free(r->tab);
-    free(r->mid);
+    r->src->free(r->cs);
     r->bt->free(r->bs);
     r->st->free(r->ss);
     free(r);
 }
 
-/* Direct VP coefficients at eps (clamped into the box) for the current speed. */
-static int vp_direct(const rbs_rotor *r, double eps, double out[4], rbs_error *err)
-{
-    const rbs_model *m = r->m;
-    double x = eps, y = r->wclamped, in[3];
-    rbs_rbf_clamp(m->vp[0], &x, &y);
-    if (r->shared) {
-        const rbs_rbf *const f[3] = {m->vp[0], m->vp[1], m->vp[2]};
-        rbs_rbf_eval_shared(f, 3, x, y, in);
-    } else {
-        for (int q = 0; q < 3; q++)
-            in[q] = rbs_rbf_eval(m->vp[q], x, y);
-    }
-    rbs_seal_base b;
-    int st = rbs_model_seal_base(m, r->omega, in[0], in[1], &b, err);
-    if (st != RBS_OK)
-        return rbs_error_prefix(err, st, "VP seal coefficients at eps %.4g, speed %g rad/s", x, r->omega);
-    out[0] = b.K0;
-    out[1] = b.D0;
-    out[2] = b.Mf;
-    out[3] = in[2];
-    return RBS_OK;
-}
-
-/* Cell of the 1-D table for eccentricity eps: the index i of the second of the four nodes i-1..i+2 of the
- * Lagrange stencil (clamped to 1..nt-2), and *t, the position from node i in units of the spacing. */
-static inline long table_cell(const rbs_rotor *r, double eps, double *t)
-{
-    const double s = (eps - r->elo) * r->inv_h;
-    long i = (long)s; /* = floor(s): eps >= elo (the callers clamp it) */
-    if (i < 1)
-        i = 1;
-    if (i > (long)r->nt - 2)
-        i = (long)r->nt - 2;
-    *t = s - (double)i;
-    return i;
-}
-
-static inline void table_lookup(const rbs_rotor *r, double eps, double out[4])
-{
-    double t;
-    const long i = table_cell(r, eps, &t);
-    const double tm = t - 1.0, tp = t + 1.0, t2 = t - 2.0;
-    const double w0 = -t * tm * t2 / 6.0, w1 = tp * tm * t2 / 2.0, w2 = -tp * t * t2 / 2.0,
-                 w3 = tp * t * tm / 6.0;
-    const double *a = r->tab + 4 * (size_t)(i - 1);
-    for (int q = 0; q < 4; q++)
-        out[q] = w0 * a[q] + w1 * a[4 + q] + w2 * a[8 + q] + w3 * a[12 + q];
-}
-
-/* Largest relative difference (per column, against the column scale sc) between the table and the direct
- * values d at eps. */
-static double table_diff(const rbs_rotor *r, double eps, const double d[4], const double sc[4])
-{
-    double t[4], worst = 0.0;
-    table_lookup(r, eps, t);
-    for (int q = 0; q < 4; q++)
-        if (sc[q] > 0)
-            worst = fmax(worst, fabs(t[q] - d[q]) / sc[q]);
-    return worst;
-}
-
-/* The table at this speed: nt = 256, 512, ... intervals until the interpolant matches the direct values to
- * TABLE_TOL at the middle of every interval (the cubic RBF's third derivative jumps at the samples' ε, so the
- * error is not smooth across the range and a sparse check can miss it) and at 97 points at irrational
- * offsets. The result depends on ω alone. No value is evaluated twice: the nodes of level 2nt are those of
- * level nt (even) and its interval middles (odd; elo + (2j+1)(h/2) and elo + (j+½)h are the same double,
- * as h/2 is exact), and a level's check stops at its first miss — the middles checked so far become nodes,
- * the rest are evaluated then. */
-static int build_table(rbs_rotor *r, rbs_error *err)
-{
-    size_t nmid = 0; /* middles of the previous level evaluated (a prefix: they are checked in order) */
-    for (size_t nt = TABLE_MIN; nt <= TABLE_MAX; nt *= 2) {
-        if (nt + 1 > r->cap) {
-            double *t = realloc(r->tab, 4 * (nt + 1) * sizeof *t), *mid = NULL;
-            if (t)
-                r->tab = t;
-            if (t)
-                mid = realloc(r->mid, 4 * nt * sizeof *mid);
-            if (!t || !mid)
-                return rbs_error_set(err, RBS_ENOMEM, "out of memory for the VP table");
-            r->mid = mid;
-            r->cap = nt + 1;
-        }
-        const size_t prev = nt == TABLE_MIN ? 0 : nt / 2; /* intervals of the previous level (0: none) */
-        r->nt = nt;
-        r->h = (r->ehi - r->elo) / (double)nt;
-        r->inv_h = 1.0 / r->h;
-        if (prev) { /* spread the previous nodes to the even places (from the top: no overwrite) */
-            for (size_t j = prev + 1; j-- > 0;)
-                memmove(r->tab + 8 * j, r->tab + 4 * j, 4 * sizeof *r->tab);
-        }
-        for (size_t i = prev ? 1 : 0; i <= nt; i += prev ? 2 : 1) {
-            const size_t j = i / 2; /* odd node i = middle j of the previous level */
-            if (prev && j < nmid) {
-                memcpy(r->tab + 4 * i, r->mid + 4 * j, 4 * sizeof *r->tab);
-                continue;
-            }
-            int st = vp_direct(r, r->elo + (double)i * r->h, r->tab + 4 * i, err);
-            if (st != RBS_OK)
-                return st;
-        }
-        /* scale of each column for the relative check */
-        double sc[4] = {0, 0, 0, 0};
-        for (size_t i = 0; i <= nt; i++)
-            for (int q = 0; q < 4; q++)
-                sc[q] = fmax(sc[q], fabs(r->tab[4 * i + q]));
-        double worst = 0.0;
-        nmid = 0;
-        for (size_t k = 0; k < nt + 97 && worst < TABLE_TOL; k++) {
-            double d[4], *dk = k < nt ? r->mid + 4 * k : d;
-            const double e = k < nt ? r->elo + ((double)k + 0.5) * r->h
-                                    : r->elo + (r->ehi - r->elo) *
-                                                   fmod(0.5 + (double)(k - nt) * 0.6180339887498949, 1.0);
-            int st = vp_direct(r, e, dk, err);
-            if (st != RBS_OK)
-                return st;
-            if (k < nt)
-                nmid = k + 1;
-            worst = fmax(worst, table_diff(r, e, dk, sc));
-        }
-        r->tab_err = worst; /* at a miss: the first difference above the tolerance */
-        if (worst < TABLE_TOL)
-            return RBS_OK;
-    }
-    return rbs_error_set(err, RBS_ENUMERIC,
-                         "VP table at speed %g rad/s did not reach %g relative error with %d nodes (%.3g at the first "
-                         "miss)", r->omega, TABLE_TOL, TABLE_MAX, r->tab_err);
-}
-
 static int set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err)
 {
     r->omega = omega;
-    r->fast = fast;
     int bst = r->bt->prepare(r->bs, omega, err);
     if (bst == RBS_OK)
         bst = r->st->prepare(r->ss, omega, err);
     if (bst != RBS_OK)
         return bst;
     r->unb_amp = r->m->rotor.m1 * r->m->rotor.e1 * omega * omega;
-    if (r->method == RBS_METHOD_TRAD) {
-        double vz;
-        int st = rbs_model_trad_vz(r->m, omega, &vz, err);
-        if (st == RBS_OK)
-            st = rbs_model_seal_base(r->m, omega, vz, r->m->trad.z, &r->base, err);
-        if (st != RBS_OK)
-            return rbs_error_prefix(err, st, "traditional seal at speed %g rad/s", omega);
-        r->nt = 0;
-        return RBS_OK;
-    }
-    double w = omega / rbs_model_omega_ref(r->m);
-    r->speed_clamped = (w < r->wlo || w > r->whi);
-    r->wclamped = fmin(fmax(w, r->wlo), r->whi);
-    if (!fast) {
-        r->nt = 0;
-        double tmp[4];
-        return vp_direct(r, 0.5 * (r->elo + r->ehi), tmp, err); /* validates the formula's range */
-    }
-    int st = build_table(r, err);
-    if (st == RBS_ENUMERIC) {
-        /* A surface too rough for the 1-D table at the tolerance (seen with some fitted surfaces whose
-         * kernel has a jumping derivative at many sample eccentricities): this speed evaluates the RBF
-         * directly at every RHS call instead — slower, exactly the reference path, never a failed sweep. */
-        rbs_error_clear(err);
-        r->fast = 0;
-        r->nt = 0;
-        double tmp[4];
-        return vp_direct(r, 0.5 * (r->elo + r->ehi), tmp, err);
-    }
-    return st;
+    return r->src->prepare(r->cs, omega, fast, err);
 }
 
 int rbs_rotor_set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err)
@@ -289,46 +128,24 @@ int rbs_rotor_set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err)
     return st;
 }
 
-/* The seal coefficients at eps (rbs_rotor_seal_at), inlined into the right-hand side. */
+/* The seal coefficients at eps (rbs_rotor_seal_at), the source's, inlined into the right-hand side. */
 static inline int seal_at(const rbs_rotor *r, double eps, rbs_seal_coeffs *c)
 {
     if (!r->st->uses_source) { /* a model without coefficients (none: a dry rotor): zeros, no added mass */
         *c = (rbs_seal_coeffs){0.0, 0.0, 0.0, 0.0};
         return 0;
     }
-    double f1, f2;
-    rbs_seal_ecc_factors(&r->ecc, eps, &f1, &f2);
-    if (r->method == RBS_METHOD_TRAD) {
-        c->K = r->base.K0 * f1;
-        c->D = r->base.D0 * f2;
-        c->Mf = r->base.Mf;
-        c->tau = rbs_seal_tau_trad(&r->m->trad, eps);
-        return 0;
-    }
-    double v[4];
-    const double ec = eps < r->elo ? r->elo : eps > r->ehi ? r->ehi : eps; /* eps is finite: no fmin/fmax call */
-    if (r->fast) {
-        table_lookup(r, ec, v);
-    } else if (vp_direct(r, ec, v, NULL) != RBS_OK) {
-        return 1;
-    }
-    c->K = v[0] * f1;
-    c->D = v[1] * f2;
-    c->Mf = v[2];
-    c->tau = v[3];
-    return 0;
+    return r->cat(r->cs, eps, c);
 }
 
 int rbs_rotor_seal_at(const rbs_rotor *r, double eps, rbs_seal_coeffs *c) { return seal_at(r, eps, c); }
 
 int rbs_rotor_clamped(const rbs_rotor *r, const double *y)
 {
-    if (r->method != RBS_METHOD_VP)
+    if (!r->src->clamped)
         return 0;
-    if (r->speed_clamped)
-        return 1;
     const double eps = sqrt(y[0] * y[0] + y[1] * y[1]) / r->m->seal.clearance;
-    return eps < r->elo || eps > r->ehi;
+    return r->src->clamped(r->cs, eps);
 }
 
 /* Unbalance force on the disk at time t (s), speed W (rad/s): M1 E1 W^2 (cos Wt, sin Wt) N, zero when the
@@ -552,8 +369,9 @@ int rbs_rotor_jacobian(const rbs_rotor *rc, const double *y, double *J, rbs_erro
 double rbs_rotor_speed(const rbs_rotor *r) { return r->omega; }
 int rbs_rotor_method(const rbs_rotor *r) { return r->method; }
 const rbs_model *rbs_rotor_model(const rbs_rotor *r) { return r->m; }
-size_t rbs_rotor_table_size(const rbs_rotor *r) { return r->nt ? r->nt + 1 : 0; }
-double rbs_rotor_table_error(const rbs_rotor *r) { return r->tab_err; }
+const rbs_coeff_source_type *rbs_rotor_source(const rbs_rotor *r) { return r->src; }
+size_t rbs_rotor_table_size(const rbs_rotor *r) { return r->src->table_size ? r->src->table_size(r->cs) : 0; }
+double rbs_rotor_table_error(const rbs_rotor *r) { return r->src->table_error ? r->src->table_error(r->cs) : 0.0; }
 void rbs_rotor_set_unbalance(rbs_rotor *r, int on) { r->unbalance = on; }
 
 int rbs_rotor_bearing_force(const rbs_rotor *r, double X, double Y, double Xd, double Yd, double *Fx, double *Fy)
@@ -583,80 +401,20 @@ int rbs_rotor_seal_linear(const rbs_rotor *r, const rbs_seal_coeffs *c, double K
 }
 
 /* ---- Analytic Jacobian ∂f/∂y of the full right-hand side (with the unbalance when it is on). ----
- * Chain rule through the seal coefficients' eccentricity dependence (ε = √(X1²+Y1²)/C):
- * traditional K0(1−ε²)^−n1, D0(1−ε²)^−n2, τ0(1−ε)^b; VP the same factors times the 1-D table's
- * interpolant, whose slope is the derivative of its 4-point Lagrange polynomial (so the Jacobian is the
- * exact derivative of what the RHS evaluates; outside the sample box the clamped inputs have slope 0).
- * The direct VP path (fast = 0) takes the inputs' slope by a central difference in ε (step 1e-6).
- * m1 = M1 + Mf(ε) divides the disk rows, so its slope enters them too. Bearings: the model's force_jac. */
-static inline void table_lookup_d(const rbs_rotor *r, double eps, double out[4], double dout[4])
-{
-    double t;
-    const long i = table_cell(r, eps, &t);
-    const double tm = t - 1.0, tp = t + 1.0, t2 = t - 2.0;
-    const double w0 = -t * tm * t2 / 6.0, w1 = tp * tm * t2 / 2.0, w2 = -tp * t * t2 / 2.0,
-                 w3 = tp * t * tm / 6.0;
-    const double tt = t * t, ih = r->inv_h;
-    const double d0 = -(3.0 * tt - 6.0 * t + 2.0) / 6.0 * ih, d1 = (3.0 * tt - 4.0 * t - 1.0) / 2.0 * ih,
-                 d2 = -(3.0 * tt - 2.0 * t - 2.0) / 2.0 * ih, d3 = (3.0 * tt - 1.0) / 6.0 * ih;
-    const double *a = r->tab + 4 * (size_t)(i - 1);
-    for (int q = 0; q < 4; q++) {
-        out[q] = w0 * a[q] + w1 * a[4 + q] + w2 * a[8 + q] + w3 * a[12 + q];
-        dout[q] = d0 * a[q] + d1 * a[4 + q] + d2 * a[8 + q] + d3 * a[12 + q];
-    }
-}
+ * Chain rule through the seal coefficients' eccentricity dependence (ε = √(X1²+Y1²)/C), their slopes d/dε
+ * from the coefficient source (at_d: traditional K0(1−ε²)^−n1, D0(1−ε²)^−n2, τ0(1−ε)^b; VP the same factors
+ * times the 1-D table's interpolant and its Lagrange slope, so that the Jacobian is the exact derivative of
+ * what the RHS evaluates). m1 = M1 + Mf(ε) divides the disk rows, so its slope enters them too. Bearings:
+ * the model's force_jac. */
 
 /* Seal coefficients at eps and their derivatives d/dε (K, D, Mf, τ). Returns non-zero when out of range. */
 static int seal_at_d(const rbs_rotor *r, double eps, rbs_seal_coeffs *c, rbs_seal_coeffs *dc)
 {
-    const rbs_seal_params *sp = &r->m->seal;
     if (!r->st->uses_source) {
         *c = *dc = (rbs_seal_coeffs){0.0, 0.0, 0.0, 0.0};
         return 0;
     }
-    const double u = 1.0 - eps * eps;
-    double f1, f2;
-    rbs_seal_ecc_factors(&r->ecc, eps, &f1, &f2); /* as the right-hand side */
-    const double df1 = 2.0 * sp->n1 * eps * f1 / u, df2 = 2.0 * sp->n2 * eps * f2 / u;
-    if (r->method == RBS_METHOD_TRAD) {
-        c->K = r->base.K0 * f1;
-        c->D = r->base.D0 * f2;
-        c->Mf = r->base.Mf;
-        c->tau = rbs_seal_tau_trad(&r->m->trad, eps);
-        dc->K = r->base.K0 * df1;
-        dc->D = r->base.D0 * df2;
-        dc->Mf = 0.0;
-        dc->tau = -r->m->trad.b * c->tau / (1.0 - eps);
-        return 0;
-    }
-    double v[4], dv[4] = {0, 0, 0, 0};
-    const int inside = eps >= r->elo && eps <= r->ehi;
-    const double ec = fmin(fmax(eps, r->elo), r->ehi);
-    if (r->fast) {
-        table_lookup_d(r, ec, v, dv);
-        if (!inside)
-            dv[0] = dv[1] = dv[2] = dv[3] = 0.0;
-    } else {
-        if (vp_direct(r, ec, v, NULL) != RBS_OK)
-            return 1;
-        if (inside) {
-            const double h = 1e-6;
-            const double ep = fmin(ec + h, r->ehi), em = fmax(ec - h, r->elo);
-            double vp[4], vm[4];
-            if (ep > em && vp_direct(r, ep, vp, NULL) == RBS_OK && vp_direct(r, em, vm, NULL) == RBS_OK)
-                for (int q = 0; q < 4; q++)
-                    dv[q] = (vp[q] - vm[q]) / (ep - em);
-        }
-    }
-    c->K = v[0] * f1;
-    c->D = v[1] * f2;
-    c->Mf = v[2];
-    c->tau = v[3];
-    dc->K = dv[0] * f1 + v[0] * df1;
-    dc->D = dv[1] * f2 + v[1] * df2;
-    dc->Mf = dv[2];
-    dc->tau = dv[3];
-    return 0;
+    return r->src->at_d(r->cs, eps, c, dc);
 }
 
 /* 1 when the disk rows are formed inline (Muszynska's form, as the bearing's Capone film keeps its
