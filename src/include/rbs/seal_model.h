@@ -6,7 +6,8 @@
  *
  * The coefficient source. Where the seal's coefficients come from — the traditional constants (with a
  * constant v_z or the bulk-flow leakage velocity, bulkflow.c) or the VP surfaces (RBF of the samples) — is not
- * the model's: it is the method of the rotor (rbs/rotor.h) and hands the model, at each state, the
+ * the model's: it is the rotor's coefficient source (rbs/coeff_source.h, the record of its method,
+ * doc/method.md §3.10), which hands the model through the rotor (rbs/rotor.h), at each state, the
  * coefficients K, D, Mf, τ at the disk's eccentricity ε (and their slopes d/dε for the Jacobian). A model with
  * uses_source = 0 (none) reads no coefficients: the rotor passes zeros and adds no fluid mass. */
 #ifndef RBS_SEAL_MODEL_H
