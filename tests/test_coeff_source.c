@@ -72,6 +72,9 @@ static void test_unknown(void **st)
     assert_non_null(strstr(err.msg, "method 2"));
     assert_int_equal(rbs_rotor_new(&r, &m, -1, &err), RBS_EINVAL);
     assert_null(r);
+    r = (rbs_rotor *)&m;
+    assert_int_equal(rbs_rotor_new_source(&r, &m, NULL, &err), RBS_EINVAL);
+    assert_null(r);
     rbs_seal_coeffs c = {2.385, 2.385, 2.385, 2.385};
     assert_int_equal(rbs_model_coeffs(&m, 7, 613.7, 0.3, &c, NULL, NULL, NULL, &err), RBS_EINVAL);
     assert_non_null(strstr(err.msg, "method 7"));

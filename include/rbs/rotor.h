@@ -35,7 +35,8 @@ int rbs_rotor_set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err);
  * is outside the model's range (a journal at ρ >= 1 or the disk at ε >= 1: contact). Never allocates. */
 int rbs_rotor_rhs(double t, const double *y, double *dydt, void *ctx);
 
-/* Seal coefficients the RHS uses at disk eccentricity eps (table path when fast). */
+/* Seal coefficients K, D, Mf, τ the RHS uses at disk eccentricity eps: the coefficient source's (its table
+ * when prepared fast), zeros for a seal model that reads none. 0, or 1 when unavailable at eps. */
 int rbs_rotor_seal_at(const rbs_rotor *r, double eps, rbs_seal_coeffs *c);
 
 /* 1 when the source's data are clamped at state y (VP: ε or ω outside the sample box); 0 for traditional. */

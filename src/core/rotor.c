@@ -53,6 +53,8 @@ int rbs_rotor_new(rbs_rotor **out, const rbs_model *m, int method, rbs_error *er
 int rbs_rotor_new_source(rbs_rotor **out, const rbs_model *m, const rbs_coeff_source_type *src, rbs_error *err)
 {
     *out = NULL;
+    if (!src)
+        return rbs_error_set(err, RBS_EINVAL, "no seal-coefficient source");
     void *cs = NULL;
     int sst = src->alloc(m, &cs, err); /* first: a model without what the source reads fails before the rest */
     if (sst != RBS_OK)
