@@ -281,6 +281,42 @@ static void test_repeated_loop(void **state)
     }
 }
 
+/* issue 23, the second pass: a glyph symbol becomes its path (id kept), a text run on one baseline a group
+ * translated to it with uses without y, three or more sibling paths of one class outside <defs> a group of
+ * that class; a run of two, paths inside a <clipPath>, a text run of two baselines and a symbol of two
+ * elements are left as they were. */
+static void test_tighten(void **state)
+{
+    (void)state;
+    const char *in =
+        "<svg version=\"1.1\">\n<defs>\n<g>\n"
+        "<symbol overflow=\"visible\" id=\"glyph0-1\">\n<path style=\"stroke:none;\" d=\"M 0.5 1.25 L 2.5 1.25 Z\"/>\n</symbol>\n"
+        "<symbol overflow=\"visible\" id=\"glyph0-2\">\n<path style=\"stroke:none;\" d=\"M 0 0 L 1 1\"/>\n"
+        "<path style=\"stroke:none;\" d=\"M 2 2 L 3 3\"/>\n</symbol>\n</g>\n"
+        "<clipPath id=\"clip1\">\n<path style=\"fill:red;\" d=\"M 1 1 L 2 2\"/>\n<path style=\"fill:red;\" d=\"M 3 3 L 4 "
+        "4\"/>\n<path style=\"fill:red;\" d=\"M 5 5 L 6 6\"/>\n</clipPath>\n</defs>\n"
+        "<g style=\"fill:rgb(13%,13%,13%);\">\n  <use xlink:href=\"#glyph0-1\" x=\"29.541\" y=\"128.6\"/>\n"
+        "  <use xlink:href=\"#glyph0-2\" x=\"34\" y=\"128.6\"/>\n</g>\n"
+        "<g style=\"fill:rgb(13%,13%,13%);\">\n  <use xlink:href=\"#glyph0-1\" x=\"1\" y=\"2\"/>\n"
+        "  <use xlink:href=\"#glyph0-1\" x=\"1\" y=\"3\"/>\n</g>\n"
+        "<path style=\"fill:blue;\" d=\"M 10 10 L 11 11\"/>\n<path style=\"fill:blue;\" d=\"M 12 12 L 13 13\"/>\n"
+        "<path style=\"fill:blue;\" d=\"M 14 14 L 15 15\"/>\n<path style=\"fill:green;\" d=\"M 1 1 L 2 2\"/>\n"
+        "<path style=\"fill:green;\" d=\"M 3 3 L 4 4\"/>\n</svg>\n";
+    size_t n = 0;
+    char *out = compact(in, &n);
+    /* the classes in order of appearance: s0 stroke:none, s1 red, s2 the text fill, s3 blue, s4 green */
+    if (!strstr(out, "<path id=\"g0-1\" class=\"s0\" d=\"M.5 1.25l2 0Z\"/>") ||
+        !strstr(out, "<symbol overflow=\"visible\" id=\"g0-2\">") ||
+        !strstr(out, "<clipPath id=\"clip1\">\n<path class=\"s1\" d=\"M1 1l1 1\"/>\n<path class=\"s1\"") ||
+        !strstr(out, "<g class=\"s2\" transform=\"translate(0 128.6)\"><use xlink:href=\"#g0-1\" x=\"29.54\"/>"
+                     "<use xlink:href=\"#g0-2\" x=\"34\"/></g>") ||
+        !strstr(out, "<g class=\"s2\">\n  <use xlink:href=\"#g0-1\" x=\"1\" y=\"2\"/>") ||
+        !strstr(out, "<g class=\"s3\">\n<path d=\"M10 10l1 1\"/>\n<path d=\"M12 12l1 1\"/>\n<path d=\"M14 14l1 1\"/>\n"
+                     "</g>\n<path class=\"s4\" d=\"M1 1l1 1\"/>\n<path class=\"s4\" d=\"M3 3l1 1\"/>\n</svg>"))
+        fail_msg("tightened SVG not as expected:\n%s", out);
+    free(out);
+}
+
 static void test_no_svg_element(void **state)
 {
     (void)state;
@@ -302,6 +338,7 @@ int main(void)
         cmocka_unit_test(test_collinear_dot_curve),
         cmocka_unit_test(test_path_roundtrip),
         cmocka_unit_test(test_repeated_loop),
+        cmocka_unit_test(test_tighten),
         cmocka_unit_test(test_no_svg_element),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

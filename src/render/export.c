@@ -537,6 +537,193 @@ static const char *find_str(const char *p, const char *end, const char *s)
     return NULL;
 }
 
+/* ---- SVG tightening (issue 23, second pass over the compacted text) ----
+ * Three rewrites of the markup around cairo's elements, each rendering exactly what it replaces:
+ *  - a glyph "<symbol overflow="visible" id="g0-1"><path class=... d=.../></symbol>" becomes the path itself,
+ *    "<path id="g0-1" class=... d=.../>" (a <use> may reference any graphics element, SVG 1.1 §5.6; a symbol
+ *    without viewBox, width and height 100 %, overflow visible, adds no transform and no clip);
+ *  - a text run "<g class="sK"> <use xlink:href=.. x=X y=Y/> ... </g>" whose glyphs share one y becomes
+ *    "<g class="sK" transform="translate(0 Y)"><use xlink:href=.. x=X/>...</g>" (a use's x, y are a
+ *    translate(x, y) appended to its transform, §5.6: translate(0, Y) translate(X, 0) = translate(X, Y));
+ *  - three or more consecutive sibling paths "<path class="sK" d=.../>" of one class outside <defs> become
+ *    "<g class="sK"><path d=.../>...</g>": every property of the sheet's rules (fill*, stroke*) is
+ *    inherited (SVG 1.1 Appendix N), so each path gets what its class gave it; each is still painted on its
+ *    own (overlaps blend as before). Anything of another form is copied unchanged. */
+
+/* [p, end) starts with the NUL-terminated s */
+static int starts(const char *p, const char *end, const char *s)
+{
+    const size_t k = strlen(s);
+    return (size_t)(end - p) >= k && !memcmp(p, s, k);
+}
+
+static const char *skip_ws(const char *p, const char *end)
+{
+    while (p < end && (*p == ' ' || *p == '\n' || *p == '\t' || *p == '\r'))
+        p++;
+    return p;
+}
+
+/* A self-closing "<path class="sK" d="..."/>" at p (nothing else in the tag): its end (after "/>") and
+ * the class value [*c0, *c1) and the d value [*d0, *d1); NULL when p is not one. */
+static const char *plain_path(const char *p, const char *end, const char **c0, const char **c1, const char **d0,
+                              const char **d1)
+{
+    if (!starts(p, end, "<path class=\""))
+        return NULL;
+    *c0 = p + 13;
+    *c1 = memchr(*c0, '"', (size_t)(end - *c0));
+    if (!*c1 || !starts(*c1, end, "\" d=\""))
+        return NULL;
+    *d0 = *c1 + 5;
+    *d1 = memchr(*d0, '"', (size_t)(end - *d0));
+    if (!*d1 || !starts(*d1, end, "\"/>"))
+        return NULL;
+    return *d1 + 3;
+}
+
+/* "<symbol overflow="visible" id="ID">" ws "<path ATTRS/>" ws "</symbol>" at p -> "<path id="ID" ATTRS/>";
+ * returns the end of the symbol, or NULL (nothing written) when p is not of that form. */
+static const char *tighten_symbol(rbs_buf *o, const char *p, const char *end)
+{
+    static const char OPEN[] = "<symbol overflow=\"visible\" id=\"";
+    if (!starts(p, end, OPEN))
+        return NULL;
+    const char *id0 = p + sizeof OPEN - 1, *id1 = memchr(id0, '"', (size_t)(end - id0));
+    if (!id1 || !starts(id1, end, "\">"))
+        return NULL;
+    const char *q = skip_ws(id1 + 2, end);
+    if (!starts(q, end, "<path "))
+        return NULL;
+    const char *pe = memchr(q, '>', (size_t)(end - q));
+    if (!pe || pe[-1] != '/' || memchr(q + 1, '<', (size_t)(pe - q - 1)))
+        return NULL;
+    const char *r = skip_ws(pe + 1, end);
+    if (!starts(r, end, "</symbol>"))
+        return NULL;
+    rbs_buf_append(o, "<path id=\"", 10);
+    rbs_buf_append(o, id0, (size_t)(id1 - id0));
+    rbs_buf_append(o, "\" ", 2);
+    rbs_buf_append(o, q + 6, (size_t)(pe + 1 - (q + 6)));
+    return r + 9;
+}
+
+/* "<g class="sK">" (ws "<use xlink:href="H" x="X" y="Y"/>")+ ws "</g>" with one Y at p -> the group with
+ * transform="translate(0 Y)" and uses without y; returns its end, or NULL (nothing written). */
+static const char *tighten_text(rbs_buf *o, const char *p, const char *end)
+{
+    if (!starts(p, end, "<g class=\""))
+        return NULL;
+    const char *ge = memchr(p + 10, '"', (size_t)(end - p - 10));
+    if (!ge || !starts(ge, end, "\">"))
+        return NULL;
+    const char *y0 = NULL, *y1 = NULL, *q = ge + 2;
+    int nu = 0;
+    for (;;) { /* check the whole group first */
+        q = skip_ws(q, end);
+        if (starts(q, end, "</g>"))
+            break;
+        if (!starts(q, end, "<use xlink:href=\""))
+            return NULL;
+        const char *h1 = memchr(q + 17, '"', (size_t)(end - q - 17));
+        if (!h1 || !starts(h1, end, "\" x=\""))
+            return NULL;
+        const char *x1 = memchr(h1 + 5, '"', (size_t)(end - h1 - 5));
+        if (!x1 || !starts(x1, end, "\" y=\""))
+            return NULL;
+        const char *a = x1 + 5, *b = memchr(a, '"', (size_t)(end - a));
+        if (!b || !starts(b, end, "\"/>") || b == a)
+            return NULL;
+        if (y0 && !(b - a == y1 - y0 && !memcmp(a, y0, (size_t)(b - a))))
+            return NULL;
+        y0 = a, y1 = b;
+        nu++;
+        q = b + 3;
+    }
+    if (nu == 0)
+        return NULL;
+    rbs_buf_append(o, p, (size_t)(ge + 1 - p));
+    rbs_buf_append(o, " transform=\"translate(0 ", 24);
+    rbs_buf_append(o, y0, (size_t)(y1 - y0));
+    rbs_buf_append(o, ")\">", 3);
+    q = ge + 2;
+    for (;;) {
+        q = skip_ws(q, end);
+        if (starts(q, end, "</g>"))
+            break;
+        const char *x1 = find_str(q + 17, end, "\" y=\""); /* the form was checked above */
+        rbs_buf_append(o, q, (size_t)(x1 + 1 - q));
+        rbs_buf_append(o, "/>", 2);
+        q = memchr(x1 + 5, '"', (size_t)(end - x1 - 5)) + 3;
+    }
+    rbs_buf_append(o, "</g>", 4);
+    return q + 4;
+}
+
+/* The compacted SVG in[0..n) tightened into o (see above). */
+static void svg_tighten(rbs_buf *o, const char *in, size_t n)
+{
+    const char *p = in, *end = in + n;
+    int body = 0, clip = 0; /* after </defs>; inside a <clipPath> (whose children may not be groups) */
+    while (p < end) {
+        const char *q = memchr(p, '<', (size_t)(end - p));
+        if (!q) {
+            rbs_buf_append(o, p, (size_t)(end - p));
+            break;
+        }
+        rbs_buf_append(o, p, (size_t)(q - p));
+        p = q;
+        const char *e;
+        if ((e = tighten_symbol(o, p, end)) != NULL || (body && (e = tighten_text(o, p, end)) != NULL)) {
+            p = e;
+            continue;
+        }
+        const char *c0, *c1, *d0, *d1;
+        if (body && !clip && (e = plain_path(p, end, &c0, &c1, &d0, &d1)) != NULL) {
+            /* the run of sibling paths of this class, separated by white space only */
+            const char *r = e, *last = e;
+            int k = 1;
+            for (;;) {
+                const char *s = skip_ws(r, end), *a0, *a1, *b0, *b1;
+                const char *f = plain_path(s, end, &a0, &a1, &b0, &b1);
+                if (!f || a1 - a0 != c1 - c0 || memcmp(a0, c0, (size_t)(c1 - c0)))
+                    break;
+                k++;
+                r = last = f;
+            }
+            if (k < 3) {
+                rbs_buf_append(o, p, (size_t)(e - p));
+                p = e;
+                continue;
+            }
+            rbs_buf_append(o, "<g class=\"", 10);
+            rbs_buf_append(o, c0, (size_t)(c1 - c0));
+            rbs_buf_append(o, "\">\n", 3);
+            for (const char *s = p; s < last;) {
+                s = skip_ws(s, end);
+                const char *a0, *a1, *b0, *b1, *f = plain_path(s, end, &a0, &a1, &b0, &b1);
+                rbs_buf_append(o, "<path d=\"", 9);
+                rbs_buf_append(o, b0, (size_t)(b1 + 3 - b0));
+                rbs_buf_append(o, "\n", 1);
+                s = f;
+            }
+            rbs_buf_append(o, "</g>", 4);
+            p = last;
+            continue;
+        }
+        if (starts(p, end, "</defs>"))
+            body = 1;
+        else if (starts(p, end, "<clipPath"))
+            clip = 1;
+        else if (starts(p, end, "</clipPath>"))
+            clip = 0;
+        const char *gt = memchr(p, '>', (size_t)(end - p));
+        e = gt ? gt + 1 : end;
+        rbs_buf_append(o, p, (size_t)(e - p));
+        p = e;
+    }
+}
+
 int rbs_export_svg_compact(const char *in, size_t n, char **out, size_t *out_len, rbs_error *err)
 {
     *out = NULL;
@@ -674,6 +861,14 @@ int rbs_export_svg_compact(const char *in, size_t n, char **out, size_t *out_len
         st = rbs_error_set(err, RBS_ENOMEM, "SVG: out of memory");
     if (st == RBS_OK && !sheet_done)
         st = rbs_error_set(err, RBS_ELIB, "SVG: no <svg> element in cairo's output");
+    if (st == RBS_OK) {
+        rbs_buf t = {0};
+        svg_tighten(&t, o.data ? (const char *)o.data : "", o.len);
+        rbs_buf_release(&o);
+        o = t;
+        if (o.failed)
+            st = rbs_error_set(err, RBS_ENOMEM, "SVG: out of memory");
+    }
     if (st == RBS_OK) {
         *out = rbs_buf_take(&o, out_len);
         if (!*out)
