@@ -1,7 +1,8 @@
 /* export.c — one figure alone as PDF, SVG or PNG (`rbsreport figures`) (rbs/export.h).
  *
  * Method: vector formats draw on a cairo PDF/SVG surface of width_mm × the figure's own height, written
- * through a stream callback into memory; PNG draws on an ARGB image surface of round(width_mm/25.4·dpi)
+ * through a stream callback into memory; PNG draws on an opaque RGB24 image surface (white to start
+ * with) of round(width_mm/25.4·dpi)
  * pixels, scaled by dpi/72 so the figure code always works in points (same layout in every format).
  * The figure code draws on an rbs_canvas (rbs/canvas.h) wrapped around the cairo context.
  * The bytes are then written atomically (temporary file + rename), so a failed export leaves nothing.
@@ -136,13 +137,16 @@ static int png_encode(cairo_surface_t *s, rbs_buf *mb, unsigned char *row, rbs_e
         png_destroy_write_struct(&png, &info);
         return err && err->status ? err->status : RBS_ELIB;
     }
-    uint32_t all = 0xffffffffu; /* the AND of every pixel: opaque when its alpha byte is 255 */
-    for (int y = 0; y < h && all >> 24 == 255; y++) {
+    /* an RGB24 surface (what rbs_export_figure draws on) is opaque by its format; an ARGB32 one when the AND
+     * of its pixels has alpha 255 (a figure on its white background) */
+    uint32_t all = 0xffffffffu;
+    const int rgb24 = cairo_image_surface_get_format(s) == CAIRO_FORMAT_RGB24;
+    for (int y = 0; y < h && !rgb24 && all >> 24 == 255; y++) {
         const uint32_t *src = (const uint32_t *)(const void *)(px + (size_t)y * (size_t)stride);
         for (int x = 0; x < w; x++)
             all &= src[x];
     }
-    const int opaque = all >> 24 == 255; /* a figure on its white background: RGB, a quarter less to deflate */
+    const int opaque = rgb24 || all >> 24 == 255; /* RGB: a quarter less to deflate */
     const int ch = opaque ? 3 : 4;
     png_set_write_fn(png, mb, png_mem_write, png_no_flush);
     png_set_compression_level(png, RBS_EXPORT_PNG_LEVEL);
@@ -155,8 +159,20 @@ static int png_encode(cairo_surface_t *s, rbs_buf *mb, unsigned char *row, rbs_e
     for (int y = 0; y < h; y++) {
         const uint32_t *src = (const uint32_t *)(const void *)(px + (size_t)y * (size_t)stride);
         unsigned char *q = row;
-        if (opaque) { /* native ARGB with A = 255: premultiplied is straight */
-            for (int x = 0; x < w; x++, q += 3) {
+        if (opaque) { /* native xRGB (alpha 255 or unused): premultiplied is straight */
+            int x = 0;
+#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+            for (; x + 4 <= w; x += 4, q += 12) { /* 4 pixels as 3 words: R0G0B0R1 G1B1R2G2 B2R3G3B3 */
+                const uint32_t a = src[x], b = src[x + 1], c = src[x + 2], d = src[x + 3];
+                const uint32_t w0 = (a >> 16 & 0xffu) | (a & 0xff00u) | (a & 0xffu) << 16 | (b >> 16 & 0xffu) << 24;
+                const uint32_t w1 = (b >> 8 & 0xffu) | (b & 0xffu) << 8 | (c & 0xff0000u) | (c & 0xff00u) << 16;
+                const uint32_t w2 = (c & 0xffu) | (d >> 8 & 0xff00u) | (d & 0xff00u) << 8 | (d & 0xffu) << 24;
+                memcpy(q, &w0, 4);
+                memcpy(q + 4, &w1, 4);
+                memcpy(q + 8, &w2, 4);
+            }
+#endif
+            for (; x < w; x++, q += 3) {
                 const uint32_t v = src[x];
                 q[0] = (unsigned char)(v >> 16);
                 q[1] = (unsigned char)(v >> 8);
@@ -919,6 +935,7 @@ int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double
     rbs_buf mb = {0};
     cairo_surface_t *s = NULL;
     double scale = 1.0;
+    unsigned char *pixels = NULL; /* the PNG's pixels (the image surface's data) */
     if (fmt == RBS_EXPORT_PDF) {
         s = cairo_pdf_surface_create_for_stream(mem_write, &mb, wpt, hpt);
     } else if (fmt == RBS_EXPORT_SVG) {
@@ -930,17 +947,20 @@ int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double
         long pw = lround(width_mm / 25.4 * dpi), ph = lround(hpt * scale);
         if (pw < 1 || ph < 1 || pw > 30000 || ph > 30000)
             return rbs_error_set(err, RBS_EINVAL, "export: %ld x %ld pixels out of range", pw, ph);
-        s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, (int)pw, (int)ph);
+        /* issue 23: drawn on opaque RGB24 pixels that start white (one memset; cairo's ARGB32 surface was
+         * zeroed and then painted white: the same pixels, twice the writes, and an opacity check after) */
+        const int stride = cairo_format_stride_for_width(CAIRO_FORMAT_RGB24, (int)pw);
+        pixels = stride > 0 ? malloc((size_t)stride * (size_t)ph) : NULL;
+        if (!pixels)
+            return rbs_error_set(err, RBS_ENOMEM, "%s: out of memory for %ld x %ld pixels", f->id, pw, ph);
+        memset(pixels, 0xff, (size_t)stride * (size_t)ph);
+        s = cairo_image_surface_create_for_data(pixels, CAIRO_FORMAT_RGB24, (int)pw, (int)ph, stride);
     }
     int st = surface_status(s, f->id, err);
     cairo_t *cr = NULL;
     if (st == RBS_OK) {
-        cr = cairo_create(s);
-        if (fmt == RBS_EXPORT_PNG) { /* issue 23: white under the figure, also in the last pixel column and
-            row the rounded pixel size adds (they were left partly transparent): an opaque RGB image */
-            cairo_set_source_rgb(cr, 1, 1, 1);
-            cairo_paint(cr);
-        }
+        cr = cairo_create(s); /* PNG: white under the figure, also in the last pixel column and row the
+        rounded pixel size adds (issue 23: they were left partly transparent) */
         cairo_scale(cr, scale, scale);
         st = draw_on_cairo(cr, r, f, wpt, hpt, err);
         cairo_destroy(cr);
@@ -956,6 +976,7 @@ int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double
     if (st == RBS_OK)
         st = surface_status(s, f->id, err);
     cairo_surface_destroy(s);
+    free(pixels);
     if (st == RBS_OK && mb.failed)
         st = rbs_error_set(err, RBS_ENOMEM, "%s: out of memory", f->id);
     if (st == RBS_OK && fmt == RBS_EXPORT_PNG)
