@@ -161,15 +161,12 @@ static int png_encode(cairo_surface_t *s, rbs_buf *mb, unsigned char *row, rbs_e
         unsigned char *q = row;
         if (opaque) { /* native xRGB (alpha 255 or unused): premultiplied is straight */
             int x = 0;
-#if defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
-            for (; x + 4 <= w; x += 4, q += 12) { /* 4 pixels as 3 words: R0G0B0R1 G1B1R2G2 B2R3G3B3 */
-                const uint32_t a = src[x], b = src[x + 1], c = src[x + 2], d = src[x + 3];
-                const uint32_t w0 = (a >> 16 & 0xffu) | (a & 0xff00u) | (a & 0xffu) << 16 | (b >> 16 & 0xffu) << 24;
-                const uint32_t w1 = (b >> 8 & 0xffu) | (b & 0xffu) << 8 | (c & 0xff0000u) | (c & 0xff00u) << 16;
-                const uint32_t w2 = (c & 0xffu) | (d >> 8 & 0xff00u) | (d & 0xff00u) << 8 | (d & 0xffu) << 24;
-                memcpy(q, &w0, 4);
-                memcpy(q + 4, &w1, 4);
-                memcpy(q + 8, &w2, 4);
+#if defined(__GNUC__) && defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
+            /* one word per pixel: xRGB byte-swapped and shifted is R G B 0 in memory, the 0 overwritten by the
+             * next pixel (8 instructions a pixel against 14 for three byte stores) */
+            for (; x + 1 < w; x++, q += 3) {
+                const uint32_t t = __builtin_bswap32(src[x]) >> 8;
+                memcpy(q, &t, 4);
             }
 #endif
             for (; x < w; x++, q += 3) {
