@@ -944,8 +944,8 @@ int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double
         long pw = lround(width_mm / 25.4 * dpi), ph = lround(hpt * scale);
         if (pw < 1 || ph < 1 || pw > 30000 || ph > 30000)
             return rbs_error_set(err, RBS_EINVAL, "export: %ld x %ld pixels out of range", pw, ph);
-        /* issue 23: drawn on opaque RGB24 pixels that start white (one memset; cairo's ARGB32 surface was
-         * zeroed and then painted white: the same pixels, twice the writes, and an opacity check after) */
+        /* issue 23: drawn on opaque RGB24 pixels that start white (a memset instead of cairo's zeroed ARGB32
+         * surface painted white; the same pixels, and no opacity scan of every pixel before encoding) */
         const int stride = cairo_format_stride_for_width(CAIRO_FORMAT_RGB24, (int)pw);
         pixels = stride > 0 ? malloc((size_t)stride * (size_t)ph) : NULL;
         if (!pixels)
