@@ -49,6 +49,12 @@ for v in pump-default pump-short-bearing; do
     done
     [ -z "$bad" ] && ok "$v: operating orbits at min, rated, MCS, trip and the least orbit margin, each panel with its whirl direction" ||
         nok "$v: operating orbits:$bad"
+    # `figures` of every figure at the default page width (170 mm): the operating orbits of five distinct
+    # speeds (pump-short-bearing, pump-bulkflow) get five 96-pt columns there, too small for the cairo
+    # canvas' labels (the report's libharu canvas draws them): fails until fig_speed.c operating_layout
+    # gives that case two rows of speeds without changing the report's layout
+    expect_exit 0 "$v: figures --only operating-orbits at the default 170 mm" "$RBS" figures \
+        "$T/$v.op/$v/results.json" --only operating-orbits --format pdf -o "$T/$v.oo170"
     # the oil-film instability sentence against results.json
     pdftotext "$T/$v/$v/report.pdf" "$T/$v.txt" 2>/dev/null
     out=$(python3 - "$res" "$T/$v.txt" <<'EOF'
