@@ -317,6 +317,35 @@ static void test_tighten(void **state)
     free(out);
 }
 
+/* Every prefix of an SVG (in a buffer of exactly that size, no terminating NUL) is compacted or refused
+ * without reading past its end: the tag tests at the end of the text ("<sv", "<us") once read 4 bytes
+ * whatever was left (a heap-buffer-overflow in the SANITIZE=address build before the fix). */
+static void test_truncated_input(void **state)
+{
+    (void)state;
+    const char *svg = "<svg version=\"1.1\">\n<defs>\n<g>\n<symbol overflow=\"visible\" id=\"glyph0-1\">\n"
+                      "<path style=\"stroke:none;\" d=\"M 0.5 1.25 L 2.5 1.25 Z\"/>\n</symbol>\n</g>\n</defs>\n"
+                      "<g style=\"fill:rgb(13%,13%,13%);\">\n  <use xlink:href=\"#glyph0-1\" x=\"29.541\" y=\"128.6\"/>\n"
+                      "</g>\n<path style=\"fill:blue;\" d=\"M 10 10 L 11 11\"/>\n<us";
+    const size_t n = strlen(svg);
+    size_t done = 0;
+    for (size_t k = 1; k <= n; k++) {
+        char *b = malloc(k);
+        assert_non_null(b);
+        memcpy(b, svg, k);
+        rbs_error err;
+        rbs_error_clear(&err);
+        char *out = NULL;
+        size_t ol = 0;
+        const int st = rbs_export_svg_compact(b, k, &out, &ol, &err);
+        assert_true(st == RBS_OK || st == RBS_ELIB);
+        done += st == RBS_OK;
+        free(out);
+        free(b);
+    }
+    assert_true(done > n / 2); /* the prefixes from "<svg" on are compacted */
+}
+
 static void test_no_svg_element(void **state)
 {
     (void)state;
@@ -339,6 +368,7 @@ int main(void)
         cmocka_unit_test(test_path_roundtrip),
         cmocka_unit_test(test_repeated_loop),
         cmocka_unit_test(test_tighten),
+        cmocka_unit_test(test_truncated_input),
         cmocka_unit_test(test_no_svg_element),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);

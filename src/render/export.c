@@ -821,7 +821,7 @@ int rbs_export_svg_compact(const char *in, size_t n, char **out, size_t *out_len
                 rbs_buf_append(&o, a, (size_t)(v - a));
                 svg_path_data(&o, v, (size_t)(ve - v), plain);
                 rbs_buf_append(&o, "\"", 1);
-            } else if (!strncmp(q, "<use", 4) && (attr_is(q, eq, "x") || attr_is(q, eq, "y"))) {
+            } else if (starts(q, end, "<use") && (attr_is(q, eq, "x") || attr_is(q, eq, "y"))) {
                 rbs_buf_append(&o, a, (size_t)(v - a));
                 char *e2 = NULL;
                 const double xv = strtod(v, &e2);
@@ -863,7 +863,7 @@ int rbs_export_svg_compact(const char *in, size_t n, char **out, size_t *out_len
                 tag_end = gt ? gt + 1 : end;
             }
         }
-        if (!sheet_done && !strncmp(q, "<svg", 4)) {
+        if (!sheet_done && starts(q, end, "<svg")) {
             rbs_buf_append(&o, "\n", 1);
             rbs_buf_append(&o, sheet.data ? (const void *)sheet.data : (const void *)"", sheet.len);
             sheet_done = 1;
