@@ -148,11 +148,21 @@ static int fit_title(rbs_axes *ax, const char *short_title, rbs_error *err)
 static int panel_axes(rbs_axes *ax, rbs_canvas *cv, rbs_box bx, const double lim[4], int equal, const char *xlabel,
                       const char *ylabel, const char *title, const char *short_title, rbs_error *err)
 {
-    rbs_plot_axes_init(ax, cv, bx.x, bx.y, bx.w, bx.h);
-    ax->equal_aspect = equal;
-    rbs_plot_axes_range(ax, lim[0], lim[1], lim[2], lim[3]);
-    rbs_plot_axes_labels(ax, xlabel, ylabel, title);
-    RBS_FIGKIT_TRY(rbs_plot_axes_layout(ax, err));
+    for (int attempt = 0;; attempt++) {
+        rbs_plot_axes_init(ax, cv, bx.x, bx.y, bx.w, bx.h);
+        ax->equal_aspect = equal;
+        rbs_plot_axes_range(ax, lim[0], lim[1], lim[2], lim[3]);
+        rbs_plot_axes_labels(ax, xlabel, ylabel, attempt ? short_title : title);
+        const int st = rbs_plot_axes_layout(ax, err);
+        if (st == RBS_OK)
+            break;
+        /* A narrow cell whose long title, wrapped, leaves the plot no room: laid out once more with the short
+         * title. The fonts' measures differ by canvas (the export's pango against the report's libharu), so
+         * a cell the report fits can fail in `figures` (five operating speeds at 170 mm). */
+        if (attempt || st != RBS_EINVAL || !short_title || !short_title[0] || !strcmp(short_title, title))
+            return st;
+        rbs_error_clear(err);
+    }
     RBS_FIGKIT_TRY(fit_title(ax, short_title, err));
     rbs_plot_axes_grid(ax);
     return RBS_OK;
