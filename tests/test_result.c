@@ -82,6 +82,68 @@ static void test_alloc(void **state)
     rbs_results_free(NULL);
 }
 
+/* issue 19: the list of methods, their identities, report order and the pair the report compares */
+static void test_method_list(void **state)
+{
+    (void)state;
+    rbs_results *r = NULL;
+    rbs_error err;
+    assert_int_equal(rbs_results_new(&r, &err), RBS_OK);
+    assert_int_equal(r->n_methods, RBS_NMETHODS);
+    assert_string_equal(r->methods[RBS_METHOD_VP].name, "vp");
+    assert_string_equal(r->methods[RBS_METHOD_VP].title, "VP");
+    assert_string_equal(r->methods[RBS_METHOD_TRAD].name, "traditional");
+    assert_string_equal(r->methods[RBS_METHOD_TRAD].short_title, "trad.");
+    assert_int_equal(r->methods[RBS_METHOD_VP].rank, 0);
+    assert_int_equal(r->methods[RBS_METHOD_TRAD].rank, 1);
+    assert_int_equal(r->methods[RBS_METHOD_VP].colour, 0x1f4e9cu);
+    assert_int_equal(r->methods[RBS_METHOD_TRAD].colour, 0xe08214u);
+    const rbs_method_result *rk[RBS_MAX_METHODS];
+    assert_int_equal(rbs_results_ranked(r, rk, RBS_MAX_METHODS), 0); /* none present yet */
+    rbs_method_pair p;
+    assert_int_equal(rbs_results_pair(r, 0, &p), 0);
+    assert_int_equal(rbs_results_alloc_method(r, RBS_METHOD_TRAD, 3, &err), RBS_OK);
+    assert_int_equal(rbs_results_alloc_method(r, RBS_METHOD_VP, 2, &err), RBS_OK);
+    assert_int_equal(rbs_results_ranked(r, rk, RBS_MAX_METHODS), 2);
+    assert_ptr_equal(rk[0], &r->methods[RBS_METHOD_VP]); /* VP first in report order */
+    assert_ptr_equal(rk[1], &r->methods[RBS_METHOD_TRAD]);
+    assert_int_equal(rbs_results_ranked(r, rk, 1), 1);
+    assert_ptr_equal(rk[0], &r->methods[RBS_METHOD_VP]);
+    assert_int_equal(rbs_results_pair(r, 0, &p), 1);
+    assert_int_equal(p.ids[0], RBS_METHOD_VP);
+    assert_int_equal(p.ids[1], RBS_METHOD_TRAD);
+    assert_ptr_equal(p.m[0], &r->methods[RBS_METHOD_VP]);
+    assert_ptr_equal(p.m[1], &r->methods[RBS_METHOD_TRAD]);
+    assert_int_equal(rbs_results_pair(r, rbs_method_npairs(), &p), 0);
+    /* a list of one: the per-speed data of the old list freed (ASan would see a leak), the slot past it empty */
+    r->methods[RBS_METHOD_TRAD].speeds[1].poincare = malloc(4 * sizeof(double));
+    const int vp = RBS_METHOD_VP, two[2] = {RBS_METHOD_VP, RBS_METHOD_VP}, bad = 7;
+    assert_int_equal(rbs_results_set_methods(r, two, 2, &err), RBS_EINVAL);
+    assert_int_equal(rbs_results_set_methods(r, &bad, 1, &err), RBS_EINVAL);
+    assert_int_equal(rbs_results_set_methods(r, &vp, 0, &err), RBS_EINVAL);
+    assert_int_equal(rbs_results_set_methods(r, &vp, 1, &err), RBS_OK);
+    assert_int_equal(r->n_methods, 1);
+    assert_int_equal(r->methods[0].method, RBS_METHOD_VP);
+    assert_int_equal(r->methods[0].present, 0);
+    assert_int_equal(r->methods[1].method, -1);
+    assert_null(rbs_results_method(r, RBS_METHOD_VP));
+    assert_int_equal(rbs_results_alloc_method(r, RBS_METHOD_TRAD, 3, &err), RBS_EINVAL); /* not listed */
+    assert_int_equal(rbs_results_alloc_method(r, RBS_METHOD_VP, 4, &err), RBS_OK);
+    assert_ptr_equal(rbs_results_method(r, RBS_METHOD_VP), &r->methods[0]);
+    assert_int_equal(r->methods[0].n_speeds, 4);
+    assert_int_equal(rbs_results_ranked(r, rk, RBS_MAX_METHODS), 1);
+    assert_int_equal(rbs_results_pair(r, 0, &p), 1);
+    assert_null(p.m[1]);
+    rbs_results_free(r);
+    /* the vocabulary */
+    int ids[RBS_NMETHODS];
+    assert_int_equal(rbs_method_ids_ranked(ids, RBS_NMETHODS), 2);
+    assert_int_equal(ids[0], RBS_METHOD_VP);
+    assert_int_equal(ids[1], RBS_METHOD_TRAD);
+    assert_null(rbs_method_info_of(RBS_NMETHODS));
+    assert_string_equal(rbs_method_info_of(RBS_METHOD_VP)->name, rbs_method_name(RBS_METHOD_VP));
+}
+
 static size_t type_size(int t)
 {
     return t == RBS_FT_REAL || t == RBS_FT_REAL_REQ || t == RBS_FT_REAL_OPT ? sizeof(double) : t == RBS_FT_UINT ? sizeof(unsigned) : sizeof(int);
@@ -164,5 +226,5 @@ static void test_field_table(void **state)
 }
 
 TEST_MAIN(
-          cmocka_unit_test(test_alloc),
+          cmocka_unit_test(test_alloc), cmocka_unit_test(test_method_list),
           cmocka_unit_test(test_field_table))

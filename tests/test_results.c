@@ -494,8 +494,33 @@ static void test_one_method(void **state)
     char *a = NULL;
     rbs_results *q = reparse(r, "x.json", &a);
     assert_null(strstr(a, "\"traditional\""));
-    assert_int_equal(q->methods[RBS_METHOD_TRAD].present, 0);
-    assert_int_equal(q->methods[RBS_METHOD_VP].present, 1);
+    /* issue 19: the list read back holds the one method of the file, with its identity */
+    assert_int_equal(q->n_methods, 1);
+    assert_int_equal(q->methods[0].method, RBS_METHOD_VP);
+    assert_int_equal(q->methods[0].present, 1);
+    assert_string_equal(q->methods[0].name, "vp");
+    assert_string_equal(q->methods[0].title, "VP");
+    assert_int_equal(q->methods[0].rank, 0);
+    assert_ptr_equal(rbs_results_method(q, RBS_METHOD_VP), &q->methods[0]);
+    assert_null(rbs_results_method(q, RBS_METHOD_TRAD));
+    assert_int_equal(q->methods[0].n_speeds, r->methods[RBS_METHOD_VP].n_speeds);
+    assert_true(q->methods[0].speeds[1].speed == r->methods[RBS_METHOD_VP].speeds[1].speed);
+    rbs_method_pair p;
+    assert_int_equal(rbs_results_pair(q, 0, &p), 1);
+    assert_ptr_equal(p.m[0], &q->methods[0]);
+    assert_null(p.m[1]);
+    free(a);
+    rbs_results_free(q);
+    /* the other one alone: traditional */
+    r->methods[RBS_METHOD_TRAD].present = 1;
+    r->methods[RBS_METHOD_VP].present = 0;
+    q = reparse(r, "y.json", &a);
+    assert_null(strstr(a, "\"vp\""));
+    assert_int_equal(q->n_methods, 1);
+    assert_int_equal(q->methods[0].method, RBS_METHOD_TRAD);
+    assert_string_equal(q->methods[0].short_title, "trad.");
+    assert_int_equal(q->methods[0].n_speeds, r->methods[RBS_METHOD_TRAD].n_speeds);
+    assert_null(rbs_results_method(q, RBS_METHOD_VP));
     free(a);
     rbs_results_free(q);
     rbs_results_free(r);

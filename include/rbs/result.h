@@ -164,6 +164,12 @@ typedef struct rbs_threshold_case {
 
 typedef struct rbs_method_result {
     int method;                 /* RBS_METHOD_* */
+    /* its identity (issue 19; rbs_method_info of method, copied by rbs_results_new and the results reader):
+     * name (results.json key, figure ids), title (legends, text), short_title (narrow cells), rank (report
+     * order: 0 first, drawn on top, first figure style), colour (0xRRGGBB) */
+    char name[24], title[32], short_title[16];
+    int rank;
+    unsigned colour;
     int present;                /* 0 when the method was not run */
     size_t n_speeds;
     rbs_speed_result *speeds;
@@ -262,7 +268,13 @@ typedef struct rbs_results {
     size_t n_rank_busy;
     double *rank_busy, *rank_cpu;
     double finish_seconds;
-    rbs_method_result methods[2]; /* index RBS_METHOD_TRAD, RBS_METHOD_VP */
+    /* the methods, a list of n_methods (1 .. RBS_MAX_METHODS) in the vocabulary's order (traditional, vp):
+     * results made by a sweep (rbs_results_new) list every method (methods[k].method == k; present = 0 for
+     * one that was not run); results read from results.json list the methods the file holds. Find one by id
+     * with rbs_results_method, walk them in report order with rbs_results_ranked, the pairs the report
+     * compares with rbs_results_pair. */
+    size_t n_methods;
+    rbs_method_result methods[RBS_MAX_METHODS];
     /* design-review inputs ([operating] in rad/s, given = 0 without it; [criteria]) copied from the variant
      * by rbs_variant_describe, and why no verdict could be given ("" when one was) */
     rbs_operating_range operating;
@@ -270,9 +282,28 @@ typedef struct rbs_results {
     char verdict_reason[256];
 } rbs_results;
 
-/* Allocate an empty results object (zeroed, events NAN). */
+/* Allocate an empty results object (zeroed, events NAN; every method listed, none present). */
 int rbs_results_new(rbs_results **out, rbs_error *err);
 void rbs_results_free(rbs_results *r);
+
+/* The list of methods (issue 19). Set the list to the methods ids[0..n-1] (each RBS_METHOD_*, no repeats, in
+ * any order; listed in the vocabulary's order), each emptied (events NAN, identity from rbs_method_info,
+ * present 0); frees the per-speed data of the methods listed before. RBS_EINVAL for a bad id, n = 0 or
+ * n > RBS_MAX_METHODS. */
+int rbs_results_set_methods(rbs_results *r, const int *ids, size_t n, rbs_error *err);
+/* The method with id method (RBS_METHOD_*) when it is listed and present, NULL otherwise. */
+const rbs_method_result *rbs_results_method(const rbs_results *r, int method);
+/* The present methods in report order (rank ascending: VP first), at most cap of them into out; returns how
+ * many. Figures draw them in the reverse order, so that rank 0 is on top. */
+size_t rbs_results_ranked(const rbs_results *r, const rbs_method_result **out, size_t cap);
+/* Pair k of the methods the report compares (rbs_method_pair_ids: today VP against traditional): ids[0] the
+ * subject, ids[1] the reference, m[i] its results or NULL when not present. Returns 0 when k is out of range
+ * or neither method of the pair is present. */
+typedef struct rbs_method_pair {
+    int ids[2];
+    const rbs_method_result *m[2];
+} rbs_method_pair;
+int rbs_results_pair(const rbs_results *r, size_t k, rbs_method_pair *out);
 
 /* Allocate per-speed storage of one method (frees earlier storage, the coast-down branch included):
  * speeds and modes, n_speeds each, zeroed with speed, max_re and equilibrium set to NAN; every real

@@ -9,6 +9,28 @@
 
 /* Where the seal's coefficients come from: the traditional constants or the VP response surfaces. */
 enum { RBS_METHOD_TRAD = 0, RBS_METHOD_VP = 1, RBS_NMETHODS = 2 };
+/* The most methods one results object lists (rbs_results.methods, n_methods of them). */
+enum { RBS_MAX_METHODS = RBS_NMETHODS };
+
+/* The identity of a method as results.json and the report show it (issue 19): name, the key in results.json,
+ * figure ids and CSV names ("traditional", "vp"); title, its name in figure legends and the text ("traditional",
+ * "VP"); short_title, in narrow table cells ("trad.", "VP"); rank, the report's order: rank 0 (VP, the
+ * subject) is listed first, drawn last (on top of the others) and gets the first figure style (solid line,
+ * filled circles), rank 1 (traditional) the second (dashed, open squares); colour, of its curves and labels,
+ * 0xRRGGBB. */
+typedef struct rbs_method_info {
+    const char *name, *title, *short_title;
+    int rank;
+    unsigned colour;
+} rbs_method_info;
+/* The identity of method (RBS_METHOD_*); NULL when out of range. */
+const rbs_method_info *rbs_method_info_of(int method);
+/* Every method id in report order (rank ascending: vp, traditional), at most cap; returns how many. */
+size_t rbs_method_ids_ranked(int *ids, size_t cap);
+/* The pairs the report compares, as method ids: pair k (k < rbs_method_npairs()) is {subject, reference};
+ * today one pair, VP against traditional. Returns 0 and leaves pair alone when k is out of range. */
+size_t rbs_method_npairs(void);
+int rbs_method_pair_ids(size_t k, int pair[2]);
 
 /* Outcomes of one speed (rbs_sim_run, rbs/sim.h). STIFF: one revolution needed more than max_rhs_per_rev
  * right-hand-side evaluations (the oil film drove the explicit integrator's step to a tiny fraction of a

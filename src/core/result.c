@@ -143,6 +143,12 @@ static void method_init(rbs_method_result *m, int method)
 {
     memset(m, 0, sizeof *m);
     m->method = method;
+    const rbs_method_info *in = rbs_method_info_of(method);
+    snprintf(m->name, sizeof m->name, "%s", in->name);
+    snprintf(m->title, sizeof m->title, "%s", in->title);
+    snprintf(m->short_title, sizeof m->short_title, "%s", in->short_title);
+    m->rank = in->rank;
+    m->colour = in->colour;
     for (int e = 0; e < RBS_NEVENTS; e++)
         m->events[e].value = NAN;
     method_fields_nan(m);
@@ -163,8 +169,9 @@ int rbs_results_new(rbs_results **out, rbs_error *err)
     r->unbalance_rule_value = r->unbalance_gmm = r->unbalance_api_level = NAN;
     for (int k = 0; k < 3; k++)
         r->loo_rms[k] = r->loo_max[k] = NAN;
-    method_init(&r->methods[RBS_METHOD_TRAD], RBS_METHOD_TRAD);
-    method_init(&r->methods[RBS_METHOD_VP], RBS_METHOD_VP);
+    for (int m = 0; m < RBS_NMETHODS; m++) /* every method, at its id (the sweeps index them by id) */
+        method_init(&r->methods[m], m);
+    r->n_methods = RBS_NMETHODS;
     r->operating = (rbs_operating_range){.given = 0, .rated = NAN, .min = NAN, .max = NAN, .trip = NAN};
     rbs_criteria_default(&r->criteria);
     *out = r;
@@ -175,7 +182,7 @@ void rbs_results_free(rbs_results *r)
 {
     if (!r)
         return;
-    for (int m = 0; m < RBS_NMETHODS; m++)
+    for (size_t m = 0; m < r->n_methods && m < RBS_MAX_METHODS; m++)
         method_release(&r->methods[m]);
     free(r->samples);
     free(r->rank_busy);
@@ -183,16 +190,80 @@ void rbs_results_free(rbs_results *r)
     free(r);
 }
 
+int rbs_results_set_methods(rbs_results *r, const int *ids, size_t n, rbs_error *err)
+{
+    if (!r || !ids || !n || n > RBS_MAX_METHODS)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_results_set_methods: bad argument (%zu methods)", n);
+    int seen[RBS_NMETHODS] = {0};
+    for (size_t k = 0; k < n; k++) {
+        if (ids[k] < 0 || ids[k] >= RBS_NMETHODS || seen[ids[k]])
+            return rbs_error_set(err, RBS_EINVAL, "rbs_results_set_methods: bad or repeated method %d", ids[k]);
+        seen[ids[k]] = 1;
+    }
+    for (size_t m = 0; m < r->n_methods && m < RBS_MAX_METHODS; m++)
+        method_release(&r->methods[m]);
+    r->n_methods = 0;
+    for (int m = 0; m < RBS_NMETHODS; m++)
+        if (seen[m])
+            method_init(&r->methods[r->n_methods++], m);
+    for (size_t k = r->n_methods; k < RBS_MAX_METHODS; k++) { /* slots past the list: empty, no id */
+        memset(&r->methods[k], 0, sizeof r->methods[k]);
+        r->methods[k].method = -1;
+    }
+    return RBS_OK;
+}
+
+const rbs_method_result *rbs_results_method(const rbs_results *r, int method)
+{
+    for (size_t k = 0; r && k < r->n_methods && k < RBS_MAX_METHODS; k++)
+        if (r->methods[k].method == method)
+            return r->methods[k].present ? &r->methods[k] : NULL;
+    return NULL;
+}
+
+size_t rbs_results_ranked(const rbs_results *r, const rbs_method_result **out, size_t cap)
+{
+    const rbs_method_result *all[RBS_MAX_METHODS];
+    size_t n = 0;
+    for (size_t k = 0; r && k < r->n_methods && k < RBS_MAX_METHODS; k++) {
+        const rbs_method_result *m = &r->methods[k];
+        if (!m->present)
+            continue;
+        size_t j = n++; /* insertion by rank, stable */
+        for (; j > 0 && all[j - 1]->rank > m->rank; j--)
+            all[j] = all[j - 1];
+        all[j] = m;
+    }
+    for (size_t k = 0; k < n && k < cap; k++)
+        out[k] = all[k];
+    return n < cap ? n : cap;
+}
+
+int rbs_results_pair(const rbs_results *r, size_t k, rbs_method_pair *out)
+{
+    int ids[2];
+    if (!out || !rbs_method_pair_ids(k, ids))
+        return 0;
+    for (int i = 0; i < 2; i++) {
+        out->ids[i] = ids[i];
+        out->m[i] = rbs_results_method(r, ids[i]);
+    }
+    return out->m[0] || out->m[1];
+}
+
 /* The checks of the allocators: *m = the method's record, for n records of size sz (fn: the function's
  * name, what: the records', for the messages). */
 static int method_for(rbs_results *r, int method, size_t n, size_t sz, const char *fn, const char *what,
                       rbs_method_result **m, rbs_error *err)
 {
-    if (!r || method < 0 || method >= RBS_NMETHODS)
+    size_t k = 0;
+    while (r && k < r->n_methods && k < RBS_MAX_METHODS && r->methods[k].method != method)
+        k++;
+    if (!r || method < 0 || method >= RBS_NMETHODS || k >= r->n_methods || k >= RBS_MAX_METHODS)
         return rbs_error_set(err, RBS_EINVAL, "%s: bad argument", fn);
     if (n > SIZE_MAX / sz / 2)
         return rbs_error_set(err, RBS_ENOMEM, "too many %s (%zu)", what, n);
-    *m = &r->methods[method];
+    *m = &r->methods[k]; /* the listed method of that id (at index method in the results of a sweep) */
     return RBS_OK;
 }
 

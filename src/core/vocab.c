@@ -1,6 +1,6 @@
 /* vocab.c — the vocabulary of the results (rbs/vocab.h): the name tables of motions, outcomes, events, sweep
  * modes, methods, bifurcation types, criticality and hysteresis status (each name spelled here only), by
- * kind and by value.
+ * kind and by value; the methods' identities (title, rank, colour) and the pairs the report compares.
  *
  * Method: one table of C strings per kind, indexed by its enum; linear search to parse. No references
  * (bookkeeping only). */
@@ -17,7 +17,16 @@ static const char *const MOTION_NAMES[] = {"period-1", "period-n", "quasi-period
 static const char *const OUTCOME_NAMES[] = {"ok", "contact", "diverged", "stiff"};
 static const char *const EVENT_KEYS[] = {"critical_speed", "bifurcation_speed", "oil_whirl_speed", "stability_threshold"};
 static const char *const MODE_NAMES[] = {"continuation", "independent", "coastdown"};
-static const char *const METHOD_NAMES[] = {"traditional", "vp"}; /* index RBS_METHOD_TRAD, RBS_METHOD_VP */
+#define NAME_TRAD "traditional"
+#define NAME_VP "vp"
+static const char *const METHOD_NAMES[] = {NAME_TRAD, NAME_VP}; /* index RBS_METHOD_TRAD, RBS_METHOD_VP */
+/* the methods' identities (rbs_method_info): title, short title, rank, colour (VP dark blue, traditional orange) */
+static const rbs_method_info METHOD_INFO[] = {
+    [RBS_METHOD_TRAD] = {NAME_TRAD, "traditional", "trad.", 1, 0xe08214u},
+    [RBS_METHOD_VP] = {NAME_VP, "VP", "VP", 0, 0x1f4e9cu},
+};
+/* the pairs the report compares: {subject, reference} */
+static const int METHOD_PAIRS[][2] = {{RBS_METHOD_VP, RBS_METHOD_TRAD}};
 /* Floquet analysis: bifurcation types (RBS_BIF_*, rbs/periodic.h), criticality (RBS_CRIT_*), the event */
 static const char *const BIF_NAMES[] = {"none", "neimark-sacker", "period-doubling", "fold"};
 static const char *const CRIT_NAMES[] = {"undetermined", "supercritical", "subcritical"};
@@ -43,6 +52,7 @@ _Static_assert(sizeof OUTCOME_NAMES / sizeof OUTCOME_NAMES[0] == RBS_OUTCOME_STI
 _Static_assert(sizeof EVENT_KEYS / sizeof EVENT_KEYS[0] == RBS_NEVENTS, "one key per event");
 _Static_assert(sizeof MODE_NAMES / sizeof MODE_NAMES[0] == RBS_MODE_COASTDOWN + 1, "one name per mode");
 _Static_assert(sizeof METHOD_NAMES / sizeof METHOD_NAMES[0] == RBS_NMETHODS, "one name per method");
+_Static_assert(sizeof METHOD_INFO / sizeof METHOD_INFO[0] == RBS_NMETHODS, "one identity per method");
 
 static const name_table *table_of(int kind)
 {
@@ -90,3 +100,29 @@ const char *rbs_mode_name(int mode) { return rbs_names_name(RBS_NAMES_MODE, mode
 int rbs_mode_parse(const char *s) { return rbs_names_parse(RBS_NAMES_MODE, s); }
 const char *rbs_method_name(int method) { return rbs_names_name(RBS_NAMES_METHOD, method); }
 int rbs_method_parse(const char *name) { return rbs_names_parse(RBS_NAMES_METHOD, name); }
+
+const rbs_method_info *rbs_method_info_of(int method)
+{
+    return method >= 0 && method < RBS_NMETHODS ? &METHOD_INFO[method] : NULL;
+}
+
+size_t rbs_method_npairs(void) { return sizeof METHOD_PAIRS / sizeof METHOD_PAIRS[0]; }
+
+int rbs_method_pair_ids(size_t k, int pair[2])
+{
+    if (k >= rbs_method_npairs())
+        return 0;
+    pair[0] = METHOD_PAIRS[k][0];
+    pair[1] = METHOD_PAIRS[k][1];
+    return 1;
+}
+
+size_t rbs_method_ids_ranked(int *ids, size_t cap)
+{
+    size_t n = 0;
+    for (int rank = 0; rank < RBS_NMETHODS; rank++)
+        for (int m = 0; m < RBS_NMETHODS; m++)
+            if (METHOD_INFO[m].rank == rank && n < cap)
+                ids[n++] = m;
+    return n;
+}

@@ -290,10 +290,10 @@ static json_t *build_timings(builder *b, const rbs_results *r, int mask)
     rbs_rj_put(b, t, "finish_seconds", rbs_rj_num(b, mask ? 0.0 : r->finish_seconds));
     rbs_rj_put(b, t, "rank_busy_seconds", rbs_rj_num_array(b, r->rank_busy, nrb));
     rbs_rj_put(b, t, "rank_cpu_seconds", rbs_rj_num_array(b, r->rank_cpu, nrb));
-    for (int k = 0; k < RBS_NMETHODS; k++) {
-        const rbs_method_result *m = &r->methods[rbs_rj_method_order[k]];
-        if (!m->present)
-            continue;
+    const rbs_method_result *ms[RBS_MAX_METHODS];
+    const size_t nm = rbs_results_ranked(r, ms, RBS_MAX_METHODS);
+    for (size_t k = 0; k < nm; k++) {
+        const rbs_method_result *m = ms[k];
         json_t *o = rbs_rj_chk(b, json_object());
         rbs_rj_put(b, o, "wall_seconds", rbs_rj_num(b, mask ? 0.0 : m->wall_seconds));
         rbs_rj_put(b, o, "cpu_seconds", rbs_rj_num(b, mask ? 0.0 : m->cpu_seconds));
@@ -303,7 +303,7 @@ static json_t *build_timings(builder *b, const rbs_results *r, int mask)
             rbs_rj_put(b, fq, "cpu_seconds", rbs_rj_num(b, mask ? 0.0 : m->floquet.cpu_seconds));
             rbs_rj_put(b, o, "floquet", fq);
         }
-        rbs_rj_put(b, t, rbs_method_name(rbs_rj_method_order[k]), o);
+        rbs_rj_put(b, t, m->name, o);
     }
     return t;
 }
@@ -573,11 +573,10 @@ static json_t *build_root(builder *b, const rbs_results *r, int mask, const char
     rbs_rj_put(b, root, "report", rep);
     rbs_rj_put(b, root, "timings", build_timings(b, r, mask));
     json_t *ms = rbs_rj_chk(b, json_object());
-    for (int k = 0; k < RBS_NMETHODS; k++) {
-        const rbs_method_result *m = &r->methods[rbs_rj_method_order[k]];
-        if (m->present)
-            rbs_rj_put(b, ms, rbs_method_name(rbs_rj_method_order[k]), build_method(b, m));
-    }
+    const rbs_method_result *mr[RBS_MAX_METHODS];
+    const size_t nm = rbs_results_ranked(r, mr, RBS_MAX_METHODS);
+    for (size_t k = 0; k < nm; k++)
+        rbs_rj_put(b, ms, mr[k]->name, build_method(b, mr[k]));
     rbs_rj_put(b, root, "methods", ms);
     rbs_rj_build_verdict(b, root, ms, r);
     return root;

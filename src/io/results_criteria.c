@@ -229,7 +229,7 @@ static json_t *build_criteria(builder *b, const rbs_results *r, const rbs_criter
         json_t *x = rbs_rj_chk(b, json_object());
         rbs_rj_put_obj(b, x, n, NONLINEAR_BIF, OF_ROWS(NONLINEAR_BIF));
         const char *src_name = "sweep"; /* the located Floquet speed when the analysis found one */
-        for (int k = 0; k < RBS_NMETHODS; k++)
+        for (size_t k = 0; k < r->n_methods; k++)
             if (&r->methods[k].criteria == cr && r->methods[k].floquet.computed &&
                 isfinite(r->methods[k].floquet.ev.value))
                 src_name = "floquet";
@@ -270,10 +270,11 @@ static json_t *build_criteria(builder *b, const rbs_results *r, const rbs_criter
 /* methods.<m>.criteria (appended to each method object already in ms) and the top-level keys */
 void rbs_rj_build_verdict(builder *b, json_t *root, json_t *ms, const rbs_results *r)
 {
-    const rbs_criteria_result *cv = NULL, *ct = NULL;
-    for (int k = 0; k < RBS_NMETHODS; k++) {
-        const rbs_method_result *m = &r->methods[rbs_rj_method_order[k]];
-        json_t *mo = m->present ? json_object_get(ms, rbs_method_name(rbs_rj_method_order[k])) : NULL;
+    const rbs_method_result *mr[RBS_MAX_METHODS];
+    const size_t nm = rbs_results_ranked(r, mr, RBS_MAX_METHODS);
+    for (size_t k = 0; k < nm; k++) {
+        const rbs_method_result *m = mr[k];
+        json_t *mo = json_object_get(ms, m->name);
         if (!mo)
             continue;
         rbs_rj_put(b, mo, "criteria", build_criteria(b, r, &m->criteria));
@@ -288,18 +289,22 @@ void rbs_rj_build_verdict(builder *b, json_t *root, json_t *ms, const rbs_result
             rbs_rj_put(b, w, "reason", m->wear_reason[0] ? rbs_rj_str(b, m->wear_reason) : rbs_rj_chk(b, json_null()));
             rbs_rj_put(b, mo, "wear", w);
         }
-        if (m->criteria.given)
-            *(rbs_rj_method_order[k] == RBS_METHOD_VP ? &cv : &ct) = &m->criteria;
     }
     rbs_rj_put(b, root, "operating", r->operating.given ? build_operating(b, &r->operating) : rbs_rj_chk(b, json_null()));
     rbs_rj_put(b, root, "criteria", build_settings(b, &r->criteria));
     json_t *v = rbs_rj_chk(b, json_object());
     /* a key per method run: "pass", "fail" or null (no verdict) */
-    if (r->methods[RBS_METHOD_VP].present)
-        rbs_rj_put(b, v, "vp", cv ? rbs_rj_str(b, cv->pass ? "pass" : "fail") : rbs_rj_chk(b, json_null()));
-    if (r->methods[RBS_METHOD_TRAD].present)
-        rbs_rj_put(b, v, "traditional", ct ? rbs_rj_str(b, ct->pass ? "pass" : "fail") : rbs_rj_chk(b, json_null()));
-    /* agree: same pass/fail and the same failed criteria (rbs_criteria_compare); null without two verdicts */
+    for (size_t k = 0; k < nm; k++)
+        rbs_rj_put(b, v, mr[k]->name, mr[k]->criteria.given ? rbs_rj_str(b, mr[k]->criteria.pass ? "pass" : "fail")
+                                                             : rbs_rj_chk(b, json_null()));
+    /* agree: same pass/fail and the same failed criteria (rbs_criteria_compare) of the pair the report compares
+     * (the first: VP against traditional); null without two verdicts */
+    rbs_method_pair pr;
+    const rbs_criteria_result *cv = NULL, *ct = NULL;
+    if (rbs_results_pair(r, 0, &pr)) {
+        cv = pr.m[0] && pr.m[0]->criteria.given ? &pr.m[0]->criteria : NULL;
+        ct = pr.m[1] && pr.m[1]->criteria.given ? &pr.m[1]->criteria : NULL;
+    }
     rbs_rj_put(b, v, "agree", cv && ct ? rbs_rj_bool(b, rbs_criteria_compare(cv, ct) == 0) : rbs_rj_chk(b, json_null()));
     rbs_rj_put(b, v, "reason", r->verdict_reason[0] ? rbs_rj_str(b, r->verdict_reason) : rbs_rj_chk(b, json_null()));
     rbs_rj_put(b, root, "verdict", v);
@@ -577,14 +582,17 @@ int rbs_rj_read_verdict(rd *c, const json_t *root, rbs_results *r)
     json_t *ms = rbs_rj_get_obj(c, root, "methods", &old);
     if (!ms)
         return 0;
-    for (int k = 0; k < RBS_NMETHODS; k++) {
-        rbs_method_result *m = &r->methods[rbs_rj_method_order[k]];
-        const char *nm = rbs_method_name(rbs_rj_method_order[k]);
-        json_t *mo = json_object_get(ms, nm);
-        memset(&m->criteria, 0, sizeof m->criteria);
-        if (!mo || !m->present)
+    for (size_t k = 0; k < r->n_methods; k++) /* criteria of the methods not read: none */
+        memset(&r->methods[k].criteria, 0, sizeof r->methods[k].criteria);
+    rbs_method_result *mr[RBS_MAX_METHODS];
+    const size_t nm = rbs_rj_ranked(r, mr);
+    for (size_t k = 0; k < nm; k++) {
+        rbs_method_result *m = mr[k];
+        const char *nm_ = m->name;
+        json_t *mo = json_object_get(ms, nm_);
+        if (!mo)
             continue;
-        o1 = rbs_rj_enter_key(c, nm);
+        o1 = rbs_rj_enter_key(c, nm_);
         json_t *x = rbs_rj_field(c, mo, "criteria", &o2);
         if (!read_criteria(c, x, r, &m->criteria))
             return 0;
@@ -630,13 +638,9 @@ int rbs_rj_read_verdict(rd *c, const json_t *root, rbs_results *r)
     }
     rbs_rj_leave(c, o1);
     static const char *const PF[2] = {"fail", "pass"};
-    const int idx[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
-    const char *keys[2] = {"vp", "traditional"};
-    for (int k = 0; k < 2; k++) {
-        const rbs_criteria_result *cr = &r->methods[idx[k]].criteria;
-        if (!r->methods[idx[k]].present)
-            continue;
-        x = rbs_rj_field(c, v, keys[k], &o1);
+    for (size_t k = 0; k < nm; k++) {
+        const rbs_criteria_result *cr = &mr[k]->criteria;
+        x = rbs_rj_field(c, v, mr[k]->name, &o1);
         if (!x)
             return rbs_rj_failv(c, "\"pass\", \"fail\" or null", x);
         if (x && json_is_null(x)) {

@@ -159,7 +159,8 @@ extern const size_t rbs_rj_floq_speed_n;
 extern const char *const rbs_rj_floq_status[];
 extern const obj_field rbs_rj_floq_tolcheck[];
 extern const size_t rbs_rj_floq_tolcheck_n;
-extern const int rbs_rj_method_order[RBS_NMETHODS];
+/* the present methods of r in report order (rank ascending, the order of the file), mutable; returns the count */
+size_t rbs_rj_ranked(rbs_results *r, rbs_method_result *out[RBS_MAX_METHODS]);
 extern const obj_field rbs_rj_parameter[];
 extern const size_t rbs_rj_parameter_n;
 extern const obj_field rbs_rj_samples[];

@@ -202,12 +202,12 @@ static int read_timings(rd *c, const json_t *root, rbs_results *r)
             return rbs_rj_failm(c, "rank_busy_seconds and rank_cpu_seconds differ in length");
         r->n_rank_busy = n1;
     }
-    for (int k = 0; k < RBS_NMETHODS; k++) {
-        rbs_method_result *m = &r->methods[rbs_rj_method_order[k]];
-        if (!m->present)
-            continue;
+    rbs_method_result *ms[RBS_MAX_METHODS];
+    const size_t nm = rbs_rj_ranked(r, ms);
+    for (size_t k = 0; k < nm; k++) {
+        rbs_method_result *m = ms[k];
         size_t o1;
-        json_t *x = rbs_rj_get_obj(c, t, rbs_method_name(rbs_rj_method_order[k]), &o1);
+        json_t *x = rbs_rj_get_obj(c, t, m->name, &o1);
         unsigned long long ev;
         if (!x || !rbs_rj_get_num(c, x, "wall_seconds", &m->wall_seconds, 1) ||
             !rbs_rj_get_num(c, x, "cpu_seconds", &m->cpu_seconds, 1) || !rbs_rj_get_uint(c, x, "rhs_evals", ULONG_MAX, &ev))
@@ -549,9 +549,9 @@ static int read_annotations(rd *c, const json_t *o, rbs_method_result *m)
     return 1;
 }
 
-static int read_method(rd *c, const json_t *o, rbs_results *r, int method)
+static int read_method(rd *c, const json_t *o, rbs_results *r, rbs_method_result *m)
 {
-    rbs_method_result *m = &r->methods[method];
+    const int method = m->method;
     if (!json_is_object(o))
         return rbs_rj_failv(c, "an object", o);
     size_t old;
@@ -724,20 +724,29 @@ static int read_root(rd *c, const json_t *root, rbs_results *r)
     json_t *ms = rbs_rj_get_obj(c, root, "methods", &old);
     if (!ms)
         return 0;
-    int any = 0;
-    for (int k = 0; k < RBS_NMETHODS; k++) {
-        const char *nm = rbs_method_name(rbs_rj_method_order[k]);
-        json_t *x = json_object_get(ms, nm);
-        if (!x)
-            continue;
-        size_t o1 = rbs_rj_enter_key(c, nm);
-        if (!read_method(c, x, r, rbs_rj_method_order[k]))
+    /* the list of methods: those the file's methods object names (issue 19), one or more */
+    int all[RBS_NMETHODS], ids[RBS_MAX_METHODS];
+    const size_t na = rbs_method_ids_ranked(all, RBS_NMETHODS);
+    size_t n = 0;
+    for (size_t k = 0; k < na; k++)
+        if (json_object_get(ms, rbs_method_name(all[k])) && n < RBS_MAX_METHODS)
+            ids[n++] = all[k];
+    if (!n)
+        return rbs_rj_failm(c, "neither \"vp\" nor \"traditional\" present");
+    rbs_error e2;
+    if (rbs_results_set_methods(r, ids, n, &e2) != RBS_OK)
+        return rbs_rj_failm(c, e2.msg);
+    /* read in report order (the file's), each marked present by its allocation */
+    for (size_t k = 0; k < n; k++) {
+        rbs_method_result *m = &r->methods[0];
+        for (size_t j = 0; j < r->n_methods; j++)
+            if (r->methods[j].method == ids[k])
+                m = &r->methods[j];
+        size_t o1 = rbs_rj_enter_key(c, m->name);
+        if (!read_method(c, json_object_get(ms, m->name), r, m))
             return 0;
         rbs_rj_leave(c, o1);
-        any = 1;
     }
-    if (!any)
-        return rbs_rj_failm(c, "neither \"vp\" nor \"traditional\" present");
     rbs_rj_leave(c, old);
     if (!rbs_rj_read_verdict(c, root, r))
         return 0;

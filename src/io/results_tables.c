@@ -36,8 +36,15 @@
 #include "results_priv.h"
 
 const char *const rbs_rj_vp_keys[] = {"v_z", "z", "tau"};
-/* order of the methods in the file */
-const int rbs_rj_method_order[RBS_NMETHODS] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
+/* the methods in the file's order: rbs_results_ranked (report order), as pointers into r->methods */
+size_t rbs_rj_ranked(rbs_results *r, rbs_method_result *out[RBS_MAX_METHODS])
+{
+    const rbs_method_result *rk[RBS_MAX_METHODS];
+    const size_t n = rbs_results_ranked(r, rk, RBS_MAX_METHODS);
+    for (size_t k = 0; k < n; k++)
+        out[k] = &r->methods[rk[k] - r->methods];
+    return n;
+}
 
 /* name table of a field type with names (motion, outcome), else -1 */
 int rbs_rj_names_of(int type)
