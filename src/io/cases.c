@@ -70,7 +70,10 @@ int rbs_cases_compare(const rbs_case_row *cur, size_t n_cur, const rbs_case_row 
         }                                                                                                         \
         len += (size_t)k_;                                                                                        \
     } while (0)
-    for (int m = RBS_METHOD_VP; m >= 0; m--) {
+    int ids[RBS_NMETHODS];
+    const size_t nm = rbs_method_ids_ranked(ids, RBS_NMETHODS); /* report order: VP first */
+    for (size_t k = 0; k < nm; k++) {
+        const int m = ids[k];
         const char *mn = rbs_method_name(m);
         int gc, gb;
         const int dc = rbs_cases_design_verdict(cur, n_cur, m, &gc), db = rbs_cases_design_verdict(base, n_base, m, &gb);
@@ -87,7 +90,7 @@ int rbs_cases_compare(const rbs_case_row *cur, size_t n_cur, const rbs_case_row 
                 if (!strcmp(cur[j].c.name, b->c.name))
                     c = &cur[j];
             if (!c) {
-                if (m == RBS_METHOD_VP) { /* once per case, not per method */
+                if (k == 0) { /* once per case, not per method */
                     const int r = !b->informative;
                     reg += (size_t)r;
                     ADD("%s: case %s: in the baseline, not now%s\n", label, b->c.name, r ? ": case regression" : "");
@@ -102,7 +105,7 @@ int rbs_cases_compare(const rbs_case_row *cur, size_t n_cur, const rbs_case_row 
                     r ? ": case verdict regression" : "");
             }
         }
-        for (size_t j = 0; j < n_cur && m == RBS_METHOD_VP; j++) {
+        for (size_t j = 0; j < n_cur && k == 0; j++) {
             int found = 0;
             for (size_t i = 0; i < n_base; i++)
                 found |= !strcmp(cur[j].c.name, base[i].c.name);

@@ -18,7 +18,13 @@
 #include <string.h>
 
 /* order of the methods in the table (as in results.json) */
-static const int METHOD_ORDER[RBS_NMETHODS] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
+/* The method of id m in r, or an empty record (present 0) when r does not list it or it was not run. */
+static const rbs_method_result *method_in(const rbs_results *r, int m)
+{
+    static const rbs_method_result none; /* present 0 */
+    const rbs_method_result *x = rbs_results_method(r, m);
+    return x ? x : &none;
+}
 
 typedef struct speed_motion {
     double speed;
@@ -207,7 +213,7 @@ static double unstable_from(const rbs_method_result *m)
 /* issue 23: the hysteresis window and the unstable range against the operating range (rbs/compare.h). */
 static void compare_other_windows(rbs_compare *c, int m, const rbs_results *cur, const rbs_results *base)
 {
-    const rbs_method_result *C = &cur->methods[m], *B = &base->methods[m];
+    const rbs_method_result *C = method_in(cur, m), *B = method_in(base, m);
     if (!C->present || !B->present)
         return;
     char note[200] = "";
@@ -438,9 +444,11 @@ int rbs_compare_results(const rbs_results *cur, const rbs_results *base, double 
     compare_keys(c, cur, base);
 
     size_t cap = 0;
-    for (int k = 0; k < RBS_NMETHODS; k++) {
-        const int m = METHOD_ORDER[k];
-        const rbs_method_result *C = &cur->methods[m], *B = &base->methods[m];
+    int ids[RBS_NMETHODS]; /* report order: VP first */
+    const int nm_ = (int)rbs_method_ids_ranked(ids, RBS_NMETHODS);
+    for (int k = 0; k < nm_; k++) {
+        const int m = ids[k];
+        const rbs_method_result *C = method_in(cur, m), *B = method_in(base, m);
         c->in_current[m] = C->present;
         c->in_baseline[m] = B->present;
         if (!C->present && !B->present)
@@ -596,8 +604,10 @@ int rbs_compare_format(const rbs_compare *c, const char *cur_name, const char *b
         rbs_buf_printf(&b, "  %-27s CHANGED: %s\n", "sweep settings", c->settings_note);
     if (c->n_keys)
         rbs_buf_printf(&b, "  %-27s CHANGED: %s\n", "input keys", c->keys_note);
-    for (int k = 0; k < RBS_NMETHODS; k++) {
-        const int m = METHOD_ORDER[k];
+    int ids[RBS_NMETHODS]; /* report order: VP first */
+    const int nm_ = (int)rbs_method_ids_ranked(ids, RBS_NMETHODS);
+    for (int k = 0; k < nm_; k++) {
+        const int m = ids[k];
         if (c->in_current[m] && c->in_baseline[m])
             rbs_buf_printf(&b, "  %-27s %zu speeds in both\n", rbs_method_name(m), c->n_common_speeds[m]);
     }
@@ -734,9 +744,11 @@ static void verdict_note(rbs_compare *c, const char *fmt, const char *a, const c
 static void compare_verdict(rbs_compare *c, const rbs_results *cur, const rbs_results *base)
 {
     c->n_verdict = 0;
-    for (int q = 0; q < RBS_NMETHODS; q++) {
-        const int m = METHOD_ORDER[q];
-        const rbs_method_result *C = &cur->methods[m], *B = &base->methods[m];
+    int ids[RBS_NMETHODS]; /* report order: VP first */
+    const int nm_ = (int)rbs_method_ids_ranked(ids, RBS_NMETHODS);
+    for (int q = 0; q < nm_; q++) {
+        const int m = ids[q];
+        const rbs_method_result *C = method_in(cur, m), *B = method_in(base, m);
         if (!C->present || !B->present || !B->criteria.given)
             continue;
         const char *nm = rbs_method_name(m);

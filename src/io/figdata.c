@@ -39,21 +39,17 @@ static void nums(rbs_buf *b, const double *v, int n)
 
 static void eol(rbs_buf *b) { rbs_buf_append(b, "\n", 1); }
 
-static const rbs_method_result *method_of(const rbs_results *r, int m)
-{
-    return m >= 0 && m < RBS_NMETHODS && r->methods[m].present ? &r->methods[m] : NULL;
-}
+static const rbs_method_result *method_of(const rbs_results *r, int m) { return rbs_results_method(r, m); }
 
-/* the methods a table covers: VP first, as the figures' legends */
-static int methods_list(int method, int out[2])
+/* the methods a table covers (method, or every method for method < 0): in report order (VP first), as the
+ * figures' legends */
+static int methods_list(int method, int out[RBS_NMETHODS])
 {
     if (method >= 0) {
         out[0] = method;
         return 1;
     }
-    out[0] = RBS_METHOD_VP;
-    out[1] = RBS_METHOD_TRAD;
-    return 2;
+    return (int)rbs_method_ids_ranked(out, RBS_NMETHODS);
 }
 
 /* wide spectrum rows: bins lo..hi (inclusive) of one speed's array, header orders (j - mid)·step */
@@ -73,7 +69,7 @@ static int table_spectra(const rbs_results *r, int table, int method, int coord,
     const int full = table == RBS_FIGDATA_FULL_CASCADE, both = table == RBS_FIGDATA_SPECTRUM_MAP;
     /* the orders the figure draws: 0..min(3, stored) or -2.5..2.5 */
     size_t nb = 0;
-    int ms[2];
+    int ms[RBS_NMETHODS];
     const int nm = methods_list(both ? -1 : method, ms);
     for (int k = 0; k < nm; k++) {
         const rbs_method_result *m = method_of(r, ms[k]);
@@ -127,7 +123,7 @@ int rbs_figdata_csv(const rbs_results *r, int table, int method, int coord, size
         return rbs_error_set(err, RBS_EINVAL, "figure data: unknown table %d", table);
     if (method >= 0 && !method_of(r, method))
         return rbs_error_set(err, RBS_EINVAL, "figure data: method %d not in the results", method);
-    int ms[2];
+    int ms[RBS_NMETHODS];
     const int nm = methods_list(method, ms);
     switch (table) {
     case RBS_FIGDATA_CASCADE:

@@ -13,14 +13,14 @@ typedef struct rbs_case_row {
     int ok;                   /* 0: the case failed to run; error says why */
     char error[512];
     char results[512];        /* its results.json, relative to cases.json's folder */
-    int verdict[2];           /* [RBS_METHOD_*]: 1 pass, 0 fail, -1 no verdict (no range, method not run) */
-    double headroom[2];       /* of the tightest criterion (rbs_report_text_tightest), NAN when none */
-    char tightest[2][128];    /* its brief text ("" when none) */
+    int verdict[RBS_NMETHODS];           /* [RBS_METHOD_*]: 1 pass, 0 fail, -1 no verdict (no range, method not run) */
+    double headroom[RBS_NMETHODS];       /* of the tightest criterion (rbs_report_text_tightest), NAN when none */
+    char tightest[RBS_NMETHODS][128];    /* its brief text ("" when none) */
     int informative;          /* 1: a dry case (seal.model = none): reported, not part of the design verdict */
-    double critical[2];       /* first critical speed [rad/s] per method (sweep event; NAN when none) */
-    double linear_critical[2];/* the linearised first critical speed [rad/s] (NAN when none) */
-    double seal_k_rated[2];   /* seal direct stiffness K [N/m] at the swept speed nearest the rated speed */
-    double loss[2];           /* located loss of synchronous stability [rad/s] (Floquet; NAN when none) */
+    double critical[RBS_NMETHODS];       /* first critical speed [rad/s] per method (sweep event; NAN when none) */
+    double linear_critical[RBS_NMETHODS];/* the linearised first critical speed [rad/s] (NAN when none) */
+    double seal_k_rated[RBS_NMETHODS];   /* seal direct stiffness K [N/m] at the swept speed nearest the rated speed */
+    double loss[RBS_NMETHODS];           /* located loss of synchronous stability [rad/s] (Floquet; NAN when none) */
     /* in-process only (not in cases.json): the case's results for the report's overlays and criterion
      * tables (NULL: not loaded); freed by whoever set it (res_owned) */
     struct rbs_results *res;
