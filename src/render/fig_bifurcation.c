@@ -182,8 +182,8 @@ static rbs_series_style comp1x_style(int method)
  * current curves; *hi (may be NULL) raised to their largest value. */
 static void overlay_amplitude(rbs_axes *ax, const rbs_figure *f, int part, double *hi)
 {
-    for (int k = 0; f->overlay && k < 2; k++) {
-        const rbs_method_result *m = rbs_figkit_method(f->overlay, RBS_FIGKIT_DRAW_ORDER[k]);
+    for (int k = 0; f->overlay && k < rbs_figkit_nmethods(); k++) {
+        const rbs_method_result *m = rbs_figkit_method(f->overlay, rbs_figkit_draw_id(k));
         if (!m || !m->n_speeds)
             continue;
         double *sx = malloc(2 * m->n_speeds * sizeof *sx);
@@ -246,16 +246,16 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
 {
     rbs_figkit_white(cv, x, y, w, h);
     /* one legend for both panels, above them */
-    const char *labels[5];
-    rbs_series_style styles[5];
+    char text[2 * RBS_NMETHODS + 1][64];
+    const char *labels[2 * RBS_NMETHODS + 1];
+    rbs_series_style styles[2 * RBS_NMETHODS + 1];
+    int ids[2 * RBS_NMETHODS + 1];
     size_t nl = 0;
-    static const char *const HP[2] = {"traditional, half peak-to-peak", "VP, half peak-to-peak"};
-    static const char *const C1[2] = {"traditional, 1× component", "VP, 1× component"};
-    rbs_figkit_method_legend(r, 3.2, HP, labels, styles, &nl);
+    rbs_figkit_method_legend(r, 3.2, ", half peak-to-peak", text, labels, styles, ids, &nl);
     size_t n_hp = nl;
-    rbs_figkit_method_legend(r, 3.2, C1, labels, styles, &nl);
+    rbs_figkit_method_legend(r, 3.2, ", 1× component", text, labels, styles, ids, &nl);
     for (size_t i = n_hp; i < nl; i++)
-        styles[i] = comp1x_style(styles[i].filled ? RBS_METHOD_VP : RBS_METHOD_TRAD);
+        styles[i] = comp1x_style(ids[i]);
     if (f->overlay) { /* issue 23 */
         labels[nl] = "baseline, half peak-to-peak";
         styles[nl++] = RBS_FIGKIT_BASELINE;
@@ -265,8 +265,8 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
         rbs_axes ax;
         double lh = h * 0.5;
         double hi = 0;
-        for (int k = 0; k < 2; k++) {
-            const rbs_method_result *m = rbs_figkit_method(r, RBS_FIGKIT_DRAW_ORDER[k]);
+        for (int k = 0; k < rbs_figkit_nmethods(); k++) {
+            const rbs_method_result *m = rbs_figkit_method(r, rbs_figkit_draw_id(k));
             if (!m)
                 continue;
             for (size_t i = 0; i < m->n_speeds; i++) {
@@ -304,8 +304,8 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
             return st_tr;
         }
         overlay_amplitude(&ax, f, part, NULL); /* issue 23: the baseline under the current curves */
-        for (int k = 0; k < 2; k++) { /* traditional first, VP on top */
-            int method = RBS_FIGKIT_DRAW_ORDER[k];
+        for (int k = 0; k < rbs_figkit_nmethods(); k++) { /* traditional first, VP on top */
+            int method = rbs_figkit_draw_id(k);
             const rbs_method_result *m = rbs_figkit_method(r, method);
             if (!m)
                 continue;
@@ -353,8 +353,8 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
                 return st_tr;
             }
         }
-        for (int k = 0; k < 2; k++) {
-            const rbs_method_result *m = rbs_figkit_method(r, RBS_FIGKIT_DRAW_ORDER[k]);
+        for (int k = 0; k < rbs_figkit_nmethods(); k++) {
+            const rbs_method_result *m = rbs_figkit_method(r, rbs_figkit_draw_id(k));
             if (!m)
                 continue;
             double v = m->events[RBS_EV_CRITICAL].value;
@@ -362,8 +362,8 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
                 char lab[64], sp[32];
                 rbs_figkit_fmt_speed(sp, sizeof sp, v);
                 snprintf(lab, sizeof lab, "critical %s rad/s", sp);
-                st_tr = rbs_plot_vline(&ax, v, lab, rbs_figkit_method_color(RBS_FIGKIT_DRAW_ORDER[k]), 0,
-                                       RBS_FIGKIT_DRAW_ORDER[k] == RBS_METHOD_VP ? 0.0 : 0.5, err);
+                st_tr = rbs_plot_vline(&ax, v, lab, rbs_figkit_method_color(rbs_figkit_draw_id(k)), 0,
+                                       rbs_figkit_draw_id(k) == RBS_METHOD_VP ? 0.0 : 0.5, err);
                 if (st_tr != RBS_OK) {
                     rbs_plot_trace_free(&tr);
                     return st_tr;

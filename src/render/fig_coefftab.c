@@ -32,24 +32,23 @@ size_t rbs_fig_coefftab_speeds(const rbs_results *r, double v[4], const char *na
 
 static int expand_tab(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n, rbs_error *err)
 {
-    static const int MO[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
     double v[4];
     const char *nm[4];
     if (!rbs_fig_coefftab_speeds(r, v, nm))
         return RBS_OK;
-    for (int k = 0; k < 2; k++) {
-        const rbs_method_result *m = rbs_figkit_method(r, MO[k]);
-        if (!m || (!strcmp(name, "coefficient-table-vp") && MO[k] != RBS_METHOD_VP) ||
-            (!strcmp(name, "coefficient-table-traditional") && MO[k] != RBS_METHOD_TRAD))
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) { /* report order: VP first */
+        const int mo = rbs_figkit_report_id(k);
+        const rbs_method_result *m = rbs_figkit_method(r, mo);
+        if (!m || rbs_figkit_other_method(name, "coefficient-table", mo))
             continue;
         double kk[4], cc[4], lo, hi;
         if (!rbs_analysis_coeffs_at(m, v[0], 1, kk, cc, &lo, &hi))
             continue; /* no linear coefficients stored */
         char id[64], title[200];
-        snprintf(id, sizeof id, "coefficient-table-%s", rbs_method_name(MO[k]));
+        snprintf(id, sizeof id, "coefficient-table-%s", rbs_method_name(mo));
         snprintf(title, sizeof title, "Seal and bearing coefficients at the operating speeds, %s method",
-                 rbs_figkit_method_label(MO[k]));
-        RBS_FIGKIT_TRY(rbs_figkit_add(out, cap, n, RBS_FIG_COEFF_TABLE, MO[k], 0, 0, id, title, err));
+                 rbs_figkit_method_label(mo));
+        RBS_FIGKIT_TRY(rbs_figkit_add(out, cap, n, RBS_FIG_COEFF_TABLE, mo, 0, 0, id, title, err));
     }
     return RBS_OK;
 }

@@ -107,8 +107,8 @@ static int panel_main(rbs_canvas *cv, double x, double y, double w, double h, co
         rbs_series_style u = {RBS_FIGKIT_INK, 0.8, 0, RBS_MARK_NONE, 0, 0, 1.0};
         rbs_plot_line(&ax, ux, uy, 2, 1, &u);
     }
-    for (int k = 0; base && k < 2; k++) { /* issue 23: the baseline's max |mu| grey dashed, under the current */
-        const rbs_method_result *m = rbs_figkit_method(base, RBS_FIGKIT_DRAW_ORDER[k]);
+    for (int k = 0; base && k < rbs_figkit_nmethods(); k++) { /* issue 23: the baseline's max |mu| grey dashed, under the current */
+        const rbs_method_result *m = rbs_figkit_method(base, rbs_figkit_draw_id(k));
         if (!has_floquet(m))
             continue;
         double *sx = max_abs_curve(m);
@@ -119,8 +119,8 @@ static int panel_main(rbs_canvas *cv, double x, double y, double w, double h, co
         rbs_plot_line(&ax, sx, sx + m->n_speeds, m->n_speeds, 1, &RBS_FIGKIT_BASELINE);
         free(sx);
     }
-    for (int k = 0; k < 2; k++) { /* traditional first, VP on top */
-        int method = RBS_FIGKIT_DRAW_ORDER[k];
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) { /* traditional first, VP on top */
+        int method = rbs_figkit_draw_id(k);
         const rbs_method_result *m = rbs_figkit_method(r, method);
         if (!has_floquet(m))
             continue;
@@ -154,8 +154,8 @@ static int panel_main(rbs_canvas *cv, double x, double y, double w, double h, co
     rbs_plot_unclip(&ax);
     RBS_FIGKIT_TRY(rbs_plot_text(cv, rbs_plot_px(&ax, slo) + 3, rbs_plot_py(&ax, 1.0) - 1, "|μ| = 1",
                                  RBS_PLOT_TICK_PT, 0, 1, 0, RBS_FIGKIT_INK, NULL, err));
-    for (int k = 0; k < 2; k++) {
-        int method = RBS_FIGKIT_DRAW_ORDER[k];
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) {
+        int method = rbs_figkit_draw_id(k);
         const rbs_method_result *m = rbs_figkit_method(r, method);
         if (!has_floquet(m))
             continue;
@@ -230,8 +230,8 @@ static int draw(rbs_canvas *cv, double x, double y, double w, double h, const rb
     const char *labels[5];
     rbs_series_style styles[5];
     size_t nl = 0;
-    for (int k = 1; k >= 0; k--) {
-        int method = RBS_FIGKIT_DRAW_ORDER[k];
+    for (int k = rbs_figkit_nmethods() - 1; k >= 0; k--) {
+        int method = rbs_figkit_draw_id(k);
         if (!has_floquet(rbs_figkit_method(r, method)))
             continue;
         labels[nl] = rbs_figkit_method_label(method);
@@ -251,8 +251,8 @@ static int draw(rbs_canvas *cv, double x, double y, double w, double h, const rb
     RBS_FIGKIT_TRY(panel_main(cv, x, y, mw, mh, r, f->overlay, err));
     static const char *const LETTER[2] = {"b", "c"};
     int np = 0;
-    for (int k = 1; k >= 0; k--) { /* VP first */
-        int method = RBS_FIGKIT_DRAW_ORDER[k];
+    for (int k = rbs_figkit_nmethods() - 1; k >= 0; k--) { /* VP first */
+        int method = rbs_figkit_draw_id(k);
         const rbs_method_result *m = rbs_figkit_method(r, method);
         if (!has_floquet(m))
             continue;

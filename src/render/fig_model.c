@@ -322,7 +322,7 @@ const rbs_figure_kind rbs_fig_model_rotor = {NULL, kind_expand, kind_height, 0.3
 static size_t shapes_rows(const rbs_results *r)
 {
     size_t n = 0;
-    for (int m = 0; m < RBS_NMETHODS; m++) {
+    for (size_t m = 0; m < r->n_methods; m++) {
         const rbs_method_result *mr = &r->methods[m];
         if (mr->present && mr->criteria.given && mr->criteria.evaluated[RBS_CRIT_STABILITY] &&
             mr->criteria.stability.n_modes_mcs > n)
@@ -344,9 +344,9 @@ static int shapes_panel(rbs_canvas *cv, double x, double y, double w, int method
                         size_t rows, rbs_error *err)
 {
     const rbs_rgb col = rbs_figkit_method_color(method);
-    RBS_FIGKIT_TRY(rbs_plot_text(cv, x, y + 2, method == RBS_METHOD_VP ? "VP seal coefficients"
-                                                                      : "traditional seal coefficients",
-                                 LAB_PT + 0.5, 0, 0, 0, RBS_FIGKIT_INK, NULL, err));
+    char head[64];
+    snprintf(head, sizeof head, "%s seal coefficients", rbs_figkit_method_label(method));
+    RBS_FIGKIT_TRY(rbs_plot_text(cv, x, y + 2, head, LAB_PT + 0.5, 0, 0, 0, RBS_FIGKIT_INK, NULL, err));
     const double lab_w = 0.46 * w, x0 = x + lab_w, bw = w - lab_w;
     const double xs[3] = {x0 + bw / 6, x0 + bw / 2, x0 + 5 * bw / 6}; /* J2, disk, J3 */
     const size_t n = sc->n_modes_mcs < rows ? sc->n_modes_mcs : rows;
@@ -399,13 +399,14 @@ int rbs_fig_model_shapes(rbs_canvas *cv, double x, double y, double w, double h,
     rbs_canvas_restore(cv);
     if (!rows)
         return rbs_plot_check(cv, "mode shapes", err);
-    static const int ORDER[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
-    const double gap = 18, pw = 0.5 * (w - gap);
+    const double gap = 18, pw = 0.5 * (w - gap); /* two panels: the pair the report compares, VP left */
+    int pair[2];
+    rbs_method_pair_ids(0, pair);
     for (int p = 0; p < 2; p++) {
-        const rbs_method_result *mr = &r->methods[ORDER[p]];
-        if (!mr->present || !mr->criteria.given || !mr->criteria.evaluated[RBS_CRIT_STABILITY])
+        const rbs_method_result *mr = rbs_figkit_method(r, pair[p]);
+        if (!mr || !mr->criteria.given || !mr->criteria.evaluated[RBS_CRIT_STABILITY])
             continue;
-        RBS_FIGKIT_TRY(shapes_panel(cv, x + p * (pw + gap), y, pw, ORDER[p], &mr->criteria.stability, rows, err));
+        RBS_FIGKIT_TRY(shapes_panel(cv, x + p * (pw + gap), y, pw, pair[p], &mr->criteria.stability, rows, err));
     }
     return rbs_plot_check(cv, "mode shapes", err);
 }

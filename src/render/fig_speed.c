@@ -750,25 +750,30 @@ static int operating_only(const rbs_results *r, const rbs_method_result *m, size
 static int expand_panels(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n,
                          rbs_error *err)
 {
-    static const int MO[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
     char id[64], title[200];
     int only = -1;
     double want = NAN;
-    if (!strcmp(name, "speed-panels-vp"))
-        only = RBS_METHOD_VP;
-    else if (!strcmp(name, "speed-panels-traditional"))
-        only = RBS_METHOD_TRAD;
-    else if (strcmp(name, "speed-panels")) {
-        only = !strncmp(name, "speed-vp-", 9) ? RBS_METHOD_VP : RBS_METHOD_TRAD;
-        const char *num = name + (only == RBS_METHOD_VP ? 9 : 18);
+    if (!strncmp(name, "speed-panels-", 13))
+        only = rbs_method_parse(name + 13); /* the group of one method */
+    else if (strcmp(name, "speed-panels")) { /* one panel: speed-<method>-<speed> */
+        const char *num = NULL;
+        for (int k = 0; k < rbs_figkit_nmethods() && !num; k++) {
+            const char *mn = rbs_method_name(rbs_figkit_report_id(k));
+            const size_t l = strlen(mn);
+            if (!strncmp(name, "speed-", 6) && !strncmp(name + 6, mn, l) && name[6 + l] == '-') {
+                only = rbs_figkit_report_id(k);
+                num = name + 7 + l;
+            }
+        }
         char *end = NULL;
-        want = strtod(num, &end);
-        if (end == num || *end)
+        want = num ? strtod(num, &end) : NAN;
+        if (!num || end == num || *end)
             return rbs_error_set(err, RBS_EINVAL, "figure \"%s\": expected speed-<method>-<speed>", name);
     }
-    for (int k = 0; k < 2; k++) {
-        const rbs_method_result *m = rbs_figkit_method(r, MO[k]);
-        if (!m || (only >= 0 && only != MO[k]))
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) { /* report order: VP first */
+        const int mo = rbs_figkit_report_id(k);
+        const rbs_method_result *m = rbs_figkit_method(r, mo);
+        if (!m || (only >= 0 && only != mo))
             continue;
         /* histories in ascending speed order */
         size_t ord[64], no = 0;
@@ -786,14 +791,14 @@ static int expand_panels(const rbs_results *r, const char *name, rbs_figure *out
                 continue;
             char sp[32], role[256];
             rbs_figkit_fmt_speed(sp, sizeof sp, H->speed);
-            snprintf(id, sizeof id, "speed-%s-%s", rbs_method_name(MO[k]), sp);
-            rbs_fig_speed_history_role(r, MO[k], ord[i], role, sizeof role);
+            snprintf(id, sizeof id, "speed-%s-%s", rbs_method_name(mo), sp);
+            rbs_fig_speed_history_role(r, mo, ord[i], role, sizeof role);
             /* a history kept only for the operating speeds goes to the operating-orbits figure, so the
              * paper's characteristic-speed panels stay as they were (issue 23) */
             if (!isfinite(want) && operating_only(r, m, ord[i]))
                 continue;
-            snprintf(title, sizeof title, "Ω = %s rad/s, %s method (%s)", sp, rbs_figkit_method_label(MO[k]), role);
-            RBS_FIGKIT_TRY(rbs_figkit_add(out, cap, n, RBS_FIG_SPEED, MO[k], 0, ord[i], id, title, err));
+            snprintf(title, sizeof title, "Ω = %s rad/s, %s method (%s)", sp, rbs_figkit_method_label(mo), role);
+            RBS_FIGKIT_TRY(rbs_figkit_add(out, cap, n, RBS_FIG_SPEED, mo, 0, ord[i], id, title, err));
         }
     }
     return RBS_OK;
@@ -832,20 +837,19 @@ static int known_operating(const char *name)
 static int expand_operating(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n,
                             rbs_error *err)
 {
-    static const int MO[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
-    for (int k = 0; k < 2; k++) {
-        const rbs_method_result *m = rbs_figkit_method(r, MO[k]);
-        if (!m || (!strcmp(name, "operating-orbits-vp") && MO[k] != RBS_METHOD_VP) ||
-            (!strcmp(name, "operating-orbits-traditional") && MO[k] != RBS_METHOD_TRAD))
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) { /* report order: VP first */
+        const int mo = rbs_figkit_report_id(k);
+        const rbs_method_result *m = rbs_figkit_method(r, mo);
+        if (!m || rbs_figkit_other_method(name, "operating-orbits", mo))
             continue;
         size_t hi[RBS_SWEEP_OP_SPEEDS];
         unsigned ro[RBS_SWEEP_OP_SPEEDS];
         if (!rbs_sweep_operating_histories(r, m, hi, ro))
             continue; /* no operating range (or no history there): no figure */
         char id[64], title[200];
-        snprintf(id, sizeof id, "operating-orbits-%s", rbs_method_name(MO[k]));
-        snprintf(title, sizeof title, "Orbits at the operating speeds, %s method", rbs_figkit_method_label(MO[k]));
-        RBS_FIGKIT_TRY(rbs_figkit_add(out, cap, n, RBS_FIG_OPERATING, MO[k], 0, 0, id, title, err));
+        snprintf(id, sizeof id, "operating-orbits-%s", rbs_method_name(mo));
+        snprintf(title, sizeof title, "Orbits at the operating speeds, %s method", rbs_figkit_method_label(mo));
+        RBS_FIGKIT_TRY(rbs_figkit_add(out, cap, n, RBS_FIG_OPERATING, mo, 0, 0, id, title, err));
     }
     return RBS_OK;
 }

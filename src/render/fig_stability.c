@@ -73,8 +73,8 @@ size_t rbs_fig_stability_crossings(const rbs_method_result *m, rbs_stability_cro
 /* Dashed vertical lines at each method's linear stability threshold (named in the legend, not labelled). */
 static int threshold_lines(rbs_axes *ax, const rbs_results *r, rbs_error *err)
 {
-    for (int k = 0; k < 2; k++) {
-        int method = RBS_FIGKIT_DRAW_ORDER[k];
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) {
+        int method = rbs_figkit_draw_id(k);
         const rbs_method_result *m = rbs_figkit_method(r, method);
         if (m)
             RBS_FIGKIT_TRY(rbs_plot_vline(ax, m->events[RBS_EV_STABILITY].value, NULL, rbs_figkit_method_color(method), 1,
@@ -381,8 +381,8 @@ static int panel_frequencies(rbs_canvas *cv, double x, double y, double w, doubl
     }
     rbs_plot_nice_range(&cl, &ch);
     rbs_plot_clip(&ax);
-    for (int k = 0; k < 2; k++) { /* VP first, the traditional open squares as rings on top */
-        int method = RBS_FIGKIT_DRAW_ORDER[1 - k];
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) { /* VP first, the traditional open squares as rings on top */
+        int method = rbs_figkit_report_id(k);
         const rbs_method_result *m = rbs_figkit_method(r, method);
         if (m && m->modes)
             RBS_FIGKIT_TRY(campbell_markers(&ax, m, method, cl, ch, err));
@@ -402,8 +402,8 @@ static int panel_frequencies(rbs_canvas *cv, double x, double y, double w, doubl
  * figure), both methods, as grey dashed curves under the current markers, and its thresholds dashed grey. */
 static int baseline_logdec(rbs_axes *bx, const rbs_results *base, rbs_error *err)
 {
-    for (int k = 0; base && k < 2; k++) {
-        const rbs_method_result *m = rbs_figkit_method(base, RBS_FIGKIT_DRAW_ORDER[k]);
+    for (int k = 0; base && k < rbs_figkit_nmethods(); k++) {
+        const rbs_method_result *m = rbs_figkit_method(base, rbs_figkit_draw_id(k));
         if (!m || !m->modes || !m->n_speeds)
             continue;
         double *sx = malloc(2 * m->n_speeds * sizeof *sx);
@@ -454,8 +454,8 @@ static int panel_logdec(rbs_canvas *cv, double x, double y, double w, double h, 
     rbs_plot_ray(&bx, 0.0, RBS_FIGKIT_INK, 0.8, 0);
     RBS_FIGKIT_TRY(baseline_logdec(&bx, base, err)); /* issue 23 (NULL: none) */
     rbs_plot_clip(&bx);
-    for (int k = 0; k < 2; k++) { /* VP first, the traditional open squares as rings on top */
-        int method = RBS_FIGKIT_DRAW_ORDER[1 - k];
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) { /* VP first, the traditional open squares as rings on top */
+        int method = rbs_figkit_report_id(k);
         const rbs_method_result *m = rbs_figkit_method(r, method);
         if (!m || !m->modes)
             continue;

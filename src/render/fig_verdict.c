@@ -95,8 +95,8 @@ static void value_range(const rbs_results *r, const getter *g, int ng, double *l
 static int curves(rbs_axes *ax, const rbs_results *r, const getter *g, int ng, int unstable_gap, rbs_error *err)
 {
     rbs_plot_clip(ax);
-    for (int k = 0; k < 2; k++) {
-        int method = RBS_FIGKIT_DRAW_ORDER[k];
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) {
+        int method = rbs_figkit_draw_id(k);
         const rbs_method_result *m = rbs_figkit_method(r, method);
         if (!m || !m->n_speeds)
             continue;
@@ -228,8 +228,8 @@ static int bode_amplitude(rbs_canvas *cv, double x, double y, double w, double h
     RBS_FIGKIT_TRY(rbs_figkit_speed_axes(&ax, cv, (rbs_box){x, y, w, h}, r, lo, hi, ylab, title, err));
     RBS_FIGKIT_TRY(unstable_bands(&ax, r, 1, err));
     /* separation-margin bands around each critical (API 684 requirement of its AF) */
-    for (int k = 0; k < 2; k++) {
-        int method = RBS_FIGKIT_DRAW_ORDER[k];
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) {
+        int method = rbs_figkit_draw_id(k);
         const rbs_method_result *m = rbs_figkit_method(r, method);
         if (!m || !m->criteria.given || journal)
             continue;
@@ -247,8 +247,8 @@ static int bode_amplitude(rbs_canvas *cv, double x, double y, double w, double h
     RBS_FIGKIT_TRY(curves(&ax, r, ga, 1, 1, err));
     /* nonlinear 1× component: markers only */
     rbs_plot_clip(&ax);
-    for (int k = 0; k < 2; k++) {
-        int method = RBS_FIGKIT_DRAW_ORDER[k];
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) {
+        int method = rbs_figkit_draw_id(k);
         const rbs_method_result *m = rbs_figkit_method(r, method);
         if (!m)
             continue;
@@ -266,8 +266,8 @@ static int bode_amplitude(rbs_canvas *cv, double x, double y, double w, double h
     }
     rbs_plot_unclip(&ax);
     /* half-power points and AF of the linear criticals */
-    for (int k = 0; k < 2; k++) {
-        int method = RBS_FIGKIT_DRAW_ORDER[k];
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) {
+        int method = rbs_figkit_draw_id(k);
         const rbs_method_result *m = rbs_figkit_method(r, method);
         if (!m || !m->criteria.given || journal)
             continue;

@@ -29,11 +29,11 @@ static int draw_track(rbs_canvas *cv, double x, double y, double w, double h, co
 {
     (void)f;
     /* the legend: both methods and the reference line, above the panels */
-    static const char *const NAMES[2] = {"traditional", "VP"};
-    const char *labels[4];
-    rbs_series_style styles[4];
+    char text[RBS_NMETHODS + 2][64];
+    const char *labels[RBS_NMETHODS + 2];
+    rbs_series_style styles[RBS_NMETHODS + 2];
     size_t nl = 0;
-    rbs_figkit_method_legend(r, 3.2, NAMES, labels, styles, &nl);
+    rbs_figkit_method_legend(r, 3.2, "", text, labels, styles, NULL, &nl);
     rbs_figkit_white(cv, x, y, w, h);
     rbs_series_style ms = {RBS_FIGKIT_MUTED, 0.5, 1, RBS_MARK_NONE, 0, 0, 1.0};
     labels[nl] = "least-stable mode ω<sub>d</sub>/Ω";
@@ -51,8 +51,8 @@ static int draw_track(rbs_canvas *cv, double x, double y, double w, double h, co
             rbs_series_style hs = {RBS_FIGKIT_MUTED, 0.5, 1, RBS_MARK_NONE, 0, 0, 1.0};
             rbs_plot_line(&ax, hx, hy, 2, 1, &hs);
         }
-        for (int k = 0; k < 2; k++) { /* traditional first, VP on top */
-            int method = RBS_FIGKIT_DRAW_ORDER[k];
+        for (int k = 0; k < rbs_figkit_nmethods(); k++) { /* traditional first, VP on top */
+            int method = rbs_figkit_draw_id(k);
             const rbs_method_result *m = rbs_figkit_method(r, method);
             if (!m || !m->n_speeds)
                 continue;

@@ -13,23 +13,48 @@
 
 #include "rbs/sim.h"
 
-const int RBS_FIGKIT_DRAW_ORDER[2] = {RBS_METHOD_TRAD, RBS_METHOD_VP};
+int rbs_figkit_nmethods(void) { return RBS_NMETHODS; }
+
+int rbs_figkit_report_id(int k)
+{
+    int ids[RBS_NMETHODS];
+    const int n = (int)rbs_method_ids_ranked(ids, RBS_NMETHODS);
+    return k >= 0 && k < n ? ids[k] : -1;
+}
+
+int rbs_figkit_draw_id(int k) { return rbs_figkit_report_id(rbs_figkit_nmethods() - 1 - k); }
+
+int rbs_figkit_rank(int method)
+{
+    const rbs_method_info *in = rbs_method_info_of(method);
+    return in ? in->rank : RBS_NMETHODS;
+}
+
+int rbs_figkit_other_method(const char *name, const char *group, int method)
+{
+    const size_t g = strlen(group);
+    if (strncmp(name, group, g) || name[g] != '-')
+        return 0;
+    const int m = rbs_method_parse(name + g + 1);
+    return m >= 0 && m != method;
+}
 
 rbs_rgb rbs_figkit_method_color(int method)
 {
-    if (method == RBS_METHOD_VP)
-        return (rbs_rgb){0x1f / 255.0, 0x4e / 255.0, 0x9c / 255.0};
-    return (rbs_rgb){0xe0 / 255.0, 0x82 / 255.0, 0x14 / 255.0};
+    const rbs_method_info *in = rbs_method_info_of(method);
+    const unsigned c = in ? in->colour : 0x555555u;
+    return (rbs_rgb){(double)((c >> 16) & 0xffu) / 255.0, (double)((c >> 8) & 0xffu) / 255.0, (double)(c & 0xffu) / 255.0};
 }
 
 rbs_series_style rbs_figkit_method_style(int method)
 {
+    const int first = rbs_figkit_rank(method) == 0; /* the subject */
     rbs_series_style s;
     s.color = rbs_figkit_method_color(method);
     s.line_width = 1.0;
-    s.dashed = method != RBS_METHOD_VP;
-    s.marker = method == RBS_METHOD_VP ? RBS_MARK_CIRCLE : RBS_MARK_SQUARE;
-    s.filled = method == RBS_METHOD_VP;
+    s.dashed = !first;
+    s.marker = first ? RBS_MARK_CIRCLE : RBS_MARK_SQUARE;
+    s.filled = first;
     s.marker_size = 3.2;
     s.alpha = 1.0;
     return s;
@@ -37,7 +62,8 @@ rbs_series_style rbs_figkit_method_style(int method)
 
 const char *rbs_figkit_method_label(int method)
 {
-    return method == RBS_METHOD_VP ? "VP" : "traditional";
+    const rbs_method_info *in = rbs_method_info_of(method);
+    return in ? in->title : "unknown";
 }
 
 const char *rbs_figkit_mode_text(const char *mode)
@@ -61,9 +87,7 @@ double rbs_figkit_param(const rbs_results *r, const char *section, const char *k
 
 const rbs_method_result *rbs_figkit_method(const rbs_results *r, int method)
 {
-    if (method < 0 || method >= RBS_NMETHODS || !r->methods[method].present)
-        return NULL;
-    return &r->methods[method];
+    return rbs_results_method(r, method);
 }
 
 size_t rbs_figkit_nearest_speed(const rbs_method_result *m, double speed)
@@ -112,7 +136,7 @@ int rbs_figkit_event_lines(rbs_axes *ax, const rbs_method_result *m, int method,
         char lab[96], sp[32];
         rbs_figkit_fmt_speed(sp, sizeof sp, v);
         snprintf(lab, sizeof lab, "%s %s", EVENT_SHORT[e], sp);
-        double frac = method == RBS_METHOD_VP ? 0.0 : 0.45;
+        double frac = rbs_figkit_rank(method) == 0 ? 0.0 : 0.45; /* the others' labels lower */
         RBS_FIGKIT_TRY(rbs_plot_vline(ax, v, lab, rbs_figkit_method_color(method), e == RBS_EV_STABILITY, frac, err));
     }
     return RBS_OK;
@@ -309,8 +333,8 @@ void rbs_figkit_poincare_range(const rbs_results *r, int k, double *lo, double *
 {
     *lo = INFINITY;
     *hi = -INFINITY;
-    for (int mk = 0; mk < RBS_NMETHODS; mk++) {
-        const rbs_method_result *m = rbs_figkit_method(r, mk);
+    for (size_t mk = 0; mk < r->n_methods; mk++) {
+        const rbs_method_result *m = r->methods[mk].present ? &r->methods[mk] : NULL;
         for (int branch = 0; m && branch < 2; branch++) {
             const rbs_speed_result *s = branch ? m->coast : m->speeds;
             size_t n = branch ? m->n_coast : m->n_speeds;
@@ -326,16 +350,19 @@ void rbs_figkit_poincare_range(const rbs_results *r, int k, double *lo, double *
     }
 }
 
-void rbs_figkit_method_legend(const rbs_results *r, double marker_size, const char *const names[2],
-                              const char **labels, rbs_series_style *styles, size_t *n)
+void rbs_figkit_method_legend(const rbs_results *r, double marker_size, const char *suffix, char (*text)[64],
+                              const char **labels, rbs_series_style *styles, int *ids, size_t *n)
 {
-    for (int k = 1; k >= 0; k--) {
-        int method = RBS_FIGKIT_DRAW_ORDER[k];
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) {
+        int method = rbs_figkit_report_id(k);
         if (!rbs_figkit_method(r, method))
             continue;
         rbs_series_style st = rbs_figkit_method_style(method);
         st.marker_size = marker_size;
-        labels[*n] = names[method];
+        snprintf(text[*n], sizeof text[*n], "%s%s", rbs_figkit_method_label(method), suffix);
+        labels[*n] = text[*n];
+        if (ids)
+            ids[*n] = method;
         styles[(*n)++] = st;
     }
 }

@@ -31,22 +31,22 @@ void rbs_index_row_verdict(rbs_index_row *row, const rbs_results *r)
     row->verdict_set = 1;
     row->tightest[0] = '\0';
     double best = INFINITY;
-    for (int m = 0; m < 2; m++) {
-        const rbs_method_result *mr = &r->methods[m];
-        row->verdict[m] = mr->present && mr->criteria.given ? (mr->criteria.pass ? 1 : 0) : -1;
+    for (int m = 0; m < RBS_NMETHODS; m++) { /* by id; a tie keeps the first */
+        const rbs_method_result *mr = rbs_results_method(r, m);
+        row->verdict[m] = mr && mr->criteria.given ? (mr->criteria.pass ? 1 : 0) : -1;
         double head;
         char brief[128];
         if (rbs_report_text_tightest(r, m, &head, brief, sizeof brief) >= 0 && head < best) {
             best = head;
-            snprintf(row->tightest, sizeof row->tightest, "%s: %s", m == RBS_METHOD_VP ? "VP" : "trad.", brief);
+            snprintf(row->tightest, sizeof row->tightest, "%s: %s", rbs_method_info_of(m)->short_title, brief);
         }
     }
     /* too few speeds produced results (every one failed, say): no verdict ("none"), and the row says why in
      * the words of results.json and the report (rbs_warnings_inconclusive_apply), as far as the column holds */
     size_t ok = 0, all = 0;
     if (!rbs_warnings_conclusive(r, NULL, 0, &ok, &all)) {
-        for (int m = 0; m < 2; m++)
-            row->verdict[m] = r->methods[m].present ? -2 : -1;
+        for (int m = 0; m < RBS_NMETHODS; m++)
+            row->verdict[m] = rbs_results_method(r, m) ? -2 : -1;
         snprintf(row->tightest, sizeof row->tightest, "no verdict: only %zu of %zu speeds produced results", ok, all);
     }
 }
@@ -55,7 +55,8 @@ void rbs_index_row_verdict(rbs_index_row *row, const rbs_results *r)
 static void row_verdict_from_file(const rbs_index_row *in, const char *index_path, rbs_index_row *out)
 {
     *out = *in;
-    out->verdict[0] = out->verdict[1] = -1;
+    for (int m = 0; m < RBS_NMETHODS; m++)
+        out->verdict[m] = -1;
     out->tightest[0] = '\0';
     if (in->verdict_set || !in->ok || !in->report[0])
         return;
@@ -96,7 +97,10 @@ int rbs_index_render(const rbs_index_row *rows, size_t n, const char *path, rbs_
     HPDF_SetInfoAttr(pdf, HPDF_INFO_SUBJECT, "Events per pump variant, VP vs traditional seal model");
 
     const double W = 841.89, H = 595.28; /* A4 landscape */
-    /* variant, VP events ×4, traditional events ×4, verdict VP, verdict trad., tightest margin */
+    /* variant, VP events ×4, traditional events ×4, verdict VP, verdict trad., tightest margin: the columns of
+     * the pair the report compares (rbs_method_pair_ids 0: its subject, then its reference) */
+    int pair[2];
+    rbs_method_pair_ids(0, pair);
     const double col[] = {36, 150, 192, 234, 276, 330, 372, 414, 456, 512, 556, 606};
     const int per_page = 22;
     doc.page_w = W;
@@ -114,11 +118,12 @@ int rbs_index_render(const rbs_index_row *rows, size_t n, const char *path, rbs_
             rbs_pdfdoc_text_out(&doc, font, 8, 36, H - 76,
                                 "Design-review verdict per method (— = none given: no operating range); tightest "
                                 "margin: the criterion closest to its requirement, of either method.");
-            rbs_pdfdoc_text_out(&doc, bold, 9, col[1], H - 92, "VP");
-            rbs_pdfdoc_text_out(&doc, bold, 9, col[5], H - 92, "traditional");
+            rbs_pdfdoc_text_out(&doc, bold, 9, col[1], H - 92, rbs_method_info_of(pair[0])->title);
+            rbs_pdfdoc_text_out(&doc, bold, 9, col[5], H - 92, rbs_method_info_of(pair[1])->title);
             rbs_pdfdoc_text_out(&doc, bold, 9, col[9], H - 92, "verdict");
-            static const char *hd[] = {"variant", "crit.", "bif.", "whirl", "thresh.", "crit.", "bif.", "whirl",
-                                       "thresh.", "VP", "trad.", "tightest margin"};
+            const char *hd[] = {"variant", "crit.", "bif.", "whirl", "thresh.", "crit.", "bif.", "whirl",
+                                "thresh.", rbs_method_info_of(pair[0])->short_title,
+                                rbs_method_info_of(pair[1])->short_title, "tightest margin"};
             for (int k = 0; k < 12; k++)
                 rbs_pdfdoc_text_out(&doc, bold, 9, col[k], H - 106, hd[k]);
             rbs_pdfdoc_hline(&doc, 36, W - 36, 111, 0.5);
@@ -138,14 +143,14 @@ int rbs_index_render(const rbs_index_row *rows, size_t n, const char *path, rbs_
             if (r->verdict_set)
                 vr = *r;
             for (int m = 0; m < 2; m++)
-                rbs_pdfdoc_text_out(&doc, vr.verdict[m == 0 ? 1 : 0] == 0 ? bold : font, 9, col[9 + m], y,
-                                    verdict_word(vr.verdict[m == 0 ? 1 : 0]));
+                rbs_pdfdoc_text_out(&doc, vr.verdict[pair[m]] == 0 ? bold : font, 9, col[9 + m], y,
+                                    verdict_word(vr.verdict[pair[m]]));
             rbs_pdfdoc_text_out(&doc, font, 7.5, col[11], y, vr.tightest[0] ? vr.tightest : "—");
             for (int m = 0; m < 2; m++)
                 for (int e = 0; e < 4; e++) {
                     char b[32];
-                    /* column order: VP first (methods index 1), then traditional (index 0) */
-                    fmt_ev(r->events[m == 0 ? 1 : 0][e], b, sizeof b);
+                    /* column order: the pair's subject first (VP), then its reference (traditional) */
+                    fmt_ev(r->events[pair[m]][e], b, sizeof b);
                     rbs_pdfdoc_text_out(&doc, font, 9, col[1 + 4 * m + e], y, b);
                 }
             char status[288];

@@ -72,8 +72,8 @@ static int chart_draw(rbs_canvas *cv, double w, double h, const rbs_results *r, 
         }
     for (size_t i = 0; i < n; i++) {
         const double yc = (double)(n - i) - 0.5;
-        for (int k = 0; k < 2; k++) {
-            const int m = RBS_FIGKIT_DRAW_ORDER[k];
+        for (int k = 0; k < rbs_figkit_nmethods(); k++) {
+            const int m = rbs_figkit_draw_id(k);
             const double yy = yc + (m == RBS_METHOD_VP ? 0.0 : -0.26); /* below the row's label */
             rbs_series_style st = rbs_figkit_method_style(m);
             if (!isnan(rows[i].lo[m]) && isfinite(rows[i].hi[m]) && rows[i].lo[m] != rows[i].hi[m]) {

@@ -197,8 +197,10 @@ static void model_modes(rbs_report_ctx *c)
     mcs_modes md[2];
     int have[2], exact = 1;
     size_t rows = 0;
+    int pair[2]; /* the columns: the pair the report compares, its subject (VP) first */
+    rbs_method_pair_ids(0, pair);
     for (int m = 0; m < 2; m++) {
-        have[m] = mcs_modes_of(c, m == 0 ? RBS_METHOD_VP : RBS_METHOD_TRAD, &md[m]);
+        have[m] = mcs_modes_of(c, pair[m], &md[m]);
         if (have[m]) {
             rows = md[m].n > rows ? md[m].n : rows;
             exact &= md[m].exact;
@@ -208,7 +210,10 @@ static void model_modes(rbs_report_ctx *c)
         return;
     rbs_pdfdoc_gap(&c->doc, 4);
     rbs_pdfdoc_table t = {.ncol = 7, .size = 8.5};
-    static const char *const H[7] = {"mode", "VP ωd [rad/s]", "δ", "shape", "trad. ωd [rad/s]", "δ", "shape"};
+    char h1[48], h4[48];
+    snprintf(h1, sizeof h1, "%s ωd [rad/s]", rbs_method_info_of(pair[0])->short_title);
+    snprintf(h4, sizeof h4, "%s ωd [rad/s]", rbs_method_info_of(pair[1])->short_title);
+    const char *const H[7] = {"mode", h1, "δ", "shape", h4, "δ", "shape"};
     static const double W[7] = {33, 71, 34, 116, 81, 34, 0}; /* the bold headers fit their columns */
     double used = 0;
     for (int k = 0; k < 7; k++) {
@@ -236,12 +241,13 @@ static void model_modes(rbs_report_ctx *c)
     else
         snprintf(cap, sizeof cap,
                  "Damped modes of the linearised rotor at the maximum continuous speed %.0f rad/s (%.0f rpm), from "
-                 "the stability analysis at the nearest swept speed (VP %s, traditional %s), sorted by frequency: "
+                 "the stability analysis at the nearest swept speed (%s %s, %s %s), sorted by frequency: "
                  "damped natural frequency ωd (and its ratio to the running speed), log decrement δ. Shape (whirl "
                  "direction, the disk's share of the mode's displacement, the two journals' the rest): of the "
                  "least-damped mode, computed at MCS itself; these results (written before the shapes of all modes "
                  "were stored) hold no shape of the other modes.",
-                 r->operating.max, r->operating.max * 30.0 / M_PI, sp[0], sp[1]);
+                 r->operating.max, r->operating.max * 30.0 / M_PI, rbs_method_info_of(pair[0])->title, sp[0],
+                 rbs_method_info_of(pair[1])->title, sp[1]);
     rbs_rt_table_begin(c, &t, cap);
     for (size_t k = 0; k < rows && !c->doc.st; k++) {
         char cell[7][96];

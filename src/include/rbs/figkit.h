@@ -18,8 +18,18 @@ static const rbs_rgb RBS_FIGKIT_MUTED = {0.45, 0.45, 0.45};
  * under the current data, named "baseline ..." in the figure's legend. */
 static const rbs_series_style RBS_FIGKIT_BASELINE = {{0.55, 0.55, 0.55}, 1.0, 1, RBS_MARK_NONE, 0, 0.0, 1.0};
 
-/* The two methods in drawing order: traditional first so VP (the subject) is on top. */
-extern const int RBS_FIGKIT_DRAW_ORDER[2];
+/* The methods of the vocabulary in an order, as ids (RBS_METHOD_*), k = 0 .. rbs_figkit_nmethods() - 1 (absent
+ * ones are skipped by the figures through rbs_figkit_method; -1 for k out of range). Drawing order: descending
+ * rank (rbs_method_info), so the first-ranked method (VP, the subject) is drawn last, on top; report order:
+ * rank ascending (VP first). */
+int rbs_figkit_nmethods(void);
+int rbs_figkit_draw_id(int k);
+int rbs_figkit_report_id(int k);
+/* The method's rank (rbs_method_info: 0 the subject, VP; 1 traditional); RBS_NMETHODS for an unknown id. */
+int rbs_figkit_rank(int method);
+/* 1 when name is "<group>-<m>" for a method m (its name, rbs_method_name) other than method: the group of one
+ * method, which leaves the others out; 0 otherwise (the group itself, or any other name). */
+int rbs_figkit_other_method(const char *name, const char *group, int method);
 
 #define RBS_FIGKIT_TRY(x)                                                                                          \
     do {                                                                                                          \
@@ -28,11 +38,12 @@ extern const int RBS_FIGKIT_DRAW_ORDER[2];
             return st_;                                                                                           \
     } while (0)
 
-/* VP: solid dark blue, filled markers; traditional: dashed orange, open markers. method = RBS_METHOD_*. */
+/* The method's style from its identity (rbs_method_info): its colour; rank 0 (VP) solid with filled circles,
+ * the others dashed with open squares. method = RBS_METHOD_*. */
 rbs_rgb rbs_figkit_method_color(int method);
 rbs_series_style rbs_figkit_method_style(int method);
 
-const char *rbs_figkit_method_label(int method);        /* "VP", "traditional" */
+const char *rbs_figkit_method_label(int method);        /* its title: "VP", "traditional" */
 const char *rbs_figkit_mode_text(const char *mode);     /* "run-up (continuation)", ... */
 /* Parameter value by section/key (NAN when absent or textual). */
 double rbs_figkit_param(const rbs_results *r, const char *section, const char *key);
@@ -76,10 +87,11 @@ int rbs_figkit_poincare_points(const rbs_method_result *m, int k, double **xy, s
 /* The range of coordinate k over the Poincaré points of both methods, run-up and coast-down, so that the
  * two methods' maps share their axes and no point is clipped; *lo > *hi when there are none. */
 void rbs_figkit_poincare_range(const rbs_results *r, int k, double *lo, double *hi);
-/* Legend entries for the methods present, VP first: the method's style with markers of marker_size [pt]
- * and the label names[method], appended at labels[*n], styles[*n] (room for RBS_NMETHODS more). */
-void rbs_figkit_method_legend(const rbs_results *r, double marker_size, const char *const names[2],
-                              const char **labels, rbs_series_style *styles, size_t *n);
+/* Legend entries for the methods present, in report order (VP first): the method's style with markers of
+ * marker_size [pt] and the label "<title><suffix>" (written to text[*n], pointed to by labels[*n]), the method id
+ * in ids[*n] (ids may be NULL), appended at index *n of each (room for RBS_NMETHODS more). */
+void rbs_figkit_method_legend(const rbs_results *r, double marker_size, const char *suffix, char (*text)[64],
+                              const char **labels, rbs_series_style *styles, int *ids, size_t *n);
 
 /* A panel on the speed axis in region b [pt]: abscissa the padded speed range (rbs_figkit_speed_range,
  * "Ω [rad/s]" with its rpm axis), ordinate [lo, hi] labelled ylabel, the title; laid out, with the grid and

@@ -6,6 +6,7 @@
 
 #include <stddef.h>
 #include "rbs/error.h"
+#include "rbs/vocab.h"
 
 typedef struct rbs_index_row {
     char name[128];
@@ -13,14 +14,14 @@ typedef struct rbs_index_row {
     char error[512];
     int regression;         /* 1 when compared against a baseline and an event moved beyond the limit */
     int cached;             /* sweeps reused from the cache */
-    double events[2][4];    /* [RBS_METHOD_*][RBS_EV_*], NAN when absent */
+    double events[RBS_NMETHODS][RBS_NEVENTS]; /* [RBS_METHOD_*][RBS_EV_*], NAN when absent */
     char report[512];       /* report path relative to the index (link target) */
     /* design-review verdict per method [RBS_METHOD_*]: 1 pass, 0 fail, -1 none (no operating range, or the
      * method was not run); tightest: the smallest margin of both methods ("trad.: log dec. 0.080 (≥ 0.100)",
      * "" when none). verdict_set = 0 (a zeroed row): the index reads them from results.json beside the
      * report (row->report with "results.json" for its file name) */
     int verdict_set;
-    int verdict[2];
+    int verdict[RBS_NMETHODS]; /* [RBS_METHOD_*] */
     char tightest[160];
     char cases[160];        /* the design verdict over review cases with the governing case ("" for none) */
 } rbs_index_row;
