@@ -161,17 +161,17 @@ static void cap_campbell(const rbs_results *r, char *what, size_t n)
 {
     char cross[700] = "";
     size_t used = 0;
-    for (int k = 0; k < 2; k++) {
-        static const int MO[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) { /* report order: VP first */
         rbs_stability_crossing c[16];
-        size_t nc = rbs_fig_stability_crossings(rbs_figkit_method(r, MO[k]), c, 16);
-        if (!rbs_figkit_method(r, MO[k]) || !r->methods[MO[k]].modes)
+        const rbs_method_result *mk = rbs_figkit_method(r, rbs_figkit_report_id(k));
+        size_t nc = rbs_fig_stability_crossings(mk, c, 16);
+        if (!mk || !mk->modes)
             continue;
         used += (size_t)snprintf(cross + used, used < sizeof cross ? sizeof cross - used : 0, " %s: %s",
-                                 rbs_figkit_method_label(MO[k]), nc ? "" : "no crossing.");
+                                 rbs_figkit_method_label(rbs_figkit_report_id(k)), nc ? "" : "no crossing.");
         /* the verdict's crossings are the same tracker's on the same modes; where it computed the shapes,
          * a journal mode (the oil film's own) is named */
-        const rbs_stability_check *sc = &r->methods[MO[k]].criteria.stability;
+        const rbs_stability_check *sc = &mk->criteria.stability;
         const int shapes = sc->n_crossings == nc;
         for (size_t i = 0; i < nc && i < 16 && used < sizeof cross; i++) {
             char sp[32];

@@ -246,10 +246,10 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
 {
     rbs_figkit_white(cv, x, y, w, h);
     /* one legend for both panels, above them */
-    char text[2 * RBS_NMETHODS + 1][64];
-    const char *labels[2 * RBS_NMETHODS + 1];
-    rbs_series_style styles[2 * RBS_NMETHODS + 1];
-    int ids[2 * RBS_NMETHODS + 1];
+    char text[2 * RBS_MAX_METHODS + 1][64];
+    const char *labels[2 * RBS_MAX_METHODS + 1];
+    rbs_series_style styles[2 * RBS_MAX_METHODS + 1];
+    int ids[2 * RBS_MAX_METHODS + 1];
     size_t nl = 0;
     rbs_figkit_method_legend(r, 3.2, ", half peak-to-peak", text, labels, styles, ids, &nl);
     size_t n_hp = nl;
@@ -312,7 +312,7 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
             size_t n = m->n_speeds;
             /* dense sweeps: a marker every `every` speeds, the two methods offset so they do not stack */
             size_t every = n > 36 ? (n + 35) / 36 : 1;
-            size_t phase = method == RBS_METHOD_VP ? 0 : every / 2;
+            size_t phase = rbs_figkit_rank(method) == 0 ? 0 : every / 2;
             double *sx = malloc((3 * n + 1) * sizeof *sx); /* speeds, amplitudes, 1x components */
             if (!sx) {
                 rbs_plot_trace_free(&tr);
@@ -363,7 +363,7 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
                 rbs_figkit_fmt_speed(sp, sizeof sp, v);
                 snprintf(lab, sizeof lab, "critical %s rad/s", sp);
                 st_tr = rbs_plot_vline(&ax, v, lab, rbs_figkit_method_color(rbs_figkit_draw_id(k)), 0,
-                                       rbs_figkit_draw_id(k) == RBS_METHOD_VP ? 0.0 : 0.5, err);
+                                       rbs_figkit_rank(rbs_figkit_draw_id(k)) == 0 ? 0.0 : 0.5, err);
                 if (st_tr != RBS_OK) {
                     rbs_plot_trace_free(&tr);
                     return st_tr;
@@ -379,15 +379,15 @@ static int draw_amplitude(rbs_canvas *cv, double x, double y, double w, double h
 
 static int expand_map(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n, rbs_error *err)
 {
-    static const int MO[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
     char id[64], title[200];
-    for (int k = 0; k < 2; k++) {
-        const char *mn = rbs_method_name(MO[k]);
-        if (!rbs_figkit_method(r, MO[k]) || !r->methods[MO[k]].n_speeds || (name[11] == '-' && strcmp(name + 12, mn)))
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) {
+        const char *mn = rbs_method_name(rbs_figkit_report_id(k));
+        const rbs_method_result *m = rbs_figkit_method(r, rbs_figkit_report_id(k));
+        if (!m || !m->n_speeds || (name[11] == '-' && strcmp(name + 12, mn)))
             continue;
         snprintf(id, sizeof id, "bifurcation-%s", mn);
-        snprintf(title, sizeof title, "Bifurcation maps, %s method", rbs_figkit_method_label(MO[k]));
-        RBS_FIGKIT_TRY(rbs_figkit_add(out, cap, n, RBS_FIG_BIFURCATION, MO[k], 0, 0, id, title, err));
+        snprintf(title, sizeof title, "Bifurcation maps, %s method", rbs_figkit_method_label(rbs_figkit_report_id(k)));
+        RBS_FIGKIT_TRY(rbs_figkit_add(out, cap, n, RBS_FIG_BIFURCATION, rbs_figkit_report_id(k), 0, 0, id, title, err));
     }
     return RBS_OK;
 }

@@ -261,13 +261,13 @@ static int draw_map(rbs_canvas *cv, double x, double y, double w, double h, cons
     zmax = pow(10.0, ceil(log10(zmax)));
     double zmin = zmax * 1e-5;
     double cbw = 48;
-    int nm = (rbs_figkit_method(r, RBS_METHOD_VP) != NULL) + (rbs_figkit_method(r, RBS_METHOD_TRAD) != NULL);
+    const rbs_method_result *present[RBS_MAX_METHODS];
+    int nm = (int)rbs_results_ranked(r, present, RBS_MAX_METHODS); /* a panel per method present */
     int stack = w < RBS_FIGURE_NARROW_PT;
     double pw = stack ? w - cbw : (w - cbw) / (nm > 0 ? nm : 1), ph = stack ? h / (nm > 0 ? nm : 1) : h;
     int slot = 0;
-    static const int ORDER2[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
-    for (int k = 0; k < 2; k++) {
-        int method = ORDER2[k];
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) {
+        int method = rbs_figkit_report_id(k);
         const rbs_method_result *m = rbs_figkit_method(r, method);
         if (!m)
             continue;
@@ -322,12 +322,11 @@ static int draw_map(rbs_canvas *cv, double x, double y, double w, double h, cons
 static int expand_cascade(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n,
                           rbs_error *err)
 {
-    static const int MO[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
     char id[64], title[200];
     for (int c = 0; c < 2; c++)
-        for (int k = 0; k < 2; k++) {
-            const char *mn = rbs_method_name(MO[k]);
-            if (!rbs_figkit_has_spectra(r, MO[k]))
+        for (int k = 0; k < rbs_figkit_nmethods(); k++) {
+            const char *mn = rbs_method_name(rbs_figkit_report_id(k));
+            if (!rbs_figkit_has_spectra(r, rbs_figkit_report_id(k)))
                 continue;
             snprintf(id, sizeof id, "cascade-y%d-%s", c + 1, mn);
             const char *rest = name + 7;
@@ -337,8 +336,8 @@ static int expand_cascade(const rbs_results *r, const char *name, rbs_figure *ou
             if (!ok)
                 continue;
             snprintf(title, sizeof title, "Cascade of Y%d (%s), %s method", c + 1, c ? "journal" : "disk",
-                     rbs_figkit_method_label(MO[k]));
-            RBS_FIGKIT_TRY(rbs_figkit_add(out, cap, n, RBS_FIG_CASCADE, MO[k], c, 0, id, title, err));
+                     rbs_figkit_method_label(rbs_figkit_report_id(k)));
+            RBS_FIGKIT_TRY(rbs_figkit_add(out, cap, n, RBS_FIG_CASCADE, rbs_figkit_report_id(k), c, 0, id, title, err));
         }
     return RBS_OK;
 }
@@ -348,7 +347,7 @@ static int expand_map(const rbs_results *r, const char *name, rbs_figure *out, s
     char id[64], title[200];
     for (int c = 0; c < 2; c++) {
         if ((name[12] && (name[14] - '1') != c) ||
-            (!rbs_figkit_has_spectra(r, RBS_METHOD_VP) && !rbs_figkit_has_spectra(r, RBS_METHOD_TRAD)))
+            !rbs_figkit_any_spectra(r))
             continue;
         snprintf(id, sizeof id, "spectrum-map-y%d", c + 1);
         snprintf(title, sizeof title, "Spectrum map of Y%d (%s), both methods", c + 1, c ? "journal" : "disk");
@@ -460,14 +459,13 @@ static int has_full_spectra(const rbs_results *r, int method)
 static int expand_full_cascade(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n,
                                rbs_error *err)
 {
-    static const int MO[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
     static const char *const CN[2] = {"disk", "journal"};
     const char *rest = name + strlen("full-cascade");
     for (int c = 0; c < 2; c++)
-        for (int k = 0; k < 2; k++) {
-            if (!has_full_spectra(r, MO[k]))
+        for (int k = 0; k < rbs_figkit_nmethods(); k++) {
+            if (!has_full_spectra(r, rbs_figkit_report_id(k)))
                 continue;
-            const char *mn = rbs_method_name(MO[k]);
+            const char *mn = rbs_method_name(rbs_figkit_report_id(k));
             char want_c[64], want_m[64], want_cm[128];
             snprintf(want_c, sizeof want_c, "-%s", CN[c]);
             snprintf(want_m, sizeof want_m, "-%s", mn);
@@ -477,8 +475,8 @@ static int expand_full_cascade(const rbs_results *r, const char *name, rbs_figur
             char id[64], title[200];
             snprintf(id, sizeof id, "full-cascade-%s-%s", CN[c], mn);
             snprintf(title, sizeof title, "Full-spectrum cascade of the %s, %s method", CN[c],
-                     rbs_figkit_method_label(MO[k]));
-            RBS_FIGKIT_TRY(rbs_figkit_add(out, cap, n, RBS_FIG_FULL_CASCADE, MO[k], c, 0, id, title, err));
+                     rbs_figkit_method_label(rbs_figkit_report_id(k)));
+            RBS_FIGKIT_TRY(rbs_figkit_add(out, cap, n, RBS_FIG_FULL_CASCADE, rbs_figkit_report_id(k), c, 0, id, title, err));
         }
     return RBS_OK;
 }

@@ -103,15 +103,18 @@ static double trace_dist(const rbs_axes *ax, const rbs_plot_trace *t, rbs_box b)
 }
 
 static int mode_label(rbs_axes *ax, const rbs_method_result *m, const rbs_modes *md, size_t last, size_t step, size_t j,
-                      int logdec, const rbs_plot_trace *tr, rbs_fig_stability_layout *lay, const rbs_results *r,
-                      rbs_error *err);
+                      int logdec, const rbs_plot_trace *tr, rbs_fig_stability_layout *lay, rbs_error *err);
 
 static int mode_labels(rbs_axes *ax, const rbs_results *r, int logdec, rbs_fig_stability_layout *lay, rbs_error *err)
 {
-    const rbs_method_result *m = rbs_figkit_method(r, RBS_METHOD_VP);
-    if (!m || !m->modes || !m->n_speeds)
-        m = rbs_figkit_method(r, RBS_METHOD_TRAD);
-    if (!m || !m->modes || !m->n_speeds)
+    /* the modes of the first method in report order that has them (VP, else traditional) */
+    const rbs_method_result *m = NULL;
+    for (int k = 0; k < rbs_figkit_nmethods() && !m; k++) {
+        const rbs_method_result *c = rbs_figkit_method(r, rbs_figkit_report_id(k));
+        if (c && c->modes && c->n_speeds)
+            m = c;
+    }
+    if (!m)
         return RBS_OK;
     const size_t last = m->n_speeds - 1;
     const rbs_modes *md = &m->modes[last];
@@ -142,7 +145,7 @@ static int mode_labels(rbs_axes *ax, const rbs_results *r, int logdec, rbs_fig_s
     }
     free(cx);
     for (size_t q = 0; q < no && st == RBS_OK; q++)
-        st = mode_label(ax, m, md, last, step, order[q], logdec, tr, lay, r, err);
+        st = mode_label(ax, m, md, last, step, order[q], logdec, tr, lay, err);
     for (size_t j = 0; j < 6; j++)
         rbs_plot_trace_free(&tr[j]);
     return st;
@@ -150,8 +153,7 @@ static int mode_labels(rbs_axes *ax, const rbs_results *r, int logdec, rbs_fig_s
 
 /* The label "mode j+1" of mode_labels (tr: the six modes' traces). */
 static int mode_label(rbs_axes *ax, const rbs_method_result *m, const rbs_modes *md, size_t last, size_t step, size_t j,
-                      int logdec, const rbs_plot_trace *tr, rbs_fig_stability_layout *lay, const rbs_results *r,
-                      rbs_error *err)
+                      int logdec, const rbs_plot_trace *tr, rbs_fig_stability_layout *lay, rbs_error *err)
 {
     (void)md; /* (the top speed's modes: the labels' order, chosen by the caller) */
     {
@@ -212,8 +214,7 @@ static int mode_label(rbs_axes *ax, const rbs_method_result *m, const rbs_modes 
         rbs_plot_axes_avoid(ax, avx, avy, avn, avs);
         RBS_FIGKIT_TRY(st);
         if (lay && lay->n < sizeof lay->labels / sizeof lay->labels[0])
-            lay->labels[lay->n++] = (rbs_fig_mode_label){logdec, m == rbs_figkit_method(r, RBS_METHOD_VP)
-                                                                       ? RBS_METHOD_VP : RBS_METHOD_TRAD, j, box};
+            lay->labels[lay->n++] = (rbs_fig_mode_label){logdec, m->method, j, box};
     }
     return RBS_OK;
 }
@@ -252,7 +253,7 @@ static int campbell_markers(rbs_axes *ax, const rbs_method_result *m, int method
         }
     rbs_series_style s = rbs_figkit_method_style(method);
     s.marker_size = 3.4;
-    if (method == RBS_METHOD_TRAD) {
+    if (rbs_figkit_rank(method) > 0) { /* the others: open squares as rings over the first's */
         s.filled = -1;
         s.marker = RBS_MARK_SQUARE;
         s.marker_size = 4.2;
@@ -339,29 +340,34 @@ static int panel_frequencies(rbs_canvas *cv, double x, double y, double w, doubl
     double shi = g.shi, wmax = g.wmax, dlo = g.dlo, dhi = g.dhi;
     /* the legend above the panel, outside the data */
     {
-        const char *labels[5] = {"VP (filled circles)", "traditional (open squares)", "δ &lt; 0: unstable"};
-        rbs_series_style ls[5];
+        /* the markers of the pair the report compares (rank 0: filled circles, the other open squares) */
+        int pair[2];
+        rbs_method_pair_ids(0, pair);
+        char ml[2][64];
+        for (int i = 0; i < 2; i++)
+            snprintf(ml[i], sizeof ml[i], "%s (%s)", rbs_figkit_method_label(pair[i]),
+                     rbs_figkit_rank(pair[i]) == 0 ? "filled circles" : "open squares");
+        const char *labels[3 + RBS_NMETHODS] = {ml[0], ml[1], "δ &lt; 0: unstable"};
+        rbs_series_style ls[3 + RBS_NMETHODS];
         size_t nl = 3;
-        char tl[2][64];
-        for (int k = 0; k < 2; k++) {
-            static const int MO[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
-            const rbs_method_result *m = rbs_figkit_method(r, MO[k]);
+        char tl[RBS_NMETHODS][64];
+        for (int k = 0; k < rbs_figkit_nmethods(); k++) { /* report order: VP first */
+            const rbs_method_result *m = rbs_figkit_method(r, rbs_figkit_report_id(k));
             double v = m ? m->events[RBS_EV_STABILITY].value : NAN;
             if (!isfinite(v))
                 continue;
             char sp[32];
             rbs_figkit_fmt_speed(sp, sizeof sp, v);
-            snprintf(tl[k], sizeof tl[k], "%s threshold %s rad/s", rbs_figkit_method_label(MO[k]), sp);
+            snprintf(tl[k], sizeof tl[k], "%s threshold %s rad/s", rbs_figkit_method_label(rbs_figkit_report_id(k)), sp);
             labels[nl] = tl[k];
-            ls[nl] = (rbs_series_style){rbs_figkit_method_color(MO[k]), 0.8, 1, RBS_MARK_NONE, 0, 0, 1.0};
+            ls[nl] = (rbs_series_style){rbs_figkit_method_color(rbs_figkit_report_id(k)), 0.8, 1, RBS_MARK_NONE, 0, 0, 1.0};
             nl++;
         }
-        ls[0] = rbs_figkit_method_style(RBS_METHOD_VP);
-        ls[0].line_width = 0;
-        ls[0].color = RBS_FIGKIT_INK;
-        ls[1] = rbs_figkit_method_style(RBS_METHOD_TRAD);
-        ls[1].line_width = 0;
-        ls[1].color = RBS_FIGKIT_INK;
+        for (int i = 0; i < 2; i++) {
+            ls[i] = rbs_figkit_method_style(pair[i]);
+            ls[i].line_width = 0;
+            ls[i].color = RBS_FIGKIT_INK;
+        }
         ls[2] = (rbs_series_style){{0.8, 0, 0}, 0, 0, RBS_MARK_CIRCLE, -1, 5.2, 1.0};
         RBS_FIGKIT_TRY(rbs_figkit_legend_top(cv, x, &y, w - cbw, &h, labels, ls, nl, err));
     }
@@ -434,8 +440,11 @@ static int panel_logdec(rbs_canvas *cv, double x, double y, double w, double h, 
 {
     double shi = g.shi, dlo = g.dlo, dhi = g.dhi;
     {
-        const char *labels[4] = {"VP", "traditional", "crossing of δ = 0", "baseline δ and threshold"};
-        rbs_series_style ls[4] = {rbs_figkit_method_style(RBS_METHOD_VP), rbs_figkit_method_style(RBS_METHOD_TRAD),
+        int pair[2]; /* the pair the report compares: VP, traditional */
+        rbs_method_pair_ids(0, pair);
+        const char *labels[4] = {rbs_figkit_method_label(pair[0]), rbs_figkit_method_label(pair[1]), "crossing of δ = 0",
+                                 "baseline δ and threshold"};
+        rbs_series_style ls[4] = {rbs_figkit_method_style(pair[0]), rbs_figkit_method_style(pair[1]),
                                   {RBS_FIGKIT_INK, 0, 0, RBS_MARK_CIRCLE, -1, 7.0, 1.0}, RBS_FIGKIT_BASELINE};
         ls[0].line_width = ls[1].line_width = 0;
         ls[1].filled = -1;
@@ -461,7 +470,7 @@ static int panel_logdec(rbs_canvas *cv, double x, double y, double w, double h, 
             continue;
         rbs_series_style s = rbs_figkit_method_style(method);
         s.marker_size = 2.8;
-        if (method == RBS_METHOD_TRAD) {
+        if (rbs_figkit_rank(method) > 0) {
             s.filled = -1;
             s.marker_size = 3.6;
         }

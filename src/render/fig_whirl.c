@@ -29,9 +29,9 @@ static int draw_track(rbs_canvas *cv, double x, double y, double w, double h, co
 {
     (void)f;
     /* the legend: both methods and the reference line, above the panels */
-    char text[RBS_NMETHODS + 2][64];
-    const char *labels[RBS_NMETHODS + 2];
-    rbs_series_style styles[RBS_NMETHODS + 2];
+    char text[RBS_MAX_METHODS + 2][64];
+    const char *labels[RBS_MAX_METHODS + 2];
+    rbs_series_style styles[RBS_MAX_METHODS + 2];
     size_t nl = 0;
     rbs_figkit_method_legend(r, 3.2, "", text, labels, styles, NULL, &nl);
     rbs_figkit_white(cv, x, y, w, h);
@@ -94,7 +94,7 @@ static int expand_track(const rbs_results *r, const char *name, rbs_figure *out,
                         rbs_error *err)
 {
     (void)name;
-    if (!rbs_figkit_has_spectra(r, RBS_METHOD_VP) && !rbs_figkit_has_spectra(r, RBS_METHOD_TRAD))
+    if (!rbs_figkit_any_spectra(r))
         return RBS_OK;
     return rbs_figkit_add(out, cap, n, RBS_FIG_WHIRL, -1, 0, 0, "whirl", "Whirl frequency ratio against speed", err);
 }

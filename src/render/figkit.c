@@ -90,6 +90,14 @@ const rbs_method_result *rbs_figkit_method(const rbs_results *r, int method)
     return rbs_results_method(r, method);
 }
 
+int rbs_figkit_any_spectra(const rbs_results *r)
+{
+    for (size_t k = 0; k < r->n_methods; k++)
+        if (rbs_figkit_has_spectra(r, r->methods[k].method))
+            return 1;
+    return 0;
+}
+
 size_t rbs_figkit_nearest_speed(const rbs_method_result *m, double speed)
 {
     size_t best = 0;

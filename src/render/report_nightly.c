@@ -236,9 +236,8 @@ static void cost_table(rbs_report_ctx *c, const rbs_results *base)
         t.right[k] = k > 0;
     }
     rbs_pdfdoc_table_begin(d, &t, NULL, NULL);
-    static const int ORDER[RBS_NMETHODS] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
-    for (int o = 0; o < RBS_NMETHODS; o++) {
-        const int m = ORDER[o];
+    for (int o = 0; o < rbs_figkit_nmethods(); o++) {
+        const int m = rbs_figkit_report_id(o);
         const rbs_method_result *mr = rbs_figkit_method(c->r, m);
         if (!mr)
             continue;

@@ -52,6 +52,8 @@ double rbs_figkit_param(const rbs_results *r, const char *section, const char *k
 const rbs_method_result *rbs_figkit_method(const rbs_results *r, int method);
 /* 1 when the method has at least one speed with a spectrum of 2 bins or more. */
 int rbs_figkit_has_spectra(const rbs_results *r, int method);
+/* 1 when any method of r has (rbs_figkit_has_spectra). */
+int rbs_figkit_any_spectra(const rbs_results *r);
 /* Index of the swept speed nearest to speed [rad/s] (0 when there are none). */
 size_t rbs_figkit_nearest_speed(const rbs_method_result *m, double speed);
 /* "880", "882.5" or "—" (not finite). */
