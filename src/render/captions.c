@@ -18,6 +18,19 @@
 #include "rbs/sweep.h"
 #include "rbs/stability.h"
 
+/* The paper's figure of a method's bifurcation maps (fig 0) and cascade (fig 1), by method name; "?" for a method
+ * the paper does not show. */
+static const char *paper_fig(int method, int fig)
+{
+    static const struct {
+        const char *method, *fig[2];
+    } PAPER[] = {{"vp", {"10", "12"}}, {"traditional", {"11", "13"}}};
+    for (size_t k = 0; k < sizeof PAPER / sizeof PAPER[0]; k++)
+        if (!strcmp(PAPER[k].method, rbs_method_name(method)))
+            return PAPER[k].fig[fig];
+    return "?";
+}
+
 /* The caption of the bifurcation maps, with the events marked and the coast-down overlay. */
 static void cap_bifurcation(const rbs_results *r, const rbs_figure *f, const char *ml, char *what, size_t n)
 {
@@ -35,7 +48,7 @@ static void cap_bifurcation(const rbs_results *r, const rbs_figure *f, const cha
              "Bifurcation maps, %s method: Poincaré-sampled (once per revolution, t = 2πk/Ω) displacements "
              "x1 = X1/C, y1 = Y1/C of the disk and x2 = X2/c, y2 = Y2/c of the journal against speed; one dot "
              "per kept revolution (cf. paper Fig. %s).%s",
-             ml, f->method == RBS_METHOD_VP ? "10" : "11", ev);
+             ml, paper_fig(f->method, 0), ev);
     if (m && m->n_coast) { /* the coast-down overlay of the maps */
         size_t L = strlen(what);
         snprintf(what + L, n - L,
@@ -209,8 +222,8 @@ static void cap_bode(const rbs_results *r, char *what, size_t n)
     /* where the linearised rotor is unstable: no steady response, the lines are broken there (issue 23) */
     char un[600] = "", un2[1200] = "";
     size_t L = 0;
-    for (int k = 0; k < 2; k++) {
-        const int method = k ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) {
+        const int method = rbs_figkit_report_id(k); /* report order: VP first */
         const rbs_method_result *m = rbs_figkit_method(r, method);
         double lo[8], hi[8];
         const size_t nu = m ? rbs_analysis_unstable_ranges(m, lo, hi, 8) : 0;
@@ -248,8 +261,8 @@ static void cap_floquet(const rbs_results *r, char *what, size_t n)
 {
     char loc[400] = "";
     size_t L = 0;
-    for (int k = 0; k < 2 && L < sizeof loc; k++) {
-        int method = k ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+    for (int k = 0; k < rbs_figkit_nmethods() && L < sizeof loc; k++) {
+        int method = rbs_figkit_report_id(k); /* report order: VP first */
         const rbs_method_result *m = rbs_figkit_method(r, method);
         if (!m || !m->floquet.computed)
             continue;
@@ -357,7 +370,7 @@ void rbs_captions_figure(const rbs_results *r, const rbs_figure *f, char *buf, s
                  "as order f/f_rot, one trace per speed (at small sizes every k-th speed, traces at least 2.2 pt apart), hidden lines removed; dashed lines at 0.5×, 1× and 2× "
                  "(cf. paper Fig. %s).",
                  f->coord ? "journal" : "disk", f->coord ? "Y2/c" : "Y1/C", ml, r->spectrum_spr,
-                 f->method == RBS_METHOD_VP ? "12" : "13");
+                 paper_fig(f->method, 1));
         break;
     case RBS_FIG_SPECTRUM_MAP:
         snprintf(what, sizeof what,

@@ -13,10 +13,16 @@
 double rbs_fig_events_paper_value(int event, int method)
 {
     /* Table 2 of the paper [rad/s]: first critical speed, bifurcation point, oil-film instability */
-    static const double VP[3] = {300, 880, 1400}, TR[3] = {300, 710, 1360};
+    static const struct {
+        const char *method;
+        double v[3];
+    } TABLE2[] = {{"vp", {300, 880, 1400}}, {"traditional", {300, 710, 1360}}};
     if (event < 0 || event > RBS_EV_OIL_WHIRL)
         return NAN;
-    return method == RBS_METHOD_VP ? VP[event] : TR[event];
+    for (size_t k = 0; k < sizeof TABLE2 / sizeof TABLE2[0]; k++)
+        if (!strcmp(TABLE2[k].method, rbs_method_name(method)))
+            return TABLE2[k].v[event];
+    return NAN;
 }
 
 int rbs_fig_events_paper_variant(const rbs_results *r)
@@ -32,7 +38,15 @@ static int draw_table(rbs_canvas *cv, double x, double y, double w, double h, co
     int paper = rbs_fig_events_paper_variant(r);
     static const char *const ROWS[RBS_NEVENTS] = {"first critical speed", "bifurcation point", "oil-film instability",
                                             "linear stability threshold"};
-    const char *head[6] = {"event [rad/s]", "VP", "traditional", "VP − trad.", "paper VP", "paper trad."};
+    /* the columns: the pair the report compares (subject VP, reference traditional), their difference, the paper's */
+    int pair[2];
+    rbs_method_pair_ids(0, pair);
+    const rbs_method_info *ia = rbs_method_info_of(pair[0]), *ib = rbs_method_info_of(pair[1]);
+    char hd[3][64];
+    snprintf(hd[0], sizeof hd[0], "%s − %s", ia->title, ib->short_title);
+    snprintf(hd[1], sizeof hd[1], "paper %s", ia->title);
+    snprintf(hd[2], sizeof hd[2], "paper %s", ib->short_title);
+    const char *head[6] = {"event [rad/s]", ia->title, ib->title, hd[0], hd[1], hd[2]};
     int ncol = paper ? 6 : 4;
     double colw[6];
     colw[0] = w * (paper ? 0.32 : 0.40);
@@ -53,18 +67,18 @@ static int draw_table(rbs_canvas *cv, double x, double y, double w, double h, co
     rbs_canvas_restore(cv);
     double cx = x;
     for (int c = 0; c < ncol; c++) {
-        rbs_rgb col = c == 1 ? rbs_figkit_method_color(RBS_METHOD_VP) : c == 2 ? rbs_figkit_method_color(RBS_METHOD_TRAD) : RBS_FIGKIT_INK;
+        rbs_rgb col = c == 1 || c == 2 ? rbs_figkit_method_color(pair[c - 1]) : RBS_FIGKIT_INK;
         char mk[96];
         snprintf(mk, sizeof mk, "<b>%s</b>", head[c]);
         RBS_FIGKIT_TRY(rbs_plot_text(cv, c == 0 ? cx + 3 : cx + colw[c] - 3, cy + rh / 2, mk, RBS_PLOT_LABEL_PT, c == 0 ? 0 : 1, 0.5,
                           0, col, NULL, err));
         cx += colw[c];
     }
-    const rbs_method_result *v = rbs_figkit_method(r, RBS_METHOD_VP), *t = rbs_figkit_method(r, RBS_METHOD_TRAD);
+    const rbs_method_result *v = rbs_figkit_method(r, pair[0]), *t = rbs_figkit_method(r, pair[1]);
     for (int e = 0; e < RBS_NEVENTS; e++) {
         double ry = cy + rh * (e + 1) + rh / 2;
         double vals[6] = {0, v ? v->events[e].value : NAN, t ? t->events[e].value : NAN, NAN,
-                          rbs_fig_events_paper_value(e, RBS_METHOD_VP), rbs_fig_events_paper_value(e, RBS_METHOD_TRAD)};
+                          rbs_fig_events_paper_value(e, pair[0]), rbs_fig_events_paper_value(e, pair[1])};
         vals[3] = vals[1] - vals[2];
         cx = x;
         for (int c = 0; c < ncol; c++) {

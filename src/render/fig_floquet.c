@@ -137,7 +137,7 @@ static int panel_main(rbs_canvas *cv, double x, double y, double w, double h, co
         }
         rbs_series_style st = rbs_figkit_method_style(method);
         rbs_plot_line(&ax, sx, sx + n, n, 1, &st);
-        size_t every = n > 36 ? (n + 35) / 36 : 1, phase = method == RBS_METHOD_VP ? 0 : every / 2;
+        size_t every = n > 36 ? (n + 35) / 36 : 1, phase = rbs_figkit_rank(method) == 0 ? 0 : every / 2;
         for (size_t i = phase; i < n; i += every)
             rbs_plot_scatter(&ax, sx + i, sx + n + i, 1, 1, &st);
         free(sx);
@@ -165,7 +165,7 @@ static int panel_main(rbs_canvas *cv, double x, double y, double w, double h, co
             snprintf(lab, sizeof lab, "%s %s %.2f%s", rbs_figkit_method_label(method), type_short(X->type), X->speed,
                      X->direction < 0 ? " (regain)" : "");
             RBS_FIGKIT_TRY(rbs_plot_vline(&ax, X->speed, lab, rbs_figkit_method_color(method), X->direction < 0,
-                                          method == RBS_METHOD_VP ? 0.0 : 0.5, err));
+                                          rbs_figkit_rank(method) == 0 ? 0.0 : 0.5, err));
         }
     }
     return rbs_plot_axes_frame(&ax, err);
@@ -191,7 +191,7 @@ static int panel_plane(rbs_canvas *cv, double x, double y, double w, double h, c
     char title[200], sp[32];
     rbs_figkit_fmt_speed(sp, sizeof sp, s ? s->speed : NAN);
     if (s && isfinite(m->floquet.ev.value))
-        snprintf(title, sizeof title, "(%s) %s, %s%s", letter, w < 200 && method == RBS_METHOD_TRAD ? "trad." : rbs_figkit_method_label(method), sp, w < 200 ? "" : " rad/s");
+        snprintf(title, sizeof title, "(%s) %s, %s%s", letter, w < 200 ? rbs_method_info_of(method)->short_title : rbs_figkit_method_label(method), sp, w < 200 ? "" : " rad/s");
     else if (s)
         snprintf(title, sizeof title, "(%s) %s, %s rad/s (no loss)", letter, rbs_figkit_method_label(method), sp);
     else
@@ -267,7 +267,10 @@ static int draw(rbs_canvas *cv, double x, double y, double w, double h, const rb
 static int expand(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n, rbs_error *err)
 {
     (void)name;
-    if (!has_floquet(rbs_figkit_method(r, RBS_METHOD_VP)) && !has_floquet(rbs_figkit_method(r, RBS_METHOD_TRAD)))
+    int any = 0;
+    for (size_t k = 0; k < r->n_methods; k++)
+        any |= has_floquet(r->methods[k].present ? &r->methods[k] : NULL);
+    if (!any)
         return RBS_OK; /* no Floquet analysis in these results: no figure */
     return rbs_figkit_add(out, cap, n, RBS_FIG_FLOQUET, -1, 0, 0, "floquet",
                           "Floquet multipliers: loss of synchronous stability", err);

@@ -174,8 +174,8 @@ static int figure_legend(rbs_canvas *cv, double x, double *y, double w, double *
  * one above the other. */
 static int unstable_bands(rbs_axes *ax, const rbs_results *r, int labels, rbs_error *err)
 {
-    for (int k = 0; k < 2; k++) {
-        const int method = k ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) {
+        const int method = rbs_figkit_report_id(k); /* report order: VP first */
         const rbs_method_result *m = rbs_figkit_method(r, method);
         double lo[8], hi[8];
         size_t n = m ? rbs_analysis_unstable_ranges(m, lo, hi, 8) : 0;

@@ -496,8 +496,8 @@ static int overlay_draw(rbs_canvas *cv, double w, double h, const rbs_results *r
                        : k == OV_MU   ? 1.0
                        : k == OV_AMP  ? r->criteria.max_amplitude_ratio
                                       : NAN;
-    for (int p = 0; p < 2; p++) {
-        const int m = p ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+    for (int p = 0; p < rbs_figkit_nmethods(); p++) {
+        const int m = rbs_figkit_report_id(p); /* report order: VP first */
         double lo = INFINITY, hi = -INFINITY;
         for (size_t j = 0; j < nu; j++) {
             const rbs_method_result *mr = &rows[use[j]].res->methods[m];

@@ -45,8 +45,8 @@ static void methods_classification(rbs_report_ctx *c)
              RBS_LYAP_SIGMAS, RBS_LYAP_FLOOR, RBS_LYAP_CONFIRM, RBS_CHAOS_STEPS, RBS_CHAOS_DIVERGENCE,
              rbs_rt_e_text(e3, sizeof e3, RBS_TRANSIENT_MU_TOL, 1));
     rbs_pdfdoc_para_lead(&c->doc, "Motion classes:", b, 9.5, 0);
-    for (int m = 0; m < 2; m++) {
-        const int method = m ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+    for (int m = 0; m < rbs_figkit_nmethods(); m++) {
+        const int method = rbs_figkit_report_id(m); /* report order: VP first */
         const rbs_method_result *mr = rbs_rt_method(c, method);
         if (!mr || !mr->n_speeds)
             continue;
@@ -73,8 +73,8 @@ static void methods_classification(rbs_report_ctx *c)
 static void methods_convergence(rbs_report_ctx *c)
 {
     char b[1024];
-    for (int m = 0; m < 2; m++) {
-        const int method = m ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+    for (int m = 0; m < rbs_figkit_nmethods(); m++) {
+        const int method = rbs_figkit_report_id(m); /* report order: VP first */
         const rbs_method_result *mr = rbs_rt_method(c, method);
         if (!mr || !mr->floquet.computed || !isfinite(mr->floquet.ev.value))
             continue;
@@ -205,8 +205,8 @@ void rbs_rt_sec_methods(rbs_report_ctx *c)
                    "tests and 1 % of its amplitudes)"
                  : " (no early exit)");
     rbs_pdfdoc_para_lead(&c->doc, "Transient:", b, 9.5, 0);
-    for (int m = 0; m < 2; m++) {
-        int method = m ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+    for (int m = 0; m < rbs_figkit_nmethods(); m++) {
+        int method = rbs_figkit_report_id(m); /* report order: VP first */
         const rbs_method_result *mr = rbs_rt_method(c, method);
         if (!mr || !mr->n_speeds)
             continue;
@@ -473,8 +473,8 @@ void rbs_rt_sec_floquet(rbs_report_ctx *c)
                     "monodromy matrix. The orbit is stable while every |μ| < 1; the loss is located where max |μ| = 1 "
                     "between grid speeds.",
                     9.5);
-    for (int k = 0; k < 2; k++) {
-        int method = k ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) {
+        int method = rbs_figkit_report_id(k); /* report order: VP first */
         if (!rbs_rt_method(c, method))
             continue;
         floquet_method_text(c, method, b, sizeof b);

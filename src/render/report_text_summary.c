@@ -435,8 +435,8 @@ static void summary_why(rbs_report_ctx *c)
     {
         char lines[256] = "";
         int n_half = 0, n_lines = 0;
-        for (int k = 0; k < 2; k++) {
-            const int m = k ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+        for (int k = 0; k < rbs_figkit_nmethods(); k++) {
+            const int m = rbs_figkit_report_id(k); /* report order: VP first */
             const rbs_method_result *mr = rbs_rt_method(c, m);
             if (!mr || !isfinite(rbs_rt_ev(c, m, RBS_EV_OIL_WHIRL)) || !isfinite(mr->whirl_line_order))
                 continue;
@@ -549,8 +549,8 @@ static void summary_why(rbs_report_ctx *c)
                  a1, a2);
         /* issue 23: conclude the comparison with this variant's numbers (near: within 10 % of the threshold) */
         size_t L = strlen(b);
-        for (int k = 0; k < 2 && L < sizeof b; k++) {
-            const int m = k ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+        for (int k = 0; k < rbs_figkit_nmethods() && L < sizeof b; k++) {
+            const int m = rbs_figkit_report_id(k); /* report order: VP first */
             const double lin = rbs_rt_ev(c, m, RBS_EV_STABILITY), bif = rbs_rt_ev(c, m, RBS_EV_BIFURCATION);
             if (!rbs_rt_method(c, m) || !isfinite(lin) || !(lin > 0))
                 continue;
@@ -605,8 +605,8 @@ static void summary_notes(rbs_report_ctx *c)
     char b[2048];
     /* absent events */
     int any = 0;
-    for (int m = 0; m < 2; m++) {
-        int method = m ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+    for (int m = 0; m < rbs_figkit_nmethods(); m++) {
+        int method = rbs_figkit_report_id(m); /* report order: VP first */
         const rbs_method_result *mr = rbs_rt_method(c, method);
         if (!mr)
             continue;
@@ -733,8 +733,8 @@ static void sec_windows(rbs_report_ctx *c)
                          9, 0);
     const int conclusive = rbs_warnings_conclusive(c->r, NULL, 0, NULL, NULL);
     char b[1600];
-    for (int m = 0; m < 2; m++) {
-        const int method = m ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+    for (int m = 0; m < rbs_figkit_nmethods(); m++) {
+        const int method = rbs_figkit_report_id(m); /* report order: VP first */
         const rbs_method_result *mr = rbs_rt_method(c, method);
         if (!mr || !mr->annotated)
             continue;
@@ -786,8 +786,8 @@ void rbs_rt_sec_events(rbs_report_ctx *c)
             rbs_pdfdoc_para_lead(&c->doc, "Rule (traditional):", rt[0] ? rt : "(not recorded)", 9, 0);
         } else
             rbs_pdfdoc_para_lead(&c->doc, "Rule:", (v ? rv : rt)[0] ? (v ? rv : rt) : "(not recorded)", 9, 0);
-        for (int m = 0; m < 2; m++) {
-            int method = m ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+        for (int m = 0; m < rbs_figkit_nmethods(); m++) {
+            int method = rbs_figkit_report_id(m); /* report order: VP first */
             const rbs_method_result *mr = rbs_rt_method(c, method);
             if (!mr)
                 continue;
