@@ -145,20 +145,25 @@ static int figure_legend(rbs_canvas *cv, double x, double *y, double w, double *
 {
     const char *labels[4];
     rbs_series_style ls[4];
-    ls[0] = rbs_figkit_method_style(RBS_METHOD_VP);
-    ls[1] = rbs_figkit_method_style(RBS_METHOD_TRAD);
+    int pair[2]; /* the pair the report compares: VP, traditional */
+    rbs_method_pair_ids(0, pair);
+    char tl[4][64];
+    ls[0] = rbs_figkit_method_style(pair[0]);
+    ls[1] = rbs_figkit_method_style(pair[1]);
     ls[0].marker = ls[1].marker = RBS_MARK_NONE;
     if (bode) {
-        labels[0] = "VP linearised";
-        labels[1] = "traditional linearised";
-        labels[2] = "VP nonlinear 1×";
-        labels[3] = "traditional nonlinear 1×";
-        ls[2] = rbs_figkit_method_style(RBS_METHOD_VP);
-        ls[3] = rbs_figkit_method_style(RBS_METHOD_TRAD);
+        for (int i = 0; i < 2; i++) {
+            snprintf(tl[i], sizeof tl[i], "%s linearised", rbs_figkit_method_label(pair[i]));
+            snprintf(tl[2 + i], sizeof tl[2 + i], "%s nonlinear 1×", rbs_figkit_method_label(pair[i]));
+            labels[i] = tl[i];
+            labels[2 + i] = tl[2 + i];
+        }
+        ls[2] = rbs_figkit_method_style(pair[0]);
+        ls[3] = rbs_figkit_method_style(pair[1]);
         ls[2].line_width = ls[3].line_width = 0;
     } else {
-        labels[0] = "VP";
-        labels[1] = "traditional";
+        labels[0] = rbs_figkit_method_label(pair[0]);
+        labels[1] = rbs_figkit_method_label(pair[1]);
         labels[2] = "first coefficient named";
         labels[3] = "second (triangles)";
         ls[2] = (rbs_series_style){RBS_FIGKIT_INK, 1.0, 0, RBS_MARK_NONE, 0, 0, 1.0};
@@ -302,7 +307,7 @@ static int bode_amplitude(rbs_canvas *cv, double x, double y, double w, double h
                 double tw = 0, th = 0;
                 RBS_FIGKIT_TRY(rbs_plot_text_size(cv, lab, RBS_PLOT_TICK_PT, &tw, &th, err));
                 int left = px + 6 + tw > ax.plot.x + ax.plot.w - 4;
-                double dy = method == RBS_METHOD_VP ? -4 - 10.0 * n_lab : 10 + 10.0 * n_lab;
+                double dy = rbs_figkit_rank(method) == 0 ? -4 - 10.0 * n_lab : 10 + 10.0 * n_lab;
                 RBS_FIGKIT_TRY(rbs_plot_label(&ax, left ? px - 6 : px + 6, py + dy, lab, RBS_PLOT_TICK_PT, left ? 1 : 0,
                                               0.5, rbs_figkit_method_color(method), NULL, err));
             }

@@ -97,14 +97,16 @@ static void status_line(rbs_report_ctx *c, const rbs_compare *cmp, const char *b
         rbs_pdfdoc_para_lead(d, "Rule:", b, 8.5, 0);
     }
     {
-        const rbs_method_result *v = rbs_figkit_method(c->r, RBS_METHOD_VP), *t = rbs_figkit_method(c->r, RBS_METHOD_TRAD);
+        int pair[2]; /* the pair the report compares: v VP, t traditional */
+        rbs_method_pair_ids(0, pair);
+        const rbs_method_result *v = rbs_figkit_method(c->r, pair[0]), *t = rbs_figkit_method(c->r, pair[1]);
         const char *wv = v && v->criteria.given ? (v->criteria.pass ? "PASS" : "FAIL") : "not given";
         const char *wt = t && t->criteria.given ? (t->criteria.pass ? "PASS" : "FAIL") : "not given";
         if (!rbs_warnings_conclusive(c->r, NULL, 0, NULL, NULL)) /* why, in the words of results.json */
             snprintf(b, sizeof b, "none — %s.", c->r->verdict_reason[0] ? c->r->verdict_reason
                                                                           : "too few speeds produced results");
         else
-            snprintf(b, sizeof b, "VP %s, traditional %s%s", wv, wt,
+            snprintf(b, sizeof b, "%s %s, %s %s%s", rbs_figkit_method_label(pair[0]), wv, rbs_figkit_method_label(pair[1]), wt,
                      (v && !v->criteria.given) || (t && !t->criteria.given) ? " (see the design-review template)"
                                                                             : ".");
         rbs_pdfdoc_para_lead(d, "Design-review verdict:", b, 8.5, 0);
@@ -156,7 +158,8 @@ static void regression_table(rbs_report_ctx *c, const rbs_compare *cmp, const ch
         rbs_pdfdoc_table_row_wrap(d, &t, cells);
         shown++;
     }
-    for (int m = 0; m < RBS_NMETHODS; m++) {
+    for (int o = 0; o < rbs_figkit_nmethods(); o++) {
+        const int m = rbs_figkit_draw_id(o); /* traditional, then VP, as before */
         size_t k = 0, first = 0;
         for (size_t i = 0; i < cmp->n_motion; i++)
             if (cmp->motion[i].method == m && k++ == 0)
@@ -210,7 +213,7 @@ static void regression_table(rbs_report_ctx *c, const rbs_compare *cmp, const ch
         num(v, sizeof v, e->current, 1, 0);
         num(ch, sizeof ch, e->change, 1, 1);
         len += (size_t)snprintf(b + len, sizeof b - len, "%s%s %s %s (%s)", nrest ? "; " : "",
-                                e->method == RBS_METHOD_VP ? "VP" : "trad.",
+                                rbs_method_info_of(e->method) ? rbs_method_info_of(e->method)->short_title : "?",
                                 EVENT_WORDS[e->event <= RBS_NEVENTS ? e->event : RBS_NEVENTS], v, ch);
         nrest++;
     }

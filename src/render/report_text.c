@@ -104,7 +104,7 @@ void rbs_rt_fsigned(char *b, size_t n, double v, int dec)
 
 const rbs_method_result *rbs_rt_method(const rbs_report_ctx *c, int method)
 {
-    return c->r->methods[method].present ? &c->r->methods[method] : NULL;
+    return rbs_results_method(c->r, method);
 }
 
 double rbs_rt_ev(const rbs_report_ctx *c, int method, int e)

@@ -205,10 +205,11 @@ int rbs_report_text_tightest(const rbs_results *r, int method, double *head, cha
     *head = NAN;
     if (n)
         brief[0] = '\0';
-    if (method < 0 || method >= RBS_NMETHODS || !r->methods[method].present || !r->methods[method].criteria.given)
+    const rbs_method_result *mr = rbs_results_method(r, method);
+    if (!mr || !mr->criteria.given)
         return -1;
     crit_item it[RBS_NCRIT];
-    int k = tightest(r, &r->methods[method].criteria, it);
+    int k = tightest(r, &mr->criteria, it);
     if (k >= 0) {
         *head = it[k].head;
         snprintf(brief, n, "%s", it[k].brief);
@@ -220,7 +221,9 @@ int rbs_report_text_tightest(const rbs_results *r, int method, double *head, cha
 static void verdict_summary(rbs_report_ctx *c)
 {
     const rbs_results *r = c->r;
-    const rbs_criteria_result *v = rbs_rt_criteria(c, RBS_METHOD_VP), *t = rbs_rt_criteria(c, RBS_METHOD_TRAD);
+    int pair[2]; /* the pair the report compares: v its subject (VP), t its reference (traditional) */
+    rbs_method_pair_ids(0, pair);
+    const rbs_criteria_result *v = rbs_rt_criteria(c, pair[0]), *t = rbs_rt_criteria(c, pair[1]);
     char b[4096] = "", rng[96], fv[256] = "", ft[256] = "";
     if (r->operating.trip - r->operating.min < 1e-9 * r->operating.trip)
         snprintf(rng, sizeof rng, "at the fixed speed of %.0f rpm", r->operating.trip * RPM_PER_RADS);
@@ -612,7 +615,9 @@ static void verdict_rows_nonlinear(rbs_report_ctx *c, rbs_pdfdoc_table *t, const
             fspeed2(s, sizeof s, bound ? "≥ " : NULL, n, "\n");
             snprintf(val[m], sizeof val[m], "%s%s", s, bound ? "\n(none in sweep)" : "");
             /* issue 22: what the oil-whirl event found, named by its frequency */
-            const rbs_method_result *mr = rbs_rt_method(c, m ? RBS_METHOD_TRAD : RBS_METHOD_VP);
+            int pair[2]; /* the columns: pair 0, VP then traditional */
+            rbs_method_pair_ids(0, pair);
+            const rbs_method_result *mr = rbs_rt_method(c, pair[m]);
             if (w && !bound && mr && isfinite(mr->whirl_line_order)) {
                 const double o = mr->whirl_line_order;
                 snprintf(val[m] + strlen(val[m]), sizeof val[m] - strlen(val[m]), "\n%.2f×: %s", o,
@@ -750,7 +755,9 @@ void rbs_rt_sec_verdict(rbs_report_ctx *c)
 
 void rbs_report_text_verdict_body(rbs_report_ctx *c)
 {
-    const rbs_criteria_result *cv = rbs_rt_criteria(c, RBS_METHOD_VP), *ct = rbs_rt_criteria(c, RBS_METHOD_TRAD);
+    int pair[2]; /* the two columns: the pair the report compares, its subject (VP) first */
+    rbs_method_pair_ids(0, pair);
+    const rbs_criteria_result *cv = rbs_rt_criteria(c, pair[0]), *ct = rbs_rt_criteria(c, pair[1]);
     if (!cv && !ct) {
         verdict_none(c);
         return;
