@@ -67,15 +67,17 @@ static int cancelled(rbs_report_ctx *c)
 /* Why the figure name stands for no figure of r, read off the data (rbs/report.h). */
 void rbs_report_omission_reason(const rbs_results *r, const char *name, char *buf, size_t len)
 {
-    int only = -1;
-    if (strstr(name, "-traditional"))
-        only = RBS_METHOD_TRAD;
-    else if (strstr(name, "-vp"))
-        only = RBS_METHOD_VP;
+    int only = -1; /* a figure of one method: its name holds "-<method name>" */
+    for (int k = 0; k < rbs_figkit_nmethods() && only < 0; k++) {
+        char part[40];
+        snprintf(part, sizeof part, "-%s", rbs_method_name(rbs_figkit_draw_id(k)));
+        if (strstr(name, part))
+            only = rbs_figkit_draw_id(k);
+    }
     size_t n_speeds = 0, n_ok = 0, n_hist = 0, n_present = 0;
-    for (int m = 0; m < RBS_NMETHODS; m++) {
-        const rbs_method_result *mr = rbs_figkit_method(r, m);
-        if (!mr || (only >= 0 && m != only))
+    for (size_t k = 0; k < r->n_methods; k++) {
+        const rbs_method_result *mr = r->methods[k].present ? &r->methods[k] : NULL;
+        if (!mr || (only >= 0 && mr->method != only))
             continue;
         n_present++;
         n_speeds += mr->n_speeds;
@@ -209,18 +211,24 @@ static int grows(const fig_slot *a)
  * one's size, design size (so the same scale) and placed size alike; the slots below it on its page move up
  * by what it gave. */
 
-/* The index of slot i's traditional partner in s[0 .. n), or n (none). */
+/* The index of slot i's partner in s[0 .. n), or n (none): slot i a figure of the subject of the pair the report
+ * compares (VP; id "<base>-vp[-...]"), its partner the same figure of the pair's reference ("<base>-traditional"). */
 static size_t partner_of(const fig_slot *s, size_t n, size_t i)
 {
-    if (!s[i].f || s[i].f->method != RBS_METHOD_VP)
+    int pair[2];
+    rbs_method_pair_ids(0, pair);
+    if (!s[i].f || s[i].f->method != pair[0])
         return n;
-    const char *id = s[i].f->id, *vp = strstr(id, "-vp");
-    if (!vp || (vp[3] != '\0' && vp[3] != '-'))
+    char tag[40];
+    snprintf(tag, sizeof tag, "-%s", rbs_method_name(pair[0]));
+    const size_t tl = strlen(tag);
+    const char *id = s[i].f->id, *vp = strstr(id, tag);
+    if (!vp || (vp[tl] != '\0' && vp[tl] != '-'))
         return n;
     char want[96];
-    snprintf(want, sizeof want, "%.*s-traditional%s", (int)(vp - id), id, vp + 3);
+    snprintf(want, sizeof want, "%.*s-%s%s", (int)(vp - id), id, rbs_method_name(pair[1]), vp + tl);
     for (size_t j = 0; j < n; j++)
-        if (j != i && s[j].f && s[j].f->method == RBS_METHOD_TRAD && !strcmp(s[j].f->id, want))
+        if (j != i && s[j].f && s[j].f->method == pair[1] && !strcmp(s[j].f->id, want))
             return j;
     return n;
 }
@@ -684,7 +692,7 @@ static void place_run(rbs_report_ctx *c, fig_slot *s, size_t n)
 /* The figure (template name) that shows regressed event e of method m, or NULL. */
 static const char *regressed_figure(int m, int e, char *buf, size_t n)
 {
-    const char *ml = m == RBS_METHOD_VP ? "vp" : "traditional";
+    const char *ml = rbs_method_name(m);
     switch (e) {
     case RBS_EV_CRITICAL: return "amplitude";
     case RBS_EV_BIFURCATION: snprintf(buf, n, "bifurcation-%s", ml); return buf;
@@ -727,12 +735,16 @@ static void place_regressed(rbs_report_ctx *c)
             add_name(names, &nn, "floquet");
             add_name(names, &nn, "campbell");
         }
-    for (int m = 0; m < RBS_NMETHODS; m++)
+    for (int o = 0; o < rbs_figkit_nmethods(); o++) { /* traditional, then VP, as before */
+        const int m = rbs_figkit_draw_id(o);
         for (size_t k = 0; k < cmp->n_motion; k++)
             if (cmp->motion[k].method == m) {
-                add_name(names, &nn, m == RBS_METHOD_VP ? "bifurcation-vp" : "bifurcation-traditional");
+                char b[64];
+                snprintf(b, sizeof b, "bifurcation-%s", rbs_method_name(m));
+                add_name(names, &nn, b);
                 break;
             }
+    }
     rbs_figure figs[MAX_REGRESSED_FIGS];
     rbs_template_item items[MAX_REGRESSED_FIGS];
     fig_slot *s = calloc(MAX_REGRESSED_FIGS, sizeof *s);

@@ -120,12 +120,20 @@ static void sens_cell(char *b, size_t n, int row, const double *ev, double coast
 static void methods_sensitivity(rbs_report_ctx *c)
 {
     int any = 0;
-    for (int m = 0; m < RBS_NMETHODS; m++)
-        any |= rbs_rt_method(c, m) && rbs_rt_method(c, m)->annotated;
+    for (size_t m = 0; m < c->r->n_methods; m++)
+        any |= c->r->methods[m].present && c->r->methods[m].annotated;
     if (!any || !rbs_warnings_conclusive(c->r, NULL, 0, NULL, NULL))
         return;
     rbs_pdfdoc_table t = {.ncol = 7, .size = 8};
-    static const char *const H[7] = {"[rad/s]", "VP ½×", "VP 1×", "VP 2×", "trad. ½×", "trad. 1×", "trad. 2×"};
+    int pair[2]; /* the column groups: the pair the report compares, its subject (VP) first */
+    rbs_method_pair_ids(0, pair);
+    static const char *const TOL[3] = {"½×", "1×", "2×"};
+    char hb[6][32];
+    const char *H[7] = {"[rad/s]"};
+    for (int k = 0; k < 6; k++) {
+        snprintf(hb[k], sizeof hb[k], "%s %s", rbs_method_info_of(pair[k / 3])->short_title, TOL[k % 3]);
+        H[1 + k] = hb[k];
+    }
     t.w[0] = 100;
     for (int k = 0; k < 7; k++) {
         t.head[k] = H[k];
@@ -141,12 +149,12 @@ static void methods_sensitivity(rbs_report_ctx *c)
     rbs_rt_table_begin(c, &t, cap);
     static const char *const ROW[5] = {"first critical speed", "bifurcation point", "oil-film instability",
                                        "coast-down return", "periodic windows"};
-    const int cols = 1 + 3 * RBS_NMETHODS;
+    const int cols = 1 + 3 * 2;
     for (int row = 0; row < 5; row++) {
         char cell[7][64];
         const char *cells[7] = {ROW[row]};
         for (int q = 1; q < cols; q++) {
-            const int method = q <= 3 ? RBS_METHOD_VP : RBS_METHOD_TRAD, f = (q - 1) % 3;
+            const int method = pair[(q - 1) / 3], f = (q - 1) % 3;
             const rbs_method_result *mr = rbs_rt_method(c, method);
             cell[q][0] = '\0';
             if (mr && mr->annotated) {
@@ -251,10 +259,13 @@ void rbs_rt_sec_methods(rbs_report_ctx *c)
     methods_convergence(c);
     methods_sensitivity(c);
     rbs_pdfdoc_gap(&c->doc, 4);
-    unsigned long rv = rbs_rt_method(c, RBS_METHOD_VP) ? rbs_rt_method(c, RBS_METHOD_VP)->rhs_evals : 0,
-                  rt = rbs_rt_method(c, RBS_METHOD_TRAD) ? rbs_rt_method(c, RBS_METHOD_TRAD)->rhs_evals : 0;
-    snprintf(b, sizeof b, "right-hand-side evaluations: VP %lu, traditional %lu; sweeps %.2f s wall on %u thread(s)%s.",
-             rv, rt, r->wall_seconds, r->threads, r->threads == 0 ? " (timings masked)" : "");
+    int pair[2]; /* the pair the report compares: VP, traditional */
+    rbs_method_pair_ids(0, pair);
+    unsigned long rv = rbs_rt_method(c, pair[0]) ? rbs_rt_method(c, pair[0])->rhs_evals : 0,
+                  rt = rbs_rt_method(c, pair[1]) ? rbs_rt_method(c, pair[1])->rhs_evals : 0;
+    snprintf(b, sizeof b, "right-hand-side evaluations: %s %lu, %s %lu; sweeps %.2f s wall on %u thread(s)%s.",
+             rbs_figkit_method_label(pair[0]), rv, rbs_figkit_method_label(pair[1]), rt, r->wall_seconds, r->threads,
+             r->threads == 0 ? " (timings masked)" : "");
     rbs_pdfdoc_para_lead(&c->doc, "Cost:", b, 9.5, 0);
 }
 
@@ -482,7 +493,9 @@ void rbs_rt_sec_floquet(rbs_report_ctx *c)
         snprintf(lead, sizeof lead, "%s:", rbs_figkit_method_label(method));
         rbs_pdfdoc_para_lead(&c->doc, lead, b, 9.5, 0);
     }
-    const rbs_method_result *v = rbs_rt_method(c, RBS_METHOD_VP), *t = rbs_rt_method(c, RBS_METHOD_TRAD);
+    int pair[2]; /* the pair the report compares: v VP, t traditional */
+    rbs_method_pair_ids(0, pair);
+    const rbs_method_result *v = rbs_rt_method(c, pair[0]), *t = rbs_rt_method(c, pair[1]);
     if (v && t && isfinite(v->floquet.ev.value) && isfinite(t->floquet.ev.value)) {
         char d[32];
         rbs_rt_fsigned(d, sizeof d, v->floquet.ev.value - t->floquet.ev.value, 2);
