@@ -180,7 +180,7 @@ size_t rbs_warnings_list(const rbs_results *r, char *buf, size_t len)
     }
     for (int m = 0; m < 2; m++) {
         int method = m ? RBS_METHOD_TRAD : RBS_METHOD_VP;
-        const rbs_method_result *mr = r->methods[method].present ? &r->methods[method] : NULL;
+        const rbs_method_result *mr = rbs_results_method(r, method); /* by id in the list */
         if (!mr)
             continue;
         const char *ml = method == RBS_METHOD_VP ? "VP" : "traditional";
@@ -338,7 +338,7 @@ int rbs_warnings_conclusive(const rbs_results *r, char *buf, size_t len, size_t 
     size_t ok[2] = {0, 0}, all[2] = {0, 0}, tot_ok = 0, tot = 0;
     int present[2] = {0, 0}, n_present = 0, conclusive = 1;
     for (int k = 0; k < 2; k++) {
-        const rbs_method_result *mr = r && r->methods[order[k]].present ? &r->methods[order[k]] : NULL;
+        const rbs_method_result *mr = rbs_results_method(r, order[k]); /* by id in the list (NULL r: none) */
         if (!mr)
             continue;
         present[k] = 1;

@@ -557,8 +557,8 @@ static int expand_campbell(const rbs_results *r, const char *name, rbs_figure *o
 {
     (void)name;
     int has = 0;
-    for (int k = 0; k < 2; k++)
-        if (rbs_figkit_method(r, k) && r->methods[k].modes)
+    for (size_t k = 0; k < r->n_methods; k++)
+        if (r->methods[k].present && r->methods[k].modes)
             has = 1;
     if (has)
         return rbs_figkit_add(out, cap, n, RBS_FIG_CAMPBELL, -1, 0, 0, "campbell", "Campbell and stability diagram",

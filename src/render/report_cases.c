@@ -21,21 +21,23 @@
 
 typedef struct chart_row {
     char label[96];
-    double lo[2], hi[2]; /* [RBS_METHOD_*]: a bar from lo to hi, a point when equal; NAN: none; lo = -inf: a
+    double lo[RBS_NMETHODS], hi[RBS_NMETHODS]; /* [RBS_METHOD_*]: a bar from lo to hi, a point when equal; NAN: none; lo = -inf: a
                             bar from the axis' start to hi */
 } chart_row;
 
 static int chart_draw(rbs_canvas *cv, double w, double h, const rbs_results *r, const chart_row *rows, size_t n,
-                      const double base[2], const char *title, rbs_error *err)
+                      const double base[RBS_NMETHODS], const char *title, rbs_error *err)
 {
     rbs_figkit_white(cv, 0, 0, w, h);
     double y = 0, hh = h;
-    const char *labels[2] = {"VP", "traditional"};
-    rbs_series_style styles[2] = {rbs_figkit_method_style(RBS_METHOD_VP), rbs_figkit_method_style(RBS_METHOD_TRAD)};
+    int pair[2]; /* the legend: the pair the report compares, VP first */
+    rbs_method_pair_ids(0, pair);
+    const char *labels[2] = {rbs_figkit_method_label(pair[0]), rbs_figkit_method_label(pair[1])};
+    rbs_series_style styles[2] = {rbs_figkit_method_style(pair[0]), rbs_figkit_method_style(pair[1])};
     RBS_FIGKIT_TRY(rbs_figkit_legend_top(cv, 0, &y, w, &hh, labels, styles, 2, err));
     double lo = INFINITY, hi = -INFINITY;
     for (size_t i = 0; i < n; i++)
-        for (int m = 0; m < 2; m++) {
+        for (int m = 0; m < RBS_NMETHODS; m++) {
             if (isfinite(rows[i].lo[m]) && rows[i].lo[m] < lo) lo = rows[i].lo[m];
             if (isinf(rows[i].lo[m]) && isfinite(rows[i].hi[m]) && rows[i].hi[m] < lo) lo = rows[i].hi[m];
             if (isfinite(rows[i].hi[m]) && rows[i].hi[m] > hi) hi = rows[i].hi[m];
@@ -61,7 +63,7 @@ static int chart_draw(rbs_canvas *cv, double w, double h, const rbs_results *r, 
     rbs_plot_axes_grid(&ax);
     RBS_FIGKIT_TRY(rbs_figkit_operating(&ax, r, err));
     rbs_plot_clip(&ax);
-    for (int m = 0; m < 2; m++)
+    for (int m = 0; m < RBS_NMETHODS; m++)
         if (base && isfinite(base[m])) { /* the variant as written */
             double bx[2] = {base[m], base[m]}, by[2] = {0, (double)n};
             rbs_series_style bs = rbs_figkit_method_style(m);
@@ -74,7 +76,7 @@ static int chart_draw(rbs_canvas *cv, double w, double h, const rbs_results *r, 
         const double yc = (double)(n - i) - 0.5;
         for (int k = 0; k < rbs_figkit_nmethods(); k++) {
             const int m = rbs_figkit_draw_id(k);
-            const double yy = yc + (m == RBS_METHOD_VP ? 0.0 : -0.26); /* below the row's label */
+            const double yy = yc + (rbs_figkit_rank(m) == 0 ? 0.0 : -0.26); /* below the row's label */
             rbs_series_style st = rbs_figkit_method_style(m);
             if (!isnan(rows[i].lo[m]) && isfinite(rows[i].hi[m]) && rows[i].lo[m] != rows[i].hi[m]) {
                 double bx[2] = {isinf(rows[i].lo[m]) ? ax.x.min : rows[i].lo[m], rows[i].hi[m]}, by[2] = {yy, yy};
@@ -152,7 +154,7 @@ static int chart_cb(rbs_canvas *cv, double w, double h, const void *ctx, rbs_err
 }
 
 /* A chart of rows against speed as a numbered figure at the cursor. */
-static void chart(rbs_report_ctx *c, const chart_row *rows, size_t n, const double base[2], const char *title,
+static void chart(rbs_report_ctx *c, const chart_row *rows, size_t n, const double base[RBS_NMETHODS], const char *title,
                   const char *outline, const char *caption)
 {
     if (n == 0)
@@ -181,21 +183,22 @@ static void matrix(rbs_report_ctx *c)
     const rbs_case_row *rows = c->x->cases;
     const size_t n = c->x->n_cases;
     char b[640];
-    int gv = -1, gt = -1;
-    const int dv = rbs_cases_design_verdict(rows, n, RBS_METHOD_VP, &gv),
-              dt = rbs_cases_design_verdict(rows, n, RBS_METHOD_TRAD, &gt);
+    int gv = -1, gt = -1, pair[2]; /* the pair the report compares: VP, traditional */
+    rbs_method_pair_ids(0, pair);
+    const int dv = rbs_cases_design_verdict(rows, n, pair[0], &gv), dt = rbs_cases_design_verdict(rows, n, pair[1], &gt);
     snprintf(b, sizeof b,
-             "over %zu review cases: VP %s%s%s%s, traditional %s%s%s%s. It passes only if every case passes; the "
+             "over %zu review cases: %s %s%s%s%s, %s %s%s%s%s. It passes only if every case passes; the "
              "governing case is the failing case with the least headroom or, when all pass, the case closest to "
              "failing. The criterion table below is the variant's as written (%s); each further case's table follows "
              "on a page of its own, the governing case's first (and in cases/<case>/report.pdf).",
-             n, word(dv), gv >= 0 ? " (governing case " : "", gv >= 0 ? rows[gv].c.name : "", gv >= 0 ? ")" : "",
-             word(dt), gt >= 0 ? " (governing case " : "", gt >= 0 ? rows[gt].c.name : "", gt >= 0 ? ")" : "",
+             n, rbs_figkit_method_label(pair[0]), word(dv), gv >= 0 ? " (governing case " : "",
+             gv >= 0 ? rows[gv].c.name : "", gv >= 0 ? ")" : "", rbs_figkit_method_label(pair[1]), word(dt), gt >= 0 ? " (governing case " : "", gt >= 0 ? rows[gt].c.name : "", gt >= 0 ? ")" : "",
              rows[0].c.name);
     rbs_pdfdoc_para_lead(&c->doc, "Design verdict", b, 9.5, 0);
     rbs_pdfdoc_gap(&c->doc, 2);
     rbs_pdfdoc_table t = {.ncol = 4, .size = 8};
-    static const char *const H[4] = {"case", "what it stands for", "VP", "traditional"};
+    const char *const H[4] = {"case", "what it stands for", rbs_figkit_method_label(pair[0]),
+                              rbs_figkit_method_label(pair[1])};
     for (int k = 0; k < 4; k++)
         t.head[k] = H[k];
     t.w[0] = 64;
@@ -222,8 +225,8 @@ static void matrix(rbs_report_ctx *c)
             const size_t L = strlen(what);
             snprintf(what + L, sizeof what - L, "%s", strstr(what, "informative") ? "" : " (informative, not judged)");
         }
-        cell(v, sizeof v, &rows[i], RBS_METHOD_VP);
-        cell(tr, sizeof tr, &rows[i], RBS_METHOD_TRAD);
+        cell(v, sizeof v, &rows[i], pair[0]);
+        cell(tr, sizeof tr, &rows[i], pair[1]);
         const char *cells[4] = {k->name, what, v, tr};
         rbs_pdfdoc_table_row_wrap(&c->doc, &t, cells);
     }
@@ -235,7 +238,7 @@ static void matrix(rbs_report_ctx *c)
         if (rows[i].c.sens_input)
             continue;
         snprintf(cr[nc].label, sizeof cr[nc].label, "%s%s", rows[i].c.name, rows[i].ok ? "" : " (failed)");
-        for (int m = 0; m < 2; m++) { /* a bar from the axis' start to the loss */
+        for (int m = 0; m < RBS_NMETHODS; m++) { /* a bar from the axis' start to the loss */
             cr[nc].hi[m] = rows[i].ok ? rows[i].loss[m] : NAN;
             cr[nc].lo[m] = isfinite(cr[nc].hi[m]) ? -INFINITY : NAN;
         }
@@ -265,14 +268,14 @@ static void wear(rbs_report_ctx *c)
 {
     const rbs_results *r = c->r;
     int any = 0;
-    for (int m = 0; m < 2; m++)
+    for (size_t m = 0; m < r->n_methods; m++)
         any |= r->methods[m].present && r->methods[m].wear_computed;
     if (!any)
         return;
     rbs_pdfdoc_gap(&c->doc, 3);
-    for (int m = RBS_METHOD_VP; m >= 0; m--) {
-        const rbs_method_result *mr = &r->methods[m];
-        if (!mr->present || !mr->wear_computed)
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) { /* report order: VP first */
+        const rbs_method_result *mr = rbs_figkit_method(r, rbs_figkit_report_id(k));
+        if (!mr || !mr->wear_computed)
             continue;
         char a[200], l[200], b[700], mu[64] = "";
         wear_text(a, sizeof a, mr->wear_orbit_kind, mr->wear_orbit_factor,
@@ -282,8 +285,9 @@ static void wear(rbs_report_ctx *c)
         if (isfinite(mr->wear_orbit_mu_new))
             snprintf(mu, sizeof mu, " (max |μ| %.3f as new)", mr->wear_orbit_mu_new);
         snprintf(b, sizeof b, "%s%s; %s.%s%s", a, mu, l, mr->wear_reason[0] ? " " : "", mr->wear_reason);
-        rbs_pdfdoc_para_lead(&c->doc, m == RBS_METHOD_VP ? "Seal wear margin, VP:" : "Seal wear margin, traditional:",
-                             b, 9.5, 0);
+        char lead[64];
+        snprintf(lead, sizeof lead, "Seal wear margin, %s:", mr->title);
+        rbs_pdfdoc_para_lead(&c->doc, lead, b, 9.5, 0);
     }
     rbs_pdfdoc_para(&c->doc,
                     "Wear margin: the seal clearance grown by a factor with everything else as written (the VP "
@@ -317,7 +321,12 @@ static void wet_dry(rbs_report_ctx *c)
     if (!dry && !worn)
         return;
     rbs_pdfdoc_table t = {.ncol = 5, .size = 8};
-    static const char *const H[5] = {"case", "VP, sweep", "VP, linearised", "trad., sweep", "trad., linearised"};
+    int pair[2]; /* the column pairs: the pair the report compares, VP first */
+    rbs_method_pair_ids(0, pair);
+    char hb[4][48];
+    for (int k = 0; k < 4; k++)
+        snprintf(hb[k], sizeof hb[k], "%s, %s", rbs_method_info_of(pair[k / 2])->short_title, k % 2 ? "linearised" : "sweep");
+    const char *const H[5] = {"case", hb[0], hb[1], hb[2], hb[3]};
     for (int k = 0; k < 5; k++)
         t.head[k] = H[k];
     t.w[0] = 110;
@@ -335,27 +344,28 @@ static void wet_dry(rbs_report_ctx *c)
             continue;
         char name[128], a[64], al[64], b[64], bl[64];
         snprintf(name, sizeof name, "%s: %s", list[i]->c.name, what[i]);
-        speed_text(a, sizeof a, list[i]->critical[RBS_METHOD_VP]);
-        speed_text(al, sizeof al, list[i]->linear_critical[RBS_METHOD_VP]);
-        speed_text(b, sizeof b, list[i]->critical[RBS_METHOD_TRAD]);
-        speed_text(bl, sizeof bl, list[i]->linear_critical[RBS_METHOD_TRAD]);
+        speed_text(a, sizeof a, list[i]->critical[pair[0]]);
+        speed_text(al, sizeof al, list[i]->linear_critical[pair[0]]);
+        speed_text(b, sizeof b, list[i]->critical[pair[1]]);
+        speed_text(bl, sizeof bl, list[i]->linear_critical[pair[1]]);
         const char *cells[5] = {name, a, al, b, bl};
         rbs_pdfdoc_table_row_wrap(&c->doc, &t, cells);
     }
     rbs_pdfdoc_table_end(&c->doc);
     /* the Lomakin stiffness the seal adds at rated speed, and what the worn case keeps of it */
     char s[600] = "";
-    for (int m = RBS_METHOD_VP; m >= 0; m--) {
+    for (int o = 0; o < rbs_figkit_nmethods(); o++) { /* report order: VP first */
+        const int m = rbs_figkit_report_id(o);
         const double k0 = rows[0].seal_k_rated[m], kw = worn ? worn->seal_k_rated[m] : NAN;
         if (!isfinite(k0))
             continue;
         const size_t L = strlen(s);
         if (isfinite(kw) && k0 > 0)
             snprintf(s + L, sizeof s - L, "%s%s %.3g MN/m as written, the worn case keeps %.0f %% (%.3g MN/m)",
-                     L ? "; " : "", m == RBS_METHOD_VP ? "VP" : "traditional", k0 * 1e-6, 100.0 * kw / k0, kw * 1e-6);
+                     L ? "; " : "", rbs_figkit_method_label(m), k0 * 1e-6, 100.0 * kw / k0, kw * 1e-6);
         else
             snprintf(s + L, sizeof s - L, "%s%s %.3g MN/m as written", L ? "; " : "",
-                     m == RBS_METHOD_VP ? "VP" : "traditional", k0 * 1e-6);
+                     rbs_figkit_method_label(m), k0 * 1e-6);
     }
     if (s[0]) {
         char b[700];
@@ -405,8 +415,13 @@ static void sensitivity(rbs_report_ctx *c)
         order[k] = q;
     }
     rbs_pdfdoc_table t = {.ncol = 5, .size = 8};
-    static const char *const H[5] = {"input", "VP loss −/+ [rad/s]", "VP tightest −/+", "trad. loss −/+ [rad/s]",
-                                     "trad. tightest −/+"};
+    int pair[2]; /* the column pairs: the pair the report compares, VP first */
+    rbs_method_pair_ids(0, pair);
+    char hd[4][48];
+    for (int k = 0; k < 4; k++)
+        snprintf(hd[k], sizeof hd[k], k % 2 ? "%s tightest −/+" : "%s loss −/+ [rad/s]",
+                 rbs_method_info_of(pair[k / 2])->short_title);
+    const char *const H[5] = {"input", hd[0], hd[1], hd[2], hd[3]};
     for (int k = 0; k < 5; k++)
         t.head[k] = H[k];
     t.w[0] = 78; /* the others 101 pt: "trad. loss −/+ [rad/s]" fits (issue 23: no text outside its box) */
@@ -416,14 +431,16 @@ static void sensitivity(rbs_report_ctx *c)
     snprintf(lead, sizeof lead, "Table %d.", ++c->tab_no);
     snprintf(cap, sizeof cap,
              "Sensitivity (a tornado, largest swing first): the located loss of synchronous stability and the "
-             "headroom of the tightest criterion with each input lowered / raised (as written: VP %.1f, "
-             "traditional %.1f rad/s; trip %.1f rad/s).",
-             rows[0].loss[RBS_METHOD_VP], rows[0].loss[RBS_METHOD_TRAD], c->r->operating.trip);
+             "headroom of the tightest criterion with each input lowered / raised (as written: %s %.1f, "
+             "%s %.1f rad/s; trip %.1f rad/s).",
+             rbs_figkit_method_label(pair[0]), rows[0].loss[pair[0]], rbs_figkit_method_label(pair[1]),
+             rows[0].loss[pair[1]], c->r->operating.trip);
     rbs_pdfdoc_table_begin(&c->doc, &t, lead, cap);
     for (int k = 0; k < no; k++) {
         const int q = order[k];
         char cell[4][96];
-        for (int m = RBS_METHOD_VP, j = 0; m >= 0; m--, j += 2) {
+        for (int p = 0, j = 0; p < 2; p++, j += 2) {
+            const int m = pair[p];
             char a[32] = "—", b[32] = "—", ha[32] = "—", hb[32] = "—";
             if (lo[q] && isfinite(lo[q]->loss[m]))
                 snprintf(a, sizeof a, "%.1f", lo[q]->loss[m]);
@@ -444,12 +461,14 @@ static void sensitivity(rbs_report_ctx *c)
     for (int k = 0; k < no; k++) {
         const int q = order[k];
         snprintf(tr[k].label, sizeof tr[k].label, "%s (lowered / raised)", rbs_variant_sens_name(q));
-        for (int m = 0; m < 2; m++) {
+        for (int m = 0; m < RBS_NMETHODS; m++) {
             tr[k].lo[m] = lo[q] ? lo[q]->loss[m] : NAN;
             tr[k].hi[m] = hi[q] ? hi[q]->loss[m] : NAN;
         }
     }
-    const double base[2] = {rows[0].loss[0], rows[0].loss[1]};
+    double base[RBS_NMETHODS];
+    for (int m = 0; m < RBS_NMETHODS; m++)
+        base[m] = rows[0].loss[m];
     chart(c, tr, (size_t)no, base, "sensitivity of the located loss of synchronous stability", "Sensitivity (tornado)",
           "Tornado: the located loss of synchronous stability with each input lowered and raised (the bar spans the two "
           "speeds), largest swing on top; dashed: the variant as written; shaded: the operating range.");
@@ -500,8 +519,8 @@ static int overlay_draw(rbs_canvas *cv, double w, double h, const rbs_results *r
         const int m = rbs_figkit_report_id(p); /* report order: VP first */
         double lo = INFINITY, hi = -INFINITY;
         for (size_t j = 0; j < nu; j++) {
-            const rbs_method_result *mr = &rows[use[j]].res->methods[m];
-            for (size_t i = 0; mr->present && i < mr->n_speeds; i++) {
+            const rbs_method_result *mr = rbs_results_method(rows[use[j]].res, m);
+            for (size_t i = 0; mr && i < mr->n_speeds; i++) {
                 const double v = ov_value(k, mr, i);
                 if (isfinite(v)) {
                     lo = fmin(lo, v);
@@ -533,8 +552,8 @@ static int overlay_draw(rbs_canvas *cv, double w, double h, const rbs_results *r
             rbs_plot_line(&ax, rx, ry, 2, 1, &rs);
         }
         for (size_t j = 0; j < nu; j++) {
-            const rbs_method_result *mr = &rows[use[j]].res->methods[m];
-            if (!mr->present || !mr->n_speeds)
+            const rbs_method_result *mr = rbs_results_method(rows[use[j]].res, m);
+            if (!mr || !mr->n_speeds)
                 continue;
             double *xy = malloc(2 * mr->n_speeds * sizeof *xy);
             if (!xy) {
@@ -608,9 +627,10 @@ void rbs_report_cases_tables(rbs_report_ctx *c)
     const rbs_report_extra *x0 = c->x;
     /* the governing cases' tables first (VP's, then traditional's), then the others in the matrix's order */
     size_t order[RBS_MAX_CASES + 1], no = 0;
-    int gv = -1, gt = -1;
-    rbs_cases_design_verdict(x0->cases, x0->n_cases, RBS_METHOD_VP, &gv);
-    rbs_cases_design_verdict(x0->cases, x0->n_cases, RBS_METHOD_TRAD, &gt);
+    int gv = -1, gt = -1, pair[2]; /* the pair the report compares: VP's governing case first */
+    rbs_method_pair_ids(0, pair);
+    rbs_cases_design_verdict(x0->cases, x0->n_cases, pair[0], &gv);
+    rbs_cases_design_verdict(x0->cases, x0->n_cases, pair[1], &gt);
     if (gv > 0)
         order[no++] = (size_t)gv;
     if (gt > 0 && gt != gv)

@@ -21,6 +21,17 @@
 
 #include "report_text_priv.h"
 
+/* The pair the report compares (rbs_method_pair_ids 0): subj() its subject (VP), ref() its reference
+ * (traditional); the summary's comparisons are between these two. */
+static int pair_id(int i)
+{
+    int p[2];
+    rbs_method_pair_ids(0, p);
+    return p[i];
+}
+static int subj(void) { return pair_id(0); }
+static int ref(void) { return pair_id(1); }
+
 static void subheading(rbs_report_ctx *c, const char *title)
 {
     rbs_pdfdoc_ensure(&c->doc, 50);
@@ -32,7 +43,7 @@ static void subheading(rbs_report_ctx *c, const char *title)
 /* 1 when both methods have a verdict and pass/fail differs. */
 static int verdicts_differ(const rbs_report_ctx *c)
 {
-    const rbs_method_result *v = rbs_rt_method(c, RBS_METHOD_VP), *t = rbs_rt_method(c, RBS_METHOD_TRAD);
+    const rbs_method_result *v = rbs_rt_method(c, subj()), *t = rbs_rt_method(c, ref());
     return v && t && v->criteria.given && t->criteria.given && v->criteria.pass != t->criteria.pass;
 }
 
@@ -75,8 +86,8 @@ static void windows_cell(char *b, size_t n, const rbs_periodic_window *w, size_t
 /* 1 when some event of a run method (or its linearised critical speed) is absent: the table's "—". */
 static int any_event_absent(const rbs_report_ctx *c)
 {
-    for (int m = 0; m < RBS_NMETHODS; m++) {
-        const rbs_method_result *mr = rbs_rt_method(c, m);
+    for (int i = 0; i < 2; i++) { /* the table's columns: the pair */
+        const rbs_method_result *mr = rbs_rt_method(c, pair_id(i));
         if (!mr)
             return 1;
         for (int e = 0; e < RBS_NEVENTS; e++)
@@ -111,19 +122,19 @@ static void event_table(rbs_report_ctx *c)
                                             : "Events of both methods.");
     for (int e = 0; e < RBS_NEVENTS; e++) {
         char a[32], b[32], d[32], p1[32], p2[32];
-        double v = rbs_rt_ev(c, RBS_METHOD_VP, e), tr = rbs_rt_ev(c, RBS_METHOD_TRAD, e);
+        double v = rbs_rt_ev(c, subj(), e), tr = rbs_rt_ev(c, ref(), e);
         with_rpm(a, sizeof a, v, 0);
         with_rpm(b, sizeof b, tr, 0);
         with_rpm(d, sizeof d, v - tr, 1);
-        with_rpm(p1, sizeof p1, rbs_fig_events_paper_value(e, RBS_METHOD_VP), 0);
-        with_rpm(p2, sizeof p2, rbs_fig_events_paper_value(e, RBS_METHOD_TRAD), 0);
+        with_rpm(p1, sizeof p1, rbs_fig_events_paper_value(e, subj()), 0);
+        with_rpm(p2, sizeof p2, rbs_fig_events_paper_value(e, ref()), 0);
         const char *cells[6] = {rbs_rt_event_lower[e], a, b, d, p1, p2};
         rbs_pdfdoc_table_row(&c->doc, &t, cells);
     }
     {
         char a[32], b[32], d[32];
-        double v = rbs_rt_method(c, RBS_METHOD_VP) ? rbs_rt_method(c, RBS_METHOD_VP)->linear_critical : NAN;
-        double tr = rbs_rt_method(c, RBS_METHOD_TRAD) ? rbs_rt_method(c, RBS_METHOD_TRAD)->linear_critical : NAN;
+        double v = rbs_rt_method(c, subj()) ? rbs_rt_method(c, subj())->linear_critical : NAN;
+        double tr = rbs_rt_method(c, ref()) ? rbs_rt_method(c, ref())->linear_critical : NAN;
         with_rpm(a, sizeof a, v, 0);
         with_rpm(b, sizeof b, tr, 0);
         with_rpm(d, sizeof d, v - tr, 1);
@@ -132,7 +143,7 @@ static void event_table(rbs_report_ctx *c)
     }
     {
         /* periodic windows inside the whirl (rbs_analysis_windows), when computed and stated */
-        const rbs_method_result *v = rbs_rt_method(c, RBS_METHOD_VP), *tr = rbs_rt_method(c, RBS_METHOD_TRAD);
+        const rbs_method_result *v = rbs_rt_method(c, subj()), *tr = rbs_rt_method(c, ref());
         if ((v && v->annotated) || (tr && tr->annotated)) {
             char a[64] = "", b[64] = "";
             if (v && v->annotated)
@@ -170,16 +181,18 @@ static void why_coeffs(const rbs_method_result *mr, double at, rbs_report_why_it
 void rbs_report_text_why_gather(const rbs_results *r, rbs_report_why *out)
 {
     memset(out, 0, sizeof *out);
-    const rbs_method_result *mm[2] = {r->methods[RBS_METHOD_TRAD].present ? &r->methods[RBS_METHOD_TRAD] : NULL,
-                                      r->methods[RBS_METHOD_VP].present ? &r->methods[RBS_METHOD_VP] : NULL};
-    out->both = mm[0] && mm[1];
+    const rbs_method_result *mm[RBS_NMETHODS]; /* by id */
+    for (int m = 0; m < RBS_NMETHODS; m++)
+        mm[m] = rbs_results_method(r, m);
+    out->both = mm[subj()] && mm[ref()];
     out->step = r->step;
     for (int i = 0; i < RBS_WHY_N; i++) {
         rbs_report_why_item *it = &out->item[i];
         it->at = NAN;
-        double amp_at[2] = {NAN, NAN};
-        for (int m = 0; m < 2; m++) {
+        double amp_at[RBS_NMETHODS];
+        for (int m = 0; m < RBS_NMETHODS; m++) {
             const rbs_method_result *mr = mm[m];
+            amp_at[m] = NAN;
             double v = NAN;
             const rbs_criteria_result *cr = mr && mr->criteria.given ? &mr->criteria : NULL;
             if (mr)
@@ -205,13 +218,14 @@ void rbs_report_text_why_gather(const rbs_results *r, rbs_report_why *out)
         if (i == RBS_WHY_LD_MCS)
             it->at = r->operating.given ? r->operating.max : NAN;
         else if (i == RBS_WHY_AMPLITUDE) {
-            const int big = !(it->value[0] >= it->value[1]) && isfinite(it->value[1]); /* the larger one's method */
-            it->at = isfinite(amp_at[big]) ? amp_at[big] : amp_at[!big];
-        } else
-            it->at = isfinite(it->value[0]) && isfinite(it->value[1]) ? fmin(it->value[0], it->value[1])
-                     : isfinite(it->value[0])                        ? it->value[0]
-                                                                     : it->value[1];
-        for (int m = 0; m < 2; m++)
+            const double vr = it->value[ref()], vs = it->value[subj()];
+            const int big = !(vr >= vs) && isfinite(vs) ? subj() : ref(), small = big == subj() ? ref() : subj();
+            it->at = isfinite(amp_at[big]) ? amp_at[big] : amp_at[small]; /* where the larger one is */
+        } else {
+            const double vr = it->value[ref()], vs = it->value[subj()];
+            it->at = isfinite(vr) && isfinite(vs) ? fmin(vr, vs) : isfinite(vr) ? vr : vs;
+        }
+        for (int m = 0; m < RBS_NMETHODS; m++)
             why_coeffs(mm[m], it->at, it, m);
     }
 }
@@ -229,8 +243,8 @@ static int why_wfr_text(char *b, size_t n, const rbs_report_why_item *it)
     return snprintf(b, n,
                     "the seal's whirl-frequency ratio k/(CΩ) at %.0f rad/s is %.3f with VP against %.3f traditional "
                     "(cross-coupled k %.4g against %.4g kN/m, damping C %.3g against %.3g kN s/m)",
-                    it->at, it->wfr[RBS_METHOD_VP], it->wfr[RBS_METHOD_TRAD], it->k[RBS_METHOD_VP] / 1e3,
-                    it->k[RBS_METHOD_TRAD] / 1e3, it->C[RBS_METHOD_VP] / 1e3, it->C[RBS_METHOD_TRAD] / 1e3);
+                    it->at, it->wfr[subj()], it->wfr[ref()], it->k[subj()] / 1e3,
+                    it->k[ref()] / 1e3, it->C[subj()] / 1e3, it->C[ref()] / 1e3);
 }
 
 int rbs_report_text_why_sentences(const rbs_report_why *w, int skip_agreeing_events, char *out, size_t len,
@@ -247,7 +261,7 @@ int rbs_report_text_why_sentences(const rbs_report_why *w, int skip_agreeing_eve
         *n_agree = 0;
     if (!w->both || !len)
         return 0;
-    const int V = RBS_METHOD_VP, T = RBS_METHOD_TRAD;
+    const int V = subj(), T = ref();
     for (int i = 0; i < RBS_WHY_N && L + 1 < len; i++) {
         const rbs_report_why_item *it = &w->item[i];
         const double v = it->value[V], t = it->value[T];
@@ -381,13 +395,13 @@ int rbs_report_text_why_sentences(const rbs_report_why *w, int skip_agreeing_eve
 
 static void moved_sentence(rbs_report_ctx *c, int e, char *out, size_t len)
 {
-    double v = rbs_rt_ev(c, RBS_METHOD_VP, e), t = rbs_rt_ev(c, RBS_METHOD_TRAD, e);
+    double v = rbs_rt_ev(c, subj(), e), t = rbs_rt_ev(c, ref(), e);
     char a[32], b[32];
     rbs_rt_fnum(a, sizeof a, v, 0);
     rbs_rt_fnum(b, sizeof b, t, 0);
-    if (!rbs_rt_method(c, RBS_METHOD_VP) || !rbs_rt_method(c, RBS_METHOD_TRAD)) {
+    if (!rbs_rt_method(c, subj()) || !rbs_rt_method(c, ref())) {
         snprintf(out, len, "%s: %s rad/s (one method only).", rbs_rt_event_name[e],
-                 rbs_rt_method(c, RBS_METHOD_VP) ? a : b);
+                 rbs_rt_method(c, subj()) ? a : b);
         return;
     }
     if (isfinite(v) && isfinite(t)) {
@@ -421,17 +435,17 @@ static void summary_why(rbs_report_ctx *c)
     const rbs_results *r = c->r;
     char b[2048];
     subheading(c, "Why it matters");
-    double bv = rbs_rt_ev(c, RBS_METHOD_VP, RBS_EV_BIFURCATION), bt = rbs_rt_ev(c, RBS_METHOD_TRAD, RBS_EV_BIFURCATION);
-    double wv = rbs_rt_ev(c, RBS_METHOD_VP, RBS_EV_OIL_WHIRL), wt = rbs_rt_ev(c, RBS_METHOD_TRAD, RBS_EV_OIL_WHIRL);
+    double bv = rbs_rt_ev(c, subj(), RBS_EV_BIFURCATION), bt = rbs_rt_ev(c, ref(), RBS_EV_BIFURCATION);
+    double wv = rbs_rt_ev(c, subj(), RBS_EV_OIL_WHIRL), wt = rbs_rt_ev(c, ref(), RBS_EV_OIL_WHIRL);
     /* issue 23: words from the data — the whirl named by the journal line the oil-whirl event found, and
      * whether the seal model moves the events here */
     int moved = 0;
     for (int e = 0; e < RBS_NEVENTS; e++) {
-        double v = rbs_rt_ev(c, RBS_METHOD_VP, e), t = rbs_rt_ev(c, RBS_METHOD_TRAD, e);
+        double v = rbs_rt_ev(c, subj(), e), t = rbs_rt_ev(c, ref(), e);
         if (isfinite(v) != isfinite(t) || (isfinite(v) && fabs(v - t) >= 0.5 * r->step))
             moved = 1;
     }
-    const int both = rbs_rt_method(c, RBS_METHOD_VP) && rbs_rt_method(c, RBS_METHOD_TRAD);
+    const int both = rbs_rt_method(c, subj()) && rbs_rt_method(c, ref());
     {
         char lines[256] = "";
         int n_half = 0, n_lines = 0;
@@ -466,8 +480,8 @@ static void summary_why(rbs_report_ctx *c)
     }
     if (moved && both && r->operating.given) { /* why the methods differ: the seal's swirl over the range */
         unsigned nv = 0, nt = 0;
-        const double fv = rbs_analysis_seal_wfr_mean(rbs_rt_method(c, RBS_METHOD_VP), r->operating.min, r->operating.max, &nv),
-                     ft = rbs_analysis_seal_wfr_mean(rbs_rt_method(c, RBS_METHOD_TRAD), r->operating.min, r->operating.max, &nt);
+        const double fv = rbs_analysis_seal_wfr_mean(rbs_rt_method(c, subj()), r->operating.min, r->operating.max, &nv),
+                     ft = rbs_analysis_seal_wfr_mean(rbs_rt_method(c, ref()), r->operating.min, r->operating.max, &nt);
         if (isfinite(fv) && isfinite(ft)) {
             snprintf(b, sizeof b,
                      "Why they differ: over the operating range (minimum to maximum continuous speed) the seal's "
@@ -510,8 +524,8 @@ static void summary_why(rbs_report_ctx *c)
         rbs_pdfdoc_para(&c->doc, b, 9.5);
     }
     for (int e = RBS_EV_BIFURCATION; e <= RBS_EV_OIL_WHIRL; e++) {
-        double v = rbs_rt_ev(c, RBS_METHOD_VP, e), t = rbs_rt_ev(c, RBS_METHOD_TRAD, e);
-        if (!rbs_rt_method(c, RBS_METHOD_VP) || !rbs_rt_method(c, RBS_METHOD_TRAD) || isfinite(v) == isfinite(t))
+        double v = rbs_rt_ev(c, subj(), e), t = rbs_rt_ev(c, ref(), e);
+        if (!rbs_rt_method(c, subj()) || !rbs_rt_method(c, ref()) || isfinite(v) == isfinite(t))
             continue;
         snprintf(b, sizeof b,
                  isfinite(v) ? "The VP model finds the %s at %.0f rad/s where the traditional model finds none in the "
@@ -534,7 +548,7 @@ static void summary_why(rbs_report_ctx *c)
             rbs_pdfdoc_para(&c->doc, b, 9.5);
         }
     }
-    double lv = rbs_rt_ev(c, RBS_METHOD_VP, RBS_EV_STABILITY), lt = rbs_rt_ev(c, RBS_METHOD_TRAD, RBS_EV_STABILITY);
+    double lv = rbs_rt_ev(c, subj(), RBS_EV_STABILITY), lt = rbs_rt_ev(c, ref(), RBS_EV_STABILITY);
     if (isfinite(lv) || isfinite(lt)) {
         char a1[32], a2[32];
         rbs_rt_fnum(a1, sizeof a1, lv, 0);
@@ -622,9 +636,9 @@ static void summary_notes(rbs_report_ctx *c)
                 rbs_pdfdoc_para_lead(&c->doc, "•", b, 9.5, 0);
             }
     }
-    if (!rbs_rt_method(c, RBS_METHOD_VP) || !rbs_rt_method(c, RBS_METHOD_TRAD)) {
+    if (!rbs_rt_method(c, subj()) || !rbs_rt_method(c, ref())) {
         rbs_pdfdoc_gap(&c->doc, 4);
-        rbs_pdfdoc_para(&c->doc, rbs_rt_method(c, RBS_METHOD_VP) ? "Only the VP method was run; the comparison columns are empty."
+        rbs_pdfdoc_para(&c->doc, rbs_rt_method(c, subj()) ? "Only the VP method was run; the comparison columns are empty."
                                     : "Only the traditional method was run; the comparison columns are empty.",
              9.5);
     }
@@ -649,7 +663,7 @@ static void summary_notes(rbs_report_ctx *c)
 /* One line that repeats the verdict page's decision (so the summary cannot read otherwise). */
 static void summary_verdict_line(rbs_report_ctx *c)
 {
-    const rbs_method_result *v = rbs_rt_method(c, RBS_METHOD_VP), *t = rbs_rt_method(c, RBS_METHOD_TRAD);
+    const rbs_method_result *v = rbs_rt_method(c, subj()), *t = rbs_rt_method(c, ref());
     int gv = v && v->criteria.given, gt = t && t->criteria.given;
     char b[600];
     /* the verdict is stated once (issue 23): with the design-review verdict section in the template, the
@@ -694,7 +708,7 @@ void rbs_rt_sec_summary(rbs_report_ctx *c)
         moved_sentence(c, e, b, sizeof b);
         rbs_pdfdoc_para_lead(&c->doc, "•", b, 9.5, 0);
     }
-    const rbs_method_result *v = rbs_rt_method(c, RBS_METHOD_VP), *t = rbs_rt_method(c, RBS_METHOD_TRAD);
+    const rbs_method_result *v = rbs_rt_method(c, subj()), *t = rbs_rt_method(c, ref());
     if (v && t && v->annotated && t->annotated && (v->n_windows || t->n_windows)) {
         char a[64], d[64];
         windows_cell(a, sizeof a, v->windows, v->n_windows);
@@ -723,7 +737,7 @@ static const char *motion_at(const rbs_method_result *mr, double v)
 /* Periodic windows inside the whirl: the rule once, then per method each window with its evidence. */
 static void sec_windows(rbs_report_ctx *c)
 {
-    const rbs_method_result *v = rbs_rt_method(c, RBS_METHOD_VP), *t = rbs_rt_method(c, RBS_METHOD_TRAD);
+    const rbs_method_result *v = rbs_rt_method(c, subj()), *t = rbs_rt_method(c, ref());
     if (!(v && v->annotated) && !(t && t->annotated))
         return;
     subheading(c, "Periodic windows inside the whirl");
@@ -779,7 +793,7 @@ void rbs_rt_sec_events(rbs_report_ctx *c)
     char b[1200];
     for (int e = 0; e < RBS_NEVENTS; e++) {
         subheading(c, rbs_rt_event_name[e]);
-        const rbs_method_result *v = rbs_rt_method(c, RBS_METHOD_VP), *t = rbs_rt_method(c, RBS_METHOD_TRAD);
+        const rbs_method_result *v = rbs_rt_method(c, subj()), *t = rbs_rt_method(c, ref());
         const char *rv = v ? v->events[e].rule : "", *rt = t ? t->events[e].rule : "";
         if (v && t && strcmp(rv, rt)) {
             rbs_pdfdoc_para_lead(&c->doc, "Rule (VP):", rv[0] ? rv : "(not recorded)", 9, 0);

@@ -55,9 +55,9 @@ enum { RBS_WHY_CRITICAL = 0, RBS_WHY_LOSS, RBS_WHY_WHIRL, RBS_WHY_LD_MCS, RBS_WH
  * same for both methods: the lower of the two event speeds, MCS, or where the larger amplitude is; NAN: none),
  * and each method's Muszynska coefficients there: K [N/m], k [N/m], C [N s/m], whirl-frequency ratio k/(CΩ). */
 typedef struct rbs_report_why_item {
-    double value[2];
+    double value[RBS_NMETHODS];
     double at;
-    double K[2], k[2], C[2], wfr[2];
+    double K[RBS_NMETHODS], k[RBS_NMETHODS], C[RBS_NMETHODS], wfr[RBS_NMETHODS];
 } rbs_report_why_item;
 
 typedef struct rbs_report_why {
