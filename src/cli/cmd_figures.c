@@ -91,7 +91,7 @@ static int write_data(const rbs_results *r, const rbs_figure *f, const char *dir
     snprintf(name, sizeof name, "%s.csv", f->id);
     st = st == RBS_OK ? write_csv(dir, name, &b, inputs, err) : (rbs_buf_release(&b), st);
     for (int m = 0; f->kind == RBS_FIG_COEFFICIENTS && m < RBS_NMETHODS && st == RBS_OK; m++)
-        for (int e = 0; e < 3 && st == RBS_OK && r->methods[m].present; e++) {
+        for (int e = 0; e < 3 && st == RBS_OK && rbs_results_method(r, m); e++) {
             rbs_buf cb = {0};
             st = rbs_figdata_coeff_table(r, m, e, &cb, err);
             snprintf(name, sizeof name, "coefficients-%s-%s.csv", rbs_method_name(m), RBS_FIGDATA_ELEMENTS[e]);

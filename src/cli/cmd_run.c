@@ -168,8 +168,9 @@ static void case_rows_free(rbs_case_row *rows, size_t n)
 /* A case row's verdict per method and tightest criterion, from its results. */
 static void case_row_verdict(rbs_case_row *cr, const rbs_results *r)
 {
-    for (int m = 0; m < 2; m++) {
-        const rbs_method_result *mr = &r->methods[m];
+    static const rbs_method_result none; /* a method the results do not list: present 0 */
+    for (int m = 0; m < RBS_NMETHODS; m++) { /* by id */
+        const rbs_method_result *mr = rbs_results_method(r, m) ? rbs_results_method(r, m) : &none;
         cr->verdict[m] = mr->present && mr->criteria.given ? (mr->criteria.pass ? 1 : 0) : -1;
         cr->headroom[m] = NAN;
         cr->tightest[m][0] = '\0';
@@ -521,9 +522,9 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
         snprintf(row->report, sizeof row->report, "%s%s/report.pdf", r->variant_name, sub);
         printf("%s/report.pdf\n", dir);
         row->ok = 1;
-        for (int m = 0; m < 2; m++)
-            for (int e = 0; e < 4; e++)
-                row->events[m][e] = r->methods[m].present ? r->methods[m].events[e].value : NAN;
+        for (int m = 0; m < RBS_NMETHODS; m++) /* by id */
+            for (int e = 0; e < RBS_NEVENTS; e++)
+                row->events[m][e] = rbs_results_method(r, m) ? rbs_results_method(r, m)->events[e].value : NAN;
         rbs_index_row_verdict(row, r); /* the index needs no second read of results.json */
         if (!a.quiet && !case_name)
             rbs_job_print_events(r, stdout);

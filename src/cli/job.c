@@ -168,6 +168,14 @@ static int write_csv(const rbs_method_result *mr, const char *path, rbs_error *e
     return st;
 }
 
+/* The method of id m in r's list, or an empty record (present 0) when r does not list it (issue 19). */
+static const rbs_method_result *method_or_none(const rbs_results *r, int m)
+{
+    static const rbs_method_result none;
+    const rbs_method_result *x = rbs_results_method(r, m);
+    return x ? x : &none;
+}
+
 static void fmt_event(const rbs_event *e, char *buf, size_t n)
 {
     if (isnan(e->value))
@@ -183,7 +191,7 @@ void rbs_job_print_events(const rbs_results *r, FILE *f)
     fprintf(f, "%s: events [rad/s]\n%-28s %12s %12s %10s\n", r->variant_name, "", "vp", "traditional", "vp-trad");
     for (int e = 0; e < RBS_NEVENTS; e++) {
         char a[32] = "-", b[32] = "-", d[32] = "";
-        const rbs_method_result *V = &r->methods[RBS_METHOD_VP], *T = &r->methods[RBS_METHOD_TRAD];
+        const rbs_method_result *V = method_or_none(r, RBS_METHOD_VP), *T = method_or_none(r, RBS_METHOD_TRAD);
         if (V->present)
             fmt_event(&V->events[e], a, sizeof a);
         if (T->present)
@@ -194,13 +202,13 @@ void rbs_job_print_events(const rbs_results *r, FILE *f)
     }
     {
         char a[32] = "-", b[32] = "-";
-        const rbs_method_result *V = &r->methods[RBS_METHOD_VP], *T = &r->methods[RBS_METHOD_TRAD];
+        const rbs_method_result *V = method_or_none(r, RBS_METHOD_VP), *T = method_or_none(r, RBS_METHOD_TRAD);
         if (V->present && !isnan(V->linear_critical)) snprintf(a, sizeof a, "%.1f", V->linear_critical);
         if (T->present && !isnan(T->linear_critical)) snprintf(b, sizeof b, "%.1f", T->linear_critical);
         fprintf(f, "%-28s %12s %12s\n", "(linearised critical speed)", a, b);
     }
     for (int m = 0; m < RBS_NMETHODS; m++) {
-        const rbs_method_result *M = &r->methods[m];
+        const rbs_method_result *M = method_or_none(r, m);
         if (!M->present)
             continue;
         for (int e = 0; e < RBS_NEVENTS; e++)
@@ -222,7 +230,7 @@ void rbs_job_print_events(const rbs_results *r, FILE *f)
 void rbs_job_verdict_line(const rbs_results *r, int m, int conclusive, char *buf, size_t n)
 {
     buf[0] = '\0';
-    const rbs_method_result *M = &r->methods[m];
+    const rbs_method_result *M = method_or_none(r, m);
     if (!M->present)
         return;
     if (!conclusive || !M->criteria.given) {
@@ -473,10 +481,10 @@ static int write_set(const rbs_file_set *set, const rbs_results *r, const char *
     int st = rbs_results_write(r, path, 0, err);
     if (st == RBS_OK && getenv("RBS_TEST_FAULT") && !strcmp(getenv("RBS_TEST_FAULT"), "write:results.json"))
         st = rbs_error_set(err, RBS_EWRITE, "%s: write failed: %s", path, strerror(ENOSPC));
-    for (int m = 0; m < RBS_NMETHODS && st == RBS_OK; m++)
+    for (size_t m = 0; m < r->n_methods && st == RBS_OK; m++)
         if (r->methods[m].present) {
             char name[64];
-            snprintf(name, sizeof name, "sweep-%s.csv", rbs_method_name(m));
+            snprintf(name, sizeof name, "sweep-%s.csv", r->methods[m].name);
             rbs_file_set_path(set, name, path, sizeof path);
             st = write_csv(&r->methods[m], path, err);
         }
