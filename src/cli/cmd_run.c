@@ -377,26 +377,27 @@ static int cases_finish(run_state *rs, rbs_index_row *row, const rbs_case_row *r
         }
         free(base);
     }
-    int gv = -1, gt = -1;
-    const int dv = rbs_cases_design_verdict(rows, n, RBS_METHOD_VP, &gv),
-              dt = rbs_cases_design_verdict(rows, n, RBS_METHOD_TRAD, &gt);
-    snprintf(row->cases, sizeof row->cases, "design over %zu cases: VP %s%s%s%s, trad. %s%s%s%s", n,
-             dv > 0 ? "PASS" : dv == 0 ? "FAIL" : "—", gv >= 0 ? " (governing " : "", gv >= 0 ? rows[gv].c.name : "",
-             gv >= 0 ? ")" : "", dt > 0 ? "PASS" : dt == 0 ? "FAIL" : "—", gt >= 0 ? " (governing " : "",
+    int gv = -1, gt = -1, pair[2]; /* the pair the report compares: vp, traditional */
+    rbs_method_pair_ids(0, pair);
+    const int dv = rbs_cases_design_verdict(rows, n, pair[0], &gv), dt = rbs_cases_design_verdict(rows, n, pair[1], &gt);
+    snprintf(row->cases, sizeof row->cases, "design over %zu cases: %s %s%s%s%s, %s %s%s%s%s", n,
+             rbs_method_info_of(pair[0])->short_title, dv > 0 ? "PASS" : dv == 0 ? "FAIL" : "—", gv >= 0 ? " (governing " : "", gv >= 0 ? rows[gv].c.name : "",
+             gv >= 0 ? ")" : "", rbs_method_info_of(pair[1])->short_title, dt > 0 ? "PASS" : dt == 0 ? "FAIL" : "—", gt >= 0 ? " (governing " : "",
              gt >= 0 ? rows[gt].c.name : "", gt >= 0 ? ")" : "");
     for (size_t i = 0; i < n; i++) { /* each case's verdict, one line each (issue 23) */
         char vv[256], vt[256];
         const char *w[3] = {"FAIL", "PASS", "none"};
-        for (int m = 0; m < 2; m++) {
-            const int v = rows[i].verdict[m];
-            snprintf(m == RBS_METHOD_VP ? vv : vt, sizeof vv, "%s%s%s%s", rows[i].ok ? w[v > 0 ? 1 : v == 0 ? 0 : 2] : "not run",
+        for (int p = 0; p < 2; p++) {
+            const int m = pair[p], v = rows[i].verdict[m];
+            snprintf(p == 0 ? vv : vt, sizeof vv, "%s%s%s%s", rows[i].ok ? w[v > 0 ? 1 : v == 0 ? 0 : 2] : "not run",
                      rows[i].ok && rows[i].tightest[m][0] ? " (tightest: " : "", rows[i].ok ? rows[i].tightest[m] : "",
                      rows[i].ok && rows[i].tightest[m][0] ? ")" : "");
         }
-        printf("%s: case %s%s: verdict vp %s, traditional %s\n", row->name, rows[i].c.name,
-               rows[i].informative ? " (informative)" : "", vv, vt);
+        printf("%s: case %s%s: verdict %s %s, %s %s\n", row->name, rows[i].c.name,
+               rows[i].informative ? " (informative)" : "", rbs_method_name(pair[0]), vv, rbs_method_name(pair[1]), vt);
     }
-    for (int m = 1; m >= 0; m--) {
+    for (int p = 0; p < 2; p++) {
+        const int m = pair[p];
         int g = -1;
         const int v = rbs_cases_design_verdict(rows, n, m, &g);
         printf("%s: design verdict %s over %zu cases: %s%s%s\n", row->name, rbs_method_name(m), n,

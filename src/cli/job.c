@@ -188,10 +188,15 @@ void rbs_job_print_events(const rbs_results *r, FILE *f)
 {
     static const char *lab[RBS_NEVENTS] = {"first critical speed", "bifurcation point", "oil-film instability",
                                            "linear stability threshold"};
-    fprintf(f, "%s: events [rad/s]\n%-28s %12s %12s %10s\n", r->variant_name, "", "vp", "traditional", "vp-trad");
+    int pair[2]; /* the columns: the pair the report compares (vp, traditional) and their difference */
+    rbs_method_pair_ids(0, pair);
+    char dh[64];
+    snprintf(dh, sizeof dh, "%s-%.4s", rbs_method_name(pair[0]), rbs_method_name(pair[1]));
+    fprintf(f, "%s: events [rad/s]\n%-28s %12s %12s %10s\n", r->variant_name, "", rbs_method_name(pair[0]),
+            rbs_method_name(pair[1]), dh);
     for (int e = 0; e < RBS_NEVENTS; e++) {
         char a[32] = "-", b[32] = "-", d[32] = "";
-        const rbs_method_result *V = method_or_none(r, RBS_METHOD_VP), *T = method_or_none(r, RBS_METHOD_TRAD);
+        const rbs_method_result *V = method_or_none(r, pair[0]), *T = method_or_none(r, pair[1]);
         if (V->present)
             fmt_event(&V->events[e], a, sizeof a);
         if (T->present)
@@ -202,7 +207,7 @@ void rbs_job_print_events(const rbs_results *r, FILE *f)
     }
     {
         char a[32] = "-", b[32] = "-";
-        const rbs_method_result *V = method_or_none(r, RBS_METHOD_VP), *T = method_or_none(r, RBS_METHOD_TRAD);
+        const rbs_method_result *V = method_or_none(r, pair[0]), *T = method_or_none(r, pair[1]);
         if (V->present && !isnan(V->linear_critical)) snprintf(a, sizeof a, "%.1f", V->linear_critical);
         if (T->present && !isnan(T->linear_critical)) snprintf(b, sizeof b, "%.1f", T->linear_critical);
         fprintf(f, "%-28s %12s %12s\n", "(linearised critical speed)", a, b);
