@@ -1,4 +1,5 @@
-/* result.c — the results data model (rbs/result.h): allocation and release of rbs_results and the
+/* result.c — the results data model (rbs/result.h): allocation and release of rbs_results, its list of
+ * methods (set, looked up by id, walked in report order by rank, the pairs the report compares) and the
  * run-time tables of a speed's and a method's fields generated from RBS_SPEED_FIELDS and
  * RBS_METHOD_FIELDS (rbs/result_fields.h), which the JSON, CSV and MPI code walk instead of naming
  * each field.
