@@ -1,5 +1,6 @@
 /* figkit.c — helpers every figure family shares (rbs/figkit.h): method styles and labels from the method's
- * identity (rbs_method_info: colour, title, rank), drawing and report order by rank, the method lookup, the padded speed axis, event lines and the figure-instance appender.
+ * identity (rbs_method_info: colour, title, rank), drawing and report order by rank, the method lookup,
+ * the padded speed axis, event lines and the figure-instance appender.
  *
  * Method: the speed axis is padded by half a step (at least 2 % of the span) and rounded outwards to a
  * multiple of 50 rad/s (10 rad/s for spans up to 400 rad/s); event lines carry "critical", "bifurcation",
