@@ -688,6 +688,43 @@ static void test_rosenbrock_tol_factor(void **st)
     rbs_integrator_free(it);
 }
 
+/* no_dense (issue 24): a run that asks for no dense output takes the same steps to the same bits (the
+ * coefficients are only skipped, the FSAL swap and the error control untouched): the accepted states, step
+ * sizes and counts of the two runs agree exactly at every step. */
+static void test_no_dense(void **state)
+{
+    (void)state;
+    const double atol[2] = {2.385e-9, 2.385e-9};
+    rbs_integrator *a = NULL, *b = NULL;
+    assert_int_equal(rbs_integrator_new(&a, 2, NULL), RBS_OK);
+    assert_int_equal(rbs_integrator_new(&b, 2, NULL), RBS_OK);
+    rbs_ode_opts oa = {.rtol = 1e-9, .atol = atol, .h_init = 1e-3, .h_max = 0.0713};
+    rbs_ode_opts ob = oa;
+    ob.no_dense = 1;
+    const double y0[2] = {X0, V0};
+    assert_int_equal(rbs_integrator_reset(a, osc_rhs, NULL, &oa, 0.0, y0, NULL), RBS_OK);
+    assert_int_equal(rbs_integrator_reset(b, osc_rhs, NULL, &ob, 0.0, y0, NULL), RBS_OK);
+    unsigned long n = 0;
+    while (rbs_integrator_t(a) < TEND) {
+        assert_int_equal(rbs_integrator_step(a, TEND, NULL), RBS_OK);
+        assert_int_equal(rbs_integrator_step(b, TEND, NULL), RBS_OK);
+        assert_memory_equal(rbs_integrator_y(a), rbs_integrator_y(b), 2 * sizeof(double));
+        const double ta = rbs_integrator_t(a), tb = rbs_integrator_t(b), ha = rbs_integrator_h(a),
+                     hb = rbs_integrator_h(b);
+        assert_memory_equal(&ta, &tb, sizeof ta);
+        assert_memory_equal(&ha, &hb, sizeof ha);
+        n++;
+    }
+    assert_true(n > 20);
+    const rbs_integrator_stats sa = rbs_integrator_get_stats(a), sb = rbs_integrator_get_stats(b);
+    assert_int_equal(sa.nfev, sb.nfev);
+    assert_int_equal(sa.naccept, sb.naccept);
+    assert_int_equal(sa.nreject, sb.nreject);
+    assert_true(err_at(rbs_integrator_y(b), TEND) < 1e-7);
+    rbs_integrator_free(a);
+    rbs_integrator_free(b);
+}
+
 TEST_MAIN(
           cmocka_unit_test(test_exact_solution), cmocka_unit_test(test_fixed_step_order),
           cmocka_unit_test(test_tolerance),      cmocka_unit_test(test_dense_output),
@@ -696,4 +733,4 @@ TEST_MAIN(
           cmocka_unit_test(test_cancel_flag),    cmocka_unit_test(test_odd_dimension),
           cmocka_unit_test(test_rosenbrock_order), cmocka_unit_test(test_rosenbrock_tolerance),
           cmocka_unit_test(test_stiff_switch),   cmocka_unit_test(test_stiff_auto_nonstiff),
-          cmocka_unit_test(test_rosenbrock_tol_factor))
+          cmocka_unit_test(test_rosenbrock_tol_factor), cmocka_unit_test(test_no_dense))

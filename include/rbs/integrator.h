@@ -38,6 +38,9 @@ typedef struct rbs_ode_opts {
     double stiff_tol;    /* the Rosenbrock method's error test at rtol and atol times this factor (>= 1; 0: 1,
                           * the same test as the explicit method's). Off in the sweeps: see integrator.c for
                           * what a factor of 10–100 breaks there */
+    int no_dense;        /* 1: the run never asks for dense output (rbs_integrator_dense, _dense_poly), so the
+                          * accepted steps skip its coefficients; the steps and solution are the same bits
+                          * (the Floquet shots and the Lyapunov tangent, issue 24); 0: dense output */
 } rbs_ode_opts;
 
 #define RBS_INTEG_CANCEL_EVERY 1024u

@@ -311,8 +311,9 @@ static void accept(rbs_integrator *it, double h)
 {
     const size_t np = it->np;
     double *rc = it->rc;
-    dense_coeffs(np, h, it->y, it->ynew, it->k1, it->k3, it->k4, it->k5, it->k6, it->k7, rc, rc + np, rc + 2 * np,
-                 rc + 3 * np, rc + 4 * np);
+    if (!it->o.no_dense) /* a run that never samples between steps needs no coefficients (no_dense) */
+        dense_coeffs(np, h, it->y, it->ynew, it->k1, it->k3, it->k4, it->k5, it->k6, it->k7, rc, rc + np,
+                     rc + 2 * np, rc + 3 * np, rc + 4 * np);
     it->tprev = it->t;
     it->t += h;
     /* FSAL: k7 of this step is k1 of the next */

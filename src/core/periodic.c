@@ -60,7 +60,31 @@ void rbs_periodic_opts_default(rbs_periodic_opts *o)
     o->period_n = 1;
 }
 
-/* augmented RHS: x' = f, Φ' = J Φ, q' = tr J */
+/* dPhi = J Phi (n×n, row-major), skipping J's zeros; returns tr J. Each entry is 0.0 plus the products
+ * a_ij Φ_jk in the order of j, so a vectorised loop over k gives the same bits; restrict: the three arrays
+ * are disjoint (J the scratch, Phi and dPhi in the integrator's stage and derivative arrays). */
+static inline double jphi(size_t n, const double *restrict J, const double *restrict Phi, double *restrict dPhi)
+{
+    double tr = 0.0;
+    for (size_t i = 0; i < n; i++) {
+        double *restrict row = dPhi + i * n;
+        for (size_t k = 0; k < n; k++)
+            row[k] = 0.0;
+        for (size_t j = 0; j < n; j++) {
+            const double a = J[i * n + j];
+            if (a == 0.0)
+                continue;
+            const double *restrict pj = Phi + j * n;
+            for (size_t k = 0; k < n; k++)
+                row[k] += a * pj[k];
+        }
+        tr += J[i * n + i];
+    }
+    return tr;
+}
+
+/* augmented RHS: x' = f, Φ' = J Φ, q' = tr J (the rotor's n = RBS_NSTATE as a constant: the compiler
+ * unrolls and vectorises the product, issue 24; the same operations on every entry) */
 static int aug_rhs(double t, const double *z, double *dz, void *ctx)
 {
     rbs_periodic *p = ctx;
@@ -70,23 +94,7 @@ static int aug_rhs(double t, const double *z, double *dz, void *ctx)
     double *J = p->J;
     if (p->prob.jac(t, z, J, p->prob.ctx))
         return 1;
-    const double *Phi = z + n;
-    double *dPhi = dz + n, tr = 0.0;
-    for (size_t i = 0; i < n; i++) {
-        double *row = dPhi + i * n;
-        for (size_t k = 0; k < n; k++)
-            row[k] = 0.0;
-        for (size_t j = 0; j < n; j++) {
-            const double a = J[i * n + j];
-            if (a == 0.0)
-                continue;
-            const double *pj = Phi + j * n;
-            for (size_t k = 0; k < n; k++)
-                row[k] += a * pj[k];
-        }
-        tr += J[i * n + i];
-    }
-    dz[n + n * n] = tr;
+    dz[n + n * n] = n == RBS_NSTATE ? jphi(RBS_NSTATE, J, z + n, dz + n) : jphi(n, J, z + n, dz + n);
     return 0;
 }
 
@@ -219,8 +227,9 @@ static int check_opts(const rbs_periodic *p, const rbs_periodic_opts *o, rbs_err
     return RBS_OK;
 }
 
-/* Start the augmented integration at t = 0 from (x0, I, 0) with the tolerances of the method comment. */
-static int start_shot(rbs_periodic *p, double tol, const double *x0, rbs_error *err)
+/* Start the augmented integration at t = 0 from (x0, I, 0) with the tolerances of the method comment; dense:
+ * the run samples Φ between steps (the line order), else the steps skip the dense coefficients. */
+static int start_shot(rbs_periodic *p, double tol, const double *x0, int dense, rbs_error *err)
 {
     const size_t n = p->n, na = p->na;
     memset(p->z0, 0, na * sizeof *p->z0);
@@ -232,7 +241,8 @@ static int start_shot(rbs_periodic *p, double tol, const double *x0, rbs_error *
             p->atol[n + i * n + j] = tol * p->scale[i] / p->scale[j];
     }
     p->atol[na - 1] = tol;
-    rbs_ode_opts oo = {.rtol = tol, .atol = p->atol, .h_init = p->period / 200.0, .h_max = p->period / 8.0};
+    rbs_ode_opts oo = {.rtol = tol, .atol = p->atol, .h_init = p->period / 200.0, .h_max = p->period / 8.0,
+                       .no_dense = !dense};
     return rbs_integrator_reset(p->it, aug_rhs, p, &oo, 0.0, p->z0, err);
 }
 
@@ -257,7 +267,7 @@ int rbs_periodic_map(rbs_periodic *p, const rbs_periodic_opts *o, const double *
         return st;
     const size_t n = p->n, na = p->na;
     const double tend = (double)o->period_n * p->period;
-    st = start_shot(p, o->tolerance, x0, err);
+    st = start_shot(p, o->tolerance, x0, 0, err);
     while (st == RBS_OK && rbs_integrator_t(p->it) < tend)
         st = aug_step(p, tend, o->period_n, err);
     if (nfev)
@@ -296,7 +306,8 @@ int rbs_periodic_lyapunov(rbs_periodic *p, const rbs_periodic_opts *o, const dou
     double sum = 0.0, sum2 = 0.0, blk = 0.0;
     for (unsigned k = 0; k < align + revs; k++) {
         const double t0 = (double)k * p->period, t1 = (double)(k + 1) * p->period;
-        rbs_ode_opts oo = {.rtol = o->tolerance, .atol = atol, .h_init = p->period / 200.0, .h_max = p->period / 8.0};
+        rbs_ode_opts oo = {.rtol = o->tolerance, .atol = atol, .h_init = p->period / 200.0, .h_max = p->period / 8.0,
+                           .no_dense = 1};
         st = rbs_integrator_reset(p->it_tan, tan_rhs, p, &oo, t0, z, err);
         while (st == RBS_OK && rbs_integrator_t(p->it_tan) < t1) {
             st = rbs_integrator_step(p->it_tan, t1, err);
@@ -695,7 +706,7 @@ int rbs_periodic_line_order(rbs_periodic *p, const rbs_periodic_opts *o, const r
     const size_t N = (size_t)LINE_SPR * nper;
     const double tend = (double)nper * p->period, dt = tend / (double)N;
     /* one shot from the orbit, sampling row comp of Φ at t_j = j dt, j = 0 .. N−1 */
-    st = start_shot(p, o->tolerance, orb->x0, err);
+    st = start_shot(p, o->tolerance, orb->x0, 1, err);
     size_t j = 0;
     while (st == RBS_OK) {
         while (j < N && (double)j * dt <= rbs_integrator_t(p->it)) {

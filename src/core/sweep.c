@@ -13,7 +13,7 @@
  * kept window is RBS_SWEEP_COAST_KEPT = 50 revolutions (the return of period-1, the bifurcation map's overlay
  * and the coast-down table need no more; a spectrum plan of its own length).
  * With early_exit and shooting on, each workspace has a shooting solver per method (rbs_periodic_new_rotor on
- * a rotor of its own): a slowly decaying near-period-1 transient ends on the converged, stable orbit
+ * the workspace's rotor of that method, which it finds at the simulated speed): a slowly decaying near-period-1 transient ends on the converged, stable orbit
  * (rbs/sim.h); a history re-run uses it too, so it follows the same trajectory.
  * Coast-down speeds pass the run-up's kept window at the same speed to the simulation as a reference
  * attractor (rbs/sim.h ref_poincare): the transient may end once the last 50 revolutions lie on it.
@@ -94,7 +94,6 @@ size_t rbs_sweep_items(const rbs_sweep_opts *o, rbs_sweep_item *items, size_t ca
 
 typedef struct workspace {
     rbs_rotor *rot[RBS_NMETHODS];
-    rbs_rotor *srot[RBS_NMETHODS];       /* the shooting solver's own rotors (it moves their speed) */
     rbs_periodic *shoot[RBS_NMETHODS];
     rbs_integrator *it;
     rbs_sim_result *res, *hres;
@@ -107,7 +106,6 @@ static void ws_free(workspace *w)
     for (int m = 0; m < RBS_NMETHODS; m++) {
         rbs_rotor_free(w->rot[m]);
         rbs_periodic_free(w->shoot[m]);
-        rbs_rotor_free(w->srot[m]);
     }
     rbs_integrator_free(w->it);
     rbs_sim_result_free(w->res);
@@ -154,10 +152,12 @@ static int ws_new(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, rbs
     for (int k = 0; k < RBS_NMETHODS && st == RBS_OK; k++)
         if (o->run_method[k]) {
             st = rbs_rotor_new(&w->rot[k], m, k, err);
+            /* the shooting solver on the simulation's own rotor: it shoots only at the speed the simulation
+             * runs (rbs/sim.h), where rbs_periodic_set_param finds the rotor set already, so a VP speed's
+             * table is built once instead of twice (issue 24); the rotor's state depends on the speed only,
+             * so the orbits are the same bits */
             if (st == RBS_OK && o->early_exit && o->shooting)
-                st = rbs_rotor_new(&w->srot[k], m, k, err);
-            if (st == RBS_OK && w->srot[k])
-                st = rbs_periodic_new_rotor(&w->shoot[k], w->srot[k], o->fast, err);
+                st = rbs_periodic_new_rotor(&w->shoot[k], w->rot[k], o->fast, err);
         }
     if (st == RBS_OK) st = rbs_integrator_new(&w->it, RBS_NSTATE, err);
     if (st == RBS_OK) st = rbs_sim_result_new(&w->res, &so, err);
