@@ -231,6 +231,13 @@ int rbs_periodic_sweep(const rbs_model *m, int fast, unsigned threads, rbs_resul
  * criticality and hysteresis of the located loss, which read the coast-down (no-op without a loss or
  * before rbs_periodic_method). rbs_periodic_sweep = both, for every present method. */
 int rbs_periodic_method(const rbs_model *m, int fast, rbs_results *r, int method, rbs_error *err);
+/* rbs_periodic_method with a hook: branch_done(ud) is called once the branch, its located loss and the
+ * transient class are stored (before the period-n orbits and the Lyapunov pass, which write only the
+ * speeds' floquet_pn_* and lyap_* fields, the motion of quasi-periodic and chaotic speeds and floquet.nfev),
+ * so what reads only those stored parts and the coast-down (rbs_periodic_hysteresis, the located return)
+ * may run beside the rest of the pass (issue 24). Not called when the pass fails before its branch. */
+int rbs_periodic_method_hook(const rbs_model *m, int fast, rbs_results *r, int method, void (*branch_done)(void *ud),
+                             void *ud, rbs_error *err);
 void rbs_periodic_hysteresis(rbs_results *r, int method);
 /* rbs_periodic_sweep for the methods whose pass has not run yet (floquet.computed 0; the others were done
  * by rbs_periodic_method beside their coast-down), then the hysteresis of every method. */

@@ -406,7 +406,8 @@ void rbs_periodic_hysteresis(rbs_results *r, int method)
         snprintf(f->ev.evidence + L0, sizeof f->ev.evidence - L0, "%s", extra);
 }
 
-static int branch_method(const rbs_model *m, int fast, rbs_results *r, int method, rbs_error *err)
+static int branch_method(const rbs_model *m, int fast, rbs_results *r, int method, void (*branch_done)(void *ud),
+                         void *ud, rbs_error *err)
 {
     const double c0 = cpu_now();
     rbs_method_result *mr = &r->methods[method];
@@ -550,6 +551,8 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
         snprintf(f->hysteresis_reason, sizeof f->hysteresis_reason, "no loss of synchronous stability");
     }
     rbs_analysis_transient(mr);
+    if (branch_done) /* the branch, the loss and the motions hysteresis reads are final: see rbs/periodic.h */
+        branch_done(ud);
     period_n_pass(p, &o, mr, mode, f);
     rbs_periodic_free(p);
     rbs_rotor_free(rot);
@@ -574,7 +577,7 @@ static int sweep_methods(const rbs_model *m, int fast, unsigned threads, rbs_res
     for (int k = 0; k < RBS_NMETHODS; k++) {
         rbs_error_clear(&e[k]);
         if (r->methods[k].present && r->methods[k].n_speeds && !(pending && r->methods[k].floquet.computed))
-            st[k] = branch_method(m, fast, r, k, &e[k]);
+            st[k] = branch_method(m, fast, r, k, NULL, NULL, &e[k]);
     }
     for (int k = 0; k < RBS_NMETHODS; k++)
         if (st[k] != RBS_OK) {
@@ -604,5 +607,15 @@ int rbs_periodic_method(const rbs_model *m, int fast, rbs_results *r, int method
         return rbs_error_set(err, RBS_EINVAL, "rbs_periodic_method: bad argument");
     if (!r->methods[method].present || !r->methods[method].n_speeds)
         return RBS_OK;
-    return branch_method(m, fast, r, method, err);
+    return branch_method(m, fast, r, method, NULL, NULL, err);
+}
+
+int rbs_periodic_method_hook(const rbs_model *m, int fast, rbs_results *r, int method, void (*branch_done)(void *ud),
+                             void *ud, rbs_error *err)
+{
+    if (!m || !r || method < 0 || method >= RBS_NMETHODS)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_periodic_method: bad argument");
+    if (!r->methods[method].present || !r->methods[method].n_speeds)
+        return RBS_OK;
+    return branch_method(m, fast, r, method, branch_done, ud, err);
 }

@@ -493,6 +493,7 @@ static int run_chain(workspace *w, const rbs_sweep_opts *o, int method, rbs_spee
 typedef struct {
     int st[RBS_NMETHODS], lst[RBS_NMETHODS];
     int left[RBS_NMETHODS], cfail[RBS_NMETHODS]; /* cfail: the chain's coast-down failed */
+    int fok[RBS_NMETHODS]; /* the Floquet part succeeded (its branch stored; written before its count) */
     rbs_error e[RBS_NMETHODS], le[RBS_NMETHODS];
 } floquet_tasks;
 
@@ -508,12 +509,36 @@ static void part_done(const rbs_model *m, const rbs_sweep_opts *o, rbs_results *
     int left;
 #pragma omp atomic capture seq_cst
     left = --ft->left[k];
-    if (left != 0 || ft->st[k] != RBS_OK || ft->cfail[k])
+    if (left != 0 || !ft->fok[k] || ft->cfail[k])
         return;
-    rbs_method_result *mr = &r->methods[k];
-    rbs_periodic_hysteresis(r, k);
-    ft->lst[k] = mr->floquet.computed ? locate_return(m, o, mr, &ft->le[k]) : RBS_OK;
-    mr->floquet.return_done = ft->lst[k] == RBS_OK;
+    /* a task of its own: when the Floquet part is the last, it comes from the pass's hook with the period-n
+     * orbits and the Lyapunov pass still to run, and an idle thread takes the located return beside them
+     * (issue 24; they write none of the fields it reads, rbs/periodic.h) */
+#pragma omp task default(none) firstprivate(k, m, o, r, ft)
+    {
+        rbs_method_result *mr = &r->methods[k];
+        rbs_periodic_hysteresis(r, k);
+        ft->lst[k] = mr->floquet.computed ? locate_return(m, o, mr, &ft->le[k]) : RBS_OK;
+        mr->floquet.return_done = ft->lst[k] == RBS_OK;
+    }
+}
+
+/* The Floquet task's part of method k is done once its branch is (rbs_periodic_method_hook); hooked is set
+ * so that a pass that fails before its branch still counts its part once. */
+typedef struct {
+    const rbs_model *m;
+    const rbs_sweep_opts *o;
+    rbs_results *r;
+    floquet_tasks *ft;
+    int k, hooked;
+} branch_hook;
+
+static void on_branch_done(void *ud)
+{
+    branch_hook *h = ud;
+    h->hooked = 1;
+    h->ft->fok[h->k] = 1; /* the pass returns RBS_OK once its branch is stored */
+    part_done(h->m, h->o, h->r, h->ft, h->k);
 }
 
 /* After a whole continuation run-up: its Floquet pass as an OpenMP task (any idle thread takes it while
@@ -533,8 +558,12 @@ static int start_floquet(const rbs_model *m, const rbs_sweep_opts *o, const rbs_
      * the task */
 #pragma omp task default(none) firstprivate(k, m, o, r, ft)
     {
-        ft->st[k] = rbs_periodic_method(m, o->fast, r, k, &ft->e[k]);
-        part_done(m, o, r, ft, k);
+        branch_hook h = {.m = m, .o = o, .r = r, .ft = ft, .k = k, .hooked = 0};
+        ft->st[k] = rbs_periodic_method_hook(m, o->fast, r, k, on_branch_done, &h, &ft->e[k]);
+        if (!h.hooked) {
+            ft->fok[k] = ft->st[k] == RBS_OK;
+            part_done(m, o, r, ft, k);
+        }
     }
     return 1;
 }
@@ -594,7 +623,7 @@ int rbs_sweep_run_items(const rbs_model *m, const rbs_sweep_opts *o, const rbs_s
     floquet_tasks ft;
     for (int k = 0; k < RBS_NMETHODS; k++) {
         ft.st[k] = ft.lst[k] = RBS_OK;
-        ft.left[k] = ft.cfail[k] = 0;
+        ft.left[k] = ft.cfail[k] = ft.fok[k] = 0;
         rbs_error_clear(&ft.e[k]);
         rbs_error_clear(&ft.le[k]);
     }
