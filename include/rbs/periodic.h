@@ -237,7 +237,11 @@ int rbs_periodic_method(const rbs_model *m, int fast, rbs_results *r, int method
  * so what reads only those stored parts and the coast-down (rbs_periodic_hysteresis, the located return)
  * may run beside the rest of the pass (issue 24). Not called when the pass fails before its branch. */
 int rbs_periodic_method_hook(const rbs_model *m, int fast, rbs_results *r, int method, void (*branch_done)(void *ud),
-                             void *ud, rbs_error *err);
+                             void *ud, double lyap_tol, rbs_error *err);
+/* rbs_periodic_sweep / rbs_periodic_finish with the Lyapunov tangent runs at tolerance lyap_tol (0: the
+ * shots' tolerance, as those two; rbs_sweep_opts.lyap_tolerance) */
+int rbs_periodic_sweep_tol(const rbs_model *m, int fast, unsigned threads, double lyap_tol, int pending,
+                           rbs_results *r, rbs_error *err);
 void rbs_periodic_hysteresis(rbs_results *r, int method);
 /* rbs_periodic_sweep for the methods whose pass has not run yet (floquet.computed 0; the others were done
  * by rbs_periodic_method beside their coast-down), then the hysteresis of every method. */

@@ -41,6 +41,10 @@ typedef struct rbs_sweep_opts {
                                   as an OpenMP task once its run-up is done, beside its coast-down; the
                                   hysteresis part and methods not done that way follow in rbs_sweep_finish.
                                   rbs_sweep_run sets it; 0 (default): all of it in rbs_sweep_finish */
+    double lyap_tolerance;     /* the integrator tolerance of the Lyapunov tangent runs (rbs_periodic_lyapunov);
+                                  0 (default): the Floquet shots' 1e-8. Opt-in (issue 24): 1e-6 halves the
+                                  pass's evaluations and moved pump-default's exponents by < 3e-6 per
+                                  revolution (doc/method.md §9) */
     rbs_progress_fn progress;
     void *progress_ud;
     volatile const int *cancel; /* when it becomes non-zero the sweep stops with RBS_EINTR */

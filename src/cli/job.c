@@ -112,6 +112,16 @@ int rbs_job_parse_option(rbs_job_args *a, const char *name, const char *value)
     if (!strcmp(name, "no-fast-path")) { a->fast = 0; return 1; }
     if (!strcmp(name, "no-early-exit")) { a->early_exit = 0; return 1; }
     if (!strcmp(name, "no-coastdown")) { a->no_coastdown = 1; return 1; }
+    if (!strcmp(name, "lyapunov-tolerance")) {
+        if (rbs_cli_double("--lyapunov-tolerance", value, &d) != RBS_OK)
+            return -1;
+        if (!(d > 0.0 && d <= 1e-3)) {
+            rbs_cli_errorf("--lyapunov-tolerance %g: allowed 0 < TOL <= 1e-3", d);
+            return -1;
+        }
+        a->lyap_tolerance = d;
+        return 1;
+    }
     return 0;
 }
 
@@ -262,6 +272,10 @@ static void cache_key(const rbs_results *now, const rbs_sweep_opts *o, char *buf
              s->transient, s->tolerance, rbs_mode_name(s->mode), !!o->run_method[RBS_METHOD_VP],
              !!o->run_method[RBS_METHOD_TRAD], !!o->fast, !!o->early_exit,
              rbs_sweep_coastdown_on(o));
+    if (o->lyap_tolerance > 0.0) { /* opt-in (issue 24): the keys of runs without it are as before */
+        const size_t u = strlen(buf);
+        snprintf(buf + u, n - u, "lyapunov_tolerance %.17g\n", o->lyap_tolerance);
+    }
     if (now->bearing_data_sha256[0]) { /* the bearing model's table (model = table): an edited table sweeps again */
         const size_t u = strlen(buf);
         snprintf(buf + u, n - u, "bearing_data_sha256 %s\n", now->bearing_data_sha256);
@@ -398,6 +412,7 @@ static int prepare(const char *ini, const rbs_job_args *a, int loo, rbs_variant 
     o->fast = a->fast;
     o->early_exit = a->early_exit;
     o->coastdown = !a->no_coastdown;
+    o->lyap_tolerance = a->lyap_tolerance;
     o->cancel = (volatile const int *)a->cancel;
     return RBS_OK;
 }

@@ -147,6 +147,7 @@ static int lyap_wanted(const rbs_speed_result *s)
 static void lyapunov_speed(rbs_periodic *p, const rbs_periodic_opts *o, rbs_method_result *mr, int mode, size_t i,
                            unsigned long *nfev)
 {
+    /* o: the pass's options with the tangent runs' tolerance (lyapunov_pass) */
     rbs_speed_result *s = &mr->speeds[i];
     rbs_error e;
     rbs_error_clear(&e);
@@ -407,7 +408,7 @@ void rbs_periodic_hysteresis(rbs_results *r, int method)
 }
 
 static int branch_method(const rbs_model *m, int fast, rbs_results *r, int method, void (*branch_done)(void *ud),
-                         void *ud, rbs_error *err)
+                         void *ud, double lyap_tol, rbs_error *err)
 {
     const double c0 = cpu_now();
     rbs_method_result *mr = &r->methods[method];
@@ -558,7 +559,10 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
     rbs_rotor_free(rot);
     const double c1 = cpu_now();
     double lcpu = 0.0;
-    lyapunov_pass(m, method, fast, &o, mr, mode, f, &lcpu);
+    rbs_periodic_opts ol = o; /* the tangent runs: the shots' tolerance unless lyap_tol is given */
+    if (lyap_tol > 0.0)
+        ol.tolerance = lyap_tol;
+    lyapunov_pass(m, method, fast, &ol, mr, mode, f, &lcpu);
     f->cpu_seconds = c1 - c0 + lcpu; /* the thread's own share and the Lyapunov tasks' (any thread) */
     return RBS_OK;
 }
@@ -566,7 +570,7 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
 /* rbs_periodic_sweep and rbs_periodic_finish: the methods' passes in parallel (pending: only those not yet
  * computed), then the hysteresis of every method. */
 static int sweep_methods(const rbs_model *m, int fast, unsigned threads, rbs_results *r, int pending,
-                         rbs_error *err)
+                         double lyap_tol, rbs_error *err)
 {
     if (!m || !r)
         return rbs_error_set(err, RBS_EINVAL, "rbs_periodic_sweep: bad argument");
@@ -577,7 +581,7 @@ static int sweep_methods(const rbs_model *m, int fast, unsigned threads, rbs_res
     for (int k = 0; k < RBS_NMETHODS; k++) {
         rbs_error_clear(&e[k]);
         if (r->methods[k].present && r->methods[k].n_speeds && !(pending && r->methods[k].floquet.computed))
-            st[k] = branch_method(m, fast, r, k, NULL, NULL, &e[k]);
+            st[k] = branch_method(m, fast, r, k, NULL, NULL, lyap_tol, &e[k]);
     }
     for (int k = 0; k < RBS_NMETHODS; k++)
         if (st[k] != RBS_OK) {
@@ -593,12 +597,18 @@ static int sweep_methods(const rbs_model *m, int fast, unsigned threads, rbs_res
 
 int rbs_periodic_sweep(const rbs_model *m, int fast, unsigned threads, rbs_results *r, rbs_error *err)
 {
-    return sweep_methods(m, fast, threads, r, 0, err);
+    return sweep_methods(m, fast, threads, r, 0, 0.0, err);
+}
+
+int rbs_periodic_sweep_tol(const rbs_model *m, int fast, unsigned threads, double lyap_tol, int pending,
+                           rbs_results *r, rbs_error *err)
+{
+    return sweep_methods(m, fast, threads, r, !!pending, lyap_tol, err);
 }
 
 int rbs_periodic_finish(const rbs_model *m, int fast, unsigned threads, rbs_results *r, rbs_error *err)
 {
-    return sweep_methods(m, fast, threads, r, 1, err);
+    return sweep_methods(m, fast, threads, r, 1, 0.0, err);
 }
 
 int rbs_periodic_method(const rbs_model *m, int fast, rbs_results *r, int method, rbs_error *err)
@@ -607,15 +617,15 @@ int rbs_periodic_method(const rbs_model *m, int fast, rbs_results *r, int method
         return rbs_error_set(err, RBS_EINVAL, "rbs_periodic_method: bad argument");
     if (!r->methods[method].present || !r->methods[method].n_speeds)
         return RBS_OK;
-    return branch_method(m, fast, r, method, NULL, NULL, err);
+    return branch_method(m, fast, r, method, NULL, NULL, 0.0, err);
 }
 
 int rbs_periodic_method_hook(const rbs_model *m, int fast, rbs_results *r, int method, void (*branch_done)(void *ud),
-                             void *ud, rbs_error *err)
+                             void *ud, double lyap_tol, rbs_error *err)
 {
     if (!m || !r || method < 0 || method >= RBS_NMETHODS)
         return rbs_error_set(err, RBS_EINVAL, "rbs_periodic_method: bad argument");
     if (!r->methods[method].present || !r->methods[method].n_speeds)
         return RBS_OK;
-    return branch_method(m, fast, r, method, branch_done, ud, err);
+    return branch_method(m, fast, r, method, branch_done, ud, lyap_tol, err);
 }

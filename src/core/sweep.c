@@ -559,7 +559,7 @@ static int start_floquet(const rbs_model *m, const rbs_sweep_opts *o, const rbs_
 #pragma omp task default(none) firstprivate(k, m, o, r, ft)
     {
         branch_hook h = {.m = m, .o = o, .r = r, .ft = ft, .k = k, .hooked = 0};
-        ft->st[k] = rbs_periodic_method_hook(m, o->fast, r, k, on_branch_done, &h, &ft->e[k]);
+        ft->st[k] = rbs_periodic_method_hook(m, o->fast, r, k, on_branch_done, &h, o->lyap_tolerance, &ft->e[k]);
         if (!h.hooked) {
             ft->fok[k] = ft->st[k] == RBS_OK;
             part_done(m, o, r, ft, k);
@@ -852,8 +852,7 @@ int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *
                      rbs_results *r, rbs_error *err)
 {
     /* with floquet_in_chain the continuation items ran their methods' passes already (independent mode: not) */
-    const int fst = o->floquet_in_chain ? rbs_periodic_finish(m, o->fast, o->threads, r, err)
-                                        : rbs_periodic_sweep(m, o->fast, o->threads, r, err);
+    const int fst = rbs_periodic_sweep_tol(m, o->fast, o->threads, o->lyap_tolerance, o->floquet_in_chain, r, err);
     if (fst != RBS_OK)
         return fst;
     /* the methods' returns are independent (each run owns its rotor, solver and result): one thread each */
