@@ -872,13 +872,19 @@ int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *
                 *err = le[k];
             return lst[k];
         }
+    /* events, coast-down and annotations (the threshold sensitivity: about 0.2 G instructions a method) read
+     * and write only their method: one thread each (issue 24) */
+    int ast[RBS_NMETHODS] = {RBS_OK, RBS_OK};
+#pragma omp parallel for num_threads(o->threads > 1 ? 2 : 1) schedule(static, 1) default(none) shared(r, ast)
     for (int k = 0; k < RBS_NMETHODS; k++)
         if (r->methods[k].present) {
             rbs_analysis_events(&r->methods[k]);
             rbs_analysis_coastdown(&r->methods[k]);
-            if (rbs_analysis_annotate(&r->methods[k], r->spectrum_order_step) != RBS_OK)
-                return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+            ast[k] = rbs_analysis_annotate(&r->methods[k], r->spectrum_order_step);
         }
+    for (int k = 0; k < RBS_NMETHODS; k++)
+        if (ast[k] != RBS_OK)
+            return rbs_error_set(err, RBS_ENOMEM, "out of memory");
     int cst = rbs_criteria_results(m, r, err);
     if (cst != RBS_OK)
         return cst;
