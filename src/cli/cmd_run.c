@@ -15,6 +15,7 @@
  * baseline; 0. */
 #include <getopt.h>
 #include <omp.h>
+#include <pthread.h>
 #include <signal.h>
 #include <math.h>
 #include <stdio.h>
@@ -405,6 +406,48 @@ static int cases_finish(run_state *rs, rbs_index_row *row, const rbs_case_row *r
     return RBS_OK;
 }
 
+/* The writing of a swept set beside its report (issue 24): rbs_job_write_set on a thread of its own, joined
+ * before the set is committed or aborted; both only read the results. */
+typedef struct set_writer {
+    const rbs_file_set *set;
+    const rbs_results *r;
+    const char *key;
+    int st, started;
+    pthread_t th;
+    rbs_error err;
+} set_writer;
+
+static void *set_writer_main(void *p)
+{
+    set_writer *w = p;
+    w->st = rbs_job_write_set(w->set, w->r, w->key, &w->err);
+    return NULL;
+}
+
+/* Start writing (on this thread when no thread can be made: the same files, in sequence). */
+static void set_writer_start(set_writer *w, const rbs_file_set *set, const rbs_results *r, const char *key)
+{
+    w->set = set, w->r = r, w->key = key;
+    w->st = RBS_OK;
+    rbs_error_clear(&w->err);
+    w->started = pthread_create(&w->th, NULL, set_writer_main, w) == 0;
+    if (!w->started)
+        set_writer_main(w);
+}
+
+/* Wait for the writer; its failure is the variant's unless one came first (*st already an error). */
+static void set_writer_join(set_writer *w, int *st, rbs_error *err)
+{
+    if (w->started)
+        pthread_join(w->th, NULL);
+    w->started = 0;
+    if (w->st != RBS_OK && *st == RBS_OK) {
+        *st = w->st;
+        if (err)
+            *err = w->err;
+    }
+}
+
 /* One variant, or one of its review cases (case_name non-NULL: into DIR/<variant>/cases/<case>/, compared
  * with the baseline's same case): sweep (or cache), compare, report, swap the set. Returns a library
  * status. */
@@ -423,6 +466,8 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
         a.outdir = case_dir; /* the case's folder: its cache key and results, not the variant's */
     rbs_results *r = NULL;
     int cached = 0, st;
+    char dkey[RBS_JOB_KEY_MAX] = "";
+    set_writer writer = {.started = 0, .st = RBS_OK};
     if (pre) { /* swept already (presweep_cases): take over its set and results */
         if (!pre->begun) {
             if (err)
@@ -444,7 +489,11 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
         if (st != RBS_OK)
             return st;
         a.set = &set;
-        st = rbs_job_sweep(ini, &a, &r, dir, sizeof dir, &cached, err);
+        rbs_job_args sa = a; /* the set's writing deferred to beside the report (not the cases' sweeps) */
+        sa.defer_key = dkey;
+        st = rbs_job_sweep(ini, &sa, &r, dir, sizeof dir, &cached, err);
+        if (st == RBS_OK && !cached)
+            set_writer_start(&writer, &set, r, dkey);
     }
     rbs_compare cmp;
     int have_cmp = 0;
@@ -509,6 +558,7 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
     if (have_cmp)
         rbs_compare_release(&cmp);
     rbs_results_free(old);
+    set_writer_join(&writer, &st, err); /* the set's files are whole before it is committed or aborted */
     if (st == RBS_OK) {
         /* a cached set keeps its results and CSVs (carried over); a new one replaces them all */
         const char *const *names;

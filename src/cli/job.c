@@ -481,7 +481,7 @@ int rbs_job_check(const char *ini, const rbs_job_args *a, rbs_job_plan *p, rbs_e
 
 /* Write results.json, the CSVs and the cache key into the folder being built. Failures are write errors
  * (exit 1) unless out of memory. */
-static int write_set(const rbs_file_set *set, const rbs_results *r, const char *key, rbs_error *err)
+int rbs_job_write_set(const rbs_file_set *set, const rbs_results *r, const char *key, rbs_error *err)
 {
     char path[RBS_FILE_PATH_MAX + 128];
     rbs_file_set_path(set, "results.json", path, sizeof path);
@@ -526,7 +526,7 @@ int rbs_job_sweep(const char *ini, const rbs_job_args *a, rbs_results **out, cha
         st = rbs_results_new(&r, err);
     if (st == RBS_OK)
         st = rbs_variant_describe(&v, r, err);
-    char key[1024] = "";
+    char key[RBS_JOB_KEY_MAX] = "";
     if (st == RBS_OK)
         cache_key(r, &o, key, sizeof key);
     if (st == RBS_OK && a->use_cache && !a->force) {
@@ -563,13 +563,15 @@ int rbs_job_sweep(const char *ini, const rbs_job_args *a, rbs_results **out, cha
         st = wear_margins(&v, r, err);
     rbs_variant_release(&v);
     if (st == RBS_OK) {
-        if (a->set) {
-            st = write_set(a->set, r, key, err);
+        if (a->set && a->defer_key) {
+            snprintf(a->defer_key, RBS_JOB_KEY_MAX, "%s", key); /* the caller writes (rbs_job_write_set) */
+        } else if (a->set) {
+            st = rbs_job_write_set(a->set, r, key, err);
         } else {
             rbs_file_set set;
             st = rbs_file_set_begin(&set, outdir, err);
             if (st == RBS_OK)
-                st = write_set(&set, r, key, err);
+                st = rbs_job_write_set(&set, r, key, err);
             if (st == RBS_OK) {
                 const char *const *names;
                 size_t nn = rbs_job_set_names(&names);

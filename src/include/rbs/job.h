@@ -32,7 +32,17 @@ typedef struct rbs_job_args {
                                    it); NULL: rbs_job_sweep builds and swaps DIR itself */
     const char *case_name;      /* NULL: the variant as written; else the review case of that name applied
                                    (rbs_variant_load_case; part of the cache key) */
+    char *defer_key;            /* with set: non-NULL = a swept set is not written; its cache key is copied
+                                   here (RBS_JOB_KEY_MAX bytes) for rbs_job_write_set, which the caller runs
+                                   beside the report (issue 24); NULL: written before rbs_job_sweep returns */
 } rbs_job_args;
+
+#define RBS_JOB_KEY_MAX 1024
+
+/* Write results.json (+ results.bin), the CSVs and cache-key.txt of r with key into the folder being built
+ * (what rbs_job_sweep writes when defer_key is NULL). Failures are RBS_EWRITE unless out of memory. Reads r
+ * only, so it may run on another thread while r is rendered. */
+int rbs_job_write_set(const rbs_file_set *set, const rbs_results *r, const char *key, rbs_error *err);
 
 /* Work limit of one variant's sweeps (speeds x methods x revolutions): about 3.3 h on one core at the
  * ~17 000 revolutions per second of the default job. */
