@@ -23,8 +23,9 @@
  * run-up, so in rbs_sweep_run (floquet_in_chain) the item starts it as a task of its own once the run-up is
  * done, and the thread whose chain ends first takes it (on 2 threads: the shorter VP chain's thread runs
  * both Floquet passes while the traditional coast-down goes on; their Lyapunov passes are tasks of a few
- * speeds each, rbs_periodic_method, so both threads share them at the end); the hysteresis part, which reads the
- * coast-down, follows in rbs_sweep_finish. Every item and task writes only its own slots of the results,
+ * speeds each, rbs_periodic_method, so both threads share them at the end); the hysteresis part and the
+ * located return, which read the coast-down and the pass's branch, are a task of their own once both are
+ * done (part_done, from the pass's hook before its Lyapunov speeds: issue 24). Every item and task writes only its own slots of the results,
  * and each is computed the same way on any thread, so results do not depend on the thread count.
  * Per-thread workspaces (rotor contexts, integrator, simulation buffers, FFTW plan) are made once; no
  * allocation happens inside a run except the per-speed result arrays, which are the output.
