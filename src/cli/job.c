@@ -112,6 +112,16 @@ int rbs_job_parse_option(rbs_job_args *a, const char *name, const char *value)
     if (!strcmp(name, "no-fast-path")) { a->fast = 0; return 1; }
     if (!strcmp(name, "no-early-exit")) { a->early_exit = 0; return 1; }
     if (!strcmp(name, "no-coastdown")) { a->no_coastdown = 1; return 1; }
+    if (!strcmp(name, "lyapunov-tolerance")) {
+        if (rbs_cli_double("--lyapunov-tolerance", value, &d) != RBS_OK)
+            return -1;
+        if (!(d > 0.0 && d <= 1e-3)) {
+            rbs_cli_errorf("--lyapunov-tolerance %g: allowed 0 < TOL <= 1e-3", d);
+            return -1;
+        }
+        a->lyap_tolerance = d;
+        return 1;
+    }
     return 0;
 }
 
@@ -275,6 +285,10 @@ static void cache_key(const rbs_results *now, const rbs_sweep_opts *o, char *buf
              s->transient, s->tolerance, rbs_mode_name(s->mode), !!o->run_method[RBS_METHOD_VP],
              !!o->run_method[RBS_METHOD_TRAD], !!o->fast, !!o->early_exit,
              rbs_sweep_coastdown_on(o));
+    if (o->lyap_tolerance > 0.0) { /* opt-in (issue 24): the keys of runs without it are as before */
+        const size_t u = strlen(buf);
+        snprintf(buf + u, n - u, "lyapunov_tolerance %.17g\n", o->lyap_tolerance);
+    }
     if (now->bearing_data_sha256[0]) { /* the bearing model's table (model = table): an edited table sweeps again */
         const size_t u = strlen(buf);
         snprintf(buf + u, n - u, "bearing_data_sha256 %s\n", now->bearing_data_sha256);
@@ -411,6 +425,7 @@ static int prepare(const char *ini, const rbs_job_args *a, int loo, rbs_variant 
     o->fast = a->fast;
     o->early_exit = a->early_exit;
     o->coastdown = !a->no_coastdown;
+    o->lyap_tolerance = a->lyap_tolerance;
     o->cancel = (volatile const int *)a->cancel;
     return RBS_OK;
 }
@@ -479,7 +494,7 @@ int rbs_job_check(const char *ini, const rbs_job_args *a, rbs_job_plan *p, rbs_e
 
 /* Write results.json, the CSVs and the cache key into the folder being built. Failures are write errors
  * (exit 1) unless out of memory. */
-static int write_set(const rbs_file_set *set, const rbs_results *r, const char *key, rbs_error *err)
+int rbs_job_write_set(const rbs_file_set *set, const rbs_results *r, const char *key, rbs_error *err)
 {
     char path[RBS_FILE_PATH_MAX + 128];
     rbs_file_set_path(set, "results.json", path, sizeof path);
@@ -524,7 +539,7 @@ int rbs_job_sweep(const char *ini, const rbs_job_args *a, rbs_results **out, cha
         st = rbs_results_new(&r, err);
     if (st == RBS_OK)
         st = rbs_variant_describe(&v, r, err);
-    char key[1024] = "";
+    char key[RBS_JOB_KEY_MAX] = "";
     if (st == RBS_OK)
         cache_key(r, &o, key, sizeof key);
     if (st == RBS_OK && a->use_cache && !a->force) {
@@ -561,13 +576,15 @@ int rbs_job_sweep(const char *ini, const rbs_job_args *a, rbs_results **out, cha
         st = wear_margins(&v, r, err);
     rbs_variant_release(&v);
     if (st == RBS_OK) {
-        if (a->set) {
-            st = write_set(a->set, r, key, err);
+        if (a->set && a->defer_key) {
+            snprintf(a->defer_key, RBS_JOB_KEY_MAX, "%s", key); /* the caller writes (rbs_job_write_set) */
+        } else if (a->set) {
+            st = rbs_job_write_set(a->set, r, key, err);
         } else {
             rbs_file_set set;
             st = rbs_file_set_begin(&set, outdir, err);
             if (st == RBS_OK)
-                st = write_set(&set, r, key, err);
+                st = rbs_job_write_set(&set, r, key, err);
             if (st == RBS_OK) {
                 const char *const *names;
                 size_t nn = rbs_job_set_names(&names);

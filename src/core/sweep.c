@@ -13,7 +13,7 @@
  * kept window is RBS_SWEEP_COAST_KEPT = 50 revolutions (the return of period-1, the bifurcation map's overlay
  * and the coast-down table need no more; a spectrum plan of its own length).
  * With early_exit and shooting on, each workspace has a shooting solver per method (rbs_periodic_new_rotor on
- * a rotor of its own): a slowly decaying near-period-1 transient ends on the converged, stable orbit
+ * the workspace's rotor of that method, which it finds at the simulated speed): a slowly decaying near-period-1 transient ends on the converged, stable orbit
  * (rbs/sim.h); a history re-run uses it too, so it follows the same trajectory.
  * Coast-down speeds pass the run-up's kept window at the same speed to the simulation as a reference
  * attractor (rbs/sim.h ref_poincare): the transient may end once the last 50 revolutions lie on it.
@@ -23,8 +23,9 @@
  * run-up, so in rbs_sweep_run (floquet_in_chain) the item starts it as a task of its own once the run-up is
  * done, and the thread whose chain ends first takes it (on 2 threads: the shorter VP chain's thread runs
  * both Floquet passes while the traditional coast-down goes on; their Lyapunov passes are tasks of a few
- * speeds each, rbs_periodic_method, so both threads share them at the end); the hysteresis part, which reads the
- * coast-down, follows in rbs_sweep_finish. Every item and task writes only its own slots of the results,
+ * speeds each, rbs_periodic_method, so both threads share them at the end); the hysteresis part and the
+ * located return, which read the coast-down and the pass's branch, are a task of their own once both are
+ * done (part_done, from the pass's hook before its Lyapunov speeds: issue 24). Every item and task writes only its own slots of the results,
  * and each is computed the same way on any thread, so results do not depend on the thread count.
  * Per-thread workspaces (rotor contexts, integrator, simulation buffers, FFTW plan) are made once; no
  * allocation happens inside a run except the per-speed result arrays, which are the output.
@@ -94,7 +95,6 @@ size_t rbs_sweep_items(const rbs_sweep_opts *o, rbs_sweep_item *items, size_t ca
 
 typedef struct workspace {
     rbs_rotor *rot[RBS_NMETHODS];
-    rbs_rotor *srot[RBS_NMETHODS];       /* the shooting solver's own rotors (it moves their speed) */
     rbs_periodic *shoot[RBS_NMETHODS];
     rbs_integrator *it;
     rbs_sim_result *res, *hres;
@@ -107,7 +107,6 @@ static void ws_free(workspace *w)
     for (int m = 0; m < RBS_NMETHODS; m++) {
         rbs_rotor_free(w->rot[m]);
         rbs_periodic_free(w->shoot[m]);
-        rbs_rotor_free(w->srot[m]);
     }
     rbs_integrator_free(w->it);
     rbs_sim_result_free(w->res);
@@ -154,10 +153,12 @@ static int ws_new(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, rbs
     for (int k = 0; k < RBS_NMETHODS && st == RBS_OK; k++)
         if (o->run_method[k]) {
             st = rbs_rotor_new(&w->rot[k], m, k, err);
+            /* the shooting solver on the simulation's own rotor: it shoots only at the speed the simulation
+             * runs (rbs/sim.h), where rbs_periodic_set_param finds the rotor set already, so a VP speed's
+             * table is built once instead of twice (issue 24); the rotor's state depends on the speed only,
+             * so the orbits are the same bits */
             if (st == RBS_OK && o->early_exit && o->shooting)
-                st = rbs_rotor_new(&w->srot[k], m, k, err);
-            if (st == RBS_OK && w->srot[k])
-                st = rbs_periodic_new_rotor(&w->shoot[k], w->srot[k], o->fast, err);
+                st = rbs_periodic_new_rotor(&w->shoot[k], w->rot[k], o->fast, err);
         }
     if (st == RBS_OK) st = rbs_integrator_new(&w->it, RBS_NSTATE, err);
     if (st == RBS_OK) st = rbs_sim_result_new(&w->res, &so, err);
@@ -493,6 +494,7 @@ static int run_chain(workspace *w, const rbs_sweep_opts *o, int method, rbs_spee
 typedef struct {
     int st[RBS_NMETHODS], lst[RBS_NMETHODS];
     int left[RBS_NMETHODS], cfail[RBS_NMETHODS]; /* cfail: the chain's coast-down failed */
+    int fok[RBS_NMETHODS]; /* the Floquet part succeeded (its branch stored; written before its count) */
     rbs_error e[RBS_NMETHODS], le[RBS_NMETHODS];
 } floquet_tasks;
 
@@ -508,12 +510,36 @@ static void part_done(const rbs_model *m, const rbs_sweep_opts *o, rbs_results *
     int left;
 #pragma omp atomic capture seq_cst
     left = --ft->left[k];
-    if (left != 0 || ft->st[k] != RBS_OK || ft->cfail[k])
+    if (left != 0 || !ft->fok[k] || ft->cfail[k])
         return;
-    rbs_method_result *mr = &r->methods[k];
-    rbs_periodic_hysteresis(r, k);
-    ft->lst[k] = mr->floquet.computed ? locate_return(m, o, mr, &ft->le[k]) : RBS_OK;
-    mr->floquet.return_done = ft->lst[k] == RBS_OK;
+    /* a task of its own: when the Floquet part is the last, it comes from the pass's hook with the period-n
+     * orbits and the Lyapunov pass still to run, and an idle thread takes the located return beside them
+     * (issue 24; they write none of the fields it reads, rbs/periodic.h) */
+#pragma omp task default(none) firstprivate(k, m, o, r, ft)
+    {
+        rbs_method_result *mr = &r->methods[k];
+        rbs_periodic_hysteresis(r, k);
+        ft->lst[k] = mr->floquet.computed ? locate_return(m, o, mr, &ft->le[k]) : RBS_OK;
+        mr->floquet.return_done = ft->lst[k] == RBS_OK;
+    }
+}
+
+/* The Floquet task's part of method k is done once its branch is (rbs_periodic_method_hook); hooked is set
+ * so that a pass that fails before its branch still counts its part once. */
+typedef struct {
+    const rbs_model *m;
+    const rbs_sweep_opts *o;
+    rbs_results *r;
+    floquet_tasks *ft;
+    int k, hooked;
+} branch_hook;
+
+static void on_branch_done(void *ud)
+{
+    branch_hook *h = ud;
+    h->hooked = 1;
+    h->ft->fok[h->k] = 1; /* the pass returns RBS_OK once its branch is stored */
+    part_done(h->m, h->o, h->r, h->ft, h->k);
 }
 
 /* After a whole continuation run-up: its Floquet pass as an OpenMP task (any idle thread takes it while
@@ -533,8 +559,12 @@ static int start_floquet(const rbs_model *m, const rbs_sweep_opts *o, const rbs_
      * the task */
 #pragma omp task default(none) firstprivate(k, m, o, r, ft)
     {
-        ft->st[k] = rbs_periodic_method(m, o->fast, r, k, &ft->e[k]);
-        part_done(m, o, r, ft, k);
+        branch_hook h = {.m = m, .o = o, .r = r, .ft = ft, .k = k, .hooked = 0};
+        ft->st[k] = rbs_periodic_method_hook(m, o->fast, r, k, on_branch_done, &h, o->lyap_tolerance, &ft->e[k]);
+        if (!h.hooked) {
+            ft->fok[k] = ft->st[k] == RBS_OK;
+            part_done(m, o, r, ft, k);
+        }
     }
     return 1;
 }
@@ -594,7 +624,7 @@ int rbs_sweep_run_items(const rbs_model *m, const rbs_sweep_opts *o, const rbs_s
     floquet_tasks ft;
     for (int k = 0; k < RBS_NMETHODS; k++) {
         ft.st[k] = ft.lst[k] = RBS_OK;
-        ft.left[k] = ft.cfail[k] = 0;
+        ft.left[k] = ft.cfail[k] = ft.fok[k] = 0;
         rbs_error_clear(&ft.e[k]);
         rbs_error_clear(&ft.le[k]);
     }
@@ -823,8 +853,7 @@ int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *
                      rbs_results *r, rbs_error *err)
 {
     /* with floquet_in_chain the continuation items ran their methods' passes already (independent mode: not) */
-    const int fst = o->floquet_in_chain ? rbs_periodic_finish(m, o->fast, o->threads, r, err)
-                                        : rbs_periodic_sweep(m, o->fast, o->threads, r, err);
+    const int fst = rbs_periodic_sweep_tol(m, o->fast, o->threads, o->lyap_tolerance, o->floquet_in_chain, r, err);
     if (fst != RBS_OK)
         return fst;
     /* the methods' returns are independent (each run owns its rotor, solver and result): one thread each */
@@ -844,13 +873,19 @@ int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *
                 *err = le[k];
             return lst[k];
         }
+    /* events, coast-down and annotations (the threshold sensitivity: about 0.2 G instructions a method) read
+     * and write only their method: one thread each (issue 24) */
+    int ast[RBS_NMETHODS] = {RBS_OK, RBS_OK};
+#pragma omp parallel for num_threads(o->threads > 1 ? 2 : 1) schedule(static, 1) default(none) shared(r, ast)
     for (int k = 0; k < RBS_NMETHODS; k++)
         if (r->methods[k].present) {
             rbs_analysis_events(&r->methods[k]);
             rbs_analysis_coastdown(&r->methods[k]);
-            if (rbs_analysis_annotate(&r->methods[k], r->spectrum_order_step) != RBS_OK)
-                return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+            ast[k] = rbs_analysis_annotate(&r->methods[k], r->spectrum_order_step);
         }
+    for (int k = 0; k < RBS_NMETHODS; k++)
+        if (ast[k] != RBS_OK)
+            return rbs_error_set(err, RBS_ENOMEM, "out of memory");
     int cst = rbs_criteria_results(m, r, err);
     if (cst != RBS_OK)
         return cst;

@@ -23,6 +23,8 @@ typedef struct rbs_job_args {
     unsigned threads;
     int quiet, fast, early_exit;
     int no_coastdown;           /* --no-coastdown: a continuation sweep without its coast-downs */
+    double lyap_tolerance;      /* --lyapunov-tolerance: the Lyapunov tangent runs' tolerance (0: the
+                                   shots' 1e-8; issue 24, opt-in; part of the cache key when set) */
     int use_cache;              /* run: reuse DIR/results.json when its inputs and settings match */
     int force;                  /* with use_cache: sweep anyway */
     volatile sig_atomic_t *cancel;
@@ -30,7 +32,17 @@ typedef struct rbs_job_args {
                                    it); NULL: rbs_job_sweep builds and swaps DIR itself */
     const char *case_name;      /* NULL: the variant as written; else the review case of that name applied
                                    (rbs_variant_load_case; part of the cache key) */
+    char *defer_key;            /* with set: non-NULL = a swept set is not written; its cache key is copied
+                                   here (RBS_JOB_KEY_MAX bytes) for rbs_job_write_set, which the caller runs
+                                   beside the report (issue 24); NULL: written before rbs_job_sweep returns */
 } rbs_job_args;
+
+#define RBS_JOB_KEY_MAX 1024
+
+/* Write results.json (+ results.bin), the CSVs and cache-key.txt of r with key into the folder being built
+ * (what rbs_job_sweep writes when defer_key is NULL). Failures are RBS_EWRITE unless out of memory. Reads r
+ * only, so it may run on another thread while r is rendered. */
+int rbs_job_write_set(const rbs_file_set *set, const rbs_results *r, const char *key, rbs_error *err);
 
 /* Work limit of one variant's sweeps (speeds x methods x revolutions): about 3.3 h on one core at the
  * ~17 000 revolutions per second of the default job. */
@@ -97,7 +109,7 @@ void rbs_job_verdict_line(const rbs_results *r, int m, int conclusive, char *buf
         {"transient", required_argument, 0, 1}, {"tolerance", required_argument, 0, 1},                     \
         {"threads", required_argument, 0, 1}, {"quiet", no_argument, 0, 1},                                 \
         {"no-fast-path", no_argument, 0, 1}, {"no-early-exit", no_argument, 0, 1},                         \
-        {"no-coastdown", no_argument, 0, 1}
+        {"no-coastdown", no_argument, 0, 1}, {"lyapunov-tolerance", required_argument, 0, 1}
 
 /* Parse the common sweep options (--method --mode --start --stop --step --revolutions --transient
  * --tolerance --threads --quiet --no-fast-path --no-early-exit -o). Returns 1 when the option was
