@@ -267,6 +267,38 @@ static void model_modes(rbs_report_ctx *c)
     rbs_pdfdoc_table_end(&c->doc);
 }
 
+/* A drawing of the model section (w x h pt) with its caption kept on one page: recorded, replayed at the
+ * current position, then the caption; a failure is named `name` in the report's error, `check` names the
+ * drawing for the text-box check. */
+typedef int (*model_drawing)(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
+                             rbs_error *err);
+static void place_drawing(rbs_report_ctx *c, double w, double h, const char *lead, const char *cap, model_drawing draw,
+                          const char *name, const char *check)
+{
+    rbs_pdfdoc *d = &c->doc;
+    const double cap_h = rbs_pdfdoc_para_height(d, w, lead, cap, 8.5);
+    rbs_pdfdoc_gap(d, 4);
+    rbs_pdfdoc_ensure(d, h + 5 + cap_h);
+    rbs_canvas *cv = NULL;
+    rbs_error e;
+    rbs_error_clear(&e);
+    int st = rbs_canvas_new_record(w, h, &cv, &e);
+    if (st == RBS_OK)
+        st = draw(cv, 0, 0, w, h, c->r, &e);
+    if (st == RBS_OK)
+        st = rbs_canvas_status(cv, &e);
+    if (st == RBS_OK)
+        st = rbs_canvas_replay(cv, d->pdf, d->page, d->fonts, RBS_REPORT_MARGIN_L, d->page_h - d->y - h, &e);
+    rbs_canvas_free(cv);
+    if (st != RBS_OK) {
+        d->st = rbs_error_set(d->err, st, "%s: %s", name, e.msg);
+        return;
+    }
+    d->y += h + 5;
+    rbs_pdfdoc_para_lead(d, lead, cap, 8.5, 0);
+    rbs_pdfdoc_check(d, check);
+}
+
 /* The rotor schematic (rbs_fig_model_schematic; issue 23), across the text width with its caption, kept on one
  * page: drawn into a recording canvas and replayed at the cursor. */
 static void model_schematic(rbs_report_ctx *c)
@@ -282,27 +314,7 @@ static void model_schematic(rbs_report_ctx *c)
                       "unbalance at the disk. Radii and axial lengths of seal and bearings to the scale of the bar; "
                       "the clearances are enlarged, and the spans between the stations are not to scale (the model "
                       "has no axial positions).";
-    const double cap_h = rbs_pdfdoc_para_height(d, w, lead, cap, 8.5);
-    rbs_pdfdoc_gap(d, 4);
-    rbs_pdfdoc_ensure(d, h + 5 + cap_h);
-    rbs_canvas *cv = NULL;
-    rbs_error e;
-    rbs_error_clear(&e);
-    int st = rbs_canvas_new_record(w, h, &cv, &e);
-    if (st == RBS_OK)
-        st = rbs_fig_model_schematic(cv, 0, 0, w, h, c->r, &e);
-    if (st == RBS_OK)
-        st = rbs_canvas_status(cv, &e);
-    if (st == RBS_OK)
-        st = rbs_canvas_replay(cv, d->pdf, d->page, d->fonts, RBS_REPORT_MARGIN_L, d->page_h - d->y - h, &e);
-    rbs_canvas_free(cv);
-    if (st != RBS_OK) {
-        d->st = rbs_error_set(d->err, st, "rotor schematic: %s", e.msg);
-        return;
-    }
-    d->y += h + 5;
-    rbs_pdfdoc_para_lead(d, lead, cap, 8.5, 0);
-    rbs_pdfdoc_check(d, "the rotor schematic");
+    place_drawing(c, w, h, lead, cap, rbs_fig_model_schematic, "rotor schematic", "the rotor schematic");
 }
 
 /* The mode shapes at MCS (rbs_fig_model_shapes; issue 23) under the modes table, every mode of both methods (at
@@ -321,27 +333,7 @@ static void model_shapes(rbs_report_ctx *c)
                       "the mode (√ of its share of the displacement), relative to the largest station; whirl "
                       "direction and log decrement δ beside them. The linear analysis gives magnitudes and the whirl "
                       "sense; the relative phase of the stations is not drawn.";
-    const double cap_h = rbs_pdfdoc_para_height(d, w, lead, cap, 8.5);
-    rbs_pdfdoc_gap(d, 4);
-    rbs_pdfdoc_ensure(d, h + 5 + cap_h);
-    rbs_canvas *cv = NULL;
-    rbs_error e;
-    rbs_error_clear(&e);
-    int st = rbs_canvas_new_record(w, h, &cv, &e);
-    if (st == RBS_OK)
-        st = rbs_fig_model_shapes(cv, 0, 0, w, h, c->r, &e);
-    if (st == RBS_OK)
-        st = rbs_canvas_status(cv, &e);
-    if (st == RBS_OK)
-        st = rbs_canvas_replay(cv, d->pdf, d->page, d->fonts, RBS_REPORT_MARGIN_L, d->page_h - d->y - h, &e);
-    rbs_canvas_free(cv);
-    if (st != RBS_OK) {
-        d->st = rbs_error_set(d->err, st, "mode shapes: %s", e.msg);
-        return;
-    }
-    d->y += h + 5;
-    rbs_pdfdoc_para_lead(d, lead, cap, 8.5, 0);
-    rbs_pdfdoc_check(d, "the mode shapes");
+    place_drawing(c, w, h, lead, cap, rbs_fig_model_shapes, "mode shapes", "the mode shapes");
 }
 
 void rbs_rt_sec_model(rbs_report_ctx *c)
