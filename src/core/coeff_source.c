@@ -35,3 +35,21 @@ int rbs_coeff_source_index(const rbs_coeff_source_type *t)
             return (int)i;
     return -1;
 }
+
+int rbs_coeff_source_direct_end(const rbs_model *m, double omega, double eps, const double v[3], int cl,
+                                const char *name, rbs_seal_coeffs *c, rbs_seal_base *b, double in[3], int *clamped,
+                                rbs_error *err)
+{
+    rbs_seal_base bb;
+    const int st = rbs_model_seal_base(m, omega, v[0], v[1], &bb, err);
+    if (st != RBS_OK)
+        return rbs_error_prefix(err, st, "%s seal at speed %g rad/s, eps %g", name, omega, eps);
+    rbs_seal_coeffs_eval(&m->seal, &bb, eps, v[2], c);
+    if (b)
+        *b = bb;
+    if (in)
+        memcpy(in, v, 3 * sizeof v[0]);
+    if (clamped)
+        *clamped = cl;
+    return RBS_OK;
+}

@@ -85,18 +85,7 @@ static int trad_direct(const rbs_model *m, double omega, double eps, rbs_seal_co
         return st;
     v[1] = m->trad.z;
     v[2] = rbs_seal_tau_trad(&m->trad, eps);
-    rbs_seal_base bb;
-    st = rbs_model_seal_base(m, omega, v[0], v[1], &bb, err);
-    if (st != RBS_OK)
-        return rbs_error_prefix(err, st, "traditional seal at speed %g rad/s, eps %g", omega, eps);
-    rbs_seal_coeffs_eval(&m->seal, &bb, eps, v[2], c);
-    if (b)
-        *b = bb;
-    if (in)
-        memcpy(in, v, sizeof v);
-    if (clamped)
-        *clamped = 0;
-    return RBS_OK;
+    return rbs_coeff_source_direct_end(m, omega, eps, v, 0, "traditional", c, b, in, clamped, err);
 }
 
 static void trad_describe(const rbs_model *m, char *buf, size_t len)

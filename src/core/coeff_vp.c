@@ -317,18 +317,7 @@ static int vp_direct(const rbs_model *m, double omega, double eps, rbs_seal_coef
     double v[3];
     int cl = 0;
     rbs_model_vp_inputs(m, eps, omega, v, &cl);
-    rbs_seal_base bb;
-    int st = rbs_model_seal_base(m, omega, v[0], v[1], &bb, err);
-    if (st != RBS_OK)
-        return rbs_error_prefix(err, st, "vp seal at speed %g rad/s, eps %g", omega, eps);
-    rbs_seal_coeffs_eval(&m->seal, &bb, eps, v[2], c);
-    if (b)
-        *b = bb;
-    if (in)
-        memcpy(in, v, sizeof v);
-    if (clamped)
-        *clamped = cl;
-    return RBS_OK;
+    return rbs_coeff_source_direct_end(m, omega, eps, v, cl, "vp", c, b, in, clamped, err);
 }
 
 static void vp_describe(const rbs_model *m, char *buf, size_t len)

@@ -59,6 +59,13 @@ const rbs_coeff_source_type *rbs_coeff_source_find(const char *name);
 /* The registry index of t (its method), or -1 when t is not registered (a caller's own source). */
 int rbs_coeff_source_index(const rbs_coeff_source_type *t);
 
+/* The common end of a source's `direct`: Childs' base values at (omega, v_z = v[0], z = v[1]), the coefficients
+ * at eps with tau = v[2]; fills what the caller asked for (b, in, clamped = cl may be NULL). A failure of the base
+ * values is prefixed "<name> seal at speed ... rad/s, eps ...". */
+int rbs_coeff_source_direct_end(const rbs_model *m, double omega, double eps, const double v[3], int cl,
+                                const char *name, rbs_seal_coeffs *c, rbs_seal_base *b, double in[3], int *clamped,
+                                rbs_error *err);
+
 /* The records (coeff_trad.c, coeff_vp.c). */
 extern const rbs_coeff_source_type rbs_coeff_source_traditional;
 extern const rbs_coeff_source_type rbs_coeff_source_vp;
