@@ -1230,7 +1230,101 @@ static void test_fullspec_roundtrip(void **state)
     free(txt);
 }
 
-TEST_MAIN(cmocka_unit_test(test_fullspec_roundtrip), cmocka_unit_test(test_roundtrip_bytes), cmocka_unit_test(test_mask_timings), cmocka_unit_test(test_errors),
+/* A bad element deep in a long array still names its exact path (the reader builds the path of an element
+ * only once it fails; issue 23): a negative bin far into spectrum_y2 and full_spectrum_journal of the second
+ * method's second speed, and a mistyped Poincare coordinate in the inline form. */
+static void long_spectra(rbs_speed_result *s, size_t n)
+{
+    free(s->spectrum_y1);
+    free(s->spectrum_y2);
+    s->n_spectrum = n;
+    s->spectrum_y1 = malloc(n * sizeof(double));
+    s->spectrum_y2 = malloc(n * sizeof(double));
+    assert_non_null(s->spectrum_y1);
+    assert_non_null(s->spectrum_y2);
+    for (size_t k = 0; k < n; k++) {
+        s->spectrum_y1[k] = 0.0213 / (double)(k + 1);
+        s->spectrum_y2[k] = k == 517 ? NAN : 0.0371 / (double)(k + 2);
+    }
+    add_fullspec(s);
+}
+
+static void expect_dump_refused(rbs_results *r, const char *expect)
+{
+    char *txt = dump(r, 0);
+    rbs_results_free(r);
+    rbs_results *bad = NULL;
+    rbs_error err;
+    rbs_error_clear(&err);
+    assert_refused(rbs_results_parse(&bad, txt, strlen(txt), "deep.json", &err), &bad, &err, expect);
+    free(txt);
+}
+
+static void test_deep_paths(void **state)
+{
+    (void)state;
+    /* the long arrays read back as they are (NaN in spectrum_y2 and full_spectrum_journal is allowed) */
+    rbs_results *r = make_results();
+    long_spectra(&r->methods[RBS_METHOD_TRAD].speeds[1], 1237);
+    rbs_results *q = reparse(r, "deep.json", NULL);
+    assert_int_equal(q->methods[RBS_METHOD_TRAD].speeds[1].n_spectrum, 1237);
+    assert_int_equal(q->methods[RBS_METHOD_TRAD].speeds[1].n_fullspec, 2473);
+    rbs_results_free(q);
+    rbs_results_free(r);
+    /* a negative bin far into spectrum_y2 (the message in full, byte for byte) */
+    r = make_results();
+    long_spectra(&r->methods[RBS_METHOD_TRAD].speeds[1], 1237);
+    r->methods[RBS_METHOD_TRAD].speeds[1].spectrum_y2[1093] = -0.0385;
+    char *txt = dump(r, 0);
+    rbs_results *bad = NULL;
+    rbs_error err;
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_results_parse(&bad, txt, strlen(txt), "deep.json", &err), RBS_EPARSE);
+    assert_null(bad);
+    assert_string_equal(err.msg,
+                        "deep.json: methods.traditional.speeds[1].spectrum_y2[1093]: -0.0385: an amplitude must be >= 0");
+    free(txt);
+    rbs_results_free(r);
+    /* the first bad element is the one named, not a later one */
+    r = make_results();
+    long_spectra(&r->methods[RBS_METHOD_TRAD].speeds[1], 1237);
+    r->methods[RBS_METHOD_TRAD].speeds[1].spectrum_y1[1236] = -7.25;
+    r->methods[RBS_METHOD_TRAD].speeds[1].spectrum_y2[20] = -1.5;
+    expect_dump_refused(r, "deep.json: methods.traditional.speeds[1].spectrum_y1[1236]: -7.25: an amplitude must be >= 0");
+    /* a negative bin deep in the full spectrum of the journal */
+    r = make_results();
+    long_spectra(&r->methods[RBS_METHOD_TRAD].speeds[1], 1237);
+    r->methods[RBS_METHOD_TRAD].speeds[1].fullspec_journal[2468] = -0.00919;
+    expect_dump_refused(r, "deep.json: methods.traditional.speeds[1].full_spectrum_journal[2468]: -0.00919: an amplitude "
+                           "must be >= 0");
+    /* an amplitude member after good ones */
+    r = make_results();
+    r->methods[RBS_METHOD_TRAD].speeds[1].comp_half[1] = -3.75e-7;
+    expect_dump_refused(r, "deep.json: methods.traditional.speeds[1].component_half.y2: -3.75e-07: an amplitude must be "
+                           ">= 0");
+    /* a mistyped coordinate in an inline row */
+    r = make_results();
+    json_t *root = dump_tree(r);
+    json_t *pc = json_object_get(
+        json_array_get(json_object_get(json_object_get(json_object_get(root, "methods"), "traditional"), "speeds"), 1),
+        "poincare");
+    assert_true(json_is_array(pc));
+    assert_int_equal(json_array_set_new(json_array_get(pc, 2), 5, json_string("0.3x")), 0);
+    assert_refused(parse_tree(root, "deep.json", &q, &err), &q, &err,
+                   "deep.json: methods.traditional.speeds[1].poincare[2][5]: expected a number or null, found string");
+    assert_string_equal(err.msg, "deep.json: methods.traditional.speeds[1].poincare[2][5]: expected a number or null, found string");
+    /* a row one short: the missing coordinate's path */
+    root = dump_tree(r);
+    pc = json_object_get(
+        json_array_get(json_object_get(json_object_get(json_object_get(root, "methods"), "traditional"), "speeds"), 1),
+        "poincare");
+    assert_int_equal(json_array_remove(json_array_get(pc, 1), 7), 0);
+    assert_refused(parse_tree(root, "deep.json", &q, &err), &q, &err, "x");
+    assert_string_equal(err.msg, "deep.json: methods.traditional.speeds[1].poincare[1]: expected 8 numbers, found 7");
+    rbs_results_free(r);
+}
+
+TEST_MAIN(cmocka_unit_test(test_deep_paths), cmocka_unit_test(test_fullspec_roundtrip), cmocka_unit_test(test_roundtrip_bytes), cmocka_unit_test(test_mask_timings), cmocka_unit_test(test_errors),
           cmocka_unit_test(test_bad_inputs), cmocka_unit_test(test_one_method), cmocka_unit_test(test_csv),
           cmocka_unit_test(test_every_field_required), cmocka_unit_test(test_criteria_roundtrip),
           cmocka_unit_test(test_criteria_errors), cmocka_unit_test(test_criteria_none),

@@ -10,7 +10,10 @@
  *   speeds null or inside [start, stop], the hysteresis width at most stop - start, speeds inside and in
  *   run order, amplitudes and spectra null or >= 0 ("methods.vp.events.bifurcation_speed: -500 rad/s is
  *   outside the sweep 90 .. 1500 rad/s"): a hand-edited file cannot reach the renderer with values
- *   no table or figure can place.
+ *   no table or figure can place. The checks over whole arrays (spectra, full spectra, inline rows) test the
+ *   values first and build the path of an element only for the first one that fails (issue 23: the path
+ *   of every element was a snprintf each, ~1.5 million for a 300-speed file); path segments are appended
+ *   without format calls, truncated at the buffer as snprintf would.
  *
  * References: jansson 2.14 API (json_loadb, json_error_t); IEEE 754-2008 binary64. */
 #include "rbs/results.h"
@@ -37,21 +40,39 @@
 /* reader                                                                                           */
 
 /* path stack: enter a key or an index, leave restores the previous length */
+/* Append the bytes s[0 .. n-1] to the path, truncated to the buffer as snprintf would (the last byte
+ * stays the terminating NUL): the path text is the one "%s%s" / "[%zu]" gave, without a format call. */
+static void path_append(rd *c, const char *s, size_t n)
+{
+    const size_t room = sizeof c->path - 1 - c->plen;
+    if (n > room)
+        n = room;
+    memcpy(c->path + c->plen, s, n);
+    c->plen += n;
+    c->path[c->plen] = '\0';
+}
+
 size_t rbs_rj_enter_key(rd *c, const char *key)
 {
     size_t old = c->plen;
-    int n = snprintf(c->path + old, sizeof c->path - old, "%s%s", old ? "." : "", key);
-    if (n > 0)
-        c->plen = strlen(c->path);
+    if (old)
+        path_append(c, ".", 1);
+    path_append(c, key, strlen(key));
     return old;
 }
 
 size_t rbs_rj_enter_index(rd *c, size_t i)
 {
     size_t old = c->plen;
-    int n = snprintf(c->path + old, sizeof c->path - old, "[%zu]", i);
-    if (n > 0)
-        c->plen = strlen(c->path);
+    char d[24]; /* "[" + at most 20 digits + "]" */
+    size_t k = sizeof d;
+    d[--k] = ']';
+    do {
+        d[--k] = (char)('0' + i % 10);
+        i /= 10;
+    } while (i);
+    d[--k] = '[';
+    path_append(c, d + k, sizeof d - k);
     return old;
 }
 
@@ -229,8 +250,14 @@ int rbs_rj_read_fixed(rd *c, const json_t *a, double *out, size_t n, int nullabl
         return rbs_rj_failm(c, m);
     }
     for (size_t i = 0; i < n; i++) {
+        const json_t *e = json_array_get(a, i);
+        if (e && json_is_number(e)) {
+            out[i] = json_number_value(e);
+            continue;
+        }
+        /* null or a mistyped element: the path of the element is built only now (as_num reports it) */
         size_t o = rbs_rj_enter_index(c, i);
-        if (!rbs_rj_as_num(c, json_array_get(a, i), &out[i], nullable))
+        if (!rbs_rj_as_num(c, e, &out[i], nullable))
             return 0;
         rbs_rj_leave(c, o);
     }
@@ -370,9 +397,12 @@ int rbs_rj_check_in_sweep(rd *c, double v)
 }
 
 /* a magnitude: null (NaN), or finite and >= 0 */
+static int magnitude_ok(double v) { return isnan(v) || (isfinite(v) && v >= 0.0); }
+
+/* the failure of a magnitude (the path of the value entered) */
 static int check_magnitude(rd *c, double v)
 {
-    if (isnan(v) || (isfinite(v) && v >= 0.0))
+    if (magnitude_ok(v))
         return 1;
     char m[96];
     snprintf(m, sizeof m, "%g: an amplitude must be >= 0", v);
@@ -448,30 +478,32 @@ int rbs_rj_check_speed_values(rd *c, const rbs_speed_result *s)
         if (!f->json || !member_in(f->member, SPEED_MAGNITUDE_MEMBERS,
                                    sizeof SPEED_MAGNITUDE_MEMBERS / sizeof *SPEED_MAGNITUDE_MEMBERS))
             continue;
+        /* the path of an element is built only for the first one that fails (same message) */
         for (size_t k = 0; k < f->n; k++) {
-            old = enter_field(c, f, k);
-            if (!check_magnitude(c, rbs_rj_field_real(s, f, k)))
-                return 0;
-            rbs_rj_leave(c, old);
+            const double v = rbs_rj_field_real(s, f, k);
+            if (magnitude_ok(v))
+                continue;
+            enter_field(c, f, k);
+            return check_magnitude(c, v);
         }
     }
     const double *sp[2] = {s->spectrum_y1, s->spectrum_y2};
     for (int q = 0; q < 2; q++)
         for (size_t k = 0; sp[q] && k < s->n_spectrum; k++) {
-            old = rbs_rj_enter_key(c, q ? "spectrum_y2" : "spectrum_y1");
+            if (magnitude_ok(sp[q][k]))
+                continue;
+            rbs_rj_enter_key(c, q ? "spectrum_y2" : "spectrum_y1");
             rbs_rj_enter_index(c, k);
-            if (!check_magnitude(c, sp[q][k]))
-                return 0;
-            rbs_rj_leave(c, old);
+            return check_magnitude(c, sp[q][k]);
         }
     const double *fsp[2] = {s->fullspec_disk, s->fullspec_journal};
     for (int q = 0; q < 2; q++)
         for (size_t k = 0; fsp[q] && k < s->n_fullspec; k++) {
-            old = rbs_rj_enter_key(c, q ? "full_spectrum_journal" : "full_spectrum_disk");
+            if (magnitude_ok(fsp[q][k]))
+                continue;
+            rbs_rj_enter_key(c, q ? "full_spectrum_journal" : "full_spectrum_disk");
             rbs_rj_enter_index(c, k);
-            if (!check_magnitude(c, fsp[q][k]))
-                return 0;
-            rbs_rj_leave(c, old);
+            return check_magnitude(c, fsp[q][k]);
         }
     return 1;
 }
