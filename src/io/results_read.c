@@ -357,11 +357,21 @@ int rbs_rj_get_bulk(rd *c, const json_t *obj, const char *key, size_t cols, doub
     if (!x)
         return rbs_rj_failm(c, "out of memory");
     const unsigned char *p = c->bin + off;
-    for (size_t i = 0; i < cnt; i++, p += 8) {
-        uint64_t u = 0;
-        for (int j = 7; j >= 0; j--)
-            u = (u << 8) | p[j];
-        memcpy(&x[i], &u, sizeof u);
+    /* little-endian binary64: on a little-endian host the bytes are the doubles (one copy), else each
+     * is assembled byte by byte; then every value is checked */
+    const uint16_t one = 1;
+    unsigned char lo;
+    memcpy(&lo, &one, 1);
+    if (lo == 1)
+        memcpy(x, p, (size_t)cnt * sizeof *x);
+    else
+        for (size_t i = 0; i < cnt; i++) {
+            uint64_t u = 0;
+            for (int j = 7; j >= 0; j--)
+                u = (u << 8) | p[8 * i + (size_t)j];
+            memcpy(&x[i], &u, sizeof u);
+        }
+    for (size_t i = 0; i < cnt; i++) {
         if (isinf(x[i]) || (isnan(x[i]) && !nullable)) {
             rbs_rj_enter_index(c, cols ? i / w : i);
             if (cols)
