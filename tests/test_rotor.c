@@ -191,6 +191,53 @@ static void symmetric_journals(rbs_rotor *r, const rbs_variant *var, int method,
 
 static void test_symmetric_journals(void **st) { test_each_rotor(*st, symmetric_journals, NULL); }
 
+/* 1c. The Lyapunov tangent's fused call (rbs_rotor_rhs_jvp, issue 24) returns f and J·w bit for bit those of
+ * rbs_rotor_rhs and rbs_rotor_jvp: every variant, both methods (VP on the direct path and on its table),
+ * unbalance on and off, journals apart and in the same state, and states near and past contact (then the
+ * fused call fails exactly when one of the two does). */
+static void fused_rhs_jvp(rbs_rotor *r, const rbs_variant *var, int method, void *ctx)
+{
+    (void)ctx;
+    const double speeds[] = {173.3, 742.9, 1391.7};
+    double sc[RBS_NSTATE];
+    int compared = 0;
+    for (int fast = 0; fast < 2; fast++)
+        for (int k = 0; k < 3; k++) {
+            assert_int_equal(rbs_rotor_set_speed(r, speeds[k], fast, NULL), RBS_OK);
+            rbs_rotor_scales(r, sc);
+            for (int q = 0; q < 60; q++) {
+                double y[RBS_NSTATE], w[RBS_NSTATE], f[RBS_NSTATE], Jw[RBS_NSTATE], f2[RBS_NSTATE], Jw2[RBS_NSTATE];
+                random_state(&var->model, speeds[k], y, q % 10 == 9 ? 1.02 : 0.97);
+                if (q % 3 == 1) /* a symmetric rotor's journals */
+                    y[4] = y[2], y[5] = y[3], y[10] = y[8], y[11] = y[9];
+                for (int i = 0; i < RBS_NSTATE; i++)
+                    w[i] = urange(-1.0, 1.0) * sc[i];
+                rbs_rotor_set_unbalance(r, q % 4 != 3);
+                const double t = urange(0, 3.0);
+                const int a = rbs_rotor_rhs(t, y, f, r), b = rbs_rotor_jvp(t, y, w, Jw, r);
+                const int c = rbs_rotor_rhs_jvp(t, y, w, f2, Jw2, r);
+                if ((c != 0) != (a != 0 || b != 0))
+                    fail_msg("%s %s speed %g state %d: fused call returns %d, rhs %d, jvp %d", var->name,
+                             rbs_method_name(method), speeds[k], q, c, a, b);
+                if (c)
+                    continue;
+                compared++;
+                for (int i = 0; i < RBS_NSTATE; i++) {
+                    if (memcmp(&f[i], &f2[i], sizeof f[i]) != 0)
+                        fail_msg("%s %s speed %g fast %d state %d: fused f[%d] = %.17g, rhs %.17g", var->name,
+                                 rbs_method_name(method), speeds[k], fast, q, i, f2[i], f[i]);
+                    if (memcmp(&Jw[i], &Jw2[i], sizeof Jw[i]) != 0)
+                        fail_msg("%s %s speed %g fast %d state %d: fused Jw[%d] = %.17g, jvp %.17g", var->name,
+                                 rbs_method_name(method), speeds[k], fast, q, i, Jw2[i], Jw[i]);
+                }
+            }
+        }
+    rbs_rotor_set_unbalance(r, 1);
+    assert_true(compared > 200); /* most states are inside the clearances */
+}
+
+static void test_fused_rhs_jvp(void **st) { test_each_rotor(*st, fused_rhs_jvp, NULL); }
+
 
 /* static balance recomputed here: max |force| / total weight */
 static double own_residual(const rbs_model *m, int method, double W, const double *q)
@@ -656,7 +703,7 @@ static void test_dry_rotor(void **st)
 TEST_MAIN_SETUP(test_setup_variants, test_teardown_variants,
           cmocka_unit_test(test_dry_rotor),
           cmocka_unit_test(test_rhs_vs_spec),     cmocka_unit_test(test_equilibrium_variants),
-          cmocka_unit_test(test_symmetric_journals),
+          cmocka_unit_test(test_symmetric_journals), cmocka_unit_test(test_fused_rhs_jvp),
           cmocka_unit_test(test_ocvirk_attitude), cmocka_unit_test(test_vp_table),
           cmocka_unit_test(test_vp_table_history), cmocka_unit_test(test_jacobian_and_scales),
           cmocka_unit_test(test_capone_small_rho), cmocka_unit_test(test_vertical_equilibrium))

@@ -94,6 +94,12 @@ int rbs_rotor_jacobian_analytic(double t, const double *y, double *J, void *ctx)
  * half the cost; the Lyapunov tangent's right-hand side (issue 24). Returns as rbs_rotor_jacobian_analytic. */
 int rbs_rotor_jvp(double t, const double *y, const double *w, double *Jw, void *ctx);
 
+/* f = rbs_rotor_rhs (12) and Jw = rbs_rotor_jvp (12) at one (t [s], y) in one call, bit for bit the two calls'
+ * (they share ε, the seal coefficients and their slopes, and the unbalance's cos/sin); the Lyapunov tangent's
+ * right-hand side (issue 24). f, Jw caller-owned. Returns 0, or non-zero when either call would (y outside the
+ * model's range); f, Jw are then unspecified. Never allocates. */
+int rbs_rotor_rhs_jvp(double t, const double *y, const double *w, double *f, double *Jw, void *ctx);
+
 /* The same J and the right-hand side's time derivative ft = ∂f/∂t (the unbalance's: disk rows only), the
  * rbs_ode_jac callback of the integrator's Rosenbrock method. Returns as rbs_rotor_jacobian_analytic. */
 int rbs_rotor_jacobian_ode(double t, const double *y, double *J, double *ft, void *ctx);

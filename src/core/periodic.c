@@ -104,9 +104,19 @@ static int tan_rhs(double t, const double *z, double *dz, void *ctx)
 {
     rbs_periodic *p = ctx;
     const size_t n = p->n;
+    const double *u = z + n;
+    if (p->rot && p->prob.jvp == rbs_rotor_jvp) { /* the rotor's f and J (S u) in one call, bit for bit the two */
+        double wr[RBS_NSTATE], Jwr[RBS_NSTATE]; /* n = RBS_NSTATE (rbs_periodic_new_rotor) */
+        for (size_t j = 0; j < RBS_NSTATE; j++)
+            wr[j] = p->scale[j] * u[j];
+        if (rbs_rotor_rhs_jvp(t, z, wr, dz, Jwr, p->rot))
+            return 1;
+        for (size_t i = 0; i < RBS_NSTATE; i++)
+            dz[RBS_NSTATE + i] = Jwr[i] / p->scale[i];
+        return 0;
+    }
     if (p->prob.rhs(t, z, dz, p->prob.ctx))
         return 1;
-    const double *u = z + n;
     if (p->prob.jvp) { /* J (S u) without forming J */
         double w[NM], Jw[NM];
         for (size_t j = 0; j < n; j++)

@@ -177,20 +177,16 @@ static inline int same_journals(const double *y)
     return a[0] == b[0] && a[1] == b[1] && a[2] == b[2] && a[3] == b[3];
 }
 
-int rbs_rotor_rhs(double t, const double *y, double *f, void *ctx)
+/* The right-hand side from the seal coefficients c at the disk's ε and the unbalance (ux, uy) at t: the
+ * seal and bearing forces and f (rbs_rotor_rhs and the fused rbs_rotor_rhs_jvp share it, so that their f is
+ * one sequence of operations). Returns 1 when a bearing is out of range. */
+static inline int rhs_from(const rbs_rotor *r, const double *y, const rbs_seal_coeffs *cp, double ux, double uy,
+                           double *f)
 {
-    const rbs_rotor *r = ctx;
-    const rbs_model *m = r->m;
-    const rbs_rotor_params *p = &m->rotor;
-    const double W = r->omega;
+    const rbs_seal_coeffs c = *cp;
+    const rbs_rotor_params *p = &r->m->rotor;
     const double X1 = y[0], Y1 = y[1], X2 = y[2], Y2 = y[3], X3 = y[4], Y3 = y[5];
     const double U1 = y[6], V1 = y[7], U2 = y[8], V2 = y[9], U3 = y[10], V3 = y[11];
-    const double eps = sqrt(X1 * X1 + Y1 * Y1) / m->seal.clearance; /* divided: contact exactly at ε >= 1 */
-    if (!(eps < 1.0))
-        return 1;
-    rbs_seal_coeffs c;
-    if (seal_at(r, eps, &c))
-        return 1;
     double Fsx, Fsy, F2x, F2y, F3x, F3y;
     r->st->force(r->ss, &c, X1, Y1, U1, V1, &Fsx, &Fsy);
     if (r->bforce(r->bs, X2, Y2, U2, V2, &F2x, &F2y))
@@ -200,8 +196,6 @@ int rbs_rotor_rhs(double t, const double *y, double *f, void *ctx)
         F3y = F2y;
     } else if (r->bforce(r->bs, X3, Y3, U3, V3, &F3x, &F3y))
         return 1;
-    double ux, uy;
-    unbalance_force(r, W, t, &ux, &uy);
     const double im1 = 1.0 / (p->m1 + c.Mf);
     f[0] = U1;
     f[1] = V1;
@@ -216,6 +210,21 @@ int rbs_rotor_rhs(double t, const double *y, double *f, void *ctx)
     f[10] = (-p->d3 * U3 - p->k2 * (X3 - X1) + F3x) * r->inv_m3;
     f[11] = (-p->d3 * V3 - p->k2 * (Y3 - Y1) + F3y - p->m3 * p->g) * r->inv_m3;
     return 0;
+}
+
+int rbs_rotor_rhs(double t, const double *y, double *f, void *ctx)
+{
+    const rbs_rotor *r = ctx;
+    const double X1 = y[0], Y1 = y[1];
+    const double eps = sqrt(X1 * X1 + Y1 * Y1) / r->m->seal.clearance; /* divided: contact exactly at ε >= 1 */
+    if (!(eps < 1.0))
+        return 1;
+    rbs_seal_coeffs c;
+    if (seal_at(r, eps, &c))
+        return 1;
+    double ux, uy;
+    unbalance_force(r, r->omega, t, &ux, &uy);
+    return rhs_from(r, y, &c, ux, uy, f);
 }
 
 void rbs_rotor_static_residual(const rbs_rotor *r, const double *q, double *res)
@@ -549,19 +558,17 @@ static int bearing_dir(const rbs_rotor *r, double X, double Y, double Xd, double
     return 0;
 }
 
-int rbs_rotor_jvp(double t, const double *y, const double *w, double *Jw, void *ctx)
+/* J·w from the seal coefficients c, their slopes dc at the disk's ε = rad / C and the unbalance (ux, uy) at t
+ * (rbs_rotor_jvp and the fused rbs_rotor_rhs_jvp share it: one sequence of operations). Returns 1 when a
+ * bearing is out of range. */
+static inline int jvp_from(const rbs_rotor *r, double t, const double *y, const double *w, const rbs_seal_coeffs *cp,
+                           const rbs_seal_coeffs *dcp, double rad, double ux, double uy, double *Jw)
 {
-    const rbs_rotor *r = ctx;
+    const rbs_seal_coeffs c = *cp, dc = *dcp;
     const rbs_model *m = r->m;
     const rbs_rotor_params *p = &m->rotor;
     const double W = r->omega, C = m->seal.clearance;
     const double X1 = y[0], Y1 = y[1], U1 = y[6], V1 = y[7];
-    const double rad = sqrt(X1 * X1 + Y1 * Y1), eps = rad / C;
-    if (!(eps < 1.0))
-        return 1;
-    rbs_seal_coeffs c, dc;
-    if (seal_at_d(r, eps, &c, &dc))
-        return 1;
     double g2x, g2y, g3x, g3y;
     const double w2[4] = {w[2], w[3], w[8], w[9]}, w3[4] = {w[4], w[5], w[10], w[11]};
     if (r->bt == &rbs_bearing_type_capone && same_journals(y)) { /* one film state, two tangent directions */
@@ -586,8 +593,6 @@ int rbs_rotor_jvp(double t, const double *y, const double *w, double *Jw, void *
     const double Fsy = -(-kc * X1 + kd * Y1) - (-cc * U1 + c.D * V1);
     const double gx = -(dkd * X1 + dkc * Y1) - (dc.D * U1 + dcc * V1);
     const double gy = -(-dkc * X1 + dkd * Y1) - (-dcc * U1 + dc.D * V1);
-    double ux, uy;
-    unbalance_force(r, W, t, &ux, &uy);
     const double m1 = p->m1 + c.Mf;
     const double N6 = ux - p->d1 * U1 - p->k1 * (X1 - y[2]) - p->k2 * (X1 - y[4]) + Fsx;
     const double N7 = uy - p->m1 * p->g - p->d1 * V1 - p->k1 * (Y1 - y[3]) - p->k2 * (Y1 - y[5]) + Fsy;
@@ -610,6 +615,42 @@ int rbs_rotor_jvp(double t, const double *y, const double *w, double *Jw, void *
     Jw[10] = (g3x - p->k2 * (w[4] - w[0]) - p->d3 * w[10]) / p->m3;
     Jw[11] = (g3y - p->k2 * (w[5] - w[1]) - p->d3 * w[11]) / p->m3;
     return 0;
+}
+
+int rbs_rotor_jvp(double t, const double *y, const double *w, double *Jw, void *ctx)
+{
+    const rbs_rotor *r = ctx;
+    const double X1 = y[0], Y1 = y[1];
+    const double rad = sqrt(X1 * X1 + Y1 * Y1), eps = rad / r->m->seal.clearance;
+    if (!(eps < 1.0))
+        return 1;
+    rbs_seal_coeffs c, dc;
+    if (seal_at_d(r, eps, &c, &dc))
+        return 1;
+    double ux, uy;
+    unbalance_force(r, r->omega, t, &ux, &uy);
+    return jvp_from(r, t, y, w, &c, &dc, rad, ux, uy, Jw);
+}
+
+/* f and J·w at one state: ε, the seal coefficients (the source's at_d, whose c is its at's bit for bit: the
+ * same operations, checked in tests/test_rotor.c), the symmetric-journal test and the unbalance's cos/sin once
+ * for both. The bearing films stay two: the RHS's (reciprocal form, rbs_bearing_force_dimless) and the
+ * tangent's forward-mode pass are different sequences of operations, and sharing one would change the bits. */
+int rbs_rotor_rhs_jvp(double t, const double *y, const double *w, double *f, double *Jw, void *ctx)
+{
+    const rbs_rotor *r = ctx;
+    const double X1 = y[0], Y1 = y[1];
+    const double rad = sqrt(X1 * X1 + Y1 * Y1), eps = rad / r->m->seal.clearance;
+    if (!(eps < 1.0))
+        return 1;
+    rbs_seal_coeffs c, dc;
+    if (seal_at_d(r, eps, &c, &dc))
+        return 1;
+    double ux, uy;
+    unbalance_force(r, r->omega, t, &ux, &uy);
+    if (rhs_from(r, y, &c, ux, uy, f))
+        return 1;
+    return jvp_from(r, t, y, w, &c, &dc, rad, ux, uy, Jw);
 }
 
 int rbs_rotor_jacobian_ode(double t, const double *y, double *J, double *ft, void *ctx)
