@@ -180,6 +180,7 @@ static inline int same_journals(const double *y)
 /* The right-hand side from the seal coefficients c at the disk's ε and the unbalance (ux, uy) at t: the
  * seal and bearing forces and f (rbs_rotor_rhs and the fused rbs_rotor_rhs_jvp share it, so that their f is
  * one sequence of operations). Returns 1 when a bearing is out of range. */
+__attribute__((always_inline)) /* one sequence of operations, no call in the hot RHS */
 static inline int rhs_from(const rbs_rotor *r, const double *y, const rbs_seal_coeffs *cp, double ux, double uy,
                            double *f)
 {
@@ -561,6 +562,7 @@ static int bearing_dir(const rbs_rotor *r, double X, double Y, double Xd, double
 /* J·w from the seal coefficients c, their slopes dc at the disk's ε = rad / C and the unbalance (ux, uy) at t
  * (rbs_rotor_jvp and the fused rbs_rotor_rhs_jvp share it: one sequence of operations). Returns 1 when a
  * bearing is out of range. */
+__attribute__((always_inline))
 static inline int jvp_from(const rbs_rotor *r, double t, const double *y, const double *w, const rbs_seal_coeffs *cp,
                            const rbs_seal_coeffs *dcp, double rad, double ux, double uy, double *Jw)
 {
