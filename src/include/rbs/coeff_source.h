@@ -32,7 +32,8 @@ typedef struct rbs_coeff_source_type {
      * non-zero when unavailable there. The right-hand side's hot path: never allocates. */
     int (*at)(const void *state, double eps, rbs_seal_coeffs *c);
     /* the same and their slopes dc = d/dε (dK [N/m], dD [N s/m], dMf [kg], dτ [-], per unit ε) of exactly
-     * what at evaluates (for the analytic Jacobian) */
+     * what at evaluates (for the analytic Jacobian); c must be at's bits exactly, since rbs_rotor_rhs_jvp
+     * takes the right-hand side's coefficients from at_d (tests/test_rotor.c test_fused_rhs_jvp holds it) */
     int (*at_d)(const void *state, double eps, rbs_seal_coeffs *c, rbs_seal_coeffs *dc);
     /* 1 when the value at eps is clamped (its data do not reach eps or the prepared speed); NULL: never */
     int (*clamped)(const void *state, double eps);
