@@ -10,6 +10,15 @@ FX=tests/data/results-small.json
 export SOURCE_DATE_EPOCH=1700000000
 
 expect_exit 0 "figures --format pdf" "$RBS" figures "$FX" --format pdf -o "$T/pdf"
+# reproducible figure PDFs: the creation date is SOURCE_DATE_EPOCH's (cairo wrote the clock's), so a second
+# export a clock second later is the same bytes, and the date is 2023-11-14 22:13:20 UTC
+sleep 1.1
+"$RBS" figures "$FX" --format pdf --only events -o "$T/pdf2" >/dev/null 2>&1
+cmp -s "$T/pdf/events.pdf" "$T/pdf2/events.pdf" && ok "figure PDFs: two exports with SOURCE_DATE_EPOCH are the same bytes" ||
+    nok "figure PDFs: two exports with SOURCE_DATE_EPOCH differ"
+pdfinfo "$T/pdf/events.pdf" 2>/dev/null | grep -q "^CreationDate: *Tue Nov 14 22:13:20 2023 UTC" &&
+    ok "figure PDF creation date from SOURCE_DATE_EPOCH" ||
+    nok "figure PDF creation date: $(pdfinfo "$T/pdf/events.pdf" 2>/dev/null | grep CreationDate)"
 # numbers of the axes, sorted (tick labels; the title words are the same apart from the method)
 # (horizontal words only: the event lines' labels are rotated and differ between the methods by design)
 ticks() {

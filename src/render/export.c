@@ -26,10 +26,12 @@
 #include <stdlib.h>
 #include <stdint.h>
 #include <string.h>
+#include <time.h>
 #include <zlib.h>
 
 #include "rbs/export.h"
 #include "rbs/file.h"
+#include "rbs/pdfdoc.h"
 #include "rbs/plot.h"
 #include "rbs/results.h"
 
@@ -935,6 +937,17 @@ int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double
     unsigned char *pixels = NULL; /* the PNG's pixels (the image surface's data) */
     if (fmt == RBS_EXPORT_PDF) {
         s = cairo_pdf_surface_create_for_stream(mem_write, &mb, wpt, hpt);
+        if (cairo_surface_status(s) == CAIRO_STATUS_SUCCESS) {
+            /* the creation date of the design review's (SOURCE_DATE_EPOCH when set, else now): cairo writes
+             * the clock's otherwise, so two exports of one results.json differed. cairo 1.16 writes a set
+             * date without PDF's optional "D:" prefix; pdfinfo and poppler read it. */
+            const time_t t = rbs_pdfdoc_epoch();
+            struct tm tm;
+            char iso[32];
+            gmtime_r(&t, &tm);
+            strftime(iso, sizeof iso, "%Y-%m-%dT%H:%M:%SZ", &tm);
+            cairo_pdf_surface_set_metadata(s, CAIRO_PDF_METADATA_CREATE_DATE, iso);
+        }
     } else if (fmt == RBS_EXPORT_SVG) {
         s = cairo_svg_surface_create_for_stream(mem_write, &mb, wpt, hpt);
         if (cairo_surface_status(s) == CAIRO_STATUS_SUCCESS)
