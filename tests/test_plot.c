@@ -1381,6 +1381,49 @@ static void test_orbit_inset_place(void **state)
     rbs_results_free(r);
 }
 
+/* The fixture's operating orbits drawn at 3x into a white image; its INK-coloured pixels (axes text, ticks and
+ * the once-per-revolution keyphasor dots). */
+static long operating_ink_pixels(const rbs_results *r)
+{
+    rbs_figure f[4];
+    size_t n = 0;
+    rbs_error err;
+    assert_int_equal(rbs_figures_expand(r, "operating-orbits", f, 4, &n, &err), RBS_OK);
+    assert_int_equal(n, 1);
+    const double w = 481.9, h = rbs_figure_height(r, &f[0], w);
+    const int W = 3 * (int)ceil(w), H = 3 * (int)ceil(h);
+    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
+    cairo_t *cr = cairo_create(s);
+    cairo_set_source_rgb(cr, 1, 1, 1);
+    cairo_paint(cr);
+    cairo_scale(cr, 3, 3);
+    rbs_canvas *cv = wrap(cr);
+    assert_int_equal(rbs_figure_draw(cv, 0, 0, w, h, r, &f[0], &err), RBS_OK);
+    cairo_surface_flush(s);
+    const long k = colour_pixels(s, W, H, RBS_FIGKIT_INK);
+    rbs_canvas_free(cv);
+    cairo_destroy(cr);
+    cairo_surface_destroy(s);
+    return k;
+}
+
+/* Issue 23: the orbits where the pump runs carry the keyphasor mark: with the histories' samples per revolution
+ * set to 0 (no once-per-revolution instants) the figure loses the dots' ink pixels and nothing else changes
+ * that colour (the two panels' dots, about 2 pt across each at 3x). */
+static void test_orbit_keyphasor_marks(void **state)
+{
+    (void)state;
+    rbs_results *r = fixture();
+    const long with = operating_ink_pixels(r);
+    for (size_t k = 0; k < r->n_methods; k++)
+        for (size_t i = 0; i < r->methods[k].n_hist; i++)
+            r->methods[k].hist[i].spr = 0;
+    const long without = operating_ink_pixels(r);
+    if (!(with - without >= 40))
+        fail_msg("ink pixels %ld with the keyphasor dots, %ld without", with, without);
+    rbs_results_free(r);
+}
+
 /* Issue 23: the rotor schematic draws from the fixture's parameters, and without any recorded (its note then
  * says it is not to scale) — in both cases without a text outside its box (rbs_plot_check). */
 static void test_model_schematic(void **state)
@@ -2007,6 +2050,7 @@ int main(void)
         cmocka_unit_test(test_titles_wrap_not_cut), cmocka_unit_test(test_column_aspects), cmocka_unit_test(test_bode_unstable_gap),
         cmocka_unit_test(test_bode_journal_markers),
         cmocka_unit_test(test_coefficients_cross_coupled), cmocka_unit_test(test_orbit_inset_place),
+        cmocka_unit_test(test_orbit_keyphasor_marks),
         cmocka_unit_test(test_model_schematic), cmocka_unit_test(test_map_operating_visible),
         cmocka_unit_test(test_vline_label_off_cloud), cmocka_unit_test(test_vline_label_off_curve),
         cmocka_unit_test(test_campbell_labels_on_curves),
