@@ -619,18 +619,30 @@ static inline int jvp_from(const rbs_rotor *r, double t, const double *y, const 
     return 0;
 }
 
+/* What J·w (and the fused f) read at a state: the disk's radius, the seal coefficients and slopes at its ε, the
+ * unbalance force. 1 when ε >= 1 or the source cannot give them. */
+__attribute__((always_inline)) static inline int tangent_inputs(const rbs_rotor *r, double t, const double *y,
+                                                                double *rad, rbs_seal_coeffs *c,
+                                                                rbs_seal_coeffs *dc, double *ux, double *uy)
+{
+    const double X1 = y[0], Y1 = y[1];
+    *rad = sqrt(X1 * X1 + Y1 * Y1);
+    const double eps = *rad / r->m->seal.clearance;
+    if (!(eps < 1.0))
+        return 1;
+    if (seal_at_d(r, eps, c, dc))
+        return 1;
+    unbalance_force(r, r->omega, t, ux, uy);
+    return 0;
+}
+
 int rbs_rotor_jvp(double t, const double *y, const double *w, double *Jw, void *ctx)
 {
     const rbs_rotor *r = ctx;
-    const double X1 = y[0], Y1 = y[1];
-    const double rad = sqrt(X1 * X1 + Y1 * Y1), eps = rad / r->m->seal.clearance;
-    if (!(eps < 1.0))
-        return 1;
+    double rad, ux, uy;
     rbs_seal_coeffs c, dc;
-    if (seal_at_d(r, eps, &c, &dc))
+    if (tangent_inputs(r, t, y, &rad, &c, &dc, &ux, &uy))
         return 1;
-    double ux, uy;
-    unbalance_force(r, r->omega, t, &ux, &uy);
     return jvp_from(r, t, y, w, &c, &dc, rad, ux, uy, Jw);
 }
 
@@ -641,15 +653,10 @@ int rbs_rotor_jvp(double t, const double *y, const double *w, double *Jw, void *
 int rbs_rotor_rhs_jvp(double t, const double *y, const double *w, double *f, double *Jw, void *ctx)
 {
     const rbs_rotor *r = ctx;
-    const double X1 = y[0], Y1 = y[1];
-    const double rad = sqrt(X1 * X1 + Y1 * Y1), eps = rad / r->m->seal.clearance;
-    if (!(eps < 1.0))
-        return 1;
+    double rad, ux, uy;
     rbs_seal_coeffs c, dc;
-    if (seal_at_d(r, eps, &c, &dc))
+    if (tangent_inputs(r, t, y, &rad, &c, &dc, &ux, &uy))
         return 1;
-    double ux, uy;
-    unbalance_force(r, r->omega, t, &ux, &uy);
     if (rhs_from(r, y, &c, ux, uy, f))
         return 1;
     return jvp_from(r, t, y, w, &c, &dc, rad, ux, uy, Jw);
