@@ -30,6 +30,16 @@ int rbs_stability_eigen(const double *A, int n, double *re, double *im, rbs_erro
     return RBS_OK;
 }
 
+/* The rotor linearised at its static equilibrium: y the equilibrium state, J the Jacobian there (row-major
+ * RBS_NSTATE x RBS_NSTATE). */
+static int linearise(const rbs_rotor *r, double *y, double *J, rbs_error *err)
+{
+    int st = rbs_rotor_equilibrium(r, y, NULL, err);
+    if (st == RBS_OK)
+        st = rbs_rotor_jacobian(r, y, J, err);
+    return st;
+}
+
 /* Linear unbalance response at speed W (rad/s) about the equilibrium y with Jacobian J: solves
  * (iW I - J) Z = F, F = (M1 E1 W^2/m1)(1, -i) in the disk's acceleration rows (m1 = M1 + Mf at the
  * equilibrium's eccentricity). Returns zgesv's info (0 = solved; Z then holds the complex state amplitudes). */
@@ -58,9 +68,7 @@ int rbs_stability_modes(const rbs_rotor *r, rbs_modes *out, double *eq, rbs_erro
     double y[RBS_NSTATE], J[RBS_NSTATE * RBS_NSTATE], re[RBS_NSTATE], im[RBS_NSTATE];
     memset(out, 0, sizeof *out);
     out->speed = rbs_rotor_speed(r);
-    int st = rbs_rotor_equilibrium(r, y, NULL, err);
-    if (st == RBS_OK)
-        st = rbs_rotor_jacobian(r, y, J, err);
+    int st = linearise(r, y, J, err);
     if (st == RBS_OK)
         st = rbs_stability_eigen(J, RBS_NSTATE, re, im, err);
     if (st != RBS_OK)
@@ -180,9 +188,7 @@ int rbs_stability_mode_near(const double *J, int n, const int *xi, const int *yi
 int rbs_stability_rotor_mode_near(const rbs_rotor *r, double wd, double logdec, rbs_mode_shape *out, rbs_error *err)
 {
     double y[RBS_NSTATE], J[RBS_NSTATE * RBS_NSTATE];
-    int st = rbs_rotor_equilibrium(r, y, NULL, err);
-    if (st == RBS_OK)
-        st = rbs_rotor_jacobian(r, y, J, err);
+    int st = linearise(r, y, J, err);
     if (st != RBS_OK) {
         shape_clear(out);
         return st;
@@ -308,9 +314,7 @@ size_t rbs_stability_method_crossings(const rbs_method_result *mr, rbs_crossing 
 int rbs_stability_mode_shape(const rbs_rotor *r, rbs_mode_shape *out, rbs_error *err)
 {
     double y[RBS_NSTATE], J[RBS_NSTATE * RBS_NSTATE];
-    int st = rbs_rotor_equilibrium(r, y, NULL, err);
-    if (st == RBS_OK)
-        st = rbs_rotor_jacobian(r, y, J, err);
+    int st = linearise(r, y, J, err);
     if (st != RBS_OK) {
         shape_clear(out);
         return st;
@@ -359,9 +363,7 @@ int rbs_stability_rotor_shapes(const rbs_rotor *r, rbs_mode_shape *out, size_t c
 {
     double y[RBS_NSTATE], J[RBS_NSTATE * RBS_NSTATE];
     *n_out = 0;
-    int st = rbs_rotor_equilibrium(r, y, NULL, err);
-    if (st == RBS_OK)
-        st = rbs_rotor_jacobian(r, y, J, err);
+    int st = linearise(r, y, J, err);
     if (st != RBS_OK)
         return st;
     static const int xi[3] = {0, 2, 4}, yi[3] = {1, 3, 5};
@@ -446,9 +448,7 @@ int rbs_stability_rotor_q0(const rbs_rotor *r, double *q0, double *wd, rbs_error
 {
     double y[RBS_NSTATE], J[RBS_NSTATE * RBS_NSTATE];
     *q0 = *wd = NAN;
-    int st = rbs_rotor_equilibrium(r, y, NULL, err);
-    if (st == RBS_OK)
-        st = rbs_rotor_jacobian(r, y, J, err);
+    int st = linearise(r, y, J, err);
     if (st != RBS_OK)
         return st;
     const rbs_model *m = rbs_rotor_model(r);
@@ -464,9 +464,7 @@ int rbs_stability_rotor_q0(const rbs_rotor *r, double *q0, double *wd, rbs_error
 int rbs_stability_unbalance_response(const rbs_rotor *r, double zre[6], double zim[6], double *eq, rbs_error *err)
 {
     double y[RBS_NSTATE], J[RBS_NSTATE * RBS_NSTATE];
-    int st = rbs_rotor_equilibrium(r, y, NULL, err);
-    if (st == RBS_OK)
-        st = rbs_rotor_jacobian(r, y, J, err);
+    int st = linearise(r, y, J, err);
     if (st != RBS_OK)
         return st;
     if (eq)
