@@ -1144,13 +1144,14 @@ static long colour_pixels(cairo_surface_t *s, int w, int h, rbs_rgb c)
     return n;
 }
 
-/* The Bode drawn at 3x into a fresh image (caller frees the surface); *hp its height [pt]. */
-static cairo_surface_t *bode_image(const rbs_results *r, int *W, int *H, double *hp)
+/* The one figure of registry name `name` drawn at 3x into a fresh image (caller frees the surface); *hp its
+ * height [pt]. */
+static cairo_surface_t *figure_image(const rbs_results *r, const char *name, int *W, int *H, double *hp)
 {
     rbs_figure f[4];
     size_t n = 0;
     rbs_error err;
-    assert_int_equal(rbs_figures_expand(r, "bode", f, 4, &n, &err), RBS_OK);
+    assert_int_equal(rbs_figures_expand(r, name, f, 4, &n, &err), RBS_OK);
     assert_int_equal(n, 1);
     const double w = 481.9, h = rbs_figure_height(r, &f[0], w);
     *W = 3 * (int)ceil(w);
@@ -1179,7 +1180,7 @@ static long bode_vp_pixels(rbs_results *r, double above, long *grey)
         t->modes[i].max_re = -1.173;
     int W, H;
     double h;
-    cairo_surface_t *s = bode_image(r, &W, &H, &h);
+    cairo_surface_t *s = figure_image(r, "bode", &W, &H, &h);
     const long blue = colour_pixels(s, W, H, rbs_figkit_method_color(RBS_METHOD_VP));
     *grey = colour_pixels(s, W, H, (rbs_rgb){0.35 * 0.16 + 0.84, 0.35 * 0.16 + 0.84, 0.35 * 0.16 + 0.84});
     cairo_surface_destroy(s);
@@ -1223,11 +1224,11 @@ static void test_bode_journal_markers(void **state)
     rbs_results *r = fixture();
     int W, H, W2, H2;
     double h, h2;
-    cairo_surface_t *a = bode_image(r, &W, &H, &h);
+    cairo_surface_t *a = figure_image(r, "bode", &W, &H, &h);
     for (int k = 0; k < 2; k++)
         for (size_t i = 0; i < r->methods[k].n_speeds; i++)
             r->methods[k].speeds[i].comp1x[0] = NAN;
-    cairo_surface_t *b = bode_image(r, &W2, &H2, &h2);
+    cairo_surface_t *b = figure_image(r, "bode", &W2, &H2, &h2);
     assert_int_equal(W, W2);
     assert_int_equal(H, H2);
     const unsigned char *pa = cairo_image_surface_get_data(a), *pb = cairo_image_surface_get_data(b);
@@ -1381,28 +1382,14 @@ static void test_orbit_inset_place(void **state)
     rbs_results_free(r);
 }
 
-/* The fixture's operating orbits drawn at 3x into a white image; its INK-coloured pixels (axes text, ticks and
- * the once-per-revolution keyphasor dots). */
+/* The fixture's operating orbits drawn at 3x (the figure paints its own white); its INK-coloured pixels (axes
+ * text, ticks and the once-per-revolution keyphasor dots). */
 static long operating_ink_pixels(const rbs_results *r)
 {
-    rbs_figure f[4];
-    size_t n = 0;
-    rbs_error err;
-    assert_int_equal(rbs_figures_expand(r, "operating-orbits", f, 4, &n, &err), RBS_OK);
-    assert_int_equal(n, 1);
-    const double w = 481.9, h = rbs_figure_height(r, &f[0], w);
-    const int W = 3 * (int)ceil(w), H = 3 * (int)ceil(h);
-    cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, W, H);
-    cairo_t *cr = cairo_create(s);
-    cairo_set_source_rgb(cr, 1, 1, 1);
-    cairo_paint(cr);
-    cairo_scale(cr, 3, 3);
-    rbs_canvas *cv = wrap(cr);
-    assert_int_equal(rbs_figure_draw(cv, 0, 0, w, h, r, &f[0], &err), RBS_OK);
-    cairo_surface_flush(s);
+    int W, H;
+    double h;
+    cairo_surface_t *s = figure_image(r, "operating-orbits", &W, &H, &h);
     const long k = colour_pixels(s, W, H, RBS_FIGKIT_INK);
-    rbs_canvas_free(cv);
-    cairo_destroy(cr);
     cairo_surface_destroy(s);
     return k;
 }
