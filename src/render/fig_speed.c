@@ -144,13 +144,16 @@ static int fit_title(rbs_axes *ax, const char *short_title, rbs_error *err)
 }
 
 /* A sub-panel's axes in bx over [x0, x1] × [y0, y1] (equal: one data unit the same length on both axes),
- * laid out with its title (the short form when the full one does not fit) and grid. */
-static int panel_axes(rbs_axes *ax, rbs_canvas *cv, rbs_box bx, const double lim[4], int equal, const char *xlabel,
-                      const char *ylabel, const char *title, const char *short_title, rbs_error *err)
+ * laid out with its title (the short form when the full one does not fit); side > 0: the plot region at most
+ * side × side pt (rbs_axes.plot_max). No drawing. */
+static int panel_layout(rbs_axes *ax, rbs_canvas *cv, rbs_box bx, const double lim[4], int equal, const char *xlabel,
+                        const char *ylabel, const char *title, const char *short_title, double side, rbs_error *err)
 {
     for (int attempt = 0;; attempt++) {
         rbs_plot_axes_init(ax, cv, bx.x, bx.y, bx.w, bx.h);
         ax->equal_aspect = equal;
+        ax->plot_max = side;
+        ax->title_left = side > 0;
         rbs_plot_axes_range(ax, lim[0], lim[1], lim[2], lim[3]);
         rbs_plot_axes_labels(ax, xlabel, ylabel, attempt ? short_title : title);
         const int st = rbs_plot_axes_layout(ax, err);
@@ -163,7 +166,14 @@ static int panel_axes(rbs_axes *ax, rbs_canvas *cv, rbs_box bx, const double lim
             return st;
         rbs_error_clear(err);
     }
-    RBS_FIGKIT_TRY(fit_title(ax, short_title, err));
+    return fit_title(ax, short_title, err);
+}
+
+/* panel_layout at the room's size, then the grid. */
+static int panel_axes(rbs_axes *ax, rbs_canvas *cv, rbs_box bx, const double lim[4], int equal, const char *xlabel,
+                      const char *ylabel, const char *title, const char *short_title, rbs_error *err)
+{
+    RBS_FIGKIT_TRY(panel_layout(ax, cv, bx, lim, equal, xlabel, ylabel, title, short_title, 0, err));
     rbs_plot_axes_grid(ax);
     return RBS_OK;
 }
@@ -317,22 +327,41 @@ static int clearance_inset(rbs_canvas *cv, const rbs_axes *ax, const double *xs,
     return RBS_OK;
 }
 
-/* rmax_note: the note also gives the orbit's largest radius from the bearing centre in clearances (how much
- * of the clearance the orbit uses, readable when the view is zoomed and the circle outside it) */
-static int orbit_panel(rbs_canvas *cv, rbs_box bx, const rbs_results *r, const rbs_method_result *m, int method,
-                       const rbs_history *H, int journal, const char *title, const char *short_title, int rmax_note,
-                       rbs_error *err)
+/* The equal-aspect axes of an orbit panel in bx (disk or journal of history H), laid out (no drawing); side > 0:
+ * the plot region at most side × side pt. *full: the whole clearance circle is in view; eq: the static
+ * equilibrium (NAN when unknown). */
+static int orbit_axes(rbs_axes *ax, rbs_canvas *cv, rbs_box bx, const rbs_method_result *m, const rbs_history *H,
+                      int journal, const char *title, const char *short_title, int rmax_note, double side, int *full,
+                      double eq[2], rbs_error *err)
 {
     const double *xs = H->data + (journal ? 2 : 0), *ys = H->data + (journal ? 3 : 1);
-    double xlo, xhi, ylo, yhi, eq[2] = {NAN, NAN};
-    int full;
+    double xlo, xhi, ylo, yhi;
+    eq[0] = eq[1] = NAN;
     size_t ks = rbs_figkit_nearest_speed(m, H->speed);
     if (m->modes && m->n_speeds) {
         eq[0] = m->modes[ks].equilibrium[journal ? 2 : 0];
         eq[1] = m->modes[ks].equilibrium[journal ? 3 : 1];
     }
     /* (the operating orbits' window leaves its corners free for the clearance inset) */
-    orbit_range(xs, ys, H->n, RBS_NPC, eq, rmax_note ? 1.6 : 1.3, &xlo, &xhi, &ylo, &yhi, &full);
+    orbit_range(xs, ys, H->n, RBS_NPC, eq, rmax_note ? 1.6 : 1.3, &xlo, &xhi, &ylo, &yhi, full);
+    const double lim[4] = {xlo, xhi, ylo, yhi};
+    return panel_layout(ax, cv, bx, lim, 1, journal ? "x<sub>2</sub> = X<sub>2</sub>/c" : "x<sub>1</sub> = X<sub>1</sub>/C",
+                        journal ? "y<sub>2</sub>" : "y<sub>1</sub>", title, short_title, side, err);
+}
+
+/* rmax_note: the note also gives the orbit's largest radius from the bearing centre in clearances (how much
+ * of the clearance the orbit uses, readable when the view is zoomed and the circle outside it); side: as in
+ * orbit_axes */
+static int orbit_panel(rbs_canvas *cv, rbs_box bx, const rbs_results *r, const rbs_method_result *m, int method,
+                       const rbs_history *H, int journal, const char *title, const char *short_title, int rmax_note,
+                       double side, rbs_error *err)
+{
+    const double *xs = H->data + (journal ? 2 : 0), *ys = H->data + (journal ? 3 : 1);
+    double eq[2];
+    int full;
+    rbs_axes ax;
+    RBS_FIGKIT_TRY(orbit_axes(&ax, cv, bx, m, H, journal, title, short_title, rmax_note, side, &full, eq, err));
+    rbs_plot_axes_grid(&ax);
     /* direction of precession: signed area about the mean; forward = the sense of rotation (+X to +Y) */
     double area = 0, mx = 0, my = 0;
     for (size_t i = 0; i < H->n; i++) {
@@ -344,11 +373,6 @@ static int orbit_panel(rbs_canvas *cv, rbs_box bx, const rbs_results *r, const r
     for (size_t i = 0; i + 1 < H->n; i++)
         area += (xs[i * RBS_NPC] - mx) * (ys[(i + 1) * RBS_NPC] - my) -
                 (xs[(i + 1) * RBS_NPC] - mx) * (ys[i * RBS_NPC] - my);
-    rbs_axes ax;
-    const double lim[4] = {xlo, xhi, ylo, yhi};
-    RBS_FIGKIT_TRY(panel_axes(&ax, cv, bx, lim, 1,
-                              journal ? "x<sub>2</sub> = X<sub>2</sub>/c" : "x<sub>1</sub> = X<sub>1</sub>/C",
-                              journal ? "y<sub>2</sub>" : "y<sub>1</sub>", title, short_title, err));
     rbs_plot_clip(&ax);
     /* clearance circle */
     rbs_canvas_save(cv);
@@ -720,7 +744,7 @@ static int draw_panels(rbs_canvas *cv, double x, double y, double w, double h, c
             snprintf(t, sizeof t, "(%c) %s %s", LETTERS[idx], who, KIND[p]);
             snprintf(ts, sizeof ts, "(%c) %s %s<sub>%d</sub>", LETTERS[idx], KIND[p], p == 3 ? "Y" : "y", part + 1);
             switch (p) {
-            case 0: RBS_FIGKIT_TRY(orbit_panel(cv, b, r, m, method, H, part, t, ts, 0, err)); break;
+            case 0: RBS_FIGKIT_TRY(orbit_panel(cv, b, r, m, method, H, part, t, ts, 0, 0, err)); break;
             case 1: RBS_FIGKIT_TRY(phase_panel(cv, b, method, H, part, t, ts, err)); break;
             case 2: RBS_FIGKIT_TRY(poincare_panel(cv, b, method, s, part, t, ts, err)); break;
             default: RBS_FIGKIT_TRY(spectrum_panel(cv, b, r, method, s, part, t, ts, err)); break;
@@ -900,6 +924,90 @@ static double height_operating(const rbs_results *r, const rbs_figure *f, double
     return (double)L.rows * L.cell * 0.95;
 }
 
+/* Panel i (speed) / part (0 disk, 1 journal) of an operating-orbits figure of n speeds in (x, y, w, h): its cell
+ * and its title. Titles are short so they fit on one line: the panel letter, the roles (min, rated, MCS, trip,
+ * LM = least orbit margin; "/" between roles sharing a speed) and the speed [rad/s]; the caption gives the
+ * full wording per column, and the ordinate (y1 disk, y2 journal) the part. */
+static rbs_box operating_cell(const op_layout *L, double x, double y, double w, double h, size_t i, int part)
+{
+    const double cw = w / L->cols, chh = h / (double)L->rows; /* cells wider than high: the orbit centred */
+    size_t c, rw;
+    if (L->side) {
+        c = 2 * i + (size_t)part;
+        rw = 0;
+    } else {
+        c = i % (size_t)L->cols;
+        rw = 2 * (i / (size_t)L->cols) + (size_t)part;
+    }
+    return (rbs_box){x + (double)c * cw, y + (double)rw * chh, cw, chh};
+}
+
+void rbs_fig_speed_operating_short(unsigned roles, double speed, char letter, char *buf, size_t len)
+{
+    static const char *const ABBR[RBS_SWEEP_OP_SPEEDS] = {"min", "rated", "MCS", "trip", "LM"};
+    char sp[32];
+    rbs_figkit_fmt_speed(sp, sizeof sp, speed);
+    snprintf(buf, len, "(%c) ", letter);
+    int any = 0;
+    for (int k = 0; k < RBS_SWEEP_OP_SPEEDS; k++)
+        if (roles & (1u << k)) {
+            const size_t L = strlen(buf);
+            snprintf(buf + L, len - L, "%s%s", any ? "/" : "", ABBR[k]);
+            any = 1;
+        }
+    const size_t L = strlen(buf);
+    snprintf(buf + L, len - L, " %s", sp);
+}
+
+/* The smallest plot side [pt] of method mo's operating orbits laid out in (x, y, w, h) at most side pt each
+ * (0: unbounded); INFINITY when mo has none, or another number of columns than n. */
+static int operating_min_side(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, int mo,
+                              size_t n, double side, double *out, rbs_error *err)
+{
+    *out = INFINITY;
+    const rbs_method_result *m = rbs_figkit_method(r, mo);
+    size_t hi[RBS_SWEEP_OP_SPEEDS];
+    unsigned ro[RBS_SWEEP_OP_SPEEDS];
+    if (!m || rbs_sweep_operating_histories(r, m, hi, ro) != n)
+        return RBS_OK;
+    const op_layout L = operating_layout(w, n);
+    for (size_t i = 0; i < n; i++)
+        for (int part = 0; part < 2; part++) {
+            char t[96];
+            rbs_fig_speed_operating_short(ro[i], m->hist[hi[i]].speed, (char)('a' + (int)i * 2 + part), t, sizeof t);
+            rbs_axes ax;
+            int full;
+            double eq[2];
+            RBS_FIGKIT_TRY(orbit_axes(&ax, cv, operating_cell(&L, x, y, w, h, i, part), m, &m->hist[hi[i]], part, t,
+                                      NULL, 1, side, &full, eq, err));
+            *out = fmin(*out, fmin(ax.plot.w, ax.plot.h));
+        }
+    return RBS_OK;
+}
+
+int rbs_fig_speed_operating_side(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
+                                 size_t n, double *side, rbs_error *err)
+{
+    /* the smallest of both methods' panels (a pair at one scale), laid out again at that size until no panel
+     * comes out smaller (a smaller plot, centred, leaves its title less room) */
+    double s = 0;
+    for (int pass = 0; pass < 4; pass++) {
+        double least = INFINITY;
+        for (int k = 0; k < rbs_figkit_nmethods(); k++) {
+            double v;
+            RBS_FIGKIT_TRY(operating_min_side(cv, x, y, w, h, r, rbs_figkit_report_id(k), n, s, &v, err));
+            least = fmin(least, v);
+        }
+        if (!isfinite(least))
+            return rbs_error_set(err, RBS_EINVAL, "operating orbits: no panel to lay out");
+        if (s > 0 && least >= s - 1e-9)
+            break;
+        s = least;
+    }
+    *side = s;
+    return RBS_OK;
+}
+
 static int draw_operating(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
                           const rbs_figure *f, rbs_error *err)
 {
@@ -911,26 +1019,15 @@ static int draw_operating(rbs_canvas *cv, double x, double y, double w, double h
         return rbs_error_set(err, RBS_EINVAL, "operating orbits: no operating range or no time history there");
     rbs_figkit_white(cv, x, y, w, h);
     const op_layout L = operating_layout(w, n);
-    const double cw = w / L.cols, chh = h / (double)L.rows; /* cells wider than high: the orbit centred */
+    double side;
+    RBS_FIGKIT_TRY(rbs_fig_speed_operating_side(cv, x, y, w, h, r, n, &side, err));
     for (size_t i = 0; i < n; i++) {
         const rbs_history *H = &m->hist[hi[i]];
-        char lab[96], sp[32], t[160], ts[96];
-        rbs_fig_speed_operating_label(ro[i], lab, sizeof lab);
-        rbs_figkit_fmt_speed(sp, sizeof sp, H->speed);
         for (int part = 0; part < 2; part++) {
-            const char letter = (char)('a' + (int)i * 2 + part);
-            snprintf(t, sizeof t, "(%c) %s, %s %s", letter, part ? "journal" : "disk", lab, sp);
-            snprintf(ts, sizeof ts, "(%c) %s %s", letter, lab, sp);
-            size_t c, rw;
-            if (L.side) {
-                c = 2 * i + (size_t)part;
-                rw = 0;
-            } else {
-                c = i % (size_t)L.cols;
-                rw = 2 * (i / (size_t)L.cols) + (size_t)part;
-            }
-            rbs_box b = {x + (double)c * cw, y + (double)rw * chh, cw, chh};
-            RBS_FIGKIT_TRY(orbit_panel(cv, b, r, m, f->method, H, part, t, ts, 1, err));
+            char t[96];
+            rbs_fig_speed_operating_short(ro[i], H->speed, (char)('a' + (int)i * 2 + part), t, sizeof t);
+            RBS_FIGKIT_TRY(orbit_panel(cv, operating_cell(&L, x, y, w, h, i, part), r, m, f->method, H, part, t, NULL,
+                                       1, side, err));
         }
     }
     return rbs_plot_check(cv, "operating orbits", err);

@@ -588,16 +588,26 @@ int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
             p.w = nw;
             p.h = nh;
         }
+        if (ax->plot_max > 0 && p.w > ax->plot_max) {
+            p.x += (p.w - ax->plot_max) / 2;
+            p.w = ax->plot_max;
+        }
+        if (ax->plot_max > 0 && p.h > ax->plot_max) {
+            p.y += (p.h - ax->plot_max) / 2;
+            p.h = ax->plot_max;
+        }
         ax->plot = p;
-        /* the title starts at the plot's left edge; wider than the rest of the region it wraps */
-        double tavail = o.x + o.w - PAD - p.x, title_need = 0;
+        /* the title starts at the plot's left edge (the region's with title_left); wider than the rest of the
+         * region it wraps */
+        const double tx = ax->title_left ? o.x + PAD : p.x;
+        double tavail = o.x + o.w - PAD - tx, title_need = 0;
         if (ax->title[0]) {
             double wh = th1;
             int lines = 1;
             if (tw > tavail && (st = rbs_plot_text_wrapped_size(cv, ax->title, RBS_PLOT_TITLE_PT, tavail, &wh, &lines, err)))
                 return st;
             ax->title_lines = lines;
-            ax->title_box = (rbs_box){p.x, o.y + PAD, fmin(tw, tavail), wh};
+            ax->title_box = (rbs_box){tx, o.y + PAD, fmin(tw, tavail), wh};
             title_need = PAD + wh + PAD + x2h;
         }
         double ytw = 0;
