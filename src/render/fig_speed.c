@@ -144,16 +144,18 @@ static int fit_title(rbs_axes *ax, const char *short_title, rbs_error *err)
 }
 
 /* A sub-panel's axes in bx over [x0, x1] × [y0, y1] (equal: one data unit the same length on both axes),
- * laid out with its title (the short form when the full one does not fit); side > 0: the plot region at most
- * side × side pt (rbs_axes.plot_max). No drawing. */
+ * laid out with its title (the short form when the full one does not fit); pw > 0: the plot region at most
+ * pw × ph pt (rbs_axes.plot_max_w, _h) and the title from the region's left edge. No drawing. */
 static int panel_layout(rbs_axes *ax, rbs_canvas *cv, rbs_box bx, const double lim[4], int equal, const char *xlabel,
-                        const char *ylabel, const char *title, const char *short_title, double side, rbs_error *err)
+                        const char *ylabel, const char *title, const char *short_title, double pw, double ph,
+                        rbs_error *err)
 {
     for (int attempt = 0;; attempt++) {
         rbs_plot_axes_init(ax, cv, bx.x, bx.y, bx.w, bx.h);
         ax->equal_aspect = equal;
-        ax->plot_max = side;
-        ax->title_left = side > 0;
+        ax->plot_max_w = pw;
+        ax->plot_max_h = ph;
+        ax->title_left = pw > 0;
         rbs_plot_axes_range(ax, lim[0], lim[1], lim[2], lim[3]);
         rbs_plot_axes_labels(ax, xlabel, ylabel, attempt ? short_title : title);
         const int st = rbs_plot_axes_layout(ax, err);
@@ -173,7 +175,7 @@ static int panel_layout(rbs_axes *ax, rbs_canvas *cv, rbs_box bx, const double l
 static int panel_axes(rbs_axes *ax, rbs_canvas *cv, rbs_box bx, const double lim[4], int equal, const char *xlabel,
                       const char *ylabel, const char *title, const char *short_title, rbs_error *err)
 {
-    RBS_FIGKIT_TRY(panel_layout(ax, cv, bx, lim, equal, xlabel, ylabel, title, short_title, 0, err));
+    RBS_FIGKIT_TRY(panel_layout(ax, cv, bx, lim, equal, xlabel, ylabel, title, short_title, 0, 0, err));
     rbs_plot_axes_grid(ax);
     return RBS_OK;
 }
@@ -327,12 +329,15 @@ static int clearance_inset(rbs_canvas *cv, const rbs_axes *ax, const double *xs,
     return RBS_OK;
 }
 
-/* The equal-aspect axes of an orbit panel in bx (disk or journal of history H), laid out (no drawing); side > 0:
- * the plot region at most side × side pt. *full: the whole clearance circle is in view; eq: the static
- * equilibrium (NAN when unknown). */
+typedef rbs_fig_speed_size op_size;
+
+/* The equal-aspect axes of an orbit panel in bx (disk or journal of history H), laid out (no drawing). sz: NULL,
+ * or the operating figure's one plot size: at most sz->w pt wide and sz->tall × sz->w high, the window's
+ * ordinate span sz->tall times its abscissa span (one scale on both axes). *full: the whole clearance circle is
+ * in view; eq: the static equilibrium (NAN when unknown). */
 static int orbit_axes(rbs_axes *ax, rbs_canvas *cv, rbs_box bx, const rbs_method_result *m, const rbs_history *H,
-                      int journal, const char *title, const char *short_title, int rmax_note, double side, int *full,
-                      double eq[2], rbs_error *err)
+                      int journal, const char *title, const char *short_title, int rmax_note, const op_size *sz,
+                      int *full, double eq[2], rbs_error *err)
 {
     const double *xs = H->data + (journal ? 2 : 0), *ys = H->data + (journal ? 3 : 1);
     double xlo, xhi, ylo, yhi;
@@ -344,23 +349,25 @@ static int orbit_axes(rbs_axes *ax, rbs_canvas *cv, rbs_box bx, const rbs_method
     }
     /* (the operating orbits' window leaves its corners free for the clearance inset) */
     orbit_range(xs, ys, H->n, RBS_NPC, eq, rmax_note ? 1.6 : 1.3, &xlo, &xhi, &ylo, &yhi, full);
-    const double lim[4] = {xlo, xhi, ylo, yhi};
+    const double tall = sz && sz->tall > 1 ? sz->tall : 1, yc = 0.5 * (ylo + yhi), yh = 0.5 * (xhi - xlo) * tall;
+    const double lim[4] = {xlo, xhi, tall > 1 ? yc - yh : ylo, tall > 1 ? yc + yh : yhi};
     return panel_layout(ax, cv, bx, lim, 1, journal ? "x<sub>2</sub> = X<sub>2</sub>/c" : "x<sub>1</sub> = X<sub>1</sub>/C",
-                        journal ? "y<sub>2</sub>" : "y<sub>1</sub>", title, short_title, side, err);
+                        journal ? "y<sub>2</sub>" : "y<sub>1</sub>", title, short_title, sz ? sz->w : 0,
+                        sz ? sz->w * tall : 0, err);
 }
 
 /* rmax_note: the note also gives the orbit's largest radius from the bearing centre in clearances (how much
- * of the clearance the orbit uses, readable when the view is zoomed and the circle outside it); side: as in
+ * of the clearance the orbit uses, readable when the view is zoomed and the circle outside it); sz: as in
  * orbit_axes */
 static int orbit_panel(rbs_canvas *cv, rbs_box bx, const rbs_results *r, const rbs_method_result *m, int method,
                        const rbs_history *H, int journal, const char *title, const char *short_title, int rmax_note,
-                       double side, rbs_error *err)
+                       const op_size *sz, rbs_error *err)
 {
     const double *xs = H->data + (journal ? 2 : 0), *ys = H->data + (journal ? 3 : 1);
     double eq[2];
     int full;
     rbs_axes ax;
-    RBS_FIGKIT_TRY(orbit_axes(&ax, cv, bx, m, H, journal, title, short_title, rmax_note, side, &full, eq, err));
+    RBS_FIGKIT_TRY(orbit_axes(&ax, cv, bx, m, H, journal, title, short_title, rmax_note, sz, &full, eq, err));
     rbs_plot_axes_grid(&ax);
     /* direction of precession: signed area about the mean; forward = the sense of rotation (+X to +Y) */
     double area = 0, mx = 0, my = 0;
@@ -420,13 +427,13 @@ static int orbit_panel(rbs_canvas *cv, rbs_box bx, const rbs_results *r, const r
         if (L > 1e-9) {
             dx /= L;
             dy /= L;
-            double sz = 4.0;
+            double ah = 4.0;
             rbs_canvas_save(cv);
             rbs_rgb c = rbs_figkit_method_color(method);
             rbs_canvas_set_rgb(cv, c.r, c.g, c.b);
-            rbs_canvas_move_to(cv, p1x + dx * sz, p1y + dy * sz);
-            rbs_canvas_line_to(cv, p1x - dx * sz * 0.6 - dy * sz * 0.6, p1y - dy * sz * 0.6 + dx * sz * 0.6);
-            rbs_canvas_line_to(cv, p1x - dx * sz * 0.6 + dy * sz * 0.6, p1y - dy * sz * 0.6 - dx * sz * 0.6);
+            rbs_canvas_move_to(cv, p1x + dx * ah, p1y + dy * ah);
+            rbs_canvas_line_to(cv, p1x - dx * ah * 0.6 - dy * ah * 0.6, p1y - dy * ah * 0.6 + dx * ah * 0.6);
+            rbs_canvas_line_to(cv, p1x - dx * ah * 0.6 + dy * ah * 0.6, p1y - dy * ah * 0.6 - dx * ah * 0.6);
             rbs_canvas_close_path(cv);
             rbs_canvas_fill(cv);
             rbs_canvas_restore(cv);
@@ -744,7 +751,7 @@ static int draw_panels(rbs_canvas *cv, double x, double y, double w, double h, c
             snprintf(t, sizeof t, "(%c) %s %s", LETTERS[idx], who, KIND[p]);
             snprintf(ts, sizeof ts, "(%c) %s %s<sub>%d</sub>", LETTERS[idx], KIND[p], p == 3 ? "Y" : "y", part + 1);
             switch (p) {
-            case 0: RBS_FIGKIT_TRY(orbit_panel(cv, b, r, m, method, H, part, t, ts, 0, 0, err)); break;
+            case 0: RBS_FIGKIT_TRY(orbit_panel(cv, b, r, m, method, H, part, t, ts, 0, NULL, err)); break;
             case 1: RBS_FIGKIT_TRY(phase_panel(cv, b, method, H, part, t, ts, err)); break;
             case 2: RBS_FIGKIT_TRY(poincare_panel(cv, b, method, s, part, t, ts, err)); break;
             default: RBS_FIGKIT_TRY(spectrum_panel(cv, b, r, method, s, part, t, ts, err)); break;
@@ -959,12 +966,13 @@ void rbs_fig_speed_operating_short(unsigned roles, double speed, char letter, ch
     snprintf(buf + L, len - L, " %s", sp);
 }
 
-/* The smallest plot side [pt] of method mo's operating orbits laid out in (x, y, w, h) at most side pt each
- * (0: unbounded); INFINITY when mo has none, or another number of columns than n. */
-static int operating_min_side(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, int mo,
-                              size_t n, double side, double *out, rbs_error *err)
+/* The smallest plot width and height [pt] of method mo's operating orbits laid out in (x, y, w, h) at size sz
+ * (NULL: natural, square) and the smallest room their labels leave (*room_h); INFINITY when mo has none, or another
+ * number of columns than n. */
+static int operating_least(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, int mo,
+                           size_t n, const op_size *sz, double *pw, double *ph, double *room_h, rbs_error *err)
 {
-    *out = INFINITY;
+    *pw = *ph = *room_h = INFINITY;
     const rbs_method_result *m = rbs_figkit_method(r, mo);
     size_t hi[RBS_SWEEP_OP_SPEEDS];
     unsigned ro[RBS_SWEEP_OP_SPEEDS];
@@ -979,32 +987,49 @@ static int operating_min_side(rbs_canvas *cv, double x, double y, double w, doub
             int full;
             double eq[2];
             RBS_FIGKIT_TRY(orbit_axes(&ax, cv, operating_cell(&L, x, y, w, h, i, part), m, &m->hist[hi[i]], part, t,
-                                      NULL, 1, side, &full, eq, err));
-            *out = fmin(*out, fmin(ax.plot.w, ax.plot.h));
+                                      NULL, 1, sz, &full, eq, err));
+            *pw = fmin(*pw, ax.plot.w);
+            *ph = fmin(*ph, ax.plot.h);
+            *room_h = fmin(*room_h, ax.room.h);
         }
     return RBS_OK;
 }
 
-int rbs_fig_speed_operating_side(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
-                                 size_t n, double *side, rbs_error *err)
+/* operating_least over both methods */
+static int operating_least2(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r, size_t n,
+                            const op_size *sz, double *pw, double *ph, double *room_h, rbs_error *err)
 {
-    /* the smallest of both methods' panels (a pair at one scale), laid out again at that size until no panel
-     * comes out smaller (a smaller plot, centred, leaves its title less room) */
-    double s = 0;
-    for (int pass = 0; pass < 4; pass++) {
-        double least = INFINITY;
-        for (int k = 0; k < rbs_figkit_nmethods(); k++) {
-            double v;
-            RBS_FIGKIT_TRY(operating_min_side(cv, x, y, w, h, r, rbs_figkit_report_id(k), n, s, &v, err));
-            least = fmin(least, v);
-        }
-        if (!isfinite(least))
-            return rbs_error_set(err, RBS_EINVAL, "operating orbits: no panel to lay out");
-        if (s > 0 && least >= s - 1e-9)
-            break;
-        s = least;
+    *pw = *ph = *room_h = INFINITY;
+    for (int k = 0; k < rbs_figkit_nmethods(); k++) {
+        double a, b, c;
+        RBS_FIGKIT_TRY(operating_least(cv, x, y, w, h, r, rbs_figkit_report_id(k), n, sz, &a, &b, &c, err));
+        *pw = fmin(*pw, a);
+        *ph = fmin(*ph, b);
+        *room_h = fmin(*room_h, c);
     }
-    *side = s;
+    if (!isfinite(*pw) || !isfinite(*ph))
+        return rbs_error_set(err, RBS_EINVAL, "operating orbits: no panel to lay out");
+    return RBS_OK;
+}
+
+int rbs_fig_speed_operating_size(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
+                                 size_t n, rbs_fig_speed_size *out, rbs_error *err)
+{
+    /* the narrowest square plot of both methods' panels (a pair at one size), as tall as the lowest room allows
+     * (the window's ordinate extended), laid out again at that size until no panel comes out smaller (its labels
+     * can need more room at another size) */
+    double pw, ph, room_h;
+    RBS_FIGKIT_TRY(operating_least2(cv, x, y, w, h, r, n, NULL, &pw, &ph, &room_h, err));
+    op_size sz = {fmin(pw, ph), 1};
+    sz.tall = fmax(1.0, room_h / sz.w);
+    for (int pass = 0; pass < 4; pass++) {
+        RBS_FIGKIT_TRY(operating_least2(cv, x, y, w, h, r, n, &sz, &pw, &ph, &room_h, err));
+        const double nw = fmin(pw, ph / sz.tall);
+        if (nw >= sz.w - 1e-9)
+            break;
+        sz.w = nw;
+    }
+    *out = sz;
     return RBS_OK;
 }
 
@@ -1019,15 +1044,15 @@ static int draw_operating(rbs_canvas *cv, double x, double y, double w, double h
         return rbs_error_set(err, RBS_EINVAL, "operating orbits: no operating range or no time history there");
     rbs_figkit_white(cv, x, y, w, h);
     const op_layout L = operating_layout(w, n);
-    double side;
-    RBS_FIGKIT_TRY(rbs_fig_speed_operating_side(cv, x, y, w, h, r, n, &side, err));
+    op_size sz;
+    RBS_FIGKIT_TRY(rbs_fig_speed_operating_size(cv, x, y, w, h, r, n, &sz, err));
     for (size_t i = 0; i < n; i++) {
         const rbs_history *H = &m->hist[hi[i]];
         for (int part = 0; part < 2; part++) {
             char t[96];
             rbs_fig_speed_operating_short(ro[i], H->speed, (char)('a' + (int)i * 2 + part), t, sizeof t);
             RBS_FIGKIT_TRY(orbit_panel(cv, operating_cell(&L, x, y, w, h, i, part), r, m, f->method, H, part, t, NULL,
-                                       1, side, err));
+                                       1, &sz, err));
         }
     }
     return rbs_plot_check(cv, "operating orbits", err);

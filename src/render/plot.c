@@ -579,6 +579,7 @@ int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
         rbs_box p = {o.x + left, o.y + top, o.w - left - right, o.h - top - bottom};
         if (p.w < 10 || p.h < 10)
             return rbs_error_set(err, RBS_EINVAL, "plot region %.0f x %.0f pt too small for its labels", o.w, o.h);
+        ax->room = p;
         if (ax->equal_aspect) {
             double sx = p.w / (ax->x.max - ax->x.min), sy = p.h / (ax->y.max - ax->y.min);
             double s = fmin(sx, sy);
@@ -588,13 +589,13 @@ int rbs_plot_axes_layout(rbs_axes *ax, rbs_error *err)
             p.w = nw;
             p.h = nh;
         }
-        if (ax->plot_max > 0 && p.w > ax->plot_max) {
-            p.x += (p.w - ax->plot_max) / 2;
-            p.w = ax->plot_max;
+        if (ax->plot_max_w > 0 && p.w > ax->plot_max_w) {
+            p.x += (p.w - ax->plot_max_w) / 2;
+            p.w = ax->plot_max_w;
         }
-        if (ax->plot_max > 0 && p.h > ax->plot_max) {
-            p.y += (p.h - ax->plot_max) / 2;
-            p.h = ax->plot_max;
+        if (ax->plot_max_h > 0 && p.h > ax->plot_max_h) {
+            p.y += (p.h - ax->plot_max_h) / 2;
+            p.h = ax->plot_max_h;
         }
         ax->plot = p;
         /* the title starts at the plot's left edge (the region's with title_left); wider than the rest of the

@@ -28,12 +28,16 @@ void rbs_fig_speed_operating_label(unsigned roles, char *buf, size_t len);
  * roles abbreviated ("min", "rated", "MCS", "trip", "LM" = least orbit margin; "/" between roles sharing a speed)
  * and the speed [rad/s] (buf). */
 void rbs_fig_speed_operating_short(unsigned roles, double speed, char letter, char *buf, size_t len);
-/* The plot side [pt] every panel of the operating-orbits figures of r has when the figure of n speeds is drawn in
- * (x, y, w, h) on cv [pt]: the smallest any panel of either method's figure (of n speeds) allows, so that the
- * panels of a figure, and the VP and traditional figures of the pair, share one plot size. Lays out only (draws
- * nothing). RBS_EINVAL when no method has n speeds. */
-int rbs_fig_speed_operating_side(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
-                                 size_t n, double *side, rbs_error *err);
+/* The one plot size of the operating-orbits figures of r drawn n speeds wide in (x, y, w, h) on cv [pt]: every
+ * panel's plot region is w [pt] wide and tall × w high (the window's ordinate span tall times its abscissa span, so
+ * one scale on both axes), the narrowest square any panel of either method's figure of n speeds allows, made
+ * as tall as the lowest room the labels leave; the panels of a figure, and the VP and traditional figures of the
+ * pair, share it. Lays out only (draws nothing). RBS_EINVAL when no method has n speeds. */
+typedef struct rbs_fig_speed_size {
+    double w, tall;
+} rbs_fig_speed_size;
+int rbs_fig_speed_operating_size(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
+                                 size_t n, rbs_fig_speed_size *out, rbs_error *err);
 
 /* Where a zoomed orbit's clearance inset goes (issue 23): the plot is [px0, px0 + pw] × [py0, py0 + ph] [pt, y
  * down]; px, py the n points it must not cover (the orbit and the static equilibrium, in pt; non-finite ones

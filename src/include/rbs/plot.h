@@ -86,9 +86,10 @@ typedef struct rbs_axes {
      * them, and one that would cover them wherever it goes is shortened to its number ("trip 6300 rpm" ->
      * "6300 rpm") where that fits clear of them; else the full label, fewest points covered */
     int labels_off_curves;
-    /* issue 23: > 0: the plot region at most this wide and this high [pt], centred in the room the labels leave
-     * (the panels of one figure laid out at one plot size); 0: as large as the room allows */
-    double plot_max;
+    /* issue 23: > 0: the plot region at most plot_max_w wide and plot_max_h high [pt], centred in the room the
+     * labels leave (the panels of one figure laid out at one plot size); 0: as large as the room allows */
+    double plot_max_w, plot_max_h;
+    rbs_box room;                    /* after layout: the room the labels leave the plot (before aspect and caps) */
     /* issue 23: 1: the title starts at the region's left edge (not the plot's), so a small panel's title has the
      * region's width */
     int title_left;
