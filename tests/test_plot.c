@@ -1411,6 +1411,102 @@ static void test_orbit_keyphasor_marks(void **state)
     rbs_results_free(r);
 }
 
+/* Issue 23: the orbits where the pump runs draw the clearance circle (r = 1, radius C of the disk, c of the
+ * journal). Every history's disk and journal orbit made a circle of radius 0.5 about the bearing centre (span
+ * 1 > 0.5: the whole clearance circle in view); the traditional figure's disk panel (left half) is found by its
+ * orbit's pixels (the method colour: mean = the centre, median distance = 0.5 in pixels), and the circle of twice
+ * that radius must be dark grey ink (the circle's 0.3 grey, r = g = b) at 70 % of 144 angles at least (the
+ * notes' white boxes cover a little of it). Removing the circle's arc leaves none of them inked. */
+static int cmp_double(const void *a, const void *b)
+{
+    const double x = *(const double *)a, y = *(const double *)b;
+    return (x > y) - (x < y);
+}
+
+static void test_orbit_clearance_circle(void **state)
+{
+    (void)state;
+    rbs_results *r = fixture();
+    for (size_t k = 0; k < r->n_methods; k++)
+        for (size_t i = 0; i < r->methods[k].n_hist; i++) {
+            rbs_history *H = &r->methods[k].hist[i];
+            for (size_t j = 0; j < H->n; j++) {
+                const double a = 2 * M_PI * (double)j / 97.3;
+                H->data[j * RBS_NPC + 0] = H->data[j * RBS_NPC + 2] = 0.5 * cos(a);
+                H->data[j * RBS_NPC + 1] = H->data[j * RBS_NPC + 3] = 0.5 * sin(a);
+            }
+        }
+    int W, H;
+    double h;
+    cairo_surface_t *s = figure_image(r, "operating-orbits", &W, &H, &h);
+    const rbs_rgb c = rbs_figkit_method_color(RBS_METHOD_TRAD);
+    const int cr = (int)lround(c.r * 255), cg = (int)lround(c.g * 255), cb = (int)lround(c.b * 255);
+    /* the orbit's pixels in the disk panel (left half) */
+    const size_t cap = (size_t)W * (size_t)H / 2;
+    double *px = malloc(cap * sizeof *px), *py = malloc(cap * sizeof *py), *dist = malloc(cap * sizeof *dist);
+    assert_true(px && py && dist);
+    size_t n = 0;
+    double mx = 0, my = 0;
+    for (int y = 0; y < H; y++)
+        for (int x = 0; x < W / 2; x++) {
+            const uint32_t v = pixel(s, x, y);
+            const int R = (int)((v >> 16) & 0xff), G = (int)((v >> 8) & 0xff), B = (int)(v & 0xff);
+            if (abs(R - cr) + abs(G - cg) + abs(B - cb) < 40 && n < cap) {
+                px[n] = x;
+                py[n] = y;
+                mx += x;
+                my += y;
+                n++;
+            }
+        }
+    assert_true(n > 100);
+    mx /= (double)n;
+    my /= (double)n;
+    /* the centre: the point near the mean (the arrow head pulls the mean off) about which most orbit pixels lie
+     * within 1.5 px of their median distance */
+    double cx = mx, cy = my, R0 = 0;
+    size_t best = 0;
+    for (int i = -30; i <= 30; i++)
+        for (int j = -30; j <= 30; j++) {
+            const double x0 = mx + i, y0 = my + j;
+            for (size_t k = 0; k < n; k++)
+                dist[k] = hypot(px[k] - x0, py[k] - y0);
+            qsort(dist, n, sizeof dist[0], cmp_double);
+            const double med = dist[n / 2];
+            size_t near = 0;
+            for (size_t k = 0; k < n; k++)
+                near += fabs(dist[k] - med) < 1.5;
+            if (near > best) {
+                best = near;
+                cx = x0;
+                cy = y0;
+                R0 = 2 * med;
+            }
+        }
+    int inked = 0;
+    for (int k = 0; k < 144; k++) {
+        const double a = 2 * M_PI * k / 144;
+        int hit = 0;
+        for (int d = -2; d <= 2 && !hit; d++) {
+            const int x = (int)lround(cx + (R0 + d) * cos(a)), y = (int)lround(cy - (R0 + d) * sin(a));
+            if (x < 0 || y < 0 || x >= W || y >= H)
+                continue;
+            const uint32_t v = pixel(s, x, y);
+            const int R = (int)((v >> 16) & 0xff), G = (int)((v >> 8) & 0xff), B = (int)(v & 0xff);
+            hit = R < 150 && abs(R - G) < 8 && abs(G - B) < 8;
+        }
+        inked += hit;
+    }
+    print_message("# clearance circle: inked at %d of 144 angles\n", inked);
+    if (inked < 101)
+        fail_msg("clearance circle (radius %.1f px about %.1f, %.1f): inked at %d of 144 angles", R0, cx, cy, inked);
+    free(px);
+    free(py);
+    free(dist);
+    cairo_surface_destroy(s);
+    rbs_results_free(r);
+}
+
 /* Issue 23: the rotor schematic draws from the fixture's parameters, and without any recorded (its note then
  * says it is not to scale) — in both cases without a text outside its box (rbs_plot_check). */
 static void test_model_schematic(void **state)
@@ -2037,7 +2133,7 @@ int main(void)
         cmocka_unit_test(test_titles_wrap_not_cut), cmocka_unit_test(test_column_aspects), cmocka_unit_test(test_bode_unstable_gap),
         cmocka_unit_test(test_bode_journal_markers),
         cmocka_unit_test(test_coefficients_cross_coupled), cmocka_unit_test(test_orbit_inset_place),
-        cmocka_unit_test(test_orbit_keyphasor_marks),
+        cmocka_unit_test(test_orbit_keyphasor_marks), cmocka_unit_test(test_orbit_clearance_circle),
         cmocka_unit_test(test_model_schematic), cmocka_unit_test(test_map_operating_visible),
         cmocka_unit_test(test_vline_label_off_cloud), cmocka_unit_test(test_vline_label_off_curve),
         cmocka_unit_test(test_campbell_labels_on_curves),
