@@ -3,8 +3,8 @@
 # pump-short-bearing's design review and their exported figures (coarse sweeps):
 #   - the full-spectrum cascades of the disk and the journal, both methods, carry the order lines ±0.5×,
 #     ±1×, ±2× on one reverse < 0 < forward axis (pdftotext of `figures --only full-cascade --format pdf`);
-#   - the operating orbits name min, rated, MCS, trip and the least orbit margin, and every orbit panel its
-#     whirl direction (forward / reverse);
+#   - the operating orbits name min, rated, MCS, trip and the least orbit margin (LM in the short panel
+#     titles; the caption spells it out), and every orbit panel its whirl direction (forward / reverse);
 #   - the sentence on the oil-film instability names the journal's dominant line of each method as
 #     results.json records it (oil_whirl_line_order) and calls it half-frequency only as far as the orders
 #     lie in 0.40–0.60× (words from the data: 0.37× is not a half-frequency whirl).
@@ -40,7 +40,7 @@ for v in pump-default pump-short-bearing; do
         f=$T/$v.oo/operating-orbits-$m.pdf
         [ -s "$f" ] || { bad="$bad $m:missing"; continue; }
         t=$(pdftotext "$f" - 2>/dev/null | tr '\n' ' ')
-        for lab in min rated MCS trip "least orbit margin"; do
+        for lab in min rated MCS trip LM; do
             grep -qw -- "$lab" <<<"$t" || bad="$bad $m:'$lab'"
         done
         npan=$(grep -oE '\([a-j]\) ' <<<"$t" | sort -u | wc -l)
