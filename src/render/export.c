@@ -10,7 +10,7 @@
  * finishing, and mapped to RBS_ELIB.
  *
  * PNG (issue 23): written here (signature, IHDR, one IDAT, IEND), the scanlines unfiltered and deflated by
- * libdeflate at level 1 (png_encode); SVG (issue 23): cairo's text
+ * libdeflate at level 2 (png_encode); SVG (issue 23): cairo's text
  * compacted (rbs_export_svg_compact: the grid, relative and decimated path data, repeated stroke segments
  * written once, one class per style).
  * cairo's PNG writer records no resolution, so a pHYs chunk (pixels per metre = dpi / 0.0254, unit 1)
@@ -115,13 +115,14 @@ static void png_chunk(rbs_buf *mb, const char type[4], const unsigned char *data
 /* issue 23: the image surface s as an 8-bit RGBA PNG into mb (RGB when every pixel is opaque, as a figure
  * on its white background is): the scanlines with filter type 0 (None), one zlib stream by libdeflate at level
  * RBS_EXPORT_PNG_LEVEL in one IDAT chunk, then IEND (ISO/IEC 15948 §5, §11.2). The pixels are those cairo's own
- * writer writes (un-premultiplied ARGB32). Measured on pump-default's 41 figures at 300 dpi (callgrind, one
- * thread): zlib level 1 through libpng (e580230) spent 9.25e9 of 18.93e9 instructions deflating;
- * libdeflate's level 1 (a faster matcher and SIMD Adler-32) less (see doc/issue23-audit.md), the decoded
- * pixels the same. No row filter: the Up filter cost 2.1e9 instructions and made the files 4 % larger
+ * writer writes (un-premultiplied ARGB32). Measured on pump-default's 41 figures at 300 dpi (one thread):
+ * zlib level 1 through libpng (e580230) spent 9.25e9 of 18.93e9 instructions deflating (callgrind); on the
+ * raw scanlines (347 MB) natively zlib level 1 took 0.77 s CPU for 16.0 MB, libdeflate 1.14 level 1 1.10 s
+ * (14.9 MB; its level-1 matcher is the slow one here), level 2 0.64 s (14.1 MB), level 3 0.66 s, level 6
+ * 0.83 s (13.3 MB) (min of 4, ctypes, load 10); the decoded pixels the same. No row filter: the Up filter cost 2.1e9 instructions and made the files 4 % larger
  * (figures are mostly flat areas and antialiased lines). The opaque rows are converted by a branch-free loop.
  * Allocates the scanlines (h · (1 + 4·w) bytes at most) and the compressed stream for the call. */
-#define RBS_EXPORT_PNG_LEVEL 1
+#define RBS_EXPORT_PNG_LEVEL 2
 static int png_encode(cairo_surface_t *s, rbs_buf *mb, rbs_error *err)
 {
     cairo_surface_flush(s);
