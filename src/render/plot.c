@@ -762,7 +762,7 @@ int rbs_plot_axes_frame(rbs_axes *ax, rbs_error *err)
     if (ax->title[0]) {
         /* wrapped to the width the layout measured (never shortened) */
         const rbs_box *t = &ax->title_box;
-        double maxw = ax->outer.x + ax->outer.w - PAD - ax->plot.x;
+        double maxw = ax->outer.x + ax->outer.w - PAD - t->x; /* t->x: the plot's left edge, or the region's */
         if ((st = rbs_plot_text_wrapped(cv, t->x, t->y, ax->title_lines > 1 ? maxw : maxw + 1e3, ax->title,
                                         RBS_PLOT_TITLE_PT, rbs_pl_ink, NULL, err)))
             return st;
