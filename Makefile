@@ -74,9 +74,9 @@ endif
 # --- dependencies -------------------------------------------------------------------------------------
 # Libraries of the program (pkg-config names) and the Debian packages that provide them; cmocka is only
 # for the unit tests (build/unit-tools.stamp), so a plain `make` neither needs nor links it.
-PKGS      := inih jansson lapacke fftw3 cairo pangocairo pixman-1 libcrypto zlib libpng16 libdeflate
+PKGS      := inih jansson lapacke fftw3 cairo pangocairo pixman-1 libcrypto zlib libpng16
 DEB_PKGS  := pkg-config libinih-dev libjansson-dev liblapacke-dev liblapack-dev \
-             libfftw3-dev libcairo2-dev libpixman-1-dev libpango1.0-dev libhpdf-dev libssl-dev zlib1g-dev libpng-dev libdeflate-dev fonts-dejavu-core
+             libfftw3-dev libcairo2-dev libpixman-1-dev libpango1.0-dev libhpdf-dev libssl-dev zlib1g-dev libpng-dev fonts-dejavu-core
 LIB_CHECK := command -v pkg-config && pkg-config --exists $(PKGS) && [ -f /usr/include/hpdf.h ] && \
              [ -f /usr/share/fonts/truetype/dejavu/DejaVuSansMono.ttf ]
 

@@ -9,8 +9,7 @@
  * cairo's sticky error status is checked on the context and the surface after drawing and after
  * finishing, and mapped to RBS_ELIB.
  *
- * PNG (issue 23): written here (signature, IHDR, one IDAT, IEND), the scanlines unfiltered and deflated by
- * libdeflate at level 2 (png_encode); SVG (issue 23): cairo's text
+ * PNG (issue 23): libpng at zlib level 1 with no row filter (png_encode); SVG (issue 23): cairo's text
  * compacted (rbs_export_svg_compact: the grid, relative and decimated path data, repeated stroke segments
  * written once, one class per style).
  * cairo's PNG writer records no resolution, so a pHYs chunk (pixels per metre = dpi / 0.0254, unit 1)
@@ -23,7 +22,7 @@
 #include <cairo.h>
 #include <limits.h>
 #include <math.h>
-#include <libdeflate.h>
+#include <png.h>
 #include <stdlib.h>
 #include <stdint.h>
 #include <string.h>
@@ -96,41 +95,50 @@ int rbs_export_png_set_dpi(unsigned char **png, size_t *n, double dpi, rbs_error
     return RBS_OK;
 }
 
-/* A PNG chunk (length, type, data, CRC-32 of type and data) appended to mb. */
-static void png_chunk(rbs_buf *mb, const char type[4], const unsigned char *data, size_t n)
+/* libpng's error callback: the message kept, then back to png_encode's setjmp. */
+static void png_fail(png_structp png, png_const_charp msg)
 {
-    unsigned char head[8], tail[4];
-    put_be32(head, (unsigned long)n);
-    memcpy(head + 4, type, 4);
-    uint32_t crc = libdeflate_crc32(0, head + 4, 4);
-    if (n)
-        crc = libdeflate_crc32(crc, data, n);
-    put_be32(tail, crc);
-    rbs_buf_append(mb, head, sizeof head);
-    if (n)
-        rbs_buf_append(mb, data, n);
-    rbs_buf_append(mb, tail, sizeof tail);
+    rbs_error *err = png_get_error_ptr(png);
+    if (err)
+        rbs_error_set(err, RBS_ELIB, "PNG encoding: libpng: %s", msg);
+    png_longjmp(png, 1);
 }
 
+static void png_mem_write(png_structp png, png_bytep data, png_size_t n)
+{
+    rbs_buf *b = png_get_io_ptr(png);
+    rbs_buf_append(b, data, n);
+    if (b->failed)
+        png_error(png, "out of memory");
+}
+
+static void png_no_flush(png_structp png) { (void)png; }
+
 /* issue 23: the image surface s as an 8-bit RGBA PNG into mb (RGB when every pixel is opaque, as a figure
- * on its white background is): the scanlines with filter type 0 (None), one zlib stream by libdeflate at level
- * RBS_EXPORT_PNG_LEVEL in one IDAT chunk, then IEND (ISO/IEC 15948 §5, §11.2). The pixels are those cairo's own
- * writer writes (un-premultiplied ARGB32). Measured on pump-default's 41 figures at 300 dpi (one thread):
- * zlib level 1 through libpng (e580230) spent 9.25e9 of 18.93e9 instructions deflating (callgrind); on the
- * raw scanlines (347 MB) natively zlib level 1 took 0.77 s CPU for 16.0 MB, libdeflate 1.14 level 1 1.10 s
- * (14.9 MB; its level-1 matcher is the slow one here), level 2 0.64 s (14.1 MB), level 3 0.66 s, level 6
- * 0.83 s (13.3 MB) (min of 4, ctypes, load 10); the decoded pixels the same. No row filter: the Up filter cost 2.1e9 instructions and made the files 4 % larger
- * (figures are mostly flat areas and antialiased lines). The opaque rows are converted by a branch-free loop.
- * Allocates the scanlines (h · (1 + 4·w) bytes at most) and the compressed stream for the call. */
-#define RBS_EXPORT_PNG_LEVEL 2
-static int png_encode(cairo_surface_t *s, rbs_buf *mb, rbs_error *err)
+ * on its white background is), through libpng with the fast settings: zlib level RBS_EXPORT_PNG_LEVEL and no
+ * row filter (PNG_FILTER_NONE). The pixels are those cairo's own writer writes (un-premultiplied ARGB32).
+ * Measured on pump-default's 40 figures at 300 dpi (callgrind, one thread): the Up filter cost 2.1e9
+ * instructions and made deflate slower and the files 4 % larger than no filter (figures are mostly flat areas
+ * and antialiased lines, where Up's differences are no more compressible than the pixels); the adaptive
+ * filter search and level-6 deflate were 3/4 of `figures --format png` before that. The opaque rows are
+ * converted by a branch-free loop. row is a caller-owned buffer of 4·width bytes. */
+#define RBS_EXPORT_PNG_LEVEL 1
+static int png_encode(cairo_surface_t *s, rbs_buf *mb, unsigned char *row, rbs_error *err)
 {
     cairo_surface_flush(s);
     const int w = cairo_image_surface_get_width(s), h = cairo_image_surface_get_height(s);
     const int stride = cairo_image_surface_get_stride(s);
     const unsigned char *px = cairo_image_surface_get_data(s);
-    if (w <= 0 || h <= 0 || !px)
-        return rbs_error_set(err, RBS_ELIB, "PNG encoding: empty image");
+    png_structp png = png_create_write_struct(PNG_LIBPNG_VER_STRING, err, png_fail, NULL);
+    png_infop info = png ? png_create_info_struct(png) : NULL;
+    if (!png || !info) {
+        png_destroy_write_struct(&png, NULL);
+        return rbs_error_set(err, RBS_ENOMEM, "PNG encoding: out of memory");
+    }
+    if (setjmp(png_jmpbuf(png))) {
+        png_destroy_write_struct(&png, &info);
+        return err && err->status ? err->status : RBS_ELIB;
+    }
     /* an RGB24 surface (what rbs_export_figure draws on) is opaque by its format; an ARGB32 one when the AND
      * of its pixels has alpha 255 (a figure on its white background) */
     uint32_t all = 0xffffffffu;
@@ -141,28 +149,24 @@ static int png_encode(cairo_surface_t *s, rbs_buf *mb, rbs_error *err)
             all &= src[x];
     }
     const int opaque = rgb24 || all >> 24 == 255; /* RGB: a quarter less to deflate */
-    const size_t ch = opaque ? 3 : 4, line = 1 + ch * (size_t)w, raw_n = line * (size_t)h;
-    unsigned char *raw = malloc(raw_n + 1); /* + 1: the word store of the last pixel's spare byte */
-    struct libdeflate_compressor *z = libdeflate_alloc_compressor(RBS_EXPORT_PNG_LEVEL);
-    const size_t bound = z ? libdeflate_zlib_compress_bound(z, raw_n) : 0;
-    unsigned char *out = z ? malloc(bound) : NULL;
-    if (!raw || !z || !out) {
-        free(raw);
-        free(out);
-        if (z)
-            libdeflate_free_compressor(z);
-        return rbs_error_set(err, RBS_ENOMEM, "PNG encoding: out of memory");
-    }
+    const int ch = opaque ? 3 : 4;
+    png_set_write_fn(png, mb, png_mem_write, png_no_flush);
+    png_set_compression_level(png, RBS_EXPORT_PNG_LEVEL);
+    png_set_compression_strategy(png, Z_DEFAULT_STRATEGY);
+    png_set_filter(png, PNG_FILTER_TYPE_BASE, PNG_FILTER_NONE);
+    png_set_IHDR(png, info, (png_uint_32)w, (png_uint_32)h, 8, opaque ? PNG_COLOR_TYPE_RGB : PNG_COLOR_TYPE_RGB_ALPHA,
+                 PNG_INTERLACE_NONE,
+                 PNG_COMPRESSION_TYPE_BASE, PNG_FILTER_TYPE_BASE);
+    png_write_info(png, info);
     for (int y = 0; y < h; y++) {
         const uint32_t *src = (const uint32_t *)(const void *)(px + (size_t)y * (size_t)stride);
-        unsigned char *q = raw + (size_t)y * line;
-        *q++ = 0; /* filter type None */
+        unsigned char *q = row;
         if (opaque) { /* native xRGB (alpha 255 or unused): premultiplied is straight */
             int x = 0;
 #if defined(__GNUC__) && defined(__BYTE_ORDER__) && __BYTE_ORDER__ == __ORDER_LITTLE_ENDIAN__
             /* one word per pixel: xRGB byte-swapped and shifted is R G B 0 in memory, the 0 overwritten by the
-             * next pixel (or the next row's filter byte) */
-            for (; x < w; x++, q += 3) {
+             * next pixel (8 instructions a pixel against 14 for three byte stores) */
+            for (; x + 1 < w; x++, q += 3) {
                 const uint32_t t = __builtin_bswap32(src[x]) >> 8;
                 memcpy(q, &t, 4);
             }
@@ -173,6 +177,7 @@ static int png_encode(cairo_surface_t *s, rbs_buf *mb, rbs_error *err)
                 q[1] = (unsigned char)(v >> 8);
                 q[2] = (unsigned char)v;
             }
+            png_write_row(png, row);
             continue;
         }
         for (int x = 0; x < w; x++, q += ch) { /* premultiplied native ARGB -> straight RGBA, as cairo does */
@@ -188,27 +193,11 @@ static int png_encode(cairo_surface_t *s, rbs_buf *mb, rbs_error *err)
                 q[3] = (unsigned char)a;
             }
         }
+        png_write_row(png, row);
     }
-    const size_t zn = libdeflate_zlib_compress(z, raw, raw_n, out, bound);
-    libdeflate_free_compressor(z);
-    free(raw);
-    if (!zn || zn > 0x7fffffffu) {
-        free(out);
-        return rbs_error_set(err, RBS_ELIB, "PNG encoding: libdeflate could not compress %zu bytes", raw_n);
-    }
-    static const unsigned char SIG[8] = {0x89, 'P', 'N', 'G', 0x0d, 0x0a, 0x1a, 0x0a};
-    unsigned char ihdr[13];
-    put_be32(ihdr, (unsigned long)w);
-    put_be32(ihdr + 4, (unsigned long)h);
-    ihdr[8] = 8;                  /* bit depth */
-    ihdr[9] = opaque ? 2 : 6;     /* colour type: RGB, RGBA */
-    ihdr[10] = ihdr[11] = ihdr[12] = 0; /* deflate, adaptive filtering (each row's type byte), no interlace */
-    rbs_buf_append(mb, SIG, sizeof SIG);
-    png_chunk(mb, "IHDR", ihdr, sizeof ihdr);
-    png_chunk(mb, "IDAT", out, zn);
-    png_chunk(mb, "IEND", NULL, 0);
-    free(out);
-    return mb->failed ? rbs_error_set(err, RBS_ENOMEM, "PNG encoding: out of memory") : RBS_OK;
+    png_write_end(png, info);
+    png_destroy_write_struct(&png, &info);
+    return RBS_OK;
 }
 
 /* ---- SVG compaction (issue 23) ----
@@ -987,7 +976,9 @@ int rbs_export_figure(const rbs_results *r, const rbs_figure *f, int fmt, double
         cairo_destroy(cr);
     }
     if (st == RBS_OK && fmt == RBS_EXPORT_PNG) {
-        st = png_encode(s, &mb, err);
+        unsigned char *row = malloc(4 * (size_t)cairo_image_surface_get_width(s));
+        st = row ? png_encode(s, &mb, row, err) : rbs_error_set(err, RBS_ENOMEM, "%s: out of memory", f->id);
+        free(row);
         if (st != RBS_OK)
             rbs_error_prefix(err, st, "%s", f->id);
     }
