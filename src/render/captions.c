@@ -105,6 +105,8 @@ static void cap_operating(const rbs_results *r, const rbs_figure *f, const char 
     for (size_t i = 0; i < no; i++) {
         char lab[96], sp[32];
         rbs_fig_speed_operating_label(ro[i], lab, sizeof lab);
+        if (ro[i] & (1u << RBS_OPSPEED_ORBIT)) /* the panel titles' abbreviation */
+            strncat(lab, " (LM)", sizeof lab - strlen(lab) - 1);
         rbs_figkit_fmt_speed(sp, sizeof sp, m->hist[hi[i]].speed);
         const size_t L = strlen(cols);
         snprintf(cols + L, sizeof cols - L, "%s(%c, %c) %s at %s rad/s (%.0f rpm)", i ? "; " : "", (char)('a' + 2 * i),
@@ -114,8 +116,7 @@ static void cap_operating(const rbs_results *r, const rbs_figure *f, const char 
              "Orbits where the pump runs, %s method, beside the characteristic-speed panels: disk x1–y1 and "
              "journal x2–y2 at the operating range's minimum, rated, maximum continuous (MCS) and trip speeds "
              "and at the speed of the smallest orbit margin (decrement of the synchronous orbit's Floquet "
-             "multipliers), each at the nearest swept speed: %s. Panel titles: the letter, the roles (LM: least "
-             "orbit margin) and the speed in rad/s; all panels at one plot size. Keyphasor dots once per revolution, static "
+             "multipliers), each at the nearest swept speed: %s. Keyphasor dots once per revolution, static "
              "equilibrium (red +), the direction of precession as an arrow and the word forward/backward, "
              "inside the clearance circle (r = 1) when the orbit is large, else zoomed, with the clearance circle "
              "in an inset in a free right-hand corner (the orbit to its scale, the zoomed window as a black "
