@@ -10,7 +10,10 @@
  * Panel titles that do not fit their panel fall back to a short form ("(i) Poincaré y2"); the
  * classification label of a Poincaré map goes into a band above its points (the ordinate is extended for it).
  * Four columns at page width; in a journal column two (disk left, journal right) with a row per kind,
- * about 1.6 times as high as wide. References: the paper Figs 14-16; doc/method.md §6.1 (orbit conventions). */
+ * about 1.6 times as high as wide. The orbits where the pump runs (issue 23) lay every panel of both methods'
+ * figures out first and draw them all at one plot size (the narrowest square, as tall as the lowest room allows,
+ * the window's ordinate extended at one scale), titled on one line from the cell's left edge ("(c) LM 600").
+ * References: the paper Figs 14-16; doc/method.md §6.1 (orbit conventions). */
 #include "rbs/fig_speed.h"
 
 #include <math.h>
