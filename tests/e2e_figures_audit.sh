@@ -4,7 +4,7 @@
 #   - the full-spectrum cascades of the disk and the journal, both methods, carry the order lines ±0.5×,
 #     ±1×, ±2× on one reverse < 0 < forward axis (pdftotext of `figures --only full-cascade --format pdf`);
 #   - the operating orbits name min, rated, MCS, trip and the least orbit margin (LM in the short panel
-#     titles; the caption spells it out), and every orbit panel its whirl direction (forward / reverse);
+#     titles; the caption spells it out), and every orbit panel its whirl direction (forward / backward, fwd / bwd in a narrow panel);
 #   - the sentence on the oil-film instability names the journal's dominant line of each method as
 #     results.json records it (oil_whirl_line_order) and calls it half-frequency only as far as the orders
 #     lie in 0.40–0.60× (words from the data: 0.37× is not a half-frequency whirl).
@@ -44,7 +44,7 @@ for v in pump-default pump-short-bearing; do
             grep -qw -- "$lab" <<<"$t" || bad="$bad $m:'$lab'"
         done
         npan=$(grep -oE '\([a-j]\) ' <<<"$t" | sort -u | wc -l)
-        ndir=$(grep -oE 'forward|reverse' <<<"$t" | wc -l)
+        ndir=$(grep -oE 'forward|backward|reverse|fwd|bwd' <<<"$t" | wc -l)
         [ "$npan" -ge 8 ] && [ "$ndir" -eq "$npan" ] || bad="$bad $m:$ndir directions for $npan panels"
     done
     [ -z "$bad" ] && ok "$v: operating orbits at min, rated, MCS, trip and the least orbit margin, each panel with its whirl direction" ||

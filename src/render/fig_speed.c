@@ -469,6 +469,11 @@ static int orbit_panel(rbs_canvas *cv, rbs_box bx, const rbs_results *r, const r
     }
     double nw, nh;
     RBS_FIGKIT_TRY(rbs_plot_text_size(cv, note, RBS_PLOT_TICK_PT - 1, &nw, &nh, err));
+    if (nw > ax.plot.w - 4) { /* a narrow panel (five operating speeds): "fwd"/"bwd" (the captions say so)
+                               * rather than the note cut to "forward, zo…" */
+        snprintf(note, sizeof note, "%s%s", area > 0 ? "fwd" : "bwd", full ? "" : ", zoomed");
+        RBS_FIGKIT_TRY(rbs_plot_text_size(cv, note, RBS_PLOT_TICK_PT - 1, &nw, &nh, err));
+    }
     rbs_canvas_save(cv);
     rbs_canvas_set_rgba(cv, 1, 1, 1, 0.85);
     rbs_canvas_rectangle(cv, ax.plot.x + 1, ax.plot.y + 1, fmin(nw + 2, ax.plot.w - 2), nh);
