@@ -167,7 +167,15 @@ static void methods_sensitivity(rbs_report_ctx *c)
             }
             cells[q] = cell[q];
         }
-        rbs_pdfdoc_table_row(&c->doc, &t, cells);
+        int wrap = 0; /* a window cell wider than its column (paper-geometry: "1380–1400 P5 …") wraps */
+        for (int q = 1; q < cols && row == 4; q++) {
+            const char *next;
+            wrap |= rbs_pdfdoc_table_wrap(&c->doc, &t, cells[q], t.w[q] - 6, &next) < strlen(cells[q]);
+        }
+        if (wrap)
+            rbs_pdfdoc_table_row_wrap(&c->doc, &t, cells);
+        else
+            rbs_pdfdoc_table_row(&c->doc, &t, cells);
     }
     rbs_pdfdoc_table_end(&c->doc);
     rbs_pdfdoc_para(&c->doc,
