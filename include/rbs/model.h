@@ -16,6 +16,11 @@ typedef struct rbs_rotor_params {
     double d1, d2, d3;   /* [N s/m] structural damping */
     double e1;           /* [m] disk mass eccentricity (unbalance) */
     double g;            /* [m/s²] gravity, along −Y */
+    /* the Jeffcott topology's own (rotor_jeffcott.c; m1, k1, d1, e1, g are its disk mass, shaft stiffness,
+     * damping, eccentricity and gravity): support stiffness ks [N/m] (0: rigid supports) in series with k1,
+     * applied cross-coupled stiffness q [N/m] at the disk (force −q·Y on X, +q·X on Y) */
+    double ks, q;
+    const struct rbs_rotor_type *type; /* the rotor topology (src/include/rbs/rotor_type.h; NULL: threemass) */
 } rbs_rotor_params;
 
 /* CFD (or stand-in) samples of the seal flow: one row per (eps, rpm). */

@@ -3,10 +3,13 @@
 #ifndef RBS_ROTOR_H
 #define RBS_ROTOR_H
 
+#include <stddef.h>
+
 #include "rbs/error.h"
 #include "rbs/model.h"
 
-#define RBS_NSTATE 12
+#define RBS_NSTATE 12   /* the state size of the default topology, threemass */
+#define RBS_MAX_STATE 12 /* the largest state of any rotor topology (stack arrays; src/include/rbs/rotor_type.h) */
 /* State layout: X1 Y1 X2 Y2 X3 Y3 [m], then their time derivatives [m/s]. Index 1 = disk, 2/3 = journals. */
 
 typedef struct rbs_rotor rbs_rotor;
@@ -47,7 +50,7 @@ int rbs_rotor_clamped(const rbs_rotor *r, const double *y);
  * (velocities 0); *residual the final max |force| / total weight. */
 int rbs_rotor_equilibrium(const rbs_rotor *r, double *y, double *residual, rbs_error *err);
 
-/* Static force balance residual [N] (6 values) at positions q (6 values). */
+/* Static force balance residual [N] (6 values) at positions q (6 values): threemass; NaN for another topology. */
 void rbs_rotor_static_residual(const rbs_rotor *r, const double *q, double *res);
 
 /* Jacobian ∂f/∂y (12×12, row-major) of the autonomous part of the RHS at y by central differences with
@@ -64,6 +67,18 @@ double rbs_rotor_table_error(const rbs_rotor *r);  /* its measured max relative 
 
 /* Scales that make the state dimensionless (doc/method.md §2): C, C, c, c, c, c, then the same × Ω. */
 void rbs_rotor_scales(const rbs_rotor *r, double *scale);
+
+/* The rotor's topology (m->rotor.type, src/include/rbs/rotor_type.h: threemass by default, jeffcott): its
+ * state size (<= RBS_MAX_STATE; positions of station k at 2k, 2k+1, velocities from n/2 on), its station count
+ * and the name of station k ("disk", "journal 2", ...; NULL out of range), its name. */
+size_t rbs_rotor_nstate(const rbs_rotor *r);
+size_t rbs_rotor_nstations(const rbs_rotor *r);
+const char *rbs_rotor_station_name(const rbs_rotor *r, size_t k);
+const char *rbs_rotor_type_name(const rbs_rotor *r);
+
+/* The disk's (station 0's) effective mass [kg] at state y (threemass: M1 + Mf at the disk's ε) and the
+ * unbalance force's amplitude [N] at speed W [rad/s] (M1 E1 W²): the linear unbalance response and Q0. */
+void rbs_rotor_disk_linear(const rbs_rotor *r, const double *y, double W, double *mass, double *unbalance);
 
 /* Unbalance on/off (default on); the linear-stability analysis and tests switch it off. */
 void rbs_rotor_set_unbalance(rbs_rotor *r, int on);

@@ -15,11 +15,13 @@
 #include "rbs/rotor.h"
 
 #include "rbs/coeff_source.h"
+#include "rbs/rotor_type.h"
 #include "rbs/seal_model.h"
 
 #include <lapacke.h>
 #include <math.h>
 #include <stdint.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -39,7 +41,14 @@ struct rbs_rotor {
     void *ss;
     double unb_amp, inv_m2, inv_m3;
     int have_speed, have_fast; /* the state above is for (omega, have_fast) */
+    /* the topology (rbs/rotor_type.h) and its state: the rotor itself for threemass (the code below), which
+     * the public functions run inline; another topology's own (its alloc), to which they dispatch */
+    const rbs_rotor_type *tt;
+    void *ts;
 };
+
+/* 1 when r is another topology than the threemass code of this file (the public functions dispatch) */
+static inline int other_topology(const rbs_rotor *r) { return r->tt != &rbs_rotor_type_threemass; }
 
 int rbs_rotor_new(rbs_rotor **out, const rbs_model *m, int method, rbs_error *err)
 {
@@ -88,6 +97,19 @@ int rbs_rotor_new_source(rbs_rotor **out, const rbs_model *m, const rbs_coeff_so
     }
     r->inv_m2 = 1.0 / m->rotor.m2;
     r->inv_m3 = 1.0 / m->rotor.m3;
+    r->tt = rbs_rotor_params_type(&m->rotor);
+    r->ts = r;
+    if (r->tt->alloc) {
+        r->ts = NULL;
+        const int tst = r->tt->alloc(m, &r->ts, err);
+        if (tst != RBS_OK) {
+            r->st->free(r->ss);
+            r->bt->free(r->bs);
+            src->free(cs);
+            free(r);
+            return tst;
+        }
+    }
     *out = r;
     return RBS_OK;
 }
@@ -99,12 +121,16 @@ void rbs_rotor_free(rbs_rotor *r)
     r->src->free(r->cs);
     r->bt->free(r->bs);
     r->st->free(r->ss);
+    if (r->tt->alloc)
+        r->tt->free(r->ts);
     free(r);
 }
 
 static int set_speed(rbs_rotor *r, double omega, int fast, rbs_error *err)
 {
     r->omega = omega;
+    if (other_topology(r)) /* its own per-speed part: no seal, bearing or source of this file's */
+        return r->tt->prepare(r->ts, omega, fast, err);
     int bst = r->bt->prepare(r->bs, omega, err);
     if (bst == RBS_OK)
         bst = r->st->prepare(r->ss, omega, err);
@@ -213,7 +239,8 @@ static inline int rhs_from(const rbs_rotor *r, const double *y, const rbs_seal_c
     return 0;
 }
 
-int rbs_rotor_rhs(double t, const double *y, double *f, void *ctx)
+/* the threemass right-hand side (rbs_rotor_rhs) */
+static inline int tm_rhs(double t, const double *y, double *f, void *ctx)
 {
     const rbs_rotor *r = ctx;
     const double X1 = y[0], Y1 = y[1];
@@ -228,8 +255,21 @@ int rbs_rotor_rhs(double t, const double *y, double *f, void *ctx)
     return rhs_from(r, y, &c, ux, uy, f);
 }
 
+int rbs_rotor_rhs(double t, const double *y, double *f, void *ctx)
+{
+    const rbs_rotor *r = ctx;
+    if (other_topology(r))
+        return r->tt->rhs(t, y, f, r->ts);
+    return tm_rhs(t, y, f, ctx);
+}
+
 void rbs_rotor_static_residual(const rbs_rotor *r, const double *q, double *res)
 {
+    if (other_topology(r)) { /* the threemass's static balance only */
+        for (size_t i = 0; i < r->tt->n_state / 2; i++)
+            res[i] = NAN;
+        return;
+    }
     double y[RBS_NSTATE] = {0}, f[RBS_NSTATE];
     memcpy(y, q, 6 * sizeof(double));
     const rbs_rotor_params *p = &r->m->rotor;
@@ -255,6 +295,10 @@ void rbs_rotor_static_residual(const rbs_rotor *r, const double *q, double *res)
 
 void rbs_rotor_scales(const rbs_rotor *r, double *s)
 {
+    if (other_topology(r)) {
+        r->tt->scales(r->ts, s);
+        return;
+    }
     const double C = r->m->seal.clearance, c = r->m->bearing.clearance;
     s[0] = s[1] = C;
     s[2] = s[3] = s[4] = s[5] = c;
@@ -280,6 +324,8 @@ static double residual_scale(double weight, double sP)
 
 int rbs_rotor_equilibrium(const rbs_rotor *r, double *y, double *residual, rbs_error *err)
 {
+    if (other_topology(r))
+        return r->tt->equilibrium(r->ts, y, residual, err);
     const rbs_rotor_params *p = &r->m->rotor;
     double sc[RBS_NSTATE];
     rbs_rotor_scales(r, sc);
@@ -355,6 +401,8 @@ int rbs_rotor_equilibrium(const rbs_rotor *r, double *y, double *residual, rbs_e
 
 int rbs_rotor_jacobian(const rbs_rotor *rc, const double *y, double *J, rbs_error *err)
 {
+    if (other_topology(rc))
+        return rc->tt->jacobian(rc->ts, y, J, err);
     rbs_rotor still = *rc; /* shallow copy: same tables, unbalance off (autonomous part) */
     still.unbalance = 0;
     const rbs_rotor *r = &still;
@@ -384,7 +432,20 @@ const rbs_model *rbs_rotor_model(const rbs_rotor *r) { return r->m; }
 const rbs_coeff_source_type *rbs_rotor_source(const rbs_rotor *r) { return r->src; }
 size_t rbs_rotor_table_size(const rbs_rotor *r) { return r->src->table_size ? r->src->table_size(r->cs) : 0; }
 double rbs_rotor_table_error(const rbs_rotor *r) { return r->src->table_error ? r->src->table_error(r->cs) : 0.0; }
-void rbs_rotor_set_unbalance(rbs_rotor *r, int on) { r->unbalance = on; }
+void rbs_rotor_set_unbalance(rbs_rotor *r, int on)
+{
+    r->unbalance = on;
+    if (other_topology(r))
+        r->tt->set_unbalance(r->ts, on);
+}
+const rbs_rotor_type *rbs_rotor_topology(const rbs_rotor *r) { return r->tt; }
+size_t rbs_rotor_nstate(const rbs_rotor *r) { return r->tt->n_state; }
+size_t rbs_rotor_nstations(const rbs_rotor *r) { return r->tt->n_stations; }
+const char *rbs_rotor_station_name(const rbs_rotor *r, size_t k)
+{
+    return k < r->tt->n_stations ? r->tt->stations[k] : NULL;
+}
+const char *rbs_rotor_type_name(const rbs_rotor *r) { return r->tt->name; }
 
 int rbs_rotor_bearing_force(const rbs_rotor *r, double X, double Y, double Xd, double Yd, double *Fx, double *Fy)
 {
@@ -469,6 +530,8 @@ static int seal_rows_model(const rbs_rotor *r, double t, const double *y, const 
 int rbs_rotor_jacobian_analytic(double t, const double *y, double *J, void *ctx)
 {
     const rbs_rotor *r = ctx;
+    if (other_topology(r))
+        return r->tt->jacobian_analytic(t, y, J, r->ts);
     const rbs_model *m = r->m;
     const rbs_rotor_params *p = &m->rotor;
     const double W = r->omega, C = m->seal.clearance;
@@ -639,6 +702,8 @@ __attribute__((always_inline)) static inline int tangent_inputs(const rbs_rotor 
 int rbs_rotor_jvp(double t, const double *y, const double *w, double *Jw, void *ctx)
 {
     const rbs_rotor *r = ctx;
+    if (other_topology(r))
+        return r->tt->jvp(t, y, w, Jw, r->ts);
     double rad, ux, uy;
     rbs_seal_coeffs c, dc;
     if (tangent_inputs(r, t, y, &rad, &c, &dc, &ux, &uy))
@@ -653,6 +718,8 @@ int rbs_rotor_jvp(double t, const double *y, const double *w, double *Jw, void *
 int rbs_rotor_rhs_jvp(double t, const double *y, const double *w, double *f, double *Jw, void *ctx)
 {
     const rbs_rotor *r = ctx;
+    if (other_topology(r))
+        return r->tt->rhs_jvp(t, y, w, f, Jw, r->ts);
     double rad, ux, uy;
     rbs_seal_coeffs c, dc;
     if (tangent_inputs(r, t, y, &rad, &c, &dc, &ux, &uy))
@@ -665,6 +732,8 @@ int rbs_rotor_rhs_jvp(double t, const double *y, const double *w, double *f, dou
 int rbs_rotor_jacobian_ode(double t, const double *y, double *J, double *ft, void *ctx)
 {
     const rbs_rotor *r = ctx;
+    if (other_topology(r))
+        return r->tt->jacobian_ode(t, y, J, ft, r->ts);
     if (rbs_rotor_jacobian_analytic(t, y, J, ctx))
         return 1;
     memset(ft, 0, RBS_NSTATE * sizeof *ft);
@@ -680,3 +749,74 @@ int rbs_rotor_jacobian_ode(double t, const double *y, double *J, double *ft, voi
     }
     return 0;
 }
+
+/* ---- the threemass topology's record (rbs/rotor_type.h): the code above, its state the rotor itself ---- */
+
+void rbs_rotor_disk_linear(const rbs_rotor *r, const double *y, double W, double *mass, double *unbalance)
+{
+    if (other_topology(r)) {
+        r->tt->disk_linear(r->ts, y, W, mass, unbalance);
+        return;
+    }
+    const rbs_model *m = r->m;
+    rbs_seal_coeffs c;
+    rbs_rotor_seal_at(r, sqrt(y[0] * y[0] + y[1] * y[1]) / m->seal.clearance, &c);
+    *mass = m->rotor.m1 + c.Mf;
+    *unbalance = m->rotor.m1 * m->rotor.e1 * W * W;
+}
+
+static int tm_prepare(void *state, double omega, int fast, rbs_error *err)
+{
+    return rbs_rotor_set_speed(state, omega, fast, err);
+}
+static void tm_set_unbalance(void *state, int on) { rbs_rotor_set_unbalance(state, on); }
+static int tm_equilibrium(const void *state, double *y, double *residual, rbs_error *err)
+{
+    return rbs_rotor_equilibrium(state, y, residual, err);
+}
+static int tm_jacobian(const void *state, const double *y, double *J, rbs_error *err)
+{
+    return rbs_rotor_jacobian(state, y, J, err);
+}
+static void tm_scales(const void *state, double *s) { rbs_rotor_scales(state, s); }
+static void tm_disk_linear(const void *state, const double *y, double W, double *mass, double *unbalance)
+{
+    rbs_rotor_disk_linear(state, y, W, mass, unbalance);
+}
+static void tm_describe(const rbs_model *m, char *buf, size_t len)
+{
+    const rbs_rotor_params *p = &m->rotor;
+    snprintf(buf, len,
+             "Three masses: the disk (M1 = %g kg, eccentricity %g m) on a shaft of stiffness k1 = %g N/m and "
+             "k2 = %g N/m to two journals (M2 = %g kg, M3 = %g kg) in the bearings; damping d1 = %g, d2 = %g, "
+             "d3 = %g N s/m; the seal acts on the disk.",
+             p->m1, p->e1, p->k1, p->k2, p->m2, p->m3, p->d1, p->d2, p->d3);
+}
+
+static const char *const TM_STATIONS[] = {"disk", "journal 2", "journal 3"};
+static const char *const TM_COORDS[] = {"x1", "y1", "x2", "y2", "x3", "y3"};
+
+const rbs_rotor_type rbs_rotor_type_threemass = {
+    .name = "threemass",
+    .title = "the disk on a flexible shaft between two journal bearings (paper Eq. 9)",
+    .n_state = RBS_NSTATE,
+    .n_stations = 3,
+    .stations = TM_STATIONS,
+    .coords = TM_COORDS,
+    .params = NULL, /* the [rotor] keys of the variant table (src/io/variant_keys.c) */
+    .n_params = 0,
+    .alloc = NULL,  /* the rotor context is the state */
+    .free = NULL,
+    .prepare = tm_prepare,
+    .set_unbalance = tm_set_unbalance,
+    .rhs = rbs_rotor_rhs,
+    .jacobian_analytic = rbs_rotor_jacobian_analytic,
+    .jacobian_ode = rbs_rotor_jacobian_ode,
+    .jvp = rbs_rotor_jvp,
+    .rhs_jvp = rbs_rotor_rhs_jvp,
+    .equilibrium = tm_equilibrium,
+    .jacobian = tm_jacobian,
+    .scales = tm_scales,
+    .disk_linear = tm_disk_linear,
+    .describe = tm_describe,
+};
