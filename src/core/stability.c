@@ -20,8 +20,8 @@
 
 int rbs_stability_eigen(const double *A, int n, double *re, double *im, rbs_error *err)
 {
-    double M[RBS_NSTATE * RBS_NSTATE];
-    if (n > RBS_NSTATE)
+    double M[RBS_MAX_STATE * RBS_MAX_STATE];
+    if (n > RBS_MAX_STATE)
         return rbs_error_set(err, RBS_EINVAL, "eigen: n = %d too large", n);
     memcpy(M, A, (size_t)(n * n) * sizeof *M);
     lapack_int info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'N', n, M, n, re, im, NULL, 1, NULL, 1);
@@ -31,7 +31,7 @@ int rbs_stability_eigen(const double *A, int n, double *re, double *im, rbs_erro
 }
 
 /* The rotor linearised at its static equilibrium: y the equilibrium state, J the Jacobian there (row-major
- * RBS_NSTATE x RBS_NSTATE). */
+ * n x n, n = rbs_rotor_nstate: the rotor's topology's state size). */
 static int linearise(const rbs_rotor *r, double *y, double *J, rbs_error *err)
 {
     int st = rbs_rotor_equilibrium(r, y, NULL, err);
@@ -44,54 +44,63 @@ static int linearise(const rbs_rotor *r, double *y, double *J, rbs_error *err)
  * (iW I - J) Z = F, F = (M1 E1 W^2/m1)(1, -i) in the disk's acceleration rows (m1 = M1 + Mf at the
  * equilibrium's eccentricity). Returns zgesv's info (0 = solved; Z then holds the complex state amplitudes). */
 static lapack_int unbalance_solve(const rbs_rotor *r, const double *y, const double *J, double W,
-                                  lapack_complex_double Z[RBS_NSTATE])
+                                  lapack_complex_double Z[RBS_MAX_STATE])
 {
-    const rbs_model *m = rbs_rotor_model(r);
-    const double C = m->seal.clearance;
-    rbs_seal_coeffs c;
-    rbs_rotor_seal_at(r, sqrt(y[0] * y[0] + y[1] * y[1]) / C, &c);
-    const double a = m->rotor.m1 * m->rotor.e1 * W * W / (m->rotor.m1 + c.Mf);
-    lapack_complex_double A[RBS_NSTATE * RBS_NSTATE];
-    lapack_int piv[RBS_NSTATE];
-    for (int i = 0; i < RBS_NSTATE; i++) {
-        for (int k = 0; k < RBS_NSTATE; k++)
-            A[i * RBS_NSTATE + k] = -J[i * RBS_NSTATE + k] + (i == k ? I * W : 0.0);
+    const int n = (int)rbs_rotor_nstate(r), np = n / 2; /* the disk's accelerations: rows np, np + 1 */
+    double mass, unb;
+    rbs_rotor_disk_linear(r, y, W, &mass, &unb);
+    const double a = unb / mass;
+    lapack_complex_double A[RBS_MAX_STATE * RBS_MAX_STATE];
+    lapack_int piv[RBS_MAX_STATE];
+    for (int i = 0; i < n; i++) {
+        for (int k = 0; k < n; k++)
+            A[i * n + k] = -J[i * n + k] + (i == k ? I * W : 0.0);
         Z[i] = 0.0;
     }
-    Z[6] = a;
-    Z[7] = -I * a;
-    return LAPACKE_zgesv(LAPACK_ROW_MAJOR, RBS_NSTATE, 1, A, RBS_NSTATE, piv, Z, 1);
+    Z[np] = a;
+    Z[np + 1] = -I * a;
+    return LAPACKE_zgesv(LAPACK_ROW_MAJOR, n, 1, A, n, piv, Z, 1);
+}
+
+/* The rotor's stations' position indices: X of station k at 2k, Y at 2k + 1 (rbs/rotor_type.h); the count. */
+static int station_indices(const rbs_rotor *r, int xi[RBS_MAX_STATE / 4], int yi[RBS_MAX_STATE / 4])
+{
+    const int nst = (int)rbs_rotor_nstations(r);
+    for (int k = 0; k < nst; k++) {
+        xi[k] = 2 * k;
+        yi[k] = 2 * k + 1;
+    }
+    return nst;
 }
 
 int rbs_stability_modes(const rbs_rotor *r, rbs_modes *out, double *eq, rbs_error *err)
 {
-    double y[RBS_NSTATE], J[RBS_NSTATE * RBS_NSTATE], re[RBS_NSTATE], im[RBS_NSTATE];
+    const int n = (int)rbs_rotor_nstate(r);
+    double y[RBS_MAX_STATE], J[RBS_MAX_STATE * RBS_MAX_STATE], re[RBS_MAX_STATE], im[RBS_MAX_STATE];
     memset(out, 0, sizeof *out);
     out->speed = rbs_rotor_speed(r);
     int st = linearise(r, y, J, err);
     if (st == RBS_OK)
-        st = rbs_stability_eigen(J, RBS_NSTATE, re, im, err);
+        st = rbs_stability_eigen(J, n, re, im, err);
     if (st != RBS_OK)
         return st;
     if (eq)
-        memcpy(eq, y, sizeof y);
+        memcpy(eq, y, (size_t)n * sizeof *y);
+    double sc[RBS_MAX_STATE];
+    rbs_rotor_scales(r, sc);
+    for (int q = 0; q < 4; q++) /* the first two stations' positions, in their scales (NaN: no such station) */
+        out->equilibrium[q] = q < n / 2 ? y[q] / sc[q] : NAN;
     {
-        double sc[RBS_NSTATE];
-        rbs_rotor_scales(r, sc);
-        for (int q = 0; q < 4; q++)
-            out->equilibrium[q] = y[q] / sc[q];
-    }
-    {
-        lapack_complex_double Z[RBS_NSTATE];
+        lapack_complex_double Z[RBS_MAX_STATE];
         out->unbalance_y1 = NAN;
         if (unbalance_solve(r, y, J, out->speed, Z) == 0)
-            out->unbalance_y1 = cabs(Z[1]) / rbs_rotor_model(r)->seal.clearance;
+            out->unbalance_y1 = cabs(Z[1]) / sc[1]; /* the disk's Y in its scale (threemass: the seal clearance) */
     }
     out->max_re = -INFINITY;
-    for (int i = 0; i < RBS_NSTATE; i++)
+    for (int i = 0; i < n; i++)
         out->max_re = fmax(out->max_re, re[i]);
     /* oscillatory modes: one of each conjugate pair, sorted by frequency (insertion sort, n <= 6) */
-    for (int i = 0; i < RBS_NSTATE; i++) {
+    for (int i = 0; i < n; i++) {
         if (!(im[i] > 0.0) || out->n >= 6)
             continue;
         size_t k = out->n++;
@@ -145,12 +154,12 @@ static int shape_select(const double *J, int n, const int *xi, const int *yi, in
                         double tld, rbs_mode_shape *out, rbs_error *err)
 {
     shape_clear(out);
-    if (n < 2 || n > RBS_NSTATE || nst < 1)
+    if (n < 2 || n > RBS_MAX_STATE || nst < 1)
         return rbs_error_set(err, RBS_EINVAL, "mode shape: n = %d, %d stations", n, nst);
     if (near && !(isfinite(twd) && twd > 0.0 && isfinite(tld)))
         return rbs_error_set(err, RBS_EINVAL, "mode shape: target ωd %g rad/s, δ %g (allowed ωd > 0, finite)", twd,
                              tld);
-    double A[RBS_NSTATE * RBS_NSTATE], wr[RBS_NSTATE], wi[RBS_NSTATE], vr[RBS_NSTATE * RBS_NSTATE];
+    double A[RBS_MAX_STATE * RBS_MAX_STATE], wr[RBS_MAX_STATE], wi[RBS_MAX_STATE], vr[RBS_MAX_STATE * RBS_MAX_STATE];
     memcpy(A, J, (size_t)(n * n) * sizeof *A);
     lapack_int info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'V', n, A, n, wr, wi, NULL, 1, vr, n);
     if (info != 0)
@@ -187,14 +196,15 @@ int rbs_stability_mode_near(const double *J, int n, const int *xi, const int *yi
 
 int rbs_stability_rotor_mode_near(const rbs_rotor *r, double wd, double logdec, rbs_mode_shape *out, rbs_error *err)
 {
-    double y[RBS_NSTATE], J[RBS_NSTATE * RBS_NSTATE];
+    double y[RBS_MAX_STATE], J[RBS_MAX_STATE * RBS_MAX_STATE];
     int st = linearise(r, y, J, err);
     if (st != RBS_OK) {
         shape_clear(out);
         return st;
     }
-    static const int xi[3] = {0, 2, 4}, yi[3] = {1, 3, 5};
-    return rbs_stability_mode_near(J, RBS_NSTATE, xi, yi, 3, wd, logdec, out, err);
+    int xi[RBS_MAX_STATE / 4], yi[RBS_MAX_STATE / 4];
+    const int nst = station_indices(r, xi, yi);
+    return rbs_stability_mode_near(J, (int)rbs_rotor_nstate(r), xi, yi, nst, wd, logdec, out, err);
 }
 
 /* ---- one tracker of modes and their δ = 0 crossings ---- */
@@ -313,14 +323,15 @@ size_t rbs_stability_method_crossings(const rbs_method_result *mr, rbs_crossing 
 
 int rbs_stability_mode_shape(const rbs_rotor *r, rbs_mode_shape *out, rbs_error *err)
 {
-    double y[RBS_NSTATE], J[RBS_NSTATE * RBS_NSTATE];
+    double y[RBS_MAX_STATE], J[RBS_MAX_STATE * RBS_MAX_STATE];
     int st = linearise(r, y, J, err);
     if (st != RBS_OK) {
         shape_clear(out);
         return st;
     }
-    static const int xi[3] = {0, 2, 4}, yi[3] = {1, 3, 5};
-    st = rbs_stability_least_damped(J, RBS_NSTATE, xi, yi, 3, out, err);
+    int xi[RBS_MAX_STATE / 4], yi[RBS_MAX_STATE / 4];
+    const int nst = station_indices(r, xi, yi);
+    st = rbs_stability_least_damped(J, (int)rbs_rotor_nstate(r), xi, yi, nst, out, err);
     out->speed = rbs_rotor_speed(r);
     return st;
 }
@@ -331,15 +342,15 @@ int rbs_stability_shapes(const double *J, int n, const int *xi, const int *yi, i
                          size_t cap, size_t *n_out, rbs_error *err)
 {
     *n_out = 0;
-    if (n < 2 || n > RBS_NSTATE || nst < 1 || nst > n / 2)
+    if (n < 2 || n > RBS_MAX_STATE || nst < 1 || nst > n / 2)
         return rbs_error_set(err, RBS_EINVAL, "mode shapes: n = %d, %d stations", n, nst);
-    double A[RBS_NSTATE * RBS_NSTATE], wr[RBS_NSTATE], wi[RBS_NSTATE], vr[RBS_NSTATE * RBS_NSTATE];
+    double A[RBS_MAX_STATE * RBS_MAX_STATE], wr[RBS_MAX_STATE], wi[RBS_MAX_STATE], vr[RBS_MAX_STATE * RBS_MAX_STATE];
     memcpy(A, J, (size_t)(n * n) * sizeof *A);
     lapack_int info = LAPACKE_dgeev(LAPACK_ROW_MAJOR, 'N', 'V', n, A, n, wr, wi, NULL, 1, vr, n);
     if (info != 0)
         return rbs_error_set(err, RBS_ENUMERIC, "LAPACKE_dgeev failed (info %d)", (int)info);
-    /* the oscillatory eigenvalues by ascending frequency (insertion sort of their indices; n <= RBS_NSTATE) */
-    int idx[RBS_NSTATE];
+    /* the oscillatory eigenvalues by ascending frequency (insertion sort of their indices; n <= RBS_MAX_STATE) */
+    int idx[RBS_MAX_STATE];
     size_t m = 0;
     for (int i = 0; i < n; i++) {
         if (!(wi[i] > 0.0))
@@ -361,13 +372,14 @@ int rbs_stability_shapes(const double *J, int n, const int *xi, const int *yi, i
 
 int rbs_stability_rotor_shapes(const rbs_rotor *r, rbs_mode_shape *out, size_t cap, size_t *n_out, rbs_error *err)
 {
-    double y[RBS_NSTATE], J[RBS_NSTATE * RBS_NSTATE];
+    double y[RBS_MAX_STATE], J[RBS_MAX_STATE * RBS_MAX_STATE];
     *n_out = 0;
     int st = linearise(r, y, J, err);
     if (st != RBS_OK)
         return st;
-    static const int xi[3] = {0, 2, 4}, yi[3] = {1, 3, 5};
-    st = rbs_stability_shapes(J, RBS_NSTATE, xi, yi, 3, out, cap, n_out, err);
+    int xi[RBS_MAX_STATE / 4], yi[RBS_MAX_STATE / 4];
+    const int nst = station_indices(r, xi, yi);
+    st = rbs_stability_shapes(J, (int)rbs_rotor_nstate(r), xi, yi, nst, out, cap, n_out, err);
     for (size_t k = 0; k < *n_out; k++)
         out[k].speed = rbs_rotor_speed(r);
     return st;
@@ -377,7 +389,7 @@ int rbs_stability_rotor_shapes(const rbs_rotor *r, rbs_mode_shape *out, size_t c
 static int q_growth(const double *J, int n, int ix, int iy, int ax, int ay, double mass, double Q, double *g,
                     double *wd, rbs_error *err)
 {
-    double A[RBS_NSTATE * RBS_NSTATE], re[RBS_NSTATE], im[RBS_NSTATE];
+    double A[RBS_MAX_STATE * RBS_MAX_STATE], re[RBS_MAX_STATE], im[RBS_MAX_STATE];
     memcpy(A, J, (size_t)(n * n) * sizeof *A);
     A[ax * n + iy] -= Q / mass;
     A[ay * n + ix] += Q / mass;
@@ -400,7 +412,7 @@ int rbs_stability_q0(const double *J, int n, int ix, int iy, int ax, int ay, dou
                      rbs_error *err)
 {
     *q0 = *wd = NAN;
-    if (n < 2 || n > RBS_NSTATE || !(mass > 0.0) || ix < 0 || iy < 0 || ax < 0 || ay < 0 || ix >= n || iy >= n ||
+    if (n < 2 || n > RBS_MAX_STATE || !(mass > 0.0) || ix < 0 || iy < 0 || ax < 0 || ay < 0 || ix >= n || iy >= n ||
         ax >= n || ay >= n)
         return rbs_error_set(err, RBS_EINVAL, "Q0: n = %d, indices %d %d %d %d, mass %g", n, ix, iy, ax, ay, mass);
     double g, w;
@@ -412,7 +424,7 @@ int rbs_stability_q0(const double *J, int n, int ix, int iy, int ax, int ay, dou
         *wd = w;
         return RBS_OK;
     }
-    double wmax = 0.0, re[RBS_NSTATE], im[RBS_NSTATE];
+    double wmax = 0.0, re[RBS_MAX_STATE], im[RBS_MAX_STATE];
     if ((st = rbs_stability_eigen(J, n, re, im, err)) != RBS_OK)
         return st;
     for (int i = 0; i < n; i++)
@@ -446,15 +458,15 @@ int rbs_stability_q0(const double *J, int n, int ix, int iy, int ax, int ay, dou
 
 int rbs_stability_rotor_q0(const rbs_rotor *r, double *q0, double *wd, rbs_error *err)
 {
-    double y[RBS_NSTATE], J[RBS_NSTATE * RBS_NSTATE];
+    double y[RBS_MAX_STATE], J[RBS_MAX_STATE * RBS_MAX_STATE];
     *q0 = *wd = NAN;
     int st = linearise(r, y, J, err);
     if (st != RBS_OK)
         return st;
-    const rbs_model *m = rbs_rotor_model(r);
-    rbs_seal_coeffs c;
-    rbs_rotor_seal_at(r, sqrt(y[0] * y[0] + y[1] * y[1]) / m->seal.clearance, &c);
-    return rbs_stability_q0(J, RBS_NSTATE, 0, 1, 6, 7, m->rotor.m1 + c.Mf, q0, wd, err);
+    const int n = (int)rbs_rotor_nstate(r);
+    double mass, unb;
+    rbs_rotor_disk_linear(r, y, rbs_rotor_speed(r), &mass, &unb);
+    return rbs_stability_q0(J, n, 0, 1, n / 2, n / 2 + 1, mass, q0, wd, err);
 }
 
 /* ---- linear unbalance response with phase (Bode plot) ----
@@ -463,21 +475,22 @@ int rbs_stability_rotor_q0(const rbs_rotor *r, double *q0, double *wd, rbs_error
  * and both journals instead of |Y1|/C. */
 int rbs_stability_unbalance_response(const rbs_rotor *r, double zre[6], double zim[6], double *eq, rbs_error *err)
 {
-    double y[RBS_NSTATE], J[RBS_NSTATE * RBS_NSTATE];
+    double y[RBS_MAX_STATE], J[RBS_MAX_STATE * RBS_MAX_STATE];
     int st = linearise(r, y, J, err);
     if (st != RBS_OK)
         return st;
+    const int n = (int)rbs_rotor_nstate(r);
     if (eq)
-        memcpy(eq, y, sizeof y);
+        memcpy(eq, y, (size_t)n * sizeof *y);
     const double W = rbs_rotor_speed(r);
-    lapack_complex_double Z[RBS_NSTATE];
+    lapack_complex_double Z[RBS_MAX_STATE];
     const lapack_int info = unbalance_solve(r, y, J, W, Z);
     if (info != 0)
         return rbs_error_set(err, RBS_ENUMERIC, "linear unbalance response at %g rad/s: singular system (zgesv info %d)",
                              W, (int)info);
-    for (int j = 0; j < 6; j++) {
-        zre[j] = creal(Z[j]);
-        zim[j] = cimag(Z[j]);
+    for (int j = 0; j < 6; j++) { /* the first three stations' positions; NaN beyond the rotor's */
+        zre[j] = j < n / 2 ? creal(Z[j]) : NAN;
+        zim[j] = j < n / 2 ? cimag(Z[j]) : NAN;
     }
     return RBS_OK;
 }
