@@ -83,8 +83,8 @@ static inline double jphi(size_t n, const double *restrict J, const double *rest
     return tr;
 }
 
-/* augmented RHS: x' = f, Φ' = J Φ, q' = tr J (the rotor's n = RBS_NSTATE as a constant: the compiler
- * unrolls and vectorises the product, issue 24; the same operations on every entry) */
+/* augmented RHS: x' = f, Φ' = J Φ, q' = tr J (n = RBS_MAX_STATE, the threemass rotor's, as a constant: the
+ * compiler unrolls and vectorises the product, issue 24; the same operations on every entry) */
 static int aug_rhs(double t, const double *z, double *dz, void *ctx)
 {
     rbs_periodic *p = ctx;
@@ -94,7 +94,7 @@ static int aug_rhs(double t, const double *z, double *dz, void *ctx)
     double *J = p->J;
     if (p->prob.jac(t, z, J, p->prob.ctx))
         return 1;
-    dz[n + n * n] = n == RBS_NSTATE ? jphi(RBS_NSTATE, J, z + n, dz + n) : jphi(n, J, z + n, dz + n);
+    dz[n + n * n] = n == RBS_MAX_STATE ? jphi(RBS_MAX_STATE, J, z + n, dz + n) : jphi(n, J, z + n, dz + n);
     return 0;
 }
 
@@ -106,13 +106,13 @@ static int tan_rhs(double t, const double *z, double *dz, void *ctx)
     const size_t n = p->n;
     const double *u = z + n;
     if (p->rot && p->prob.jvp == rbs_rotor_jvp) { /* the rotor's f and J (S u) in one call, bit for bit the two */
-        double wr[RBS_NSTATE], Jwr[RBS_NSTATE]; /* n = RBS_NSTATE (rbs_periodic_new_rotor) */
-        for (size_t j = 0; j < RBS_NSTATE; j++)
+        double wr[RBS_MAX_STATE] = {0}, Jwr[RBS_MAX_STATE]; /* n = rbs_rotor_nstate (rbs_periodic_new_rotor) */
+        for (size_t j = 0; j < n; j++)
             wr[j] = p->scale[j] * u[j];
         if (rbs_rotor_rhs_jvp(t, z, wr, dz, Jwr, p->rot))
             return 1;
-        for (size_t i = 0; i < RBS_NSTATE; i++)
-            dz[RBS_NSTATE + i] = Jwr[i] / p->scale[i];
+        for (size_t i = 0; i < n; i++)
+            dz[n + i] = Jwr[i] / p->scale[i];
         return 0;
     }
     if (p->prob.rhs(t, z, dz, p->prob.ctx))
@@ -176,7 +176,7 @@ static int rotor_setp(void *ctx, double omega, double *period, double *scale, rb
 
 int rbs_periodic_new_rotor(rbs_periodic **out, rbs_rotor *rot, int fast, rbs_error *err)
 {
-    rbs_periodic_problem pr = {.n = RBS_NSTATE, .rhs = rbs_rotor_rhs, .jac = rbs_rotor_jacobian_analytic,
+    rbs_periodic_problem pr = {.n = rbs_rotor_nstate(rot), .rhs = rbs_rotor_rhs, .jac = rbs_rotor_jacobian_analytic,
                                .set_param = rotor_setp, .jvp = rbs_rotor_jvp, .ctx = rot};
     int st = rbs_periodic_new(out, &pr, err);
     if (st != RBS_OK)

@@ -448,7 +448,7 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
         /* start: the secant through the two previous orbits of the branch, else the previous orbit */
         double xs[NM];
         const int secant = have && isfinite(wpp);
-        for (size_t q = 0; secant && q < RBS_NSTATE; q++)
+        for (size_t q = 0; secant && q < rbs_rotor_nstate(rot); q++)
             xs[q] = prev.x0[q] + (prev.x0[q] - xpp[q]) * (s->speed - prev.param) / (prev.param - wpp);
         int solved = ok && rbs_periodic_solve(p, &o, secant ? xs : have ? prev.x0 : sweep_state(mr, mode, i), &cur,
                                               &e) == RBS_OK;

@@ -477,22 +477,36 @@ static int all_finite(const double *v, size_t n)
  * the RHS there is finite (the trajectory ran into the wall), divergence when the RHS itself is not. */
 static int domain_outcome(const rbs_rotor *rot, const rbs_integrator *it)
 {
-    double f[RBS_NSTATE];
+    double f[RBS_MAX_STATE];
+    const size_t n = rbs_rotor_nstate(rot);
     const double *y = rbs_integrator_y(it);
-    if (!all_finite(y, RBS_NSTATE))
+    if (!all_finite(y, n))
         return RBS_OUTCOME_DIVERGED;
     if (rbs_rotor_rhs(rbs_integrator_t(it), y, f, (void *)rot) != 0)
         return RBS_OUTCOME_CONTACT;
-    return all_finite(f, RBS_NSTATE) ? RBS_OUTCOME_CONTACT : RBS_OUTCOME_DIVERGED;
+    return all_finite(f, n) ? RBS_OUTCOME_CONTACT : RBS_OUTCOME_DIVERGED;
 }
 
-/* One history / Poincaré record at t from the dense output: x1 y1 x2 y2 and their velocities, scaled. */
-static void hist_point(const rbs_integrator *it, double t, const double *inv, double *hh)
+/* One history / Poincaré record (RBS_NPC values) from the state v of a rotor with np positions: the first two
+ * stations' x y (x1 y1 x2 y2) and their velocities, scaled by inv; a rotor of one station (np = 2) records 0
+ * for the second. */
+static inline void record_of(const double *v, const double *inv, int np, double *hh)
 {
-    double v[RBS_NSTATE];
-    rbs_integrator_dense(it, t, 0, RBS_NSTATE, v);
-    hh[0] = v[0] * inv[0], hh[1] = v[1] * inv[1], hh[2] = v[2] * inv[2], hh[3] = v[3] * inv[3];
-    hh[4] = v[6] * inv[6], hh[5] = v[7] * inv[7], hh[6] = v[8] * inv[8], hh[7] = v[9] * inv[9];
+    hh[0] = v[0] * inv[0], hh[1] = v[1] * inv[1];
+    hh[4] = v[np] * inv[np], hh[5] = v[np + 1] * inv[np + 1];
+    if (np >= 4) {
+        hh[2] = v[2] * inv[2], hh[3] = v[3] * inv[3];
+        hh[6] = v[np + 2] * inv[np + 2], hh[7] = v[np + 3] * inv[np + 3];
+    } else
+        hh[2] = hh[3] = hh[6] = hh[7] = 0.0;
+}
+
+/* One history / Poincaré record at t from the dense output (record_of); n = 2 np state components. */
+static void hist_point(const rbs_integrator *it, double t, const double *inv, int np, double *hh)
+{
+    double v[RBS_MAX_STATE];
+    rbs_integrator_dense(it, t, 0, (size_t)(2 * np), v);
+    record_of(v, inv, np, hh);
 }
 
 /* Revolution rev0 + 1 (0-based rev0), recorded in the rings during the transient, becomes kept revolution
@@ -632,7 +646,8 @@ typedef struct sim_state {
     rbs_sim_result *res;
     rbs_ode_opts oo;
     double W, T, dt_fine, t_end;
-    double sc[RBS_NSTATE], atol[RBS_NSTATE], inv[RBS_NSTATE];
+    int n, np;                                  /* the rotor's state size and its positions, n / 2 */
+    double sc[RBS_MAX_STATE], atol[RBS_MAX_STATE], inv[RBS_MAX_STATE];
     unsigned kept, kept_start;                  /* kept_start: first revolution index of the kept window */
     unsigned long k_next;                       /* next Poincaré index: t = k T */
     unsigned long j_next;                       /* next fine-grid index inside the kept window */
@@ -670,8 +685,9 @@ static void sim_begin(sim_state *S, const rbs_rotor *rot, rbs_integrator *it, co
 {
     S->rot = rot, S->it = it, S->o = o, S->res = res;
     S->W = rbs_rotor_speed(S->rot), S->T = 2.0 * M_PI / S->W;
+    S->n = (int)rbs_rotor_nstate(S->rot), S->np = S->n / 2;
     rbs_rotor_scales(S->rot, S->sc);
-    for (int i = 0; i < RBS_NSTATE; i++) {
+    for (int i = 0; i < S->n; i++) {
         S->atol[i] = S->o->tolerance * S->sc[i];
         S->inv[i] = 1.0 / S->sc[i];
     }
@@ -685,7 +701,8 @@ static void sim_begin(sim_state *S, const rbs_rotor *rot, rbs_integrator *it, co
     S->res->settle_window = 0;
     S->res->settle_ref = 0;
     S->res->clamped_share = 0.0;
-    memcpy(S->res->start_state, y0, sizeof S->res->start_state);
+    memset(S->res->start_state, 0, sizeof S->res->start_state);
+    memcpy(S->res->start_state, y0, (size_t)S->n * sizeof *y0);
     memset(S->res->amplitude, 0, sizeof S->res->amplitude);
     memset(S->res->mean, 0, sizeof S->res->mean);
     S->oo = (rbs_ode_opts){.rtol = S->o->tolerance, .atol = S->atol, .h_init = S->T / 200.0, .h_max = S->T / 8.0,
@@ -694,7 +711,7 @@ static void sim_begin(sim_state *S, const rbs_rotor *rot, rbs_integrator *it, co
         /* the Rosenbrock method where the film makes the explicit steps shorter than T / stiff_spr */
         S->oo.stiff = S->o->stiff;
         S->oo.jac = rbs_rotor_jacobian_ode;
-        S->oo.second_order = RBS_NSTATE / 2;
+        S->oo.second_order = (size_t)S->np;
         S->oo.stiff_h = S->o->stiff_spr > 0 ? S->T / (double)S->o->stiff_spr : 0.0;
     }
 }
@@ -800,7 +817,7 @@ static void sample_transient(sim_state *S, double t0, double t1)
                 rs[3u * S->o->spectrum_spr + m / S->spec_div] = ds[2] * S->inv[2];
             }
             if (S->hist_div && m % S->hist_div == 0)
-                hist_point(S->it, tf, S->inv, S->res->ring_hist + (slot * S->o->history_spr + m / S->hist_div) * RBS_NPC);
+                hist_point(S->it, tf, S->inv, S->np, S->res->ring_hist + (slot * S->o->history_spr + m / S->hist_div) * RBS_NPC);
         }
         S->f_next += S->j_stride;
     }
@@ -958,10 +975,9 @@ static int step_pieces(sim_state *S, double t0, double t1, int *restarted, rbs_e
         if (tk > t1)
             break;
         /* Poincaré point at t_k */
-        double sv[RBS_NSTATE], P[RBS_NPC];
-        rbs_integrator_dense(S->it, tk, 0, RBS_NSTATE, sv);
-        P[0] = sv[0] * S->inv[0], P[1] = sv[1] * S->inv[1], P[2] = sv[2] * S->inv[2], P[3] = sv[3] * S->inv[3];
-        P[4] = sv[6] * S->inv[6], P[5] = sv[7] * S->inv[7], P[6] = sv[8] * S->inv[8], P[7] = sv[9] * S->inv[9];
+        double sv[RBS_MAX_STATE], P[RBS_NPC];
+        rbs_integrator_dense(S->it, tk, 0, (size_t)S->n, sv);
+        record_of(sv, S->inv, S->np, P);
         if (S->k_next > S->kept_start) {
             /* points at t_k, k = kept_start+1 .. kept_start+kept: one per kept revolution */
             if (S->res->n_poincare < S->res->cap_poincare)
@@ -1002,7 +1018,7 @@ static void kept_grid(sim_state *S, double t0, double t1)
                 S->res->n_spec++;
             }
             if (S->hist_div && S->j_next >= S->hist_from && S->j_next % S->hist_div == 0 && S->res->n_hist < S->res->cap_hist)
-                hist_point(S->it, tj, S->inv, S->res->hist + RBS_NPC * S->res->n_hist++);
+                hist_point(S->it, tj, S->inv, S->np, S->res->hist + RBS_NPC * S->res->n_hist++);
         }
         S->j_next += S->j_stride;
     }
@@ -1012,7 +1028,8 @@ static void kept_grid(sim_state *S, double t0, double t1)
 static void sim_finish(sim_state *S)
 {
     const double tnow = rbs_integrator_t(S->it);
-    memcpy(S->res->final_state, rbs_integrator_y(S->it), sizeof S->res->final_state);
+    memset(S->res->final_state, 0, sizeof S->res->final_state);
+    memcpy(S->res->final_state, rbs_integrator_y(S->it), (size_t)S->n * sizeof(double));
     S->res->stats = rbs_integrator_get_stats(S->it);
     stats_add(&S->res->stats, S->done);
     S->res->kept_revs = S->kept;
@@ -1049,7 +1066,7 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
     st = rbs_integrator_reset(S->it, rbs_rotor_rhs, (void *)S->rot, &S->oo, 0.0, y0, err);
     if (st == RBS_INTEG_DOMAIN) {
         rbs_error_clear(err);
-        S->res->outcome = all_finite(y0, RBS_NSTATE) ? RBS_OUTCOME_CONTACT : RBS_OUTCOME_DIVERGED;
+        S->res->outcome = all_finite(y0, (size_t)S->n) ? RBS_OUTCOME_CONTACT : RBS_OUTCOME_DIVERGED;
         S->res->outcome_rev = 1;
         memcpy(S->res->final_state, y0, sizeof S->res->final_state);
         S->res->stats = rbs_integrator_get_stats(S->it);
@@ -1094,9 +1111,11 @@ int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
         if (rbs_rotor_clamped(S->rot, y))
             S->clamped_time += t1 - t0;
         /* contact on the accepted state (the RHS refuses stages outside, so this is a safety net) */
-        {
-            const double C2 = S->sc[0] * S->sc[0], c2 = S->sc[2] * S->sc[2]; /* squared radii: no hypot per step */
-            if (y[0] * y[0] + y[1] * y[1] >= C2 || y[2] * y[2] + y[3] * y[3] >= c2 || y[4] * y[4] + y[5] * y[5] >= c2) {
+        {   /* every station inside its clearance (its scale); squared radii: no hypot per step */
+            int touch = 0;
+            for (int k = 0; k < S->np && !touch; k += 2)
+                touch = y[k] * y[k] + y[k + 1] * y[k + 1] >= S->sc[k] * S->sc[k];
+            if (touch) {
                 S->res->outcome = RBS_OUTCOME_CONTACT;
                 break;
             }

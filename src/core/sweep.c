@@ -47,6 +47,7 @@
 #include "rbs/integrator.h"
 #include "rbs/periodic.h"
 #include "rbs/rotor.h"
+#include "rbs/rotor_type.h"
 #include "rbs/sim.h"
 #include "rbs/spectrum.h"
 #include "rbs/stability.h"
@@ -160,7 +161,8 @@ static int ws_new(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, rbs
             if (st == RBS_OK && o->early_exit && o->shooting)
                 st = rbs_periodic_new_rotor(&w->shoot[k], w->rot[k], o->fast, err);
         }
-    if (st == RBS_OK) st = rbs_integrator_new(&w->it, RBS_NSTATE, err);
+    /* the rotor topology's state size (rbs/rotor_type.h; threemass: RBS_NSTATE) */
+    if (st == RBS_OK) st = rbs_integrator_new(&w->it, rbs_rotor_params_type(&m->rotor)->n_state, err);
     if (st == RBS_OK) st = rbs_sim_result_new(&w->res, &so, err);
     if (st == RBS_OK && o->history_spr) st = rbs_sim_result_new(&w->hres, &sh, err);
     const size_t nspec = (size_t)(o->s.revolutions - o->s.transient) * o->spectrum_spr;
@@ -726,7 +728,7 @@ static int locate_return(const rbs_model *m, const rbs_sweep_opts *o, rbs_method
     rbs_error_clear(&e);
     int st = rbs_rotor_new(&rot, m, mr->method, &e);
     if (st == RBS_OK)
-        st = rbs_integrator_new(&it, RBS_NSTATE, &e);
+        st = rbs_integrator_new(&it, rbs_rotor_nstate(rot), &e);
     if (st == RBS_OK)
         st = rbs_sim_result_new(&res, &so, &e);
     double lo = f->regain_lo, hi = f->regain_hi;
