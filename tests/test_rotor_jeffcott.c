@@ -24,8 +24,10 @@
 
 #include "rbs/integrator.h"
 #include "rbs/model.h"
+#include "rbs/periodic.h"
 #include "rbs/rotor.h"
 #include "rbs/rotor_type.h"
+#include "rbs/sim.h"
 #include "rbs/stability.h"
 
 /* m, k, c, e and the support stiffness (0: rigid) of the test rotor */
@@ -274,6 +276,73 @@ static void test_unbalance_integration(void **state)
     rbs_rotor_free(r);
 }
 
+/* the shooting solver (periodic.c) on the Jeffcott rotor: the unbalance orbit's radius is the closed form and
+ * its Floquet multipliers are e^{λT} of the eigenvalues, the largest e^{Re λ_f T}: below 1 at 0.9 Q0, above
+ * at 1.1 Q0 */
+static void test_periodic_orbit(void **state)
+{
+    (void)state;
+    const double ke = ke_of(KS), wn = sqrt(ke / M), W = 0.731 * wn, q0 = C * wn, f[3] = {0.0, 0.9, 1.1};
+    for (int i = 0; i < 3; i++) {
+        rbs_model m;
+        model(&m, KS, C, f[i] * q0, 0.0);
+        rbs_rotor *r = rotor_at(&m, W);
+        rbs_periodic *p = NULL;
+        rbs_error err = {0};
+        assert_int_equal(rbs_periodic_new_rotor(&p, r, 1, &err), RBS_OK);
+        assert_int_equal(rbs_periodic_set_param(p, W, &err), RBS_OK);
+        rbs_periodic_opts o;
+        rbs_periodic_opts_default(&o);
+        o.tolerance = 1e-11;
+        const double x[4] = {0.0, 0.0, 0.0, 0.0};
+        rbs_periodic_orbit orb;
+        assert_int_equal(rbs_periodic_solve(p, &o, x, &orb, &err), RBS_OK);
+        const double T = 2.0 * M_PI / W;
+        assert_rel(orb.max_abs, exp(growth_rate(ke, C, f[i] * q0) * T), 1e-6);
+        if (i == 0) { /* Q = 0: the orbit is the synchronous response, radius m e Ω²/|k_e − mΩ² + icΩ| */
+            const double want = M * E * W * W / cabs(ke - M * W * W + I * C * W);
+            assert_rel(hypot(orb.x0[0], orb.x0[1]), want, 1e-7);
+        }
+        if (i == 1)
+            assert_true(orb.max_abs < 1.0);
+        if (i == 2)
+            assert_true(orb.max_abs > 1.0);
+        rbs_periodic_free(p);
+        rbs_rotor_free(r);
+    }
+}
+
+/* a simulation (sim.c) of the Jeffcott rotor: its kept window's amplitude of x1 and y1 is the closed form
+ * (clearance units of the disk's scale), the second station's record 0 */
+static void test_sim_run(void **state)
+{
+    (void)state;
+    const double ke = ke_of(0.0), wn = sqrt(ke / M), W = 1.173 * wn, c = 2.0 * 0.0613 * sqrt(ke * M);
+    rbs_model m;
+    model(&m, 0.0, c, 0.0, 9.81);
+    rbs_rotor *r = rotor_at(&m, W);
+    rbs_sim_opts o;
+    rbs_sim_opts_default(&o);
+    o.tolerance = 1e-10;
+    rbs_sim_result *res = NULL;
+    rbs_integrator *it = NULL;
+    rbs_error err = {0};
+    assert_int_equal(rbs_sim_result_new(&res, &o, &err), RBS_OK);
+    assert_int_equal(rbs_integrator_new(&it, rbs_rotor_nstate(r), &err), RBS_OK);
+    double y0[RBS_MAX_STATE];
+    assert_int_equal(rbs_rotor_equilibrium(r, y0, NULL, &err), RBS_OK);
+    assert_int_equal(rbs_sim_run(r, it, &o, y0, res, &err), RBS_OK);
+    assert_int_equal(res->outcome, RBS_OUTCOME_OK);
+    const double want = M * E * W * W / cabs(ke - M * W * W + I * c * W) / m.seal.clearance;
+    assert_rel(res->amplitude[0], want, 1e-6);
+    assert_rel(res->amplitude[1], want, 1e-6);
+    assert_rel(res->mean[1], -M * 9.81 / ke / m.seal.clearance, 1e-6);
+    assert_true(res->amplitude[2] == 0.0 && res->amplitude[3] == 0.0);
+    rbs_integrator_free(it);
+    rbs_sim_result_free(res);
+    rbs_rotor_free(r);
+}
+
 /* parameters outside the topology's range are refused by name */
 static void test_invalid(void **state)
 {
@@ -294,7 +363,8 @@ int main(void)
         cmocka_unit_test(test_registry),           cmocka_unit_test(test_natural_frequency),
         cmocka_unit_test(test_damped_pair),        cmocka_unit_test(test_q0_onset),
         cmocka_unit_test(test_integration_growth), cmocka_unit_test(test_unbalance_response),
-        cmocka_unit_test(test_unbalance_integration), cmocka_unit_test(test_invalid),
+        cmocka_unit_test(test_unbalance_integration), cmocka_unit_test(test_periodic_orbit),
+        cmocka_unit_test(test_sim_run),            cmocka_unit_test(test_invalid),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

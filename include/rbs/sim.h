@@ -115,7 +115,7 @@ typedef struct rbs_sim_result {
     unsigned long shoot_nfev;  /* augmented RHS evaluations of shooting solves (not in stats.nfev) */
     int shot;                  /* 1: the kept window starts from a converged, stable shooting orbit */
     unsigned period_repeat;    /* n >= 2: the transient ended on a period-n orbit (opts.period_n); else 0 */
-    double shoot_x0[RBS_NSTATE]; /* that orbit's state at the kept window's start (SI) */
+    double shoot_x0[RBS_MAX_STATE]; /* that orbit's state at the kept window's start (SI; rbs_rotor_nstate used) */
     unsigned settle_window;    /* the settle windows that ended the transient [revolutions]: W, the long
                                 * windows 2W, or 0 (not ended by the settle test) */
     int settle_ref;            /* 1: the transient ended because its last W revolutions agree with
@@ -124,7 +124,7 @@ typedef struct rbs_sim_result {
                                 * settle decision and passed it (0 .. 3 settle_revs; 0 without reuse) */
     double clamped_share;      /* VP: share of integration time with clamped surface inputs */
     rbs_integrator_stats stats;
-    double start_state[RBS_NSTATE], final_state[RBS_NSTATE]; /* SI */
+    double start_state[RBS_MAX_STATE], final_state[RBS_MAX_STATE]; /* SI; rbs_rotor_nstate used, the rest 0 */
     /* capacities (from the options the result was made for) */
     size_t cap_poincare, cap_spec, cap_hist;
     /* private: ring of per-revolution samples of the transient (spectrum, history) for settle_reuse */
@@ -141,7 +141,9 @@ void rbs_sim_result_free(rbs_sim_result *r);
 
 /* Run at the rotor's current speed from y0 (SI state). Contact, divergence and stiff are outcomes (RBS_OK
  * is returned); RBS_EINTR when o->cancel became non-zero; other failures are errors. it must have been
- * made for RBS_NSTATE components. */
+ * made for rbs_rotor_nstate(rot) components (the topology's; threemass: RBS_NSTATE). The records (Poincaré
+ * points, histories, amplitudes) hold the first two stations (x1 y1 x2 y2); a one-station rotor (jeffcott)
+ * has 0 in the second's. */
 int rbs_sim_run(const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o, const double *y0,
                 rbs_sim_result *res, rbs_error *err);
 

@@ -679,6 +679,18 @@ typedef struct sim_state {
     double ref[RBS_SIM_REF_STATS][RBS_SIM_REF_MAX];
 } sim_state;
 
+/* The first two stations' displacements x1 y1 x2 y2 [m] at t from the dense output (SI; 0 for a second
+ * station a one-station rotor lacks). */
+static inline void disp4(const sim_state *S, double t, double ds[4])
+{
+    if (S->np >= 4) {
+        rbs_integrator_dense(S->it, t, 0, 4, ds);
+        return;
+    }
+    rbs_integrator_dense(S->it, t, 0, 2, ds);
+    ds[2] = ds[3] = 0.0;
+}
+
 /* The speed, scales and tolerances of the run, and the result's fields reset. */
 static void sim_begin(sim_state *S, const rbs_rotor *rot, rbs_integrator *it, const rbs_sim_opts *o,
                       const double *y0, rbs_sim_result *res)
@@ -809,7 +821,7 @@ static void sample_transient(sim_state *S, double t0, double t1)
             const size_t slot = (size_t)(rev0 % S->Ls);
             if (m % S->spec_div == 0) {
                 double ds[4];
-                rbs_integrator_dense(S->it, tf, 0, 4, ds);
+                disp4(S, tf, ds);
                 double *rs = S->res->ring_spec + slot * 4u * S->o->spectrum_spr;
                 rs[m / S->spec_div] = ds[1] * S->inv[1];
                 rs[S->o->spectrum_spr + m / S->spec_div] = ds[3] * S->inv[3];
@@ -950,6 +962,10 @@ static int step_pieces(sim_state *S, double t0, double t1, int *restarted, rbs_e
     double pc[4][5];
     if (need_poly)
         for (int q = 0; q < 4; q++) {
+            if (q >= S->np) { /* a one-station rotor: the second station's displacement is 0 */
+                memset(pc[q], 0, sizeof pc[q]);
+                continue;
+            }
             rbs_integrator_dense_poly(S->it, (size_t)q, pc[q]);
             for (int m = 0; m < 5; m++)
                 pc[q][m] *= S->inv[q];
@@ -1003,7 +1019,7 @@ static void kept_grid(sim_state *S, double t0, double t1)
             break;
         if (tj >= t0) {
             double ds[4];
-            rbs_integrator_dense(S->it, tj, 0, 4, ds);
+            disp4(S, tj, ds);
             if (S->o->amp_sampled)
                 for (int q = 0; q < 4; q++) {
                     const double v = ds[q] * S->inv[q];
