@@ -16,6 +16,7 @@
 
 #include "rbs/bearing_model.h"
 #include "rbs/bearing_table.h"
+#include "rbs/rotor_type.h"
 #include "rbs/bulkflow.h"
 #include "rbs/hash.h"
 #include "rbs/seal_model.h"
@@ -100,6 +101,7 @@ int rbs_variant_describe(const rbs_variant *v, rbs_results *r, rbs_error *err)
         return rbs_error_set(err, RBS_ENOMEM, "out of memory");
     rbs_vr_keys_build(kt);
     const rbs_bearing_type *bt = rbs_bearing_params_type(&v->model.bearing);
+    const rbs_rotor_type *rt = rbs_rotor_params_type(&v->model.rotor);
     for (size_t i = 0; i < kt->n && r->n_params < sizeof r->params / sizeof r->params[0]; i++) {
         const keydef *k = &kt->k[i];
         if (k->type == T_BEARINGMODEL && bt == rbs_bearing_type_at(0))
@@ -117,6 +119,10 @@ int rbs_variant_describe(const rbs_variant *v, rbs_results *r, rbs_error *err)
             continue; /* e1 as given: its row is e1's */
         if (k->type == T_SEALMODEL && rbs_seal_params_type(&v->model.seal) == rbs_seal_type_at(0))
             continue; /* the default model: recorded only when another is chosen */
+        if (k->type == T_ROTORMODEL && rt == rbs_rotor_type_at(0))
+            continue; /* the default topology: recorded only when another is chosen */
+        if (i >= kt->rotor_lo && i < kt->rotor_hi && !rbs_rotor_type_param(rt, k->key))
+            continue; /* a key of another rotor topology */
         /* the seal models' keys are all recorded, whichever model is chosen (a dry case keeps the wet seal's
          * n1, n2 in its results, as before the seal models had records) */
         if (k->type == T_DOUBLE && isnan(*(const double *)(base + k->off)))
@@ -142,6 +148,7 @@ int rbs_variant_describe(const rbs_variant *v, rbs_results *r, rbs_error *err)
         case T_KERNEL: snprintf(p->text, sizeof p->text, "%s", rbs_rbf_kernel_name(v->model.kernel)); break;
         case T_MODE: snprintf(p->text, sizeof p->text, "%s", rbs_mode_name(v->sweep.mode)); break;
         case T_SEALMODEL: snprintf(p->text, sizeof p->text, "%s", rbs_seal_params_type(&v->model.seal)->name); break;
+        case T_ROTORMODEL: snprintf(p->text, sizeof p->text, "%s", rt->name); break;
         case T_BEARINGMODEL: snprintf(p->text, sizeof p->text, "%s", bt->name); break;
         case T_BCHOICE: {
             const rbs_model_param *mp = rbs_vr_row_param(kt, i, bt);

@@ -21,6 +21,7 @@
 #include "rbs/bulkflow.h"
 #include "rbs/number.h"
 #include "rbs/seal_model.h"
+#include "rbs/rotor_type.h"
 #include "rbs/unbalance.h"
 
 #include "variant_priv.h"
@@ -396,6 +397,19 @@ int rbs_vr_set_value(parse_state *ps, size_t i, const char *value)
                         rbs_vr_range_text(k, rng, sizeof rng));
         }
         *(double *)(base + k->off) = d;
+        break;
+    }
+    case T_ROTORMODEL: {
+        const rbs_rotor_type *rt = rbs_rotor_type_find(value);
+        if (!rt) {
+            char names[256] = "";
+            for (size_t m = 0; m < rbs_rotor_type_count(); m++) {
+                const size_t u = strlen(names);
+                snprintf(names + u, sizeof names - u, "%s%s", m ? ", " : "", rbs_rotor_type_at(m)->name);
+            }
+            return rbs_vr_fail(ps, RBS_EINVAL, "%s = \"%.60s\": allowed %s", full, value, names);
+        }
+        ps->v->model.rotor.type = rt;
         break;
     }
     case T_SEALMODEL: {

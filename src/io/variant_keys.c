@@ -13,6 +13,7 @@
 #include <string.h>
 
 #include "rbs/bearing_model.h"
+#include "rbs/rotor_type.h"
 #include "rbs/seal_model.h"
 
 #include "variant_priv.h"
@@ -21,6 +22,7 @@
 static const keydef BASE_KEYS[] = {
     {"variant", "name", T_NAME, V(name), 0, 0, 0, 0, "", "file name", "variant name: letters, digits, . _ - (output folder out/<name>/)"},
     {"variant", "description", T_TEXT, V(description), 0, 0, 0, 0, "", "\"\"", "one-line description for the report"},
+    {"rotor", "model", T_ROTORMODEL, V(model.rotor.type), 0, 0, 0, 0, "", "threemass", "rotor topology"},
     {"rotor", "m1", T_DOUBLE, V(model.rotor.m1), 0, 1e5, 1, 0, "kg", "23", "disk (impeller) mass M1"},
     {"rotor", "m2", T_DOUBLE, V(model.rotor.m2), 0, 1e5, 1, 0, "kg", "8", "journal 2 mass M2"},
     {"rotor", "m3", T_DOUBLE, V(model.rotor.m3), 0, 1e5, 1, 0, "kg", "8", "journal 3 mass M3"},
@@ -32,6 +34,7 @@ static const keydef BASE_KEYS[] = {
     {"rotor", "e1", T_DOUBLE, V(model.rotor.e1), 0, 1e-2, 0, 0, "m", "2.0e-5", "disk mass eccentricity (unbalance)"},
     {"rotor", "unbalance", T_UNBALANCE, V(unbalance), 0, 0, 0, 0, "", "e1", "unbalance by rule instead of e1: \"K api\" (K x 6350 W/N g mm, 0 < K <= 100) or an ISO 21940-11 grade \"G6.3\" (0 < G <= 4000 mm/s); W = m1 + m2 + m3, N = operating.max_speed; all of it at the disk"},
     {"rotor", "g", T_DOUBLE, V(model.rotor.g), 0, 100, 0, 0, "m/s^2", "9.81", "gravity along -Y"},
+    {"rotor", "", T_ROTORKEYS, V(model.rotor), 0, 0, 0, 0, "", "", ""}, /* the topologies' own keys (rbs_vr_keys_build) */
     {"bearing", "model", T_BEARINGMODEL, V(model.bearing.type), 0, 0, 0, 0, "", "capone", "bearing model"},
     {"bearing", "", T_MODELKEYS, V(model.bearing), 0, 0, 0, 0, "", "", ""}, /* each model's keys (rbs_vr_keys_build) */
     {"bearing", "clearance_min", T_DOUBLE, V(bearing_clearance_min), 0, 1e-2, 1, 0, "m", "0.8 x clearance", "smallest radial clearance of the tolerance band (review case bearing-min)"},
@@ -131,11 +134,57 @@ static void keys_build_seal(keytab *t, const keydef *row, size_t *nh)
     t->seal_hi = t->n;
 }
 
+/* The T_ROTORMODEL row's help and the T_ROTORKEYS rows: the keys of the rotor topologies of rbs/rotor_type.h
+ * that the [rotor] rows before have not (a topology's m1, k1, ... are those rows), each once with the
+ * topologies that have it; *nh counts t->help's rows used. */
+static void keys_build_rotor(keytab *t, const keydef *row, size_t *nh)
+{
+    if (row->type == T_ROTORMODEL) {
+        t->k[t->n] = *row;
+        char *h = t->rotor_model_help;
+        snprintf(h, sizeof t->rotor_model_help, "rotor topology:");
+        for (size_t m = 0; m < rbs_rotor_type_count(); m++) {
+            const rbs_rotor_type *rt = rbs_rotor_type_at(m);
+            const size_t u = strlen(h);
+            snprintf(h + u, sizeof t->rotor_model_help - u, "%s %s (%s)", m ? "," : "", rt->name, rt->title);
+        }
+        t->k[t->n++].help = h;
+        return;
+    }
+    t->rotor_lo = t->n;
+    for (size_t m = 0; m < rbs_rotor_type_count(); m++) {
+        const rbs_rotor_type *rt = rbs_rotor_type_at(m);
+        for (size_t j = 0; j < rt->n_params && t->n < MAX_KEYS && *nh < MAX_MODEL_KEYS; j++) {
+            const rbs_model_param *p = &rt->params[j];
+            int seen = 0;
+            for (size_t q = 0; q < t->n; q++)
+                seen |= !strcmp(t->k[q].section, "rotor") && !strcmp(t->k[q].key, p->key);
+            if (seen || p->kind != RBS_PARAM_NUMBER)
+                continue;
+            char *h = t->help[(*nh)++], names[160] = "";
+            int nm = 0;
+            for (size_t o = 0; o < rbs_rotor_type_count(); o++)
+                if (rbs_rotor_type_param(rbs_rotor_type_at(o), p->key)) {
+                    const size_t u = strlen(names);
+                    snprintf(names + u, sizeof names - u, "%s%s", nm++ ? ", " : "", rbs_rotor_type_at(o)->name);
+                }
+            snprintf(h, sizeof t->help[0], "%s (model%s %s)", p->help, nm > 1 ? "s" : "", names);
+            t->k[t->n++] = (keydef){"rotor", p->key, T_DOUBLE, row->off + p->off, p->min, p->max, p->min_open,
+                                    p->max_open, p->unit, p->def, h};
+        }
+    }
+    t->rotor_hi = t->n;
+}
+
 void rbs_vr_keys_build(keytab *t)
 {
-    t->n = t->model_lo = t->model_hi = t->seal_lo = t->seal_hi = 0;
+    t->n = t->model_lo = t->model_hi = t->seal_lo = t->seal_hi = t->rotor_lo = t->rotor_hi = 0;
     size_t nh = 0;
     for (size_t i = 0; i < NBASE && t->n < MAX_KEYS; i++) {
+        if (BASE_KEYS[i].type == T_ROTORMODEL || BASE_KEYS[i].type == T_ROTORKEYS) {
+            keys_build_rotor(t, &BASE_KEYS[i], &nh);
+            continue;
+        }
         if (BASE_KEYS[i].type == T_SEALMODEL || BASE_KEYS[i].type == T_SEALKEYS) {
             keys_build_seal(t, &BASE_KEYS[i], &nh);
             continue;

@@ -19,6 +19,9 @@ enum { T_STABRULE = 102 }; /* [criteria] stability_speeds */
 enum { T_BEARINGMODEL = 103, T_MODELKEYS = 104, T_BCHOICE = 105, T_BTABLE = 106 };
 /* the place of the seal models' keys (rbs/seal_model.h, expanded from their parameter tables by rbs_vr_keys_build) */
 enum { T_SEALKEYS = 107 };
+/* [rotor] model (the rotor topologies of src/include/rbs/rotor_type.h) and the place of their own keys (those
+ * the [rotor] rows above do not have, expanded from their parameter tables by rbs_vr_keys_build) */
+enum { T_ROTORMODEL = 108, T_ROTORKEYS = 109 };
 
 typedef struct keydef {
     const char *section, *key;
@@ -41,6 +44,8 @@ typedef struct keytab {
     char model_help[512];
     size_t seal_lo, seal_hi;       /* rows of the seal models' keys (numbers: RBS_PARAM_NUMBER only) */
     char seal_model_help[512];
+    size_t rotor_lo, rotor_hi;     /* rows of the rotor topologies' own keys (numbers) */
+    char rotor_model_help[512];
 } keytab;
 
 typedef struct parse_state {

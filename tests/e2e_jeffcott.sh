@@ -1,0 +1,74 @@
+# e2e: [rotor] model = jeffcott (src/core/rotor_jeffcott.c, issue 19) from the command line. The test variant
+# tests/data/jeffcott.ini (one disk on a massless shaft on flexible supports) runs to a report; its results hold
+# the closed forms at every speed of both methods: the modes' damped frequency ω_n √(1−ζ²) (both whirl roots),
+# the largest real part −c/(2m), the linear unbalance response m e Ω²/|k_e − mΩ² + icΩ| (clearance units), the
+# simulated amplitude equal to it, the linearised critical speed at the response's peak ω_n/√(1−2ζ²); with the
+# applied cross-coupling q = 0.9 c ω_n the largest real part is the forward root's, still negative, and with
+# 1.1 c ω_n positive at every speed; an unknown topology exits 2 naming the allowed ones; --help-format lists
+# the topology key and the Jeffcott's own keys.
+TOP=${TOP:-$(cd "$(dirname "$0")/.." && pwd)}
+RBS=$(cd "$(dirname "${RBS:-build/rbsreport}")" && pwd)/$(basename "${RBS:-build/rbsreport}")
+. "$(dirname "$0")/e2e_lib.sh"
+D=$TOP/tests/data
+export SOURCE_DATE_EPOCH=1700000000
+
+expect_exit 0 "run the Jeffcott test variant" "$RBS" run "$D/jeffcott.ini" -o "$T/out" --force
+R=$T/out/jeffcott/results.json
+[ -s "$T/out/jeffcott/report.pdf" ] && ok "report written" || nok "no report.pdf"
+python3 - "$R" 0 <<'PY' && ok "results: model jeffcott recorded; modes, largest real part, linear and simulated unbalance response and the linearised critical speed are the closed forms at every speed" || nok "Jeffcott closed forms in the results (above)"
+import cmath, json, math, sys
+d = json.load(open(sys.argv[1]))
+P = {(p["section"], p["key"]): p for p in d["variant"]["parameters"]}
+assert P[("rotor", "model")]["text"] == "jeffcott", P[("rotor", "model")]
+m, k, ks, c, e = (P[("rotor", x)]["value"] for x in ("m1", "k1", "ks", "d1", "e1"))
+C = P[("seal", "clearance")]["value"]
+ke = k * ks / (k + ks); wn = math.sqrt(ke / m); z = c / (2 * math.sqrt(ke * m))
+def rel(a, b, tol, what):
+    assert abs(a - b) <= tol * abs(b), "%s: %.12g, want %.12g" % (what, a, b)
+n = 0
+for meth in ("vp", "traditional"):
+    M = d["methods"][meth]
+    for md in M["modes"]:
+        assert len(md["wd"]) == 2, md
+        for w in md["wd"]:
+            rel(w, wn * math.sqrt(1 - z * z), 1e-9, "wd")
+        rel(md["max_re"], -c / (2 * m), 1e-9, "max_re")
+    for s in M["speeds"]:
+        W = s["speed"]
+        want = m * e * W * W / abs(ke - m * W * W + 1j * c * W) / C
+        rel(s["linear_response"]["x1"], want, 1e-9, "linear x1 at %g" % W)
+        rel(s["amplitude"]["x1"], want, 1e-5, "simulated x1 at %g" % W)
+        assert s["amplitude"]["x2"] == 0.0
+        n += 1
+    rel(M["linear_critical_speed"], wn / math.sqrt(1 - 2 * z * z), 1e-3, "linear critical speed")
+assert n >= 280, n
+PY
+# the applied cross-coupling: 0.9 Q0 stable at the forward root's rate, 1.1 Q0 unstable
+for f in 0.9 1.1; do
+    Q=$(python3 -c "import math; k=4.0e6*8.0e6/12.0e6; print(repr($f*1500*math.sqrt(k/23)))")
+    sed -e "s/^q = 0 .*/q = $Q/" -e "s/^name = jeffcott/name = jeffcott-q$f/" -e 's|^samples = \.\./\.\./|samples = '"$TOP"'/|' \
+        "$D/jeffcott.ini" > "$T/jeffcott-q$f.ini"
+    expect_exit 0 "run with q = $f Q0" "$RBS" run "$T/jeffcott-q$f.ini" -o "$T/out" --force
+    python3 - "$T/out/jeffcott-q$f/results.json" "$f" <<'PY' && ok "q = $f Q0: the largest real part is the forward root's at every speed" || nok "q = $f Q0 (above)"
+import cmath, json, math, sys
+d = json.load(open(sys.argv[1])); f = float(sys.argv[2])
+P = {(p["section"], p["key"]): p for p in d["variant"]["parameters"]}
+m, k, ks, c, q = (P[("rotor", x)]["value"] for x in ("m1", "k1", "ks", "d1", "q"))
+ke = k * ks / (k + ks)
+r = cmath.sqrt(c * c - 4 * m * (ke - 1j * q))
+want = max(((-c + r) / (2 * m)).real, ((-c - r) / (2 * m)).real)
+assert (want < 0) == (f < 1), want
+for meth in ("vp", "traditional"):
+    for md in d["methods"][meth]["modes"]:
+        assert abs(md["max_re"] - want) <= 1e-9 * abs(want), (md["max_re"], want)
+PY
+done
+
+# --- input errors and the key reference ------------------------------------------------------------
+sed -e 's/^model = jeffcott/model = fourmass/' -e 's|^samples = \.\./\.\./|samples = '"$TOP"'/|' "$D/jeffcott.ini" > "$T/bad.ini"
+expect_exit 2 "an unknown rotor topology" "$RBS" run "$T/bad.ini" -o "$T/out" --force
+expect_err "allowed threemass, jeffcott" "the error names the topologies"
+expect_exit 0 "--help-format" "$RBS" --help-format
+for k in "\[rotor\] \| model .*jeffcott" "\[rotor\] \| ks .*model jeffcott" "\[rotor\] \| q .*model jeffcott"; do
+    expect_out "$k" "--help-format lists $k"
+done
