@@ -43,6 +43,12 @@ for meth in ("vp", "traditional"):
     rel(M["linear_critical_speed"], wn / math.sqrt(1 - 2 * z * z), 1e-3, "linear critical speed")
 assert n >= 280, n
 PY
+# the report's model section: the topology's own sentence, its one station in the mode shapes, no three-mass schematic
+pdftotext "$T/out/jeffcott/report.pdf" "$T/report.txt"
+tr '\n' ' ' < "$T/report.txt" | grep -q "A Jeffcott rotor: one disk of mass m1" && ok "the model section states the Jeffcott rotor" || nok "no Jeffcott sentence in the report"
+grep -q "^disk 100 %" "$T/report.txt" && ! grep -q "journals 0 %" "$T/report.txt" && ok "mode shapes: the disk alone" || nok "mode shapes name journals the rotor lacks"
+! grep -q "Rotor schematic\." "$T/report.txt" && ok "no three-mass schematic" || nok "the three-mass schematic drawn for the Jeffcott rotor"
+
 # the applied cross-coupling: 0.9 Q0 stable at the forward root's rate, 1.1 Q0 unstable
 for f in 0.9 1.1; do
     Q=$(python3 -c "import math; k=4.0e6*8.0e6/12.0e6; print(repr($f*1500*math.sqrt(k/23)))")

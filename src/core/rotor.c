@@ -795,6 +795,7 @@ static void tm_describe(const rbs_model *m, char *buf, size_t len)
 
 static const char *const TM_STATIONS[] = {"disk", "journal 2", "journal 3"};
 static const char *const TM_COORDS[] = {"x1", "y1", "x2", "y2", "x3", "y3"};
+static const int TM_AXIAL[] = {1, 0, 2}; /* journal 2, disk, journal 3 */
 
 const rbs_rotor_type rbs_rotor_type_threemass = {
     .name = "threemass",
@@ -803,6 +804,8 @@ const rbs_rotor_type rbs_rotor_type_threemass = {
     .n_stations = 3,
     .stations = TM_STATIONS,
     .coords = TM_COORDS,
+    .axial = TM_AXIAL,
+    .summary = NULL,
     .params = NULL, /* the [rotor] keys of the variant table (src/io/variant_keys.c) */
     .n_params = 0,
     .alloc = NULL,  /* the rotor context is the state */

@@ -190,6 +190,7 @@ static void jeff_describe(const rbs_model *md, char *buf, size_t len)
 
 static const char *const STATIONS[] = {"disk"};
 static const char *const COORDS[] = {"x1", "y1"};
+static const int AXIAL[] = {0};
 
 #define P(f) offsetof(rbs_rotor_params, f)
 static const rbs_model_param PARAMS[] = {
@@ -213,6 +214,13 @@ const rbs_rotor_type rbs_rotor_type_jeffcott = {
     .n_stations = 1,
     .stations = STATIONS,
     .coords = COORDS,
+    .axial = AXIAL,
+    .summary = "A Jeffcott rotor: one disk of mass m1 on a massless shaft of stiffness k1, on rigid supports or on "
+               "supports of stiffness ks in series with it, damping d1 at the disk, an applied cross-coupled "
+               "stiffness q at the disk (force -q Y on X, +q X on Y) and the disk's unbalance m1 e1; no seal or "
+               "bearing force acts, and the seal clearance is only the disk's length scale (results in its units). "
+               "Closed forms: natural frequency sqrt(k_e/m1) with k_e = k1 ks/(k1 + ks), onset of instability at "
+               "q0 = d1 sqrt(k_e/m1) (src/core/rotor_jeffcott.c).",
     .params = PARAMS,
     .n_params = sizeof PARAMS / sizeof PARAMS[0],
     .alloc = jeff_alloc,

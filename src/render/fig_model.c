@@ -17,6 +17,7 @@
 
 #include "rbs/figkit.h"
 #include "rbs/plot.h"
+#include "rbs/rotor_type.h"
 
 #define LAB_PT 7.5 /* label size [pt] */
 
@@ -117,10 +118,28 @@ static void dashpot(rbs_canvas *cv, double x, double y0, double yg)
     rbs_canvas_restore(cv);
 }
 
+const rbs_rotor_type *rbs_fig_model_topology(const rbs_results *r)
+{
+    for (size_t i = 0; r && i < r->n_params; i++)
+        if (!strcmp(r->params[i].section, "rotor") && !strcmp(r->params[i].key, "model")) {
+            const rbs_rotor_type *t = rbs_rotor_type_find(r->params[i].text);
+            return t ? t : rbs_rotor_type_at(0);
+        }
+    return rbs_rotor_type_at(0);
+}
+
 int rbs_fig_model_schematic(rbs_canvas *cv, double x, double y, double w, double h, const rbs_results *r,
                             rbs_error *err)
 {
     rbs_figkit_white(cv, x, y, w, h);
+    const rbs_rotor_type *rt = rbs_fig_model_topology(r);
+    if (rt->n_stations != 3) { /* the drawing below is of three stations: another topology is named only */
+        char note[160];
+        snprintf(note, sizeof note, "rotor topology %s: %s", rt->name, rt->title);
+        RBS_FIGKIT_TRY(rbs_plot_text(cv, x + 0.5 * w, y + 0.5 * h, note, LAB_PT, 0.5, 0.5, 0, RBS_FIGKIT_MUTED,
+                                     NULL, err));
+        return rbs_plot_check(cv, "rotor schematic", err);
+    }
     const double m1 = rbs_figkit_param(r, "rotor", "m1"), m2 = rbs_figkit_param(r, "rotor", "m2"),
                  m3 = rbs_figkit_param(r, "rotor", "m3"), k1 = rbs_figkit_param(r, "rotor", "k1"),
                  k2 = rbs_figkit_param(r, "rotor", "k2"), d1 = rbs_figkit_param(r, "rotor", "d1"),
@@ -205,7 +224,8 @@ int rbs_fig_model_schematic(rbs_canvas *cv, double x, double y, double w, double
     const double ms[3] = {m2, m1, m3}, ds[3] = {d2, d1, d3};
     static const char *const MN[3] = {"m<sub>2</sub>", "m<sub>1</sub>", "m<sub>3</sub>"};
     static const char *const DN[3] = {"d<sub>2</sub>", "d<sub>1</sub>", "d<sub>3</sub>"};
-    static const char *const WHO[3] = {"journal 2", "disk", "journal 3"};
+    /* the stations' names in the drawing's (axial) order, the topology's */
+    const char *const WHO[3] = {rt->stations[rt->axial[0]], rt->stations[rt->axial[1]], rt->stations[rt->axial[2]]};
     for (int k = 0; k < 3; k++) {
         char l1[96], l2[64], l3[64];
         val(l2, sizeof l2, MN[k], ms[k], 1, "kg");
@@ -305,8 +325,9 @@ static int kind_draw(rbs_canvas *cv, double x, double y, double w, double h, con
 
 static int kind_expand(const rbs_results *r, const char *name, rbs_figure *out, size_t cap, size_t *n, rbs_error *err)
 {
-    (void)r;
     (void)name;
+    if (rbs_fig_model_topology(r)->n_stations != 3)
+        return RBS_OK; /* the schematic draws a three-station topology */
     return rbs_figkit_add(out, cap, n, RBS_FIG_SCHEMATIC, -1, 0, 0, "rotor-schematic", "Rotor schematic of the model",
                           err);
 }
@@ -340,15 +361,25 @@ double rbs_fig_model_shapes_height(const rbs_results *r, double w)
 
 /* one method's panel at (x, y, w): a row per mode, its label at the left, then a bar per station (journal 2, disk,
  * journal 3, in the schematic's order) whose height is the station's relative orbit size √share / max √share */
-static int shapes_panel(rbs_canvas *cv, double x, double y, double w, int method, const rbs_stability_check *sc,
-                        size_t rows, rbs_error *err)
+/* station i's share of a mode's displacement (the stations of rbs_mode_shape: 0 disk, 1 journal 2, 2 journal 3) */
+static double share_of(const rbs_mode_shape *ms, int i)
 {
+    return i == 0 ? ms->disk_share : i == 1 ? ms->journal2_share : i == 2 ? ms->journal3_share : NAN;
+}
+
+static int shapes_panel(rbs_canvas *cv, double x, double y, double w, int method, const rbs_stability_check *sc,
+                        size_t rows, const rbs_rotor_type *rt, rbs_error *err)
+{
+    const int ns = rt->n_stations < 3 ? (int)rt->n_stations : 3; /* the stations drawn, in axial order */
     const rbs_rgb col = rbs_figkit_method_color(method);
     char head[64];
     snprintf(head, sizeof head, "%s seal coefficients", rbs_figkit_method_label(method));
     RBS_FIGKIT_TRY(rbs_plot_text(cv, x, y + 2, head, LAB_PT + 0.5, 0, 0, 0, RBS_FIGKIT_INK, NULL, err));
     const double lab_w = 0.46 * w, x0 = x + lab_w, bw = w - lab_w;
-    const double xs[3] = {x0 + bw / 6, x0 + bw / 2, x0 + 5 * bw / 6}; /* J2, disk, J3 */
+    double xs[3] = {x0 + bw / 6, x0 + bw / 2, x0 + 5 * bw / 6}; /* three stations (threemass: J2, disk, J3) */
+    if (ns != 3)
+        for (int a = 0; a < ns; a++)
+            xs[a] = x0 + bw * (double)(2 * a + 1) / (double)(2 * ns);
     const size_t n = sc->n_modes_mcs < rows ? sc->n_modes_mcs : rows;
     for (size_t k = 0; k < n; k++) {
         const rbs_mode_shape *ms = &sc->modes_mcs[k];
@@ -361,9 +392,11 @@ static int shapes_panel(rbs_canvas *cv, double x, double y, double w, int method
                                          err));
         RBS_FIGKIT_TRY(rbs_plot_text_fit(cv, x, ry + 0.5 * SHAPE_ROW + 1, l2, LAB_PT, lab_w - 4, 0, 0,
                                          ms->whirl < 0 ? (rbs_rgb){0.75, 0.35, 0.05} : RBS_FIGKIT_INK, err));
-        const double sh[3] = {ms->journal2_share, ms->disk_share, ms->journal3_share};
+        double sh[3] = {NAN, NAN, NAN};
+        for (int a = 0; a < ns; a++)
+            sh[a] = share_of(ms, rt->axial[a]);
         double amax = 0.0;
-        for (int s = 0; s < 3; s++)
+        for (int s = 0; s < ns; s++)
             if (isfinite(sh[s]) && sh[s] > 0)
                 amax = fmax(amax, sqrt(sh[s]));
         rbs_canvas_save(cv);
@@ -373,7 +406,7 @@ static int shapes_panel(rbs_canvas *cv, double x, double y, double w, int method
         rbs_canvas_line_to(cv, x + w - 2, base);
         rbs_canvas_stroke(cv);
         rbs_canvas_set_rgb(cv, col.r, col.g, col.b);
-        for (int s = 0; s < 3; s++) {
+        for (int s = 0; s < ns; s++) {
             if (!(amax > 0) || !isfinite(sh[s]))
                 continue;
             const double hgt = (base - top) * sqrt(fmax(sh[s], 0.0)) / amax;
@@ -382,10 +415,10 @@ static int shapes_panel(rbs_canvas *cv, double x, double y, double w, int method
         }
         rbs_canvas_restore(cv);
     }
-    static const char *const ST[3] = {"journal 2", "disk", "journal 3"};
     const double fy = y + SHAPE_HEAD + (double)rows * SHAPE_ROW + 1;
-    for (int s = 0; s < 3; s++)
-        RBS_FIGKIT_TRY(rbs_plot_text(cv, xs[s], fy, ST[s], LAB_PT - 0.5, 0.5, 0, 0, RBS_FIGKIT_MUTED, NULL, err));
+    for (int s = 0; s < ns; s++) /* the topology's station names */
+        RBS_FIGKIT_TRY(rbs_plot_text(cv, xs[s], fy, rt->stations[rt->axial[s]], LAB_PT - 0.5, 0.5, 0, 0,
+                                     RBS_FIGKIT_MUTED, NULL, err));
     return RBS_OK;
 }
 
@@ -406,7 +439,8 @@ int rbs_fig_model_shapes(rbs_canvas *cv, double x, double y, double w, double h,
         const rbs_method_result *mr = rbs_figkit_method(r, pair[p]);
         if (!mr || !mr->criteria.given || !mr->criteria.evaluated[RBS_CRIT_STABILITY])
             continue;
-        RBS_FIGKIT_TRY(shapes_panel(cv, x + p * (pw + gap), y, pw, pair[p], &mr->criteria.stability, rows, err));
+        RBS_FIGKIT_TRY(shapes_panel(cv, x + p * (pw + gap), y, pw, pair[p], &mr->criteria.stability, rows,
+                                    rbs_fig_model_topology(r), err));
     }
     return rbs_plot_check(cv, "mode shapes", err);
 }

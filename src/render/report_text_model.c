@@ -13,6 +13,7 @@
 
 #include "rbs/fig_model.h"
 #include "rbs/figkit.h"
+#include "rbs/rotor_type.h"
 
 #include "report_text_priv.h"
 
@@ -173,15 +174,18 @@ static int mcs_modes_of(const rbs_report_ctx *c, int method, mcs_modes *o)
     return o->n > 0;
 }
 
-/* a shape cell: whirl (and "least damped"), then the stations' shares in per cent */
-static void shape_cell(char *sh, size_t n, const rbs_mode_shape *ms, int least)
+/* a shape cell: whirl (and "least damped"), then the stations' shares in per cent (one_station: a topology of
+ * the disk alone, whose share is all of it) */
+static void shape_cell(char *sh, size_t n, const rbs_mode_shape *ms, int least, int one_station)
 {
     if (!ms) {
         snprintf(sh, n, "not stored");
         return;
     }
     const char *wh = ms->whirl > 0 ? "forward" : ms->whirl < 0 ? "backward" : "—";
-    if (isfinite(ms->journal2_share) && isfinite(ms->journal3_share))
+    if (one_station)
+        snprintf(sh, n, "%s%s\ndisk %.0f %%", wh, least ? ", least damped" : "", 100.0 * ms->disk_share);
+    else if (isfinite(ms->journal2_share) && isfinite(ms->journal3_share))
         snprintf(sh, n, "%s%s\ndisk %.0f, J2 %.0f, J3 %.0f %%", wh, least ? ", least damped" : "",
                  100.0 * ms->disk_share, 100.0 * ms->journal2_share, 100.0 * ms->journal3_share);
     else
@@ -259,7 +263,7 @@ static void model_modes(rbs_report_ctx *c)
                 continue;
             snprintf(f, 96, "%.1f (%.2f×)", md[m].wd[k], md[m].speed > 0 ? md[m].wd[k] / md[m].speed : NAN);
             rbs_rt_fnum(d, 96, md[m].ld[k], 3);
-            shape_cell(sh, 96, md[m].shape[k], (int)k == md[m].least);
+            shape_cell(sh, 96, md[m].shape[k], (int)k == md[m].least, rbs_fig_model_topology(r)->n_stations == 1);
         }
         const char *cells[7] = {cell[0], cell[1], cell[2], cell[3], cell[4], cell[5], cell[6]};
         rbs_rt_row_lines(c, &t, cells);
@@ -304,7 +308,7 @@ static void place_drawing(rbs_report_ctx *c, double w, double h, const char *lea
 static void model_schematic(rbs_report_ctx *c)
 {
     rbs_pdfdoc *d = &c->doc;
-    if (d->st)
+    if (d->st || rbs_fig_model_topology(c->r)->n_stations != 3) /* the schematic draws three stations */
         return;
     const double w = RBS_REPORT_TEXT_W, h = rbs_fig_model_height(w);
     const char *lead = "Rotor schematic.";
@@ -342,11 +346,15 @@ void rbs_rt_sec_model(rbs_report_ctx *c)
     /* a [bearing] model other than capone is named by its own paragraph below, not as the short-bearing film */
     const int own_bearing = r->bearing_description[0] != '\0';
     char b[512];
-    snprintf(b, sizeof b, "Three concentrated masses (disk with the seal, two journals) on a massless shaft of stiffness k1, "
-             "k2, %s and the seal force of Childs' short-seal solution of Hirs' equations (doc/method.md §3). The "
-             "traditional method keeps v_z and z constant and τ = τ0 (1 − ε)^b; the VP method reads v_z, z and τ at "
-             "every step from RBF surfaces over (ε, ω).",
-             own_bearing ? "the bearings named below" : "plain short journal bearings (Capone's closed-form force)");
+    const rbs_rotor_type *rt = rbs_fig_model_topology(r);
+    if (rt->summary) /* another rotor topology than the default: its own sentence */
+        snprintf(b, sizeof b, "%s", rt->summary);
+    else
+        snprintf(b, sizeof b, "Three concentrated masses (disk with the seal, two journals) on a massless shaft of stiffness k1, "
+                 "k2, %s and the seal force of Childs' short-seal solution of Hirs' equations (doc/method.md §3). The "
+                 "traditional method keeps v_z and z constant and τ = τ0 (1 − ε)^b; the VP method reads v_z, z and τ at "
+                 "every step from RBF surfaces over (ε, ω).",
+                 own_bearing ? "the bearings named below" : "plain short journal bearings (Capone's closed-form force)");
     rbs_pdfdoc_para(&c->doc, b, 9.5);
     snprintf(b, sizeof b, "E = (1 + z) / (2 (1 + z + %s)) — %s.", r->e_formula_paper ? "2σ" : "Bσ",
              r->e_formula_paper ? "as printed in the paper (seal.e_formula = paper)"

@@ -10,6 +10,13 @@
 #include "rbs/result.h"
 #include "rbs/results.h"
 
+struct rbs_rotor_type; /* rbs/rotor_type.h */
+
+/* The rotor topology of r's model ([rotor] model, recorded when not the default: rbs_rotor_type_find of its
+ * text), the default (threemass) when r records none or an unknown one. Its stations name the drawings'
+ * stations; the schematic draws a three-station topology. */
+const struct rbs_rotor_type *rbs_fig_model_topology(const rbs_results *r);
+
 /* Height [pt] the schematic wants at width w [pt]. */
 double rbs_fig_model_height(double w);
 

@@ -27,6 +27,9 @@ typedef struct rbs_rotor_type {
     size_t n_stations;                /* n_state / 4 stations of (X, Y) */
     const char *const *stations;      /* n_stations names ("disk", "journal 2", ...) */
     const char *const *coords;        /* n_state / 2 position labels ("x1", "y1", ...) */
+    const int *axial;                 /* the stations in axial order along the shaft (the drawings' order) */
+    const char *summary;              /* one sentence for the report's model section (NULL: the report's own text
+                                       * of the default topology) */
     const rbs_model_param *params;    /* its keys in [rotor]: offsets into rbs_rotor_params */
     size_t n_params;
     /* the state for model m (RBS_OK; RBS_ENOMEM, RBS_EINVAL for parameters outside the topology's range);
