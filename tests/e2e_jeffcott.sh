@@ -43,6 +43,17 @@ for meth in ("vp", "traditional"):
     rel(M["linear_critical_speed"], wn / math.sqrt(1 - 2 * z * z), 1e-3, "linear critical speed")
 assert n >= 280, n
 PY
+# one speed from the command line (rbsreport simulate: its integrator of the topology's state size)
+expect_exit 0 "simulate the Jeffcott rotor at 300 rad/s" "$RBS" simulate "$D/jeffcott.ini" --speed 300 --method traditional --json
+python3 - "$LAST_OUT" <<'PY' && ok "simulate: amplitude x1 = m e W^2/|k_e - m W^2 + i c W| / C at 300 rad/s (1e-6)" || nok "simulate amplitude (above)"
+import json, sys
+d = json.load(open(sys.argv[1]))
+ke = 4.0e6 * 8.0e6 / 12.0e6; W = 300.0
+want = 23 * 2.0e-5 * W * W / abs(ke - 23 * W * W + 1j * 1500 * W) / 0.4e-3
+a = d["amplitude"]["x1"] if "amplitude" in d else d["result"]["amplitude"]["x1"]
+assert abs(a - want) <= 1e-6 * want, (a, want)
+PY
+
 # the report's model section: the topology's own sentence, its one station in the mode shapes, no three-mass schematic
 pdftotext "$T/out/jeffcott/report.pdf" "$T/report.txt"
 tr '\n' ' ' < "$T/report.txt" | grep -q "A Jeffcott rotor: one disk of mass m1" && ok "the model section states the Jeffcott rotor" || nok "no Jeffcott sentence in the report"

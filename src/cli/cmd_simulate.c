@@ -220,11 +220,11 @@ int rbs_cmd_simulate(int argc, char **argv)
     rbs_rotor *rot = NULL;
     rbs_integrator *it = NULL;
     rbs_sim_result *res = NULL;
-    double y0[RBS_NSTATE], resid = 0.0;
+    double y0[RBS_MAX_STATE] = {0}, resid = 0.0;
     st = rbs_sim_opts_check(&o, &err);
     if (st == RBS_OK) st = rbs_rotor_new(&rot, &v.model, method, &err);
     if (st == RBS_OK) st = rbs_rotor_set_speed(rot, speed, 1, &err);
-    if (st == RBS_OK) st = rbs_integrator_new(&it, RBS_NSTATE, &err);
+    if (st == RBS_OK) st = rbs_integrator_new(&it, rbs_rotor_nstate(rot), &err); /* the topology's state */
     if (st == RBS_OK) st = rbs_sim_result_new(&res, &o, &err);
     if (st == RBS_OK) st = rbs_rotor_equilibrium(rot, y0, &resid, &err);
     if (st == RBS_OK) st = rbs_sim_run(rot, it, &o, y0, res, &err);
@@ -234,7 +234,7 @@ int rbs_cmd_simulate(int argc, char **argv)
         else
             rbs_cli_error(&err);
     } else {
-        double sc[RBS_NSTATE];
+        double sc[RBS_MAX_STATE] = {0};
         rbs_rotor_scales(rot, sc);
         const sim_out so = {.name = v.name, .o = &o, .res = res, .y0 = y0, .sc = sc, .speed = speed,
                             .resid = resid, .method = method};
