@@ -1,6 +1,6 @@
 /* rotor_type.c — the registry of rotor topologies (src/include/rbs/rotor_type.h) and its lookups.
  * Method: the type records of GSL's step types (gsl_odeiv2_step_type), as the seal and bearing models and
- * the coefficient sources (seal_model.c, bearing_model.c, coeff_source.c); doc/method.md §3.10, issue 19. A
+ * the coefficient sources (seal_model.c, bearing_model.c, coeff_source.c); doc/method.md §3.11, issue 19. A
  * new topology is one file with its record plus one line below (and its extern in rbs/rotor_type.h). */
 #include "rbs/rotor_type.h"
 

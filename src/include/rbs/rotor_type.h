@@ -1,4 +1,4 @@
-/* rbs/rotor_type.h — the rotor topology interface (issue 19, doc/method.md §3.10): each rotor topology is a const
+/* rbs/rotor_type.h — the rotor topology interface (issue 19, doc/method.md §3.11): each rotor topology is a const
  * type record in the style of GSL's step types (gsl_odeiv2_step_type), as the seal and bearing models and the
  * coefficient sources are (rbs/seal_model.h, rbs/bearing_model.h, rbs/coeff_source.h): a name, its state size,
  * its stations and their names, its parameter table, and the operations the analyses read (right-hand side,
