@@ -239,8 +239,8 @@ static inline int rhs_from(const rbs_rotor *r, const double *y, const rbs_seal_c
     return 0;
 }
 
-/* the threemass right-hand side (rbs_rotor_rhs) */
-static inline int tm_rhs(double t, const double *y, double *f, void *ctx)
+/* the threemass right-hand side (rbs_rotor_rhs runs it inline: no call in the hot RHS) */
+__attribute__((always_inline)) static inline int tm_rhs(double t, const double *y, double *f, void *ctx)
 {
     const rbs_rotor *r = ctx;
     const double X1 = y[0], Y1 = y[1];
@@ -255,7 +255,15 @@ static inline int tm_rhs(double t, const double *y, double *f, void *ctx)
     return rhs_from(r, y, &c, ux, uy, f);
 }
 
-int rbs_rotor_rhs(double t, const double *y, double *f, void *ctx)
+/* RBS_NO_SPLIT: one function, not a test that calls the body (gcc's partial inlining split the topology test
+ * from the threemass body, a call more per right-hand side: +0.7 % instructions of a simulation) */
+#if defined(__GNUC__) && !defined(__clang__)
+#define RBS_NO_SPLIT __attribute__((noipa))
+#else
+#define RBS_NO_SPLIT
+#endif
+
+RBS_NO_SPLIT int rbs_rotor_rhs(double t, const double *y, double *f, void *ctx)
 {
     const rbs_rotor *r = ctx;
     if (other_topology(r))
