@@ -4,8 +4,9 @@
 # the largest real part −c/(2m), the linear unbalance response m e Ω²/|k_e − mΩ² + icΩ| (clearance units), the
 # simulated amplitude equal to it, the linearised critical speed at the response's peak ω_n/√(1−2ζ²); with the
 # applied cross-coupling q = 0.9 c ω_n the largest real part is the forward root's, still negative, and with
-# 1.1 c ω_n positive at every speed; an unknown topology exits 2 naming the allowed ones; --help-format lists
-# the topology key and the Jeffcott's own keys.
+# 1.1 c ω_n positive at every speed; rbsreport simulate at one speed; the report's model section; an unknown
+# topology, a key of another topology (either way) exit 2 naming the allowed ones; --help-format lists the
+# topology key and the Jeffcott's own keys.
 TOP=${TOP:-$(cd "$(dirname "$0")/.." && pwd)}
 RBS=$(cd "$(dirname "${RBS:-build/rbsreport}")" && pwd)/$(basename "${RBS:-build/rbsreport}")
 . "$(dirname "$0")/e2e_lib.sh"
@@ -85,6 +86,12 @@ done
 sed -e 's/^model = jeffcott/model = fourmass/' -e 's|^samples = \.\./\.\./|samples = '"$TOP"'/|' "$D/jeffcott.ini" > "$T/bad.ini"
 expect_exit 2 "an unknown rotor topology" "$RBS" run "$T/bad.ini" -o "$T/out" --force
 expect_err "allowed threemass, jeffcott" "the error names the topologies"
+sed -e 's/^e1 = 2.0e-5 .*/&\nm2 = 8/' -e 's|^samples = \.\./\.\./|samples = '"$TOP"'/|' "$D/jeffcott.ini" > "$T/bad2.ini"
+expect_exit 2 "a three-mass key with the Jeffcott rotor" "$RBS" run "$T/bad2.ini" -o "$T/out" --force
+expect_err "bad2.ini:[0-9]+: rotor.m2 is not a key of \[rotor\] model = jeffcott \(its keys: m1 k1 d1 ks q e1 g\)" "the error names the key, its line and the topology's keys"
+sed -e 's/^model = jeffcott/model = threemass/' -e 's|^samples = \.\./\.\./|samples = '"$TOP"'/|' "$D/jeffcott.ini" > "$T/bad3.ini"
+expect_exit 2 "a Jeffcott key with the three-mass rotor" "$RBS" run "$T/bad3.ini" -o "$T/out" --force
+expect_err "bad3.ini:[0-9]+: rotor.ks is not a key of \[rotor\] model = threemass" "the error names the Jeffcott key"
 expect_exit 0 "--help-format" "$RBS" --help-format
 for k in "\[rotor\] \| model .*jeffcott" "\[rotor\] \| ks .*model jeffcott" "\[rotor\] \| q .*model jeffcott"; do
     expect_out "$k" "--help-format lists $k"

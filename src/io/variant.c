@@ -23,6 +23,7 @@
 #include "rbs/bearing_model.h"
 #include "rbs/bearing_table.h"
 #include "rbs/file.h"
+#include "rbs/rotor_type.h"
 #include "rbs/samples.h"
 #include "rbs/seal_model.h"
 #include "rbs/unbalance.h"
@@ -191,6 +192,32 @@ static int check_model_keys(parse_state *ps, rbs_variant *v, const rbs_bearing_t
     return RBS_OK;
 }
 
+/* The rotor topology's keys: a [rotor] key the file gives is one of the chosen topology's: a key of another
+ * topology (rows [rotor_lo, rotor_hi): jeffcott's ks, q) is refused for one without it, and a topology with its
+ * own parameter table (jeffcott) refuses the default topology's keys it does not read (m2, k2, ...). model and
+ * unbalance are every topology's. */
+static int check_rotor_keys(parse_state *ps, rbs_variant *v)
+{
+    const rbs_rotor_type *rt = rbs_rotor_params_type(&v->model.rotor);
+    for (size_t i = 0; i < ps->kt.n; i++) {
+        const keydef *k = &ps->kt.k[i];
+        if (!ps->key_line[i] || strcmp(k->section, "rotor") || k->type == T_ROTORMODEL || k->type == T_UNBALANCE)
+            continue;
+        const int own = i >= ps->kt.rotor_lo && i < ps->kt.rotor_hi;
+        if ((own || rt->params) && !rbs_rotor_type_param(rt, k->key)) {
+            char keys[256] = "";
+            for (size_t j = 0; j < rt->n_params; j++) {
+                const size_t u = strlen(keys);
+                snprintf(keys + u, sizeof keys - u, " %s", rt->params[j].key);
+            }
+            return rbs_error_set(ps->err, RBS_EINVAL, "%s:%ld: rotor.%s is not a key of [rotor] model = %s%s%s%s",
+                                 ps->name, ps->key_line[i], k->key, rt->name, rt->params ? " (its keys:" : "",
+                                 keys, rt->params ? ")" : "");
+        }
+    }
+    return RBS_OK;
+}
+
 /* The variant in buf with case want applied (NULL: none). */
 static int parse_text(rbs_variant *v, const char *buf, size_t len, const char *name, const char *want, rbs_error *err)
 {
@@ -241,6 +268,8 @@ static int parse_text(rbs_variant *v, const char *buf, size_t len, const char *n
         applied = &v->cases[j];
     }
     st = check_model_keys(&ps, v, base_bt, applied);
+    if (st == RBS_OK)
+        st = check_rotor_keys(&ps, v);
     if (st != RBS_OK)
         return st;
     for (size_t i = ps.kt.model_lo; i < ps.kt.model_hi; i++)
