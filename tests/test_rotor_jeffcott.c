@@ -343,6 +343,36 @@ static void test_sim_run(void **state)
     rbs_rotor_free(r);
 }
 
+/* the threemass topology's seal and bearing accessors are unavailable for the Jeffcott rotor (it has neither):
+ * 1 with zero values, never clamped; its static residual (the threemass's balance) NaN */
+static void test_accessors(void **state)
+{
+    (void)state;
+    rbs_model m;
+    model(&m, KS, C, 0.0, 9.81);
+    rbs_rotor *r = rotor_at(&m, 173.9);
+    rbs_seal_coeffs c = {1.0, 1.0, 1.0, 1.0};
+    assert_int_equal(rbs_rotor_seal_at(r, 0.137, &c), 1);
+    assert_true(c.K == 0.0 && c.D == 0.0 && c.Mf == 0.0 && c.tau == 0.0);
+    double Fx = 1.0, Fy = 1.0, Kb[4] = {1, 1, 1, 1}, Cb[4] = {1, 1, 1, 1};
+    assert_int_equal(rbs_rotor_bearing_force(r, 1e-6, -2e-6, 0.0, 0.0, &Fx, &Fy), 1);
+    assert_true(Fx == 0.0 && Fy == 0.0);
+    assert_int_equal(rbs_rotor_bearing_coeffs(r, 1e-6, -2e-6, Kb, Cb), 1);
+    for (int i = 0; i < 4; i++)
+        assert_true(Kb[i] == 0.0 && Cb[i] == 0.0);
+    assert_int_equal(rbs_rotor_seal_force(r, 1e-6, -2e-6, 0.0, 0.0, &Fx, &Fy), 1);
+    const double y[4] = {3.1e-5, -7.3e-5, 0.0, 0.0};
+    assert_int_equal(rbs_rotor_clamped(r, y), 0);
+    double res[2];
+    rbs_rotor_static_residual(r, y, res);
+    assert_true(isnan(res[0]) && isnan(res[1]));
+    double mass, unb;
+    rbs_rotor_disk_linear(r, y, 173.9, &mass, &unb);
+    assert_true(mass == M);
+    assert_rel(unb, M * E * 173.9 * 173.9, 1e-15);
+    rbs_rotor_free(r);
+}
+
 /* parameters outside the topology's range are refused by name */
 static void test_invalid(void **state)
 {
@@ -364,7 +394,8 @@ int main(void)
         cmocka_unit_test(test_damped_pair),        cmocka_unit_test(test_q0_onset),
         cmocka_unit_test(test_integration_growth), cmocka_unit_test(test_unbalance_response),
         cmocka_unit_test(test_unbalance_integration), cmocka_unit_test(test_periodic_orbit),
-        cmocka_unit_test(test_sim_run),            cmocka_unit_test(test_invalid),
+        cmocka_unit_test(test_sim_run),            cmocka_unit_test(test_accessors),
+        cmocka_unit_test(test_invalid),
     };
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -83,6 +83,9 @@ void rbs_rotor_disk_linear(const rbs_rotor *r, const double *y, double W, double
 /* Unbalance on/off (default on); the linear-stability analysis and tests switch it off. */
 void rbs_rotor_set_unbalance(rbs_rotor *r, int on);
 
+/* The seal and bearing accessors below (and rbs_rotor_seal_at, rbs_rotor_clamped) are the threemass topology's:
+ * for another topology (no seal or bearing forces: jeffcott) they return 1 (unavailable) with zero values, and
+ * rbs_rotor_clamped 0. */
 /* The bearing model's force [N] on a journal at X, Y [m], Xd, Yd [m/s] at the current speed (both journals
  * share the model); 1 at contact, else 0. */
 int rbs_rotor_bearing_force(const rbs_rotor *r, double X, double Y, double Xd, double Yd, double *Fx, double *Fy);

@@ -166,11 +166,20 @@ static inline int seal_at(const rbs_rotor *r, double eps, rbs_seal_coeffs *c)
     return r->cat(r->cs, eps, c);
 }
 
-int rbs_rotor_seal_at(const rbs_rotor *r, double eps, rbs_seal_coeffs *c) { return seal_at(r, eps, c); }
+/* Another topology prepares none of this file's seal, bearing and source states: their accessors below report
+ * "unavailable" (1) for it, zero coefficients, never clamped. */
+int rbs_rotor_seal_at(const rbs_rotor *r, double eps, rbs_seal_coeffs *c)
+{
+    if (other_topology(r)) {
+        *c = (rbs_seal_coeffs){0.0, 0.0, 0.0, 0.0};
+        return 1;
+    }
+    return seal_at(r, eps, c);
+}
 
 int rbs_rotor_clamped(const rbs_rotor *r, const double *y)
 {
-    if (!r->src->clamped)
+    if (!r->src->clamped || other_topology(r))
         return 0;
     const double eps = sqrt(y[0] * y[0] + y[1] * y[1]) / r->m->seal.clearance;
     return r->src->clamped(r->cs, eps);
@@ -457,11 +466,20 @@ const char *rbs_rotor_type_name(const rbs_rotor *r) { return r->tt->name; }
 
 int rbs_rotor_bearing_force(const rbs_rotor *r, double X, double Y, double Xd, double Yd, double *Fx, double *Fy)
 {
+    if (other_topology(r)) {
+        *Fx = *Fy = 0.0;
+        return 1;
+    }
     return r->bt->force(r->bs, X, Y, Xd, Yd, Fx, Fy);
 }
 
 int rbs_rotor_bearing_coeffs(const rbs_rotor *r, double X, double Y, double K[4], double C[4])
 {
+    if (other_topology(r)) {
+        memset(K, 0, 4 * sizeof *K);
+        memset(C, 0, 4 * sizeof *C);
+        return 1;
+    }
     return r->bt->linear_coefficients(r->bs, X, Y, K, C);
 }
 
@@ -469,7 +487,7 @@ int rbs_rotor_seal_force(const rbs_rotor *r, double X, double Y, double Xd, doub
 {
     rbs_seal_coeffs c;
     const double eps = hypot(X, Y) / r->m->seal.clearance;
-    if (!(eps < 1.0) || seal_at(r, eps, &c)) /* contact, as the right-hand side */
+    if (other_topology(r) || !(eps < 1.0) || seal_at(r, eps, &c)) /* contact, as the right-hand side */
         return 1;
     r->st->force(r->ss, &c, X, Y, Xd, Yd, Fx, Fy);
     return 0;
