@@ -98,12 +98,13 @@ static void test_files(void **st)
     fputs(GOOD, f);
     fclose(f);
     rbs_bearing_table *t = NULL;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     assert_int_equal(rbs_bearing_csv_read(&t, path, RBS_BEARING_CSV_RPM, &err), RBS_OK);
     assert_int_equal(t->n, 2);
     assert_string_equal(t->file, path);
     rbs_bearing_table_free(t);
     remove(path);
+    rbs_error_clear(&err);
     const int s = rbs_bearing_csv_read(&t, path, RBS_BEARING_CSV_RPM, &err);
     assert_int_not_equal(s, RBS_OK);
     assert_null(t);

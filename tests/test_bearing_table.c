@@ -75,7 +75,9 @@ static void test_interpolation(void **st)
     rbs_error_clear(&err);
     assert_int_equal(rbs_bearing_table_at(t, 95.2, kc, &err), RBS_EINVAL);
     assert_contains(err.msg, "t.csv:3-7:", "95.2 rad/s", "outside", "95.3 .. 1603.9 rad/s");
+    rbs_error_clear(&err);
     assert_int_equal(rbs_bearing_table_at(t, 1604.0, kc, &err), RBS_EINVAL);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_bearing_table_at(t, NAN, kc, &err), RBS_EINVAL);
     rbs_bearing_table_free(t);
     rbs_bearing_table_free(NULL);

@@ -307,27 +307,32 @@ static void test_bad_input(void **st)
     rbs_bulkflow_params p0, p;
     rbs_bulkflow_params_from_seal(&s, 0.173, 0.27, &p0);
     rbs_bulkflow_leakage l;
-    rbs_error e;
+    rbs_error e = RBS_ERROR_INIT;
     p = p0;
     p.clearance = p.radius;
     assert_int_equal(rbs_bulkflow_leakage_solve(&p, 100, &l, &e), RBS_EINVAL);
     assert_non_null(strstr(e.msg, "0 < C < R"));
     p = p0;
     p.length = 0;
+    rbs_error_clear(&e);
     assert_int_equal(rbs_bulkflow_leakage_solve(&p, 100, &l, &e), RBS_EINVAL);
     assert_non_null(strstr(e.msg, "seal length L = 0"));
     p = p0;
     p.inlet_loss = -1.0;
+    rbs_error_clear(&e);
     assert_int_equal(rbs_bulkflow_leakage_solve(&p, 100, &l, &e), RBS_EINVAL);
     assert_non_null(strstr(e.msg, "no solution"));
     p = p0;
     p.inlet_swirl = 1.2;
+    rbs_error_clear(&e);
     assert_int_equal(rbs_bulkflow_leakage_solve(&p, 100, &l, &e), RBS_EINVAL);
     assert_non_null(strstr(e.msg, "0 <= u0 <= 1"));
     p = p0;
     p.kin_viscosity = NAN;
+    rbs_error_clear(&e);
     assert_int_equal(rbs_bulkflow_leakage_solve(&p, 100, &l, &e), RBS_EINVAL);
     p = p0;
+    rbs_error_clear(&e);
     assert_int_equal(rbs_bulkflow_leakage_solve(&p, -3, &l, &e), RBS_EINVAL);
     /* laminar: a tiny pressure drop through a thin gap */
     p = p0;
@@ -335,6 +340,7 @@ static void test_bad_input(void **st)
     p.clearance = 0.05e-3;
     assert_int_equal(rbs_bulkflow_leakage_solve(&p, 100, &l, NULL), RBS_OK);
     char w[256];
+    rbs_error_clear(&e);
     assert_int_equal(rbs_bulkflow_check_re(&l, w, sizeof w, &e), RBS_EINVAL);
     assert_non_null(strstr(e.msg, "laminar"));
     /* transitional: a warning */
@@ -347,6 +353,7 @@ static void test_bad_input(void **st)
     assert_int_equal(w[0], '\0');
     rbs_bulkflow_coeffs c;
     assert_int_equal(rbs_bulkflow_leakage_solve(&p0, 100, &l, NULL), RBS_OK);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_bulkflow_coeffs_eval(&p0, 7, 100, &l, &c, &e), RBS_EINVAL);
 }
 
@@ -398,7 +405,7 @@ static void test_model_hooks(void **st)
     CHECK_REL(b.Mf, a.Mf / (1 + 0.06 * lr), 1e-15, "BJ Mf in the model");
     /* a laminar seal is refused with the speed named */
     m.seal.pressure_drop = 30.0;
-    rbs_error e;
+    rbs_error e = RBS_ERROR_INIT;
     assert_int_equal(rbs_model_trad_vz(&m, 613.7, &v, &e), RBS_EINVAL);
     assert_non_null(strstr(e.msg, "traditional.v_z = leakage at speed 613.7"));
 }

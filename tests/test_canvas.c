@@ -682,20 +682,25 @@ static void test_same_metrics(void **state)
 static void test_errors(void **state)
 {
     (void)state;
-    rbs_error e;
+    rbs_error e = RBS_ERROR_INIT;
     rbs_canvas *c = NULL;
     rbs_canvas_fonts *f = NULL;
     assert_int_equal(rbs_canvas_new_cairo(NULL, &c, &e), RBS_EINVAL);
     assert_null(c);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_canvas_fonts_new(NULL, &f, &e), RBS_EINVAL);
     HPDF_Doc pdf = pdf_doc();
     HPDF_Page page = HPDF_AddPage(pdf);
     assert_int_equal(rbs_canvas_fonts_new(pdf, &f, &e), RBS_OK);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_canvas_new_hpdf(pdf, NULL, f, 0, 0, 10, 10, &c, &e), RBS_EINVAL);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_canvas_new_hpdf(pdf, page, f, 0, 0, -3.5, 10, &c, &e), RBS_EINVAL);
     assert_non_null(strstr(e.msg, "positive size"));
+    rbs_error_clear(&e);
     assert_int_equal(rbs_canvas_new_hpdf(pdf, page, f, 0, 0, 10, NAN, &c, &e), RBS_EINVAL);
     HPDF_Font font;
+    rbs_error_clear(&e);
     assert_int_equal(rbs_canvas_fonts_get(f, RBS_CANVAS_NFONTS, &font, &e), RBS_EINVAL);
     assert_null(font);
     assert_int_equal(rbs_canvas_fonts_get(f, RBS_CANVAS_FONT_SANS_BOLD, &font, &e), RBS_OK);
@@ -704,6 +709,7 @@ static void test_errors(void **state)
     assert_int_equal(rbs_canvas_new_hpdf(pdf, page, f, 0, 0, 100, 100, &c, &e), RBS_OK);
     rbs_canvas_restore(c);
     rbs_canvas_image(c, NULL, 3, 3, 12, 0, 0, 1, 1, 0);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_canvas_status(c, &e), RBS_ELIB);
     assert_non_null(strstr(e.msg, "restore without a matching save"));
     rbs_canvas_free(c);
@@ -718,6 +724,7 @@ static void test_errors(void **state)
         PangoLayout *l = rbs_canvas_layout(c, "DejaVu Sans", 10, "x<sub>unclosed");
         assert_non_null(l);
         g_object_unref(l);
+        rbs_error_clear(&e);
         assert_int_equal(rbs_canvas_status(c, &e), RBS_ELIB);
         assert_non_null(strstr(e.msg, "invalid markup"));
         rbs_canvas_free(c);
@@ -727,6 +734,7 @@ static void test_errors(void **state)
             assert_int_equal(rbs_canvas_new_hpdf(pdf, page, f, 0, 0, 100, 100, &c, &e), RBS_OK);
         unsigned char px[64] = {0};
         rbs_canvas_image(c, px, 4, 4, 8, 0, 0, 1, 1, 0); /* stride < 4 * width */
+        rbs_error_clear(&e);
         assert_int_equal(rbs_canvas_status(c, &e), RBS_ELIB);
         assert_non_null(strstr(e.msg, "stride"));
         rbs_canvas_free(c);
@@ -736,12 +744,14 @@ static void test_errors(void **state)
             assert_int_equal(rbs_canvas_new_hpdf(pdf, page, f, 0, 0, 100, 100, &c, &e), RBS_OK);
         double d[9] = {1, 2, 3, 4, 5, 6, 7, 8, 9};
         rbs_canvas_set_dash(c, d, 9, 0);
+        rbs_error_clear(&e);
         assert_int_equal(rbs_canvas_status(c, &e), RBS_ELIB);
         rbs_canvas_free(c);
     }
     /* a cairo error state reaches the status */
     cairo_restore(cr); /* CAIRO_STATUS_INVALID_RESTORE */
     assert_int_equal(rbs_canvas_new_cairo(cr, &c, &e), RBS_OK);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_canvas_status(c, &e), RBS_ELIB);
     assert_non_null(strstr(e.msg, "cairo") ? e.msg : NULL);
     rbs_canvas_free(c);
@@ -778,7 +788,7 @@ static void test_large_page_and_mask(void **state)
     pdf_fx x;
     pdf_open(&x, PWA, PHA);
     rbs_canvas *c = NULL;
-    rbs_error e;
+    rbs_error e = RBS_ERROR_INIT;
     assert_int_equal(rbs_canvas_new_hpdf(x.pdf, x.page, x.f, 0, 0, 1400, PHA, &c, &e), RBS_EINVAL); /* too large */
     assert_null(c);
     assert_int_equal(rbs_canvas_new_hpdf(x.pdf, x.page, x.f, 0, 0, PWA, PHA, &c, &e), RBS_OK);
@@ -790,6 +800,7 @@ static void test_large_page_and_mask(void **state)
     rbs_canvas_set_rgb(c, 0.1, 0.2, 0.9);
     rbs_canvas_mask(c, &m[0][0], 4, 2, 8, 100, 100, 80, 40);
     rbs_canvas_mask(c, NULL, 4, 2, 8, 0, 0, 1, 1);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_canvas_status(c, &e), RBS_ELIB); /* the bad mask is an error */
     rbs_canvas_free(c);
     size_t sz = 0;
@@ -994,10 +1005,12 @@ static void test_record_errors(void **state)
 {
     (void)state;
     rbs_canvas *rec = NULL;
-    rbs_error e;
+    rbs_error e = RBS_ERROR_INIT;
     assert_int_equal(rbs_canvas_new_record(-2.385, 10, &rec, &e), RBS_EINVAL);
     assert_null(rec);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_canvas_new_record(10, INFINITY, &rec, &e), RBS_EINVAL);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_canvas_new_record(1400, 10, &rec, &e), RBS_EINVAL); /* beyond 1310 pt */
     assert_non_null(strstr(e.msg, "too large"));
     HPDF_Doc pdf = pdf_doc();
@@ -1008,15 +1021,19 @@ static void test_record_errors(void **state)
     rbs_canvas_set_rgb(rec, 0.2, 0.3, 0.4);
     rbs_canvas_rectangle(rec, 1, 2, 3, 4);
     rbs_canvas_fill(rec);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_canvas_replay(rec, NULL, page, f, 0, 0, &e), RBS_EINVAL);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_canvas_replay(rec, pdf, page, f, NAN, 0, &e), RBS_EINVAL);
     PangoLayout *l = rbs_canvas_layout(rec, "DejaVu Sans", 9, "ω<sup>broken");
     g_object_unref(l);
     rbs_canvas_restore(rec); /* a second error: the first one stays */
+    rbs_error_clear(&e);
     assert_int_equal(rbs_canvas_status(rec, &e), RBS_ELIB);
     assert_non_null(strstr(e.msg, "invalid markup"));
     HPDF_Page_SetRGBFill(page, 0.5, 0.5, 0.5); /* something on the page before */
     HPDF_UINT32 before = HPDF_Stream_Size(((HPDF_PageAttr)page->attr)->stream);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_canvas_replay(rec, pdf, page, f, 10, 10, &e), RBS_ELIB);
     assert_non_null(strstr(e.msg, "invalid markup"));
     assert_int_equal(HPDF_Stream_Size(((HPDF_PageAttr)page->attr)->stream), before); /* nothing drawn */
@@ -1026,10 +1043,13 @@ static void test_record_errors(void **state)
     cairo_t *cr = cairo_create(s);
     rbs_canvas *cc = NULL;
     assert_int_equal(rbs_canvas_new_cairo(cr, &cc, &e), RBS_OK);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_canvas_replay(cc, pdf, page, f, 0, 0, &e), RBS_EINVAL);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_canvas_replay(NULL, pdf, page, f, 0, 0, &e), RBS_EINVAL);
     uint32_t px[4] = {0};
     rbs_canvas_mask_argb32(cc, (const unsigned char *)px, 2, 2, 4, 0, 0, 1, 1); /* stride < 4 * width */
+    rbs_error_clear(&e);
     assert_int_equal(rbs_canvas_status(cc, &e), RBS_ELIB);
     rbs_canvas_free(cc);
     cairo_destroy(cr);
@@ -1155,7 +1175,7 @@ static void test_precompress_same_bytes(void **state)
     }
     for (int k = 0; k < 3; k++)
         free(b[k]);
-    rbs_error e;
+    rbs_error e = RBS_ERROR_INIT;
     assert_int_equal(rbs_canvas_precompress(NULL, NULL, 0, 1, &e), RBS_EINVAL);
 }
 

@@ -130,6 +130,7 @@ static void test_round_trip(void **state)
             fail_msg("case %zu: \"%s\" lacks the path or \"%s\"", i, e.msg, BAD[i].frag);
     }
     unlink(path);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_cases_read(path, &back, &n, variant, sizeof variant, &e), RBS_EIO);
     rmdir(dir);
 }

@@ -66,25 +66,31 @@ static void test_unknown(void **st)
     rbs_model m;
     rbs_model_default(&m);
     rbs_rotor *r = (rbs_rotor *)&m; /* not NULL: the constructor must clear it */
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     assert_int_equal(rbs_rotor_new(&r, &m, RBS_NMETHODS, &err), RBS_EINVAL);
     assert_null(r);
     assert_non_null(strstr(err.msg, "method 2"));
+    rbs_error_clear(&err);
     assert_int_equal(rbs_rotor_new(&r, &m, -1, &err), RBS_EINVAL);
     assert_null(r);
     r = (rbs_rotor *)&m;
+    rbs_error_clear(&err);
     assert_int_equal(rbs_rotor_new_source(&r, &m, NULL, &err), RBS_EINVAL);
     assert_null(r);
     rbs_seal_coeffs c = {2.385, 2.385, 2.385, 2.385};
+    rbs_error_clear(&err);
     assert_int_equal(rbs_model_coeffs(&m, 7, 613.7, 0.3, &c, NULL, NULL, NULL, &err), RBS_EINVAL);
     assert_non_null(strstr(err.msg, "method 7"));
     assert_true(c.K == 2.385); /* nothing written on failure */
     /* the default model has no surfaces: vp fails in its record, by the rotor and directly */
+    rbs_error_clear(&err);
     assert_int_equal(rbs_rotor_new(&r, &m, RBS_METHOD_VP, &err), RBS_EINVAL);
     assert_null(r);
     assert_non_null(strstr(err.msg, "fitted response surfaces"));
+    rbs_error_clear(&err);
     assert_int_equal(rbs_model_coeffs(&m, RBS_METHOD_VP, 613.7, 0.3, &c, NULL, NULL, NULL, &err), RBS_EINVAL);
     void *s = (void *)&m;
+    rbs_error_clear(&err);
     assert_int_equal(rbs_coeff_source_vp.alloc(&m, &s, &err), RBS_EINVAL);
     assert_null(s);
     rbs_coeff_source_vp.free(NULL);

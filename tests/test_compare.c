@@ -145,8 +145,9 @@ static void test_shift_threshold(void **state)
     assert_int_equal(pair_compare(&p, 0), 2);
     /* bad max shift */
     rbs_compare c;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     assert_int_equal(rbs_compare_results(p.a, p.b, -1, &c, &err), RBS_EINVAL);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_compare_results(p.a, p.b, NAN, &c, &err), RBS_EINVAL);
     pair_free(&p);
 }
@@ -282,6 +283,7 @@ static void test_files(void **state)
     FILE *f = fopen(pb, "w");
     fputs("{\"tool_version\": 1}", f);
     fclose(f);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_compare_files(pa, pb, 10, &c, &err), RBS_EPARSE);
     assert_non_null(strstr(err.msg, "missing.json"));
     assert_non_null(strstr(err.msg, "tool_version"));

@@ -407,7 +407,7 @@ static void test_verdict(void **st)
     /* range well above the critical (AF ≈ 10: 15 % required; (600 − 520)/520 = 15.4 %) and below the δ limit */
     in.op = (rbs_operating_range){1, 640, 600, 660, 690};
     rbs_criteria_result ok, bad;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     assert_int_equal(rbs_criteria_evaluate(&in, &ok, &err), RBS_OK);
     assert_int_equal(ok.n_criticals, 2); /* the linear and the nonlinear curve */
     assert_true(ok.source[0] == RBS_SOURCE_LINEAR && ok.source[1] == RBS_SOURCE_NONLINEAR);
@@ -671,7 +671,7 @@ static void test_results_judge(void **st)
 {
     (void)st;
     rbs_results *r = NULL;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     assert_int_equal(rbs_results_new(&r, &err), RBS_OK);
     enum { N = 41 };
     r->start = 100;
@@ -740,6 +740,7 @@ static void test_results_judge(void **st)
     r->operating = (rbs_operating_range){.given = 1, .rated = 500, .min = 520.25, .max = 600.75, .trip = 640.5};
     assert_int_equal(rbs_criteria_results(&mdl, r, &err), RBS_EINVAL);
     assert_non_null(strstr(err.msg, "operating range out of order"));
+    rbs_error_clear(&err);
     assert_int_equal(rbs_criteria_results(NULL, r, &err), RBS_EINVAL);
     rbs_results_free(r);
 }

@@ -57,15 +57,17 @@ static void test_refusals(void **st)
 {
     (void)st;
     rbs_csvtext t;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     assert_int_equal(rbs_csvtext_open(&t, "", 0, "e.csv", "bearing table", "speed,kxx", &err), RBS_EPARSE);
     assert_string_equal(err.msg, "e.csv: empty bearing table (expected header speed,kxx)");
     assert_null(t.copy);
     static const char bin[] = "eps,rpm\n0.5,\x02" "100\n";
+    rbs_error_clear(&err);
     assert_int_equal(rbs_csvtext_open(&t, bin, sizeof bin - 1, "b.csv", "table", "eps,rpm", &err), RBS_EPARSE);
     assert_contains(err.msg, "b.csv: binary content (byte 0x02 at offset 12)");
     assert_null(t.copy);
     static const char nul[] = "eps\0rpm";
+    rbs_error_clear(&err);
     assert_int_equal(rbs_csvtext_open(&t, nul, sizeof nul - 1, "n.csv", "table", "eps,rpm", &err), RBS_EPARSE);
     assert_contains(err.msg, "byte 0x00 at offset 3");
 }

@@ -1,5 +1,5 @@
 /* test_error.c — the error context (src/core/error.c): set records status and message and returns the
- * status (with a NULL context too), prefix prepends and returns the status it is given (with a NULL context
+ * status (with a NULL context too), the first error wins until clear, prefix prepends and returns the status it is given (with a NULL context
  * too), clear resets, a message longer than the buffer is cut with its terminator kept, every status has its
  * own name; the parse helpers (numbers, speeds, command-line values) return RBS_OK or a status. */
 #include <setjmp.h>
@@ -38,11 +38,44 @@ static void test_set_prefix_clear(void **st)
     char big[3 * RBS_ERRMSG_LEN];
     memset(big, 'q', sizeof big - 1);
     big[sizeof big - 1] = '\0';
+    rbs_error_clear(&err);
     rbs_error_set(&err, RBS_EINVAL, "%s", big);
     assert_int_equal(strlen(err.msg), RBS_ERRMSG_LEN - 1);
     rbs_error_prefix(&err, RBS_EINVAL, "p");
     assert_int_equal(strlen(err.msg), RBS_ERRMSG_LEN - 1);
     assert_true(strncmp(err.msg, "p: qq", 5) == 0);
+}
+
+/* First error wins (issue 19, as the canvas keeps its first failure): a second set leaves the first status and
+ * message and returns its own status; prefix adds to the first message; only clear lets a new one in. */
+static void test_first_error_wins(void **st)
+{
+    (void)st;
+    rbs_error err = RBS_ERROR_INIT;
+    assert_int_equal(err.status, RBS_OK);
+    assert_string_equal(err.msg, "");
+    assert_int_equal(rbs_error_set(&err, RBS_ENUMERIC, "Newton stopped at residual %.3f", 2.385), RBS_ENUMERIC);
+    assert_int_equal(rbs_error_set(&err, RBS_EINVAL, "a later, more general failure at %g", 23.85), RBS_EINVAL);
+    assert_int_equal(err.status, RBS_ENUMERIC);
+    assert_string_equal(err.msg, "Newton stopped at residual 2.385");
+    assert_int_equal(rbs_error_prefix(&err, RBS_ENUMERIC, "orbit at %.2f rad/s", 238.5), RBS_ENUMERIC);
+    assert_string_equal(err.msg, "orbit at 238.50 rad/s: Newton stopped at residual 2.385");
+    assert_int_equal(rbs_error_set(&err, RBS_EIO, "%s", "still kept"), RBS_EIO);
+    assert_int_equal(err.status, RBS_ENUMERIC);
+    assert_string_equal(err.msg, "orbit at 238.50 rad/s: Newton stopped at residual 2.385");
+    /* the copy of a held message into itself changes nothing either */
+    assert_int_equal(rbs_error_set(&err, RBS_EIO, "%s", err.msg), RBS_EIO);
+    assert_string_equal(err.msg, "orbit at 238.50 rad/s: Newton stopped at residual 2.385");
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_error_set(&err, RBS_EPARSE, "line %d", 2385), RBS_EPARSE);
+    assert_int_equal(err.status, RBS_EPARSE);
+    assert_string_equal(err.msg, "line 2385");
+    /* a message set with status RBS_OK holds no failure: the next set replaces it */
+    rbs_error_clear(&err);
+    rbs_error_set(&err, RBS_OK, "note %d", 1);
+    rbs_error_set(&err, RBS_EINVAL, "failure %d", 2);
+    assert_int_equal(err.status, RBS_EINVAL);
+    assert_string_equal(err.msg, "failure 2");
 }
 
 static void test_status_names(void **st)
@@ -90,5 +123,6 @@ static void test_parse_polarity(void **st)
     assert_int_equal(rbs_cli_threads("0", &u), RBS_EINVAL);
 }
 
-TEST_MAIN(cmocka_unit_test(test_set_prefix_clear), cmocka_unit_test(test_status_names),
+TEST_MAIN(cmocka_unit_test(test_set_prefix_clear), cmocka_unit_test(test_first_error_wins),
+          cmocka_unit_test(test_status_names),
           cmocka_unit_test(test_parse_polarity))

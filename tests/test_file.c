@@ -75,7 +75,7 @@ static void test_read(void **state)
     put(p, text);
     char *d = NULL;
     size_t n = 0;
-    rbs_error e;
+    rbs_error e = RBS_ERROR_INIT;
     assert_int_equal(rbs_file_read(p, 4096, &d, &n, &e), RBS_OK);
     assert_int_equal(n, strlen(text));
     assert_memory_equal(d, text, n);
@@ -88,11 +88,14 @@ static void test_read(void **state)
     assert_null(d);
     assert_non_null(strstr(e.msg, "larger than the limit"));
     assert_non_null(strstr(e.msg, "in.txt"));
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_read(g_dir, 4096, &d, &n, &e), RBS_EIO);
     assert_non_null(strstr(e.msg, "is a directory"));
     path_in(p, sizeof p, "missing.txt");
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_read(p, 4096, &d, &n, &e), RBS_EIO);
     assert_non_null(strstr(e.msg, "missing.txt: cannot open: No such file or directory"));
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_read("", 4096, &d, &n, &e), RBS_EINVAL);
     /* an empty file gives an empty, NUL-terminated buffer */
     path_in(p, sizeof p, "empty");
@@ -107,21 +110,25 @@ static void test_check_output(void **state)
 {
     (void)state;
     char p[512], real[RBS_FILE_PATH_MAX];
-    rbs_error e;
+    rbs_error e = RBS_ERROR_INIT;
     assert_int_equal(rbs_file_check_output("", 1, real, &e), RBS_EINVAL);
     assert_non_null(strstr(e.msg, "empty"));
     assert_int_equal(rbs_file_check_output("-", 1, real, &e), RBS_OK);
     assert_string_equal(real, "-");
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_check_output("-", 0, real, &e), RBS_EINVAL);
     path_in(p, sizeof p, "new.pdf");
     assert_int_equal(rbs_file_check_output(p, 0, real, &e), RBS_OK);
     assert_string_equal(real, p);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_check_output(g_dir, 0, real, &e), RBS_EINVAL);
     assert_non_null(strstr(e.msg, "is a directory"));
     path_in(p, sizeof p, "fifo");
     assert_int_equal(mkfifo(p, 0644), 0);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_check_output(p, 0, real, &e), RBS_EINVAL);
     assert_non_null(strstr(e.msg, "is a FIFO"));
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_check_output("/dev/null", 0, real, &e), RBS_EINVAL);
     assert_non_null(strstr(e.msg, "character device"));
     /* a link to a regular file: its target is what gets replaced */
@@ -137,9 +144,11 @@ static void test_check_output(void **state)
     /* a link to a device or nowhere is refused */
     path_in(link, sizeof link, "devlink");
     assert_int_equal(symlink("/dev/null", link), 0);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_check_output(link, 0, real, &e), RBS_EINVAL);
     path_in(link, sizeof link, "dangling");
     assert_int_equal(symlink("no/such/file", link), 0);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_check_output(link, 0, real, &e), RBS_EINVAL);
     assert_non_null(strstr(e.msg, "symbolic link"));
 }
@@ -148,7 +157,7 @@ static void test_write(void **state)
 {
     (void)state;
     char p[512];
-    rbs_error e;
+    rbs_error e = RBS_ERROR_INIT;
     path_in(p, sizeof p, "out.csv");
     const char a[] = "speed,motion\n1.385e2,period-1\n";
     assert_int_equal(rbs_file_write(p, a, strlen(a), &e), RBS_OK);
@@ -192,12 +201,14 @@ static void test_write(void **state)
     assert_int_equal(access(p, F_OK), -1);
     assert_int_equal(count_prefix(g_dir, ".aborted.txt."), 0);
     /* a folder where the target is: refused */
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_write(g_dir, "x", 1, &e), RBS_EINVAL);
     /* mkdir -p below a regular file is an input error */
     char sub[600];
     path_in(p, sizeof p, "aborted-not");
     put(p, "x");
     snprintf(sub, sizeof sub, "%s/a/b", p);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_mkdir_p(sub, &e), RBS_EINVAL);
     snprintf(sub, sizeof sub, "%s/n1/n2/n3", g_dir);
     assert_int_equal(rbs_file_mkdir_p(sub, &e), RBS_OK);
@@ -210,7 +221,7 @@ static void test_set(void **state)
     (void)state;
     static const char *const names[] = {"results.json", "sweep-vp.csv", "sweep-traditional.csv"};
     char dir[512], p[RBS_FILE_PATH_MAX + 64];
-    rbs_error e;
+    rbs_error e = RBS_ERROR_INIT;
     path_in(dir, sizeof dir, "out/pump");
     rbs_file_set s;
     /* a new folder (its parent is created) */
@@ -285,10 +296,13 @@ static void test_set(void **state)
     assert_int_equal(mkdir(other, 0755), 0);
     snprintf(p, sizeof p, "%s/src.c", other);
     put(p, "int x;");
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_set_begin(&s, other, &e), RBS_EINVAL);
     assert_non_null(strstr(e.msg, "not a results folder"));
     assert_int_equal(access(p, F_OK), 0);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_set_begin(&s, "", &e), RBS_EINVAL);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_set_begin(&s, ".", &e), RBS_EINVAL);
 }
 
@@ -298,7 +312,7 @@ static void test_lock(void **state)
     char dir[512];
     path_in(dir, sizeof dir, "locked/pump");
     int a = -1, b = -1;
-    rbs_error e;
+    rbs_error e = RBS_ERROR_INIT;
     assert_int_equal(rbs_file_lock(dir, &a, &e), RBS_OK);
     assert_true(a >= 0);
     /* a second lock (another open file description, as another process would have) is refused */
@@ -317,10 +331,12 @@ static void test_lock(void **state)
     /* the removed file can still be flock'ed, but it is no longer the lock: the live one is held */
     assert_int_equal(flock(early, LOCK_EX | LOCK_NB), 0);
     int c = -1;
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_lock(dir, &c, &e), RBS_EBUSY);
     close(early);
     rbs_file_unlock(dir, b);
     assert_int_equal(rbs_file_lock_folder(g_dir, &a, &e), RBS_OK);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_lock_folder(g_dir, &b, &e), RBS_EBUSY);
     rbs_file_unlock(NULL, a);
     assert_int_equal(access(g_dir, F_OK), 0);
@@ -329,6 +345,7 @@ static void test_lock(void **state)
     path_in(lock, sizeof lock, "plain");
     put(lock, "x");
     snprintf(below, sizeof below, "%s/sub/pump", lock);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_lock(below, &a, &e), RBS_EINVAL);
 }
 
@@ -383,9 +400,11 @@ static void test_not_input(void **state)
     rbs_error_clear(&e);
     assert_int_equal(rbs_file_check_not_input(in, ins, 3, &e), RBS_EINVAL);
     assert_non_null(strstr(e.msg, "is the input"));
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_check_not_input(sl, ins, 3, &e), RBS_EINVAL);
     assert_non_null(strstr(e.msg, sl));
     assert_non_null(strstr(e.msg, in)); /* both paths named */
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_check_not_input(hl, ins, 3, &e), RBS_EINVAL);
     assert_non_null(strstr(e.msg, "by a link or another name"));
     assert_int_equal(rbs_file_check_not_input(other, ins, 3, &e), RBS_OK);
@@ -404,6 +423,7 @@ static void test_not_input(void **state)
     assert_int_equal(link(samples, member), 0);
     static const char *const names[] = {"results.json", "sweep-vp.csv"};
     const char *ins2[] = {samples};
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_set_check_not_input(dir, names, 2, ins2, 1, &e), RBS_EINVAL);
     assert_non_null(strstr(e.msg, "sweep-vp.csv"));
     unlink(member);
@@ -411,6 +431,7 @@ static void test_not_input(void **state)
     char lock[600];
     path_in(lock, sizeof lock, "out/.pump.lock"); /* the lock file is removed at the end: no input either */
     assert_int_equal(link(samples, lock), 0);
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_set_check_not_input(dir, names, 2, ins2, 1, &e), RBS_EINVAL);
 }
 
@@ -423,7 +444,7 @@ static void test_set_inside(void **state)
     (void)state;
     static const char *const names[] = {"results.json", "results.bin", "sweep-vp.csv", "sweep-traditional.csv"};
     char dir[512], p[RBS_FILE_PATH_MAX + 64];
-    rbs_error e;
+    rbs_error e = RBS_ERROR_INIT;
     path_in(dir, sizeof dir, "vol");
     rbs_file_set s;
     assert_int_equal(rbs_file_set_begin(&s, dir, &e), RBS_OK);
@@ -489,6 +510,7 @@ static void test_set_inside(void **state)
         rbs_file_set_path(&s, new_files[i][0], p, sizeof p);
         assert_int_equal(rbs_file_write(p, "x4", 2, &e), RBS_OK);
     }
+    rbs_error_clear(&e);
     assert_int_equal(rbs_file_set_commit(&s, names, 4, &e), RBS_EWRITE);
     assert_non_null(strstr(e.msg, "marked incomplete"));
     snprintf(p, sizeof p, "%s/results.json", dir);

@@ -418,6 +418,7 @@ static void test_cancel_flag(void **st)
         assert_true(isfinite(rbs_integrator_y(it)[0]) && isfinite(rbs_integrator_y(it)[1]));
         /* stopping again: every further call returns at once while the flag stays up */
         const unsigned long n0 = rbs_integrator_get_stats(it).nfev;
+        rbs_error_clear(&err);
         assert_int_equal(rbs_integrator_step(it, TEND, &err), RBS_EINTR);
         assert_true(rbs_integrator_get_stats(it).nfev == n0);
     }
@@ -636,11 +637,12 @@ static void test_stiff_auto_nonstiff(void **st)
     assert_int_equal(s1.nswitch, 0);
     assert_int_equal(rbs_integrator_method(it), 0);
     assert_true(rbs_integrator_work(&s1) == (double)s1.nfev);
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     o.jac = NULL;
     const double yy[2] = {X0, V0};
     assert_int_equal(rbs_integrator_reset(it, osc_rhs, NULL, &o, 0.0, yy, &err), RBS_EINVAL);
     o.jac = osc_jac, o.second_order = 3;
+    rbs_error_clear(&err);
     assert_int_equal(rbs_integrator_reset(it, osc_rhs, NULL, &o, 0.0, yy, &err), RBS_EINVAL);
     rbs_integrator_free(it);
 }
@@ -678,10 +680,11 @@ static void test_rosenbrock_tol_factor(void **st)
     if (!(s[2].naccept < s[1].naccept / 2) || !(e[2] > e[1]) || !(e[2] < 30.0 * 100.0 * tol))
         fail_msg("factor 100: %lu steps (factor 1: %lu), error %.3g (factor 1: %.3g)", s[2].naccept, s[1].naccept,
                  e[2], e[1]);
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     const double yy[2] = {X0, V0}, bad[4] = {0.5, -1.0, NAN, INFINITY};
     for (int k = 0; k < 4; k++) {
         o.stiff_tol = bad[k];
+        rbs_error_clear(&err);
         assert_int_equal(rbs_integrator_reset(it, osc_rhs, NULL, &o, 0.0, yy, &err), RBS_EINVAL);
         assert_non_null(strstr(err.msg, "tolerance factor"));
     }

@@ -29,6 +29,7 @@ static int fit(const char *text, rbs_error *err)
         fail_msg("table refused by the reader: %s", err->msg);
     rbs_model m;
     rbs_model_default(&m);
+    rbs_error_clear(err);
     st = rbs_model_fit_surfaces(&m, &s, err);
     if (st == RBS_OK)
         assert_true(m.vp[0] && m.vp[1] && m.vp[2] && isfinite(m.loo_rms[0]));

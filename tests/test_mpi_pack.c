@@ -191,7 +191,7 @@ static void test_job_roundtrip(void **st)
     memset(j.model_fingerprint, 'c', 64);
     rbs_buf b = {0};
     assert_int_equal(rbs_mpi_pack_job(&b, &j), RBS_OK);
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     assert_int_equal(rbs_mpi_unpack_job(b.data, b.len, &k, &err), RBS_OK);
     assert_memory_equal(&j.opts.s, &k.opts.s, sizeof j.opts.s);
     assert_int_equal(k.opts.threads, 3);
@@ -213,6 +213,7 @@ static void test_job_roundtrip(void **st)
     for (size_t n = 0; n < b.len; n++) /* every truncation is an error */
         assert_int_not_equal(rbs_mpi_unpack_job(b.data, n, &k, &err), RBS_OK);
     b.data[0] ^= 1;
+    rbs_error_clear(&err);
     assert_int_equal(rbs_mpi_unpack_job(b.data, b.len, &k, &err), RBS_EPARSE);
     assert_non_null(strstr(err.msg, "magic"));
     rbs_buf_release(&b);
@@ -224,7 +225,7 @@ static void test_batch_malformed(void **st)
     (void)st;
     fixture fx;
     run_fixture(&fx, RBS_MODE_INDEPENDENT);
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     rbs_results *got = prepared(&fx, &fx.o);
     rbs_mpi_batch_info info = {.fail_item = -1}, back; /* a batch that did not fail */
     uint32_t idx[2] = {1, 4};
@@ -232,21 +233,26 @@ static void test_batch_malformed(void **st)
     rbs_buf b = {0};
     assert_int_equal(rbs_mpi_pack_batch(&b, &info, fx.ref, fx.items, fx.n_items, idx, 2), RBS_OK);
     const size_t step = b.len / 300 + 1;
+    rbs_error_clear(&err);
     for (size_t n = 0; n < b.len; n += step)
         assert_int_not_equal(rbs_mpi_unpack_batch(b.data, n, &back, got, fx.items, fx.n_items, NULL, &nb, &err), RBS_OK);
+    rbs_error_clear(&err);
     assert_int_not_equal(rbs_mpi_unpack_batch(b.data, b.len - 1, &back, got, fx.items, fx.n_items, NULL, &nb, &err), RBS_OK);
     /* trailing byte */
     unsigned char *big = malloc(b.len + 1);
     memcpy(big, b.data, b.len);
     big[b.len] = 0;
+    rbs_error_clear(&err);
     assert_int_equal(rbs_mpi_unpack_batch(big, b.len + 1, &back, got, fx.items, fx.n_items, NULL, &nb, &err), RBS_EPARSE);
     free(big);
     /* the message is from a job with fewer items: index out of range */
+    rbs_error_clear(&err);
     assert_int_equal(rbs_mpi_unpack_batch(b.data, b.len, &back, got, fx.items, 2, NULL, &nb, &err), RBS_EPARSE);
     /* another speed grid: the slot's speed does not match */
     rbs_sweep_opts o2 = fx.o;
     o2.s.start = 91;
     rbs_results *other = prepared(&fx, &o2);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_mpi_unpack_batch(b.data, b.len, &back, other, fx.items, fx.n_items, NULL, &nb, &err), RBS_EPARSE);
     assert_non_null(strstr(err.msg, "speed grid"));
     rbs_results_free(other);
@@ -277,7 +283,7 @@ static void test_batch_coast_malformed(void **st)
     (void)st;
     fixture fx;
     run_fixture(&fx, RBS_MODE_CONTINUATION);
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     rbs_mpi_batch_info info = {.fail_item = -1}, back; /* a batch that did not fail */
     uint32_t idx = 1;
     size_t nb;
@@ -295,6 +301,7 @@ static void test_batch_coast_malformed(void **st)
     assert_false(it2[1].coastdown);
     assert_int_equal(rbs_mpi_unpack_batch(b.data, b.len, &back, other, it2, 2, NULL, &nb, &err), RBS_EPARSE);
     /* a receiver that expects a coast-down but whose results hold no branch */
+    rbs_error_clear(&err);
     assert_int_equal(rbs_mpi_unpack_batch(b.data, b.len, &back, other, fx.items, fx.n_items, NULL, &nb, &err), RBS_EPARSE);
     assert_non_null(strstr(err.msg, "coast-down"));
     rbs_results_free(other);
@@ -308,9 +315,11 @@ static void test_batch_coast_malformed(void **st)
     mw->n_coast = keep;
     uint64_t huge = (uint64_t)mr->cap_coast + 1;
     memcpy(b0.data + b0.len - sizeof huge, &huge, sizeof huge);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_mpi_unpack_batch(b0.data, b0.len, &back, got, fx.items, fx.n_items, NULL, &nb, &err), RBS_EPARSE);
     assert_non_null(strstr(err.msg, "coast-down count"));
     /* every truncation of the real message is an error */
+    rbs_error_clear(&err);
     for (size_t n = 0; n < b.len; n += b.len / 200 + 1)
         assert_int_not_equal(rbs_mpi_unpack_batch(b.data, n, &back, got, fx.items, fx.n_items, NULL, &nb, &err), RBS_OK);
     assert_int_equal(rbs_mpi_unpack_batch(b.data, b.len, &back, got, fx.items, fx.n_items, NULL, &nb, &err), RBS_OK);

@@ -56,7 +56,7 @@ static void test_errors(void **state)
 {
     (void)state;
     rbs_pdfdoc d;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     open_a4(&d, &err);
     rbs_pdfdoc_new_page(&d);
     assert_int_equal(d.st, RBS_OK);

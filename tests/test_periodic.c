@@ -303,7 +303,7 @@ static void test_lyapunov(void **state)
         osc2 s = {.k = {w1 * w1, w2 * w2}, .c = {2 * z1 * w1, 2 * z2 * w2}, .F = {F, 0.7}};
         rbs_periodic_opts o;
         rbs_periodic *p = osc2_shooter(&s, &o);
-        rbs_error err;
+        rbs_error err = RBS_ERROR_INIT;
         const double W = 2.9137, T = 2 * M_PI / W;
         assert_int_equal(rbs_periodic_set_param(p, W, &err), RBS_OK);
         const double x0[4] = {0.3, -0.2, 0.1, 0.05};
@@ -317,6 +317,7 @@ static void test_lyapunov(void **state)
         assert_true(nf > 0);
         /* argument errors */
         assert_int_equal(rbs_periodic_lyapunov(p, &o, x0, 0, 15, 10, &lam, &se, NULL, &err), RBS_EINVAL);
+        rbs_error_clear(&err);
         assert_int_equal(rbs_periodic_lyapunov(p, &o, x0, 0, 10, 1, &lam, &se, NULL, &err), RBS_EINVAL);
         rbs_periodic_free(p);
     }
@@ -372,7 +373,7 @@ static void test_linear_oscillator(void **state)
     osc2 s = {.k = {w1 * w1, w2 * w2}, .c = {2 * z1 * w1, 2 * z2 * w2}, .F = {F, 0.0}};
     rbs_periodic_opts o;
     rbs_periodic *p = osc2_shooter(&s, &o);
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     const double W = 2.9137;
     assert_int_equal(rbs_periodic_set_param(p, W, &err), RBS_OK);
     const double T = 2 * M_PI / W;
@@ -753,7 +754,7 @@ static void test_fold_and_classify(void **state)
     fold1 s = {.kappa = 0.731, .Wstar = 3.385};
     rbs_periodic_problem pr = {.n = 1, .rhs = fold1_rhs, .jac = fold1_jac, .set_param = fold1_setp, .ctx = &s};
     rbs_periodic *p = NULL;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     assert_int_equal(rbs_periodic_new(&p, &pr, &err), RBS_OK);
     rbs_periodic_opts o;
     rbs_periodic_opts_default(&o);
@@ -766,6 +767,7 @@ static void test_fold_and_classify(void **state)
     assert_double_equal(cr.ratio, 0.0, 0.0);
     /* ends that do not bracket */
     assert_int_equal(rbs_periodic_locate(p, &o, 3.1, &xa, 3.2, &xb, 1e-8, &cr, &err), RBS_EINVAL);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_locate(p, &o, 3.1, &xa, 3.6, &xb, 0.0, &cr, &err), RBS_EINVAL);
     rbs_periodic_free(p);
     /* the type from the critical multiplier */
@@ -938,7 +940,7 @@ static void test_criticality_numbers(void **state)
 {
     (void)state;
     rbs_periodic_criticality c;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     const double pc = 717.38;
     double p[4], a[4];
     for (int i = 0; i < 4; i++) {
@@ -973,11 +975,15 @@ static void test_criticality_numbers(void **state)
     assert_int_equal(rbs_periodic_criticality_of(730.0, p, a, 4, 1e-6, NAN, 1.0, &c, &err), RBS_EINVAL);
     assert_non_null(strstr(err.msg, "p > pc"));
     double pd[2] = {740.0, 730.0}, ad[2] = {0.1, 0.2};
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_criticality_of(pc, pd, ad, 2, 1e-6, NAN, 1.0, &c, &err), RBS_EINVAL);
     ad[0] = NAN;
     pd[0] = 725.0;
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_criticality_of(pc, pd, ad, 2, 1e-6, NAN, 1.0, &c, &err), RBS_EINVAL);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_criticality_of(NAN, p, a, 4, 1e-6, NAN, 1.0, &c, &err), RBS_EINVAL);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_criticality_of(pc, p, a, 4, -1.0, NAN, 1.0, &c, &err), RBS_EINVAL);
 }
 
@@ -1140,16 +1146,19 @@ static int wall_jac(double t, const double *y, double *J, void *ctx)
 static void test_errors(void **state)
 {
     (void)state;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     rbs_periodic *p = (rbs_periodic *)&err;
     rbs_periodic_problem pr = {.n = 0, .rhs = fold1_rhs, .jac = fold1_jac, .set_param = bad_setp, .ctx = NULL};
     assert_int_equal(rbs_periodic_new(&p, &pr, &err), RBS_EINVAL);
     assert_null(p);
     pr.n = 13;
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_new(&p, &pr, &err), RBS_EINVAL);
     pr.n = 1;
     pr.jac = NULL;
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_new(&p, &pr, &err), RBS_EINVAL);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_new(&p, NULL, &err), RBS_EINVAL);
     pr.jac = wall_jac;
     pr.rhs = wall_rhs;
@@ -1158,32 +1167,44 @@ static void test_errors(void **state)
     rbs_periodic_opts_default(&o);
     double x = 0.0, xT, M;
     rbs_periodic_orbit orb;
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_map(p, &o, &x, &xT, &M, NULL, NULL, &err), RBS_EINVAL); /* no parameter */
     assert_non_null(strstr(err.msg, "no parameter"));
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_set_param(p, NAN, &err), RBS_EINVAL);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_set_param(p, -2.0, &err), RBS_EINVAL);   /* period < 0 */
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_set_param(p, 0.5, &err), RBS_EINVAL);    /* scale 0 */
     assert_non_null(strstr(err.msg, "scale[0]"));
     assert_int_equal(rbs_periodic_set_param(p, 2.0, &err), RBS_OK);
     o.period_n = 5;
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_solve(p, &o, &x, &orb, &err), RBS_EINVAL);
     assert_non_null(strstr(err.msg, "period_n"));
     o.period_n = 1;
     o.tolerance = 0.0;
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_map(p, &o, &x, &xT, NULL, NULL, NULL, &err), RBS_EINVAL);
     o.tolerance = 1e-8;
     o.newton_tol = 0.0;
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_solve(p, &o, &x, &orb, &err), RBS_EINVAL);
     o.newton_tol = 1e-10;
     /* x' = 1 runs into the wall at x = 0.5 within the period (1 s) */
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_map(p, &o, &x, &xT, NULL, NULL, NULL, &err), RBS_INTEG_DOMAIN);
+    rbs_error_clear(&err);
     assert_int_not_equal(rbs_periodic_solve(p, &o, &x, &orb, &err), RBS_OK);
     rbs_periodic_free(p);
     rbs_periodic_free(NULL);
     /* multipliers */
     double A[4] = {1, 2, NAN, 4}, re[2], im[2], ma, ca;
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_multipliers(A, 2, re, im, &ma, &ca, &err), RBS_ENUMERIC);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_multipliers(A, 0, re, im, &ma, &ca, &err), RBS_EINVAL);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_multipliers(A, 13, re, im, &ma, &ca, &err), RBS_EINVAL);
     /* a Newton that cannot converge: x' = 1 has no periodic orbit (P(x) = x + T); singular Newton matrix */
     pr.rhs = fold1_rhs;
@@ -1195,6 +1216,7 @@ static void test_errors(void **state)
     assert_int_equal(rbs_periodic_set_param(p, 2.0, &err), RBS_OK);
     s.kappa = 0.0; /* J = 0: μ = 1 exactly, M − I singular */
     x = 0.2;
+    rbs_error_clear(&err);
     int st = rbs_periodic_solve(p, &o, &x, &orb, &err);
     /* sin forcing over a whole period returns to the start: already converged, or singular */
     assert_true(st == RBS_OK || st == RBS_ENUMERIC);
@@ -1206,8 +1228,11 @@ static void test_errors(void **state)
     cr.stable.max_abs = 1.2;
     cr.unstable.max_abs = 1.3;
     rbs_periodic_tolcheck tc;
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_tolerance_check(p, &o, &cr, 0.0, 1e-10, 1e-6, &tc, &err), RBS_EINVAL);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_tolerance_check(p, &o, &cr, 0.01, -1.0, 1e-6, &tc, &err), RBS_EINVAL);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_periodic_tolerance_check(p, &o, &cr, 0.01, 1e-10, 1e-6, &tc, &err), RBS_EINVAL);
     assert_non_null(strstr(err.msg, "do not bracket"));
     assert_true(isnan(tc.speed_a) && isnan(tc.speed_b));
@@ -1274,7 +1299,7 @@ static void test_sweep_pass(void **state)
     rbs_variant *v = *state;
     /* 680 .. 780 step 20: traditional loses stability near 715, VP near 746 (both inside) */
     rbs_results *r1 = fake_sweep(v, 680.0, 20.0, 6, 730.0), *r2 = fake_sweep(v, 680.0, 20.0, 6, 730.0);
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     assert_int_equal(rbs_periodic_sweep(&v->model, 1, 1, r1, &err), RBS_OK);
     assert_int_equal(rbs_periodic_sweep(&v->model, 1, 2, r2, &err), RBS_OK);
     for (int m = 0; m < 2; m++) {

@@ -346,7 +346,7 @@ static void test_expand_names(void **state)
 {
     (void)state;
     rbs_results *r = NULL;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     assert_int_equal(rbs_results_read(&r, FIXTURE, &err), RBS_OK);
     rbs_figure f[64];
     size_t n = 0;
@@ -626,10 +626,12 @@ static void test_errors_mapped(void **state)
     cairo_surface_t *s = cairo_image_surface_create(CAIRO_FORMAT_ARGB32, 50, 50);
     cairo_t *cr = cairo_create(s);
     rbs_canvas *cv = wrap(cr);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_plot_text(cv, 1, 1, "<b>unclosed", 8, 0, 0, 0, (rbs_rgb){0, 0, 0}, NULL, &err), RBS_ELIB);
     assert_non_null(strstr(err.msg, "invalid markup"));
     rbs_axes ax;
     rbs_plot_axes_init(&ax, cv, 0, 0, 12, 12);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_plot_axes_layout(&ax, &err), RBS_EINVAL);
     assert_non_null(strstr(err.msg, "too small"));
     rbs_canvas_free(cv);
@@ -680,7 +682,7 @@ static void test_export(void **state)
     rbs_results *r = x.r;
     rbs_figure *f = x.f;
     char *dir = x.dir, *path = x.path;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     unlink(path);
     snprintf(path, sizeof x.path, "%s/a.svg", dir);
     assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_SVG, 170, 0, path, &err), RBS_OK);
@@ -690,6 +692,7 @@ static void test_export(void **state)
     unlink(path);
     snprintf(path, sizeof x.path, "%s/no/such/a.pdf", dir);
     assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_PDF, 170, 0, path, &err), RBS_EWRITE); /* a write failure (exit 1), from the one file helper */
+    rbs_error_clear(&err);
     assert_int_equal(rbs_export_figure(r, &f[0], RBS_EXPORT_PNG, 5, 200, path, &err), RBS_EINVAL);
     rmdir(dir);
     assert_int_equal(rbs_export_format_parse("svg"), RBS_EXPORT_SVG);
@@ -789,7 +792,7 @@ static void test_png_resolution(void **state)
     assert_int_equal(be32(b + 50), (uint32_t)crc32(0L, b + 37, 13));
     unlink(x.path);
     rmdir(x.dir);
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     unsigned char *junk = malloc(40);
     assert_non_null(junk);
     memset(junk, 0x5a, 40);

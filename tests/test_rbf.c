@@ -520,6 +520,7 @@ static void test_loo_shared(void **st)
             rbs_error_clear(&err);
             assert_int_equal(rbs_rbf_loo_shared((const rbs_rbf *const *)f, 3, &stop, keep, keep2, NULL, &err), RBS_EINTR);
             assert_true(keep[0] == 2.385 && keep2[2] == 2.385);
+            rbs_error_clear(&err);
             assert_int_equal(rbs_rbf_loo_check(f[0], &stop, NULL, &err), RBS_EINTR);
             stop = 0;
             assert_int_equal(rbs_rbf_loo_check(f[0], &stop, NULL, &err), RBS_OK);

@@ -90,7 +90,7 @@ static void test_template_lookup(void **state)
 {
     (void)state;
     char path[4096];
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     /* the shipped templates parse */
     static const char *const SHIPPED[] = {"design-review", "nightly", "paper"};
     for (int i = 0; i < 3; i++) {
@@ -121,8 +121,10 @@ static void test_template_lookup(void **state)
     rmdir(dir);
     assert_int_not_equal(rbs_template_resolve("/no/such.tmpl", path, sizeof path, &err), RBS_OK);
     assert_non_null(strstr(err.msg, "/no/such.tmpl: no such file"));
+    rbs_error_clear(&err);
     assert_int_equal(rbs_template_resolve("nosuch", path, sizeof path, &err), RBS_EINVAL);
     assert_non_null(strstr(err.msg, "template \"nosuch\" not found (tried templates/nosuch.tmpl"));
+    rbs_error_clear(&err);
     assert_int_equal(rbs_template_resolve("../etc/passwd", path, sizeof path, &err), RBS_EINVAL);
 }
 
@@ -278,7 +280,7 @@ static void test_report_render_atomic(void **state)
 {
     (void)state;
     rbs_results *r = fixture();
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     char dir[] = "/tmp/rbs_test_report.XXXXXX";
     assert_non_null(mkdtemp(dir));
     char path[256];
@@ -293,6 +295,7 @@ static void test_report_render_atomic(void **state)
     assert_int_not_equal(stat(path, &st), 0);
     /* unwritable place: error, nothing left */
     snprintf(path, sizeof path, "%s/missing/r.pdf", dir);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_report_render(r, "nightly", path, NULL, &err), RBS_EWRITE);
     assert_int_equal(rmdir(dir), 0); /* empty: no temporary files */
     rbs_results_free(r);
@@ -333,7 +336,7 @@ static void test_report_omission(void **state)
         for (size_t i = 0; i < r->methods[m].n_speeds; i++)
             r->methods[m].speeds[i].n_spectrum = 0; /* no spectra (the arrays stay owned and freed) */
     rbs_template t;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     const char *only = "# nothing else\nfigure spectrum-map\n";
     assert_int_equal(rbs_template_parse(&t, only, strlen(only), "x.tmpl", &err), RBS_OK);
     unsigned char *p = NULL;

@@ -20,7 +20,7 @@ static void test_alloc(void **state)
 {
     (void)state;
     rbs_results *r = NULL;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     assert_int_equal(rbs_results_new(NULL, &err), RBS_EINVAL);
     assert_int_equal(rbs_results_new(&r, &err), RBS_OK);
     for (int m = 0; m < RBS_NMETHODS; m++) {
@@ -34,13 +34,19 @@ static void test_alloc(void **state)
         assert_null(r->methods[m].coast);
     }
     assert_true(isnan(r->seal_shaft_ratio));
+    rbs_error_clear(&err);
     assert_int_equal(rbs_results_alloc_method(r, 2, 3, &err), RBS_EINVAL);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_results_alloc_method(NULL, 0, 3, &err), RBS_EINVAL);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_results_alloc_method(r, RBS_METHOD_VP, (size_t)-1, &err), RBS_ENOMEM);
     assert_int_equal(rbs_results_alloc_method(r, RBS_METHOD_VP, 7, &err), RBS_OK);
     /* the coast-down branch: its own allocation, errors, release by n = 0 and by alloc_method */
+    rbs_error_clear(&err);
     assert_int_equal(rbs_results_alloc_coast(r, 2, 3, &err), RBS_EINVAL);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_results_alloc_coast(NULL, 0, 3, &err), RBS_EINVAL);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_results_alloc_coast(r, RBS_METHOD_VP, (size_t)-1, &err), RBS_ENOMEM);
     assert_int_equal(rbs_results_alloc_coast(r, RBS_METHOD_VP, 7, &err), RBS_OK);
     assert_int_equal(r->methods[RBS_METHOD_VP].cap_coast, 7);
@@ -71,6 +77,7 @@ static void test_alloc(void **state)
     assert_int_equal(rbs_results_alloc_hist(r, RBS_METHOD_VP, 0, &err), RBS_OK);
     assert_null(M->hist);
     assert_int_equal(M->n_hist, 0);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_results_alloc_hist(r, 5, 1, &err), RBS_EINVAL);
     assert_int_equal(rbs_results_alloc_hist(r, RBS_METHOD_VP, 1, &err), RBS_OK);
     M->hist[0].data = malloc(8 * sizeof(double));
@@ -87,7 +94,7 @@ static void test_method_list(void **state)
 {
     (void)state;
     rbs_results *r = NULL;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     assert_int_equal(rbs_results_new(&r, &err), RBS_OK);
     assert_int_equal(r->n_methods, RBS_NMETHODS);
     assert_string_equal(r->methods[RBS_METHOD_VP].name, "vp");
@@ -119,7 +126,9 @@ static void test_method_list(void **state)
     r->methods[RBS_METHOD_TRAD].speeds[1].poincare = malloc(4 * sizeof(double));
     const int vp = RBS_METHOD_VP, two[2] = {RBS_METHOD_VP, RBS_METHOD_VP}, bad = 7;
     assert_int_equal(rbs_results_set_methods(r, two, 2, &err), RBS_EINVAL);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_results_set_methods(r, &bad, 1, &err), RBS_EINVAL);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_results_set_methods(r, &vp, 0, &err), RBS_EINVAL);
     assert_int_equal(rbs_results_set_methods(r, &vp, 1, &err), RBS_OK);
     assert_int_equal(r->n_methods, 1);
@@ -127,6 +136,7 @@ static void test_method_list(void **state)
     assert_int_equal(r->methods[0].present, 0);
     assert_int_equal(r->methods[1].method, -1);
     assert_null(rbs_results_method(r, RBS_METHOD_VP));
+    rbs_error_clear(&err);
     assert_int_equal(rbs_results_alloc_method(r, RBS_METHOD_TRAD, 3, &err), RBS_EINVAL); /* not listed */
     assert_int_equal(rbs_results_alloc_method(r, RBS_METHOD_VP, 4, &err), RBS_OK);
     assert_ptr_equal(rbs_results_method(r, RBS_METHOD_VP), &r->methods[0]);

@@ -467,15 +467,18 @@ static void test_bad_inputs(void **state)
 {
     (void)state;
     rbs_results *q = NULL;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     assert_int_equal(rbs_results_parse(&q, "", 0, "empty.json", &err), RBS_EPARSE);
     assert_non_null(strstr(err.msg, "empty.json"));
+    rbs_error_clear(&err);
     assert_int_equal(rbs_results_parse(&q, "{}", 2, "e.json", &err), RBS_EPARSE);
     assert_non_null(strstr(err.msg, "tool_version: missing"));
+    rbs_error_clear(&err);
     assert_int_equal(rbs_results_read(&q, "/nonexistent/results.json", &err), RBS_EIO);
     assert_non_null(strstr(err.msg, "/nonexistent/results.json"));
     /* cannot write into a missing folder; nothing left behind */
     rbs_results *r = make_results();
+    rbs_error_clear(&err);
     assert_int_equal(rbs_results_write(r, "/nonexistent-dir/results.json", 0, &err), RBS_EWRITE);
     rbs_results_free(r);
     rbs_results_free(NULL);
@@ -555,7 +558,7 @@ static void test_csv(void **state)
     size_t len = 0;
     FILE *f = open_memstream(&buf, &len);
     assert_non_null(f);
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     assert_int_equal(rbs_results_write_csv(f, M, &err), RBS_OK);
     fclose(f);
     char old_head[] = "speed,motion,period,outcome,x1,y1,x2,y2,y1_1x,y2_1x,y1_half,y2_half,y1_half_order,"
@@ -1078,7 +1081,7 @@ static void test_sidecar(void **state)
     char *js = NULL;
     unsigned char *bin = NULL;
     size_t jl = 0, bl = 0;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     assert_int_equal(rbs_results_dumps_bulk(r, 0, "results.bin", &js, &jl, &bin, &bl, &err), RBS_OK);
     /* 2 methods x 2 speeds x (3 x 8 Poincare + 2 x 5 spectrum), 2 histories x 8 x 8, the coast-down speed
      * (4 x 8 + 2 x 5): every bulky double once, after the 16-byte header */

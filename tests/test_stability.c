@@ -129,7 +129,7 @@ static void test_eigen_damped_oscillators(void **state)
     assert_double_equal(fmax(re[0], re[1]), -0.2, 1e-14);
     assert_double_equal(fabs(im[0]), sqrt(4.0 - 0.04), 1e-14);
     double big[13 * 13] = {0}, r13[13], i13[13];
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     assert_int_equal(rbs_stability_eigen(big, 13, r13, i13, &err), RBS_EINVAL);
 }
 
@@ -438,9 +438,10 @@ static void test_q0_jeffcott(void **state)
     }
     /* argument errors */
     double J[16], q0, wd;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     jeffcott(23.85, 412.7, 3.917e7, 0.0, J);
     assert_int_equal(rbs_stability_q0(J, 4, 0, 1, 2, 3, 0.0, &q0, &wd, &err), RBS_EINVAL);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_stability_q0(J, 4, 0, 1, 2, 7, 1.0, &q0, &wd, &err), RBS_EINVAL);
 }
 
@@ -528,13 +529,14 @@ static void test_mode_near(void **state)
     const double J[16] = {0, 0, 1, 0, 0, 0, 0, 1, -w1 * w1, 0, -2 * z1 * w1, 0, 0, -w2 * w2, 0, -2 * z2 * w2};
     const int xi[1] = {0}, yi[1] = {1};
     rbs_mode_shape ms;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     assert_int_equal(rbs_stability_mode_near(J, 4, xi, yi, 1, 3.1, 0.4, &ms, &err), RBS_OK);
     assert_true(fabs(ms.wd - w1 * sqrt(1 - z1 * z1)) < 1e-9 * w1);
     assert_true(fabs(ms.logdec - 2 * M_PI * z1 / sqrt(1 - z1 * z1)) < 1e-9);
     assert_int_equal(rbs_stability_least_damped(J, 4, xi, yi, 1, &ms, &err), RBS_OK);
     assert_true(fabs(ms.wd - w2 * sqrt(1 - z2 * z2)) < 1e-9 * w2);
     assert_int_equal(rbs_stability_mode_near(J, 4, xi, yi, 1, -3.1, 0.4, &ms, &err), RBS_EINVAL);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_stability_mode_near(J, 4, xi, yi, 1, 3.1, NAN, &ms, &err), RBS_EINVAL);
 }
 
@@ -554,7 +556,7 @@ static void test_shapes_jeffcott(void **state)
     const int xi[1] = {0}, yi[1] = {1};
     rbs_mode_shape ms[6];
     size_t n = 0;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     assert_int_equal(rbs_stability_shapes(J, 4, xi, yi, 1, ms, 6, &n, &err), RBS_OK);
     assert_int_equal(n, 2);
     int seen_f = 0, seen_b = 0;
@@ -593,6 +595,7 @@ static void test_shapes_jeffcott(void **state)
     assert_int_equal(rbs_stability_shapes(J, 4, xi, yi, 1, ms, 1, &n, &err), RBS_OK);
     assert_int_equal(n, 1);
     assert_int_equal(rbs_stability_shapes(J, 4, xi, yi, 3, ms, 6, &n, &err), RBS_EINVAL);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_stability_shapes(J, 1, xi, yi, 1, ms, 6, &n, &err), RBS_EINVAL);
 }
 

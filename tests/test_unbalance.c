@@ -49,9 +49,12 @@ static void test_rules(void **state)
     r = (rbs_unbalance_rule){RBS_UNBALANCE_E1, 0};
     assert_int_equal(rbs_unbalance_e1(&r, 39.0, 23.0, 600.0, &e1, &err), RBS_EINVAL);
     r = (rbs_unbalance_rule){RBS_UNBALANCE_API, 4.0};
+    rbs_error_clear(&err);
     assert_int_equal(rbs_unbalance_e1(&r, 39.0, 23.0, 0.0, &e1, &err), RBS_EINVAL);
     assert_non_null(strstr(err.msg, "rad/s"));
+    rbs_error_clear(&err);
     assert_int_equal(rbs_unbalance_e1(&r, -1.0, 23.0, 600.0, &e1, &err), RBS_EINVAL);
+    rbs_error_clear(&err);
     assert_int_equal(rbs_unbalance_e1(&r, 39.0, 0.0, 600.0, &e1, &err), RBS_EINVAL);
 }
 

@@ -127,6 +127,7 @@ static int parse_variant(const char *text, size_t len, const char *name, rbs_err
 {
     (void)ctx;
     rbs_variant v;
+    rbs_error_clear(err);
     const int st = rbs_variant_parse(&v, text, len, name, err);
     rbs_variant_release(&v); /* harmless after a failed parse */
     return st;
@@ -336,6 +337,7 @@ static void test_units_operating_criteria(void **st)
     assert_int_equal(rbs_variant_check_window(40, 20, "--revolutions/--transient", &err), RBS_OK);
     assert_int_equal(rbs_variant_check_window(2, 1, "--revolutions/--transient", &err), RBS_EINVAL);
     assert_true(strstr(err.msg, "--revolutions/--transient") && strstr(err.msg, "keeps 1 revolutions"));
+    rbs_error_clear(&err);
     assert_int_equal(rbs_variant_check_window(10, 10, "x", &err), RBS_EINVAL);
 }
 
@@ -748,7 +750,7 @@ static void test_cases_errors(void **state)
 static void test_check_speeds(void **state)
 {
     (void)state;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     rbs_sweep_settings s = {.start = 90.0, .stop = 1500.0, .step = 10.0, .revolutions = 450, .transient = 300};
     assert_int_equal(rbs_variant_check_speeds(&s, "--", &err), RBS_OK);
     s.step = 1e-19;
@@ -757,24 +759,30 @@ static void test_check_speeds(void **state)
     s.step = 1410.0 / 100000.0; /* exactly the largest count allowed */
     assert_int_equal(rbs_variant_check_speeds(&s, "--", &err), RBS_OK);
     s.step = 1410.0 / 100001.0;
+    rbs_error_clear(&err);
     assert_int_equal(rbs_variant_check_speeds(&s, "sweep.", &err), RBS_EINVAL);
     assert_non_null(strstr(err.msg, "sweep.step ="));
     s.step = 2.385;
     s.stop = 80.0; /* below start */
+    rbs_error_clear(&err);
     assert_int_equal(rbs_variant_check_speeds(&s, "--", &err), RBS_EINVAL);
     assert_non_null(strstr(err.msg, "--stop = 80"));
     s.stop = 1500.0;
     s.step = 0.0;
+    rbs_error_clear(&err);
     assert_int_equal(rbs_variant_check_speeds(&s, "--", &err), RBS_EINVAL);
     s.step = 2e5;
+    rbs_error_clear(&err);
     assert_int_equal(rbs_variant_check_speeds(&s, "--", &err), RBS_EINVAL);
     s.step = 2.385;
     s.start = -1.0;
+    rbs_error_clear(&err);
     assert_int_equal(rbs_variant_check_speeds(&s, "--", &err), RBS_EINVAL);
     assert_non_null(strstr(err.msg, "--start = -1"));
     /* the INI gives the same rule with its line */
     rbs_variant v;
     const char ini[] = "[variant]\nname = t\n[sweep]\nstart = 90\nstop = 1500\nstep = 1e-19\n";
+    rbs_error_clear(&err);
     assert_int_equal(rbs_variant_parse(&v, ini, sizeof ini - 1, "t.ini", &err), RBS_EINVAL);
     assert_non_null(strstr(err.msg, "t.ini:6: sweep.step = 1e-19 gives more than 100000 speeds"));
     /* speeds with units, as the command line takes them */

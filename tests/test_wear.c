@@ -176,6 +176,7 @@ static void test_bounds(void **state)
     assert_non_null(strstr(e.msg, "trip"));
     opts(&o);
     o.f_max = 0.9;
+    rbs_error_clear(&e);
     assert_int_equal(rbs_wear_margin(&V.model, RBS_METHOD_VP, &o, &r, &e), RBS_EINVAL);
     assert_string_equal(rbs_wear_kind_name(RBS_WEAR_AS_NEW), "as-new");
 }

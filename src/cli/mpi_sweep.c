@@ -565,6 +565,7 @@ static void fail(rctx *c, int status, long item, const char *msg)
     if (c->failed && status != RBS_EINTR)
         replace = c->first.status == RBS_EINTR || item < c->fail_item;
     if (replace) {
+        rbs_error_clear(&c->first); /* the lowest item's message replaces the one kept (first error wins otherwise) */
         rbs_error_set(&c->first, status, "%s", msg);
         c->fail_item = item;
     }

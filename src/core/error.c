@@ -1,5 +1,11 @@
 /* error.c — the caller-owned error context of librbs (see rbs/error.h).
- * Formatting only: no I/O, no global state. */
+ * Purpose: one status and one message per failure, filled where the failure is found.
+ * Method: first error wins (issue 19), the convention of the canvas (canvas.c rbs_cv_fail): once a context
+ * holds a failure, rbs_error_set leaves it as it is and only returns the status it is given, so the message
+ * a caller prints is the one of the first failure, not that of a later, more general one it caused; only
+ * rbs_error_clear empties it (a retry that recovered, or a caller that words the same failure anew, clears
+ * before it sets). rbs_error_prefix adds context to the message held. Formatting only: no I/O, no global state.
+ * References: GLib's GError (g_set_error on a set error keeps the first); doc/method.md has no part here. */
 #include "rbs/error.h"
 
 #include <stdarg.h>
@@ -16,7 +22,7 @@ void rbs_error_clear(rbs_error *err)
 
 int rbs_error_set(rbs_error *err, int status, const char *fmt, ...)
 {
-    if (!err)
+    if (!err || err->status != RBS_OK) /* first error wins: a held failure is kept */
         return status;
     va_list ap;
     va_start(ap, fmt);

@@ -151,6 +151,7 @@ int rbs_model_fit_surfaces_ex(rbs_model *m, const rbs_samples *s, int loo, volat
         if (st == RBS_ENUMERIC) {
             char rb[96];
             sample_name(s, bad, rb, sizeof rb);
+            rbs_error_clear(err); /* the check's own message worded for the samples (first error wins otherwise) */
             st = rbs_error_set(err, RBS_EINVAL,
                                "VP surface %s: the leave-one-out check failed: without the sample on %s the other %zu "
                                "samples give a singular interpolation system (they lie on one line, or are too few "

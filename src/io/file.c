@@ -66,6 +66,7 @@ int rbs_file_read_named(const char *path, size_t max, const char *what, char **d
     if (!strncmp(err->msg, path, pl) && err->msg[pl] == ':' && err->msg[pl + 1] == ' ') {
         char reason[sizeof err->msg];
         snprintf(reason, sizeof reason, "%s", err->msg + pl + 2);
+        rbs_error_clear(err); /* the same failure worded anew (first error wins otherwise) */
         rbs_error_set(err, st, "%s: cannot read %s: %s", path, what, reason);
     }
     return st;

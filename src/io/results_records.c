@@ -588,7 +588,7 @@ static int read_method(rd *c, const json_t *o, rbs_results *r, rbs_method_result
     if (!sp)
         return 0;
     size_t n = json_array_size(sp);
-    rbs_error e2;
+    rbs_error e2 = RBS_ERROR_INIT;
     if (rbs_results_alloc_method(r, method, n, &e2) != RBS_OK)
         return rbs_rj_failm(c, e2.msg);
     rbs_rj_leave(c, old);
@@ -733,7 +733,7 @@ static int read_root(rd *c, const json_t *root, rbs_results *r)
             ids[n++] = all[k];
     if (!n)
         return rbs_rj_failm(c, "neither \"vp\" nor \"traditional\" present");
-    rbs_error e2;
+    rbs_error e2 = RBS_ERROR_INIT;
     if (rbs_results_set_methods(r, ids, n, &e2) != RBS_OK)
         return rbs_rj_failm(c, e2.msg);
     /* read in report order (the file's), each marked present by its allocation */
@@ -807,7 +807,7 @@ static int read_sidecar(rd *c, const json_t *root)
         return rbs_rj_failm(c, m);
     }
     char got[65];
-    rbs_error e2;
+    rbs_error e2 = RBS_ERROR_INIT;
     if (rbs_hash_buffer(c->bin, c->blen, got, &e2) != RBS_OK)
         return rbs_rj_failm(c, e2.msg);
     if (strcmp(got, hex)) {
@@ -904,7 +904,7 @@ int rbs_results_read_flags(rbs_results **out, const char *path, int flags, rbs_e
         const char *slash = strrchr(path, '/');
         char bp[RBS_FILE_PATH_MAX + 256];
         snprintf(bp, sizeof bp, "%.*s%s", slash ? (int)(slash - path + 1) : 0, path, file);
-        rbs_error e2;
+        rbs_error e2 = RBS_ERROR_INIT;
         st = rbs_file_read(bp, (size_t)1 << 34, &bin, &bl, &e2);
         if (st != RBS_OK) {
             json_decref(root);

@@ -208,8 +208,10 @@ static int parse_text(rbs_variant *v, const char *buf, size_t len, const char *n
     int r = ini_parse_stream(rbs_vr_reader, &ps, rbs_vr_handler, &ps);
     /* inih goes on after a syntax error, so a value error on a later line (e.g. a key of the section whose
      * header was malformed) must not hide it: report the first error of the file */
-    if (r > 0 && (ps.st == RBS_OK || r < ps.err_line))
+    if (r > 0 && (ps.st == RBS_OK || r < ps.err_line)) {
+        rbs_error_clear(err); /* the syntax error is the file's first: it replaces a later line's value error */
         return rbs_error_set(err, RBS_EPARSE, "%s:%d: syntax error (expected [section] or key = value)", name, r);
+    }
     if (ps.st != RBS_OK)
         return ps.st;
     if (r < 0)
@@ -445,6 +447,7 @@ int rbs_variant_load_case_ex(rbs_variant *v, const char *path, const char *case_
         if (st == RBS_ENUMERIC || st == RBS_EINVAL) {
             char m[RBS_ERRMSG_LEN];
             snprintf(m, sizeof m, "%s", err ? err->msg : "");
+            rbs_error_clear(err); /* the same failure, now an input error (first error wins otherwise) */
             st = rbs_error_set(err, RBS_EINVAL,
                                "%s: [vp] samples: %s: %s", path,
                                v->samples_path, m);

@@ -223,6 +223,7 @@ static void replay_text(player *p, const rop *o, const char *t)
 {
     HPDF_Font font;
     rbs_error e;
+    rbs_error_clear(&e); /* two stores, per text operation */
     if (rbs_canvas_fonts_get(p->fonts, o->i, &font, &e) != RBS_OK) {
         pfail(p, e.status, e.msg);
         return;

@@ -898,7 +898,7 @@ static void lay_out(rbs_report_ctx *c, const rbs_figure *figs, const size_t *fir
     if (!cancelled(c) && c->doc.st == RBS_OK)
         footers(c);
     if (!cancelled(c) && c->doc.st == RBS_OK) { /* the deflating of the save, on the figures' threads */
-        rbs_error e;
+        rbs_error e = RBS_ERROR_INIT;
         if (rbs_canvas_precompress(c->doc.pdf, c->doc.pages, c->doc.npages, c->x ? c->x->threads : 0, &e) != RBS_OK)
             rbs_pdfdoc_fail(&c->doc, e.status, e.msg);
     }
