@@ -1,5 +1,6 @@
 /* cmd_coeffs.c — `rbsreport coeffs VARIANT.ini --speed OMEGA --ecc EPS [--json]`: the seal coefficients of
- * both methods at one (Ω, ε), SI units (doc/method.md §3.1–3.3). */
+ * every registered coefficient source (traditional, vp) at one (Ω, ε), SI units (doc/method.md §3.1–3.3,
+ * §3.10). */
 #include <getopt.h>
 #include <jansson.h>
 #include <math.h>
@@ -54,18 +55,21 @@ int rbs_cmd_coeffs(int argc, char **argv)
     const int ex = rbs_cli_speed_variant("coeffs", argc, argv, optind, speed, usage, check_ecc, &ecc, &v);
     if (ex != RBS_EXIT_OK)
         return ex;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     int st = RBS_OK;
     json_t *root = json_object();
     json_object_set_new(root, "speed", json_real(speed));
     json_object_set_new(root, "ecc", json_real(ecc));
-    if (!json)
-        printf("seal coefficients of %s at speed %g rad/s, eps %g (SI units)\n%-12s %14s %14s\n", v.name, speed, ecc,
-               "", "traditional", "vp");
-    double vals[2][12];
-    int clamped[2] = {0, 0};
-    for (int m = 0; m < 2 && st == RBS_OK; m++) {
-        const int method = m == 0 ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+    if (!json) { /* one column per coefficient source, in registry order (traditional, vp) */
+        printf("seal coefficients of %s at speed %g rad/s, eps %g (SI units)\n%-12s", v.name, speed, ecc, "");
+        for (int m = 0; m < RBS_NMETHODS; m++)
+            printf(" %14s", rbs_method_name(m));
+        printf("\n");
+    }
+    double vals[RBS_NMETHODS][12];
+    int clamped[RBS_NMETHODS] = {0};
+    for (int m = 0; m < RBS_NMETHODS && st == RBS_OK; m++) {
+        const int method = m; /* the method of registry index m */
         rbs_seal_coeffs co;
         rbs_seal_base b;
         double in[3];
@@ -91,10 +95,15 @@ int rbs_cmd_coeffs(int argc, char **argv)
         } else {
             static const char *lab[12] = {"v_z [m/s]", "z [-]", "tau [-]", "lambda [-]", "sigma [-]", "K0 [N/m]",
                                           "D0 [N s/m]", "Mf [kg]", "K [N/m]", "D [N s/m]", "kxy=WDtau", "K-MfW2t2"};
-            for (int k = 0; k < 12; k++)
-                printf("%-12s %14.6g %14.6g\n", lab[k], vals[0][k], vals[1][k]);
-            if (clamped[1])
-                printf("note: VP inputs clamped to the sample box\n");
+            for (int k = 0; k < 12; k++) {
+                printf("%-12s", lab[k]);
+                for (int m = 0; m < RBS_NMETHODS; m++)
+                    printf(" %14.6g", vals[m][k]);
+                printf("\n");
+            }
+            for (int m = 0; m < RBS_NMETHODS; m++) /* a source whose data do not reach (speed, eps) */
+                if (clamped[m])
+                    printf("note: %s inputs clamped to the sample box\n", rbs_method_info_of(m)->title);
         }
     } else {
         rbs_cli_error(&err);

@@ -279,12 +279,20 @@ static void cache_key(const rbs_results *now, const rbs_sweep_opts *o, char *buf
     n -= (size_t)used;
     snprintf(buf, n,
              "rbsreport cache key 1\ntool_version %s\nini_sha256 %s\nsamples_sha256 %s\n"
-             "start %.17g\nstop %.17g\nstep %.17g\nrevolutions %u\ntransient %u\ntolerance %.17g\nmode %s\n"
-             "vp %d\ntraditional %d\nfast_path %d\nearly_exit %d\ncoastdown %d\n",
+             "start %.17g\nstop %.17g\nstep %.17g\nrevolutions %u\ntransient %u\ntolerance %.17g\nmode %s\n",
              now->tool_version, now->ini_sha256, now->samples_sha256, s->start, s->stop, s->step, s->revolutions,
-             s->transient, s->tolerance, rbs_mode_name(s->mode), !!o->run_method[RBS_METHOD_VP],
-             !!o->run_method[RBS_METHOD_TRAD], !!o->fast, !!o->early_exit,
-             rbs_sweep_coastdown_on(o));
+             s->transient, s->tolerance, rbs_mode_name(s->mode));
+    int ids[RBS_MAX_METHODS]; /* "<method> 0|1" per method in report order (vp, traditional: the keys as before) */
+    const size_t nm = rbs_method_ids_ranked(ids, RBS_MAX_METHODS);
+    for (size_t k = 0; k < nm; k++) {
+        const size_t u = strlen(buf);
+        snprintf(buf + u, n - u, "%s %d\n", rbs_method_name(ids[k]), !!o->run_method[ids[k]]);
+    }
+    {
+        const size_t u = strlen(buf);
+        snprintf(buf + u, n - u, "fast_path %d\nearly_exit %d\ncoastdown %d\n", !!o->fast, !!o->early_exit,
+                 rbs_sweep_coastdown_on(o));
+    }
     if (o->lyap_tolerance > 0.0) { /* opt-in (issue 24): the keys of runs without it are as before */
         const size_t u = strlen(buf);
         snprintf(buf + u, n - u, "lyapunov_tolerance %.17g\n", o->lyap_tolerance);
@@ -306,7 +314,7 @@ size_t rbs_job_set_names(const char *const **names)
 size_t rbs_job_variant_cases(const char *ini, rbs_variant_case *cases, size_t max)
 {
     rbs_variant *v = calloc(1, sizeof *v);
-    rbs_error e;
+    rbs_error e = RBS_ERROR_INIT;
     char *buf = NULL;
     size_t n = 0, nc = 0;
     if (v && rbs_file_read(ini, RBS_FILE_INPUT_MAX, &buf, &n, &e) == RBS_OK &&
@@ -323,7 +331,7 @@ size_t rbs_job_variant_cases(const char *ini, rbs_variant_case *cases, size_t ma
 void rbs_job_variant_name(const char *ini, char *name, size_t len)
 {
     rbs_variant v;
-    rbs_error e;
+    rbs_error e = RBS_ERROR_INIT;
     char *buf = NULL;
     size_t n = 0;
     memset(&v, 0, sizeof v);
@@ -417,10 +425,9 @@ static int prepare(const char *ini, const rbs_job_args *a, int loo, rbs_variant 
         return err ? err->status : RBS_EINVAL;
     }
     rbs_sweep_opts_default(o, &s);
-    if (a->method >= 0) {
-        o->run_method[RBS_METHOD_TRAD] = a->method == RBS_METHOD_TRAD;
-        o->run_method[RBS_METHOD_VP] = a->method == RBS_METHOD_VP;
-    }
+    if (a->method >= 0) /* --method M: that method alone */
+        for (int m = 0; m < RBS_NMETHODS; m++)
+            o->run_method[m] = a->method == m;
     o->threads = a->threads;
     o->fast = a->fast;
     o->early_exit = a->early_exit;
@@ -453,7 +460,9 @@ static int outdir_of(const rbs_job_args *a, const char *name, char *outdir, size
 static void estimate(const rbs_sweep_opts *o, rbs_job_plan *p)
 {
     p->n_speeds = rbs_sweep_count(&o->s);
-    p->n_methods = !!o->run_method[RBS_METHOD_VP] + !!o->run_method[RBS_METHOD_TRAD];
+    p->n_methods = 0;
+    for (int m = 0; m < RBS_NMETHODS; m++)
+        p->n_methods += !!o->run_method[m];
     const double kept = (double)(o->s.revolutions - o->s.transient);
     const double doubles = 8.0 * kept + 2.0 * (floor(o->max_order * kept) + 1.0);
     const double per = (double)(sizeof(rbs_speed_result) + sizeof(rbs_modes)) + doubles * (8.0 + 72.0);

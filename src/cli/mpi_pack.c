@@ -107,8 +107,9 @@ static double *get_arr(rd *r, size_t *n, size_t max)
 /* ---- job ---------------------------------------------------------------------------------------- */
 
 /* The fields of rbs_sweep_opts a job carries, in wire order (progress, progress_ud and cancel stay
- * behind): a new sweep option is one row here. */
-enum { J_F64, J_U32, J_I32 };
+ * behind): a new sweep option is one row here. J_I32_METHODS: one int32 per registered coefficient source,
+ * in registry order (run_method). */
+enum { J_F64, J_U32, J_I32, J_I32_METHODS };
 static const struct {
     int type;
     size_t offset;
@@ -116,15 +117,20 @@ static const struct {
     {J_F64, offsetof(rbs_sweep_opts, s.start)},         {J_F64, offsetof(rbs_sweep_opts, s.stop)},
     {J_F64, offsetof(rbs_sweep_opts, s.step)},          {J_U32, offsetof(rbs_sweep_opts, s.revolutions)},
     {J_U32, offsetof(rbs_sweep_opts, s.transient)},     {J_F64, offsetof(rbs_sweep_opts, s.tolerance)},
-    {J_I32, offsetof(rbs_sweep_opts, s.mode)},          {J_I32, offsetof(rbs_sweep_opts, run_method[RBS_METHOD_TRAD])},
-    {J_I32, offsetof(rbs_sweep_opts, run_method[RBS_METHOD_VP])},
+    {J_I32, offsetof(rbs_sweep_opts, s.mode)},          {J_I32_METHODS, offsetof(rbs_sweep_opts, run_method)},
     {J_U32, offsetof(rbs_sweep_opts, threads)},         {J_I32, offsetof(rbs_sweep_opts, fast)},
     {J_I32, offsetof(rbs_sweep_opts, early_exit)},      {J_I32, offsetof(rbs_sweep_opts, linear)},
     {J_U32, offsetof(rbs_sweep_opts, spectrum_spr)},    {J_F64, offsetof(rbs_sweep_opts, max_order)},
     {J_U32, offsetof(rbs_sweep_opts, history_revs)},    {J_U32, offsetof(rbs_sweep_opts, history_spr)},
     {J_I32, offsetof(rbs_sweep_opts, coastdown)},      {J_I32, offsetof(rbs_sweep_opts, shooting)},
 };
-_Static_assert(RBS_NMETHODS == 2, "JOB_FIELDS lists run_method of both methods");
+/* bytes of JOB_FIELDS[i] */
+static size_t job_field_size(size_t i)
+{
+    return JOB_FIELDS[i].type == J_F64 ? sizeof(double)
+           : JOB_FIELDS[i].type == J_I32_METHODS ? RBS_NMETHODS * sizeof(int32_t)
+                                                 : sizeof(uint32_t);
+}
 _Static_assert(sizeof(int) == 4 && sizeof(unsigned) == 4, "J_U32 / J_I32 fields are 4 bytes");
 
 int rbs_mpi_pack_job(rbs_buf *b, const rbs_mpi_job *j)
@@ -132,7 +138,7 @@ int rbs_mpi_pack_job(rbs_buf *b, const rbs_mpi_job *j)
     const unsigned char *o = (const unsigned char *)&j->opts;
     put_u32(b, MAGIC_JOB);
     for (size_t i = 0; i < sizeof JOB_FIELDS / sizeof JOB_FIELDS[0]; i++)
-        put(b, o + JOB_FIELDS[i].offset, JOB_FIELDS[i].type == J_F64 ? sizeof(double) : sizeof(uint32_t));
+        put(b, o + JOB_FIELDS[i].offset, job_field_size(i));
     put_str(b, j->ini);
     put_str(b, j->ini_sha256);
     put_str(b, j->samples_sha256);
@@ -148,7 +154,7 @@ int rbs_mpi_unpack_job(const void *buf, size_t len, rbs_mpi_job *j, rbs_error *e
     if (get_u32(&r) != MAGIC_JOB)
         return rbs_error_set(err, RBS_EPARSE, "MPI job message: bad magic (ranks of different builds or byte order?)");
     for (size_t i = 0; i < sizeof JOB_FIELDS / sizeof JOB_FIELDS[0]; i++)
-        get(&r, o + JOB_FIELDS[i].offset, JOB_FIELDS[i].type == J_F64 ? sizeof(double) : sizeof(uint32_t));
+        get(&r, o + JOB_FIELDS[i].offset, job_field_size(i));
     get_str(&r, j->ini, sizeof j->ini);
     get_str(&r, j->ini_sha256, sizeof j->ini_sha256);
     get_str(&r, j->samples_sha256, sizeof j->samples_sha256);

@@ -56,7 +56,8 @@ void rbs_sweep_opts_default(rbs_sweep_opts *o, const rbs_sweep_settings *s)
 {
     *o = (rbs_sweep_opts){.s = *s, .fast = 1, .early_exit = 1, .linear = 1, .coastdown = 1, .shooting = 1,
                           .spectrum_spr = 64, .max_order = 3.0, .history_revs = 40, .history_spr = 32};
-    o->run_method[RBS_METHOD_TRAD] = o->run_method[RBS_METHOD_VP] = 1;
+    for (int m = 0; m < RBS_NMETHODS; m++) /* every registered coefficient source */
+        o->run_method[m] = 1;
 }
 
 int rbs_sweep_coastdown_on(const rbs_sweep_opts *o)

@@ -178,12 +178,14 @@ size_t rbs_warnings_list(const rbs_results *r, char *buf, size_t len)
         rbs_warnings_conclusive(r, b, sizeof b, NULL, NULL);
         add_line(buf, len, &count, b);
     }
-    for (int m = 0; m < 2; m++) {
-        int method = m ? RBS_METHOD_TRAD : RBS_METHOD_VP;
+    int ids[RBS_MAX_METHODS]; /* the methods in report order (VP, traditional) */
+    const size_t nids = rbs_method_ids_ranked(ids, RBS_MAX_METHODS);
+    for (size_t m = 0; m < nids; m++) {
+        const int method = ids[m];
         const rbs_method_result *mr = rbs_results_method(r, method); /* by id in the list */
         if (!mr)
             continue;
-        const char *ml = method == RBS_METHOD_VP ? "VP" : "traditional";
+        const char *ml = rbs_method_info_of(method)->title;
         /* clamping */
         size_t k = 0;
         double mx = 0, at = NAN;
@@ -334,10 +336,11 @@ int rbs_warnings_inconclusive_apply(rbs_results *r)
 
 int rbs_warnings_conclusive(const rbs_results *r, char *buf, size_t len, size_t *n_ok, size_t *n_speeds)
 {
-    static const int order[2] = {RBS_METHOD_VP, RBS_METHOD_TRAD};
-    size_t ok[2] = {0, 0}, all[2] = {0, 0}, tot_ok = 0, tot = 0;
-    int present[2] = {0, 0}, n_present = 0, conclusive = 1;
-    for (int k = 0; k < 2; k++) {
+    int order[RBS_MAX_METHODS]; /* report order: VP, traditional */
+    const size_t nm = rbs_method_ids_ranked(order, RBS_MAX_METHODS);
+    size_t ok[RBS_MAX_METHODS] = {0}, all[RBS_MAX_METHODS] = {0}, tot_ok = 0, tot = 0;
+    int present[RBS_MAX_METHODS] = {0}, n_present = 0, conclusive = 1;
+    for (size_t k = 0; k < nm; k++) {
         const rbs_method_result *mr = rbs_results_method(r, order[k]); /* by id in the list (NULL r: none) */
         if (!mr)
             continue;
@@ -359,24 +362,32 @@ int rbs_warnings_conclusive(const rbs_results *r, char *buf, size_t len, size_t 
         *n_speeds = tot;
     if (!buf || len == 0)
         return conclusive;
-    static const char *const label[2] = {"VP", "traditional"};
     if (!n_present) {
         snprintf(buf, len, "No method was run: no speed produced results and no conclusion can be drawn.");
         return 0;
     }
     char per[160] = "";
-    if (n_present == 2)
-        snprintf(per, sizeof per, " (VP %zu of %zu, traditional %zu of %zu)", ok[0], all[0], ok[1], all[1]);
-    else
-        snprintf(per, sizeof per, " (%s method only)", present[0] ? label[0] : label[1]);
+    if (n_present > 1) { /* " (VP 12 of 12, traditional 11 of 12)" */
+        for (size_t k = 0; k < nm; k++)
+            if (present[k]) {
+                const size_t u = strlen(per);
+                snprintf(per + u, sizeof per - u, "%s%s %zu of %zu", u ? ", " : " (",
+                         rbs_method_info_of(order[k])->title, ok[k], all[k]);
+            }
+        strncat(per, ")", sizeof per - strlen(per) - 1);
+    } else
+        for (size_t k = 0; k < nm; k++)
+            if (present[k])
+                snprintf(per, sizeof per, " (%s method only)", rbs_method_info_of(order[k])->title);
     int w = snprintf(buf, len, "%zu of %zu speeds produced results%s.", tot_ok, tot, per);
     if (conclusive || w < 0 || (size_t)w >= len)
         return conclusive;
     char few[200] = "";
-    for (int k = 0; k < 2; k++)
+    for (size_t k = 0; k < nm; k++)
         if (present[k] && !rbs_warnings_method_conclusive(ok[k], all[k])) {
             char one[96];
-            snprintf(one, sizeof one, "%s%s %zu of %zu", few[0] ? ", " : "", label[k], ok[k], all[k]);
+            snprintf(one, sizeof one, "%s%s %zu of %zu", few[0] ? ", " : "", rbs_method_info_of(order[k])->title,
+                     ok[k], all[k]);
             strncat(few, one, sizeof few - strlen(few) - 1);
         }
     snprintf(buf + w, len - (size_t)w,
