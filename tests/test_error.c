@@ -123,6 +123,17 @@ static void test_parse_polarity(void **st)
     assert_int_equal(rbs_cli_threads("0", &u), RBS_EINVAL);
 }
 
+/* The command line's list of methods comes from the registry, in report order, and is cut with its terminator. */
+static void test_cli_method_names(void **st)
+{
+    (void)st;
+    char b[64];
+    assert_string_equal(rbs_cli_method_names(b, sizeof b, "|"), "vp|traditional");
+    assert_string_equal(rbs_cli_method_names(b, sizeof b, ", "), "vp, traditional");
+    assert_string_equal(rbs_cli_method_names(b, 6, ", "), "vp, t");
+    assert_string_equal(rbs_cli_method_names(b, 1, "|"), "");
+}
+
 TEST_MAIN(cmocka_unit_test(test_set_prefix_clear), cmocka_unit_test(test_first_error_wins),
-          cmocka_unit_test(test_status_names),
+          cmocka_unit_test(test_cli_method_names), cmocka_unit_test(test_status_names),
           cmocka_unit_test(test_parse_polarity))

@@ -20,10 +20,12 @@
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: rbsreport simulate VARIANT.ini --speed OMEGA --method vp|traditional\n"
+    char names[128];
+    fprintf(f, "usage: rbsreport simulate VARIANT.ini --speed OMEGA --method %s\n"
                "                         [--revolutions N] [--transient N] [--tolerance TOL] [--json | --csv]\n"
                "  defaults for N, N, TOL come from the variant's [sweep] section\n"
-               "  --no-early-exit  always discard the whole transient\n");
+               "  --no-early-exit  always discard the whole transient\n",
+            rbs_cli_method_names(names, sizeof names, "|"));
 }
 
 /* the options after parsing */
@@ -83,7 +85,8 @@ static int parse_options(int argc, char **argv, sim_args *opt)
         case 'm':
             opt->method = rbs_method_parse(optarg);
             if (opt->method < 0) {
-                rbs_cli_errorf("simulate: --method \"%s\": allowed vp, traditional", optarg);
+                char names[128];
+                rbs_cli_errorf("simulate: --method \"%s\": allowed %s", optarg, rbs_cli_method_names(names, sizeof names, ", "));
                 return RBS_EXIT_USAGE;
             }
             break;

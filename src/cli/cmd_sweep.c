@@ -14,13 +14,16 @@
 
 static void usage(FILE *f)
 {
-    fprintf(f, "usage: rbsreport sweep VARIANT.ini [-o DIR] [--method vp|traditional|both]\n"
+    char bar[128], comma[128]; /* the registered methods, in report order */
+    rbs_cli_method_names(bar, sizeof bar, "|");
+    rbs_cli_method_names(comma, sizeof comma, ", ");
+    fprintf(f, "usage: rbsreport sweep VARIANT.ini [-o DIR] [--method %s|both]\n"
                "         [--mode continuation|independent|coastdown] [--start W] [--stop W] [--step W]\n"
                "         [--revolutions N] [--transient N] [--tolerance TOL] [--threads N] [--quiet]\n"
                "         [--no-fast-path] [--no-early-exit] [--lyapunov-tolerance TOL]\n"
                "  writes DIR/results.json, DIR/sweep-vp.csv, DIR/sweep-traditional.csv (default DIR out/<name>/)\n"
                "  -o DIR              output folder\n"
-               "  --method M          vp, traditional or both (default both)\n"
+               "  --method M          %s or both (default both)\n"
                "  --mode M            continuation (run-up, default), independent (each speed from its equilibrium,\n"
                "                      parallel over speeds) or coastdown (top speed down)\n"
                "  --start/--stop/--step W   speeds [rad/s, or 4500rpm] (default: the variant's [sweep]; the file's\n"
@@ -36,7 +39,8 @@ static void usage(FILE *f)
                "  DIR is replaced as a whole (built beside it, then swapped); a second run into DIR while one is\n"
                "  writing it fails at once (lock .NAME.lock beside DIR)\n"
                "exit status: 0 ok, 1 runtime or write failure (or DIR locked by another run), 2 usage or input\n"
-               "  error (also a sweep too large for the work or memory limit), 128+N on signal N\n");
+               "  error (also a sweep too large for the work or memory limit), 128+N on signal N\n",
+            bar, comma);
 }
 
 int rbs_cmd_sweep(int argc, char **argv)

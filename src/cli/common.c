@@ -104,6 +104,19 @@ int rbs_cli_uint(const char *opt, const char *s, unsigned *out)
     return RBS_OK;
 }
 
+char *rbs_cli_method_names(char *buf, size_t len, const char *sep)
+{
+    int ids[RBS_MAX_METHODS];
+    const size_t n = rbs_method_ids_ranked(ids, RBS_MAX_METHODS);
+    if (len)
+        buf[0] = '\0';
+    for (size_t k = 0; k < n && len; k++) {
+        const size_t u = strlen(buf);
+        snprintf(buf + u, len - u, "%s%s", k ? sep : "", rbs_method_name(ids[k]));
+    }
+    return buf;
+}
+
 int rbs_cli_threads(const char *s, unsigned *out)
 {
     unsigned u;

@@ -71,7 +71,8 @@ int rbs_job_parse_option(rbs_job_args *a, const char *name, const char *value)
         if (!strcmp(value, "both"))
             a->method = -1;
         else if ((a->method = rbs_method_parse(value)) < 0) {
-            rbs_cli_errorf("--method \"%s\": allowed vp, traditional, both", value);
+            char names[128];
+            rbs_cli_errorf("--method \"%s\": allowed %s, both", value, rbs_cli_method_names(names, sizeof names, ", "));
             return -1;
         }
         return 1;

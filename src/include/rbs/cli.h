@@ -84,5 +84,8 @@ int rbs_cli_uint(const char *opt, const char *s, unsigned *out);
 int rbs_cli_speed(const char *opt, const char *s, double *out);
 /* --threads N: a whole number 1 .. 256 (sweeps and the report's figures); prints the error itself. */
 int rbs_cli_threads(const char *s, unsigned *out);
+/* The registered methods' names in report order (rank: "vp", "traditional") joined by sep into buf (truncated
+ * to len), for --method's help and messages ("vp|traditional", "vp, traditional"); returns buf. */
+char *rbs_cli_method_names(char *buf, size_t len, const char *sep);
 
 #endif
