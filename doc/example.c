@@ -14,7 +14,7 @@ int main(int argc, char **argv)
     rbs_sim_result *res = NULL;
     rbs_sim_opts o;
     rbs_modes md;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT; /* cleared: the first failure it records is kept (rbs/error.h) */
     double y0[RBS_NSTATE];
     rbs_sim_opts_default(&o);
     o.revolutions = 60, o.transient = 40;
