@@ -49,7 +49,7 @@ static void results_io(const rbs_results *r)
         return;
     snprintf(path, sizeof path, "%s/results.json", dir);
     snprintf(bin, sizeof bin, "%s/results.bin", dir);
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     double tw = INFINITY, tr = INFINITY, ti = INFINITY;
     size_t inl = 0;
     for (int k = 0; k < 3; k++) {
@@ -220,7 +220,7 @@ static int scaling(const rbs_variant *v, const rbs_sweep_settings *base)
 static void rhs_cost(const rbs_variant *v, int method, int fast)
 {
     rbs_rotor *r = NULL;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     if (rbs_rotor_new(&r, &v->model, method, &err) != RBS_OK || rbs_rotor_set_speed(r, 880.0, fast, &err) != RBS_OK) {
         fprintf(stderr, "bench: %s\n", err.msg);
         rbs_rotor_free(r);
@@ -259,7 +259,7 @@ static void model_parts_cost(const rbs_variant *v, const rbs_sweep_settings *ss)
     printf("  isolated Capone force (dimensionless): %6.1f ns per call (checksum %.3g)\n", 1e9 * (wall() - t0) / (double)n,
            sink);
     rbs_rotor *r = NULL;
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     if (rbs_rotor_new(&r, &v->model, RBS_METHOD_VP, &err) != RBS_OK) {
         fprintf(stderr, "bench: %s\n", err.msg);
         return;

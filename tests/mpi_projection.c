@@ -248,7 +248,7 @@ int main(int argc, char **argv)
         fprintf(stderr, "usage: mpi_projection RESULTS.json [RESULTS_N2.json] [--variants 50] [--step 1] [--ranks 8,64,512]\n");
         return 2;
     }
-    rbs_error err;
+    rbs_error err = RBS_ERROR_INIT;
     rbs_results *r = NULL;
     if (rbs_results_read(&r, path, &err) != RBS_OK) {
         fprintf(stderr, "mpi_projection: %s\n", err.msg);
