@@ -905,9 +905,12 @@ static int transient_point(sim_state *S, double tk, const double *sv, const doub
             /* restart on the orbit at t_k: the kept window starts there */
             stats_add(&S->done, rbs_integrator_get_stats(S->it));
             const int st = rbs_integrator_reset(S->it, rbs_rotor_rhs, (void *)S->rot, &S->oo, tk, S->res->shoot_x0, err);
+            if (st == RBS_INTEG_DOMAIN) { /* the integrator's domain message is replaced (first error wins) */
+                rbs_error_clear(err);
+                return rbs_error_set(err, RBS_ENUMERIC, "shooting orbit refused");
+            }
             if (st != RBS_OK)
-                return st == RBS_INTEG_DOMAIN ? rbs_error_set(err, RBS_ENUMERIC, "shooting orbit refused")
-                                              : st;
+                return st;
             S->kept_start = (unsigned)S->k_next;
             S->repeat = S->o->p1_repeat ? 1u : 0u;
             S->t_end = (double)(S->kept_start + (S->repeat ? 1u : S->kept)) * S->T;
