@@ -291,6 +291,30 @@ int rbs_vr_handler(void *user, const char *section, const char *name, const char
 
 /* Store value as key KEYS[i] after checking it like the key's type and range; inih's 1 (go on) or 0 (stop,
  * the error in ps). */
+/* The registered names of a model table, for the message of an unknown [rotor|seal|bearing] model. */
+static const char *rotor_name_at(size_t m)
+{
+    return rbs_rotor_type_at(m)->name;
+}
+static const char *seal_name_at(size_t m)
+{
+    return rbs_seal_type_at(m)->name;
+}
+static const char *bearing_name_at(size_t m)
+{
+    return rbs_bearing_type_at(m)->name;
+}
+static int model_unknown(parse_state *ps, const char *full, const char *value, size_t n,
+                         const char *(*name_at)(size_t))
+{
+    char names[256] = "";
+    for (size_t m = 0; m < n; m++) {
+        const size_t u = strlen(names);
+        snprintf(names + u, sizeof names - u, "%s%s", m ? ", " : "", name_at(m));
+    }
+    return rbs_vr_fail(ps, RBS_EINVAL, "%s = \"%.60s\": allowed %s", full, value, names);
+}
+
 int rbs_vr_set_value(parse_state *ps, size_t i, const char *value)
 {
     const keydef *k = &ps->kt.k[i];
@@ -401,40 +425,22 @@ int rbs_vr_set_value(parse_state *ps, size_t i, const char *value)
     }
     case T_ROTORMODEL: {
         const rbs_rotor_type *rt = rbs_rotor_type_find(value);
-        if (!rt) {
-            char names[256] = "";
-            for (size_t m = 0; m < rbs_rotor_type_count(); m++) {
-                const size_t u = strlen(names);
-                snprintf(names + u, sizeof names - u, "%s%s", m ? ", " : "", rbs_rotor_type_at(m)->name);
-            }
-            return rbs_vr_fail(ps, RBS_EINVAL, "%s = \"%.60s\": allowed %s", full, value, names);
-        }
+        if (!rt)
+            return model_unknown(ps, full, value, rbs_rotor_type_count(), rotor_name_at);
         ps->v->model.rotor.type = rt;
         break;
     }
     case T_SEALMODEL: {
         const rbs_seal_type *st = rbs_seal_type_find(value);
-        if (!st) {
-            char names[256] = "";
-            for (size_t m = 0; m < rbs_seal_type_count(); m++) {
-                const size_t u = strlen(names);
-                snprintf(names + u, sizeof names - u, "%s%s", m ? ", " : "", rbs_seal_type_at(m)->name);
-            }
-            return rbs_vr_fail(ps, RBS_EINVAL, "%s = \"%.60s\": allowed %s", full, value, names);
-        }
+        if (!st)
+            return model_unknown(ps, full, value, rbs_seal_type_count(), seal_name_at);
         ps->v->model.seal.type = st;
         break;
     }
     case T_BEARINGMODEL: {
         const rbs_bearing_type *bt = rbs_bearing_type_find(value);
-        if (!bt) {
-            char names[256] = "";
-            for (size_t m = 0; m < rbs_bearing_type_count(); m++) {
-                const size_t u = strlen(names);
-                snprintf(names + u, sizeof names - u, "%s%s", m ? ", " : "", rbs_bearing_type_at(m)->name);
-            }
-            return rbs_vr_fail(ps, RBS_EINVAL, "%s = \"%.60s\": allowed %s", full, value, names);
-        }
+        if (!bt)
+            return model_unknown(ps, full, value, rbs_bearing_type_count(), bearing_name_at);
         ps->v->model.bearing.type = bt;
         break;
     }
