@@ -203,6 +203,73 @@ static void test_vp(void **st)
     test_free_variant(v);
 }
 
+/* 4b. The VP table cache (issue 24): a state of a model carrying a cache copies the table another state of
+ * that model built at the same speed (hits counted) instead of building it, and gives the same bits as a
+ * state without the cache (at and at_d memcmp-equal at 23 ε across the box, the ends included; the table's
+ * size and measured error equal); two speeds, the second state visiting them in the other order; a copy of
+ * the model that carries the pointer is not served (its own build, no hit). */
+static void expect_same_vp(const rbs_coeff_source_type *t, void *a, void *b, double elo, double ehi)
+{
+    assert_int_equal(t->table_size(a), t->table_size(b));
+    assert_true(t->table_error(a) == t->table_error(b));
+    for (int k = 0; k <= 22; k++) {
+        const double eps = k == 22 ? ehi : elo + (ehi - elo) * (0.0437 * k);
+        rbs_seal_coeffs ca, cb, da, db, ea, eb;
+        assert_int_equal(t->at(a, eps, &ca), 0);
+        assert_int_equal(t->at(b, eps, &cb), 0);
+        assert_memory_equal(&ca, &cb, sizeof ca);
+        assert_int_equal(t->at_d(a, eps, &da, &ea), 0);
+        assert_int_equal(t->at_d(b, eps, &db, &eb), 0);
+        assert_memory_equal(&da, &db, sizeof da);
+        assert_memory_equal(&ea, &eb, sizeof ea);
+    }
+}
+
+static void test_vp_cache(void **st)
+{
+    (void)st;
+    rbs_variant *v = test_load_variant("pump-default.ini");
+    assert_non_null(v);
+    assert_null(v->model.vp_cache);
+    rbs_model mc = v->model, other;
+    rbs_error err;
+    assert_int_equal(rbs_vp_cache_new(&mc.vp_cache, &mc, &err), RBS_OK);
+    other = mc; /* carries the pointer, but is not the model the cache serves */
+    const rbs_coeff_source_type *t = &rbs_coeff_source_vp;
+    double elo, ehi, wlo, whi;
+    rbs_rbf_bounds(mc.vp[0], &elo, &ehi, &wlo, &whi);
+    void *ref = NULL, *a = NULL, *b = NULL, *o = NULL;
+    assert_int_equal(t->alloc(&v->model, &ref, &err), RBS_OK);
+    assert_int_equal(t->alloc(&mc, &a, &err), RBS_OK);
+    assert_int_equal(t->alloc(&mc, &b, &err), RBS_OK);
+    assert_int_equal(t->alloc(&other, &o, &err), RBS_OK);
+    const double W1 = 817.3, W2 = 1387.65;
+    assert_int_equal(t->prepare(a, W1, 1, &err), RBS_OK);
+    assert_int_equal(t->prepare(a, W2, 1, &err), RBS_OK);
+    assert_int_equal(rbs_vp_cache_size(mc.vp_cache), 2);
+    assert_int_equal(rbs_vp_cache_hits(mc.vp_cache), 0);
+    assert_int_equal(t->prepare(b, W2, 1, &err), RBS_OK); /* hit */
+    assert_int_equal(t->prepare(ref, W2, 1, &err), RBS_OK);
+    assert_int_equal(rbs_vp_cache_hits(mc.vp_cache), 1);
+    expect_same_vp(t, b, ref, elo, ehi);
+    expect_same_vp(t, a, ref, elo, ehi); /* the builder's own table as well */
+    assert_int_equal(t->prepare(b, W1, 1, &err), RBS_OK); /* hit, from a state holding another speed's table */
+    assert_int_equal(t->prepare(ref, W1, 1, &err), RBS_OK);
+    assert_int_equal(rbs_vp_cache_hits(mc.vp_cache), 2);
+    expect_same_vp(t, b, ref, elo, ehi);
+    assert_int_equal(t->prepare(o, W1, 1, &err), RBS_OK); /* not served: built */
+    assert_int_equal(rbs_vp_cache_hits(mc.vp_cache), 2);
+    assert_int_equal(rbs_vp_cache_size(mc.vp_cache), 2);
+    expect_same_vp(t, o, ref, elo, ehi);
+    assert_int_equal(t->prepare(b, W1, 0, &err), RBS_OK); /* direct: no table, the cache not read */
+    assert_int_equal(t->table_size(b), 0);
+    assert_int_equal(rbs_vp_cache_hits(mc.vp_cache), 2);
+    t->free(ref), t->free(a), t->free(b), t->free(o);
+    rbs_vp_cache_free(mc.vp_cache);
+    rbs_vp_cache_free(NULL);
+    test_free_variant(v);
+}
+
 /* ---- a test-only third source, as a user would add one (one file with this record; one registry line to
  * name it in a variant): constant coefficients at each speed, K = 2.385 K0 of the traditional constants at
  * that speed, D = D0, Mf, τ = τ0, whatever ε; slopes zero. ---- */
@@ -365,4 +432,4 @@ static void test_third_source(void **st)
 }
 
 TEST_MAIN(cmocka_unit_test(test_registry), cmocka_unit_test(test_unknown), cmocka_unit_test(test_traditional),
-          cmocka_unit_test(test_vp), cmocka_unit_test(test_third_source))
+          cmocka_unit_test(test_vp), cmocka_unit_test(test_vp_cache), cmocka_unit_test(test_third_source))

@@ -41,6 +41,11 @@ typedef struct rbs_model {
      * D0, Mf of §3.1 times Black & Jenssen's finite-length factors, both methods) */
     double seal_inlet_loss, seal_inlet_swirl;
     int seal_coefficients;
+    /* the VP source's per-speed ε-tables shared by the rotors of one sweep (issue 24; src/include/rbs/
+     * coeff_source.h, rbs_vp_cache): NULL (rbs_model_default) but on the shallow copy of the model that
+     * rbs_sweep_run makes for itself; not owned. A cache serves only the model it was made for (its
+     * address), so a copy of a model that carries the pointer (a worn seal, a case) never reads it. */
+    struct rbs_vp_cache *vp_cache;
 } rbs_model;
 
 enum { RBS_VP_VZ = 0, RBS_VP_Z = 1, RBS_VP_TAU = 2 };

@@ -7,7 +7,14 @@
  * Lagrange interpolation; the table is refined until it agrees with the direct evaluation to 1e-10. The
  * slopes d/dε are the derivative of the Lagrange polynomial (the exact slope of what `at` evaluates; 0
  * outside the sample box, where the inputs are clamped); on the direct path (fast = 0) a central difference
- * in ε with step 1e-6. Moved from rotor.c unchanged (every result the same bit for bit). Numbers only. */
+ * in ε with step 1e-6. Moved from rotor.c unchanged (every result the same bit for bit). Numbers only.
+ *
+ * The table cache (issue 24, rbs_vp_cache in rbs/coeff_source.h): a sweep prepares the same speed on several
+ * rotors (the run-up, the coast-down on the same rotor, the Floquet pass's rotor, the Lyapunov tasks' rotors,
+ * the located return): about 250 of pump-default's 400 VP tables were duplicates, 1.1 G of VP's 21.3 G
+ * instructions. The table depends on the model and ω only, so the first build at a speed is stored under the
+ * speed's bits and later preparations copy it (the nodes, h, 1/h and the measured error: the same bits as a
+ * build). */
 #include "rbs/coeff_source.h"
 
 #include "rbs/bulkflow.h"
@@ -35,7 +42,124 @@ typedef struct vp_state {
     int shared;              /* the three surfaces share their points: one pass of kernel values (rbf.c) */
     double tab_err;
     rbs_seal_ecc ecc;        /* the seal's exponents n1, n2, classified once */
+    rbs_vp_cache *cache;     /* the model's shared tables (NULL: none) */
 } vp_state;
+
+/* One stored table: the speed's bits, intervals, spacing and its inverse, the measured error, the nodes. */
+typedef struct vp_entry {
+    unsigned long long key;
+    size_t nt;
+    double h, inv_h, err;
+    double *tab; /* (nt+1) × 4 */
+} vp_entry;
+
+struct rbs_vp_cache {
+    const rbs_model *m; /* the model served */
+    vp_entry *e;
+    size_t n, cap, doubles, hits;
+};
+
+int rbs_vp_cache_new(rbs_vp_cache **out, const rbs_model *m, rbs_error *err)
+{
+    *out = calloc(1, sizeof **out);
+    if (!*out)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory for the VP table cache");
+    (*out)->m = m;
+    return RBS_OK;
+}
+
+void rbs_vp_cache_free(rbs_vp_cache *c)
+{
+    if (!c)
+        return;
+    for (size_t i = 0; i < c->n; i++)
+        free(c->e[i].tab);
+    free(c->e);
+    free(c);
+}
+
+size_t rbs_vp_cache_size(const rbs_vp_cache *c) { return c ? c->n : 0; }
+size_t rbs_vp_cache_hits(const rbs_vp_cache *c) { return c ? c->hits : 0; }
+
+static unsigned long long speed_key(double omega)
+{
+    unsigned long long k;
+    memcpy(&k, &omega, sizeof k);
+    return k;
+}
+
+/* Room for tables of nt intervals in s (tab and the build's middles). RBS_OK or RBS_ENOMEM. */
+static int ensure_cap(vp_state *s, size_t nt, rbs_error *err)
+{
+    if (nt + 1 <= s->cap)
+        return RBS_OK;
+    double *t = realloc(s->tab, 4 * (nt + 1) * sizeof *t), *mid = NULL;
+    if (t)
+        s->tab = t;
+    if (t)
+        mid = realloc(s->mid, 4 * nt * sizeof *mid);
+    if (!t || !mid)
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory for the VP table");
+    s->mid = mid;
+    s->cap = nt + 1;
+    return RBS_OK;
+}
+
+/* The stored table at s->omega copied into s: 1 when found, 0 when not (or no room to copy it: built). */
+static int cache_get(vp_state *s)
+{
+    rbs_vp_cache *c = s->cache;
+    const unsigned long long key = speed_key(s->omega);
+    int found = 0;
+#pragma omp critical(rbs_vp_cache)
+    for (size_t i = 0; i < c->n; i++)
+        if (c->e[i].key == key) {
+            const vp_entry *e = &c->e[i];
+            if (ensure_cap(s, e->nt, NULL) == RBS_OK) {
+                memcpy(s->tab, e->tab, 4 * (e->nt + 1) * sizeof *s->tab);
+                s->nt = e->nt;
+                s->h = e->h;
+                s->inv_h = e->inv_h;
+                s->tab_err = e->err;
+                c->hits++;
+                found = 1;
+            }
+            break;
+        }
+    return found;
+}
+
+/* Store s's table (just built at s->omega), unless the speed is stored already or the cache is full; a
+ * failed allocation only skips the store. */
+static void cache_put(const vp_state *s)
+{
+    rbs_vp_cache *c = s->cache;
+    const unsigned long long key = speed_key(s->omega);
+    const size_t nd = 4 * (s->nt + 1);
+#pragma omp critical(rbs_vp_cache)
+    {
+        int have = 0;
+        for (size_t i = 0; i < c->n && !have; i++)
+            have = c->e[i].key == key;
+        if (!have && c->doubles + nd <= RBS_VP_CACHE_MAX_DOUBLES) {
+            if (c->n == c->cap) {
+                const size_t nc = c->cap ? 2 * c->cap : 64;
+                vp_entry *ne = realloc(c->e, nc * sizeof *ne);
+                if (ne) {
+                    c->e = ne;
+                    c->cap = nc;
+                }
+            }
+            double *t = c->n < c->cap ? malloc(nd * sizeof *t) : NULL;
+            if (t) {
+                memcpy(t, s->tab, nd * sizeof *t);
+                c->e[c->n++] = (vp_entry){.key = key, .nt = s->nt, .h = s->h, .inv_h = s->inv_h, .err = s->tab_err,
+                                          .tab = t};
+                c->doubles += nd;
+            }
+        }
+    }
+}
 
 static int vp_alloc(const rbs_model *m, void **state, rbs_error *err)
 {
@@ -49,6 +173,7 @@ static int vp_alloc(const rbs_model *m, void **state, rbs_error *err)
     rbs_seal_ecc_prepare(&m->seal, &s->ecc);
     rbs_rbf_bounds(m->vp[0], &s->elo, &s->ehi, &s->wlo, &s->whi);
     s->shared = rbs_rbf_same_points(m->vp[0], m->vp[1]) && rbs_rbf_same_points(m->vp[0], m->vp[2]);
+    s->cache = m->vp_cache && m->vp_cache->m == m ? m->vp_cache : NULL; /* only the model it was made for */
     *state = s;
     return RBS_OK;
 }
@@ -154,17 +279,9 @@ static int build_table(vp_state *s, rbs_error *err)
 {
     size_t nmid = 0; /* middles of the previous level evaluated (a prefix: they are checked in order) */
     for (size_t nt = TABLE_MIN; nt <= TABLE_MAX; nt *= 2) {
-        if (nt + 1 > s->cap) {
-            double *t = realloc(s->tab, 4 * (nt + 1) * sizeof *t), *mid = NULL;
-            if (t)
-                s->tab = t;
-            if (t)
-                mid = realloc(s->mid, 4 * nt * sizeof *mid);
-            if (!t || !mid)
-                return rbs_error_set(err, RBS_ENOMEM, "out of memory for the VP table");
-            s->mid = mid;
-            s->cap = nt + 1;
-        }
+        const int cst = ensure_cap(s, nt, err);
+        if (cst != RBS_OK)
+            return cst;
         const size_t prev = nt == TABLE_MIN ? 0 : nt / 2; /* intervals of the previous level (0: none) */
         s->nt = nt;
         s->h = (s->ehi - s->elo) / (double)nt;
@@ -224,7 +341,11 @@ static int vp_prepare(void *state, double omega, int fast, rbs_error *err)
         double tmp[4];
         return vp_direct_at(s, 0.5 * (s->elo + s->ehi), tmp, err); /* validates the formula's range */
     }
+    if (s->cache && cache_get(s))
+        return RBS_OK;
     int st = build_table(s, err);
+    if (st == RBS_OK && s->cache)
+        cache_put(s);
     if (st == RBS_ENUMERIC) {
         /* A surface too rough for the 1-D table at the tolerance (seen with some fitted surfaces whose
          * kernel has a jumping derivative at many sample eccentricities): this speed evaluates the RBF

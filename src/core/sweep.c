@@ -43,6 +43,7 @@
 #include <time.h>
 
 #include "rbs/analysis.h"
+#include "rbs/coeff_source.h"
 #include "rbs/criteria.h"
 #include "rbs/integrator.h"
 #include "rbs/periodic.h"
@@ -496,6 +497,7 @@ typedef struct {
     int left[RBS_NMETHODS], cfail[RBS_NMETHODS]; /* cfail: the chain's coast-down failed */
     int fok[RBS_NMETHODS]; /* the Floquet part succeeded (its branch stored; written before its count) */
     rbs_error e[RBS_NMETHODS], le[RBS_NMETHODS];
+    int queue[RBS_NMETHODS], nq; /* the methods whose pass is queued and not yet taken, in run-up order */
 } floquet_tasks;
 
 static int locate_return(const rbs_model *m, const rbs_sweep_opts *o, rbs_method_result *mr, rbs_error *err);
@@ -551,14 +553,25 @@ static int start_floquet(const rbs_model *m, const rbs_sweep_opts *o, const rbs_
     if (!ft || !o->floquet_in_chain || o->s.mode != RBS_MODE_CONTINUATION || it->first != 0 ||
         it->count != r->methods[it->method].n_speeds)
         return 0;
-    const int k = it->method;
-    ft->left[k] = 2; /* the task and this chain's coast-down (part_done) */
+    const int k0 = it->method;
+    ft->left[k0] = 2; /* the task and this chain's coast-down (part_done) */
+#pragma omp critical(rbs_floquet_queue)
+    ft->queue[ft->nq++] = k0;
     /* every variable by value: the task outlives this frame (it runs after start_floquet has returned), so
      * the pointers are copied, never shared; what they point to (the caller's floquet_tasks, the results,
      * the model and options) lives until the end of rbs_sweep_run_items' parallel region, which waits for
      * the task */
-#pragma omp task default(none) firstprivate(k, m, o, r, ft)
+#pragma omp task default(none) firstprivate(m, o, r, ft)
     {
+        /* the pass this task runs: the one queued last (issue 24, work balance). A thread whose chain is done
+         * takes a task while the other chain may still run its coast-down; the method whose run-up ended
+         * last is that other chain's, and its pass (branch, then Lyapunov tasks both threads share) is the
+         * one on the critical path, so it goes first (on 2 threads: the VP chain's thread runs the
+         * traditional branch beside the traditional coast-down, then the VP pass is shared). Each pass is
+         * computed the same way whichever task or thread runs it: the same results. */
+        int k;
+#pragma omp critical(rbs_floquet_queue)
+        k = ft->queue[--ft->nq];
         branch_hook h = {.m = m, .o = o, .r = r, .ft = ft, .k = k, .hooked = 0};
         ft->st[k] = rbs_periodic_method_hook(m, o->fast, r, k, on_branch_done, &h, o->lyap_tolerance, &ft->e[k]);
         if (!h.hooked) {
@@ -622,9 +635,10 @@ int rbs_sweep_run_items(const rbs_model *m, const rbs_sweep_opts *o, const rbs_s
     rbs_error first;
     rbs_error_clear(&first);
     floquet_tasks ft;
+    ft.nq = 0;
     for (int k = 0; k < RBS_NMETHODS; k++) {
         ft.st[k] = ft.lst[k] = RBS_OK;
-        ft.left[k] = ft.cfail[k] = ft.fok[k] = 0;
+        ft.left[k] = ft.cfail[k] = ft.fok[k] = ft.queue[k] = 0;
         rbs_error_clear(&ft.e[k]);
         rbs_error_clear(&ft.le[k]);
     }
@@ -994,17 +1008,27 @@ int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *
     return st;
 }
 
-int rbs_sweep_run(const rbs_model *m, const rbs_sweep_opts *o, const double *char_speeds, size_t n_char,
+int rbs_sweep_run(const rbs_model *model, const rbs_sweep_opts *o, const double *char_speeds, size_t n_char,
                   rbs_results *r, rbs_error *err)
 {
     const double t0 = now_wall();
-    int st = rbs_sweep_prepare(m, o, r, err);
+    int st = rbs_sweep_prepare(model, o, r, err);
     if (st != RBS_OK)
+        return st;
+    /* the VP tables shared by every rotor of this sweep (issue 24): on a shallow copy of the model, the
+     * only one the cache serves (rbs/coeff_source.h) */
+    rbs_model mc = *model;
+    const rbs_model *m = &mc;
+    mc.vp_cache = NULL;
+    if (o->fast && o->run_method[RBS_METHOD_VP] && model->vp[0] &&
+        (st = rbs_vp_cache_new(&mc.vp_cache, m, err)) != RBS_OK)
         return st;
     const size_t cap = rbs_sweep_items(o, NULL, 0);
     rbs_sweep_item *items = malloc((cap ? cap : 1) * sizeof *items);
-    if (!items)
+    if (!items) {
+        rbs_vp_cache_free(mc.vp_cache);
         return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    }
     rbs_sweep_items(o, items, cap);
     rbs_sweep_opts oc = *o;
     oc.floquet_in_chain = 1;
@@ -1012,6 +1036,7 @@ int rbs_sweep_run(const rbs_model *m, const rbs_sweep_opts *o, const double *cha
     free(items);
     if (st == RBS_OK)
         st = rbs_sweep_finish(m, &oc, char_speeds, n_char, r, err);
+    rbs_vp_cache_free(mc.vp_cache);
     r->threads = thread_count(o);
     r->ranks = 1;
     r->wall_seconds = now_wall() - t0;

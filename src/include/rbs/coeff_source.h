@@ -71,6 +71,22 @@ int rbs_coeff_source_direct_end(const rbs_model *m, double omega, double eps, co
 extern const rbs_coeff_source_type rbs_coeff_source_traditional;
 extern const rbs_coeff_source_type rbs_coeff_source_vp;
 
+/* The VP tables of one model shared between rotors (issue 24): the table at a speed is a pure function of
+ * the model and the speed (coeff_vp.c build_table), so a rotor whose `vp` state is prepared (fast = 1) at a
+ * speed some rotor of the same model prepared before copies that table (nodes, spacing, measured error)
+ * instead of building it again — the same bits. Keyed by the speed's bits; thread-safe (an OpenMP critical
+ * section around the lookup and the insertion; two threads that build the same speed at once insert it
+ * once). At most RBS_VP_CACHE_MAX_DOUBLES doubles are kept (then a build is not stored). The sources read
+ * it through rbs_model.vp_cache when its model is the one the cache was made for. */
+typedef struct rbs_vp_cache rbs_vp_cache;
+#define RBS_VP_CACHE_MAX_DOUBLES ((size_t)16 << 20) /* 128 MB */
+/* A cache for model m (which must outlive it): RBS_OK or RBS_ENOMEM (*out NULL). */
+int rbs_vp_cache_new(rbs_vp_cache **out, const rbs_model *m, rbs_error *err);
+void rbs_vp_cache_free(rbs_vp_cache *c); /* accepts NULL */
+/* Tables stored, and lookups that found one (for tests and the bench). */
+size_t rbs_vp_cache_size(const rbs_vp_cache *c);
+size_t rbs_vp_cache_hits(const rbs_vp_cache *c);
+
 /* For sources: the slopes d/dε of the (1 − ε²) factors f1 = (1 − ε²)^−n1, f2 = (1 − ε²)^−n2 of the seal p
  * (rbs_seal_ecc_factors gives f1, f2), 2 n ε f / (1 − ε²). eps < 1. */
 static inline void rbs_coeff_source_ecc_slopes(const rbs_seal_params *p, double eps, double f1, double f2,
