@@ -181,8 +181,11 @@ static void lyapunov_speed(rbs_periodic *p, const rbs_periodic_opts *o, rbs_meth
  * exponent is computed the same way whichever thread runs it (rbs_periodic_set_param rebuilds the rotor at
  * the speed), so results do not depend on the thread count. Outside a parallel region the tasks run at once,
  * one after the other. A chunk whose rotor cannot be made leaves its speeds at NAN (as a failed shot).
- * *cpu: the CPU seconds of the tasks (thread CPU time, added). */
-#define RBS_LYAP_CHUNK 3
+ * *cpu: the CPU seconds of the tasks (thread CPU time, added). One speed a task: with the sweep's VP table
+ * cache (rbs/coeff_source.h) a task's rotor costs no table build, so a task of one speed costs about what
+ * its speed does (pump-default VP: +7 M of 20.2 G instructions against three a task) and the threads end
+ * the pass at most one speed apart. */
+#define RBS_LYAP_CHUNK 1
 static void lyapunov_pass(const rbs_model *m, int method, int fast, const rbs_periodic_opts *o,
                           rbs_method_result *mr, int mode, rbs_floquet_event *f, double *cpu)
 {
