@@ -498,6 +498,7 @@ typedef struct {
     int fok[RBS_NMETHODS]; /* the Floquet part succeeded (its branch stored; written before its count) */
     rbs_error e[RBS_NMETHODS], le[RBS_NMETHODS];
     int queue[RBS_NMETHODS], nq; /* the methods whose pass is queued and not yet taken, in run-up order */
+    int coasting[RBS_NMETHODS];  /* the method's chain still runs its coast-down (under rbs_floquet_queue) */
 } floquet_tasks;
 
 static int locate_return(const rbs_model *m, const rbs_sweep_opts *o, rbs_method_result *mr, rbs_error *err);
@@ -556,22 +557,37 @@ static int start_floquet(const rbs_model *m, const rbs_sweep_opts *o, const rbs_
     const int k0 = it->method;
     ft->left[k0] = 2; /* the task and this chain's coast-down (part_done) */
 #pragma omp critical(rbs_floquet_queue)
-    ft->queue[ft->nq++] = k0;
+    {
+        ft->queue[ft->nq++] = k0;
+        ft->coasting[k0] = it->coastdown && r->methods[k0].coast != NULL;
+    }
     /* every variable by value: the task outlives this frame (it runs after start_floquet has returned), so
      * the pointers are copied, never shared; what they point to (the caller's floquet_tasks, the results,
      * the model and options) lives until the end of rbs_sweep_run_items' parallel region, which waits for
      * the task */
 #pragma omp task default(none) firstprivate(m, o, r, ft)
     {
-        /* the pass this task runs: the one queued last (issue 24, work balance). A thread whose chain is done
-         * takes a task while the other chain may still run its coast-down; the method whose run-up ended
-         * last is that other chain's, and its pass (branch, then Lyapunov tasks both threads share) is the
-         * one on the critical path, so it goes first (on 2 threads: the VP chain's thread runs the
-         * traditional branch beside the traditional coast-down, then the VP pass is shared). Each pass is
-         * computed the same way whichever task or thread runs it: the same results. */
+        /* the pass this task runs (issue 24, work balance): a queued method whose chain still runs its
+         * coast-down, else the one queued last. A thread whose chain is done takes a task while the other
+         * chain may still run; that chain's pass (its branch, then Lyapunov tasks both threads share) is on
+         * the critical path, since its own thread cannot start it, so it goes first (on 2 threads: the
+         * thread that ends its chain first runs the other method's branch beside that method's coast-down,
+         * then the remaining pass is shared). Each pass is computed the same way whichever task or thread
+         * runs it: the same results. */
         int k;
 #pragma omp critical(rbs_floquet_queue)
-        k = ft->queue[--ft->nq];
+        {
+            int q = ft->nq - 1;
+            for (int j = ft->nq - 1; j >= 0; j--)
+                if (ft->coasting[ft->queue[j]]) {
+                    q = j;
+                    break;
+                }
+            k = ft->queue[q];
+            for (int j = q; j + 1 < ft->nq; j++)
+                ft->queue[j] = ft->queue[j + 1];
+            ft->nq--;
+        }
         branch_hook h = {.m = m, .o = o, .r = r, .ft = ft, .k = k, .hooked = 0};
         ft->st[k] = rbs_periodic_method_hook(m, o->fast, r, k, on_branch_done, &h, o->lyap_tolerance, &ft->e[k]);
         if (!h.hooked) {
@@ -610,6 +626,8 @@ static int run_item(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, c
         mr->rhs_evals += nfev;
     }
     if (started) {
+#pragma omp critical(rbs_floquet_queue)
+        ft->coasting[it->method] = 0;
         ft->cfail[it->method] = st != RBS_OK;
         part_done(m, o, r, ft, it->method); /* after a failed chain as well: the task's count */
     }
@@ -638,7 +656,7 @@ int rbs_sweep_run_items(const rbs_model *m, const rbs_sweep_opts *o, const rbs_s
     ft.nq = 0;
     for (int k = 0; k < RBS_NMETHODS; k++) {
         ft.st[k] = ft.lst[k] = RBS_OK;
-        ft.left[k] = ft.cfail[k] = ft.fok[k] = ft.queue[k] = 0;
+        ft.left[k] = ft.cfail[k] = ft.fok[k] = ft.queue[k] = ft.coasting[k] = 0;
         rbs_error_clear(&ft.e[k]);
         rbs_error_clear(&ft.le[k]);
     }
