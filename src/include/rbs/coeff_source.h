@@ -79,7 +79,7 @@ extern const rbs_coeff_source_type rbs_coeff_source_vp;
  * once). At most RBS_VP_CACHE_MAX_DOUBLES doubles are kept (then a build is not stored). The sources read
  * it through rbs_model.vp_cache when its model is the one the cache was made for. */
 typedef struct rbs_vp_cache rbs_vp_cache;
-#define RBS_VP_CACHE_MAX_DOUBLES ((size_t)16 << 20) /* 128 MB */
+#define RBS_VP_CACHE_MAX_DOUBLES ((size_t)4 << 20) /* 32 MB (pump-default stores about 0.6 M doubles) */
 /* A cache for model m (which must outlive it): RBS_OK or RBS_ENOMEM (*out NULL). */
 int rbs_vp_cache_new(rbs_vp_cache **out, const rbs_model *m, rbs_error *err);
 void rbs_vp_cache_free(rbs_vp_cache *c); /* accepts NULL */
