@@ -21,9 +21,10 @@
  * as OpenMP tasks (whichever thread is free takes the next). The coast-down depends on its run-up's final
  * state, so a method's up and down stay in one item on one thread; the method's Floquet pass needs only the
  * run-up, so in rbs_sweep_run (floquet_in_chain) the item starts it as a task of its own once the run-up is
- * done, and the thread whose chain ends first takes it (on 2 threads: the shorter VP chain's thread runs
- * both Floquet passes while the traditional coast-down goes on; their Lyapunov passes are tasks of a few
- * speeds each, rbs_periodic_method, so both threads share them at the end); the hysteresis part and the
+ * done, and the thread whose chain ends first takes one, preferring the pass of a method whose chain still
+ * runs its coast-down (start_floquet; on 2 threads: the thread that ends its chain first runs the other
+ * method's branch beside that method's coast-down; the Lyapunov passes are tasks of one speed each,
+ * rbs_periodic_method, so both threads share them at the end); the hysteresis part and the
  * located return, which read the coast-down and the pass's branch, are a task of their own once both are
  * done (part_done, from the pass's hook before its Lyapunov speeds: issue 24). Every item and task writes only its own slots of the results,
  * and each is computed the same way on any thread, so results do not depend on the thread count.
