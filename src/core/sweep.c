@@ -21,9 +21,10 @@
  * as OpenMP tasks (whichever thread is free takes the next). The coast-down depends on its run-up's final
  * state, so a method's up and down stay in one item on one thread; the method's Floquet pass needs only the
  * run-up, so in rbs_sweep_run (floquet_in_chain) the item starts it as a task of its own once the run-up is
- * done, and the thread whose chain ends first takes it (on 2 threads: the shorter VP chain's thread runs
- * both Floquet passes while the traditional coast-down goes on; their Lyapunov passes are tasks of a few
- * speeds each, rbs_periodic_method, so both threads share them at the end); the hysteresis part and the
+ * done, and the thread whose chain ends first takes one, preferring the pass of a method whose chain still
+ * runs its coast-down (start_floquet; on 2 threads: the thread that ends its chain first runs the other
+ * method's branch beside that method's coast-down; the Lyapunov passes are tasks of one speed each,
+ * rbs_periodic_method, so both threads share them at the end); the hysteresis part and the
  * located return, which read the coast-down and the pass's branch, are a task of their own once both are
  * done (part_done, from the pass's hook before its Lyapunov speeds: issue 24). Every item and task writes only its own slots of the results,
  * and each is computed the same way on any thread, so results do not depend on the thread count.
@@ -43,6 +44,7 @@
 #include <time.h>
 
 #include "rbs/analysis.h"
+#include "rbs/coeff_source.h"
 #include "rbs/criteria.h"
 #include "rbs/integrator.h"
 #include "rbs/periodic.h"
@@ -499,6 +501,8 @@ typedef struct {
     int left[RBS_NMETHODS], cfail[RBS_NMETHODS]; /* cfail: the chain's coast-down failed */
     int fok[RBS_NMETHODS]; /* the Floquet part succeeded (its branch stored; written before its count) */
     rbs_error e[RBS_NMETHODS], le[RBS_NMETHODS];
+    int queue[RBS_NMETHODS], nq; /* the methods whose pass is queued and not yet taken, in run-up order */
+    int coasting[RBS_NMETHODS];  /* the method's chain still runs its coast-down (under rbs_floquet_queue) */
 } floquet_tasks;
 
 static int locate_return(const rbs_model *m, const rbs_sweep_opts *o, rbs_method_result *mr, rbs_error *err);
@@ -554,14 +558,40 @@ static int start_floquet(const rbs_model *m, const rbs_sweep_opts *o, const rbs_
     if (!ft || !o->floquet_in_chain || o->s.mode != RBS_MODE_CONTINUATION || it->first != 0 ||
         it->count != r->methods[it->method].n_speeds)
         return 0;
-    const int k = it->method;
-    ft->left[k] = 2; /* the task and this chain's coast-down (part_done) */
+    const int k0 = it->method;
+    ft->left[k0] = 2; /* the task and this chain's coast-down (part_done) */
+#pragma omp critical(rbs_floquet_queue)
+    {
+        ft->queue[ft->nq++] = k0;
+        ft->coasting[k0] = it->coastdown && r->methods[k0].coast != NULL;
+    }
     /* every variable by value: the task outlives this frame (it runs after start_floquet has returned), so
      * the pointers are copied, never shared; what they point to (the caller's floquet_tasks, the results,
      * the model and options) lives until the end of rbs_sweep_run_items' parallel region, which waits for
      * the task */
-#pragma omp task default(none) firstprivate(k, m, o, r, ft)
+#pragma omp task default(none) firstprivate(m, o, r, ft)
     {
+        /* the pass this task runs (issue 24, work balance): a queued method whose chain still runs its
+         * coast-down, else the one queued last. A thread whose chain is done takes a task while the other
+         * chain may still run; that chain's pass (its branch, then Lyapunov tasks both threads share) is on
+         * the critical path, since its own thread cannot start it, so it goes first (on 2 threads: the
+         * thread that ends its chain first runs the other method's branch beside that method's coast-down,
+         * then the remaining pass is shared). Each pass is computed the same way whichever task or thread
+         * runs it: the same results. */
+        int k;
+#pragma omp critical(rbs_floquet_queue)
+        {
+            int q = ft->nq - 1;
+            for (int j = ft->nq - 1; j >= 0; j--)
+                if (ft->coasting[ft->queue[j]]) {
+                    q = j;
+                    break;
+                }
+            k = ft->queue[q];
+            for (int j = q; j + 1 < ft->nq; j++)
+                ft->queue[j] = ft->queue[j + 1];
+            ft->nq--;
+        }
         branch_hook h = {.m = m, .o = o, .r = r, .ft = ft, .k = k, .hooked = 0};
         ft->st[k] = rbs_periodic_method_hook(m, o->fast, r, k, on_branch_done, &h, o->lyap_tolerance, &ft->e[k]);
         if (!h.hooked) {
@@ -600,6 +630,8 @@ static int run_item(workspace *w, const rbs_model *m, const rbs_sweep_opts *o, c
         mr->rhs_evals += nfev;
     }
     if (started) {
+#pragma omp critical(rbs_floquet_queue)
+        ft->coasting[it->method] = 0;
         ft->cfail[it->method] = st != RBS_OK;
         part_done(m, o, r, ft, it->method); /* after a failed chain as well: the task's count */
     }
@@ -625,9 +657,10 @@ int rbs_sweep_run_items(const rbs_model *m, const rbs_sweep_opts *o, const rbs_s
     rbs_error first;
     rbs_error_clear(&first);
     floquet_tasks ft;
+    ft.nq = 0;
     for (int k = 0; k < RBS_NMETHODS; k++) {
         ft.st[k] = ft.lst[k] = RBS_OK;
-        ft.left[k] = ft.cfail[k] = ft.fok[k] = 0;
+        ft.left[k] = ft.cfail[k] = ft.fok[k] = ft.queue[k] = ft.coasting[k] = 0;
         rbs_error_clear(&ft.e[k]);
         rbs_error_clear(&ft.le[k]);
     }
@@ -997,17 +1030,27 @@ int rbs_sweep_finish(const rbs_model *m, const rbs_sweep_opts *o, const double *
     return st;
 }
 
-int rbs_sweep_run(const rbs_model *m, const rbs_sweep_opts *o, const double *char_speeds, size_t n_char,
+int rbs_sweep_run(const rbs_model *model, const rbs_sweep_opts *o, const double *char_speeds, size_t n_char,
                   rbs_results *r, rbs_error *err)
 {
     const double t0 = now_wall();
-    int st = rbs_sweep_prepare(m, o, r, err);
+    int st = rbs_sweep_prepare(model, o, r, err);
     if (st != RBS_OK)
+        return st;
+    /* the VP tables shared by every rotor of this sweep (issue 24): on a shallow copy of the model, the
+     * only one the cache serves (rbs/coeff_source.h) */
+    rbs_model mc = *model;
+    const rbs_model *m = &mc;
+    mc.vp_cache = NULL;
+    if (o->fast && o->run_method[RBS_METHOD_VP] && model->vp[0] &&
+        (st = rbs_vp_cache_new(&mc.vp_cache, m, err)) != RBS_OK)
         return st;
     const size_t cap = rbs_sweep_items(o, NULL, 0);
     rbs_sweep_item *items = malloc((cap ? cap : 1) * sizeof *items);
-    if (!items)
+    if (!items) {
+        rbs_vp_cache_free(mc.vp_cache);
         return rbs_error_set(err, RBS_ENOMEM, "out of memory");
+    }
     rbs_sweep_items(o, items, cap);
     rbs_sweep_opts oc = *o;
     oc.floquet_in_chain = 1;
@@ -1015,6 +1058,7 @@ int rbs_sweep_run(const rbs_model *m, const rbs_sweep_opts *o, const double *cha
     free(items);
     if (st == RBS_OK)
         st = rbs_sweep_finish(m, &oc, char_speeds, n_char, r, err);
+    rbs_vp_cache_free(mc.vp_cache);
     r->threads = thread_count(o);
     r->ranks = 1;
     r->wall_seconds = now_wall() - t0;
