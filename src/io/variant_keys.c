@@ -1,10 +1,12 @@
 /* variant_keys.c — the key table of the variant INI file (rbs/variant.h): one row per key (section, name,
  * type, unit, default, allowed range and meaning) that drives parsing, validation and the key reference in
- * the README (`rbsreport --help-format`); the rows of the bearing and seal models' keys expanded from their
- * parameter tables (rbs/bearing_model.h, rbs/seal_model.h).
+ * the README (`rbsreport --help-format`); the rows of the bearing and seal models' and the rotor topologies'
+ * keys expanded from their parameter tables (rbs/bearing_model.h, rbs/seal_model.h, rbs/rotor_type.h).
  *
- * Method: BASE_KEYS with its T_MODELKEYS and T_SEALKEYS rows replaced by each registered model's keys, each
- * key once (a key two models share names both). References: doc/method.md §8, §3.8, §3.9. */
+ * Method: BASE_KEYS with its T_MODELKEYS, T_SEALKEYS and T_ROTORKEYS rows replaced by each registered
+ * model's keys, each key once (a key two models share names both), by one expansion over a family record
+ * (the registry's count and its models' names, titles and parameter tables). References: doc/method.md §8,
+ * §3.8, §3.9, §3.11. */
 #include "rbs/variant.h"
 
 #include <stddef.h>
@@ -93,87 +95,87 @@ static const keydef BASE_KEYS[] = {
 #undef V
 #define NBASE (sizeof BASE_KEYS / sizeof BASE_KEYS[0])
 
-/* The T_SEALMODEL row's help and the T_SEALKEYS rows: the seal models of rbs/seal_model.h, each key once with
- * the models that have it; *nh counts t->help's rows used. */
-static void keys_build_seal(keytab *t, const keydef *row, size_t *nh)
+/* One registry of models (bearing, seal, rotor topology) as the key table sees it: model m's name, title and
+ * parameter table. */
+typedef struct fam_view {
+    const char *name, *title;
+    const rbs_model_param *params;
+    size_t n_params;
+} fam_view;
+
+static fam_view bearing_view(size_t m)
 {
-    if (row->type == T_SEALMODEL) {
-        t->k[t->n] = *row;
-        char *h = t->seal_model_help;
-        snprintf(h, sizeof t->seal_model_help, "seal model:");
-        for (size_t m = 0; m < rbs_seal_type_count(); m++) {
-            const rbs_seal_type *st = rbs_seal_type_at(m);
-            const size_t u = strlen(h);
-            snprintf(h + u, sizeof t->seal_model_help - u, "%s %s (%s)", m ? "," : "", st->name, st->title);
-        }
-        t->k[t->n++].help = h;
-        return;
-    }
-    t->seal_lo = t->n;
-    for (size_t m = 0; m < rbs_seal_type_count(); m++) {
-        const rbs_seal_type *st = rbs_seal_type_at(m);
-        for (size_t j = 0; j < st->n_params && t->n < MAX_KEYS && *nh < MAX_MODEL_KEYS; j++) {
-            const rbs_model_param *p = &st->params[j];
-            int seen = 0;
-            for (size_t q = t->seal_lo; q < t->n; q++)
-                seen |= !strcmp(t->k[q].key, p->key);
-            if (seen || p->kind != RBS_PARAM_NUMBER)
-                continue;
-            char *h = t->help[(*nh)++], names[160] = "";
-            int nm = 0;
-            for (size_t o = 0; o < rbs_seal_type_count(); o++)
-                if (rbs_seal_type_param(rbs_seal_type_at(o), p->key)) {
-                    const size_t u = strlen(names);
-                    snprintf(names + u, sizeof names - u, "%s%s", nm++ ? ", " : "", rbs_seal_type_at(o)->name);
-                }
-            snprintf(h, sizeof t->help[0], "%s (model%s %s)", p->help, nm > 1 ? "s" : "", names);
-            t->k[t->n++] = (keydef){"seal", p->key, T_DOUBLE, row->off + p->off, p->min, p->max, p->min_open,
-                                    p->max_open, p->unit, p->def, h};
-        }
-    }
-    t->seal_hi = t->n;
+    const rbs_bearing_type *b = rbs_bearing_type_at(m);
+    return (fam_view){b->name, b->title, b->params, b->n_params};
+}
+static fam_view seal_view(size_t m)
+{
+    const rbs_seal_type *b = rbs_seal_type_at(m);
+    return (fam_view){b->name, b->title, b->params, b->n_params};
+}
+static fam_view rotor_view(size_t m)
+{
+    const rbs_rotor_type *b = rbs_rotor_type_at(m);
+    return (fam_view){b->name, b->title, b->params, b->n_params};
 }
 
-/* The T_ROTORMODEL row's help and the T_ROTORKEYS rows: the keys of the rotor topologies of rbs/rotor_type.h
- * that the [rotor] rows before have not (a topology's m1, k1, ... are those rows), each once with the
- * topologies that have it; *nh counts t->help's rows used. */
-static void keys_build_rotor(keytab *t, const keydef *row, size_t *nh)
+typedef struct family {
+    const char *section, *lead; /* its INI section; the first words of its model row's help */
+    size_t (*count)(void);
+    fam_view (*at)(size_t);
+    int numbers_only;  /* only RBS_PARAM_NUMBER rows (seal, rotor) */
+    int whole_section; /* a key any row of the section has is not added again (rotor: m1, k1, ... are base
+                        * rows), else only the family's own rows count */
+} family;
+
+static const family BEARINGS = {"bearing", "bearing model:", rbs_bearing_type_count, bearing_view, 0, 0};
+static const family SEALS = {"seal", "seal model:", rbs_seal_type_count, seal_view, 1, 0};
+static const family ROTORS = {"rotor", "rotor topology:", rbs_rotor_type_count, rotor_view, 1, 1};
+
+/* The model row's help, in h[0..n): the lead and every model with its title. */
+static const char *family_help(const family *f, char *h, size_t n)
 {
-    if (row->type == T_ROTORMODEL) {
-        t->k[t->n] = *row;
-        char *h = t->rotor_model_help;
-        snprintf(h, sizeof t->rotor_model_help, "rotor topology:");
-        for (size_t m = 0; m < rbs_rotor_type_count(); m++) {
-            const rbs_rotor_type *rt = rbs_rotor_type_at(m);
-            const size_t u = strlen(h);
-            snprintf(h + u, sizeof t->rotor_model_help - u, "%s %s (%s)", m ? "," : "", rt->name, rt->title);
-        }
-        t->k[t->n++].help = h;
-        return;
+    snprintf(h, n, "%s", f->lead);
+    for (size_t m = 0; m < f->count(); m++) {
+        const fam_view v = f->at(m);
+        const size_t u = strlen(h);
+        snprintf(h + u, n - u, "%s %s (%s)", m ? "," : "", v.name, v.title);
     }
-    t->rotor_lo = t->n;
-    for (size_t m = 0; m < rbs_rotor_type_count(); m++) {
-        const rbs_rotor_type *rt = rbs_rotor_type_at(m);
-        for (size_t j = 0; j < rt->n_params && t->n < MAX_KEYS && *nh < MAX_MODEL_KEYS; j++) {
-            const rbs_model_param *p = &rt->params[j];
+    return h;
+}
+
+/* The rows of a family's keys at offset off (rows [*lo, *hi)): each key once, its help naming the models
+ * that have it; *nh counts t->help's rows used. */
+static void family_keys(keytab *t, const family *f, size_t off, size_t *nh, size_t *lo, size_t *hi)
+{
+    *lo = t->n;
+    for (size_t m = 0; m < f->count(); m++) {
+        const fam_view v = f->at(m);
+        for (size_t j = 0; j < v.n_params && t->n < MAX_KEYS && *nh < MAX_MODEL_KEYS; j++) {
+            const rbs_model_param *p = &v.params[j];
             int seen = 0;
-            for (size_t q = 0; q < t->n; q++)
-                seen |= !strcmp(t->k[q].section, "rotor") && !strcmp(t->k[q].key, p->key);
-            if (seen || p->kind != RBS_PARAM_NUMBER)
+            for (size_t q = f->whole_section ? 0 : *lo; q < t->n; q++)
+                seen |= !strcmp(t->k[q].section, f->section) && !strcmp(t->k[q].key, p->key);
+            if (seen || (f->numbers_only && p->kind != RBS_PARAM_NUMBER))
                 continue;
             char *h = t->help[(*nh)++], names[160] = "";
             int nm = 0;
-            for (size_t o = 0; o < rbs_rotor_type_count(); o++)
-                if (rbs_rotor_type_param(rbs_rotor_type_at(o), p->key)) {
-                    const size_t u = strlen(names);
-                    snprintf(names + u, sizeof names - u, "%s%s", nm++ ? ", " : "", rbs_rotor_type_at(o)->name);
-                }
+            for (size_t o = 0; o < f->count(); o++) {
+                const fam_view w = f->at(o);
+                for (size_t q = 0; q < w.n_params; q++)
+                    if (!strcmp(w.params[q].key, p->key)) {
+                        const size_t u = strlen(names);
+                        snprintf(names + u, sizeof names - u, "%s%s", nm++ ? ", " : "", w.name);
+                        break;
+                    }
+            }
             snprintf(h, sizeof t->help[0], "%s (model%s %s)", p->help, nm > 1 ? "s" : "", names);
-            t->k[t->n++] = (keydef){"rotor", p->key, T_DOUBLE, row->off + p->off, p->min, p->max, p->min_open,
-                                    p->max_open, p->unit, p->def, h};
+            t->k[t->n++] = (keydef){f->section, p->key, p->kind == RBS_PARAM_NUMBER ? T_DOUBLE
+                                                        : p->kind == RBS_PARAM_CHOICE ? T_BCHOICE : T_BTABLE,
+                                    off + p->off, p->min, p->max, p->min_open, p->max_open, p->unit, p->def, h};
         }
     }
-    t->rotor_hi = t->n;
+    *hi = t->n;
 }
 
 void rbs_vr_keys_build(keytab *t)
@@ -181,56 +183,32 @@ void rbs_vr_keys_build(keytab *t)
     t->n = t->model_lo = t->model_hi = t->seal_lo = t->seal_hi = t->rotor_lo = t->rotor_hi = 0;
     size_t nh = 0;
     for (size_t i = 0; i < NBASE && t->n < MAX_KEYS; i++) {
-        if (BASE_KEYS[i].type == T_ROTORMODEL || BASE_KEYS[i].type == T_ROTORKEYS) {
-            keys_build_rotor(t, &BASE_KEYS[i], &nh);
-            continue;
+        const keydef *row = &BASE_KEYS[i];
+        switch (row->type) {
+        case T_ROTORMODEL:
+            t->k[t->n] = *row;
+            t->k[t->n++].help = family_help(&ROTORS, t->rotor_model_help, sizeof t->rotor_model_help);
+            break;
+        case T_SEALMODEL:
+            t->k[t->n] = *row;
+            t->k[t->n++].help = family_help(&SEALS, t->seal_model_help, sizeof t->seal_model_help);
+            break;
+        case T_BEARINGMODEL:
+            t->k[t->n] = *row;
+            t->k[t->n++].help = family_help(&BEARINGS, t->model_help, sizeof t->model_help);
+            break;
+        case T_ROTORKEYS:
+            family_keys(t, &ROTORS, row->off, &nh, &t->rotor_lo, &t->rotor_hi);
+            break;
+        case T_SEALKEYS:
+            family_keys(t, &SEALS, row->off, &nh, &t->seal_lo, &t->seal_hi);
+            break;
+        case T_MODELKEYS:
+            family_keys(t, &BEARINGS, row->off, &nh, &t->model_lo, &t->model_hi);
+            break;
+        default:
+            t->k[t->n++] = *row;
         }
-        if (BASE_KEYS[i].type == T_SEALMODEL || BASE_KEYS[i].type == T_SEALKEYS) {
-            keys_build_seal(t, &BASE_KEYS[i], &nh);
-            continue;
-        }
-        if (BASE_KEYS[i].type == T_BEARINGMODEL) {
-            t->k[t->n] = BASE_KEYS[i];
-            char *h = t->model_help;
-            snprintf(h, sizeof t->model_help, "bearing model:");
-            for (size_t m = 0; m < rbs_bearing_type_count(); m++) {
-                const rbs_bearing_type *bt = rbs_bearing_type_at(m);
-                const size_t u = strlen(h);
-                snprintf(h + u, sizeof t->model_help - u, "%s %s (%s)", m ? "," : "", bt->name, bt->title);
-            }
-            t->k[t->n++].help = h;
-            continue;
-        }
-        if (BASE_KEYS[i].type != T_MODELKEYS) {
-            t->k[t->n++] = BASE_KEYS[i];
-            continue;
-        }
-        t->model_lo = t->n;
-        for (size_t m = 0; m < rbs_bearing_type_count(); m++) {
-            const rbs_bearing_type *bt = rbs_bearing_type_at(m);
-            for (size_t j = 0; j < bt->n_params && t->n < MAX_KEYS && nh < MAX_MODEL_KEYS; j++) {
-                const rbs_model_param *p = &bt->params[j];
-                int seen = 0;
-                for (size_t q = t->model_lo; q < t->n; q++)
-                    seen |= !strcmp(t->k[q].key, p->key);
-                if (seen)
-                    continue;
-                /* the models that have this key */
-                char *h = t->help[nh++], names[160] = "";
-                int nm = 0;
-                for (size_t o = 0; o < rbs_bearing_type_count(); o++)
-                    if (rbs_bearing_type_param(rbs_bearing_type_at(o), p->key)) {
-                        const size_t u = strlen(names);
-                        snprintf(names + u, sizeof names - u, "%s%s", nm++ ? ", " : "", rbs_bearing_type_at(o)->name);
-                    }
-                snprintf(h, sizeof t->help[0], "%s (model%s %s)", p->help, nm > 1 ? "s" : "", names);
-                keydef *k = &t->k[t->n++];
-                *k = (keydef){"bearing", p->key, p->kind == RBS_PARAM_NUMBER ? T_DOUBLE
-                                                 : p->kind == RBS_PARAM_CHOICE ? T_BCHOICE : T_BTABLE,
-                              BASE_KEYS[i].off + p->off, p->min, p->max, p->min_open, p->max_open, p->unit, p->def, h};
-            }
-        }
-        t->model_hi = t->n;
     }
 }
 
