@@ -4,9 +4,12 @@
 # variant, so that a regime that turns expensive is seen: per variant the wall and CPU time (GNU time, min of
 # RUNS, default 1), and from its results.json per method the RHS-equivalent work of the run-up, of the
 # coast-down (rhs_per_rev x revolutions run: RHS evaluations, plus the Rosenbrock method's Jacobians,
-# decompositions and solves at their cost, rbs/integrator.h RBS_COST_*), the augmented evaluations of the
-# Floquet pass and of shooting (each one RHS, one Jacobian and the 12x12 variational product), the speeds
-# that ran on the Rosenbrock method are not told apart in results.json; then the ten most expensive speeds
+# decompositions and solves at their cost, rbs/integrator.h RBS_COST_*), the augmented evaluations (each one
+# RHS, one Jacobian and the 12x12 variational product) of shooting and of the Floquet pass, the latter split
+# into the branch solves, the period-n orbits, the tolerance check, the Lyapunov tangent runs and the located
+# crossings with their lines; the VP coefficient-table cache's builds and hits; the share of the two threads'
+# time left idle (2 x wall - CPU). The speeds that ran on the Rosenbrock method are not told apart in
+# results.json. Then the ten most expensive speeds
 # (branch, method, speed, motion, work per revolution x revolutions); for a case matrix (pump-api610) the
 # cases' work and CPU. Timings only, nothing asserted; on a
 # shared machine wall times are upper bounds, the work counts are deterministic.
@@ -31,7 +34,8 @@ for v in "${variants[@]}"; do
             { echo "  $v: failed: $(tail -2 "$T/err")"; continue 2; }
         cat "$T/one" >>"$T/times"
     done
-    sort -g "$T/times" | head -1 | awk -v l="$v" '{printf "%-20s %7.2f s wall  %7.2f s CPU  peak RSS %6.1f MiB\n", l, $1, $2 + $3, $4 / 1024}'
+    # idle: the share of the two threads' wall time that no CPU was spent in (2 x wall - CPU)
+    sort -g "$T/times" | head -1 | awk -v l="$v" '{c = $2 + $3; printf "%-20s %7.2f s wall  %7.2f s CPU  peak RSS %6.1f MiB  cores busy %.2f of 2 (idle %.0f %%)\n", l, $1, c, $4 / 1024, c / $1, 100 * (1 - c / (2 * $1))}'
     python3 - "$T/out/$v/results.json" <<'PY'
 import json, sys
 R = json.load(open(sys.argv[1]))
@@ -41,12 +45,22 @@ for m, M in R["methods"].items():
     cs = (M.get("coastdown") or {}).get("speeds", [])
     dn = sum(s["rhs_per_rev"] * s.get("revolutions_run", 0) for s in cs)
     fq = sum((s.get("floquet") or {}).get("evaluations", 0) or 0 for s in M["speeds"])
+    pn = sum(((s.get("floquet") or {}).get("period_n_orbit") or {}).get("evaluations", 0) or 0 for s in M["speeds"])
     sh = sum(s.get("shooting_evaluations", 0) or 0 for s in M["speeds"] + cs)
     t = R.get("timings", {}).get(m, {})
-    print("  %-12s work %7.2f M RHS-eq: run-up %7.2f M, coast-down %7.2f M; Floquet solves %.2f M (the locator's not in results.json), shooting %.2f M augmented"
-          " evaluations; chains %.2f s CPU, Floquet %.2f s CPU" % (m, t.get("rhs_evals", 0) / 1e6, up / 1e6, dn / 1e6,
-                                                              fq / 1e6, sh / 1e6, t.get("cpu_seconds", 0),
-                                                              t.get("floquet", {}).get("cpu_seconds", 0)))
+    # the Floquet pass (synchronous_stability_loss.evaluations: every augmented evaluation of the pass) split
+    # into the branch's solves, the period-n orbits, the tolerance check, the Lyapunov tangent runs
+    # (timings.<m>.floquet.lyapunov_evaluations) and the rest: the located crossings and the mode lines
+    F = M.get("synchronous_stability_loss") or {}
+    tot = F.get("evaluations", 0) or 0
+    tc = (F.get("tolerance_check") or {}).get("evaluations", 0) or 0
+    ly = t.get("floquet", {}).get("lyapunov_evaluations", 0) or 0
+    print("  %-12s work %7.2f M RHS-eq: run-up %7.2f M, coast-down %7.2f M; shooting %.2f M augmented evaluations;"
+          " chains %.2f s CPU, Floquet %.2f s CPU" % (m, t.get("rhs_evals", 0) / 1e6, up / 1e6, dn / 1e6, sh / 1e6,
+                                                    t.get("cpu_seconds", 0), t.get("floquet", {}).get("cpu_seconds", 0)))
+    print("  %-12s Floquet pass %.2f M augmented evaluations: branch solves %.2f M, period-n %.2f M, tolerance check"
+          " %.2f M, Lyapunov %.2f M, located crossings and lines %.2f M" % ("", tot / 1e6, fq / 1e6, pn / 1e6, tc / 1e6,
+                                                                          ly / 1e6, (tot - fq - pn - tc - ly) / 1e6))
     for b, S in (("run-up", M["speeds"]), ("coast-down", cs)):
         for s in S:
             rows.append((s["rhs_per_rev"] * s.get("revolutions_run", 0), b, m, s))
@@ -65,6 +79,11 @@ if cases:
     print("  %d cases besides the variant: work %.2f M RHS-eq, chains + Floquet %.2f s CPU; the costliest: %s" % (
         len(cases), sum(p[0] for p in per) / 1e6, sum(p[1] for p in per),
         ", ".join("%s %.1f M / %.1f s" % (n, e / 1e6, u) for e, u, n in sorted(per, reverse=True)[:5])))
+tcache = R.get("timings", {}).get("table_cache")
+if tcache:
+    n = tcache["tables"] + tcache["hits"]
+    print("  coefficient-table cache: %d tables built, %d lookups found one (%.0f %% of %d)" % (
+        tcache["tables"], tcache["hits"], 100.0 * tcache["hits"] / n if n else 0.0, n))
 rows.sort(key=lambda r: -r[0])
 print("  ten most expensive speeds:")
 for w, b, m, s in rows[:10]:

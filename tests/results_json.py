@@ -5,8 +5,9 @@ tools such as awk cannot cut objects out of it any more).
   results_json.py strip-timings FILE       FILE without its top-level "timings" object
   results_json.py mask-timings FILE        FILE without the timing fields (wall_seconds, cpu_seconds,
                                            threads, ranks, finish_seconds, rank_busy_seconds,
-                                           rank_cpu_seconds) of "timings" and of each method's entry in
-                                           it; rhs_evals stays (it is deterministic)
+                                           rank_cpu_seconds, table_cache) of "timings" and of each
+                                           method's entry in it; rhs_evals and lyapunov_evaluations stay
+                                           (they are deterministic)
   results_json.py get FILE PATH            the value at PATH (dots and [i]: methods.vp.events.critical_speed)
                                            as JSON; a missing path prints nothing and exits 1
   results_json.py set FILE PATH VALUE      FILE with the value at PATH replaced by VALUE (JSON text)
@@ -27,8 +28,9 @@ import re
 import struct
 import sys
 
+# table_cache: the VP table cache's builds and hits depend on which thread or rank built a table first
 TIMING_KEYS = ("wall_seconds", "cpu_seconds", "threads", "ranks", "finish_seconds", "rank_busy_seconds",
-               "rank_cpu_seconds")
+               "rank_cpu_seconds", "table_cache")
 
 
 def load(path):

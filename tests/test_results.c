@@ -869,11 +869,12 @@ static void set_floquet(rbs_results *r)
         .criticality = RBS_CRIT_SUPERCRITICAL, .crit_jump = 0.0, .crit_slope = 0.00527, .crit_used = 3,
         .return_speed = NAN, .hysteresis = NAN, .hysteresis_reason = "no coast-down branch",
         .orbits = 10, .failures = 1, .max_iterations = 3, .max_residual = 7.85e-12, .nfev = 14312, .locate_solves = 5,
-        .cpu_seconds = 0.0371,
+        .cpu_seconds = 0.0371, .lyap_nfev = 9173,
         .n_crossings = 2,
         .crossings = {{131.16287724, 0.0045, RBS_BIF_NEIMARK_SACKER, 1, -0.839, 0.544, 0.408},
                       {151.25, 0.0071, RBS_BIF_PERIOD_DOUBLING, -1, -1.0, 0.0, 0.5}},
     };
+    r->cache_tables = 153, r->cache_hits = 2385; /* the sweep's coefficient-table cache (timings, make bench) */
     /* traditional: computed, no loss */
     rbs_floquet_event *G = &r->methods[RBS_METHOD_TRAD].floquet;
     G->computed = 1;
@@ -946,6 +947,11 @@ static void test_floquet_roundtrip(void **state)
     assert_true(F->crossings[1].speed == 151.25);
     assert_int_equal(F->nfev, 14312UL);
     assert_true(F->cpu_seconds == 0.0371);
+    assert_int_equal(F->lyap_nfev, 9173UL);
+    assert_int_equal(q->cache_tables, 153UL);
+    assert_int_equal(q->cache_hits, 2385UL);
+    assert_non_null(strstr(a, "\"table_cache\": {"));
+    assert_non_null(strstr(a, "\"lyapunov_evaluations\": 9173"));
     const rbs_floquet_event *G = &q->methods[RBS_METHOD_TRAD].floquet;
     assert_int_equal(G->computed, 1);
     assert_true(isnan(G->ev.value));
@@ -966,6 +972,28 @@ static void test_floquet_roundtrip(void **state)
     assert_null(strstr(b, "0.0371"));
     free(b);
     rbs_results_free(q);
+    /* a file written before the bench's work counts (no lyapunov_evaluations, no table_cache) reads with 0 */
+    {
+        char *old = strdup(a);
+        assert_non_null(old);
+        char *at = strstr(old, ", \"lyapunov_evaluations\": 9173");
+        assert_non_null(at);
+        memmove(at, at + strlen(", \"lyapunov_evaluations\": 9173"), strlen(at + strlen(", \"lyapunov_evaluations\": 9173")) + 1);
+        at = strstr(old, "\"table_cache\": {");
+        assert_non_null(at);
+        char *end = strchr(at, '}');
+        assert_non_null(end);
+        memmove(at, end + 3, strlen(end + 3) + 1); /* the object and its ", " */
+        assert_null(strstr(old, "table_cache"));
+        rbs_error e0 = RBS_ERROR_INIT;
+        assert_int_equal(rbs_results_parse(&q, old, strlen(old), "old.json", &e0), RBS_OK);
+        assert_int_equal(q->methods[RBS_METHOD_VP].floquet.lyap_nfev, 0UL);
+        assert_int_equal(q->cache_tables, 0UL);
+        assert_int_equal(q->cache_hits, 0UL);
+        assert_int_equal(q->methods[RBS_METHOD_VP].floquet.nfev, 14312UL);
+        rbs_results_free(q);
+        free(old);
+    }
     /* results without the Floquet analysis (older files) read back as not computed */
     rbs_results *plain = make_results();
     char *c = dump(plain, 0);
@@ -982,6 +1010,8 @@ static void test_floquet_roundtrip(void **state)
 }
 
 static const subst_case FLOQUET_ERRORS[] = {
+    {"\"lyapunov_evaluations\": 9173", "\"lyapunov_evaluations\": -9173", "timings.vp.floquet.lyapunov_evaluations"},
+    {"\"hits\": 2385", "\"hits\": \"many\"", "timings.table_cache.hits"},
     {"\"type\": \"neimark-sacker\"", "\"type\": \"hopf\"",
      "methods.vp.synchronous_stability_loss.type: expected one of none, neimark-sacker, period-doubling, fold"},
     {"\"criticality\": \"supercritical\"", "\"criticality\": 2",

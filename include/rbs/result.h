@@ -128,6 +128,8 @@ typedef struct rbs_floquet_event {
     unsigned long nfev;        /* augmented RHS evaluations of the whole pass (solves + locate + line) */
     unsigned locate_solves;
     double cpu_seconds;        /* CPU of the pass (a timing: masked like the others) */
+    unsigned long lyap_nfev;   /* of nfev, the Lyapunov tangent runs' evaluations (results.json
+                                  timings.<method>.floquet.lyapunov_evaluations, for `make bench`) */
     /* tolerance convergence of the located loss (rbs_periodic_tolerance_check): re-located at the run's
      * integrator tolerance tol_a and at tol_b; tol_a = 0: not computed */
     double tol_a, speed_a, tol_b, speed_b, tol_bracket;
@@ -268,6 +270,9 @@ typedef struct rbs_results {
     size_t n_rank_busy;
     double *rank_busy, *rank_cpu;
     double finish_seconds;
+    /* the sweep's coefficient-table cache (rbs/coeff_source.h; results.json timings.table_cache, for
+     * `make bench`): tables stored and lookups that found one; both 0 when the sweep had no cache */
+    unsigned long cache_tables, cache_hits;
     /* the methods, a list of n_methods (1 .. RBS_MAX_METHODS) in the vocabulary's order (traditional, vp):
      * results made by a sweep (rbs_results_new) list every method (methods[k].method == k; present = 0 for
      * one that was not run); results read from results.json list the methods the file holds. Find one by id

@@ -228,6 +228,7 @@ static void lyapunov_pass(const rbs_model *m, int method, int fast, const rbs_pe
     }
 #pragma omp taskwait
     f->nfev += nfev;
+    f->lyap_nfev += nfev;
     *cpu = tcpu;
 }
 

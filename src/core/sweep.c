@@ -1058,6 +1058,8 @@ int rbs_sweep_run(const rbs_model *model, const rbs_sweep_opts *o, const double 
     free(items);
     if (st == RBS_OK)
         st = rbs_sweep_finish(m, &oc, char_speeds, n_char, r, err);
+    r->cache_tables = (unsigned long)rbs_vp_cache_size(mc.vp_cache);
+    r->cache_hits = (unsigned long)rbs_vp_cache_hits(mc.vp_cache);
     rbs_vp_cache_free(mc.vp_cache);
     r->threads = thread_count(o);
     r->ranks = 1;

@@ -290,6 +290,14 @@ static json_t *build_timings(builder *b, const rbs_results *r, int mask)
     rbs_rj_put(b, t, "finish_seconds", rbs_rj_num(b, mask ? 0.0 : r->finish_seconds));
     rbs_rj_put(b, t, "rank_busy_seconds", rbs_rj_num_array(b, r->rank_busy, nrb));
     rbs_rj_put(b, t, "rank_cpu_seconds", rbs_rj_num_array(b, r->rank_cpu, nrb));
+    /* the coefficient-table cache's builds and hits (make bench): a timing, since which thread builds a
+     * table first decides them; masked, the object is left out */
+    if (!mask && (r->cache_tables || r->cache_hits)) {
+        json_t *c = rbs_rj_chk(b, json_object());
+        rbs_rj_put(b, c, "tables", rbs_rj_uint(b, r->cache_tables));
+        rbs_rj_put(b, c, "hits", rbs_rj_uint(b, r->cache_hits));
+        rbs_rj_put(b, t, "table_cache", c);
+    }
     const rbs_method_result *ms[RBS_MAX_METHODS];
     const size_t nm = rbs_results_ranked(r, ms, RBS_MAX_METHODS);
     for (size_t k = 0; k < nm; k++) {
@@ -301,6 +309,7 @@ static json_t *build_timings(builder *b, const rbs_results *r, int mask)
         if (m->floquet.computed) { /* nested, so masks of "cpu_seconds" lines (tests/mpi_mask.awk) cover it */
             json_t *fq = rbs_rj_chk(b, json_object());
             rbs_rj_put(b, fq, "cpu_seconds", rbs_rj_num(b, mask ? 0.0 : m->floquet.cpu_seconds));
+            rbs_rj_put(b, fq, "lyapunov_evaluations", rbs_rj_uint(b, m->floquet.lyap_nfev));
             rbs_rj_put(b, o, "floquet", fq);
         }
         rbs_rj_put(b, t, m->name, o);

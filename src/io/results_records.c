@@ -202,6 +202,16 @@ static int read_timings(rd *c, const json_t *root, rbs_results *r)
             return rbs_rj_failm(c, "rank_busy_seconds and rank_cpu_seconds differ in length");
         r->n_rank_busy = n1;
     }
+    if (json_object_get(t, "table_cache")) { /* optional: only a sweep with a coefficient-table cache */
+        size_t oc;
+        unsigned long long tb, hi;
+        json_t *tc = rbs_rj_get_obj(c, t, "table_cache", &oc);
+        if (!tc || !rbs_rj_get_uint(c, tc, "tables", ULONG_MAX, &tb) || !rbs_rj_get_uint(c, tc, "hits", ULONG_MAX, &hi))
+            return 0;
+        r->cache_tables = (unsigned long)tb;
+        r->cache_hits = (unsigned long)hi;
+        rbs_rj_leave(c, oc);
+    }
     rbs_method_result *ms[RBS_MAX_METHODS];
     const size_t nm = rbs_rj_ranked(r, ms);
     for (size_t k = 0; k < nm; k++) {
@@ -218,6 +228,12 @@ static int read_timings(rd *c, const json_t *root, rbs_results *r)
             json_t *fq = rbs_rj_get_obj(c, x, "floquet", &o2);
             if (!fq || !rbs_rj_get_num(c, fq, "cpu_seconds", &m->floquet.cpu_seconds, 1))
                 return 0;
+            if (json_object_get(fq, "lyapunov_evaluations")) { /* optional: files before issue 24's bench */
+                unsigned long long lv;
+                if (!rbs_rj_get_uint(c, fq, "lyapunov_evaluations", ULONG_MAX, &lv))
+                    return 0;
+                m->floquet.lyap_nfev = (unsigned long)lv;
+            }
             rbs_rj_leave(c, o2);
         }
         rbs_rj_leave(c, o1);
