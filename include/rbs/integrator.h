@@ -19,6 +19,11 @@ typedef int (*rbs_ode_jac)(double t, const double *y, double *J, double *ft, voi
  * below stiff_h, and back where the explicit method is the cheaper (see integrator.c); the Rosenbrock
  * method only (tests, references). */
 enum { RBS_STIFF_OFF = 0, RBS_STIFF_AUTO = 1, RBS_STIFF_ALWAYS = 2 };
+/* The stiff method (rbs_ode_opts.stiff_method) of RBS_STIFF_AUTO's stiff stretches and of RBS_STIFF_ALWAYS:
+ * the Rosenbrock method RODAS 4(3) (the default), or the 3-stage Radau IIA collocation method of order 5
+ * (stage order 3, L-stable, stiffly accurate; Hairer & Wanner's RADAU5: simplified Newton on the transformed
+ * stage system, its error estimate and step control; src/core/integrator_radau.c). */
+enum { RBS_STIFF_RODAS = 0, RBS_STIFF_RADAU = 1 };
 
 typedef struct rbs_ode_opts {
     double rtol;         /* relative tolerance (> 0) */
@@ -38,6 +43,7 @@ typedef struct rbs_ode_opts {
     double stiff_tol;    /* the Rosenbrock method's error test at rtol and atol times this factor (>= 1; 0: 1,
                           * the same test as the explicit method's). Off in the sweeps: see integrator.c for
                           * what a factor of 10–100 breaks there */
+    int stiff_method;    /* RBS_STIFF_RODAS (0, the default) or RBS_STIFF_RADAU (1) */
     int no_dense;        /* 1: the run never asks for dense output (rbs_integrator_dense, _dense_poly), so the
                           * accepted steps skip its coefficients; the steps and solution are the same bits
                           * (the Floquet shots and the Lyapunov tangent, issue 24); 0: dense output */
@@ -79,6 +85,10 @@ typedef struct rbs_integrator_stats {
     /* the Rosenbrock method's work: Jacobians (jac calls), LU decompositions, linear solves, its accepted
      * steps, and the switches between the methods (RBS_STIFF_AUTO); nfev counts its RHS calls too */
     unsigned long njac, ndec, nsol, nros, nswitch;
+    /* the Radau method's work: its accepted steps, simplified Newton iterations (3 RHS calls each, counted
+     * in nfev too), real (γ) and complex (α ± iβ) decompositions and solves (the error estimate's solve is a
+     * real one); njac counts its Jacobians */
+    unsigned long nrad, nnewt, nrdec, nrsol, ncdec, ncsol;
 } rbs_integrator_stats;
 
 /* What the Rosenbrock method's extra work costs in RHS evaluations: the RHS-equivalent work of a run is
@@ -91,9 +101,18 @@ typedef struct rbs_integrator_stats {
 #define RBS_COST_JAC 2.3
 #define RBS_COST_DEC 6.6
 #define RBS_COST_SOL 0.5
+/* The Radau method's (same unit, measured the same way on paper-geometry's VP whip at 660 rad/s,
+ * stiff_method 1): per Newton iteration the stage and transformation arithmetic beyond its 3 RHS calls
+ * and 2 solves; a real decomposition (reduced matrix, LU, inverse); a complex one; a real and a complex
+ * solve (the reduction and the inverse's product). */
+#define RBS_COST_NEWT 0.6
+#define RBS_COST_RDEC 4.0
+#define RBS_COST_RSOL 0.5
+#define RBS_COST_CDEC 12.0
+#define RBS_COST_CSOL 1.5
 double rbs_integrator_work(const rbs_integrator_stats *s);
 
-/* The method of the last accepted step: 0 Dormand–Prince, 1 Rosenbrock. */
+/* The method of the last accepted step: 0 Dormand–Prince, 1 the stiff method (Rosenbrock or Radau). */
 int rbs_integrator_method(const rbs_integrator *it);
 rbs_integrator_stats rbs_integrator_get_stats(const rbs_integrator *it);
 

@@ -85,6 +85,8 @@ typedef struct rbs_sim_opts {
                              * with period n = 2 .. RBS_SIM_PERIOD_MAX to 1e-9 of clearance at three
                              * successive revolutions ends (as period 1 does; with p1_repeat its n revolutions
                              * are integrated and repeated); 0: off */
+    int stiff_method;       /* the stiff stretches' method: RBS_STIFF_RODAS (0, default) or RBS_STIFF_RADAU (1,
+                             * Radau IIA; rbs/integrator.h) */
     unsigned stiff_spr;     /* with RBS_STIFF_AUTO: switch only where the explicit steps are shorter than
                              * T / stiff_spr (default RBS_SIM_STIFF_SPR); 0: on stiffness alone */
     volatile const int *cancel; /* NULL, or a flag (set by a signal handler): when non-zero, rbs_sim_run

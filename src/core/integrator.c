@@ -26,36 +26,13 @@
  * (the detection only reads). The dense output of both methods is the same polynomial form (RODAS's
  * r4 = 0). */
 #include "rbs/integrator.h"
+#include "rbs/integrator_radau.h"
 
 #include <lapacke.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
-struct rbs_integrator {
-    size_t n, np; /* dimension, and it rounded up to even (the arrays' length) */
-    rbs_ode_rhs f;
-    void *ctx;
-    rbs_ode_opts o;
-    double t, tprev, h, lfacold; /* lfacold: log of the previous accepted step's error norm (>= 1e-4) */
-    double *blk; /* one allocation for all arrays (y/ynew and k1/k7 swap) */
-    double *y, *ynew, *k1, *k2, *k3, *k4, *k5, *k6, *k7, *ys, *atol, *rc; /* rc: 5 × np dense coefficients */
-    double *q; /* the error terms' scratch */
-    rbs_integrator_stats st;
-    /* the Rosenbrock method and the switching (stiff != RBS_STIFF_OFF) */
-    int meth;               /* method of the next step: 0 Dormand–Prince, 1 Rosenbrock */
-    int last_meth;          /* of the last accepted step */
-    int iasti, nonsti;      /* Hairer's stiffness detection counters */
-    double hsti;            /* sum of the step sizes of the current run of stiff-flagged steps */
-    int nback;              /* accepted Rosenbrock steps in a row that would be cheaper explicit */
-    int need_jac, ros_rej;  /* J is of an earlier state; the last Rosenbrock attempt was rejected */
-    unsigned long ros_nacc; /* accepted Rosenbrock steps since the switch (Gustafsson's controller) */
-    double hacc, erracc, rho;
-    double ros_tolfac;      /* the Rosenbrock error test's tolerance factor (rbs_ode_opts.stiff_tol, >= 1) */
-    size_t m;               /* order of the linear systems: n, or n/2 for a second-order system */
-    double *rblk, *J, *E, *ft, *ak[6], *pv;
-    lapack_int *piv;
-};
 
 /* Dormand–Prince coefficients */
 static const double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
@@ -124,7 +101,9 @@ int rbs_integrator_new(rbs_integrator **out, size_t n, rbs_error *err)
     double *blk = calloc(17 * np, sizeof *blk);
     double *rblk = calloc(3 * n * n + 8 * n, sizeof *rblk); /* J, E (+ dgetri's work), ft, k1..k6, power vector */
     lapack_int *piv = calloc(n, sizeof *piv);
-    if (!it || !blk || !rblk || !piv) {
+    if (!it || !blk || !rblk || !piv || rbs_integrator_radau_alloc(&it->rad, n) != RBS_OK) {
+        if (it)
+            rbs_integrator_radau_free(&it->rad);
         free(it);
         free(blk);
         free(rblk);
@@ -169,6 +148,7 @@ void rbs_integrator_free(rbs_integrator *it)
     free(it->blk);
     free(it->rblk);
     free(it->piv);
+    rbs_integrator_radau_free(&it->rad);
     free(it);
 }
 
@@ -187,6 +167,9 @@ int rbs_integrator_reset(rbs_integrator *it, rbs_ode_rhs f, void *ctx, const rbs
     if (!(o->stiff_tol == 0.0 || (o->stiff_tol >= 1.0 && isfinite(o->stiff_tol))))
         return rbs_error_set(err, RBS_EINVAL, "integrator: Rosenbrock tolerance factor %g, allowed 0 or 1 .. inf",
                              o->stiff_tol);
+    if (o->stiff_method != RBS_STIFF_RODAS && o->stiff_method != RBS_STIFF_RADAU)
+        return rbs_error_set(err, RBS_EINVAL, "integrator: stiff method %d, allowed 0 (RODAS) or 1 (Radau IIA)",
+                             o->stiff_method);
     if (o->second_order && 2 * o->second_order != it->n)
         return rbs_error_set(err, RBS_EINVAL, "integrator: second-order half %zu of dimension %zu", o->second_order,
                              it->n);
@@ -210,6 +193,7 @@ int rbs_integrator_reset(rbs_integrator *it, rbs_ode_rhs f, void *ctx, const rbs
     it->m = o->second_order ? o->second_order : it->n;
     for (size_t i = 0; i < it->n; i++)
         it->pv[i] = 1.0 / sqrt((double)it->n);
+    rbs_integrator_radau_start(it);
     memcpy(it->y, y0, it->n * sizeof *y0);
     if (f(t0, it->y, it->k1, ctx))
         return rbs_error_set(err, RBS_INTEG_DOMAIN, "integrator: initial state outside the model's range");
@@ -486,6 +470,25 @@ static int ros_stages(rbs_integrator *it, double h)
     return 0;
 }
 
+/* Back to the explicit method where it is stable at a step that is not short (the estimate of ρ uses the
+ * stiff method's J: of the state its step started from), after an accepted stiff step of size h. */
+static void switch_back(rbs_integrator *it, double h)
+{
+    it->rho = spectral_estimate(it);
+    const double hex = it->rho > 0.0 ? 3.0 / it->rho : INFINITY;
+    const int cheap = (it->o.stiff_h > 0.0 && hex > 1.5 * it->o.stiff_h) || h < 1.6 * hex;
+    it->nback = cheap ? it->nback + 1 : 0;
+    if (it->nback >= 10) {
+        it->meth = 0;
+        it->st.nswitch++;
+        it->iasti = it->nonsti = it->nback = 0;
+        it->hsti = 0.0;
+        it->lfacold = log(1e-4);
+        const double h0 = 0.8 * hex;
+        it->h = it->h < h0 ? it->h : h0;
+    }
+}
+
 /* One accepted Rosenbrock step (or an error), never past t_limit. */
 static int ros_step(rbs_integrator *it, double t_limit, rbs_error *err)
 {
@@ -602,23 +605,8 @@ static int ros_step(rbs_integrator *it, double t_limit, rbs_error *err)
         if (last && hn < it->h)
             hn = it->h;
         it->h = it->o.fixed_h > 0.0 ? it->o.fixed_h : hn;
-        /* back to the explicit method where it is stable at a step that is not short (the estimate of ρ
-         * uses this step's J: of the state it started from) */
-        if (it->o.stiff == RBS_STIFF_AUTO) {
-            it->rho = spectral_estimate(it);
-            const double hex = it->rho > 0.0 ? 3.0 / it->rho : INFINITY;
-            const int cheap = (it->o.stiff_h > 0.0 && hex > 1.5 * it->o.stiff_h) || h < 1.6 * hex;
-            it->nback = cheap ? it->nback + 1 : 0;
-            if (it->nback >= 10) {
-                it->meth = 0;
-                it->st.nswitch++;
-                it->iasti = it->nonsti = it->nback = 0;
-                it->hsti = 0.0;
-                it->lfacold = log(1e-4);
-                const double h0 = 0.8 * hex;
-                it->h = it->h < h0 ? it->h : h0;
-            }
-        }
+        if (it->o.stiff == RBS_STIFF_AUTO)
+            switch_back(it, h);
         return RBS_OK;
     }
 }
@@ -651,6 +639,7 @@ static void detect_stiff(rbs_integrator *it, double h)
                 it->ros_rej = 0;
                 it->ros_nacc = 0;
                 it->nback = 0;
+                rbs_integrator_radau_start(it);
             }
             it->iasti = 0;
             it->hsti = 0.0;
@@ -663,8 +652,15 @@ static void detect_stiff(rbs_integrator *it, double h)
 
 int rbs_integrator_step(rbs_integrator *it, double t_limit, rbs_error *err)
 {
-    if (it->meth == 1)
-        return ros_step(it, t_limit, err);
+    if (it->meth == 1) {
+        if (it->o.stiff_method == RBS_STIFF_RODAS)
+            return ros_step(it, t_limit, err);
+        double h = 0.0;
+        const int s = rbs_integrator_radau_step(it, t_limit, &h, err);
+        if (s == RBS_OK && it->o.stiff == RBS_STIFF_AUTO)
+            switch_back(it, h);
+        return s;
+    }
     int domain_fail = 0, nan_fail = 0;
     for (;;) {
         /* the stop flag, every RBS_INTEG_CANCEL_EVERY attempts (each attempt adds one to naccept or
@@ -777,6 +773,8 @@ int rbs_integrator_method(const rbs_integrator *it) { return it->last_meth; }
 
 double rbs_integrator_work(const rbs_integrator_stats *s)
 {
+    /* the Radau terms are + 0.0 on a run without it: the sum's bits are those of the RODAS-only formula */
     return (double)s->nfev + RBS_COST_JAC * (double)s->njac + RBS_COST_DEC * (double)s->ndec +
-           RBS_COST_SOL * (double)s->nsol;
+           RBS_COST_SOL * (double)s->nsol + RBS_COST_NEWT * (double)s->nnewt + RBS_COST_RDEC * (double)s->nrdec +
+           RBS_COST_RSOL * (double)s->nrsol + RBS_COST_CDEC * (double)s->ncdec + RBS_COST_CSOL * (double)s->ncsol;
 }

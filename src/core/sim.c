@@ -636,6 +636,8 @@ static void stats_add(rbs_integrator_stats *a, rbs_integrator_stats b)
 {
     a->nfev += b.nfev, a->naccept += b.naccept, a->nreject += b.nreject;
     a->njac += b.njac, a->ndec += b.ndec, a->nsol += b.nsol, a->nros += b.nros, a->nswitch += b.nswitch;
+    a->nrad += b.nrad, a->nnewt += b.nnewt, a->nrdec += b.nrdec, a->nrsol += b.nrsol, a->ncdec += b.ncdec;
+    a->ncsol += b.ncsol;
 }
 
 /* The state of one rbs_sim_run: set up once per speed, carried through the step loop (no allocation). */
@@ -723,6 +725,7 @@ static void sim_begin(sim_state *S, const rbs_rotor *rot, rbs_integrator *it, co
         /* the Rosenbrock method where the film makes the explicit steps shorter than T / stiff_spr */
         S->oo.stiff = S->o->stiff;
         S->oo.jac = rbs_rotor_jacobian_ode;
+        S->oo.stiff_method = S->o->stiff_method;
         S->oo.second_order = (size_t)S->np;
         S->oo.stiff_h = S->o->stiff_spr > 0 ? S->T / (double)S->o->stiff_spr : 0.0;
     }

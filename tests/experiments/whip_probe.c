@@ -72,6 +72,9 @@ int main(int argc, char **argv)
         oo.jac = rbs_rotor_jacobian_ode;
         oo.second_order = getenv("FULL") ? 0 : RBS_NSTATE / 2;
         oo.stiff_h = T / (getenv("STIFF_SPR") ? atof(getenv("STIFF_SPR")) : 1000.0);
+        oo.stiff_method = getenv("RADAU") ? atoi(getenv("RADAU")) : RBS_STIFF_RODAS; /* 1: Radau IIA */
+        if (getenv("STIFF_TOL"))
+            oo.stiff_tol = atof(getenv("STIFF_TOL"));
     }
     rbs_integrator_reset(it, rbs_rotor_rhs, rot, &oo, 0.0, y0, &err);
     const unsigned total = pre + revs;
@@ -129,6 +132,21 @@ int main(int argc, char **argv)
     const rbs_integrator_stats sf = rbs_integrator_get_stats(it);
     printf("totals: nfev %lu, work %.0f, accepted %lu (Rosenbrock %lu), rejected %lu, jac %lu, LU %lu, solves %lu, switches %lu\n",
            sf.nfev, rbs_integrator_work(&sf), sf.naccept, sf.nros, sf.nreject, sf.njac, sf.ndec, sf.nsol, sf.nswitch);
+    printf("radau: accepted %lu, Newton %lu (%.2f/step), LU real %lu complex %lu, solves real %lu complex %lu\n", sf.nrad,
+           sf.nnewt, sf.nrad ? (double)sf.nnewt / (double)sf.nrad : 0.0, sf.nrdec, sf.ncdec, sf.nrsol, sf.ncsol);
+    if (getenv("REF")) { /* a reference final state (12 values, e.g. DP5 at TOL=1e-11): the displacement error
+                          * in clearances (seal for the first station, bearing for the journals) */
+        char *q = getenv("REF");
+        double e = 0.0;
+        for (int i = 0; i < RBS_NSTATE; i++) {
+            const double r = strtod(q, &q);
+            while (*q == ',' || *q == ' ')
+                q++;
+            if (i < RBS_NSTATE / 2)
+                e = fmax(e, fabs(y[i] - r) / (i < 2 ? v.model.seal.clearance : v.model.bearing.clearance));
+        }
+        printf("error vs REF: %.3e C (largest displacement difference)\n", e);
+    }
     printf("final state:");
     for (int i = 0; i < RBS_NSTATE; i++)
         printf(" %.15e", y[i]);

@@ -1,0 +1,66 @@
+/* rbs/integrator_radau.h (private) — the integrator's workspace, shared by src/core/integrator.c (the
+ * Dormand–Prince and Rosenbrock methods, the switching, the public calls) and src/core/integrator_radau.c (the
+ * implicit Runge–Kutta method Radau IIA of order 5, rbs_ode_opts.stiff_method = RBS_STIFF_RADAU), which is a
+ * file of its own so that integrator.c stays below 1200 lines (house rule); nothing here is public. */
+#ifndef RBS_INTEGRATOR_RADAU_H
+#define RBS_INTEGRATOR_RADAU_H
+
+#include <lapacke.h>
+#include <stddef.h>
+
+#include "rbs/error.h"
+#include "rbs/integrator.h"
+
+/* The Radau IIA method's state between steps and its work arrays (allocated in rbs_integrator_new). */
+typedef struct rbs_radau {
+    int first;          /* no collocation polynomial yet (a switch or reset): zero starting values and the
+                         * second filtering of the error estimate (RADAU5's FIRST) */
+    int reject;         /* the last attempt was rejected (RADAU5's REJECT) */
+    int caljac;         /* J is of the current state y (a rejection then only refactors) */
+    int dec_ok;         /* E1, E2 are factored for J and step dec_h */
+    double dec_h, hold; /* the factored step; the last accepted step (starting values) */
+    double faccon, theta; /* Newton's contraction bookkeeping (RADAU5's FACCON, THETA) */
+    double hacc, erracc; /* Gustafsson's controller: the previous accepted step and its error */
+    unsigned long nacc; /* accepted Radau steps since the switch */
+    double *blk, *z1, *z2, *z3, *f1, *f2, *f3, *cont, *c1, *c2, *c3, *scal, *e1;
+    lapack_complex_double *e2; /* (α + iβ)/h I − J (m×m, column-major, inverted) and zgetri's work */
+    lapack_int *piv2;
+} rbs_radau;
+
+struct rbs_integrator;
+
+/* The Radau arrays for dimension n (calloc'ed; free with rbs_integrator_radau_free, NULL-safe). */
+int rbs_integrator_radau_alloc(rbs_radau *r, size_t n);
+void rbs_integrator_radau_free(rbs_radau *r);
+/* A fresh start (reset, or a switch from Dormand–Prince): no collocation polynomial, J to be evaluated. */
+void rbs_integrator_radau_start(struct rbs_integrator *it);
+/* One accepted Radau step (or an error), never past t_limit; *h_taken = the step's size. */
+int rbs_integrator_radau_step(struct rbs_integrator *it, double t_limit, double *h_taken, rbs_error *err);
+
+struct rbs_integrator {
+    size_t n, np; /* dimension, and it rounded up to even (the arrays' length) */
+    rbs_ode_rhs f;
+    void *ctx;
+    rbs_ode_opts o;
+    double t, tprev, h, lfacold; /* lfacold: log of the previous accepted step's error norm (>= 1e-4) */
+    double *blk; /* one allocation for all arrays (y/ynew and k1/k7 swap) */
+    double *y, *ynew, *k1, *k2, *k3, *k4, *k5, *k6, *k7, *ys, *atol, *rc; /* rc: 5 × np dense coefficients */
+    double *q; /* the error terms' scratch */
+    rbs_integrator_stats st;
+    /* the Rosenbrock method and the switching (stiff != RBS_STIFF_OFF) */
+    int meth;               /* method of the next step: 0 Dormand–Prince, 1 Rosenbrock */
+    int last_meth;          /* of the last accepted step */
+    int iasti, nonsti;      /* Hairer's stiffness detection counters */
+    double hsti;            /* sum of the step sizes of the current run of stiff-flagged steps */
+    int nback;              /* accepted Rosenbrock steps in a row that would be cheaper explicit */
+    int need_jac, ros_rej;  /* J is of an earlier state; the last Rosenbrock attempt was rejected */
+    unsigned long ros_nacc; /* accepted Rosenbrock steps since the switch (Gustafsson's controller) */
+    double hacc, erracc, rho;
+    double ros_tolfac;      /* the Rosenbrock error test's tolerance factor (rbs_ode_opts.stiff_tol, >= 1) */
+    size_t m;               /* order of the linear systems: n, or n/2 for a second-order system */
+    double *rblk, *J, *E, *ft, *ak[6], *pv;
+    lapack_int *piv;
+    rbs_radau rad;          /* the Radau IIA method's state and work arrays (stiff_method RBS_STIFF_RADAU) */
+};
+
+#endif
