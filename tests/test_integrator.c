@@ -728,6 +728,294 @@ static void test_no_dense(void **state)
     rbs_integrator_free(b);
 }
 
+/* ---- Radau IIA (rbs_ode_opts.stiff_method = RBS_STIFF_RADAU) ---- */
+
+/* The work formula by hand from the counters (RBS_COST_*), and the counters' identities of a run whose steps
+ * are all Radau steps: one real and one complex solve per Newton iteration (plus the error estimates' real
+ * ones), 3 RHS calls per iteration plus one per accepted step (the new state's f) plus the first f. */
+static void radau_counters(const rbs_integrator_stats *s, int fixed)
+{
+    const double w = (double)s->nfev + RBS_COST_JAC * (double)s->njac + RBS_COST_DEC * (double)s->ndec +
+                     RBS_COST_SOL * (double)s->nsol + RBS_COST_NEWT * (double)s->nnewt +
+                     RBS_COST_RDEC * (double)s->nrdec + RBS_COST_RSOL * (double)s->nrsol +
+                     RBS_COST_CDEC * (double)s->ncdec + RBS_COST_CSOL * (double)s->ncsol;
+    assert_true(rbs_integrator_work(s) == w);
+    assert_int_equal(s->nros, 0);
+    assert_int_equal(s->ndec, 0);
+    assert_int_equal(s->nsol, 0);
+    assert_int_equal(s->nrad, s->naccept);
+    assert_int_equal(s->ncsol, s->nnewt);
+    assert_int_equal(s->nrdec, s->ncdec);
+    assert_true(s->nnewt >= s->nrad && s->njac >= 1 && s->ncdec >= s->njac);
+    if (fixed) {
+        assert_int_equal(s->nrsol, s->nnewt);
+        assert_int_equal(s->nfev, 1ul + 3ul * s->nnewt + s->nrad);
+    } else {
+        /* one error estimate (a real solve) per converged attempt, accepted or rejected, and a second one with
+         * an RHS call where a first or post-rejection step's estimate is >= 1 (the filtering) */
+        assert_true(s->nrsol >= s->nnewt + s->nrad && s->nfev >= 1ul + 3ul * s->nnewt + s->nrad);
+        const unsigned long xfev = s->nfev - (1ul + 3ul * s->nnewt + s->nrad), xsol = s->nrsol - (s->nnewt + s->nrad);
+        assert_true(xfev <= xsol && xsol - xfev <= s->nreject);
+    }
+}
+
+/* 16. Radau IIA with fixed steps on the forced oscillator (smooth, non-stiff): the error at TEND falls like h^5
+ * (ratio ≈ 32 per halving), the same with the second-order m×m reduction as with the 2×2 solves; the
+ * counters of test 17's identities; and the dense output (the collocation cubic, order 4 inside the steps:
+ * ratio ≈ 16) is continuous: at t_prev it is the previous state, at t the new one. */
+static void test_radau_order(void **st)
+{
+    (void)st;
+    rbs_integrator *it = NULL;
+    assert_int_equal(rbs_integrator_new(&it, 2, NULL), RBS_OK);
+    double yfull[4][2];
+    for (size_t so = 0; so < 2; so++) {
+        double prev = 0.0, dprev = 0.0;
+        for (int pass = 0; pass < 4; pass++) {
+            const int N = 20 << pass;
+            rbs_ode_opts o = {.fixed_h = TEND / N, .stiff = RBS_STIFF_ALWAYS, .jac = osc_jac, .second_order = so,
+                              .stiff_method = RBS_STIFF_RADAU};
+            const double y0[2] = {X0, V0};
+            assert_int_equal(rbs_integrator_reset(it, osc_rhs, NULL, &o, 0.0, y0, NULL), RBS_OK);
+            double dense = 0.0, yprev[2] = {X0, V0};
+            while (rbs_integrator_t(it) < TEND) {
+                assert_int_equal(rbs_integrator_step(it, TEND, NULL), RBS_OK);
+                const double t0 = rbs_integrator_t_prev(it), t1 = rbs_integrator_t(it);
+                double d0[2], d1[2], dm[2];
+                rbs_integrator_dense(it, t0, 0, 2, d0);
+                rbs_integrator_dense(it, t1, 0, 2, d1);
+                assert_memory_equal(d0, yprev, sizeof d0);
+                for (int c = 0; c < 2; c++)
+                    assert_true(fabs(d1[c] - rbs_integrator_y(it)[c]) <= 1e-15 * (1.0 + fabs(d1[c])));
+                const double tm = t0 + 0.3719 * (t1 - t0);
+                rbs_integrator_dense(it, tm, 0, 2, dm);
+                dense = fmax(dense, err_at(dm, tm));
+                for (size_t c = 0; c < 2; c++) {
+                    double a[5];
+                    rbs_integrator_dense_poly(it, c, a);
+                    assert_true(a[4] == 0.0);
+                    const double th = 0.3719, pv = a[0] + th * (a[1] + th * (a[2] + th * a[3]));
+                    assert_true(fabs(pv - dm[c]) <= 1e-13 * (fabs(dm[c]) + 1.0));
+                }
+                memcpy(yprev, rbs_integrator_y(it), sizeof yprev);
+            }
+            const double e = err_at(rbs_integrator_y(it), TEND);
+            const rbs_integrator_stats s = rbs_integrator_get_stats(it);
+            radau_counters(&s, 1);
+            assert_int_equal(s.nrad, (unsigned long)N);
+            assert_int_equal(s.njac, (unsigned long)N);
+            if (so == 0)
+                memcpy(yfull[pass], rbs_integrator_y(it), sizeof yfull[pass]);
+            else /* the reduced solves give the full ones' states (to rounding) */
+                for (int c = 0; c < 2; c++)
+                    if (!(fabs(yfull[pass][c] - rbs_integrator_y(it)[c]) <= 1e-13))
+                        fail_msg("Radau m×m vs n×n, h = T/%d: %.17g vs %.17g", N, rbs_integrator_y(it)[c],
+                                 yfull[pass][c]);
+            printf("integrator: Radau %s, h = T/%d: error %.3g, mid-step dense %.3g, Newton %.2f/step%s\n",
+                   so ? "m×m" : "n×n", N, e, dense, (double)s.nnewt / (double)s.nrad,
+                   pass ? "" : " (ratios per halving follow)");
+            if (pass > 0 && !(prev / e > 25.0 && prev / e < 40.0))
+                fail_msg("Radau error ratio %.3g per halving, order 5 gives ~32", prev / e);
+            if (pass > 0 && !(dprev / dense > 12.0 && dprev / dense < 40.0))
+                fail_msg("Radau dense error ratio %.3g per halving, the cubic gives ~16", dprev / dense);
+            prev = e, dprev = dense;
+        }
+    }
+    rbs_integrator_free(it);
+}
+
+/* Prothero–Robinson y' = λ(y − g) + g', g(t) = sin(ωt) + 0.4137 t, λ = −2.385e6: y = g from y(0) = g(0). */
+static const double PR_LAM = -2.385e6;
+static double pr_g(double t) { return sin(WF * t) + 0.4137 * t; }
+static int pr_rhs(double t, const double *y, double *f, void *ctx)
+{
+    (void)ctx;
+    f[0] = PR_LAM * (y[0] - pr_g(t)) + WF * cos(WF * t) + 0.4137;
+    return 0;
+}
+static int pr_jac(double t, const double *y, double *J, double *ft, void *ctx)
+{
+    (void)y, (void)ctx;
+    J[0] = PR_LAM;
+    ft[0] = -PR_LAM * (WF * cos(WF * t) + 0.4137) - WF * WF * sin(WF * t);
+    return 0;
+}
+
+/* 17. Prothero–Robinson, stiff: fixed steps of h|λ| = 1.7e5 .. 1.4e6 (L-stability: no blow-up, and the
+ * stiffly accurate last stage follows g) with an error falling at least like h^3 per halving (Radau IIA's
+ * stage order 3; RODAS printed for comparison); adaptive at rtol 1e-8: a few dozen steps, error within 10 rtol. */
+static void test_radau_prothero(void **st)
+{
+    (void)st;
+    rbs_integrator *it = NULL;
+    assert_int_equal(rbs_integrator_new(&it, 1, NULL), RBS_OK);
+    const double tend = 1.713, y0[1] = {0.0};
+    for (int meth = 1; meth >= 0; meth--) {
+        double prev = 0.0;
+        for (int pass = 0; pass < 4; pass++) {
+            const int N = 3 << pass;
+            rbs_ode_opts o = {.fixed_h = tend / N, .stiff = RBS_STIFF_ALWAYS, .jac = pr_jac, .stiff_method = meth};
+            assert_int_equal(rbs_integrator_reset(it, pr_rhs, NULL, &o, 0.0, y0, NULL), RBS_OK);
+            while (rbs_integrator_t(it) < tend)
+                assert_int_equal(rbs_integrator_step(it, tend, NULL), RBS_OK);
+            const double e = fabs(rbs_integrator_y(it)[0] - pr_g(tend));
+            printf("integrator: Prothero–Robinson %s, h|λ| = %.3g: error %.3g%s\n", meth ? "Radau" : "RODAS",
+                   tend / N * -PR_LAM, e, pass ? "" : " (ratios per halving follow)");
+            if (meth == 1) {
+                if (!(e < 1e-4))
+                    fail_msg("Radau on Prothero–Robinson, h = %.3g: error %.3g", tend / N, e);
+                if (pass > 0 && !(prev / e > 7.0))
+                    fail_msg("Radau Prothero–Robinson error ratio %.3g per halving, stage order 3 gives >= 8", prev / e);
+            }
+            prev = e;
+        }
+    }
+    const double atol[1] = {1e-8};
+    rbs_ode_opts oa = {.rtol = 1e-8, .atol = atol, .h_init = 1e-6, .stiff = RBS_STIFF_ALWAYS, .jac = pr_jac,
+                       .stiff_method = RBS_STIFF_RADAU};
+    assert_int_equal(rbs_integrator_reset(it, pr_rhs, NULL, &oa, 0.0, y0, NULL), RBS_OK);
+    while (rbs_integrator_t(it) < tend)
+        assert_int_equal(rbs_integrator_step(it, tend, NULL), RBS_OK);
+    const rbs_integrator_stats s = rbs_integrator_get_stats(it);
+    const double e = fabs(rbs_integrator_y(it)[0] - pr_g(tend));
+    printf("integrator: Prothero–Robinson Radau rtol 1e-8: %lu steps (%lu rejected), %lu Newton, error %.3g\n",
+           s.naccept, s.nreject, s.nnewt, e);
+    radau_counters(&s, 0);
+    assert_true(s.naccept < 200 && e < 1e-7);
+    rbs_integrator_free(it);
+}
+
+/* Van der Pol in Hairer's scaled form, ε = 1e-6 (μ = 1e3): y1' = y2, y2' = ((1 − y1²) y2 − y1)/ε. */
+static const double VDP_EPS = 1e-6;
+static int vdp_rhs(double t, const double *y, double *f, void *ctx)
+{
+    (void)t, (void)ctx;
+    f[0] = y[1];
+    f[1] = ((1.0 - y[0] * y[0]) * y[1] - y[0]) / VDP_EPS;
+    return 0;
+}
+static int vdp_jac(double t, const double *y, double *J, double *ft, void *ctx)
+{
+    (void)t, (void)ctx;
+    J[0] = 0.0, J[1] = 1.0;
+    J[2] = (-2.0 * y[0] * y[1] - 1.0) / VDP_EPS, J[3] = (1.0 - y[0] * y[0]) / VDP_EPS;
+    ft[0] = ft[1] = 0.0;
+    return 0;
+}
+static void vdp_run(rbs_integrator *it, const rbs_ode_opts *o, double tend, double *y)
+{
+    const double y0[2] = {2.0, -0.66};
+    assert_int_equal(rbs_integrator_reset(it, vdp_rhs, NULL, o, 0.0, y0, NULL), RBS_OK);
+    while (rbs_integrator_t(it) < tend)
+        assert_int_equal(rbs_integrator_step(it, tend, NULL), RBS_OK);
+    memcpy(y, rbs_integrator_y(it), 2 * sizeof *y);
+}
+
+/* 18. Van der Pol μ = 1e3 through its first fast jump (t = 0 .. 0.9385) against Dormand–Prince at rtol 1e-12:
+ * Radau at rtol 1e-7 within 100 rtol (y1) with far fewer RHS-equivalents than the explicit method's;
+ * the m×m reduction and the n×n solves take the same steps to within rounding; RBS_STIFF_AUTO with Radau
+ * switches to it and agrees too. */
+static void test_radau_vdp(void **st)
+{
+    (void)st;
+    rbs_integrator *it = NULL;
+    assert_int_equal(rbs_integrator_new(&it, 2, NULL), RBS_OK);
+    const double tend = 0.9385, at_r[2] = {1e-12, 1e-12}, tol = 1e-7, atol[2] = {tol, tol};
+    double yr[2], yf[2], ym[2], ya[2];
+    rbs_ode_opts orf = {.rtol = 1e-12, .atol = at_r, .h_init = 1e-9};
+    vdp_run(it, &orf, tend, yr);
+    const rbs_integrator_stats sr = rbs_integrator_get_stats(it);
+    rbs_ode_opts o = {.rtol = tol, .atol = atol, .h_init = 1e-6, .stiff = RBS_STIFF_ALWAYS, .jac = vdp_jac,
+                      .stiff_method = RBS_STIFF_RADAU};
+    vdp_run(it, &o, tend, yf);
+    const rbs_integrator_stats sf = rbs_integrator_get_stats(it);
+    radau_counters(&sf, 0);
+    o.second_order = 1;
+    vdp_run(it, &o, tend, ym);
+    const rbs_integrator_stats sm = rbs_integrator_get_stats(it);
+    o.stiff = RBS_STIFF_AUTO;
+    vdp_run(it, &o, tend, ya);
+    const rbs_integrator_stats sa = rbs_integrator_get_stats(it);
+    const double ef = fabs(yf[0] - yr[0]), em = fabs(ym[0] - yr[0]), ea = fabs(ya[0] - yr[0]);
+    printf("integrator: Van der Pol μ = 1e3 to t = %.4g: DP5 rtol 1e-12 %lu RHS; Radau rtol %.0e n×n %lu steps "
+           "(%lu rejected, %.2f Newton/step, work %.0f) error %.3g, m×m %lu steps error %.3g; auto %lu switches, "
+           "%lu Radau steps, error %.3g (y1 = %.15g)\n",
+           tend, sr.nfev, tol, sf.naccept, sf.nreject, (double)sf.nnewt / (double)sf.nrad, rbs_integrator_work(&sf), ef,
+           sm.naccept, em, sa.nswitch, sa.nrad, ea, yr[0]);
+    assert_true(ef < 100.0 * tol && em < 100.0 * tol && ea < 100.0 * tol);
+    assert_true(fabs(yf[0] - ym[0]) < 1e-3 * tol || sf.naccept != sm.naccept);
+    assert_true((sm.naccept > sf.naccept ? sm.naccept - sf.naccept : sf.naccept - sm.naccept) <= sf.naccept / 50 + 2);
+    assert_true(rbs_integrator_work(&sf) < 0.05 * (double)sr.nfev);
+    assert_true(sa.nswitch >= 1 && sa.nrad > 0 && sa.nros == 0);
+    /* stiff_method outside 0, 1 is refused */
+    rbs_error err = RBS_ERROR_INIT;
+    o.stiff_method = 2;
+    const double y0[2] = {2.0, -0.66};
+    assert_int_equal(rbs_integrator_reset(it, vdp_rhs, NULL, &o, 0.0, y0, &err), RBS_EINVAL);
+    assert_non_null(strstr(err.msg, "stiff method"));
+    rbs_integrator_free(it);
+}
+
+/* A 2-mass chain with a stiff damper and a cubic spring (m = 2: the reduction's index loops over a 2×2 A, B):
+ * x1'' = F cos ωt − k x1 + κ (x2 − x1) − c x1' − α x1³, x2'' = −κ (x2 − x1) − C x2' (C = 2.385e4). */
+static int chain_rhs(double t, const double *y, double *f, void *ctx)
+{
+    (void)ctx;
+    f[0] = y[2], f[1] = y[3];
+    f[2] = FF * cos(WF * t) - 4.137 * y[0] + 1.713 * (y[1] - y[0]) - 0.1371 * y[2] - 2.385 * y[0] * y[0] * y[0];
+    f[3] = -1.713 * (y[1] - y[0]) - 2.385e4 * y[3];
+    return 0;
+}
+static int chain_jac(double t, const double *y, double *J, double *ft, void *ctx)
+{
+    (void)ctx;
+    memset(J, 0, 16 * sizeof *J);
+    J[0 * 4 + 2] = 1.0, J[1 * 4 + 3] = 1.0;
+    J[2 * 4 + 0] = -4.137 - 1.713 - 3.0 * 2.385 * y[0] * y[0], J[2 * 4 + 1] = 1.713, J[2 * 4 + 2] = -0.1371;
+    J[3 * 4 + 0] = 1.713, J[3 * 4 + 1] = -1.713, J[3 * 4 + 3] = -2.385e4;
+    ft[0] = ft[1] = ft[3] = 0.0, ft[2] = -FF * WF * sin(WF * t);
+    return 0;
+}
+
+/* 19. The second-order reduction (m = 2) against the full 4×4 solves, Newton and all: fixed steps give the
+ * same states to rounding at every step, adaptive runs the same step count and states within 10 rtol. */
+static void test_radau_reduced(void **st)
+{
+    (void)st;
+    rbs_integrator *a = NULL, *b = NULL;
+    assert_int_equal(rbs_integrator_new(&a, 4, NULL), RBS_OK);
+    assert_int_equal(rbs_integrator_new(&b, 4, NULL), RBS_OK);
+    const double y0[4] = {0.4137, -0.2385, 0.1713, 0.0}, atol[4] = {1e-9, 1e-9, 1e-9, 1e-9};
+    for (int adaptive = 0; adaptive < 2; adaptive++) {
+        rbs_ode_opts oa = {.stiff = RBS_STIFF_ALWAYS, .jac = chain_jac, .stiff_method = RBS_STIFF_RADAU};
+        if (adaptive)
+            oa.rtol = 1e-9, oa.atol = atol, oa.h_init = 1e-4;
+        else
+            oa.fixed_h = 0.0713;
+        rbs_ode_opts ob = oa;
+        ob.second_order = 2;
+        assert_int_equal(rbs_integrator_reset(a, chain_rhs, NULL, &oa, 0.0, y0, NULL), RBS_OK);
+        assert_int_equal(rbs_integrator_reset(b, chain_rhs, NULL, &ob, 0.0, y0, NULL), RBS_OK);
+        double worst = 0.0;
+        while (rbs_integrator_t(a) < TEND) {
+            assert_int_equal(rbs_integrator_step(a, TEND, NULL), RBS_OK);
+            assert_int_equal(rbs_integrator_step(b, TEND, NULL), RBS_OK);
+            for (int c = 0; c < 4; c++)
+                worst = fmax(worst, fabs(rbs_integrator_y(a)[c] - rbs_integrator_y(b)[c]));
+        }
+        const rbs_integrator_stats sa = rbs_integrator_get_stats(a), sb = rbs_integrator_get_stats(b);
+        printf("integrator: Radau 4-state chain %s: full %lu steps %lu Newton, reduced %lu steps %lu Newton, "
+               "largest state difference %.3g\n", adaptive ? "rtol 1e-9" : "fixed", sa.naccept, sa.nnewt, sb.naccept,
+               sb.nnewt, worst);
+        assert_true(rbs_integrator_t(b) == TEND);
+        assert_int_equal(sa.naccept, sb.naccept);
+        assert_true(worst < (adaptive ? 1e-8 : 1e-12)); /* adaptive: rounding through the controller, 10 rtol */
+        radau_counters(&sb, !adaptive);
+    }
+    rbs_integrator_free(a);
+    rbs_integrator_free(b);
+}
+
 TEST_MAIN(
           cmocka_unit_test(test_exact_solution), cmocka_unit_test(test_fixed_step_order),
           cmocka_unit_test(test_tolerance),      cmocka_unit_test(test_dense_output),
@@ -736,4 +1024,6 @@ TEST_MAIN(
           cmocka_unit_test(test_cancel_flag),    cmocka_unit_test(test_odd_dimension),
           cmocka_unit_test(test_rosenbrock_order), cmocka_unit_test(test_rosenbrock_tolerance),
           cmocka_unit_test(test_stiff_switch),   cmocka_unit_test(test_stiff_auto_nonstiff),
-          cmocka_unit_test(test_rosenbrock_tol_factor), cmocka_unit_test(test_no_dense))
+          cmocka_unit_test(test_rosenbrock_tol_factor), cmocka_unit_test(test_no_dense),
+          cmocka_unit_test(test_radau_order),    cmocka_unit_test(test_radau_prothero),
+          cmocka_unit_test(test_radau_vdp),      cmocka_unit_test(test_radau_reduced))

@@ -105,11 +105,11 @@ typedef struct rbs_integrator_stats {
  * stiff_method 1): per Newton iteration the stage and transformation arithmetic beyond its 3 RHS calls
  * and 2 solves; a real decomposition (reduced matrix, LU, inverse); a complex one; a real and a complex
  * solve (the reduction and the inverse's product). */
-#define RBS_COST_NEWT 0.6
-#define RBS_COST_RDEC 4.0
-#define RBS_COST_RSOL 0.5
-#define RBS_COST_CDEC 12.0
-#define RBS_COST_CSOL 1.5
+#define RBS_COST_NEWT 1.3
+#define RBS_COST_RDEC 1.3
+#define RBS_COST_RSOL 0.55
+#define RBS_COST_CDEC 2.85
+#define RBS_COST_CSOL 1.6
 double rbs_integrator_work(const rbs_integrator_stats *s);
 
 /* The method of the last accepted step: 0 Dormand–Prince, 1 the stiff method (Rosenbrock or Radau). */

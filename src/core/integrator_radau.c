@@ -28,7 +28,6 @@
  * Hermite: its slope at θ = 0 is not h f(y) (at θ = 1 it is h f(Y₃) of the last Newton iterate only). */
 #include "rbs/integrator_radau.h"
 
-#include <complex.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -65,10 +64,10 @@ static void rad_eig(double *gam, double *alp, double *bet)
 int rbs_integrator_radau_alloc(rbs_radau *r, size_t n)
 {
     memset(r, 0, sizeof *r);
-    r->blk = calloc(11 * n + 2 * n * n, sizeof *r->blk);
-    r->e2 = calloc(2 * n * n, sizeof *r->e2);
-    r->piv2 = calloc(n, sizeof *r->piv2);
-    if (!r->blk || !r->e2 || !r->piv2) {
+    r->blk = calloc(11 * n + n * n, sizeof *r->blk);
+    r->e2 = calloc(n * n, sizeof *r->e2);
+    r->piv1 = calloc(2 * n, sizeof *r->piv1);
+    if (!r->blk || !r->e2 || !r->piv1) {
         rbs_integrator_radau_free(r);
         return RBS_ENOMEM;
     }
@@ -76,7 +75,8 @@ int rbs_integrator_radau_alloc(rbs_radau *r, size_t n)
     double **a[] = {&r->z1, &r->z2, &r->z3, &r->f1, &r->f2, &r->f3, &r->cont, &r->c1, &r->c2, &r->c3, &r->scal};
     for (size_t k = 0; k < sizeof a / sizeof a[0]; k++, p += n)
         *a[k] = p;
-    r->e1 = p; /* m×m and dgetri's work (2 n×n) */
+    r->e1 = p; /* m×m */
+    r->piv2 = r->piv1 + n;
     return RBS_OK;
 }
 
@@ -86,8 +86,15 @@ void rbs_integrator_radau_free(rbs_radau *r)
         return;
     free(r->blk);
     free(r->e2);
-    free(r->piv2);
-    r->blk = NULL, r->e2 = NULL, r->piv2 = NULL;
+    free(r->piv1);
+    r->blk = NULL, r->e2 = NULL, r->piv1 = r->piv2 = NULL;
+}
+
+/* Newton's absolute accuracy: RADAU5's fnewt at its internal tolerance, in the norm of the user's. */
+static double rad_fnewt(double rtol)
+{
+    const double eps = 2.220446049250313e-16, rt = 0.1 * pow(rtol, 2.0 / 3.0);
+    return fmax(10.0 * eps / rt, fmin(0.03, sqrt(rt))) * rt / rtol;
 }
 
 void rbs_integrator_radau_start(rbs_integrator *it)
@@ -101,12 +108,114 @@ void rbs_integrator_radau_start(rbs_integrator *it)
     r->theta = RAD_THET;
     r->nacc = 0;
     r->hacc = r->erracc = 0.0;
+    rad_eig(&r->gam, &r->alp, &r->bet);
+    r->fnewt = rad_fnewt(it->o.fixed_h > 0.0 ? 1e-10 : it->o.rtol);
     r->hold = 0.0;
     it->need_jac = 1;
 }
 
-/* E1 = γ/h I − J (or the reduced γ/h I − B − A h/γ), LU and inverse in place; returns LAPACK's info. */
-static lapack_int rad_dec_real(rbs_integrator *it, double fac)
+/* LU with partial pivoting of the m×m column-major a in place (row k swapped with piv[k]); returns 0, or
+ * k + 1 when column k has no non-zero pivot. Written out rather than LAPACK's dgetf2/zgetf2: at m = 6 their
+ * per-column calls (idamax, swap, scal, ger) cost more than the arithmetic (callgrind, doc/method.md §4). */
+static int lu_real(double *a, size_t m, size_t *piv)
+{
+    for (size_t k = 0; k < m; k++) {
+        size_t p = k;
+        double big = fabs(a[k * m + k]);
+        for (size_t i = k + 1; i < m; i++)
+            if (fabs(a[k * m + i]) > big)
+                big = fabs(a[k * m + i]), p = i;
+        piv[k] = p;
+        if (!(big > 0.0))
+            return (int)k + 1;
+        if (p != k)
+            for (size_t j = 0; j < m; j++) {
+                const double t = a[j * m + k];
+                a[j * m + k] = a[j * m + p], a[j * m + p] = t;
+            }
+        const double inv = 1.0 / a[k * m + k];
+        for (size_t i = k + 1; i < m; i++)
+            a[k * m + i] *= inv;
+        for (size_t j = k + 1; j < m; j++) {
+            const double akj = a[j * m + k];
+            for (size_t i = k + 1; i < m; i++)
+                a[j * m + i] -= a[k * m + i] * akj;
+        }
+    }
+    return 0;
+}
+
+static int lu_complex(double complex *a, size_t m, size_t *piv)
+{
+    for (size_t k = 0; k < m; k++) {
+        size_t p = k;
+        double big = fabs(creal(a[k * m + k])) + fabs(cimag(a[k * m + k]));
+        for (size_t i = k + 1; i < m; i++) {
+            const double v = fabs(creal(a[k * m + i])) + fabs(cimag(a[k * m + i]));
+            if (v > big)
+                big = v, p = i;
+        }
+        piv[k] = p;
+        if (!(big > 0.0))
+            return (int)k + 1;
+        if (p != k)
+            for (size_t j = 0; j < m; j++) {
+                const double complex t = a[j * m + k];
+                a[j * m + k] = a[j * m + p], a[j * m + p] = t;
+            }
+        const double complex inv = 1.0 / a[k * m + k];
+        for (size_t i = k + 1; i < m; i++)
+            a[k * m + i] *= inv;
+        for (size_t j = k + 1; j < m; j++) {
+            const double complex akj = a[j * m + k];
+            for (size_t i = k + 1; i < m; i++)
+                a[j * m + i] -= a[k * m + i] * akj;
+        }
+    }
+    return 0;
+}
+
+/* b = (LU)⁻¹ b with lu_real's factors */
+static void lus_real(const double *a, size_t m, const size_t *piv, double *b)
+{
+    for (size_t k = 0; k < m; k++) {
+        if (piv[k] != k) {
+            const double t = b[k];
+            b[k] = b[piv[k]], b[piv[k]] = t;
+        }
+        const double bk = b[k];
+        for (size_t i = k + 1; i < m; i++)
+            b[i] -= a[k * m + i] * bk;
+    }
+    for (size_t k = m; k-- > 0;) {
+        b[k] /= a[k * m + k];
+        const double bk = b[k];
+        for (size_t i = 0; i < k; i++)
+            b[i] -= a[k * m + i] * bk;
+    }
+}
+
+static void lus_complex(const double complex *a, size_t m, const size_t *piv, double complex *b)
+{
+    for (size_t k = 0; k < m; k++) {
+        if (piv[k] != k) {
+            const double complex t = b[k];
+            b[k] = b[piv[k]], b[piv[k]] = t;
+        }
+        const double complex bk = b[k];
+        for (size_t i = k + 1; i < m; i++)
+            b[i] -= a[k * m + i] * bk;
+    }
+    for (size_t k = m; k-- > 0;) {
+        b[k] /= a[k * m + k];
+        const double complex bk = b[k];
+        for (size_t i = 0; i < k; i++)
+            b[i] -= a[k * m + i] * bk;
+    }
+}
+
+/* E1 = γ/h I − J (or the reduced γ/h I − B − A h/γ), LU-factored in place; non-zero when singular. */
+static int rad_dec_real(rbs_integrator *it, double fac)
 {
     const size_t n = it->n, m = it->m;
     const double *J = it->J;
@@ -121,19 +230,15 @@ static lapack_int rad_dec_real(rbs_integrator *it, double fac)
                 E[j * n + i] = -J[i * n + j] + (i == j ? fac : 0.0);
     }
     it->st.nrdec++;
-    const lapack_int mm = (lapack_int)m;
-    lapack_int info = LAPACKE_dgetf2_work(LAPACK_COL_MAJOR, mm, mm, E, mm, it->piv);
-    if (info == 0)
-        info = LAPACKE_dgetri_work(LAPACK_COL_MAJOR, mm, E, mm, it->piv, E + m * m, (lapack_int)(n * n));
-    return info;
+    return lu_real(E, m, it->rad.piv1);
 }
 
-/* E2 = c I − J, c = (α + iβ)/h (or the reduced c I − B − A/c), LU and inverse in place. */
-static lapack_int rad_dec_complex(rbs_integrator *it, double complex c)
+/* E2 = c I − J, c = (α + iβ)/h (or the reduced c I − B − A/c), LU-factored in place. */
+static int rad_dec_complex(rbs_integrator *it, double complex c)
 {
     const size_t n = it->n, m = it->m;
     const double *J = it->J;
-    lapack_complex_double *E = it->rad.e2;
+    double complex *E = it->rad.e2;
     if (m != n) {
         const double complex ci = 1.0 / c;
         for (size_t j = 0; j < m; j++)
@@ -145,61 +250,42 @@ static lapack_int rad_dec_complex(rbs_integrator *it, double complex c)
                 E[j * n + i] = -J[i * n + j] + (i == j ? c : 0.0);
     }
     it->st.ncdec++;
-    const lapack_int mm = (lapack_int)m;
-    lapack_int info = LAPACKE_zgetf2_work(LAPACK_COL_MAJOR, mm, mm, E, mm, it->rad.piv2);
-    if (info == 0)
-        info = LAPACKE_zgetri_work(LAPACK_COL_MAJOR, mm, E, mm, it->rad.piv2, E + m * m, (lapack_int)(n * n));
-    return info;
+    return lu_complex(E, m, it->rad.piv2);
 }
 
-/* x = (fac I − J)⁻¹ x in place (the inverse of rad_dec_real). */
+/* x = (fac I − J)⁻¹ x in place (with rad_dec_real's factors). */
 static void rad_sol_real(rbs_integrator *it, double fac, double *x)
 {
     const size_t n = it->n, m = it->m;
-    const double *Ei = it->rad.e1, *J = it->J;
-    double w[RBS_INTEG_ROS_NMAX];
+    const double *J = it->J;
     it->st.nrsol++;
     if (m == n) {
-        for (size_t i = 0; i < n; i++) {
-            double s = 0.0;
-            for (size_t j = 0; j < n; j++)
-                s += Ei[j * n + i] * x[j];
-            w[i] = s;
-        }
-        memcpy(x, w, n * sizeof *x);
+        lus_real(it->rad.e1, n, it->rad.piv1, x);
         return;
     }
+    /* v-part: r_v + A r_q / c, solved; then q = (r_q + v) / c */
     for (size_t i = 0; i < m; i++) {
         double s = 0.0;
         for (size_t j = 0; j < m; j++)
             s += J[(m + i) * n + j] * x[j];
-        w[i] = x[m + i] + s / fac;
+        x[m + i] += s / fac;
     }
-    for (size_t i = 0; i < m; i++) {
-        double s = 0.0;
-        for (size_t j = 0; j < m; j++)
-            s += Ei[j * m + i] * w[j];
-        x[m + i] = s;
-    }
+    lus_real(it->rad.e1, m, it->rad.piv1, x + m);
     for (size_t i = 0; i < m; i++)
         x[i] = (x[i] + x[m + i]) / fac;
 }
 
-/* (xr + i xi) = (c I − J)⁻¹ (xr + i xi) in place (the inverse of rad_dec_complex). */
+/* (xr + i xi) = (c I − J)⁻¹ (xr + i xi) in place (with rad_dec_complex's factors). */
 static void rad_sol_complex(rbs_integrator *it, double complex c, double *xr, double *xi)
 {
     const size_t n = it->n, m = it->m;
-    const lapack_complex_double *Ei = it->rad.e2;
     const double *J = it->J;
     double complex b[RBS_INTEG_ROS_NMAX];
     it->st.ncsol++;
     if (m == n) {
-        for (size_t i = 0; i < n; i++) {
-            double complex s = 0.0;
-            for (size_t j = 0; j < n; j++)
-                s += Ei[j * n + i] * (xr[j] + I * xi[j]);
-            b[i] = s;
-        }
+        for (size_t i = 0; i < n; i++)
+            b[i] = xr[i] + I * xi[i];
+        lus_complex(it->rad.e2, n, it->rad.piv2, b);
         for (size_t i = 0; i < n; i++)
             xr[i] = creal(b[i]), xi[i] = cimag(b[i]);
         return;
@@ -213,14 +299,10 @@ static void rad_sol_complex(rbs_integrator *it, double complex c, double *xr, do
         }
         b[i] = xr[m + i] + I * xi[m + i] + (sr + I * si) * ci;
     }
+    lus_complex(it->rad.e2, m, it->rad.piv2, b);
     for (size_t i = 0; i < m; i++) {
-        double complex s = 0.0;
-        for (size_t j = 0; j < m; j++)
-            s += Ei[j * m + i] * b[j];
-        xr[m + i] = creal(s), xi[m + i] = cimag(s);
-    }
-    for (size_t i = 0; i < m; i++) {
-        const double complex q = (xr[i] + I * xi[i] + xr[m + i] + I * xi[m + i]) * ci;
+        xr[m + i] = creal(b[i]), xi[m + i] = cimag(b[i]);
+        const double complex q = (xr[i] + I * xi[i] + b[i]) * ci;
         xr[i] = creal(q), xi[i] = cimag(q);
     }
 }
@@ -278,25 +360,17 @@ static double rad_error(rbs_integrator *it, double h, double fac)
     return fmax(sqrt(rad_norm(n, r->cont, r->scal) / (double)n), 1e-10);
 }
 
-/* Newton's absolute accuracy: RADAU5's fnewt at its internal tolerance, in the norm of the user's. */
-static double rad_fnewt(double rtol)
-{
-    const double eps = 2.220446049250313e-16, rt = 0.1 * pow(rtol, 2.0 / 3.0);
-    return fmax(10.0 * eps / rt, fmin(0.03, sqrt(rt))) * rt / rtol;
-}
-
 int rbs_integrator_radau_step(rbs_integrator *it, double t_limit, double *h_taken, rbs_error *err)
 {
     rbs_radau *r = &it->rad;
     const size_t n = it->n, np = it->np;
     const int fixed = it->o.fixed_h > 0.0;
-    double gam, alp, bet;
-    rad_eig(&gam, &alp, &bet);
-    const double fnewt = fixed ? 1e-3 : rad_fnewt(it->o.rtol), cfac = RAD_SAFE * (1 + 2 * RAD_NIT);
+    const double gam = r->gam, alp = r->alp, bet = r->bet, fnewt = r->fnewt, cfac = RAD_SAFE * (1 + 2 * RAD_NIT);
     const double c1m1 = rc1 - 1.0, c2m1 = rc2 - 1.0, c1mc2 = rc1 - rc2;
     int domain_fail = 0, nan_fail = 0, nsing = 0;
+    /* Newton's (and the error test's) scale; fixed steps, which have no tolerances, iterate to 1e-10 */
     for (size_t i = 0; i < n; i++)
-        r->scal[i] = it->atol[i] + it->o.rtol * fabs(it->y[i]);
+        r->scal[i] = fixed ? 1e-10 * (1.0 + fabs(it->y[i])) : it->atol[i] + it->o.rtol * fabs(it->y[i]);
     for (;;) {
         if (it->o.cancel && (it->st.naccept + it->st.nreject) % RBS_INTEG_CANCEL_EVERY == 0 && *it->o.cancel)
             return rbs_error_set(err, RBS_EINTR, "interrupted at t = %.6g s", it->t);

@@ -56,12 +56,19 @@ static inline double dmin(double a, double b)
     return a < b ? a : b;
 }
 
+/* The stiff stretches' method of the default options: RODAS until Radau IIA is validated on the sweeps
+ * (doc/method.md §4); a measurement build may set it with -DRBS_SIM_STIFF_METHOD=1. */
+#ifndef RBS_SIM_STIFF_METHOD
+#define RBS_SIM_STIFF_METHOD RBS_STIFF_RODAS
+#endif
+
 void rbs_sim_opts_default(rbs_sim_opts *o)
 {
     *o = (rbs_sim_opts){.revolutions = 450, .transient = 300, .tolerance = 1e-8, .early_exit = 1, .spectrum_spr = 64,
                         .amp_spr = 1024, .settle_revs = 50, .settle_tol = 2e-4, .settle_ks = 0.2, .settle_reuse = 1,
                         .p1_repeat = 1, .shoot_after = 30, .fast = 1, .max_rhs_per_rev = RBS_SIM_MAX_RHS_PER_REV,
-                        .stiff = RBS_STIFF_AUTO, .stiff_spr = RBS_SIM_STIFF_SPR, .period_n = 1};
+                        .stiff = RBS_STIFF_AUTO, .stiff_spr = RBS_SIM_STIFF_SPR, .period_n = 1,
+                        .stiff_method = RBS_SIM_STIFF_METHOD};
 }
 
 int rbs_sim_opts_check(const rbs_sim_opts *o, rbs_error *err)

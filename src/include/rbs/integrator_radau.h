@@ -5,6 +5,7 @@
 #ifndef RBS_INTEGRATOR_RADAU_H
 #define RBS_INTEGRATOR_RADAU_H
 
+#include <complex.h>
 #include <lapacke.h>
 #include <stddef.h>
 
@@ -22,9 +23,11 @@ typedef struct rbs_radau {
     double faccon, theta; /* Newton's contraction bookkeeping (RADAU5's FACCON, THETA) */
     double hacc, erracc; /* Gustafsson's controller: the previous accepted step and its error */
     unsigned long nacc; /* accepted Radau steps since the switch */
-    double *blk, *z1, *z2, *z3, *f1, *f2, *f3, *cont, *c1, *c2, *c3, *scal, *e1;
-    lapack_complex_double *e2; /* (α + iβ)/h I − J (m×m, column-major, inverted) and zgetri's work */
-    lapack_int *piv2;
+    double gam, alp, bet, fnewt; /* γ, α, β of A⁻¹'s eigenvalues; Newton's stopping accuracy */
+    double *blk, *z1, *z2, *z3, *f1, *f2, *f3, *cont, *c1, *c2, *c3, *scal;
+    double *e1;                 /* γ/h I − J (m×m, column-major, LU-factored) */
+    double complex *e2;         /* (α + iβ)/h I − J (m×m, column-major, LU-factored) */
+    size_t *piv1, *piv2;
 } rbs_radau;
 
 struct rbs_integrator;
