@@ -907,12 +907,13 @@ static double max_amp_diff(const rbs_sim_result *a, const rbs_sim_result *b)
     return d;
 }
 
-/* The stiff whip held to the tight-tolerance answer (see the file comment). */
-static void test_stiff_whip(void **st)
+/* The stiff whip held to the tight-tolerance answer (see the file comment), with the stiff method meth
+ * (RODAS, the default, or Radau IIA: rbs_sim_opts.stiff_method). */
+static void stiff_whip_check(int meth)
 {
-    (void)st;
     rbs_sim_opts o;
     rbs_sim_opts_default(&o);
+    o.stiff_method = meth;
     o.revolutions = 24;
     o.transient = 16;
     o.early_exit = 0;
@@ -937,11 +938,12 @@ static void test_stiff_whip(void **st)
         for (int q = 0; q < 4; q++)
             dP = fmax(dP, fabs(g.res->poincare[RBS_NPC * i + q] - ref->poincare[RBS_NPC * i + q]));
     const double w = rbs_integrator_work(&g.res->stats), wd = rbs_integrator_work(&dp->stats);
-    printf("sim: whip 720 rad/s: %lu Rosenbrock steps, %lu switches, %.0f RHS-equivalent per revolution (DP5 %.0f, "
+    printf("sim: whip 720 rad/s: %lu %s steps, %lu switches, %.0f RHS-equivalent per revolution (DP5 %.0f, "
            "DP5 at 1e-10 %.0f); against 1e-10: amplitudes %.2e C (DP5 %.2e), Poincare points %.2e C\n",
-           g.res->stats.nros, g.res->stats.nswitch, w / o.revolutions, wd / o.revolutions,
-           rbs_integrator_work(&ref->stats) / o.revolutions, da, dd, dP);
-    assert_true(g.res->stats.nros > 0 && g.res->stats.nswitch >= 1);
+           meth ? g.res->stats.nrad : g.res->stats.nros, meth ? "Radau" : "Rosenbrock", g.res->stats.nswitch,
+           w / o.revolutions, wd / o.revolutions, rbs_integrator_work(&ref->stats) / o.revolutions, da, dd, dP);
+    assert_true((meth ? g.res->stats.nrad : g.res->stats.nros) > 0 && g.res->stats.nswitch >= 1);
+    assert_true((meth ? g.res->stats.nros : g.res->stats.nrad) == 0);
     assert_true(dp->stats.nros == 0 && dp->stats.nswitch == 0);
     assert_true(da < 1e-6 && dP < 1e-6);
     assert_true(w < 0.5 * wd);
@@ -964,6 +966,19 @@ static void test_stiff_whip(void **st)
     rbs_sim_result_free(dp);
     sim_rig_close(&g);
     rbs_variant_release(&var);
+}
+
+static void test_stiff_whip(void **st)
+{
+    (void)st;
+    stiff_whip_check(RBS_STIFF_RODAS);
+}
+
+/* The same whip with Radau IIA as the stiff method: the same tight-tolerance bounds, less work than DP5. */
+static void test_stiff_whip_radau(void **st)
+{
+    (void)st;
+    stiff_whip_check(RBS_STIFF_RADAU);
 }
 
 /* The period-2 end of the transient on the whip: it fires (period_repeat 2, few revolutions integrated) and
@@ -1030,5 +1045,5 @@ TEST_MAIN_SETUP(setup_variants, teardown_variants,
           cmocka_unit_test(test_settle_reuse_exact), cmocka_unit_test(test_settle_long_windows), cmocka_unit_test(test_settle_reference), cmocka_unit_test(test_p1_repeat), cmocka_unit_test(test_shooting),
           cmocka_unit_test(test_contact_outcome),
           cmocka_unit_test(test_options),         cmocka_unit_test(test_stiff_outcome),
-          cmocka_unit_test(test_cancel_inside_run), cmocka_unit_test(test_stiff_whip),
+          cmocka_unit_test(test_cancel_inside_run), cmocka_unit_test(test_stiff_whip), cmocka_unit_test(test_stiff_whip_radau),
           cmocka_unit_test(test_period_n_end))

@@ -1,4 +1,5 @@
-/* rbs/integrator.h — error-controlled Dormand–Prince 5(4) with 4th-order dense output (doc/method.md §4).
+/* rbs/integrator.h — error-controlled Dormand–Prince 5(4) with 4th-order dense output, and for stiff stretches
+ * the Rosenbrock method RODAS or the implicit Radau IIA (doc/method.md §4).
  * One workspace per thread; nothing is allocated after rbs_integrator_new. */
 #ifndef RBS_INTEGRATOR_H
 #define RBS_INTEGRATOR_H
@@ -17,7 +18,7 @@ typedef int (*rbs_ode_jac)(double t, const double *y, double *J, double *ft, voi
 /* Which method steps (rbs_ode_opts.stiff): Dormand–Prince only (the default); Dormand–Prince with Hairer's
  * stiffness detection switching to the L-stable Rosenbrock method RODAS where the step is held by stability
  * below stiff_h, and back where the explicit method is the cheaper (see integrator.c); the Rosenbrock
- * method only (tests, references). */
+ * method only (tests, references). "Rosenbrock" below stands for the stiff method of stiff_method. */
 enum { RBS_STIFF_OFF = 0, RBS_STIFF_AUTO = 1, RBS_STIFF_ALWAYS = 2 };
 /* The stiff method (rbs_ode_opts.stiff_method) of RBS_STIFF_AUTO's stiff stretches and of RBS_STIFF_ALWAYS:
  * the Rosenbrock method RODAS 4(3) (the default), or the 3-stage Radau IIA collocation method of order 5
@@ -72,7 +73,9 @@ int rbs_integrator_step(rbs_integrator *it, double t_limit, rbs_error *err);
 void rbs_integrator_dense(const rbs_integrator *it, double t, size_t i0, size_t count, double *out);
 
 /* The same dense polynomial of component i in the power basis: y_i(t_prev + θ h) = Σ_k a[k] θ^k, θ in [0, 1],
- * h = t − t_prev (a[1] = h f_i(t_prev), and its θ-derivative at 1 is h f_i(t)). */
+ * h = t − t_prev; a[0] = y_i(t_prev), Σ a[k] = y_i(t) (to rounding). After a Dormand–Prince step a[1] = h f_i(t_prev)
+ * and the θ-derivative at 1 is h f_i(t) (Hermite ends); after a Rosenbrock or Radau step (a[4] = 0) not: RODAS's
+ * order-3 extension and Radau's collocation cubic only interpolate. */
 void rbs_integrator_dense_poly(const rbs_integrator *it, size_t i, double a[5]);
 
 double rbs_integrator_t(const rbs_integrator *it);

@@ -20,7 +20,9 @@
  * T/1000 (6000 RHS evaluations per revolution; pump-default's stiffest speed, 90 rad/s, takes about 2000):
  * a Rosenbrock step costs about three explicit ones and takes 300-400 per revolution on paper-geometry's
  * whip (doc/method.md §4), so shorter explicit steps than T/1000 are where it pays. */
+#ifndef RBS_SIM_STIFF_SPR /* a measurement build may set it (-DRBS_SIM_STIFF_SPR=500u) */
 #define RBS_SIM_STIFF_SPR 1000u
+#endif
 
 #define RBS_SIM_PERIOD_MAX 4 /* largest period of the period-n early end [revolutions] */
 

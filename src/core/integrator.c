@@ -24,7 +24,9 @@
  * ρ of J's spectral radius lets the explicit step 3/ρ exceed 1.5 stiff_h, or the Rosenbrock step is below
  * 1.6 × 3/ρ (a Rosenbrock step costs about 3 explicit ones, RBS_COST_*), on 10 accepted steps. A run that never detects stiffness takes exactly the steps of RBS_STIFF_OFF
  * (the detection only reads). The dense output of both methods is the same polynomial form (RODAS's
- * r4 = 0). */
+ * r4 = 0). rbs_ode_opts.stiff_method = RBS_STIFF_RADAU replaces RODAS on the stiff stretches (and with
+ * RBS_STIFF_ALWAYS) by the 3-stage Radau IIA method of src/core/integrator_radau.c (same switching, Jacobian,
+ * tolerances and dense-output form); the default RBS_STIFF_RODAS runs the code above bit for bit. */
 #include "rbs/integrator.h"
 #include "rbs/integrator_radau.h"
 

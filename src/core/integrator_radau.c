@@ -14,9 +14,8 @@
  * x_q = (r_q + x_v) / c. Starting values from the previous step's collocation polynomial (zero after a
  * reset or a switch); Newton's contraction θ, its rate test (a predicted error above fnewt after the
  * remaining iterations shrinks the step), the stopping test faccon·‖ΔW‖ <= fnewt, at most 7 iterations.
- * fnewt is RADAU5's, max(10 ε / rtol', min(0.03, √rtol')) with its internal tolerance rtol' = 0.1 rtol^(2/3),
- * expressed in this code's norm (the user's rtol and atol, not transformed: × rtol'/rtol), i.e. the same
- * absolute Newton accuracy RADAU5 would ask at that tolerance. Error estimate: RADAU5's
+ * fnewt = 0.01 in the norm of the user's tolerances, a third of what RADAU5's choice amounts to there (see
+ * rad_fnewt: its Newton error would dominate the whip's global error). Error estimate: RADAU5's
  * (γ₀ h)⁻¹-filtered (γ/h I − J)⁻¹ (f(y) + (e₁Z₁ + e₂Z₂ + e₃Z₃)/h), filtered a second time through f on the
  * first step and after a rejection when it is >= 1; its norm against atol + rtol |y| (RADAU5's SCAL, the
  * user's tolerances untransformed: stricter than RADAU5 at the same nominal tolerance, see doc/method.md
@@ -90,11 +89,15 @@ void rbs_integrator_radau_free(rbs_radau *r)
     r->blk = NULL, r->e2 = NULL, r->piv1 = r->piv2 = NULL;
 }
 
-/* Newton's absolute accuracy: RADAU5's fnewt at its internal tolerance, in the norm of the user's. */
+/* Newton's stopping accuracy in the norm of the tolerances: 0.01 (the iteration's error 1 % of the tolerance).
+ * RADAU5's own, max(10 ε / rtol', min(0.03, √rtol')) at its internal rtol' = 0.1 rtol^(2/3), is 0.03 in this
+ * norm at rtol 1e-8; on paper-geometry's whip (tests/test_sim.c, 720 rad/s) the Newton error then dominates:
+ * Poincaré points 5.5e-8 C from the 1e-10 answer and the period-2 orbit's points repeating only to 1.3e-8 C,
+ * against 7e-9 and 2.8e-9 C at 0.01 for 14 % more work (doc/method.md §4). */
 static double rad_fnewt(double rtol)
 {
-    const double eps = 2.220446049250313e-16, rt = 0.1 * pow(rtol, 2.0 / 3.0);
-    return fmax(10.0 * eps / rt, fmin(0.03, sqrt(rt))) * rt / rtol;
+    const double eps = 2.220446049250313e-16;
+    return fmax(10.0 * eps / rtol, 0.01);
 }
 
 void rbs_integrator_radau_start(rbs_integrator *it)
