@@ -4,7 +4,10 @@
  * domain refusal, non-finite solutions, step limits and the evaluation count. The Rosenbrock method (RODAS)
  * on the same oscillator: order 4 with fixed steps (n×n and second-order m×m solves), error vs tolerance,
  * its dense output; on a stiff oscillator (damping eigenvalue −2.385e5): L-stable large steps, the
- * stiffness detection switching to it and back, and bit-for-bit Dormand–Prince where nothing is stiff. */
+ * stiffness detection switching to it and back, and bit-for-bit Dormand–Prince where nothing is stiff.
+ * Radau IIA (stiff_method 1): order 5 and its dense cubic with fixed steps, Prothero–Robinson at λ = −2.385e6
+ * (steps of h|λ| up to 1.4e6, order >= 3), Van der Pol at μ = 1e3 against a tight DP5 run, the second-order
+ * m×m solves against the n×n ones on a 4-state chain, and the work counters' identities. */
 #include <math.h>
 #include <setjmp.h>
 #include <stdarg.h>
