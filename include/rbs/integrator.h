@@ -104,10 +104,14 @@ typedef struct rbs_integrator_stats {
 #define RBS_COST_JAC 2.3
 #define RBS_COST_DEC 6.6
 #define RBS_COST_SOL 0.5
-/* The Radau method's (same unit, measured the same way on paper-geometry's VP whip at 660 rad/s,
- * stiff_method 1): per Newton iteration the stage and transformation arithmetic beyond its 3 RHS calls
- * and 2 solves; a real decomposition (reduced matrix, LU, inverse); a complex one; a real and a complex
- * solve (the reduction and the inverse's product). */
+/* The Radau method's (same unit; callgrind of whip_probe, paper-geometry, traditional, 720 rad/s from its
+ * coast-down state, Radau only, 10 revolutions, the LU and solve functions kept out of line): a real
+ * decomposition (reduced 6×6 matrix and its LU: 1680 instructions), a complex one (3790), a real solve
+ * (reduction and triangular solves: 740), a complex one (2130); per Newton iteration the rest of the
+ * step's arithmetic (stage states, transformations, norms, starting values, dense output, step control)
+ * beyond its 3 RHS calls and 2 solves, fitted so that the formula gives the run's measured instructions:
+ * 1.3. The formula reproduces the integration's instructions within 0.4 % there and 1.3 % on the VP whip
+ * at 660 rad/s. */
 #define RBS_COST_NEWT 1.3
 #define RBS_COST_RDEC 1.3
 #define RBS_COST_RSOL 0.55
