@@ -841,10 +841,12 @@ static void test_stiff_outcome(void **st)
     o3.stiff = RBS_STIFF_AUTO;
     assert_int_equal(rbs_sim_run(r, it, &o3, y0, res, &err), RBS_OK);
     const double w3 = rbs_integrator_work(&res->stats) / (double)res->revs_run;
-    printf("sim: 1e-6 m clearance with the stiffness switch: outcome %d, %lu Rosenbrock steps, %.0f RHS-equivalent per "
-           "revolution\n", res->outcome, res->stats.nros, w3);
+    printf("sim: 1e-6 m clearance with the stiffness switch: outcome %d, %lu Rosenbrock / %lu Radau steps, %.0f "
+           "RHS-equivalent per revolution\n", res->outcome, res->stats.nros, res->stats.nrad, w3);
     assert_int_equal(res->outcome, RBS_OUTCOME_OK);
-    assert_true(res->stats.nros > 0 && w3 < 0.1 * o.max_rhs_per_rev);
+    /* the default's stiff method (RODAS; Radau IIA in a -DRBS_SIM_STIFF_METHOD=1 build) took the steps */
+    assert_true((o3.stiff_method == RBS_STIFF_RADAU ? res->stats.nrad : res->stats.nros) > 0 &&
+                w3 < 0.1 * o.max_rhs_per_rev);
     rbs_rotor_free(r);
     rbs_sim_result_free(res);
     rbs_integrator_free(it);
