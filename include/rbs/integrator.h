@@ -1,4 +1,5 @@
-/* rbs/integrator.h — error-controlled Dormand–Prince 5(4) with 4th-order dense output (doc/method.md §4).
+/* rbs/integrator.h — error-controlled Dormand–Prince 5(4) with 4th-order dense output, and for stiff stretches
+ * the Rosenbrock method RODAS or the implicit Radau IIA (doc/method.md §4).
  * One workspace per thread; nothing is allocated after rbs_integrator_new. */
 #ifndef RBS_INTEGRATOR_H
 #define RBS_INTEGRATOR_H
@@ -17,8 +18,13 @@ typedef int (*rbs_ode_jac)(double t, const double *y, double *J, double *ft, voi
 /* Which method steps (rbs_ode_opts.stiff): Dormand–Prince only (the default); Dormand–Prince with Hairer's
  * stiffness detection switching to the L-stable Rosenbrock method RODAS where the step is held by stability
  * below stiff_h, and back where the explicit method is the cheaper (see integrator.c); the Rosenbrock
- * method only (tests, references). */
+ * method only (tests, references). "Rosenbrock" below stands for the stiff method of stiff_method. */
 enum { RBS_STIFF_OFF = 0, RBS_STIFF_AUTO = 1, RBS_STIFF_ALWAYS = 2 };
+/* The stiff method (rbs_ode_opts.stiff_method) of RBS_STIFF_AUTO's stiff stretches and of RBS_STIFF_ALWAYS:
+ * the Rosenbrock method RODAS 4(3) (the default), or the 3-stage Radau IIA collocation method of order 5
+ * (stage order 3, L-stable, stiffly accurate; Hairer & Wanner's RADAU5: simplified Newton on the transformed
+ * stage system, its error estimate and step control; src/core/integrator_radau.c). */
+enum { RBS_STIFF_RODAS = 0, RBS_STIFF_RADAU = 1 };
 
 typedef struct rbs_ode_opts {
     double rtol;         /* relative tolerance (> 0) */
@@ -38,6 +44,7 @@ typedef struct rbs_ode_opts {
     double stiff_tol;    /* the Rosenbrock method's error test at rtol and atol times this factor (>= 1; 0: 1,
                           * the same test as the explicit method's). Off in the sweeps: see integrator.c for
                           * what a factor of 10–100 breaks there */
+    int stiff_method;    /* RBS_STIFF_RODAS (0, the default) or RBS_STIFF_RADAU (1) */
     int no_dense;        /* 1: the run never asks for dense output (rbs_integrator_dense, _dense_poly), so the
                           * accepted steps skip its coefficients; the steps and solution are the same bits
                           * (the Floquet shots and the Lyapunov tangent, issue 24); 0: dense output */
@@ -66,7 +73,9 @@ int rbs_integrator_step(rbs_integrator *it, double t_limit, rbs_error *err);
 void rbs_integrator_dense(const rbs_integrator *it, double t, size_t i0, size_t count, double *out);
 
 /* The same dense polynomial of component i in the power basis: y_i(t_prev + θ h) = Σ_k a[k] θ^k, θ in [0, 1],
- * h = t − t_prev (a[1] = h f_i(t_prev), and its θ-derivative at 1 is h f_i(t)). */
+ * h = t − t_prev; a[0] = y_i(t_prev), Σ a[k] = y_i(t) (to rounding). After a Dormand–Prince step a[1] = h f_i(t_prev)
+ * and the θ-derivative at 1 is h f_i(t) (Hermite ends); after a Rosenbrock or Radau step (a[4] = 0) not: RODAS's
+ * order-3 extension and Radau's collocation cubic only interpolate. */
 void rbs_integrator_dense_poly(const rbs_integrator *it, size_t i, double a[5]);
 
 double rbs_integrator_t(const rbs_integrator *it);
@@ -79,6 +88,10 @@ typedef struct rbs_integrator_stats {
     /* the Rosenbrock method's work: Jacobians (jac calls), LU decompositions, linear solves, its accepted
      * steps, and the switches between the methods (RBS_STIFF_AUTO); nfev counts its RHS calls too */
     unsigned long njac, ndec, nsol, nros, nswitch;
+    /* the Radau method's work: its accepted steps, simplified Newton iterations (3 RHS calls each, counted
+     * in nfev too), real (γ) and complex (α ± iβ) decompositions and solves (the error estimate's solve is a
+     * real one); njac counts its Jacobians */
+    unsigned long nrad, nnewt, nrdec, nrsol, ncdec, ncsol;
 } rbs_integrator_stats;
 
 /* What the Rosenbrock method's extra work costs in RHS evaluations: the RHS-equivalent work of a run is
@@ -91,9 +104,22 @@ typedef struct rbs_integrator_stats {
 #define RBS_COST_JAC 2.3
 #define RBS_COST_DEC 6.6
 #define RBS_COST_SOL 0.5
+/* The Radau method's (same unit; callgrind of whip_probe, paper-geometry, traditional, 720 rad/s from its
+ * coast-down state, Radau only, 10 revolutions, the LU and solve functions kept out of line): a real
+ * decomposition (reduced 6×6 matrix and its LU: 1680 instructions), a complex one (3790), a real solve
+ * (reduction and triangular solves: 740), a complex one (2130); per Newton iteration the rest of the
+ * step's arithmetic (stage states, transformations, norms, starting values, dense output, step control)
+ * beyond its 3 RHS calls and 2 solves, fitted so that the formula gives the run's measured instructions:
+ * 1.3. The formula reproduces the integration's instructions within 0.4 % there and 1.3 % on the VP whip
+ * at 660 rad/s. */
+#define RBS_COST_NEWT 1.3
+#define RBS_COST_RDEC 1.3
+#define RBS_COST_RSOL 0.55
+#define RBS_COST_CDEC 2.85
+#define RBS_COST_CSOL 1.6
 double rbs_integrator_work(const rbs_integrator_stats *s);
 
-/* The method of the last accepted step: 0 Dormand–Prince, 1 Rosenbrock. */
+/* The method of the last accepted step: 0 Dormand–Prince, 1 the stiff method (Rosenbrock or Radau). */
 int rbs_integrator_method(const rbs_integrator *it);
 rbs_integrator_stats rbs_integrator_get_stats(const rbs_integrator *it);
 

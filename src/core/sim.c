@@ -56,12 +56,19 @@ static inline double dmin(double a, double b)
     return a < b ? a : b;
 }
 
+/* The stiff stretches' method of the default options: RODAS until Radau IIA is validated on the sweeps
+ * (doc/method.md §4); a measurement build may set it with -DRBS_SIM_STIFF_METHOD=1. */
+#ifndef RBS_SIM_STIFF_METHOD
+#define RBS_SIM_STIFF_METHOD RBS_STIFF_RODAS
+#endif
+
 void rbs_sim_opts_default(rbs_sim_opts *o)
 {
     *o = (rbs_sim_opts){.revolutions = 450, .transient = 300, .tolerance = 1e-8, .early_exit = 1, .spectrum_spr = 64,
                         .amp_spr = 1024, .settle_revs = 50, .settle_tol = 2e-4, .settle_ks = 0.2, .settle_reuse = 1,
                         .p1_repeat = 1, .shoot_after = 30, .fast = 1, .max_rhs_per_rev = RBS_SIM_MAX_RHS_PER_REV,
-                        .stiff = RBS_STIFF_AUTO, .stiff_spr = RBS_SIM_STIFF_SPR, .period_n = 1};
+                        .stiff = RBS_STIFF_AUTO, .stiff_spr = RBS_SIM_STIFF_SPR, .period_n = 1,
+                        .stiff_method = RBS_SIM_STIFF_METHOD};
 }
 
 int rbs_sim_opts_check(const rbs_sim_opts *o, rbs_error *err)
@@ -636,6 +643,8 @@ static void stats_add(rbs_integrator_stats *a, rbs_integrator_stats b)
 {
     a->nfev += b.nfev, a->naccept += b.naccept, a->nreject += b.nreject;
     a->njac += b.njac, a->ndec += b.ndec, a->nsol += b.nsol, a->nros += b.nros, a->nswitch += b.nswitch;
+    a->nrad += b.nrad, a->nnewt += b.nnewt, a->nrdec += b.nrdec, a->nrsol += b.nrsol, a->ncdec += b.ncdec;
+    a->ncsol += b.ncsol;
 }
 
 /* The state of one rbs_sim_run: set up once per speed, carried through the step loop (no allocation). */
@@ -723,6 +732,7 @@ static void sim_begin(sim_state *S, const rbs_rotor *rot, rbs_integrator *it, co
         /* the Rosenbrock method where the film makes the explicit steps shorter than T / stiff_spr */
         S->oo.stiff = S->o->stiff;
         S->oo.jac = rbs_rotor_jacobian_ode;
+        S->oo.stiff_method = S->o->stiff_method;
         S->oo.second_order = (size_t)S->np;
         S->oo.stiff_h = S->o->stiff_spr > 0 ? S->T / (double)S->o->stiff_spr : 0.0;
     }
