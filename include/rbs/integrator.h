@@ -105,18 +105,19 @@ typedef struct rbs_integrator_stats {
 #define RBS_COST_DEC 6.6
 #define RBS_COST_SOL 0.5
 /* The Radau method's (same unit; callgrind of whip_probe, paper-geometry, traditional, 720 rad/s from its
- * coast-down state, Radau only, 10 revolutions, the LU and solve functions kept out of line): a real
- * decomposition (reduced 6×6 matrix and its LU: 1680 instructions), a complex one (3790), a real solve
- * (reduction and triangular solves: 740), a complex one (2130); per Newton iteration the rest of the
- * step's arithmetic (stage states, transformations, norms, starting values, dense output, step control)
- * beyond its 3 RHS calls and 2 solves, fitted so that the formula gives the run's measured instructions:
- * 1.3. The formula reproduces the integration's instructions within 0.4 % there and 1.3 % on the VP whip
- * at 660 rad/s. */
-#define RBS_COST_NEWT 1.3
-#define RBS_COST_RDEC 1.3
-#define RBS_COST_RSOL 0.55
-#define RBS_COST_CDEC 2.85
-#define RBS_COST_CSOL 1.6
+ * coast-down state, Radau only, 10 revolutions, integrator_radau.c built with -fno-inline so that each
+ * operation is a function of its own): a real decomposition (the reduced 6×6 matrix, LAPACK's dgetf2 and
+ * dgetri: 7680 instructions), a complex one (zgetf2 and zgetri: 11 450), a real solve (the reduction and
+ * the 6×6 product with the inverse: 690), a complex one (2090); per Newton iteration the rest of the step's
+ * arithmetic (stage states, transformations, norms, starting values, dense output, step control) beyond
+ * its 3 RHS calls and 2 solves, fitted so that the formula gives the run's 78.8 M instructions: 0.6. The
+ * LAPACK calls are most of a decomposition at this size (dgetri alone 5000 instructions); a written-out
+ * 6×6 LU took 1680 and 3790 (doc/method.md §4), but linear algebra stays with LAPACK here. */
+#define RBS_COST_NEWT 0.6
+#define RBS_COST_RDEC 5.8
+#define RBS_COST_RSOL 0.52
+#define RBS_COST_CDEC 8.6
+#define RBS_COST_CSOL 1.57
 double rbs_integrator_work(const rbs_integrator_stats *s);
 
 /* The method of the last accepted step: 0 Dormand–Prince, 1 the stiff method (Rosenbrock or Radau). */

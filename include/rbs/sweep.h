@@ -45,6 +45,8 @@ typedef struct rbs_sweep_opts {
                                   0 (default): the Floquet shots' 1e-8. Opt-in (issue 24): 1e-6 halves the
                                   pass's evaluations and moved pump-default's exponents by < 3e-6 per
                                   revolution (doc/method.md §9) */
+    int stiff_method;          /* the stiff stretches' method (rbs/integrator.h): RBS_STIFF_RODAS (0, default)
+                                  or RBS_STIFF_RADAU; opt-in (issue 24, doc/method.md §4) */
     rbs_progress_fn progress;
     void *progress_ud;
     volatile const int *cancel; /* when it becomes non-zero the sweep stops with RBS_EINTR */

@@ -38,7 +38,8 @@ static void usage(FILE *f)
 {
     fprintf(f, "usage: rbsreport run VARIANT.ini... [-o DIR] [--template NAME] [--baseline DIR] [--max-shift W]\n"
                "         [--force] [sweep options: --method --mode --start --stop --step --revolutions --transient\n"
-               "          --tolerance --threads --quiet --no-fast-path --no-early-exit --lyapunov-tolerance]\n"
+               "          --tolerance --threads --quiet --no-fast-path --no-early-exit --lyapunov-tolerance\n"
+               "          --stiff-method]\n"
                "  writes DIR/<variant>/results.json, sweep-*.csv, report.pdf and DIR/index.pdf (default DIR: out);\n"
                "  each DIR/<variant>/ is replaced as a whole; a second run into DIR while one runs fails at once\n"
                "  --template NAME  design-review, nightly, paper or a .tmpl path (default: the variant's [report])\n"

@@ -123,6 +123,17 @@ int rbs_job_parse_option(rbs_job_args *a, const char *name, const char *value)
         a->lyap_tolerance = d;
         return 1;
     }
+    if (!strcmp(name, "stiff-method")) {
+        if (!strcmp(value, "rodas"))
+            a->stiff_method = RBS_STIFF_RODAS;
+        else if (!strcmp(value, "radau"))
+            a->stiff_method = RBS_STIFF_RADAU;
+        else {
+            rbs_cli_errorf("--stiff-method \"%s\": allowed rodas, radau", value);
+            return -1;
+        }
+        return 1;
+    }
     return 0;
 }
 
@@ -298,6 +309,10 @@ static void cache_key(const rbs_results *now, const rbs_sweep_opts *o, char *buf
         const size_t u = strlen(buf);
         snprintf(buf + u, n - u, "lyapunov_tolerance %.17g\n", o->lyap_tolerance);
     }
+    if (o->stiff_method != RBS_STIFF_RODAS) { /* opt-in (issue 24): the keys of runs without it are as before */
+        const size_t u = strlen(buf);
+        snprintf(buf + u, n - u, "stiff_method radau\n");
+    }
     if (now->bearing_data_sha256[0]) { /* the bearing model's table (model = table): an edited table sweeps again */
         const size_t u = strlen(buf);
         snprintf(buf + u, n - u, "bearing_data_sha256 %s\n", now->bearing_data_sha256);
@@ -434,6 +449,7 @@ static int prepare(const char *ini, const rbs_job_args *a, int loo, rbs_variant 
     o->early_exit = a->early_exit;
     o->coastdown = !a->no_coastdown;
     o->lyap_tolerance = a->lyap_tolerance;
+    o->stiff_method = a->stiff_method;
     o->cancel = (volatile const int *)a->cancel;
     return RBS_OK;
 }

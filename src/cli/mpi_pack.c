@@ -123,6 +123,7 @@ static const struct {
     {J_U32, offsetof(rbs_sweep_opts, spectrum_spr)},    {J_F64, offsetof(rbs_sweep_opts, max_order)},
     {J_U32, offsetof(rbs_sweep_opts, history_revs)},    {J_U32, offsetof(rbs_sweep_opts, history_spr)},
     {J_I32, offsetof(rbs_sweep_opts, coastdown)},      {J_I32, offsetof(rbs_sweep_opts, shooting)},
+    {J_I32, offsetof(rbs_sweep_opts, stiff_method)},
 };
 /* bytes of JOB_FIELDS[i] */
 static size_t job_field_size(size_t i)

@@ -63,8 +63,8 @@ static void rad_eig(double *gam, double *alp, double *bet)
 int rbs_integrator_radau_alloc(rbs_radau *r, size_t n)
 {
     memset(r, 0, sizeof *r);
-    r->blk = calloc(11 * n + n * n, sizeof *r->blk);
-    r->e2 = calloc(n * n, sizeof *r->e2);
+    r->blk = calloc(11 * n + 2 * n * n, sizeof *r->blk);
+    r->e2 = calloc(2 * n * n, sizeof *r->e2);
     r->piv1 = calloc(2 * n, sizeof *r->piv1);
     if (!r->blk || !r->e2 || !r->piv1) {
         rbs_integrator_radau_free(r);
@@ -74,7 +74,7 @@ int rbs_integrator_radau_alloc(rbs_radau *r, size_t n)
     double **a[] = {&r->z1, &r->z2, &r->z3, &r->f1, &r->f2, &r->f3, &r->cont, &r->c1, &r->c2, &r->c3, &r->scal};
     for (size_t k = 0; k < sizeof a / sizeof a[0]; k++, p += n)
         *a[k] = p;
-    r->e1 = p; /* m×m */
+    r->e1 = p; /* m×m, and dgetri's work behind it (n×n) */
     r->piv2 = r->piv1 + n;
     return RBS_OK;
 }
@@ -117,104 +117,52 @@ void rbs_integrator_radau_start(rbs_integrator *it)
     it->need_jac = 1;
 }
 
-/* LU with partial pivoting of the m×m column-major a in place (row k swapped with piv[k]); returns 0, or
- * k + 1 when column k has no non-zero pivot. Written out rather than LAPACK's dgetf2/zgetf2: at m = 6 their
- * per-column calls (idamax, swap, scal, ger) cost more than the arithmetic (callgrind, doc/method.md §4). */
-static int lu_real(double *a, size_t m, size_t *piv)
+/* The m×m column-major matrix a replaced by its inverse: LU with partial pivoting and the inverse from it
+ * (LAPACK dgetf2 + dgetri, zgetf2 + zgetri, the _work calls on the workspace: no allocation; work holds m×m
+ * entries), so that each of the step's solves is one m×m product, as in the Rosenbrock method. At m = 6
+ * this is cheaper than dgetrf + dgetrs per solve (callgrind, doc/method.md §4). Returns LAPACK's info: 0, or
+ * k + 1 when U(k, k) is 0. */
+static int lu_real(double *a, size_t m, lapack_int *piv, double *work)
 {
-    for (size_t k = 0; k < m; k++) {
-        size_t p = k;
-        double big = fabs(a[k * m + k]);
-        for (size_t i = k + 1; i < m; i++)
-            if (fabs(a[k * m + i]) > big)
-                big = fabs(a[k * m + i]), p = i;
-        piv[k] = p;
-        if (!(big > 0.0))
-            return (int)k + 1;
-        if (p != k)
-            for (size_t j = 0; j < m; j++) {
-                const double t = a[j * m + k];
-                a[j * m + k] = a[j * m + p], a[j * m + p] = t;
-            }
-        const double inv = 1.0 / a[k * m + k];
-        for (size_t i = k + 1; i < m; i++)
-            a[k * m + i] *= inv;
-        for (size_t j = k + 1; j < m; j++) {
-            const double akj = a[j * m + k];
-            for (size_t i = k + 1; i < m; i++)
-                a[j * m + i] -= a[k * m + i] * akj;
-        }
-    }
-    return 0;
+    const lapack_int mm = (lapack_int)m;
+    lapack_int info = LAPACKE_dgetf2_work(LAPACK_COL_MAJOR, mm, mm, a, mm, piv);
+    if (info == 0)
+        info = LAPACKE_dgetri_work(LAPACK_COL_MAJOR, mm, a, mm, piv, work, mm * mm);
+    return (int)info;
 }
 
-static int lu_complex(double complex *a, size_t m, size_t *piv)
+static int lu_complex(double complex *a, size_t m, lapack_int *piv, double complex *work)
 {
-    for (size_t k = 0; k < m; k++) {
-        size_t p = k;
-        double big = fabs(creal(a[k * m + k])) + fabs(cimag(a[k * m + k]));
-        for (size_t i = k + 1; i < m; i++) {
-            const double v = fabs(creal(a[k * m + i])) + fabs(cimag(a[k * m + i]));
-            if (v > big)
-                big = v, p = i;
-        }
-        piv[k] = p;
-        if (!(big > 0.0))
-            return (int)k + 1;
-        if (p != k)
-            for (size_t j = 0; j < m; j++) {
-                const double complex t = a[j * m + k];
-                a[j * m + k] = a[j * m + p], a[j * m + p] = t;
-            }
-        const double complex inv = 1.0 / a[k * m + k];
-        for (size_t i = k + 1; i < m; i++)
-            a[k * m + i] *= inv;
-        for (size_t j = k + 1; j < m; j++) {
-            const double complex akj = a[j * m + k];
-            for (size_t i = k + 1; i < m; i++)
-                a[j * m + i] -= a[k * m + i] * akj;
-        }
-    }
-    return 0;
+    const lapack_int mm = (lapack_int)m;
+    lapack_int info = LAPACKE_zgetf2_work(LAPACK_COL_MAJOR, mm, mm, a, mm, piv);
+    if (info == 0)
+        info = LAPACKE_zgetri_work(LAPACK_COL_MAJOR, mm, a, mm, piv, work, mm * mm);
+    return (int)info;
 }
 
-/* b = (LU)⁻¹ b with lu_real's factors */
-static void lus_real(const double *a, size_t m, const size_t *piv, double *b)
+/* b = a b with lu_real's inverse a */
+static void lus_real(const double *a, size_t m, double *b)
 {
-    for (size_t k = 0; k < m; k++) {
-        if (piv[k] != k) {
-            const double t = b[k];
-            b[k] = b[piv[k]], b[piv[k]] = t;
-        }
-        const double bk = b[k];
-        for (size_t i = k + 1; i < m; i++)
-            b[i] -= a[k * m + i] * bk;
+    double w[RBS_INTEG_ROS_NMAX];
+    for (size_t i = 0; i < m; i++) {
+        double s = 0.0;
+        for (size_t j = 0; j < m; j++)
+            s += a[j * m + i] * b[j];
+        w[i] = s;
     }
-    for (size_t k = m; k-- > 0;) {
-        b[k] /= a[k * m + k];
-        const double bk = b[k];
-        for (size_t i = 0; i < k; i++)
-            b[i] -= a[k * m + i] * bk;
-    }
+    memcpy(b, w, m * sizeof *b);
 }
 
-static void lus_complex(const double complex *a, size_t m, const size_t *piv, double complex *b)
+static void lus_complex(const double complex *a, size_t m, double complex *b)
 {
-    for (size_t k = 0; k < m; k++) {
-        if (piv[k] != k) {
-            const double complex t = b[k];
-            b[k] = b[piv[k]], b[piv[k]] = t;
-        }
-        const double complex bk = b[k];
-        for (size_t i = k + 1; i < m; i++)
-            b[i] -= a[k * m + i] * bk;
+    double complex w[RBS_INTEG_ROS_NMAX];
+    for (size_t i = 0; i < m; i++) {
+        double complex s = 0.0;
+        for (size_t j = 0; j < m; j++)
+            s += a[j * m + i] * b[j];
+        w[i] = s;
     }
-    for (size_t k = m; k-- > 0;) {
-        b[k] /= a[k * m + k];
-        const double complex bk = b[k];
-        for (size_t i = 0; i < k; i++)
-            b[i] -= a[k * m + i] * bk;
-    }
+    memcpy(b, w, m * sizeof *b);
 }
 
 /* E1 = γ/h I − J (or the reduced γ/h I − B − A h/γ), LU-factored in place; non-zero when singular. */
@@ -233,7 +181,7 @@ static int rad_dec_real(rbs_integrator *it, double fac)
                 E[j * n + i] = -J[i * n + j] + (i == j ? fac : 0.0);
     }
     it->st.nrdec++;
-    return lu_real(E, m, it->rad.piv1);
+    return lu_real(E, m, it->rad.piv1, E + n * n);
 }
 
 /* E2 = c I − J, c = (α + iβ)/h (or the reduced c I − B − A/c), LU-factored in place. */
@@ -253,7 +201,7 @@ static int rad_dec_complex(rbs_integrator *it, double complex c)
                 E[j * n + i] = -J[i * n + j] + (i == j ? c : 0.0);
     }
     it->st.ncdec++;
-    return lu_complex(E, m, it->rad.piv2);
+    return lu_complex(E, m, it->rad.piv2, E + n * n);
 }
 
 /* x = (fac I − J)⁻¹ x in place (with rad_dec_real's factors). */
@@ -263,7 +211,7 @@ static void rad_sol_real(rbs_integrator *it, double fac, double *x)
     const double *J = it->J;
     it->st.nrsol++;
     if (m == n) {
-        lus_real(it->rad.e1, n, it->rad.piv1, x);
+        lus_real(it->rad.e1, n, x);
         return;
     }
     /* v-part: r_v + A r_q / c, solved; then q = (r_q + v) / c */
@@ -273,7 +221,7 @@ static void rad_sol_real(rbs_integrator *it, double fac, double *x)
             s += J[(m + i) * n + j] * x[j];
         x[m + i] += s / fac;
     }
-    lus_real(it->rad.e1, m, it->rad.piv1, x + m);
+    lus_real(it->rad.e1, m, x + m);
     for (size_t i = 0; i < m; i++)
         x[i] = (x[i] + x[m + i]) / fac;
 }
@@ -288,7 +236,7 @@ static void rad_sol_complex(rbs_integrator *it, double complex c, double *xr, do
     if (m == n) {
         for (size_t i = 0; i < n; i++)
             b[i] = xr[i] + I * xi[i];
-        lus_complex(it->rad.e2, n, it->rad.piv2, b);
+        lus_complex(it->rad.e2, n, b);
         for (size_t i = 0; i < n; i++)
             xr[i] = creal(b[i]), xi[i] = cimag(b[i]);
         return;
@@ -302,7 +250,7 @@ static void rad_sol_complex(rbs_integrator *it, double complex c, double *xr, do
         }
         b[i] = xr[m + i] + I * xi[m + i] + (sr + I * si) * ci;
     }
-    lus_complex(it->rad.e2, m, it->rad.piv2, b);
+    lus_complex(it->rad.e2, m, b);
     for (size_t i = 0; i < m; i++) {
         xr[m + i] = creal(b[i]), xi[m + i] = cimag(b[i]);
         const double complex q = (xr[i] + I * xi[i] + b[i]) * ci;

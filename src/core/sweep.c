@@ -135,6 +135,7 @@ void rbs_sweep_sim_opts(const rbs_sweep_opts *o, int history, int coast, rbs_sim
     so->revolutions = o->s.revolutions;
     so->transient = o->s.transient;
     so->tolerance = o->s.tolerance;
+    so->stiff_method = o->stiff_method;
     so->early_exit = o->early_exit;
     so->spectrum_spr = o->spectrum_spr;
     so->fast = o->fast;

@@ -25,9 +25,9 @@ typedef struct rbs_radau {
     unsigned long nacc; /* accepted Radau steps since the switch */
     double gam, alp, bet, fnewt; /* γ, α, β of A⁻¹'s eigenvalues; Newton's stopping accuracy */
     double *blk, *z1, *z2, *z3, *f1, *f2, *f3, *cont, *c1, *c2, *c3, *scal;
-    double *e1;                 /* γ/h I − J (m×m, column-major, LU-factored) */
-    double complex *e2;         /* (α + iβ)/h I − J (m×m, column-major, LU-factored) */
-    size_t *piv1, *piv2;
+    double *e1;                 /* (γ/h I − J)⁻¹ (m×m, column-major), then dgetri's work */
+    double complex *e2;         /* ((α + iβ)/h I − J)⁻¹ (m×m, column-major), then zgetri's work */
+    lapack_int *piv1, *piv2;    /* LAPACK's pivots of e1 and e2 */
 } rbs_radau;
 
 struct rbs_integrator;

@@ -25,6 +25,8 @@ typedef struct rbs_job_args {
     int no_coastdown;           /* --no-coastdown: a continuation sweep without its coast-downs */
     double lyap_tolerance;      /* --lyapunov-tolerance: the Lyapunov tangent runs' tolerance (0: the
                                    shots' 1e-8; issue 24, opt-in; part of the cache key when set) */
+    int stiff_method;           /* --stiff-method: RBS_STIFF_RODAS (default) or RBS_STIFF_RADAU (issue 24, opt-in;
+                                   part of the cache key when not the default) */
     int use_cache;              /* run: reuse DIR/results.json when its inputs and settings match */
     int force;                  /* with use_cache: sweep anyway */
     volatile sig_atomic_t *cancel;
@@ -109,7 +111,8 @@ void rbs_job_verdict_line(const rbs_results *r, int m, int conclusive, char *buf
         {"transient", required_argument, 0, 1}, {"tolerance", required_argument, 0, 1},                     \
         {"threads", required_argument, 0, 1}, {"quiet", no_argument, 0, 1},                                 \
         {"no-fast-path", no_argument, 0, 1}, {"no-early-exit", no_argument, 0, 1},                         \
-        {"no-coastdown", no_argument, 0, 1}, {"lyapunov-tolerance", required_argument, 0, 1}
+        {"no-coastdown", no_argument, 0, 1}, {"lyapunov-tolerance", required_argument, 0, 1},             \
+        {"stiff-method", required_argument, 0, 1}
 
 /* Parse the common sweep options (--method --mode --start --stop --step --revolutions --transient
  * --tolerance --threads --quiet --no-fast-path --no-early-exit -o). Returns 1 when the option was
