@@ -235,6 +235,88 @@ static void test_field_table(void **state)
     assert_ptr_equal(rbs_speed_fields(NULL), fs);
 }
 
+/* rbs_results_copy_method (issue 24: a review case's sweep reused): every array is copied (equal content, its
+ * own memory), the identity of the destination method stays, the source is untouched. */
+static double *filled(size_t n, double base)
+{
+    double *p = malloc(n * sizeof *p);
+    assert_non_null(p);
+    for (size_t i = 0; i < n; i++)
+        p[i] = base + 0.0137 * (double)i;
+    return p;
+}
+
+static void test_copy_method(void **state)
+{
+    (void)state;
+    rbs_results *a = NULL, *b = NULL;
+    rbs_error err = RBS_ERROR_INIT;
+    assert_int_equal(rbs_results_new(&a, &err), RBS_OK);
+    assert_int_equal(rbs_results_new(&b, &err), RBS_OK);
+    const int S = RBS_METHOD_TRAD, D = RBS_METHOD_VP;
+    assert_int_equal(rbs_results_alloc_method(a, S, 3, &err), RBS_OK);
+    assert_int_equal(rbs_results_alloc_coast(a, S, 3, &err), RBS_OK);
+    assert_int_equal(rbs_results_alloc_hist(a, S, 2, &err), RBS_OK);
+    rbs_method_result *s = &a->methods[S];
+    for (size_t i = 0; i < 3; i++) {
+        s->speeds[i].speed = 100.0 + 7.25 * (double)i;
+        s->speeds[i].n_poincare = 2 + i;
+        s->speeds[i].poincare = filled(8 * (2 + i), 1.0 + (double)i);
+        s->speeds[i].n_spectrum = 5;
+        s->speeds[i].spectrum_y1 = filled(5, 2.385);
+        s->speeds[i].spectrum_y2 = filled(5, 3.385);
+        s->speeds[i].n_fullspec = 9;
+        s->speeds[i].fullspec_disk = filled(9, 4.385);
+        s->speeds[i].fullspec_journal = filled(9, 5.385);
+        s->modes[i].logdec[0] = 0.0713 * (double)(i + 1);
+    }
+    s->n_coast = 2;
+    s->coast[0].n_poincare = 1;
+    s->coast[0].poincare = filled(8, 6.385);
+    for (size_t h = 0; h < 2; h++) {
+        s->hist[h].n = 4;
+        s->hist[h].data = filled(4 * 8, 7.385 + (double)h);
+    }
+    s->events[RBS_EV_CRITICAL].value = 331.0;
+    s->rhs_evals = 11627979;
+    assert_int_equal(rbs_results_alloc_method(b, D, 1, &err), RBS_OK); /* old records, released by the copy */
+    rbs_error_clear(&err);
+    assert_int_equal(rbs_results_copy_method(b, 7, s, &err), RBS_EINVAL);
+    assert_int_equal(rbs_results_copy_method(b, D, NULL, &err), RBS_EINVAL);
+    assert_int_equal(rbs_results_copy_method(b, D, s, &err), RBS_OK);
+    const rbs_method_result *d = &b->methods[D];
+    assert_int_equal(d->method, D);
+    assert_string_equal(d->name, rbs_method_name(D));
+    assert_int_equal(d->present, 1);
+    assert_int_equal(d->n_speeds, 3);
+    assert_int_equal(d->n_coast, 2);
+    assert_int_equal(d->cap_coast, 3);
+    assert_int_equal(d->n_hist, 2);
+    assert_int_equal(d->rhs_evals, 11627979);
+    assert_true(d->events[RBS_EV_CRITICAL].value == 331.0);
+    for (size_t i = 0; i < 3; i++) {
+        const rbs_speed_result *x = &s->speeds[i], *y = &d->speeds[i];
+        assert_true(y->poincare != x->poincare && y->spectrum_y1 != x->spectrum_y1 && y->fullspec_disk != x->fullspec_disk);
+        assert_memory_equal(y->poincare, x->poincare, 8 * x->n_poincare * sizeof(double));
+        assert_memory_equal(y->spectrum_y1, x->spectrum_y1, 5 * sizeof(double));
+        assert_memory_equal(y->spectrum_y2, x->spectrum_y2, 5 * sizeof(double));
+        assert_memory_equal(y->fullspec_disk, x->fullspec_disk, 9 * sizeof(double));
+        assert_memory_equal(y->fullspec_journal, x->fullspec_journal, 9 * sizeof(double));
+        assert_true(y->speed == x->speed && d->modes[i].logdec[0] == s->modes[i].logdec[0]);
+    }
+    assert_true(d->modes != s->modes && d->coast != s->coast && d->hist != s->hist);
+    assert_memory_equal(d->coast[0].poincare, s->coast[0].poincare, 8 * sizeof(double));
+    assert_null(d->coast[1].poincare);
+    for (size_t h = 0; h < 2; h++) {
+        assert_true(d->hist[h].data != s->hist[h].data);
+        assert_memory_equal(d->hist[h].data, s->hist[h].data, 32 * sizeof(double));
+    }
+    assert_string_equal(s->name, rbs_method_name(S)); /* the source keeps its own */
+    rbs_results_free(a); /* the copy owns its memory: still readable after the source is gone */
+    assert_true(d->hist[1].data[31] == 7.385 + 1.0 + 0.0137 * 31.0);
+    rbs_results_free(b);
+}
+
 TEST_MAIN(
           cmocka_unit_test(test_alloc), cmocka_unit_test(test_method_list),
-          cmocka_unit_test(test_field_table))
+          cmocka_unit_test(test_field_table), cmocka_unit_test(test_copy_method))

@@ -318,6 +318,13 @@ int rbs_results_alloc_coast(rbs_results *r, int method, size_t n, rbs_error *err
  * malloc'ed (n × 8 doubles); rbs_results_free frees it. */
 int rbs_results_alloc_hist(rbs_results *r, int method, size_t n_hist, rbs_error *err);
 
+/* Copy the record src of one method (of other results: its speeds, coast-down, modes and histories with
+ * every array they own, its events, Floquet, criteria and derived fields) into the method `method` of r,
+ * releasing that method's old records; the identity of r's method (method, name, title, short_title,
+ * rank, colour) stays r's. A review case's sweep reused from another case's (doc/method.md §8.1).
+ * RBS_OK; RBS_EINVAL when r does not list method; RBS_ENOMEM (r's method is then not present). */
+int rbs_results_copy_method(rbs_results *r, int method, const rbs_method_result *src, rbs_error *err);
+
 /* Ownership: every pointer inside rbs_results (samples, speeds[i].poincare / spectrum_y1 / spectrum_y2,
  * coast and its slots' arrays, modes, hist, hist[i].data, rank_busy, rank_cpu) is malloc'ed and freed by rbs_results_free. */
 

@@ -33,6 +33,7 @@
 #include "rbs/report.h"
 #include "rbs/report_text.h"
 #include "rbs/template.h"
+#include "rbs/warnings.h"
 
 static void usage(FILE *f)
 {
@@ -204,6 +205,7 @@ static void case_row_verdict(rbs_case_row *cr, const rbs_results *r)
 typedef struct presweep {
     rbs_file_set set;
     int begun, st, cached;
+    unsigned reused; /* the methods whose sweep was copied (rbs_job_args.reused) */
     rbs_results *r;
     rbs_error err;
     char dir[4096];
@@ -219,7 +221,8 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
  * the ranks instead). */
 #ifndef RBS_HAVE_MPI
 static void presweep_cases(const run_state *rs, const char *ini, const rbs_job_args *a, const char *vname,
-                           const rbs_variant_case *list, size_t nc, presweep *pre)
+                           const rbs_variant_case *list, size_t nc, const rbs_method_result *(*reuse)[RBS_NMETHODS],
+                           presweep *pre)
 {
     for (size_t i = 0; i < nc; i++) {
         pre[i].st = RBS_OK;
@@ -233,7 +236,7 @@ static void presweep_cases(const run_state *rs, const char *ini, const rbs_job_a
         pre[i].begun = pre[i].st == RBS_OK;
     }
     const int nt = a->threads ? (int)a->threads : omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) default(none) shared(pre, list, nc, a, ini)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) default(none) shared(pre, list, nc, a, ini, reuse)
     for (size_t i = 0; i < nc; i++) {
         if (list[i].n == 0 || !pre[i].begun)
             continue;
@@ -243,11 +246,39 @@ static void presweep_cases(const run_state *rs, const char *ini, const rbs_job_a
         ca.case_name = list[i].name;
         ca.outdir = pre[i].dir;
         ca.set = &pre[i].set;
+        for (int m = 0; m < RBS_NMETHODS; m++)
+            ca.reuse[m] = reuse[i][m];
+        ca.reused = &pre[i].reused;
         char out[4096];
         pre[i].st = rbs_job_sweep(ini, &ca, &pre[i].r, out, sizeof out, &pre[i].cached, &pre[i].err);
     }
 }
 #endif
+
+/* Which method sweeps of the cases are those of the variant as written (issue 24, doc/method.md §8.1): case i's
+ * method m is reuse[i][m] = &r->methods[m] when the variant as written was swept in this run (not read from
+ * the cache), its results are conclusive, and the case's rbs_job_method_key for m is the variant's (the case
+ * overrides only keys m does not read: sens-tau0-lo/-hi for vp); NULL otherwise (swept). Not under MPI. */
+static void reuse_plan(const rbs_job_args *a, const rbs_index_row *base_row, const rbs_results *r,
+                       const rbs_variant_case *list, size_t nc, const rbs_method_result *(*reuse)[RBS_NMETHODS])
+{
+#ifdef RBS_HAVE_MPI
+    (void)a, (void)base_row, (void)r, (void)list, (void)nc, (void)reuse;
+#else
+    if (base_row->cached || !rbs_warnings_conclusive(r, NULL, 0, NULL, NULL))
+        return;
+    char *k0 = malloc(2 * RBS_JOB_METHOD_KEY_MAX), *k1 = k0 ? k0 + RBS_JOB_METHOD_KEY_MAX : NULL;
+    for (int m = 0; k0 && m < RBS_NMETHODS; m++) {
+        if (!r->methods[m].present || (a->method >= 0 && a->method != m) ||
+            !rbs_job_method_key(NULL, m, k0, RBS_JOB_METHOD_KEY_MAX))
+            continue;
+        for (size_t i = 0; i < nc; i++)
+            if (list[i].n > 0 && rbs_job_method_key(&list[i], m, k1, RBS_JOB_METHOD_KEY_MAX) && !strcmp(k0, k1))
+                reuse[i][m] = &r->methods[m];
+    }
+    free(k0);
+#endif
+}
 
 /* The review cases of a variant whose sweep r is done (doc/method.md §8.1): the variant as written is row 0
  * (named by a case without overrides, such as api610's as-new, else "as-written"); every case with overrides
@@ -289,6 +320,13 @@ static int run_cases(run_state *rs, const char *ini, const rbs_job_args *a, cons
     size_t k = 0, nk = 0;
     for (size_t i = 0; i < nc; i++)
         nk += list[i].n > 0;
+    const rbs_method_result *(*reuse)[RBS_NMETHODS] = calloc(nc, sizeof *reuse);
+    if (!reuse) {
+        free(list);
+        free(rows);
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory for the cases of %s", ini);
+    }
+    reuse_plan(a, base_row, r, list, nc, reuse);
     presweep *pre = NULL;
 #ifndef RBS_HAVE_MPI
     if (nk > 1 && (a->threads ? a->threads : (unsigned)omp_get_max_threads()) > 1) {
@@ -296,7 +334,7 @@ static int run_cases(run_state *rs, const char *ini, const rbs_job_args *a, cons
         if (pre) {
             if (!a->quiet)
                 fprintf(stderr, "rbsreport: %s: sweeping %zu cases side by side\n", base_row->name, nk);
-            presweep_cases(rs, ini, a, base_row->name, list, nc, pre);
+            presweep_cases(rs, ini, a, base_row->name, list, nc, reuse, pre);
         }
     }
 #endif
@@ -310,7 +348,10 @@ static int run_cases(run_state *rs, const char *ini, const rbs_job_args *a, cons
         rbs_index_row crow = *base_row;
         rbs_error e2;
         rbs_error_clear(&e2);
-        const int cs = run_variant(rs, ini, a, &crow, list[i].name, cr, pre ? &pre[i] : NULL, &e2);
+        rbs_job_args ca = *a; /* a case swept here (not side by side): its reused sweeps as well */
+        for (int m = 0; m < RBS_NMETHODS; m++)
+            ca.reuse[m] = reuse[i][m];
+        const int cs = run_variant(rs, ini, &ca, &crow, list[i].name, cr, pre ? &pre[i] : NULL, &e2);
         if (cs == RBS_OK) {
             cr->ok = 1;
             snprintf(cr->results, sizeof cr->results, "cases/%s/results.json", list[i].name);
@@ -333,6 +374,7 @@ static int run_cases(run_state *rs, const char *ini, const rbs_job_args *a, cons
             rbs_file_set_abort(&pre[i].set);
     }
     free(pre);
+    free(reuse);
     free(list);
     if (st != RBS_OK) {
         case_rows_free(rows, n);
@@ -470,6 +512,7 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
     int cached = 0, st;
     char dkey[RBS_JOB_KEY_MAX] = "";
     set_writer writer = {.started = 0, .st = RBS_OK};
+    unsigned reused = 0;
     if (pre) { /* swept already (presweep_cases): take over its set and results */
         if (!pre->begun) {
             if (err)
@@ -481,6 +524,7 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
         r = pre->r;
         pre->r = NULL;
         cached = pre->cached;
+        reused = pre->reused;
         st = pre->st;
         if (st != RBS_OK && err)
             *err = pre->err;
@@ -493,6 +537,7 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
         a.set = &set;
         rbs_job_args sa = a; /* the set's writing deferred to beside the report (not the cases' sweeps) */
         sa.defer_key = dkey;
+        sa.reused = &reused;
         st = rbs_job_sweep(ini, &sa, &r, dir, sizeof dir, &cached, err);
         if (st == RBS_OK && !cached)
             set_writer_start(&writer, &set, r, dkey);
@@ -507,6 +552,11 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
         if (!a.quiet)
             fprintf(stderr, "rbsreport: %s%s%s: %s\n", r->variant_name, case_name ? ": case " : "",
                     case_name ? case_name : "", cached ? "inputs unchanged, cached sweeps reused" : "swept");
+        for (int m = 0; m < RBS_NMETHODS && !a.quiet; m++) /* issue 24: a method sweep copied, not swept */
+            if (reused & (1u << m))
+                fprintf(stderr, "rbsreport: %s: case %s: %s sweep reused from the variant as written (the case "
+                                "overrides no input that method reads)\n",
+                        r->variant_name, case_name ? case_name : "", rbs_method_name(m));
         if (rs->baseline) {
             snprintf(bp, sizeof bp, "%s/%s%s/results.json", rs->baseline, r->variant_name, sub);
             if (access(bp, F_OK) != 0) {

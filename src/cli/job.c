@@ -22,6 +22,7 @@
 #include <unistd.h>
 
 #include "rbs/cli.h"
+#include "rbs/coeff_source.h"
 #include "rbs/report_text.h"
 #include "rbs/file.h"
 #include "rbs/wear.h"
@@ -312,6 +313,43 @@ size_t rbs_job_set_names(const char *const **names)
     return sizeof n / sizeof n[0];
 }
 
+/* Is key ("section.name") in the section of another method's coefficient source than m's? */
+static int foreign_key(const char *key, int m)
+{
+    for (size_t k = 0; k < rbs_coeff_source_count(); k++) {
+        const rbs_coeff_source_type *t = rbs_coeff_source_at(k);
+        const size_t n = t->section ? strlen(t->section) : 0;
+        if ((int)k != m && n && !strncmp(key, t->section, n) && key[n] == '.')
+            return 1;
+    }
+    return 0;
+}
+
+int rbs_job_method_key(const rbs_variant_case *c, int m, char *buf, size_t len)
+{
+    const rbs_case_override *ov[RBS_MAX_CASE_OVERRIDES];
+    size_t n = 0;
+    for (size_t i = 0; c && i < c->n && n < RBS_MAX_CASE_OVERRIDES; i++)
+        if (!foreign_key(c->over[i].key, m))
+            ov[n++] = &c->over[i];
+    for (size_t i = 1; i < n; i++) /* by key, then value: the order they are written in does not matter */
+        for (size_t j = i; j > 0; j--) {
+            const int d = strcmp(ov[j - 1]->key, ov[j]->key);
+            if (d < 0 || (d == 0 && strcmp(ov[j - 1]->value, ov[j]->value) <= 0))
+                break;
+            const rbs_case_override *t = ov[j];
+            ov[j] = ov[j - 1];
+            ov[j - 1] = t;
+        }
+    size_t used = 0;
+    int w = snprintf(buf, len, "method %s\n", rbs_method_name(m));
+    for (size_t i = 0; w >= 0 && (size_t)w < len - used && i < n; i++) {
+        used += (size_t)w;
+        w = snprintf(buf + used, len - used, "%s = %s\n", ov[i]->key, ov[i]->value);
+    }
+    return w >= 0 && (size_t)w < len - used;
+}
+
 size_t rbs_job_variant_cases(const char *ini, rbs_variant_case *cases, size_t max)
 {
     rbs_variant *v = calloc(1, sizeof *v);
@@ -527,6 +565,62 @@ int rbs_job_write_set(const rbs_file_set *set, const rbs_results *r, const char 
     return st;
 }
 
+#ifndef RBS_HAVE_MPI
+/* The method's wear margin as a sweep leaves it: not computed (wear_margins makes it for the variant as
+ * written only, and a copied record may come from there). */
+static void wear_clear(rbs_method_result *mr)
+{
+    mr->wear_computed = 0;
+    mr->wear_orbit_factor = mr->wear_orbit_mu_new = mr->wear_linear_factor = mr->wear_logdec_new = 0.0;
+    mr->wear_orbit_kind[0] = mr->wear_linear_kind[0] = mr->wear_reason[0] = '\0';
+}
+
+/* rbs_sweep_run of v into *r, the methods of a->reuse copied instead of swept (issue 24). A method's record
+ * depends on the other methods of its sweep in one place only: an inconclusive sweep (rbs/warnings.h) clears
+ * every method's events and verdict. The caller's records are of conclusive results; when the combined
+ * results are not conclusive, everything is swept again into fresh results, as without reuse. */
+static int sweep_reusing(const rbs_variant *v, const rbs_sweep_opts *o, const rbs_job_args *a, rbs_results **r,
+                         rbs_error *err)
+{
+    unsigned mask = 0;
+    int left = 0;
+    rbs_sweep_opts os = *o;
+    for (int m = 0; m < RBS_NMETHODS; m++) {
+        if (o->run_method[m] && a->reuse[m] && a->reuse[m]->present)
+            mask |= 1u << m;
+        else
+            left += !!o->run_method[m];
+    }
+    if (a->reused)
+        *a->reused = 0;
+    if (!mask || !left) /* nothing to copy, or nothing left to sweep: the sweep as ever */
+        return rbs_sweep_run(&v->model, o, v->report_speeds, v->n_report_speeds, *r, err);
+    for (int m = 0; m < RBS_NMETHODS; m++)
+        if (mask & (1u << m))
+            os.run_method[m] = 0;
+    int st = rbs_sweep_run(&v->model, &os, v->report_speeds, v->n_report_speeds, *r, err);
+    for (int m = 0; m < RBS_NMETHODS && st == RBS_OK; m++)
+        if (mask & (1u << m)) {
+            st = rbs_results_copy_method(*r, m, a->reuse[m], err);
+            if (st == RBS_OK)
+                wear_clear(&(*r)->methods[m]);
+        }
+    if (st != RBS_OK || rbs_warnings_conclusive(*r, NULL, 0, NULL, NULL)) {
+        if (st == RBS_OK && a->reused)
+            *a->reused = mask;
+        return st;
+    }
+    rbs_results_free(*r); /* not conclusive together: sweep every method */
+    *r = NULL;
+    st = rbs_results_new(r, err);
+    if (st == RBS_OK)
+        st = rbs_variant_describe(v, *r, err);
+    if (st == RBS_OK)
+        st = rbs_sweep_run(&v->model, o, v->report_speeds, v->n_report_speeds, *r, err);
+    return st;
+}
+#endif
+
 int rbs_job_sweep(const char *ini, const rbs_job_args *a, rbs_results **out, char *outdir, size_t outdir_len,
                   int *cached, rbs_error *err)
 {
@@ -580,7 +674,7 @@ int rbs_job_sweep(const char *ini, const rbs_job_args *a, rbs_results **out, cha
         st = rbs_mpi_sweep_run(ini, &v.model, &o, v.report_speeds, v.n_report_speeds, r, err);
 #else
     if (st == RBS_OK)
-        st = rbs_sweep_run(&v.model, &o, v.report_speeds, v.n_report_speeds, r, err);
+        st = sweep_reusing(&v, &o, a, &r, err);
 #endif
     if (st == RBS_OK && v.n_cases > 0 && !(a->case_name && *a->case_name) && v.operating.given)
         st = wear_margins(&v, r, err);

@@ -106,6 +106,7 @@ static void trad_describe(const rbs_model *m, char *buf, size_t len)
 const rbs_coeff_source_type rbs_coeff_source_traditional = {
     .name = "traditional",
     .title = "constant v_z (or the bulk-flow leakage velocity), z and tau0 (1 - eps)^b",
+    .section = "traditional",
     .alloc = trad_alloc,
     .free = trad_free,
     .prepare = trad_prepare,

@@ -461,6 +461,7 @@ static void vp_describe(const rbs_model *m, char *buf, size_t len)
 const rbs_coeff_source_type rbs_coeff_source_vp = {
     .name = "vp",
     .title = "v_z, z and tau from the RBF response surfaces of the samples",
+    .section = "vp",
     .alloc = vp_alloc,
     .free = vp_free,
     .prepare = vp_prepare,

@@ -331,6 +331,100 @@ int rbs_results_alloc_coast(rbs_results *r, int method, size_t n, rbs_error *err
     return RBS_OK;
 }
 
+/* A copy of n doubles at p (NULL for none); *fail set when out of memory. */
+static double *dup_doubles(const double *p, size_t n, int *fail)
+{
+    if (!p || !n)
+        return NULL;
+    double *q = malloc(n * sizeof *q);
+    if (!q) {
+        *fail = 1;
+        return NULL;
+    }
+    memcpy(q, p, n * sizeof *q);
+    return q;
+}
+
+/* n speed slots copied with their arrays (NULL for n = 0); *fail set when out of memory (the slots made so
+ * far are returned, for slots_release). */
+static rbs_speed_result *dup_slots(const rbs_speed_result *s, size_t n, int *fail)
+{
+    if (!s || !n)
+        return NULL;
+    rbs_speed_result *d = malloc(n * sizeof *d);
+    if (!d) {
+        *fail = 1;
+        return NULL;
+    }
+    memcpy(d, s, n * sizeof *d);
+    for (size_t i = 0; i < n; i++) {
+        d[i].poincare = dup_doubles(s[i].poincare, s[i].n_poincare * 8, fail); /* RBS_NPC values a point */
+        d[i].spectrum_y1 = dup_doubles(s[i].spectrum_y1, s[i].n_spectrum, fail);
+        d[i].spectrum_y2 = dup_doubles(s[i].spectrum_y2, s[i].n_spectrum, fail);
+        d[i].fullspec_disk = dup_doubles(s[i].fullspec_disk, s[i].n_fullspec, fail);
+        d[i].fullspec_journal = dup_doubles(s[i].fullspec_journal, s[i].n_fullspec, fail);
+        d[i].hist = dup_doubles(s[i].hist, s[i].n_hist * 8, fail);
+    }
+    return d;
+}
+
+int rbs_results_copy_method(rbs_results *r, int method, const rbs_method_result *src, rbs_error *err)
+{
+    rbs_method_result *m = NULL;
+    if (!src)
+        return rbs_error_set(err, RBS_EINVAL, "rbs_results_copy_method: bad argument");
+    int st = method_for(r, method, src->n_speeds, sizeof(rbs_speed_result), "rbs_results_copy_method", "speeds", &m,
+                        err);
+    if (st != RBS_OK)
+        return st;
+    method_release(m);
+    const rbs_method_result id = *m; /* the identity kept */
+    *m = *src;
+    m->method = id.method;
+    memcpy(m->name, id.name, sizeof m->name);
+    memcpy(m->title, id.title, sizeof m->title);
+    memcpy(m->short_title, id.short_title, sizeof m->short_title);
+    m->rank = id.rank;
+    m->colour = id.colour;
+    int fail = 0;
+    m->speeds = dup_slots(src->speeds, src->n_speeds, &fail);
+    m->coast = dup_slots(src->coast, src->cap_coast, &fail);
+    m->modes = NULL;
+    if (src->modes && src->n_speeds) {
+        m->modes = malloc(src->n_speeds * sizeof *m->modes);
+        if (m->modes)
+            memcpy(m->modes, src->modes, src->n_speeds * sizeof *m->modes);
+        else
+            fail = 1;
+    }
+    m->hist = NULL;
+    if (src->hist && src->n_hist) {
+        m->hist = malloc(src->n_hist * sizeof *m->hist);
+        if (m->hist) {
+            memcpy(m->hist, src->hist, src->n_hist * sizeof *m->hist);
+            for (size_t i = 0; i < src->n_hist; i++)
+                m->hist[i].data = dup_doubles(src->hist[i].data, src->hist[i].n * 8, &fail);
+        } else
+            fail = 1;
+    }
+    if (!m->speeds && src->n_speeds)
+        fail = 1;
+    if (!m->coast && src->cap_coast)
+        fail = 1;
+    if (fail) {
+        if (!m->hist)
+            m->n_hist = 0;
+        if (!m->coast)
+            m->cap_coast = m->n_coast = 0;
+        if (!m->speeds)
+            m->n_speeds = 0;
+        method_release(m);
+        m->present = 0;
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory copying the %s sweep", m->name);
+    }
+    return RBS_OK;
+}
+
 int rbs_results_alloc_hist(rbs_results *r, int method, size_t n_hist, rbs_error *err)
 {
     rbs_method_result *m = NULL;

@@ -21,6 +21,11 @@
 typedef struct rbs_coeff_source_type {
     const char *name;   /* the method's name (rbs_method_name of its registry index): "traditional", "vp" */
     const char *title;  /* one line: where the coefficients come from */
+    /* the variant section of the source's own inputs ("traditional", "vp": rbs_model.trad; the samples, kernel
+     * and reference_rpm of the surfaces). Only this source reads it: a sweep of another method reads none of
+     * its keys, so a review case that overrides only keys of this section leaves every other method's sweep
+     * as it is (src/cli/job.c rbs_job_method_key, doc/method.md §8.1) */
+    const char *section;
     /* *state for model m: RBS_OK; RBS_EINVAL when m lacks what the source reads (vp: fitted surfaces),
      * RBS_ENOMEM. *state is NULL on failure. */
     int (*alloc)(const rbs_model *m, void **state, rbs_error *err);

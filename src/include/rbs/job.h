@@ -35,7 +35,24 @@ typedef struct rbs_job_args {
     char *defer_key;            /* with set: non-NULL = a swept set is not written; its cache key is copied
                                    here (RBS_JOB_KEY_MAX bytes) for rbs_job_write_set, which the caller runs
                                    beside the report (issue 24); NULL: written before rbs_job_sweep returns */
+    /* a review case's sweeps taken from another case of the same variant and run (issue 24, doc/method.md
+     * §8.1): reuse[m] non-NULL = method m's record of those results (borrowed; the caller checked that their
+     * rbs_job_method_key equals this case's for m and that they are conclusive) is copied instead of sweeping
+     * m; the other methods are swept as ever. Not under MPI. *reused (may be NULL) receives the mask of the
+     * methods copied (bit m), 0 when the combined results would not be conclusive and every method was swept */
+    const rbs_method_result *reuse[RBS_NMETHODS];
+    unsigned *reused;
 } rbs_job_args;
+
+/* The key of what method m's sweep of a review case reads beyond the variant as written (issue 24): "method
+ * <name>" and the case's overrides sorted by key, "key = value" one a line, without the keys of another
+ * method's coefficient source (its section, rbs_coeff_source_type.section: [traditional] for vp, [vp] for
+ * traditional), which no part of m's sweep reads. c NULL or without overrides: the variant as written. Two
+ * cases of one variant file run with the same options whose keys for m are equal have the same inputs for m's
+ * sweep, hence the same sweep bit for bit. Returns 1, or 0 when buf (len bytes) is too short for the key (it
+ * then matches no other). */
+int rbs_job_method_key(const rbs_variant_case *c, int m, char *buf, size_t len);
+#define RBS_JOB_METHOD_KEY_MAX 4096
 
 #define RBS_JOB_KEY_MAX 1024
 
