@@ -5,7 +5,10 @@
 # changes only [vp] keys reuses the traditional sweep; a case that also changes a key both read
 # (seal.pressure_drop), or the seal model (the dry case), sweeps both. The copies are the sweeps themselves:
 # the same cases swept again with the variant's sweep read from the cache (no reuse then: every case sweeps
-# both methods) give the same results.json (timings masked), results.bin and CSVs, case by case.
+# both methods) give the same results.json (timings masked), results.bin and CSVs, case by case. On two
+# threads a case whose two methods are swept runs them as two jobs side by side, assembled (rbs_job_assemble);
+# on one thread each case is one sweep: the files are the same, the reports too (under SOURCE_DATE_EPOCH,
+# but for the wall-time line).
 . "$(dirname "$0")/e2e_lib.sh"
 J="python3 $TOP/tests/results_json.py"
 FAST="--start 300 --stop 700 --step 25 --revolutions 120 --transient 80 --threads 2"
@@ -57,3 +60,17 @@ for c in tau-lo vp-ref tau-dp dry; do
         nok "case $c: the reused run's results differ from the full sweep's"
     fi
 done
+
+# one thread: every case one sweep after the other (no jobs per method, reports in order)
+expect_exit 0 "run: the same on one thread" "$RBS" run "$T/pr.ini" -o "$T/one" ${FAST/--threads 2/--threads 1} --force
+same=1
+for c in tau-lo vp-ref tau-dp dry; do
+    a="$T/keep/pr/cases/$c" b="$T/one/pr/cases/$c"
+    diff <($J mask-timings "$a/results.json") <($J mask-timings "$b/results.json") >/dev/null &&
+        cmp -s "$a/results.bin" "$b/results.bin" && cmp -s "$a/sweep-vp.csv" "$b/sweep-vp.csv" &&
+        cmp -s "$a/sweep-traditional.csv" "$b/sweep-traditional.csv" || same=0
+    diff <(pdftotext "$a/report.pdf" - | grep -v " s wall on ") <(pdftotext "$b/report.pdf" - | grep -v " s wall on ") >/dev/null || same=0
+done
+[ $same = 1 ] && ok "every case: the same results, CSVs and report text on one thread as split into jobs on two" ||
+    nok "one thread and two differ"
+

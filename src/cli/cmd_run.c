@@ -206,6 +206,10 @@ typedef struct presweep {
     rbs_file_set set;
     int begun, st, cached;
     unsigned reused; /* the methods whose sweep was copied (rbs_job_args.reused) */
+    int rendered, render_st; /* the report made beside the other cases' sweeps (no baseline): its status */
+    rbs_error render_err;
+    int left;                          /* a case swept as one job per method: the jobs not done yet */
+    rbs_results *parts[RBS_NMETHODS];  /* and their results until it is assembled */
     rbs_results *r;
     rbs_error err;
     char dir[4096];
@@ -215,15 +219,90 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
                        const char *case_name, rbs_case_row *cases_out, presweep *pre, rbs_error *err);
 
 /* Sweep the cases with overrides side by side (doc/method.md §8.1): each case is an independent job, so on
- * nt threads nt cases run at once with one thread each (a sweep's two methods finish at different times; two
- * cases keep both cores busy). Their sets are begun here in order, their reports made later in order, so the
- * outputs are those of one case after the other. Not under MPI (the MPI driver spreads each case's sweep over
- * the ranks instead). */
+ * nt threads nt jobs run at once with one thread each (a sweep's two methods finish at different times; two
+ * jobs keep both cores busy). Issue 24: a case whose methods are all swept runs as one job per method (the
+ * smaller jobs leave less idle time at the end; a method's sweep reads nothing of the other's), assembled by
+ * the job that finishes the case, which then renders its report (without a baseline) while other jobs sweep.
+ * Their sets are begun here in order and committed later in order, and every file is the same whichever
+ * thread makes it when, so the outputs are those of one case after the other. Not under MPI (the MPI driver
+ * spreads each case's sweep over the ranks instead). */
 #ifndef RBS_HAVE_MPI
+/* A case is swept as one job per method (rbs_job_sweep_method, assembled by rbs_job_assemble) when two or
+ * more of its methods are swept and it cannot be read from the cache (--force, or no cache key yet); else as
+ * one job (rbs_job_sweep). */
+static int split_case(const rbs_job_args *a, const presweep *p, const rbs_method_result *const reuse[RBS_NMETHODS])
+{
+    char key[4200];
+    snprintf(key, sizeof key, "%s/cache-key.txt", p->dir);
+    if (a->use_cache && !a->force && access(key, F_OK) == 0)
+        return 0;
+    int n = 0;
+    for (int m = 0; m < RBS_NMETHODS; m++)
+        n += (a->method < 0 || a->method == m) && !reuse[m];
+    return n >= 2;
+}
+
+/* Case i's job: its whole sweep (m < 0) or method m's part; the job that completes the case assembles it
+ * (when split) and, without a baseline, renders its report at once on its thread (issue 24): the cases'
+ * reports fill the threads while others sweep instead of following them one by one; each is its own file,
+ * its bytes do not depend on when it is made. */
+static void presweep_job(const char *ini, const rbs_job_args *a, const rbs_variant_case *c, presweep *p,
+                         const rbs_method_result *const reuse[RBS_NMETHODS], int m, const char *tmpl,
+                         int early_report)
+{
+    rbs_job_args ca = *a;
+    ca.threads = 1;
+    ca.quiet = 1; /* no progress bars from several jobs at once */
+    ca.case_name = c->name;
+    ca.outdir = p->dir;
+    ca.set = &p->set;
+    for (int k = 0; k < RBS_NMETHODS; k++)
+        ca.reuse[k] = reuse[k];
+    ca.reused = &p->reused;
+    if (m >= 0) {
+        rbs_error e;
+        rbs_error_clear(&e);
+        const int s = rbs_job_sweep_method(ini, &ca, m, &p->parts[m], &e);
+        int left, fail;
+#pragma omp critical(rbs_presweep_case)
+        {
+            if (s != RBS_OK && p->st == RBS_OK) { /* the case's first failure */
+                p->st = s;
+                p->err = e;
+            }
+            left = --p->left;
+            fail = p->st != RBS_OK;
+        }
+        if (left > 0)
+            return;
+        if (fail) {
+            for (int k = 0; k < RBS_NMETHODS; k++) {
+                rbs_results_free(p->parts[k]);
+                p->parts[k] = NULL;
+            }
+            return;
+        }
+        p->st = rbs_job_assemble(ini, &ca, p->parts, &p->r, &p->err);
+    } else {
+        char out[4096];
+        p->st = rbs_job_sweep(ini, &ca, &p->r, out, sizeof out, &p->cached, &p->err);
+    }
+    if (p->st == RBS_OK && early_report) {
+        rbs_report_extra ex = {.cancel = (volatile const int *)a->cancel, .threads = 1};
+        rbs_error_clear(&p->render_err);
+        p->render_st = render_report(p->r, tmpl, &p->set, &ex, &p->render_err);
+        p->rendered = 1;
+    }
+}
+
 static void presweep_cases(const run_state *rs, const char *ini, const rbs_job_args *a, const char *vname,
                            const rbs_variant_case *list, size_t nc, const rbs_method_result *(*reuse)[RBS_NMETHODS],
                            presweep *pre)
 {
+    /* the jobs: (case, method) of each split case, traditional first (it is mostly the longer part), or
+     * (case, -1) */
+    size_t nj = 0;
+    struct { size_t i; int m; } *jobs = malloc((nc * RBS_NMETHODS + 1) * sizeof *jobs);
     for (size_t i = 0; i < nc; i++) {
         pre[i].st = RBS_OK;
         if (list[i].n == 0)
@@ -234,24 +313,39 @@ static void presweep_cases(const run_state *rs, const char *ini, const rbs_job_a
         if (pre[i].st == RBS_OK)
             pre[i].st = rbs_file_set_begin(&pre[i].set, pre[i].dir, &pre[i].err);
         pre[i].begun = pre[i].st == RBS_OK;
+        if (!pre[i].begun || !jobs)
+            continue;
+        if (split_case(a, &pre[i], reuse[i])) {
+            for (int k = RBS_NMETHODS - 1; k >= 0; k--) /* RBS_METHOD_TRAD is 0: the last one taken first */
+                if ((a->method < 0 || a->method == k) && !reuse[i][k]) {
+                    jobs[nj].i = i;
+                    jobs[nj++].m = k;
+                    pre[i].left++;
+                }
+        } else {
+            jobs[nj].i = i;
+            jobs[nj++].m = -1;
+        }
+    }
+    if (!jobs) {
+        for (size_t i = 0; i < nc; i++)
+            if (pre[i].begun) {
+                rbs_file_set_abort(&pre[i].set);
+                pre[i].begun = 0;
+                pre[i].st = rbs_error_set(&pre[i].err, RBS_ENOMEM, "out of memory");
+            }
+        return;
     }
     const int nt = a->threads ? (int)a->threads : omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) default(none) shared(pre, list, nc, a, ini, reuse)
-    for (size_t i = 0; i < nc; i++) {
-        if (list[i].n == 0 || !pre[i].begun)
-            continue;
-        rbs_job_args ca = *a;
-        ca.threads = 1;
-        ca.quiet = 1; /* no progress bars from several jobs at once */
-        ca.case_name = list[i].name;
-        ca.outdir = pre[i].dir;
-        ca.set = &pre[i].set;
-        for (int m = 0; m < RBS_NMETHODS; m++)
-            ca.reuse[m] = reuse[i][m];
-        ca.reused = &pre[i].reused;
-        char out[4096];
-        pre[i].st = rbs_job_sweep(ini, &ca, &pre[i].r, out, sizeof out, &pre[i].cached, &pre[i].err);
+    const char *tmpl = rs->tmpl;
+    const int early_report = !rs->baseline; /* a case compared with a baseline is reported in order, later */
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) default(none) \
+    shared(pre, list, a, ini, reuse, tmpl, early_report, jobs, nj)
+    for (size_t j = 0; j < nj; j++) {
+        const size_t i = jobs[j].i;
+        presweep_job(ini, a, &list[i], &pre[i], reuse[i], jobs[j].m, tmpl, early_report);
     }
+    free(jobs);
 }
 #endif
 
@@ -598,7 +692,11 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
     size_t n_cases = 0;
     if (st == RBS_OK && !case_name) /* the review cases, before the variant's report that shows their matrix */
         st = run_cases(rs, ini, &a, row, r, &cases, &n_cases, err);
-    if (st == RBS_OK) {
+    if (st == RBS_OK && pre && pre->rendered) { /* made beside the sweeps (presweep_cases) */
+        st = pre->render_st;
+        if (st != RBS_OK && err)
+            *err = pre->render_err;
+    } else if (st == RBS_OK) {
         /* the baseline named by its results.json, as `render --baseline BASE/results.json` names it */
         rbs_report_extra ex = {.compare = have_cmp ? &cmp : NULL,
                                .baseline_label = have_cmp || base_error[0] ? bp : NULL,

@@ -704,3 +704,102 @@ int rbs_job_sweep(const char *ini, const rbs_job_args *a, rbs_results **out, cha
     *out = r;
     return RBS_OK;
 }
+
+#ifndef RBS_HAVE_MPI
+int rbs_job_sweep_method(const char *ini, const rbs_job_args *a, int m, rbs_results **out, rbs_error *err)
+{
+    *out = NULL;
+    rbs_variant v;
+    rbs_sweep_opts o;
+    int st = prepare(ini, a, RBS_LOO_VALUES, &v, &o, err);
+    if (st != RBS_OK)
+        return st;
+    if (m < 0 || m >= RBS_NMETHODS || !o.run_method[m]) {
+        rbs_variant_release(&v);
+        return rbs_error_set(err, RBS_EINVAL, "rbs_job_sweep_method: method %d is not swept", m);
+    }
+    for (int k = 0; k < RBS_NMETHODS; k++)
+        o.run_method[k] = k == m;
+    rbs_results *r = NULL;
+    st = rbs_results_new(&r, err);
+    if (st == RBS_OK)
+        st = rbs_variant_describe(&v, r, err);
+    if (st == RBS_OK)
+        st = rbs_sweep_run(&v.model, &o, v.report_speeds, v.n_report_speeds, r, err);
+    rbs_variant_release(&v);
+    if (st != RBS_OK) {
+        rbs_results_free(r);
+        return st;
+    }
+    *out = r;
+    return RBS_OK;
+}
+
+int rbs_job_assemble(const char *ini, const rbs_job_args *a, rbs_results *parts[RBS_NMETHODS], rbs_results **out,
+                     rbs_error *err)
+{
+    *out = NULL;
+    rbs_variant v;
+    rbs_sweep_opts o;
+    char key[RBS_JOB_KEY_MAX] = "";
+    int st = prepare(ini, a, RBS_LOO_CHECK, &v, &o, err); /* the options' methods and the cache key */
+    if (st == RBS_OK) {
+        rbs_results *kr = NULL;
+        st = rbs_results_new(&kr, err);
+        if (st == RBS_OK)
+            st = rbs_variant_describe(&v, kr, err);
+        if (st == RBS_OK)
+            cache_key(kr, &o, key, sizeof key);
+        rbs_results_free(kr);
+        rbs_variant_release(&v);
+    }
+    int b = -1;
+    for (int m = 0; m < RBS_NMETHODS && st == RBS_OK; m++) {
+        if (!o.run_method[m])
+            continue;
+        if (!parts[m] && !a->reuse[m])
+            st = rbs_error_set(err, RBS_EINVAL, "rbs_job_assemble: method %s has no sweep", rbs_method_name(m));
+        else if (parts[m] && b < 0)
+            b = m;
+    }
+    if (st == RBS_OK && b < 0)
+        st = rbs_error_set(err, RBS_EINVAL, "rbs_job_assemble: no method swept");
+    rbs_results *base = NULL;
+    if (st == RBS_OK) {
+        base = parts[b];
+        parts[b] = NULL;
+    }
+    unsigned reused = 0;
+    for (int m = 0; m < RBS_NMETHODS && st == RBS_OK; m++) {
+        if (!o.run_method[m] || m == b)
+            continue;
+        st = rbs_results_copy_method(base, m, parts[m] ? &parts[m]->methods[m] : a->reuse[m], err);
+        if (st == RBS_OK && !parts[m]) {
+            wear_clear(&base->methods[m]);
+            reused |= 1u << m;
+        }
+    }
+    for (int m = 0; m < RBS_NMETHODS; m++) {
+        rbs_results_free(parts[m]);
+        parts[m] = NULL;
+    }
+    if (st == RBS_OK && !rbs_warnings_conclusive(base, NULL, 0, NULL, NULL)) { /* swept whole, as without parts */
+        rbs_results_free(base);
+        rbs_job_args wa = *a;
+        for (int m = 0; m < RBS_NMETHODS; m++)
+            wa.reuse[m] = NULL;
+        char outdir[4096];
+        return rbs_job_sweep(ini, &wa, out, outdir, sizeof outdir, NULL, err);
+    }
+    if (st == RBS_OK && a->reused)
+        *a->reused = reused;
+    if (st == RBS_OK && a->set)
+        st = rbs_job_write_set(a->set, base, key, err);
+    if (st != RBS_OK) {
+        rbs_results_free(base);
+        return st;
+    }
+    *out = base;
+    return RBS_OK;
+}
+#endif

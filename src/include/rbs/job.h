@@ -52,6 +52,20 @@ typedef struct rbs_job_args {
  * sweep, hence the same sweep bit for bit. Returns 1, or 0 when buf (len bytes) is too short for the key (it
  * then matches no other). */
 int rbs_job_method_key(const rbs_variant_case *c, int m, char *buf, size_t len);
+
+/* One method of the variant in ini (the review case a->case_name applied, the options of a) swept alone into
+ * *out (caller frees; only method m present): nothing is written, no cache is read. For rbs_job_assemble: a
+ * case's methods swept as separate jobs side by side (issue 24). */
+int rbs_job_sweep_method(const char *ini, const rbs_job_args *a, int m, rbs_results **out, rbs_error *err);
+
+/* The results of the case a->case_name from its methods swept apart: parts[m] (results of rbs_job_sweep_method
+ * for m, taken over: freed here) and a->reuse[m] (copied) for every method of the sweep; the first part is the
+ * base, the others' records are copied into it. A method's record depends on the others only through the rule
+ * that an inconclusive sweep states no events (rbs/warnings.h): when the assembled results are not conclusive,
+ * the case is swept whole (rbs_job_sweep without reuse). The set is written into a->set with the case's cache
+ * key, as rbs_job_sweep writes it; *out the results (caller frees). */
+int rbs_job_assemble(const char *ini, const rbs_job_args *a, rbs_results *parts[RBS_NMETHODS], rbs_results **out,
+                     rbs_error *err);
 #define RBS_JOB_METHOD_KEY_MAX 4096
 
 #define RBS_JOB_KEY_MAX 1024
