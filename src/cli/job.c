@@ -769,6 +769,19 @@ int rbs_job_assemble(const char *ini, const rbs_job_args *a, rbs_results *parts[
         base = parts[b];
         parts[b] = NULL;
     }
+    /* each part's own conclusiveness (its one method's; the base's before the others are copied in) */
+    int n_parts = 0, n_inconclusive = 0, n_copied = 0;
+    for (int m = 0; m < RBS_NMETHODS && st == RBS_OK; m++) {
+        const rbs_results *pr = m == b ? base : parts[m];
+        if (!o.run_method[m])
+            continue;
+        if (!pr) {
+            n_copied++; /* a->reuse: conclusive results (the caller's rule) */
+            continue;
+        }
+        n_parts++;
+        n_inconclusive += !rbs_warnings_conclusive(pr, NULL, 0, NULL, NULL);
+    }
     unsigned reused = 0;
     for (int m = 0; m < RBS_NMETHODS && st == RBS_OK; m++) {
         if (!o.run_method[m] || m == b)
@@ -783,7 +796,14 @@ int rbs_job_assemble(const char *ini, const rbs_job_args *a, rbs_results *parts[
         rbs_results_free(parts[m]);
         parts[m] = NULL;
     }
-    if (st == RBS_OK && !rbs_warnings_conclusive(base, NULL, 0, NULL, NULL)) { /* swept whole, as without parts */
+    /* Every part conclusive: so is the whole, and no part stated less than the whole sweep would. Every part
+     * inconclusive (and none copied): the whole sweep is inconclusive too, and each part already cleared what
+     * it clears before anything that reads it (rbs_sweep_finish: the histories); what remains is the rule's
+     * text over all the methods' speeds, which rbs_warnings_inconclusive_apply writes as the whole sweep does
+     * (the dry case: most of its speeds end in contact). Otherwise the case is swept whole. */
+    if (st == RBS_OK && n_inconclusive == n_parts && n_parts && !n_copied)
+        rbs_warnings_inconclusive_apply(base);
+    else if (st == RBS_OK && (n_inconclusive || !rbs_warnings_conclusive(base, NULL, 0, NULL, NULL))) {
         rbs_results_free(base);
         rbs_job_args wa = *a;
         for (int m = 0; m < RBS_NMETHODS; m++)

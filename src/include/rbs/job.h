@@ -61,8 +61,9 @@ int rbs_job_sweep_method(const char *ini, const rbs_job_args *a, int m, rbs_resu
 /* The results of the case a->case_name from its methods swept apart: parts[m] (results of rbs_job_sweep_method
  * for m, taken over: freed here) and a->reuse[m] (copied) for every method of the sweep; the first part is the
  * base, the others' records are copied into it. A method's record depends on the others only through the rule
- * that an inconclusive sweep states no events (rbs/warnings.h): when the assembled results are not conclusive,
- * the case is swept whole (rbs_job_sweep without reuse). The set is written into a->set with the case's cache
+ * that an inconclusive sweep states no events (rbs/warnings.h): every part conclusive, the whole is; every part
+ * inconclusive (none copied), the rule's text is written over all of them (rbs_warnings_inconclusive_apply, as
+ * the whole sweep does); otherwise the case is swept whole (rbs_job_sweep without reuse). The set is written into a->set with the case's cache
  * key, as rbs_job_sweep writes it; *out the results (caller frees). */
 int rbs_job_assemble(const char *ini, const rbs_job_args *a, rbs_results *parts[RBS_NMETHODS], rbs_results **out,
                      rbs_error *err);
