@@ -33,6 +33,7 @@
 #include "rbs/report.h"
 #include "rbs/report_text.h"
 #include "rbs/template.h"
+#include "rbs/warnings.h"
 
 static void usage(FILE *f)
 {
@@ -205,6 +206,11 @@ static void case_row_verdict(rbs_case_row *cr, const rbs_results *r)
 typedef struct presweep {
     rbs_file_set set;
     int begun, st, cached;
+    unsigned reused; /* the methods whose sweep was copied (rbs_job_args.reused) */
+    int rendered, render_st; /* the report made beside the other cases' sweeps (no baseline): its status */
+    rbs_error render_err;
+    int left;                          /* a case swept as one job per method: the jobs not done yet */
+    rbs_results *parts[RBS_NMETHODS];  /* and their results until it is assembled */
     rbs_results *r;
     rbs_error err;
     char dir[4096];
@@ -214,14 +220,90 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
                        const char *case_name, rbs_case_row *cases_out, presweep *pre, rbs_error *err);
 
 /* Sweep the cases with overrides side by side (doc/method.md §8.1): each case is an independent job, so on
- * nt threads nt cases run at once with one thread each (a sweep's two methods finish at different times; two
- * cases keep both cores busy). Their sets are begun here in order, their reports made later in order, so the
- * outputs are those of one case after the other. Not under MPI (the MPI driver spreads each case's sweep over
- * the ranks instead). */
+ * nt threads nt jobs run at once with one thread each (a sweep's two methods finish at different times; two
+ * jobs keep both cores busy). Issue 24: a case whose methods are all swept runs as one job per method (the
+ * smaller jobs leave less idle time at the end; a method's sweep reads nothing of the other's), assembled by
+ * the job that finishes the case, which then renders its report (without a baseline) while other jobs sweep.
+ * Their sets are begun here in order and committed later in order, and every file is the same whichever
+ * thread makes it when, so the outputs are those of one case after the other. Not under MPI (the MPI driver
+ * spreads each case's sweep over the ranks instead). */
 #ifndef RBS_HAVE_MPI
-static void presweep_cases(const run_state *rs, const char *ini, const rbs_job_args *a, const char *vname,
-                           const rbs_variant_case *list, size_t nc, presweep *pre)
+/* A case is swept as one job per method (rbs_job_sweep_method, assembled by rbs_job_assemble) when two or
+ * more of its methods are swept and it cannot be read from the cache (--force, or no cache key yet); else as
+ * one job (rbs_job_sweep). */
+static int split_case(const rbs_job_args *a, const presweep *p, const rbs_method_result *const reuse[RBS_NMETHODS])
 {
+    char key[4200];
+    snprintf(key, sizeof key, "%s/cache-key.txt", p->dir);
+    if (a->use_cache && !a->force && access(key, F_OK) == 0)
+        return 0;
+    int n = 0;
+    for (int m = 0; m < RBS_NMETHODS; m++)
+        n += (a->method < 0 || a->method == m) && !reuse[m];
+    return n >= 2;
+}
+
+/* Case i's job: its whole sweep (m < 0) or method m's part; the job that completes the case assembles it
+ * (when split) and, without a baseline, renders its report at once on its thread (issue 24): the cases'
+ * reports fill the threads while others sweep instead of following them one by one; each is its own file,
+ * its bytes do not depend on when it is made. */
+static void presweep_job(const char *ini, const rbs_job_args *a, const rbs_variant_case *c, presweep *p,
+                         const rbs_method_result *const reuse[RBS_NMETHODS], int m, const char *tmpl,
+                         int early_report)
+{
+    rbs_job_args ca = *a;
+    ca.threads = 1;
+    ca.quiet = 1; /* no progress bars from several jobs at once */
+    ca.case_name = c->name;
+    ca.outdir = p->dir;
+    ca.set = &p->set;
+    for (int k = 0; k < RBS_NMETHODS; k++)
+        ca.reuse[k] = reuse[k];
+    ca.reused = &p->reused;
+    if (m >= 0) {
+        rbs_error e;
+        rbs_error_clear(&e);
+        const int s = rbs_job_sweep_method(ini, &ca, m, &p->parts[m], &e);
+        int left, fail;
+#pragma omp critical(rbs_presweep_case)
+        {
+            if (s != RBS_OK && p->st == RBS_OK) { /* the case's first failure */
+                p->st = s;
+                p->err = e;
+            }
+            left = --p->left;
+            fail = p->st != RBS_OK;
+        }
+        if (left > 0)
+            return;
+        if (fail) {
+            for (int k = 0; k < RBS_NMETHODS; k++) {
+                rbs_results_free(p->parts[k]);
+                p->parts[k] = NULL;
+            }
+            return;
+        }
+        p->st = rbs_job_assemble(ini, &ca, p->parts, &p->r, &p->err);
+    } else {
+        char out[4096];
+        p->st = rbs_job_sweep(ini, &ca, &p->r, out, sizeof out, &p->cached, &p->err);
+    }
+    if (p->st == RBS_OK && early_report) {
+        rbs_report_extra ex = {.cancel = (volatile const int *)a->cancel, .threads = 1};
+        rbs_error_clear(&p->render_err);
+        p->render_st = render_report(p->r, tmpl, &p->set, &ex, &p->render_err);
+        p->rendered = 1;
+    }
+}
+
+static void presweep_cases(const run_state *rs, const char *ini, const rbs_job_args *a, const char *vname,
+                           const rbs_variant_case *list, size_t nc, const rbs_method_result *(*reuse)[RBS_NMETHODS],
+                           presweep *pre)
+{
+    /* the jobs: (case, method) of each split case, traditional first (it is mostly the longer part), or
+     * (case, -1) */
+    size_t nj = 0;
+    struct { size_t i; int m; } *jobs = malloc((nc * RBS_NMETHODS + 1) * sizeof *jobs);
     for (size_t i = 0; i < nc; i++) {
         pre[i].st = RBS_OK;
         if (list[i].n == 0)
@@ -232,23 +314,66 @@ static void presweep_cases(const run_state *rs, const char *ini, const rbs_job_a
         if (pre[i].st == RBS_OK)
             pre[i].st = rbs_file_set_begin(&pre[i].set, pre[i].dir, &pre[i].err);
         pre[i].begun = pre[i].st == RBS_OK;
+        if (!pre[i].begun || !jobs)
+            continue;
+        if (split_case(a, &pre[i], reuse[i])) {
+            for (int k = RBS_NMETHODS - 1; k >= 0; k--) /* RBS_METHOD_TRAD is 0: the last one taken first */
+                if ((a->method < 0 || a->method == k) && !reuse[i][k]) {
+                    jobs[nj].i = i;
+                    jobs[nj++].m = k;
+                    pre[i].left++;
+                }
+        } else {
+            jobs[nj].i = i;
+            jobs[nj++].m = -1;
+        }
+    }
+    if (!jobs) {
+        for (size_t i = 0; i < nc; i++)
+            if (pre[i].begun) {
+                rbs_file_set_abort(&pre[i].set);
+                pre[i].begun = 0;
+                pre[i].st = rbs_error_set(&pre[i].err, RBS_ENOMEM, "out of memory");
+            }
+        return;
     }
     const int nt = a->threads ? (int)a->threads : omp_get_max_threads();
-#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) default(none) shared(pre, list, nc, a, ini)
-    for (size_t i = 0; i < nc; i++) {
-        if (list[i].n == 0 || !pre[i].begun)
-            continue;
-        rbs_job_args ca = *a;
-        ca.threads = 1;
-        ca.quiet = 1; /* no progress bars from several jobs at once */
-        ca.case_name = list[i].name;
-        ca.outdir = pre[i].dir;
-        ca.set = &pre[i].set;
-        char out[4096];
-        pre[i].st = rbs_job_sweep(ini, &ca, &pre[i].r, out, sizeof out, &pre[i].cached, &pre[i].err);
+    const char *tmpl = rs->tmpl;
+    const int early_report = !rs->baseline; /* a case compared with a baseline is reported in order, later */
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt) default(none) \
+    shared(pre, list, a, ini, reuse, tmpl, early_report, jobs, nj)
+    for (size_t j = 0; j < nj; j++) {
+        const size_t i = jobs[j].i;
+        presweep_job(ini, a, &list[i], &pre[i], reuse[i], jobs[j].m, tmpl, early_report);
     }
+    free(jobs);
 }
 #endif
+
+/* Which method sweeps of the cases are those of the variant as written (issue 24, doc/method.md §8.1): case i's
+ * method m is reuse[i][m] = &r->methods[m] when the variant as written was swept in this run (not read from
+ * the cache), its results are conclusive, and the case's rbs_job_method_key for m is the variant's (the case
+ * overrides only keys m does not read: sens-tau0-lo/-hi for vp); NULL otherwise (swept). Not under MPI. */
+static void reuse_plan(const rbs_job_args *a, const rbs_index_row *base_row, const rbs_results *r,
+                       const rbs_variant_case *list, size_t nc, const rbs_method_result *(*reuse)[RBS_NMETHODS])
+{
+#ifdef RBS_HAVE_MPI
+    (void)a, (void)base_row, (void)r, (void)list, (void)nc, (void)reuse;
+#else
+    if (base_row->cached || !rbs_warnings_conclusive(r, NULL, 0, NULL, NULL))
+        return;
+    char *k0 = malloc(2 * RBS_JOB_METHOD_KEY_MAX), *k1 = k0 ? k0 + RBS_JOB_METHOD_KEY_MAX : NULL;
+    for (int m = 0; k0 && m < RBS_NMETHODS; m++) {
+        if (!r->methods[m].present || (a->method >= 0 && a->method != m) ||
+            !rbs_job_method_key(NULL, m, k0, RBS_JOB_METHOD_KEY_MAX))
+            continue;
+        for (size_t i = 0; i < nc; i++)
+            if (list[i].n > 0 && rbs_job_method_key(&list[i], m, k1, RBS_JOB_METHOD_KEY_MAX) && !strcmp(k0, k1))
+                reuse[i][m] = &r->methods[m];
+    }
+    free(k0);
+#endif
+}
 
 /* The review cases of a variant whose sweep r is done (doc/method.md §8.1): the variant as written is row 0
  * (named by a case without overrides, such as api610's as-new, else "as-written"); every case with overrides
@@ -290,6 +415,13 @@ static int run_cases(run_state *rs, const char *ini, const rbs_job_args *a, cons
     size_t k = 0, nk = 0;
     for (size_t i = 0; i < nc; i++)
         nk += list[i].n > 0;
+    const rbs_method_result *(*reuse)[RBS_NMETHODS] = calloc(nc, sizeof *reuse);
+    if (!reuse) {
+        free(list);
+        free(rows);
+        return rbs_error_set(err, RBS_ENOMEM, "out of memory for the cases of %s", ini);
+    }
+    reuse_plan(a, base_row, r, list, nc, reuse);
     presweep *pre = NULL;
 #ifndef RBS_HAVE_MPI
     if (nk > 1 && (a->threads ? a->threads : (unsigned)omp_get_max_threads()) > 1) {
@@ -297,7 +429,7 @@ static int run_cases(run_state *rs, const char *ini, const rbs_job_args *a, cons
         if (pre) {
             if (!a->quiet)
                 fprintf(stderr, "rbsreport: %s: sweeping %zu cases side by side\n", base_row->name, nk);
-            presweep_cases(rs, ini, a, base_row->name, list, nc, pre);
+            presweep_cases(rs, ini, a, base_row->name, list, nc, reuse, pre);
         }
     }
 #endif
@@ -311,7 +443,10 @@ static int run_cases(run_state *rs, const char *ini, const rbs_job_args *a, cons
         rbs_index_row crow = *base_row;
         rbs_error e2;
         rbs_error_clear(&e2);
-        const int cs = run_variant(rs, ini, a, &crow, list[i].name, cr, pre ? &pre[i] : NULL, &e2);
+        rbs_job_args ca = *a; /* a case swept here (not side by side): its reused sweeps as well */
+        for (int m = 0; m < RBS_NMETHODS; m++)
+            ca.reuse[m] = reuse[i][m];
+        const int cs = run_variant(rs, ini, &ca, &crow, list[i].name, cr, pre ? &pre[i] : NULL, &e2);
         if (cs == RBS_OK) {
             cr->ok = 1;
             snprintf(cr->results, sizeof cr->results, "cases/%s/results.json", list[i].name);
@@ -334,6 +469,7 @@ static int run_cases(run_state *rs, const char *ini, const rbs_job_args *a, cons
             rbs_file_set_abort(&pre[i].set);
     }
     free(pre);
+    free(reuse);
     free(list);
     if (st != RBS_OK) {
         case_rows_free(rows, n);
@@ -471,6 +607,7 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
     int cached = 0, st;
     char dkey[RBS_JOB_KEY_MAX] = "";
     set_writer writer = {.started = 0, .st = RBS_OK};
+    unsigned reused = 0;
     if (pre) { /* swept already (presweep_cases): take over its set and results */
         if (!pre->begun) {
             if (err)
@@ -482,6 +619,7 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
         r = pre->r;
         pre->r = NULL;
         cached = pre->cached;
+        reused = pre->reused;
         st = pre->st;
         if (st != RBS_OK && err)
             *err = pre->err;
@@ -494,6 +632,7 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
         a.set = &set;
         rbs_job_args sa = a; /* the set's writing deferred to beside the report (not the cases' sweeps) */
         sa.defer_key = dkey;
+        sa.reused = &reused;
         st = rbs_job_sweep(ini, &sa, &r, dir, sizeof dir, &cached, err);
         if (st == RBS_OK && !cached)
             set_writer_start(&writer, &set, r, dkey);
@@ -508,6 +647,11 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
         if (!a.quiet)
             fprintf(stderr, "rbsreport: %s%s%s: %s\n", r->variant_name, case_name ? ": case " : "",
                     case_name ? case_name : "", cached ? "inputs unchanged, cached sweeps reused" : "swept");
+        for (int m = 0; m < RBS_NMETHODS && !a.quiet; m++) /* issue 24: a method sweep copied, not swept */
+            if (reused & (1u << m))
+                fprintf(stderr, "rbsreport: %s: case %s: %s sweep reused from the variant as written (the case "
+                                "overrides no input that method reads)\n",
+                        r->variant_name, case_name ? case_name : "", rbs_method_name(m));
         if (rs->baseline) {
             snprintf(bp, sizeof bp, "%s/%s%s/results.json", rs->baseline, r->variant_name, sub);
             if (access(bp, F_OK) != 0) {
@@ -549,7 +693,11 @@ static int run_variant(run_state *rs, const char *ini, const rbs_job_args *base_
     size_t n_cases = 0;
     if (st == RBS_OK && !case_name) /* the review cases, before the variant's report that shows their matrix */
         st = run_cases(rs, ini, &a, row, r, &cases, &n_cases, err);
-    if (st == RBS_OK) {
+    if (st == RBS_OK && pre && pre->rendered) { /* made beside the sweeps (presweep_cases) */
+        st = pre->render_st;
+        if (st != RBS_OK && err)
+            *err = pre->render_err;
+    } else if (st == RBS_OK) {
         /* the baseline named by its results.json, as `render --baseline BASE/results.json` names it */
         rbs_report_extra ex = {.compare = have_cmp ? &cmp : NULL,
                                .baseline_label = have_cmp || base_error[0] ? bp : NULL,
