@@ -285,6 +285,24 @@ static int rad_rhs(rbs_integrator *it, double h)
     return 0;
 }
 
+/* A rejected attempt: counted, the next attempt's step hnext, the rejection remembered (the next error
+ * estimate is filtered again) and a fresh Jacobian unless this one was just computed. */
+static void rad_reject(rbs_integrator *it, double hnext)
+{
+    it->st.nreject++;
+    it->h = hnext;
+    it->rad.reject = 1;
+    if (!it->rad.caljac)
+        it->need_jac = 1;
+}
+
+/* The RHS refused 30 states in a row: the run ends as RBS_INTEG_DOMAIN. */
+static int rad_refused(rbs_integrator *it, rbs_error *err)
+{
+    it->st.nreject++;
+    return rbs_error_set(err, RBS_INTEG_DOMAIN, "integrator: state left the model's range at t = %.6g s", it->t);
+}
+
 /* The error estimate of the converged stages (RADAU5's ESTRAD, full or second-order); -1 when the RHS
  * refused the filtering's state. fac = γ/h. */
 static double rad_error(rbs_integrator *it, double h, double fac)
@@ -460,40 +478,25 @@ int rbs_integrator_radau_step(rbs_integrator *it, double t_limit, double *h_take
                 er /= it->ros_tolfac;
         }
         if (refused) {
-            it->st.nreject++;
             if (++domain_fail >= 30)
-                return rbs_error_set(err, RBS_INTEG_DOMAIN, "integrator: state left the model's range at t = %.6g s",
-                                     it->t);
-            it->h = 0.25 * h;
-            r->reject = 1;
-            if (!r->caljac)
-                it->need_jac = 1;
+                return rad_refused(it, err);
+            rad_reject(it, 0.25 * h);
             continue;
         }
         if (redo) { /* Newton too slow or diverging (RADAU5's label 78 / the rate test) */
-            it->st.nreject++;
-            if (++nan_fail >= 30)
+            if (++nan_fail >= 30) {
+                it->st.nreject++;
                 return rbs_error_set(err, RBS_ENUMERIC, "integrator: Radau Newton iteration failed at t = %.6g s",
                                      it->t);
-            if (redo == 2)
-                it->h = 0.5 * h;
-            r->reject = 1;
-            if (!r->caljac)
-                it->need_jac = 1;
+            }
+            rad_reject(it, redo == 2 ? 0.5 * h : it->h);
             continue;
         }
         const double fac = fmin(RAD_SAFE, cfac / (double)(newt + 2 * RAD_NIT));
         double quot = fmax(RAD_FACR, fmin(RAD_FACL, pow(er, 0.25) / fac));
         double hnew = h / quot;
         if (!fixed && !(er < 1.0)) { /* rejected by the error test */
-            it->st.nreject++;
-            if (r->first)
-                it->h = 0.1 * h;
-            else
-                it->h = hnew;
-            r->reject = 1;
-            if (!r->caljac)
-                it->need_jac = 1;
+            rad_reject(it, r->first ? 0.1 * h : hnew);
             continue;
         }
         /* accepted: the new state, its f (the next step's f(y) and the switch back's FSAL) */
@@ -501,14 +504,9 @@ int rbs_integrator_radau_step(rbs_integrator *it, double t_limit, double *h_take
             it->ynew[i] = it->y[i] + r->z3[i];
         it->st.nfev++;
         if (it->f(it->t + h, it->ynew, it->k7, it->ctx)) {
-            it->st.nreject++;
             if (++domain_fail >= 30)
-                return rbs_error_set(err, RBS_INTEG_DOMAIN, "integrator: state left the model's range at t = %.6g s",
-                                     it->t);
-            it->h = 0.25 * h;
-            r->reject = 1;
-            if (!r->caljac)
-                it->need_jac = 1;
+                return rad_refused(it, err);
+            rad_reject(it, 0.25 * h);
             continue;
         }
         r->nacc++;
