@@ -222,6 +222,36 @@ int rbs_integrator_reset(rbs_integrator *it, rbs_ode_rhs f, void *ctx, const rbs
         }                                                                                                          \
     }
 
+/* The size h of the next attempt: the proposal it->h, at most h_max, stretched to end on t_limit when it
+ * would end within 1 % of it (Hairer's DOPRI5: otherwise rounding leaves a sliver of ~1e-16 t that fails
+ * the underflow test; h_max is kept to 1e-6 relative, so that what remains after an h_max step is never a
+ * rounding sliver either; *last = 1 then). A step below 1e-15 |t| ends the run: RBS_INTEG_DOMAIN when it
+ * was shrunk by the RHS's refusals (domain_fail: the state is at the domain's edge), else RBS_ENUMERIC. All
+ * three methods (rbs/integrator_radau.h). */
+int rbs_integrator_step_size(const rbs_integrator *it, double t_limit, int domain_fail, double *h_out, int *last,
+                             rbs_error *err)
+{
+    double h = it->h;
+    if (it->o.h_max > 0.0 && h > it->o.h_max)
+        h = it->o.h_max;
+    *last = 0;
+    if (it->t + 1.01 * h >= t_limit) {
+        const double rest = t_limit - it->t;
+        if (!(it->o.h_max > 0.0) || rest <= it->o.h_max * (1.0 + 1e-6)) {
+            h = rest;
+            *last = 1;
+        }
+    }
+    *h_out = h;
+    if (!(h > 0.0) || h < 1e-15 * fmax(fabs(it->t), 1e-300)) {
+        if (domain_fail)
+            return rbs_error_set(err, RBS_INTEG_DOMAIN, "integrator: state left the model's range at t = %.6g s",
+                                 it->t);
+        return rbs_error_set(err, RBS_ENUMERIC, "integrator: step size underflow at t = %.6g s", it->t);
+    }
+    return RBS_OK;
+}
+
 /* Stages 2..7 from y, k1 with step h (the arrays are the workspace's: disjoint, length np); returns non-zero
  * if the RHS refused a stage. */
 static int stage_sums(const rbs_integrator *it, double t, double h, const double *restrict y, double *restrict ys,
@@ -506,23 +536,11 @@ static int ros_step(rbs_integrator *it, double t_limit, rbs_error *err)
             it->st.njac++;
             it->need_jac = 0;
         }
-        double h = it->h;
-        if (it->o.h_max > 0.0 && h > it->o.h_max)
-            h = it->o.h_max;
-        int last = 0;
-        if (it->t + 1.01 * h >= t_limit) {
-            const double rest = t_limit - it->t;
-            if (!(it->o.h_max > 0.0) || rest <= it->o.h_max * (1.0 + 1e-6)) {
-                h = rest;
-                last = 1;
-            }
-        }
-        if (!(h > 0.0) || h < 1e-15 * fmax(fabs(it->t), 1e-300)) {
-            if (domain_fail)
-                return rbs_error_set(err, RBS_INTEG_DOMAIN,
-                                     "integrator: state left the model's range at t = %.6g s", it->t);
-            return rbs_error_set(err, RBS_ENUMERIC, "integrator: step size underflow at t = %.6g s", it->t);
-        }
+        double h;
+        int last;
+        const int hs = rbs_integrator_step_size(it, t_limit, domain_fail, &h, &last, err);
+        if (hs != RBS_OK)
+            return hs;
         const int bad = ros_stages(it, h);
         if (bad == 2) { /* singular: a shorter step moves I/(hγ) away from J's spectrum */
             it->st.nreject++;
@@ -669,26 +687,11 @@ int rbs_integrator_step(rbs_integrator *it, double t_limit, rbs_error *err)
          * nreject, so no run of attempts escapes it; ~1 ms apart on the rotor model) */
         if (it->o.cancel && (it->st.naccept + it->st.nreject) % RBS_INTEG_CANCEL_EVERY == 0 && *it->o.cancel)
             return rbs_error_set(err, RBS_EINTR, "interrupted at t = %.6g s", it->t);
-        double h = it->h;
-        if (it->o.h_max > 0.0 && h > it->o.h_max)
-            h = it->o.h_max;
-        int last = 0;
-        /* stretch a step that would end within 1 % of t_limit (Hairer's DOPRI5): otherwise rounding leaves
-         * a sliver of ~1e-16 t that fails the underflow test below. h_max is kept (to 1e-6 relative, so that
-         * what remains after an h_max step is never a rounding sliver either). */
-        if (it->t + 1.01 * h >= t_limit) {
-            const double rest = t_limit - it->t;
-            if (!(it->o.h_max > 0.0) || rest <= it->o.h_max * (1.0 + 1e-6)) {
-                h = rest;
-                last = 1;
-            }
-        }
-        if (!(h > 0.0) || h < 1e-15 * fmax(fabs(it->t), 1e-300)) {
-            if (domain_fail) /* shrunk by the RHS's refusals: the state is at the domain's edge */
-                return rbs_error_set(err, RBS_INTEG_DOMAIN,
-                                     "integrator: state left the model's range at t = %.6g s", it->t);
-            return rbs_error_set(err, RBS_ENUMERIC, "integrator: step size underflow at t = %.6g s", it->t);
-        }
+        double h;
+        int last;
+        const int hs = rbs_integrator_step_size(it, t_limit, domain_fail, &h, &last, err);
+        if (hs != RBS_OK)
+            return hs;
         int bad = stages(it, h);
         it->st.nfev += 6;
         if (bad) {

@@ -353,23 +353,11 @@ int rbs_integrator_radau_step(rbs_integrator *it, double t_limit, double *h_take
             r->caljac = 1;
             r->dec_ok = 0;
         }
-        double h = it->h;
-        if (it->o.h_max > 0.0 && h > it->o.h_max)
-            h = it->o.h_max;
-        int last = 0;
-        if (it->t + 1.01 * h >= t_limit) {
-            const double rest = t_limit - it->t;
-            if (!(it->o.h_max > 0.0) || rest <= it->o.h_max * (1.0 + 1e-6)) {
-                h = rest;
-                last = 1;
-            }
-        }
-        if (!(h > 0.0) || h < 1e-15 * fmax(fabs(it->t), 1e-300)) {
-            if (domain_fail)
-                return rbs_error_set(err, RBS_INTEG_DOMAIN,
-                                     "integrator: state left the model's range at t = %.6g s", it->t);
-            return rbs_error_set(err, RBS_ENUMERIC, "integrator: step size underflow at t = %.6g s", it->t);
-        }
+        double h;
+        int last;
+        const int hs = rbs_integrator_step_size(it, t_limit, domain_fail, &h, &last, err);
+        if (hs != RBS_OK)
+            return hs;
         const double fac1 = gam / h;
         const double complex cn = (alp + I * bet) / h;
         if (!r->dec_ok || h != r->dec_h) {

@@ -37,6 +37,10 @@ int rbs_integrator_radau_alloc(rbs_radau *r, size_t n);
 void rbs_integrator_radau_free(rbs_radau *r);
 /* A fresh start (reset, or a switch from Dormand–Prince): no collocation polynomial, J to be evaluated. */
 void rbs_integrator_radau_start(struct rbs_integrator *it);
+/* The next attempt's step size for every method (h_max, the stretch onto t_limit, the underflow test;
+ * integrator.c): RBS_OK, RBS_INTEG_DOMAIN or RBS_ENUMERIC. */
+int rbs_integrator_step_size(const struct rbs_integrator *it, double t_limit, int domain_fail, double *h, int *last,
+                             rbs_error *err);
 /* One accepted Radau step (or an error), never past t_limit; *h_taken = the step's size. */
 int rbs_integrator_radau_step(struct rbs_integrator *it, double t_limit, double *h_taken, rbs_error *err);
 
