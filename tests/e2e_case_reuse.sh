@@ -10,6 +10,8 @@
 # on one thread each case is one sweep: the files are the same, the reports too (under SOURCE_DATE_EPOCH,
 # but for the wall-time line).
 . "$(dirname "$0")/e2e_lib.sh"
+# the reports' dates from a fixed clock: runs a minute apart must not differ in their "Date:" line
+export SOURCE_DATE_EPOCH=1700000000
 J="python3 $TOP/tests/results_json.py"
 FAST="--start 300 --stop 700 --step 25 --revolutions 120 --transient 80 --threads 2"
 cp "$V/pump-default-samples.csv" "$T/"
@@ -63,14 +65,17 @@ done
 
 # one thread: every case one sweep after the other (no jobs per method, reports in order)
 expect_exit 0 "run: the same on one thread" "$RBS" run "$T/pr.ini" -o "$T/one" ${FAST/--threads 2/--threads 1} --force
-same=1
+# the report text with the one timing in it (the sweeps' "X s wall") masked, its words as one stream (a
+# wall time of another width may move a line break)
+report_words() { pdftotext "$1" - | tr -s ' \n' '  ' | sed -E 's/[0-9.]+ s wall/X s wall/g'; }
+same=1 what=""
 for c in tau-lo vp-ref tau-dp dry; do
     a="$T/keep/pr/cases/$c" b="$T/one/pr/cases/$c"
     diff <($J mask-timings "$a/results.json") <($J mask-timings "$b/results.json") >/dev/null &&
         cmp -s "$a/results.bin" "$b/results.bin" && cmp -s "$a/sweep-vp.csv" "$b/sweep-vp.csv" &&
-        cmp -s "$a/sweep-traditional.csv" "$b/sweep-traditional.csv" || same=0
-    diff <(pdftotext "$a/report.pdf" - | grep -v " s wall on ") <(pdftotext "$b/report.pdf" - | grep -v " s wall on ") >/dev/null || same=0
+        cmp -s "$a/sweep-traditional.csv" "$b/sweep-traditional.csv" || { same=0; what="$what $c:results"; }
+    diff <(report_words "$a/report.pdf") <(report_words "$b/report.pdf") >/dev/null || { same=0; what="$what $c:report"; }
 done
 [ $same = 1 ] && ok "every case: the same results, CSVs and report text on one thread as split into jobs on two" ||
-    nok "one thread and two differ"
+    nok "one thread and two differ:$what"
 
