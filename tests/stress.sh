@@ -44,11 +44,17 @@ import math, random, re, sys
 W, seed, N, REVS, TRANS = sys.argv[1], int(sys.argv[2]), int(sys.argv[3]), int(sys.argv[4]), int(sys.argv[5])
 rng = random.Random(seed)
 keys = []  # (section, key, default, lo, lo_incl, hi, hi_incl)
-for line in open(W + "/keys.md"):
-    c = [x.strip() for x in line.strip().strip("|").split("|")]
-    if len(c) < 6 or not c[0].startswith("["):
-        continue
+rows = [[x.strip() for x in line.strip().strip("|").split("|")] for line in open(W + "/keys.md")]
+rows = [c for c in rows if len(c) >= 6 and c[0].startswith("[")]
+# the variants keep each section's default model ([rotor] threemass, [bearing] capone, ...): a key the table
+# marks "(model M)" / "(models M, N)" is drawn only when the section's default model is among them (a key of
+# another model is an input error, exit 2, and every variant would be one)
+default_model = {c[0][1:-1]: c[3] for c in rows if c[1] == "model"}
+for c in rows:
     sec, key, unit, dflt, allowed = c[0][1:-1], c[1], c[2], c[3], c[4]
+    tag = re.search(r"\(models? ([a-z0-9_]+(?:, [a-z0-9_]+)*)\)$", c[5])
+    if tag and default_model.get(sec) not in tag.group(1).split(", "):
+        continue
     m = re.match(r"^(-?[0-9.e+]+) (<=|<) x (<=|<) (-?[0-9.e+]+)$", allowed)
     if not m or sec in ("sweep", "report", "operating"):  # operating: no default, tied to the sweep
         continue
