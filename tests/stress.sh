@@ -240,6 +240,12 @@ fail=$(cat "$W"/r*.res | grep -c '^not ok - ' || true)
 missing=0
 for i in $(seq 0 $((N - 1))); do [ -s "$W/r$i.res" ] || missing=$((missing + 1)); done
 [ $missing -eq 0 ] || { echo "not ok - $missing runs left no result"; fail=$((fail + missing)); }
+# a pass in which no variant swept tests nothing (since stop 29 every drawn variant was an input error
+# until the generator learnt the model keys): at least one run must end with exit 0
+if [ "$N" -gt 0 ]; then
+    if cat "$W"/r*.res 2>/dev/null | grep -Eq '^SUMMARY rc=0( |$)'; then pass=$((pass + 1)); echo "ok - at least one variant swept (exit 0)"
+    else fail=$((fail + 1)); echo "not ok - no variant swept (exit 0): the generator draws only input errors"; fi
+fi
 # outcome counts: exit codes and per-speed outcomes over all runs
 python3 - "$W" "$N" $((t1 - t0)) <<'PY'
 import glob, re, sys
