@@ -35,7 +35,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-
 /* Dormand–Prince coefficients */
 static const double c2 = 1.0 / 5, c3 = 3.0 / 10, c4 = 4.0 / 5, c5 = 8.0 / 9;
 static const double a21 = 1.0 / 5;
@@ -221,36 +220,6 @@ int rbs_integrator_reset(rbs_integrator *it, rbs_ode_rhs f, void *ctx, const rbs
             (OUT)[j] = (EXPR);                                                                                     \
         }                                                                                                          \
     }
-
-/* The size h of the next attempt: the proposal it->h, at most h_max, stretched to end on t_limit when it
- * would end within 1 % of it (Hairer's DOPRI5: otherwise rounding leaves a sliver of ~1e-16 t that fails
- * the underflow test; h_max is kept to 1e-6 relative, so that what remains after an h_max step is never a
- * rounding sliver either; *last = 1 then). A step below 1e-15 |t| ends the run: RBS_INTEG_DOMAIN when it
- * was shrunk by the RHS's refusals (domain_fail: the state is at the domain's edge), else RBS_ENUMERIC. All
- * three methods (rbs/integrator_radau.h). */
-int rbs_integrator_step_size(const rbs_integrator *it, double t_limit, int domain_fail, double *h_out, int *last,
-                             rbs_error *err)
-{
-    double h = it->h;
-    if (it->o.h_max > 0.0 && h > it->o.h_max)
-        h = it->o.h_max;
-    *last = 0;
-    if (it->t + 1.01 * h >= t_limit) {
-        const double rest = t_limit - it->t;
-        if (!(it->o.h_max > 0.0) || rest <= it->o.h_max * (1.0 + 1e-6)) {
-            h = rest;
-            *last = 1;
-        }
-    }
-    *h_out = h;
-    if (!(h > 0.0) || h < 1e-15 * fmax(fabs(it->t), 1e-300)) {
-        if (domain_fail)
-            return rbs_error_set(err, RBS_INTEG_DOMAIN, "integrator: state left the model's range at t = %.6g s",
-                                 it->t);
-        return rbs_error_set(err, RBS_ENUMERIC, "integrator: step size underflow at t = %.6g s", it->t);
-    }
-    return RBS_OK;
-}
 
 /* Stages 2..7 from y, k1 with step h (the arrays are the workspace's: disjoint, length np); returns non-zero
  * if the RHS refused a stage. */
@@ -778,8 +747,12 @@ int rbs_integrator_method(const rbs_integrator *it) { return it->last_meth; }
 
 double rbs_integrator_work(const rbs_integrator_stats *s)
 {
-    /* the Radau terms are + 0.0 on a run without it: the sum's bits are those of the RODAS-only formula */
-    return (double)s->nfev + RBS_COST_JAC * (double)s->njac + RBS_COST_DEC * (double)s->ndec +
-           RBS_COST_SOL * (double)s->nsol + RBS_COST_NEWT * (double)s->nnewt + RBS_COST_RDEC * (double)s->nrdec +
-           RBS_COST_RSOL * (double)s->nrsol + RBS_COST_CDEC * (double)s->ncdec + RBS_COST_CSOL * (double)s->ncsol;
+    double w = (double)s->nfev + RBS_COST_JAC * (double)s->njac + RBS_COST_DEC * (double)s->ndec +
+               RBS_COST_SOL * (double)s->nsol;
+    /* the Radau terms only after a Radau step was tried (the work cap calls this at every step; without them
+     * the sum is the same: they are + 0.0 then); the same left-to-right sum otherwise */
+    if (s->nnewt | s->nrdec | s->ncdec)
+        w = w + RBS_COST_NEWT * (double)s->nnewt + RBS_COST_RDEC * (double)s->nrdec + RBS_COST_RSOL * (double)s->nrsol +
+            RBS_COST_CDEC * (double)s->ncdec + RBS_COST_CSOL * (double)s->ncsol;
+    return w;
 }

@@ -7,6 +7,7 @@
 
 #include <complex.h>
 #include <lapacke.h>
+#include <math.h>
 #include <stddef.h>
 
 #include "rbs/error.h"
@@ -37,10 +38,6 @@ int rbs_integrator_radau_alloc(rbs_radau *r, size_t n);
 void rbs_integrator_radau_free(rbs_radau *r);
 /* A fresh start (reset, or a switch from Dormand–Prince): no collocation polynomial, J to be evaluated. */
 void rbs_integrator_radau_start(struct rbs_integrator *it);
-/* The next attempt's step size for every method (h_max, the stretch onto t_limit, the underflow test;
- * integrator.c): RBS_OK, RBS_INTEG_DOMAIN or RBS_ENUMERIC. */
-int rbs_integrator_step_size(const struct rbs_integrator *it, double t_limit, int domain_fail, double *h, int *last,
-                             rbs_error *err);
 /* One accepted Radau step (or an error), never past t_limit; *h_taken = the step's size. */
 int rbs_integrator_radau_step(struct rbs_integrator *it, double t_limit, double *h_taken, rbs_error *err);
 
@@ -69,5 +66,35 @@ struct rbs_integrator {
     lapack_int *piv;
     rbs_radau rad;          /* the Radau IIA method's state and work arrays (stiff_method RBS_STIFF_RADAU) */
 };
+
+/* The size h of the next attempt: the proposal it->h, at most h_max, stretched to end on t_limit when it
+ * would end within 1 % of it (Hairer's DOPRI5: otherwise rounding leaves a sliver of ~1e-16 t that fails
+ * the underflow test; h_max is kept to 1e-6 relative, so that what remains after an h_max step is never a
+ * rounding sliver either; *last = 1 then). A step below 1e-15 |t| ends the run: RBS_INTEG_DOMAIN when it
+ * was shrunk by the RHS's refusals (domain_fail: the state is at the domain's edge), else RBS_ENUMERIC. All
+ * three methods; inline here, since Dormand–Prince calls it at every step. */
+static inline int rbs_integrator_step_size(const struct rbs_integrator *it, double t_limit, int domain_fail,
+                                           double *h_out, int *last, rbs_error *err)
+{
+    double h = it->h;
+    if (it->o.h_max > 0.0 && h > it->o.h_max)
+        h = it->o.h_max;
+    *last = 0;
+    if (it->t + 1.01 * h >= t_limit) {
+        const double rest = t_limit - it->t;
+        if (!(it->o.h_max > 0.0) || rest <= it->o.h_max * (1.0 + 1e-6)) {
+            h = rest;
+            *last = 1;
+        }
+    }
+    *h_out = h;
+    if (!(h > 0.0) || h < 1e-15 * fmax(fabs(it->t), 1e-300)) {
+        if (domain_fail)
+            return rbs_error_set(err, RBS_INTEG_DOMAIN, "integrator: state left the model's range at t = %.6g s",
+                                 it->t);
+        return rbs_error_set(err, RBS_ENUMERIC, "integrator: step size underflow at t = %.6g s", it->t);
+    }
+    return RBS_OK;
+}
 
 #endif
