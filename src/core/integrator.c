@@ -299,16 +299,7 @@ static void accept(rbs_integrator *it, double h)
     if (!it->o.no_dense) /* a run that never samples between steps needs no coefficients (no_dense) */
         dense_coeffs(np, h, it->y, it->ynew, it->k1, it->k3, it->k4, it->k5, it->k6, it->k7, rc, rc + np,
                      rc + 2 * np, rc + 3 * np, rc + 4 * np);
-    it->tprev = it->t;
-    it->t += h;
-    /* FSAL: k7 of this step is k1 of the next */
-    double *tmp = it->k1;
-    it->k1 = it->k7;
-    it->k7 = tmp;
-    tmp = it->y;
-    it->y = it->ynew;
-    it->ynew = tmp;
-    it->st.naccept++;
+    rbs_integrator_advance(it, it->t + h);
 }
 
 /* ---- the Rosenbrock method ---- */
@@ -579,15 +570,7 @@ static int ros_step(rbs_integrator *it, double t_limit, rbs_error *err)
             rc[3 * np + i] = dd31 * k[0][i] + dd32 * k[1][i] + dd33 * k[2][i] + dd34 * k[3][i] + dd35 * k[4][i];
             rc[4 * np + i] = 0.0;
         }
-        it->tprev = it->t;
-        it->t = last ? t_limit : it->t + h;
-        double *tmp = it->k1;
-        it->k1 = it->k7;
-        it->k7 = tmp;
-        tmp = it->y;
-        it->y = it->ynew;
-        it->ynew = tmp;
-        it->st.naccept++;
+        rbs_integrator_advance(it, last ? t_limit : it->t + h);
         it->st.nros++;
         it->last_meth = 1;
         it->need_jac = 1;

@@ -523,15 +523,7 @@ int rbs_integrator_radau_step(rbs_integrator *it, double t_limit, double *h_take
         r->hold = h;
         r->first = 0;
         r->caljac = 0; /* J is now of the previous state */
-        it->tprev = it->t;
-        it->t = last ? t_limit : it->t + h;
-        double *tmp = it->k1;
-        it->k1 = it->k7;
-        it->k7 = tmp;
-        tmp = it->y;
-        it->y = it->ynew;
-        it->ynew = tmp;
-        it->st.naccept++;
+        rbs_integrator_advance(it, last ? t_limit : it->t + h);
         it->st.nrad++;
         it->last_meth = 1;
         *h_taken = h;

@@ -97,4 +97,19 @@ static inline int rbs_integrator_step_size(const struct rbs_integrator *it, doub
     return RBS_OK;
 }
 
+/* An accepted step of any method ends at t_new: the previous time kept for the dense output, ynew becomes y
+ * and k7 (f at the new state) k1 of the next step (FSAL), by swapping the arrays. */
+static inline void rbs_integrator_advance(struct rbs_integrator *it, double t_new)
+{
+    it->tprev = it->t;
+    it->t = t_new;
+    double *tmp = it->k1;
+    it->k1 = it->k7;
+    it->k7 = tmp;
+    tmp = it->y;
+    it->y = it->ynew;
+    it->ynew = tmp;
+    it->st.naccept++;
+}
+
 #endif
