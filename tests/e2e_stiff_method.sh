@@ -41,10 +41,21 @@ grep -q stiff_method "$T/a/cache-key.txt" && nok "the default cache key names a 
     ok "the default cache key is as before"
 
 P="--method traditional --start 1400 --stop 1420 --step 10 --revolutions 200 --transient 150 --quiet --threads 2"
-"$RBS" sweep "$V/pump-default.ini" $P -o "$T/c" >/dev/null 2>&1 && "$RBS" sweep "$V/pump-default.ini" $P --stiff-method radau -o "$T/d" >/dev/null 2>&1 &&
-    cmp -s <(python3 "$TOP/tests/results_json.py" strip-timings "$T/c/results.json") <(python3 "$TOP/tests/results_json.py" strip-timings "$T/d/results.json") &&
-    ok "pump-default's whirl (no stiff stretch): results.json the same apart from timings" ||
-    nok "pump-default results differ with --stiff-method radau"
+"$RBS" sweep "$V/pump-default.ini" $P -o "$T/c" >/dev/null 2>&1 && "$RBS" sweep "$V/pump-default.ini" $P --stiff-method radau -o "$T/d" >/dev/null 2>&1
+# the same apart from timings and the method recorded in sweep.stiff_method
+out=$(python3 - "$T/c/results.json" "$T/d/results.json" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+print("recorded", a["sweep"].pop("stiff_method", None), b["sweep"].pop("stiff_method", None))
+for d in (a, b):
+    d.pop("timings", None)
+print("rest", "same" if a == b else "differ")
+PY
+)
+echo "$out" | grep -q '^rest same' && ok "pump-default's whirl (no stiff stretch): results.json the same apart from timings" ||
+    nok "pump-default results differ with --stiff-method radau: $out"
+echo "$out" | grep -q '^recorded rodas radau$' && ok "results.json records the stiff method (sweep.stiff_method)" ||
+    nok "stiff method recorded: $out"
 
 expect_exit 2 "--stiff-method ros3p is a usage error" "$RBS" sweep "$V/pump-default.ini" --stiff-method ros3p -o "$T/e"
 "$RBS" sweep "$V/pump-default.ini" --stiff-method ros3p -o "$T/e" 2>&1 | grep -q 'allowed rodas, radau' &&

@@ -24,6 +24,7 @@
 
 #include "rbs/criteria.h"
 #include "rbs/hash.h"
+#include "rbs/integrator.h"
 #include "rbs/model.h"
 #include "rbs/periodic.h"
 #include "rbs/result_fields.h"
@@ -1033,6 +1034,58 @@ static void test_floquet_errors(void **state)
     expect_errors(make_floquet_results, "f.json", FLOQUET_ERRORS, NCASES(FLOQUET_ERRORS));
 }
 
+/* Issue 24: the Lyapunov tangent runs' tolerance and the stiff method as run, in "sweep"; absent (results
+ * not made by a sweep, files written before) they read back as not recorded; refused values name the key. */
+static rbs_results *make_recorded_results(void)
+{
+    rbs_results *r = make_results();
+    r->lyap_tolerance = 0.000244140625; /* 2^-12: printed exactly */
+    r->stiff_method = RBS_STIFF_RADAU;
+    return r;
+}
+
+static void test_sweep_recorded(void **state)
+{
+    (void)state;
+    rbs_results *r = make_recorded_results();
+    char *a = NULL;
+    rbs_results *q = reparse(r, "s.json", &a);
+    assert_true(q->lyap_tolerance == 0.000244140625);
+    assert_int_equal(q->stiff_method, RBS_STIFF_RADAU);
+    assert_non_null(strstr(a, "\"lyapunov_tolerance\": 0.000244140625"));
+    assert_non_null(strstr(a, "\"stiff_method\": \"radau\""));
+    rbs_results_free(q);
+    free(a);
+    rbs_results_free(r);
+    r = make_results(); /* not recorded: neither key written, read back as not recorded */
+    assert_true(isnan(r->lyap_tolerance));
+    assert_int_equal(r->stiff_method, -1);
+    q = reparse(r, "s.json", &a);
+    assert_null(strstr(a, "lyapunov_tolerance"));
+    assert_null(strstr(a, "stiff_method"));
+    assert_true(isnan(q->lyap_tolerance));
+    assert_int_equal(q->stiff_method, -1);
+    rbs_results_free(q);
+    free(a);
+    rbs_results_free(r);
+}
+
+static const subst_case RECORDED_ERRORS[] = {
+    {"\"lyapunov_tolerance\": 0.000244140625", "\"lyapunov_tolerance\": 0.0172",
+     "sweep.lyapunov_tolerance: allowed 0 < tolerance <= 1e-3"},
+    {"\"lyapunov_tolerance\": 0.000244140625", "\"lyapunov_tolerance\": 0", "sweep.lyapunov_tolerance: allowed"},
+    {"\"lyapunov_tolerance\": 0.000244140625", "\"lyapunov_tolerance\": \"tight\"", "sweep.lyapunov_tolerance"},
+    {"\"stiff_method\": \"radau\"", "\"stiff_method\": \"euler\"",
+     "sweep.stiff_method: allowed \"rodas\" or \"radau\""},
+    {"\"stiff_method\": \"radau\"", "\"stiff_method\": 1", "sweep.stiff_method"},
+};
+
+static void test_sweep_recorded_errors(void **state)
+{
+    (void)state;
+    expect_errors(make_recorded_results, "s.json", RECORDED_ERRORS, NCASES(RECORDED_ERRORS));
+}
+
 /* ---- values checked on reading: events and speeds inside the sweep (90 .. 160 rad/s), amplitudes >= 0 ---- */
 static const subst_case VALUE_ERRORS[] = {
     {"\"critical_speed\": 131.0", "\"critical_speed\": -500",
@@ -1362,4 +1415,5 @@ TEST_MAIN(cmocka_unit_test(test_deep_paths), cmocka_unit_test(test_fullspec_roun
           cmocka_unit_test(test_every_field_required), cmocka_unit_test(test_criteria_roundtrip),
           cmocka_unit_test(test_criteria_errors), cmocka_unit_test(test_criteria_none),
           cmocka_unit_test(test_coastdown_optional), cmocka_unit_test(test_floquet_roundtrip),
-          cmocka_unit_test(test_floquet_errors), cmocka_unit_test(test_value_checks), cmocka_unit_test(test_sidecar))
+          cmocka_unit_test(test_floquet_errors), cmocka_unit_test(test_sweep_recorded),
+          cmocka_unit_test(test_sweep_recorded_errors), cmocka_unit_test(test_value_checks), cmocka_unit_test(test_sidecar))

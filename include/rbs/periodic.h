@@ -193,6 +193,11 @@ int rbs_periodic_lyapunov(rbs_periodic *p, const rbs_periodic_opts *o, const dou
 #define RBS_LYAP_SIGMAS 3.0   /* chaotic when lambda > 3 standard errors ... */
 #define RBS_LYAP_FLOOR 0.005  /* ... and above 0.005 per revolution (an e-folding in 200 revolutions: below it,
                                * 100 revolutions cannot tell a strange attractor from a torus) */
+/* The tangent runs' integrator tolerance when none is given (issue 24; the shots keep 1e-8). The estimate's
+ * error is statistical (the block standard error), and loosening the tangent runs from 1e-8 to 1e-6 moved
+ * the exponents of the seven shipped sweeps by at most 2.9e-4 per revolution, at most 0.7 % of their
+ * standard errors, and changed no motion (doc/method.md §9). */
+#define RBS_LYAP_TOLERANCE 1e-6
 
 /* ------------------------------------------------------------------------------------------------ */
 /* Floquet analysis of a sweep (called from rbs_sweep_finish, before the events)                    */
@@ -238,8 +243,8 @@ int rbs_periodic_method(const rbs_model *m, int fast, rbs_results *r, int method
  * may run beside the rest of the pass (issue 24). Not called when the pass fails before its branch. */
 int rbs_periodic_method_hook(const rbs_model *m, int fast, rbs_results *r, int method, void (*branch_done)(void *ud),
                              void *ud, double lyap_tol, rbs_error *err);
-/* rbs_periodic_sweep / rbs_periodic_finish with the Lyapunov tangent runs at tolerance lyap_tol (0: the
- * shots' tolerance, as those two; rbs_sweep_opts.lyap_tolerance) */
+/* rbs_periodic_sweep / rbs_periodic_finish with the Lyapunov tangent runs at tolerance lyap_tol (0:
+ * RBS_LYAP_TOLERANCE, as those two; rbs_sweep_opts.lyap_tolerance) */
 int rbs_periodic_sweep_tol(const rbs_model *m, int fast, unsigned threads, double lyap_tol, int pending,
                            rbs_results *r, rbs_error *err);
 void rbs_periodic_hysteresis(rbs_results *r, int method);

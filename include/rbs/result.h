@@ -262,6 +262,12 @@ typedef struct rbs_results {
     double spectrum_order_step; /* order spacing of spectrum bins (1 / kept revolutions) */
     int early_exit;
     int coastdown;              /* 1: the continuation sweep also ran coast-downs (methods[].coast) */
+    /* the Lyapunov tangent runs' integrator tolerance as run (rbs_sweep_opts.lyap_tolerance resolved: the
+     * default is RBS_LYAP_TOLERANCE) and the stiff stretches' method (RBS_STIFF_RODAS or RBS_STIFF_RADAU of
+     * rbs/integrator.h), both set by the sweep; NAN and -1 (rbs_results_new, files written before they were
+     * recorded): not recorded */
+    double lyap_tolerance;
+    int stiff_method;
     unsigned threads, ranks;
     double wall_seconds;
     /* MPI timings (masked in comparisons): per rank, the seconds spent computing work items (wall, and

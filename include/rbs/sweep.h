@@ -42,9 +42,8 @@ typedef struct rbs_sweep_opts {
                                   hysteresis part and methods not done that way follow in rbs_sweep_finish.
                                   rbs_sweep_run sets it; 0 (default): all of it in rbs_sweep_finish */
     double lyap_tolerance;     /* the integrator tolerance of the Lyapunov tangent runs (rbs_periodic_lyapunov);
-                                  0 (default): the Floquet shots' 1e-8. Opt-in (issue 24): 1e-6 halves the
-                                  pass's evaluations and moved pump-default's exponents by < 3e-6 per
-                                  revolution (doc/method.md §9) */
+                                  0 (default): RBS_LYAP_TOLERANCE (1e-6; the Floquet shots keep 1e-8), which
+                                  needs about half the pass's evaluations of 1e-8 (doc/method.md §9) */
     int stiff_method;          /* the stiff stretches' method (rbs/integrator.h): RBS_STIFF_RODAS (0, default)
                                   or RBS_STIFF_RADAU; opt-in (issue 24, doc/method.md §4) */
     rbs_progress_fn progress;

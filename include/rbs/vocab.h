@@ -90,6 +90,8 @@ enum { RBS_NAMES_MOTION, RBS_NAMES_OUTCOME, RBS_NAMES_EVENT, RBS_NAMES_MODE, RBS
  * criticality (RBS_CRIT_*: "undetermined", "supercritical", "subcritical") of the Floquet analysis */
 enum { RBS_NAMES_BIF = RBS_NAMES_METHOD + 1, RBS_NAMES_CRIT };
 enum { RBS_NAMES_HYST = RBS_NAMES_CRIT + 1 }; /* RBS_HYST_*: "not determined", "none", "bracket", "located" */
+/* the stiff stretches' method (RBS_STIFF_RODAS, RBS_STIFF_RADAU of rbs/integrator.h): "rodas", "radau" */
+enum { RBS_NAMES_STIFF = RBS_NAMES_HYST + 1 };
 const char *rbs_names_name(int kind, int value);      /* "unknown" when out of range */
 int rbs_names_parse(int kind, const char *s);          /* -1 when unknown */
 /* Write the allowed names as "a, b, c" to buf (truncated to len); returns buf. */

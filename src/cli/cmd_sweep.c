@@ -36,7 +36,7 @@ static void usage(FILE *f)
                "  --no-fast-path      VP surfaces evaluated directly at every RHS call (reference, slower)\n"
                "  --no-early-exit     always discard the whole transient\n"
                "  --lyapunov-tolerance TOL   relative tolerance of the Lyapunov tangent runs only, 0 < TOL <= 1e-3\n"
-               "                      (default: that of the Floquet shots, 1e-8; looser is faster, doc/method.md section 9)\n"
+               "                      (default 1e-6; the Floquet shots keep 1e-8; doc/method.md section 9)\n"
                "  --stiff-method M    the integrator of the stiff stretches (the oil whip): rodas (default) or radau\n"
                "                      (Radau IIA: more accurate there, opt-in; doc/method.md section 4)\n"
                "  DIR is replaced as a whole (built beside it, then swapped); a second run into DIR while one is\n"

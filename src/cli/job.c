@@ -23,6 +23,7 @@
 
 #include "rbs/cli.h"
 #include "rbs/coeff_source.h"
+#include "rbs/periodic.h"
 #include "rbs/report_text.h"
 #include "rbs/file.h"
 #include "rbs/wear.h"
@@ -306,9 +307,10 @@ static void cache_key(const rbs_results *now, const rbs_sweep_opts *o, char *buf
         snprintf(buf + u, n - u, "fast_path %d\nearly_exit %d\ncoastdown %d\n", !!o->fast, !!o->early_exit,
                  rbs_sweep_coastdown_on(o));
     }
-    if (o->lyap_tolerance > 0.0) { /* opt-in (issue 24): the keys of runs without it are as before */
+    { /* as run (issue 24): the default (RBS_LYAP_TOLERANCE) is named too, since it changed from the shots' 1e-8 */
         const size_t u = strlen(buf);
-        snprintf(buf + u, n - u, "lyapunov_tolerance %.17g\n", o->lyap_tolerance);
+        snprintf(buf + u, n - u, "lyapunov_tolerance %.17g\n",
+                 o->lyap_tolerance > 0.0 ? o->lyap_tolerance : RBS_LYAP_TOLERANCE);
     }
     if (o->stiff_method != RBS_STIFF_RODAS) { /* opt-in (issue 24): the keys of runs without it are as before */
         const size_t u = strlen(buf);

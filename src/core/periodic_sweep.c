@@ -563,9 +563,8 @@ static int branch_method(const rbs_model *m, int fast, rbs_results *r, int metho
     rbs_rotor_free(rot);
     const double c1 = cpu_now();
     double lcpu = 0.0;
-    rbs_periodic_opts ol = o; /* the tangent runs: the shots' tolerance unless lyap_tol is given */
-    if (lyap_tol > 0.0)
-        ol.tolerance = lyap_tol;
+    rbs_periodic_opts ol = o; /* the tangent runs: RBS_LYAP_TOLERANCE unless lyap_tol is given */
+    ol.tolerance = lyap_tol > 0.0 ? lyap_tol : RBS_LYAP_TOLERANCE;
     lyapunov_pass(m, method, fast, &ol, mr, mode, f, &lcpu);
     f->cpu_seconds = c1 - c0 + lcpu; /* the thread's own share and the Lyapunov tasks' (any thread) */
     return RBS_OK;

@@ -166,6 +166,8 @@ int rbs_results_new(rbs_results **out, rbs_error *err)
     if (!r)
         return rbs_error_set(err, RBS_ENOMEM, "out of memory allocating results");
     r->seal_shaft_ratio = NAN;
+    r->lyap_tolerance = NAN; /* not recorded until a sweep sets them */
+    r->stiff_method = -1;
     snprintf(r->unbalance_rule, sizeof r->unbalance_rule, "e1");
     r->unbalance_rule_value = r->unbalance_gmm = r->unbalance_api_level = NAN;
     for (int k = 0; k < 3; k++)

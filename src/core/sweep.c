@@ -239,6 +239,8 @@ int rbs_sweep_prepare(const rbs_model *m, const rbs_sweep_opts *o, rbs_results *
     r->spectrum_order_step = 1.0 / (double)(o->s.revolutions - o->s.transient);
     r->early_exit = o->early_exit;
     r->coastdown = rbs_sweep_coastdown_on(o);
+    r->lyap_tolerance = o->lyap_tolerance > 0.0 ? o->lyap_tolerance : RBS_LYAP_TOLERANCE;
+    r->stiff_method = o->stiff_method;
     for (int k = 0; k < RBS_NMETHODS; k++) {
         rbs_method_result *mr = &r->methods[k];
         mr->present = 0;

@@ -31,6 +31,7 @@ static const int METHOD_PAIRS[][2] = {{RBS_METHOD_VP, RBS_METHOD_TRAD}};
 static const char *const BIF_NAMES[] = {"none", "neimark-sacker", "period-doubling", "fold"};
 static const char *const CRIT_NAMES[] = {"undetermined", "supercritical", "subcritical"};
 static const char *const HYST_NAMES[] = {"not determined", "none", "bracket", "located"}; /* RBS_HYST_* */
+static const char *const STIFF_NAMES[] = {"rodas", "radau"}; /* RBS_STIFF_RODAS, RBS_STIFF_RADAU */
 static const char SYNC_LOSS_KEY[] = "synchronous_stability_loss";
 
 typedef struct name_table {
@@ -45,6 +46,7 @@ static const name_table TABLES[] = {
     [RBS_NAMES_METHOD] = NT(METHOD_NAMES),  [RBS_NAMES_BIF] = NT(BIF_NAMES),
     [RBS_NAMES_CRIT] = NT(CRIT_NAMES),
     [RBS_NAMES_HYST] = NT(HYST_NAMES),
+    [RBS_NAMES_STIFF] = NT(STIFF_NAMES),
 };
 #undef NT
 _Static_assert(sizeof MOTION_NAMES / sizeof MOTION_NAMES[0] == RBS_MOTION_TRANSIENT + 1, "one name per motion");

@@ -276,6 +276,11 @@ static json_t *build_sweep(builder *b, const rbs_results *r)
     json_t *s = rbs_rj_chk(b, json_object());
     rbs_rj_put_obj(b, s, r, rbs_rj_sweep, rbs_rj_sweep_n);
     rbs_rj_put(b, s, "coastdown", rbs_rj_chk(b, json_boolean(r->coastdown)));
+    /* as run (issue 24; absent when not recorded, as in files written before) */
+    if (isfinite(r->lyap_tolerance))
+        rbs_rj_put(b, s, "lyapunov_tolerance", rbs_rj_num(b, r->lyap_tolerance));
+    if (r->stiff_method >= 0)
+        rbs_rj_put(b, s, "stiff_method", rbs_rj_str(b, rbs_names_name(RBS_NAMES_STIFF, r->stiff_method)));
     return s;
 }
 

@@ -152,6 +152,27 @@ static int read_sweep(rd *c, const json_t *root, rbs_results *r)
     r->coastdown = 0; /* absent in files written before coast-downs existed */
     if (json_object_get(s, "coastdown") && !rbs_rj_get_bool(c, s, "coastdown", &r->coastdown))
         return 0;
+    /* as run (issue 24); absent in files written before they were recorded: NAN and -1 */
+    r->lyap_tolerance = NAN;
+    if (json_object_get(s, "lyapunov_tolerance")) {
+        if (!rbs_rj_get_num(c, s, "lyapunov_tolerance", &r->lyap_tolerance, 0))
+            return 0;
+        if (!(r->lyap_tolerance > 0.0 && r->lyap_tolerance <= 1e-3)) {
+            rbs_rj_enter_key(c, "lyapunov_tolerance");
+            return rbs_rj_failm(c, "allowed 0 < tolerance <= 1e-3");
+        }
+    }
+    r->stiff_method = -1;
+    if (json_object_get(s, "stiff_method")) {
+        char name[16];
+        if (!rbs_rj_get_str(c, s, "stiff_method", name, sizeof name))
+            return 0;
+        r->stiff_method = rbs_names_parse(RBS_NAMES_STIFF, name);
+        if (r->stiff_method < 0) {
+            rbs_rj_enter_key(c, "stiff_method");
+            return rbs_rj_failm(c, "allowed \"rodas\" or \"radau\"");
+        }
+    }
     rbs_rj_leave(c, o0);
 
     json_t *rep = rbs_rj_get_obj(c, root, "report", &o0);

@@ -17,6 +17,7 @@
 #include "rbs/analysis.h"
 #include "rbs/bulkflow.h"
 #include "rbs/figkit.h"
+#include "rbs/integrator.h"
 #include "rbs/periodic.h"
 #include "rbs/warnings.h"
 
@@ -193,8 +194,18 @@ void rbs_rt_sec_methods(rbs_report_ctx *c)
              "the dimensional equations of motion (doc/method.md §3) are integrated with the embedded Dormand–Prince 5(4) "
              "Runge–Kutta pair with error control (relative tolerance %.0e) and dense output, so the Poincaré "
              "samples fall exactly on t = 2πk/Ω and the spectra get uniform samples; the step follows the stiff oil "
-             "film rather than a fixed number of steps per revolution.",
-             r->tolerance);
+             "film rather than a fixed number of steps per revolution.%s%s%s",
+             r->tolerance,
+             /* the stiff stretches' method as recorded (issue 24; -1: an older file, which does not say) */
+             r->stiff_method >= 0 ? " Where the film turns the equations stiff (a journal near its wall, as in an "
+                                    "oil whip) and the explicit step falls below T/1000, the steps run on the L-stable "
+                                  : "",
+             r->stiff_method == RBS_STIFF_RADAU   ? "Radau IIA method of order 5 (RADAU5's scheme)"
+             : r->stiff_method == RBS_STIFF_RODAS ? "Rosenbrock method RODAS of order 4"
+                                                  : "",
+             r->stiff_method >= 0 ? " with the analytic Jacobian, back to Dormand–Prince where the film relaxes "
+                                    "(doc/method.md §4)."
+                                  : "");
     rbs_pdfdoc_para_lead(&c->doc, "Integration:", b, 9.5, 0);
     snprintf(b, sizeof b,
              "%g to %g rad/s in steps of %g rad/s, %s. The first speed starts from the static equilibrium (Newton "
@@ -472,13 +483,20 @@ static void floquet_method_text(rbs_report_ctx *c, int method, char *b, size_t n
         }
     if (nl) {
         const rbs_speed_result *sm = &m->speeds[imax];
+        /* the exponent to the decimal of its standard error's second digit: its error is statistical
+         * (issue 24: the tangent runs' tolerance moves it by a small fraction of it), so more digits would
+         * print noise */
+        const int dp = sm->lyap_se > 0.0 ? (int)fmin(fmax(1.0 - floor(log10(sm->lyap_se)), 1.0), 8.0) : 4;
+        char tol[48] = "";
+        if (isfinite(c->r->lyap_tolerance))
+            snprintf(tol, sizeof tol, " at tolerance %g", c->r->lyap_tolerance);
         /* "unsettled": a settled torus keeps its label without an exponent (Methods, motion classes) */
-        FQ_ADD(" Largest Lyapunov exponent (variational equations, over %d revolutions after %d to align, "
+        FQ_ADD(" Largest Lyapunov exponent (variational equations%s, over %d revolutions after %d to align, "
                "%u × as many for a chaotic candidate, error from %d blocks) at the %zu unsettled quasi-periodic or "
-               "chaotic speeds: at most %.4f ± %.4f per revolution (%g rad/s, averaged over %.0f); %zu chaotic "
+               "chaotic speeds: at most %.*f ± %.*f per revolution (%g rad/s, averaged over %.0f); %zu chaotic "
                "(positive beyond %.0f errors and above %.3f), the others quasi-periodic.",
-               RBS_LYAP_REVS, RBS_LYAP_ALIGN, RBS_LYAP_CONFIRM, RBS_LYAP_BLOCKS, nl, sm->lyap, sm->lyap_se, sm->speed,
-               sm->lyap_revs, nc, RBS_LYAP_SIGMAS, RBS_LYAP_FLOOR);
+               tol, RBS_LYAP_REVS, RBS_LYAP_ALIGN, RBS_LYAP_CONFIRM, RBS_LYAP_BLOCKS, nl, dp, sm->lyap, dp,
+               sm->lyap_se, sm->speed, sm->lyap_revs, nc, RBS_LYAP_SIGMAS, RBS_LYAP_FLOOR);
     }
 #undef FQ_ADD
 }
