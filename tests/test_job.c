@@ -3,7 +3,9 @@
  * method but for the keys of another method's coefficient source section ([vp] for traditional, [traditional]
  * for vp), which that method's sweep never reads; the order of the overrides does not matter, their values do;
  * a key too long for its buffer matches nothing. The key table is read from rbs_variant_key_reference, so a key
- * added to the table is covered without editing this test. */
+ * added to the table is covered without editing this test. And rbs_job_assemble's three ways of combining a
+ * case's methods swept apart (src/cli/job.c): every part conclusive, every part inconclusive, and the mixed
+ * case, which sweeps the case whole again; each against the whole sweep (rbs_job_sweep) of the same inputs. */
 #include <setjmp.h>
 #include <stdarg.h>
 #include <stddef.h>
@@ -15,6 +17,11 @@
 
 #include "rbs/coeff_source.h"
 #include "rbs/job.h"
+#include "rbs/results.h"
+#include "rbs/warnings.h"
+
+#include <math.h>
+#include <unistd.h>
 
 static void add(rbs_variant_case *c, const char *key, const char *value)
 {
@@ -117,8 +124,104 @@ static void test_key_order_values(void **state)
     assert_int_equal(rbs_job_method_key(&c1, RBS_METHOD_TRAD, a, 24), 0);
 }
 
+/* ---- rbs_job_assemble ---------------------------------------------------------------------------------- */
+
+#define VARIANT "templates/variants/pump-default.ini"
+
+/* A short sweep of pump-default (5 speeds around the bifurcation, 60 revolutions, 30 of them transient, no
+ * coast-down), one thread, into a fresh folder under dir. */
+static void short_args(rbs_job_args *a, char *dir, size_t n, const char *sub)
+{
+    rbs_job_args_default(a);
+    a->start = 700.0, a->stop = 740.0, a->step = 10.0;
+    a->revolutions = 60, a->transient = 30;
+    a->threads = 1, a->quiet = 1, a->no_coastdown = 1;
+    snprintf(dir + strlen(dir), n - strlen(dir), "/%s", sub);
+    a->outdir = dir;
+}
+
+static char *masked(const rbs_results *r)
+{
+    char *s = NULL;
+    size_t n = 0;
+    rbs_error e = RBS_ERROR_INIT;
+    assert_int_equal(rbs_results_dumps(r, 1, &s, &n, &e), RBS_OK);
+    return s;
+}
+
+/* Every speed of method m marked as ended in contact: that part then states too few results. */
+static void spoil(rbs_results *r, int m)
+{
+    rbs_method_result *M = &r->methods[m];
+    for (size_t i = 0; i < M->n_speeds; i++)
+        M->speeds[i].outcome = RBS_OUTCOME_CONTACT;
+    assert_int_equal(rbs_warnings_conclusive(r, NULL, 0, NULL, NULL), 0);
+}
+
+static void test_assemble(void **state)
+{
+    (void)state;
+    if (access(VARIANT, R_OK) != 0)
+        fail_msg("%s not readable: the unit tests run from the top of the tree", VARIANT);
+    char root[] = "/tmp/rbs-test-job-XXXXXX";
+    assert_non_null(mkdtemp(root));
+    rbs_error e = RBS_ERROR_INIT;
+    /* the whole sweep, the reference */
+    char d0[256] = "";
+    snprintf(d0, sizeof d0, "%s", root);
+    rbs_job_args a;
+    short_args(&a, d0, sizeof d0, "whole");
+    rbs_results *whole = NULL;
+    char od[4096];
+    assert_int_equal(rbs_job_sweep(VARIANT, &a, &whole, od, sizeof od, NULL, &e), RBS_OK);
+    assert_int_equal(rbs_warnings_conclusive(whole, NULL, 0, NULL, NULL), 1);
+    char *ref = masked(whole);
+    for (int way = 0; way < 3; way++) { /* 0 both conclusive, 1 mixed (vp spoilt), 2 both spoilt */
+        char d[256] = "";
+        snprintf(d, sizeof d, "%s", root);
+        short_args(&a, d, sizeof d, way == 0 ? "both" : way == 1 ? "mixed" : "none");
+        rbs_results *parts[RBS_NMETHODS] = {NULL};
+        for (int m = 0; m < RBS_NMETHODS; m++)
+            assert_int_equal(rbs_job_sweep_method(VARIANT, &a, m, &parts[m], &e), RBS_OK);
+        if (way >= 1)
+            spoil(parts[RBS_METHOD_VP], RBS_METHOD_VP);
+        if (way == 2)
+            spoil(parts[RBS_METHOD_TRAD], RBS_METHOD_TRAD);
+        rbs_results *out = NULL;
+        if (rbs_job_assemble(VARIANT, &a, parts, &out, &e) != RBS_OK)
+            fail_msg("assemble (way %d): %s", way, e.msg);
+        for (int m = 0; m < RBS_NMETHODS; m++)
+            assert_null(parts[m]); /* taken over */
+        char *got = masked(out);
+        if (way < 2) {
+            /* both conclusive: the parts combined are the whole sweep; mixed: swept whole again, so the spoilt
+             * part is gone and the results are the whole sweep's */
+            assert_string_equal(got, ref);
+            assert_int_equal(out->methods[RBS_METHOD_VP].speeds[0].outcome, RBS_OUTCOME_OK);
+        } else {
+            /* every part inconclusive: not swept again, and no events stated */
+            assert_int_equal(rbs_warnings_conclusive(out, NULL, 0, NULL, NULL), 0);
+            assert_int_equal(out->methods[RBS_METHOD_VP].speeds[0].outcome, RBS_OUTCOME_CONTACT);
+            for (int m = 0; m < RBS_NMETHODS; m++)
+                for (int ev = 0; ev < RBS_NEVENTS; ev++) {
+                    assert_true(isnan(out->methods[m].events[ev].value));
+                    assert_string_equal(out->methods[m].events[ev].reason,
+                                        "not stated: only 0 of 10 speeds produced results, too few for a conclusion");
+                }
+        }
+        free(got);
+        rbs_results_free(out);
+    }
+    free(ref);
+    rbs_results_free(whole);
+    char cmd[300];
+    snprintf(cmd, sizeof cmd, "rm -rf '%s'", root);
+    assert_int_equal(system(cmd), 0);
+}
+
 int main(void)
 {
-    const struct CMUnitTest tests[] = {cmocka_unit_test(test_key_complete), cmocka_unit_test(test_key_order_values)};
+    const struct CMUnitTest tests[] = {cmocka_unit_test(test_key_complete), cmocka_unit_test(test_key_order_values),
+                                       cmocka_unit_test(test_assemble)};
     return cmocka_run_group_tests(tests, NULL, NULL);
 }

@@ -174,7 +174,7 @@ int rbs_rj_get_uint(rd *c, const json_t *obj, const char *key, unsigned long lon
 
 int rbs_rj_get_unsigned(rd *c, const json_t *obj, const char *key, unsigned *out)
 {
-    unsigned long long v;
+    unsigned long long v = 0; /* set on success; initialised for -O3's flow analysis */
     if (!rbs_rj_get_uint(c, obj, key, UINT_MAX, &v))
         return 0;
     *out = (unsigned)v;

@@ -23,8 +23,8 @@ typedef struct rbs_job_args {
     unsigned threads;
     int quiet, fast, early_exit;
     int no_coastdown;           /* --no-coastdown: a continuation sweep without its coast-downs */
-    double lyap_tolerance;      /* --lyapunov-tolerance: the Lyapunov tangent runs' tolerance (0: the
-                                   shots' 1e-8; issue 24, opt-in; part of the cache key when set) */
+    double lyap_tolerance;      /* --lyapunov-tolerance: the Lyapunov tangent runs' tolerance (0: the default,
+                                   RBS_LYAP_TOLERANCE; issue 24; always in the cache key) */
     int stiff_method;           /* --stiff-method: RBS_STIFF_RODAS (default) or RBS_STIFF_RADAU (issue 24, opt-in;
                                    part of the cache key when not the default) */
     int use_cache;              /* run: reuse DIR/results.json when its inputs and settings match */
