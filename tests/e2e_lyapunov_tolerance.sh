@@ -87,6 +87,6 @@ json.dump(d, open(sys.argv[2], "w"))
 PY
 "$RBS" render "$T/old/results.json" -o "$T/old.pdf" >/dev/null 2>"$T/o.err" && pdftotext "$T/old.pdf" - | tr '\n' ' ' >"$T/o1.txt" &&
     ok "a file without the recorded keys renders" || nok "older file: $(head -c 300 "$T/o.err")"
-[ -s "$T/o1.txt" ] && ! grep -q 'at tolerance 1e-06\|L-stable' "$T/o1.txt" &&
+[ -s "$T/o1.txt" ] && ! grep -q 'variational equations at tolerance\|L-stable\|Rosenbrock\|Radau' "$T/o1.txt" &&
     ok "an older file's report does not name a tolerance or stiff method" ||
     nok "an older file's report names what it does not record"

@@ -204,6 +204,28 @@ static void test_motion_change_at_common_speed(void **state)
     pair_free(&p);
 }
 
+/* Issue 24: the Lyapunov tangent runs' tolerance and the stiff method are noted as changed settings when both
+ * files record them and they differ; a file that records neither (written before them) notes nothing. */
+static void test_recorded_settings(void **state)
+{
+    (void)state;
+    pair p;
+    pair_init(&p, NULL, NULL);
+    p.a->lyap_tolerance = 1e-6, p.b->lyap_tolerance = 1e-8;
+    p.a->stiff_method = 1, p.b->stiff_method = 0;
+    pair_compare(&p, 10);
+    assert_true(p.c.settings_changed);
+    assert_non_null(strstr(p.c.settings_note, "Lyapunov tolerance 1e-08 -> 1e-06"));
+    assert_non_null(strstr(p.c.settings_note, "stiff method rodas -> radau"));
+    p.b->lyap_tolerance = NAN, p.b->stiff_method = -1; /* the baseline records neither */
+    pair_compare(&p, 10);
+    assert_false(p.c.settings_changed);
+    p.b->lyap_tolerance = 1e-6, p.b->stiff_method = 1; /* the same */
+    pair_compare(&p, 10);
+    assert_false(p.c.settings_changed);
+    pair_free(&p);
+}
+
 static void test_method_gone_and_new(void **state)
 {
     (void)state;
@@ -437,6 +459,6 @@ static void test_regression_lines(void **state)
 TEST_MAIN(
           cmocka_unit_test(test_identical_is_clean),   cmocka_unit_test(test_shift_threshold),
           cmocka_unit_test(test_appear_disappear),     cmocka_unit_test(test_motion_change_at_common_speed),
-          cmocka_unit_test(test_method_gone_and_new),  cmocka_unit_test(test_hash_change_shown_not_flagged),
+          cmocka_unit_test(test_method_gone_and_new),  cmocka_unit_test(test_recorded_settings),  cmocka_unit_test(test_hash_change_shown_not_flagged),
           cmocka_unit_test(test_files),
           cmocka_unit_test(test_verdict_regressions),   cmocka_unit_test(test_regression_lines))

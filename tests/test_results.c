@@ -1057,6 +1057,12 @@ static void test_sweep_recorded(void **state)
     rbs_results_free(q);
     free(a);
     rbs_results_free(r);
+    r = make_recorded_results(); /* the bound itself is allowed */
+    r->lyap_tolerance = 1e-3;
+    q = reparse(r, "s.json", NULL);
+    assert_true(q->lyap_tolerance == 1e-3);
+    rbs_results_free(q);
+    rbs_results_free(r);
     r = make_results(); /* not recorded: neither key written, read back as not recorded */
     assert_true(isnan(r->lyap_tolerance));
     assert_int_equal(r->stiff_method, -1);
@@ -1075,8 +1081,9 @@ static const subst_case RECORDED_ERRORS[] = {
      "sweep.lyapunov_tolerance: allowed 0 < tolerance <= 1e-3"},
     {"\"lyapunov_tolerance\": 0.000244140625", "\"lyapunov_tolerance\": 0", "sweep.lyapunov_tolerance: allowed"},
     {"\"lyapunov_tolerance\": 0.000244140625", "\"lyapunov_tolerance\": \"tight\"", "sweep.lyapunov_tolerance"},
+    {"\"lyapunov_tolerance\": 0.000244140625", "\"lyapunov_tolerance\": null", "sweep.lyapunov_tolerance"},
     {"\"stiff_method\": \"radau\"", "\"stiff_method\": \"euler\"",
-     "sweep.stiff_method: allowed \"rodas\" or \"radau\""},
+     "sweep.stiff_method: allowed rodas, radau"},
     {"\"stiff_method\": \"radau\"", "\"stiff_method\": 1", "sweep.stiff_method"},
 };
 

@@ -7,6 +7,7 @@
 #include <stddef.h>
 #include <cmocka.h>
 
+#include "rbs/integrator.h"
 #include "rbs/vocab.h"
 #include "testutil.h"
 
@@ -66,6 +67,21 @@ static void test_floquet_names(void **state)
     assert_int_equal(rbs_motion_parse("quasi-periodic"), RBS_MOTION_QUASI);
 }
 
+/* The stiff stretches' methods (issue 24): the names of results.json's sweep.stiff_method, the cache key and
+ * --stiff-method, indexed by rbs/integrator.h's enum */
+static void test_stiff_names(void **state)
+{
+    (void)state;
+    static const char *const stiff[] = {"rodas", "radau"};
+    check_names(RBS_NAMES_STIFF, RBS_STIFF_RADAU + 1, stiff);
+    assert_int_equal(rbs_names_parse(RBS_NAMES_STIFF, "radau"), RBS_STIFF_RADAU);
+    assert_int_equal(rbs_names_parse(RBS_NAMES_STIFF, "rodas"), RBS_STIFF_RODAS);
+    assert_int_equal(rbs_names_parse(RBS_NAMES_STIFF, "ros3p"), -1);
+    char b[64];
+    assert_string_equal(rbs_names_join(RBS_NAMES_STIFF, b, sizeof b), "rodas, radau");
+}
+
 TEST_MAIN(
           cmocka_unit_test(test_names),
-          cmocka_unit_test(test_floquet_names))
+          cmocka_unit_test(test_floquet_names),
+          cmocka_unit_test(test_stiff_names))

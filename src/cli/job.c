@@ -125,15 +125,15 @@ int rbs_job_parse_option(rbs_job_args *a, const char *name, const char *value)
         a->lyap_tolerance = d;
         return 1;
     }
-    if (!strcmp(name, "stiff-method")) {
-        if (!strcmp(value, "rodas"))
-            a->stiff_method = RBS_STIFF_RODAS;
-        else if (!strcmp(value, "radau"))
-            a->stiff_method = RBS_STIFF_RADAU;
-        else {
-            rbs_cli_errorf("--stiff-method \"%s\": allowed rodas, radau", value);
+    if (!strcmp(name, "stiff-method")) { /* the names of rbs/vocab.h, in the order of rbs/integrator.h */
+        const int k = rbs_names_parse(RBS_NAMES_STIFF, value);
+        if (k < 0) {
+            char allowed[64];
+            rbs_cli_errorf("--stiff-method \"%s\": allowed %s", value,
+                           rbs_names_join(RBS_NAMES_STIFF, allowed, sizeof allowed));
             return -1;
         }
+        a->stiff_method = k;
         return 1;
     }
     return 0;
@@ -292,7 +292,7 @@ static void cache_key(const rbs_results *now, const rbs_sweep_opts *o, char *buf
     buf += used;
     n -= (size_t)used;
     snprintf(buf, n,
-             "rbsreport cache key 1\ntool_version %s\nini_sha256 %s\nsamples_sha256 %s\n"
+             "rbsreport cache key 2\ntool_version %s\nini_sha256 %s\nsamples_sha256 %s\n"
              "start %.17g\nstop %.17g\nstep %.17g\nrevolutions %u\ntransient %u\ntolerance %.17g\nmode %s\n",
              now->tool_version, now->ini_sha256, now->samples_sha256, s->start, s->stop, s->step, s->revolutions,
              s->transient, s->tolerance, rbs_mode_name(s->mode));
@@ -312,9 +312,9 @@ static void cache_key(const rbs_results *now, const rbs_sweep_opts *o, char *buf
         snprintf(buf + u, n - u, "lyapunov_tolerance %.17g\n",
                  o->lyap_tolerance > 0.0 ? o->lyap_tolerance : RBS_LYAP_TOLERANCE);
     }
-    if (o->stiff_method != RBS_STIFF_RODAS) { /* opt-in (issue 24): the keys of runs without it are as before */
+    if (o->stiff_method != RBS_STIFF_RODAS) { /* opt-in (issue 24): named only when not the default */
         const size_t u = strlen(buf);
-        snprintf(buf + u, n - u, "stiff_method radau\n");
+        snprintf(buf + u, n - u, "stiff_method %s\n", rbs_names_name(RBS_NAMES_STIFF, o->stiff_method));
     }
     if (now->bearing_data_sha256[0]) { /* the bearing model's table (model = table): an edited table sweeps again */
         const size_t u = strlen(buf);

@@ -1,5 +1,6 @@
 /* vocab.c — the vocabulary of the results (rbs/vocab.h): the name tables of motions, outcomes, events, sweep
- * modes, methods, bifurcation types, criticality and hysteresis status (each name spelled here only), by
+ * modes, methods, bifurcation types, criticality, hysteresis status and the stiff stretches' methods (each
+ * name spelled here only), by
  * kind and by value; the methods' identities (title, rank, colour) and the pairs the report compares.
  *
  * Method: one table of C strings per kind, indexed by its enum; linear search to parse. No references
@@ -55,6 +56,7 @@ _Static_assert(sizeof EVENT_KEYS / sizeof EVENT_KEYS[0] == RBS_NEVENTS, "one key
 _Static_assert(sizeof MODE_NAMES / sizeof MODE_NAMES[0] == RBS_MODE_COASTDOWN + 1, "one name per mode");
 _Static_assert(sizeof METHOD_NAMES / sizeof METHOD_NAMES[0] == RBS_NMETHODS, "one name per method");
 _Static_assert(sizeof METHOD_INFO / sizeof METHOD_INFO[0] == RBS_NMETHODS, "one identity per method");
+_Static_assert(sizeof STIFF_NAMES / sizeof STIFF_NAMES[0] == 2, "one name per stiff method (rbs/integrator.h)");
 
 static const name_table *table_of(int kind)
 {

@@ -119,6 +119,12 @@ static void compare_settings(rbs_compare *c, const rbs_results *cur, const rbs_r
     if (base->transient != cur->transient) NOTE("transient %u -> %u", base->transient, cur->transient);
     if (base->tolerance != cur->tolerance) NOTE("tolerance %g -> %g", base->tolerance, cur->tolerance);
     if (strcmp(base->mode, cur->mode)) NOTE("mode %s -> %s", base->mode, cur->mode);
+    /* issue 24: recorded in both (files before them record neither) */
+    if (isfinite(base->lyap_tolerance) && isfinite(cur->lyap_tolerance) && base->lyap_tolerance != cur->lyap_tolerance)
+        NOTE("Lyapunov tolerance %g -> %g", base->lyap_tolerance, cur->lyap_tolerance);
+    if (base->stiff_method >= 0 && cur->stiff_method >= 0 && base->stiff_method != cur->stiff_method)
+        NOTE("stiff method %s -> %s", rbs_names_name(RBS_NAMES_STIFF, base->stiff_method),
+             rbs_names_name(RBS_NAMES_STIFF, cur->stiff_method));
 #undef NOTE
 }
 

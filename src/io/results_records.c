@@ -169,8 +169,10 @@ static int read_sweep(rd *c, const json_t *root, rbs_results *r)
             return 0;
         r->stiff_method = rbs_names_parse(RBS_NAMES_STIFF, name);
         if (r->stiff_method < 0) {
+            char allowed[64], m[96];
+            snprintf(m, sizeof m, "allowed %s", rbs_names_join(RBS_NAMES_STIFF, allowed, sizeof allowed));
             rbs_rj_enter_key(c, "stiff_method");
-            return rbs_rj_failm(c, "allowed \"rodas\" or \"radau\"");
+            return rbs_rj_failm(c, m);
         }
     }
     rbs_rj_leave(c, o0);

@@ -486,17 +486,23 @@ static void floquet_method_text(rbs_report_ctx *c, int method, char *b, size_t n
         /* the exponent to the decimal of its standard error's second digit: its error is statistical
          * (issue 24: the tangent runs' tolerance moves it by a small fraction of it), so more digits would
          * print noise */
-        const int dp = sm->lyap_se > 0.0 ? (int)fmin(fmax(1.0 - floor(log10(sm->lyap_se)), 1.0), 8.0) : 4;
+        const double se = sm->lyap_se;
+        int dp = se > 0.0 && isfinite(se) ? (int)fmin(fmax(1.0 - floor(log10(se)), 1.0), 8.0) : 4;
+        if (dp > 1 && isfinite(se) && round(se * pow(10.0, dp)) >= 100.0)
+            dp--; /* 0.0996 rounds to 0.100: two digits are 0.10 */
+        char pm[64] = ""; /* "± se" (no error: nothing, never "nan") */
+        if (isfinite(se))
+            snprintf(pm, sizeof pm, " ± %.*f", dp, se);
         char tol[48] = "";
         if (isfinite(c->r->lyap_tolerance))
             snprintf(tol, sizeof tol, " at tolerance %g", c->r->lyap_tolerance);
         /* "unsettled": a settled torus keeps its label without an exponent (Methods, motion classes) */
         FQ_ADD(" Largest Lyapunov exponent (variational equations%s, over %d revolutions after %d to align, "
                "%u × as many for a chaotic candidate, error from %d blocks) at the %zu unsettled quasi-periodic or "
-               "chaotic speeds: at most %.*f ± %.*f per revolution (%g rad/s, averaged over %.0f); %zu chaotic "
+               "chaotic speeds: at most %.*f%s per revolution (%g rad/s, averaged over %.0f); %zu chaotic "
                "(positive beyond %.0f errors and above %.3f), the others quasi-periodic.",
-               tol, RBS_LYAP_REVS, RBS_LYAP_ALIGN, RBS_LYAP_CONFIRM, RBS_LYAP_BLOCKS, nl, dp, sm->lyap, dp,
-               sm->lyap_se, sm->speed, sm->lyap_revs, nc, RBS_LYAP_SIGMAS, RBS_LYAP_FLOOR);
+               tol, RBS_LYAP_REVS, RBS_LYAP_ALIGN, RBS_LYAP_CONFIRM, RBS_LYAP_BLOCKS, nl, dp, sm->lyap, pm,
+               sm->speed, sm->lyap_revs, nc, RBS_LYAP_SIGMAS, RBS_LYAP_FLOOR);
     }
 #undef FQ_ADD
 }
