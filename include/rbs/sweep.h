@@ -55,6 +55,9 @@ void rbs_sweep_opts_default(rbs_sweep_opts *o, const rbs_sweep_settings *s);
 
 /* Does this sweep run coast-downs (continuation mode with o->coastdown)? */
 int rbs_sweep_coastdown_on(const rbs_sweep_opts *o);
+/* The Lyapunov tangent runs' tolerance this sweep uses: o->lyap_tolerance, or RBS_LYAP_TOLERANCE when it
+ * is 0 (rbs/periodic.h). */
+double rbs_sweep_lyap_tolerance(const rbs_sweep_opts *o);
 
 /* The coast-down may stop once it has run this many grid steps below the speed where period-1 returns
  * (rbs_analysis_coastdown_return); otherwise it runs down to the first speed. */

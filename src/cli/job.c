@@ -23,7 +23,6 @@
 
 #include "rbs/cli.h"
 #include "rbs/coeff_source.h"
-#include "rbs/periodic.h"
 #include "rbs/report_text.h"
 #include "rbs/file.h"
 #include "rbs/wear.h"
@@ -309,8 +308,7 @@ static void cache_key(const rbs_results *now, const rbs_sweep_opts *o, char *buf
     }
     { /* as run (issue 24): the default (RBS_LYAP_TOLERANCE) is named too, since it changed from the shots' 1e-8 */
         const size_t u = strlen(buf);
-        snprintf(buf + u, n - u, "lyapunov_tolerance %.17g\n",
-                 o->lyap_tolerance > 0.0 ? o->lyap_tolerance : RBS_LYAP_TOLERANCE);
+        snprintf(buf + u, n - u, "lyapunov_tolerance %.17g\n", rbs_sweep_lyap_tolerance(o));
     }
     if (o->stiff_method != RBS_STIFF_RODAS) { /* opt-in (issue 24): named only when not the default */
         const size_t u = strlen(buf);

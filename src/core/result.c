@@ -333,33 +333,29 @@ int rbs_results_alloc_coast(rbs_results *r, int method, size_t n, rbs_error *err
     return RBS_OK;
 }
 
-/* A copy of n doubles at p (NULL for none); *fail set when out of memory. */
-static double *dup_doubles(const double *p, size_t n, int *fail)
+/* A copy of the bytes bytes at p (NULL for none); *fail set when out of memory. */
+static void *dup_mem(const void *p, size_t bytes, int *fail)
 {
-    if (!p || !n)
+    if (!p || !bytes)
         return NULL;
-    double *q = malloc(n * sizeof *q);
+    void *q = malloc(bytes);
     if (!q) {
         *fail = 1;
         return NULL;
     }
-    memcpy(q, p, n * sizeof *q);
+    memcpy(q, p, bytes);
     return q;
 }
+
+/* A copy of n doubles at p (NULL for none); *fail set when out of memory. */
+static double *dup_doubles(const double *p, size_t n, int *fail) { return dup_mem(p, n * sizeof *p, fail); }
 
 /* n speed slots copied with their arrays (NULL for n = 0); *fail set when out of memory (the slots made so
  * far are returned, for slots_release). */
 static rbs_speed_result *dup_slots(const rbs_speed_result *s, size_t n, int *fail)
 {
-    if (!s || !n)
-        return NULL;
-    rbs_speed_result *d = malloc(n * sizeof *d);
-    if (!d) {
-        *fail = 1;
-        return NULL;
-    }
-    memcpy(d, s, n * sizeof *d);
-    for (size_t i = 0; i < n; i++) {
+    rbs_speed_result *d = dup_mem(s, n * sizeof *s, fail);
+    for (size_t i = 0; d && i < n; i++) {
         d[i].poincare = dup_doubles(s[i].poincare, s[i].n_poincare * 8, fail); /* RBS_NPC values a point */
         d[i].spectrum_y1 = dup_doubles(s[i].spectrum_y1, s[i].n_spectrum, fail);
         d[i].spectrum_y2 = dup_doubles(s[i].spectrum_y2, s[i].n_spectrum, fail);

@@ -68,6 +68,11 @@ int rbs_sweep_coastdown_on(const rbs_sweep_opts *o)
     return o->coastdown && o->s.mode == RBS_MODE_CONTINUATION;
 }
 
+double rbs_sweep_lyap_tolerance(const rbs_sweep_opts *o)
+{
+    return o->lyap_tolerance > 0.0 ? o->lyap_tolerance : RBS_LYAP_TOLERANCE;
+}
+
 size_t rbs_sweep_count(const rbs_sweep_settings *s)
 {
     if (!(s->step > 0.0) || s->stop < s->start)
@@ -239,7 +244,7 @@ int rbs_sweep_prepare(const rbs_model *m, const rbs_sweep_opts *o, rbs_results *
     r->spectrum_order_step = 1.0 / (double)(o->s.revolutions - o->s.transient);
     r->early_exit = o->early_exit;
     r->coastdown = rbs_sweep_coastdown_on(o);
-    r->lyap_tolerance = o->lyap_tolerance > 0.0 ? o->lyap_tolerance : RBS_LYAP_TOLERANCE;
+    r->lyap_tolerance = rbs_sweep_lyap_tolerance(o);
     r->stiff_method = o->stiff_method;
     for (int k = 0; k < RBS_NMETHODS; k++) {
         rbs_method_result *mr = &r->methods[k];
